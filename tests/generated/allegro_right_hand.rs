@@ -1292,7 +1292,7 @@ impl AllegroHandRight {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 115 multiplications, 45 additions, 15 trigonometric calls.
+    /// Operations: 114 multiplications, 45 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -1387,8 +1387,8 @@ impl AllegroHandRight {
         let v1_107 = (-9.81) * v1_106;
         let v1_111 = v1_c98 * v1_c100;
         let v1_112 = v1_s100 * v1_s98;
-        let v1_113 = Self::__fma((-9.81), v1_112, 9.81 * v1_111);
-        let v1_116 = Self::__fma(-(v1_s108), v1_113, v1_c108 * v1_107);
+        let v1_113 = 9.81 * (v1_111 - v1_112);
+        let v1_116 = Self::__fma(v1_c108, v1_107, -(v1_s108) * v1_113);
         let v1_117 = Self::__fma(
             0.00044856,
             v1_116,
@@ -2348,7 +2348,7 @@ impl AllegroHandRight {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 866 multiplications, 600 additions, 15 trigonometric calls.
+    /// Operations: 845 multiplications, 600 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2433,8 +2433,8 @@ impl AllegroHandRight {
         );
         let v3_85 = Self::__fma(
             (-0.0384),
-            v3_84,
-            Self::__fma(0.054, v3_46, Self::__fma((-0.0384), v3_76, (-9.81) * v3_14)),
+            v3_76 + v3_84,
+            Self::__fma(0.054, v3_46, (-9.81) * v3_14),
         );
         let v3_93 = Self::__fma(v3_s88, v3_61, v3_c88 * v3_65);
         let v3_95 = qd[3] + v3_51;
@@ -2605,16 +2605,12 @@ impl AllegroHandRight {
         );
         let v3_200 = Self::__fma(-(v3_c21), v3_179, v3_s21 * v3_198);
         let v3_201 = Self::__fma(
-            (-9.81),
-            v3_15,
+            9.81,
+            v3_5 - v3_15,
             Self::__fma(
-                9.81,
-                v3_5,
-                Self::__fma(
-                    pi[4],
-                    v3_16,
-                    Self::__fma(qd[0], pi[3], Self::__fma(pi[0], qdd[0], -v3_200)),
-                ),
+                pi[4],
+                v3_16,
+                Self::__fma(qd[0], pi[3], Self::__fma(pi[0], qdd[0], -v3_200)),
             ),
         );
         let v3_203 = 0.9961946980960786 * v3_c21;
@@ -2650,29 +2646,17 @@ impl AllegroHandRight {
         let v3_245 = (-9.81) * v3_244;
         let v3_255 = qd[0] * qd[0] * v3_s21 * v3_s21;
         let v3_256 = qd[1] * qd[1];
-        let v3_257 = Self::__fma(
-            (-0.054),
-            v3_255,
-            Self::__fma((-0.054), v3_256, -v3_205),
-        );
+        let v3_257 = Self::__fma((-0.054), v3_256 + v3_255, -v3_205);
         let v3_259 = qd[0] * qd[0] * v3_c21 * v3_s21;
-        let v3_260 = Self::__fma(
-            (-9.81),
-            v3_244,
-            Self::__fma((-0.054), v3_259, 0.054 * qdd[1]),
-        );
+        let v3_260 = Self::__fma(0.054, qdd[1] - v3_259, (-9.81) * v3_244);
         let v3_262 = Self::__fma(v3_s56, v3_257, -(v3_c56) * v3_260);
         let v3_263 = -v3_262;
         let v3_269 = Self::__fma(-(v3_c56), v3_257, -(v3_s56) * v3_260);
         let v3_278 = v3_65 * v3_61;
-        let v3_279 = Self::__fma((-0.0384), v3_278, Self::__fma(0.0384, v3_73, -v3_262));
+        let v3_279 = Self::__fma(0.0384, v3_73 - v3_278, -v3_262);
         let v3_281 = v3_51 * v3_51;
         let v3_282 = v3_65 * v3_65;
-        let v3_283 = Self::__fma(
-            (-0.0384),
-            v3_282,
-            Self::__fma((-0.0384), v3_281, -v3_269),
-        );
+        let v3_283 = Self::__fma((-0.0384), v3_281 + v3_282, -v3_269);
         let v3_285 = Self::__fma(-(v3_s88), v3_283, v3_c88 * v3_279);
         let v3_289 = Self::__fma(-(v3_s88), v3_279, -(v3_c88) * v3_283);
         let v3_291 = Self::__fma(pi[27], v3_289, pi[29] * v3_285);
@@ -2823,23 +2807,15 @@ impl AllegroHandRight {
         let v3_451 = 0.996194698174074 * v3_c323;
         let v3_452 = Self::__fma(
             0.0177,
-            v3_335,
-            Self::__fma((-0.0177), v3_331, Self::__fma(9.81, v3_451, v3_449)),
+            v3_335 - v3_331,
+            Self::__fma(9.81, v3_451, v3_449),
         );
         let v3_454 = qd[4] * qd[4] * v3_s323 * v3_s323;
         let v3_455 = qd[4] * qd[4] * v3_c323 * v3_c323;
         let v3_456 = Self::__fma(
             (-0.0177),
-            v3_455,
-            Self::__fma(
-                (-0.0177),
-                v3_454,
-                Self::__fma(
-                    9.81,
-                    v3_428,
-                    Self::__fma((-0.0399), v3_430, (-0.005) * qdd[4]),
-                ),
-            ),
+            v3_454 + v3_455,
+            Self::__fma(9.81, v3_428, Self::__fma((-0.0399), v3_430, (-0.005) * qdd[4])),
         );
         let v3_458 = Self::__fma(-(v3_s339), v3_452, -(v3_c339) * v3_456);
         let v3_462 = Self::__fma(-(v3_c339), v3_452, v3_s339 * v3_456);
@@ -2867,18 +2843,10 @@ impl AllegroHandRight {
             Self::__fma(pi[55], v3_378, pi[56] * v3_368),
         );
         let v3_504 = v3_344 * v3_350;
-        let v3_505 = Self::__fma(
-            0.0514,
-            v3_355,
-            Self::__fma((-0.0514), v3_504, -v3_462),
-        );
+        let v3_505 = Self::__fma(0.0514, v3_355 - v3_504, -v3_462);
         let v3_507 = v3_350 * v3_350;
         let v3_508 = v3_367 * v3_367;
-        let v3_509 = Self::__fma(
-            (-0.0514),
-            v3_507,
-            Self::__fma((-0.0514), v3_508, -v3_458),
-        );
+        let v3_509 = Self::__fma((-0.0514), v3_508 + v3_507, -v3_458);
         let v3_511 = Self::__fma(-(v3_c358), v3_509, -(v3_s358) * v3_505);
         let v3_515 = Self::__fma(-(v3_s358), v3_509, v3_c358 * v3_505);
         let v3_520 = Self::__fma(
@@ -2961,19 +2929,15 @@ impl AllegroHandRight {
         let v3_591 = v3_326 - v3_405;
         let v3_592 = Self::__fma(
             (-0.0514),
-            v3_471,
-            Self::__fma(
-                0.0177,
-                v3_591,
-                Self::__fma((-0.0514), v3_548, Self::__fma((-9.81), v3_588, v3_590)),
-            ),
+            v3_548 + v3_471,
+            Self::__fma(0.0177, v3_591, Self::__fma((-9.81), v3_588, v3_590)),
         );
         let v3_596 = Self::__fma(
-            pi[59],
-            v3_592,
+            pi[57],
+            v3_487,
             Self::__fma(
-                pi[57],
-                v3_487,
+                pi[59],
+                v3_592,
                 Self::__fma(
                     -(v3_368),
                     v3_502,
@@ -2982,14 +2946,14 @@ impl AllegroHandRight {
             ),
         );
         let v3_604 = Self::__fma(
-            -(pi[61]),
-            v3_592,
+            -(pi[57]),
+            v3_520,
             Self::__fma(
-                -(pi[57]),
-                v3_520,
+                pi[55],
+                v3_487,
                 Self::__fma(
-                    pi[55],
-                    v3_487,
+                    -(pi[61]),
+                    v3_592,
                     Self::__fma(
                         v3_374,
                         v3_585,
@@ -3085,11 +3049,7 @@ impl AllegroHandRight {
                     Self::__fma(
                         0.005,
                         v3_407,
-                        Self::__fma(
-                            9.81,
-                            v3_570,
-                            Self::__fma(9.81, v3_538, -(pi[32]) * qdd[4]),
-                        ),
+                        Self::__fma(9.81, v3_538 + v3_570, -(pi[32]) * qdd[4]),
                     ),
                 ),
             ),
@@ -3391,18 +3351,10 @@ impl AllegroHandRight {
         let v3_913 = Self::__fma(-(v3_c706), v3_902, v3_s706 * v3_906);
         let v3_914 = -v3_913;
         let v3_920 = v3_711 * v3_733;
-        let v3_921 = Self::__fma(
-            (-0.0384),
-            v3_920,
-            Self::__fma(0.0384, v3_698, -v3_913),
-        );
+        let v3_921 = Self::__fma(0.0384, v3_698 - v3_920, -v3_913);
         let v3_923 = v3_733 * v3_733;
         let v3_924 = v3_704 * v3_704;
-        let v3_925 = Self::__fma(
-            (-0.0384),
-            v3_923,
-            Self::__fma((-0.0384), v3_924, -v3_908),
-        );
+        let v3_925 = Self::__fma((-0.0384), v3_924 + v3_923, -v3_908);
         let v3_927 = Self::__fma(-(v3_c734), v3_925, -(v3_s734) * v3_921);
         let v3_935 = Self::__fma(-(v3_s734), v3_925, v3_c734 * v3_921);
         let v3_937 = Self::__fma(-(pi[91]), v3_935, pi[88] * v3_773);
@@ -3438,18 +3390,14 @@ impl AllegroHandRight {
                                 v3_840,
                                 Self::__fma(
                                     (-9.81),
-                                    v3_897,
+                                    v3_856 + v3_897,
                                     Self::__fma(
-                                        (-9.81),
-                                        v3_856,
+                                        pi[75],
+                                        v3_894,
                                         Self::__fma(
-                                            pi[75],
-                                            v3_894,
-                                            Self::__fma(
-                                                qdd[9],
-                                                pi[72],
-                                                Self::__fma(pi[74], qd[9], v3_949),
-                                            ),
+                                            qdd[9],
+                                            pi[72],
+                                            Self::__fma(pi[74], qd[9], v3_949),
                                         ),
                                     ),
                                 ),
@@ -3515,8 +3463,8 @@ impl AllegroHandRight {
         let v3_1062 = v3_989 - v3_992;
         let v3_1063 = Self::__fma(
             (-0.0384),
-            v3_1025,
-            Self::__fma(0.054, v3_1062, Self::__fma((-0.0384), v3_1059, 9.81 * v3_970)),
+            v3_1059 + v3_1025,
+            Self::__fma(0.054, v3_1062, 9.81 * v3_970),
         );
         let v3_1065 = Self::__fma(
             pi[117],
@@ -3683,16 +3631,12 @@ impl AllegroHandRight {
         let v3_1159 = 0.08715574269813088 * v3_s968;
         let v3_1160 = pi[96] * v3_1159;
         let v3_1163 = Self::__fma(
-            (-9.81),
-            v3_1160,
+            9.81,
+            v3_971 - v3_1160,
             Self::__fma(
-                9.81,
-                v3_971,
-                Self::__fma(
-                    pi[98],
-                    v3_964,
-                    Self::__fma(pi[94], qdd[12], Self::__fma(qd[12], pi[97], -v3_1154)),
-                ),
+                pi[98],
+                v3_964,
+                Self::__fma(pi[94], qdd[12], Self::__fma(qd[12], pi[97], -v3_1154)),
             ),
         );
         let v3_1168 = Self::__fma(-(pi[112]), v3_1013, -(pi[114]) * v3_1007);
@@ -3736,33 +3680,17 @@ impl AllegroHandRight {
         let v3_1213 = Self::__fma((-9.81), v3_1212, (-9.81) * v3_1211);
         let v3_1220 = qd[13] * qd[13];
         let v3_1221 = qd[12] * qd[12] * v3_s981 * v3_s981;
-        let v3_1222 = Self::__fma(
-            (-0.054),
-            v3_1221,
-            Self::__fma((-0.054), v3_1220, -v3_1213),
-        );
+        let v3_1222 = Self::__fma((-0.054), v3_1220 + v3_1221, -v3_1213);
         let v3_1224 = qd[12] * qd[12] * v3_c981 * v3_s981;
-        let v3_1225 = Self::__fma(
-            (-9.81),
-            v3_1199,
-            Self::__fma((-0.054), v3_1224, 0.054 * qdd[13]),
-        );
+        let v3_1225 = Self::__fma(0.054, qdd[13] - v3_1224, (-9.81) * v3_1199);
         let v3_1227 = Self::__fma(-(v3_c995), v3_1222, -(v3_s995) * v3_1225);
         let v3_1231 = Self::__fma(v3_s995, v3_1222, -(v3_c995) * v3_1225);
         let v3_1232 = -v3_1231;
         let v3_1235 = v3_1007 * v3_1007;
         let v3_1236 = v3_1039 * v3_1039;
-        let v3_1237 = Self::__fma(
-            (-0.0384),
-            v3_1235,
-            Self::__fma((-0.0384), v3_1236, -v3_1227),
-        );
+        let v3_1237 = Self::__fma((-0.0384), v3_1236 + v3_1235, -v3_1227);
         let v3_1239 = v3_1013 * v3_1007;
-        let v3_1240 = Self::__fma(
-            (-0.0384),
-            v3_1239,
-            Self::__fma(0.0384, v3_999, -v3_1231),
-        );
+        let v3_1240 = Self::__fma(0.0384, v3_999 - v3_1239, -v3_1231);
         let v3_1242 = Self::__fma(-(v3_s1008), v3_1240, -(v3_c1008) * v3_1237);
         let v3_1250 = Self::__fma(-(v3_s1008), v3_1237, v3_c1008 * v3_1240);
         let v3_1252 = Self::__fma(-(pi[123]), v3_1250, v3_1037 * v3_1071);
@@ -3856,7 +3784,7 @@ impl AllegroHandRight {
     /// The regressor Y(q, q̇, q̈), 16 × 126, with τ = Y·Π for the base parameters Π
     /// (Izz1R, mx1, my1R, Fv1, Fc1, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Fv2, Fc2, Ixx3R, Ixy3, Ixz3, Iyz3R, mx3, Iyy3R, mz3R, Fv3, Fc3, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4, mz4, Fv4, Fc4, Ixx5R, my5R, mz5R, Fv5, Fc5, Ixx6R, Ixy6, Ixz6, Iyz6R, Izz6R, mx6, my6R, Fv6, Fc6, Ixx7R, Ixy7, Ixz7, Iyz7R, mx7, Iyy7R, mz7R, Fv7, Fc7, Ixx8R, Ixy8, Ixz8, Iyz8, mx8, Iyy8, mz8, Fv8, Fc8, Izz9R, Fv9, Fc9, Ixx10R, Ixy10, Ixz10, Iyz10R, mx10, Iyy10R, mz10R, Fv10, Fc10, Ixx11R, Ixy11, Ixz11, Iyz11R, mx11, Iyy11R, mz11R, Fv11, Fc11, Ixx12R, Ixy12, Ixz12, Iyz12, mx12, Iyy12, mz12, Fv12, Fc12, Izz13R, mx13, my13R, Fv13, Fc13, Ixx14R, Ixy14, Ixz14, Iyz14R, mx14, Iyy14R, mz14R, Fv14, Fc14, Ixx15R, Ixy15, Ixz15, Iyz15R, mx15, Iyy15R, mz15R, Fv15, Fc15, Ixx16R, Ixy16, Ixz16, Iyz16, mx16, Iyy16, mz16, Fv16, Fc16).
     ///
-    /// Operations: 972 multiplications, 620 additions, 15 trigonometric calls.
+    /// Operations: 960 multiplications, 620 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -4097,7 +4025,7 @@ impl AllegroHandRight {
         let v4_339 = Self::__fma(v4_66, v4_145, -v4_129);
         let v4_341 = -v4_92;
         let v4_343 = Self::__fma(v4_s58, v4_341, v4_c58 * v4_339);
-        let v4_344 = Self::__fma((-0.054), v4_31, Self::__fma((-0.054), v4_32, -v4_328));
+        let v4_344 = Self::__fma((-0.054), v4_32 + v4_31, -v4_328);
         let v4_346 = Self::__fma(0.054, v4_50, (-9.81) * v4_331);
         let v4_348 = Self::__fma(v4_c58, v4_344, v4_s58 * v4_346);
         let v4_349 = Self::__fma(0.054, v4_343, -v4_348);
@@ -4116,12 +4044,8 @@ impl AllegroHandRight {
         let v4_375 = Self::__fma(v4_s168, v4_368, -(v4_c168) * v4_370);
         let v4_378 = Self::__fma(v4_c58, v4_372, -(v4_s58) * v4_375);
         let v4_379 = -v4_348;
-        let v4_380 = Self::__fma(
-            (-0.0384),
-            v4_96,
-            Self::__fma((-0.0384), v4_95, -v4_379),
-        );
-        let v4_382 = Self::__fma((-0.0384), v4_88, Self::__fma(0.0384, v4_91, -v4_361));
+        let v4_380 = Self::__fma((-0.0384), v4_95 + v4_96, -v4_379);
+        let v4_382 = Self::__fma(0.0384, v4_91 - v4_88, -v4_361);
         let v4_384 = Self::__fma(v4_c168, v4_380, v4_s168 * v4_382);
         let v4_385 = Self::__fma(0.054, v4_378, Self::__fma(0.0384, v4_372, -v4_384));
         let v4_387 = -v4_176;
@@ -4260,21 +4184,13 @@ impl AllegroHandRight {
         let v4_584 = 0.996194698174074 * v4_c423;
         let v4_586 = Self::__fma(
             0.0177,
-            v4_522,
-            Self::__fma((-0.0177), v4_434, Self::__fma(9.81, v4_584, v4_583)),
+            v4_522 - v4_434,
+            Self::__fma(9.81, v4_584, v4_583),
         );
         let v4_588 = Self::__fma(
             (-0.0177),
-            v4_450,
-            Self::__fma(
-                (-0.0177),
-                v4_459,
-                Self::__fma(
-                    9.81,
-                    v4_416,
-                    Self::__fma((-0.0399), v4_465, (-0.005) * qdd[4]),
-                ),
-            ),
+            v4_459 + v4_450,
+            Self::__fma(9.81, v4_416, Self::__fma((-0.0399), v4_465, (-0.005) * qdd[4])),
         );
         let v4_590 = Self::__fma(v4_s483, v4_586, v4_c483 * v4_588);
         let v4_591 = Self::__fma(0.0177, v4_579, -v4_590);
@@ -4366,17 +4282,9 @@ impl AllegroHandRight {
         let v4_735 = Self::__fma(v4_s628, v4_729, -(v4_c628) * v4_725);
         let v4_737 = Self::__fma(v4_c483, v4_735, v4_s483 * v4_731);
         let v4_740 = Self::__fma(v4_c483, v4_731, -(v4_s483) * v4_735);
-        let v4_741 = Self::__fma(
-            0.0514,
-            v4_523,
-            Self::__fma((-0.0514), v4_493, -v4_623),
-        );
+        let v4_741 = Self::__fma(0.0514, v4_523 - v4_493, -v4_623);
         let v4_743 = -v4_590;
-        let v4_744 = Self::__fma(
-            (-0.0514),
-            v4_516,
-            Self::__fma((-0.0514), v4_517, -v4_743),
-        );
+        let v4_744 = Self::__fma((-0.0514), v4_517 + v4_516, -v4_743);
         let v4_746 = Self::__fma(v4_c628, v4_744, v4_s628 * v4_741);
         let v4_747 = Self::__fma(0.0177, v4_740, Self::__fma(0.0514, v4_731, -v4_746));
         let v4_751 = Self::__fma(-(v4_727), v4_633, -v4_690);
@@ -4684,17 +4592,9 @@ impl AllegroHandRight {
         let v4_1230 = Self::__fma(v4_c1033, v4_1226, v4_s1033 * v4_1228);
         let v4_1234 = Self::__fma(v4_s1033, v4_1226, -(v4_c1033) * v4_1228);
         let v4_1236 = Self::__fma(-(v4_s923), v4_1234, v4_c923 * v4_1230);
-        let v4_1237 = Self::__fma(
-            (-0.0384),
-            v4_953,
-            Self::__fma(0.0384, v4_956, -v4_1219),
-        );
+        let v4_1237 = Self::__fma(0.0384, v4_956 - v4_953, -v4_1219);
         let v4_1239 = -v4_1206;
-        let v4_1240 = Self::__fma(
-            (-0.0384),
-            v4_960,
-            Self::__fma((-0.0384), v4_961, -v4_1239),
-        );
+        let v4_1240 = Self::__fma((-0.0384), v4_961 + v4_960, -v4_1239);
         let v4_1242 = Self::__fma(v4_c1033, v4_1240, v4_s1033 * v4_1237);
         let v4_1243 = Self::__fma(
             0.054,
@@ -4912,11 +4812,7 @@ impl AllegroHandRight {
         let v4_1605 = -v4_1360;
         let v4_1608 = Self::__fma(v4_1334, v4_1412, -v4_1397);
         let v4_1610 = Self::__fma(v4_c1326, v4_1608, v4_s1326 * v4_1605);
-        let v4_1611 = Self::__fma(
-            (-0.054),
-            v4_1301,
-            Self::__fma((-0.054), v4_1300, -v4_1595),
-        );
+        let v4_1611 = Self::__fma((-0.054), v4_1300 + v4_1301, -v4_1595);
         let v4_1613 = Self::__fma(0.054, v4_1316, (-9.81) * v4_1598);
         let v4_1615 = Self::__fma(v4_c1326, v4_1611, v4_s1326 * v4_1613);
         let v4_1616 = Self::__fma(0.054, v4_1610, -v4_1615);
@@ -4935,16 +4831,8 @@ impl AllegroHandRight {
         let v4_1643 = Self::__fma(v4_s1437, v4_1635, -(v4_c1437) * v4_1637);
         let v4_1645 = Self::__fma(-(v4_s1326), v4_1643, v4_c1326 * v4_1639);
         let v4_1646 = -v4_1615;
-        let v4_1647 = Self::__fma(
-            (-0.0384),
-            v4_1363,
-            Self::__fma((-0.0384), v4_1364, -v4_1646),
-        );
-        let v4_1649 = Self::__fma(
-            (-0.0384),
-            v4_1356,
-            Self::__fma(0.0384, v4_1359, -v4_1628),
-        );
+        let v4_1647 = Self::__fma((-0.0384), v4_1364 + v4_1363, -v4_1646);
+        let v4_1649 = Self::__fma(0.0384, v4_1359 - v4_1356, -v4_1628);
         let v4_1651 = Self::__fma(v4_c1437, v4_1647, v4_s1437 * v4_1649);
         let v4_1652 = Self::__fma(
             0.054,
@@ -5467,7 +5355,7 @@ impl AllegroHandRight {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 16, rows [linear; angular].
     ///
-    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -5511,7 +5399,7 @@ impl AllegroHandRight {
         let v7_45 = Self::__fma(v7_40, v7_38, -(v7_43) * v7_42);
         let v7_46 = v7_43 * v7_23;
         let v7_47 = v7_40 * v7_34;
-        let v7_48 = Self::__fma((-0.0384), v7_47, 0.0384 * v7_46);
+        let v7_48 = 0.0384 * (v7_46 - v7_47);
         let v7_49 = v7_c2 * v7_s4;
         let v7_53 = Self::__fma(-(v7_c13), v7_49, -(v7_c4 * v7_c2) * v7_s13);
         let v7_54 = Self::__fma((-0.0384), v7_53, 0.054 * v7_49);
@@ -5554,7 +5442,7 @@ impl AllegroHandRight {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 898 multiplications, 586 additions, 12 trigonometric calls.
+    /// Operations: 886 multiplications, 586 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -5620,11 +5508,7 @@ impl AllegroHandRight {
         let v8_48 = Self::__fma(
             v8_c14,
             v8_35,
-            Self::__fma(
-                -(v8_s14),
-                v8_26,
-                Self::__fma((-0.00002422224), v8_47, 0.00002422224 * v8_46),
-            ),
+            Self::__fma(-(v8_s14), v8_26, 0.00002422224 * (v8_46 - v8_47)),
         );
         let v8_51 = Self::__fma(v8_c41, v8_48, -(v8_s41) * v8_40);
         let v8_54 = Self::__fma(v8_c14, v8_33, -v8_25);
@@ -5763,7 +5647,7 @@ impl AllegroHandRight {
         let v8_231 = qd[3] * v8_230;
         let v8_232 = Self::__fma((-0.108), v8_68, (-0.00004844448) * v8_37);
         let v8_233 = qd[2] * v8_232;
-        let v8_234 = Self::__fma(0.5, v8_233, 0.5 * v8_231);
+        let v8_234 = 0.5 * (v8_231 + v8_233);
         let v8_235 = Self::__fma((-0.054), v8_68, (-0.00002422224) * v8_37);
         let v8_237 = Self::__fma((-0.00002422224), v8_39, (-0.000034449408) * v8_s0);
         let v8_238 = qd[3] * v8_237;
@@ -5786,11 +5670,7 @@ impl AllegroHandRight {
         let v8_269 = Self::__fma(qd[0], v8_207, qd[1] * v8_237);
         let v8_270 = Self::__fma(qd[0], v8_201, -v8_269);
         let v8_271 = Self::__fma(qd[1], v8_241, v8_270);
-        let v8_272 = Self::__fma(
-            (-0.5),
-            v8_271,
-            Self::__fma((-0.000017224704), v8_264, (-0.000017224704) * v8_261),
-        );
+        let v8_272 = Self::__fma((-0.5), v8_271, (-0.000017224704) * (v8_261 + v8_264));
         let v8_273 = Self::__fma(0.5, v8_223, (-0.5) * v8_226);
         let v8_274 = Self::__fma((-0.5), v8_257, 0.5 * v8_248);
         let v8_275 = Self::__fma(0.5, v8_271, 0.000017224704 * v8_264);
@@ -5938,7 +5818,7 @@ impl AllegroHandRight {
             ),
         );
         let v8_414 = qd[5] * v8_412;
-        let v8_415 = Self::__fma(0.5, v8_344, Self::__fma(0.5, v8_414, 0.5 * v8_386));
+        let v8_415 = 0.5 * (v8_386 + v8_414 + v8_344);
         let v8_416 = Self::__fma((-0.0177), v8_396, 0.00000135226331844583) - v8_332;
         let v8_418 = 0.00000118904291699917 + v8_295;
         let v8_420 = v8_s287 * v8_396;
@@ -6113,11 +5993,7 @@ impl AllegroHandRight {
         let v8_556 = Self::__fma(qd[4], v8_487, qd[5] * v8_432);
         let v8_557 = Self::__fma(qd[4], v8_477, -v8_556);
         let v8_558 = Self::__fma(qd[5], v8_451, v8_557);
-        let v8_559 = Self::__fma(
-            (-0.5),
-            v8_558,
-            Self::__fma((-0.000036526896), v8_551, (-0.000036526896) * v8_548),
-        );
+        let v8_559 = Self::__fma((-0.5), v8_558, (-0.000036526896) * (v8_548 + v8_551));
         let v8_560 = Self::__fma(0.5, v8_506, (-0.5) * v8_501);
         let v8_561 = Self::__fma(0.5, v8_544, (-0.5) * v8_535);
         let v8_562 = Self::__fma(0.5, v8_558, 0.000036526896 * v8_551);
@@ -6147,11 +6023,7 @@ impl AllegroHandRight {
         let v8_606 = Self::__fma(
             -(v8_s580),
             v8_602,
-            Self::__fma(
-                v8_c580,
-                v8_594,
-                Self::__fma((-0.00002422224), v8_605, 0.00002422224 * v8_604),
-            ),
+            Self::__fma(v8_c580, v8_594, 0.00002422224 * (v8_604 - v8_605)),
         );
         let v8_610 = v8_c580 * v8_s567;
         let v8_612 = Self::__fma(v8_s580, v8_c567, v8_610);
@@ -6301,7 +6173,7 @@ impl AllegroHandRight {
         let v8_793 = qd[11] * v8_792;
         let v8_794 = Self::__fma((-0.108), v8_649, (-0.00004844448) * v8_610);
         let v8_795 = qd[10] * v8_794;
-        let v8_796 = Self::__fma(0.5, v8_795, 0.5 * v8_793);
+        let v8_796 = 0.5 * (v8_793 + v8_795);
         let v8_797 = Self::__fma((-0.054), v8_649, (-0.00002422224) * v8_610);
         let v8_799 = Self::__fma((-0.00002422224), v8_612, (-0.000034449408) * v8_s567);
         let v8_800 = qd[11] * v8_799;
@@ -6328,11 +6200,7 @@ impl AllegroHandRight {
         let v8_831 = Self::__fma(-(qd[8]), v8_764, qd[8] * v8_770);
         let v8_832 = Self::__fma(qd[9], v8_799, v8_831);
         let v8_833 = Self::__fma(qd[9], v8_801, -v8_832);
-        let v8_834 = Self::__fma(
-            (-0.5),
-            v8_833,
-            Self::__fma((-0.000017224704), v8_823, (-0.000017224704) * v8_825),
-        );
+        let v8_834 = Self::__fma((-0.5), v8_833, (-0.000017224704) * (v8_825 + v8_823));
         let v8_835 = Self::__fma(0.5, v8_789, (-0.5) * v8_784);
         let v8_836 = Self::__fma(0.5, v8_819, 0.5 * v8_812);
         let v8_837 = Self::__fma(0.5, v8_833, 0.000017224704 * v8_825);
@@ -6369,11 +6237,7 @@ impl AllegroHandRight {
         let v8_887 = Self::__fma(
             -(v8_s839),
             v8_874,
-            Self::__fma(
-                v8_c839,
-                v8_866,
-                Self::__fma((-0.00002422224), v8_885, 0.00002422224 * v8_883),
-            ),
+            Self::__fma(v8_c839, v8_866, 0.00002422224 * (v8_883 - v8_885)),
         );
         let v8_890 = Self::__fma(v8_c880, v8_887, -(v8_s880) * v8_879);
         let v8_894 = Self::__fma(v8_c839, v8_863, -v8_868);
@@ -6516,7 +6380,7 @@ impl AllegroHandRight {
         let v8_1068 = qd[15] * v8_1067;
         let v8_1069 = Self::__fma((-0.108), v8_942, (-0.00004844448) * v8_876);
         let v8_1070 = qd[14] * v8_1069;
-        let v8_1071 = Self::__fma(0.5, v8_1070, 0.5 * v8_1068);
+        let v8_1071 = 0.5 * (v8_1068 + v8_1070);
         let v8_1072 = Self::__fma((-0.00002422224), v8_878, (-0.000034449408) * v8_s841);
         let v8_1073 = qd[15] * v8_1072;
         let v8_1074 = Self::__fma((-0.054), v8_942, (-0.00002422224) * v8_876);
@@ -6547,11 +6411,7 @@ impl AllegroHandRight {
         let v8_1106 = Self::__fma(qd[12], v8_1047, -(qd[13]) * v8_1072);
         let v8_1107 = Self::__fma(qd[13], v8_1079, v8_1106);
         let v8_1108 = Self::__fma(qd[12], v8_1039, -v8_1107);
-        let v8_1109 = Self::__fma(
-            0.5,
-            v8_1108,
-            Self::__fma((-0.000017224704), v8_1098, (-0.000017224704) * v8_1100),
-        );
+        let v8_1109 = Self::__fma(0.5, v8_1108, (-0.000017224704) * (v8_1100 + v8_1098));
         let v8_1110 = Self::__fma((-0.5), v8_1064, (-0.5) * v8_1059);
         let v8_1111 = Self::__fma((-0.5), v8_1094, 0.5 * v8_1087);
         let v8_1112 = Self::__fma((-0.5), v8_1108, 0.000017224704 * v8_1100);
@@ -11171,7 +11031,7 @@ impl AllegroHandRight {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1958 multiplications, 1103 additions, 15 trigonometric calls.
+    /// Operations: 1867 multiplications, 1103 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -11311,11 +11171,7 @@ impl AllegroHandRight {
         let v11_107 = Self::__fma(qdd_r[0], v11_78, v11_c53 * v11_36);
         let v11_108 = -v11_107;
         let v11_111 = Self::__fma(v11_78, v11_108, v11_89 * v11_108);
-        let v11_112 = Self::__fma(
-            (-0.5),
-            v11_104,
-            Self::__fma((-0.5), v11_98, -v11_111),
-        );
+        let v11_112 = Self::__fma((-0.5), v11_98 + v11_104, -v11_111);
         let v11_114 = qdd_r[1] + qdd_r[2];
         let v11_118 = Self::__fma(v11_114, v11_78, v11_114 * v11_89);
         let v11_119 = v11_87 * v11_83;
@@ -11329,11 +11185,7 @@ impl AllegroHandRight {
         let v11_133 = Self::__fma(v11_c53, v11_125, v11_c53 * v11_123);
         let v11_134 = Self::__fma(v11_s53, v11_121, v11_133);
         let v11_135 = v11_s11 * v11_134;
-        let v11_136 = Self::__fma(
-            (-0.5),
-            v11_135,
-            Self::__fma((-0.5), v11_129, -v11_118),
-        );
+        let v11_136 = Self::__fma((-0.5), v11_129 + v11_135, -v11_118);
         let v11_137 = v11_87 * v11_59;
         let v11_139 = v11_83 * v11_67;
         let v11_141 = v11_137 + v11_139;
@@ -11353,11 +11205,7 @@ impl AllegroHandRight {
         let v11_172 = Self::__fma(-(v11_c53), v11_108, -(v11_s53) * v11_170);
         let v11_176 = Self::__fma(v11_s53, v11_108, -(v11_c53) * v11_170);
         let v11_178 = Self::__fma(v11_s11, v11_176, v11_c11 * v11_172);
-        let v11_179 = Self::__fma(
-            (-0.5),
-            v11_166,
-            Self::__fma((-0.5), v11_162, -v11_178),
-        );
+        let v11_179 = Self::__fma((-0.5), v11_162 + v11_166, -v11_178);
         let v11_180 = v11_67 * v11_59;
         let v11_181 = Self::__fma((-2.0), v11_180, 2.0 * v11_119);
         let v11_183 = Self::__fma(v11_c53, v11_181, -v11_127);
@@ -11365,11 +11213,7 @@ impl AllegroHandRight {
         let v11_187 = Self::__fma(v11_114, v11_57, -(v11_114) * v11_64);
         let v11_189 = Self::__fma(v11_s53, v11_181, v11_133);
         let v11_190 = v11_c11 * v11_189;
-        let v11_191 = Self::__fma(
-            (-0.5),
-            v11_184,
-            Self::__fma((-0.5), v11_190, -v11_187),
-        );
+        let v11_191 = Self::__fma((-0.5), v11_190 + v11_184, -v11_187);
         let v11_194 = Self::__fma(v11_38, v11_c11, v11_17);
         let v11_195 = 0.108 * v11_194;
         let v11_196 = v11_64 * v11_195;
@@ -11399,7 +11243,7 @@ impl AllegroHandRight {
             Self::__fma(v11_s53, v11_137, -v11_102),
         );
         let v11_220 = v11_c11 * v11_219;
-        let v11_221 = Self::__fma((-0.5), v11_220, (-0.5) * v11_216);
+        let v11_221 = (-0.5) * (v11_216 + v11_220);
         let v11_222 = (-0.108) * v11_194;
         let v11_224 = Self::__fma(0.054, v11_142, v11_c53 * v11_222);
         let v11_225 = v11_s11 * v11_224;
@@ -11439,11 +11283,7 @@ impl AllegroHandRight {
         let v11_299 = Self::__fma(v11_s11, v11_297, v11_c11 * v11_291);
         let v11_302 = Self::__fma(v11_c53, v11_273, -(v11_s53) * v11_279);
         let v11_303 = v11_s11 * v11_302;
-        let v11_304 = Self::__fma(
-            (-0.5),
-            v11_303,
-            Self::__fma((-0.5), v11_282, -v11_299),
-        );
+        let v11_304 = Self::__fma((-0.5), v11_282 + v11_303, -v11_299);
         let v11_305 = v11_258 * v11_268;
         let v11_306 = v11_260 * v11_264;
         let v11_307 = Self::__fma(2.0, v11_305, (-2.0) * v11_306);
@@ -11461,11 +11301,7 @@ impl AllegroHandRight {
         let v11_336 = Self::__fma(v11_c11, v11_334, v11_s11 * v11_329);
         let v11_339 = Self::__fma(v11_s53, v11_320, v11_c53 * v11_314);
         let v11_340 = v11_c11 * v11_339;
-        let v11_341 = Self::__fma(
-            (-0.5),
-            v11_340,
-            Self::__fma((-0.5), v11_323, -v11_336),
-        );
+        let v11_341 = Self::__fma((-0.5), v11_323 + v11_340, -v11_336);
         let v11_346 = Self::__fma(v11_s236, v11_75, qd_r[3] * v11_258);
         let v11_347 = Self::__fma(v11_c236, v11_155, -v11_346);
         let v11_348 = Self::__fma(qd[3], v11_268, -v11_347);
@@ -11487,11 +11323,7 @@ impl AllegroHandRight {
         let v11_385 = Self::__fma(v11_s53, v11_383, v11_c53 * v11_379);
         let v11_389 = Self::__fma(-(v11_s53), v11_379, v11_c53 * v11_383);
         let v11_391 = Self::__fma(v11_s11, v11_389, v11_c11 * v11_385);
-        let v11_392 = Self::__fma(
-            (-0.5),
-            v11_373,
-            Self::__fma((-0.5), v11_369, -v11_391),
-        );
+        let v11_392 = Self::__fma((-0.5), v11_369 + v11_373, -v11_391);
         let v11_393 = v11_247 * v11_241;
         let v11_394 = Self::__fma((-2.0), v11_393, 2.0 * v11_306);
         let v11_396 = Self::__fma(v11_c236, v11_394, -v11_313);
@@ -11502,11 +11334,7 @@ impl AllegroHandRight {
         let v11_406 = Self::__fma(v11_c11, v11_404, v11_s11 * v11_334);
         let v11_409 = Self::__fma(v11_c53, v11_396, -(v11_s53) * v11_399);
         let v11_410 = v11_s11 * v11_409;
-        let v11_411 = Self::__fma(
-            (-0.5),
-            v11_410,
-            Self::__fma((-0.5), v11_402, -v11_406),
-        );
+        let v11_411 = Self::__fma((-0.5), v11_402 + v11_410, -v11_406);
         let v11_412 = Self::__fma(
             (-0.0384),
             v11_108,
@@ -11534,11 +11362,7 @@ impl AllegroHandRight {
             Self::__fma(0.054, v11_432, v11_289 * v11_424),
         );
         let v11_440 = v11_s11 * v11_439;
-        let v11_441 = Self::__fma(
-            (-0.5),
-            v11_440,
-            Self::__fma((-0.5), v11_436, -v11_423),
-        );
+        let v11_441 = Self::__fma((-0.5), v11_436 + v11_440, -v11_423);
         let v11_444 = Self::__fma(
             v11_s236,
             v11_356,
@@ -11553,7 +11377,7 @@ impl AllegroHandRight {
         let v11_451 = v11_s11 * v11_450;
         let v11_454 = Self::__fma(v11_c53, v11_444, v11_s53 * v11_448);
         let v11_455 = v11_c11 * v11_454;
-        let v11_456 = Self::__fma((-0.5), v11_455, (-0.5) * v11_451);
+        let v11_456 = (-0.5) * (v11_451 + v11_455);
         let v11_457 = Self::__fma(
             0.0384,
             v11_108,
@@ -11578,11 +11402,7 @@ impl AllegroHandRight {
             Self::__fma(0.054, v11_359, -(v11_293) * v11_470),
         );
         let v11_480 = v11_s11 * v11_479;
-        let v11_481 = Self::__fma(
-            (-0.5),
-            v11_480,
-            Self::__fma((-0.5), v11_476, -v11_469),
-        );
+        let v11_481 = Self::__fma((-0.5), v11_476 + v11_480, -v11_469);
         let v11_482 = v11_16 * v11_21;
         let v11_483 = -(v11_482);
         let v11_484 = -(v11_36);
@@ -11617,17 +11437,9 @@ impl AllegroHandRight {
         let v11_513 = Self::__fma((-9.81), v11_493, 0.054 * qdd_r[1]);
         let v11_515 = Self::__fma(-(v11_s53), v11_513, v11_c53 * v11_490);
         let v11_516 = Self::__fma(
-            (-0.027),
-            v11_127,
-            Self::__fma(
-                0.027,
-                v11_510,
-                Self::__fma(
-                    (-0.5),
-                    v11_504,
-                    Self::__fma(0.054, v11_511, Self::__fma(0.054, v11_506, v11_515)),
-                ),
-            ),
+            0.027,
+            v11_510 - v11_127,
+            Self::__fma((-0.5), v11_504, Self::__fma(0.054, v11_506 + v11_511, v11_515)),
         );
         let v11_521 = Self::__fma(
             v11_92,
@@ -11643,26 +11455,10 @@ impl AllegroHandRight {
         let v11_530 = Self::__fma(v11_c53, v11_513, v11_s53 * v11_490);
         let v11_531 = Self::__fma(
             0.027,
-            v11_522,
-            Self::__fma(
-                0.027,
-                v11_524,
-                Self::__fma(
-                    0.027,
-                    v11_523,
-                    Self::__fma(
-                        (-0.5),
-                        v11_527,
-                        Self::__fma(
-                            (-0.054),
-                            v11_525,
-                            Self::__fma(0.054, v11_526, v11_530),
-                        ),
-                    ),
-                ),
-            ),
+            v11_523 + v11_524 + v11_522,
+            Self::__fma((-0.5), v11_527, Self::__fma(0.054, v11_526 - v11_525, v11_530)),
         );
-        let v11_534 = Self::__fma((-0.5), v11_311, (-0.5) * v11_309);
+        let v11_534 = (-0.5) * (v11_309 + v11_311);
         let v11_535 = Self::__fma(0.5, v11_253, Self::__fma((-0.5), v11_358, v11_285));
         let v11_536 = v11_393 - v11_305;
         let v11_537 = Self::__fma(0.5, v11_348, Self::__fma((-0.5), v11_351, -v11_376));
@@ -11685,30 +11481,22 @@ impl AllegroHandRight {
         );
         let v11_555 = Self::__fma(
             (-0.0768),
-            v11_120,
-            Self::__fma((-0.108), v11_511, Self::__fma((-0.0768), v11_119, v11_504)),
+            v11_119 + v11_120,
+            Self::__fma((-0.108), v11_511, v11_504),
         );
-        let v11_557 = Self::__fma(v11_c236, v11_555, v11_s236 * v11_553);
+        let v11_557 = Self::__fma(v11_s236, v11_553, v11_c236 * v11_555);
         let v11_560 = Self::__fma(0.0384, v11_114, v11_530);
         let v11_562 = Self::__fma(-(v11_s236), v11_560, v11_c236 * v11_515);
         let v11_563 = Self::__fma(
             0.027,
-            v11_549,
+            v11_549 - v11_552,
             Self::__fma(
-                (-0.027),
-                v11_552,
+                0.0192,
+                v11_547,
                 Self::__fma(
-                    0.0192,
-                    v11_547,
-                    Self::__fma(
-                        (-0.5),
-                        v11_557,
-                        Self::__fma(
-                            0.054,
-                            v11_541,
-                            Self::__fma(0.0384, v11_542, v11_562),
-                        ),
-                    ),
+                    (-0.5),
+                    v11_557,
+                    Self::__fma(0.054, v11_541, Self::__fma(0.0384, v11_542, v11_562)),
                 ),
             ),
         );
@@ -11732,25 +11520,17 @@ impl AllegroHandRight {
         let v11_582 = v11_s53 * v11_581;
         let v11_583 = v11_325 * v11_c236;
         let v11_586 = Self::__fma(v11_c236, v11_560, v11_s236 * v11_515);
-        let v11_589 = Self::__fma(-(v11_s236), v11_555, v11_c236 * v11_553);
+        let v11_589 = Self::__fma(v11_c236, v11_553, -(v11_s236) * v11_555);
         let v11_590 = Self::__fma(
             0.027,
-            v11_577,
+            v11_577 - v11_582,
             Self::__fma(
-                (-0.027),
-                v11_582,
+                0.0192,
+                v11_575,
                 Self::__fma(
-                    0.0192,
-                    v11_575,
-                    Self::__fma(
-                        0.5,
-                        v11_589,
-                        Self::__fma(
-                            0.054,
-                            v11_329,
-                            Self::__fma(0.0384, v11_583, v11_586),
-                        ),
-                    ),
+                    0.5,
+                    v11_589,
+                    Self::__fma(0.054, v11_329, Self::__fma(0.0384, v11_583, v11_586)),
                 ),
             ),
         );
@@ -11833,11 +11613,7 @@ impl AllegroHandRight {
         let v11_660 = Self::__fma(
             0.01995,
             v11_656,
-            Self::__fma(
-                0.005,
-                v11_659,
-                Self::__fma((-0.0399), v11_640, Self::__fma(0.0399, v11_639, -v11_653)),
-            ),
+            Self::__fma(0.0399, v11_639 - v11_640, Self::__fma(0.005, v11_659, -v11_653)),
         );
         let v11_662 = Self::__fma(9.81, v11_603, (-0.005) * qdd_r[4]);
         let v11_665 = Self::__fma(
@@ -11851,17 +11627,9 @@ impl AllegroHandRight {
             0.01995,
             v11_668,
             Self::__fma(
-                (-0.0399),
-                v11_647,
-                Self::__fma(
-                    (-0.005),
-                    v11_616,
-                    Self::__fma(
-                        (-0.005),
-                        v11_621,
-                        Self::__fma(0.0399, v11_646, -v11_665),
-                    ),
-                ),
+                0.0399,
+                v11_646 - v11_647,
+                Self::__fma((-0.005), v11_621 + v11_616, -v11_665),
             ),
         );
         let v11_674 = v11_c610 * v11_s672;
@@ -11911,7 +11679,7 @@ impl AllegroHandRight {
         let v11_745 = v11_659 + v11_744;
         let v11_748 = Self::__fma(v11_c672, v11_745, v11_s672 * v11_740);
         let v11_749 = v11_c610 * v11_748;
-        let v11_750 = Self::__fma((-0.5), v11_749, Self::__fma(0.5, v11_737, -v11_729));
+        let v11_750 = Self::__fma(0.5, v11_737 - v11_749, -v11_729);
         let v11_753 = Self::__fma(qdd_r[4], v11_674, -(qdd_r[5]) * v11_c672);
         let v11_755 = v11_s672 * v11_719;
         let v11_756 = Self::__fma(-(v11_c672), v11_753, v11_755);
@@ -11987,33 +11755,17 @@ impl AllegroHandRight {
             ),
         );
         let v11_841 = v11_s672 * v11_639;
-        let v11_843 = Self::__fma(
-            (-0.0354),
-            v11_633,
-            Self::__fma((-0.0354), v11_643, (-0.0798) * v11_632),
-        );
+        let v11_843 = Self::__fma((-0.0354), v11_643 + v11_633, (-0.0798) * v11_632);
         let v11_844 = v11_c672 * v11_843;
         let v11_845 = Self::__fma(0.0177, v11_812, Self::__fma(0.01, v11_841, -v11_844));
         let v11_846 = v11_s610 * v11_845;
         let v11_847 = Self::__fma(
-            (-0.5),
-            v11_808,
+            0.5,
+            v11_846 - v11_808,
             Self::__fma(
                 0.01995,
-                v11_805,
-                Self::__fma(
-                    0.5,
-                    v11_846,
-                    Self::__fma(
-                        0.01995,
-                        v11_814,
-                        Self::__fma(
-                            (-0.0025),
-                            v11_815,
-                            Self::__fma(0.0025, v11_799, -v11_840),
-                        ),
-                    ),
-                ),
+                v11_814 + v11_805,
+                Self::__fma(0.0025, v11_799 - v11_815, -v11_840),
             ),
         );
         let v11_851 = Self::__fma(
@@ -12076,23 +11828,11 @@ impl AllegroHandRight {
         let v11_894 = v11_s610 * v11_887;
         let v11_895 = Self::__fma(
             0.5,
-            v11_889,
+            v11_889 - v11_862,
             Self::__fma(
-                (-0.5),
-                v11_862,
-                Self::__fma(
-                    0.01995,
-                    v11_891,
-                    Self::__fma(
-                        0.01995,
-                        v11_894,
-                        Self::__fma(
-                            (-0.0025),
-                            v11_859,
-                            Self::__fma(0.0025, v11_892, -v11_879),
-                        ),
-                    ),
-                ),
+                0.01995,
+                v11_894 + v11_891,
+                Self::__fma(0.0025, v11_892 - v11_859, -v11_879),
             ),
         );
         let v11_901 = Self::__fma(-(v11_s896), v11_696, v11_c896 * v11_678);
@@ -12237,15 +11977,15 @@ impl AllegroHandRight {
         );
         let v11_1102 = Self::__fma(
             (-0.1028),
-            v11_739,
-            Self::__fma((-0.1028), v11_738, Self::__fma((-0.01), v11_841, v11_844)),
+            v11_738 + v11_739,
+            Self::__fma((-0.01), v11_841, v11_844),
         );
         let v11_1104 = Self::__fma(
             0.0514,
             v11_780,
             Self::__fma((-0.01), v11_880, -v11_881),
         );
-        let v11_1106 = Self::__fma(v11_c896, v11_1102, v11_s896 * v11_1104);
+        let v11_1106 = Self::__fma(v11_s896, v11_1104, v11_c896 * v11_1102);
         let v11_1109 = Self::__fma(
             (-2.0),
             v11_996,
@@ -12266,24 +12006,12 @@ impl AllegroHandRight {
         let v11_1125 = -v11_1120;
         let v11_1126 = v11_s610 * v11_1125;
         let v11_1127 = Self::__fma(
-            (-0.5),
-            v11_1075,
+            0.5,
+            v11_1122 - v11_1075,
             Self::__fma(
                 0.01995,
-                v11_1068,
-                Self::__fma(
-                    0.5,
-                    v11_1122,
-                    Self::__fma(
-                        0.01995,
-                        v11_1126,
-                        Self::__fma(
-                            0.0025,
-                            v11_1124,
-                            Self::__fma(0.0025, v11_1123, -v11_1101),
-                        ),
-                    ),
-                ),
+                v11_1126 + v11_1068,
+                Self::__fma(0.0025, v11_1123 + v11_1124, -v11_1101),
             ),
         );
         let v11_1131 = Self::__fma(
@@ -12319,7 +12047,7 @@ impl AllegroHandRight {
         let v11_1152 = v11_s672 * v11_1150;
         let v11_1155 = Self::__fma(-(v11_c896), v11_1144, v11_s896 * v11_1148);
         let v11_1156 = v11_c672 * v11_1155;
-        let v11_1159 = Self::__fma(-(v11_s896), v11_1102, v11_c896 * v11_1104);
+        let v11_1159 = Self::__fma(v11_c896, v11_1104, -(v11_s896) * v11_1102);
         let v11_1162 = Self::__fma(-(v11_s672), v11_1155, v11_c672 * v11_1150);
         let v11_1163 = Self::__fma(
             0.0177,
@@ -12368,24 +12096,12 @@ impl AllegroHandRight {
         );
         let v11_1193 = v11_s610 * v11_1162;
         let v11_1194 = Self::__fma(
-            (-0.5),
-            v11_1171,
+            0.5,
+            v11_1164 - v11_1171,
             Self::__fma(
-                0.5,
-                v11_1164,
-                Self::__fma(
-                    0.01995,
-                    v11_1173,
-                    Self::__fma(
-                        0.01995,
-                        v11_1193,
-                        Self::__fma(
-                            0.0025,
-                            v11_1156,
-                            Self::__fma(0.0025, v11_1152, -v11_1191),
-                        ),
-                    ),
-                ),
+                0.01995,
+                v11_1193 + v11_1173,
+                Self::__fma(0.0025, v11_1152 + v11_1156, -v11_1191),
             ),
         );
         let v11_1195 = v11_c610 * v11_639;
@@ -12419,11 +12135,7 @@ impl AllegroHandRight {
         let v11_1209 = v11_s672 * v11_771;
         let v11_1212 = Self::__fma(-(v11_c672), v11_719, -(v11_s672) * v11_753);
         let v11_1213 = v11_c672 * v11_758;
-        let v11_1214 = Self::__fma(
-            (-0.5),
-            v11_1209,
-            Self::__fma(0.5, v11_1213, -v11_1212),
-        );
+        let v11_1214 = Self::__fma(0.5, v11_1213 - v11_1209, -v11_1212);
         let v11_1215 = v11_c672 * v11_780;
         let v11_1216 = v11_s672 * v11_783;
         let v11_1217 = Self::__fma(
@@ -12434,43 +12146,23 @@ impl AllegroHandRight {
         let v11_1219 = Self::__fma(v11_c672, v11_823, (-0.005) * v11_860);
         let v11_1220 = v11_s672 * v11_732;
         let v11_1221 = v11_s672 * v11_730;
-        let v11_1222 = Self::__fma(
-            0.5,
-            v11_1204,
-            Self::__fma((-0.5), v11_1221, (-0.5) * v11_1220),
-        );
+        let v11_1222 = (-0.5) * (v11_1220 + v11_1221 - v11_1204);
         let v11_1224 = Self::__fma(-(v11_s672), v11_863, (-0.005) * v11_806);
         let v11_1227 = Self::__fma(v11_1040, v11_919, v11_1038 * v11_919);
         let v11_1228 = v11_c672 * v11_948;
         let v11_1229 = v11_s672 * v11_954;
-        let v11_1230 = Self::__fma(
-            (-0.5),
-            v11_1229,
-            Self::__fma((-0.5), v11_1228, -v11_1227),
-        );
+        let v11_1230 = Self::__fma((-0.5), v11_1228 + v11_1229, -v11_1227);
         let v11_1231 = v11_s672 * v11_979;
         let v11_1232 = v11_c672 * v11_983;
-        let v11_1233 = Self::__fma(
-            (-0.5),
-            v11_1232,
-            Self::__fma((-0.5), v11_1231, -v11_1042),
-        );
+        let v11_1233 = Self::__fma((-0.5), v11_1231 + v11_1232, -v11_1042);
         let v11_1234 = v11_s672 * v11_1032;
         let v11_1235 = v11_c672 * v11_1028;
         let v11_1238 = Self::__fma(v11_s672, v11_1005, v11_c672 * v11_1009);
-        let v11_1239 = Self::__fma(
-            (-0.5),
-            v11_1235,
-            Self::__fma((-0.5), v11_1234, -v11_1238),
-        );
+        let v11_1239 = Self::__fma((-0.5), v11_1234 + v11_1235, -v11_1238);
         let v11_1240 = -v11_964;
         let v11_1241 = v11_s672 * v11_1053;
         let v11_1242 = v11_c672 * v11_1049;
-        let v11_1243 = Self::__fma(
-            (-0.5),
-            v11_1242,
-            Self::__fma((-0.5), v11_1241, -v11_1240),
-        );
+        let v11_1243 = Self::__fma((-0.5), v11_1241 + v11_1242, -v11_1240);
         let v11_1244 = v11_923 * v11_1069;
         let v11_1247 = Self::__fma(v11_s672, v11_1097, -(v11_923) * v11_1094);
         let v11_1248 = v11_s672 * v11_1071;
@@ -12481,7 +12173,7 @@ impl AllegroHandRight {
         );
         let v11_1250 = v11_s672 * v11_1131;
         let v11_1251 = v11_c672 * v11_1135;
-        let v11_1252 = Self::__fma((-0.5), v11_1251, (-0.5) * v11_1250);
+        let v11_1252 = (-0.5) * (v11_1250 + v11_1251);
         let v11_1253 = v11_s672 * v11_1168;
         let v11_1254 = v11_1038 * v11_1165;
         let v11_1257 = Self::__fma(v11_s672, v11_1177, v11_1038 * v11_1175);
@@ -12596,11 +12288,7 @@ impl AllegroHandRight {
         let v11_1377 = Self::__fma(v11_s1320, v11_1369, v11_s1320 * v11_1361);
         let v11_1378 = Self::__fma(v11_c1320, v11_1353, -v11_1377);
         let v11_1379 = v11_s1280 * v11_1378;
-        let v11_1380 = Self::__fma(
-            (-0.5),
-            v11_1379,
-            Self::__fma((-0.5), v11_1373, -v11_1331),
-        );
+        let v11_1380 = Self::__fma((-0.5), v11_1373 + v11_1379, -v11_1331);
         let v11_1381 = v11_1366 * v11_1360;
         let v11_1382 = v11_1367 * v11_1355;
         let v11_1383 = Self::__fma(2.0, v11_1381, (-2.0) * v11_1382);
@@ -12614,11 +12302,7 @@ impl AllegroHandRight {
         let v11_1397 = v11_c1280 * v11_1396;
         let v11_1399 = qdd_r[9] + qdd_r[10];
         let v11_1403 = Self::__fma(v11_1399, v11_1329, v11_1399 * v11_1322);
-        let v11_1404 = Self::__fma(
-            (-0.5),
-            v11_1397,
-            Self::__fma((-0.5), v11_1391, -v11_1403),
-        );
+        let v11_1404 = Self::__fma((-0.5), v11_1391 + v11_1397, -v11_1403);
         let v11_1406 = v11_s1320 * v11_1306;
         let v11_1408 = Self::__fma(-(qdd_r[8]), v11_1332, v11_1406);
         let v11_1410 = Self::__fma(-(v11_c1320), v11_1327, -(v11_s1320) * v11_1408);
@@ -12640,11 +12324,7 @@ impl AllegroHandRight {
         let v11_1442 = v11_c1280 * v11_1441;
         let v11_1445 = Self::__fma(v11_s1320, v11_1423, v11_c1320 * v11_1439);
         let v11_1446 = v11_s1280 * v11_1445;
-        let v11_1447 = Self::__fma(
-            (-0.5),
-            v11_1446,
-            Self::__fma((-0.5), v11_1442, -v11_1416),
-        );
+        let v11_1447 = Self::__fma((-0.5), v11_1442 + v11_1446, -v11_1416);
         let v11_1448 = v11_1342 * v11_1346;
         let v11_1449 = Self::__fma((-2.0), v11_1448, 2.0 * v11_1382);
         let v11_1451 = Self::__fma(v11_c1320, v11_1449, -v11_1395);
@@ -12652,11 +12332,7 @@ impl AllegroHandRight {
         let v11_1454 = Self::__fma(v11_s1320, v11_1449, v11_1389);
         let v11_1455 = v11_c1280 * v11_1454;
         let v11_1458 = Self::__fma(v11_1399, v11_1336, -(v11_1399) * v11_1332);
-        let v11_1459 = Self::__fma(
-            (-0.5),
-            v11_1452,
-            Self::__fma((-0.5), v11_1455, -v11_1458),
-        );
+        let v11_1459 = Self::__fma((-0.5), v11_1455 + v11_1452, -v11_1458);
         let v11_1460 = v11_c1320 * v11_1304;
         let v11_1461 = v11_1332 * v11_1306;
         let v11_1462 = Self::__fma(0.054, v11_1408, 0.054 * v11_1406);
@@ -12675,7 +12351,7 @@ impl AllegroHandRight {
         let v11_1472 = Self::__fma(
             (-0.5),
             v11_1470,
-            Self::__fma(0.054, v11_1471, Self::__fma(0.054, v11_1460, -v11_1464)),
+            Self::__fma(0.054, v11_1460 + v11_1471, -v11_1464),
         );
         let v11_1475 = Self::__fma(
             v11_c1320,
@@ -12689,7 +12365,7 @@ impl AllegroHandRight {
             Self::__fma(v11_s1320, v11_1417, -v11_1371),
         );
         let v11_1480 = v11_c1280 * v11_1479;
-        let v11_1481 = Self::__fma((-0.5), v11_1480, (-0.5) * v11_1476);
+        let v11_1481 = (-0.5) * (v11_1476 + v11_1480);
         let v11_1482 = v11_s1320 * v11_1304;
         let v11_1483 = v11_1322 * v11_1306;
         let v11_1485 = Self::__fma((-0.054), v11_1326, (-0.054) * v11_1325);
@@ -12704,7 +12380,7 @@ impl AllegroHandRight {
         let v11_1491 = Self::__fma(
             (-0.5),
             v11_1489,
-            Self::__fma(0.054, v11_1490, Self::__fma(0.054, v11_1482, -v11_1487)),
+            Self::__fma(0.054, v11_1482 + v11_1490, -v11_1487),
         );
         let v11_1497 = Self::__fma(v11_c1492, v11_1327, v11_s1492 * v11_1408);
         let v11_1499 = v11_s1320 * v11_c1492;
@@ -12733,11 +12409,7 @@ impl AllegroHandRight {
         let v11_1556 = v11_s1280 * v11_1555;
         let v11_1559 = Self::__fma(v11_c1320, v11_1553, v11_s1320 * v11_1547);
         let v11_1560 = v11_c1280 * v11_1559;
-        let v11_1561 = Self::__fma(
-            (-0.5),
-            v11_1560,
-            Self::__fma((-0.5), v11_1556, -v11_1511),
-        );
+        let v11_1561 = Self::__fma((-0.5), v11_1556 + v11_1560, -v11_1511);
         let v11_1562 = v11_1534 * v11_1540;
         let v11_1563 = v11_1542 * v11_1530;
         let v11_1564 = Self::__fma(2.0, v11_1562, (-2.0) * v11_1563);
@@ -12755,11 +12427,7 @@ impl AllegroHandRight {
         let v11_1593 = Self::__fma(v11_s1280, v11_1590, v11_c1280 * v11_1586);
         let v11_1596 = Self::__fma(v11_c1320, v11_1577, v11_s1320 * v11_1571);
         let v11_1597 = v11_c1280 * v11_1596;
-        let v11_1598 = Self::__fma(
-            (-0.5),
-            v11_1597,
-            Self::__fma((-0.5), v11_1580, -v11_1593),
-        );
+        let v11_1598 = Self::__fma((-0.5), v11_1580 + v11_1597, -v11_1593);
         let v11_1601 = Self::__fma(-(v11_s1492), v11_1327, v11_c1492 * v11_1408);
         let v11_1604 = Self::__fma(v11_s1492, v11_1497, -(v11_c1492) * v11_1601);
         let v11_1608 = Self::__fma(-(v11_s1492), v11_1601, -(v11_c1492) * v11_1497);
@@ -12781,11 +12449,7 @@ impl AllegroHandRight {
         let v11_1644 = v11_s1280 * v11_1643;
         let v11_1647 = Self::__fma(v11_s1320, v11_1641, v11_c1320 * v11_1637);
         let v11_1648 = v11_c1280 * v11_1647;
-        let v11_1649 = Self::__fma(
-            (-0.5),
-            v11_1648,
-            Self::__fma((-0.5), v11_1644, -v11_1616),
-        );
+        let v11_1649 = Self::__fma((-0.5), v11_1644 + v11_1648, -v11_1616);
         let v11_1650 = v11_1523 * v11_1518;
         let v11_1651 = Self::__fma((-2.0), v11_1650, 2.0 * v11_1563);
         let v11_1653 = Self::__fma(v11_c1492, v11_1651, -v11_1576);
@@ -12796,11 +12460,7 @@ impl AllegroHandRight {
         let v11_1663 = Self::__fma(v11_c1280, v11_1660, v11_s1280 * v11_1586);
         let v11_1666 = Self::__fma(v11_c1320, v11_1653, -(v11_s1320) * v11_1656);
         let v11_1667 = v11_s1280 * v11_1666;
-        let v11_1668 = Self::__fma(
-            (-0.5),
-            v11_1667,
-            Self::__fma((-0.5), v11_1659, -v11_1663),
-        );
+        let v11_1668 = Self::__fma((-0.5), v11_1659 + v11_1667, -v11_1663);
         let v11_1670 = Self::__fma((-0.0384), v11_1327, 0.054 * v11_1306);
         let v11_1672 = Self::__fma(0.0384, v11_1601, v11_s1492 * v11_1670);
         let v11_1675 = Self::__fma(
@@ -12825,11 +12485,7 @@ impl AllegroHandRight {
         let v11_1697 = v11_s1280 * v11_1696;
         let v11_1700 = Self::__fma(v11_s1320, v11_1694, -(v11_1505) * v11_1685);
         let v11_1701 = v11_c1280 * v11_1700;
-        let v11_1702 = Self::__fma(
-            (-0.5),
-            v11_1701,
-            Self::__fma((-0.5), v11_1697, -v11_1681),
-        );
+        let v11_1702 = Self::__fma((-0.5), v11_1697 + v11_1701, -v11_1681);
         let v11_1705 = Self::__fma(
             v11_s1492,
             v11_1619,
@@ -12844,7 +12500,7 @@ impl AllegroHandRight {
         let v11_1712 = v11_s1280 * v11_1711;
         let v11_1715 = Self::__fma(v11_c1320, v11_1705, v11_s1320 * v11_1709);
         let v11_1716 = v11_c1280 * v11_1715;
-        let v11_1717 = Self::__fma((-0.5), v11_1716, (-0.5) * v11_1712);
+        let v11_1717 = (-0.5) * (v11_1712 + v11_1716);
         let v11_1718 = Self::__fma((-0.0384), v11_1422, (-0.108) * v11_1684);
         let v11_1721 = Self::__fma(0.0384, v11_1622, v11_c1492 * v11_1718);
         let v11_1723 = Self::__fma(
@@ -12865,11 +12521,7 @@ impl AllegroHandRight {
         let v11_1737 = Self::__fma(v11_s1280, v11_1735, v11_c1280 * v11_1731);
         let v11_1740 = Self::__fma(v11_s1320, v11_1721, v11_1501 * v11_1718);
         let v11_1741 = v11_c1280 * v11_1740;
-        let v11_1742 = Self::__fma(
-            (-0.5),
-            v11_1741,
-            Self::__fma((-0.5), v11_1724, -v11_1737),
-        );
+        let v11_1742 = Self::__fma((-0.5), v11_1724 + v11_1741, -v11_1737);
         let v11_1743 = -(v11_c1280 * v11_1313);
         let v11_1744 = -(v11_1306);
         let v11_1745 = v11_1315 - v11_1297;
@@ -12904,23 +12556,15 @@ impl AllegroHandRight {
         let v11_1767 = -v11_1399;
         let v11_1768 = v11_1767 * v11_s1320;
         let v11_1769 = Self::__fma(
-            (-0.027),
-            v11_1395,
+            0.027,
+            v11_1762 - v11_1395,
             Self::__fma(
-                0.027,
-                v11_1762,
+                (-0.5),
+                v11_1758,
                 Self::__fma(
-                    (-0.5),
-                    v11_1758,
-                    Self::__fma(
-                        0.054,
-                        v11_1763,
-                        Self::__fma(
-                            0.054,
-                            v11_1768,
-                            Self::__fma((-9.81), v11_1332, -v11_1766),
-                        ),
-                    ),
+                    0.054,
+                    v11_1768 + v11_1763,
+                    Self::__fma((-9.81), v11_1332, -v11_1766),
                 ),
             ),
         );
@@ -12938,30 +12582,18 @@ impl AllegroHandRight {
         let v11_1782 = v11_s1320 * v11_1781;
         let v11_1783 = Self::__fma(
             0.027,
-            v11_1782,
+            v11_1772 + v11_1778 + v11_1782,
             Self::__fma(
-                0.027,
-                v11_1778,
+                (-0.5),
+                v11_1770,
                 Self::__fma(
-                    0.027,
-                    v11_1772,
-                    Self::__fma(
-                        (-0.5),
-                        v11_1770,
-                        Self::__fma(
-                            (-0.054),
-                            v11_1774,
-                            Self::__fma(
-                                (-9.81),
-                                v11_1322,
-                                Self::__fma(0.054, v11_1773, v11_1775),
-                            ),
-                        ),
-                    ),
+                    0.054,
+                    v11_1773 - v11_1774,
+                    Self::__fma((-9.81), v11_1322, v11_1775),
                 ),
             ),
         );
-        let v11_1786 = Self::__fma((-0.5), v11_1568, (-0.5) * v11_1566);
+        let v11_1786 = (-0.5) * (v11_1566 + v11_1568);
         let v11_1787 = Self::__fma(
             0.5,
             v11_1527,
@@ -12994,33 +12626,25 @@ impl AllegroHandRight {
         let v11_1809 = Self::__fma(-(v11_s1492), v11_1807, v11_c1492 * v11_1805);
         let v11_1810 = Self::__fma(
             (-0.0768),
-            v11_1381,
-            Self::__fma((-0.108), v11_1763, Self::__fma((-0.0768), v11_1382, v11_1758)),
+            v11_1382 + v11_1381,
+            Self::__fma((-0.108), v11_1763, v11_1758),
         );
         let v11_1812 = Self::__fma(
             (-0.0384),
             v11_1752,
             Self::__fma((-0.108), v11_1774, -v11_1770),
         );
-        let v11_1814 = Self::__fma(v11_c1492, v11_1810, v11_s1492 * v11_1812);
+        let v11_1814 = Self::__fma(v11_s1492, v11_1812, v11_c1492 * v11_1810);
         let v11_1815 = Self::__fma(
             0.027,
-            v11_1799,
+            v11_1799 - v11_1795,
             Self::__fma(
-                (-0.027),
-                v11_1795,
+                0.0192,
+                v11_1797,
                 Self::__fma(
-                    0.0192,
-                    v11_1797,
-                    Self::__fma(
-                        (-0.5),
-                        v11_1814,
-                        Self::__fma(
-                            0.054,
-                            v11_1803,
-                            Self::__fma(0.0384, v11_1804, v11_1809),
-                        ),
-                    ),
+                    (-0.5),
+                    v11_1814,
+                    Self::__fma(0.054, v11_1803, Self::__fma(0.0384, v11_1804, v11_1809)),
                 ),
             ),
         );
@@ -13043,26 +12667,18 @@ impl AllegroHandRight {
         let v11_1832 = Self::__fma(v11_c1492, v11_1821, v11_c1492 * v11_1818);
         let v11_1833 = Self::__fma(v11_s1492, v11_1825, v11_1832);
         let v11_1835 = v11_c1320 * v11_1833;
-        let v11_1838 = Self::__fma(v11_s1492, v11_1810, -(v11_c1492) * v11_1812);
+        let v11_1838 = Self::__fma(-(v11_c1492), v11_1812, v11_s1492 * v11_1810);
         let v11_1841 = Self::__fma(v11_c1492, v11_1807, v11_s1492 * v11_1805);
         let v11_1842 = Self::__fma(
             0.027,
-            v11_1835,
+            v11_1835 - v11_1828,
             Self::__fma(
-                (-0.027),
-                v11_1828,
+                0.0192,
+                v11_1833,
                 Self::__fma(
-                    0.0192,
-                    v11_1833,
-                    Self::__fma(
-                        (-0.5),
-                        v11_1838,
-                        Self::__fma(
-                            0.054,
-                            v11_1590,
-                            Self::__fma(0.0384, v11_1816, v11_1841),
-                        ),
-                    ),
+                    (-0.5),
+                    v11_1838,
+                    Self::__fma(0.054, v11_1590, Self::__fma(0.0384, v11_1816, v11_1841)),
                 ),
             ),
         );
@@ -13200,11 +12816,7 @@ impl AllegroHandRight {
         let v11_1958 = Self::__fma(v11_s1901, v11_1943, v11_s1901 * v11_1934);
         let v11_1959 = Self::__fma(v11_c1901, v11_1925, -v11_1958);
         let v11_1960 = v11_s1861 * v11_1959;
-        let v11_1961 = Self::__fma(
-            (-0.5),
-            v11_1960,
-            Self::__fma((-0.5), v11_1947, -v11_1954),
-        );
+        let v11_1961 = Self::__fma((-0.5), v11_1947 + v11_1960, -v11_1954);
         let v11_1962 = v11_1927 * v11_1941;
         let v11_1963 = v11_1940 * v11_1933;
         let v11_1964 = Self::__fma(2.0, v11_1963, (-2.0) * v11_1962);
@@ -13218,11 +12830,7 @@ impl AllegroHandRight {
         let v11_1978 = v11_c1861 * v11_1977;
         let v11_1980 = qdd_r[13] + qdd_r[14];
         let v11_1984 = Self::__fma(v11_1980, v11_1937, v11_1980 * v11_1930);
-        let v11_1985 = Self::__fma(
-            (-0.5),
-            v11_1978,
-            Self::__fma((-0.5), v11_1972, -v11_1984),
-        );
+        let v11_1985 = Self::__fma((-0.5), v11_1972 + v11_1978, -v11_1984);
         let v11_1986 = v11_1927 * v11_1918;
         let v11_1988 = v11_1941 * v11_1912;
         let v11_1990 = v11_1986 + v11_1988;
@@ -13243,11 +12851,7 @@ impl AllegroHandRight {
         let v11_2023 = Self::__fma(v11_c1861, v11_2021, v11_s1861 * v11_2017);
         let v11_2026 = Self::__fma(v11_s1901, v11_2008, -(v11_c1901) * v11_1992);
         let v11_2027 = v11_c1861 * v11_2026;
-        let v11_2028 = Self::__fma(
-            (-0.5),
-            v11_2027,
-            Self::__fma((-0.5), v11_2011, -v11_2023),
-        );
+        let v11_2028 = Self::__fma((-0.5), v11_2011 + v11_2027, -v11_2023);
         let v11_2031 = Self::__fma(v11_1980, v11_1905, -(v11_1980) * v11_1910);
         let v11_2032 = v11_1912 * v11_1918;
         let v11_2033 = Self::__fma((-2.0), v11_2032, 2.0 * v11_1962);
@@ -13255,11 +12859,7 @@ impl AllegroHandRight {
         let v11_2036 = v11_s1861 * v11_2035;
         let v11_2038 = Self::__fma(v11_s1901, v11_2033, v11_1970);
         let v11_2039 = v11_c1861 * v11_2038;
-        let v11_2040 = Self::__fma(
-            (-0.5),
-            v11_2036,
-            Self::__fma((-0.5), v11_2039, -v11_2031),
-        );
+        let v11_2040 = Self::__fma((-0.5), v11_2039 + v11_2036, -v11_2031);
         let v11_2043 = Self::__fma(v11_1884, v11_c1861, v11_1872);
         let v11_2044 = 0.108 * v11_2043;
         let v11_2045 = v11_1910 * v11_2044;
@@ -13297,7 +12897,7 @@ impl AllegroHandRight {
             Self::__fma(v11_c1901, v11_1986, v11_1958),
         );
         let v11_2069 = v11_s1861 * v11_2068;
-        let v11_2070 = Self::__fma((-0.5), v11_2065, (-0.5) * v11_2069);
+        let v11_2070 = (-0.5) * (v11_2069 + v11_2065);
         let v11_2071 = (-0.108) * v11_2043;
         let v11_2072 = v11_1937 * v11_2071;
         let v11_2074 = Self::__fma((-0.054), v11_1991, v11_c1901 * v11_2071);
@@ -13337,11 +12937,7 @@ impl AllegroHandRight {
         let v11_2148 = v11_s1901 * v11_c2084;
         let v11_2150 = Self::__fma(v11_2148, v11_2138, v11_2146 * v11_2138);
         let v11_2152 = Self::__fma(v11_c1861, v11_2150, v11_s1861 * v11_2144);
-        let v11_2153 = Self::__fma(
-            (-0.5),
-            v11_2135,
-            Self::__fma((-0.5), v11_2131, -v11_2152),
-        );
+        let v11_2153 = Self::__fma((-0.5), v11_2131 + v11_2135, -v11_2152);
         let v11_2154 = v11_2117 * v11_2105;
         let v11_2155 = v11_2115 * v11_2109;
         let v11_2156 = Self::__fma(2.0, v11_2155, (-2.0) * v11_2154);
@@ -13359,11 +12955,7 @@ impl AllegroHandRight {
         let v11_2185 = Self::__fma(v11_c1861, v11_2183, v11_s1861 * v11_2178);
         let v11_2188 = Self::__fma(v11_s1901, v11_2169, v11_c1901 * v11_2163);
         let v11_2189 = v11_c1861 * v11_2188;
-        let v11_2190 = Self::__fma(
-            (-0.5),
-            v11_2189,
-            Self::__fma((-0.5), v11_2172, -v11_2185),
-        );
+        let v11_2190 = Self::__fma((-0.5), v11_2172 + v11_2189, -v11_2185);
         let v11_2191 = v11_2105 * v11_2093;
         let v11_2193 = v11_2117 * v11_2098;
         let v11_2195 = v11_2191 + v11_2193;
@@ -13385,11 +12977,7 @@ impl AllegroHandRight {
         let v11_2236 = Self::__fma(v11_c1861, v11_2234, v11_s1861 * v11_2230);
         let v11_2239 = Self::__fma(v11_c1901, v11_2211, v11_s1901 * v11_2215);
         let v11_2240 = v11_c1861 * v11_2239;
-        let v11_2241 = Self::__fma(
-            (-0.5),
-            v11_2240,
-            Self::__fma((-0.5), v11_2218, -v11_2236),
-        );
+        let v11_2241 = Self::__fma((-0.5), v11_2218 + v11_2240, -v11_2236);
         let v11_2243 = -v11_2178;
         let v11_2245 = Self::__fma(v11_c1861, v11_2243, v11_s1861 * v11_2183);
         let v11_2246 = v11_2093 * v11_2098;
@@ -13400,11 +12988,7 @@ impl AllegroHandRight {
         let v11_2255 = v11_s1861 * v11_2254;
         let v11_2258 = Self::__fma(v11_s1901, v11_2252, v11_c1901 * v11_2249);
         let v11_2259 = v11_c1861 * v11_2258;
-        let v11_2260 = Self::__fma(
-            (-0.5),
-            v11_2259,
-            Self::__fma((-0.5), v11_2255, -v11_2245),
-        );
+        let v11_2260 = Self::__fma((-0.5), v11_2255 + v11_2259, -v11_2245);
         let v11_2261 = Self::__fma(
             (-0.0384),
             v11_1951,
@@ -13432,11 +13016,7 @@ impl AllegroHandRight {
             Self::__fma(0.054, v11_2281, v11_2148 * v11_2273),
         );
         let v11_2289 = v11_s1861 * v11_2288;
-        let v11_2290 = Self::__fma(
-            (-0.5),
-            v11_2289,
-            Self::__fma((-0.5), v11_2285, -v11_2272),
-        );
+        let v11_2290 = Self::__fma((-0.5), v11_2285 + v11_2289, -v11_2272);
         let v11_2293 = Self::__fma(
             v11_s2084,
             v11_2193,
@@ -13451,7 +13031,7 @@ impl AllegroHandRight {
         let v11_2300 = v11_c1861 * v11_2299;
         let v11_2303 = Self::__fma(-(v11_s1901), v11_2293, v11_c1901 * v11_2297);
         let v11_2304 = v11_s1861 * v11_2303;
-        let v11_2305 = Self::__fma((-0.5), v11_2304, (-0.5) * v11_2300);
+        let v11_2305 = (-0.5) * (v11_2300 + v11_2304);
         let v11_2306 = -v11_2138;
         let v11_2307 = Self::__fma(
             0.0384,
@@ -13476,11 +13056,7 @@ impl AllegroHandRight {
             Self::__fma(0.054, v11_2196, -(v11_2140) * v11_2319),
         );
         let v11_2329 = v11_s1861 * v11_2328;
-        let v11_2330 = Self::__fma(
-            (-0.5),
-            v11_2329,
-            Self::__fma((-0.5), v11_2325, -v11_2318),
-        );
+        let v11_2330 = Self::__fma((-0.5), v11_2325 + v11_2329, -v11_2318);
         let v11_2331 = v11_1871 * v11_1866;
         let v11_2332 = -(v11_2331);
         let v11_2333 = -(v11_1889);
@@ -13529,16 +13105,12 @@ impl AllegroHandRight {
         let v11_2361 = Self::__fma((-9.81), v11_2341, 0.054 * qdd_r[13]);
         let v11_2363 = Self::__fma(-(v11_s1901), v11_2361, v11_c1901 * v11_2338);
         let v11_2364 = Self::__fma(
-            (-0.027),
-            v11_1976,
+            0.027,
+            v11_2354 - v11_1976,
             Self::__fma(
-                0.027,
-                v11_2354,
-                Self::__fma(
-                    (-0.5),
-                    v11_2356,
-                    Self::__fma(0.054, v11_2357, Self::__fma(0.054, v11_2359, v11_2363)),
-                ),
+                (-0.5),
+                v11_2356,
+                Self::__fma(0.054, v11_2359 + v11_2357, v11_2363),
             ),
         );
         let v11_2365 = v11_c1901 * v11_2331;
@@ -13555,26 +13127,14 @@ impl AllegroHandRight {
         let v11_2378 = Self::__fma(v11_c1901, v11_2361, v11_s1901 * v11_2338);
         let v11_2379 = Self::__fma(
             0.027,
-            v11_2373,
+            v11_2367 + v11_2374 + v11_2373,
             Self::__fma(
-                0.027,
-                v11_2374,
-                Self::__fma(
-                    0.027,
-                    v11_2367,
-                    Self::__fma(
-                        (-0.5),
-                        v11_2368,
-                        Self::__fma(
-                            (-0.054),
-                            v11_2365,
-                            Self::__fma(0.054, v11_2375, v11_2378),
-                        ),
-                    ),
-                ),
+                (-0.5),
+                v11_2368,
+                Self::__fma(0.054, v11_2375 - v11_2365, v11_2378),
             ),
         );
-        let v11_2382 = Self::__fma((-0.5), v11_2158, (-0.5) * v11_2160);
+        let v11_2382 = (-0.5) * (v11_2160 + v11_2158);
         let v11_2383 = Self::__fma(
             0.5,
             v11_2102,
@@ -13607,28 +13167,20 @@ impl AllegroHandRight {
         );
         let v11_2408 = Self::__fma(
             (-0.0768),
-            v11_1963,
-            Self::__fma((-0.108), v11_2357, Self::__fma((-0.0768), v11_1962, v11_2356)),
+            v11_1962 + v11_1963,
+            Self::__fma((-0.108), v11_2357, v11_2356),
         );
-        let v11_2410 = Self::__fma(v11_c2084, v11_2408, v11_s2084 * v11_2406);
+        let v11_2410 = Self::__fma(v11_s2084, v11_2406, v11_c2084 * v11_2408);
         let v11_2411 = Self::__fma(
             0.027,
-            v11_2397,
+            v11_2397 - v11_2400,
             Self::__fma(
-                (-0.027),
-                v11_2400,
+                0.0192,
+                v11_2395,
                 Self::__fma(
-                    0.0192,
-                    v11_2395,
-                    Self::__fma(
-                        (-0.5),
-                        v11_2410,
-                        Self::__fma(
-                            0.054,
-                            v11_2389,
-                            Self::__fma(0.0384, v11_2390, v11_2405),
-                        ),
-                    ),
+                    (-0.5),
+                    v11_2410,
+                    Self::__fma(0.054, v11_2389, Self::__fma(0.0384, v11_2390, v11_2405)),
                 ),
             ),
         );
@@ -13652,25 +13204,17 @@ impl AllegroHandRight {
         let v11_2430 = v11_s1901 * v11_2429;
         let v11_2431 = v11_2174 * v11_c2084;
         let v11_2434 = Self::__fma(v11_c2084, v11_2403, v11_s2084 * v11_2363);
-        let v11_2437 = Self::__fma(-(v11_s2084), v11_2408, v11_c2084 * v11_2406);
+        let v11_2437 = Self::__fma(v11_c2084, v11_2406, -(v11_s2084) * v11_2408);
         let v11_2438 = Self::__fma(
-            (-0.027),
-            v11_2430,
+            0.027,
+            v11_2425 - v11_2430,
             Self::__fma(
-                0.027,
-                v11_2425,
+                0.0192,
+                v11_2423,
                 Self::__fma(
-                    0.0192,
-                    v11_2423,
-                    Self::__fma(
-                        0.5,
-                        v11_2437,
-                        Self::__fma(
-                            0.054,
-                            v11_2178,
-                            Self::__fma(0.0384, v11_2431, v11_2434),
-                        ),
-                    ),
+                    0.5,
+                    v11_2437,
+                    Self::__fma(0.054, v11_2178, Self::__fma(0.0384, v11_2431, v11_2434)),
                 ),
             ),
         );
@@ -14608,7 +14152,7 @@ impl AllegroHandRight {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 411 multiplications, 277 additions, 12 trigonometric calls.
+    /// Operations: 394 multiplications, 277 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -14755,7 +14299,7 @@ impl AllegroHandRight {
             Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206),
         );
         let v14_254 = v14_c49 * v14_c41;
-        let v14_255 = Self::__fma(0.00044856, v14_254, (-0.00044856) * v14_197);
+        let v14_255 = 0.00044856 * (v14_254 - v14_197);
         let v14_256 = Self::__fma(
             0.054,
             v14_255,
@@ -14887,14 +14431,14 @@ impl AllegroHandRight {
             ),
         );
         let v14_324 = v14_c51 * v14_c43;
-        let v14_325 = Self::__fma((-0.00071064), v14_262, 0.00071064 * v14_324);
+        let v14_325 = 0.00071064 * (v14_324 - v14_262);
         let v14_326 = Self::__fma(
             0.0177,
             v14_325,
             Self::__fma(0.000036526896, v14_c51, 0.0000457773746667),
         );
         let v14_328 = v14_c51 * v14_s43;
-        let v14_329 = Self::__fma(0.00071064, v14_328, 0.00071064 * v14_276);
+        let v14_329 = 0.00071064 * (v14_276 + v14_328);
         let v14_330 = v14_s24 * v14_325;
         let v14_331 = Self::__fma((-0.000011283525), v14_c51, 0.000008042076 * v14_s51);
         let v14_333 = Self::__fma(0.000008042076, v14_c51, 0.000011283525 * v14_s51);
@@ -15023,7 +14567,7 @@ impl AllegroHandRight {
             Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206),
         );
         let v14_435 = v14_c45 * v14_c53;
-        let v14_436 = Self::__fma(0.00044856, v14_435, (-0.00044856) * v14_355);
+        let v14_436 = 0.00044856 * (v14_435 - v14_355);
         let v14_437 = Self::__fma(
             0.054,
             v14_436,
@@ -15135,7 +14679,7 @@ impl AllegroHandRight {
             Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206),
         );
         let v14_520 = v14_c55 * v14_c47;
-        let v14_521 = Self::__fma(0.00044856, v14_520, (-0.00044856) * v14_468);
+        let v14_521 = 0.00044856 * (v14_520 - v14_468);
         let v14_522 = Self::__fma(
             0.054,
             v14_521,
@@ -15161,81 +14705,54 @@ impl AllegroHandRight {
         let v14_16932 = qd[10] * qd[10] * v14_438;
         let v14_16933_0 = Self::__fma(
             0.5,
-            v14_16915,
+            v14_16893 + v14_16916 + v14_16894 + v14_16913 + v14_16914 + v14_16906
+                + v14_16907 + v14_16915,
             Self::__fma(
-                0.5,
-                v14_16907,
+                -(qd[5] * qd[4]),
+                v14_315,
                 Self::__fma(
-                    0.5,
-                    v14_16906,
+                    -(qd[12] * qd[13]),
+                    v14_498,
                     Self::__fma(
-                        -(qd[5] * qd[4]),
-                        v14_315,
+                        -(qd[7] * qd[4]),
+                        v14_337,
                         Self::__fma(
-                            -(qd[7] * qd[4]),
-                            v14_337,
+                            -(qd[0] * qd[1]),
+                            v14_232,
                             Self::__fma(
-                                -(qd[12] * qd[13]),
-                                v14_498,
+                                -(qd[14] * qd[12]),
+                                v14_504,
                                 Self::__fma(
-                                    -(qd[0] * qd[1]),
-                                    v14_232,
+                                    -(qd[8] * qd[10]),
+                                    v14_419,
                                     Self::__fma(
-                                        -(qd[14] * qd[12]),
-                                        v14_504,
+                                        -(qd[0] * qd[3]),
+                                        v14_250,
                                         Self::__fma(
-                                            -(qd[8] * qd[10]),
-                                            v14_419,
+                                            -(qd[0] * qd[2]),
+                                            v14_238,
                                             Self::__fma(
-                                                -(qd[0] * qd[3]),
-                                                v14_250,
+                                                qd[14] * qd[13],
+                                                v14_519,
                                                 Self::__fma(
-                                                    -(qd[0] * qd[2]),
-                                                    v14_238,
+                                                    qd[1] * qd[3],
+                                                    v14_256,
                                                     Self::__fma(
-                                                        0.5,
-                                                        v14_16914,
+                                                        qd[15] * qd[13],
+                                                        v14_522,
                                                         Self::__fma(
-                                                            0.5,
-                                                            v14_16913,
+                                                            qd[11] * qd[9],
+                                                            v14_437,
                                                             Self::__fma(
-                                                                0.5,
-                                                                v14_16894,
+                                                                qd[2] * qd[3],
+                                                                v14_258,
                                                                 Self::__fma(
-                                                                    qd[1] * qd[3],
-                                                                    v14_256,
+                                                                    qd[6] * qd[7],
+                                                                    v14_353,
                                                                     Self::__fma(
-                                                                        qd[15] * qd[13],
-                                                                        v14_522,
-                                                                        Self::__fma(
-                                                                            qd[11] * qd[9],
-                                                                            v14_437,
-                                                                            Self::__fma(
-                                                                                qd[14] * qd[13],
-                                                                                v14_519,
-                                                                                Self::__fma(
-                                                                                    0.5,
-                                                                                    v14_16916,
-                                                                                    Self::__fma(
-                                                                                        0.5,
-                                                                                        v14_16893,
-                                                                                        Self::__fma(
-                                                                                            qd[2] * qd[3],
-                                                                                            v14_258,
-                                                                                            Self::__fma(
-                                                                                                qd[6] * qd[7],
-                                                                                                v14_353,
-                                                                                                Self::__fma(
-                                                                                                    qd[14] * qd[15],
-                                                                                                    v14_524,
-                                                                                                    0.00002288868733335 * v14_16904,
-                                                                                                ),
-                                                                                            ),
-                                                                                        ),
-                                                                                    ),
-                                                                                ),
-                                                                            ),
-                                                                        ),
+                                                                        qd[14] * qd[15],
+                                                                        v14_524,
+                                                                        0.00002288868733335 * v14_16904,
                                                                     ),
                                                                 ),
                                                             ),
@@ -15254,55 +14771,35 @@ impl AllegroHandRight {
         );
         let v14_16933_1 = Self::__fma(
             0.5,
-            v14_16920,
+            v14_16926 + v14_16932 + v14_16918 + v14_16920,
             Self::__fma(
-                0.5,
-                v14_16918,
+                -(qd[6] * qd[4]),
+                v14_322,
                 Self::__fma(
-                    -(qd[6] * qd[4]),
-                    v14_322,
+                    -(qd[8] * qd[9]),
+                    v14_413,
                     Self::__fma(
-                        -(qd[8] * qd[9]),
-                        v14_413,
+                        -(qd[8] * qd[11]),
+                        v14_431,
                         Self::__fma(
-                            -(qd[8] * qd[11]),
-                            v14_431,
+                            -(qd[15] * qd[12]),
+                            v14_516,
                             Self::__fma(
-                                -(qd[15] * qd[12]),
-                                v14_516,
+                                qd[10] * qd[9],
+                                v14_434,
                                 Self::__fma(
-                                    qd[10] * qd[9],
-                                    v14_434,
+                                    -(qd[6] * qd[5]),
+                                    v14_346,
                                     Self::__fma(
-                                        -(qd[6] * qd[5]),
-                                        v14_346,
+                                        -(qd[7] * qd[5]),
+                                        v14_350,
                                         Self::__fma(
-                                            -(qd[7] * qd[5]),
-                                            v14_350,
+                                            qd[1] * qd[2],
+                                            v14_253,
                                             Self::__fma(
-                                                qd[1] * qd[2],
-                                                v14_253,
-                                                Self::__fma(
-                                                    0.5,
-                                                    v14_16932,
-                                                    Self::__fma(
-                                                        0.5,
-                                                        v14_16926,
-                                                        Self::__fma(
-                                                            qd[10] * qd[11],
-                                                            v14_439,
-                                                            Self::__fma(
-                                                                0.000008296932,
-                                                                v14_16929,
-                                                                Self::__fma(
-                                                                    0.000008296932,
-                                                                    v14_16927,
-                                                                    0.000008296932 * v14_16925,
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
+                                                qd[10] * qd[11],
+                                                v14_439,
+                                                0.000008296932 * (v14_16925 + v14_16927 + v14_16929),
                                             ),
                                         ),
                                     ),
@@ -15318,7 +14815,7 @@ impl AllegroHandRight {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 67 multiplications, 46 additions, 15 trigonometric calls.
+    /// Operations: 63 multiplications, 46 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -15432,33 +14929,17 @@ impl AllegroHandRight {
         );
         let v15_114 = Self::__fma(
             0.258984,
-            v15_113,
+            v15_94 + v15_39 + v15_113,
             Self::__fma(
-                0.258984,
-                v15_39,
+                0.545436,
+                v15_73,
                 Self::__fma(
-                    0.545436,
-                    v15_73,
+                    0.348255,
+                    v15_42 + v15_11 + v15_75,
                     Self::__fma(
-                        0.258984,
-                        v15_94,
-                        Self::__fma(
-                            0.37278,
-                            v15_76,
-                            Self::__fma(
-                                0.116739,
-                                v15_74,
-                                Self::__fma(
-                                    0.348255,
-                                    v15_75,
-                                    Self::__fma(
-                                        0.348255,
-                                        v15_11,
-                                        Self::__fma(0.348255, v15_42, 0.021554397567103638),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        0.37278,
+                        v15_76,
+                        Self::__fma(0.116739, v15_74, 0.021554397567103638),
                     ),
                 ),
             ),
@@ -17094,7 +16575,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0` (see `link_jacobian`).
     ///
-    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -17138,7 +16619,7 @@ impl AllegroHandRight {
         let v18_44 = Self::__fma(v18_42, v18_41, v18_39 * v18_37);
         let v18_45 = v18_42 * v18_22;
         let v18_46 = v18_39 * v18_33;
-        let v18_47 = Self::__fma((-0.0384), v18_46, (-0.0384) * v18_45);
+        let v18_47 = (-0.0384) * (v18_45 + v18_46);
         let v18_49 = v18_c4 * v18_s6;
         let v18_53 = Self::__fma(-(v18_c2), v18_49, -(v18_s2 * v18_c6) * v18_c4);
         let v18_54 = Self::__fma((-0.0384), v18_53, 0.054 * v18_49);
@@ -17264,7 +16745,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 79 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 78 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_1(
         &self,
@@ -17331,7 +16812,7 @@ impl AllegroHandRight {
         let v20_64 = Self::__fma(v20_57, v20_62, v20_54 * v20_60);
         let v20_65 = v20_54 * v20_48;
         let v20_66 = v20_57 * v20_31;
-        let v20_67 = Self::__fma((-0.0267), v20_66, (-0.0267) * v20_65);
+        let v20_67 = (-0.0267) * (v20_65 + v20_66);
         let v20_69 = v20_c0 * v20_c3;
         let v20_71 = v20_c0 * v20_s3;
         let v20_73 = Self::__fma(-(v20_c12), v20_71, -(v20_s12) * v20_69);
@@ -17467,7 +16948,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0` (see `link_jacobian`).
     ///
-    /// Operations: 57 multiplications, 25 additions, 3 trigonometric calls.
+    /// Operations: 56 multiplications, 25 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_2(
         &self,
@@ -17517,7 +16998,7 @@ impl AllegroHandRight {
         let v22_45 = v22_44 * v22_31;
         let v22_48 = Self::__fma(-(v22_c4), v22_27, -(0.08715574180663972) * v22_s4);
         let v22_49 = v22_48 * v22_19;
-        let v22_50 = Self::__fma((-0.0514), v22_49, 0.0514 * v22_45);
+        let v22_50 = 0.0514 * (v22_45 - v22_49);
         let v22_53 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
         let v22_54 = Self::__fma(
             (-0.0514),
@@ -17655,7 +17136,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 87 multiplications, 43 additions, 4 trigonometric calls.
+    /// Operations: 86 multiplications, 43 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_3(
         &self,
@@ -17728,7 +17209,7 @@ impl AllegroHandRight {
         let v24_67 = Self::__fma(v24_60, v24_57, -(v24_65) * v24_62);
         let v24_68 = v24_65 * v24_28;
         let v24_69 = v24_60 * v24_47;
-        let v24_70 = Self::__fma((-0.0423), v24_69, 0.0423 * v24_68);
+        let v24_70 = 0.0423 * (v24_68 - v24_69);
         let v24_72 = v24_c5 * v24_s10;
         let v24_74 = Self::__fma(-(v24_s3), v24_72, -(v24_s5) * v24_c3);
         let v24_77 = Self::__fma(v24_c3, v24_72, -(v24_s5) * v24_s3);
@@ -17843,7 +17324,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_7.0` (see `link_jacobian`).
     ///
-    /// Operations: 30 multiplications, 9 additions, 3 trigonometric calls.
+    /// Operations: 29 multiplications, 9 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_4(
         &self,
@@ -17873,7 +17354,7 @@ impl AllegroHandRight {
         let v26_33 = Self::__fma(-(v26_c1), v26_27, -(v26_s1) * v26_30);
         let v26_34 = v26_c1 * v26_25;
         let v26_35 = v26_s1 * v26_14;
-        let v26_36 = Self::__fma(0.0384, v26_35, 0.0384 * v26_34);
+        let v26_36 = 0.0384 * (v26_34 + v26_35);
         let v26_37 = -(v26_s1);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
@@ -17965,7 +17446,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_7.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 54 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 53 multiplications, 23 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_5(
         &self,
@@ -18025,7 +17506,7 @@ impl AllegroHandRight {
         let v28_64 = Self::__fma(-(v28_c1), v28_62, -(v28_s1) * v28_60);
         let v28_65 = v28_c1 * v28_50;
         let v28_66 = v28_s1 * v28_25;
-        let v28_67 = Self::__fma(0.0267, v28_66, 0.0267 * v28_65);
+        let v28_67 = 0.0267 * (v28_65 + v28_66);
         let v28_68 = -(v28_s1);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
@@ -18123,7 +17604,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0` (see `link_jacobian`).
     ///
-    /// Operations: 50 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_6(
         &self,
@@ -18167,7 +17648,7 @@ impl AllegroHandRight {
         let v30_45 = Self::__fma(v30_40, v30_38, -(v30_43) * v30_42);
         let v30_46 = v30_43 * v30_23;
         let v30_47 = v30_40 * v30_34;
-        let v30_48 = Self::__fma((-0.0384), v30_47, 0.0384 * v30_46);
+        let v30_48 = 0.0384 * (v30_46 - v30_47);
         let v30_49 = v30_c2 * v30_s4;
         let v30_53 = Self::__fma(-(v30_c13), v30_49, -(v30_c4 * v30_c2) * v30_s13);
         let v30_54 = Self::__fma((-0.0384), v30_53, 0.054 * v30_49);
@@ -18292,7 +17773,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 79 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 78 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_7(
         &self,
@@ -18359,7 +17840,7 @@ impl AllegroHandRight {
         let v32_65 = Self::__fma(v32_58, v32_61, -(v32_55) * v32_63);
         let v32_66 = v32_55 * v32_32;
         let v32_67 = v32_58 * v32_49;
-        let v32_68 = Self::__fma((-0.0267), v32_67, 0.0267 * v32_66);
+        let v32_68 = 0.0267 * (v32_66 - v32_67);
         let v32_69 = v32_c2 * v32_c4;
         let v32_71 = v32_c2 * v32_s4;
         let v32_73 = Self::__fma(-(v32_c13), v32_71, -(v32_s13) * v32_69);

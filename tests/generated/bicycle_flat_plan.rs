@@ -168,7 +168,7 @@ impl BicycleFlatPlan {
     /// The coefficients [a_0, a_1, a_2, a_3, b_0, b_1, b_2, b_3] in closed form
     /// (a_0 = x_i, a_1 = v_i cos θ_i, and the seed's 4×4 solve for the others).
     ///
-    /// Operations: 46 multiplications, 12 additions, 2 trigonometric calls.
+    /// Operations: 42 multiplications, 12 additions, 2 trigonometric calls.
     pub fn coefficients(&self) -> ::nalgebra::SVector<f64, 8> {
         let ([v0_s1, v0_s11, _, _], [v0_c1, v0_c11, _, _]) = Self::__sin_cos4([
             self.theta_i,
@@ -182,32 +182,24 @@ impl BicycleFlatPlan {
         let v0_13 = self.v_f * v0_c11;
         let v0_14 = v0_13 / (self.t_f);
         let v0_15 = v0_4 / (self.t_f);
-        let v0_16 = Self::__fma(
-            (-2.0),
-            v0_15,
-            Self::__fma(3.0, v0_9, Self::__fma((-3.0), v0_7, -v0_14)),
-        );
+        let v0_16 = Self::__fma((-2.0), v0_15, Self::__fma(3.0, v0_9 - v0_7, -v0_14));
         let v0_17 = self.x_f / (self.t_f * self.t_f * self.t_f);
         let v0_18 = v0_13 / (self.t_f * self.t_f);
         let v0_19 = v0_4 / (self.t_f * self.t_f);
         let v0_20 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v0_21 = Self::__fma(2.0, v0_20, Self::__fma((-2.0), v0_17, v0_18)) + v0_19;
+        let v0_21 = Self::__fma(2.0, v0_20 - v0_17, v0_18) + v0_19;
         let v0_24 = self.v_i * v0_s1;
         let v0_27 = self.v_f * v0_s11;
         let v0_28 = v0_27 / (self.t_f);
         let v0_29 = self.y_i / (self.t_f * self.t_f);
         let v0_31 = self.y_f / (self.t_f * self.t_f);
         let v0_32 = v0_24 / (self.t_f);
-        let v0_33 = Self::__fma(
-            (-2.0),
-            v0_32,
-            Self::__fma(3.0, v0_31, Self::__fma((-3.0), v0_29, -v0_28)),
-        );
+        let v0_33 = Self::__fma((-2.0), v0_32, Self::__fma(3.0, v0_31 - v0_29, -v0_28));
         let v0_34 = v0_27 / (self.t_f * self.t_f);
         let v0_35 = self.y_i / (self.t_f * self.t_f * self.t_f);
         let v0_36 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v0_37 = v0_24 / (self.t_f * self.t_f);
-        let v0_38 = Self::__fma((-2.0), v0_36, Self::__fma(2.0, v0_35, v0_34)) + v0_37;
+        let v0_38 = Self::__fma(2.0, v0_35 - v0_36, v0_34) + v0_37;
         <::nalgebra::SVector<
             f64,
             8,
@@ -218,7 +210,7 @@ impl BicycleFlatPlan {
     /// s = 1 moving forward, −1 in reverse (the sign of v; it flips where the
     /// plan stops, ẋ = ẏ = 0, where the recovery is singular).
     ///
-    /// Operations: 88 multiplications, 30 additions, 6 trigonometric calls.
+    /// Operations: 86 multiplications, 30 additions, 6 trigonometric calls.
     pub fn sample(&self, t: f64, s: f64) -> ::nalgebra::SVector<f64, 5> {
         let ([v1_s3, v1_s7, _, _], [v1_c3, v1_c7, _, _]) = Self::__sin_cos4([
             self.theta_f,
@@ -238,11 +230,11 @@ impl BicycleFlatPlan {
         let v1_21 = v1_5 / (self.t_f * self.t_f);
         let v1_22 = v1_10 / (self.t_f * self.t_f);
         let v1_23 = self.x_i / (self.t_f * self.t_f * self.t_f);
-        let v1_24 = Self::__fma(2.0, v1_23, Self::__fma((-2.0), v1_20, v1_21)) + v1_22;
+        let v1_24 = Self::__fma(2.0, v1_23 - v1_20, v1_21) + v1_22;
         let v1_26 = Self::__fma(
-            t * t * t,
-            v1_24,
-            Self::__fma(t * t, v1_16, Self::__fma(t, v1_10, self.x_i)),
+            t * t,
+            v1_16,
+            Self::__fma(t * t * t, v1_24, Self::__fma(t, v1_10, self.x_i)),
         );
         let v1_28 = self.v_f * v1_s3;
         let v1_29 = v1_28 / (self.t_f * self.t_f);
@@ -250,7 +242,7 @@ impl BicycleFlatPlan {
         let v1_33 = self.y_f / (self.t_f * self.t_f * self.t_f);
         let v1_35 = self.v_i * v1_s7;
         let v1_36 = v1_35 / (self.t_f * self.t_f);
-        let v1_37 = Self::__fma((-2.0), v1_33, Self::__fma(2.0, v1_31, v1_29)) + v1_36;
+        let v1_37 = Self::__fma(2.0, v1_31 - v1_33, v1_29) + v1_36;
         let v1_40 = v1_28 / (self.t_f);
         let v1_41 = v1_35 / (self.t_f);
         let v1_42 = self.y_i / (self.t_f * self.t_f);
@@ -258,17 +250,17 @@ impl BicycleFlatPlan {
         let v1_44 = v1_42 - v1_43;
         let v1_45 = Self::__fma((-2.0), v1_41, Self::__fma((-3.0), v1_44, -v1_40));
         let v1_47 = Self::__fma(
-            t * t * t,
-            v1_37,
-            Self::__fma(t * t, v1_45, Self::__fma(t, v1_35, self.y_i)),
+            t * t,
+            v1_45,
+            Self::__fma(t * t * t, v1_37, Self::__fma(t, v1_35, self.y_i)),
         );
         let v1_48 = t * v1_45;
         let v1_49 = t * t * v1_37;
-        let v1_51 = Self::__fma(3.0, v1_49, Self::__fma(2.0, v1_48, v1_35));
+        let v1_51 = Self::__fma(2.0, v1_48, Self::__fma(3.0, v1_49, v1_35));
         let v1_53 = s * v1_51;
         let v1_54 = t * t * v1_24;
         let v1_56 = t * v1_16;
-        let v1_57 = Self::__fma(3.0, v1_54, Self::__fma(2.0, v1_56, v1_10));
+        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_10));
         let v1_58 = s * v1_57;
         let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
         let v1_62 = Self::__fma(v1_57, v1_57, v1_51 * v1_51);

@@ -319,7 +319,7 @@ impl FloatingArm {
     /// τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)
     /// then the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).
     ///
-    /// Operations: 275 multiplications, 206 additions, 2 trigonometric calls.
+    /// Operations: 266 multiplications, 206 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -345,7 +345,7 @@ impl FloatingArm {
         let v1_31 = qd[4] * qd[4];
         let v1_33 = q[4] * q[4];
         let v1_35 = q[3] * q[3];
-        let v1_36 = Self::__fma((-2.0), v1_35, Self::__fma((-2.0), v1_33, 1.0));
+        let v1_36 = Self::__fma((-2.0), v1_33 + v1_35, 1.0);
         let v1_43 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
         let v1_44 = qdd[2] + v1_43;
         let v1_45 = Self::__fma(9.81, v1_36, v1_44);
@@ -364,22 +364,18 @@ impl FloatingArm {
         let v1_51 = qd[5] * qd[4];
         let v1_53 = q[5] * q[4];
         let v1_55 = q[6] * q[3];
-        let v1_56 = Self::__fma(2.0, v1_55, 2.0 * v1_53);
+        let v1_56 = 2.0 * (v1_53 + v1_55);
         let v1_62 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
         let v1_63 = qdd[1] - v1_62;
         let v1_64 = Self::__fma(9.81, v1_56, v1_63);
         let v1_65 = Self::__fma(
             0.2,
-            v1_51,
-            Self::__fma(
-                0.1,
-                v1_50,
-                Self::__fma((-0.2), qdd[3], Self::__fma(0.1, qdd[5], v1_64)),
-            ),
+            v1_51 - qdd[3],
+            Self::__fma(0.1, qdd[5] + v1_50, v1_64),
         );
         let v1_68 = q[5] * q[3];
         let v1_69 = q[4] * q[6];
-        let v1_70 = Self::__fma((-2.0), v1_69, 2.0 * v1_68);
+        let v1_70 = 2.0 * (v1_68 - v1_69);
         let v1_75 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v1_76 = Self::__fma(qd[4], qd[2], v1_75);
         let v1_77 = Self::__fma(9.81, v1_70, v1_76);
@@ -469,15 +465,7 @@ impl FloatingArm {
         let v1_165 = Self::__fma(
             0.4,
             v1_164,
-            Self::__fma(
-                0.004,
-                v1_155,
-                Self::__fma(
-                    (-0.02),
-                    v1_151,
-                    Self::__fma((-0.004), v1_150, (-0.02) * v1_133),
-                ),
-            ),
+            Self::__fma(0.004, v1_155 - v1_150, (-0.02) * (v1_133 + v1_151)),
         );
         let v1_166 = -(v1_165);
         let v1_168 = Self::__fma(
@@ -521,11 +509,7 @@ impl FloatingArm {
         );
         let v1_194 = Self::__fma(0.135, v1_188, Self::__fma(0.9, v1_186, v1_193));
         let v1_195 = v1_22 * v1_14;
-        let v1_196 = Self::__fma(
-            (-0.06),
-            v1_21,
-            Self::__fma(0.06, v1_195, Self::__fma(1.2, v1_185, v1_194)),
-        );
+        let v1_196 = Self::__fma(0.06, v1_195 - v1_21, Self::__fma(1.2, v1_185, v1_194));
         let v1_198 = Self::__fma(v1_c5, v1_178, -(v1_s5) * v1_196);
         let v1_199 = Self::__fma((-0.04), qd[3], (-0.08) * qd[4]);
         let v1_201 = Self::__fma(
@@ -560,8 +544,8 @@ impl FloatingArm {
         let v1_214 = Self::__fma(v1_c7, v1_170, v1_s7 * v1_175);
         let v1_215 = Self::__fma(
             (-0.06),
-            v1_28,
-            Self::__fma((-0.06), v1_211, Self::__fma(1.2, v1_46, -v1_214)),
+            v1_211 + v1_28,
+            Self::__fma(1.2, v1_46, -v1_214),
         );
         let v1_216 = Self::__fma(
             4.0,
@@ -689,11 +673,11 @@ impl FloatingArm {
                     (-0.2),
                     v1_206,
                     Self::__fma(
-                        (-0.04),
-                        v1_45,
+                        (-0.2),
+                        v1_64,
                         Self::__fma(
-                            (-0.2),
-                            v1_64,
+                            (-0.04),
+                            v1_45,
                             Self::__fma(
                                 -(qd[5]),
                                 v1_232,
@@ -724,11 +708,11 @@ impl FloatingArm {
                 v1_s5,
                 v1_261,
                 Self::__fma(
-                    (-0.1),
-                    v1_215,
+                    0.2,
+                    v1_198,
                     Self::__fma(
-                        0.2,
-                        v1_198,
+                        (-0.1),
+                        v1_215,
                         Self::__fma(
                             (-0.08),
                             v1_45,
@@ -760,11 +744,11 @@ impl FloatingArm {
             0.1,
             v1_206,
             Self::__fma(
-                0.04,
-                v1_77,
+                0.08,
+                v1_64,
                 Self::__fma(
-                    0.08,
-                    v1_64,
+                    0.04,
+                    v1_77,
                     Self::__fma(
                         qd[3],
                         v1_232,
@@ -803,7 +787,7 @@ impl FloatingArm {
     /// [∂τ/∂q | ∂τ/∂v], 9 × 18, ∂τ/∂q in the tangent space (q ⊕ δ, δ's translation and rotation in
     /// base axes, as Pinocchio's `computeRNEADerivatives`), by differentiating Newton–Euler's expression graph.
     ///
-    /// Operations: 2275 multiplications, 1624 additions, 2 trigonometric calls.
+    /// Operations: 2236 multiplications, 1624 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -986,7 +970,7 @@ impl FloatingArm {
         let v2_196 = Self::__fma(0.1, v2_185, (-0.03) * v2_169);
         let v2_198 = q[5] * q[4];
         let v2_199 = q[6] * q[3];
-        let v2_200 = Self::__fma(2.0, v2_199, 2.0 * v2_198);
+        let v2_200 = 2.0 * (v2_198 + v2_199);
         let v2_201 = qd[4] * qd[3];
         let v2_202 = qd[5] * qd[4];
         let v2_209 = Self::__fma(
@@ -994,23 +978,11 @@ impl FloatingArm {
             v2_200,
             Self::__fma(
                 0.2,
-                v2_202,
+                v2_202 - qdd[3],
                 Self::__fma(
                     0.1,
-                    v2_201,
-                    Self::__fma(
-                        (-0.2),
-                        qdd[3],
-                        Self::__fma(
-                            qd[5],
-                            qd[0],
-                            Self::__fma(
-                                -(qd[3]),
-                                qd[2],
-                                Self::__fma(0.1, qdd[5], qdd[1]),
-                            ),
-                        ),
-                    ),
+                    qdd[5] + v2_201,
+                    Self::__fma(qd[5], qd[0], Self::__fma(-(qd[3]), qd[2], qdd[1])),
                 ),
             ),
         );
@@ -1018,7 +990,7 @@ impl FloatingArm {
         let v2_214 = qd[4] * qd[4];
         let v2_215 = q[5] * q[3];
         let v2_216 = q[4] * q[6];
-        let v2_217 = Self::__fma((-2.0), v2_216, 2.0 * v2_215);
+        let v2_217 = 2.0 * (v2_215 - v2_216);
         let v2_221 = Self::__fma(
             9.81,
             v2_217,
@@ -1091,9 +1063,9 @@ impl FloatingArm {
                             (-0.004),
                             v2_181,
                             Self::__fma(
-                                (-0.06),
-                                v2_193,
-                                Self::__fma(0.06, v2_186, Self::__fma(1.2, v2_223, -v2_251)),
+                                0.06,
+                                v2_186 - v2_193,
+                                Self::__fma(1.2, v2_223, -v2_251),
                             ),
                         ),
                     ),
@@ -1114,7 +1086,7 @@ impl FloatingArm {
         );
         let v2_285 = q[4] * q[4];
         let v2_286 = q[3] * q[3];
-        let v2_287 = Self::__fma((-2.0), v2_286, Self::__fma((-2.0), v2_285, 1.0));
+        let v2_287 = Self::__fma((-2.0), v2_285 + v2_286, 1.0);
         let v2_288 = Self::__fma(
             -(v2_185),
             v2_196,
@@ -1197,7 +1169,7 @@ impl FloatingArm {
         let v2_324 = Self::__fma(
             (-0.4),
             v2_318,
-            Self::__fma(0.004, v2_323, Self::__fma((-0.02), v2_312, (-0.02) * v2_303)),
+            Self::__fma(0.004, v2_323, (-0.02) * (v2_303 + v2_312)),
         );
         let v2_327 = Self::__fma(
             0.29552020666133955,
@@ -1296,7 +1268,7 @@ impl FloatingArm {
         let v2_387 = Self::__fma(
             0.1,
             v2_386,
-            Self::__fma(0.03, v2_385, Self::__fma(0.03, v2_384, v2_223)),
+            Self::__fma(0.03, v2_384 + v2_385, v2_223),
         );
         let v2_391 = Self::__fma(
             0.03,
@@ -1332,17 +1304,9 @@ impl FloatingArm {
             (-0.4),
             v2_420,
             Self::__fma(
-                (-0.02),
-                v2_423,
-                Self::__fma(
-                    (-0.004),
-                    v2_426,
-                    Self::__fma(
-                        0.004,
-                        v2_397,
-                        Self::__fma(0.02, v2_193, (-0.8) * v2_394),
-                    ),
-                ),
+                0.02,
+                v2_193 - v2_423,
+                Self::__fma(0.004, v2_397 - v2_426, (-0.8) * v2_394),
             ),
         );
         let v2_433 = Self::__fma(
@@ -1438,7 +1402,7 @@ impl FloatingArm {
         let v2_500 = Self::__fma(
             0.4,
             v2_493,
-            Self::__fma(0.004, v2_496, Self::__fma((-0.02), v2_499, (-0.004) * v2_481)),
+            Self::__fma(0.004, v2_496 - v2_481, (-0.02) * v2_499),
         );
         let v2_503 = v2_456 * v2_398;
         let v2_506 = Self::__fma(
@@ -1656,19 +1620,15 @@ impl FloatingArm {
         let v2_679 = v2_677 - v2_678;
         let v2_682 = v2_s3 * v2_185;
         let v2_684 = Self::__fma(
-            v2_s3,
-            v2_196,
+            0.1,
+            qd[5] + v2_682,
             Self::__fma(
-                0.1,
-                v2_682,
+                v2_s3,
+                v2_196,
                 Self::__fma(
                     (-0.2),
                     v2_638,
-                    Self::__fma(
-                        (-0.03),
-                        v2_654,
-                        Self::__fma((-0.4), qd[3], Self::__fma(0.1, qd[5], qd[1])),
-                    ),
+                    Self::__fma((-0.03), v2_654, Self::__fma((-0.4), qd[3], qd[1])),
                 ),
             ),
         );
@@ -1676,12 +1636,8 @@ impl FloatingArm {
         let v2_687 = v2_c3 * v2_185;
         let v2_688 = Self::__fma(
             0.03,
-            v2_687,
-            Self::__fma(
-                (-0.03),
-                v2_686,
-                Self::__fma(0.1, v2_679, Self::__fma(0.2, v2_578, v2_676)),
-            ),
+            v2_687 - v2_686,
+            Self::__fma(0.1, v2_679, Self::__fma(0.2, v2_578, v2_676)),
         );
         let v2_690 = Self::__fma(v2_s9, v2_684, -(v2_c9) * v2_688);
         let v2_693 = Self::__fma(v2_583, v2_172, v2_s3 * v2_248);
@@ -1730,13 +1686,9 @@ impl FloatingArm {
             0.4,
             v2_721,
             Self::__fma(
-                (-0.02),
-                v2_727,
-                Self::__fma(
-                    (-0.004),
-                    v2_730,
-                    Self::__fma(0.004, v2_724, Self::__fma(0.02, v2_678, 0.8 * v2_711)),
-                ),
+                0.02,
+                v2_678 - v2_727,
+                Self::__fma(0.004, v2_724 - v2_730, 0.8 * v2_711),
             ),
         );
         let v2_733 = Self::__fma(
@@ -1790,8 +1742,8 @@ impl FloatingArm {
         let v2_764 = Self::__fma(v2_762, v2_c3, v2_760 * v2_s3);
         let v2_765 = Self::__fma(
             0.03,
-            v2_682,
-            Self::__fma(0.03, v2_638, Self::__fma(0.1, v2_655, v2_764)),
+            v2_638 + v2_682,
+            Self::__fma(0.1, v2_655, v2_764),
         );
         let v2_767 = Self::__fma(v2_s9, v2_758, -(v2_c9) * v2_765);
         let v2_770 = Self::__fma(v2_549, v2_172, -(v2_c3) * v2_248);
@@ -1820,17 +1772,9 @@ impl FloatingArm {
             0.4,
             v2_795,
             Self::__fma(
-                (-0.02),
-                v2_798,
-                Self::__fma(
-                    (-0.004),
-                    v2_801,
-                    Self::__fma(
-                        0.004,
-                        v2_756,
-                        Self::__fma(0.02, v2_654, (-0.8) * v2_745),
-                    ),
-                ),
+                0.02,
+                v2_654 - v2_798,
+                Self::__fma(0.004, v2_756 - v2_801, (-0.8) * v2_745),
             ),
         );
         let v2_804 = v2_790 * v2_179;
@@ -1920,7 +1864,7 @@ impl FloatingArm {
             Self::__fma((-0.04), qd[3], Self::__fma((-0.16), qd[4], v2_848)),
         );
         let v2_850 = Self::__fma(0.2, qd[4], qd[0]);
-        let v2_852 = Self::__fma(0.2, qd[3], Self::__fma((-0.2), qd[5], -qd[1]));
+        let v2_852 = Self::__fma(0.2, qd[3] - qd[5], -qd[1]);
         let v2_854 = Self::__fma(v2_852, v2_c3, v2_850 * v2_s3);
         let v2_855 = Self::__fma(0.1, v2_164, v2_854);
         let v2_857 = Self::__fma(0.03, v2_185, 0.1 * qd[3]);
@@ -1961,11 +1905,7 @@ impl FloatingArm {
         let v2_902 = Self::__fma(
             0.4,
             v2_901,
-            Self::__fma(
-                (-0.02),
-                v2_891,
-                Self::__fma((-0.004), v2_887, (-0.004) * v2_894),
-            ),
+            Self::__fma((-0.02), v2_891, (-0.004) * (v2_894 + v2_887)),
         );
         let v2_904 = Self::__fma(
             -(0.955336489125606),
@@ -2067,7 +2007,7 @@ impl FloatingArm {
                 ),
             ),
         );
-        let v2_947 = Self::__fma(0.03, v2_185, (-0.03) * v2_184);
+        let v2_947 = 0.03 * (v2_185 - v2_184);
         let v2_948 = v2_c9 * v2_947;
         let v2_951 = Self::__fma(
             0.29552020666133955,
@@ -2084,11 +2024,7 @@ impl FloatingArm {
         let v2_962 = Self::__fma(
             0.4,
             v2_961,
-            Self::__fma(
-                (-0.02),
-                v2_891,
-                Self::__fma(0.004, v2_951, Self::__fma((-0.004), v2_887, 0.02 * v2_164)),
-            ),
+            Self::__fma(0.02, v2_164 - v2_891, 0.004 * (v2_951 - v2_887)),
         );
         let v2_966 = Self::__fma(
             -(0.29552020666133955),
@@ -2128,19 +2064,15 @@ impl FloatingArm {
         let v2_987 = (-0.6) * v2_248;
         let v2_988 = 0.29552020666133955 * v2_987;
         let v2_989 = Self::__fma(
-            0.4,
-            v2_988,
-            Self::__fma(0.004, v2_468, Self::__fma(0.004, v2_178, (-0.8) * qd[8])),
+            0.004,
+            v2_178 + v2_468,
+            Self::__fma(0.4, v2_988, (-0.8) * qd[8]),
         );
         let v2_992 = 0.955336489125606 * v2_987;
         let v2_993 = Self::__fma(
-            (-0.004),
-            v2_455,
-            Self::__fma(
-                0.004,
-                v2_247,
-                Self::__fma(0.4, v2_992, Self::__fma((-0.8), v2_373, (-0.04) * v2_248)),
-            ),
+            0.004,
+            v2_247 - v2_455,
+            Self::__fma(0.4, v2_992, Self::__fma((-0.8), v2_373, (-0.04) * v2_248)),
         );
         let v2_995 = Self::__fma(
             0.955336489125606,
@@ -2209,9 +2141,9 @@ impl FloatingArm {
         let v2_1072 = Self::__fma((-4.0), qd[3], v2_1071);
         let v2_1075 = Self::__fma(v2_s3, v2_741, v2_c3 * v2_674);
         let v2_1076 = Self::__fma(
-            (-4.0),
-            qd[2],
-            Self::__fma(0.08, qd[3], Self::__fma(0.08, qd[4], v2_1075)),
+            0.08,
+            qd[4] + qd[3],
+            Self::__fma((-4.0), qd[2], v2_1075),
         );
         let v2_1079 = Self::__fma(v2_s3, v2_827, v2_c3 * v2_846);
         let v2_1080 = Self::__fma(0.08, qd[3], Self::__fma(0.2, qd[5], v2_1079));
@@ -2718,11 +2650,7 @@ impl FloatingArm {
                         Self::__fma(
                             v2_248,
                             v2_1268,
-                            Self::__fma(
-                                v2_337,
-                                v2_1277,
-                                Self::__fma(0.02825, v2_1315, (-0.02825) * v2_1309),
-                            ),
+                            Self::__fma(v2_337, v2_1277, 0.02825 * (v2_1315 - v2_1309)),
                         ),
                     ),
                 ),
@@ -3371,7 +3299,7 @@ impl FloatingArm {
             v2_1477,
             Self::__fma(
                 0.004,
-                v2_705,
+                v2_546 + v2_705,
                 Self::__fma(
                     (-0.02),
                     v2_1476,
@@ -3399,11 +3327,7 @@ impl FloatingArm {
                                                 Self::__fma(
                                                     0.04,
                                                     v2_641,
-                                                    Self::__fma(
-                                                        0.0012,
-                                                        v2_638,
-                                                        Self::__fma(0.002, v2_655, 0.004 * v2_546),
-                                                    ),
+                                                    Self::__fma(0.0012, v2_638, 0.002 * v2_655),
                                                 ),
                                             ),
                                         ),
@@ -3478,19 +3402,15 @@ impl FloatingArm {
                 0.955336489125606,
                 v2_1468,
                 Self::__fma(
-                    -(v2_s3),
-                    v2_1277,
+                    (-0.02825),
+                    v2_1493 + v2_1489,
                     Self::__fma(
-                        (-0.02825),
-                        v2_1489,
+                        -(v2_s3),
+                        v2_1277,
                         Self::__fma(
-                            (-0.02825),
-                            v2_1493,
-                            Self::__fma(
-                                (-0.001),
-                                v2_644,
-                                Self::__fma((-0.0005), v2_649, v2_248 * v2_1490),
-                            ),
+                            (-0.001),
+                            v2_644,
+                            Self::__fma((-0.0005), v2_649, v2_248 * v2_1490),
                         ),
                     ),
                 ),
@@ -3596,19 +3516,15 @@ impl FloatingArm {
             -(v2_s3),
             v2_1511,
             Self::__fma(
-                (-0.2),
-                v2_1075,
+                0.2,
+                qd[2] - v2_1075,
                 Self::__fma(
                     v2_c3,
                     v2_1496,
                     Self::__fma(
                         (-0.04),
                         qd[1],
-                        Self::__fma(
-                            0.2,
-                            qd[2],
-                            Self::__fma((-0.004), qd[4], (-0.0028) * qd[5]),
-                        ),
+                        Self::__fma((-0.004), qd[4], (-0.0028) * qd[5]),
                     ),
                 ),
             ),
@@ -3810,19 +3726,15 @@ impl FloatingArm {
                 0.955336489125606,
                 v2_1548,
                 Self::__fma(
-                    v2_c3,
-                    v2_1277,
+                    0.02825,
+                    v2_1554 - v2_1556,
                     Self::__fma(
-                        0.02825,
-                        v2_1554,
+                        v2_c3,
+                        v2_1277,
                         Self::__fma(
-                            (-0.02825),
-                            v2_1556,
-                            Self::__fma(
-                                (-0.001),
-                                v2_753,
-                                Self::__fma(0.0005, v2_748, v2_1524 * v2_248),
-                            ),
+                            (-0.001),
+                            v2_753,
+                            Self::__fma(0.0005, v2_748, v2_1524 * v2_248),
                         ),
                     ),
                 ),
@@ -3883,13 +3795,9 @@ impl FloatingArm {
                     v2_c3,
                     v2_1560,
                     Self::__fma(
-                        0.04,
-                        qd[0],
-                        Self::__fma(
-                            (-0.004),
-                            qd[3],
-                            Self::__fma(0.004, qd[4], (-0.0296) * qd[5]),
-                        ),
+                        0.004,
+                        qd[4] - qd[3],
+                        Self::__fma(0.04, qd[0], (-0.0296) * qd[5]),
                     ),
                 ),
             ),
@@ -4118,15 +4026,11 @@ impl FloatingArm {
                 v2_1591,
                 Self::__fma(
                     (-0.2),
-                    v2_1083,
+                    qd[0] + v2_1083,
                     Self::__fma(
-                        (-0.2),
-                        qd[0],
-                        Self::__fma(
-                            (-0.0028),
-                            qd[3],
-                            Self::__fma((-0.0296), qd[4], (-0.004) * qd[5]),
-                        ),
+                        (-0.0028),
+                        qd[3],
+                        Self::__fma((-0.0296), qd[4], (-0.004) * qd[5]),
                     ),
                 ),
             ),
@@ -4396,12 +4300,8 @@ impl FloatingArm {
                         v2_984,
                         Self::__fma(
                             0.0005,
-                            v2_172,
-                            Self::__fma(
-                                (-0.0005),
-                                v2_171,
-                                Self::__fma(0.1285, v2_176, (-0.001) * v2_176),
-                            ),
+                            v2_172 - v2_171,
+                            Self::__fma(0.1285, v2_176, (-0.001) * v2_176),
                         ),
                     ),
                 ),
@@ -4414,13 +4314,9 @@ impl FloatingArm {
                 0.955336489125606,
                 v2_1632,
                 Self::__fma(
-                    (-0.02825),
-                    v2_172,
-                    Self::__fma(
-                        (-0.02925),
-                        v2_171,
-                        Self::__fma(0.0005, v2_176, 0.0005 * v2_176),
-                    ),
+                    0.0005,
+                    v2_176 + v2_176,
+                    Self::__fma((-0.02825), v2_172, (-0.02925) * v2_171),
                 ),
             ),
         );
@@ -4633,7 +4529,7 @@ impl FloatingArm {
             v2_1511,
             Self::__fma(
                 (-0.2),
-                v2_743,
+                qd[1] + v2_743,
                 Self::__fma(
                     v2_s3,
                     v2_1496,
@@ -4644,13 +4540,9 @@ impl FloatingArm {
                             0.012,
                             v2_1158,
                             Self::__fma(
-                                (-0.2),
-                                qd[1],
-                                Self::__fma(
-                                    0.056,
-                                    qd[3],
-                                    Self::__fma((-0.002), qd[4], 0.0064 * qd[5]),
-                                ),
+                                0.056,
+                                qd[3],
+                                Self::__fma((-0.002), qd[4], 0.0064 * qd[5]),
                             ),
                         ),
                     ),
@@ -4662,7 +4554,7 @@ impl FloatingArm {
             v2_1532,
             Self::__fma(
                 0.2,
-                v2_848,
+                qd[2] + qd[0] + v2_848,
                 Self::__fma(
                     v2_s3,
                     v2_1560,
@@ -4673,17 +4565,9 @@ impl FloatingArm {
                             0.012,
                             v2_1163,
                             Self::__fma(
-                                0.2,
-                                qd[0],
-                                Self::__fma(
-                                    0.2,
-                                    qd[2],
-                                    Self::__fma(
-                                        (-0.002),
-                                        qd[3],
-                                        Self::__fma(0.048, qd[4], 0.0028 * qd[5]),
-                                    ),
-                                ),
+                                (-0.002),
+                                qd[3],
+                                Self::__fma(0.048, qd[4], 0.0028 * qd[5]),
                             ),
                         ),
                     ),
@@ -4698,18 +4582,14 @@ impl FloatingArm {
                 v2_1591,
                 Self::__fma(
                     0.2,
-                    v2_930,
+                    v2_930 - qd[1],
                     Self::__fma(
                         (-0.1),
                         v2_1167,
                         Self::__fma(
-                            (-0.2),
-                            qd[1],
-                            Self::__fma(
-                                0.0064,
-                                qd[3],
-                                Self::__fma(0.0028, qd[4], (-0.008) * qd[5]),
-                            ),
+                            0.0064,
+                            qd[3],
+                            Self::__fma(0.0028, qd[4], (-0.008) * qd[5]),
                         ),
                     ),
                 ),
@@ -5326,7 +5206,7 @@ impl FloatingArm {
     /// The Coriolis and centrifugal terms C(q, v)v, without forming C (Newton–Euler with v̇ = 0 and no
     /// gravity or friction).
     ///
-    /// Operations: 233 multiplications, 166 additions, 2 trigonometric calls.
+    /// Operations: 229 multiplications, 166 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -5430,15 +5310,7 @@ impl FloatingArm {
         let v3_120 = Self::__fma(
             0.4,
             v3_115,
-            Self::__fma(
-                0.004,
-                v3_119,
-                Self::__fma(
-                    (-0.02),
-                    v3_111,
-                    Self::__fma((-0.004), v3_105, (-0.02) * v3_37),
-                ),
-            ),
+            Self::__fma(0.004, v3_119 - v3_105, (-0.02) * (v3_37 + v3_111)),
         );
         let v3_121 = -(v3_120);
         let v3_123 = Self::__fma(
@@ -5478,11 +5350,7 @@ impl FloatingArm {
         );
         let v3_149 = Self::__fma(0.9, v3_141, Self::__fma(0.135, v3_143, v3_148));
         let v3_150 = v3_35 * v3_32;
-        let v3_151 = Self::__fma(
-            0.06,
-            v3_150,
-            Self::__fma((-0.06), v3_43, Self::__fma(1.2, v3_140, v3_149)),
-        );
+        let v3_151 = Self::__fma(0.06, v3_150 - v3_43, Self::__fma(1.2, v3_140, v3_149));
         let v3_153 = Self::__fma(v3_c4, v3_133, -(v3_s4) * v3_151);
         let v3_154 = Self::__fma((-0.04), qd[3], (-0.08) * qd[4]);
         let v3_156 = Self::__fma(
@@ -5501,8 +5369,8 @@ impl FloatingArm {
         let v3_169 = Self::__fma(v3_c40, v3_125, v3_s40 * v3_130);
         let v3_170 = Self::__fma(
             (-0.06),
-            v3_51,
-            Self::__fma((-0.06), v3_166, Self::__fma(1.2, v3_50, -v3_169)),
+            v3_166 + v3_51,
+            Self::__fma(1.2, v3_50, -v3_169),
         );
         let v3_171 = Self::__fma(
             4.0,
@@ -5645,11 +5513,11 @@ impl FloatingArm {
                 v3_s4,
                 v3_202,
                 Self::__fma(
-                    (-0.1),
-                    v3_170,
+                    0.2,
+                    v3_153,
                     Self::__fma(
-                        0.2,
-                        v3_153,
+                        (-0.1),
+                        v3_170,
                         Self::__fma(
                             -(qd[3]),
                             v3_204,
@@ -5696,7 +5564,7 @@ impl FloatingArm {
     /// (B(q), τ(q, v, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with v̇ = 0, in one pass.
     ///
-    /// Operations: 370 multiplications, 278 additions, 2 trigonometric calls.
+    /// Operations: 363 multiplications, 278 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -5739,7 +5607,7 @@ impl FloatingArm {
         let v4_48 = qd[4] * qd[4];
         let v4_51 = q[5] * q[3];
         let v4_54 = q[4] * q[6];
-        let v4_55 = Self::__fma((-2.0), v4_54, 2.0 * v4_51);
+        let v4_55 = 2.0 * (v4_51 - v4_54);
         let v4_61 = Self::__fma(-(qd[5]), qd[1], qd[4] * qd[2]);
         let v4_62 = Self::__fma(9.81, v4_55, v4_61);
         let v4_63 = Self::__fma(-(qd[5]), v4_46, Self::__fma((-0.1), v4_48, v4_62));
@@ -5747,7 +5615,7 @@ impl FloatingArm {
         let v4_66 = qd[5] * qd[4];
         let v4_67 = q[5] * q[4];
         let v4_68 = q[6] * q[3];
-        let v4_69 = Self::__fma(2.0, v4_68, 2.0 * v4_67);
+        let v4_69 = 2.0 * (v4_67 + v4_68);
         let v4_74 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
         let v4_75 = Self::__fma(9.81, v4_69, -v4_74);
         let v4_76 = Self::__fma(0.2, v4_66, Self::__fma(0.1, v4_65, v4_75));
@@ -5796,11 +5664,7 @@ impl FloatingArm {
         );
         let v4_123 = Self::__fma(0.9, v4_86, Self::__fma(0.135, v4_110, v4_122));
         let v4_124 = v4_79 * v4_44;
-        let v4_125 = Self::__fma(
-            0.06,
-            v4_124,
-            Self::__fma((-0.06), v4_45, Self::__fma(1.2, v4_78, v4_123)),
-        );
+        let v4_125 = Self::__fma(0.06, v4_124 - v4_45, Self::__fma(1.2, v4_78, v4_123));
         let v4_129 = Self::__fma(v4_76, v4_s16, v4_63 * v4_c16);
         let v4_130 = v4_84 * v4_44;
         let v4_131 = v4_79 * v4_84;
@@ -5809,7 +5673,7 @@ impl FloatingArm {
         let v4_134 = Self::__fma(0.1, v4_133, Self::__fma(0.03, v4_130, v4_129));
         let v4_138 = q[4] * q[4];
         let v4_139 = q[3] * q[3];
-        let v4_140 = Self::__fma((-2.0), v4_139, Self::__fma((-2.0), v4_138, 1.0));
+        let v4_140 = Self::__fma((-2.0), v4_138 + v4_139, 1.0);
         let v4_144 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
         let v4_145 = Self::__fma(9.81, v4_140, v4_144);
         let v4_146 = Self::__fma(qd[3], v4_46, Self::__fma((-0.2), v4_48, v4_145));
@@ -5847,15 +5711,7 @@ impl FloatingArm {
         let v4_175 = Self::__fma(
             0.4,
             v4_171,
-            Self::__fma(
-                0.004,
-                v4_174,
-                Self::__fma(
-                    (-0.02),
-                    v4_152,
-                    Self::__fma((-0.004), v4_151, (-0.02) * v4_132),
-                ),
-            ),
+            Self::__fma(0.004, v4_174 - v4_151, (-0.02) * (v4_132 + v4_152)),
         );
         let v4_176 = -(v4_175);
         let v4_182 = Self::__fma(
@@ -5918,8 +5774,8 @@ impl FloatingArm {
         let v4_229 = Self::__fma(v4_c2, v4_194, v4_s2 * v4_188);
         let v4_230 = Self::__fma(
             (-0.06),
-            v4_85,
-            Self::__fma((-0.06), v4_226, Self::__fma(1.2, v4_146, -v4_229)),
+            v4_226 + v4_85,
+            Self::__fma(1.2, v4_146, -v4_229),
         );
         let v4_231 = Self::__fma(
             4.0,
@@ -6168,11 +6024,11 @@ impl FloatingArm {
                 v4_s16,
                 v4_329,
                 Self::__fma(
-                    (-0.1),
-                    v4_230,
+                    0.2,
+                    v4_199,
                     Self::__fma(
-                        0.2,
-                        v4_199,
+                        (-0.1),
+                        v4_230,
                         Self::__fma(
                             (-0.08),
                             v4_145,
@@ -6543,7 +6399,7 @@ impl FloatingArm {
     /// The regressor Y(q, v, v̇), 9 × 28, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0, Ixz0R, Iyz0, Izz0R, mx0R, my0, Iyy0R, mz0R, m0R, Ixx1R, Ixy1, Ixz1, Iyz1R, Izz1R, mx1, my1R, Ixx2R, Ixy2R, Ixz2R, Iyz2R, mx2, Iyy2R, mz2, mx3, my3, mz3, m3).
     ///
-    /// Operations: 424 multiplications, 310 additions, 2 trigonometric calls.
+    /// Operations: 419 multiplications, 310 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -6566,7 +6422,7 @@ impl FloatingArm {
         let v6_15 = qdd[4] + v6_12;
         let v6_18 = q[5] * q[3];
         let v6_21 = q[4] * q[6];
-        let v6_22 = Self::__fma((-2.0), v6_21, 2.0 * v6_18);
+        let v6_22 = 2.0 * (v6_18 - v6_21);
         let v6_28 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v6_29 = Self::__fma(qd[4], qd[2], v6_28);
         let v6_30 = Self::__fma(9.81, v6_22, v6_29);
@@ -6696,7 +6552,7 @@ impl FloatingArm {
         );
         let v6_216 = q[5] * q[4];
         let v6_217 = q[6] * q[3];
-        let v6_218 = Self::__fma(2.0, v6_217, 2.0 * v6_216);
+        let v6_218 = 2.0 * (v6_216 + v6_217);
         let v6_223 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
         let v6_224 = qdd[1] - v6_223;
         let v6_225 = qd[5] * qd[4];
@@ -6720,7 +6576,7 @@ impl FloatingArm {
         let v6_234 = Self::__fma(0.1, v6_41, (-0.03) * v6_34);
         let v6_236 = q[4] * q[4];
         let v6_237 = q[3] * q[3];
-        let v6_238 = Self::__fma((-2.0), v6_237, Self::__fma((-2.0), v6_236, 1.0));
+        let v6_238 = Self::__fma((-2.0), v6_236 + v6_237, 1.0);
         let v6_243 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
         let v6_244 = qdd[2] + v6_243;
         let v6_245 = Self::__fma(qd[3], v6_212, v6_244);
@@ -6742,10 +6598,10 @@ impl FloatingArm {
             ),
         );
         let v6_248 = Self::__fma(v6_c66, v6_232, -(v6_s66) * v6_246);
-        let v6_249 = Self::__fma((-0.3), v6_106, Self::__fma((-0.3), v6_128, v6_248));
+        let v6_249 = Self::__fma((-0.3), v6_128 + v6_106, v6_248);
         let v6_257 = Self::__fma(v6_s66, v6_232, v6_c66 * v6_246);
         let v6_258 = -v6_257;
-        let v6_259 = Self::__fma((-0.3), v6_102, Self::__fma((-0.3), v6_94, -v6_258));
+        let v6_259 = Self::__fma((-0.3), v6_94 + v6_102, -v6_258);
         let v6_261 = Self::__fma(0.29552020666133955, v6_259, q[9] * v6_151 * v6_151);
         let v6_262 = Self::__fma(q[9] * v6_86, v6_86, v6_261);
         let v6_263 = Self::__fma(0.955336489125606, v6_249, -v6_262);
@@ -7260,7 +7116,7 @@ impl FloatingArm {
     /// symbols and the base's Euler terms, `dynamics::floating`), so that the adaptive law τ = Y_r·Π̂ − K_D s,
     /// dΠ̂/dt = −Γ Y_rᵀ s with s = v − v_r is stable. Y_r(q, v, v, v̇) = Y(q, v, v̇).
     ///
-    /// Operations: 927 multiplications, 647 additions, 2 trigonometric calls.
+    /// Operations: 890 multiplications, 647 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -7285,7 +7141,7 @@ impl FloatingArm {
         let v8_15 = qdd_r[4] + v8_13;
         let v8_18 = q[5] * q[3];
         let v8_21 = q[4] * q[6];
-        let v8_22 = Self::__fma((-2.0), v8_21, 2.0 * v8_18);
+        let v8_22 = 2.0 * (v8_18 - v8_21);
         let v8_28 = Self::__fma(-(qd_r[2]), qd[4], qd[5] * qd_r[1]);
         let v8_29 = qdd_r[0] - v8_28;
         let v8_30 = Self::__fma(9.81, v8_22, v8_29);
@@ -7321,10 +7177,10 @@ impl FloatingArm {
         let v8_89 = Self::__fma(v8_s37, v8_82, -v8_88);
         let v8_90 = Self::__fma((-0.5), v8_89, v8_76);
         let v8_91 = qd[3] * qd_r[5];
-        let v8_92 = Self::__fma(0.5, v8_13, Self::__fma((-0.5), v8_91, qdd_r[4]));
+        let v8_92 = Self::__fma(0.5, v8_13 - v8_91, qdd_r[4]);
         let v8_94 = qd[5] * qd_r[4];
         let v8_95 = qd[4] * qd_r[5];
-        let v8_97 = Self::__fma(0.5, v8_95, Self::__fma((-0.5), v8_94, qdd_r[3]));
+        let v8_97 = Self::__fma(0.5, v8_95 - v8_94, qdd_r[3]);
         let v8_99 = Self::__fma(v8_97, v8_c37, v8_92 * v8_s37);
         let v8_106 = Self::__fma(-(v8_s101), v8_99, -(v8_36) * v8_c101);
         let v8_107 = v8_s37 * v8_106;
@@ -7586,13 +7442,13 @@ impl FloatingArm {
             ),
         );
         let v8_444 = Self::__fma(-(v8_s101), v8_442, v8_c101 * v8_427);
-        let v8_445 = Self::__fma((-0.6), v8_144, Self::__fma((-0.6), v8_193, v8_444));
+        let v8_445 = Self::__fma((-0.6), v8_193 + v8_144, v8_444);
         let v8_449 = Self::__fma(v8_c101, v8_442, v8_s101 * v8_427);
         let v8_450 = Self::__fma(0.3, v8_141, v8_449);
         let v8_452 = Self::__fma(
-            0.955336489125606,
-            v8_445,
-            -(0.29552020666133955) * v8_450,
+            -(0.29552020666133955),
+            v8_450,
+            0.955336489125606 * v8_445,
         );
         let v8_455 = Self::__fma(q[9], v8_227, q[9] * v8_193);
         let v8_456 = Self::__fma((-2.0), v8_455, v8_452);
@@ -7612,29 +7468,21 @@ impl FloatingArm {
         let v8_484 = Self::__fma(-(v8_c37), v8_481, v8_s37 * v8_413);
         let v8_485 = q[9] * v8_275;
         let v8_486 = Self::__fma(
-            0.2,
-            v8_92,
-            Self::__fma(
-                9.81,
-                v8_22,
-                Self::__fma((-0.5), v8_387, Self::__fma((-0.5), v8_28, qdd_r[0])),
-            ),
+            (-0.5),
+            v8_28 + v8_387,
+            Self::__fma(0.2, v8_92, Self::__fma(9.81, v8_22, qdd_r[0])),
         );
         let v8_488 = q[5] * q[4];
         let v8_489 = q[6] * q[3];
-        let v8_490 = Self::__fma(2.0, v8_489, 2.0 * v8_488);
+        let v8_490 = 2.0 * (v8_488 + v8_489);
         let v8_492 = Self::__fma((-0.5), v8_33, qdd_r[5]);
         let v8_493 = Self::__fma(
-            (-0.2),
-            v8_97,
+            (-0.5),
+            v8_393 + v8_399,
             Self::__fma(
                 0.1,
                 v8_492,
-                Self::__fma(
-                    9.81,
-                    v8_490,
-                    Self::__fma((-0.5), v8_399, Self::__fma((-0.5), v8_393, qdd_r[1])),
-                ),
+                Self::__fma((-0.2), v8_97, Self::__fma(9.81, v8_490, qdd_r[1])),
             ),
         );
         let v8_495 = Self::__fma(-(v8_493), v8_c37, v8_486 * v8_s37);
@@ -7644,15 +7492,15 @@ impl FloatingArm {
         let v8_504 = Self::__fma(0.1, v8_111, Self::__fma((-0.03), v8_36, v8_503));
         let v8_507 = q[4] * q[4];
         let v8_508 = q[3] * q[3];
-        let v8_509 = Self::__fma((-2.0), v8_508, Self::__fma((-2.0), v8_507, 1.0));
+        let v8_509 = Self::__fma((-2.0), v8_507 + v8_508, 1.0);
         let v8_510 = v8_435 - v8_438;
         let v8_511 = Self::__fma(
             0.03,
             v8_99,
             Self::__fma(
-                9.81,
-                v8_509,
-                Self::__fma((-0.1), v8_92, Self::__fma((-0.5), v8_510, qdd_r[2])),
+                (-0.5),
+                v8_510,
+                Self::__fma(9.81, v8_509, Self::__fma((-0.1), v8_92, qdd_r[2])),
             ),
         );
         let v8_513 = Self::__fma(v8_s101, v8_504, v8_c101 * v8_511);
@@ -7752,11 +7600,7 @@ impl FloatingArm {
         let v8_661 = v8_c37 * v8_99;
         let v8_662 = v8_c37 * v8_167;
         let v8_665 = Self::__fma(v8_s37, v8_418, v8_s37 * v8_420);
-        let v8_666 = Self::__fma(
-            (-0.5),
-            v8_665,
-            Self::__fma(0.5, v8_662, Self::__fma(0.5, v8_660, v8_661)),
-        );
+        let v8_666 = Self::__fma(0.5, v8_660 + v8_662 - v8_665, v8_661);
         let v8_667 = -v8_610;
         let v8_668 = v8_c37 * v8_667;
         let v8_669 = v8_65 * v8_59;
@@ -7766,24 +7610,24 @@ impl FloatingArm {
         let v8_675 = v8_s37 * v8_674;
         let v8_676 = v8_s37 * v8_99;
         let v8_678 = Self::__fma(
-            (-0.5),
-            v8_675,
-            Self::__fma(0.5, v8_668, Self::__fma(v8_c37, v8_111, -v8_676)),
+            0.5,
+            v8_668 - v8_675,
+            Self::__fma(v8_c37, v8_111, -v8_676),
         );
         let v8_679 = Self::__fma((-2.0), v8_81, 2.0 * v8_67);
         let v8_680 = v8_s37 * v8_679;
-        let v8_681 = Self::__fma(0.5, v8_88, Self::__fma((-0.5), v8_680, v8_550));
+        let v8_681 = Self::__fma(0.5, v8_88 - v8_680, v8_550);
         let v8_682 = v8_68 * v8_59;
         let v8_683 = Self::__fma(2.0, v8_682, (-2.0) * v8_67);
         let v8_684 = v8_c37 * v8_683;
-        let v8_685 = Self::__fma(0.5, v8_561, Self::__fma(0.5, v8_684, -v8_39));
+        let v8_685 = Self::__fma(0.5, v8_684 + v8_561, -v8_39);
         let v8_686 = v8_c37 * v8_669;
         let v8_687 = v8_c37 * v8_671;
-        let v8_688 = Self::__fma(0.5, v8_665, Self::__fma(0.5, v8_687, 0.5 * v8_686));
+        let v8_688 = 0.5 * (v8_686 + v8_687 + v8_665);
         let v8_689 = Self::__fma(
-            (-9.81),
-            v8_509,
-            Self::__fma(0.1, v8_92, Self::__fma(0.5, v8_510, -qdd_r[2])),
+            0.5,
+            v8_510,
+            Self::__fma((-9.81), v8_509, Self::__fma(0.1, v8_92, -qdd_r[2])),
         );
         let v8_691 = Self::__fma(0.4, v8_3, -v8_441);
         let v8_692 = v8_691 * v8_s37;
@@ -7793,9 +7637,9 @@ impl FloatingArm {
             Self::__fma((-0.5), v8_692, Self::__fma((-0.2), v8_550, -(v8_689) * v8_s37)),
         );
         let v8_694 = Self::__fma(
-            9.81,
-            v8_509,
-            Self::__fma((-0.1), v8_92, Self::__fma((-0.5), v8_510, qdd_r[2])),
+            (-0.5),
+            v8_510,
+            Self::__fma(9.81, v8_509, Self::__fma((-0.1), v8_92, qdd_r[2])),
         );
         let v8_696 = Self::__fma((-0.4), v8_3, v8_441);
         let v8_697 = v8_696 * v8_c37;
@@ -7818,7 +7662,7 @@ impl FloatingArm {
         let v8_710 = v8_208 - v8_213;
         let v8_712 = v8_s37 * v8_710;
         let v8_713 = v8_133 * v8_127;
-        let v8_714 = Self::__fma(2.0, v8_713, (-2.0) * v8_193);
+        let v8_714 = 2.0 * (v8_713 - v8_193);
         let v8_716 = -v8_141;
         let v8_718 = Self::__fma(v8_c101, v8_716, v8_s101 * v8_714);
         let v8_719 = v8_c37 * v8_718;
@@ -7840,7 +7684,7 @@ impl FloatingArm {
             Self::__fma((-0.5), v8_734, v8_c37 * v8_730),
         );
         let v8_736 = -v8_121 - v8_140;
-        let v8_738 = Self::__fma((-2.0), v8_144, 2.0 * v8_193);
+        let v8_738 = 2.0 * (v8_193 - v8_144);
         let v8_740 = Self::__fma(v8_c101, v8_738, v8_s101 * v8_736);
         let v8_741 = v8_c37 * v8_740;
         let v8_742 = v8_171 - v8_368;
@@ -7868,18 +7712,14 @@ impl FloatingArm {
         let v8_759 = v8_c37 * v8_758;
         let v8_761 = Self::__fma(
             0.5,
-            v8_759,
+            v8_759 - v8_751,
             Self::__fma(
                 (-0.1),
                 v8_566,
                 Self::__fma(
-                    (-0.5),
-                    v8_751,
-                    Self::__fma(
-                        -(v8_s37),
-                        v8_748,
-                        Self::__fma(v8_c37, v8_754, (-0.2) * v8_569),
-                    ),
+                    -(v8_s37),
+                    v8_748,
+                    Self::__fma(v8_c37, v8_754, (-0.2) * v8_569),
                 ),
             ),
         );
@@ -8143,19 +7983,15 @@ impl FloatingArm {
             Self::__fma(v8_s101, v8_888, Self::__fma(v8_c101, v8_885, (-0.1) * v8_497)),
         );
         let v8_893 = Self::__fma(
-            (-0.5),
-            v8_884,
+            0.5,
+            v8_878 - v8_884,
             Self::__fma(
-                0.5,
-                v8_878,
+                (-0.1),
+                v8_599,
                 Self::__fma(
-                    (-0.1),
-                    v8_599,
-                    Self::__fma(
-                        (-0.2),
-                        v8_602,
-                        Self::__fma(v8_c37, v8_890, -(v8_s37) * v8_880),
-                    ),
+                    (-0.2),
+                    v8_602,
+                    Self::__fma(v8_c37, v8_890, -(v8_s37) * v8_880),
                 ),
             ),
         );
@@ -8167,25 +8003,21 @@ impl FloatingArm {
         let v8_900 = v8_s37 * v8_165;
         let v8_901 = v8_s37 * v8_167;
         let v8_904 = Self::__fma(v8_c37, v8_418, v8_c37 * v8_420);
-        let v8_905 = Self::__fma(
-            0.5,
-            v8_904,
-            Self::__fma(0.5, v8_901, Self::__fma(0.5, v8_900, v8_676)),
-        );
+        let v8_905 = Self::__fma(0.5, v8_900 + v8_901 + v8_904, v8_676);
         let v8_906 = v8_s37 * v8_667;
         let v8_908 = v8_c37 * v8_674;
         let v8_909 = Self::__fma(
             0.5,
-            v8_908,
-            Self::__fma(0.5, v8_906, Self::__fma(v8_s37, v8_111, v8_661)),
+            v8_906 + v8_908,
+            Self::__fma(v8_s37, v8_111, v8_661),
         );
         let v8_910 = v8_c37 * v8_679;
-        let v8_911 = Self::__fma(0.5, v8_561, Self::__fma(0.5, v8_910, v8_39));
+        let v8_911 = Self::__fma(0.5, v8_910 + v8_561, v8_39);
         let v8_912 = v8_s37 * v8_683;
-        let v8_913 = Self::__fma((-0.5), v8_88, Self::__fma(0.5, v8_912, v8_550));
+        let v8_913 = Self::__fma(0.5, v8_912 - v8_88, v8_550);
         let v8_914 = v8_s37 * v8_669;
         let v8_915 = v8_s37 * v8_671;
-        let v8_916 = Self::__fma((-0.5), v8_904, Self::__fma(0.5, v8_915, 0.5 * v8_914));
+        let v8_916 = 0.5 * (v8_914 + v8_915 - v8_904);
         let v8_917 = -v8_111;
         let v8_919 = v8_691 * v8_c37;
         let v8_920 = Self::__fma(
@@ -8204,15 +8036,11 @@ impl FloatingArm {
         let v8_922 = v8_696 * v8_s37;
         let v8_923 = Self::__fma(
             (-0.1),
-            v8_89,
+            v8_99 + v8_89,
             Self::__fma(
                 0.05,
                 v8_615,
-                Self::__fma(
-                    (-0.1),
-                    v8_99,
-                    Self::__fma(0.2, v8_76, Self::__fma(0.5, v8_922, v8_694 * v8_s37)),
-                ),
+                Self::__fma(0.2, v8_76, Self::__fma(0.5, v8_922, v8_694 * v8_s37)),
             ),
         );
         let v8_924 = v8_c37 * v8_129;
@@ -8280,25 +8108,17 @@ impl FloatingArm {
         let v8_954 = -v8_186;
         let v8_957 = Self::__fma(
             0.5,
-            v8_952,
+            v8_953 + v8_952,
             Self::__fma(
-                0.5,
-                v8_953,
+                0.1,
+                v8_355 + v8_217,
                 Self::__fma(
-                    0.1,
-                    v8_217,
+                    (-0.05),
+                    v8_625,
                     Self::__fma(
-                        (-0.05),
-                        v8_625,
-                        Self::__fma(
-                            v8_c37,
-                            v8_782,
-                            Self::__fma(
-                                v8_s37,
-                                v8_776,
-                                Self::__fma(0.2, v8_954, 0.1 * v8_355),
-                            ),
-                        ),
+                        v8_c37,
+                        v8_782,
+                        Self::__fma(v8_s37, v8_776, 0.2 * v8_954),
                     ),
                 ),
             ),
@@ -8390,25 +8210,17 @@ impl FloatingArm {
         let v8_979 = -v8_541;
         let v8_980 = Self::__fma(
             0.5,
-            v8_978,
+            v8_976 + v8_978,
             Self::__fma(
-                0.5,
-                v8_976,
+                0.1,
+                v8_650 - v8_484,
                 Self::__fma(
-                    (-0.1),
-                    v8_484,
+                    0.05,
+                    v8_653,
                     Self::__fma(
-                        0.05,
-                        v8_653,
-                        Self::__fma(
-                            0.2,
-                            v8_979,
-                            Self::__fma(
-                                v8_s37,
-                                v8_890,
-                                Self::__fma(v8_c37, v8_880, 0.1 * v8_650),
-                            ),
-                        ),
+                        0.2,
+                        v8_979,
+                        Self::__fma(v8_s37, v8_890, v8_c37 * v8_880),
                     ),
                 ),
             ),
@@ -8420,7 +8232,7 @@ impl FloatingArm {
         let v8_985 = 0.5 * v8_395;
         let v8_986 = (-0.5) * v8_426;
         let v8_987 = v8_81 - v8_682;
-        let v8_988 = Self::__fma((-0.5), v8_673, Self::__fma(0.5, v8_363, v8_99));
+        let v8_988 = Self::__fma(0.5, v8_363 - v8_673, v8_99);
         let v8_989 = Self::__fma((-0.5), v8_423, v8_111);
         let v8_990 = Self::__fma(
             0.05,
@@ -8437,14 +8249,14 @@ impl FloatingArm {
         let v8_996 = Self::__fma((-0.5), v8_992, Self::__fma((-0.5), v8_995, -v8_729));
         let v8_997 = v8_s101 * v8_716;
         let v8_998 = v8_c101 * v8_714;
-        let v8_999 = Self::__fma((-0.5), v8_997, Self::__fma(0.5, v8_998, -v8_355));
+        let v8_999 = Self::__fma(0.5, v8_998 - v8_997, -v8_355);
         let v8_1002 = Self::__fma(-(v8_s101), v8_106, -v8_707);
         let v8_1003 = v8_c101 * v8_214;
         let v8_1004 = v8_s101 * v8_369;
-        let v8_1005 = Self::__fma((-0.5), v8_1004, Self::__fma(0.5, v8_1003, -v8_1002));
+        let v8_1005 = Self::__fma(0.5, v8_1003 - v8_1004, -v8_1002);
         let v8_1006 = v8_c101 * v8_736;
         let v8_1007 = v8_s101 * v8_738;
-        let v8_1008 = Self::__fma((-0.5), v8_1007, Self::__fma(0.5, v8_1006, v8_184));
+        let v8_1008 = Self::__fma(0.5, v8_1006 - v8_1007, v8_184);
         let v8_1009 = v8_c101 * v8_752;
         let v8_1010 = v8_c101 * v8_756;
         let v8_1011 = Self::__fma(
@@ -8462,11 +8274,7 @@ impl FloatingArm {
         );
         let v8_1012 = v8_s101 * v8_209;
         let v8_1013 = v8_s101 * v8_211;
-        let v8_1014 = Self::__fma(
-            0.5,
-            v8_995,
-            Self::__fma((-0.5), v8_1013, (-0.5) * v8_1012),
-        );
+        let v8_1014 = (-0.5) * (v8_1012 + v8_1013 - v8_995);
         let v8_1015 = v8_s101 * v8_774;
         let v8_1016 = v8_s101 * v8_770;
         let v8_1017 = Self::__fma(
@@ -8760,7 +8568,7 @@ impl FloatingArm {
     /// The kinetic energy's regressor y_T(q, v) (28 entries): T = y_T·Π = ½ vᵀB(q)v for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 93 multiplications, 43 additions, 2 trigonometric calls.
+    /// Operations: 91 multiplications, 43 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -8785,7 +8593,7 @@ impl FloatingArm {
         let v9_21 = qd[0] * qd[0];
         let v9_22 = qd[1] * qd[1];
         let v9_23 = qd[2] * qd[2];
-        let v9_24 = Self::__fma(0.5, v9_23, Self::__fma(0.5, v9_22, 0.5 * v9_21));
+        let v9_24 = 0.5 * (v9_21 + v9_22 + v9_23);
         let v9_30 = Self::__fma(qd[3], v9_c25, qd[4] * v9_s25);
         let v9_31 = 0.5 * v9_30 * v9_30;
         let v9_34 = Self::__fma(-(qd[4]), v9_c25, qd[3] * v9_s25);
@@ -8885,7 +8693,7 @@ impl FloatingArm {
     /// `regressor`; the constant U₀ holds the standard parameters that the model does not see, so only
     /// differences of U are given.
     ///
-    /// Operations: 64 multiplications, 30 additions, 2 trigonometric calls.
+    /// Operations: 61 multiplications, 30 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn potential_energy_regressor(
         &self,
@@ -8899,15 +8707,15 @@ impl FloatingArm {
         ]);
         let v10_3 = q[5] * q[3];
         let v10_6 = q[4] * q[6];
-        let v10_7 = Self::__fma((-2.0), v10_6, 2.0 * v10_3);
+        let v10_7 = 2.0 * (v10_3 - v10_6);
         let v10_8 = 9.81 * v10_7;
         let v10_9 = q[5] * q[4];
         let v10_10 = q[6] * q[3];
-        let v10_11 = Self::__fma(2.0, v10_10, 2.0 * v10_9);
+        let v10_11 = 2.0 * (v10_9 + v10_10);
         let v10_12 = 9.81 * v10_11;
         let v10_13 = q[4] * q[4];
         let v10_14 = q[3] * q[3];
-        let v10_15 = Self::__fma((-2.0), v10_14, Self::__fma((-2.0), v10_13, 1.0));
+        let v10_15 = Self::__fma((-2.0), v10_13 + v10_14, 1.0);
         let v10_16 = 9.81 * v10_15;
         let v10_18 = 9.81 * q[2];
         let v10_21 = v10_11 * v10_s19;
@@ -8999,7 +8807,7 @@ impl FloatingArm {
     }
     /// The centre of mass of the whole robot in the world frame (3 × 1).
     ///
-    /// Operations: 57 multiplications, 31 additions, 2 trigonometric calls.
+    /// Operations: 48 multiplications, 31 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn center_of_mass(
         &self,
@@ -9013,13 +8821,13 @@ impl FloatingArm {
         ]);
         let v11_4 = q[5] * q[3];
         let v11_7 = q[4] * q[6];
-        let v11_8 = Self::__fma((-2.0), v11_7, 2.0 * v11_4);
+        let v11_8 = 2.0 * (v11_4 - v11_7);
         let v11_10 = q[5] * q[4];
         let v11_11 = q[6] * q[3];
-        let v11_12 = Self::__fma(2.0, v11_11, 2.0 * v11_10);
+        let v11_12 = 2.0 * (v11_10 + v11_11);
         let v11_21 = q[4] * q[4];
         let v11_22 = q[3] * q[3];
-        let v11_23 = Self::__fma((-2.0), v11_22, Self::__fma((-2.0), v11_21, 1.0));
+        let v11_23 = Self::__fma((-2.0), v11_21 + v11_22, 1.0);
         let v11_2382 = Self::__fma(0.955336489125606, q[9], 0.3);
         let v11_2383 = Self::__fma(0.4, v11_2382, 0.15410672978251214);
         let v11_2385 = 0.29552020666133955 * q[9];
@@ -9042,12 +8850,12 @@ impl FloatingArm {
         );
         let v11_4177 = q[5] * q[6];
         let v11_4178 = q[4] * q[3];
-        let v11_4179 = Self::__fma(2.0, v11_4178, (-2.0) * v11_4177);
+        let v11_4179 = 2.0 * (v11_4178 - v11_4177);
         let v11_4180 = v11_4179 * v11_2407;
         let v11_4181 = q[5] * q[5];
-        let v11_4182 = Self::__fma((-2.0), v11_21, Self::__fma((-2.0), v11_4181, 1.0));
+        let v11_4182 = Self::__fma((-2.0), v11_4181 + v11_21, 1.0);
         let v11_4183 = v11_4182 * v11_2403;
-        let v11_4184 = Self::__fma(2.0, v11_7, 2.0 * v11_4);
+        let v11_4184 = 2.0 * (v11_4 + v11_7);
         let v11_4185 = v11_4184 * v11_2388;
         let v11_4186 = Self::__fma(
             0.15384615384615385,
@@ -9058,11 +8866,11 @@ impl FloatingArm {
                 Self::__fma(0.15384615384615385, v11_4185, q[0]),
             ),
         );
-        let v11_4187 = Self::__fma((-2.0), v11_22, Self::__fma((-2.0), v11_4181, 1.0));
+        let v11_4187 = Self::__fma((-2.0), v11_4181 + v11_22, 1.0);
         let v11_4188 = v11_4187 * v11_2407;
-        let v11_4189 = Self::__fma(2.0, v11_4178, 2.0 * v11_4177);
+        let v11_4189 = 2.0 * (v11_4177 + v11_4178);
         let v11_4190 = v11_4189 * v11_2403;
-        let v11_4191 = Self::__fma((-2.0), v11_11, 2.0 * v11_10);
+        let v11_4191 = 2.0 * (v11_10 - v11_11);
         let v11_4192 = v11_4191 * v11_2388;
         let v11_4194 = Self::__fma(
             0.15384615384615385,
@@ -9096,7 +8904,7 @@ impl FloatingArm {
     /// The Jacobian of the centre of mass in the world frame, 3 × 9: ċ = J_c v (from the linear
     /// momentum, B's first three rows, over the total mass).
     ///
-    /// Operations: 118 multiplications, 58 additions, 2 trigonometric calls.
+    /// Operations: 107 multiplications, 58 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn center_of_mass_jacobian(
         &self,
@@ -9110,13 +8918,13 @@ impl FloatingArm {
         ]);
         let v12_1 = q[5] * q[5];
         let v12_3 = q[4] * q[4];
-        let v12_4 = Self::__fma((-2.0), v12_3, Self::__fma((-2.0), v12_1, 1.0));
+        let v12_4 = Self::__fma((-2.0), v12_1 + v12_3, 1.0);
         let v12_6 = q[5] * q[6];
         let v12_8 = q[4] * q[3];
-        let v12_9 = Self::__fma(2.0, v12_8, (-2.0) * v12_6);
+        let v12_9 = 2.0 * (v12_8 - v12_6);
         let v12_10 = q[5] * q[3];
         let v12_11 = q[4] * q[6];
-        let v12_12 = Self::__fma(2.0, v12_11, 2.0 * v12_10);
+        let v12_12 = 2.0 * (v12_10 + v12_11);
         let v12_17 = 0.29552020666133955 * q[9];
         let v12_18 = Self::__fma((-0.4), v12_17, (-0.005910404133226791));
         let v12_21 = v12_18 * v12_s19;
@@ -9156,10 +8964,10 @@ impl FloatingArm {
         let v12_70 = 0.15384615384615385 * v12_69;
         let v12_71 = 0.955336489125606 * v12_s19;
         let v12_72 = 0.29552020666133955 * v12_c19;
-        let v12_73 = Self::__fma(0.4, v12_72, 0.4 * v12_71);
+        let v12_73 = 0.4 * (v12_71 + v12_72);
         let v12_75 = 0.29552020666133955 * v12_s19;
         let v12_76 = 0.955336489125606 * v12_c19;
-        let v12_77 = Self::__fma(0.4, v12_76, (-0.4) * v12_75);
+        let v12_77 = 0.4 * (v12_76 - v12_75);
         let v12_78 = v12_s13 * v12_77;
         let v12_80 = v12_c13 * v12_77;
         let v12_82 = Self::__fma(
@@ -9168,12 +8976,12 @@ impl FloatingArm {
             Self::__fma(v12_9, v12_78, -(v12_12) * v12_73),
         );
         let v12_83 = 0.15384615384615385 * v12_82;
-        let v12_84 = Self::__fma(2.0, v12_8, 2.0 * v12_6);
+        let v12_84 = 2.0 * (v12_6 + v12_8);
         let v12_85 = q[3] * q[3];
-        let v12_86 = Self::__fma((-2.0), v12_85, Self::__fma((-2.0), v12_1, 1.0));
+        let v12_86 = Self::__fma((-2.0), v12_1 + v12_85, 1.0);
         let v12_87 = q[5] * q[4];
         let v12_88 = q[6] * q[3];
-        let v12_89 = Self::__fma((-2.0), v12_88, 2.0 * v12_87);
+        let v12_89 = 2.0 * (v12_87 - v12_88);
         let v12_92 = Self::__fma(v12_89, v12_31, v12_86 * v12_36);
         let v12_93 = 0.15384615384615385 * v12_92;
         let v12_96 = Self::__fma(v12_89, v12_43, v12_84 * v12_40);
@@ -9194,9 +9002,9 @@ impl FloatingArm {
             Self::__fma(v12_86, v12_78, -(v12_89) * v12_73),
         );
         let v12_115 = 0.15384615384615385 * v12_114;
-        let v12_116 = Self::__fma((-2.0), v12_11, 2.0 * v12_10);
-        let v12_117 = Self::__fma(2.0, v12_88, 2.0 * v12_87);
-        let v12_118 = Self::__fma((-2.0), v12_85, Self::__fma((-2.0), v12_3, 1.0));
+        let v12_116 = 2.0 * (v12_10 - v12_11);
+        let v12_117 = 2.0 * (v12_87 + v12_88);
+        let v12_118 = Self::__fma((-2.0), v12_3 + v12_85, 1.0);
         let v12_121 = Self::__fma(v12_118, v12_31, v12_117 * v12_36);
         let v12_122 = 0.15384615384615385 * v12_121;
         let v12_125 = Self::__fma(v12_118, v12_43, v12_116 * v12_40);
@@ -9252,7 +9060,7 @@ impl FloatingArm {
     /// The centroidal momentum matrix A_G(q), 6 × 9: h_G = A_G v, the linear and angular momentum about
     /// the centre of mass in world-aligned axes (Orin and Goswami; Pinocchio's `ccrba`), from B's first six rows.
     ///
-    /// Operations: 326 multiplications, 215 additions, 2 trigonometric calls.
+    /// Operations: 306 multiplications, 215 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn centroidal_momentum_matrix(
         &self,
@@ -9266,15 +9074,15 @@ impl FloatingArm {
         ]);
         let v13_1 = q[5] * q[5];
         let v13_3 = q[4] * q[4];
-        let v13_4 = Self::__fma((-2.0), v13_3, Self::__fma((-2.0), v13_1, 1.0));
+        let v13_4 = Self::__fma((-2.0), v13_1 + v13_3, 1.0);
         let v13_5 = 6.5 * v13_4;
         let v13_7 = q[5] * q[6];
         let v13_9 = q[4] * q[3];
-        let v13_10 = Self::__fma(2.0, v13_9, (-2.0) * v13_7);
+        let v13_10 = 2.0 * (v13_9 - v13_7);
         let v13_11 = 6.5 * v13_10;
         let v13_12 = q[5] * q[3];
         let v13_13 = q[4] * q[6];
-        let v13_14 = Self::__fma(2.0, v13_13, 2.0 * v13_12);
+        let v13_14 = 2.0 * (v13_12 + v13_13);
         let v13_15 = 6.5 * v13_14;
         let v13_20 = 0.29552020666133955 * q[9];
         let v13_22 = Self::__fma((-0.4), v13_20, (-0.005910404133226791));
@@ -9327,14 +9135,14 @@ impl FloatingArm {
             v13_81,
             Self::__fma(v13_10, v13_79, -(v13_14) * v13_73),
         );
-        let v13_84 = Self::__fma(2.0, v13_9, 2.0 * v13_7);
+        let v13_84 = 2.0 * (v13_7 + v13_9);
         let v13_85 = 6.5 * v13_84;
         let v13_86 = q[3] * q[3];
-        let v13_87 = Self::__fma((-2.0), v13_86, Self::__fma((-2.0), v13_1, 1.0));
+        let v13_87 = Self::__fma((-2.0), v13_1 + v13_86, 1.0);
         let v13_88 = 6.5 * v13_87;
         let v13_89 = q[5] * q[4];
         let v13_90 = q[6] * q[3];
-        let v13_91 = Self::__fma((-2.0), v13_90, 2.0 * v13_89);
+        let v13_91 = 2.0 * (v13_89 - v13_90);
         let v13_92 = 6.5 * v13_91;
         let v13_95 = Self::__fma(v13_91, v13_35, v13_87 * v13_40);
         let v13_98 = Self::__fma(v13_91, v13_46, v13_84 * v13_43);
@@ -9350,11 +9158,11 @@ impl FloatingArm {
             v13_81,
             Self::__fma(v13_87, v13_79, -(v13_91) * v13_73),
         );
-        let v13_113 = Self::__fma((-2.0), v13_13, 2.0 * v13_12);
+        let v13_113 = 2.0 * (v13_12 - v13_13);
         let v13_114 = 6.5 * v13_113;
-        let v13_115 = Self::__fma(2.0, v13_90, 2.0 * v13_89);
+        let v13_115 = 2.0 * (v13_89 + v13_90);
         let v13_116 = 6.5 * v13_115;
-        let v13_117 = Self::__fma((-2.0), v13_86, Self::__fma((-2.0), v13_3, 1.0));
+        let v13_117 = Self::__fma((-2.0), v13_3 + v13_86, 1.0);
         let v13_118 = 6.5 * v13_117;
         let v13_121 = Self::__fma(v13_117, v13_35, v13_115 * v13_40);
         let v13_124 = Self::__fma(v13_117, v13_46, v13_113 * v13_43);
@@ -9387,9 +9195,9 @@ impl FloatingArm {
         let v13_156 = v13_20 * v13_29;
         let v13_157 = 0.955336489125606 * v13_20;
         let v13_158 = Self::__fma(
-            0.4,
-            v13_156,
-            Self::__fma(0.02, v13_155, Self::__fma(0.02, v13_157, 0.0009517139787160282)),
+            0.02,
+            v13_157 + v13_155,
+            Self::__fma(0.4, v13_156, 0.0009517139787160282),
         );
         let v13_159 = v13_158 * v13_c23;
         let v13_161 = v13_29 * v13_29;
@@ -9430,17 +9238,9 @@ impl FloatingArm {
             v13_c16,
             v13_178,
             Self::__fma(
-                -(v13_s16),
-                v13_185,
-                Self::__fma(
-                    (-0.15384615384615385),
-                    v13_187,
-                    Self::__fma(
-                        0.15384615384615385,
-                        v13_146,
-                        Self::__fma(0.4, v13_145, 0.1604),
-                    ),
-                ),
+                0.15384615384615385,
+                v13_146 - v13_187,
+                Self::__fma(-(v13_s16), v13_185, Self::__fma(0.4, v13_145, 0.1604)),
             ),
         );
         let v13_190 = v13_35 * v13_51;
@@ -9466,9 +9266,9 @@ impl FloatingArm {
             Self::__fma((-0.2), v13_56, Self::__fma((-0.1), v13_145, (-0.054))),
         ) - v13_207;
         let v13_210 = Self::__fma(
-            v13_4,
-            v13_188,
-            Self::__fma(v13_10, v13_195, v13_14 * v13_208),
+            v13_10,
+            v13_195,
+            Self::__fma(v13_4, v13_188, v13_14 * v13_208),
         );
         let v13_211 = v13_43 * v13_35;
         let v13_214 = Self::__fma(v13_s16, v13_205, v13_c16 * v13_201);
@@ -9491,20 +9291,12 @@ impl FloatingArm {
             v13_s16,
             v13_226,
             Self::__fma(
-                v13_c16,
-                v13_221,
+                0.15384615384615385,
+                v13_224 - v13_223,
                 Self::__fma(
-                    0.15384615384615385,
-                    v13_224,
-                    Self::__fma(
-                        0.2,
-                        v13_56,
-                        Self::__fma(
-                            (-0.15384615384615385),
-                            v13_223,
-                            Self::__fma(0.4, v13_145, 0.1966),
-                        ),
-                    ),
+                    v13_c16,
+                    v13_221,
+                    Self::__fma(0.2, v13_56, Self::__fma(0.4, v13_145, 0.1966)),
                 ),
             ),
         );
@@ -9519,13 +9311,9 @@ impl FloatingArm {
         let v13_237 = Self::__fma(v13_164, v13_c23, -v13_168);
         let v13_239 = Self::__fma(-(v13_c23), v13_237, v13_s23 * v13_234);
         let v13_240 = Self::__fma(
-            (-0.15384615384615385),
-            v13_232,
-            Self::__fma(
-                0.15384615384615385,
-                v13_231,
-                Self::__fma(0.2, v13_56, 0.07041) - v13_239,
-            ),
+            0.15384615384615385,
+            v13_231 - v13_232,
+            Self::__fma(0.2, v13_56, 0.07041) - v13_239,
         );
         let v13_242 = v13_43 * v13_49;
         let v13_243 = Self::__fma(
@@ -9540,9 +9328,9 @@ impl FloatingArm {
             Self::__fma((-0.2), v13_56, Self::__fma((-0.1), v13_145, (-0.054))),
         ) - v13_207;
         let v13_248 = Self::__fma(
-            v13_14,
-            v13_240,
-            Self::__fma(v13_4, v13_246, v13_10 * v13_243),
+            v13_4,
+            v13_246,
+            Self::__fma(v13_10, v13_243, v13_14 * v13_240),
         );
         let v13_249 = v13_43 * v13_56;
         let v13_250 = Self::__fma(
@@ -9560,12 +9348,8 @@ impl FloatingArm {
         let v13_256 = v13_51 * v13_56;
         let v13_257 = Self::__fma(
             0.15384615384615385,
-            v13_255,
-            Self::__fma(
-                (-0.15384615384615385),
-                v13_256,
-                Self::__fma(0.1, v13_56, 0.00341) - v13_239,
-            ),
+            v13_255 - v13_256,
+            Self::__fma(0.1, v13_56, 0.00341) - v13_239,
         );
         let v13_259 = Self::__fma(
             v13_4,
@@ -9582,42 +9366,30 @@ impl FloatingArm {
         let v13_266 = v13_67 * v13_43;
         let v13_267 = Self::__fma(
             (-0.15384615384615385),
-            v13_262,
+            v13_266 + v13_262,
             Self::__fma(
-                (-0.15384615384615385),
-                v13_266,
-                Self::__fma(
-                    v13_s16,
-                    v13_263,
-                    Self::__fma(v13_c16, v13_260, Self::__fma(0.2, v13_67, 0.1 * v13_61)),
-                ),
+                v13_s16,
+                v13_263,
+                Self::__fma(v13_c16, v13_260, Self::__fma(0.2, v13_67, 0.1 * v13_61)),
             ),
         );
         let v13_270 = v13_65 * v13_43;
         let v13_272 = v13_61 * v13_35;
         let v13_274 = Self::__fma(
             0.15384615384615385,
-            v13_272,
+            v13_270 + v13_272,
             Self::__fma(
-                0.15384615384615385,
-                v13_270,
-                Self::__fma(
-                    -(v13_s16),
-                    v13_260,
-                    Self::__fma(v13_c16, v13_263, (-0.2) * v13_65),
-                ),
+                -(v13_s16),
+                v13_260,
+                Self::__fma(v13_c16, v13_263, (-0.2) * v13_65),
             ),
         );
         let v13_276 = v13_67 * v13_35;
         let v13_278 = v13_65 * v13_51;
         let v13_279 = Self::__fma(
-            (-0.15384615384615385),
-            v13_278,
-            Self::__fma(
-                0.15384615384615385,
-                v13_276,
-                Self::__fma(0.1, v13_65, Self::__fma((-0.03), v13_64, -v13_200)),
-            ),
+            0.15384615384615385,
+            v13_276 - v13_278,
+            Self::__fma(0.1, v13_65, Self::__fma((-0.03), v13_64, -v13_200)),
         );
         let v13_281 = Self::__fma(
             v13_10,
@@ -9628,13 +9400,9 @@ impl FloatingArm {
         let v13_283 = v13_51 * v13_79;
         let v13_285 = (-0.004) * v13_77;
         let v13_286 = Self::__fma(
-            (-0.15384615384615385),
-            v13_283,
-            Self::__fma(
-                0.15384615384615385,
-                v13_282,
-                Self::__fma(0.1, v13_79, Self::__fma((-0.03), v13_78, -v13_285)),
-            ),
+            0.15384615384615385,
+            v13_282 - v13_283,
+            Self::__fma(0.1, v13_79, Self::__fma((-0.03), v13_78, -v13_285)),
         );
         let v13_288 = v13_73 * v13_35;
         let v13_289 = Self::__fma(0.1, v13_78, 0.035462424799360744);
@@ -9642,30 +9410,22 @@ impl FloatingArm {
         let v13_293 = v13_43 * v13_79;
         let v13_294 = Self::__fma(
             0.15384615384615385,
-            v13_293,
+            v13_288 + v13_293,
             Self::__fma(
-                0.15384615384615385,
-                v13_288,
-                Self::__fma(
-                    v13_c16,
-                    v13_291,
-                    Self::__fma(-(v13_s16), v13_289, (-0.2) * v13_79),
-                ),
+                v13_c16,
+                v13_291,
+                Self::__fma(-(v13_s16), v13_289, (-0.2) * v13_79),
             ),
         );
         let v13_296 = v13_73 * v13_51;
         let v13_298 = v13_43 * v13_81;
         let v13_301 = Self::__fma(
             (-0.15384615384615385),
-            v13_298,
+            v13_296 + v13_298,
             Self::__fma(
-                (-0.15384615384615385),
-                v13_296,
-                Self::__fma(
-                    v13_c16,
-                    v13_289,
-                    Self::__fma(v13_s16, v13_291, Self::__fma(0.2, v13_81, 0.1 * v13_73)),
-                ),
+                v13_c16,
+                v13_289,
+                Self::__fma(v13_s16, v13_291, Self::__fma(0.2, v13_81, 0.1 * v13_73)),
             ),
         );
         let v13_303 = Self::__fma(
@@ -9687,9 +9447,9 @@ impl FloatingArm {
             Self::__fma(v13_84, v13_218, v13_91 * v13_215),
         );
         let v13_318 = Self::__fma(
-            v13_91,
-            v13_240,
-            Self::__fma(v13_84, v13_246, v13_87 * v13_243),
+            v13_84,
+            v13_246,
+            Self::__fma(v13_91, v13_240, v13_87 * v13_243),
         );
         let v13_322 = Self::__fma(
             v13_84,
@@ -9710,9 +9470,9 @@ impl FloatingArm {
         let v13_332 = v13_113 * v13_141;
         let v13_333 = v13_115 * v13_143;
         let v13_337 = Self::__fma(
-            v13_113,
-            v13_188,
-            Self::__fma(v13_115, v13_195, v13_117 * v13_208),
+            v13_115,
+            v13_195,
+            Self::__fma(v13_113, v13_188, v13_117 * v13_208),
         );
         let v13_341 = Self::__fma(
             v13_115,
@@ -9720,9 +9480,9 @@ impl FloatingArm {
             Self::__fma(v13_113, v13_218, v13_117 * v13_215),
         );
         let v13_345 = Self::__fma(
-            v13_117,
-            v13_240,
-            Self::__fma(v13_113, v13_246, v13_115 * v13_243),
+            v13_113,
+            v13_246,
+            Self::__fma(v13_117, v13_240, v13_115 * v13_243),
         );
         let v13_349 = Self::__fma(
             v13_113,
@@ -9800,7 +9560,7 @@ impl FloatingArm {
     }
     /// T = ½ vᵀB(q)v.
     ///
-    /// Operations: 209 multiplications, 142 additions, 2 trigonometric calls.
+    /// Operations: 204 multiplications, 142 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -9831,9 +9591,9 @@ impl FloatingArm {
         let v14_31 = v14_10 * v14_3;
         let v14_32 = 0.955336489125606 * v14_10;
         let v14_33 = Self::__fma(
-            0.4,
-            v14_31,
-            Self::__fma(0.02, v14_30, Self::__fma(0.02, v14_32, 0.0009517139787160282)),
+            0.02,
+            v14_32 + v14_30,
+            Self::__fma(0.4, v14_31, 0.0009517139787160282),
         );
         let v14_34 = v14_33 * v14_c5;
         let v14_36 = v14_3 * v14_3;
@@ -9990,73 +9750,65 @@ impl FloatingArm {
         let v14_200 = qd[5] * qd[5] * v14_199;
         let v14_202_0 = Self::__fma(
             0.5,
-            v14_75,
+            v14_110 + v14_64 + v14_75,
             Self::__fma(
-                0.5,
-                v14_64,
+                qd[4] * qd[3],
+                v14_155,
                 Self::__fma(
-                    qd[4] * qd[3],
-                    v14_155,
+                    qd[6] * qd[4],
+                    v14_138,
                     Self::__fma(
-                        qd[6] * qd[4],
-                        v14_138,
+                        qd[5] * qd[3],
+                        v14_99,
                         Self::__fma(
-                            qd[5] * qd[3],
-                            v14_99,
+                            qd[8] * qd[3],
+                            v14_165,
                             Self::__fma(
-                                qd[8] * qd[3],
-                                v14_165,
+                                qd[4] * qd[7],
+                                v14_173,
                                 Self::__fma(
-                                    qd[4] * qd[7],
-                                    v14_173,
+                                    qd[3] * qd[7],
+                                    v14_147,
                                     Self::__fma(
-                                        qd[3] * qd[7],
-                                        v14_147,
+                                        qd[6] * qd[5],
+                                        v14_129,
                                         Self::__fma(
-                                            qd[6] * qd[5],
-                                            v14_129,
+                                            qd[8] * qd[5],
+                                            v14_125,
                                             Self::__fma(
-                                                0.5,
-                                                v14_110,
+                                                qd[5] * qd[7],
+                                                v14_90,
                                                 Self::__fma(
-                                                    qd[8] * qd[5],
-                                                    v14_125,
+                                                    qd[6] * qd[0],
+                                                    v14_134,
                                                     Self::__fma(
-                                                        qd[5] * qd[7],
-                                                        v14_90,
+                                                        qd[6] * qd[1],
+                                                        v14_69,
                                                         Self::__fma(
-                                                            qd[6] * qd[0],
-                                                            v14_134,
+                                                            qd[5] * qd[1],
+                                                            v14_168,
                                                             Self::__fma(
-                                                                qd[6] * qd[1],
-                                                                v14_69,
+                                                                qd[5] * qd[0],
+                                                                v14_150,
                                                                 Self::__fma(
-                                                                    qd[5] * qd[1],
-                                                                    v14_168,
+                                                                    qd[3] * qd[2],
+                                                                    v14_121,
                                                                     Self::__fma(
-                                                                        qd[5] * qd[0],
-                                                                        v14_150,
+                                                                        v14_118,
+                                                                        v14_116,
                                                                         Self::__fma(
-                                                                            qd[3] * qd[2],
-                                                                            v14_121,
+                                                                            qd[6] * qd[7],
+                                                                            v14_127,
                                                                             Self::__fma(
-                                                                                v14_118,
-                                                                                v14_116,
+                                                                                qd[4] * qd[0],
+                                                                                v14_140,
                                                                                 Self::__fma(
-                                                                                    qd[6] * qd[7],
-                                                                                    v14_127,
+                                                                                    qd[3] * qd[1],
+                                                                                    v14_131,
                                                                                     Self::__fma(
-                                                                                        qd[4] * qd[0],
-                                                                                        v14_140,
-                                                                                        Self::__fma(
-                                                                                            qd[3] * qd[1],
-                                                                                            v14_131,
-                                                                                            Self::__fma(
-                                                                                                -(qd[2] * qd[7]),
-                                                                                                v14_78,
-                                                                                                Self::__fma(3.25, v14_167, 3.25 * v14_142),
-                                                                                            ),
-                                                                                        ),
+                                                                                        -(qd[2] * qd[7]),
+                                                                                        v14_78,
+                                                                                        3.25 * (v14_142 + v14_167),
                                                                                     ),
                                                                                 ),
                                                                             ),
@@ -10078,17 +9830,17 @@ impl FloatingArm {
             ),
         );
         let v14_202_1 = Self::__fma(
-            qd[6] * qd[3],
-            v14_177,
+            0.5,
+            v14_183 + v14_200,
             Self::__fma(
-                qd[8] * qd[4],
-                v14_196,
+                qd[6] * qd[3],
+                v14_177,
                 Self::__fma(
-                    qd[5] * qd[4],
-                    v14_191,
+                    qd[8] * qd[4],
+                    v14_196,
                     Self::__fma(
-                        0.5,
-                        v14_200,
+                        qd[5] * qd[4],
+                        v14_191,
                         Self::__fma(
                             qd[6] * qd[8],
                             v14_184,
@@ -10108,13 +9860,9 @@ impl FloatingArm {
                                                 v14_180,
                                                 v14_179,
                                                 Self::__fma(
-                                                    0.5,
-                                                    v14_183,
-                                                    Self::__fma(
-                                                        0.12,
-                                                        v14_187,
-                                                        Self::__fma(0.2, v14_190, 3.25 * v14_176),
-                                                    ),
+                                                    0.12,
+                                                    v14_187,
+                                                    Self::__fma(0.2, v14_190, 3.25 * v14_176),
                                                 ),
                                             ),
                                         ),
@@ -10135,7 +9883,7 @@ impl FloatingArm {
     }
     /// U = −g₀ᵀ(m p_base + R h_base).
     ///
-    /// Operations: 29 multiplications, 17 additions, 2 trigonometric calls.
+    /// Operations: 26 multiplications, 17 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -10149,13 +9897,13 @@ impl FloatingArm {
         ]);
         let v15_4 = q[5] * q[3];
         let v15_7 = q[4] * q[6];
-        let v15_8 = Self::__fma((-2.0), v15_7, 2.0 * v15_4);
+        let v15_8 = 2.0 * (v15_4 - v15_7);
         let v15_10 = q[5] * q[4];
         let v15_11 = q[6] * q[3];
-        let v15_12 = Self::__fma(2.0, v15_11, 2.0 * v15_10);
+        let v15_12 = 2.0 * (v15_10 + v15_11);
         let v15_21 = q[4] * q[4];
         let v15_22 = q[3] * q[3];
-        let v15_23 = Self::__fma((-2.0), v15_22, Self::__fma((-2.0), v15_21, 1.0));
+        let v15_23 = Self::__fma((-2.0), v15_21 + v15_22, 1.0);
         let v15_2382 = Self::__fma(0.955336489125606, q[9], 0.3);
         let v15_2383 = Self::__fma(0.4, v15_2382, 0.15410672978251214);
         let v15_2385 = 0.29552020666133955 * q[9];
@@ -10190,7 +9938,7 @@ impl FloatingArm {
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
-    /// Operations: 82 multiplications, 49 additions, 2 trigonometric calls.
+    /// Operations: 73 multiplications, 49 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_0(
         &self,
@@ -10207,16 +9955,16 @@ impl FloatingArm {
         let v16_11 = Self::__fma(-(v16_s0), v16_9, v16_s0 * v16_5);
         let v16_14 = q[5] * q[6];
         let v16_17 = q[4] * q[3];
-        let v16_18 = Self::__fma(2.0, v16_17, (-2.0) * v16_14);
+        let v16_18 = 2.0 * (v16_17 - v16_14);
         let v16_20 = q[5] * q[3];
         let v16_21 = q[4] * q[6];
-        let v16_22 = Self::__fma(2.0, v16_21, 2.0 * v16_20);
+        let v16_22 = 2.0 * (v16_20 + v16_21);
         let v16_23 = 0.955336489125606 * v16_s3;
         let v16_25 = 0.29552020666133955 * v16_c3;
         let v16_27 = -v16_23 - v16_25;
         let v16_29 = q[5] * q[5];
         let v16_30 = q[4] * q[4];
-        let v16_31 = Self::__fma((-2.0), v16_30, Self::__fma((-2.0), v16_29, 1.0));
+        let v16_31 = Self::__fma((-2.0), v16_29 + v16_30, 1.0);
         let v16_35 = Self::__fma(v16_c0, v16_5, -(v16_c0) * v16_9);
         let v16_37 = Self::__fma(
             v16_31,
@@ -10246,12 +9994,12 @@ impl FloatingArm {
             v16_62,
             Self::__fma(v16_18, v16_58, Self::__fma(v16_22, v16_65, q[0])),
         );
-        let v16_68 = Self::__fma(2.0, v16_17, 2.0 * v16_14);
+        let v16_68 = 2.0 * (v16_14 + v16_17);
         let v16_70 = q[3] * q[3];
-        let v16_71 = Self::__fma((-2.0), v16_70, Self::__fma((-2.0), v16_29, 1.0));
+        let v16_71 = Self::__fma((-2.0), v16_29 + v16_70, 1.0);
         let v16_73 = q[5] * q[4];
         let v16_74 = q[6] * q[3];
-        let v16_75 = Self::__fma((-2.0), v16_74, 2.0 * v16_73);
+        let v16_75 = 2.0 * (v16_73 - v16_74);
         let v16_77 = Self::__fma(
             v16_71,
             v16_11,
@@ -10268,9 +10016,9 @@ impl FloatingArm {
             v16_62,
             Self::__fma(v16_71, v16_58, Self::__fma(v16_75, v16_65, q[1])),
         );
-        let v16_90 = Self::__fma((-2.0), v16_70, Self::__fma((-2.0), v16_30, 1.0));
-        let v16_92 = Self::__fma(2.0, v16_74, 2.0 * v16_73);
-        let v16_94 = Self::__fma((-2.0), v16_21, 2.0 * v16_20);
+        let v16_90 = Self::__fma((-2.0), v16_30 + v16_70, 1.0);
+        let v16_92 = 2.0 * (v16_73 + v16_74);
+        let v16_94 = 2.0 * (v16_20 - v16_21);
         let v16_96 = Self::__fma(
             v16_94,
             v16_35,
@@ -10307,7 +10055,7 @@ impl FloatingArm {
     }
     /// The Jacobian of frame `link3` (see `link_jacobian`).
     ///
-    /// Operations: 104 multiplications, 62 additions, 2 trigonometric calls.
+    /// Operations: 95 multiplications, 62 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -10321,13 +10069,13 @@ impl FloatingArm {
         ]);
         let v17_1 = q[5] * q[5];
         let v17_3 = q[4] * q[4];
-        let v17_4 = Self::__fma((-2.0), v17_3, Self::__fma((-2.0), v17_1, 1.0));
+        let v17_4 = Self::__fma((-2.0), v17_1 + v17_3, 1.0);
         let v17_6 = q[5] * q[6];
         let v17_8 = q[4] * q[3];
-        let v17_9 = Self::__fma(2.0, v17_8, (-2.0) * v17_6);
+        let v17_9 = 2.0 * (v17_8 - v17_6);
         let v17_10 = q[5] * q[3];
         let v17_11 = q[4] * q[6];
-        let v17_12 = Self::__fma(2.0, v17_11, 2.0 * v17_10);
+        let v17_12 = 2.0 * (v17_10 + v17_11);
         let v17_18 = v17_s13 * v17_c16;
         let v17_20 = 0.955336489125606 * v17_c16;
         let v17_24 = 0.29552020666133955 * v17_s16;
@@ -10372,12 +10120,12 @@ impl FloatingArm {
             v17_42,
             Self::__fma(v17_9, v17_26, v17_12 * v17_33),
         );
-        let v17_72 = Self::__fma(2.0, v17_8, 2.0 * v17_6);
+        let v17_72 = 2.0 * (v17_6 + v17_8);
         let v17_73 = q[3] * q[3];
-        let v17_74 = Self::__fma((-2.0), v17_73, Self::__fma((-2.0), v17_1, 1.0));
+        let v17_74 = Self::__fma((-2.0), v17_1 + v17_73, 1.0);
         let v17_75 = q[5] * q[4];
         let v17_76 = q[6] * q[3];
-        let v17_77 = Self::__fma((-2.0), v17_76, 2.0 * v17_75);
+        let v17_77 = 2.0 * (v17_75 - v17_76);
         let v17_80 = Self::__fma(v17_77, v17_29, v17_74 * v17_35);
         let v17_83 = Self::__fma(v17_77, v17_45, v17_72 * v17_38);
         let v17_85 = v17_72 * v17_50;
@@ -10393,9 +10141,9 @@ impl FloatingArm {
             v17_26,
             Self::__fma(v17_72, v17_42, v17_77 * v17_33),
         );
-        let v17_97 = Self::__fma((-2.0), v17_11, 2.0 * v17_10);
-        let v17_98 = Self::__fma(2.0, v17_76, 2.0 * v17_75);
-        let v17_99 = Self::__fma((-2.0), v17_73, Self::__fma((-2.0), v17_3, 1.0));
+        let v17_97 = 2.0 * (v17_10 - v17_11);
+        let v17_98 = 2.0 * (v17_75 + v17_76);
+        let v17_99 = Self::__fma((-2.0), v17_3 + v17_73, 1.0);
         let v17_102 = Self::__fma(v17_99, v17_29, v17_98 * v17_35);
         let v17_105 = Self::__fma(v17_99, v17_45, v17_97 * v17_38);
         let v17_106 = v17_97 * v17_50;

@@ -196,7 +196,7 @@ impl MimicGripper {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 241 multiplications, 154 additions, 4 trigonometric calls.
+    /// Operations: 235 multiplications, 154 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -444,47 +444,31 @@ impl MimicGripper {
         let v0_214 = Self::__fma(0.6, v0_212, (-0.8) * v0_213);
         let v0_215 = Self::__fma(
             0.8,
-            v0_202,
-            Self::__fma(
-                0.8,
-                v0_196,
-                Self::__fma(
-                    0.05,
-                    v0_214,
-                    Self::__fma(0.05, v0_208, Self::__fma(0.6, v0_209, 0.6 * v0_197)),
-                ),
-            ),
+            v0_196 + v0_202,
+            Self::__fma(0.05, v0_208 + v0_214, 0.6 * (v0_197 + v0_209)),
         );
         m[(0, 3)] = v0_215;
         m[(3, 0)] = v0_215;
         let v0_216 = Self::__fma((-0.5), v0_167, Self::__fma(0.8, v0_176, 0.6 * v0_173));
         m[(1, 2)] = v0_216;
         m[(2, 1)] = v0_216;
-        let v0_217 = Self::__fma(
-            0.8,
-            v0_199,
-            Self::__fma(0.8, v0_192, Self::__fma(0.6, v0_190, 0.6 * v0_198)),
-        );
+        let v0_217 = Self::__fma(0.8, v0_192 + v0_199, 0.6 * (v0_198 + v0_190));
         m[(1, 3)] = v0_217;
         m[(3, 1)] = v0_217;
         let v0_218 = Self::__fma((-0.00012), v0_s3, 0.000215);
         let v0_219 = Self::__fma(
             (-0.5),
-            v0_218,
+            v0_138 + v0_218,
             Self::__fma(
-                (-0.5),
-                v0_138,
+                (-0.00024),
+                v0_s3,
                 Self::__fma(
-                    (-0.00024),
-                    v0_s3,
+                    0.04,
+                    v0_42,
                     Self::__fma(
-                        0.04,
-                        v0_42,
-                        Self::__fma(
-                            0.22,
-                            v0_43,
-                            Self::__fma(0.007, q[3], 0.0032034999999999993),
-                        ),
+                        0.22,
+                        v0_43,
+                        Self::__fma(0.007, q[3], 0.0032034999999999993),
                     ),
                 ),
             ),
@@ -497,7 +481,7 @@ impl MimicGripper {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 92 multiplications, 59 additions, 4 trigonometric calls.
+    /// Operations: 90 multiplications, 59 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -613,37 +597,29 @@ impl MimicGripper {
         let (v1_s77, v1_c77) = Self::__sin_cos(v1_77);
         let v1_79 = Self::__fma(
             0.8,
-            v1_69,
+            v1_73 + v1_69,
             Self::__fma(
-                0.8,
-                v1_73,
+                (-0.48),
+                v1_64,
                 Self::__fma(
-                    (-0.48),
-                    v1_64,
+                    0.03,
+                    v1_30 + v1_75,
                     Self::__fma(
-                        0.03,
-                        v1_75,
+                        0.36,
+                        v1_67,
                         Self::__fma(
-                            0.36,
-                            v1_67,
+                            0.122,
+                            v1_33,
                             Self::__fma(
-                                0.03,
-                                v1_30,
+                                (-0.096),
+                                v1_36,
                                 Self::__fma(
-                                    0.122,
-                                    v1_33,
+                                    1.7658,
+                                    v1_c77,
                                     Self::__fma(
-                                        (-0.096),
-                                        v1_36,
-                                        Self::__fma(
-                                            1.7658,
-                                            v1_c77,
-                                            Self::__fma(
-                                                0.06263548098051604,
-                                                v1_s0,
-                                                2.2353132599277497 * v1_c0,
-                                            ),
-                                        ),
+                                        0.06263548098051604,
+                                        v1_s0,
+                                        2.2353132599277497 * v1_c0,
                                     ),
                                 ),
                             ),
@@ -694,7 +670,7 @@ impl MimicGripper {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 389 multiplications, 277 additions, 4 trigonometric calls.
+    /// Operations: 383 multiplications, 277 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -767,8 +743,8 @@ impl MimicGripper {
         let v2_72 = qd[0] * qd[0] * v2_c3;
         let v2_73 = Self::__fma(
             (-0.25),
-            v2_8,
-            Self::__fma((-0.25), v2_70, Self::__fma((-0.05), v2_72, v2_71)),
+            v2_70 + v2_8,
+            Self::__fma((-0.05), v2_72, v2_71),
         );
         let v2_75 = Self::__fma(
             0.29552020666133955,
@@ -783,8 +759,8 @@ impl MimicGripper {
                 v2_26,
                 v2_58,
                 Self::__fma((-0.08), v2_57, Self::__fma(2.0, v2_61, v2_79)),
-            ),
-        ) - v2_75;
+            ) - v2_75,
+        );
         let v2_81 = Self::__fma((-0.08), v2_26, (-0.02) * v2_16);
         let v2_83 = Self::__fma(
             (-0.02),
@@ -817,18 +793,14 @@ impl MimicGripper {
                     v2_96,
                     Self::__fma(
                         0.012000000000000078,
-                        v2_56,
+                        v2_56 - v2_32,
                         Self::__fma(
                             (-0.0001),
                             v2_50,
                             Self::__fma(
                                 0.0004,
                                 v2_57,
-                                Self::__fma(
-                                    (-0.0012),
-                                    v2_51,
-                                    Self::__fma((-0.012000000000000078), v2_32, v2_28),
-                                ),
+                                Self::__fma((-0.0012), v2_51, v2_28),
                             ),
                         ),
                     ),
@@ -866,8 +838,8 @@ impl MimicGripper {
         let v2_123 = Self::__fma(
             (-0.08),
             v2_111,
-            Self::__fma(0.02, v2_119, Self::__fma((-2.0), v2_110, v2_122)),
-        ) - v2_109;
+            Self::__fma(0.02, v2_119, Self::__fma((-2.0), v2_110, v2_122)) - v2_109,
+        );
         let v2_126 = Self::__fma(v2_c84, v2_31, -(v2_s84) * v2_26);
         let v2_127 = v2_126 * v2_126;
         let v2_128 = v2_94 * v2_94;
@@ -967,12 +939,8 @@ impl MimicGripper {
             v2_40,
             Self::__fma(
                 (-0.01662724074618694),
-                v2_44,
-                Self::__fma(
-                    0.3797677981528627,
-                    v2_62,
-                    Self::__fma((-0.01662724074618694), v2_167, -v2_170),
-                ),
+                v2_167 + v2_44,
+                Self::__fma(0.3797677981528627, v2_62, -v2_170),
             ),
         );
         let v2_172 = v2_14 * v2_100;
@@ -1089,14 +1057,14 @@ impl MimicGripper {
                                     0.05,
                                     v2_135,
                                     Self::__fma(
-                                        0.012000000000000078,
-                                        v2_206,
+                                        -(v2_31),
+                                        v2_228,
                                         Self::__fma(
-                                            -(v2_31),
-                                            v2_228,
+                                            (-0.0002),
+                                            v2_50,
                                             Self::__fma(
-                                                (-0.0002),
-                                                v2_50,
+                                                0.012000000000000078,
+                                                v2_206,
                                                 Self::__fma(
                                                     -(v2_16),
                                                     v2_204,
@@ -1147,14 +1115,14 @@ impl MimicGripper {
                                 0.05,
                                 v2_232,
                                 Self::__fma(
-                                    0.0012,
-                                    v2_206,
+                                    0.0002,
+                                    v2_56,
                                     Self::__fma(
-                                        0.0002,
-                                        v2_56,
+                                        0.000874500000000016,
+                                        v2_50,
                                         Self::__fma(
-                                            0.000874500000000016,
-                                            v2_50,
+                                            0.0012,
+                                            v2_206,
                                             Self::__fma(
                                                 -(v2_26),
                                                 v2_228,
@@ -1199,31 +1167,27 @@ impl MimicGripper {
         let v2_250 = Self::__fma(0.8, v2_66, 0.6 * v2_67);
         let v2_251 = Self::__fma((-0.05), v2_72, v2_71);
         let v2_253 = Self::__fma(
-            (-0.05),
-            v2_50,
-            Self::__fma(
-                (-0.04),
-                v2_118,
-                Self::__fma((-0.04), v2_112, Self::__fma(0.05, v2_51, v2_146)),
-            ),
+            0.05,
+            v2_51 - v2_50,
+            Self::__fma((-0.04), v2_112 + v2_118, v2_146),
         );
         let v2_256 = Self::__fma(
             (-0.05),
             v2_56,
             Self::__fma(v2_16, v2_215, Self::__fma((-0.04), v2_214, -v2_109)),
         );
-        let v2_258 = Self::__fma(-(v2_s84), v2_253, -(v2_c84) * v2_256);
+        let v2_258 = Self::__fma(-(v2_c84), v2_256, -(v2_s84) * v2_253);
         let v2_259 = q[3] * v2_123;
         let v2_265 = Self::__fma(-(v2_91), v2_223, v2_126 * v2_212);
         let v2_266 = Self::__fma(v2_26, v2_204, v2_265);
         let v2_267 = Self::__fma(q[3], v2_207, v2_266);
         let v2_268 = Self::__fma(v2_31, v2_239, v2_267);
         let v2_269 = Self::__fma(
-            (-0.003),
-            v2_258,
+            (-0.12),
+            v2_259,
             Self::__fma(
-                (-0.12),
-                v2_259,
+                (-0.003),
+                v2_258,
                 Self::__fma(
                     0.02,
                     v2_207,
@@ -1344,15 +1308,11 @@ impl MimicGripper {
                 v2_278,
                 Self::__fma(
                     0.05,
-                    v2_181,
+                    v2_181 - v2_289,
                     Self::__fma(
                         2.0,
                         v2_199,
-                        Self::__fma(
-                            (-0.05),
-                            v2_289,
-                            Self::__fma(0.22670216046536054, qdd[0], -v2_194),
-                        ),
+                        Self::__fma(0.22670216046536054, qdd[0], -v2_194),
                     ),
                 ),
             ),
@@ -1372,11 +1332,11 @@ impl MimicGripper {
             (-0.5),
             v2_293,
             Self::__fma(
-                (-0.003),
-                v2_258,
+                (-0.12),
+                v2_259,
                 Self::__fma(
-                    (-0.12),
-                    v2_259,
+                    (-0.003),
+                    v2_258,
                     Self::__fma(
                         0.02,
                         v2_207,
@@ -1436,7 +1396,7 @@ impl MimicGripper {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 432 multiplications, 296 additions, 4 trigonometric calls.
+    /// Operations: 423 multiplications, 296 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -1490,8 +1450,8 @@ impl MimicGripper {
         let v3_53 = qd[0] * qd[0] * v3_c6;
         let v3_54 = Self::__fma(
             (-0.25),
-            v3_52,
-            Self::__fma((-0.25), v3_50, Self::__fma((-0.05), v3_53, v3_51)),
+            v3_50 + v3_52,
+            Self::__fma((-0.05), v3_53, v3_51),
         );
         let v3_56 = Self::__fma(
             -(0.955336489125606),
@@ -1531,8 +1491,8 @@ impl MimicGripper {
         let v3_97 = Self::__fma(
             (-0.08),
             v3_96,
-            Self::__fma(0.02, v3_86, Self::__fma((-2.0), v3_70, v3_84)),
-        ) - v3_64;
+            Self::__fma(0.02, v3_86, Self::__fma((-2.0), v3_70, v3_84)) - v3_64,
+        );
         let v3_99 = pi[27] * v3_97;
         let v3_101 = Self::__fma(0.5, q[2], (-0.2));
         let (v3_s101, v3_c101) = Self::__sin_cos(v3_101);
@@ -1648,8 +1608,8 @@ impl MimicGripper {
                 v3_77,
                 v3_180,
                 Self::__fma((-0.08), v3_166, Self::__fma(2.0, v3_212, v3_219)),
-            ),
-        ) - v3_216;
+            ) - v3_216,
+        );
         let v3_246 = Self::__fma(pi[24], v3_165, v3_80 * v3_138);
         let v3_247 = Self::__fma(v3_77, v3_187, v3_246);
         let v3_248 = Self::__fma(pi[25], v3_95, v3_247);
@@ -1755,7 +1715,7 @@ impl MimicGripper {
         let v3_321 = -v3_216;
         let v3_324 = Self::__fma(
             (-0.08),
-            v3_154,
+            v3_99 + v3_154,
             Self::__fma(
                 0.04,
                 v3_238,
@@ -1769,25 +1729,21 @@ impl MimicGripper {
                             pi[25],
                             v3_240,
                             Self::__fma(
-                                (-0.08),
-                                v3_99,
+                                0.05,
+                                v3_127,
                                 Self::__fma(
-                                    0.05,
-                                    v3_127,
+                                    pi[23],
+                                    v3_148,
                                     Self::__fma(
-                                        pi[23],
-                                        v3_148,
+                                        pi[22],
+                                        v3_321,
                                         Self::__fma(
-                                            pi[22],
-                                            v3_321,
+                                            -(pi[19]),
+                                            v3_165,
                                             Self::__fma(
-                                                -(pi[19]),
-                                                v3_165,
-                                                Self::__fma(
-                                                    -(v3_68),
-                                                    v3_305,
-                                                    Self::__fma(-(v3_80), v3_274, pi[17] * v3_37),
-                                                ),
+                                                -(v3_68),
+                                                v3_305,
+                                                Self::__fma(-(v3_80), v3_274, pi[17] * v3_37),
                                             ),
                                         ),
                                     ),
@@ -1816,40 +1772,32 @@ impl MimicGripper {
         let v3_364 = Self::__fma(-(pi[19]), v3_80, pi[17] * v3_68);
         let v3_367 = Self::__fma(
             0.08,
-            v3_361,
+            v3_361 - v3_177,
             Self::__fma(
-                (-0.02),
-                v3_249,
+                0.02,
+                v3_221 - v3_249,
                 Self::__fma(
                     q[3],
                     v3_221,
                     Self::__fma(
-                        0.02,
-                        v3_221,
+                        0.05,
+                        v3_195,
                         Self::__fma(
-                            (-0.08),
-                            v3_177,
+                            -(pi[21]),
+                            v3_321,
                             Self::__fma(
-                                0.05,
-                                v3_195,
+                                -(v3_77),
+                                v3_274,
                                 Self::__fma(
-                                    -(pi[21]),
-                                    v3_321,
+                                    pi[19],
+                                    v3_95,
                                     Self::__fma(
-                                        -(v3_77),
-                                        v3_274,
+                                        -(pi[20]),
+                                        v3_165,
                                         Self::__fma(
-                                            pi[19],
-                                            v3_95,
-                                            Self::__fma(
-                                                -(pi[20]),
-                                                v3_165,
-                                                Self::__fma(
-                                                    v3_68,
-                                                    v3_364,
-                                                    Self::__fma(pi[18], v3_37, -v3_358),
-                                                ),
-                                            ),
+                                            v3_68,
+                                            v3_364,
+                                            Self::__fma(pi[18], v3_37, -v3_358),
                                         ),
                                     ),
                                 ),
@@ -1885,21 +1833,17 @@ impl MimicGripper {
             ),
         );
         let v3_383 = Self::__fma(
-            (-0.05),
-            v3_165,
-            Self::__fma(
-                (-0.04),
-                v3_37,
-                Self::__fma((-0.04), v3_81, Self::__fma(0.05, v3_208, v3_169)),
-            ),
+            0.05,
+            v3_208 - v3_165,
+            Self::__fma((-0.04), v3_81 + v3_37, v3_169),
         );
         let v3_386 = Self::__fma(
             (-0.05),
             v3_95,
             Self::__fma(v3_68, v3_281, Self::__fma((-0.04), v3_280, -v3_64)),
         );
-        let v3_388 = Self::__fma(-(v3_s101), v3_383, -(v3_c101) * v3_386);
-        let v3_395 = Self::__fma(v3_c101, v3_383, -(v3_s101) * v3_386);
+        let v3_388 = Self::__fma(-(v3_c101), v3_386, -(v3_s101) * v3_383);
+        let v3_395 = Self::__fma(-(v3_s101), v3_386, v3_c101 * v3_383);
         let v3_399 = Self::__fma(pi[30], v3_229, pi[32] * v3_104);
         let v3_400 = Self::__fma(pi[33], v3_395, v3_399);
         let v3_401 = Self::__fma(v3_116, v3_296, -v3_400);
@@ -1969,9 +1913,9 @@ impl MimicGripper {
         let v3_453 = Self::__fma(2.0, v3_442, -(qdd[0]) * v3_c440);
         let v3_455 = pi[6] * v3_446;
         let v3_456 = Self::__fma(
-            -(pi[5]),
-            v3_453,
-            Self::__fma(-(pi[6]), v3_449, Self::__fma(2.0, v3_455, (-2.0) * v3_443)),
+            2.0,
+            v3_455 - v3_443,
+            Self::__fma(-(pi[5]), v3_453, -(pi[6]) * v3_449),
         );
         let v3_457 = qdd[0] * pi[6];
         let v3_459 = qd[0] * v3_s440;
@@ -1983,15 +1927,11 @@ impl MimicGripper {
         let v3_471 = qdd[0] * pi[2];
         let v3_475 = Self::__fma(
             2.0,
-            v3_470,
+            v3_471 + v3_470,
             Self::__fma(
                 -(v3_462),
                 v3_464,
-                Self::__fma(
-                    -(pi[3]),
-                    v3_453,
-                    Self::__fma(pi[1], v3_449, Self::__fma(2.0, v3_471, 0.05 * v3_457)),
-                ),
+                Self::__fma(-(pi[3]), v3_453, Self::__fma(pi[1], v3_449, 0.05 * v3_457)),
             ),
         );
         let v3_478 = qd[0] * pi[2];
@@ -2067,12 +2007,8 @@ impl MimicGripper {
                 v3_437,
                 Self::__fma(
                     0.05,
-                    v3_265,
-                    Self::__fma(
-                        2.0,
-                        v3_510,
-                        Self::__fma((-0.05), v3_456, Self::__fma(qdd[0], pi[0], -v3_488)),
-                    ),
+                    v3_265 - v3_456,
+                    Self::__fma(2.0, v3_510, Self::__fma(qdd[0], pi[0], -v3_488)),
                 ),
             ),
         );
@@ -2094,7 +2030,7 @@ impl MimicGripper {
     /// The regressor Y(q, q̇, q̈), 4 × 35, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2, mx2, mz2, Ixx3R, Ixy3, Ixz3R, Iyz3R, Izz3R, mx3R, my3R, Fv3, Fc3, Ixx4R, Ixy4R, Ixz4R, Iyz4R, Izz4R, my4R, mz4R, mx5R, my5R, mz5R, m5, m6, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7, mx7, my7).
     ///
-    /// Operations: 849 multiplications, 514 additions, 4 trigonometric calls.
+    /// Operations: 843 multiplications, 514 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -2144,7 +2080,7 @@ impl MimicGripper {
         );
         let v4_42 = Self::__fma(4.0, v4_5, v4_7);
         let v4_43 = Self::__fma(0.05, v4_5, (-9.81) * v4_s3);
-        let v4_44 = Self::__fma(2.0, v4_43, Self::__fma((-0.05), v4_42, (-0.05) * v4_7));
+        let v4_44 = Self::__fma((-0.05), v4_7 + v4_42, 2.0 * v4_43);
         let v4_46 = Self::__fma(0.6, qd[0], qd[1]);
         let v4_49 = qd[0] * v4_c47;
         let v4_51 = Self::__fma(0.64, v4_49, 0.6 * v4_46);
@@ -2177,13 +2113,13 @@ impl MimicGripper {
         let v4_87 = Self::__fma((-0.64), v4_67, v4_86);
         let v4_88 = Self::__fma(0.8, v4_60, -v4_70);
         let v4_89 = Self::__fma(0.8, v4_88, 0.6 * v4_87);
-        let v4_90 = Self::__fma((-0.6), v4_78, Self::__fma(0.8, v4_54, 0.8 * v4_75));
+        let v4_90 = Self::__fma(0.8, v4_75 + v4_54, (-0.6) * v4_78);
         let v4_92 = Self::__fma((-0.6), v4_88, 0.8 * v4_87);
         let v4_94 = Self::__fma(v4_c47, v4_92, v4_s47 * v4_90);
         let v4_95 = Self::__fma(0.8, v4_94, 0.6 * v4_89);
         let v4_96 = v4_54 - v4_75;
         let v4_97 = Self::__fma((-0.8), v4_96, (-0.6) * v4_78);
-        let v4_98 = Self::__fma(0.8, v4_56, Self::__fma(0.8, v4_78, 0.6 * v4_75));
+        let v4_98 = Self::__fma(0.8, v4_78 + v4_56, 0.6 * v4_75);
         let v4_99 = Self::__fma(0.8, v4_98, 0.6 * v4_97);
         let v4_100 = v4_68 - v4_86;
         let v4_102 = Self::__fma((-0.6), v4_98, 0.8 * v4_97);
@@ -2206,11 +2142,7 @@ impl MimicGripper {
         let v4_123 = Self::__fma(0.8, v4_79, (-0.6) * v4_75);
         let v4_124 = Self::__fma((-0.64), v4_49, (-0.6) * v4_46);
         let v4_125 = v4_53 * v4_124;
-        let v4_126 = Self::__fma(
-            (-0.8),
-            v4_125,
-            Self::__fma((-0.6), v4_78, 0.8 * v4_75),
-        );
+        let v4_126 = Self::__fma(0.8, v4_75 - v4_125, (-0.6) * v4_78);
         let v4_127 = Self::__fma(0.6, v4_126, 0.8 * v4_123);
         let v4_129 = Self::__fma(v4_124, v4_51, -v4_86);
         let v4_131 = Self::__fma(0.8, v4_126, (-0.6) * v4_123);
@@ -2371,8 +2303,8 @@ impl MimicGripper {
         );
         let v4_316 = Self::__fma(
             (-0.25),
-            v4_86,
-            Self::__fma((-0.25), v4_68, Self::__fma((-0.05), v4_149, v4_148)),
+            v4_68 + v4_86,
+            Self::__fma((-0.05), v4_149, v4_148),
         );
         let v4_318 = Self::__fma(
             0.29552020666133955,
@@ -2860,21 +2792,21 @@ impl MimicGripper {
         let v4_810 = Self::__fma(
             0.05,
             v4_254,
-            Self::__fma((-0.04), v4_220, Self::__fma((-0.04), v4_186, v4_382)),
+            Self::__fma((-0.04), v4_186 + v4_220, v4_382),
         );
         let v4_812 = Self::__fma(v4_s604, v4_808, -(v4_c604) * v4_810);
         let v4_813 = Self::__fma((-0.04), v4_777, -v4_812);
         let v4_817 = Self::__fma(-(v4_s157), v4_804, -(v4_c157) * v4_801);
         let v4_819 = Self::__fma(
-            -(0.29552020666133955),
-            v4_813,
-            Self::__fma(-(0.955336489125606), v4_817, 0.25 * v4_787),
+            -(0.955336489125606),
+            v4_817,
+            Self::__fma(-(0.29552020666133955), v4_813, 0.25 * v4_787),
         );
         let v4_820 = Self::__fma(0.8, v4_819, 0.6 * v4_806);
         let v4_823 = Self::__fma(
-            0.955336489125606,
-            v4_813,
-            -(0.29552020666133955) * v4_817,
+            -(0.29552020666133955),
+            v4_817,
+            0.955336489125606 * v4_813,
         );
         let v4_825 = Self::__fma((-0.6), v4_819, 0.8 * v4_806);
         let v4_827 = Self::__fma(v4_c47, v4_825, v4_s47 * v4_823);
@@ -3303,7 +3235,7 @@ impl MimicGripper {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 667 multiplications, 424 additions, 4 trigonometric calls.
+    /// Operations: 648 multiplications, 424 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -3499,27 +3431,23 @@ impl MimicGripper {
         let v8_143 = v8_s1 * v8_142;
         let v8_144 = Self::__fma(
             0.8,
-            v8_130,
+            v8_139 + v8_130,
             Self::__fma(
-                0.8,
-                v8_139,
+                v8_90,
+                v8_133,
                 Self::__fma(
-                    v8_90,
-                    v8_133,
+                    0.48,
+                    v8_121,
                     Self::__fma(
-                        0.48,
-                        v8_121,
+                        (-0.64),
+                        v8_143,
                         Self::__fma(
-                            (-0.64),
-                            v8_143,
+                            v8_81,
+                            v8_80,
                             Self::__fma(
-                                v8_81,
-                                v8_80,
-                                Self::__fma(
-                                    (-0.1),
-                                    v8_89,
-                                    Self::__fma(0.06, v8_87, (-0.08) * v8_122),
-                                ),
+                                (-0.1),
+                                v8_89,
+                                Self::__fma(0.06, v8_87, (-0.08) * v8_122),
                             ),
                         ),
                     ),
@@ -3634,17 +3562,17 @@ impl MimicGripper {
         let v8_234 = Self::__fma(0.000475, v8_s5, (-0.00005) * v8_c5);
         let v8_236 = v8_c5 * v8_46;
         let v8_237 = Self::__fma(
-            (-0.5),
-            v8_236,
-            Self::__fma(0.5, v8_233, Self::__fma(-(v8_c5), v8_234, -(v8_s5) * v8_231)),
+            0.5,
+            v8_233 - v8_236,
+            Self::__fma(-(v8_c5), v8_234, -(v8_s5) * v8_231),
         );
         let v8_240 = 0.955336489125606 * v8_c5;
         let v8_241 = Self::__fma(
-            v8_28,
-            v8_237,
+            v8_22,
+            v8_220,
             Self::__fma(
-                v8_22,
-                v8_220,
+                v8_28,
+                v8_237,
                 Self::__fma(-(v8_22), v8_48, Self::__fma(0.000105, v8_240, v8_29)),
             ),
         );
@@ -3695,9 +3623,9 @@ impl MimicGripper {
         let v8_288 = Self::__fma(v8_s3, v8_10, v8_c3 * v8_38);
         let v8_289 = Self::__fma(0.000105, v8_265, -v8_288);
         let v8_294 = Self::__fma(
-            -(v8_s3),
-            v8_237,
-            Self::__fma(v8_c3, v8_220, Self::__fma(-(v8_c3), v8_48, -v8_66)),
+            v8_c3,
+            v8_220,
+            Self::__fma(-(v8_s3), v8_237, Self::__fma(-(v8_c3), v8_48, -v8_66)),
         );
         let v8_298 = Self::__fma(-(v8_63), v8_67, v8_68 * v8_62);
         let v8_299 = Self::__fma(v8_63, v8_294, -v8_298);
@@ -3706,11 +3634,11 @@ impl MimicGripper {
         let v8_306 = Self::__fma(-(v8_22), v8_34, v8_28 * v8_32);
         let v8_310 = 0.29552020666133955 * v8_c5;
         let v8_313 = Self::__fma(
-            v8_63,
-            v8_237,
+            v8_68,
+            v8_220,
             Self::__fma(
-                v8_68,
-                v8_220,
+                v8_63,
+                v8_237,
                 Self::__fma(-(v8_68), v8_48, Self::__fma((-0.000105), v8_310, v8_92)),
             ),
         );
@@ -3847,16 +3775,12 @@ impl MimicGripper {
         let v8_371 = Self::__fma((-0.012), v8_68, 0.016 * v8_c3);
         let v8_372 = v8_s1 * v8_371;
         let v8_373 = Self::__fma(
-            (-0.48),
-            v8_189,
+            0.48,
+            v8_169 - v8_189,
             Self::__fma(
-                0.48,
-                v8_169,
-                Self::__fma(
-                    0.00096,
-                    v8_184,
-                    Self::__fma((-0.28), v8_160, (-0.00056) * v8_28),
-                ),
+                0.00096,
+                v8_184,
+                Self::__fma((-0.28), v8_160, (-0.00056) * v8_28),
             ),
         );
         let v8_374 = v8_c1 * v8_373;
@@ -3880,30 +3804,26 @@ impl MimicGripper {
         let v8_376 = v8_s1 * v8_375;
         let v8_377 = Self::__fma(
             0.8,
-            v8_376,
+            v8_374 + v8_376,
             Self::__fma(
-                0.8,
-                v8_374,
+                0.384,
+                v8_189,
                 Self::__fma(
-                    0.384,
-                    v8_189,
+                    0.03,
+                    v8_372,
                     Self::__fma(
-                        0.03,
-                        v8_372,
+                        0.216,
+                        v8_169,
                         Self::__fma(
-                            0.216,
-                            v8_169,
+                            (-0.0006),
+                            v8_157,
                             Self::__fma(
-                                (-0.0006),
-                                v8_157,
+                                (-0.000768),
+                                v8_184,
                                 Self::__fma(
-                                    (-0.000768),
-                                    v8_184,
-                                    Self::__fma(
-                                        (-0.576),
-                                        v8_160,
-                                        Self::__fma((-0.001152), v8_28, (-0.006) * v8_22),
-                                    ),
+                                    (-0.576),
+                                    v8_160,
+                                    Self::__fma((-0.001152), v8_28, (-0.006) * v8_22),
                                 ),
                             ),
                         ),
@@ -3957,28 +3877,12 @@ impl MimicGripper {
         let v8_420 = v8_c1 * v8_419;
         let v8_421 = v8_384 * v8_395;
         let v8_422 = Self::__fma(
-            (-0.8),
-            v8_405,
+            0.8,
+            v8_420 - v8_405,
             Self::__fma(
                 0.4,
-                v8_417,
-                Self::__fma(
-                    (-0.03),
-                    v8_411,
-                    Self::__fma(
-                        0.015,
-                        v8_409,
-                        Self::__fma(
-                            0.8,
-                            v8_420,
-                            Self::__fma(
-                                (-0.4),
-                                v8_391,
-                                Self::__fma((-0.03), v8_421, 0.015 * v8_385),
-                            ),
-                        ),
-                    ),
-                ),
+                v8_417 - v8_391,
+                Self::__fma((-0.03), v8_421 + v8_411, 0.015 * (v8_385 + v8_409)),
             ),
         );
         let v8_425 = Self::__fma(0.01, v8_63, 0.025 * v8_c3);
@@ -3996,24 +3900,16 @@ impl MimicGripper {
         let v8_437 = v8_s1 * v8_436;
         let v8_438 = Self::__fma(
             (-0.8),
-            v8_432,
+            v8_428 + v8_432,
             Self::__fma(
-                (-0.8),
-                v8_428,
-                Self::__fma(
-                    (-0.03),
-                    v8_437,
-                    Self::__fma(
-                        (-0.03),
-                        v8_434,
-                        Self::__fma((-0.0016), v8_435, (-0.0006) * v8_157),
-                    ),
-                ),
+                (-0.03),
+                v8_434 + v8_437,
+                Self::__fma((-0.0016), v8_435, (-0.0006) * v8_157),
             ),
         );
         let v8_440 = Self::__fma(qd[0], v8_144, qd[3] * v8_438);
         let v8_441 = Self::__fma(qd[2], v8_422, v8_440);
-        let v8_442 = Self::__fma(0.5, v8_441, Self::__fma(0.5, v8_379, qd[1] * v8_361));
+        let v8_442 = Self::__fma(0.5, v8_379 + v8_441, qd[1] * v8_361);
         let v8_443 = Self::__fma((-0.000105), v8_382, -v8_57);
         let v8_444 = 0.955336489125606 * v8_443;
         let v8_446 = Self::__fma(-(0.29552020666133955), v8_443, (-0.00012) * v8_240);
@@ -4075,54 +3971,38 @@ impl MimicGripper {
         let v8_467 = v8_c1 * v8_466;
         let v8_468 = Self::__fma(
             0.8,
-            v8_465,
+            v8_447 + v8_465,
             Self::__fma(
                 (-0.4),
-                v8_460,
+                v8_456 + v8_460,
                 Self::__fma(
                     0.03,
-                    v8_462,
+                    v8_462 - v8_452,
                     Self::__fma(
-                        0.8,
-                        v8_447,
+                        0.015,
+                        v8_463 - v8_467,
                         Self::__fma(
-                            (-0.015),
-                            v8_467,
+                            (-0.48),
+                            v8_444,
                             Self::__fma(
-                                (-0.48),
-                                v8_444,
+                                0.122,
+                                v8_453,
                                 Self::__fma(
-                                    0.122,
-                                    v8_453,
+                                    (-0.061),
+                                    v8_458,
                                     Self::__fma(
-                                        (-0.03),
-                                        v8_452,
+                                        0.24,
+                                        v8_449,
                                         Self::__fma(
-                                            (-0.4),
-                                            v8_456,
+                                            (-0.096),
+                                            v8_394,
                                             Self::__fma(
-                                                (-0.061),
-                                                v8_458,
+                                                (-0.36),
+                                                v8_288,
                                                 Self::__fma(
-                                                    0.015,
-                                                    v8_463,
-                                                    Self::__fma(
-                                                        0.24,
-                                                        v8_449,
-                                                        Self::__fma(
-                                                            (-0.096),
-                                                            v8_394,
-                                                            Self::__fma(
-                                                                (-0.36),
-                                                                v8_288,
-                                                                Self::__fma(
-                                                                    0.000216,
-                                                                    v8_382,
-                                                                    Self::__fma(0.0000567, v8_265, 0.0000432 * v8_310),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    0.000216,
+                                                    v8_382,
+                                                    Self::__fma(0.0000567, v8_265, 0.0000432 * v8_310),
                                                 ),
                                             ),
                                         ),
@@ -4154,31 +4034,23 @@ impl MimicGripper {
         let v8_480 = v8_s1 * v8_22;
         let v8_481 = Self::__fma(
             0.8,
-            v8_479,
+            v8_477 + v8_479,
             Self::__fma(
-                0.8,
-                v8_477,
+                0.03,
+                v8_472 + v8_474,
                 Self::__fma(
-                    0.03,
-                    v8_474,
+                    0.0016,
+                    v8_480,
                     Self::__fma(
-                        0.03,
-                        v8_472,
+                        (-0.0006),
+                        v8_475,
                         Self::__fma(
-                            0.0016,
-                            v8_480,
+                            0.00096,
+                            v8_68,
                             Self::__fma(
-                                (-0.0006),
-                                v8_475,
-                                Self::__fma(
-                                    0.00096,
-                                    v8_68,
-                                    Self::__fma(
-                                        0.00244,
-                                        v8_63,
-                                        Self::__fma(0.00072, v8_c3, 0.00192 * v8_s3),
-                                    ),
-                                ),
+                                0.00244,
+                                v8_63,
+                                Self::__fma(0.00072, v8_c3, 0.00192 * v8_s3),
                             ),
                         ),
                     ),
@@ -4202,27 +4074,23 @@ impl MimicGripper {
         let v8_490 = v8_c1 * v8_489;
         let v8_491 = Self::__fma(
             0.8,
-            v8_488,
+            v8_486 + v8_488,
             Self::__fma(
                 0.03,
                 v8_490,
                 Self::__fma(
-                    0.8,
-                    v8_486,
+                    (-0.0006),
+                    v8_475,
                     Self::__fma(
-                        (-0.0006),
-                        v8_475,
+                        0.00096,
+                        v8_68,
                         Self::__fma(
-                            0.00096,
-                            v8_68,
+                            0.00244,
+                            v8_63,
                             Self::__fma(
-                                0.00244,
-                                v8_63,
-                                Self::__fma(
-                                    0.00072,
-                                    v8_c3,
-                                    Self::__fma(0.00192, v8_s3, (-0.48) * v8_186),
-                                ),
+                                0.00072,
+                                v8_c3,
+                                Self::__fma(0.00192, v8_s3, (-0.48) * v8_186),
                             ),
                         ),
                     ),
@@ -4235,7 +4103,7 @@ impl MimicGripper {
         let v8_502 = Self::__fma(qd[0], v8_203, qd[2] * v8_491);
         let v8_503 = Self::__fma(qd[1], v8_377, v8_502);
         let v8_504 = Self::__fma(0.5, v8_503, 0.5 * v8_498);
-        let v8_505 = Self::__fma((-0.5), v8_441, 0.5 * v8_379);
+        let v8_505 = 0.5 * (v8_379 - v8_441);
         let v8_506 = Self::__fma(
             0.64,
             v8_328,
@@ -4361,7 +4229,7 @@ impl MimicGripper {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 4 × 4, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 1721 multiplications, 1229 additions, 4 trigonometric calls.
+    /// Operations: 1676 multiplications, 1229 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -4526,11 +4394,11 @@ impl MimicGripper {
                 (-0.02),
                 v9_116,
                 Self::__fma(
-                    (-0.0015),
-                    v9_61,
+                    (-0.012000000000000078),
+                    v9_90 + v9_83,
                     Self::__fma(
-                        (-0.012000000000000078),
-                        v9_83,
+                        (-0.0015),
+                        v9_61,
                         Self::__fma(
                             (-0.0005),
                             v9_78,
@@ -4547,13 +4415,9 @@ impl MimicGripper {
                                             (-0.0012),
                                             v9_146,
                                             Self::__fma(
-                                                (-0.012000000000000078),
-                                                v9_90,
-                                                Self::__fma(
-                                                    (-0.04),
-                                                    v9_49,
-                                                    Self::__fma((-0.0344), v9_47, v9_121),
-                                                ),
+                                                (-0.04),
+                                                v9_49,
+                                                Self::__fma((-0.0344), v9_47, v9_121),
                                             ),
                                         ),
                                     ),
@@ -4803,12 +4667,8 @@ impl MimicGripper {
         );
         let v9_249 = Self::__fma(
             0.1,
-            v9_181,
-            Self::__fma(
-                0.0076,
-                v9_182,
-                Self::__fma((-0.0031), v9_240, Self::__fma((-0.1), v9_170, 0.2 * v9_154)),
-            ),
+            v9_181 - v9_170,
+            Self::__fma(0.0076, v9_182, Self::__fma((-0.0031), v9_240, 0.2 * v9_154)),
         );
         let v9_251 = Self::__fma(
             0.0002,
@@ -4845,20 +4705,16 @@ impl MimicGripper {
         let v9_270 = Self::__fma(v9_134, v9_263, -v9_269);
         let v9_271 = Self::__fma(v9_185, v9_261, -v9_270);
         let v9_272 = Self::__fma(
-            (-0.05),
-            v9_78,
-            Self::__fma(
-                (-0.04),
-                v9_174,
-                Self::__fma(0.05, v9_146, Self::__fma(0.04, v9_162, -v9_205)),
-            ),
+            0.05,
+            v9_146 - v9_78,
+            Self::__fma(0.04, v9_162 - v9_174, -v9_205),
         );
         let v9_274 = v9_110 * v9_55;
         let v9_275 = Self::__fma((-0.05), v9_39, (-0.04) * v9_88);
         let v9_277 = Self::__fma(
             (-0.05),
             v9_45,
-            Self::__fma(0.032, v9_41, Self::__fma((-0.032), v9_84, 0.0192 * v9_35)),
+            Self::__fma(0.032, v9_41 - v9_84, 0.0192 * v9_35),
         );
         let v9_279 = Self::__fma(
             0.05,
@@ -4866,7 +4722,7 @@ impl MimicGripper {
             Self::__fma(
                 (-0.08),
                 v9_274,
-                Self::__fma(v9_88, v9_277, Self::__fma(v9_85, v9_275, -v9_170)),
+                Self::__fma(v9_85, v9_275, Self::__fma(v9_88, v9_277, -v9_170)),
             ),
         );
         let v9_281 = Self::__fma(v9_c51, v9_279, v9_s51 * v9_272);
@@ -4982,23 +4838,15 @@ impl MimicGripper {
                                 0.00005,
                                 v9_243,
                                 Self::__fma(
-                                    (-0.00012),
-                                    v9_83,
+                                    0.003,
+                                    v9_295 + v9_291 + v9_103,
                                     Self::__fma(
-                                        -(v9_85),
-                                        v9_265,
+                                        (-0.00012),
+                                        v9_83,
                                         Self::__fma(
-                                            v9_59,
-                                            v9_292,
-                                            Self::__fma(
-                                                0.003,
-                                                v9_103,
-                                                Self::__fma(
-                                                    0.003,
-                                                    v9_295,
-                                                    Self::__fma(0.003, v9_291, (-0.0003) * v9_274),
-                                                ),
-                                            ),
+                                            -(v9_85),
+                                            v9_265,
+                                            Self::__fma(v9_59, v9_292, (-0.0003) * v9_274),
                                         ),
                                     ),
                                 ),
@@ -5031,33 +4879,25 @@ impl MimicGripper {
         );
         let v9_308 = Self::__fma(
             0.1,
-            v9_116,
+            v9_103 + v9_126 + v9_116,
             Self::__fma(
                 0.0031,
                 v9_78,
-                Self::__fma(
-                    0.1,
-                    v9_126,
-                    Self::__fma(
-                        0.1,
-                        v9_103,
-                        Self::__fma(0.2, v9_49, Self::__fma((-0.0152), v9_47, v9_121)),
-                    ),
-                ),
+                Self::__fma(0.2, v9_49, Self::__fma((-0.0152), v9_47, v9_121)),
             ),
         );
         let v9_310 = Self::__fma(
             -(v9_c51),
             v9_299,
             Self::__fma(
-                -(q[3]),
-                v9_308,
+                -(v9_s51),
+                v9_305,
                 Self::__fma(
-                    -(v9_s51),
-                    v9_305,
+                    0.12,
+                    v9_286,
                     Self::__fma(
-                        0.12,
-                        v9_286,
+                        -(q[3]),
+                        v9_308,
                         Self::__fma(
                             0.05,
                             v9_208,
@@ -5277,8 +5117,8 @@ impl MimicGripper {
         let v9_349 = v9_31 * v9_31;
         let v9_350 = Self::__fma(
             (-0.25),
-            v9_349,
-            Self::__fma((-0.25), v9_348, Self::__fma((-0.05), v9_100, v9_99)),
+            v9_348 + v9_349,
+            Self::__fma((-0.05), v9_100, v9_99),
         );
         let v9_352 = Self::__fma(
             -(0.955336489125606),
@@ -5311,13 +5151,9 @@ impl MimicGripper {
         let v9_382 = v9_88 * v9_110;
         let v9_383 = v9_39 * v9_110;
         let v9_384 = Self::__fma(
-            (-0.05),
-            v9_380,
-            Self::__fma(
-                (-0.04),
-                v9_383,
-                Self::__fma(0.05, v9_382, Self::__fma((-0.04), v9_371, v9_354)),
-            ),
+            0.05,
+            v9_382 - v9_380,
+            Self::__fma((-0.04), v9_371 + v9_383, v9_354),
         );
         let v9_386 = v9_110 * v9_110;
         let v9_389 = Self::__fma(v9_c27, v9_352, v9_s27 * v9_343);
@@ -5328,7 +5164,7 @@ impl MimicGripper {
             v9_396,
             Self::__fma(v9_88, v9_275, Self::__fma((-0.04), v9_386, -v9_389)),
         );
-        let v9_399 = Self::__fma(-(v9_s51), v9_384, -(v9_c51) * v9_397);
+        let v9_399 = Self::__fma(-(v9_c51), v9_397, -(v9_s51) * v9_384);
         let v9_400 = qd[2] * v9_185;
         let v9_403 = Self::__fma(v9_s51, v9_380, v9_c51 * v9_396);
         let v9_404 = Self::__fma(0.5, v9_400, v9_403);
@@ -5353,11 +5189,11 @@ impl MimicGripper {
         );
         let v9_419 = q[3] * v9_413;
         let v9_422 = Self::__fma(
-            (-0.003),
-            v9_399,
+            (-0.12),
+            v9_419,
             Self::__fma(
-                (-0.12),
-                v9_419,
+                (-0.003),
+                v9_399,
                 Self::__fma(
                     0.02,
                     v9_416,
@@ -5380,14 +5216,14 @@ impl MimicGripper {
                                             -(v9_134),
                                             v9_267,
                                             Self::__fma(
-                                                0.0012,
-                                                v9_389,
+                                                v9_185,
+                                                v9_265,
                                                 Self::__fma(
-                                                    (-0.012000000000000078),
-                                                    v9_354,
+                                                    0.0012,
+                                                    v9_389,
                                                     Self::__fma(
-                                                        v9_185,
-                                                        v9_265,
+                                                        (-0.012000000000000078),
+                                                        v9_354,
                                                         Self::__fma(
                                                             0.00009799999999999982,
                                                             v9_396,
@@ -5441,11 +5277,11 @@ impl MimicGripper {
             Self::__fma(v9_39, v9_275, Self::__fma((-0.05), v9_386, -v9_438)),
         );
         let v9_441 = Self::__fma(
-            0.003,
-            v9_439,
+            0.00023,
+            v9_430,
             Self::__fma(
-                0.00023,
-                v9_430,
+                0.003,
+                v9_439,
                 Self::__fma(
                     0.0001,
                     v9_404,
@@ -5567,11 +5403,11 @@ impl MimicGripper {
                                 (-0.0002),
                                 v9_380,
                                 Self::__fma(
-                                    0.012000000000000078,
-                                    v9_464,
+                                    -(v9_39),
+                                    v9_287,
                                     Self::__fma(
-                                        -(v9_39),
-                                        v9_287,
+                                        0.012000000000000078,
+                                        v9_464,
                                         Self::__fma(
                                             -(v9_88),
                                             v9_251,
@@ -5624,18 +5460,14 @@ impl MimicGripper {
                     v9_481,
                     Self::__fma(
                         0.012000000000000078,
-                        v9_396,
+                        v9_396 - v9_406,
                         Self::__fma(
                             (-0.0001),
                             v9_380,
                             Self::__fma(
                                 (-0.0012),
                                 v9_382,
-                                Self::__fma(
-                                    0.0004,
-                                    v9_445,
-                                    Self::__fma((-0.012000000000000078), v9_406, v9_455),
-                                ),
+                                Self::__fma(0.0004, v9_445, v9_455),
                             ),
                         ),
                     ),
@@ -5752,12 +5584,8 @@ impl MimicGripper {
             v9_345,
             Self::__fma(
                 (-0.01662724074618694),
-                v9_359,
-                Self::__fma(
-                    0.3797677981528627,
-                    v9_92,
-                    Self::__fma((-0.01662724074618694), v9_519, -v9_522),
-                ),
+                v9_519 + v9_359,
+                Self::__fma(0.3797677981528627, v9_92, -v9_522),
             ),
         );
         let v9_526 = Self::__fma(-(v9_c27), v9_506, v9_s27 * v9_503);
@@ -5841,80 +5669,56 @@ impl MimicGripper {
         let v9_547 = Self::__fma(v9_34, v9_530, -v9_323);
         let v9_548 = Self::__fma(
             0.8,
-            v9_335,
+            v9_497 + v9_518 - v9_545 + v9_335,
             Self::__fma(
                 0.48,
                 v9_547,
                 Self::__fma(
-                    (-0.8),
-                    v9_545,
+                    0.36,
+                    v9_333,
                     Self::__fma(
-                        0.8,
-                        v9_518,
+                        0.03,
+                        v9_512 - v9_529 + v9_226 + v9_237,
                         Self::__fma(
-                            0.36,
-                            v9_333,
+                            0.122,
+                            v9_229,
                             Self::__fma(
-                                0.8,
-                                v9_497,
+                                (-0.096),
+                                v9_232,
                                 Self::__fma(
-                                    0.03,
-                                    v9_237,
+                                    (-0.288),
+                                    v9_328,
                                     Self::__fma(
-                                        0.03,
-                                        v9_226,
+                                        0.0192,
+                                        v9_235,
                                         Self::__fma(
-                                            0.122,
-                                            v9_229,
+                                            (-0.0007236175172740556),
+                                            v9_92,
                                             Self::__fma(
-                                                (-0.03),
-                                                v9_529,
+                                                0.02549216212662373,
+                                                v9_98,
                                                 Self::__fma(
-                                                    (-0.096),
-                                                    v9_232,
+                                                    0.00025539441786143137,
+                                                    v9_91,
                                                     Self::__fma(
-                                                        0.03,
-                                                        v9_512,
+                                                        (-0.0015285939760986307),
+                                                        v9_69,
                                                         Self::__fma(
-                                                            (-0.288),
-                                                            v9_328,
+                                                            (-0.016652185788105418),
+                                                            v9_64,
                                                             Self::__fma(
-                                                                0.0192,
-                                                                v9_235,
+                                                                0.012236237820779391,
+                                                                v9_20,
                                                                 Self::__fma(
-                                                                    (-0.0007236175172740556),
-                                                                    v9_92,
+                                                                    0.0003990537779084866,
+                                                                    v9_95,
                                                                     Self::__fma(
-                                                                        0.02549216212662373,
-                                                                        v9_98,
+                                                                        0.01424129243073235,
+                                                                        v9_100,
                                                                         Self::__fma(
-                                                                            0.00025539441786143137,
-                                                                            v9_91,
-                                                                            Self::__fma(
-                                                                                (-0.0015285939760986307),
-                                                                                v9_69,
-                                                                                Self::__fma(
-                                                                                    (-0.016652185788105418),
-                                                                                    v9_64,
-                                                                                    Self::__fma(
-                                                                                        0.012236237820779391,
-                                                                                        v9_20,
-                                                                                        Self::__fma(
-                                                                                            0.0003990537779084866,
-                                                                                            v9_95,
-                                                                                            Self::__fma(
-                                                                                                0.01424129243073235,
-                                                                                                v9_100,
-                                                                                                Self::__fma(
-                                                                                                    0.007981075558169732,
-                                                                                                    v9_94,
-                                                                                                    (-0.284825848614647) * v9_99,
-                                                                                                ),
-                                                                                            ),
-                                                                                        ),
-                                                                                    ),
-                                                                                ),
-                                                                            ),
+                                                                            0.007981075558169732,
+                                                                            v9_94,
+                                                                            (-0.284825848614647) * v9_99,
                                                                         ),
                                                                     ),
                                                                 ),
@@ -5941,7 +5745,7 @@ impl MimicGripper {
         let v9_555 = v9_132 - v9_133;
         let v9_556 = Self::__fma(0.5, v9_555, -v9_554);
         let v9_557 = v9_134 * v9_556;
-        let v9_558 = Self::__fma(0.003, v9_557, 0.003 * v9_553);
+        let v9_558 = 0.003 * (v9_553 + v9_557);
         let v9_559 = v9_s51 * v9_558;
         let v9_560 = Self::__fma(0.0012, v9_109, (-0.012000000000000078) * v9_39);
         let v9_562 = v9_185 * v9_556;
@@ -6085,19 +5889,11 @@ impl MimicGripper {
         let v9_620 = v9_c18 * v9_619;
         let v9_621 = Self::__fma(
             0.1,
-            v9_596,
+            v9_590 + v9_591 + v9_596,
             Self::__fma(
                 0.0031,
                 v9_567,
-                Self::__fma(
-                    0.1,
-                    v9_591,
-                    Self::__fma(
-                        0.1,
-                        v9_590,
-                        Self::__fma((-0.0152), v9_383, Self::__fma(0.2, v9_587, v9_601)),
-                    ),
-                ),
+                Self::__fma((-0.0152), v9_383, Self::__fma(0.2, v9_587, v9_601)),
             ),
         );
         let v9_624 = Self::__fma(
@@ -6163,13 +5959,9 @@ impl MimicGripper {
                                     v9_552,
                                     v9_292,
                                     Self::__fma(
-                                        (-0.00012),
-                                        v9_380,
-                                        Self::__fma(
-                                            0.003,
-                                            v9_640,
-                                            Self::__fma(0.003, v9_636, (-0.0003) * v9_641),
-                                        ),
+                                        0.003,
+                                        v9_636 + v9_640,
+                                        Self::__fma((-0.00012), v9_380, (-0.0003) * v9_641),
                                     ),
                                 ),
                             ),
@@ -6186,14 +5978,14 @@ impl MimicGripper {
                 0.5,
                 v9_490,
                 Self::__fma(
-                    -(q[3]),
-                    v9_621,
+                    -(v9_s51),
+                    v9_633,
                     Self::__fma(
-                        -(v9_s51),
-                        v9_633,
+                        0.12,
+                        v9_627,
                         Self::__fma(
-                            0.12,
-                            v9_627,
+                            -(q[3]),
+                            v9_621,
                             Self::__fma(
                                 (-0.05),
                                 v9_559,
@@ -6335,18 +6127,18 @@ impl MimicGripper {
         let v9_674 = Self::__fma(v9_552, v9_267, v9_673);
         let v9_675 = Self::__fma(v9_185, v9_638, -v9_674);
         let v9_680 = Self::__fma(
-            (-0.0076),
-            v9_582,
-            Self::__fma((-0.1), v9_354, Self::__fma((-0.1), v9_581, (-0.0031) * v9_578)),
+            (-0.1),
+            v9_581 + v9_354,
+            Self::__fma((-0.0076), v9_582, (-0.0031) * v9_578),
         );
         let v9_682 = Self::__fma(q[3], v9_680, v9_110 * v9_253);
         let v9_683 = Self::__fma(v9_39, v9_650, v9_682);
         let v9_684 = Self::__fma(v9_549, v9_251, v9_683);
         let v9_685 = Self::__fma(v9_110, v9_657, v9_684);
         let v9_686 = Self::__fma(
-            (-0.05),
-            v9_567,
-            Self::__fma((-0.04), v9_578, Self::__fma(0.05, v9_589, -v9_389)),
+            0.05,
+            v9_589 - v9_567,
+            Self::__fma((-0.04), v9_578, -v9_389),
         );
         let v9_689 = Self::__fma(
             0.05,
@@ -6354,7 +6146,7 @@ impl MimicGripper {
             Self::__fma((-0.08), v9_641, Self::__fma(v9_88, v9_635, -v9_354)),
         );
         let v9_691 = Self::__fma(v9_c51, v9_689, v9_s51 * v9_686);
-        let v9_694 = Self::__fma(-(v9_c51), v9_384, v9_s51 * v9_397);
+        let v9_694 = Self::__fma(v9_s51, v9_397, -(v9_c51) * v9_384);
         let v9_695 = Self::__fma(
             (-0.0015),
             v9_694,
@@ -6464,27 +6256,23 @@ impl MimicGripper {
             v9_461,
             Self::__fma(
                 0.12,
-                v9_474,
+                v9_711 + v9_474,
                 Self::__fma(
-                    0.12,
-                    v9_711,
+                    -(q[3]),
+                    v9_708,
                     Self::__fma(
-                        -(q[3]),
-                        v9_708,
+                        (-0.0055),
+                        v9_592,
                         Self::__fma(
-                            (-0.0055),
-                            v9_592,
+                            (-0.0035),
+                            v9_380,
                             Self::__fma(
-                                (-0.0035),
-                                v9_380,
+                                (-0.008),
+                                v9_445,
                                 Self::__fma(
-                                    (-0.008),
-                                    v9_445,
-                                    Self::__fma(
-                                        (-0.24),
-                                        v9_457,
-                                        Self::__fma(0.002, v9_501, -v9_455),
-                                    ),
+                                    (-0.24),
+                                    v9_457,
+                                    Self::__fma(0.002, v9_501, -v9_455),
                                 ),
                             ),
                         ),
@@ -6500,24 +6288,20 @@ impl MimicGripper {
             v9_415,
             Self::__fma(
                 0.12,
-                v9_412,
+                v9_412 - v9_719,
                 Self::__fma(
                     0.01,
                     v9_407,
                     Self::__fma(
-                        (-0.12),
-                        v9_719,
+                        q[3],
+                        v9_716,
                         Self::__fma(
-                            q[3],
-                            v9_716,
+                            0.0055,
+                            v9_371,
                             Self::__fma(
-                                0.0055,
-                                v9_371,
-                                Self::__fma(
-                                    (-0.009),
-                                    v9_383,
-                                    Self::__fma(0.0035, v9_371, 0.24 * v9_405),
-                                ),
+                                (-0.009),
+                                v9_383,
+                                Self::__fma(0.0035, v9_371, 0.24 * v9_405),
                             ),
                         ),
                     ),
@@ -6787,27 +6571,23 @@ impl MimicGripper {
         let v9_882 = v9_s18 * v9_881;
         let v9_883 = Self::__fma(
             0.8,
-            v9_869,
+            v9_878 + v9_869,
             Self::__fma(
-                0.8,
-                v9_878,
+                v9_829,
+                v9_872,
                 Self::__fma(
-                    v9_829,
-                    v9_872,
+                    0.48,
+                    v9_860,
                     Self::__fma(
-                        0.48,
-                        v9_860,
+                        (-0.64),
+                        v9_882,
                         Self::__fma(
-                            (-0.64),
-                            v9_882,
+                            v9_820,
+                            v9_819,
                             Self::__fma(
-                                v9_820,
-                                v9_819,
-                                Self::__fma(
-                                    (-0.1),
-                                    v9_828,
-                                    Self::__fma(0.06, v9_826, (-0.08) * v9_861),
-                                ),
+                                (-0.1),
+                                v9_828,
+                                Self::__fma(0.06, v9_826, (-0.08) * v9_861),
                             ),
                         ),
                     ),
@@ -6925,17 +6705,17 @@ impl MimicGripper {
         let v9_966 = Self::__fma(0.000475, v9_s51, (-0.00005) * v9_c51);
         let v9_968 = v9_c51 * v9_786;
         let v9_969 = Self::__fma(
-            (-0.5),
-            v9_968,
-            Self::__fma(0.5, v9_965, Self::__fma(-(v9_c51), v9_966, -(v9_s51) * v9_963)),
+            0.5,
+            v9_965 - v9_968,
+            Self::__fma(-(v9_c51), v9_966, -(v9_s51) * v9_963),
         );
         let v9_972 = 0.955336489125606 * v9_c51;
         let v9_973 = Self::__fma(
-            v9_768,
-            v9_969,
+            v9_762,
+            v9_952,
             Self::__fma(
-                v9_762,
-                v9_952,
+                v9_768,
+                v9_969,
                 Self::__fma(-(v9_762), v9_788, Self::__fma(0.000105, v9_972, v9_769)),
             ),
         );
@@ -6990,9 +6770,9 @@ impl MimicGripper {
         let v9_1020 = Self::__fma(v9_s27, v9_754, v9_c27 * v9_778);
         let v9_1021 = Self::__fma(0.000105, v9_997, -v9_1020);
         let v9_1026 = Self::__fma(
-            -(v9_s27),
-            v9_969,
-            Self::__fma(v9_c27, v9_952, Self::__fma(-(v9_c27), v9_788, -v9_805)),
+            v9_c27,
+            v9_952,
+            Self::__fma(-(v9_s27), v9_969, Self::__fma(-(v9_c27), v9_788, -v9_805)),
         );
         let v9_1030 = Self::__fma(-(v9_802), v9_806, v9_807 * v9_801);
         let v9_1031 = Self::__fma(v9_802, v9_1026, -v9_1030);
@@ -7001,11 +6781,11 @@ impl MimicGripper {
         let v9_1038 = Self::__fma(-(v9_762), v9_774, v9_768 * v9_772);
         let v9_1042 = 0.29552020666133955 * v9_c51;
         let v9_1045 = Self::__fma(
-            v9_802,
-            v9_969,
+            v9_807,
+            v9_952,
             Self::__fma(
-                v9_807,
-                v9_952,
+                v9_802,
+                v9_969,
                 Self::__fma(-(v9_807), v9_788, Self::__fma((-0.000105), v9_1042, v9_831)),
             ),
         );
@@ -7158,16 +6938,12 @@ impl MimicGripper {
         let v9_1103 = Self::__fma((-0.012), v9_807, 0.016 * v9_c27);
         let v9_1104 = v9_s18 * v9_1103;
         let v9_1105 = Self::__fma(
-            (-0.48),
-            v9_922,
+            0.48,
+            v9_902 - v9_922,
             Self::__fma(
-                0.48,
-                v9_902,
-                Self::__fma(
-                    0.00096,
-                    v9_917,
-                    Self::__fma((-0.28), v9_893, (-0.00056) * v9_768),
-                ),
+                0.00096,
+                v9_917,
+                Self::__fma((-0.28), v9_893, (-0.00056) * v9_768),
             ),
         );
         let v9_1106 = v9_c18 * v9_1105;
@@ -7191,30 +6967,26 @@ impl MimicGripper {
         let v9_1108 = v9_s18 * v9_1107;
         let v9_1109 = Self::__fma(
             0.8,
-            v9_1108,
+            v9_1106 + v9_1108,
             Self::__fma(
-                0.8,
-                v9_1106,
+                0.384,
+                v9_922,
                 Self::__fma(
-                    0.384,
-                    v9_922,
+                    0.03,
+                    v9_1104,
                     Self::__fma(
-                        0.03,
-                        v9_1104,
+                        0.216,
+                        v9_902,
                         Self::__fma(
-                            0.216,
-                            v9_902,
+                            (-0.0006),
+                            v9_890,
                             Self::__fma(
-                                (-0.0006),
-                                v9_890,
+                                (-0.000768),
+                                v9_917,
                                 Self::__fma(
-                                    (-0.000768),
-                                    v9_917,
-                                    Self::__fma(
-                                        (-0.576),
-                                        v9_893,
-                                        Self::__fma((-0.001152), v9_768, (-0.006) * v9_762),
-                                    ),
+                                    (-0.576),
+                                    v9_893,
+                                    Self::__fma((-0.001152), v9_768, (-0.006) * v9_762),
                                 ),
                             ),
                         ),
@@ -7268,28 +7040,12 @@ impl MimicGripper {
         let v9_1152 = v9_c18 * v9_1151;
         let v9_1153 = v9_1116 * v9_1127;
         let v9_1154 = Self::__fma(
-            (-0.8),
-            v9_1137,
+            0.8,
+            v9_1152 - v9_1137,
             Self::__fma(
                 0.4,
-                v9_1149,
-                Self::__fma(
-                    (-0.03),
-                    v9_1143,
-                    Self::__fma(
-                        0.015,
-                        v9_1141,
-                        Self::__fma(
-                            0.8,
-                            v9_1152,
-                            Self::__fma(
-                                (-0.4),
-                                v9_1123,
-                                Self::__fma((-0.03), v9_1153, 0.015 * v9_1117),
-                            ),
-                        ),
-                    ),
-                ),
+                v9_1149 - v9_1123,
+                Self::__fma((-0.03), v9_1153 + v9_1143, 0.015 * (v9_1117 + v9_1141)),
             ),
         );
         let v9_1157 = Self::__fma(0.01, v9_802, 0.025 * v9_c27);
@@ -7307,19 +7063,11 @@ impl MimicGripper {
         let v9_1169 = v9_s18 * v9_1168;
         let v9_1170 = Self::__fma(
             (-0.8),
-            v9_1164,
+            v9_1160 + v9_1164,
             Self::__fma(
-                (-0.8),
-                v9_1160,
-                Self::__fma(
-                    (-0.03),
-                    v9_1169,
-                    Self::__fma(
-                        (-0.03),
-                        v9_1166,
-                        Self::__fma((-0.0016), v9_1167, (-0.0006) * v9_890),
-                    ),
-                ),
+                (-0.03),
+                v9_1166 + v9_1169,
+                Self::__fma((-0.0016), v9_1167, (-0.0006) * v9_890),
             ),
         );
         let v9_1172 = Self::__fma(qd[0], v9_883, qd[3] * v9_1170);
@@ -7386,54 +7134,38 @@ impl MimicGripper {
         let v9_1199 = v9_c18 * v9_1198;
         let v9_1200 = Self::__fma(
             0.8,
-            v9_1197,
+            v9_1179 + v9_1197,
             Self::__fma(
                 (-0.4),
-                v9_1192,
+                v9_1188 + v9_1192,
                 Self::__fma(
                     0.03,
-                    v9_1194,
+                    v9_1194 - v9_1184,
                     Self::__fma(
-                        0.8,
-                        v9_1179,
+                        0.015,
+                        v9_1195 - v9_1199,
                         Self::__fma(
-                            (-0.015),
-                            v9_1199,
+                            (-0.48),
+                            v9_1176,
                             Self::__fma(
-                                (-0.48),
-                                v9_1176,
+                                0.122,
+                                v9_1185,
                                 Self::__fma(
-                                    0.122,
-                                    v9_1185,
+                                    (-0.061),
+                                    v9_1190,
                                     Self::__fma(
-                                        (-0.03),
-                                        v9_1184,
+                                        0.24,
+                                        v9_1181,
                                         Self::__fma(
-                                            (-0.4),
-                                            v9_1188,
+                                            (-0.096),
+                                            v9_1126,
                                             Self::__fma(
-                                                (-0.061),
-                                                v9_1190,
+                                                (-0.36),
+                                                v9_1020,
                                                 Self::__fma(
-                                                    0.015,
-                                                    v9_1195,
-                                                    Self::__fma(
-                                                        0.24,
-                                                        v9_1181,
-                                                        Self::__fma(
-                                                            (-0.096),
-                                                            v9_1126,
-                                                            Self::__fma(
-                                                                (-0.36),
-                                                                v9_1020,
-                                                                Self::__fma(
-                                                                    0.000216,
-                                                                    v9_1114,
-                                                                    Self::__fma(0.0000567, v9_997, 0.0000432 * v9_1042),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    0.000216,
+                                                    v9_1114,
+                                                    Self::__fma(0.0000567, v9_997, 0.0000432 * v9_1042),
                                                 ),
                                             ),
                                         ),
@@ -7466,31 +7198,23 @@ impl MimicGripper {
         let v9_1212 = v9_s18 * v9_762;
         let v9_1213 = Self::__fma(
             0.8,
-            v9_1211,
+            v9_1209 + v9_1211,
             Self::__fma(
-                0.8,
-                v9_1209,
+                0.03,
+                v9_1204 + v9_1206,
                 Self::__fma(
-                    0.03,
-                    v9_1206,
+                    0.0016,
+                    v9_1212,
                     Self::__fma(
-                        0.03,
-                        v9_1204,
+                        (-0.0006),
+                        v9_1207,
                         Self::__fma(
-                            0.0016,
-                            v9_1212,
+                            0.00096,
+                            v9_807,
                             Self::__fma(
-                                (-0.0006),
-                                v9_1207,
-                                Self::__fma(
-                                    0.00096,
-                                    v9_807,
-                                    Self::__fma(
-                                        0.00244,
-                                        v9_802,
-                                        Self::__fma(0.00072, v9_c27, 0.00192 * v9_s27),
-                                    ),
-                                ),
+                                0.00244,
+                                v9_802,
+                                Self::__fma(0.00072, v9_c27, 0.00192 * v9_s27),
                             ),
                         ),
                     ),
@@ -7514,27 +7238,23 @@ impl MimicGripper {
         let v9_1222 = v9_c18 * v9_1221;
         let v9_1223 = Self::__fma(
             0.8,
-            v9_1220,
+            v9_1218 + v9_1220,
             Self::__fma(
                 0.03,
                 v9_1222,
                 Self::__fma(
-                    0.8,
-                    v9_1218,
+                    (-0.0006),
+                    v9_1207,
                     Self::__fma(
-                        (-0.0006),
-                        v9_1207,
+                        0.00096,
+                        v9_807,
                         Self::__fma(
-                            0.00096,
-                            v9_807,
+                            0.00244,
+                            v9_802,
                             Self::__fma(
-                                0.00244,
-                                v9_802,
-                                Self::__fma(
-                                    0.00072,
-                                    v9_c27,
-                                    Self::__fma(0.00192, v9_s27, (-0.48) * v9_919),
-                                ),
+                                0.00072,
+                                v9_c27,
+                                Self::__fma(0.00192, v9_s27, (-0.48) * v9_919),
                             ),
                         ),
                     ),
@@ -7750,14 +7470,14 @@ impl MimicGripper {
             ),
         );
         let v9_1270 = Self::__fma(
-            (-0.00075),
-            v9_694,
+            0.5,
+            v9_675,
             Self::__fma(
-                0.0015,
-                v9_691,
+                (-0.00075),
+                v9_694,
                 Self::__fma(
-                    0.5,
-                    v9_675,
+                    0.0015,
+                    v9_691,
                     Self::__fma(
                         (-0.12),
                         v9_668,
@@ -7889,7 +7609,7 @@ impl MimicGripper {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 382 multiplications, 280 additions, 4 trigonometric calls.
+    /// Operations: 374 multiplications, 280 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -7912,11 +7632,7 @@ impl MimicGripper {
         let v10_16 = Self::__fma((-0.48), v10_12, 0.8 * v10_9);
         let v10_17 = v10_16 * v10_16;
         let v10_18 = qd[0] * qd[0] * v10_c10;
-        let v10_19 = Self::__fma(
-            (-0.25),
-            v10_17,
-            Self::__fma((-0.25), v10_15, (-0.05) * v10_18),
-        );
+        let v10_19 = Self::__fma((-0.25), v10_15 + v10_17, (-0.05) * v10_18);
         let v10_24 = qd[0] * v10_s10;
         let v10_25 = qd[1] * v10_24;
         let v10_27 = v10_24 * v10_16;
@@ -7995,13 +7711,9 @@ impl MimicGripper {
         let v10_96 = v10_41 * v10_53;
         let v10_100 = Self::__fma(-(v10_s6), v10_31, v10_c6 * v10_34);
         let v10_101 = Self::__fma(
-            (-0.05),
-            v10_80,
-            Self::__fma(
-                (-0.04),
-                v10_57,
-                Self::__fma(0.05, v10_96, Self::__fma((-0.04), v10_47, v10_100)),
-            ),
+            0.05,
+            v10_96 - v10_80,
+            Self::__fma((-0.04), v10_47 + v10_57, v10_100),
         );
         let v10_103 = v10_53 * v10_53;
         let v10_104 = Self::__fma((-0.05), v10_56, (-0.04) * v10_41);
@@ -8010,7 +7722,7 @@ impl MimicGripper {
             v10_66,
             Self::__fma(v10_41, v10_104, Self::__fma((-0.04), v10_103, -v10_37)),
         );
-        let v10_108 = Self::__fma(-(v10_s75), v10_101, -(v10_c75) * v10_106);
+        let v10_108 = Self::__fma(-(v10_c75), v10_106, -(v10_s75) * v10_101);
         let v10_109 = Self::__fma(0.8, v10_40, Self::__fma(0.5, qd[2], -v10_39));
         let v10_110 = Self::__fma(0.00095, v10_86, 0.0001 * v10_93);
         let v10_112 = Self::__fma((-0.00006), v10_93, 0.00043 * v10_109);
@@ -8045,7 +7757,7 @@ impl MimicGripper {
             v10_86,
             Self::__fma(0.00072, v10_93, (-0.00006) * v10_109),
         );
-        let v10_128 = Self::__fma(v10_c75, v10_101, -(v10_s75) * v10_106);
+        let v10_128 = Self::__fma(-(v10_s75), v10_106, v10_c75 * v10_101);
         let v10_132 = Self::__fma(
             0.955336489125606,
             v10_19,
@@ -8079,15 +7791,7 @@ impl MimicGripper {
         let v10_140 = Self::__fma(
             0.3,
             v10_108,
-            Self::__fma(
-                0.006,
-                v10_88,
-                Self::__fma(
-                    0.006,
-                    v10_139,
-                    Self::__fma(0.003, v10_138, (-0.003) * v10_47),
-                ),
-            ),
+            Self::__fma(0.006, v10_139 + v10_88, 0.003 * (v10_138 - v10_47)),
         );
         let v10_142 = v10_86 * v10_86;
         let v10_143 = Self::__fma(0.006, v10_93, (-0.003) * v10_109);
@@ -8117,40 +7821,36 @@ impl MimicGripper {
                     v10_c75,
                     v10_114,
                     Self::__fma(
-                        0.04,
-                        v10_149,
+                        (-0.08),
+                        v10_118 + v10_74,
                         Self::__fma(
-                            (-0.08),
-                            v10_74,
+                            0.04,
+                            v10_149,
                             Self::__fma(
-                                (-0.08),
-                                v10_118,
+                                (-0.0024),
+                                v10_73,
                                 Self::__fma(
-                                    (-0.0024),
-                                    v10_73,
+                                    0.002,
+                                    v10_117,
                                     Self::__fma(
-                                        0.002,
-                                        v10_117,
+                                        0.021,
+                                        v10_37,
                                         Self::__fma(
-                                            0.021,
-                                            v10_37,
+                                            0.003818,
+                                            v10_66,
                                             Self::__fma(
-                                                0.003818,
-                                                v10_66,
+                                                -(v10_41),
+                                                v10_121,
                                                 Self::__fma(
-                                                    -(v10_41),
-                                                    v10_121,
+                                                    (-0.0002),
+                                                    v10_80,
                                                     Self::__fma(
-                                                        (-0.0002),
-                                                        v10_80,
+                                                        -(v10_56),
+                                                        v10_136,
                                                         Self::__fma(
                                                             -(v10_56),
-                                                            v10_136,
-                                                            Self::__fma(
-                                                                -(v10_56),
-                                                                v10_119,
-                                                                Self::__fma((-0.0017065), v10_67, 0.000002 * v10_47),
-                                                            ),
+                                                            v10_119,
+                                                            Self::__fma((-0.0017065), v10_67, 0.000002 * v10_47),
                                                         ),
                                                     ),
                                                 ),
@@ -8321,47 +8021,39 @@ impl MimicGripper {
             0.05,
             v10_170,
             Self::__fma(
-                q[3],
-                v10_198,
+                0.02,
+                v10_198 - v10_200,
                 Self::__fma(
                     0.08,
-                    v10_201,
+                    v10_195 + v10_201,
                     Self::__fma(
-                        (-0.02),
-                        v10_200,
+                        q[3],
+                        v10_198,
                         Self::__fma(
-                            0.02,
-                            v10_198,
+                            (-0.0024),
+                            v10_167,
                             Self::__fma(
-                                0.08,
-                                v10_195,
+                                0.0006,
+                                v10_185,
                                 Self::__fma(
-                                    (-0.0024),
-                                    v10_167,
+                                    0.021,
+                                    v10_100,
                                     Self::__fma(
-                                        0.0006,
-                                        v10_185,
+                                        0.0002,
+                                        v10_66,
                                         Self::__fma(
-                                            0.021,
-                                            v10_100,
+                                            v10_41,
+                                            v10_202,
                                             Self::__fma(
-                                                0.0002,
-                                                v10_66,
+                                                (-0.003281),
+                                                v10_80,
                                                 Self::__fma(
-                                                    v10_41,
-                                                    v10_202,
+                                                    -(v10_53),
+                                                    v10_136,
                                                     Self::__fma(
-                                                        (-0.003281),
-                                                        v10_80,
-                                                        Self::__fma(
-                                                            -(v10_53),
-                                                            v10_136,
-                                                            Self::__fma(
-                                                                v10_41,
-                                                                v10_196,
-                                                                Self::__fma((-0.002), v10_96, -v10_209),
-                                                            ),
-                                                        ),
+                                                        v10_41,
+                                                        v10_196,
+                                                        Self::__fma((-0.002), v10_96, -v10_209),
                                                     ),
                                                 ),
                                             ),
@@ -8544,11 +8236,11 @@ impl MimicGripper {
             0.8,
             v10_274,
             Self::__fma(
-                0.6,
-                v10_249,
+                0.05,
+                v10_264,
                 Self::__fma(
-                    0.05,
-                    v10_264,
+                    0.6,
+                    v10_249,
                     Self::__fma(
                         2.0,
                         v10_275,
@@ -8610,7 +8302,7 @@ impl MimicGripper {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1718 multiplications, 1124 additions, 4 trigonometric calls.
+    /// Operations: 1687 multiplications, 1124 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -8642,11 +8334,7 @@ impl MimicGripper {
         );
         let v11_21 = v11_7 * v11_c2 * v11_c2;
         let v11_22 = v11_c2 * v11_12;
-        let v11_23 = Self::__fma(
-            (-2.0),
-            v11_22,
-            Self::__fma((-2.0), v11_21, 2.0 * v11_14),
-        );
+        let v11_23 = (-2.0) * (v11_21 - v11_14 + v11_22);
         let v11_24 = Self::__fma((-2.0), v11_21, 8.0 * v11_7);
         let v11_25 = v11_s2 * v11_24;
         let v11_27 = qdd_r[0] * v11_c2;
@@ -8655,17 +8343,9 @@ impl MimicGripper {
             v11_25,
             Self::__fma(4.0, v11_27, -(v11_c2 * v11_c2) * v11_8),
         );
-        let v11_30 = Self::__fma(
-            (-0.1),
-            v11_27,
-            Self::__fma(0.1, v11_8, (-19.62) * v11_c2),
-        );
+        let v11_30 = Self::__fma(0.1, v11_8 - v11_27, (-19.62) * v11_c2);
         let v11_31 = v11_7 * v11_c2;
-        let v11_32 = Self::__fma(
-            (-0.1),
-            v11_31,
-            Self::__fma((-0.1), v11_12, (-19.62) * v11_s2),
-        );
+        let v11_32 = Self::__fma((-0.1), v11_12 + v11_31, (-19.62) * v11_s2);
         let v11_37 = qd[0] * v11_s33;
         let v11_38 = qd_r[1] * v11_37;
         let v11_39 = v11_c33 * v11_38;
@@ -8698,7 +8378,7 @@ impl MimicGripper {
                 Self::__fma(
                     (-0.192),
                     v11_59,
-                    Self::__fma(0.32, v11_43, Self::__fma(0.32, v11_39, 0.64 * v11_62)),
+                    Self::__fma(0.32, v11_39 + v11_43, 0.64 * v11_62),
                 ),
             ),
         );
@@ -8727,24 +8407,20 @@ impl MimicGripper {
         let v11_91 = v11_c33 * v11_90;
         let v11_92 = Self::__fma(
             0.4,
-            v11_91,
+            v11_79 + v11_91,
             Self::__fma(
-                0.4,
-                v11_79,
+                0.18,
+                v11_89,
                 Self::__fma(
-                    0.18,
-                    v11_89,
+                    0.8,
+                    v11_71,
                     Self::__fma(
-                        0.8,
-                        v11_71,
+                        (-0.48),
+                        v11_72,
                         Self::__fma(
-                            (-0.48),
-                            v11_72,
-                            Self::__fma(
-                                0.144,
-                                v11_84,
-                                Self::__fma(0.3072, v11_73, 0.288 * v11_64),
-                            ),
+                            0.144,
+                            v11_84,
+                            Self::__fma(0.3072, v11_73, 0.288 * v11_64),
                         ),
                     ),
                 ),
@@ -8763,24 +8439,20 @@ impl MimicGripper {
         let v11_100 = Self::__fma(v11_s33, v11_98, (-0.48) * v11_65);
         let v11_101 = Self::__fma(
             0.4,
-            v11_97,
+            v11_94 + v11_97,
             Self::__fma(
-                0.4,
-                v11_94,
+                (-0.24),
+                v11_89,
                 Self::__fma(
-                    (-0.24),
-                    v11_89,
+                    0.36,
+                    v11_95,
                     Self::__fma(
-                        0.36,
-                        v11_95,
+                        0.8,
+                        v11_100,
                         Self::__fma(
-                            0.8,
-                            v11_100,
-                            Self::__fma(
-                                0.192,
-                                v11_84,
-                                Self::__fma((-0.2304), v11_73, 0.384 * v11_64),
-                            ),
+                            0.192,
+                            v11_84,
+                            Self::__fma((-0.2304), v11_73, 0.384 * v11_64),
                         ),
                     ),
                 ),
@@ -8799,21 +8471,17 @@ impl MimicGripper {
         let v11_108 = v11_c33 * v11_107;
         let v11_109 = Self::__fma(
             0.4,
-            v11_103,
+            v11_106 + v11_103,
             Self::__fma(
-                0.4,
-                v11_106,
+                0.192,
+                v11_54,
                 Self::__fma(
-                    0.192,
-                    v11_54,
+                    0.8,
+                    v11_108,
                     Self::__fma(
-                        0.8,
-                        v11_108,
-                        Self::__fma(
-                            (-0.144),
-                            v11_59,
-                            Self::__fma(0.6, v11_104, (-0.0672) * v11_77),
-                        ),
+                        (-0.144),
+                        v11_59,
+                        Self::__fma(0.6, v11_104, (-0.0672) * v11_77),
                     ),
                 ),
             ),
@@ -8825,23 +8493,11 @@ impl MimicGripper {
         let v11_114 = v11_s33 * v11_87;
         let v11_115 = Self::__fma(
             0.4,
-            v11_112,
+            v11_113 + v11_114 + v11_112,
             Self::__fma(
                 (-0.144),
                 v11_54,
-                Self::__fma(
-                    0.4,
-                    v11_114,
-                    Self::__fma(
-                        0.4,
-                        v11_113,
-                        Self::__fma(
-                            (-0.48),
-                            v11_110,
-                            Self::__fma(0.1152, v11_77, 0.48 * v11_98),
-                        ),
-                    ),
-                ),
+                Self::__fma(0.48, v11_98 - v11_110, 0.1152 * v11_77),
             ),
         );
         let v11_116 = Self::__fma((-0.64), v11_68, (-0.6) * v11_67);
@@ -8879,27 +8535,23 @@ impl MimicGripper {
         let v11_140 = v11_c33 * v11_139;
         let v11_141 = Self::__fma(
             0.015,
-            v11_127,
+            v11_138 + v11_127,
             Self::__fma(
-                0.015,
-                v11_138,
+                0.05,
+                v11_120,
                 Self::__fma(
-                    0.05,
-                    v11_120,
+                    (-0.0128),
+                    v11_54,
                     Self::__fma(
-                        (-0.0128),
-                        v11_54,
+                        0.8,
+                        v11_140,
                         Self::__fma(
-                            0.8,
-                            v11_140,
+                            0.0096,
+                            v11_125,
                             Self::__fma(
-                                0.0096,
-                                v11_125,
-                                Self::__fma(
-                                    0.6,
-                                    v11_133,
-                                    Self::__fma((-0.016), v11_77, 0.03 * v11_134),
-                                ),
+                                0.6,
+                                v11_133,
+                                Self::__fma((-0.016), v11_77, 0.03 * v11_134),
                             ),
                         ),
                     ),
@@ -8929,34 +8581,26 @@ impl MimicGripper {
         let v11_165 = Self::__fma(v11_s33, v11_162, 0.6 * v11_164);
         let v11_166 = Self::__fma(
             0.015,
-            v11_161,
+            v11_151 + v11_161,
             Self::__fma(
-                0.015,
-                v11_151,
+                (-0.012),
+                v11_159,
                 Self::__fma(
-                    (-0.012),
-                    v11_159,
+                    0.016,
+                    v11_156,
                     Self::__fma(
-                        0.016,
-                        v11_156,
+                        0.05,
+                        v11_147,
                         Self::__fma(
-                            0.05,
-                            v11_147,
+                            0.8,
+                            v11_165,
                             Self::__fma(
-                                0.8,
-                                v11_165,
+                                (-0.0128),
+                                v11_84,
                                 Self::__fma(
-                                    (-0.0128),
-                                    v11_84,
-                                    Self::__fma(
-                                        (-0.024),
-                                        v11_149,
-                                        Self::__fma(
-                                            (-0.00864),
-                                            v11_73,
-                                            Self::__fma(0.024, v11_148, (-0.48) * v11_142),
-                                        ),
-                                    ),
+                                    0.024,
+                                    v11_148 - v11_149,
+                                    Self::__fma((-0.00864), v11_73, (-0.48) * v11_142),
                                 ),
                             ),
                         ),
@@ -8999,12 +8643,8 @@ impl MimicGripper {
             v11_210,
             Self::__fma(v11_c181, v11_196, v11_224),
         );
-        let v11_229 = Self::__fma(
-            0.29552020666133955,
-            v11_42,
-            0.29552020666133955 * v11_38,
-        );
-        let v11_232 = Self::__fma(0.955336489125606, v11_82, 0.955336489125606 * v11_80);
+        let v11_229 = 0.29552020666133955 * (v11_38 + v11_42);
+        let v11_232 = 0.955336489125606 * (v11_80 + v11_82);
         let v11_233 = Self::__fma(0.8, v11_232, (-0.48) * v11_229);
         let v11_234 = 0.955336489125606 * v11_233;
         let v11_235 = Self::__fma(-(0.29552020666133955), v11_225, v11_234);
@@ -9049,7 +8689,7 @@ impl MimicGripper {
         let v11_270 = v11_c181 * v11_269;
         let v11_271 = v11_202 * v11_195;
         let v11_273 = v11_189 * v11_209;
-        let v11_274 = Self::__fma(2.0, v11_271, (-2.0) * v11_273);
+        let v11_274 = 2.0 * (v11_271 - v11_273);
         let v11_276 = Self::__fma(-(v11_s181), v11_274, v11_270);
         let v11_279 = Self::__fma(v11_c181, v11_42, v11_c181 * v11_38);
         let v11_282 = 0.955336489125606 * v11_38;
@@ -9058,12 +8698,8 @@ impl MimicGripper {
         let v11_285 = 0.29552020666133955 * v11_80;
         let v11_286 = Self::__fma(
             (-0.8),
-            v11_285,
-            Self::__fma(
-                (-0.8),
-                v11_284,
-                Self::__fma((-0.48), v11_283, (-0.48) * v11_282),
-            ),
+            v11_284 + v11_285,
+            (-0.48) * (v11_282 + v11_283),
         );
         let v11_288 = Self::__fma(v11_s181, v11_286, qd_r[2] * v11_214);
         let v11_289 = Self::__fma(qd[2], v11_220, v11_288);
@@ -9206,7 +8842,7 @@ impl MimicGripper {
         let v11_413 = Self::__fma(
             -(0.29552020666133955),
             v11_403,
-            Self::__fma(-(0.955336489125606), v11_266, -(0.955336489125606) * v11_264),
+            (-0.955336489125606) * (v11_264 + v11_266),
         );
         let v11_414 = v11_s33 * v11_413;
         let v11_415 = v11_343 * v11_347;
@@ -9311,11 +8947,11 @@ impl MimicGripper {
         let v11_494 = Self::__fma(0.6, v11_482, (-0.8) * v11_484);
         let v11_496 = Self::__fma(v11_c33, v11_494, v11_s33 * v11_492);
         let v11_497 = Self::__fma(
-            0.015,
-            v11_496,
+            0.4,
+            v11_466 + v11_489,
             Self::__fma(
-                0.4,
-                v11_489,
+                0.015,
+                v11_496,
                 Self::__fma(
                     0.061,
                     v11_482,
@@ -9329,13 +8965,9 @@ impl MimicGripper {
                                 0.8,
                                 v11_447,
                                 Self::__fma(
-                                    0.4,
-                                    v11_466,
-                                    Self::__fma(
-                                        0.6,
-                                        v11_448,
-                                        Self::__fma(0.24, v11_487, (-0.18) * v11_474),
-                                    ),
+                                    0.6,
+                                    v11_448,
+                                    Self::__fma(0.24, v11_487, (-0.18) * v11_474),
                                 ),
                             ),
                         ),
@@ -9398,11 +9030,11 @@ impl MimicGripper {
         let v11_569 = Self::__fma(0.6, v11_551, 0.8 * v11_540);
         let v11_571 = Self::__fma(v11_c33, v11_569, v11_s33 * v11_567);
         let v11_572 = Self::__fma(
-            0.015,
-            v11_571,
+            0.4,
+            v11_508 + v11_556,
             Self::__fma(
-                0.4,
-                v11_556,
+                0.015,
+                v11_571,
                 Self::__fma(
                     0.061,
                     v11_551,
@@ -9416,13 +9048,9 @@ impl MimicGripper {
                                 0.05,
                                 v11_564,
                                 Self::__fma(
-                                    0.4,
-                                    v11_508,
-                                    Self::__fma(
-                                        0.6,
-                                        v11_530,
-                                        Self::__fma(0.24, v11_554, 0.18 * v11_499),
-                                    ),
+                                    0.6,
+                                    v11_530,
+                                    Self::__fma(0.24, v11_554, 0.18 * v11_499),
                                 ),
                             ),
                         ),
@@ -9437,13 +9065,13 @@ impl MimicGripper {
         let v11_583 = v11_582 + v11_322;
         let v11_584 = Self::__fma(0.64, v11_317, -v11_583);
         let v11_586 = Self::__fma(0.64, v11_279, v11_293);
-        let v11_588 = Self::__fma(-(v11_c181), v11_586, -(v11_s181) * v11_584);
+        let v11_588 = Self::__fma(-(v11_s181), v11_584, -(v11_c181) * v11_586);
         let v11_590 = Self::__fma(
             0.955336489125606,
             v11_588,
             0.29552020666133955 * v11_578,
         );
-        let v11_593 = Self::__fma(v11_s181, v11_586, -(v11_c181) * v11_584);
+        let v11_593 = Self::__fma(-(v11_c181), v11_584, v11_s181 * v11_586);
         let v11_595 = q[3] * v11_586;
         let v11_596 = Self::__fma(0.02, v11_293, Self::__fma(0.0128, v11_279, v11_595));
         let v11_601 = Self::__fma(q[3], v11_271, q[3] * v11_331);
@@ -9593,11 +9221,11 @@ impl MimicGripper {
                                     0.015,
                                     v11_667,
                                     Self::__fma(
-                                        0.061,
-                                        v11_590,
+                                        0.6,
+                                        v11_663,
                                         Self::__fma(
-                                            0.6,
-                                            v11_663,
+                                            0.061,
+                                            v11_590,
                                             Self::__fma((-0.048), v11_593, 0.05 * v11_644),
                                         ),
                                     ),
@@ -9852,11 +9480,11 @@ impl MimicGripper {
                             0.015,
                             v11_571,
                             Self::__fma(
-                                0.061,
-                                v11_551,
+                                0.8,
+                                v11_752,
                                 Self::__fma(
-                                    0.8,
-                                    v11_752,
+                                    0.061,
+                                    v11_551,
                                     Self::__fma(
                                         0.6,
                                         v11_753,
@@ -9986,11 +9614,11 @@ impl MimicGripper {
         let v11_828 = Self::__fma(-(v11_c181), v11_806, (-0.08) * v11_827);
         let v11_830 = q[3] * v11_797;
         let v11_831 = Self::__fma(
-            0.0016,
-            v11_293,
+            (-0.02),
+            v11_620,
             Self::__fma(
-                (-0.02),
-                v11_620,
+                0.0016,
+                v11_293,
                 Self::__fma(
                     0.04,
                     v11_614,
@@ -10223,11 +9851,11 @@ impl MimicGripper {
         let v11_919 = Self::__fma(v11_c33, v11_913, v11_s33 * v11_917);
         let v11_920 = q[3] * v11_893;
         let v11_921 = Self::__fma(
-            (-0.0016),
-            v11_293,
+            0.02,
+            v11_892,
             Self::__fma(
-                0.02,
-                v11_892,
+                (-0.0016),
+                v11_293,
                 Self::__fma(
                     0.04,
                     v11_614,
@@ -10340,7 +9968,7 @@ impl MimicGripper {
         let v11_985 = Self::__fma(
             -(0.29552020666133955),
             v11_979,
-            Self::__fma(-(0.955336489125606), v11_983, -(0.955336489125606) * v11_981),
+            (-0.955336489125606) * (v11_981 + v11_983),
         );
         let v11_986 = v11_s33 * v11_985;
         let v11_989 = Self::__fma(v11_c181, v11_977, v11_s181 * v11_971);
@@ -10677,12 +10305,8 @@ impl MimicGripper {
                 v11_268,
                 Self::__fma(
                     0.032,
-                    v11_317,
-                    Self::__fma(
-                        (-0.032),
-                        v11_232,
-                        Self::__fma(0.0192, v11_229, -v11_504),
-                    ),
+                    v11_317 - v11_232,
+                    Self::__fma(0.0192, v11_229, -v11_504),
                 ),
             ),
         );
@@ -10732,34 +10356,26 @@ impl MimicGripper {
         let v11_1301 = v11_s33 * v11_1300;
         let v11_1302 = Self::__fma(
             0.4,
-            v11_1284,
+            v11_1301 + v11_1284,
             Self::__fma(
-                0.4,
-                v11_1301,
+                (-0.24),
+                v11_1282,
                 Self::__fma(
-                    (-0.24),
-                    v11_1282,
+                    0.015,
+                    v11_1297 + v11_1254,
                     Self::__fma(
-                        0.015,
-                        v11_1254,
+                        (-0.18),
+                        v11_1268,
                         Self::__fma(
-                            (-0.18),
-                            v11_1268,
+                            0.061,
+                            v11_1249,
                             Self::__fma(
-                                0.015,
-                                v11_1297,
+                                0.8,
+                                v11_1226,
                                 Self::__fma(
-                                    0.061,
-                                    v11_1249,
-                                    Self::__fma(
-                                        0.8,
-                                        v11_1226,
-                                        Self::__fma(
-                                            0.05,
-                                            v11_1293,
-                                            Self::__fma(0.048, v11_1252, 0.6 * v11_1285),
-                                        ),
-                                    ),
+                                    0.05,
+                                    v11_1293,
+                                    Self::__fma(0.048, v11_1252, 0.6 * v11_1285),
                                 ),
                             ),
                         ),
@@ -10855,13 +10471,13 @@ impl MimicGripper {
             ),
         );
         let v11_1380 = Self::__fma(-(v11_c181), v11_1378, v11_s181 * v11_1375);
-        let v11_1383 = Self::__fma(v11_s939, v11_1273, v11_c939 * v11_1277);
+        let v11_1383 = Self::__fma(v11_c939, v11_1277, v11_s939 * v11_1273);
         let v11_1384 = Self::__fma(0.04, v11_1311, v11_1383);
         let v11_1388 = Self::__fma(-(v11_s181), v11_1378, -(v11_c181) * v11_1375);
         let v11_1390 = Self::__fma(
-            0.29552020666133955,
-            v11_1384,
-            0.955336489125606 * v11_1388,
+            0.955336489125606,
+            v11_1388,
+            0.29552020666133955 * v11_1384,
         );
         let v11_1391 = Self::__fma(
             0.6,
@@ -10878,41 +10494,33 @@ impl MimicGripper {
         let v11_1402 = Self::__fma(0.8, v11_1345, 0.6 * v11_1358);
         let v11_1403 = Self::__fma(0.6, v11_1401, (-0.8) * v11_1402);
         let v11_1406 = Self::__fma(
-            0.955336489125606,
-            v11_1384,
-            -(0.29552020666133955) * v11_1388,
+            -(0.29552020666133955),
+            v11_1388,
+            0.955336489125606 * v11_1384,
         );
         let v11_1407 = v11_s33 * v11_1406;
         let v11_1408 = Self::__fma(
             0.4,
-            v11_1392,
+            v11_1407 + v11_1392,
             Self::__fma(
-                0.4,
-                v11_1407,
+                0.015,
+                v11_1328 + v11_1395,
                 Self::__fma(
                     (-0.24),
                     v11_1390,
                     Self::__fma(
-                        0.015,
-                        v11_1395,
+                        (-0.18),
+                        v11_1380,
                         Self::__fma(
-                            0.015,
-                            v11_1328,
+                            0.061,
+                            v11_1369,
                             Self::__fma(
-                                (-0.18),
-                                v11_1380,
+                                0.8,
+                                v11_1366,
                                 Self::__fma(
-                                    0.061,
-                                    v11_1369,
-                                    Self::__fma(
-                                        0.8,
-                                        v11_1366,
-                                        Self::__fma(
-                                            0.048,
-                                            v11_1372,
-                                            Self::__fma(0.6, v11_1393, 0.05 * v11_1403),
-                                        ),
-                                    ),
+                                    0.048,
+                                    v11_1372,
+                                    Self::__fma(0.6, v11_1393, 0.05 * v11_1403),
                                 ),
                             ),
                         ),
@@ -11025,9 +10633,9 @@ impl MimicGripper {
                     0.075,
                     v11_590,
                     Self::__fma(
-                        (-0.1),
-                        v11_593,
-                        Self::__fma(0.8, v11_659, 0.6 * v11_662),
+                        0.8,
+                        v11_659,
+                        Self::__fma((-0.1), v11_593, 0.6 * v11_662),
                     ),
                 ),
             ),
@@ -11202,19 +10810,15 @@ impl MimicGripper {
                 0.04,
                 v11_293,
                 Self::__fma(
-                    (-0.02),
-                    v11_268,
+                    0.02,
+                    v11_175 - v11_268,
                     Self::__fma(
-                        0.02,
-                        v11_175,
+                        0.0256,
+                        v11_279,
                         Self::__fma(
-                            0.0256,
-                            v11_279,
-                            Self::__fma(
-                                0.016,
-                                v11_232,
-                                Self::__fma((-0.0096), v11_229, v11_649),
-                            ),
+                            0.016,
+                            v11_232,
+                            Self::__fma((-0.0096), v11_229, v11_649),
                         ),
                     ),
                 ),
@@ -11249,11 +10853,11 @@ impl MimicGripper {
                 (-0.02),
                 v11_1444,
                 Self::__fma(
-                    0.0008,
-                    v11_293,
+                    (-0.01),
+                    v11_620,
                     Self::__fma(
-                        (-0.01),
-                        v11_620,
+                        0.0008,
+                        v11_293,
                         Self::__fma(
                             (-0.0002),
                             v11_268,
@@ -11275,28 +10879,24 @@ impl MimicGripper {
             (-0.5),
             v11_920,
             Self::__fma(
-                (-0.0008),
-                v11_293,
+                0.02,
+                v11_614 - v11_849,
                 Self::__fma(
                     0.01,
                     v11_892,
                     Self::__fma(
-                        (-0.02),
-                        v11_849,
+                        (-0.0008),
+                        v11_293,
                         Self::__fma(
-                            0.02,
-                            v11_614,
+                            (-0.0002),
+                            v11_268,
                             Self::__fma(
-                                (-0.0002),
-                                v11_268,
+                                (-0.000512),
+                                v11_279,
                                 Self::__fma(
-                                    (-0.000512),
-                                    v11_279,
-                                    Self::__fma(
-                                        0.00016,
-                                        v11_232,
-                                        Self::__fma((-0.000096), v11_229, -v11_860),
-                                    ),
+                                    0.00016,
+                                    v11_232,
+                                    Self::__fma((-0.000096), v11_229, -v11_860),
                                 ),
                             ),
                         ),
@@ -11317,16 +10917,12 @@ impl MimicGripper {
             Self::__fma(0.125, v11_1018, Self::__fma((-0.5), v11_1061, v11_1061)),
         );
         let v11_1454 = Self::__fma(
-            (-0.5),
-            v11_1081,
+            0.5,
+            qdd_r[2] - v11_1081,
             Self::__fma(
                 0.2,
                 v11_232,
-                Self::__fma(
-                    (-0.12),
-                    v11_229,
-                    Self::__fma(0.8, v11_170, Self::__fma(0.5, qdd_r[2], -v11_172)),
-                ),
+                Self::__fma((-0.12), v11_229, Self::__fma(0.8, v11_170, -v11_172)),
             ),
         );
         let v11_1455 = -v11_1200;
@@ -11483,7 +11079,7 @@ impl MimicGripper {
     /// The kinetic energy's regressor y_T(q, q̇) (35 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 133 multiplications, 59 additions, 4 trigonometric calls.
+    /// Operations: 131 multiplications, 59 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -11576,11 +11172,7 @@ impl MimicGripper {
         let v12_107 = Self::__fma((-0.08), v12_54, Self::__fma((-0.02), v12_44, -v12_82))
             - v12_71;
         let v12_108 = v12_107 * v12_107;
-        let v12_109 = Self::__fma(
-            0.5,
-            v12_108,
-            Self::__fma(0.5, v12_104, 0.5 * v12_106),
-        );
+        let v12_109 = 0.5 * (v12_106 + v12_104 + v12_108);
         let v12_110 = Self::__fma(0.5, q[2], (-0.2));
         let (v12_s110, v12_c110) = Self::__sin_cos(v12_110);
         let v12_115 = Self::__fma(v12_c110, v12_58, -(v12_s110) * v12_54);
@@ -11738,7 +11330,7 @@ impl MimicGripper {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 281 multiplications, 180 additions, 4 trigonometric calls.
+    /// Operations: 275 multiplications, 180 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -11935,16 +11527,8 @@ impl MimicGripper {
         let v14_146 = Self::__fma(0.6, v14_144, (-0.8) * v14_145);
         let v14_147 = Self::__fma(
             0.8,
-            v14_141,
-            Self::__fma(
-                0.8,
-                v14_131,
-                Self::__fma(
-                    0.05,
-                    v14_146,
-                    Self::__fma(0.05, v14_138, Self::__fma(0.6, v14_132, 0.6 * v14_125)),
-                ),
-            ),
+            v14_131 + v14_141,
+            Self::__fma(0.05, v14_138 + v14_146, 0.6 * (v14_125 + v14_132)),
         );
         let v14_151 = Self::__fma(0.003, v14_s6, (-0.012));
         let v14_153 = Self::__fma(-(v14_s4), v14_151, -v14_32);
@@ -12066,33 +11650,25 @@ impl MimicGripper {
             ),
         );
         let v14_247 = qd[0] * qd[0] * v14_246;
-        let v14_248 = Self::__fma(
-            0.8,
-            v14_124,
-            Self::__fma(0.6, v14_128, Self::__fma(0.6, v14_122, 0.8 * v14_127)),
-        );
+        let v14_248 = Self::__fma(0.6, v14_122 + v14_128, 0.8 * (v14_127 + v14_124));
         let v14_250 = qd[1] * qd[1] * v14_118;
         let v14_251 = Self::__fma((-0.00012), v14_s6, 0.000215);
         let v14_252 = Self::__fma(
             (-0.5),
-            v14_251,
+            v14_168 + v14_251,
             Self::__fma(
-                (-0.5),
-                v14_168,
+                (-0.00024),
+                v14_s6,
                 Self::__fma(
-                    (-0.00024),
-                    v14_s6,
+                    0.12,
+                    v14_39,
                     Self::__fma(
-                        0.12,
-                        v14_39,
+                        0.1,
+                        v14_43,
                         Self::__fma(
-                            0.1,
-                            v14_43,
-                            Self::__fma(
-                                (-0.0012),
-                                v14_10,
-                                Self::__fma(0.001, v14_9, 0.0031155),
-                            ),
+                            (-0.0012),
+                            v14_10,
+                            Self::__fma(0.001, v14_9, 0.0031155),
                         ),
                     ),
                 ),
@@ -12112,15 +11688,15 @@ impl MimicGripper {
                         qd[2] * qd[0],
                         v14_211,
                         Self::__fma(
-                            qd[0] * qd[3],
-                            v14_147,
+                            qd[1] * qd[2],
+                            v14_180,
                             Self::__fma(
-                                qd[1] * qd[2],
-                                v14_180,
+                                qd[0] * qd[3],
+                                v14_147,
                                 Self::__fma(
-                                    qd[1] * qd[3],
-                                    v14_248,
-                                    Self::__fma(0.5, v14_253, 0.11 * v14_182),
+                                    0.5,
+                                    v14_253,
+                                    Self::__fma(qd[1] * qd[3], v14_248, 0.11 * v14_182),
                                 ),
                             ),
                         ),
@@ -12206,7 +11782,7 @@ impl MimicGripper {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, in one pass.
     ///
-    /// Operations: 634 multiplications, 443 additions, 4 trigonometric calls.
+    /// Operations: 620 multiplications, 443 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -12459,16 +12035,8 @@ impl MimicGripper {
         let v16_214 = Self::__fma(0.6, v16_212, (-0.8) * v16_213);
         let v16_215 = Self::__fma(
             0.8,
-            v16_202,
-            Self::__fma(
-                0.8,
-                v16_196,
-                Self::__fma(
-                    0.05,
-                    v16_214,
-                    Self::__fma(0.05, v16_208, Self::__fma(0.6, v16_209, 0.6 * v16_197)),
-                ),
-            ),
+            v16_196 + v16_202,
+            Self::__fma(0.05, v16_208 + v16_214, 0.6 * (v16_197 + v16_209)),
         );
         let v16_218 = qd[0] * v16_s0;
         let v16_219 = qd[1] * v16_218;
@@ -12525,13 +12093,13 @@ impl MimicGripper {
         let v16_268 = qd[0] * qd[0] * v16_c0;
         let v16_269 = Self::__fma(
             (-0.25),
-            v16_267,
-            Self::__fma((-0.25), v16_266, Self::__fma((-0.05), v16_268, 7.848 * v16_s0)),
+            v16_266 + v16_267,
+            Self::__fma((-0.05), v16_268, 7.848 * v16_s0),
         );
         let v16_271 = Self::__fma(
-            -(0.29552020666133955),
-            v16_269,
-            -(0.955336489125606) * v16_264,
+            -(0.955336489125606),
+            v16_264,
+            -(0.29552020666133955) * v16_269,
         );
         let v16_273 = Self::__fma(v16_c2, v16_271, v16_s2 * v16_261);
         let v16_274 = v16_232 * v16_245;
@@ -12552,13 +12120,9 @@ impl MimicGripper {
         let v16_289 = v16_279 * v16_232;
         let v16_293 = Self::__fma(-(v16_s2), v16_271, v16_c2 * v16_261);
         let v16_294 = Self::__fma(
-            (-0.05),
-            v16_240,
-            Self::__fma(
-                (-0.04),
-                v16_274,
-                Self::__fma(0.05, v16_289, Self::__fma((-0.04), v16_257, v16_293)),
-            ),
+            0.05,
+            v16_289 - v16_240,
+            Self::__fma((-0.04), v16_257 + v16_274, v16_293),
         );
         let v16_296 = v16_232 * v16_232;
         let v16_297 = Self::__fma((-0.05), v16_245, (-0.04) * v16_279);
@@ -12567,7 +12131,7 @@ impl MimicGripper {
             v16_248,
             Self::__fma(v16_279, v16_297, Self::__fma((-0.04), v16_296, -v16_273)),
         );
-        let v16_301 = Self::__fma(-(v16_s3), v16_294, -(v16_c3) * v16_299);
+        let v16_301 = Self::__fma(-(v16_c3), v16_299, -(v16_s3) * v16_294);
         let v16_302 = Self::__fma(
             (-0.08),
             v16_281,
@@ -12583,7 +12147,7 @@ impl MimicGripper {
         );
         let v16_311 = Self::__fma(0.8, v16_278, Self::__fma(0.5, qd[2], -v16_277));
         let v16_312 = Self::__fma(0.006, v16_308, (-0.003) * v16_311);
-        let v16_316 = Self::__fma(v16_c3, v16_294, -(v16_s3) * v16_299);
+        let v16_316 = Self::__fma(-(v16_s3), v16_299, v16_c3 * v16_294);
         let v16_317 = Self::__fma(
             0.3,
             v16_316,
@@ -12598,15 +12162,7 @@ impl MimicGripper {
         let v16_321 = Self::__fma(
             0.3,
             v16_301,
-            Self::__fma(
-                0.006,
-                v16_254,
-                Self::__fma(
-                    0.006,
-                    v16_320,
-                    Self::__fma(0.003, v16_319, (-0.003) * v16_257),
-                ),
-            ),
+            Self::__fma(0.006, v16_320 + v16_254, 0.003 * (v16_319 - v16_257)),
         );
         let v16_323 = Self::__fma(-(v16_s3), v16_321, v16_c3 * v16_317);
         let v16_325 = Self::__fma(
@@ -12641,17 +12197,17 @@ impl MimicGripper {
             (-0.04),
             v16_323,
             Self::__fma(
-                (-0.003),
-                v16_301,
+                0.02,
+                v16_327,
                 Self::__fma(
-                    0.02,
-                    v16_327,
+                    (-0.003),
+                    v16_301,
                     Self::__fma(
-                        (-0.0005),
-                        v16_288,
+                        (-0.0006),
+                        v16_302,
                         Self::__fma(
-                            (-0.0006),
-                            v16_302,
+                            (-0.0005),
+                            v16_288,
                             Self::__fma(
                                 (-0.00006),
                                 v16_254,
@@ -12705,9 +12261,9 @@ impl MimicGripper {
         let v16_376 = v16_232 * v16_365;
         let v16_378 = qd[3] * v16_245;
         let v16_381 = Self::__fma(
-            -(0.955336489125606),
-            v16_269,
-            0.29552020666133955 * v16_264,
+            0.29552020666133955,
+            v16_264,
+            -(0.955336489125606) * v16_269,
         );
         let v16_384 = Self::__fma(q[3], v16_240, q[3] * v16_289);
         let v16_385 = Self::__fma(
@@ -12800,47 +12356,39 @@ impl MimicGripper {
             0.05,
             v16_323,
             Self::__fma(
-                (-0.02),
-                v16_386,
+                0.02,
+                v16_402 - v16_386,
                 Self::__fma(
-                    q[3],
-                    v16_402,
+                    0.08,
+                    v16_370 + v16_373,
                     Self::__fma(
-                        0.02,
+                        q[3],
                         v16_402,
                         Self::__fma(
-                            0.08,
-                            v16_373,
+                            0.0006,
+                            v16_401,
                             Self::__fma(
-                                0.08,
-                                v16_370,
+                                (-0.0024),
+                                v16_364,
                                 Self::__fma(
-                                    0.0006,
-                                    v16_401,
+                                    0.021,
+                                    v16_293,
                                     Self::__fma(
-                                        (-0.0024),
-                                        v16_364,
+                                        0.0002,
+                                        v16_248,
                                         Self::__fma(
-                                            0.021,
-                                            v16_293,
+                                            v16_279,
+                                            v16_328,
                                             Self::__fma(
-                                                0.0002,
-                                                v16_248,
+                                                (-0.003281),
+                                                v16_240,
                                                 Self::__fma(
-                                                    v16_279,
-                                                    v16_328,
+                                                    -(v16_232),
+                                                    v16_411,
                                                     Self::__fma(
-                                                        (-0.003281),
-                                                        v16_240,
-                                                        Self::__fma(
-                                                            -(v16_232),
-                                                            v16_411,
-                                                            Self::__fma(
-                                                                v16_279,
-                                                                v16_330,
-                                                                Self::__fma((-0.002), v16_289, -v16_408),
-                                                            ),
-                                                        ),
+                                                        v16_279,
+                                                        v16_330,
+                                                        Self::__fma((-0.002), v16_289, -v16_398),
                                                     ),
                                                 ),
                                             ),
@@ -12851,7 +12399,7 @@ impl MimicGripper {
                         ),
                     ),
                 ),
-            ) - v16_398,
+            ) - v16_408,
         );
         let v16_418 = Self::__fma(v16_s3, v16_317, v16_c3 * v16_321);
         let v16_421 = v16_308 * v16_312;
@@ -12864,46 +12412,42 @@ impl MimicGripper {
             0.05,
             v16_418,
             Self::__fma(
-                v16_c3,
-                v16_390,
+                -(v16_s3),
+                v16_396,
                 Self::__fma(
-                    -(v16_s3),
-                    v16_396,
+                    v16_c3,
+                    v16_390,
                     Self::__fma(
                         (-0.08),
-                        v16_325,
+                        v16_325 + v16_326,
                         Self::__fma(
-                            (-0.08),
-                            v16_326,
+                            0.04,
+                            v16_422,
                             Self::__fma(
-                                0.04,
-                                v16_422,
+                                (-0.0024),
+                                v16_302,
                                 Self::__fma(
                                     0.002,
                                     v16_288,
                                     Self::__fma(
-                                        (-0.0024),
-                                        v16_302,
+                                        0.021,
+                                        v16_273,
                                         Self::__fma(
-                                            0.021,
-                                            v16_273,
+                                            0.003818,
+                                            v16_248,
                                             Self::__fma(
-                                                0.003818,
-                                                v16_248,
+                                                -(v16_279),
+                                                v16_335,
                                                 Self::__fma(
-                                                    -(v16_279),
-                                                    v16_335,
+                                                    (-0.0002),
+                                                    v16_240,
                                                     Self::__fma(
-                                                        (-0.0002),
-                                                        v16_240,
+                                                        -(v16_245),
+                                                        v16_411,
                                                         Self::__fma(
                                                             -(v16_245),
-                                                            v16_411,
-                                                            Self::__fma(
-                                                                -(v16_245),
-                                                                v16_405,
-                                                                Self::__fma((-0.0017065), v16_280, 0.000002 * v16_257),
-                                                            ),
+                                                            v16_405,
+                                                            Self::__fma((-0.0017065), v16_280, 0.000002 * v16_257),
                                                         ),
                                                     ),
                                                 ),
@@ -12961,11 +12505,11 @@ impl MimicGripper {
             ),
         );
         let v16_433 = Self::__fma(
-            (-0.1),
-            v16_288,
+            0.12,
+            v16_302,
             Self::__fma(
-                0.12,
-                v16_302,
+                (-0.1),
+                v16_288,
                 Self::__fma(
                     (-0.7),
                     v16_273,
@@ -13133,11 +12677,11 @@ impl MimicGripper {
             0.8,
             v16_460,
             Self::__fma(
-                0.6,
-                v16_466,
+                0.05,
+                v16_480,
                 Self::__fma(
-                    0.05,
-                    v16_480,
+                    0.6,
+                    v16_466,
                     Self::__fma(
                         2.0,
                         v16_465,
@@ -13151,11 +12695,7 @@ impl MimicGripper {
             v16_167,
             Self::__fma(0.8, v16_176, 0.6 * v16_173),
         );
-        let v16_483 = Self::__fma(
-            0.8,
-            v16_199,
-            Self::__fma(0.8, v16_192, Self::__fma(0.6, v16_190, 0.6 * v16_198)),
-        );
+        let v16_483 = Self::__fma(0.8, v16_192 + v16_199, 0.6 * (v16_198 + v16_190));
         let v16_484 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
         let v16_485 = Self::__fma(
             0.8,
@@ -13165,21 +12705,17 @@ impl MimicGripper {
         let v16_486 = Self::__fma((-0.00012), v16_s3, 0.000215);
         let v16_487 = Self::__fma(
             (-0.5),
-            v16_486,
+            v16_138 + v16_486,
             Self::__fma(
-                (-0.5),
-                v16_138,
+                (-0.00024),
+                v16_s3,
                 Self::__fma(
-                    (-0.00024),
-                    v16_s3,
+                    0.04,
+                    v16_42,
                     Self::__fma(
-                        0.04,
-                        v16_42,
-                        Self::__fma(
-                            0.22,
-                            v16_43,
-                            Self::__fma(0.007, q[3], 0.0032034999999999993),
-                        ),
+                        0.22,
+                        v16_43,
+                        Self::__fma(0.007, q[3], 0.0032034999999999993),
                     ),
                 ),
             ),
@@ -13196,17 +12732,17 @@ impl MimicGripper {
                 (-0.5),
                 v16_489,
                 Self::__fma(
-                    (-0.003),
-                    v16_301,
+                    0.02,
+                    v16_327,
                     Self::__fma(
-                        0.02,
-                        v16_327,
+                        (-0.003),
+                        v16_301,
                         Self::__fma(
-                            (-0.0005),
-                            v16_288,
+                            (-0.0006),
+                            v16_302,
                             Self::__fma(
-                                (-0.0006),
-                                v16_302,
+                                (-0.0005),
+                                v16_288,
                                 Self::__fma(
                                     (-0.00006),
                                     v16_254,
@@ -13448,7 +12984,7 @@ impl MimicGripper {
     }
     /// The Jacobian of frame `left_finger` (see `link_jacobian`).
     ///
-    /// Operations: 88 multiplications, 51 additions, 3 trigonometric calls.
+    /// Operations: 87 multiplications, 51 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_1(
         &self,
@@ -13571,7 +13107,7 @@ impl MimicGripper {
         let v20_9314 = Self::__fma(v20_3760, v20_9312, -(v20_7894) * v20_9303);
         let v20_9315 = v20_7865 * v20_9301;
         let v20_9316 = v20_7869 * v20_9308;
-        let v20_9317 = Self::__fma(0.8, v20_9316, (-0.8) * v20_9315);
+        let v20_9317 = 0.8 * (v20_9316 - v20_9315);
         let v20_9320 = Self::__fma(-(v20_7920), v20_9312, v20_7894 * v20_9305);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 4>>::zeros();
@@ -13713,7 +13249,7 @@ impl MimicGripper {
     }
     /// The Jacobian of frame `right_finger` (see `link_jacobian`).
     ///
-    /// Operations: 88 multiplications, 51 additions, 3 trigonometric calls.
+    /// Operations: 87 multiplications, 51 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_2(
         &self,
@@ -13838,7 +13374,7 @@ impl MimicGripper {
         let v22_9341 = -(v22_7912);
         let v22_9342 = v22_7869 * v22_9335;
         let v22_9343 = v22_7865 * v22_9326;
-        let v22_9344 = Self::__fma(0.8, v22_9342, (-0.8) * v22_9343);
+        let v22_9344 = 0.8 * (v22_9342 - v22_9343);
         let v22_9347 = Self::__fma(-(v22_7920), v22_9338, v22_7894 * v22_9328);
         let v22_9348 = -(v22_3766);
         {

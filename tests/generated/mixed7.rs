@@ -485,7 +485,7 @@ impl Mixed7 {
     /// The inertia matrix B(q), 7 × 7, symmetric: B(q) = Σ_i m_i J_P^(l_i)ᵀ J_P^(l_i) + J_O^(l_i)ᵀ R_i I_i R_iᵀ J_O^(l_i),
     /// plus gear²·I_m on b_ii (computed by the composite rigid body algorithm, Featherstone ch. 6).
     ///
-    /// Operations: 293 multiplications, 223 additions, 4 trigonometric calls.
+    /// Operations: 288 multiplications, 223 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -684,19 +684,15 @@ impl Mixed7 {
                         (-2.0),
                         v0_187,
                         Self::__fma(
-                            (-0.1),
-                            v0_190,
+                            0.1,
+                            v0_188 - v0_190,
                             Self::__fma(
-                                0.1,
-                                v0_188,
+                                0.01,
+                                v0_172,
                                 Self::__fma(
-                                    0.01,
+                                    q[1] * q[1],
                                     v0_172,
-                                    Self::__fma(
-                                        q[1] * q[1],
-                                        v0_172,
-                                        Self::__fma(0.0409, self.M, 0.561),
-                                    ),
+                                    Self::__fma(0.0409, self.M, 0.561),
                                 ),
                             ),
                         ),
@@ -762,7 +758,7 @@ impl Mixed7 {
             Self::__fma(v0_c130, v0_212, -(q[1]) * v0_204),
         );
         let v0_230 = Self::__fma(v0_c130, v0_207, v0_s130 * v0_222);
-        let v0_231 = Self::__fma(0.1, v0_230, Self::__fma(0.1, v0_204, -v0_227));
+        let v0_231 = Self::__fma(0.1, v0_204 + v0_230, -v0_227);
         m[(0, 2)] = v0_231;
         m[(2, 0)] = v0_231;
         let v0_232 = Self::__fma(0.045, v0_c63, -v0_148);
@@ -787,7 +783,7 @@ impl Mixed7 {
             v0_248,
             Self::__fma(-(v0_s130), v0_245, -(q[1]) * v0_238),
         );
-        let v0_252 = Self::__fma(0.1, v0_237, Self::__fma(0.1, v0_238, -v0_251));
+        let v0_252 = Self::__fma(0.1, v0_238 + v0_237, -v0_251);
         m[(0, 3)] = v0_252;
         m[(3, 0)] = v0_252;
         let v0_253 = v0_s63 * v0_s130;
@@ -852,7 +848,7 @@ impl Mixed7 {
             v0_308,
             Self::__fma(v0_c130, v0_297, -(q[1]) * v0_281),
         );
-        let v0_311 = Self::__fma(0.1, v0_287, Self::__fma(0.1, v0_281, -v0_310));
+        let v0_311 = Self::__fma(0.1, v0_281 + v0_287, -v0_310);
         m[(0, 5)] = v0_311;
         m[(5, 0)] = v0_311;
         let v0_312 = Self::__fma((-0.008), v0_s4, (-0.004) * v0_c4);
@@ -892,7 +888,7 @@ impl Mixed7 {
             Self::__fma(v0_c130, v0_352, -(q[1]) * v0_325),
         );
         let v0_357 = Self::__fma(v0_c130, v0_350, -(v0_253) * v0_323);
-        let v0_358 = Self::__fma(0.1, v0_357, Self::__fma(0.1, v0_325, -v0_354));
+        let v0_358 = Self::__fma(0.1, v0_325 + v0_357, -v0_354);
         m[(0, 6)] = v0_358;
         m[(6, 0)] = v0_358;
         let v0_359 = -(v0_230);
@@ -958,7 +954,7 @@ impl Mixed7 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 105 multiplications, 64 additions, 5 trigonometric calls.
+    /// Operations: 104 multiplications, 64 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -1108,22 +1104,18 @@ impl Mixed7 {
                 -(v1_c15),
                 v1_136,
                 Self::__fma(
-                    (-0.1),
-                    v1_147,
+                    0.1,
+                    v1_127 - v1_147,
                     Self::__fma(
-                        0.1,
+                        q[1],
                         v1_127,
                         Self::__fma(
-                            q[1],
-                            v1_127,
+                            (-0.03),
+                            v1_13,
                             Self::__fma(
-                                (-0.03),
-                                v1_13,
-                                Self::__fma(
-                                    -(v1_139),
-                                    v1_20,
-                                    Self::__fma(0.24, v1_19, 0.02 * v1_11),
-                                ),
+                                -(v1_139),
+                                v1_20,
+                                Self::__fma(0.24, v1_19, 0.02 * v1_11),
                             ),
                         ),
                     ),
@@ -1152,7 +1144,7 @@ impl Mixed7 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 415 multiplications, 304 additions, 5 trigonometric calls.
+    /// Operations: 405 multiplications, 304 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -1299,21 +1291,13 @@ impl Mixed7 {
         let v2_151 = Self::__fma(
             0.9210609940028851,
             v2_148,
-            Self::__fma(
-                -(0.3894183423086505),
-                v2_142,
-                Self::__fma((-0.003), v2_150, (-0.003) * v2_145),
-            ),
+            Self::__fma(-(0.3894183423086505), v2_142, (-0.003) * (v2_145 + v2_150)),
         );
         let v2_156 = v2_113 * v2_108;
         let v2_157 = Self::__fma(
             0.9210609940028851,
             v2_142,
-            Self::__fma(
-                0.3894183423086505,
-                v2_148,
-                Self::__fma((-0.003), v2_130, 0.003 * v2_156),
-            ),
+            Self::__fma(0.3894183423086505, v2_148, 0.003 * (v2_156 - v2_130)),
         );
         let v2_159 = Self::__fma(v2_s100, v2_157, v2_c100 * v2_151);
         let v2_160 = v2_85 * v2_17;
@@ -1330,11 +1314,7 @@ impl Mixed7 {
             Self::__fma(
                 (-0.006),
                 v2_97,
-                Self::__fma(
-                    0.045,
-                    v2_167,
-                    Self::__fma((-0.01), v2_19, Self::__fma((-0.01), v2_99, v2_159)),
-                ),
+                Self::__fma(0.045, v2_167, Self::__fma((-0.01), v2_99 + v2_19, v2_159)),
             ),
         );
         let v2_171 = -v2_165;
@@ -1413,9 +1393,9 @@ impl Mixed7 {
                     (-0.006),
                     v2_181,
                     Self::__fma(
-                        (-0.01),
-                        v2_166,
-                        Self::__fma(0.01, v2_160, Self::__fma((-0.045), v2_192, -v2_221)),
+                        0.01,
+                        v2_160 - v2_166,
+                        Self::__fma((-0.045), v2_192, -v2_221),
                     ),
                 ),
             ),
@@ -1472,25 +1452,17 @@ impl Mixed7 {
             v2_249,
             Self::__fma(
                 (-0.01),
-                v2_95,
-                Self::__fma(
-                    0.045,
-                    v2_181,
-                    Self::__fma((-0.01), v2_86, Self::__fma((-0.006), v2_192, -v2_254)),
-                ),
+                v2_86 + v2_95,
+                Self::__fma(0.045, v2_181, Self::__fma((-0.006), v2_192, -v2_254)),
             ),
         );
         let v2_258 = Self::__fma(
-            -(v2_174),
-            v2_92,
+            (-0.05614733741021334),
+            Self::__fma(v2_9, v2_226, v2_30),
             Self::__fma(
-                -(0.05614733741021334),
-                v2_30,
-                Self::__fma(
-                    -(0.05614733741021334 * v2_9),
-                    v2_226,
-                    Self::__fma(-(v2_174 * v2_15), v2_226, -v2_255),
-                ),
+                -(v2_174),
+                v2_92,
+                Self::__fma(-(v2_174 * v2_15), v2_226, -v2_255),
             ),
         );
         let v2_260 = Self::__fma(
@@ -1693,7 +1665,7 @@ impl Mixed7 {
         let v2_347 = Self::__fma(
             -(v2_s100),
             v2_249,
-            Self::__fma(v2_c100, v2_98, Self::__fma((-0.1), v2_202, 0.1 * v2_222)),
+            Self::__fma(v2_c100, v2_98, 0.1 * (v2_222 - v2_202)),
         );
         let v2_350 = Self::__fma(
             0.9210609940028851,
@@ -1712,11 +1684,7 @@ impl Mixed7 {
             Self::__fma(
                 -(v2_s103),
                 v2_350,
-                Self::__fma(
-                    (-0.08),
-                    v2_211,
-                    Self::__fma(0.03, v2_356, Self::__fma(0.08, v2_193, 0.03 * v2_131)),
-                ),
+                Self::__fma(0.08, v2_193 - v2_211, 0.03 * (v2_131 + v2_356)),
             ),
         );
         let v2_361 = Self::__fma(
@@ -1819,11 +1787,11 @@ impl Mixed7 {
             v2_c10,
             v2_372,
             Self::__fma(
-                (-0.05),
-                v2_260,
+                -(v2_s10),
+                v2_332,
                 Self::__fma(
-                    -(v2_s10),
-                    v2_332,
+                    (-0.05),
+                    v2_260,
                     Self::__fma(
                         -(0.05614733741021334),
                         v2_334,
@@ -1948,16 +1916,12 @@ impl Mixed7 {
             Self::__fma(0.0409, self.M, 0.7105873479728717),
         );
         let v2_417 = Self::__fma(
-            (-0.1),
-            v2_268,
+            0.1,
+            v2_277 - v2_268,
             Self::__fma(
-                0.1,
-                v2_277,
-                Self::__fma(
-                    0.02,
-                    v2_269,
-                    Self::__fma(0.24, v2_47, Self::__fma(qdd[0], v2_415, -v2_414)),
-                ),
+                0.02,
+                v2_269,
+                Self::__fma(0.24, v2_47, Self::__fma(qdd[0], v2_415, -v2_414)),
             ),
         );
         let v2_418 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
@@ -1991,7 +1955,7 @@ impl Mixed7 {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 479 multiplications, 307 additions, 5 trigonometric calls.
+    /// Operations: 466 multiplications, 307 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2152,22 +2116,14 @@ impl Mixed7 {
         let v3_178 = Self::__fma(
             0.9210609940028851,
             v3_172,
-            Self::__fma(
-                0.3894183423086505,
-                v3_168,
-                Self::__fma((-0.003), v3_177, 0.003 * v3_175),
-            ),
+            Self::__fma(0.3894183423086505, v3_168, 0.003 * (v3_175 - v3_177)),
         );
         let v3_182 = pi[0] * v3_141 * v3_141;
         let v3_184 = pi[0] * v3_130 * v3_130;
         let v3_185 = Self::__fma(
             0.9210609940028851,
             v3_168,
-            Self::__fma(
-                -(0.3894183423086505),
-                v3_172,
-                Self::__fma((-0.003), v3_182, (-0.003) * v3_184),
-            ),
+            Self::__fma(-(0.3894183423086505), v3_172, (-0.003) * (v3_184 + v3_182)),
         );
         let v3_187 = pi[0] * v3_80;
         let v3_188 = pi[0] * v3_107;
@@ -2178,13 +2134,9 @@ impl Mixed7 {
             1.1,
             v3_116,
             Self::__fma(
-                0.045,
-                v3_122,
-                Self::__fma(
-                    (-0.01),
-                    v3_77,
-                    Self::__fma((-0.01), v3_117, Self::__fma((-0.006), v3_78, v3_193)),
-                ),
+                (-0.01),
+                v3_117 + v3_77,
+                Self::__fma(0.045, v3_122, Self::__fma((-0.006), v3_78, v3_193)),
             ),
         );
         let v3_195 = Self::__fma(
@@ -2216,19 +2168,15 @@ impl Mixed7 {
             v3_c65,
             v3_205,
             Self::__fma(
-                (-0.23),
-                v3_75,
+                0.23,
+                v3_81 - v3_75,
                 Self::__fma(
                     -(v3_s65),
                     v3_213,
                     Self::__fma(
                         -(q[4] * v3_107),
                         v3_107,
-                        Self::__fma(
-                            0.23,
-                            v3_81,
-                            Self::__fma(-(q[4] * v3_80), v3_80, qdd[4]),
-                        ),
+                        Self::__fma(-(q[4] * v3_80), v3_80, qdd[4]),
                     ),
                 ),
             ),
@@ -2252,11 +2200,7 @@ impl Mixed7 {
             Self::__fma(
                 0.006,
                 v3_229,
-                Self::__fma(
-                    0.045,
-                    v3_225,
-                    Self::__fma((-0.01), v3_201, Self::__fma((-0.01), v3_217, v3_228)),
-                ),
+                Self::__fma(0.045, v3_225, Self::__fma((-0.01), v3_217 + v3_201, v3_228)),
             ),
         );
         let v3_232 = -v3_221;
@@ -2314,11 +2258,7 @@ impl Mixed7 {
             Self::__fma(v3_c126, v3_267, -(qd[6]) * v3_150),
         );
         let v3_277 = Self::__fma(-(pi[0]), v3_275, v3_254 * v3_150);
-        let v3_278 = Self::__fma(
-            (-0.008),
-            v3_277,
-            Self::__fma((-0.004), v3_270, (-0.004) * v3_255),
-        );
+        let v3_278 = Self::__fma((-0.004), v3_255 + v3_270, (-0.008) * v3_277);
         let v3_279 = Self::__fma(v3_80, v3_190, v3_278);
         let v3_280 = Self::__fma(
             (-1.1),
@@ -2331,12 +2271,8 @@ impl Mixed7 {
                     v3_122,
                     Self::__fma(
                         0.01,
-                        v3_224,
-                        Self::__fma(
-                            (-0.01),
-                            v3_223,
-                            Self::__fma((-0.045), v3_78, -v3_279),
-                        ),
+                        v3_224 - v3_223,
+                        Self::__fma((-0.045), v3_78, -v3_279),
                     ),
                 ),
             ),
@@ -2406,14 +2342,14 @@ impl Mixed7 {
         let v3_319 = Self::__fma(
             v3_c123,
             v3_115,
-            Self::__fma(v3_s123, v3_215, Self::__fma(0.1, v3_259, 0.1 * v3_316)),
+            Self::__fma(v3_s123, v3_215, 0.1 * (v3_316 + v3_259)),
         );
         let v3_320 = pi[0] * v3_319;
         let v3_322 = v3_130 * v3_136;
         let v3_324 = Self::__fma(
             -(v3_s123),
             v3_115,
-            Self::__fma(v3_c123, v3_215, Self::__fma((-0.1), v3_250, 0.1 * v3_322)),
+            Self::__fma(v3_c123, v3_215, 0.1 * (v3_322 - v3_250)),
         );
         let v3_327 = Self::__fma(
             0.3894183423086505,
@@ -2449,11 +2385,7 @@ impl Mixed7 {
             Self::__fma(
                 -(v3_s126),
                 v3_332,
-                Self::__fma(
-                    (-0.08),
-                    v3_269,
-                    Self::__fma(0.03, v3_341, Self::__fma(0.08, v3_338, 0.03 * v3_161)),
-                ),
+                Self::__fma(0.08, v3_338 - v3_269, 0.03 * (v3_161 + v3_341)),
             ),
         );
         let v3_343 = pi[0] * v3_342;
@@ -2707,11 +2639,11 @@ impl Mixed7 {
             v3_c65,
             v3_365,
             Self::__fma(
-                (-0.05),
-                v3_289,
+                -(v3_s65),
+                v3_421,
                 Self::__fma(
-                    -(v3_s65),
-                    v3_421,
+                    (-0.05),
+                    v3_289,
                     Self::__fma(
                         v3_44,
                         v3_367,
@@ -2777,15 +2709,11 @@ impl Mixed7 {
                             v3_216,
                             Self::__fma(
                                 0.0005,
-                                v3_122,
+                                v3_457 + v3_122,
                                 Self::__fma(
                                     0.0003,
                                     v3_77,
-                                    Self::__fma(
-                                        v3_70,
-                                        v3_413,
-                                        Self::__fma((-0.02179), v3_223, 0.0005 * v3_457),
-                                    ),
+                                    Self::__fma(v3_70, v3_413, (-0.02179) * v3_223),
                                 ),
                             ),
                         ),
@@ -2838,16 +2766,12 @@ impl Mixed7 {
         );
         let v3_471 = pi[0] * v3_89;
         let v3_472 = Self::__fma(
-            (-0.1),
-            v3_303,
+            0.1,
+            v3_285 - v3_303,
             Self::__fma(
-                0.1,
-                v3_285,
-                Self::__fma(
-                    0.02,
-                    v3_312,
-                    Self::__fma(0.24, v3_471, Self::__fma(qdd[0], v3_309, -v3_470)),
-                ),
+                0.02,
+                v3_312,
+                Self::__fma(0.24, v3_471, Self::__fma(qdd[0], v3_309, -v3_470)),
             ),
         );
         let v3_473 = pi[0] * qd[1];
@@ -2882,7 +2806,7 @@ impl Mixed7 {
     /// The regressor Y(q, q̇, q̈), 7 × 2, with τ = Y·Π for the base parameters Π
     /// (1, M).
     ///
-    /// Operations: 862 multiplications, 600 additions, 5 trigonometric calls.
+    /// Operations: 845 multiplications, 600 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -2974,13 +2898,9 @@ impl Mixed7 {
             -(v4_c9),
             v4_143,
             Self::__fma(
-                (-0.05),
-                v4_58,
-                Self::__fma(
-                    0.05,
-                    v4_56,
-                    Self::__fma(-(v4_123 * v4_s9), v4_c9, qdd[2] * self.L3),
-                ),
+                0.05,
+                v4_56 - v4_58,
+                Self::__fma(-(v4_123 * v4_s9), v4_c9, qdd[2] * self.L3),
             ),
         );
         let v4_148 = qd[0] * qd[1];
@@ -3056,7 +2976,7 @@ impl Mixed7 {
         let v4_221 = Self::__fma(0.02, v4_212, Self::__fma(2.0, v4_209, -v4_220));
         let v4_222 = v4_51 * v4_51;
         let v4_223 = v4_222 + v4_46;
-        let v4_224 = Self::__fma((-0.1), v4_47, Self::__fma((-0.1), v4_223, -v4_221));
+        let v4_224 = Self::__fma((-0.1), v4_223 + v4_47, -v4_221);
         let v4_226 = Self::__fma(v4_s31, v4_224, Self::__fma(0.23, v4_97, 0.1 * v4_75));
         let v4_228 = Self::__fma(
             v4_c19,
@@ -3083,7 +3003,7 @@ impl Mixed7 {
             v4_239,
             Self::__fma(v4_c9, v4_228, -(q[1]) * v4_105),
         );
-        let v4_243 = Self::__fma(0.1, v4_114, Self::__fma(0.1, v4_105, -v4_242));
+        let v4_243 = Self::__fma(0.1, v4_105 + v4_114, -v4_242);
         let v4_244 = -v4_26;
         let v4_246 = Self::__fma(-(v4_41), v4_244, -v4_84);
         let v4_247 = v4_s19 * v4_246;
@@ -3096,7 +3016,7 @@ impl Mixed7 {
             v4_252,
             -(0.955336489125606) * v4_254,
         );
-        let v4_258 = Self::__fma((-0.25), v4_250, Self::__fma((-0.25), v4_183, -v4_187));
+        let v4_258 = Self::__fma((-0.25), v4_183 + v4_250, -v4_187);
         let v4_260 = v4_c19 * v4_246;
         let v4_261 = Self::__fma(v4_s19, v4_258, 0.25 * v4_260);
         let v4_264 = Self::__fma(-(v4_s19), v4_250, v4_260);
@@ -3125,7 +3045,7 @@ impl Mixed7 {
             Self::__fma(v4_c9, v4_273, -(q[1]) * v4_256),
         );
         let v4_278 = Self::__fma(v4_c9, v4_271, v4_s9 * v4_264);
-        let v4_279 = Self::__fma(0.1, v4_278, Self::__fma(0.1, v4_256, -v4_275));
+        let v4_279 = Self::__fma(0.1, v4_256 + v4_278, -v4_275);
         let v4_280 = -v4_73;
         let v4_282 = v4_27 * v4_27;
         let v4_283 = v4_222 - v4_282;
@@ -3210,11 +3130,7 @@ impl Mixed7 {
         let v4_410 = Self::__fma(
             (-0.03),
             v4_406,
-            Self::__fma(
-                (-0.08),
-                v4_366,
-                Self::__fma((-0.08), v4_400, Self::__fma((-0.1), v4_223, v4_409)),
-            ),
+            Self::__fma((-0.08), v4_400 + v4_366, Self::__fma((-0.1), v4_223, v4_409)),
         );
         let v4_412 = Self::__fma(0.03, v4_357, 0.08 * v4_372);
         let v4_414 = Self::__fma(v4_s333, v4_410, v4_c333 * v4_412);
@@ -3237,7 +3153,7 @@ impl Mixed7 {
         let v4_431 = Self::__fma(
             v4_c31,
             v4_177,
-            Self::__fma(-(v4_s31), v4_192, Self::__fma((-0.1), v4_96, 0.1 * v4_302)),
+            Self::__fma(-(v4_s31), v4_192, 0.1 * (v4_302 - v4_96)),
         );
         let v4_433 = Self::__fma(0.1, v4_203, v4_194);
         let v4_435 = Self::__fma(
@@ -3266,7 +3182,7 @@ impl Mixed7 {
         let v4_443 = Self::__fma(0.03, v4_366, -v4_442);
         let v4_444 = Self::__fma((-0.02), v4_386, Self::__fma(q[4], v4_392, -v4_443));
         let v4_445 = Self::__fma((-0.25), v4_386, -v4_444);
-        let v4_447 = Self::__fma(v4_c19, v4_426, v4_s19 * v4_445);
+        let v4_447 = Self::__fma(v4_s19, v4_445, v4_c19 * v4_426);
         let v4_452 = Self::__fma(
             -(v4_s31),
             v4_424,
@@ -3287,9 +3203,9 @@ impl Mixed7 {
             0.29552020666133955 * v4_392,
         );
         let v4_461 = Self::__fma(
-            -(v4_s19),
-            v4_426,
-            Self::__fma(v4_c19, v4_445, (-0.05) * v4_459),
+            v4_c19,
+            v4_445,
+            Self::__fma(-(v4_s19), v4_426, (-0.05) * v4_459),
         );
         let v4_463 = Self::__fma(
             -(v4_s9),
@@ -3297,7 +3213,7 @@ impl Mixed7 {
             Self::__fma(v4_c9, v4_461, -(q[1]) * v4_394),
         );
         let v4_466 = Self::__fma(v4_c9, v4_459, v4_s9 * v4_398);
-        let v4_467 = Self::__fma(0.1, v4_466, Self::__fma(0.1, v4_394, -v4_463));
+        let v4_467 = Self::__fma(0.1, v4_394 + v4_466, -v4_463);
         let v4_469 = Self::__fma((-0.1), v4_125, -v4_141);
         let v4_470 = Self::__fma((-0.1), v4_155, -v4_469);
         let v4_472 = v4_182 - v4_249;
@@ -3393,7 +3309,7 @@ impl Mixed7 {
             Self::__fma(v4_c9, v4_571, -(q[1]) * v4_547),
         );
         let v4_576 = Self::__fma(v4_c9, v4_568, v4_s9 * v4_562);
-        let v4_577 = Self::__fma(0.1, v4_576, Self::__fma(0.1, v4_547, -v4_573));
+        let v4_577 = Self::__fma(0.1, v4_547 + v4_576, -v4_573);
         let v4_580 = Self::__fma(v4_s333, v4_342, -v4_491);
         let v4_583 = Self::__fma(v4_c333, v4_342, v4_494);
         let v4_585 = Self::__fma(
@@ -3469,7 +3385,7 @@ impl Mixed7 {
             v4_649,
             Self::__fma(v4_c9, v4_652, -(q[1]) * v4_629),
         );
-        let v4_655 = Self::__fma(0.1, v4_638, Self::__fma(0.1, v4_629, -v4_654));
+        let v4_655 = Self::__fma(0.1, v4_629 + v4_638, -v4_654);
         let v4_656 = Self::__fma(2.5, v4_2, (-0.06576206113749573));
         let v4_657 = v4_24 * v4_611;
         let v4_658 = 0.955336489125606 * v4_657;
@@ -3547,7 +3463,7 @@ impl Mixed7 {
             v4_734,
             Self::__fma(v4_c9, v4_738, -(q[1]) * v4_721),
         );
-        let v4_741 = Self::__fma(0.1, v4_718, Self::__fma(0.1, v4_721, -v4_740));
+        let v4_741 = Self::__fma(0.1, v4_721 + v4_718, -v4_740);
         let v4_743 = Self::__fma(v4_c31, v4_302, v4_522);
         let v4_746 = Self::__fma(v4_s31, v4_302, -v4_525);
         let v4_750 = Self::__fma(v4_c19, v4_746, v4_s19 * v4_72);
@@ -3640,7 +3556,7 @@ impl Mixed7 {
             v4_853,
             Self::__fma(-(v4_s9), v4_850, -(q[1]) * v4_848),
         );
-        let v4_856 = Self::__fma(0.1, v4_843, Self::__fma(0.1, v4_848, -v4_855));
+        let v4_856 = Self::__fma(0.1, v4_848 + v4_843, -v4_855);
         let v4_858 = Self::__fma(2.5, self.L3, (-0.225));
         let v4_859 = -v4_17;
         let v4_861 = Self::__fma(v4_24, v4_859, -v4_83);
@@ -3672,7 +3588,7 @@ impl Mixed7 {
             v4_879,
             Self::__fma((-0.05), v4_872, -(q[1]) * v4_865),
         );
-        let v4_882 = Self::__fma(0.1, v4_873, Self::__fma(0.1, v4_865, -v4_881));
+        let v4_882 = Self::__fma(0.1, v4_865 + v4_873, -v4_881);
         let v4_885 = -v4_490 - v4_405;
         let v4_887 = v4_369 + v4_506;
         let v4_888 = v4_c333 * v4_887;
@@ -3734,7 +3650,7 @@ impl Mixed7 {
             Self::__fma(
                 v4_s333,
                 v4_439,
-                Self::__fma(0.08, v4_355, Self::__fma((-0.03), v4_777, (-0.08) * v4_342)),
+                Self::__fma(0.08, v4_355 - v4_342, (-0.03) * v4_777),
             ),
         );
         let v4_941 = Self::__fma(0.03, v4_887, -v4_940);
@@ -3765,7 +3681,7 @@ impl Mixed7 {
             v4_958,
             Self::__fma(v4_c9, v4_946, -(q[1]) * v4_920),
         );
-        let v4_961 = Self::__fma(0.1, v4_917, Self::__fma(0.1, v4_920, -v4_960));
+        let v4_961 = Self::__fma(0.1, v4_920 + v4_917, -v4_960);
         let v4_965 = Self::__fma(v4_c333, v4_885, -(v4_s333) * v4_356);
         let v4_969 = Self::__fma(v4_s333, v4_885, v4_c333 * v4_356);
         let v4_971 = Self::__fma(
@@ -3912,16 +3828,16 @@ impl Mixed7 {
         let v4_1004 = Self::__fma(
             (-0.1),
             v4_155,
-            Self::__fma(2.0, v4_156, Self::__fma(2.0, v4_148, v4_159)),
+            Self::__fma(2.0, v4_148 + v4_156, v4_159),
         );
-        let v4_1005 = Self::__fma((-0.1), v4_125, Self::__fma((-0.1), qdd[0], -v4_1004));
+        let v4_1005 = Self::__fma((-0.1), qdd[0] + v4_125, -v4_1004);
         let v4_1006 = Self::__fma(
-            0.03,
-            v4_1005,
+            (-0.1),
+            v4_699,
             Self::__fma(
-                (-0.1),
-                v4_699,
-                Self::__fma((-0.2), v4_470, Self::__fma(0.0409, qdd[0], v4_698)),
+                (-0.2),
+                v4_470,
+                Self::__fma(0.03, v4_1005, Self::__fma(0.0409, qdd[0], v4_698)),
             ),
         );
         let v4_1010 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
@@ -4188,11 +4104,11 @@ impl Mixed7 {
                 (-0.004),
                 v4_452,
                 Self::__fma(
-                    (-0.003),
-                    v4_237,
+                    0.00004,
+                    v4_985,
                     Self::__fma(
-                        0.00004,
-                        v4_985,
+                        (-0.003),
+                        v4_237,
                         Self::__fma(
                             (-0.00034),
                             v4_504,
@@ -4735,7 +4651,7 @@ impl Mixed7 {
     /// the wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,
     /// two SSE2 registers on other x86-64, a [f64; 4] elsewhere).
     ///
-    /// Operations: 654 multiplications, 532 additions, 4 trigonometric calls, 210 4-lane vector operations.
+    /// Operations: 647 multiplications, 532 additions, 4 trigonometric calls, 210 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -4922,7 +4838,7 @@ impl Mixed7 {
             -(0.3894183423086505) * v8_3045,
         );
         let v8_3048 = qd[5] * v8_2928;
-        let v8_3049 = Self::__fma(0.5, v8_3048, Self::__fma((-0.5), v8_3031, v8_3047));
+        let v8_3049 = Self::__fma(0.5, v8_3048 - v8_3031, v8_3047);
         let v8_3053 = Self::__fma(
             0.3894183423086505,
             v8_3040,
@@ -5026,16 +4942,12 @@ impl Mixed7 {
         let v8_3146 = Self::__fma(0.1, v8_3117, 0.023059289777368826) + v8_3145;
         let v8_3147 = qd[2] * v8_3146;
         let v8_3148 = Self::__fma(
-            (-0.5),
-            v8_3144,
+            0.5,
+            v8_3147 - v8_3144,
             Self::__fma(
                 -(0.29552020666133955),
                 v8_3090,
-                Self::__fma(
-                    0.955336489125606,
-                    v8_3113,
-                    Self::__fma(0.5, v8_3147, -(self.L3) * v8_3024),
-                ),
+                Self::__fma(0.955336489125606, v8_3113, -(self.L3) * v8_3024),
             ),
         );
         let v8_3149 = v8_s37 * v8_c37 * v8_3148;
@@ -5072,34 +4984,18 @@ impl Mixed7 {
         let v8_3180 = Self::__fma(
             (-2.0),
             v8_2987,
-            Self::__fma(0.1, v8_3158, Self::__fma((-0.1), v8_3159, v8_3101) - v8_3102),
+            Self::__fma(0.1, v8_3158 - v8_3159, v8_3101 - v8_3102),
         ) + v8_3163 - v8_3179;
         let v8_3182 = Self::__fma(
             v8_c37 * v8_c37,
             v8_3180,
             Self::__fma(
-                (-2.0),
-                v8_3149,
+                2.0,
+                v8_3157 - v8_3149,
                 Self::__fma(
-                    2.0,
-                    v8_3157,
-                    Self::__fma(
-                        (-0.2),
-                        v8_3027,
-                        Self::__fma(
-                            (-0.2),
-                            v8_3155,
-                            Self::__fma(
-                                qd[1],
-                                v8_2995,
-                                Self::__fma(
-                                    0.2,
-                                    v8_3160,
-                                    Self::__fma(0.1, v8_3028, v8_2987),
-                                ),
-                            ),
-                        ),
-                    ),
+                    (-0.2),
+                    v8_3155 - v8_3160 + v8_3027,
+                    Self::__fma(qd[1], v8_2995, Self::__fma(0.1, v8_3028, v8_2987)),
                 ),
             ) + v8_3179,
         );
@@ -5718,7 +5614,7 @@ impl Mixed7 {
         let v8_4080 = -(2.0 * v8_3219);
         let v8_4081 = 2.0 * v8_3258;
         let v8_4082 = -(2.0 * v8_3263);
-        let v8_4083 = Self::__fma(2.0, v8_3563, 2.0 * v8_3562);
+        let v8_4083 = 2.0 * (v8_3562 + v8_3563);
         let v8_4084 = -(v8_s2);
         let v8_4088 = -(2.0 * v8_3250);
         let v8_4089 = -(2.0 * v8_3212);
@@ -6202,7 +6098,7 @@ impl Mixed7 {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 7 × 7, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies, the wrenches carried from joint to joint four at a time in 4-lane vectors.
     ///
-    /// Operations: 1750 multiplications, 1158 additions, 5 trigonometric calls, 331 4-lane vector operations.
+    /// Operations: 1593 multiplications, 1158 additions, 5 trigonometric calls, 331 4-lane vector operations.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -6430,7 +6326,7 @@ impl Mixed7 {
         );
         let v9_252 = qd[5] * v9_108;
         let v9_253 = qd[5] * v9_111;
-        let v9_254 = Self::__fma(0.5, v9_253, Self::__fma((-0.5), v9_252, v9_251));
+        let v9_254 = Self::__fma(0.5, v9_253 - v9_252, v9_251);
         let v9_255 = v9_113 * v9_254;
         let v9_256 = Self::__fma((-2.0), v9_255, v9_99 * v9_247);
         let v9_257 = v9_239 + v9_256;
@@ -6565,18 +6461,18 @@ impl Mixed7 {
             Self::__fma(2.5, v9_364, (-0.06301206113749573)),
         ) + v9_379;
         let v9_381 = qd[2] * v9_380;
-        let v9_382 = Self::__fma((-0.5), v9_378, Self::__fma(0.5, v9_381, v9_337));
+        let v9_382 = Self::__fma(0.5, v9_381 - v9_378, v9_337);
         let v9_383 = v9_s44 * v9_c44 * v9_382;
         let v9_384 = qd[1] * v9_54;
         let v9_385 = Self::__fma(
             2.0,
             v9_327,
             Self::__fma(
-                (-4.0),
-                v9_383,
+                2.0,
+                v9_325,
                 Self::__fma(
-                    2.0,
-                    v9_325,
+                    (-4.0),
+                    v9_383,
                     Self::__fma(
                         4.0,
                         v9_222,
@@ -6616,12 +6512,8 @@ impl Mixed7 {
                     v9_71,
                     Self::__fma(
                         (-0.05),
-                        v9_49,
-                        Self::__fma(
-                            (-0.05),
-                            v9_374,
-                            Self::__fma((-0.055), self.L3, v9_398),
-                        ),
+                        v9_374 + v9_49,
+                        Self::__fma((-0.055), self.L3, v9_398),
                     ),
                 ),
             ),
@@ -7058,7 +6950,7 @@ impl Mixed7 {
         let v9_775 = Self::__fma(2.0, v9_774, v9_771);
         let v9_777 = v9_430 * v9_430;
         let v9_778 = v9_425 * v9_425;
-        let v9_779 = Self::__fma((-2.0), v9_778, (-2.0) * v9_777);
+        let v9_779 = (-2.0) * (v9_777 + v9_778);
         let v9_780 = 2.0 * v9_779;
         let v9_782 = v9_453 * v9_425;
         let v9_786 = Self::__fma(
@@ -7125,7 +7017,7 @@ impl Mixed7 {
         let v9_841 = v9_564 * v9_840;
         let v9_842 = v9_456 * v9_456;
         let v9_843 = v9_460 * v9_460;
-        let v9_844 = Self::__fma((-2.0), v9_843, (-2.0) * v9_842);
+        let v9_844 = (-2.0) * (v9_842 + v9_843);
         let v9_845 = 2.0 * v9_844;
         let v9_846 = qd[3] * v9_430;
         let v9_847 = Self::__fma(2.0, v9_846, v9_793);
@@ -7170,17 +7062,9 @@ impl Mixed7 {
         let v9_897 = Self::__fma(v9_125, v9_880, v9_896);
         let v9_898 = Self::__fma(v9_23, v9_867, -v9_897);
         let v9_899 = Self::__fma(
-            (-4.0),
-            v9_837,
-            Self::__fma(
-                4.0,
-                v9_824,
-                Self::__fma(
-                    (-4.0),
-                    v9_841,
-                    Self::__fma(4.0, v9_828, Self::__fma(0.00123, v9_845, -v9_898)),
-                ),
-            ),
+            4.0,
+            v9_828 - v9_841 + v9_824 - v9_837,
+            Self::__fma(0.00123, v9_845, -v9_898),
         );
         let v9_904 = Self::__fma(v9_23, v9_559, -(v9_125) * v9_456);
         let v9_905 = Self::__fma(v9_130, v9_460, v9_904);
@@ -7227,7 +7111,7 @@ impl Mixed7 {
         let v9_937 = v9_468 * v9_936;
         let v9_938 = v9_468 * v9_468;
         let v9_939 = v9_471 * v9_471;
-        let v9_940 = Self::__fma((-2.0), v9_939, (-2.0) * v9_938);
+        let v9_940 = (-2.0) * (v9_938 + v9_939);
         let v9_941 = 2.0 * v9_940;
         let v9_942 = v9_431 * v9_471;
         let v9_945 = Self::__fma(
@@ -7266,15 +7150,11 @@ impl Mixed7 {
                 v9_933,
                 Self::__fma(
                     4.0,
-                    v9_968,
+                    v9_968 - v9_937,
                     Self::__fma(
-                        (-4.0),
-                        v9_937,
-                        Self::__fma(
-                            (-0.00032),
-                            v9_952,
-                            Self::__fma((-0.00069), v9_957, 0.0008 * v9_941),
-                        ),
+                        (-0.00032),
+                        v9_952,
+                        Self::__fma((-0.00069), v9_957, 0.0008 * v9_941),
                     ),
                 ),
             ),
@@ -7336,11 +7216,7 @@ impl Mixed7 {
         let v9_1006 = v9_432 * v9_471;
         let v9_1009 = v9_468 * v9_576;
         let v9_1012 = v9_471 * v9_573;
-        let v9_1015 = Self::__fma(
-            (-2.0),
-            v9_1012,
-            Self::__fma((-2.0), v9_1012, Self::__fma((-2.0), v9_1009, (-2.0) * v9_1009)),
-        );
+        let v9_1015 = (-2.0) * (v9_1009 + v9_1009 + v9_1012 + v9_1012);
         let v9_1016 = 2.0 * v9_1015;
         let v9_1017 = v9_432 * v9_468;
         let v9_1018 = Self::__fma(
@@ -7359,42 +7235,30 @@ impl Mixed7 {
             0.004,
             v9_1016,
             Self::__fma(
-                2.0,
-                v9_1019,
+                (-4.0),
+                v9_990 + v9_987,
                 Self::__fma(
-                    (-4.0),
-                    v9_987,
+                    2.0,
+                    v9_977 - v9_1005 + v9_1019,
                     Self::__fma(
                         0.032,
                         v9_1025,
                         Self::__fma(
-                            (-4.0),
-                            v9_990,
+                            (-0.00016),
+                            v9_952,
                             Self::__fma(
-                                2.0,
-                                v9_977,
+                                0.00034,
+                                v9_957,
                                 Self::__fma(
-                                    (-0.00016),
-                                    v9_952,
+                                    (-0.00069),
+                                    v9_941,
                                     Self::__fma(
-                                        0.00034,
-                                        v9_957,
+                                        (-0.00276),
+                                        v9_1022,
                                         Self::__fma(
-                                            (-0.00069),
-                                            v9_941,
-                                            Self::__fma(
-                                                (-2.0),
-                                                v9_1005,
-                                                Self::__fma(
-                                                    (-0.00276),
-                                                    v9_1022,
-                                                    Self::__fma(
-                                                        (-0.00136),
-                                                        v9_1017,
-                                                        Self::__fma(0.00064, v9_1006, -v9_1003),
-                                                    ),
-                                                ),
-                                            ),
+                                            (-0.00136),
+                                            v9_1017,
+                                            Self::__fma(0.00064, v9_1006, -v9_1003),
                                         ),
                                     ),
                                 ),
@@ -7434,41 +7298,29 @@ impl Mixed7 {
             v9_1016,
             Self::__fma(
                 (-4.0),
-                v9_1029,
+                v9_1031 + v9_1029,
                 Self::__fma(
                     (-2.0),
-                    v9_1036,
+                    v9_1040 - v9_1039 + v9_1036,
                     Self::__fma(
                         (-0.064),
                         v9_1025,
                         Self::__fma(
-                            (-2.0),
-                            v9_1040,
+                            0.00048,
+                            v9_952,
                             Self::__fma(
-                                (-4.0),
-                                v9_1031,
+                                (-0.00016),
+                                v9_957,
                                 Self::__fma(
-                                    0.00048,
-                                    v9_952,
+                                    (-0.00032),
+                                    v9_941,
                                     Self::__fma(
-                                        (-0.00016),
-                                        v9_957,
+                                        (-0.00128),
+                                        v9_1022,
                                         Self::__fma(
-                                            (-0.00032),
-                                            v9_941,
-                                            Self::__fma(
-                                                2.0,
-                                                v9_1039,
-                                                Self::__fma(
-                                                    (-0.00128),
-                                                    v9_1022,
-                                                    Self::__fma(
-                                                        0.00064,
-                                                        v9_1017,
-                                                        Self::__fma((-0.00192), v9_1006, v9_1035),
-                                                    ),
-                                                ),
-                                            ),
+                                            0.00064,
+                                            v9_1017,
+                                            Self::__fma((-0.00192), v9_1006, v9_1035),
                                         ),
                                     ),
                                 ),
@@ -7493,35 +7345,27 @@ impl Mixed7 {
                     (-0.00032),
                     v9_952,
                     Self::__fma(
-                        (-0.00069),
-                        v9_957,
+                        4.0,
+                        v9_1046 + v9_1048,
                         Self::__fma(
-                            4.0,
-                            v9_1048,
+                            (-0.00069),
+                            v9_957,
                             Self::__fma(
-                                4.0,
-                                v9_1046,
+                                2.0,
+                                v9_1045 - v9_1047,
                                 Self::__fma(
                                     0.0008,
                                     v9_941,
                                     Self::__fma(
-                                        (-2.0),
-                                        v9_1047,
+                                        0.0032,
+                                        v9_1022,
                                         Self::__fma(
-                                            2.0,
-                                            v9_1045,
+                                            0.016,
+                                            v9_912,
                                             Self::__fma(
-                                                0.0032,
-                                                v9_1022,
-                                                Self::__fma(
-                                                    0.016,
-                                                    v9_912,
-                                                    Self::__fma(
-                                                        0.00276,
-                                                        v9_1017,
-                                                        Self::__fma((-0.032), v9_959, 0.00128 * v9_1006),
-                                                    ),
-                                                ),
+                                                0.00276,
+                                                v9_1017,
+                                                Self::__fma((-0.032), v9_959, 0.00128 * v9_1006),
                                             ),
                                         ),
                                     ),
@@ -7573,11 +7417,7 @@ impl Mixed7 {
         let v9_1079 = -(4.0 * v9_564);
         let v9_1080 = v9_456 * v9_559;
         let v9_1082 = v9_460 * v9_564;
-        let v9_1086 = Self::__fma(
-            (-2.0),
-            v9_1080,
-            Self::__fma((-2.0), v9_1082, Self::__fma((-2.0), v9_1082, (-2.0) * v9_1080)),
-        );
+        let v9_1086 = (-2.0) * (v9_1080 + v9_1082 + v9_1082 + v9_1080);
         let v9_1087 = 2.0 * v9_1086;
         let v9_1088 = -(v9_s16);
         let v9_1092 = -(4.0 * v9_425);
@@ -7593,11 +7433,7 @@ impl Mixed7 {
         let v9_1107 = -(v9_780);
         let v9_1108 = v9_430 * v9_495;
         let v9_1111 = v9_425 * v9_482;
-        let v9_1114 = Self::__fma(
-            (-2.0),
-            v9_1111,
-            Self::__fma((-2.0), v9_1111, Self::__fma((-2.0), v9_1108, (-2.0) * v9_1108)),
-        );
+        let v9_1114 = (-2.0) * (v9_1108 + v9_1108 + v9_1111 + v9_1111);
         let v9_1115 = 2.0 * v9_1114;
         let v9_1116 = -(v9_1115);
         let v9_1117 = -(v9_s28);
@@ -7612,8 +7448,8 @@ impl Mixed7 {
         let v9_1132 = v9_478 * v9_412;
         let v9_1135 = Self::__fma(
             2.0,
-            v9_1132,
-            Self::__fma(2.0, v9_1131, Self::__fma(-(v9_406), v9_416, v9_411 * v9_479)),
+            v9_1131 + v9_1132,
+            Self::__fma(-(v9_406), v9_416, v9_411 * v9_479),
         );
         let v9_1136 = 2.0 * v9_1135;
         let v9_1137 = -(v9_s44);
@@ -7644,13 +7480,9 @@ impl Mixed7 {
             ),
         );
         let v9_1158 = Self::__fma(
-            -(v9_460),
-            v9_1156,
-            Self::__fma(
-                (-0.003),
-                v9_1082,
-                Self::__fma(v9_431, v9_1153, (-0.003) * v9_1155),
-            ),
+            (-0.003),
+            v9_1155 + v9_1082,
+            Self::__fma(-(v9_460), v9_1156, v9_431 * v9_1153),
         );
         let v9_1161 = Self::__fma(v9_c7, v9_1003, v9_s7 * v9_1035);
         let v9_1165 = Self::__fma(-(v9_s7), v9_1003, v9_c7 * v9_1035);
@@ -7674,11 +7506,11 @@ impl Mixed7 {
         let v9_1178 = v9_456 * v9_238;
         let v9_1179 = v9_564 * v9_473;
         let v9_1180 = v9_460 * v9_251;
-        let v9_1182 = Self::__fma((-4.0), v9_1082, (-4.0) * v9_1080);
+        let v9_1182 = (-4.0) * (v9_1080 + v9_1082);
         let v9_1183 = v9_23 * v9_1182;
         let v9_1184 = v9_23 * v9_456;
         let v9_1185 = v9_15 * v9_460;
-        let v9_1186 = Self::__fma(2.0, v9_1185, 2.0 * v9_1184);
+        let v9_1186 = 2.0 * (v9_1184 + v9_1185);
         let v9_1187 = v9_1186 * v9_559;
         let v9_1188 = (-2.0) * v9_906;
         let v9_1189 = v9_456 * v9_1188;
@@ -7689,56 +7521,20 @@ impl Mixed7 {
         let v9_1197 = v9_125 * v9_1196;
         let v9_1198 = Self::__fma(
             (-4.0),
-            v9_1192,
+            v9_1147 + v9_1145 - v9_1178 + v9_1180 + v9_1179 + v9_1192,
             Self::__fma(
-                v9_23,
-                v9_1087,
+                (-2.0),
+                v9_1197 + v9_1149 - v9_1187 + v9_1183 - v9_1189,
                 Self::__fma(
-                    2.0,
-                    v9_1189,
+                    v9_23,
+                    v9_1087,
                     Self::__fma(
-                        (-2.0),
-                        v9_1183,
+                        v9_98,
+                        v9_894,
                         Self::__fma(
-                            (-4.0),
-                            v9_1179,
-                            Self::__fma(
-                                2.0,
-                                v9_1187,
-                                Self::__fma(
-                                    (-2.0),
-                                    v9_1149,
-                                    Self::__fma(
-                                        v9_98,
-                                        v9_894,
-                                        Self::__fma(
-                                            (-2.0),
-                                            v9_1197,
-                                            Self::__fma(
-                                                v9_111,
-                                                v9_880,
-                                                Self::__fma(
-                                                    v9_125,
-                                                    v9_845,
-                                                    Self::__fma(
-                                                        (-4.0),
-                                                        v9_1180,
-                                                        Self::__fma(
-                                                            4.0,
-                                                            v9_1178,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1145,
-                                                                Self::__fma((-4.0), v9_1147, -v9_1177),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            v9_111,
+                            v9_880,
+                            Self::__fma(v9_125, v9_845, -v9_1177),
                         ),
                     ),
                 ),
@@ -7785,57 +7581,17 @@ impl Mixed7 {
         let v9_1226 = v9_456 * v9_578;
         let v9_1227 = Self::__fma(
             (-4.0),
-            v9_1226,
+            v9_1207 + v9_1211 - v9_1206 + v9_1225 + v9_1200 + v9_1226,
             Self::__fma(
-                -(v9_15),
-                v9_1087,
+                (-2.0),
+                v9_1205 - v9_1204 + v9_1210 - v9_1208 + v9_1223,
                 Self::__fma(
-                    (-2.0),
-                    v9_1223,
+                    -(v9_15),
+                    v9_1087,
                     Self::__fma(
-                        2.0,
-                        v9_1208,
-                        Self::__fma(
-                            (-4.0),
-                            v9_1200,
-                            Self::__fma(
-                                (-2.0),
-                                v9_1210,
-                                Self::__fma(
-                                    2.0,
-                                    v9_1204,
-                                    Self::__fma(
-                                        v9_108,
-                                        v9_894,
-                                        Self::__fma(
-                                            v9_130,
-                                            v9_845,
-                                            Self::__fma(
-                                                (-2.0),
-                                                v9_1205,
-                                                Self::__fma(
-                                                    v9_98,
-                                                    v9_880,
-                                                    Self::__fma(
-                                                        (-4.0),
-                                                        v9_1225,
-                                                        Self::__fma(
-                                                            4.0,
-                                                            v9_1206,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1211,
-                                                                Self::__fma((-4.0), v9_1207, v9_1222),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        v9_108,
+                        v9_894,
+                        Self::__fma(v9_98, v9_880, Self::__fma(v9_130, v9_845, v9_1222)),
                     ),
                 ),
             ),
@@ -7861,63 +7617,12 @@ impl Mixed7 {
         let v9_1247 = v9_192 * v9_559;
         let v9_1248 = Self::__fma(
             4.0,
-            v9_1231,
+            v9_1245 - v9_1241 - v9_1230 - v9_1242 - v9_1234 - v9_1247 + v9_1243 + v9_1246
+                + v9_1244 + v9_1231,
             Self::__fma(
-                4.0,
-                v9_1244,
-                Self::__fma(
-                    (-2.0),
-                    v9_1240,
-                    Self::__fma(
-                        2.0,
-                        v9_1237,
-                        Self::__fma(
-                            4.0,
-                            v9_1246,
-                            Self::__fma(
-                                4.0,
-                                v9_1243,
-                                Self::__fma(
-                                    (-4.0),
-                                    v9_1247,
-                                    Self::__fma(
-                                        (-4.0),
-                                        v9_1234,
-                                        Self::__fma(
-                                            2.0,
-                                            v9_1233,
-                                            Self::__fma(
-                                                (-2.0),
-                                                v9_1232,
-                                                Self::__fma(
-                                                    0.00123,
-                                                    v9_845,
-                                                    Self::__fma(
-                                                        0.00492,
-                                                        v9_1195,
-                                                        Self::__fma(
-                                                            (-4.0),
-                                                            v9_1242,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1230,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1245,
-                                                                    Self::__fma((-4.0), v9_1241, -v9_898),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
+                2.0,
+                v9_1233 - v9_1232 + v9_1237 - v9_1240,
+                Self::__fma(0.00123, v9_845, Self::__fma(0.00492, v9_1195, -v9_898)),
             ),
         );
         let v9_1249 = v9_826 - v9_444;
@@ -7930,11 +7635,7 @@ impl Mixed7 {
         let v9_1257 = Self::__fma(
             (-4.0),
             v9_1251,
-            Self::__fma(
-                2.0,
-                v9_1256,
-                Self::__fma(2.0, v9_1255, Self::__fma(-(v9_23), v9_845, -v9_1253)),
-            ),
+            Self::__fma(2.0, v9_1255 + v9_1256, Self::__fma(-(v9_23), v9_845, -v9_1253)),
         );
         let v9_1258 = v9_839 + v9_440;
         let v9_1259 = v9_15 * v9_1196;
@@ -7949,11 +7650,7 @@ impl Mixed7 {
         let v9_1265 = Self::__fma(
             (-4.0),
             v9_1264,
-            Self::__fma(
-                (-2.0),
-                v9_1261,
-                Self::__fma(v9_15, v9_845, Self::__fma((-2.0), v9_1259, v9_1263)),
-            ),
+            Self::__fma((-2.0), v9_1261 + v9_1259, Self::__fma(v9_15, v9_845, v9_1263)),
         );
         let v9_1266 = v9_460 * v9_440;
         let v9_1267 = v9_456 * v9_444;
@@ -7963,28 +7660,8 @@ impl Mixed7 {
         let v9_1272 = v9_23 * v9_1144;
         let v9_1274 = Self::__fma(
             4.0,
-            v9_1266,
-            Self::__fma(
-                4.0,
-                v9_1267,
-                Self::__fma(
-                    -(v9_15),
-                    v9_894,
-                    Self::__fma(
-                        v9_23,
-                        v9_880,
-                        Self::__fma(
-                            (-4.0),
-                            v9_1272,
-                            Self::__fma(
-                                4.0,
-                                v9_1270,
-                                Self::__fma(4.0, v9_1271, 4.0 * v9_1269),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v9_1269 + v9_1271 + v9_1270 - v9_1272 + v9_1267 + v9_1266,
+            Self::__fma(-(v9_15), v9_894, v9_23 * v9_880),
         );
         let v9_1276 = Self::__fma(1.1, v9_486, v9_430 * v9_38);
         let v9_1278 = Self::__fma(-(v9_454), v9_25, -v9_487);
@@ -8017,7 +7694,7 @@ impl Mixed7 {
         );
         let v9_1299 = Self::__fma(
             4.0,
-            v9_1282,
+            v9_1282 - v9_1284,
             Self::__fma(
                 (-2.0),
                 v9_1287,
@@ -8025,16 +7702,12 @@ impl Mixed7 {
                     (-4.4),
                     v9_1283,
                     Self::__fma(
-                        (-4.0),
-                        v9_1284,
+                        (-0.045),
+                        v9_814,
                         Self::__fma(
-                            (-0.045),
-                            v9_814,
-                            Self::__fma(
-                                -(v9_25),
-                                v9_1099,
-                                Self::__fma((-0.18), v9_812, -v9_1297),
-                            ),
+                            -(v9_25),
+                            v9_1099,
+                            Self::__fma((-0.18), v9_812, -v9_1297),
                         ),
                     ),
                 ),
@@ -8064,26 +7737,14 @@ impl Mixed7 {
         let v9_1320 = v9_425 * v9_203;
         let v9_1321 = Self::__fma(
             4.0,
-            v9_1306,
+            v9_1306 - v9_1320,
             Self::__fma(
                 2.0,
-                v9_1318,
+                v9_1319 + v9_1318,
                 Self::__fma(
                     (-4.4),
                     v9_1309,
-                    Self::__fma(
-                        (-4.0),
-                        v9_1320,
-                        Self::__fma(
-                            v9_25,
-                            v9_1096,
-                            Self::__fma(
-                                2.0,
-                                v9_1319,
-                                Self::__fma(-(v9_38), v9_814, v9_1317),
-                            ),
-                        ),
-                    ),
+                    Self::__fma(v9_25, v9_1096, Self::__fma(-(v9_38), v9_814, v9_1317)),
                 ),
             ),
         );
@@ -8166,11 +7827,7 @@ impl Mixed7 {
         let v9_1367 = Self::__fma(
             -(v9_425),
             v9_1365,
-            Self::__fma(
-                v9_454,
-                v9_1363,
-                Self::__fma((-0.01), v9_1111, (-0.01) * v9_1362),
-            ),
+            Self::__fma((-0.01), v9_1362 + v9_1111, v9_454 * v9_1363),
         );
         let v9_1370 = Self::__fma(v9_s16, v9_1222, v9_c16 * v9_1177);
         let v9_1371 = Self::__fma((-0.02), v9_1291, v9_1370);
@@ -8212,71 +7869,23 @@ impl Mixed7 {
         let v9_1394 = v9_425 * v9_285;
         let v9_1395 = Self::__fma(
             (-4.0),
-            v9_1383,
+            v9_1345 - v9_1385 + v9_1391 - v9_1394 - v9_1393 + v9_1384 + v9_1383,
             Self::__fma(
-                (-4.0),
-                v9_1384,
+                (-2.0),
+                v9_1344 - v9_1349 + v9_1359 + v9_1355 - v9_1389 - v9_1351 + v9_1361,
                 Self::__fma(
-                    (-2.0),
-                    v9_1361,
+                    -(v9_39),
+                    v9_752,
                     Self::__fma(
-                        2.0,
-                        v9_1351,
+                        v9_27,
+                        v9_1115,
                         Self::__fma(
-                            4.0,
-                            v9_1393,
+                            v9_789,
+                            v9_151,
                             Self::__fma(
-                                -(v9_39),
-                                v9_752,
-                                Self::__fma(
-                                    v9_27,
-                                    v9_1115,
-                                    Self::__fma(
-                                        4.0,
-                                        v9_1394,
-                                        Self::__fma(
-                                            (-4.0),
-                                            v9_1391,
-                                            Self::__fma(
-                                                2.0,
-                                                v9_1389,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1355,
-                                                    Self::__fma(
-                                                        v9_789,
-                                                        v9_151,
-                                                        Self::__fma(
-                                                            (-2.0),
-                                                            v9_1359,
-                                                            Self::__fma(
-                                                                4.0,
-                                                                v9_1385,
-                                                                Self::__fma(
-                                                                    2.0,
-                                                                    v9_1349,
-                                                                    Self::__fma(
-                                                                        (-2.0),
-                                                                        v9_1344,
-                                                                        Self::__fma(
-                                                                            v9_780,
-                                                                            v9_134,
-                                                                            Self::__fma(
-                                                                                -(v9_795),
-                                                                                v9_157,
-                                                                                Self::__fma((-4.0), v9_1345, -v9_1381),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+                                v9_780,
+                                v9_134,
+                                Self::__fma(-(v9_795), v9_157, -v9_1381),
                             ),
                         ),
                     ),
@@ -8405,70 +8014,26 @@ impl Mixed7 {
         let v9_1454 = v9_425 * v9_1350;
         let v9_1455 = Self::__fma(
             (-4.0),
-            v9_1398,
+            v9_1407 - v9_1401 + v9_1452 + v9_1408 + v9_1446 + v9_1402 + v9_1398,
             Self::__fma(
-                (-4.0),
-                v9_1402,
+                (-2.0),
+                v9_1451 - v9_1406 + v9_1445 + v9_1447 - v9_1404 + v9_1454,
                 Self::__fma(
-                    (-4.0),
-                    v9_1446,
+                    v9_795,
+                    v9_146,
                     Self::__fma(
-                        (-2.0),
-                        v9_1454,
+                        v9_780,
+                        v9_119,
                         Self::__fma(
-                            2.0,
-                            v9_1404,
+                            v9_39,
+                            v9_775,
                             Self::__fma(
-                                (-2.0),
-                                v9_1447,
+                                (-0.045),
+                                v9_1115,
                                 Self::__fma(
-                                    (-4.0),
-                                    v9_1408,
-                                    Self::__fma(
-                                        v9_795,
-                                        v9_146,
-                                        Self::__fma(
-                                            v9_780,
-                                            v9_119,
-                                            Self::__fma(
-                                                v9_39,
-                                                v9_775,
-                                                Self::__fma(
-                                                    (-0.045),
-                                                    v9_1115,
-                                                    Self::__fma(
-                                                        (-4.0),
-                                                        v9_1452,
-                                                        Self::__fma(
-                                                            (-2.0),
-                                                            v9_1445,
-                                                            Self::__fma(
-                                                                2.0,
-                                                                v9_1406,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1401,
-                                                                    Self::__fma(
-                                                                        (-2.0),
-                                                                        v9_1451,
-                                                                        Self::__fma(
-                                                                            (-4.0),
-                                                                            v9_1407,
-                                                                            Self::__fma(
-                                                                                -(v9_789),
-                                                                                v9_157,
-                                                                                Self::__fma((-0.36), v9_1342, v9_1444),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
+                                    -(v9_789),
+                                    v9_157,
+                                    Self::__fma((-0.36), v9_1342, v9_1444),
                                 ),
                             ),
                         ),
@@ -8493,68 +8058,13 @@ impl Mixed7 {
         let v9_1470 = v9_495 * v9_1405;
         let v9_1471 = v9_1390 * v9_134;
         let v9_1472 = Self::__fma(
-            4.0,
-            v9_1462,
+            (-4.0),
+            v9_1459 + v9_1471 + v9_1466 + v9_1464 + v9_1463 - v9_1467 - v9_1460 - v9_1469
+                - v9_1462,
             Self::__fma(
-                4.0,
-                v9_1469,
-                Self::__fma(
-                    4.0,
-                    v9_1460,
-                    Self::__fma(
-                        4.0,
-                        v9_1467,
-                        Self::__fma(
-                            (-4.0),
-                            v9_1463,
-                            Self::__fma(
-                                2.0,
-                                v9_1468,
-                                Self::__fma(
-                                    (-2.0),
-                                    v9_1457,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1458,
-                                        Self::__fma(
-                                            (-4.0),
-                                            v9_1464,
-                                            Self::__fma(
-                                                0.045,
-                                                v9_752,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1470,
-                                                    Self::__fma(
-                                                        2.0,
-                                                        v9_1461,
-                                                        Self::__fma(
-                                                            (-4.0),
-                                                            v9_1466,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1471,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1459,
-                                                                    Self::__fma(
-                                                                        2.0,
-                                                                        v9_1465,
-                                                                        Self::__fma((-0.18), v9_1347, -v9_799),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
+                2.0,
+                v9_1465 + v9_1461 - v9_1470 - v9_1458 - v9_1457 + v9_1468,
+                Self::__fma(0.045, v9_752, Self::__fma((-0.18), v9_1347, -v9_799)),
             ),
         );
         let v9_1473 = v9_705 + v9_707;
@@ -8569,36 +8079,20 @@ impl Mixed7 {
         let v9_1484 = v9_425 * v9_196;
         let v9_1485 = Self::__fma(
             (-4.0),
-            v9_1481,
+            v9_1477 - v9_1484 + v9_1481,
             Self::__fma(
                 1.1,
                 v9_775,
                 Self::__fma(
                     2.0,
-                    v9_1476,
+                    v9_1478 - v9_1475 + v9_1476,
                     Self::__fma(
-                        (-2.0),
-                        v9_1475,
+                        -(v9_780),
+                        v9_27,
                         Self::__fma(
-                            4.0,
-                            v9_1484,
-                            Self::__fma(
-                                2.0,
-                                v9_1478,
-                                Self::__fma(
-                                    (-4.0),
-                                    v9_1477,
-                                    Self::__fma(
-                                        -(v9_780),
-                                        v9_27,
-                                        Self::__fma(
-                                            v9_39,
-                                            v9_795,
-                                            Self::__fma((-4.4), v9_1449, -v9_1483),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            v9_39,
+                            v9_795,
+                            Self::__fma((-4.4), v9_1449, -v9_1483),
                         ),
                     ),
                 ),
@@ -8612,36 +8106,24 @@ impl Mixed7 {
         let v9_1493 = v9_1390 * v9_39;
         let v9_1494 = v9_454 * v9_1405;
         let v9_1495 = Self::__fma(
-            (-4.0),
-            v9_1491,
+            4.0,
+            v9_1493 + v9_1489 - v9_1491,
             Self::__fma(
                 1.1,
                 v9_752,
                 Self::__fma(
-                    (-2.0),
-                    v9_1490,
+                    2.0,
+                    v9_1494 - v9_1490,
                     Self::__fma(
-                        2.0,
-                        v9_1494,
+                        (-4.4),
+                        v9_1347,
                         Self::__fma(
-                            4.0,
-                            v9_1489,
+                            -(v9_789),
+                            v9_39,
                             Self::__fma(
-                                4.0,
-                                v9_1493,
-                                Self::__fma(
-                                    (-4.4),
-                                    v9_1347,
-                                    Self::__fma(
-                                        0.045,
-                                        v9_780,
-                                        Self::__fma(
-                                            -(v9_789),
-                                            v9_39,
-                                            Self::__fma(0.18, v9_1357, v9_1492),
-                                        ),
-                                    ),
-                                ),
+                                0.045,
+                                v9_780,
+                                Self::__fma(0.18, v9_1357, v9_1492),
                             ),
                         ),
                     ),
@@ -8723,7 +8205,7 @@ impl Mixed7 {
         let v9_1546 = v9_479 * v9_293;
         let v9_1547 = v9_407 * v9_407;
         let v9_1548 = v9_412 * v9_412;
-        let v9_1549 = Self::__fma((-2.0), v9_1548, (-2.0) * v9_1547);
+        let v9_1549 = (-2.0) * (v9_1547 + v9_1548);
         let v9_1550 = v9_1549 * v9_399;
         let v9_1552 = v9_430 * v9_1363;
         let v9_1553 = v9_430 * v9_1374;
@@ -8743,37 +8225,21 @@ impl Mixed7 {
                         0.045,
                         v9_852,
                         Self::__fma(
-                            (-0.01),
-                            v9_994,
+                            4.0,
+                            v9_1553 - v9_1552 - v9_1560 + v9_1557 + v9_1559,
                             Self::__fma(
-                                4.0,
-                                v9_1559,
+                                (-0.01),
+                                v9_994,
                                 Self::__fma(
-                                    4.0,
-                                    v9_1557,
+                                    (-0.003),
+                                    v9_877,
                                     Self::__fma(
-                                        (-4.0),
-                                        v9_1560,
+                                        0.0006,
+                                        v9_847,
                                         Self::__fma(
-                                            4.0,
-                                            v9_1553,
-                                            Self::__fma(
-                                                (-4.0),
-                                                v9_1552,
-                                                Self::__fma(
-                                                    (-0.003),
-                                                    v9_877,
-                                                    Self::__fma(
-                                                        0.0006,
-                                                        v9_847,
-                                                        Self::__fma(
-                                                            0.04,
-                                                            v9_1346,
-                                                            Self::__fma(0.02179, v9_874, (-0.012) * v9_1390),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
+                                            0.04,
+                                            v9_1346,
+                                            Self::__fma(0.02179, v9_874, (-0.012) * v9_1390),
                                         ),
                                     ),
                                 ),
@@ -8812,8 +8278,8 @@ impl Mixed7 {
             -(0.955336489125606),
             v9_1570,
             Self::__fma(
-                (-4.0),
-                v9_1539,
+                4.0,
+                v9_1530 - v9_1532 + v9_1523 + v9_1546 + v9_1573 - v9_1539,
                 Self::__fma(
                     0.29552020666133955,
                     v9_1561,
@@ -8821,71 +8287,28 @@ impl Mixed7 {
                         (-0.05),
                         v9_1576,
                         Self::__fma(
-                            2.0,
-                            v9_1511,
+                            (-2.0),
+                            v9_1541 - v9_1525 - v9_1566 + v9_1542 + v9_1550 + v9_1572
+                                - v9_1511,
                             Self::__fma(
-                                4.0,
-                                v9_1573,
+                                v9_401,
+                                v9_380,
                                 Self::__fma(
-                                    (-2.0),
-                                    v9_1572,
+                                    v9_541,
+                                    v9_399,
                                     Self::__fma(
-                                        (-2.0),
-                                        v9_1550,
+                                        -(v9_516),
+                                        v9_174,
                                         Self::__fma(
-                                            (-2.0),
-                                            v9_1542,
+                                            -(v9_545),
+                                            v9_72,
                                             Self::__fma(
-                                                v9_401,
-                                                v9_380,
+                                                v9_1136,
+                                                v9_43,
                                                 Self::__fma(
-                                                    v9_541,
-                                                    v9_399,
-                                                    Self::__fma(
-                                                        -(v9_516),
-                                                        v9_174,
-                                                        Self::__fma(
-                                                            2.0,
-                                                            v9_1566,
-                                                            Self::__fma(
-                                                                (-2.0),
-                                                                v9_1541,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1546,
-                                                                    Self::__fma(
-                                                                        2.0,
-                                                                        v9_1525,
-                                                                        Self::__fma(
-                                                                            -(v9_545),
-                                                                            v9_72,
-                                                                            Self::__fma(
-                                                                                v9_1136,
-                                                                                v9_43,
-                                                                                Self::__fma(
-                                                                                    4.0,
-                                                                                    v9_1523,
-                                                                                    Self::__fma(
-                                                                                        0.01659267275495021,
-                                                                                        v9_726,
-                                                                                        Self::__fma(
-                                                                                            v9_374,
-                                                                                            v9_733,
-                                                                                            Self::__fma(
-                                                                                                (-4.0),
-                                                                                                v9_1532,
-                                                                                                Self::__fma(4.0, v9_1530, -(v9_623) * v9_724),
-                                                                                            ),
-                                                                                        ),
-                                                                                    ),
-                                                                                ),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    0.01659267275495021,
+                                                    v9_726,
+                                                    Self::__fma(v9_374, v9_733, -(v9_623) * v9_724),
                                                 ),
                                             ),
                                         ),
@@ -8902,22 +8325,14 @@ impl Mixed7 {
             v9_1591,
             Self::__fma(
                 (-4.0),
-                v9_1596,
+                v9_1594 + v9_1596,
                 Self::__fma(
-                    (-4.0),
-                    v9_1594,
+                    -(qd[2]),
+                    v9_1599,
                     Self::__fma(
-                        -(qd[2]),
-                        v9_1599,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1584,
-                            Self::__fma(
-                                (-2.0),
-                                v9_1579,
-                                Self::__fma(-(v9_173), v9_741, -(qdd[2]) * v9_547),
-                            ),
-                        ),
+                        (-2.0),
+                        v9_1579 + v9_1584,
+                        Self::__fma(-(v9_173), v9_741, -(qdd[2]) * v9_547),
                     ),
                 ),
             ),
@@ -8958,78 +8373,32 @@ impl Mixed7 {
                 -(v9_s28),
                 v9_1381,
                 Self::__fma(
-                    (-4.0),
-                    v9_1617,
+                    4.0,
+                    v9_1612 - v9_1604 + v9_1614 + v9_1605 + v9_1626 - v9_1624 - v9_1618
+                        - v9_1617,
                     Self::__fma(
-                        (-4.0),
-                        v9_1618,
+                        (-2.0),
+                        v9_1621 - v9_1622 + v9_1631 - v9_1616 + v9_1623 + v9_1607
+                            + v9_1629,
                         Self::__fma(
-                            (-4.0),
-                            v9_1624,
+                            qd[2],
+                            v9_1627,
                             Self::__fma(
-                                4.0,
-                                v9_1626,
+                                v9_401,
+                                v9_174,
                                 Self::__fma(
-                                    qd[2],
-                                    v9_1627,
+                                    v9_524,
+                                    v9_72,
                                     Self::__fma(
-                                        (-2.0),
-                                        v9_1629,
+                                        -(v9_1136),
+                                        v9_50,
                                         Self::__fma(
-                                            (-2.0),
-                                            v9_1607,
+                                            0.01659267275495021,
+                                            v9_738,
                                             Self::__fma(
-                                                v9_401,
-                                                v9_174,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1623,
-                                                    Self::__fma(
-                                                        2.0,
-                                                        v9_1616,
-                                                        Self::__fma(
-                                                            4.0,
-                                                            v9_1605,
-                                                            Self::__fma(
-                                                                (-2.0),
-                                                                v9_1631,
-                                                                Self::__fma(
-                                                                    v9_524,
-                                                                    v9_72,
-                                                                    Self::__fma(
-                                                                        2.0,
-                                                                        v9_1622,
-                                                                        Self::__fma(
-                                                                            -(v9_1136),
-                                                                            v9_50,
-                                                                            Self::__fma(
-                                                                                (-2.0),
-                                                                                v9_1621,
-                                                                                Self::__fma(
-                                                                                    4.0,
-                                                                                    v9_1614,
-                                                                                    Self::__fma(
-                                                                                        0.01659267275495021,
-                                                                                        v9_738,
-                                                                                        Self::__fma(
-                                                                                            -(0.053639600195224006),
-                                                                                            v9_733,
-                                                                                            Self::__fma(
-                                                                                                (-4.0),
-                                                                                                v9_1604,
-                                                                                                Self::__fma(4.0, v9_1612, v9_658 * v9_741),
-                                                                                            ),
-                                                                                        ),
-                                                                                    ),
-                                                                                ),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
+                                                -(0.053639600195224006),
+                                                v9_733,
+                                                v9_658 * v9_741,
                                             ),
                                         ),
                                     ),
@@ -9045,18 +8414,14 @@ impl Mixed7 {
             v9_1640,
             Self::__fma(
                 (-2.0),
-                v9_1636,
+                v9_1634 + v9_1636,
                 Self::__fma(
                     v9_541,
                     v9_515,
                     Self::__fma(
                         -(v9_516),
                         v9_377,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1634,
-                            Self::__fma(v9_173, v9_724, qdd[2] * v9_1513),
-                        ),
+                        Self::__fma(v9_173, v9_724, qdd[2] * v9_1513),
                     ),
                 ),
             ),
@@ -9082,38 +8447,26 @@ impl Mixed7 {
         let v9_1658 = v9_412 * v9_293;
         let v9_1659 = Self::__fma(
             (-4.0),
-            v9_1645,
+            v9_1658 + v9_1645,
             Self::__fma(
                 2.0,
-                v9_1647,
+                v9_1656 - v9_1644 + v9_1647,
                 Self::__fma(
-                    (-4.0),
-                    v9_1658,
+                    -(qd[2]),
+                    v9_1540,
                     Self::__fma(
-                        -(qd[2]),
-                        v9_1540,
+                        -(v9_541),
+                        v9_43,
                         Self::__fma(
-                            2.0,
-                            v9_1656,
+                            -(v9_516),
+                            v9_72,
                             Self::__fma(
-                                (-2.0),
-                                v9_1644,
+                                1.1,
+                                v9_524,
                                 Self::__fma(
-                                    -(v9_541),
-                                    v9_43,
-                                    Self::__fma(
-                                        -(v9_516),
-                                        v9_72,
-                                        Self::__fma(
-                                            1.1,
-                                            v9_524,
-                                            Self::__fma(
-                                                (-4.4),
-                                                v9_523,
-                                                Self::__fma((-2.2), v9_737, -v9_1655),
-                                            ),
-                                        ),
-                                    ),
+                                    (-4.4),
+                                    v9_523,
+                                    Self::__fma((-2.2), v9_737, -v9_1655),
                                 ),
                             ),
                         ),
@@ -9140,38 +8493,26 @@ impl Mixed7 {
         let v9_1674 = v9_722 * v9_72;
         let v9_1675 = Self::__fma(
             (-4.0),
-            v9_1672,
+            v9_1663 + v9_1672,
             Self::__fma(
                 (-2.0),
-                v9_1661,
+                v9_1662 - v9_1674 + v9_1661,
                 Self::__fma(
-                    (-4.0),
-                    v9_1663,
+                    qd[2],
+                    v9_1615,
                     Self::__fma(
-                        qd[2],
-                        v9_1615,
+                        -(v9_401),
+                        v9_72,
                         Self::__fma(
-                            2.0,
-                            v9_1674,
+                            v9_541,
+                            v9_50,
                             Self::__fma(
-                                -(v9_401),
-                                v9_72,
+                                1.1,
+                                v9_545,
                                 Self::__fma(
-                                    (-2.0),
-                                    v9_1662,
-                                    Self::__fma(
-                                        v9_541,
-                                        v9_50,
-                                        Self::__fma(
-                                            1.1,
-                                            v9_545,
-                                            Self::__fma(
-                                                (-4.4),
-                                                v9_544,
-                                                Self::__fma((-2.2), v9_725, v9_1670),
-                                            ),
-                                        ),
-                                    ),
+                                    (-4.4),
+                                    v9_544,
+                                    Self::__fma((-2.2), v9_725, v9_1670),
                                 ),
                             ),
                         ),
@@ -9259,45 +8600,29 @@ impl Mixed7 {
         let v9_1717 = qd[0] * v9_1716;
         let v9_1718 = Self::__fma(
             2.0,
-            v9_1703,
+            v9_1705 - v9_1710 - v9_1717 + v9_1703,
             Self::__fma(
-                2.0,
-                v9_1705,
+                -(qdd[0]),
+                v9_54,
                 Self::__fma(
-                    -(qdd[0]),
-                    v9_54,
+                    v9_387,
+                    v9_74,
                     Self::__fma(
-                        v9_387,
+                        qd[0] * qd[0],
                         v9_74,
                         Self::__fma(
-                            qd[0] * qd[0],
-                            v9_74,
+                            4.0,
+                            v9_1704 - v9_1711,
                             Self::__fma(
                                 -(v9_1689),
                                 v9_733,
                                 Self::__fma(
-                                    (-4.0),
-                                    v9_1711,
+                                    v9_374,
+                                    v9_724,
                                     Self::__fma(
-                                        4.0,
-                                        v9_1704,
-                                        Self::__fma(
-                                            v9_374,
-                                            v9_724,
-                                            Self::__fma(
-                                                0.053639600195224006,
-                                                v9_741,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1717,
-                                                    Self::__fma(
-                                                        (-2.0),
-                                                        v9_1710,
-                                                        Self::__fma(0.03, v9_1712, -v9_1591),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
+                                        0.053639600195224006,
+                                        v9_741,
+                                        Self::__fma(0.03, v9_1712, -v9_1591),
                                     ),
                                 ),
                             ),
@@ -10008,7 +9333,7 @@ impl Mixed7 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 422 multiplications, 314 additions, 4 trigonometric calls.
+    /// Operations: 414 multiplications, 314 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -10162,7 +9487,7 @@ impl Mixed7 {
         let v10_152 = Self::__fma(
             -(v10_s74),
             v10_69,
-            Self::__fma(v10_c74, v10_142, Self::__fma((-0.1), v10_112, 0.1 * v10_151)),
+            Self::__fma(v10_c74, v10_142, 0.1 * (v10_151 - v10_112)),
         );
         let v10_154 = Self::__fma(
             0.9210609940028851,
@@ -10181,11 +9506,7 @@ impl Mixed7 {
             Self::__fma(
                 v10_c77,
                 v10_154,
-                Self::__fma(
-                    (-0.08),
-                    v10_122,
-                    Self::__fma(0.03, v10_156, Self::__fma(0.08, v10_125, 0.03 * v10_25)),
-                ),
+                Self::__fma(0.08, v10_125 - v10_122, 0.03 * (v10_25 + v10_156)),
             ),
         );
         let v10_162 = v10_124 * v10_124;
@@ -10235,11 +9556,7 @@ impl Mixed7 {
                 Self::__fma(
                     0.3,
                     v10_147,
-                    Self::__fma(
-                        0.009,
-                        v10_146,
-                        Self::__fma(0.003, v10_180, (-0.003) * v10_25),
-                    ),
+                    Self::__fma(0.009, v10_146, 0.003 * (v10_180 - v10_25)),
                 ),
             ),
         );
@@ -10332,15 +9649,7 @@ impl Mixed7 {
         let v10_231 = Self::__fma(
             (-0.2),
             v10_230,
-            Self::__fma(
-                (-0.004),
-                v10_122,
-                Self::__fma(
-                    0.002,
-                    v10_170,
-                    Self::__fma((-0.004), v10_125, (-0.002) * v10_228),
-                ),
-            ),
+            Self::__fma((-0.004), v10_125 + v10_122, 0.002 * (v10_170 - v10_228)),
         );
         let v10_232 = Self::__fma(v10_40, v10_72, v10_231);
         let v10_233 = Self::__fma(v10_82, v10_189, v10_232);
@@ -10360,16 +9669,12 @@ impl Mixed7 {
                             0.194,
                             v10_34,
                             Self::__fma(
-                                0.2,
-                                v10_214,
+                                0.01,
+                                v10_102 + v10_219,
                                 Self::__fma(
-                                    0.01,
-                                    v10_219,
-                                    Self::__fma(
-                                        0.03,
-                                        v10_26,
-                                        Self::__fma(0.01, v10_102, v10_213),
-                                    ),
+                                    0.2,
+                                    v10_214,
+                                    Self::__fma(0.03, v10_26, v10_213),
                                 ),
                             ),
                         ),
@@ -10892,9 +10197,9 @@ impl Mixed7 {
             ),
         );
         let v10_351 = Self::__fma(
-            (-0.1),
-            v10_257,
-            Self::__fma(0.1, v10_342, Self::__fma((-0.002), v10_52, -v10_350)),
+            0.1,
+            v10_342 - v10_257,
+            Self::__fma((-0.002), v10_52, -v10_350),
         );
         let v10_352 = -(v10_256);
         let v10_356 = Self::__fma(
@@ -10930,7 +10235,7 @@ impl Mixed7 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1617 multiplications, 1058 additions, 5 trigonometric calls.
+    /// Operations: 1571 multiplications, 1058 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -11119,16 +10424,8 @@ impl Mixed7 {
         let v11_270 = -v11_14;
         let v11_271 = v11_57 * v11_270;
         let v11_274 = v11_23 * v11_70;
-        let v11_276 = Self::__fma(
-            0.955336489125606,
-            v11_271,
-            0.955336489125606 * v11_274,
-        );
-        let v11_277 = Self::__fma(
-            -(0.29552020666133955),
-            v11_268,
-            Self::__fma(-(0.29552020666133955), v11_266, -v11_276),
-        );
+        let v11_276 = 0.955336489125606 * (v11_274 + v11_271);
+        let v11_277 = Self::__fma((-0.29552020666133955), v11_266 + v11_268, -v11_276);
         let v11_278 = v11_s0 * v11_277;
         let v11_279 = Self::__fma(
             0.5,
@@ -11242,9 +10539,9 @@ impl Mixed7 {
         let v11_415 = v11_89 * v11_95;
         let v11_417 = v11_360 - v11_415;
         let v11_418 = Self::__fma(
-            (-0.25),
-            v11_366,
-            Self::__fma(0.5, v11_417, Self::__fma((-0.5), v11_386, -v11_414)),
+            0.5,
+            v11_417 - v11_386,
+            Self::__fma((-0.25), v11_366, -v11_414),
         );
         let v11_422 = Self::__fma(
             0.29552020666133955,
@@ -11252,9 +10549,9 @@ impl Mixed7 {
             0.955336489125606 * v11_376,
         );
         let v11_423 = Self::__fma(
-            v11_c20,
-            v11_418,
-            Self::__fma((-0.05), v11_422, (-0.25) * v11_375),
+            (-0.05),
+            v11_422,
+            Self::__fma(v11_c20, v11_418, (-0.25) * v11_375),
         );
         let v11_424 = v11_c0 * v11_423;
         let v11_425 = v11_c20 * v11_212;
@@ -11358,27 +10655,11 @@ impl Mixed7 {
         let v11_523 = Self::__fma(v11_c0, v11_422, v11_s0 * v11_519);
         let v11_524 = Self::__fma(
             0.5,
-            v11_464,
+            v11_380 - v11_424 + v11_464,
             Self::__fma(
-                (-0.5),
-                v11_424,
-                Self::__fma(
-                    0.05,
-                    v11_523,
-                    Self::__fma(
-                        0.5,
-                        v11_380,
-                        Self::__fma(
-                            (-0.05),
-                            v11_378,
-                            Self::__fma(
-                                0.1,
-                                v11_431,
-                                Self::__fma(0.1, v11_385, -v11_518),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_523 - v11_378,
+                Self::__fma(0.1, v11_385 + v11_431, -v11_518),
             ),
         );
         let v11_525 = -v11_284;
@@ -11418,9 +10699,9 @@ impl Mixed7 {
                 -(q[4]),
                 v11_546,
                 Self::__fma(
-                    (-2.0),
-                    v11_577,
-                    Self::__fma((-0.23), v11_538, Self::__fma(0.23, v11_357, -v11_574)),
+                    0.23,
+                    v11_357 - v11_538,
+                    Self::__fma((-2.0), v11_577, -v11_574),
                 ),
             ),
         );
@@ -11482,27 +10763,11 @@ impl Mixed7 {
         let v11_632 = Self::__fma(v11_c0, v11_592, v11_s0 * v11_628);
         let v11_633 = Self::__fma(
             0.5,
-            v11_586,
+            v11_587 - v11_594 + v11_586,
             Self::__fma(
-                (-0.5),
-                v11_594,
-                Self::__fma(
-                    0.05,
-                    v11_632,
-                    Self::__fma(
-                        0.5,
-                        v11_587,
-                        Self::__fma(
-                            0.05,
-                            v11_548,
-                            Self::__fma(
-                                0.1,
-                                v11_601,
-                                Self::__fma(0.1, v11_530, -v11_627),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_548 + v11_632,
+                Self::__fma(0.1, v11_530 + v11_601, -v11_627),
             ),
         );
         let v11_635 = Self::__fma((-0.05), v11_441, Self::__fma(2.0, v11_438, v11_446));
@@ -11558,28 +10823,12 @@ impl Mixed7 {
         let v11_683 = -v11_680;
         let v11_687 = Self::__fma(v11_c0, v11_683, v11_s0 * v11_657);
         let v11_688 = Self::__fma(
-            (-0.5),
-            v11_682,
+            0.5,
+            v11_674 + v11_659 - v11_682,
             Self::__fma(
-                0.5,
-                v11_659,
-                Self::__fma(
-                    0.05,
-                    v11_687,
-                    Self::__fma(
-                        0.5,
-                        v11_674,
-                        Self::__fma(
-                            0.05,
-                            v11_651,
-                            Self::__fma(
-                                0.1,
-                                v11_677,
-                                Self::__fma((-0.1), v11_660, -v11_673),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_651 + v11_687,
+                Self::__fma(0.1, v11_677 - v11_660, -v11_673),
             ),
         );
         let v11_690 = v11_81 * v11_212;
@@ -11614,7 +10863,7 @@ impl Mixed7 {
         );
         let v11_718 = Self::__fma(v11_c0, v11_692, -(v11_s0) * v11_381);
         let v11_719 = v11_319 - v11_357;
-        let v11_720 = Self::__fma((-2.0), v11_386, (-2.0) * v11_360);
+        let v11_720 = (-2.0) * (v11_360 + v11_386);
         let v11_722 = Self::__fma(q[4], v11_720, v11_574);
         let v11_723 = Self::__fma(0.23, v11_719, Self::__fma(2.0, v11_577, v11_722));
         let v11_725 = -v11_436 - v11_101;
@@ -11665,27 +10914,11 @@ impl Mixed7 {
         let v11_773 = Self::__fma(v11_c0, v11_765, v11_s0 * v11_758);
         let v11_774 = Self::__fma(
             0.5,
-            v11_760,
+            v11_768 - v11_767 + v11_760,
             Self::__fma(
-                (-0.5),
-                v11_767,
-                Self::__fma(
-                    0.05,
-                    v11_773,
-                    Self::__fma(
-                        0.5,
-                        v11_768,
-                        Self::__fma(
-                            (-0.05),
-                            v11_736,
-                            Self::__fma(
-                                0.1,
-                                v11_718,
-                                Self::__fma(0.1, v11_710, -v11_715),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_773 - v11_736,
+                Self::__fma(0.1, v11_710 + v11_718, -v11_715),
             ),
         );
         let v11_775 = v11_153 * v11_48;
@@ -11791,7 +11024,7 @@ impl Mixed7 {
         let v11_885 = Self::__fma(
             (-2.0),
             v11_751,
-            Self::__fma(0.46, v11_415, Self::__fma(0.46, v11_386, -v11_748)),
+            Self::__fma(0.46, v11_386 + v11_415, -v11_748),
         );
         let v11_887 = Self::__fma(
             -(q[4]),
@@ -11827,9 +11060,9 @@ impl Mixed7 {
             -(self.L3),
             v11_904,
             Self::__fma(
-                0.955336489125606,
-                v11_900,
-                Self::__fma((-0.05), v11_908, -(v11_552) * v11_883),
+                (-0.05),
+                v11_908,
+                Self::__fma(0.955336489125606, v11_900, -(v11_552) * v11_883),
             ),
         );
         let v11_910 = v11_s0 * v11_909;
@@ -11838,27 +11071,11 @@ impl Mixed7 {
         let v11_916 = Self::__fma(v11_c0, v11_894, v11_s0 * v11_914);
         let v11_917 = Self::__fma(
             0.5,
-            v11_910,
+            v11_911 - v11_896 + v11_910,
             Self::__fma(
-                (-0.5),
-                v11_896,
-                Self::__fma(
-                    0.05,
-                    v11_916,
-                    Self::__fma(
-                        0.5,
-                        v11_911,
-                        Self::__fma(
-                            0.05,
-                            v11_904,
-                            Self::__fma(
-                                0.1,
-                                v11_882,
-                                Self::__fma(0.1, v11_867, -v11_879),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_904 + v11_916,
+                Self::__fma(0.1, v11_867 + v11_882, -v11_879),
             ),
         );
         let v11_918 = v11_48 * v11_136;
@@ -11934,7 +11151,7 @@ impl Mixed7 {
             Self::__fma((-0.5), v11_994, -v11_1010),
         );
         let v11_1012 = Self::__fma((-0.23), self.L3, 0.0045);
-        let v11_1014 = Self::__fma((-2.0), v11_386, 2.0 * v11_360);
+        let v11_1014 = 2.0 * (v11_360 - v11_386);
         let v11_1016 = v11_373 + v11_730;
         let v11_1018 = Self::__fma(-(v11_s20), v11_1016, v11_c20 * v11_1014);
         let v11_1019 = v11_c0 * v11_1018;
@@ -11956,11 +11173,7 @@ impl Mixed7 {
         let v11_1033 = Self::__fma(0.2, qdd_r[0], v11_485);
         let v11_1035 = v11_c0 * v11_997;
         let v11_1036 = v11_c0 * v11_995;
-        let v11_1039 = Self::__fma(
-            0.08733219254516084,
-            v11_52,
-            0.08733219254516084 * v11_80,
-        );
+        let v11_1039 = 0.08733219254516084 * (v11_80 + v11_52);
         let v11_1040 = v11_1039 + v11_276;
         let v11_1041 = v11_s0 * v11_1040;
         let v11_1042 = Self::__fma(
@@ -12038,9 +11251,9 @@ impl Mixed7 {
             0.29552020666133955 * v11_1056,
         );
         let v11_1102 = Self::__fma(
-            v11_c20,
-            v11_1097,
-            Self::__fma((-0.05), v11_1101, -(v11_s20) * v11_1091),
+            (-0.05),
+            v11_1101,
+            Self::__fma(-(v11_s20), v11_1091, v11_c20 * v11_1097),
         );
         let v11_1103 = v11_c0 * v11_1102;
         let v11_1106 = Self::__fma(
@@ -12086,7 +11299,7 @@ impl Mixed7 {
             v11_1128,
             Self::__fma(v11_c0, v11_1132, -(q[1]) * v11_1106),
         );
-        let v11_1137 = Self::__fma(v11_s20, v11_1097, v11_c20 * v11_1091);
+        let v11_1137 = Self::__fma(v11_c20, v11_1091, v11_s20 * v11_1097);
         let v11_1142 = Self::__fma(v11_c16, v11_1089, q[4] * v11_1062);
         let v11_1143 = Self::__fma((-0.1), v11_1064, v11_1142);
         let v11_1147 = Self::__fma(-(v11_c20), v11_1062, v11_s20 * v11_1066);
@@ -12104,27 +11317,11 @@ impl Mixed7 {
         let v11_1154 = Self::__fma(v11_c0, v11_1101, v11_s0 * v11_1152);
         let v11_1155 = Self::__fma(
             0.5,
-            v11_1149,
+            v11_1073 - v11_1103 + v11_1149,
             Self::__fma(
-                (-0.5),
-                v11_1103,
-                Self::__fma(
-                    0.05,
-                    v11_1154,
-                    Self::__fma(
-                        0.5,
-                        v11_1073,
-                        Self::__fma(
-                            (-0.05),
-                            v11_1071,
-                            Self::__fma(
-                                0.1,
-                                v11_1088,
-                                Self::__fma(0.1, v11_1106, -v11_1134),
-                            ),
-                        ),
-                    ),
-                ),
+                0.05,
+                v11_1154 - v11_1071,
+                Self::__fma(0.1, v11_1106 + v11_1088, -v11_1134),
             ),
         );
         let v11_1156 = v11_152 * v11_35;
@@ -12310,14 +11507,14 @@ impl Mixed7 {
             Self::__fma(-(v11_s16), v11_885, v11_c16 * v11_889),
         );
         let v11_1347 = Self::__fma(
-            0.9210609940028851,
-            v11_1345,
-            0.3894183423086505 * v11_1341,
+            0.3894183423086505,
+            v11_1341,
+            0.9210609940028851 * v11_1345,
         );
         let v11_1353 = Self::__fma(
-            -(0.3894183423086505),
-            v11_1345,
-            0.9210609940028851 * v11_1341,
+            0.9210609940028851,
+            v11_1341,
+            -(0.3894183423086505) * v11_1345,
         );
         let v11_1355 = Self::__fma(-(v11_c3), v11_1353, v11_158 * v11_1317);
         let v11_1356 = Self::__fma(v11_153, v11_1315, v11_1355);
@@ -12720,7 +11917,7 @@ impl Mixed7 {
         let v11_1640 = 0.3093362496096232 * self.L3 * self.L3;
         let v11_1642 = Self::__fma((-2.5), v11_1640, 0.0390166373253831);
         let v11_1643 = v11_28 * v11_61;
-        let v11_1644 = Self::__fma((-2.0), v11_1002, 2.0 * v11_1643);
+        let v11_1644 = 2.0 * (v11_1643 - v11_1002);
         let v11_1645 = v11_c0 * v11_1644;
         let v11_1646 = -v11_657;
         let v11_1650 = v11_274 + v11_271;
@@ -12812,26 +12009,14 @@ impl Mixed7 {
         let v11_1720 = v11_s0 * v11_1719;
         let v11_1721 = Self::__fma(
             0.5,
-            v11_1718,
+            v11_1709 + v11_1718,
             Self::__fma(
-                0.5,
-                v11_1709,
+                0.05,
+                v11_1720 + v11_1707,
                 Self::__fma(
                     0.075,
                     v11_1704,
-                    Self::__fma(
-                        0.05,
-                        v11_1707,
-                        Self::__fma(
-                            0.05,
-                            v11_1720,
-                            Self::__fma(
-                                0.1,
-                                v11_1687,
-                                Self::__fma(0.1, v11_1683, -v11_1694),
-                            ),
-                        ),
-                    ),
+                    Self::__fma(0.1, v11_1683 + v11_1687, -v11_1694),
                 ),
             ),
         );
@@ -12842,7 +12027,7 @@ impl Mixed7 {
         let v11_1734 = Self::__fma(
             0.955336489125606,
             v11_1730,
-            Self::__fma(0.29552020666133955, v11_555, 0.29552020666133955 * v11_558),
+            0.29552020666133955 * (v11_558 + v11_555),
         );
         let v11_1735 = v11_s0 * v11_1734;
         let v11_1738 = Self::__fma(v11_s20, v11_432, v11_s20 * v11_434);
@@ -12887,53 +12072,53 @@ impl Mixed7 {
                             0.003,
                             v11_1155,
                             Self::__fma(
-                                1.1,
-                                v11_917,
+                                0.00005,
+                                v11_851,
                                 Self::__fma(
-                                    0.006,
-                                    v11_633,
+                                    1.1,
+                                    v11_917,
                                     Self::__fma(
-                                        0.00005,
-                                        v11_851,
+                                        0.00032,
+                                        v11_1259,
                                         Self::__fma(
-                                            0.00032,
-                                            v11_1259,
+                                            0.006,
+                                            v11_633,
                                             Self::__fma(
-                                                0.045,
-                                                v11_774,
+                                                0.0001,
+                                                v11_1227,
                                                 Self::__fma(
-                                                    0.0001,
-                                                    v11_1227,
+                                                    (-0.00009),
+                                                    v11_351,
                                                     Self::__fma(
-                                                        (-0.00009),
-                                                        v11_351,
+                                                        (-0.00007),
+                                                        v11_1493,
                                                         Self::__fma(
-                                                            0.01,
-                                                            v11_524,
+                                                            0.045,
+                                                            v11_774,
                                                             Self::__fma(
-                                                                (-0.00007),
-                                                                v11_1493,
+                                                                0.01,
+                                                                v11_524,
                                                                 Self::__fma(
-                                                                    -(0.05614733741021334),
-                                                                    v11_688,
+                                                                    0.00043,
+                                                                    v11_1188,
                                                                     Self::__fma(
-                                                                        0.00043,
-                                                                        v11_1188,
+                                                                        0.0005,
+                                                                        v11_1032,
                                                                         Self::__fma(
-                                                                            0.0005,
-                                                                            v11_1032,
+                                                                            -(0.05614733741021334),
+                                                                            v11_688,
                                                                             Self::__fma(
                                                                                 0.0003,
                                                                                 v11_1458,
                                                                                 Self::__fma(
-                                                                                    v11_261,
-                                                                                    v11_279,
+                                                                                    2.5,
+                                                                                    v11_1466,
                                                                                     Self::__fma(
-                                                                                        2.5,
-                                                                                        v11_1466,
+                                                                                        v11_1012,
+                                                                                        v11_1011,
                                                                                         Self::__fma(
-                                                                                            v11_1012,
-                                                                                            v11_1011,
+                                                                                            v11_261,
+                                                                                            v11_279,
                                                                                             Self::__fma(
                                                                                                 v11_1044,
                                                                                                 v11_1042,
@@ -13087,16 +12272,8 @@ impl Mixed7 {
                 Self::__fma(-(0.955336489125606), v11_525, -v11_382),
             ),
         );
-        let v11_1787 = Self::__fma(
-            0.29552020666133955,
-            v11_271,
-            0.29552020666133955 * v11_274,
-        );
-        let v11_1790 = Self::__fma(
-            0.955336489125606,
-            v11_53,
-            0.955336489125606 * v11_104,
-        );
+        let v11_1787 = 0.29552020666133955 * (v11_274 + v11_271);
+        let v11_1790 = 0.955336489125606 * (v11_104 + v11_53);
         let v11_1791 = Self::__fma(
             0.5,
             v11_1787,
@@ -13138,8 +12315,8 @@ impl Mixed7 {
         let v11_1808 = 0.955336489125606 * v11_1654;
         let v11_1809 = Self::__fma(
             0.5,
-            v11_1808,
-            Self::__fma(0.5, v11_1807, Self::__fma(0.955336489125606, v11_200, v11_1682)),
+            v11_1807 + v11_1808,
+            Self::__fma(0.955336489125606, v11_200, v11_1682),
         );
         let v11_1811 = 0.955336489125606 * v11_1024;
         let v11_1812 = 0.29552020666133955 * v11_1028;
@@ -13174,11 +12351,11 @@ impl Mixed7 {
         let v11_1825 = 0.955336489125606 * v11_454;
         let v11_1828 = self.L3 * v11_422;
         let v11_1829 = Self::__fma(
-            0.5,
-            v11_1824,
+            (-0.5),
+            v11_1825,
             Self::__fma(
-                (-0.5),
-                v11_1825,
+                0.5,
+                v11_1824,
                 Self::__fma(
                     0.5,
                     v11_1828,
@@ -13234,11 +12411,7 @@ impl Mixed7 {
         );
         let v11_1850 = 0.955336489125606 * v11_268;
         let v11_1851 = 0.955336489125606 * v11_266;
-        let v11_1852 = Self::__fma(
-            (-0.5),
-            v11_1787,
-            Self::__fma(0.5, v11_1851, 0.5 * v11_1850),
-        );
+        let v11_1852 = 0.5 * (v11_1850 + v11_1851 - v11_1787);
         let v11_1854 = self.L3 * v11_1379;
         let v11_1856 = 0.29552020666133955 * v11_1364;
         let v11_1859 = 0.955336489125606 * v11_1338;
@@ -13286,31 +12459,19 @@ impl Mixed7 {
         let v11_1874 = 0.955336489125606 * v11_635;
         let v11_1876 = Self::__fma(
             0.5,
-            v11_1873,
-            Self::__fma(
-                0.5,
-                v11_1874,
-                Self::__fma(0.955336489125606, v11_663, self.L3 * v11_669),
-            ),
+            v11_1874 + v11_1873,
+            Self::__fma(0.955336489125606, v11_663, self.L3 * v11_669),
         );
         let v11_1879 = 0.955336489125606 * v11_451;
         let v11_1880 = 0.29552020666133955 * v11_414;
         let v11_1882 = self.L3 * v11_1703;
         let v11_1884 = Self::__fma(
             0.5,
-            v11_1880,
+            v11_1882 + v11_1879 + v11_1880,
             Self::__fma(
-                0.5,
-                v11_1879,
-                Self::__fma(
-                    0.29552020666133955,
-                    v11_1690,
-                    Self::__fma(
-                        0.5,
-                        v11_1882,
-                        Self::__fma(0.955336489125606, v11_503, self.L3 * v11_1686),
-                    ),
-                ),
+                0.29552020666133955,
+                v11_1690,
+                Self::__fma(0.955336489125606, v11_503, self.L3 * v11_1686),
             ),
         );
         let v11_1886 = 0.29552020666133955 * v11_580;
@@ -13432,17 +12593,17 @@ impl Mixed7 {
                                                             0.01,
                                                             v11_1829,
                                                             Self::__fma(
-                                                                v11_1722,
-                                                                v11_1884,
+                                                                0.00043,
+                                                                v11_1849,
                                                                 Self::__fma(
-                                                                    0.00043,
-                                                                    v11_1849,
+                                                                    0.0005,
+                                                                    v11_1813,
                                                                     Self::__fma(
-                                                                        0.0005,
-                                                                        v11_1813,
+                                                                        (-0.01359),
+                                                                        v11_1780,
                                                                         Self::__fma(
-                                                                            (-0.01359),
-                                                                            v11_1780,
+                                                                            v11_1722,
+                                                                            v11_1884,
                                                                             Self::__fma(
                                                                                 0.0003,
                                                                                 v11_1784,
@@ -13631,9 +12792,9 @@ impl Mixed7 {
         let v11_1958 = Self::__fma((-0.5), v11_780, -v11_229);
         let v11_1959 = Self::__fma((-0.5), v11_1206, -v11_220);
         let v11_1960 = Self::__fma(
-            (-0.5),
-            v11_1096,
-            Self::__fma((-0.05), v11_340, Self::__fma((-0.1), v11_215, -v11_1120)),
+            (-0.05),
+            v11_340,
+            Self::__fma((-0.5), v11_1096, Self::__fma((-0.1), v11_215, -v11_1120)),
         );
         let v11_1961 = Self::__fma(0.5, v11_319, v11_285);
         let v11_1963 = Self::__fma(0.5, v11_340, v11_215);
@@ -13643,7 +12804,7 @@ impl Mixed7 {
             Self::__fma(
                 (-0.04),
                 v11_780,
-                Self::__fma(0.03, v11_790, Self::__fma(0.03, v11_817, -v11_1582)),
+                Self::__fma(0.03, v11_817 + v11_790, -v11_1582),
             ),
         );
         let v11_1965 = (-0.5) * v11_789;
@@ -13657,11 +12818,11 @@ impl Mixed7 {
                     0.00005,
                     v11_1958,
                     Self::__fma(
-                        0.003,
-                        v11_1960,
+                        (-0.00009),
+                        v11_1963,
                         Self::__fma(
-                            (-0.00009),
-                            v11_1963,
+                            0.003,
+                            v11_1960,
                             Self::__fma(
                                 0.0001,
                                 v11_1959,
@@ -13718,7 +12879,7 @@ impl Mixed7 {
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 162 multiplications, 93 additions, 4 trigonometric calls.
+    /// Operations: 160 multiplications, 93 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -13910,7 +13071,7 @@ impl Mixed7 {
                                                         v12_105,
                                                         Self::__fma(
                                                             0.5,
-                                                            v12_132,
+                                                            v12_125 + v12_86 + v12_132,
                                                             Self::__fma(
                                                                 (-0.006795),
                                                                 v12_121,
@@ -13930,17 +13091,9 @@ impl Mixed7 {
                                                                                     -(v12_112 * v12_14),
                                                                                     v12_45,
                                                                                     Self::__fma(
-                                                                                        0.5,
-                                                                                        v12_86,
-                                                                                        Self::__fma(
-                                                                                            2.5,
-                                                                                            v12_145,
-                                                                                            Self::__fma(
-                                                                                                0.5,
-                                                                                                v12_125,
-                                                                                                Self::__fma(-(0.3657528683537597), v12_138, 0.024 * v12_129),
-                                                                                            ),
-                                                                                        ),
+                                                                                        2.5,
+                                                                                        v12_145,
+                                                                                        Self::__fma(-(0.3657528683537597), v12_138, 0.024 * v12_129),
                                                                                     ),
                                                                                 ),
                                                                             ),
@@ -13991,7 +13144,7 @@ impl Mixed7 {
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
     /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
     ///
-    /// Operations: 62 multiplications, 34 additions, 5 trigonometric calls.
+    /// Operations: 61 multiplications, 34 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn potential_energy_regressor(
         &self,
@@ -14021,7 +13174,7 @@ impl Mixed7 {
             -(0.19866933079506122) * v13_s1,
         );
         let v13_15 = q[1] * v13_13;
-        let v13_16 = Self::__fma(0.1, v13_8, Self::__fma((-0.1), v13_13, -v13_15));
+        let v13_16 = Self::__fma(0.1, v13_8 - v13_13, -v13_15);
         let v13_17 = self.g * v13_16;
         let v13_19 = Self::__fma(2.5, self.L3, (-0.225));
         let v13_22 = v13_s20 * v13_13;
@@ -14082,14 +13235,14 @@ impl Mixed7 {
                         0.003,
                         v13_52,
                         Self::__fma(
-                            2.5,
-                            v13_17,
+                            0.01,
+                            v13_82,
                             Self::__fma(
-                                0.01,
-                                v13_82,
+                                0.045,
+                                v13_74,
                                 Self::__fma(
-                                    0.045,
-                                    v13_74,
+                                    2.5,
+                                    v13_17,
                                     Self::__fma(
                                         (-0.006),
                                         v13_81,
@@ -14119,7 +13272,7 @@ impl Mixed7 {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 394 multiplications, 270 additions, 4 trigonometric calls.
+    /// Operations: 385 multiplications, 270 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -14185,7 +13338,7 @@ impl Mixed7 {
         );
         let v14_75 = v14_s26 * v14_s60;
         let v14_78 = Self::__fma(v14_c60, v14_70, -(v14_75) * v14_25);
-        let v14_79 = Self::__fma(0.1, v14_78, Self::__fma(0.1, v14_31, -v14_74));
+        let v14_79 = Self::__fma(0.1, v14_31 + v14_78, -v14_74);
         let v14_81 = 0.955336489125606 * self.L3;
         let v14_85 = Self::__fma(
             0.3894183423086505,
@@ -14273,15 +13426,11 @@ impl Mixed7 {
         let v14_166 = v14_85 * v14_130;
         let v14_167 = Self::__fma(
             (-0.03),
-            v14_166,
+            v14_165 + v14_166,
             Self::__fma(
-                (-0.03),
-                v14_165,
-                Self::__fma(
-                    v14_85,
-                    v14_163,
-                    Self::__fma(v14_88, v14_161, (-0.00018) * v14_160),
-                ),
+                v14_85,
+                v14_163,
+                Self::__fma(v14_88, v14_161, (-0.00018) * v14_160),
             ),
         );
         let v14_168 = v14_s13 * v14_167;
@@ -14314,15 +13463,15 @@ impl Mixed7 {
             ),
         );
         let v14_188 = Self::__fma(-(v14_s13), v14_186, v14_178);
-        let v14_190 = Self::__fma(v14_c13, v14_176, -(v14_s13) * v14_188);
+        let v14_190 = Self::__fma(-(v14_s13), v14_188, v14_c13 * v14_176);
         let v14_191 = Self::__fma(2.0, v14_158, Self::__fma(1.1, v14_159, 0.0196))
             + v14_190;
         let v14_196 = Self::__fma(
-            v14_s13,
-            v14_176,
+            v14_c13,
+            v14_188,
             Self::__fma(
-                v14_c13,
-                v14_188,
+                v14_s13,
+                v14_176,
                 Self::__fma(
                     -(q[4]),
                     v14_140,
@@ -14373,7 +13522,7 @@ impl Mixed7 {
         let v14_237 = v14_s26 * v14_236;
         let v14_238 = Self::__fma(v14_c26, v14_232, v14_237);
         let v14_240 = v14_c26 * v14_236;
-        let v14_241 = Self::__fma(0.0009, v14_181, 0.0009 * v14_170);
+        let v14_241 = 0.0009 * (v14_170 + v14_181);
         let v14_242 = 0.0004 + v14_159;
         let v14_243 = v14_173 + v14_183;
         let v14_244 = Self::__fma(
@@ -14480,7 +13629,7 @@ impl Mixed7 {
             v14_302,
             Self::__fma(v14_c60, v14_319, -(q[1]) * v14_298),
         );
-        let v14_323 = Self::__fma(0.1, v14_121, Self::__fma(0.1, v14_298, -v14_322));
+        let v14_323 = Self::__fma(0.1, v14_298 + v14_121, -v14_322);
         let v14_326 = v14_81 * v14_c26;
         let v14_327 = Self::__fma(
             0.29552020666133955,
@@ -14599,7 +13748,7 @@ impl Mixed7 {
             v14_391,
             Self::__fma(v14_c60, v14_397, -(q[1]) * v14_386),
         );
-        let v14_400 = Self::__fma(0.1, v14_382, Self::__fma(0.1, v14_386, -v14_399));
+        let v14_400 = Self::__fma(0.1, v14_386 + v14_382, -v14_399);
         let v14_404 = Self::__fma(-(0.955336489125606), v14_217, v14_29 * v14_214);
         let v14_408 = Self::__fma(
             v14_c26,
@@ -14621,76 +13770,68 @@ impl Mixed7 {
             v14_414,
             Self::__fma(v14_c60, v14_408, -(q[1]) * v14_404),
         );
-        let v14_417 = Self::__fma(0.1, v14_222, Self::__fma(0.1, v14_404, -v14_416));
+        let v14_417 = Self::__fma(0.1, v14_404 + v14_222, -v14_416);
         let v14_419_0 = Self::__fma(
-            qd[2] * qd[0],
-            v14_323,
+            0.5,
+            v14_289 + v14_265 + v14_373,
             Self::__fma(
-                0.5,
-                v14_373,
+                qd[2] * qd[0],
+                v14_323,
                 Self::__fma(
-                    0.5,
-                    v14_265,
+                    qd[3] * qd[2],
+                    v14_211,
                     Self::__fma(
-                        qd[3] * qd[2],
-                        v14_211,
+                        qd[0] * qd[4],
+                        v14_154,
                         Self::__fma(
                             qd[6] * qd[0],
                             v14_79,
                             Self::__fma(
-                                qd[0] * qd[4],
-                                v14_154,
+                                qd[5] * qd[2],
+                                v14_279,
                                 Self::__fma(
-                                    qd[5] * qd[2],
-                                    v14_279,
+                                    -(qd[2] * qd[1]),
+                                    v14_121,
                                     Self::__fma(
-                                        -(qd[2] * qd[1]),
-                                        v14_121,
+                                        qd[0] * qd[1],
+                                        v14_376,
                                         Self::__fma(
-                                            qd[0] * qd[1],
-                                            v14_376,
+                                            qd[2] * qd[6],
+                                            v14_284,
                                             Self::__fma(
-                                                qd[2] * qd[6],
-                                                v14_284,
+                                                -(qd[3] * qd[1]),
+                                                v14_382,
                                                 Self::__fma(
-                                                    -(qd[3] * qd[1]),
-                                                    v14_382,
+                                                    qd[2] * qd[4],
+                                                    v14_327,
                                                     Self::__fma(
-                                                        qd[2] * qd[4],
-                                                        v14_327,
+                                                        -(qd[6] * qd[1]),
+                                                        v14_78,
                                                         Self::__fma(
-                                                            -(qd[6] * qd[1]),
-                                                            v14_78,
+                                                            -(qd[5] * qd[1]),
+                                                            v14_222,
                                                             Self::__fma(
-                                                                -(qd[5] * qd[1]),
-                                                                v14_222,
+                                                                -(qd[3] * qd[5]),
+                                                                v14_134,
                                                                 Self::__fma(
-                                                                    -(qd[3] * qd[5]),
-                                                                    v14_134,
+                                                                    -(qd[3] * qd[6]),
+                                                                    v14_44,
                                                                     Self::__fma(
-                                                                        -(qd[3] * qd[6]),
-                                                                        v14_44,
+                                                                        qd[6] * qd[4],
+                                                                        v14_25,
                                                                         Self::__fma(
-                                                                            qd[6] * qd[4],
-                                                                            v14_25,
+                                                                            qd[5] * qd[4],
+                                                                            v14_214,
                                                                             Self::__fma(
-                                                                                qd[5] * qd[4],
-                                                                                v14_214,
+                                                                                -(qd[4] * qd[1]),
+                                                                                v14_138,
                                                                                 Self::__fma(
-                                                                                    -(qd[4] * qd[1]),
-                                                                                    v14_138,
+                                                                                    0.55,
+                                                                                    v14_378,
                                                                                     Self::__fma(
-                                                                                        0.5,
-                                                                                        v14_289,
-                                                                                        Self::__fma(
-                                                                                            0.55,
-                                                                                            v14_378,
-                                                                                            Self::__fma(
-                                                                                                0.0008,
-                                                                                                v14_374,
-                                                                                                Self::__fma(0.0004, v14_295, 0.045 * v14_294),
-                                                                                            ),
-                                                                                        ),
+                                                                                        0.0008,
+                                                                                        v14_374,
+                                                                                        Self::__fma(0.0004, v14_295, 0.045 * v14_294),
                                                                                     ),
                                                                                 ),
                                                                             ),
@@ -14714,14 +13855,14 @@ impl Mixed7 {
         let v14_419_1 = Self::__fma(
             qd[3] * qd[0],
             v14_400,
-            Self::__fma(qd[5] * qd[0], v14_417, Self::__fma(0.5, v14_385, 0.5 * v14_384)),
+            Self::__fma(qd[5] * qd[0], v14_417, 0.5 * (v14_384 + v14_385)),
         );
         let v14_419 = v14_419_0 + v14_419_1 + 0.0;
         <::nalgebra::SVector<f64, 1>>::from([v14_419])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 70 multiplications, 47 additions, 5 trigonometric calls.
+    /// Operations: 69 multiplications, 47 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -14829,11 +13970,7 @@ impl Mixed7 {
             Self::__fma(
                 0.02,
                 v15_35,
-                Self::__fma(
-                    (-0.15),
-                    v15_24,
-                    Self::__fma(0.15, v15_15, Self::__fma((-0.1), v15_7, v15_65)),
-                ),
+                Self::__fma(0.15, v15_15 - v15_24, Self::__fma((-0.1), v15_7, v15_65)),
             ),
         );
         let v15_78 = self.g * v15_77;
@@ -14874,7 +14011,7 @@ impl Mixed7 {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, in one pass.
     ///
-    /// Operations: 726 multiplications, 547 additions, 5 trigonometric calls.
+    /// Operations: 713 multiplications, 547 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -15080,19 +14217,15 @@ impl Mixed7 {
                         (-2.0),
                         v16_187,
                         Self::__fma(
-                            (-0.1),
-                            v16_190,
+                            0.1,
+                            v16_188 - v16_190,
                             Self::__fma(
-                                0.1,
-                                v16_188,
+                                0.01,
+                                v16_172,
                                 Self::__fma(
-                                    0.01,
+                                    q[1] * q[1],
                                     v16_172,
-                                    Self::__fma(
-                                        q[1] * q[1],
-                                        v16_172,
-                                        Self::__fma(0.0409, self.M, 0.561),
-                                    ),
+                                    Self::__fma(0.0409, self.M, 0.561),
                                 ),
                             ),
                         ),
@@ -15155,7 +14288,7 @@ impl Mixed7 {
             Self::__fma(v16_c130, v16_212, -(q[1]) * v16_204),
         );
         let v16_230 = Self::__fma(v16_c130, v16_207, v16_s130 * v16_222);
-        let v16_231 = Self::__fma(0.1, v16_230, Self::__fma(0.1, v16_204, -v16_227));
+        let v16_231 = Self::__fma(0.1, v16_204 + v16_230, -v16_227);
         let v16_232 = Self::__fma(0.045, v16_c63, -v16_148);
         let v16_233 = 0.955336489125606 * v16_232;
         let v16_235 = Self::__fma((-0.045), v16_s63, -v16_100);
@@ -15178,7 +14311,7 @@ impl Mixed7 {
             v16_248,
             Self::__fma(-(v16_s130), v16_245, -(q[1]) * v16_238),
         );
-        let v16_252 = Self::__fma(0.1, v16_237, Self::__fma(0.1, v16_238, -v16_251));
+        let v16_252 = Self::__fma(0.1, v16_238 + v16_237, -v16_251);
         let v16_253 = v16_s63 * v16_s130;
         let v16_255 = 0.955336489125606 * v16_c63;
         let v16_256 = v16_c130 * v16_255;
@@ -15241,7 +14374,7 @@ impl Mixed7 {
             v16_308,
             Self::__fma(v16_c130, v16_297, -(q[1]) * v16_281),
         );
-        let v16_311 = Self::__fma(0.1, v16_287, Self::__fma(0.1, v16_281, -v16_310));
+        let v16_311 = Self::__fma(0.1, v16_281 + v16_287, -v16_310);
         let v16_312 = Self::__fma((-0.008), v16_s4, (-0.004) * v16_c4);
         let v16_314 = Self::__fma(-(0.3894183423086505), v16_312, v16_44);
         let v16_317 = Self::__fma(0.9210609940028851, v16_312, v16_47);
@@ -15281,7 +14414,7 @@ impl Mixed7 {
             Self::__fma(v16_c130, v16_352, -(q[1]) * v16_325),
         );
         let v16_357 = Self::__fma(v16_c130, v16_350, -(v16_253) * v16_323);
-        let v16_358 = Self::__fma(0.1, v16_357, Self::__fma(0.1, v16_325, -v16_354));
+        let v16_358 = Self::__fma(0.1, v16_325 + v16_357, -v16_354);
         let v16_360 = qd[0] * qd[0];
         let v16_361 = self.M * qd[0] * qd[0];
         let v16_362 = qd[0] * v16_s130;
@@ -15445,15 +14578,7 @@ impl Mixed7 {
         let v16_501 = Self::__fma(
             (-0.2),
             v16_500,
-            Self::__fma(
-                (-0.004),
-                v16_495,
-                Self::__fma(
-                    0.002,
-                    v16_486,
-                    Self::__fma((-0.004), v16_496, (-0.002) * v16_488),
-                ),
-            ),
+            Self::__fma((-0.004), v16_496 + v16_495, 0.002 * (v16_486 - v16_488)),
         );
         let v16_502 = Self::__fma(0.006, v16_385, (-0.03) * v16_392);
         let v16_504 = Self::__fma(v16_392, v16_502, v16_501);
@@ -15474,16 +14599,12 @@ impl Mixed7 {
                             0.194,
                             v16_391,
                             Self::__fma(
-                                0.2,
-                                v16_393,
+                                0.01,
+                                v16_437 + v16_439,
                                 Self::__fma(
-                                    0.01,
-                                    v16_439,
-                                    Self::__fma(
-                                        0.03,
-                                        v16_380,
-                                        Self::__fma(0.01, v16_437, v16_433),
-                                    ),
+                                    0.2,
+                                    v16_393,
+                                    Self::__fma(0.03, v16_380, v16_433),
                                 ),
                             ),
                         ),
@@ -15539,7 +14660,7 @@ impl Mixed7 {
         let v16_546 = Self::__fma(
             -(v16_s0),
             v16_534,
-            Self::__fma(v16_c0, v16_522, Self::__fma((-0.1), v16_451, 0.1 * v16_545)),
+            Self::__fma(v16_c0, v16_522, 0.1 * (v16_545 - v16_451)),
         );
         let v16_548 = Self::__fma(
             0.9210609940028851,
@@ -15581,15 +14702,7 @@ impl Mixed7 {
             Self::__fma(
                 v16_c4,
                 v16_548,
-                Self::__fma(
-                    (-0.08),
-                    v16_495,
-                    Self::__fma(
-                        0.03,
-                        v16_562,
-                        Self::__fma(0.08, v16_496, 0.03 * v16_513),
-                    ),
-                ),
+                Self::__fma(0.08, v16_496 - v16_495, 0.03 * (v16_513 + v16_562)),
             ),
         );
         let v16_564 = Self::__fma(
@@ -15613,11 +14726,7 @@ impl Mixed7 {
                 Self::__fma(
                     0.3,
                     v16_539,
-                    Self::__fma(
-                        0.009,
-                        v16_538,
-                        Self::__fma(0.003, v16_572, (-0.003) * v16_513),
-                    ),
+                    Self::__fma(0.009, v16_538, 0.003 * (v16_572 - v16_513)),
                 ),
             ),
         );
@@ -16198,13 +15307,9 @@ impl Mixed7 {
             ),
         );
         let v16_705 = Self::__fma(
-            (-0.1),
-            v16_610,
-            Self::__fma(
-                0.1,
-                v16_617,
-                Self::__fma(0.02, v16_611, Self::__fma(0.04, v16_407, -v16_704)),
-            ),
+            0.1,
+            v16_617 - v16_610,
+            Self::__fma(0.02, v16_611, Self::__fma(0.04, v16_407, -v16_704)),
         );
         let v16_706 = -(v16_230);
         let v16_707 = -(v16_237);

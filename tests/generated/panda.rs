@@ -1028,7 +1028,7 @@ impl Panda {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 404 multiplications, 307 additions, 6 trigonometric calls.
+    /// Operations: 391 multiplications, 307 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -1146,9 +1146,9 @@ impl Panda {
         let v2_131 = v2_37 * v2_37;
         let v2_132 = Self::__fma(v2_22, v2_22, v2_131);
         let v2_133 = Self::__fma(
-            (-0.0825),
-            v2_31,
-            Self::__fma((-0.316), v2_132, Self::__fma(0.0825, v2_129, 9.81 * v2_c1)),
+            0.0825,
+            v2_129 - v2_31,
+            Self::__fma((-0.316), v2_132, 9.81 * v2_c1),
         );
         let v2_135 = v2_16 * v2_16;
         let v2_136 = v2_s1 * v2_c17;
@@ -1156,44 +1156,36 @@ impl Panda {
         let v2_138 = Self::__fma(
             0.316,
             v2_137,
-            Self::__fma(
-                (-0.0825),
-                v2_131,
-                Self::__fma((-0.0825), v2_135, (-9.81) * v2_136),
-            ),
+            Self::__fma((-0.0825), v2_135 + v2_131, (-9.81) * v2_136),
         );
         let v2_140 = Self::__fma(-(v2_s40), v2_138, v2_c40 * v2_133);
         let v2_141 = Self::__fma(
             (-0.384),
-            v2_128,
-            Self::__fma(
-                (-0.384),
-                v2_126,
-                Self::__fma((-0.0825), v2_85, Self::__fma((-0.0825), v2_127, v2_140)),
-            ),
+            v2_126 + v2_128,
+            Self::__fma((-0.0825), v2_127 + v2_85, v2_140),
         );
         let v2_143 = v2_38 * v2_38;
         let v2_144 = v2_55 * v2_55;
         let v2_147 = Self::__fma(v2_c40, v2_138, v2_s40 * v2_133);
-        let v2_148 = Self::__fma(0.0825, v2_144, Self::__fma(0.0825, v2_143, v2_147));
+        let v2_148 = Self::__fma(0.0825, v2_143 + v2_144, v2_147);
         let v2_150 = v2_22 * v2_37;
         let v2_151 = v2_s1 * v2_s17;
         let v2_153 = Self::__fma(v2_16, v2_37, -v2_93);
         let v2_154 = Self::__fma(
             0.316,
             v2_153,
-            Self::__fma(0.0825, v2_150, Self::__fma(0.0825, v2_12, 9.81 * v2_151)),
+            Self::__fma(0.0825, v2_12 + v2_150, 9.81 * v2_151),
         );
         let v2_156 = -v2_105;
         let v2_157 = Self::__fma(v2_38, v2_45, -v2_156);
         let v2_158 = Self::__fma((-0.0825), v2_157, -v2_154);
         let v2_160 = v2_56 * v2_48;
         let v2_161 = Self::__fma(
-            v2_c32,
-            v2_148,
-            Self::__fma(-(v2_s32), v2_158, Self::__fma(0.384, v2_97, 0.384 * v2_160)),
+            -(v2_s32),
+            v2_158,
+            Self::__fma(v2_c32, v2_148, Self::__fma(0.384, v2_97, 0.384 * v2_160)),
         );
-        let v2_163 = Self::__fma(v2_s62, v2_141, v2_c62 * v2_161);
+        let v2_163 = Self::__fma(v2_c62, v2_161, v2_s62 * v2_141);
         let v2_165 = Self::__fma(
             0.005511034382675315,
             v2_73,
@@ -1211,15 +1203,11 @@ impl Panda {
         );
         let v2_174 = qdd[6] - v2_172;
         let v2_175 = v2_67 * v2_73;
-        let v2_178 = Self::__fma(-(v2_c62), v2_141, v2_s62 * v2_161);
-        let v2_179 = Self::__fma(0.088, v2_98, Self::__fma(0.088, v2_175, -v2_178));
+        let v2_178 = Self::__fma(v2_s62, v2_161, -(v2_c62) * v2_141);
+        let v2_179 = Self::__fma(0.088, v2_175 + v2_98, -v2_178);
         let v2_180 = v2_79 * v2_79;
         let v2_181 = v2_120 * v2_120;
-        let v2_182 = Self::__fma(
-            (-0.107),
-            v2_181,
-            Self::__fma((-0.107), v2_180, -v2_179),
-        );
+        let v2_182 = Self::__fma((-0.107), v2_180 + v2_181, -v2_179);
         let v2_183 = v2_68 * v2_68;
         let v2_184 = Self::__fma((-0.003127439544), v2_120, (-0.007735484874) * v2_79);
         let v2_186 = Self::__fma(
@@ -1293,14 +1281,14 @@ impl Panda {
                 v2_c69,
                 v2_189,
                 Self::__fma(
-                    0.164967552695,
-                    v2_193,
+                    (-0.088),
+                    v2_125,
                     Self::__fma(
-                        0.068832705569,
-                        v2_163,
+                        0.164967552695,
+                        v2_193,
                         Self::__fma(
-                            (-0.088),
-                            v2_125,
+                            0.068832705569,
+                            v2_163,
                             Self::__fma(
                                 0.000093569097314605,
                                 v2_172,
@@ -1388,9 +1376,9 @@ impl Panda {
         );
         let v2_228 = v2_56 * v2_51;
         let v2_230 = Self::__fma(
-            -(v2_s32),
-            v2_148,
-            Self::__fma(-(v2_c32), v2_158, Self::__fma((-0.384), v2_111, 0.384 * v2_228)),
+            -(v2_c32),
+            v2_158,
+            Self::__fma(-(v2_s32), v2_148, Self::__fma((-0.384), v2_111, 0.384 * v2_228)),
         );
         let v2_231 = Self::__fma(
             v2_c69,
@@ -1424,20 +1412,16 @@ impl Panda {
         let v2_236 = Self::__fma(v2_76, v2_73, -v2_172);
         let v2_237 = Self::__fma(0.088, v2_236, -v2_230);
         let v2_239 = v2_67 * v2_67;
-        let v2_240 = Self::__fma(
-            (-0.088),
-            v2_239,
-            Self::__fma((-0.088), v2_204, v2_163),
-        );
+        let v2_240 = Self::__fma((-0.088), v2_204 + v2_239, v2_163);
         let v2_242 = Self::__fma(
             -(v2_s69),
             v2_240,
-            Self::__fma(v2_c69, v2_237, Self::__fma((-0.107), v2_116, 0.107 * v2_80)),
+            Self::__fma(v2_c69, v2_237, 0.107 * (v2_80 - v2_116)),
         );
         let v2_247 = Self::__fma(
             v2_c69,
             v2_240,
-            Self::__fma(v2_s69, v2_237, Self::__fma(0.107, v2_123, 0.107 * v2_124)),
+            Self::__fma(v2_s69, v2_237, 0.107 * (v2_124 + v2_123)),
         );
         let v2_248 = Self::__fma(
             0.003127439544,
@@ -1491,11 +1475,7 @@ impl Panda {
         let v2_259 = Self::__fma(
             0.164967552695,
             v2_236,
-            Self::__fma(
-                (-0.068832705569),
-                v2_114,
-                Self::__fma((-0.068832705569), v2_258, v2_251),
-            ),
+            Self::__fma((-0.068832705569), v2_258 + v2_114, v2_251),
         );
         let v2_260 = Self::__fma(
             (-0.014653732538),
@@ -1510,11 +1490,11 @@ impl Panda {
             -(v2_s62),
             v2_253,
             Self::__fma(
-                v2_c62,
-                v2_231,
+                (-0.384),
+                v2_260,
                 Self::__fma(
-                    (-0.384),
-                    v2_260,
+                    v2_c62,
+                    v2_231,
                     Self::__fma(
                         0.067870631425,
                         v2_141,
@@ -1623,11 +1603,7 @@ impl Panda {
         let v2_284 = Self::__fma(
             (-0.49008027465),
             v2_157,
-            Self::__fma(
-                1.720683553603,
-                v2_95,
-                Self::__fma(1.720683553603, v2_283, -v2_273),
-            ),
+            Self::__fma(1.720683553603, v2_283 + v2_95, -v2_273),
         );
         let v2_285 = Self::__fma(0.316, v2_153, 9.81 * v2_151);
         let v2_286 = Self::__fma(0.316, v2_137, (-9.81) * v2_136);
@@ -1931,7 +1907,7 @@ impl Panda {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 413 multiplications, 302 additions, 6 trigonometric calls.
+    /// Operations: 399 multiplications, 302 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2127,29 +2103,21 @@ impl Panda {
         let v3_232 = v3_50 * v3_50;
         let v3_233 = Self::__fma(v3_43, v3_43, v3_232);
         let v3_234 = Self::__fma(
-            (-0.0825),
-            v3_106,
-            Self::__fma((-0.316), v3_233, Self::__fma(0.0825, v3_207, 9.81 * v3_c0)),
+            0.0825,
+            v3_207 - v3_106,
+            Self::__fma((-0.316), v3_233, 9.81 * v3_c0),
         );
         let v3_236 = v3_35 * v3_35;
         let v3_237 = Self::__fma(
             0.316,
             v3_208,
-            Self::__fma(
-                (-0.0825),
-                v3_232,
-                Self::__fma((-0.0825), v3_236, (-9.81) * v3_206),
-            ),
+            Self::__fma((-0.0825), v3_236 + v3_232, (-9.81) * v3_206),
         );
         let v3_239 = Self::__fma(-(v3_s29), v3_237, v3_c29 * v3_234);
         let v3_240 = Self::__fma(
             (-0.384),
-            v3_230,
-            Self::__fma(
-                (-0.384),
-                v3_228,
-                Self::__fma((-0.0825), v3_108, Self::__fma((-0.0825), v3_229, v3_239)),
-            ),
+            v3_228 + v3_230,
+            Self::__fma((-0.0825), v3_229 + v3_108, v3_239),
         );
         let v3_246 = Self::__fma(pi[30], v3_99, pi[32] * v3_91);
         let v3_257 = Self::__fma(
@@ -2161,31 +2129,27 @@ impl Panda {
         let v3_260 = v3_58 * v3_58;
         let v3_261 = v3_45 * v3_45;
         let v3_264 = Self::__fma(v3_c29, v3_237, v3_s29 * v3_234);
-        let v3_265 = Self::__fma(0.0825, v3_261, Self::__fma(0.0825, v3_260, v3_264));
+        let v3_265 = Self::__fma(0.0825, v3_260 + v3_261, v3_264);
         let v3_268 = v3_43 * v3_50;
         let v3_269 = v3_s0 * v3_s38;
         let v3_271 = Self::__fma(v3_35, v3_50, -v3_54);
         let v3_272 = Self::__fma(
             0.316,
             v3_271,
-            Self::__fma(0.0825, v3_268, Self::__fma(0.0825, v3_28, 9.81 * v3_269)),
+            Self::__fma(0.0825, v3_28 + v3_268, 9.81 * v3_269),
         );
-        let v3_273 = Self::__fma(0.0825, v3_69, Self::__fma((-0.0825), v3_202, -v3_272));
+        let v3_273 = Self::__fma(0.0825, v3_69 - v3_202, -v3_272);
         let v3_275 = v3_96 * v3_80;
         let v3_277 = Self::__fma(
             v3_c75,
             v3_265,
             Self::__fma(-(v3_s75), v3_273, Self::__fma(0.384, v3_165, 0.384 * v3_275)),
         );
-        let v3_280 = Self::__fma(-(v3_c92), v3_240, v3_s92 * v3_277);
-        let v3_281 = Self::__fma(0.088, v3_166, Self::__fma(0.088, v3_259, -v3_280));
+        let v3_280 = Self::__fma(v3_s92, v3_277, -(v3_c92) * v3_240);
+        let v3_281 = Self::__fma(0.088, v3_259 + v3_166, -v3_280);
         let v3_282 = v3_140 * v3_140;
         let v3_283 = v3_144 * v3_144;
-        let v3_284 = Self::__fma(
-            (-0.107),
-            v3_283,
-            Self::__fma((-0.107), v3_282, -v3_281),
-        );
+        let v3_284 = Self::__fma((-0.107), v3_282 + v3_283, -v3_281);
         let v3_293 = Self::__fma(pi[37], v3_144, pi[39] * v3_134);
         let v3_300 = Self::__fma(
             pi[39],
@@ -2213,7 +2177,7 @@ impl Panda {
                 ),
             ),
         );
-        let v3_307 = Self::__fma(v3_s92, v3_240, v3_c92 * v3_277);
+        let v3_307 = Self::__fma(v3_c92, v3_277, v3_s92 * v3_240);
         let v3_315 = Self::__fma(
             pi[36],
             v3_144,
@@ -2238,20 +2202,20 @@ impl Panda {
         );
         let v3_321 = -v3_280;
         let v3_323 = Self::__fma(
-            v3_c127,
-            v3_319,
+            v3_s127,
+            v3_303,
             Self::__fma(
-                v3_s127,
-                v3_303,
+                v3_c127,
+                v3_319,
                 Self::__fma(
-                    pi[34],
-                    v3_321,
+                    (-0.088),
+                    v3_182,
                     Self::__fma(
-                        -(pi[35]),
-                        v3_307,
+                        pi[34],
+                        v3_321,
                         Self::__fma(
-                            (-0.088),
-                            v3_182,
+                            -(pi[35]),
+                            v3_307,
                             Self::__fma(
                                 pi[32],
                                 v3_125,
@@ -2324,23 +2288,19 @@ impl Panda {
                 ),
             ),
         );
-        let v3_361 = Self::__fma((-0.088), v3_125, Self::__fma(0.088, v3_100, -v3_346));
+        let v3_361 = Self::__fma(0.088, v3_100 - v3_125, -v3_346);
         let v3_363 = v3_91 * v3_91;
         let v3_364 = v3_116 * v3_116;
-        let v3_365 = Self::__fma(
-            (-0.088),
-            v3_364,
-            Self::__fma((-0.088), v3_363, v3_307),
-        );
+        let v3_365 = Self::__fma((-0.088), v3_363 + v3_364, v3_307);
         let v3_368 = Self::__fma(
             v3_c127,
             v3_365,
-            Self::__fma(v3_s127, v3_361, Self::__fma(0.107, v3_176, 0.107 * v3_178)),
+            Self::__fma(v3_s127, v3_361, 0.107 * (v3_178 + v3_176)),
         );
         let v3_373 = Self::__fma(
             -(v3_s127),
             v3_365,
-            Self::__fma(v3_c127, v3_361, Self::__fma((-0.107), v3_171, 0.107 * v3_180)),
+            Self::__fma(v3_c127, v3_361, 0.107 * (v3_180 - v3_171)),
         );
         let v3_375 = Self::__fma(
             pi[41],
@@ -2388,11 +2348,11 @@ impl Panda {
             -(v3_s92),
             v3_380,
             Self::__fma(
-                v3_c92,
-                v3_351,
+                (-0.384),
+                v3_158,
                 Self::__fma(
-                    (-0.384),
-                    v3_158,
+                    v3_c92,
+                    v3_351,
                     Self::__fma(
                         pi[28],
                         v3_240,
@@ -2485,11 +2445,11 @@ impl Panda {
             v3_c29,
             v3_450,
             Self::__fma(
-                v3_s29,
-                v3_403,
+                (-0.0825),
+                v3_204,
                 Self::__fma(
-                    (-0.0825),
-                    v3_204,
+                    v3_s29,
+                    v3_403,
                     Self::__fma(
                         pi[13],
                         v3_422,
@@ -2706,11 +2666,7 @@ impl Panda {
                             Self::__fma(
                                 -(v3_8),
                                 v3_544,
-                                Self::__fma(
-                                    (-9.81),
-                                    v3_561,
-                                    Self::__fma(9.81, v3_557, qdd[1] * pi[5]),
-                                ),
+                                Self::__fma(9.81, v3_557 - v3_561, qdd[1] * pi[5]),
                             ),
                         ),
                     ),
@@ -2725,7 +2681,7 @@ impl Panda {
     /// The regressor Y(q, q̇, q̈), 7 × 43, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2, Izz2R, mx2, my2R, Ixx3R, Ixy3R, Ixz3, Iyz3, Izz3R, mx3R, my3R, Ixx4R, Ixy4R, Ixz4, Iyz4, Izz4R, mx4R, my4R, Ixx5R, Ixy5, Ixz5, Iyz5, Izz5R, mx5, my5R, Ixx6R, Ixy6R, Ixz6, Iyz6, Izz6R, mx6R, my6R, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7, mx7, my7).
     ///
-    /// Operations: 806 multiplications, 512 additions, 6 trigonometric calls.
+    /// Operations: 793 multiplications, 512 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -2816,11 +2772,7 @@ impl Panda {
         let v4_128 = -v4_54;
         let v4_130 = Self::__fma(v4_54, v4_128, -v4_101);
         let v4_131 = v4_89 + v4_90;
-        let v4_132 = Self::__fma(
-            0.316,
-            v4_130,
-            Self::__fma(0.316, v4_131, (-9.81) * v4_c1),
-        );
+        let v4_132 = Self::__fma(0.316, v4_131 + v4_130, (-9.81) * v4_c1);
         let v4_135 = Self::__fma(-(v4_51), v4_128, -v4_98);
         let v4_136 = v4_c46 * v4_135;
         let v4_137 = Self::__fma(-(v4_s46), v4_132, (-0.316) * v4_136);
@@ -2901,7 +2853,7 @@ impl Panda {
         let v4_272 = Self::__fma(
             0.316,
             v4_140,
-            Self::__fma(0.0825, v4_124, Self::__fma(0.0825, v4_56, 9.81 * v4_139)),
+            Self::__fma(0.0825, v4_56 + v4_124, 9.81 * v4_139),
         );
         let v4_273 = v4_c161 * v4_272;
         let v4_274 = Self::__fma((-0.0825), v4_205, v4_273);
@@ -2915,11 +2867,7 @@ impl Panda {
         let v4_281 = Self::__fma(
             0.316,
             v4_156,
-            Self::__fma(
-                (-0.0825),
-                v4_90,
-                Self::__fma((-0.0825), v4_101, (-9.81) * v4_154),
-            ),
+            Self::__fma((-0.0825), v4_101 + v4_90, (-9.81) * v4_154),
         );
         let v4_283 = Self::__fma(-(v4_s161), v4_281, v4_c161 * v4_279);
         let v4_285 = -v4_174;
@@ -3014,18 +2962,18 @@ impl Panda {
         let v4_477 = v4_384 + v4_383;
         let v4_478 = Self::__fma(
             0.384,
-            v4_477,
-            Self::__fma(0.0825, v4_476, Self::__fma(0.384, v4_473, -v4_283)),
+            v4_473 + v4_477,
+            Self::__fma(0.0825, v4_476, -v4_283),
         );
         let v4_480 = Self::__fma(-(v4_s328), v4_478, (-0.384) * v4_471);
-        let v4_482 = Self::__fma(0.0825, v4_196, Self::__fma(0.0825, v4_222, v4_314));
+        let v4_482 = Self::__fma(0.0825, v4_222 + v4_196, v4_314);
         let v4_484 = -v4_204;
         let v4_485 = Self::__fma(
             0.0825,
             v4_484,
             Self::__fma((-0.0825), v4_170, -v4_272),
         );
-        let v4_487 = Self::__fma(v4_s328, v4_482, v4_c328 * v4_485);
+        let v4_487 = Self::__fma(v4_c328, v4_485, v4_s328 * v4_482);
         let v4_488 = v4_368 - v4_347;
         let v4_489 = Self::__fma((-0.0825), v4_475, Self::__fma(0.384, v4_488, -v4_487));
         let v4_491 = Self::__fma(
@@ -3053,8 +3001,8 @@ impl Panda {
         let v4_520 = Self::__fma(v4_335, v4_516, -v4_384);
         let v4_521 = Self::__fma(
             (-0.384),
-            v4_520,
-            Self::__fma((-0.384), v4_477, Self::__fma((-0.0825), v4_476, v4_283)),
+            v4_477 + v4_520,
+            Self::__fma((-0.0825), v4_476, v4_283),
         );
         let v4_524 = v4_c328 * v4_431;
         let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
@@ -3066,7 +3014,7 @@ impl Panda {
         let v4_538 = v4_s328 * v4_431;
         let v4_539 = Self::__fma(v4_c328, v4_521, (-0.384) * v4_538);
         let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
-        let v4_545 = Self::__fma(v4_c328, v4_482, -(v4_s328) * v4_485);
+        let v4_545 = Self::__fma(-(v4_s328), v4_485, v4_c328 * v4_482);
         let v4_546 = -v4_377;
         let v4_547 = v4_337 + v4_546;
         let v4_548 = Self::__fma(
@@ -3318,10 +3266,10 @@ impl Panda {
         let v4_1040 = -(v4_1039);
         let v4_1043 = Self::__fma(-(v4_845), v4_853, -v4_942);
         let v4_1044 = v4_s840 * v4_1043;
-        let v4_1046 = Self::__fma(0.088, v4_709, Self::__fma(0.088, v4_584, -v4_760));
+        let v4_1046 = Self::__fma(0.088, v4_584 + v4_709, -v4_760);
         let v4_1048 = Self::__fma(v4_853, v4_854, -v4_945);
         let v4_1049 = v4_908 + v4_907;
-        let v4_1050 = Self::__fma(0.107, v4_1049, Self::__fma(0.107, v4_1048, v4_1046));
+        let v4_1050 = Self::__fma(0.107, v4_1048 + v4_1049, v4_1046);
         let v4_1052 = Self::__fma(
             v4_c840,
             v4_1050,
@@ -3333,26 +3281,22 @@ impl Panda {
         let v4_1060 = v4_c840 * v4_1043;
         let v4_1062 = Self::__fma(v4_s840, v4_1048, v4_1060);
         let v4_1064 = Self::__fma(-(v4_s840), v4_1050, (-0.107) * v4_1060);
-        let v4_1066 = Self::__fma((-0.088), v4_940, Self::__fma(0.088, v4_569, -v4_751));
-        let v4_1068 = Self::__fma(
-            (-0.088),
-            v4_621,
-            Self::__fma((-0.088), v4_652, v4_806),
-        );
+        let v4_1066 = Self::__fma(0.088, v4_569 - v4_940, -v4_751);
+        let v4_1068 = Self::__fma((-0.088), v4_652 + v4_621, v4_806);
         let v4_1070 = Self::__fma(
-            -(v4_s840),
-            v4_1068,
-            Self::__fma(v4_c840, v4_1066, Self::__fma((-0.107), v4_859, 0.107 * v4_892)),
+            0.107,
+            v4_892 - v4_859,
+            Self::__fma(-(v4_s840), v4_1068, v4_c840 * v4_1066),
         );
         let v4_1071 = Self::__fma((-0.088), v4_1062, -v4_1070);
         let v4_1073 = Self::__fma(
-            v4_c560,
-            v4_1064,
-            Self::__fma(-(v4_s560), v4_1071, 0.384 * v4_1062),
+            -(v4_s560),
+            v4_1071,
+            Self::__fma(v4_c560, v4_1064, 0.384 * v4_1062),
         );
         let v4_1075 = Self::__fma(v4_c328, v4_1073, -(v4_s328) * v4_1058);
         let v4_1079 = Self::__fma(v4_s328, v4_1057, -(v4_c328) * v4_1062);
-        let v4_1082 = Self::__fma(v4_s560, v4_1064, v4_c560 * v4_1071);
+        let v4_1082 = Self::__fma(v4_c560, v4_1071, v4_s560 * v4_1064);
         let v4_1083 = Self::__fma((-0.0825), v4_1079, v4_1082);
         let v4_1085 = Self::__fma(
             v4_s161,
@@ -3384,11 +3328,7 @@ impl Panda {
         let v4_1119 = Self::__fma(-(v4_s840), v4_1115, v4_1118);
         let v4_1122 = Self::__fma(-(v4_1113), v4_854, v4_859);
         let v4_1124 = Self::__fma(v4_c560, v4_1119, v4_s560 * v4_1122);
-        let v4_1125 = Self::__fma(
-            (-0.107),
-            v4_1115,
-            Self::__fma((-0.107), v4_1049, -v4_1046),
-        );
+        let v4_1125 = Self::__fma((-0.107), v4_1049 + v4_1115, -v4_1046);
         let v4_1127 = Self::__fma(
             v4_s840,
             v4_1125,
@@ -3400,23 +3340,19 @@ impl Panda {
         let v4_1135 = Self::__fma(v4_c840, v4_1115, v4_1131);
         let v4_1138 = -v4_901;
         let v4_1139 = Self::__fma(
-            -(v4_c840),
-            v4_1068,
-            Self::__fma(
-                -(v4_s840),
-                v4_1066,
-                Self::__fma((-0.107), v4_1138, (-0.107) * v4_849),
-            ),
+            (-0.107),
+            v4_849 + v4_1138,
+            Self::__fma(-(v4_c840), v4_1068, -(v4_s840) * v4_1066),
         );
         let v4_1140 = Self::__fma((-0.088), v4_1135, -v4_1139);
         let v4_1142 = Self::__fma(
-            v4_c560,
-            v4_1132,
-            Self::__fma(-(v4_s560), v4_1140, 0.384 * v4_1135),
+            -(v4_s560),
+            v4_1140,
+            Self::__fma(v4_c560, v4_1132, 0.384 * v4_1135),
         );
         let v4_1144 = Self::__fma(v4_c328, v4_1142, -(v4_s328) * v4_1128);
         let v4_1148 = Self::__fma(v4_s328, v4_1124, -(v4_c328) * v4_1135);
-        let v4_1151 = Self::__fma(v4_s560, v4_1132, v4_c560 * v4_1140);
+        let v4_1151 = Self::__fma(v4_c560, v4_1140, v4_s560 * v4_1132);
         let v4_1152 = Self::__fma((-0.0825), v4_1148, v4_1151);
         let v4_1154 = Self::__fma(
             v4_c161,
@@ -3755,7 +3691,7 @@ impl Panda {
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
-    /// Operations: 78 multiplications, 44 additions, 7 trigonometric calls.
+    /// Operations: 75 multiplications, 44 additions, 7 trigonometric calls.
     #[allow(unused_variables)]
     pub fn end_effector_pose(
         &self,
@@ -3796,9 +3732,9 @@ impl Panda {
                 0.088,
                 v6_46,
                 Self::__fma(
-                    (-0.0825),
-                    v6_29,
-                    Self::__fma(0.384, v6_43, Self::__fma(0.0825, v6_26, 0.316 * v6_20)),
+                    0.0825,
+                    v6_26 - v6_29,
+                    Self::__fma(0.384, v6_43, 0.316 * v6_20),
                 ),
             ),
         );
@@ -3821,9 +3757,9 @@ impl Panda {
                 (-0.107),
                 v6_89,
                 Self::__fma(
-                    (-0.0825),
-                    v6_73,
-                    Self::__fma(0.384, v6_65, Self::__fma(0.0825, v6_61, 0.316 * v6_63)),
+                    0.0825,
+                    v6_61 - v6_73,
+                    Self::__fma(0.384, v6_65, 0.316 * v6_63),
                 ),
             ),
         );
@@ -3846,12 +3782,8 @@ impl Panda {
                 v6_106,
                 Self::__fma(
                     (-0.0825),
-                    v6_98,
-                    Self::__fma(
-                        0.384,
-                        v6_104,
-                        Self::__fma((-0.0825), v6_96, Self::__fma(0.316, v6_c8, 0.333)),
-                    ),
+                    v6_96 + v6_98,
+                    Self::__fma(0.384, v6_104, Self::__fma(0.316, v6_c8, 0.333)),
                 ),
             ),
         );
@@ -3875,7 +3807,7 @@ impl Panda {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 7, rows [linear; angular].
     ///
-    /// Operations: 125 multiplications, 72 additions, 6 trigonometric calls.
+    /// Operations: 123 multiplications, 72 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -3934,12 +3866,8 @@ impl Panda {
                 v7_60,
                 Self::__fma(
                     (-0.0825),
-                    v7_55,
-                    Self::__fma(
-                        0.384,
-                        v7_50,
-                        Self::__fma((-0.0825), v7_47, 0.316 * v7_c0),
-                    ),
+                    v7_47 + v7_55,
+                    Self::__fma(0.384, v7_50, 0.316 * v7_c0),
                 ),
             ),
         );
@@ -3996,13 +3924,9 @@ impl Panda {
                 0.088,
                 v7_112,
                 Self::__fma(
-                    (-0.0825),
-                    v7_104,
-                    Self::__fma(
-                        0.384,
-                        v7_110,
-                        Self::__fma(0.0825, v7_102, 0.316 * v7_93),
-                    ),
+                    0.0825,
+                    v7_102 - v7_104,
+                    Self::__fma(0.384, v7_110, 0.316 * v7_93),
                 ),
             ),
         );
@@ -4083,7 +4007,7 @@ impl Panda {
     /// the wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,
     /// two SSE2 registers on other x86-64, a [f64; 4] elsewhere).
     ///
-    /// Operations: 605 multiplications, 537 additions, 6 trigonometric calls, 190 4-lane vector operations.
+    /// Operations: 601 multiplications, 537 additions, 6 trigonometric calls, 190 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -4265,7 +4189,7 @@ impl Panda {
         let v8_3100 = Self::__fma(0.5, v8_3099, v8_3098);
         let v8_3102 = Self::__fma(v8_c9, v8_3093, -(v8_s9) * v8_3100);
         let v8_3103 = Self::__fma(0.0825, v8_2984, v8_3102);
-        let v8_3104 = Self::__fma(0.5, v8_3083, Self::__fma((-0.5), v8_3087, v8_3103));
+        let v8_3104 = Self::__fma(0.5, v8_3083 - v8_3087, v8_3103);
         let v8_3105 = v8_3076 * v8_3104;
         let v8_3106 = Self::__fma(v8_3071, v8_3074, (-2.0) * v8_3105);
         let v8_3107 = v8_3056 - v8_3070 - v8_3106;
@@ -4314,7 +4238,7 @@ impl Panda {
             Self::__fma(0.632, v8_3158, 1.0092440628516501),
         ) + v8_3170;
         let v8_3172 = qd[2] * v8_3171;
-        let v8_3173 = Self::__fma(0.5, v8_3165, Self::__fma((-0.5), v8_3172, v8_3155));
+        let v8_3173 = Self::__fma(0.5, v8_3165 - v8_3172, v8_3155);
         let v8_3174 = v8_s106 * v8_c106;
         let v8_3175 = v8_3174 * v8_3173;
         let v8_3176 = Self::__fma(v8_3133, v8_3136, (-2.0) * v8_3175);
@@ -4357,7 +4281,7 @@ impl Panda {
         let v8_3219 = Self::__fma(
             -(v8_c106),
             v8_3199,
-            Self::__fma(v8_s106, v8_3206, Self::__fma(0.5, v8_3218, (-0.5) * v8_3211)),
+            Self::__fma(0.5, v8_3218 - v8_3211, v8_s106 * v8_3206),
         );
         let v8_3220 = v8_c0 * v8_s0 * v8_3219;
         let v8_3221 = Self::__fma(
@@ -5106,7 +5030,7 @@ impl Panda {
         let v8_4125 = 2.0 * v8_3237;
         let v8_4126 = 2.0 * v8_3225;
         let v8_4127 = -(v8_c0);
-        let v8_4131 = Self::__fma(2.0, v8_3545, 2.0 * v8_3544);
+        let v8_4131 = 2.0 * (v8_3544 + v8_3545);
         let v8_4132 = -(v8_2968);
         let v8_4133 = -(v8_2958);
         let v8_4134 = Self::__fma(2.0, v8_3438, 2.0 * v8_3439);
@@ -5431,7 +5355,7 @@ impl Panda {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 7 × 7, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies, the wrenches carried from joint to joint four at a time in 4-lane vectors.
     ///
-    /// Operations: 1834 multiplications, 1221 additions, 6 trigonometric calls, 304 4-lane vector operations.
+    /// Operations: 1664 multiplications, 1221 additions, 6 trigonometric calls, 304 4-lane vector operations.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -5608,7 +5532,7 @@ impl Panda {
         );
         let v9_182 = Self::__fma(0.5, v9_180, -v9_181);
         let v9_184 = Self::__fma(v9_c4, v9_178, -(v9_s4) * v9_182);
-        let v9_185 = Self::__fma(0.5, v9_173, Self::__fma((-0.5), v9_172, -v9_184));
+        let v9_185 = Self::__fma(0.5, v9_173 - v9_172, -v9_184);
         let v9_186 = v9_63 * v9_185;
         let v9_187 = Self::__fma(v9_69, v9_170, (-2.0) * v9_186);
         let v9_188 = v9_166 + v9_187;
@@ -5646,7 +5570,7 @@ impl Panda {
         let v9_237 = Self::__fma((-0.5), v9_232, v9_236);
         let v9_239 = Self::__fma(v9_c49, v9_237, -(v9_s49) * v9_230);
         let v9_240 = Self::__fma((-0.0825), v9_213, -v9_239);
-        let v9_241 = Self::__fma(0.5, v9_206, Self::__fma((-0.5), v9_210, v9_240));
+        let v9_241 = Self::__fma(0.5, v9_206 - v9_210, v9_240);
         let v9_242 = v9_s78 * v9_c78;
         let v9_243 = v9_242 * v9_241;
         let v9_244 = v9_c78 * v9_c78;
@@ -5659,7 +5583,7 @@ impl Panda {
         let v9_254 = Self::__fma(v9_c2, v9_220, -(v9_s2) * v9_227);
         let v9_255 = Self::__fma(0.0825, v9_129, v9_254);
         let v9_256 = qd[3] * v9_94;
-        let v9_257 = Self::__fma(0.5, v9_251, Self::__fma((-0.5), v9_256, v9_255));
+        let v9_257 = Self::__fma(0.5, v9_251 - v9_256, v9_255);
         let v9_258 = v9_88 * v9_257;
         let v9_259 = Self::__fma(v9_85, v9_249, (-2.0) * v9_258);
         let v9_260 = v9_247 + v9_259;
@@ -5695,12 +5619,12 @@ impl Panda {
         let v9_295 = v9_99 - v9_203;
         let v9_296 = Self::__fma(0.165, v9_110, 0.12445520614822143) + v9_295;
         let v9_297 = qd[1] * v9_296;
-        let v9_299 = Self::__fma(0.5, v9_293, Self::__fma((-0.5), v9_297, -v9_286));
+        let v9_299 = Self::__fma(0.5, v9_293 - v9_297, -v9_286);
         let v9_301 = v9_c118 * v9_s118 * v9_299;
         let v9_302 = Self::__fma(
             (-2.0),
             v9_271,
-            Self::__fma(4.0, v9_301, Self::__fma(2.0, v9_267, (-2.0) * v9_116)),
+            Self::__fma(2.0, v9_267, Self::__fma(4.0, v9_301, (-2.0) * v9_116)),
         );
         let v9_305 = Self::__fma(v9_s78, v9_111, v9_c78 * v9_77);
         let v9_306 = 0.0007689361029464 - v9_305;
@@ -6065,7 +5989,7 @@ impl Panda {
         let v9_555 = v9_c78 * v9_316;
         let v9_557 = v9_341 * v9_341;
         let v9_558 = v9_332 * v9_332;
-        let v9_559 = Self::__fma((-2.0), v9_558, (-2.0) * v9_557);
+        let v9_559 = (-2.0) * (v9_557 + v9_558);
         let v9_560 = 2.0 * v9_559;
         let v9_564 = Self::__fma(-(v9_s78), v9_548, qdd[1] * v9_c78);
         let v9_565 = v9_322 * v9_332;
@@ -6119,7 +6043,7 @@ impl Panda {
         let v9_628 = Self::__fma((-4.0), v9_618, v9_627);
         let v9_630 = v9_346 * v9_346;
         let v9_631 = v9_336 * v9_336;
-        let v9_632 = Self::__fma((-2.0), v9_631, (-2.0) * v9_630);
+        let v9_632 = (-2.0) * (v9_630 + v9_631);
         let v9_633 = 2.0 * v9_632;
         let v9_635 = qd[2] * v9_332;
         let v9_636 = Self::__fma((-2.0), v9_635, v9_564);
@@ -6212,7 +6136,7 @@ impl Panda {
         let v9_745 = Self::__fma(4.0, v9_744, -v9_743);
         let v9_747 = v9_364 * v9_364;
         let v9_748 = v9_348 * v9_348;
-        let v9_749 = Self::__fma((-2.0), v9_748, (-2.0) * v9_747);
+        let v9_749 = (-2.0) * (v9_747 + v9_748);
         let v9_750 = 2.0 * v9_749;
         let v9_752 = v9_336 * v9_401;
         let v9_753 = v9_348 * v9_397;
@@ -6298,7 +6222,7 @@ impl Panda {
         let v9_848 = Self::__fma((-4.0), v9_844, -v9_847);
         let v9_850 = v9_357 * v9_357;
         let v9_851 = v9_350 * v9_350;
-        let v9_852 = Self::__fma((-2.0), v9_851, (-2.0) * v9_850);
+        let v9_852 = (-2.0) * (v9_850 + v9_851);
         let v9_853 = 2.0 * v9_852;
         let v9_855 = Self::__fma(v9_42, v9_848, v9_55 * v9_853);
         let v9_856 = Self::__fma(v9_10, v9_842, v9_855);
@@ -6362,7 +6286,7 @@ impl Panda {
         let v9_891 = v9_367 * v9_890;
         let v9_892 = v9_370 * v9_370;
         let v9_893 = v9_367 * v9_367;
-        let v9_894 = Self::__fma((-2.0), v9_893, (-2.0) * v9_892);
+        let v9_894 = (-2.0) * (v9_892 + v9_893);
         let v9_895 = 2.0 * v9_894;
         let v9_898 = Self::__fma(-(v9_s6), v9_884, v9_c6 * v9_881);
         let v9_899 = v9_350 * v9_406;
@@ -6386,18 +6310,14 @@ impl Panda {
                 v9_902,
                 Self::__fma(
                     4.0,
-                    v9_871,
+                    v9_871 - v9_891,
                     Self::__fma(
-                        (-4.0),
-                        v9_891,
+                        (-0.000548359106408232),
+                        v9_916,
                         Self::__fma(
-                            (-0.000548359106408232),
-                            v9_916,
-                            Self::__fma(
-                                (-0.001672482661783778),
-                                v9_911,
-                                0.004909651967360946 * v9_895,
-                            ),
+                            (-0.001672482661783778),
+                            v9_911,
+                            0.004909651967360946 * v9_895,
                         ),
                     ),
                 ),
@@ -6480,11 +6400,7 @@ impl Panda {
         let v9_947 = v9_370 * v9_946;
         let v9_948 = v9_370 * v9_409;
         let v9_950 = v9_367 * v9_406;
-        let v9_954 = Self::__fma(
-            (-2.0),
-            v9_948,
-            Self::__fma((-2.0), v9_950, Self::__fma((-2.0), v9_950, (-2.0) * v9_948)),
-        );
+        let v9_954 = (-2.0) * (v9_948 + v9_950 + v9_950 + v9_948);
         let v9_955 = 2.0 * v9_954;
         let v9_958 = Self::__fma(v9_367, v9_367, v9_370 * v9_370);
         let v9_961 = v9_948 + v9_950;
@@ -6493,13 +6409,13 @@ impl Panda {
             v9_955,
             Self::__fma(
                 (-4.0),
-                v9_934,
+                v9_930 + v9_934,
                 Self::__fma(
-                    (-0.000395108718315752),
-                    v9_916,
+                    2.0,
+                    v9_943 + v9_947,
                     Self::__fma(
-                        2.0,
-                        v9_947,
+                        (-0.000395108718315752),
+                        v9_916,
                         Self::__fma(
                             0.00242094377852123,
                             v9_911,
@@ -6510,20 +6426,12 @@ impl Panda {
                                     (-0.001672482661783778),
                                     v9_895,
                                     Self::__fma(
-                                        (-4.0),
-                                        v9_930,
+                                        (-0.006689930647135112),
+                                        v9_958,
                                         Self::__fma(
-                                            2.0,
-                                            v9_943,
-                                            Self::__fma(
-                                                (-0.006689930647135112),
-                                                v9_958,
-                                                Self::__fma(
-                                                    0.003160869746526016,
-                                                    v9_941,
-                                                    Self::__fma((-0.00968377511408492), v9_940, -v9_939),
-                                                ),
-                                            ),
+                                            0.003160869746526016,
+                                            v9_941,
+                                            Self::__fma((-0.00968377511408492), v9_940, -v9_939),
                                         ),
                                     ),
                                 ),
@@ -6573,10 +6481,10 @@ impl Panda {
             v9_955,
             Self::__fma(
                 (-4.0),
-                v9_965,
+                v9_967 + v9_965,
                 Self::__fma(
                     (-2.0),
-                    v9_978,
+                    v9_977 - v9_976 + v9_978,
                     Self::__fma(
                         (-0.000395108718315752),
                         v9_911,
@@ -6587,21 +6495,9 @@ impl Panda {
                                 (-0.000548359106408232),
                                 v9_895,
                                 Self::__fma(
-                                    (-4.0),
-                                    v9_967,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_977,
-                                        Self::__fma(
-                                            2.0,
-                                            v9_976,
-                                            Self::__fma(
-                                                (-0.002193436425632928),
-                                                v9_958,
-                                                Self::__fma(0.001580434873263008, v9_940, v9_973),
-                                            ),
-                                        ),
-                                    ),
+                                    (-0.002193436425632928),
+                                    v9_958,
+                                    Self::__fma(0.001580434873263008, v9_940, v9_973),
                                 ),
                             ),
                         ),
@@ -6624,37 +6520,33 @@ impl Panda {
                     (-0.000548359106408232),
                     v9_916,
                     Self::__fma(
-                        (-0.001672482661783778),
-                        v9_911,
+                        4.0,
+                        v9_985 + v9_986,
                         Self::__fma(
-                            4.0,
-                            v9_986,
+                            (-0.001672482661783778),
+                            v9_911,
                             Self::__fma(
                                 0.004909651967360946,
                                 v9_895,
                                 Self::__fma(
-                                    4.0,
-                                    v9_985,
+                                    (-2.0),
+                                    v9_983,
                                     Self::__fma(
-                                        (-2.0),
-                                        v9_983,
+                                        (-0.012509758176),
+                                        v9_900,
                                         Self::__fma(
-                                            (-0.012509758176),
-                                            v9_900,
+                                            (-0.030941939496),
+                                            v9_873,
                                             Self::__fma(
-                                                (-0.030941939496),
-                                                v9_873,
+                                                0.019638607869443783,
+                                                v9_958,
                                                 Self::__fma(
-                                                    0.019638607869443783,
-                                                    v9_958,
+                                                    (-0.001580434873263008),
+                                                    v9_984,
                                                     Self::__fma(
-                                                        (-0.001580434873263008),
-                                                        v9_984,
-                                                        Self::__fma(
-                                                            0.002193436425632928,
-                                                            v9_941,
-                                                            0.006689930647135112 * v9_940,
-                                                        ),
+                                                        0.002193436425632928,
+                                                        v9_941,
+                                                        0.006689930647135112 * v9_940,
                                                     ),
                                                 ),
                                             ),
@@ -6717,11 +6609,7 @@ impl Panda {
         let v9_1017 = -(v9_842);
         let v9_1018 = v9_350 * v9_416;
         let v9_1020 = v9_357 * v9_404;
-        let v9_1024 = Self::__fma(
-            (-2.0),
-            v9_1018,
-            Self::__fma((-2.0), v9_1020, Self::__fma((-2.0), v9_1020, (-2.0) * v9_1018)),
-        );
+        let v9_1024 = (-2.0) * (v9_1018 + v9_1020 + v9_1020 + v9_1018);
         let v9_1025 = 2.0 * v9_1024;
         let v9_1026 = -(v9_s4);
         let v9_1027 = -(v9_c4);
@@ -6732,11 +6620,7 @@ impl Panda {
         let v9_1033 = -(v9_729);
         let v9_1034 = v9_364 * v9_391;
         let v9_1036 = v9_348 * v9_401;
-        let v9_1040 = Self::__fma(
-            (-2.0),
-            v9_1036,
-            Self::__fma((-2.0), v9_1034, Self::__fma((-2.0), v9_1036, (-2.0) * v9_1034)),
-        );
+        let v9_1040 = (-2.0) * (v9_1034 + v9_1036 + v9_1034 + v9_1036);
         let v9_1041 = 2.0 * v9_1040;
         let v9_1042 = -(v9_s2);
         let v9_1043 = -(v9_c2);
@@ -6746,11 +6630,7 @@ impl Panda {
         let v9_1048 = -(4.0 * v9_384);
         let v9_1049 = v9_336 * v9_396;
         let v9_1052 = v9_346 * v9_384;
-        let v9_1055 = Self::__fma(
-            (-2.0),
-            v9_1052,
-            Self::__fma((-2.0), v9_1052, Self::__fma((-2.0), v9_1049, (-2.0) * v9_1049)),
-        );
+        let v9_1055 = (-2.0) * (v9_1049 + v9_1049 + v9_1052 + v9_1052);
         let v9_1056 = 2.0 * v9_1055;
         let v9_1057 = -(v9_1056);
         let v9_1058 = -(v9_s49);
@@ -6879,71 +6759,28 @@ impl Panda {
         let v9_1122 = v9_16 * v9_1121;
         let v9_1125 = v9_1020 + v9_1018;
         let v9_1126 = Self::__fma(
-            (-4.0),
-            v9_1113,
+            4.0,
+            v9_1114 + v9_1117 - v9_1105 - v9_1119 + v9_1102 + v9_1071 - v9_1115
+                - v9_1113,
             Self::__fma(
                 -(v9_16),
                 v9_842,
                 Self::__fma(
-                    (-0.068832705569),
-                    v9_1025,
+                    2.0,
+                    v9_1074 - v9_1110 + v9_1122 + v9_1100 - v9_1112,
                     Self::__fma(
-                        (-4.0),
-                        v9_1115,
+                        (-0.068832705569),
+                        v9_1025,
                         Self::__fma(
-                            (-2.0),
-                            v9_1112,
+                            v9_22,
+                            v9_848,
                             Self::__fma(
-                                2.0,
-                                v9_1100,
+                                v9_29,
+                                v9_834,
                                 Self::__fma(
-                                    v9_22,
-                                    v9_848,
-                                    Self::__fma(
-                                        2.0,
-                                        v9_1122,
-                                        Self::__fma(
-                                            v9_29,
-                                            v9_834,
-                                            Self::__fma(
-                                                (-0.550661644552),
-                                                v9_1125,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1110,
-                                                    Self::__fma(
-                                                        v9_39,
-                                                        v9_853,
-                                                        Self::__fma(
-                                                            2.0,
-                                                            v9_1074,
-                                                            Self::__fma(
-                                                                4.0,
-                                                                v9_1071,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1102,
-                                                                    Self::__fma(
-                                                                        (-4.0),
-                                                                        v9_1119,
-                                                                        Self::__fma(
-                                                                            (-4.0),
-                                                                            v9_1105,
-                                                                            Self::__fma(
-                                                                                4.0,
-                                                                                v9_1117,
-                                                                                Self::__fma(4.0, v9_1114, -v9_1098),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
+                                    (-0.550661644552),
+                                    v9_1125,
+                                    Self::__fma(v9_39, v9_853, -v9_1098),
                                 ),
                             ),
                         ),
@@ -7005,70 +6842,26 @@ impl Panda {
         let v9_1160 = v9_30 * v9_1104;
         let v9_1161 = Self::__fma(
             (-4.0),
-            v9_1157,
+            v9_1147 + v9_1130 + v9_1160 + v9_1129 - v9_1149 + v9_1146 + v9_1157,
             Self::__fma(
-                v9_16,
-                v9_808,
+                (-2.0),
+                v9_1156 + v9_1148 + v9_1145 - v9_1154 - v9_1151 + v9_1155,
                 Self::__fma(
-                    -(v9_10),
-                    v9_1025,
+                    v9_16,
+                    v9_808,
                     Self::__fma(
-                        (-4.0),
-                        v9_1146,
+                        -(v9_10),
+                        v9_1025,
                         Self::__fma(
-                            (-2.0),
-                            v9_1155,
+                            v9_30,
+                            v9_848,
                             Self::__fma(
-                                2.0,
-                                v9_1151,
+                                v9_22,
+                                v9_834,
                                 Self::__fma(
-                                    2.0,
-                                    v9_1154,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1145,
-                                        Self::__fma(
-                                            v9_30,
-                                            v9_848,
-                                            Self::__fma(
-                                                v9_22,
-                                                v9_834,
-                                                Self::__fma(
-                                                    v9_42,
-                                                    v9_853,
-                                                    Self::__fma(
-                                                        (-2.0),
-                                                        v9_1148,
-                                                        Self::__fma(
-                                                            (-2.0),
-                                                            v9_1156,
-                                                            Self::__fma(
-                                                                4.0,
-                                                                v9_1149,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1129,
-                                                                    Self::__fma(
-                                                                        (-4.0),
-                                                                        v9_1160,
-                                                                        Self::__fma(
-                                                                            (-4.0),
-                                                                            v9_1130,
-                                                                            Self::__fma(
-                                                                                (-4.0),
-                                                                                v9_1147,
-                                                                                Self::__fma((-0.704), v9_1140, v9_1139),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
+                                    v9_42,
+                                    v9_853,
+                                    Self::__fma((-0.704), v9_1140, v9_1139),
                                 ),
                             ),
                         ),
@@ -7094,62 +6887,15 @@ impl Panda {
         let v9_1177 = v9_416 * v9_372;
         let v9_1178 = Self::__fma(
             4.0,
-            v9_1166,
+            v9_1172 + v9_1176 - v9_1167 - v9_1171 - v9_1173 + v9_1174 - v9_1175 + v9_1177
+                + v9_1165 + v9_1169 + v9_1166,
             Self::__fma(
-                4.0,
-                v9_1169,
+                0.068832705569,
+                v9_808,
                 Self::__fma(
-                    0.068832705569,
-                    v9_808,
-                    Self::__fma(
-                        2.0,
-                        v9_1168,
-                        Self::__fma(
-                            4.0,
-                            v9_1165,
-                            Self::__fma(
-                                (-2.0),
-                                v9_1164,
-                                Self::__fma(
-                                    4.0,
-                                    v9_1177,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1170,
-                                        Self::__fma(
-                                            (-0.275330822276),
-                                            v9_1143,
-                                            Self::__fma(
-                                                (-2.0),
-                                                v9_1163,
-                                                Self::__fma(
-                                                    (-4.0),
-                                                    v9_1175,
-                                                    Self::__fma(
-                                                        4.0,
-                                                        v9_1174,
-                                                        Self::__fma(
-                                                            (-4.0),
-                                                            v9_1173,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1171,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1167,
-                                                                    Self::__fma(4.0, v9_1176, Self::__fma(4.0, v9_1172, v9_857)),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
+                    (-2.0),
+                    v9_1163 + v9_1170 + v9_1164 - v9_1168,
+                    Self::__fma((-0.275330822276), v9_1143, v9_857),
                 ),
             ),
         );
@@ -7172,7 +6918,7 @@ impl Panda {
         let v9_1189 = v9_141 * v9_357;
         let v9_1191 = Self::__fma(
             (-4.0),
-            v9_1187,
+            v9_1189 + v9_1187,
             Self::__fma(
                 v9_16,
                 v9_848,
@@ -7182,11 +6928,7 @@ impl Panda {
                     Self::__fma(
                         2.0,
                         v9_1188,
-                        Self::__fma(
-                            0.275330822276,
-                            v9_1108,
-                            Self::__fma((-4.0), v9_1189, -v9_1186),
-                        ),
+                        Self::__fma(0.275330822276, v9_1108, -v9_1186),
                     ),
                 ),
             ),
@@ -7205,22 +6947,14 @@ impl Panda {
         );
         let v9_1205 = Self::__fma(
             (-4.0),
-            v9_1196,
+            v9_1198 + v9_1196,
             Self::__fma(
                 -(v9_16),
                 v9_834,
                 Self::__fma(
                     (-2.0),
-                    v9_1197,
-                    Self::__fma(
-                        v9_10,
-                        v9_853,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1193,
-                            Self::__fma((-4.0), v9_1198, v9_1204),
-                        ),
-                    ),
+                    v9_1193 + v9_1197,
+                    Self::__fma(v9_10, v9_853, v9_1204),
                 ),
             ),
         );
@@ -7229,23 +6963,11 @@ impl Panda {
         let v9_1208 = v9_10 * v9_1104;
         let v9_1211 = Self::__fma(
             4.0,
-            v9_1207,
+            v9_1140 + v9_1208 + v9_1206 + v9_1207,
             Self::__fma(
-                4.0,
-                v9_1206,
-                Self::__fma(
-                    -(v9_10),
-                    v9_848,
-                    Self::__fma(
-                        (-0.068832705569),
-                        v9_834,
-                        Self::__fma(
-                            4.0,
-                            v9_1208,
-                            Self::__fma(0.275330822276, v9_1118, 4.0 * v9_1140),
-                        ),
-                    ),
-                ),
+                -(v9_10),
+                v9_848,
+                Self::__fma((-0.068832705569), v9_834, 0.275330822276 * v9_1118),
             ),
         );
         let v9_1212 = v9_687 + v9_693;
@@ -7253,19 +6975,19 @@ impl Panda {
         let v9_1214 = v9_364 * v9_1213;
         let v9_1217 = v9_348 * v9_348;
         let v9_1218 = v9_364 * v9_364;
-        let v9_1219 = Self::__fma((-2.0), v9_1218, (-2.0) * v9_1217);
+        let v9_1219 = (-2.0) * (v9_1217 + v9_1218);
         let v9_1220 = v9_35 * v9_1219;
         let v9_1222 = v9_337 * v9_348;
         let v9_1223 = v9_61 * v9_1222;
         let v9_1226 = v9_364 * v9_165;
         let v9_1227 = v9_401 * v9_473;
-        let v9_1230 = Self::__fma((-4.0), v9_1034, (-4.0) * v9_1036);
+        let v9_1230 = (-4.0) * (v9_1036 + v9_1034);
         let v9_1231 = v9_17 * v9_1230;
         let v9_1232 = 2.0 * v9_707;
         let v9_1233 = v9_337 * v9_1232;
         let v9_1234 = v9_17 * v9_364;
         let v9_1235 = v9_14 * v9_348;
-        let v9_1236 = Self::__fma(2.0, v9_1235, 2.0 * v9_1234);
+        let v9_1236 = 2.0 * (v9_1234 + v9_1235);
         let v9_1237 = v9_391 * v9_1236;
         let v9_1238 = v9_337 * v9_391;
         let v9_1239 = Self::__fma(2.0, v9_1238, 2.0 * v9_727);
@@ -7365,72 +7087,25 @@ impl Panda {
         );
         let v9_1267 = v9_348 * v9_184;
         let v9_1268 = Self::__fma(
-            (-4.0),
-            v9_1245,
+            4.0,
+            v9_1242 - v9_1223 - v9_1244 + v9_1241 + v9_1267 + v9_1226 - v9_1227
+                - v9_1245,
             Self::__fma(
-                (-4.0),
-                v9_1227,
+                2.0,
+                v9_1237 - v9_1220 + v9_1240 - v9_1231 - v9_1233 + v9_1214,
                 Self::__fma(
-                    v9_17,
-                    v9_1041,
+                    -(v9_53),
+                    v9_729,
                     Self::__fma(
-                        -(v9_53),
-                        v9_729,
+                        v9_17,
+                        v9_1041,
                         Self::__fma(
-                            2.0,
-                            v9_1214,
+                            v9_68,
+                            v9_745,
                             Self::__fma(
-                                4.0,
-                                v9_1226,
-                                Self::__fma(
-                                    (-2.0),
-                                    v9_1233,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1231,
-                                        Self::__fma(
-                                            v9_68,
-                                            v9_745,
-                                            Self::__fma(
-                                                2.0,
-                                                v9_1240,
-                                                Self::__fma(
-                                                    v9_61,
-                                                    v9_739,
-                                                    Self::__fma(
-                                                        2.0,
-                                                        v9_1237,
-                                                        Self::__fma(
-                                                            v9_35,
-                                                            v9_750,
-                                                            Self::__fma(
-                                                                (-2.0),
-                                                                v9_1220,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1267,
-                                                                    Self::__fma(
-                                                                        4.0,
-                                                                        v9_1241,
-                                                                        Self::__fma(
-                                                                            (-4.0),
-                                                                            v9_1244,
-                                                                            Self::__fma(
-                                                                                4.0,
-                                                                                v9_1242,
-                                                                                Self::__fma((-4.0), v9_1223, -v9_1266),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+                                v9_61,
+                                v9_739,
+                                Self::__fma(v9_35, v9_750, -v9_1266),
                             ),
                         ),
                     ),
@@ -7496,71 +7171,24 @@ impl Panda {
         let v9_1304 = v9_397 * v9_698;
         let v9_1305 = Self::__fma(
             (-4.0),
-            v9_1295,
+            v9_1275 + v9_1292 + v9_1298 + v9_1304 + v9_1273 - v9_1303 + v9_1271
+                + v9_1295,
             Self::__fma(
-                (-4.0),
-                v9_1271,
+                (-2.0),
+                v9_1272 + v9_1296 + v9_1301 - v9_1278 - v9_1294 + v9_1302,
                 Self::__fma(
                     -(v9_14),
                     v9_1041,
                     Self::__fma(
-                        (-2.0),
-                        v9_1302,
+                        v9_53,
+                        v9_758,
                         Self::__fma(
-                            v9_53,
-                            v9_758,
+                            v9_56,
+                            v9_745,
                             Self::__fma(
-                                2.0,
-                                v9_1294,
-                                Self::__fma(
-                                    2.0,
-                                    v9_1278,
-                                    Self::__fma(
-                                        v9_56,
-                                        v9_745,
-                                        Self::__fma(
-                                            (-2.0),
-                                            v9_1301,
-                                            Self::__fma(
-                                                v9_68,
-                                                v9_739,
-                                                Self::__fma(
-                                                    (-2.0),
-                                                    v9_1296,
-                                                    Self::__fma(
-                                                        v9_45,
-                                                        v9_750,
-                                                        Self::__fma(
-                                                            (-2.0),
-                                                            v9_1272,
-                                                            Self::__fma(
-                                                                4.0,
-                                                                v9_1303,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1273,
-                                                                    Self::__fma(
-                                                                        (-4.0),
-                                                                        v9_1304,
-                                                                        Self::__fma(
-                                                                            (-4.0),
-                                                                            v9_1298,
-                                                                            Self::__fma(
-                                                                                (-4.0),
-                                                                                v9_1292,
-                                                                                Self::__fma((-4.0), v9_1275, v9_1291),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+                                v9_68,
+                                v9_739,
+                                Self::__fma(v9_45, v9_750, v9_1291),
                             ),
                         ),
                     ),
@@ -7587,68 +7215,9 @@ impl Panda {
         let v9_1323 = v9_90 * v9_1219;
         let v9_1324 = Self::__fma(
             4.0,
-            v9_1314,
-            Self::__fma(
-                4.0,
-                v9_1309,
-                Self::__fma(
-                    4.0,
-                    v9_1311,
-                    Self::__fma(
-                        4.0,
-                        v9_1308,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1307,
-                            Self::__fma(
-                                2.0,
-                                v9_1317,
-                                Self::__fma(
-                                    (-2.0),
-                                    v9_1312,
-                                    Self::__fma(
-                                        2.0,
-                                        v9_1310,
-                                        Self::__fma(
-                                            (-2.0),
-                                            v9_1323,
-                                            Self::__fma(
-                                                (-4.0),
-                                                v9_1320,
-                                                Self::__fma(
-                                                    4.0,
-                                                    v9_1313,
-                                                    Self::__fma(
-                                                        4.0,
-                                                        v9_1322,
-                                                        Self::__fma(
-                                                            (-4.0),
-                                                            v9_1321,
-                                                            Self::__fma(
-                                                                4.0,
-                                                                v9_1319,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1318,
-                                                                    Self::__fma(
-                                                                        (-4.0),
-                                                                        v9_1316,
-                                                                        Self::__fma((-4.0), v9_1315, v9_763),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v9_1319 - v9_1315 - v9_1316 - v9_1318 - v9_1321 + v9_1322 + v9_1313 - v9_1320
+                + v9_1308 + v9_1311 + v9_1309 + v9_1314,
+            Self::__fma((-2.0), v9_1323 - v9_1310 + v9_1312 - v9_1317 + v9_1307, v9_763),
         );
         let v9_1325 = v9_697 + v9_700;
         let v9_1326 = -(v9_17);
@@ -7665,18 +7234,14 @@ impl Panda {
         let v9_1336 = v9_17 * v9_1219;
         let v9_1337 = Self::__fma(
             (-4.0),
-            v9_1332,
+            v9_1335 + v9_1332,
             Self::__fma(
                 v9_53,
                 v9_745,
                 Self::__fma(
                     2.0,
-                    v9_1336,
-                    Self::__fma(
-                        -(v9_17),
-                        v9_750,
-                        Self::__fma(2.0, v9_1333, Self::__fma((-4.0), v9_1335, -v9_1330)),
-                    ),
+                    v9_1333 + v9_1336,
+                    Self::__fma(-(v9_17), v9_750, -v9_1330),
                 ),
             ),
         );
@@ -7693,22 +7258,14 @@ impl Panda {
         let v9_1347 = v9_129 * v9_364;
         let v9_1348 = Self::__fma(
             (-4.0),
-            v9_1341,
+            v9_1347 + v9_1341,
             Self::__fma(
                 -(v9_53),
                 v9_739,
                 Self::__fma(
                     (-2.0),
-                    v9_1346,
-                    Self::__fma(
-                        v9_14,
-                        v9_750,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1339,
-                            Self::__fma((-4.0), v9_1347, v9_1344),
-                        ),
-                    ),
+                    v9_1339 + v9_1346,
+                    Self::__fma(v9_14, v9_750, v9_1344),
                 ),
             ),
         );
@@ -7749,7 +7306,7 @@ impl Panda {
         let v9_1363 = v9_20 * v9_1362;
         let v9_1364 = v9_384 * v9_381;
         let v9_1365 = v9_336 * v9_248;
-        let v9_1368 = Self::__fma((-4.0), v9_1049, (-4.0) * v9_1052);
+        let v9_1368 = (-4.0) * (v9_1052 + v9_1049);
         let v9_1369 = v9_103 * v9_1368;
         let v9_1371 = v9_387 * v9_582;
         let v9_1372 = (-2.0) * v9_614;
@@ -7760,7 +7317,7 @@ impl Panda {
         let v9_1378 = v9_346 * v9_255;
         let v9_1379 = v9_336 * v9_336;
         let v9_1380 = v9_346 * v9_346;
-        let v9_1381 = Self::__fma((-2.0), v9_1380, (-2.0) * v9_1379);
+        let v9_1381 = (-2.0) * (v9_1379 + v9_1380);
         let v9_1382 = v9_1381 * v9_73;
         let v9_1383 = v9_342 * v9_346;
         let v9_1384 = v9_1383 * v9_99;
@@ -7856,71 +7413,24 @@ impl Panda {
         );
         let v9_1413 = Self::__fma(
             (-4.0),
-            v9_1385,
+            v9_1371 + v9_1375 + v9_1377 + v9_1384 + v9_1378 - v9_1365 + v9_1364
+                + v9_1385,
             Self::__fma(
-                (-4.0),
-                v9_1364,
+                (-2.0),
+                v9_1363 + v9_1369 - v9_1390 + v9_1382 + v9_1373 - v9_1392,
                 Self::__fma(
-                    4.0,
-                    v9_1365,
+                    v9_103,
+                    v9_1056,
                     Self::__fma(
-                        2.0,
-                        v9_1392,
+                        v9_628,
+                        v9_99,
                         Self::__fma(
-                            (-4.0),
-                            v9_1378,
+                            v9_20,
+                            v9_659,
                             Self::__fma(
-                                (-2.0),
-                                v9_1373,
-                                Self::__fma(
-                                    (-4.0),
-                                    v9_1384,
-                                    Self::__fma(
-                                        v9_103,
-                                        v9_1056,
-                                        Self::__fma(
-                                            (-2.0),
-                                            v9_1382,
-                                            Self::__fma(
-                                                v9_628,
-                                                v9_99,
-                                                Self::__fma(
-                                                    v9_20,
-                                                    v9_659,
-                                                    Self::__fma(
-                                                        v9_633,
-                                                        v9_73,
-                                                        Self::__fma(
-                                                            2.0,
-                                                            v9_1390,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1377,
-                                                                Self::__fma(
-                                                                    (-4.0),
-                                                                    v9_1375,
-                                                                    Self::__fma(
-                                                                        (-2.0),
-                                                                        v9_1369,
-                                                                        Self::__fma(
-                                                                            (-2.0),
-                                                                            v9_1363,
-                                                                            Self::__fma(
-                                                                                v9_651,
-                                                                                v9_84,
-                                                                                Self::__fma((-4.0), v9_1371, -v9_1412),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+                                v9_633,
+                                v9_73,
+                                Self::__fma(v9_651, v9_84, -v9_1412),
                             ),
                         ),
                     ),
@@ -7979,71 +7489,24 @@ impl Panda {
         let v9_1445 = v9_336 * v9_255;
         let v9_1446 = Self::__fma(
             (-4.0),
-            v9_1436,
+            v9_1435 - v9_1418 + v9_1430 + v9_1431 + v9_1433 - v9_1445 + v9_1442
+                + v9_1436,
             Self::__fma(
-                (-4.0),
-                v9_1442,
+                2.0,
+                v9_1417 + v9_1434 - v9_1419 - v9_1429 - v9_1437 + v9_1439,
                 Self::__fma(
-                    2.0,
-                    v9_1439,
+                    -(v9_105),
+                    v9_1056,
                     Self::__fma(
-                        4.0,
-                        v9_1445,
+                        -(v9_20),
+                        v9_645,
                         Self::__fma(
-                            (-2.0),
-                            v9_1437,
+                            v9_633,
+                            v9_48,
                             Self::__fma(
-                                (-4.0),
-                                v9_1433,
-                                Self::__fma(
-                                    -(v9_105),
-                                    v9_1056,
-                                    Self::__fma(
-                                        -(v9_20),
-                                        v9_645,
-                                        Self::__fma(
-                                            2.0,
-                                            v9_1434,
-                                            Self::__fma(
-                                                (-4.0),
-                                                v9_1431,
-                                                Self::__fma(
-                                                    (-4.0),
-                                                    v9_1430,
-                                                    Self::__fma(
-                                                        (-2.0),
-                                                        v9_1429,
-                                                        Self::__fma(
-                                                            (-2.0),
-                                                            v9_1419,
-                                                            Self::__fma(
-                                                                (-4.0),
-                                                                v9_1435,
-                                                                Self::__fma(
-                                                                    2.0,
-                                                                    v9_1417,
-                                                                    Self::__fma(
-                                                                        v9_48,
-                                                                        v9_633,
-                                                                        Self::__fma(
-                                                                            v9_628,
-                                                                            v9_84,
-                                                                            Self::__fma(
-                                                                                v9_94,
-                                                                                v9_651,
-                                                                                Self::__fma(4.0, v9_1418, v9_1428),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
+                                v9_628,
+                                v9_84,
+                                Self::__fma(v9_94, v9_651, v9_1428),
                             ),
                         ),
                     ),
@@ -8154,24 +7617,12 @@ impl Panda {
         );
         let v9_1484 = v9_346 * v9_381;
         let v9_1485 = Self::__fma(
-            (-4.0),
-            v9_1484,
+            4.0,
+            v9_1469 - v9_1484,
             Self::__fma(
                 2.0,
-                v9_1470,
-                Self::__fma(
-                    4.0,
-                    v9_1469,
-                    Self::__fma(
-                        -(v9_103),
-                        v9_633,
-                        Self::__fma(
-                            -(v9_20),
-                            v9_651,
-                            Self::__fma(2.0, v9_1468, -v9_1482),
-                        ),
-                    ),
-                ),
+                v9_1468 + v9_1470,
+                Self::__fma(-(v9_20), v9_651, Self::__fma(-(v9_103), v9_633, -v9_1482)),
             ),
         );
         let v9_1486 = v9_581 + v9_584;
@@ -8187,20 +7638,12 @@ impl Panda {
         );
         let v9_1498 = v9_336 * v9_381;
         let v9_1499 = Self::__fma(
-            (-4.0),
-            v9_1498,
+            4.0,
+            v9_1490 - v9_1498,
             Self::__fma(
-                4.0,
-                v9_1490,
-                Self::__fma(
-                    (-2.0),
-                    v9_1488,
-                    Self::__fma(
-                        v9_105,
-                        v9_633,
-                        Self::__fma((-2.0), v9_1489, Self::__fma(v9_20, v9_628, v9_1497)),
-                    ),
-                ),
+                (-2.0),
+                v9_1489 + v9_1488,
+                Self::__fma(v9_105, v9_633, Self::__fma(v9_20, v9_628, v9_1497)),
             ),
         );
         let v9_1500 = v9_103 * v9_1383;
@@ -8241,7 +7684,7 @@ impl Panda {
         let v9_1514 = v9_1513 * v9_205;
         let v9_1515 = v9_341 * v9_341;
         let v9_1516 = v9_332 * v9_332;
-        let v9_1517 = Self::__fma((-2.0), v9_1516, (-2.0) * v9_1515);
+        let v9_1517 = (-2.0) * (v9_1515 + v9_1516);
         let v9_1518 = v9_1517 * v9_111;
         let v9_1521 = (-2.0) * v9_537;
         let v9_1522 = v9_334 * v9_1521;
@@ -8315,44 +7758,20 @@ impl Panda {
         let v9_1549 = v9_341 * v9_262;
         let v9_1550 = Self::__fma(
             (-4.0),
-            v9_1524,
+            v9_1527 + v9_1514 + v9_1525 - v9_1549 + v9_1524,
             Self::__fma(
-                4.0,
-                v9_1549,
+                (-2.0),
+                v9_1518 + v9_1522 - v9_1512,
                 Self::__fma(
-                    (-4.0),
-                    v9_1525,
+                    v9_566,
+                    v9_205,
                     Self::__fma(
-                        2.0,
-                        v9_1512,
+                        v9_560,
+                        v9_111,
                         Self::__fma(
-                            (-2.0),
-                            v9_1522,
-                            Self::__fma(
-                                (-4.0),
-                                v9_1514,
-                                Self::__fma(
-                                    v9_566,
-                                    v9_205,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1518,
-                                        Self::__fma(
-                                            v9_560,
-                                            v9_111,
-                                            Self::__fma(
-                                                (-4.0),
-                                                v9_1527,
-                                                Self::__fma(
-                                                    v9_551,
-                                                    v9_198,
-                                                    Self::__fma(v9_555, v9_107, -v9_1548),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            v9_551,
+                            v9_198,
+                            Self::__fma(v9_555, v9_107, -v9_1548),
                         ),
                     ),
                 ),
@@ -8401,45 +7820,17 @@ impl Panda {
         let v9_1577 = v9_1526 * v9_209;
         let v9_1578 = Self::__fma(
             (-4.0),
-            v9_1575,
+            v9_1552 + v9_1577 - v9_1570 + v9_1572 + v9_1575,
             Self::__fma(
-                (-4.0),
-                v9_1572,
+                (-2.0),
+                v9_1574 + v9_1576 - v9_1568,
                 Self::__fma(
-                    4.0,
-                    v9_1570,
+                    v9_551,
+                    v9_209,
                     Self::__fma(
-                        2.0,
-                        v9_1568,
-                        Self::__fma(
-                            (-2.0),
-                            v9_1576,
-                            Self::__fma(
-                                (-4.0),
-                                v9_1577,
-                                Self::__fma(
-                                    v9_551,
-                                    v9_209,
-                                    Self::__fma(
-                                        (-2.0),
-                                        v9_1574,
-                                        Self::__fma(
-                                            (-4.0),
-                                            v9_1552,
-                                            Self::__fma(
-                                                v9_566,
-                                                v9_198,
-                                                Self::__fma(
-                                                    v9_560,
-                                                    v9_77,
-                                                    Self::__fma(v9_553, v9_107, v9_1565),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        v9_566,
+                        v9_198,
+                        Self::__fma(v9_560, v9_77, Self::__fma(v9_553, v9_107, v9_1565)),
                     ),
                 ),
             ),
@@ -8515,23 +7906,11 @@ impl Panda {
         let v9_1612 = v9_1517 * v9_312;
         let v9_1613 = Self::__fma(
             (-4.0),
-            v9_1610,
+            v9_1598 + v9_1610,
             Self::__fma(
-                (-4.0),
-                v9_1598,
-                Self::__fma(
-                    2.0,
-                    v9_1608,
-                    Self::__fma(
-                        v9_551,
-                        v9_107,
-                        Self::__fma(
-                            2.0,
-                            v9_1612,
-                            Self::__fma(-(v9_560), v9_312, -v9_1604),
-                        ),
-                    ),
-                ),
+                2.0,
+                v9_1612 + v9_1608,
+                Self::__fma(v9_551, v9_107, Self::__fma(-(v9_560), v9_312, -v9_1604)),
             ),
         );
         let v9_1615 = Self::__fma((-0.028227094878), v9_334, v9_479);
@@ -8551,23 +7930,11 @@ impl Panda {
         let v9_1629 = v9_341 * v9_193;
         let v9_1630 = Self::__fma(
             (-4.0),
-            v9_1628,
+            v9_1629 + v9_1628,
             Self::__fma(
-                (-4.0),
-                v9_1629,
-                Self::__fma(
-                    (-2.0),
-                    v9_1627,
-                    Self::__fma(
-                        (-2.0),
-                        v9_1621,
-                        Self::__fma(
-                            v9_560,
-                            v9_310,
-                            Self::__fma(-(v9_566), v9_107, v9_1625),
-                        ),
-                    ),
-                ),
+                (-2.0),
+                v9_1621 + v9_1627,
+                Self::__fma(v9_560, v9_310, Self::__fma(-(v9_566), v9_107, v9_1625)),
             ),
         );
         let v9_1631 = v9_332 * v9_1615;
@@ -8617,7 +7984,7 @@ impl Panda {
         let v9_1645 = v9_325 * v9_293;
         let v9_1647 = v9_322 * v9_322;
         let v9_1648 = v9_325 * v9_325;
-        let v9_1649 = Self::__fma((-2.0), v9_1648, (-2.0) * v9_1647);
+        let v9_1649 = (-2.0) * (v9_1647 + v9_1648);
         let v9_1650 = v9_1649 * v9_507;
         let v9_1653 = Self::__fma(v9_c78, v9_486, v9_s78 * v9_492);
         let v9_1654 = Self::__fma(
@@ -8758,60 +8125,32 @@ impl Panda {
                 v9_1565,
                 Self::__fma(
                     (-4.0),
-                    v9_1679,
+                    v9_1677 - v9_1675 + v9_1692 + v9_1679,
                     Self::__fma(
-                        (-4.0),
-                        v9_1692,
+                        (-2.0),
+                        v9_1681 + v9_1687 + v9_1685 + v9_1690 + v9_1682,
                         Self::__fma(
-                            (-4.0),
-                            v9_1677,
+                            qd[1],
+                            v9_1688,
                             Self::__fma(
-                                qd[1],
-                                v9_1688,
+                                v9_328,
+                                v9_306,
                                 Self::__fma(
-                                    (-2.0),
-                                    v9_1682,
+                                    v9_515,
+                                    v9_115,
                                     Self::__fma(
-                                        (-2.0),
-                                        v9_1690,
+                                        -(v9_308),
+                                        v9_296,
                                         Self::__fma(
-                                            (-2.0),
-                                            v9_1685,
+                                            v9_513,
+                                            v9_1671,
                                             Self::__fma(
-                                                (-2.0),
-                                                v9_1687,
+                                                (-0.00398335888393552),
+                                                v9_624,
                                                 Self::__fma(
-                                                    v9_328,
-                                                    v9_306,
-                                                    Self::__fma(
-                                                        v9_515,
-                                                        v9_115,
-                                                        Self::__fma(
-                                                            -(v9_308),
-                                                            v9_296,
-                                                            Self::__fma(
-                                                                v9_513,
-                                                                v9_1671,
-                                                                Self::__fma(
-                                                                    4.0,
-                                                                    v9_1675,
-                                                                    Self::__fma(
-                                                                        (-0.00398335888393552),
-                                                                        v9_624,
-                                                                        Self::__fma(
-                                                                            (-2.0),
-                                                                            v9_1681,
-                                                                            Self::__fma(
-                                                                                0.9896232897634767,
-                                                                                v9_548,
-                                                                                0.01026110182100817 * qdd[1],
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    0.9896232897634767,
+                                                    v9_548,
+                                                    0.01026110182100817 * qdd[1],
                                                 ),
                                             ),
                                         ),
@@ -9359,7 +8698,7 @@ impl Panda {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 454 multiplications, 344 additions, 6 trigonometric calls.
+    /// Operations: 441 multiplications, 344 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -9424,24 +8763,12 @@ impl Panda {
         let v10_52 = v10_24 * v10_33;
         let v10_55 = Self::__fma(qd[2], v10_33, -(v10_c19) * v10_15);
         let v10_57 = Self::__fma(-(v10_18), v10_33, v10_55);
-        let v10_58 = Self::__fma(
-            (-0.316),
-            v10_57,
-            Self::__fma(0.0825, v10_52, (-0.0825) * v10_11),
-        );
+        let v10_58 = Self::__fma((-0.316), v10_57, 0.0825 * (v10_52 - v10_11));
         let v10_59 = v10_18 * v10_18;
         let v10_60 = v10_33 * v10_33;
-        let v10_61 = Self::__fma(
-            0.316,
-            v10_29,
-            Self::__fma((-0.0825), v10_60, (-0.0825) * v10_59),
-        );
+        let v10_61 = Self::__fma(0.316, v10_29, (-0.0825) * (v10_59 + v10_60));
         let v10_64 = Self::__fma(v10_24, v10_24, v10_60);
-        let v10_65 = Self::__fma(
-            (-0.316),
-            v10_64,
-            Self::__fma((-0.0825), v10_28, 0.0825 * v10_25),
-        );
+        let v10_65 = Self::__fma(0.0825, v10_25 - v10_28, (-0.316) * v10_64);
         let v10_67 = Self::__fma(-(v10_c40), v10_65, v10_s40 * v10_61);
         let v10_68 = -v10_67;
         let v10_77 = qd[4] + v10_48;
@@ -9473,19 +8800,11 @@ impl Panda {
             Self::__fma(-(qd[3]), v10_45, -(v10_c40) * v10_11),
         );
         let v10_110 = v10_39 * v10_45;
-        let v10_111 = Self::__fma(
-            0.0825,
-            v10_109,
-            Self::__fma((-0.0825), v10_110, -v10_58),
-        );
+        let v10_111 = Self::__fma(0.0825, v10_109 - v10_110, -v10_58);
         let v10_113 = v10_39 * v10_39;
         let v10_114 = v10_48 * v10_48;
         let v10_117 = Self::__fma(v10_s40, v10_65, v10_c40 * v10_61);
-        let v10_118 = Self::__fma(
-            0.0825,
-            v10_114,
-            Self::__fma(0.0825, v10_113, v10_117),
-        );
+        let v10_118 = Self::__fma(0.0825, v10_113 + v10_114, v10_117);
         let v10_123 = Self::__fma(
             v10_c40,
             v10_55,
@@ -9512,11 +8831,7 @@ impl Panda {
             v10_127,
             Self::__fma(-(qd[5]), v10_90, v10_c74 * v10_109),
         );
-        let v10_135 = Self::__fma(
-            (-0.088),
-            v10_134,
-            Self::__fma(0.088, v10_130, -v10_129),
-        );
+        let v10_135 = Self::__fma(0.088, v10_130 - v10_134, -v10_129);
         let v10_140 = Self::__fma(
             -(v10_s69),
             v10_123,
@@ -9539,12 +8854,8 @@ impl Panda {
         let v10_153 = v10_82 * v10_82;
         let v10_154 = Self::__fma(
             (-0.384),
-            v10_153,
-            Self::__fma(
-                (-0.384),
-                v10_151,
-                Self::__fma((-0.0825), v10_152, Self::__fma(0.0825, v10_28, -v10_67)),
-            ),
+            v10_151 + v10_153,
+            Self::__fma(0.0825, v10_28 - v10_152, -v10_67),
         );
         let v10_158 = v10_77 * v10_82;
         let v10_159 = Self::__fma(
@@ -9556,17 +8867,13 @@ impl Panda {
                 Self::__fma(0.384, v10_140, 0.384 * v10_158),
             ),
         );
-        let v10_161 = Self::__fma(v10_s74, v10_154, v10_c74 * v10_159);
-        let v10_162 = Self::__fma(
-            (-0.088),
-            v10_150,
-            Self::__fma((-0.088), v10_149, v10_161),
-        );
+        let v10_161 = Self::__fma(v10_c74, v10_159, v10_s74 * v10_154);
+        let v10_162 = Self::__fma((-0.088), v10_149 + v10_150, v10_161);
         let v10_164 = v10_86 * v10_101;
         let v10_165 = Self::__fma(
             v10_c71,
             v10_162,
-            Self::__fma(v10_s71, v10_135, Self::__fma(0.107, v10_148, 0.107 * v10_164)),
+            Self::__fma(v10_s71, v10_135, 0.107 * (v10_164 + v10_148)),
         );
         let v10_166 = Self::__fma(
             (-0.003127439544),
@@ -9588,30 +8895,22 @@ impl Panda {
             ),
         );
         let v10_171 = v10_85 * v10_90;
-        let v10_174 = Self::__fma(-(v10_c74), v10_154, v10_s74 * v10_159);
-        let v10_175 = Self::__fma(
-            0.088,
-            v10_171,
-            Self::__fma((-0.088), v10_140, -v10_174),
-        );
+        let v10_174 = Self::__fma(v10_s74, v10_159, -(v10_c74) * v10_154);
+        let v10_175 = Self::__fma(0.088, v10_171 - v10_140, -v10_174);
         let v10_176 = v10_98 * v10_98;
         let v10_177 = v10_101 * v10_101;
-        let v10_178 = Self::__fma(
-            (-0.107),
-            v10_177,
-            Self::__fma((-0.107), v10_176, -v10_175),
-        );
+        let v10_178 = Self::__fma((-0.107), v10_176 + v10_177, -v10_175);
         let v10_182 = Self::__fma(
             v10_c71,
             v10_146,
             Self::__fma(qd[6], v10_98, -(v10_s71) * v10_140),
         );
         let v10_183 = Self::__fma(
-            (-0.007735484874),
-            v10_178,
+            0.107,
+            v10_170,
             Self::__fma(
-                0.107,
-                v10_170,
+                (-0.007735484874),
+                v10_178,
                 Self::__fma(
                     (-0.033394905366),
                     v10_165,
@@ -9663,11 +8962,7 @@ impl Panda {
         let v10_199 = Self::__fma(
             -(v10_s71),
             v10_162,
-            Self::__fma(
-                v10_c71,
-                v10_135,
-                Self::__fma((-0.107), v10_182, 0.107 * v10_196),
-            ),
+            Self::__fma(v10_c71, v10_135, 0.107 * (v10_196 - v10_182)),
         );
         let v10_200 = Self::__fma(
             0.735522,
@@ -9688,11 +8983,11 @@ impl Panda {
             Self::__fma(0.011624582982752357, v10_98, (-0.000882995137616232) * v10_86),
         );
         let v10_204 = Self::__fma(
-            (-0.003127439544),
-            v10_178,
+            (-0.107),
+            v10_200,
             Self::__fma(
-                (-0.107),
-                v10_200,
+                (-0.003127439544),
+                v10_178,
                 Self::__fma(
                     0.033394905366,
                     v10_199,
@@ -9832,11 +9127,11 @@ impl Panda {
             0.384,
             v10_225,
             Self::__fma(
-                0.014653732538,
-                v10_154,
+                (-0.047121686402),
+                v10_159,
                 Self::__fma(
-                    (-0.047121686402),
-                    v10_159,
+                    0.014653732538,
+                    v10_154,
                     Self::__fma(
                         -(v10_82),
                         v10_228,
@@ -10000,11 +9295,11 @@ impl Panda {
                     v10_c74,
                     v10_239,
                     Self::__fma(
-                        0.05034347249,
-                        v10_154,
+                        0.047121686402,
+                        v10_129,
                         Self::__fma(
-                            0.047121686402,
-                            v10_129,
+                            0.05034347249,
+                            v10_154,
                             Self::__fma(
                                 v10_95,
                                 v10_228,
@@ -10471,7 +9766,7 @@ impl Panda {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1778 multiplications, 1072 additions, 6 trigonometric calls.
+    /// Operations: 1736 multiplications, 1072 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -10604,7 +9899,7 @@ impl Panda {
         let v11_153 = Self::__fma(-(v11_c1), v11_49, v11_44 * v11_150);
         let v11_154 = v11_69 - v11_100;
         let v11_156 = v11_c1 * v11_154;
-        let v11_157 = Self::__fma(0.5, v11_156, Self::__fma((-0.5), v11_146, -v11_153));
+        let v11_157 = Self::__fma(0.5, v11_156 - v11_146, -v11_153);
         let v11_160 = Self::__fma(-(v11_c1), v11_122, -(v11_53) * v11_150);
         let v11_161 = v11_138 + v11_141;
         let v11_162 = -v11_161;
@@ -10615,7 +9910,7 @@ impl Panda {
         let v11_169 = v11_110 - v11_113;
         let v11_170 = -v11_169;
         let v11_171 = v11_c1 * v11_170;
-        let v11_172 = Self::__fma(0.5, v11_171, Self::__fma((-0.5), v11_168, -v11_160));
+        let v11_172 = Self::__fma(0.5, v11_171 - v11_168, -v11_160);
         let v11_176 = Self::__fma(v11_c42, v11_96, Self::__fma(v11_c42, v11_98, v11_88));
         let v11_177 = v11_s1 * v11_176;
         let v11_178 = Self::__fma(
@@ -10639,14 +9934,10 @@ impl Panda {
         let v11_194 = v11_c42 * v11_193;
         let v11_195 = v11_60 * v11_189;
         let v11_196 = v11_55 * v11_191;
-        let v11_197 = Self::__fma(
-            0.632,
-            v11_164,
-            Self::__fma(0.316, v11_196, Self::__fma(0.316, v11_195, 0.632 * v11_127)),
-        );
+        let v11_197 = Self::__fma(0.632, v11_127 + v11_164, 0.316 * (v11_195 + v11_196));
         let v11_199 = Self::__fma(-(v11_s42), v11_197, (-0.316) * v11_194);
         let v11_200 = v11_s1 * v11_199;
-        let v11_201 = Self::__fma((-0.5), v11_200, Self::__fma(0.5, v11_188, -v11_186));
+        let v11_201 = Self::__fma(0.5, v11_188 - v11_200, -v11_186);
         let v11_203 = -v11_150;
         let v11_204 = v11_s42 * v11_203;
         let v11_205 = Self::__fma((-0.316), v11_204, 9.81 * v11_64);
@@ -10659,14 +9950,10 @@ impl Panda {
         let v11_216 = v11_76 * v11_215;
         let v11_217 = -v11_76;
         let v11_218 = v11_81 * v11_217;
-        let v11_219 = Self::__fma(
-            (-0.632),
-            v11_128,
-            Self::__fma((-0.316), v11_218, (-0.316) * v11_216),
-        );
-        let v11_221 = Self::__fma(v11_c42, v11_219, (-0.316) * v11_214);
+        let v11_219 = Self::__fma((-0.316), v11_216 + v11_218, (-0.632) * v11_128);
+        let v11_221 = Self::__fma((-0.316), v11_214, v11_c42 * v11_219);
         let v11_222 = v11_s1 * v11_221;
-        let v11_223 = Self::__fma((-0.5), v11_222, Self::__fma(0.5, v11_212, -v11_210));
+        let v11_223 = Self::__fma(0.5, v11_212 - v11_222, -v11_210);
         let v11_229 = Self::__fma(v11_c224, v11_74, v11_s224 * v11_81);
         let v11_232 = Self::__fma(-(v11_s224), v11_85, v11_c224 * v11_76);
         let v11_234 = v11_229 * v11_232;
@@ -10734,7 +10021,7 @@ impl Panda {
         let v11_352 = v11_243 + v11_234;
         let v11_353 = v11_352 + v11_110;
         let v11_356 = v11_258 * v11_262;
-        let v11_357 = Self::__fma((-2.0), v11_302, 2.0 * v11_356);
+        let v11_357 = 2.0 * (v11_356 - v11_302);
         let v11_359 = Self::__fma(v11_s224, v11_353, v11_c224 * v11_357);
         let v11_361 = v11_c1 * v11_359;
         let v11_364 = Self::__fma(v11_c224, v11_353, -(v11_s224) * v11_357);
@@ -10745,7 +10032,7 @@ impl Panda {
         let v11_371 = Self::__fma((-0.5), v11_370, Self::__fma(0.5, v11_361, -v11_349));
         let v11_372 = v11_315 - v11_318;
         let v11_373 = -v11_372;
-        let v11_375 = Self::__fma(2.0, v11_303, (-2.0) * v11_356);
+        let v11_375 = 2.0 * (v11_303 - v11_356);
         let v11_377 = v11_110 - v11_352;
         let v11_380 = Self::__fma(-(v11_s224), v11_377, v11_c224 * v11_375);
         let v11_382 = Self::__fma(v11_s42, v11_373, v11_c42 * v11_380);
@@ -10787,30 +10074,18 @@ impl Panda {
         let v11_421 = v11_s224 * v11_420;
         let v11_422 = v11_s224 * v11_416;
         let v11_423 = v11_c224 * v11_420;
-        let v11_424 = Self::__fma(
-            0.0825,
-            v11_114,
-            Self::__fma((-0.632), v11_128, (-0.632) * v11_127),
-        );
-        let v11_426 = Self::__fma(
-            (-0.316),
-            v11_169,
-            Self::__fma((-0.165), v11_128, (-0.165) * v11_133),
-        );
+        let v11_424 = Self::__fma(0.0825, v11_114, (-0.632) * (v11_127 + v11_128));
+        let v11_426 = Self::__fma((-0.316), v11_169, (-0.165) * (v11_133 + v11_128));
         let v11_428 = Self::__fma(-(v11_s224), v11_426, v11_c224 * v11_424);
         let v11_429 = Self::__fma(
-            (-0.316),
-            v11_422,
-            Self::__fma(
-                (-0.0825),
-                v11_417,
-                Self::__fma(0.316, v11_423, Self::__fma((-0.0825), v11_421, -v11_428)),
-            ),
+            0.316,
+            v11_423 - v11_422,
+            Self::__fma((-0.0825), v11_421 + v11_417, -v11_428),
         );
         let v11_431 = Self::__fma((-0.316), v11_154, (-0.0825) * v11_142);
         let v11_432 = v11_s224 * v11_431;
         let v11_433 = Self::__fma(0.316, v11_319, -v11_432);
-        let v11_435 = Self::__fma(-(v11_s42), v11_429, v11_c42 * v11_433);
+        let v11_435 = Self::__fma(v11_c42, v11_433, -(v11_s42) * v11_429);
         let v11_436 = v11_s1 * v11_435;
         let v11_437 = Self::__fma(
             (-0.316),
@@ -10855,12 +10130,8 @@ impl Panda {
         let v11_482 = Self::__fma(v11_c224, v11_426, v11_s224 * v11_424);
         let v11_483 = Self::__fma(
             0.316,
-            v11_478,
-            Self::__fma(
-                (-0.0825),
-                v11_473,
-                Self::__fma((-0.316), v11_479, Self::__fma((-0.0825), v11_477, v11_482)),
-            ),
+            v11_478 - v11_479,
+            Self::__fma((-0.0825), v11_477 + v11_473, v11_482),
         );
         let v11_485 = Self::__fma(v11_c42, v11_470, -(v11_s42) * v11_483);
         let v11_486 = v11_s1 * v11_485;
@@ -11042,21 +10313,17 @@ impl Panda {
         let v11_794 = Self::__fma((-2.0), v11_662, v11_793);
         let v11_796 = Self::__fma(v11_s504, v11_794, v11_790);
         let v11_797 = Self::__fma(
-            0.384,
-            v11_793,
-            Self::__fma(
-                0.768,
-                v11_685,
-                Self::__fma(0.0825, v11_353, Self::__fma(0.768, v11_581, -v11_428)),
-            ),
+            0.768,
+            v11_581 + v11_685,
+            Self::__fma(0.384, v11_793, Self::__fma(0.0825, v11_353, -v11_428)),
         );
-        let v11_799 = Self::__fma(-(v11_s504), v11_797, (-0.384) * v11_790);
+        let v11_799 = Self::__fma((-0.384), v11_790, -(v11_s504) * v11_797);
         let v11_801 = Self::__fma(
             (-0.0825),
             v11_319,
             Self::__fma(0.316, v11_154, 0.0825 * v11_142),
         );
-        let v11_803 = Self::__fma(0.165, v11_303, Self::__fma(0.165, v11_356, v11_482));
+        let v11_803 = Self::__fma(0.165, v11_356 + v11_303, v11_482);
         let v11_805 = Self::__fma(v11_c504, v11_801, v11_s504 * v11_803);
         let v11_806 = Self::__fma(
             (-0.384),
@@ -11074,24 +10341,12 @@ impl Panda {
         let v11_818 = v11_s224 * v11_817;
         let v11_819 = v11_c224 * v11_817;
         let v11_820 = Self::__fma(
-            0.316,
-            v11_819,
+            (-0.0825),
+            v11_814 - v11_603 + v11_818,
             Self::__fma(
-                (-0.0825),
-                v11_818,
-                Self::__fma(
-                    (-0.0825),
-                    v11_814,
-                    Self::__fma(
-                        (-0.316),
-                        v11_813,
-                        Self::__fma(
-                            0.0825,
-                            v11_603,
-                            Self::__fma((-0.384), v11_816, v11_811),
-                        ),
-                    ),
-                ),
+                0.316,
+                v11_819 - v11_813,
+                Self::__fma((-0.384), v11_816, v11_811),
             ),
         );
         let v11_824 = Self::__fma(
@@ -11274,7 +10529,7 @@ impl Panda {
         let v11_1074 = v11_950 + v11_952;
         let v11_1075 = v11_1074 + v11_599;
         let v11_1078 = v11_936 * v11_926;
-        let v11_1079 = Self::__fma((-2.0), v11_1017, 2.0 * v11_1078);
+        let v11_1079 = 2.0 * (v11_1078 - v11_1017);
         let v11_1081 = Self::__fma(v11_c904, v11_1075, -(v11_s904) * v11_1079);
         let v11_1083 = Self::__fma(v11_s504, v11_1069, v11_c504 * v11_1081);
         let v11_1087 = Self::__fma(v11_s904, v11_1075, v11_c904 * v11_1079);
@@ -11303,7 +10558,7 @@ impl Panda {
         );
         let v11_1128 = v11_1001 - v11_1004;
         let v11_1129 = -v11_1128;
-        let v11_1131 = Self::__fma(2.0, v11_1018, (-2.0) * v11_1078);
+        let v11_1131 = 2.0 * (v11_1018 - v11_1078);
         let v11_1133 = v11_599 - v11_1074;
         let v11_1136 = Self::__fma(-(v11_s904), v11_1133, v11_c904 * v11_1131);
         let v11_1138 = Self::__fma(v11_s504, v11_1129, v11_c504 * v11_1136);
@@ -11375,9 +10630,9 @@ impl Panda {
         let v11_1238 = Self::__fma(0.384, v11_1005, -v11_1237);
         let v11_1240 = Self::__fma((-0.384), v11_693, v11_872);
         let v11_1242 = Self::__fma(
-            (-0.0825),
-            v11_353,
-            Self::__fma((-0.768), v11_582, Self::__fma((-0.768), v11_581, v11_428)),
+            (-0.768),
+            v11_581 + v11_582,
+            Self::__fma((-0.0825), v11_353, v11_428),
         );
         let v11_1244 = Self::__fma(v11_s904, v11_1240, -(v11_c904) * v11_1242);
         let v11_1245 = Self::__fma(0.384, v11_1229, v11_1244);
@@ -11428,21 +10683,9 @@ impl Panda {
         let v11_1309 = v11_s224 * v11_1301;
         let v11_1312 = Self::__fma(v11_s504, v11_1238, v11_c504 * v11_1245);
         let v11_1313 = Self::__fma(
-            (-0.0825),
-            v11_1308,
-            Self::__fma(
-                0.316,
-                v11_1307,
-                Self::__fma(
-                    (-0.316),
-                    v11_1309,
-                    Self::__fma(
-                        (-0.0825),
-                        v11_1303,
-                        Self::__fma(0.0825, v11_1301, v11_1312),
-                    ),
-                ),
-            ),
+            0.316,
+            v11_1307 - v11_1309,
+            Self::__fma((-0.0825), v11_1303 - v11_1301 + v11_1308, v11_1312),
         );
         let v11_1315 = Self::__fma(-(v11_s42), v11_1313, v11_c42 * v11_1297);
         let v11_1316 = v11_s1 * v11_1315;
@@ -11512,20 +10755,8 @@ impl Panda {
         let v11_1404 = Self::__fma(v11_s504, v11_1380, v11_c504 * v11_1385);
         let v11_1405 = Self::__fma(
             (-0.0825),
-            v11_1395,
-            Self::__fma(
-                0.316,
-                v11_1394,
-                Self::__fma(
-                    (-0.0825),
-                    v11_1401,
-                    Self::__fma(
-                        (-0.316),
-                        v11_1400,
-                        Self::__fma(0.0825, v11_1398, v11_1404),
-                    ),
-                ),
-            ),
+            v11_1401 - v11_1398 + v11_1395,
+            Self::__fma(0.316, v11_1394 - v11_1400, v11_1404),
         );
         let v11_1407 = Self::__fma(-(v11_s42), v11_1405, v11_c42 * v11_1389);
         let v11_1408 = v11_s1 * v11_1407;
@@ -11752,9 +10983,9 @@ impl Panda {
             0.088,
             v11_1075,
             Self::__fma(
-                0.107,
-                v11_1803,
-                Self::__fma(0.214, v11_1679, Self::__fma(0.214, v11_1546, -v11_1244)),
+                0.214,
+                v11_1546 + v11_1679,
+                Self::__fma(0.107, v11_1803, -v11_1244),
             ),
         );
         let v11_1827 = Self::__fma((-0.107), v11_1812, -(v11_s1415) * v11_1825);
@@ -11763,11 +10994,7 @@ impl Panda {
             v11_1005,
             Self::__fma(0.384, v11_667, v11_805),
         );
-        let v11_1831 = Self::__fma(
-            (-0.176),
-            v11_1018,
-            Self::__fma((-0.176), v11_1078, v11_1384),
-        );
+        let v11_1831 = Self::__fma((-0.176), v11_1078 + v11_1018, v11_1384);
         let v11_1833 = Self::__fma(v11_c1415, v11_1829, -(v11_s1415) * v11_1831);
         let v11_1834 = Self::__fma(
             (-0.088),
@@ -11777,7 +11004,7 @@ impl Panda {
         let v11_1836 = Self::__fma(
             -(v11_s904),
             v11_1834,
-            Self::__fma(v11_c904, v11_1827, 0.384 * v11_1814),
+            Self::__fma(0.384, v11_1814, v11_c904 * v11_1827),
         );
         let v11_1838 = v11_c1415 * v11_1825;
         let v11_1839 = Self::__fma(
@@ -11785,23 +11012,11 @@ impl Panda {
             v11_1819,
             Self::__fma(0.107, v11_1800, Self::__fma(0.088, v11_1561, -v11_1838)),
         );
-        let v11_1841 = Self::__fma(v11_c504, v11_1839, v11_s504 * v11_1836);
+        let v11_1841 = Self::__fma(v11_s504, v11_1836, v11_c504 * v11_1839);
         let v11_1842 = Self::__fma(
-            0.316,
-            v11_1824,
-            Self::__fma(
-                (-0.0825),
-                v11_1823,
-                Self::__fma(
-                    (-0.0825),
-                    v11_1811,
-                    Self::__fma(
-                        (-0.316),
-                        v11_1810,
-                        Self::__fma((-0.0825), v11_1808, v11_1841),
-                    ),
-                ),
-            ),
+            (-0.0825),
+            v11_1808 + v11_1811 + v11_1823,
+            Self::__fma(0.316, v11_1824 - v11_1810, v11_1841),
         );
         let v11_1846 = Self::__fma(v11_s504, v11_1819, -(v11_c504) * v11_1814);
         let v11_1849 = Self::__fma(v11_c904, v11_1834, v11_s904 * v11_1827);
@@ -11961,21 +11176,9 @@ impl Panda {
         let v11_2040 = v11_c224 * v11_2038;
         let v11_2043 = Self::__fma(v11_c504, v11_2024, v11_s504 * v11_2021);
         let v11_2044 = Self::__fma(
-            0.316,
-            v11_2040,
-            Self::__fma(
-                (-0.0825),
-                v11_2039,
-                Self::__fma(
-                    (-0.0825),
-                    v11_2035,
-                    Self::__fma(
-                        (-0.316),
-                        v11_2034,
-                        Self::__fma(0.0825, v11_2032, v11_2043),
-                    ),
-                ),
-            ),
+            (-0.0825),
+            v11_2035 - v11_2032 + v11_2039,
+            Self::__fma(0.316, v11_2040 - v11_2034, v11_2043),
         );
         let v11_2046 = Self::__fma(-(v11_s42), v11_2044, v11_c42 * v11_2028);
         let v11_2047 = v11_s1 * v11_2046;
@@ -12000,8 +11203,8 @@ impl Panda {
         let v11_2068 = v11_s42 * v11_115;
         let v11_2069 = Self::__fma(
             0.5,
-            v11_2068,
-            Self::__fma(0.5, v11_2067, Self::__fma(v11_c42, v11_49, v11_s42 * v11_122)),
+            v11_2067 + v11_2068,
+            Self::__fma(v11_c42, v11_49, v11_s42 * v11_122),
         );
         let v11_2070 = v11_c42 * v11_134;
         let v11_2071 = v11_s42 * v11_150;
@@ -12009,14 +11212,10 @@ impl Panda {
         let v11_2073 = Self::__fma(0.5, v11_2072, Self::__fma(0.5, v11_2070, v11_2071));
         let v11_2074 = v11_c42 * v11_162;
         let v11_2075 = v11_s42 * v11_165;
-        let v11_2076 = Self::__fma(0.5, v11_2074, Self::__fma(0.5, v11_2075, v11_179));
+        let v11_2076 = Self::__fma(0.5, v11_2075 + v11_2074, v11_179);
         let v11_2077 = v11_s42 * v11_98;
         let v11_2078 = v11_s42 * v11_96;
-        let v11_2079 = Self::__fma(
-            (-0.5),
-            v11_2063,
-            Self::__fma(0.5, v11_2078, 0.5 * v11_2077),
-        );
+        let v11_2079 = 0.5 * (v11_2077 + v11_2078 - v11_2063);
         let v11_2080 = v11_c42 * v11_197;
         let v11_2081 = v11_s42 * v11_193;
         let v11_2082 = Self::__fma(
@@ -12084,8 +11283,8 @@ impl Panda {
         let v11_2113 = v11_c42 * v11_429;
         let v11_2114 = Self::__fma(
             0.5,
-            v11_2113,
-            Self::__fma(0.5, v11_2111, Self::__fma(v11_c42, v11_450, v11_s42 * v11_453)),
+            v11_2111 + v11_2113,
+            Self::__fma(v11_c42, v11_450, v11_s42 * v11_453),
         );
         let v11_2116 = v11_s42 * v11_470;
         let v11_2117 = v11_c42 * v11_483;
@@ -12379,11 +11578,11 @@ impl Panda {
         let v11_2273 = Self::__fma((-0.5), v11_700, -v11_705);
         let v11_2274 = (-0.5) * v11_742;
         let v11_2275 = Self::__fma(
-            (-0.5),
-            v11_811,
+            (-0.04125),
+            v11_603,
             Self::__fma(
-                (-0.04125),
-                v11_603,
+                (-0.5),
+                v11_811,
                 Self::__fma(0.192, v11_816, Self::__fma((-0.0825), v11_614, -v11_772)),
             ),
         );
@@ -12478,14 +11677,14 @@ impl Panda {
         let v11_2329 = Self::__fma(0.5, v11_1696, v11_1719);
         let v11_2330 = 0.5 * v11_1768;
         let v11_2331 = Self::__fma(
-            0.5,
-            v11_1838,
+            (-0.0535),
+            v11_1800,
             Self::__fma(
-                (-0.0535),
-                v11_1800,
+                (-0.044),
+                v11_1561,
                 Self::__fma(
-                    (-0.044),
-                    v11_1561,
+                    0.5,
+                    v11_1838,
                     Self::__fma(
                         (-0.107),
                         v11_1651,
@@ -12720,7 +11919,7 @@ impl Panda {
     /// The kinetic energy's regressor y_T(q, q̇) (43 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 118 multiplications, 41 additions, 6 trigonometric calls.
+    /// Operations: 117 multiplications, 41 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -12786,18 +11985,14 @@ impl Panda {
             v12_80,
             Self::__fma((-0.384), v12_68, -(v12_s63) * v12_59),
         );
-        let v12_84 = Self::__fma(
-            (-0.0825),
-            v12_53,
-            Self::__fma((-0.316), v12_52, (-0.0825) * v12_48),
-        );
-        let v12_86 = Self::__fma(v12_75, v12_82, -(v12_72) * v12_84);
+        let v12_84 = Self::__fma((-0.0825), v12_48 + v12_53, (-0.316) * v12_52);
+        let v12_86 = Self::__fma(v12_75, v12_82, -(v12_84) * v12_72);
         let v12_89 = Self::__fma(
             -(v12_s63),
             v12_80,
             Self::__fma(0.384, v12_72, v12_c63 * v12_59),
         );
-        let v12_92 = Self::__fma(-(v12_75), v12_89, v12_68 * v12_84);
+        let v12_92 = Self::__fma(-(v12_75), v12_89, v12_84 * v12_68);
         let v12_98 = Self::__fma(v12_c93, v12_68, v12_s93 * v12_75);
         let v12_99 = 0.5 * v12_98 * v12_98;
         let v12_102 = Self::__fma(-(v12_s93), v12_68, v12_c93 * v12_75);
@@ -12977,7 +12172,7 @@ impl Panda {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 319 multiplications, 236 additions, 6 trigonometric calls.
+    /// Operations: 314 multiplications, 236 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -13168,8 +12363,8 @@ impl Panda {
         let v14_158 = Self::__fma(v14_s9, v14_156, v14_c9 * v14_153);
         let v14_159 = Self::__fma(
             0.165,
-            v14_27,
-            Self::__fma((-0.165), v14_78, Self::__fma(0.768, v14_70, 0.7392448639713957)),
+            v14_27 - v14_78,
+            Self::__fma(0.768, v14_70, 0.7392448639713957),
         ) - v14_158;
         let v14_161 = Self::__fma(-(v14_s115), v14_159, v14_151);
         let v14_163 = v14_s115 * v14_150;
@@ -13363,78 +12558,62 @@ impl Panda {
         let v14_381 = Self::__fma(v14_s0, v14_372, v14_c0 * v14_379);
         let v14_383_0 = Self::__fma(
             0.5,
-            v14_177,
+            v14_236 + v14_249 + v14_245 + v14_301 + v14_177,
             Self::__fma(
-                0.5,
-                v14_301,
+                -(qd[3] * qd[0]),
+                v14_243,
                 Self::__fma(
-                    -(qd[3] * qd[0]),
-                    v14_243,
+                    -(qd[2] * qd[0]),
+                    v14_187,
                     Self::__fma(
-                        -(qd[2] * qd[0]),
-                        v14_187,
+                        qd[3] * qd[1],
+                        v14_200,
                         Self::__fma(
-                            qd[3] * qd[1],
-                            v14_200,
+                            -(qd[5] * qd[0]),
+                            v14_358,
                             Self::__fma(
-                                0.5,
-                                v14_245,
+                                -(qd[0] * qd[4]),
+                                v14_231,
                                 Self::__fma(
-                                    -(qd[5] * qd[0]),
-                                    v14_358,
+                                    qd[5] * qd[1],
+                                    v14_347,
                                     Self::__fma(
-                                        -(qd[0] * qd[4]),
-                                        v14_231,
+                                        qd[4] * qd[1],
+                                        v14_324,
                                         Self::__fma(
-                                            qd[5] * qd[1],
-                                            v14_347,
+                                            qd[3] * qd[2],
+                                            v14_130,
                                             Self::__fma(
-                                                qd[4] * qd[1],
-                                                v14_324,
+                                                -(qd[6] * qd[0]),
+                                                v14_319,
                                                 Self::__fma(
-                                                    qd[3] * qd[2],
-                                                    v14_130,
+                                                    qd[6] * qd[1],
+                                                    v14_291,
                                                     Self::__fma(
-                                                        -(qd[6] * qd[0]),
-                                                        v14_319,
+                                                        qd[5] * qd[2],
+                                                        v14_356,
                                                         Self::__fma(
-                                                            qd[6] * qd[1],
-                                                            v14_291,
+                                                            -(qd[3] * qd[4]),
+                                                            v14_212,
                                                             Self::__fma(
-                                                                qd[5] * qd[2],
-                                                                v14_356,
+                                                                qd[3] * qd[5],
+                                                                v14_308,
                                                                 Self::__fma(
-                                                                    -(qd[3] * qd[4]),
-                                                                    v14_212,
+                                                                    qd[3] * qd[6],
+                                                                    v14_274,
                                                                     Self::__fma(
-                                                                        qd[3] * qd[5],
-                                                                        v14_308,
+                                                                        qd[2] * qd[6],
+                                                                        v14_313,
                                                                         Self::__fma(
-                                                                            0.5,
-                                                                            v14_249,
+                                                                            qd[5] * qd[4],
+                                                                            v14_75,
                                                                             Self::__fma(
-                                                                                qd[3] * qd[6],
-                                                                                v14_274,
+                                                                                qd[6] * qd[4],
+                                                                                v14_286,
                                                                                 Self::__fma(
-                                                                                    qd[2] * qd[6],
-                                                                                    v14_313,
-                                                                                    Self::__fma(
-                                                                                        qd[5] * qd[4],
-                                                                                        v14_75,
-                                                                                        Self::__fma(
-                                                                                            0.5,
-                                                                                            v14_236,
-                                                                                            Self::__fma(
-                                                                                                qd[6] * qd[4],
-                                                                                                v14_286,
-                                                                                                Self::__fma(
-                                                                                                    qd[5] * qd[6],
-                                                                                                    v14_268,
-                                                                                                    0.002454825983680473 * v14_349,
-                                                                                                ),
-                                                                                            ),
-                                                                                        ),
-                                                                                    ),
+                                                                                    qd[5] * qd[6],
+                                                                                    v14_268,
+                                                                                    0.002454825983680473 * v14_349,
                                                                                 ),
                                                                             ),
                                                                         ),
@@ -13593,7 +12772,7 @@ impl Panda {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 670 multiplications, 534 additions, 6 trigonometric calls.
+    /// Operations: 659 multiplications, 534 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -13990,26 +13169,18 @@ impl Panda {
         let v16_407 = v16_313 * v16_313;
         let v16_408 = Self::__fma(v16_316, v16_316, v16_407);
         let v16_409 = Self::__fma(
-            (-0.316),
-            v16_408,
-            Self::__fma(0.0825, v16_368, Self::__fma(0.0825, v16_405, 9.81 * v16_c0)),
+            0.0825,
+            v16_405 + v16_368,
+            Self::__fma((-0.316), v16_408, 9.81 * v16_c0),
         );
         let v16_411 = v16_320 * v16_320;
         let v16_412 = v16_s0 * v16_c81;
         let v16_413 = Self::__fma(
-            (-0.316),
-            v16_368,
-            Self::__fma(
-                0.316,
-                v16_405,
-                Self::__fma(
-                    (-0.0825),
-                    v16_407,
-                    Self::__fma((-0.0825), v16_411, (-9.81) * v16_412),
-                ),
-            ),
+            0.316,
+            v16_405 - v16_368,
+            Self::__fma((-0.0825), v16_411 + v16_407, (-9.81) * v16_412),
         );
-        let v16_415 = Self::__fma(-(v16_s47), v16_413, v16_c47 * v16_409);
+        let v16_415 = Self::__fma(v16_c47, v16_409, -(v16_s47) * v16_413);
         let v16_416 = v16_345 * v16_340;
         let v16_417 = v16_s0 * v16_s81;
         let v16_419 = Self::__fma(v16_325, v16_331, v16_377);
@@ -14027,18 +13198,10 @@ impl Panda {
         );
         let v16_426 = v16_344 * v16_344;
         let v16_427 = v16_325 * v16_325;
-        let v16_430 = Self::__fma(v16_c47, v16_413, v16_s47 * v16_409);
-        let v16_431 = Self::__fma(
-            0.0825,
-            v16_426,
-            Self::__fma(0.0825, v16_427, v16_430),
-        );
+        let v16_430 = Self::__fma(v16_s47, v16_409, v16_c47 * v16_413);
+        let v16_431 = Self::__fma(0.0825, v16_427 + v16_426, v16_430);
         let v16_433 = Self::__fma(-(v16_c21), v16_431, v16_s21 * v16_424);
-        let v16_434 = Self::__fma(
-            (-0.384),
-            v16_372,
-            Self::__fma(0.384, v16_416, -v16_433),
-        );
+        let v16_434 = Self::__fma(0.384, v16_416 - v16_372, -v16_433);
         let v16_438 = Self::__fma(v16_388, v16_388, v16_340 * v16_340);
         let v16_440 = Self::__fma(v16_331, v16_344, v16_368);
         let v16_441 = Self::__fma(
@@ -14267,7 +13430,7 @@ impl Panda {
             v16_383,
             Self::__fma(0.000093569097314605, v16_399, 0.030389507210667303 * v16_448),
         );
-        let v16_532 = Self::__fma(v16_s21, v16_431, v16_c21 * v16_424);
+        let v16_532 = Self::__fma(v16_c21, v16_424, v16_s21 * v16_431);
         let v16_533 = v16_345 * v16_388;
         let v16_534 = v16_533 - v16_391;
         let v16_535 = Self::__fma(
@@ -14312,11 +13475,7 @@ impl Panda {
             Self::__fma((-0.384), v16_534, v16_532),
         );
         let v16_549 = v16_399 * v16_399;
-        let v16_550 = Self::__fma(
-            (-0.088),
-            v16_549,
-            Self::__fma((-0.088), v16_483, v16_446),
-        );
+        let v16_550 = Self::__fma((-0.088), v16_483 + v16_549, v16_446);
         let v16_552 = Self::__fma(-(v16_s2), v16_550, v16_c2 * v16_547);
         let v16_555 = Self::__fma(v16_c2, v16_550, v16_s2 * v16_547);
         let v16_556 = Self::__fma(
@@ -14570,8 +13729,8 @@ impl Panda {
                 v16_c47,
                 v16_568,
                 Self::__fma(
-                    (-0.316),
-                    v16_579,
+                    0.316,
+                    v16_590 - v16_579,
                     Self::__fma(
                         0.543736002938548,
                         v16_592,
@@ -14582,25 +13741,21 @@ impl Panda {
                                 0.008919761981448,
                                 v16_593,
                                 Self::__fma(
-                                    0.316,
-                                    v16_590,
+                                    v16_313,
+                                    v16_321,
                                     Self::__fma(
-                                        v16_313,
-                                        v16_321,
+                                        0.01159586409516604,
+                                        v16_358,
                                         Self::__fma(
-                                            0.01159586409516604,
-                                            v16_358,
+                                            0.000121912420950744,
+                                            v16_368,
                                             Self::__fma(
-                                                0.000121912420950744,
-                                                v16_368,
+                                                -(v16_320),
+                                                v16_570,
                                                 Self::__fma(
-                                                    -(v16_320),
-                                                    v16_570,
-                                                    Self::__fma(
-                                                        0.22168156342611425,
-                                                        v16_309,
-                                                        0.27690780075318 * v16_c0,
-                                                    ),
+                                                    0.22168156342611425,
+                                                    v16_309,
+                                                    0.27690780075318 * v16_c0,
                                                 ),
                                             ),
                                         ),
@@ -14674,64 +13829,48 @@ impl Panda {
         let v16_627 = Self::__fma(v16_s21, v16_564, -v16_626);
         let v16_628 = Self::__fma(v16_c21, v16_522, v16_627);
         let v16_629 = Self::__fma(
-            (-0.0825),
-            v16_621,
+            0.316,
+            v16_609 + v16_608 - v16_617,
             Self::__fma(
-                (-0.316),
-                v16_617,
+                (-0.0825),
+                v16_607 - v16_613 + v16_621,
                 Self::__fma(
-                    0.316,
-                    v16_608,
+                    (-0.001208932934385),
+                    v16_615,
                     Self::__fma(
-                        (-0.0825),
-                        v16_607,
+                        0.0055993270925625,
+                        v16_614,
                         Self::__fma(
-                            0.0825,
-                            v16_613,
+                            1.720683553603,
+                            v16_430,
                             Self::__fma(
-                                (-0.001208932934385),
-                                v16_615,
+                                0.49008027465,
+                                v16_415,
                                 Self::__fma(
-                                    0.0055993270925625,
-                                    v16_614,
+                                    0.0039053550262761,
+                                    v16_362,
                                     Self::__fma(
-                                        1.720683553603,
-                                        v16_430,
+                                        (-0.00164448757736927),
+                                        v16_377,
                                         Self::__fma(
-                                            0.49008027465,
-                                            v16_415,
+                                            (-0.216193915319552),
+                                            v16_593,
                                             Self::__fma(
-                                                0.0039053550262761,
-                                                v16_362,
+                                                -(v16_316),
+                                                v16_321,
                                                 Self::__fma(
-                                                    (-0.00164448757736927),
-                                                    v16_377,
+                                                    v16_320,
+                                                    v16_618,
                                                     Self::__fma(
-                                                        (-0.216193915319552),
-                                                        v16_593,
+                                                        (-0.000121912420950744),
+                                                        v16_358,
                                                         Self::__fma(
-                                                            -(v16_316),
-                                                            v16_321,
+                                                            (-0.6325240572528139),
+                                                            v16_368,
                                                             Self::__fma(
-                                                                v16_320,
-                                                                v16_618,
-                                                                Self::__fma(
-                                                                    0.316,
-                                                                    v16_609,
-                                                                    Self::__fma(
-                                                                        (-0.000121912420950744),
-                                                                        v16_358,
-                                                                        Self::__fma(
-                                                                            (-0.6325240572528139),
-                                                                            v16_368,
-                                                                            Self::__fma(
-                                                                                0.013297019103287584,
-                                                                                v16_309,
-                                                                                Self::__fma((-6.71158958634432), v16_c0, v16_628),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
+                                                                0.013297019103287584,
+                                                                v16_309,
+                                                                Self::__fma((-6.71158958634432), v16_c0, v16_628),
                                                             ),
                                                         ),
                                                     ),
@@ -15073,7 +14212,7 @@ impl Panda {
     }
     /// The pose of frame `link7` (see `link_pose`).
     ///
-    /// Operations: 78 multiplications, 44 additions, 7 trigonometric calls.
+    /// Operations: 75 multiplications, 44 additions, 7 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_0(
         &self,
@@ -15114,13 +14253,9 @@ impl Panda {
                 0.088,
                 v17_46,
                 Self::__fma(
-                    (-0.0825),
-                    v17_29,
-                    Self::__fma(
-                        0.384,
-                        v17_43,
-                        Self::__fma(0.0825, v17_26, 0.316 * v17_20),
-                    ),
+                    0.0825,
+                    v17_26 - v17_29,
+                    Self::__fma(0.384, v17_43, 0.316 * v17_20),
                 ),
             ),
         );
@@ -15143,13 +14278,9 @@ impl Panda {
                 (-0.107),
                 v17_89,
                 Self::__fma(
-                    (-0.0825),
-                    v17_73,
-                    Self::__fma(
-                        0.384,
-                        v17_65,
-                        Self::__fma(0.0825, v17_61, 0.316 * v17_63),
-                    ),
+                    0.0825,
+                    v17_61 - v17_73,
+                    Self::__fma(0.384, v17_65, 0.316 * v17_63),
                 ),
             ),
         );
@@ -15172,12 +14303,8 @@ impl Panda {
                 v17_106,
                 Self::__fma(
                     (-0.0825),
-                    v17_98,
-                    Self::__fma(
-                        0.384,
-                        v17_104,
-                        Self::__fma((-0.0825), v17_96, Self::__fma(0.316, v17_c8, 0.333)),
-                    ),
+                    v17_96 + v17_98,
+                    Self::__fma(0.384, v17_104, Self::__fma(0.316, v17_c8, 0.333)),
                 ),
             ),
         );
@@ -15201,7 +14328,7 @@ impl Panda {
     }
     /// The Jacobian of frame `link7` (see `link_jacobian`).
     ///
-    /// Operations: 125 multiplications, 72 additions, 6 trigonometric calls.
+    /// Operations: 123 multiplications, 72 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -15260,12 +14387,8 @@ impl Panda {
                 v18_60,
                 Self::__fma(
                     (-0.0825),
-                    v18_55,
-                    Self::__fma(
-                        0.384,
-                        v18_50,
-                        Self::__fma((-0.0825), v18_47, 0.316 * v18_c0),
-                    ),
+                    v18_47 + v18_55,
+                    Self::__fma(0.384, v18_50, 0.316 * v18_c0),
                 ),
             ),
         );
@@ -15322,13 +14445,9 @@ impl Panda {
                 0.088,
                 v18_112,
                 Self::__fma(
-                    (-0.0825),
-                    v18_104,
-                    Self::__fma(
-                        0.384,
-                        v18_110,
-                        Self::__fma(0.0825, v18_102, 0.316 * v18_93),
-                    ),
+                    0.0825,
+                    v18_102 - v18_104,
+                    Self::__fma(0.384, v18_110, 0.316 * v18_93),
                 ),
             ),
         );

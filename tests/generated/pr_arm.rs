@@ -476,7 +476,7 @@ impl PrArm {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 12 multiplications, 4 additions, 1 trigonometric calls.
+    /// Operations: 11 multiplications, 4 additions, 1 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -491,7 +491,7 @@ impl PrArm {
         let v14_171 = Self::__fma(
             qd[0] * self.m2 * qd[1] * self.l2,
             v14_c3,
-            Self::__fma(0.5, v14_170, 0.5 * v14_168),
+            0.5 * (v14_168 + v14_170),
         );
         <::nalgebra::SVector<f64, 1>>::from([v14_171])
     }

@@ -439,7 +439,7 @@ impl Puma560 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 232 multiplications, 160 additions, 5 trigonometric calls.
+    /// Operations: 226 multiplications, 160 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -517,22 +517,14 @@ impl Puma560 {
             Self::__fma(
                 v2_s28,
                 v2_89,
-                Self::__fma(
-                    0.025375,
-                    v2_27,
-                    Self::__fma(
-                        (-0.89133),
-                        v2_63,
-                        Self::__fma((-0.89133), v2_72, (-0.025375) * v2_91),
-                    ),
-                ),
+                Self::__fma(0.025375, v2_27 - v2_91, (-0.89133) * (v2_72 + v2_63)),
             ),
         );
         let v2_93 = v2_20 - v2_22;
         let v2_94 = Self::__fma(
             3.79559,
             v2_93,
-            Self::__fma(0.1044, v2_10, Self::__fma(0.1044, v2_6, -v2_92)),
+            Self::__fma(0.1044, v2_6 + v2_10, -v2_92),
         );
         let v2_97 = Self::__fma(
             (-0.6903913435),
@@ -618,13 +610,9 @@ impl Puma560 {
             (-0.00288),
             v2_144,
             Self::__fma(
-                0.00024216,
-                v2_67,
-                Self::__fma(
-                    0.00004,
-                    v2_149,
-                    Self::__fma(0.00004, v2_131, 0.00064216 * v2_69),
-                ),
+                0.00004,
+                v2_131 + v2_149,
+                Self::__fma(0.00024216, v2_67, 0.00064216 * v2_69),
             ),
         );
         let v2_152 = Self::__fma(v2_s30, v2_150, v2_c30 * v2_120);
@@ -703,11 +691,7 @@ impl Puma560 {
         let v2_178 = Self::__fma(
             0.15005,
             v2_174,
-            Self::__fma(
-                (-0.4318),
-                v2_171,
-                Self::__fma((-0.4318), v2_170, Self::__fma(0.0203, v2_173, -v2_177)),
-            ),
+            Self::__fma((-0.4318), v2_170 + v2_171, Self::__fma(0.0203, v2_173, -v2_177)),
         );
         let v2_182 = Self::__fma(
             -(v2_s28),
@@ -722,12 +706,8 @@ impl Puma560 {
             v2_184,
             Self::__fma(
                 0.00004,
-                v2_186,
-                Self::__fma(
-                    (-0.00004),
-                    v2_185,
-                    Self::__fma((-0.00064216), v2_82, 0.00024216 * v2_76),
-                ),
+                v2_186 - v2_185,
+                Self::__fma((-0.00064216), v2_82, 0.00024216 * v2_76),
             ),
         );
         let v2_188 = Self::__fma(0.0013, v2_169, -v2_187);
@@ -899,7 +879,7 @@ impl Puma560 {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 345 multiplications, 253 additions, 5 trigonometric calls.
+    /// Operations: 344 multiplications, 253 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -1165,11 +1145,7 @@ impl Puma560 {
         let v3_250 = Self::__fma(
             0.15005,
             v3_246,
-            Self::__fma(
-                (-0.4318),
-                v3_242,
-                Self::__fma((-0.4318), v3_241, Self::__fma(0.0203, v3_244, -v3_249)),
-            ),
+            Self::__fma((-0.4318), v3_241 + v3_242, Self::__fma(0.0203, v3_244, -v3_249)),
         );
         let v3_252 = Self::__fma(-(v3_s33), v3_218, v3_c33 * v3_250);
         let v3_260 = Self::__fma(
@@ -1601,7 +1577,7 @@ impl Puma560 {
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Iyy1R, Ixx2R, Ixy2, Ixz2R, Iyz2, Izz2R, mx2R, my2, Ixx3R, Ixy3R, Ixz3, Iyz3, mx3R, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, Izz6, mx6, my6).
     ///
-    /// Operations: 610 multiplications, 399 additions, 5 trigonometric calls.
+    /// Operations: 606 multiplications, 399 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1718,11 +1694,7 @@ impl Puma560 {
         let v4_160 = Self::__fma(
             (-0.0203),
             v4_132,
-            Self::__fma(
-                (-0.15005),
-                v4_159,
-                Self::__fma((-0.15005), v4_119, Self::__fma(0.4318, v4_43, v4_134)),
-            ),
+            Self::__fma((-0.15005), v4_119 + v4_159, Self::__fma(0.4318, v4_43, v4_134)),
         );
         let v4_162 = Self::__fma(
             v4_s49,
@@ -1730,7 +1702,7 @@ impl Puma560 {
             Self::__fma(v4_c49, v4_156, 0.4318 * v4_152),
         );
         let v4_166 = Self::__fma(v4_c49, v4_160, -(v4_s49) * v4_156);
-        let v4_168 = Self::__fma(v4_s2, v4_166, v4_c2 * v4_162);
+        let v4_168 = Self::__fma(v4_c2, v4_162, v4_s2 * v4_166);
         let v4_174 = Self::__fma(-(v4_s169), v4_54, -(v4_57) * v4_c169);
         let v4_179 = Self::__fma(-(v4_c169), v4_68, v4_81 * v4_s169);
         let v4_180 = Self::__fma(qd[3], v4_174, -v4_179);
@@ -1836,19 +1808,15 @@ impl Puma560 {
         let v4_320 = v4_s169 * v4_319;
         let v4_322 = Self::__fma(v4_185, v4_317, -v4_207);
         let v4_323 = Self::__fma(
-            (-0.15005),
-            v4_286,
-            Self::__fma(
-                0.4318,
-                v4_322,
-                Self::__fma(0.4318, v4_290, Self::__fma((-0.0203), v4_83, v4_289)),
-            ),
+            0.4318,
+            v4_290 + v4_322,
+            Self::__fma((-0.15005), v4_286, Self::__fma((-0.0203), v4_83, v4_289)),
         );
         let v4_325 = -v4_225;
         let v4_326 = Self::__fma(
-            v4_c169,
-            v4_323,
-            Self::__fma((-0.15005), v4_325, (-0.4318) * v4_320),
+            (-0.15005),
+            v4_325,
+            Self::__fma(v4_c169, v4_323, (-0.4318) * v4_320),
         );
         let v4_329 = Self::__fma(-(v4_c169), v4_322, v4_320);
         let v4_330 = v4_c169 * v4_319;
@@ -2107,17 +2075,9 @@ impl Puma560 {
         let v4_821 = Self::__fma(v4_c2, v4_819, v4_s2 * v4_815);
         let v4_822 = -(v4_23);
         let v4_823 = v4_29 - v4_36;
-        let v4_824 = Self::__fma(
-            0.4318,
-            v4_26,
-            Self::__fma(0.4318, v4_26, 9.81 * v4_c2),
-        );
+        let v4_824 = Self::__fma(0.4318, v4_26 + v4_26, 9.81 * v4_c2);
         let v4_825 = -v4_30 - v4_29;
-        let v4_826 = Self::__fma(
-            0.4318,
-            v4_276,
-            Self::__fma(0.4318, v4_825, (-9.81) * v4_s2),
-        );
+        let v4_826 = Self::__fma(0.4318, v4_825 + v4_276, (-9.81) * v4_s2);
         let v4_827 = -(v4_78);
         let v4_828 = v4_68 - v4_97;
         let v4_829 = -(v4_828);
@@ -2400,7 +2360,7 @@ impl Puma560 {
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
-    /// Operations: 59 multiplications, 31 additions, 6 trigonometric calls.
+    /// Operations: 56 multiplications, 31 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn end_effector_pose(
         &self,
@@ -2430,9 +2390,9 @@ impl Puma560 {
         let v6_41 = Self::__fma(-(v6_s0), v6_31, v6_c0 * v6_35);
         let v6_44 = Self::__fma(-(v6_s15), v6_29, v6_c15 * v6_14);
         let v6_46 = Self::__fma(
-            0.0203,
-            v6_26,
-            Self::__fma(0.4318, v6_14, Self::__fma(0.4318, v6_12, 0.15005 * v6_s2)),
+            0.4318,
+            v6_12 + v6_14,
+            Self::__fma(0.0203, v6_26, 0.15005 * v6_s2),
         );
         let v6_47 = v6_c6 * v6_s2;
         let v6_50 = Self::__fma(-(v6_s2), v6_23, v6_c4 * v6_47);
@@ -2444,9 +2404,9 @@ impl Puma560 {
         let v6_68 = Self::__fma(-(v6_s0), v6_63, v6_c0 * v6_53);
         let v6_71 = Self::__fma(-(v6_s15), v6_61, v6_c15 * v6_57);
         let v6_73 = Self::__fma(
-            0.0203,
-            v6_50,
-            Self::__fma(0.4318, v6_57, Self::__fma(0.4318, v6_47, (-0.15005) * v6_c2)),
+            0.4318,
+            v6_47 + v6_57,
+            Self::__fma(0.0203, v6_50, (-0.15005) * v6_c2),
         );
         let v6_76 = Self::__fma(v6_c6, v6_c4, -v6_23);
         let v6_80 = Self::__fma(v6_c6, v6_s4, v6_8);
@@ -2458,8 +2418,8 @@ impl Puma560 {
         let v6_93 = Self::__fma(-(v6_s15), v6_81, v6_c15 * v6_76);
         let v6_94 = Self::__fma(
             0.4318,
-            v6_76,
-            Self::__fma(0.0203, v6_80, Self::__fma(0.4318, v6_s6, 0.6718299999999999)),
+            v6_s6 + v6_76,
+            Self::__fma(0.0203, v6_80, 0.6718299999999999),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -2481,7 +2441,7 @@ impl Puma560 {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 6, rows [linear; angular].
     ///
-    /// Operations: 59 multiplications, 30 additions, 5 trigonometric calls.
+    /// Operations: 57 multiplications, 30 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -2512,11 +2472,7 @@ impl Puma560 {
         );
         let v7_23 = Self::__fma(v7_c4, v7_s2, v7_14);
         let v7_26 = Self::__fma(v7_c4, v7_c2, -v7_11);
-        let v7_27 = Self::__fma(
-            0.4318,
-            v7_26,
-            Self::__fma(0.0203, v7_23, 0.4318 * v7_s4),
-        );
+        let v7_27 = Self::__fma(0.4318, v7_s4 + v7_26, 0.0203 * v7_23);
         let v7_28 = -(v7_c0 * v7_27);
         let v7_29 = Self::__fma(0.4318, v7_26, 0.0203 * v7_23);
         let v7_30 = -(v7_c0 * v7_29);
@@ -2524,9 +2480,9 @@ impl Puma560 {
         let v7_35 = Self::__fma(-(v7_s2), v7_33, -(v7_c0) * v7_14);
         let v7_39 = Self::__fma(v7_c2, v7_33, -(v7_c0) * v7_11);
         let v7_40 = Self::__fma(
-            0.0203,
-            v7_39,
-            Self::__fma(0.4318, v7_35, Self::__fma(0.4318, v7_33, 0.15005 * v7_s0)),
+            0.4318,
+            v7_33 + v7_35,
+            Self::__fma(0.0203, v7_39, 0.15005 * v7_s0),
         );
         let v7_41 = -(v7_s0 * v7_27);
         let v7_42 = -(v7_s0 * v7_29);
@@ -2588,7 +2544,7 @@ impl Puma560 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 612 multiplications, 380 additions, 5 trigonometric calls.
+    /// Operations: 596 multiplications, 380 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -2699,11 +2655,7 @@ impl Puma560 {
                     Self::__fma(
                         -(v8_s0),
                         v8_91,
-                        Self::__fma(
-                            (-0.8636),
-                            v8_106,
-                            Self::__fma(0.8636, v8_102, (-8.744563156) * v8_77),
-                        ),
+                        Self::__fma(0.8636, v8_102 - v8_106, (-8.744563156) * v8_77),
                     ),
                 ),
             ),
@@ -2713,7 +2665,7 @@ impl Puma560 {
         let v8_115 = v8_c0 * v8_114;
         let v8_116 = v8_s3 * v8_23;
         let v8_117 = v8_s0 * v8_116;
-        let v8_118 = Self::__fma((-0.00288), v8_117, 0.00288 * v8_115);
+        let v8_118 = 0.00288 * (v8_115 - v8_117);
         let v8_119 = v8_c0 * v8_118;
         let v8_120 = v8_c9 * v8_s9;
         let v8_123 = Self::__fma(-(v8_120), v8_49, v8_120 * v8_51);
@@ -2763,13 +2715,9 @@ impl Puma560 {
                 -(v8_s3),
                 v8_85,
                 Self::__fma(
-                    (-0.0406),
-                    v8_71,
-                    Self::__fma(
-                        0.0406,
-                        v8_165,
-                        Self::__fma((-0.004986289), v8_62, v8_65),
-                    ),
+                    0.0406,
+                    v8_165 - v8_71,
+                    Self::__fma((-0.004986289), v8_62, v8_65),
                 ),
             ),
         );
@@ -2783,20 +2731,12 @@ impl Puma560 {
                 v8_c3,
                 v8_168,
                 Self::__fma(
-                    (-0.0406),
-                    v8_88,
+                    0.0203,
+                    v8_21 - v8_172,
                     Self::__fma(
-                        (-0.0203),
-                        v8_172,
-                        Self::__fma(
-                            0.0203,
-                            v8_21,
-                            Self::__fma(
-                                0.0024931445,
-                                v8_5,
-                                Self::__fma((-0.0024931445), v8_78, -v8_59),
-                            ),
-                        ),
+                        (-0.0406),
+                        v8_88,
+                        Self::__fma(0.0024931445, v8_5 - v8_78, -v8_59),
                     ),
                 ),
             ),
@@ -2852,11 +2792,7 @@ impl Puma560 {
         let v8_231 = Self::__fma(
             v8_s3,
             v8_224,
-            Self::__fma(
-                v8_c3,
-                v8_229,
-                Self::__fma((-0.0203), v8_227, (-0.0203) * v8_226),
-            ),
+            Self::__fma(v8_c3, v8_229, (-0.0203) * (v8_226 + v8_227)),
         );
         let v8_233 = Self::__fma(v8_s0, v8_231, v8_c0 * v8_221);
         let v8_236 = v8_s3 * v8_190;
@@ -3080,7 +3016,7 @@ impl Puma560 {
         let v8_432 = Self::__fma(v8_s0, v8_430, v8_c0 * v8_426);
         let v8_435 = v8_c0 * v8_116;
         let v8_436 = v8_s0 * v8_114;
-        let v8_437 = Self::__fma(0.00004, v8_436, 0.00004 * v8_435);
+        let v8_437 = 0.00004 * (v8_435 + v8_436);
         let v8_441 = Self::__fma((-0.000058464), v8_203, 0.000432144 * v8_219);
         let v8_444 = Self::__fma(-(v8_193), v8_324, -(v8_s3) * v8_441);
         let v8_448 = Self::__fma(
@@ -3135,45 +3071,25 @@ impl Puma560 {
         let v8_503 = qd[4] * v8_487;
         let v8_504 = qd[1] * v8_319;
         let v8_505 = qd[3] * v8_437;
-        let v8_506 = Self::__fma(
-            0.5,
-            v8_504,
-            Self::__fma(0.5, v8_502, Self::__fma(0.5, v8_503, 0.5 * v8_505)),
-        );
+        let v8_506 = 0.5 * (v8_505 + v8_503 + v8_502 + v8_504);
         let v8_507 = Self::__fma((-0.5), v8_369, 0.5 * v8_308);
         let v8_508 = Self::__fma(
             0.0406,
-            v8_165,
-            Self::__fma(
-                0.0406,
-                v8_66,
-                Self::__fma((-0.8636), v8_19, (-0.106063034) * v8_s3),
-            ),
+            v8_66 + v8_165,
+            Self::__fma((-0.8636), v8_19, (-0.106063034) * v8_s3),
         );
         let v8_509 = qd[2] * v8_508;
         let v8_510 = Self::__fma(
             (-2.0),
             v8_123,
-            Self::__fma(
-                0.000116928,
-                v8_146,
-                Self::__fma(0.000116928, v8_135, 0.002487168 * v8_114),
-            ),
+            Self::__fma(0.000116928, v8_135 + v8_146, 0.002487168 * v8_114),
         );
         let v8_511 = qd[3] * v8_510;
         let v8_512 = v8_s9 * v8_s9 * v8_213;
         let v8_513 = Self::__fma(
             0.0406,
-            v8_236,
-            Self::__fma(
-                0.0406,
-                v8_200,
-                Self::__fma(
-                    0.002487168,
-                    v8_195,
-                    Self::__fma((-0.002487168), v8_s7, v8_512),
-                ),
-            ),
+            v8_200 + v8_236,
+            Self::__fma(0.002487168, v8_195 - v8_s7, v8_512),
         );
         let v8_514 = qd[4] * v8_513;
         let v8_515 = Self::__fma(0.5, v8_514, Self::__fma(0.5, v8_511, 0.5 * v8_509));
@@ -3235,7 +3151,7 @@ impl Puma560 {
         );
         let v8_556 = qd[5] * v8_219;
         let v8_559 = Self::__fma(qd[3], v8_547, qd[2] * v8_520);
-        let v8_565 = Self::__fma(qd[1], v8_513, qd[3] * v8_541);
+        let v8_565 = Self::__fma(qd[3], v8_541, qd[1] * v8_513);
         let v8_566 = Self::__fma(qd[2], v8_530, v8_565);
         let v8_567 = Self::__fma(qd[0], v8_336, -v8_566);
         let v8_568 = Self::__fma(qd[0], v8_279, -v8_567);
@@ -3326,11 +3242,7 @@ impl Puma560 {
         let v8_631 = qd[4] * v8_s7;
         let v8_632 = qd[0] * v8_437;
         let v8_635 = Self::__fma(qd[1], v8_11, qd[2] * v8_11);
-        let v8_636 = Self::__fma(
-            (-0.5),
-            v8_632,
-            Self::__fma((-0.00002), v8_635, (-0.00002) * v8_631),
-        );
+        let v8_636 = Self::__fma((-0.5), v8_632, (-0.00002) * (v8_631 + v8_635));
         let v8_637 = Self::__fma((-0.5), v8_495, 0.5 * v8_500);
         let v8_638 = Self::__fma(
             (-0.5),
@@ -3349,11 +3261,7 @@ impl Puma560 {
         let v8_648 = Self::__fma((-0.5), v8_642, 0.00002 * v8_647);
         let v8_649 = Self::__fma(0.5, v8_570, 0.00002 * v8_573);
         let v8_650 = Self::__fma(0.5, v8_610, 0.00002 * v8_573);
-        let v8_651 = Self::__fma(
-            0.5,
-            v8_632,
-            Self::__fma(0.00002, v8_635, (-0.00002) * v8_631),
-        );
+        let v8_651 = Self::__fma(0.5, v8_632, 0.00002 * (v8_635 - v8_631));
         let v8_652 = Self::__fma(0.5, v8_642, (-0.00002) * v8_647);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
@@ -3396,7 +3304,7 @@ impl Puma560 {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, by differentiation of τ on the base parameters (their values folded in).
     ///
-    /// Operations: 1306 multiplications, 895 additions, 5 trigonometric calls.
+    /// Operations: 1238 multiplications, 895 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -3461,23 +3369,19 @@ impl Puma560 {
         let v9_101 = Self::__fma((-0.00288), v9_100, 0.00288 * v9_92);
         let v9_103 = v9_84 * v9_84;
         let v9_104 = v9_90 * v9_90;
-        let v9_105 = Self::__fma((-0.00288), v9_104, (-0.00288) * v9_103);
+        let v9_105 = (-0.00288) * (v9_103 + v9_104);
         let v9_107 = Self::__fma(v9_c48, v9_101, -(v9_s48) * v9_105);
         let v9_110 = Self::__fma(v9_c46, v9_86, v9_s46 * v9_107);
         let v9_111 = Self::__fma(
             0.025375,
-            v9_31,
-            Self::__fma(
-                (-0.89133),
-                v9_44,
-                Self::__fma((-0.89133), v9_38, Self::__fma((-0.025375), v9_39, v9_110)),
-            ),
+            v9_31 - v9_39,
+            Self::__fma((-0.89133), v9_38 + v9_44, v9_110),
         );
         let v9_112 = v9_23 - v9_26;
         let v9_113 = Self::__fma(
             3.79559,
             v9_112,
-            Self::__fma(0.1044, v9_11, Self::__fma(0.1044, v9_7, -v9_111)),
+            Self::__fma(0.1044, v9_7 + v9_11, -v9_111),
         );
         let v9_116 = Self::__fma(
             (-0.6903913435),
@@ -3539,7 +3443,7 @@ impl Puma560 {
             Self::__fma(-(v9_32), v9_134, Self::__fma((-0.0203), v9_133, v9_165)),
         );
         let v9_169 = Self::__fma(v9_s46, v9_166, v9_c46 * v9_136);
-        let v9_170 = Self::__fma((-0.4318), v9_77, Self::__fma(0.4318, v9_156, -v9_169));
+        let v9_170 = Self::__fma(0.4318, v9_156 - v9_77, -v9_169);
         let v9_173 = Self::__fma(v9_c146, v9_90, -(v9_s146) * v9_84);
         let v9_175 = v9_s146 * v9_153;
         let v9_176 = v9_173 * v9_175;
@@ -3549,11 +3453,7 @@ impl Puma560 {
             Self::__fma(
                 0.00024216,
                 v9_81,
-                Self::__fma(
-                    0.00004,
-                    v9_176,
-                    Self::__fma(0.00004, v9_155, 0.00064216 * v9_85),
-                ),
+                Self::__fma(0.00004, v9_155 + v9_176, 0.00064216 * v9_85),
             ),
         );
         let v9_179 = Self::__fma(v9_s48, v9_177, v9_c48 * v9_144);
@@ -3610,24 +3510,16 @@ impl Puma560 {
         let v9_198 = v9_19 * v9_37;
         let v9_201 = Self::__fma(-(v9_c13), v9_163, v9_s13 * v9_160);
         let v9_202 = Self::__fma(
-            (-0.15005),
-            v9_44,
+            0.15005,
+            v9_38 - v9_44,
             Self::__fma(
                 (-0.4318),
-                v9_197,
-                Self::__fma(
-                    (-0.4318),
-                    v9_196,
-                    Self::__fma(
-                        0.0203,
-                        v9_198,
-                        Self::__fma(0.15005, v9_38, Self::__fma(0.0203, v9_73, -v9_201)),
-                    ),
-                ),
+                v9_196 + v9_197,
+                Self::__fma(0.0203, v9_73 + v9_198, -v9_201),
             ),
         );
         let v9_206 = Self::__fma(v9_c46, v9_166, -(v9_s46) * v9_136);
-        let v9_207 = Self::__fma(0.4318, v9_98, Self::__fma(0.4318, v9_195, v9_206));
+        let v9_207 = Self::__fma(0.4318, v9_195 + v9_98, v9_206);
         let v9_209 = Self::__fma(v9_c48, v9_207, v9_s48 * v9_202);
         let v9_210 = v9_173 * v9_154;
         let v9_211 = v9_151 * v9_175;
@@ -3637,11 +3529,7 @@ impl Puma560 {
             Self::__fma(
                 (-0.00064216),
                 v9_100,
-                Self::__fma(
-                    0.00004,
-                    v9_211,
-                    Self::__fma((-0.00004), v9_210, 0.00024216 * v9_92),
-                ),
+                Self::__fma(0.00004, v9_211 - v9_210, 0.00024216 * v9_92),
             ),
         );
         let v9_213 = Self::__fma(0.0013, v9_195, -v9_212);
@@ -3728,7 +3616,7 @@ impl Puma560 {
         let v9_271 = Self::__fma(v9_c48, v9_244, v9_270);
         let v9_272 = v9_271 * v9_90;
         let v9_273 = v9_246 * v9_84;
-        let v9_274 = Self::__fma((-0.00576), v9_272, (-0.00576) * v9_273);
+        let v9_274 = (-0.00576) * (v9_273 + v9_272);
         let v9_275 = v9_s48 * v9_274;
         let v9_278 = Self::__fma(v9_251, v9_90, v9_271 * v9_60);
         let v9_280 = qd[3] * v9_244;
@@ -3777,23 +3665,11 @@ impl Puma560 {
             v9_328,
             Self::__fma(
                 0.00288,
-                v9_310,
+                v9_308 + v9_310,
                 Self::__fma(
-                    0.00288,
-                    v9_308,
-                    Self::__fma(
-                        0.00024216,
-                        v9_265,
-                        Self::__fma(
-                            0.00064216,
-                            v9_255,
-                            Self::__fma(
-                                0.001243584,
-                                v9_262,
-                                Self::__fma(0.001243584, v9_313, 0.00024216 * v9_252),
-                            ),
-                        ),
-                    ),
+                    0.00024216,
+                    v9_252 + v9_265,
+                    Self::__fma(0.001243584, v9_313 + v9_262, 0.00064216 * v9_255),
                 ),
             ),
         );
@@ -3880,7 +3756,7 @@ impl Puma560 {
         let v9_381 = Self::__fma(
             -(v9_s46),
             v9_309,
-            Self::__fma(v9_c46, v9_307, Self::__fma((-0.4318), v9_281, 0.4318 * v9_367)),
+            Self::__fma(v9_c46, v9_307, 0.4318 * (v9_367 - v9_281)),
         );
         let v9_383 = Self::__fma(v9_c48, v9_381, v9_s48 * v9_377);
         let v9_384 = Self::__fma(
@@ -3950,34 +3826,26 @@ impl Puma560 {
                     v9_287,
                     Self::__fma(
                         0.010956925,
-                        v9_235,
+                        v9_235 - v9_38,
                         Self::__fma(
                             (-0.384876294),
-                            v9_239,
+                            v9_231 + v9_239,
                             Self::__fma(
-                                (-0.010956925),
-                                v9_38,
+                                qd[1],
+                                v9_350,
                                 Self::__fma(
-                                    (-0.384876294),
-                                    v9_231,
+                                    -(v9_17),
+                                    v9_348,
                                     Self::__fma(
-                                        qd[1],
-                                        v9_350,
+                                        (-6.555743048),
+                                        v9_7,
                                         Self::__fma(
-                                            -(v9_17),
-                                            v9_348,
+                                            0.05217912,
+                                            v9_23,
                                             Self::__fma(
-                                                (-6.555743048),
-                                                v9_7,
-                                                Self::__fma(
-                                                    0.05217912,
-                                                    v9_23,
-                                                    Self::__fma(
-                                                        (-3.277871524),
-                                                        v9_10,
-                                                        Self::__fma((-0.0070992), v9_24, -v9_224),
-                                                    ),
-                                                ),
+                                                (-3.277871524),
+                                                v9_10,
+                                                Self::__fma((-0.0070992), v9_24, -v9_224),
                                             ),
                                         ),
                                     ),
@@ -4034,23 +3902,11 @@ impl Puma560 {
             v9_328,
             Self::__fma(
                 0.00288,
-                v9_411,
+                v9_413 + v9_411,
                 Self::__fma(
-                    0.00288,
-                    v9_413,
-                    Self::__fma(
-                        0.00024216,
-                        v9_421,
-                        Self::__fma(
-                            0.00064216,
-                            v9_255,
-                            Self::__fma(
-                                (-0.001243584),
-                                v9_418,
-                                Self::__fma(0.001243584, v9_313, 0.00024216 * v9_252),
-                            ),
-                        ),
-                    ),
+                    0.00024216,
+                    v9_252 + v9_421,
+                    Self::__fma(0.001243584, v9_313 - v9_418, 0.00064216 * v9_255),
                 ),
             ),
         );
@@ -4183,16 +4039,8 @@ impl Puma560 {
                     v9_441,
                     Self::__fma(
                         (-0.010956925),
-                        v9_44,
-                        Self::__fma(
-                            0.384876294,
-                            v9_408,
-                            Self::__fma(
-                                (-0.010956925),
-                                v9_38,
-                                Self::__fma((-0.384876294), v9_231, v9_227),
-                            ),
-                        ),
+                        v9_38 + v9_44,
+                        Self::__fma(0.384876294, v9_408 - v9_231, v9_227),
                     ),
                 ),
             ),
@@ -4213,7 +4061,7 @@ impl Puma560 {
         let v9_487 = v9_c48 * v9_70;
         let v9_488 = v9_487 * v9_90;
         let v9_489 = v9_56 * v9_84;
-        let v9_490 = Self::__fma((-0.00576), v9_488, (-0.00576) * v9_489);
+        let v9_490 = (-0.00576) * (v9_489 + v9_488);
         let v9_494 = Self::__fma(-(v9_474), v9_90, v9_487 * v9_60);
         let v9_495 = Self::__fma((-0.00288), v9_77, 0.00288 * v9_494);
         let v9_497 = Self::__fma(-(v9_c48), v9_495, v9_s48 * v9_490);
@@ -4230,42 +4078,22 @@ impl Puma560 {
         let v9_515 = v9_474 * v9_322;
         let v9_516 = v9_474 * v9_324;
         let v9_517 = Self::__fma(
-            0.00288,
-            v9_206,
+            0.00004,
+            v9_509 + v9_514 - v9_515 - v9_516,
             Self::__fma(
-                (-0.00024216),
-                v9_483,
+                0.00288,
+                v9_206,
                 Self::__fma(
-                    (-0.00004),
-                    v9_516,
-                    Self::__fma(
-                        (-0.00004),
-                        v9_515,
-                        Self::__fma(
-                            0.001243584,
-                            v9_480,
-                            Self::__fma(
-                                0.00004,
-                                v9_514,
-                                Self::__fma(
-                                    0.00004,
-                                    v9_509,
-                                    Self::__fma(0.00064216, v9_476, (-0.001243584) * v9_510),
-                                ),
-                            ),
-                        ),
-                    ),
+                    (-0.00024216),
+                    v9_483,
+                    Self::__fma(0.001243584, v9_480 - v9_510, 0.00064216 * v9_476),
                 ),
             ),
         );
         let v9_519 = v9_487 * v9_84;
         let v9_520 = v9_56 * v9_90;
         let v9_523 = Self::__fma(v9_s48, v9_480, qd[4] * v9_487);
-        let v9_524 = Self::__fma(
-            (-0.00004),
-            v9_523,
-            Self::__fma((-0.0004), v9_520, (-0.0004) * v9_519),
-        );
+        let v9_524 = Self::__fma((-0.00004), v9_523, (-0.0004) * (v9_519 + v9_520));
         let v9_526 = Self::__fma(v9_s48, v9_517, v9_c48 * v9_524);
         let v9_528 = Self::__fma(v9_56, v9_478, v9_197);
         let v9_529 = Self::__fma(
@@ -4290,8 +4118,8 @@ impl Puma560 {
         let v9_541 = Self::__fma(v9_474, v9_360, -v9_540);
         let v9_542 = Self::__fma(v9_513, v9_175, -v9_541);
         let v9_543 = v9_70 * v9_478;
-        let v9_544 = Self::__fma((-0.8636), v9_543, (-0.8636) * v9_125);
-        let v9_546 = Self::__fma((-0.4318), v9_77, Self::__fma(0.4318, v9_156, -v9_169));
+        let v9_544 = (-0.8636) * (v9_125 + v9_543);
+        let v9_546 = Self::__fma(0.4318, v9_156 - v9_77, -v9_169);
         let v9_548 = Self::__fma(v9_c48, v9_546, v9_s48 * v9_544);
         let v9_549 = Self::__fma(
             0.00288,
@@ -4326,9 +4154,9 @@ impl Puma560 {
         );
         let v9_557 = Self::__fma(v9_c13, v9_555, -(v9_s13) * v9_529);
         let v9_561 = Self::__fma(
-            v9_c13,
-            v9_529,
-            Self::__fma(v9_s13, v9_555, 0.4318 * v9_505),
+            v9_s13,
+            v9_555,
+            Self::__fma(v9_c13, v9_529, 0.4318 * v9_505),
         );
         let v9_563 = Self::__fma(v9_c3, v9_561, v9_s3 * v9_557);
         let v9_564 = Self::__fma((-0.00004), v9_81, (-0.0004) * v9_85);
@@ -4340,11 +4168,7 @@ impl Puma560 {
         let v9_572 = Self::__fma(
             0.00024216,
             v9_571,
-            Self::__fma(
-                0.00004,
-                v9_569,
-                Self::__fma(0.00004, v9_568, 0.00064216 * v9_567),
-            ),
+            Self::__fma(0.00004, v9_568 + v9_569, 0.00064216 * v9_567),
         );
         let v9_574 = Self::__fma(v9_s48, v9_572, v9_192);
         let v9_575 = Self::__fma(v9_c48, v9_564, v9_574);
@@ -4370,11 +4194,11 @@ impl Puma560 {
         let v9_603 = Self::__fma(v9_566, v9_360, -v9_602);
         let v9_606 = Self::__fma(v9_s48, v9_207, -(v9_c48) * v9_202);
         let v9_607 = Self::__fma(
-            (-0.00288),
-            v9_606,
+            0.4318,
+            v9_585,
             Self::__fma(
-                0.4318,
-                v9_585,
+                (-0.00288),
+                v9_606,
                 Self::__fma(
                     0.00004,
                     v9_603,
@@ -4406,10 +4230,10 @@ impl Puma560 {
         let v9_623 = Self::__fma(v9_c3, v9_617, v9_s3 * v9_621);
         let v9_624 = -v9_173;
         let v9_625 = v9_154 * v9_624;
-        let v9_626 = Self::__fma(0.00004, v9_625, 0.00004 * v9_210);
+        let v9_626 = 0.00004 * (v9_210 + v9_625);
         let v9_627 = v9_s48 * v9_626;
         let v9_629 = v9_175 * v9_624;
-        let v9_630 = Self::__fma(0.00004, v9_629, 0.00004 * v9_176);
+        let v9_630 = 0.00004 * (v9_176 + v9_629);
         let v9_632 = v9_c48 * v9_c46;
         let v9_634 = Self::__fma(v9_632, v9_626, -(v9_s46) * v9_630);
         let v9_636 = Self::__fma(v9_c13, v9_634, -(v9_s13) * v9_627);
@@ -4432,7 +4256,7 @@ impl Puma560 {
         let v9_679 = v9_s46 * v9_654;
         let v9_680 = v9_679 * v9_84;
         let v9_681 = v9_672 * v9_90;
-        let v9_682 = Self::__fma((-0.00576), v9_681, (-0.00576) * v9_680);
+        let v9_682 = (-0.00576) * (v9_680 + v9_681);
         let v9_684 = Self::__fma(0.00288, v9_678, (-0.00288) * v9_669);
         let v9_686 = Self::__fma(-(v9_c48), v9_684, v9_s48 * v9_682);
         let v9_689 = Self::__fma(-(v9_s146), v9_672, -(v9_c146) * v9_679);
@@ -4462,7 +4286,7 @@ impl Puma560 {
         let v9_722 = Self::__fma(
             -(v9_s46),
             v9_709,
-            Self::__fma(v9_c46, v9_717, Self::__fma(0.4318, v9_721, (-0.4318) * v9_669)),
+            Self::__fma(v9_c46, v9_717, 0.4318 * (v9_721 - v9_669)),
         );
         let v9_724 = v9_659 * v9_56;
         let v9_725 = v9_679 * v9_70;
@@ -4472,16 +4296,8 @@ impl Puma560 {
         let v9_733 = v9_732 - v9_666;
         let v9_734 = Self::__fma(
             0.8636,
-            v9_725,
-            Self::__fma(
-                0.15005,
-                v9_733,
-                Self::__fma(
-                    0.0203,
-                    v9_728,
-                    Self::__fma((-0.8636), v9_724, 0.8636 * v9_731),
-                ),
-            ),
+            v9_731 - v9_724 + v9_725,
+            Self::__fma(0.15005, v9_733, 0.0203 * v9_728),
         );
         let v9_736 = Self::__fma(v9_c48, v9_722, v9_s48 * v9_734);
         let v9_737 = Self::__fma(
@@ -4507,11 +4323,7 @@ impl Puma560 {
         let v9_747 = -v9_704;
         let v9_749 = Self::__fma(-(v9_c48), v9_747, qd[4] * v9_672);
         let v9_750 = Self::__fma(v9_s48, v9_743, v9_749);
-        let v9_751 = Self::__fma(
-            (-0.00004),
-            v9_750,
-            Self::__fma((-0.0004), v9_739, (-0.0004) * v9_740),
-        );
+        let v9_751 = Self::__fma((-0.0004), v9_740 + v9_739, (-0.00004) * v9_750);
         let v9_753 = v9_689 * v9_154;
         let v9_754 = v9_676 * v9_322;
         let v9_755 = v9_676 * v9_324;
@@ -4523,35 +4335,15 @@ impl Puma560 {
         let v9_766 = Self::__fma(v9_s48, v9_747, v9_765);
         let v9_769 = Self::__fma(-(v9_645), v9_70, v9_679 * v9_51);
         let v9_770 = Self::__fma(
-            0.00288,
-            v9_756,
+            0.00004,
+            v9_753 + v9_758 + v9_754 + v9_755,
             Self::__fma(
-                0.00004,
-                v9_755,
+                0.00288,
+                v9_757 + v9_756,
                 Self::__fma(
-                    0.00004,
-                    v9_754,
-                    Self::__fma(
-                        0.00004,
-                        v9_758,
-                        Self::__fma(
-                            0.00288,
-                            v9_757,
-                            Self::__fma(
-                                0.00004,
-                                v9_753,
-                                Self::__fma(
-                                    0.00024216,
-                                    v9_766,
-                                    Self::__fma(
-                                        0.00064216,
-                                        v9_761,
-                                        Self::__fma(0.001243584, v9_769, 0.001243584 * v9_743),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
+                    0.00024216,
+                    v9_766,
+                    Self::__fma(0.00064216, v9_761, 0.001243584 * (v9_743 + v9_769)),
                 ),
             ),
         );
@@ -4574,11 +4366,11 @@ impl Puma560 {
         let v9_781 = Self::__fma(v9_s48, v9_684, v9_780);
         let v9_782 = Self::__fma(v9_19, v9_775, v9_781);
         let v9_783 = Self::__fma(
-            v9_c46,
-            v9_773,
+            -(v9_s46),
+            v9_737,
             Self::__fma(
-                -(v9_s46),
-                v9_737,
+                v9_c46,
+                v9_773,
                 Self::__fma(
                     (-0.15005),
                     v9_782,
@@ -4699,28 +4491,20 @@ impl Puma560 {
                     v9_795,
                     Self::__fma(
                         (-0.384876294),
-                        v9_666,
+                        v9_732 + v9_666,
                         Self::__fma(
                             (-0.010956925),
-                            v9_704,
+                            v9_786 + v9_704,
                             Self::__fma(
                                 -(v9_s3),
                                 v9_116,
                                 Self::__fma(
-                                    (-0.384876294),
-                                    v9_732,
+                                    qd[1],
+                                    v9_820,
                                     Self::__fma(
-                                        (-0.010956925),
-                                        v9_786,
-                                        Self::__fma(
-                                            qd[1],
-                                            v9_820,
-                                            Self::__fma(
-                                                -(v9_17),
-                                                v9_812,
-                                                Self::__fma((-0.05217912), v9_662, (-6.555743048) * v9_650),
-                                            ),
-                                        ),
+                                        -(v9_17),
+                                        v9_812,
+                                        Self::__fma((-0.05217912), v9_662, (-6.555743048) * v9_650),
                                     ),
                                 ),
                             ),
@@ -4734,7 +4518,7 @@ impl Puma560 {
         let v9_828 = v9_c48 * v9_s46;
         let v9_829 = v9_828 * v9_90;
         let v9_830 = v9_c46 * v9_84;
-        let v9_831 = Self::__fma(0.00576, v9_829, (-0.00576) * v9_830);
+        let v9_831 = 0.00576 * (v9_829 - v9_830);
         let v9_835 = Self::__fma(qd[3], v9_s46, -v9_246);
         let v9_836 = v9_s48 * v9_s46;
         let v9_839 = Self::__fma(-(v9_828), v9_60, v9_836 * v9_90);
@@ -4777,11 +4561,7 @@ impl Puma560 {
                 Self::__fma(
                     0.00064216,
                     v9_847,
-                    Self::__fma(
-                        0.001243584,
-                        v9_884,
-                        Self::__fma(0.00288, v9_869, 0.00288 * v9_865),
-                    ),
+                    Self::__fma(0.00288, v9_865 + v9_869, 0.001243584 * v9_884),
                 ),
             ),
         );
@@ -4789,11 +4569,7 @@ impl Puma560 {
         let v9_888 = v9_c46 * v9_90;
         let v9_891 = Self::__fma(-(v9_s48), v9_852, v9_249);
         let v9_892 = Self::__fma(qd[4], v9_828, v9_891);
-        let v9_893 = Self::__fma(
-            0.00004,
-            v9_892,
-            Self::__fma((-0.0004), v9_888, 0.0004 * v9_887),
-        );
+        let v9_893 = Self::__fma(0.00004, v9_892, 0.0004 * (v9_887 - v9_888));
         let v9_894 = v9_c48 * v9_893;
         let v9_895 = Self::__fma(v9_s48, v9_885, v9_894);
         let v9_896 = Self::__fma(
@@ -4952,11 +4728,7 @@ impl Puma560 {
                 Self::__fma(
                     0.00064216,
                     v9_847,
-                    Self::__fma(
-                        0.001243584,
-                        v9_884,
-                        Self::__fma(0.00288, v9_937, 0.00288 * v9_939),
-                    ),
+                    Self::__fma(0.00288, v9_939 + v9_937, 0.001243584 * v9_884),
                 ),
             ),
         );
@@ -5077,12 +4849,8 @@ impl Puma560 {
         let v9_984 = Self::__fma(qd[4], v9_c48, v9_487);
         let v9_985 = Self::__fma(
             0.00004,
-            v9_980,
-            Self::__fma(
-                0.00004,
-                v9_979,
-                Self::__fma(0.00024216, v9_984, 0.00064216 * v9_981),
-            ),
+            v9_979 + v9_980,
+            Self::__fma(0.00024216, v9_984, 0.00064216 * v9_981),
         );
         let v9_987 = v9_981 + v9_984;
         let v9_988 = Self::__fma(
@@ -5142,11 +4910,7 @@ impl Puma560 {
         let v9_1024 = v9_c48 * v9_1023;
         let v9_1026 = v9_836 * v9_1023;
         let v9_1027 = (-0.00044) * v9_90;
-        let v9_1031 = Self::__fma(
-            (-0.00004),
-            v9_596,
-            Self::__fma((-0.00004), v9_599, 0.00088432 * v9_60),
-        );
+        let v9_1031 = Self::__fma((-0.00004), v9_599 + v9_596, 0.00088432 * v9_60);
         let v9_1033 = Self::__fma(
             v9_c48,
             v9_1031,
@@ -5174,8 +4938,8 @@ impl Puma560 {
         );
         let v9_1052 = Self::__fma(-(v9_s13), v9_1046, v9_c13 * v9_1035);
         let v9_1054 = Self::__fma(v9_s3, v9_1052, v9_c3 * v9_1048);
-        let v9_1057 = Self::__fma(0.00004, v9_360, (-0.00004) * v9_357);
-        let v9_1061 = Self::__fma(0.00004, v9_322, 0.00004 * v9_324);
+        let v9_1057 = 0.00004 * (v9_360 - v9_357);
+        let v9_1061 = 0.00004 * (v9_324 + v9_322);
         let v9_1063 = Self::__fma(v9_632, v9_1061, -(v9_s46) * v9_1057);
         let v9_1065 = v9_s48 * v9_1061;
         let v9_1067 = Self::__fma(v9_s13, v9_1063, v9_c13 * v9_1065);
@@ -5195,65 +4959,53 @@ impl Puma560 {
         let v9_1095 = Self::__fma(v9_c46, v9_384, v9_1094);
         let v9_1096 = Self::__fma(
             0.4318,
-            v9_1078,
+            v9_1082 - v9_1075 - v9_1080 + v9_1078,
             Self::__fma(
-                0.4318,
-                v9_1082,
+                0.0203,
+                v9_391,
                 Self::__fma(
-                    0.0203,
-                    v9_391,
+                    (-0.89133),
+                    v9_306,
                     Self::__fma(
-                        (-0.89133),
-                        v9_306,
+                        0.00380751875,
+                        v9_373,
                         Self::__fma(
-                            0.00380751875,
-                            v9_373,
+                            (-0.1384816665),
+                            v9_235,
                             Self::__fma(
-                                (-0.1384816665),
-                                v9_235,
+                                (-0.025375),
+                                v9_372,
                                 Self::__fma(
-                                    (-0.025375),
-                                    v9_372,
+                                    0.0005151125,
+                                    v9_369,
                                     Self::__fma(
-                                        0.0005151125,
-                                        v9_369,
+                                        0.036187998,
+                                        v9_232,
                                         Self::__fma(
-                                            0.036187998,
-                                            v9_232,
+                                            v9_17,
+                                            v9_119,
                                             Self::__fma(
-                                                (-0.4318),
-                                                v9_1080,
+                                                1.638935762,
+                                                v9_299,
                                                 Self::__fma(
-                                                    (-0.4318),
-                                                    v9_1075,
+                                                    -(v9_6),
+                                                    v9_350,
                                                     Self::__fma(
-                                                        v9_17,
-                                                        v9_119,
+                                                        0.6903913435,
+                                                        v9_25,
                                                         Self::__fma(
-                                                            1.638935762,
-                                                            v9_299,
+                                                            0.023751,
+                                                            v9_11,
                                                             Self::__fma(
-                                                                -(v9_6),
-                                                                v9_350,
+                                                                v9_6,
+                                                                v9_222,
                                                                 Self::__fma(
-                                                                    0.6903913435,
-                                                                    v9_25,
+                                                                    (-0.05217912),
+                                                                    v9_162,
                                                                     Self::__fma(
-                                                                        0.023751,
-                                                                        v9_11,
-                                                                        Self::__fma(
-                                                                            v9_6,
-                                                                            v9_222,
-                                                                            Self::__fma(
-                                                                                (-0.05217912),
-                                                                                v9_162,
-                                                                                Self::__fma(
-                                                                                    (-37.2347379),
-                                                                                    v9_s3,
-                                                                                    Self::__fma((-1.024164), v9_c3, -v9_1095),
-                                                                                ),
-                                                                            ),
-                                                                        ),
+                                                                        (-37.2347379),
+                                                                        v9_s3,
+                                                                        Self::__fma((-1.024164), v9_c3, -v9_1095),
                                                                     ),
                                                                 ),
                                                             ),
@@ -5278,39 +5030,27 @@ impl Puma560 {
         let v9_1105 = Self::__fma(v9_s46, v9_450, -v9_1093);
         let v9_1106 = Self::__fma(v9_c46, v9_460, v9_1105);
         let v9_1107 = Self::__fma(
-            (-0.4318),
-            v9_1099,
+            0.4318,
+            v9_1101 + v9_1098 + v9_1102 - v9_1099,
             Self::__fma(
-                0.4318,
-                v9_1102,
+                0.0203,
+                v9_463,
                 Self::__fma(
-                    0.4318,
-                    v9_1098,
+                    0.00380751875,
+                    v9_456,
                     Self::__fma(
-                        0.4318,
-                        v9_1101,
+                        0.1384816665,
+                        v9_44,
                         Self::__fma(
-                            0.0203,
-                            v9_463,
+                            0.89133,
+                            v9_409,
                             Self::__fma(
-                                0.00380751875,
-                                v9_456,
+                                0.0005151125,
+                                v9_369,
                                 Self::__fma(
-                                    0.1384816665,
-                                    v9_44,
-                                    Self::__fma(
-                                        0.89133,
-                                        v9_409,
-                                        Self::__fma(
-                                            0.0005151125,
-                                            v9_369,
-                                            Self::__fma(
-                                                (-0.025375),
-                                                v9_165,
-                                                Self::__fma(0.036187998, v9_232, -v9_1106),
-                                            ),
-                                        ),
-                                    ),
+                                    (-0.025375),
+                                    v9_165,
+                                    Self::__fma(0.036187998, v9_232, -v9_1106),
                                 ),
                             ),
                         ),
@@ -5325,8 +5065,8 @@ impl Puma560 {
         let v9_1115 = Self::__fma(v9_s46, v9_534, v9_1114);
         let v9_1116 = Self::__fma(
             0.4318,
-            v9_1109,
-            Self::__fma(0.4318, v9_1111, Self::__fma(0.0203, v9_554, -v9_1115)),
+            v9_1111 + v9_1109,
+            Self::__fma(0.0203, v9_554, -v9_1115),
         );
         let v9_1117 = -v9_588;
         let v9_1118 = v9_s13 * v9_1117;
@@ -5335,16 +5075,8 @@ impl Puma560 {
         let v9_1123 = Self::__fma(v9_s46, v9_611, v9_c46 * v9_607);
         let v9_1124 = Self::__fma(
             0.4318,
-            v9_1118,
-            Self::__fma(
-                0.4318,
-                v9_1120,
-                Self::__fma(
-                    0.0203,
-                    v9_614,
-                    Self::__fma((-0.000116928), v9_594, -v9_1123),
-                ),
-            ),
+            v9_1120 + v9_1118,
+            Self::__fma(0.0203, v9_614, Self::__fma((-0.000116928), v9_594, -v9_1123)),
         );
         let v9_1127 = Self::__fma(-(v9_c46), v9_630, -(v9_828) * v9_626);
         let v9_1130 = qd[0] * v9_s3 * v9_s3;
@@ -5361,65 +5093,53 @@ impl Puma560 {
         let v9_1151 = Self::__fma(v9_s46, v9_773, v9_1150);
         let v9_1152 = Self::__fma(
             0.4318,
-            v9_1138,
+            v9_1135 - v9_1132 - v9_1136 + v9_1138,
             Self::__fma(
-                0.4318,
-                v9_1135,
+                0.0203,
+                v9_782,
                 Self::__fma(
-                    0.0203,
-                    v9_782,
+                    0.00380751875,
+                    v9_733,
                     Self::__fma(
-                        0.00380751875,
-                        v9_733,
+                        0.0005151125,
+                        v9_728,
                         Self::__fma(
-                            0.0005151125,
-                            v9_728,
+                            0.1384816665,
+                            v9_704,
                             Self::__fma(
-                                0.1384816665,
-                                v9_704,
+                                0.036187998,
+                                v9_657,
                                 Self::__fma(
-                                    0.036187998,
-                                    v9_657,
+                                    0.02191385,
+                                    v9_731,
                                     Self::__fma(
-                                        0.02191385,
-                                        v9_731,
+                                        (-0.769752588),
+                                        v9_716,
                                         Self::__fma(
-                                            (-0.769752588),
-                                            v9_716,
+                                            0.89133,
+                                            v9_711,
                                             Self::__fma(
-                                                (-0.4318),
-                                                v9_1136,
+                                                -(v9_c3),
+                                                v9_119,
                                                 Self::__fma(
-                                                    0.89133,
-                                                    v9_711,
+                                                    -(v9_6),
+                                                    v9_820,
                                                     Self::__fma(
-                                                        -(v9_c3),
-                                                        v9_119,
+                                                        v9_s3,
+                                                        v9_222,
                                                         Self::__fma(
-                                                            (-0.4318),
-                                                            v9_1132,
+                                                            0.09015984,
+                                                            v9_714,
                                                             Self::__fma(
-                                                                -(v9_6),
-                                                                v9_820,
+                                                                0.03798072,
+                                                                v9_1130,
                                                                 Self::__fma(
-                                                                    v9_s3,
-                                                                    v9_222,
+                                                                    3.277871524,
+                                                                    v9_712,
                                                                     Self::__fma(
-                                                                        0.09015984,
-                                                                        v9_714,
-                                                                        Self::__fma(
-                                                                            0.03798072,
-                                                                            v9_1130,
-                                                                            Self::__fma(
-                                                                                3.277871524,
-                                                                                v9_712,
-                                                                                Self::__fma(
-                                                                                    (-0.6903913435),
-                                                                                    v9_662,
-                                                                                    Self::__fma(0.023751, v9_650, -v9_1151),
-                                                                                ),
-                                                                            ),
-                                                                        ),
+                                                                        (-0.6903913435),
+                                                                        v9_662,
+                                                                        Self::__fma(0.023751, v9_650, -v9_1151),
                                                                     ),
                                                                 ),
                                                             ),
@@ -5482,16 +5202,8 @@ impl Puma560 {
         let v9_1173 = Self::__fma(v9_c46, v9_999, v9_s46 * v9_988);
         let v9_1174 = Self::__fma(
             0.4318,
-            v9_1170,
-            Self::__fma(
-                0.4318,
-                v9_1168,
-                Self::__fma(
-                    0.0203,
-                    v9_972,
-                    Self::__fma((-0.000116928), v9_967, -v9_1173),
-                ),
-            ),
+            v9_1168 + v9_1170,
+            Self::__fma(0.0203, v9_972, Self::__fma((-0.000116928), v9_967, -v9_1173)),
         );
         let v9_1175 = v9_s46 * v9_1033;
         let v9_1176 = -v9_1040;
@@ -5499,12 +5211,8 @@ impl Puma560 {
         let v9_1178 = v9_c13 * v9_1024;
         let v9_1179 = Self::__fma(
             0.4318,
-            v9_1177,
-            Self::__fma(
-                0.4318,
-                v9_1178,
-                Self::__fma(0.4318, v9_1039, Self::__fma(0.0203, v9_1024, -v9_1175)),
-            ),
+            v9_1039 + v9_1178 + v9_1177,
+            Self::__fma(0.0203, v9_1024, -v9_1175),
         );
         let v9_1182 = Self::__fma(-(v9_c46), v9_1057, -(v9_828) * v9_1061);
         let v9_1183 = Self::__fma(
@@ -5806,7 +5514,7 @@ impl Puma560 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 261 multiplications, 181 additions, 5 trigonometric calls.
+    /// Operations: 257 multiplications, 181 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -5856,13 +5564,9 @@ impl Puma560 {
         let v10_51 = Self::__fma(-(v10_s42), v10_24, -(v10_34) * v10_c42);
         let v10_53 = Self::__fma(v10_51, v10_51, v10_47 * v10_47);
         let v10_54 = Self::__fma(
-            0.15005,
-            v10_41,
-            Self::__fma(
-                (-0.4318),
-                v10_53,
-                Self::__fma(0.0203, v10_29, Self::__fma(0.4318, v10_32, -v10_20)),
-            ),
+            0.4318,
+            v10_32 - v10_53,
+            Self::__fma(0.15005, v10_41, Self::__fma(0.0203, v10_29, -v10_20)),
         );
         let v10_59 = Self::__fma(
             -(qd[2]),
@@ -5925,11 +5629,7 @@ impl Puma560 {
             Self::__fma(-(v10_c42), v10_68, (-0.4318) * v10_113),
         );
         let v10_117 = Self::__fma(v10_c81, v10_80, v10_s81 * v10_114);
-        let v10_118 = Self::__fma(
-            0.09,
-            v10_117,
-            Self::__fma(0.00288, v10_107, 0.00288 * v10_109),
-        );
+        let v10_118 = Self::__fma(0.09, v10_117, 0.00288 * (v10_109 + v10_107));
         let v10_122 = Self::__fma(-(v10_s81), v10_86, -(v10_c81) * v10_89);
         let v10_123 = v10_108 * v10_122;
         let v10_126 = Self::__fma(-(v10_s81), v10_80, v10_c81 * v10_114);
@@ -5938,11 +5638,7 @@ impl Puma560 {
             v10_105,
             Self::__fma(qd[5], v10_122, v10_s81 * v10_75),
         );
-        let v10_131 = Self::__fma(
-            0.09,
-            v10_126,
-            Self::__fma((-0.00288), v10_130, 0.00288 * v10_123),
-        );
+        let v10_131 = Self::__fma(0.09, v10_126, 0.00288 * (v10_123 - v10_130));
         let v10_133 = Self::__fma(
             -(v10_s81),
             v10_131,
@@ -5953,11 +5649,7 @@ impl Puma560 {
         let v10_139 = v10_122 * v10_122;
         let v10_140 = v10_92 * v10_92;
         let v10_143 = Self::__fma(-(v10_s13), v10_77, v10_c13 * v10_54);
-        let v10_144 = Self::__fma(
-            0.43,
-            v10_143,
-            Self::__fma((-0.00288), v10_140, (-0.00288) * v10_139),
-        );
+        let v10_144 = Self::__fma(0.43, v10_143, (-0.00288) * (v10_139 + v10_140));
         let v10_146 = Self::__fma(
             0.15005,
             v10_41,
@@ -6324,7 +6016,7 @@ impl Puma560 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1279 multiplications, 785 additions, 5 trigonometric calls.
+    /// Operations: 1232 multiplications, 785 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -6427,8 +6119,8 @@ impl Puma560 {
         let v11_108 = Self::__fma(qdd_r[0], v11_79, qdd_r[0] * v11_81);
         let v11_112 = Self::__fma(
             0.5,
-            v11_105,
-            Self::__fma(0.5, v11_99, Self::__fma(v11_81, v11_108, v11_79 * v11_108)),
+            v11_99 + v11_105,
+            Self::__fma(v11_81, v11_108, v11_79 * v11_108),
         );
         let v11_113 = v11_83 * v11_93;
         let v11_114 = v11_89 * v11_85;
@@ -6444,12 +6136,8 @@ impl Puma560 {
         let v11_133 = v11_s1 * v11_132;
         let v11_134 = Self::__fma(
             0.5,
-            v11_133,
-            Self::__fma(
-                0.5,
-                v11_123,
-                Self::__fma(-(v11_125), v11_81, -(v11_125) * v11_79),
-            ),
+            v11_123 + v11_133,
+            Self::__fma(-(v11_125), v11_81, -(v11_125) * v11_79),
         );
         let v11_141 = Self::__fma(v11_s51, v11_8, v11_12 * v11_79);
         let v11_142 = Self::__fma(qd_r[2], v11_83, v11_141);
@@ -6472,8 +6160,8 @@ impl Puma560 {
         let v11_177 = v11_c1 * v11_176;
         let v11_178 = Self::__fma(
             0.5,
-            v11_177,
-            Self::__fma(0.5, v11_161, Self::__fma(v11_s1, v11_172, v11_c1 * v11_168)),
+            v11_161 + v11_177,
+            Self::__fma(v11_s1, v11_172, v11_c1 * v11_168),
         );
         let v11_179 = v11_58 * v11_67;
         let v11_180 = v11_114 - v11_179;
@@ -6484,8 +6172,8 @@ impl Puma560 {
         let v11_187 = v11_c1 * v11_186;
         let v11_190 = Self::__fma(
             0.5,
-            v11_184,
-            Self::__fma(0.5, v11_187, Self::__fma(v11_125, v11_54, -(v11_125) * v11_64)),
+            v11_187 + v11_184,
+            Self::__fma(v11_125, v11_54, -(v11_125) * v11_64),
         );
         let v11_191 = v11_125 * v11_c51;
         let v11_192 = qdd_r[0] * v11_c1;
@@ -6525,8 +6213,8 @@ impl Puma560 {
         let v11_216 = v11_c1 * v11_215;
         let v11_217 = Self::__fma(
             0.5,
-            v11_216,
-            Self::__fma(0.5, v11_213, Self::__fma(v11_c1, v11_200, v11_s1 * v11_196)),
+            v11_213 + v11_216,
+            Self::__fma(v11_c1, v11_200, v11_s1 * v11_196),
         );
         let v11_220 = Self::__fma(
             v11_c51,
@@ -6540,7 +6228,7 @@ impl Puma560 {
             Self::__fma(v11_s51, v11_152, -v11_103),
         );
         let v11_225 = v11_c1 * v11_224;
-        let v11_226 = Self::__fma(0.5, v11_225, 0.5 * v11_221);
+        let v11_226 = 0.5 * (v11_221 + v11_225);
         let v11_227 = -v11_108;
         let v11_228 = Self::__fma(0.0203, v11_227, (-0.15005) * v11_125);
         let v11_231 = Self::__fma(
@@ -6563,11 +6251,7 @@ impl Puma560 {
         );
         let v11_244 = v11_239 * v11_58;
         let v11_246 = v11_67 * v11_237;
-        let v11_248 = Self::__fma(
-            (-0.0203),
-            v11_157,
-            Self::__fma((-0.15005), v11_246, (-0.15005) * v11_244),
-        );
+        let v11_248 = Self::__fma((-0.0203), v11_157, (-0.15005) * (v11_244 + v11_246));
         let v11_250 = Self::__fma(-(v11_s51), v11_248, v11_c51 * v11_242);
         let v11_251 = v11_s1 * v11_250;
         let v11_254 = Self::__fma(
@@ -6578,8 +6262,8 @@ impl Puma560 {
         let v11_255 = v11_c1 * v11_254;
         let v11_256 = Self::__fma(
             0.5,
-            v11_255,
-            Self::__fma(0.5, v11_251, Self::__fma(v11_c1, v11_231, v11_s1 * v11_235)),
+            v11_251 + v11_255,
+            Self::__fma(v11_c1, v11_231, v11_s1 * v11_235),
         );
         let v11_262 = Self::__fma(v11_c257, v11_108, -(v11_125) * v11_s257);
         let v11_264 = v11_c257 * v11_262;
@@ -6613,8 +6297,8 @@ impl Puma560 {
         let v11_313 = v11_s1 * v11_312;
         let v11_314 = Self::__fma(
             0.5,
-            v11_313,
-            Self::__fma(0.5, v11_307, Self::__fma(v11_81, v11_264, v11_79 * v11_264)),
+            v11_307 + v11_313,
+            Self::__fma(v11_81, v11_264, v11_79 * v11_264),
         );
         let v11_316 = qdd_r[3] + v11_164;
         let v11_318 = v11_s51 * v11_c257;
@@ -6625,7 +6309,7 @@ impl Puma560 {
         let v11_327 = -v11_326;
         let v11_329 = v11_283 * v11_295;
         let v11_330 = v11_293 * v11_287;
-        let v11_331 = Self::__fma(2.0, v11_330, (-2.0) * v11_329);
+        let v11_331 = 2.0 * (v11_330 - v11_329);
         let v11_333 = Self::__fma(v11_c257, v11_327, v11_s257 * v11_331);
         let v11_335 = v11_283 * v11_270;
         let v11_337 = v11_295 * v11_276;
@@ -6639,8 +6323,8 @@ impl Puma560 {
         let v11_352 = Self::__fma(-(v11_s51), v11_262, v11_349 * v11_316);
         let v11_354 = Self::__fma(
             0.5,
-            v11_348,
-            Self::__fma(0.5, v11_344, Self::__fma(v11_s1, v11_352, v11_c1 * v11_321)),
+            v11_344 + v11_348,
+            Self::__fma(v11_s1, v11_352, v11_c1 * v11_321),
         );
         let v11_355 = v11_s257 * v11_262;
         let v11_358 = Self::__fma(-(v11_s257), v11_108, -(v11_125) * v11_c257);
@@ -6660,8 +6344,8 @@ impl Puma560 {
         let v11_387 = v11_s1 * v11_386;
         let v11_388 = Self::__fma(
             0.5,
-            v11_387,
-            Self::__fma(0.5, v11_382, Self::__fma(v11_79, v11_360, v11_81 * v11_360)),
+            v11_382 + v11_387,
+            Self::__fma(v11_79, v11_360, v11_81 * v11_360),
         );
         let v11_389 = v11_373 - v11_376;
         let v11_392 = -v11_325 - v11_145;
@@ -6677,8 +6361,8 @@ impl Puma560 {
         let v11_411 = Self::__fma(v11_s51, v11_404, -v11_410);
         let v11_413 = Self::__fma(
             0.5,
-            v11_403,
-            Self::__fma(0.5, v11_399, Self::__fma(v11_c1, v11_411, v11_s1 * v11_407)),
+            v11_399 + v11_403,
+            Self::__fma(v11_c1, v11_411, v11_s1 * v11_407),
         );
         let v11_414 = -v11_316;
         let v11_415 = v11_c257 * v11_414;
@@ -6771,8 +6455,8 @@ impl Puma560 {
         let v11_486 = v11_s1 * v11_485;
         let v11_487 = Self::__fma(
             0.5,
-            v11_482,
-            Self::__fma(0.5, v11_486, Self::__fma(v11_c1, v11_437, v11_s1 * v11_433)),
+            v11_486 + v11_482,
+            Self::__fma(v11_c1, v11_437, v11_s1 * v11_433),
         );
         let v11_488 = -v11_145;
         let v11_492 = Self::__fma(
@@ -6786,8 +6470,8 @@ impl Puma560 {
         let v11_501 = v11_s1 * v11_500;
         let v11_502 = Self::__fma(
             0.5,
-            v11_501,
-            Self::__fma(0.5, v11_495, Self::__fma(v11_64, v11_316, -(v11_54) * v11_316)),
+            v11_495 + v11_501,
+            Self::__fma(v11_64, v11_316, -(v11_54) * v11_316),
         );
         let v11_503 = -v11_287;
         let v11_505 = -v11_293;
@@ -6798,16 +6482,8 @@ impl Puma560 {
             v11_467,
             Self::__fma(
                 0.8636,
-                v11_508,
-                Self::__fma(
-                    0.4318,
-                    v11_507,
-                    Self::__fma(
-                        (-0.0203),
-                        v11_470,
-                        Self::__fma((-0.8636), v11_329, v11_466),
-                    ),
-                ),
+                v11_508 - v11_329,
+                Self::__fma(0.4318, v11_507, Self::__fma((-0.0203), v11_470, v11_466)),
             ),
         );
         let v11_513 = Self::__fma(
@@ -6865,8 +6541,8 @@ impl Puma560 {
         let v11_550 = Self::__fma(-(v11_s51), v11_544, v11_c51 * v11_538);
         let v11_552 = Self::__fma(
             0.5,
-            v11_533,
-            Self::__fma(0.5, v11_529, Self::__fma(v11_s1, v11_550, v11_c1 * v11_546)),
+            v11_529 + v11_533,
+            Self::__fma(v11_s1, v11_550, v11_c1 * v11_546),
         );
         let v11_558 = Self::__fma(-(v11_s553), v11_293, v11_c553 * v11_283);
         let v11_562 = Self::__fma(v11_c553, v11_287, v11_s553 * v11_295);
@@ -6901,8 +6577,8 @@ impl Puma560 {
         let v11_623 = Self::__fma(v11_318, v11_615, v11_c51 * v11_617);
         let v11_625 = Self::__fma(
             0.5,
-            v11_610,
-            Self::__fma(0.5, v11_606, Self::__fma(v11_c1, v11_623, v11_s1 * v11_619)),
+            v11_606 + v11_610,
+            Self::__fma(v11_c1, v11_623, v11_s1 * v11_619),
         );
         let v11_626 = v11_562 * v11_586;
         let v11_627 = v11_588 * v11_581;
@@ -6932,8 +6608,8 @@ impl Puma560 {
         let v11_674 = v11_c1 * v11_673;
         let v11_675 = Self::__fma(
             0.5,
-            v11_674,
-            Self::__fma(0.5, v11_654, Self::__fma(v11_c1, v11_669, v11_s1 * v11_665)),
+            v11_654 + v11_674,
+            Self::__fma(v11_c1, v11_669, v11_s1 * v11_665),
         );
         let v11_678 = Self::__fma(-(v11_s553), v11_262, v11_c553 * v11_316);
         let v11_682 = Self::__fma(v11_s553, v11_678, v11_615);
@@ -6959,8 +6635,8 @@ impl Puma560 {
         let v11_729 = v11_c1 * v11_728;
         let v11_730 = Self::__fma(
             0.5,
-            v11_729,
-            Self::__fma(0.5, v11_725, Self::__fma(v11_c1, v11_693, v11_s1 * v11_689)),
+            v11_725 + v11_729,
+            Self::__fma(v11_c1, v11_693, v11_s1 * v11_689),
         );
         let v11_731 = v11_c257 * v11_663;
         let v11_732 = v11_s257 * v11_678;
@@ -6981,8 +6657,8 @@ impl Puma560 {
         let v11_763 = v11_c1 * v11_762;
         let v11_764 = Self::__fma(
             0.5,
-            v11_763,
-            Self::__fma(0.5, v11_755, Self::__fma(v11_s1, v11_758, v11_c1 * v11_736)),
+            v11_755 + v11_763,
+            Self::__fma(v11_s1, v11_758, v11_c1 * v11_736),
         );
         let v11_765 = Self::__fma((-0.4318), v11_389, -v11_519);
         let v11_767 = Self::__fma(
@@ -7047,8 +6723,8 @@ impl Puma560 {
         let v11_827 = Self::__fma(v11_c51, v11_821, -(v11_s51) * v11_808);
         let v11_829 = Self::__fma(
             0.5,
-            v11_801,
-            Self::__fma(0.5, v11_797, Self::__fma(v11_c1, v11_823, v11_s1 * v11_827)),
+            v11_797 + v11_801,
+            Self::__fma(v11_c1, v11_823, v11_s1 * v11_827),
         );
         let v11_830 = v11_s257 * v11_657;
         let v11_834 = Self::__fma(
@@ -7066,8 +6742,8 @@ impl Puma560 {
         let v11_852 = v11_s1 * v11_851;
         let v11_853 = Self::__fma(
             0.5,
-            v11_852,
-            Self::__fma(0.5, v11_847, Self::__fma(v11_79, v11_830, v11_81 * v11_830)),
+            v11_847 + v11_852,
+            Self::__fma(v11_79, v11_830, v11_81 * v11_830),
         );
         let v11_854 = v11_s257 * v11_658;
         let v11_855 = -v11_613;
@@ -7136,8 +6812,8 @@ impl Puma560 {
         let v11_921 = v11_s1 * v11_920;
         let v11_922 = Self::__fma(
             0.5,
-            v11_913,
-            Self::__fma(0.5, v11_921, Self::__fma(v11_c1, v11_874, v11_s1 * v11_916)),
+            v11_921 + v11_913,
+            Self::__fma(v11_c1, v11_874, v11_s1 * v11_916),
         );
         let v11_928 = Self::__fma(v11_c923, v11_613, -(v11_s923) * v11_657);
         let v11_930 = v11_s553 * v11_c923;
@@ -7182,8 +6858,8 @@ impl Puma560 {
         let v11_1009 = v11_s1 * v11_1008;
         let v11_1010 = Self::__fma(
             0.5,
-            v11_1009,
-            Self::__fma(0.5, v11_1005, Self::__fma(v11_s1, v11_944, v11_c1 * v11_940)),
+            v11_1005 + v11_1009,
+            Self::__fma(v11_s1, v11_944, v11_c1 * v11_940),
         );
         let v11_1011 = v11_976 * v11_967;
         let v11_1012 = v11_949 * v11_958;
@@ -7219,11 +6895,11 @@ impl Puma560 {
         let v11_1079 = Self::__fma(v11_c51, v11_1067, -(v11_s51) * v11_1069);
         let v11_1081 = Self::__fma(
             0.5,
-            v11_1076,
-            Self::__fma(0.5, v11_1053, Self::__fma(v11_s1, v11_1079, v11_c1 * v11_1071)),
+            v11_1053 + v11_1076,
+            Self::__fma(v11_s1, v11_1079, v11_c1 * v11_1071),
         );
         let v11_1082 = v11_972 * v11_968;
-        let v11_1083 = Self::__fma((-2.0), v11_1011, 2.0 * v11_1082);
+        let v11_1083 = 2.0 * (v11_1082 - v11_1011);
         let v11_1087 = v11_991 + v11_983;
         let v11_1088 = v11_1087 - v11_705;
         let v11_1090 = Self::__fma(v11_s923, v11_1088, v11_c923 * v11_1083);
@@ -7247,8 +6923,8 @@ impl Puma560 {
         let v11_1135 = Self::__fma(v11_c51, v11_1124, -(v11_s51) * v11_1128);
         let v11_1137 = Self::__fma(
             0.5,
-            v11_1114,
-            Self::__fma(0.5, v11_1110, Self::__fma(v11_s1, v11_1135, v11_c1 * v11_1131)),
+            v11_1110 + v11_1114,
+            Self::__fma(v11_s1, v11_1135, v11_c1 * v11_1131),
         );
         let v11_1138 = v11_1087 + v11_705;
         let v11_1139 = -v11_1138;
@@ -7275,8 +6951,8 @@ impl Puma560 {
         let v11_1185 = Self::__fma(v11_c51, v11_1174, -(v11_s51) * v11_1179);
         let v11_1187 = Self::__fma(
             0.5,
-            v11_1167,
-            Self::__fma(0.5, v11_1163, Self::__fma(v11_s1, v11_1185, v11_c1 * v11_1181)),
+            v11_1163 + v11_1167,
+            Self::__fma(v11_s1, v11_1185, v11_c1 * v11_1181),
         );
         let v11_1188 = v11_s553 * v11_1116;
         let v11_1190 = v11_c553 * v11_1116;
@@ -7299,8 +6975,8 @@ impl Puma560 {
         let v11_1224 = v11_c1 * v11_1223;
         let v11_1225 = Self::__fma(
             0.5,
-            v11_1224,
-            Self::__fma(0.5, v11_1216, Self::__fma(v11_s1, v11_1219, v11_c1 * v11_1192)),
+            v11_1216 + v11_1224,
+            Self::__fma(v11_s1, v11_1219, v11_c1 * v11_1192),
         );
         let v11_1230 = Self::__fma(-(v11_s923), v11_860, v11_c923 * v11_806);
         let v11_1234 = v11_s923 * v11_818;
@@ -7380,8 +7056,8 @@ impl Puma560 {
         let v11_1319 = v11_c1 * v11_1318;
         let v11_1320 = Self::__fma(
             0.5,
-            v11_1319,
-            Self::__fma(0.5, v11_1315, Self::__fma(v11_c1, v11_1258, v11_s1 * v11_1262)),
+            v11_1315 + v11_1319,
+            Self::__fma(v11_c1, v11_1258, v11_s1 * v11_1262),
         );
         let v11_1323 = Self::__fma(v11_c923, v11_860, v11_s923 * v11_806);
         let v11_1324 = -v11_1323;
@@ -7466,8 +7142,8 @@ impl Puma560 {
         let v11_1412 = v11_s1 * v11_1411;
         let v11_1413 = Self::__fma(
             0.5,
-            v11_1412,
-            Self::__fma(0.5, v11_1408, Self::__fma(v11_c1, v11_1353, v11_s1 * v11_1357)),
+            v11_1408 + v11_1412,
+            Self::__fma(v11_c1, v11_1353, v11_s1 * v11_1357),
         );
         let v11_1414 = v11_s1 * v11_31;
         let v11_1415 = -(v11_1414);
@@ -7490,22 +7166,14 @@ impl Puma560 {
             v11_467,
             Self::__fma(
                 0.2159,
-                v11_131,
+                v11_1427 + v11_131,
                 Self::__fma(
-                    0.2159,
-                    v11_1427,
+                    0.0203,
+                    v11_1428,
                     Self::__fma(
-                        0.0203,
-                        v11_1428,
-                        Self::__fma(
-                            (-0.5),
-                            v11_466,
-                            Self::__fma(
-                                0.4318,
-                                v11_471,
-                                Self::__fma(0.4318, v11_191, -v11_536),
-                            ),
-                        ),
+                        (-0.5),
+                        v11_466,
+                        Self::__fma(0.4318, v11_191 + v11_471, -v11_536),
                     ),
                 ),
             ),
@@ -7515,11 +7183,11 @@ impl Puma560 {
         let v11_1432 = Self::__fma((-2.0), v11_114, v11_241);
         let v11_1433 = v11_c51 * v11_1432;
         let v11_1434 = Self::__fma(
-            0.075025,
-            v11_145,
+            (-0.2159),
+            v11_1430 + v11_1431 - v11_1433,
             Self::__fma(
-                0.2159,
-                v11_1433,
+                0.075025,
+                v11_145,
                 Self::__fma(
                     0.5,
                     v11_445,
@@ -7529,19 +7197,7 @@ impl Puma560 {
                         Self::__fma(
                             (-0.0203),
                             v11_180,
-                            Self::__fma(
-                                (-0.2159),
-                                v11_1431,
-                                Self::__fma(
-                                    (-0.2159),
-                                    v11_1430,
-                                    Self::__fma(
-                                        (-0.4318),
-                                        v11_439,
-                                        Self::__fma((-0.4318), v11_198, -v11_428),
-                                    ),
-                                ),
-                            ),
+                            Self::__fma((-0.4318), v11_198 + v11_439, -v11_428),
                         ),
                     ),
                 ),
@@ -7564,11 +7220,7 @@ impl Puma560 {
         let v11_1443 = v11_s257 * v11_377;
         let v11_1446 = Self::__fma(-(v11_s257), v11_358, -v11_264);
         let v11_1447 = v11_c257 * v11_366;
-        let v11_1448 = Self::__fma(
-            0.5,
-            v11_1447,
-            Self::__fma((-0.5), v11_1443, -v11_1446),
-        );
+        let v11_1448 = Self::__fma(0.5, v11_1447 - v11_1443, -v11_1446);
         let v11_1449 = v11_c257 * v11_392;
         let v11_1450 = v11_s257 * v11_394;
         let v11_1451 = Self::__fma(
@@ -7609,11 +7261,7 @@ impl Puma560 {
         );
         let v11_1462 = v11_s257 * v11_337;
         let v11_1463 = v11_s257 * v11_335;
-        let v11_1464 = Self::__fma(
-            0.5,
-            v11_1438,
-            Self::__fma((-0.5), v11_1463, (-0.5) * v11_1462),
-        );
+        let v11_1464 = (-0.5) * (v11_1462 + v11_1463 - v11_1438);
         let v11_1466 = v11_s51 * v11_523;
         let v11_1468 = Self::__fma(v11_c51, v11_535, v11_319);
         let v11_1469 = -v11_366;
@@ -7622,25 +7270,17 @@ impl Puma560 {
         let v11_1473 = v11_s257 * v11_509;
         let v11_1474 = Self::__fma(
             0.2159,
-            v11_1470,
+            v11_1466 - v11_520 + v11_1470,
             Self::__fma(
-                0.2159,
-                v11_1466,
+                (-0.01015),
+                v11_366,
                 Self::__fma(
-                    (-0.01015),
-                    v11_366,
+                    (-0.5),
+                    v11_1473,
                     Self::__fma(
-                        (-0.5),
-                        v11_1473,
-                        Self::__fma(
-                            (-0.2159),
-                            v11_520,
-                            Self::__fma(
-                                0.4318,
-                                v11_1468,
-                                Self::__fma(0.0203, v11_535, -v11_1472),
-                            ),
-                        ),
+                        0.4318,
+                        v11_1468,
+                        Self::__fma(0.0203, v11_535, -v11_1472),
                     ),
                 ),
             ),
@@ -7686,33 +7326,25 @@ impl Puma560 {
         let v11_1501 = Self::__fma(v11_c257, v11_819, v11_s257 * v11_811);
         let v11_1504 = Self::__fma(v11_s257, v11_779, v11_c257 * v11_775);
         let v11_1505 = Self::__fma(
-            (-0.5),
-            v11_1504,
+            0.2159,
+            v11_1496 + v11_1494,
             Self::__fma(
-                0.2159,
-                v11_1494,
+                (-0.5),
+                v11_1504,
                 Self::__fma(
-                    0.2159,
-                    v11_1496,
+                    0.01015,
+                    v11_783,
                     Self::__fma(
-                        0.01015,
-                        v11_783,
-                        Self::__fma(
-                            0.4318,
-                            v11_1498,
-                            Self::__fma(0.0203, v11_658, -v11_1501),
-                        ),
+                        0.4318,
+                        v11_1498,
+                        Self::__fma(0.0203, v11_658, -v11_1501),
                     ),
                 ),
             ),
         );
         let v11_1507 = v11_c257 * v11_836;
         let v11_1508 = v11_s257 * v11_834;
-        let v11_1509 = Self::__fma(
-            (-0.5),
-            v11_1507,
-            Self::__fma((-0.5), v11_1508, v11_c257 * v11_657),
-        );
+        let v11_1509 = Self::__fma((-0.5), v11_1508 + v11_1507, v11_c257 * v11_657);
         let v11_1512 = Self::__fma(v11_c257, v11_861, v11_s257 * v11_865);
         let v11_1514 = v11_c51 * v11_898;
         let v11_1516 = Self::__fma(v11_s51, v11_871, -v11_668);
@@ -7720,22 +7352,18 @@ impl Puma560 {
         let v11_1518 = v11_s51 * v11_1517;
         let v11_1521 = Self::__fma(v11_s257, v11_878, v11_c257 * v11_894);
         let v11_1522 = Self::__fma(
-            (-0.5),
-            v11_1521,
+            0.2159,
+            v11_1514 + v11_1518,
             Self::__fma(
-                0.2159,
-                v11_1518,
+                (-0.5),
+                v11_1521,
                 Self::__fma(
-                    0.2159,
-                    v11_1514,
+                    0.01015,
+                    v11_898,
                     Self::__fma(
-                        0.01015,
-                        v11_898,
-                        Self::__fma(
-                            0.4318,
-                            v11_1516,
-                            Self::__fma((-0.0203), v11_663, -v11_1512),
-                        ),
+                        0.4318,
+                        v11_1516,
+                        Self::__fma((-0.0203), v11_663, -v11_1512),
                     ),
                 ),
             ),
@@ -7785,22 +7413,18 @@ impl Puma560 {
         let v11_1559 = v11_c51 * v11_1311;
         let v11_1562 = Self::__fma(v11_c257, v11_1303, v11_s257 * v11_1307);
         let v11_1563 = Self::__fma(
-            (-0.5),
-            v11_1562,
+            0.2159,
+            v11_1559 + v11_1557,
             Self::__fma(
-                0.2159,
-                v11_1557,
+                (-0.5),
+                v11_1562,
                 Self::__fma(
-                    0.2159,
-                    v11_1559,
+                    0.01015,
+                    v11_1311,
                     Self::__fma(
-                        0.01015,
-                        v11_1311,
-                        Self::__fma(
-                            0.4318,
-                            v11_1552,
-                            Self::__fma(0.0203, v11_1245, -v11_1555),
-                        ),
+                        0.4318,
+                        v11_1552,
+                        Self::__fma(0.0203, v11_1245, -v11_1555),
                     ),
                 ),
             ),
@@ -7813,21 +7437,17 @@ impl Puma560 {
         let v11_1576 = Self::__fma(v11_c257, v11_1387, v11_s257 * v11_1375);
         let v11_1577 = Self::__fma(
             0.2159,
-            v11_1573,
+            v11_1565 + v11_1573,
             Self::__fma(
                 (-0.5),
                 v11_1576,
                 Self::__fma(
-                    0.2159,
-                    v11_1565,
+                    0.01015,
+                    v11_1391,
                     Self::__fma(
-                        0.01015,
-                        v11_1391,
-                        Self::__fma(
-                            0.4318,
-                            v11_1568,
-                            Self::__fma(0.0203, v11_1334, -v11_1571),
-                        ),
+                        0.4318,
+                        v11_1568,
+                        Self::__fma(0.0203, v11_1334, -v11_1571),
                     ),
                 ),
             ),
@@ -8318,7 +7938,7 @@ impl Puma560 {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 220 multiplications, 139 additions, 5 trigonometric calls.
+    /// Operations: 210 multiplications, 139 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -8400,7 +8020,7 @@ impl Puma560 {
         let v14_94 = Self::__fma(0.00288, v14_c4, 0.01558);
         let v14_95 = v14_c2 * v14_c2;
         let v14_96 = v14_s2 * v14_s2;
-        let v14_97 = Self::__fma(0.00041209, v14_96, 0.00041209 * v14_95);
+        let v14_97 = 0.00041209 * (v14_95 + v14_96);
         let v14_98 = Self::__fma(0.122815, v14_c2, (-6.33012)) - v14_92;
         let v14_99 = -v14_92;
         let v14_100 = v14_c2 * v14_99;
@@ -8414,23 +8034,11 @@ impl Puma560 {
         let v14_107 = Self::__fma(v14_s6 * v14_s6, v14_105, v14_c6 * v14_c6 * v14_101);
         let v14_108 = Self::__fma(
             0.0406,
-            v14_100,
+            v14_89 + v14_100,
             Self::__fma(
                 0.4318,
-                v14_98,
-                Self::__fma(
-                    0.4318,
-                    v14_93,
-                    Self::__fma(
-                        0.0406,
-                        v14_89,
-                        Self::__fma(
-                            6.05,
-                            v14_97,
-                            Self::__fma(0.8636, v14_94, 3.187086138),
-                        ),
-                    ),
-                ),
+                v14_93 + v14_98,
+                Self::__fma(6.05, v14_97, Self::__fma(0.8636, v14_94, 3.187086138)),
             ),
         ) + v14_107;
         let v14_109 = qd[1] * qd[1] * v14_108;
@@ -8519,12 +8127,8 @@ impl Puma560 {
                 v14_172,
                 Self::__fma(
                     (-0.0203),
-                    v14_169,
-                    Self::__fma(
-                        (-0.0203),
-                        v14_165,
-                        Self::__fma((-0.0024931445), v14_170, 0.03798072),
-                    ),
+                    v14_165 + v14_169,
+                    Self::__fma((-0.0024931445), v14_170, 0.03798072),
                 ),
             ),
         );
@@ -8604,7 +8208,7 @@ impl Puma560 {
         );
         let v14_214 = Self::__fma(
             0.5,
-            v14_188,
+            v14_78 + v14_35 + v14_109 + v14_138 + v14_188,
             Self::__fma(
                 qd[2] * qd[0],
                 v14_131,
@@ -8615,50 +8219,30 @@ impl Puma560 {
                         qd[0] * qd[1],
                         v14_203,
                         Self::__fma(
-                            0.5,
-                            v14_109,
+                            qd[3] * qd[0],
+                            v14_76,
                             Self::__fma(
-                                qd[3] * qd[0],
-                                v14_76,
+                                qd[0] * qd[4],
+                                v14_57,
                                 Self::__fma(
-                                    0.5,
-                                    v14_138,
+                                    qd[3] * qd[1],
+                                    v14_141,
                                     Self::__fma(
-                                        qd[0] * qd[4],
-                                        v14_57,
+                                        qd[4] * qd[1],
+                                        v14_212,
                                         Self::__fma(
-                                            qd[3] * qd[1],
-                                            v14_141,
+                                            -(qd[3] * qd[2]),
+                                            v14_133,
                                             Self::__fma(
-                                                qd[4] * qd[1],
-                                                v14_212,
+                                                qd[2] * qd[4],
+                                                v14_80,
                                                 Self::__fma(
-                                                    -(qd[3] * qd[2]),
-                                                    v14_133,
+                                                    qd[5] * qd[0],
+                                                    v14_22,
                                                     Self::__fma(
-                                                        qd[2] * qd[4],
-                                                        v14_80,
-                                                        Self::__fma(
-                                                            0.5,
-                                                            v14_35,
-                                                            Self::__fma(
-                                                                qd[5] * qd[0],
-                                                                v14_22,
-                                                                Self::__fma(
-                                                                    0.5,
-                                                                    v14_78,
-                                                                    Self::__fma(
-                                                                        0.00004,
-                                                                        v14_111,
-                                                                        Self::__fma(
-                                                                            0.00004,
-                                                                            v14_40,
-                                                                            Self::__fma(0.00004, v14_189, 0.00002 * v14_110),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
+                                                        0.00004,
+                                                        v14_189 + v14_40 + v14_111,
+                                                        0.00002 * v14_110,
                                                     ),
                                                 ),
                                             ),
@@ -8675,7 +8259,7 @@ impl Puma560 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 26 multiplications, 21 additions, 4 trigonometric calls.
+    /// Operations: 24 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -8692,12 +8276,8 @@ impl Puma560 {
         let v15_3270 = Self::__fma(v15_c2, v15_3203, -(v15_s2 * v15_c9) * v15_3208);
         let v15_7565 = Self::__fma(
             0.4318,
-            v15_3203,
-            Self::__fma(
-                0.0203,
-                v15_3208,
-                Self::__fma(0.4318, v15_s0, 0.6718299999999999),
-            ),
+            v15_s0 + v15_3203,
+            Self::__fma(0.0203, v15_3208, 0.6718299999999999),
         );
         let v15_9010 = Self::__fma(
             0.07,
@@ -8709,12 +8289,8 @@ impl Puma560 {
             v15_3270,
             Self::__fma(
                 0.4318,
-                v15_3203,
-                Self::__fma(
-                    0.0203,
-                    v15_3208,
-                    Self::__fma(0.4318, v15_s0, 0.6718299999999999),
-                ),
+                v15_s0 + v15_3203,
+                Self::__fma(0.0203, v15_3208, 0.6718299999999999),
             ),
         );
         let v15_9012 = Self::__fma(
@@ -8749,7 +8325,7 @@ impl Puma560 {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 355 multiplications, 235 additions, 5 trigonometric calls.
+    /// Operations: 346 multiplications, 235 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -8903,7 +8479,7 @@ impl Puma560 {
         let v16_162 = Self::__fma(-(qd[2]), v16_160, v16_s14 * v16_158);
         let v16_163 = Self::__fma(v16_c14, v16_156, -v16_162);
         let v16_167 = Self::__fma(v16_s3, v16_163, qd[3] * v16_141);
-        let v16_168 = Self::__fma((-0.00288), v16_167, 0.00288 * v16_155);
+        let v16_168 = 0.00288 * (v16_155 - v16_167);
         let v16_173 = Self::__fma(v16_s3, v16_135, v16_128 * v16_c3);
         let v16_174 = qd[4] + v16_173;
         let v16_175 = v16_174 * v16_174;
@@ -8957,8 +8533,8 @@ impl Puma560 {
             v16_210,
             Self::__fma(
                 (-0.4318),
-                v16_207,
-                Self::__fma((-0.4318), v16_205, Self::__fma(0.0203, v16_208, v16_213)),
+                v16_205 + v16_207,
+                Self::__fma(0.0203, v16_208, v16_213),
             ),
         );
         let v16_216 = Self::__fma(v16_c0, v16_203, v16_s0 * v16_214);
@@ -9001,26 +8577,14 @@ impl Puma560 {
         let v16_258 = Self::__fma(v16_c0, v16_238, v16_257);
         let v16_259 = Self::__fma(
             0.00288,
-            v16_251,
+            v16_249 + v16_251,
             Self::__fma(
-                0.00288,
-                v16_249,
+                0.00004,
+                v16_250 + v16_252,
                 Self::__fma(
                     0.00024216,
                     v16_258,
-                    Self::__fma(
-                        0.00004,
-                        v16_252,
-                        Self::__fma(
-                            0.00004,
-                            v16_250,
-                            Self::__fma(
-                                0.001243584,
-                                v16_238,
-                                Self::__fma(0.00064216, v16_248, (-0.001243584) * v16_253),
-                            ),
-                        ),
-                    ),
+                    Self::__fma(0.001243584, v16_238 - v16_253, 0.00064216 * v16_248),
                 ),
             ),
         );
@@ -9151,28 +8715,20 @@ impl Puma560 {
                     v16_299,
                     Self::__fma(
                         (-0.384876294),
-                        v16_163,
+                        v16_209 + v16_163,
                         Self::__fma(
                             (-0.010956925),
-                            v16_188,
+                            v16_282 + v16_188,
                             Self::__fma(
-                                (-0.384876294),
-                                v16_209,
+                                qd[1],
+                                v16_280,
                                 Self::__fma(
-                                    (-0.010956925),
-                                    v16_282,
+                                    -(v16_133),
+                                    v16_278,
                                     Self::__fma(
-                                        qd[1],
-                                        v16_280,
-                                        Self::__fma(
-                                            -(v16_133),
-                                            v16_278,
-                                            Self::__fma(
-                                                (-0.05217912),
-                                                v16_156,
-                                                (-6.555743048) * v16_158,
-                                            ),
-                                        ),
+                                        (-0.05217912),
+                                        v16_156,
+                                        (-6.555743048) * v16_158,
                                     ),
                                 ),
                             ),
@@ -9233,58 +8789,50 @@ impl Puma560 {
         let v16_343 = Self::__fma(v16_s3, v16_262, v16_342);
         let v16_344 = Self::__fma(
             0.4318,
-            v16_330,
+            v16_333 - v16_335 + v16_330,
             Self::__fma(
-                0.4318,
-                v16_333,
+                0.0203,
+                v16_271,
                 Self::__fma(
-                    0.0203,
-                    v16_271,
+                    0.00380751875,
+                    v16_210,
                     Self::__fma(
-                        0.00380751875,
-                        v16_210,
+                        (-0.89133),
+                        v16_200,
                         Self::__fma(
-                            (-0.89133),
-                            v16_200,
+                            0.1384816665,
+                            v16_188,
                             Self::__fma(
-                                0.1384816665,
-                                v16_188,
+                                0.025375,
+                                v16_213,
                                 Self::__fma(
-                                    0.025375,
-                                    v16_213,
+                                    0.018093999,
+                                    v16_273,
                                     Self::__fma(
-                                        0.018093999,
-                                        v16_273,
+                                        0.0005151125,
+                                        v16_208,
                                         Self::__fma(
-                                            0.0005151125,
-                                            v16_208,
+                                            -(v16_131),
+                                            v16_280,
                                             Self::__fma(
-                                                (-0.4318),
-                                                v16_335,
+                                                v16_133,
+                                                v16_305,
                                                 Self::__fma(
-                                                    -(v16_131),
-                                                    v16_280,
+                                                    (-0.6903913435),
+                                                    v16_156,
                                                     Self::__fma(
-                                                        v16_133,
-                                                        v16_305,
+                                                        1.638935762,
+                                                        v16_191,
                                                         Self::__fma(
-                                                            (-0.6903913435),
-                                                            v16_156,
+                                                            0.023751,
+                                                            v16_158,
                                                             Self::__fma(
-                                                                1.638935762,
-                                                                v16_191,
+                                                                0.04507992,
+                                                                v16_194,
                                                                 Self::__fma(
-                                                                    0.023751,
-                                                                    v16_158,
-                                                                    Self::__fma(
-                                                                        0.04507992,
-                                                                        v16_194,
-                                                                        Self::__fma(
-                                                                            (-1.024164),
-                                                                            v16_s37,
-                                                                            Self::__fma(37.2347379, v16_c37, -v16_343),
-                                                                        ),
-                                                                    ),
+                                                                    (-1.024164),
+                                                                    v16_s37,
+                                                                    Self::__fma(37.2347379, v16_c37, -v16_343),
                                                                 ),
                                                             ),
                                                         ),
@@ -9395,7 +8943,7 @@ impl Puma560 {
     }
     /// The pose of frame `link6` (see `link_pose`).
     ///
-    /// Operations: 59 multiplications, 31 additions, 6 trigonometric calls.
+    /// Operations: 56 multiplications, 31 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_pose_0(
         &self,
@@ -9425,9 +8973,9 @@ impl Puma560 {
         let v17_41 = Self::__fma(-(v17_s0), v17_31, v17_c0 * v17_35);
         let v17_44 = Self::__fma(-(v17_s15), v17_29, v17_c15 * v17_14);
         let v17_46 = Self::__fma(
-            0.0203,
-            v17_26,
-            Self::__fma(0.4318, v17_14, Self::__fma(0.4318, v17_12, 0.15005 * v17_s2)),
+            0.4318,
+            v17_12 + v17_14,
+            Self::__fma(0.0203, v17_26, 0.15005 * v17_s2),
         );
         let v17_47 = v17_c6 * v17_s2;
         let v17_50 = Self::__fma(-(v17_s2), v17_23, v17_c4 * v17_47);
@@ -9439,9 +8987,9 @@ impl Puma560 {
         let v17_68 = Self::__fma(-(v17_s0), v17_63, v17_c0 * v17_53);
         let v17_71 = Self::__fma(-(v17_s15), v17_61, v17_c15 * v17_57);
         let v17_73 = Self::__fma(
-            0.0203,
-            v17_50,
-            Self::__fma(0.4318, v17_57, Self::__fma(0.4318, v17_47, (-0.15005) * v17_c2)),
+            0.4318,
+            v17_47 + v17_57,
+            Self::__fma(0.0203, v17_50, (-0.15005) * v17_c2),
         );
         let v17_76 = Self::__fma(v17_c6, v17_c4, -v17_23);
         let v17_80 = Self::__fma(v17_c6, v17_s4, v17_8);
@@ -9453,8 +9001,8 @@ impl Puma560 {
         let v17_93 = Self::__fma(-(v17_s15), v17_81, v17_c15 * v17_76);
         let v17_94 = Self::__fma(
             0.4318,
-            v17_76,
-            Self::__fma(0.0203, v17_80, Self::__fma(0.4318, v17_s6, 0.6718299999999999)),
+            v17_s6 + v17_76,
+            Self::__fma(0.0203, v17_80, 0.6718299999999999),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
@@ -9476,7 +9024,7 @@ impl Puma560 {
     }
     /// The Jacobian of frame `link6` (see `link_jacobian`).
     ///
-    /// Operations: 59 multiplications, 30 additions, 5 trigonometric calls.
+    /// Operations: 57 multiplications, 30 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -9507,11 +9055,7 @@ impl Puma560 {
         );
         let v18_23 = Self::__fma(v18_c4, v18_s2, v18_14);
         let v18_26 = Self::__fma(v18_c4, v18_c2, -v18_11);
-        let v18_27 = Self::__fma(
-            0.4318,
-            v18_26,
-            Self::__fma(0.0203, v18_23, 0.4318 * v18_s4),
-        );
+        let v18_27 = Self::__fma(0.4318, v18_s4 + v18_26, 0.0203 * v18_23);
         let v18_28 = -(v18_c0 * v18_27);
         let v18_29 = Self::__fma(0.4318, v18_26, 0.0203 * v18_23);
         let v18_30 = -(v18_c0 * v18_29);
@@ -9519,9 +9063,9 @@ impl Puma560 {
         let v18_35 = Self::__fma(-(v18_s2), v18_33, -(v18_c0) * v18_14);
         let v18_39 = Self::__fma(v18_c2, v18_33, -(v18_c0) * v18_11);
         let v18_40 = Self::__fma(
-            0.0203,
-            v18_39,
-            Self::__fma(0.4318, v18_35, Self::__fma(0.4318, v18_33, 0.15005 * v18_s0)),
+            0.4318,
+            v18_33 + v18_35,
+            Self::__fma(0.0203, v18_39, 0.15005 * v18_s0),
         );
         let v18_41 = -(v18_s0 * v18_27);
         let v18_42 = -(v18_s0 * v18_29);

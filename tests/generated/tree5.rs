@@ -189,7 +189,7 @@ impl Tree5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 66 multiplications, 40 additions, 3 trigonometric calls.
+    /// Operations: 65 multiplications, 40 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -213,7 +213,7 @@ impl Tree5 {
         let v0_53 = self.m3 * v0_c16;
         let v0_62 = self.m3 * v0_c10 * v0_s16;
         let v0_64 = self.m3 * v0_s10 * v0_c16;
-        let v0_65 = Self::__fma((-0.021), v0_62, (-0.021) * v0_64);
+        let v0_65 = (-0.021) * (v0_64 + v0_62);
         m[(0, 2)] = v0_65;
         m[(2, 0)] = v0_65;
         let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
@@ -330,7 +330,7 @@ impl Tree5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 232 multiplications, 151 additions, 3 trigonometric calls.
+    /// Operations: 225 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -439,18 +439,14 @@ impl Tree5 {
         );
         let v2_114 = Self::__fma(
             (-0.05),
-            v2_100,
+            v2_99 + v2_100,
             Self::__fma(
-                (-0.05),
-                v2_99,
-                Self::__fma(
-                    -(q[4]),
-                    v2_94,
-                    Self::__fma((-2.0), v2_106, Self::__fma(-(q[4]), qdd[3], -v2_113)),
-                ),
+                -(q[4]),
+                v2_94,
+                Self::__fma((-2.0), v2_106, Self::__fma(-(q[4]), qdd[3], -v2_113)),
             ),
         );
-        let v2_115 = Self::__fma(0.7, v2_114, Self::__fma(0.07, v2_94, 0.07 * qdd[3]));
+        let v2_115 = Self::__fma(0.7, v2_114, 0.07 * (qdd[3] + v2_94));
         let v2_116 = qd[0] * v2_s90;
         let v2_118 = Self::__fma(0.208, v2_116, (-0.026) * v2_98);
         let v2_120 = qd[3] * qd[3];
@@ -505,7 +501,7 @@ impl Tree5 {
         let v2_140 = Self::__fma(
             0.7,
             v2_138,
-            Self::__fma((-0.044), v2_139, Self::__fma((-0.208), v2_100, 0.208 * v2_99)),
+            Self::__fma((-0.044), v2_139, 0.208 * (v2_99 - v2_100)),
         );
         let v2_141 = Self::__fma((-0.15), v2_121, Self::__fma((-0.3), v2_140, -v2_132));
         let v2_143 = Self::__fma((-0.1229), self.m3, (-0.04893));
@@ -513,14 +509,14 @@ impl Tree5 {
         let v2_149 = Self::__fma(
             0.15,
             v2_148,
-            Self::__fma((-0.3), v2_94, Self::__fma(-(self.g), v2_s90, 0.3 * qdd[3])),
+            Self::__fma(0.3, qdd[3] - v2_94, -(self.g) * v2_s90),
         );
         let v2_152 = Self::__fma(
             0.05,
             v2_148,
             Self::__fma(-(q[4]), v2_135, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
         ) - v2_149;
-        let v2_153 = Self::__fma(0.7, v2_152, Self::__fma(0.07, v2_135, 0.07 * v2_120));
+        let v2_153 = Self::__fma(0.7, v2_152, 0.07 * (v2_120 + v2_135));
         let v2_154 = Self::__fma(0.7, v2_138, (-0.07) * v2_139);
         let v2_156 = Self::__fma(
             q[4],
@@ -604,13 +600,9 @@ impl Tree5 {
         let v2_186 = v2_18 * v2_15;
         let v2_187 = qd[0] * qd[0] * v2_27;
         let v2_189 = Self::__fma(
-            (-0.15),
-            v2_45,
-            Self::__fma(
-                0.15,
-                v2_42,
-                Self::__fma(0.3, v2_187, Self::__fma(self.g, v2_c6, 0.3 * qdd[1])),
-            ),
+            0.15,
+            v2_42 - v2_45,
+            Self::__fma(0.3, qdd[1] + v2_187, self.g * v2_c6),
         );
         let v2_193 = Self::__fma(
             0.15,
@@ -690,7 +682,7 @@ impl Tree5 {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 258 multiplications, 151 additions, 3 trigonometric calls.
+    /// Operations: 251 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -742,7 +734,7 @@ impl Tree5 {
         let v3_35 = Self::__fma(
             0.7,
             v3_29,
-            Self::__fma((-0.044), v3_34, Self::__fma((-0.208), v3_11, 0.208 * v3_31)),
+            Self::__fma((-0.044), v3_34, 0.208 * (v3_31 - v3_11)),
         );
         let v3_37 = pi[0] * qdd[3];
         let v3_38 = pi[0] * v3_14;
@@ -760,19 +752,15 @@ impl Tree5 {
         );
         let v3_55 = Self::__fma(
             (-0.05),
-            v3_9,
+            v3_8 + v3_9,
             Self::__fma(
-                (-0.05),
-                v3_8,
-                Self::__fma(
-                    -(q[4]),
-                    v3_46,
-                    Self::__fma((-2.0), v3_50, Self::__fma(-(q[4]), qdd[3], -v3_54)),
-                ),
+                -(q[4]),
+                v3_46,
+                Self::__fma((-2.0), v3_50, Self::__fma(-(q[4]), qdd[3], -v3_54)),
             ),
         );
         let v3_56 = pi[0] * v3_55;
-        let v3_57 = Self::__fma(0.7, v3_56, Self::__fma(0.07, v3_47, 0.07 * v3_37));
+        let v3_57 = Self::__fma(0.7, v3_56, 0.07 * (v3_37 + v3_47));
         let v3_58 = Self::__fma((-0.3), v3_9, Self::__fma(0.15, v3_12, v3_24));
         let v3_59 = pi[0] * v3_58;
         let v3_60 = Self::__fma(
@@ -926,7 +914,7 @@ impl Tree5 {
         let v3_179 = Self::__fma(
             0.15,
             v3_178,
-            Self::__fma((-0.3), v3_46, Self::__fma(-(self.g), v3_s1, 0.3 * qdd[3])),
+            Self::__fma(0.3, qdd[3] - v3_46, -(self.g) * v3_s1),
         );
         let v3_182 = Self::__fma(
             0.05,
@@ -934,7 +922,7 @@ impl Tree5 {
             Self::__fma(-(q[4]), v3_25, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
         ) - v3_179;
         let v3_183 = pi[0] * v3_182;
-        let v3_184 = Self::__fma(0.7, v3_183, Self::__fma(0.07, v3_174, 0.07 * v3_61));
+        let v3_184 = Self::__fma(0.7, v3_183, 0.07 * (v3_61 + v3_174));
         let v3_185 = Self::__fma(0.7, v3_29, (-0.07) * v3_34);
         let v3_187 = Self::__fma(
             q[4],
@@ -982,13 +970,9 @@ impl Tree5 {
         let v3_203 = v3_83 * v3_89;
         let v3_204 = qd[0] * qd[0] * v3_164;
         let v3_206 = Self::__fma(
-            (-0.15),
-            v3_97,
-            Self::__fma(
-                0.15,
-                v3_95,
-                Self::__fma(0.3, v3_204, Self::__fma(self.g, v3_c67, 0.3 * qdd[1])),
-            ),
+            0.15,
+            v3_95 - v3_97,
+            Self::__fma(0.3, qdd[1] + v3_204, self.g * v3_c67),
         );
         let v3_210 = Self::__fma(
             0.15,
@@ -1071,7 +1055,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 236 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 230 multiplications, 174 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1183,16 +1167,12 @@ impl Tree5 {
             q[4],
             v4_145,
             Self::__fma(
-                (-0.3),
-                v4_9,
+                (-0.05),
+                v4_13 + v4_134,
                 Self::__fma(
-                    (-0.05),
-                    v4_134,
-                    Self::__fma(
-                        (-0.05),
-                        v4_13,
-                        Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
-                    ),
+                    (-0.3),
+                    v4_9,
+                    Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
                 ),
             ),
         );
@@ -1207,33 +1187,29 @@ impl Tree5 {
         let v4_164 = qd[0] * qd[0] * v4_c76 * v4_c76;
         let v4_165 = -v4_124 - v4_164;
         let v4_166 = Self::__fma(
-            (-0.3),
-            v4_163,
-            Self::__fma(
-                0.3,
-                v4_94,
-                Self::__fma(0.15, v4_165, Self::__fma(0.15, v4_164, -v4_162)),
-            ),
+            0.3,
+            v4_94 - v4_163,
+            Self::__fma(0.15, v4_164 + v4_165, -v4_162),
         );
         let v4_168 = Self::__fma(v4_c76, v4_166, (-0.15) * v4_132);
         let v4_169 = Self::__fma(
-            (-0.07),
-            v4_152,
+            0.7,
+            v4_59,
             Self::__fma(
-                0.7,
-                v4_59,
+                (-0.07),
+                v4_152,
                 Self::__fma(
-                    0.21,
-                    v4_168,
+                    (-0.006),
+                    v4_112,
                     Self::__fma(
-                        (-0.006),
-                        v4_112,
+                        0.208,
+                        v4_68,
                         Self::__fma(
-                            0.208,
-                            v4_68,
+                            0.008,
+                            v4_120,
                             Self::__fma(
-                                0.008,
-                                v4_120,
+                                0.21,
+                                v4_168,
                                 Self::__fma(
                                     0.026,
                                     v4_143,
@@ -1299,22 +1275,18 @@ impl Tree5 {
             0.15,
             v4_199,
             Self::__fma(
-                0.3,
-                v4_168,
+                0.0525,
+                v4_112 - v4_120,
                 Self::__fma(
-                    0.0525,
-                    v4_112,
+                    (-0.0015),
+                    v4_213,
                     Self::__fma(
-                        (-0.0015),
-                        v4_213,
+                        0.3,
+                        v4_168,
                         Self::__fma(
-                            (-0.0525),
-                            v4_120,
-                            Self::__fma(
-                                0.003,
-                                v4_133,
-                                Self::__fma(0.09, v4_123, (-0.1229) * qdd[0]),
-                            ),
+                            0.003,
+                            v4_133,
+                            Self::__fma(0.09, v4_123, (-0.1229) * qdd[0]),
                         ),
                     ),
                 ),
@@ -1325,7 +1297,7 @@ impl Tree5 {
         let v4_217 = Self::__fma(
             0.15,
             v4_216,
-            Self::__fma(0.3, v4_130, Self::__fma(0.3, v4_130, v4_215)),
+            Self::__fma(0.3, v4_130 + v4_130, v4_215),
         );
         let v4_218 = Self::__fma(
             0.21,
@@ -1391,7 +1363,7 @@ impl Tree5 {
         let v4_236 = Self::__fma(
             0.15,
             v4_50,
-            Self::__fma((-0.3), v4_49, Self::__fma((-0.3), v4_49, -v4_47)),
+            Self::__fma((-0.3), v4_49 + v4_49, -v4_47),
         );
         let v4_237 = v4_10 - v4_13;
         let v4_239 = Self::__fma(
@@ -1535,7 +1507,7 @@ impl Tree5 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 148 multiplications, 74 additions, 3 trigonometric calls.
+    /// Operations: 142 multiplications, 74 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -1589,11 +1561,7 @@ impl Tree5 {
                     Self::__fma(
                         v8_c1,
                         v8_33,
-                        Self::__fma(
-                            0.6,
-                            v8_38,
-                            Self::__fma((-0.6), v8_15, (-0.18) * v8_17),
-                        ),
+                        Self::__fma(0.6, v8_38 - v8_15, (-0.18) * v8_17),
                     ),
                 ),
             ),
@@ -1613,32 +1581,23 @@ impl Tree5 {
         let v8_79 = Self::__fma(-(v8_74), v8_s56, 0.00364 * v8_c56);
         let v8_81 = Self::__fma(
             (-0.6),
-            v8_70,
+            v8_65 + v8_70,
             Self::__fma(
-                (-0.6),
-                v8_65,
+                v8_c56,
+                v8_79,
                 Self::__fma(
-                    v8_c56,
-                    v8_79,
-                    Self::__fma(
-                        -(v8_s56),
-                        v8_76,
-                        Self::__fma(
-                            v8_s56,
-                            v8_66,
-                            Self::__fma(v8_c56, v8_59, 0.36 * v8_71),
-                        ),
-                    ),
+                    -(v8_s56),
+                    v8_76,
+                    Self::__fma(v8_s56, v8_66, Self::__fma(v8_c56, v8_59, 0.36 * v8_71)),
                 ),
             ),
         );
         let v8_83 = qd[3] * v8_81;
-        let v8_85 = Self::__fma(0.0125, v8_40, Self::__fma((-0.0125), v8_27, v8_43))
-            - v8_30;
+        let v8_85 = Self::__fma(0.0125, v8_40 - v8_27, v8_43) - v8_30;
         let v8_87 = Self::__fma(2.0, v8_24, (-0.025) * v8_18);
         let v8_89 = Self::__fma(v8_s1, v8_85, v8_c1 * v8_87);
         let v8_91 = v8_s1 * v8_9;
-        let v8_92 = Self::__fma((-0.15), v8_36, (-0.15) * v8_91);
+        let v8_92 = (-0.15) * (v8_91 + v8_36);
         let v8_93 = v8_c1 * v8_92;
         let v8_95 = Self::__fma((-2.0), v8_24, 0.025 * v8_18);
         let v8_97 = Self::__fma(v8_c1, v8_85, v8_s1 * v8_95);
@@ -1661,7 +1620,7 @@ impl Tree5 {
         );
         let v8_111 = Self::__fma(v8_c1, v8_109, 0.021 * v8_7);
         let v8_113 = v8_c1 * v8_9;
-        let v8_114 = Self::__fma(0.021, v8_7, (-0.021) * v8_113);
+        let v8_114 = 0.021 * (v8_7 - v8_113);
         let v8_115 = qd[2] * v8_114;
         let v8_117 = qd[0] * v8_54;
         let v8_119 = Self::__fma(0.5, v8_117, Self::__fma(qd[1], v8_111, v8_115));
@@ -1680,7 +1639,7 @@ impl Tree5 {
         let v8_138 = qd[2] * v8_6;
         let v8_139 = -(0.045 * v8_138);
         let v8_141 = qd[1] * v8_6;
-        let v8_143 = Self::__fma((-0.045), v8_141, (-0.045) * v8_138);
+        let v8_143 = (-0.045) * (v8_138 + v8_141);
         let v8_145 = -(0.5 * v8_121);
         let v8_146 = 0.045 * v8_141;
         let v8_147 = -(0.5 * v8_124);
@@ -1711,7 +1670,7 @@ impl Tree5 {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 5 × 5, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 541 multiplications, 363 additions, 3 trigonometric calls.
+    /// Operations: 513 multiplications, 363 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -1766,11 +1725,7 @@ impl Tree5 {
         let v9_59 = Self::__fma(
             (-0.15),
             v9_50,
-            Self::__fma(
-                0.0375,
-                v9_38,
-                Self::__fma((-0.0375), v9_41, Self::__fma((-0.0015), v9_19, v9_58)),
-            ),
+            Self::__fma(0.0375, v9_38 - v9_41, Self::__fma((-0.0015), v9_19, v9_58)),
         );
         let v9_61 = Self::__fma(0.003, self.m3, (-0.0016));
         let v9_63 = Self::__fma(0.3, self.m3, 0.21);
@@ -1802,33 +1757,21 @@ impl Tree5 {
                 v9_s1,
                 v9_76,
                 Self::__fma(
-                    (-0.15),
-                    v9_89,
+                    0.045,
+                    v9_38 - v9_94,
                     Self::__fma(
-                        0.045,
-                        v9_38,
+                        (-0.15),
+                        v9_89,
                         Self::__fma(
-                            (-0.045),
-                            v9_94,
+                            -(v9_63),
+                            v9_65,
                             Self::__fma(
-                                -(v9_63),
-                                v9_65,
+                                0.3,
+                                v9_64 - v9_78 + v9_90,
                                 Self::__fma(
-                                    0.3,
-                                    v9_90,
-                                    Self::__fma(
-                                        (-0.3),
-                                        v9_78,
-                                        Self::__fma(
-                                            0.3,
-                                            v9_64,
-                                            Self::__fma(
-                                                v9_84,
-                                                v9_21,
-                                                Self::__fma(-(v9_61), v9_43, -v9_83),
-                                            ),
-                                        ),
-                                    ),
+                                    v9_84,
+                                    v9_21,
+                                    Self::__fma(-(v9_61), v9_43, -v9_83),
                                 ),
                             ),
                         ),
@@ -1876,13 +1819,9 @@ impl Tree5 {
         let v9_138 = Self::__fma(-(qd[2]), v9_16, v9_68) - v9_137;
         let v9_139 = v9_6 * v9_47;
         let v9_141 = Self::__fma(
-            (-0.25),
-            v9_138,
-            Self::__fma(
-                0.25,
-                v9_135,
-                Self::__fma((-0.3), v9_33, Self::__fma((-0.15), v9_102, v9_139)),
-            ),
+            0.25,
+            v9_135 - v9_138,
+            Self::__fma((-0.3), v9_33, Self::__fma((-0.15), v9_102, v9_139)),
         );
         let v9_142 = self.m3 * v9_141;
         let v9_143 = self.m3 * v9_138;
@@ -1923,7 +1862,7 @@ impl Tree5 {
         let v9_174 = Self::__fma(
             -(v9_s3),
             v9_172,
-            Self::__fma(v9_c3, v9_95, Self::__fma(v9_s3, v9_111, v9_c3 * v9_153)),
+            Self::__fma(v9_c3, v9_95, Self::__fma(v9_c3, v9_153, v9_s3 * v9_111)),
         );
         let v9_175 = v9_71 - v9_137;
         let v9_177 = Self::__fma(v9_56, v9_175, Self::__fma(0.0015, v9_74, -v9_75));
@@ -1934,27 +1873,15 @@ impl Tree5 {
         let v9_183 = Self::__fma(
             (-0.15),
             v9_182,
-            Self::__fma(
-                0.0375,
-                v9_180,
-                Self::__fma((-0.0375), v9_41, Self::__fma((-0.0015), v9_19, v9_58)),
-            ),
+            Self::__fma(0.0375, v9_180 - v9_41, Self::__fma((-0.0015), v9_19, v9_58)),
         );
         let v9_185 = Self::__fma(
             v9_c1,
             v9_183,
             Self::__fma(
-                v9_s1,
-                v9_177,
-                Self::__fma(
-                    (-0.15),
-                    v9_123,
-                    Self::__fma(
-                        (-0.15),
-                        v9_89,
-                        Self::__fma(0.045, v9_180, Self::__fma((-0.045), v9_94, v9_152)),
-                    ),
-                ),
+                (-0.15),
+                v9_89 + v9_123,
+                Self::__fma(v9_s1, v9_177, Self::__fma(0.045, v9_180 - v9_94, v9_152)),
             ),
         );
         let v9_189 = v9_106 + v9_161;
@@ -1967,7 +1894,7 @@ impl Tree5 {
                 Self::__fma(v9_c1, v9_177, Self::__fma(0.045, v9_100, -v9_171)),
             ),
         );
-        let v9_192 = Self::__fma(v9_c3, v9_185, v9_s3 * v9_190);
+        let v9_192 = Self::__fma(v9_s3, v9_190, v9_c3 * v9_185);
         let v9_195 = qdd[0] * v9_s193;
         let v9_198 = qd[0] * v9_c193;
         let v9_199 = qd[3] * v9_198;
@@ -1986,12 +1913,8 @@ impl Tree5 {
         );
         let v9_217 = Self::__fma(
             (-0.05),
-            v9_201,
-            Self::__fma(
-                (-0.05),
-                v9_199,
-                Self::__fma((-2.0), v9_209, Self::__fma(-(q[4]), qdd[3], -v9_205)),
-            ),
+            v9_199 + v9_201,
+            Self::__fma((-2.0), v9_209, Self::__fma(-(q[4]), qdd[3], -v9_205)),
         ) - v9_216;
         let v9_218 = qd[0] * qd[0] * v9_202;
         let v9_219 = qdd[3] + v9_218;
@@ -2047,7 +1970,7 @@ impl Tree5 {
         let v9_245 = Self::__fma(
             0.7,
             v9_243,
-            Self::__fma((-0.044), v9_244, Self::__fma((-0.208), v9_201, 0.208 * v9_199)),
+            Self::__fma((-0.044), v9_244, 0.208 * (v9_199 - v9_201)),
         );
         let v9_246 = Self::__fma((-0.3), v9_245, Self::__fma((-0.15), v9_226, -v9_238));
         let v9_248 = v9_221 * v9_212;
@@ -2055,21 +1978,17 @@ impl Tree5 {
         let v9_252 = Self::__fma(-(q[4]), v9_201, q[4] * v9_199);
         let v9_253 = Self::__fma(
             0.7,
-            v9_252,
+            v9_252 - v9_248,
             Self::__fma(
-                (-0.7),
-                v9_248,
+                (-0.21),
+                v9_236,
                 Self::__fma(
-                    (-0.21),
-                    v9_236,
+                    1.4,
+                    v9_249,
                     Self::__fma(
-                        1.4,
-                        v9_249,
-                        Self::__fma(
-                            (-0.14),
-                            v9_199,
-                            Self::__fma(0.105, v9_218, (-0.07) * v9_195),
-                        ),
+                        (-0.14),
+                        v9_199,
+                        Self::__fma(0.105, v9_218, (-0.07) * v9_195),
                     ),
                 ),
             ),
@@ -2085,7 +2004,7 @@ impl Tree5 {
                 v9_258,
                 Self::__fma(
                     0.07,
-                    v9_252,
+                    v9_252 - v9_215,
                     Self::__fma(
                         (-0.044),
                         v9_248,
@@ -2094,7 +2013,7 @@ impl Tree5 {
                             v9_255,
                             Self::__fma(
                                 0.14,
-                                v9_249,
+                                v9_249 - v9_205,
                                 Self::__fma(
                                     (-0.09404),
                                     v9_199,
@@ -2102,20 +2021,12 @@ impl Tree5 {
                                         0.0202,
                                         v9_218,
                                         Self::__fma(
-                                            (-0.14),
-                                            v9_205,
+                                            (-0.02048),
+                                            v9_233,
                                             Self::__fma(
-                                                (-0.02048),
-                                                v9_233,
-                                                Self::__fma(
-                                                    (-0.07),
-                                                    v9_215,
-                                                    Self::__fma(
-                                                        0.01684,
-                                                        v9_235,
-                                                        Self::__fma((-0.10104), v9_195, -v9_230),
-                                                    ),
-                                                ),
+                                                0.01684,
+                                                v9_235,
+                                                Self::__fma((-0.10104), v9_195, -v9_230),
                                             ),
                                         ),
                                     ),
@@ -2132,7 +2043,7 @@ impl Tree5 {
         let v9_265 = Self::__fma(
             0.15,
             v9_264,
-            Self::__fma((-0.3), v9_218, Self::__fma(0.3, qdd[3], -v9_263)),
+            Self::__fma(0.3, qdd[3] - v9_218, -v9_263),
         );
         let v9_266 = v9_204 * v9_c193 * v9_c193;
         let v9_268 = Self::__fma(
@@ -2177,46 +2088,42 @@ impl Tree5 {
         let v9_284 = Self::__fma(-(v9_204 * v9_s193), v9_s193, v9_266);
         let v9_285 = v9_263 - v9_284;
         let v9_286 = Self::__fma(
-            0.07,
-            v9_285,
+            0.15,
+            v9_280 + v9_274,
             Self::__fma(
-                (-0.21),
-                v9_252,
+                0.07,
+                v9_285,
                 Self::__fma(
-                    0.15,
-                    v9_274,
+                    (-0.21),
+                    v9_252,
                     Self::__fma(
-                        0.15,
-                        v9_280,
+                        qd[3],
+                        v9_281,
                         Self::__fma(
-                            qd[3],
-                            v9_281,
+                            0.418,
+                            v9_248,
                             Self::__fma(
-                                0.418,
-                                v9_248,
+                                (-0.42),
+                                v9_249,
                                 Self::__fma(
-                                    (-0.42),
-                                    v9_249,
+                                    0.03004,
+                                    v9_199,
                                     Self::__fma(
-                                        0.03004,
-                                        v9_199,
+                                        0.0066,
+                                        v9_241,
                                         Self::__fma(
-                                            0.0066,
-                                            v9_241,
+                                            (-0.0207),
+                                            v9_218,
                                             Self::__fma(
-                                                (-0.0207),
-                                                v9_218,
+                                                (-0.007),
+                                                v9_210,
                                                 Self::__fma(
-                                                    (-0.007),
-                                                    v9_210,
+                                                    0.2502,
+                                                    v9_233,
                                                     Self::__fma(
-                                                        0.2502,
-                                                        v9_233,
-                                                        Self::__fma(
-                                                            (-0.1948),
-                                                            v9_235,
-                                                            Self::__fma(0.01684, v9_195, v9_261),
-                                                        ),
+                                                        (-0.1948),
+                                                        v9_235,
+                                                        Self::__fma(0.01684, v9_195, v9_261),
                                                     ),
                                                 ),
                                             ),
@@ -2244,16 +2151,8 @@ impl Tree5 {
             v9_243,
             Self::__fma(
                 (-0.07),
-                v9_237,
-                Self::__fma(
-                    -(q[4]),
-                    v9_289,
-                    Self::__fma(
-                        0.07,
-                        v9_269,
-                        Self::__fma(0.21, v9_233, (-0.07) * v9_235),
-                    ),
-                ),
+                v9_235 - v9_269 + v9_237,
+                Self::__fma(-(q[4]), v9_289, 0.21 * v9_233),
             ),
         );
         let v9_293 = Self::__fma(
@@ -2301,11 +2200,7 @@ impl Tree5 {
                     Self::__fma(
                         v9_c3,
                         v9_319,
-                        Self::__fma(
-                            0.6,
-                            v9_324,
-                            Self::__fma((-0.6), v9_301, (-0.18) * v9_303),
-                        ),
+                        Self::__fma(0.6, v9_324 - v9_301, (-0.18) * v9_303),
                     ),
                 ),
             ),
@@ -2323,31 +2218,26 @@ impl Tree5 {
         let v9_361 = Self::__fma(-(v9_356), v9_s193, 0.00364 * v9_c193);
         let v9_363 = Self::__fma(
             (-0.6),
-            v9_352,
+            v9_347 + v9_352,
             Self::__fma(
-                (-0.6),
-                v9_347,
+                v9_c193,
+                v9_361,
                 Self::__fma(
-                    v9_c193,
-                    v9_361,
+                    -(v9_s193),
+                    v9_358,
                     Self::__fma(
-                        -(v9_s193),
-                        v9_358,
-                        Self::__fma(
-                            v9_s193,
-                            v9_348,
-                            Self::__fma(v9_c193, v9_342, 0.36 * v9_202),
-                        ),
+                        v9_s193,
+                        v9_348,
+                        Self::__fma(v9_c193, v9_342, 0.36 * v9_202),
                     ),
                 ),
             ),
         );
-        let v9_365 = Self::__fma(0.0125, v9_326, Self::__fma((-0.0125), v9_313, v9_329))
-            - v9_316;
+        let v9_365 = Self::__fma(0.0125, v9_326 - v9_313, v9_329) - v9_316;
         let v9_367 = Self::__fma(2.0, v9_310, (-0.025) * v9_304);
         let v9_369 = Self::__fma(v9_s3, v9_365, v9_c3 * v9_367);
         let v9_371 = v9_s3 * v9_91;
-        let v9_372 = Self::__fma((-0.15), v9_322, (-0.15) * v9_371);
+        let v9_372 = (-0.15) * (v9_371 + v9_322);
         let v9_373 = v9_c3 * v9_372;
         let v9_375 = Self::__fma((-2.0), v9_310, 0.025 * v9_304);
         let v9_377 = Self::__fma(v9_c3, v9_365, v9_s3 * v9_375);
@@ -2373,13 +2263,13 @@ impl Tree5 {
         let v9_390 = Self::__fma(v9_c3, v9_388, 0.021 * v9_296);
         let v9_391 = qd[1] * v9_390;
         let v9_392 = v9_c3 * v9_91;
-        let v9_393 = Self::__fma(0.021, v9_296, (-0.021) * v9_392);
+        let v9_393 = 0.021 * (v9_296 - v9_392);
         let v9_394 = qd[2] * v9_393;
         let v9_395 = qd[0] * v9_340;
-        let v9_397 = Self::__fma(2.0, v9_391, Self::__fma(2.0, v9_394, v9_395));
+        let v9_397 = Self::__fma(2.0, v9_394 + v9_391, v9_395);
         let v9_398 = qd[1] * v9_393;
         let v9_399 = qd[0] * v9_379;
-        let v9_401 = Self::__fma(2.0, v9_394, Self::__fma(2.0, v9_398, v9_399));
+        let v9_401 = Self::__fma(2.0, v9_398 + v9_394, v9_399);
         let v9_402 = qd[0] * v9_363;
         let v9_404 = Self::__fma((-0.035), q[4], 0.0039);
         let v9_405 = Self::__fma((-0.15), v9_344, -v9_404);
@@ -2394,8 +2284,8 @@ impl Tree5 {
         let v9_418 = self.g * v9_s3;
         let v9_419 = Self::__fma(
             0.3,
-            v9_102,
-            Self::__fma((-0.3), v9_107, Self::__fma((-0.15), v9_32, -v9_418)),
+            v9_102 - v9_107,
+            Self::__fma((-0.15), v9_32, -v9_418),
         );
         let v9_421 = self.g * v9_c3;
         let v9_422 = Self::__fma(0.6, v9_43, Self::__fma((-0.15), v9_24, v9_421));
@@ -2447,18 +2337,14 @@ impl Tree5 {
             Self::__fma(-(qd[1]), v9_47, Self::__fma((-0.3), v9_102, v9_418)),
         );
         let v9_440 = Self::__fma(
-            (-0.15),
-            v9_25,
-            Self::__fma(
-                0.15,
-                v9_21,
-                Self::__fma(0.3, v9_43, Self::__fma(0.3, qdd[1], v9_421)),
-            ),
+            0.15,
+            v9_21 - v9_25,
+            Self::__fma(0.3, qdd[1] + v9_43, v9_421),
         );
         let v9_442 = Self::__fma(
-            -(v9_s1),
-            v9_440,
-            Self::__fma(-(v9_c1), v9_438, 0.25 * v9_426),
+            -(v9_c1),
+            v9_438,
+            Self::__fma(0.25, v9_426, -(v9_s1) * v9_440),
         );
         let v9_443 = self.m3 * v9_442;
         let v9_444 = Self::__fma(
@@ -2478,7 +2364,7 @@ impl Tree5 {
         let v9_446 = qd[2] * v9_99;
         let v9_447 = -(0.09 * v9_446);
         let v9_449 = qd[1] * v9_99;
-        let v9_451 = Self::__fma((-0.09), v9_449, (-0.09) * v9_446);
+        let v9_451 = (-0.09) * (v9_446 + v9_449);
         let v9_452 = Self::__fma(
             0.15,
             v9_428,
@@ -2603,7 +2489,7 @@ impl Tree5 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 223 multiplications, 139 additions, 3 trigonometric calls.
+    /// Operations: 219 multiplications, 139 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -2629,15 +2515,11 @@ impl Tree5 {
         let v10_20 = q[4] * v10_5;
         let v10_21 = Self::__fma(
             2.0,
-            v10_20,
+            v10_20 - v10_16,
             Self::__fma(
                 0.3,
                 v10_13,
-                Self::__fma(
-                    (-0.05),
-                    v10_17,
-                    Self::__fma((-2.0), v10_16, Self::__fma(0.1, v10_7, v10_12)),
-                ),
+                Self::__fma((-0.05), v10_17, Self::__fma(0.1, v10_7, v10_12)),
             ),
         );
         let v10_22 = Self::__fma(
@@ -2705,13 +2587,9 @@ impl Tree5 {
             Self::__fma(-(v10_c59), v10_49, -(v10_s59) * v10_77),
         );
         let v10_82 = Self::__fma(
-            (-0.25),
-            v10_81,
-            Self::__fma(
-                0.25,
-                v10_76,
-                Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53)),
-            ),
+            0.25,
+            v10_76 - v10_81,
+            Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53)),
         );
         let v10_83 = self.m3 * v10_82;
         let v10_84 = self.m3 * v10_81;
@@ -2770,15 +2648,15 @@ impl Tree5 {
         let v10_115 = self.m3 * v10_114;
         let v10_116 = Self::__fma(
             0.01,
-            v10_108,
-            Self::__fma((-0.01), v10_115, Self::__fma((-0.1), v10_103, v10_113)),
+            v10_108 - v10_115,
+            Self::__fma((-0.1), v10_103, v10_113),
         );
         let v10_119 = Self::__fma(
-            -(v10_s59),
-            v10_116,
+            v10_c59,
+            v10_100,
             Self::__fma(
-                v10_c59,
-                v10_100,
+                -(v10_s59),
+                v10_116,
                 Self::__fma(
                     1.4,
                     v10_92,
@@ -2884,11 +2762,7 @@ impl Tree5 {
             v10_17,
             Self::__fma(0.3, v10_29, -(q[4] * qd[3]) * qd[3]),
         );
-        let v10_159 = Self::__fma(
-            0.7,
-            v10_158,
-            Self::__fma(0.07, v10_17, 0.07 * v10_35),
-        );
+        let v10_159 = Self::__fma(0.7, v10_158, 0.07 * (v10_35 + v10_17));
         let v10_160 = Self::__fma(
             q[4],
             v10_154,
@@ -2925,11 +2799,11 @@ impl Tree5 {
             ),
         );
         let v10_165 = Self::__fma(
-            v10_c1,
-            v10_163,
+            v10_c44,
+            v10_139,
             Self::__fma(
-                v10_c44,
-                v10_139,
+                v10_c1,
+                v10_163,
                 Self::__fma(v10_s44, v10_149, -(v10_s1) * v10_42),
             ),
         );
@@ -2994,7 +2868,7 @@ impl Tree5 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 367 multiplications, 234 additions, 3 trigonometric calls.
+    /// Operations: 353 multiplications, 234 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -3028,7 +2902,7 @@ impl Tree5 {
         let v11_32 = Self::__fma(
             (-0.5),
             v11_31,
-            Self::__fma((-0.15), v11_10, Self::__fma(0.6, v11_11, 0.15 * v11_4)),
+            Self::__fma(0.15, v11_4 - v11_10, 0.6 * v11_11),
         );
         let v11_36 = Self::__fma(qd[3], v11_27, qd_r[3] * v11_23);
         let v11_38 = v11_18 * v11_s1;
@@ -3099,7 +2973,7 @@ impl Tree5 {
         let v11_90 = Self::__fma(0.3, v11_58, (-0.15) * qdd_r[3]);
         let v11_92 = v11_14 - v11_79;
         let v11_93 = v11_9 + v11_92;
-        let v11_94 = Self::__fma(0.3, v11_93, Self::__fma((-0.3), v11_20, -v11_29));
+        let v11_94 = Self::__fma(0.3, v11_93 - v11_20, -v11_29);
         let v11_95 = v11_c1 * v11_94;
         let v11_96 = qdd_r[0] * v11_49;
         let v11_99 = v11_44 + v11_38;
@@ -3153,13 +3027,9 @@ impl Tree5 {
             (-2.0),
             v11_48,
             Self::__fma(
-                0.2,
-                v11_92,
-                Self::__fma(
-                    -(q[4]),
-                    v11_145,
-                    Self::__fma((-0.3), v11_20, Self::__fma(0.3, v11_9, -v11_29)),
-                ),
+                0.3,
+                v11_9 - v11_20,
+                Self::__fma(0.2, v11_92, Self::__fma(-(q[4]), v11_145, -v11_29)),
             ),
         );
         let v11_148 = v11_c1 * v11_147;
@@ -3219,7 +3089,7 @@ impl Tree5 {
             Self::__fma(v11_c161, v11_179, v11_201),
         );
         let v11_203 = v11_s103 * v11_202;
-        let v11_204 = Self::__fma(0.5, v11_196, 0.5 * v11_203);
+        let v11_204 = 0.5 * (v11_203 + v11_196);
         let v11_208 = Self::__fma(
             v11_c103,
             v11_132,
@@ -3238,34 +3108,30 @@ impl Tree5 {
         let v11_232 = v11_s103 * v11_231;
         let v11_233 = Self::__fma(
             0.5,
-            v11_232,
-            Self::__fma(
-                0.5,
-                v11_223,
-                Self::__fma(v11_182, v11_227, v11_s103 * v11_c161 * v11_227),
-            ),
+            v11_223 + v11_232,
+            Self::__fma(v11_182, v11_227, v11_s103 * v11_c161 * v11_227),
         );
         let v11_234 = Self::__fma(
             (-0.006),
             v11_233,
             Self::__fma(
-                (-0.07),
-                v11_155,
+                0.7,
+                v11_89,
                 Self::__fma(
-                    0.7,
-                    v11_89,
+                    0.008,
+                    v11_204,
                     Self::__fma(
-                        0.008,
-                        v11_204,
+                        (-0.07),
+                        v11_155,
                         Self::__fma(
                             0.21,
                             v11_144,
                             Self::__fma(
-                                0.026,
-                                v11_102,
+                                0.208,
+                                v11_32,
                                 Self::__fma(
-                                    0.208,
-                                    v11_32,
+                                    0.026,
+                                    v11_102,
                                     Self::__fma(
                                         0.00364,
                                         v11_160,
@@ -3308,7 +3174,7 @@ impl Tree5 {
         let v11_264 = Self::__fma(
             (-0.5),
             v11_263,
-            Self::__fma((-0.3), v11_134, Self::__fma(0.3, v11_248, -v11_141)),
+            Self::__fma(0.3, v11_248 - v11_134, -v11_141),
         );
         let v11_266 = v11_164 * v11_178;
         let v11_267 = v11_170 * v11_176;
@@ -3330,13 +3196,13 @@ impl Tree5 {
         let v11_287 = Self::__fma(
             v11_c161,
             v11_264,
-            Self::__fma((-0.3), v11_263, Self::__fma((-0.15), v11_286, 0.15 * v11_283)),
+            Self::__fma((-0.3), v11_263, 0.15 * (v11_283 - v11_286)),
         );
         let v11_288 = v11_c103 * v11_287;
         let v11_289 = Self::__fma(
             0.5,
-            v11_288,
-            Self::__fma(0.5, v11_277, Self::__fma(v11_c103, v11_280, v11_s103 * v11_246)),
+            v11_277 + v11_288,
+            Self::__fma(v11_c103, v11_280, v11_s103 * v11_246),
         );
         let v11_290 = v11_185 * v11_191;
         let v11_291 = Self::__fma(2.0, v11_290, (-2.0) * v11_266);
@@ -3346,33 +3212,25 @@ impl Tree5 {
         let v11_299 = v11_c103 * v11_298;
         let v11_300 = Self::__fma(
             0.5,
-            v11_299,
-            Self::__fma(
-                0.5,
-                v11_294,
-                Self::__fma(-(v11_s103), v11_244, -(v11_243) * v11_182),
-            ),
+            v11_294 + v11_299,
+            Self::__fma(-(v11_s103), v11_244, -(v11_243) * v11_182),
         );
         let v11_301 = Self::__fma(
             0.15,
             v11_289,
             Self::__fma(
                 0.0525,
-                v11_233,
+                v11_233 - v11_204,
                 Self::__fma(
-                    (-0.0525),
-                    v11_204,
+                    (-0.0015),
+                    v11_300,
                     Self::__fma(
-                        (-0.0015),
-                        v11_300,
+                        0.3,
+                        v11_144,
                         Self::__fma(
-                            0.3,
-                            v11_144,
-                            Self::__fma(
-                                0.003,
-                                v11_117,
-                                Self::__fma(0.09, v11_208, (-0.1229) * qdd_r[0]),
-                            ),
+                            0.003,
+                            v11_117,
+                            Self::__fma(0.09, v11_208, (-0.1229) * qdd_r[0]),
                         ),
                     ),
                 ),
@@ -3432,20 +3290,16 @@ impl Tree5 {
             Self::__fma(
                 (-0.5),
                 v11_326,
-                Self::__fma(
-                    0.25,
-                    v11_327,
-                    Self::__fma(0.3, v11_322, Self::__fma(0.3, v11_244, -v11_321)),
-                ),
+                Self::__fma(0.25, v11_327, Self::__fma(0.3, v11_244 + v11_322, -v11_321)),
             ),
         );
         let v11_329 = v11_243 - v11_311;
         let v11_330 = Self::__fma(
-            0.15,
-            v11_328,
+            (-0.0015),
+            v11_315,
             Self::__fma(
-                (-0.0015),
-                v11_315,
+                0.15,
+                v11_328,
                 Self::__fma(
                     (-0.0525),
                     v11_329,
@@ -3474,9 +3328,9 @@ impl Tree5 {
             Self::__fma(0.15, v11_333, (-0.0525) * v11_329),
         );
         let v11_335 = Self::__fma(
-            (-0.6),
-            v11_50,
-            Self::__fma(0.15, v11_58, Self::__fma(0.6, qdd_r[3], -v11_61)),
+            0.6,
+            qdd_r[3] - v11_50,
+            Self::__fma(0.15, v11_58, -v11_61),
         );
         let v11_336 = v11_79 - v11_9;
         let v11_337 = Self::__fma(
@@ -3498,9 +3352,9 @@ impl Tree5 {
             (-0.5),
             v11_339,
             Self::__fma(
-                (-0.3),
-                v11_65,
-                Self::__fma(0.3, v11_86, Self::__fma(-(q[4]), v11_76, (-0.09) * v11_50)),
+                0.3,
+                v11_86 - v11_65,
+                Self::__fma(-(q[4]), v11_76, (-0.09) * v11_50),
             ),
         );
         let v11_342 = Self::__fma(
@@ -3511,12 +3365,11 @@ impl Tree5 {
                 v11_93,
                 Self::__fma(
                     2.0,
-                    v11_51,
+                    v11_73 + v11_51,
                     Self::__fma(
                         0.075,
                         v11_20,
-                        Self::__fma((-0.05), v11_66, Self::__fma(2.0, v11_73, v11_54))
-                            + v11_75,
+                        Self::__fma((-0.05), v11_66, v11_54) + v11_75,
                     ),
                 ),
             ),
@@ -3566,7 +3419,7 @@ impl Tree5 {
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 85 multiplications, 41 additions, 3 trigonometric calls.
+    /// Operations: 83 multiplications, 41 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -3678,7 +3531,7 @@ impl Tree5 {
             v12_68,
             Self::__fma(
                 0.02625,
-                v12_56,
+                v12_56 - v12_16,
                 Self::__fma(
                     0.3,
                     v12_28,
@@ -3687,16 +3540,8 @@ impl Tree5 {
                         v12_58,
                         Self::__fma(
                             0.045,
-                            v12_29,
-                            Self::__fma(
-                                0.003,
-                                v12_20,
-                                Self::__fma(
-                                    (-0.02625),
-                                    v12_16,
-                                    Self::__fma((-0.06145), v12_30, (-0.045) * v12_22),
-                                ),
-                            ),
+                            v12_29 - v12_22,
+                            Self::__fma(0.003, v12_20, (-0.06145) * v12_30),
                         ),
                     ),
                 ),
@@ -3737,7 +3582,7 @@ impl Tree5 {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 120 multiplications, 68 additions, 3 trigonometric calls.
+    /// Operations: 115 multiplications, 68 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -3807,21 +3652,17 @@ impl Tree5 {
                 v14_32,
                 Self::__fma(
                     0.6,
-                    v14_57,
+                    v14_57 - v14_7,
                     Self::__fma(
-                        (-0.6),
-                        v14_7,
+                        v14_c2,
+                        v14_50,
                         Self::__fma(
-                            v14_c2,
-                            v14_50,
+                            2.0,
+                            v14_37,
                             Self::__fma(
-                                2.0,
-                                v14_37,
-                                Self::__fma(
-                                    v14_s2,
-                                    v14_34,
-                                    Self::__fma(v14_9, v14_13, Self::__fma(0.3, v14_15, 0.0295)),
-                                ),
+                                v14_s2,
+                                v14_34,
+                                Self::__fma(v14_9, v14_13, Self::__fma(0.3, v14_15, 0.0295)),
                             ),
                         ),
                     ),
@@ -3837,28 +3678,20 @@ impl Tree5 {
         let v14_62 = self.m3 * v14_c10 * v14_s16;
         let v14_63 = Self::__fma(v14_s10, v14_60, (-0.021) * v14_62);
         let v14_64 = self.m3 * v14_s10 * v14_c16;
-        let v14_65 = Self::__fma((-0.021), v14_62, (-0.021) * v14_64);
+        let v14_65 = (-0.021) * (v14_64 + v14_62);
         let v14_66 = Self::__fma((-0.035), q[4], 0.0039);
         let v14_67 = Self::__fma((-0.15), v14_1, -v14_66);
         let v14_69 = Self::__fma(0.0522, v14_c2, -(v14_67) * v14_s2);
         let v14_71 = v14_c16 * v14_c16;
         let v14_72 = v14_s16 * v14_s16;
-        let v14_73 = Self::__fma(0.0625, v14_72, 0.0625 * v14_71);
+        let v14_73 = 0.0625 * (v14_71 + v14_72);
         let v14_75 = Self::__fma(
-            self.m3,
-            v14_73,
+            0.3,
+            v14_54 + v14_59,
             Self::__fma(
-                0.3,
-                v14_59,
-                Self::__fma(
-                    0.3,
-                    v14_54,
-                    Self::__fma(
-                        (-0.05),
-                        v14_39,
-                        Self::__fma((-0.05), v14_18, Self::__fma(0.01, self.m3, 0.0515)),
-                    ),
-                ),
+                self.m3,
+                v14_73,
+                Self::__fma((-0.05), v14_18 + v14_39, Self::__fma(0.01, self.m3, 0.0515)),
             ),
         );
         let v14_76 = Self::__fma(0.01, self.m3, 0.008);
@@ -3956,7 +3789,7 @@ impl Tree5 {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 271 multiplications, 163 additions, 3 trigonometric calls.
+    /// Operations: 266 multiplications, 163 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -4024,7 +3857,7 @@ impl Tree5 {
         );
         let v16_49 = Self::__fma(v16_s10, v16_47, (-0.021) * v16_46);
         let v16_50 = v16_s10 * v16_24;
-        let v16_51 = Self::__fma((-0.021), v16_46, (-0.021) * v16_50);
+        let v16_51 = (-0.021) * (v16_50 + v16_46);
         let v16_52 = Self::__fma((-0.035), q[4], 0.0039);
         let v16_53 = Self::__fma((-0.15), v16_1, -v16_52);
         let v16_55 = Self::__fma(0.0522, v16_c3, -(v16_53) * v16_s3);
@@ -4115,12 +3948,8 @@ impl Tree5 {
         let v16_131 = Self::__fma(v16_s13, v16_126, v16_130);
         let v16_132 = Self::__fma(
             0.25,
-            v16_131,
-            Self::__fma(
-                0.25,
-                v16_125,
-                Self::__fma((-0.15), v16_106, Self::__fma(0.3, v16_101, v16_105)),
-            ),
+            v16_125 + v16_131,
+            Self::__fma((-0.15), v16_106, Self::__fma(0.3, v16_101, v16_105)),
         );
         let v16_133 = self.m3 * v16_132;
         let v16_134 = -v16_131;
@@ -4157,14 +3986,14 @@ impl Tree5 {
             v16_c13,
             v16_138,
             Self::__fma(
-                v16_s13,
-                v16_163,
+                (-0.15),
+                v16_99 + v16_97 - v16_168,
                 Self::__fma(
-                    0.045,
-                    v16_137,
+                    v16_s13,
+                    v16_163,
                     Self::__fma(
-                        0.15,
-                        v16_168,
+                        0.045,
+                        v16_137,
                         Self::__fma(
                             (-0.0225),
                             v16_144,
@@ -4174,15 +4003,7 @@ impl Tree5 {
                                 Self::__fma(
                                     (-0.6),
                                     v16_151,
-                                    Self::__fma(
-                                        -(v16_100),
-                                        v16_155,
-                                        Self::__fma(
-                                            qd[1],
-                                            v16_149,
-                                            Self::__fma((-0.15), v16_97, (-0.15) * v16_99),
-                                        ),
-                                    ),
+                                    Self::__fma(-(v16_100), v16_155, qd[1] * v16_149),
                                 ),
                             ),
                         ),
@@ -4407,7 +4228,7 @@ impl Tree5 {
         let v16_229 = Self::__fma(
             0.7,
             v16_181,
-            Self::__fma(0.07, v16_76, Self::__fma(0.21, v16_70, 0.07 * v16_85)),
+            Self::__fma(0.07, v16_85 + v16_76, 0.21 * v16_70),
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
@@ -4488,7 +4309,7 @@ impl Tree5 {
     }
     /// The Jacobian of frame `link3` (see `link_jacobian`).
     ///
-    /// Operations: 32 multiplications, 12 additions, 3 trigonometric calls.
+    /// Operations: 31 multiplications, 12 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -4525,7 +4346,7 @@ impl Tree5 {
         let v18_34 = Self::__fma(v18_c0, v18_28, v18_s0 * v18_31);
         let v18_35 = v18_s0 * v18_13;
         let v18_36 = v18_c0 * v18_27;
-        let v18_37 = Self::__fma(0.25, v18_36, 0.25 * v18_35);
+        let v18_37 = 0.25 * (v18_35 + v18_36);
         let v18_38 = -(v18_c0);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();

@@ -188,7 +188,7 @@ impl Ur5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 136 multiplications, 88 additions, 5 trigonometric calls.
+    /// Operations: 132 multiplications, 88 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -302,10 +302,10 @@ impl Ur5 {
         m[(2, 0)] = v0_116;
         let v0_118 = Self::__fma(v0_c2, v0_97, -v0_102);
         let v0_119 = v0_c2 * v0_s4;
-        let v0_120 = Self::__fma((-0.017784735), v0_6, (-0.017784735) * v0_119);
+        let v0_120 = (-0.017784735) * (v0_119 + v0_6);
         let v0_121 = Self::__fma(0.1197, v0_120, -v0_118);
         let v0_123 = v0_s2 * v0_s4;
-        let v0_124 = Self::__fma((-0.017784735), v0_123, 0.017784735 * v0_59);
+        let v0_124 = 0.017784735 * (v0_59 - v0_123);
         let v0_126 = Self::__fma(-(v0_s2), v0_97, Self::__fma(0.1197, v0_124, -v0_94));
         let v0_128 = Self::__fma(v0_s0, v0_121, v0_c0 * v0_126);
         let v0_131 = Self::__fma(v0_c0, v0_124, v0_s0 * v0_120);
@@ -324,10 +324,10 @@ impl Ur5 {
         let v0_146 = v0_c4 * v0_145;
         let v0_147 = v0_s17 * v0_c2;
         let v0_148 = v0_s4 * v0_147;
-        let v0_149 = Self::__fma(0.0171364731454, v0_148, 0.0171364731454 * v0_146);
+        let v0_149 = 0.0171364731454 * (v0_146 + v0_148);
         let v0_151 = v0_c4 * v0_147;
         let v0_152 = v0_s4 * v0_145;
-        let v0_153 = Self::__fma(0.0171364731454, v0_152, (-0.0171364731454) * v0_151);
+        let v0_153 = 0.0171364731454 * (v0_152 - v0_151);
         let v0_155 = Self::__fma(-(v0_s0), v0_153, v0_c0 * v0_149);
         let v0_156 = -(v0_155);
         m[(0, 5)] = v0_156;
@@ -402,7 +402,7 @@ impl Ur5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 15 multiplications, 6 additions, 3 trigonometric calls.
+    /// Operations: 14 multiplications, 6 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -418,8 +418,8 @@ impl Ur5 {
         let v1_10 = 9.81 * v1_9;
         let v1_14 = v1_c3 * v1_s1;
         let v1_15 = v1_s3 * v1_c1;
-        let v1_16 = Self::__fma((-9.81), v1_15, (-9.81) * v1_14);
-        let v1_19 = Self::__fma(v1_c11, v1_16, v1_s11 * v1_10);
+        let v1_16 = (-9.81) * (v1_14 + v1_15);
+        let v1_19 = Self::__fma(v1_s11, v1_10, v1_c11 * v1_16);
         let v1_20 = Self::__fma(
             (-0.017784735),
             v1_19,
@@ -434,7 +434,7 @@ impl Ur5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 211 multiplications, 150 additions, 5 trigonometric calls.
+    /// Operations: 209 multiplications, 150 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -516,11 +516,7 @@ impl Ur5 {
         let v2_106 = Self::__fma(
             v2_c72,
             v2_98,
-            Self::__fma(
-                0.033822,
-                v2_105,
-                Self::__fma(0.033822, v2_94, 0.253242 * v2_100),
-            ),
+            Self::__fma(0.033822, v2_94 + v2_105, 0.253242 * v2_100),
         );
         let v2_108 = v2_103 * v2_79;
         let v2_113 = Self::__fma(
@@ -677,11 +673,7 @@ impl Ur5 {
             ),
         );
         let v2_182 = Self::__fma(v2_s2, v2_180, v2_c2 * v2_170);
-        let v2_183 = Self::__fma(
-            (-4.4329225),
-            v2_122,
-            Self::__fma((-4.4329225), v2_169, -v2_158),
-        );
+        let v2_183 = Self::__fma((-4.4329225), v2_169 + v2_122, -v2_158);
         let v2_185 = qd[0] * qd[0] * v2_c2 * v2_s2;
         let v2_186 = qdd[1] + v2_185;
         let v2_187 = Self::__fma(4.4329225, v2_186, v2_178);
@@ -827,7 +819,7 @@ impl Ur5 {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 376 multiplications, 273 additions, 5 trigonometric calls.
+    /// Operations: 367 multiplications, 273 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -1020,36 +1012,20 @@ impl Ur5 {
         );
         let v3_264 = qd[0] * qd[0] * v3_c3 * v3_s3;
         let v3_265 = Self::__fma(
-            (-0.1197),
-            v3_78,
+            0.1197,
+            v3_76 - v3_78,
             Self::__fma(
-                0.1197,
-                v3_76,
-                Self::__fma(
-                    0.425,
-                    v3_264,
-                    Self::__fma(
-                        0.13585,
-                        v3_77,
-                        Self::__fma((-9.81), v3_c3, 0.425 * qdd[1]),
-                    ),
-                ),
+                0.425,
+                qdd[1] + v3_264,
+                Self::__fma(0.13585, v3_77, (-9.81) * v3_c3),
             ),
         );
-        let v3_267 = Self::__fma(-(v3_c28), v3_265, v3_s28 * v3_262);
-        let v3_268 = Self::__fma(
-            (-0.39225),
-            v3_256,
-            Self::__fma(0.39225, v3_19, -v3_267),
-        );
+        let v3_267 = Self::__fma(v3_s28, v3_262, -(v3_c28) * v3_265);
+        let v3_268 = Self::__fma(0.39225, v3_19 - v3_256, -v3_267);
         let v3_272 = Self::__fma(-(v3_c28), v3_262, -(v3_s28) * v3_265);
         let v3_273 = v3_25 * v3_25;
         let v3_274 = v3_33 * v3_33;
-        let v3_275 = Self::__fma(
-            (-0.39225),
-            v3_274,
-            Self::__fma((-0.39225), v3_273, -v3_272),
-        );
+        let v3_275 = Self::__fma((-0.39225), v3_273 + v3_274, -v3_272);
         let v3_277 = Self::__fma(v3_s41, v3_275, -(v3_c41) * v3_268);
         let v3_279 = v3_218 - v3_93;
         let v3_280 = Self::__fma((-0.093), v3_279, -v3_277);
@@ -1058,10 +1034,10 @@ impl Ur5 {
         let v3_288 = Self::__fma(
             (-0.093),
             v3_279,
-            Self::__fma((-0.09465), v3_286, Self::__fma((-0.09465), v3_287, -v3_277)),
+            Self::__fma((-0.09465), v3_287 + v3_286, -v3_277),
         );
         let v3_294 = Self::__fma(v3_c41, v3_275, v3_s41 * v3_268);
-        let v3_295 = Self::__fma(0.093, v3_156, Self::__fma(0.093, v3_222, -v3_294));
+        let v3_295 = Self::__fma(0.093, v3_222 + v3_156, -v3_294);
         let v3_297 = v3_8 * v3_259;
         let v3_298 = v3_46 * v3_46;
         let v3_299 = v3_51 * v3_51;
@@ -1069,28 +1045,20 @@ impl Ur5 {
         let v3_301 = v3_25 * v3_36;
         let v3_303 = v3_301 + v3_90;
         let v3_304 = Self::__fma(
-            (-0.39225),
-            v3_303,
+            (-0.093),
+            v3_298 + v3_299,
             Self::__fma(
-                (-0.093),
-                v3_299,
+                (-0.39225),
+                v3_303,
                 Self::__fma(
-                    (-0.093),
-                    v3_298,
-                    Self::__fma(
-                        (-0.425),
-                        v3_82,
-                        Self::__fma(
-                            0.1197,
-                            v3_257,
-                            Self::__fma((-0.13585), v3_300, -v3_297),
-                        ),
-                    ),
+                    (-0.425),
+                    v3_82,
+                    Self::__fma(0.1197, v3_257, Self::__fma((-0.13585), v3_300, -v3_297)),
                 ),
             ),
         );
         let v3_306 = Self::__fma(v3_c65, v3_295, v3_s65 * v3_304);
-        let v3_307 = Self::__fma(0.09465, v3_134, Self::__fma(0.09465, v3_137, v3_306));
+        let v3_307 = Self::__fma(0.09465, v3_137 + v3_134, v3_306);
         let v3_309 = Self::__fma(-(v3_s97), v3_307, -(v3_c97) * v3_288);
         let v3_314 = Self::__fma(pi[31], v3_105, pi[32] * v3_124);
         let v3_320 = Self::__fma(v3_c97, v3_307, -(v3_s97) * v3_288);
@@ -1128,7 +1096,7 @@ impl Ur5 {
             Self::__fma(pi[30], v3_105, pi[34] * v3_124),
         );
         let v3_349 = Self::__fma(-(v3_s65), v3_295, v3_c65 * v3_304);
-        let v3_350 = Self::__fma((-0.09465), v3_95, Self::__fma(0.09465, v3_72, v3_349));
+        let v3_350 = Self::__fma(0.09465, v3_72 - v3_95, v3_349);
         let v3_353 = Self::__fma(
             pi[33],
             v3_350,
@@ -1239,7 +1207,7 @@ impl Ur5 {
             v3_51,
             Self::__fma(pi[15], v3_46, pi[16] * v3_57),
         );
-        let v3_406 = Self::__fma(-(v3_c97), v3_353, v3_s97 * v3_363);
+        let v3_406 = Self::__fma(v3_s97, v3_363, -(v3_c97) * v3_353);
         let v3_416 = Self::__fma(-(pi[28]), v3_306, pi[26] * v3_158);
         let v3_417 = Self::__fma(pi[27], v3_349, v3_416);
         let v3_418 = Self::__fma(pi[25], v3_134, v3_417);
@@ -1463,7 +1431,7 @@ impl Ur5 {
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3R, mx3, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4R, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5R, Izz5R, mx5, my5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6).
     ///
-    /// Operations: 657 multiplications, 428 additions, 5 trigonometric calls.
+    /// Operations: 652 multiplications, 428 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1801,23 +1769,15 @@ impl Ur5 {
         let v4_554 = Self::__fma(-(v4_c201), v4_445, v4_s201 * v4_548);
         let v4_556 = Self::__fma(-(v4_s59), v4_554, v4_c59 * v4_550);
         let v4_557 = Self::__fma(
-            (-0.39225),
-            v4_307,
+            (-0.093),
+            v4_290 + v4_237,
             Self::__fma(
-                (-0.093),
-                v4_237,
+                (-0.39225),
+                v4_307,
                 Self::__fma(
-                    (-0.093),
-                    v4_290,
-                    Self::__fma(
-                        (-0.425),
-                        v4_12,
-                        Self::__fma(
-                            0.1197,
-                            v4_16,
-                            Self::__fma((-0.13585), v4_151, -v4_150),
-                        ),
-                    ),
+                    (-0.425),
+                    v4_12,
+                    Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
                 ),
             ),
         );
@@ -1834,18 +1794,10 @@ impl Ur5 {
             Self::__fma(0.425, v4_41, Self::__fma(0.13585, v4_30, (-9.81) * v4_c1)),
         );
         let v4_567 = Self::__fma(v4_s59, v4_562, -(v4_c59) * v4_565);
-        let v4_568 = Self::__fma(
-            (-0.39225),
-            v4_89,
-            Self::__fma(0.39225, v4_92, -v4_567),
-        );
+        let v4_568 = Self::__fma(0.39225, v4_92 - v4_89, -v4_567);
         let v4_572 = Self::__fma(v4_c59, v4_562, v4_s59 * v4_565);
         let v4_573 = -v4_572;
-        let v4_574 = Self::__fma(
-            (-0.39225),
-            v4_97,
-            Self::__fma((-0.39225), v4_96, -v4_573),
-        );
+        let v4_574 = Self::__fma((-0.39225), v4_96 + v4_97, -v4_573);
         let v4_576 = Self::__fma(v4_c201, v4_574, v4_s201 * v4_568);
         let v4_577 = v4_211 + v4_265;
         let v4_578 = Self::__fma(0.093, v4_577, -v4_576);
@@ -1855,7 +1807,7 @@ impl Ur5 {
         let v4_586 = -v4_585;
         let v4_587 = v4_269 - v4_220;
         let v4_588 = Self::__fma(0.093, v4_587, v4_586);
-        let v4_590 = Self::__fma(-(v4_s394), v4_588, 0.093 * v4_445);
+        let v4_590 = Self::__fma(0.093, v4_445, -(v4_s394) * v4_588);
         let v4_592 = Self::__fma(v4_s201, v4_581, v4_c201 * v4_590);
         let v4_596 = Self::__fma(-(v4_c201), v4_581, v4_s201 * v4_590);
         let v4_597 = Self::__fma((-0.39225), v4_543, -v4_596);
@@ -1876,7 +1828,7 @@ impl Ur5 {
         let v4_613 = Self::__fma(0.13585, v4_612, -v4_609);
         let v4_614 = Self::__fma((-0.093), v4_587, -v4_586);
         let v4_618 = Self::__fma(-(v4_407), v4_403, v4_416);
-        let v4_619 = Self::__fma(v4_c394, v4_614, 0.093 * v4_618);
+        let v4_619 = Self::__fma(0.093, v4_618, v4_c394 * v4_614);
         let v4_624 = Self::__fma(v4_407, v4_408, -v4_451);
         let v4_626 = Self::__fma(v4_c394, v4_494, -(v4_s394) * v4_624);
         let v4_629 = Self::__fma(v4_c394, v4_578, v4_s394 * v4_557);
@@ -1983,10 +1935,10 @@ impl Ur5 {
         let v4_844 = Self::__fma(
             (-0.093),
             v4_587,
-            Self::__fma((-0.09465), v4_450, Self::__fma((-0.09465), v4_451, -v4_586)),
+            Self::__fma((-0.09465), v4_451 + v4_450, -v4_586),
         );
         let v4_846 = -v4_444;
-        let v4_847 = Self::__fma(0.09465, v4_846, Self::__fma(0.09465, v4_409, v4_629));
+        let v4_847 = Self::__fma(0.09465, v4_409 + v4_846, v4_629);
         let v4_849 = Self::__fma(v4_s666, v4_847, v4_c666 * v4_844);
         let v4_850 = Self::__fma(0.09465, v4_821, -v4_849);
         let v4_852 = v4_435 - v4_416;
@@ -2041,7 +1993,7 @@ impl Ur5 {
         let v4_935 = Self::__fma((-0.093), v4_917, -v4_933);
         let v4_939 = Self::__fma(-(v4_c666), v4_847, v4_s666 * v4_844);
         let v4_940 = Self::__fma(0.09465, v4_915, -v4_939);
-        let v4_943 = Self::__fma(v4_c666, v4_932, (-0.09465) * v4_911);
+        let v4_943 = Self::__fma((-0.09465), v4_911, v4_c666 * v4_932);
         let v4_945 = Self::__fma(
             -(v4_s394),
             v4_940,
@@ -2530,7 +2482,7 @@ impl Ur5 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 594 multiplications, 358 additions, 5 trigonometric calls.
+    /// Operations: 581 multiplications, 358 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -2749,7 +2701,7 @@ impl Ur5 {
         let v8_291 = Self::__fma(
             -(v8_c1),
             v8_284,
-            Self::__fma(0.13585, v8_267, Self::__fma(0.13585, v8_269, v8_290)),
+            Self::__fma(0.13585, v8_269 + v8_267, v8_290),
         );
         let v8_293 = 0.017784735 * v8_246;
         let v8_294 = v8_c1 * v8_293;
@@ -2769,11 +2721,7 @@ impl Ur5 {
             Self::__fma((-0.0021288327795), v8_246, v8_303),
         );
         let v8_307 = Self::__fma(v8_c1, v8_305, v8_s1 * v8_301);
-        let v8_308 = Self::__fma(
-            0.13585,
-            v8_296,
-            Self::__fma((-0.13585), v8_294, -v8_307),
-        );
+        let v8_308 = Self::__fma(0.13585, v8_296 - v8_294, -v8_307);
         let v8_310 = Self::__fma(0.017784735, v8_126, -v8_128);
         let v8_311 = v8_c1 * v8_310;
         let v8_312 = Self::__fma(
@@ -2787,15 +2735,11 @@ impl Ur5 {
             Self::__fma((-0.0021288327795), v8_126, v8_283),
         );
         let v8_316 = Self::__fma(v8_c1, v8_314, v8_s1 * v8_312);
-        let v8_317 = Self::__fma(
-            (-0.13585),
-            v8_311,
-            Self::__fma(0.13585, v8_267, -v8_316),
-        );
+        let v8_317 = Self::__fma(0.13585, v8_267 - v8_311, -v8_316);
         let v8_319 = v8_24 * v8_72;
         let v8_320 = v8_s14 * v8_c8 * v8_c8;
         let v8_321 = v8_s14 * v8_s8 * v8_s8;
-        let v8_322 = Self::__fma((-0.0166855268546), v8_321, 0.0166855268546 * v8_320);
+        let v8_322 = 0.0166855268546 * (v8_320 - v8_321);
         let v8_323 = v8_s6 * v8_322;
         let v8_324 = Self::__fma((-0.0333710537092), v8_319, -v8_323);
         let v8_326 = v8_c6 * v8_322;
@@ -2808,11 +2752,7 @@ impl Ur5 {
         let v8_340 = Self::__fma(
             -(v8_s14 * v8_s14),
             v8_77,
-            Self::__fma(
-                (-0.12999255384415),
-                v8_338,
-                Self::__fma(0.12999255384415, v8_135, v8_136),
-            ),
+            Self::__fma(0.12999255384415, v8_135 - v8_338, v8_136),
         );
         let v8_341 = v8_s6 * v8_340;
         let v8_342 = Self::__fma(0.0166855268546, v8_139, -v8_341);
@@ -2844,7 +2784,7 @@ impl Ur5 {
         let v8_381 = (-0.0171364731454) * v8_380;
         let v8_383 = v8_c6 * v8_378;
         let v8_384 = v8_s6 * v8_376;
-        let v8_385 = Self::__fma(0.0171364731454, v8_384, 0.0171364731454 * v8_383);
+        let v8_385 = 0.0171364731454 * (v8_383 + v8_384);
         let v8_386 = v8_s1 * v8_385;
         let v8_387 = Self::__fma(-(v8_c1), v8_381, -v8_386);
         let v8_389 = 0.017784735 * v8_240;
@@ -2861,7 +2801,7 @@ impl Ur5 {
         let v8_403 = Self::__fma(
             -(v8_c1),
             v8_396,
-            Self::__fma(v8_s1, v8_400, Self::__fma(0.13585, v8_402, (-0.13585) * v8_390)),
+            Self::__fma(v8_s1, v8_400, 0.13585 * (v8_402 - v8_390)),
         );
         let v8_405 = -v8_283;
         let v8_406 = Self::__fma(0.1197, v8_129, -v8_405);
@@ -2870,14 +2810,14 @@ impl Ur5 {
         let v8_410 = Self::__fma(
             -(v8_c1),
             v8_406,
-            Self::__fma((-0.13585), v8_409, Self::__fma(0.13585, v8_408, v8_290)),
+            Self::__fma(0.13585, v8_408 - v8_409, v8_290),
         );
         let v8_412 = Self::__fma(qd[2], v8_410, qd[3] * v8_403);
         let v8_413 = Self::__fma(qd[5], v8_387, -v8_412);
         let v8_414 = Self::__fma(qd[4], v8_374, v8_413);
         let v8_415 = Self::__fma(qd[0], v8_197, -v8_414);
         let v8_416 = Self::__fma(0.5, v8_415, Self::__fma(0.5, v8_357, qd[1] * v8_291));
-        let v8_417 = Self::__fma(0.13585, v8_267, Self::__fma(0.13585, v8_408, -v8_316));
+        let v8_417 = Self::__fma(0.13585, v8_408 + v8_267, -v8_316);
         let v8_420 = v8_296 + v8_402;
         let v8_421 = Self::__fma(0.13585, v8_420, -v8_307);
         let v8_423 = Self::__fma(qd[3], v8_421, v8_355);
@@ -2934,17 +2874,17 @@ impl Ur5 {
         );
         let v8_498 = v8_s3 * v8_85;
         let v8_499 = v8_c3 * v8_73;
-        let v8_500 = Self::__fma(0.0166855268546, v8_499, 0.0166855268546 * v8_498);
+        let v8_500 = 0.0166855268546 * (v8_498 + v8_499);
         let v8_502 = v8_c3 * v8_85;
         let v8_503 = v8_s3 * v8_73;
-        let v8_504 = Self::__fma(0.0166855268546, v8_503, (-0.0166855268546) * v8_502);
+        let v8_504 = 0.0166855268546 * (v8_503 - v8_502);
         let v8_506 = Self::__fma(-(v8_s1), v8_504, v8_c1 * v8_500);
         let v8_511 = v8_s3 * v8_16;
         let v8_512 = v8_c3 * v8_24;
-        let v8_513 = Self::__fma((-0.0171364731454), v8_512, 0.0171364731454 * v8_511);
+        let v8_513 = 0.0171364731454 * (v8_511 - v8_512);
         let v8_515 = v8_c3 * v8_16;
         let v8_516 = v8_s3 * v8_24;
-        let v8_517 = Self::__fma(0.0171364731454, v8_516, 0.0171364731454 * v8_515);
+        let v8_517 = 0.0171364731454 * (v8_515 + v8_516);
         let v8_519 = Self::__fma(v8_c1, v8_517, -(v8_s1) * v8_513);
         let v8_522 = Self::__fma(-(qd[1]), v8_353, qd[5] * v8_519);
         let v8_523 = Self::__fma(qd[0], v8_123, -v8_522);
@@ -3218,7 +3158,7 @@ impl Ur5 {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, by differentiation of τ on the base parameters (their values folded in).
     ///
-    /// Operations: 1049 multiplications, 713 additions, 5 trigonometric calls.
+    /// Operations: 1007 multiplications, 713 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -3322,12 +3262,8 @@ impl Ur5 {
         let v9_136 = Self::__fma(v9_77, v9_129, -(v9_73) * v9_134);
         let v9_137 = Self::__fma(
             (-0.0166855268546),
-            v9_110,
-            Self::__fma(
-                (-0.0171364731454),
-                v9_136,
-                Self::__fma(0.0166855268546, v9_117, (-0.0166855268546) * v9_74),
-            ),
+            v9_74 - v9_117 + v9_110,
+            (-0.0171364731454) * v9_136,
         );
         let v9_139 = -v9_133;
         let v9_142 = Self::__fma(v9_39, v9_139, -(v9_77) * v9_126);
@@ -3529,8 +3465,8 @@ impl Ur5 {
         let v9_292 = v9_150 * v9_146;
         let v9_293 = Self::__fma(
             0.033822,
-            v9_284,
-            Self::__fma(0.033822, v9_292, Self::__fma(0.253242, v9_291, v9_290)),
+            v9_292 + v9_284,
+            Self::__fma(0.253242, v9_291, v9_290),
         );
         let v9_295 = v9_150 * v9_129;
         let v9_300 = Self::__fma(-(v9_s69), v9_228, v9_240 * v9_c69);
@@ -3618,11 +3554,7 @@ impl Ur5 {
                 ),
             ),
         ) + v9_328;
-        let v9_331 = Self::__fma(
-            (-4.4329225),
-            v9_269,
-            Self::__fma((-4.4329225), v9_263, -v9_261),
-        );
+        let v9_331 = Self::__fma((-4.4329225), v9_263 + v9_269, -v9_261);
         let v9_332 = v9_s1 * v9_331;
         let v9_337 = Self::__fma(v9_c6, v9_52, v9_s6 * v9_45);
         let v9_338 = Self::__fma(
@@ -3667,15 +3599,7 @@ impl Ur5 {
                     Self::__fma(
                         -(v9_c1),
                         v9_213,
-                        Self::__fma(
-                            0.13585,
-                            v9_332,
-                            Self::__fma(
-                                0.13585,
-                                v9_349,
-                                Self::__fma(0.13585, v9_343, (-0.13585) * v9_56),
-                            ),
-                        ),
+                        0.13585 * (v9_343 - v9_56 + v9_349 + v9_332),
                     ),
                 ),
             ),
@@ -3703,11 +3627,7 @@ impl Ur5 {
         let v9_377 = Self::__fma(
             v9_c63,
             v9_375,
-            Self::__fma(
-                (-0.033822),
-                v9_155,
-                Self::__fma(0.033822, v9_366, 0.253242 * v9_142),
-            ),
+            Self::__fma(0.033822, v9_366 - v9_155, 0.253242 * v9_142),
         );
         let v9_380 = Self::__fma(v9_s69, v9_364, v9_164);
         let v9_381 = Self::__fma(
@@ -3791,11 +3711,7 @@ impl Ur5 {
         let v9_408 = Self::__fma(
             -(v9_c1),
             v9_397,
-            Self::__fma(
-                -(v9_s1),
-                v9_402,
-                Self::__fma((-0.13585), v9_407, 0.13585 * v9_405),
-            ),
+            Self::__fma(-(v9_s1), v9_402, 0.13585 * (v9_405 - v9_407)),
         );
         let v9_409 = v9_c20 * v9_241;
         let v9_413 = Self::__fma(v9_25, v9_26, v9_36 * v9_36);
@@ -3827,16 +3743,8 @@ impl Ur5 {
         let v9_449 = v9_s63 * v9_228;
         let v9_450 = Self::__fma(
             (-0.0166855268546),
-            v9_446,
-            Self::__fma(
-                0.0166855268546,
-                v9_449,
-                Self::__fma(
-                    (-0.0171364731454),
-                    v9_447,
-                    Self::__fma(0.0171364731454, v9_448, (-0.0166855268546) * v9_437),
-                ),
-            ),
+            v9_437 - v9_449 + v9_446,
+            0.0171364731454 * (v9_448 - v9_447),
         );
         let v9_451 = v9_s63 * v9_450;
         let v9_456 = v9_s63 * v9_26;
@@ -3864,11 +3772,7 @@ impl Ur5 {
         let v9_473 = Self::__fma(
             (-0.0171364731454),
             v9_472,
-            Self::__fma(
-                0.0166855268546,
-                v9_469,
-                Self::__fma((-0.21942), v9_465, (-0.21942) * v9_466),
-            ),
+            Self::__fma(0.0166855268546, v9_469, (-0.21942) * (v9_466 + v9_465)),
         );
         let v9_476 = v9_438 * v9_152;
         let v9_477 = v9_26 * v9_139;
@@ -3879,16 +3783,8 @@ impl Ur5 {
             v9_450,
             Self::__fma(
                 (-0.033822),
-                v9_444,
-                Self::__fma(
-                    (-0.033822),
-                    v9_476,
-                    Self::__fma(
-                        0.033822,
-                        v9_479,
-                        Self::__fma(0.253242, v9_477, (-0.253242) * v9_478),
-                    ),
-                ),
+                v9_476 - v9_479 + v9_444,
+                0.253242 * (v9_477 - v9_478),
             ),
         );
         let v9_483 = Self::__fma(
@@ -3932,11 +3828,7 @@ impl Ur5 {
         let v9_499 = Self::__fma(
             -(v9_c1),
             v9_497,
-            Self::__fma(
-                -(v9_s1),
-                v9_493,
-                Self::__fma((-0.13585), v9_425, 0.13585 * v9_430),
-            ),
+            Self::__fma(-(v9_s1), v9_493, 0.13585 * (v9_430 - v9_425)),
         );
         let v9_500 = -v9_123;
         let v9_501 = v9_123 * v9_500;
@@ -3962,15 +3854,7 @@ impl Ur5 {
         let v9_516 = Self::__fma(
             -(v9_s63),
             v9_514,
-            Self::__fma(
-                0.033822,
-                v9_503,
-                Self::__fma(
-                    0.033822,
-                    v9_505,
-                    Self::__fma((-0.033822), v9_502, (-0.033822) * v9_501),
-                ),
-            ),
+            0.033822 * (v9_505 - v9_501 - v9_502 + v9_503),
         );
         let v9_519 = v9_500 * v9_152;
         let v9_520 = v9_126 * v9_500;
@@ -3979,15 +3863,7 @@ impl Ur5 {
         let v9_524 = Self::__fma(
             v9_c63,
             v9_514,
-            Self::__fma(
-                0.033822,
-                v9_507,
-                Self::__fma(
-                    0.033822,
-                    v9_522,
-                    Self::__fma(0.033822, v9_519, 0.253242 * v9_520),
-                ),
-            ),
+            Self::__fma(0.033822, v9_519 + v9_522 + v9_507, 0.253242 * v9_520),
         );
         let v9_526 = v9_c63 * v9_129;
         let v9_529 = Self::__fma(v9_139, v9_526, -(v9_139) * v9_152);
@@ -4028,16 +3904,16 @@ impl Ur5 {
         let v9_556 = Self::__fma(
             -(v9_s63),
             v9_553,
-            Self::__fma(0.033822, v9_555, Self::__fma((-0.033822), v9_292, -v9_290)),
+            Self::__fma(0.033822, v9_555 - v9_292, -v9_290),
         );
         let v9_558 = v9_129 * v9_129;
         let v9_559 = v9_150 * v9_548;
-        let v9_560 = Self::__fma(0.0166855268546, v9_559, 0.0166855268546 * v9_558);
+        let v9_560 = 0.0166855268546 * (v9_558 + v9_559);
         let v9_562 = v9_146 * v9_129;
         let v9_564 = Self::__fma(
             v9_c63,
             v9_553,
-            Self::__fma(0.033822, v9_310, Self::__fma(0.033822, v9_562, -v9_311)),
+            Self::__fma(0.033822, v9_562 + v9_310, -v9_311),
         );
         let v9_566 = Self::__fma(v9_c69, v9_564, -(v9_s69) * v9_560);
         let v9_568 = Self::__fma(-(v9_s20), v9_566, v9_c20 * v9_556);
@@ -4078,35 +3954,15 @@ impl Ur5 {
         let v9_644 = v9_599 * v9_129;
         let v9_645 = Self::__fma(
             (-0.0166855268546),
-            v9_638,
-            Self::__fma(
-                (-0.0171364731454),
-                v9_644,
-                Self::__fma(
-                    0.0166855268546,
-                    v9_627,
-                    Self::__fma(0.0171364731454, v9_643, (-0.0166855268546) * v9_642),
-                ),
-            ),
+            v9_642 - v9_627 + v9_638,
+            0.0171364731454 * (v9_643 - v9_644),
         );
         let v9_647 = v9_599 * v9_152;
         let v9_648 = v9_593 * v9_139;
         let v9_649 = Self::__fma(
             v9_c63,
             v9_645,
-            Self::__fma(
-                (-0.033822),
-                v9_647,
-                Self::__fma(
-                    0.033822,
-                    v9_636,
-                    Self::__fma(
-                        0.033822,
-                        v9_606,
-                        Self::__fma(0.253242, v9_648, (-0.253242) * v9_600),
-                    ),
-                ),
-            ),
+            Self::__fma(0.033822, v9_606 + v9_636 - v9_647, 0.253242 * (v9_648 - v9_600)),
         );
         let v9_651 = v9_593 * v9_123;
         let v9_652 = v9_603 * v9_126;
@@ -4115,11 +3971,7 @@ impl Ur5 {
         let v9_659 = Self::__fma(
             0.0166855268546,
             v9_655,
-            Self::__fma(
-                (-0.0171364731454),
-                v9_658,
-                Self::__fma((-0.21942), v9_651, (-0.21942) * v9_652),
-            ),
+            Self::__fma((-0.0171364731454), v9_658, (-0.21942) * (v9_652 + v9_651)),
         );
         let v9_661 = qd[0] * v9_s1 * v9_s1;
         let v9_662 = qd[0] * v9_c1 * v9_c1;
@@ -4312,11 +4164,7 @@ impl Ur5 {
         let v9_732 = Self::__fma(
             -(v9_c1),
             v9_726,
-            Self::__fma(
-                -(v9_s1),
-                v9_718,
-                Self::__fma((-0.13585), v9_731, 0.13585 * v9_729),
-            ),
+            Self::__fma(-(v9_s1), v9_718, 0.13585 * (v9_729 - v9_731)),
         );
         let v9_733 = (-0.03556947) * v9_120;
         let v9_734 = v9_733 * v9_s20;
@@ -4334,11 +4182,7 @@ impl Ur5 {
         let v9_751 = Self::__fma(
             (-0.0171364731454),
             v9_750,
-            Self::__fma(
-                (-0.0166855268546),
-                v9_747,
-                Self::__fma(0.0166855268546, v9_143, 0.0166855268546 * v9_743),
-            ),
+            0.0166855268546 * (v9_743 + v9_143 - v9_747),
         );
         let v9_753 = v9_c69 * v9_126;
         let v9_756 = Self::__fma(v9_s69, v9_521, v9_c69 * v9_152);
@@ -4469,11 +4313,7 @@ impl Ur5 {
         let v9_801 = Self::__fma(
             -(v9_c1),
             v9_799,
-            Self::__fma(
-                -(v9_s1),
-                v9_793,
-                Self::__fma((-0.13585), v9_742, 0.13585 * v9_796),
-            ),
+            Self::__fma(-(v9_s1), v9_793, 0.13585 * (v9_796 - v9_742)),
         );
         let v9_802 = Self::__fma(
             0.22402883622975,
@@ -4544,22 +4384,14 @@ impl Ur5 {
         let v9_817 = Self::__fma(
             -(v9_c1),
             v9_815,
-            Self::__fma(
-                -(v9_s1),
-                v9_809,
-                Self::__fma(0.13585, v9_796, (-0.13585) * v9_812),
-            ),
+            Self::__fma(-(v9_s1), v9_809, 0.13585 * (v9_796 - v9_812)),
         );
         let v9_819 = v9_745 + v9_434;
         let v9_820 = v9_c63 * v9_819;
         let v9_821 = Self::__fma(
             (-0.0171364731454),
             v9_750,
-            Self::__fma(
-                (-0.0166855268546),
-                v9_820,
-                Self::__fma(0.0166855268546, v9_456, 0.0166855268546 * v9_743),
-            ),
+            0.0166855268546 * (v9_743 + v9_456 - v9_820),
         );
         let v9_823 = Self::__fma(
             0.033822,
@@ -4623,11 +4455,7 @@ impl Ur5 {
         let v9_854 = Self::__fma(
             -(v9_c1),
             v9_848,
-            Self::__fma(
-                -(v9_s1),
-                v9_842,
-                Self::__fma((-0.13585), v9_853, 0.13585 * v9_851),
-            ),
+            Self::__fma(-(v9_s1), v9_842, 0.13585 * (v9_851 - v9_853)),
         );
         let v9_857 = Self::__fma(v9_s63, v9_129, v9_182);
         let v9_858 = Self::__fma(
@@ -4731,13 +4559,9 @@ impl Ur5 {
             ),
         );
         let v9_927 = Self::__fma(
-            0.425,
-            v9_347,
-            Self::__fma(
-                (-0.1197),
-                v9_89,
-                Self::__fma(0.1197, v9_87, Self::__fma(0.13585, v9_88, (-9.81) * v9_c1)),
-            ),
+            0.1197,
+            v9_87 - v9_89,
+            Self::__fma(0.425, v9_347, Self::__fma(0.13585, v9_88, (-9.81) * v9_c1)),
         );
         let v9_930 = Self::__fma(0.13585, v9_81, 9.81 * v9_s1);
         let v9_931 = Self::__fma(
@@ -4766,11 +4590,11 @@ impl Ur5 {
                         (-0.39225),
                         v9_47,
                         Self::__fma(
-                            (-1.598759275),
-                            v9_933,
+                            (-0.00460883622975),
+                            v9_42,
                             Self::__fma(
-                                (-0.00460883622975),
-                                v9_42,
+                                (-1.598759275),
+                                v9_933,
                                 Self::__fma(
                                     (-0.0139521246075),
                                     v9_48,
@@ -4820,11 +4644,7 @@ impl Ur5 {
         let v9_971 = Self::__fma(v9_s6, v9_662, v9_c6 * v9_581);
         let v9_972 = v9_c6 * v9_662;
         let v9_973 = v9_s6 * v9_581;
-        let v9_974 = Self::__fma(
-            (-0.7845),
-            v9_707,
-            Self::__fma(0.85, v9_973, (-0.85) * v9_972),
-        );
+        let v9_974 = Self::__fma((-0.7845), v9_707, 0.85 * (v9_973 - v9_972));
         let v9_976 = Self::__fma((-0.39225), v9_714, 0.85 * v9_971);
         let v9_978 = Self::__fma(v9_s20, v9_976, v9_c20 * v9_974);
         let v9_979 = v9_684 - v9_621;
@@ -4945,11 +4765,11 @@ impl Ur5 {
                     (-0.39225),
                     v9_47,
                     Self::__fma(
-                        (-1.598759275),
-                        v9_933,
+                        (-0.00460883622975),
+                        v9_42,
                         Self::__fma(
-                            (-0.00460883622975),
-                            v9_42,
+                            (-1.598759275),
+                            v9_933,
                             Self::__fma(
                                 (-0.0139521246075),
                                 v9_48,
@@ -5207,7 +5027,7 @@ impl Ur5 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 202 multiplications, 127 additions, 5 trigonometric calls.
+    /// Operations: 187 multiplications, 127 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -5244,11 +5064,7 @@ impl Ur5 {
             v10_593,
             Self::__fma(0.1197, v10_591, Self::__fma((-0.425), v10_581, v10_592)),
         );
-        let v10_596 = Self::__fma(
-            (-0.39225),
-            v10_589,
-            Self::__fma((-0.39225), v10_590, v10_595),
-        );
+        let v10_596 = Self::__fma((-0.39225), v10_590 + v10_589, v10_595);
         let v10_600 = Self::__fma(v10_c2, v10_579, v10_s2 * v10_412);
         let v10_602 = Self::__fma(-(v10_s4), v10_600, v10_c4 * v10_587);
         let v10_607 = Self::__fma(-(v10_c2), v10_580, -(v10_s2) * v10_581);
@@ -5266,11 +5082,7 @@ impl Ur5 {
         let v10_642 = v10_602 * v10_602;
         let v10_645 = Self::__fma(-(v10_s4), v10_587, -(v10_c4) * v10_600);
         let v10_646 = v10_645 * v10_645;
-        let v10_647 = Self::__fma(
-            (-0.093),
-            v10_646,
-            Self::__fma((-0.093), v10_642, v10_596),
-        );
+        let v10_647 = Self::__fma((-0.093), v10_642 + v10_646, v10_596);
         let v10_652 = Self::__fma(-(v10_s14), v10_602, v10_615 * v10_c14);
         let v10_653 = qd[4] - v10_645;
         let v10_654 = v10_653 * v10_652;
@@ -5305,11 +5117,7 @@ impl Ur5 {
         let v10_740 = Self::__fma(v10_s6, v10_720, (-0.033822) * v10_738);
         let v10_741 = Self::__fma(0.21942, v10_614, -v10_740);
         let v10_786 = v10_602 * v10_645;
-        let v10_2685 = Self::__fma(
-            (-0.1197),
-            v10_580,
-            Self::__fma((-0.425), v10_617, 0.1197 * v10_580),
-        );
+        let v10_2685 = Self::__fma(0.1197, v10_580 - v10_580, (-0.425) * v10_617);
         let v10_2687 = Self::__fma(
             (-0.425),
             v10_591,
@@ -5319,49 +5127,25 @@ impl Ur5 {
         let v10_2690 = Self::__fma(v10_s2, v10_2688, v10_c2 * v10_2685);
         let v10_2691 = Self::__fma((-0.39225), v10_627, v10_2690);
         let v10_2692 = -(v10_2691);
-        let v10_2696 = Self::__fma(-(v10_s2), v10_2685, v10_c2 * v10_2688);
-        let v10_2697 = Self::__fma(
-            (-0.39225),
-            v10_634,
-            Self::__fma((-0.39225), v10_635, -v10_2696),
-        );
+        let v10_2696 = Self::__fma(v10_c2, v10_2688, -(v10_s2) * v10_2685);
+        let v10_2697 = Self::__fma((-0.39225), v10_635 + v10_634, -v10_2696);
         let v10_2698 = -(v10_2697);
         let v10_2700 = Self::__fma(v10_c4, v10_2698, v10_s4 * v10_2692);
-        let v10_2701 = Self::__fma(
-            (-0.093),
-            v10_614,
-            Self::__fma(0.093, v10_616, v10_2700),
-        );
+        let v10_2701 = Self::__fma(0.093, v10_616 - v10_614, v10_2700);
         let v10_2703 = Self::__fma(v10_c14, v10_2701, v10_s14 * v10_647);
-        let v10_2704 = Self::__fma(
-            0.09465,
-            v10_685,
-            Self::__fma(0.09465, v10_682, v10_2703),
-        );
+        let v10_2704 = Self::__fma(0.09465, v10_682 + v10_685, v10_2703);
         let v10_2708 = Self::__fma(-(v10_s4), v10_2698, v10_c4 * v10_2692);
-        let v10_2709 = Self::__fma(
-            0.093,
-            v10_660,
-            Self::__fma((-0.093), v10_673, -v10_2708),
-        );
-        let v10_2710 = Self::__fma(
-            (-0.09465),
-            v10_678,
-            Self::__fma((-0.09465), v10_669, v10_2709),
-        );
+        let v10_2709 = Self::__fma(0.093, v10_660 - v10_673, -v10_2708);
+        let v10_2710 = Self::__fma((-0.09465), v10_669 + v10_678, v10_2709);
         let v10_2711 = -(v10_2710);
         let v10_2713 = Self::__fma(v10_c6, v10_2704, v10_s6 * v10_2711);
         let v10_2714 = v10_c6 * v10_2713;
         let v10_2717 = Self::__fma(-(v10_s6), v10_2704, v10_c6 * v10_2711);
         let v10_2718 = v10_s6 * v10_2717;
-        let v10_2719 = Self::__fma((-0.1879), v10_2718, 0.1879 * v10_2714);
+        let v10_2719 = 0.1879 * (v10_2714 - v10_2718);
         let v10_2720 = Self::__fma(1.219, v10_2703, v10_2719);
         let v10_2723 = Self::__fma(-(v10_s14), v10_2701, v10_c14 * v10_647);
-        let v10_2724 = Self::__fma(
-            (-0.09465),
-            v10_662,
-            Self::__fma(0.09465, v10_654, v10_2723),
-        );
+        let v10_2724 = Self::__fma(0.09465, v10_654 - v10_662, v10_2723);
         let v10_2725 = Self::__fma(0.1879, v10_2724, 1.219 * v10_2723);
         let v10_2727 = Self::__fma(v10_c14, v10_2720, -(v10_s14) * v10_2725);
         let v10_2728 = Self::__fma(
@@ -5372,7 +5156,7 @@ impl Ur5 {
         let v10_2729 = -(v10_2728);
         let v10_2731 = v10_c6 * v10_2717;
         let v10_2732 = v10_s6 * v10_2713;
-        let v10_2733 = Self::__fma(0.1879, v10_2732, 0.1879 * v10_2731);
+        let v10_2733 = 0.1879 * (v10_2731 + v10_2732);
         let v10_2734 = Self::__fma(1.219, v10_2709, -v10_2733);
         let v10_2735 = Self::__fma(
             0.09465,
@@ -5412,7 +5196,7 @@ impl Ur5 {
         let v10_2752 = Self::__fma(
             (-2.275),
             v10_2696,
-            Self::__fma((-0.56875), v10_634, Self::__fma((-0.56875), v10_635, -v10_2751)),
+            Self::__fma((-0.56875), v10_635 + v10_634, -v10_2751),
         );
         let v10_2753 = -(v10_2752);
         let v10_2757 = Self::__fma(v10_s4, v10_2749, v10_c4 * v10_2747);
@@ -5451,19 +5235,15 @@ impl Ur5 {
                         (-0.425),
                         v10_2764,
                         Self::__fma(
-                            (-0.966875),
-                            v10_595,
+                            0.24171875,
+                            v10_590 + v10_589,
                             Self::__fma(
-                                0.24171875,
-                                v10_589,
+                                (-0.966875),
+                                v10_595,
                                 Self::__fma(
-                                    0.24171875,
-                                    v10_590,
-                                    Self::__fma(
-                                        0.88490187591,
-                                        v10_581,
-                                        Self::__fma(0.86979447591, v10_581, (-2.35004) * v10_592),
-                                    ),
+                                    0.88490187591,
+                                    v10_581,
+                                    Self::__fma(0.86979447591, v10_581, (-2.35004) * v10_592),
                                 ),
                             ),
                         ),
@@ -5483,20 +5263,12 @@ impl Ur5 {
         );
         let v10_2779 = Self::__fma((-2.35004), v10_617, v10_2775);
         let v10_2780 = v10_s0 * v10_2779;
-        let v10_2781 = Self::__fma(
-            2.35004,
-            v10_591,
-            Self::__fma(2.35004, v10_503, v10_2760),
-        );
+        let v10_2781 = Self::__fma(2.35004, v10_503 + v10_591, v10_2760);
         let v10_2782 = v10_c0 * v10_2781;
         let v10_2783 = Self::__fma(
-            0.13585,
-            v10_2782,
-            Self::__fma(
-                v10_s0,
-                v10_2777,
-                Self::__fma(-(v10_c0), v10_2770, 0.13585 * v10_2780),
-            ),
+            v10_s0,
+            v10_2777,
+            Self::__fma(-(v10_c0), v10_2770, 0.13585 * (v10_2780 + v10_2782)),
         );
         let v10_2786 = Self::__fma(v10_c14, v10_2735, v10_s14 * v10_2737);
         let v10_2787 = Self::__fma(0.108247244469, v10_786, v10_2786);
@@ -5523,7 +5295,7 @@ impl Ur5 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1326 multiplications, 800 additions, 5 trigonometric calls.
+    /// Operations: 1284 multiplications, 800 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -5632,7 +5404,7 @@ impl Ur5 {
         let v11_108 = Self::__fma(v11_s53, v11_32, -v11_107);
         let v11_110 = v11_s1 * v11_s53;
         let v11_113 = Self::__fma(v11_83, v11_108, -(v11_110) * v11_108);
-        let v11_114 = Self::__fma((-0.5), v11_105, Self::__fma(0.5, v11_99, -v11_113));
+        let v11_114 = Self::__fma(0.5, v11_99 - v11_105, -v11_113);
         let v11_116 = qdd_r[1] + qdd_r[2];
         let v11_120 = Self::__fma(v11_116, v11_83, -(v11_116) * v11_110);
         let v11_121 = v11_93 * v11_80;
@@ -5646,7 +5418,7 @@ impl Ur5 {
         let v11_135 = Self::__fma(v11_s53, v11_127, v11_s53 * v11_125);
         let v11_136 = Self::__fma(-(v11_c53), v11_123, v11_135);
         let v11_137 = v11_s1 * v11_136;
-        let v11_138 = Self::__fma(0.5, v11_137, Self::__fma((-0.5), v11_131, -v11_120));
+        let v11_138 = Self::__fma(0.5, v11_137 - v11_131, -v11_120);
         let v11_139 = v11_93 * v11_67;
         let v11_141 = v11_80 * v11_59;
         let v11_143 = v11_139 + v11_141;
@@ -5667,7 +5439,7 @@ impl Ur5 {
         let v11_176 = Self::__fma(v11_c1, v11_174, -(v11_s1) * v11_170);
         let v11_179 = Self::__fma(v11_s53, v11_144, v11_c53 * v11_161);
         let v11_180 = v11_c1 * v11_179;
-        let v11_181 = Self::__fma((-0.5), v11_180, Self::__fma(0.5, v11_164, -v11_176));
+        let v11_181 = Self::__fma(0.5, v11_164 - v11_180, -v11_176);
         let v11_182 = v11_67 * v11_59;
         let v11_183 = Self::__fma((-2.0), v11_182, 2.0 * v11_121);
         let v11_185 = Self::__fma(v11_s53, v11_183, v11_129);
@@ -5676,7 +5448,7 @@ impl Ur5 {
         let v11_190 = Self::__fma(v11_s1, v11_188, v11_116 * v11_57);
         let v11_192 = Self::__fma(v11_c53, v11_183, -v11_135);
         let v11_193 = v11_c1 * v11_192;
-        let v11_194 = Self::__fma((-0.5), v11_193, Self::__fma(0.5, v11_186, -v11_190));
+        let v11_194 = Self::__fma(0.5, v11_186 - v11_193, -v11_190);
         let v11_195 = -v11_80;
         let v11_197 = -v11_93;
         let v11_199 = Self::__fma(
@@ -5702,17 +5474,9 @@ impl Ur5 {
         let v11_225 = v11_197 * v11_92;
         let v11_226 = v11_195 * v11_85;
         let v11_227 = Self::__fma(
-            (-0.425),
-            v11_157,
-            Self::__fma(
-                v11_s53,
-                v11_223,
-                Self::__fma(
-                    0.1197,
-                    v11_201,
-                    Self::__fma(0.425, v11_225, 0.425 * v11_226),
-                ),
-            ),
+            0.425,
+            v11_226 + v11_225 - v11_157,
+            Self::__fma(v11_s53, v11_223, 0.1197 * v11_201),
         );
         let v11_228 = v11_c1 * v11_227;
         let v11_229 = v11_208 * v11_s53;
@@ -5755,7 +5519,7 @@ impl Ur5 {
             Self::__fma(v11_c53, v11_139, v11_103),
         );
         let v11_247 = v11_c1 * v11_246;
-        let v11_248 = Self::__fma(0.5, v11_243, (-0.5) * v11_247);
+        let v11_248 = 0.5 * (v11_243 - v11_247);
         let v11_249 = Self::__fma(
             0.425,
             v11_215,
@@ -5841,7 +5605,7 @@ impl Ur5 {
         let v11_352 = v11_c1 * v11_351;
         let v11_355 = Self::__fma(v11_c53, v11_349, -(v11_s53) * v11_343);
         let v11_356 = v11_s1 * v11_355;
-        let v11_357 = Self::__fma(0.5, v11_356, Self::__fma((-0.5), v11_352, -v11_305));
+        let v11_357 = Self::__fma(0.5, v11_356 - v11_352, -v11_305);
         let v11_358 = v11_334 * v11_330;
         let v11_359 = v11_338 * v11_329;
         let v11_360 = Self::__fma(2.0, v11_359, (-2.0) * v11_358);
@@ -5860,7 +5624,7 @@ impl Ur5 {
         let v11_389 = Self::__fma(v11_c1, v11_383, -(v11_s1) * v11_387);
         let v11_392 = Self::__fma(-(v11_c53), v11_373, -(v11_s53) * v11_367);
         let v11_393 = v11_c1 * v11_392;
-        let v11_394 = Self::__fma((-0.5), v11_393, Self::__fma(0.5, v11_376, -v11_389));
+        let v11_394 = Self::__fma(0.5, v11_376 - v11_393, -v11_389);
         let v11_399 = Self::__fma(qd_r[3], v11_329, qd[3] * v11_338);
         let v11_400 = Self::__fma(v11_s286, v11_318, v11_399);
         let v11_401 = Self::__fma(v11_c286, v11_77, v11_400);
@@ -5882,7 +5646,7 @@ impl Ur5 {
         let v11_440 = Self::__fma(-(v11_s1), v11_438, v11_c1 * v11_434);
         let v11_443 = Self::__fma(-(v11_c53), v11_415, -(v11_s53) * v11_419);
         let v11_444 = v11_c1 * v11_443;
-        let v11_445 = Self::__fma((-0.5), v11_444, Self::__fma(0.5, v11_422, -v11_440));
+        let v11_445 = Self::__fma(0.5, v11_422 - v11_444, -v11_440);
         let v11_448 = v11_c1 * v11_387;
         let v11_449 = Self::__fma(-(v11_s1), v11_382, v11_448);
         let v11_450 = v11_315 * v11_309;
@@ -5893,7 +5657,7 @@ impl Ur5 {
         let v11_459 = v11_c1 * v11_458;
         let v11_462 = Self::__fma(v11_c53, v11_456, -(v11_s53) * v11_453);
         let v11_463 = v11_s1 * v11_462;
-        let v11_464 = Self::__fma(0.5, v11_463, Self::__fma((-0.5), v11_459, -v11_449));
+        let v11_464 = Self::__fma(0.5, v11_463 - v11_459, -v11_449);
         let v11_465 = -v11_378;
         let v11_468 = Self::__fma(-(v11_465), v11_295, v11_465 * v11_293);
         let v11_472 = Self::__fma(v11_465, v11_299, v11_465 * v11_301);
@@ -5958,19 +5722,11 @@ impl Ur5 {
         let v11_524 = v11_c1 * v11_523;
         let v11_525 = Self::__fma(
             (-0.5),
-            v11_507,
+            v11_503 + v11_507,
             Self::__fma(
-                (-0.5),
-                v11_503,
-                Self::__fma(
-                    0.067925,
-                    v11_524,
-                    Self::__fma(
-                        0.067925,
-                        v11_489,
-                        Self::__fma(0.13585, v11_474, -v11_522),
-                    ),
-                ),
+                0.067925,
+                v11_489 + v11_524,
+                Self::__fma(0.13585, v11_474, -v11_522),
             ),
         );
         let v11_528 = Self::__fma(
@@ -5987,7 +5743,7 @@ impl Ur5 {
         let v11_535 = v11_c1 * v11_534;
         let v11_538 = Self::__fma(-(v11_s53), v11_532, v11_c53 * v11_528);
         let v11_539 = v11_s1 * v11_538;
-        let v11_540 = Self::__fma(0.5, v11_539, (-0.5) * v11_535);
+        let v11_540 = 0.5 * (v11_539 - v11_535);
         let v11_542 = Self::__fma(v11_s1, v11_383, v11_448);
         let v11_543 = Self::__fma(
             0.39225,
@@ -6053,19 +5809,11 @@ impl Ur5 {
         let v11_594 = v11_s1 * v11_593;
         let v11_595 = Self::__fma(
             (-0.5),
-            v11_578,
+            v11_569 + v11_578,
             Self::__fma(
-                (-0.5),
-                v11_569,
-                Self::__fma(
-                    0.067925,
-                    v11_594,
-                    Self::__fma(
-                        0.067925,
-                        v11_571,
-                        Self::__fma(0.13585, v11_542, -v11_592),
-                    ),
-                ),
+                0.067925,
+                v11_571 + v11_594,
+                Self::__fma(0.13585, v11_542, -v11_592),
             ),
         );
         let v11_601 = Self::__fma(v11_c596, v11_329, v11_334 * v11_s596);
@@ -6102,7 +5850,7 @@ impl Ur5 {
         let v11_657 = Self::__fma(v11_293, v11_654, -(v11_295) * v11_654);
         let v11_661 = Self::__fma(-(v11_301), v11_654, -(v11_299) * v11_654);
         let v11_663 = Self::__fma(v11_c1, v11_661, -(v11_s1) * v11_657);
-        let v11_664 = Self::__fma(0.5, v11_649, Self::__fma((-0.5), v11_645, -v11_663));
+        let v11_664 = Self::__fma(0.5, v11_649 - v11_645, -v11_663);
         let v11_665 = v11_s596 * v11_652;
         let v11_668 = Self::__fma(-(v11_s596), v11_291, v11_378 * v11_c596);
         let v11_671 = Self::__fma(v11_c596, v11_668, -v11_665);
@@ -6129,7 +5877,7 @@ impl Ur5 {
         let v11_713 = v11_s1 * v11_712;
         let v11_716 = Self::__fma(-(v11_c53), v11_706, -(v11_s53) * v11_710);
         let v11_717 = v11_c1 * v11_716;
-        let v11_718 = Self::__fma((-0.5), v11_717, Self::__fma(0.5, v11_713, -v11_680));
+        let v11_718 = Self::__fma(0.5, v11_713 - v11_717, -v11_680);
         let v11_720 = v11_425 - qdd_r[4];
         let v11_721 = -v11_720;
         let v11_722 = v11_s286 * v11_c596;
@@ -6153,7 +5901,7 @@ impl Ur5 {
         let v11_759 = v11_s1 * v11_758;
         let v11_762 = Self::__fma(-(v11_s53), v11_756, -(v11_c53) * v11_752);
         let v11_763 = v11_c1 * v11_762;
-        let v11_764 = Self::__fma((-0.5), v11_763, Self::__fma(0.5, v11_759, -v11_738));
+        let v11_764 = Self::__fma(0.5, v11_759 - v11_763, -v11_738);
         let v11_765 = v11_s596 * v11_721;
         let v11_766 = v11_s286 * v11_765;
         let v11_768 = Self::__fma(-(v11_c286), v11_668, -v11_766);
@@ -6173,7 +5921,7 @@ impl Ur5 {
         let v11_798 = v11_c1 * v11_797;
         let v11_801 = Self::__fma(-(v11_s53), v11_791, v11_c53 * v11_795);
         let v11_802 = v11_s1 * v11_801;
-        let v11_803 = Self::__fma(0.5, v11_802, Self::__fma((-0.5), v11_798, -v11_780));
+        let v11_803 = Self::__fma(0.5, v11_802 - v11_798, -v11_780);
         let v11_804 = -v11_401;
         let v11_808 = Self::__fma(
             v11_c596,
@@ -6189,7 +5937,7 @@ impl Ur5 {
         let v11_826 = Self::__fma(-(v11_s1), v11_824, v11_c1 * v11_820);
         let v11_829 = Self::__fma(-(v11_c53), v11_810, -(v11_s53) * v11_814);
         let v11_830 = v11_c1 * v11_829;
-        let v11_831 = Self::__fma((-0.5), v11_830, Self::__fma(0.5, v11_817, -v11_826));
+        let v11_831 = Self::__fma(0.5, v11_817 - v11_830, -v11_826);
         let v11_832 = v11_7 * v11_12;
         let v11_833 = v11_s53 * v11_832;
         let v11_836 = Self::__fma(
@@ -6204,8 +5952,8 @@ impl Ur5 {
         let v11_837 = v11_c53 * v11_836;
         let v11_838 = Self::__fma(
             (-0.7845),
-            v11_122,
-            Self::__fma(0.85, v11_833, Self::__fma((-0.7845), v11_121, v11_837)),
+            v11_121 + v11_122,
+            Self::__fma(0.85, v11_833, v11_837),
         );
         let v11_840 = v11_c53 * v11_832;
         let v11_841 = v11_s53 * v11_836;
@@ -6215,7 +5963,7 @@ impl Ur5 {
             v11_844,
             Self::__fma(0.85, v11_840, -v11_841),
         );
-        let v11_847 = Self::__fma(v11_c286, v11_838, v11_s286 * v11_845);
+        let v11_847 = Self::__fma(v11_s286, v11_845, v11_c286 * v11_838);
         let v11_848 = v11_401 - v11_404;
         let v11_849 = Self::__fma((-0.093), v11_848, -v11_847);
         let v11_851 = Self::__fma(
@@ -6223,19 +5971,11 @@ impl Ur5 {
             v11_144,
             Self::__fma(
                 (-0.186),
-                v11_359,
+                v11_450 + v11_359,
                 Self::__fma(
-                    (-0.186),
-                    v11_450,
-                    Self::__fma(
-                        (-0.425),
-                        v11_215,
-                        Self::__fma(
-                            0.2394,
-                            v11_18,
-                            Self::__fma((-0.2717), v11_17, -v11_222),
-                        ),
-                    ),
+                    (-0.425),
+                    v11_215,
+                    Self::__fma(0.2394, v11_18, Self::__fma((-0.2717), v11_17, -v11_222)),
                 ),
             ),
         );
@@ -6253,7 +5993,7 @@ impl Ur5 {
         );
         let v11_864 = Self::__fma(-(v11_s596), v11_862, v11_c596 * v11_858);
         let v11_865 = Self::__fma((-0.093), v11_864, -v11_853);
-        let v11_869 = Self::__fma(v11_s286, v11_838, -(v11_c286) * v11_845);
+        let v11_869 = Self::__fma(-(v11_c286), v11_845, v11_s286 * v11_838);
         let v11_870 = v11_323 - v11_411;
         let v11_871 = Self::__fma((-0.093), v11_870, v11_869);
         let v11_873 = Self::__fma(0.093, v11_689, -(v11_s596) * v11_871);
@@ -6331,19 +6071,11 @@ impl Ur5 {
         let v11_968 = v11_c1 * v11_967;
         let v11_969 = Self::__fma(
             (-0.5),
-            v11_897,
+            v11_920 + v11_897,
             Self::__fma(
-                (-0.5),
-                v11_920,
-                Self::__fma(
-                    0.067925,
-                    v11_968,
-                    Self::__fma(
-                        0.067925,
-                        v11_902,
-                        Self::__fma(0.13585, v11_916, -v11_966),
-                    ),
-                ),
+                0.067925,
+                v11_902 + v11_968,
+                Self::__fma(0.13585, v11_916, -v11_966),
             ),
         );
         let v11_972 = Self::__fma(v11_c596, v11_849, v11_s596 * v11_851);
@@ -6422,19 +6154,11 @@ impl Ur5 {
         let v11_1065 = Self::__fma(v11_s1, v11_1059, v11_c1 * v11_1063);
         let v11_1066 = Self::__fma(
             (-0.5),
-            v11_1014,
+            v11_1037 + v11_1014,
             Self::__fma(
-                (-0.5),
-                v11_1037,
-                Self::__fma(
-                    0.067925,
-                    v11_1039,
-                    Self::__fma(
-                        0.067925,
-                        v11_1019,
-                        Self::__fma(0.13585, v11_1033, -v11_1065),
-                    ),
-                ),
+                0.067925,
+                v11_1019 + v11_1039,
+                Self::__fma(0.13585, v11_1033, -v11_1065),
             ),
         );
         let v11_1072 = Self::__fma(-(v11_s1067), v11_721, v11_c1067 * v11_652);
@@ -6473,11 +6197,7 @@ impl Ur5 {
         let v11_1147 = v11_s1 * v11_1146;
         let v11_1150 = Self::__fma(-(v11_c53), v11_1140, -(v11_s53) * v11_1144);
         let v11_1151 = v11_c1 * v11_1150;
-        let v11_1152 = Self::__fma(
-            (-0.5),
-            v11_1151,
-            Self::__fma(0.5, v11_1147, -v11_1090),
-        );
+        let v11_1152 = Self::__fma(0.5, v11_1147 - v11_1151, -v11_1090);
         let v11_1155 = v11_1130 + v11_1128;
         let v11_1156 = v11_685 - v11_1155;
         let v11_1157 = -v11_1156;
@@ -6510,11 +6230,7 @@ impl Ur5 {
         let v11_1210 = Self::__fma(-(v11_s1), v11_1208, v11_c1 * v11_1204);
         let v11_1213 = Self::__fma(-(v11_s53), v11_1180, -(v11_c53) * v11_1184);
         let v11_1214 = v11_c1 * v11_1213;
-        let v11_1215 = Self::__fma(
-            (-0.5),
-            v11_1214,
-            Self::__fma(0.5, v11_1187, -v11_1210),
-        );
+        let v11_1215 = Self::__fma(0.5, v11_1187 - v11_1214, -v11_1210);
         let v11_1216 = v11_1100 * v11_1095;
         let v11_1217 = v11_1160 - v11_1216;
         let v11_1218 = (-2.0) * v11_1217;
@@ -6542,11 +6258,7 @@ impl Ur5 {
         let v11_1273 = Self::__fma(v11_c53, v11_1271, -(v11_s53) * v11_1267);
         let v11_1277 = Self::__fma(-(v11_c53), v11_1267, -(v11_s53) * v11_1271);
         let v11_1279 = Self::__fma(v11_c1, v11_1277, -(v11_s1) * v11_1273);
-        let v11_1280 = Self::__fma(
-            (-0.5),
-            v11_1255,
-            Self::__fma(0.5, v11_1251, -v11_1279),
-        );
+        let v11_1280 = Self::__fma(0.5, v11_1251 - v11_1255, -v11_1279);
         let v11_1282 = v11_s596 * v11_1258;
         let v11_1283 = Self::__fma(v11_c596, v11_1191, v11_1282);
         let v11_1286 = Self::__fma(v11_s286, v11_1283, -(v11_c286) * v11_1194);
@@ -6567,11 +6279,7 @@ impl Ur5 {
         let v11_1322 = v11_c1 * v11_1321;
         let v11_1325 = Self::__fma(v11_c53, v11_1319, -(v11_s53) * v11_1315);
         let v11_1326 = v11_s1 * v11_1325;
-        let v11_1327 = Self::__fma(
-            0.5,
-            v11_1326,
-            Self::__fma((-0.5), v11_1322, -v11_1298),
-        );
+        let v11_1327 = Self::__fma(0.5, v11_1326 - v11_1322, -v11_1298);
         let v11_1330 = -v11_1120;
         let v11_1332 = -v11_1108;
         let v11_1334 = Self::__fma(
@@ -6610,7 +6318,7 @@ impl Ur5 {
         let v11_1394 = Self::__fma(
             0.093,
             v11_870,
-            Self::__fma((-0.1893), v11_702, Self::__fma((-0.1893), v11_701, -v11_869)),
+            Self::__fma((-0.1893), v11_701 + v11_702, -v11_869),
         );
         let v11_1396 = Self::__fma(v11_s1067, v11_1392, v11_c1067 * v11_1394);
         let v11_1397 = Self::__fma(0.09465, v11_1347, -v11_1396);
@@ -6674,19 +6382,11 @@ impl Ur5 {
         let v11_1453 = Self::__fma(v11_s1, v11_1447, v11_c1 * v11_1451);
         let v11_1454 = Self::__fma(
             (-0.5),
-            v11_1418,
+            v11_1414 + v11_1418,
             Self::__fma(
-                (-0.5),
-                v11_1414,
-                Self::__fma(
-                    0.067925,
-                    v11_1362,
-                    Self::__fma(
-                        0.067925,
-                        v11_1367,
-                        Self::__fma(0.13585, v11_1387, -v11_1453),
-                    ),
-                ),
+                0.067925,
+                v11_1367 + v11_1362,
+                Self::__fma(0.13585, v11_1387, -v11_1453),
             ),
         );
         let v11_1457 = Self::__fma(
@@ -6708,11 +6408,7 @@ impl Ur5 {
         let v11_1486 = Self::__fma(v11_c1, v11_1484, -(v11_s1) * v11_1480);
         let v11_1489 = Self::__fma(v11_c53, v11_1473, -(v11_s53) * v11_1469);
         let v11_1490 = v11_s1 * v11_1489;
-        let v11_1491 = Self::__fma(
-            0.5,
-            v11_1490,
-            Self::__fma((-0.5), v11_1476, -v11_1486),
-        );
+        let v11_1491 = Self::__fma(0.5, v11_1490 - v11_1476, -v11_1486);
         let v11_1492 = -v11_1118;
         let v11_1494 = -v11_1112;
         let v11_1496 = Self::__fma(
@@ -6808,19 +6504,11 @@ impl Ur5 {
         let v11_1608 = v11_c1 * v11_1566;
         let v11_1609 = Self::__fma(
             (-0.5),
-            v11_1568,
+            v11_1572 + v11_1568,
             Self::__fma(
-                (-0.5),
-                v11_1572,
-                Self::__fma(
-                    0.067925,
-                    v11_1524,
-                    Self::__fma(
-                        0.067925,
-                        v11_1608,
-                        Self::__fma(0.13585, v11_1540, -v11_1606),
-                    ),
-                ),
+                0.067925,
+                v11_1608 + v11_1524,
+                Self::__fma(0.13585, v11_1540, -v11_1606),
             ),
         );
         let v11_1611 = -(v11_508);
@@ -6834,32 +6522,24 @@ impl Ur5 {
         let v11_1619 = Self::__fma(
             0.2125,
             v11_205,
-            Self::__fma(
-                (-0.5),
-                v11_837,
-                Self::__fma((-0.425), v11_833, Self::__fma(0.425, v11_229, -v11_927)),
-            ),
+            Self::__fma((-0.5), v11_837, Self::__fma(0.425, v11_229 - v11_833, -v11_927)),
         );
         let v11_1620 = Self::__fma(
             0.2125,
             v11_269,
-            Self::__fma(
-                (-0.5),
-                v11_841,
-                Self::__fma(0.425, v11_840, Self::__fma(0.425, v11_188, -v11_932)),
-            ),
+            Self::__fma((-0.5), v11_841, Self::__fma(0.425, v11_188 + v11_840, -v11_932)),
         );
-        let v11_1623 = Self::__fma((-0.5), v11_362, (-0.5) * v11_364);
+        let v11_1623 = (-0.5) * (v11_364 + v11_362);
         let v11_1624 = Self::__fma(0.5, v11_870, v11_291);
         let v11_1625 = v11_450 - v11_359;
         let v11_1626 = Self::__fma(0.5, v11_848, -v11_425);
         let v11_1627 = v11_465 * v11_c286;
         let v11_1628 = Self::__fma(
-            0.5,
-            v11_869,
+            (-0.2125),
+            v11_487,
             Self::__fma(
-                (-0.2125),
-                v11_487,
+                0.5,
+                v11_869,
                 Self::__fma(
                     (-0.196125),
                     v11_481,
@@ -6869,11 +6549,11 @@ impl Ur5 {
         );
         let v11_1629 = v11_378 * v11_s286;
         let v11_1630 = Self::__fma(
-            (-0.5),
-            v11_847,
+            (-0.2125),
+            v11_576,
             Self::__fma(
-                (-0.2125),
-                v11_576,
+                (-0.5),
+                v11_847,
                 Self::__fma(
                     0.196125,
                     v11_564,
@@ -6903,11 +6583,7 @@ impl Ur5 {
         let v11_1646 = Self::__fma(0.5, v11_1645, Self::__fma(0.5, v11_1644, v11_952));
         let v11_1647 = v11_s596 * v11_692;
         let v11_1648 = v11_s596 * v11_694;
-        let v11_1649 = Self::__fma(
-            (-0.5),
-            v11_1634,
-            Self::__fma(0.5, v11_1647, 0.5 * v11_1648),
-        );
+        let v11_1649 = 0.5 * (v11_1648 + v11_1647 - v11_1634);
         let v11_1650 = v11_c596 * v11_871;
         let v11_1651 = v11_c596 * v11_937;
         let v11_1652 = Self::__fma(
@@ -7457,7 +7133,7 @@ impl Ur5 {
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 189 multiplications, 113 additions, 5 trigonometric calls.
+    /// Operations: 177 multiplications, 113 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -7527,15 +7203,15 @@ impl Ur5 {
         let v14_80 = v14_c5 * v14_79;
         let v14_81 = v14_s7 * v14_c3;
         let v14_82 = v14_s5 * v14_81;
-        let v14_83 = Self::__fma(0.0171364731454, v14_82, 0.0171364731454 * v14_80);
+        let v14_83 = 0.0171364731454 * (v14_80 + v14_82);
         let v14_85 = v14_c5 * v14_81;
         let v14_86 = v14_s5 * v14_79;
-        let v14_87 = Self::__fma(0.0171364731454, v14_86, (-0.0171364731454) * v14_85);
+        let v14_87 = 0.0171364731454 * (v14_86 - v14_85);
         let v14_89 = Self::__fma(-(v14_s43), v14_87, v14_c43 * v14_83);
         let v14_91 = qd[3] * v14_65;
         let v14_92 = qd[2] * v14_62;
         let v14_93 = v14_c3 * v14_s5;
-        let v14_94 = Self::__fma((-0.017784735), v14_38, (-0.017784735) * v14_93);
+        let v14_94 = (-0.017784735) * (v14_93 + v14_38);
         let v14_95 = v14_c7 * v14_c7;
         let v14_96 = v14_s7 * v14_s7 * v14_19;
         let v14_97 = Self::__fma(
@@ -7566,7 +7242,7 @@ impl Ur5 {
         ) + v14_96;
         let v14_104 = qd[1] * qd[1] * v14_103;
         let v14_106 = v14_s3 * v14_s5;
-        let v14_107 = Self::__fma((-0.017784735), v14_106, 0.017784735 * v14_49);
+        let v14_107 = 0.017784735 * (v14_49 - v14_106);
         let v14_109 = Self::__fma(v14_c43, v14_107, v14_s43 * v14_94);
         let v14_114 = Self::__fma(v14_c3, v14_27, -(v14_s3) * v14_33);
         let v14_115 = Self::__fma(0.1197, v14_94, -v14_114);
@@ -7671,7 +7347,7 @@ impl Ur5 {
         ) + v14_96;
         let v14_198 = Self::__fma(
             0.5,
-            v14_194,
+            v14_100 + v14_102 + v14_127 + v14_104 + v14_194,
             Self::__fma(
                 qd[2] * qd[0],
                 v14_58,
@@ -7685,56 +7361,24 @@ impl Ur5 {
                             -(qd[0] * qd[4]),
                             v14_143,
                             Self::__fma(
-                                0.5,
-                                v14_104,
+                                -(qd[5] * qd[0]),
+                                v14_89,
                                 Self::__fma(
-                                    0.5,
-                                    v14_127,
+                                    qd[2] * qd[1],
+                                    v14_124,
                                     Self::__fma(
-                                        0.5,
-                                        v14_102,
+                                        0.0166855268546,
+                                        v14_66 + v14_91 + v14_195,
                                         Self::__fma(
-                                            -(qd[5] * qd[0]),
-                                            v14_89,
+                                            qd[2] * qd[3],
+                                            v14_196,
                                             Self::__fma(
-                                                qd[2] * qd[1],
-                                                v14_124,
+                                                qd[1] * qd[3],
+                                                v14_97,
                                                 Self::__fma(
-                                                    qd[2] * qd[3],
-                                                    v14_196,
-                                                    Self::__fma(
-                                                        qd[1] * qd[3],
-                                                        v14_97,
-                                                        Self::__fma(
-                                                            0.5,
-                                                            v14_100,
-                                                            Self::__fma(
-                                                                0.0166855268546,
-                                                                v14_195,
-                                                                Self::__fma(
-                                                                    0.0166855268546,
-                                                                    v14_91,
-                                                                    Self::__fma(
-                                                                        0.0166855268546,
-                                                                        v14_66,
-                                                                        Self::__fma(
-                                                                            0.0171364731454,
-                                                                            v14_92,
-                                                                            Self::__fma(
-                                                                                0.0171364731454,
-                                                                                v14_78,
-                                                                                Self::__fma(
-                                                                                    0.0171364731454,
-                                                                                    v14_63,
-                                                                                    0.0085682365727 * v14_1,
-                                                                                ),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    0.0171364731454,
+                                                    v14_63 + v14_78 + v14_92,
+                                                    0.0085682365727 * v14_1,
                                                 ),
                                             ),
                                         ),
@@ -7799,7 +7443,7 @@ impl Ur5 {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 329 multiplications, 213 additions, 5 trigonometric calls.
+    /// Operations: 320 multiplications, 213 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -7906,10 +7550,10 @@ impl Ur5 {
         let v16_116 = Self::__fma(0.13585, v16_115, -v16_112);
         let v16_118 = Self::__fma(v16_c2, v16_97, -v16_102);
         let v16_119 = v16_c2 * v16_s4;
-        let v16_120 = Self::__fma((-0.017784735), v16_6, (-0.017784735) * v16_119);
+        let v16_120 = (-0.017784735) * (v16_119 + v16_6);
         let v16_121 = Self::__fma(0.1197, v16_120, -v16_118);
         let v16_123 = v16_s2 * v16_s4;
-        let v16_124 = Self::__fma((-0.017784735), v16_123, 0.017784735 * v16_59);
+        let v16_124 = 0.017784735 * (v16_59 - v16_123);
         let v16_126 = Self::__fma(
             -(v16_s2),
             v16_97,
@@ -7928,14 +7572,10 @@ impl Ur5 {
         let v16_146 = v16_c4 * v16_145;
         let v16_147 = v16_s17 * v16_c2;
         let v16_148 = v16_s4 * v16_147;
-        let v16_149 = Self::__fma(0.0171364731454, v16_148, 0.0171364731454 * v16_146);
+        let v16_149 = 0.0171364731454 * (v16_146 + v16_148);
         let v16_151 = v16_c4 * v16_147;
         let v16_152 = v16_s4 * v16_145;
-        let v16_153 = Self::__fma(
-            0.0171364731454,
-            v16_152,
-            (-0.0171364731454) * v16_151,
-        );
+        let v16_153 = 0.0171364731454 * (v16_152 - v16_151);
         let v16_155 = Self::__fma(-(v16_s0), v16_153, v16_c0 * v16_149);
         let v16_156 = -(v16_155);
         let v16_158 = qd[0] * qd[0] * v16_c0 * v16_c0;
@@ -7970,11 +7610,7 @@ impl Ur5 {
             Self::__fma(-(v16_s4), v16_187, (-1.598759275) * v16_196),
         );
         let v16_199 = Self::__fma(v16_s2, v16_189, -(v16_c2) * v16_197);
-        let v16_200 = Self::__fma(
-            (-4.4329225),
-            v16_158,
-            Self::__fma((-4.4329225), v16_160, -v16_199),
-        );
+        let v16_200 = Self::__fma((-4.4329225), v16_160 + v16_158, -v16_199);
         let v16_201 = v16_c0 * v16_200;
         let v16_202 = qd[0] * qd[0] * v16_c0 * v16_s0;
         let v16_205 = Self::__fma(v16_c2, v16_189, v16_s2 * v16_197);
@@ -8005,12 +7641,8 @@ impl Ur5 {
         let v16_258 = v16_257 * v16_255;
         let v16_259 = Self::__fma(
             (-0.0166855268546),
-            v16_240,
-            Self::__fma(
-                0.0166855268546,
-                v16_247,
-                Self::__fma(0.0171364731454, v16_258, (-0.0166855268546) * v16_256),
-            ),
+            v16_256 - v16_247 + v16_240,
+            0.0171364731454 * v16_258,
         );
         let v16_260 = v16_s12 * v16_259;
         let v16_261 = Self::__fma(
@@ -8040,11 +7672,7 @@ impl Ur5 {
         let v16_278 = Self::__fma(
             v16_c12,
             v16_259,
-            Self::__fma(
-                0.033822,
-                v16_238,
-                Self::__fma(0.033822, v16_275, 0.253242 * v16_276),
-            ),
+            Self::__fma(0.033822, v16_275 + v16_238, 0.253242 * v16_276),
         );
         let v16_280 = qd[0] * qd[0];
         let v16_281 = v16_253 * v16_251;
@@ -8192,11 +7820,7 @@ impl Ur5 {
         let v16_314 = Self::__fma(
             -(v16_s0),
             v16_312,
-            Self::__fma(
-                -(v16_c0),
-                v16_306,
-                Self::__fma((-0.13585), v16_201, 0.13585 * v16_207),
-            ),
+            Self::__fma(-(v16_c0), v16_306, 0.13585 * (v16_207 - v16_201)),
         );
         let v16_315 = v16_c17 * v16_c17;
         let v16_316 = v16_s17 * v16_s17 * v16_26;

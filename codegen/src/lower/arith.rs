@@ -180,11 +180,31 @@ enum Term {
     Constant(TokenStream),
     /// k·t or head·last: a fused multiply-add of the two.
     Product(TokenStream, TokenStream),
+    /// k·(inner sum): the terms that shared coefficient k, summed first.
+    Scaled(TokenStream, TokenStream),
+}
+
+/// A term of a sum before it joins a chain: its coefficient and its value, a node's or a kept
+/// product's factors (the latest-ready last).
+struct Entry {
+    k: f64,
+    value: Value,
+}
+
+enum Value {
+    Node(TokenStream, u32),
+    Factors(Vec<(TokenStream, u32)>),
 }
 
 /// constant + Σ k·t: plain terms as `+`/`-`, scaled ones through `Self::__fma(k, t, acc)`, and the
 /// products kept for this sum through `Self::__fma(rest, last, acc)`: one fused multiply-add each
-/// where the target has FMA (rustc does not contract `a * b + c` itself). The terms join the chain
+/// where the target has FMA (rustc does not contract `a * b + c` itself). Terms that share a
+/// coefficient's magnitude (a link's mass or length times several values: 0.45·a + 0.45·b) are
+/// summed first and scaled once, k·(a + b): one multiplication for the group instead of one per
+/// term (the additions are as many; the multiplications are what bind: the RX-90's τ 325 → 314,
+/// 4 % faster), where that does not make the sum later than its terms one by one would (grouped
+/// always, 0.45·a − 0.45·b alone became 0.45·(a − b) in the Allegro hand's g, whose fingers'
+/// sums then differed in shape and LLVM packed fewer of them in vectors: 1.36 × the time). The terms join the chain
 /// in the order they are ready (estimated by `latency`), the latest last: the chain then waits for
 /// a late term once, not once per term after it. Returns the sum and the cycle it is ready.
 pub(super) fn sum(
@@ -194,37 +214,111 @@ pub(super) fn sum(
     kept: &HashMap<NodeId, Product>,
     stats: &mut Stats,
 ) -> (TokenStream, u32) {
-    let mut chain: Vec<(u32, Term)> = Vec::new();
-    if c != 0.0 {
-        chain.push((0, Term::Constant(literal(c))));
+    let entries = || {
+        terms.iter().map(|&(t, k)| match kept.get(&t) {
+            // k is ±1 for a kept product, so the sign of p.c·k is exact.
+            Some(p) => Entry {
+                k: p.c * k,
+                value: Value::Factors(p.factors.clone()),
+            },
+            None => Entry {
+                k,
+                value: Value::Node(tok[t].clone().expect("children come first"), ready[t]),
+            },
+        })
+    };
+    let constant = || (c != 0.0).then(|| (0, Term::Constant(literal(c))));
+    let mut plain_stats = Stats::default();
+    let plain: Vec<(u32, Term)> = constant()
+        .into_iter()
+        .chain(entries().map(|e| term(e, &mut plain_stats)))
+        .collect();
+    let plain = join(plain, &mut plain_stats);
+    let mut grouped_stats = Stats::default();
+    let mut chain: Vec<(u32, Term)> = constant().into_iter().collect();
+    for (k, group) in by_coefficient(entries().collect()) {
+        if let [_] = &group[..] {
+            let e = group.into_iter().next().expect("one");
+            chain.push(term(e, &mut grouped_stats));
+            continue;
+        }
+        let inner: Vec<(u32, Term)> = group
+            .into_iter()
+            .map(|e| term(Entry { k: e.k / k, ..e }, &mut grouped_stats))
+            .collect();
+        let (inner, r) = join(inner, &mut grouped_stats);
+        grouped_stats.mul += 1;
+        chain.push((r, Term::Scaled(literal(k), inner)));
     }
-    for &(t, k) in terms {
-        let value = || tok[t].clone().expect("children come first");
-        if let Some(p) = kept.get(&t) {
-            // ±c·f₁⋯f_{m−1} (k is ±1, so the sign is exact), then · f_m.
-            let c = p.c * k;
-            let ((last, last_ready), init) = p.factors.split_last().expect("a product has factors");
+    let grouped = join(chain, &mut grouped_stats);
+    // Grouped where that does not delay the sum.
+    let (out, s) = if grouped_stats.mul < plain_stats.mul && grouped.1 <= plain.1 {
+        (grouped, grouped_stats)
+    } else {
+        (plain, plain_stats)
+    };
+    stats.mul += s.mul;
+    stats.add += s.add;
+    stats.fused += s.fused;
+    out
+}
+
+/// The entries grouped by the magnitude of their coefficient where it is not 1 and two or more
+/// share it, each group with the coefficient to factor out (negative where most of its terms
+/// are: the inner sum then starts with an addition, not a negation); in the order of each
+/// group's first entry.
+fn by_coefficient(entries: Vec<Entry>) -> Vec<(f64, Vec<Entry>)> {
+    let mut groups: Vec<(f64, Vec<Entry>)> = Vec::new();
+    for e in entries {
+        let m = e.k.abs();
+        match groups.iter_mut().find(|(g, _)| m != 1.0 && *g == m) {
+            Some((_, group)) => group.push(e),
+            None => groups.push((m, vec![e])),
+        }
+    }
+    for (m, group) in &mut groups {
+        let negative = group.iter().filter(|e| e.k < 0.0).count();
+        if 2 * negative > group.len() {
+            *m = -*m;
+        }
+    }
+    groups
+}
+
+/// An entry as its chain adds it: a plain term for coefficient ±1 and one value, a product
+/// otherwise (the coefficient's and the kept product's multiplications counted here).
+fn term(e: Entry, stats: &mut Stats) -> (u32, Term) {
+    match e.value {
+        Value::Node(v, r) if e.k.abs() == 1.0 => (r, Term::Plain(v, e.k < 0.0)),
+        Value::Node(v, r) => {
+            stats.mul += 1;
+            (r, Term::Product(literal(e.k), v))
+        }
+        Value::Factors(fs) => {
+            let ((last, last_ready), init) = fs.split_last().expect("a product has factors");
+            if init.is_empty() && e.k.abs() == 1.0 {
+                return (*last_ready, Term::Plain(last.clone(), e.k < 0.0));
+            }
             let mut head: Vec<(TokenStream, u32)> = Vec::new();
-            if c.abs() != 1.0 || init.is_empty() {
-                head.push((magnitude(c), 0));
+            if e.k.abs() != 1.0 || init.is_empty() {
+                head.push((magnitude(e.k), 0));
             }
             head.extend(init.iter().cloned());
             stats.mul += head.len();
             let head_ready = chained(head.iter().map(|(_, r)| *r), latency::MUL);
             let head: Vec<TokenStream> = head.into_iter().map(|(h, _)| h).collect();
             let head = join_product(&head);
-            let head = if c < 0.0 { quote!(-(#head)) } else { head };
-            chain.push((
+            let head = if e.k < 0.0 { quote!(-(#head)) } else { head };
+            (
                 head_ready.max(*last_ready),
                 Term::Product(head, last.clone()),
-            ));
-        } else if k.abs() == 1.0 {
-            chain.push((ready[t], Term::Plain(value(), k < 0.0)));
-        } else {
-            stats.mul += 1;
-            chain.push((ready[t], Term::Product(literal(k), value())));
+            )
         }
     }
+}
+
+/// The terms as one chain, in the order they are ready: the sum and the cycle it is ready.
+fn join(mut chain: Vec<(u32, Term)>, stats: &mut Stats) -> (TokenStream, u32) {
     chain.sort_by_key(|(r, _)| *r);
     // A chain that starts with a product pays for it with a multiplication of its own; one that
     // starts with a plain term or the constant fuses every product. The earliest such term goes
@@ -236,7 +330,7 @@ pub(super) fn sum(
     let any = || {
         chain
             .iter()
-            .position(|(_, t)| !matches!(t, Term::Product(..)))
+            .position(|(_, t)| matches!(t, Term::Constant(_) | Term::Plain(..)))
     };
     if let Some(k) = positive.or_else(any) {
         let first = chain.remove(k);
@@ -248,6 +342,7 @@ pub(super) fn sum(
             (None, Term::Plain(v, false) | Term::Constant(v)) => (v, r),
             (None, Term::Plain(v, true)) => (quote!(-#v), r + latency::NEG),
             (None, Term::Product(h, l)) => (quote!(#h * #l), r + latency::MUL),
+            (None, Term::Scaled(h, l)) => (quote!(#h * (#l)), r + latency::MUL),
             (Some((a, t)), term) => {
                 stats.add += 1;
                 let at = t.max(r);
@@ -256,7 +351,7 @@ pub(super) fn sum(
                         (quote!(#a + #v), at + latency::ADD)
                     }
                     Term::Plain(v, true) => (quote!(#a - #v), at + latency::ADD),
-                    Term::Product(h, l) => {
+                    Term::Product(h, l) | Term::Scaled(h, l) => {
                         stats.fused += 1;
                         (quote!(Self::__fma(#h, #l, #a)), at + latency::FMA)
                     }
@@ -338,5 +433,53 @@ pub(super) fn product(
         (quote!(-(#body)), r + latency::NEG)
     } else {
         (body, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::emit::Input;
+    use crate::ir::{Graph, Op, Power};
+
+    fn inputs<const N: usize>(g: &mut Graph, names: [&str; N]) -> [usize; N] {
+        names.map(|n| g.push(Op::Input(Input::Field(n.into()))))
+    }
+
+    /// How often `text` occurs in the emitted statements and outputs.
+    fn count(low: &crate::lower::Lowered, text: &str) -> usize {
+        let all: String = low.stmts.iter().map(|s| s.to_string()).collect();
+        let outs: String = low.values.values().map(|v| v.to_string()).collect();
+        (all + &outs).matches(text).count()
+    }
+
+    /// 0.45·a − 0.45·b + 0.45·c·d + 2·d: the three terms of 0.45 summed first and scaled once
+    /// (three multiplications: c·d, 0.45 and 2, not five).
+    #[test]
+    fn terms_sharing_a_coefficient_are_scaled_once() {
+        let mut g = Graph::default();
+        let [a, b, c, d] = inputs(&mut g, ["a", "b", "c", "d"]);
+        let cd = g.push(Op::Mul(0.45, vec![(c, Power::Int(1)), (d, Power::Int(1))]));
+        let s = g.push(Op::Add(
+            0.0,
+            vec![(a, 0.45), (b, -0.45), (cd, 1.0), (d, 2.0)],
+        ));
+        let low = crate::lower::lower(&g, &[s], "v");
+        assert_eq!(low.stats.mul, 3, "{:?}", low.stmts);
+        assert_eq!(count(&low, "0.45"), 1, "{:?}", low.stmts);
+    }
+
+    /// 0.45·a + 0.45·p with p a late product: scaled one by one, as grouping would make the sum
+    /// later (a + p waits for p, then the multiplication).
+    #[test]
+    fn a_group_that_would_delay_the_sum_is_not_formed() {
+        let mut g = Graph::default();
+        let [a, w, x, y, z] = inputs(&mut g, ["a", "w", "x", "y", "z"]);
+        let factors = [w, x, y, z].map(|f| (f, Power::Int(1))).to_vec();
+        let p = g.push(Op::Mul(1.0, factors));
+        let s = g.push(Op::Add(0.0, vec![(a, 0.45), (p, 0.45)]));
+        // p is an output too, so it is a value of its own, ready after three multiplications.
+        let low = crate::lower::lower(&g, &[s, p], "v");
+        assert_eq!(low.stats.mul, 3 + 2, "{:?}", low.stmts);
+        assert_eq!(count(&low, "0.45"), 2, "{:?}", low.stmts);
     }
 }
