@@ -2348,7 +2348,7 @@ impl AllegroHandRight {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 845 multiplications, 600 additions, 15 trigonometric calls.
+    /// Operations: 844 multiplications, 600 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2482,11 +2482,11 @@ impl AllegroHandRight {
                 pi[23],
                 v3_124,
                 Self::__fma(
-                    -(pi[29]),
-                    v3_85,
+                    v3_100,
+                    v3_105,
                     Self::__fma(
-                        v3_100,
-                        v3_105,
+                        -(pi[29]),
+                        v3_85,
                         Self::__fma(v3_95, v3_140, pi[24] * v3_115),
                     ),
                 ),
@@ -2517,26 +2517,26 @@ impl AllegroHandRight {
         let v3_162 = -v3_161;
         let v3_168 = Self::__fma(pi[16], v3_65, pi[17] * v3_51);
         let v3_174 = Self::__fma(
-            v3_s88,
-            v3_126,
+            (-0.0384),
+            v3_162,
             Self::__fma(
-                (-0.0384),
-                v3_162,
+                v3_c88,
+                v3_142,
                 Self::__fma(
-                    v3_c88,
-                    v3_142,
+                    v3_s88,
+                    v3_126,
                     Self::__fma(
                         pi[14],
                         v3_84,
                         Self::__fma(
-                            -(pi[20]),
-                            v3_47,
+                            v3_61,
+                            v3_149,
                             Self::__fma(
-                                v3_61,
-                                v3_149,
+                                -(pi[16]),
+                                v3_121,
                                 Self::__fma(
-                                    -(pi[16]),
-                                    v3_121,
+                                    -(pi[20]),
+                                    v3_47,
                                     Self::__fma(v3_51, v3_168, pi[15] * v3_73),
                                 ),
                             ),
@@ -2983,11 +2983,11 @@ impl AllegroHandRight {
             (-0.0514),
             v3_621,
             Self::__fma(
-                v3_c358,
-                v3_604,
+                v3_s358,
+                v3_596,
                 Self::__fma(
-                    v3_s358,
-                    v3_596,
+                    v3_c358,
+                    v3_604,
                     Self::__fma(
                         -(pi[52]),
                         v3_607,
@@ -3126,11 +3126,7 @@ impl AllegroHandRight {
             Self::__fma(qd[10], v3_711, v3_s706 * v3_720),
         );
         let v3_724 = v3_714 - v3_716;
-        let v3_725 = Self::__fma(
-            (-0.0384),
-            v3_723,
-            Self::__fma(0.054, v3_724, (-0.0384) * v3_712),
-        );
+        let v3_725 = Self::__fma((-0.0384), v3_712 + v3_723, 0.054 * v3_724);
         let v3_729 = qd[11] + v3_704;
         let v3_733 = Self::__fma(-(v3_c706), v3_676, -(v3_s706) * v3_683);
         let v3_739 = Self::__fma(v3_c734, v3_711, -(v3_s734) * v3_733);
@@ -3473,11 +3469,11 @@ impl AllegroHandRight {
                 -(pi[119]),
                 v3_1032,
                 Self::__fma(
-                    -(pi[123]),
-                    v3_1063,
+                    v3_1037,
+                    v3_1045,
                     Self::__fma(
-                        v3_1037,
-                        v3_1045,
+                        -(pi[123]),
+                        v3_1063,
                         Self::__fma(v3_1040, v3_1049, pi[118] * v3_1000),
                     ),
                 ),
@@ -3495,13 +3491,13 @@ impl AllegroHandRight {
                 v3_1016,
                 v3_1045,
                 Self::__fma(
-                    pi[121],
-                    v3_1063,
-                    Self::__fma(-(v3_1040), v3_1071, pi[120] * v3_1000),
+                    -(v3_1040),
+                    v3_1071,
+                    Self::__fma(pi[121], v3_1063, pi[120] * v3_1000),
                 ),
             ),
         );
-        let v3_1079 = Self::__fma(-(v3_c1008), v3_1077, v3_s1008 * v3_1065);
+        let v3_1079 = Self::__fma(v3_s1008, v3_1065, -(v3_c1008) * v3_1077);
         let v3_1086 = Self::__fma(
             -(pi[111]),
             v3_1013,
@@ -3517,12 +3513,12 @@ impl AllegroHandRight {
             pi[110],
             v3_1025,
             Self::__fma(
-                pi[112],
-                v3_1095,
+                -(v3_1039),
+                v3_1093,
                 Self::__fma(
-                    -(v3_1039),
-                    v3_1093,
-                    Self::__fma(v3_1007, v3_1086, Self::__fma(pi[111], v3_999, -v3_1079)),
+                    v3_1007,
+                    v3_1086,
+                    Self::__fma(pi[112], v3_1095, Self::__fma(pi[111], v3_999, -v3_1079)),
                 ),
             ),
         );
@@ -3540,11 +3536,11 @@ impl AllegroHandRight {
             (-0.0384),
             v3_1121,
             Self::__fma(
-                v3_s1008,
-                v3_1077,
+                v3_c1008,
+                v3_1065,
                 Self::__fma(
-                    v3_c1008,
-                    v3_1065,
+                    v3_s1008,
+                    v3_1077,
                     Self::__fma(
                         v3_1013,
                         v3_1086,
@@ -4024,7 +4020,7 @@ impl AllegroHandRight {
         let v4_337 = -v4_68 - v4_111;
         let v4_339 = Self::__fma(v4_66, v4_145, -v4_129);
         let v4_341 = -v4_92;
-        let v4_343 = Self::__fma(v4_s58, v4_341, v4_c58 * v4_339);
+        let v4_343 = Self::__fma(v4_c58, v4_339, v4_s58 * v4_341);
         let v4_344 = Self::__fma((-0.054), v4_32 + v4_31, -v4_328);
         let v4_346 = Self::__fma(0.054, v4_50, (-9.81) * v4_331);
         let v4_348 = Self::__fma(v4_c58, v4_344, v4_s58 * v4_346);
@@ -4141,7 +4137,7 @@ impl AllegroHandRight {
         let v4_518 = v4_516 - v4_517;
         let v4_522 = v4_439 + v4_434;
         let v4_523 = qdd[6] + v4_522;
-        let v4_524 = v4_493 + v4_523;
+        let v4_524 = v4_523 + v4_493;
         let v4_527 = Self::__fma(v4_c483, v4_524, v4_s483 * v4_518);
         let v4_529 = Self::__fma(v4_c423, v4_527, -(v4_s423) * v4_514);
         let v4_530 = -(v4_529);
@@ -4177,9 +4173,9 @@ impl AllegroHandRight {
         let v4_569 = Self::__fma((-0.0177), v4_560, v4_s483 * v4_567);
         let v4_571 = -v4_524;
         let v4_574 = Self::__fma(v4_504, v4_558, -v4_543);
-        let v4_576 = Self::__fma(-(v4_c483), v4_571, v4_s483 * v4_574);
-        let v4_579 = Self::__fma(v4_s483, v4_571, v4_c483 * v4_574);
-        let v4_582 = Self::__fma(v4_s423, v4_579, v4_c423 * v4_560);
+        let v4_576 = Self::__fma(v4_s483, v4_574, -(v4_c483) * v4_571);
+        let v4_579 = Self::__fma(v4_c483, v4_574, v4_s483 * v4_571);
+        let v4_582 = Self::__fma(v4_c423, v4_560, v4_s423 * v4_579);
         let v4_583 = v4_s423 * v4_564;
         let v4_584 = 0.996194698174074 * v4_c423;
         let v4_586 = Self::__fma(
@@ -4212,25 +4208,25 @@ impl AllegroHandRight {
         let v4_609 = Self::__fma(v4_s483, v4_607, -(v4_c483) * v4_604);
         let v4_612 = Self::__fma(v4_c483, v4_607, v4_s483 * v4_604);
         let v4_614 = -v4_538;
-        let v4_616 = Self::__fma(v4_c423, v4_614, v4_s423 * v4_612);
+        let v4_616 = Self::__fma(v4_s423, v4_612, v4_c423 * v4_614);
         let v4_617 = Self::__fma((-0.0177), v4_566, Self::__fma(9.81, v4_562, -v4_565));
-        let v4_619 = Self::__fma((-0.0177), v4_614, v4_c483 * v4_617);
+        let v4_619 = Self::__fma(v4_c483, v4_617, (-0.0177) * v4_614);
         let v4_623 = Self::__fma(-(v4_c483), v4_586, v4_s483 * v4_588);
         let v4_624 = Self::__fma(0.0177, v4_612, -v4_623);
         let v4_626 = Self::__fma(
             -(v4_s423),
             v4_624,
             Self::__fma(
-                (-0.0399),
-                v4_616,
-                Self::__fma(v4_c423, v4_619, (-0.005) * v4_609),
+                v4_c423,
+                v4_619,
+                Self::__fma((-0.0399), v4_616, (-0.005) * v4_609),
             ),
         );
         let v4_627 = -(v4_626);
         let v4_633 = Self::__fma(v4_c628, v4_492, v4_s628 * v4_488);
         let v4_637 = Self::__fma(-(v4_s628), v4_492, v4_c628 * v4_488);
         let v4_638 = v4_633 * v4_637;
-        let v4_644 = Self::__fma(v4_c628, v4_500, v4_s628 * v4_534);
+        let v4_644 = Self::__fma(v4_s628, v4_534, v4_c628 * v4_500);
         let v4_645 = Self::__fma(qd[7], v4_637, v4_644);
         let v4_648 = qd[7] + v4_504;
         let v4_650 = v4_648 * v4_633;
@@ -4306,9 +4302,9 @@ impl AllegroHandRight {
             -(v4_s423),
             v4_747,
             Self::__fma(
-                (-0.0399),
-                v4_753,
-                Self::__fma(v4_c423, v4_761, (-0.005) * v4_737),
+                v4_c423,
+                v4_761,
+                Self::__fma((-0.0399), v4_753, (-0.005) * v4_737),
             ),
         );
         let v4_764 = -(v4_763);
@@ -4358,7 +4354,7 @@ impl AllegroHandRight {
         let v4_818 = v4_c483 * v4_506;
         let v4_820 = Self::__fma(v4_s483, v4_500, v4_818);
         let v4_821 = -(v4_820);
-        let v4_824 = Self::__fma(v4_s483, v4_524, -(v4_c483) * v4_518);
+        let v4_824 = Self::__fma(-(v4_c483), v4_518, v4_s483 * v4_524);
         let v4_825 = -(v4_824);
         let v4_828 = Self::__fma(-(v4_c483), v4_538, v4_s483 * v4_536);
         let v4_829 = -(v4_828);
@@ -5442,7 +5438,7 @@ impl AllegroHandRight {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 886 multiplications, 586 additions, 12 trigonometric calls.
+    /// Operations: 880 multiplications, 586 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -5572,7 +5568,7 @@ impl AllegroHandRight {
             ),
         );
         let v8_136 = qd[1] * v8_135;
-        let v8_137 = Self::__fma(0.5, v8_136, Self::__fma(0.5, v8_114, 0.5 * v8_66));
+        let v8_137 = 0.5 * (v8_66 + v8_114 + v8_136);
         let v8_138 = Self::__fma(
             0.0000017622,
             v8_s0,
@@ -6098,7 +6094,7 @@ impl AllegroHandRight {
         let v8_695 = Self::__fma(-(v8_s564), v8_684, v8_c564 * v8_692);
         let v8_697 = Self::__fma(-(v8_s564), v8_686, v8_c564 * v8_695);
         let v8_699 = qd[10] * v8_697;
-        let v8_700 = Self::__fma(0.5, v8_678, Self::__fma(0.5, v8_699, 0.5 * v8_629));
+        let v8_700 = 0.5 * (v8_629 + v8_699 + v8_678);
         let v8_701 = Self::__fma(
             0.000001255968,
             v8_c567,
@@ -6305,7 +6301,7 @@ impl AllegroHandRight {
             ),
         );
         let v8_974 = qd[13] * v8_973;
-        let v8_975 = Self::__fma(0.5, v8_974, Self::__fma(0.5, v8_952, 0.5 * v8_904));
+        let v8_975 = 0.5 * (v8_904 + v8_952 + v8_974);
         let v8_976 = Self::__fma(
             0.0000017622,
             v8_s841,
@@ -11031,7 +11027,7 @@ impl AllegroHandRight {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1867 multiplications, 1103 additions, 15 trigonometric calls.
+    /// Operations: 1862 multiplications, 1103 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -11707,7 +11703,7 @@ impl AllegroHandRight {
         let v11_787 = v11_767 - v11_770;
         let v11_789 = v11_s610 * v11_787;
         let v11_792 = Self::__fma(v11_s610, v11_753, v11_674 * v11_725);
-        let v11_793 = Self::__fma(0.5, v11_789, Self::__fma((-0.5), v11_786, -v11_792));
+        let v11_793 = Self::__fma(0.5, v11_789 - v11_786, -v11_792);
         let v11_794 = -v11_698;
         let v11_796 = -v11_703;
         let v11_798 = Self::__fma(
@@ -11831,7 +11827,7 @@ impl AllegroHandRight {
             v11_889 - v11_862,
             Self::__fma(
                 0.01995,
-                v11_894 + v11_891,
+                v11_891 + v11_894,
                 Self::__fma(0.0025, v11_892 - v11_859, -v11_879),
             ),
         );
@@ -11872,14 +11868,14 @@ impl AllegroHandRight {
         );
         let v11_960 = qdd_r[7] + v11_725;
         let v11_964 = Self::__fma(-(v11_921), v11_960, v11_923 * v11_960);
-        let v11_968 = Self::__fma(v11_c610, v11_964, -(v11_s610) * v11_919);
+        let v11_968 = Self::__fma(-(v11_s610), v11_919, v11_c610 * v11_964);
         let v11_971 = v11_915 + v11_906;
         let v11_972 = v11_659 + v11_971;
         let v11_975 = v11_904 * v11_910;
         let v11_976 = v11_939 * v11_943;
         let v11_977 = Self::__fma(2.0, v11_975, (-2.0) * v11_976);
-        let v11_979 = Self::__fma(v11_c896, v11_972, v11_s896 * v11_977);
-        let v11_983 = Self::__fma(v11_s896, v11_972, -(v11_c896) * v11_977);
+        let v11_979 = Self::__fma(v11_s896, v11_977, v11_c896 * v11_972);
+        let v11_983 = Self::__fma(-(v11_c896), v11_977, v11_s896 * v11_972);
         let v11_985 = Self::__fma(-(v11_s672), v11_983, v11_c672 * v11_979);
         let v11_986 = v11_c610 * v11_985;
         let v11_987 = v11_943 * v11_901;
@@ -11887,7 +11883,7 @@ impl AllegroHandRight {
         let v11_991 = v11_987 + v11_989;
         let v11_992 = v11_936 - v11_991;
         let v11_994 = v11_s610 * v11_992;
-        let v11_995 = Self::__fma(0.5, v11_994, Self::__fma((-0.5), v11_986, -v11_968));
+        let v11_995 = Self::__fma(0.5, v11_994 - v11_986, -v11_968);
         let v11_996 = v11_914 * v11_901;
         let v11_997 = v11_975 - v11_996;
         let v11_998 = (-2.0) * v11_997;
@@ -11917,17 +11913,13 @@ impl AllegroHandRight {
         let v11_1044 = Self::__fma(v11_c610, v11_1042, v11_s610 * v11_1003);
         let v11_1045 = v11_659 - v11_971;
         let v11_1047 = Self::__fma((-2.0), v11_996, 2.0 * v11_976);
-        let v11_1049 = Self::__fma(-(v11_c896), v11_1045, v11_s896 * v11_1047);
-        let v11_1053 = Self::__fma(v11_s896, v11_1045, v11_c896 * v11_1047);
+        let v11_1049 = Self::__fma(v11_s896, v11_1047, -(v11_c896) * v11_1045);
+        let v11_1053 = Self::__fma(v11_c896, v11_1047, v11_s896 * v11_1045);
         let v11_1055 = Self::__fma(v11_c672, v11_1053, -(v11_s672) * v11_1049);
         let v11_1056 = v11_c610 * v11_1055;
         let v11_1057 = v11_1019 - v11_1022;
         let v11_1059 = v11_s610 * v11_1057;
-        let v11_1060 = Self::__fma(
-            0.5,
-            v11_1059,
-            Self::__fma((-0.5), v11_1056, -v11_1044),
-        );
+        let v11_1060 = Self::__fma(0.5, v11_1059 - v11_1056, -v11_1044);
         let v11_1061 = -v11_943;
         let v11_1063 = -v11_939;
         let v11_1065 = Self::__fma(v11_1063, v11_904, -v11_1019);
@@ -12077,7 +12069,7 @@ impl AllegroHandRight {
             v11_1177,
             Self::__fma(-(v11_921), v11_1175, (-0.0177) * v11_1174),
         );
-        let v11_1184 = Self::__fma(v11_s610, v11_964, v11_c610 * v11_1174);
+        let v11_1184 = Self::__fma(v11_c610, v11_1174, v11_s610 * v11_964);
         let v11_1185 = v11_c896 * v11_960;
         let v11_1188 = Self::__fma(v11_c896, v11_1087, v11_s896 * v11_1089);
         let v11_1189 = Self::__fma(
@@ -12100,7 +12092,7 @@ impl AllegroHandRight {
             v11_1164 - v11_1171,
             Self::__fma(
                 0.01995,
-                v11_1193 + v11_1173,
+                v11_1173 + v11_1193,
                 Self::__fma(0.0025, v11_1152 + v11_1156, -v11_1191),
             ),
         );
@@ -12127,22 +12119,14 @@ impl AllegroHandRight {
         );
         let v11_1206 = v11_s672 * v11_745;
         let v11_1207 = v11_c672 * v11_740;
-        let v11_1208 = Self::__fma(
-            (-0.5),
-            v11_1206,
-            Self::__fma(0.5, v11_1207, -v11_878),
-        );
+        let v11_1208 = Self::__fma(0.5, v11_1207 - v11_1206, -v11_878);
         let v11_1209 = v11_s672 * v11_771;
         let v11_1212 = Self::__fma(-(v11_c672), v11_719, -(v11_s672) * v11_753);
         let v11_1213 = v11_c672 * v11_758;
         let v11_1214 = Self::__fma(0.5, v11_1213 - v11_1209, -v11_1212);
         let v11_1215 = v11_c672 * v11_780;
         let v11_1216 = v11_s672 * v11_783;
-        let v11_1217 = Self::__fma(
-            0.5,
-            v11_1215,
-            Self::__fma((-0.5), v11_1216, v11_869),
-        );
+        let v11_1217 = Self::__fma(0.5, v11_1215 - v11_1216, v11_869);
         let v11_1219 = Self::__fma(v11_c672, v11_823, (-0.005) * v11_860);
         let v11_1220 = v11_s672 * v11_732;
         let v11_1221 = v11_s672 * v11_730;
@@ -12209,9 +12193,9 @@ impl AllegroHandRight {
         );
         let v11_1272 = Self::__fma(0.5, v11_659, v11_960);
         let v11_1273 = Self::__fma(
-            0.5,
-            v11_1159,
-            Self::__fma(0.0257, v11_1150, Self::__fma(0.0514, v11_1185, v11_1188)),
+            0.0257,
+            v11_1150,
+            Self::__fma(0.5, v11_1159, Self::__fma(0.0514, v11_1185, v11_1188)),
         );
         let v11_1274 = Self::__fma((-0.5), v11_1106, -v11_1091);
         let v11_1275 = Self::__fma(0.5, v11_1159, v11_1188);
@@ -13667,9 +13651,9 @@ impl AllegroHandRight {
         let v12_135 = -(v12_129 * v12_133);
         let v12_137 = Self::__fma((-0.0514), v12_96, 0.0576 * v12_80);
         let v12_140 = Self::__fma(
-            0.0514,
-            v12_100,
-            Self::__fma(0.0576, v12_116, 0.005 * v12_117),
+            0.0576,
+            v12_116,
+            Self::__fma(0.0514, v12_100, 0.005 * v12_117),
         );
         let v12_142 = Self::__fma(-(v12_s121), v12_140, v12_c121 * v12_110);
         let v12_144 = Self::__fma(v12_129, v12_142, -(v12_137) * v12_133);
@@ -14425,9 +14409,9 @@ impl AllegroHandRight {
             -(v14_s24),
             v14_318,
             Self::__fma(
-                v14_c24,
-                v14_320,
-                Self::__fma((-0.0399), v14_317, (-0.005) * v14_277),
+                (-0.0399),
+                v14_317,
+                Self::__fma(v14_c24, v14_320, (-0.005) * v14_277),
             ),
         );
         let v14_324 = v14_c51 * v14_c43;
@@ -14711,23 +14695,23 @@ impl AllegroHandRight {
                 -(qd[5] * qd[4]),
                 v14_315,
                 Self::__fma(
-                    -(qd[12] * qd[13]),
-                    v14_498,
+                    -(qd[7] * qd[4]),
+                    v14_337,
                     Self::__fma(
-                        -(qd[7] * qd[4]),
-                        v14_337,
+                        -(qd[12] * qd[13]),
+                        v14_498,
                         Self::__fma(
                             -(qd[0] * qd[1]),
                             v14_232,
                             Self::__fma(
-                                -(qd[14] * qd[12]),
-                                v14_504,
+                                -(qd[0] * qd[3]),
+                                v14_250,
                                 Self::__fma(
-                                    -(qd[8] * qd[10]),
-                                    v14_419,
+                                    -(qd[14] * qd[12]),
+                                    v14_504,
                                     Self::__fma(
-                                        -(qd[0] * qd[3]),
-                                        v14_250,
+                                        -(qd[8] * qd[10]),
+                                        v14_419,
                                         Self::__fma(
                                             -(qd[0] * qd[2]),
                                             v14_238,
@@ -14788,14 +14772,14 @@ impl AllegroHandRight {
                                 qd[10] * qd[9],
                                 v14_434,
                                 Self::__fma(
-                                    -(qd[6] * qd[5]),
-                                    v14_346,
+                                    -(qd[7] * qd[5]),
+                                    v14_350,
                                     Self::__fma(
-                                        -(qd[7] * qd[5]),
-                                        v14_350,
+                                        qd[1] * qd[2],
+                                        v14_253,
                                         Self::__fma(
-                                            qd[1] * qd[2],
-                                            v14_253,
+                                            -(qd[6] * qd[5]),
+                                            v14_346,
                                             Self::__fma(
                                                 qd[10] * qd[11],
                                                 v14_439,

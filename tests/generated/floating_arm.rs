@@ -319,7 +319,7 @@ impl FloatingArm {
     /// τ = B(q)v̇ + C(q, v)v + g(q) (+ joint friction): the wrench on the base (force, torque, base frame)
     /// then the joint torques, by the recursive Newton–Euler algorithm (Featherstone, ch. 5).
     ///
-    /// Operations: 266 multiplications, 206 additions, 2 trigonometric calls.
+    /// Operations: 264 multiplications, 206 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -667,28 +667,24 @@ impl FloatingArm {
             -(v1_s5),
             v1_228,
             Self::__fma(
-                v1_c5,
-                v1_261,
+                (-0.2),
+                v1_64 + v1_206,
                 Self::__fma(
-                    (-0.2),
-                    v1_206,
+                    v1_c5,
+                    v1_261,
                     Self::__fma(
-                        (-0.2),
-                        v1_64,
+                        (-0.04),
+                        v1_45,
                         Self::__fma(
-                            (-0.04),
-                            v1_45,
+                            -(qd[5]),
+                            v1_232,
                             Self::__fma(
-                                -(qd[5]),
-                                v1_232,
+                                qd[4],
+                                v1_230,
                                 Self::__fma(
-                                    qd[4],
-                                    v1_230,
-                                    Self::__fma(
-                                        0.0604,
-                                        qdd[3],
-                                        Self::__fma(0.0028, qdd[4], (-0.004) * qdd[5]),
-                                    ),
+                                    0.0604,
+                                    qdd[3],
+                                    Self::__fma(0.0028, qdd[4], (-0.004) * qdd[5]),
                                 ),
                             ),
                         ),
@@ -705,11 +701,11 @@ impl FloatingArm {
             v1_c5,
             v1_228,
             Self::__fma(
-                v1_s5,
-                v1_261,
+                0.2,
+                v1_77 + v1_198,
                 Self::__fma(
-                    0.2,
-                    v1_198,
+                    v1_s5,
+                    v1_261,
                     Self::__fma(
                         (-0.1),
                         v1_215,
@@ -717,19 +713,15 @@ impl FloatingArm {
                             (-0.08),
                             v1_45,
                             Self::__fma(
-                                0.2,
-                                v1_77,
+                                -(qd[3]),
+                                v1_230,
                                 Self::__fma(
-                                    -(qd[3]),
-                                    v1_230,
+                                    qd[5],
+                                    v1_264,
                                     Self::__fma(
-                                        qd[5],
-                                        v1_264,
-                                        Self::__fma(
-                                            0.0028,
-                                            qdd[3],
-                                            Self::__fma(0.0716, qdd[4], 0.002 * qdd[5]),
-                                        ),
+                                        0.0028,
+                                        qdd[3],
+                                        Self::__fma(0.0716, qdd[4], 0.002 * qdd[5]),
                                     ),
                                 ),
                             ),
@@ -787,7 +779,7 @@ impl FloatingArm {
     /// [∂τ/∂q | ∂τ/∂v], 9 × 18, ∂τ/∂q in the tangent space (q ⊕ δ, δ's translation and rotation in
     /// base axes, as Pinocchio's `computeRNEADerivatives`), by differentiating Newton–Euler's expression graph.
     ///
-    /// Operations: 2236 multiplications, 1624 additions, 2 trigonometric calls.
+    /// Operations: 2182 multiplications, 1624 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -938,20 +930,12 @@ impl FloatingArm {
         let v2_151 = q[4] * v2_147;
         let v2_152 = q[5] * v2_119;
         let v2_153 = q[3] * v2_47;
-        let v2_154 = Self::__fma(
-            0.5,
-            v2_150,
-            Self::__fma((-0.5), v2_152, Self::__fma(0.5, v2_153, (-0.5) * v2_151)),
-        );
+        let v2_154 = 0.5 * (v2_153 - v2_151 - v2_152 + v2_150);
         let v2_155 = q[5] * v2_147;
         let v2_156 = q[4] * v2_119;
         let v2_157 = q[3] * v2_87;
         let v2_158 = q[6] * v2_47;
-        let v2_159 = Self::__fma(
-            (-0.5),
-            v2_157,
-            Self::__fma(0.5, v2_156, Self::__fma(0.5, v2_158, (-0.5) * v2_155)),
-        );
+        let v2_159 = 0.5 * (v2_158 - v2_155 + v2_156 - v2_157);
         let v2_164 = Self::__fma(qd[3], v2_c3, qd[4] * v2_s3);
         let v2_169 = qd[6] + qd[5];
         let v2_171 = Self::__fma(v2_s9, v2_164, v2_169 * v2_c9);
@@ -1319,11 +1303,11 @@ impl FloatingArm {
             0.4,
             v2_433,
             Self::__fma(
-                (-0.8),
-                v2_436,
+                (-0.004),
+                v2_362,
                 Self::__fma(
-                    (-0.004),
-                    v2_362,
+                    (-0.8),
+                    v2_436,
                     Self::__fma(
                         v2_337,
                         v2_250,
@@ -1585,11 +1569,11 @@ impl FloatingArm {
             (-0.4),
             v2_665,
             Self::__fma(
-                (-0.008),
-                v2_637,
+                0.255,
+                v2_669,
                 Self::__fma(
-                    0.255,
-                    v2_669,
+                    (-0.008),
+                    v2_637,
                     Self::__fma(
                         0.02,
                         v2_652,
@@ -2113,20 +2097,12 @@ impl FloatingArm {
         let v2_1039 = q[6] * v2_1035;
         let v2_1040 = q[3] * v2_1020;
         let v2_1041 = q[4] * v2_1025;
-        let v2_1042 = Self::__fma(
-            0.5,
-            v2_1039,
-            Self::__fma((-0.5), v2_1038, Self::__fma((-0.5), v2_1041, 0.5 * v2_1040)),
-        );
+        let v2_1042 = 0.5 * (v2_1040 - v2_1041 - v2_1038 + v2_1039);
         let v2_1043 = q[5] * v2_1025;
         let v2_1044 = q[3] * v2_1035;
         let v2_1045 = q[4] * v2_1030;
         let v2_1046 = q[6] * v2_1020;
-        let v2_1047 = Self::__fma(
-            (-0.5),
-            v2_1044,
-            Self::__fma(0.5, v2_1045, Self::__fma(0.5, v2_1046, (-0.5) * v2_1043)),
-        );
+        let v2_1047 = 0.5 * (v2_1046 - v2_1043 + v2_1045 - v2_1044);
         let v2_1052 = Self::__fma(v2_s3, v2_447, v2_c3 * v2_382);
         let v2_1053 = Self::__fma(v2_s3, v2_261, -v2_1052);
         let v2_1054 = Self::__fma(v2_c3, v2_335, -v2_1053);
@@ -2175,20 +2151,12 @@ impl FloatingArm {
         let v2_1119 = q[5] * v2_1100;
         let v2_1120 = q[3] * v2_1109;
         let v2_1121 = q[4] * v2_1104;
-        let v2_1122 = Self::__fma(
-            0.5,
-            v2_1118,
-            Self::__fma((-0.5), v2_1119, Self::__fma((-0.5), v2_1121, 0.5 * v2_1120)),
-        );
+        let v2_1122 = 0.5 * (v2_1120 - v2_1121 - v2_1119 + v2_1118);
         let v2_1123 = q[4] * v2_1100;
         let v2_1124 = q[6] * v2_1109;
         let v2_1125 = q[3] * v2_1115;
         let v2_1126 = q[5] * v2_1104;
-        let v2_1127 = Self::__fma(
-            (-0.5),
-            v2_1125,
-            Self::__fma(0.5, v2_1123, Self::__fma((-0.5), v2_1126, 0.5 * v2_1124)),
-        );
+        let v2_1127 = 0.5 * (v2_1124 - v2_1126 + v2_1123 - v2_1125);
         let v2_1130 = Self::__fma(-(v2_c9), v2_440, v2_s9 * v2_444);
         let v2_1132 = Self::__fma(v2_185, v2_337, v2_269);
         let v2_1133 = Self::__fma((-0.12), v2_1132, -v2_1130);
@@ -2426,20 +2394,12 @@ impl FloatingArm {
         let v2_1259 = q[5] * v2_1236;
         let v2_1260 = q[4] * v2_1255;
         let v2_1261 = q[6] * v2_1217;
-        let v2_1262 = Self::__fma(
-            0.5,
-            v2_1261,
-            Self::__fma((-0.5), v2_1259, Self::__fma((-0.5), v2_1260, 0.5 * v2_1258)),
-        );
+        let v2_1262 = 0.5 * (v2_1258 - v2_1260 - v2_1259 + v2_1261);
         let v2_1263 = q[5] * v2_1255;
         let v2_1264 = q[4] * v2_1236;
         let v2_1265 = q[3] * v2_1217;
         let v2_1266 = q[6] * v2_1198;
-        let v2_1267 = Self::__fma(
-            (-0.5),
-            v2_1265,
-            Self::__fma(0.5, v2_1264, Self::__fma(0.5, v2_1266, (-0.5) * v2_1263)),
-        );
+        let v2_1267 = 0.5 * (v2_1266 - v2_1263 + v2_1264 - v2_1265);
         let v2_1268 = Self::__fma(0.0005, v2_339, 0.02825 * v2_341);
         let v2_1270 = Self::__fma(0.00044, v2_247, (-0.0002) * v2_248);
         let v2_1272 = Self::__fma((-0.00044), v2_371, 0.0002 * v2_164);
@@ -2580,11 +2540,11 @@ impl FloatingArm {
                         (-0.006),
                         v2_366,
                         Self::__fma(
-                            (-0.008),
-                            v2_436,
+                            (-0.00204),
+                            v2_362,
                             Self::__fma(
-                                (-0.00204),
-                                v2_362,
+                                (-0.008),
+                                v2_436,
                                 Self::__fma(
                                     v2_337,
                                     v2_1270,
@@ -2617,11 +2577,11 @@ impl FloatingArm {
             (-0.004),
             v2_420,
             Self::__fma(
-                (-0.00204),
-                v2_426,
+                0.00044,
+                v2_397,
                 Self::__fma(
-                    0.00044,
-                    v2_397,
+                    (-0.00204),
+                    v2_426,
                     Self::__fma(
                         v2_344,
                         v2_1297,
@@ -2956,11 +2916,11 @@ impl FloatingArm {
                     (-0.12),
                     v2_472,
                     Self::__fma(
-                        (-0.3),
-                        v2_478,
+                        0.006,
+                        v2_465,
                         Self::__fma(
-                            0.006,
-                            v2_465,
+                            (-0.3),
+                            v2_478,
                             Self::__fma(
                                 0.06425,
                                 v2_474,
@@ -2998,11 +2958,11 @@ impl FloatingArm {
                                 0.04,
                                 v2_472,
                                 Self::__fma(
-                                    0.1,
-                                    v2_478,
+                                    (-0.002),
+                                    v2_465,
                                     Self::__fma(
-                                        (-0.002),
-                                        v2_465,
+                                        0.1,
+                                        v2_478,
                                         Self::__fma(
                                             (-0.0255),
                                             v2_474,
@@ -3251,11 +3211,11 @@ impl FloatingArm {
                     (-0.00204),
                     v2_730,
                     Self::__fma(
-                        v2_1466,
-                        v2_179,
+                        0.00044,
+                        v2_724,
                         Self::__fma(
-                            0.00044,
-                            v2_724,
+                            v2_1466,
+                            v2_179,
                             Self::__fma(0.0002, v2_678, 0.008 * v2_711),
                         ),
                     ),
@@ -3268,11 +3228,11 @@ impl FloatingArm {
             0.4,
             v2_1476,
             Self::__fma(
-                (-0.008),
-                v2_637,
+                0.12,
+                v2_669,
                 Self::__fma(
-                    0.12,
-                    v2_669,
+                    (-0.008),
+                    v2_637,
                     Self::__fma(
                         0.02,
                         v2_652,
@@ -3352,11 +3312,11 @@ impl FloatingArm {
                         (-0.3),
                         v2_673,
                         Self::__fma(
-                            (-0.0024),
-                            v2_637,
+                            0.06425,
+                            v2_669,
                             Self::__fma(
-                                0.06425,
-                                v2_669,
+                                (-0.0024),
+                                v2_637,
                                 Self::__fma(
                                     v2_s3,
                                     v2_1275,
@@ -3402,11 +3362,11 @@ impl FloatingArm {
                 0.955336489125606,
                 v2_1468,
                 Self::__fma(
-                    (-0.02825),
-                    v2_1493 + v2_1489,
+                    -(v2_s3),
+                    v2_1277,
                     Self::__fma(
-                        -(v2_s3),
-                        v2_1277,
+                        (-0.02825),
+                        v2_1493 + v2_1489,
                         Self::__fma(
                             (-0.001),
                             v2_644,
@@ -3432,11 +3392,11 @@ impl FloatingArm {
                             0.1,
                             v2_673,
                             Self::__fma(
-                                0.0008,
-                                v2_637,
+                                (-0.0255),
+                                v2_669,
                                 Self::__fma(
-                                    (-0.0255),
-                                    v2_669,
+                                    0.0008,
+                                    v2_637,
                                     Self::__fma(
                                         (-0.002),
                                         v2_652,
@@ -3699,8 +3659,8 @@ impl FloatingArm {
                                                 (-0.0005),
                                                 v2_753,
                                                 Self::__fma(
-                                                    -(v2_1519),
-                                                    v2_248,
+                                                    -(v2_248),
+                                                    v2_1519,
                                                     Self::__fma(
                                                         (-0.0153),
                                                         v2_686,
@@ -3726,15 +3686,15 @@ impl FloatingArm {
                 0.955336489125606,
                 v2_1548,
                 Self::__fma(
-                    0.02825,
-                    v2_1554 - v2_1556,
+                    v2_c3,
+                    v2_1277,
                     Self::__fma(
-                        v2_c3,
-                        v2_1277,
+                        0.02825,
+                        v2_1554 - v2_1556,
                         Self::__fma(
                             (-0.001),
                             v2_753,
-                            Self::__fma(0.0005, v2_748, v2_1524 * v2_248),
+                            Self::__fma(0.0005, v2_748, v2_248 * v2_1524),
                         ),
                     ),
                 ),
@@ -4436,20 +4396,12 @@ impl FloatingArm {
         let v2_1683 = q[6] * v2_1667;
         let v2_1684 = q[3] * v2_1679;
         let v2_1685 = q[4] * v2_1671;
-        let v2_1686 = Self::__fma(
-            0.5,
-            v2_1683,
-            Self::__fma((-0.5), v2_1682, Self::__fma((-0.5), v2_1685, 0.5 * v2_1684)),
-        );
+        let v2_1686 = 0.5 * (v2_1684 - v2_1685 - v2_1682 + v2_1683);
         let v2_1687 = q[5] * v2_1671;
         let v2_1688 = q[6] * v2_1679;
         let v2_1689 = q[3] * v2_1667;
         let v2_1690 = q[4] * v2_1675;
-        let v2_1691 = Self::__fma(
-            (-0.5),
-            v2_1689,
-            Self::__fma(0.5, v2_1690, Self::__fma(0.5, v2_1688, (-0.5) * v2_1687)),
-        );
+        let v2_1691 = 0.5 * (v2_1688 - v2_1687 + v2_1690 - v2_1689);
         let v2_1696 = Self::__fma(
             v2_c3,
             v2_1287,
@@ -4663,20 +4615,12 @@ impl FloatingArm {
         let v2_1752 = q[4] * v2_1748;
         let v2_1753 = q[6] * v2_1738;
         let v2_1754 = q[3] * v2_1743;
-        let v2_1755 = Self::__fma(
-            0.5,
-            v2_1753,
-            Self::__fma((-0.5), v2_1751, Self::__fma((-0.5), v2_1752, 0.5 * v2_1754)),
-        );
+        let v2_1755 = 0.5 * (v2_1754 - v2_1752 - v2_1751 + v2_1753);
         let v2_1756 = q[3] * v2_1738;
         let v2_1757 = q[4] * v2_1733;
         let v2_1758 = q[5] * v2_1748;
         let v2_1759 = q[6] * v2_1743;
-        let v2_1760 = Self::__fma(
-            (-0.5),
-            v2_1756,
-            Self::__fma(0.5, v2_1757, Self::__fma((-0.5), v2_1758, 0.5 * v2_1759)),
-        );
+        let v2_1760 = 0.5 * (v2_1759 - v2_1758 + v2_1757 - v2_1756);
         let v2_1763 = Self::__fma(-(v2_s9), v2_1317, v2_c9 * v2_1323);
         let v2_1764 = Self::__fma(0.1, v2_1054, Self::__fma((-0.03), v2_446, v2_1763));
         let v2_1767 = Self::__fma(v2_s9, v2_1367, v2_1347);
@@ -4795,20 +4739,12 @@ impl FloatingArm {
         let v2_1820 = q[3] * v2_1812;
         let v2_1821 = q[6] * v2_1814;
         let v2_1822 = q[4] * v2_1810;
-        let v2_1823 = Self::__fma(
-            0.5,
-            v2_1821,
-            Self::__fma((-0.5), v2_1819, Self::__fma((-0.5), v2_1822, 0.5 * v2_1820)),
-        );
+        let v2_1823 = 0.5 * (v2_1820 - v2_1822 - v2_1819 + v2_1821);
         let v2_1824 = q[6] * v2_1812;
         let v2_1825 = q[5] * v2_1810;
         let v2_1826 = q[3] * v2_1814;
         let v2_1827 = q[4] * v2_1816;
-        let v2_1828 = Self::__fma(
-            (-0.5),
-            v2_1826,
-            Self::__fma(0.5, v2_1827, Self::__fma((-0.5), v2_1825, 0.5 * v2_1824)),
-        );
+        let v2_1828 = 0.5 * (v2_1824 - v2_1825 + v2_1827 - v2_1826);
         let v2_1829 = Self::__fma((-0.03), v2_446, v2_1763);
         let v2_1830 = Self::__fma((-0.03), v2_520, v2_1768);
         let v2_1831 = Self::__fma((-0.03), v2_537, -v2_1772);
@@ -4862,20 +4798,12 @@ impl FloatingArm {
         let v2_1851 = q[3] * v2_1843;
         let v2_1852 = q[6] * v2_1841;
         let v2_1853 = q[5] * v2_1847;
-        let v2_1854 = Self::__fma(
-            (-0.5),
-            v2_1853,
-            Self::__fma(0.5, v2_1852, Self::__fma(0.5, v2_1851, (-0.5) * v2_1850)),
-        );
+        let v2_1854 = 0.5 * (v2_1851 - v2_1850 + v2_1852 - v2_1853);
         let v2_1855 = q[6] * v2_1843;
         let v2_1856 = q[5] * v2_1845;
         let v2_1857 = q[4] * v2_1847;
         let v2_1858 = q[3] * v2_1841;
-        let v2_1859 = Self::__fma(
-            (-0.5),
-            v2_1858,
-            Self::__fma(0.5, v2_1857, Self::__fma((-0.5), v2_1856, 0.5 * v2_1855)),
-        );
+        let v2_1859 = 0.5 * (v2_1855 - v2_1856 + v2_1857 - v2_1858);
         let v2_1860 = Self::__fma(
             (-0.3),
             v2_439,
@@ -5049,20 +4977,12 @@ impl FloatingArm {
         let v2_1878 = q[3] * v2_28;
         let v2_1879 = q[5] * v2_106;
         let v2_1880 = q[4] * v2_125;
-        let v2_1881 = Self::__fma(
-            (-0.5),
-            v2_1879,
-            Self::__fma(0.5, v2_1877, Self::__fma((-0.5), v2_1880, 0.5 * v2_1878)),
-        );
+        let v2_1881 = 0.5 * (v2_1878 - v2_1880 + v2_1877 - v2_1879);
         let v2_1882 = q[6] * v2_28;
         let v2_1883 = q[5] * v2_125;
         let v2_1884 = q[3] * v2_69;
         let v2_1885 = q[4] * v2_106;
-        let v2_1886 = Self::__fma(
-            0.5,
-            v2_1885,
-            Self::__fma((-0.5), v2_1884, Self::__fma((-0.5), v2_1883, 0.5 * v2_1882)),
-        );
+        let v2_1886 = 0.5 * (v2_1882 - v2_1883 - v2_1884 + v2_1885);
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 9, 9>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 9, 9>>::zeros();
@@ -6399,7 +6319,7 @@ impl FloatingArm {
     /// The regressor Y(q, v, v̇), 9 × 28, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0, Ixz0R, Iyz0, Izz0R, mx0R, my0, Iyy0R, mz0R, m0R, Ixx1R, Ixy1, Ixz1, Iyz1R, Izz1R, mx1, my1R, Ixx2R, Ixy2R, Ixz2R, Iyz2R, mx2, Iyy2R, mz2, mx3, my3, mz3, m3).
     ///
-    /// Operations: 419 multiplications, 310 additions, 2 trigonometric calls.
+    /// Operations: 417 multiplications, 310 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -6451,7 +6371,7 @@ impl FloatingArm {
         );
         let v6_86 = qd[7] - v6_40;
         let v6_87 = -v6_86;
-        let v6_89 = Self::__fma(-(v6_71), v6_87, -v6_85);
+        let v6_89 = Self::__fma(-(v6_87), v6_71, -v6_85);
         let v6_93 = Self::__fma(-(v6_s66), v6_48, -(v6_34) * v6_c66);
         let v6_94 = v6_93 * v6_71;
         let v6_100 = Self::__fma(-(qd[6]), v6_48, qdd[4] * v6_c31);
@@ -6566,12 +6486,8 @@ impl FloatingArm {
         let v6_231 = Self::__fma(v6_229, v6_s31, v6_214 * v6_c31);
         let v6_232 = Self::__fma(
             0.1,
-            v6_211,
-            Self::__fma(
-                0.03,
-                v6_55,
-                Self::__fma(0.1, v6_209, Self::__fma((-0.03), v6_51, v6_231)),
-            ),
+            v6_209 + v6_211,
+            Self::__fma(0.03, v6_55 - v6_51, v6_231),
         );
         let v6_234 = Self::__fma(0.1, v6_41, (-0.03) * v6_34);
         let v6_236 = q[4] * q[4];
@@ -6734,7 +6650,7 @@ impl FloatingArm {
         let v6_449 = Self::__fma(
             v6_c31,
             v6_445,
-            Self::__fma((-0.2), v6_318, -(v6_s31) * v6_447),
+            Self::__fma(-(v6_s31), v6_447, (-0.2) * v6_318),
         );
         let v6_451 = Self::__fma(q[9], v6_157, v6_275);
         let v6_452 = Self::__fma(
@@ -6833,9 +6749,9 @@ impl FloatingArm {
         let v6_523 = Self::__fma(v6_c31, v6_386, v6_s31 * v6_384);
         let v6_525 = Self::__fma(v6_s31, v6_371, -v6_513);
         let v6_527 = Self::__fma(
-            (-0.1),
-            v6_336,
-            Self::__fma(0.2, v6_54, v6_391 * v6_c31),
+            0.2,
+            v6_54,
+            Self::__fma((-0.1), v6_336, v6_391 * v6_c31),
         );
         let v6_529 = Self::__fma(
             0.2,
@@ -6843,7 +6759,7 @@ impl FloatingArm {
             Self::__fma((-0.1), v6_339, v6_394 * v6_s31),
         );
         let v6_532 = Self::__fma(v6_s31, v6_399, -(v6_c31) * v6_94);
-        let v6_535 = Self::__fma(v6_s31, v6_408, v6_c31 * v6_410);
+        let v6_535 = Self::__fma(v6_c31, v6_410, v6_s31 * v6_408);
         let v6_538 = Self::__fma(v6_s31, v6_419, v6_c31 * v6_413);
         let v6_541 = Self::__fma(v6_s31, v6_426, v6_c31 * v6_428);
         let v6_544 = Self::__fma(
@@ -6855,7 +6771,7 @@ impl FloatingArm {
         let v6_550 = Self::__fma(
             v6_s31,
             v6_445,
-            Self::__fma(0.2, v6_134, Self::__fma(v6_c31, v6_447, 0.1 * v6_346)),
+            Self::__fma(v6_c31, v6_447, Self::__fma(0.2, v6_134, 0.1 * v6_346)),
         );
         let v6_553 = Self::__fma(
             v6_s31,
@@ -7116,7 +7032,7 @@ impl FloatingArm {
     /// symbols and the base's Euler terms, `dynamics::floating`), so that the adaptive law τ = Y_r·Π̂ − K_D s,
     /// dΠ̂/dt = −Γ Y_rᵀ s with s = v − v_r is stable. Y_r(q, v, v, v̇) = Y(q, v, v̇).
     ///
-    /// Operations: 890 multiplications, 647 additions, 2 trigonometric calls.
+    /// Operations: 886 multiplications, 647 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -7213,8 +7129,8 @@ impl FloatingArm {
         let v8_169 = Self::__fma(v8_s101, v8_167, v8_s101 * v8_165);
         let v8_170 = Self::__fma(qd_r[7], v8_133, v8_169);
         let v8_171 = Self::__fma(qd[7], v8_127, v8_170);
-        let v8_172 = Self::__fma(v8_127, v8_153, -v8_171);
-        let v8_173 = Self::__fma(v8_133, v8_150, v8_172);
+        let v8_172 = Self::__fma(v8_153, v8_127, -v8_171);
+        let v8_173 = Self::__fma(v8_150, v8_133, v8_172);
         let v8_174 = -v8_173;
         let v8_176 = Self::__fma(-(v8_s37), v8_174, v8_c37 * v8_158);
         let v8_177 = Self::__fma(0.5, v8_176, v8_116);
@@ -7228,9 +7144,9 @@ impl FloatingArm {
         let v8_191 = Self::__fma(v8_137, v8_189, Self::__fma(v8_124, v8_187, -v8_121));
         let v8_193 = v8_146 * v8_149;
         let v8_197 = Self::__fma(
-            (-2.0),
-            v8_193,
-            Self::__fma(v8_133, v8_187, v8_127 * v8_189),
+            v8_133,
+            v8_187,
+            Self::__fma(v8_127, v8_189, (-2.0) * v8_193),
         );
         let v8_199 = Self::__fma(v8_s101, v8_197, v8_c101 * v8_191);
         let v8_206 = Self::__fma(v8_c101, v8_165, qd[7] * v8_137);
@@ -7275,9 +7191,9 @@ impl FloatingArm {
         );
         let v8_246 = -v8_245;
         let v8_250 = Self::__fma(
-            0.29552020666133955,
-            v8_243,
-            0.955336489125606 * v8_229,
+            0.955336489125606,
+            v8_229,
+            0.29552020666133955 * v8_243,
         );
         let v8_252 = Self::__fma(v8_s101, v8_246, v8_c101 * v8_250);
         let v8_259 = -v8_171;
@@ -7667,9 +7583,9 @@ impl FloatingArm {
         let v8_718 = Self::__fma(v8_c101, v8_716, v8_s101 * v8_714);
         let v8_719 = v8_c37 * v8_718;
         let v8_721 = Self::__fma(
-            (-0.5),
-            v8_712,
-            Self::__fma(0.5, v8_719, Self::__fma(-(v8_s37), v8_180, v8_185)),
+            0.5,
+            v8_719 - v8_712,
+            Self::__fma(-(v8_s37), v8_180, v8_185),
         );
         let v8_726 = Self::__fma(v8_s101, v8_214, v8_c101 * v8_369);
         let v8_727 = v8_c37 * v8_726;
@@ -7707,7 +7623,7 @@ impl FloatingArm {
         let v8_758 = Self::__fma(
             0.1,
             v8_173,
-            Self::__fma(0.03, v8_620, v8_s101 * v8_756),
+            Self::__fma(v8_s101, v8_756, 0.03 * v8_620),
         );
         let v8_759 = v8_c37 * v8_758;
         let v8_761 = Self::__fma(
@@ -7815,9 +7731,9 @@ impl FloatingArm {
                     (-0.1),
                     v8_580,
                     Self::__fma(
-                        v8_c37,
-                        v8_791,
-                        Self::__fma(-(v8_s37), v8_800, (-0.2) * v8_802),
+                        -(v8_s37),
+                        v8_800,
+                        Self::__fma(v8_c37, v8_791, (-0.2) * v8_802),
                     ),
                 ),
             ),
@@ -8055,8 +7971,8 @@ impl FloatingArm {
         let v8_931 = v8_c37 * v8_710;
         let v8_932 = Self::__fma(
             0.5,
-            v8_931,
-            Self::__fma(0.5, v8_929, Self::__fma(v8_c37, v8_180, v8_574)),
+            v8_929 + v8_931,
+            Self::__fma(v8_c37, v8_180, v8_574),
         );
         let v8_933 = v8_s37 * v8_726;
         let v8_935 = v8_c37 * v8_733;
@@ -8072,25 +7988,17 @@ impl FloatingArm {
         let v8_943 = v8_s37 * v8_758;
         let v8_946 = Self::__fma(
             0.5,
-            v8_943,
+            v8_942 + v8_943,
             Self::__fma(
                 0.1,
-                v8_176,
+                v8_176 - v8_268,
                 Self::__fma(
-                    0.5,
-                    v8_942,
+                    (-0.05),
+                    v8_620,
                     Self::__fma(
-                        (-0.05),
-                        v8_620,
-                        Self::__fma(
-                            v8_c37,
-                            v8_748,
-                            Self::__fma(
-                                v8_s37,
-                                v8_754,
-                                Self::__fma(0.2, v8_116, (-0.1) * v8_268),
-                            ),
-                        ),
+                        v8_c37,
+                        v8_748,
+                        Self::__fma(v8_s37, v8_754, 0.2 * v8_116),
                     ),
                 ),
             ),
@@ -8135,11 +8043,11 @@ impl FloatingArm {
                     0.1,
                     v8_266,
                     Self::__fma(
-                        v8_s37,
-                        v8_791,
+                        v8_c37,
+                        v8_800,
                         Self::__fma(
-                            v8_c37,
-                            v8_800,
+                            v8_s37,
+                            v8_791,
                             Self::__fma(
                                 0.05,
                                 v8_632,
@@ -8568,7 +8476,7 @@ impl FloatingArm {
     /// The kinetic energy's regressor y_T(q, v) (28 entries): T = y_T·Π = ½ vᵀB(q)v for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 91 multiplications, 43 additions, 2 trigonometric calls.
+    /// Operations: 89 multiplications, 43 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -8654,7 +8562,7 @@ impl FloatingArm {
         let v9_119 = v9_103 * v9_103;
         let v9_120 = v9_113 * v9_113;
         let v9_121 = v9_97 * v9_97;
-        let v9_122 = Self::__fma(0.5, v9_121, Self::__fma(0.5, v9_120, 0.5 * v9_119));
+        let v9_122 = 0.5 * (v9_119 + v9_120 + v9_121);
         <::nalgebra::SVector<
             f64,
             28,
@@ -8807,7 +8715,7 @@ impl FloatingArm {
     }
     /// The centre of mass of the whole robot in the world frame (3 × 1).
     ///
-    /// Operations: 48 multiplications, 31 additions, 2 trigonometric calls.
+    /// Operations: 42 multiplications, 31 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     pub fn center_of_mass(
         &self,
@@ -8859,12 +8767,8 @@ impl FloatingArm {
         let v11_4185 = v11_4184 * v11_2388;
         let v11_4186 = Self::__fma(
             0.15384615384615385,
-            v11_4183,
-            Self::__fma(
-                0.15384615384615385,
-                v11_4180,
-                Self::__fma(0.15384615384615385, v11_4185, q[0]),
-            ),
+            v11_4185 + v11_4180 + v11_4183,
+            q[0],
         );
         let v11_4187 = Self::__fma((-2.0), v11_4181 + v11_22, 1.0);
         let v11_4188 = v11_4187 * v11_2407;
@@ -8874,24 +8778,16 @@ impl FloatingArm {
         let v11_4192 = v11_4191 * v11_2388;
         let v11_4194 = Self::__fma(
             0.15384615384615385,
-            v11_4190,
-            Self::__fma(
-                0.15384615384615385,
-                v11_4188,
-                Self::__fma(0.15384615384615385, v11_4192, q[1]),
-            ),
+            v11_4192 + v11_4188 + v11_4190,
+            q[1],
         );
         let v11_4195 = v11_8 * v11_2403;
         let v11_4196 = v11_12 * v11_2407;
         let v11_4197 = v11_23 * v11_2388;
         let v11_4198 = Self::__fma(
             0.15384615384615385,
-            v11_4196,
-            Self::__fma(
-                0.15384615384615385,
-                v11_4195,
-                Self::__fma(0.15384615384615385, v11_4197, q[2]),
-            ),
+            v11_4197 + v11_4195 + v11_4196,
+            q[2],
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 3, 1>>::zeros();
@@ -9238,9 +9134,13 @@ impl FloatingArm {
             v13_c16,
             v13_178,
             Self::__fma(
-                0.15384615384615385,
-                v13_146 - v13_187,
-                Self::__fma(-(v13_s16), v13_185, Self::__fma(0.4, v13_145, 0.1604)),
+                -(v13_s16),
+                v13_185,
+                Self::__fma(
+                    0.15384615384615385,
+                    v13_146 - v13_187,
+                    Self::__fma(0.4, v13_145, 0.1604),
+                ),
             ),
         );
         let v13_190 = v13_35 * v13_51;
@@ -9291,11 +9191,11 @@ impl FloatingArm {
             v13_s16,
             v13_226,
             Self::__fma(
-                0.15384615384615385,
-                v13_224 - v13_223,
+                v13_c16,
+                v13_221,
                 Self::__fma(
-                    v13_c16,
-                    v13_221,
+                    0.15384615384615385,
+                    v13_224 - v13_223,
                     Self::__fma(0.2, v13_56, Self::__fma(0.4, v13_145, 0.1966)),
                 ),
             ),
@@ -9363,7 +9263,7 @@ impl FloatingArm {
         );
         let v13_262 = v13_61 * v13_51;
         let v13_263 = Self::__fma((-0.03), v13_61, v13_151);
-        let v13_266 = v13_67 * v13_43;
+        let v13_266 = v13_43 * v13_67;
         let v13_267 = Self::__fma(
             (-0.15384615384615385),
             v13_266 + v13_262,
@@ -9373,7 +9273,7 @@ impl FloatingArm {
                 Self::__fma(v13_c16, v13_260, Self::__fma(0.2, v13_67, 0.1 * v13_61)),
             ),
         );
-        let v13_270 = v13_65 * v13_43;
+        let v13_270 = v13_43 * v13_65;
         let v13_272 = v13_61 * v13_35;
         let v13_274 = Self::__fma(
             0.15384615384615385,
@@ -9758,11 +9658,11 @@ impl FloatingArm {
                     qd[6] * qd[4],
                     v14_138,
                     Self::__fma(
-                        qd[5] * qd[3],
-                        v14_99,
+                        qd[8] * qd[3],
+                        v14_165,
                         Self::__fma(
-                            qd[8] * qd[3],
-                            v14_165,
+                            qd[5] * qd[3],
+                            v14_99,
                             Self::__fma(
                                 qd[4] * qd[7],
                                 v14_173,
@@ -9785,20 +9685,20 @@ impl FloatingArm {
                                                         qd[6] * qd[1],
                                                         v14_69,
                                                         Self::__fma(
-                                                            qd[5] * qd[1],
-                                                            v14_168,
+                                                            v14_118,
+                                                            v14_116,
                                                             Self::__fma(
-                                                                qd[5] * qd[0],
-                                                                v14_150,
+                                                                qd[5] * qd[1],
+                                                                v14_168,
                                                                 Self::__fma(
-                                                                    qd[3] * qd[2],
-                                                                    v14_121,
+                                                                    qd[5] * qd[0],
+                                                                    v14_150,
                                                                     Self::__fma(
-                                                                        v14_118,
-                                                                        v14_116,
+                                                                        qd[6] * qd[7],
+                                                                        v14_127,
                                                                         Self::__fma(
-                                                                            qd[6] * qd[7],
-                                                                            v14_127,
+                                                                            qd[3] * qd[2],
+                                                                            v14_121,
                                                                             Self::__fma(
                                                                                 qd[4] * qd[0],
                                                                                 v14_140,
@@ -9830,14 +9730,14 @@ impl FloatingArm {
             ),
         );
         let v14_202_1 = Self::__fma(
-            0.5,
-            v14_183 + v14_200,
+            qd[6] * qd[3],
+            v14_177,
             Self::__fma(
-                qd[6] * qd[3],
-                v14_177,
+                qd[8] * qd[4],
+                v14_196,
                 Self::__fma(
-                    qd[8] * qd[4],
-                    v14_196,
+                    0.5,
+                    v14_183 + v14_200,
                     Self::__fma(
                         qd[5] * qd[4],
                         v14_191,

@@ -865,11 +865,11 @@ impl MimicGripper {
                         -(v2_26),
                         v2_139,
                         Self::__fma(
-                            (-0.0001),
-                            v2_118,
+                            (-0.0011),
+                            v2_112,
                             Self::__fma(
-                                (-0.0011),
-                                v2_112,
+                                (-0.0001),
+                                v2_118,
                                 Self::__fma((-0.012000000000000078), v2_136, -v2_135),
                             ),
                         ),
@@ -906,11 +906,11 @@ impl MimicGripper {
                         -(v2_31),
                         v2_139,
                         Self::__fma(
-                            (-0.012000000000000078),
-                            v2_118,
+                            (-0.0011),
+                            v2_57,
                             Self::__fma(
-                                (-0.0011),
-                                v2_57,
+                                (-0.012000000000000078),
+                                v2_118,
                                 Self::__fma(0.0012, v2_136, -v2_157),
                             ),
                         ),
@@ -1039,20 +1039,20 @@ impl MimicGripper {
             -(v2_s84),
             v2_220,
             Self::__fma(
-                (-0.08),
-                v2_207,
+                0.04,
+                v2_222,
                 Self::__fma(
-                    0.04,
-                    v2_222,
+                    (-0.08),
+                    v2_207,
                     Self::__fma(
                         (-0.0096),
                         v2_123,
                         Self::__fma(
-                            (-0.0004),
-                            v2_138,
+                            v2_c84,
+                            v2_226,
                             Self::__fma(
-                                v2_c84,
-                                v2_226,
+                                (-0.0004),
+                                v2_138,
                                 Self::__fma(
                                     0.05,
                                     v2_135,
@@ -1063,11 +1063,11 @@ impl MimicGripper {
                                             (-0.0002),
                                             v2_50,
                                             Self::__fma(
-                                                0.012000000000000078,
-                                                v2_206,
+                                                -(v2_16),
+                                                v2_204,
                                                 Self::__fma(
-                                                    -(v2_16),
-                                                    v2_204,
+                                                    0.012000000000000078,
+                                                    v2_206,
                                                     0.00009799999999999982 * v2_118,
                                                 ),
                                             ),
@@ -1121,11 +1121,11 @@ impl MimicGripper {
                                         0.000874500000000016,
                                         v2_50,
                                         Self::__fma(
-                                            0.0012,
-                                            v2_206,
+                                            -(v2_26),
+                                            v2_228,
                                             Self::__fma(
-                                                -(v2_26),
-                                                v2_228,
+                                                0.0012,
+                                                v2_206,
                                                 Self::__fma(
                                                     v2_16,
                                                     v2_239,
@@ -1169,7 +1169,7 @@ impl MimicGripper {
         let v2_253 = Self::__fma(
             0.05,
             v2_51 - v2_50,
-            Self::__fma((-0.04), v2_112 + v2_118, v2_146),
+            Self::__fma((-0.04), v2_118 + v2_112, v2_146),
         );
         let v2_256 = Self::__fma(
             (-0.05),
@@ -1195,11 +1195,11 @@ impl MimicGripper {
                         (-0.0024),
                         v2_123,
                         Self::__fma(
-                            (-0.0011),
-                            v2_138,
+                            (-0.04),
+                            v2_232,
                             Self::__fma(
-                                (-0.04),
-                                v2_232,
+                                (-0.0011),
+                                v2_138,
                                 Self::__fma(
                                     (-0.00006),
                                     v2_211,
@@ -1344,11 +1344,11 @@ impl MimicGripper {
                             (-0.0024),
                             v2_123,
                             Self::__fma(
-                                (-0.0011),
-                                v2_138,
+                                (-0.04),
+                                v2_232,
                                 Self::__fma(
-                                    (-0.04),
-                                    v2_232,
+                                    (-0.0011),
+                                    v2_138,
                                     Self::__fma(
                                         (-0.00006),
                                         v2_211,
@@ -1696,11 +1696,11 @@ impl MimicGripper {
         );
         let v3_313 = Self::__fma(pi[29], v3_112, pi[31] * v3_106);
         let v3_317 = Self::__fma(
-            pi[34],
-            v3_283,
+            pi[28],
+            v3_229,
             Self::__fma(
-                pi[28],
-                v3_229,
+                pi[34],
+                v3_283,
                 Self::__fma(
                     pi[29],
                     v3_234,
@@ -1735,15 +1735,15 @@ impl MimicGripper {
                                     pi[23],
                                     v3_148,
                                     Self::__fma(
-                                        pi[22],
-                                        v3_321,
+                                        -(pi[19]),
+                                        v3_165,
                                         Self::__fma(
-                                            -(pi[19]),
-                                            v3_165,
+                                            -(v3_68),
+                                            v3_305,
                                             Self::__fma(
-                                                -(v3_68),
-                                                v3_305,
-                                                Self::__fma(-(v3_80), v3_274, pi[17] * v3_37),
+                                                -(v3_80),
+                                                v3_274,
+                                                Self::__fma(pi[22], v3_321, pi[17] * v3_37),
                                             ),
                                         ),
                                     ),
@@ -1783,17 +1783,17 @@ impl MimicGripper {
                         0.05,
                         v3_195,
                         Self::__fma(
-                            -(pi[21]),
-                            v3_321,
+                            -(v3_77),
+                            v3_274,
                             Self::__fma(
-                                -(v3_77),
-                                v3_274,
+                                pi[19],
+                                v3_95,
                                 Self::__fma(
-                                    pi[19],
-                                    v3_95,
+                                    -(pi[20]),
+                                    v3_165,
                                     Self::__fma(
-                                        -(pi[20]),
-                                        v3_165,
+                                        -(pi[21]),
+                                        v3_321,
                                         Self::__fma(
                                             v3_68,
                                             v3_364,
@@ -1835,7 +1835,7 @@ impl MimicGripper {
         let v3_383 = Self::__fma(
             0.05,
             v3_208 - v3_165,
-            Self::__fma((-0.04), v3_81 + v3_37, v3_169),
+            Self::__fma((-0.04), v3_37 + v3_81, v3_169),
         );
         let v3_386 = Self::__fma(
             (-0.05),
@@ -2120,9 +2120,9 @@ impl MimicGripper {
         let v4_96 = v4_54 - v4_75;
         let v4_97 = Self::__fma((-0.8), v4_96, (-0.6) * v4_78);
         let v4_98 = Self::__fma(0.8, v4_78 + v4_56, 0.6 * v4_75);
-        let v4_99 = Self::__fma(0.8, v4_98, 0.6 * v4_97);
+        let v4_99 = Self::__fma(0.6, v4_97, 0.8 * v4_98);
         let v4_100 = v4_68 - v4_86;
-        let v4_102 = Self::__fma((-0.6), v4_98, 0.8 * v4_97);
+        let v4_102 = Self::__fma(0.8, v4_97, (-0.6) * v4_98);
         let v4_104 = Self::__fma(v4_c47, v4_102, v4_s47 * v4_100);
         let v4_105 = Self::__fma(0.8, v4_104, 0.6 * v4_99);
         let v4_106 = Self::__fma((-0.6), v4_78, 0.8 * v4_75);
@@ -2171,7 +2171,7 @@ impl MimicGripper {
         let v4_170 = 0.29552020666133955 * v4_55;
         let v4_171 = qd[2] - v4_170;
         let v4_172 = Self::__fma(0.8, v4_168, v4_171);
-        let v4_173 = v4_167 * v4_172;
+        let v4_173 = v4_172 * v4_167;
         let v4_174 = v4_c157 * v4_173;
         let v4_177 = Self::__fma(v4_s157, v4_165, -(v4_c157) * v4_51);
         let v4_178 = -v4_177;
@@ -2233,7 +2233,7 @@ impl MimicGripper {
         let v4_238 = Self::__fma(0.8, v4_236, 0.6 * v4_237);
         let v4_239 = v4_167 * v4_167;
         let v4_240 = v4_239 - v4_217;
-        let v4_242 = v4_220 + v4_186;
+        let v4_242 = v4_186 + v4_220;
         let v4_245 = Self::__fma(-(v4_c157), v4_242, -(v4_s157) * v4_240);
         let v4_251 = Self::__fma(v4_c157, v4_209, v4_s157 * v4_205);
         let v4_252 = Self::__fma(qd[2], v4_178, v4_251);
@@ -2355,16 +2355,16 @@ impl MimicGripper {
         let v4_361 = Self::__fma(v4_167, v4_353, -v4_212);
         let v4_365 = Self::__fma(-(v4_c157), v4_355, -(v4_s157) * v4_357);
         let v4_367 = Self::__fma(
-            -(0.955336489125606),
-            v4_365,
-            -(0.29552020666133955) * v4_361,
+            -(0.29552020666133955),
+            v4_361,
+            -(0.955336489125606) * v4_365,
         );
         let v4_368 = Self::__fma(0.8, v4_367, 0.6 * v4_359);
         let v4_369 = Self::__fma((-0.6), v4_367, 0.8 * v4_359);
         let v4_373 = Self::__fma(
-            -(0.29552020666133955),
-            v4_365,
-            0.955336489125606 * v4_361,
+            0.955336489125606,
+            v4_361,
+            -(0.29552020666133955) * v4_365,
         );
         let v4_375 = Self::__fma(v4_c47, v4_369, v4_s47 * v4_373);
         let v4_376 = Self::__fma(0.6, v4_375, (-0.8) * v4_368);
@@ -2389,14 +2389,14 @@ impl MimicGripper {
         let v4_396 = Self::__fma(0.8, v4_395, Self::__fma(0.05, v4_376, 0.6 * v4_388));
         let v4_399 = Self::__fma(-(v4_172), v4_177, -v4_252);
         let v4_401 = -v4_213;
-        let v4_403 = Self::__fma(-(v4_s157), v4_401, v4_c157 * v4_399);
+        let v4_403 = Self::__fma(v4_c157, v4_399, -(v4_s157) * v4_401);
         let v4_406 = Self::__fma(0.02, v4_401, q[3] * v4_401);
         let v4_409 = qd[3] * v4_172;
         let v4_410 = v4_220 - v4_186;
         let v4_411 = -v4_212;
         let v4_412 = v4_173 + v4_411;
         let v4_413 = Self::__fma((-0.08), v4_412, Self::__fma((-0.02), v4_410, -v4_328));
-        let v4_416 = Self::__fma(-(q[3]), v4_186, q[3] * v4_220);
+        let v4_416 = Self::__fma(q[3], v4_220, -(q[3]) * v4_186);
         let v4_417 = v4_413 - v4_416;
         let v4_418 = Self::__fma((-0.08), v4_401, Self::__fma((-2.0), v4_409, -v4_417));
         let v4_420 = Self::__fma((-0.08), v4_178, 0.02 * v4_172);
@@ -2414,7 +2414,7 @@ impl MimicGripper {
             v4_436,
             Self::__fma(-(0.29552020666133955), v4_406, 0.25 * v4_403),
         );
-        let v4_442 = Self::__fma(-(v4_c157), v4_401, -(v4_s157) * v4_399);
+        let v4_442 = Self::__fma(-(v4_s157), v4_399, -(v4_c157) * v4_401);
         let v4_445 = Self::__fma(
             -(0.955336489125606),
             v4_442,
@@ -2770,7 +2770,7 @@ impl MimicGripper {
         let v4_793 = Self::__fma(v4_c47, v4_791, v4_s47 * v4_783);
         let v4_794 = Self::__fma(0.8, v4_790, 0.6 * v4_787);
         let v4_795 = Self::__fma(0.6, v4_793, (-0.8) * v4_794);
-        let v4_796 = Self::__fma((-0.04), v4_172, (-0.05) * v4_167);
+        let v4_796 = Self::__fma((-0.05), v4_167, (-0.04) * v4_172);
         let v4_798 = Self::__fma(v4_167, v4_796, -v4_318);
         let v4_799 = Self::__fma((-0.04), v4_411, Self::__fma(0.05, v4_216, -v4_798));
         let v4_801 = Self::__fma(-(v4_s604), v4_799, 0.05 * v4_777);
@@ -2865,7 +2865,7 @@ impl MimicGripper {
         let v4_882 = Self::__fma(v4_c47, v4_880, v4_s47 * v4_878);
         let v4_883 = Self::__fma(0.8, v4_865, 0.6 * v4_852);
         let v4_884 = Self::__fma(0.6, v4_882, (-0.8) * v4_883);
-        let v4_885 = Self::__fma(0.8, v4_875, Self::__fma(0.6, v4_868, 0.05 * v4_884));
+        let v4_885 = Self::__fma(0.8, v4_875, Self::__fma(0.05, v4_884, 0.6 * v4_868));
         let v4_886 = 0.8 * v4_150;
         let v4_887 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
         let v4_888 = -(v4_220);
@@ -3123,7 +3123,7 @@ impl MimicGripper {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 4, rows [linear; angular].
     ///
-    /// Operations: 89 multiplications, 46 additions, 3 trigonometric calls.
+    /// Operations: 88 multiplications, 46 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -3205,7 +3205,7 @@ impl MimicGripper {
         let v7_84 = Self::__fma(v7_42, v7_82, -(v7_56) * v7_69);
         let v7_85 = v7_60 * v7_52;
         let v7_86 = v7_9 * v7_78;
-        let v7_87 = Self::__fma(0.8, v7_86, (-0.8) * v7_85);
+        let v7_87 = 0.8 * (v7_86 - v7_85);
         let v7_90 = Self::__fma(-(v7_36), v7_82, v7_69 * v7_54);
         let v7_91 = -(0.8 * v7_60);
         let v7_92 = Self::__fma((-0.5), v7_69, -v7_68);
@@ -3235,7 +3235,7 @@ impl MimicGripper {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 648 multiplications, 424 additions, 4 trigonometric calls.
+    /// Operations: 646 multiplications, 424 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -3745,28 +3745,20 @@ impl MimicGripper {
         let v8_368 = v8_s1 * v8_367;
         let v8_369 = Self::__fma(
             0.8,
-            v8_366,
+            v8_364 + v8_366,
             Self::__fma(
-                0.8,
-                v8_364,
+                0.384,
+                v8_328,
                 Self::__fma(
-                    0.384,
-                    v8_328,
+                    0.576,
+                    v8_301,
                     Self::__fma(
-                        0.576,
-                        v8_301,
+                        (-0.216),
+                        v8_343,
                         Self::__fma(
-                            (-0.216),
-                            v8_343,
-                            Self::__fma(
-                                0.03,
-                                v8_368,
-                                Self::__fma(
-                                    0.03,
-                                    v8_349,
-                                    Self::__fma(0.3, v8_306, (-0.00045) * v8_247),
-                                ),
-                            ),
+                            0.03,
+                            v8_349 + v8_368,
+                            Self::__fma(0.3, v8_306, (-0.00045) * v8_247),
                         ),
                     ),
                 ),
@@ -4229,7 +4221,7 @@ impl MimicGripper {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 4 × 4, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 1676 multiplications, 1229 additions, 4 trigonometric calls.
+    /// Operations: 1672 multiplications, 1229 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -4440,7 +4432,7 @@ impl MimicGripper {
         );
         let v9_153 = v9_34 * v9_152;
         let v9_154 = qd[3] * v9_85;
-        let v9_155 = v9_85 * v9_88;
+        let v9_155 = v9_88 * v9_85;
         let v9_156 = Self::__fma(0.012000000000000078, v9_110, (-0.0012) * v9_39);
         let v9_158 = Self::__fma(
             (-0.012000000000000078),
@@ -4485,11 +4477,7 @@ impl MimicGripper {
         let v9_186 = v9_185 * v9_59;
         let v9_189 = Self::__fma(-(v9_s51), v9_55, v9_c51 * v9_46);
         let v9_191 = v9_134 * v9_189;
-        let v9_192 = Self::__fma(
-            0.003,
-            v9_191,
-            Self::__fma(0.003, v9_186, 0.003 * v9_162),
-        );
+        let v9_192 = 0.003 * (v9_162 + v9_186 + v9_191);
         let v9_194 = v9_85 * v9_136;
         let v9_195 = v9_185 * v9_189;
         let v9_196 = Self::__fma((-0.006), v9_195, (-0.006) * v9_194);
@@ -4838,11 +4826,11 @@ impl MimicGripper {
                                 0.00005,
                                 v9_243,
                                 Self::__fma(
-                                    0.003,
-                                    v9_295 + v9_291 + v9_103,
+                                    (-0.00012),
+                                    v9_83,
                                     Self::__fma(
-                                        (-0.00012),
-                                        v9_83,
+                                        0.003,
+                                        v9_295 + v9_291 + v9_103,
                                         Self::__fma(
                                             -(v9_85),
                                             v9_265,
@@ -4863,14 +4851,14 @@ impl MimicGripper {
                 v9_136,
                 v9_263,
                 Self::__fma(
-                    v9_85,
-                    v9_267,
+                    -(v9_185),
+                    v9_296,
                     Self::__fma(
-                        -(v9_185),
-                        v9_296,
+                        (-0.00005),
+                        v9_61,
                         Self::__fma(
-                            (-0.00005),
-                            v9_61,
+                            v9_85,
+                            v9_267,
                             Self::__fma(-(v9_189), v9_292, 0.00006 * v9_162),
                         ),
                     ),
@@ -5236,7 +5224,7 @@ impl MimicGripper {
                                                                     Self::__fma(
                                                                         0.00043,
                                                                         v9_362,
-                                                                        Self::__fma(0.002685499999999999, v9_371, v9_39 * v9_253),
+                                                                        Self::__fma(v9_39, v9_253, 0.002685499999999999 * v9_371),
                                                                     ),
                                                                 ),
                                                             ),
@@ -5280,11 +5268,11 @@ impl MimicGripper {
             0.00023,
             v9_430,
             Self::__fma(
-                0.003,
-                v9_439,
+                0.0001,
+                v9_404,
                 Self::__fma(
-                    0.0001,
-                    v9_404,
+                    0.003,
+                    v9_439,
                     Self::__fma(v9_134, v9_292, -(v9_136) * v9_265),
                 ),
             ),
@@ -5406,11 +5394,11 @@ impl MimicGripper {
                                     -(v9_39),
                                     v9_287,
                                     Self::__fma(
-                                        0.012000000000000078,
-                                        v9_464,
+                                        -(v9_88),
+                                        v9_251,
                                         Self::__fma(
-                                            -(v9_88),
-                                            v9_251,
+                                            0.012000000000000078,
+                                            v9_464,
                                             Self::__fma(0.00009799999999999982, v9_371, -v9_490),
                                         ),
                                     ),
@@ -5510,11 +5498,11 @@ impl MimicGripper {
                         -(v9_39),
                         v9_156,
                         Self::__fma(
-                            (-0.012000000000000078),
-                            v9_371,
+                            (-0.0011),
+                            v9_445,
                             Self::__fma(
-                                (-0.0011),
-                                v9_445,
+                                (-0.012000000000000078),
+                                v9_371,
                                 Self::__fma(0.0012, v9_501, -v9_453),
                             ),
                         ),
@@ -5795,11 +5783,11 @@ impl MimicGripper {
                     (-0.0172),
                     v9_582,
                     Self::__fma(
-                        (-0.22),
-                        v9_354,
+                        0.02,
+                        v9_581,
                         Self::__fma(
-                            0.02,
-                            v9_581,
+                            (-0.22),
+                            v9_354,
                             Self::__fma(
                                 (-0.0007),
                                 v9_578,
@@ -5926,7 +5914,7 @@ impl MimicGripper {
                 Self::__fma(
                     (-0.0001),
                     v9_606,
-                    Self::__fma(-(v9_556), v9_292, -(v9_185) * v9_628),
+                    Self::__fma(-(v9_185), v9_628, -(v9_556) * v9_292),
                 ),
             ),
         );
@@ -5959,9 +5947,9 @@ impl MimicGripper {
                                     v9_552,
                                     v9_292,
                                     Self::__fma(
-                                        0.003,
-                                        v9_636 + v9_640,
-                                        Self::__fma((-0.00012), v9_380, (-0.0003) * v9_641),
+                                        (-0.00012),
+                                        v9_380,
+                                        Self::__fma(0.003, v9_636 + v9_640, (-0.0003) * v9_641),
                                     ),
                                 ),
                             ),
@@ -5981,11 +5969,11 @@ impl MimicGripper {
                     -(v9_s51),
                     v9_633,
                     Self::__fma(
-                        0.12,
-                        v9_627,
+                        -(q[3]),
+                        v9_621,
                         Self::__fma(
-                            -(q[3]),
-                            v9_621,
+                            0.12,
+                            v9_627,
                             Self::__fma(
                                 (-0.05),
                                 v9_559,
@@ -6063,11 +6051,11 @@ impl MimicGripper {
                     v9_c51,
                     v9_633,
                     Self::__fma(
-                        0.05,
-                        v9_574,
+                        0.00012,
+                        v9_607,
                         Self::__fma(
-                            0.00012,
-                            v9_607,
+                            0.05,
+                            v9_574,
                             Self::__fma(
                                 (-0.025),
                                 v9_369,
@@ -6081,11 +6069,11 @@ impl MimicGripper {
                                             0.001344,
                                             v9_582,
                                             Self::__fma(
-                                                0.0172,
-                                                v9_354,
+                                                (-0.002),
+                                                v9_581,
                                                 Self::__fma(
-                                                    (-0.002),
-                                                    v9_581,
+                                                    0.0172,
+                                                    v9_354,
                                                     Self::__fma(
                                                         (-0.0002),
                                                         v9_567,
@@ -6128,7 +6116,7 @@ impl MimicGripper {
         let v9_675 = Self::__fma(v9_185, v9_638, -v9_674);
         let v9_680 = Self::__fma(
             (-0.1),
-            v9_581 + v9_354,
+            v9_354 + v9_581,
             Self::__fma((-0.0076), v9_582, (-0.0031) * v9_578),
         );
         let v9_682 = Self::__fma(q[3], v9_680, v9_110 * v9_253);
@@ -6157,29 +6145,29 @@ impl MimicGripper {
                     (-0.12),
                     v9_668,
                     Self::__fma(
-                        0.04,
-                        v9_559,
+                        (-0.00003),
+                        v9_644,
                         Self::__fma(
-                            (-0.00003),
-                            v9_644,
+                            0.04,
+                            v9_559,
                             Self::__fma(
                                 0.02,
                                 v9_485,
                                 Self::__fma(
-                                    0.00024,
-                                    v9_563,
+                                    (-0.00006),
+                                    v9_647,
                                     Self::__fma(
-                                        (-0.00006),
-                                        v9_647,
+                                        0.00024,
+                                        v9_563,
                                         Self::__fma(
-                                            0.012000000000000078,
-                                            v9_389,
+                                            (-0.0055),
+                                            v9_581,
                                             Self::__fma(
-                                                0.0005,
-                                                v9_354,
+                                                0.012000000000000078,
+                                                v9_389,
                                                 Self::__fma(
-                                                    (-0.0055),
-                                                    v9_581,
+                                                    0.0005,
+                                                    v9_354,
                                                     Self::__fma(
                                                         0.0008400000000000677,
                                                         v9_567,
@@ -6296,11 +6284,11 @@ impl MimicGripper {
                         q[3],
                         v9_716,
                         Self::__fma(
-                            0.0055,
-                            v9_371,
+                            (-0.009),
+                            v9_383,
                             Self::__fma(
-                                (-0.009),
-                                v9_383,
+                                0.0055,
+                                v9_371,
                                 Self::__fma(0.0035, v9_371, 0.24 * v9_405),
                             ),
                         ),
@@ -6908,28 +6896,20 @@ impl MimicGripper {
         let v9_1100 = v9_s18 * v9_1099;
         let v9_1101 = Self::__fma(
             0.8,
-            v9_1098,
+            v9_1096 + v9_1098,
             Self::__fma(
-                0.8,
-                v9_1096,
+                0.384,
+                v9_1060,
                 Self::__fma(
-                    0.384,
-                    v9_1060,
+                    0.576,
+                    v9_1033,
                     Self::__fma(
-                        0.576,
-                        v9_1033,
+                        (-0.216),
+                        v9_1075,
                         Self::__fma(
-                            (-0.216),
-                            v9_1075,
-                            Self::__fma(
-                                0.03,
-                                v9_1100,
-                                Self::__fma(
-                                    0.03,
-                                    v9_1081,
-                                    Self::__fma(0.3, v9_1038, (-0.00045) * v9_979),
-                                ),
-                            ),
+                            0.03,
+                            v9_1081 + v9_1100,
+                            Self::__fma(0.3, v9_1038, (-0.00045) * v9_979),
                         ),
                     ),
                 ),
@@ -7482,29 +7462,29 @@ impl MimicGripper {
                         (-0.12),
                         v9_668,
                         Self::__fma(
-                            0.04,
-                            v9_559,
+                            (-0.000015),
+                            v9_644,
                             Self::__fma(
-                                (-0.000015),
-                                v9_644,
+                                0.04,
+                                v9_559,
                                 Self::__fma(
                                     0.02,
                                     v9_485,
                                     Self::__fma(
-                                        0.00024,
-                                        v9_563,
+                                        (-0.00003),
+                                        v9_647,
                                         Self::__fma(
-                                            (-0.00003),
-                                            v9_647,
+                                            0.00024,
+                                            v9_563,
                                             Self::__fma(
-                                                0.012000000000000078,
-                                                v9_389,
+                                                (-0.0055),
+                                                v9_581,
                                                 Self::__fma(
-                                                    0.0005,
-                                                    v9_354,
+                                                    0.012000000000000078,
+                                                    v9_389,
                                                     Self::__fma(
-                                                        (-0.0055),
-                                                        v9_581,
+                                                        0.0005,
+                                                        v9_354,
                                                         Self::__fma(
                                                             0.0008400000000000677,
                                                             v9_567,
@@ -8302,7 +8282,7 @@ impl MimicGripper {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1687 multiplications, 1124 additions, 4 trigonometric calls.
+    /// Operations: 1680 multiplications, 1124 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -8444,11 +8424,11 @@ impl MimicGripper {
                 (-0.24),
                 v11_89,
                 Self::__fma(
-                    0.36,
-                    v11_95,
+                    0.8,
+                    v11_100,
                     Self::__fma(
-                        0.8,
-                        v11_100,
+                        0.36,
+                        v11_95,
                         Self::__fma(
                             0.192,
                             v11_84,
@@ -8465,7 +8445,7 @@ impl MimicGripper {
         );
         let v11_103 = v11_c33 * v11_102;
         let v11_104 = Self::__fma(0.6, v11_98, 0.8 * v11_69);
-        let v11_105 = Self::__fma((-2.0), v11_95, 2.0 * v11_72);
+        let v11_105 = 2.0 * (v11_72 - v11_95);
         let v11_106 = v11_s33 * v11_105;
         let v11_107 = Self::__fma(0.8, v11_98, (-0.6) * v11_69);
         let v11_108 = v11_c33 * v11_107;
@@ -8473,11 +8453,11 @@ impl MimicGripper {
             0.4,
             v11_106 + v11_103,
             Self::__fma(
-                0.192,
-                v11_54,
+                0.8,
+                v11_108,
                 Self::__fma(
-                    0.8,
-                    v11_108,
+                    0.192,
+                    v11_54,
                     Self::__fma(
                         (-0.144),
                         v11_59,
@@ -8540,11 +8520,11 @@ impl MimicGripper {
                 0.05,
                 v11_120,
                 Self::__fma(
-                    (-0.0128),
-                    v11_54,
+                    0.8,
+                    v11_140,
                     Self::__fma(
-                        0.8,
-                        v11_140,
+                        (-0.0128),
+                        v11_54,
                         Self::__fma(
                             0.0096,
                             v11_125,
@@ -8583,14 +8563,14 @@ impl MimicGripper {
             0.015,
             v11_151 + v11_161,
             Self::__fma(
-                (-0.012),
-                v11_159,
+                0.05,
+                v11_147,
                 Self::__fma(
-                    0.016,
-                    v11_156,
+                    (-0.012),
+                    v11_159,
                     Self::__fma(
-                        0.05,
-                        v11_147,
+                        0.016,
+                        v11_156,
                         Self::__fma(
                             0.8,
                             v11_165,
@@ -8632,7 +8612,7 @@ impl MimicGripper {
         let v11_205 = Self::__fma(-(0.955336489125606), v11_47, (-0.8) * v11_204);
         let v11_208 = Self::__fma(v11_s181, v11_205, -(v11_c181) * v11_55);
         let v11_209 = -v11_208;
-        let v11_210 = v11_209 * v11_202;
+        let v11_210 = v11_202 * v11_209;
         let v11_214 = Self::__fma(v11_c181, v11_186, v11_s181 * v11_57);
         let v11_216 = v11_214 * v11_195;
         let v11_220 = Self::__fma(v11_c181, v11_205, v11_s181 * v11_55);
@@ -8658,19 +8638,11 @@ impl MimicGripper {
         let v11_248 = v11_c33 * v11_247;
         let v11_249 = Self::__fma(
             0.4,
-            v11_248,
+            v11_236 + v11_248,
             Self::__fma(
-                0.4,
-                v11_236,
-                Self::__fma(
-                    (-0.24),
-                    v11_239,
-                    Self::__fma(
-                        0.18,
-                        v11_246,
-                        Self::__fma(0.8, v11_179, (-0.48) * v11_177),
-                    ),
-                ),
+                (-0.24),
+                v11_239,
+                Self::__fma(0.18, v11_246, Self::__fma(0.8, v11_179, (-0.48) * v11_177)),
             ),
         );
         let v11_250 = v11_c181 * v11_175;
@@ -8746,7 +8718,7 @@ impl MimicGripper {
         let v11_327 = Self::__fma(0.64, v11_317, -v11_326);
         let v11_329 = Self::__fma(0.8, v11_232, Self::__fma((-0.48), v11_229, v11_268));
         let v11_331 = v11_214 * v11_220;
-        let v11_333 = Self::__fma((-2.0), v11_271, 2.0 * v11_331);
+        let v11_333 = 2.0 * (v11_331 - v11_271);
         let v11_335 = Self::__fma(-(v11_c181), v11_329, -(v11_s181) * v11_333);
         let v11_337 = Self::__fma(
             0.955336489125606,
@@ -8760,7 +8732,7 @@ impl MimicGripper {
         let v11_344 = v11_343 * v11_175;
         let v11_347 = Self::__fma(v11_c181, v11_257, v11_s181 * v11_69);
         let v11_348 = 0.29552020666133955 * v11_347;
-        let v11_349 = v11_348 + v11_344;
+        let v11_349 = v11_344 + v11_348;
         let v11_350 = v11_s181 * v11_175;
         let v11_351 = Self::__fma(0.8, v11_349, (-0.6) * v11_350);
         let v11_352 = 0.955336489125606 * v11_347;
@@ -8817,15 +8789,11 @@ impl MimicGripper {
         let v11_396 = Self::__fma(v11_c33, v11_394, -(v11_255) * v11_378);
         let v11_397 = Self::__fma(
             0.4,
-            v11_392,
+            v11_375 + v11_392,
             Self::__fma(
-                0.4,
-                v11_375,
-                Self::__fma(
-                    (-0.24),
-                    v11_387,
-                    Self::__fma(0.18, v11_390, Self::__fma(0.8, v11_396, 0.6 * v11_384)),
-                ),
+                (-0.24),
+                v11_387,
+                Self::__fma(0.18, v11_390, Self::__fma(0.8, v11_396, 0.6 * v11_384)),
             ),
         );
         let v11_398 = Self::__fma((-0.64), v11_317, v11_322);
@@ -8883,21 +8851,17 @@ impl MimicGripper {
         );
         let v11_437 = v11_344 - v11_348;
         let v11_439 = Self::__fma((-0.25), v11_437, -(v11_s181) * v11_434);
-        let v11_440 = Self::__fma(0.8, v11_439, (-0.6) * v11_436);
+        let v11_440 = Self::__fma((-0.6), v11_436, 0.8 * v11_439);
         let v11_442 = 0.29552020666133955 * v11_c181;
         let v11_445 = Self::__fma(-(0.955336489125606), v11_429, v11_442 * v11_434);
         let v11_447 = Self::__fma(v11_c33, v11_440, v11_s33 * v11_445);
-        let v11_448 = Self::__fma(0.6, v11_439, 0.8 * v11_436);
+        let v11_448 = Self::__fma(0.8, v11_436, 0.6 * v11_439);
         let v11_449 = Self::__fma(
             0.2,
             v11_54,
             Self::__fma(0.16, v11_77, (-0.06) * v11_134),
         );
-        let v11_451 = Self::__fma(
-            (-0.5),
-            v11_95,
-            Self::__fma((-0.5), v11_72, (-0.1) * v11_148),
-        );
+        let v11_451 = Self::__fma((-0.5), v11_72 + v11_95, (-0.1) * v11_148);
         let v11_453 = Self::__fma(
             0.29552020666133955,
             v11_449,
@@ -8959,15 +8923,15 @@ impl MimicGripper {
                         (-0.048),
                         v11_484,
                         Self::__fma(
-                            0.05,
-                            v11_473,
+                            0.8,
+                            v11_447,
                             Self::__fma(
-                                0.8,
-                                v11_447,
+                                0.05,
+                                v11_473,
                                 Self::__fma(
-                                    0.6,
-                                    v11_448,
-                                    Self::__fma(0.24, v11_487, (-0.18) * v11_474),
+                                    0.24,
+                                    v11_487,
+                                    Self::__fma(0.6, v11_448, (-0.18) * v11_474),
                                 ),
                             ),
                         ),
@@ -9039,11 +9003,11 @@ impl MimicGripper {
                     0.061,
                     v11_551,
                     Self::__fma(
-                        0.048,
-                        v11_540,
+                        0.8,
+                        v11_529,
                         Self::__fma(
-                            0.8,
-                            v11_529,
+                            0.048,
+                            v11_540,
                             Self::__fma(
                                 0.05,
                                 v11_564,
@@ -9061,7 +9025,7 @@ impl MimicGripper {
         let v11_575 = -v11_189;
         let v11_577 = Self::__fma(v11_575, v11_209, v11_189 * v11_208);
         let v11_578 = Self::__fma((-2.0), v11_331, v11_577);
-        let v11_582 = Self::__fma(v11_208, v11_202, v11_575 * v11_195);
+        let v11_582 = Self::__fma(v11_208, v11_202, v11_195 * v11_575);
         let v11_583 = v11_582 + v11_322;
         let v11_584 = Self::__fma(0.64, v11_317, -v11_583);
         let v11_586 = Self::__fma(0.64, v11_279, v11_293);
@@ -9201,34 +9165,26 @@ impl MimicGripper {
         let v11_678 = Self::__fma(v11_c33, v11_676, v11_s33 * v11_674);
         let v11_679 = Self::__fma(
             0.4,
-            v11_630,
+            v11_671 + v11_630,
             Self::__fma(
-                0.4,
-                v11_671,
+                (-0.24),
+                v11_625,
                 Self::__fma(
-                    (-0.24),
-                    v11_625,
+                    (-0.18),
+                    v11_628,
                     Self::__fma(
-                        (-0.18),
-                        v11_628,
+                        0.015,
+                        v11_667 + v11_632,
                         Self::__fma(
-                            0.015,
-                            v11_632,
+                            0.8,
+                            v11_678,
                             Self::__fma(
-                                0.8,
-                                v11_678,
+                                0.6,
+                                v11_663,
                                 Self::__fma(
-                                    0.015,
-                                    v11_667,
-                                    Self::__fma(
-                                        0.6,
-                                        v11_663,
-                                        Self::__fma(
-                                            0.061,
-                                            v11_590,
-                                            Self::__fma((-0.048), v11_593, 0.05 * v11_644),
-                                        ),
-                                    ),
+                                    0.061,
+                                    v11_590,
+                                    Self::__fma((-0.048), v11_593, 0.05 * v11_644),
                                 ),
                             ),
                         ),
@@ -9249,11 +9205,11 @@ impl MimicGripper {
                 (-0.04),
                 v11_322,
                 Self::__fma(
-                    (-0.02),
-                    v11_325,
+                    (-2.0),
+                    v11_683,
                     Self::__fma(
-                        (-2.0),
-                        v11_683,
+                        (-0.02),
+                        v11_325,
                         Self::__fma(
                             (-0.16),
                             v11_271,
@@ -9375,7 +9331,7 @@ impl MimicGripper {
         let v11_736 = Self::__fma(
             -(q[3]),
             v11_259,
-            Self::__fma(0.08, v11_518, (-0.02) * v11_259),
+            Self::__fma((-0.02), v11_259, 0.08 * v11_518),
         );
         let v11_738 = Self::__fma(-(v11_c181), v11_736, -(v11_s181) * v11_733);
         let v11_740 = Self::__fma(0.08, v11_347, -v11_646);
@@ -9421,9 +9377,9 @@ impl MimicGripper {
                 (-0.08),
                 v11_537,
                 Self::__fma(
-                    0.16,
-                    v11_371,
-                    Self::__fma(2.0, v11_683, Self::__fma((-0.0128), v11_317, v11_693)),
+                    2.0,
+                    v11_683,
+                    Self::__fma(0.16, v11_371, Self::__fma((-0.0128), v11_317, v11_693)),
                 ),
             ),
         );
@@ -9433,11 +9389,11 @@ impl MimicGripper {
             0.08,
             v11_322,
             Self::__fma(
-                0.02,
-                v11_537,
+                2.0,
+                v11_601,
                 Self::__fma(
-                    2.0,
-                    v11_601,
+                    0.02,
+                    v11_537,
                     Self::__fma(
                         (-0.04),
                         v11_371,
@@ -10207,9 +10163,9 @@ impl MimicGripper {
         );
         let v11_1196 = Self::__fma((-0.05), v11_259, -v11_429);
         let v11_1198 = Self::__fma(
-            (-0.04),
-            v11_175,
-            Self::__fma((-0.05), v11_347, -v11_513),
+            (-0.05),
+            v11_347,
+            Self::__fma((-0.04), v11_175, -v11_513),
         );
         let v11_1200 = Self::__fma(-(v11_c939), v11_1198, v11_s939 * v11_1196);
         let v11_1201 = Self::__fma((-0.04), v11_1084, -v11_1200);
@@ -10261,9 +10217,9 @@ impl MimicGripper {
         let v11_1245 = Self::__fma(v11_c181, v11_1242, -(v11_s181) * v11_1237);
         let v11_1247 = Self::__fma((-0.5), v11_1018, -v11_1025);
         let v11_1249 = Self::__fma(
-            0.29552020666133955,
-            v11_1247,
-            0.955336489125606 * v11_1245,
+            0.955336489125606,
+            v11_1245,
+            0.29552020666133955 * v11_1247,
         );
         let v11_1252 = Self::__fma(v11_c181, v11_1237, v11_s181 * v11_1242);
         let v11_1253 = Self::__fma(0.6, v11_1249, 0.8 * v11_1252);
@@ -10343,9 +10299,9 @@ impl MimicGripper {
         let v11_1292 = Self::__fma(v11_c33, v11_1290, v11_s33 * v11_1288);
         let v11_1293 = Self::__fma(0.6, v11_1292, (-0.8) * v11_1286);
         let v11_1296 = Self::__fma(
-            0.955336489125606,
-            v11_1247,
-            -(0.29552020666133955) * v11_1245,
+            -(0.29552020666133955),
+            v11_1245,
+            0.955336489125606 * v11_1247,
         );
         let v11_1297 = v11_s33 * v11_1296;
         let v11_1300 = Self::__fma(
@@ -10375,7 +10331,7 @@ impl MimicGripper {
                                 Self::__fma(
                                     0.05,
                                     v11_1293,
-                                    Self::__fma(0.048, v11_1252, 0.6 * v11_1285),
+                                    Self::__fma(0.6, v11_1285, 0.048 * v11_1252),
                                 ),
                             ),
                         ),
@@ -10494,20 +10450,20 @@ impl MimicGripper {
         let v11_1402 = Self::__fma(0.8, v11_1345, 0.6 * v11_1358);
         let v11_1403 = Self::__fma(0.6, v11_1401, (-0.8) * v11_1402);
         let v11_1406 = Self::__fma(
-            -(0.29552020666133955),
-            v11_1388,
-            0.955336489125606 * v11_1384,
+            0.955336489125606,
+            v11_1384,
+            -(0.29552020666133955) * v11_1388,
         );
         let v11_1407 = v11_s33 * v11_1406;
         let v11_1408 = Self::__fma(
             0.4,
             v11_1407 + v11_1392,
             Self::__fma(
-                0.015,
-                v11_1328 + v11_1395,
+                (-0.24),
+                v11_1390,
                 Self::__fma(
-                    (-0.24),
-                    v11_1390,
+                    0.015,
+                    v11_1328 + v11_1395,
                     Self::__fma(
                         (-0.18),
                         v11_1380,
@@ -10605,7 +10561,7 @@ impl MimicGripper {
                     Self::__fma(
                         (-0.3),
                         v11_474,
-                        Self::__fma(0.6, v11_439, 0.8 * v11_436),
+                        Self::__fma(0.8, v11_436, 0.6 * v11_439),
                     ),
                 ),
             ),
@@ -11079,7 +11035,7 @@ impl MimicGripper {
     /// The kinetic energy's regressor y_T(q, q̇) (35 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 131 multiplications, 59 additions, 4 trigonometric calls.
+    /// Operations: 129 multiplications, 59 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -11162,7 +11118,7 @@ impl MimicGripper {
         let v12_98 = v12_87 * v12_87;
         let v12_99 = v12_91 * v12_91;
         let v12_100 = v12_84 * v12_84;
-        let v12_101 = Self::__fma(0.5, v12_100, Self::__fma(0.5, v12_99, 0.5 * v12_98));
+        let v12_101 = 0.5 * (v12_98 + v12_99 + v12_100);
         let v12_102 = Self::__fma((-0.08), v12_58, -v12_77);
         let v12_103 = qd[3] - v12_102;
         let v12_104 = v12_103 * v12_103;
@@ -12273,8 +12229,8 @@ impl MimicGripper {
                 v16_232,
                 v16_367,
                 Self::__fma((-0.08), v16_359, Self::__fma(2.0, v16_378, v16_384)),
-            ),
-        ) - v16_381;
+            ) - v16_381,
+        );
         let v16_386 = Self::__fma(
             0.1,
             v16_385,
@@ -12388,7 +12344,7 @@ impl MimicGripper {
                                                     Self::__fma(
                                                         v16_279,
                                                         v16_330,
-                                                        Self::__fma((-0.002), v16_289, -v16_398),
+                                                        Self::__fma((-0.002), v16_289, -v16_408),
                                                     ),
                                                 ),
                                             ),
@@ -12399,8 +12355,8 @@ impl MimicGripper {
                         ),
                     ),
                 ),
-            ) - v16_408,
-        );
+            ),
+        ) - v16_398;
         let v16_418 = Self::__fma(v16_s3, v16_317, v16_c3 * v16_321);
         let v16_421 = v16_308 * v16_312;
         let v16_422 = Self::__fma(
@@ -12576,8 +12532,8 @@ impl MimicGripper {
                                         v16_359,
                                         Self::__fma((-0.021), v16_296, v16_399),
                                     ),
-                                ) + v16_376,
-                            ),
+                                ),
+                            ) + v16_376,
                         ) - v16_421,
                     ),
                 ),
@@ -13510,7 +13466,7 @@ impl MimicGripper {
     }
     /// The Jacobian of frame `tool_link` (see `link_jacobian`).
     ///
-    /// Operations: 89 multiplications, 46 additions, 3 trigonometric calls.
+    /// Operations: 88 multiplications, 46 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_3(
         &self,
@@ -13612,7 +13568,7 @@ impl MimicGripper {
         let v24_84 = Self::__fma(v24_42, v24_82, -(v24_56) * v24_69);
         let v24_85 = v24_60 * v24_52;
         let v24_86 = v24_9 * v24_78;
-        let v24_87 = Self::__fma(0.8, v24_86, (-0.8) * v24_85);
+        let v24_87 = 0.8 * (v24_86 - v24_85);
         let v24_90 = Self::__fma(-(v24_36), v24_82, v24_69 * v24_54);
         let v24_91 = -(0.8 * v24_60);
         let v24_92 = Self::__fma((-0.5), v24_69, -v24_68);

@@ -482,7 +482,7 @@ impl Panda {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 234 multiplications, 189 additions, 6 trigonometric calls.
+    /// Operations: 233 multiplications, 189 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -668,8 +668,8 @@ impl Panda {
         let v0_149 = Self::__fma(v0_s21, v0_144, v0_c21 * v0_147);
         let v0_150 = Self::__fma(
             0.165,
-            v0_132,
-            Self::__fma(0.632, v0_105, Self::__fma((-0.165), v0_98, 0.6325240572528139)),
+            v0_132 - v0_98,
+            Self::__fma(0.632, v0_105, 0.6325240572528139),
         ) + v0_149;
         let v0_152 = Self::__fma(-(v0_s81), v0_150, v0_142);
         let v0_156 = Self::__fma(
@@ -1028,7 +1028,7 @@ impl Panda {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 391 multiplications, 307 additions, 6 trigonometric calls.
+    /// Operations: 389 multiplications, 307 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -1158,7 +1158,7 @@ impl Panda {
             v2_137,
             Self::__fma((-0.0825), v2_135 + v2_131, (-9.81) * v2_136),
         );
-        let v2_140 = Self::__fma(-(v2_s40), v2_138, v2_c40 * v2_133);
+        let v2_140 = Self::__fma(v2_c40, v2_133, -(v2_s40) * v2_138);
         let v2_141 = Self::__fma(
             (-0.384),
             v2_126 + v2_128,
@@ -1166,7 +1166,7 @@ impl Panda {
         );
         let v2_143 = v2_38 * v2_38;
         let v2_144 = v2_55 * v2_55;
-        let v2_147 = Self::__fma(v2_c40, v2_138, v2_s40 * v2_133);
+        let v2_147 = Self::__fma(v2_s40, v2_133, v2_c40 * v2_138);
         let v2_148 = Self::__fma(0.0825, v2_143 + v2_144, v2_147);
         let v2_150 = v2_22 * v2_37;
         let v2_151 = v2_s1 * v2_s17;
@@ -1183,7 +1183,7 @@ impl Panda {
         let v2_161 = Self::__fma(
             -(v2_s32),
             v2_158,
-            Self::__fma(v2_c32, v2_148, Self::__fma(0.384, v2_97, 0.384 * v2_160)),
+            Self::__fma(v2_c32, v2_148, 0.384 * (v2_160 + v2_97)),
         );
         let v2_163 = Self::__fma(v2_c62, v2_161, v2_s62 * v2_141);
         let v2_165 = Self::__fma(
@@ -1378,7 +1378,7 @@ impl Panda {
         let v2_230 = Self::__fma(
             -(v2_c32),
             v2_158,
-            Self::__fma(-(v2_s32), v2_148, Self::__fma((-0.384), v2_111, 0.384 * v2_228)),
+            Self::__fma(-(v2_s32), v2_148, 0.384 * (v2_228 - v2_111)),
         );
         let v2_231 = Self::__fma(
             v2_c69,
@@ -1505,13 +1505,9 @@ impl Panda {
                                 (-0.00151524447332703),
                                 v2_97,
                                 Self::__fma(
-                                    v2_51,
-                                    v2_57,
-                                    Self::__fma(
-                                        (-0.004600245517563106),
-                                        v2_106,
-                                        -(v2_56) * v2_255,
-                                    ),
+                                    (-0.004600245517563106),
+                                    v2_106,
+                                    Self::__fma(v2_51, v2_57, -(v2_56) * v2_255),
                                 ),
                             ),
                         ),
@@ -2113,7 +2109,7 @@ impl Panda {
             v3_208,
             Self::__fma((-0.0825), v3_236 + v3_232, (-9.81) * v3_206),
         );
-        let v3_239 = Self::__fma(-(v3_s29), v3_237, v3_c29 * v3_234);
+        let v3_239 = Self::__fma(v3_c29, v3_234, -(v3_s29) * v3_237);
         let v3_240 = Self::__fma(
             (-0.384),
             v3_228 + v3_230,
@@ -2128,7 +2124,7 @@ impl Panda {
         let v3_259 = v3_116 * v3_99;
         let v3_260 = v3_58 * v3_58;
         let v3_261 = v3_45 * v3_45;
-        let v3_264 = Self::__fma(v3_c29, v3_237, v3_s29 * v3_234);
+        let v3_264 = Self::__fma(v3_s29, v3_234, v3_c29 * v3_237);
         let v3_265 = Self::__fma(0.0825, v3_260 + v3_261, v3_264);
         let v3_268 = v3_43 * v3_50;
         let v3_269 = v3_s0 * v3_s38;
@@ -2244,9 +2240,13 @@ impl Panda {
                     pi[23],
                     v3_112,
                     Self::__fma(
-                        -(v3_80),
-                        v3_225,
-                        Self::__fma(v3_96, v3_219, Self::__fma(pi[25], v3_72, -v3_323)),
+                        pi[25],
+                        v3_72,
+                        Self::__fma(
+                            -(v3_80),
+                            v3_225,
+                            Self::__fma(v3_96, v3_219, -v3_323),
+                        ),
                     ),
                 ),
             ),
@@ -2363,9 +2363,9 @@ impl Panda {
                                 pi[22],
                                 v3_112,
                                 Self::__fma(
-                                    v3_85,
-                                    v3_225,
-                                    Self::__fma(pi[24], v3_72, -(v3_96) * v3_332),
+                                    pi[24],
+                                    v3_72,
+                                    Self::__fma(v3_85, v3_225, -(v3_96) * v3_332),
                                 ),
                             ),
                         ),
@@ -2445,11 +2445,11 @@ impl Panda {
             v3_c29,
             v3_450,
             Self::__fma(
-                (-0.0825),
-                v3_204,
+                v3_s29,
+                v3_403,
                 Self::__fma(
-                    v3_s29,
-                    v3_403,
+                    (-0.0825),
+                    v3_204,
                     Self::__fma(
                         pi[13],
                         v3_422,
@@ -2754,16 +2754,16 @@ impl Panda {
         let v4_99 = v4_56 - v4_98;
         let v4_101 = v4_67 * v4_67;
         let v4_102 = v4_101 - v4_89;
-        let v4_104 = Self::__fma(v4_c46, v4_99, -(v4_s46) * v4_102);
+        let v4_104 = Self::__fma(-(v4_s46), v4_102, v4_c46 * v4_99);
         let v4_106 = v4_63 - v4_75;
-        let v4_108 = Self::__fma(-(v4_c1), v4_106, v4_s1 * v4_104);
+        let v4_108 = Self::__fma(v4_s1, v4_104, -(v4_c1) * v4_106);
         let v4_109 = -(v4_108);
         let v4_110 = v4_56 + v4_98;
         let v4_111 = -v4_110;
         let v4_113 = v4_90 - v4_101;
         let v4_115 = Self::__fma(-(v4_s46), v4_111, v4_c46 * v4_113);
         let v4_117 = v4_69 - v4_84;
-        let v4_119 = Self::__fma(-(v4_c1), v4_117, v4_s1 * v4_115);
+        let v4_119 = Self::__fma(v4_s1, v4_115, -(v4_c1) * v4_117);
         let v4_120 = -(v4_119);
         let v4_122 = Self::__fma(v4_c46, v4_75, v4_70);
         let v4_124 = -v4_98;
@@ -2794,7 +2794,7 @@ impl Panda {
         let v4_155 = -v4_84;
         let v4_156 = v4_69 + v4_155;
         let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
-        let v4_159 = Self::__fma(-(v4_c1), v4_157, v4_s1 * v4_152);
+        let v4_159 = Self::__fma(v4_s1, v4_152, -(v4_c1) * v4_157);
         let v4_160 = -(v4_159);
         let v4_164 = v4_54 - qd[3];
         let v4_165 = -v4_164;
@@ -2942,14 +2942,14 @@ impl Panda {
         let v4_432 = -v4_431;
         let v4_434 = Self::__fma(-(v4_s328), v4_432, v4_c328 * v4_429);
         let v4_436 = Self::__fma(v4_s161, v4_434, v4_c161 * v4_427);
-        let v4_440 = Self::__fma(v4_c161, v4_434, -(v4_s161) * v4_427);
+        let v4_440 = Self::__fma(-(v4_s161), v4_427, v4_c161 * v4_434);
         let v4_444 = Self::__fma(v4_c328, v4_432, v4_s328 * v4_429);
         let v4_446 = Self::__fma(v4_c46, v4_440, -(v4_s46) * v4_444);
         let v4_448 = Self::__fma(v4_s1, v4_446, -(v4_c1) * v4_436);
         let v4_449 = -(v4_448);
         let v4_451 = Self::__fma(v4_c328, v4_368, v4_354);
         let v4_455 = Self::__fma(v4_c161, v4_403, v4_s161 * v4_451);
-        let v4_459 = Self::__fma(-(v4_s161), v4_403, v4_c161 * v4_451);
+        let v4_459 = Self::__fma(v4_c161, v4_451, -(v4_s161) * v4_403);
         let v4_462 = Self::__fma(v4_s328, v4_368, -v4_338);
         let v4_464 = Self::__fma(v4_c46, v4_459, -(v4_s46) * v4_462);
         let v4_466 = Self::__fma(v4_s1, v4_464, -(v4_c1) * v4_455);
@@ -2973,7 +2973,7 @@ impl Panda {
             v4_484,
             Self::__fma((-0.0825), v4_170, -v4_272),
         );
-        let v4_487 = Self::__fma(v4_c328, v4_485, v4_s328 * v4_482);
+        let v4_487 = Self::__fma(v4_s328, v4_482, v4_c328 * v4_485);
         let v4_488 = v4_368 - v4_347;
         let v4_489 = Self::__fma((-0.0825), v4_475, Self::__fma(0.384, v4_488, -v4_487));
         let v4_491 = Self::__fma(
@@ -3008,13 +3008,13 @@ impl Panda {
         let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
         let v4_526 = Self::__fma((-0.0825), v4_518, -v4_525);
         let v4_528 = Self::__fma(-(v4_s328), v4_520, v4_524);
-        let v4_531 = Self::__fma(v4_s161, v4_528, v4_c161 * v4_518);
-        let v4_534 = Self::__fma(v4_c161, v4_528, -(v4_s161) * v4_518);
+        let v4_531 = Self::__fma(v4_c161, v4_518, v4_s161 * v4_528);
+        let v4_534 = Self::__fma(-(v4_s161), v4_518, v4_c161 * v4_528);
         let v4_535 = Self::__fma(0.316, v4_534, Self::__fma((-0.0825), v4_531, -v4_526));
         let v4_538 = v4_s328 * v4_431;
         let v4_539 = Self::__fma(v4_c328, v4_521, (-0.384) * v4_538);
         let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
-        let v4_545 = Self::__fma(-(v4_s328), v4_485, v4_c328 * v4_482);
+        let v4_545 = Self::__fma(v4_c328, v4_482, -(v4_s328) * v4_485);
         let v4_546 = -v4_377;
         let v4_547 = v4_337 + v4_546;
         let v4_548 = Self::__fma(
@@ -3228,7 +3228,7 @@ impl Panda {
         let v4_946 = v4_945 - v4_908;
         let v4_948 = Self::__fma(v4_c840, v4_943, -(v4_s840) * v4_946);
         let v4_950 = Self::__fma(v4_s560, v4_948, -(v4_c560) * v4_937);
-        let v4_954 = Self::__fma(v4_c560, v4_948, v4_s560 * v4_937);
+        let v4_954 = Self::__fma(v4_s560, v4_937, v4_c560 * v4_948);
         let v4_958 = Self::__fma(v4_s840, v4_943, v4_c840 * v4_946);
         let v4_960 = Self::__fma(v4_c328, v4_954, v4_s328 * v4_958);
         let v4_962 = Self::__fma(v4_s161, v4_960, v4_c161 * v4_950);
@@ -3242,7 +3242,7 @@ impl Panda {
         let v4_979 = v4_907 - v4_945;
         let v4_981 = Self::__fma(-(v4_s840), v4_977, v4_c840 * v4_979);
         let v4_983 = v4_849 - v4_901;
-        let v4_985 = Self::__fma(v4_s560, v4_981, -(v4_c560) * v4_983);
+        let v4_985 = Self::__fma(-(v4_c560), v4_983, v4_s560 * v4_981);
         let v4_989 = Self::__fma(v4_c560, v4_981, v4_s560 * v4_983);
         let v4_993 = Self::__fma(v4_c840, v4_977, v4_s840 * v4_979);
         let v4_995 = Self::__fma(v4_c328, v4_989, v4_s328 * v4_993);
@@ -3355,9 +3355,9 @@ impl Panda {
         let v4_1151 = Self::__fma(v4_c560, v4_1140, v4_s560 * v4_1132);
         let v4_1152 = Self::__fma((-0.0825), v4_1148, v4_1151);
         let v4_1154 = Self::__fma(
-            v4_c161,
-            v4_1144,
-            Self::__fma(-(v4_s161), v4_1152, (-0.316) * v4_1148),
+            -(v4_s161),
+            v4_1152,
+            Self::__fma(v4_c161, v4_1144, (-0.316) * v4_1148),
         );
         let v4_1158 = Self::__fma(v4_c328, v4_1124, v4_s328 * v4_1135);
         let v4_1162 = Self::__fma(v4_s560, v4_1119, -(v4_c560) * v4_1122);
@@ -3372,9 +3372,9 @@ impl Panda {
         );
         let v4_1174 = Self::__fma(-(v4_s46), v4_1172, v4_c46 * v4_1154);
         let v4_1178 = Self::__fma(
-            v4_s161,
-            v4_1144,
-            Self::__fma(v4_c161, v4_1152, 0.0825 * v4_1148),
+            v4_c161,
+            v4_1152,
+            Self::__fma(v4_s161, v4_1144, 0.0825 * v4_1148),
         );
         let v4_1180 = Self::__fma(v4_s1, v4_1174, -(v4_c1) * v4_1178);
         let v4_1181 = -(v4_1180);
@@ -3397,7 +3397,7 @@ impl Panda {
         let v4_1210 = Self::__fma(v4_s46, v4_187, v4_c46 * v4_189);
         let v4_1213 = Self::__fma(v4_s46, v4_212, -(v4_c46) * v4_197);
         let v4_1216 = Self::__fma(-(v4_c46), v4_236, v4_s46 * v4_234);
-        let v4_1219 = Self::__fma(v4_s46, v4_251, -(v4_c46) * v4_253);
+        let v4_1219 = Self::__fma(-(v4_c46), v4_253, v4_s46 * v4_251);
         let v4_1222 = Self::__fma(v4_s46, v4_262, -(v4_c46) * v4_259);
         let v4_1225 = Self::__fma(v4_c46, v4_296, v4_s46 * v4_277);
         let v4_1228 = Self::__fma(v4_c46, v4_316, v4_s46 * v4_320);
@@ -4007,7 +4007,7 @@ impl Panda {
     /// the wrenches carried from joint to joint four at a time in 4-lane vectors: one AVX register where the target has AVX and FMA,
     /// two SSE2 registers on other x86-64, a [f64; 4] elsewhere).
     ///
-    /// Operations: 601 multiplications, 537 additions, 6 trigonometric calls, 190 4-lane vector operations.
+    /// Operations: 600 multiplications, 537 additions, 6 trigonometric calls, 190 4-lane vector operations.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -4062,7 +4062,7 @@ impl Panda {
         let v8_2975 = (-0.014653732538) + v8_2974;
         let v8_2976 = qd[4] * v8_2975;
         let v8_2977 = Self::__fma(0.5, v8_2976, -v8_2972);
-        let v8_2979 = Self::__fma(-(v8_s9), v8_2977, v8_c9 * v8_2970);
+        let v8_2979 = Self::__fma(v8_c9, v8_2970, -(v8_s9) * v8_2977);
         let v8_2980 = Self::__fma((-0.5), v8_2959, v8_2979);
         let v8_2983 = qd[5] * v8_c12 * v8_2954;
         let v8_2984 = Self::__fma(v8_s12, v8_2964, 0.5 * v8_2983);
@@ -4130,7 +4130,7 @@ impl Panda {
         let v8_3034 = v8_3024 + v8_3033;
         let v8_3035 = Self::__fma(0.768, v8_2956, 0.5382118752892995) + v8_3034;
         let v8_3036 = qd[4] * v8_3035;
-        let v8_3037 = Self::__fma(0.5, v8_3036, Self::__fma((-0.5), v8_3012, -v8_3023));
+        let v8_3037 = Self::__fma(0.5, v8_3036 - v8_3012, -v8_3023);
         let v8_3038 = v8_c9 * v8_s9;
         let v8_3039 = v8_3038 * v8_3037;
         let v8_3040 = v8_c9 * v8_c9;
@@ -4150,7 +4150,7 @@ impl Panda {
             v8_3041,
             Self::__fma((-0.176), v8_2963, v8_3047),
         );
-        let v8_3050 = Self::__fma((-2.0), v8_3046, v8_3025 * v8_3048);
+        let v8_3050 = Self::__fma(v8_3025, v8_3048, (-2.0) * v8_3046);
         let v8_3051 = Self::__fma(0.176, v8_2963, v8_3041) + v8_3050;
         let v8_3052 = Self::__fma(0.768, v8_2984, v8_3051);
         let v8_3053 = Self::__fma((-2.0), v8_3007, v8_3052) - v8_2998;
@@ -4212,7 +4212,7 @@ impl Panda {
         let v8_3134 = v8_3070 + v8_3073 + v8_3106;
         let v8_3135 = Self::__fma(0.632, v8_3131, v8_3134);
         let v8_3136 = Self::__fma((-2.0), v8_3126, v8_3135) - v8_3132;
-        let v8_3140 = Self::__fma(v8_c9, v8_2977, v8_s9 * v8_2970);
+        let v8_3140 = Self::__fma(v8_s9, v8_2970, v8_c9 * v8_2977);
         let v8_3141 = qd[3] * v8_3117;
         let v8_3144 = Self::__fma(v8_s9, v8_3093, v8_c9 * v8_3100);
         let v8_3145 = Self::__fma(0.5, v8_3141, -v8_3144);
@@ -4241,7 +4241,7 @@ impl Panda {
         let v8_3173 = Self::__fma(0.5, v8_3165 - v8_3172, v8_3155);
         let v8_3174 = v8_s106 * v8_c106;
         let v8_3175 = v8_3174 * v8_3173;
-        let v8_3176 = Self::__fma(v8_3133, v8_3136, (-2.0) * v8_3175);
+        let v8_3176 = Self::__fma((-2.0), v8_3175, v8_3133 * v8_3136);
         let v8_3177 = v8_3126 + v8_3132 + v8_3176;
         let v8_3178 = Self::__fma(2.0, v8_3071, (-1.0));
         let v8_3181 = Self::__fma(v8_3076, v8_3160, v8_3178 * v8_3069);
@@ -4281,7 +4281,7 @@ impl Panda {
         let v8_3219 = Self::__fma(
             -(v8_c106),
             v8_3199,
-            Self::__fma(0.5, v8_3218 - v8_3211, v8_s106 * v8_3206),
+            Self::__fma(v8_s106, v8_3206, 0.5 * (v8_3218 - v8_3211)),
         );
         let v8_3220 = v8_c0 * v8_s0 * v8_3219;
         let v8_3221 = Self::__fma(
@@ -4786,7 +4786,7 @@ impl Panda {
             Self::__fma(-(v8_3244), v8_3122, Self::__fma(-(v8_3274), v8_2988, v8_3151)),
         );
         let v8_3459 = v8_3458 + v8_3454;
-        let v8_3464 = v8_3247 * v8_2958;
+        let v8_3464 = v8_2958 * v8_3247;
         let v8_3465 = v8_3271 * v8_2988;
         let v8_3466 = v8_3256 * v8_3122;
         let v8_3467 = v8_3250 * v8_3117;
@@ -4836,18 +4836,18 @@ impl Panda {
         let v8_3526 = Self::__fma(
             -(v8_3258),
             v8_3085,
-            Self::__fma(v8_3251, v8_3066, Self::__fma(-(v8_2968), v8_3283, v8_3098)),
+            Self::__fma(-(v8_2968), v8_3283, Self::__fma(v8_3251, v8_3066, v8_3098)),
         );
         let v8_3527 = v8_3526 + v8_3522;
         let v8_3532 = Self::__fma(
-            v8_3263,
-            v8_3085,
-            Self::__fma(-(v8_2975), v8_3283, Self::__fma(-(v8_3251), v8_3060, v8_3091)),
+            -(v8_2975),
+            v8_3283,
+            Self::__fma(v8_3263, v8_3085, Self::__fma(-(v8_3060), v8_3251, v8_3091)),
         );
         let v8_3536 = Self::__fma(
-            v8_3263,
-            v8_3035,
-            Self::__fma(v8_2957, v8_3287, Self::__fma(-(v8_3006), v8_3258, -v8_3342)),
+            v8_2957,
+            v8_3287,
+            Self::__fma(v8_3263, v8_3035, Self::__fma(-(v8_3006), v8_3258, -v8_3342)),
         );
         let v8_3537 = v8_3532 + v8_3536;
         let v8_3544 = v8_2968 * v8_3263;
@@ -5355,7 +5355,7 @@ impl Panda {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 7 × 7, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies, the wrenches carried from joint to joint four at a time in 4-lane vectors.
     ///
-    /// Operations: 1664 multiplications, 1221 additions, 6 trigonometric calls, 304 4-lane vector operations.
+    /// Operations: 1636 multiplications, 1221 additions, 6 trigonometric calls, 304 4-lane vector operations.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -5493,7 +5493,7 @@ impl Panda {
             v9_123,
             0.000836241330891889 * v9_122,
         );
-        let v9_154 = Self::__fma(0.5, v9_152, Self::__fma((-0.5), v9_151, -v9_153));
+        let v9_154 = Self::__fma(0.5, v9_152 - v9_151, -v9_153);
         let v9_155 = v9_32 * v9_154;
         let v9_156 = qd[6] * v9_27;
         let v9_157 = qd[6] * v9_26;
@@ -5562,7 +5562,7 @@ impl Panda {
         let v9_225 = Self::__fma(0.384, v9_141, -v9_224);
         let v9_226 = qd[4] * v9_35;
         let v9_227 = Self::__fma(0.5, v9_226, v9_225);
-        let v9_229 = Self::__fma(v9_c2, v9_227, v9_s2 * v9_220);
+        let v9_229 = Self::__fma(v9_s2, v9_220, v9_c2 * v9_227);
         let v9_230 = Self::__fma(0.5, v9_214, -v9_229);
         let v9_232 = qd[3] * v9_48;
         let v9_235 = Self::__fma(v9_63, v9_170, v9_70 * v9_185);
@@ -5624,7 +5624,7 @@ impl Panda {
         let v9_302 = Self::__fma(
             (-2.0),
             v9_271,
-            Self::__fma(2.0, v9_267, Self::__fma(4.0, v9_301, (-2.0) * v9_116)),
+            Self::__fma(4.0, v9_301, Self::__fma(2.0, v9_267, (-2.0) * v9_116)),
         );
         let v9_305 = Self::__fma(v9_s78, v9_111, v9_c78 * v9_77);
         let v9_306 = 0.0007689361029464 - v9_305;
@@ -6003,7 +6003,7 @@ impl Panda {
         let v9_577 = v9_269 - v9_575;
         let v9_578 = v9_575 + v9_577;
         let v9_579 = 2.0 * v9_578;
-        let v9_581 = Self::__fma(-(v9_342), v9_103, v9_145);
+        let v9_581 = Self::__fma(-(v9_103), v9_342, v9_145);
         let v9_582 = v9_336 * v9_20;
         let v9_584 = v9_582 + v9_468;
         let v9_585 = v9_581 - v9_584;
@@ -6029,7 +6029,7 @@ impl Panda {
             Self::__fma(v9_342, v9_73, Self::__fma(-(v9_103), v9_387, -v9_229)),
         );
         let v9_613 = Self::__fma(v9_336, v9_84, -(v9_346) * v9_94);
-        let v9_614 = Self::__fma(v9_396, v9_20, -v9_613);
+        let v9_614 = Self::__fma(v9_20, v9_396, -v9_613);
         let v9_615 = v9_446 - v9_614;
         let v9_616 = v9_609 - v9_615;
         let v9_617 = v9_346 * v9_616;
@@ -6052,14 +6052,14 @@ impl Panda {
         let v9_641 = Self::__fma(-(v9_s49), v9_639, v9_c49 * v9_637);
         let v9_642 = v9_341 * v9_384;
         let v9_643 = v9_346 * v9_387;
-        let v9_644 = Self::__fma((-2.0), v9_642, 2.0 * v9_643);
+        let v9_644 = 2.0 * (v9_643 - v9_642);
         let v9_645 = Self::__fma(2.0, v9_644, v9_641);
         let v9_647 = v9_341 * v9_336;
         let v9_650 = Self::__fma(v9_c49, v9_620, v9_s49 * v9_625);
         let v9_651 = Self::__fma((-4.0), v9_647, -v9_650);
         let v9_653 = v9_341 * v9_396;
         let v9_654 = v9_336 * v9_387;
-        let v9_655 = Self::__fma((-2.0), v9_653, 2.0 * v9_654);
+        let v9_655 = 2.0 * (v9_654 - v9_653);
         let v9_658 = Self::__fma(v9_c49, v9_639, v9_s49 * v9_637);
         let v9_659 = Self::__fma(2.0, v9_655, -v9_658);
         let v9_661 = Self::__fma(v9_105, v9_659, v9_48 * v9_651);
@@ -6077,7 +6077,7 @@ impl Panda {
         );
         let v9_670 = Self::__fma(v9_346, v9_48, v9_103 * v9_396);
         let v9_671 = Self::__fma(v9_336, v9_73, -v9_670);
-        let v9_672 = Self::__fma(v9_384, v9_105, -v9_671);
+        let v9_672 = Self::__fma(v9_105, v9_384, -v9_671);
         let v9_673 = v9_672 + v9_190;
         let v9_674 = -v9_672;
         let v9_675 = v9_674 + v9_673;
@@ -6088,9 +6088,9 @@ impl Panda {
         let v9_682 = v9_678 - v9_681;
         let v9_683 = v9_401 * v9_682;
         let v9_687 = Self::__fma(
-            v9_364,
-            v9_90,
-            Self::__fma(-(v9_14), v9_397, Self::__fma(-(v9_45), v9_337, v9_218)),
+            -(v9_14),
+            v9_397,
+            Self::__fma(v9_364, v9_90, Self::__fma(-(v9_45), v9_337, v9_218)),
         );
         let v9_691 = Self::__fma(v9_53, v9_401, v9_364 * v9_61);
         let v9_692 = Self::__fma(v9_68, v9_348, -v9_691);
@@ -6106,9 +6106,9 @@ impl Panda {
         let v9_707 = Self::__fma(v9_68, v9_364, -v9_706);
         let v9_708 = v9_707 + v9_443;
         let v9_712 = Self::__fma(
-            -(v9_348),
-            v9_90,
-            Self::__fma(-(v9_17), v9_397, Self::__fma(v9_337, v9_35, v9_225)),
+            -(v9_17),
+            v9_397,
+            Self::__fma(-(v9_90), v9_348, Self::__fma(v9_35, v9_337, v9_225)),
         );
         let v9_713 = v9_712 - v9_708;
         let v9_714 = v9_348 * v9_713;
@@ -6147,15 +6147,7 @@ impl Panda {
         let v9_761 = Self::__fma(v9_45, v9_745, v9_760);
         let v9_762 = Self::__fma(v9_35, v9_739, v9_761);
         let v9_763 = Self::__fma(v9_14, v9_729, v9_762);
-        let v9_764 = Self::__fma(
-            (-4.0),
-            v9_714,
-            Self::__fma(
-                4.0,
-                v9_695,
-                Self::__fma((-4.0), v9_683, Self::__fma(4.0, v9_702, v9_763)),
-            ),
-        );
+        let v9_764 = Self::__fma(4.0, v9_702 - v9_683 + v9_695 - v9_714, v9_763);
         let v9_769 = Self::__fma(-(v9_17), v9_391, v9_35 * v9_364);
         let v9_770 = Self::__fma(v9_45, v9_348, -v9_769);
         let v9_771 = Self::__fma(v9_14, v9_401, v9_770);
@@ -6229,16 +6221,8 @@ impl Panda {
         let v9_857 = Self::__fma(v9_39, v9_834, v9_856);
         let v9_858 = Self::__fma(
             4.0,
-            v9_787,
-            Self::__fma(
-                (-4.0),
-                v9_825,
-                Self::__fma(
-                    0.068832705569,
-                    v9_808,
-                    Self::__fma((-4.0), v9_793, Self::__fma(4.0, v9_814, v9_857)),
-                ),
-            ),
+            v9_814 - v9_793 - v9_825 + v9_787,
+            Self::__fma(0.068832705569, v9_808, v9_857),
         );
         let v9_862 = Self::__fma(v9_10, v9_404, -(v9_39) * v9_350);
         let v9_863 = Self::__fma(v9_42, v9_357, v9_862);
@@ -6260,7 +6244,7 @@ impl Panda {
         let v9_871 = v9_370 * v9_870;
         let v9_872 = v9_350 * v9_409;
         let v9_873 = v9_370 * v9_418;
-        let v9_874 = Self::__fma((-2.0), v9_872, 2.0 * v9_873);
+        let v9_874 = 2.0 * (v9_873 - v9_872);
         let v9_875 = qd[5] * v9_357;
         let v9_876 = Self::__fma((-2.0), v9_875, v9_832);
         let v9_877 = qd[4] * v9_401;
@@ -6291,7 +6275,7 @@ impl Panda {
         let v9_898 = Self::__fma(-(v9_s6), v9_884, v9_c6 * v9_881);
         let v9_899 = v9_350 * v9_406;
         let v9_900 = v9_367 * v9_418;
-        let v9_901 = Self::__fma((-2.0), v9_899, 2.0 * v9_900);
+        let v9_901 = 2.0 * (v9_900 - v9_899);
         let v9_902 = Self::__fma(2.0, v9_901, v9_898);
         let v9_903 = v9_350 * v9_367;
         let v9_905 = qdd[5] - v9_804;
@@ -6520,11 +6504,11 @@ impl Panda {
                     (-0.000548359106408232),
                     v9_916,
                     Self::__fma(
-                        4.0,
-                        v9_985 + v9_986,
+                        (-0.001672482661783778),
+                        v9_911,
                         Self::__fma(
-                            (-0.001672482661783778),
-                            v9_911,
+                            4.0,
+                            v9_985 + v9_986,
                             Self::__fma(
                                 0.004909651967360946,
                                 v9_895,
@@ -6844,11 +6828,11 @@ impl Panda {
             (-4.0),
             v9_1147 + v9_1130 + v9_1160 + v9_1129 - v9_1149 + v9_1146 + v9_1157,
             Self::__fma(
-                (-2.0),
-                v9_1156 + v9_1148 + v9_1145 - v9_1154 - v9_1151 + v9_1155,
+                v9_16,
+                v9_808,
                 Self::__fma(
-                    v9_16,
-                    v9_808,
+                    (-2.0),
+                    v9_1156 + v9_1148 + v9_1145 - v9_1154 - v9_1151 + v9_1155,
                     Self::__fma(
                         -(v9_10),
                         v9_1025,
@@ -6941,9 +6925,9 @@ impl Panda {
         let v9_1201 = Self::__fma(v9_c6, v9_1003, -(v9_s6) * v9_994);
         let v9_1203 = Self::__fma(v9_350, v9_1080, (-0.164967552695) * v9_1181);
         let v9_1204 = Self::__fma(
-            0.068832705569,
-            v9_905,
-            Self::__fma(4.0, v9_1203, v9_1201),
+            4.0,
+            v9_1203,
+            Self::__fma(0.068832705569, v9_905, v9_1201),
         );
         let v9_1205 = Self::__fma(
             (-4.0),
@@ -7088,7 +7072,7 @@ impl Panda {
         let v9_1267 = v9_348 * v9_184;
         let v9_1268 = Self::__fma(
             4.0,
-            v9_1242 - v9_1223 - v9_1244 + v9_1241 + v9_1267 + v9_1226 - v9_1227
+            v9_1242 - v9_1223 - v9_1244 + v9_1267 + v9_1241 + v9_1226 - v9_1227
                 - v9_1245,
             Self::__fma(
                 2.0,
@@ -7177,11 +7161,11 @@ impl Panda {
                 (-2.0),
                 v9_1272 + v9_1296 + v9_1301 - v9_1278 - v9_1294 + v9_1302,
                 Self::__fma(
-                    -(v9_14),
-                    v9_1041,
+                    v9_53,
+                    v9_758,
                     Self::__fma(
-                        v9_53,
-                        v9_758,
+                        -(v9_14),
+                        v9_1041,
                         Self::__fma(
                             v9_56,
                             v9_745,
@@ -7215,9 +7199,9 @@ impl Panda {
         let v9_1323 = v9_90 * v9_1219;
         let v9_1324 = Self::__fma(
             4.0,
-            v9_1319 - v9_1315 - v9_1316 - v9_1318 - v9_1321 + v9_1322 + v9_1313 - v9_1320
+            v9_1319 - v9_1315 - v9_1316 - v9_1318 - v9_1321 + v9_1322 - v9_1320 + v9_1313
                 + v9_1308 + v9_1311 + v9_1309 + v9_1314,
-            Self::__fma((-2.0), v9_1323 - v9_1310 + v9_1312 - v9_1317 + v9_1307, v9_763),
+            Self::__fma((-2.0), v9_1323 - v9_1310 + v9_1312 + v9_1307 - v9_1317, v9_763),
         );
         let v9_1325 = v9_697 + v9_700;
         let v9_1326 = -(v9_17);
@@ -7277,32 +7261,12 @@ impl Panda {
         let v9_1356 = v9_138 * v9_348;
         let v9_1357 = Self::__fma(
             4.0,
-            v9_1349,
-            Self::__fma(
-                4.0,
-                v9_1354,
-                Self::__fma(
-                    -(v9_14),
-                    v9_745,
-                    Self::__fma(
-                        v9_17,
-                        v9_739,
-                        Self::__fma(
-                            4.0,
-                            v9_1352,
-                            Self::__fma(
-                                (-4.0),
-                                v9_1350,
-                                Self::__fma(4.0, v9_1356, (-4.0) * v9_1355),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v9_1356 - v9_1355 - v9_1350 + v9_1352 + v9_1354 + v9_1349,
+            Self::__fma(-(v9_14), v9_745, v9_17 * v9_739),
         );
         let v9_1358 = v9_590 + v9_596;
         let v9_1361 = v9_342 * v9_396;
-        let v9_1362 = Self::__fma(2.0, v9_1361, 2.0 * v9_654);
+        let v9_1362 = 2.0 * (v9_654 + v9_1361);
         let v9_1363 = v9_20 * v9_1362;
         let v9_1364 = v9_384 * v9_381;
         let v9_1365 = v9_336 * v9_248;
@@ -7413,24 +7377,24 @@ impl Panda {
         );
         let v9_1413 = Self::__fma(
             (-4.0),
-            v9_1371 + v9_1375 + v9_1377 + v9_1384 + v9_1378 - v9_1365 + v9_1364
+            v9_1371 + v9_1377 + v9_1375 + v9_1384 + v9_1378 - v9_1365 + v9_1364
                 + v9_1385,
             Self::__fma(
                 (-2.0),
-                v9_1363 + v9_1369 - v9_1390 + v9_1382 + v9_1373 - v9_1392,
+                v9_1363 - v9_1390 + v9_1369 + v9_1382 + v9_1373 - v9_1392,
                 Self::__fma(
-                    v9_103,
-                    v9_1056,
+                    v9_20,
+                    v9_659,
                     Self::__fma(
-                        v9_628,
-                        v9_99,
+                        v9_103,
+                        v9_1056,
                         Self::__fma(
-                            v9_20,
-                            v9_659,
+                            v9_628,
+                            v9_99,
                             Self::__fma(
                                 v9_633,
                                 v9_73,
-                                Self::__fma(v9_651, v9_84, -v9_1412),
+                                Self::__fma(v9_84, v9_651, -v9_1412),
                             ),
                         ),
                     ),
@@ -7439,7 +7403,7 @@ impl Panda {
         );
         let v9_1414 = v9_609 + v9_615;
         let v9_1415 = v9_342 * v9_384;
-        let v9_1416 = Self::__fma(2.0, v9_1415, 2.0 * v9_643);
+        let v9_1416 = 2.0 * (v9_643 + v9_1415);
         let v9_1417 = v9_20 * v9_1416;
         let v9_1418 = v9_387 * v9_599;
         let v9_1419 = v9_384 * v9_1389;
@@ -7489,24 +7453,24 @@ impl Panda {
         let v9_1445 = v9_336 * v9_255;
         let v9_1446 = Self::__fma(
             (-4.0),
-            v9_1435 - v9_1418 + v9_1430 + v9_1431 + v9_1433 - v9_1445 + v9_1442
+            v9_1435 - v9_1418 + v9_1431 + v9_1430 + v9_1433 - v9_1445 + v9_1442
                 + v9_1436,
             Self::__fma(
                 2.0,
-                v9_1417 + v9_1434 - v9_1419 - v9_1429 - v9_1437 + v9_1439,
+                v9_1417 - v9_1419 - v9_1429 + v9_1434 + v9_1439 - v9_1437,
                 Self::__fma(
-                    -(v9_105),
-                    v9_1056,
+                    -(v9_20),
+                    v9_645,
                     Self::__fma(
-                        -(v9_20),
-                        v9_645,
+                        -(v9_105),
+                        v9_1056,
                         Self::__fma(
-                            v9_633,
-                            v9_48,
+                            v9_94,
+                            v9_651,
                             Self::__fma(
-                                v9_628,
                                 v9_84,
-                                Self::__fma(v9_94, v9_651, v9_1428),
+                                v9_628,
+                                Self::__fma(v9_48, v9_633, v9_1428),
                             ),
                         ),
                     ),
@@ -7550,11 +7514,11 @@ impl Panda {
                                 (-2.0),
                                 v9_1461,
                                 Self::__fma(
-                                    2.0,
-                                    v9_1453,
+                                    4.0,
+                                    v9_1452,
                                     Self::__fma(
-                                        4.0,
-                                        v9_1452,
+                                        2.0,
+                                        v9_1453,
                                         Self::__fma(
                                             (-2.0),
                                             v9_1448,
@@ -7563,16 +7527,16 @@ impl Panda {
                                                 v9_1462,
                                                 Self::__fma(
                                                     (-4.0),
-                                                    v9_1463,
+                                                    v9_1460,
                                                     Self::__fma(
-                                                        (-4.0),
-                                                        v9_1460,
+                                                        2.0,
+                                                        v9_1457,
                                                         Self::__fma(
-                                                            2.0,
-                                                            v9_1457,
+                                                            (-2.0),
+                                                            v9_1454,
                                                             Self::__fma(
-                                                                (-2.0),
-                                                                v9_1454,
+                                                                (-4.0),
+                                                                v9_1463,
                                                                 Self::__fma(
                                                                     4.0,
                                                                     v9_1459,
@@ -7643,39 +7607,19 @@ impl Panda {
             Self::__fma(
                 (-2.0),
                 v9_1489 + v9_1488,
-                Self::__fma(v9_105, v9_633, Self::__fma(v9_20, v9_628, v9_1497)),
+                Self::__fma(v9_20, v9_628, Self::__fma(v9_105, v9_633, v9_1497)),
             ),
         );
         let v9_1500 = v9_103 * v9_1383;
         let v9_1501 = v9_346 * v9_145;
         let v9_1502 = v9_336 * v9_474;
-        let v9_1504 = v9_1376 * v9_105;
+        let v9_1504 = v9_105 * v9_1376;
         let v9_1506 = v9_346 * v9_468;
         let v9_1507 = v9_336 * v9_129;
         let v9_1508 = Self::__fma(
             4.0,
-            v9_1506,
-            Self::__fma(
-                4.0,
-                v9_1502,
-                Self::__fma(
-                    4.0,
-                    v9_1501,
-                    Self::__fma(
-                        -(v9_105),
-                        v9_651,
-                        Self::__fma(
-                            v9_103,
-                            v9_628,
-                            Self::__fma(
-                                4.0,
-                                v9_1504,
-                                Self::__fma(4.0, v9_1507, (-4.0) * v9_1500),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v9_1504 - v9_1500 + v9_1507 + v9_1501 + v9_1502 + v9_1506,
+            Self::__fma(-(v9_105), v9_651, v9_103 * v9_628),
         );
         let v9_1509 = v9_528 + v9_532;
         let v9_1511 = 2.0 * v9_575;
@@ -7761,7 +7705,7 @@ impl Panda {
             v9_1527 + v9_1514 + v9_1525 - v9_1549 + v9_1524,
             Self::__fma(
                 (-2.0),
-                v9_1518 + v9_1522 - v9_1512,
+                v9_1518 - v9_1512 + v9_1522,
                 Self::__fma(
                     v9_566,
                     v9_205,
@@ -7820,7 +7764,7 @@ impl Panda {
         let v9_1577 = v9_1526 * v9_209;
         let v9_1578 = Self::__fma(
             (-4.0),
-            v9_1552 + v9_1577 - v9_1570 + v9_1572 + v9_1575,
+            v9_1552 + v9_1577 + v9_1572 - v9_1570 + v9_1575,
             Self::__fma(
                 (-2.0),
                 v9_1574 + v9_1576 - v9_1568,
@@ -7910,7 +7854,7 @@ impl Panda {
             Self::__fma(
                 2.0,
                 v9_1612 + v9_1608,
-                Self::__fma(v9_551, v9_107, Self::__fma(-(v9_560), v9_312, -v9_1604)),
+                Self::__fma(v9_551, v9_107, Self::__fma(-(v9_312), v9_560, -v9_1604)),
             ),
         );
         let v9_1615 = Self::__fma((-0.028227094878), v9_334, v9_479);
@@ -7945,28 +7889,8 @@ impl Panda {
         let v9_1637 = v9_1513 * v9_312;
         let v9_1639 = Self::__fma(
             4.0,
-            v9_1633,
-            Self::__fma(
-                4.0,
-                v9_1631,
-                Self::__fma(
-                    4.0,
-                    v9_1632,
-                    Self::__fma(
-                        4.0,
-                        v9_1636,
-                        Self::__fma(
-                            4.0,
-                            v9_1634,
-                            Self::__fma(
-                                -(v9_551),
-                                v9_310,
-                                Self::__fma((-4.0), v9_1637, v9_566 * v9_312),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
+            v9_1634 - v9_1637 + v9_1636 + v9_1632 + v9_1631 + v9_1633,
+            Self::__fma(-(v9_551), v9_310, v9_312 * v9_566),
         );
         let v9_1640 = v9_462 + v9_455;
         let v9_1641 = Self::__fma(
@@ -8031,17 +7955,17 @@ impl Panda {
                                         (-2.0),
                                         v9_1645,
                                         Self::__fma(
-                                            v9_515,
-                                            v9_292,
+                                            -(qd[1]),
+                                            v9_1656,
                                             Self::__fma(
                                                 (-2.0),
                                                 v9_1650,
                                                 Self::__fma(
-                                                    -(qd[1]),
-                                                    v9_1656,
+                                                    (-2.0),
+                                                    v9_1664,
                                                     Self::__fma(
-                                                        (-2.0),
-                                                        v9_1664,
+                                                        v9_515,
+                                                        v9_292,
                                                         Self::__fma(
                                                             v9_328,
                                                             v9_507,
@@ -8890,7 +8814,7 @@ impl Panda {
                 Self::__fma(
                     v10_98,
                     v10_166,
-                    Self::__fma(-(v10_86), v10_168, (-0.003127439544) * v10_134),
+                    Self::__fma((-0.003127439544), v10_134, -(v10_86) * v10_168),
                 ),
             ),
         );
@@ -8915,17 +8839,17 @@ impl Panda {
                     (-0.033394905366),
                     v10_165,
                     Self::__fma(
-                        v10_86,
-                        v10_104,
+                        (-0.000395108718315752),
+                        v10_182,
                         Self::__fma(
-                            -(v10_101),
-                            v10_102,
+                            0.011624582982752357,
+                            v10_148,
                             Self::__fma(
-                                (-0.000395108718315752),
-                                v10_182,
+                                v10_86,
+                                v10_104,
                                 Self::__fma(
-                                    0.011624582982752357,
-                                    v10_148,
+                                    -(v10_101),
+                                    v10_102,
                                     0.000882995137616232 * v10_134,
                                 ),
                             ),
@@ -8973,7 +8897,7 @@ impl Panda {
                 Self::__fma(
                     -(v10_101),
                     v10_166,
-                    Self::__fma(v10_86, v10_188, (-0.007735484874) * v10_134),
+                    Self::__fma((-0.007735484874), v10_134, v10_86 * v10_188),
                 ),
             ),
         );
@@ -8992,17 +8916,17 @@ impl Panda {
                     0.033394905366,
                     v10_199,
                     Self::__fma(
-                        v10_98,
-                        v10_102,
+                        0.014045526761273587,
+                        v10_182,
                         Self::__fma(
-                            -(v10_86),
-                            v10_201,
+                            (-0.000395108718315752),
+                            v10_148,
                             Self::__fma(
-                                0.014045526761273587,
-                                v10_182,
+                                v10_98,
+                                v10_102,
                                 Self::__fma(
-                                    (-0.000395108718315752),
-                                    v10_148,
+                                    -(v10_86),
+                                    v10_201,
                                     0.000844785780265778 * v10_134,
                                 ),
                             ),
@@ -9203,17 +9127,17 @@ impl Panda {
                 0.003127439544,
                 v10_165,
                 Self::__fma(
-                    -(v10_98),
-                    v10_104,
+                    (-0.000844785780265778),
+                    v10_182,
                     Self::__fma(
-                        v10_101,
-                        v10_201,
+                        (-0.000882995137616232),
+                        v10_148,
                         Self::__fma(
-                            (-0.000844785780265778),
-                            v10_182,
+                            -(v10_98),
+                            v10_104,
                             Self::__fma(
-                                (-0.000882995137616232),
-                                v10_148,
+                                v10_101,
+                                v10_201,
                                 (-0.004909651967360946) * v10_134,
                             ),
                         ),
@@ -9337,17 +9261,17 @@ impl Panda {
                     (-0.09850206933),
                     v10_68,
                     Self::__fma(
-                        -(v10_39),
-                        v10_262,
+                        (-0.374644408005),
+                        v10_58,
                         Self::__fma(
-                            0.06767727025085991,
-                            v10_123,
+                            -(v10_39),
+                            v10_262,
                             Self::__fma(
-                                0.02771584317362585,
-                                v10_109,
+                                0.06767727025085991,
+                                v10_123,
                                 Self::__fma(
-                                    (-0.374644408005),
-                                    v10_58,
+                                    0.02771584317362585,
+                                    v10_109,
                                     Self::__fma(v10_48, v10_50, (-0.0039053550262761) * v10_28),
                                 ),
                             ),
@@ -9361,14 +9285,14 @@ impl Panda {
         let v10_269 = Self::__fma((-0.09850206933), v10_45, (-0.19076837715) * v10_39);
         let v10_273 = Self::__fma(v10_c69, v10_259, v10_s69 * v10_225);
         let v10_274 = Self::__fma(
-            0.374644408005,
-            v10_123,
+            (-3.587895),
+            v10_58,
             Self::__fma(
-                0.19076837715,
-                v10_109,
+                0.374644408005,
+                v10_123,
                 Self::__fma(
-                    (-3.587895),
-                    v10_58,
+                    0.19076837715,
+                    v10_109,
                     Self::__fma(
                         v10_45,
                         v10_269,
@@ -9404,17 +9328,17 @@ impl Panda {
                                 (-0.004600245517563106),
                                 v10_127,
                                 Self::__fma(
-                                    0.02771584317362585,
-                                    v10_123,
+                                    (-0.19076837715),
+                                    v10_58,
                                     Self::__fma(
-                                        -(v10_45),
-                                        v10_50,
+                                        0.02771584317362585,
+                                        v10_123,
                                         Self::__fma(
-                                            0.04326894118727989,
-                                            v10_109,
+                                            -(v10_45),
+                                            v10_50,
                                             Self::__fma(
-                                                (-0.19076837715),
-                                                v10_58,
+                                                0.04326894118727989,
+                                                v10_109,
                                                 Self::__fma(
                                                     v10_39,
                                                     v10_275,
@@ -9673,11 +9597,11 @@ impl Panda {
                     (-0.214708623208),
                     v10_30,
                     Self::__fma(
-                        v10_18,
-                        v10_34,
+                        (-0.088844724872),
+                        v10_295,
                         Self::__fma(
-                            (-0.088844724872),
-                            v10_295,
+                            v10_18,
+                            v10_34,
                             Self::__fma(
                                 -(v10_24),
                                 v10_293,
@@ -9766,7 +9690,7 @@ impl Panda {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1736 multiplications, 1072 additions, 6 trigonometric calls.
+    /// Operations: 1731 multiplications, 1072 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -9905,7 +9829,7 @@ impl Panda {
         let v11_162 = -v11_161;
         let v11_164 = v11_128 - v11_133;
         let v11_165 = 2.0 * v11_164;
-        let v11_167 = Self::__fma(-(v11_s42), v11_162, v11_c42 * v11_165);
+        let v11_167 = Self::__fma(v11_c42, v11_165, -(v11_s42) * v11_162);
         let v11_168 = v11_s1 * v11_167;
         let v11_169 = v11_110 - v11_113;
         let v11_170 = -v11_169;
@@ -9921,7 +9845,7 @@ impl Panda {
         let v11_179 = v11_c42 * v11_150;
         let v11_181 = Self::__fma((-0.316), v11_179, 9.81 * v11_105);
         let v11_184 = Self::__fma((-0.316), v11_49, 9.81 * v11_53);
-        let v11_186 = Self::__fma(v11_s1, v11_181, -(v11_c1) * v11_184);
+        let v11_186 = Self::__fma(-(v11_c1), v11_184, v11_s1 * v11_181);
         let v11_187 = (-0.316) * v11_154;
         let v11_188 = v11_c1 * v11_187;
         let v11_189 = -v11_55;
@@ -9950,8 +9874,8 @@ impl Panda {
         let v11_216 = v11_76 * v11_215;
         let v11_217 = -v11_76;
         let v11_218 = v11_81 * v11_217;
-        let v11_219 = Self::__fma((-0.316), v11_216 + v11_218, (-0.632) * v11_128);
-        let v11_221 = Self::__fma((-0.316), v11_214, v11_c42 * v11_219);
+        let v11_219 = Self::__fma((-0.632), v11_128, (-0.316) * (v11_216 + v11_218));
+        let v11_221 = Self::__fma(v11_c42, v11_219, (-0.316) * v11_214);
         let v11_222 = v11_s1 * v11_221;
         let v11_223 = Self::__fma(0.5, v11_212 - v11_222, -v11_210);
         let v11_229 = Self::__fma(v11_c224, v11_74, v11_s224 * v11_81);
@@ -10313,9 +10237,9 @@ impl Panda {
         let v11_794 = Self::__fma((-2.0), v11_662, v11_793);
         let v11_796 = Self::__fma(v11_s504, v11_794, v11_790);
         let v11_797 = Self::__fma(
-            0.768,
-            v11_581 + v11_685,
-            Self::__fma(0.384, v11_793, Self::__fma(0.0825, v11_353, -v11_428)),
+            0.384,
+            v11_793,
+            Self::__fma(0.768, v11_581 + v11_685, Self::__fma(0.0825, v11_353, -v11_428)),
         );
         let v11_799 = Self::__fma((-0.384), v11_790, -(v11_s504) * v11_797);
         let v11_801 = Self::__fma(
@@ -10612,9 +10536,9 @@ impl Panda {
         let v11_1219 = -v11_916;
         let v11_1221 = -v11_909;
         let v11_1223 = Self::__fma(
-            (-2.0),
-            v11_1078,
-            Self::__fma(v11_916, v11_1221, v11_909 * v11_1219),
+            v11_916,
+            v11_1221,
+            Self::__fma((-2.0), v11_1078, v11_909 * v11_1219),
         );
         let v11_1227 = Self::__fma(
             -(v11_930),
@@ -10732,7 +10656,7 @@ impl Panda {
             Self::__fma(v11_936, v11_1364, v11_926 * v11_1362),
         );
         let v11_1368 = Self::__fma(v11_c904, v11_1360, -(v11_s904) * v11_1366);
-        let v11_1373 = Self::__fma(v11_909, v11_1362, -v11_923);
+        let v11_1373 = Self::__fma(v11_1362, v11_909, -v11_923);
         let v11_1374 = Self::__fma(v11_1364, v11_916, v11_1373);
         let v11_1375 = -v11_1374;
         let v11_1377 = Self::__fma(-(v11_c504), v11_1375, v11_s504 * v11_1368);
@@ -10817,7 +10741,7 @@ impl Panda {
             v11_1484,
             Self::__fma(0.5, v11_1514, -v11_1509),
         );
-        let v11_1518 = Self::__fma(-(v11_c1415), v11_1106, v11_s1415 * v11_961);
+        let v11_1518 = Self::__fma(v11_s1415, v11_961, -(v11_c1415) * v11_1106);
         let v11_1519 = -v11_1518;
         let v11_1522 = Self::__fma(v11_c1415, v11_1519, -v11_1489);
         let v11_1526 = Self::__fma(v11_s1415, v11_1519, v11_1491);
@@ -10983,9 +10907,9 @@ impl Panda {
             0.088,
             v11_1075,
             Self::__fma(
-                0.214,
-                v11_1546 + v11_1679,
-                Self::__fma(0.107, v11_1803, -v11_1244),
+                0.107,
+                v11_1803,
+                Self::__fma(0.214, v11_1546 + v11_1679, -v11_1244),
             ),
         );
         let v11_1827 = Self::__fma((-0.107), v11_1812, -(v11_s1415) * v11_1825);
@@ -11209,10 +11133,10 @@ impl Panda {
         let v11_2070 = v11_c42 * v11_134;
         let v11_2071 = v11_s42 * v11_150;
         let v11_2072 = v11_s42 * v11_143;
-        let v11_2073 = Self::__fma(0.5, v11_2072, Self::__fma(0.5, v11_2070, v11_2071));
+        let v11_2073 = Self::__fma(0.5, v11_2070 + v11_2072, v11_2071);
         let v11_2074 = v11_c42 * v11_162;
         let v11_2075 = v11_s42 * v11_165;
-        let v11_2076 = Self::__fma(0.5, v11_2075 + v11_2074, v11_179);
+        let v11_2076 = Self::__fma(0.5, v11_2074 + v11_2075, v11_179);
         let v11_2077 = v11_s42 * v11_98;
         let v11_2078 = v11_s42 * v11_96;
         let v11_2079 = 0.5 * (v11_2077 + v11_2078 - v11_2063);
@@ -11332,8 +11256,8 @@ impl Panda {
         let v11_2147 = v11_s42 * v11_824;
         let v11_2148 = Self::__fma(
             0.5,
-            v11_2144,
-            Self::__fma(0.5, v11_2147, Self::__fma(v11_c42, v11_776, v11_s42 * v11_780)),
+            v11_2147 + v11_2144,
+            Self::__fma(v11_c42, v11_776, v11_s42 * v11_780),
         );
         let v11_2151 = v11_s42 * v11_879;
         let v11_2152 = v11_c42 * v11_894;
@@ -11397,23 +11321,15 @@ impl Panda {
         let v11_2182 = v11_s42 * v11_1297;
         let v11_2183 = Self::__fma(
             0.5,
-            v11_2181,
-            Self::__fma(
-                0.5,
-                v11_2182,
-                Self::__fma(v11_c42, v11_1290, v11_s42 * v11_1277),
-            ),
+            v11_2182 + v11_2181,
+            Self::__fma(v11_c42, v11_1290, v11_s42 * v11_1277),
         );
         let v11_2184 = v11_s42 * v11_1389;
         let v11_2187 = v11_c42 * v11_1405;
         let v11_2188 = Self::__fma(
             0.5,
-            v11_2187,
-            Self::__fma(
-                0.5,
-                v11_2184,
-                Self::__fma(v11_c42, v11_1351, v11_s42 * v11_1355),
-            ),
+            v11_2184 + v11_2187,
+            Self::__fma(v11_c42, v11_1351, v11_s42 * v11_1355),
         );
         let v11_2190 = v11_c42 * v11_1468;
         let v11_2192 = v11_s42 * v11_1481;
@@ -11485,12 +11401,8 @@ impl Panda {
         let v11_2221 = v11_s42 * v11_2028;
         let v11_2223 = Self::__fma(
             0.5,
-            v11_2220,
-            Self::__fma(
-                0.5,
-                v11_2221,
-                Self::__fma(v11_c42, v11_1972, v11_s42 * v11_1976),
-            ),
+            v11_2221 + v11_2220,
+            Self::__fma(v11_c42, v11_1972, v11_s42 * v11_1976),
         );
         let v11_2224 = (-0.5) * v11_141;
         let v11_2226 = Self::__fma(0.5, v11_154, -v11_48);
@@ -11983,16 +11895,16 @@ impl Panda {
         let v12_82 = Self::__fma(
             -(v12_c63),
             v12_80,
-            Self::__fma((-0.384), v12_68, -(v12_s63) * v12_59),
+            Self::__fma(-(v12_s63), v12_59, (-0.384) * v12_68),
         );
         let v12_84 = Self::__fma((-0.0825), v12_48 + v12_53, (-0.316) * v12_52);
-        let v12_86 = Self::__fma(v12_75, v12_82, -(v12_84) * v12_72);
+        let v12_86 = Self::__fma(v12_75, v12_82, -(v12_72) * v12_84);
         let v12_89 = Self::__fma(
             -(v12_s63),
             v12_80,
-            Self::__fma(0.384, v12_72, v12_c63 * v12_59),
+            Self::__fma(v12_c63, v12_59, 0.384 * v12_72),
         );
-        let v12_92 = Self::__fma(-(v12_75), v12_89, v12_84 * v12_68);
+        let v12_92 = Self::__fma(-(v12_75), v12_89, v12_68 * v12_84);
         let v12_98 = Self::__fma(v12_c93, v12_68, v12_s93 * v12_75);
         let v12_99 = 0.5 * v12_98 * v12_98;
         let v12_102 = Self::__fma(-(v12_s93), v12_68, v12_c93 * v12_75);
@@ -12593,11 +12505,11 @@ impl Panda {
                                                         qd[5] * qd[2],
                                                         v14_356,
                                                         Self::__fma(
-                                                            -(qd[3] * qd[4]),
-                                                            v14_212,
+                                                            qd[3] * qd[5],
+                                                            v14_308,
                                                             Self::__fma(
-                                                                qd[3] * qd[5],
-                                                                v14_308,
+                                                                -(qd[3] * qd[4]),
+                                                                v14_212,
                                                                 Self::__fma(
                                                                     qd[3] * qd[6],
                                                                     v14_274,
@@ -12772,7 +12684,7 @@ impl Panda {
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 659 multiplications, 534 additions, 6 trigonometric calls.
+    /// Operations: 658 multiplications, 534 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -12958,12 +12870,8 @@ impl Panda {
         let v16_149 = Self::__fma(v16_s21, v16_144, v16_c21 * v16_147);
         let v16_150 = Self::__fma(
             0.165,
-            v16_132,
-            Self::__fma(
-                0.632,
-                v16_105,
-                Self::__fma((-0.165), v16_98, 0.6325240572528139),
-            ),
+            v16_132 - v16_98,
+            Self::__fma(0.632, v16_105, 0.6325240572528139),
         ) + v16_149;
         let v16_152 = Self::__fma(-(v16_s81), v16_150, v16_142);
         let v16_156 = Self::__fma(
@@ -13309,11 +13217,11 @@ impl Panda {
                             0.000334636031208,
                             v16_509,
                             Self::__fma(
-                                v16_468,
-                                v16_502,
+                                0.107,
+                                v16_486,
                                 Self::__fma(
-                                    0.107,
-                                    v16_486,
+                                    v16_468,
+                                    v16_502,
                                     Self::__fma(
                                         0.000275214679872,
                                         v16_505,
@@ -13344,11 +13252,11 @@ impl Panda {
                         0.000827696881518,
                         v16_509,
                         Self::__fma(
-                            v16_454,
-                            v16_513,
+                            0.107,
+                            v16_480,
                             Self::__fma(
-                                0.107,
-                                v16_480,
+                                v16_454,
+                                v16_513,
                                 Self::__fma(
                                     -(v16_451),
                                     v16_502,
@@ -13452,13 +13360,9 @@ impl Panda {
                                 0.026431758938496,
                                 v16_534,
                                 Self::__fma(
-                                    v16_399,
-                                    v16_527,
-                                    Self::__fma(
-                                        (-0.000103758917218685),
-                                        v16_372,
-                                        -(v16_448) * v16_517,
-                                    ),
+                                    (-0.000103758917218685),
+                                    v16_372,
+                                    Self::__fma(v16_399, v16_527, -(v16_448) * v16_517),
                                 ),
                             ),
                         ),
@@ -13506,17 +13410,17 @@ impl Panda {
                                             0.06334754023488,
                                             v16_534,
                                             Self::__fma(
-                                                -(v16_383),
-                                                v16_527,
+                                                0.000093569097314605,
+                                                v16_372,
                                                 Self::__fma(
-                                                    v16_448,
-                                                    v16_498,
+                                                    -(v16_383),
+                                                    v16_527,
                                                     Self::__fma(
-                                                        (-0.000827696881518),
-                                                        v16_469,
+                                                        v16_448,
+                                                        v16_498,
                                                         Self::__fma(
-                                                            0.000093569097314605,
-                                                            v16_372,
+                                                            (-0.000827696881518),
+                                                            v16_469,
                                                             Self::__fma((-0.000334636031208), v16_456, -v16_544),
                                                         ),
                                                     ),

@@ -1031,11 +1031,11 @@ impl Tree5 {
                     (-0.3),
                     v3_192,
                     Self::__fma(
-                        0.208,
-                        v3_223,
+                        0.026,
+                        v3_222,
                         Self::__fma(
-                            0.026,
-                            v3_222,
+                            0.208,
+                            v3_223,
                             Self::__fma(
                                 (-0.0004),
                                 v3_11,
@@ -1055,7 +1055,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 230 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 229 multiplications, 174 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1113,7 +1113,7 @@ impl Tree5 {
         ) - v4_51;
         let v4_56 = Self::__fma(q[4], v4_28, (-0.05) * v4_54);
         let v4_57 = Self::__fma((-0.15), v4_54, -v4_56);
-        let v4_59 = Self::__fma(v4_c1, v4_57, -(v4_s1) * v4_44);
+        let v4_59 = Self::__fma(-(v4_s1), v4_44, v4_c1 * v4_57);
         let v4_61 = v4_c1 * v4_49;
         let v4_62 = v4_8 - v4_9;
         let v4_63 = qd[3] * qd[3];
@@ -1155,7 +1155,7 @@ impl Tree5 {
         let v4_133 = Self::__fma(v4_c76, v4_126, v4_132);
         let v4_134 = -v4_63 - v4_13;
         let v4_135 = v4_10 + v4_134;
-        let v4_136 = Self::__fma((-0.15), v4_135, Self::__fma(0.3, v4_9, -v4_17));
+        let v4_136 = Self::__fma(0.3, v4_9, Self::__fma((-0.15), v4_135, -v4_17));
         let v4_138 = Self::__fma(2.0, v4_20, -v4_23);
         let v4_139 = qdd[3] + v4_32;
         let v4_141 = Self::__fma((-0.3), v4_138, (-0.15) * v4_139);
@@ -1164,14 +1164,14 @@ impl Tree5 {
         let v4_145 = v4_20 - v4_24;
         let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
         let v4_149 = Self::__fma(
-            q[4],
-            v4_145,
+            (-0.3),
+            v4_9,
             Self::__fma(
-                (-0.05),
-                v4_13 + v4_134,
+                q[4],
+                v4_145,
                 Self::__fma(
-                    (-0.3),
-                    v4_9,
+                    (-0.05),
+                    v4_13 + v4_134,
                     Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
                 ),
             ),
@@ -1199,11 +1199,11 @@ impl Tree5 {
                 (-0.07),
                 v4_152,
                 Self::__fma(
-                    (-0.006),
-                    v4_112,
+                    0.208,
+                    v4_68,
                     Self::__fma(
-                        0.208,
-                        v4_68,
+                        (-0.006),
+                        v4_112,
                         Self::__fma(
                             0.008,
                             v4_120,
@@ -1223,9 +1223,9 @@ impl Tree5 {
                                                 (-0.0016),
                                                 v4_133,
                                                 Self::__fma(
-                                                    0.09404,
-                                                    v4_155,
-                                                    Self::__fma(0.0855, v4_123, (-0.04893) * qdd[0]),
+                                                    0.0855,
+                                                    v4_123,
+                                                    Self::__fma(0.09404, v4_155, (-0.04893) * qdd[0]),
                                                 ),
                                             ),
                                         ),
@@ -1247,13 +1247,9 @@ impl Tree5 {
         let v4_185 = Self::__fma(qd[2], v4_102, v4_184);
         let v4_186 = -v4_185;
         let v4_187 = Self::__fma(
-            (-0.25),
-            v4_186,
-            Self::__fma(
-                0.25,
-                v4_104,
-                Self::__fma((-0.3), v4_94, Self::__fma((-0.15), v4_164, v4_162)),
-            ),
+            0.25,
+            v4_104 - v4_186,
+            Self::__fma((-0.3), v4_94, Self::__fma((-0.15), v4_164, v4_162)),
         );
         let v4_188 = -v4_104 - v4_185;
         let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
@@ -1262,7 +1258,7 @@ impl Tree5 {
         let v4_197 = Self::__fma(
             v4_c74,
             v4_189,
-            Self::__fma(0.3, v4_188, 0.15 * v4_195),
+            Self::__fma(0.15, v4_195, 0.3 * v4_188),
         );
         let v4_199 = Self::__fma(v4_c76, v4_197, v4_s76 * v4_191);
         let v4_201 = Self::__fma(v4_102, v4_102, -v4_175);
@@ -1358,7 +1354,7 @@ impl Tree5 {
             v4_232,
             Self::__fma(0.0015, v4_228, (-0.0525) * v4_204),
         );
-        let v4_234 = Self::__fma((-0.3), v4_135, Self::__fma((-0.15), v4_9, -v4_39));
+        let v4_234 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_135, -v4_39));
         let v4_235 = -v4_30;
         let v4_236 = Self::__fma(
             0.15,
@@ -1383,11 +1379,11 @@ impl Tree5 {
                 0.7,
                 v4_241,
                 Self::__fma(
-                    0.208,
-                    v4_236,
+                    0.026,
+                    v4_234,
                     Self::__fma(
-                        0.026,
-                        v4_234,
+                        0.208,
+                        v4_236,
                         Self::__fma(
                             0.0004,
                             v4_235,
@@ -1670,7 +1666,7 @@ impl Tree5 {
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 5 × 5, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
-    /// Operations: 513 multiplications, 363 additions, 3 trigonometric calls.
+    /// Operations: 511 multiplications, 363 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -1708,13 +1704,9 @@ impl Tree5 {
         let v9_47 = Self::__fma((-0.15), v9_6, 0.3 * qd[1]);
         let v9_48 = v9_10 * v9_47;
         let v9_49 = Self::__fma(
-            (-0.25),
-            v9_36,
-            Self::__fma(
-                0.25,
-                v9_40,
-                Self::__fma(0.3, v9_25, Self::__fma(0.15, v9_43, v9_48)),
-            ),
+            0.25,
+            v9_40 - v9_36,
+            Self::__fma(0.3, v9_25, Self::__fma(0.15, v9_43, v9_48)),
         );
         let v9_50 = self.m3 * v9_49;
         let v9_52 = Self::__fma((-0.0525), self.m3, 0.008);
@@ -1757,11 +1749,11 @@ impl Tree5 {
                 v9_s1,
                 v9_76,
                 Self::__fma(
-                    0.045,
-                    v9_38 - v9_94,
+                    (-0.15),
+                    v9_89,
                     Self::__fma(
-                        (-0.15),
-                        v9_89,
+                        0.045,
+                        v9_38 - v9_94,
                         Self::__fma(
                             -(v9_63),
                             v9_65,
@@ -1847,11 +1839,11 @@ impl Tree5 {
         let v9_167 = Self::__fma((-0.3), v9_33, Self::__fma((-0.15), v9_102, v9_139));
         let v9_171 = Self::__fma(v9_c1, v9_150, v9_s1 * v9_132);
         let v9_172 = Self::__fma(
-            (-0.3),
-            v9_157,
+            0.15,
+            v9_162,
             Self::__fma(
-                0.15,
-                v9_162,
+                (-0.3),
+                v9_157,
                 Self::__fma(
                     -(v9_63),
                     v9_167,
@@ -1862,7 +1854,7 @@ impl Tree5 {
         let v9_174 = Self::__fma(
             -(v9_s3),
             v9_172,
-            Self::__fma(v9_c3, v9_95, Self::__fma(v9_c3, v9_153, v9_s3 * v9_111)),
+            Self::__fma(v9_c3, v9_95, Self::__fma(v9_s3, v9_111, v9_c3 * v9_153)),
         );
         let v9_175 = v9_71 - v9_137;
         let v9_177 = Self::__fma(v9_56, v9_175, Self::__fma(0.0015, v9_74, -v9_75));
@@ -1941,9 +1933,9 @@ impl Tree5 {
                 0.208,
                 v9_232,
                 Self::__fma(
-                    0.00364,
-                    v9_237,
-                    Self::__fma(-(qd[3]), v9_227, Self::__fma(0.0004, qdd[3], v9_230)),
+                    -(qd[3]),
+                    v9_227,
+                    Self::__fma(0.00364, v9_237, Self::__fma(0.0004, qdd[3], v9_230)),
                 ),
             ),
         );
@@ -2091,11 +2083,11 @@ impl Tree5 {
             0.15,
             v9_280 + v9_274,
             Self::__fma(
-                0.07,
-                v9_285,
+                (-0.21),
+                v9_252,
                 Self::__fma(
-                    (-0.21),
-                    v9_252,
+                    0.07,
+                    v9_285,
                     Self::__fma(
                         qd[3],
                         v9_281,
@@ -2354,9 +2346,9 @@ impl Tree5 {
                 0.3,
                 v9_189,
                 Self::__fma(
-                    0.0015,
-                    v9_436,
-                    Self::__fma(0.0375, v9_87, Self::__fma((-0.09), v9_100, -v9_434)),
+                    0.0375,
+                    v9_87,
+                    Self::__fma(0.0015, v9_436, Self::__fma((-0.09), v9_100, -v9_434)),
                 ),
             ),
         );
@@ -2373,14 +2365,14 @@ impl Tree5 {
         let v9_453 = Self::__fma(
             0.15,
             v9_443,
-            Self::__fma(0.0015, v9_436, Self::__fma(0.0375, v9_87, -v9_434)),
+            Self::__fma(0.0375, v9_87, Self::__fma(0.0015, v9_436, -v9_434)),
         );
         let v9_454 = -(v9_399);
         let v9_455 = 0.09 * v9_449;
         let v9_457 = Self::__fma(
             0.7,
             v9_285,
-            Self::__fma((-0.07), v9_255, Self::__fma(0.42, v9_218, (-0.07) * v9_235)),
+            Self::__fma((-0.07), v9_235 + v9_255, 0.42 * v9_218),
         );
         let v9_462 = Self::__fma(
             -(q[4]),
@@ -2977,7 +2969,7 @@ impl Tree5 {
         let v11_95 = v11_c1 * v11_94;
         let v11_96 = qdd_r[0] * v11_49;
         let v11_99 = v11_44 + v11_38;
-        let v11_100 = Self::__fma((-0.6), v11_99, (-0.3) * v11_50);
+        let v11_100 = Self::__fma((-0.3), v11_50, (-0.6) * v11_99);
         let v11_101 = v11_s1 * v11_100;
         let v11_102 = Self::__fma(
             0.5,
@@ -3035,7 +3027,7 @@ impl Tree5 {
         let v11_148 = v11_c1 * v11_147;
         let v11_149 = Self::__fma((-2.0), v11_67, 0.3 * v11_66);
         let v11_151 = Self::__fma(0.3, v11_58, (-0.1) * qdd_r[3]);
-        let v11_153 = Self::__fma((-0.6), v11_99, (-0.2) * v11_50);
+        let v11_153 = Self::__fma((-0.2), v11_50, (-0.6) * v11_99);
         let v11_154 = v11_s1 * v11_153;
         let v11_155 = Self::__fma(
             0.5,
@@ -3118,11 +3110,11 @@ impl Tree5 {
                 0.7,
                 v11_89,
                 Self::__fma(
-                    0.008,
-                    v11_204,
+                    (-0.07),
+                    v11_155,
                     Self::__fma(
-                        (-0.07),
-                        v11_155,
+                        0.008,
+                        v11_204,
                         Self::__fma(
                             0.21,
                             v11_144,
@@ -3361,11 +3353,11 @@ impl Tree5 {
             (-0.5),
             v11_36,
             Self::__fma(
-                0.3,
-                v11_93,
+                2.0,
+                v11_73 + v11_51,
                 Self::__fma(
-                    2.0,
-                    v11_73 + v11_51,
+                    0.3,
+                    v11_93,
                     Self::__fma(
                         0.075,
                         v11_20,
@@ -3419,7 +3411,7 @@ impl Tree5 {
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 83 multiplications, 41 additions, 3 trigonometric calls.
+    /// Operations: 81 multiplications, 41 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -3459,7 +3451,7 @@ impl Tree5 {
         let v12_44 = v12_39 * v12_39;
         let v12_46 = Self::__fma(0.05, v12_8, qd[4]) - v12_10;
         let v12_47 = v12_46 * v12_46;
-        let v12_48 = Self::__fma(0.5, v12_47, Self::__fma(0.5, v12_44, 0.5 * v12_43));
+        let v12_48 = 0.5 * (v12_43 + v12_47 + v12_44);
         let v12_53 = qd[0] * v12_c17;
         let v12_54 = v12_s49 * v12_53;
         let v12_55 = Self::__fma(v12_c49, v12_19, v12_54);
@@ -4037,11 +4029,11 @@ impl Tree5 {
             -(q[4]),
             v16_172,
             Self::__fma(
-                (-0.07),
-                v16_181,
+                (-0.15),
+                v16_174,
                 Self::__fma(
-                    (-0.15),
-                    v16_174,
+                    (-0.07),
+                    v16_181,
                     Self::__fma(
                         (-0.14),
                         v16_83,
@@ -4196,11 +4188,11 @@ impl Tree5 {
                             v16_59,
                             v16_65,
                             Self::__fma(
-                                0.0132,
-                                v16_86,
+                                (-0.07),
+                                v16_87,
                                 Self::__fma(
-                                    (-0.07),
-                                    v16_87,
+                                    0.0132,
+                                    v16_86,
                                     Self::__fma(
                                         -(v16_62),
                                         v16_175,

@@ -11,13 +11,15 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use std::collections::HashMap;
 
-/// Latencies in cycles (a Zen 3 core's, those of `benches/scripts/roofline.py`, with a sine and
-/// cosine rounded up to the 4-lane helper's and a division and library call added), to estimate
-/// when each value is ready and order a sum's terms and a product's factors by it.
+/// Latencies in cycles (a Zen 5 core's as `benches/scripts/clock.sh` measures them, those of
+/// `benches/scripts/roofline.py`, with a sine and cosine rounded up to the 4-lane helper's and a
+/// division and library call added), to estimate when each value is ready and order a sum's terms
+/// and a product's factors by it. The addition's 2 (Zen 3's 3 until stop 39: A/B Puma and Panda
+/// τ 0.989 and 0.988, the generic 6R's B 0.988, its C q̇ 1.009, the RX-90's τ 1.003).
 pub(super) mod latency {
     pub(super) const FMA: u32 = 4;
     pub(super) const MUL: u32 = 3;
-    pub(super) const ADD: u32 = 3;
+    pub(super) const ADD: u32 = 2;
     pub(super) const NEG: u32 = 1;
     pub(super) const DIV: u32 = 13;
     /// A sine and cosine from `__sin_cos` or `__sin_cos4`.
