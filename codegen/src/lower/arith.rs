@@ -206,9 +206,10 @@ enum Value {
 /// term (the additions are as many; the multiplications are what bind: the RX-90's τ 325 → 314,
 /// 4 % faster), where that does not make the sum later than its terms one by one would (grouped
 /// always, 0.45·a − 0.45·b alone became 0.45·(a − b) in the Allegro hand's g, whose fingers'
-/// sums then differed in shape and LLVM packed fewer of them in vectors: 1.36 × the time). The terms join the chain
-/// in the order they are ready (estimated by `latency`), the latest last: the chain then waits for
-/// a late term once, not once per term after it. Returns the sum and the cycle it is ready.
+/// sums then differed in shape and LLVM packed fewer of them in vectors: 1.36 × the time). The
+/// terms join the chain in the order they are ready (estimated by `latency`), the latest last:
+/// the chain then waits for a late term once, not once per term after it. Returns the sum and
+/// the cycle it is ready.
 pub(super) fn sum(
     c: f64,
     terms: &[(NodeId, f64)],
@@ -265,15 +266,16 @@ pub(super) fn sum(
     out
 }
 
-/// The entries grouped by the magnitude of their coefficient where it is not 1 and two or more
-/// share it, each group with the coefficient to factor out (negative where most of its terms
+/// The entries grouped by the magnitude of their coefficient where it is not 1 (nor 0, nor
+/// beyond f64: a group's terms are divided by it) and two or more share it, each group with the coefficient to factor out (negative where most of its terms
 /// are: the inner sum then starts with an addition, not a negation); in the order of each
 /// group's first entry.
 fn by_coefficient(entries: Vec<Entry>) -> Vec<(f64, Vec<Entry>)> {
     let mut groups: Vec<(f64, Vec<Entry>)> = Vec::new();
     for e in entries {
         let m = e.k.abs();
-        match groups.iter_mut().find(|(g, _)| m != 1.0 && *g == m) {
+        let shared = m != 1.0 && m != 0.0 && m.is_finite();
+        match groups.iter_mut().find(|(g, _)| shared && *g == m) {
             Some((_, group)) => group.push(e),
             None => groups.push((m, vec![e])),
         }
@@ -483,5 +485,42 @@ mod tests {
         let low = crate::lower::lower(&g, &[s, p], "v");
         assert_eq!(low.stats.mul, 3 + 2, "{:?}", low.stmts);
         assert_eq!(count(&low, "0.45"), 2, "{:?}", low.stmts);
+    }
+
+    /// Terms of coefficient 0 (a product whose literals folded to 0) or beyond f64 are not a
+    /// group (its terms are divided by the coefficient); terms of 2 and −2 are, with the sign of
+    /// most of them.
+    #[test]
+    fn only_finite_nonzero_coefficients_are_factored_out() {
+        let entry = |k: f64| super::Entry {
+            k,
+            value: super::Value::Node(quote::quote!(x), 0),
+        };
+        let ks = [
+            0.0,
+            0.0,
+            f64::INFINITY,
+            f64::INFINITY,
+            -2.0,
+            2.0,
+            -2.0,
+            1.0,
+            1.0,
+        ];
+        let groups = super::by_coefficient(ks.map(entry).into_iter().collect());
+        let shape: Vec<(f64, usize)> = groups.iter().map(|(m, g)| (*m, g.len())).collect();
+        let inf = f64::INFINITY;
+        assert_eq!(
+            shape,
+            [
+                (0.0, 1),
+                (0.0, 1),
+                (inf, 1),
+                (inf, 1),
+                (-2.0, 3),
+                (1.0, 1),
+                (1.0, 1)
+            ]
+        );
     }
 }
