@@ -237,9 +237,15 @@ pub(super) fn sum(
         .chain(entries().map(|e| term(e, &mut plain_stats)))
         .collect();
     let plain = join(plain, &mut plain_stats);
+    let groups = by_coefficient(entries().collect());
+    if groups.len() == terms.len() {
+        // No two terms share a coefficient: nothing to compare.
+        add_stats(stats, &plain_stats);
+        return plain;
+    }
     let mut grouped_stats = Stats::default();
     let mut chain: Vec<(u32, Term)> = constant().into_iter().collect();
-    for (k, group) in by_coefficient(entries().collect()) {
+    for (k, group) in groups {
         if let [_] = &group[..] {
             let e = group.into_iter().next().expect("one");
             chain.push(term(e, &mut grouped_stats));
@@ -260,10 +266,15 @@ pub(super) fn sum(
     } else {
         (plain, plain_stats)
     };
+    add_stats(stats, &s);
+    out
+}
+
+/// A sum's counts into its function's.
+fn add_stats(stats: &mut Stats, s: &Stats) {
     stats.mul += s.mul;
     stats.add += s.add;
     stats.fused += s.fused;
-    out
 }
 
 /// The entries grouped by the magnitude of their coefficient where it is not 1 (nor 0, nor
