@@ -1,7 +1,8 @@
 //! Lowering: the nodes a function needs, in order, as `let` statements; sine and cosine of one
 //! argument come from one `sin_cos`; constants and inputs are inlined; each node's expression and
 //! the cycle its value is ready from `arith` (a sum's terms and a product's factors in the order
-//! their values are ready, so that a late value waits at the end of a chain, not at its start).
+//! their values are ready, so that a late value waits at the end of a chain, not at its start);
+//! the statements then in the order `order` picks for the registers.
 
 use crate::emit::{Input, Stats};
 use crate::ir::{Graph, NodeId, Op, Power};
@@ -10,6 +11,7 @@ use quote::{format_ident, quote};
 use std::collections::HashMap;
 
 mod arith;
+mod order;
 use arith::{call, chunked_sum, fold_literals, kept_product, latency, product, sum, Product};
 
 /// The longest sum emitted as one expression.
@@ -183,6 +185,8 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
     batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
+    // The cycle each statement's value is ready, for their order.
+    let mut stmt_ready: Vec<u32> = vec![latency::SIN_COS; stmts.len()];
     // The cycle each node's value is ready (inputs and constants at 0, the inputs' sines and
     // cosines at SIN_COS), and the value of each node that is a literal or folds to one.
     let mut ready: Vec<u32> = tok
@@ -213,6 +217,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
                 for node in [trig[a].0, trig[a].1].into_iter().flatten() {
                     ready[node] = ready[*a] + latency::SIN_COS;
                 }
+                stmt_ready.resize(stmts.len(), ready[*a] + latency::SIN_COS);
                 stats.trig += 1;
                 continue;
             }
@@ -239,7 +244,9 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         };
         ready[i] = r;
         tok[i] = Some(named(value, name, &mut stmts));
+        stmt_ready.resize(stmts.len(), r);
     }
+    let stmts = order::by_register_pressure(stmts, &stmt_ready);
     let values = outputs
         .iter()
         .map(|&o| (o, tok[o].clone().expect("lowered")))

@@ -205,52 +205,15 @@ impl Tree5 {
             q[2],
             0.0,
         ]);
-        let v0_1 = Self::__fma(0.7, q[4], (-0.044));
-        let v0_18 = self.m3 * v0_c16 * v0_c16;
         let v0_28 = self.m3 * v0_s16 * v0_c16;
+        let v0_53 = self.m3 * v0_c16;
+        let v0_18 = self.m3 * v0_c16 * v0_c16;
+        let v0_121 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v0_86 = self.m3 * v0_s16;
+        let v0_117 = Self::__fma(0.15, v0_53, Self::__fma(0.3, self.m3, 0.21));
+        let v0_1 = Self::__fma(0.7, q[4], (-0.044));
         let v0_39 = self.m3 * v0_s16 * v0_s16;
         let v0_46 = q[4] * q[4];
-        let v0_53 = self.m3 * v0_c16;
-        let v0_62 = self.m3 * v0_c10 * v0_s16;
-        let v0_64 = self.m3 * v0_s10 * v0_c16;
-        let v0_65 = (-0.021) * (v0_64 + v0_62);
-        m[(0, 2)] = v0_65;
-        m[(2, 0)] = v0_65;
-        let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
-        let v0_67 = Self::__fma((-0.15), v0_1, -v0_66);
-        let v0_69 = Self::__fma(0.0522, v0_c2, -(v0_67) * v0_s2);
-        m[(0, 3)] = v0_69;
-        m[(3, 0)] = v0_69;
-        let v0_70 = -(0.07 * v0_c2);
-        m[(0, 4)] = v0_70;
-        m[(4, 0)] = v0_70;
-        let v0_81 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.3688));
-        m[(3, 3)] = v0_81;
-        let v0_86 = self.m3 * v0_s16;
-        let v0_96 = Self::__fma(0.3, v0_1, (-0.00364));
-        let v0_117 = Self::__fma(0.15, v0_53, Self::__fma(0.3, self.m3, 0.21));
-        let v0_121 = Self::__fma(0.0525, self.m3, (-0.006));
-        let v0_132 = Self::__fma(
-            0.075,
-            v0_39,
-            Self::__fma(v0_121 * v0_c16, v0_c16, Self::__fma(0.09, self.m3, 0.0855)),
-        );
-        let v0_139 = Self::__fma(
-            (-0.15),
-            v0_117,
-            Self::__fma(0.0015, v0_53, Self::__fma(0.003, self.m3, (-0.0016))),
-        );
-        let v0_141 = Self::__fma(v0_s10, v0_139, (-0.021) * v0_62);
-        m[(0, 1)] = v0_141;
-        m[(1, 0)] = v0_141;
-        let v0_143 = Self::__fma((-0.0525), self.m3, 0.008);
-        let v0_144 = Self::__fma((-0.0375), self.m3, -v0_143);
-        let v0_145 = Self::__fma(0.045, v0_53, Self::__fma(0.0375, self.m3, -v0_144));
-        m[(1, 2)] = v0_145;
-        m[(2, 1)] = v0_145;
-        let v0_146 = Self::__fma(0.0375, self.m3, -v0_144);
-        m[(2, 2)] = v0_146;
-        let v0_147 = Self::__fma((-0.1948), v0_s2, v0_96 * v0_c2);
         let v0_149 = Self::__fma(
             (-0.075),
             v0_28,
@@ -261,10 +224,38 @@ impl Tree5 {
             v0_117,
             Self::__fma(0.075, v0_18, v0_121 * v0_s16 * v0_s16),
         );
-        let v0_153 = Self::__fma(v0_c10, v0_151, v0_s10 * v0_149);
         let v0_155 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.10104));
+        let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
+        let v0_96 = Self::__fma(0.3, v0_1, (-0.00364));
+        let v0_132 = Self::__fma(
+            0.075,
+            v0_39,
+            Self::__fma(v0_121 * v0_c16, v0_c16, Self::__fma(0.09, self.m3, 0.0855)),
+        );
+        let v0_143 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v0_67 = Self::__fma((-0.15), v0_1, -v0_66);
+        let v0_147 = Self::__fma((-0.1948), v0_s2, v0_96 * v0_c2);
+        let v0_153 = Self::__fma(v0_c10, v0_151, v0_s10 * v0_149);
         let v0_157 = Self::__fma(-(v0_96), v0_s2, v0_155 * v0_c2);
+        let v0_62 = self.m3 * v0_c10 * v0_s16;
+        let v0_64 = self.m3 * v0_s10 * v0_c16;
+        let v0_144 = Self::__fma((-0.0375), self.m3, -v0_143);
         let v0_160 = Self::__fma(v0_c10, v0_149, v0_s10 * v0_132);
+        let v0_139 = Self::__fma(
+            (-0.15),
+            v0_117,
+            Self::__fma(0.0015, v0_53, Self::__fma(0.003, self.m3, (-0.0016))),
+        );
+        let v0_69 = Self::__fma(0.0522, v0_c2, -(v0_67) * v0_s2);
+        m[(0, 3)] = v0_69;
+        m[(3, 0)] = v0_69;
+        let v0_65 = (-0.021) * (v0_64 + v0_62);
+        m[(0, 2)] = v0_65;
+        m[(2, 0)] = v0_65;
+        let v0_81 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.3688));
+        m[(3, 3)] = v0_81;
+        let v0_146 = Self::__fma(0.0375, self.m3, -v0_144);
+        m[(2, 2)] = v0_146;
         let v0_162 = Self::__fma(
             v0_c10,
             v0_153,
@@ -283,6 +274,15 @@ impl Tree5 {
             ),
         );
         m[(0, 0)] = v0_162;
+        let v0_70 = -(0.07 * v0_c2);
+        m[(0, 4)] = v0_70;
+        m[(4, 0)] = v0_70;
+        let v0_141 = Self::__fma(v0_s10, v0_139, (-0.021) * v0_62);
+        m[(0, 1)] = v0_141;
+        m[(1, 0)] = v0_141;
+        let v0_145 = Self::__fma(0.045, v0_53, Self::__fma(0.0375, self.m3, -v0_144));
+        m[(1, 2)] = v0_145;
+        m[(2, 1)] = v0_145;
         let v0_163 = Self::__fma(
             0.6,
             v0_117,
@@ -1471,17 +1471,17 @@ impl Tree5 {
             0.0,
             0.0,
         ]);
-        let v7_5 = v7_s0 * v7_s3;
         let v7_8 = v7_c3 * v7_s0;
+        let v7_5 = v7_s0 * v7_s3;
         let v7_9 = q[4] * v7_8;
-        let v7_10 = Self::__fma(0.3, v7_5, Self::__fma((-0.1), v7_c0, -v7_9));
-        let v7_13 = Self::__fma(0.3, v7_c3, q[4] * v7_s3);
-        let v7_14 = -(v7_c0 * v7_13);
         let v7_15 = v7_c3 * v7_c0;
         let v7_17 = v7_c0 * v7_s3;
         let v7_19 = Self::__fma(q[4], v7_15, Self::__fma((-0.3), v7_17, (-0.1) * v7_s0));
-        let v7_20 = -(v7_s0 * v7_13);
         let v7_23 = Self::__fma((-0.3), v7_5, Self::__fma(0.1, v7_c0, v7_9));
+        let v7_13 = Self::__fma(0.3, v7_c3, q[4] * v7_s3);
+        let v7_10 = Self::__fma(0.3, v7_5, Self::__fma((-0.1), v7_c0, -v7_9));
+        let v7_14 = -(v7_c0 * v7_13);
+        let v7_20 = -(v7_s0 * v7_13);
         let v7_25 = Self::__fma(v7_s0, v7_23, v7_c0 * v7_19);
         let v7_26 = -(v7_c0);
         {
@@ -4420,12 +4420,9 @@ impl Tree5 {
             0.0,
             0.0,
         ]);
-        let v20_5 = v20_s0 * v20_s3;
         let v20_8 = v20_c3 * v20_s0;
+        let v20_5 = v20_s0 * v20_s3;
         let v20_9 = q[4] * v20_8;
-        let v20_10 = Self::__fma(0.3, v20_5, Self::__fma((-0.1), v20_c0, -v20_9));
-        let v20_13 = Self::__fma(0.3, v20_c3, q[4] * v20_s3);
-        let v20_14 = -(v20_c0 * v20_13);
         let v20_15 = v20_c3 * v20_c0;
         let v20_17 = v20_c0 * v20_s3;
         let v20_19 = Self::__fma(
@@ -4433,8 +4430,11 @@ impl Tree5 {
             v20_15,
             Self::__fma((-0.3), v20_17, (-0.1) * v20_s0),
         );
-        let v20_20 = -(v20_s0 * v20_13);
         let v20_23 = Self::__fma((-0.3), v20_5, Self::__fma(0.1, v20_c0, v20_9));
+        let v20_13 = Self::__fma(0.3, v20_c3, q[4] * v20_s3);
+        let v20_10 = Self::__fma(0.3, v20_5, Self::__fma((-0.1), v20_c0, -v20_9));
+        let v20_14 = -(v20_c0 * v20_13);
+        let v20_20 = -(v20_s0 * v20_13);
         let v20_25 = Self::__fma(v20_s0, v20_23, v20_c0 * v20_19);
         let v20_26 = -(v20_c0);
         {
