@@ -5,8 +5,9 @@
 //! longest chain of latencies from a statement to the function's end, counted back from the
 //! end), values are computed just before the chains that need them; that order is taken where
 //! it keeps at least an eighth fewer values live at once than the given one, not elsewhere (the
-//! Puma's τ, no fewer live values, ran 4 % slower in it). A/B (BENCHMARKS.md, stop 40): the
-//! RX-90's C q̇ 85 → 54 live values, 0.94 × the time; the generic 6R's τ 75 → 60, 0.98.
+//! Puma's τ, 59 live values either way, ran 1.03–1.09 × the time in it in three runs of four).
+//! A/B (BENCHMARKS.md, stop 40): the RX-90's C q̇ 85 → 54 live values, 0.94 × the time; the
+//! generic 6R's τ 75 → 60, 0.98.
 
 use proc_macro2::{TokenStream, TokenTree};
 use std::collections::HashMap;
