@@ -2,7 +2,7 @@
 //! argument come from one `sin_cos`; constants and inputs are inlined; each node's expression and
 //! the cycle its value is ready from `arith` (a sum's terms and a product's factors in the order
 //! their values are ready, so that a late value waits at the end of a chain, not at its start);
-//! the statements then in the order `order` picks for the registers.
+//! `Lowered::in_order` then puts the emitted statements in the order `order` picks.
 
 use crate::emit::{Input, Stats};
 use crate::ir::{Graph, NodeId, Op, Power};
@@ -19,9 +19,22 @@ pub(crate) const CHUNK: usize = 24;
 
 pub(crate) struct Lowered {
     pub stmts: Vec<TokenStream>,
+    /// The cycle each statement's value is ready (the lowering's latency estimate), for
+    /// `in_order`, which takes it.
+    ready: Vec<u32>,
     /// The value of each requested output node.
     pub values: HashMap<NodeId, TokenStream>,
     pub stats: Stats,
+}
+
+impl Lowered {
+    /// The statements in the order `order` picks for the registers: for the lowering that is
+    /// emitted, not for those only costed (`share::operation_count`) or set aside.
+    pub(crate) fn in_order(mut self) -> Self {
+        let ready = std::mem::take(&mut self.ready);
+        self.stmts = order::by_register_pressure(std::mem::take(&mut self.stmts), &ready);
+        self
+    }
 }
 
 pub(crate) fn literal(x: f64) -> TokenStream {
@@ -246,13 +259,13 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         tok[i] = Some(named(value, name, &mut stmts));
         stmt_ready.resize(stmts.len(), r);
     }
-    let stmts = order::by_register_pressure(stmts, &stmt_ready);
     let values = outputs
         .iter()
         .map(|&o| (o, tok[o].clone().expect("lowered")))
         .collect();
     Lowered {
         stmts,
+        ready: stmt_ready,
         values,
         stats,
     }
