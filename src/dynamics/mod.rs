@@ -23,6 +23,7 @@ pub mod floating;
 pub mod grouping_fit;
 pub mod lagrange;
 pub mod lanes;
+pub mod mass_matrix_lanes;
 pub mod newton_euler;
 pub mod numeric_grouping;
 pub mod regressor;

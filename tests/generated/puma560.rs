@@ -8267,56 +8267,56 @@ impl Puma560 {
             q[2],
             q[3],
         ]);
-        let v15_3203 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
-        let v15_3208 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
-        let v15_3270 = Self::__fma(v15_c2, v15_3203, -(v15_s2 * v15_c9) * v15_3208);
-        let v15_7565 = Self::__fma(
+        let v15_3258 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
+        let v15_3263 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
+        let v15_3325 = Self::__fma(v15_c2, v15_3258, -(v15_s2 * v15_c9) * v15_3263);
+        let v15_7583 = Self::__fma(
             0.4318,
-            v15_s0 + v15_3203,
-            Self::__fma(0.0203, v15_3208, 0.6718299999999999),
+            v15_s0 + v15_3258,
+            Self::__fma(0.0203, v15_3263, 0.6718299999999999),
         );
-        let v15_9010 = Self::__fma(
+        let v15_9028 = Self::__fma(
             0.07,
-            v15_3203,
+            v15_3258,
             Self::__fma(0.4318, v15_s0, 0.6718299999999999),
         );
-        let v15_9011 = Self::__fma(
+        let v15_9029 = Self::__fma(
             0.032,
-            v15_3270,
+            v15_3325,
             Self::__fma(
                 0.4318,
-                v15_s0 + v15_3203,
-                Self::__fma(0.0203, v15_3208, 0.6718299999999999),
+                v15_s0 + v15_3258,
+                Self::__fma(0.0203, v15_3263, 0.6718299999999999),
             ),
         );
-        let v15_9012 = Self::__fma(
+        let v15_9030 = Self::__fma(
             0.068,
             v15_s0,
             Self::__fma(0.006, v15_c0, 0.6718299999999999),
         );
-        let v15_9013 = Self::__fma(
+        let v15_9031 = Self::__fma(
             0.4508,
-            v15_3203,
+            v15_3258,
             Self::__fma(
                 0.0203,
-                v15_3208,
+                v15_3263,
                 Self::__fma(0.4318, v15_s0, 0.6718299999999999),
             ),
         );
-        let v15_9014 = Self::__fma(
+        let v15_9032 = Self::__fma(
             0.8829,
-            v15_9011,
+            v15_9029,
             Self::__fma(
                 8.0442,
-                v15_9013,
+                v15_9031,
                 Self::__fma(
                     3.3354,
-                    v15_7565,
-                    Self::__fma(47.088, v15_9010, 170.694 * v15_9012),
+                    v15_7583,
+                    Self::__fma(47.088, v15_9028, 170.694 * v15_9030),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_9014])
+        <::nalgebra::SVector<f64, 1>>::from([v15_9032])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

@@ -1,12 +1,14 @@
 //! The fixed-base robot's candidate forms of the dynamics: B on the links and on the base
-//! parameters' bodies, C three ways, g, τ, C q̇ and the bias by Newton–Euler on expressions and on
-//! named ones, ∂τ several ways (also in vector lanes), named sums put back where used once.
+//! parameters' bodies (also in vector lanes), C three ways, g, τ, C q̇ and the bias by
+//! Newton–Euler on expressions and on named ones, ∂τ several ways (also in vector lanes), named
+//! sums put back where used once.
 
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
 use crate::dynamics::crba::{
     mass_matrix_crba, mass_matrix_crba_by, mass_matrix_crba_with, Transport,
 };
 use crate::dynamics::lanes::LaneForm;
+use crate::dynamics::mass_matrix_lanes::mass_matrix_lanes;
 use crate::dynamics::newton_euler::State;
 use crate::dynamics::rnea_derivatives::{tau_derivatives_in_lanes, tau_position_derivatives_with};
 use crate::dynamics::{inverse_dynamics, Dynamics, Options, Terms};
@@ -31,6 +33,9 @@ pub(super) struct DynamicsForms {
     pub(super) coriolis: [Vec<Expr>; 2],
     /// The recursion with its pairs carried four wrenches at a time in vector lanes.
     pub(super) coriolis_lanes: Option<LaneCandidate>,
+    /// B with its column wrenches carried four at a time in vector lanes, on the links and on
+    /// the base parameters' bodies (`on_base` of each).
+    pub(super) mass_matrix_lanes: Vec<(bool, LaneCandidate)>,
     /// g, τ and C q̇ by Newton–Euler on the expressions, and on named ones.
     pub(super) gravity: [Vec<Expr>; 2],
     pub(super) tau: [Vec<Expr>; 2],
@@ -126,12 +131,14 @@ pub(super) fn dynamics_forms(
         base: None,
     };
     // The recursive forms with their carried quantities named (`intermediates`).
-    let (named, names) =
-        intermediates::naming(|| recursive_forms(robot, chain, q, on_base, &derivatives, &moving));
+    let (named, names) = intermediates::naming(|| {
+        recursive_forms(robot, chain, q, (on_base, &rotors), &derivatives, &moving)
+    });
     let Recursive {
         coriolis,
         recursive,
         coriolis_lanes,
+        mass_matrix_lanes,
         newton_euler: [gravity, tau, coriolis_times_qd, bias],
         dtau_lanes,
     } = named;
@@ -142,12 +149,20 @@ pub(super) fn dynamics_forms(
     let coriolis_lanes =
         coriolis_lanes.map(|(scalar, program)| lane_candidate(scalar, program, &inline));
     let dtau_lanes = dtau_lane_forms(robot, dtau_lanes, &inline);
+    let mass_matrix_lanes = mass_matrix_lanes
+        .into_iter()
+        .zip([false, true])
+        .filter_map(|(form, on_base)| {
+            form.map(|(scalar, program)| (on_base, lane_candidate(scalar, program, &inline)))
+        })
+        .collect();
     let [gravity, tau, coriolis_times_qd, bias] =
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
     DynamicsForms {
         mass_matrices,
         coriolis,
         coriolis_lanes,
+        mass_matrix_lanes,
         gravity,
         tau,
         coriolis_times_qd,
@@ -171,6 +186,9 @@ struct Recursive {
     /// bodies.
     recursive: Vec<Option<DqAndC>>,
     coriolis_lanes: Option<LaneForm<Expr>>,
+    /// B with its column wrenches in vector lanes, on the links and on the base parameters'
+    /// bodies.
+    mass_matrix_lanes: [Option<LaneForm<Expr>>; 2],
     /// g, τ, C q̇ and the bias, each by Newton–Euler on expressions and on named ones.
     newton_euler: [[Vec<Expr>; 2]; 4],
     /// ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
@@ -183,7 +201,7 @@ fn recursive_forms(
     robot: &Robot,
     chain: &Instance<Expr>,
     q: &[Expr],
-    on_base: &[LinkInertia<Expr>],
+    (on_base, on_base_rotors): (&[LinkInertia<Expr>], &[Expr]),
     derivatives: &[Vec<Vec<Expr>>],
     moving: &State<Expr>,
 ) -> Recursive {
@@ -209,6 +227,18 @@ fn recursive_forms(
         })
         .collect();
     let coriolis_lanes = crate::dynamics::coriolis_lanes::coriolis_lanes(chain, moving, &bind);
+    let still = vec![Expr::zero(); chain.joints.len()];
+    let at_rest = State {
+        qd: &still,
+        qdd: &still,
+        ..*moving
+    };
+    let link_rotors: Vec<Expr> = chain.joints.iter().map(|j| j.rotor).collect();
+    let mass_matrix_lanes = [
+        (chain.link_inertias(), &link_rotors[..]),
+        (on_base.to_vec(), on_base_rotors),
+    ]
+    .map(|(bodies, rotors)| mass_matrix_lanes(chain, &bodies, rotors, &at_rest, &bind));
     let newton_euler = newton_euler_forms(robot, chain, q, &qd, &qdd);
     // ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
     let dtau_lanes: Vec<_> = [chain.link_inertias(), on_base.to_vec()]
@@ -219,6 +249,7 @@ fn recursive_forms(
         coriolis,
         recursive,
         coriolis_lanes,
+        mass_matrix_lanes,
         newton_euler,
         dtau_lanes,
     }

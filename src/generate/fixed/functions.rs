@@ -17,7 +17,8 @@ use denavit_codegen::{Function, Lanes, Output};
 /// The costed outputs, each in its cheapest form with the rustdoc of that form.
 pub(super) struct Chosen {
     /// B: on the links or on the base parameters' bodies (the composite inertias moved whole or
-    /// stepwise), or with the alike subtrees in lanes.
+    /// stepwise, or a serial chain's column wrenches in lanes), or with the alike subtrees in
+    /// lanes.
     mass_matrix: Planned,
     coriolis: Function,
     gravity: Function,
@@ -27,8 +28,8 @@ pub(super) struct Chosen {
     mass_matrix_and_bias: Function,
 }
 
-/// The forms of B (on the links, on the base parameters' bodies, each moved whole or stepwise, with
-/// the alike subtrees in lanes),
+/// The forms of B (on the links, on the base parameters' bodies, each moved whole or stepwise or
+/// with its column wrenches in lanes, with the alike subtrees in lanes),
 /// C (closed, recursive, recursive in lanes), g, τ and C q̇ (Newton–Euler on expressions, on named
 /// ones, on the base parameters' bodies, with the alike subtrees in lanes), ∂τ and forward
 /// dynamics' B with the bias costed, the cheapest chosen.
@@ -41,7 +42,7 @@ pub(super) fn choose(
     let (form, mass_matrix_and_bias) = mass_matrix_and_bias(b, forms, n);
     let mass_matrix = match mass_matrix_in_lanes(b, forms, form) {
         Some(f) => f.into(),
-        None => scalar_mass_matrix(form, n),
+        None => chain_mass_matrix(b, forms, form, n),
     };
     let coriolis = coriolis(b, forms, n);
     let [gravity, tau, coriolis_vector] = [
@@ -135,6 +136,45 @@ fn mass_matrix_in_lanes(
     let n = scalar.entries.len();
     let doc = format!("{}{ALIKE_DOC}", mass_matrix_doc(n));
     crate::generate::mass_matrix_in_lanes(b, in_lanes, &scalar.entries, doc)
+}
+
+/// B in the scalar form chosen or with its column wrenches in lanes (a serial chain's), the
+/// cheaper; the lanes compute the upper triangle's entries off the diagonal, the scalar part the
+/// rest.
+fn chain_mass_matrix(
+    b: &mut Builder,
+    forms: &DynamicsForms,
+    scalar: &MassMatrixForm,
+    n: usize,
+) -> Planned {
+    if forms.mass_matrix_lanes.is_empty() {
+        return scalar_mass_matrix(scalar, n);
+    }
+    let mut candidates = vec![Candidate::scalar(b, &upper(&scalar.entries))];
+    candidates.extend(forms.mass_matrix_lanes.iter().map(|(_, l)| l.nodes(b)));
+    let (which, chosen) = cheapest(b, candidates);
+    if which == 0 {
+        return scalar_mass_matrix(scalar, n);
+    }
+    let on_base = forms.mass_matrix_lanes[which - 1].0;
+    Function {
+        name: "mass_matrix".into(),
+        doc: format!(
+            "{}{}{COLUMNS_IN_LANES}",
+            mass_matrix_doc(n),
+            on_base_bodies(on_base)
+        ),
+        args: args("mass_matrix"),
+        output: Output::Matrix {
+            rows: n,
+            cols: n,
+            entries: chosen.ids,
+            symmetric: true,
+        },
+        private: false,
+        lanes: chosen.lanes,
+    }
+    .into()
 }
 
 /// The scalar B in the form chosen.
@@ -248,6 +288,8 @@ fn dtau(b: &mut Builder, forms: &DynamicsForms, n: usize) -> Function {
     }
 }
 
+const COLUMNS_IN_LANES: &str =
+    "\nHere with the columns' wrenches carried to the base four at a time in 4-lane vectors.";
 const ALIKE_DOC: &str = "\nHere with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.";
 const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane";
 /// Said of forward dynamics' block when B and the bias are in lanes.
