@@ -48,6 +48,9 @@ fn refused(path: &std::path::Path, line: usize, says: &str) {
         );
         assert!(!out.exists(), "a failed generate wrote its output");
     }
+    // The hostile file removed, and its folder with the last one (the two tests share it).
+    std::fs::remove_file(path).expect("the hostile file");
+    let _ = std::fs::remove_dir(path.parent().expect("a folder"));
 }
 
 #[test]

@@ -63,6 +63,24 @@ mod puma560 {
                 );
             }
         }
+        // Five with one range check (a function's lone angle and four): the same bits, the
+        // library's for all five when one is beyond the limit.
+        for five in xs.chunks_exact(5) {
+            let within = Puma560::__trig_within([five[0], five[1], five[2], five[3], five[4]]);
+            assert_eq!(within, five.iter().all(|x| x.abs() < 1e5), "{five:?}");
+            let lone = Puma560::__sin_cos_in(five[0], within);
+            let (sines, cosines) =
+                Puma560::__sin_cos4_in([five[1], five[2], five[3], five[4]], within);
+            let got = std::iter::once(lone).chain(sines.into_iter().zip(cosines));
+            for (x, (sin, cos)) in five.iter().zip(got) {
+                let want = Puma560::__sin_cos(*x);
+                assert_eq!(
+                    (sin.to_bits(), cos.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits()),
+                    "x = {x}"
+                );
+            }
+        }
     }
 }
 mod panda {

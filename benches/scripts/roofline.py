@@ -11,8 +11,8 @@ __inverse_dynamics_derivatives, __mass_matrix_and_bias) that the file has. Per f
 - instructions: arithmetic ones as emitted, a fused multiply-add, a multiplication, an addition
   or subtraction, and a 4-lane vector operation (`Self::__l*`) each counting one;
 - fma pipes: of those, the multiplications and multiply-adds (scalar or vector), plus the 23 of
-  each `__sin_cos`/`__sin_cos4` call's kernel: the work of the two FMA pipes (Zen 3 to 5 add on
-  two pipes of their own), what binds a long straight-line function;
+  each `__sin_cos`/`__sin_cos4` (or `_in`) call's kernel: the work of the two FMA pipes (Zen 3
+  to 5 add on two pipes of their own), what binds a long straight-line function;
 - path: the longest chain of dependent operations through the `let` statements, in cycles, with
   the latencies of a Zen 5 core as `benches/scripts/clock.sh` measures them (multiply-add 4,
   multiplication 3, addition 2, negation 1, a lane packed or read 3 to 4, a sine and cosine of
@@ -31,7 +31,8 @@ it assumes an unbounded out-of-order window, so a long function's path is a lowe
 import re
 import sys
 
-LATENCY = {'fma': 4, 'mul': 3, 'add': 2, 'neg': 1, 'pack': 4, 'lane': 3, 'sin_cos': 37, 'sin_cos4': 40}
+LATENCY = {'fma': 4, 'mul': 3, 'add': 2, 'neg': 1, 'pack': 4, 'lane': 3, 'sin_cos': 37, 'sin_cos4': 40,
+           'check': 0}
 # The kernel's multiplications and multiply-adds (reduction 3, powers of r 3, the two
 # polynomials 14, r·z, sin and cos 3): the same vector instructions for one lane or four.
 SIN_COS_FMA_PIPES = 23
@@ -40,6 +41,8 @@ CALLS = {
     '__lmul': ('mul', True), '__lvmul': ('mul', True), '__ladd': ('add', True), '__lsub': ('add', True),
     '__lneg': ('neg', True), '__lanes': ('pack', True), '__lane': ('lane', True), '__lsplat': ('lane', True),
     '__sin_cos': ('sin_cos', False), '__sin_cos4': ('sin_cos4', False),
+    '__sin_cos_in': ('sin_cos', False), '__sin_cos4_in': ('sin_cos4', False),
+    '__trig_within': ('check', False),  # the range check of all angles: a branch, not arithmetic
 }
 TOKEN = re.compile(r'\s*(::|[A-Za-z_][A-Za-z0-9_]*|\d+\.\d+(?:e-?\d+)?|\d+|[-+*/(),;=\[\]<>{}:.&!|^#?@$%~\'"])')
 DEFAULT = ['inverse_dynamics', 'mass_matrix', 'gravity', 'coriolis_vector',
@@ -78,7 +81,7 @@ class Analysis:
         return t
 
     def op(self, kind, vector, *inputs):
-        if kind not in ('sin_cos', 'sin_cos4'):
+        if kind not in ('sin_cos', 'sin_cos4', 'check'):
             self.counts['vector' if vector else 'scalar'] += 1
         self.counts['fma_pipes'] += {'fma': 1, 'mul': 1, 'sin_cos': SIN_COS_FMA_PIPES,
                                      'sin_cos4': SIN_COS_FMA_PIPES}.get(kind, 0)

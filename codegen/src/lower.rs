@@ -141,11 +141,16 @@ fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
 }
 
 /// The sines and cosines of inputs (the joint angles) first, four angles per call of the 4-lane
-/// `Self::__sin_cos4`, a lone last one too: the scalar helper is not inlined, and its call
-/// clobbers the registers holding the other angles' sines and cosines (the UR5's and the Puma's B
-/// ran 4 % faster without it, their g and τ the same). A function's only angle takes the scalar
-/// helper (nothing is live across its call), and so do angles computed in the function, where
-/// they are first used.
+/// `Self::__sin_cos4`, the angles left over (the count's remainder by four) in the first call,
+/// the scalar `Self::__sin_cos` for a lone one: the first angles are the base's joints', which
+/// the recursions need first, and the scalar kernel's result is ready some ten cycles before the
+/// vector kernel's (no lanes to pack and unpack). With more than one call, one range check of
+/// all the angles (`__trig_within`) comes first and each call takes its answer (`__sin_cos_in`,
+/// `__sin_cos4_in`): a call's own check falls back to the library, and a call between the kernels
+/// made LLVM spill the earlier kernel's results to the stack on the fast path too (A/B, stop 41:
+/// the Puma's τ 0.92 of its time with the lone angle last and a check per call, the generic 6R's
+/// 0.97). A function's only angle takes the scalar helper, and so do angles computed in the
+/// function, where they are first used.
 fn batch_trig(
     graph: &Graph,
     trig: &HashMap<NodeId, (Option<NodeId>, Option<NodeId>)>,
@@ -163,8 +168,23 @@ fn batch_trig(
             _ => None,
         })
         .collect();
-    angles.sort_unstable_by_key(|(a, _)| *a);
-    for group in angles.chunks(4) {
+    // In the joints' order (q's entries by index): the order the recursions need them in.
+    angles.sort_unstable_by_key(|&(a, input)| match input {
+        Input::Entry(name, k) => (0, *name, *k, a),
+        _ => (1, "", 0, a),
+    });
+    let (left_over, fours) = angles.split_at(angles.len() % 4);
+    let groups: Vec<&[(NodeId, &Input)]> = std::iter::once(left_over)
+        .filter(|g| !g.is_empty())
+        .chain(fours.chunks(4))
+        .collect();
+    let within = (groups.len() > 1).then(|| {
+        let name = format_ident!("{}within", prefix);
+        let args = angles.iter().map(|(_, input)| input_tokens(input));
+        stmts.push(quote!(let #name = Self::__trig_within([#(#args),*]);));
+        name
+    });
+    for group in groups {
         let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
         for &(a, input) in group {
             let (sn, cn) = sin_cos_names(a, trig[&a], prefix, tok);
@@ -173,9 +193,12 @@ fn batch_trig(
             cosines.push(quote!(#cn));
             args.push(input_tokens(input));
         }
-        if angles.len() == 1 {
+        if group.len() == 1 {
             let (sn, cn, arg) = (&sines[0], &cosines[0], &args[0]);
-            stmts.push(quote!(let (#sn, #cn) = Self::__sin_cos(#arg);));
+            stmts.push(match &within {
+                Some(w) => quote!(let (#sn, #cn) = Self::__sin_cos_in(#arg, #w);),
+                None => quote!(let (#sn, #cn) = Self::__sin_cos(#arg);),
+            });
             continue;
         }
         for _ in group.len()..4 {
@@ -183,9 +206,14 @@ fn batch_trig(
             cosines.push(quote!(_));
             args.push(quote!(0.0));
         }
-        stmts.push(quote!(
-            let ([#(#sines),*], [#(#cosines),*]) = Self::__sin_cos4([#(#args),*]);
-        ));
+        stmts.push(match &within {
+            Some(w) => quote!(
+                let ([#(#sines),*], [#(#cosines),*]) = Self::__sin_cos4_in([#(#args),*], #w);
+            ),
+            None => quote!(
+                let ([#(#sines),*], [#(#cosines),*]) = Self::__sin_cos4([#(#args),*]);
+            ),
+        });
     }
 }
 

@@ -110,7 +110,9 @@ fn kernel() -> TokenStream {
 /// The helpers' tokens (associated functions of the generated impl): `__sin_cos` of one angle,
 /// and `__sin_cos4` of four at once, the same arithmetic lane by lane in a loop that LLVM
 /// vectorises (one 4-lane evaluation instead of four: the UR5's B 20 % faster), each lane's
-/// result bit for bit the scalar helper's.
+/// result bit for bit the scalar helper's; each is its range check around its kernel
+/// (`__sin_cos_fast`, `__sin_cos4_fast`); `__trig_within` checks a function's angles at once,
+/// and `__sin_cos_in`, `__sin_cos4_in` take its answer (`lower::batch_trig`).
 pub(crate) fn sin_cos_helper() -> TokenStream {
     let kernel = kernel();
     let limit = lit(REDUCTION_LIMIT);
@@ -126,8 +128,7 @@ pub(crate) fn sin_cos_helper() -> TokenStream {
             if !(x > -#limit && x < #limit) {
                 return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
             }
-            #kernel
-            out
+            Self::__sin_cos_fast(x)
         }
         /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
         #[inline(always)]
@@ -136,6 +137,40 @@ pub(crate) fn sin_cos_helper() -> TokenStream {
                 let p = xs.map(Self::__sin_cos);
                 return (p.map(|p| p.0), p.map(|p| p.1));
             }
+            Self::__sin_cos4_fast(xs)
+        }
+        /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+        #[inline(always)]
+        fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+            xs.iter().fold(true, |all, x| all & (*x > -#limit) & (*x < #limit))
+        }
+        /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+        #[inline(always)]
+        fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+            if within {
+                Self::__sin_cos_fast(x)
+            } else {
+                Self::__sin_cos(x)
+            }
+        }
+        /// `__sin_cos4` with its range known.
+        #[inline(always)]
+        fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+            if within {
+                Self::__sin_cos4_fast(xs)
+            } else {
+                Self::__sin_cos4(xs)
+            }
+        }
+        /// `__sin_cos`'s kernel, for |x| < 10⁵.
+        #[inline(always)]
+        fn __sin_cos_fast(x: f64) -> (f64, f64) {
+            #kernel
+            out
+        }
+        /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
+        #[inline(always)]
+        fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
             let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
             for i in 0..4 {
                 let x = xs[i];

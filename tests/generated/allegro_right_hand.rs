@@ -75,6 +75,38 @@ impl AllegroHandRight {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -131,16 +163,9 @@ impl AllegroHandRight {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -650,24 +675,32 @@ impl AllegroHandRight {
         m[(7, 7)] = 0.0000457773746667;
         m[(11, 11)] = 0.000016593864;
         m[(15, 15)] = 0.000016593864;
-        let ([v0_s4, v0_s6, v0_s8, v0_s10], [v0_c4, v0_c6, v0_c8, v0_c10]) = Self::__sin_cos4([
+        let v0_within = Self::__trig_within([
+            q[1],
             q[2],
-            q[6],
-            q[10],
-            q[14],
-        ]);
-        let ([v0_s14, v0_s16, v0_s18, v0_s20], [v0_c14, v0_c16, v0_c18, v0_c20]) = Self::__sin_cos4([
             q[3],
+            q[5],
+            q[6],
             q[7],
+            q[9],
+            q[10],
             q[11],
+            q[13],
+            q[14],
             q[15],
         ]);
-        let ([v0_s62, v0_s64, v0_s66, v0_s68], [v0_c62, v0_c64, v0_c66, v0_c68]) = Self::__sin_cos4([
-            q[1],
-            q[5],
-            q[9],
-            q[13],
-        ]);
+        let ([v0_s62, v0_s4, v0_s14, v0_s64], [v0_c62, v0_c4, v0_c14, v0_c64]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[5]],
+            v0_within,
+        );
+        let ([v0_s6, v0_s16, v0_s66, v0_s8], [v0_c6, v0_c16, v0_c66, v0_c8]) = Self::__sin_cos4_in(
+            [q[6], q[7], q[9], q[10]],
+            v0_within,
+        );
+        let ([v0_s18, v0_s68, v0_s10, v0_s20], [v0_c18, v0_c68, v0_c10, v0_c20]) = Self::__sin_cos4_in(
+            [q[11], q[13], q[14], q[15]],
+            v0_within,
+        );
         let v0_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
         let v0_l1 = Self::__lanes(v0_s4, v0_s6, v0_s8, v0_s10);
         let v0_l2 = Self::__lanes(
@@ -1298,30 +1331,47 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v1_s0, v1_s3, v1_s7, v1_s17], [v1_c0, v1_c3, v1_c7, v1_c17]) = Self::__sin_cos4([
-            q[2],
+        let v1_within = Self::__trig_within([
             q[0],
-            q[3],
             q[1],
-        ]);
-        let ([v1_s49, v1_s54, v1_s61, v1_s65], [v1_c49, v1_c54, v1_c61, v1_c65]) = Self::__sin_cos4([
-            q[5],
+            q[2],
+            q[3],
             q[4],
-            q[7],
+            q[5],
             q[6],
-        ]);
-        let ([v1_s98, v1_s100, v1_s108, v1_s120], [v1_c98, v1_c100, v1_c108, v1_c120]) = Self::__sin_cos4([
+            q[7],
             q[9],
             q[10],
             q[11],
             q[12],
-        ]);
-        let ([v1_s124, v1_s128, v1_s136, _], [v1_c124, v1_c128, v1_c136, _]) = Self::__sin_cos4([
-            q[15],
-            q[14],
             q[13],
-            0.0,
+            q[14],
+            q[15],
         ]);
+        let ([v1_s3, v1_s17, v1_s0, _], [v1_c3, v1_c17, v1_c0, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v1_within,
+        );
+        let ([v1_s7, v1_s54, v1_s49, v1_s65], [v1_c7, v1_c54, v1_c49, v1_c65]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v1_within,
+        );
+        let ([v1_s61, v1_s98, v1_s100, v1_s108], [v1_c61, v1_c98, v1_c100, v1_c108]) = Self::__sin_cos4_in(
+            [q[7], q[9], q[10], q[11]],
+            v1_within,
+        );
+        let (
+            [v1_s120,
+            v1_s136,
+            v1_s128,
+            v1_s124,
+            ],
+            [v1_c120,
+            v1_c136,
+            v1_c128,
+            v1_c124,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v1_within);
         let v1_5 = 0.08715574269813088 * v1_c3;
         let v1_9 = v1_c7 * v1_5;
         let v1_10 = Self::__fma(0.0044003736, v1_9, 0.0099449856 * v1_5);
@@ -1459,36 +1509,40 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v2_s17, v2_s19, v2_s21, v2_s23], [v2_c17, v2_c19, v2_c21, v2_c23]) = Self::__sin_cos4([
+        let v2_within = Self::__trig_within([
+            q[0],
             q[1],
-            q[5],
-            q[9],
-            q[13],
-        ]);
-        let ([v2_s48, v2_s50, v2_s52, v2_s54], [v2_c48, v2_c50, v2_c52, v2_c54]) = Self::__sin_cos4([
             q[2],
-            q[6],
-            q[10],
-            q[14],
-        ]);
-        let ([v2_s74, v2_s76, v2_s78, v2_s80], [v2_c74, v2_c76, v2_c78, v2_c80]) = Self::__sin_cos4([
             q[3],
+            q[4],
+            q[5],
+            q[6],
             q[7],
+            q[8],
+            q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
+            q[14],
             q[15],
         ]);
-        let (
-            [v2_s103,
-            v2_s105,
-            v2_s107,
-            v2_s109,
-            ],
-            [v2_c103,
-            v2_c105,
-            v2_c107,
-            v2_c109,
-            ],
-        ) = Self::__sin_cos4([q[0], q[4], q[8], q[12]]);
+        let ([v2_s103, v2_s17, v2_s48, v2_s74], [v2_c103, v2_c17, v2_c48, v2_c74]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], q[3]],
+            v2_within,
+        );
+        let ([v2_s105, v2_s19, v2_s50, v2_s76], [v2_c105, v2_c19, v2_c50, v2_c76]) = Self::__sin_cos4_in(
+            [q[4], q[5], q[6], q[7]],
+            v2_within,
+        );
+        let ([v2_s107, v2_s21, v2_s52, v2_s78], [v2_c107, v2_c21, v2_c52, v2_c78]) = Self::__sin_cos4_in(
+            [q[8], q[9], q[10], q[11]],
+            v2_within,
+        );
+        let ([v2_s109, v2_s23, v2_s54, v2_s80], [v2_c109, v2_c23, v2_c54, v2_c80]) = Self::__sin_cos4_in(
+            [q[12], q[13], q[14], q[15]],
+            v2_within,
+        );
         let v2_2 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v2_4 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v2_6 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
@@ -2357,42 +2411,55 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
-        let ([v3_s1, v3_s21, v3_s56, v3_s88], [v3_c1, v3_c21, v3_c56, v3_c88]) = Self::__sin_cos4([
+        let v3_within = Self::__trig_within([
             q[0],
             q[1],
             q[2],
             q[3],
-        ]);
-        let (
-            [v3_s323,
-            v3_s339,
-            v3_s358,
-            v3_s426,
-            ],
-            [v3_c323,
-            v3_c339,
-            v3_c358,
-            v3_c426,
-            ],
-        ) = Self::__sin_cos4([q[5], q[6], q[7], q[4]]);
-        let (
-            [v3_s674,
-            v3_s706,
-            v3_s734,
-            v3_s968,
-            ],
-            [v3_c674,
-            v3_c706,
-            v3_c734,
-            v3_c968,
-            ],
-        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
-        let ([v3_s981, v3_s995, v3_s1008, _], [v3_c981, v3_c995, v3_c1008, _]) = Self::__sin_cos4([
+            q[4],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
             q[13],
             q[14],
             q[15],
-            0.0,
         ]);
+        let ([v3_s1, v3_s21, v3_s56, _], [v3_c1, v3_c21, v3_c56, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v3_within,
+        );
+        let ([v3_s88, v3_s426, v3_s323, v3_s339], [v3_c88, v3_c426, v3_c323, v3_c339]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v3_within,
+        );
+        let (
+            [v3_s358,
+            v3_s674,
+            v3_s706,
+            v3_s734,
+            ],
+            [v3_c358,
+            v3_c674,
+            v3_c706,
+            v3_c734,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v3_within);
+        let (
+            [v3_s968,
+            v3_s981,
+            v3_s995,
+            v3_s1008,
+            ],
+            [v3_c968,
+            v3_c981,
+            v3_c995,
+            v3_c1008,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v3_within);
         let v3_4 = 0.08715574269813088 * v3_s1;
         let v3_5 = pi[2] * v3_4;
         let v3_14 = 0.08715574269813088 * v3_c1;
@@ -3788,42 +3855,63 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 126> {
-        let ([v4_s2, v4_s11, v4_s58, v4_s168], [v4_c2, v4_c11, v4_c58, v4_c168]) = Self::__sin_cos4([
+        let v4_within = Self::__trig_within([
             q[0],
             q[1],
             q[2],
             q[3],
-        ]);
-        let (
-            [v4_s414,
-            v4_s423,
-            v4_s483,
-            v4_s628,
-            ],
-            [v4_c414,
-            v4_c423,
-            v4_c483,
-            v4_c628,
-            ],
-        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
-        let (
-            [v4_s880,
-            v4_s923,
-            v4_s1033,
-            v4_s1271,
-            ],
-            [v4_c880,
-            v4_c923,
-            v4_c1033,
-            v4_c1271,
-            ],
-        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
-        let ([v4_s1281, v4_s1326, v4_s1437, _], [v4_c1281, v4_c1326, v4_c1437, _]) = Self::__sin_cos4([
+            q[4],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
             q[13],
             q[14],
             q[15],
-            0.0,
         ]);
+        let ([v4_s2, v4_s11, v4_s58, _], [v4_c2, v4_c11, v4_c58, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v4_within,
+        );
+        let (
+            [v4_s168,
+            v4_s414,
+            v4_s423,
+            v4_s483,
+            ],
+            [v4_c168,
+            v4_c414,
+            v4_c423,
+            v4_c483,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v4_within);
+        let (
+            [v4_s628,
+            v4_s880,
+            v4_s923,
+            v4_s1033,
+            ],
+            [v4_c628,
+            v4_c880,
+            v4_c923,
+            v4_c1033,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v4_within);
+        let (
+            [v4_s1271,
+            v4_s1281,
+            v4_s1326,
+            v4_s1437,
+            ],
+            [v4_c1271,
+            v4_c1281,
+            v4_c1326,
+            v4_c1437,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v4_within);
         let v4_4 = 0.08715574269813088 * v4_c2;
         let v4_5 = -(9.81 * v4_4);
         let v4_7 = 0.08715574269813088 * v4_s2;
@@ -5286,11 +5374,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
-            q[15],
-            q[14],
+        let ([v6_s4, v6_s6, v6_s2, v6_s0], [v6_c4, v6_c6, v6_c2, v6_c0]) = Self::__sin_cos4([
             q[12],
             q[13],
+            q[14],
+            q[15],
         ]);
         let v6_8 = v6_c4 * v6_c6;
         let v6_12 = v6_c4 * v6_s6;
@@ -5445,36 +5533,48 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 16> {
-        let ([v8_s0, v8_s14, v8_s41, v8_s277], [v8_c0, v8_c14, v8_c41, v8_c277]) = Self::__sin_cos4([
-            q[3],
-            q[2],
+        let v8_within = Self::__trig_within([
             q[1],
+            q[2],
+            q[3],
+            q[5],
             q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[13],
+            q[14],
+            q[15],
         ]);
+        let ([v8_s41, v8_s14, v8_s0, v8_s287], [v8_c41, v8_c14, v8_c0, v8_c287]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[5]],
+            v8_within,
+        );
         let (
-            [v8_s279,
-            v8_s287,
+            [v8_s277,
+            v8_s279,
             v8_s564,
-            v8_s567,
+            v8_s580,
             ],
-            [v8_c279,
-            v8_c287,
+            [v8_c277,
+            v8_c279,
             v8_c564,
-            v8_c567,
+            v8_c580,
             ],
-        ) = Self::__sin_cos4([q[7], q[5], q[9], q[11]]);
+        ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v8_within);
         let (
-            [v8_s580,
+            [v8_s567,
+            v8_s880,
             v8_s839,
             v8_s841,
-            v8_s880,
             ],
-            [v8_c580,
+            [v8_c567,
+            v8_c880,
             v8_c839,
             v8_c841,
-            v8_c880,
             ],
-        ) = Self::__sin_cos4([q[10], q[14], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v8_within);
         let v8_3 = Self::__fma((-0.0000176458), v8_s0, 0.0000012936 * v8_c0);
         let v8_5 = Self::__fma((-0.0000012936), v8_s0, 0.000005669248 * v8_c0);
         let v8_7 = Self::__fma(v8_s0, v8_5, v8_c0 * v8_3);
@@ -6487,30 +6587,40 @@ impl AllegroHandRight {
         qd: &::nalgebra::SVector<f64, 16>,
         qdd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 16>) {
-        let ([v9_s3, v9_s5, v9_s7, v9_s9], [v9_c3, v9_c5, v9_c7, v9_c9]) = Self::__sin_cos4([
+        let v9_within = Self::__trig_within([
             q[0],
-            q[4],
-            q[8],
-            q[12],
-        ]);
-        let ([v9_s20, v9_s22, v9_s24, v9_s26], [v9_c20, v9_c22, v9_c24, v9_c26]) = Self::__sin_cos4([
             q[1],
-            q[5],
-            q[9],
-            q[13],
-        ]);
-        let ([v9_s39, v9_s41, v9_s43, v9_s45], [v9_c39, v9_c41, v9_c43, v9_c45]) = Self::__sin_cos4([
             q[2],
-            q[6],
-            q[10],
-            q[14],
-        ]);
-        let ([v9_s47, v9_s49, v9_s51, v9_s53], [v9_c47, v9_c49, v9_c51, v9_c53]) = Self::__sin_cos4([
             q[3],
+            q[4],
+            q[5],
+            q[6],
             q[7],
+            q[8],
+            q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
+            q[14],
             q[15],
         ]);
+        let ([v9_s3, v9_s20, v9_s39, v9_s47], [v9_c3, v9_c20, v9_c39, v9_c47]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], q[3]],
+            v9_within,
+        );
+        let ([v9_s5, v9_s22, v9_s41, v9_s49], [v9_c5, v9_c22, v9_c41, v9_c49]) = Self::__sin_cos4_in(
+            [q[4], q[5], q[6], q[7]],
+            v9_within,
+        );
+        let ([v9_s7, v9_s24, v9_s43, v9_s51], [v9_c7, v9_c24, v9_c43, v9_c51]) = Self::__sin_cos4_in(
+            [q[8], q[9], q[10], q[11]],
+            v9_within,
+        );
+        let ([v9_s9, v9_s26, v9_s45, v9_s53], [v9_c9, v9_c26, v9_c45, v9_c53]) = Self::__sin_cos4_in(
+            [q[12], q[13], q[14], q[15]],
+            v9_within,
+        );
         let v9_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
         let v9_l1 = Self::__lanes(0.0, 0.005, 0.0, 0.0);
         let v9_l2 = Self::__lanes(0.0, 1.0, 0.0, 0.0);
@@ -10213,42 +10323,56 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 16> {
+        let v10_within = Self::__trig_within([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[13],
+            q[14],
+            q[15],
+        ]);
         let (
             [v10_s12,
+            v10_s25,
+            v10_s41,
             v10_s14,
-            v10_s16,
-            v10_s18,
             ],
             [v10_c12,
+            v10_c25,
+            v10_c41,
             v10_c14,
-            v10_c16,
-            v10_c18,
             ],
-        ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
+        ) = Self::__sin_cos4_in([q[1], q[2], q[3], q[5]], v10_within);
         let (
-            [v10_s25,
-            v10_s27,
-            v10_s29,
-            v10_s31,
-            ],
-            [v10_c25,
-            v10_c27,
-            v10_c29,
-            v10_c31,
-            ],
-        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
-        let (
-            [v10_s41,
+            [v10_s27,
             v10_s43,
-            v10_s45,
+            v10_s16,
+            v10_s29,
+            ],
+            [v10_c27,
+            v10_c43,
+            v10_c16,
+            v10_c29,
+            ],
+        ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v10_within);
+        let (
+            [v10_s45,
+            v10_s18,
+            v10_s31,
             v10_s47,
             ],
-            [v10_c41,
-            v10_c43,
-            v10_c45,
+            [v10_c45,
+            v10_c18,
+            v10_c31,
             v10_c47,
             ],
-        ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
+        ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v10_within);
         let v10_l0 = Self::__lanes(1.0, 0.0, 1.0, 1.0);
         let v10_l1 = Self::__lanes(
             0.0000017622,
@@ -11036,54 +11160,63 @@ impl AllegroHandRight {
         qd_r: &::nalgebra::SVector<f64, 16>,
         qdd_r: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 16, 126> {
+        let v11_within = Self::__trig_within([
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+        ]);
+        let ([v11_s2, v11_s11, v11_s53, _], [v11_c2, v11_c11, v11_c53, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v11_within,
+        );
         let (
-            [v11_s2,
-            v11_s11,
-            v11_s53,
-            v11_s236,
-            ],
-            [v11_c2,
-            v11_c11,
-            v11_c53,
-            v11_c236,
-            ],
-        ) = Self::__sin_cos4([q[0], q[1], q[2], q[3]]);
-        let (
-            [v11_s601,
+            [v11_s236,
+            v11_s601,
             v11_s610,
             v11_s672,
-            v11_s896,
             ],
-            [v11_c601,
+            [v11_c236,
+            v11_c601,
             v11_c610,
             v11_c672,
-            v11_c896,
             ],
-        ) = Self::__sin_cos4([q[4], q[5], q[6], q[7]]);
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v11_within);
         let (
-            [v11_s1280,
+            [v11_s896,
+            v11_s1280,
             v11_s1320,
             v11_s1492,
-            v11_s1852,
             ],
-            [v11_c1280,
+            [v11_c896,
+            v11_c1280,
             v11_c1320,
             v11_c1492,
-            v11_c1852,
             ],
-        ) = Self::__sin_cos4([q[9], q[10], q[11], q[12]]);
+        ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v11_within);
         let (
-            [v11_s1861,
+            [v11_s1852,
+            v11_s1861,
             v11_s1901,
             v11_s2084,
-            _,
             ],
-            [v11_c1861,
+            [v11_c1852,
+            v11_c1861,
             v11_c1901,
             v11_c2084,
-            _,
             ],
-        ) = Self::__sin_cos4([q[13], q[14], q[15], 0.0]);
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v11_within);
         let v11_4 = 0.08715574269813088 * v11_c2;
         let v11_5 = -(9.81 * v11_4);
         let v11_7 = 0.08715574269813088 * v11_s2;
@@ -13541,12 +13674,24 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
-        let ([v12_s3, v12_s14, v12_s39, v12_s73], [v12_c3, v12_c14, v12_c39, v12_c73]) = Self::__sin_cos4([
+        let v12_within = Self::__trig_within([
             q[1],
             q[2],
             q[3],
             q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[13],
+            q[14],
+            q[15],
         ]);
+        let ([v12_s3, v12_s14, v12_s39, v12_s73], [v12_c3, v12_c14, v12_c39, v12_c73]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[5]],
+            v12_within,
+        );
         let (
             [v12_s91,
             v12_s121,
@@ -13558,7 +13703,7 @@ impl AllegroHandRight {
             v12_c154,
             v12_c165,
             ],
-        ) = Self::__sin_cos4([q[6], q[7], q[9], q[10]]);
+        ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v12_within);
         let (
             [v12_s190,
             v12_s224,
@@ -13570,7 +13715,7 @@ impl AllegroHandRight {
             v12_c235,
             v12_c260,
             ],
-        ) = Self::__sin_cos4([q[11], q[13], q[14], q[15]]);
+        ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_5 = 0.5 * qd[0] * qd[0] * v12_s3 * v12_s3;
         let v12_7 = qd[0] * v12_s3;
@@ -13882,42 +14027,47 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 126> {
-        let ([v13_s3, v13_s5, v13_s9, v13_s22], [v13_c3, v13_c5, v13_c9, v13_c22]) = Self::__sin_cos4([
+        let v13_within = Self::__trig_within([
             q[0],
-            q[4],
-            q[12],
             q[1],
-        ]);
-        let (
-            [v13_s24,
-            v13_s26,
-            v13_s28,
-            v13_s41,
-            ],
-            [v13_c24,
-            v13_c26,
-            v13_c28,
-            v13_c41,
-            ],
-        ) = Self::__sin_cos4([q[5], q[9], q[13], q[2]]);
-        let (
-            [v13_s43,
-            v13_s45,
-            v13_s47,
-            v13_s49,
-            ],
-            [v13_c43,
-            v13_c45,
-            v13_c47,
-            v13_c49,
-            ],
-        ) = Self::__sin_cos4([q[6], q[10], q[14], q[3]]);
-        let ([v13_s51, v13_s53, v13_s55, _], [v13_c51, v13_c53, v13_c55, _]) = Self::__sin_cos4([
+            q[2],
+            q[3],
+            q[4],
+            q[5],
+            q[6],
             q[7],
+            q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
+            q[14],
             q[15],
-            0.0,
         ]);
+        let ([v13_s3, v13_s22, v13_s41, _], [v13_c3, v13_c22, v13_c41, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v13_within,
+        );
+        let ([v13_s49, v13_s5, v13_s24, v13_s43], [v13_c49, v13_c5, v13_c24, v13_c43]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v13_within,
+        );
+        let (
+            [v13_s51,
+            v13_s26,
+            v13_s45,
+            v13_s53,
+            ],
+            [v13_c51,
+            v13_c26,
+            v13_c45,
+            v13_c53,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v13_within);
+        let ([v13_s9, v13_s28, v13_s47, v13_s55], [v13_c9, v13_c28, v13_c47, v13_c55]) = Self::__sin_cos4_in(
+            [q[12], q[13], q[14], q[15]],
+            v13_within,
+        );
         let v13_1974 = -(9.81 * v13_s26);
         let v13_7112 = Self::__fma(v13_s45, v13_s26, -(v13_c26) * v13_c45);
         let v13_7118 = Self::__fma(-(v13_c26), v13_s45, -(v13_c45) * v13_s26);
@@ -14143,42 +14293,56 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
+        let v14_within = Self::__trig_within([
+            q[1],
+            q[2],
+            q[3],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[13],
+            q[14],
+            q[15],
+        ]);
         let (
             [v14_s22,
+            v14_s41,
+            v14_s49,
             v14_s24,
-            v14_s26,
-            v14_s28,
             ],
             [v14_c22,
+            v14_c41,
+            v14_c49,
             v14_c24,
-            v14_c26,
-            v14_c28,
             ],
-        ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
+        ) = Self::__sin_cos4_in([q[1], q[2], q[3], q[5]], v14_within);
         let (
-            [v14_s41,
-            v14_s43,
-            v14_s45,
-            v14_s47,
-            ],
-            [v14_c41,
-            v14_c43,
-            v14_c45,
-            v14_c47,
-            ],
-        ) = Self::__sin_cos4([q[2], q[6], q[10], q[14]]);
-        let (
-            [v14_s49,
+            [v14_s43,
             v14_s51,
-            v14_s53,
+            v14_s26,
+            v14_s45,
+            ],
+            [v14_c43,
+            v14_c51,
+            v14_c26,
+            v14_c45,
+            ],
+        ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v14_within);
+        let (
+            [v14_s53,
+            v14_s28,
+            v14_s47,
             v14_s55,
             ],
-            [v14_c49,
-            v14_c51,
-            v14_c53,
+            [v14_c53,
+            v14_c28,
+            v14_c47,
             v14_c55,
             ],
-        ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
+        ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v14_within);
         let v14_174 = Self::__fma(0.000005669248, v14_s49, 0.0000012936 * v14_c49);
         let v14_176 = Self::__fma(0.0000012936, v14_s49, 0.0000176458 * v14_c49);
         let v14_178 = Self::__fma(
@@ -14805,42 +14969,63 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s1, v15_s5, v15_s12, v15_s14], [v15_c1, v15_c5, v15_c12, v15_c14]) = Self::__sin_cos4([
-            q[1],
+        let v15_within = Self::__trig_within([
             q[0],
-            q[14],
-            q[13],
-        ]);
-        let (
-            [v15_s18,
-            v15_s30,
-            v15_s40,
-            v15_s43,
-            ],
-            [v15_c18,
-            v15_c30,
-            v15_c40,
-            v15_c43,
-            ],
-        ) = Self::__sin_cos4([q[12], q[15], q[9], q[6]]);
-        let (
-            [v15_s45,
-            v15_s47,
-            v15_s63,
-            v15_s78,
-            ],
-            [v15_c45,
-            v15_c47,
-            v15_c63,
-            v15_c78,
-            ],
-        ) = Self::__sin_cos4([q[5], q[4], q[7], q[10]]);
-        let ([v15_s85, v15_s98, v15_s104, _], [v15_c85, v15_c98, v15_c104, _]) = Self::__sin_cos4([
-            q[11],
+            q[1],
             q[2],
             q[3],
-            0.0,
+            q[4],
+            q[5],
+            q[6],
+            q[7],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
         ]);
+        let ([v15_s5, v15_s1, v15_s98, _], [v15_c5, v15_c1, v15_c98, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v15_within,
+        );
+        let (
+            [v15_s104,
+            v15_s47,
+            v15_s45,
+            v15_s43,
+            ],
+            [v15_c104,
+            v15_c47,
+            v15_c45,
+            v15_c43,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v15_within);
+        let (
+            [v15_s63,
+            v15_s40,
+            v15_s78,
+            v15_s85,
+            ],
+            [v15_c63,
+            v15_c40,
+            v15_c78,
+            v15_c85,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v15_within);
+        let (
+            [v15_s18,
+            v15_s14,
+            v15_s12,
+            v15_s30,
+            ],
+            [v15_c18,
+            v15_c14,
+            v15_c12,
+            v15_c30,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v15_within);
         let v15_8 = 0.08715574269813088 * v15_s5;
         let v15_10 = Self::__fma(v15_s1, v15_8, -(0.9961946980960786) * v15_c1);
         let v15_11 = Self::__fma((-0.054), v15_10, 0.01479559304877569);
@@ -14940,48 +15125,72 @@ impl AllegroHandRight {
         q: &::nalgebra::SVector<f64, 16>,
         qd: &::nalgebra::SVector<f64, 16>,
     ) -> (::nalgebra::SMatrix<f64, 16, 16>, ::nalgebra::SMatrix<f64, 16, 1>) {
-        let ([v16_s4, v16_s6, v16_s8, v16_s10], [v16_c4, v16_c6, v16_c8, v16_c10]) = Self::__sin_cos4([
+        let v16_within = Self::__trig_within([
+            q[0],
+            q[1],
             q[2],
+            q[3],
+            q[4],
+            q[5],
             q[6],
+            q[7],
+            q[8],
+            q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
             q[14],
+            q[15],
         ]);
         let (
-            [v16_s14,
-            v16_s16,
-            v16_s18,
-            v16_s20,
-            ],
-            [v16_c14,
-            v16_c16,
-            v16_c18,
-            v16_c20,
-            ],
-        ) = Self::__sin_cos4([q[3], q[7], q[11], q[15]]);
-        let (
-            [v16_s62,
-            v16_s64,
-            v16_s66,
-            v16_s68,
-            ],
-            [v16_c62,
-            v16_c64,
-            v16_c66,
-            v16_c68,
-            ],
-        ) = Self::__sin_cos4([q[1], q[5], q[9], q[13]]);
-        let (
             [v16_s121,
-            v16_s123,
-            v16_s125,
-            v16_s127,
+            v16_s62,
+            v16_s4,
+            v16_s14,
             ],
             [v16_c121,
-            v16_c123,
-            v16_c125,
-            v16_c127,
+            v16_c62,
+            v16_c4,
+            v16_c14,
             ],
-        ) = Self::__sin_cos4([q[0], q[4], q[8], q[12]]);
+        ) = Self::__sin_cos4_in([q[0], q[1], q[2], q[3]], v16_within);
+        let (
+            [v16_s123,
+            v16_s64,
+            v16_s6,
+            v16_s16,
+            ],
+            [v16_c123,
+            v16_c64,
+            v16_c6,
+            v16_c16,
+            ],
+        ) = Self::__sin_cos4_in([q[4], q[5], q[6], q[7]], v16_within);
+        let (
+            [v16_s125,
+            v16_s66,
+            v16_s8,
+            v16_s18,
+            ],
+            [v16_c125,
+            v16_c66,
+            v16_c8,
+            v16_c18,
+            ],
+        ) = Self::__sin_cos4_in([q[8], q[9], q[10], q[11]], v16_within);
+        let (
+            [v16_s127,
+            v16_s68,
+            v16_s10,
+            v16_s20,
+            ],
+            [v16_c127,
+            v16_c68,
+            v16_c10,
+            v16_c20,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v16_within);
         let v16_100 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v16_102 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
         let v16_104 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
@@ -16494,11 +16703,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
-            q[3],
-            q[2],
+        let ([v17_s4, v17_s6, v17_s2, v17_s0], [v17_c4, v17_c6, v17_c2, v17_c0]) = Self::__sin_cos4([
             q[0],
             q[1],
+            q[2],
+            q[3],
         ]);
         let v17_8 = v17_c4 * v17_c6;
         let v17_12 = v17_c4 * v17_s6;
@@ -16565,10 +16774,10 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v18_s2, v18_s4, v18_s6, _], [v18_c2, v18_c4, v18_c6, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v18_s4, v18_s6, v18_s2, _], [v18_c4, v18_c6, v18_c2, _]) = Self::__sin_cos4([
             q[0],
             q[1],
+            q[2],
             0.0,
         ]);
         let v18_8 = 0.9961946980960786 * v18_s6;
@@ -16652,11 +16861,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v19_s0, v19_s2, v19_s4, v19_s6], [v19_c0, v19_c2, v19_c4, v19_c6]) = Self::__sin_cos4([
-            q[3],
-            q[2],
+        let ([v19_s4, v19_s6, v19_s2, v19_s0], [v19_c4, v19_c6, v19_c2, v19_c0]) = Self::__sin_cos4([
             q[0],
             q[1],
+            q[2],
+            q[3],
         ]);
         let v19_31 = 0.9961946980960786 * v19_s6;
         let v19_34 = 0.08715574269813088 * v19_c6;
@@ -16858,11 +17067,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v21_s0, v21_s2, v21_s4, v21_s9], [v21_c0, v21_c2, v21_c4, v21_c9]) = Self::__sin_cos4([
-            q[7],
+        let ([v21_s2, v21_s9, v21_s4, v21_s0], [v21_c2, v21_c9, v21_c4, v21_c0]) = Self::__sin_cos4([
             q[4],
-            q[6],
             q[5],
+            q[6],
+            q[7],
         ]);
         let v21_11 = v21_c2 * v21_s9;
         let v21_13 = Self::__fma(-(v21_s4), v21_11, -(v21_s2) * v21_c4);
@@ -16938,10 +17147,10 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v22_s2, v22_s4, v22_s6, _], [v22_c2, v22_c4, v22_c6, _]) = Self::__sin_cos4([
-            q[6],
-            q[5],
+        let ([v22_s6, v22_s4, v22_s2, _], [v22_c6, v22_c4, v22_c2, _]) = Self::__sin_cos4([
             q[4],
+            q[5],
+            q[6],
             0.0,
         ]);
         let v22_8 = -(0.08715574180663972 * v22_s6);
@@ -17034,11 +17243,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v23_s0, v23_s2, v23_s4, v23_s9], [v23_c0, v23_c2, v23_c4, v23_c9]) = Self::__sin_cos4([
-            q[7],
+        let ([v23_s2, v23_s9, v23_s4, v23_s0], [v23_c2, v23_c9, v23_c4, v23_c0]) = Self::__sin_cos4([
             q[4],
-            q[6],
             q[5],
+            q[6],
+            q[7],
         ]);
         let v23_11 = v23_c2 * v23_s9;
         let v23_13 = Self::__fma(-(v23_s4), v23_11, -(v23_s2) * v23_c4);
@@ -17126,11 +17335,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v24_s1, v24_s3, v24_s5, v24_s10], [v24_c1, v24_c3, v24_c5, v24_c10]) = Self::__sin_cos4([
-            q[7],
-            q[6],
+        let ([v24_s5, v24_s10, v24_s3, v24_s1], [v24_c5, v24_c10, v24_c3, v24_c1]) = Self::__sin_cos4([
             q[4],
             q[5],
+            q[6],
+            q[7],
         ]);
         let v24_8 = 0.996194698174074 * v24_c5;
         let v24_16 = 0.996194698174074 * v24_s5;
@@ -17523,11 +17732,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v29_s0, v29_s2, v29_s4, v29_s6], [v29_c0, v29_c2, v29_c4, v29_c6]) = Self::__sin_cos4([
-            q[15],
-            q[14],
+        let ([v29_s4, v29_s6, v29_s2, v29_s0], [v29_c4, v29_c6, v29_c2, v29_c0]) = Self::__sin_cos4([
             q[12],
             q[13],
+            q[14],
+            q[15],
         ]);
         let v29_8 = v29_c4 * v29_c6;
         let v29_12 = v29_c4 * v29_s6;
@@ -17680,11 +17889,11 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v31_s0, v31_s2, v31_s4, v31_s6], [v31_c0, v31_c2, v31_c4, v31_c6]) = Self::__sin_cos4([
-            q[15],
-            q[14],
+        let ([v31_s4, v31_s6, v31_s2, v31_s0], [v31_c4, v31_c6, v31_c2, v31_c0]) = Self::__sin_cos4([
             q[12],
             q[13],
+            q[14],
+            q[15],
         ]);
         let v31_31 = 0.9961946980960786 * v31_c6;
         let v31_34 = 0.08715574269813088 * v31_s6;

@@ -33,6 +33,38 @@ impl BicycleFlatPlan {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -89,16 +121,9 @@ impl BicycleFlatPlan {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];

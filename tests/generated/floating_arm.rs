@@ -45,6 +45,38 @@ impl FloatingArm {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -101,16 +133,9 @@ impl FloatingArm {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -5491,9 +5516,9 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> (::nalgebra::SMatrix<f64, 9, 9>, ::nalgebra::SMatrix<f64, 9, 1>) {
-        let ([v4_s2, v4_s16, _, _], [v4_c2, v4_c16, _, _]) = Self::__sin_cos4([
-            q[8],
+        let ([v4_s16, v4_s2, _, _], [v4_c16, v4_c2, _, _]) = Self::__sin_cos4([
             q[7],
+            q[8],
             0.0,
             0.0,
         ]);
@@ -6111,9 +6136,9 @@ impl FloatingArm {
         unsafe { __store2(m_entries, 10, 6.5, 0.0) };
         unsafe { __store2(m_entries, 18, 0.0, 0.0) };
         unsafe { m_entries.add(80).write(0.4) };
-        let ([v5_s2, v5_s16, _, _], [v5_c2, v5_c16, _, _]) = Self::__sin_cos4([
-            q[8],
+        let ([v5_s16, v5_s2, _, _], [v5_c16, v5_c2, _, _]) = Self::__sin_cos4([
             q[7],
+            q[8],
             0.0,
             0.0,
         ]);
@@ -9467,9 +9492,9 @@ impl FloatingArm {
         q: &::nalgebra::SVector<f64, 10>,
         qd: &::nalgebra::SVector<f64, 9>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let ([v14_s5, v14_s25, _, _], [v14_c5, v14_c25, _, _]) = Self::__sin_cos4([
-            q[8],
+        let ([v14_s25, v14_s5, _, _], [v14_c25, v14_c5, _, _]) = Self::__sin_cos4([
             q[7],
+            q[8],
             0.0,
             0.0,
         ]);

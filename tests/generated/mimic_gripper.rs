@@ -59,6 +59,38 @@ impl MimicGripper {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -115,16 +147,9 @@ impl MimicGripper {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -3021,10 +3046,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s0, v6_s4, v6_s48, _], [v6_c0, v6_c4, v6_c48, _]) = Self::__sin_cos4([
+        let ([v6_s0, v6_s48, v6_s4, _], [v6_c0, v6_c48, v6_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v6_5 = Self::__fma(0.5, q[2], (-0.2));
@@ -3129,9 +3154,9 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let ([v7_s0, v7_s3, v7_s19, _], [v7_c0, v7_c3, v7_c19, _]) = Self::__sin_cos4([
-            q[1],
+        let ([v7_s3, v7_s0, v7_s19, _], [v7_c3, v7_c0, v7_c19, _]) = Self::__sin_cos4([
             q[0],
+            q[1],
             q[2],
             0.0,
         ]);
@@ -7596,9 +7621,9 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v10_s6, v10_s10, _, _], [v10_c6, v10_c10, _, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v10_s10, v10_s6, _, _], [v10_c10, v10_c6, _, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
             0.0,
             0.0,
         ]);
@@ -11201,9 +11226,9 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 35> {
-        let ([v13_s4, v13_s48, _, _], [v13_c4, v13_c48, _, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v13_s48, v13_s4, _, _], [v13_c48, v13_c4, _, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
             0.0,
             0.0,
         ]);
@@ -11670,9 +11695,9 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s4, v15_s48, _, _], [v15_c4, v15_c48, _, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v15_s48, v15_s4, _, _], [v15_c48, v15_c4, _, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
             0.0,
             0.0,
         ]);
@@ -12831,10 +12856,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v19_s0, v19_s4, v19_s48, _], [v19_c0, v19_c4, v19_c48, _]) = Self::__sin_cos4([
+        let ([v19_s0, v19_s48, v19_s4, _], [v19_c0, v19_c48, v19_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v19_50 = Self::__fma((-0.48), v19_c48, 0.48);
@@ -12946,10 +12971,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let ([v20_s0, v20_s4, v20_s48, _], [v20_c0, v20_c4, v20_c48, _]) = Self::__sin_cos4([
+        let ([v20_s0, v20_s48, v20_s4, _], [v20_c0, v20_c48, v20_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v20_50 = Self::__fma((-0.48), v20_c48, 0.48);
@@ -13096,10 +13121,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v21_s0, v21_s4, v21_s48, _], [v21_c0, v21_c4, v21_c48, _]) = Self::__sin_cos4([
+        let ([v21_s0, v21_s48, v21_s4, _], [v21_c0, v21_c48, v21_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v21_50 = Self::__fma((-0.48), v21_c48, 0.48);
@@ -13211,10 +13236,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let ([v22_s0, v22_s4, v22_s48, _], [v22_c0, v22_c4, v22_c48, _]) = Self::__sin_cos4([
+        let ([v22_s0, v22_s48, v22_s4, _], [v22_c0, v22_c48, v22_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v22_50 = Self::__fma((-0.48), v22_c48, 0.48);
@@ -13364,10 +13389,10 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v23_s0, v23_s4, v23_s48, _], [v23_c0, v23_c4, v23_c48, _]) = Self::__sin_cos4([
+        let ([v23_s0, v23_s48, v23_s4, _], [v23_c0, v23_c48, v23_c4, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v23_5 = Self::__fma(0.5, q[2], (-0.2));
@@ -13472,9 +13497,9 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 6, 4> {
-        let ([v24_s0, v24_s3, v24_s19, _], [v24_c0, v24_c3, v24_c19, _]) = Self::__sin_cos4([
-            q[1],
+        let ([v24_s3, v24_s0, v24_s19, _], [v24_c3, v24_c0, v24_c19, _]) = Self::__sin_cos4([
             q[0],
+            q[1],
             q[2],
             0.0,
         ]);

@@ -50,6 +50,38 @@ impl Mixed7 {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -106,16 +138,9 @@ impl Mixed7 {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -496,11 +521,11 @@ impl Mixed7 {
         m[(4, 4)] = 1.1;
         m[(5, 5)] = 0.00123;
         m[(6, 6)] = 0.0008;
-        let ([v0_s2, v0_s6, v0_s25, v0_s37], [v0_c2, v0_c6, v0_c25, v0_c37]) = Self::__sin_cos4([
+        let ([v0_s37, v0_s25, v0_s2, v0_s6], [v0_c37, v0_c25, v0_c2, v0_c6]) = Self::__sin_cos4([
+            q[2],
+            q[3],
             q[5],
             q[6],
-            q[3],
-            q[2],
         ]);
         let v0_1930 = v0_c6 * v0_c6;
         let v0_1929 = v0_c6 * v0_s6;
@@ -1062,18 +1087,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v1_s3, v1_s15, v1_s33, v1_s43], [v1_c3, v1_c15, v1_c33, v1_c43]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[6],
-        ]);
-        let ([v1_s58, _, _, _], [v1_c58, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v1_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v1_s3, v1_c3) = Self::__sin_cos_in(q[0], v1_within);
+        let ([v1_s15, v1_s33, v1_s58, v1_s43], [v1_c15, v1_c33, v1_c58, v1_c43]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v1_within,
+        );
         let v1_5 = self.g * v1_c3;
         let v1_9 = self.g * v1_s3;
         let v1_11 = Self::__fma(0.9800665778412416, v1_9, 0.19866933079506122 * v1_5);
@@ -1254,15 +1273,15 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v2_s1, v2_s10, v2_s39, v2_s100], [v2_c1, v2_c10, v2_c39, v2_c100]) = Self::__sin_cos4([
-            q[2],
-            q[3],
-            q[0],
-            q[5],
-        ]);
+        let v2_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v2_s39, v2_c39) = Self::__sin_cos_in(q[0], v2_within);
         let v2_41 = self.g * v2_c39;
         let v2_45 = self.g * v2_s39;
         let v2_69 = Self::__fma(0.9800665778412416, v2_45, 0.19866933079506122 * v2_41);
+        let ([v2_s1, v2_s10, v2_s100, v2_s103], [v2_c1, v2_c10, v2_c100, v2_c103]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v2_within,
+        );
         let v2_15 = qd[0] * v2_c1;
         let v2_57 = qd[0] * qd[0] * v2_s1 * v2_s1;
         let v2_50 = qd[0] * qd[0];
@@ -1284,12 +1303,6 @@ impl Mixed7 {
                 ),
             ),
         );
-        let ([v2_s103, _, _, _], [v2_c103, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
         let v2_4 = qd[0] * v2_s1;
         let v2_47 = Self::__fma(
             -(0.19866933079506122),
@@ -2062,15 +2075,15 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v3_s11, v3_s31, v3_s65, v3_s123], [v3_c11, v3_c31, v3_c65, v3_c123]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[5],
-        ]);
+        let v3_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v3_s11, v3_c11) = Self::__sin_cos_in(q[0], v3_within);
         let v3_13 = self.g * v3_c11;
         let v3_17 = self.g * v3_s11;
         let v3_19 = Self::__fma(0.9800665778412416, v3_17, 0.19866933079506122 * v3_13);
+        let ([v3_s31, v3_s65, v3_s123, v3_s126], [v3_c31, v3_c65, v3_c123, v3_c126]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v3_within,
+        );
         let v3_47 = qd[0] * v3_c31;
         let v3_95 = qd[0] * qd[0] * v3_s31 * v3_s31;
         let v3_21 = qd[0] * qd[0];
@@ -2092,12 +2105,6 @@ impl Mixed7 {
                 ),
             ),
         );
-        let ([v3_s126, _, _, _], [v3_c126, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
         let v3_33 = qd[0] * v3_s31;
         let v3_89 = Self::__fma(
             -(0.19866933079506122),
@@ -2912,18 +2919,12 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 2> {
-        let ([v4_s9, v4_s19, v4_s31, v4_s130], [v4_c9, v4_c19, v4_c31, v4_c130]) = Self::__sin_cos4([
-            q[2],
-            q[3],
-            q[5],
-            q[0],
-        ]);
-        let ([v4_s333, _, _, _], [v4_c333, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v4_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v4_s130, v4_c130) = Self::__sin_cos_in(q[0], v4_within);
+        let ([v4_s9, v4_s19, v4_s31, v4_s333], [v4_c9, v4_c19, v4_c31, v4_c333]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v4_within,
+        );
         let v4_2 = 1.095688915322547 * self.L3 * self.L3;
         let v4_5 = Self::__fma((-2.5), v4_2, 0.7105873479728717);
         let v4_12 = qd[0] * v4_s9;
@@ -4363,18 +4364,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s1, v6_s4, v6_s14, v6_s23], [v6_c1, v6_c4, v6_c14, v6_c23]) = Self::__sin_cos4([
-            q[5],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v6_s45, _, _, _], [v6_c45, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v6_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v6_s4, v6_c4) = Self::__sin_cos_in(q[0], v6_within);
+        let ([v6_s14, v6_s23, v6_s1, v6_s45], [v6_c14, v6_c23, v6_c1, v6_c45]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v6_within,
+        );
         let v6_10 = Self::__fma(
             0.9800665778412416,
             v6_c4,
@@ -4532,24 +4527,18 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let ([v7_s1, v7_s9, v7_s20, v7_s28], [v7_c1, v7_c9, v7_c20, v7_c28]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v7_s48, _, _, _], [v7_c48, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v7_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v7_s1, v7_c1) = Self::__sin_cos_in(q[0], v7_within);
         let v7_7 = Self::__fma(
             0.9800665778412416,
             v7_c1,
             -(0.19866933079506122) * v7_s1,
         );
         let v7_15 = Self::__fma(0.9800665778412416, v7_s1, 0.19866933079506122 * v7_c1);
+        let ([v7_s9, v7_s20, v7_s28, v7_s48], [v7_c9, v7_c20, v7_c28, v7_c48]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v7_within,
+        );
         let v7_11 = v7_c9 * v7_7;
         let v7_65 = -v7_15;
         let v7_101 = v7_c9 * v7_65;
@@ -4756,11 +4745,11 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let ([v8_s2, v8_s6, v8_s25, v8_s37], [v8_c2, v8_c6, v8_c25, v8_c37]) = Self::__sin_cos4([
+        let ([v8_s37, v8_s25, v8_s2, v8_s6], [v8_c37, v8_c25, v8_c2, v8_c6]) = Self::__sin_cos4([
+            q[2],
+            q[3],
             q[5],
             q[6],
-            q[3],
-            q[2],
         ]);
         let v8_90 = q[4] * q[4];
         let v8_136 = 3.6 + self.M;
@@ -6208,18 +6197,12 @@ impl Mixed7 {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
-        let ([v9_s7, v9_s16, v9_s28, v9_s44], [v9_c7, v9_c16, v9_c28, v9_c44]) = Self::__sin_cos4([
-            q[6],
-            q[5],
-            q[3],
-            q[2],
-        ]);
-        let ([v9_s59, _, _, _], [v9_c59, _, _, _]) = Self::__sin_cos4([
-            q[0],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v9_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v9_s59, v9_c59) = Self::__sin_cos_in(q[0], v9_within);
+        let ([v9_s44, v9_s28, v9_s16, v9_s7], [v9_c44, v9_c28, v9_c16, v9_c7]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v9_within,
+        );
         let v9_2 = 3.6 + self.M;
         let v9_10 = Self::__fma(0.008, v9_s7, 0.004 * v9_c7);
         let v9_13 = Self::__fma((-0.004), v9_s7, 0.008 * v9_c7);
@@ -9461,9 +9444,9 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v10_s0, v10_s4, v10_s74, v10_s77], [v10_c0, v10_c4, v10_c74, v10_c77]) = Self::__sin_cos4([
-            q[3],
+        let ([v10_s4, v10_s0, v10_s74, v10_s77], [v10_c4, v10_c0, v10_c74, v10_c77]) = Self::__sin_cos4([
             q[2],
+            q[3],
             q[5],
             q[6],
         ]);
@@ -10365,18 +10348,12 @@ impl Mixed7 {
         qd_r: &::nalgebra::SVector<f64, 7>,
         qdd_r: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 2> {
-        let ([v11_s0, v11_s3, v11_s16, v11_s20], [v11_c0, v11_c3, v11_c16, v11_c20]) = Self::__sin_cos4([
-            q[2],
-            q[6],
-            q[5],
-            q[3],
-        ]);
-        let ([v11_s470, _, _, _], [v11_c470, _, _, _]) = Self::__sin_cos4([
-            q[0],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v11_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v11_s470, v11_c470) = Self::__sin_cos_in(q[0], v11_within);
+        let ([v11_s0, v11_s20, v11_s16, v11_s3], [v11_c0, v11_c20, v11_c16, v11_c3]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v11_within,
+        );
         let v11_9 = 0.29552020666133955 * v11_s0;
         let v11_14 = Self::__fma(qd[0], v11_9, -(0.955336489125606) * qd[2]);
         let v11_15 = qd[3] - v11_14;
@@ -12979,10 +12956,10 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v12_s1, v12_s35, v12_s40, v12_s88], [v12_c1, v12_c35, v12_c40, v12_c88]) = Self::__sin_cos4([
+        let ([v12_s1, v12_s40, v12_s35, v12_s88], [v12_c1, v12_c40, v12_c35, v12_c88]) = Self::__sin_cos4([
             q[2],
-            q[5],
             q[3],
+            q[5],
             q[6],
         ]);
         let v12_4 = qd[0] * v12_s1;
@@ -13243,42 +13220,52 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v13_s1, v13_s20, v13_s36, v13_s46], [v13_c1, v13_c20, v13_c36, v13_c46]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v13_s61, _, _, _], [v13_c61, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
-        let v13_8 = Self::__fma(
-            0.9800665778412416,
-            v13_s1,
-            0.19866933079506122 * v13_c1,
-        );
-        let v13_9 = self.g * v13_8;
+        let v13_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v13_s1, v13_c1) = Self::__sin_cos_in(q[0], v13_within);
         let v13_13 = Self::__fma(
             0.9800665778412416,
             v13_c1,
             -(0.19866933079506122) * v13_s1,
         );
-        let v13_15 = q[1] * v13_13;
-        let v13_16 = Self::__fma(0.1, v13_8 - v13_13, -v13_15);
-        let v13_17 = self.g * v13_16;
-        let v13_19 = Self::__fma(2.5, self.L3, (-0.225));
-        let v13_22 = v13_s20 * v13_13;
+        let v13_8 = Self::__fma(
+            0.9800665778412416,
+            v13_s1,
+            0.19866933079506122 * v13_c1,
+        );
+        let (
+            [v13_s20,
+            v13_s36,
+            v13_s46,
+            v13_s61,
+            ],
+            [v13_c20,
+            v13_c36,
+            v13_c46,
+            v13_c61,
+            ],
+        ) = Self::__sin_cos4_in([q[2], q[3], q[5], q[6]], v13_within);
         let v13_29 = v13_c20 * v13_13;
+        let v13_35 = Self::__fma(0.955336489125606, v13_29, 0.29552020666133955 * v13_8);
+        let v13_22 = v13_s20 * v13_13;
         let v13_31 = Self::__fma(
             -(0.29552020666133955),
             v13_29,
             0.955336489125606 * v13_8,
         );
-        let v13_35 = Self::__fma(0.955336489125606, v13_29, 0.29552020666133955 * v13_8);
         let v13_41 = Self::__fma(v13_c36, v13_35, -(v13_s36) * v13_22);
+        let v13_51 = Self::__fma(v13_c46, v13_41, v13_s46 * v13_31);
+        let v13_58 = Self::__fma(v13_s46, v13_41, -(v13_c46) * v13_31);
+        let v13_15 = q[1] * v13_13;
+        let v13_60 = Self::__fma(
+            0.9210609940028851,
+            v13_58,
+            -(0.3894183423086505) * v13_51,
+        );
+        let v13_66 = Self::__fma(
+            0.3894183423086505,
+            v13_58,
+            0.9210609940028851 * v13_51,
+        );
         let v13_43 = Self::__fma(
             q[4],
             v13_41,
@@ -13292,26 +13279,18 @@ impl Mixed7 {
                 ),
             ),
         );
+        let v13_69 = Self::__fma(v13_c61, v13_66, -(v13_s61) * v13_60);
+        let v13_79 = Self::__fma(v13_c61, v13_60, v13_s61 * v13_66);
+        let v13_16 = Self::__fma(0.1, v13_8 - v13_13, -v13_15);
+        let v13_73 = Self::__fma(v13_s36, v13_35, v13_c36 * v13_22);
+        let v13_19 = Self::__fma(2.5, self.L3, (-0.225));
+        let v13_9 = self.g * v13_8;
+        let v13_17 = self.g * v13_16;
         let v13_44 = self.g * v13_43;
         let v13_45 = self.g * v13_13;
-        let v13_51 = Self::__fma(v13_c46, v13_41, v13_s46 * v13_31);
         let v13_52 = self.g * v13_51;
-        let v13_58 = Self::__fma(v13_s46, v13_41, -(v13_c46) * v13_31);
-        let v13_60 = Self::__fma(
-            0.9210609940028851,
-            v13_58,
-            -(0.3894183423086505) * v13_51,
-        );
-        let v13_66 = Self::__fma(
-            0.3894183423086505,
-            v13_58,
-            0.9210609940028851 * v13_51,
-        );
-        let v13_69 = Self::__fma(v13_c61, v13_66, -(v13_s61) * v13_60);
         let v13_70 = self.g * v13_69;
-        let v13_73 = Self::__fma(v13_s36, v13_35, v13_c36 * v13_22);
         let v13_74 = self.g * v13_73;
-        let v13_79 = Self::__fma(v13_c61, v13_60, v13_s61 * v13_66);
         let v13_80 = self.g * v13_79;
         let v13_81 = self.g * v13_31;
         let v13_82 = self.g * v13_41;
@@ -13372,11 +13351,11 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s4, v14_s13, v14_s26, v14_s60], [v14_c4, v14_c13, v14_c26, v14_c60]) = Self::__sin_cos4([
-            q[6],
-            q[5],
-            q[3],
+        let ([v14_s60, v14_s26, v14_s13, v14_s4], [v14_c60, v14_c26, v14_c13, v14_c4]) = Self::__sin_cos4([
             q[2],
+            q[3],
+            q[5],
+            q[6],
         ]);
         let v14_7 = Self::__fma((-0.008), v14_s4, (-0.004) * v14_c4);
         let v14_10 = Self::__fma((-0.004), v14_s4, 0.008 * v14_c4);
@@ -13961,18 +13940,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s1, v15_s9, v15_s19, v15_s27], [v15_c1, v15_c9, v15_c19, v15_c27]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v15_s47, _, _, _], [v15_c47, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v15_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v15_s1, v15_c1) = Self::__sin_cos_in(q[0], v15_within);
+        let ([v15_s9, v15_s19, v15_s27, v15_s47], [v15_c9, v15_c19, v15_c27, v15_c47]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v15_within,
+        );
         let v15_7 = Self::__fma(
             0.9800665778412416,
             v15_c1,
@@ -14111,20 +14084,14 @@ impl Mixed7 {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 1>) {
-        let ([v16_s399, _, _, _], [v16_c399, _, _, _]) = Self::__sin_cos4([
-            q[0],
-            0.0,
-            0.0,
-            0.0,
-        ]);
-        let ([v16_s0, v16_s4, v16_s63, v16_s130], [v16_c0, v16_c4, v16_c63, v16_c130]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            q[3],
-            q[2],
-        ]);
+        let v16_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v16_s399, v16_c399) = Self::__sin_cos_in(q[0], v16_within);
         let v16_401 = self.g * v16_c399;
         let v16_405 = self.g * v16_s399;
+        let ([v16_s130, v16_s63, v16_s0, v16_s4], [v16_c130, v16_c63, v16_c0, v16_c4]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v16_within,
+        );
         let v16_367 = qd[0] * v16_c130;
         let v16_424 = Self::__fma(
             0.9800665778412416,
@@ -15533,18 +15500,12 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s1, v17_s4, v17_s14, v17_s23], [v17_c1, v17_c4, v17_c14, v17_c23]) = Self::__sin_cos4([
-            q[5],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v17_s45, _, _, _], [v17_c45, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v17_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v17_s4, v17_c4) = Self::__sin_cos_in(q[0], v17_within);
+        let ([v17_s14, v17_s23, v17_s1, v17_s45], [v17_c14, v17_c23, v17_c1, v17_c45]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v17_within,
+        );
         let v17_10 = Self::__fma(
             0.9800665778412416,
             v17_c4,
@@ -15722,18 +15683,8 @@ impl Mixed7 {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let ([v18_s1, v18_s9, v18_s20, v18_s28], [v18_c1, v18_c9, v18_c20, v18_c28]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v18_s48, _, _, _], [v18_c48, _, _, _]) = Self::__sin_cos4([
-            q[6],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v18_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
+        let (v18_s1, v18_c1) = Self::__sin_cos_in(q[0], v18_within);
         let v18_7 = Self::__fma(
             0.9800665778412416,
             v18_c1,
@@ -15743,6 +15694,10 @@ impl Mixed7 {
             0.9800665778412416,
             v18_s1,
             0.19866933079506122 * v18_c1,
+        );
+        let ([v18_s9, v18_s20, v18_s28, v18_s48], [v18_c9, v18_c20, v18_c28, v18_c48]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[5], q[6]],
+            v18_within,
         );
         let v18_11 = v18_c9 * v18_7;
         let v18_65 = -v18_15;

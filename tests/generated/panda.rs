@@ -45,6 +45,38 @@ impl Panda {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -101,16 +133,9 @@ impl Panda {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -491,18 +516,11 @@ impl Panda {
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
         let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
         m[(6, 6)] = 0.004909651967360946;
-        let ([v0_s0, v0_s2, v0_s4, v0_s9], [v0_c0, v0_c2, v0_c4, v0_c9]) = Self::__sin_cos4([
-            q[1],
-            q[3],
-            q[6],
-            q[4],
-        ]);
-        let ([v0_s12, v0_s106, _, _], [v0_c12, v0_c106, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[2],
-            0.0,
-            0.0,
-        ]);
+        let v0_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v0_s2, v0_s9, v0_s12, v0_s4], [v0_c2, v0_c9, v0_c12, v0_c4]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v0_within,
+        );
         let v0_555 = v0_c4 * v0_s4;
         let v0_567 = v0_c4 * v0_c4;
         let v0_29 = Self::__fma(0.003127439544, v0_s4, 0.007735484874 * v0_c4);
@@ -591,6 +609,10 @@ impl Panda {
         let v0_2052 = Self::__fma(v0_1909, v0_2050, (-2.0) * v0_2047);
         let v0_1954 = Self::__fma(2.0, v0_1909, (-1.0));
         let v0_2068 = Self::__fma(v0_c2, v0_2066, -(v0_s2) * v0_2060);
+        let ([v0_s0, v0_s106, _, _], [v0_c0, v0_c106, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v0_within,
+        );
         let v0_1942 = v0_s106 * v0_c106;
         let v0_2053 = v0_2038 + v0_2052;
         let v0_2069 = Self::__fma((-0.0825), v0_2063, (-0.000121912420950744)) - v0_2068;
@@ -894,18 +916,15 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v1_s0, v1_s2, v1_s9, v1_s15], [v1_c0, v1_c2, v1_c9, v1_c15]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[4],
-            q[3],
-        ]);
-        let ([v1_s25, v1_s36, _, _], [v1_c25, v1_c36, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v1_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v1_s2, v1_s0, _, _], [v1_c2, v1_c0, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v1_within,
+        );
+        let ([v1_s15, v1_s9, v1_s25, v1_s36], [v1_c15, v1_c9, v1_c25, v1_c36]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v1_within,
+        );
         let v1_4 = v1_s0 * v1_s2;
         let v1_7 = v1_c0 * v1_s2;
         let v1_11 = v1_s9 * v1_4;
@@ -1059,18 +1078,15 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v2_s1, v2_s17, v2_s32, v2_s40], [v2_c1, v2_c17, v2_c32, v2_c40]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[4],
-            q[3],
-        ]);
-        let ([v2_s62, v2_s69, _, _], [v2_c62, v2_c69, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v2_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v2_s1, v2_s17, _, _], [v2_c1, v2_c17, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v2_within,
+        );
+        let ([v2_s40, v2_s32, v2_s62, v2_s69], [v2_c40, v2_c32, v2_c62, v2_c69]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v2_within,
+        );
         let v2_7 = qd[0] * v2_s1;
         let v2_10 = Self::__fma(qd[1], v2_7, -(qdd[0]) * v2_c1);
         let v2_12 = qdd[2] - v2_10;
@@ -1935,18 +1951,15 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v3_s0, v3_s29, v3_s38, v3_s75], [v3_c0, v3_c29, v3_c38, v3_c75]) = Self::__sin_cos4([
-            q[1],
-            q[3],
-            q[2],
-            q[4],
-        ]);
-        let ([v3_s92, v3_s127, _, _], [v3_c92, v3_c127, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v3_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v3_s0, v3_s38, _, _], [v3_c0, v3_c38, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v3_within,
+        );
+        let ([v3_s29, v3_s75, v3_s92, v3_s127], [v3_c29, v3_c75, v3_c92, v3_c127]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v3_within,
+        );
         let v3_4 = qd[0] * v3_c0;
         let v3_8 = qd[0] * v3_s0;
         let v3_13 = Self::__fma(
@@ -2712,18 +2725,23 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
-        let ([v4_s1, v4_s46, v4_s161, v4_s328], [v4_c1, v4_c46, v4_c161, v4_c328]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v4_s560, v4_s840, _, _], [v4_c560, v4_c840, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v4_s1, v4_s46, _, _], [v4_c1, v4_c46, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v4_within,
+        );
+        let (
+            [v4_s161,
+            v4_s328,
+            v4_s560,
+            v4_s840,
+            ],
+            [v4_c161,
+            v4_c328,
+            v4_c560,
+            v4_c840,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v4_within);
         let v4_6 = qd[0] * v4_c1;
         let v4_7 = qd[1] * v4_6;
         let v4_8 = qdd[0] * v4_s1;
@@ -3720,18 +3738,15 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s0, v6_s2, v6_s4, v6_s8], [v6_c0, v6_c2, v6_c4, v6_c8]) = Self::__sin_cos4([
-            q[4],
-            q[2],
-            q[0],
-            q[1],
-        ]);
-        let ([v6_s17, v6_s32, v6_s35, _], [v6_c17, v6_c32, v6_c35, _]) = Self::__sin_cos4([
-            q[3],
-            q[6],
-            q[5],
-            0.0,
-        ]);
+        let v6_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v6_s4, v6_s8, v6_s2, _], [v6_c4, v6_c8, v6_c2, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v6_within,
+        );
+        let ([v6_s17, v6_s0, v6_s35, v6_s32], [v6_c17, v6_c0, v6_c35, v6_c32]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v6_within,
+        );
         let v6_6 = v6_c2 * v6_s4;
         let v6_12 = v6_s2 * v6_c4;
         let v6_14 = Self::__fma(-(v6_c8), v6_12, -v6_6);
@@ -3836,18 +3851,15 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let ([v7_s0, v7_s2, v7_s7, v7_s16], [v7_c0, v7_c2, v7_c7, v7_c16]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v7_s22, v7_s25, _, _], [v7_c22, v7_c25, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[4],
-            0.0,
-            0.0,
-        ]);
+        let v7_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v7_s2, v7_s0, _, _], [v7_c2, v7_c0, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v7_within,
+        );
+        let ([v7_s7, v7_s16, v7_s25, v7_s22], [v7_c7, v7_c16, v7_c25, v7_c22]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v7_within,
+        );
         let v7_4 = v7_s0 * v7_s2;
         let v7_9 = v7_c7 * v7_s2;
         let v7_13 = v7_s7 * v7_c2;
@@ -4037,18 +4049,15 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 7> {
-        let ([v8_s0, v8_s2, v8_s4, v8_s9], [v8_c0, v8_c2, v8_c4, v8_c9]) = Self::__sin_cos4([
-            q[1],
-            q[3],
-            q[6],
-            q[4],
-        ]);
-        let ([v8_s12, v8_s106, _, _], [v8_c12, v8_c106, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[2],
-            0.0,
-            0.0,
-        ]);
+        let v8_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v8_s0, v8_s106, _, _], [v8_c0, v8_c106, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v8_within,
+        );
+        let ([v8_s2, v8_s9, v8_s12, v8_s4], [v8_c2, v8_c9, v8_c12, v8_c4]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v8_within,
+        );
         let v8_29 = Self::__fma(0.003127439544, v8_s4, 0.007735484874 * v8_c4);
         let v8_34 = Self::__fma(0.007735484874, v8_s4, (-0.003127439544) * v8_c4);
         let v8_265 = Self::__fma(
@@ -5386,18 +5395,15 @@ impl Panda {
         qd: &::nalgebra::SVector<f64, 7>,
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 7>) {
-        let ([v9_s1, v9_s3, v9_s5, v9_s48], [v9_c1, v9_c3, v9_c5, v9_c48]) = Self::__sin_cos4([
-            q[4],
-            q[5],
-            q[6],
-            q[3],
-        ]);
-        let ([v9_s77, v9_s117, _, _], [v9_c77, v9_c117, _, _]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            0.0,
-            0.0,
-        ]);
+        let v9_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v9_s117, v9_s77, _, _], [v9_c117, v9_c77, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v9_within,
+        );
+        let ([v9_s48, v9_s1, v9_s3, v9_s5], [v9_c48, v9_c1, v9_c3, v9_c5]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v9_within,
+        );
         let v9_8 = Self::__fma(0.003127439544, v9_s5, 0.007735484874 * v9_c5);
         let v9_9 = 0.164967552695 + v9_8;
         let v9_12 = Self::__fma(v9_c3, v9_9, 0.068832705569 * v9_s3);
@@ -8652,18 +8658,11 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
-        let ([v10_s0, v10_s19, v10_s40, v10_s69], [v10_c0, v10_c19, v10_c40, v10_c69]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v10_s71, v10_s74, _, _], [v10_c71, v10_c74, _, _]) = Self::__sin_cos4([
-            q[6],
-            q[5],
-            0.0,
-            0.0,
-        ]);
+        let v10_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v10_s0, v10_s19, _, _], [v10_c0, v10_c19, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v10_within,
+        );
         let v10_6 = qd[0] * v10_s0;
         let v10_3 = qd[0] * v10_c0;
         let v10_33 = Self::__fma(v10_s19, v10_6, qd[1] * v10_c19);
@@ -8675,6 +8674,18 @@ impl Panda {
         let v10_64 = Self::__fma(v10_24, v10_24, v10_60);
         let v10_25 = v10_18 * v10_24;
         let v10_55 = Self::__fma(qd[2], v10_33, -(v10_c19) * v10_15);
+        let (
+            [v10_s40,
+            v10_s69,
+            v10_s74,
+            v10_s71,
+            ],
+            [v10_c40,
+            v10_c69,
+            v10_c74,
+            v10_c71,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v10_within);
         let v10_45 = Self::__fma(v10_c40, v10_24, v10_s40 * v10_18);
         let v10_48 = Self::__fma(-(v10_s40), v10_24, v10_c40 * v10_18);
         let v10_59 = v10_18 * v10_18;
@@ -9722,24 +9733,23 @@ impl Panda {
         qd_r: &::nalgebra::SVector<f64, 7>,
         qdd_r: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
+        let v11_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v11_s1, v11_s42, _, _], [v11_c1, v11_c42, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v11_within,
+        );
         let (
-            [v11_s1,
-            v11_s42,
-            v11_s224,
+            [v11_s224,
             v11_s504,
+            v11_s904,
+            v11_s1415,
             ],
-            [v11_c1,
-            v11_c42,
-            v11_c224,
+            [v11_c224,
             v11_c504,
+            v11_c904,
+            v11_c1415,
             ],
-        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
-        let ([v11_s904, v11_s1415, _, _], [v11_c904, v11_c1415, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v11_within);
         let v11_7 = qd[1] * qd_r[0];
         let v11_8 = v11_7 * v11_s1;
         let v11_12 = qd[0] * qd_r[1];
@@ -11861,18 +11871,23 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 43> {
-        let ([v12_s2, v12_s14, v12_s35, v12_s63], [v12_c2, v12_c14, v12_c35, v12_c63]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v12_s93, v12_s122, _, _], [v12_c93, v12_c122, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v12_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v12_s2, v12_s14, _, _], [v12_c2, v12_c14, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v12_within,
+        );
+        let (
+            [v12_s35,
+            v12_s63,
+            v12_s93,
+            v12_s122,
+            ],
+            [v12_c35,
+            v12_c63,
+            v12_c93,
+            v12_c122,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_4 = 0.5 * qd[0] * qd[0] * v12_s2 * v12_s2;
         let v12_6 = qd[0] * qd[0] * v12_c2 * v12_s2;
@@ -12022,19 +12037,24 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 43> {
-        let ([v13_s1, v13_s6, v13_s13, v13_s24], [v13_c1, v13_c6, v13_c13, v13_c24]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v13_s35, v13_s46, _, _], [v13_c35, v13_c46, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v13_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v13_s1, v13_s6, _, _], [v13_c1, v13_c6, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v13_within,
+        );
         let v13_8 = v13_c6 * v13_s1;
+        let (
+            [v13_s13,
+            v13_s24,
+            v13_s35,
+            v13_s46,
+            ],
+            [v13_c13,
+            v13_c24,
+            v13_c35,
+            v13_c46,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v13_within);
         let v13_18 = Self::__fma(-(v13_c13), v13_8, v13_c1 * v13_s13);
         let v13_11 = v13_s6 * v13_s1;
         let v13_22 = Self::__fma(v13_s13, v13_8, v13_c1 * v13_c13);
@@ -12114,18 +12134,15 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s0, v14_s2, v14_s4, v14_s9], [v14_c0, v14_c2, v14_c4, v14_c9]) = Self::__sin_cos4([
-            q[1],
-            q[3],
-            q[6],
-            q[4],
-        ]);
-        let ([v14_s12, v14_s115, _, _], [v14_c12, v14_c115, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[2],
-            0.0,
-            0.0,
-        ]);
+        let v14_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v14_s0, v14_s115, _, _], [v14_c0, v14_c115, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v14_within,
+        );
+        let ([v14_s2, v14_s9, v14_s12, v14_s4], [v14_c2, v14_c9, v14_c12, v14_c4]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v14_within,
+        );
         let v14_7 = Self::__fma(
             0.007735484874,
             v14_s4,
@@ -12588,19 +12605,16 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s4, v15_s6, v15_s13], [v15_c0, v15_c4, v15_c6, v15_c13]) = Self::__sin_cos4([
-            q[1],
-            q[3],
-            q[2],
-            q[4],
-        ]);
-        let ([v15_s32, v15_s41, _, _], [v15_c32, v15_c41, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[6],
-            0.0,
-            0.0,
-        ]);
+        let v15_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v15_s0, v15_s6, _, _], [v15_c0, v15_c6, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v15_within,
+        );
         let v15_8 = v15_c6 * v15_s0;
+        let ([v15_s4, v15_s13, v15_s32, v15_s41], [v15_c4, v15_c13, v15_c32, v15_c41]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v15_within,
+        );
         let v15_21 = Self::__fma(-(v15_c4), v15_8, v15_c0 * v15_s4);
         let v15_16 = v15_s6 * v15_s0;
         let v15_12 = Self::__fma(v15_s4, v15_8, v15_c0 * v15_c4);
@@ -12714,24 +12728,21 @@ impl Panda {
         q: &::nalgebra::SVector<f64, 7>,
         qd: &::nalgebra::SVector<f64, 7>,
     ) -> (::nalgebra::SMatrix<f64, 7, 7>, ::nalgebra::SMatrix<f64, 7, 1>) {
-        let ([v16_s0, v16_s2, v16_s7, v16_s21], [v16_c0, v16_c2, v16_c7, v16_c21]) = Self::__sin_cos4([
-            q[1],
-            q[6],
-            q[5],
-            q[4],
-        ]);
-        let ([v16_s47, v16_s81, _, _], [v16_c47, v16_c81, _, _]) = Self::__sin_cos4([
-            q[3],
-            q[2],
-            0.0,
-            0.0,
-        ]);
+        let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v16_s0, v16_s81, _, _], [v16_c0, v16_c81, _, _]) = Self::__sin_cos4_in(
+            [q[1], q[2], 0.0, 0.0],
+            v16_within,
+        );
         let v16_308 = qd[0] * v16_s0;
         let v16_317 = qd[0] * v16_c0;
         let v16_313 = Self::__fma(v16_s81, v16_308, qd[1] * v16_c81);
         let v16_316 = Self::__fma(-(v16_c81), v16_308, qd[1] * v16_s81);
         let v16_356 = qd[1] * v16_317;
         let v16_320 = qd[2] + v16_317;
+        let ([v16_s47, v16_s21, v16_s7, v16_s2], [v16_c47, v16_c21, v16_c7, v16_c2]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v16_within,
+        );
         let v16_358 = Self::__fma(qd[2], v16_313, -(v16_c81) * v16_356);
         let v16_407 = v16_313 * v16_313;
         let v16_331 = Self::__fma(v16_c47, v16_316, v16_s47 * v16_320);
@@ -14145,18 +14156,15 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s0, v17_s2, v17_s4, v17_s8], [v17_c0, v17_c2, v17_c4, v17_c8]) = Self::__sin_cos4([
-            q[4],
-            q[2],
-            q[0],
-            q[1],
-        ]);
-        let ([v17_s17, v17_s32, v17_s35, _], [v17_c17, v17_c32, v17_c35, _]) = Self::__sin_cos4([
-            q[3],
-            q[6],
-            q[5],
-            0.0,
-        ]);
+        let v17_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5], q[6]]);
+        let ([v17_s4, v17_s8, v17_s2, _], [v17_c4, v17_c8, v17_c2, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], q[2], 0.0],
+            v17_within,
+        );
+        let ([v17_s17, v17_s0, v17_s35, v17_s32], [v17_c17, v17_c0, v17_c35, v17_c32]) = Self::__sin_cos4_in(
+            [q[3], q[4], q[5], q[6]],
+            v17_within,
+        );
         let v17_6 = v17_c2 * v17_s4;
         let v17_12 = v17_s2 * v17_c4;
         let v17_14 = Self::__fma(-(v17_c8), v17_12, -v17_6);
@@ -14261,18 +14269,15 @@ impl Panda {
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 6, 7> {
-        let ([v18_s0, v18_s2, v18_s7, v18_s16], [v18_c0, v18_c2, v18_c7, v18_c16]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v18_s22, v18_s25, _, _], [v18_c22, v18_c25, _, _]) = Self::__sin_cos4([
-            q[5],
-            q[4],
-            0.0,
-            0.0,
-        ]);
+        let v18_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v18_s2, v18_s0, _, _], [v18_c2, v18_c0, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v18_within,
+        );
+        let ([v18_s7, v18_s16, v18_s25, v18_s22], [v18_c7, v18_c16, v18_c25, v18_c22]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v18_within,
+        );
         let v18_4 = v18_s0 * v18_s2;
         let v18_9 = v18_c7 * v18_s2;
         let v18_13 = v18_s7 * v18_c2;

@@ -45,6 +45,38 @@ impl Puma560 {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -101,16 +133,9 @@ impl Puma560 {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -191,11 +216,11 @@ impl Puma560 {
         let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
         m[(4, 4)] = 0.00064216;
         m[(5, 5)] = 0.00004;
-        let ([v0_s0, v0_s3, v0_s14, v0_s37], [v0_c0, v0_c3, v0_c14, v0_c37]) = Self::__sin_cos4([
-            q[4],
-            q[3],
-            q[2],
+        let ([v0_s37, v0_s14, v0_s3, v0_s0], [v0_c37, v0_c14, v0_c3, v0_c0]) = Self::__sin_cos4([
             q[1],
+            q[2],
+            q[3],
+            q[4],
         ]);
         let v0_2 = v0_s0 * v0_s0;
         let v0_5 = v0_s0 * v0_c3;
@@ -384,11 +409,11 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v1_s0, v1_s2, v1_s4, v1_s7], [v1_c0, v1_c2, v1_c4, v1_c7]) = Self::__sin_cos4([
+        let ([v1_s0, v1_s7, v1_s2, v1_s4], [v1_c0, v1_c7, v1_c2, v1_c4]) = Self::__sin_cos4([
             q[1],
+            q[2],
             q[3],
             q[4],
-            q[2],
         ]);
         let v1_12 = Self::__fma(v1_c0, v1_s7, v1_s0 * v1_c7);
         let v1_13 = 9.81 * v1_12;
@@ -447,18 +472,12 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v2_s2, v2_s11, v2_s28, v2_s30], [v2_c2, v2_c11, v2_c28, v2_c30]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v2_s122, _, _, _], [v2_c122, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v2_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v2_s2, v2_c2) = Self::__sin_cos_in(q[1], v2_within);
+        let ([v2_s11, v2_s28, v2_s30, v2_s122], [v2_c11, v2_c28, v2_c30, v2_c122]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v2_within,
+        );
         let v2_5 = qd[0] * v2_c2;
         let v2_6 = qd[1] * v2_5;
         let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
@@ -888,18 +907,12 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v3_s4, v3_s6, v3_s33, v3_s38], [v3_c4, v3_c6, v3_c33, v3_c38]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[4],
-            q[3],
-        ]);
-        let ([v3_s97, _, _, _], [v3_c97, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v3_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v3_s6, v3_c6) = Self::__sin_cos_in(q[1], v3_within);
+        let ([v3_s4, v3_s38, v3_s33, v3_s97], [v3_c4, v3_c38, v3_c33, v3_c97]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v3_within,
+        );
         let v3_9 = qd[0] * v3_s6;
         let v3_13 = qd[0] * v3_c6;
         let v3_15 = Self::__fma(-(v3_c4), v3_13, v3_s4 * v3_9);
@@ -1585,18 +1598,12 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let ([v4_s2, v4_s49, v4_s169, v4_s345], [v4_c2, v4_c49, v4_c169, v4_c345]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v4_s554, _, _, _], [v4_c554, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v4_s2, v4_c2) = Self::__sin_cos_in(q[1], v4_within);
+        let ([v4_s49, v4_s169, v4_s345, v4_s554], [v4_c49, v4_c169, v4_c345, v4_c554]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v4_within,
+        );
         let v4_5 = qd[0] * v4_c2;
         let v4_6 = qd[1] * v4_5;
         let v4_8 = qdd[0] * v4_s2;
@@ -2366,18 +2373,15 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s0, v6_s2, v6_s4, v6_s6], [v6_c0, v6_c2, v6_c4, v6_c6]) = Self::__sin_cos4([
-            q[5],
-            q[0],
-            q[2],
-            q[1],
-        ]);
-        let ([v6_s15, v6_s20, _, _], [v6_c15, v6_c20, _, _]) = Self::__sin_cos4([
-            q[4],
-            q[3],
-            0.0,
-            0.0,
-        ]);
+        let v6_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v6_s2, v6_s6, _, _], [v6_c2, v6_c6, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v6_within,
+        );
+        let ([v6_s4, v6_s20, v6_s15, v6_s0], [v6_c4, v6_c20, v6_c15, v6_c0]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v6_within,
+        );
         let v6_8 = v6_c4 * v6_s6;
         let v6_12 = v6_c6 * v6_c2;
         let v6_14 = Self::__fma(-(v6_s4), v6_12, -(v6_c2) * v6_8);
@@ -2447,18 +2451,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v7_s0, v7_s2, v7_s4, v7_s52], [v7_c0, v7_c2, v7_c4, v7_c52]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[1],
-            q[3],
-        ]);
-        let ([v7_s59, _, _, _], [v7_c59, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v7_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v7_s0, v7_c0) = Self::__sin_cos_in(q[0], v7_within);
+        let ([v7_s4, v7_s2, v7_s52, v7_s59], [v7_c4, v7_c2, v7_c52, v7_c59]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v7_within,
+        );
         let v7_7 = v7_c4 * v7_s0;
         let v7_11 = v7_s2 * v7_s4;
         let v7_13 = Self::__fma(-(v7_s0), v7_11, v7_c2 * v7_7);
@@ -2551,18 +2549,12 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v8_s0, v8_s3, v8_s7, v8_s9], [v8_c0, v8_c3, v8_c7, v8_c9]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[4],
-            q[3],
-        ]);
-        let ([v8_s27, _, _, _], [v8_c27, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v8_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v8_s0, v8_c0) = Self::__sin_cos_in(q[1], v8_within);
+        let ([v8_s3, v8_s9, v8_s7, v8_s27], [v8_c3, v8_c9, v8_c7, v8_c27]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v8_within,
+        );
         let v8_5 = v8_s3 * v8_s3;
         let v8_6 = Self::__fma(0.00041209, v8_5, 0.0225150025);
         let v8_11 = v8_s7 * v8_c9;
@@ -3312,18 +3304,12 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let ([v9_s3, v9_s13, v9_s46, v9_s48], [v9_c3, v9_c13, v9_c46, v9_c48]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v9_s146, _, _, _], [v9_c146, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v9_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v9_s3, v9_c3) = Self::__sin_cos_in(q[1], v9_within);
+        let ([v9_s13, v9_s46, v9_s48, v9_s146], [v9_c13, v9_c46, v9_c48, v9_c146]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v9_within,
+        );
         let v9_6 = qd[0] * v9_c3;
         let v9_7 = qd[1] * v9_6;
         let v9_10 = qdd[0] * v9_s3;
@@ -5517,18 +5503,20 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v10_s0, v10_s13, v10_s18, v10_s42], [v10_c0, v10_c13, v10_c18, v10_c42]) = Self::__sin_cos4([
-            q[1],
-            q[4],
-            q[2],
-            q[3],
-        ]);
-        let ([v10_s81, _, _, _], [v10_c81, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v10_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v10_s0, v10_c0) = Self::__sin_cos_in(q[1], v10_within);
+        let (
+            [v10_s18,
+            v10_s42,
+            v10_s13,
+            v10_s81,
+            ],
+            [v10_c18,
+            v10_c42,
+            v10_c13,
+            v10_c81,
+            ],
+        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v10_within);
         let v10_3 = qd[0] * v10_c0;
         let v10_6 = qd[0] * v10_s0;
         let v10_9 = Self::__fma(
@@ -6021,24 +6009,20 @@ impl Puma560 {
         qd_r: &::nalgebra::SVector<f64, 6>,
         qdd_r: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
+        let v11_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v11_s1, v11_c1) = Self::__sin_cos_in(q[1], v11_within);
         let (
-            [v11_s1,
-            v11_s51,
+            [v11_s51,
             v11_s257,
             v11_s553,
+            v11_s923,
             ],
-            [v11_c1,
-            v11_c51,
+            [v11_c51,
             v11_c257,
             v11_c553,
+            v11_c923,
             ],
-        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
-        let ([v11_s923, _, _, _], [v11_c923, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v11_within);
         let v11_7 = qd_r[0] * v11_c1;
         let v11_8 = qd[1] * v11_7;
         let v11_12 = qd[0] * qd_r[1];
@@ -7719,18 +7703,20 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let ([v12_s2, v12_s19, v12_s48, v12_s76], [v12_c2, v12_c19, v12_c48, v12_c76]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v12_s105, _, _, _], [v12_c105, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v12_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v12_s2, v12_c2) = Self::__sin_cos_in(q[1], v12_within);
+        let (
+            [v12_s19,
+            v12_s48,
+            v12_s76,
+            v12_s105,
+            ],
+            [v12_c19,
+            v12_c48,
+            v12_c76,
+            v12_c105,
+            ],
+        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_4 = 0.5 * qd[0] * qd[0] * v12_s2 * v12_s2;
         let v12_6 = qd[0] * qd[0] * v12_s2;
@@ -7860,18 +7846,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let ([v13_s1, v13_s6, v13_s17, v13_s24], [v13_c1, v13_c6, v13_c17, v13_c24]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v13_s35, _, _, _], [v13_c35, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v13_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v13_s1, v13_c1) = Self::__sin_cos_in(q[1], v13_within);
+        let ([v13_s6, v13_s17, v13_s24, v13_s35], [v13_c6, v13_c17, v13_c24, v13_c35]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v13_within,
+        );
         let v13_11 = Self::__fma(v13_c1, v13_s6, v13_s1 * v13_c6);
         let v13_15 = Self::__fma(-(v13_s1), v13_s6, v13_c1 * v13_c6);
         let v13_19 = v13_c17 * v13_11;
@@ -7941,18 +7921,12 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s2, v14_s4, v14_s6, v14_s14], [v14_c2, v14_c4, v14_c6, v14_c14]) = Self::__sin_cos4([
-            q[2],
-            q[4],
-            q[3],
-            q[1],
-        ]);
-        let ([v14_s26, _, _, _], [v14_c26, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v14_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v14_s14, v14_c14) = Self::__sin_cos_in(q[1], v14_within);
+        let ([v14_s2, v14_s6, v14_s4, v14_s26], [v14_c2, v14_c6, v14_c4, v14_c26]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v14_within,
+        );
         let v14_8 = v14_s4 * v14_c6;
         let v14_9 = v14_c2 * v14_8;
         let v14_12 = v14_c4 * v14_s2;
@@ -8261,11 +8235,11 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s2, v15_s5, v15_s9], [v15_c0, v15_c2, v15_c5, v15_c9]) = Self::__sin_cos4([
+        let ([v15_s0, v15_s5, v15_s9, v15_s2], [v15_c0, v15_c5, v15_c9, v15_c2]) = Self::__sin_cos4([
             q[1],
-            q[4],
             q[2],
             q[3],
+            q[4],
         ]);
         let v15_3258 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
         let v15_3263 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
@@ -8328,18 +8302,12 @@ impl Puma560 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let ([v16_s0, v16_s3, v16_s14, v16_s37], [v16_c0, v16_c3, v16_c14, v16_c37]) = Self::__sin_cos4([
-            q[4],
-            q[3],
-            q[2],
-            q[1],
-        ]);
-        let ([v16_s217, _, _, _], [v16_c217, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v16_s37, v16_c37) = Self::__sin_cos_in(q[1], v16_within);
+        let ([v16_s14, v16_s3, v16_s0, v16_s217], [v16_c14, v16_c3, v16_c0, v16_c217]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v16_within,
+        );
         let v16_2 = v16_s0 * v16_s0;
         let v16_5 = v16_s0 * v16_c3;
         let v16_7 = Self::__fma((-0.00288), v16_5, 0.025375);
@@ -8941,18 +8909,15 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s0, v17_s2, v17_s4, v17_s6], [v17_c0, v17_c2, v17_c4, v17_c6]) = Self::__sin_cos4([
-            q[5],
-            q[0],
-            q[2],
-            q[1],
-        ]);
-        let ([v17_s15, v17_s20, _, _], [v17_c15, v17_c20, _, _]) = Self::__sin_cos4([
-            q[4],
-            q[3],
-            0.0,
-            0.0,
-        ]);
+        let v17_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v17_s2, v17_s6, _, _], [v17_c2, v17_c6, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v17_within,
+        );
+        let ([v17_s4, v17_s20, v17_s15, v17_s0], [v17_c4, v17_c20, v17_c15, v17_c0]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v17_within,
+        );
         let v17_8 = v17_c4 * v17_s6;
         let v17_12 = v17_c6 * v17_c2;
         let v17_14 = Self::__fma(-(v17_s4), v17_12, -(v17_c2) * v17_8);
@@ -9022,18 +8987,12 @@ impl Puma560 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v18_s0, v18_s2, v18_s4, v18_s52], [v18_c0, v18_c2, v18_c4, v18_c52]) = Self::__sin_cos4([
-            q[0],
-            q[2],
-            q[1],
-            q[3],
-        ]);
-        let ([v18_s59, _, _, _], [v18_c59, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v18_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v18_s0, v18_c0) = Self::__sin_cos_in(q[0], v18_within);
+        let ([v18_s4, v18_s2, v18_s52, v18_s59], [v18_c4, v18_c2, v18_c52, v18_c59]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v18_within,
+        );
         let v18_7 = v18_c4 * v18_s0;
         let v18_11 = v18_s2 * v18_s4;
         let v18_13 = Self::__fma(-(v18_s0), v18_11, v18_c2 * v18_7);

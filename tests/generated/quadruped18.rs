@@ -75,6 +75,38 @@ impl Quadruped18 {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -131,16 +163,9 @@ impl Quadruped18 {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -644,30 +669,32 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v0_s17, v0_s20, v0_s33, v0_s77], [v0_c17, v0_c20, v0_c33, v0_c77]) = Self::__sin_cos4([
-            q[11],
+        let v0_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
             q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
+            q[15],
             q[16],
-        ]);
-        let ([v0_s79, v0_s87, v0_s131, v0_s137], [v0_c79, v0_c87, v0_c131, v0_c137]) = Self::__sin_cos4([
             q[17],
             q[18],
-            q[13],
-            q[7],
         ]);
-        let (
-            [v0_s149,
-            v0_s157,
-            v0_s167,
-            v0_s174,
-            ],
-            [v0_c149,
-            v0_c157,
-            v0_c167,
-            v0_c174,
-            ],
-        ) = Self::__sin_cos4([q[9], q[8], q[15], q[14]]);
+        let ([v0_s137, v0_s157, v0_s149, v0_s20], [v0_c137, v0_c157, v0_c149, v0_c20]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v0_within,
+        );
+        let ([v0_s17, v0_s33, v0_s131, v0_s174], [v0_c17, v0_c33, v0_c131, v0_c174]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v0_within,
+        );
+        let ([v0_s167, v0_s77, v0_s79, v0_s87], [v0_c167, v0_c77, v0_c79, v0_c87]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v0_within,
+        );
         let v0_6 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
         let v0_7 = 722.016 * v0_6;
         let v0_10 = Self::__fma(q[6], q[3], q[5] * q[4]);
@@ -973,36 +1000,32 @@ impl Quadruped18 {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v1_s68, v1_s70, v1_s72, v1_s74], [v1_c68, v1_c70, v1_c72, v1_c74]) = Self::__sin_cos4([
+        let v1_within = Self::__trig_within([
             q[7],
+            q[8],
+            q[9],
             q[10],
+            q[11],
+            q[12],
             q[13],
+            q[14],
+            q[15],
             q[16],
+            q[17],
+            q[18],
         ]);
-        let (
-            [v1_s107,
-            v1_s109,
-            v1_s111,
-            v1_s113,
-            ],
-            [v1_c107,
-            v1_c109,
-            v1_c111,
-            v1_c113,
-            ],
-        ) = Self::__sin_cos4([q[8], q[11], q[14], q[17]]);
-        let (
-            [v1_s130,
-            v1_s132,
-            v1_s134,
-            v1_s136,
-            ],
-            [v1_c130,
-            v1_c132,
-            v1_c134,
-            v1_c136,
-            ],
-        ) = Self::__sin_cos4([q[9], q[12], q[15], q[18]]);
+        let ([v1_s68, v1_s107, v1_s130, v1_s70], [v1_c68, v1_c107, v1_c130, v1_c70]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v1_within,
+        );
+        let ([v1_s109, v1_s132, v1_s72, v1_s111], [v1_c109, v1_c132, v1_c72, v1_c111]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v1_within,
+        );
+        let ([v1_s134, v1_s74, v1_s113, v1_s136], [v1_c134, v1_c74, v1_c113, v1_c136]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v1_within,
+        );
         let v1_7 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
         let v1_8 = 2.0 * v1_7;
         let v1_16 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
@@ -2076,6 +2099,7 @@ impl Quadruped18 {
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> (::nalgebra::SMatrix<f64, 18, 18>, ::nalgebra::SMatrix<f64, 18, 18>) {
         let (
+            v2_within,
             v2_9,
             v2_10,
             v2_11,
@@ -2331,9 +2355,9 @@ impl Quadruped18 {
             v2_536,
             v2_538,
             v2_539,
-            v2_542,
         );
         let (
+            v2_542,
             v2_544,
             v2_546,
             v2_547,
@@ -2589,9 +2613,9 @@ impl Quadruped18 {
             v2_1060,
             v2_1061,
             v2_1063,
-            v2_1064,
         );
         let (
+            v2_1064,
             v2_1067,
             v2_1070,
             v2_1076,
@@ -2847,9 +2871,9 @@ impl Quadruped18 {
             v2_1587,
             v2_1588,
             v2_1592,
-            v2_1595,
         );
         let (
+            v2_1595,
             v2_1596,
             v2_1597,
             v2_1599,
@@ -3105,9 +3129,9 @@ impl Quadruped18 {
             v2_2107,
             v2_2110,
             v2_2113,
-            v2_2114,
         );
         let (
+            v2_2114,
             v2_2116,
             v2_2118,
             v2_2119,
@@ -3363,9 +3387,9 @@ impl Quadruped18 {
             v2_2646,
             v2_2647,
             v2_2651,
-            v2_2655,
         );
         let (
+            v2_2655,
             v2_2656,
             v2_2657,
             v2_2658,
@@ -3621,9 +3645,9 @@ impl Quadruped18 {
             v2_3163,
             v2_3164,
             v2_3165,
-            v2_3167,
         );
         let (
+            v2_3167,
             v2_3169,
             v2_3170,
             v2_3171,
@@ -3879,9 +3903,9 @@ impl Quadruped18 {
             v2_3657,
             v2_3659,
             v2_3661,
-            v2_3663,
         );
         let (
+            v2_3663,
             v2_3665,
             v2_3666,
             v2_3670,
@@ -4137,9 +4161,9 @@ impl Quadruped18 {
             v2_4208,
             v2_4210,
             v2_4211,
-            v2_4212,
         );
         let (
+            v2_4212,
             v2_4213,
             v2_4218,
             v2_4219,
@@ -4395,9 +4419,9 @@ impl Quadruped18 {
             v2_4780,
             v2_4783,
             v2_4785,
-            v2_4787,
         );
         let (
+            v2_4787,
             v2_4790,
             v2_4792,
             v2_4796,
@@ -4653,9 +4677,9 @@ impl Quadruped18 {
             v2_5369,
             v2_5371,
             v2_5372,
-            v2_5373,
         );
         let (
+            v2_5373,
             v2_5374,
             v2_5375,
             v2_5376,
@@ -4911,9 +4935,9 @@ impl Quadruped18 {
             v2_5923,
             v2_5924,
             v2_5925,
-            v2_5926,
         );
         let (
+            v2_5926,
             v2_5928,
             v2_5929,
             v2_5931,
@@ -5169,9 +5193,9 @@ impl Quadruped18 {
             v2_6479,
             v2_6480,
             v2_6483,
-            v2_6485,
         );
         let (
+            v2_6485,
             v2_6488,
             v2_6489,
             v2_6491,
@@ -5427,9 +5451,9 @@ impl Quadruped18 {
             v2_7112,
             v2_7121,
             v2_7124,
-            v2_7127,
         );
         let (
+            v2_7127,
             v2_7130,
             v2_7133,
             v2_7136,
@@ -5685,9 +5709,9 @@ impl Quadruped18 {
             v2_7400,
             v2_7401,
             v2_7402,
-            v2_7403,
         );
         let (
+            v2_7403,
             v2_7404,
             v2_7405,
             v2_7406,
@@ -5780,36 +5804,48 @@ impl Quadruped18 {
             v2_7493,
             v2_7494,
         );
-        let ([v2_s17, v2_s19, v2_s48, v2_s196], [v2_c17, v2_c19, v2_c48, v2_c196]) = Self::__sin_cos4([
-            q[8],
+        v2_within = Self::__trig_within([
             q[7],
+            q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v2_s19, v2_s17, v2_s48, v2_s196], [v2_c19, v2_c17, v2_c48, v2_c196]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v2_within,
+        );
         let (
-            [v2_s216,
-            v2_s218,
-            v2_s521,
+            [v2_s218,
+            v2_s216,
             v2_s524,
+            v2_s521,
             ],
-            [v2_c216,
-            v2_c218,
-            v2_c521,
+            [v2_c218,
+            v2_c216,
             v2_c524,
+            v2_c521,
             ],
-        ) = Self::__sin_cos4([q[12], q[11], q[14], q[13]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v2_within);
         let (
             [v2_s553,
             v2_s694,
-            v2_s716,
             v2_s718,
+            v2_s716,
             ],
             [v2_c553,
             v2_c694,
-            v2_c716,
             v2_c718,
+            v2_c716,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[18], q[17]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v2_within);
         v2_9 = Self::__fma(q[3], q[3], q[4] * q[4]);
         v2_10 = Self::__fma(q[6], q[6], -v2_9);
         v2_11 = Self::__fma(q[5], q[5], v2_10);
@@ -23279,30 +23315,20 @@ impl Quadruped18 {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v3_s0, v3_s2, v3_s25, v3_s44], [v3_c0, v3_c2, v3_c25, v3_c44]) = Self::__sin_cos4([
-            q[8],
+        let v3_within = Self::__trig_within([
             q[7],
+            q[8],
             q[9],
-            q[11],
-        ]);
-        let ([v3_s46, v3_s63, v3_s93, v3_s95], [v3_c46, v3_c63, v3_c93, v3_c95]) = Self::__sin_cos4([
             q[10],
+            q[11],
             q[12],
-            q[15],
             q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
-        let (
-            [v3_s101,
-            v3_s127,
-            v3_s129,
-            v3_s131,
-            ],
-            [v3_c101,
-            v3_c127,
-            v3_c129,
-            v3_c131,
-            ],
-        ) = Self::__sin_cos4([q[14], q[16], q[18], q[17]]);
         let v3_1661 = Self::__fma(
             0.0018048,
             qd[3],
@@ -23369,6 +23395,18 @@ impl Quadruped18 {
         let v3_926 = qd[5] * qd[5];
         let v3_929 = qd[5] * qd[3];
         let v3_931 = qd[5] * qd[4];
+        let ([v3_s2, v3_s0, v3_s25, v3_s46], [v3_c2, v3_c0, v3_c25, v3_c46]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v3_within,
+        );
+        let ([v3_s44, v3_s63, v3_s95, v3_s101], [v3_c44, v3_c63, v3_c95, v3_c101]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v3_within,
+        );
+        let ([v3_s93, v3_s127, v3_s131, v3_s129], [v3_c93, v3_c127, v3_c131, v3_c129]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v3_within,
+        );
         let v3_l0 = Self::__lanes(0.0, 0.04997916927067833, 0.0, (-0.04997916927067833));
         let v3_l1 = Self::__lanes(1.0, 1.0, (-1.0), (-1.0));
         let v3_l2 = Self::__lanes(v3_s2, v3_s46, v3_s95, v3_s127);
@@ -24241,30 +24279,32 @@ impl Quadruped18 {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> (::nalgebra::SMatrix<f64, 18, 18>, ::nalgebra::SMatrix<f64, 18, 1>) {
-        let ([v4_s75, v4_s77, v4_s79, v4_s81], [v4_c75, v4_c77, v4_c79, v4_c81]) = Self::__sin_cos4([
+        let v4_within = Self::__trig_within([
+            q[7],
             q[8],
-            q[11],
-            q[14],
-            q[17],
-        ]);
-        let ([v4_s83, v4_s85, v4_s87, v4_s89], [v4_c83, v4_c85, v4_c87, v4_c89]) = Self::__sin_cos4([
             q[9],
+            q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
-        let (
-            [v4_s112,
-            v4_s114,
-            v4_s116,
-            v4_s118,
-            ],
-            [v4_c112,
-            v4_c114,
-            v4_c116,
-            v4_c118,
-            ],
-        ) = Self::__sin_cos4([q[7], q[10], q[13], q[16]]);
+        let ([v4_s112, v4_s75, v4_s83, v4_s114], [v4_c112, v4_c75, v4_c83, v4_c114]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v4_within,
+        );
+        let ([v4_s77, v4_s85, v4_s116, v4_s79], [v4_c77, v4_c85, v4_c116, v4_c79]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v4_within,
+        );
+        let ([v4_s87, v4_s118, v4_s81, v4_s89], [v4_c87, v4_c118, v4_c81, v4_c89]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v4_within,
+        );
         let v4_6 = Self::__fma((-0.8064), qd[3], (-0.3024) * qd[5]);
         let v4_14 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
         let v4_15 = 2.0 * v4_14;
@@ -25895,24 +25935,32 @@ impl Quadruped18 {
         unsafe { __store2(m_entries, 314, 0.0, 0.0) };
         unsafe { __store2(m_entries, 316, 0.0, 0.0) };
         unsafe { __store2(m_entries, 318, 0.0, 0.0) };
-        let ([v5_s17, v5_s19, v5_s21, v5_s23], [v5_c17, v5_c19, v5_c21, v5_c23]) = Self::__sin_cos4([
+        let v5_within = Self::__trig_within([
+            q[7],
             q[8],
-            q[11],
-            q[14],
-            q[17],
-        ]);
-        let ([v5_s25, v5_s27, v5_s29, v5_s31], [v5_c25, v5_c27, v5_c29, v5_c31]) = Self::__sin_cos4([
             q[9],
+            q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
-        let ([v5_s54, v5_s56, v5_s58, v5_s60], [v5_c54, v5_c56, v5_c58, v5_c60]) = Self::__sin_cos4([
-            q[7],
-            q[10],
-            q[13],
-            q[16],
-        ]);
+        let ([v5_s54, v5_s17, v5_s25, v5_s56], [v5_c54, v5_c17, v5_c25, v5_c56]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v5_within,
+        );
+        let ([v5_s19, v5_s27, v5_s58, v5_s21], [v5_c19, v5_c27, v5_c58, v5_c21]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v5_within,
+        );
+        let ([v5_s29, v5_s60, v5_s23, v5_s31], [v5_c29, v5_c60, v5_c23, v5_c31]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v5_within,
+        );
         let v5_l0 = Self::__lanes(0.064, (-0.064), 0.064, (-0.064));
         let v5_l1 = Self::__lanes(v5_c17, v5_c19, v5_c21, v5_c23);
         let v5_l2 = Self::__lanes(v5_c25, v5_c27, v5_c29, v5_c31);
@@ -27011,36 +27059,20 @@ impl Quadruped18 {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 18, 94> {
-        let (
-            [v6_s211,
-            v6_s282,
-            v6_s362,
-            v6_s398,
-            ],
-            [v6_c211,
-            v6_c282,
-            v6_c362,
-            v6_c398,
-            ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
-        let ([v6_s31, v6_s60, v6_s95, v6_s142], [v6_c31, v6_c60, v6_c95, v6_c142]) = Self::__sin_cos4([
+        let v6_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
-        let (
-            [v6_s435,
-            v6_s483,
-            v6_s537,
-            v6_s607,
-            ],
-            [v6_c435,
-            v6_c483,
-            v6_c537,
-            v6_c607,
-            ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
         let v6_18 = q[5] * q[3];
         let v6_21 = q[4] * q[6];
         let v6_28 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
@@ -27141,6 +27173,22 @@ impl Quadruped18 {
         );
         let v6_146 = 0.9987502603949663 * qd[5];
         let v6_148 = 0.04997916927067833 * qd[3];
+        let (
+            [v6_s211,
+            v6_s282,
+            v6_s362,
+            v6_s398,
+            ],
+            [v6_c211,
+            v6_c282,
+            v6_c362,
+            v6_c398,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v6_within);
+        let ([v6_s31, v6_s60, v6_s95, v6_s142], [v6_c31, v6_c60, v6_c95, v6_c142]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v6_within,
+        );
         let v6_182 = 0.04997916927067833 * qdd[3];
         let v6_183 = 0.9987502603949663 * qdd[5];
         let v6_367 = Self::__fma(-(qd[5]), v6_s362, qd[4] * v6_c362);
@@ -27148,6 +27196,18 @@ impl Quadruped18 {
         let v6_149 = -v6_146 - v6_148;
         let v6_36 = Self::__fma(qd[5], v6_s31, qd[4] * v6_c31);
         let v6_487 = v6_148 - v6_146;
+        let (
+            [v6_s435,
+            v6_s483,
+            v6_s537,
+            v6_s607,
+            ],
+            [v6_c435,
+            v6_c483,
+            v6_c537,
+            v6_c607,
+            ],
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v6_within);
         let v6_184 = -v6_182 - v6_183;
         let v6_384 = Self::__fma(-(qd[5]), v6_c362, -(qd[4]) * v6_s362);
         let v6_389 = Self::__fma(-(qdd[5]), v6_s362, qdd[4] * v6_c362);
@@ -29997,6 +30057,7 @@ impl Quadruped18 {
         qdd_r: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 18, 94> {
         let (
+            v8_within,
             v8_3,
             v8_6,
             v8_7,
@@ -30252,9 +30313,9 @@ impl Quadruped18 {
             v8_520,
             v8_522,
             v8_523,
-            v8_526,
         );
         let (
+            v8_526,
             v8_531,
             v8_533,
             v8_534,
@@ -30510,9 +30571,9 @@ impl Quadruped18 {
             v8_1066,
             v8_1067,
             v8_1068,
-            v8_1072,
         );
         let (
+            v8_1072,
             v8_1073,
             v8_1074,
             v8_1077,
@@ -30768,9 +30829,9 @@ impl Quadruped18 {
             v8_1570,
             v8_1571,
             v8_1575,
-            v8_1578,
         );
         let (
+            v8_1578,
             v8_1579,
             v8_1580,
             v8_1582,
@@ -31026,9 +31087,9 @@ impl Quadruped18 {
             v8_1994,
             v8_1995,
             v8_1996,
-            v8_1999,
         );
         let (
+            v8_1999,
             v8_2003,
             v8_2005,
             v8_2006,
@@ -31284,9 +31345,9 @@ impl Quadruped18 {
             v8_2490,
             v8_2491,
             v8_2495,
-            v8_2497,
         );
         let (
+            v8_2497,
             v8_2498,
             v8_2499,
             v8_2500,
@@ -31542,9 +31603,9 @@ impl Quadruped18 {
             v8_2968,
             v8_2970,
             v8_2972,
-            v8_2973,
         );
         let (
+            v8_2973,
             v8_2975,
             v8_2976,
             v8_2979,
@@ -31800,9 +31861,9 @@ impl Quadruped18 {
             v8_3451,
             v8_3453,
             v8_3454,
-            v8_3455,
         );
         let (
+            v8_3455,
             v8_3457,
             v8_3459,
             v8_3460,
@@ -32058,9 +32119,9 @@ impl Quadruped18 {
             v8_3864,
             v8_3868,
             v8_3869,
-            v8_3871,
         );
         let (
+            v8_3871,
             v8_3872,
             v8_3876,
             v8_3878,
@@ -32316,9 +32377,9 @@ impl Quadruped18 {
             v8_4239,
             v8_4241,
             v8_4242,
-            v8_4243,
         );
         let (
+            v8_4243,
             v8_4244,
             v8_4245,
             v8_4246,
@@ -32557,12 +32618,24 @@ impl Quadruped18 {
             v8_4540,
             v8_4541,
         );
-        let ([v8_s32, v8_s92, v8_s151, v8_s240], [v8_c32, v8_c92, v8_c151, v8_c240]) = Self::__sin_cos4([
+        v8_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v8_s32, v8_s92, v8_s151, v8_s240], [v8_c32, v8_c92, v8_c151, v8_c240]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v8_within,
+        );
         let (
             [v8_s350,
             v8_s480,
@@ -32574,7 +32647,7 @@ impl Quadruped18 {
             v8_c641,
             v8_c699,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v8_within);
         let (
             [v8_s758,
             v8_s846,
@@ -32586,7 +32659,7 @@ impl Quadruped18 {
             v8_c939,
             v8_c1069,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v8_within);
         v8_3 = qd[4] * qd_r[4];
         v8_6 = qd[5] * qd_r[5];
         v8_7 = -v8_3 - v8_6;
@@ -37915,12 +37988,24 @@ impl Quadruped18 {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 94> {
-        let ([v9_s28, v9_s58, v9_s91, v9_s132], [v9_c28, v9_c58, v9_c91, v9_c132]) = Self::__sin_cos4([
+        let v9_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v9_s28, v9_s58, v9_s91, v9_s132], [v9_c28, v9_c58, v9_c91, v9_c132]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v9_within,
+        );
         let (
             [v9_s168,
             v9_s201,
@@ -37932,7 +38017,7 @@ impl Quadruped18 {
             v9_c235,
             v9_c264,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v9_within);
         let (
             [v9_s297,
             v9_s331,
@@ -37944,7 +38029,7 @@ impl Quadruped18 {
             v9_c367,
             v9_c400,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v9_within);
         let v9_1 = 0.5 * qd[3] * qd[3];
         let v9_3 = qd[4] * qd[3];
         let v9_5 = qd[5] * qd[3];
@@ -38278,6 +38363,20 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 94> {
+        let v10_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
             [v10_s19,
             v10_s32,
@@ -38289,7 +38388,7 @@ impl Quadruped18 {
             v10_c45,
             v10_c80,
             ],
-        ) = Self::__sin_cos4([q[7], q[8], q[9], q[10]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v10_within);
         let (
             [v10_s97,
             v10_s128,
@@ -38301,7 +38400,7 @@ impl Quadruped18 {
             v10_c159,
             v10_c172,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v10_within);
         let (
             [v10_s185,
             v10_s220,
@@ -38313,7 +38412,7 @@ impl Quadruped18 {
             v10_c233,
             v10_c262,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v10_within);
         let v10_3 = q[5] * q[3];
         let v10_6 = q[4] * q[6];
         let v10_7 = 2.0 * (v10_3 - v10_6);
@@ -38635,36 +38734,48 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 1> {
-        let ([v11_s0, v11_s2, v11_s25, v11_s44], [v11_c0, v11_c2, v11_c25, v11_c44]) = Self::__sin_cos4([
-            q[8],
+        let v11_within = Self::__trig_within([
             q[7],
+            q[8],
             q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v11_s2, v11_s0, v11_s25, v11_s46], [v11_c2, v11_c0, v11_c25, v11_c46]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v11_within,
+        );
         let (
-            [v11_s46,
+            [v11_s44,
             v11_s63,
-            v11_s93,
             v11_s95,
+            v11_s101,
             ],
-            [v11_c46,
+            [v11_c44,
             v11_c63,
-            v11_c93,
             v11_c95,
+            v11_c101,
             ],
-        ) = Self::__sin_cos4([q[10], q[12], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v11_within);
         let (
-            [v11_s101,
+            [v11_s93,
             v11_s127,
-            v11_s129,
             v11_s131,
+            v11_s129,
             ],
-            [v11_c101,
+            [v11_c93,
             v11_c127,
-            v11_c129,
             v11_c131,
+            v11_c129,
             ],
-        ) = Self::__sin_cos4([q[14], q[16], q[18], q[17]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v11_within);
         let v11_9684 = Self::__fma(
             (-0.08088),
             v11_c63,
@@ -38850,42 +38961,56 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 18> {
-        let (
-            [v12_s13,
-            v12_s17,
-            v12_s25,
-            v12_s28,
-            ],
-            [v12_c13,
-            v12_c17,
-            v12_c25,
-            v12_c28,
-            ],
-        ) = Self::__sin_cos4([q[12], q[11], q[10], q[17]]);
-        let (
-            [v12_s30,
-            v12_s40,
-            v12_s43,
-            v12_s47,
-            ],
-            [v12_c30,
-            v12_c40,
-            v12_c43,
-            v12_c47,
-            ],
-        ) = Self::__sin_cos4([q[18], q[16], q[9], q[8]]);
+        let v12_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
             [v12_s55,
-            v12_s58,
-            v12_s60,
-            v12_s70,
+            v12_s47,
+            v12_s43,
+            v12_s25,
             ],
             [v12_c55,
-            v12_c58,
-            v12_c60,
-            v12_c70,
+            v12_c47,
+            v12_c43,
+            v12_c25,
             ],
-        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v12_within);
+        let (
+            [v12_s17,
+            v12_s13,
+            v12_s70,
+            v12_s58,
+            ],
+            [v12_c17,
+            v12_c13,
+            v12_c70,
+            v12_c58,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v12_within);
+        let (
+            [v12_s60,
+            v12_s40,
+            v12_s28,
+            v12_s30,
+            ],
+            [v12_c60,
+            v12_c40,
+            v12_c28,
+            v12_c30,
+            ],
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v12_within);
         let v12_1 = q[5] * q[5];
         let v12_3 = q[4] * q[4];
         let v12_4 = Self::__fma((-2.0), v12_1 + v12_3, 1.0);
@@ -39347,50 +39472,64 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let v13_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
-            [v13_s33,
+            [v13_s63,
             v13_s43,
-            v13_s46,
-            v13_s50,
-            ],
-            [v13_c33,
-            v13_c43,
-            v13_c46,
-            v13_c50,
-            ],
-        ) = Self::__sin_cos4([q[18], q[16], q[9], q[8]]);
-        let (
-            [v13_s16,
-            v13_s20,
-            v13_s28,
             v13_s31,
+            v13_s33,
             ],
-            [v13_c16,
-            v13_c20,
-            v13_c28,
+            [v13_c63,
+            v13_c43,
             v13_c31,
+            v13_c33,
             ],
-        ) = Self::__sin_cos4([q[12], q[11], q[10], q[17]]);
-        let (
-            [v13_s58,
-            v13_s61,
-            v13_s63,
-            v13_s73,
-            ],
-            [v13_c58,
-            v13_c61,
-            v13_c63,
-            v13_c73,
-            ],
-        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v13_within);
         let v13_39 = Self::__fma(0.02174, v13_c33, (-0.08088) * v13_s33);
         let v13_491 = Self::__fma(0.015776, v13_c33, 0.00332228 * v13_s33);
         let v13_493 = Self::__fma(0.00332228, v13_c33, 0.00135758 * v13_s33);
+        let (
+            [v13_s20,
+            v13_s16,
+            v13_s73,
+            v13_s61,
+            ],
+            [v13_c20,
+            v13_c16,
+            v13_c73,
+            v13_c61,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v13_within);
         let v13_23 = Self::__fma(0.02174, v13_c16, (-0.08088) * v13_s16);
         let v13_436 = Self::__fma(0.00332228, v13_c16, 0.00135758 * v13_s16);
         let v13_438 = Self::__fma(0.015776, v13_c16, 0.00332228 * v13_s16);
         let v13_281 = Self::__fma((-0.08088), v13_c33, (-0.02174) * v13_s33);
         let v13_208 = Self::__fma((-0.08088), v13_c16, (-0.02174) * v13_s16);
+        let (
+            [v13_s58,
+            v13_s50,
+            v13_s46,
+            v13_s28,
+            ],
+            [v13_c58,
+            v13_c50,
+            v13_c46,
+            v13_c28,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v13_within);
         let v13_495 = Self::__fma(
             0.25,
             v13_39,
@@ -41143,36 +41282,48 @@ impl Quadruped18 {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let ([v14_s0, v14_s2, v14_s8, v14_s75], [v14_c0, v14_c2, v14_c8, v14_c75]) = Self::__sin_cos4([
-            q[16],
-            q[18],
-            q[17],
+        let v14_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
             q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
         let (
-            [v14_s77,
-            v14_s115,
-            v14_s139,
-            v14_s143,
-            ],
-            [v14_c77,
-            v14_c115,
-            v14_c139,
-            v14_c143,
-            ],
-        ) = Self::__sin_cos4([q[15], q[13], q[9], q[8]]);
-        let (
             [v14_s151,
-            v14_s187,
-            v14_s190,
+            v14_s143,
+            v14_s139,
             v14_s222,
             ],
             [v14_c151,
-            v14_c187,
-            v14_c190,
+            v14_c143,
+            v14_c139,
             v14_c222,
             ],
-        ) = Self::__sin_cos4([q[7], q[11], q[12], q[10]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v14_within);
+        let (
+            [v14_s187,
+            v14_s190,
+            v14_s115,
+            v14_s75,
+            ],
+            [v14_c187,
+            v14_c190,
+            v14_c115,
+            v14_c75,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v14_within);
+        let ([v14_s77, v14_s0, v14_s8, v14_s2], [v14_c77, v14_c0, v14_c8, v14_c2]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v14_within,
+        );
         let v14_12 = Self::__fma(0.02174, v14_c2, (-0.08088) * v14_s2);
         let v14_80 = Self::__fma((-0.08088), v14_s77, 0.02174 * v14_c77);
         let v14_89 = Self::__fma(0.00135758, v14_s77, 0.00332228 * v14_c77);
@@ -42588,36 +42739,48 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let ([v15_s0, v15_s2, v15_s25, v15_s44], [v15_c0, v15_c2, v15_c25, v15_c44]) = Self::__sin_cos4([
-            q[8],
+        let v15_within = Self::__trig_within([
             q[7],
+            q[8],
             q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v15_s2, v15_s0, v15_s25, v15_s46], [v15_c2, v15_c0, v15_c25, v15_c46]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v15_within,
+        );
         let (
-            [v15_s46,
+            [v15_s44,
             v15_s63,
-            v15_s93,
             v15_s95,
+            v15_s101,
             ],
-            [v15_c46,
+            [v15_c44,
             v15_c63,
-            v15_c93,
             v15_c95,
+            v15_c101,
             ],
-        ) = Self::__sin_cos4([q[10], q[12], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v15_within);
         let (
-            [v15_s101,
+            [v15_s93,
             v15_s127,
-            v15_s129,
             v15_s131,
+            v15_s129,
             ],
-            [v15_c101,
+            [v15_c93,
             v15_c127,
-            v15_c129,
             v15_c131,
+            v15_c129,
             ],
-        ) = Self::__sin_cos4([q[14], q[16], q[18], q[17]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v15_within);
         let v15_9684 = Self::__fma(
             (-0.08088),
             v15_c63,
@@ -42886,9 +43049,9 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v17_s0, v17_s2, _, _], [v17_c0, v17_c2, _, _]) = Self::__sin_cos4([
-            q[8],
+        let ([v17_s2, v17_s0, _, _], [v17_c2, v17_c0, _, _]) = Self::__sin_cos4([
             q[7],
+            q[8],
             0.0,
             0.0,
         ]);
@@ -43362,10 +43525,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v20_s5, v20_s7, v20_s12, _], [v20_c5, v20_c7, v20_c12, _]) = Self::__sin_cos4([
-            q[12],
-            q[11],
+        let ([v20_s12, v20_s7, v20_s5, _], [v20_c12, v20_c7, v20_c5, _]) = Self::__sin_cos4([
             q[10],
+            q[11],
+            q[12],
             0.0,
         ]);
         let v20_1 = q[5] * q[5];
@@ -43708,10 +43871,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v22_s5, v22_s7, v22_s12, _], [v22_c5, v22_c7, v22_c12, _]) = Self::__sin_cos4([
-            q[12],
-            q[11],
+        let ([v22_s12, v22_s7, v22_s5, _], [v22_c12, v22_c7, v22_c5, _]) = Self::__sin_cos4([
             q[10],
+            q[11],
+            q[12],
             0.0,
         ]);
         let v22_1 = q[5] * q[5];
@@ -43871,10 +44034,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v23_s13, v23_s15, v23_s18, _], [v23_c13, v23_c15, v23_c18, _]) = Self::__sin_cos4([
-            q[12],
+        let ([v23_s15, v23_s18, v23_s13, _], [v23_c15, v23_c18, v23_c13, _]) = Self::__sin_cos4([
             q[10],
             q[11],
+            q[12],
             0.0,
         ]);
         let v23_29 = 0.04997916927067833 * v23_c18;
@@ -44182,10 +44345,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v24_s5, v24_s7, v24_s22, _], [v24_c5, v24_c7, v24_c22, _]) = Self::__sin_cos4([
+        let ([v24_s22, v24_s5, v24_s7, _], [v24_c22, v24_c5, v24_c7, _]) = Self::__sin_cos4([
+            q[13],
             q[14],
             q[15],
-            q[13],
             0.0,
         ]);
         let v24_1 = q[5] * q[5];
@@ -44429,10 +44592,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v26_s5, v26_s7, v26_s22, _], [v26_c5, v26_c7, v26_c22, _]) = Self::__sin_cos4([
+        let ([v26_s22, v26_s5, v26_s7, _], [v26_c22, v26_c5, v26_c7, _]) = Self::__sin_cos4([
+            q[13],
             q[14],
             q[15],
-            q[13],
             0.0,
         ]);
         let v26_1 = q[5] * q[5];
@@ -44558,10 +44721,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v27_s13, v27_s16, v27_s18, _], [v27_c13, v27_c16, v27_c18, _]) = Self::__sin_cos4([
+        let ([v27_s13, v27_s18, v27_s16, _], [v27_c13, v27_c18, v27_c16, _]) = Self::__sin_cos4([
             q[13],
-            q[15],
             q[14],
+            q[15],
             0.0,
         ]);
         let v27_20 = v27_c16 * v27_c18;
@@ -45308,10 +45471,10 @@ impl Quadruped18 {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v31_s13, v31_s15, v31_s17, _], [v31_c13, v31_c15, v31_c17, _]) = Self::__sin_cos4([
+        let ([v31_s13, v31_s17, v31_s15, _], [v31_c13, v31_c17, v31_c15, _]) = Self::__sin_cos4([
             q[16],
-            q[18],
             q[17],
+            q[18],
             0.0,
         ]);
         let v31_35 = v31_c13 * v31_c17;

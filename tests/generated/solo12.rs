@@ -75,6 +75,38 @@ impl Solo {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -131,16 +163,9 @@ impl Solo {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -644,24 +669,32 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v0_s17, v0_s24, v0_s30, v0_s36], [v0_c17, v0_c24, v0_c30, v0_c36]) = Self::__sin_cos4([
-            q[10],
-            q[16],
+        let v0_within = Self::__trig_within([
             q[7],
-            q[13],
-        ]);
-        let ([v0_s46, v0_s50, v0_s59, v0_s67], [v0_c46, v0_c50, v0_c59, v0_c67]) = Self::__sin_cos4([
-            q[15],
-            q[14],
-            q[9],
             q[8],
-        ]);
-        let ([v0_s76, v0_s78, v0_s93, v0_s101], [v0_c76, v0_c78, v0_c93, v0_c101]) = Self::__sin_cos4([
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
             q[17],
             q[18],
-            q[12],
-            q[11],
         ]);
+        let ([v0_s30, v0_s67, v0_s59, v0_s17], [v0_c30, v0_c67, v0_c59, v0_c17]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v0_within,
+        );
+        let ([v0_s101, v0_s93, v0_s36, v0_s50], [v0_c101, v0_c93, v0_c36, v0_c50]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v0_within,
+        );
+        let ([v0_s46, v0_s24, v0_s76, v0_s78], [v0_c46, v0_c24, v0_c76, v0_c78]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v0_within,
+        );
         let v0_6 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
         let v0_7 = 49.0500547398 * v0_6;
         let v0_10 = Self::__fma(q[6], q[3], q[5] * q[4]);
@@ -850,58 +883,60 @@ impl Solo {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v1_s63, v1_s65, v1_s67, v1_s69], [v1_c63, v1_c65, v1_c67, v1_c69]) = Self::__sin_cos4([
+        let v1_within = Self::__trig_within([
             q[7],
-            q[10],
-            q[13],
-            q[16],
-        ]);
-        let ([v1_s84, v1_s86, v1_s88, v1_s90], [v1_c84, v1_c86, v1_c88, v1_c90]) = Self::__sin_cos4([
             q[8],
+            q[9],
+            q[10],
             q[11],
+            q[12],
+            q[13],
             q[14],
+            q[15],
+            q[16],
             q[17],
+            q[18],
         ]);
-        let (
-            [v1_s116,
-            v1_s118,
-            v1_s120,
-            v1_s122,
-            ],
-            [v1_c116,
-            v1_c118,
-            v1_c120,
-            v1_c122,
-            ],
-        ) = Self::__sin_cos4([q[9], q[12], q[15], q[18]]);
+        let v1_34 = Self::__fma(q[3], q[3], q[4] * q[4]);
         let v1_6 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
-        let v1_7 = 2.0 * v1_6;
+        let v1_21 = Self::__fma(q[6], q[3], q[5] * q[4]);
+        let v1_28 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
+        let v1_39 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
         let v1_15 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
         let v1_16 = Self::__fma(qd[4], qd[2], v1_15);
-        let v1_17 = Self::__fma(9.81, v1_7, v1_16);
-        let v1_18 = 1.16115091 * v1_17;
-        let v1_21 = Self::__fma(q[6], q[3], q[5] * q[4]);
-        let v1_22 = 2.0 * v1_21;
-        let v1_28 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
-        let v1_29 = qdd[1] - v1_28;
-        let v1_30 = Self::__fma(9.81, v1_22, v1_29);
-        let v1_31 = 1.16115091 * v1_30;
-        let v1_34 = Self::__fma(q[3], q[3], q[4] * q[4]);
         let v1_35 = Self::__fma((-2.0), v1_34, 1.0);
-        let v1_39 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
+        let v1_7 = 2.0 * v1_6;
+        let v1_22 = 2.0 * v1_21;
+        let v1_29 = qdd[1] - v1_28;
         let v1_40 = qdd[2] + v1_39;
+        let v1_17 = Self::__fma(9.81, v1_7, v1_16);
+        let v1_30 = Self::__fma(9.81, v1_22, v1_29);
         let v1_41 = Self::__fma(9.81, v1_35, v1_40);
-        let v1_42 = 1.16115091 * v1_41;
         let v1_43 = qd[5] * qd[4];
-        let v1_45 = Self::__fma(0.00538016, v1_43, 0.00578574 * qdd[3]);
         let v1_46 = qd[5] * qd[3];
-        let v1_48 = Self::__fma((-0.0189755), v1_46, 0.01938108 * qdd[4]);
         let v1_49 = qd[4] * qd[3];
+        let v1_45 = Self::__fma(0.00538016, v1_43, 0.00578574 * qdd[3]);
+        let v1_48 = Self::__fma((-0.0189755), v1_46, 0.01938108 * qdd[4]);
         let v1_51 = Self::__fma(0.01359534, v1_49, 0.02476124 * qdd[5]);
-        let v1_55 = qd[5] * qd[5];
         let v1_60 = Self::__fma(19.62, v1_6, v1_16);
         let v1_113 = Self::__fma(19.62, v1_21, v1_29);
         let v1_114 = Self::__fma((-19.62), v1_34, 9.81) + v1_40;
+        let v1_18 = 1.16115091 * v1_17;
+        let v1_31 = 1.16115091 * v1_30;
+        let v1_42 = 1.16115091 * v1_41;
+        let v1_55 = qd[5] * qd[5];
+        let ([v1_s63, v1_s84, v1_s116, v1_s65], [v1_c63, v1_c84, v1_c116, v1_c65]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v1_within,
+        );
+        let ([v1_s86, v1_s118, v1_s67, v1_s88], [v1_c86, v1_c118, v1_c67, v1_c88]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v1_within,
+        );
+        let ([v1_s120, v1_s69, v1_s90, v1_s122], [v1_c120, v1_c69, v1_c90, v1_c122]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v1_within,
+        );
         let v1_l0 = Self::__lanes(0.1946, 0.1946, (-0.1946), (-0.1946));
         let v1_l1 = Self::__lmul(v1_l0, v1_55);
         let v1_l2 = Self::__lmul(v1_l0, qd[4]);
@@ -1741,6 +1776,7 @@ impl Solo {
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> (::nalgebra::SMatrix<f64, 18, 18>, ::nalgebra::SMatrix<f64, 18, 18>) {
         let (
+            v2_within,
             v2_9,
             v2_10,
             v2_11,
@@ -1996,9 +2032,9 @@ impl Solo {
             v2_509,
             v2_510,
             v2_512,
-            v2_521,
         );
         let (
+            v2_521,
             v2_522,
             v2_526,
             v2_529,
@@ -2254,9 +2290,9 @@ impl Solo {
             v2_974,
             v2_975,
             v2_978,
-            v2_980,
         );
         let (
+            v2_980,
             v2_982,
             v2_985,
             v2_989,
@@ -2512,9 +2548,9 @@ impl Solo {
             v2_1476,
             v2_1480,
             v2_1483,
-            v2_1484,
         );
         let (
+            v2_1484,
             v2_1486,
             v2_1487,
             v2_1491,
@@ -2770,9 +2806,9 @@ impl Solo {
             v2_1954,
             v2_1956,
             v2_1957,
-            v2_1958,
         );
         let (
+            v2_1958,
             v2_1959,
             v2_1960,
             v2_1961,
@@ -3028,9 +3064,9 @@ impl Solo {
             v2_2437,
             v2_2438,
             v2_2439,
-            v2_2440,
         );
         let (
+            v2_2440,
             v2_2441,
             v2_2442,
             v2_2444,
@@ -3286,9 +3322,9 @@ impl Solo {
             v2_2905,
             v2_2907,
             v2_2911,
-            v2_2913,
         );
         let (
+            v2_2913,
             v2_2914,
             v2_2915,
             v2_2917,
@@ -3544,9 +3580,9 @@ impl Solo {
             v2_3378,
             v2_3380,
             v2_3382,
-            v2_3383,
         );
         let (
+            v2_3383,
             v2_3384,
             v2_3385,
             v2_3388,
@@ -3802,9 +3838,9 @@ impl Solo {
             v2_3858,
             v2_3860,
             v2_3861,
-            v2_3865,
         );
         let (
+            v2_3865,
             v2_3867,
             v2_3868,
             v2_3869,
@@ -4060,9 +4096,9 @@ impl Solo {
             v2_4370,
             v2_4372,
             v2_4374,
-            v2_4375,
         );
         let (
+            v2_4375,
             v2_4378,
             v2_4380,
             v2_4381,
@@ -4318,9 +4354,9 @@ impl Solo {
             v2_4948,
             v2_4949,
             v2_4950,
-            v2_4952,
         );
         let (
+            v2_4952,
             v2_4955,
             v2_4957,
             v2_4960,
@@ -4576,9 +4612,9 @@ impl Solo {
             v2_5479,
             v2_5480,
             v2_5481,
-            v2_5482,
         );
         let (
+            v2_5482,
             v2_5483,
             v2_5484,
             v2_5485,
@@ -4834,9 +4870,9 @@ impl Solo {
             v2_5735,
             v2_5736,
             v2_5737,
-            v2_5738,
         );
         let (
+            v2_5738,
             v2_5739,
             v2_5740,
             v2_5741,
@@ -4868,12 +4904,24 @@ impl Solo {
             v2_5767,
             v2_5768,
         );
-        let ([v2_s17, v2_s39, v2_s72, v2_s189], [v2_c17, v2_c39, v2_c72, v2_c189]) = Self::__sin_cos4([
+        v2_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v2_s17, v2_s39, v2_s72, v2_s189], [v2_c17, v2_c39, v2_c72, v2_c189]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v2_within,
+        );
         let (
             [v2_s203,
             v2_s236,
@@ -4885,19 +4933,19 @@ impl Solo {
             v2_c350,
             v2_c367,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v2_within);
         let (
             [v2_s400,
-            v2_s514,
             v2_s516,
+            v2_s514,
             v2_s557,
             ],
             [v2_c400,
-            v2_c514,
             v2_c516,
+            v2_c514,
             v2_c557,
             ],
-        ) = Self::__sin_cos4([q[15], q[17], q[16], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v2_within);
         v2_9 = Self::__fma(q[3], q[3], q[4] * q[4]);
         v2_10 = Self::__fma(q[6], q[6], -v2_9);
         v2_11 = Self::__fma(q[5], q[5], v2_10);
@@ -18090,24 +18138,32 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 18> {
-        let ([v3_s33, v3_s35, v3_s37, v3_s39], [v3_c33, v3_c35, v3_c37, v3_c39]) = Self::__sin_cos4([
+        let v3_within = Self::__trig_within([
             q[7],
-            q[10],
-            q[13],
-            q[16],
-        ]);
-        let ([v3_s52, v3_s54, v3_s56, v3_s58], [v3_c52, v3_c54, v3_c56, v3_c58]) = Self::__sin_cos4([
             q[8],
-            q[11],
-            q[14],
-            q[17],
-        ]);
-        let ([v3_s74, v3_s76, v3_s78, v3_s80], [v3_c74, v3_c76, v3_c78, v3_c80]) = Self::__sin_cos4([
             q[9],
+            q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
+        let ([v3_s33, v3_s52, v3_s74, v3_s35], [v3_c33, v3_c52, v3_c74, v3_c35]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v3_within,
+        );
+        let ([v3_s54, v3_s76, v3_s37, v3_s56], [v3_c54, v3_c76, v3_c37, v3_c56]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v3_within,
+        );
+        let ([v3_s78, v3_s39, v3_s58, v3_s80], [v3_c78, v3_c39, v3_c58, v3_c80]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v3_within,
+        );
         let v3_6 = Self::__fma(-(qd[5]), qd[1], qd[4] * qd[2]);
         let v3_7 = 1.16115091 * v3_6;
         let v3_12 = Self::__fma(qd[5], qd[0], -(qd[3]) * qd[2]);
@@ -18914,48 +18970,56 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> (::nalgebra::SMatrix<f64, 18, 18>, ::nalgebra::SMatrix<f64, 18, 1>) {
-        let ([v4_s48, v4_s50, v4_s52, v4_s54], [v4_c48, v4_c50, v4_c52, v4_c54]) = Self::__sin_cos4([
+        let v4_within = Self::__trig_within([
             q[7],
-            q[10],
-            q[13],
-            q[16],
-        ]);
-        let ([v4_s56, v4_s58, v4_s60, v4_s62], [v4_c56, v4_c58, v4_c60, v4_c62]) = Self::__sin_cos4([
             q[8],
-            q[11],
-            q[14],
-            q[17],
-        ]);
-        let ([v4_s64, v4_s66, v4_s68, v4_s70], [v4_c64, v4_c66, v4_c68, v4_c70]) = Self::__sin_cos4([
             q[9],
+            q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
-        let v4_8 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
-        let v4_9 = 2.0 * v4_8;
-        let v4_16 = Self::__fma(-(qd[5]), qd[1], qd[4] * qd[2]);
-        let v4_17 = Self::__fma(9.81, v4_9, v4_16);
-        let v4_18 = 1.16115091 * v4_17;
-        let v4_21 = Self::__fma(q[6], q[3], q[5] * q[4]);
-        let v4_22 = 2.0 * v4_21;
-        let v4_27 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
-        let v4_28 = Self::__fma(9.81, v4_22, -v4_27);
-        let v4_29 = 1.16115091 * v4_28;
         let v4_32 = Self::__fma(q[3], q[3], q[4] * q[4]);
-        let v4_33 = Self::__fma((-2.0), v4_32, 1.0);
+        let v4_8 = Self::__fma(-(q[4]), q[6], q[5] * q[3]);
+        let v4_21 = Self::__fma(q[6], q[3], q[5] * q[4]);
+        let v4_16 = Self::__fma(-(qd[5]), qd[1], qd[4] * qd[2]);
+        let v4_27 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
         let v4_36 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
+        let v4_33 = Self::__fma((-2.0), v4_32, 1.0);
+        let v4_9 = 2.0 * v4_8;
+        let v4_22 = 2.0 * v4_21;
+        let v4_17 = Self::__fma(9.81, v4_9, v4_16);
+        let v4_28 = Self::__fma(9.81, v4_22, -v4_27);
         let v4_37 = Self::__fma(9.81, v4_33, v4_36);
-        let v4_38 = 1.16115091 * v4_37;
-        let v4_40 = qd[4] * qd[5];
-        let v4_41 = 0.00538016 * v4_40;
         let v4_43 = qd[5] * qd[3];
-        let v4_44 = -(0.0189755 * v4_43);
+        let v4_40 = qd[4] * qd[5];
         let v4_46 = 0.01359534 * qd[4] * qd[3];
-        let v4_137 = qd[5] * qd[5];
-        let v4_138 = Self::__fma(19.62, v4_8, v4_16);
-        let v4_139 = Self::__fma(19.62, v4_21, -v4_27);
         let v4_142 = Self::__fma((-19.62), v4_32, 9.81 + v4_36);
+        let v4_139 = Self::__fma(19.62, v4_21, -v4_27);
+        let v4_44 = -(0.0189755 * v4_43);
+        let v4_138 = Self::__fma(19.62, v4_8, v4_16);
+        let v4_18 = 1.16115091 * v4_17;
+        let v4_29 = 1.16115091 * v4_28;
+        let v4_38 = 1.16115091 * v4_37;
+        let v4_41 = 0.00538016 * v4_40;
+        let v4_137 = qd[5] * qd[5];
+        let ([v4_s48, v4_s56, v4_s64, v4_s50], [v4_c48, v4_c56, v4_c64, v4_c50]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v4_within,
+        );
+        let ([v4_s58, v4_s66, v4_s52, v4_s60], [v4_c58, v4_c66, v4_c52, v4_c60]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v4_within,
+        );
+        let ([v4_s68, v4_s54, v4_s62, v4_s70], [v4_c68, v4_c54, v4_c62, v4_c70]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v4_within,
+        );
         let v4_l0 = Self::__lanes(v4_c48, v4_c50, v4_c52, v4_c54);
         let v4_l1 = Self::__lanes(v4_s56, v4_s58, v4_s60, v4_s62);
         let v4_l2 = Self::__lanes(v4_s64, v4_s66, v4_s68, v4_s70);
@@ -20486,24 +20550,32 @@ impl Solo {
         unsafe { __store2(m_entries, 314, 0.0, 0.0) };
         unsafe { __store2(m_entries, 316, 0.0, 0.0) };
         unsafe { __store2(m_entries, 318, 0.0, 0.0) };
-        let ([v5_s6, v5_s8, v5_s10, v5_s12], [v5_c6, v5_c8, v5_c10, v5_c12]) = Self::__sin_cos4([
+        let v5_within = Self::__trig_within([
             q[7],
-            q[10],
-            q[13],
-            q[16],
-        ]);
-        let ([v5_s14, v5_s16, v5_s18, v5_s20], [v5_c14, v5_c16, v5_c18, v5_c20]) = Self::__sin_cos4([
             q[8],
-            q[11],
-            q[14],
-            q[17],
-        ]);
-        let ([v5_s22, v5_s24, v5_s26, v5_s28], [v5_c22, v5_c24, v5_c26, v5_c28]) = Self::__sin_cos4([
             q[9],
+            q[10],
+            q[11],
             q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
+        let ([v5_s6, v5_s14, v5_s22, v5_s8], [v5_c6, v5_c14, v5_c22, v5_c8]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v5_within,
+        );
+        let ([v5_s16, v5_s24, v5_s10, v5_s18], [v5_c16, v5_c24, v5_c10, v5_c18]) = Self::__sin_cos4_in(
+            [q[11], q[12], q[13], q[14]],
+            v5_within,
+        );
+        let ([v5_s26, v5_s12, v5_s20, v5_s28], [v5_c26, v5_c12, v5_c20, v5_c28]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v5_within,
+        );
         let v5_l0 = Self::__lanes(v5_c6, v5_c8, v5_c10, v5_c12);
         let v5_l1 = Self::__lanes(v5_s14, v5_s16, v5_s18, v5_s20);
         let v5_l2 = Self::__lanes(v5_s22, v5_s24, v5_s26, v5_s28);
@@ -21617,36 +21689,20 @@ impl Solo {
         qd: &::nalgebra::SVector<f64, 18>,
         qdd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 18, 94> {
-        let (
-            [v6_s171,
-            v6_s206,
-            v6_s253,
-            v6_s282,
-            ],
-            [v6_c171,
-            v6_c206,
-            v6_c253,
-            v6_c282,
-            ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
-        let ([v6_s31, v6_s65, v6_s95, v6_s145], [v6_c31, v6_c65, v6_c95, v6_c145]) = Self::__sin_cos4([
+        let v6_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
-        let (
-            [v6_s317,
-            v6_s364,
-            v6_s393,
-            v6_s428,
-            ],
-            [v6_c317,
-            v6_c364,
-            v6_c393,
-            v6_c428,
-            ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
         let v6_490 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
         let v6_483 = q[5] * q[4];
         let v6_484 = q[6] * q[3];
@@ -21702,11 +21758,39 @@ impl Solo {
                 Self::__fma(0.0875, v6_4, Self::__fma(0.1946, qdd[5], v6_491)),
             ),
         );
+        let (
+            [v6_s171,
+            v6_s206,
+            v6_s253,
+            v6_s282,
+            ],
+            [v6_c171,
+            v6_c206,
+            v6_c253,
+            v6_c282,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v6_within);
         let v6_1288 = Self::__fma(
             9.81,
             v6_808,
             Self::__fma((-0.0875), v6_803, Self::__fma(0.1946, v6_801, v6_813)),
         );
+        let ([v6_s31, v6_s65, v6_s95, v6_s145], [v6_c31, v6_c65, v6_c95, v6_c145]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v6_within,
+        );
+        let (
+            [v6_s317,
+            v6_s364,
+            v6_s393,
+            v6_s428,
+            ],
+            [v6_c317,
+            v6_c364,
+            v6_c393,
+            v6_c428,
+            ],
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v6_within);
         let v6_258 = Self::__fma(qd[5], v6_s253, qd[4] * v6_c253);
         let v6_921 = Self::__fma(
             9.81,
@@ -23862,6 +23946,7 @@ impl Solo {
         qdd_r: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 18, 94> {
         let (
+            v8_within,
             v8_3,
             v8_6,
             v8_7,
@@ -24117,9 +24202,9 @@ impl Solo {
             v8_567,
             v8_568,
             v8_572,
-            v8_573,
         );
         let (
+            v8_573,
             v8_575,
             v8_578,
             v8_579,
@@ -24375,9 +24460,9 @@ impl Solo {
             v8_1086,
             v8_1087,
             v8_1088,
-            v8_1091,
         );
         let (
+            v8_1091,
             v8_1097,
             v8_1098,
             v8_1099,
@@ -24633,9 +24718,9 @@ impl Solo {
             v8_1556,
             v8_1557,
             v8_1559,
-            v8_1562,
         );
         let (
+            v8_1562,
             v8_1563,
             v8_1564,
             v8_1566,
@@ -24891,9 +24976,9 @@ impl Solo {
             v8_1979,
             v8_1982,
             v8_1986,
-            v8_1988,
         );
         let (
+            v8_1988,
             v8_1989,
             v8_1992,
             v8_1993,
@@ -25149,9 +25234,9 @@ impl Solo {
             v8_2416,
             v8_2418,
             v8_2419,
-            v8_2420,
         );
         let (
+            v8_2420,
             v8_2421,
             v8_2424,
             v8_2425,
@@ -25407,9 +25492,9 @@ impl Solo {
             v8_2848,
             v8_2852,
             v8_2853,
-            v8_2857,
         );
         let (
+            v8_2857,
             v8_2858,
             v8_2861,
             v8_2862,
@@ -25665,9 +25750,9 @@ impl Solo {
             v8_3279,
             v8_3282,
             v8_3283,
-            v8_3284,
         );
         let (
+            v8_3284,
             v8_3287,
             v8_3289,
             v8_3293,
@@ -25923,9 +26008,9 @@ impl Solo {
             v8_3636,
             v8_3637,
             v8_3638,
-            v8_3639,
         );
         let (
+            v8_3639,
             v8_3641,
             v8_3642,
             v8_3644,
@@ -26050,12 +26135,24 @@ impl Solo {
             v8_3789,
             v8_3790,
         );
-        let ([v8_s32, v8_s89, v8_s151, v8_s237], [v8_c32, v8_c89, v8_c151, v8_c237]) = Self::__sin_cos4([
+        v8_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v8_s32, v8_s89, v8_s151, v8_s237], [v8_c32, v8_c89, v8_c151, v8_c237]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v8_within,
+        );
         let (
             [v8_s287,
             v8_s349,
@@ -26067,7 +26164,7 @@ impl Solo {
             v8_c432,
             v8_c488,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v8_within);
         let (
             [v8_s546,
             v8_s632,
@@ -26079,7 +26176,7 @@ impl Solo {
             v8_c685,
             v8_c744,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v8_within);
         v8_3 = qd[4] * qd_r[4];
         v8_6 = qd[5] * qd_r[5];
         v8_7 = -v8_3 - v8_6;
@@ -30462,12 +30559,24 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SVector<f64, 94> {
-        let ([v9_s28, v9_s58, v9_s90, v9_s124], [v9_c28, v9_c58, v9_c90, v9_c124]) = Self::__sin_cos4([
+        let v9_within = Self::__trig_within([
             q[7],
             q[8],
             q[9],
             q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
         ]);
+        let ([v9_s28, v9_s58, v9_s90, v9_s124], [v9_c28, v9_c58, v9_c90, v9_c124]) = Self::__sin_cos4_in(
+            [q[7], q[8], q[9], q[10]],
+            v9_within,
+        );
         let (
             [v9_s153,
             v9_s185,
@@ -30479,7 +30588,7 @@ impl Solo {
             v9_c219,
             v9_c248,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v9_within);
         let (
             [v9_s280,
             v9_s314,
@@ -30491,7 +30600,7 @@ impl Solo {
             v9_c342,
             v9_c374,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v9_within);
         let v9_1 = 0.5 * qd[3] * qd[3];
         let v9_3 = qd[4] * qd[3];
         let v9_5 = qd[5] * qd[3];
@@ -30796,6 +30905,20 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SVector<f64, 94> {
+        let v10_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
             [v10_s19,
             v10_s32,
@@ -30807,7 +30930,7 @@ impl Solo {
             v10_c45,
             v10_c80,
             ],
-        ) = Self::__sin_cos4([q[7], q[8], q[9], q[10]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v10_within);
         let (
             [v10_s93,
             v10_s106,
@@ -30819,7 +30942,7 @@ impl Solo {
             v10_c141,
             v10_c154,
             ],
-        ) = Self::__sin_cos4([q[11], q[12], q[13], q[14]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v10_within);
         let (
             [v10_s167,
             v10_s202,
@@ -30831,7 +30954,7 @@ impl Solo {
             v10_c215,
             v10_c228,
             ],
-        ) = Self::__sin_cos4([q[15], q[16], q[17], q[18]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v10_within);
         let v10_3 = q[5] * q[3];
         let v10_6 = q[4] * q[6];
         let v10_7 = 2.0 * (v10_3 - v10_6);
@@ -31113,36 +31236,56 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 1> {
-        let ([v11_s0, v11_s2, v11_s11, v11_s42], [v11_c0, v11_c2, v11_c11, v11_c42]) = Self::__sin_cos4([
+        let v11_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
             q[11],
             q[12],
-            q[10],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
         let (
-            [v11_s44,
-            v11_s46,
+            [v11_s74,
             v11_s70,
             v11_s72,
-            ],
-            [v11_c44,
-            v11_c46,
-            v11_c70,
-            v11_c72,
-            ],
-        ) = Self::__sin_cos4([q[17], q[16], q[8], q[9]]);
-        let (
-            [v11_s74,
-            v11_s112,
-            v11_s114,
-            v11_s117,
+            v11_s11,
             ],
             [v11_c74,
-            v11_c112,
-            v11_c114,
-            v11_c117,
+            v11_c70,
+            v11_c72,
+            v11_c11,
             ],
-        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v11_within);
+        let (
+            [v11_s0,
+            v11_s2,
+            v11_s117,
+            v11_s112,
+            ],
+            [v11_c0,
+            v11_c2,
+            v11_c117,
+            v11_c112,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v11_within);
+        let (
+            [v11_s114,
+            v11_s46,
+            v11_s44,
+            v11_s42,
+            ],
+            [v11_c114,
+            v11_c46,
+            v11_c44,
+            v11_c42,
+            ],
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v11_within);
         let v11_7641 = Self::__fma((-0.0038482516772413), v11_c114, (-0.01771278698415));
         let v11_7643 = Self::__fma((-0.0038482516772413), v11_s114, 0.0000020453744565);
         let v11_7647 = Self::__fma((-0.0038482516772413), v11_c72, (-0.01771278698415));
@@ -31289,42 +31432,56 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 3, 18> {
+        let v12_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
-            [v12_s30,
+            [v12_s28,
+            v12_s30,
             v12_s32,
+            v12_s70,
+            ],
+            [v12_c28,
+            v12_c30,
+            v12_c32,
+            v12_c70,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v12_within);
+        let (
+            [v12_s61,
+            v12_s58,
+            v12_s13,
+            v12_s18,
+            ],
+            [v12_c61,
+            v12_c58,
+            v12_c13,
+            v12_c18,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v12_within);
+        let (
+            [v12_s15,
+            v12_s55,
             v12_s43,
             v12_s45,
             ],
-            [v12_c30,
-            v12_c32,
+            [v12_c15,
+            v12_c55,
             v12_c43,
             v12_c45,
             ],
-        ) = Self::__sin_cos4([q[8], q[9], q[17], q[18]]);
-        let (
-            [v12_s55,
-            v12_s58,
-            v12_s61,
-            v12_s70,
-            ],
-            [v12_c55,
-            v12_c58,
-            v12_c61,
-            v12_c70,
-            ],
-        ) = Self::__sin_cos4([q[16], q[12], q[11], q[10]]);
-        let (
-            [v12_s13,
-            v12_s15,
-            v12_s18,
-            v12_s28,
-            ],
-            [v12_c13,
-            v12_c15,
-            v12_c18,
-            v12_c28,
-            ],
-        ) = Self::__sin_cos4([q[13], q[15], q[14], q[7]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v12_within);
         let v12_34 = Self::__fma((-0.0038482516772413), v12_c32, (-0.01771278698415));
         let v12_50 = Self::__fma((-0.0038482516772413), v12_c45, (-0.01771278698415));
         let v12_60 = Self::__fma((-0.0038482516772413), v12_c58, (-0.01771278698415));
@@ -31705,42 +31862,56 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
+        let v13_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
+            q[18],
+        ]);
         let (
-            [v13_s16,
-            v13_s18,
-            v13_s21,
-            v13_s31,
-            ],
-            [v13_c16,
-            v13_c18,
-            v13_c21,
-            v13_c31,
-            ],
-        ) = Self::__sin_cos4([q[13], q[15], q[14], q[7]]);
-        let (
-            [v13_s33,
+            [v13_s31,
+            v13_s33,
             v13_s35,
+            v13_s73,
+            ],
+            [v13_c31,
+            v13_c33,
+            v13_c35,
+            v13_c73,
+            ],
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v13_within);
+        let (
+            [v13_s64,
+            v13_s61,
+            v13_s16,
+            v13_s21,
+            ],
+            [v13_c64,
+            v13_c61,
+            v13_c16,
+            v13_c21,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v13_within);
+        let (
+            [v13_s18,
+            v13_s58,
             v13_s46,
             v13_s48,
             ],
-            [v13_c33,
-            v13_c35,
+            [v13_c18,
+            v13_c58,
             v13_c46,
             v13_c48,
             ],
-        ) = Self::__sin_cos4([q[8], q[9], q[17], q[18]]);
-        let (
-            [v13_s58,
-            v13_s61,
-            v13_s64,
-            v13_s73,
-            ],
-            [v13_c58,
-            v13_c61,
-            v13_c64,
-            v13_c73,
-            ],
-        ) = Self::__sin_cos4([q[16], q[12], q[11], q[10]]);
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v13_within);
         let v13_1 = q[5] * q[5];
         let v13_3 = q[4] * q[4];
         let v13_4 = Self::__fma((-2.0), v13_1 + v13_3, 1.0);
@@ -33133,36 +33304,48 @@ impl Solo {
         q: &::nalgebra::SVector<f64, 19>,
         qd: &::nalgebra::SVector<f64, 18>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let ([v14_s0, v14_s5, v14_s7, v14_s30], [v14_c0, v14_c5, v14_c7, v14_c30]) = Self::__sin_cos4([
+        let v14_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
+            q[11],
+            q[12],
+            q[13],
+            q[14],
             q[15],
+            q[16],
             q[17],
             q[18],
-            q[14],
         ]);
         let (
-            [v14_s70,
-            v14_s88,
-            v14_s91,
+            [v14_s66,
+            v14_s68,
+            v14_s70,
             v14_s100,
             ],
-            [v14_c70,
-            v14_c88,
-            v14_c91,
+            [v14_c66,
+            v14_c68,
+            v14_c70,
             v14_c100,
             ],
-        ) = Self::__sin_cos4([q[9], q[12], q[11], q[10]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v14_within);
         let (
-            [v14_s39,
-            v14_s53,
-            v14_s66,
-            v14_s68,
+            [v14_s91,
+            v14_s88,
+            v14_s39,
+            v14_s30,
             ],
-            [v14_c39,
-            v14_c53,
-            v14_c66,
-            v14_c68,
+            [v14_c91,
+            v14_c88,
+            v14_c39,
+            v14_c30,
             ],
-        ) = Self::__sin_cos4([q[13], q[16], q[7], q[8]]);
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v14_within);
+        let ([v14_s0, v14_s53, v14_s5, v14_s7], [v14_c0, v14_c53, v14_c5, v14_c7]) = Self::__sin_cos4_in(
+            [q[15], q[16], q[17], q[18]],
+            v14_within,
+        );
         let v14_9 = v14_s7 * v14_s7;
         let v14_11 = v14_c7 * v14_c7;
         let v14_14 = v14_c7 * v14_s7;
@@ -34223,36 +34406,56 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 1, 1> {
-        let ([v15_s0, v15_s2, v15_s11, v15_s42], [v15_c0, v15_c2, v15_c11, v15_c42]) = Self::__sin_cos4([
+        let v15_within = Self::__trig_within([
+            q[7],
+            q[8],
+            q[9],
+            q[10],
             q[11],
             q[12],
-            q[10],
+            q[13],
+            q[14],
+            q[15],
+            q[16],
+            q[17],
             q[18],
         ]);
         let (
-            [v15_s44,
-            v15_s46,
+            [v15_s74,
             v15_s70,
             v15_s72,
-            ],
-            [v15_c44,
-            v15_c46,
-            v15_c70,
-            v15_c72,
-            ],
-        ) = Self::__sin_cos4([q[17], q[16], q[8], q[9]]);
-        let (
-            [v15_s74,
-            v15_s112,
-            v15_s114,
-            v15_s117,
+            v15_s11,
             ],
             [v15_c74,
-            v15_c112,
-            v15_c114,
-            v15_c117,
+            v15_c70,
+            v15_c72,
+            v15_c11,
             ],
-        ) = Self::__sin_cos4([q[7], q[14], q[15], q[13]]);
+        ) = Self::__sin_cos4_in([q[7], q[8], q[9], q[10]], v15_within);
+        let (
+            [v15_s0,
+            v15_s2,
+            v15_s117,
+            v15_s112,
+            ],
+            [v15_c0,
+            v15_c2,
+            v15_c117,
+            v15_c112,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v15_within);
+        let (
+            [v15_s114,
+            v15_s46,
+            v15_s44,
+            v15_s42,
+            ],
+            [v15_c114,
+            v15_c46,
+            v15_c44,
+            v15_c42,
+            ],
+        ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v15_within);
         let v15_7641 = Self::__fma((-0.0038482516772413), v15_c114, (-0.01771278698415));
         let v15_7643 = Self::__fma((-0.0038482516772413), v15_s114, 0.0000020453744565);
         let v15_7647 = Self::__fma((-0.0038482516772413), v15_c72, (-0.01771278698415));
@@ -34361,10 +34564,10 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v16_s7, v16_s9, v16_s11, _], [v16_c7, v16_c9, v16_c11, _]) = Self::__sin_cos4([
+        let ([v16_s7, v16_s11, v16_s9, _], [v16_c7, v16_c11, v16_c9, _]) = Self::__sin_cos4([
             q[7],
-            q[9],
             q[8],
+            q[9],
             0.0,
         ]);
         let v16_2 = q[5] * q[3];
@@ -34474,9 +34677,9 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v17_s70, v17_s74, _, _], [v17_c70, v17_c74, _, _]) = Self::__sin_cos4([
-            q[8],
+        let ([v17_s74, v17_s70, _, _], [v17_c74, v17_c70, _, _]) = Self::__sin_cos4([
             q[7],
+            q[8],
             0.0,
             0.0,
         ]);
@@ -34608,10 +34811,10 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v18_s7, v18_s9, v18_s11, _], [v18_c7, v18_c9, v18_c11, _]) = Self::__sin_cos4([
+        let ([v18_s7, v18_s11, v18_s9, _], [v18_c7, v18_c11, v18_c9, _]) = Self::__sin_cos4([
             q[7],
-            q[9],
             q[8],
+            q[9],
             0.0,
         ]);
         let v18_2 = q[5] * q[3];
@@ -35001,9 +35204,9 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v21_s0, v21_s11, _, _], [v21_c0, v21_c11, _, _]) = Self::__sin_cos4([
-            q[11],
+        let ([v21_s11, v21_s0, _, _], [v21_c11, v21_c0, _, _]) = Self::__sin_cos4([
             q[10],
+            q[11],
             0.0,
             0.0,
         ]);
@@ -35411,10 +35614,10 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v24_s7, v24_s9, v24_s11, _], [v24_c7, v24_c9, v24_c11, _]) = Self::__sin_cos4([
+        let ([v24_s7, v24_s11, v24_s9, _], [v24_c7, v24_c11, v24_c9, _]) = Self::__sin_cos4([
             q[13],
-            q[15],
             q[14],
+            q[15],
             0.0,
         ]);
         let v24_2 = q[5] * q[3];
@@ -35524,9 +35727,9 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v25_s112, v25_s117, _, _], [v25_c112, v25_c117, _, _]) = Self::__sin_cos4([
-            q[14],
+        let ([v25_s117, v25_s112, _, _], [v25_c117, v25_c112, _, _]) = Self::__sin_cos4([
             q[13],
+            q[14],
             0.0,
             0.0,
         ]);
@@ -35658,10 +35861,10 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v26_s7, v26_s9, v26_s11, _], [v26_c7, v26_c9, v26_c11, _]) = Self::__sin_cos4([
+        let ([v26_s7, v26_s11, v26_s9, _], [v26_c7, v26_c11, v26_c9, _]) = Self::__sin_cos4([
             q[13],
-            q[15],
             q[14],
+            q[15],
             0.0,
         ]);
         let v26_2 = q[5] * q[3];
@@ -36051,9 +36254,9 @@ impl Solo {
         &self,
         q: &::nalgebra::SVector<f64, 19>,
     ) -> ::nalgebra::SMatrix<f64, 6, 18> {
-        let ([v29_s44, v29_s46, _, _], [v29_c44, v29_c46, _, _]) = Self::__sin_cos4([
-            q[17],
+        let ([v29_s46, v29_s44, _, _], [v29_c46, v29_c44, _, _]) = Self::__sin_cos4([
             q[16],
+            q[17],
             0.0,
             0.0,
         ]);

@@ -52,6 +52,38 @@ impl Tree5 {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -108,16 +140,9 @@ impl Tree5 {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -199,10 +224,10 @@ impl Tree5 {
         m[(3, 4)] = (-0.21);
         m[(4, 3)] = (-0.21);
         m[(4, 4)] = 0.7;
-        let ([v0_s2, v0_s10, v0_s16, _], [v0_c2, v0_c10, v0_c16, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v0_s10, v0_s16, v0_s2, _], [v0_c10, v0_c16, v0_c2, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v0_28 = self.m3 * v0_s16 * v0_c16;
@@ -338,9 +363,9 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let ([v2_s4, v2_s6, v2_s90, _], [v2_c4, v2_c6, v2_c90, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v2_s6, v2_s4, v2_s90, _], [v2_c6, v2_c4, v2_c90, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
             q[3],
             0.0,
         ]);
@@ -691,10 +716,10 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let ([v3_s1, v3_s67, v3_s75, _], [v3_c1, v3_c67, v3_c75, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v3_s67, v3_s75, v3_s1, _], [v3_c67, v3_c75, v3_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v3_7 = qd[0] * v3_c1;
@@ -1063,10 +1088,10 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v4_s1, v4_s74, v4_s76, _], [v4_c1, v4_c74, v4_c76, _]) = Self::__sin_cos4([
-            q[3],
-            q[2],
+        let ([v4_s76, v4_s74, v4_s1, _], [v4_c76, v4_c74, v4_c1, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
+            q[3],
             0.0,
         ]);
         let v4_7 = qd[0] * v4_c1;
@@ -1674,9 +1699,9 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 5>) {
-        let ([v9_s1, v9_s3, v9_s193, _], [v9_c1, v9_c3, v9_c193, _]) = Self::__sin_cos4([
-            q[2],
+        let ([v9_s3, v9_s1, v9_s193, _], [v9_c3, v9_c1, v9_c193, _]) = Self::__sin_cos4([
             q[1],
+            q[2],
             q[3],
             0.0,
         ]);
@@ -2488,10 +2513,10 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let ([v10_s1, v10_s44, v10_s59, _], [v10_c1, v10_c44, v10_c59, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v10_s44, v10_s59, v10_s1, _], [v10_c44, v10_c59, v10_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v10_4 = qd[0] * v10_s1;
@@ -2869,10 +2894,10 @@ impl Tree5 {
         qd_r: &::nalgebra::SVector<f64, 5>,
         qdd_r: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v11_s1, v11_s103, v11_s161, _], [v11_c1, v11_c103, v11_c161, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v11_s103, v11_s161, v11_s1, _], [v11_c103, v11_c161, v11_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v11_4 = qdd_r[3] * v11_c1;
@@ -3418,10 +3443,10 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v12_s1, v12_s17, v12_s49, _], [v12_c1, v12_c17, v12_c49, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v12_s17, v12_s49, v12_s1, _], [v12_c17, v12_c49, v12_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v12_4 = qd[0] * v12_s1;
@@ -3551,10 +3576,10 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v13_s2, v13_s10, v13_s16, _], [v13_c2, v13_c10, v13_c16, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v13_s10, v13_s16, v13_s2, _], [v13_c10, v13_c16, v13_c2, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v13_188 = self.g * v13_s2;
@@ -3581,10 +3606,10 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s2, v14_s10, v14_s16, _], [v14_c2, v14_c10, v14_c16, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v14_s10, v14_s16, v14_s2, _], [v14_c10, v14_c16, v14_c2, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v14_1 = Self::__fma(0.7, q[4], (-0.044));
@@ -3745,10 +3770,10 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s2, v15_s10, v15_s16, _], [v15_c2, v15_c10, v15_c16, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v15_s10, v15_s16, v15_s2, _], [v15_c10, v15_c16, v15_c2, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v15_1337 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
@@ -3788,10 +3813,10 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> (::nalgebra::SMatrix<f64, 5, 5>, ::nalgebra::SMatrix<f64, 5, 1>) {
-        let ([v16_s3, v16_s10, v16_s13, _], [v16_c3, v16_c10, v16_c13, _]) = Self::__sin_cos4([
-            q[3],
+        let ([v16_s10, v16_s13, v16_s3, _], [v16_c10, v16_c13, v16_c3, _]) = Self::__sin_cos4([
             q[1],
             q[2],
+            q[3],
             0.0,
         ]);
         let v16_1 = Self::__fma(0.7, q[4], (-0.044));
@@ -4258,10 +4283,10 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s0, v17_s2, v17_s4, _], [v17_c0, v17_c2, v17_c4, _]) = Self::__sin_cos4([
+        let ([v17_s0, v17_s4, v17_s2, _], [v17_c0, v17_c4, v17_c2, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v17_6 = v17_s2 * v17_s4;
@@ -4307,10 +4332,10 @@ impl Tree5 {
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 6, 5> {
-        let ([v18_s0, v18_s2, v18_s4, _], [v18_c0, v18_c2, v18_c4, _]) = Self::__sin_cos4([
+        let ([v18_s0, v18_s4, v18_s2, _], [v18_c0, v18_c4, v18_c2, _]) = Self::__sin_cos4([
             q[0],
-            q[2],
             q[1],
+            q[2],
             0.0,
         ]);
         let v18_7 = v18_c4 * v18_s0;

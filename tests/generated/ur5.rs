@@ -51,6 +51,38 @@ impl Ur5 {
         if !(x > -100000.0 && x < 100000.0) {
             return <f64 as ::nalgebra::ComplexField>::sin_cos(x);
         }
+        Self::__sin_cos_fast(x)
+    }
+    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    #[inline(always)]
+    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
+            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
+            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
+        {
+            let p = xs.map(Self::__sin_cos);
+            return (p.map(|p| p.0), p.map(|p| p.1));
+        }
+        Self::__sin_cos4_fast(xs)
+    }
+    /// Whether every angle is within |x| < 10⁵, where the kernels hold (false for NaN).
+    #[inline(always)]
+    fn __trig_within<const N: usize>(xs: [f64; N]) -> bool {
+        xs.iter().fold(true, |all, x| all & (*x > -100000.0) & (*x < 100000.0))
+    }
+    /// `__sin_cos` with its range known (`__trig_within` of all the function's angles).
+    #[inline(always)]
+    fn __sin_cos_in(x: f64, within: bool) -> (f64, f64) {
+        if within { Self::__sin_cos_fast(x) } else { Self::__sin_cos(x) }
+    }
+    /// `__sin_cos4` with its range known.
+    #[inline(always)]
+    fn __sin_cos4_in(xs: [f64; 4], within: bool) -> ([f64; 4], [f64; 4]) {
+        if within { Self::__sin_cos4_fast(xs) } else { Self::__sin_cos4(xs) }
+    }
+    /// `__sin_cos`'s kernel, for |x| < 10⁵.
+    #[inline(always)]
+    fn __sin_cos_fast(x: f64) -> (f64, f64) {
         let round = 6755399441055744.0;
         let t = Self::__fma(x, 0.6366197723675814, round);
         let k = t.to_bits();
@@ -107,16 +139,9 @@ impl Ur5 {
         );
         out
     }
-    /// `__sin_cos` of four angles in one vector pass: ([sin], [cos]).
+    /// `__sin_cos4`'s kernel, for four angles with |x| < 10⁵.
     #[inline(always)]
-    fn __sin_cos4(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        if !((xs[0] > -100000.0) & (xs[0] < 100000.0) & (xs[1] > -100000.0)
-            & (xs[1] < 100000.0) & (xs[2] > -100000.0) & (xs[2] < 100000.0)
-            & (xs[3] > -100000.0) & (xs[3] < 100000.0))
-        {
-            let p = xs.map(Self::__sin_cos);
-            return (p.map(|p| p.0), p.map(|p| p.1));
-        }
+    fn __sin_cos4_fast(xs: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         let (mut sines, mut cosines) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
             let x = xs[i];
@@ -196,18 +221,12 @@ impl Ur5 {
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
         let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
         m[(5, 5)] = 0.0171364731454;
-        let ([v0_s0, v0_s2, v0_s4, v0_s12], [v0_c0, v0_c2, v0_c4, v0_c12]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v0_s17, _, _, _], [v0_c17, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v0_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v0_s0, v0_c0) = Self::__sin_cos_in(q[1], v0_within);
+        let ([v0_s2, v0_s4, v0_s17, v0_s12], [v0_c2, v0_c4, v0_c17, v0_c12]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v0_within,
+        );
         let v0_6 = v0_s2 * v0_c4;
         let v0_9 = Self::__fma((-0.017784735), v0_s4, 1.598759275);
         let v0_10 = v0_c2 * v0_9;
@@ -442,18 +461,12 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v2_s0, v2_s2, v2_s34, v2_s58], [v2_c0, v2_c2, v2_c34, v2_c58]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[3],
-            q[4],
-        ]);
-        let ([v2_s72, _, _, _], [v2_c72, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v2_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v2_s2, v2_c2) = Self::__sin_cos_in(q[1], v2_within);
+        let ([v2_s0, v2_s34, v2_s58, v2_s72], [v2_c0, v2_c34, v2_c58, v2_c72]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v2_within,
+        );
         let v2_5 = qd[0] * v2_c2;
         let v2_9 = qd[0] * v2_s2;
         let v2_11 = Self::__fma(v2_c0, v2_9, v2_s0 * v2_5);
@@ -828,18 +841,12 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v3_s3, v3_s28, v3_s41, v3_s65], [v3_c3, v3_c28, v3_c41, v3_c65]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v3_s97, _, _, _], [v3_c97, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v3_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v3_s3, v3_c3) = Self::__sin_cos_in(q[1], v3_within);
+        let ([v3_s28, v3_s41, v3_s65, v3_s97], [v3_c28, v3_c41, v3_c65, v3_c97]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v3_within,
+        );
         let v3_8 = qd[0] * v3_s3;
         let v3_11 = qd[0] * v3_c3;
         let v3_13 = Self::__fma(pi[7], v3_11, -(pi[5]) * v3_8);
@@ -1439,18 +1446,12 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
-        let ([v4_s1, v4_s59, v4_s201, v4_s394], [v4_c1, v4_c59, v4_c201, v4_c394]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v4_s666, _, _, _], [v4_c666, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v4_s1, v4_c1) = Self::__sin_cos_in(q[1], v4_within);
+        let ([v4_s59, v4_s201, v4_s394, v4_s666], [v4_c59, v4_c201, v4_c394, v4_c666]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v4_within,
+        );
         let v4_6 = qd[0] * v4_s1;
         let v4_7 = qd[1] * v4_6;
         let v4_9 = qdd[0] * v4_c1;
@@ -2284,18 +2285,15 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s0, v6_s2, v6_s4, v6_s13], [v6_c0, v6_c2, v6_c4, v6_c13]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[0],
-            q[3],
-        ]);
-        let ([v6_s23, v6_s30, _, _], [v6_c23, v6_c30, _, _]) = Self::__sin_cos4([
-            q[4],
-            q[5],
-            0.0,
-            0.0,
-        ]);
+        let v6_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v6_s4, v6_s2, _, _], [v6_c4, v6_c2, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v6_within,
+        );
+        let ([v6_s0, v6_s13, v6_s23, v6_s30], [v6_c0, v6_c13, v6_c23, v6_c30]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v6_within,
+        );
         let v6_6 = v6_c2 * v6_c4;
         let v6_10 = v6_s2 * v6_c0;
         let v6_12 = Self::__fma(-(v6_c4), v6_10, -(v6_s0) * v6_6);
@@ -2368,18 +2366,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v7_s0, v7_s2, v7_s7, v7_s14], [v7_c0, v7_c2, v7_c7, v7_c14]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v7_s73, _, _, _], [v7_c73, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v7_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v7_s2, v7_c2) = Self::__sin_cos_in(q[0], v7_within);
+        let ([v7_s0, v7_s7, v7_s14, v7_s73], [v7_c0, v7_c7, v7_c14, v7_c73]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v7_within,
+        );
         let v7_4 = v7_c0 * v7_s2;
         let v7_9 = v7_s0 * v7_s7;
         let v7_18 = v7_s0 * v7_c7;
@@ -2489,18 +2481,12 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v8_s1, v8_s3, v8_s6, v8_s8], [v8_c1, v8_c3, v8_c6, v8_c8]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v8_s14, _, _, _], [v8_c14, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v8_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v8_s1, v8_c1) = Self::__sin_cos_in(q[1], v8_within);
+        let ([v8_s3, v8_s6, v8_s14, v8_s8], [v8_c3, v8_c6, v8_c14, v8_c8]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v8_within,
+        );
         let v8_11 = v8_s8 * v8_c8;
         let v8_12 = v8_c6 * v8_11;
         let v8_16 = v8_s6 * v8_c14;
@@ -3166,18 +3152,12 @@ impl Ur5 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let ([v9_s1, v9_s6, v9_s20, v9_s63], [v9_c1, v9_c6, v9_c20, v9_c63]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v9_s69, _, _, _], [v9_c69, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v9_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v9_s1, v9_c1) = Self::__sin_cos_in(q[1], v9_within);
+        let ([v9_s6, v9_s20, v9_s69, v9_s63], [v9_c6, v9_c20, v9_c69, v9_c63]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v9_within,
+        );
         let v9_5 = qd[0] * qd[0] * v9_c1 * v9_s1;
         let v9_8 = qd[0] * v9_c1;
         let v9_11 = qd[0] * v9_s1;
@@ -5022,18 +5002,12 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v10_s0, v10_s2, v10_s4, v10_s6], [v10_c0, v10_c2, v10_c4, v10_c6]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v10_s14, _, _, _], [v10_c14, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v10_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v10_s0, v10_c0) = Self::__sin_cos_in(q[1], v10_within);
+        let ([v10_s2, v10_s4, v10_s14, v10_s6], [v10_c2, v10_c4, v10_c14, v10_c6]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v10_within,
+        );
         let v10_412 = qd[0] * v10_s0;
         let v10_422 = qd[2] + qd[1];
         let v10_503 = qd[1] * qd[1];
@@ -5292,24 +5266,20 @@ impl Ur5 {
         qd_r: &::nalgebra::SVector<f64, 6>,
         qdd_r: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
+        let v11_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v11_s1, v11_c1) = Self::__sin_cos_in(q[1], v11_within);
         let (
-            [v11_s1,
-            v11_s53,
+            [v11_s53,
             v11_s286,
             v11_s596,
+            v11_s1067,
             ],
-            [v11_c1,
-            v11_c53,
+            [v11_c53,
             v11_c286,
             v11_c596,
+            v11_c1067,
             ],
-        ) = Self::__sin_cos4([q[1], q[2], q[3], q[4]]);
-        let ([v11_s1067, _, _, _], [v11_c1067, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v11_within);
         let v11_7 = qd_r[0] * v11_s1;
         let v11_8 = qd[1] * v11_7;
         let v11_12 = qd[0] * v11_c1;
@@ -6905,18 +6875,20 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let ([v12_s2, v12_s17, v12_s46, v12_s78], [v12_c2, v12_c17, v12_c46, v12_c78]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v12_s111, _, _, _], [v12_c111, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v12_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v12_s2, v12_c2) = Self::__sin_cos_in(q[1], v12_within);
+        let (
+            [v12_s17,
+            v12_s46,
+            v12_s78,
+            v12_s111,
+            ],
+            [v12_c17,
+            v12_c46,
+            v12_c78,
+            v12_c111,
+            ],
+        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_4 = 0.5 * qd[0] * qd[0] * v12_c2 * v12_c2;
         let v12_6 = qd[0] * v12_c2;
@@ -7044,18 +7016,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 36> {
-        let ([v13_s1, v13_s6, v13_s17, v13_s28], [v13_c1, v13_c6, v13_c17, v13_c28]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[4],
-        ]);
-        let ([v13_s34, _, _, _], [v13_c34, _, _, _]) = Self::__sin_cos4([
-            q[5],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v13_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v13_s1, v13_c1) = Self::__sin_cos_in(q[1], v13_within);
+        let ([v13_s6, v13_s17, v13_s28, v13_s34], [v13_c6, v13_c17, v13_c28, v13_c34]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v13_within,
+        );
         let v13_11 = Self::__fma(-(v13_c6), v13_c1, v13_s6 * v13_s1);
         let v13_15 = Self::__fma(v13_s6, v13_c1, v13_c6 * v13_s1);
         let v13_22 = Self::__fma(-(v13_s17), v13_11, v13_c17 * v13_15);
@@ -7124,18 +7090,11 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s3, v14_s5, v14_s7, v14_s9], [v14_c3, v14_c5, v14_c7, v14_c9]) = Self::__sin_cos4([
-            q[2],
-            q[3],
-            q[4],
-            q[5],
-        ]);
-        let ([v14_s43, _, _, _], [v14_c43, _, _, _]) = Self::__sin_cos4([
-            q[1],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v14_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let ([v14_s3, v14_s5, v14_s7, v14_s9], [v14_c3, v14_c5, v14_c7, v14_c9]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v14_within,
+        );
         let v14_17 = v14_s9 * v14_s9;
         let v14_18 = v14_c9 * v14_c9;
         let v14_19 = Self::__fma(
@@ -7227,6 +7186,7 @@ impl Ur5 {
         let v14_107 = 0.017784735 * (v14_49 - v14_106);
         let v14_36 = Self::__fma(v14_c3, v14_28, -(v14_s3) * v14_34);
         let v14_114 = Self::__fma(v14_c3, v14_27, -(v14_s3) * v14_33);
+        let (v14_s43, v14_c43) = Self::__sin_cos_in(q[1], v14_within);
         let v14_52 = Self::__fma(
             v14_s3,
             v14_28,
@@ -7434,18 +7394,12 @@ impl Ur5 {
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let ([v16_s0, v16_s2, v16_s4, v16_s12], [v16_c0, v16_c2, v16_c4, v16_c12]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            q[3],
-            q[5],
-        ]);
-        let ([v16_s17, _, _, _], [v16_c17, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v16_s0, v16_c0) = Self::__sin_cos_in(q[1], v16_within);
+        let ([v16_s2, v16_s4, v16_s17, v16_s12], [v16_c2, v16_c4, v16_c17, v16_c12]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v16_within,
+        );
         let v16_6 = v16_s2 * v16_c4;
         let v16_9 = Self::__fma((-0.017784735), v16_s4, 1.598759275);
         let v16_10 = v16_c2 * v16_9;
@@ -8012,18 +7966,15 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v17_s0, v17_s2, v17_s4, v17_s13], [v17_c0, v17_c2, v17_c4, v17_c13]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[0],
-            q[3],
-        ]);
-        let ([v17_s23, v17_s30, _, _], [v17_c23, v17_c30, _, _]) = Self::__sin_cos4([
-            q[4],
-            q[5],
-            0.0,
-            0.0,
-        ]);
+        let v17_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v17_s4, v17_s2, _, _], [v17_c4, v17_c2, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v17_within,
+        );
+        let ([v17_s0, v17_s13, v17_s23, v17_s30], [v17_c0, v17_c13, v17_c23, v17_c30]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v17_within,
+        );
         let v17_6 = v17_c2 * v17_c4;
         let v17_10 = v17_s2 * v17_c0;
         let v17_12 = Self::__fma(-(v17_c4), v17_10, -(v17_s0) * v17_6);
@@ -8100,18 +8051,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v18_s0, v18_s2, v18_s7, v18_s14], [v18_c0, v18_c2, v18_c7, v18_c14]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v18_s73, _, _, _], [v18_c73, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v18_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v18_s2, v18_c2) = Self::__sin_cos_in(q[0], v18_within);
+        let ([v18_s0, v18_s7, v18_s14, v18_s73], [v18_c0, v18_c7, v18_c14, v18_c73]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v18_within,
+        );
         let v18_4 = v18_c0 * v18_s2;
         let v18_9 = v18_s0 * v18_s7;
         let v18_18 = v18_s0 * v18_c7;
@@ -8231,18 +8176,15 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v19_s0, v19_s2, v19_s5, v19_s7], [v19_c0, v19_c2, v19_c5, v19_c7]) = Self::__sin_cos4([
-            q[0],
-            q[4],
-            q[2],
-            q[1],
-        ]);
-        let ([v19_s17, v19_s33, _, _], [v19_c17, v19_c33, _, _]) = Self::__sin_cos4([
-            q[3],
-            q[5],
-            0.0,
-            0.0,
-        ]);
+        let v19_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v19_s0, v19_s7, _, _], [v19_c0, v19_c7, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v19_within,
+        );
+        let ([v19_s5, v19_s17, v19_s2, v19_s33], [v19_c5, v19_c17, v19_c2, v19_c33]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v19_within,
+        );
         let v19_10 = v19_c7 * v19_c0;
         let v19_14 = v19_s7 * v19_c5;
         let v19_16 = Self::__fma(-(v19_c0), v19_14, -(v19_s5) * v19_10);
@@ -8339,18 +8281,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v20_s0, v20_s2, v20_s7, v20_s14], [v20_c0, v20_c2, v20_c7, v20_c14]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v20_s28, _, _, _], [v20_c28, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v20_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v20_s2, v20_c2) = Self::__sin_cos_in(q[0], v20_within);
+        let ([v20_s0, v20_s7, v20_s14, v20_s28], [v20_c0, v20_c7, v20_c14, v20_c28]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v20_within,
+        );
         let v20_4 = v20_c0 * v20_s2;
         let v20_9 = v20_s0 * v20_s7;
         let v20_13 = Self::__fma(-(v20_c7), v20_4, v20_s2 * v20_9);
@@ -8524,18 +8460,15 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v21_s0, v21_s2, v21_s4, v21_s13], [v21_c0, v21_c2, v21_c4, v21_c13]) = Self::__sin_cos4([
-            q[2],
-            q[1],
-            q[0],
-            q[3],
-        ]);
-        let ([v21_s23, v21_s30, _, _], [v21_c23, v21_c30, _, _]) = Self::__sin_cos4([
-            q[4],
-            q[5],
-            0.0,
-            0.0,
-        ]);
+        let v21_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4], q[5]]);
+        let ([v21_s4, v21_s2, _, _], [v21_c4, v21_c2, _, _]) = Self::__sin_cos4_in(
+            [q[0], q[1], 0.0, 0.0],
+            v21_within,
+        );
+        let ([v21_s0, v21_s13, v21_s23, v21_s30], [v21_c0, v21_c13, v21_c23, v21_c30]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v21_within,
+        );
         let v21_6 = v21_c2 * v21_c4;
         let v21_10 = v21_s2 * v21_c0;
         let v21_12 = Self::__fma(-(v21_c4), v21_10, -(v21_s0) * v21_6);
@@ -8626,18 +8559,12 @@ impl Ur5 {
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let ([v22_s0, v22_s2, v22_s7, v22_s14], [v22_c0, v22_c2, v22_c7, v22_c14]) = Self::__sin_cos4([
-            q[1],
-            q[0],
-            q[2],
-            q[3],
-        ]);
-        let ([v22_s28, _, _, _], [v22_c28, _, _, _]) = Self::__sin_cos4([
-            q[4],
-            0.0,
-            0.0,
-            0.0,
-        ]);
+        let v22_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
+        let (v22_s2, v22_c2) = Self::__sin_cos_in(q[0], v22_within);
+        let ([v22_s0, v22_s7, v22_s14, v22_s28], [v22_c0, v22_c7, v22_c14, v22_c28]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[4]],
+            v22_within,
+        );
         let v22_4 = v22_c0 * v22_s2;
         let v22_9 = v22_s0 * v22_s7;
         let v22_13 = Self::__fma(-(v22_c7), v22_4, v22_s2 * v22_9);
