@@ -96,16 +96,30 @@ fn mass_matrix_and_bias<'f>(
         .flat_map(|i| m[i].iter().copied().chain([bias[i]]))
         .collect();
     let mut chosen = Candidate::scalar(b, &entries);
-    let mut how = if which == ON_BASE {
+    let bias_how = if which == ON_BASE {
         " on the base parameters' bodies (their values folded in)"
     } else {
         ""
     };
+    let mut b_how = "";
+    // B with its column wrenches in lanes beside the bias, where that costs less.
+    let bias_ids: Vec<_> = bias.iter().map(|e| b.node(*e)).collect();
+    for (on_base, l) in &forms.mass_matrix_lanes {
+        let candidate = beside_bias(l.nodes(b), &bias_ids);
+        if candidate.cost(&b.graph) < chosen.cost(&b.graph) {
+            chosen = candidate;
+            b_how = match on_base {
+                true => BIAS_BESIDE_COLUMNS_ON_BASE,
+                false => BIAS_BESIDE_COLUMNS,
+            };
+        }
+    }
+    let mut how = format!("{bias_how}{b_how}");
     // B and the bias with the alike subtrees in lanes, within the lane allowance (B dominates).
     if let Some((scalar, lanes)) = forms.alike.as_ref().map(|a| &a.mass_matrix_and_bias) {
         let in_lanes = Candidate::in_lanes(b, scalar, lanes.clone());
         if within_lane_allowance(in_lanes.cost(&b.graph), chosen.cost(&b.graph)) {
-            (chosen, how) = (in_lanes, BLOCK_IN_LANES);
+            (chosen, how) = (in_lanes, BLOCK_IN_LANES.to_string());
         }
     }
     let function = Function {
@@ -123,6 +137,34 @@ fn mass_matrix_and_bias<'f>(
         lanes: chosen.lanes,
     };
     (form, function)
+}
+
+/// B in lanes (n × n row-major entries, the lanes adding to the upper ones) and the bias as the
+/// blocks [B | bias]: each lane read of an entry off the diagonal goes to it and its mirror.
+fn beside_bias(columns: Candidate, bias: &[denavit_codegen::NodeId]) -> Candidate {
+    let n = bias.len();
+    let ids = (0..n)
+        .flat_map(|i| {
+            columns.ids[i * n..(i + 1) * n]
+                .iter()
+                .copied()
+                .chain([bias[i]])
+        })
+        .collect();
+    let at = move |i: usize, j: usize| i * (n + 1) + j;
+    let mirrored = |k: usize| {
+        let (i, j) = (k / n, k % n);
+        if i == j {
+            vec![at(i, j)]
+        } else {
+            vec![at(i, j), at(j, i)]
+        }
+    };
+    let none = |_: usize| Vec::new();
+    let lanes = columns
+        .lanes
+        .map(|l| Lanes::combine((l, &mirrored), (Lanes::default(), &none)));
+    Candidate { ids, lanes }
 }
 
 /// B with the alike subtrees in lanes, when the tree has them and that form's instructions are
@@ -292,6 +334,10 @@ const COLUMNS_IN_LANES: &str =
     "\nHere with the columns' wrenches carried to the base four at a time in 4-lane vectors.";
 const ALIKE_DOC: &str = "\nHere with the alike subtrees of the root (a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane.";
 const ALIKE_DTAU_DOC: &str = "by differentiation of the Newton–Euler expression graph, the alike subtrees of the root\n(a hand's fingers, say) four at a time in 4-lane vectors, one subtree a lane";
+/// Said of forward dynamics' block when B's column wrenches are in lanes.
+const BIAS_BESIDE_COLUMNS: &str =
+    ",\nB with its columns' wrenches carried to the base four at a time in 4-lane vectors";
+const BIAS_BESIDE_COLUMNS_ON_BASE: &str = ",\nB on the base parameters' bodies with its columns' wrenches carried to the base four at a time in 4-lane vectors";
 /// Said of forward dynamics' block when B and the bias are in lanes.
 const BLOCK_IN_LANES: &str =
     ", both with the alike subtrees of the root four at a time in 4-lane vectors";
