@@ -168,6 +168,20 @@ fn mass_matrix_in_lanes(
     })
 }
 
+/// Where entry k of an n × n matrix (row-major) goes in the blocks [B | bias], n × (n + 1): to its
+/// own place and, off the diagonal, to its mirror's (lanes that give B's upper entries).
+fn mirrored_beside_bias(n: usize) -> impl Fn(usize) -> Vec<usize> {
+    move |k| {
+        let (i, j) = (k / n, k % n);
+        let at = |i: usize, j: usize| i * (n + 1) + j;
+        if i == j {
+            vec![at(i, j)]
+        } else {
+            vec![at(i, j), at(j, i)]
+        }
+    }
+}
+
 /// Whether B in lanes (`lanes` instructions) is chosen over the scalar B (`scalar`): B in lanes may
 /// count up to 3/2 of the scalar's instructions. The count underrates the lanes: B in lanes of the
 /// quadruped (0.79 of the scalar count) ran in 0.54 of its time, Solo-12's (1.00) in 0.68, two

@@ -147,10 +147,10 @@ fn fusable(graph: &Graph, outputs: &[NodeId], need: &[bool]) -> Vec<bool> {
 /// vector kernel's (no lanes to pack and unpack). With more than one call, one range check of
 /// all the angles (`__trig_within`) comes first and each call takes its answer (`__sin_cos_in`,
 /// `__sin_cos4_in`): a call's own check falls back to the library, and a call between the kernels
-/// made LLVM spill the earlier kernel's results to the stack on the fast path too (A/B, stop 41:
-/// the Puma's τ 0.92 of its time with the lone angle last and a check per call, the generic 6R's
-/// 0.97). A function's only angle takes the scalar helper, and so do angles computed in the
-/// function, where they are first used.
+/// made LLVM spill the earlier kernel's results to the stack on the fast path too (A/B of τ
+/// against one check per call and the lone angle last, stop 41: the UR5 0.94, the generic 6R
+/// 0.97, the Puma 1.01). A function's only angle takes the scalar helper, and so do angles
+/// computed in the function, where they are first used.
 fn batch_trig(
     graph: &Graph,
     trig: &HashMap<NodeId, (Option<NodeId>, Option<NodeId>)>,

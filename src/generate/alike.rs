@@ -167,15 +167,7 @@ pub(super) fn with_bias(
     let scalar = (0..n)
         .flat_map(|i| b[i].iter().copied().chain([bias[i]]))
         .collect();
-    let mirrored = |k: usize| {
-        let (i, j) = (k / n, k % n);
-        let at = |i: usize, j: usize| i * (n + 1) + j;
-        if i == j {
-            vec![at(i, j)]
-        } else {
-            vec![at(i, j), at(j, i)]
-        }
-    };
+    let mirrored = super::mirrored_beside_bias(n);
     let bias_entry = |i: usize| vec![i * (n + 1) + n];
     let lanes = Lanes::combine((b_lanes, &mirrored), (bias_lanes, &bias_entry));
     (scalar, lanes)

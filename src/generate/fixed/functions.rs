@@ -151,15 +151,7 @@ fn beside_bias(columns: Candidate, bias: &[denavit_codegen::NodeId]) -> Candidat
                 .chain([bias[i]])
         })
         .collect();
-    let at = move |i: usize, j: usize| i * (n + 1) + j;
-    let mirrored = |k: usize| {
-        let (i, j) = (k / n, k % n);
-        if i == j {
-            vec![at(i, j)]
-        } else {
-            vec![at(i, j), at(j, i)]
-        }
-    };
+    let mirrored = crate::generate::mirrored_beside_bias(n);
     let none = |_: usize| Vec::new();
     let lanes = columns
         .lanes
