@@ -288,3 +288,28 @@ impl<S: Scalar> Recorder<'_, S> {
         }
     }
 }
+
+/// The tests' numeric chain of an example robot (its symbols bound to `values`) and a
+/// reproducible source of numbers in [−1, 1), for the lane forms built on this engine.
+#[cfg(test)]
+pub(crate) mod testing {
+    use crate::model::instance::Instance;
+
+    pub(crate) fn numeric_chain(path: &str, values: &[(&str, f64)]) -> Instance<f64> {
+        let robot = crate::model::load_file(std::path::Path::new(path)).expect("example robot");
+        let values: Vec<(crate::expr::Symbol, f64)> = values
+            .iter()
+            .map(|(s, v)| (crate::expr::Symbol::new(s), *v))
+            .collect();
+        robot.instance_f64(&values).expect("numeric robot")
+    }
+
+    pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+}

@@ -69,23 +69,13 @@ pub fn coriolis_lanes<S: Scalar>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::carried_lanes::testing::{numeric_chain, uniform};
     use crate::dynamics::coriolis::coriolis_matrix;
 
     fn check(path: &str, values: &[(&str, f64)]) {
-        let robot = crate::model::load_file(std::path::Path::new(path)).expect("example robot");
-        let values: Vec<(crate::expr::Symbol, f64)> = values
-            .iter()
-            .map(|(s, v)| (crate::expr::Symbol::new(s), *v))
-            .collect();
-        let chain = robot.instance_f64(&values).expect("numeric robot");
-        let n = robot.dof();
-        let mut seed = 7u64;
-        let mut r = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let chain = numeric_chain(path, values);
+        let n = chain.joints.len();
+        let mut r = uniform(7u64);
         for _ in 0..5 {
             let q: Vec<f64> = (0..n).map(|_| r() * 3.0).collect();
             let qd: Vec<f64> = (0..n).map(|_| r() * 2.0).collect();

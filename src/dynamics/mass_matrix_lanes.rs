@@ -62,25 +62,15 @@ pub fn mass_matrix_lanes<S: Scalar>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::carried_lanes::testing::{numeric_chain, uniform};
     use crate::dynamics::crba::mass_matrix_crba;
 
     /// The lanes' B (the program run on f64, the scalar part added) equals the composite rigid
     /// body algorithm's at random states, on the entries the program gives and on the mirror.
     fn check(path: &str, values: &[(&str, f64)]) {
-        let robot = crate::model::load_file(std::path::Path::new(path)).expect("example robot");
-        let values: Vec<(crate::expr::Symbol, f64)> = values
-            .iter()
-            .map(|(s, v)| (crate::expr::Symbol::new(s), *v))
-            .collect();
-        let chain = robot.instance_f64(&values).expect("numeric robot");
-        let n = robot.dof();
-        let mut seed = 11u64;
-        let mut r = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let chain = numeric_chain(path, values);
+        let n = chain.joints.len();
+        let mut r = uniform(11u64);
         let rotors: Vec<f64> = chain.joints.iter().map(|j| j.rotor).collect();
         for _ in 0..5 {
             let q: Vec<f64> = (0..n).map(|_| r() * 3.0).collect();
@@ -136,14 +126,11 @@ mod tests {
     #[test]
     fn short_chains_and_trees_have_no_lane_form() {
         let path = format!("{}/examples/pr_arm.toml", env!("CARGO_MANIFEST_DIR"));
-        let robot = crate::model::load_file(std::path::Path::new(&path)).expect("example robot");
-        let values: Vec<(crate::expr::Symbol, f64)> = ["g", "a1", "m1", "m2", "l2", "I2"]
-            .iter()
-            .map(|s| (crate::expr::Symbol::new(s), 1.0))
-            .collect();
-        let chain = robot.instance_f64(&values).expect("numeric robot");
-        let zero = vec![0.0; robot.dof()];
-        let trig = vec![(1.0, 0.0); robot.dof()];
+        let values = ["g", "a1", "m1", "m2", "l2", "I2"].map(|s| (s, 1.0));
+        let chain = numeric_chain(&path, &values);
+        let n = chain.joints.len();
+        let zero = vec![0.0; n];
+        let trig = vec![(1.0, 0.0); n];
         let state = State {
             q: &zero,
             trig: &trig,
@@ -151,7 +138,7 @@ mod tests {
             qdd: &zero,
             base: None,
         };
-        let rotors = vec![0.0; robot.dof()];
+        let rotors = vec![0.0; n];
         let form = mass_matrix_lanes(&chain, &chain.link_inertias(), &rotors, &state, &|e| *e);
         assert!(form.is_none(), "a two-joint arm has no full vector");
     }
