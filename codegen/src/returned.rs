@@ -84,7 +84,14 @@ fn layout(
         Output::Vector(v) => {
             // Built at the end: stored as computed, τ and C q̇ of a quadruped ran at the same speed.
             let vals = v.iter().enumerate().map(|(i, id)| {
-                entry_value(graph, *id, values, lane_entries.get(&i)).unwrap_or_else(|| quote!(0.0))
+                let value = entry_value(graph, *id, values, lane_entries.get(&i));
+                match value {
+                    Some(value) if i % 2 == 1 && computed(graph, *id) => {
+                        quote!(::core::hint::black_box(#value))
+                    }
+                    Some(value) => value,
+                    None => quote!(0.0),
+                }
             });
             let ty = vector_type(v.len());
             (ty.clone(), Vec::new(), quote!(<#ty>::from([#(#vals),*])))
@@ -151,6 +158,16 @@ fn layout(
 
 /// An entry's value: its scalar node's, its lanes' (`lane_entries`, by row-major index), or the
 /// sum of both; `None` for zero.
+/// Whether an entry is computed (not an input or a constant): a returned vector passes every
+/// other computed entry through `black_box`, so that no two of its stores are adjacent. Adjacent
+/// stores of a vector's entries are where LLVM's SLP vectoriser starts: it then packed the sums
+/// behind them two by two into vectors and spent more on the packing than it saved (the URDF
+/// Panda's τ 1 060 instructions of assembly instead of 883 with the barrier, the RX-90's C q̇ 941
+/// instead of 770: A/B 0.958 and 0.921). Each barrier is a store and a load.
+fn computed(graph: &Graph, id: NodeId) -> bool {
+    !matches!(graph.nodes[id], Op::Const(_) | Op::Input(_))
+}
+
 fn entry_value(
     graph: &Graph,
     id: NodeId,
@@ -392,6 +409,31 @@ mod tests {
             assert!(code.contains("let mut m ="), "{code}");
             assert!(!code.contains("m ["), "{code}");
         }
+    }
+
+    /// A returned vector passes its computed entries at odd places through the barrier, and no
+    /// input or constant: [v1, q, v2, v3, 0, v4] has v3 and v4 behind `black_box`, the rest not.
+    #[test]
+    fn every_other_computed_entry_of_a_vector_is_behind_the_barrier() {
+        let mut g = Graph::default();
+        let zero = g.push(Op::Const(0.0));
+        let q = g.push(Op::Input(crate::emit::Input::Field("q".into())));
+        let sums: Vec<NodeId> = (0..4)
+            .map(|k| g.push(Op::Add(k as f64, vec![(q, 2.0)])))
+            .collect();
+        let values: HashMap<NodeId, TokenStream> = sums
+            .iter()
+            .enumerate()
+            .map(|(k, id)| (*id, format!("v{}", k + 1).parse().unwrap()))
+            .chain([(q, quote!(q))])
+            .collect();
+        let output = Output::Vector(vec![sums[0], q, sums[1], sums[2], zero, sums[3]]);
+        let (_, _, build) = returned(&g, &output, Vec::new(), &values, &HashMap::new(), false);
+        let code = build.to_string().replace(' ', "");
+        assert!(
+            code.contains("[v1,q,v2,::core::hint::black_box(v3),0.0,::core::hint::black_box(v4)]"),
+            "{code}"
+        );
     }
 
     /// Packed, a symmetric 3 × 3 matrix writes its nine entries once each, in pairs, after the

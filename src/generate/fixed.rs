@@ -90,9 +90,9 @@ pub(super) fn robot_code(
     Ok(code)
 }
 
-/// The candidate forms of the dynamics, with g, τ and the bias also from the base parameters Π
-/// (Khalil's customised Newton–Euler, their values folded in; C q̇ not), and ∂τ also from that τ;
-/// g, τ and C q̇ returned beside the forms.
+/// The candidate forms of the dynamics, with g, τ, C q̇ (where no joint has friction) and the bias
+/// also from the base parameters Π (Khalil's customised Newton–Euler, their values folded in), and
+/// ∂τ also from that τ; g, τ and C q̇ returned beside the forms.
 fn forms_with_base_parameters(
     robot: &Robot,
     chain: &Instance<Expr>,
@@ -102,9 +102,11 @@ fn forms_with_base_parameters(
 ) -> (DynamicsForms, [Vec<Vec<Expr>>; 3]) {
     let (on_base, drives, _) = base_parameter_bodies(robot, linear, pi);
     let forms = dynamics_forms(robot, chain, q, (&on_base, &drives));
-    // τ and g also from the base parameters with their values folded in (Khalil's customised
-    // Newton–Euler: the regrouped parameters are zero, so their products vanish). Not C q̇: its
-    // form on the base bodies had fewer operations and ran 3–8 % slower on the Panda and UR5.
+    // τ, g and C q̇ also from the base parameters with their values folded in (Khalil's
+    // customised Newton–Euler: the regrouped parameters are zero, so their products vanish). C q̇
+    // on the base bodies ran 3–8 % slower on the Panda and UR5 until its chains stopped waiting
+    // on the carried torque (`LATE_START` in the codegen) and the returned vector its SLP
+    // packing (stop 42: C q̇ of the LWR, RX-90, UR5 and Puma 0.83–0.91).
     let [gravity, tau, coriolis_times_qd, bias] = with_base_parameter_forms(
         robot,
         linear,
@@ -115,7 +117,7 @@ fn forms_with_base_parameters(
             forms.coriolis_times_qd.clone(),
             forms.bias.clone().try_into().expect("two forms"),
         ],
-        false,
+        true,
     );
     // ∂τ also from τ on the base parameters (fewer products to differentiate).
     let mut forms = DynamicsForms { bias, ..forms };

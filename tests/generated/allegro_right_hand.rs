@@ -1480,21 +1480,21 @@ impl AllegroHandRight {
             16,
         >>::from([
             v1_25,
-            v1_46,
+            ::core::hint::black_box(v1_46),
             v1_47,
-            v1_48,
+            ::core::hint::black_box(v1_48),
             v1_92,
-            v1_95,
+            ::core::hint::black_box(v1_95),
             v1_89,
-            v1_96,
+            ::core::hint::black_box(v1_96),
             0.0,
-            v1_117,
+            ::core::hint::black_box(v1_117),
             v1_118,
-            v1_119,
+            ::core::hint::black_box(v1_119),
             v1_144,
-            v1_164,
+            ::core::hint::black_box(v1_164),
             v1_165,
-            v1_166,
+            ::core::hint::black_box(v1_166),
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
@@ -2402,7 +2402,7 @@ impl AllegroHandRight {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 844 multiplications, 600 additions, 15 trigonometric calls.
+    /// Operations: 846 multiplications, 600 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2571,13 +2571,9 @@ impl AllegroHandRight {
             Self::__fma(
                 v3_65,
                 v3_149,
-                Self::__fma(
-                    -(v3_51),
-                    v3_68,
-                    Self::__fma(pi[18], v3_47, Self::__fma(pi[17], v3_73, -v3_144)),
-                ),
+                Self::__fma(-(v3_51), v3_68, Self::__fma(pi[18], v3_47, pi[17] * v3_73)),
             ),
-        );
+        ) - v3_144;
         let v3_159 = Self::__fma(pi[29], v3_124, -(pi[27] * v3_95) * v3_93);
         let v3_160 = Self::__fma(pi[29] * v3_95, v3_100, v3_159);
         let v3_161 = Self::__fma(pi[27], v3_136, v3_160);
@@ -2612,20 +2608,16 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_176 = Self::__fma(-(v3_c56), v3_152, v3_s56 * v3_174);
+        let v3_176 = Self::__fma(v3_s56, v3_174, -(v3_c56) * v3_152);
         let v3_179 = Self::__fma(
             pi[7],
             v3_45,
             Self::__fma(
                 -(v3_29),
                 v3_40,
-                Self::__fma(
-                    -(qd[1]),
-                    v3_31,
-                    Self::__fma((-9.81), v3_34, Self::__fma(qdd[1], pi[8], -v3_176)),
-                ),
+                Self::__fma(-(qd[1]), v3_31, Self::__fma((-9.81), v3_34, qdd[1] * pi[8])),
             ),
-        );
+        ) - v3_176;
         let v3_187 = Self::__fma(-(pi[7]), v3_29, qd[1] * pi[8]);
         let v3_193 = Self::__fma(
             -(pi[20]),
@@ -2642,14 +2634,14 @@ impl AllegroHandRight {
         );
         let v3_197 = pi[11] * v3_14;
         let v3_198 = Self::__fma(
-            v3_s56,
-            v3_152,
+            (-0.054),
+            v3_193,
             Self::__fma(
-                (-0.054),
-                v3_193,
+                v3_c56,
+                v3_174,
                 Self::__fma(
-                    v3_c56,
-                    v3_174,
+                    v3_s56,
+                    v3_152,
                     Self::__fma(
                         pi[5],
                         v3_45,
@@ -2670,16 +2662,16 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_200 = Self::__fma(-(v3_c21), v3_179, v3_s21 * v3_198);
+        let v3_200 = Self::__fma(v3_s21, v3_198, -(v3_c21) * v3_179);
         let v3_201 = Self::__fma(
-            9.81,
-            v3_5 - v3_15,
+            (-9.81),
+            v3_15,
             Self::__fma(
-                pi[4],
-                v3_16,
-                Self::__fma(qd[0], pi[3], Self::__fma(pi[0], qdd[0], -v3_200)),
+                9.81,
+                v3_5,
+                Self::__fma(pi[4], v3_16, Self::__fma(qd[0], pi[3], pi[0] * qdd[0])),
             ),
-        );
+        ) - v3_200;
         let v3_203 = 0.9961946980960786 * v3_c21;
         let v3_204 = v3_s21 * v3_4;
         let v3_205 = Self::__fma(9.81, v3_204, (-9.81) * v3_203);
@@ -2766,11 +2758,7 @@ impl AllegroHandRight {
                                         Self::__fma(
                                             pi[13],
                                             v3_239,
-                                            Self::__fma(
-                                                qd[1],
-                                                pi[12],
-                                                Self::__fma(qdd[1], pi[10], v3_303),
-                                            ),
+                                            Self::__fma(qd[1], pi[12], qdd[1] * pi[10]),
                                         ),
                                     ),
                                 ),
@@ -2779,7 +2767,7 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        );
+        ) + v3_303;
         let v3_305 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let v3_310 = Self::__fma(
             0.0384,
@@ -2949,16 +2937,12 @@ impl AllegroHandRight {
                         Self::__fma(
                             pi[38],
                             v3_405,
-                            Self::__fma(
-                                -(pi[42]),
-                                v3_431,
-                                Self::__fma(pi[40], qdd[5], -v3_534),
-                            ),
+                            Self::__fma(-(pi[42]), v3_431, pi[40] * qdd[5]),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v3_534;
         let v3_538 = pi[34] * v3_446;
         let v3_541 = Self::__fma(-(pi[42]), v3_325, -(pi[43]) * v3_330);
         let v3_548 = v3_367 * v3_344;
@@ -3037,13 +3021,9 @@ impl AllegroHandRight {
             Self::__fma(
                 -(v3_367),
                 v3_482,
-                Self::__fma(
-                    v3_350,
-                    v3_577,
-                    Self::__fma(pi[48], v3_471, Self::__fma(pi[49], v3_355, -v3_606)),
-                ),
+                Self::__fma(v3_350, v3_577, Self::__fma(pi[48], v3_471, pi[49] * v3_355)),
             ),
-        );
+        ) - v3_606;
         let v3_616 = Self::__fma(-(pi[38]), v3_330, qd[5] * pi[40]);
         let v3_621 = -v3_556;
         let v3_628 = Self::__fma(
@@ -3076,14 +3056,14 @@ impl AllegroHandRight {
             ),
         );
         let v3_631 = Self::__fma(
-            v3_s339,
-            v3_609,
+            (-0.0177),
+            v3_560,
             Self::__fma(
-                (-0.0177),
-                v3_560,
+                v3_c339,
+                v3_628,
                 Self::__fma(
-                    v3_c339,
-                    v3_628,
+                    v3_s339,
+                    v3_609,
                     Self::__fma(
                         v3_325,
                         v3_437,
@@ -3111,11 +3091,11 @@ impl AllegroHandRight {
                 (-0.0399),
                 v3_568,
                 Self::__fma(
-                    v3_c323,
-                    v3_631,
+                    0.005,
+                    v3_407,
                     Self::__fma(
-                        0.005,
-                        v3_407,
+                        v3_c323,
+                        v3_631,
                         Self::__fma(9.81, v3_538 + v3_570, -(pi[32]) * qdd[4]),
                     ),
                 ),
@@ -3125,7 +3105,7 @@ impl AllegroHandRight {
         let v3_637 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
         let v3_640 = Self::__fma((-9.81), v3_588, v3_590);
         let v3_645 = Self::__fma(9.81, v3_451, v3_449);
-        let v3_653 = Self::__fma(-(v3_c339), v3_609, v3_s339 * v3_628);
+        let v3_653 = Self::__fma(v3_s339, v3_628, -(v3_c339) * v3_609);
         let v3_654 = Self::__fma(
             -(pi[43]),
             v3_645,
@@ -3147,18 +3127,14 @@ impl AllegroHandRight {
                                 Self::__fma(
                                     pi[45],
                                     v3_637,
-                                    Self::__fma(
-                                        qd[5],
-                                        pi[44],
-                                        Self::__fma(pi[41], qdd[5], -v3_653),
-                                    ),
+                                    Self::__fma(qd[5], pi[44], pi[41] * qdd[5]),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v3_653;
         let v3_655 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
         let v3_660 = Self::__fma(
             0.0514,
@@ -3305,11 +3281,11 @@ impl AllegroHandRight {
                 Self::__fma(
                     -(v3_704),
                     v3_818,
-                    Self::__fma(pi[80], v3_781, Self::__fma(pi[79], v3_698, -v3_822)),
+                    Self::__fma(pi[80], v3_781, pi[79] * v3_698),
                 ),
             ),
-        );
-        let v3_828 = Self::__fma(-(v3_c706), v3_826, v3_s706 * v3_811);
+        ) - v3_822;
+        let v3_828 = Self::__fma(v3_s706, v3_811, -(v3_c706) * v3_826);
         let v3_830 = Self::__fma(
             pi[69],
             v3_716,
@@ -3334,14 +3310,14 @@ impl AllegroHandRight {
         );
         let v3_840 = Self::__fma(-(pi[69]), v3_676, qd[9] * pi[70]);
         let v3_847 = Self::__fma(
-            v3_s706,
-            v3_826,
+            (-0.054),
+            v3_836,
             Self::__fma(
-                (-0.054),
-                v3_836,
+                v3_c706,
+                v3_811,
                 Self::__fma(
-                    v3_c706,
-                    v3_811,
+                    v3_s706,
+                    v3_826,
                     Self::__fma(
                         -(v3_683),
                         v3_694,
@@ -3457,11 +3433,7 @@ impl AllegroHandRight {
                                     Self::__fma(
                                         pi[75],
                                         v3_894,
-                                        Self::__fma(
-                                            qdd[9],
-                                            pi[72],
-                                            Self::__fma(pi[74], qd[9], v3_949),
-                                        ),
+                                        Self::__fma(qdd[9], pi[72], pi[74] * qd[9]),
                                     ),
                                 ),
                             ),
@@ -3469,7 +3441,7 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        );
+        ) + v3_949;
         let v3_954 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
         let v3_956 = Self::__fma(
             0.0384,
@@ -3585,10 +3557,10 @@ impl AllegroHandRight {
                 Self::__fma(
                     v3_1007,
                     v3_1086,
-                    Self::__fma(pi[112], v3_1095, Self::__fma(pi[111], v3_999, -v3_1079)),
+                    Self::__fma(pi[112], v3_1095, pi[111] * v3_999),
                 ),
             ),
-        );
+        ) - v3_1079;
         let v3_1107 = Self::__fma(
             -(pi[100]),
             v3_983,
@@ -3642,14 +3614,14 @@ impl AllegroHandRight {
             ),
         );
         let v3_1137 = Self::__fma(
-            v3_s995,
-            v3_1101,
+            (-0.054),
+            v3_1136,
             Self::__fma(
-                (-0.054),
-                v3_1136,
+                v3_c995,
+                v3_1129,
                 Self::__fma(
-                    v3_c995,
-                    v3_1129,
+                    v3_s995,
+                    v3_1101,
                     Self::__fma(
                         -(v3_988),
                         v3_1107,
@@ -3671,7 +3643,7 @@ impl AllegroHandRight {
             ),
         );
         let v3_1140 = pi[103] * v3_970;
-        let v3_1145 = Self::__fma(-(v3_c995), v3_1101, v3_s995 * v3_1129);
+        let v3_1145 = Self::__fma(v3_s995, v3_1129, -(v3_c995) * v3_1101);
         let v3_1150 = Self::__fma(
             pi[101],
             v3_988,
@@ -3686,22 +3658,26 @@ impl AllegroHandRight {
                 Self::__fma(
                     pi[101],
                     v3_992,
-                    Self::__fma(9.81, v3_1140, Self::__fma(qdd[13], pi[102], -v3_1145)),
+                    Self::__fma(9.81, v3_1140, qdd[13] * pi[102]),
                 ),
             ),
-        );
-        let v3_1154 = Self::__fma(-(v3_c981), v3_1152, v3_s981 * v3_1137);
+        ) - v3_1145;
+        let v3_1154 = Self::__fma(v3_s981, v3_1137, -(v3_c981) * v3_1152);
         let v3_1159 = 0.08715574269813088 * v3_s968;
         let v3_1160 = pi[96] * v3_1159;
         let v3_1163 = Self::__fma(
-            9.81,
-            v3_971 - v3_1160,
+            (-9.81),
+            v3_1160,
             Self::__fma(
-                pi[98],
-                v3_964,
-                Self::__fma(pi[94], qdd[12], Self::__fma(qd[12], pi[97], -v3_1154)),
+                9.81,
+                v3_971,
+                Self::__fma(
+                    pi[98],
+                    v3_964,
+                    Self::__fma(pi[94], qdd[12], qd[12] * pi[97]),
+                ),
             ),
-        );
+        ) - v3_1154;
         let v3_1168 = Self::__fma(-(pi[112]), v3_1013, -(pi[114]) * v3_1007);
         let v3_1176 = Self::__fma(-(pi[121]), v3_1037, -(pi[123]) * v3_1016);
         let v3_1178 = Self::__fma(
@@ -3796,11 +3772,7 @@ impl AllegroHandRight {
                                         Self::__fma(
                                             pi[107],
                                             v3_1203,
-                                            Self::__fma(
-                                                pi[106],
-                                                qd[13],
-                                                Self::__fma(qdd[13], pi[104], -v3_1264),
-                                            ),
+                                            Self::__fma(pi[106], qd[13], qdd[13] * pi[104]),
                                         ),
                                     ),
                                 ),
@@ -3809,7 +3781,7 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        );
+        ) - v3_1264;
         let v3_1266 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
         let v3_1271 = Self::__fma(
             0.0384,
@@ -3827,21 +3799,21 @@ impl AllegroHandRight {
             16,
         >>::from([
             v3_201,
-            v3_304,
+            ::core::hint::black_box(v3_304),
             v3_310,
-            v3_316,
+            ::core::hint::black_box(v3_316),
             v3_636,
-            v3_654,
+            ::core::hint::black_box(v3_654),
             v3_660,
-            v3_666,
+            ::core::hint::black_box(v3_666),
             v3_853,
-            v3_950,
+            ::core::hint::black_box(v3_950),
             v3_956,
-            v3_962,
+            ::core::hint::black_box(v3_962),
             v3_1163,
-            v3_1265,
+            ::core::hint::black_box(v3_1265),
             v3_1271,
-            v3_1277,
+            ::core::hint::black_box(v3_1277),
         ])
     }
     /// The regressor Y(q, q̇, q̈), 16 × 126, with τ = Y·Π for the base parameters Π
@@ -13894,9 +13866,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v12_5,
+            ::core::hint::black_box(v12_5),
             v12_8,
-            v12_10,
+            ::core::hint::black_box(v12_10),
             v12_12,
             0.0,
             v12_13,
@@ -13904,21 +13876,21 @@ impl AllegroHandRight {
             0.0,
             0.0,
             v12_20,
-            v12_24,
+            ::core::hint::black_box(v12_24),
             v12_28,
-            v12_29,
+            ::core::hint::black_box(v12_29),
             v12_33,
-            v12_34,
+            ::core::hint::black_box(v12_34),
             v12_38,
             0.0,
             0.0,
-            v12_45,
+            ::core::hint::black_box(v12_45),
             v12_48,
-            v12_52,
+            ::core::hint::black_box(v12_52),
             v12_53,
-            v12_63,
+            ::core::hint::black_box(v12_63),
             v12_64,
-            v12_70,
+            ::core::hint::black_box(v12_70),
             0.0,
             0.0,
             v12_72,
@@ -13926,39 +13898,39 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v12_75,
+            ::core::hint::black_box(v12_75),
             v12_78,
-            v12_82,
+            ::core::hint::black_box(v12_82),
             v12_84,
-            v12_85,
+            ::core::hint::black_box(v12_85),
             v12_88,
-            v12_90,
+            ::core::hint::black_box(v12_90),
             0.0,
             0.0,
             v12_97,
-            v12_102,
+            ::core::hint::black_box(v12_102),
             v12_106,
-            v12_107,
+            ::core::hint::black_box(v12_107),
             v12_113,
-            v12_114,
+            ::core::hint::black_box(v12_114),
             v12_120,
             0.0,
             0.0,
-            v12_127,
+            ::core::hint::black_box(v12_127),
             v12_130,
-            v12_134,
+            ::core::hint::black_box(v12_134),
             v12_135,
-            v12_144,
+            ::core::hint::black_box(v12_144),
             v12_145,
-            v12_151,
+            ::core::hint::black_box(v12_151),
             0.0,
             0.0,
             v12_153,
             0.0,
             0.0,
-            v12_156,
+            ::core::hint::black_box(v12_156),
             v12_159,
-            v12_161,
+            ::core::hint::black_box(v12_161),
             v12_163,
             0.0,
             v12_164,
@@ -13966,21 +13938,21 @@ impl AllegroHandRight {
             0.0,
             0.0,
             v12_171,
-            v12_175,
+            ::core::hint::black_box(v12_175),
             v12_179,
-            v12_180,
+            ::core::hint::black_box(v12_180),
             v12_184,
-            v12_185,
+            ::core::hint::black_box(v12_185),
             v12_189,
             0.0,
             0.0,
-            v12_196,
+            ::core::hint::black_box(v12_196),
             v12_199,
-            v12_203,
+            ::core::hint::black_box(v12_203),
             v12_204,
-            v12_214,
+            ::core::hint::black_box(v12_214),
             v12_215,
-            v12_221,
+            ::core::hint::black_box(v12_221),
             0.0,
             0.0,
             v12_223,
@@ -13988,9 +13960,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v12_226,
+            ::core::hint::black_box(v12_226),
             v12_229,
-            v12_231,
+            ::core::hint::black_box(v12_231),
             v12_233,
             0.0,
             v12_234,
@@ -13998,21 +13970,21 @@ impl AllegroHandRight {
             0.0,
             0.0,
             v12_241,
-            v12_245,
+            ::core::hint::black_box(v12_245),
             v12_249,
-            v12_250,
+            ::core::hint::black_box(v12_250),
             v12_254,
-            v12_255,
+            ::core::hint::black_box(v12_255),
             v12_259,
             0.0,
             0.0,
-            v12_266,
+            ::core::hint::black_box(v12_266),
             v12_269,
-            v12_273,
+            ::core::hint::black_box(v12_273),
             v12_274,
-            v12_284,
+            ::core::hint::black_box(v12_284),
             v12_285,
-            v12_291,
+            ::core::hint::black_box(v12_291),
             0.0,
             0.0,
         ])
@@ -14157,7 +14129,7 @@ impl AllegroHandRight {
             126,
         >>::from([
             0.0,
-            v13_16841,
+            ::core::hint::black_box(v13_16841),
             v13_13622,
             0.0,
             0.0,
@@ -14165,9 +14137,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16843,
+            ::core::hint::black_box(v13_16843),
             0.0,
-            v13_16845,
+            ::core::hint::black_box(v13_16845),
             0.0,
             0.0,
             0.0,
@@ -14183,13 +14155,13 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16857,
+            ::core::hint::black_box(v13_16857),
             0.0,
-            v13_16861,
+            ::core::hint::black_box(v13_16861),
             0.0,
             0.0,
             0.0,
-            v13_13888,
+            ::core::hint::black_box(v13_13888),
             v13_16862,
             0.0,
             0.0,
@@ -14199,7 +14171,7 @@ impl AllegroHandRight {
             0.0,
             0.0,
             v13_16864,
-            v13_16866,
+            ::core::hint::black_box(v13_16866),
             0.0,
             0.0,
             0.0,
@@ -14215,11 +14187,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16876,
+            ::core::hint::black_box(v13_16876),
             0.0,
-            v13_16880,
-            0.0,
-            0.0,
+            ::core::hint::black_box(v13_16880),
             0.0,
             0.0,
             0.0,
@@ -14227,9 +14197,11 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_1974,
             0.0,
-            v13_16881,
+            0.0,
+            ::core::hint::black_box(v13_1974),
+            0.0,
+            ::core::hint::black_box(v13_16881),
             0.0,
             0.0,
             0.0,
@@ -14245,13 +14217,13 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16884,
+            ::core::hint::black_box(v13_16884),
             0.0,
-            v13_16885,
+            ::core::hint::black_box(v13_16885),
             0.0,
             0.0,
             0.0,
-            v13_16886,
+            ::core::hint::black_box(v13_16886),
             v13_14465,
             0.0,
             0.0,
@@ -14259,9 +14231,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16887,
+            ::core::hint::black_box(v13_16887),
             0.0,
-            v13_16888,
+            ::core::hint::black_box(v13_16888),
             0.0,
             0.0,
             0.0,
@@ -14277,9 +14249,9 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16891,
+            ::core::hint::black_box(v13_16891),
             0.0,
-            v13_16892,
+            ::core::hint::black_box(v13_16892),
             0.0,
             0.0,
         ])

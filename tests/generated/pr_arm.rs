@@ -264,7 +264,7 @@ impl PrArm {
     ) -> ::nalgebra::SVector<f64, 2> {
         let (v1_s3, v1_c3) = Self::__sin_cos(q[1]);
         let v1_19 = -(self.m2 * self.g * self.l2 * v1_s3);
-        <::nalgebra::SVector<f64, 2>>::from([0.0, v1_19])
+        <::nalgebra::SVector<f64, 2>>::from([0.0, ::core::hint::black_box(v1_19)])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -290,7 +290,7 @@ impl PrArm {
         let v2_18 = Self::__fma(qdd[0], v2_c1, -(self.g) * v2_s1);
         let v2_22 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v2_24 = Self::__fma(v2_5, v2_18, qdd[1] * v2_22);
-        <::nalgebra::SVector<f64, 2>>::from([v2_14, v2_24])
+        <::nalgebra::SVector<f64, 2>>::from([v2_14, ::core::hint::black_box(v2_24)])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 3 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -313,7 +313,7 @@ impl PrArm {
             Self::__fma(pi[2] * qdd[1], v3_c3, pi[0] * qdd[0]),
         );
         let v3_150 = Self::__fma(pi[2], v3_44, pi[1] * qdd[1]);
-        <::nalgebra::SVector<f64, 2>>::from([v3_146, v3_150])
+        <::nalgebra::SVector<f64, 2>>::from([v3_146, ::core::hint::black_box(v3_150)])
     }
     /// The regressor Y(q, q̇, q̈), 2 × 3, with τ = Y·Π for the base parameters Π
     /// (m1, I2, l2*m2).
@@ -345,7 +345,10 @@ impl PrArm {
         let v5_2 = self.m2 + self.m1;
         let v5_9 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v5_115 = self.m2 * self.l2;
-        <::nalgebra::SVector<f64, 3>>::from([v5_2, v5_9, v5_115])
+        <::nalgebra::SVector<
+            f64,
+            3,
+        >>::from([v5_2, ::core::hint::black_box(v5_9), v5_115])
     }
     /// The end-effector pose: the homogeneous transform base_from_end_effector (4 × 4).
     ///
@@ -482,7 +485,10 @@ impl PrArm {
         let v12_164 = 0.5 * qd[0] * qd[0];
         let v12_165 = 0.5 * qd[1] * qd[1];
         let v12_166 = qd[0] * qd[1] * v12_c3;
-        <::nalgebra::SVector<f64, 3>>::from([v12_164, v12_165, v12_166])
+        <::nalgebra::SVector<
+            f64,
+            3,
+        >>::from([v12_164, ::core::hint::black_box(v12_165), v12_166])
     }
     /// The potential energy's regressor y_U(q) (3 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the

@@ -442,14 +442,10 @@ impl Puma560 {
                 Self::__fma(
                     0.24892875,
                     v1_18,
-                    Self::__fma(
-                        (-1.024164),
-                        v1_s0,
-                        Self::__fma(37.2347379, v1_c0, -v1_40),
-                    ),
+                    Self::__fma((-1.024164), v1_s0, 37.2347379 * v1_c0),
                 ),
             ),
-        );
+        ) - v1_40;
         let v1_42 = Self::__fma(
             (-0.00288),
             v1_39,
@@ -457,7 +453,17 @@ impl Puma560 {
         );
         let v1_43 = 0.00288 * v1_30;
         let v1_44 = (-0.00288) * v1_22;
-        <::nalgebra::SVector<f64, 6>>::from([v1_38, v1_41, v1_42, v1_43, v1_44, 0.0])
+        <::nalgebra::SVector<
+            f64,
+            6,
+        >>::from([
+            v1_38,
+            ::core::hint::black_box(v1_41),
+            v1_42,
+            ::core::hint::black_box(v1_43),
+            v1_44,
+            0.0,
+        ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
@@ -656,18 +662,14 @@ impl Puma560 {
                                 Self::__fma(
                                     v2_39,
                                     v2_101,
-                                    Self::__fma(
-                                        v2_17,
-                                        v2_99,
-                                        Self::__fma((-0.0047376), v2_53, v2_152),
-                                    ),
+                                    Self::__fma(v2_17, v2_99, (-0.0047376) * v2_53),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) + v2_152;
         let v2_155 = 0.4318 * v2_93;
         let v2_156 = Self::__fma(
             1.676010322,
@@ -757,11 +759,11 @@ impl Puma560 {
             ),
         );
         let v2_193 = Self::__fma(
-            v2_c11,
-            v2_153,
+            v2_s11,
+            v2_191,
             Self::__fma(
-                v2_s11,
-                v2_191,
+                v2_c11,
+                v2_153,
                 Self::__fma(
                     (-0.4318),
                     v2_94,
@@ -783,11 +785,11 @@ impl Puma560 {
         );
         let v2_195 = Self::__fma(0.03798072, v2_15, (-0.023751) * qd[1]);
         let v2_200 = Self::__fma(
-            -(v2_s11),
-            v2_153,
+            v2_c11,
+            v2_191,
             Self::__fma(
-                v2_c11,
-                v2_191,
+                -(v2_s11),
+                v2_153,
                 Self::__fma(
                     0.1044,
                     v2_155,
@@ -808,9 +810,9 @@ impl Puma560 {
             ),
         );
         let v2_202 = Self::__fma(
-            v2_s2,
-            v2_200,
-            Self::__fma(v2_c2, v2_193, (-0.125359463375) * qdd[0]),
+            v2_c2,
+            v2_193,
+            Self::__fma(v2_s2, v2_200, (-0.125359463375) * qdd[0]),
         );
         let v2_205 = Self::__fma(0.1044, v2_15, (-3.79559) * v2_5);
         let v2_207 = Self::__fma(
@@ -873,18 +875,14 @@ impl Puma560 {
                                 Self::__fma(
                                     (-0.1044),
                                     v2_138,
-                                    Self::__fma(
-                                        v2_15,
-                                        v2_195,
-                                        Self::__fma((-1.529757522), qdd[1], -v2_215),
-                                    ),
+                                    Self::__fma(v2_15, v2_195, (-1.529757522) * qdd[1]),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v2_215;
         let v2_217 = Self::__fma(0.0203, v2_168, -v2_215);
         let v2_218 = Self::__fma(0.0016, v2_50, Self::__fma((-0.0003), v2_103, v2_152));
         let v2_219 = -(v2_187);
@@ -892,7 +890,14 @@ impl Puma560 {
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v2_202, v2_216, v2_217, v2_218, v2_219, v2_220])
+        >>::from([
+            v2_202,
+            ::core::hint::black_box(v2_216),
+            v2_217,
+            ::core::hint::black_box(v2_218),
+            v2_219,
+            ::core::hint::black_box(v2_220),
+        ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 36 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
@@ -1261,10 +1266,10 @@ impl Puma560 {
                 Self::__fma(
                     v3_101,
                     v3_306,
-                    Self::__fma(-(pi[25]), v3_124, Self::__fma(v3_51, v3_282, v3_329)),
+                    Self::__fma(-(pi[25]), v3_124, v3_51 * v3_282),
                 ),
             ),
-        );
+        ) + v3_329;
         let v3_338 = Self::__fma(pi[17], v3_43, pi[18] * v3_36);
         let v3_340 = Self::__fma(pi[16], v3_86, -(v3_43) * v3_338);
         let v3_341 = Self::__fma(pi[20], v3_74, v3_340);
@@ -1289,16 +1294,12 @@ impl Puma560 {
                         Self::__fma(
                             v3_27,
                             v3_187,
-                            Self::__fma(
-                                v3_20,
-                                v3_181,
-                                Self::__fma(-(pi[11]), v3_31, v3_347),
-                            ),
+                            Self::__fma(v3_20, v3_181, -(pi[11]) * v3_31),
                         ),
                     ),
                 ),
             ),
-        );
+        ) + v3_347;
         let v3_354 = Self::__fma(
             -(pi[18]),
             v3_79,
@@ -1369,13 +1370,9 @@ impl Puma560 {
             Self::__fma(
                 pi[17],
                 v3_86,
-                Self::__fma(
-                    pi[18],
-                    v3_74,
-                    Self::__fma(-(v3_36), v3_226, Self::__fma(v3_43, v3_354, -v3_381)),
-                ),
+                Self::__fma(pi[18], v3_74, Self::__fma(-(v3_36), v3_226, v3_43 * v3_354)),
             ),
-        );
+        ) - v3_381;
         let v3_388 = Self::__fma(0.4318, v3_157, -v3_387);
         let v3_400 = Self::__fma(
             v3_s33,
@@ -1451,11 +1448,11 @@ impl Puma560 {
             v3_c4,
             v3_348,
             Self::__fma(
-                v3_s4,
-                v3_401,
+                (-0.4318),
+                v3_419,
                 Self::__fma(
-                    (-0.4318),
-                    v3_419,
+                    v3_s4,
+                    v3_401,
                     Self::__fma(
                         -(pi[6]),
                         v3_421,
@@ -1568,24 +1565,27 @@ impl Puma560 {
                                 Self::__fma(
                                     pi[6],
                                     v3_208,
-                                    Self::__fma(
-                                        v3_9,
-                                        v3_435,
-                                        Self::__fma(qdd[1], pi[5], -v3_460),
-                                    ),
+                                    Self::__fma(v3_9, v3_435, qdd[1] * pi[5]),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v3_460;
         let v3_473 = Self::__fma(0.0203, v3_400, -v3_460);
         let v3_475 = -(v3_381);
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v3_444, v3_472, v3_473, v3_347, v3_475, v3_329])
+        >>::from([
+            v3_444,
+            ::core::hint::black_box(v3_472),
+            v3_473,
+            ::core::hint::black_box(v3_347),
+            v3_475,
+            ::core::hint::black_box(v3_329),
+        ])
     }
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Iyy1R, Ixx2R, Ixy2, Ixz2R, Iyz2, Izz2R, mx2R, my2, Ixx3R, Ixy3R, Ixz3, Iyz3, mx3R, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, Izz6, mx6, my6).
@@ -2542,7 +2542,7 @@ impl Puma560 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 596 multiplications, 380 additions, 5 trigonometric calls.
+    /// Operations: 594 multiplications, 380 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -2707,12 +2707,12 @@ impl Puma560 {
                 -(v8_s3),
                 v8_85,
                 Self::__fma(
-                    0.0406,
-                    v8_165 - v8_71,
-                    Self::__fma((-0.004986289), v8_62, v8_65),
+                    (-0.0406),
+                    v8_71,
+                    Self::__fma(0.0406, v8_165, (-0.004986289) * v8_62),
                 ),
             ),
-        );
+        ) + v8_65;
         let v8_168 = -v8_85;
         let v8_170 = -v8_81;
         let v8_172 = v8_s3 * v8_164;
@@ -2725,14 +2725,10 @@ impl Puma560 {
                 Self::__fma(
                     0.0203,
                     v8_21 - v8_172,
-                    Self::__fma(
-                        (-0.0406),
-                        v8_88,
-                        Self::__fma(0.0024931445, v8_5 - v8_78, -v8_59),
-                    ),
+                    Self::__fma((-0.0406), v8_88, 0.0024931445 * (v8_5 - v8_78)),
                 ),
             ),
-        );
+        ) - v8_59;
         let v8_175 = Self::__fma(v8_s0, v8_173, v8_c0 * v8_166);
         let v8_180 = Self::__fma(
             -(v8_s3),
@@ -2743,7 +2739,7 @@ impl Puma560 {
                 Self::__fma(0.0406, v8_72, Self::__fma(0.004986289, v8_62, -v8_65)),
             ),
         );
-        let v8_182 = Self::__fma(v8_c0, v8_173, v8_s0 * v8_180);
+        let v8_182 = Self::__fma(v8_s0, v8_180, v8_c0 * v8_173);
         let v8_184 = Self::__fma(
             v8_s0,
             v8_182,
@@ -2804,11 +2800,7 @@ impl Puma560 {
             Self::__fma(v8_c0, v8_233, 0.8636 * v8_199),
         );
         let v8_245 = qd[4] * v8_243;
-        let v8_246 = Self::__fma(
-            0.5,
-            v8_185,
-            Self::__fma(0.5, v8_112, Self::__fma(0.5, v8_154, 0.5 * v8_245)),
-        );
+        let v8_246 = 0.5 * (v8_245 + v8_154 + v8_112 + v8_185);
         let v8_247 = (-0.001373904) - v8_123;
         let v8_249 = Self::__fma(0.001243584, v8_23, 0.0047376) + v8_126;
         let v8_251 = Self::__fma(v8_c3, v8_249, v8_s3 * v8_247);
@@ -3464,17 +3456,13 @@ impl Puma560 {
                                 Self::__fma(
                                     v9_32,
                                     v9_123,
-                                    Self::__fma(
-                                        v9_19,
-                                        v9_121,
-                                        Self::__fma((-0.0047376), v9_73, v9_179),
-                                    ),
+                                    Self::__fma(v9_19, v9_121, (-0.0047376) * v9_73),
                                 ),
                             ),
                         ),
                     ),
                 ),
-            ),
+            ) + v9_179,
         );
         let v9_182 = Self::__fma(0.0068208, v9_19, (-0.0047376) * v9_32);
         let v9_184 = v9_37 * v9_121;
@@ -3530,14 +3518,10 @@ impl Puma560 {
                 Self::__fma(
                     0.3261500705,
                     v9_44,
-                    Self::__fma(
-                        0.0068208,
-                        v9_31,
-                        Self::__fma(-(v9_32), v9_182, v9_216) - v9_184,
-                    ),
+                    Self::__fma(0.0068208, v9_31, -(v9_32) * v9_182 - v9_184),
                 ),
             ),
-        );
+        ) + v9_216;
         let v9_219 = Self::__fma(v9_s13, v9_217, v9_c13 * v9_180);
         let v9_220 = Self::__fma(
             (-0.4318),
@@ -3548,14 +3532,10 @@ impl Puma560 {
                 Self::__fma(
                     qd[1],
                     v9_119,
-                    Self::__fma(
-                        0.03798072,
-                        v9_11,
-                        Self::__fma((-0.023751), qdd[1], v9_219),
-                    ),
+                    Self::__fma(0.03798072, v9_11, (-0.023751) * qdd[1]),
                 ) - v9_117,
             ),
-        );
+        ) + v9_219;
         let v9_222 = Self::__fma(0.03798072, v9_17, (-0.023751) * qd[1]);
         let v9_224 = v9_6 * v9_116;
         let v9_227 = Self::__fma(v9_c13, v9_217, -(v9_s13) * v9_180);
@@ -3864,9 +3844,9 @@ impl Puma560 {
             ),
         );
         let v9_407 = Self::__fma(
-            -(v9_s3),
-            v9_220,
-            Self::__fma(v9_c3, v9_228, Self::__fma(v9_s3, v9_405, v9_c3 * v9_400)),
+            v9_s3,
+            v9_405,
+            Self::__fma(v9_c3, v9_400, Self::__fma(v9_c3, v9_228, -(v9_s3) * v9_220)),
         );
         let v9_408 = v9_28 - v9_238;
         let v9_409 = v9_304 + v9_201;
@@ -4022,17 +4002,17 @@ impl Puma560 {
                     Self::__fma(
                         (-0.010956925),
                         v9_38 + v9_44,
-                        Self::__fma(0.384876294, v9_408 - v9_231, v9_227),
+                        0.384876294 * (v9_408 - v9_231),
                     ),
                 ),
             ),
-        );
+        ) + v9_227;
         let v9_470 = Self::__fma(
             -(v9_s13),
             v9_446,
             Self::__fma(v9_c13, v9_464, -v9_219),
         );
-        let v9_472 = Self::__fma(v9_c3, v9_466, v9_s3 * v9_470);
+        let v9_472 = Self::__fma(v9_s3, v9_470, v9_c3 * v9_466);
         let v9_474 = v9_s48 * v9_70;
         let v9_476 = Self::__fma(v9_56, v9_60, -(v9_84) * v9_474);
         let v9_478 = -v9_56;
@@ -4427,11 +4407,7 @@ impl Puma560 {
                                                 Self::__fma(
                                                     (-0.018093999),
                                                     v9_732,
-                                                    Self::__fma(
-                                                        (-0.0005151125),
-                                                        v9_786,
-                                                        Self::__fma((-0.02191385), v9_650, v9_808),
-                                                    ),
+                                                    Self::__fma((-0.0005151125), v9_786, (-0.02191385) * v9_650),
                                                 ),
                                             ),
                                         ),
@@ -4442,7 +4418,7 @@ impl Puma560 {
                     ),
                 ),
             ),
-        );
+        ) + v9_808;
         let v9_812 = Self::__fma((-0.6903913435), v9_s3, (-0.023751) * v9_c3);
         let v9_814 = Self::__fma(
             -(v9_s13),
@@ -4575,18 +4551,14 @@ impl Puma560 {
                                 Self::__fma(
                                     (-0.0319848875),
                                     v9_19,
-                                    Self::__fma(
-                                        (-0.02191385),
-                                        v9_17,
-                                        Self::__fma((-0.0076150375), v9_32, v9_895),
-                                    ),
+                                    Self::__fma((-0.02191385), v9_17, (-0.0076150375) * v9_32),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) + v9_895;
         let v9_898 = v9_s48 * v9_893;
         let v9_900 = Self::__fma(
             v9_c48,
@@ -4659,11 +4631,11 @@ impl Puma560 {
             ),
         );
         let v9_929 = Self::__fma(
-            v9_c13,
-            v9_896,
+            v9_s13,
+            v9_927,
             Self::__fma(
-                v9_s13,
-                v9_927,
+                v9_c13,
+                v9_896,
                 Self::__fma(
                     0.4318,
                     v9_859,
@@ -4684,11 +4656,11 @@ impl Puma560 {
             ),
         );
         let v9_933 = Self::__fma(
-            -(v9_s13),
-            v9_896,
+            v9_c13,
+            v9_927,
             Self::__fma(
-                v9_c13,
-                v9_927,
+                -(v9_s13),
+                v9_896,
                 Self::__fma(
                     0.0141984,
                     v9_17,
@@ -4791,23 +4763,19 @@ impl Puma560 {
                             Self::__fma(
                                 (-0.0031453375),
                                 v9_19,
-                                Self::__fma(
-                                    (-0.0319848875),
-                                    v9_19,
-                                    Self::__fma((-0.0076150375), v9_32, v9_956),
-                                ),
+                                Self::__fma((-0.0319848875), v9_19, (-0.0076150375) * v9_32),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) + v9_956;
         let v9_959 = Self::__fma(
-            v9_c13,
-            v9_957,
+            v9_s13,
+            v9_953,
             Self::__fma(
-                v9_s13,
-                v9_953,
+                v9_c13,
+                v9_957,
                 Self::__fma(
                     0.4318,
                     v9_859,
@@ -4815,7 +4783,7 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_963 = Self::__fma(-(v9_s13), v9_957, v9_c13 * v9_953);
+        let v9_963 = Self::__fma(v9_c13, v9_953, -(v9_s13) * v9_957);
         let v9_965 = Self::__fma(v9_s3, v9_963, v9_c3 * v9_959);
         let v9_966 = v9_c48 * v9_90;
         let v9_967 = v9_s48 * v9_966;
@@ -4984,11 +4952,7 @@ impl Puma560 {
                                                                 Self::__fma(
                                                                     (-0.05217912),
                                                                     v9_162,
-                                                                    Self::__fma(
-                                                                        (-37.2347379),
-                                                                        v9_s3,
-                                                                        Self::__fma((-1.024164), v9_c3, -v9_1095),
-                                                                    ),
+                                                                    Self::__fma((-37.2347379), v9_s3, (-1.024164) * v9_c3),
                                                                 ),
                                                             ),
                                                         ),
@@ -5003,7 +4967,7 @@ impl Puma560 {
                     ),
                 ),
             ),
-        );
+        ) - v9_1095;
         let v9_1097 = -v9_445;
         let v9_1098 = v9_s13 * v9_1097;
         let v9_1099 = v9_s13 * v9_189;
@@ -5029,17 +4993,13 @@ impl Puma560 {
                             Self::__fma(
                                 0.0005151125,
                                 v9_369,
-                                Self::__fma(
-                                    (-0.025375),
-                                    v9_165,
-                                    Self::__fma(0.036187998, v9_232, -v9_1106),
-                                ),
+                                Self::__fma((-0.025375), v9_165, 0.036187998 * v9_232),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v9_1106;
         let v9_1108 = -v9_501;
         let v9_1109 = v9_s13 * v9_1108;
         let v9_1111 = v9_c13 * v9_554;
@@ -5118,11 +5078,7 @@ impl Puma560 {
                                                                 Self::__fma(
                                                                     3.277871524,
                                                                     v9_712,
-                                                                    Self::__fma(
-                                                                        (-0.6903913435),
-                                                                        v9_662,
-                                                                        Self::__fma(0.023751, v9_650, -v9_1151),
-                                                                    ),
+                                                                    Self::__fma((-0.6903913435), v9_662, 0.023751 * v9_650),
                                                                 ),
                                                             ),
                                                         ),
@@ -5137,7 +5093,7 @@ impl Puma560 {
                     ),
                 ),
             ),
-        );
+        ) - v9_1151;
         let v9_1153 = v9_32 - v9_32;
         let v9_1156 = Self::__fma(v9_s46, v9_900, v9_c46 * v9_922);
         let v9_1157 = Self::__fma((-1.78266), v9_32, v9_926);
@@ -5155,15 +5111,11 @@ impl Puma560 {
                     Self::__fma(
                         0.02191385,
                         v9_915,
-                        Self::__fma(
-                            0.769752588,
-                            v9_866,
-                            Self::__fma(0.036187998, v9_1153, -v9_1156),
-                        ),
+                        Self::__fma(0.769752588, v9_866, 0.036187998 * v9_1153),
                     ),
                 ),
             ),
-        );
+        ) - v9_1156;
         let v9_1165 = Self::__fma(v9_s46, v9_942, v9_c46 * v9_951);
         let v9_1166 = Self::__fma(
             0.4318,
@@ -5212,16 +5164,12 @@ impl Puma560 {
                         Self::__fma(
                             (-0.025375),
                             v9_372,
-                            Self::__fma(
-                                0.0005151125,
-                                v9_369,
-                                Self::__fma(0.036187998, v9_232, -v9_1095),
-                            ),
+                            Self::__fma(0.0005151125, v9_369, 0.036187998 * v9_232),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v9_1095;
         let v9_1184 = Self::__fma(
             0.0203,
             v9_463,
@@ -5237,16 +5185,12 @@ impl Puma560 {
                         Self::__fma(
                             0.0005151125,
                             v9_369,
-                            Self::__fma(
-                                (-0.025375),
-                                v9_165,
-                                Self::__fma(0.036187998, v9_232, -v9_1106),
-                            ),
+                            Self::__fma((-0.025375), v9_165, 0.036187998 * v9_232),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v9_1106;
         let v9_1185 = Self::__fma(0.0203, v9_554, -v9_1115);
         let v9_1186 = Self::__fma(
             0.0203,
@@ -5271,17 +5215,13 @@ impl Puma560 {
                             Self::__fma(
                                 0.02191385,
                                 v9_731,
-                                Self::__fma(
-                                    (-0.769752588),
-                                    v9_716,
-                                    Self::__fma(0.89133, v9_711, -v9_1151),
-                                ),
+                                Self::__fma((-0.769752588), v9_716, 0.89133 * v9_711),
                             ),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v9_1151;
         let v9_1188 = Self::__fma(
             0.0203,
             v9_926,
@@ -5291,14 +5231,10 @@ impl Puma560 {
                 Self::__fma(
                     0.02191385,
                     v9_915,
-                    Self::__fma(
-                        0.769752588,
-                        v9_866,
-                        Self::__fma(0.036187998, v9_1153, -v9_1156),
-                    ),
+                    Self::__fma(0.769752588, v9_866, 0.036187998 * v9_1153),
                 ),
             ),
-        );
+        ) - v9_1156;
         let v9_1189 = Self::__fma(
             0.0203,
             v9_926,
@@ -5495,8 +5431,10 @@ impl Puma560 {
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
+    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
+    /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 257 multiplications, 181 additions, 5 trigonometric calls.
+    /// Operations: 222 multiplications, 154 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
@@ -5505,481 +5443,225 @@ impl Puma560 {
     ) -> ::nalgebra::SVector<f64, 6> {
         let v10_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
         let (v10_s0, v10_c0) = Self::__sin_cos_in(q[1], v10_within);
-        let (
-            [v10_s18,
-            v10_s42,
-            v10_s13,
-            v10_s81,
-            ],
-            [v10_c18,
-            v10_c42,
-            v10_c13,
-            v10_c81,
-            ],
-        ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v10_within);
-        let v10_3 = qd[0] * v10_c0;
+        let ([v10_s2, v10_s12, v10_s56, v10_s98], [v10_c2, v10_c12, v10_c56, v10_c98]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
+            v10_within,
+        );
         let v10_6 = qd[0] * v10_s0;
-        let v10_9 = Self::__fma(
-            1.4401023,
-            v10_6,
-            Self::__fma((-0.023751), v10_3, 2.842524056 * qd[1]),
+        let v10_7 = qd[1] * v10_6;
+        let v10_10 = qd[1] + qd[2];
+        let v10_16 = qd[0] * v10_c0;
+        let v10_20 = Self::__fma(v10_c2, v10_6, v10_s2 * v10_16);
+        let v10_24 = Self::__fma(v10_s12, v10_20, v10_10 * v10_c12);
+        let v10_25 = -v10_24;
+        let v10_28 = Self::__fma(v10_c12, v10_20, -(v10_10) * v10_s12);
+        let v10_29 = v10_28 * v10_25;
+        let v10_32 = Self::__fma(-(v10_c2), v10_16, v10_s2 * v10_6);
+        let v10_33 = -v10_32;
+        let v10_34 = v10_10 * v10_33;
+        let v10_35 = v10_10 * v10_20;
+        let v10_36 = Self::__fma(0.3261500705, v10_20, (-0.0068208) * v10_32);
+        let v10_38 = Self::__fma((-0.0047376), v10_32, (-0.3576198455) * v10_10);
+        let v10_40 = Self::__fma((-0.15005), v10_20, 0.0203 * v10_10);
+        let v10_41 = v10_20 * v10_40;
+        let v10_43 = qd[1] * v10_16;
+        let v10_46 = Self::__fma(qd[2], v10_20, v10_s2 * v10_43);
+        let v10_47 = Self::__fma(v10_c2, v10_7, v10_46);
+        let v10_51 = Self::__fma(-(qd[2]), v10_33, v10_s2 * v10_7);
+        let v10_52 = Self::__fma(v10_c2, v10_43, -v10_51);
+        let v10_53 = v10_33 * v10_33;
+        let v10_54 = v10_10 * v10_10;
+        let v10_55 = v10_53 - v10_54;
+        let v10_59 = qd[3] - v10_32;
+        let v10_63 = Self::__fma(v10_c56, v10_28, v10_s56 * v10_59);
+        let v10_65 = qd[4] + v10_24;
+        let v10_66 = v10_65 * v10_63;
+        let v10_70 = Self::__fma(v10_c12, v10_52, qd[3] * v10_25);
+        let v10_74 = -v10_47;
+        let v10_76 = Self::__fma(-(v10_c56), v10_74, qd[4] * v10_63);
+        let v10_77 = Self::__fma(v10_s56, v10_70, v10_76);
+        let v10_78 = Self::__fma((-0.00004), v10_77, (-0.0004) * v10_66);
+        let v10_82 = Self::__fma(-(v10_s56), v10_28, v10_c56 * v10_59);
+        let v10_84 = v10_65 * v10_82;
+        let v10_85 = qd[0] * qd[0] * v10_s0;
+        let v10_86 = v10_c0 * v10_85;
+        let v10_87 = v10_s2 * v10_86;
+        let v10_89 = qd[0] * qd[0] * v10_c0 * v10_c0;
+        let v10_90 = qd[1] * qd[1];
+        let v10_91 = Self::__fma((-0.4318), v10_89, (-0.4318) * v10_90);
+        let v10_93 = Self::__fma(v10_10, v10_40, -(v10_c2) * v10_91);
+        let v10_94 = Self::__fma(
+            (-0.15005),
+            v10_47,
+            Self::__fma((-0.0203), v10_53, Self::__fma(0.4318, v10_87, -v10_93)),
         );
-        let v10_11 = qd[1] * v10_6;
-        let v10_15 = qd[0] * qd[0] * v10_c0 * v10_c0;
-        let v10_16 = qd[1] * qd[1];
-        let v10_17 = Self::__fma((-0.4318), v10_15, (-0.4318) * v10_16);
-        let v10_20 = v10_s18 * v10_17;
-        let v10_24 = Self::__fma(v10_c18, v10_6, v10_s18 * v10_3);
-        let v10_27 = Self::__fma(-(v10_c18), v10_3, v10_s18 * v10_6);
-        let v10_28 = -v10_27;
-        let v10_29 = v10_24 * v10_28;
-        let v10_30 = qd[0] * qd[0] * v10_s0;
-        let v10_31 = v10_c0 * v10_30;
-        let v10_32 = v10_c18 * v10_31;
-        let v10_34 = qd[2] + qd[1];
-        let v10_36 = qd[1] * v10_3;
-        let v10_40 = Self::__fma(
-            qd[2],
-            v10_28,
-            Self::__fma(-(v10_s18), v10_11, v10_c18 * v10_36),
-        );
-        let v10_41 = Self::__fma(v10_34, v10_28, -v10_40);
-        let v10_47 = Self::__fma(v10_c42, v10_24, -(v10_34) * v10_s42);
-        let v10_51 = Self::__fma(-(v10_s42), v10_24, -(v10_34) * v10_c42);
-        let v10_53 = Self::__fma(v10_51, v10_51, v10_47 * v10_47);
-        let v10_54 = Self::__fma(
-            0.4318,
-            v10_32 - v10_53,
-            Self::__fma(0.15005, v10_41, Self::__fma(0.0203, v10_29, -v10_20)),
-        );
-        let v10_59 = Self::__fma(
-            -(qd[2]),
-            v10_24,
-            Self::__fma(-(v10_s18), v10_36, -(v10_c18) * v10_11),
-        );
-        let v10_60 = v10_28 * v10_28;
-        let v10_61 = Self::__fma((-0.15005), v10_24, 0.0203 * v10_34);
-        let v10_64 = v10_s18 * v10_31;
-        let v10_65 = Self::__fma(
-            0.15005,
-            v10_59,
-            Self::__fma(
-                -(v10_34),
-                v10_61,
-                Self::__fma(
-                    (-0.0203),
-                    v10_60,
-                    Self::__fma(v10_c18, v10_17, 0.4318 * v10_64),
-                ),
-            ),
-        );
-        let v10_68 = Self::__fma(
-            (-0.0203),
-            v10_59,
-            Self::__fma(v10_24, v10_61, Self::__fma((-0.15005), v10_60, 0.8636 * v10_11)),
-        );
-        let v10_71 = qd[3] - v10_27;
-        let v10_72 = v10_71 * v10_47;
-        let v10_75 = Self::__fma(-(v10_s42), v10_40, -(qd[3]) * v10_47);
-        let v10_76 = v10_72 + v10_75;
-        let v10_77 = Self::__fma(
-            v10_c42,
-            v10_65,
-            Self::__fma(-(v10_s42), v10_68, 0.4318 * v10_76),
-        );
-        let v10_80 = Self::__fma(v10_c13, v10_77, v10_s13 * v10_54);
-        let v10_86 = Self::__fma(v10_c13, v10_47, v10_s13 * v10_71);
-        let v10_89 = qd[4] - v10_51;
-        let v10_92 = Self::__fma(v10_c81, v10_86, -(v10_s81) * v10_89);
-        let v10_97 = Self::__fma(v10_c42, v10_40, qd[3] * v10_51);
-        let v10_101 = Self::__fma(-(v10_s13), v10_47, v10_c13 * v10_71);
-        let v10_105 = Self::__fma(
-            v10_c13,
-            v10_97,
-            Self::__fma(qd[4], v10_101, v10_s13 * v10_59),
-        );
-        let v10_107 = Self::__fma(
-            -(v10_s81),
-            v10_105,
-            Self::__fma(-(qd[5]), v10_92, v10_c81 * v10_75),
-        );
-        let v10_108 = qd[5] + v10_101;
-        let v10_109 = v10_108 * v10_92;
-        let v10_112 = v10_71 * v10_51;
-        let v10_113 = v10_97 - v10_112;
-        let v10_114 = Self::__fma(
-            -(v10_s42),
-            v10_65,
-            Self::__fma(-(v10_c42), v10_68, (-0.4318) * v10_113),
-        );
-        let v10_117 = Self::__fma(v10_c81, v10_80, v10_s81 * v10_114);
-        let v10_118 = Self::__fma(0.09, v10_117, 0.00288 * (v10_109 + v10_107));
-        let v10_122 = Self::__fma(-(v10_s81), v10_86, -(v10_c81) * v10_89);
-        let v10_123 = v10_108 * v10_122;
-        let v10_126 = Self::__fma(-(v10_s81), v10_80, v10_c81 * v10_114);
-        let v10_130 = Self::__fma(
-            v10_c81,
-            v10_105,
-            Self::__fma(qd[5], v10_122, v10_s81 * v10_75),
-        );
-        let v10_131 = Self::__fma(0.09, v10_126, 0.00288 * (v10_123 - v10_130));
-        let v10_133 = Self::__fma(
-            -(v10_s81),
-            v10_131,
-            Self::__fma(v10_c81, v10_118, 0.34 * v10_80),
-        );
-        let v10_135 = Self::__fma((-0.09744), v10_28, (-0.336) * v10_24);
-        let v10_137 = Self::__fma(0.06768, v10_28, (-0.336) * v10_34);
-        let v10_139 = v10_122 * v10_122;
-        let v10_140 = v10_92 * v10_92;
-        let v10_143 = Self::__fma(-(v10_s13), v10_77, v10_c13 * v10_54);
-        let v10_144 = Self::__fma(0.43, v10_143, (-0.00288) * (v10_139 + v10_140));
-        let v10_146 = Self::__fma(
-            0.15005,
-            v10_41,
-            Self::__fma(0.0203, v10_29, Self::__fma(0.4318, v10_32, -v10_20)),
-        );
-        let v10_147 = Self::__fma(
-            v10_s13,
-            v10_133,
-            Self::__fma(
-                v10_c13,
-                v10_144,
-                Self::__fma(
-                    0.82,
-                    v10_54,
-                    Self::__fma(
-                        4.8,
-                        v10_146,
-                        Self::__fma(
-                            (-0.01558),
-                            v10_53,
-                            Self::__fma(
-                                (-0.06768),
-                                v10_40,
-                                Self::__fma(v10_24, v10_135, v10_34 * v10_137),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_148 = Self::__fma(
-            0.01543232,
-            v10_28,
-            Self::__fma(0.0068208, v10_24, (-0.0047376) * v10_34),
-        );
-        let v10_150 = Self::__fma(
-            0.0047376,
-            v10_28,
-            Self::__fma((-0.001373904), v10_24, (-0.111498032) * v10_34),
-        );
-        let v10_152 = Self::__fma(
-            (-0.00288),
-            v10_126,
-            Self::__fma(0.00024216, v10_130, (-0.00020216) * v10_123),
-        );
-        let v10_154 = Self::__fma(
-            0.00288,
-            v10_117,
-            Self::__fma(0.00024216, v10_107, 0.00020216 * v10_109),
-        );
-        let v10_156 = Self::__fma(
-            v10_c81,
-            v10_154,
-            Self::__fma(v10_s81, v10_152, 0.0004 * v10_75),
-        );
-        let v10_157 = Self::__fma(
-            (-0.01558),
-            v10_77,
-            Self::__fma(
-                (-0.00209602),
-                v10_75,
-                Self::__fma((-0.00079602), v10_72, -v10_156),
-            ),
-        );
-        let v10_160 = Self::__fma(
-            v10_c13,
-            v10_133,
-            Self::__fma(-(v10_s13), v10_144, Self::__fma(0.82, v10_77, 0.01558 * v10_76)),
-        );
-        let v10_161 = Self::__fma(0.4318, v10_160, -v10_157);
-        let v10_165 = v10_89 * v10_101;
-        let v10_166 = Self::__fma(
-            -(v10_s81),
-            v10_154,
-            Self::__fma(v10_c81, v10_152, Self::__fma(0.0003, v10_105, 0.0001 * v10_165)),
-        );
-        let v10_168 = v10_89 * v10_86;
-        let v10_172 = Self::__fma(
-            -(v10_s13),
-            v10_97,
-            Self::__fma(-(qd[4]), v10_86, v10_c13 * v10_59),
-        );
-        let v10_173 = Self::__fma(0.00034, v10_172, (-0.0001) * v10_168);
-        let v10_177 = Self::__fma(
-            v10_s81,
-            v10_118,
-            Self::__fma(v10_c81, v10_131, 0.34 * v10_114),
-        );
-        let v10_178 = Self::__fma(
-            (-0.82),
-            v10_114,
-            Self::__fma(0.01558, v10_113, -v10_177),
-        );
-        let v10_179 = Self::__fma(
-            0.4318,
-            v10_178,
-            Self::__fma(
-                v10_c13,
-                v10_166,
-                Self::__fma(
-                    (-0.01558),
-                    v10_114,
-                    Self::__fma(
-                        -(v10_s13),
-                        v10_173,
-                        Self::__fma(0.00209602, v10_97, (-0.00079602) * v10_112),
-                    ),
-                ),
-            ),
-        );
-        let v10_181 = Self::__fma(
-            -(v10_s42),
-            v10_161,
-            Self::__fma(
-                v10_c42,
-                v10_179,
-                Self::__fma(
-                    (-0.15005),
-                    v10_147,
-                    Self::__fma(
-                        (-0.06768),
-                        v10_146,
-                        Self::__fma(
-                            0.336,
-                            v10_68,
-                            Self::__fma(
-                                -(v10_28),
-                                v10_150,
-                                Self::__fma(
-                                    -(v10_34),
-                                    v10_148,
-                                    Self::__fma(0.090474288, v10_40, 0.0068208 * v10_59),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_183 = Self::__fma(3.9585, v10_3, (-0.1044) * qd[1]);
-        let v10_188 = Self::__fma((-0.06768), v10_24, (-0.09744) * v10_34);
-        let v10_190 = Self::__fma(
-            -(v10_c42),
-            v10_178,
-            Self::__fma(
-                v10_s42,
-                v10_160,
-                Self::__fma(
-                    (-4.8),
-                    v10_68,
-                    Self::__fma(
-                        (-0.336),
-                        v10_40,
-                        Self::__fma(
-                            (-0.09744),
-                            v10_59,
-                            Self::__fma(v10_28, v10_137, -(v10_24) * v10_188),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_192 = Self::__fma((-3.9585), v10_6, (-6.33012) * qd[1]);
-        let v10_194 = Self::__fma(
-            v10_6,
-            v10_192,
-            Self::__fma(
-                -(v10_3),
-                v10_183,
-                Self::__fma(0.1044, v10_36, Self::__fma(8.69652, v10_11, -v10_190)),
-            ),
-        );
-        let v10_195 = Self::__fma(
-            1.03118515,
-            v10_6,
-            Self::__fma(0.03798072, v10_3, 1.4401023 * qd[1]),
-        );
-        let v10_202 = Self::__fma(
-            v10_s42,
-            v10_178,
-            Self::__fma(
-                v10_c42,
-                v10_160,
-                Self::__fma(
-                    4.8,
-                    v10_65,
-                    Self::__fma(
-                        -(v10_28),
-                        v10_135,
-                        Self::__fma(0.06768, v10_59, -(v10_34) * v10_188),
-                    ),
-                ),
-            ),
-        );
-        let v10_203 = Self::__fma(
-            0.0068208,
-            v10_28,
-            Self::__fma(0.090474288, v10_24, 0.001373904 * v10_34),
-        );
-        let v10_207 = Self::__fma(v10_s13, v10_166, v10_c13 * v10_173);
-        let v10_208 = Self::__fma(
+        let v10_95 = v10_s12 * v10_94;
+        let v10_96 = Self::__fma(
             0.0203,
-            v10_190,
+            v10_47,
+            Self::__fma((-0.15005), v10_53, Self::__fma(0.8636, v10_7, v10_41)),
+        );
+        let v10_97 = v10_c12 * v10_96;
+        let v10_101 = qd[5] + v10_82;
+        let v10_105 = Self::__fma(-(v10_s98), v10_63, -(v10_c98) * v10_65);
+        let v10_106 = v10_101 * v10_105;
+        let v10_107 = v10_c98 * v10_106;
+        let v10_110 = Self::__fma(v10_c98, v10_63, -(v10_s98) * v10_65);
+        let v10_111 = v10_101 * v10_110;
+        let v10_112 = v10_s98 * v10_111;
+        let v10_113 = v10_59 * v10_25;
+        let v10_117 = Self::__fma(v10_s56, v10_74, qd[4] * v10_82);
+        let v10_118 = Self::__fma(v10_c56, v10_70, v10_117);
+        let v10_119 = Self::__fma(
+            0.00288,
+            v10_97 + v10_95,
             Self::__fma(
-                0.15005,
-                v10_202,
+                0.00004,
+                v10_107 + v10_112,
                 Self::__fma(
-                    0.06768,
-                    v10_65,
-                    Self::__fma(
-                        0.09744,
-                        v10_68,
-                        Self::__fma(
-                            v10_34,
-                            v10_203,
-                            Self::__fma(
-                                v10_24,
-                                v10_150,
-                                Self::__fma(
-                                    0.0068208,
-                                    v10_40,
-                                    Self::__fma(0.01673232, v10_59, v10_207),
-                                ),
-                            ),
-                        ),
-                    ),
+                    0.00024216,
+                    v10_118,
+                    Self::__fma(0.001243584, v10_70 - v10_113, 0.00064216 * v10_84),
                 ),
             ),
         );
-        let v10_210 = Self::__fma(
-            v10_c18,
-            v10_208,
-            Self::__fma(
-                (-0.4318),
-                v10_194,
-                Self::__fma(
-                    v10_s18,
-                    v10_181,
-                    Self::__fma(
-                        qd[1],
-                        v10_195,
-                        Self::__fma(
-                            -(v10_6),
-                            v10_9,
-                            Self::__fma(
-                                3.9585,
-                                v10_17,
-                                Self::__fma(0.03798072, v10_36, 1.739235226 * v10_11),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_213 = Self::__fma(
-            0.03798072,
-            v10_6,
-            Self::__fma(3.727456406, v10_3, (-0.023751) * qd[1]),
-        );
-        let v10_218 = Self::__fma(
-            -(v10_s18),
-            v10_208,
-            Self::__fma(
-                v10_c18,
-                v10_181,
-                Self::__fma(
-                    v10_3,
-                    v10_9,
-                    Self::__fma(
-                        -(qd[1]),
-                        v10_213,
-                        Self::__fma(
-                            1.03118515,
-                            v10_36,
-                            Self::__fma((-1.7092803), v10_31, 0.05217912 * v10_11),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_220 = Self::__fma(v10_s0, v10_218, v10_c0 * v10_210);
-        let v10_225 = Self::__fma(
-            v10_c42,
-            v10_161,
-            Self::__fma(
-                v10_s42,
-                v10_179,
-                Self::__fma(
-                    0.336,
-                    v10_65,
-                    Self::__fma(
-                        0.09744,
-                        v10_146,
-                        Self::__fma(
-                            -(v10_24),
-                            v10_148,
-                            Self::__fma(
-                                v10_28,
-                                v10_203,
-                                Self::__fma((-0.001373904), v10_40, 0.0047376 * v10_59),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v10_230 = Self::__fma(0.1044, v10_6, 6.33012 * v10_3);
-        let v10_232 = Self::__fma(
-            v10_s18,
-            v10_202,
-            Self::__fma(
-                v10_c18,
-                v10_147,
-                Self::__fma(
-                    -(v10_6),
-                    v10_230,
-                    Self::__fma(
-                        qd[1],
-                        v10_183,
-                        Self::__fma((-3.9585), v10_36, 7.51332 * v10_31),
-                    ),
-                ),
-            ),
-        );
-        let v10_234 = Self::__fma(
-            0.4318,
-            v10_232,
+        let v10_121 = Self::__fma(v10_s56, v10_119, v10_c56 * v10_78);
+        let v10_122 = Self::__fma((-0.89133), v10_20, (-0.025375) * v10_32);
+        let v10_124 = v10_82 * v10_63;
+        let v10_127 = Self::__fma(v10_s12, v10_52, qd[3] * v10_28);
+        let v10_128 = 0.00288 * (v10_124 - v10_127);
+        let v10_130 = v10_65 * v10_65;
+        let v10_131 = v10_63 * v10_63;
+        let v10_132 = Self::__fma((-0.00288), v10_131, (-0.00288) * v10_130);
+        let v10_134 = Self::__fma(v10_c56, v10_128, -(v10_s56) * v10_132);
+        let v10_137 = v10_84 + v10_118;
+        let v10_138 = (-0.00288) * v10_137;
+        let v10_140 = Self::__fma(-(v10_s12), v10_138, v10_c12 * v10_134);
+        let v10_141 = Self::__fma(v10_33, v10_122, -v10_140);
+        let v10_144 = Self::__fma(v10_c12, v10_138, v10_s12 * v10_134);
+        let v10_145 = Self::__fma(
+            (-0.15005),
+            v10_141,
             Self::__fma(
                 0.0203,
-                v10_147,
+                v10_144,
                 Self::__fma(
-                    v10_6,
-                    v10_213,
+                    (-0.011273199),
+                    v10_52,
                     Self::__fma(
-                        -(v10_3),
-                        v10_195,
+                        (-0.002630225),
+                        v10_47,
                         Self::__fma(
-                            (-0.1044),
-                            v10_17,
+                            (-0.0003),
+                            v10_29,
                             Self::__fma(
-                                1.4401023,
-                                v10_36,
+                                (-0.025375),
+                                v10_41,
                                 Self::__fma(
-                                    (-2.733345816),
-                                    v10_31,
-                                    Self::__fma(0.023751, v10_11, -v10_225),
+                                    v10_10,
+                                    v10_36,
+                                    Self::__fma(
+                                        0.00380751875,
+                                        v10_55,
+                                        Self::__fma(
+                                            v10_20,
+                                            v10_38,
+                                            Self::__fma(
+                                                (-0.018093999),
+                                                v10_34,
+                                                Self::__fma((-0.0005151125), v10_35, (-0.02191385) * v10_7),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) + v10_121;
+        let v10_147 = Self::__fma(0.0068208, v10_20, (-0.0047376) * v10_10);
+        let v10_149 = v10_59 * v10_28;
+        let v10_152 = Self::__fma(
+            v10_c12,
+            v10_94,
+            Self::__fma(-(v10_s12), v10_96, 0.4318 * (v10_149 - v10_127)),
+        );
+        let v10_154 = v10_28 * v10_28;
+        let v10_155 = v10_s2 * v10_91;
+        let v10_156 = v10_25 * v10_25;
+        let v10_157 = v10_20 * v10_33;
+        let v10_158 = v10_c2 * v10_86;
+        let v10_159 = v10_34 - v10_52;
+        let v10_160 = Self::__fma(
+            0.15005,
+            v10_159,
+            Self::__fma(
+                (-0.4318),
+                v10_154 - v10_158 + v10_156,
+                Self::__fma(0.0203, v10_157, -v10_155),
+            ),
+        );
+        let v10_162 = Self::__fma(v10_c56, v10_152, v10_s56 * v10_160);
+        let v10_165 = Self::__fma(-(v10_s98), v10_106, v10_c98 * v10_111);
+        let v10_166 = Self::__fma(
+            0.00288,
+            v10_162,
+            Self::__fma(
+                (-0.00004),
+                v10_165,
+                Self::__fma(
+                    0.4318,
+                    v10_134,
+                    Self::__fma(
+                        (-0.00064216),
+                        v10_127,
+                        Self::__fma(0.00024216, v10_124, (-0.0013) * v10_149),
+                    ),
+                ),
+            ),
+        );
+        let v10_170 = Self::__fma(
+            v10_c56,
+            v10_119,
+            Self::__fma(
+                -(v10_s56),
+                v10_78,
+                Self::__fma(
+                    0.001243584,
+                    v10_137,
+                    Self::__fma(0.0003, v10_70, 0.0016 * v10_113),
+                ),
+            ),
+        );
+        let v10_176 = Self::__fma(v10_s56, v10_128, v10_20 * v10_122);
+        let v10_177 = Self::__fma(v10_c56, v10_132, v10_176);
+        let v10_178 = Self::__fma(
+            v10_c12,
+            v10_170,
+            Self::__fma(
+                -(v10_s12),
+                v10_166,
+                Self::__fma(
+                    (-0.15005),
+                    v10_177,
+                    Self::__fma(
+                        0.3261500705,
+                        v10_52,
+                        Self::__fma(
+                            0.011273199,
+                            v10_47,
+                            Self::__fma(
+                                0.89133,
+                                v10_41,
+                                Self::__fma(
+                                    (-0.1337440665),
+                                    v10_55,
+                                    Self::__fma(
+                                        -(v10_33),
+                                        v10_38,
+                                        Self::__fma(-(v10_10), v10_147, 0.769752588 * v10_7),
+                                    ),
                                 ),
                             ),
                         ),
@@ -5987,14 +5669,185 @@ impl Puma560 {
                 ),
             ),
         );
-        let v10_235 = Self::__fma(0.0203, v10_147, -v10_225);
-        let v10_236 = Self::__fma(0.0013, v10_59, v10_207);
-        let v10_237 = -(v10_156);
-        let v10_238 = 0.00004 * v10_172;
+        let v10_181 = Self::__fma(0.03798072, v10_6, (-0.023751) * qd[1]);
+        let v10_184 = Self::__fma(
+            (-0.6903913435),
+            v10_6,
+            Self::__fma((-0.023751), v10_16, (-1.529757522) * qd[1]),
+        );
+        let v10_187 = Self::__fma(
+            -(v10_s2),
+            v10_145,
+            Self::__fma(
+                v10_c2,
+                v10_178,
+                Self::__fma(
+                    v10_16,
+                    v10_184,
+                    Self::__fma(
+                        -(qd[1]),
+                        v10_181,
+                        Self::__fma(1.676010322, v10_43, 0.05217912 * v10_7),
+                    ),
+                ),
+            ),
+        );
+        let v10_192 = Self::__fma(
+            1.676010322,
+            v10_6,
+            Self::__fma(0.03798072, v10_16, (-0.6903913435) * qd[1]),
+        );
+        let v10_194 = Self::__fma(
+            v10_c2,
+            v10_145,
+            Self::__fma(
+                v10_s2,
+                v10_178,
+                Self::__fma(
+                    0.4318,
+                    v10_144,
+                    Self::__fma(
+                        (-0.384876294),
+                        v10_34 + v10_52,
+                        Self::__fma(
+                            (-0.010956925),
+                            v10_35 + v10_47,
+                            Self::__fma(
+                                qd[1],
+                                v10_192,
+                                Self::__fma(
+                                    -(v10_6),
+                                    v10_184,
+                                    Self::__fma((-0.05217912), v10_43, (-6.555743048) * v10_7),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v10_196 = Self::__fma(v10_c0, v10_194, v10_s0 * v10_187);
+        let v10_197 = Self::__fma((-0.025375), v10_54, -v10_141);
+        let v10_198 = v10_s2 * v10_197;
+        let v10_200 = Self::__fma((-0.89133), v10_54, v10_177);
+        let v10_201 = v10_c2 * v10_200;
+        let v10_203 = Self::__fma(0.1044, v10_6, (-3.79559) * v10_16);
+        let v10_204 = v10_6 * v10_203;
+        let v10_210 = Self::__fma(v10_s12, v10_170, v10_c12 * v10_166);
+        let v10_211 = Self::__fma(v10_20, v10_147, -v10_210);
+        let v10_212 = Self::__fma(v10_33, v10_36, -v10_211);
+        let v10_213 = Self::__fma(
+            0.4318,
+            v10_201 - v10_204 + v10_198,
+            Self::__fma(
+                0.0203,
+                v10_177,
+                Self::__fma(
+                    0.00380751875,
+                    v10_159,
+                    Self::__fma(
+                        0.89133,
+                        v10_93,
+                        Self::__fma(
+                            0.1384816665,
+                            v10_47,
+                            Self::__fma(
+                                0.018093999,
+                                v10_55,
+                                Self::__fma(
+                                    0.0005151125,
+                                    v10_157,
+                                    Self::__fma(
+                                        (-0.025375),
+                                        v10_155,
+                                        Self::__fma(
+                                            -(v10_16),
+                                            v10_192,
+                                            Self::__fma(
+                                                0.010956925,
+                                                v10_158,
+                                                Self::__fma(
+                                                    (-0.384876294),
+                                                    v10_87,
+                                                    Self::__fma(
+                                                        v10_6,
+                                                        v10_181,
+                                                        Self::__fma(
+                                                            (-0.6903913435),
+                                                            v10_43,
+                                                            Self::__fma(
+                                                                1.638935762,
+                                                                v10_86,
+                                                                Self::__fma(0.023751, v10_7, 0.04507992 * v10_89),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v10_212;
+        let v10_214 = Self::__fma(
+            0.0203,
+            v10_177,
+            Self::__fma(
+                0.00380751875,
+                v10_159,
+                Self::__fma(
+                    0.89133,
+                    v10_93,
+                    Self::__fma(
+                        0.1384816665,
+                        v10_47,
+                        Self::__fma(
+                            0.018093999,
+                            v10_55,
+                            Self::__fma(
+                                0.0005151125,
+                                v10_157,
+                                Self::__fma(
+                                    (-0.025375),
+                                    v10_155,
+                                    Self::__fma(0.010956925, v10_158, (-0.384876294) * v10_87),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v10_212;
+        let v10_215 = Self::__fma(
+            (-0.0016),
+            v10_47,
+            Self::__fma((-0.0003), v10_29, v10_121),
+        );
+        let v10_216 = Self::__fma(
+            (-0.00288),
+            v10_162,
+            Self::__fma(
+                0.00004,
+                v10_165,
+                Self::__fma(0.00064216, v10_127, (-0.00024216) * v10_124),
+            ),
+        );
+        let v10_217 = (-0.00004) * v10_77;
         <::nalgebra::SVector<
             f64,
             6,
-        >>::from([v10_220, v10_234, v10_235, v10_236, v10_237, v10_238])
+        >>::from([
+            v10_196,
+            ::core::hint::black_box(v10_213),
+            v10_214,
+            ::core::hint::black_box(v10_215),
+            v10_216,
+            ::core::hint::black_box(v10_217),
+        ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 6 × 36, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -7799,41 +7652,41 @@ impl Puma560 {
             36,
         >>::from([
             v12_1,
-            v12_4,
+            ::core::hint::black_box(v12_4),
             v12_7,
-            v12_11,
+            ::core::hint::black_box(v12_11),
             v12_13,
-            v12_14,
+            ::core::hint::black_box(v12_14),
             v12_17,
-            v12_18,
+            ::core::hint::black_box(v12_18),
             v12_25,
-            v12_28,
+            ::core::hint::black_box(v12_28),
             v12_33,
-            v12_34,
+            ::core::hint::black_box(v12_34),
             v12_41,
-            v12_42,
+            ::core::hint::black_box(v12_42),
             v12_47,
-            v12_54,
+            ::core::hint::black_box(v12_54),
             v12_57,
-            v12_61,
+            ::core::hint::black_box(v12_61),
             v12_62,
-            v12_68,
+            ::core::hint::black_box(v12_68),
             v12_69,
-            v12_75,
+            ::core::hint::black_box(v12_75),
             v12_82,
-            v12_85,
+            ::core::hint::black_box(v12_85),
             v12_90,
-            v12_91,
+            ::core::hint::black_box(v12_91),
             v12_97,
-            v12_98,
+            ::core::hint::black_box(v12_98),
             v12_104,
-            v12_111,
+            ::core::hint::black_box(v12_111),
             v12_115,
-            v12_118,
+            ::core::hint::black_box(v12_118),
             v12_119,
-            v12_120,
+            ::core::hint::black_box(v12_120),
             v12_126,
-            v12_132,
+            ::core::hint::black_box(v12_132),
         ])
     }
     /// The potential energy's regressor y_U(q) (36 entries): U = y_U·Π + U₀ for the base parameters Π of
@@ -7881,7 +7734,7 @@ impl Puma560 {
             0.0,
             0.0,
             v13_3,
-            v13_5,
+            ::core::hint::black_box(v13_5),
             0.0,
             0.0,
             0.0,
@@ -7893,9 +7746,9 @@ impl Puma560 {
             0.0,
             0.0,
             0.0,
-            v13_20,
+            ::core::hint::black_box(v13_20),
             0.0,
-            v13_23,
+            ::core::hint::black_box(v13_23),
             0.0,
             0.0,
             0.0,
@@ -7909,7 +7762,7 @@ impl Puma560 {
             0.0,
             0.0,
             v13_41,
-            v13_45,
+            ::core::hint::black_box(v13_45),
         ])
     }
     /// T = ½ q̇ᵀB(q)q̇.
@@ -8241,56 +8094,56 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let v15_3258 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
-        let v15_3263 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
-        let v15_3325 = Self::__fma(v15_c2, v15_3258, -(v15_s2 * v15_c9) * v15_3263);
-        let v15_7583 = Self::__fma(
+        let v15_3289 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
+        let v15_3294 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
+        let v15_3356 = Self::__fma(v15_c2, v15_3289, -(v15_s2 * v15_c9) * v15_3294);
+        let v15_7614 = Self::__fma(
             0.4318,
-            v15_s0 + v15_3258,
-            Self::__fma(0.0203, v15_3263, 0.6718299999999999),
+            v15_s0 + v15_3289,
+            Self::__fma(0.0203, v15_3294, 0.6718299999999999),
         );
-        let v15_9028 = Self::__fma(
+        let v15_9059 = Self::__fma(
             0.07,
-            v15_3258,
+            v15_3289,
             Self::__fma(0.4318, v15_s0, 0.6718299999999999),
         );
-        let v15_9029 = Self::__fma(
+        let v15_9060 = Self::__fma(
             0.032,
-            v15_3325,
+            v15_3356,
             Self::__fma(
                 0.4318,
-                v15_s0 + v15_3258,
-                Self::__fma(0.0203, v15_3263, 0.6718299999999999),
+                v15_s0 + v15_3289,
+                Self::__fma(0.0203, v15_3294, 0.6718299999999999),
             ),
         );
-        let v15_9030 = Self::__fma(
+        let v15_9061 = Self::__fma(
             0.068,
             v15_s0,
             Self::__fma(0.006, v15_c0, 0.6718299999999999),
         );
-        let v15_9031 = Self::__fma(
+        let v15_9062 = Self::__fma(
             0.4508,
-            v15_3258,
+            v15_3289,
             Self::__fma(
                 0.0203,
-                v15_3263,
+                v15_3294,
                 Self::__fma(0.4318, v15_s0, 0.6718299999999999),
             ),
         );
-        let v15_9032 = Self::__fma(
+        let v15_9063 = Self::__fma(
             0.8829,
-            v15_9029,
+            v15_9060,
             Self::__fma(
                 8.0442,
-                v15_9031,
+                v15_9062,
                 Self::__fma(
                     3.3354,
-                    v15_7583,
-                    Self::__fma(47.088, v15_9028, 170.694 * v15_9030),
+                    v15_7614,
+                    Self::__fma(47.088, v15_9059, 170.694 * v15_9061),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_9032])
+        <::nalgebra::SVector<f64, 1>>::from([v15_9063])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
@@ -8652,7 +8505,7 @@ impl Puma560 {
                                                 Self::__fma(
                                                     (-0.0005151125),
                                                     v16_282,
-                                                    Self::__fma((-0.02191385), v16_158, v16_289),
+                                                    (-0.02191385) * v16_158,
                                                 ),
                                             ),
                                         ),
@@ -8663,7 +8516,7 @@ impl Puma560 {
                     ),
                 ),
             ),
-        );
+        ) + v16_289;
         let v16_303 = Self::__fma(
             v16_c14,
             v16_300,
@@ -8789,11 +8642,7 @@ impl Puma560 {
                                                             Self::__fma(
                                                                 0.04507992,
                                                                 v16_194,
-                                                                Self::__fma(
-                                                                    (-1.024164),
-                                                                    v16_s37,
-                                                                    Self::__fma(37.2347379, v16_c37, -v16_343),
-                                                                ),
+                                                                Self::__fma((-1.024164), v16_s37, 37.2347379 * v16_c37),
                                                             ),
                                                         ),
                                                     ),
@@ -8807,7 +8656,7 @@ impl Puma560 {
                     ),
                 ),
             ),
-        );
+        ) - v16_343;
         let v16_345 = Self::__fma(0.0203, v16_7, -v16_318);
         let v16_346 = -(v16_66);
         let v16_347 = Self::__fma((-0.000058464), v16_s0, -v16_323);
@@ -8826,16 +8675,12 @@ impl Puma560 {
                         Self::__fma(
                             0.025375,
                             v16_213,
-                            Self::__fma(
-                                0.018093999,
-                                v16_273,
-                                Self::__fma(0.0005151125, v16_208, -v16_343),
-                            ),
+                            Self::__fma(0.018093999, v16_273, 0.0005151125 * v16_208),
                         ),
                     ),
                 ),
             ),
-        );
+        ) - v16_343;
         let v16_349 = Self::__fma(
             0.00004,
             v16_9,

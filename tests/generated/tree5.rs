@@ -348,14 +348,23 @@ impl Tree5 {
             Self::__fma((-0.044), v1_25, (-0.418) * v1_21),
         );
         let v1_29 = 0.7 * v1_21;
-        <::nalgebra::SVector<f64, 5>>::from([0.0, v1_17, v1_18, v1_28, v1_29])
+        <::nalgebra::SVector<
+            f64,
+            5,
+        >>::from([
+            0.0,
+            ::core::hint::black_box(v1_17),
+            v1_18,
+            ::core::hint::black_box(v1_28),
+            v1_29,
+        ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 225 multiplications, 151 additions, 3 trigonometric calls.
+    /// Operations: 226 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -464,13 +473,17 @@ impl Tree5 {
         );
         let v2_114 = Self::__fma(
             (-0.05),
-            v2_99 + v2_100,
+            v2_100,
             Self::__fma(
-                -(q[4]),
-                v2_94,
-                Self::__fma((-2.0), v2_106, Self::__fma(-(q[4]), qdd[3], -v2_113)),
+                (-0.05),
+                v2_99,
+                Self::__fma(
+                    -(q[4]),
+                    v2_94,
+                    Self::__fma((-2.0), v2_106, -(q[4]) * qdd[3]),
+                ),
             ),
-        );
+        ) - v2_113;
         let v2_115 = Self::__fma(0.7, v2_114, 0.07 * (qdd[3] + v2_94));
         let v2_116 = qd[0] * v2_s90;
         let v2_118 = Self::__fma(0.208, v2_116, (-0.026) * v2_98);
@@ -528,7 +541,7 @@ impl Tree5 {
             v2_138,
             Self::__fma((-0.044), v2_139, 0.208 * (v2_99 - v2_100)),
         );
-        let v2_141 = Self::__fma((-0.15), v2_121, Self::__fma((-0.3), v2_140, -v2_132));
+        let v2_141 = Self::__fma((-0.3), v2_140, Self::__fma((-0.15), v2_121, -v2_132));
         let v2_143 = Self::__fma((-0.1229), self.m3, (-0.04893));
         let v2_148 = v2_128 + v2_131;
         let v2_149 = Self::__fma(
@@ -570,15 +583,11 @@ impl Tree5 {
                     Self::__fma(
                         (-0.00364),
                         v2_100,
-                        Self::__fma(
-                            qd[3],
-                            v2_159,
-                            Self::__fma(-(v2_116), v2_124, -v2_156),
-                        ),
+                        Self::__fma(qd[3], v2_159, -(v2_116) * v2_124),
                     ),
                 ),
             ),
-        );
+        ) - v2_156;
         let v2_165 = Self::__fma(-(v2_1), v2_50, Self::__fma(v2_1, v2_47, -v2_79));
         let v2_170 = Self::__fma(
             v2_c4,
@@ -613,12 +622,12 @@ impl Tree5 {
             ),
         );
         let v2_182 = Self::__fma(
-            v2_c90,
-            v2_161,
+            -(v2_s90),
+            v2_141,
             Self::__fma(
-                -(v2_s90),
-                v2_141,
-                Self::__fma(v2_c6, v2_180, Self::__fma(v2_s6, v2_88, qdd[0] * v2_143)),
+                v2_c6,
+                v2_180,
+                Self::__fma(v2_c90, v2_161, Self::__fma(v2_s6, v2_88, qdd[0] * v2_143)),
             ),
         );
         let v2_184 = self.m3 * v2_53;
@@ -657,15 +666,11 @@ impl Tree5 {
                     Self::__fma(
                         v2_58,
                         v2_45,
-                        Self::__fma(
-                            -(v2_13),
-                            v2_173,
-                            Self::__fma(qdd[1], v2_61, -v2_197),
-                        ),
+                        Self::__fma(-(v2_13), v2_173, qdd[1] * v2_61),
                     ),
                 ),
             ),
-        );
+        ) - v2_197;
         let v2_203 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let v2_204 = Self::__fma(
             0.25,
@@ -676,11 +681,11 @@ impl Tree5 {
             -(q[4]),
             v2_115,
             Self::__fma(
-                0.07,
-                v2_114,
+                (-0.3),
+                v2_158,
                 Self::__fma(
-                    (-0.3),
-                    v2_158,
+                    0.07,
+                    v2_114,
                     Self::__fma(
                         0.026,
                         v2_113,
@@ -701,13 +706,22 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 5>>::from([v2_182, v2_202, v2_204, v2_208, v2_153])
+        <::nalgebra::SVector<
+            f64,
+            5,
+        >>::from([
+            v2_182,
+            ::core::hint::black_box(v2_202),
+            v2_204,
+            ::core::hint::black_box(v2_208),
+            v2_153,
+        ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 2 of them),
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 251 multiplications, 151 additions, 3 trigonometric calls.
+    /// Operations: 252 multiplications, 151 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -777,13 +791,13 @@ impl Tree5 {
         );
         let v3_55 = Self::__fma(
             (-0.05),
-            v3_8 + v3_9,
+            v3_9,
             Self::__fma(
-                -(q[4]),
-                v3_46,
-                Self::__fma((-2.0), v3_50, Self::__fma(-(q[4]), qdd[3], -v3_54)),
+                (-0.05),
+                v3_8,
+                Self::__fma(-(q[4]), v3_46, Self::__fma((-2.0), v3_50, -(q[4]) * qdd[3])),
             ),
-        );
+        ) - v3_54;
         let v3_56 = pi[0] * v3_55;
         let v3_57 = Self::__fma(0.7, v3_56, 0.07 * (v3_37 + v3_47));
         let v3_58 = Self::__fma((-0.3), v3_9, Self::__fma(0.15, v3_12, v3_24));
@@ -812,7 +826,7 @@ impl Tree5 {
             v3_62,
             Self::__fma((-0.208), v3_61, Self::__fma(0.026, v3_37, -v3_57)),
         );
-        let v3_65 = Self::__fma((-0.15), v3_64, Self::__fma((-0.3), v3_35, -v3_60));
+        let v3_65 = Self::__fma((-0.3), v3_35, Self::__fma((-0.15), v3_64, -v3_60));
         let v3_70 = Self::__fma((-0.0525), pi[1], 0.008 * pi[0]);
         let v3_73 = qd[2] + qd[1];
         let v3_78 = qd[0] * v3_s67;
@@ -976,18 +990,18 @@ impl Tree5 {
                     Self::__fma(
                         (-0.00364),
                         v3_11,
-                        Self::__fma(-(v3_14), v3_40, Self::__fma(qd[3], v3_188, -v3_187)),
+                        Self::__fma(-(v3_14), v3_40, qd[3] * v3_188),
                     ),
                 ),
             ),
-        );
+        ) - v3_187;
         let v3_195 = Self::__fma((-0.1229), pi[1], (-0.04893) * pi[0]);
         let v3_197 = Self::__fma(
-            v3_c1,
-            v3_193,
+            -(v3_s1),
+            v3_65,
             Self::__fma(
-                -(v3_s1),
-                v3_65,
+                v3_c1,
+                v3_193,
                 Self::__fma(v3_c67, v3_159, Self::__fma(v3_s67, v3_172, qdd[0] * v3_195)),
             ),
         );
@@ -1027,15 +1041,11 @@ impl Tree5 {
                     Self::__fma(
                         v3_112,
                         v3_97,
-                        Self::__fma(
-                            -(v3_81),
-                            v3_126,
-                            Self::__fma(qdd[1], v3_110, -v3_215),
-                        ),
+                        Self::__fma(-(v3_81), v3_126, qdd[1] * v3_110),
                     ),
                 ),
             ),
-        );
+        ) - v3_215;
         let v3_218 = qd[2] * pi[0];
         let v3_219 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
         let v3_220 = pi[0] * v3_219;
@@ -1050,11 +1060,11 @@ impl Tree5 {
             -(q[4]),
             v3_57,
             Self::__fma(
-                0.07,
-                v3_56,
+                (-0.3),
+                v3_192,
                 Self::__fma(
-                    (-0.3),
-                    v3_192,
+                    0.07,
+                    v3_56,
                     Self::__fma(
                         0.026,
                         v3_222,
@@ -1075,7 +1085,16 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 5>>::from([v3_197, v3_217, v3_221, v3_227, v3_184])
+        <::nalgebra::SVector<
+            f64,
+            5,
+        >>::from([
+            v3_197,
+            ::core::hint::black_box(v3_217),
+            v3_221,
+            ::core::hint::black_box(v3_227),
+            v3_184,
+        ])
     }
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
@@ -2806,22 +2825,18 @@ impl Tree5 {
                     Self::__fma(
                         -(v10_4),
                         v10_39,
-                        Self::__fma(
-                            0.00364,
-                            v10_13,
-                            Self::__fma((-0.00352), v10_5, -v10_160),
-                        ),
+                        Self::__fma(0.00364, v10_13, (-0.00352) * v10_5),
                     ),
                 ),
             ),
-        );
+        ) - v10_160;
         let v10_165 = Self::__fma(
             v10_c44,
             v10_139,
             Self::__fma(
-                v10_c1,
-                v10_163,
-                Self::__fma(v10_s44, v10_149, -(v10_s1) * v10_42),
+                v10_s44,
+                v10_149,
+                Self::__fma(-(v10_s1), v10_42, v10_c1 * v10_163),
             ),
         );
         let v10_169 = Self::__fma(
@@ -2879,7 +2894,13 @@ impl Tree5 {
         <::nalgebra::SVector<
             f64,
             5,
-        >>::from([v10_165, v10_170, v10_171, v10_175, v10_159])
+        >>::from([
+            v10_165,
+            ::core::hint::black_box(v10_170),
+            v10_171,
+            ::core::hint::black_box(v10_175),
+            v10_159,
+        ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 5 × 2, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
@@ -3564,7 +3585,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 2>>::from([v12_57, v12_69])
+        <::nalgebra::SVector<f64, 2>>::from([v12_57, ::core::hint::black_box(v12_69)])
     }
     /// The potential energy's regressor y_U(q) (2 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -3595,7 +3616,10 @@ impl Tree5 {
         );
         let v13_3158 = self.g * v13_1337;
         let v13_3159 = Self::__fma(0.15, v13_3158, 0.3 * v13_265);
-        <::nalgebra::SVector<f64, 2>>::from([v13_3157, v13_3159])
+        <::nalgebra::SVector<
+            f64,
+            2,
+        >>::from([v13_3157, ::core::hint::black_box(v13_3159)])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///

@@ -332,14 +332,27 @@ fn term(e: Entry, stats: &mut Stats) -> (u32, Term) {
     }
 }
 
+/// How many cycles later a chain may end for starting with its plain term: where the only plain
+/// terms are late (a joint's torque carried from the next link, under the link's own products),
+/// starting with one put the whole chain behind it, a fused multiply-add per term (the Panda's
+/// C q̇ on the base parameters' bodies: 41, 56 and 44 cycles in three sums of its path); there the
+/// chain starts with a product instead, one multiplication more, and the late term is added last.
+/// Below this, one instruction more costs more than the wait (see `join`). Stop 42, with the
+/// returned vector's barrier (`returned::computed`) and C q̇ on the base parameters' bodies,
+/// against the plain term always first (A/B): τ of the Puma 0.850, LWR 0.918, UR5 0.973, generic
+/// 6R 0.986, RX-90 0.969, Panda 0.996; C q̇ of the LWR 0.812, UR5 0.853, RX-90 0.893, Puma 0.930,
+/// Panda 0.969; alone (no barrier), the Panda's τ ran 1.048: LLVM packed its sums in vectors.
+const LATE_START: u32 = 16;
+
 /// The terms as one chain, in the order they are ready: the sum and the cycle it is ready.
 fn join(mut chain: Vec<(u32, Term)>, stats: &mut Stats) -> (TokenStream, u32) {
     chain.sort_by_key(|(r, _)| *r);
     // A chain that starts with a product pays for it with a multiplication of its own; one that
     // starts with a plain term or the constant fuses every product. The earliest such term goes
-    // first (a positive one where there is one: no negation) even when it is late: one instruction more costs more than the wait (measured: a
-    // chain started early where that saves 6 cycles or more ran the Puma's τ 8 % and the Panda's
-    // C q̇ 4 % slower).
+    // first (a positive one where there is one: no negation) even when it is late: one
+    // instruction more costs more than the wait (measured: a chain started early where that saves
+    // 6 cycles or more ran the Puma's τ 8 % and the Panda's C q̇ 4 % slower), unless the wait is
+    // `LATE_START` cycles or more.
     let first = |t: &Term| matches!(t, Term::Constant(_) | Term::Plain(_, false));
     let positive = chain.iter().position(|(_, t)| first(t));
     let any = || {
@@ -348,8 +361,22 @@ fn join(mut chain: Vec<(u32, Term)>, stats: &mut Stats) -> (TokenStream, u32) {
             .position(|(_, t)| matches!(t, Term::Constant(_) | Term::Plain(..)))
     };
     if let Some(k) = positive.or_else(any) {
-        let first = chain.remove(k);
-        chain.insert(0, first);
+        let sorted = finish(chain.iter().map(|(r, t)| (*r, t)));
+        let moved = finish(
+            std::iter::once(&chain[k])
+                .chain(
+                    chain
+                        .iter()
+                        .enumerate()
+                        .filter(|(j, _)| *j != k)
+                        .map(|(_, e)| e),
+                )
+                .map(|(r, t)| (*r, t)),
+        );
+        if moved < sorted + LATE_START {
+            let first = chain.remove(k);
+            chain.insert(0, first);
+        }
     }
     let mut acc: Option<(TokenStream, u32)> = None;
     for (r, term) in chain {
@@ -375,6 +402,21 @@ fn join(mut chain: Vec<(u32, Term)>, stats: &mut Stats) -> (TokenStream, u32) {
         });
     }
     acc.unwrap_or_else(|| (quote!(0.0), 0))
+}
+
+/// The cycle a chain of the terms in this order is ready (`join`'s rules).
+fn finish<'a>(order: impl IntoIterator<Item = (u32, &'a Term)>) -> u32 {
+    let mut acc: Option<u32> = None;
+    for (r, term) in order {
+        acc = Some(match (acc, term) {
+            (None, Term::Plain(_, false) | Term::Constant(_)) => r,
+            (None, Term::Plain(_, true)) => r + latency::NEG,
+            (None, Term::Product(..) | Term::Scaled(..)) => r + latency::MUL,
+            (Some(t), Term::Plain(..) | Term::Constant(_)) => t.max(r) + latency::ADD,
+            (Some(t), Term::Product(..) | Term::Scaled(..)) => t.max(r) + latency::FMA,
+        });
+    }
+    acc.unwrap_or(0)
 }
 
 /// The cycle a left-to-right chain of operations of latency `step` over values ready at `inputs`
@@ -496,6 +538,36 @@ mod tests {
         let low = crate::lower::lower(&g, &[s, p], "v");
         assert_eq!(low.stats.mul, 3 + 2, "{:?}", low.stmts);
         assert_eq!(count(&low, "0.45"), 2, "{:?}", low.stmts);
+    }
+
+    /// A sum of products ready at once and one plain term 40 cycles later: with five products,
+    /// starting with the plain term would end the chain 60 cycles in against 42 (LATE_START or
+    /// more later), so the chain starts with a product and adds it last; with four, 56 against 42,
+    /// it still starts with it (every product fused).
+    #[test]
+    fn a_late_plain_term_is_added_last_only_where_waiting_for_it_costs_much() {
+        let chain = |products: usize| {
+            let mut c: Vec<(u32, super::Term)> = (0..products)
+                .map(|k| {
+                    let x = quote::format_ident!("x{k}");
+                    (
+                        0,
+                        super::Term::Product(quote::quote!(2.0), quote::quote!(#x)),
+                    )
+                })
+                .collect();
+            c.push((40, super::Term::Plain(quote::quote!(t), false)));
+            c
+        };
+        let mut stats = crate::emit::Stats::default();
+        let (late, at) = super::join(chain(5), &mut stats);
+        let late = late.to_string().replace(' ', "");
+        assert_eq!(at, 42, "{late}");
+        assert!(late.ends_with("+t") && late.contains("2.0*x0"), "{late}");
+        let (first, at) = super::join(chain(4), &mut stats);
+        let first = first.to_string().replace(' ', "");
+        assert_eq!(at, 56, "{first}");
+        assert!(first.contains("__fma(2.0,x0,t)"), "{first}");
     }
 
     /// Terms of coefficient 0 (a product whose literals folded to 0) or beyond f64 are not a
