@@ -156,18 +156,19 @@ fn layout(
     }
 }
 
-/// An entry's value: its scalar node's, its lanes' (`lane_entries`, by row-major index), or the
-/// sum of both; `None` for zero.
-/// Whether an entry is computed (not an input or a constant): a returned vector passes every
-/// other computed entry through `black_box`, so that no two of its stores are adjacent. Adjacent
-/// stores of a vector's entries are where LLVM's SLP vectoriser starts: it then packed the sums
-/// behind them two by two into vectors and spent more on the packing than it saved (the URDF
-/// Panda's τ 1 060 instructions of assembly instead of 883 with the barrier, the RX-90's C q̇ 941
-/// instead of 770: A/B 0.958 and 0.921). Each barrier is a store and a load.
+/// Whether an entry is computed (not an input or a constant): a returned vector passes its
+/// computed entries at odd places through `black_box`, so that no two computed entries are stored
+/// side by side. Adjacent stores of a vector's entries are where LLVM's SLP vectoriser starts: it
+/// then packed the sums behind them two by two into vectors and spent more on the packing than it
+/// saved (the URDF Panda's τ 1060 instructions of assembly instead of 883 with the barrier, the
+/// RX-90's C q̇ 941 instead of 770: A/B 0.958 and 0.921). Each barrier is a store and a load; a
+/// `compiler_fence` between the stores does not stop the packing.
 fn computed(graph: &Graph, id: NodeId) -> bool {
     !matches!(graph.nodes[id], Op::Const(_) | Op::Input(_))
 }
 
+/// An entry's value: its scalar node's, its lanes' (`lane_entries`, by row-major index), or the
+/// sum of both; `None` for zero.
 fn entry_value(
     graph: &Graph,
     id: NodeId,
