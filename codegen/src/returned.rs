@@ -160,7 +160,7 @@ fn layout(
 /// computed entries at odd places through `black_box`, so that no two computed entries are stored
 /// side by side. Adjacent stores of a vector's entries are where LLVM's SLP vectoriser starts: it
 /// then packed the sums behind them two by two into vectors and spent more on the packing than it
-/// saved (the URDF Panda's τ 1060 instructions of assembly instead of 883 with the barrier, the
+/// saved (the URDF Panda's τ 1060 instructions of assembly instead of 904 with the barrier, the
 /// RX-90's C q̇ 941 instead of 770: A/B 0.958 and 0.921). Each barrier is a store and a load; a
 /// `compiler_fence` between the stores does not stop the packing.
 fn computed(graph: &Graph, id: NodeId) -> bool {
