@@ -181,7 +181,7 @@ fn lowered(
     if let Some(lanes) = &f.lanes {
         wanted.extend(lanes.scalar_inputs());
     }
-    let mut low = lower_shared(code.graph, &wanted, prefix).in_order();
+    let mut low = lower_shared(code.graph, &wanted, prefix, true).in_order();
     let mut lane_entries = std::collections::HashMap::new();
     if let Some(lanes) = &f.lanes {
         let l = lanes.lower(code.graph, &low.values, prefix);

@@ -17,6 +17,7 @@ mod lower;
 mod names;
 pub mod parallel;
 mod plain;
+mod rescale;
 mod returned;
 mod share;
 mod trig;

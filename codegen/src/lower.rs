@@ -12,7 +12,8 @@ use std::collections::HashMap;
 
 mod arith;
 mod order;
-use arith::{call, chunked_sum, fold_literals, kept_product, latency, product, sum, Product};
+pub(crate) use arith::fold_literals;
+use arith::{call, chunked_sum, kept_product, latency, product, sum, Product};
 
 /// The longest sum emitted as one expression.
 pub(crate) const CHUNK: usize = 24;

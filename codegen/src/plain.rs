@@ -40,7 +40,7 @@ pub fn plain_tokens(code: &PlainCode) -> TokenStream {
     let helpers = helpers();
     let mut fns = Vec::new();
     for (k, f) in code.functions.iter().enumerate() {
-        let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_")).in_order();
+        let low = lower_shared(&code.graph, &f.outputs, &format!("v{k}_"), true).in_order();
         let stmts = &low.stmts;
         let vals = f.outputs.iter().map(|id| &low.values[id]);
         let n = Literal::usize_unsuffixed(f.outputs.len());

@@ -300,26 +300,53 @@ fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
 /// 0.985 × the time shared (A/B, BENCHMARKS.md); the bar itself was not measured again.
 const WORTH: f64 = 0.05;
 
-/// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the instructions;
-/// the values are keyed by the original node ids.
+/// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the instructions,
+/// then, with `scaled`, with scaled nodes (`rescale`) where that saves multiplications without
+/// adding an instruction; the values are keyed by the original node ids.
 pub(crate) fn lower_shared(
     graph: &Graph,
     outputs: &[NodeId],
     prefix: &str,
+    scaled: bool,
 ) -> crate::lower::Lowered {
     let plain = crate::lower::lower(graph, outputs, prefix);
     let (g, outs) = share_pairs(graph, outputs);
-    let mut shared = crate::lower::lower(&g, &outs, prefix);
+    let shared = crate::lower::lower(&g, &outs, prefix);
     let instructions = |s: &crate::emit::Stats| s.instructions() as f64;
-    if instructions(&shared.stats) > instructions(&plain.stats) * (1.0 - WORTH) {
-        return plain;
+    let (g, outs, best) =
+        if instructions(&shared.stats) > instructions(&plain.stats) * (1.0 - WORTH) {
+            let (g, outs) = reorder(&graph.nodes, outputs);
+            (g, outs, plain)
+        } else {
+            let best = keyed(shared, outputs, &outs);
+            (g, outs, best)
+        };
+    if !scaled {
+        return best;
     }
-    shared.values = outputs
+    let Some((h, scaled_outs)) = crate::rescale::rescale(&g, &outs) else {
+        return best;
+    };
+    let scaled = crate::lower::lower(&h, &scaled_outs, prefix);
+    let fewer = scaled.stats.mul < best.stats.mul;
+    if fewer && scaled.stats.instructions() <= best.stats.instructions() {
+        return keyed(scaled, outputs, &scaled_outs);
+    }
+    best
+}
+
+/// The lowering's values keyed by the original output ids (`outs`: theirs in the lowered graph).
+fn keyed(
+    mut low: crate::lower::Lowered,
+    outputs: &[NodeId],
+    outs: &[NodeId],
+) -> crate::lower::Lowered {
+    low.values = outputs
         .iter()
-        .zip(&outs)
-        .map(|(o, n)| (*o, shared.values[n].clone()))
+        .zip(outs)
+        .map(|(o, n)| (*o, low.values[n].clone()))
         .collect();
-    shared
+    low
 }
 
 /// A quick bound on what `outputs` cost before any sharing: the terms of every sum and product
@@ -355,10 +382,13 @@ pub fn graph_size(graph: &Graph, outputs: &[NodeId]) -> usize {
     size
 }
 
-/// The operations `outputs` take as emitted (after the sharing, where it pays): for a caller
-/// that has more than one way to compute a function and generates the cheaper.
+/// The operations `outputs` take as emitted (after the sharing, where it pays), before the
+/// scaling (`rescale`), which only the emitted function gets: for a caller that has more than one
+/// way to compute a function and generates the cheaper. The callers' thresholds between forms
+/// were measured on these counts (B in lanes may count 3/2 of the scalar B: the scaled scalar B
+/// would cross it where the lanes still run faster), and costing a form stays one lowering less.
 pub fn operation_count(graph: &Graph, outputs: &[NodeId]) -> crate::emit::Stats {
-    lower_shared(graph, outputs, "v").stats
+    lower_shared(graph, outputs, "v", false).stats
 }
 
 /// The same for outputs with vector code: the scalar part with what the vectors read, and the
@@ -370,7 +400,7 @@ pub fn operation_count_with_lanes(
 ) -> crate::emit::Stats {
     let mut wanted = outputs.to_vec();
     wanted.extend(lanes.scalar_inputs());
-    let low = lower_shared(graph, &wanted, "v");
+    let low = lower_shared(graph, &wanted, "v", false);
     let mut stats = low.stats;
     let l = lanes.lower(graph, &low.values, "v");
     stats.vector = l.ops;

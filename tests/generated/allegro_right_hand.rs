@@ -1325,7 +1325,7 @@ impl AllegroHandRight {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 114 multiplications, 45 additions, 15 trigonometric calls.
+    /// Operations: 97 multiplications, 45 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -1352,149 +1352,145 @@ impl AllegroHandRight {
             [q[0], q[1], q[2], 0.0],
             v1_within,
         );
-        let ([v1_s7, v1_s54, v1_s49, v1_s65], [v1_c7, v1_c54, v1_c49, v1_c65]) = Self::__sin_cos4_in(
+        let ([v1_s7, v1_s58, v1_s53, v1_s71], [v1_c7, v1_c58, v1_c53, v1_c71]) = Self::__sin_cos4_in(
             [q[3], q[4], q[5], q[6]],
             v1_within,
         );
-        let ([v1_s61, v1_s98, v1_s100, v1_s108], [v1_c61, v1_c98, v1_c100, v1_c108]) = Self::__sin_cos4_in(
+        let ([v1_s65, v1_s112, v1_s114, v1_s122], [v1_c65, v1_c112, v1_c114, v1_c122]) = Self::__sin_cos4_in(
             [q[7], q[9], q[10], q[11]],
             v1_within,
         );
         let (
-            [v1_s120,
-            v1_s136,
-            v1_s128,
-            v1_s124,
+            [v1_s134,
+            v1_s150,
+            v1_s142,
+            v1_s138,
             ],
-            [v1_c120,
-            v1_c136,
-            v1_c128,
-            v1_c124,
+            [v1_c134,
+            v1_c150,
+            v1_c142,
+            v1_c138,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v1_within);
-        let v1_5 = 0.08715574269813088 * v1_c3;
-        let v1_9 = v1_c7 * v1_5;
-        let v1_10 = Self::__fma(0.0044003736, v1_9, 0.0099449856 * v1_5);
-        let v1_14 = v1_s7 * v1_5;
-        let v1_15 = v1_c0 * v1_14;
-        let v1_16 = Self::__fma(-(v1_s0), v1_10, (-0.0044003736) * v1_15);
-        let v1_21 = v1_s0 * v1_14;
+        let v1_10 = Self::__fma(v1_c7, v1_c3, 2.2600321027287316 * v1_c3);
+        let v1_14 = v1_s7 * v1_c3;
+        let v1_16 = Self::__fma(v1_s0, v1_10, v1_c0 * v1_14);
         let v1_23 = Self::__fma(
-            v1_c0,
+            -(v1_c0),
             v1_10,
-            Self::__fma((-0.0044003736), v1_21, 0.032790906 * v1_5),
+            Self::__fma(v1_s0, v1_14, (-7.451845906902086) * v1_c3),
         );
-        let v1_25 = Self::__fma(-(v1_s17), v1_23, v1_c17 * v1_16);
-        let v1_27 = 0.08715574269813088 * v1_s3;
-        let v1_31 = Self::__fma(v1_c17, v1_27, 0.9961946980960786 * v1_s17);
-        let v1_32 = (-9.81) * v1_31;
-        let v1_34 = 0.9961946980960786 * v1_c17;
-        let v1_35 = v1_s17 * v1_27;
-        let v1_36 = Self::__fma((-9.81), v1_35, 9.81 * v1_34);
-        let v1_38 = Self::__fma(-(v1_s0), v1_36, v1_c0 * v1_32);
-        let v1_43 = Self::__fma(v1_c0, v1_36, v1_s0 * v1_32);
-        let v1_45 = Self::__fma(-(v1_s7), v1_43, v1_c7 * v1_38);
-        let v1_46 = Self::__fma(
-            0.00044856,
-            v1_45,
-            Self::__fma(0.00101376, v1_38, (-0.032790906) * v1_31),
-        );
-        let v1_47 = Self::__fma(0.00044856, v1_45, 0.00101376 * v1_38);
-        let v1_48 = 0.00044856 * v1_45;
-        let v1_57 = -(0.08715574180663972 * v1_s54);
-        let v1_59 = Self::__fma(v1_c49, v1_57, 0.996194698174074 * v1_s49);
-        let v1_60 = 0.0069713784 * v1_59;
-        let v1_64 = Self::__fma(v1_c61, v1_60, 0.0280354104 * v1_59);
-        let v1_70 = v1_s61 * v1_60;
-        let v1_72 = Self::__fma(v1_c65, v1_64, -(v1_s65) * v1_70);
-        let v1_75 = -(0.08715574180663972 * v1_c54);
-        let v1_77 = v1_s49 * v1_57;
-        let v1_78 = 0.996194698174074 * v1_c49;
-        let v1_79 = Self::__fma((-9.81), v1_77, 9.81 * v1_78);
-        let v1_80 = v1_c65 * v1_79;
-        let v1_81 = v1_s65 * v1_75;
-        let v1_82 = Self::__fma((-9.81), v1_81, v1_80);
-        let v1_85 = v1_c65 * v1_75;
-        let v1_86 = Self::__fma(v1_s65, v1_79, 9.81 * v1_85);
-        let v1_88 = Self::__fma(v1_c61, v1_82, -(v1_s61) * v1_86);
-        let v1_89 = Self::__fma(
-            0.00071064,
-            v1_88,
-            Self::__fma(0.00285784, v1_80, (-0.0280354104) * v1_81),
-        );
-        let v1_92 = Self::__fma(
-            v1_s49,
-            v1_89,
+        let v1_25 = 0.00038351782925724793 * v1_c17;
+        let v1_27 = 0.00038351782925724793 * v1_s17;
+        let v1_29 = Self::__fma(v1_27, v1_23, -(v1_25) * v1_16);
+        let v1_35 = Self::__fma(11.430052309306324, v1_s17, v1_c17 * v1_s3);
+        let v1_40 = Self::__fma(v1_s17, v1_s3, (-11.430052309306324) * v1_c17);
+        let v1_42 = Self::__fma(-(v1_s0), v1_40, v1_c0 * v1_35);
+        let v1_47 = Self::__fma(v1_c0, v1_40, v1_s0 * v1_35);
+        let v1_49 = Self::__fma(-(v1_s7), v1_47, v1_c7 * v1_42);
+        let v1_50 = Self::__fma(
+            (-0.0003835178292572479),
+            v1_49,
             Self::__fma(
-                -(v1_c49),
-                v1_72,
-                Self::__fma((-0.0575471277), v1_57, (-0.005174775) * v1_75),
+                (-0.0008667626060902168),
+                v1_42,
+                (-0.0028579157661745964) * v1_35,
             ),
         );
-        let v1_95 = Self::__fma(-(v1_s65), v1_64, -(v1_c65) * v1_70);
-        let v1_96 = 0.00071064 * v1_88;
-        let v1_106 = Self::__fma(v1_c98, v1_s100, v1_c100 * v1_s98);
-        let v1_107 = (-9.81) * v1_106;
-        let v1_111 = v1_c98 * v1_c100;
-        let v1_112 = v1_s100 * v1_s98;
-        let v1_113 = 9.81 * (v1_111 - v1_112);
-        let v1_116 = Self::__fma(v1_c108, v1_107, -(v1_s108) * v1_113);
-        let v1_117 = Self::__fma(
-            0.00044856,
-            v1_116,
-            Self::__fma((-0.0099449856), v1_106, (-0.032790906) * v1_s98),
+        let v1_51 = Self::__fma(
+            (-0.0003835178292572479),
+            v1_49,
+            (-0.0008667626060902168) * v1_42,
         );
-        let v1_118 = Self::__fma(0.00044856, v1_116, (-0.0099449856) * v1_106);
-        let v1_119 = 0.00044856 * v1_116;
-        let v1_122 = 0.08715574269813088 * v1_c120;
-        let v1_126 = v1_c124 * v1_122;
-        let v1_127 = Self::__fma((-0.0044003736), v1_126, (-0.0099449856) * v1_122);
-        let v1_133 = v1_s124 * v1_122;
-        let v1_134 = v1_c128 * v1_133;
-        let v1_135 = Self::__fma(-(v1_s128), v1_127, 0.0044003736 * v1_134);
-        let v1_140 = v1_s128 * v1_133;
-        let v1_141 = Self::__fma(
-            v1_c128,
-            v1_127,
-            Self::__fma(0.0044003736, v1_140, (-0.032790906) * v1_122),
+        let v1_52 = (-0.0003835178292572479) * v1_49;
+        let v1_63 = Self::__fma(v1_c53, v1_s58, (-11.430052427115957) * v1_s53);
+        let v1_68 = 0.24866332614841982 * v1_63;
+        let v1_70 = Self::__fma(v1_c65, v1_68, v1_63);
+        let v1_76 = v1_s65 * v1_63;
+        let v1_78 = 0.24866332614841982 * v1_s71;
+        let v1_80 = Self::__fma(v1_c71, v1_70, -(v1_78) * v1_76);
+        let v1_87 = Self::__fma(11.430052427115957, v1_c53, v1_s53 * v1_s58);
+        let v1_88 = v1_c71 * v1_87;
+        let v1_89 = v1_s71 * v1_c58;
+        let v1_90 = v1_89 + v1_88;
+        let v1_94 = Self::__fma(-(v1_s71), v1_87, v1_c71 * v1_c58);
+        let v1_96 = Self::__fma(v1_c65, v1_90, v1_s65 * v1_94);
+        let v1_97 = Self::__fma(
+            0.0006075956558667852,
+            v1_96,
+            Self::__fma(0.0024434469902655824, v1_88, 0.002443446990265582 * v1_89),
         );
-        let v1_144 = Self::__fma(-(v1_s136), v1_141, v1_c136 * v1_135);
-        let v1_147 = 0.08715574269813088 * v1_s120;
-        let v1_149 = Self::__fma(-(v1_c136), v1_147, 0.9961946980960786 * v1_s136);
-        let v1_150 = (-9.81) * v1_149;
-        let v1_152 = 0.9961946980960786 * v1_c136;
-        let v1_153 = v1_s136 * v1_147;
-        let v1_154 = Self::__fma(9.81, v1_153, 9.81 * v1_152);
-        let v1_156 = Self::__fma(-(v1_s128), v1_154, v1_c128 * v1_150);
-        let v1_161 = Self::__fma(v1_s128, v1_150, v1_c128 * v1_154);
-        let v1_163 = Self::__fma(-(v1_s124), v1_161, v1_c124 * v1_156);
-        let v1_164 = Self::__fma(
-            0.00044856,
-            v1_163,
-            Self::__fma(0.00101376, v1_156, (-0.032790906) * v1_149),
+        let v1_100 = 0.002443446990265582 * v1_c53;
+        let v1_102 = Self::__fma(
+            v1_s53,
+            v1_97,
+            Self::__fma(
+                v1_100,
+                v1_80,
+                Self::__fma(0.005015562603534925, v1_s58, 0.0004510113538074541 * v1_c58),
+            ),
         );
-        let v1_165 = Self::__fma(0.00044856, v1_163, 0.00101376 * v1_156);
-        let v1_166 = 0.00044856 * v1_163;
+        let v1_105 = 0.0006075956558667852 * v1_c71;
+        let v1_107 = 0.002443446990265582 * v1_s71;
+        let v1_109 = Self::__fma(v1_107, v1_70, v1_105 * v1_76);
+        let v1_110 = 0.0006075956558667852 * v1_96;
+        let v1_120 = Self::__fma(v1_c112, v1_s114, v1_c114 * v1_s112);
+        let v1_127 = Self::__fma(v1_s114, v1_s112, -(v1_c112) * v1_c114);
+        let v1_130 = Self::__fma(-(v1_s122), v1_127, v1_c122 * v1_120);
+        let v1_131 = Self::__fma(
+            (-0.0044003736),
+            v1_130,
+            Self::__fma((-0.0099449856), v1_120, (-0.032790906) * v1_s112),
+        );
+        let v1_132 = Self::__fma((-0.0044003736), v1_130, (-0.0099449856) * v1_120);
+        let v1_133 = (-0.0044003736) * v1_130;
+        let v1_141 = Self::__fma(v1_c138, v1_c134, 2.2600321027287316 * v1_c134);
+        let v1_147 = v1_s138 * v1_c134;
+        let v1_149 = Self::__fma(v1_s142, v1_141, v1_c142 * v1_147);
+        let v1_155 = Self::__fma(
+            v1_c142,
+            v1_141,
+            Self::__fma(-(v1_s142), v1_147, 7.451845906902086 * v1_c134),
+        );
+        let v1_158 = 0.00038351782925724793 * v1_c150;
+        let v1_160 = 0.00038351782925724793 * v1_s150;
+        let v1_162 = Self::__fma(v1_160, v1_155, v1_158 * v1_149);
+        let v1_167 = Self::__fma(v1_c150, v1_s134, (-11.430052309306324) * v1_s150);
+        let v1_172 = Self::__fma(v1_s150, v1_s134, 11.430052309306324 * v1_c150);
+        let v1_174 = Self::__fma(v1_s142, v1_172, -(v1_c142) * v1_167);
+        let v1_179 = Self::__fma(v1_s142, v1_167, v1_c142 * v1_172);
+        let v1_181 = Self::__fma(v1_s138, v1_179, v1_c138 * v1_174);
+        let v1_182 = Self::__fma(
+            (-0.0003835178292572479),
+            v1_181,
+            Self::__fma((-0.0008667626060902168), v1_174, 0.0028579157661745964 * v1_167),
+        );
+        let v1_183 = Self::__fma(
+            (-0.0003835178292572479),
+            v1_181,
+            (-0.0008667626060902168) * v1_174,
+        );
+        let v1_184 = (-0.0003835178292572479) * v1_181;
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v1_25,
-            ::core::hint::black_box(v1_46),
-            v1_47,
-            ::core::hint::black_box(v1_48),
-            v1_92,
-            ::core::hint::black_box(v1_95),
-            v1_89,
-            ::core::hint::black_box(v1_96),
+            v1_29,
+            ::core::hint::black_box(v1_50),
+            v1_51,
+            ::core::hint::black_box(v1_52),
+            v1_102,
+            ::core::hint::black_box(v1_109),
+            v1_97,
+            ::core::hint::black_box(v1_110),
             0.0,
-            ::core::hint::black_box(v1_117),
-            v1_118,
-            ::core::hint::black_box(v1_119),
-            v1_144,
-            ::core::hint::black_box(v1_164),
-            v1_165,
-            ::core::hint::black_box(v1_166),
+            ::core::hint::black_box(v1_131),
+            v1_132,
+            ::core::hint::black_box(v1_133),
+            v1_162,
+            ::core::hint::black_box(v1_182),
+            v1_183,
+            ::core::hint::black_box(v1_184),
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive
@@ -2402,7 +2398,7 @@ impl AllegroHandRight {
     /// by the customised Newton–Euler algorithm (Khalil and Kleinfinger): each base column's standard
     /// parameter carries its base parameters and the regrouped ones are zero.
     ///
-    /// Operations: 846 multiplications, 600 additions, 15 trigonometric calls.
+    /// Operations: 840 multiplications, 600 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics_base(
         &self,
@@ -2432,38 +2428,34 @@ impl AllegroHandRight {
             [q[0], q[1], q[2], 0.0],
             v3_within,
         );
-        let ([v3_s88, v3_s426, v3_s323, v3_s339], [v3_c88, v3_c426, v3_c323, v3_c339]) = Self::__sin_cos4_in(
+        let ([v3_s88, v3_s444, v3_s341, v3_s357], [v3_c88, v3_c444, v3_c341, v3_c357]) = Self::__sin_cos4_in(
             [q[3], q[4], q[5], q[6]],
             v3_within,
         );
         let (
-            [v3_s358,
-            v3_s674,
-            v3_s706,
-            v3_s734,
+            [v3_s376,
+            v3_s719,
+            v3_s751,
+            v3_s779,
             ],
-            [v3_c358,
-            v3_c674,
-            v3_c706,
-            v3_c734,
+            [v3_c376,
+            v3_c719,
+            v3_c751,
+            v3_c779,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v3_within);
         let (
-            [v3_s968,
-            v3_s981,
-            v3_s995,
-            v3_s1008,
+            [v3_s1029,
+            v3_s1042,
+            v3_s1056,
+            v3_s1069,
             ],
-            [v3_c968,
-            v3_c981,
-            v3_c995,
-            v3_c1008,
+            [v3_c1029,
+            v3_c1042,
+            v3_c1056,
+            v3_c1069,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v3_within);
-        let v3_4 = 0.08715574269813088 * v3_s1;
-        let v3_5 = pi[2] * v3_4;
-        let v3_14 = 0.08715574269813088 * v3_c1;
-        let v3_15 = pi[1] * v3_14;
         let v3_16 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v3_23 = qd[0] * v3_c21;
         let v3_29 = qd[0] * v3_s21;
@@ -2472,7 +2464,6 @@ impl AllegroHandRight {
             v3_29,
             Self::__fma(pi[7], v3_23, qd[1] * pi[6]),
         );
-        let v3_34 = pi[9] * v3_14;
         let v3_40 = Self::__fma(
             pi[8],
             v3_23,
@@ -2481,7 +2472,7 @@ impl AllegroHandRight {
         let v3_43 = qd[1] * v3_23;
         let v3_45 = Self::__fma(-(qdd[0]), v3_s21, -v3_43);
         let v3_46 = v3_43 - v3_45;
-        let v3_47 = Self::__fma(0.054, v3_46, (-9.81) * v3_14);
+        let v3_47 = Self::__fma((-15.83329325682711), v3_c1, v3_46);
         let v3_51 = qd[1] + qd[2];
         let v3_61 = Self::__fma(v3_s56, v3_29, -(v3_c56) * v3_23);
         let v3_65 = Self::__fma(-(v3_c56), v3_29, -(v3_s56) * v3_23);
@@ -2501,7 +2492,7 @@ impl AllegroHandRight {
         let v3_85 = Self::__fma(
             (-0.0384),
             v3_76 + v3_84,
-            Self::__fma(0.054, v3_46, (-9.81) * v3_14),
+            Self::__fma(0.054, v3_46, (-0.854997835868664) * v3_c1),
         );
         let v3_93 = Self::__fma(v3_s88, v3_61, v3_c88 * v3_65);
         let v3_95 = qd[3] + v3_51;
@@ -2565,23 +2556,25 @@ impl AllegroHandRight {
             v3_61,
             Self::__fma(pi[15], v3_65, pi[19] * v3_51),
         );
-        let v3_152 = Self::__fma(
+        let v3_152 = 0.054 * pi[18];
+        let v3_154 = Self::__fma(
             pi[16],
             v3_84,
             Self::__fma(
                 v3_65,
                 v3_149,
-                Self::__fma(-(v3_51), v3_68, Self::__fma(pi[18], v3_47, pi[17] * v3_73)),
+                Self::__fma(-(v3_51), v3_68, Self::__fma(v3_152, v3_47, pi[17] * v3_73)),
             ),
         ) - v3_144;
-        let v3_159 = Self::__fma(pi[29], v3_124, -(pi[27] * v3_95) * v3_93);
-        let v3_160 = Self::__fma(pi[29] * v3_95, v3_100, v3_159);
-        let v3_161 = Self::__fma(pi[27], v3_136, v3_160);
-        let v3_162 = -v3_161;
-        let v3_168 = Self::__fma(pi[16], v3_65, pi[17] * v3_51);
-        let v3_174 = Self::__fma(
+        let v3_161 = Self::__fma(pi[29], v3_124, -(pi[27] * v3_95) * v3_93);
+        let v3_162 = Self::__fma(pi[29] * v3_95, v3_100, v3_161);
+        let v3_163 = Self::__fma(pi[27], v3_136, v3_162);
+        let v3_164 = -v3_163;
+        let v3_170 = Self::__fma(pi[16], v3_65, pi[17] * v3_51);
+        let v3_176 = 0.054 * pi[20];
+        let v3_178 = Self::__fma(
             (-0.0384),
-            v3_162,
+            v3_164,
             Self::__fma(
                 v3_c88,
                 v3_142,
@@ -2598,9 +2591,9 @@ impl AllegroHandRight {
                                 -(pi[16]),
                                 v3_121,
                                 Self::__fma(
-                                    -(pi[20]),
+                                    -(v3_176),
                                     v3_47,
-                                    Self::__fma(v3_51, v3_168, pi[15] * v3_73),
+                                    Self::__fma(v3_51, v3_170, pi[15] * v3_73),
                                 ),
                             ),
                         ),
@@ -2608,18 +2601,23 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_176 = Self::__fma(v3_s56, v3_174, -(v3_c56) * v3_152);
-        let v3_179 = Self::__fma(
+        let v3_180 = Self::__fma(v3_s56, v3_178, -(v3_c56) * v3_154);
+        let v3_183 = 0.854997835868664 * v3_c1;
+        let v3_185 = Self::__fma(
             pi[7],
             v3_45,
             Self::__fma(
                 -(v3_29),
                 v3_40,
-                Self::__fma(-(qd[1]), v3_31, Self::__fma((-9.81), v3_34, qdd[1] * pi[8])),
+                Self::__fma(
+                    -(qd[1]),
+                    v3_31,
+                    Self::__fma(-(pi[9]), v3_183, qdd[1] * pi[8]),
+                ),
             ),
-        ) - v3_176;
-        let v3_187 = Self::__fma(-(pi[7]), v3_29, qd[1] * pi[8]);
-        let v3_193 = Self::__fma(
+        ) - v3_180;
+        let v3_193 = Self::__fma(-(pi[7]), v3_29, qd[1] * pi[8]);
+        let v3_199 = Self::__fma(
             -(pi[20]),
             v3_84,
             Self::__fma(
@@ -2628,20 +2626,19 @@ impl AllegroHandRight {
                 Self::__fma(
                     -(pi[20]),
                     v3_76,
-                    Self::__fma(pi[18] * v3_51, v3_65, -v3_161),
+                    Self::__fma(pi[18] * v3_51, v3_65, -v3_163),
                 ),
             ),
         );
-        let v3_197 = pi[11] * v3_14;
-        let v3_198 = Self::__fma(
+        let v3_205 = Self::__fma(
             (-0.054),
-            v3_193,
+            v3_199,
             Self::__fma(
                 v3_c56,
-                v3_174,
+                v3_178,
                 Self::__fma(
                     v3_s56,
-                    v3_152,
+                    v3_154,
                     Self::__fma(
                         pi[5],
                         v3_45,
@@ -2653,8 +2650,8 @@ impl AllegroHandRight {
                                 v3_81,
                                 Self::__fma(
                                     qd[1],
-                                    v3_187,
-                                    Self::__fma(9.81, v3_197, qdd[1] * pi[6]),
+                                    v3_193,
+                                    Self::__fma(pi[11], v3_183, qdd[1] * pi[6]),
                                 ),
                             ),
                         ),
@@ -2662,81 +2659,87 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_200 = Self::__fma(v3_s21, v3_198, -(v3_c21) * v3_179);
-        let v3_201 = Self::__fma(
-            (-9.81),
-            v3_15,
+        let v3_207 = Self::__fma(v3_s21, v3_205, -(v3_c21) * v3_185);
+        let v3_208 = 0.854997835868664 * v3_s1;
+        let v3_211 = Self::__fma(
+            -(pi[1]),
+            v3_183,
             Self::__fma(
-                9.81,
-                v3_5,
+                pi[2],
+                v3_208,
                 Self::__fma(pi[4], v3_16, Self::__fma(qd[0], pi[3], pi[0] * qdd[0])),
             ),
-        ) - v3_200;
-        let v3_203 = 0.9961946980960786 * v3_c21;
-        let v3_204 = v3_s21 * v3_4;
-        let v3_205 = Self::__fma(9.81, v3_204, (-9.81) * v3_203);
-        let v3_210 = Self::__fma(-(pi[29]), v3_93, -(pi[27]) * v3_100);
-        let v3_214 = Self::__fma(
+        ) - v3_207;
+        let v3_215 = 0.08748866347582698 * v3_s21;
+        let v3_217 = Self::__fma(-(v3_s1), v3_215, v3_c21);
+        let v3_222 = Self::__fma(-(pi[29]), v3_93, -(pi[27]) * v3_100);
+        let v3_226 = Self::__fma(
             v3_93,
-            v3_210,
+            v3_222,
             Self::__fma(-(pi[29] * v3_95), v3_95, -(pi[27]) * v3_115),
         );
-        let v3_219 = Self::__fma(
+        let v3_231 = Self::__fma(
             v3_100,
-            v3_210,
+            v3_222,
             Self::__fma(-(pi[27] * v3_95), v3_95, pi[29] * v3_115),
         );
-        let v3_221 = Self::__fma(v3_s88, v3_219, -(v3_c88) * v3_214);
-        let v3_224 = Self::__fma(-(pi[18]), v3_61, -(pi[20]) * v3_65);
-        let v3_227 = Self::__fma(
+        let v3_233 = Self::__fma(v3_s88, v3_231, -(v3_c88) * v3_226);
+        let v3_236 = Self::__fma(-(pi[18]), v3_61, -(pi[20]) * v3_65);
+        let v3_239 = Self::__fma(
             v3_65,
-            v3_224,
-            Self::__fma(-(pi[20] * v3_51), v3_51, Self::__fma(-(pi[18]), v3_73, -v3_221)),
+            v3_236,
+            Self::__fma(-(pi[20] * v3_51), v3_51, Self::__fma(-(pi[18]), v3_73, -v3_233)),
         );
-        let v3_234 = Self::__fma(v3_s88, v3_214, v3_c88 * v3_219);
-        let v3_235 = Self::__fma(
+        let v3_246 = Self::__fma(v3_s88, v3_226, v3_c88 * v3_231);
+        let v3_247 = Self::__fma(
             v3_61,
-            v3_224,
-            Self::__fma(-(pi[18] * v3_51), v3_51, Self::__fma(pi[20], v3_73, v3_234)),
+            v3_236,
+            Self::__fma(-(pi[18] * v3_51), v3_51, Self::__fma(pi[20], v3_73, v3_246)),
         );
-        let v3_237 = Self::__fma(v3_s56, v3_227, v3_c56 * v3_235);
-        let v3_239 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v3_244 = Self::__fma(v3_c21, v3_4, 0.9961946980960786 * v3_s21);
-        let v3_245 = (-9.81) * v3_244;
-        let v3_255 = qd[0] * qd[0] * v3_s21 * v3_s21;
-        let v3_256 = qd[1] * qd[1];
-        let v3_257 = Self::__fma((-0.054), v3_256 + v3_255, -v3_205);
-        let v3_259 = qd[0] * qd[0] * v3_c21 * v3_s21;
-        let v3_260 = Self::__fma(0.054, qdd[1] - v3_259, (-9.81) * v3_244);
-        let v3_262 = Self::__fma(v3_s56, v3_257, -(v3_c56) * v3_260);
-        let v3_263 = -v3_262;
-        let v3_269 = Self::__fma(-(v3_c56), v3_257, -(v3_s56) * v3_260);
-        let v3_278 = v3_65 * v3_61;
-        let v3_279 = Self::__fma(0.0384, v3_73 - v3_278, -v3_262);
-        let v3_281 = v3_51 * v3_51;
-        let v3_282 = v3_65 * v3_65;
-        let v3_283 = Self::__fma((-0.0384), v3_281 + v3_282, -v3_269);
-        let v3_285 = Self::__fma(-(v3_s88), v3_283, v3_c88 * v3_279);
-        let v3_289 = Self::__fma(-(v3_s88), v3_279, -(v3_c88) * v3_283);
-        let v3_291 = Self::__fma(pi[27], v3_289, pi[29] * v3_285);
-        let v3_292 = Self::__fma(v3_100, v3_112, -v3_291);
-        let v3_293 = Self::__fma(pi[26], v3_136, v3_292);
-        let v3_294 = Self::__fma(pi[24], v3_124, -v3_293);
-        let v3_295 = Self::__fma(pi[28], v3_115, v3_294);
-        let v3_296 = Self::__fma(v3_93, v3_140, -v3_295);
-        let v3_297 = Self::__fma(v3_61, v3_68, v3_296);
-        let v3_298 = Self::__fma(pi[17], v3_121, v3_297);
-        let v3_299 = Self::__fma(pi[18], v3_269, -v3_298);
-        let v3_300 = Self::__fma(pi[19], v3_73, v3_299);
-        let v3_301 = Self::__fma(v3_65, v3_168, -v3_300);
-        let v3_302 = Self::__fma(pi[20], v3_263, -v3_301);
-        let v3_303 = Self::__fma(pi[15], v3_84, v3_302);
-        let v3_304 = Self::__fma(
+        let v3_249 = Self::__fma(v3_s56, v3_239, v3_c56 * v3_247);
+        let v3_251 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v3_256 = Self::__fma(11.430052309306324, v3_s21, v3_c21 * v3_s1);
+        let v3_269 = Self::__fma(
+            (-180.97537015412095),
+            v3_217,
+            Self::__fma(qd[0] * qd[0] * v3_s21, v3_s21, qd[1] * qd[1]),
+        );
+        let v3_272 = Self::__fma(
+            15.83329325682711,
+            v3_256,
+            Self::__fma(qd[0] * qd[0] * v3_c21, v3_s21, -qdd[1]),
+        );
+        let v3_274 = Self::__fma(-(v3_c56), v3_272, v3_s56 * v3_269);
+        let v3_281 = Self::__fma(v3_c56, v3_269, v3_s56 * v3_272);
+        let v3_291 = Self::__fma((-1.40625), v3_274, Self::__fma(v3_65, v3_61, -v3_73));
+        let v3_295 = Self::__fma(
+            1.40625,
+            v3_281,
+            Self::__fma(v3_65, v3_65, v3_51 * v3_51),
+        );
+        let v3_297 = Self::__fma(-(v3_s88), v3_295, v3_c88 * v3_291);
+        let v3_301 = Self::__fma(v3_s88, v3_291, v3_c88 * v3_295);
+        let v3_303 = Self::__fma(-(pi[27]), v3_301, pi[29] * v3_297);
+        let v3_304 = Self::__fma(0.0384, v3_303, v3_100 * v3_112);
+        let v3_305 = Self::__fma(pi[26], v3_136, v3_304);
+        let v3_306 = Self::__fma(pi[24], v3_124, -v3_305);
+        let v3_307 = Self::__fma(pi[28], v3_115, v3_306);
+        let v3_308 = Self::__fma(v3_93, v3_140, -v3_307);
+        let v3_309 = Self::__fma(v3_61, v3_68, v3_308);
+        let v3_310 = Self::__fma(pi[17], v3_121, v3_309);
+        let v3_312 = Self::__fma(v3_152, v3_281, -v3_310);
+        let v3_313 = Self::__fma(pi[19], v3_73, v3_312);
+        let v3_314 = Self::__fma(v3_65, v3_170, -v3_313);
+        let v3_316 = Self::__fma(v3_176, v3_274, -v3_314);
+        let v3_317 = Self::__fma(pi[15], v3_84, v3_316);
+        let v3_318 = 9.772669988322532 * v3_217;
+        let v3_320 = 0.854997835868664 * pi[11];
+        let v3_322 = Self::__fma(
             0.054,
-            v3_237,
+            v3_249,
             Self::__fma(
                 0.0384,
-                v3_234,
+                v3_246,
                 Self::__fma(
                     v3_23,
                     v3_31,
@@ -2744,20 +2747,20 @@ impl AllegroHandRight {
                         pi[6],
                         v3_45,
                         Self::__fma(
-                            pi[11],
-                            v3_245,
+                            -(pi[9]),
+                            v3_318,
                             Self::__fma(
-                                pi[9],
-                                v3_205,
+                                -(pi[8]),
+                                v3_81,
                                 Self::__fma(
-                                    -(pi[8]),
-                                    v3_81,
+                                    v3_29,
+                                    v3_193,
                                     Self::__fma(
-                                        v3_29,
-                                        v3_187,
+                                        -(v3_320),
+                                        v3_256,
                                         Self::__fma(
                                             pi[13],
-                                            v3_239,
+                                            v3_251,
                                             Self::__fma(qd[1], pi[12], qdd[1] * pi[10]),
                                         ),
                                     ),
@@ -2767,287 +2770,305 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) + v3_303;
-        let v3_305 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v3_310 = Self::__fma(
+        ) + v3_317;
+        let v3_323 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v3_328 = Self::__fma(
             0.0384,
-            v3_234,
-            Self::__fma(pi[22], v3_305, Self::__fma(qd[2], pi[21], v3_303)),
+            v3_246,
+            Self::__fma(pi[22], v3_323, Self::__fma(qd[2], pi[21], v3_317)),
         );
-        let v3_314 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v3_316 = Self::__fma(pi[31], v3_314, Self::__fma(pi[30], qd[3], -v3_296));
-        let v3_319 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v3_325 = qd[4] * v3_s323;
-        let v3_326 = qd[5] * v3_325;
-        let v3_330 = qd[4] * v3_c323;
-        let v3_331 = qd[5] * v3_330;
-        let v3_335 = Self::__fma(qdd[4], v3_s323, v3_331);
-        let v3_344 = Self::__fma(v3_s339, v3_330, -(qd[5]) * v3_c339);
-        let v3_350 = Self::__fma(-(v3_c339), v3_330, -(qd[5]) * v3_s339);
-        let v3_352 = Self::__fma(-(pi[52]), v3_350, -(pi[50]) * v3_344);
-        let v3_355 = qdd[6] + v3_335;
-        let v3_362 = qdd[7] + v3_355;
-        let v3_367 = qd[6] + v3_325;
-        let v3_368 = qd[7] + v3_367;
-        let v3_374 = Self::__fma(-(v3_s358), v3_350, v3_c358 * v3_344);
-        let v3_378 = Self::__fma(v3_s358, v3_344, v3_c358 * v3_350);
-        let v3_380 = Self::__fma(-(pi[61]), v3_378, -(pi[59]) * v3_374);
-        let v3_382 = Self::__fma(
-            v3_378,
-            v3_380,
-            Self::__fma(-(pi[59]), v3_362, -(pi[61] * v3_368) * v3_368),
+        let v3_332 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v3_334 = Self::__fma(pi[31], v3_332, Self::__fma(pi[30], qd[3], -v3_308));
+        let v3_337 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v3_343 = qd[4] * v3_s341;
+        let v3_344 = qd[5] * v3_343;
+        let v3_348 = qd[4] * v3_c341;
+        let v3_349 = qd[5] * v3_348;
+        let v3_353 = Self::__fma(qdd[4], v3_s341, v3_349);
+        let v3_362 = Self::__fma(v3_s357, v3_348, -(qd[5]) * v3_c357);
+        let v3_368 = Self::__fma(-(v3_c357), v3_348, -(qd[5]) * v3_s357);
+        let v3_370 = Self::__fma(-(pi[52]), v3_368, -(pi[50]) * v3_362);
+        let v3_373 = qdd[6] + v3_353;
+        let v3_380 = qdd[7] + v3_373;
+        let v3_385 = qd[6] + v3_343;
+        let v3_386 = qd[7] + v3_385;
+        let v3_392 = Self::__fma(-(v3_s376), v3_368, v3_c376 * v3_362);
+        let v3_396 = Self::__fma(v3_s376, v3_362, v3_c376 * v3_368);
+        let v3_398 = Self::__fma(-(pi[61]), v3_396, -(pi[59]) * v3_392);
+        let v3_400 = Self::__fma(
+            v3_396,
+            v3_398,
+            Self::__fma(-(pi[59]), v3_380, -(pi[61] * v3_386) * v3_386),
         );
-        let v3_387 = Self::__fma(
-            v3_374,
-            v3_380,
-            Self::__fma(pi[61], v3_362, -(pi[59] * v3_368) * v3_368),
+        let v3_405 = Self::__fma(
+            v3_392,
+            v3_398,
+            Self::__fma(pi[61], v3_380, -(pi[59] * v3_386) * v3_386),
         );
-        let v3_389 = Self::__fma(v3_s358, v3_387, -(v3_c358) * v3_382);
-        let v3_392 = Self::__fma(
-            v3_350,
-            v3_352,
+        let v3_407 = Self::__fma(v3_s376, v3_405, -(v3_c376) * v3_400);
+        let v3_410 = Self::__fma(
+            v3_368,
+            v3_370,
             Self::__fma(
                 -(pi[50]),
-                v3_355,
-                Self::__fma(-(pi[52] * v3_367), v3_367, -v3_389),
+                v3_373,
+                Self::__fma(-(pi[52] * v3_385), v3_385, -v3_407),
             ),
         );
-        let v3_399 = Self::__fma(v3_c358, v3_387, v3_s358 * v3_382);
-        let v3_400 = Self::__fma(
-            v3_344,
-            v3_352,
-            Self::__fma(pi[52], v3_355, Self::__fma(-(pi[50] * v3_367), v3_367, v3_399)),
+        let v3_417 = Self::__fma(v3_c376, v3_405, v3_s376 * v3_400);
+        let v3_418 = Self::__fma(
+            v3_362,
+            v3_370,
+            Self::__fma(pi[52], v3_373, Self::__fma(-(pi[50] * v3_385), v3_385, v3_417)),
         );
-        let v3_402 = Self::__fma(-(v3_c339), v3_392, v3_s339 * v3_400);
-        let v3_405 = Self::__fma(-(qdd[4]), v3_c323, v3_326);
-        let v3_407 = Self::__fma(
+        let v3_420 = Self::__fma(-(v3_c357), v3_410, v3_s357 * v3_418);
+        let v3_423 = Self::__fma(-(qdd[4]), v3_c341, v3_344);
+        let v3_425 = Self::__fma(
             pi[43],
-            v3_405,
+            v3_423,
             Self::__fma(
                 -(pi[42]),
-                v3_335,
-                Self::__fma(-(pi[42]), v3_331, Self::__fma(pi[43], v3_326, -v3_402)),
+                v3_353,
+                Self::__fma(-(pi[42]), v3_349, Self::__fma(pi[43], v3_344, -v3_420)),
             ),
         );
-        let v3_414 = Self::__fma(
+        let v3_432 = Self::__fma(
             -(pi[37]),
-            v3_330,
-            Self::__fma(pi[38], v3_325, pi[39] * qd[5]),
+            v3_348,
+            Self::__fma(pi[38], v3_343, pi[39] * qd[5]),
         );
-        let v3_422 = Self::__fma(v3_s339, v3_392, v3_c339 * v3_400);
-        let v3_428 = -(0.08715574180663972 * v3_c426);
-        let v3_430 = qd[4] * qd[4];
-        let v3_431 = Self::__fma(
-            9.81,
-            v3_428,
-            Self::__fma((-0.0399), v3_430, (-0.005) * qdd[4]),
+        let v3_440 = Self::__fma(v3_s357, v3_410, v3_c357 * v3_418);
+        let v3_448 = qd[4] * qd[4];
+        let v3_449 = Self::__fma(
+            170.99956542462715,
+            v3_c444,
+            Self::__fma(7.9799999999999995, v3_448, qdd[4]),
         );
-        let v3_437 = Self::__fma(
+        let v3_455 = Self::__fma(
             pi[40],
-            v3_325,
-            Self::__fma(-(pi[39]), v3_330, pi[41] * qd[5]),
+            v3_343,
+            Self::__fma(-(pi[39]), v3_348, pi[41] * qd[5]),
         );
-        let v3_442 = Self::__fma(
-            -(v3_s339),
-            v3_405,
-            Self::__fma(-(qd[6]), v3_350, -(qdd[5]) * v3_c339),
+        let v3_460 = Self::__fma(
+            -(v3_s357),
+            v3_423,
+            Self::__fma(-(qd[6]), v3_368, -(qdd[5]) * v3_c357),
         );
-        let v3_446 = -(0.08715574180663972 * v3_s426);
-        let v3_448 = Self::__fma(
-            (-9.81),
-            v3_446,
-            Self::__fma((-0.005), v3_430, 0.0399 * qdd[4]),
+        let v3_466 = Self::__fma(
+            (-170.99956542462715),
+            v3_s444,
+            Self::__fma((-7.9799999999999995), qdd[4], v3_448),
         );
-        let v3_449 = v3_s323 * v3_448;
-        let v3_451 = 0.996194698174074 * v3_c323;
-        let v3_452 = Self::__fma(
-            0.0177,
-            v3_335 - v3_331,
-            Self::__fma(9.81, v3_451, v3_449),
+        let v3_467 = v3_s341 * v3_466;
+        let v3_470 = Self::__fma(
+            0.2824858757062147,
+            v3_467,
+            Self::__fma((-552.1282479710546), v3_c341, v3_349),
+        ) - v3_353;
+        let v3_472 = qd[4] * qd[4] * v3_s341 * v3_s341;
+        let v3_473 = qd[4] * qd[4] * v3_c341 * v3_c341;
+        let v3_474 = Self::__fma(
+            0.020701806997049675,
+            v3_472 + v3_473,
+            Self::__fma(
+                0.0466667852645357,
+                v3_448,
+                Self::__fma(0.00584796807826262, qdd[4], v3_c444),
+            ),
         );
-        let v3_454 = qd[4] * qd[4] * v3_s323 * v3_s323;
-        let v3_455 = qd[4] * qd[4] * v3_c323 * v3_c323;
-        let v3_456 = Self::__fma(
-            (-0.0177),
-            v3_454 + v3_455,
-            Self::__fma(9.81, v3_428, Self::__fma((-0.0399), v3_430, (-0.005) * qdd[4])),
+        let v3_476 = 48.30496198435795 * v3_c357;
+        let v3_478 = Self::__fma(v3_s357, v3_470, v3_476 * v3_474);
+        let v3_482 = 0.020701806997049675 * v3_c357;
+        let v3_484 = Self::__fma(-(v3_482), v3_470, v3_s357 * v3_474);
+        let v3_493 = Self::__fma(
+            v3_c357,
+            v3_423,
+            Self::__fma(qd[6], v3_362, -(qdd[5]) * v3_s357),
         );
-        let v3_458 = Self::__fma(-(v3_s339), v3_452, -(v3_c339) * v3_456);
-        let v3_462 = Self::__fma(-(v3_c339), v3_452, v3_s339 * v3_456);
-        let v3_463 = -v3_462;
-        let v3_471 = Self::__fma(
-            v3_c339,
-            v3_405,
-            Self::__fma(qd[6], v3_344, -(qdd[5]) * v3_s339),
-        );
-        let v3_476 = Self::__fma(pi[48], v3_350, pi[49] * v3_367);
-        let v3_482 = Self::__fma(
+        let v3_498 = Self::__fma(pi[48], v3_368, pi[49] * v3_385);
+        let v3_504 = Self::__fma(
             -(pi[48]),
-            v3_344,
-            Self::__fma(pi[46], v3_350, pi[47] * v3_367),
+            v3_362,
+            Self::__fma(pi[46], v3_368, pi[47] * v3_385),
         );
-        let v3_487 = Self::__fma(
-            v3_s358,
-            v3_442,
-            Self::__fma(v3_c358, v3_471, qd[7] * v3_374),
+        let v3_509 = Self::__fma(
+            v3_s376,
+            v3_460,
+            Self::__fma(v3_c376, v3_493, qd[7] * v3_392),
         );
-        let v3_494 = Self::__fma(pi[57], v3_378, pi[58] * v3_368);
-        let v3_502 = Self::__fma(
+        let v3_516 = Self::__fma(pi[57], v3_396, pi[58] * v3_386);
+        let v3_524 = Self::__fma(
             -(pi[57]),
-            v3_374,
-            Self::__fma(pi[55], v3_378, pi[56] * v3_368),
+            v3_392,
+            Self::__fma(pi[55], v3_396, pi[56] * v3_386),
         );
-        let v3_504 = v3_344 * v3_350;
-        let v3_505 = Self::__fma(0.0514, v3_355 - v3_504, -v3_462);
-        let v3_507 = v3_350 * v3_350;
-        let v3_508 = v3_367 * v3_367;
-        let v3_509 = Self::__fma((-0.0514), v3_508 + v3_507, -v3_458);
-        let v3_511 = Self::__fma(-(v3_c358), v3_509, -(v3_s358) * v3_505);
-        let v3_515 = Self::__fma(-(v3_s358), v3_509, v3_c358 * v3_505);
-        let v3_520 = Self::__fma(
-            -(v3_s358),
-            v3_471,
-            Self::__fma(v3_c358, v3_442, -(qd[7]) * v3_378),
+        let v3_527 = Self::__fma(
+            (-16.63419897126723),
+            v3_484,
+            Self::__fma(v3_362, v3_368, -v3_373),
         );
-        let v3_522 = Self::__fma(pi[61], v3_515, -(pi[58]) * v3_520);
-        let v3_523 = Self::__fma(pi[59], v3_511, v3_522);
-        let v3_524 = Self::__fma(v3_374, v3_502, -v3_523);
-        let v3_525 = Self::__fma(pi[60], v3_362, -v3_524);
-        let v3_526 = Self::__fma(v3_378, v3_494, -v3_525);
-        let v3_527 = Self::__fma(pi[56], v3_487, -v3_526);
-        let v3_528 = Self::__fma(v3_344, v3_482, -v3_527);
-        let v3_529 = Self::__fma(v3_350, v3_476, v3_528);
-        let v3_530 = Self::__fma(pi[47], v3_471, -v3_529);
-        let v3_531 = Self::__fma(pi[51], v3_355, v3_530);
-        let v3_532 = Self::__fma(pi[52], v3_463, v3_531);
-        let v3_533 = Self::__fma(pi[50], v3_458, v3_532);
-        let v3_534 = Self::__fma(pi[49], v3_442, -v3_533);
-        let v3_535 = Self::__fma(
+        let v3_531 = Self::__fma(
+            0.3443579766536965,
+            v3_478,
+            Self::__fma(v3_368, v3_368, v3_385 * v3_385),
+        );
+        let v3_533 = Self::__fma(v3_c376, v3_531, v3_s376 * v3_527);
+        let v3_537 = Self::__fma(-(v3_s376), v3_531, v3_c376 * v3_527);
+        let v3_542 = Self::__fma(
+            -(v3_s376),
+            v3_493,
+            Self::__fma(v3_c376, v3_460, -(qd[7]) * v3_396),
+        );
+        let v3_544 = 0.0514 * pi[61];
+        let v3_546 = Self::__fma(-(v3_544), v3_537, -(pi[58]) * v3_542);
+        let v3_547 = 0.0514 * pi[59];
+        let v3_549 = Self::__fma(v3_547, v3_533, v3_546);
+        let v3_550 = Self::__fma(v3_392, v3_524, -v3_549);
+        let v3_551 = Self::__fma(pi[60], v3_380, -v3_550);
+        let v3_552 = Self::__fma(v3_396, v3_516, -v3_551);
+        let v3_553 = Self::__fma(pi[56], v3_509, -v3_552);
+        let v3_554 = Self::__fma(v3_362, v3_504, -v3_553);
+        let v3_555 = Self::__fma(v3_368, v3_498, v3_554);
+        let v3_556 = Self::__fma(pi[47], v3_493, -v3_555);
+        let v3_557 = Self::__fma(pi[51], v3_373, v3_556);
+        let v3_558 = 0.8549978271231358 * pi[52];
+        let v3_560 = Self::__fma(v3_558, v3_484, v3_557);
+        let v3_561 = 0.0177 * pi[50];
+        let v3_563 = Self::__fma(v3_561, v3_478, v3_560);
+        let v3_564 = Self::__fma(pi[49], v3_460, -v3_563);
+        let v3_565 = 0.005 * pi[42];
+        let v3_567 = Self::__fma(
             0.0177,
-            v3_422,
+            v3_440,
             Self::__fma(
                 0.0514,
-                v3_399,
+                v3_417,
                 Self::__fma(
-                    v3_330,
-                    v3_437,
+                    v3_348,
+                    v3_455,
                     Self::__fma(
                         qd[5],
-                        v3_414,
+                        v3_432,
                         Self::__fma(
                             pi[38],
-                            v3_405,
-                            Self::__fma(-(pi[42]), v3_431, pi[40] * qdd[5]),
+                            v3_423,
+                            Self::__fma(v3_565, v3_449, pi[40] * qdd[5]),
                         ),
                     ),
                 ),
             ),
-        ) - v3_534;
-        let v3_538 = pi[34] * v3_446;
-        let v3_541 = Self::__fma(-(pi[42]), v3_325, -(pi[43]) * v3_330);
-        let v3_548 = v3_367 * v3_344;
-        let v3_554 = Self::__fma(pi[59], v3_520, pi[61] * v3_487);
-        let v3_555 = Self::__fma(pi[59] * v3_368, v3_378, -v3_554);
-        let v3_556 = Self::__fma(pi[61] * v3_368, v3_374, -v3_555);
-        let v3_557 = Self::__fma(pi[52], v3_548, v3_556);
-        let v3_558 = Self::__fma(pi[50], v3_442, v3_557);
-        let v3_559 = Self::__fma(pi[52], v3_471, v3_558);
-        let v3_560 = Self::__fma(pi[50] * v3_367, v3_350, -v3_559);
-        let v3_561 = Self::__fma(
-            v3_330,
-            v3_541,
-            Self::__fma(-(qd[5] * qd[5]), pi[43], Self::__fma(pi[42], qdd[5], v3_560)),
+        ) - v3_564;
+        let v3_573 = Self::__fma(-(pi[42]), v3_343, -(pi[43]) * v3_348);
+        let v3_580 = v3_385 * v3_362;
+        let v3_586 = Self::__fma(pi[59], v3_542, pi[61] * v3_509);
+        let v3_587 = Self::__fma(pi[59] * v3_386, v3_396, -v3_586);
+        let v3_588 = Self::__fma(pi[61] * v3_386, v3_392, -v3_587);
+        let v3_589 = Self::__fma(pi[52], v3_580, v3_588);
+        let v3_590 = Self::__fma(pi[50], v3_460, v3_589);
+        let v3_591 = Self::__fma(pi[52], v3_493, v3_590);
+        let v3_592 = Self::__fma(pi[50] * v3_385, v3_368, -v3_591);
+        let v3_593 = Self::__fma(
+            v3_348,
+            v3_573,
+            Self::__fma(-(qd[5] * qd[5]), pi[43], Self::__fma(pi[42], qdd[5], v3_592)),
         );
-        let v3_566 = Self::__fma(
-            v3_325,
-            v3_541,
-            Self::__fma(-(qd[5] * qd[5]), pi[42], Self::__fma(-(pi[43]), qdd[5], v3_422)),
+        let v3_598 = Self::__fma(
+            v3_343,
+            v3_573,
+            Self::__fma(-(qd[5] * qd[5]), pi[42], Self::__fma(-(pi[43]), qdd[5], v3_440)),
         );
-        let v3_568 = Self::__fma(v3_c323, v3_561, v3_s323 * v3_566);
-        let v3_570 = pi[33] * v3_428;
-        let v3_577 = Self::__fma(
+        let v3_600 = Self::__fma(v3_c341, v3_593, v3_s341 * v3_598);
+        let v3_609 = Self::__fma(
             -(pi[49]),
-            v3_344,
-            Self::__fma(pi[47], v3_350, pi[51] * v3_367),
+            v3_362,
+            Self::__fma(pi[47], v3_368, pi[51] * v3_385),
         );
-        let v3_585 = Self::__fma(
+        let v3_617 = Self::__fma(
             pi[56],
-            v3_378,
-            Self::__fma(-(pi[58]), v3_374, pi[60] * v3_368),
+            v3_396,
+            Self::__fma(-(pi[58]), v3_392, pi[60] * v3_386),
         );
-        let v3_588 = 0.996194698174074 * v3_s323;
-        let v3_590 = v3_c323 * v3_448;
-        let v3_591 = v3_326 - v3_405;
-        let v3_592 = Self::__fma(
-            (-0.0514),
-            v3_548 + v3_471,
-            Self::__fma(0.0177, v3_591, Self::__fma((-9.81), v3_588, v3_590)),
-        );
-        let v3_596 = Self::__fma(
-            pi[57],
-            v3_487,
+        let v3_622 = v3_c341 * v3_466;
+        let v3_623 = v3_344 - v3_423;
+        let v3_624 = Self::__fma(
+            (-0.3443579766536965),
+            v3_623,
             Self::__fma(
-                pi[59],
-                v3_592,
+                0.09727626459143969,
+                v3_622,
+                Self::__fma(190.1297663246628, v3_s341, v3_580),
+            ),
+        ) + v3_493;
+        let v3_629 = Self::__fma(
+            pi[57],
+            v3_509,
+            Self::__fma(
+                -(v3_547),
+                v3_624,
                 Self::__fma(
-                    -(v3_368),
-                    v3_502,
-                    Self::__fma(v3_378, v3_585, pi[58] * v3_362),
+                    -(v3_386),
+                    v3_524,
+                    Self::__fma(v3_396, v3_617, pi[58] * v3_380),
                 ),
             ),
         );
-        let v3_604 = Self::__fma(
+        let v3_638 = Self::__fma(
             -(pi[57]),
-            v3_520,
+            v3_542,
             Self::__fma(
                 pi[55],
-                v3_487,
+                v3_509,
                 Self::__fma(
-                    -(pi[61]),
-                    v3_592,
+                    v3_544,
+                    v3_624,
                     Self::__fma(
-                        v3_374,
-                        v3_585,
-                        Self::__fma(v3_368, v3_494, pi[56] * v3_362),
+                        v3_392,
+                        v3_617,
+                        Self::__fma(v3_386, v3_516, pi[56] * v3_380),
                     ),
                 ),
             ),
         );
-        let v3_606 = Self::__fma(v3_s358, v3_604, -(v3_c358) * v3_596);
-        let v3_607 = Self::__fma(0.0177, v3_591, Self::__fma((-9.81), v3_588, v3_590));
-        let v3_609 = Self::__fma(
-            pi[50],
-            v3_607,
+        let v3_640 = Self::__fma(v3_s376, v3_638, -(v3_c376) * v3_629);
+        let v3_641 = Self::__fma(
+            (-0.2824858757062147),
+            v3_622,
+            Self::__fma((-552.1282479710546), v3_s341, v3_623),
+        );
+        let v3_644 = Self::__fma(
+            v3_561,
+            v3_641,
             Self::__fma(
-                -(v3_367),
-                v3_482,
-                Self::__fma(v3_350, v3_577, Self::__fma(pi[48], v3_471, pi[49] * v3_355)),
+                -(v3_385),
+                v3_504,
+                Self::__fma(v3_368, v3_609, Self::__fma(pi[48], v3_493, pi[49] * v3_373)),
             ),
-        ) - v3_606;
-        let v3_616 = Self::__fma(-(pi[38]), v3_330, qd[5] * pi[40]);
-        let v3_621 = -v3_556;
-        let v3_628 = Self::__fma(
+        ) - v3_640;
+        let v3_651 = Self::__fma(-(pi[38]), v3_348, qd[5] * pi[40]);
+        let v3_656 = -v3_588;
+        let v3_663 = 0.0177 * pi[52];
+        let v3_665 = Self::__fma(
             (-0.0514),
-            v3_621,
+            v3_656,
             Self::__fma(
-                v3_s358,
-                v3_596,
+                v3_s376,
+                v3_629,
                 Self::__fma(
-                    v3_c358,
-                    v3_604,
+                    v3_c376,
+                    v3_638,
                     Self::__fma(
-                        -(pi[52]),
-                        v3_607,
+                        -(v3_663),
+                        v3_641,
                         Self::__fma(
-                            v3_344,
-                            v3_577,
+                            v3_362,
+                            v3_609,
                             Self::__fma(
                                 pi[46],
-                                v3_471,
+                                v3_493,
                                 Self::__fma(
                                     -(pi[48]),
-                                    v3_442,
-                                    Self::__fma(pi[47], v3_355, v3_367 * v3_476),
+                                    v3_460,
+                                    Self::__fma(pi[47], v3_373, v3_385 * v3_498),
                                 ),
                             ),
                         ),
@@ -3055,28 +3076,29 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_631 = Self::__fma(
+        let v3_668 = 0.005 * pi[43];
+        let v3_670 = Self::__fma(
             (-0.0177),
-            v3_560,
+            v3_592,
             Self::__fma(
-                v3_c339,
-                v3_628,
+                v3_c357,
+                v3_665,
                 Self::__fma(
-                    v3_s339,
-                    v3_609,
+                    v3_s357,
+                    v3_644,
                     Self::__fma(
-                        v3_325,
-                        v3_437,
+                        v3_343,
+                        v3_455,
                         Self::__fma(
                             pi[37],
-                            v3_405,
+                            v3_423,
                             Self::__fma(
                                 pi[38],
-                                v3_335,
+                                v3_353,
                                 Self::__fma(
-                                    pi[43],
-                                    v3_431,
-                                    Self::__fma(-(qd[5]), v3_616, pi[39] * qdd[5]),
+                                    -(qd[5]),
+                                    v3_651,
+                                    Self::__fma(-(v3_668), v3_449, pi[39] * qdd[5]),
                                 ),
                             ),
                         ),
@@ -3084,49 +3106,55 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_633 = Self::__fma(
-            -(v3_s323),
-            v3_535,
+        let v3_672 = 0.8549978271231358 * v3_s444;
+        let v3_674 = 0.8549978271231358 * v3_c444;
+        let v3_676 = Self::__fma(
+            -(v3_s341),
+            v3_567,
             Self::__fma(
                 (-0.0399),
-                v3_568,
+                v3_600,
                 Self::__fma(
                     0.005,
-                    v3_407,
+                    v3_425,
                     Self::__fma(
-                        v3_c323,
-                        v3_631,
-                        Self::__fma(9.81, v3_538 + v3_570, -(pi[32]) * qdd[4]),
+                        v3_c341,
+                        v3_670,
+                        Self::__fma(
+                            -(pi[33]),
+                            v3_674,
+                            Self::__fma(-(pi[34]), v3_672, -(pi[32]) * qdd[4]),
+                        ),
                     ),
                 ),
             ),
         );
-        let v3_636 = Self::__fma(pi[36], v3_319, Self::__fma(qd[4], pi[35], -v3_633));
-        let v3_637 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v3_640 = Self::__fma((-9.81), v3_588, v3_590);
-        let v3_645 = Self::__fma(9.81, v3_451, v3_449);
-        let v3_653 = Self::__fma(v3_s339, v3_628, -(v3_c339) * v3_609);
-        let v3_654 = Self::__fma(
-            -(pi[43]),
-            v3_645,
+        let v3_679 = Self::__fma(pi[36], v3_337, Self::__fma(qd[4], pi[35], -v3_676));
+        let v3_680 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v3_683 = Self::__fma(1954.5339978175334, v3_s341, v3_622);
+        let v3_688 = Self::__fma((-1954.5339978175334), v3_c341, v3_467);
+        let v3_696 = Self::__fma(v3_s357, v3_665, -(v3_c357) * v3_644);
+        let v3_699 = Self::__fma(
+            v3_668,
+            v3_688,
             Self::__fma(
-                pi[42],
-                v3_640,
+                -(v3_343),
+                v3_432,
                 Self::__fma(
-                    -(v3_325),
-                    v3_414,
+                    -(v3_565),
+                    v3_683,
                     Self::__fma(
                         pi[40],
-                        v3_335,
+                        v3_353,
                         Self::__fma(
                             pi[39],
-                            v3_405,
+                            v3_423,
                             Self::__fma(
-                                -(v3_330),
-                                v3_616,
+                                -(v3_348),
+                                v3_651,
                                 Self::__fma(
                                     pi[45],
-                                    v3_637,
+                                    v3_680,
                                     Self::__fma(qd[5], pi[44], pi[41] * qdd[5]),
                                 ),
                             ),
@@ -3134,131 +3162,137 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) - v3_653;
-        let v3_655 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v3_660 = Self::__fma(
+        ) - v3_696;
+        let v3_700 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v3_705 = Self::__fma(
             0.0514,
-            v3_399,
-            Self::__fma(pi[54], v3_655, Self::__fma(qd[6], pi[53], -v3_534)),
+            v3_417,
+            Self::__fma(pi[54], v3_700, Self::__fma(qd[6], pi[53], -v3_564)),
         );
-        let v3_662 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v3_666 = Self::__fma(pi[63], v3_662, Self::__fma(qd[7], pi[62], v3_527));
-        let v3_676 = qd[8] * v3_s674;
-        let v3_683 = qd[8] * v3_c674;
-        let v3_685 = Self::__fma(
+        let v3_707 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v3_711 = Self::__fma(pi[63], v3_707, Self::__fma(qd[7], pi[62], v3_553));
+        let v3_721 = qd[8] * v3_s719;
+        let v3_728 = qd[8] * v3_c719;
+        let v3_730 = Self::__fma(
             pi[69],
-            v3_683,
-            Self::__fma(-(pi[67]), v3_676, pi[68] * qd[9]),
+            v3_728,
+            Self::__fma(-(pi[67]), v3_721, pi[68] * qd[9]),
         );
-        let v3_694 = Self::__fma(
+        let v3_739 = Self::__fma(
             pi[70],
-            v3_683,
-            Self::__fma(-(pi[68]), v3_676, pi[72] * qd[9]),
+            v3_728,
+            Self::__fma(-(pi[68]), v3_721, pi[72] * qd[9]),
         );
-        let v3_698 = qdd[10] + qdd[9];
-        let v3_699 = qdd[11] + v3_698;
-        let v3_704 = qd[9] + qd[10];
-        let v3_711 = Self::__fma(-(v3_c706), v3_683, v3_s706 * v3_676);
-        let v3_712 = v3_704 * v3_711;
-        let v3_714 = qd[9] * v3_683;
-        let v3_716 = Self::__fma(-(qdd[8]), v3_s674, -v3_714);
-        let v3_720 = Self::__fma(qd[9], v3_676, -(qdd[8]) * v3_c674);
-        let v3_723 = Self::__fma(
-            v3_c706,
-            v3_716,
-            Self::__fma(qd[10], v3_711, v3_s706 * v3_720),
+        let v3_743 = qdd[10] + qdd[9];
+        let v3_744 = qdd[11] + v3_743;
+        let v3_749 = qd[9] + qd[10];
+        let v3_756 = Self::__fma(-(v3_c751), v3_728, v3_s751 * v3_721);
+        let v3_757 = v3_749 * v3_756;
+        let v3_759 = qd[9] * v3_728;
+        let v3_761 = Self::__fma(-(qdd[8]), v3_s719, -v3_759);
+        let v3_765 = Self::__fma(qd[9], v3_721, -(qdd[8]) * v3_c719);
+        let v3_768 = Self::__fma(
+            v3_c751,
+            v3_761,
+            Self::__fma(qd[10], v3_756, v3_s751 * v3_765),
         );
-        let v3_724 = v3_714 - v3_716;
-        let v3_725 = Self::__fma((-0.0384), v3_712 + v3_723, 0.054 * v3_724);
-        let v3_729 = qd[11] + v3_704;
-        let v3_733 = Self::__fma(-(v3_c706), v3_676, -(v3_s706) * v3_683);
-        let v3_739 = Self::__fma(v3_c734, v3_711, -(v3_s734) * v3_733);
-        let v3_743 = Self::__fma(v3_c734, v3_733, v3_s734 * v3_711);
-        let v3_746 = Self::__fma(
+        let v3_769 = v3_759 - v3_761;
+        let v3_770 = Self::__fma((-1.40625), v3_769, v3_757) + v3_768;
+        let v3_774 = qd[11] + v3_749;
+        let v3_778 = Self::__fma(-(v3_c751), v3_721, -(v3_s751) * v3_728);
+        let v3_784 = Self::__fma(v3_c779, v3_756, -(v3_s779) * v3_778);
+        let v3_788 = Self::__fma(v3_c779, v3_778, v3_s779 * v3_756);
+        let v3_791 = Self::__fma(
             pi[86],
-            v3_743,
-            Self::__fma(-(pi[88]), v3_739, pi[90] * v3_729),
+            v3_788,
+            Self::__fma(-(pi[88]), v3_784, pi[90] * v3_774),
         );
-        let v3_753 = Self::__fma(
+        let v3_798 = Self::__fma(
             -(pi[87]),
-            v3_739,
-            Self::__fma(pi[85], v3_743, pi[86] * v3_729),
+            v3_784,
+            Self::__fma(pi[85], v3_788, pi[86] * v3_774),
         );
-        let v3_760 = Self::__fma(
-            -(v3_s706),
-            v3_716,
-            Self::__fma(-(qd[10]), v3_733, v3_c706 * v3_720),
+        let v3_805 = Self::__fma(
+            -(v3_s751),
+            v3_761,
+            Self::__fma(-(qd[10]), v3_778, v3_c751 * v3_765),
         );
-        let v3_762 = Self::__fma(
-            v3_s734,
-            v3_760,
-            Self::__fma(v3_c734, v3_723, qd[11] * v3_739),
+        let v3_807 = Self::__fma(
+            v3_s779,
+            v3_805,
+            Self::__fma(v3_c779, v3_768, qd[11] * v3_784),
         );
-        let v3_764 = Self::__fma(
+        let v3_809 = 0.0384 * pi[89];
+        let v3_811 = Self::__fma(
             pi[87],
-            v3_762,
+            v3_807,
             Self::__fma(
-                -(v3_729),
-                v3_753,
-                Self::__fma(v3_743, v3_746, Self::__fma(pi[89], v3_725, pi[88] * v3_699)),
+                -(v3_774),
+                v3_798,
+                Self::__fma(
+                    v3_788,
+                    v3_791,
+                    Self::__fma(-(v3_809), v3_770, pi[88] * v3_744),
+                ),
             ),
         );
-        let v3_773 = Self::__fma(
-            v3_c734,
-            v3_760,
-            Self::__fma(-(v3_s734), v3_723, -(qd[11]) * v3_743),
+        let v3_820 = Self::__fma(
+            v3_c779,
+            v3_805,
+            Self::__fma(-(v3_s779), v3_768, -(qd[11]) * v3_788),
         );
-        let v3_777 = Self::__fma(pi[91], v3_762, -(pi[89] * v3_729) * v3_743);
-        let v3_778 = Self::__fma(pi[89], v3_773, v3_777);
-        let v3_779 = Self::__fma(pi[91] * v3_729, v3_739, v3_778);
-        let v3_780 = -v3_779;
-        let v3_781 = 0.054 * v3_724;
-        let v3_794 = Self::__fma(
+        let v3_824 = Self::__fma(pi[91], v3_807, -(pi[89] * v3_774) * v3_788);
+        let v3_825 = Self::__fma(pi[89], v3_820, v3_824);
+        let v3_826 = Self::__fma(pi[91] * v3_774, v3_784, v3_825);
+        let v3_827 = -v3_826;
+        let v3_841 = Self::__fma(
             -(pi[79]),
-            v3_711,
-            Self::__fma(pi[77], v3_733, pi[81] * v3_704),
+            v3_756,
+            Self::__fma(pi[77], v3_778, pi[81] * v3_749),
         );
-        let v3_800 = Self::__fma(pi[87], v3_743, pi[88] * v3_729);
-        let v3_805 = Self::__fma(
+        let v3_847 = Self::__fma(pi[87], v3_788, pi[88] * v3_774);
+        let v3_852 = 0.0384 * pi[91];
+        let v3_854 = Self::__fma(
             pi[85],
-            v3_762,
+            v3_807,
             Self::__fma(
                 -(pi[87]),
-                v3_773,
+                v3_820,
                 Self::__fma(
-                    v3_739,
-                    v3_746,
+                    v3_784,
+                    v3_791,
                     Self::__fma(
-                        -(pi[91]),
-                        v3_725,
-                        Self::__fma(v3_729, v3_800, pi[86] * v3_699),
+                        v3_774,
+                        v3_847,
+                        Self::__fma(v3_852, v3_770, pi[86] * v3_744),
                     ),
                 ),
             ),
         );
-        let v3_809 = Self::__fma(pi[78], v3_733, pi[79] * v3_704);
-        let v3_811 = Self::__fma(
-            v3_c734,
-            v3_805,
+        let v3_858 = Self::__fma(pi[78], v3_778, pi[79] * v3_749);
+        let v3_860 = 0.054 * pi[82];
+        let v3_862 = Self::__fma(
+            (-0.0384),
+            v3_827,
             Self::__fma(
-                (-0.0384),
-                v3_780,
+                v3_c779,
+                v3_854,
                 Self::__fma(
-                    v3_s734,
-                    v3_764,
+                    v3_s779,
+                    v3_811,
                     Self::__fma(
-                        v3_711,
-                        v3_794,
+                        v3_756,
+                        v3_841,
                         Self::__fma(
                             pi[76],
-                            v3_723,
+                            v3_768,
                             Self::__fma(
                                 -(pi[78]),
-                                v3_760,
+                                v3_805,
                                 Self::__fma(
-                                    -(pi[82]),
-                                    v3_781,
-                                    Self::__fma(v3_704, v3_809, pi[77] * v3_698),
+                                    v3_749,
+                                    v3_858,
+                                    Self::__fma(-(v3_860), v3_769, pi[77] * v3_743),
                                 ),
                             ),
                         ),
@@ -3266,174 +3300,180 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_818 = Self::__fma(
+        let v3_869 = Self::__fma(
             -(pi[78]),
-            v3_711,
-            Self::__fma(pi[76], v3_733, pi[77] * v3_704),
+            v3_756,
+            Self::__fma(pi[76], v3_778, pi[77] * v3_749),
         );
-        let v3_822 = Self::__fma(v3_s734, v3_805, -(v3_c734) * v3_764);
-        let v3_826 = Self::__fma(
+        let v3_873 = Self::__fma(v3_s779, v3_854, -(v3_c779) * v3_811);
+        let v3_877 = 0.054 * pi[80];
+        let v3_879 = Self::__fma(
             pi[78],
-            v3_723,
+            v3_768,
             Self::__fma(
-                v3_733,
-                v3_794,
+                v3_778,
+                v3_841,
                 Self::__fma(
-                    -(v3_704),
-                    v3_818,
-                    Self::__fma(pi[80], v3_781, pi[79] * v3_698),
+                    -(v3_749),
+                    v3_869,
+                    Self::__fma(v3_877, v3_769, pi[79] * v3_743),
                 ),
             ),
-        ) - v3_822;
-        let v3_828 = Self::__fma(v3_s706, v3_811, -(v3_c706) * v3_826);
-        let v3_830 = Self::__fma(
+        ) - v3_873;
+        let v3_881 = Self::__fma(v3_s751, v3_862, -(v3_c751) * v3_879);
+        let v3_883 = Self::__fma(
             pi[69],
-            v3_716,
+            v3_761,
             Self::__fma(
-                -(v3_676),
-                v3_694,
-                Self::__fma(-(qd[9]), v3_685, Self::__fma(qdd[9], pi[70], -v3_828)),
+                -(v3_721),
+                v3_739,
+                Self::__fma(-(qd[9]), v3_730, Self::__fma(qdd[9], pi[70], -v3_881)),
             ),
         );
-        let v3_836 = Self::__fma(
+        let v3_889 = Self::__fma(
             -(pi[82]),
-            v3_723,
+            v3_768,
             Self::__fma(
                 -(pi[80]),
-                v3_760,
+                v3_805,
                 Self::__fma(
                     -(pi[82]),
-                    v3_712,
-                    Self::__fma(pi[80] * v3_704, v3_733, -v3_779),
+                    v3_757,
+                    Self::__fma(pi[80] * v3_749, v3_778, -v3_826),
                 ),
             ),
         );
-        let v3_840 = Self::__fma(-(pi[69]), v3_676, qd[9] * pi[70]);
-        let v3_847 = Self::__fma(
+        let v3_893 = Self::__fma(-(pi[69]), v3_721, qd[9] * pi[70]);
+        let v3_900 = Self::__fma(
             (-0.054),
-            v3_836,
+            v3_889,
             Self::__fma(
-                v3_c706,
-                v3_811,
+                v3_c751,
+                v3_862,
                 Self::__fma(
-                    v3_s706,
-                    v3_826,
+                    v3_s751,
+                    v3_879,
                     Self::__fma(
-                        -(v3_683),
-                        v3_694,
+                        -(v3_728),
+                        v3_739,
                         Self::__fma(
                             pi[67],
-                            v3_716,
+                            v3_761,
                             Self::__fma(
                                 -(pi[69]),
-                                v3_720,
-                                Self::__fma(qd[9], v3_840, qdd[9] * pi[68]),
+                                v3_765,
+                                Self::__fma(qd[9], v3_893, qdd[9] * pi[68]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_849 = Self::__fma(-(v3_c674), v3_830, v3_s674 * v3_847);
-        let v3_850 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v3_853 = Self::__fma(
+        let v3_902 = Self::__fma(-(v3_c719), v3_883, v3_s719 * v3_900);
+        let v3_903 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v3_906 = Self::__fma(
             pi[66],
-            v3_850,
-            Self::__fma(qdd[8], pi[64], Self::__fma(qd[8], pi[65], -v3_849)),
+            v3_903,
+            Self::__fma(qdd[8], pi[64], Self::__fma(qd[8], pi[65], -v3_902)),
         );
-        let v3_856 = pi[71] * v3_c674;
-        let v3_862 = Self::__fma(-(pi[82]), v3_733, -(pi[80]) * v3_711);
-        let v3_869 = Self::__fma(-(pi[91]), v3_743, -(pi[89]) * v3_739);
-        let v3_872 = Self::__fma(
-            v3_739,
-            v3_869,
-            Self::__fma(-(pi[89] * v3_729), v3_729, pi[91] * v3_699),
+        let v3_915 = Self::__fma(-(pi[82]), v3_778, -(pi[80]) * v3_756);
+        let v3_922 = Self::__fma(-(pi[91]), v3_788, -(pi[89]) * v3_784);
+        let v3_925 = Self::__fma(
+            v3_784,
+            v3_922,
+            Self::__fma(-(pi[89] * v3_774), v3_774, pi[91] * v3_744),
         );
-        let v3_877 = Self::__fma(
-            v3_743,
-            v3_869,
-            Self::__fma(-(pi[91] * v3_729), v3_729, -(pi[89]) * v3_699),
+        let v3_930 = Self::__fma(
+            v3_788,
+            v3_922,
+            Self::__fma(-(pi[91] * v3_774), v3_774, -(pi[89]) * v3_744),
         );
-        let v3_879 = Self::__fma(v3_s734, v3_877, v3_c734 * v3_872);
-        let v3_880 = Self::__fma(
-            v3_711,
-            v3_862,
-            Self::__fma(-(pi[80] * v3_704), v3_704, Self::__fma(pi[82], v3_698, v3_879)),
+        let v3_932 = Self::__fma(v3_s779, v3_930, v3_c779 * v3_925);
+        let v3_933 = Self::__fma(
+            v3_756,
+            v3_915,
+            Self::__fma(-(pi[80] * v3_749), v3_749, Self::__fma(pi[82], v3_743, v3_932)),
         );
-        let v3_887 = Self::__fma(v3_s734, v3_872, -(v3_c734) * v3_877);
-        let v3_888 = Self::__fma(
-            v3_733,
-            v3_862,
+        let v3_940 = Self::__fma(v3_s779, v3_925, -(v3_c779) * v3_930);
+        let v3_941 = Self::__fma(
+            v3_778,
+            v3_915,
             Self::__fma(
-                -(pi[82] * v3_704),
-                v3_704,
-                Self::__fma(-(pi[80]), v3_698, -v3_887),
+                -(pi[82] * v3_749),
+                v3_749,
+                Self::__fma(-(pi[80]), v3_743, -v3_940),
             ),
         );
-        let v3_890 = Self::__fma(v3_s706, v3_888, v3_c706 * v3_880);
-        let v3_894 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v3_897 = pi[73] * v3_s674;
-        let v3_901 = qd[8] * qd[8] * v3_c674 * v3_s674;
-        let v3_902 = Self::__fma(
-            (-0.054),
-            v3_901,
-            Self::__fma((-9.81), v3_s674, 0.054 * qdd[9]),
+        let v3_943 = Self::__fma(v3_s751, v3_941, v3_c751 * v3_933);
+        let v3_947 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v3_955 = Self::__fma(
+            qd[8] * qd[8] * v3_c719,
+            v3_s719,
+            Self::__fma(181.66666666666669, v3_s719, -qdd[9]),
         );
-        let v3_904 = qd[9] * qd[9];
-        let v3_905 = qd[8] * qd[8] * v3_s674 * v3_s674;
-        let v3_906 = Self::__fma(
-            (-0.054),
-            v3_905,
-            Self::__fma(9.81, v3_c674, (-0.054) * v3_904),
+        let v3_959 = Self::__fma(
+            qd[8] * qd[8] * v3_s719,
+            v3_s719,
+            Self::__fma((-181.66666666666669), v3_c719, qd[9] * qd[9]),
         );
-        let v3_908 = Self::__fma(-(v3_c706), v3_906, -(v3_s706) * v3_902);
-        let v3_913 = Self::__fma(-(v3_c706), v3_902, v3_s706 * v3_906);
-        let v3_914 = -v3_913;
-        let v3_920 = v3_711 * v3_733;
-        let v3_921 = Self::__fma(0.0384, v3_698 - v3_920, -v3_913);
-        let v3_923 = v3_733 * v3_733;
-        let v3_924 = v3_704 * v3_704;
-        let v3_925 = Self::__fma((-0.0384), v3_924 + v3_923, -v3_908);
-        let v3_927 = Self::__fma(-(v3_c734), v3_925, -(v3_s734) * v3_921);
-        let v3_935 = Self::__fma(-(v3_s734), v3_925, v3_c734 * v3_921);
-        let v3_937 = Self::__fma(-(pi[91]), v3_935, pi[88] * v3_773);
-        let v3_938 = Self::__fma(v3_743, v3_800, v3_937);
-        let v3_939 = Self::__fma(pi[90], v3_699, -v3_938);
-        let v3_940 = Self::__fma(v3_739, v3_753, -v3_939);
-        let v3_941 = Self::__fma(pi[89], v3_927, -v3_940);
-        let v3_942 = Self::__fma(pi[86], v3_762, v3_941);
-        let v3_943 = Self::__fma(pi[79], v3_760, -v3_942);
-        let v3_944 = Self::__fma(v3_733, v3_809, v3_943);
-        let v3_945 = Self::__fma(pi[81], v3_698, -v3_944);
-        let v3_946 = Self::__fma(pi[82], v3_914, v3_945);
-        let v3_947 = Self::__fma(v3_711, v3_818, -v3_946);
-        let v3_948 = Self::__fma(pi[80], v3_908, -v3_947);
-        let v3_949 = Self::__fma(pi[77], v3_723, v3_948);
-        let v3_950 = Self::__fma(
+        let v3_961 = Self::__fma(v3_c751, v3_959, v3_s751 * v3_955);
+        let v3_966 = Self::__fma(-(v3_c751), v3_955, v3_s751 * v3_959);
+        let v3_974 = Self::__fma(
+            (-1.40625),
+            v3_966,
+            Self::__fma(v3_756, v3_778, -v3_743),
+        );
+        let v3_978 = Self::__fma(
+            1.40625,
+            v3_961,
+            Self::__fma(v3_778, v3_778, v3_749 * v3_749),
+        );
+        let v3_980 = Self::__fma(v3_c779, v3_978, v3_s779 * v3_974);
+        let v3_988 = Self::__fma(-(v3_s779), v3_978, v3_c779 * v3_974);
+        let v3_991 = Self::__fma(pi[88], v3_820, v3_852 * v3_988);
+        let v3_992 = Self::__fma(v3_788, v3_847, v3_991);
+        let v3_993 = Self::__fma(pi[90], v3_744, -v3_992);
+        let v3_994 = Self::__fma(v3_784, v3_798, -v3_993);
+        let v3_996 = Self::__fma(v3_809, v3_980, -v3_994);
+        let v3_997 = Self::__fma(pi[86], v3_807, v3_996);
+        let v3_998 = Self::__fma(pi[79], v3_805, -v3_997);
+        let v3_999 = Self::__fma(v3_778, v3_858, v3_998);
+        let v3_1000 = Self::__fma(pi[81], v3_743, -v3_999);
+        let v3_1002 = Self::__fma(v3_860, v3_966, v3_1000);
+        let v3_1003 = Self::__fma(v3_756, v3_869, -v3_1002);
+        let v3_1005 = Self::__fma(v3_877, v3_961, -v3_1003);
+        let v3_1006 = Self::__fma(pi[77], v3_768, v3_1005);
+        let v3_1007 = 9.81 * v3_c719;
+        let v3_1009 = 9.81 * v3_s719;
+        let v3_1011 = Self::__fma(
             0.054,
-            v3_890,
+            v3_943,
             Self::__fma(
                 0.0384,
-                v3_879,
+                v3_932,
                 Self::__fma(
                     pi[68],
-                    v3_716,
+                    v3_761,
                     Self::__fma(
-                        v3_683,
-                        v3_685,
+                        v3_728,
+                        v3_730,
                         Self::__fma(
                             -(pi[70]),
-                            v3_720,
+                            v3_765,
                             Self::__fma(
-                                v3_676,
-                                v3_840,
+                                v3_721,
+                                v3_893,
                                 Self::__fma(
-                                    (-9.81),
-                                    v3_856 + v3_897,
+                                    -(pi[73]),
+                                    v3_1009,
                                     Self::__fma(
-                                        pi[75],
-                                        v3_894,
-                                        Self::__fma(qdd[9], pi[72], pi[74] * qd[9]),
+                                        -(pi[71]),
+                                        v3_1007,
+                                        Self::__fma(
+                                            pi[75],
+                                            v3_947,
+                                            Self::__fma(qdd[9], pi[72], pi[74] * qd[9]),
+                                        ),
                                     ),
                                 ),
                             ),
@@ -3441,158 +3481,159 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) + v3_949;
-        let v3_954 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v3_956 = Self::__fma(
+        ) + v3_1006;
+        let v3_1015 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1017 = Self::__fma(
             0.0384,
-            v3_879,
-            Self::__fma(pi[84], v3_954, Self::__fma(qd[10], pi[83], v3_949)),
+            v3_932,
+            Self::__fma(pi[84], v3_1015, Self::__fma(qd[10], pi[83], v3_1006)),
         );
-        let v3_960 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v3_962 = Self::__fma(pi[93], v3_960, Self::__fma(qd[11], pi[92], v3_942));
-        let v3_964 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v3_970 = 0.08715574269813088 * v3_c968;
-        let v3_971 = pi[95] * v3_970;
-        let v3_973 = pi[105] * v3_970;
-        let v3_983 = qd[12] * v3_s981;
-        let v3_985 = Self::__fma(-(pi[101]), v3_983, pi[102] * qd[13]);
-        let v3_988 = qd[12] * v3_c981;
-        let v3_989 = qd[13] * v3_988;
-        let v3_992 = Self::__fma(-(qdd[12]), v3_s981, -v3_989);
-        let v3_999 = qdd[14] + qdd[13];
-        let v3_1000 = qdd[15] + v3_999;
-        let v3_1007 = Self::__fma(-(v3_s995), v3_988, -(v3_c995) * v3_983);
-        let v3_1013 = Self::__fma(-(v3_c995), v3_988, v3_s995 * v3_983);
-        let v3_1016 = Self::__fma(v3_s1008, v3_1013, v3_c1008 * v3_1007);
-        let v3_1020 = Self::__fma(qd[13], v3_983, -(qdd[12]) * v3_c981);
-        let v3_1025 = Self::__fma(
-            v3_c995,
-            v3_992,
-            Self::__fma(qd[14], v3_1013, v3_s995 * v3_1020),
-        );
-        let v3_1030 = Self::__fma(
-            -(v3_s995),
-            v3_992,
-            Self::__fma(-(qd[14]), v3_1007, v3_c995 * v3_1020),
-        );
-        let v3_1032 = Self::__fma(
-            v3_c1008,
-            v3_1030,
-            Self::__fma(-(v3_s1008), v3_1025, -(qd[15]) * v3_1016),
-        );
-        let v3_1037 = Self::__fma(v3_c1008, v3_1013, -(v3_s1008) * v3_1007);
-        let v3_1039 = qd[13] + qd[14];
-        let v3_1040 = qd[15] + v3_1039;
-        let v3_1045 = Self::__fma(
-            -(pi[120]),
-            v3_1037,
-            Self::__fma(pi[118], v3_1016, pi[122] * v3_1040),
-        );
-        let v3_1049 = Self::__fma(pi[119], v3_1016, pi[120] * v3_1040);
-        let v3_1054 = Self::__fma(
-            v3_c1008,
-            v3_1025,
-            Self::__fma(v3_s1008, v3_1030, qd[15] * v3_1037),
-        );
-        let v3_1059 = v3_1039 * v3_1013;
-        let v3_1062 = v3_989 - v3_992;
-        let v3_1063 = Self::__fma(
-            (-0.0384),
-            v3_1059 + v3_1025,
-            Self::__fma(0.054, v3_1062, 9.81 * v3_970),
-        );
-        let v3_1065 = Self::__fma(
-            pi[117],
-            v3_1054,
-            Self::__fma(
-                -(pi[119]),
-                v3_1032,
-                Self::__fma(
-                    v3_1037,
-                    v3_1045,
-                    Self::__fma(
-                        -(pi[123]),
-                        v3_1063,
-                        Self::__fma(v3_1040, v3_1049, pi[118] * v3_1000),
-                    ),
-                ),
-            ),
-        );
-        let v3_1071 = Self::__fma(
-            pi[117],
-            v3_1016,
-            Self::__fma(-(pi[119]), v3_1037, pi[118] * v3_1040),
-        );
-        let v3_1077 = Self::__fma(
-            pi[119],
-            v3_1054,
-            Self::__fma(
-                v3_1016,
-                v3_1045,
-                Self::__fma(
-                    -(v3_1040),
-                    v3_1071,
-                    Self::__fma(pi[121], v3_1063, pi[120] * v3_1000),
-                ),
-            ),
-        );
-        let v3_1079 = Self::__fma(v3_s1008, v3_1065, -(v3_c1008) * v3_1077);
+        let v3_1021 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1023 = Self::__fma(pi[93], v3_1021, Self::__fma(qd[11], pi[92], v3_997));
+        let v3_1025 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1044 = qd[12] * v3_s1042;
+        let v3_1046 = Self::__fma(-(pi[101]), v3_1044, pi[102] * qd[13]);
+        let v3_1049 = qd[12] * v3_c1042;
+        let v3_1050 = qd[13] * v3_1049;
+        let v3_1053 = Self::__fma(-(qdd[12]), v3_s1042, -v3_1050);
+        let v3_1060 = qdd[14] + qdd[13];
+        let v3_1061 = qdd[15] + v3_1060;
+        let v3_1068 = Self::__fma(-(v3_s1056), v3_1049, -(v3_c1056) * v3_1044);
+        let v3_1074 = Self::__fma(-(v3_c1056), v3_1049, v3_s1056 * v3_1044);
+        let v3_1077 = Self::__fma(v3_s1069, v3_1074, v3_c1069 * v3_1068);
+        let v3_1081 = Self::__fma(qd[13], v3_1044, -(qdd[12]) * v3_c1042);
         let v3_1086 = Self::__fma(
-            -(pi[111]),
-            v3_1013,
-            Self::__fma(pi[109], v3_1007, pi[113] * v3_1039),
+            v3_c1056,
+            v3_1053,
+            Self::__fma(qd[14], v3_1074, v3_s1056 * v3_1081),
+        );
+        let v3_1091 = Self::__fma(
+            -(v3_s1056),
+            v3_1053,
+            Self::__fma(-(qd[14]), v3_1068, v3_c1056 * v3_1081),
         );
         let v3_1093 = Self::__fma(
-            pi[108],
-            v3_1007,
-            Self::__fma(-(pi[110]), v3_1013, pi[109] * v3_1039),
+            v3_c1069,
+            v3_1091,
+            Self::__fma(-(v3_s1069), v3_1086, -(qd[15]) * v3_1077),
         );
-        let v3_1095 = Self::__fma(0.054, v3_1062, 9.81 * v3_970);
-        let v3_1101 = Self::__fma(
-            pi[110],
-            v3_1025,
+        let v3_1098 = Self::__fma(v3_c1069, v3_1074, -(v3_s1069) * v3_1068);
+        let v3_1100 = qd[13] + qd[14];
+        let v3_1101 = qd[15] + v3_1100;
+        let v3_1106 = Self::__fma(
+            -(pi[120]),
+            v3_1098,
+            Self::__fma(pi[118], v3_1077, pi[122] * v3_1101),
+        );
+        let v3_1110 = Self::__fma(pi[119], v3_1077, pi[120] * v3_1101);
+        let v3_1115 = Self::__fma(
+            v3_c1069,
+            v3_1086,
+            Self::__fma(v3_s1069, v3_1091, qd[15] * v3_1098),
+        );
+        let v3_1120 = v3_1100 * v3_1074;
+        let v3_1123 = v3_1050 - v3_1053;
+        let v3_1124 = Self::__fma(
+            (-1.40625),
+            v3_1123,
+            Self::__fma((-22.265568642413125), v3_c1029, v3_1120),
+        ) + v3_1086;
+        let v3_1126 = 0.0384 * pi[123];
+        let v3_1128 = Self::__fma(
+            pi[117],
+            v3_1115,
             Self::__fma(
-                -(v3_1039),
+                -(pi[119]),
                 v3_1093,
                 Self::__fma(
-                    v3_1007,
-                    v3_1086,
-                    Self::__fma(pi[112], v3_1095, pi[111] * v3_999),
+                    v3_1098,
+                    v3_1106,
+                    Self::__fma(
+                        v3_1126,
+                        v3_1124,
+                        Self::__fma(v3_1101, v3_1110, pi[118] * v3_1061),
+                    ),
                 ),
             ),
-        ) - v3_1079;
-        let v3_1107 = Self::__fma(
-            -(pi[100]),
-            v3_983,
-            Self::__fma(pi[102], v3_988, qd[13] * pi[104]),
         );
-        let v3_1118 = Self::__fma(-(pi[123]), v3_1054, pi[121] * v3_1040 * v3_1016);
-        let v3_1119 = Self::__fma(pi[121], v3_1032, -v3_1118);
-        let v3_1120 = Self::__fma(pi[123] * v3_1040, v3_1037, v3_1119);
-        let v3_1121 = -v3_1120;
-        let v3_1127 = Self::__fma(pi[110], v3_1007, pi[111] * v3_1039);
-        let v3_1129 = Self::__fma(
-            (-0.0384),
-            v3_1121,
+        let v3_1134 = Self::__fma(
+            pi[117],
+            v3_1077,
+            Self::__fma(-(pi[119]), v3_1098, pi[118] * v3_1101),
+        );
+        let v3_1140 = 0.0384 * pi[121];
+        let v3_1142 = Self::__fma(
+            pi[119],
+            v3_1115,
             Self::__fma(
-                v3_c1008,
-                v3_1065,
+                v3_1077,
+                v3_1106,
                 Self::__fma(
-                    v3_s1008,
-                    v3_1077,
+                    -(v3_1101),
+                    v3_1134,
+                    Self::__fma(-(v3_1140), v3_1124, pi[120] * v3_1061),
+                ),
+            ),
+        );
+        let v3_1144 = Self::__fma(v3_s1069, v3_1128, -(v3_c1069) * v3_1142);
+        let v3_1151 = Self::__fma(
+            -(pi[111]),
+            v3_1074,
+            Self::__fma(pi[109], v3_1068, pi[113] * v3_1100),
+        );
+        let v3_1158 = Self::__fma(
+            pi[108],
+            v3_1068,
+            Self::__fma(-(pi[110]), v3_1074, pi[109] * v3_1100),
+        );
+        let v3_1160 = Self::__fma(15.83329325682711, v3_c1029, v3_1123);
+        let v3_1166 = 0.054 * pi[112];
+        let v3_1168 = Self::__fma(
+            pi[110],
+            v3_1086,
+            Self::__fma(
+                -(v3_1100),
+                v3_1158,
+                Self::__fma(
+                    v3_1068,
+                    v3_1151,
+                    Self::__fma(v3_1166, v3_1160, pi[111] * v3_1060),
+                ),
+            ),
+        ) - v3_1144;
+        let v3_1174 = Self::__fma(
+            -(pi[100]),
+            v3_1044,
+            Self::__fma(pi[102], v3_1049, qd[13] * pi[104]),
+        );
+        let v3_1185 = Self::__fma(-(pi[123]), v3_1115, pi[121] * v3_1101 * v3_1077);
+        let v3_1186 = Self::__fma(pi[121], v3_1093, -v3_1185);
+        let v3_1187 = Self::__fma(pi[123] * v3_1101, v3_1098, v3_1186);
+        let v3_1188 = -v3_1187;
+        let v3_1194 = Self::__fma(pi[110], v3_1068, pi[111] * v3_1100);
+        let v3_1196 = 0.054 * pi[114];
+        let v3_1198 = Self::__fma(
+            (-0.0384),
+            v3_1188,
+            Self::__fma(
+                v3_c1069,
+                v3_1128,
+                Self::__fma(
+                    v3_s1069,
+                    v3_1142,
                     Self::__fma(
-                        v3_1013,
-                        v3_1086,
+                        v3_1074,
+                        v3_1151,
                         Self::__fma(
                             pi[108],
-                            v3_1025,
+                            v3_1086,
                             Self::__fma(
                                 -(pi[110]),
-                                v3_1030,
+                                v3_1091,
                                 Self::__fma(
-                                    -(pi[114]),
-                                    v3_1095,
-                                    Self::__fma(v3_1039, v3_1127, pi[109] * v3_999),
+                                    -(v3_1196),
+                                    v3_1160,
+                                    Self::__fma(v3_1100, v3_1194, pi[109] * v3_1060),
                                 ),
                             ),
                         ),
@@ -3600,41 +3641,42 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_1136 = Self::__fma(
+        let v3_1205 = Self::__fma(
             -(pi[114]),
-            v3_1025,
+            v3_1086,
             Self::__fma(
                 -(pi[112]),
-                v3_1030,
+                v3_1091,
                 Self::__fma(
                     -(pi[114]),
-                    v3_1059,
-                    Self::__fma(pi[112] * v3_1039, v3_1007, -v3_1120),
+                    v3_1120,
+                    Self::__fma(pi[112] * v3_1100, v3_1068, -v3_1187),
                 ),
             ),
         );
-        let v3_1137 = Self::__fma(
+        let v3_1206 = 0.854997835868664 * v3_c1029;
+        let v3_1208 = Self::__fma(
             (-0.054),
-            v3_1136,
+            v3_1205,
             Self::__fma(
-                v3_c995,
-                v3_1129,
+                v3_c1056,
+                v3_1198,
                 Self::__fma(
-                    v3_s995,
-                    v3_1101,
+                    v3_s1056,
+                    v3_1168,
                     Self::__fma(
-                        -(v3_988),
-                        v3_1107,
+                        -(v3_1049),
+                        v3_1174,
                         Self::__fma(
                             pi[99],
-                            v3_992,
+                            v3_1053,
                             Self::__fma(
                                 -(pi[101]),
-                                v3_1020,
+                                v3_1081,
                                 Self::__fma(
                                     qd[13],
-                                    v3_985,
-                                    Self::__fma((-9.81), v3_973, qdd[13] * pi[100]),
+                                    v3_1046,
+                                    Self::__fma(-(pi[105]), v3_1206, qdd[13] * pi[100]),
                                 ),
                             ),
                         ),
@@ -3642,136 +3684,143 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_1140 = pi[103] * v3_970;
-        let v3_1145 = Self::__fma(v3_s995, v3_1129, -(v3_c995) * v3_1101);
-        let v3_1150 = Self::__fma(
+        let v3_1216 = Self::__fma(v3_s1056, v3_1198, -(v3_c1056) * v3_1168);
+        let v3_1221 = Self::__fma(
             pi[101],
-            v3_988,
-            Self::__fma(-(pi[99]), v3_983, qd[13] * pi[100]),
+            v3_1049,
+            Self::__fma(-(pi[99]), v3_1044, qd[13] * pi[100]),
         );
-        let v3_1152 = Self::__fma(
+        let v3_1224 = Self::__fma(
             -(qd[13]),
-            v3_1150,
+            v3_1221,
             Self::__fma(
-                -(v3_983),
-                v3_1107,
+                -(v3_1044),
+                v3_1174,
                 Self::__fma(
                     pi[101],
-                    v3_992,
-                    Self::__fma(9.81, v3_1140, qdd[13] * pi[102]),
+                    v3_1053,
+                    Self::__fma(pi[103], v3_1206, qdd[13] * pi[102]),
                 ),
             ),
-        ) - v3_1145;
-        let v3_1154 = Self::__fma(v3_s981, v3_1137, -(v3_c981) * v3_1152);
-        let v3_1159 = 0.08715574269813088 * v3_s968;
-        let v3_1160 = pi[96] * v3_1159;
-        let v3_1163 = Self::__fma(
-            (-9.81),
-            v3_1160,
+        ) - v3_1216;
+        let v3_1226 = Self::__fma(v3_s1042, v3_1208, -(v3_c1042) * v3_1224);
+        let v3_1236 = 0.854997835868664 * v3_s1029;
+        let v3_1238 = Self::__fma(
+            -(pi[96]),
+            v3_1236,
             Self::__fma(
-                9.81,
-                v3_971,
+                pi[95],
+                v3_1206,
                 Self::__fma(
                     pi[98],
-                    v3_964,
+                    v3_1025,
                     Self::__fma(pi[94], qdd[12], qd[12] * pi[97]),
                 ),
             ),
-        ) - v3_1154;
-        let v3_1168 = Self::__fma(-(pi[112]), v3_1013, -(pi[114]) * v3_1007);
-        let v3_1176 = Self::__fma(-(pi[121]), v3_1037, -(pi[123]) * v3_1016);
-        let v3_1178 = Self::__fma(
-            v3_1016,
-            v3_1176,
-            Self::__fma(-(pi[123] * v3_1040), v3_1040, -(pi[121]) * v3_1000),
+        ) - v3_1226;
+        let v3_1243 = Self::__fma(-(pi[112]), v3_1074, -(pi[114]) * v3_1068);
+        let v3_1251 = Self::__fma(-(pi[121]), v3_1098, -(pi[123]) * v3_1077);
+        let v3_1253 = Self::__fma(
+            v3_1077,
+            v3_1251,
+            Self::__fma(-(pi[123] * v3_1101), v3_1101, -(pi[121]) * v3_1061),
         );
-        let v3_1183 = Self::__fma(
-            v3_1037,
-            v3_1176,
-            Self::__fma(-(pi[121] * v3_1040), v3_1040, pi[123] * v3_1000),
+        let v3_1258 = Self::__fma(
+            v3_1098,
+            v3_1251,
+            Self::__fma(-(pi[121] * v3_1101), v3_1101, pi[123] * v3_1061),
         );
-        let v3_1185 = Self::__fma(v3_c1008, v3_1183, v3_s1008 * v3_1178);
-        let v3_1186 = Self::__fma(
-            v3_1013,
-            v3_1168,
+        let v3_1260 = Self::__fma(v3_c1069, v3_1258, v3_s1069 * v3_1253);
+        let v3_1261 = Self::__fma(
+            v3_1074,
+            v3_1243,
             Self::__fma(
-                -(pi[112] * v3_1039),
-                v3_1039,
-                Self::__fma(pi[114], v3_999, v3_1185),
+                -(pi[112] * v3_1100),
+                v3_1100,
+                Self::__fma(pi[114], v3_1060, v3_1260),
             ),
         );
-        let v3_1193 = Self::__fma(-(v3_c1008), v3_1178, v3_s1008 * v3_1183);
-        let v3_1194 = Self::__fma(
-            v3_1007,
-            v3_1168,
+        let v3_1268 = Self::__fma(-(v3_c1069), v3_1253, v3_s1069 * v3_1258);
+        let v3_1269 = Self::__fma(
+            v3_1068,
+            v3_1243,
             Self::__fma(
-                -(pi[114] * v3_1039),
-                v3_1039,
-                Self::__fma(-(pi[112]), v3_999, -v3_1193),
+                -(pi[114] * v3_1100),
+                v3_1100,
+                Self::__fma(-(pi[112]), v3_1060, -v3_1268),
             ),
         );
-        let v3_1196 = Self::__fma(v3_s995, v3_1194, v3_c995 * v3_1186);
-        let v3_1199 = Self::__fma(-(v3_c981), v3_1159, 0.9961946980960786 * v3_s981);
-        let v3_1200 = (-9.81) * v3_1199;
-        let v3_1203 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1211 = 0.9961946980960786 * v3_c981;
-        let v3_1212 = v3_s981 * v3_1159;
-        let v3_1213 = Self::__fma((-9.81), v3_1212, (-9.81) * v3_1211);
-        let v3_1220 = qd[13] * qd[13];
-        let v3_1221 = qd[12] * qd[12] * v3_s981 * v3_s981;
-        let v3_1222 = Self::__fma((-0.054), v3_1220 + v3_1221, -v3_1213);
-        let v3_1224 = qd[12] * qd[12] * v3_c981 * v3_s981;
-        let v3_1225 = Self::__fma(0.054, qdd[13] - v3_1224, (-9.81) * v3_1199);
-        let v3_1227 = Self::__fma(-(v3_c995), v3_1222, -(v3_s995) * v3_1225);
-        let v3_1231 = Self::__fma(v3_s995, v3_1222, -(v3_c995) * v3_1225);
-        let v3_1232 = -v3_1231;
-        let v3_1235 = v3_1007 * v3_1007;
-        let v3_1236 = v3_1039 * v3_1039;
-        let v3_1237 = Self::__fma((-0.0384), v3_1236 + v3_1235, -v3_1227);
-        let v3_1239 = v3_1013 * v3_1007;
-        let v3_1240 = Self::__fma(0.0384, v3_999 - v3_1239, -v3_1231);
-        let v3_1242 = Self::__fma(-(v3_s1008), v3_1240, -(v3_c1008) * v3_1237);
-        let v3_1250 = Self::__fma(-(v3_s1008), v3_1237, v3_c1008 * v3_1240);
-        let v3_1252 = Self::__fma(-(pi[123]), v3_1250, v3_1037 * v3_1071);
-        let v3_1253 = Self::__fma(pi[120], v3_1032, v3_1252);
-        let v3_1254 = Self::__fma(v3_1016, v3_1049, v3_1253);
-        let v3_1255 = Self::__fma(pi[118], v3_1054, -v3_1254);
-        let v3_1256 = Self::__fma(pi[121], v3_1242, v3_1255);
-        let v3_1257 = Self::__fma(pi[122], v3_1000, v3_1256);
-        let v3_1258 = Self::__fma(pi[114], v3_1232, v3_1257);
-        let v3_1259 = Self::__fma(pi[112], v3_1227, v3_1258);
-        let v3_1260 = Self::__fma(pi[109], v3_1025, v3_1259);
-        let v3_1261 = Self::__fma(pi[113], v3_999, v3_1260);
-        let v3_1262 = Self::__fma(v3_1007, v3_1127, -v3_1261);
-        let v3_1263 = Self::__fma(v3_1013, v3_1093, v3_1262);
-        let v3_1264 = Self::__fma(pi[111], v3_1030, v3_1263);
-        let v3_1265 = Self::__fma(
+        let v3_1271 = Self::__fma(v3_s1056, v3_1269, v3_c1056 * v3_1261);
+        let v3_1274 = Self::__fma(v3_c1042, v3_s1029, (-11.430052309306324) * v3_s1042);
+        let v3_1278 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1288 = 0.08748866347582698 * v3_s1042;
+        let v3_1290 = Self::__fma(v3_s1029, v3_1288, v3_c1042);
+        let v3_1299 = Self::__fma(
+            (-180.97537015412095),
+            v3_1290,
+            Self::__fma(qd[12] * qd[12] * v3_s1042, v3_s1042, qd[13] * qd[13]),
+        );
+        let v3_1302 = Self::__fma(
+            (-15.83329325682711),
+            v3_1274,
+            Self::__fma(qd[12] * qd[12] * v3_c1042, v3_s1042, -qdd[13]),
+        );
+        let v3_1304 = Self::__fma(v3_s1056, v3_1302, v3_c1056 * v3_1299);
+        let v3_1308 = Self::__fma(-(v3_c1056), v3_1302, v3_s1056 * v3_1299);
+        let v3_1314 = Self::__fma(
+            1.40625,
+            v3_1304,
+            Self::__fma(v3_1068, v3_1068, v3_1100 * v3_1100),
+        );
+        let v3_1317 = Self::__fma(
+            (-1.40625),
+            v3_1308,
+            Self::__fma(v3_1074, v3_1068, -v3_1060),
+        );
+        let v3_1319 = Self::__fma(v3_s1069, v3_1317, v3_c1069 * v3_1314);
+        let v3_1327 = Self::__fma(-(v3_s1069), v3_1314, v3_c1069 * v3_1317);
+        let v3_1330 = Self::__fma(v3_1126, v3_1327, v3_1098 * v3_1134);
+        let v3_1331 = Self::__fma(pi[120], v3_1093, v3_1330);
+        let v3_1332 = Self::__fma(v3_1077, v3_1110, v3_1331);
+        let v3_1333 = Self::__fma(pi[118], v3_1115, -v3_1332);
+        let v3_1335 = Self::__fma(v3_1140, v3_1319, v3_1333);
+        let v3_1336 = Self::__fma(pi[122], v3_1061, v3_1335);
+        let v3_1338 = Self::__fma(v3_1196, v3_1308, v3_1336);
+        let v3_1340 = Self::__fma(v3_1166, v3_1304, v3_1338);
+        let v3_1341 = Self::__fma(pi[109], v3_1086, v3_1340);
+        let v3_1342 = Self::__fma(pi[113], v3_1060, v3_1341);
+        let v3_1343 = Self::__fma(v3_1068, v3_1194, -v3_1342);
+        let v3_1344 = Self::__fma(v3_1074, v3_1158, v3_1343);
+        let v3_1345 = Self::__fma(pi[111], v3_1091, v3_1344);
+        let v3_1346 = 0.854997835868664 * pi[105];
+        let v3_1348 = 9.772669988322532 * pi[103];
+        let v3_1350 = Self::__fma(
             0.054,
-            v3_1196,
+            v3_1271,
             Self::__fma(
                 0.0384,
-                v3_1185,
+                v3_1260,
                 Self::__fma(
                     pi[100],
-                    v3_992,
+                    v3_1053,
                     Self::__fma(
-                        v3_988,
-                        v3_1150,
+                        v3_1049,
+                        v3_1221,
                         Self::__fma(
-                            pi[103],
-                            v3_1213,
+                            -(v3_1348),
+                            v3_1290,
                             Self::__fma(
-                                pi[105],
-                                v3_1200,
+                                -(pi[102]),
+                                v3_1081,
                                 Self::__fma(
-                                    -(pi[102]),
-                                    v3_1020,
+                                    v3_1346,
+                                    v3_1274,
                                     Self::__fma(
-                                        v3_983,
-                                        v3_985,
+                                        v3_1044,
+                                        v3_1046,
                                         Self::__fma(
                                             pi[107],
-                                            v3_1203,
+                                            v3_1278,
                                             Self::__fma(pi[106], qd[13], qdd[13] * pi[104]),
                                         ),
                                     ),
@@ -3781,45 +3830,45 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) - v3_1264;
-        let v3_1266 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1271 = Self::__fma(
+        ) - v3_1345;
+        let v3_1351 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1356 = Self::__fma(
             0.0384,
-            v3_1185,
-            Self::__fma(pi[116], v3_1266, Self::__fma(qd[14], pi[115], -v3_1264)),
+            v3_1260,
+            Self::__fma(pi[116], v3_1351, Self::__fma(qd[14], pi[115], -v3_1345)),
         );
-        let v3_1272 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1277 = Self::__fma(
+        let v3_1357 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1362 = Self::__fma(
             pi[125],
-            v3_1272,
-            Self::__fma(qd[15], pi[124], v3_1257),
+            v3_1357,
+            Self::__fma(qd[15], pi[124], v3_1336),
         );
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v3_201,
-            ::core::hint::black_box(v3_304),
-            v3_310,
-            ::core::hint::black_box(v3_316),
-            v3_636,
-            ::core::hint::black_box(v3_654),
-            v3_660,
-            ::core::hint::black_box(v3_666),
-            v3_853,
-            ::core::hint::black_box(v3_950),
-            v3_956,
-            ::core::hint::black_box(v3_962),
-            v3_1163,
-            ::core::hint::black_box(v3_1265),
-            v3_1271,
-            ::core::hint::black_box(v3_1277),
+            v3_211,
+            ::core::hint::black_box(v3_322),
+            v3_328,
+            ::core::hint::black_box(v3_334),
+            v3_679,
+            ::core::hint::black_box(v3_699),
+            v3_705,
+            ::core::hint::black_box(v3_711),
+            v3_906,
+            ::core::hint::black_box(v3_1011),
+            v3_1017,
+            ::core::hint::black_box(v3_1023),
+            v3_1238,
+            ::core::hint::black_box(v3_1350),
+            v3_1356,
+            ::core::hint::black_box(v3_1362),
         ])
     }
     /// The regressor Y(q, q̇, q̈), 16 × 126, with τ = Y·Π for the base parameters Π
     /// (Izz1R, mx1, my1R, Fv1, Fc1, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Fv2, Fc2, Ixx3R, Ixy3, Ixz3, Iyz3R, mx3, Iyy3R, mz3R, Fv3, Fc3, Ixx4R, Ixy4, Ixz4, Iyz4, mx4, Iyy4, mz4, Fv4, Fc4, Ixx5R, my5R, mz5R, Fv5, Fc5, Ixx6R, Ixy6, Ixz6, Iyz6R, Izz6R, mx6, my6R, Fv6, Fc6, Ixx7R, Ixy7, Ixz7, Iyz7R, mx7, Iyy7R, mz7R, Fv7, Fc7, Ixx8R, Ixy8, Ixz8, Iyz8, mx8, Iyy8, mz8, Fv8, Fc8, Izz9R, Fv9, Fc9, Ixx10R, Ixy10, Ixz10, Iyz10R, mx10, Iyy10R, mz10R, Fv10, Fc10, Ixx11R, Ixy11, Ixz11, Iyz11R, mx11, Iyy11R, mz11R, Fv11, Fc11, Ixx12R, Ixy12, Ixz12, Iyz12, mx12, Iyy12, mz12, Fv12, Fc12, Izz13R, mx13, my13R, Fv13, Fc13, Ixx14R, Ixy14, Ixz14, Iyz14R, mx14, Iyy14R, mz14R, Fv14, Fc14, Ixx15R, Ixy15, Ixz15, Iyz15R, mx15, Iyy15R, mz15R, Fv15, Fc15, Ixx16R, Ixy16, Ixz16, Iyz16, mx16, Iyy16, mz16, Fv16, Fc16).
     ///
-    /// Operations: 960 multiplications, 620 additions, 15 trigonometric calls.
+    /// Operations: 952 multiplications, 620 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -3849,45 +3898,43 @@ impl AllegroHandRight {
             v4_within,
         );
         let (
-            [v4_s168,
-            v4_s414,
-            v4_s423,
-            v4_s483,
+            [v4_s172,
+            v4_s422,
+            v4_s431,
+            v4_s491,
             ],
-            [v4_c168,
-            v4_c414,
-            v4_c423,
-            v4_c483,
+            [v4_c172,
+            v4_c422,
+            v4_c431,
+            v4_c491,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v4_within);
         let (
-            [v4_s628,
-            v4_s880,
-            v4_s923,
-            v4_s1033,
+            [v4_s643,
+            v4_s903,
+            v4_s946,
+            v4_s1056,
             ],
-            [v4_c628,
-            v4_c880,
-            v4_c923,
-            v4_c1033,
+            [v4_c643,
+            v4_c903,
+            v4_c946,
+            v4_c1056,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v4_within);
         let (
-            [v4_s1271,
-            v4_s1281,
-            v4_s1326,
-            v4_s1437,
+            [v4_s1294,
+            v4_s1304,
+            v4_s1349,
+            v4_s1460,
             ],
-            [v4_c1271,
-            v4_c1281,
-            v4_c1326,
-            v4_c1437,
+            [v4_c1294,
+            v4_c1304,
+            v4_c1349,
+            v4_c1460,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v4_within);
-        let v4_4 = 0.08715574269813088 * v4_c2;
-        let v4_5 = -(9.81 * v4_4);
-        let v4_7 = 0.08715574269813088 * v4_s2;
-        let v4_8 = 9.81 * v4_7;
+        let v4_5 = -(0.854997835868664 * v4_c2);
+        let v4_8 = 0.854997835868664 * v4_s2;
         let v4_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v4_15 = qd[0] * v4_c11;
         let v4_16 = qd[1] * v4_15;
@@ -3915,8 +3962,8 @@ impl AllegroHandRight {
         let v4_50 = qdd[1] - v4_27;
         let v4_53 = Self::__fma(-(v4_c11), v4_50, v4_s11 * v4_48);
         let v4_54 = -(v4_53);
-        let v4_55 = -(9.81 * v4_c11 * v4_4);
-        let v4_57 = -(9.81 * v4_s11 * v4_4);
+        let v4_55 = -(0.854997835868664 * v4_c11 * v4_c2);
+        let v4_57 = -(0.854997835868664 * v4_s11 * v4_c2);
         let v4_63 = Self::__fma(v4_c58, v4_40, v4_s58 * v4_15);
         let v4_64 = -v4_63;
         let v4_66 = qd[1] + qd[2];
@@ -3960,955 +4007,969 @@ impl AllegroHandRight {
         let v4_138 = Self::__fma(v4_s11, v4_136, v4_c11 * v4_132);
         let v4_139 = -(v4_138);
         let v4_141 = v4_16 - v4_21;
-        let v4_142 = Self::__fma(0.054, v4_141, (-9.81) * v4_4);
+        let v4_142 = Self::__fma((-0.06315805459921062), v4_141, v4_c2);
         let v4_145 = -v4_66;
         let v4_147 = Self::__fma(-(v4_145), v4_64, -v4_111);
-        let v4_148 = Self::__fma((-0.054), v4_147, v4_s58 * v4_142);
-        let v4_150 = Self::__fma(v4_s11, v4_148, -(v4_c11 * v4_c58) * v4_142);
-        let v4_151 = -(v4_150);
-        let v4_153 = Self::__fma(v4_c58, v4_114, v4_83);
-        let v4_156 = Self::__fma(v4_s58, v4_114, -v4_69);
-        let v4_158 = Self::__fma(v4_c11, v4_156, v4_s11 * v4_153);
-        let v4_159 = -(v4_158);
-        let v4_160 = Self::__fma((-0.054), v4_141, 9.81 * v4_4);
-        let v4_162 = -v4_116;
-        let v4_164 = Self::__fma((-0.054), v4_162, v4_c58 * v4_160);
-        let v4_166 = Self::__fma(v4_s11, v4_164, v4_s58 * v4_c11 * v4_160);
-        let v4_167 = -(v4_166);
-        let v4_171 = qd[3] + v4_66;
-        let v4_176 = Self::__fma(v4_c168, v4_64, v4_s168 * v4_72);
-        let v4_178 = v4_171 * v4_176;
-        let v4_179 = v4_s168 * v4_178;
-        let v4_182 = Self::__fma(-(v4_s168), v4_64, v4_c168 * v4_72);
-        let v4_186 = Self::__fma(v4_s168, v4_111, v4_c168 * v4_77);
-        let v4_187 = Self::__fma(qd[3], v4_182, v4_186);
-        let v4_190 = Self::__fma(v4_c168, v4_187, -v4_179);
-        let v4_192 = v4_c168 * v4_178;
-        let v4_194 = Self::__fma(v4_s168, v4_187, v4_192);
-        let v4_196 = Self::__fma(v4_c58, v4_194, v4_s58 * v4_190);
-        let v4_200 = Self::__fma(-(v4_s58), v4_194, v4_c58 * v4_190);
-        let v4_202 = Self::__fma(v4_s11, v4_200, v4_c11 * v4_196);
-        let v4_203 = -(v4_202);
-        let v4_204 = v4_176 * v4_176;
-        let v4_205 = v4_171 * v4_171;
-        let v4_206 = v4_204 - v4_205;
-        let v4_208 = v4_182 * v4_176;
-        let v4_211 = qdd[3] + v4_91;
-        let v4_212 = v4_211 + v4_208;
-        let v4_215 = Self::__fma(v4_s168, v4_212, -(v4_c168) * v4_206);
-        let v4_219 = Self::__fma(v4_c168, v4_212, v4_s168 * v4_206);
-        let v4_221 = Self::__fma(v4_s58, v4_219, v4_c58 * v4_215);
-        let v4_225 = Self::__fma(-(v4_s58), v4_215, v4_c58 * v4_219);
-        let v4_227 = Self::__fma(v4_s11, v4_225, v4_c11 * v4_221);
-        let v4_228 = -(v4_227);
-        let v4_229 = v4_171 * v4_182;
-        let v4_231 = v4_229 + v4_187;
-        let v4_237 = Self::__fma(
-            v4_c168,
+        let v4_148 = Self::__fma(0.06315805459921062, v4_147, v4_s58 * v4_142);
+        let v4_150 = 0.854997835868664 * v4_c58;
+        let v4_152 = 0.854997835868664 * v4_s11;
+        let v4_154 = Self::__fma(-(v4_152), v4_148, v4_c11 * v4_150 * v4_142);
+        let v4_155 = -(v4_154);
+        let v4_157 = Self::__fma(v4_c58, v4_114, v4_83);
+        let v4_160 = Self::__fma(v4_s58, v4_114, -v4_69);
+        let v4_162 = Self::__fma(v4_c11, v4_160, v4_s11 * v4_157);
+        let v4_163 = -(v4_162);
+        let v4_164 = Self::__fma((-15.83329325682711), v4_c2, v4_141);
+        let v4_166 = -v4_116;
+        let v4_168 = Self::__fma(v4_c58, v4_164, v4_166);
+        let v4_170 = Self::__fma(v4_s11, v4_168, v4_s58 * v4_c11 * v4_164);
+        let v4_171 = 0.054 * v4_170;
+        let v4_175 = qd[3] + v4_66;
+        let v4_180 = Self::__fma(v4_c172, v4_64, v4_s172 * v4_72);
+        let v4_182 = v4_175 * v4_180;
+        let v4_183 = v4_s172 * v4_182;
+        let v4_186 = Self::__fma(-(v4_s172), v4_64, v4_c172 * v4_72);
+        let v4_190 = Self::__fma(v4_s172, v4_111, v4_c172 * v4_77);
+        let v4_191 = Self::__fma(qd[3], v4_186, v4_190);
+        let v4_194 = Self::__fma(v4_c172, v4_191, -v4_183);
+        let v4_196 = v4_c172 * v4_182;
+        let v4_198 = Self::__fma(v4_s172, v4_191, v4_196);
+        let v4_200 = Self::__fma(v4_c58, v4_198, v4_s58 * v4_194);
+        let v4_204 = Self::__fma(-(v4_s58), v4_198, v4_c58 * v4_194);
+        let v4_206 = Self::__fma(v4_s11, v4_204, v4_c11 * v4_200);
+        let v4_207 = -(v4_206);
+        let v4_208 = v4_180 * v4_180;
+        let v4_209 = v4_175 * v4_175;
+        let v4_210 = v4_208 - v4_209;
+        let v4_212 = v4_186 * v4_180;
+        let v4_215 = qdd[3] + v4_91;
+        let v4_216 = v4_215 + v4_212;
+        let v4_219 = Self::__fma(v4_s172, v4_216, -(v4_c172) * v4_210);
+        let v4_223 = Self::__fma(v4_c172, v4_216, v4_s172 * v4_210);
+        let v4_225 = Self::__fma(v4_s58, v4_223, v4_c58 * v4_219);
+        let v4_229 = Self::__fma(-(v4_s58), v4_219, v4_c58 * v4_223);
+        let v4_231 = Self::__fma(v4_s11, v4_229, v4_c11 * v4_225);
+        let v4_232 = -(v4_231);
+        let v4_233 = v4_175 * v4_186;
+        let v4_235 = v4_233 + v4_191;
+        let v4_241 = Self::__fma(
+            v4_c172,
             v4_111,
-            Self::__fma(-(v4_s168), v4_77, -(qd[3]) * v4_176),
+            Self::__fma(-(v4_s172), v4_77, -(qd[3]) * v4_180),
         );
-        let v4_239 = v4_178 - v4_237;
-        let v4_241 = Self::__fma(v4_s168, v4_231, v4_c168 * v4_239);
-        let v4_245 = Self::__fma(-(v4_c168), v4_231, v4_s168 * v4_239);
-        let v4_247 = Self::__fma(v4_c58, v4_245, v4_s58 * v4_241);
-        let v4_251 = Self::__fma(-(v4_s58), v4_245, v4_c58 * v4_241);
-        let v4_253 = Self::__fma(v4_s11, v4_251, v4_c11 * v4_247);
-        let v4_254 = -(v4_253);
-        let v4_255 = v4_211 - v4_208;
-        let v4_257 = v4_182 * v4_182;
-        let v4_258 = v4_205 - v4_257;
-        let v4_260 = Self::__fma(v4_s168, v4_258, -(v4_c168) * v4_255);
-        let v4_264 = Self::__fma(v4_s168, v4_255, v4_c168 * v4_258);
-        let v4_266 = Self::__fma(v4_s58, v4_264, v4_c58 * v4_260);
-        let v4_270 = Self::__fma(v4_c58, v4_264, -(v4_s58) * v4_260);
-        let v4_272 = Self::__fma(v4_s11, v4_270, v4_c11 * v4_266);
-        let v4_273 = -(v4_272);
-        let v4_274 = v4_114 + v4_77;
-        let v4_275 = Self::__fma(
-            (-0.0384),
-            v4_274,
-            Self::__fma(0.054, v4_141, (-9.81) * v4_4),
+        let v4_243 = v4_182 - v4_241;
+        let v4_245 = Self::__fma(v4_s172, v4_235, v4_c172 * v4_243);
+        let v4_249 = Self::__fma(-(v4_c172), v4_235, v4_s172 * v4_243);
+        let v4_251 = Self::__fma(v4_c58, v4_249, v4_s58 * v4_245);
+        let v4_255 = Self::__fma(-(v4_s58), v4_249, v4_c58 * v4_245);
+        let v4_257 = Self::__fma(v4_s11, v4_255, v4_c11 * v4_251);
+        let v4_258 = -(v4_257);
+        let v4_259 = v4_215 - v4_212;
+        let v4_261 = v4_186 * v4_186;
+        let v4_262 = v4_209 - v4_261;
+        let v4_264 = Self::__fma(v4_s172, v4_262, -(v4_c172) * v4_259);
+        let v4_268 = Self::__fma(v4_s172, v4_259, v4_c172 * v4_262);
+        let v4_270 = Self::__fma(v4_s58, v4_268, v4_c58 * v4_264);
+        let v4_274 = Self::__fma(v4_c58, v4_268, -(v4_s58) * v4_264);
+        let v4_276 = Self::__fma(v4_s11, v4_274, v4_c11 * v4_270);
+        let v4_277 = -(v4_276);
+        let v4_278 = v4_114 + v4_77;
+        let v4_279 = Self::__fma(
+            0.044912394381660885,
+            v4_278,
+            Self::__fma((-0.06315805459921062), v4_141, v4_c2),
         );
-        let v4_277 = -v4_171;
-        let v4_279 = Self::__fma(-(v4_277), v4_176, -v4_237);
-        let v4_280 = Self::__fma((-0.0384), v4_279, v4_s168 * v4_275);
-        let v4_282 = v4_c168 * v4_275;
-        let v4_284 = Self::__fma(v4_s58, v4_280, -(v4_c58) * v4_282);
-        let v4_288 = Self::__fma(
+        let v4_281 = -v4_175;
+        let v4_283 = Self::__fma(-(v4_281), v4_180, -v4_241);
+        let v4_284 = Self::__fma(0.044912394381660885, v4_283, v4_s172 * v4_279);
+        let v4_286 = v4_c172 * v4_279;
+        let v4_288 = Self::__fma(v4_s58, v4_284, -(v4_c58) * v4_286);
+        let v4_292 = Self::__fma(
             v4_c58,
-            v4_280,
-            Self::__fma((-0.054), v4_279, v4_s58 * v4_282),
+            v4_284,
+            Self::__fma(0.06315805459921062, v4_283, v4_s58 * v4_286),
         );
-        let v4_290 = Self::__fma(v4_s11, v4_288, v4_c11 * v4_284);
-        let v4_291 = -(v4_290);
-        let v4_293 = Self::__fma(v4_s168, v4_229, -v4_192);
-        let v4_296 = Self::__fma(v4_c168, v4_229, v4_179);
-        let v4_298 = Self::__fma(-(v4_s58), v4_293, v4_c58 * v4_296);
-        let v4_302 = Self::__fma(v4_c58, v4_293, v4_s58 * v4_296);
-        let v4_304 = Self::__fma(v4_c11, v4_302, v4_s11 * v4_298);
-        let v4_305 = -(v4_304);
-        let v4_306 = -v4_231;
-        let v4_307 = Self::__fma(
-            0.0384,
-            v4_274,
-            Self::__fma((-0.054), v4_141, 9.81 * v4_4),
+        let v4_294 = Self::__fma(v4_s11, v4_292, v4_c11 * v4_288);
+        let v4_295 = 0.854997835868664 * v4_294;
+        let v4_297 = Self::__fma(v4_s172, v4_233, -v4_196);
+        let v4_300 = Self::__fma(v4_c172, v4_233, v4_183);
+        let v4_302 = Self::__fma(-(v4_s58), v4_297, v4_c58 * v4_300);
+        let v4_306 = Self::__fma(v4_c58, v4_297, v4_s58 * v4_300);
+        let v4_308 = Self::__fma(v4_c11, v4_306, v4_s11 * v4_302);
+        let v4_309 = -(v4_308);
+        let v4_310 = -v4_235;
+        let v4_311 = Self::__fma(
+            (-0.711111111111111),
+            v4_278,
+            Self::__fma((-15.83329325682711), v4_c2, v4_141),
         );
-        let v4_309 = Self::__fma((-0.0384), v4_306, v4_c168 * v4_307);
-        let v4_311 = v4_s168 * v4_307;
-        let v4_313 = Self::__fma(v4_s58, v4_309, v4_c58 * v4_311);
-        let v4_317 = Self::__fma(
-            v4_c58,
-            v4_309,
-            Self::__fma((-0.054), v4_306, -(v4_s58) * v4_311),
-        );
-        let v4_319 = Self::__fma(v4_s11, v4_317, v4_c11 * v4_313);
-        let v4_320 = -(v4_319);
-        let v4_321 = -(v4_27);
-        let v4_322 = -(v4_18);
-        let v4_323 = v4_47 - v4_31;
-        let v4_324 = v4_41 - v4_42;
-        let v4_326 = 0.9961946980960786 * v4_c11;
-        let v4_327 = v4_s11 * v4_7;
-        let v4_328 = Self::__fma(9.81, v4_327, (-9.81) * v4_326);
-        let v4_331 = Self::__fma(v4_c11, v4_7, 0.9961946980960786 * v4_s11);
-        let v4_332 = (-9.81) * v4_331;
-        let v4_333 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v4_334 = -(v4_88);
-        let v4_335 = v4_77 - v4_114;
-        let v4_336 = v4_129 - v4_96;
-        let v4_337 = -v4_68 - v4_111;
-        let v4_339 = Self::__fma(v4_66, v4_145, -v4_129);
-        let v4_341 = -v4_92;
-        let v4_343 = Self::__fma(v4_c58, v4_339, v4_s58 * v4_341);
-        let v4_344 = Self::__fma((-0.054), v4_32 + v4_31, -v4_328);
-        let v4_346 = Self::__fma(0.054, v4_50, (-9.81) * v4_331);
+        let v4_313 = Self::__fma(0.711111111111111, v4_310, v4_c172 * v4_311);
+        let v4_315 = v4_s172 * v4_311;
+        let v4_317 = Self::__fma(v4_s58, v4_313, v4_c58 * v4_315);
+        let v4_321 = Self::__fma(v4_c58, v4_313, Self::__fma(-(v4_s58), v4_315, v4_310));
+        let v4_323 = Self::__fma(v4_s11, v4_321, v4_c11 * v4_317);
+        let v4_324 = 0.054 * v4_323;
+        let v4_325 = -(v4_27);
+        let v4_326 = -(v4_18);
+        let v4_327 = v4_47 - v4_31;
+        let v4_328 = v4_41 - v4_42;
+        let v4_333 = Self::__fma(v4_s2, v4_152, (-9.772669988322532) * v4_c11);
+        let v4_336 = Self::__fma(11.430052309306324, v4_s11, v4_c11 * v4_s2);
+        let v4_337 = (-0.854997835868664) * v4_336;
+        let v4_338 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v4_339 = -(v4_88);
+        let v4_340 = v4_77 - v4_114;
+        let v4_341 = v4_129 - v4_96;
+        let v4_342 = -v4_68 - v4_111;
+        let v4_344 = Self::__fma(v4_66, v4_145, -v4_129);
+        let v4_346 = -v4_92;
         let v4_348 = Self::__fma(v4_c58, v4_344, v4_s58 * v4_346);
-        let v4_349 = Self::__fma(0.054, v4_343, -v4_348);
-        let v4_353 = Self::__fma(v4_72, v4_63, v4_91);
-        let v4_356 = Self::__fma(v4_63, v4_64, -v4_95);
-        let v4_358 = Self::__fma(v4_s58, v4_356, v4_c58 * v4_353);
-        let v4_361 = Self::__fma(v4_s58, v4_344, -(v4_c58) * v4_346);
-        let v4_362 = Self::__fma(0.054, v4_358, -v4_361);
-        let v4_363 = -(v4_208);
-        let v4_364 = v4_187 - v4_229;
-        let v4_365 = v4_257 - v4_204;
-        let v4_366 = -v4_178 - v4_237;
-        let v4_368 = Self::__fma(v4_171, v4_277, -v4_257);
-        let v4_370 = -v4_212;
-        let v4_372 = Self::__fma(v4_c168, v4_368, v4_s168 * v4_370);
-        let v4_375 = Self::__fma(v4_s168, v4_368, -(v4_c168) * v4_370);
-        let v4_378 = Self::__fma(v4_c58, v4_372, -(v4_s58) * v4_375);
-        let v4_379 = -v4_348;
-        let v4_380 = Self::__fma((-0.0384), v4_95 + v4_96, -v4_379);
-        let v4_382 = Self::__fma(0.0384, v4_91 - v4_88, -v4_361);
-        let v4_384 = Self::__fma(v4_c168, v4_380, v4_s168 * v4_382);
-        let v4_385 = Self::__fma(0.054, v4_378, Self::__fma(0.0384, v4_372, -v4_384));
-        let v4_387 = -v4_176;
-        let v4_389 = Self::__fma(v4_182, v4_387, v4_211);
-        let v4_392 = Self::__fma(v4_176, v4_387, -v4_205);
-        let v4_394 = Self::__fma(v4_s168, v4_392, v4_c168 * v4_389);
-        let v4_397 = Self::__fma(v4_s168, v4_389, -(v4_c168) * v4_392);
-        let v4_400 = Self::__fma(v4_c58, v4_394, -(v4_s58) * v4_397);
-        let v4_403 = Self::__fma(-(v4_s168), v4_380, v4_c168 * v4_382);
-        let v4_404 = Self::__fma(0.054, v4_400, Self::__fma(0.0384, v4_394, v4_403));
-        let v4_405 = -v4_361;
-        let v4_406 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_407 = Self::__fma(0.0384, v4_372, -v4_384);
-        let v4_408 = Self::__fma(0.0384, v4_394, v4_403);
-        let v4_409 = -v4_384;
-        let v4_411 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v4_416 = -(0.08715574180663972 * v4_c414);
-        let v4_417 = -(9.81 * v4_416);
-        let v4_419 = -(0.08715574180663972 * v4_s414);
-        let v4_420 = -(9.81 * v4_419);
-        let v4_422 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v4_425 = qdd[4] * v4_c423;
-        let v4_429 = qd[4] * v4_s423;
-        let v4_430 = qd[5] * v4_429;
-        let v4_431 = v4_430 - v4_425;
-        let v4_433 = qd[4] * v4_c423;
-        let v4_434 = qd[5] * v4_433;
-        let v4_436 = Self::__fma(v4_c423, v4_431, v4_s423 * v4_434);
-        let v4_437 = -(v4_436);
-        let v4_439 = qdd[4] * v4_s423;
-        let v4_440 = Self::__fma(2.0, v4_434, v4_439);
-        let v4_442 = Self::__fma(2.0, v4_430, -v4_425);
-        let v4_444 = Self::__fma(-(v4_s423), v4_442, v4_c423 * v4_440);
+        let v4_349 = Self::__fma((-0.054), v4_32 + v4_31, -v4_333);
+        let v4_351 = Self::__fma((-0.06315805459921062), v4_50, v4_336);
+        let v4_353 = 0.854997835868664 * v4_s58;
+        let v4_355 = Self::__fma(-(v4_353), v4_351, v4_c58 * v4_349);
+        let v4_356 = Self::__fma(0.054, v4_348, -v4_355);
+        let v4_360 = Self::__fma(v4_72, v4_63, v4_91);
+        let v4_363 = Self::__fma(v4_63, v4_64, -v4_95);
+        let v4_365 = Self::__fma(v4_s58, v4_363, v4_c58 * v4_360);
+        let v4_369 = Self::__fma(v4_150, v4_351, v4_s58 * v4_349);
+        let v4_370 = Self::__fma(0.054, v4_365, -v4_369);
+        let v4_371 = -(v4_212);
+        let v4_372 = v4_191 - v4_233;
+        let v4_373 = v4_261 - v4_208;
+        let v4_374 = -v4_182 - v4_241;
+        let v4_376 = Self::__fma(v4_175, v4_281, -v4_261);
+        let v4_378 = -v4_216;
+        let v4_380 = Self::__fma(v4_c172, v4_376, v4_s172 * v4_378);
+        let v4_383 = Self::__fma(v4_s172, v4_376, -(v4_c172) * v4_378);
+        let v4_386 = Self::__fma(v4_c58, v4_380, -(v4_s58) * v4_383);
+        let v4_387 = -v4_355;
+        let v4_388 = Self::__fma((-0.0384), v4_95 + v4_96, -v4_387);
+        let v4_390 = Self::__fma(0.0384, v4_91 - v4_88, -v4_369);
+        let v4_392 = Self::__fma(v4_c172, v4_388, v4_s172 * v4_390);
+        let v4_393 = Self::__fma(0.054, v4_386, Self::__fma(0.0384, v4_380, -v4_392));
+        let v4_395 = -v4_180;
+        let v4_397 = Self::__fma(v4_186, v4_395, v4_215);
+        let v4_400 = Self::__fma(v4_180, v4_395, -v4_209);
+        let v4_402 = Self::__fma(v4_s172, v4_400, v4_c172 * v4_397);
+        let v4_405 = Self::__fma(v4_s172, v4_397, -(v4_c172) * v4_400);
+        let v4_408 = Self::__fma(v4_c58, v4_402, -(v4_s58) * v4_405);
+        let v4_411 = Self::__fma(-(v4_s172), v4_388, v4_c172 * v4_390);
+        let v4_412 = Self::__fma(0.054, v4_408, Self::__fma(0.0384, v4_402, v4_411));
+        let v4_413 = -v4_369;
+        let v4_414 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_415 = Self::__fma(0.0384, v4_380, -v4_392);
+        let v4_416 = Self::__fma(0.0384, v4_402, v4_411);
+        let v4_417 = -v4_392;
+        let v4_419 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v4_425 = 0.8549978271231358 * v4_c422;
+        let v4_428 = 0.8549978271231358 * v4_s422;
+        let v4_430 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v4_433 = qdd[4] * v4_c431;
+        let v4_437 = qd[4] * v4_s431;
+        let v4_438 = qd[5] * v4_437;
+        let v4_439 = v4_438 - v4_433;
+        let v4_441 = qd[4] * v4_c431;
+        let v4_442 = qd[5] * v4_441;
+        let v4_444 = Self::__fma(v4_c431, v4_439, v4_s431 * v4_442);
         let v4_445 = -(v4_444);
-        let v4_446 = qd[4] * qd[4] * v4_c423 * v4_s423;
-        let v4_448 = qdd[5] - v4_446;
-        let v4_449 = v4_c423 * v4_448;
-        let v4_450 = qd[4] * qd[4] * v4_c423 * v4_c423;
-        let v4_451 = qd[5] * qd[5];
-        let v4_452 = v4_451 - v4_450;
-        let v4_454 = Self::__fma(-(v4_s423), v4_452, v4_449);
-        let v4_455 = -(v4_454);
-        let v4_456 = qdd[5] + v4_446;
-        let v4_459 = qd[4] * qd[4] * v4_s423 * v4_s423;
-        let v4_460 = v4_459 - v4_451;
-        let v4_462 = Self::__fma(v4_c423, v4_460, -(v4_s423) * v4_456);
+        let v4_447 = qdd[4] * v4_s431;
+        let v4_448 = Self::__fma(2.0, v4_442, v4_447);
+        let v4_450 = Self::__fma(2.0, v4_438, -v4_433);
+        let v4_452 = Self::__fma(-(v4_s431), v4_450, v4_c431 * v4_448);
+        let v4_453 = -(v4_452);
+        let v4_454 = qd[4] * qd[4] * v4_c431 * v4_s431;
+        let v4_456 = qdd[5] - v4_454;
+        let v4_457 = v4_c431 * v4_456;
+        let v4_458 = qd[4] * qd[4] * v4_c431 * v4_c431;
+        let v4_459 = qd[5] * qd[5];
+        let v4_460 = v4_459 - v4_458;
+        let v4_462 = Self::__fma(-(v4_s431), v4_460, v4_457);
         let v4_463 = -(v4_462);
-        let v4_465 = qd[4] * qd[4];
-        let v4_466 = Self::__fma(
-            (-9.81),
-            v4_416,
-            Self::__fma(0.0399, v4_465, 0.005 * qdd[4]),
-        );
-        let v4_468 = -v4_451 - v4_459;
-        let v4_470 = Self::__fma(v4_s423, v4_468, v4_449);
-        let v4_471 = Self::__fma((-2.0), v4_434, -v4_439);
-        let v4_472 = Self::__fma(
-            (-0.0399),
-            v4_470,
-            Self::__fma(0.005, v4_471, -(v4_s423) * v4_466),
-        );
-        let v4_473 = -(v4_472);
+        let v4_464 = qdd[5] + v4_454;
+        let v4_467 = qd[4] * qd[4] * v4_s431 * v4_s431;
+        let v4_468 = v4_467 - v4_459;
+        let v4_470 = Self::__fma(v4_c431, v4_468, -(v4_s431) * v4_464);
+        let v4_471 = -(v4_470);
+        let v4_473 = qd[4] * qd[4];
         let v4_474 = Self::__fma(
-            9.81,
-            v4_416,
-            Self::__fma((-0.0399), v4_465, (-0.005) * qdd[4]),
+            170.99956542462715,
+            v4_c422,
+            Self::__fma(7.9799999999999995, v4_473, qdd[4]),
         );
-        let v4_476 = -v4_456;
-        let v4_478 = -v4_451 - v4_450;
-        let v4_480 = Self::__fma(v4_s423, v4_476, v4_c423 * v4_478);
-        let v4_481 = Self::__fma(
-            (-0.0399),
-            v4_480,
-            Self::__fma(0.005, v4_442, v4_c423 * v4_474),
+        let v4_476 = -v4_459 - v4_467;
+        let v4_478 = Self::__fma(v4_s431, v4_476, v4_457);
+        let v4_479 = Self::__fma((-2.0), v4_442, -v4_447);
+        let v4_480 = Self::__fma(
+            7.9799999999999995,
+            v4_478,
+            Self::__fma(v4_s431, v4_474, -v4_479),
         );
-        let v4_482 = -(v4_481);
-        let v4_488 = Self::__fma(v4_s483, v4_433, -(qd[5]) * v4_c483);
-        let v4_491 = Self::__fma(v4_c483, v4_433, qd[5] * v4_s483);
-        let v4_492 = -v4_491;
-        let v4_493 = v4_488 * v4_492;
-        let v4_499 = Self::__fma(v4_c483, v4_431, -(qdd[5]) * v4_s483);
-        let v4_500 = Self::__fma(qd[6], v4_488, v4_499);
-        let v4_504 = qd[6] + v4_429;
-        let v4_506 = v4_504 * v4_492;
-        let v4_507 = v4_s483 * v4_506;
-        let v4_508 = Self::__fma(v4_c483, v4_500, -v4_507);
-        let v4_510 = Self::__fma(v4_c423, v4_508, v4_s423 * v4_493);
-        let v4_511 = -(v4_510);
-        let v4_512 = v4_504 * v4_488;
-        let v4_514 = v4_500 - v4_512;
-        let v4_516 = v4_492 * v4_492;
-        let v4_517 = v4_504 * v4_504;
-        let v4_518 = v4_516 - v4_517;
-        let v4_522 = v4_439 + v4_434;
-        let v4_523 = qdd[6] + v4_522;
-        let v4_524 = v4_523 + v4_493;
-        let v4_527 = Self::__fma(v4_c483, v4_524, v4_s483 * v4_518);
-        let v4_529 = Self::__fma(v4_c423, v4_527, -(v4_s423) * v4_514);
-        let v4_530 = -(v4_529);
-        let v4_534 = Self::__fma(
-            -(v4_s483),
-            v4_431,
-            Self::__fma(-(qd[6]), v4_492, -(qdd[5]) * v4_c483),
+        let v4_481 = 0.005 * v4_480;
+        let v4_482 = Self::__fma(
+            0.0466667852645357,
+            v4_473,
+            Self::__fma(0.00584796807826262, qdd[4], v4_c422),
         );
-        let v4_536 = v4_506 - v4_534;
-        let v4_538 = v4_512 + v4_500;
-        let v4_541 = Self::__fma(v4_s483, v4_538, v4_c483 * v4_536);
-        let v4_543 = v4_488 * v4_488;
-        let v4_544 = v4_543 - v4_516;
-        let v4_546 = Self::__fma(v4_c423, v4_541, -(v4_s423) * v4_544);
-        let v4_547 = -(v4_546);
-        let v4_548 = -v4_506 - v4_534;
-        let v4_550 = v4_523 - v4_493;
-        let v4_552 = v4_517 - v4_543;
-        let v4_554 = Self::__fma(v4_s483, v4_550, v4_c483 * v4_552);
-        let v4_556 = Self::__fma(v4_c423, v4_554, -(v4_s423) * v4_548);
-        let v4_557 = -(v4_556);
-        let v4_558 = -v4_504;
-        let v4_560 = Self::__fma(-(v4_558), v4_492, -v4_534);
-        let v4_562 = 0.996194698174074 * v4_s423;
-        let v4_564 = Self::__fma(
-            (-9.81),
-            v4_419,
-            Self::__fma((-0.005), v4_465, 0.0399 * qdd[4]),
+        let v4_484 = -v4_464;
+        let v4_486 = -v4_459 - v4_458;
+        let v4_488 = Self::__fma(v4_s431, v4_484, v4_c431 * v4_486);
+        let v4_489 = Self::__fma(
+            0.0466667852645357,
+            v4_488,
+            Self::__fma((-0.00584796807826262), v4_450, v4_c431 * v4_482),
         );
-        let v4_565 = v4_c423 * v4_564;
-        let v4_566 = v4_430 - v4_431;
-        let v4_567 = Self::__fma(0.0177, v4_566, Self::__fma((-9.81), v4_562, v4_565));
-        let v4_569 = Self::__fma((-0.0177), v4_560, v4_s483 * v4_567);
-        let v4_571 = -v4_524;
-        let v4_574 = Self::__fma(v4_504, v4_558, -v4_543);
-        let v4_576 = Self::__fma(v4_s483, v4_574, -(v4_c483) * v4_571);
-        let v4_579 = Self::__fma(v4_c483, v4_574, v4_s483 * v4_571);
-        let v4_582 = Self::__fma(v4_c423, v4_560, v4_s423 * v4_579);
-        let v4_583 = v4_s423 * v4_564;
-        let v4_584 = 0.996194698174074 * v4_c423;
-        let v4_586 = Self::__fma(
-            0.0177,
-            v4_522 - v4_434,
-            Self::__fma(9.81, v4_584, v4_583),
+        let v4_490 = 0.8549978271231358 * v4_489;
+        let v4_496 = Self::__fma(v4_s491, v4_441, -(qd[5]) * v4_c491);
+        let v4_499 = Self::__fma(v4_c491, v4_441, qd[5] * v4_s491);
+        let v4_500 = -v4_499;
+        let v4_501 = v4_496 * v4_500;
+        let v4_507 = Self::__fma(v4_c491, v4_439, -(qdd[5]) * v4_s491);
+        let v4_508 = Self::__fma(qd[6], v4_496, v4_507);
+        let v4_512 = qd[6] + v4_437;
+        let v4_514 = v4_512 * v4_500;
+        let v4_515 = v4_s491 * v4_514;
+        let v4_516 = Self::__fma(v4_c491, v4_508, -v4_515);
+        let v4_518 = Self::__fma(v4_c431, v4_516, v4_s431 * v4_501);
+        let v4_519 = -(v4_518);
+        let v4_520 = v4_512 * v4_496;
+        let v4_522 = v4_508 - v4_520;
+        let v4_524 = v4_500 * v4_500;
+        let v4_525 = v4_512 * v4_512;
+        let v4_526 = v4_524 - v4_525;
+        let v4_530 = v4_447 + v4_442;
+        let v4_531 = qdd[6] + v4_530;
+        let v4_532 = v4_531 + v4_501;
+        let v4_535 = Self::__fma(v4_c491, v4_532, v4_s491 * v4_526);
+        let v4_537 = Self::__fma(v4_c431, v4_535, -(v4_s431) * v4_522);
+        let v4_538 = -(v4_537);
+        let v4_542 = Self::__fma(
+            -(v4_s491),
+            v4_439,
+            Self::__fma(-(qd[6]), v4_500, -(qdd[5]) * v4_c491),
         );
-        let v4_588 = Self::__fma(
-            (-0.0177),
-            v4_459 + v4_450,
-            Self::__fma(9.81, v4_416, Self::__fma((-0.0399), v4_465, (-0.005) * qdd[4])),
+        let v4_544 = v4_514 - v4_542;
+        let v4_546 = v4_520 + v4_508;
+        let v4_549 = Self::__fma(v4_s491, v4_546, v4_c491 * v4_544);
+        let v4_551 = v4_496 * v4_496;
+        let v4_552 = v4_551 - v4_524;
+        let v4_554 = Self::__fma(v4_c431, v4_549, -(v4_s431) * v4_552);
+        let v4_555 = -(v4_554);
+        let v4_556 = -v4_514 - v4_542;
+        let v4_558 = v4_531 - v4_501;
+        let v4_560 = v4_525 - v4_551;
+        let v4_562 = Self::__fma(v4_s491, v4_558, v4_c491 * v4_560);
+        let v4_564 = Self::__fma(v4_c431, v4_562, -(v4_s431) * v4_556);
+        let v4_565 = -(v4_564);
+        let v4_566 = -v4_512;
+        let v4_568 = Self::__fma(-(v4_566), v4_500, -v4_542);
+        let v4_572 = Self::__fma(
+            (-170.99956542462715),
+            v4_s422,
+            Self::__fma((-7.9799999999999995), qdd[4], v4_473),
         );
-        let v4_590 = Self::__fma(v4_s483, v4_586, v4_c483 * v4_588);
-        let v4_591 = Self::__fma(0.0177, v4_579, -v4_590);
-        let v4_593 = Self::__fma(
-            -(v4_s423),
+        let v4_573 = v4_c431 * v4_572;
+        let v4_574 = v4_438 - v4_439;
+        let v4_575 = Self::__fma(
+            (-0.0018111734070386217),
+            v4_574,
+            Self::__fma(0.0005116309059431135, v4_573, v4_s431),
+        );
+        let v4_577 = Self::__fma(0.0018111734070386217, v4_568, v4_s491 * v4_575);
+        let v4_579 = -v4_532;
+        let v4_582 = Self::__fma(v4_512, v4_566, -v4_551);
+        let v4_584 = Self::__fma(v4_s491, v4_582, -(v4_c491) * v4_579);
+        let v4_587 = Self::__fma(v4_c491, v4_582, v4_s491 * v4_579);
+        let v4_590 = Self::__fma(v4_c431, v4_568, v4_s431 * v4_587);
+        let v4_591 = v4_s431 * v4_572;
+        let v4_594 = Self::__fma(
+            0.2824858757062147,
             v4_591,
+            Self::__fma((-552.1282479710546), v4_c431, v4_442),
+        ) - v4_530;
+        let v4_596 = Self::__fma(
+            48.30496198435795,
+            v4_c422,
+            Self::__fma(
+                2.254237288135593,
+                v4_473,
+                Self::__fma(0.2824858757062147, qdd[4], v4_467),
+            ),
+        ) + v4_458;
+        let v4_598 = Self::__fma(v4_c491, v4_596, v4_s491 * v4_594);
+        let v4_599 = v4_587 + v4_598;
+        let v4_601 = 9.772669989087667 * v4_c431;
+        let v4_603 = 0.0177 * v4_s431;
+        let v4_605 = Self::__fma(
+            (-0.0399),
+            v4_590,
+            Self::__fma(
+                -(v4_603),
+                v4_599,
+                Self::__fma(-(v4_601), v4_577, (-0.005) * v4_584),
+            ),
+        );
+        let v4_606 = -(v4_605);
+        let v4_610 = Self::__fma(v4_c491, v4_520, v4_515);
+        let v4_612 = Self::__fma(v4_c431, v4_610, -(v4_s431) * v4_531);
+        let v4_613 = -(v4_612);
+        let v4_616 = Self::__fma(v4_499, v4_500, -v4_525);
+        let v4_619 = Self::__fma(v4_496, v4_499, v4_531);
+        let v4_621 = Self::__fma(v4_s491, v4_619, -(v4_c491) * v4_616);
+        let v4_624 = Self::__fma(v4_c491, v4_619, v4_s491 * v4_616);
+        let v4_626 = -v4_546;
+        let v4_628 = Self::__fma(v4_s431, v4_624, v4_c431 * v4_626);
+        let v4_629 = Self::__fma(
+            (-0.2824858757062147),
+            v4_573,
+            Self::__fma((-552.1282479710546), v4_s431, v4_574),
+        );
+        let v4_631 = Self::__fma(v4_c491, v4_629, v4_626);
+        let v4_635 = Self::__fma(-(v4_s491), v4_596, v4_c491 * v4_594);
+        let v4_636 = v4_624 - v4_635;
+        let v4_638 = 0.0177 * v4_c431;
+        let v4_641 = Self::__fma(
+            -(v4_603),
+            v4_636,
             Self::__fma(
                 (-0.0399),
-                v4_582,
-                Self::__fma(v4_c423, v4_569, (-0.005) * v4_576),
+                v4_628,
+                Self::__fma(-(v4_638), v4_631, (-0.005) * v4_621),
             ),
         );
-        let v4_594 = -(v4_593);
-        let v4_598 = Self::__fma(v4_c483, v4_512, v4_507);
-        let v4_600 = Self::__fma(v4_c423, v4_598, -(v4_s423) * v4_523);
-        let v4_601 = -(v4_600);
-        let v4_604 = Self::__fma(v4_491, v4_492, -v4_517);
-        let v4_607 = Self::__fma(v4_488, v4_491, v4_523);
-        let v4_609 = Self::__fma(v4_s483, v4_607, -(v4_c483) * v4_604);
-        let v4_612 = Self::__fma(v4_c483, v4_607, v4_s483 * v4_604);
-        let v4_614 = -v4_538;
-        let v4_616 = Self::__fma(v4_s423, v4_612, v4_c423 * v4_614);
-        let v4_617 = Self::__fma((-0.0177), v4_566, Self::__fma(9.81, v4_562, -v4_565));
-        let v4_619 = Self::__fma(v4_c483, v4_617, (-0.0177) * v4_614);
-        let v4_623 = Self::__fma(-(v4_c483), v4_586, v4_s483 * v4_588);
-        let v4_624 = Self::__fma(0.0177, v4_612, -v4_623);
-        let v4_626 = Self::__fma(
-            -(v4_s423),
-            v4_624,
+        let v4_642 = -(v4_641);
+        let v4_648 = Self::__fma(v4_c643, v4_500, v4_s643 * v4_496);
+        let v4_652 = Self::__fma(-(v4_s643), v4_500, v4_c643 * v4_496);
+        let v4_653 = v4_648 * v4_652;
+        let v4_659 = Self::__fma(v4_s643, v4_542, v4_c643 * v4_508);
+        let v4_660 = Self::__fma(qd[7], v4_652, v4_659);
+        let v4_663 = qd[7] + v4_512;
+        let v4_665 = v4_663 * v4_648;
+        let v4_666 = v4_c643 * v4_665;
+        let v4_667 = Self::__fma(v4_s643, v4_660, v4_666);
+        let v4_669 = v4_s643 * v4_665;
+        let v4_671 = Self::__fma(v4_c643, v4_660, -v4_669);
+        let v4_673 = Self::__fma(v4_c491, v4_671, -(v4_s491) * v4_667);
+        let v4_675 = Self::__fma(v4_c431, v4_673, v4_s431 * v4_653);
+        let v4_676 = -(v4_675);
+        let v4_677 = v4_663 * v4_652;
+        let v4_679 = v4_660 - v4_677;
+        let v4_681 = v4_648 * v4_648;
+        let v4_682 = v4_663 * v4_663;
+        let v4_683 = v4_681 - v4_682;
+        let v4_687 = qdd[7] + v4_531;
+        let v4_688 = v4_687 + v4_653;
+        let v4_691 = Self::__fma(v4_c643, v4_688, v4_s643 * v4_683);
+        let v4_695 = Self::__fma(-(v4_c643), v4_683, v4_s643 * v4_688);
+        let v4_697 = Self::__fma(-(v4_s491), v4_695, v4_c491 * v4_691);
+        let v4_699 = Self::__fma(v4_c431, v4_697, -(v4_s431) * v4_679);
+        let v4_700 = -(v4_699);
+        let v4_705 = Self::__fma(
+            -(v4_s643),
+            v4_508,
+            Self::__fma(v4_c643, v4_542, -(qd[7]) * v4_648),
+        );
+        let v4_706 = v4_665 - v4_705;
+        let v4_708 = v4_677 + v4_660;
+        let v4_711 = Self::__fma(-(v4_c643), v4_708, v4_s643 * v4_706);
+        let v4_715 = Self::__fma(v4_s643, v4_708, v4_c643 * v4_706);
+        let v4_717 = Self::__fma(v4_c491, v4_715, -(v4_s491) * v4_711);
+        let v4_719 = v4_652 * v4_652;
+        let v4_720 = v4_719 - v4_681;
+        let v4_722 = Self::__fma(v4_c431, v4_717, -(v4_s431) * v4_720);
+        let v4_723 = -(v4_722);
+        let v4_724 = v4_682 - v4_719;
+        let v4_726 = v4_687 - v4_653;
+        let v4_728 = Self::__fma(v4_s643, v4_726, v4_c643 * v4_724);
+        let v4_732 = Self::__fma(-(v4_c643), v4_726, v4_s643 * v4_724);
+        let v4_734 = Self::__fma(-(v4_s491), v4_732, v4_c491 * v4_728);
+        let v4_736 = -v4_665 - v4_705;
+        let v4_738 = Self::__fma(v4_c431, v4_734, -(v4_s431) * v4_736);
+        let v4_739 = -(v4_738);
+        let v4_740 = -v4_688;
+        let v4_742 = -v4_663;
+        let v4_744 = Self::__fma(v4_663, v4_742, -v4_719);
+        let v4_746 = Self::__fma(v4_c643, v4_744, v4_s643 * v4_740);
+        let v4_750 = Self::__fma(v4_s643, v4_744, -(v4_c643) * v4_740);
+        let v4_752 = Self::__fma(v4_c491, v4_750, v4_s491 * v4_746);
+        let v4_755 = Self::__fma(v4_c491, v4_746, -(v4_s491) * v4_750);
+        let v4_756 = Self::__fma((-0.0177), v4_635, 0.0514 * (v4_531 - v4_501));
+        let v4_758 = 0.0177 * v4_598;
+        let v4_759 = Self::__fma((-0.0514), v4_525 + v4_524, -v4_758);
+        let v4_761 = Self::__fma(v4_c643, v4_759, v4_s643 * v4_756);
+        let v4_762 = Self::__fma(0.0177, v4_755, Self::__fma(0.0514, v4_746, -v4_761));
+        let v4_766 = Self::__fma(-(v4_742), v4_648, -v4_705);
+        let v4_768 = Self::__fma(v4_s431, v4_755, v4_c431 * v4_766);
+        let v4_769 = v4_520 + v4_508;
+        let v4_770 = Self::__fma(
+            0.005259565713095207,
+            v4_769,
             Self::__fma(
-                v4_c423,
-                v4_619,
-                Self::__fma((-0.0399), v4_616, (-0.005) * v4_609),
+                (-0.0018111734070386217),
+                v4_574,
+                Self::__fma(0.0005116309059431135, v4_573, v4_s431),
             ),
         );
-        let v4_627 = -(v4_626);
-        let v4_633 = Self::__fma(v4_c628, v4_492, v4_s628 * v4_488);
-        let v4_637 = Self::__fma(-(v4_s628), v4_492, v4_c628 * v4_488);
-        let v4_638 = v4_633 * v4_637;
-        let v4_644 = Self::__fma(v4_s628, v4_534, v4_c628 * v4_500);
-        let v4_645 = Self::__fma(qd[7], v4_637, v4_644);
-        let v4_648 = qd[7] + v4_504;
-        let v4_650 = v4_648 * v4_633;
-        let v4_651 = v4_c628 * v4_650;
-        let v4_652 = Self::__fma(v4_s628, v4_645, v4_651);
-        let v4_654 = v4_s628 * v4_650;
-        let v4_656 = Self::__fma(v4_c628, v4_645, -v4_654);
-        let v4_658 = Self::__fma(v4_c483, v4_656, -(v4_s483) * v4_652);
-        let v4_660 = Self::__fma(v4_c423, v4_658, v4_s423 * v4_638);
-        let v4_661 = -(v4_660);
-        let v4_662 = v4_648 * v4_637;
-        let v4_664 = v4_645 - v4_662;
-        let v4_666 = v4_633 * v4_633;
-        let v4_667 = v4_648 * v4_648;
-        let v4_668 = v4_666 - v4_667;
-        let v4_672 = qdd[7] + v4_523;
-        let v4_673 = v4_672 + v4_638;
-        let v4_676 = Self::__fma(v4_c628, v4_673, v4_s628 * v4_668);
-        let v4_680 = Self::__fma(-(v4_c628), v4_668, v4_s628 * v4_673);
-        let v4_682 = Self::__fma(-(v4_s483), v4_680, v4_c483 * v4_676);
-        let v4_684 = Self::__fma(v4_c423, v4_682, -(v4_s423) * v4_664);
-        let v4_685 = -(v4_684);
-        let v4_690 = Self::__fma(
-            -(v4_s628),
-            v4_500,
-            Self::__fma(v4_c628, v4_534, -(qd[7]) * v4_633),
+        let v4_772 = Self::__fma(0.005259565713095207, v4_766, v4_s643 * v4_770);
+        let v4_774 = v4_c643 * v4_770;
+        let v4_776 = Self::__fma(
+            v4_c491,
+            v4_772,
+            Self::__fma(0.0018111734070386217, v4_766, v4_s491 * v4_774),
         );
-        let v4_691 = v4_650 - v4_690;
-        let v4_693 = v4_662 + v4_645;
-        let v4_696 = Self::__fma(-(v4_c628), v4_693, v4_s628 * v4_691);
-        let v4_700 = Self::__fma(v4_s628, v4_693, v4_c628 * v4_691);
-        let v4_702 = Self::__fma(v4_c483, v4_700, -(v4_s483) * v4_696);
-        let v4_704 = v4_637 * v4_637;
-        let v4_705 = v4_704 - v4_666;
-        let v4_707 = Self::__fma(v4_c423, v4_702, -(v4_s423) * v4_705);
-        let v4_708 = -(v4_707);
-        let v4_709 = v4_667 - v4_704;
-        let v4_711 = v4_672 - v4_638;
-        let v4_713 = Self::__fma(v4_s628, v4_711, v4_c628 * v4_709);
-        let v4_717 = Self::__fma(-(v4_c628), v4_711, v4_s628 * v4_709);
-        let v4_719 = Self::__fma(-(v4_s483), v4_717, v4_c483 * v4_713);
-        let v4_721 = -v4_650 - v4_690;
-        let v4_723 = Self::__fma(v4_c423, v4_719, -(v4_s423) * v4_721);
-        let v4_724 = -(v4_723);
-        let v4_725 = -v4_673;
-        let v4_727 = -v4_648;
-        let v4_729 = Self::__fma(v4_648, v4_727, -v4_704);
-        let v4_731 = Self::__fma(v4_c628, v4_729, v4_s628 * v4_725);
-        let v4_735 = Self::__fma(v4_s628, v4_729, -(v4_c628) * v4_725);
-        let v4_737 = Self::__fma(v4_c483, v4_735, v4_s483 * v4_731);
-        let v4_740 = Self::__fma(v4_c483, v4_731, -(v4_s483) * v4_735);
-        let v4_741 = Self::__fma(0.0514, v4_523 - v4_493, -v4_623);
-        let v4_743 = -v4_590;
-        let v4_744 = Self::__fma((-0.0514), v4_517 + v4_516, -v4_743);
-        let v4_746 = Self::__fma(v4_c628, v4_744, v4_s628 * v4_741);
-        let v4_747 = Self::__fma(0.0177, v4_740, Self::__fma(0.0514, v4_731, -v4_746));
-        let v4_751 = Self::__fma(-(v4_727), v4_633, -v4_690);
-        let v4_753 = Self::__fma(v4_s423, v4_740, v4_c423 * v4_751);
-        let v4_754 = v4_512 + v4_500;
-        let v4_755 = Self::__fma(
-            (-0.0514),
-            v4_754,
-            Self::__fma(0.0177, v4_566, Self::__fma((-9.81), v4_562, v4_565)),
-        );
-        let v4_757 = Self::__fma((-0.0514), v4_751, v4_s628 * v4_755);
-        let v4_759 = v4_c628 * v4_755;
-        let v4_761 = Self::__fma(
-            v4_c483,
-            v4_757,
-            Self::__fma((-0.0177), v4_751, v4_s483 * v4_759),
-        );
-        let v4_763 = Self::__fma(
-            -(v4_s423),
-            v4_747,
+        let v4_779 = Self::__fma(
+            -(v4_s431),
+            v4_762,
             Self::__fma(
-                v4_c423,
-                v4_761,
-                Self::__fma((-0.0399), v4_753, (-0.005) * v4_737),
+                -(v4_601),
+                v4_776,
+                Self::__fma((-0.0399), v4_768, (-0.005) * v4_752),
             ),
         );
-        let v4_764 = -(v4_763);
-        let v4_768 = Self::__fma(v4_c628, v4_662, v4_654);
-        let v4_771 = Self::__fma(v4_s628, v4_662, -v4_651);
-        let v4_773 = Self::__fma(-(v4_s483), v4_771, v4_c483 * v4_768);
-        let v4_775 = Self::__fma(v4_c423, v4_773, -(v4_s423) * v4_672);
-        let v4_776 = -(v4_775);
-        let v4_777 = -v4_633;
-        let v4_779 = Self::__fma(v4_637, v4_777, v4_672);
-        let v4_782 = Self::__fma(v4_633, v4_777, -v4_667);
-        let v4_784 = Self::__fma(v4_s628, v4_782, v4_c628 * v4_779);
-        let v4_788 = Self::__fma(v4_s628, v4_779, -(v4_c628) * v4_782);
-        let v4_790 = Self::__fma(-(v4_s483), v4_788, v4_c483 * v4_784);
-        let v4_792 = -v4_693;
-        let v4_794 = Self::__fma(v4_s423, v4_790, v4_c423 * v4_792);
-        let v4_797 = Self::__fma(-(v4_s628), v4_744, v4_c628 * v4_741);
-        let v4_798 = Self::__fma(0.0177, v4_790, Self::__fma(0.0514, v4_784, v4_797));
-        let v4_802 = Self::__fma(v4_c483, v4_788, v4_s483 * v4_784);
-        let v4_803 = Self::__fma(
-            0.0514,
-            v4_754,
-            Self::__fma((-0.0177), v4_566, Self::__fma(9.81, v4_562, -v4_565)),
-        );
-        let v4_805 = Self::__fma((-0.0514), v4_792, v4_c628 * v4_803);
-        let v4_807 = v4_s628 * v4_803;
-        let v4_809 = Self::__fma(
-            v4_c483,
-            v4_805,
-            Self::__fma((-0.0177), v4_792, -(v4_s483) * v4_807),
-        );
-        let v4_811 = Self::__fma(
-            -(v4_s423),
-            v4_798,
+        let v4_780 = -(v4_779);
+        let v4_784 = Self::__fma(v4_c643, v4_677, v4_669);
+        let v4_787 = Self::__fma(v4_s643, v4_677, -v4_666);
+        let v4_789 = Self::__fma(-(v4_s491), v4_787, v4_c491 * v4_784);
+        let v4_791 = Self::__fma(v4_c431, v4_789, -(v4_s431) * v4_687);
+        let v4_792 = -(v4_791);
+        let v4_793 = -v4_648;
+        let v4_795 = Self::__fma(v4_652, v4_793, v4_687);
+        let v4_798 = Self::__fma(v4_648, v4_793, -v4_682);
+        let v4_800 = Self::__fma(v4_s643, v4_798, v4_c643 * v4_795);
+        let v4_804 = Self::__fma(v4_s643, v4_795, -(v4_c643) * v4_798);
+        let v4_806 = Self::__fma(-(v4_s491), v4_804, v4_c491 * v4_800);
+        let v4_808 = -v4_708;
+        let v4_810 = Self::__fma(v4_s431, v4_806, v4_c431 * v4_808);
+        let v4_813 = Self::__fma(-(v4_s643), v4_759, v4_c643 * v4_756);
+        let v4_814 = Self::__fma(0.0177, v4_806, Self::__fma(0.0514, v4_800, v4_813));
+        let v4_818 = Self::__fma(v4_c491, v4_804, v4_s491 * v4_800);
+        let v4_819 = Self::__fma(
+            (-2.903954802259887),
+            v4_769,
             Self::__fma(
-                v4_c423,
-                v4_809,
-                Self::__fma((-0.0399), v4_794, (-0.005) * v4_802),
+                (-0.2824858757062147),
+                v4_573,
+                Self::__fma((-552.1282479710546), v4_s431, v4_574),
             ),
         );
-        let v4_812 = -(v4_811);
-        let v4_813 = v4_450 - v4_459;
-        let v4_814 = -(v4_425);
-        let v4_815 = Self::__fma((-9.81), v4_562, v4_565);
-        let v4_816 = Self::__fma((-9.81), v4_584, -v4_583);
-        let v4_817 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v4_818 = v4_c483 * v4_506;
-        let v4_820 = Self::__fma(v4_s483, v4_500, v4_818);
-        let v4_821 = -(v4_820);
-        let v4_824 = Self::__fma(-(v4_c483), v4_518, v4_s483 * v4_524);
-        let v4_825 = -(v4_824);
-        let v4_828 = Self::__fma(-(v4_c483), v4_538, v4_s483 * v4_536);
-        let v4_829 = -(v4_828);
-        let v4_832 = Self::__fma(-(v4_c483), v4_550, v4_s483 * v4_552);
+        let v4_821 = 0.3443579766536965 * v4_c643;
+        let v4_823 = Self::__fma(v4_821, v4_819, v4_808);
+        let v4_825 = v4_s643 * v4_819;
+        let v4_827 = 2.903954802259887 * v4_c491;
+        let v4_829 = Self::__fma(
+            v4_827,
+            v4_823,
+            Self::__fma(-(v4_s491), v4_825, v4_808),
+        );
+        let v4_832 = Self::__fma(
+            -(v4_s431),
+            v4_814,
+            Self::__fma(
+                -(v4_638),
+                v4_829,
+                Self::__fma((-0.0399), v4_810, (-0.005) * v4_818),
+            ),
+        );
         let v4_833 = -(v4_832);
-        let v4_834 = v4_c483 * v4_567;
-        let v4_836 = Self::__fma(v4_s483, v4_512, -v4_818);
-        let v4_837 = -(v4_836);
-        let v4_838 = -(v4_s483 * v4_617);
-        let v4_841 = Self::__fma(v4_c483, v4_652, v4_s483 * v4_656);
+        let v4_834 = v4_458 - v4_467;
+        let v4_835 = -(v4_433);
+        let v4_836 = Self::__fma((-0.005), v4_573, (-9.772669989087667) * v4_s431);
+        let v4_837 = Self::__fma(0.005, v4_591, (-9.772669989087667) * v4_c431);
+        let v4_838 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v4_839 = v4_c491 * v4_514;
+        let v4_841 = Self::__fma(v4_s491, v4_508, v4_839);
         let v4_842 = -(v4_841);
-        let v4_845 = Self::__fma(v4_c483, v4_680, v4_s483 * v4_676);
+        let v4_845 = Self::__fma(-(v4_c491), v4_526, v4_s491 * v4_532);
         let v4_846 = -(v4_845);
-        let v4_849 = Self::__fma(v4_s483, v4_700, v4_c483 * v4_696);
+        let v4_849 = Self::__fma(-(v4_c491), v4_546, v4_s491 * v4_544);
         let v4_850 = -(v4_849);
-        let v4_853 = Self::__fma(v4_s483, v4_713, v4_c483 * v4_717);
+        let v4_853 = Self::__fma(-(v4_c491), v4_558, v4_s491 * v4_560);
         let v4_854 = -(v4_853);
-        let v4_857 = Self::__fma(v4_s483, v4_757, -(v4_c483) * v4_759);
+        let v4_855 = -(9.772669989087667 * v4_c491 * v4_575);
+        let v4_857 = Self::__fma(v4_s491, v4_520, -v4_839);
         let v4_858 = -(v4_857);
-        let v4_861 = Self::__fma(v4_c483, v4_771, v4_s483 * v4_768);
-        let v4_862 = -(v4_861);
-        let v4_865 = Self::__fma(v4_s483, v4_805, v4_c483 * v4_807);
-        let v4_866 = -(v4_865);
-        let v4_867 = -(v4_493);
-        let v4_868 = -v4_623;
-        let v4_869 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v4_870 = -(v4_638);
-        let v4_871 = Self::__fma(0.0514, v4_731, -v4_746);
-        let v4_872 = Self::__fma(0.0514, v4_784, v4_797);
-        let v4_873 = -v4_746;
-        let v4_875 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v4_878 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v4_882 = qd[8] * v4_c880;
-        let v4_883 = qd[9] * v4_882;
-        let v4_886 = qdd[8] * v4_s880;
-        let v4_888 = -v4_886 - v4_883;
-        let v4_891 = Self::__fma(v4_s880, v4_888, -(v4_s880) * v4_883);
-        let v4_892 = -(v4_891);
-        let v4_893 = qd[9] * qd[9];
-        let v4_894 = qd[8] * qd[8] * v4_s880 * v4_s880;
-        let v4_895 = v4_894 - v4_893;
-        let v4_898 = qd[8] * qd[8] * v4_c880;
-        let v4_899 = v4_s880 * v4_898;
-        let v4_901 = qdd[9] + v4_899;
-        let v4_903 = Self::__fma(v4_s880, v4_901, -(v4_c880) * v4_895);
-        let v4_904 = -(v4_903);
-        let v4_905 = Self::__fma((-2.0), v4_883, -v4_886);
-        let v4_908 = qd[8] * v4_s880;
-        let v4_909 = qd[9] * v4_908;
-        let v4_910 = Self::__fma(-(qdd[8]), v4_c880, v4_909);
-        let v4_911 = -v4_909 - v4_910;
-        let v4_913 = Self::__fma(v4_s880, v4_911, -(v4_c880) * v4_905);
-        let v4_914 = -(v4_913);
-        let v4_915 = qdd[9] - v4_899;
-        let v4_918 = qd[8] * qd[8] * v4_c880 * v4_c880;
-        let v4_919 = v4_893 - v4_918;
-        let v4_921 = Self::__fma(v4_s880, v4_919, -(v4_c880) * v4_915);
-        let v4_922 = -(v4_921);
-        let v4_926 = qd[9] + qd[10];
-        let v4_931 = Self::__fma(v4_c923, v4_908, v4_s923 * v4_882);
-        let v4_932 = -v4_931;
-        let v4_933 = v4_926 * v4_932;
-        let v4_934 = v4_s923 * v4_933;
-        let v4_937 = Self::__fma(-(v4_c923), v4_882, v4_s923 * v4_908);
-        let v4_941 = Self::__fma(v4_s923, v4_910, v4_c923 * v4_888);
-        let v4_942 = Self::__fma(qd[10], v4_937, v4_941);
-        let v4_945 = Self::__fma(v4_c923, v4_942, -v4_934);
-        let v4_948 = v4_c923 * v4_933;
-        let v4_949 = Self::__fma(v4_s923, v4_942, v4_948);
-        let v4_951 = Self::__fma(v4_c880, v4_949, v4_s880 * v4_945);
-        let v4_952 = -(v4_951);
-        let v4_953 = v4_937 * v4_932;
-        let v4_956 = qdd[10] + qdd[9];
-        let v4_957 = v4_956 + v4_953;
-        let v4_960 = v4_932 * v4_932;
-        let v4_961 = v4_926 * v4_926;
-        let v4_962 = v4_960 - v4_961;
-        let v4_964 = Self::__fma(-(v4_c923), v4_962, v4_s923 * v4_957);
-        let v4_968 = Self::__fma(v4_s923, v4_962, v4_c923 * v4_957);
-        let v4_970 = Self::__fma(v4_s880, v4_968, v4_c880 * v4_964);
-        let v4_971 = -(v4_970);
-        let v4_975 = Self::__fma(
+        let v4_859 = 0.0177 * v4_s491 * v4_629;
+        let v4_862 = Self::__fma(v4_c491, v4_667, v4_s491 * v4_671);
+        let v4_863 = -(v4_862);
+        let v4_866 = Self::__fma(v4_c491, v4_695, v4_s491 * v4_691);
+        let v4_867 = -(v4_866);
+        let v4_870 = Self::__fma(v4_s491, v4_715, v4_c491 * v4_711);
+        let v4_871 = -(v4_870);
+        let v4_874 = Self::__fma(v4_s491, v4_728, v4_c491 * v4_732);
+        let v4_875 = -(v4_874);
+        let v4_878 = Self::__fma(v4_s491, v4_772, -(v4_c491) * v4_774);
+        let v4_879 = 9.772669989087667 * v4_878;
+        let v4_882 = Self::__fma(v4_c491, v4_787, v4_s491 * v4_784);
+        let v4_883 = -(v4_882);
+        let v4_886 = 0.3443579766536965 * v4_c491;
+        let v4_888 = Self::__fma(v4_s491, v4_823, v4_886 * v4_825);
+        let v4_889 = 0.0514 * v4_888;
+        let v4_890 = -(v4_501);
+        let v4_891 = (-0.0177) * v4_635;
+        let v4_892 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v4_893 = -(v4_653);
+        let v4_894 = Self::__fma(0.0514, v4_746, -v4_761);
+        let v4_895 = Self::__fma(0.0514, v4_800, v4_813);
+        let v4_896 = -v4_761;
+        let v4_898 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v4_901 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v4_905 = qd[8] * v4_c903;
+        let v4_906 = qd[9] * v4_905;
+        let v4_909 = qdd[8] * v4_s903;
+        let v4_911 = -v4_909 - v4_906;
+        let v4_914 = Self::__fma(v4_s903, v4_911, -(v4_s903) * v4_906);
+        let v4_915 = -(v4_914);
+        let v4_916 = qd[9] * qd[9];
+        let v4_917 = qd[8] * qd[8] * v4_s903 * v4_s903;
+        let v4_918 = v4_917 - v4_916;
+        let v4_921 = qd[8] * qd[8] * v4_c903;
+        let v4_922 = v4_s903 * v4_921;
+        let v4_924 = qdd[9] + v4_922;
+        let v4_926 = Self::__fma(v4_s903, v4_924, -(v4_c903) * v4_918);
+        let v4_927 = -(v4_926);
+        let v4_928 = Self::__fma((-2.0), v4_906, -v4_909);
+        let v4_931 = qd[8] * v4_s903;
+        let v4_932 = qd[9] * v4_931;
+        let v4_933 = Self::__fma(-(qdd[8]), v4_c903, v4_932);
+        let v4_934 = -v4_932 - v4_933;
+        let v4_936 = Self::__fma(v4_s903, v4_934, -(v4_c903) * v4_928);
+        let v4_937 = -(v4_936);
+        let v4_938 = qdd[9] - v4_922;
+        let v4_941 = qd[8] * qd[8] * v4_c903 * v4_c903;
+        let v4_942 = v4_916 - v4_941;
+        let v4_944 = Self::__fma(v4_s903, v4_942, -(v4_c903) * v4_938);
+        let v4_945 = -(v4_944);
+        let v4_949 = qd[9] + qd[10];
+        let v4_954 = Self::__fma(v4_c946, v4_931, v4_s946 * v4_905);
+        let v4_955 = -v4_954;
+        let v4_956 = v4_949 * v4_955;
+        let v4_957 = v4_s946 * v4_956;
+        let v4_960 = Self::__fma(-(v4_c946), v4_905, v4_s946 * v4_931);
+        let v4_964 = Self::__fma(v4_s946, v4_933, v4_c946 * v4_911);
+        let v4_965 = Self::__fma(qd[10], v4_960, v4_964);
+        let v4_968 = Self::__fma(v4_c946, v4_965, -v4_957);
+        let v4_971 = v4_c946 * v4_956;
+        let v4_972 = Self::__fma(v4_s946, v4_965, v4_971);
+        let v4_974 = Self::__fma(v4_c903, v4_972, v4_s903 * v4_968);
+        let v4_975 = -(v4_974);
+        let v4_976 = v4_960 * v4_955;
+        let v4_979 = qdd[10] + qdd[9];
+        let v4_980 = v4_979 + v4_976;
+        let v4_983 = v4_955 * v4_955;
+        let v4_984 = v4_949 * v4_949;
+        let v4_985 = v4_983 - v4_984;
+        let v4_987 = Self::__fma(-(v4_c946), v4_985, v4_s946 * v4_980);
+        let v4_991 = Self::__fma(v4_s946, v4_985, v4_c946 * v4_980);
+        let v4_993 = Self::__fma(v4_s903, v4_991, v4_c903 * v4_987);
+        let v4_994 = -(v4_993);
+        let v4_998 = Self::__fma(
             -(qd[10]),
-            v4_932,
-            Self::__fma(v4_c923, v4_910, -(v4_s923) * v4_888),
+            v4_955,
+            Self::__fma(v4_c946, v4_933, -(v4_s946) * v4_911),
         );
-        let v4_977 = v4_933 - v4_975;
-        let v4_979 = v4_926 * v4_937;
-        let v4_981 = v4_979 + v4_942;
-        let v4_984 = Self::__fma(-(v4_c923), v4_981, v4_s923 * v4_977);
-        let v4_988 = Self::__fma(v4_s923, v4_981, v4_c923 * v4_977);
-        let v4_990 = Self::__fma(v4_s880, v4_988, v4_c880 * v4_984);
-        let v4_991 = -(v4_990);
-        let v4_992 = v4_937 * v4_937;
-        let v4_993 = v4_961 - v4_992;
-        let v4_995 = v4_956 - v4_953;
-        let v4_997 = Self::__fma(v4_s923, v4_995, v4_c923 * v4_993);
-        let v4_1001 = Self::__fma(-(v4_c923), v4_995, v4_s923 * v4_993);
-        let v4_1003 = Self::__fma(v4_c880, v4_1001, v4_s880 * v4_997);
-        let v4_1004 = -(v4_1003);
-        let v4_1005 = v4_883 - v4_888;
-        let v4_1006 = 0.054 * v4_1005;
-        let v4_1009 = -v4_926;
-        let v4_1011 = Self::__fma(-(v4_1009), v4_932, -v4_975);
-        let v4_1012 = Self::__fma((-0.054), v4_1011, v4_s923 * v4_1006);
-        let v4_1014 = Self::__fma(v4_s880, v4_1012, -(v4_c880 * v4_c923) * v4_1006);
-        let v4_1015 = -(v4_1014);
-        let v4_1017 = Self::__fma(v4_s923, v4_979, -v4_948);
-        let v4_1020 = Self::__fma(v4_c923, v4_979, v4_934);
-        let v4_1022 = Self::__fma(v4_c880, v4_1017, v4_s880 * v4_1020);
-        let v4_1023 = -(v4_1022);
-        let v4_1024 = (-0.054) * v4_1005;
-        let v4_1026 = -v4_981;
-        let v4_1028 = Self::__fma((-0.054), v4_1026, v4_c923 * v4_1024);
-        let v4_1030 = Self::__fma(v4_s880, v4_1028, v4_c880 * v4_s923 * v4_1024);
-        let v4_1031 = -(v4_1030);
-        let v4_1038 = Self::__fma(-(v4_s1033), v4_932, v4_c1033 * v4_937);
-        let v4_1042 = Self::__fma(v4_s1033, v4_975, v4_c1033 * v4_942);
-        let v4_1043 = Self::__fma(qd[11], v4_1038, v4_1042);
-        let v4_1048 = Self::__fma(v4_c1033, v4_932, v4_s1033 * v4_937);
-        let v4_1050 = qd[11] + v4_926;
-        let v4_1052 = v4_1050 * v4_1048;
-        let v4_1053 = v4_s1033 * v4_1052;
-        let v4_1054 = Self::__fma(v4_c1033, v4_1043, -v4_1053);
-        let v4_1057 = v4_c1033 * v4_1052;
-        let v4_1058 = Self::__fma(v4_s1033, v4_1043, v4_1057);
-        let v4_1060 = Self::__fma(v4_c923, v4_1058, v4_s923 * v4_1054);
-        let v4_1064 = Self::__fma(v4_c923, v4_1054, -(v4_s923) * v4_1058);
-        let v4_1066 = Self::__fma(v4_s880, v4_1064, v4_c880 * v4_1060);
-        let v4_1067 = -(v4_1066);
-        let v4_1068 = v4_1050 * v4_1050;
-        let v4_1069 = v4_1048 * v4_1048;
-        let v4_1070 = v4_1069 - v4_1068;
-        let v4_1072 = v4_1048 * v4_1038;
-        let v4_1075 = qdd[11] + v4_956;
-        let v4_1076 = v4_1075 + v4_1072;
-        let v4_1079 = Self::__fma(v4_c1033, v4_1076, v4_s1033 * v4_1070);
-        let v4_1083 = Self::__fma(-(v4_c1033), v4_1070, v4_s1033 * v4_1076);
-        let v4_1085 = Self::__fma(-(v4_s923), v4_1083, v4_c923 * v4_1079);
-        let v4_1089 = Self::__fma(v4_c923, v4_1083, v4_s923 * v4_1079);
-        let v4_1091 = Self::__fma(v4_c880, v4_1089, v4_s880 * v4_1085);
-        let v4_1092 = -(v4_1091);
-        let v4_1093 = v4_1050 * v4_1038;
-        let v4_1095 = v4_1093 + v4_1043;
-        let v4_1102 = Self::__fma(
-            v4_c1033,
-            v4_975,
-            Self::__fma(-(v4_s1033), v4_942, -(qd[11]) * v4_1048),
+        let v4_1000 = v4_956 - v4_998;
+        let v4_1002 = v4_949 * v4_960;
+        let v4_1004 = v4_1002 + v4_965;
+        let v4_1007 = Self::__fma(-(v4_c946), v4_1004, v4_s946 * v4_1000);
+        let v4_1011 = Self::__fma(v4_s946, v4_1004, v4_c946 * v4_1000);
+        let v4_1013 = Self::__fma(v4_s903, v4_1011, v4_c903 * v4_1007);
+        let v4_1014 = -(v4_1013);
+        let v4_1015 = v4_960 * v4_960;
+        let v4_1016 = v4_984 - v4_1015;
+        let v4_1018 = v4_979 - v4_976;
+        let v4_1020 = Self::__fma(v4_s946, v4_1018, v4_c946 * v4_1016);
+        let v4_1024 = Self::__fma(-(v4_c946), v4_1018, v4_s946 * v4_1016);
+        let v4_1026 = Self::__fma(v4_c903, v4_1024, v4_s903 * v4_1020);
+        let v4_1027 = -(v4_1026);
+        let v4_1028 = v4_906 - v4_911;
+        let v4_1032 = -v4_949;
+        let v4_1034 = Self::__fma(-(v4_1032), v4_955, -v4_998);
+        let v4_1035 = Self::__fma(-(v4_s946), v4_1028, v4_1034);
+        let v4_1037 = Self::__fma(v4_s903, v4_1035, v4_c903 * v4_c946 * v4_1028);
+        let v4_1038 = 0.054 * v4_1037;
+        let v4_1040 = Self::__fma(v4_s946, v4_1002, -v4_971);
+        let v4_1043 = Self::__fma(v4_c946, v4_1002, v4_957);
+        let v4_1045 = Self::__fma(v4_c903, v4_1040, v4_s903 * v4_1043);
+        let v4_1046 = -(v4_1045);
+        let v4_1049 = -v4_1004;
+        let v4_1051 = Self::__fma(v4_c946, v4_1028, v4_1049);
+        let v4_1053 = Self::__fma(v4_s903, v4_1051, v4_c903 * v4_s946 * v4_1028);
+        let v4_1054 = 0.054 * v4_1053;
+        let v4_1061 = Self::__fma(-(v4_s1056), v4_955, v4_c1056 * v4_960);
+        let v4_1065 = Self::__fma(v4_s1056, v4_998, v4_c1056 * v4_965);
+        let v4_1066 = Self::__fma(qd[11], v4_1061, v4_1065);
+        let v4_1071 = Self::__fma(v4_c1056, v4_955, v4_s1056 * v4_960);
+        let v4_1073 = qd[11] + v4_949;
+        let v4_1075 = v4_1073 * v4_1071;
+        let v4_1076 = v4_s1056 * v4_1075;
+        let v4_1077 = Self::__fma(v4_c1056, v4_1066, -v4_1076);
+        let v4_1080 = v4_c1056 * v4_1075;
+        let v4_1081 = Self::__fma(v4_s1056, v4_1066, v4_1080);
+        let v4_1083 = Self::__fma(v4_c946, v4_1081, v4_s946 * v4_1077);
+        let v4_1087 = Self::__fma(v4_c946, v4_1077, -(v4_s946) * v4_1081);
+        let v4_1089 = Self::__fma(v4_s903, v4_1087, v4_c903 * v4_1083);
+        let v4_1090 = -(v4_1089);
+        let v4_1091 = v4_1073 * v4_1073;
+        let v4_1092 = v4_1071 * v4_1071;
+        let v4_1093 = v4_1092 - v4_1091;
+        let v4_1095 = v4_1071 * v4_1061;
+        let v4_1098 = qdd[11] + v4_979;
+        let v4_1099 = v4_1098 + v4_1095;
+        let v4_1102 = Self::__fma(v4_c1056, v4_1099, v4_s1056 * v4_1093);
+        let v4_1106 = Self::__fma(-(v4_c1056), v4_1093, v4_s1056 * v4_1099);
+        let v4_1108 = Self::__fma(-(v4_s946), v4_1106, v4_c946 * v4_1102);
+        let v4_1112 = Self::__fma(v4_c946, v4_1106, v4_s946 * v4_1102);
+        let v4_1114 = Self::__fma(v4_c903, v4_1112, v4_s903 * v4_1108);
+        let v4_1115 = -(v4_1114);
+        let v4_1116 = v4_1073 * v4_1061;
+        let v4_1118 = v4_1116 + v4_1066;
+        let v4_1125 = Self::__fma(
+            v4_c1056,
+            v4_998,
+            Self::__fma(-(v4_s1056), v4_965, -(qd[11]) * v4_1071),
         );
-        let v4_1103 = v4_1052 - v4_1102;
-        let v4_1105 = Self::__fma(v4_s1033, v4_1095, v4_c1033 * v4_1103);
-        let v4_1109 = Self::__fma(-(v4_c1033), v4_1095, v4_s1033 * v4_1103);
-        let v4_1111 = Self::__fma(v4_c923, v4_1109, v4_s923 * v4_1105);
-        let v4_1115 = Self::__fma(v4_c923, v4_1105, -(v4_s923) * v4_1109);
-        let v4_1117 = Self::__fma(v4_s880, v4_1115, v4_c880 * v4_1111);
-        let v4_1118 = -(v4_1117);
-        let v4_1119 = v4_1038 * v4_1038;
-        let v4_1120 = v4_1068 - v4_1119;
-        let v4_1122 = v4_1075 - v4_1072;
-        let v4_1124 = Self::__fma(-(v4_c1033), v4_1122, v4_s1033 * v4_1120);
-        let v4_1128 = Self::__fma(v4_s1033, v4_1122, v4_c1033 * v4_1120);
-        let v4_1130 = Self::__fma(v4_s923, v4_1128, v4_c923 * v4_1124);
-        let v4_1134 = Self::__fma(-(v4_s923), v4_1124, v4_c923 * v4_1128);
-        let v4_1136 = Self::__fma(v4_s880, v4_1134, v4_c880 * v4_1130);
-        let v4_1137 = -(v4_1136);
-        let v4_1138 = v4_979 + v4_942;
-        let v4_1139 = Self::__fma((-0.0384), v4_1138, 0.054 * v4_1005);
-        let v4_1140 = v4_c1033 * v4_1139;
-        let v4_1143 = -v4_1050;
-        let v4_1145 = Self::__fma(-(v4_1143), v4_1048, -v4_1102);
-        let v4_1146 = Self::__fma((-0.0384), v4_1145, v4_s1033 * v4_1139);
-        let v4_1148 = Self::__fma(v4_s923, v4_1146, -(v4_c923) * v4_1140);
-        let v4_1152 = Self::__fma(
-            v4_c923,
-            v4_1146,
-            Self::__fma((-0.054), v4_1145, v4_s923 * v4_1140),
+        let v4_1126 = v4_1075 - v4_1125;
+        let v4_1128 = Self::__fma(v4_s1056, v4_1118, v4_c1056 * v4_1126);
+        let v4_1132 = Self::__fma(-(v4_c1056), v4_1118, v4_s1056 * v4_1126);
+        let v4_1134 = Self::__fma(v4_c946, v4_1132, v4_s946 * v4_1128);
+        let v4_1138 = Self::__fma(v4_c946, v4_1128, -(v4_s946) * v4_1132);
+        let v4_1140 = Self::__fma(v4_s903, v4_1138, v4_c903 * v4_1134);
+        let v4_1141 = -(v4_1140);
+        let v4_1142 = v4_1061 * v4_1061;
+        let v4_1143 = v4_1091 - v4_1142;
+        let v4_1145 = v4_1098 - v4_1095;
+        let v4_1147 = Self::__fma(-(v4_c1056), v4_1145, v4_s1056 * v4_1143);
+        let v4_1151 = Self::__fma(v4_s1056, v4_1145, v4_c1056 * v4_1143);
+        let v4_1153 = Self::__fma(v4_s946, v4_1151, v4_c946 * v4_1147);
+        let v4_1157 = Self::__fma(-(v4_s946), v4_1147, v4_c946 * v4_1151);
+        let v4_1159 = Self::__fma(v4_s903, v4_1157, v4_c903 * v4_1153);
+        let v4_1160 = -(v4_1159);
+        let v4_1161 = v4_1002 + v4_965;
+        let v4_1162 = Self::__fma((-1.40625), v4_1028, v4_1161);
+        let v4_1163 = v4_c1056 * v4_1162;
+        let v4_1166 = -v4_1073;
+        let v4_1168 = Self::__fma(-(v4_1166), v4_1071, -v4_1125);
+        let v4_1169 = Self::__fma(v4_s1056, v4_1162, v4_1168);
+        let v4_1171 = Self::__fma(v4_s946, v4_1169, -(v4_c946) * v4_1163);
+        let v4_1175 = Self::__fma(
+            v4_c946,
+            v4_1169,
+            Self::__fma(1.40625, v4_1168, v4_s946 * v4_1163),
         );
-        let v4_1154 = Self::__fma(v4_s880, v4_1152, v4_c880 * v4_1148);
-        let v4_1155 = -(v4_1154);
-        let v4_1157 = Self::__fma(v4_s1033, v4_1093, -v4_1057);
-        let v4_1160 = Self::__fma(v4_c1033, v4_1093, v4_1053);
-        let v4_1162 = Self::__fma(v4_c923, v4_1157, v4_s923 * v4_1160);
-        let v4_1166 = Self::__fma(-(v4_s923), v4_1157, v4_c923 * v4_1160);
-        let v4_1168 = Self::__fma(v4_s880, v4_1166, v4_c880 * v4_1162);
-        let v4_1169 = -(v4_1168);
-        let v4_1170 = -v4_1095;
-        let v4_1171 = Self::__fma(0.0384, v4_1138, (-0.054) * v4_1005);
-        let v4_1173 = Self::__fma((-0.0384), v4_1170, v4_c1033 * v4_1171);
-        let v4_1175 = v4_s1033 * v4_1171;
-        let v4_1177 = Self::__fma(
-            v4_c923,
-            v4_1173,
-            Self::__fma((-0.054), v4_1170, -(v4_s923) * v4_1175),
+        let v4_1177 = Self::__fma(v4_s903, v4_1175, v4_c903 * v4_1171);
+        let v4_1178 = 0.0384 * v4_1177;
+        let v4_1180 = Self::__fma(v4_s1056, v4_1116, -v4_1080);
+        let v4_1183 = Self::__fma(v4_c1056, v4_1116, v4_1076);
+        let v4_1185 = Self::__fma(v4_c946, v4_1180, v4_s946 * v4_1183);
+        let v4_1189 = Self::__fma(-(v4_s946), v4_1180, v4_c946 * v4_1183);
+        let v4_1191 = Self::__fma(v4_s903, v4_1189, v4_c903 * v4_1185);
+        let v4_1192 = -(v4_1191);
+        let v4_1193 = -v4_1118;
+        let v4_1194 = Self::__fma((-0.711111111111111), v4_1161, v4_1028);
+        let v4_1196 = Self::__fma(0.711111111111111, v4_1193, v4_c1056 * v4_1194);
+        let v4_1198 = v4_s1056 * v4_1194;
+        let v4_1200 = Self::__fma(
+            v4_c946,
+            v4_1196,
+            Self::__fma(-(v4_s946), v4_1198, v4_1193),
         );
-        let v4_1181 = Self::__fma(v4_s923, v4_1173, v4_c923 * v4_1175);
-        let v4_1183 = Self::__fma(v4_c880, v4_1181, v4_s880 * v4_1177);
-        let v4_1184 = -(v4_1183);
-        let v4_1185 = -(v4_899);
-        let v4_1186 = -(v4_886);
-        let v4_1187 = v4_918 - v4_894;
-        let v4_1188 = v4_909 - v4_910;
-        let v4_1189 = -(9.81 * v4_c880);
-        let v4_1190 = -(9.81 * v4_s880);
-        let v4_1191 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1192 = -(v4_953);
-        let v4_1193 = v4_942 - v4_979;
-        let v4_1194 = v4_992 - v4_960;
-        let v4_1195 = -v4_933 - v4_975;
-        let v4_1196 = -v4_957;
-        let v4_1199 = Self::__fma(v4_926, v4_1009, -v4_992);
-        let v4_1201 = Self::__fma(v4_c923, v4_1199, v4_s923 * v4_1196);
-        let v4_1202 = Self::__fma(
-            (-0.054),
-            v4_894,
-            Self::__fma(9.81, v4_c880, (-0.054) * v4_893),
-        );
-        let v4_1204 = Self::__fma(0.054, v4_915, (-9.81) * v4_s880);
-        let v4_1206 = Self::__fma(v4_s923, v4_1204, v4_c923 * v4_1202);
-        let v4_1207 = Self::__fma(0.054, v4_1201, -v4_1206);
-        let v4_1211 = Self::__fma(v4_931, v4_932, -v4_961);
-        let v4_1214 = Self::__fma(v4_937, v4_931, v4_956);
-        let v4_1216 = Self::__fma(v4_s923, v4_1211, v4_c923 * v4_1214);
-        let v4_1219 = Self::__fma(-(v4_c923), v4_1204, v4_s923 * v4_1202);
-        let v4_1220 = Self::__fma(0.054, v4_1216, -v4_1219);
-        let v4_1221 = -(v4_1072);
-        let v4_1222 = v4_1043 - v4_1093;
-        let v4_1223 = v4_1119 - v4_1069;
-        let v4_1224 = -v4_1052 - v4_1102;
-        let v4_1226 = Self::__fma(v4_1050, v4_1143, -v4_1119);
-        let v4_1228 = -v4_1076;
-        let v4_1230 = Self::__fma(v4_c1033, v4_1226, v4_s1033 * v4_1228);
-        let v4_1234 = Self::__fma(v4_s1033, v4_1226, -(v4_c1033) * v4_1228);
-        let v4_1236 = Self::__fma(-(v4_s923), v4_1234, v4_c923 * v4_1230);
-        let v4_1237 = Self::__fma(0.0384, v4_956 - v4_953, -v4_1219);
-        let v4_1239 = -v4_1206;
-        let v4_1240 = Self::__fma((-0.0384), v4_961 + v4_960, -v4_1239);
-        let v4_1242 = Self::__fma(v4_c1033, v4_1240, v4_s1033 * v4_1237);
-        let v4_1243 = Self::__fma(
+        let v4_1204 = Self::__fma(v4_s946, v4_1196, v4_c946 * v4_1198);
+        let v4_1206 = Self::__fma(v4_c903, v4_1204, v4_s903 * v4_1200);
+        let v4_1207 = 0.054 * v4_1206;
+        let v4_1208 = -(v4_922);
+        let v4_1209 = -(v4_909);
+        let v4_1210 = v4_941 - v4_917;
+        let v4_1211 = v4_932 - v4_933;
+        let v4_1212 = -(9.81 * v4_c903);
+        let v4_1213 = -(9.81 * v4_s903);
+        let v4_1214 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1215 = -(v4_976);
+        let v4_1216 = v4_965 - v4_1002;
+        let v4_1217 = v4_1015 - v4_983;
+        let v4_1218 = -v4_956 - v4_998;
+        let v4_1219 = -v4_980;
+        let v4_1222 = Self::__fma(v4_949, v4_1032, -v4_1015);
+        let v4_1224 = Self::__fma(v4_c946, v4_1222, v4_s946 * v4_1219);
+        let v4_1225 = Self::__fma((-181.66666666666669), v4_c903, v4_916) + v4_917;
+        let v4_1227 = Self::__fma((-181.66666666666669), v4_s903, v4_938);
+        let v4_1229 = Self::__fma(-(v4_s946), v4_1227, v4_c946 * v4_1225);
+        let v4_1230 = Self::__fma(0.054, v4_1224, 0.054 * v4_1229);
+        let v4_1234 = Self::__fma(v4_954, v4_955, -v4_984);
+        let v4_1237 = Self::__fma(v4_960, v4_954, v4_979);
+        let v4_1239 = Self::__fma(v4_s946, v4_1234, v4_c946 * v4_1237);
+        let v4_1242 = Self::__fma(v4_c946, v4_1227, v4_s946 * v4_1225);
+        let v4_1243 = Self::__fma(0.054, v4_1239, 0.054 * v4_1242);
+        let v4_1244 = -(v4_1095);
+        let v4_1245 = v4_1066 - v4_1116;
+        let v4_1246 = v4_1142 - v4_1092;
+        let v4_1247 = -v4_1075 - v4_1125;
+        let v4_1249 = Self::__fma(v4_1073, v4_1166, -v4_1142);
+        let v4_1251 = -v4_1099;
+        let v4_1253 = Self::__fma(v4_c1056, v4_1249, v4_s1056 * v4_1251);
+        let v4_1257 = Self::__fma(v4_s1056, v4_1249, -(v4_c1056) * v4_1251);
+        let v4_1259 = Self::__fma(-(v4_s946), v4_1257, v4_c946 * v4_1253);
+        let v4_1260 = Self::__fma(
             0.054,
-            v4_1236,
-            Self::__fma(0.0384, v4_1230, -v4_1242),
+            v4_1242,
+            Self::__fma((-0.0384), v4_976, 0.0384 * v4_979),
         );
-        let v4_1245 = -v4_1048;
-        let v4_1247 = Self::__fma(v4_1038, v4_1245, v4_1075);
-        let v4_1250 = Self::__fma(v4_1048, v4_1245, -v4_1068);
-        let v4_1252 = Self::__fma(-(v4_c1033), v4_1250, v4_s1033 * v4_1247);
-        let v4_1256 = Self::__fma(v4_s1033, v4_1250, v4_c1033 * v4_1247);
-        let v4_1258 = Self::__fma(v4_c923, v4_1256, -(v4_s923) * v4_1252);
-        let v4_1261 = Self::__fma(-(v4_s1033), v4_1240, v4_c1033 * v4_1237);
-        let v4_1262 = Self::__fma(0.054, v4_1258, Self::__fma(0.0384, v4_1256, v4_1261));
-        let v4_1263 = -v4_1219;
-        let v4_1264 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1265 = Self::__fma(0.0384, v4_1230, -v4_1242);
-        let v4_1266 = Self::__fma(0.0384, v4_1256, v4_1261);
-        let v4_1267 = -v4_1242;
-        let v4_1269 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1273 = 0.08715574269813088 * v4_c1271;
-        let v4_1274 = 9.81 * v4_1273;
-        let v4_1276 = 0.08715574269813088 * v4_s1271;
-        let v4_1277 = -(9.81 * v4_1276);
-        let v4_1279 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1283 = qd[12] * v4_c1281;
-        let v4_1284 = qd[13] * v4_1283;
-        let v4_1287 = qdd[12] * v4_s1281;
-        let v4_1289 = -v4_1287 - v4_1284;
-        let v4_1292 = Self::__fma(v4_s1281, v4_1289, -(v4_s1281) * v4_1284);
-        let v4_1293 = -(v4_1292);
-        let v4_1294 = qd[12] * qd[12] * v4_c1281;
-        let v4_1295 = v4_s1281 * v4_1294;
-        let v4_1298 = qdd[13] + v4_1295;
-        let v4_1300 = qd[13] * qd[13];
-        let v4_1301 = qd[12] * qd[12] * v4_s1281 * v4_s1281;
-        let v4_1302 = v4_1301 - v4_1300;
-        let v4_1304 = Self::__fma(-(v4_c1281), v4_1302, v4_s1281 * v4_1298);
-        let v4_1305 = -(v4_1304);
-        let v4_1306 = qd[12] * v4_s1281;
+        let v4_1262 = 0.054 * v4_1229;
+        let v4_1263 = Self::__fma((-0.0384), v4_984 + v4_983, -v4_1262);
+        let v4_1265 = Self::__fma(v4_c1056, v4_1263, v4_s1056 * v4_1260);
+        let v4_1266 = Self::__fma(
+            0.054,
+            v4_1259,
+            Self::__fma(0.0384, v4_1253, -v4_1265),
+        );
+        let v4_1268 = -v4_1071;
+        let v4_1270 = Self::__fma(v4_1061, v4_1268, v4_1098);
+        let v4_1273 = Self::__fma(v4_1071, v4_1268, -v4_1091);
+        let v4_1275 = Self::__fma(-(v4_c1056), v4_1273, v4_s1056 * v4_1270);
+        let v4_1279 = Self::__fma(v4_s1056, v4_1273, v4_c1056 * v4_1270);
+        let v4_1281 = Self::__fma(v4_c946, v4_1279, -(v4_s946) * v4_1275);
+        let v4_1284 = Self::__fma(-(v4_s1056), v4_1263, v4_c1056 * v4_1260);
+        let v4_1285 = Self::__fma(0.054, v4_1281, Self::__fma(0.0384, v4_1279, v4_1284));
+        let v4_1286 = 0.054 * v4_1242;
+        let v4_1287 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1288 = Self::__fma(0.0384, v4_1253, -v4_1265);
+        let v4_1289 = Self::__fma(0.0384, v4_1279, v4_1284);
+        let v4_1290 = -v4_1265;
+        let v4_1292 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1297 = 0.854997835868664 * v4_c1294;
+        let v4_1300 = -(0.854997835868664 * v4_s1294);
+        let v4_1302 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1306 = qd[12] * v4_c1304;
         let v4_1307 = qd[13] * v4_1306;
-        let v4_1309 = Self::__fma(-(qdd[12]), v4_c1281, v4_1307);
-        let v4_1310 = -v4_1307 - v4_1309;
-        let v4_1312 = Self::__fma((-2.0), v4_1284, -v4_1287);
-        let v4_1314 = Self::__fma(v4_s1281, v4_1310, -(v4_c1281) * v4_1312);
-        let v4_1315 = -(v4_1314);
-        let v4_1316 = qdd[13] - v4_1295;
-        let v4_1319 = qd[12] * qd[12] * v4_c1281 * v4_c1281;
-        let v4_1320 = v4_1300 - v4_1319;
-        let v4_1322 = Self::__fma(v4_s1281, v4_1320, -(v4_c1281) * v4_1316);
-        let v4_1323 = -(v4_1322);
-        let v4_1324 = 9.81 * v4_c1281 * v4_1273;
-        let v4_1325 = 9.81 * v4_s1281 * v4_1273;
-        let v4_1331 = Self::__fma(v4_s1326, v4_1283, v4_c1326 * v4_1306);
-        let v4_1332 = -v4_1331;
-        let v4_1334 = qd[13] + qd[14];
-        let v4_1336 = v4_1334 * v4_1332;
-        let v4_1337 = v4_c1326 * v4_1336;
-        let v4_1340 = Self::__fma(-(v4_c1326), v4_1283, v4_s1326 * v4_1306);
-        let v4_1344 = Self::__fma(v4_s1326, v4_1309, v4_c1326 * v4_1289);
-        let v4_1345 = Self::__fma(qd[14], v4_1340, v4_1344);
-        let v4_1348 = Self::__fma(v4_s1326, v4_1345, v4_1337);
-        let v4_1350 = v4_s1326 * v4_1336;
-        let v4_1352 = Self::__fma(v4_c1326, v4_1345, -v4_1350);
-        let v4_1354 = Self::__fma(v4_s1281, v4_1352, v4_c1281 * v4_1348);
-        let v4_1355 = -(v4_1354);
-        let v4_1356 = v4_1340 * v4_1332;
-        let v4_1359 = qdd[14] + qdd[13];
-        let v4_1360 = v4_1359 + v4_1356;
-        let v4_1363 = v4_1332 * v4_1332;
-        let v4_1364 = v4_1334 * v4_1334;
-        let v4_1365 = v4_1363 - v4_1364;
-        let v4_1367 = Self::__fma(v4_s1326, v4_1365, v4_c1326 * v4_1360);
-        let v4_1371 = Self::__fma(-(v4_c1326), v4_1365, v4_s1326 * v4_1360);
-        let v4_1373 = Self::__fma(v4_c1281, v4_1371, v4_s1281 * v4_1367);
-        let v4_1374 = -(v4_1373);
-        let v4_1375 = v4_1334 * v4_1340;
-        let v4_1377 = v4_1375 + v4_1345;
-        let v4_1383 = Self::__fma(
+        let v4_1310 = qdd[12] * v4_s1304;
+        let v4_1312 = -v4_1310 - v4_1307;
+        let v4_1315 = Self::__fma(v4_s1304, v4_1312, -(v4_s1304) * v4_1307);
+        let v4_1316 = -(v4_1315);
+        let v4_1317 = qd[12] * qd[12] * v4_c1304;
+        let v4_1318 = v4_s1304 * v4_1317;
+        let v4_1321 = qdd[13] + v4_1318;
+        let v4_1323 = qd[13] * qd[13];
+        let v4_1324 = qd[12] * qd[12] * v4_s1304 * v4_s1304;
+        let v4_1325 = v4_1324 - v4_1323;
+        let v4_1327 = Self::__fma(-(v4_c1304), v4_1325, v4_s1304 * v4_1321);
+        let v4_1328 = -(v4_1327);
+        let v4_1329 = qd[12] * v4_s1304;
+        let v4_1330 = qd[13] * v4_1329;
+        let v4_1332 = Self::__fma(-(qdd[12]), v4_c1304, v4_1330);
+        let v4_1333 = -v4_1330 - v4_1332;
+        let v4_1335 = Self::__fma((-2.0), v4_1307, -v4_1310);
+        let v4_1337 = Self::__fma(v4_s1304, v4_1333, -(v4_c1304) * v4_1335);
+        let v4_1338 = -(v4_1337);
+        let v4_1339 = qdd[13] - v4_1318;
+        let v4_1342 = qd[12] * qd[12] * v4_c1304 * v4_c1304;
+        let v4_1343 = v4_1323 - v4_1342;
+        let v4_1345 = Self::__fma(v4_s1304, v4_1343, -(v4_c1304) * v4_1339);
+        let v4_1346 = -(v4_1345);
+        let v4_1347 = 0.854997835868664 * v4_c1304 * v4_c1294;
+        let v4_1348 = 0.854997835868664 * v4_s1304 * v4_c1294;
+        let v4_1354 = Self::__fma(v4_s1349, v4_1306, v4_c1349 * v4_1329);
+        let v4_1355 = -v4_1354;
+        let v4_1357 = qd[13] + qd[14];
+        let v4_1359 = v4_1357 * v4_1355;
+        let v4_1360 = v4_c1349 * v4_1359;
+        let v4_1363 = Self::__fma(-(v4_c1349), v4_1306, v4_s1349 * v4_1329);
+        let v4_1367 = Self::__fma(v4_s1349, v4_1332, v4_c1349 * v4_1312);
+        let v4_1368 = Self::__fma(qd[14], v4_1363, v4_1367);
+        let v4_1371 = Self::__fma(v4_s1349, v4_1368, v4_1360);
+        let v4_1373 = v4_s1349 * v4_1359;
+        let v4_1375 = Self::__fma(v4_c1349, v4_1368, -v4_1373);
+        let v4_1377 = Self::__fma(v4_s1304, v4_1375, v4_c1304 * v4_1371);
+        let v4_1378 = -(v4_1377);
+        let v4_1379 = v4_1363 * v4_1355;
+        let v4_1382 = qdd[14] + qdd[13];
+        let v4_1383 = v4_1382 + v4_1379;
+        let v4_1386 = v4_1355 * v4_1355;
+        let v4_1387 = v4_1357 * v4_1357;
+        let v4_1388 = v4_1386 - v4_1387;
+        let v4_1390 = Self::__fma(v4_s1349, v4_1388, v4_c1349 * v4_1383);
+        let v4_1394 = Self::__fma(-(v4_c1349), v4_1388, v4_s1349 * v4_1383);
+        let v4_1396 = Self::__fma(v4_c1304, v4_1394, v4_s1304 * v4_1390);
+        let v4_1397 = -(v4_1396);
+        let v4_1398 = v4_1357 * v4_1363;
+        let v4_1400 = v4_1398 + v4_1368;
+        let v4_1406 = Self::__fma(
             -(qd[14]),
-            v4_1332,
-            Self::__fma(v4_c1326, v4_1309, -(v4_s1326) * v4_1289),
+            v4_1355,
+            Self::__fma(v4_c1349, v4_1332, -(v4_s1349) * v4_1312),
         );
-        let v4_1385 = v4_1336 - v4_1383;
-        let v4_1387 = Self::__fma(v4_s1326, v4_1385, -(v4_c1326) * v4_1377);
-        let v4_1391 = Self::__fma(v4_c1326, v4_1385, v4_s1326 * v4_1377);
-        let v4_1393 = Self::__fma(v4_s1281, v4_1391, v4_c1281 * v4_1387);
-        let v4_1394 = -(v4_1393);
-        let v4_1395 = v4_1359 - v4_1356;
-        let v4_1397 = v4_1340 * v4_1340;
-        let v4_1398 = v4_1364 - v4_1397;
-        let v4_1400 = Self::__fma(-(v4_c1326), v4_1395, v4_s1326 * v4_1398);
-        let v4_1404 = Self::__fma(v4_s1326, v4_1395, v4_c1326 * v4_1398);
-        let v4_1406 = Self::__fma(v4_s1281, v4_1404, v4_c1281 * v4_1400);
-        let v4_1407 = -(v4_1406);
-        let v4_1409 = v4_1284 - v4_1289;
-        let v4_1410 = Self::__fma(0.054, v4_1409, 9.81 * v4_1273);
-        let v4_1412 = -v4_1334;
-        let v4_1414 = Self::__fma(-(v4_1412), v4_1332, -v4_1383);
-        let v4_1416 = Self::__fma((-0.054), v4_1414, v4_s1326 * v4_1410);
-        let v4_1418 = Self::__fma(v4_s1281, v4_1416, -(v4_c1281 * v4_c1326) * v4_1410);
-        let v4_1419 = -(v4_1418);
-        let v4_1421 = Self::__fma(v4_s1326, v4_1375, -v4_1337);
-        let v4_1424 = Self::__fma(v4_c1326, v4_1375, v4_1350);
-        let v4_1426 = Self::__fma(v4_c1281, v4_1421, v4_s1281 * v4_1424);
-        let v4_1427 = -(v4_1426);
-        let v4_1428 = Self::__fma((-0.054), v4_1409, (-9.81) * v4_1273);
-        let v4_1430 = -v4_1377;
-        let v4_1432 = Self::__fma((-0.054), v4_1430, v4_c1326 * v4_1428);
-        let v4_1434 = Self::__fma(v4_s1281, v4_1432, v4_c1281 * v4_s1326 * v4_1428);
-        let v4_1435 = -(v4_1434);
-        let v4_1442 = Self::__fma(-(v4_s1437), v4_1332, v4_c1437 * v4_1340);
-        let v4_1446 = Self::__fma(v4_c1437, v4_1345, v4_s1437 * v4_1383);
-        let v4_1447 = Self::__fma(qd[15], v4_1442, v4_1446);
-        let v4_1450 = qd[15] + v4_1334;
-        let v4_1454 = Self::__fma(v4_c1437, v4_1332, v4_s1437 * v4_1340);
-        let v4_1456 = v4_1450 * v4_1454;
-        let v4_1457 = v4_s1437 * v4_1456;
-        let v4_1458 = Self::__fma(v4_c1437, v4_1447, -v4_1457);
-        let v4_1461 = v4_c1437 * v4_1456;
-        let v4_1462 = Self::__fma(v4_s1437, v4_1447, v4_1461);
-        let v4_1464 = Self::__fma(-(v4_s1326), v4_1462, v4_c1326 * v4_1458);
-        let v4_1468 = Self::__fma(v4_s1326, v4_1458, v4_c1326 * v4_1462);
-        let v4_1470 = Self::__fma(v4_c1281, v4_1468, v4_s1281 * v4_1464);
-        let v4_1471 = -(v4_1470);
-        let v4_1472 = v4_1442 * v4_1454;
-        let v4_1475 = qdd[15] + v4_1359;
-        let v4_1476 = v4_1475 + v4_1472;
-        let v4_1479 = v4_1454 * v4_1454;
-        let v4_1480 = v4_1450 * v4_1450;
-        let v4_1481 = v4_1479 - v4_1480;
-        let v4_1483 = Self::__fma(-(v4_c1437), v4_1481, v4_s1437 * v4_1476);
-        let v4_1487 = Self::__fma(v4_c1437, v4_1476, v4_s1437 * v4_1481);
-        let v4_1489 = Self::__fma(v4_s1326, v4_1487, v4_c1326 * v4_1483);
-        let v4_1493 = Self::__fma(v4_c1326, v4_1487, -(v4_s1326) * v4_1483);
-        let v4_1495 = Self::__fma(v4_s1281, v4_1493, v4_c1281 * v4_1489);
-        let v4_1496 = -(v4_1495);
-        let v4_1497 = v4_1450 * v4_1442;
-        let v4_1499 = v4_1497 + v4_1447;
-        let v4_1506 = Self::__fma(
-            v4_c1437,
-            v4_1383,
-            Self::__fma(-(v4_s1437), v4_1345, -(qd[15]) * v4_1454),
+        let v4_1408 = v4_1359 - v4_1406;
+        let v4_1410 = Self::__fma(v4_s1349, v4_1408, -(v4_c1349) * v4_1400);
+        let v4_1414 = Self::__fma(v4_c1349, v4_1408, v4_s1349 * v4_1400);
+        let v4_1416 = Self::__fma(v4_s1304, v4_1414, v4_c1304 * v4_1410);
+        let v4_1417 = -(v4_1416);
+        let v4_1418 = v4_1382 - v4_1379;
+        let v4_1420 = v4_1363 * v4_1363;
+        let v4_1421 = v4_1387 - v4_1420;
+        let v4_1423 = Self::__fma(-(v4_c1349), v4_1418, v4_s1349 * v4_1421);
+        let v4_1427 = Self::__fma(v4_s1349, v4_1418, v4_c1349 * v4_1421);
+        let v4_1429 = Self::__fma(v4_s1304, v4_1427, v4_c1304 * v4_1423);
+        let v4_1430 = -(v4_1429);
+        let v4_1432 = v4_1307 - v4_1312;
+        let v4_1433 = Self::__fma(15.83329325682711, v4_c1294, v4_1432);
+        let v4_1435 = -v4_1357;
+        let v4_1437 = Self::__fma(-(v4_1435), v4_1355, -v4_1406);
+        let v4_1439 = Self::__fma(-(v4_s1349), v4_1433, v4_1437);
+        let v4_1441 = Self::__fma(v4_s1304, v4_1439, v4_c1304 * v4_c1349 * v4_1433);
+        let v4_1442 = 0.054 * v4_1441;
+        let v4_1444 = Self::__fma(v4_s1349, v4_1398, -v4_1360);
+        let v4_1447 = Self::__fma(v4_c1349, v4_1398, v4_1373);
+        let v4_1449 = Self::__fma(v4_c1304, v4_1444, v4_s1304 * v4_1447);
+        let v4_1450 = -(v4_1449);
+        let v4_1451 = Self::__fma(0.06315805459921062, v4_1432, v4_c1294);
+        let v4_1453 = -v4_1400;
+        let v4_1455 = Self::__fma(0.06315805459921062, v4_1453, v4_c1349 * v4_1451);
+        let v4_1457 = Self::__fma(v4_s1304, v4_1455, v4_c1304 * v4_s1349 * v4_1451);
+        let v4_1458 = 0.854997835868664 * v4_1457;
+        let v4_1465 = Self::__fma(-(v4_s1460), v4_1355, v4_c1460 * v4_1363);
+        let v4_1469 = Self::__fma(v4_c1460, v4_1368, v4_s1460 * v4_1406);
+        let v4_1470 = Self::__fma(qd[15], v4_1465, v4_1469);
+        let v4_1473 = qd[15] + v4_1357;
+        let v4_1477 = Self::__fma(v4_c1460, v4_1355, v4_s1460 * v4_1363);
+        let v4_1479 = v4_1473 * v4_1477;
+        let v4_1480 = v4_s1460 * v4_1479;
+        let v4_1481 = Self::__fma(v4_c1460, v4_1470, -v4_1480);
+        let v4_1484 = v4_c1460 * v4_1479;
+        let v4_1485 = Self::__fma(v4_s1460, v4_1470, v4_1484);
+        let v4_1487 = Self::__fma(-(v4_s1349), v4_1485, v4_c1349 * v4_1481);
+        let v4_1491 = Self::__fma(v4_s1349, v4_1481, v4_c1349 * v4_1485);
+        let v4_1493 = Self::__fma(v4_c1304, v4_1491, v4_s1304 * v4_1487);
+        let v4_1494 = -(v4_1493);
+        let v4_1495 = v4_1465 * v4_1477;
+        let v4_1498 = qdd[15] + v4_1382;
+        let v4_1499 = v4_1498 + v4_1495;
+        let v4_1502 = v4_1477 * v4_1477;
+        let v4_1503 = v4_1473 * v4_1473;
+        let v4_1504 = v4_1502 - v4_1503;
+        let v4_1506 = Self::__fma(-(v4_c1460), v4_1504, v4_s1460 * v4_1499);
+        let v4_1510 = Self::__fma(v4_c1460, v4_1499, v4_s1460 * v4_1504);
+        let v4_1512 = Self::__fma(v4_s1349, v4_1510, v4_c1349 * v4_1506);
+        let v4_1516 = Self::__fma(v4_c1349, v4_1510, -(v4_s1349) * v4_1506);
+        let v4_1518 = Self::__fma(v4_s1304, v4_1516, v4_c1304 * v4_1512);
+        let v4_1519 = -(v4_1518);
+        let v4_1520 = v4_1473 * v4_1465;
+        let v4_1522 = v4_1520 + v4_1470;
+        let v4_1529 = Self::__fma(
+            v4_c1460,
+            v4_1406,
+            Self::__fma(-(v4_s1460), v4_1368, -(qd[15]) * v4_1477),
         );
-        let v4_1507 = v4_1456 - v4_1506;
-        let v4_1509 = Self::__fma(v4_s1437, v4_1499, v4_c1437 * v4_1507);
-        let v4_1513 = Self::__fma(-(v4_c1437), v4_1499, v4_s1437 * v4_1507);
-        let v4_1515 = Self::__fma(-(v4_s1326), v4_1513, v4_c1326 * v4_1509);
-        let v4_1519 = Self::__fma(v4_s1326, v4_1509, v4_c1326 * v4_1513);
-        let v4_1521 = Self::__fma(v4_c1281, v4_1519, v4_s1281 * v4_1515);
-        let v4_1522 = -(v4_1521);
-        let v4_1523 = v4_1442 * v4_1442;
-        let v4_1524 = v4_1480 - v4_1523;
-        let v4_1526 = v4_1475 - v4_1472;
-        let v4_1528 = Self::__fma(-(v4_c1437), v4_1526, v4_s1437 * v4_1524);
-        let v4_1532 = Self::__fma(v4_s1437, v4_1526, v4_c1437 * v4_1524);
-        let v4_1534 = Self::__fma(v4_c1326, v4_1532, -(v4_s1326) * v4_1528);
-        let v4_1538 = Self::__fma(v4_c1326, v4_1528, v4_s1326 * v4_1532);
-        let v4_1540 = Self::__fma(v4_c1281, v4_1538, v4_s1281 * v4_1534);
-        let v4_1541 = -(v4_1540);
-        let v4_1542 = v4_1375 + v4_1345;
-        let v4_1543 = Self::__fma(
-            (-0.0384),
-            v4_1542,
-            Self::__fma(0.054, v4_1409, 9.81 * v4_1273),
+        let v4_1530 = v4_1479 - v4_1529;
+        let v4_1532 = Self::__fma(v4_s1460, v4_1522, v4_c1460 * v4_1530);
+        let v4_1536 = Self::__fma(-(v4_c1460), v4_1522, v4_s1460 * v4_1530);
+        let v4_1538 = Self::__fma(-(v4_s1349), v4_1536, v4_c1349 * v4_1532);
+        let v4_1542 = Self::__fma(v4_s1349, v4_1532, v4_c1349 * v4_1536);
+        let v4_1544 = Self::__fma(v4_c1304, v4_1542, v4_s1304 * v4_1538);
+        let v4_1545 = -(v4_1544);
+        let v4_1546 = v4_1465 * v4_1465;
+        let v4_1547 = v4_1503 - v4_1546;
+        let v4_1549 = v4_1498 - v4_1495;
+        let v4_1551 = Self::__fma(-(v4_c1460), v4_1549, v4_s1460 * v4_1547);
+        let v4_1555 = Self::__fma(v4_s1460, v4_1549, v4_c1460 * v4_1547);
+        let v4_1557 = Self::__fma(v4_c1349, v4_1555, -(v4_s1349) * v4_1551);
+        let v4_1561 = Self::__fma(v4_c1349, v4_1551, v4_s1349 * v4_1555);
+        let v4_1563 = Self::__fma(v4_c1304, v4_1561, v4_s1304 * v4_1557);
+        let v4_1564 = -(v4_1563);
+        let v4_1565 = v4_1398 + v4_1368;
+        let v4_1566 = Self::__fma(
+            (-1.40625),
+            v4_1432,
+            Self::__fma((-22.265568642413125), v4_c1294, v4_1565),
         );
-        let v4_1544 = v4_c1437 * v4_1543;
-        let v4_1547 = -v4_1450;
-        let v4_1549 = Self::__fma(-(v4_1547), v4_1454, -v4_1506);
-        let v4_1550 = Self::__fma((-0.0384), v4_1549, v4_s1437 * v4_1543);
-        let v4_1552 = Self::__fma(v4_s1326, v4_1550, -(v4_c1326) * v4_1544);
-        let v4_1556 = Self::__fma(
-            v4_c1326,
-            v4_1550,
-            Self::__fma((-0.054), v4_1549, v4_s1326 * v4_1544),
+        let v4_1567 = v4_c1460 * v4_1566;
+        let v4_1570 = -v4_1473;
+        let v4_1572 = Self::__fma(-(v4_1570), v4_1477, -v4_1529);
+        let v4_1573 = Self::__fma(v4_s1460, v4_1566, v4_1572);
+        let v4_1575 = Self::__fma(v4_s1349, v4_1573, -(v4_c1349) * v4_1567);
+        let v4_1579 = Self::__fma(
+            v4_c1349,
+            v4_1573,
+            Self::__fma(1.40625, v4_1572, v4_s1349 * v4_1567),
         );
-        let v4_1558 = Self::__fma(v4_s1281, v4_1556, v4_c1281 * v4_1552);
-        let v4_1559 = -(v4_1558);
-        let v4_1561 = Self::__fma(v4_c1437, v4_1497, v4_1457);
-        let v4_1564 = Self::__fma(v4_s1437, v4_1497, -v4_1461);
-        let v4_1566 = Self::__fma(-(v4_s1326), v4_1564, v4_c1326 * v4_1561);
-        let v4_1570 = Self::__fma(v4_c1326, v4_1564, v4_s1326 * v4_1561);
-        let v4_1572 = Self::__fma(v4_c1281, v4_1570, v4_s1281 * v4_1566);
-        let v4_1573 = -(v4_1572);
-        let v4_1574 = Self::__fma(
-            0.0384,
-            v4_1542,
-            Self::__fma((-0.054), v4_1409, (-9.81) * v4_1273),
+        let v4_1581 = Self::__fma(v4_s1304, v4_1579, v4_c1304 * v4_1575);
+        let v4_1582 = 0.0384 * v4_1581;
+        let v4_1584 = Self::__fma(v4_c1460, v4_1520, v4_1480);
+        let v4_1587 = Self::__fma(v4_s1460, v4_1520, -v4_1484);
+        let v4_1589 = Self::__fma(-(v4_s1349), v4_1587, v4_c1349 * v4_1584);
+        let v4_1593 = Self::__fma(v4_c1349, v4_1587, v4_s1349 * v4_1584);
+        let v4_1595 = Self::__fma(v4_c1304, v4_1593, v4_s1304 * v4_1589);
+        let v4_1596 = -(v4_1595);
+        let v4_1597 = Self::__fma(
+            (-0.044912394381660885),
+            v4_1565,
+            Self::__fma(0.06315805459921062, v4_1432, v4_c1294),
         );
-        let v4_1576 = -v4_1499;
-        let v4_1577 = Self::__fma((-0.0384), v4_1576, v4_c1437 * v4_1574);
-        let v4_1579 = v4_s1437 * v4_1574;
-        let v4_1581 = Self::__fma(v4_s1326, v4_1577, v4_c1326 * v4_1579);
-        let v4_1585 = Self::__fma(
-            v4_c1326,
-            v4_1577,
-            Self::__fma((-0.054), v4_1576, -(v4_s1326) * v4_1579),
+        let v4_1599 = -v4_1522;
+        let v4_1600 = Self::__fma(0.044912394381660885, v4_1599, v4_c1460 * v4_1597);
+        let v4_1602 = v4_s1460 * v4_1597;
+        let v4_1604 = Self::__fma(v4_s1349, v4_1600, v4_c1349 * v4_1602);
+        let v4_1608 = Self::__fma(
+            v4_c1349,
+            v4_1600,
+            Self::__fma(0.06315805459921062, v4_1599, -(v4_s1349) * v4_1602),
         );
-        let v4_1587 = Self::__fma(v4_s1281, v4_1585, v4_c1281 * v4_1581);
-        let v4_1588 = -(v4_1587);
-        let v4_1589 = -(v4_1295);
-        let v4_1590 = -(v4_1287);
-        let v4_1591 = v4_1319 - v4_1301;
-        let v4_1592 = v4_1307 - v4_1309;
-        let v4_1593 = 0.9961946980960786 * v4_c1281;
-        let v4_1594 = v4_s1281 * v4_1276;
-        let v4_1595 = Self::__fma((-9.81), v4_1594, (-9.81) * v4_1593);
-        let v4_1598 = Self::__fma(-(v4_c1281), v4_1276, 0.9961946980960786 * v4_s1281);
-        let v4_1599 = (-9.81) * v4_1598;
-        let v4_1600 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1601 = -(v4_1356);
-        let v4_1602 = v4_1345 - v4_1375;
-        let v4_1603 = v4_1397 - v4_1363;
-        let v4_1604 = -v4_1336 - v4_1383;
-        let v4_1605 = -v4_1360;
-        let v4_1608 = Self::__fma(v4_1334, v4_1412, -v4_1397);
-        let v4_1610 = Self::__fma(v4_c1326, v4_1608, v4_s1326 * v4_1605);
-        let v4_1611 = Self::__fma((-0.054), v4_1300 + v4_1301, -v4_1595);
-        let v4_1613 = Self::__fma(0.054, v4_1316, (-9.81) * v4_1598);
-        let v4_1615 = Self::__fma(v4_c1326, v4_1611, v4_s1326 * v4_1613);
-        let v4_1616 = Self::__fma(0.054, v4_1610, -v4_1615);
-        let v4_1620 = Self::__fma(v4_1340, v4_1331, v4_1359);
-        let v4_1623 = Self::__fma(v4_1331, v4_1332, -v4_1364);
-        let v4_1625 = Self::__fma(v4_s1326, v4_1623, v4_c1326 * v4_1620);
-        let v4_1628 = Self::__fma(v4_s1326, v4_1611, -(v4_c1326) * v4_1613);
-        let v4_1629 = Self::__fma(0.054, v4_1625, -v4_1628);
-        let v4_1630 = -(v4_1472);
-        let v4_1631 = v4_1447 - v4_1497;
-        let v4_1632 = v4_1523 - v4_1479;
-        let v4_1633 = -v4_1456 - v4_1506;
-        let v4_1635 = Self::__fma(v4_1450, v4_1547, -v4_1523);
-        let v4_1637 = -v4_1476;
-        let v4_1639 = Self::__fma(v4_c1437, v4_1635, v4_s1437 * v4_1637);
-        let v4_1643 = Self::__fma(v4_s1437, v4_1635, -(v4_c1437) * v4_1637);
-        let v4_1645 = Self::__fma(-(v4_s1326), v4_1643, v4_c1326 * v4_1639);
-        let v4_1646 = -v4_1615;
-        let v4_1647 = Self::__fma((-0.0384), v4_1364 + v4_1363, -v4_1646);
-        let v4_1649 = Self::__fma(0.0384, v4_1359 - v4_1356, -v4_1628);
-        let v4_1651 = Self::__fma(v4_c1437, v4_1647, v4_s1437 * v4_1649);
-        let v4_1652 = Self::__fma(
+        let v4_1610 = Self::__fma(v4_s1304, v4_1608, v4_c1304 * v4_1604);
+        let v4_1611 = 0.854997835868664 * v4_1610;
+        let v4_1612 = -(v4_1318);
+        let v4_1613 = -(v4_1310);
+        let v4_1614 = v4_1342 - v4_1324;
+        let v4_1615 = v4_1330 - v4_1332;
+        let v4_1618 = 0.854997835868664 * v4_s1304;
+        let v4_1620 = Self::__fma(-(v4_s1294), v4_1618, (-9.772669988322532) * v4_c1304);
+        let v4_1623 = Self::__fma(v4_c1304, v4_s1294, (-11.430052309306324) * v4_s1304);
+        let v4_1624 = 0.854997835868664 * v4_1623;
+        let v4_1625 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1626 = -(v4_1379);
+        let v4_1627 = v4_1368 - v4_1398;
+        let v4_1628 = v4_1420 - v4_1386;
+        let v4_1629 = -v4_1359 - v4_1406;
+        let v4_1630 = -v4_1383;
+        let v4_1633 = Self::__fma(v4_1357, v4_1435, -v4_1420);
+        let v4_1635 = Self::__fma(v4_c1349, v4_1633, v4_s1349 * v4_1630);
+        let v4_1636 = Self::__fma((-0.054), v4_1323 + v4_1324, -v4_1620);
+        let v4_1638 = Self::__fma(0.054, v4_1339, 0.854997835868664 * v4_1623);
+        let v4_1640 = Self::__fma(v4_s1349, v4_1638, v4_c1349 * v4_1636);
+        let v4_1641 = Self::__fma(0.054, v4_1635, -v4_1640);
+        let v4_1645 = Self::__fma(v4_1363, v4_1354, v4_1382);
+        let v4_1648 = Self::__fma(v4_1354, v4_1355, -v4_1387);
+        let v4_1650 = Self::__fma(v4_s1349, v4_1648, v4_c1349 * v4_1645);
+        let v4_1653 = Self::__fma(-(v4_c1349), v4_1638, v4_s1349 * v4_1636);
+        let v4_1654 = Self::__fma(0.054, v4_1650, -v4_1653);
+        let v4_1655 = -(v4_1495);
+        let v4_1656 = v4_1470 - v4_1520;
+        let v4_1657 = v4_1546 - v4_1502;
+        let v4_1658 = -v4_1479 - v4_1529;
+        let v4_1660 = Self::__fma(v4_1473, v4_1570, -v4_1546);
+        let v4_1662 = -v4_1499;
+        let v4_1664 = Self::__fma(v4_c1460, v4_1660, v4_s1460 * v4_1662);
+        let v4_1668 = Self::__fma(v4_s1460, v4_1660, -(v4_c1460) * v4_1662);
+        let v4_1670 = Self::__fma(-(v4_s1349), v4_1668, v4_c1349 * v4_1664);
+        let v4_1671 = -v4_1640;
+        let v4_1672 = Self::__fma((-0.0384), v4_1387 + v4_1386, -v4_1671);
+        let v4_1674 = Self::__fma(0.0384, v4_1382 - v4_1379, -v4_1653);
+        let v4_1676 = Self::__fma(v4_c1460, v4_1672, v4_s1460 * v4_1674);
+        let v4_1677 = Self::__fma(
             0.054,
-            v4_1645,
-            Self::__fma(0.0384, v4_1639, -v4_1651),
+            v4_1670,
+            Self::__fma(0.0384, v4_1664, -v4_1676),
         );
-        let v4_1654 = -v4_1454;
-        let v4_1656 = Self::__fma(v4_1454, v4_1654, -v4_1480);
-        let v4_1659 = Self::__fma(v4_1442, v4_1654, v4_1475);
-        let v4_1661 = Self::__fma(v4_c1437, v4_1659, v4_s1437 * v4_1656);
-        let v4_1665 = Self::__fma(-(v4_c1437), v4_1656, v4_s1437 * v4_1659);
-        let v4_1667 = Self::__fma(-(v4_s1326), v4_1665, v4_c1326 * v4_1661);
-        let v4_1670 = Self::__fma(-(v4_s1437), v4_1647, v4_c1437 * v4_1649);
-        let v4_1671 = Self::__fma(0.054, v4_1667, Self::__fma(0.0384, v4_1661, v4_1670));
-        let v4_1672 = -v4_1628;
-        let v4_1673 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1674 = Self::__fma(0.0384, v4_1639, -v4_1651);
-        let v4_1675 = Self::__fma(0.0384, v4_1661, v4_1670);
-        let v4_1676 = -v4_1651;
-        let v4_1678 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1679 = -v4_1477;
+        let v4_1681 = Self::__fma(v4_1477, v4_1679, -v4_1503);
+        let v4_1684 = Self::__fma(v4_1465, v4_1679, v4_1498);
+        let v4_1686 = Self::__fma(v4_c1460, v4_1684, v4_s1460 * v4_1681);
+        let v4_1690 = Self::__fma(-(v4_c1460), v4_1681, v4_s1460 * v4_1684);
+        let v4_1692 = Self::__fma(-(v4_s1349), v4_1690, v4_c1349 * v4_1686);
+        let v4_1695 = Self::__fma(-(v4_s1460), v4_1672, v4_c1460 * v4_1674);
+        let v4_1696 = Self::__fma(0.054, v4_1692, Self::__fma(0.0384, v4_1686, v4_1695));
+        let v4_1697 = -v4_1653;
+        let v4_1698 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1699 = Self::__fma(0.0384, v4_1664, -v4_1676);
+        let v4_1700 = Self::__fma(0.0384, v4_1686, v4_1695);
+        let v4_1701 = -v4_1676;
+        let v4_1703 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
         {
             let mut m = <::nalgebra::SMatrix<f64, 16, 126>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -4926,279 +4987,279 @@ impl AllegroHandRight {
             m[(0, 15)] = v4_106;
             m[(0, 16)] = v4_126;
             m[(0, 17)] = v4_139;
-            m[(0, 18)] = v4_151;
-            m[(0, 19)] = v4_159;
-            m[(0, 20)] = v4_167;
-            m[(0, 23)] = v4_203;
-            m[(0, 24)] = v4_228;
-            m[(0, 25)] = v4_254;
-            m[(0, 26)] = v4_273;
-            m[(0, 27)] = v4_291;
-            m[(0, 28)] = v4_305;
-            m[(0, 29)] = v4_320;
-            m[(1, 5)] = v4_321;
-            m[(1, 6)] = v4_322;
-            m[(1, 7)] = v4_323;
-            m[(1, 8)] = v4_324;
-            m[(1, 9)] = v4_328;
+            m[(0, 18)] = v4_155;
+            m[(0, 19)] = v4_163;
+            m[(0, 20)] = v4_171;
+            m[(0, 23)] = v4_207;
+            m[(0, 24)] = v4_232;
+            m[(0, 25)] = v4_258;
+            m[(0, 26)] = v4_277;
+            m[(0, 27)] = v4_295;
+            m[(0, 28)] = v4_309;
+            m[(0, 29)] = v4_324;
+            m[(1, 5)] = v4_325;
+            m[(1, 6)] = v4_326;
+            m[(1, 7)] = v4_327;
+            m[(1, 8)] = v4_328;
+            m[(1, 9)] = v4_333;
             m[(1, 10)] = qdd[1];
-            m[(1, 11)] = v4_332;
+            m[(1, 11)] = v4_337;
             m[(1, 12)] = qd[1];
-            m[(1, 13)] = v4_333;
-            m[(1, 14)] = v4_334;
-            m[(1, 15)] = v4_335;
-            m[(1, 16)] = v4_336;
-            m[(1, 17)] = v4_337;
-            m[(1, 18)] = v4_349;
+            m[(1, 13)] = v4_338;
+            m[(1, 14)] = v4_339;
+            m[(1, 15)] = v4_340;
+            m[(1, 16)] = v4_341;
+            m[(1, 17)] = v4_342;
+            m[(1, 18)] = v4_356;
             m[(1, 19)] = v4_91;
-            m[(1, 20)] = v4_362;
-            m[(1, 23)] = v4_363;
-            m[(1, 24)] = v4_364;
-            m[(1, 25)] = v4_365;
-            m[(1, 26)] = v4_366;
-            m[(1, 27)] = v4_385;
-            m[(1, 28)] = v4_211;
-            m[(1, 29)] = v4_404;
-            m[(2, 14)] = v4_334;
-            m[(2, 15)] = v4_335;
-            m[(2, 16)] = v4_336;
-            m[(2, 17)] = v4_337;
-            m[(2, 18)] = v4_379;
+            m[(1, 20)] = v4_370;
+            m[(1, 23)] = v4_371;
+            m[(1, 24)] = v4_372;
+            m[(1, 25)] = v4_373;
+            m[(1, 26)] = v4_374;
+            m[(1, 27)] = v4_393;
+            m[(1, 28)] = v4_215;
+            m[(1, 29)] = v4_412;
+            m[(2, 14)] = v4_339;
+            m[(2, 15)] = v4_340;
+            m[(2, 16)] = v4_341;
+            m[(2, 17)] = v4_342;
+            m[(2, 18)] = v4_387;
             m[(2, 19)] = v4_91;
-            m[(2, 20)] = v4_405;
+            m[(2, 20)] = v4_413;
             m[(2, 21)] = qd[2];
-            m[(2, 22)] = v4_406;
-            m[(2, 23)] = v4_363;
-            m[(2, 24)] = v4_364;
-            m[(2, 25)] = v4_365;
-            m[(2, 26)] = v4_366;
-            m[(2, 27)] = v4_407;
-            m[(2, 28)] = v4_211;
-            m[(2, 29)] = v4_408;
-            m[(3, 23)] = v4_363;
-            m[(3, 24)] = v4_364;
-            m[(3, 25)] = v4_365;
-            m[(3, 26)] = v4_366;
-            m[(3, 27)] = v4_409;
-            m[(3, 28)] = v4_211;
-            m[(3, 29)] = v4_403;
+            m[(2, 22)] = v4_414;
+            m[(2, 23)] = v4_371;
+            m[(2, 24)] = v4_372;
+            m[(2, 25)] = v4_373;
+            m[(2, 26)] = v4_374;
+            m[(2, 27)] = v4_415;
+            m[(2, 28)] = v4_215;
+            m[(2, 29)] = v4_416;
+            m[(3, 23)] = v4_371;
+            m[(3, 24)] = v4_372;
+            m[(3, 25)] = v4_373;
+            m[(3, 26)] = v4_374;
+            m[(3, 27)] = v4_417;
+            m[(3, 28)] = v4_215;
+            m[(3, 29)] = v4_411;
             m[(3, 30)] = qd[3];
-            m[(3, 31)] = v4_411;
+            m[(3, 31)] = v4_419;
             m[(4, 32)] = qdd[4];
-            m[(4, 33)] = v4_417;
-            m[(4, 34)] = v4_420;
+            m[(4, 33)] = v4_425;
+            m[(4, 34)] = v4_428;
             m[(4, 35)] = qd[4];
-            m[(4, 36)] = v4_422;
-            m[(4, 37)] = v4_437;
-            m[(4, 38)] = v4_445;
-            m[(4, 39)] = v4_455;
-            m[(4, 40)] = v4_463;
-            m[(4, 42)] = v4_473;
-            m[(4, 43)] = v4_482;
-            m[(4, 46)] = v4_511;
-            m[(4, 47)] = v4_530;
-            m[(4, 48)] = v4_547;
-            m[(4, 49)] = v4_557;
-            m[(4, 50)] = v4_594;
-            m[(4, 51)] = v4_601;
-            m[(4, 52)] = v4_627;
-            m[(4, 55)] = v4_661;
-            m[(4, 56)] = v4_685;
-            m[(4, 57)] = v4_708;
-            m[(4, 58)] = v4_724;
-            m[(4, 59)] = v4_764;
-            m[(4, 60)] = v4_776;
-            m[(4, 61)] = v4_812;
-            m[(5, 37)] = v4_446;
-            m[(5, 38)] = v4_813;
-            m[(5, 39)] = v4_814;
-            m[(5, 40)] = v4_439;
+            m[(4, 36)] = v4_430;
+            m[(4, 37)] = v4_445;
+            m[(4, 38)] = v4_453;
+            m[(4, 39)] = v4_463;
+            m[(4, 40)] = v4_471;
+            m[(4, 42)] = v4_481;
+            m[(4, 43)] = v4_490;
+            m[(4, 46)] = v4_519;
+            m[(4, 47)] = v4_538;
+            m[(4, 48)] = v4_555;
+            m[(4, 49)] = v4_565;
+            m[(4, 50)] = v4_606;
+            m[(4, 51)] = v4_613;
+            m[(4, 52)] = v4_642;
+            m[(4, 55)] = v4_676;
+            m[(4, 56)] = v4_700;
+            m[(4, 57)] = v4_723;
+            m[(4, 58)] = v4_739;
+            m[(4, 59)] = v4_780;
+            m[(4, 60)] = v4_792;
+            m[(4, 61)] = v4_833;
+            m[(5, 37)] = v4_454;
+            m[(5, 38)] = v4_834;
+            m[(5, 39)] = v4_835;
+            m[(5, 40)] = v4_447;
             m[(5, 41)] = qdd[5];
-            m[(5, 42)] = v4_815;
-            m[(5, 43)] = v4_816;
+            m[(5, 42)] = v4_836;
+            m[(5, 43)] = v4_837;
             m[(5, 44)] = qd[5];
-            m[(5, 45)] = v4_817;
-            m[(5, 46)] = v4_821;
-            m[(5, 47)] = v4_825;
-            m[(5, 48)] = v4_829;
-            m[(5, 49)] = v4_833;
-            m[(5, 50)] = v4_834;
-            m[(5, 51)] = v4_837;
-            m[(5, 52)] = v4_838;
-            m[(5, 55)] = v4_842;
-            m[(5, 56)] = v4_846;
-            m[(5, 57)] = v4_850;
-            m[(5, 58)] = v4_854;
-            m[(5, 59)] = v4_858;
-            m[(5, 60)] = v4_862;
-            m[(5, 61)] = v4_866;
-            m[(6, 46)] = v4_867;
-            m[(6, 47)] = v4_514;
-            m[(6, 48)] = v4_544;
-            m[(6, 49)] = v4_548;
-            m[(6, 50)] = v4_743;
-            m[(6, 51)] = v4_523;
-            m[(6, 52)] = v4_868;
+            m[(5, 45)] = v4_838;
+            m[(5, 46)] = v4_842;
+            m[(5, 47)] = v4_846;
+            m[(5, 48)] = v4_850;
+            m[(5, 49)] = v4_854;
+            m[(5, 50)] = v4_855;
+            m[(5, 51)] = v4_858;
+            m[(5, 52)] = v4_859;
+            m[(5, 55)] = v4_863;
+            m[(5, 56)] = v4_867;
+            m[(5, 57)] = v4_871;
+            m[(5, 58)] = v4_875;
+            m[(5, 59)] = v4_879;
+            m[(5, 60)] = v4_883;
+            m[(5, 61)] = v4_889;
+            m[(6, 46)] = v4_890;
+            m[(6, 47)] = v4_522;
+            m[(6, 48)] = v4_552;
+            m[(6, 49)] = v4_556;
+            m[(6, 50)] = v4_758;
+            m[(6, 51)] = v4_531;
+            m[(6, 52)] = v4_891;
             m[(6, 53)] = qd[6];
-            m[(6, 54)] = v4_869;
-            m[(6, 55)] = v4_870;
-            m[(6, 56)] = v4_664;
-            m[(6, 57)] = v4_705;
-            m[(6, 58)] = v4_721;
-            m[(6, 59)] = v4_871;
-            m[(6, 60)] = v4_672;
-            m[(6, 61)] = v4_872;
-            m[(7, 55)] = v4_870;
-            m[(7, 56)] = v4_664;
-            m[(7, 57)] = v4_705;
-            m[(7, 58)] = v4_721;
-            m[(7, 59)] = v4_873;
-            m[(7, 60)] = v4_672;
-            m[(7, 61)] = v4_797;
+            m[(6, 54)] = v4_892;
+            m[(6, 55)] = v4_893;
+            m[(6, 56)] = v4_679;
+            m[(6, 57)] = v4_720;
+            m[(6, 58)] = v4_736;
+            m[(6, 59)] = v4_894;
+            m[(6, 60)] = v4_687;
+            m[(6, 61)] = v4_895;
+            m[(7, 55)] = v4_893;
+            m[(7, 56)] = v4_679;
+            m[(7, 57)] = v4_720;
+            m[(7, 58)] = v4_736;
+            m[(7, 59)] = v4_896;
+            m[(7, 60)] = v4_687;
+            m[(7, 61)] = v4_813;
             m[(7, 62)] = qd[7];
-            m[(7, 63)] = v4_875;
+            m[(7, 63)] = v4_898;
             m[(8, 64)] = qdd[8];
             m[(8, 65)] = qd[8];
-            m[(8, 66)] = v4_878;
-            m[(8, 67)] = v4_892;
-            m[(8, 68)] = v4_904;
-            m[(8, 69)] = v4_914;
-            m[(8, 70)] = v4_922;
-            m[(8, 76)] = v4_952;
-            m[(8, 77)] = v4_971;
-            m[(8, 78)] = v4_991;
-            m[(8, 79)] = v4_1004;
-            m[(8, 80)] = v4_1015;
-            m[(8, 81)] = v4_1023;
-            m[(8, 82)] = v4_1031;
-            m[(8, 85)] = v4_1067;
-            m[(8, 86)] = v4_1092;
-            m[(8, 87)] = v4_1118;
-            m[(8, 88)] = v4_1137;
-            m[(8, 89)] = v4_1155;
-            m[(8, 90)] = v4_1169;
-            m[(8, 91)] = v4_1184;
-            m[(9, 67)] = v4_1185;
-            m[(9, 68)] = v4_1186;
-            m[(9, 69)] = v4_1187;
-            m[(9, 70)] = v4_1188;
-            m[(9, 71)] = v4_1189;
+            m[(8, 66)] = v4_901;
+            m[(8, 67)] = v4_915;
+            m[(8, 68)] = v4_927;
+            m[(8, 69)] = v4_937;
+            m[(8, 70)] = v4_945;
+            m[(8, 76)] = v4_975;
+            m[(8, 77)] = v4_994;
+            m[(8, 78)] = v4_1014;
+            m[(8, 79)] = v4_1027;
+            m[(8, 80)] = v4_1038;
+            m[(8, 81)] = v4_1046;
+            m[(8, 82)] = v4_1054;
+            m[(8, 85)] = v4_1090;
+            m[(8, 86)] = v4_1115;
+            m[(8, 87)] = v4_1141;
+            m[(8, 88)] = v4_1160;
+            m[(8, 89)] = v4_1178;
+            m[(8, 90)] = v4_1192;
+            m[(8, 91)] = v4_1207;
+            m[(9, 67)] = v4_1208;
+            m[(9, 68)] = v4_1209;
+            m[(9, 69)] = v4_1210;
+            m[(9, 70)] = v4_1211;
+            m[(9, 71)] = v4_1212;
             m[(9, 72)] = qdd[9];
-            m[(9, 73)] = v4_1190;
+            m[(9, 73)] = v4_1213;
             m[(9, 74)] = qd[9];
-            m[(9, 75)] = v4_1191;
-            m[(9, 76)] = v4_1192;
-            m[(9, 77)] = v4_1193;
-            m[(9, 78)] = v4_1194;
-            m[(9, 79)] = v4_1195;
-            m[(9, 80)] = v4_1207;
-            m[(9, 81)] = v4_956;
-            m[(9, 82)] = v4_1220;
-            m[(9, 85)] = v4_1221;
-            m[(9, 86)] = v4_1222;
-            m[(9, 87)] = v4_1223;
-            m[(9, 88)] = v4_1224;
-            m[(9, 89)] = v4_1243;
-            m[(9, 90)] = v4_1075;
-            m[(9, 91)] = v4_1262;
-            m[(10, 76)] = v4_1192;
-            m[(10, 77)] = v4_1193;
-            m[(10, 78)] = v4_1194;
-            m[(10, 79)] = v4_1195;
-            m[(10, 80)] = v4_1239;
-            m[(10, 81)] = v4_956;
-            m[(10, 82)] = v4_1263;
+            m[(9, 75)] = v4_1214;
+            m[(9, 76)] = v4_1215;
+            m[(9, 77)] = v4_1216;
+            m[(9, 78)] = v4_1217;
+            m[(9, 79)] = v4_1218;
+            m[(9, 80)] = v4_1230;
+            m[(9, 81)] = v4_979;
+            m[(9, 82)] = v4_1243;
+            m[(9, 85)] = v4_1244;
+            m[(9, 86)] = v4_1245;
+            m[(9, 87)] = v4_1246;
+            m[(9, 88)] = v4_1247;
+            m[(9, 89)] = v4_1266;
+            m[(9, 90)] = v4_1098;
+            m[(9, 91)] = v4_1285;
+            m[(10, 76)] = v4_1215;
+            m[(10, 77)] = v4_1216;
+            m[(10, 78)] = v4_1217;
+            m[(10, 79)] = v4_1218;
+            m[(10, 80)] = v4_1262;
+            m[(10, 81)] = v4_979;
+            m[(10, 82)] = v4_1286;
             m[(10, 83)] = qd[10];
-            m[(10, 84)] = v4_1264;
-            m[(10, 85)] = v4_1221;
-            m[(10, 86)] = v4_1222;
-            m[(10, 87)] = v4_1223;
-            m[(10, 88)] = v4_1224;
-            m[(10, 89)] = v4_1265;
-            m[(10, 90)] = v4_1075;
-            m[(10, 91)] = v4_1266;
-            m[(11, 85)] = v4_1221;
-            m[(11, 86)] = v4_1222;
-            m[(11, 87)] = v4_1223;
-            m[(11, 88)] = v4_1224;
-            m[(11, 89)] = v4_1267;
-            m[(11, 90)] = v4_1075;
-            m[(11, 91)] = v4_1261;
+            m[(10, 84)] = v4_1287;
+            m[(10, 85)] = v4_1244;
+            m[(10, 86)] = v4_1245;
+            m[(10, 87)] = v4_1246;
+            m[(10, 88)] = v4_1247;
+            m[(10, 89)] = v4_1288;
+            m[(10, 90)] = v4_1098;
+            m[(10, 91)] = v4_1289;
+            m[(11, 85)] = v4_1244;
+            m[(11, 86)] = v4_1245;
+            m[(11, 87)] = v4_1246;
+            m[(11, 88)] = v4_1247;
+            m[(11, 89)] = v4_1290;
+            m[(11, 90)] = v4_1098;
+            m[(11, 91)] = v4_1284;
             m[(11, 92)] = qd[11];
-            m[(11, 93)] = v4_1269;
+            m[(11, 93)] = v4_1292;
             m[(12, 94)] = qdd[12];
-            m[(12, 95)] = v4_1274;
-            m[(12, 96)] = v4_1277;
+            m[(12, 95)] = v4_1297;
+            m[(12, 96)] = v4_1300;
             m[(12, 97)] = qd[12];
-            m[(12, 98)] = v4_1279;
-            m[(12, 99)] = v4_1293;
-            m[(12, 100)] = v4_1305;
-            m[(12, 101)] = v4_1315;
-            m[(12, 102)] = v4_1323;
-            m[(12, 103)] = v4_1324;
-            m[(12, 105)] = v4_1325;
-            m[(12, 108)] = v4_1355;
-            m[(12, 109)] = v4_1374;
-            m[(12, 110)] = v4_1394;
-            m[(12, 111)] = v4_1407;
-            m[(12, 112)] = v4_1419;
-            m[(12, 113)] = v4_1427;
-            m[(12, 114)] = v4_1435;
-            m[(12, 117)] = v4_1471;
-            m[(12, 118)] = v4_1496;
-            m[(12, 119)] = v4_1522;
-            m[(12, 120)] = v4_1541;
-            m[(12, 121)] = v4_1559;
-            m[(12, 122)] = v4_1573;
-            m[(12, 123)] = v4_1588;
-            m[(13, 99)] = v4_1589;
-            m[(13, 100)] = v4_1590;
-            m[(13, 101)] = v4_1591;
-            m[(13, 102)] = v4_1592;
-            m[(13, 103)] = v4_1595;
+            m[(12, 98)] = v4_1302;
+            m[(12, 99)] = v4_1316;
+            m[(12, 100)] = v4_1328;
+            m[(12, 101)] = v4_1338;
+            m[(12, 102)] = v4_1346;
+            m[(12, 103)] = v4_1347;
+            m[(12, 105)] = v4_1348;
+            m[(12, 108)] = v4_1378;
+            m[(12, 109)] = v4_1397;
+            m[(12, 110)] = v4_1417;
+            m[(12, 111)] = v4_1430;
+            m[(12, 112)] = v4_1442;
+            m[(12, 113)] = v4_1450;
+            m[(12, 114)] = v4_1458;
+            m[(12, 117)] = v4_1494;
+            m[(12, 118)] = v4_1519;
+            m[(12, 119)] = v4_1545;
+            m[(12, 120)] = v4_1564;
+            m[(12, 121)] = v4_1582;
+            m[(12, 122)] = v4_1596;
+            m[(12, 123)] = v4_1611;
+            m[(13, 99)] = v4_1612;
+            m[(13, 100)] = v4_1613;
+            m[(13, 101)] = v4_1614;
+            m[(13, 102)] = v4_1615;
+            m[(13, 103)] = v4_1620;
             m[(13, 104)] = qdd[13];
-            m[(13, 105)] = v4_1599;
+            m[(13, 105)] = v4_1624;
             m[(13, 106)] = qd[13];
-            m[(13, 107)] = v4_1600;
-            m[(13, 108)] = v4_1601;
-            m[(13, 109)] = v4_1602;
-            m[(13, 110)] = v4_1603;
-            m[(13, 111)] = v4_1604;
-            m[(13, 112)] = v4_1616;
-            m[(13, 113)] = v4_1359;
-            m[(13, 114)] = v4_1629;
-            m[(13, 117)] = v4_1630;
-            m[(13, 118)] = v4_1631;
-            m[(13, 119)] = v4_1632;
-            m[(13, 120)] = v4_1633;
-            m[(13, 121)] = v4_1652;
-            m[(13, 122)] = v4_1475;
-            m[(13, 123)] = v4_1671;
-            m[(14, 108)] = v4_1601;
-            m[(14, 109)] = v4_1602;
-            m[(14, 110)] = v4_1603;
-            m[(14, 111)] = v4_1604;
-            m[(14, 112)] = v4_1646;
-            m[(14, 113)] = v4_1359;
-            m[(14, 114)] = v4_1672;
+            m[(13, 107)] = v4_1625;
+            m[(13, 108)] = v4_1626;
+            m[(13, 109)] = v4_1627;
+            m[(13, 110)] = v4_1628;
+            m[(13, 111)] = v4_1629;
+            m[(13, 112)] = v4_1641;
+            m[(13, 113)] = v4_1382;
+            m[(13, 114)] = v4_1654;
+            m[(13, 117)] = v4_1655;
+            m[(13, 118)] = v4_1656;
+            m[(13, 119)] = v4_1657;
+            m[(13, 120)] = v4_1658;
+            m[(13, 121)] = v4_1677;
+            m[(13, 122)] = v4_1498;
+            m[(13, 123)] = v4_1696;
+            m[(14, 108)] = v4_1626;
+            m[(14, 109)] = v4_1627;
+            m[(14, 110)] = v4_1628;
+            m[(14, 111)] = v4_1629;
+            m[(14, 112)] = v4_1671;
+            m[(14, 113)] = v4_1382;
+            m[(14, 114)] = v4_1697;
             m[(14, 115)] = qd[14];
-            m[(14, 116)] = v4_1673;
-            m[(14, 117)] = v4_1630;
-            m[(14, 118)] = v4_1631;
-            m[(14, 119)] = v4_1632;
-            m[(14, 120)] = v4_1633;
-            m[(14, 121)] = v4_1674;
-            m[(14, 122)] = v4_1475;
-            m[(14, 123)] = v4_1675;
-            m[(15, 117)] = v4_1630;
-            m[(15, 118)] = v4_1631;
-            m[(15, 119)] = v4_1632;
-            m[(15, 120)] = v4_1633;
-            m[(15, 121)] = v4_1676;
-            m[(15, 122)] = v4_1475;
-            m[(15, 123)] = v4_1670;
+            m[(14, 116)] = v4_1698;
+            m[(14, 117)] = v4_1655;
+            m[(14, 118)] = v4_1656;
+            m[(14, 119)] = v4_1657;
+            m[(14, 120)] = v4_1658;
+            m[(14, 121)] = v4_1699;
+            m[(14, 122)] = v4_1498;
+            m[(14, 123)] = v4_1700;
+            m[(15, 117)] = v4_1655;
+            m[(15, 118)] = v4_1656;
+            m[(15, 119)] = v4_1657;
+            m[(15, 120)] = v4_1658;
+            m[(15, 121)] = v4_1701;
+            m[(15, 122)] = v4_1498;
+            m[(15, 123)] = v4_1695;
             m[(15, 124)] = qd[15];
-            m[(15, 125)] = v4_1678;
+            m[(15, 125)] = v4_1703;
             m
         }
     }
@@ -5411,7 +5472,7 @@ impl AllegroHandRight {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 16, rows [linear; angular].
     ///
-    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -5430,60 +5491,49 @@ impl AllegroHandRight {
         let v7_18 = 0.9961946980960786 * v7_s4;
         let v7_20 = Self::__fma(-(v7_s2), v7_18, v7_16);
         let v7_23 = Self::__fma(v7_c13, v7_20, -(v7_s13) * v7_12);
-        let v7_24 = Self::__fma(
-            (-0.0384),
-            v7_23,
-            Self::__fma((-0.054), v7_20, (-0.0014293541802493466)),
-        );
+        let v7_24 = Self::__fma(0.711111111111111, v7_23, 0.02646952185646938 + v7_20);
         let v7_28 = Self::__fma(v7_s2, v7_16, -v7_18);
         let v7_32 = Self::__fma(-(v7_s2), v7_10, -v7_6);
         let v7_34 = Self::__fma(v7_c13, v7_32, -(v7_s13) * v7_28);
-        let v7_35 = Self::__fma(
-            (-0.0384),
-            v7_34,
-            Self::__fma((-0.054), v7_32, 0.01633759304877569),
-        );
+        let v7_35 = Self::__fma(0.711111111111111, v7_34, (-0.302548019421772) + v7_32);
         let v7_37 = Self::__fma(
-            -(0.08715574269813088),
+            0.004706410105699068,
             v7_35,
-            -(0.9961946980960786) * v7_24,
+            0.05379451369718825 * v7_24,
         );
-        let v7_38 = Self::__fma((-0.0384), v7_34, (-0.054) * v7_32);
+        let v7_38 = Self::__fma(1.40625, v7_32, v7_34);
         let v7_40 = 0.9961946980960786 * v7_c2;
-        let v7_42 = Self::__fma((-0.0384), v7_23, (-0.054) * v7_20);
+        let v7_42 = Self::__fma(1.40625, v7_20, v7_23);
         let v7_43 = 0.08715574269813088 * v7_c2;
-        let v7_45 = Self::__fma(v7_40, v7_38, -(v7_43) * v7_42);
-        let v7_46 = v7_43 * v7_23;
-        let v7_47 = v7_40 * v7_34;
-        let v7_48 = 0.0384 * (v7_46 - v7_47);
-        let v7_49 = v7_c2 * v7_s4;
-        let v7_53 = Self::__fma(-(v7_c13), v7_49, -(v7_c4 * v7_c2) * v7_s13);
-        let v7_54 = Self::__fma((-0.0384), v7_53, 0.054 * v7_49);
-        let v7_55 = 0.9961946980960786 * v7_54;
-        let v7_58 = Self::__fma(v7_s2, v7_38, v7_43 * v7_54);
-        let v7_59 = v7_43 * v7_53;
-        let v7_60 = v7_s2 * v7_34;
-        let v7_61 = Self::__fma((-0.0384), v7_60, (-0.0384) * v7_59);
-        let v7_62 = 0.08715574269813088 * v7_54;
-        let v7_65 = Self::__fma(-(v7_s2), v7_42, -(v7_40) * v7_54);
-        let v7_66 = v7_s2 * v7_23;
-        let v7_67 = v7_40 * v7_53;
-        let v7_68 = Self::__fma(0.0384, v7_66, 0.0384 * v7_67);
-        let v7_69 = -(v7_s2);
+        let v7_45 = 0.0384 * v7_40;
+        let v7_47 = 0.0384 * v7_43;
+        let v7_49 = Self::__fma(-(v7_45), v7_38, v7_47 * v7_42);
+        let v7_54 = Self::__fma(-(v7_45), v7_34, v7_47 * v7_23);
+        let v7_55 = v7_c2 * v7_s4;
+        let v7_59 = Self::__fma(-(v7_c13), v7_55, -(v7_c4 * v7_c2) * v7_s13);
+        let v7_60 = Self::__fma((-1.40625), v7_55, v7_59);
+        let v7_61 = -(0.03825387640688942 * v7_60);
+        let v7_65 = 0.0384 * v7_s2;
+        let v7_67 = Self::__fma(-(v7_65), v7_38, -(v7_47) * v7_60);
+        let v7_72 = Self::__fma(-(v7_65), v7_34, -(v7_47) * v7_59);
+        let v7_73 = -(0.0033467805196082255 * v7_60);
+        let v7_78 = Self::__fma(v7_65, v7_42, v7_45 * v7_60);
+        let v7_83 = Self::__fma(v7_65, v7_23, v7_45 * v7_59);
+        let v7_84 = -(v7_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 12)] = v7_37;
-            m[(0, 13)] = v7_45;
-            m[(0, 14)] = v7_48;
-            m[(1, 12)] = v7_55;
-            m[(1, 13)] = v7_58;
-            m[(1, 14)] = v7_61;
-            m[(2, 12)] = v7_62;
-            m[(2, 13)] = v7_65;
-            m[(2, 14)] = v7_68;
-            m[(3, 13)] = v7_69;
-            m[(3, 14)] = v7_69;
-            m[(3, 15)] = v7_69;
+            m[(0, 13)] = v7_49;
+            m[(0, 14)] = v7_54;
+            m[(1, 12)] = v7_61;
+            m[(1, 13)] = v7_67;
+            m[(1, 14)] = v7_72;
+            m[(2, 12)] = v7_73;
+            m[(2, 13)] = v7_78;
+            m[(2, 14)] = v7_83;
+            m[(3, 13)] = v7_84;
+            m[(3, 14)] = v7_84;
+            m[(3, 15)] = v7_84;
             m[(4, 12)] = (-0.08715574269813088);
             m[(4, 13)] = v7_40;
             m[(4, 14)] = v7_40;
@@ -11123,7 +11173,7 @@ impl AllegroHandRight {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1862 multiplications, 1103 additions, 15 trigonometric calls.
+    /// Operations: 1698 multiplications, 1103 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -11149,50 +11199,48 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v11_s2, v11_s11, v11_s53, _], [v11_c2, v11_c11, v11_c53, _]) = Self::__sin_cos4_in(
+        let ([v11_s2, v11_s11, v11_s55, _], [v11_c2, v11_c11, v11_c55, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v11_within,
         );
         let (
-            [v11_s236,
-            v11_s601,
-            v11_s610,
-            v11_s672,
+            [v11_s268,
+            v11_s676,
+            v11_s685,
+            v11_s755,
             ],
-            [v11_c236,
-            v11_c601,
-            v11_c610,
-            v11_c672,
+            [v11_c268,
+            v11_c676,
+            v11_c685,
+            v11_c755,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v11_within);
         let (
-            [v11_s896,
-            v11_s1280,
-            v11_s1320,
-            v11_s1492,
+            [v11_s1020,
+            v11_s1474,
+            v11_s1516,
+            v11_s1715,
             ],
-            [v11_c896,
-            v11_c1280,
-            v11_c1320,
-            v11_c1492,
+            [v11_c1020,
+            v11_c1474,
+            v11_c1516,
+            v11_c1715,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v11_within);
         let (
-            [v11_s1852,
-            v11_s1861,
-            v11_s1901,
-            v11_s2084,
+            [v11_s2119,
+            v11_s2128,
+            v11_s2170,
+            v11_s2383,
             ],
-            [v11_c1852,
-            v11_c1861,
-            v11_c1901,
-            v11_c2084,
+            [v11_c2119,
+            v11_c2128,
+            v11_c2170,
+            v11_c2383,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v11_within);
-        let v11_4 = 0.08715574269813088 * v11_c2;
-        let v11_5 = -(9.81 * v11_4);
-        let v11_7 = 0.08715574269813088 * v11_s2;
-        let v11_8 = 9.81 * v11_7;
+        let v11_5 = -(0.854997835868664 * v11_c2);
+        let v11_8 = 0.854997835868664 * v11_s2;
         let v11_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
         let v11_16 = qd_r[0] * v11_c11;
         let v11_17 = qd[1] * v11_16;
@@ -11206,2137 +11254,2289 @@ impl AllegroHandRight {
         let v11_25 = qd[0] * qd_r[0];
         let v11_26 = v11_25 * v11_s11 * v11_s11;
         let v11_27 = qd[1] * qd_r[1];
-        let v11_28 = Self::__fma(2.0, v11_26, (-2.0) * v11_27);
-        let v11_29 = v11_c11 * v11_28;
+        let v11_28 = v11_27 - v11_26;
         let v11_33 = Self::__fma(
-            0.5,
-            v11_29,
+            -(v11_c11),
+            v11_28,
             Self::__fma(-(qd[0] * v11_s11 * v11_s11), v11_16, -(qdd_r[1]) * v11_s11),
         );
         let v11_34 = qd[1] * qd_r[0];
         let v11_36 = qdd_r[0] * v11_s11;
-        let v11_37 = v11_c11 * v11_36;
         let v11_38 = qd[0] * qd_r[1];
-        let v11_42 = Self::__fma(
-            (-2.0),
-            v11_37,
+        let v11_42 = 2.0 * v11_c11;
+        let v11_44 = Self::__fma(
+            v11_34 * v11_s11,
+            v11_s11,
             Self::__fma(
-                v11_34 * v11_s11,
+                v11_38 * v11_s11,
                 v11_s11,
                 Self::__fma(
-                    v11_38 * v11_s11,
-                    v11_s11,
-                    Self::__fma(
-                        -(v11_38 * v11_c11),
-                        v11_c11,
-                        -(v11_34 * v11_c11) * v11_c11,
-                    ),
+                    -(v11_38 * v11_c11),
+                    v11_c11,
+                    Self::__fma(-(v11_42), v11_36, -(v11_34 * v11_c11) * v11_c11),
                 ),
             ),
         );
-        let v11_45 = v11_25 * v11_c11 * v11_c11;
-        let v11_46 = Self::__fma((-2.0), v11_45, 2.0 * v11_27);
-        let v11_47 = v11_s11 * v11_46;
-        let v11_48 = Self::__fma(
-            (-0.5),
-            v11_47,
+        let v11_47 = v11_25 * v11_c11 * v11_c11;
+        let v11_48 = v11_47 - v11_27;
+        let v11_50 = Self::__fma(
+            v11_s11,
+            v11_48,
             Self::__fma(-(qd_r[0] * v11_c11 * v11_c11), v11_21, qdd_r[1] * v11_c11),
         );
-        let v11_49 = -(9.81 * v11_c11 * v11_4);
-        let v11_51 = -(9.81 * v11_s11 * v11_4);
-        let v11_57 = v11_s11 * v11_s53;
-        let v11_59 = Self::__fma(qd_r[0], v11_57, -(v11_c53) * v11_16);
-        let v11_64 = v11_c11 * v11_c53;
-        let v11_67 = Self::__fma(v11_s53, v11_21, -(qd[0]) * v11_64);
-        let v11_71 = Self::__fma(v11_c53, v11_17, v11_38 * v11_64);
-        let v11_72 = Self::__fma(qd_r[2], v11_67, -v11_71);
-        let v11_73 = Self::__fma(v11_s53, v11_22, v11_72);
-        let v11_74 = Self::__fma(v11_34, v11_57, v11_73);
-        let v11_75 = Self::__fma(qd[2], v11_59, v11_74);
-        let v11_78 = v11_c11 * v11_s53;
-        let v11_81 = Self::__fma(v11_c53, v11_21, qd[0] * v11_78);
-        let v11_82 = -v11_81;
-        let v11_83 = qd_r[1] + qd_r[2];
-        let v11_85 = v11_83 * v11_82;
-        let v11_87 = qd[1] + qd[2];
-        let v11_89 = v11_s11 * v11_c53;
-        let v11_92 = Self::__fma(v11_s53, v11_16, qd_r[0] * v11_89);
-        let v11_93 = -v11_92;
-        let v11_94 = v11_87 * v11_93;
-        let v11_96 = Self::__fma(v11_s53, v11_94, v11_s53 * v11_85);
-        let v11_97 = Self::__fma(v11_c53, v11_75, -v11_96);
-        let v11_98 = v11_s11 * v11_97;
-        let v11_102 = Self::__fma(v11_c53, v11_85, v11_c53 * v11_94);
-        let v11_103 = Self::__fma(v11_s53, v11_75, v11_102);
-        let v11_104 = v11_c11 * v11_103;
-        let v11_107 = Self::__fma(qdd_r[0], v11_78, v11_c53 * v11_36);
-        let v11_108 = -v11_107;
-        let v11_111 = Self::__fma(v11_78, v11_108, v11_89 * v11_108);
-        let v11_112 = Self::__fma((-0.5), v11_98 + v11_104, -v11_111);
-        let v11_114 = qdd_r[1] + qdd_r[2];
-        let v11_118 = Self::__fma(v11_114, v11_78, v11_114 * v11_89);
-        let v11_119 = v11_87 * v11_83;
-        let v11_120 = v11_82 * v11_93;
-        let v11_121 = Self::__fma(2.0, v11_120, (-2.0) * v11_119);
-        let v11_123 = v11_59 * v11_82;
-        let v11_125 = v11_67 * v11_93;
-        let v11_127 = Self::__fma(v11_s53, v11_125, v11_s53 * v11_123);
-        let v11_128 = Self::__fma(-(v11_c53), v11_121, v11_127);
-        let v11_129 = v11_c11 * v11_128;
-        let v11_133 = Self::__fma(v11_c53, v11_125, v11_c53 * v11_123);
-        let v11_134 = Self::__fma(v11_s53, v11_121, v11_133);
-        let v11_135 = v11_s11 * v11_134;
-        let v11_136 = Self::__fma((-0.5), v11_129 + v11_135, -v11_118);
-        let v11_137 = v11_87 * v11_59;
-        let v11_139 = v11_83 * v11_67;
-        let v11_141 = v11_137 + v11_139;
-        let v11_142 = v11_141 + v11_75;
-        let v11_151 = Self::__fma(v11_c53, v11_22, v11_34 * v11_89);
-        let v11_152 = Self::__fma(qd[2], v11_93, -v11_151);
-        let v11_153 = Self::__fma(qd_r[2], v11_82, v11_152);
-        let v11_154 = Self::__fma(v11_s53, v11_17, -v11_153);
-        let v11_155 = Self::__fma(v11_38, v11_78, v11_154);
-        let v11_158 = v11_94 + v11_85;
-        let v11_159 = v11_158 - v11_155;
-        let v11_161 = Self::__fma(v11_s53, v11_159, -(v11_c53) * v11_142);
-        let v11_162 = v11_c11 * v11_161;
-        let v11_165 = Self::__fma(v11_c53, v11_159, v11_s53 * v11_142);
-        let v11_166 = v11_s11 * v11_165;
-        let v11_170 = Self::__fma(v11_s53, v11_36, -(qdd_r[0]) * v11_64);
-        let v11_172 = Self::__fma(-(v11_c53), v11_108, -(v11_s53) * v11_170);
-        let v11_176 = Self::__fma(v11_s53, v11_108, -(v11_c53) * v11_170);
-        let v11_178 = Self::__fma(v11_s11, v11_176, v11_c11 * v11_172);
-        let v11_179 = Self::__fma((-0.5), v11_162 + v11_166, -v11_178);
-        let v11_180 = v11_67 * v11_59;
-        let v11_181 = Self::__fma((-2.0), v11_180, 2.0 * v11_119);
-        let v11_183 = Self::__fma(v11_c53, v11_181, -v11_127);
-        let v11_184 = v11_s11 * v11_183;
-        let v11_187 = Self::__fma(v11_114, v11_57, -(v11_114) * v11_64);
-        let v11_189 = Self::__fma(v11_s53, v11_181, v11_133);
-        let v11_190 = v11_c11 * v11_189;
-        let v11_191 = Self::__fma((-0.5), v11_190 + v11_184, -v11_187);
-        let v11_194 = Self::__fma(v11_38, v11_c11, v11_17);
-        let v11_195 = 0.108 * v11_194;
-        let v11_196 = v11_64 * v11_195;
-        let v11_197 = -v11_87;
-        let v11_198 = v11_197 * v11_93;
-        let v11_199 = -v11_83;
-        let v11_200 = v11_199 * v11_82;
-        let v11_202 = Self::__fma(
-            0.054,
-            v11_155,
-            Self::__fma(0.054, v11_200, Self::__fma(0.054, v11_198, v11_s53 * v11_195)),
+        let v11_51 = -(0.854997835868664 * v11_c11 * v11_c2);
+        let v11_53 = -(0.854997835868664 * v11_s11 * v11_c2);
+        let v11_59 = v11_s11 * v11_s55;
+        let v11_61 = Self::__fma(qd_r[0], v11_59, -(v11_c55) * v11_16);
+        let v11_66 = v11_c11 * v11_c55;
+        let v11_69 = Self::__fma(v11_s55, v11_21, -(qd[0]) * v11_66);
+        let v11_73 = Self::__fma(v11_c55, v11_17, v11_38 * v11_66);
+        let v11_74 = Self::__fma(qd_r[2], v11_69, -v11_73);
+        let v11_75 = Self::__fma(v11_s55, v11_22, v11_74);
+        let v11_76 = Self::__fma(v11_34, v11_59, v11_75);
+        let v11_77 = Self::__fma(qd[2], v11_61, v11_76);
+        let v11_80 = v11_c11 * v11_s55;
+        let v11_83 = Self::__fma(v11_c55, v11_21, qd[0] * v11_80);
+        let v11_84 = -v11_83;
+        let v11_85 = qd_r[1] + qd_r[2];
+        let v11_87 = v11_85 * v11_84;
+        let v11_89 = qd[1] + qd[2];
+        let v11_91 = v11_s11 * v11_c55;
+        let v11_94 = Self::__fma(v11_s55, v11_16, qd_r[0] * v11_91);
+        let v11_95 = -v11_94;
+        let v11_96 = v11_89 * v11_95;
+        let v11_98 = Self::__fma(v11_s55, v11_96, v11_s55 * v11_87);
+        let v11_99 = Self::__fma(v11_c55, v11_77, -v11_98);
+        let v11_104 = Self::__fma(v11_c55, v11_87, v11_c55 * v11_96);
+        let v11_105 = Self::__fma(v11_s55, v11_77, v11_104);
+        let v11_109 = Self::__fma(qdd_r[0], v11_80, v11_c55 * v11_36);
+        let v11_110 = -v11_109;
+        let v11_113 = Self::__fma(v11_80, v11_110, v11_91 * v11_110);
+        let v11_114 = 0.5 * v11_s11;
+        let v11_116 = 0.5 * v11_c11;
+        let v11_118 = Self::__fma(
+            -(v11_116),
+            v11_105,
+            Self::__fma(-(v11_114), v11_99, -v11_113),
         );
-        let v11_203 = v11_s11 * v11_202;
-        let v11_206 = Self::__fma((-9.81), v11_4, 0.054 * v11_36);
-        let v11_209 = Self::__fma(0.054, v11_170, v11_s53 * v11_206);
-        let v11_211 = Self::__fma(v11_s11, v11_209, -(v11_64) * v11_206);
-        let v11_212 = Self::__fma((-0.5), v11_203, Self::__fma(0.5, v11_196, -v11_211));
-        let v11_215 = Self::__fma(
-            v11_c53,
-            v11_137,
-            Self::__fma(v11_c53, v11_139, v11_96),
+        let v11_120 = qdd_r[1] + qdd_r[2];
+        let v11_124 = Self::__fma(v11_120, v11_80, v11_120 * v11_91);
+        let v11_125 = v11_89 * v11_85;
+        let v11_126 = v11_84 * v11_95;
+        let v11_127 = v11_125 - v11_126;
+        let v11_129 = v11_61 * v11_84;
+        let v11_131 = v11_69 * v11_95;
+        let v11_133 = Self::__fma(v11_s55, v11_131, v11_s55 * v11_129);
+        let v11_134 = 2.0 * v11_c55;
+        let v11_136 = Self::__fma(v11_134, v11_127, v11_133);
+        let v11_141 = Self::__fma(v11_c55, v11_131, v11_c55 * v11_129);
+        let v11_142 = 2.0 * v11_s55;
+        let v11_144 = Self::__fma(-(v11_142), v11_127, v11_141);
+        let v11_148 = Self::__fma(
+            -(v11_114),
+            v11_144,
+            Self::__fma(-(v11_116), v11_136, -v11_124),
         );
-        let v11_216 = v11_s11 * v11_215;
-        let v11_219 = Self::__fma(
-            v11_s53,
-            v11_139,
-            Self::__fma(v11_s53, v11_137, -v11_102),
+        let v11_149 = v11_89 * v11_61;
+        let v11_151 = v11_85 * v11_69;
+        let v11_153 = v11_149 + v11_151;
+        let v11_154 = v11_153 + v11_77;
+        let v11_163 = Self::__fma(v11_c55, v11_22, v11_34 * v11_91);
+        let v11_164 = Self::__fma(qd[2], v11_95, -v11_163);
+        let v11_165 = Self::__fma(qd_r[2], v11_84, v11_164);
+        let v11_166 = Self::__fma(v11_s55, v11_17, -v11_165);
+        let v11_167 = Self::__fma(v11_38, v11_80, v11_166);
+        let v11_170 = v11_96 + v11_87;
+        let v11_171 = v11_170 - v11_167;
+        let v11_173 = Self::__fma(v11_s55, v11_171, -(v11_c55) * v11_154);
+        let v11_177 = Self::__fma(v11_c55, v11_171, v11_s55 * v11_154);
+        let v11_182 = Self::__fma(v11_s55, v11_36, -(qdd_r[0]) * v11_66);
+        let v11_184 = Self::__fma(-(v11_c55), v11_110, -(v11_s55) * v11_182);
+        let v11_188 = Self::__fma(v11_s55, v11_110, -(v11_c55) * v11_182);
+        let v11_190 = Self::__fma(v11_s11, v11_188, v11_c11 * v11_184);
+        let v11_193 = Self::__fma(
+            -(v11_114),
+            v11_177,
+            Self::__fma(-(v11_116), v11_173, -v11_190),
         );
-        let v11_220 = v11_c11 * v11_219;
-        let v11_221 = (-0.5) * (v11_216 + v11_220);
-        let v11_222 = (-0.108) * v11_194;
-        let v11_224 = Self::__fma(0.054, v11_142, v11_c53 * v11_222);
-        let v11_225 = v11_s11 * v11_224;
-        let v11_226 = v11_78 * v11_222;
-        let v11_228 = Self::__fma(9.81, v11_4, (-0.054) * v11_36);
-        let v11_230 = Self::__fma(v11_c53, v11_228, (-0.054) * v11_107);
-        let v11_233 = Self::__fma(v11_s11, v11_230, v11_78 * v11_228);
-        let v11_234 = Self::__fma(
-            (-0.5),
-            v11_225,
-            Self::__fma((-0.5), v11_226, -v11_233),
+        let v11_194 = v11_69 * v11_61;
+        let v11_195 = v11_194 - v11_125;
+        let v11_198 = Self::__fma(-(v11_134), v11_195, -v11_133);
+        let v11_202 = Self::__fma(v11_120, v11_59, -(v11_120) * v11_66);
+        let v11_205 = Self::__fma(-(v11_142), v11_195, v11_141);
+        let v11_209 = Self::__fma(
+            -(v11_114),
+            v11_198,
+            Self::__fma(-(v11_116), v11_205, -v11_202),
         );
-        let v11_241 = Self::__fma(-(v11_s236), v11_82, v11_c236 * v11_67);
-        let v11_247 = Self::__fma(-(v11_s236), v11_93, v11_c236 * v11_59);
-        let v11_251 = Self::__fma(v11_c236, v11_75, qd[3] * v11_247);
-        let v11_252 = Self::__fma(v11_s236, v11_155, v11_251);
-        let v11_253 = Self::__fma(qd_r[3], v11_241, v11_252);
-        let v11_258 = Self::__fma(v11_c236, v11_82, v11_s236 * v11_67);
-        let v11_260 = qd_r[3] + v11_83;
-        let v11_262 = v11_260 * v11_258;
-        let v11_264 = qd[3] + v11_87;
-        let v11_268 = Self::__fma(v11_c236, v11_93, v11_s236 * v11_59);
-        let v11_270 = v11_264 * v11_268;
-        let v11_272 = Self::__fma(v11_s236, v11_270, v11_s236 * v11_262);
-        let v11_273 = Self::__fma(v11_c236, v11_253, -v11_272);
-        let v11_278 = Self::__fma(v11_c236, v11_270, v11_c236 * v11_262);
-        let v11_279 = Self::__fma(v11_s236, v11_253, v11_278);
-        let v11_281 = Self::__fma(v11_c53, v11_279, v11_s53 * v11_273);
-        let v11_282 = v11_c11 * v11_281;
-        let v11_285 = Self::__fma(v11_c236, v11_108, v11_s236 * v11_170);
-        let v11_287 = v11_s236 * v11_c53;
-        let v11_289 = v11_s53 * v11_c236;
-        let v11_291 = Self::__fma(v11_289, v11_285, v11_287 * v11_285);
-        let v11_293 = v11_s53 * v11_s236;
-        let v11_295 = v11_c236 * v11_c53;
-        let v11_297 = Self::__fma(v11_295, v11_285, -(v11_293) * v11_285);
-        let v11_299 = Self::__fma(v11_s11, v11_297, v11_c11 * v11_291);
-        let v11_302 = Self::__fma(v11_c53, v11_273, -(v11_s53) * v11_279);
-        let v11_303 = v11_s11 * v11_302;
-        let v11_304 = Self::__fma((-0.5), v11_282 + v11_303, -v11_299);
-        let v11_305 = v11_258 * v11_268;
-        let v11_306 = v11_260 * v11_264;
-        let v11_307 = Self::__fma(2.0, v11_305, (-2.0) * v11_306);
-        let v11_309 = v11_258 * v11_247;
-        let v11_311 = v11_241 * v11_268;
-        let v11_313 = Self::__fma(v11_s236, v11_311, v11_s236 * v11_309);
-        let v11_314 = Self::__fma(-(v11_c236), v11_307, v11_313);
-        let v11_319 = Self::__fma(v11_c236, v11_309, v11_c236 * v11_311);
-        let v11_320 = Self::__fma(v11_s236, v11_307, v11_319);
-        let v11_322 = Self::__fma(v11_c53, v11_320, -(v11_s53) * v11_314);
-        let v11_323 = v11_s11 * v11_322;
-        let v11_325 = qdd_r[3] + v11_114;
-        let v11_329 = Self::__fma(-(v11_325), v11_293, v11_325 * v11_295);
-        let v11_334 = Self::__fma(v11_325, v11_287, v11_325 * v11_289);
-        let v11_336 = Self::__fma(v11_c11, v11_334, v11_s11 * v11_329);
-        let v11_339 = Self::__fma(v11_s53, v11_320, v11_c53 * v11_314);
-        let v11_340 = v11_c11 * v11_339;
-        let v11_341 = Self::__fma((-0.5), v11_323 + v11_340, -v11_336);
-        let v11_346 = Self::__fma(v11_s236, v11_75, qd_r[3] * v11_258);
-        let v11_347 = Self::__fma(v11_c236, v11_155, -v11_346);
-        let v11_348 = Self::__fma(qd[3], v11_268, -v11_347);
-        let v11_351 = v11_270 + v11_262;
-        let v11_352 = v11_351 + v11_348;
-        let v11_354 = v11_264 * v11_247;
-        let v11_356 = v11_260 * v11_241;
-        let v11_358 = v11_354 + v11_356;
-        let v11_359 = v11_358 + v11_253;
-        let v11_362 = Self::__fma(v11_c236, v11_352, v11_s236 * v11_359);
-        let v11_366 = Self::__fma(v11_s236, v11_352, -(v11_c236) * v11_359);
-        let v11_368 = Self::__fma(v11_c53, v11_366, v11_s53 * v11_362);
-        let v11_369 = v11_c11 * v11_368;
-        let v11_372 = Self::__fma(v11_c53, v11_362, -(v11_s53) * v11_366);
-        let v11_373 = v11_s11 * v11_372;
-        let v11_376 = Self::__fma(-(v11_s236), v11_108, v11_c236 * v11_170);
-        let v11_379 = Self::__fma(-(v11_c236), v11_285, -(v11_s236) * v11_376);
-        let v11_383 = Self::__fma(-(v11_c236), v11_376, v11_s236 * v11_285);
-        let v11_385 = Self::__fma(v11_s53, v11_383, v11_c53 * v11_379);
-        let v11_389 = Self::__fma(-(v11_s53), v11_379, v11_c53 * v11_383);
-        let v11_391 = Self::__fma(v11_s11, v11_389, v11_c11 * v11_385);
-        let v11_392 = Self::__fma((-0.5), v11_369 + v11_373, -v11_391);
-        let v11_393 = v11_247 * v11_241;
-        let v11_394 = Self::__fma((-2.0), v11_393, 2.0 * v11_306);
-        let v11_396 = Self::__fma(v11_c236, v11_394, -v11_313);
-        let v11_399 = Self::__fma(v11_s236, v11_394, v11_319);
-        let v11_401 = Self::__fma(v11_s53, v11_396, v11_c53 * v11_399);
-        let v11_402 = v11_c11 * v11_401;
-        let v11_404 = -v11_329;
-        let v11_406 = Self::__fma(v11_c11, v11_404, v11_s11 * v11_334);
-        let v11_409 = Self::__fma(v11_c53, v11_396, -(v11_s53) * v11_399);
-        let v11_410 = v11_s11 * v11_409;
-        let v11_411 = Self::__fma((-0.5), v11_402 + v11_410, -v11_406);
-        let v11_412 = Self::__fma(
-            (-0.0384),
-            v11_108,
-            Self::__fma((-9.81), v11_4, 0.054 * v11_36),
+        let v11_212 = Self::__fma(v11_38, v11_c11, v11_17);
+        let v11_215 = -v11_89;
+        let v11_217 = -v11_85;
+        let v11_221 = Self::__fma(
+            v11_217,
+            v11_84,
+            Self::__fma(v11_215, v11_95, Self::__fma(v11_142, v11_212, v11_167)),
         );
-        let v11_415 = Self::__fma(0.0384, v11_376, v11_s236 * v11_412);
-        let v11_417 = Self::__fma(v11_s53, v11_415, -(v11_295) * v11_412);
-        let v11_421 = Self::__fma(
-            v11_c53,
-            v11_415,
-            Self::__fma(0.054, v11_376, v11_289 * v11_412),
+        let v11_225 = Self::__fma((-0.06315805459921062), v11_36, v11_c2);
+        let v11_228 = Self::__fma((-0.06315805459921062), v11_182, v11_s55 * v11_225);
+        let v11_230 = Self::__fma(v11_s11, v11_228, -(v11_66) * v11_225);
+        let v11_231 = 0.054 * v11_66;
+        let v11_233 = 0.027 * v11_s11;
+        let v11_235 = Self::__fma(
+            -(v11_233),
+            v11_221,
+            Self::__fma(0.854997835868664, v11_230, v11_231 * v11_212),
         );
-        let v11_423 = Self::__fma(v11_s11, v11_421, v11_c11 * v11_417);
-        let v11_424 = Self::__fma((-0.0384), v11_142, 0.108 * v11_194);
-        let v11_427 = -v11_264;
-        let v11_429 = -v11_260;
-        let v11_431 = Self::__fma(v11_429, v11_258, -v11_348);
-        let v11_432 = Self::__fma(v11_427, v11_268, v11_431);
-        let v11_433 = Self::__fma(0.0384, v11_432, v11_s236 * v11_424);
-        let v11_435 = Self::__fma(v11_s53, v11_433, -(v11_295) * v11_424);
-        let v11_436 = v11_c11 * v11_435;
-        let v11_439 = Self::__fma(
-            v11_c53,
-            v11_433,
-            Self::__fma(0.054, v11_432, v11_289 * v11_424),
+        let v11_238 = Self::__fma(
+            v11_c55,
+            v11_149,
+            Self::__fma(v11_c55, v11_151, v11_98),
         );
-        let v11_440 = v11_s11 * v11_439;
-        let v11_441 = Self::__fma((-0.5), v11_436 + v11_440, -v11_423);
-        let v11_444 = Self::__fma(
-            v11_s236,
-            v11_356,
-            Self::__fma(v11_s236, v11_354, -v11_278),
+        let v11_242 = Self::__fma(
+            v11_s55,
+            v11_151,
+            Self::__fma(v11_s55, v11_149, -v11_104),
         );
-        let v11_448 = Self::__fma(
-            v11_c236,
-            v11_356,
-            Self::__fma(v11_c236, v11_354, v11_272),
+        let v11_246 = Self::__fma(-(v11_116), v11_242, -(v11_114) * v11_238);
+        let v11_250 = Self::__fma(-(v11_134), v11_212, v11_154);
+        let v11_254 = Self::__fma((-15.83329325682711), v11_c2, v11_36);
+        let v11_256 = Self::__fma(v11_c55, v11_254, v11_109);
+        let v11_259 = 0.054 * v11_s11;
+        let v11_261 = 0.054 * v11_80;
+        let v11_263 = Self::__fma(-(v11_259), v11_256, -(v11_261) * v11_254);
+        let v11_266 = Self::__fma(
+            -(v11_233),
+            v11_250,
+            Self::__fma(v11_261, v11_212, -v11_263),
         );
-        let v11_450 = Self::__fma(-(v11_s53), v11_444, v11_c53 * v11_448);
-        let v11_451 = v11_s11 * v11_450;
-        let v11_454 = Self::__fma(v11_c53, v11_444, v11_s53 * v11_448);
-        let v11_455 = v11_c11 * v11_454;
-        let v11_456 = (-0.5) * (v11_451 + v11_455);
+        let v11_273 = Self::__fma(-(v11_s268), v11_84, v11_c268 * v11_69);
+        let v11_279 = Self::__fma(-(v11_s268), v11_95, v11_c268 * v11_61);
+        let v11_283 = Self::__fma(v11_c268, v11_77, qd[3] * v11_279);
+        let v11_284 = Self::__fma(v11_s268, v11_167, v11_283);
+        let v11_285 = Self::__fma(qd_r[3], v11_273, v11_284);
+        let v11_290 = Self::__fma(v11_c268, v11_84, v11_s268 * v11_69);
+        let v11_292 = qd_r[3] + v11_85;
+        let v11_294 = v11_292 * v11_290;
+        let v11_296 = qd[3] + v11_89;
+        let v11_300 = Self::__fma(v11_c268, v11_95, v11_s268 * v11_61);
+        let v11_302 = v11_296 * v11_300;
+        let v11_304 = Self::__fma(v11_s268, v11_302, v11_s268 * v11_294);
+        let v11_305 = Self::__fma(v11_c268, v11_285, -v11_304);
+        let v11_310 = Self::__fma(v11_c268, v11_302, v11_c268 * v11_294);
+        let v11_311 = Self::__fma(v11_s268, v11_285, v11_310);
+        let v11_313 = Self::__fma(v11_c55, v11_311, v11_s55 * v11_305);
+        let v11_317 = Self::__fma(v11_c268, v11_110, v11_s268 * v11_182);
+        let v11_319 = v11_s268 * v11_c55;
+        let v11_321 = v11_s55 * v11_c268;
+        let v11_323 = Self::__fma(v11_321, v11_317, v11_319 * v11_317);
+        let v11_325 = v11_s55 * v11_s268;
+        let v11_327 = v11_c268 * v11_c55;
+        let v11_329 = Self::__fma(v11_327, v11_317, -(v11_325) * v11_317);
+        let v11_331 = Self::__fma(v11_s11, v11_329, v11_c11 * v11_323);
+        let v11_334 = Self::__fma(v11_c55, v11_305, -(v11_s55) * v11_311);
+        let v11_338 = Self::__fma(
+            -(v11_114),
+            v11_334,
+            Self::__fma(-(v11_116), v11_313, -v11_331),
+        );
+        let v11_339 = v11_290 * v11_300;
+        let v11_340 = v11_292 * v11_296;
+        let v11_341 = v11_340 - v11_339;
+        let v11_343 = v11_290 * v11_279;
+        let v11_345 = v11_273 * v11_300;
+        let v11_347 = Self::__fma(v11_s268, v11_345, v11_s268 * v11_343);
+        let v11_348 = 2.0 * v11_c268;
+        let v11_350 = Self::__fma(v11_348, v11_341, v11_347);
+        let v11_355 = Self::__fma(v11_c268, v11_343, v11_c268 * v11_345);
+        let v11_356 = 2.0 * v11_s268;
+        let v11_358 = Self::__fma(-(v11_356), v11_341, v11_355);
+        let v11_360 = Self::__fma(v11_c55, v11_358, -(v11_s55) * v11_350);
+        let v11_363 = qdd_r[3] + v11_120;
+        let v11_367 = Self::__fma(-(v11_363), v11_325, v11_363 * v11_327);
+        let v11_372 = Self::__fma(v11_363, v11_319, v11_363 * v11_321);
+        let v11_374 = Self::__fma(v11_c11, v11_372, v11_s11 * v11_367);
+        let v11_377 = Self::__fma(v11_s55, v11_358, v11_c55 * v11_350);
+        let v11_381 = Self::__fma(
+            -(v11_116),
+            v11_377,
+            Self::__fma(-(v11_114), v11_360, -v11_374),
+        );
+        let v11_386 = Self::__fma(v11_s268, v11_77, qd_r[3] * v11_290);
+        let v11_387 = Self::__fma(v11_c268, v11_167, -v11_386);
+        let v11_388 = Self::__fma(qd[3], v11_300, -v11_387);
+        let v11_391 = v11_302 + v11_294;
+        let v11_392 = v11_391 + v11_388;
+        let v11_394 = v11_296 * v11_279;
+        let v11_396 = v11_292 * v11_273;
+        let v11_398 = v11_394 + v11_396;
+        let v11_399 = v11_398 + v11_285;
+        let v11_402 = Self::__fma(v11_c268, v11_392, v11_s268 * v11_399);
+        let v11_406 = Self::__fma(v11_s268, v11_392, -(v11_c268) * v11_399);
+        let v11_408 = Self::__fma(v11_c55, v11_406, v11_s55 * v11_402);
+        let v11_412 = Self::__fma(v11_c55, v11_402, -(v11_s55) * v11_406);
+        let v11_416 = Self::__fma(-(v11_s268), v11_110, v11_c268 * v11_182);
+        let v11_419 = Self::__fma(-(v11_c268), v11_317, -(v11_s268) * v11_416);
+        let v11_423 = Self::__fma(-(v11_c268), v11_416, v11_s268 * v11_317);
+        let v11_425 = Self::__fma(v11_s55, v11_423, v11_c55 * v11_419);
+        let v11_429 = Self::__fma(-(v11_s55), v11_419, v11_c55 * v11_423);
+        let v11_431 = Self::__fma(v11_s11, v11_429, v11_c11 * v11_425);
+        let v11_434 = Self::__fma(
+            -(v11_114),
+            v11_412,
+            Self::__fma(-(v11_116), v11_408, -v11_431),
+        );
+        let v11_435 = v11_279 * v11_273;
+        let v11_436 = v11_435 - v11_340;
+        let v11_439 = Self::__fma(-(v11_348), v11_436, -v11_347);
+        let v11_443 = Self::__fma(-(v11_356), v11_436, v11_355);
+        let v11_445 = Self::__fma(v11_s55, v11_439, v11_c55 * v11_443);
+        let v11_448 = -v11_367;
+        let v11_450 = Self::__fma(v11_c11, v11_448, v11_s11 * v11_372);
+        let v11_453 = Self::__fma(v11_c55, v11_439, -(v11_s55) * v11_443);
         let v11_457 = Self::__fma(
-            0.0384,
-            v11_108,
-            Self::__fma(9.81, v11_4, (-0.054) * v11_36),
+            -(v11_114),
+            v11_453,
+            Self::__fma(-(v11_116), v11_445, -v11_450),
         );
-        let v11_459 = -v11_285;
-        let v11_461 = Self::__fma((-0.0384), v11_459, v11_c236 * v11_457);
-        let v11_463 = Self::__fma(
-            v11_c53,
+        let v11_458 = Self::__fma(
+            0.044912394381660885,
+            v11_110,
+            Self::__fma((-0.06315805459921062), v11_36, v11_c2),
+        );
+        let v11_461 = Self::__fma((-0.044912394381660885), v11_416, v11_s268 * v11_458);
+        let v11_463 = Self::__fma(v11_s55, v11_461, -(v11_327) * v11_458);
+        let v11_467 = Self::__fma(
+            v11_c55,
             v11_461,
-            Self::__fma((-0.054), v11_459, -(v11_293) * v11_457),
+            Self::__fma((-0.06315805459921062), v11_416, v11_321 * v11_458),
         );
-        let v11_467 = Self::__fma(v11_s53, v11_461, v11_287 * v11_457);
-        let v11_469 = Self::__fma(v11_c11, v11_467, v11_s11 * v11_463);
-        let v11_470 = Self::__fma(0.0384, v11_142, (-0.108) * v11_194);
-        let v11_473 = Self::__fma(0.0384, v11_359, v11_c236 * v11_470);
-        let v11_475 = Self::__fma(v11_s53, v11_473, v11_287 * v11_470);
-        let v11_476 = v11_c11 * v11_475;
-        let v11_479 = Self::__fma(
-            v11_c53,
-            v11_473,
-            Self::__fma(0.054, v11_359, -(v11_293) * v11_470),
+        let v11_469 = Self::__fma(v11_s11, v11_467, v11_c11 * v11_463);
+        let v11_470 = Self::__fma((-2.8125), v11_212, v11_154);
+        let v11_473 = -v11_296;
+        let v11_475 = -v11_292;
+        let v11_477 = Self::__fma(v11_475, v11_290, -v11_388);
+        let v11_478 = Self::__fma(v11_473, v11_300, v11_477);
+        let v11_479 = Self::__fma(v11_s268, v11_470, -v11_478);
+        let v11_481 = Self::__fma(v11_s55, v11_479, -(v11_327) * v11_470);
+        let v11_485 = Self::__fma(
+            v11_c55,
+            v11_479,
+            Self::__fma((-1.40625), v11_478, v11_321 * v11_470),
         );
-        let v11_480 = v11_s11 * v11_479;
-        let v11_481 = Self::__fma((-0.5), v11_476 + v11_480, -v11_469);
-        let v11_482 = v11_16 * v11_21;
-        let v11_483 = -(v11_482);
-        let v11_484 = -(v11_36);
-        let v11_485 = v11_45 - v11_26;
-        let v11_486 = qdd_r[0] * v11_c11;
-        let v11_488 = 0.9961946980960786 * v11_c11;
-        let v11_489 = v11_s11 * v11_7;
-        let v11_490 = Self::__fma(9.81, v11_489, (-9.81) * v11_488);
-        let v11_493 = Self::__fma(v11_c11, v11_7, 0.9961946980960786 * v11_s11);
-        let v11_494 = (-9.81) * v11_493;
-        let v11_495 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v11_498 = v11_123 + v11_125;
-        let v11_499 = (-0.5) * v11_498;
-        let v11_500 = Self::__fma(0.5, v11_75, Self::__fma((-0.5), v11_141, -v11_107));
-        let v11_501 = v11_180 - v11_120;
-        let v11_502 = Self::__fma(
-            (-0.5),
-            v11_155,
-            Self::__fma((-0.5), v11_158, -v11_170),
+        let v11_487 = 0.0192 * v11_c11;
+        let v11_489 = 0.0192 * v11_s11;
+        let v11_491 = Self::__fma(
+            v11_489,
+            v11_485,
+            Self::__fma(v11_487, v11_481, 0.854997835868664 * v11_469),
         );
-        let v11_503 = Self::__fma((-0.108), v11_26, (-0.108) * v11_27);
-        let v11_504 = v11_c53 * v11_503;
-        let v11_505 = -v11_114;
-        let v11_506 = v11_505 * v11_s53;
+        let v11_494 = Self::__fma(
+            v11_s268,
+            v11_396,
+            Self::__fma(v11_s268, v11_394, -v11_310),
+        );
+        let v11_498 = Self::__fma(
+            v11_c268,
+            v11_396,
+            Self::__fma(v11_c268, v11_394, v11_304),
+        );
+        let v11_500 = Self::__fma(-(v11_s55), v11_494, v11_c55 * v11_498);
+        let v11_504 = Self::__fma(v11_c55, v11_494, v11_s55 * v11_498);
+        let v11_508 = Self::__fma(-(v11_116), v11_504, -(v11_114) * v11_500);
         let v11_509 = Self::__fma(
-            (-2.0),
-            v11_180,
-            Self::__fma(v11_87, v11_199, v11_83 * v11_197),
+            (-0.711111111111111),
+            v11_110,
+            Self::__fma((-15.83329325682711), v11_c2, v11_36),
         );
-        let v11_510 = v11_c53 * v11_509;
-        let v11_511 = v11_s53 * v11_482;
-        let v11_513 = Self::__fma((-9.81), v11_493, 0.054 * qdd_r[1]);
-        let v11_515 = Self::__fma(-(v11_s53), v11_513, v11_c53 * v11_490);
-        let v11_516 = Self::__fma(
-            0.027,
-            v11_510 - v11_127,
-            Self::__fma((-0.5), v11_504, Self::__fma(0.054, v11_506 + v11_511, v11_515)),
+        let v11_511 = -v11_317;
+        let v11_513 = Self::__fma(0.711111111111111, v11_511, v11_c268 * v11_509);
+        let v11_515 = Self::__fma(
+            v11_c55,
+            v11_513,
+            Self::__fma(-(v11_325), v11_509, v11_511),
         );
-        let v11_521 = Self::__fma(
-            v11_92,
-            v11_82,
-            Self::__fma(v11_81, v11_93, (-2.0) * v11_119),
+        let v11_519 = Self::__fma(v11_s55, v11_513, v11_319 * v11_509);
+        let v11_522 = 0.054 * v11_c11;
+        let v11_524 = Self::__fma(-(v11_522), v11_519, -(v11_259) * v11_515);
+        let v11_525 = Self::__fma((-0.3555555555555555), v11_154, v11_212);
+        let v11_528 = Self::__fma((-0.3555555555555555), v11_399, v11_c268 * v11_525);
+        let v11_530 = Self::__fma(v11_s55, v11_528, v11_319 * v11_525);
+        let v11_534 = Self::__fma(
+            v11_c55,
+            v11_528,
+            Self::__fma((-0.5), v11_399, -(v11_325) * v11_525),
         );
-        let v11_522 = v11_s53 * v11_521;
-        let v11_523 = v11_c53 * v11_67 * v11_92;
-        let v11_524 = v11_c53 * v11_59 * v11_81;
-        let v11_525 = v11_c53 * v11_482;
-        let v11_526 = v11_114 * v11_c53;
-        let v11_527 = v11_s53 * v11_503;
-        let v11_530 = Self::__fma(v11_c53, v11_513, v11_s53 * v11_490);
-        let v11_531 = Self::__fma(
-            0.027,
-            v11_523 + v11_524 + v11_522,
-            Self::__fma((-0.5), v11_527, Self::__fma(0.054, v11_526 - v11_525, v11_530)),
+        let v11_538 = Self::__fma(
+            v11_259,
+            v11_534,
+            Self::__fma(v11_522, v11_530, -v11_524),
         );
-        let v11_534 = (-0.5) * (v11_309 + v11_311);
-        let v11_535 = Self::__fma(0.5, v11_253, Self::__fma((-0.5), v11_358, v11_285));
-        let v11_536 = v11_393 - v11_305;
-        let v11_537 = Self::__fma(0.5, v11_348, Self::__fma((-0.5), v11_351, -v11_376));
-        let v11_538 = -v11_325;
-        let v11_541 = Self::__fma(v11_538, v11_287, v11_538 * v11_289);
-        let v11_542 = v11_538 * v11_s236;
-        let v11_545 = Self::__fma(
-            (-2.0),
-            v11_393,
-            Self::__fma(v11_260, v11_427, v11_264 * v11_429),
-        );
-        let v11_547 = Self::__fma(v11_c236, v11_545, -v11_313);
-        let v11_549 = v11_c53 * v11_547;
-        let v11_551 = Self::__fma(v11_s236, v11_545, v11_319);
-        let v11_552 = v11_s53 * v11_551;
-        let v11_553 = Self::__fma(
-            (-0.0384),
-            v11_498,
-            Self::__fma((-0.108), v11_525, -v11_527),
-        );
-        let v11_555 = Self::__fma(
-            (-0.0768),
-            v11_119 + v11_120,
-            Self::__fma((-0.108), v11_511, v11_504),
-        );
-        let v11_557 = Self::__fma(v11_s236, v11_553, v11_c236 * v11_555);
-        let v11_560 = Self::__fma(0.0384, v11_114, v11_530);
-        let v11_562 = Self::__fma(-(v11_s236), v11_560, v11_c236 * v11_515);
-        let v11_563 = Self::__fma(
-            0.027,
-            v11_549 - v11_552,
-            Self::__fma(
-                0.0192,
-                v11_547,
-                Self::__fma(
-                    (-0.5),
-                    v11_557,
-                    Self::__fma(0.054, v11_541, Self::__fma(0.0384, v11_542, v11_562)),
-                ),
-            ),
-        );
-        let v11_564 = -v11_258;
-        let v11_565 = v11_247 * v11_564;
-        let v11_567 = -v11_268;
-        let v11_570 = Self::__fma(
-            v11_268,
-            v11_564,
-            Self::__fma(v11_258, v11_567, (-2.0) * v11_306),
-        );
-        let v11_572 = v11_241 * v11_567;
-        let v11_574 = Self::__fma(v11_s236, v11_570, v11_c236 * v11_572);
-        let v11_575 = Self::__fma(v11_c236, v11_565, v11_574);
-        let v11_577 = v11_c53 * v11_575;
-        let v11_581 = Self::__fma(
-            -(v11_c236),
-            v11_570,
-            Self::__fma(v11_s236, v11_572, v11_s236 * v11_565),
-        );
-        let v11_582 = v11_s53 * v11_581;
-        let v11_583 = v11_325 * v11_c236;
-        let v11_586 = Self::__fma(v11_c236, v11_560, v11_s236 * v11_515);
-        let v11_589 = Self::__fma(v11_c236, v11_553, -(v11_s236) * v11_555);
-        let v11_590 = Self::__fma(
-            0.027,
-            v11_577 - v11_582,
-            Self::__fma(
-                0.0192,
-                v11_575,
-                Self::__fma(
-                    0.5,
-                    v11_589,
-                    Self::__fma(0.054, v11_329, Self::__fma(0.0384, v11_583, v11_586)),
-                ),
-            ),
-        );
-        let v11_591 = Self::__fma((-0.5), v11_504, Self::__fma(0.054, v11_511, v11_515));
-        let v11_592 = Self::__fma(
+        let v11_539 = v11_16 * v11_21;
+        let v11_540 = -(v11_539);
+        let v11_541 = -(v11_36);
+        let v11_542 = v11_47 - v11_26;
+        let v11_543 = qdd_r[0] * v11_c11;
+        let v11_547 = 0.854997835868664 * v11_s11;
+        let v11_549 = Self::__fma(v11_s2, v11_547, (-9.772669988322532) * v11_c11);
+        let v11_552 = Self::__fma(11.430052309306324, v11_s11, v11_c11 * v11_s2);
+        let v11_553 = (-0.854997835868664) * v11_552;
+        let v11_554 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v11_557 = v11_129 + v11_131;
+        let v11_558 = (-0.5) * v11_557;
+        let v11_559 = Self::__fma(0.5, v11_77, Self::__fma((-0.5), v11_153, -v11_109));
+        let v11_560 = v11_194 - v11_126;
+        let v11_561 = Self::__fma(
             (-0.5),
-            v11_527,
-            Self::__fma((-0.054), v11_525, v11_530),
+            v11_167,
+            Self::__fma((-0.5), v11_170, -v11_182),
         );
-        let v11_593 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_594 = Self::__fma(
-            0.0192,
-            v11_547,
-            Self::__fma((-0.5), v11_557, Self::__fma(0.0384, v11_542, v11_562)),
-        );
-        let v11_595 = Self::__fma(
-            0.0192,
-            v11_575,
-            Self::__fma(0.5, v11_589, Self::__fma(0.0384, v11_583, v11_586)),
-        );
-        let v11_596 = Self::__fma((-0.5), v11_557, v11_562);
-        let v11_597 = Self::__fma(0.5, v11_589, v11_586);
-        let v11_598 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v11_603 = -(0.08715574180663972 * v11_c601);
-        let v11_604 = -(9.81 * v11_603);
-        let v11_606 = -(0.08715574180663972 * v11_s601);
-        let v11_607 = -(9.81 * v11_606);
-        let v11_609 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v11_615 = qd[4] * qd_r[5];
-        let v11_616 = v11_615 * v11_s610;
-        let v11_620 = qd[5] * qd_r[4];
-        let v11_621 = v11_620 * v11_s610;
-        let v11_623 = Self::__fma(v11_c610, v11_621, v11_c610 * v11_616);
-        let v11_624 = Self::__fma(qdd_r[4] * v11_c610, v11_c610, -v11_623);
-        let v11_627 = qdd_r[4] * v11_c610;
-        let v11_628 = v11_s610 * v11_627;
-        let v11_631 = Self::__fma(
+        let v11_562 = v11_27 + v11_26;
+        let v11_563 = v11_c55 * v11_562;
+        let v11_564 = -v11_120;
+        let v11_568 = Self::__fma(
             (-2.0),
-            v11_628,
+            v11_194,
+            Self::__fma(v11_89, v11_217, v11_85 * v11_215),
+        );
+        let v11_570 = v11_s55 * v11_539;
+        let v11_572 = Self::__fma((-15.83329325682711), v11_552, qdd_r[1]);
+        let v11_574 = 0.054 * v11_s55;
+        let v11_576 = Self::__fma(-(v11_574), v11_572, v11_c55 * v11_549);
+        let v11_578 = 0.027 * v11_c55;
+        let v11_580 = Self::__fma(
+            (-0.027),
+            v11_133,
             Self::__fma(
-                -(v11_615 * v11_c610),
-                v11_c610,
+                v11_578,
+                v11_568,
                 Self::__fma(
-                    v11_615 * v11_s610,
-                    v11_s610,
+                    0.054,
+                    v11_570 + v11_563,
+                    Self::__fma(v11_564, v11_574, v11_576),
+                ),
+            ),
+        );
+        let v11_585 = Self::__fma(
+            v11_94,
+            v11_84,
+            Self::__fma(v11_83, v11_95, (-2.0) * v11_125),
+        );
+        let v11_589 = v11_c55 * v11_539;
+        let v11_591 = v11_s55 * v11_562;
+        let v11_594 = 0.054 * v11_c55;
+        let v11_596 = Self::__fma(v11_594, v11_572, v11_s55 * v11_549);
+        let v11_597 = 0.027 * v11_s55;
+        let v11_602 = Self::__fma(
+            v11_597,
+            v11_585,
+            Self::__fma(
+                0.054,
+                v11_591 - v11_589,
+                Self::__fma(
+                    v11_578 * v11_61,
+                    v11_83,
                     Self::__fma(
-                        -(v11_620 * v11_c610),
-                        v11_c610,
-                        v11_620 * v11_s610 * v11_s610,
+                        v11_578 * v11_69,
+                        v11_94,
+                        Self::__fma(v11_120, v11_594, v11_596),
                     ),
                 ),
             ),
         );
-        let v11_632 = qd[4] * qd_r[4];
-        let v11_633 = v11_632 * v11_c610 * v11_c610;
-        let v11_634 = qd_r[5] * qd[5];
-        let v11_635 = Self::__fma((-2.0), v11_633, 2.0 * v11_634);
-        let v11_636 = v11_s610 * v11_635;
-        let v11_638 = qdd_r[5] * v11_c610;
-        let v11_639 = v11_632 * v11_s610;
-        let v11_640 = v11_c610 * v11_c610 * v11_639;
-        let v11_641 = Self::__fma(0.5, v11_636, v11_640 - v11_638);
-        let v11_642 = qdd_r[5] * v11_s610;
-        let v11_643 = v11_632 * v11_s610 * v11_s610;
-        let v11_644 = Self::__fma(2.0, v11_643, (-2.0) * v11_634);
-        let v11_645 = v11_c610 * v11_644;
-        let v11_646 = v11_632 * v11_c610;
-        let v11_647 = v11_s610 * v11_s610 * v11_646;
-        let v11_648 = Self::__fma((-0.5), v11_645, v11_642 + v11_647);
-        let v11_650 = Self::__fma((-9.81), v11_603, 0.005 * qdd_r[4]);
-        let v11_652 = qdd_r[4] * v11_s610;
-        let v11_653 = Self::__fma(
-            -(v11_s610),
-            v11_650,
-            Self::__fma((-0.005), v11_652, (-0.0399) * v11_638),
+        let v11_605 = (-0.5) * (v11_343 + v11_345);
+        let v11_606 = Self::__fma(0.5, v11_285, Self::__fma((-0.5), v11_398, v11_317));
+        let v11_607 = v11_435 - v11_339;
+        let v11_608 = Self::__fma(0.5, v11_388, Self::__fma((-0.5), v11_391, -v11_416));
+        let v11_609 = -v11_363;
+        let v11_612 = Self::__fma(v11_609, v11_319, v11_609 * v11_321);
+        let v11_613 = v11_609 * v11_s268;
+        let v11_616 = Self::__fma(
+            (-2.0),
+            v11_435,
+            Self::__fma(v11_292, v11_473, v11_296 * v11_475),
         );
-        let v11_655 = Self::__fma((-2.0), v11_643, (-2.0) * v11_634);
-        let v11_656 = v11_s610 * v11_655;
-        let v11_659 = Self::__fma(v11_620, v11_c610, v11_615 * v11_c610);
-        let v11_660 = Self::__fma(
-            0.01995,
-            v11_656,
-            Self::__fma(0.0399, v11_639 - v11_640, Self::__fma(0.005, v11_659, -v11_653)),
+        let v11_618 = Self::__fma(v11_c268, v11_616, -v11_347);
+        let v11_622 = Self::__fma(v11_s268, v11_616, v11_355);
+        let v11_624 = Self::__fma(0.3555555555555555, v11_557, v11_589 - v11_591);
+        let v11_626 = Self::__fma(
+            0.711111111111111,
+            v11_126,
+            Self::__fma(0.711111111111111, v11_125, v11_570) + v11_563,
         );
-        let v11_662 = Self::__fma(9.81, v11_603, (-0.005) * qdd_r[4]);
+        let v11_628 = Self::__fma(v11_s268, v11_624, v11_c268 * v11_626);
+        let v11_631 = Self::__fma(0.0384, v11_120, v11_596);
+        let v11_633 = Self::__fma(-(v11_s268), v11_631, v11_c268 * v11_576);
+        let v11_636 = Self::__fma(
+            0.0192,
+            v11_618,
+            Self::__fma(
+                v11_578,
+                v11_618,
+                Self::__fma(
+                    -(v11_597),
+                    v11_622,
+                    Self::__fma(
+                        0.054,
+                        v11_612 + v11_628,
+                        Self::__fma(0.0384, v11_613, v11_633),
+                    ),
+                ),
+            ),
+        );
+        let v11_637 = -v11_290;
+        let v11_638 = v11_279 * v11_637;
+        let v11_640 = -v11_300;
+        let v11_643 = Self::__fma(
+            v11_300,
+            v11_637,
+            Self::__fma(v11_290, v11_640, (-2.0) * v11_340),
+        );
+        let v11_645 = v11_273 * v11_640;
+        let v11_647 = Self::__fma(v11_s268, v11_643, v11_c268 * v11_645);
+        let v11_648 = Self::__fma(v11_c268, v11_638, v11_647);
+        let v11_654 = Self::__fma(
+            -(v11_c268),
+            v11_643,
+            Self::__fma(v11_s268, v11_645, v11_s268 * v11_638),
+        );
+        let v11_656 = v11_363 * v11_c268;
+        let v11_659 = Self::__fma(v11_c268, v11_631, v11_s268 * v11_576);
+        let v11_662 = Self::__fma(v11_c268, v11_624, -(v11_s268) * v11_626);
         let v11_665 = Self::__fma(
-            v11_c610,
-            v11_662,
-            Self::__fma((-0.005), v11_627, 0.0399 * v11_642),
+            0.0192,
+            v11_648,
+            Self::__fma(
+                v11_578,
+                v11_648,
+                Self::__fma(
+                    -(v11_597),
+                    v11_654,
+                    Self::__fma(
+                        0.054,
+                        v11_367 - v11_662,
+                        Self::__fma(0.0384, v11_656, v11_659),
+                    ),
+                ),
+            ),
         );
-        let v11_667 = Self::__fma((-2.0), v11_633, (-2.0) * v11_634);
-        let v11_668 = v11_c610 * v11_667;
+        let v11_666 = Self::__fma(0.054, v11_570 + v11_563, v11_576);
+        let v11_667 = Self::__fma(0.054, v11_591 - v11_589, v11_596);
+        let v11_668 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_669 = Self::__fma(
+            0.0192,
+            v11_618,
+            Self::__fma(0.054, v11_628, Self::__fma(0.0384, v11_613, v11_633)),
+        );
         let v11_670 = Self::__fma(
-            0.01995,
-            v11_668,
+            0.0192,
+            v11_648,
+            Self::__fma((-0.054), v11_662, Self::__fma(0.0384, v11_656, v11_659)),
+        );
+        let v11_671 = Self::__fma(0.054, v11_628, v11_633);
+        let v11_672 = Self::__fma((-0.054), v11_662, v11_659);
+        let v11_673 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v11_679 = 0.8549978271231358 * v11_c676;
+        let v11_682 = 0.8549978271231358 * v11_s676;
+        let v11_684 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v11_690 = qd[4] * qd_r[5];
+        let v11_691 = v11_690 * v11_s685;
+        let v11_695 = qd[5] * qd_r[4];
+        let v11_696 = v11_695 * v11_s685;
+        let v11_698 = Self::__fma(v11_c685, v11_696, v11_c685 * v11_691);
+        let v11_699 = Self::__fma(qdd_r[4] * v11_c685, v11_c685, -v11_698);
+        let v11_702 = qdd_r[4] * v11_c685;
+        let v11_706 = 2.0 * v11_s685;
+        let v11_708 = Self::__fma(
+            -(v11_690 * v11_c685),
+            v11_c685,
+            Self::__fma(
+                v11_690 * v11_s685,
+                v11_s685,
+                Self::__fma(
+                    -(v11_706),
+                    v11_702,
+                    Self::__fma(
+                        -(v11_695 * v11_c685),
+                        v11_c685,
+                        v11_695 * v11_s685 * v11_s685,
+                    ),
+                ),
+            ),
+        );
+        let v11_709 = qd[4] * qd_r[4];
+        let v11_710 = v11_709 * v11_c685 * v11_c685;
+        let v11_711 = qd_r[5] * qd[5];
+        let v11_712 = v11_710 - v11_711;
+        let v11_715 = qdd_r[5] * v11_c685;
+        let v11_716 = v11_709 * v11_s685;
+        let v11_717 = v11_c685 * v11_c685 * v11_716;
+        let v11_718 = Self::__fma(-(v11_s685), v11_712, v11_717 - v11_715);
+        let v11_719 = qdd_r[5] * v11_s685;
+        let v11_720 = v11_709 * v11_s685 * v11_s685;
+        let v11_721 = v11_711 - v11_720;
+        let v11_723 = v11_709 * v11_c685;
+        let v11_724 = v11_s685 * v11_s685 * v11_723;
+        let v11_725 = Self::__fma(v11_c685, v11_721, v11_719 + v11_724);
+        let v11_727 = Self::__fma(170.99956542462715, v11_c676, qdd_r[4]);
+        let v11_729 = qdd_r[4] * v11_s685;
+        let v11_730 = Self::__fma(
+            v11_s685,
+            v11_727,
+            Self::__fma(7.9799999999999995, v11_715, v11_729),
+        );
+        let v11_732 = v11_711 + v11_720;
+        let v11_736 = Self::__fma(v11_695, v11_c685, v11_690 * v11_c685);
+        let v11_737 = 0.0399 * v11_s685;
+        let v11_739 = Self::__fma(
+            0.005,
+            v11_736 + v11_730,
+            Self::__fma(-(v11_737), v11_732, 0.0399 * (v11_716 - v11_717)),
+        );
+        let v11_741 = Self::__fma(0.00584796807826262, qdd_r[4], v11_c676);
+        let v11_744 = 170.99956542462715 * v11_c685;
+        let v11_746 = Self::__fma(
+            v11_744,
+            v11_741,
+            Self::__fma((-7.9799999999999995), v11_719, v11_702),
+        );
+        let v11_748 = v11_711 + v11_710;
+        let v11_751 = 0.0399 * v11_c685;
+        let v11_753 = Self::__fma(
+            (-0.005),
+            v11_696 + v11_691 - v11_746,
+            Self::__fma(-(v11_751), v11_748, 0.0399 * (v11_723 - v11_724)),
+        );
+        let v11_757 = v11_c685 * v11_s755;
+        let v11_761 = Self::__fma(qd[4], v11_757, -(qd[5]) * v11_c755);
+        let v11_767 = Self::__fma(qd_r[4], v11_757, -(qd_r[5]) * v11_c755);
+        let v11_770 = Self::__fma(qd[6], v11_767, v11_c755 * v11_691);
+        let v11_771 = Self::__fma(v11_c755, v11_696, v11_770);
+        let v11_772 = Self::__fma(qd_r[6], v11_761, v11_771);
+        let v11_776 = v11_c685 * v11_c755;
+        let v11_778 = Self::__fma(qd[4], v11_776, qd[5] * v11_s755);
+        let v11_779 = -v11_778;
+        let v11_781 = Self::__fma(qd_r[4], v11_s685, qd_r[6]);
+        let v11_783 = v11_781 * v11_779;
+        let v11_786 = Self::__fma(qd[4], v11_s685, qd[6]);
+        let v11_790 = Self::__fma(qd_r[4], v11_776, qd_r[5] * v11_s755);
+        let v11_791 = -v11_790;
+        let v11_792 = v11_786 * v11_791;
+        let v11_794 = Self::__fma(v11_s755, v11_792, v11_s755 * v11_783);
+        let v11_795 = Self::__fma(v11_c755, v11_772, -v11_794);
+        let v11_797 = v11_761 * v11_791;
+        let v11_801 = Self::__fma(qdd_r[4], v11_776, qdd_r[5] * v11_s755);
+        let v11_802 = -v11_801;
+        let v11_804 = v11_767 * v11_779;
+        let v11_806 = 0.5 * v11_c685;
+        let v11_808 = 0.5 * v11_s685;
+        let v11_811 = Self::__fma(
+            -(v11_806),
+            v11_795,
+            Self::__fma(
+                -(v11_808),
+                v11_804,
+                Self::__fma(-(v11_808), v11_797, -(v11_776) * v11_802),
+            ),
+        );
+        let v11_813 = qdd_r[6] + v11_729;
+        let v11_817 = Self::__fma(-(v11_s685), v11_802, v11_776 * v11_813);
+        let v11_818 = v11_781 * v11_761;
+        let v11_820 = v11_786 * v11_767;
+        let v11_822 = v11_818 + v11_820;
+        let v11_823 = v11_772 - v11_822;
+        let v11_826 = v11_786 * v11_781;
+        let v11_827 = v11_791 * v11_779;
+        let v11_828 = v11_826 - v11_827;
+        let v11_832 = v11_797 + v11_804;
+        let v11_833 = v11_736 + v11_832;
+        let v11_836 = 0.5 * v11_c755;
+        let v11_838 = Self::__fma(-(v11_836), v11_833, v11_s755 * v11_828);
+        let v11_841 = Self::__fma(
+            v11_808,
+            v11_823,
+            Self::__fma(v11_c685, v11_838, -v11_817),
+        );
+        let v11_844 = Self::__fma(qdd_r[4], v11_757, -(qdd_r[5]) * v11_c755);
+        let v11_846 = v11_s755 * v11_802;
+        let v11_847 = Self::__fma(-(v11_c755), v11_844, v11_846);
+        let v11_849 = v11_822 + v11_772;
+        let v11_856 = Self::__fma(qd_r[6], v11_779, v11_s755 * v11_696);
+        let v11_857 = Self::__fma(qd[6], v11_791, v11_856);
+        let v11_858 = Self::__fma(v11_s755, v11_691, v11_857);
+        let v11_861 = v11_792 + v11_783;
+        let v11_862 = v11_861 + v11_858;
+        let v11_864 = Self::__fma(v11_c755, v11_862, v11_s755 * v11_849);
+        let v11_866 = v11_761 * v11_767;
+        let v11_867 = v11_827 - v11_866;
+        let v11_871 = Self::__fma(
+            -(v11_806),
+            v11_864,
+            Self::__fma(-(v11_c685), v11_847, -(v11_s685) * v11_867),
+        );
+        let v11_872 = v11_736 - v11_832;
+        let v11_875 = v11_866 - v11_826;
+        let v11_877 = 0.5 * v11_s755;
+        let v11_879 = Self::__fma(-(v11_877), v11_872, v11_c755 * v11_875);
+        let v11_881 = v11_858 - v11_861;
+        let v11_886 = Self::__fma(v11_s685, v11_844, v11_757 * v11_813);
+        let v11_888 = Self::__fma(
+            v11_808,
+            v11_881,
+            Self::__fma(v11_c685, v11_879, -v11_886),
+        );
+        let v11_889 = -v11_781;
+        let v11_891 = -v11_786;
+        let v11_893 = Self::__fma(
+            (-2.0),
+            v11_866,
+            Self::__fma(v11_781, v11_891, v11_786 * v11_889),
+        );
+        let v11_897 = Self::__fma(v11_891, v11_791, -v11_858);
+        let v11_898 = Self::__fma(v11_889, v11_779, v11_897);
+        let v11_899 = -v11_898;
+        let v11_901 = v11_709 * v11_757;
+        let v11_902 = Self::__fma((-1.77), v11_898, v11_901);
+        let v11_905 = -v11_833;
+        let v11_907 = Self::__fma(v11_s755, v11_905, v11_c755 * v11_893);
+        let v11_911 = -v11_813;
+        let v11_916 = Self::__fma(21.428516970504656, v11_s676, qdd_r[4]);
+        let v11_917 = v11_c685 * v11_916;
+        let v11_918 = Self::__fma(
+            (-0.004082814629426045),
+            v11_917,
+            Self::__fma((-0.0018111734070386217), v11_702, v11_s685),
+        );
+        let v11_920 = Self::__fma(v11_s755, v11_918, (-0.0018111734070386217) * v11_844);
+        let v11_922 = v11_s755 * v11_911;
+        let v11_926 = v11_s685 * v11_916;
+        let v11_927 = Self::__fma(
+            2.254237288135593,
+            v11_926,
+            Self::__fma(552.1282479710546, v11_c685, v11_729),
+        );
+        let v11_929 = 0.020701806997049675 * v11_s755;
+        let v11_931 = Self::__fma(-(v11_929), v11_927, v11_c755 * v11_741);
+        let v11_932 = Self::__fma(48.30496198435795, v11_931, v11_922);
+        let v11_936 = Self::__fma(v11_s685, v11_922, -(v11_c685) * v11_844);
+        let v11_937 = 0.0005116309059431135 * v11_c755;
+        let v11_939 = 0.0018111734070386217 * v11_s685;
+        let v11_941 = Self::__fma(
+            v11_939,
+            v11_932,
+            Self::__fma(
+                v11_c685,
+                v11_920,
+                Self::__fma(0.004082814629426045, v11_936, -(v11_937) * v11_911),
+            ),
+        );
+        let v11_942 = v11_s755 * v11_716;
+        let v11_944 = Self::__fma(0.443609022556391, v11_720 + v11_710, v11_709);
+        let v11_945 = v11_c755 * v11_944;
+        let v11_946 = Self::__fma(
+            1.77,
+            v11_907,
+            Self::__fma(7.9799999999999995, v11_945, v11_942),
+        );
+        let v11_948 = 0.0025 * v11_s755;
+        let v11_950 = 0.01995 * v11_c685;
+        let v11_952 = 0.005 * v11_c685;
+        let v11_954 = 0.01995 * v11_s685;
+        let v11_956 = 0.0025 * v11_c755;
+        let v11_958 = 0.005 * v11_s685;
+        let v11_960 = Self::__fma(
+            v11_952,
+            v11_902,
+            Self::__fma(
+                v11_950,
+                v11_899,
+                Self::__fma(
+                    v11_958,
+                    v11_946,
+                    Self::__fma(
+                        9.772669989087667,
+                        v11_941,
+                        Self::__fma(
+                            v11_954,
+                            v11_907,
+                            Self::__fma(-(v11_956), v11_905, v11_948 * v11_893),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_964 = Self::__fma(
+            v11_c755,
+            v11_820,
+            Self::__fma(v11_c755, v11_818, v11_794),
+        );
+        let v11_967 = Self::__fma(
+            -(v11_806),
+            v11_964,
+            Self::__fma(0.5, v11_698, v11_s685 * v11_813),
+        );
+        let v11_972 = Self::__fma(
+            v11_790,
+            v11_779,
+            Self::__fma(v11_778, v11_791, (-2.0) * v11_826),
+        );
+        let v11_974 = v11_709 * v11_776;
+        let v11_975 = Self::__fma(1.77, v11_849, v11_974);
+        let v11_977 = Self::__fma(
+            0.443609022556391,
+            v11_702,
+            Self::__fma((-244.92907240821222), v11_s685, v11_917),
+        );
+        let v11_980 = Self::__fma(v11_c755, v11_977, 0.443609022556391 * v11_801);
+        let v11_983 = v11_c755 * v11_813;
+        let v11_985 = Self::__fma(v11_s685, v11_983, v11_c685 * v11_801);
+        let v11_989 = 48.30496198435795 * v11_s755;
+        let v11_991 = Self::__fma(v11_c755, v11_927, v11_989 * v11_741);
+        let v11_992 = v11_983 + v11_991;
+        let v11_994 = v11_s755 * v11_813;
+        let v11_995 = 0.443609022556391 * v11_s685;
+        let v11_997 = Self::__fma(
+            v11_c685,
+            v11_980,
+            Self::__fma(
+                v11_995,
+                v11_992,
+                Self::__fma(0.12531328320802007, v11_994, v11_985),
+            ),
+        );
+        let v11_998 = v11_c755 * v11_716;
+        let v11_999 = v11_s755 * v11_944;
+        let v11_1002 = Self::__fma(
+            v11_761,
+            v11_790,
+            Self::__fma(v11_778, v11_767, v11_736),
+        );
+        let v11_1005 = Self::__fma(v11_s755, v11_972, v11_c755 * v11_1002);
+        let v11_1006 = Self::__fma(
+            (-1.77),
+            v11_1005,
+            Self::__fma((-7.9799999999999995), v11_999, v11_998),
+        );
+        let v11_1008 = -v11_849;
+        let v11_1019 = Self::__fma(
+            -(v11_958),
+            v11_1006,
             Self::__fma(
                 0.0399,
-                v11_646 - v11_647,
-                Self::__fma((-0.005), v11_621 + v11_616, -v11_665),
+                v11_997,
+                Self::__fma(
+                    -(v11_952),
+                    v11_975,
+                    Self::__fma(
+                        v11_954,
+                        v11_1005,
+                        Self::__fma(
+                            v11_950,
+                            v11_1008,
+                            Self::__fma(-(v11_956), v11_972, v11_948 * v11_1002),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_674 = v11_c610 * v11_s672;
-        let v11_678 = Self::__fma(qd[4], v11_674, -(qd[5]) * v11_c672);
-        let v11_684 = Self::__fma(qd_r[4], v11_674, -(qd_r[5]) * v11_c672);
-        let v11_687 = Self::__fma(qd[6], v11_684, v11_c672 * v11_616);
-        let v11_688 = Self::__fma(v11_c672, v11_621, v11_687);
-        let v11_689 = Self::__fma(qd_r[6], v11_678, v11_688);
-        let v11_693 = v11_c610 * v11_c672;
-        let v11_695 = Self::__fma(qd[4], v11_693, qd[5] * v11_s672);
-        let v11_696 = -v11_695;
-        let v11_698 = Self::__fma(qd_r[4], v11_s610, qd_r[6]);
-        let v11_700 = v11_698 * v11_696;
-        let v11_703 = Self::__fma(qd[4], v11_s610, qd[6]);
-        let v11_707 = Self::__fma(qd_r[4], v11_693, qd_r[5] * v11_s672);
-        let v11_708 = -v11_707;
-        let v11_709 = v11_703 * v11_708;
-        let v11_711 = Self::__fma(v11_s672, v11_709, v11_s672 * v11_700);
-        let v11_712 = Self::__fma(v11_c672, v11_689, -v11_711);
-        let v11_713 = v11_c610 * v11_712;
-        let v11_714 = v11_678 * v11_708;
-        let v11_715 = v11_s610 * v11_714;
-        let v11_718 = Self::__fma(qdd_r[4], v11_693, qdd_r[5] * v11_s672);
-        let v11_719 = -v11_718;
-        let v11_721 = v11_684 * v11_696;
-        let v11_722 = v11_s610 * v11_721;
-        let v11_723 = Self::__fma(
-            (-0.5),
-            v11_713,
+        let v11_1025 = Self::__fma(-(v11_s1020), v11_779, v11_c1020 * v11_761);
+        let v11_1028 = Self::__fma(v11_c1020, v11_791, v11_s1020 * v11_767);
+        let v11_1030 = v11_1025 * v11_1028;
+        let v11_1034 = Self::__fma(v11_c1020, v11_779, v11_s1020 * v11_761);
+        let v11_1038 = Self::__fma(-(v11_s1020), v11_791, v11_c1020 * v11_767);
+        let v11_1039 = v11_1034 * v11_1038;
+        let v11_1043 = Self::__fma(v11_c1020, v11_802, v11_s1020 * v11_844);
+        let v11_1045 = v11_s755 * v11_s1020;
+        let v11_1047 = v11_c1020 * v11_c755;
+        let v11_1049 = Self::__fma(v11_1047, v11_1043, -(v11_1045) * v11_1043);
+        let v11_1056 = -v11_858;
+        let v11_1058 = Self::__fma(v11_s1020, v11_1056, v11_c1020 * v11_772);
+        let v11_1059 = Self::__fma(qd[7], v11_1038, v11_1058);
+        let v11_1060 = Self::__fma(qd_r[7], v11_1025, v11_1059);
+        let v11_1063 = qd[7] + v11_786;
+        let v11_1065 = v11_1063 * v11_1028;
+        let v11_1067 = qd_r[7] + v11_781;
+        let v11_1069 = v11_1067 * v11_1034;
+        let v11_1071 = Self::__fma(v11_c1020, v11_1069, v11_c1020 * v11_1065);
+        let v11_1072 = Self::__fma(v11_s1020, v11_1060, v11_1071);
+        let v11_1077 = Self::__fma(v11_s1020, v11_1065, v11_s1020 * v11_1069);
+        let v11_1078 = Self::__fma(v11_c1020, v11_1060, -v11_1077);
+        let v11_1080 = Self::__fma(v11_c755, v11_1078, -(v11_s755) * v11_1072);
+        let v11_1085 = Self::__fma(
+            -(v11_806),
+            v11_1080,
             Self::__fma(
-                (-0.5),
-                v11_722,
-                Self::__fma((-0.5), v11_715, -(v11_693) * v11_719),
+                -(v11_c685),
+                v11_1049,
+                Self::__fma(-(v11_808), v11_1039, -(v11_808) * v11_1030),
             ),
         );
-        let v11_725 = qdd_r[6] + v11_652;
-        let v11_729 = Self::__fma(-(v11_s610), v11_719, v11_693 * v11_725);
-        let v11_730 = v11_698 * v11_678;
-        let v11_732 = v11_703 * v11_684;
-        let v11_734 = v11_730 + v11_732;
-        let v11_735 = v11_689 - v11_734;
-        let v11_737 = v11_s610 * v11_735;
-        let v11_738 = v11_703 * v11_698;
-        let v11_739 = v11_708 * v11_696;
-        let v11_740 = Self::__fma(2.0, v11_739, (-2.0) * v11_738);
-        let v11_744 = v11_714 + v11_721;
-        let v11_745 = v11_659 + v11_744;
-        let v11_748 = Self::__fma(v11_c672, v11_745, v11_s672 * v11_740);
-        let v11_749 = v11_c610 * v11_748;
-        let v11_750 = Self::__fma(0.5, v11_737 - v11_749, -v11_729);
-        let v11_753 = Self::__fma(qdd_r[4], v11_674, -(qdd_r[5]) * v11_c672);
-        let v11_755 = v11_s672 * v11_719;
-        let v11_756 = Self::__fma(-(v11_c672), v11_753, v11_755);
-        let v11_758 = v11_734 + v11_689;
-        let v11_765 = Self::__fma(qd_r[6], v11_696, v11_s672 * v11_621);
-        let v11_766 = Self::__fma(qd[6], v11_708, v11_765);
-        let v11_767 = Self::__fma(v11_s672, v11_616, v11_766);
-        let v11_770 = v11_709 + v11_700;
-        let v11_771 = v11_770 + v11_767;
-        let v11_773 = Self::__fma(v11_c672, v11_771, v11_s672 * v11_758);
-        let v11_774 = v11_c610 * v11_773;
-        let v11_775 = v11_678 * v11_684;
-        let v11_776 = v11_739 - v11_775;
-        let v11_777 = (-2.0) * v11_776;
-        let v11_778 = v11_s610 * v11_777;
-        let v11_779 = Self::__fma(
-            (-0.5),
-            v11_774,
-            Self::__fma(0.5, v11_778, -(v11_c610) * v11_756),
+        let v11_1087 = qdd_r[7] + v11_813;
+        let v11_1091 = Self::__fma(-(v11_1045), v11_1087, v11_1047 * v11_1087);
+        let v11_1095 = Self::__fma(-(v11_s685), v11_1043, v11_c685 * v11_1091);
+        let v11_1098 = v11_1039 + v11_1030;
+        let v11_1099 = v11_736 + v11_1098;
+        let v11_1102 = v11_1028 * v11_1034;
+        let v11_1103 = v11_1063 * v11_1067;
+        let v11_1104 = v11_1103 - v11_1102;
+        let v11_1106 = 2.0 * v11_s1020;
+        let v11_1108 = Self::__fma(v11_c1020, v11_1099, -(v11_1106) * v11_1104);
+        let v11_1112 = 2.0 * v11_c1020;
+        let v11_1114 = Self::__fma(v11_s1020, v11_1099, v11_1112 * v11_1104);
+        let v11_1116 = Self::__fma(-(v11_s755), v11_1114, v11_c755 * v11_1108);
+        let v11_1118 = v11_1067 * v11_1025;
+        let v11_1120 = v11_1063 * v11_1038;
+        let v11_1122 = v11_1118 + v11_1120;
+        let v11_1123 = v11_1060 - v11_1122;
+        let v11_1128 = Self::__fma(
+            v11_808,
+            v11_1123,
+            Self::__fma(-(v11_806), v11_1116, -v11_1095),
         );
-        let v11_780 = v11_659 - v11_744;
-        let v11_783 = Self::__fma((-2.0), v11_775, 2.0 * v11_738);
-        let v11_785 = Self::__fma(v11_s672, v11_780, v11_c672 * v11_783);
-        let v11_786 = v11_c610 * v11_785;
-        let v11_787 = v11_767 - v11_770;
-        let v11_789 = v11_s610 * v11_787;
-        let v11_792 = Self::__fma(v11_s610, v11_753, v11_674 * v11_725);
-        let v11_793 = Self::__fma(0.5, v11_789 - v11_786, -v11_792);
-        let v11_794 = -v11_698;
-        let v11_796 = -v11_703;
-        let v11_798 = Self::__fma(
-            (-2.0),
-            v11_775,
-            Self::__fma(v11_698, v11_796, v11_703 * v11_794),
-        );
-        let v11_799 = v11_s672 * v11_798;
-        let v11_802 = Self::__fma(v11_796, v11_708, -v11_767);
-        let v11_803 = Self::__fma(v11_794, v11_696, v11_802);
-        let v11_804 = -v11_803;
-        let v11_805 = v11_c610 * v11_804;
-        let v11_806 = v11_632 * v11_674;
-        let v11_807 = Self::__fma(0.0177, v11_803, (-0.01) * v11_806);
-        let v11_808 = v11_c610 * v11_807;
-        let v11_810 = -v11_745;
-        let v11_812 = Self::__fma(v11_s672, v11_810, v11_c672 * v11_798);
-        let v11_814 = v11_s610 * v11_812;
-        let v11_815 = v11_c672 * v11_810;
-        let v11_816 = -v11_725;
-        let v11_817 = v11_c672 * v11_816;
-        let v11_819 = 0.996194698174074 * v11_s610;
-        let v11_821 = Self::__fma((-9.81), v11_606, 0.0399 * qdd_r[4]);
-        let v11_822 = v11_c610 * v11_821;
-        let v11_823 = Self::__fma(
-            0.0177,
-            v11_627,
-            Self::__fma((-9.81), v11_819, v11_822),
-        );
-        let v11_825 = Self::__fma(v11_s672, v11_823, 0.0177 * v11_753);
-        let v11_827 = v11_s672 * v11_816;
-        let v11_830 = 0.996194698174074 * v11_c610;
-        let v11_831 = v11_s610 * v11_821;
-        let v11_832 = Self::__fma(0.0177, v11_652, Self::__fma(9.81, v11_830, v11_831));
-        let v11_834 = Self::__fma(v11_s672, v11_832, v11_c672 * v11_662);
-        let v11_835 = Self::__fma(0.0177, v11_827, -v11_834);
-        let v11_839 = Self::__fma(v11_s610, v11_827, -(v11_c610) * v11_753);
-        let v11_840 = Self::__fma(
-            -(v11_s610),
-            v11_835,
-            Self::__fma(
-                v11_c610,
-                v11_825,
-                Self::__fma((-0.0399), v11_839, 0.005 * v11_817),
-            ),
-        );
-        let v11_841 = v11_s672 * v11_639;
-        let v11_843 = Self::__fma((-0.0354), v11_643 + v11_633, (-0.0798) * v11_632);
-        let v11_844 = v11_c672 * v11_843;
-        let v11_845 = Self::__fma(0.0177, v11_812, Self::__fma(0.01, v11_841, -v11_844));
-        let v11_846 = v11_s610 * v11_845;
-        let v11_847 = Self::__fma(
-            0.5,
-            v11_846 - v11_808,
-            Self::__fma(
-                0.01995,
-                v11_814 + v11_805,
-                Self::__fma(0.0025, v11_799 - v11_815, -v11_840),
-            ),
-        );
-        let v11_851 = Self::__fma(
-            v11_c672,
-            v11_732,
-            Self::__fma(v11_c672, v11_730, v11_711),
-        );
-        let v11_852 = v11_c610 * v11_851;
-        let v11_853 = Self::__fma(
-            (-0.5),
-            v11_852,
-            Self::__fma(0.5, v11_623, v11_s610 * v11_725),
-        );
-        let v11_858 = Self::__fma(
-            v11_707,
-            v11_696,
-            Self::__fma(v11_695, v11_708, (-2.0) * v11_738),
-        );
-        let v11_859 = v11_c672 * v11_858;
-        let v11_860 = v11_632 * v11_693;
-        let v11_861 = Self::__fma(0.0177, v11_758, 0.01 * v11_860);
-        let v11_862 = v11_c610 * v11_861;
-        let v11_863 = Self::__fma(
-            (-0.0177),
-            v11_627,
-            Self::__fma(9.81, v11_819, -v11_822),
-        );
-        let v11_866 = Self::__fma(v11_c672, v11_863, (-0.0177) * v11_718);
-        let v11_869 = v11_c672 * v11_725;
-        let v11_871 = Self::__fma(v11_s610, v11_869, v11_c610 * v11_718);
-        let v11_875 = Self::__fma(-(v11_c672), v11_832, v11_s672 * v11_662);
-        let v11_876 = Self::__fma(0.0177, v11_869, -v11_875);
-        let v11_878 = v11_s672 * v11_725;
-        let v11_879 = Self::__fma(
-            -(v11_s610),
-            v11_876,
-            Self::__fma(
-                v11_c610,
-                v11_866,
-                Self::__fma((-0.0399), v11_871, (-0.005) * v11_878),
-            ),
-        );
-        let v11_880 = v11_c672 * v11_639;
-        let v11_881 = v11_s672 * v11_843;
-        let v11_884 = Self::__fma(
-            v11_678,
-            v11_707,
-            Self::__fma(v11_695, v11_684, v11_659),
-        );
-        let v11_887 = Self::__fma(v11_s672, v11_858, v11_c672 * v11_884);
-        let v11_888 = Self::__fma(
-            0.0177,
-            v11_887,
-            Self::__fma((-0.01), v11_880, -v11_881),
-        );
-        let v11_889 = v11_s610 * v11_888;
-        let v11_890 = -v11_758;
-        let v11_891 = v11_c610 * v11_890;
-        let v11_892 = v11_s672 * v11_884;
-        let v11_894 = v11_s610 * v11_887;
-        let v11_895 = Self::__fma(
-            0.5,
-            v11_889 - v11_862,
-            Self::__fma(
-                0.01995,
-                v11_891 + v11_894,
-                Self::__fma(0.0025, v11_892 - v11_859, -v11_879),
-            ),
-        );
-        let v11_901 = Self::__fma(-(v11_s896), v11_696, v11_c896 * v11_678);
-        let v11_904 = Self::__fma(v11_c896, v11_708, v11_s896 * v11_684);
-        let v11_906 = v11_901 * v11_904;
-        let v11_907 = v11_s610 * v11_906;
-        let v11_910 = Self::__fma(v11_c896, v11_696, v11_s896 * v11_678);
-        let v11_914 = Self::__fma(-(v11_s896), v11_708, v11_c896 * v11_684);
-        let v11_915 = v11_910 * v11_914;
-        let v11_916 = v11_s610 * v11_915;
-        let v11_919 = Self::__fma(v11_c896, v11_719, v11_s896 * v11_753);
-        let v11_921 = v11_s672 * v11_s896;
-        let v11_923 = v11_c896 * v11_c672;
-        let v11_925 = Self::__fma(v11_923, v11_919, -(v11_921) * v11_919);
-        let v11_932 = -v11_767;
-        let v11_934 = Self::__fma(v11_s896, v11_932, v11_c896 * v11_689);
-        let v11_935 = Self::__fma(qd[7], v11_914, v11_934);
-        let v11_936 = Self::__fma(qd_r[7], v11_901, v11_935);
-        let v11_939 = qd[7] + v11_703;
-        let v11_941 = v11_939 * v11_904;
-        let v11_943 = qd_r[7] + v11_698;
-        let v11_945 = v11_943 * v11_910;
-        let v11_947 = Self::__fma(v11_c896, v11_945, v11_c896 * v11_941);
-        let v11_948 = Self::__fma(v11_s896, v11_936, v11_947);
-        let v11_953 = Self::__fma(v11_s896, v11_941, v11_s896 * v11_945);
-        let v11_954 = Self::__fma(v11_c896, v11_936, -v11_953);
-        let v11_956 = Self::__fma(v11_c672, v11_954, -(v11_s672) * v11_948);
-        let v11_957 = v11_c610 * v11_956;
-        let v11_958 = Self::__fma(
-            (-0.5),
-            v11_957,
-            Self::__fma(
-                -(v11_c610),
-                v11_925,
-                Self::__fma((-0.5), v11_916, (-0.5) * v11_907),
-            ),
-        );
-        let v11_960 = qdd_r[7] + v11_725;
-        let v11_964 = Self::__fma(-(v11_921), v11_960, v11_923 * v11_960);
-        let v11_968 = Self::__fma(-(v11_s610), v11_919, v11_c610 * v11_964);
-        let v11_971 = v11_915 + v11_906;
-        let v11_972 = v11_659 + v11_971;
-        let v11_975 = v11_904 * v11_910;
-        let v11_976 = v11_939 * v11_943;
-        let v11_977 = Self::__fma(2.0, v11_975, (-2.0) * v11_976);
-        let v11_979 = Self::__fma(v11_s896, v11_977, v11_c896 * v11_972);
-        let v11_983 = Self::__fma(-(v11_c896), v11_977, v11_s896 * v11_972);
-        let v11_985 = Self::__fma(-(v11_s672), v11_983, v11_c672 * v11_979);
-        let v11_986 = v11_c610 * v11_985;
-        let v11_987 = v11_943 * v11_901;
-        let v11_989 = v11_939 * v11_914;
-        let v11_991 = v11_987 + v11_989;
-        let v11_992 = v11_936 - v11_991;
-        let v11_994 = v11_s610 * v11_992;
-        let v11_995 = Self::__fma(0.5, v11_994 - v11_986, -v11_968);
-        let v11_996 = v11_914 * v11_901;
-        let v11_997 = v11_975 - v11_996;
-        let v11_998 = (-2.0) * v11_997;
-        let v11_999 = v11_s610 * v11_998;
-        let v11_1003 = Self::__fma(-(v11_s896), v11_719, v11_c896 * v11_753);
-        let v11_1005 = Self::__fma(-(v11_c896), v11_1003, v11_s896 * v11_919);
-        let v11_1009 = Self::__fma(-(v11_c896), v11_919, -(v11_s896) * v11_1003);
-        let v11_1011 = Self::__fma(-(v11_s672), v11_1009, v11_c672 * v11_1005);
-        let v11_1017 = Self::__fma(-(v11_c896), v11_932, v11_s896 * v11_689);
-        let v11_1018 = Self::__fma(qd_r[7], v11_910, v11_1017);
-        let v11_1019 = Self::__fma(qd[7], v11_904, v11_1018);
-        let v11_1022 = v11_941 + v11_945;
-        let v11_1023 = v11_1022 + v11_1019;
-        let v11_1025 = v11_991 + v11_936;
-        let v11_1028 = Self::__fma(-(v11_c896), v11_1025, v11_s896 * v11_1023);
-        let v11_1032 = Self::__fma(v11_s896, v11_1025, v11_c896 * v11_1023);
-        let v11_1034 = Self::__fma(v11_c672, v11_1032, -(v11_s672) * v11_1028);
-        let v11_1035 = v11_c610 * v11_1034;
-        let v11_1036 = Self::__fma(
-            (-0.5),
-            v11_1035,
-            Self::__fma(-(v11_c610), v11_1011, 0.5 * v11_999),
-        );
-        let v11_1038 = v11_s896 * v11_c672;
-        let v11_1040 = v11_s672 * v11_c896;
-        let v11_1042 = Self::__fma(v11_1040, v11_960, v11_1038 * v11_960);
-        let v11_1044 = Self::__fma(v11_c610, v11_1042, v11_s610 * v11_1003);
-        let v11_1045 = v11_659 - v11_971;
-        let v11_1047 = Self::__fma((-2.0), v11_996, 2.0 * v11_976);
-        let v11_1049 = Self::__fma(v11_s896, v11_1047, -(v11_c896) * v11_1045);
-        let v11_1053 = Self::__fma(v11_c896, v11_1047, v11_s896 * v11_1045);
-        let v11_1055 = Self::__fma(v11_c672, v11_1053, -(v11_s672) * v11_1049);
-        let v11_1056 = v11_c610 * v11_1055;
-        let v11_1057 = v11_1019 - v11_1022;
-        let v11_1059 = v11_s610 * v11_1057;
-        let v11_1060 = Self::__fma(0.5, v11_1059 - v11_1056, -v11_1044);
-        let v11_1061 = -v11_943;
-        let v11_1063 = -v11_939;
-        let v11_1065 = Self::__fma(v11_1063, v11_904, -v11_1019);
-        let v11_1066 = Self::__fma(v11_1061, v11_910, v11_1065);
-        let v11_1067 = -v11_1066;
-        let v11_1068 = v11_c610 * v11_1067;
-        let v11_1069 = Self::__fma((-0.0514), v11_758, (-0.01) * v11_646);
-        let v11_1071 = Self::__fma(0.0514, v11_1066, v11_s896 * v11_1069);
-        let v11_1074 = Self::__fma(
-            v11_c672,
-            v11_1071,
-            Self::__fma(0.0177, v11_1066, v11_1040 * v11_1069),
-        );
-        let v11_1075 = v11_c610 * v11_1074;
-        let v11_1076 = -v11_960;
-        let v11_1079 = Self::__fma(-(v11_923), v11_1076, v11_921 * v11_1076);
-        let v11_1082 = Self::__fma(v11_1040, v11_1076, v11_1038 * v11_1076);
-        let v11_1085 = Self::__fma(v11_s610, v11_1082, -(v11_c610) * v11_1003);
-        let v11_1086 = v11_s896 * v11_1076;
-        let v11_1087 = Self::__fma(0.0514, v11_725, -v11_875);
-        let v11_1089 = -v11_834;
-        let v11_1091 = Self::__fma(v11_s896, v11_1087, -(v11_c896) * v11_1089);
-        let v11_1092 = Self::__fma(
-            0.0177,
-            v11_1082,
-            Self::__fma(0.0514, v11_1086, -v11_1091),
-        );
-        let v11_1094 = Self::__fma(
-            (-0.0514),
-            v11_719,
-            Self::__fma(0.0177, v11_627, Self::__fma((-9.81), v11_819, v11_822)),
-        );
-        let v11_1097 = Self::__fma(v11_s896, v11_1094, 0.0514 * v11_1003);
-        let v11_1099 = Self::__fma(
-            v11_c672,
-            v11_1097,
-            Self::__fma(v11_1040, v11_1094, 0.0177 * v11_1003),
-        );
-        let v11_1101 = Self::__fma(
-            -(v11_s610),
-            v11_1092,
-            Self::__fma(
-                v11_c610,
-                v11_1099,
-                Self::__fma((-0.0399), v11_1085, (-0.005) * v11_1079),
-            ),
-        );
-        let v11_1102 = Self::__fma(
-            (-0.1028),
-            v11_738 + v11_739,
-            Self::__fma((-0.01), v11_841, v11_844),
-        );
-        let v11_1104 = Self::__fma(
-            0.0514,
-            v11_780,
-            Self::__fma((-0.01), v11_880, -v11_881),
-        );
-        let v11_1106 = Self::__fma(v11_s896, v11_1104, v11_c896 * v11_1102);
-        let v11_1109 = Self::__fma(
-            (-2.0),
-            v11_996,
-            Self::__fma(v11_939, v11_1061, v11_943 * v11_1063),
-        );
-        let v11_1111 = -v11_972;
-        let v11_1113 = Self::__fma(v11_s896, v11_1111, v11_c896 * v11_1109);
-        let v11_1116 = Self::__fma(-(v11_c896), v11_1111, v11_s896 * v11_1109);
-        let v11_1120 = Self::__fma(-(v11_c672), v11_1113, v11_s672 * v11_1116);
-        let v11_1121 = Self::__fma(
-            (-0.0177),
-            v11_1120,
-            Self::__fma(0.0514, v11_1113, -v11_1106),
-        );
-        let v11_1122 = v11_s610 * v11_1121;
-        let v11_1123 = v11_c672 * v11_1116;
-        let v11_1124 = v11_s672 * v11_1113;
-        let v11_1125 = -v11_1120;
-        let v11_1126 = v11_s610 * v11_1125;
-        let v11_1127 = Self::__fma(
-            0.5,
-            v11_1122 - v11_1075,
-            Self::__fma(
-                0.01995,
-                v11_1126 + v11_1068,
-                Self::__fma(0.0025, v11_1123 + v11_1124, -v11_1101),
-            ),
-        );
-        let v11_1131 = Self::__fma(
-            v11_c896,
-            v11_989,
-            Self::__fma(v11_c896, v11_987, v11_953),
-        );
-        let v11_1135 = Self::__fma(
-            v11_s896,
-            v11_989,
-            Self::__fma(v11_s896, v11_987, -v11_947),
-        );
-        let v11_1137 = Self::__fma(-(v11_s672), v11_1135, v11_c672 * v11_1131);
-        let v11_1138 = v11_c610 * v11_1137;
-        let v11_1139 = Self::__fma(
-            (-0.5),
-            v11_1138,
-            Self::__fma(0.5, v11_623, v11_s610 * v11_960),
-        );
-        let v11_1140 = -v11_904;
-        let v11_1142 = -v11_910;
-        let v11_1144 = Self::__fma(
-            v11_904,
-            v11_1142,
-            Self::__fma(v11_910, v11_1140, (-2.0) * v11_976),
-        );
-        let v11_1148 = Self::__fma(
-            v11_901,
-            v11_1140,
-            Self::__fma(v11_914, v11_1142, v11_659),
-        );
-        let v11_1150 = Self::__fma(v11_c896, v11_1148, v11_s896 * v11_1144);
-        let v11_1152 = v11_s672 * v11_1150;
-        let v11_1155 = Self::__fma(-(v11_c896), v11_1144, v11_s896 * v11_1148);
-        let v11_1156 = v11_c672 * v11_1155;
-        let v11_1159 = Self::__fma(v11_c896, v11_1104, -(v11_s896) * v11_1102);
-        let v11_1162 = Self::__fma(-(v11_s672), v11_1155, v11_c672 * v11_1150);
-        let v11_1163 = Self::__fma(
-            0.0177,
-            v11_1162,
-            Self::__fma(0.0514, v11_1150, v11_1159),
-        );
-        let v11_1164 = v11_s610 * v11_1163;
-        let v11_1165 = Self::__fma(0.0514, v11_758, 0.01 * v11_646);
-        let v11_1168 = Self::__fma(0.0514, v11_1025, v11_c896 * v11_1165);
+        let v11_1129 = v11_1038 * v11_1025;
+        let v11_1130 = v11_1102 - v11_1129;
+        let v11_1136 = Self::__fma(-(v11_s1020), v11_802, v11_c1020 * v11_844);
+        let v11_1138 = Self::__fma(-(v11_c1020), v11_1136, v11_s1020 * v11_1043);
+        let v11_1142 = Self::__fma(-(v11_c1020), v11_1043, -(v11_s1020) * v11_1136);
+        let v11_1144 = Self::__fma(-(v11_s755), v11_1142, v11_c755 * v11_1138);
+        let v11_1150 = Self::__fma(-(v11_c1020), v11_1056, v11_s1020 * v11_772);
+        let v11_1151 = Self::__fma(qd_r[7], v11_1034, v11_1150);
+        let v11_1152 = Self::__fma(qd[7], v11_1028, v11_1151);
+        let v11_1155 = v11_1065 + v11_1069;
+        let v11_1156 = v11_1155 + v11_1152;
+        let v11_1158 = v11_1122 + v11_1060;
+        let v11_1161 = Self::__fma(-(v11_c1020), v11_1158, v11_s1020 * v11_1156);
+        let v11_1165 = Self::__fma(v11_s1020, v11_1158, v11_c1020 * v11_1156);
+        let v11_1167 = Self::__fma(v11_c755, v11_1165, -(v11_s755) * v11_1161);
         let v11_1170 = Self::__fma(
-            v11_c672,
-            v11_1168,
-            Self::__fma(0.0177, v11_1025, -(v11_921) * v11_1165),
+            -(v11_806),
+            v11_1167,
+            Self::__fma(-(v11_c685), v11_1144, -(v11_s685) * v11_1130),
         );
-        let v11_1171 = v11_c610 * v11_1170;
-        let v11_1172 = -v11_1025;
-        let v11_1173 = v11_c610 * v11_1172;
-        let v11_1174 = -v11_919;
-        let v11_1175 = Self::__fma(
-            0.0514,
-            v11_719,
-            Self::__fma((-0.0177), v11_627, Self::__fma(9.81, v11_819, -v11_822)),
-        );
-        let v11_1177 = Self::__fma(v11_c896, v11_1175, (-0.0514) * v11_1174);
-        let v11_1180 = Self::__fma(
-            v11_c672,
-            v11_1177,
-            Self::__fma(-(v11_921), v11_1175, (-0.0177) * v11_1174),
-        );
-        let v11_1184 = Self::__fma(v11_c610, v11_1174, v11_s610 * v11_964);
-        let v11_1185 = v11_c896 * v11_960;
-        let v11_1188 = Self::__fma(v11_c896, v11_1087, v11_s896 * v11_1089);
-        let v11_1189 = Self::__fma(
-            0.0177,
-            v11_964,
-            Self::__fma(0.0514, v11_1185, v11_1188),
-        );
-        let v11_1191 = Self::__fma(
-            -(v11_s610),
-            v11_1189,
-            Self::__fma(
-                v11_c610,
-                v11_1180,
-                Self::__fma((-0.0399), v11_1184, (-0.005) * v11_1042),
-            ),
-        );
-        let v11_1193 = v11_s610 * v11_1162;
-        let v11_1194 = Self::__fma(
-            0.5,
-            v11_1164 - v11_1171,
-            Self::__fma(
-                0.01995,
-                v11_1173 + v11_1193,
-                Self::__fma(0.0025, v11_1152 + v11_1156, -v11_1191),
-            ),
-        );
-        let v11_1195 = v11_c610 * v11_639;
-        let v11_1196 = v11_633 - v11_643;
-        let v11_1197 = -(v11_627);
+        let v11_1172 = v11_s1020 * v11_c755;
+        let v11_1174 = v11_s755 * v11_c1020;
+        let v11_1176 = Self::__fma(v11_1174, v11_1087, v11_1172 * v11_1087);
+        let v11_1178 = Self::__fma(v11_c685, v11_1176, v11_s685 * v11_1136);
+        let v11_1179 = v11_736 - v11_1098;
+        let v11_1181 = v11_1129 - v11_1103;
+        let v11_1184 = Self::__fma(-(v11_c1020), v11_1179, -(v11_1106) * v11_1181);
+        let v11_1189 = Self::__fma(v11_s1020, v11_1179, -(v11_1112) * v11_1181);
+        let v11_1191 = Self::__fma(v11_c755, v11_1189, -(v11_s755) * v11_1184);
+        let v11_1193 = v11_1152 - v11_1155;
         let v11_1198 = Self::__fma(
-            (-9.81),
-            v11_819,
-            Self::__fma((-0.005), v11_646, v11_822),
+            v11_808,
+            v11_1193,
+            Self::__fma(-(v11_806), v11_1191, -v11_1178),
         );
-        let v11_1199 = Self::__fma(
-            0.005,
-            v11_639,
-            Self::__fma((-9.81), v11_830, -v11_831),
+        let v11_1199 = -v11_1067;
+        let v11_1201 = -v11_1063;
+        let v11_1203 = Self::__fma(v11_1201, v11_1028, -v11_1152);
+        let v11_1204 = Self::__fma(v11_1199, v11_1034, v11_1203);
+        let v11_1205 = -v11_1204;
+        let v11_1207 = Self::__fma(0.19455252918287938, v11_723, v11_849);
+        let v11_1209 = Self::__fma(v11_s1020, v11_1207, -v11_1204);
+        let v11_1212 = Self::__fma(
+            v11_c755,
+            v11_1209,
+            Self::__fma((-0.3443579766536965), v11_1204, v11_1174 * v11_1207),
         );
-        let v11_1200 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1201 = v11_s672 * v11_689;
-        let v11_1204 = Self::__fma(v11_c672, v11_709, v11_c672 * v11_700);
-        let v11_1205 = Self::__fma(
-            (-0.5),
-            v11_1201,
-            Self::__fma((-0.5), v11_1204, -v11_755),
+        let v11_1214 = -v11_1087;
+        let v11_1217 = Self::__fma(-(v11_1047), v11_1214, v11_1045 * v11_1214);
+        let v11_1220 = Self::__fma(v11_1174, v11_1214, v11_1172 * v11_1214);
+        let v11_1223 = Self::__fma(v11_s685, v11_1220, -(v11_c685) * v11_1136);
+        let v11_1224 = v11_s1020 * v11_1214;
+        let v11_1225 = Self::__fma(0.3443579766536965, v11_991, v11_813);
+        let v11_1229 = 16.63419897126723 * v11_c1020;
+        let v11_1231 = Self::__fma(v11_s1020, v11_1225, -(v11_1229) * v11_931);
+        let v11_1232 = Self::__fma(
+            (-2.903954802259887),
+            v11_1231,
+            Self::__fma(2.903954802259887, v11_1224, v11_1220),
         );
-        let v11_1206 = v11_s672 * v11_745;
-        let v11_1207 = v11_c672 * v11_740;
-        let v11_1208 = Self::__fma(0.5, v11_1207 - v11_1206, -v11_878);
-        let v11_1209 = v11_s672 * v11_771;
-        let v11_1212 = Self::__fma(-(v11_c672), v11_719, -(v11_s672) * v11_753);
-        let v11_1213 = v11_c672 * v11_758;
-        let v11_1214 = Self::__fma(0.5, v11_1213 - v11_1209, -v11_1212);
-        let v11_1215 = v11_c672 * v11_780;
-        let v11_1216 = v11_s672 * v11_783;
-        let v11_1217 = Self::__fma(0.5, v11_1215 - v11_1216, v11_869);
-        let v11_1219 = Self::__fma(v11_c672, v11_823, (-0.005) * v11_860);
-        let v11_1220 = v11_s672 * v11_732;
-        let v11_1221 = v11_s672 * v11_730;
-        let v11_1222 = (-0.5) * (v11_1220 + v11_1221 - v11_1204);
-        let v11_1224 = Self::__fma(-(v11_s672), v11_863, (-0.005) * v11_806);
-        let v11_1227 = Self::__fma(v11_1040, v11_919, v11_1038 * v11_919);
-        let v11_1228 = v11_c672 * v11_948;
-        let v11_1229 = v11_s672 * v11_954;
-        let v11_1230 = Self::__fma((-0.5), v11_1228 + v11_1229, -v11_1227);
-        let v11_1231 = v11_s672 * v11_979;
-        let v11_1232 = v11_c672 * v11_983;
-        let v11_1233 = Self::__fma((-0.5), v11_1231 + v11_1232, -v11_1042);
-        let v11_1234 = v11_s672 * v11_1032;
-        let v11_1235 = v11_c672 * v11_1028;
-        let v11_1238 = Self::__fma(v11_s672, v11_1005, v11_c672 * v11_1009);
-        let v11_1239 = Self::__fma((-0.5), v11_1234 + v11_1235, -v11_1238);
-        let v11_1240 = -v11_964;
-        let v11_1241 = v11_s672 * v11_1053;
-        let v11_1242 = v11_c672 * v11_1049;
-        let v11_1243 = Self::__fma((-0.5), v11_1241 + v11_1242, -v11_1240);
-        let v11_1244 = v11_923 * v11_1069;
-        let v11_1247 = Self::__fma(v11_s672, v11_1097, -(v11_923) * v11_1094);
-        let v11_1248 = v11_s672 * v11_1071;
-        let v11_1249 = Self::__fma(
-            (-0.5),
-            v11_1248,
-            Self::__fma(0.5, v11_1244, -v11_1247),
+        let v11_1234 = Self::__fma(
+            0.005259565713095207,
+            v11_802,
+            Self::__fma(
+                (-0.004082814629426045),
+                v11_917,
+                Self::__fma((-0.0018111734070386217), v11_702, v11_s685),
+            ),
         );
-        let v11_1250 = v11_s672 * v11_1131;
-        let v11_1251 = v11_c672 * v11_1135;
-        let v11_1252 = (-0.5) * (v11_1250 + v11_1251);
-        let v11_1253 = v11_s672 * v11_1168;
-        let v11_1254 = v11_1038 * v11_1165;
-        let v11_1257 = Self::__fma(v11_s672, v11_1177, v11_1038 * v11_1175);
-        let v11_1258 = Self::__fma(
-            (-0.5),
-            v11_1253,
-            Self::__fma((-0.5), v11_1254, -v11_1257),
+        let v11_1237 = Self::__fma(
+            v11_s1020,
+            v11_1234,
+            (-0.005259565713095207) * v11_1136,
         );
-        let v11_1259 = (-0.5) * v11_744;
-        let v11_1260 = Self::__fma(0.5, v11_735, -v11_718);
-        let v11_1261 = -v11_776;
-        let v11_1262 = Self::__fma(0.5, v11_787, -v11_753);
-        let v11_1263 = Self::__fma(
-            (-0.5),
-            v11_844,
-            Self::__fma(0.005, v11_841, -v11_834),
+        let v11_1239 = Self::__fma(
+            v11_c755,
+            v11_1237,
+            Self::__fma(v11_1174, v11_1234, (-0.0018111734070386217) * v11_1136),
         );
-        let v11_1264 = Self::__fma(0.5, v11_659, v11_725);
-        let v11_1265 = Self::__fma(
-            (-0.5),
-            v11_881,
-            Self::__fma((-0.005), v11_880, -v11_875),
+        let v11_1242 = Self::__fma(
+            v11_939,
+            v11_1232,
+            Self::__fma(
+                v11_c685,
+                v11_1239,
+                Self::__fma(
+                    0.004082814629426045,
+                    v11_1223,
+                    0.0005116309059431135 * v11_1217,
+                ),
+            ),
         );
-        let v11_1266 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1267 = (-0.5) * v11_971;
-        let v11_1268 = Self::__fma(0.5, v11_992, v11_919);
-        let v11_1269 = -v11_997;
-        let v11_1270 = Self::__fma(0.5, v11_1057, -v11_1003);
-        let v11_1271 = Self::__fma(
-            (-0.5),
-            v11_1106,
-            Self::__fma(0.0257, v11_1113, Self::__fma(0.0514, v11_1086, -v11_1091)),
+        let v11_1243 = Self::__fma(
+            0.7762645914396886,
+            v11_945,
+            Self::__fma(0.09727626459143969, v11_942, v11_826) + v11_827,
         );
-        let v11_1272 = Self::__fma(0.5, v11_659, v11_960);
-        let v11_1273 = Self::__fma(
-            0.0257,
-            v11_1150,
-            Self::__fma(0.5, v11_1159, Self::__fma(0.0514, v11_1185, v11_1188)),
+        let v11_1245 = Self::__fma(
+            (-5.14),
+            v11_872,
+            Self::__fma((-7.9799999999999995), v11_999, v11_998),
         );
-        let v11_1274 = Self::__fma((-0.5), v11_1106, -v11_1091);
-        let v11_1275 = Self::__fma(0.5, v11_1159, v11_1188);
-        let v11_1276 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1279 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1284 = qd[8] * qd_r[9];
-        let v11_1285 = v11_1284 * v11_c1280;
-        let v11_1290 = qd[9] * qd_r[8];
-        let v11_1291 = v11_1290 * v11_c1280;
-        let v11_1293 = Self::__fma(
-            v11_s1280,
-            v11_1291,
-            Self::__fma(qdd_r[8] * v11_s1280, v11_s1280, v11_s1280 * v11_1285),
+        let v11_1247 = 0.09727626459143969 * v11_s1020;
+        let v11_1249 = Self::__fma(v11_1247, v11_1245, v11_c1020 * v11_1243);
+        let v11_1252 = Self::__fma(
+            (-2.0),
+            v11_1129,
+            Self::__fma(v11_1063, v11_1199, v11_1067 * v11_1201),
         );
-        let v11_1296 = qd[8] * qd_r[8];
-        let v11_1297 = v11_1296 * v11_s1280 * v11_s1280;
-        let v11_1300 = qd_r[9] * qd[9];
-        let v11_1301 = Self::__fma(2.0, v11_1297, (-2.0) * v11_1300);
-        let v11_1302 = v11_c1280 * v11_1301;
-        let v11_1303 = Self::__fma(
-            0.5,
+        let v11_1254 = -v11_1099;
+        let v11_1256 = Self::__fma(v11_s1020, v11_1254, v11_c1020 * v11_1252);
+        let v11_1259 = Self::__fma(-(v11_c1020), v11_1254, v11_s1020 * v11_1252);
+        let v11_1263 = Self::__fma(-(v11_c755), v11_1256, v11_s755 * v11_1259);
+        let v11_1264 = Self::__fma(
+            (-2.903954802259887),
+            v11_1256,
+            Self::__fma((-5.807909604519774), v11_1249, v11_1263),
+        );
+        let v11_1268 = -v11_1263;
+        let v11_1271 = 0.0257 * v11_c685;
+        let v11_1273 = 0.00885 * v11_s685;
+        let v11_1278 = Self::__fma(
+            v11_1271,
+            v11_1212,
+            Self::__fma(
+                v11_950,
+                v11_1205,
+                Self::__fma(
+                    -(v11_1273),
+                    v11_1264,
+                    Self::__fma(
+                        v11_954,
+                        v11_1268,
+                        Self::__fma(
+                            9.772669989087667,
+                            v11_1242,
+                            Self::__fma(v11_948, v11_1256, v11_956 * v11_1259),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1282 = Self::__fma(
+            v11_c1020,
+            v11_1120,
+            Self::__fma(v11_c1020, v11_1118, v11_1077),
+        );
+        let v11_1286 = Self::__fma(
+            v11_s1020,
+            v11_1120,
+            Self::__fma(v11_s1020, v11_1118, -v11_1071),
+        );
+        let v11_1288 = Self::__fma(-(v11_s755), v11_1286, v11_c755 * v11_1282);
+        let v11_1291 = Self::__fma(
+            -(v11_806),
+            v11_1288,
+            Self::__fma(0.5, v11_698, v11_s685 * v11_1087),
+        );
+        let v11_1292 = -v11_1028;
+        let v11_1294 = -v11_1034;
+        let v11_1296 = Self::__fma(
+            v11_1028,
+            v11_1294,
+            Self::__fma(v11_1034, v11_1292, (-2.0) * v11_1103),
+        );
+        let v11_1300 = Self::__fma(
+            v11_1025,
+            v11_1292,
+            Self::__fma(v11_1038, v11_1294, v11_736),
+        );
+        let v11_1302 = Self::__fma(v11_c1020, v11_1300, v11_s1020 * v11_1296);
+        let v11_1307 = Self::__fma(-(v11_c1020), v11_1296, v11_s1020 * v11_1300);
+        let v11_1311 = 0.09727626459143969 * v11_c1020;
+        let v11_1313 = Self::__fma(-(v11_1311), v11_1245, v11_s1020 * v11_1243);
+        let v11_1316 = Self::__fma(-(v11_s755), v11_1307, v11_c755 * v11_1302);
+        let v11_1317 = Self::__fma(
+            2.903954802259887,
             v11_1302,
-            Self::__fma(-(v11_c1280), v11_1297, -(qdd_r[9]) * v11_s1280),
+            Self::__fma(5.807909604519774, v11_1313, v11_1316),
         );
-        let v11_1304 = v11_1290 * v11_c1280 * v11_c1280;
-        let v11_1306 = qdd_r[8] * v11_s1280;
-        let v11_1307 = v11_c1280 * v11_1306;
-        let v11_1309 = v11_1284 * v11_c1280 * v11_c1280;
-        let v11_1312 = Self::__fma(
-            (-2.0),
-            v11_1307,
-            Self::__fma(
-                v11_1290 * v11_s1280,
-                v11_s1280,
-                Self::__fma(v11_1284 * v11_s1280, v11_s1280, -v11_1304),
-            ),
-        ) - v11_1309;
-        let v11_1313 = v11_1296 * v11_s1280;
-        let v11_1315 = v11_1296 * v11_c1280 * v11_c1280;
-        let v11_1316 = Self::__fma((-2.0), v11_1315, 2.0 * v11_1300);
-        let v11_1317 = v11_s1280 * v11_1316;
-        let v11_1319 = Self::__fma(
-            (-0.5),
-            v11_1317,
-            Self::__fma(-(v11_c1280 * v11_c1280), v11_1313, qdd_r[9] * v11_c1280),
-        );
-        let v11_1322 = v11_c1280 * v11_s1320;
-        let v11_1325 = v11_c1320 * v11_1306;
-        let v11_1326 = Self::__fma(qdd_r[8], v11_1322, v11_1325);
-        let v11_1327 = -v11_1326;
-        let v11_1329 = v11_s1280 * v11_c1320;
-        let v11_1331 = Self::__fma(v11_1329, v11_1327, v11_1322 * v11_1327);
-        let v11_1332 = v11_c1280 * v11_c1320;
-        let v11_1335 = Self::__fma(v11_1284, v11_1332, v11_1290 * v11_1332);
-        let v11_1336 = v11_s1280 * v11_s1320;
-        let v11_1342 = Self::__fma(-(qd_r[8]), v11_1332, qd_r[8] * v11_1336);
-        let v11_1346 = Self::__fma(-(qd[8]), v11_1332, qd[8] * v11_1336);
-        let v11_1349 = Self::__fma(qd_r[10], v11_1346, qd[10] * v11_1342);
-        let v11_1350 = Self::__fma(v11_1284, v11_1336, v11_1349);
-        let v11_1351 = Self::__fma(v11_1290, v11_1336, v11_1350);
-        let v11_1352 = v11_1335 - v11_1351;
-        let v11_1353 = -v11_1352;
-        let v11_1355 = qd[9] + qd[10];
-        let v11_1359 = Self::__fma(qd_r[8], v11_1329, qd_r[8] * v11_1322);
-        let v11_1360 = -v11_1359;
-        let v11_1361 = v11_1355 * v11_1360;
-        let v11_1365 = Self::__fma(qd[8], v11_1329, qd[8] * v11_1322);
-        let v11_1366 = -v11_1365;
-        let v11_1367 = qd_r[9] + qd_r[10];
-        let v11_1369 = v11_1367 * v11_1366;
-        let v11_1371 = Self::__fma(v11_c1320, v11_1369, v11_c1320 * v11_1361);
-        let v11_1372 = Self::__fma(v11_s1320, v11_1353, v11_1371);
-        let v11_1373 = v11_c1280 * v11_1372;
-        let v11_1377 = Self::__fma(v11_s1320, v11_1369, v11_s1320 * v11_1361);
-        let v11_1378 = Self::__fma(v11_c1320, v11_1353, -v11_1377);
-        let v11_1379 = v11_s1280 * v11_1378;
-        let v11_1380 = Self::__fma((-0.5), v11_1373 + v11_1379, -v11_1331);
-        let v11_1381 = v11_1366 * v11_1360;
-        let v11_1382 = v11_1367 * v11_1355;
-        let v11_1383 = Self::__fma(2.0, v11_1381, (-2.0) * v11_1382);
-        let v11_1385 = v11_1346 * v11_1360;
-        let v11_1387 = v11_1342 * v11_1366;
-        let v11_1389 = Self::__fma(v11_c1320, v11_1387, v11_c1320 * v11_1385);
-        let v11_1390 = Self::__fma(v11_s1320, v11_1383, v11_1389);
-        let v11_1391 = v11_s1280 * v11_1390;
-        let v11_1395 = Self::__fma(v11_s1320, v11_1385, v11_s1320 * v11_1387);
-        let v11_1396 = Self::__fma(-(v11_c1320), v11_1383, v11_1395);
-        let v11_1397 = v11_c1280 * v11_1396;
-        let v11_1399 = qdd_r[9] + qdd_r[10];
-        let v11_1403 = Self::__fma(v11_1399, v11_1329, v11_1399 * v11_1322);
-        let v11_1404 = Self::__fma((-0.5), v11_1391 + v11_1397, -v11_1403);
-        let v11_1406 = v11_s1320 * v11_1306;
-        let v11_1408 = Self::__fma(-(qdd_r[8]), v11_1332, v11_1406);
-        let v11_1410 = Self::__fma(-(v11_c1320), v11_1327, -(v11_s1320) * v11_1408);
-        let v11_1414 = Self::__fma(v11_s1320, v11_1327, -(v11_c1320) * v11_1408);
-        let v11_1416 = Self::__fma(v11_s1280, v11_1414, v11_c1280 * v11_1410);
-        let v11_1417 = v11_1367 * v11_1346;
-        let v11_1419 = v11_1355 * v11_1342;
-        let v11_1421 = v11_1417 + v11_1419;
-        let v11_1422 = v11_1352 - v11_1421;
-        let v11_1423 = -v11_1422;
-        let v11_1427 = Self::__fma(v11_1284, v11_1322, v11_1290 * v11_1322);
-        let v11_1432 = Self::__fma(-(qd_r[10]), v11_1366, v11_1290 * v11_1329);
-        let v11_1433 = Self::__fma(v11_1284, v11_1329, v11_1432);
-        let v11_1434 = Self::__fma(qd[10], v11_1360, -v11_1433);
-        let v11_1435 = v11_1427 - v11_1434;
-        let v11_1438 = v11_1369 + v11_1361;
-        let v11_1439 = v11_1438 - v11_1435;
-        let v11_1441 = Self::__fma(-(v11_c1320), v11_1423, v11_s1320 * v11_1439);
-        let v11_1442 = v11_c1280 * v11_1441;
-        let v11_1445 = Self::__fma(v11_s1320, v11_1423, v11_c1320 * v11_1439);
-        let v11_1446 = v11_s1280 * v11_1445;
-        let v11_1447 = Self::__fma((-0.5), v11_1442 + v11_1446, -v11_1416);
-        let v11_1448 = v11_1342 * v11_1346;
-        let v11_1449 = Self::__fma((-2.0), v11_1448, 2.0 * v11_1382);
-        let v11_1451 = Self::__fma(v11_c1320, v11_1449, -v11_1395);
-        let v11_1452 = v11_s1280 * v11_1451;
-        let v11_1454 = Self::__fma(v11_s1320, v11_1449, v11_1389);
-        let v11_1455 = v11_c1280 * v11_1454;
-        let v11_1458 = Self::__fma(v11_1399, v11_1336, -(v11_1399) * v11_1332);
-        let v11_1459 = Self::__fma((-0.5), v11_1455 + v11_1452, -v11_1458);
-        let v11_1460 = v11_c1320 * v11_1304;
-        let v11_1461 = v11_1332 * v11_1306;
-        let v11_1462 = Self::__fma(0.054, v11_1408, 0.054 * v11_1406);
-        let v11_1464 = Self::__fma(v11_s1280, v11_1462, (-0.054) * v11_1461);
-        let v11_1465 = -v11_1367;
-        let v11_1466 = v11_1465 * v11_1366;
-        let v11_1467 = -v11_1355;
-        let v11_1468 = v11_1467 * v11_1360;
-        let v11_1469 = Self::__fma(
-            (-0.054),
-            v11_1434,
-            Self::__fma(0.054, v11_1468, Self::__fma(0.054, v11_1466, 0.162 * v11_1427)),
-        );
-        let v11_1470 = v11_s1280 * v11_1469;
-        let v11_1471 = v11_c1320 * v11_1309;
-        let v11_1472 = Self::__fma(
-            (-0.5),
-            v11_1470,
-            Self::__fma(0.054, v11_1460 + v11_1471, -v11_1464),
-        );
-        let v11_1475 = Self::__fma(
-            v11_c1320,
-            v11_1417,
-            Self::__fma(v11_c1320, v11_1419, v11_1377),
-        );
-        let v11_1476 = v11_s1280 * v11_1475;
-        let v11_1479 = Self::__fma(
-            v11_s1320,
-            v11_1419,
-            Self::__fma(v11_s1320, v11_1417, -v11_1371),
-        );
-        let v11_1480 = v11_c1280 * v11_1479;
-        let v11_1481 = (-0.5) * (v11_1476 + v11_1480);
-        let v11_1482 = v11_s1320 * v11_1304;
-        let v11_1483 = v11_1322 * v11_1306;
-        let v11_1485 = Self::__fma((-0.054), v11_1326, (-0.054) * v11_1325);
-        let v11_1487 = Self::__fma(v11_s1280, v11_1485, (-0.054) * v11_1483);
-        let v11_1488 = Self::__fma(
-            0.054,
-            v11_1351,
-            Self::__fma(0.054, v11_1421, (-0.162) * v11_1335),
-        );
-        let v11_1489 = v11_s1280 * v11_1488;
-        let v11_1490 = v11_s1320 * v11_1309;
-        let v11_1491 = Self::__fma(
-            (-0.5),
-            v11_1489,
-            Self::__fma(0.054, v11_1482 + v11_1490, -v11_1487),
-        );
-        let v11_1497 = Self::__fma(v11_c1492, v11_1327, v11_s1492 * v11_1408);
-        let v11_1499 = v11_s1320 * v11_c1492;
-        let v11_1501 = v11_s1492 * v11_c1320;
-        let v11_1503 = Self::__fma(v11_1501, v11_1497, v11_1499 * v11_1497);
-        let v11_1505 = v11_c1492 * v11_c1320;
-        let v11_1507 = v11_s1320 * v11_s1492;
-        let v11_1509 = Self::__fma(-(v11_1507), v11_1497, v11_1505 * v11_1497);
-        let v11_1511 = Self::__fma(v11_s1280, v11_1509, v11_c1280 * v11_1503);
-        let v11_1518 = Self::__fma(-(v11_s1492), v11_1366, v11_c1492 * v11_1346);
-        let v11_1523 = Self::__fma(-(v11_s1492), v11_1360, v11_c1492 * v11_1342);
-        let v11_1525 = Self::__fma(qd[11], v11_1523, qd_r[11] * v11_1518);
-        let v11_1526 = Self::__fma(v11_s1492, v11_1435, v11_1525);
-        let v11_1527 = Self::__fma(v11_c1492, v11_1353, v11_1526);
-        let v11_1530 = qd[11] + v11_1355;
-        let v11_1534 = Self::__fma(v11_c1492, v11_1360, v11_s1492 * v11_1342);
-        let v11_1536 = v11_1530 * v11_1534;
-        let v11_1540 = Self::__fma(v11_c1492, v11_1366, v11_s1492 * v11_1346);
-        let v11_1542 = qd_r[11] + v11_1367;
-        let v11_1544 = v11_1542 * v11_1540;
-        let v11_1546 = Self::__fma(v11_s1492, v11_1544, v11_s1492 * v11_1536);
-        let v11_1547 = Self::__fma(v11_c1492, v11_1527, -v11_1546);
-        let v11_1552 = Self::__fma(v11_c1492, v11_1544, v11_c1492 * v11_1536);
-        let v11_1553 = Self::__fma(v11_s1492, v11_1527, v11_1552);
-        let v11_1555 = Self::__fma(-(v11_s1320), v11_1553, v11_c1320 * v11_1547);
-        let v11_1556 = v11_s1280 * v11_1555;
-        let v11_1559 = Self::__fma(v11_c1320, v11_1553, v11_s1320 * v11_1547);
-        let v11_1560 = v11_c1280 * v11_1559;
-        let v11_1561 = Self::__fma((-0.5), v11_1556 + v11_1560, -v11_1511);
-        let v11_1562 = v11_1534 * v11_1540;
-        let v11_1563 = v11_1542 * v11_1530;
-        let v11_1564 = Self::__fma(2.0, v11_1562, (-2.0) * v11_1563);
-        let v11_1566 = v11_1540 * v11_1523;
-        let v11_1568 = v11_1518 * v11_1534;
-        let v11_1570 = Self::__fma(v11_c1492, v11_1568, v11_c1492 * v11_1566);
-        let v11_1571 = Self::__fma(v11_s1492, v11_1564, v11_1570);
-        let v11_1576 = Self::__fma(v11_s1492, v11_1566, v11_s1492 * v11_1568);
-        let v11_1577 = Self::__fma(-(v11_c1492), v11_1564, v11_1576);
-        let v11_1579 = Self::__fma(-(v11_s1320), v11_1577, v11_c1320 * v11_1571);
-        let v11_1580 = v11_s1280 * v11_1579;
-        let v11_1582 = qdd_r[11] + v11_1399;
-        let v11_1586 = Self::__fma(v11_1582, v11_1499, v11_1582 * v11_1501);
-        let v11_1590 = Self::__fma(-(v11_1582), v11_1507, v11_1582 * v11_1505);
-        let v11_1593 = Self::__fma(v11_s1280, v11_1590, v11_c1280 * v11_1586);
-        let v11_1596 = Self::__fma(v11_c1320, v11_1577, v11_s1320 * v11_1571);
-        let v11_1597 = v11_c1280 * v11_1596;
-        let v11_1598 = Self::__fma((-0.5), v11_1580 + v11_1597, -v11_1593);
-        let v11_1601 = Self::__fma(-(v11_s1492), v11_1327, v11_c1492 * v11_1408);
-        let v11_1604 = Self::__fma(v11_s1492, v11_1497, -(v11_c1492) * v11_1601);
-        let v11_1608 = Self::__fma(-(v11_s1492), v11_1601, -(v11_c1492) * v11_1497);
-        let v11_1610 = Self::__fma(-(v11_s1320), v11_1608, v11_c1320 * v11_1604);
-        let v11_1614 = Self::__fma(v11_c1320, v11_1608, v11_s1320 * v11_1604);
-        let v11_1616 = Self::__fma(v11_c1280, v11_1614, v11_s1280 * v11_1610);
-        let v11_1617 = v11_1542 * v11_1518;
-        let v11_1619 = v11_1530 * v11_1523;
-        let v11_1621 = v11_1617 + v11_1619;
-        let v11_1622 = v11_1621 + v11_1527;
-        let v11_1629 = Self::__fma(v11_s1492, v11_1353, qd[11] * v11_1534);
-        let v11_1630 = Self::__fma(qd_r[11], v11_1540, v11_1629);
-        let v11_1631 = Self::__fma(v11_c1492, v11_1435, -v11_1630);
-        let v11_1634 = v11_1544 + v11_1536;
-        let v11_1635 = v11_1634 - v11_1631;
-        let v11_1637 = Self::__fma(v11_s1492, v11_1635, -(v11_c1492) * v11_1622);
-        let v11_1641 = Self::__fma(v11_c1492, v11_1635, v11_s1492 * v11_1622);
-        let v11_1643 = Self::__fma(v11_c1320, v11_1641, -(v11_s1320) * v11_1637);
-        let v11_1644 = v11_s1280 * v11_1643;
-        let v11_1647 = Self::__fma(v11_s1320, v11_1641, v11_c1320 * v11_1637);
-        let v11_1648 = v11_c1280 * v11_1647;
-        let v11_1649 = Self::__fma((-0.5), v11_1644 + v11_1648, -v11_1616);
-        let v11_1650 = v11_1523 * v11_1518;
-        let v11_1651 = Self::__fma((-2.0), v11_1650, 2.0 * v11_1563);
-        let v11_1653 = Self::__fma(v11_c1492, v11_1651, -v11_1576);
-        let v11_1656 = Self::__fma(v11_s1492, v11_1651, v11_1570);
-        let v11_1658 = Self::__fma(v11_s1320, v11_1653, v11_c1320 * v11_1656);
-        let v11_1659 = v11_c1280 * v11_1658;
-        let v11_1660 = -v11_1590;
-        let v11_1663 = Self::__fma(v11_c1280, v11_1660, v11_s1280 * v11_1586);
-        let v11_1666 = Self::__fma(v11_c1320, v11_1653, -(v11_s1320) * v11_1656);
-        let v11_1667 = v11_s1280 * v11_1666;
-        let v11_1668 = Self::__fma((-0.5), v11_1659 + v11_1667, -v11_1663);
-        let v11_1670 = Self::__fma((-0.0384), v11_1327, 0.054 * v11_1306);
-        let v11_1672 = Self::__fma(0.0384, v11_1601, v11_s1492 * v11_1670);
-        let v11_1675 = Self::__fma(
-            v11_c1320,
-            v11_1672,
-            Self::__fma(0.054, v11_1601, v11_1499 * v11_1670),
-        );
-        let v11_1679 = Self::__fma(v11_s1320, v11_1672, -(v11_1505) * v11_1670);
-        let v11_1681 = Self::__fma(v11_c1280, v11_1679, v11_s1280 * v11_1675);
-        let v11_1684 = v11_1291 + v11_1285;
-        let v11_1685 = Self::__fma(0.0384, v11_1422, 0.108 * v11_1684);
-        let v11_1688 = -v11_1530;
-        let v11_1690 = -v11_1542;
-        let v11_1692 = Self::__fma(v11_1690, v11_1540, v11_1631);
-        let v11_1693 = Self::__fma(v11_1688, v11_1534, v11_1692);
-        let v11_1694 = Self::__fma(0.0384, v11_1693, v11_s1492 * v11_1685);
-        let v11_1696 = Self::__fma(
-            v11_c1320,
-            v11_1694,
-            Self::__fma(0.054, v11_1693, v11_1499 * v11_1685),
-        );
-        let v11_1697 = v11_s1280 * v11_1696;
-        let v11_1700 = Self::__fma(v11_s1320, v11_1694, -(v11_1505) * v11_1685);
-        let v11_1701 = v11_c1280 * v11_1700;
-        let v11_1702 = Self::__fma((-0.5), v11_1697 + v11_1701, -v11_1681);
-        let v11_1705 = Self::__fma(
-            v11_s1492,
-            v11_1619,
-            Self::__fma(v11_s1492, v11_1617, -v11_1552),
-        );
-        let v11_1709 = Self::__fma(
-            v11_c1492,
-            v11_1617,
-            Self::__fma(v11_c1492, v11_1619, v11_1546),
-        );
-        let v11_1711 = Self::__fma(-(v11_s1320), v11_1705, v11_c1320 * v11_1709);
-        let v11_1712 = v11_s1280 * v11_1711;
-        let v11_1715 = Self::__fma(v11_c1320, v11_1705, v11_s1320 * v11_1709);
-        let v11_1716 = v11_c1280 * v11_1715;
-        let v11_1717 = (-0.5) * (v11_1712 + v11_1716);
-        let v11_1718 = Self::__fma((-0.0384), v11_1422, (-0.108) * v11_1684);
-        let v11_1721 = Self::__fma(0.0384, v11_1622, v11_c1492 * v11_1718);
-        let v11_1723 = Self::__fma(
-            v11_c1320,
-            v11_1721,
-            Self::__fma(0.054, v11_1622, -(v11_1507) * v11_1718),
-        );
-        let v11_1724 = v11_s1280 * v11_1723;
-        let v11_1725 = Self::__fma(0.0384, v11_1327, (-0.054) * v11_1306);
-        let v11_1727 = -v11_1497;
-        let v11_1729 = Self::__fma((-0.0384), v11_1727, v11_c1492 * v11_1725);
-        let v11_1731 = Self::__fma(v11_s1320, v11_1729, v11_1501 * v11_1725);
-        let v11_1735 = Self::__fma(
-            v11_c1320,
-            v11_1729,
-            Self::__fma((-0.054), v11_1727, -(v11_1507) * v11_1725),
-        );
-        let v11_1737 = Self::__fma(v11_s1280, v11_1735, v11_c1280 * v11_1731);
-        let v11_1740 = Self::__fma(v11_s1320, v11_1721, v11_1501 * v11_1718);
-        let v11_1741 = v11_c1280 * v11_1740;
-        let v11_1742 = Self::__fma((-0.5), v11_1724 + v11_1741, -v11_1737);
-        let v11_1743 = -(v11_c1280 * v11_1313);
-        let v11_1744 = -(v11_1306);
-        let v11_1745 = v11_1315 - v11_1297;
-        let v11_1746 = qdd_r[8] * v11_c1280;
-        let v11_1747 = -(9.81 * v11_c1280);
-        let v11_1748 = -(9.81 * v11_s1280);
-        let v11_1749 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1752 = v11_1385 + v11_1387;
-        let v11_1753 = (-0.5) * v11_1752;
-        let v11_1754 = Self::__fma(
-            (-0.5),
-            v11_1352,
-            Self::__fma((-0.5), v11_1421, -v11_1326),
-        );
-        let v11_1755 = v11_1448 - v11_1381;
-        let v11_1756 = Self::__fma(
-            (-0.5),
-            v11_1435,
-            Self::__fma((-0.5), v11_1438, -v11_1408),
-        );
-        let v11_1757 = Self::__fma((-0.108), v11_1297, (-0.108) * v11_1300);
-        let v11_1758 = v11_c1320 * v11_1757;
-        let v11_1761 = Self::__fma(
-            (-2.0),
-            v11_1448,
-            Self::__fma(v11_1355, v11_1465, v11_1367 * v11_1467),
-        );
-        let v11_1762 = v11_c1320 * v11_1761;
-        let v11_1763 = v11_1322 * v11_1313;
-        let v11_1765 = Self::__fma((-9.81), v11_s1280, 0.054 * qdd_r[9]);
-        let v11_1766 = v11_s1320 * v11_1765;
-        let v11_1767 = -v11_1399;
-        let v11_1768 = v11_1767 * v11_s1320;
-        let v11_1769 = Self::__fma(
-            0.027,
-            v11_1762 - v11_1395,
-            Self::__fma(
-                (-0.5),
-                v11_1758,
-                Self::__fma(
-                    0.054,
-                    v11_1768 + v11_1763,
-                    Self::__fma((-9.81), v11_1332, -v11_1766),
-                ),
-            ),
-        );
-        let v11_1770 = v11_s1320 * v11_1757;
-        let v11_1772 = v11_c1320 * v11_1359 * v11_1346;
-        let v11_1773 = v11_1399 * v11_c1320;
-        let v11_1774 = v11_1332 * v11_1313;
-        let v11_1775 = v11_c1320 * v11_1765;
-        let v11_1778 = v11_c1320 * v11_1342 * v11_1365;
-        let v11_1781 = Self::__fma(
-            v11_1359,
-            v11_1366,
-            Self::__fma(v11_1365, v11_1360, (-2.0) * v11_1382),
-        );
-        let v11_1782 = v11_s1320 * v11_1781;
-        let v11_1783 = Self::__fma(
-            0.027,
-            v11_1772 + v11_1778 + v11_1782,
-            Self::__fma(
-                (-0.5),
-                v11_1770,
-                Self::__fma(
-                    0.054,
-                    v11_1773 - v11_1774,
-                    Self::__fma((-9.81), v11_1322, v11_1775),
-                ),
-            ),
-        );
-        let v11_1786 = (-0.5) * (v11_1566 + v11_1568);
-        let v11_1787 = Self::__fma(
-            0.5,
-            v11_1527,
-            Self::__fma((-0.5), v11_1621, v11_1497),
-        );
-        let v11_1788 = v11_1650 - v11_1562;
-        let v11_1789 = Self::__fma(
-            (-0.5),
-            v11_1631,
-            Self::__fma((-0.5), v11_1634, -v11_1601),
-        );
-        let v11_1792 = Self::__fma(
-            (-2.0),
-            v11_1650,
-            Self::__fma(v11_1530, v11_1690, v11_1542 * v11_1688),
-        );
-        let v11_1794 = Self::__fma(v11_s1492, v11_1792, v11_1570);
-        let v11_1795 = v11_s1320 * v11_1794;
-        let v11_1797 = Self::__fma(v11_c1492, v11_1792, -v11_1576);
-        let v11_1799 = v11_c1320 * v11_1797;
-        let v11_1800 = -v11_1582;
-        let v11_1803 = Self::__fma(v11_1800, v11_1501, v11_1800 * v11_1499);
-        let v11_1804 = v11_1800 * v11_s1492;
-        let v11_1805 = Self::__fma((-9.81), v11_1332, -v11_1766);
-        let v11_1807 = Self::__fma(
-            (-9.81),
+        let v11_1319 = Self::__fma(5.14, v11_849, v11_723);
+        let v11_1322 = Self::__fma(5.14, v11_1158, v11_c1020 * v11_1319);
+        let v11_1324 = Self::__fma(
+            -(v11_c755),
             v11_1322,
-            Self::__fma(0.0384, v11_1399, v11_1775),
+            Self::__fma((-1.77), v11_1158, v11_1045 * v11_1319),
         );
-        let v11_1809 = Self::__fma(-(v11_s1492), v11_1807, v11_c1492 * v11_1805);
-        let v11_1810 = Self::__fma(
-            (-0.0768),
-            v11_1382 + v11_1381,
-            Self::__fma((-0.108), v11_1763, v11_1758),
-        );
-        let v11_1812 = Self::__fma(
-            (-0.0384),
-            v11_1752,
-            Self::__fma((-0.108), v11_1774, -v11_1770),
-        );
-        let v11_1814 = Self::__fma(v11_s1492, v11_1812, v11_c1492 * v11_1810);
-        let v11_1815 = Self::__fma(
-            0.027,
-            v11_1799 - v11_1795,
+        let v11_1326 = -v11_1158;
+        let v11_1328 = -v11_1043;
+        let v11_1329 = Self::__fma(
+            (-0.7762645914396886),
+            v11_917,
             Self::__fma(
-                0.0192,
-                v11_1797,
+                (-0.3443579766536965),
+                v11_702,
+                Self::__fma(190.1297663246628, v11_s685, v11_802),
+            ),
+        );
+        let v11_1331 = Self::__fma(-(v11_c1020), v11_1329, v11_1328);
+        let v11_1334 = Self::__fma(
+            v11_c755,
+            v11_1331,
+            Self::__fma(v11_1045, v11_1329, 0.3443579766536965 * v11_1328),
+        );
+        let v11_1338 = Self::__fma(v11_c685, v11_1328, v11_s685 * v11_1091);
+        let v11_1339 = v11_c1020 * v11_1087;
+        let v11_1342 = 16.63419897126723 * v11_s1020;
+        let v11_1344 = Self::__fma(v11_c1020, v11_1225, v11_1342 * v11_931);
+        let v11_1345 = Self::__fma(
+            2.903954802259887,
+            v11_1344,
+            Self::__fma(2.903954802259887, v11_1339, v11_1091),
+        );
+        let v11_1347 = 1.2882205513784462 * v11_c685;
+        let v11_1350 = Self::__fma(
+            v11_1347,
+            v11_1334,
+            Self::__fma(
+                v11_995,
+                v11_1345,
+                Self::__fma(0.12531328320802007, v11_1176, v11_1338),
+            ),
+        );
+        let v11_1359 = Self::__fma(
+            v11_1273,
+            v11_1317,
+            Self::__fma(
+                v11_952,
+                v11_1324,
                 Self::__fma(
-                    (-0.5),
-                    v11_1814,
-                    Self::__fma(0.054, v11_1803, Self::__fma(0.0384, v11_1804, v11_1809)),
+                    v11_954,
+                    v11_1316,
+                    Self::__fma(
+                        v11_950,
+                        v11_1326,
+                        Self::__fma(
+                            0.0399,
+                            v11_1350,
+                            Self::__fma(v11_956, v11_1307, v11_948 * v11_1302),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v11_1816 = v11_1582 * v11_c1492;
-        let v11_1817 = -v11_1540;
-        let v11_1818 = v11_1523 * v11_1817;
-        let v11_1820 = -v11_1534;
-        let v11_1821 = v11_1518 * v11_1820;
-        let v11_1825 = Self::__fma(
-            v11_1540,
-            v11_1820,
-            Self::__fma(v11_1534, v11_1817, (-2.0) * v11_1563),
+        let v11_1360 = v11_c685 * v11_716;
+        let v11_1361 = v11_710 - v11_720;
+        let v11_1362 = -(v11_702);
+        let v11_1363 = Self::__fma(
+            0.0399,
+            v11_917,
+            Self::__fma((-0.005), v11_723, (-9.772669989087667) * v11_s685),
         );
-        let v11_1827 = Self::__fma(
-            -(v11_c1492),
+        let v11_1364 = Self::__fma(
+            (-0.0399),
+            v11_926,
+            Self::__fma(0.005, v11_716, (-9.772669989087667) * v11_c685),
+        );
+        let v11_1365 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1369 = Self::__fma(v11_c755, v11_792, v11_c755 * v11_783);
+        let v11_1371 = Self::__fma(
+            -(v11_877),
+            v11_772,
+            Self::__fma((-0.5), v11_1369, -v11_846),
+        );
+        let v11_1375 = Self::__fma(
+            -(v11_877),
+            v11_833,
+            Self::__fma(-(v11_c755), v11_828, -v11_994),
+        );
+        let v11_1379 = Self::__fma(-(v11_c755), v11_802, -(v11_s755) * v11_844);
+        let v11_1383 = Self::__fma(
+            -(v11_877),
+            v11_862,
+            Self::__fma(v11_836, v11_849, -v11_1379),
+        );
+        let v11_1387 = Self::__fma(
+            v11_836,
+            v11_872,
+            Self::__fma(v11_s755, v11_875, v11_983),
+        );
+        let v11_1389 = 9.772669989087667 * v11_c755;
+        let v11_1391 = Self::__fma(-(v11_1389), v11_918, (-0.005) * v11_974);
+        let v11_1396 = Self::__fma(
+            0.5,
+            v11_1369,
+            Self::__fma(-(v11_877), v11_818, -(v11_877) * v11_820),
+        );
+        let v11_1398 = 0.0399 * v11_s755;
+        let v11_1400 = Self::__fma(v11_1398, v11_977, (-0.005) * v11_901);
+        let v11_1403 = Self::__fma(v11_1174, v11_1043, v11_1172 * v11_1043);
+        let v11_1408 = Self::__fma(
+            -(v11_877),
+            v11_1078,
+            Self::__fma(-(v11_836), v11_1072, -v11_1403),
+        );
+        let v11_1413 = Self::__fma(
+            -(v11_836),
+            v11_1114,
+            Self::__fma(-(v11_877), v11_1108, -v11_1176),
+        );
+        let v11_1418 = Self::__fma(v11_s755, v11_1138, v11_c755 * v11_1142);
+        let v11_1421 = Self::__fma(
+            -(v11_836),
+            v11_1161,
+            Self::__fma(-(v11_877), v11_1165, -v11_1418),
+        );
+        let v11_1422 = -v11_1091;
+        let v11_1427 = Self::__fma(
+            -(v11_836),
+            v11_1184,
+            Self::__fma(-(v11_877), v11_1189, -v11_1422),
+        );
+        let v11_1431 = Self::__fma(v11_s755, v11_1237, -(v11_1047) * v11_1234);
+        let v11_1433 = 0.0257 * v11_1047;
+        let v11_1435 = 0.0257 * v11_s755;
+        let v11_1437 = Self::__fma(
+            v11_1435,
+            v11_1209,
+            Self::__fma(9.772669989087667, v11_1431, -(v11_1433) * v11_1207),
+        );
+        let v11_1442 = Self::__fma(-(v11_836), v11_1286, -(v11_877) * v11_1282);
+        let v11_1447 = Self::__fma(v11_s755, v11_1331, -(v11_1172) * v11_1329);
+        let v11_1448 = 0.005 * v11_s755;
+        let v11_1450 = 0.005 * v11_1172;
+        let v11_1452 = Self::__fma(
+            -(v11_1448),
+            v11_1322,
+            Self::__fma(0.0514, v11_1447, -(v11_1450) * v11_1319),
+        );
+        let v11_1453 = (-0.5) * v11_832;
+        let v11_1454 = Self::__fma(0.5, v11_823, -v11_801);
+        let v11_1455 = -v11_867;
+        let v11_1456 = Self::__fma(0.5, v11_881, -v11_844);
+        let v11_1457 = Self::__fma(
+            0.8549978271231358,
+            v11_931,
+            Self::__fma(0.0399, v11_945, 0.005 * v11_942),
+        );
+        let v11_1458 = Self::__fma(0.5, v11_736, v11_813);
+        let v11_1459 = Self::__fma(
+            0.0177,
+            v11_991,
+            Self::__fma(0.0399, v11_999, (-0.005) * v11_998),
+        );
+        let v11_1460 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1461 = (-0.5) * v11_1098;
+        let v11_1462 = Self::__fma(0.5, v11_1123, v11_1043);
+        let v11_1463 = -v11_1130;
+        let v11_1464 = Self::__fma(0.5, v11_1193, -v11_1136);
+        let v11_1465 = Self::__fma(
+            0.0514,
+            v11_1224 - v11_1231 + v11_1249,
+            0.0257 * v11_1256,
+        );
+        let v11_1466 = Self::__fma(0.5, v11_736, v11_1087);
+        let v11_1467 = Self::__fma(
+            0.0257,
+            v11_1302,
+            Self::__fma(
+                0.0514,
+                v11_1313,
+                Self::__fma(0.0514, v11_1344, 0.0514 * v11_1339),
+            ),
+        );
+        let v11_1468 = Self::__fma(0.0514, v11_1249, (-0.0514) * v11_1231);
+        let v11_1469 = Self::__fma(0.0514, v11_1313, 0.0514 * v11_1344);
+        let v11_1470 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1473 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1478 = qd[8] * qd_r[9];
+        let v11_1479 = v11_1478 * v11_c1474;
+        let v11_1484 = qd[9] * qd_r[8];
+        let v11_1485 = v11_1484 * v11_c1474;
+        let v11_1487 = Self::__fma(
+            v11_s1474,
+            v11_1485,
+            Self::__fma(qdd_r[8] * v11_s1474, v11_s1474, v11_s1474 * v11_1479),
+        );
+        let v11_1490 = qd[8] * qd_r[8];
+        let v11_1491 = v11_1490 * v11_s1474 * v11_s1474;
+        let v11_1494 = qd_r[9] * qd[9];
+        let v11_1495 = v11_1494 - v11_1491;
+        let v11_1497 = Self::__fma(
+            -(v11_c1474),
+            v11_1495,
+            Self::__fma(-(v11_c1474), v11_1491, -(qdd_r[9]) * v11_s1474),
+        );
+        let v11_1498 = v11_1484 * v11_c1474 * v11_c1474;
+        let v11_1500 = qdd_r[8] * v11_s1474;
+        let v11_1503 = v11_1478 * v11_c1474 * v11_c1474;
+        let v11_1506 = 2.0 * v11_c1474;
+        let v11_1508 = Self::__fma(
+            v11_1484 * v11_s1474,
+            v11_s1474,
+            Self::__fma(
+                v11_1478 * v11_s1474,
+                v11_s1474,
+                Self::__fma(-(v11_1506), v11_1500, -v11_1498),
+            ),
+        ) - v11_1503;
+        let v11_1509 = v11_1490 * v11_s1474;
+        let v11_1511 = v11_1490 * v11_c1474 * v11_c1474;
+        let v11_1512 = v11_1511 - v11_1494;
+        let v11_1515 = Self::__fma(
+            v11_s1474,
+            v11_1512,
+            Self::__fma(-(v11_c1474 * v11_c1474), v11_1509, qdd_r[9] * v11_c1474),
+        );
+        let v11_1518 = v11_c1474 * v11_s1516;
+        let v11_1521 = v11_c1516 * v11_1500;
+        let v11_1522 = Self::__fma(qdd_r[8], v11_1518, v11_1521);
+        let v11_1523 = -v11_1522;
+        let v11_1525 = v11_s1474 * v11_c1516;
+        let v11_1527 = Self::__fma(v11_1525, v11_1523, v11_1518 * v11_1523);
+        let v11_1528 = v11_c1474 * v11_c1516;
+        let v11_1531 = Self::__fma(v11_1478, v11_1528, v11_1484 * v11_1528);
+        let v11_1532 = v11_s1474 * v11_s1516;
+        let v11_1538 = Self::__fma(-(qd_r[8]), v11_1528, qd_r[8] * v11_1532);
+        let v11_1542 = Self::__fma(-(qd[8]), v11_1528, qd[8] * v11_1532);
+        let v11_1545 = Self::__fma(qd_r[10], v11_1542, qd[10] * v11_1538);
+        let v11_1546 = Self::__fma(v11_1478, v11_1532, v11_1545);
+        let v11_1547 = Self::__fma(v11_1484, v11_1532, v11_1546);
+        let v11_1548 = v11_1531 - v11_1547;
+        let v11_1549 = -v11_1548;
+        let v11_1551 = qd[9] + qd[10];
+        let v11_1555 = Self::__fma(qd_r[8], v11_1525, qd_r[8] * v11_1518);
+        let v11_1556 = -v11_1555;
+        let v11_1557 = v11_1551 * v11_1556;
+        let v11_1561 = Self::__fma(qd[8], v11_1525, qd[8] * v11_1518);
+        let v11_1562 = -v11_1561;
+        let v11_1563 = qd_r[9] + qd_r[10];
+        let v11_1565 = v11_1563 * v11_1562;
+        let v11_1567 = Self::__fma(v11_c1516, v11_1565, v11_c1516 * v11_1557);
+        let v11_1568 = Self::__fma(v11_s1516, v11_1549, v11_1567);
+        let v11_1573 = Self::__fma(v11_s1516, v11_1565, v11_s1516 * v11_1557);
+        let v11_1574 = Self::__fma(v11_c1516, v11_1549, -v11_1573);
+        let v11_1576 = 0.5 * v11_c1474;
+        let v11_1578 = 0.5 * v11_s1474;
+        let v11_1580 = Self::__fma(
+            -(v11_1578),
+            v11_1574,
+            Self::__fma(-(v11_1576), v11_1568, -v11_1527),
+        );
+        let v11_1581 = v11_1562 * v11_1556;
+        let v11_1582 = v11_1563 * v11_1551;
+        let v11_1583 = v11_1582 - v11_1581;
+        let v11_1585 = v11_1542 * v11_1556;
+        let v11_1587 = v11_1538 * v11_1562;
+        let v11_1589 = Self::__fma(v11_c1516, v11_1587, v11_c1516 * v11_1585);
+        let v11_1590 = 2.0 * v11_s1516;
+        let v11_1592 = Self::__fma(-(v11_1590), v11_1583, v11_1589);
+        let v11_1597 = Self::__fma(v11_s1516, v11_1585, v11_s1516 * v11_1587);
+        let v11_1598 = 2.0 * v11_c1516;
+        let v11_1600 = Self::__fma(v11_1598, v11_1583, v11_1597);
+        let v11_1603 = qdd_r[9] + qdd_r[10];
+        let v11_1607 = Self::__fma(v11_1603, v11_1525, v11_1603 * v11_1518);
+        let v11_1610 = Self::__fma(
+            -(v11_1576),
+            v11_1600,
+            Self::__fma(-(v11_1578), v11_1592, -v11_1607),
+        );
+        let v11_1612 = v11_s1516 * v11_1500;
+        let v11_1614 = Self::__fma(-(qdd_r[8]), v11_1528, v11_1612);
+        let v11_1616 = Self::__fma(-(v11_c1516), v11_1523, -(v11_s1516) * v11_1614);
+        let v11_1620 = Self::__fma(v11_s1516, v11_1523, -(v11_c1516) * v11_1614);
+        let v11_1622 = Self::__fma(v11_s1474, v11_1620, v11_c1474 * v11_1616);
+        let v11_1623 = v11_1563 * v11_1542;
+        let v11_1625 = v11_1551 * v11_1538;
+        let v11_1627 = v11_1623 + v11_1625;
+        let v11_1628 = v11_1548 - v11_1627;
+        let v11_1629 = -v11_1628;
+        let v11_1633 = Self::__fma(v11_1478, v11_1518, v11_1484 * v11_1518);
+        let v11_1638 = Self::__fma(-(qd_r[10]), v11_1562, v11_1484 * v11_1525);
+        let v11_1639 = Self::__fma(v11_1478, v11_1525, v11_1638);
+        let v11_1640 = Self::__fma(qd[10], v11_1556, -v11_1639);
+        let v11_1641 = v11_1633 - v11_1640;
+        let v11_1644 = v11_1565 + v11_1557;
+        let v11_1645 = v11_1644 - v11_1641;
+        let v11_1647 = Self::__fma(-(v11_c1516), v11_1629, v11_s1516 * v11_1645);
+        let v11_1651 = Self::__fma(v11_s1516, v11_1629, v11_c1516 * v11_1645);
+        let v11_1655 = Self::__fma(
+            -(v11_1578),
+            v11_1651,
+            Self::__fma(-(v11_1576), v11_1647, -v11_1622),
+        );
+        let v11_1656 = v11_1538 * v11_1542;
+        let v11_1657 = v11_1656 - v11_1582;
+        let v11_1660 = Self::__fma(-(v11_1598), v11_1657, -v11_1597);
+        let v11_1664 = Self::__fma(-(v11_1590), v11_1657, v11_1589);
+        let v11_1668 = Self::__fma(v11_1603, v11_1532, -(v11_1603) * v11_1528);
+        let v11_1671 = Self::__fma(
+            -(v11_1578),
+            v11_1660,
+            Self::__fma(-(v11_1576), v11_1664, -v11_1668),
+        );
+        let v11_1674 = v11_1612 + v11_1614;
+        let v11_1676 = Self::__fma(-(v11_s1474), v11_1674, v11_1528 * v11_1500);
+        let v11_1677 = -v11_1563;
+        let v11_1679 = -v11_1551;
+        let v11_1681 = Self::__fma(
+            -(v11_1679),
+            v11_1556,
+            Self::__fma(-(v11_1677), v11_1562, Self::__fma((-3.0), v11_1633, v11_1640)),
+        );
+        let v11_1684 = 0.054 * v11_c1516;
+        let v11_1686 = 0.027 * v11_s1474;
+        let v11_1689 = Self::__fma(
+            v11_1686,
+            v11_1681,
+            Self::__fma(
+                0.054,
+                v11_1676,
+                Self::__fma(v11_1684, v11_1503, v11_1684 * v11_1498),
+            ),
+        );
+        let v11_1692 = Self::__fma(
+            v11_c1516,
+            v11_1623,
+            Self::__fma(v11_c1516, v11_1625, v11_1573),
+        );
+        let v11_1696 = Self::__fma(
+            v11_s1516,
+            v11_1625,
+            Self::__fma(v11_s1516, v11_1623, -v11_1567),
+        );
+        let v11_1700 = Self::__fma(-(v11_1576), v11_1696, -(v11_1578) * v11_1692);
+        let v11_1704 = v11_1521 + v11_1522;
+        let v11_1706 = Self::__fma(v11_s1474, v11_1704, v11_1518 * v11_1500);
+        let v11_1707 = Self::__fma((-3.0), v11_1531, v11_1627) + v11_1547;
+        let v11_1710 = 0.054 * v11_s1516;
+        let v11_1714 = Self::__fma(
+            -(v11_1686),
+            v11_1707,
+            Self::__fma(
+                0.054,
+                v11_1706,
+                Self::__fma(v11_1710, v11_1503, v11_1710 * v11_1498),
+            ),
+        );
+        let v11_1720 = Self::__fma(v11_c1715, v11_1523, v11_s1715 * v11_1614);
+        let v11_1722 = v11_s1516 * v11_c1715;
+        let v11_1724 = v11_s1715 * v11_c1516;
+        let v11_1726 = Self::__fma(v11_1724, v11_1720, v11_1722 * v11_1720);
+        let v11_1728 = v11_c1715 * v11_c1516;
+        let v11_1730 = v11_s1516 * v11_s1715;
+        let v11_1732 = Self::__fma(-(v11_1730), v11_1720, v11_1728 * v11_1720);
+        let v11_1734 = Self::__fma(v11_s1474, v11_1732, v11_c1474 * v11_1726);
+        let v11_1741 = Self::__fma(-(v11_s1715), v11_1562, v11_c1715 * v11_1542);
+        let v11_1746 = Self::__fma(-(v11_s1715), v11_1556, v11_c1715 * v11_1538);
+        let v11_1748 = Self::__fma(qd[11], v11_1746, qd_r[11] * v11_1741);
+        let v11_1749 = Self::__fma(v11_s1715, v11_1641, v11_1748);
+        let v11_1750 = Self::__fma(v11_c1715, v11_1549, v11_1749);
+        let v11_1753 = qd[11] + v11_1551;
+        let v11_1757 = Self::__fma(v11_c1715, v11_1556, v11_s1715 * v11_1538);
+        let v11_1759 = v11_1753 * v11_1757;
+        let v11_1763 = Self::__fma(v11_c1715, v11_1562, v11_s1715 * v11_1542);
+        let v11_1765 = qd_r[11] + v11_1563;
+        let v11_1767 = v11_1765 * v11_1763;
+        let v11_1769 = Self::__fma(v11_s1715, v11_1767, v11_s1715 * v11_1759);
+        let v11_1770 = Self::__fma(v11_c1715, v11_1750, -v11_1769);
+        let v11_1775 = Self::__fma(v11_c1715, v11_1767, v11_c1715 * v11_1759);
+        let v11_1776 = Self::__fma(v11_s1715, v11_1750, v11_1775);
+        let v11_1778 = Self::__fma(-(v11_s1516), v11_1776, v11_c1516 * v11_1770);
+        let v11_1782 = Self::__fma(v11_c1516, v11_1776, v11_s1516 * v11_1770);
+        let v11_1786 = Self::__fma(
+            -(v11_1576),
+            v11_1782,
+            Self::__fma(-(v11_1578), v11_1778, -v11_1734),
+        );
+        let v11_1787 = v11_1757 * v11_1763;
+        let v11_1788 = v11_1765 * v11_1753;
+        let v11_1789 = v11_1788 - v11_1787;
+        let v11_1791 = v11_1763 * v11_1746;
+        let v11_1793 = v11_1741 * v11_1757;
+        let v11_1795 = Self::__fma(v11_c1715, v11_1793, v11_c1715 * v11_1791);
+        let v11_1796 = 2.0 * v11_s1715;
+        let v11_1798 = Self::__fma(-(v11_1796), v11_1789, v11_1795);
+        let v11_1803 = Self::__fma(v11_s1715, v11_1791, v11_s1715 * v11_1793);
+        let v11_1804 = 2.0 * v11_c1715;
+        let v11_1806 = Self::__fma(v11_1804, v11_1789, v11_1803);
+        let v11_1808 = Self::__fma(-(v11_s1516), v11_1806, v11_c1516 * v11_1798);
+        let v11_1811 = qdd_r[11] + v11_1603;
+        let v11_1815 = Self::__fma(v11_1811, v11_1722, v11_1811 * v11_1724);
+        let v11_1819 = Self::__fma(-(v11_1811), v11_1730, v11_1811 * v11_1728);
+        let v11_1822 = Self::__fma(v11_s1474, v11_1819, v11_c1474 * v11_1815);
+        let v11_1825 = Self::__fma(v11_c1516, v11_1806, v11_s1516 * v11_1798);
+        let v11_1829 = Self::__fma(
+            -(v11_1576),
             v11_1825,
-            Self::__fma(v11_s1492, v11_1821, v11_s1492 * v11_1818),
+            Self::__fma(-(v11_1578), v11_1808, -v11_1822),
         );
-        let v11_1828 = v11_s1320 * v11_1827;
-        let v11_1832 = Self::__fma(v11_c1492, v11_1821, v11_c1492 * v11_1818);
-        let v11_1833 = Self::__fma(v11_s1492, v11_1825, v11_1832);
-        let v11_1835 = v11_c1320 * v11_1833;
-        let v11_1838 = Self::__fma(-(v11_c1492), v11_1812, v11_s1492 * v11_1810);
-        let v11_1841 = Self::__fma(v11_c1492, v11_1807, v11_s1492 * v11_1805);
-        let v11_1842 = Self::__fma(
-            0.027,
-            v11_1835 - v11_1828,
+        let v11_1832 = Self::__fma(-(v11_s1715), v11_1523, v11_c1715 * v11_1614);
+        let v11_1835 = Self::__fma(v11_s1715, v11_1720, -(v11_c1715) * v11_1832);
+        let v11_1839 = Self::__fma(-(v11_s1715), v11_1832, -(v11_c1715) * v11_1720);
+        let v11_1841 = Self::__fma(-(v11_s1516), v11_1839, v11_c1516 * v11_1835);
+        let v11_1845 = Self::__fma(v11_c1516, v11_1839, v11_s1516 * v11_1835);
+        let v11_1847 = Self::__fma(v11_c1474, v11_1845, v11_s1474 * v11_1841);
+        let v11_1848 = v11_1765 * v11_1741;
+        let v11_1850 = v11_1753 * v11_1746;
+        let v11_1852 = v11_1848 + v11_1850;
+        let v11_1853 = v11_1852 + v11_1750;
+        let v11_1860 = Self::__fma(v11_s1715, v11_1549, qd[11] * v11_1757);
+        let v11_1861 = Self::__fma(qd_r[11], v11_1763, v11_1860);
+        let v11_1862 = Self::__fma(v11_c1715, v11_1641, -v11_1861);
+        let v11_1865 = v11_1767 + v11_1759;
+        let v11_1866 = v11_1865 - v11_1862;
+        let v11_1868 = Self::__fma(v11_s1715, v11_1866, -(v11_c1715) * v11_1853);
+        let v11_1872 = Self::__fma(v11_c1715, v11_1866, v11_s1715 * v11_1853);
+        let v11_1874 = Self::__fma(v11_c1516, v11_1872, -(v11_s1516) * v11_1868);
+        let v11_1878 = Self::__fma(v11_s1516, v11_1872, v11_c1516 * v11_1868);
+        let v11_1882 = Self::__fma(
+            -(v11_1576),
+            v11_1878,
+            Self::__fma(-(v11_1578), v11_1874, -v11_1847),
+        );
+        let v11_1883 = v11_1746 * v11_1741;
+        let v11_1884 = v11_1883 - v11_1788;
+        let v11_1887 = Self::__fma(-(v11_1804), v11_1884, -v11_1803);
+        let v11_1891 = Self::__fma(-(v11_1796), v11_1884, v11_1795);
+        let v11_1893 = Self::__fma(v11_s1516, v11_1887, v11_c1516 * v11_1891);
+        let v11_1895 = -v11_1819;
+        let v11_1898 = Self::__fma(v11_c1474, v11_1895, v11_s1474 * v11_1815);
+        let v11_1901 = Self::__fma(v11_c1516, v11_1887, -(v11_s1516) * v11_1891);
+        let v11_1905 = Self::__fma(
+            -(v11_1578),
+            v11_1901,
+            Self::__fma(-(v11_1576), v11_1893, -v11_1898),
+        );
+        let v11_1907 = Self::__fma((-1.40625), v11_1500, v11_1523);
+        let v11_1909 = Self::__fma(v11_s1715, v11_1907, -v11_1832);
+        let v11_1912 = Self::__fma(
+            v11_c1516,
+            v11_1909,
+            Self::__fma((-1.40625), v11_1832, v11_1722 * v11_1907),
+        );
+        let v11_1916 = Self::__fma(v11_s1516, v11_1909, -(v11_1728) * v11_1907);
+        let v11_1918 = Self::__fma(v11_c1474, v11_1916, v11_s1474 * v11_1912);
+        let v11_1921 = v11_1485 + v11_1479;
+        let v11_1922 = Self::__fma(2.8125, v11_1921, v11_1628);
+        let v11_1925 = -v11_1753;
+        let v11_1927 = -v11_1765;
+        let v11_1929 = Self::__fma(v11_1927, v11_1763, v11_1862);
+        let v11_1930 = Self::__fma(v11_1925, v11_1757, v11_1929);
+        let v11_1931 = Self::__fma(v11_s1715, v11_1922, v11_1930);
+        let v11_1933 = Self::__fma(
+            v11_c1516,
+            v11_1931,
+            Self::__fma(1.40625, v11_1930, v11_1722 * v11_1922),
+        );
+        let v11_1937 = Self::__fma(-(v11_s1516), v11_1931, v11_1728 * v11_1922);
+        let v11_1939 = 0.0192 * v11_s1474;
+        let v11_1941 = 0.0192 * v11_c1474;
+        let v11_1943 = Self::__fma(
+            v11_1941,
+            v11_1937,
+            Self::__fma(-(v11_1939), v11_1933, 0.0384 * v11_1918),
+        );
+        let v11_1946 = Self::__fma(
+            v11_s1715,
+            v11_1850,
+            Self::__fma(v11_s1715, v11_1848, -v11_1775),
+        );
+        let v11_1950 = Self::__fma(
+            v11_c1715,
+            v11_1848,
+            Self::__fma(v11_c1715, v11_1850, v11_1769),
+        );
+        let v11_1952 = Self::__fma(-(v11_s1516), v11_1946, v11_c1516 * v11_1950);
+        let v11_1956 = Self::__fma(v11_c1516, v11_1946, v11_s1516 * v11_1950);
+        let v11_1960 = Self::__fma(-(v11_1576), v11_1956, -(v11_1578) * v11_1952);
+        let v11_1961 = Self::__fma(0.3555555555555555, v11_1628, v11_1921);
+        let v11_1964 = Self::__fma(
+            (-0.3555555555555555),
+            v11_1853,
+            v11_c1715 * v11_1961,
+        );
+        let v11_1966 = 2.0 * v11_1730;
+        let v11_1969 = Self::__fma(
+            -(v11_1598),
+            v11_1964,
+            Self::__fma(v11_1966, v11_1961, v11_1853),
+        );
+        let v11_1971 = Self::__fma((-0.711111111111111), v11_1523, v11_1500);
+        let v11_1973 = -v11_1720;
+        let v11_1975 = Self::__fma(0.711111111111111, v11_1973, v11_c1715 * v11_1971);
+        let v11_1977 = Self::__fma(v11_s1516, v11_1975, v11_1724 * v11_1971);
+        let v11_1981 = Self::__fma(
+            v11_c1516,
+            v11_1975,
+            Self::__fma(-(v11_1730), v11_1971, v11_1973),
+        );
+        let v11_1983 = Self::__fma(v11_s1474, v11_1981, v11_c1474 * v11_1977);
+        let v11_1986 = Self::__fma(v11_s1516, v11_1964, v11_1724 * v11_1961);
+        let v11_1989 = 0.054 * v11_c1474;
+        let v11_1991 = Self::__fma(
+            v11_1989,
+            v11_1986,
+            Self::__fma(-(v11_1686), v11_1969, 0.054 * v11_1983),
+        );
+        let v11_1992 = -(v11_c1474 * v11_1509);
+        let v11_1993 = -(v11_1500);
+        let v11_1994 = v11_1511 - v11_1491;
+        let v11_1995 = qdd_r[8] * v11_c1474;
+        let v11_1996 = -(9.81 * v11_c1474);
+        let v11_1997 = -(9.81 * v11_s1474);
+        let v11_1998 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v11_2001 = v11_1585 + v11_1587;
+        let v11_2002 = (-0.5) * v11_2001;
+        let v11_2003 = Self::__fma(
+            (-0.5),
+            v11_1548,
+            Self::__fma((-0.5), v11_1627, -v11_1522),
+        );
+        let v11_2004 = v11_1656 - v11_1581;
+        let v11_2005 = Self::__fma(
+            (-0.5),
+            v11_1641,
+            Self::__fma((-0.5), v11_1644, -v11_1614),
+        );
+        let v11_2006 = v11_1494 + v11_1491;
+        let v11_2007 = v11_c1516 * v11_2006;
+        let v11_2010 = Self::__fma(
+            (-2.0),
+            v11_1656,
+            Self::__fma(v11_1551, v11_1677, v11_1563 * v11_1679),
+        );
+        let v11_2012 = v11_1518 * v11_1509;
+        let v11_2014 = Self::__fma((-0.005504587155963302), qdd_r[9], v11_s1474);
+        let v11_2015 = v11_s1516 * v11_2014;
+        let v11_2016 = -v11_1603;
+        let v11_2018 = 0.027 * v11_c1516;
+        let v11_2021 = Self::__fma(
+            (-0.027),
+            v11_1597,
             Self::__fma(
-                0.0192,
-                v11_1833,
+                v11_2018,
+                v11_2010,
                 Self::__fma(
-                    (-0.5),
-                    v11_1838,
-                    Self::__fma(0.054, v11_1590, Self::__fma(0.0384, v11_1816, v11_1841)),
+                    0.054,
+                    v11_2012 + v11_2007,
+                    Self::__fma(9.81, v11_2015 - v11_1528, v11_2016 * v11_1710),
                 ),
             ),
         );
-        let v11_1843 = Self::__fma(
-            (-0.5),
-            v11_1758,
-            Self::__fma(0.054, v11_1763, Self::__fma((-9.81), v11_1332, -v11_1766)),
+        let v11_2022 = v11_s1516 * v11_2006;
+        let v11_2026 = v11_1528 * v11_1509;
+        let v11_2027 = v11_c1516 * v11_2014;
+        let v11_2033 = Self::__fma(
+            v11_1555,
+            v11_1562,
+            Self::__fma(v11_1561, v11_1556, (-2.0) * v11_1582),
         );
-        let v11_1844 = Self::__fma(
-            (-0.5),
-            v11_1770,
-            Self::__fma((-0.054), v11_1774, Self::__fma((-9.81), v11_1322, v11_1775)),
+        let v11_2038 = 0.027 * v11_s1516;
+        let v11_2040 = Self::__fma(
+            v11_2038,
+            v11_2033,
+            Self::__fma(
+                v11_2018 * v11_1538,
+                v11_1561,
+                Self::__fma(
+                    v11_2018 * v11_1555,
+                    v11_1542,
+                    Self::__fma(
+                        0.054,
+                        v11_2022 - v11_2026,
+                        Self::__fma((-9.81), v11_1518 + v11_2027, v11_1603 * v11_1684),
+                    ),
+                ),
+            ),
         );
-        let v11_1845 = if qd[10] > 0.0 {
+        let v11_2043 = (-0.5) * (v11_1791 + v11_1793);
+        let v11_2044 = Self::__fma(
+            0.5,
+            v11_1750,
+            Self::__fma((-0.5), v11_1852, v11_1720),
+        );
+        let v11_2045 = v11_1883 - v11_1787;
+        let v11_2046 = Self::__fma(
+            (-0.5),
+            v11_1862,
+            Self::__fma((-0.5), v11_1865, -v11_1832),
+        );
+        let v11_2049 = Self::__fma(
+            (-2.0),
+            v11_1883,
+            Self::__fma(v11_1753, v11_1927, v11_1765 * v11_1925),
+        );
+        let v11_2051 = Self::__fma(v11_s1715, v11_2049, v11_1795);
+        let v11_2054 = Self::__fma(v11_c1715, v11_2049, -v11_1803);
+        let v11_2057 = -v11_1811;
+        let v11_2060 = Self::__fma(v11_2057, v11_1724, v11_2057 * v11_1722);
+        let v11_2061 = v11_2057 * v11_s1715;
+        let v11_2062 = v11_1528 - v11_2015;
+        let v11_2064 = Self::__fma((-0.003914373088685015), v11_1603, v11_1518)
+            + v11_2027;
+        let v11_2066 = 9.81 * v11_c1715;
+        let v11_2068 = 9.81 * v11_s1715;
+        let v11_2070 = Self::__fma(v11_2068, v11_2064, -(v11_2066) * v11_2062);
+        let v11_2071 = Self::__fma(
+            0.711111111111111,
+            v11_1581,
+            Self::__fma(0.711111111111111, v11_1582, v11_2012) + v11_2007,
+        );
+        let v11_2073 = Self::__fma(0.3555555555555555, v11_2001, v11_2026 - v11_2022);
+        let v11_2075 = Self::__fma(v11_s1715, v11_2073, v11_c1715 * v11_2071);
+        let v11_2078 = Self::__fma(
+            0.0192,
+            v11_2054,
+            Self::__fma(
+                v11_2018,
+                v11_2054,
+                Self::__fma(
+                    -(v11_2038),
+                    v11_2051,
+                    Self::__fma(
+                        0.054,
+                        v11_2060 + v11_2075,
+                        Self::__fma(0.0384, v11_2061, v11_2070),
+                    ),
+                ),
+            ),
+        );
+        let v11_2079 = v11_1811 * v11_c1715;
+        let v11_2080 = -v11_1763;
+        let v11_2081 = v11_1746 * v11_2080;
+        let v11_2083 = -v11_1757;
+        let v11_2084 = v11_1741 * v11_2083;
+        let v11_2088 = Self::__fma(
+            v11_1763,
+            v11_2083,
+            Self::__fma(v11_1757, v11_2080, (-2.0) * v11_1788),
+        );
+        let v11_2090 = Self::__fma(
+            -(v11_c1715),
+            v11_2088,
+            Self::__fma(v11_s1715, v11_2084, v11_s1715 * v11_2081),
+        );
+        let v11_2095 = Self::__fma(v11_c1715, v11_2084, v11_c1715 * v11_2081);
+        let v11_2096 = Self::__fma(v11_s1715, v11_2088, v11_2095);
+        let v11_2101 = Self::__fma(-(v11_c1715), v11_2073, v11_s1715 * v11_2071);
+        let v11_2106 = Self::__fma(-(v11_2068), v11_2062, -(v11_2066) * v11_2064);
+        let v11_2109 = Self::__fma(
+            0.0192,
+            v11_2096,
+            Self::__fma(
+                v11_2018,
+                v11_2096,
+                Self::__fma(
+                    -(v11_2038),
+                    v11_2090,
+                    Self::__fma(
+                        0.054,
+                        v11_1819 + v11_2101,
+                        Self::__fma(0.0384, v11_2079, v11_2106),
+                    ),
+                ),
+            ),
+        );
+        let v11_2110 = Self::__fma(
+            0.054,
+            v11_2012 + v11_2007,
+            9.81 * (v11_2015 - v11_1528),
+        );
+        let v11_2111 = Self::__fma(
+            0.054,
+            v11_2022 - v11_2026,
+            (-9.81) * (v11_1518 + v11_2027),
+        );
+        let v11_2112 = if qd[10] > 0.0 {
             1.0
         } else if qd[10] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1846 = Self::__fma(
+        let v11_2113 = Self::__fma(
             0.0192,
-            v11_1797,
-            Self::__fma((-0.5), v11_1814, Self::__fma(0.0384, v11_1804, v11_1809)),
+            v11_2054,
+            Self::__fma(0.054, v11_2075, Self::__fma(0.0384, v11_2061, v11_2070)),
         );
-        let v11_1847 = Self::__fma(
+        let v11_2114 = Self::__fma(
             0.0192,
-            v11_1833,
-            Self::__fma((-0.5), v11_1838, Self::__fma(0.0384, v11_1816, v11_1841)),
+            v11_2096,
+            Self::__fma(0.054, v11_2101, Self::__fma(0.0384, v11_2079, v11_2106)),
         );
-        let v11_1848 = Self::__fma((-0.5), v11_1814, v11_1809);
-        let v11_1849 = Self::__fma((-0.5), v11_1838, v11_1841);
-        let v11_1850 = if qd[11] > 0.0 {
+        let v11_2115 = Self::__fma(0.054, v11_2075, v11_2070);
+        let v11_2116 = Self::__fma(0.054, v11_2101, v11_2106);
+        let v11_2117 = if qd[11] > 0.0 {
             1.0
         } else if qd[11] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1854 = 0.08715574269813088 * v11_c1852;
-        let v11_1855 = 9.81 * v11_1854;
-        let v11_1857 = 0.08715574269813088 * v11_s1852;
-        let v11_1858 = -(9.81 * v11_1857);
-        let v11_1860 = if qd[12] > 0.0 {
+        let v11_2122 = 0.854997835868664 * v11_c2119;
+        let v11_2125 = -(0.854997835868664 * v11_s2119);
+        let v11_2127 = if qd[12] > 0.0 {
             1.0
         } else if qd[12] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1866 = qd[12] * v11_s1861;
-        let v11_1867 = qd_r[13] * v11_1866;
-        let v11_1871 = qd_r[12] * v11_c1861;
-        let v11_1872 = qd[13] * v11_1871;
-        let v11_1874 = Self::__fma(
-            v11_s1861,
-            v11_1872,
-            Self::__fma(v11_c1861, v11_1867, qdd_r[12] * v11_s1861 * v11_s1861),
+        let v11_2133 = qd[12] * v11_s2128;
+        let v11_2134 = qd_r[13] * v11_2133;
+        let v11_2138 = qd_r[12] * v11_c2128;
+        let v11_2139 = qd[13] * v11_2138;
+        let v11_2141 = Self::__fma(
+            v11_s2128,
+            v11_2139,
+            Self::__fma(v11_c2128, v11_2134, qdd_r[12] * v11_s2128 * v11_s2128),
         );
-        let v11_1878 = qd[13] * qd_r[13];
-        let v11_1879 = qd[12] * qd_r[12];
-        let v11_1880 = v11_1879 * v11_s1861 * v11_s1861;
-        let v11_1881 = Self::__fma(2.0, v11_1880, (-2.0) * v11_1878);
-        let v11_1882 = v11_c1861 * v11_1881;
-        let v11_1883 = Self::__fma(
-            0.5,
-            v11_1882,
+        let v11_2145 = qd[13] * qd_r[13];
+        let v11_2146 = qd[12] * qd_r[12];
+        let v11_2147 = v11_2146 * v11_s2128 * v11_s2128;
+        let v11_2148 = v11_2145 - v11_2147;
+        let v11_2150 = Self::__fma(
+            -(v11_c2128),
+            v11_2148,
             Self::__fma(
-                -(qd[12] * v11_s1861 * v11_s1861),
-                v11_1871,
-                -(qdd_r[13]) * v11_s1861,
+                -(qd[12] * v11_s2128 * v11_s2128),
+                v11_2138,
+                -(qdd_r[13]) * v11_s2128,
             ),
         );
-        let v11_1884 = qd[12] * qd_r[13];
-        let v11_1886 = qd[13] * qd_r[12];
-        let v11_1889 = qdd_r[12] * v11_s1861;
-        let v11_1890 = v11_c1861 * v11_1889;
-        let v11_1892 = Self::__fma(
-            (-2.0),
-            v11_1890,
+        let v11_2151 = qd[12] * qd_r[13];
+        let v11_2153 = qd[13] * qd_r[12];
+        let v11_2156 = qdd_r[12] * v11_s2128;
+        let v11_2159 = 2.0 * v11_c2128;
+        let v11_2161 = Self::__fma(
+            -(v11_2153 * v11_c2128),
+            v11_c2128,
             Self::__fma(
-                -(v11_1886 * v11_c1861),
-                v11_c1861,
+                -(v11_2159),
+                v11_2156,
                 Self::__fma(
-                    -(v11_1884 * v11_c1861),
-                    v11_c1861,
+                    -(v11_2151 * v11_c2128),
+                    v11_c2128,
                     Self::__fma(
-                        v11_1886 * v11_s1861,
-                        v11_s1861,
-                        v11_1884 * v11_s1861 * v11_s1861,
+                        v11_2153 * v11_s2128,
+                        v11_s2128,
+                        v11_2151 * v11_s2128 * v11_s2128,
                     ),
                 ),
             ),
         );
-        let v11_1893 = v11_1879 * v11_c1861 * v11_c1861;
-        let v11_1894 = Self::__fma((-2.0), v11_1893, 2.0 * v11_1878);
-        let v11_1895 = v11_s1861 * v11_1894;
-        let v11_1898 = Self::__fma(
-            (-0.5),
-            v11_1895,
+        let v11_2162 = v11_2146 * v11_c2128 * v11_c2128;
+        let v11_2163 = v11_2162 - v11_2145;
+        let v11_2167 = Self::__fma(
+            v11_s2128,
+            v11_2163,
             Self::__fma(
-                -(qd_r[12] * v11_c1861 * v11_c1861),
-                v11_1866,
-                qdd_r[13] * v11_c1861,
+                -(qd_r[12] * v11_c2128 * v11_c2128),
+                v11_2133,
+                qdd_r[13] * v11_c2128,
             ),
         );
-        let v11_1899 = 9.81 * v11_c1861 * v11_1854;
-        let v11_1900 = 9.81 * v11_s1861 * v11_1854;
-        let v11_1905 = v11_s1861 * v11_s1901;
-        let v11_1910 = v11_c1861 * v11_c1901;
-        let v11_1912 = Self::__fma(-(qd[12]), v11_1910, v11_s1901 * v11_1866);
-        let v11_1918 = Self::__fma(qd_r[12], v11_1905, -(v11_c1901) * v11_1871);
-        let v11_1920 = Self::__fma(-(qd[14]), v11_1918, v11_1884 * v11_1910);
-        let v11_1921 = Self::__fma(qd_r[14], v11_1912, -v11_1920);
-        let v11_1922 = Self::__fma(v11_s1901, v11_1867, v11_1921);
-        let v11_1923 = Self::__fma(v11_1886, v11_1905, v11_1922);
-        let v11_1924 = Self::__fma(v11_c1901, v11_1872, -v11_1923);
-        let v11_1925 = -v11_1924;
-        let v11_1927 = qd[13] + qd[14];
-        let v11_1930 = v11_s1861 * v11_c1901;
-        let v11_1932 = Self::__fma(qd_r[12], v11_1930, v11_s1901 * v11_1871);
-        let v11_1933 = -v11_1932;
-        let v11_1934 = v11_1927 * v11_1933;
-        let v11_1937 = v11_c1861 * v11_s1901;
-        let v11_1939 = Self::__fma(qd[12], v11_1937, v11_c1901 * v11_1866);
-        let v11_1940 = -v11_1939;
-        let v11_1941 = qd_r[13] + qd_r[14];
-        let v11_1943 = v11_1941 * v11_1940;
-        let v11_1945 = Self::__fma(v11_c1901, v11_1943, v11_c1901 * v11_1934);
-        let v11_1946 = Self::__fma(v11_s1901, v11_1925, v11_1945);
-        let v11_1947 = v11_c1861 * v11_1946;
-        let v11_1950 = Self::__fma(qdd_r[12], v11_1937, v11_c1901 * v11_1889);
-        let v11_1951 = -v11_1950;
-        let v11_1954 = Self::__fma(v11_1937, v11_1951, v11_1930 * v11_1951);
-        let v11_1958 = Self::__fma(v11_s1901, v11_1943, v11_s1901 * v11_1934);
-        let v11_1959 = Self::__fma(v11_c1901, v11_1925, -v11_1958);
-        let v11_1960 = v11_s1861 * v11_1959;
-        let v11_1961 = Self::__fma((-0.5), v11_1947 + v11_1960, -v11_1954);
-        let v11_1962 = v11_1927 * v11_1941;
-        let v11_1963 = v11_1940 * v11_1933;
-        let v11_1964 = Self::__fma(2.0, v11_1963, (-2.0) * v11_1962);
-        let v11_1966 = v11_1912 * v11_1933;
-        let v11_1968 = v11_1918 * v11_1940;
-        let v11_1970 = Self::__fma(v11_c1901, v11_1968, v11_c1901 * v11_1966);
-        let v11_1971 = Self::__fma(v11_s1901, v11_1964, v11_1970);
-        let v11_1972 = v11_s1861 * v11_1971;
-        let v11_1976 = Self::__fma(v11_s1901, v11_1968, v11_s1901 * v11_1966);
-        let v11_1977 = Self::__fma(-(v11_c1901), v11_1964, v11_1976);
-        let v11_1978 = v11_c1861 * v11_1977;
-        let v11_1980 = qdd_r[13] + qdd_r[14];
-        let v11_1984 = Self::__fma(v11_1980, v11_1937, v11_1980 * v11_1930);
-        let v11_1985 = Self::__fma((-0.5), v11_1972 + v11_1978, -v11_1984);
-        let v11_1986 = v11_1927 * v11_1918;
-        let v11_1988 = v11_1941 * v11_1912;
-        let v11_1990 = v11_1986 + v11_1988;
-        let v11_1991 = v11_1924 - v11_1990;
-        let v11_1992 = -v11_1991;
-        let v11_2000 = Self::__fma(qd_r[14], v11_1940, -(v11_s1901) * v11_1872);
-        let v11_2001 = Self::__fma(v11_1886, v11_1930, -v11_2000);
-        let v11_2002 = Self::__fma(qd[14], v11_1933, -v11_2001);
-        let v11_2003 = Self::__fma(v11_1884, v11_1937, -v11_2002);
-        let v11_2004 = Self::__fma(v11_c1901, v11_1867, v11_2003);
-        let v11_2007 = v11_1943 + v11_1934;
-        let v11_2008 = v11_2007 - v11_2004;
-        let v11_2010 = Self::__fma(v11_c1901, v11_2008, v11_s1901 * v11_1992);
-        let v11_2011 = v11_s1861 * v11_2010;
-        let v11_2015 = Self::__fma(-(qdd_r[12]), v11_1910, v11_s1901 * v11_1889);
-        let v11_2017 = Self::__fma(v11_s1901, v11_1951, -(v11_c1901) * v11_2015);
-        let v11_2021 = Self::__fma(-(v11_c1901), v11_1951, -(v11_s1901) * v11_2015);
-        let v11_2023 = Self::__fma(v11_c1861, v11_2021, v11_s1861 * v11_2017);
-        let v11_2026 = Self::__fma(v11_s1901, v11_2008, -(v11_c1901) * v11_1992);
-        let v11_2027 = v11_c1861 * v11_2026;
-        let v11_2028 = Self::__fma((-0.5), v11_2011 + v11_2027, -v11_2023);
-        let v11_2031 = Self::__fma(v11_1980, v11_1905, -(v11_1980) * v11_1910);
-        let v11_2032 = v11_1912 * v11_1918;
-        let v11_2033 = Self::__fma((-2.0), v11_2032, 2.0 * v11_1962);
-        let v11_2035 = Self::__fma(v11_c1901, v11_2033, -v11_1976);
-        let v11_2036 = v11_s1861 * v11_2035;
-        let v11_2038 = Self::__fma(v11_s1901, v11_2033, v11_1970);
-        let v11_2039 = v11_c1861 * v11_2038;
-        let v11_2040 = Self::__fma((-0.5), v11_2039 + v11_2036, -v11_2031);
-        let v11_2043 = Self::__fma(v11_1884, v11_c1861, v11_1872);
-        let v11_2044 = 0.108 * v11_2043;
-        let v11_2045 = v11_1910 * v11_2044;
-        let v11_2048 = Self::__fma(9.81, v11_1854, 0.054 * v11_1889);
-        let v11_2051 = Self::__fma(v11_s1901, v11_2048, 0.054 * v11_2015);
-        let v11_2053 = Self::__fma(v11_s1861, v11_2051, -(v11_1910) * v11_2048);
-        let v11_2054 = -v11_1941;
-        let v11_2055 = v11_2054 * v11_1940;
-        let v11_2056 = -v11_1927;
-        let v11_2057 = v11_2056 * v11_1933;
-        let v11_2059 = Self::__fma(
-            0.054,
-            v11_2004,
-            Self::__fma(
-                0.054,
-                v11_2057,
-                Self::__fma(0.054, v11_2055, v11_s1901 * v11_2044),
-            ),
+        let v11_2168 = 0.854997835868664 * v11_c2128 * v11_c2119;
+        let v11_2169 = 0.854997835868664 * v11_s2128 * v11_c2119;
+        let v11_2174 = v11_s2128 * v11_s2170;
+        let v11_2179 = v11_c2128 * v11_c2170;
+        let v11_2181 = Self::__fma(-(qd[12]), v11_2179, v11_s2170 * v11_2133);
+        let v11_2187 = Self::__fma(qd_r[12], v11_2174, -(v11_c2170) * v11_2138);
+        let v11_2189 = Self::__fma(-(qd[14]), v11_2187, v11_2151 * v11_2179);
+        let v11_2190 = Self::__fma(qd_r[14], v11_2181, -v11_2189);
+        let v11_2191 = Self::__fma(v11_s2170, v11_2134, v11_2190);
+        let v11_2192 = Self::__fma(v11_2153, v11_2174, v11_2191);
+        let v11_2193 = Self::__fma(v11_c2170, v11_2139, -v11_2192);
+        let v11_2194 = -v11_2193;
+        let v11_2196 = qd[13] + qd[14];
+        let v11_2199 = v11_s2128 * v11_c2170;
+        let v11_2201 = Self::__fma(qd_r[12], v11_2199, v11_s2170 * v11_2138);
+        let v11_2202 = -v11_2201;
+        let v11_2203 = v11_2196 * v11_2202;
+        let v11_2206 = v11_c2128 * v11_s2170;
+        let v11_2208 = Self::__fma(qd[12], v11_2206, v11_c2170 * v11_2133);
+        let v11_2209 = -v11_2208;
+        let v11_2210 = qd_r[13] + qd_r[14];
+        let v11_2212 = v11_2210 * v11_2209;
+        let v11_2214 = Self::__fma(v11_c2170, v11_2212, v11_c2170 * v11_2203);
+        let v11_2215 = Self::__fma(v11_s2170, v11_2194, v11_2214);
+        let v11_2219 = Self::__fma(qdd_r[12], v11_2206, v11_c2170 * v11_2156);
+        let v11_2220 = -v11_2219;
+        let v11_2223 = Self::__fma(v11_2206, v11_2220, v11_2199 * v11_2220);
+        let v11_2227 = Self::__fma(v11_s2170, v11_2212, v11_s2170 * v11_2203);
+        let v11_2228 = Self::__fma(v11_c2170, v11_2194, -v11_2227);
+        let v11_2230 = 0.5 * v11_c2128;
+        let v11_2232 = 0.5 * v11_s2128;
+        let v11_2234 = Self::__fma(
+            -(v11_2232),
+            v11_2228,
+            Self::__fma(-(v11_2230), v11_2215, -v11_2223),
         );
-        let v11_2060 = v11_s1861 * v11_2059;
-        let v11_2061 = Self::__fma(
-            (-0.5),
-            v11_2060,
-            Self::__fma(0.5, v11_2045, -v11_2053),
+        let v11_2235 = v11_2196 * v11_2210;
+        let v11_2236 = v11_2209 * v11_2202;
+        let v11_2237 = v11_2235 - v11_2236;
+        let v11_2239 = v11_2181 * v11_2202;
+        let v11_2241 = v11_2187 * v11_2209;
+        let v11_2243 = Self::__fma(v11_c2170, v11_2241, v11_c2170 * v11_2239);
+        let v11_2244 = 2.0 * v11_s2170;
+        let v11_2246 = Self::__fma(-(v11_2244), v11_2237, v11_2243);
+        let v11_2251 = Self::__fma(v11_s2170, v11_2241, v11_s2170 * v11_2239);
+        let v11_2252 = 2.0 * v11_c2170;
+        let v11_2254 = Self::__fma(v11_2252, v11_2237, v11_2251);
+        let v11_2257 = qdd_r[13] + qdd_r[14];
+        let v11_2261 = Self::__fma(v11_2257, v11_2206, v11_2257 * v11_2199);
+        let v11_2264 = Self::__fma(
+            -(v11_2230),
+            v11_2254,
+            Self::__fma(-(v11_2232), v11_2246, -v11_2261),
         );
-        let v11_2064 = Self::__fma(
-            v11_s1901,
-            v11_1986,
-            Self::__fma(v11_s1901, v11_1988, -v11_1945),
+        let v11_2265 = v11_2196 * v11_2187;
+        let v11_2267 = v11_2210 * v11_2181;
+        let v11_2269 = v11_2265 + v11_2267;
+        let v11_2270 = v11_2193 - v11_2269;
+        let v11_2271 = -v11_2270;
+        let v11_2279 = Self::__fma(qd_r[14], v11_2209, -(v11_s2170) * v11_2139);
+        let v11_2280 = Self::__fma(v11_2153, v11_2199, -v11_2279);
+        let v11_2281 = Self::__fma(qd[14], v11_2202, -v11_2280);
+        let v11_2282 = Self::__fma(v11_2151, v11_2206, -v11_2281);
+        let v11_2283 = Self::__fma(v11_c2170, v11_2134, v11_2282);
+        let v11_2286 = v11_2212 + v11_2203;
+        let v11_2287 = v11_2286 - v11_2283;
+        let v11_2289 = Self::__fma(v11_c2170, v11_2287, v11_s2170 * v11_2271);
+        let v11_2294 = Self::__fma(-(qdd_r[12]), v11_2179, v11_s2170 * v11_2156);
+        let v11_2296 = Self::__fma(v11_s2170, v11_2220, -(v11_c2170) * v11_2294);
+        let v11_2300 = Self::__fma(-(v11_c2170), v11_2220, -(v11_s2170) * v11_2294);
+        let v11_2302 = Self::__fma(v11_c2128, v11_2300, v11_s2128 * v11_2296);
+        let v11_2305 = Self::__fma(v11_s2170, v11_2287, -(v11_c2170) * v11_2271);
+        let v11_2309 = Self::__fma(
+            -(v11_2230),
+            v11_2305,
+            Self::__fma(-(v11_2232), v11_2289, -v11_2302),
         );
-        let v11_2065 = v11_c1861 * v11_2064;
-        let v11_2068 = Self::__fma(
-            v11_c1901,
-            v11_1988,
-            Self::__fma(v11_c1901, v11_1986, v11_1958),
+        let v11_2312 = Self::__fma(v11_2257, v11_2174, -(v11_2257) * v11_2179);
+        let v11_2313 = v11_2181 * v11_2187;
+        let v11_2314 = v11_2313 - v11_2235;
+        let v11_2317 = Self::__fma(-(v11_2252), v11_2314, -v11_2251);
+        let v11_2321 = Self::__fma(-(v11_2244), v11_2314, v11_2243);
+        let v11_2325 = Self::__fma(
+            -(v11_2232),
+            v11_2317,
+            Self::__fma(-(v11_2230), v11_2321, -v11_2312),
         );
-        let v11_2069 = v11_s1861 * v11_2068;
-        let v11_2070 = (-0.5) * (v11_2069 + v11_2065);
-        let v11_2071 = (-0.108) * v11_2043;
-        let v11_2072 = v11_1937 * v11_2071;
-        let v11_2074 = Self::__fma((-0.054), v11_1991, v11_c1901 * v11_2071);
-        let v11_2075 = v11_s1861 * v11_2074;
-        let v11_2077 = Self::__fma((-9.81), v11_1854, (-0.054) * v11_1889);
-        let v11_2079 = Self::__fma(v11_c1901, v11_2077, (-0.054) * v11_1950);
-        let v11_2082 = Self::__fma(v11_s1861, v11_2079, v11_1937 * v11_2077);
-        let v11_2083 = Self::__fma(
-            (-0.5),
-            v11_2075,
-            Self::__fma((-0.5), v11_2072, -v11_2082),
+        let v11_2328 = Self::__fma(v11_2151, v11_c2128, v11_2139);
+        let v11_2333 = Self::__fma(15.83329325682711, v11_c2119, v11_2156);
+        let v11_2336 = Self::__fma(v11_s2170, v11_2333, v11_2294);
+        let v11_2338 = 0.054 * v11_2179;
+        let v11_2340 = 0.054 * v11_s2128;
+        let v11_2342 = Self::__fma(v11_2340, v11_2336, -(v11_2338) * v11_2333);
+        let v11_2343 = -v11_2210;
+        let v11_2345 = -v11_2196;
+        let v11_2349 = Self::__fma(
+            v11_2345,
+            v11_2202,
+            Self::__fma(v11_2343, v11_2209, Self::__fma(v11_2244, v11_2328, v11_2283)),
         );
-        let v11_2093 = Self::__fma(-(v11_s2084), v11_1933, v11_c2084 * v11_1918);
-        let v11_2098 = Self::__fma(-(v11_s2084), v11_1940, v11_c2084 * v11_1912);
-        let v11_2100 = Self::__fma(qd_r[15], v11_2098, qd[15] * v11_2093);
-        let v11_2101 = Self::__fma(v11_c2084, v11_1925, v11_2100);
-        let v11_2102 = Self::__fma(v11_s2084, v11_2004, v11_2101);
-        let v11_2105 = qd[15] + v11_1927;
-        let v11_2109 = Self::__fma(v11_c2084, v11_1933, v11_s2084 * v11_1918);
-        let v11_2111 = v11_2105 * v11_2109;
-        let v11_2115 = Self::__fma(v11_c2084, v11_1940, v11_s2084 * v11_1912);
-        let v11_2117 = qd_r[15] + v11_1941;
-        let v11_2119 = v11_2117 * v11_2115;
-        let v11_2121 = Self::__fma(v11_s2084, v11_2119, v11_s2084 * v11_2111);
-        let v11_2122 = Self::__fma(v11_c2084, v11_2102, -v11_2121);
-        let v11_2127 = Self::__fma(v11_c2084, v11_2119, v11_c2084 * v11_2111);
-        let v11_2128 = Self::__fma(v11_s2084, v11_2102, v11_2127);
-        let v11_2130 = Self::__fma(-(v11_s1901), v11_2128, v11_c1901 * v11_2122);
-        let v11_2131 = v11_s1861 * v11_2130;
-        let v11_2134 = Self::__fma(v11_s1901, v11_2122, v11_c1901 * v11_2128);
-        let v11_2135 = v11_c1861 * v11_2134;
-        let v11_2138 = Self::__fma(v11_c2084, v11_1951, v11_s2084 * v11_2015);
-        let v11_2140 = v11_s1901 * v11_s2084;
-        let v11_2142 = v11_c2084 * v11_c1901;
-        let v11_2144 = Self::__fma(v11_2142, v11_2138, -(v11_2140) * v11_2138);
-        let v11_2146 = v11_s2084 * v11_c1901;
-        let v11_2148 = v11_s1901 * v11_c2084;
-        let v11_2150 = Self::__fma(v11_2148, v11_2138, v11_2146 * v11_2138);
-        let v11_2152 = Self::__fma(v11_c1861, v11_2150, v11_s1861 * v11_2144);
-        let v11_2153 = Self::__fma((-0.5), v11_2131 + v11_2135, -v11_2152);
-        let v11_2154 = v11_2117 * v11_2105;
-        let v11_2155 = v11_2115 * v11_2109;
-        let v11_2156 = Self::__fma(2.0, v11_2155, (-2.0) * v11_2154);
-        let v11_2158 = v11_2115 * v11_2093;
-        let v11_2160 = v11_2098 * v11_2109;
-        let v11_2162 = Self::__fma(v11_s2084, v11_2160, v11_s2084 * v11_2158);
-        let v11_2163 = Self::__fma(-(v11_c2084), v11_2156, v11_2162);
-        let v11_2168 = Self::__fma(v11_c2084, v11_2160, v11_c2084 * v11_2158);
-        let v11_2169 = Self::__fma(v11_s2084, v11_2156, v11_2168);
-        let v11_2171 = Self::__fma(v11_c1901, v11_2169, -(v11_s1901) * v11_2163);
-        let v11_2172 = v11_s1861 * v11_2171;
-        let v11_2174 = qdd_r[15] + v11_1980;
-        let v11_2178 = Self::__fma(-(v11_2174), v11_2140, v11_2174 * v11_2142);
-        let v11_2183 = Self::__fma(v11_2174, v11_2148, v11_2174 * v11_2146);
-        let v11_2185 = Self::__fma(v11_c1861, v11_2183, v11_s1861 * v11_2178);
-        let v11_2188 = Self::__fma(v11_s1901, v11_2169, v11_c1901 * v11_2163);
-        let v11_2189 = v11_c1861 * v11_2188;
-        let v11_2190 = Self::__fma((-0.5), v11_2172 + v11_2189, -v11_2185);
-        let v11_2191 = v11_2105 * v11_2093;
-        let v11_2193 = v11_2117 * v11_2098;
-        let v11_2195 = v11_2191 + v11_2193;
-        let v11_2196 = v11_2195 + v11_2102;
-        let v11_2203 = Self::__fma(qd_r[15], v11_2115, qd[15] * v11_2109);
-        let v11_2204 = Self::__fma(v11_s2084, v11_1925, v11_2203);
-        let v11_2205 = Self::__fma(v11_c2084, v11_2004, -v11_2204);
-        let v11_2208 = v11_2111 + v11_2119;
-        let v11_2209 = v11_2208 - v11_2205;
-        let v11_2211 = Self::__fma(v11_s2084, v11_2209, -(v11_c2084) * v11_2196);
-        let v11_2215 = Self::__fma(v11_c2084, v11_2209, v11_s2084 * v11_2196);
-        let v11_2217 = Self::__fma(v11_c1901, v11_2215, -(v11_s1901) * v11_2211);
-        let v11_2218 = v11_s1861 * v11_2217;
-        let v11_2221 = Self::__fma(-(v11_s2084), v11_1951, v11_c2084 * v11_2015);
-        let v11_2224 = Self::__fma(v11_s2084, v11_2138, -(v11_c2084) * v11_2221);
-        let v11_2228 = Self::__fma(-(v11_c2084), v11_2138, -(v11_s2084) * v11_2221);
-        let v11_2230 = Self::__fma(-(v11_s1901), v11_2228, v11_c1901 * v11_2224);
-        let v11_2234 = Self::__fma(v11_s1901, v11_2224, v11_c1901 * v11_2228);
-        let v11_2236 = Self::__fma(v11_c1861, v11_2234, v11_s1861 * v11_2230);
-        let v11_2239 = Self::__fma(v11_c1901, v11_2211, v11_s1901 * v11_2215);
-        let v11_2240 = v11_c1861 * v11_2239;
-        let v11_2241 = Self::__fma((-0.5), v11_2218 + v11_2240, -v11_2236);
-        let v11_2243 = -v11_2178;
-        let v11_2245 = Self::__fma(v11_c1861, v11_2243, v11_s1861 * v11_2183);
-        let v11_2246 = v11_2093 * v11_2098;
-        let v11_2247 = Self::__fma((-2.0), v11_2246, 2.0 * v11_2154);
-        let v11_2249 = Self::__fma(v11_s2084, v11_2247, v11_2168);
-        let v11_2252 = Self::__fma(v11_c2084, v11_2247, -v11_2162);
-        let v11_2254 = Self::__fma(v11_c1901, v11_2252, -(v11_s1901) * v11_2249);
-        let v11_2255 = v11_s1861 * v11_2254;
-        let v11_2258 = Self::__fma(v11_s1901, v11_2252, v11_c1901 * v11_2249);
-        let v11_2259 = v11_c1861 * v11_2258;
-        let v11_2260 = Self::__fma((-0.5), v11_2255 + v11_2259, -v11_2245);
-        let v11_2261 = Self::__fma(
-            (-0.0384),
-            v11_1951,
-            Self::__fma(9.81, v11_1854, 0.054 * v11_1889),
+        let v11_2352 = 0.027 * v11_s2128;
+        let v11_2354 = Self::__fma(
+            -(v11_2352),
+            v11_2349,
+            Self::__fma(v11_2338, v11_2328, -v11_2342),
         );
-        let v11_2263 = Self::__fma(0.0384, v11_2221, v11_s2084 * v11_2261);
-        let v11_2266 = Self::__fma(v11_s1901, v11_2263, -(v11_2142) * v11_2261);
-        let v11_2270 = Self::__fma(
-            v11_c1901,
-            v11_2263,
-            Self::__fma(0.054, v11_2221, v11_2148 * v11_2261),
+        let v11_2357 = Self::__fma(
+            v11_s2170,
+            v11_2265,
+            Self::__fma(v11_s2170, v11_2267, -v11_2214),
         );
-        let v11_2272 = Self::__fma(v11_s1861, v11_2270, v11_c1861 * v11_2266);
-        let v11_2273 = Self::__fma(0.0384, v11_1991, 0.108 * v11_2043);
-        let v11_2276 = -v11_2117;
-        let v11_2278 = -v11_2105;
-        let v11_2280 = Self::__fma(v11_2278, v11_2109, v11_2205);
-        let v11_2281 = Self::__fma(v11_2276, v11_2115, v11_2280);
-        let v11_2282 = Self::__fma(0.0384, v11_2281, v11_s2084 * v11_2273);
-        let v11_2284 = Self::__fma(v11_s1901, v11_2282, -(v11_2142) * v11_2273);
-        let v11_2285 = v11_c1861 * v11_2284;
-        let v11_2288 = Self::__fma(
-            v11_c1901,
-            v11_2282,
-            Self::__fma(0.054, v11_2281, v11_2148 * v11_2273),
+        let v11_2361 = Self::__fma(
+            v11_c2170,
+            v11_2267,
+            Self::__fma(v11_c2170, v11_2265, v11_2227),
         );
-        let v11_2289 = v11_s1861 * v11_2288;
-        let v11_2290 = Self::__fma((-0.5), v11_2285 + v11_2289, -v11_2272);
-        let v11_2293 = Self::__fma(
-            v11_s2084,
-            v11_2193,
-            Self::__fma(v11_s2084, v11_2191, -v11_2127),
+        let v11_2365 = Self::__fma(-(v11_2230), v11_2357, -(v11_2232) * v11_2361);
+        let v11_2370 = Self::__fma(v11_2252, v11_2328, v11_2270);
+        let v11_2373 = Self::__fma(0.06315805459921062, v11_2156, v11_c2119);
+        let v11_2375 = Self::__fma(0.06315805459921062, v11_2219, v11_c2170 * v11_2373);
+        let v11_2378 = Self::__fma(v11_s2128, v11_2375, v11_2206 * v11_2373);
+        let v11_2379 = 0.054 * v11_2206;
+        let v11_2382 = Self::__fma(
+            v11_2352,
+            v11_2370,
+            Self::__fma(0.854997835868664, v11_2378, v11_2379 * v11_2328),
         );
-        let v11_2297 = Self::__fma(
-            v11_c2084,
-            v11_2191,
-            Self::__fma(v11_c2084, v11_2193, v11_2121),
+        let v11_2392 = Self::__fma(-(v11_s2383), v11_2202, v11_c2383 * v11_2187);
+        let v11_2397 = Self::__fma(-(v11_s2383), v11_2209, v11_c2383 * v11_2181);
+        let v11_2399 = Self::__fma(qd_r[15], v11_2397, qd[15] * v11_2392);
+        let v11_2400 = Self::__fma(v11_c2383, v11_2194, v11_2399);
+        let v11_2401 = Self::__fma(v11_s2383, v11_2283, v11_2400);
+        let v11_2404 = qd[15] + v11_2196;
+        let v11_2408 = Self::__fma(v11_c2383, v11_2202, v11_s2383 * v11_2187);
+        let v11_2410 = v11_2404 * v11_2408;
+        let v11_2414 = Self::__fma(v11_c2383, v11_2209, v11_s2383 * v11_2181);
+        let v11_2416 = qd_r[15] + v11_2210;
+        let v11_2418 = v11_2416 * v11_2414;
+        let v11_2420 = Self::__fma(v11_s2383, v11_2418, v11_s2383 * v11_2410);
+        let v11_2421 = Self::__fma(v11_c2383, v11_2401, -v11_2420);
+        let v11_2426 = Self::__fma(v11_c2383, v11_2418, v11_c2383 * v11_2410);
+        let v11_2427 = Self::__fma(v11_s2383, v11_2401, v11_2426);
+        let v11_2429 = Self::__fma(-(v11_s2170), v11_2427, v11_c2170 * v11_2421);
+        let v11_2433 = Self::__fma(v11_s2170, v11_2421, v11_c2170 * v11_2427);
+        let v11_2437 = Self::__fma(v11_c2383, v11_2220, v11_s2383 * v11_2294);
+        let v11_2439 = v11_s2170 * v11_s2383;
+        let v11_2441 = v11_c2383 * v11_c2170;
+        let v11_2443 = Self::__fma(v11_2441, v11_2437, -(v11_2439) * v11_2437);
+        let v11_2445 = v11_s2383 * v11_c2170;
+        let v11_2447 = v11_s2170 * v11_c2383;
+        let v11_2449 = Self::__fma(v11_2447, v11_2437, v11_2445 * v11_2437);
+        let v11_2451 = Self::__fma(v11_c2128, v11_2449, v11_s2128 * v11_2443);
+        let v11_2454 = Self::__fma(
+            -(v11_2230),
+            v11_2433,
+            Self::__fma(-(v11_2232), v11_2429, -v11_2451),
         );
-        let v11_2299 = Self::__fma(v11_c1901, v11_2293, v11_s1901 * v11_2297);
-        let v11_2300 = v11_c1861 * v11_2299;
-        let v11_2303 = Self::__fma(-(v11_s1901), v11_2293, v11_c1901 * v11_2297);
-        let v11_2304 = v11_s1861 * v11_2303;
-        let v11_2305 = (-0.5) * (v11_2300 + v11_2304);
-        let v11_2306 = -v11_2138;
-        let v11_2307 = Self::__fma(
-            0.0384,
-            v11_1951,
-            Self::__fma((-9.81), v11_1854, (-0.054) * v11_1889),
+        let v11_2455 = v11_2416 * v11_2404;
+        let v11_2456 = v11_2414 * v11_2408;
+        let v11_2457 = v11_2455 - v11_2456;
+        let v11_2459 = v11_2414 * v11_2392;
+        let v11_2461 = v11_2397 * v11_2408;
+        let v11_2463 = Self::__fma(v11_s2383, v11_2461, v11_s2383 * v11_2459);
+        let v11_2464 = 2.0 * v11_c2383;
+        let v11_2466 = Self::__fma(v11_2464, v11_2457, v11_2463);
+        let v11_2471 = Self::__fma(v11_c2383, v11_2461, v11_c2383 * v11_2459);
+        let v11_2472 = 2.0 * v11_s2383;
+        let v11_2474 = Self::__fma(-(v11_2472), v11_2457, v11_2471);
+        let v11_2476 = Self::__fma(v11_c2170, v11_2474, -(v11_s2170) * v11_2466);
+        let v11_2479 = qdd_r[15] + v11_2257;
+        let v11_2483 = Self::__fma(-(v11_2479), v11_2439, v11_2479 * v11_2441);
+        let v11_2488 = Self::__fma(v11_2479, v11_2447, v11_2479 * v11_2445);
+        let v11_2490 = Self::__fma(v11_c2128, v11_2488, v11_s2128 * v11_2483);
+        let v11_2493 = Self::__fma(v11_s2170, v11_2474, v11_c2170 * v11_2466);
+        let v11_2497 = Self::__fma(
+            -(v11_2230),
+            v11_2493,
+            Self::__fma(-(v11_2232), v11_2476, -v11_2490),
         );
-        let v11_2310 = Self::__fma((-0.0384), v11_2306, v11_c2084 * v11_2307);
-        let v11_2312 = Self::__fma(
-            v11_c1901,
-            v11_2310,
-            Self::__fma((-0.054), v11_2306, -(v11_2140) * v11_2307),
+        let v11_2498 = v11_2404 * v11_2392;
+        let v11_2500 = v11_2416 * v11_2397;
+        let v11_2502 = v11_2498 + v11_2500;
+        let v11_2503 = v11_2502 + v11_2401;
+        let v11_2510 = Self::__fma(qd_r[15], v11_2414, qd[15] * v11_2408);
+        let v11_2511 = Self::__fma(v11_s2383, v11_2194, v11_2510);
+        let v11_2512 = Self::__fma(v11_c2383, v11_2283, -v11_2511);
+        let v11_2515 = v11_2410 + v11_2418;
+        let v11_2516 = v11_2515 - v11_2512;
+        let v11_2518 = Self::__fma(v11_s2383, v11_2516, -(v11_c2383) * v11_2503);
+        let v11_2522 = Self::__fma(v11_c2383, v11_2516, v11_s2383 * v11_2503);
+        let v11_2524 = Self::__fma(v11_c2170, v11_2522, -(v11_s2170) * v11_2518);
+        let v11_2528 = Self::__fma(-(v11_s2383), v11_2220, v11_c2383 * v11_2294);
+        let v11_2531 = Self::__fma(v11_s2383, v11_2437, -(v11_c2383) * v11_2528);
+        let v11_2535 = Self::__fma(-(v11_c2383), v11_2437, -(v11_s2383) * v11_2528);
+        let v11_2537 = Self::__fma(-(v11_s2170), v11_2535, v11_c2170 * v11_2531);
+        let v11_2541 = Self::__fma(v11_s2170, v11_2531, v11_c2170 * v11_2535);
+        let v11_2543 = Self::__fma(v11_c2128, v11_2541, v11_s2128 * v11_2537);
+        let v11_2546 = Self::__fma(v11_c2170, v11_2518, v11_s2170 * v11_2522);
+        let v11_2550 = Self::__fma(
+            -(v11_2230),
+            v11_2546,
+            Self::__fma(-(v11_2232), v11_2524, -v11_2543),
         );
-        let v11_2316 = Self::__fma(v11_s1901, v11_2310, v11_2146 * v11_2307);
-        let v11_2318 = Self::__fma(v11_c1861, v11_2316, v11_s1861 * v11_2312);
-        let v11_2319 = Self::__fma((-0.0384), v11_1991, (-0.108) * v11_2043);
-        let v11_2321 = Self::__fma(0.0384, v11_2196, v11_c2084 * v11_2319);
-        let v11_2324 = Self::__fma(v11_s1901, v11_2321, v11_2146 * v11_2319);
-        let v11_2325 = v11_c1861 * v11_2324;
-        let v11_2328 = Self::__fma(
-            v11_c1901,
-            v11_2321,
-            Self::__fma(0.054, v11_2196, -(v11_2140) * v11_2319),
+        let v11_2552 = -v11_2483;
+        let v11_2554 = Self::__fma(v11_c2128, v11_2552, v11_s2128 * v11_2488);
+        let v11_2555 = v11_2392 * v11_2397;
+        let v11_2556 = v11_2555 - v11_2455;
+        let v11_2559 = Self::__fma(-(v11_2472), v11_2556, v11_2471);
+        let v11_2563 = Self::__fma(-(v11_2464), v11_2556, -v11_2463);
+        let v11_2565 = Self::__fma(v11_c2170, v11_2563, -(v11_s2170) * v11_2559);
+        let v11_2569 = Self::__fma(v11_s2170, v11_2563, v11_c2170 * v11_2559);
+        let v11_2573 = Self::__fma(
+            -(v11_2230),
+            v11_2569,
+            Self::__fma(-(v11_2232), v11_2565, -v11_2554),
         );
-        let v11_2329 = v11_s1861 * v11_2328;
-        let v11_2330 = Self::__fma((-0.5), v11_2325 + v11_2329, -v11_2318);
-        let v11_2331 = v11_1871 * v11_1866;
-        let v11_2332 = -(v11_2331);
-        let v11_2333 = -(v11_1889);
-        let v11_2334 = v11_1893 - v11_1880;
-        let v11_2335 = qdd_r[12] * v11_c1861;
-        let v11_2336 = 0.9961946980960786 * v11_c1861;
-        let v11_2337 = v11_s1861 * v11_1857;
-        let v11_2338 = Self::__fma((-9.81), v11_2337, (-9.81) * v11_2336);
-        let v11_2341 = Self::__fma(
-            -(v11_c1861),
-            v11_1857,
-            0.9961946980960786 * v11_s1861,
+        let v11_2574 = Self::__fma(
+            (-1.40625),
+            v11_2156,
+            Self::__fma((-22.265568642413125), v11_c2119, v11_2220),
         );
-        let v11_2342 = (-9.81) * v11_2341;
-        let v11_2343 = if qd[13] > 0.0 {
+        let v11_2576 = Self::__fma(v11_s2383, v11_2574, -v11_2528);
+        let v11_2579 = Self::__fma(v11_s2170, v11_2576, -(v11_2441) * v11_2574);
+        let v11_2583 = Self::__fma(
+            v11_c2170,
+            v11_2576,
+            Self::__fma(v11_2447, v11_2574, (-1.40625) * v11_2528),
+        );
+        let v11_2585 = Self::__fma(v11_s2128, v11_2583, v11_c2128 * v11_2579);
+        let v11_2586 = Self::__fma(2.8125, v11_2328, v11_2270);
+        let v11_2589 = -v11_2416;
+        let v11_2591 = -v11_2404;
+        let v11_2593 = Self::__fma(v11_2591, v11_2408, v11_2512);
+        let v11_2594 = Self::__fma(v11_2589, v11_2414, v11_2593);
+        let v11_2595 = Self::__fma(v11_s2383, v11_2586, v11_2594);
+        let v11_2597 = Self::__fma(-(v11_s2170), v11_2595, v11_2441 * v11_2586);
+        let v11_2601 = Self::__fma(
+            v11_c2170,
+            v11_2595,
+            Self::__fma(1.40625, v11_2594, v11_2447 * v11_2586),
+        );
+        let v11_2603 = 0.0192 * v11_c2128;
+        let v11_2605 = 0.0192 * v11_s2128;
+        let v11_2607 = Self::__fma(
+            -(v11_2605),
+            v11_2601,
+            Self::__fma(v11_2603, v11_2597, 0.0384 * v11_2585),
+        );
+        let v11_2610 = Self::__fma(
+            v11_s2383,
+            v11_2500,
+            Self::__fma(v11_s2383, v11_2498, -v11_2426),
+        );
+        let v11_2614 = Self::__fma(
+            v11_c2383,
+            v11_2498,
+            Self::__fma(v11_c2383, v11_2500, v11_2420),
+        );
+        let v11_2616 = Self::__fma(v11_c2170, v11_2610, v11_s2170 * v11_2614);
+        let v11_2620 = Self::__fma(-(v11_s2170), v11_2610, v11_c2170 * v11_2614);
+        let v11_2624 = Self::__fma(-(v11_2232), v11_2620, -(v11_2230) * v11_2616);
+        let v11_2625 = -v11_2437;
+        let v11_2626 = Self::__fma(
+            (-0.044912394381660885),
+            v11_2220,
+            Self::__fma(0.06315805459921062, v11_2156, v11_c2119),
+        );
+        let v11_2629 = Self::__fma(0.044912394381660885, v11_2625, v11_c2383 * v11_2626);
+        let v11_2631 = Self::__fma(
+            v11_c2170,
+            v11_2629,
+            Self::__fma(0.06315805459921062, v11_2625, -(v11_2439) * v11_2626),
+        );
+        let v11_2635 = Self::__fma(v11_s2170, v11_2629, v11_2445 * v11_2626);
+        let v11_2637 = Self::__fma(v11_c2128, v11_2635, v11_s2128 * v11_2631);
+        let v11_2638 = Self::__fma(0.3555555555555555, v11_2270, v11_2328);
+        let v11_2640 = Self::__fma(
+            (-0.3555555555555555),
+            v11_2503,
+            v11_c2383 * v11_2638,
+        );
+        let v11_2643 = Self::__fma(v11_s2170, v11_2640, v11_2445 * v11_2638);
+        let v11_2647 = Self::__fma(
+            v11_c2170,
+            v11_2640,
+            Self::__fma((-0.5), v11_2503, -(v11_2439) * v11_2638),
+        );
+        let v11_2649 = 0.054 * v11_c2128;
+        let v11_2652 = Self::__fma(
+            v11_2340,
+            v11_2647,
+            Self::__fma(v11_2649, v11_2643, 0.854997835868664 * v11_2637),
+        );
+        let v11_2653 = v11_2138 * v11_2133;
+        let v11_2654 = -(v11_2653);
+        let v11_2655 = -(v11_2156);
+        let v11_2656 = v11_2162 - v11_2147;
+        let v11_2657 = qdd_r[12] * v11_c2128;
+        let v11_2660 = 0.854997835868664 * v11_s2128;
+        let v11_2662 = Self::__fma(
+            -(v11_s2119),
+            v11_2660,
+            (-9.772669988322532) * v11_c2128,
+        );
+        let v11_2665 = Self::__fma(
+            v11_c2128,
+            v11_s2119,
+            (-11.430052309306324) * v11_s2128,
+        );
+        let v11_2666 = 0.854997835868664 * v11_2665;
+        let v11_2667 = if qd[13] > 0.0 {
             1.0
         } else if qd[13] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_2346 = v11_1966 + v11_1968;
-        let v11_2347 = (-0.5) * v11_2346;
-        let v11_2348 = Self::__fma(
+        let v11_2670 = v11_2239 + v11_2241;
+        let v11_2671 = (-0.5) * v11_2670;
+        let v11_2672 = Self::__fma(
             (-0.5),
-            v11_1924,
-            Self::__fma((-0.5), v11_1990, -v11_1950),
+            v11_2193,
+            Self::__fma((-0.5), v11_2269, -v11_2219),
         );
-        let v11_2349 = v11_2032 - v11_1963;
-        let v11_2350 = Self::__fma(
+        let v11_2673 = v11_2313 - v11_2236;
+        let v11_2674 = Self::__fma(
             (-0.5),
-            v11_2004,
-            Self::__fma((-0.5), v11_2007, -v11_2015),
+            v11_2283,
+            Self::__fma((-0.5), v11_2286, -v11_2294),
         );
-        let v11_2353 = Self::__fma(
+        let v11_2677 = Self::__fma(
             (-2.0),
-            v11_2032,
-            Self::__fma(v11_1941, v11_2056, v11_1927 * v11_2054),
+            v11_2313,
+            Self::__fma(v11_2210, v11_2345, v11_2196 * v11_2343),
         );
-        let v11_2354 = v11_c1901 * v11_2353;
-        let v11_2355 = Self::__fma((-0.108), v11_1880, (-0.108) * v11_1878);
-        let v11_2356 = v11_c1901 * v11_2355;
-        let v11_2357 = v11_s1901 * v11_2331;
-        let v11_2358 = -v11_1980;
-        let v11_2359 = v11_2358 * v11_s1901;
-        let v11_2361 = Self::__fma((-9.81), v11_2341, 0.054 * qdd_r[13]);
-        let v11_2363 = Self::__fma(-(v11_s1901), v11_2361, v11_c1901 * v11_2338);
-        let v11_2364 = Self::__fma(
-            0.027,
-            v11_2354 - v11_1976,
+        let v11_2679 = v11_2145 + v11_2147;
+        let v11_2680 = v11_c2170 * v11_2679;
+        let v11_2681 = v11_s2170 * v11_2653;
+        let v11_2682 = -v11_2257;
+        let v11_2685 = Self::__fma(15.83329325682711, v11_2665, qdd_r[13]);
+        let v11_2687 = 0.054 * v11_s2170;
+        let v11_2689 = Self::__fma(-(v11_2687), v11_2685, v11_c2170 * v11_2662);
+        let v11_2690 = 0.027 * v11_c2170;
+        let v11_2693 = Self::__fma(
+            (-0.027),
+            v11_2251,
             Self::__fma(
-                (-0.5),
-                v11_2356,
-                Self::__fma(0.054, v11_2359 + v11_2357, v11_2363),
+                v11_2690,
+                v11_2677,
+                Self::__fma(
+                    0.054,
+                    v11_2681 + v11_2680,
+                    Self::__fma(v11_2682, v11_2687, v11_2689),
+                ),
             ),
         );
-        let v11_2365 = v11_c1901 * v11_2331;
-        let v11_2367 = v11_c1901 * v11_1918 * v11_1939;
-        let v11_2368 = v11_s1901 * v11_2355;
-        let v11_2372 = Self::__fma(
-            v11_1939,
-            v11_1933,
-            Self::__fma(v11_1932, v11_1940, (-2.0) * v11_1962),
+        let v11_2694 = v11_c2170 * v11_2653;
+        let v11_2697 = v11_s2170 * v11_2679;
+        let v11_2701 = Self::__fma(
+            v11_2208,
+            v11_2202,
+            Self::__fma(v11_2201, v11_2209, (-2.0) * v11_2235),
         );
-        let v11_2373 = v11_s1901 * v11_2372;
-        let v11_2374 = v11_c1901 * v11_1912 * v11_1932;
-        let v11_2375 = v11_1980 * v11_c1901;
-        let v11_2378 = Self::__fma(v11_c1901, v11_2361, v11_s1901 * v11_2338);
-        let v11_2379 = Self::__fma(
-            0.027,
-            v11_2367 + v11_2374 + v11_2373,
+        let v11_2707 = 0.054 * v11_c2170;
+        let v11_2709 = Self::__fma(v11_2707, v11_2685, v11_s2170 * v11_2662);
+        let v11_2711 = 0.027 * v11_s2170;
+        let v11_2715 = Self::__fma(
+            v11_2711,
+            v11_2701,
             Self::__fma(
-                (-0.5),
-                v11_2368,
-                Self::__fma(0.054, v11_2375 - v11_2365, v11_2378),
+                v11_2690 * v11_2181,
+                v11_2201,
+                Self::__fma(
+                    v11_2690 * v11_2187,
+                    v11_2208,
+                    Self::__fma(
+                        0.054,
+                        v11_2697 - v11_2694,
+                        Self::__fma(v11_2257, v11_2707, v11_2709),
+                    ),
+                ),
             ),
         );
-        let v11_2382 = (-0.5) * (v11_2160 + v11_2158);
-        let v11_2383 = Self::__fma(
+        let v11_2718 = (-0.5) * (v11_2461 + v11_2459);
+        let v11_2719 = Self::__fma(
             0.5,
-            v11_2102,
-            Self::__fma((-0.5), v11_2195, v11_2138),
+            v11_2401,
+            Self::__fma((-0.5), v11_2502, v11_2437),
         );
-        let v11_2384 = v11_2246 - v11_2155;
-        let v11_2385 = Self::__fma(
+        let v11_2720 = v11_2555 - v11_2456;
+        let v11_2721 = Self::__fma(
             (-0.5),
-            v11_2205,
-            Self::__fma((-0.5), v11_2208, -v11_2221),
+            v11_2512,
+            Self::__fma((-0.5), v11_2515, -v11_2528),
         );
-        let v11_2386 = -v11_2174;
-        let v11_2389 = Self::__fma(v11_2386, v11_2148, v11_2386 * v11_2146);
-        let v11_2390 = v11_2386 * v11_s2084;
-        let v11_2393 = Self::__fma(
+        let v11_2722 = -v11_2479;
+        let v11_2725 = Self::__fma(v11_2722, v11_2447, v11_2722 * v11_2445);
+        let v11_2726 = v11_2722 * v11_s2383;
+        let v11_2729 = Self::__fma(
             (-2.0),
-            v11_2246,
-            Self::__fma(v11_2105, v11_2276, v11_2117 * v11_2278),
+            v11_2555,
+            Self::__fma(v11_2404, v11_2589, v11_2416 * v11_2591),
         );
-        let v11_2395 = Self::__fma(v11_c2084, v11_2393, -v11_2162);
-        let v11_2397 = v11_c1901 * v11_2395;
-        let v11_2399 = Self::__fma(v11_s2084, v11_2393, v11_2168);
-        let v11_2400 = v11_s1901 * v11_2399;
-        let v11_2403 = Self::__fma(0.0384, v11_1980, v11_2378);
-        let v11_2405 = Self::__fma(-(v11_s2084), v11_2403, v11_c2084 * v11_2363);
-        let v11_2406 = Self::__fma(
-            (-0.0384),
-            v11_2346,
-            Self::__fma((-0.108), v11_2365, -v11_2368),
+        let v11_2731 = Self::__fma(v11_c2383, v11_2729, -v11_2463);
+        let v11_2735 = Self::__fma(v11_s2383, v11_2729, v11_2471);
+        let v11_2739 = Self::__fma(0.0384, v11_2257, v11_2709);
+        let v11_2741 = Self::__fma(-(v11_s2383), v11_2739, v11_c2383 * v11_2689);
+        let v11_2742 = Self::__fma(0.3555555555555555, v11_2670, v11_2694 - v11_2697);
+        let v11_2744 = Self::__fma(
+            0.711111111111111,
+            v11_2236,
+            Self::__fma(0.711111111111111, v11_2235, v11_2681) + v11_2680,
         );
-        let v11_2408 = Self::__fma(
-            (-0.0768),
-            v11_1962 + v11_1963,
-            Self::__fma((-0.108), v11_2357, v11_2356),
-        );
-        let v11_2410 = Self::__fma(v11_s2084, v11_2406, v11_c2084 * v11_2408);
-        let v11_2411 = Self::__fma(
-            0.027,
-            v11_2397 - v11_2400,
+        let v11_2746 = Self::__fma(v11_s2383, v11_2742, v11_c2383 * v11_2744);
+        let v11_2749 = Self::__fma(
+            0.0192,
+            v11_2731,
             Self::__fma(
-                0.0192,
-                v11_2395,
+                v11_2690,
+                v11_2731,
                 Self::__fma(
-                    (-0.5),
-                    v11_2410,
-                    Self::__fma(0.054, v11_2389, Self::__fma(0.0384, v11_2390, v11_2405)),
+                    -(v11_2711),
+                    v11_2735,
+                    Self::__fma(
+                        0.054,
+                        v11_2725 + v11_2746,
+                        Self::__fma(0.0384, v11_2726, v11_2741),
+                    ),
                 ),
             ),
         );
-        let v11_2412 = -v11_2109;
-        let v11_2414 = -v11_2115;
-        let v11_2416 = Self::__fma(
-            v11_2109,
-            v11_2414,
-            Self::__fma(v11_2115, v11_2412, (-2.0) * v11_2154),
+        let v11_2750 = -v11_2408;
+        let v11_2752 = -v11_2414;
+        let v11_2754 = Self::__fma(
+            v11_2408,
+            v11_2752,
+            Self::__fma(v11_2414, v11_2750, (-2.0) * v11_2455),
         );
-        let v11_2418 = v11_2093 * v11_2414;
-        let v11_2420 = v11_2098 * v11_2412;
-        let v11_2422 = Self::__fma(v11_c2084, v11_2420, v11_c2084 * v11_2418);
-        let v11_2423 = Self::__fma(v11_s2084, v11_2416, v11_2422);
-        let v11_2425 = v11_c1901 * v11_2423;
-        let v11_2429 = Self::__fma(
-            -(v11_c2084),
-            v11_2416,
-            Self::__fma(v11_s2084, v11_2420, v11_s2084 * v11_2418),
+        let v11_2756 = v11_2392 * v11_2752;
+        let v11_2758 = v11_2397 * v11_2750;
+        let v11_2760 = Self::__fma(v11_c2383, v11_2758, v11_c2383 * v11_2756);
+        let v11_2761 = Self::__fma(v11_s2383, v11_2754, v11_2760);
+        let v11_2767 = Self::__fma(
+            -(v11_c2383),
+            v11_2754,
+            Self::__fma(v11_s2383, v11_2758, v11_s2383 * v11_2756),
         );
-        let v11_2430 = v11_s1901 * v11_2429;
-        let v11_2431 = v11_2174 * v11_c2084;
-        let v11_2434 = Self::__fma(v11_c2084, v11_2403, v11_s2084 * v11_2363);
-        let v11_2437 = Self::__fma(v11_c2084, v11_2406, -(v11_s2084) * v11_2408);
-        let v11_2438 = Self::__fma(
-            0.027,
-            v11_2425 - v11_2430,
+        let v11_2769 = v11_2479 * v11_c2383;
+        let v11_2772 = Self::__fma(v11_c2383, v11_2739, v11_s2383 * v11_2689);
+        let v11_2775 = Self::__fma(v11_c2383, v11_2742, -(v11_s2383) * v11_2744);
+        let v11_2778 = Self::__fma(
+            0.0192,
+            v11_2761,
             Self::__fma(
-                0.0192,
-                v11_2423,
+                -(v11_2711),
+                v11_2767,
                 Self::__fma(
-                    0.5,
-                    v11_2437,
-                    Self::__fma(0.054, v11_2178, Self::__fma(0.0384, v11_2431, v11_2434)),
+                    v11_2690,
+                    v11_2761,
+                    Self::__fma(
+                        0.054,
+                        v11_2483 - v11_2775,
+                        Self::__fma(0.0384, v11_2769, v11_2772),
+                    ),
                 ),
             ),
         );
-        let v11_2439 = Self::__fma(
-            (-0.5),
-            v11_2356,
-            Self::__fma(0.054, v11_2357, v11_2363),
-        );
-        let v11_2440 = Self::__fma(
-            (-0.5),
-            v11_2368,
-            Self::__fma((-0.054), v11_2365, v11_2378),
-        );
-        let v11_2441 = if qd[14] > 0.0 {
+        let v11_2779 = Self::__fma(0.054, v11_2681 + v11_2680, v11_2689);
+        let v11_2780 = Self::__fma(0.054, v11_2697 - v11_2694, v11_2709);
+        let v11_2781 = if qd[14] > 0.0 {
             1.0
         } else if qd[14] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_2442 = Self::__fma(
+        let v11_2782 = Self::__fma(
             0.0192,
-            v11_2395,
-            Self::__fma((-0.5), v11_2410, Self::__fma(0.0384, v11_2390, v11_2405)),
+            v11_2731,
+            Self::__fma(0.054, v11_2746, Self::__fma(0.0384, v11_2726, v11_2741)),
         );
-        let v11_2443 = Self::__fma(
+        let v11_2783 = Self::__fma(
             0.0192,
-            v11_2423,
-            Self::__fma(0.5, v11_2437, Self::__fma(0.0384, v11_2431, v11_2434)),
+            v11_2761,
+            Self::__fma((-0.054), v11_2775, Self::__fma(0.0384, v11_2769, v11_2772)),
         );
-        let v11_2444 = Self::__fma((-0.5), v11_2410, v11_2405);
-        let v11_2445 = Self::__fma(0.5, v11_2437, v11_2434);
-        let v11_2446 = if qd[15] > 0.0 {
+        let v11_2784 = Self::__fma(0.054, v11_2746, v11_2741);
+        let v11_2785 = Self::__fma((-0.054), v11_2775, v11_2772);
+        let v11_2786 = if qd[15] > 0.0 {
             1.0
         } else if qd[15] < 0.0 {
             -1.0
@@ -13352,294 +13552,294 @@ impl AllegroHandRight {
             m[(0, 4)] = v11_10;
             m[(0, 5)] = v11_24;
             m[(0, 6)] = v11_33;
-            m[(0, 7)] = v11_42;
-            m[(0, 8)] = v11_48;
-            m[(0, 9)] = v11_49;
-            m[(0, 11)] = v11_51;
-            m[(0, 14)] = v11_112;
-            m[(0, 15)] = v11_136;
-            m[(0, 16)] = v11_179;
-            m[(0, 17)] = v11_191;
-            m[(0, 18)] = v11_212;
-            m[(0, 19)] = v11_221;
-            m[(0, 20)] = v11_234;
-            m[(0, 23)] = v11_304;
-            m[(0, 24)] = v11_341;
-            m[(0, 25)] = v11_392;
-            m[(0, 26)] = v11_411;
-            m[(0, 27)] = v11_441;
-            m[(0, 28)] = v11_456;
-            m[(0, 29)] = v11_481;
-            m[(1, 5)] = v11_483;
-            m[(1, 6)] = v11_484;
-            m[(1, 7)] = v11_485;
-            m[(1, 8)] = v11_486;
-            m[(1, 9)] = v11_490;
+            m[(0, 7)] = v11_44;
+            m[(0, 8)] = v11_50;
+            m[(0, 9)] = v11_51;
+            m[(0, 11)] = v11_53;
+            m[(0, 14)] = v11_118;
+            m[(0, 15)] = v11_148;
+            m[(0, 16)] = v11_193;
+            m[(0, 17)] = v11_209;
+            m[(0, 18)] = v11_235;
+            m[(0, 19)] = v11_246;
+            m[(0, 20)] = v11_266;
+            m[(0, 23)] = v11_338;
+            m[(0, 24)] = v11_381;
+            m[(0, 25)] = v11_434;
+            m[(0, 26)] = v11_457;
+            m[(0, 27)] = v11_491;
+            m[(0, 28)] = v11_508;
+            m[(0, 29)] = v11_538;
+            m[(1, 5)] = v11_540;
+            m[(1, 6)] = v11_541;
+            m[(1, 7)] = v11_542;
+            m[(1, 8)] = v11_543;
+            m[(1, 9)] = v11_549;
             m[(1, 10)] = qdd_r[1];
-            m[(1, 11)] = v11_494;
+            m[(1, 11)] = v11_553;
             m[(1, 12)] = qd[1];
-            m[(1, 13)] = v11_495;
-            m[(1, 14)] = v11_499;
-            m[(1, 15)] = v11_500;
-            m[(1, 16)] = v11_501;
-            m[(1, 17)] = v11_502;
-            m[(1, 18)] = v11_516;
-            m[(1, 19)] = v11_114;
-            m[(1, 20)] = v11_531;
-            m[(1, 23)] = v11_534;
-            m[(1, 24)] = v11_535;
-            m[(1, 25)] = v11_536;
-            m[(1, 26)] = v11_537;
-            m[(1, 27)] = v11_563;
-            m[(1, 28)] = v11_325;
-            m[(1, 29)] = v11_590;
-            m[(2, 14)] = v11_499;
-            m[(2, 15)] = v11_500;
-            m[(2, 16)] = v11_501;
-            m[(2, 17)] = v11_502;
-            m[(2, 18)] = v11_591;
-            m[(2, 19)] = v11_114;
-            m[(2, 20)] = v11_592;
+            m[(1, 13)] = v11_554;
+            m[(1, 14)] = v11_558;
+            m[(1, 15)] = v11_559;
+            m[(1, 16)] = v11_560;
+            m[(1, 17)] = v11_561;
+            m[(1, 18)] = v11_580;
+            m[(1, 19)] = v11_120;
+            m[(1, 20)] = v11_602;
+            m[(1, 23)] = v11_605;
+            m[(1, 24)] = v11_606;
+            m[(1, 25)] = v11_607;
+            m[(1, 26)] = v11_608;
+            m[(1, 27)] = v11_636;
+            m[(1, 28)] = v11_363;
+            m[(1, 29)] = v11_665;
+            m[(2, 14)] = v11_558;
+            m[(2, 15)] = v11_559;
+            m[(2, 16)] = v11_560;
+            m[(2, 17)] = v11_561;
+            m[(2, 18)] = v11_666;
+            m[(2, 19)] = v11_120;
+            m[(2, 20)] = v11_667;
             m[(2, 21)] = qd[2];
-            m[(2, 22)] = v11_593;
-            m[(2, 23)] = v11_534;
-            m[(2, 24)] = v11_535;
-            m[(2, 25)] = v11_536;
-            m[(2, 26)] = v11_537;
-            m[(2, 27)] = v11_594;
-            m[(2, 28)] = v11_325;
-            m[(2, 29)] = v11_595;
-            m[(3, 23)] = v11_534;
-            m[(3, 24)] = v11_535;
-            m[(3, 25)] = v11_536;
-            m[(3, 26)] = v11_537;
-            m[(3, 27)] = v11_596;
-            m[(3, 28)] = v11_325;
-            m[(3, 29)] = v11_597;
+            m[(2, 22)] = v11_668;
+            m[(2, 23)] = v11_605;
+            m[(2, 24)] = v11_606;
+            m[(2, 25)] = v11_607;
+            m[(2, 26)] = v11_608;
+            m[(2, 27)] = v11_669;
+            m[(2, 28)] = v11_363;
+            m[(2, 29)] = v11_670;
+            m[(3, 23)] = v11_605;
+            m[(3, 24)] = v11_606;
+            m[(3, 25)] = v11_607;
+            m[(3, 26)] = v11_608;
+            m[(3, 27)] = v11_671;
+            m[(3, 28)] = v11_363;
+            m[(3, 29)] = v11_672;
             m[(3, 30)] = qd[3];
-            m[(3, 31)] = v11_598;
+            m[(3, 31)] = v11_673;
             m[(4, 32)] = qdd_r[4];
-            m[(4, 33)] = v11_604;
-            m[(4, 34)] = v11_607;
+            m[(4, 33)] = v11_679;
+            m[(4, 34)] = v11_682;
             m[(4, 35)] = qd[4];
-            m[(4, 36)] = v11_609;
-            m[(4, 37)] = v11_624;
-            m[(4, 38)] = v11_631;
-            m[(4, 39)] = v11_641;
-            m[(4, 40)] = v11_648;
-            m[(4, 42)] = v11_660;
-            m[(4, 43)] = v11_670;
-            m[(4, 46)] = v11_723;
-            m[(4, 47)] = v11_750;
-            m[(4, 48)] = v11_779;
-            m[(4, 49)] = v11_793;
-            m[(4, 50)] = v11_847;
-            m[(4, 51)] = v11_853;
-            m[(4, 52)] = v11_895;
-            m[(4, 55)] = v11_958;
-            m[(4, 56)] = v11_995;
-            m[(4, 57)] = v11_1036;
-            m[(4, 58)] = v11_1060;
-            m[(4, 59)] = v11_1127;
-            m[(4, 60)] = v11_1139;
-            m[(4, 61)] = v11_1194;
-            m[(5, 37)] = v11_1195;
-            m[(5, 38)] = v11_1196;
-            m[(5, 39)] = v11_1197;
-            m[(5, 40)] = v11_652;
+            m[(4, 36)] = v11_684;
+            m[(4, 37)] = v11_699;
+            m[(4, 38)] = v11_708;
+            m[(4, 39)] = v11_718;
+            m[(4, 40)] = v11_725;
+            m[(4, 42)] = v11_739;
+            m[(4, 43)] = v11_753;
+            m[(4, 46)] = v11_811;
+            m[(4, 47)] = v11_841;
+            m[(4, 48)] = v11_871;
+            m[(4, 49)] = v11_888;
+            m[(4, 50)] = v11_960;
+            m[(4, 51)] = v11_967;
+            m[(4, 52)] = v11_1019;
+            m[(4, 55)] = v11_1085;
+            m[(4, 56)] = v11_1128;
+            m[(4, 57)] = v11_1170;
+            m[(4, 58)] = v11_1198;
+            m[(4, 59)] = v11_1278;
+            m[(4, 60)] = v11_1291;
+            m[(4, 61)] = v11_1359;
+            m[(5, 37)] = v11_1360;
+            m[(5, 38)] = v11_1361;
+            m[(5, 39)] = v11_1362;
+            m[(5, 40)] = v11_729;
             m[(5, 41)] = qdd_r[5];
-            m[(5, 42)] = v11_1198;
-            m[(5, 43)] = v11_1199;
+            m[(5, 42)] = v11_1363;
+            m[(5, 43)] = v11_1364;
             m[(5, 44)] = qd[5];
-            m[(5, 45)] = v11_1200;
-            m[(5, 46)] = v11_1205;
-            m[(5, 47)] = v11_1208;
-            m[(5, 48)] = v11_1214;
-            m[(5, 49)] = v11_1217;
-            m[(5, 50)] = v11_1219;
-            m[(5, 51)] = v11_1222;
-            m[(5, 52)] = v11_1224;
-            m[(5, 55)] = v11_1230;
-            m[(5, 56)] = v11_1233;
-            m[(5, 57)] = v11_1239;
-            m[(5, 58)] = v11_1243;
-            m[(5, 59)] = v11_1249;
-            m[(5, 60)] = v11_1252;
-            m[(5, 61)] = v11_1258;
-            m[(6, 46)] = v11_1259;
-            m[(6, 47)] = v11_1260;
-            m[(6, 48)] = v11_1261;
-            m[(6, 49)] = v11_1262;
-            m[(6, 50)] = v11_1263;
-            m[(6, 51)] = v11_1264;
-            m[(6, 52)] = v11_1265;
+            m[(5, 45)] = v11_1365;
+            m[(5, 46)] = v11_1371;
+            m[(5, 47)] = v11_1375;
+            m[(5, 48)] = v11_1383;
+            m[(5, 49)] = v11_1387;
+            m[(5, 50)] = v11_1391;
+            m[(5, 51)] = v11_1396;
+            m[(5, 52)] = v11_1400;
+            m[(5, 55)] = v11_1408;
+            m[(5, 56)] = v11_1413;
+            m[(5, 57)] = v11_1421;
+            m[(5, 58)] = v11_1427;
+            m[(5, 59)] = v11_1437;
+            m[(5, 60)] = v11_1442;
+            m[(5, 61)] = v11_1452;
+            m[(6, 46)] = v11_1453;
+            m[(6, 47)] = v11_1454;
+            m[(6, 48)] = v11_1455;
+            m[(6, 49)] = v11_1456;
+            m[(6, 50)] = v11_1457;
+            m[(6, 51)] = v11_1458;
+            m[(6, 52)] = v11_1459;
             m[(6, 53)] = qd[6];
-            m[(6, 54)] = v11_1266;
-            m[(6, 55)] = v11_1267;
-            m[(6, 56)] = v11_1268;
-            m[(6, 57)] = v11_1269;
-            m[(6, 58)] = v11_1270;
-            m[(6, 59)] = v11_1271;
-            m[(6, 60)] = v11_1272;
-            m[(6, 61)] = v11_1273;
-            m[(7, 55)] = v11_1267;
-            m[(7, 56)] = v11_1268;
-            m[(7, 57)] = v11_1269;
-            m[(7, 58)] = v11_1270;
-            m[(7, 59)] = v11_1274;
-            m[(7, 60)] = v11_1272;
-            m[(7, 61)] = v11_1275;
+            m[(6, 54)] = v11_1460;
+            m[(6, 55)] = v11_1461;
+            m[(6, 56)] = v11_1462;
+            m[(6, 57)] = v11_1463;
+            m[(6, 58)] = v11_1464;
+            m[(6, 59)] = v11_1465;
+            m[(6, 60)] = v11_1466;
+            m[(6, 61)] = v11_1467;
+            m[(7, 55)] = v11_1461;
+            m[(7, 56)] = v11_1462;
+            m[(7, 57)] = v11_1463;
+            m[(7, 58)] = v11_1464;
+            m[(7, 59)] = v11_1468;
+            m[(7, 60)] = v11_1466;
+            m[(7, 61)] = v11_1469;
             m[(7, 62)] = qd[7];
-            m[(7, 63)] = v11_1276;
+            m[(7, 63)] = v11_1470;
             m[(8, 64)] = qdd_r[8];
             m[(8, 65)] = qd[8];
-            m[(8, 66)] = v11_1279;
-            m[(8, 67)] = v11_1293;
-            m[(8, 68)] = v11_1303;
-            m[(8, 69)] = v11_1312;
-            m[(8, 70)] = v11_1319;
-            m[(8, 76)] = v11_1380;
-            m[(8, 77)] = v11_1404;
-            m[(8, 78)] = v11_1447;
-            m[(8, 79)] = v11_1459;
-            m[(8, 80)] = v11_1472;
-            m[(8, 81)] = v11_1481;
-            m[(8, 82)] = v11_1491;
-            m[(8, 85)] = v11_1561;
-            m[(8, 86)] = v11_1598;
-            m[(8, 87)] = v11_1649;
-            m[(8, 88)] = v11_1668;
-            m[(8, 89)] = v11_1702;
-            m[(8, 90)] = v11_1717;
-            m[(8, 91)] = v11_1742;
-            m[(9, 67)] = v11_1743;
-            m[(9, 68)] = v11_1744;
-            m[(9, 69)] = v11_1745;
-            m[(9, 70)] = v11_1746;
-            m[(9, 71)] = v11_1747;
+            m[(8, 66)] = v11_1473;
+            m[(8, 67)] = v11_1487;
+            m[(8, 68)] = v11_1497;
+            m[(8, 69)] = v11_1508;
+            m[(8, 70)] = v11_1515;
+            m[(8, 76)] = v11_1580;
+            m[(8, 77)] = v11_1610;
+            m[(8, 78)] = v11_1655;
+            m[(8, 79)] = v11_1671;
+            m[(8, 80)] = v11_1689;
+            m[(8, 81)] = v11_1700;
+            m[(8, 82)] = v11_1714;
+            m[(8, 85)] = v11_1786;
+            m[(8, 86)] = v11_1829;
+            m[(8, 87)] = v11_1882;
+            m[(8, 88)] = v11_1905;
+            m[(8, 89)] = v11_1943;
+            m[(8, 90)] = v11_1960;
+            m[(8, 91)] = v11_1991;
+            m[(9, 67)] = v11_1992;
+            m[(9, 68)] = v11_1993;
+            m[(9, 69)] = v11_1994;
+            m[(9, 70)] = v11_1995;
+            m[(9, 71)] = v11_1996;
             m[(9, 72)] = qdd_r[9];
-            m[(9, 73)] = v11_1748;
+            m[(9, 73)] = v11_1997;
             m[(9, 74)] = qd[9];
-            m[(9, 75)] = v11_1749;
-            m[(9, 76)] = v11_1753;
-            m[(9, 77)] = v11_1754;
-            m[(9, 78)] = v11_1755;
-            m[(9, 79)] = v11_1756;
-            m[(9, 80)] = v11_1769;
-            m[(9, 81)] = v11_1399;
-            m[(9, 82)] = v11_1783;
-            m[(9, 85)] = v11_1786;
-            m[(9, 86)] = v11_1787;
-            m[(9, 87)] = v11_1788;
-            m[(9, 88)] = v11_1789;
-            m[(9, 89)] = v11_1815;
-            m[(9, 90)] = v11_1582;
-            m[(9, 91)] = v11_1842;
-            m[(10, 76)] = v11_1753;
-            m[(10, 77)] = v11_1754;
-            m[(10, 78)] = v11_1755;
-            m[(10, 79)] = v11_1756;
-            m[(10, 80)] = v11_1843;
-            m[(10, 81)] = v11_1399;
-            m[(10, 82)] = v11_1844;
+            m[(9, 75)] = v11_1998;
+            m[(9, 76)] = v11_2002;
+            m[(9, 77)] = v11_2003;
+            m[(9, 78)] = v11_2004;
+            m[(9, 79)] = v11_2005;
+            m[(9, 80)] = v11_2021;
+            m[(9, 81)] = v11_1603;
+            m[(9, 82)] = v11_2040;
+            m[(9, 85)] = v11_2043;
+            m[(9, 86)] = v11_2044;
+            m[(9, 87)] = v11_2045;
+            m[(9, 88)] = v11_2046;
+            m[(9, 89)] = v11_2078;
+            m[(9, 90)] = v11_1811;
+            m[(9, 91)] = v11_2109;
+            m[(10, 76)] = v11_2002;
+            m[(10, 77)] = v11_2003;
+            m[(10, 78)] = v11_2004;
+            m[(10, 79)] = v11_2005;
+            m[(10, 80)] = v11_2110;
+            m[(10, 81)] = v11_1603;
+            m[(10, 82)] = v11_2111;
             m[(10, 83)] = qd[10];
-            m[(10, 84)] = v11_1845;
-            m[(10, 85)] = v11_1786;
-            m[(10, 86)] = v11_1787;
-            m[(10, 87)] = v11_1788;
-            m[(10, 88)] = v11_1789;
-            m[(10, 89)] = v11_1846;
-            m[(10, 90)] = v11_1582;
-            m[(10, 91)] = v11_1847;
-            m[(11, 85)] = v11_1786;
-            m[(11, 86)] = v11_1787;
-            m[(11, 87)] = v11_1788;
-            m[(11, 88)] = v11_1789;
-            m[(11, 89)] = v11_1848;
-            m[(11, 90)] = v11_1582;
-            m[(11, 91)] = v11_1849;
+            m[(10, 84)] = v11_2112;
+            m[(10, 85)] = v11_2043;
+            m[(10, 86)] = v11_2044;
+            m[(10, 87)] = v11_2045;
+            m[(10, 88)] = v11_2046;
+            m[(10, 89)] = v11_2113;
+            m[(10, 90)] = v11_1811;
+            m[(10, 91)] = v11_2114;
+            m[(11, 85)] = v11_2043;
+            m[(11, 86)] = v11_2044;
+            m[(11, 87)] = v11_2045;
+            m[(11, 88)] = v11_2046;
+            m[(11, 89)] = v11_2115;
+            m[(11, 90)] = v11_1811;
+            m[(11, 91)] = v11_2116;
             m[(11, 92)] = qd[11];
-            m[(11, 93)] = v11_1850;
+            m[(11, 93)] = v11_2117;
             m[(12, 94)] = qdd_r[12];
-            m[(12, 95)] = v11_1855;
-            m[(12, 96)] = v11_1858;
+            m[(12, 95)] = v11_2122;
+            m[(12, 96)] = v11_2125;
             m[(12, 97)] = qd[12];
-            m[(12, 98)] = v11_1860;
-            m[(12, 99)] = v11_1874;
-            m[(12, 100)] = v11_1883;
-            m[(12, 101)] = v11_1892;
-            m[(12, 102)] = v11_1898;
-            m[(12, 103)] = v11_1899;
-            m[(12, 105)] = v11_1900;
-            m[(12, 108)] = v11_1961;
-            m[(12, 109)] = v11_1985;
-            m[(12, 110)] = v11_2028;
-            m[(12, 111)] = v11_2040;
-            m[(12, 112)] = v11_2061;
-            m[(12, 113)] = v11_2070;
-            m[(12, 114)] = v11_2083;
-            m[(12, 117)] = v11_2153;
-            m[(12, 118)] = v11_2190;
-            m[(12, 119)] = v11_2241;
-            m[(12, 120)] = v11_2260;
-            m[(12, 121)] = v11_2290;
-            m[(12, 122)] = v11_2305;
-            m[(12, 123)] = v11_2330;
-            m[(13, 99)] = v11_2332;
-            m[(13, 100)] = v11_2333;
-            m[(13, 101)] = v11_2334;
-            m[(13, 102)] = v11_2335;
-            m[(13, 103)] = v11_2338;
+            m[(12, 98)] = v11_2127;
+            m[(12, 99)] = v11_2141;
+            m[(12, 100)] = v11_2150;
+            m[(12, 101)] = v11_2161;
+            m[(12, 102)] = v11_2167;
+            m[(12, 103)] = v11_2168;
+            m[(12, 105)] = v11_2169;
+            m[(12, 108)] = v11_2234;
+            m[(12, 109)] = v11_2264;
+            m[(12, 110)] = v11_2309;
+            m[(12, 111)] = v11_2325;
+            m[(12, 112)] = v11_2354;
+            m[(12, 113)] = v11_2365;
+            m[(12, 114)] = v11_2382;
+            m[(12, 117)] = v11_2454;
+            m[(12, 118)] = v11_2497;
+            m[(12, 119)] = v11_2550;
+            m[(12, 120)] = v11_2573;
+            m[(12, 121)] = v11_2607;
+            m[(12, 122)] = v11_2624;
+            m[(12, 123)] = v11_2652;
+            m[(13, 99)] = v11_2654;
+            m[(13, 100)] = v11_2655;
+            m[(13, 101)] = v11_2656;
+            m[(13, 102)] = v11_2657;
+            m[(13, 103)] = v11_2662;
             m[(13, 104)] = qdd_r[13];
-            m[(13, 105)] = v11_2342;
+            m[(13, 105)] = v11_2666;
             m[(13, 106)] = qd[13];
-            m[(13, 107)] = v11_2343;
-            m[(13, 108)] = v11_2347;
-            m[(13, 109)] = v11_2348;
-            m[(13, 110)] = v11_2349;
-            m[(13, 111)] = v11_2350;
-            m[(13, 112)] = v11_2364;
-            m[(13, 113)] = v11_1980;
-            m[(13, 114)] = v11_2379;
-            m[(13, 117)] = v11_2382;
-            m[(13, 118)] = v11_2383;
-            m[(13, 119)] = v11_2384;
-            m[(13, 120)] = v11_2385;
-            m[(13, 121)] = v11_2411;
-            m[(13, 122)] = v11_2174;
-            m[(13, 123)] = v11_2438;
-            m[(14, 108)] = v11_2347;
-            m[(14, 109)] = v11_2348;
-            m[(14, 110)] = v11_2349;
-            m[(14, 111)] = v11_2350;
-            m[(14, 112)] = v11_2439;
-            m[(14, 113)] = v11_1980;
-            m[(14, 114)] = v11_2440;
+            m[(13, 107)] = v11_2667;
+            m[(13, 108)] = v11_2671;
+            m[(13, 109)] = v11_2672;
+            m[(13, 110)] = v11_2673;
+            m[(13, 111)] = v11_2674;
+            m[(13, 112)] = v11_2693;
+            m[(13, 113)] = v11_2257;
+            m[(13, 114)] = v11_2715;
+            m[(13, 117)] = v11_2718;
+            m[(13, 118)] = v11_2719;
+            m[(13, 119)] = v11_2720;
+            m[(13, 120)] = v11_2721;
+            m[(13, 121)] = v11_2749;
+            m[(13, 122)] = v11_2479;
+            m[(13, 123)] = v11_2778;
+            m[(14, 108)] = v11_2671;
+            m[(14, 109)] = v11_2672;
+            m[(14, 110)] = v11_2673;
+            m[(14, 111)] = v11_2674;
+            m[(14, 112)] = v11_2779;
+            m[(14, 113)] = v11_2257;
+            m[(14, 114)] = v11_2780;
             m[(14, 115)] = qd[14];
-            m[(14, 116)] = v11_2441;
-            m[(14, 117)] = v11_2382;
-            m[(14, 118)] = v11_2383;
-            m[(14, 119)] = v11_2384;
-            m[(14, 120)] = v11_2385;
-            m[(14, 121)] = v11_2442;
-            m[(14, 122)] = v11_2174;
-            m[(14, 123)] = v11_2443;
-            m[(15, 117)] = v11_2382;
-            m[(15, 118)] = v11_2383;
-            m[(15, 119)] = v11_2384;
-            m[(15, 120)] = v11_2385;
-            m[(15, 121)] = v11_2444;
-            m[(15, 122)] = v11_2174;
-            m[(15, 123)] = v11_2445;
+            m[(14, 116)] = v11_2781;
+            m[(14, 117)] = v11_2718;
+            m[(14, 118)] = v11_2719;
+            m[(14, 119)] = v11_2720;
+            m[(14, 120)] = v11_2721;
+            m[(14, 121)] = v11_2782;
+            m[(14, 122)] = v11_2479;
+            m[(14, 123)] = v11_2783;
+            m[(15, 117)] = v11_2718;
+            m[(15, 118)] = v11_2719;
+            m[(15, 119)] = v11_2720;
+            m[(15, 120)] = v11_2721;
+            m[(15, 121)] = v11_2784;
+            m[(15, 122)] = v11_2479;
+            m[(15, 123)] = v11_2785;
             m[(15, 124)] = qd[15];
-            m[(15, 125)] = v11_2446;
+            m[(15, 125)] = v11_2786;
             m
         }
     }
     /// The kinetic energy's regressor y_T(q, q̇) (126 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 253 multiplications, 61 additions, 12 trigonometric calls.
+    /// Operations: 245 multiplications, 61 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -13660,32 +13860,32 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v12_s3, v12_s14, v12_s39, v12_s73], [v12_c3, v12_c14, v12_c39, v12_c73]) = Self::__sin_cos4_in(
+        let ([v12_s3, v12_s14, v12_s46, v12_s83], [v12_c3, v12_c14, v12_c46, v12_c83]) = Self::__sin_cos4_in(
             [q[1], q[2], q[3], q[5]],
             v12_within,
         );
         let (
-            [v12_s91,
-            v12_s121,
-            v12_s154,
-            v12_s165,
+            [v12_s103,
+            v12_s142,
+            v12_s184,
+            v12_s195,
             ],
-            [v12_c91,
-            v12_c121,
-            v12_c154,
-            v12_c165,
+            [v12_c103,
+            v12_c142,
+            v12_c184,
+            v12_c195,
             ],
         ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v12_within);
         let (
-            [v12_s190,
-            v12_s224,
-            v12_s235,
-            v12_s260,
+            [v12_s227,
+            v12_s264,
+            v12_s275,
+            v12_s307,
             ],
-            [v12_c190,
-            v12_c224,
-            v12_c235,
-            v12_c260,
+            [v12_c227,
+            v12_c264,
+            v12_c275,
+            v12_c307,
             ],
         ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
@@ -13704,159 +13904,152 @@ impl AllegroHandRight {
         let v12_28 = -(v12_19 * v12_27);
         let v12_29 = -(v12_22 * v12_27);
         let v12_30 = qd[1] * v12_s14;
-        let v12_31 = v12_22 * v12_30;
-        let v12_32 = v12_7 * v12_27;
-        let v12_33 = Self::__fma((-0.054), v12_32, (-0.054) * v12_31);
-        let v12_34 = 0.5 * v12_22 * v12_22;
-        let v12_35 = qd[1] * v12_c14;
-        let v12_36 = v12_22 * v12_35;
-        let v12_37 = v12_7 * v12_19;
-        let v12_38 = Self::__fma((-0.054), v12_37, 0.054 * v12_36);
-        let v12_44 = Self::__fma(v12_s39, v12_27, v12_c39 * v12_19);
-        let v12_45 = 0.5 * v12_44 * v12_44;
-        let v12_47 = qd[3] + v12_22;
-        let v12_48 = v12_47 * v12_44;
-        let v12_51 = Self::__fma(v12_c39, v12_27, -(v12_s39) * v12_19);
-        let v12_52 = -(v12_44 * v12_51);
-        let v12_53 = -(v12_47 * v12_51);
-        let v12_55 = Self::__fma((-0.0384), v12_19, 0.054 * v12_7);
-        let v12_58 = Self::__fma(0.054, v12_35, 0.0384 * v12_22);
-        let v12_60 = v12_c39 * v12_30;
-        let v12_61 = Self::__fma(-(v12_s39), v12_58, (-0.054) * v12_60);
-        let v12_63 = Self::__fma(-(v12_55), v12_51, v12_47 * v12_61);
-        let v12_64 = 0.5 * v12_47 * v12_47;
-        let v12_66 = v12_s39 * v12_30;
-        let v12_68 = Self::__fma(v12_c39, v12_58, (-0.054) * v12_66);
-        let v12_70 = Self::__fma(-(v12_55), v12_44, v12_47 * v12_68);
-        let v12_72 = 0.5 * qd[4] * qd[4];
-        let v12_75 = 0.5 * qd[4] * qd[4] * v12_c73 * v12_c73;
-        let v12_77 = qd[4] * qd[4] * v12_c73;
-        let v12_78 = -(v12_s73 * v12_77);
-        let v12_80 = qd[4] * v12_c73;
-        let v12_81 = qd[5] * v12_80;
-        let v12_82 = -(v12_81);
-        let v12_83 = qd[4] * v12_s73;
-        let v12_84 = qd[5] * v12_83;
-        let v12_85 = 0.5 * qd[5] * qd[5];
-        let v12_87 = qd[4] * qd[4] * v12_s73;
-        let v12_88 = Self::__fma(0.0399, v12_81, 0.005 * v12_87);
-        let v12_90 = Self::__fma((-0.0399), v12_84, 0.005 * v12_77);
-        let v12_96 = Self::__fma(-(v12_c91), v12_80, -(qd[5]) * v12_s91);
-        let v12_97 = 0.5 * v12_96 * v12_96;
-        let v12_100 = qd[6] + v12_83;
-        let v12_102 = v12_100 * v12_96;
-        let v12_105 = Self::__fma(v12_s91, v12_80, -(qd[5]) * v12_c91);
-        let v12_106 = -(v12_105 * v12_96);
-        let v12_107 = -(v12_100 * v12_105);
-        let v12_108 = v12_s91 * v12_83;
-        let v12_109 = qd[4] * v12_c91;
-        let v12_110 = Self::__fma((-0.0576), v12_108, 0.005 * v12_109);
-        let v12_112 = v12_80 * v12_105;
-        let v12_113 = Self::__fma((-0.0576), v12_112, v12_100 * v12_110);
-        let v12_114 = 0.5 * v12_100 * v12_100;
-        let v12_115 = v12_80 * v12_96;
-        let v12_116 = v12_c91 * v12_83;
-        let v12_117 = qd[4] * v12_s91;
-        let v12_118 = Self::__fma(0.0576, v12_116, 0.005 * v12_117);
-        let v12_120 = Self::__fma(v12_100, v12_118, (-0.0576) * v12_115);
-        let v12_126 = Self::__fma(v12_s121, v12_105, v12_c121 * v12_96);
-        let v12_127 = 0.5 * v12_126 * v12_126;
-        let v12_129 = qd[7] + v12_100;
-        let v12_130 = v12_129 * v12_126;
-        let v12_133 = Self::__fma(-(v12_s121), v12_96, v12_c121 * v12_105);
-        let v12_134 = -(v12_126 * v12_133);
-        let v12_135 = -(v12_129 * v12_133);
-        let v12_137 = Self::__fma((-0.0514), v12_96, 0.0576 * v12_80);
-        let v12_140 = Self::__fma(
-            0.0576,
-            v12_116,
-            Self::__fma(0.0514, v12_100, 0.005 * v12_117),
-        );
-        let v12_142 = Self::__fma(-(v12_s121), v12_140, v12_c121 * v12_110);
-        let v12_144 = Self::__fma(v12_129, v12_142, -(v12_137) * v12_133);
-        let v12_145 = 0.5 * v12_129 * v12_129;
-        let v12_148 = Self::__fma(v12_c121, v12_140, v12_s121 * v12_110);
-        let v12_151 = Self::__fma(v12_129, v12_148, -(v12_137) * v12_126);
-        let v12_153 = 0.5 * qd[8] * qd[8];
-        let v12_156 = 0.5 * qd[8] * qd[8] * v12_s154 * v12_s154;
-        let v12_158 = qd[8] * v12_s154;
-        let v12_159 = -(qd[9] * v12_158);
-        let v12_161 = -(qd[8] * qd[8] * v12_c154 * v12_s154);
-        let v12_162 = qd[8] * v12_c154;
-        let v12_163 = qd[9] * v12_162;
-        let v12_164 = 0.5 * qd[9] * qd[9];
-        let v12_170 = Self::__fma(-(v12_c165), v12_158, -(v12_s165) * v12_162);
-        let v12_171 = 0.5 * v12_170 * v12_170;
-        let v12_173 = qd[9] + qd[10];
-        let v12_175 = v12_173 * v12_170;
-        let v12_178 = Self::__fma(-(v12_c165), v12_162, v12_s165 * v12_158);
-        let v12_179 = -(v12_178 * v12_170);
-        let v12_180 = -(v12_173 * v12_178);
-        let v12_181 = v12_158 * v12_178;
-        let v12_182 = qd[9] * v12_s165;
-        let v12_183 = v12_173 * v12_182;
-        let v12_184 = Self::__fma((-0.054), v12_181, (-0.054) * v12_183);
-        let v12_185 = 0.5 * v12_173 * v12_173;
-        let v12_186 = qd[9] * v12_c165;
-        let v12_187 = v12_173 * v12_186;
-        let v12_188 = v12_158 * v12_170;
-        let v12_189 = Self::__fma((-0.054), v12_188, 0.054 * v12_187);
-        let v12_195 = Self::__fma(v12_c190, v12_170, v12_s190 * v12_178);
-        let v12_196 = 0.5 * v12_195 * v12_195;
-        let v12_198 = qd[11] + v12_173;
-        let v12_199 = v12_198 * v12_195;
-        let v12_202 = Self::__fma(v12_c190, v12_178, -(v12_s190) * v12_170);
-        let v12_203 = -(v12_195 * v12_202);
-        let v12_204 = -(v12_198 * v12_202);
-        let v12_206 = Self::__fma((-0.0384), v12_170, 0.054 * v12_158);
-        let v12_208 = v12_c190 * v12_182;
-        let v12_210 = Self::__fma(0.054, v12_186, 0.0384 * v12_173);
-        let v12_212 = Self::__fma(-(v12_s190), v12_210, (-0.054) * v12_208);
-        let v12_214 = Self::__fma(-(v12_206), v12_202, v12_198 * v12_212);
-        let v12_215 = 0.5 * v12_198 * v12_198;
-        let v12_217 = v12_s190 * v12_182;
-        let v12_218 = Self::__fma(v12_c190, v12_210, (-0.054) * v12_217);
-        let v12_221 = Self::__fma(-(v12_206), v12_195, v12_198 * v12_218);
-        let v12_223 = 0.5 * qd[12] * qd[12];
-        let v12_226 = 0.5 * qd[12] * qd[12] * v12_s224 * v12_s224;
-        let v12_228 = qd[12] * v12_s224;
-        let v12_229 = -(qd[13] * v12_228);
-        let v12_231 = -(qd[12] * qd[12] * v12_c224 * v12_s224);
-        let v12_232 = qd[12] * v12_c224;
-        let v12_233 = qd[13] * v12_232;
-        let v12_234 = 0.5 * qd[13] * qd[13];
-        let v12_240 = Self::__fma(-(v12_s235), v12_232, -(v12_c235) * v12_228);
-        let v12_241 = 0.5 * v12_240 * v12_240;
-        let v12_243 = qd[13] + qd[14];
-        let v12_245 = v12_243 * v12_240;
-        let v12_248 = Self::__fma(-(v12_c235), v12_232, v12_s235 * v12_228);
-        let v12_249 = -(v12_248 * v12_240);
-        let v12_250 = -(v12_243 * v12_248);
-        let v12_251 = v12_228 * v12_248;
-        let v12_252 = qd[13] * v12_s235;
-        let v12_253 = v12_243 * v12_252;
-        let v12_254 = Self::__fma((-0.054), v12_251, (-0.054) * v12_253);
-        let v12_255 = 0.5 * v12_243 * v12_243;
-        let v12_256 = v12_228 * v12_240;
-        let v12_257 = qd[13] * v12_c235;
-        let v12_258 = v12_243 * v12_257;
-        let v12_259 = Self::__fma((-0.054), v12_256, 0.054 * v12_258);
-        let v12_265 = Self::__fma(v12_s260, v12_248, v12_c260 * v12_240);
-        let v12_266 = 0.5 * v12_265 * v12_265;
-        let v12_268 = qd[15] + v12_243;
-        let v12_269 = v12_268 * v12_265;
-        let v12_272 = Self::__fma(v12_c260, v12_248, -(v12_s260) * v12_240);
-        let v12_273 = -(v12_265 * v12_272);
-        let v12_274 = -(v12_268 * v12_272);
-        let v12_276 = Self::__fma((-0.0384), v12_240, 0.054 * v12_228);
-        let v12_278 = v12_c260 * v12_252;
-        let v12_280 = Self::__fma(0.054, v12_257, 0.0384 * v12_243);
-        let v12_282 = Self::__fma(-(v12_s260), v12_280, (-0.054) * v12_278);
-        let v12_284 = Self::__fma(-(v12_276), v12_272, v12_268 * v12_282);
-        let v12_285 = 0.5 * v12_268 * v12_268;
-        let v12_287 = v12_s260 * v12_252;
-        let v12_289 = Self::__fma(v12_c260, v12_280, (-0.054) * v12_287);
-        let v12_291 = Self::__fma(-(v12_276), v12_265, v12_268 * v12_289);
+        let v12_33 = 0.054 * v12_22;
+        let v12_35 = 0.054 * v12_7;
+        let v12_37 = Self::__fma(-(v12_35), v12_27, -(v12_33) * v12_30);
+        let v12_38 = 0.5 * v12_22 * v12_22;
+        let v12_39 = qd[1] * v12_c14;
+        let v12_43 = 0.054 * v12_19;
+        let v12_45 = Self::__fma(-(v12_7), v12_43, v12_33 * v12_39);
+        let v12_51 = Self::__fma(v12_s46, v12_27, v12_c46 * v12_19);
+        let v12_52 = 0.5 * v12_51 * v12_51;
+        let v12_54 = qd[3] + v12_22;
+        let v12_55 = v12_54 * v12_51;
+        let v12_58 = Self::__fma(v12_c46, v12_27, -(v12_s46) * v12_19);
+        let v12_59 = -(v12_51 * v12_58);
+        let v12_60 = -(v12_54 * v12_58);
+        let v12_62 = Self::__fma((-0.0384), v12_19, 0.054 * v12_7);
+        let v12_65 = Self::__fma(0.711111111111111, v12_22, v12_39);
+        let v12_68 = Self::__fma(v12_s46, v12_65, v12_c46 * v12_30);
+        let v12_70 = 0.054 * v12_54;
+        let v12_72 = Self::__fma(-(v12_62), v12_58, -(v12_70) * v12_68);
+        let v12_73 = 0.5 * v12_54 * v12_54;
+        let v12_77 = Self::__fma(-(v12_c46), v12_65, v12_s46 * v12_30);
+        let v12_80 = Self::__fma(-(v12_62), v12_51, -(v12_70) * v12_77);
+        let v12_82 = 0.5 * qd[4] * qd[4];
+        let v12_85 = 0.5 * qd[4] * qd[4] * v12_c83 * v12_c83;
+        let v12_87 = qd[4] * qd[4] * v12_c83;
+        let v12_88 = -(v12_s83 * v12_87);
+        let v12_90 = qd[4] * v12_c83;
+        let v12_91 = qd[5] * v12_90;
+        let v12_92 = -(v12_91);
+        let v12_93 = qd[4] * v12_s83;
+        let v12_94 = qd[5] * v12_93;
+        let v12_95 = 0.5 * qd[5] * qd[5];
+        let v12_98 = 0.005 * v12_s83;
+        let v12_100 = Self::__fma(0.0399, v12_91, qd[4] * qd[4] * v12_98);
+        let v12_102 = Self::__fma((-0.0399), v12_94, 0.005 * v12_87);
+        let v12_108 = Self::__fma(-(v12_c103), v12_90, -(qd[5]) * v12_s103);
+        let v12_109 = 0.5 * v12_108 * v12_108;
+        let v12_112 = qd[6] + v12_93;
+        let v12_114 = v12_112 * v12_108;
+        let v12_117 = Self::__fma(v12_s103, v12_90, -(qd[5]) * v12_c103);
+        let v12_118 = -(v12_117 * v12_108);
+        let v12_119 = -(v12_112 * v12_117);
+        let v12_122 = 11.52 * v12_s103;
+        let v12_124 = Self::__fma(-(v12_122), v12_93, qd[4] * v12_c103);
+        let v12_127 = 0.005 * v12_112;
+        let v12_129 = 0.0576 * v12_90;
+        let v12_131 = Self::__fma(v12_124, v12_127, -(v12_129) * v12_117);
+        let v12_132 = 0.5 * v12_112 * v12_112;
+        let v12_134 = v12_c103 * v12_93;
+        let v12_135 = qd[4] * v12_s103;
+        let v12_136 = Self::__fma(11.52, v12_134, v12_135);
+        let v12_138 = 0.0576 * v12_108;
+        let v12_141 = Self::__fma(v12_127, v12_136, -(v12_90) * v12_138);
+        let v12_147 = Self::__fma(v12_s142, v12_117, v12_c142 * v12_108);
+        let v12_148 = 0.5 * v12_147 * v12_147;
+        let v12_150 = qd[7] + v12_112;
+        let v12_151 = v12_150 * v12_147;
+        let v12_154 = Self::__fma(-(v12_s142), v12_108, v12_c142 * v12_117);
+        let v12_155 = -(v12_147 * v12_154);
+        let v12_156 = -(v12_150 * v12_154);
+        let v12_158 = Self::__fma((-0.0514), v12_108, 0.0576 * v12_90);
+        let v12_161 = Self::__fma(11.52, v12_134, Self::__fma(10.28, v12_112, v12_135));
+        let v12_163 = 0.08680555555555557 * v12_c142;
+        let v12_165 = 0.08680555555555557 * v12_s142;
+        let v12_167 = Self::__fma(v12_165, v12_161, -(v12_163) * v12_124);
+        let v12_169 = 0.0576 * v12_150;
+        let v12_171 = Self::__fma(-(v12_169), v12_167, -(v12_158) * v12_154);
+        let v12_172 = 0.5 * v12_150 * v12_150;
+        let v12_177 = Self::__fma(-(v12_163), v12_161, -(v12_165) * v12_124);
+        let v12_181 = Self::__fma(-(v12_169), v12_177, -(v12_158) * v12_147);
+        let v12_183 = 0.5 * qd[8] * qd[8];
+        let v12_186 = 0.5 * qd[8] * qd[8] * v12_s184 * v12_s184;
+        let v12_188 = qd[8] * v12_s184;
+        let v12_189 = -(qd[9] * v12_188);
+        let v12_191 = -(qd[8] * qd[8] * v12_c184 * v12_s184);
+        let v12_192 = qd[8] * v12_c184;
+        let v12_193 = qd[9] * v12_192;
+        let v12_194 = 0.5 * qd[9] * qd[9];
+        let v12_200 = Self::__fma(-(v12_c195), v12_188, -(v12_s195) * v12_192);
+        let v12_201 = 0.5 * v12_200 * v12_200;
+        let v12_203 = qd[9] + qd[10];
+        let v12_205 = v12_203 * v12_200;
+        let v12_208 = Self::__fma(-(v12_c195), v12_192, v12_s195 * v12_188);
+        let v12_209 = -(v12_208 * v12_200);
+        let v12_210 = -(v12_203 * v12_208);
+        let v12_212 = qd[9] * v12_s195;
+        let v12_214 = 0.054 * v12_188;
+        let v12_216 = 0.054 * v12_203;
+        let v12_218 = Self::__fma(-(v12_214), v12_208, -(v12_216) * v12_212);
+        let v12_219 = 0.5 * v12_203 * v12_203;
+        let v12_220 = qd[9] * v12_c195;
+        let v12_224 = 0.054 * v12_200;
+        let v12_226 = Self::__fma(-(v12_188), v12_224, v12_216 * v12_220);
+        let v12_232 = Self::__fma(v12_c227, v12_200, v12_s227 * v12_208);
+        let v12_233 = 0.5 * v12_232 * v12_232;
+        let v12_235 = qd[11] + v12_203;
+        let v12_236 = v12_235 * v12_232;
+        let v12_239 = Self::__fma(v12_c227, v12_208, -(v12_s227) * v12_200);
+        let v12_240 = -(v12_232 * v12_239);
+        let v12_241 = -(v12_235 * v12_239);
+        let v12_243 = Self::__fma((-0.0384), v12_200, 0.054 * v12_188);
+        let v12_247 = Self::__fma(0.711111111111111, v12_203, v12_220);
+        let v12_249 = Self::__fma(v12_s227, v12_247, v12_c227 * v12_212);
+        let v12_251 = 0.054 * v12_235;
+        let v12_253 = Self::__fma(-(v12_243), v12_239, -(v12_251) * v12_249);
+        let v12_254 = 0.5 * v12_235 * v12_235;
+        let v12_257 = Self::__fma(-(v12_c227), v12_247, v12_s227 * v12_212);
+        let v12_261 = Self::__fma(-(v12_243), v12_232, -(v12_251) * v12_257);
+        let v12_263 = 0.5 * qd[12] * qd[12];
+        let v12_266 = 0.5 * qd[12] * qd[12] * v12_s264 * v12_s264;
+        let v12_268 = qd[12] * v12_s264;
+        let v12_269 = -(qd[13] * v12_268);
+        let v12_271 = -(qd[12] * qd[12] * v12_c264 * v12_s264);
+        let v12_272 = qd[12] * v12_c264;
+        let v12_273 = qd[13] * v12_272;
+        let v12_274 = 0.5 * qd[13] * qd[13];
+        let v12_280 = Self::__fma(-(v12_s275), v12_272, -(v12_c275) * v12_268);
+        let v12_281 = 0.5 * v12_280 * v12_280;
+        let v12_283 = qd[13] + qd[14];
+        let v12_285 = v12_283 * v12_280;
+        let v12_288 = Self::__fma(-(v12_c275), v12_272, v12_s275 * v12_268);
+        let v12_289 = -(v12_288 * v12_280);
+        let v12_290 = -(v12_283 * v12_288);
+        let v12_292 = qd[13] * v12_s275;
+        let v12_294 = 0.054 * v12_268;
+        let v12_296 = 0.054 * v12_283;
+        let v12_298 = Self::__fma(-(v12_294), v12_288, -(v12_296) * v12_292);
+        let v12_299 = 0.5 * v12_283 * v12_283;
+        let v12_301 = qd[13] * v12_c275;
+        let v12_303 = 0.054 * v12_280;
+        let v12_306 = Self::__fma(-(v12_268), v12_303, v12_296 * v12_301);
+        let v12_312 = Self::__fma(v12_s307, v12_288, v12_c307 * v12_280);
+        let v12_313 = 0.5 * v12_312 * v12_312;
+        let v12_315 = qd[15] + v12_283;
+        let v12_316 = v12_315 * v12_312;
+        let v12_319 = Self::__fma(v12_c307, v12_288, -(v12_s307) * v12_280);
+        let v12_320 = -(v12_312 * v12_319);
+        let v12_321 = -(v12_315 * v12_319);
+        let v12_323 = Self::__fma((-0.0384), v12_280, 0.054 * v12_268);
+        let v12_327 = Self::__fma(0.711111111111111, v12_283, v12_301);
+        let v12_329 = Self::__fma(v12_s307, v12_327, v12_c307 * v12_292);
+        let v12_331 = 0.054 * v12_315;
+        let v12_333 = Self::__fma(-(v12_323), v12_319, -(v12_331) * v12_329);
+        let v12_334 = 0.5 * v12_315 * v12_315;
+        let v12_338 = Self::__fma(-(v12_c307), v12_327, v12_s307 * v12_292);
+        let v12_341 = Self::__fma(-(v12_323), v12_312, -(v12_331) * v12_338);
         <::nalgebra::SVector<
             f64,
             126,
@@ -13879,112 +14072,112 @@ impl AllegroHandRight {
             ::core::hint::black_box(v12_24),
             v12_28,
             ::core::hint::black_box(v12_29),
-            v12_33,
-            ::core::hint::black_box(v12_34),
-            v12_38,
+            v12_37,
+            ::core::hint::black_box(v12_38),
+            v12_45,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_45),
-            v12_48,
             ::core::hint::black_box(v12_52),
-            v12_53,
-            ::core::hint::black_box(v12_63),
-            v12_64,
-            ::core::hint::black_box(v12_70),
+            v12_55,
+            ::core::hint::black_box(v12_59),
+            v12_60,
+            ::core::hint::black_box(v12_72),
+            v12_73,
+            ::core::hint::black_box(v12_80),
             0.0,
             0.0,
-            v12_72,
+            v12_82,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_75),
-            v12_78,
-            ::core::hint::black_box(v12_82),
-            v12_84,
             ::core::hint::black_box(v12_85),
             v12_88,
-            ::core::hint::black_box(v12_90),
-            0.0,
-            0.0,
-            v12_97,
+            ::core::hint::black_box(v12_92),
+            v12_94,
+            ::core::hint::black_box(v12_95),
+            v12_100,
             ::core::hint::black_box(v12_102),
-            v12_106,
-            ::core::hint::black_box(v12_107),
-            v12_113,
+            0.0,
+            0.0,
+            v12_109,
             ::core::hint::black_box(v12_114),
-            v12_120,
+            v12_118,
+            ::core::hint::black_box(v12_119),
+            v12_131,
+            ::core::hint::black_box(v12_132),
+            v12_141,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_127),
-            v12_130,
-            ::core::hint::black_box(v12_134),
-            v12_135,
-            ::core::hint::black_box(v12_144),
-            v12_145,
-            ::core::hint::black_box(v12_151),
+            ::core::hint::black_box(v12_148),
+            v12_151,
+            ::core::hint::black_box(v12_155),
+            v12_156,
+            ::core::hint::black_box(v12_171),
+            v12_172,
+            ::core::hint::black_box(v12_181),
             0.0,
             0.0,
-            v12_153,
+            v12_183,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_156),
-            v12_159,
-            ::core::hint::black_box(v12_161),
-            v12_163,
-            0.0,
-            v12_164,
-            0.0,
-            0.0,
-            0.0,
-            v12_171,
-            ::core::hint::black_box(v12_175),
-            v12_179,
-            ::core::hint::black_box(v12_180),
-            v12_184,
-            ::core::hint::black_box(v12_185),
+            ::core::hint::black_box(v12_186),
             v12_189,
+            ::core::hint::black_box(v12_191),
+            v12_193,
             0.0,
-            0.0,
-            ::core::hint::black_box(v12_196),
-            v12_199,
-            ::core::hint::black_box(v12_203),
-            v12_204,
-            ::core::hint::black_box(v12_214),
-            v12_215,
-            ::core::hint::black_box(v12_221),
-            0.0,
-            0.0,
-            v12_223,
+            v12_194,
             0.0,
             0.0,
             0.0,
+            v12_201,
+            ::core::hint::black_box(v12_205),
+            v12_209,
+            ::core::hint::black_box(v12_210),
+            v12_218,
+            ::core::hint::black_box(v12_219),
+            v12_226,
             0.0,
-            ::core::hint::black_box(v12_226),
-            v12_229,
-            ::core::hint::black_box(v12_231),
-            v12_233,
             0.0,
-            v12_234,
-            0.0,
-            0.0,
-            0.0,
+            ::core::hint::black_box(v12_233),
+            v12_236,
+            ::core::hint::black_box(v12_240),
             v12_241,
-            ::core::hint::black_box(v12_245),
-            v12_249,
-            ::core::hint::black_box(v12_250),
+            ::core::hint::black_box(v12_253),
             v12_254,
-            ::core::hint::black_box(v12_255),
-            v12_259,
+            ::core::hint::black_box(v12_261),
+            0.0,
+            0.0,
+            v12_263,
+            0.0,
+            0.0,
             0.0,
             0.0,
             ::core::hint::black_box(v12_266),
             v12_269,
-            ::core::hint::black_box(v12_273),
+            ::core::hint::black_box(v12_271),
+            v12_273,
+            0.0,
             v12_274,
-            ::core::hint::black_box(v12_284),
-            v12_285,
-            ::core::hint::black_box(v12_291),
+            0.0,
+            0.0,
+            0.0,
+            v12_281,
+            ::core::hint::black_box(v12_285),
+            v12_289,
+            ::core::hint::black_box(v12_290),
+            v12_298,
+            ::core::hint::black_box(v12_299),
+            v12_306,
+            0.0,
+            0.0,
+            ::core::hint::black_box(v12_313),
+            v12_316,
+            ::core::hint::black_box(v12_320),
+            v12_321,
+            ::core::hint::black_box(v12_333),
+            v12_334,
+            ::core::hint::black_box(v12_341),
             0.0,
             0.0,
         ])
@@ -13993,7 +14186,7 @@ impl AllegroHandRight {
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
     /// model does not see (a link's height on a vertical first axis), so only differences of U are given.
     ///
-    /// Operations: 82 multiplications, 22 additions, 15 trigonometric calls.
+    /// Operations: 72 multiplications, 22 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn potential_energy_regressor(
         &self,
@@ -14016,153 +14209,140 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v13_s3, v13_s22, v13_s41, _], [v13_c3, v13_c22, v13_c41, _]) = Self::__sin_cos4_in(
+        let ([v13_s1, v13_s7, v13_s22, _], [v13_c1, v13_c7, v13_c22, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v13_within,
         );
-        let ([v13_s49, v13_s5, v13_s24, v13_s43], [v13_c49, v13_c5, v13_c24, v13_c43]) = Self::__sin_cos4_in(
-            [q[3], q[4], q[5], q[6]],
-            v13_within,
-        );
         let (
-            [v13_s51,
-            v13_s26,
-            v13_s45,
-            v13_s53,
+            [v13_s33,
+            v13_s44,
+            v13_s50,
+            v13_s64,
             ],
-            [v13_c51,
-            v13_c26,
-            v13_c45,
-            v13_c53,
+            [v13_c33,
+            v13_c44,
+            v13_c50,
+            v13_c64,
+            ],
+        ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v13_within);
+        let (
+            [v13_s75,
+            v13_s86,
+            v13_s91,
+            v13_s102,
+            ],
+            [v13_c75,
+            v13_c86,
+            v13_c91,
+            v13_c102,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v13_within);
-        let ([v13_s9, v13_s28, v13_s47, v13_s55], [v13_c9, v13_c28, v13_c47, v13_c55]) = Self::__sin_cos4_in(
-            [q[12], q[13], q[14], q[15]],
-            v13_within,
-        );
-        let v13_1974 = -(9.81 * v13_s26);
-        let v13_7112 = Self::__fma(v13_s45, v13_s26, -(v13_c26) * v13_c45);
-        let v13_7118 = Self::__fma(-(v13_c26), v13_s45, -(v13_c45) * v13_s26);
-        let v13_7132 = Self::__fma(v13_c53, v13_7112, -(v13_s53) * v13_7118);
-        let v13_7138 = Self::__fma(v13_c53, v13_7118, v13_s53 * v13_7112);
-        let v13_13622 = -(0.854997835868664 * v13_c3);
-        let v13_13888 = 0.8549978271231358 * v13_s5;
-        let v13_14465 = 0.854997835868664 * v13_c9;
-        let v13_14784 = Self::__fma(
-            0.08715574269813088 * v13_c28,
-            v13_s9,
-            -(0.9961946980960786) * v13_s28,
-        );
-        let v13_14786 = Self::__fma(
-            -(0.08715574269813088 * v13_s28),
-            v13_s9,
-            -(0.9961946980960786) * v13_c28,
-        );
-        let v13_14788 = Self::__fma(v13_s47, v13_14786, v13_c47 * v13_14784);
-        let v13_14792 = Self::__fma(v13_c47, v13_14786, -(v13_s47) * v13_14784);
-        let v13_14794 = Self::__fma(v13_s55, v13_14792, v13_c55 * v13_14788);
-        let v13_14797 = Self::__fma(-(v13_s55), v13_14788, v13_c55 * v13_14792);
-        let v13_16841 = -(0.854997835868664 * v13_s3);
-        let v13_16842 = Self::__fma(
-            -(0.08715574269813088 * v13_s3),
-            v13_c22,
-            -(0.9961946980960786) * v13_s22,
-        );
-        let v13_16843 = 9.81 * v13_16842;
-        let v13_16844 = Self::__fma(
-            0.08715574269813088 * v13_s3,
-            v13_s22,
-            -(0.9961946980960786) * v13_c22,
-        );
-        let v13_16845 = -(9.81 * v13_16844);
-        let v13_16848 = Self::__fma(v13_s41, v13_16844, v13_c41 * v13_16842);
-        let v13_16849 = 9.81 * v13_16848;
-        let v13_16852 = Self::__fma(v13_c41, v13_16844, -(v13_s41) * v13_16842);
-        let v13_16853 = -(9.81 * v13_16852);
-        let v13_16856 = Self::__fma(v13_s49, v13_16852, v13_c49 * v13_16848);
-        let v13_16857 = 9.81 * v13_16856;
-        let v13_16860 = Self::__fma(v13_c49, v13_16852, -(v13_s49) * v13_16848);
-        let v13_16861 = -(9.81 * v13_16860);
-        let v13_16862 = -(0.8549978271231358 * v13_c5);
-        let v13_16863 = Self::__fma(
-            0.08715574180663972 * v13_s5,
-            v13_s24,
-            0.996194698174074 * v13_c24,
-        );
-        let v13_16864 = 9.81 * v13_16863;
-        let v13_16865 = Self::__fma(
-            0.08715574180663972 * v13_s5,
-            v13_c24,
-            -(0.996194698174074) * v13_s24,
-        );
-        let v13_16866 = 9.81 * v13_16865;
-        let v13_16868 = Self::__fma(
-            v13_c43,
-            v13_16863,
-            0.08715574180663972 * v13_c5 * v13_s43,
-        );
-        let v13_16869 = 9.81 * v13_16868;
-        let v13_16871 = Self::__fma(
-            -(v13_s43),
-            v13_16863,
-            0.08715574180663972 * v13_c5 * v13_c43,
-        );
-        let v13_16872 = -(9.81 * v13_16871);
-        let v13_16875 = Self::__fma(v13_c51, v13_16868, v13_s51 * v13_16871);
-        let v13_16876 = 9.81 * v13_16875;
-        let v13_16879 = Self::__fma(v13_c51, v13_16871, -(v13_s51) * v13_16868);
-        let v13_16880 = -(9.81 * v13_16879);
-        let v13_16881 = 9.81 * v13_c26;
-        let v13_16882 = 9.81 * v13_7118;
-        let v13_16883 = -(9.81 * v13_7112);
-        let v13_16884 = 9.81 * v13_7138;
-        let v13_16885 = -(9.81 * v13_7132);
-        let v13_16886 = 0.854997835868664 * v13_s9;
-        let v13_16887 = 9.81 * v13_14784;
-        let v13_16888 = -(9.81 * v13_14786);
-        let v13_16889 = 9.81 * v13_14788;
-        let v13_16890 = -(9.81 * v13_14792);
-        let v13_16891 = 9.81 * v13_14794;
-        let v13_16892 = -(9.81 * v13_14797);
+        let (
+            [v13_s113,
+            v13_s118,
+            v13_s132,
+            v13_s143,
+            ],
+            [v13_c113,
+            v13_c118,
+            v13_c132,
+            v13_c143,
+            ],
+        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v13_within);
+        let v13_4 = -(0.854997835868664 * v13_s1);
+        let v13_6 = -(0.854997835868664 * v13_c1);
+        let v13_13 = 0.08748866347582698 * v13_s1;
+        let v13_15 = Self::__fma(v13_c7, v13_13, v13_s7);
+        let v13_16 = -(9.772669988322532 * v13_15);
+        let v13_20 = Self::__fma(-(v13_s7), v13_13, v13_c7);
+        let v13_21 = 9.772669988322532 * v13_20;
+        let v13_27 = Self::__fma(v13_s22, v13_20, v13_c22 * v13_15);
+        let v13_28 = -(9.772669988322532 * v13_27);
+        let v13_31 = Self::__fma(v13_c22, v13_20, -(v13_s22) * v13_15);
+        let v13_32 = 9.772669988322532 * v13_31;
+        let v13_38 = Self::__fma(v13_s33, v13_31, v13_c33 * v13_27);
+        let v13_39 = -(9.772669988322532 * v13_38);
+        let v13_42 = Self::__fma(v13_c33, v13_31, -(v13_s33) * v13_27);
+        let v13_43 = 9.772669988322532 * v13_42;
+        let v13_47 = 0.8549978271231358 * v13_s44;
+        let v13_49 = -(0.8549978271231358 * v13_c44);
+        let v13_56 = Self::__fma(11.430052427115957, v13_c50, v13_s44 * v13_s50);
+        let v13_57 = 0.8549978271231358 * v13_56;
+        let v13_60 = 0.0874886625740807 * v13_s44;
+        let v13_62 = Self::__fma(-(v13_c50), v13_60, v13_s50);
+        let v13_63 = -(9.772669989087667 * v13_62);
+        let v13_69 = Self::__fma(v13_c64, v13_56, v13_c44 * v13_s64);
+        let v13_70 = 0.8549978271231358 * v13_69;
+        let v13_73 = Self::__fma(v13_s64, v13_56, -(v13_c44) * v13_c64);
+        let v13_74 = 0.8549978271231358 * v13_73;
+        let v13_80 = Self::__fma(-(v13_c75), v13_69, v13_s75 * v13_73);
+        let v13_81 = -(0.8549978271231358 * v13_80);
+        let v13_84 = Self::__fma(v13_c75, v13_73, v13_s75 * v13_69);
+        let v13_85 = 0.8549978271231358 * v13_84;
+        let v13_88 = -(9.81 * v13_s86);
+        let v13_90 = 9.81 * v13_c86;
+        let v13_96 = Self::__fma(-(v13_c86), v13_s91, -(v13_c91) * v13_s86);
+        let v13_97 = 9.81 * v13_96;
+        let v13_100 = Self::__fma(v13_s91, v13_s86, -(v13_c86) * v13_c91);
+        let v13_101 = -(9.81 * v13_100);
+        let v13_107 = Self::__fma(v13_c102, v13_96, v13_s102 * v13_100);
+        let v13_108 = 9.81 * v13_107;
+        let v13_111 = Self::__fma(v13_c102, v13_100, -(v13_s102) * v13_96);
+        let v13_112 = -(9.81 * v13_111);
+        let v13_115 = 0.854997835868664 * v13_s113;
+        let v13_117 = 0.854997835868664 * v13_c113;
+        let v13_123 = 0.08748866347582698 * v13_s113;
+        let v13_125 = Self::__fma(-(v13_c118), v13_123, v13_s118);
+        let v13_126 = -(9.772669988322532 * v13_125);
+        let v13_130 = Self::__fma(v13_s118, v13_123, v13_c118);
+        let v13_131 = 9.772669988322532 * v13_130;
+        let v13_137 = Self::__fma(v13_s132, v13_130, v13_c132 * v13_125);
+        let v13_138 = -(9.772669988322532 * v13_137);
+        let v13_141 = Self::__fma(v13_c132, v13_130, -(v13_s132) * v13_125);
+        let v13_142 = 9.772669988322532 * v13_141;
+        let v13_148 = Self::__fma(v13_s143, v13_141, v13_c143 * v13_137);
+        let v13_149 = -(9.772669988322532 * v13_148);
+        let v13_152 = Self::__fma(-(v13_s143), v13_137, v13_c143 * v13_141);
+        let v13_153 = 9.772669988322532 * v13_152;
         <::nalgebra::SVector<
             f64,
             126,
         >>::from([
             0.0,
-            ::core::hint::black_box(v13_16841),
-            v13_13622,
+            ::core::hint::black_box(v13_4),
+            v13_6,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16843),
+            ::core::hint::black_box(v13_16),
             0.0,
-            ::core::hint::black_box(v13_16845),
+            ::core::hint::black_box(v13_21),
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16849,
+            v13_28,
             0.0,
-            v13_16853,
+            v13_32,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16857),
+            ::core::hint::black_box(v13_39),
             0.0,
-            ::core::hint::black_box(v13_16861),
+            ::core::hint::black_box(v13_43),
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_13888),
-            v13_16862,
+            ::core::hint::black_box(v13_47),
+            v13_49,
             0.0,
             0.0,
             0.0,
@@ -14170,26 +14350,26 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            v13_16864,
-            ::core::hint::black_box(v13_16866),
+            v13_57,
+            ::core::hint::black_box(v13_63),
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16869,
+            v13_70,
             0.0,
-            v13_16872,
+            v13_74,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16876),
+            ::core::hint::black_box(v13_81),
             0.0,
-            ::core::hint::black_box(v13_16880),
+            ::core::hint::black_box(v13_85),
             0.0,
             0.0,
             0.0,
@@ -14199,66 +14379,66 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_1974),
+            ::core::hint::black_box(v13_88),
             0.0,
-            ::core::hint::black_box(v13_16881),
+            ::core::hint::black_box(v13_90),
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16882,
+            v13_97,
             0.0,
-            v13_16883,
+            v13_101,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16884),
+            ::core::hint::black_box(v13_108),
             0.0,
-            ::core::hint::black_box(v13_16885),
+            ::core::hint::black_box(v13_112),
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16886),
-            v13_14465,
+            ::core::hint::black_box(v13_115),
+            v13_117,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16887),
+            ::core::hint::black_box(v13_126),
             0.0,
-            ::core::hint::black_box(v13_16888),
+            ::core::hint::black_box(v13_131),
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_16889,
+            v13_138,
             0.0,
-            v13_16890,
+            v13_142,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16891),
+            ::core::hint::black_box(v13_149),
             0.0,
-            ::core::hint::black_box(v13_16892),
+            ::core::hint::black_box(v13_153),
             0.0,
             0.0,
         ])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
-    /// Operations: 394 multiplications, 277 additions, 12 trigonometric calls.
+    /// Operations: 358 multiplications, 277 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     fn __kinetic_energy(
         &self,
@@ -14279,600 +14459,569 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
+        let ([v14_s29, v14_s22, v14_s1, v14_s57], [v14_c29, v14_c22, v14_c1, v14_c57]) = Self::__sin_cos4_in(
+            [q[1], q[2], q[3], q[5]],
+            v14_within,
+        );
         let (
-            [v14_s22,
-            v14_s41,
-            v14_s49,
-            v14_s24,
+            [v14_s49,
+            v14_s47,
+            v14_s187,
+            v14_s105,
             ],
-            [v14_c22,
-            v14_c41,
-            v14_c49,
-            v14_c24,
-            ],
-        ) = Self::__sin_cos4_in([q[1], q[2], q[3], q[5]], v14_within);
-        let (
-            [v14_s43,
-            v14_s51,
-            v14_s26,
-            v14_s45,
-            ],
-            [v14_c43,
-            v14_c51,
-            v14_c26,
-            v14_c45,
+            [v14_c49,
+            v14_c47,
+            v14_c187,
+            v14_c105,
             ],
         ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v14_within);
         let (
-            [v14_s53,
-            v14_s28,
-            v14_s47,
-            v14_s55,
+            [v14_s107,
+            v14_s127,
+            v14_s8,
+            v14_s5,
             ],
-            [v14_c53,
-            v14_c28,
-            v14_c47,
-            v14_c55,
+            [v14_c107,
+            v14_c127,
+            v14_c8,
+            v14_c5,
             ],
         ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v14_within);
-        let v14_174 = Self::__fma(0.000005669248, v14_s49, 0.0000012936 * v14_c49);
-        let v14_176 = Self::__fma(0.0000012936, v14_s49, 0.0000176458 * v14_c49);
-        let v14_178 = Self::__fma(
-            -(v14_s49),
-            v14_176,
+        let v14_3 = 2.046301563229203 + v14_c1;
+        let v14_10 = v14_s5 * v14_s8;
+        let v14_11 = 2.260032102728732 + v14_c5;
+        let v14_14 = Self::__fma(-(v14_c8), v14_11, v14_10);
+        let v14_15 = Self::__fma((-0.7111111111111111), v14_c5, (-5.770819017972625))
+            + v14_14;
+        let v14_21 = Self::__fma((-1.4030612244897958), v14_c1, (-6.3190876433349175))
+            + v14_s1;
+        let v14_24 = v14_c22 * v14_21;
+        let v14_26 = Self::__fma(1.4030612244897958, v14_s1, 4.308646859995716 + v14_c1);
+        let v14_27 = v14_s22 * v14_26;
+        let v14_28 = (-17.066330194062747) + v14_24 + v14_27;
+        let v14_32 = v14_c22 * v14_26;
+        let v14_33 = v14_s22 * v14_21;
+        let v14_34 = (-11.81448588020881) - v14_32 + v14_33;
+        let v14_37 = Self::__fma(v14_s29, v14_34, -(v14_c29) * v14_28);
+        let v14_40 = Self::__fma((-1.4222222222222223), v14_c5, (-2.910295556592644))
+            + v14_14;
+        let v14_43 = 0.9633758583021224 + v14_c5;
+        let v14_54 = v14_s47 * v14_s49;
+        let v14_55 = Self::__fma(-(v14_c47), v14_c49, v14_54);
+        let v14_56 = Self::__fma((-2.9039548022598867), v14_c47, (-3.6393847152578624))
+            + v14_55;
+        let v14_60 = v14_s47 * v14_c49;
+        let v14_62 = Self::__fma(v14_c47, v14_s49, v14_60);
+        let v14_64 = Self::__fma((-0.7127272727272728), v14_s47, v14_c47);
+        let v14_66 = Self::__fma(1.403061224489796, v14_s47, v14_c47);
+        let v14_68 = 1.403061224489796 * v14_s49;
+        let v14_70 = Self::__fma(v14_c49, v14_66, v14_68 * v14_64);
+        let v14_73 = 3.54 * v14_s57;
+        let v14_75 = 7.9799999999999995 * v14_s57;
+        let v14_77 = 2.263333333333333 * v14_c57;
+        let v14_79 = Self::__fma(
+            -(v14_77),
+            v14_70,
+            Self::__fma(-(v14_73), v14_56, Self::__fma(-(v14_75), v14_55, v14_62)),
+        );
+        let v14_82 = 1.2532511568105869 + v14_c47;
+        let v14_84 = v14_24 + v14_27;
+        let v14_86 = v14_33 - v14_32;
+        let v14_88 = Self::__fma(v14_s29, v14_86, -(v14_c29) * v14_84);
+        let v14_90 = Self::__fma(0.7127272727272728, v14_c1, v14_s1);
+        let v14_92 = Self::__fma((-0.7127272727272728), v14_s1, v14_c1);
+        let v14_94 = Self::__fma(v14_c22, v14_92, -(v14_s22) * v14_90);
+        let v14_98 = Self::__fma(v14_c22, v14_90, v14_s22 * v14_92);
+        let v14_100 = Self::__fma(-(v14_s29), v14_98, v14_c29 * v14_94);
+        let v14_109 = v14_s105 * v14_s107;
+        let v14_113 = Self::__fma(-(v14_c105), v14_c107, v14_109);
+        let v14_114 = Self::__fma((-0.7111111111111111), v14_c107, (-0.6850672770148425))
+            + v14_113;
+        let v14_117 = Self::__fma(-(v14_c5), v14_c8, v14_10);
+        let v14_118 = Self::__fma((-0.7111111111111111), v14_c5, (-0.6850672770148425))
+            + v14_117;
+        let v14_120 = qd[7] * qd[7];
+        let v14_122 = Self::__fma(
+            1.4030612244897958,
+            v14_s5,
+            4.308646859995716 + v14_c5,
+        );
+        let v14_123 = v14_c8 * v14_122;
+        let v14_124 = Self::__fma((-1.4030612244897958), v14_c5, (-6.3190876433349175))
+            + v14_s5;
+        let v14_125 = v14_s8 * v14_124;
+        let v14_126 = (-11.81448588020881) - v14_123 + v14_125;
+        let v14_130 = v14_s8 * v14_122;
+        let v14_131 = v14_c8 * v14_124;
+        let v14_132 = (-17.066330194062747) + v14_130 + v14_131;
+        let v14_135 = Self::__fma(-(v14_c127), v14_132, v14_s127 * v14_126);
+        let v14_137 = Self::__fma(4.382535559678417, v14_s1, v14_c1);
+        let v14_139 = Self::__fma(13.640847247990106, v14_c1, v14_s1);
+        let v14_141 = Self::__fma(
+            v14_s1,
+            v14_139,
             Self::__fma(
-                v14_c49,
-                v14_174,
-                Self::__fma((-0.000017224704), v14_s49, 0.00000285079817622615),
+                -(v14_c1),
+                v14_137,
+                Self::__fma(13.315324675324675, v14_s1, (-2.2037710082144017)),
             ),
         );
-        let v14_179 = v14_s41 * v14_178;
-        let v14_182 = Self::__fma(
-            v14_s49,
-            v14_174,
+        let v14_142 = v14_s22 * v14_141;
+        let v14_145 = Self::__fma(
+            v14_s1,
+            v14_137,
             Self::__fma(
-                v14_c49,
-                v14_176,
-                Self::__fma(0.000034449408, v14_c49, 0.000066037292376807),
+                v14_c1,
+                v14_139,
+                Self::__fma(26.63064935064935, v14_c1, 51.04923653123608),
             ),
         );
-        let v14_184 = Self::__fma(v14_c41, v14_182, v14_179);
-        let v14_186 = Self::__fma((-0.0000176458), v14_s49, 0.0000012936 * v14_c49);
-        let v14_188 = Self::__fma((-0.0000012936), v14_s49, 0.000005669248 * v14_c49);
-        let v14_190 = Self::__fma(
-            v14_c49,
-            v14_188,
-            Self::__fma(-(v14_s49), v14_186, 0.0000266287347075153),
+        let v14_147 = Self::__fma(-(v14_c22), v14_145, v14_142);
+        let v14_149 = Self::__fma((-13.640847247990106), v14_s1, v14_c1);
+        let v14_151 = Self::__fma((-4.382535559678417), v14_c1, v14_s1);
+        let v14_153 = Self::__fma(
+            v14_c1,
+            v14_151,
+            Self::__fma(v14_s1, v14_149, (-20.58498354013242)),
         );
-        let v14_192 = v14_c41 * v14_178;
-        let v14_193 = Self::__fma(v14_s41, v14_190, v14_192);
-        let v14_195 = Self::__fma(0.00044856, v14_c49, 0.00101376);
-        let v14_197 = v14_s41 * v14_s49;
-        let v14_198 = Self::__fma(v14_c41, v14_195, (-0.00044856) * v14_197);
-        let v14_199 = Self::__fma(
-            v14_s41,
-            v14_193,
+        let v14_155 = v14_c22 * v14_141;
+        let v14_156 = Self::__fma(v14_s22, v14_153, v14_155);
+        let v14_158 = 2.260032102728732 + v14_c1;
+        let v14_160 = v14_s22 * v14_s1;
+        let v14_161 = Self::__fma(-(v14_c22), v14_158, v14_160);
+        let v14_162 = Self::__fma(
+            v14_s22,
+            v14_156,
             Self::__fma(
-                v14_c41,
-                v14_184,
-                Self::__fma(0.108, v14_198, 0.0002613732875979549),
+                v14_c22,
+                v14_147,
+                Self::__fma(37.44935064935065, v14_161, (-202.05108812457863)),
             ),
         );
-        let v14_204 = v14_s49 * v14_c41;
-        let v14_205 = Self::__fma(v14_s41, v14_195, 0.00044856 * v14_204);
-        let v14_206 = Self::__fma(
-            v14_c41,
-            v14_193,
-            Self::__fma(
-                -(v14_s41),
-                v14_184,
-                Self::__fma((-0.054), v14_205, 0.0000042343545689576),
-            ),
-        );
-        let v14_208 = Self::__fma(v14_c22, v14_206, -(v14_s22) * v14_199);
-        let v14_211 = Self::__fma(v14_c41, v14_190, -v14_179);
-        let v14_214 = Self::__fma(-(v14_s41), v14_182, v14_192);
-        let v14_216 = Self::__fma(
-            v14_c41,
-            v14_211,
-            Self::__fma(-(v14_s41), v14_214, 0.0000796647061621031),
-        );
-        let v14_219 = Self::__fma(-(v14_s22), v14_206, v14_c22 * v14_216);
-        let v14_221 = Self::__fma(
+        let v14_168 = Self::__fma(v14_s22, v14_158, v14_s1 * v14_c22);
+        let v14_169 = Self::__fma(
             v14_c22,
-            v14_219,
-            Self::__fma(-(v14_s22), v14_208, 0.00000101666658333),
+            v14_156,
+            Self::__fma(
+                -(v14_s22),
+                v14_147,
+                Self::__fma(18.724675324675324, v14_168, (-3.2733105820636985)),
+            ),
         );
-        let v14_222 = Self::__fma(
-            (-0.000001255968),
-            v14_s49,
-            Self::__fma(0.0000017622, v14_c49, 0.00000793657186922407),
+        let v14_171 = Self::__fma(v14_c29, v14_169, -(v14_s29) * v14_162);
+        let v14_174 = Self::__fma(v14_c22, v14_153, -v14_142);
+        let v14_177 = Self::__fma(v14_s22, v14_145, v14_155);
+        let v14_179 = Self::__fma(
+            v14_c22,
+            v14_174,
+            Self::__fma(-(v14_s22), v14_177, (-61.583724615107535)),
         );
-        let v14_223 = v14_c41 * v14_222;
-        let v14_224 = Self::__fma(
-            0.0000017622,
-            v14_s49,
-            Self::__fma(0.000001255968, v14_c49, 0.0000054115225794551),
+        let v14_182 = Self::__fma(-(v14_s29), v14_169, v14_c29 * v14_179);
+        let v14_184 = Self::__fma(
+            v14_c29,
+            v14_182,
+            Self::__fma(-(v14_s29), v14_171, (-0.7859203643552876)),
         );
-        let v14_225 = v14_s41 * v14_224;
-        let v14_226 = 0.0000214347646011766 + v14_223 - v14_225;
-        let v14_228 = v14_c41 * v14_224;
-        let v14_229 = v14_s41 * v14_222;
-        let v14_230 = 0.0000148386162019941 + v14_228 + v14_229;
-        let v14_232 = Self::__fma(v14_s22, v14_230, -(v14_c22) * v14_226);
-        let v14_234 = v14_225 - v14_223;
-        let v14_236 = v14_228 + v14_229;
-        let v14_238 = Self::__fma(v14_s22, v14_236, v14_c22 * v14_234);
-        let v14_240 = Self::__fma(0.0000017622, v14_s49, 0.000001255968 * v14_c49);
-        let v14_242 = Self::__fma(0.000001255968, v14_s49, (-0.0000017622) * v14_c49);
-        let v14_244 = Self::__fma(v14_c41, v14_242, v14_s41 * v14_240);
-        let v14_248 = Self::__fma(v14_c41, v14_240, -(v14_s41) * v14_242);
-        let v14_250 = Self::__fma(v14_s22, v14_248, v14_c22 * v14_244);
-        let v14_252 = Self::__fma(
-            0.108,
-            v14_198,
-            Self::__fma(0.000034449408, v14_c49, 0.0002795643264997944),
+        let v14_189 = 2.260032102728732 + v14_c107;
+        let v14_191 = Self::__fma(-(v14_c105), v14_189, v14_109);
+        let v14_192 = Self::__fma(4.382535559678417, v14_s107, v14_c107);
+        let v14_194 = Self::__fma(13.640847247990106, v14_c107, v14_s107);
+        let v14_196 = Self::__fma(
+            v14_c107,
+            v14_194,
+            Self::__fma(
+                v14_s107,
+                v14_192,
+                Self::__fma(26.63064935064935, v14_c107, 51.04923653123608),
+            ),
         );
-        let v14_253 = Self::__fma(
-            0.054,
-            v14_198,
-            Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206),
+        let v14_200 = Self::__fma(
+            -(v14_c107),
+            v14_192,
+            Self::__fma(
+                v14_s107,
+                v14_194,
+                Self::__fma(13.315324675324675, v14_s107, (-2.2037710082144017)),
+            ),
         );
-        let v14_254 = v14_c49 * v14_c41;
-        let v14_255 = 0.00044856 * (v14_254 - v14_197);
-        let v14_256 = Self::__fma(
-            0.054,
-            v14_255,
-            Self::__fma(0.000017224704, v14_c49, 0.000016593864),
+        let v14_201 = v14_s105 * v14_200;
+        let v14_202 = Self::__fma(-(v14_c105), v14_196, v14_201);
+        let v14_204 = v14_c105 * v14_200;
+        let v14_205 = Self::__fma((-13.640847247990106), v14_s107, v14_c107);
+        let v14_207 = Self::__fma((-4.382535559678417), v14_c107, v14_s107);
+        let v14_209 = Self::__fma(
+            v14_c107,
+            v14_207,
+            Self::__fma(v14_s107, v14_205, (-20.58498354013242)),
         );
-        let v14_257 = Self::__fma(0.000034449408, v14_c49, 0.0000704938774427206);
-        let v14_258 = Self::__fma(0.000017224704, v14_c49, 0.000016593864);
-        let v14_260 = Self::__fma(0.00071064, v14_c51, 0.00285784);
-        let v14_261 = v14_c43 * v14_260;
-        let v14_262 = v14_s51 * v14_s43;
-        let v14_263 = Self::__fma((-0.00071064), v14_262, 0.00165672) + v14_261;
-        let v14_264 = Self::__fma((-0.00071064), v14_262, v14_261);
-        let v14_265 = Self::__fma(
-            0.0354,
-            v14_264,
-            Self::__fma(0.000073053792, v14_c51, 0.00024325446936888988),
+        let v14_211 = Self::__fma(v14_s105, v14_209, v14_204);
+        let v14_213 = Self::__fma(
+            v14_s105,
+            v14_211,
+            Self::__fma(
+                v14_c105,
+                v14_202,
+                Self::__fma(37.44935064935065, v14_191, (-202.05108812457863)),
+            ),
         );
-        let v14_267 = Self::__fma(
-            0.000008042076,
-            v14_c51,
-            Self::__fma(0.000011283525, v14_s51, 0.00000818299639785789),
+        let v14_219 = Self::__fma(v14_s105, v14_189, v14_c105 * v14_s107);
+        let v14_221 = Self::__fma(
+            v14_c105,
+            v14_211,
+            Self::__fma(
+                -(v14_s105),
+                v14_202,
+                Self::__fma(18.724675324675324, v14_219, (-3.2733105820636985)),
+            ),
         );
-        let v14_268 = v14_c43 * v14_267;
-        let v14_269 = Self::__fma(
-            0.000011283525,
-            v14_c51,
-            Self::__fma((-0.000008042076), v14_s51, 0.000011844769255572),
+        let v14_223 = Self::__fma(v14_c187, v14_221, -(v14_s187) * v14_213);
+        let v14_226 = Self::__fma(v14_s105, v14_196, v14_204);
+        let v14_229 = Self::__fma(v14_c105, v14_209, -v14_201);
+        let v14_231 = Self::__fma(
+            v14_c105,
+            v14_229,
+            Self::__fma(-(v14_s105), v14_226, (-61.583724615107535)),
         );
-        let v14_270 = v14_s43 * v14_269;
-        let v14_271 = 0.000000795929506936549 + v14_268 + v14_270;
-        let v14_273 = Self::__fma(v14_c24, v14_271, -(v14_s24) * v14_265);
-        let v14_276 = v14_s51 * v14_c43;
-        let v14_277 = Self::__fma(v14_s43, v14_260, 0.00071064 * v14_276);
-        let v14_278 = v14_s24 * v14_277;
-        let v14_280 = Self::__fma(0.0000052283, v14_c51, 0.0000338903173333 * v14_s51);
-        let v14_282 = Self::__fma(0.0000639503893333, v14_c51, 0.0000052283 * v14_s51);
+        let v14_234 = Self::__fma(-(v14_s187), v14_221, v14_c187 * v14_231);
+        let v14_236 = Self::__fma(
+            v14_c187,
+            v14_234,
+            Self::__fma(-(v14_s187), v14_223, (-0.7859203643552876)),
+        );
+        let v14_238 = 0.9633758583021224 + v14_c1;
+        let v14_240 = Self::__fma(1.4030612244897958, v14_s107, 4.308646859995716)
+            + v14_c107;
+        let v14_241 = v14_c105 * v14_240;
+        let v14_242 = Self::__fma(
+            (-1.4030612244897958),
+            v14_c107,
+            (-6.3190876433349175) + v14_s107,
+        );
+        let v14_243 = v14_s105 * v14_242;
+        let v14_244 = v14_243 - v14_241;
+        let v14_246 = v14_s105 * v14_240;
+        let v14_247 = v14_c105 * v14_242;
+        let v14_248 = v14_246 + v14_247;
+        let v14_250 = Self::__fma(-(v14_c187), v14_248, v14_s187 * v14_244);
+        let v14_254 = Self::__fma(-(v14_c1), v14_c22, v14_160);
+        let v14_255 = Self::__fma((-0.7111111111111111), v14_c1, (-0.6850672770148425))
+            + v14_254;
+        let v14_258 = Self::__fma(6.482091183233555, v14_s47, v14_c47);
+        let v14_260 = Self::__fma(12.231583752519938, v14_c47, v14_s47);
+        let v14_262 = Self::__fma(
+            v14_s47,
+            v14_260,
+            Self::__fma(
+                -(v14_c47),
+                v14_258,
+                Self::__fma(6.986381041638773, v14_s47, (-0.4885034040888127)),
+            ),
+        );
+        let v14_263 = v14_s49 * v14_262;
+        let v14_266 = Self::__fma(
+            v14_c47,
+            v14_260,
+            Self::__fma(
+                v14_s47,
+                v14_258,
+                Self::__fma(13.972762083277546, v14_c47, 36.47548788226096),
+            ),
+        );
+        let v14_268 = Self::__fma(-(v14_c49), v14_266, v14_263);
+        let v14_270 = 4.021501744906 + v14_c47;
+        let v14_272 = Self::__fma(v14_s49, v14_270, v14_60);
+        let v14_273 = v14_c49 * v14_262;
+        let v14_274 = Self::__fma((-12.231583752519938), v14_s47, v14_c47);
+        let v14_276 = Self::__fma((-6.482091183233555), v14_c47, v14_s47);
+        let v14_278 = Self::__fma(
+            v14_c47,
+            v14_276,
+            Self::__fma(v14_s47, v14_274, (-8.249786223537631)),
+        );
+        let v14_280 = Self::__fma(v14_s49, v14_278, v14_273);
+        let v14_282 = Self::__fma(
+            v14_c49,
+            v14_280,
+            Self::__fma(
+                -(v14_s49),
+                v14_268,
+                Self::__fma(2.405816039630473, v14_272, (-0.258643023247677)),
+            ),
+        );
         let v14_284 = Self::__fma(
-            -(v14_s51),
+            (-1.403061224489796),
+            v14_c47,
+            (-1.472849703928687) + v14_s47,
+        );
+        let v14_285 = v14_c49 * v14_284;
+        let v14_286 = Self::__fma(1.403061224489796, v14_s47, 1.0175228881022622)
+            + v14_c47;
+        let v14_287 = v14_s49 * v14_286;
+        let v14_288 = (-0.14785273317476358) + v14_285 + v14_287;
+        let v14_291 = 1.538181818181818 * v14_s57;
+        let v14_293 = 5.423280224929709 * v14_c57;
+        let v14_295 = Self::__fma(
+            v14_c57,
             v14_282,
+            Self::__fma(-(v14_291), v14_288, v14_293 * v14_272),
+        );
+        let v14_297 = v14_125 - v14_123;
+        let v14_299 = v14_130 + v14_131;
+        let v14_301 = Self::__fma(-(v14_c127), v14_299, v14_s127 * v14_297);
+        let v14_303 = Self::__fma((-0.7111111111111111), v14_c107, (-5.770819017972625))
+            + v14_191;
+        let v14_305 = Self::__fma((-0.7111111111111111), v14_c1, (-5.770819017972625))
+            + v14_161;
+        let v14_309 = Self::__fma(v14_s8, v14_11, v14_s5 * v14_c8);
+        let v14_310 = Self::__fma(13.640847247990106, v14_c5, v14_s5);
+        let v14_312 = Self::__fma(4.382535559678417, v14_s5, v14_c5);
+        let v14_314 = Self::__fma(
+            -(v14_c5),
+            v14_312,
             Self::__fma(
-                v14_c51,
+                v14_s5,
+                v14_310,
+                Self::__fma(13.315324675324675, v14_s5, (-2.2037710082144017)),
+            ),
+        );
+        let v14_315 = v14_s8 * v14_314;
+        let v14_318 = Self::__fma(
+            v14_c5,
+            v14_310,
+            Self::__fma(
+                v14_s5,
+                v14_312,
+                Self::__fma(26.63064935064935, v14_c5, 51.04923653123608),
+            ),
+        );
+        let v14_320 = Self::__fma(-(v14_c8), v14_318, v14_315);
+        let v14_322 = Self::__fma((-4.382535559678417), v14_c5, v14_s5);
+        let v14_324 = Self::__fma((-13.640847247990106), v14_s5, v14_c5);
+        let v14_326 = Self::__fma(
+            v14_s5,
+            v14_324,
+            Self::__fma(v14_c5, v14_322, (-20.58498354013242)),
+        );
+        let v14_328 = v14_c8 * v14_314;
+        let v14_329 = Self::__fma(v14_s8, v14_326, v14_328);
+        let v14_331 = Self::__fma(
+            v14_c8,
+            v14_329,
+            Self::__fma(
+                -(v14_s8),
+                v14_320,
+                Self::__fma(18.724675324675324, v14_309, (-3.2733105820636985)),
+            ),
+        );
+        let v14_335 = Self::__fma(
+            v14_s8,
+            v14_329,
+            Self::__fma(
+                v14_c8,
+                v14_320,
+                Self::__fma(37.44935064935065, v14_14, (-202.05108812457863)),
+            ),
+        );
+        let v14_337 = Self::__fma(-(v14_s127), v14_335, v14_c127 * v14_331);
+        let v14_341 = Self::__fma(v14_s8, v14_318, v14_328);
+        let v14_344 = Self::__fma(v14_c8, v14_326, -v14_315);
+        let v14_346 = Self::__fma(
+            v14_c8,
+            v14_344,
+            Self::__fma(-(v14_s8), v14_341, (-61.583724615107535)),
+        );
+        let v14_348 = Self::__fma(v14_c127, v14_346, -(v14_s127) * v14_331);
+        let v14_350 = Self::__fma(
+            v14_c127,
+            v14_348,
+            Self::__fma(-(v14_s127), v14_337, (-0.7859203643552876)),
+        );
+        let v14_352 = 2.8646876472327447 + v14_c47;
+        let v14_354 = Self::__fma((-0.7127272727272728), v14_s5, v14_c5);
+        let v14_356 = Self::__fma(0.7127272727272728, v14_c5, v14_s5);
+        let v14_358 = Self::__fma(v14_c8, v14_356, v14_s8 * v14_354);
+        let v14_362 = Self::__fma(v14_c8, v14_354, -(v14_s8) * v14_356);
+        let v14_364 = Self::__fma(v14_c127, v14_362, -(v14_s127) * v14_358);
+        let v14_367 = Self::__fma(v14_s49, v14_266, v14_273);
+        let v14_370 = Self::__fma(v14_c49, v14_278, -v14_263);
+        let v14_372 = Self::__fma(
+            v14_c49,
+            v14_370,
+            Self::__fma(-(v14_s49), v14_367, (-0.8302838226151253)),
+        );
+        let v14_374 = (-11.81448588020881) - v14_241 + v14_243;
+        let v14_376 = (-17.066330194062747) + v14_246 + v14_247;
+        let v14_378 = Self::__fma(-(v14_c187), v14_376, v14_s187 * v14_374);
+        let v14_380 = v14_c49 * v14_270;
+        let v14_381 = (-2.3313069908814588) + v14_54 - v14_380;
+        let v14_382 = v14_54 - v14_380;
+        let v14_383 = Self::__fma((-2.9039548022598867), v14_c47, (-9.669586823021703))
+            + v14_382;
+        let v14_385 = v14_c49 * v14_286;
+        let v14_386 = v14_s49 * v14_284;
+        let v14_387 = (-0.09897065222170856) - v14_385 + v14_386;
+        let v14_389 = 3.128129602356407 * v14_s57;
+        let v14_391 = Self::__fma(v14_c57, v14_387, -(v14_389) * v14_383);
+        let v14_397 = Self::__fma(
+            v14_c49,
+            v14_268,
+            Self::__fma(
+                v14_s49,
                 v14_280,
-                Self::__fma((-0.000036526896), v14_s51, 0.00000255404234759754),
+                Self::__fma(4.811632079260946, v14_382, (-6.447880782269934)),
             ),
         );
-        let v14_285 = v14_c43 * v14_284;
-        let v14_286 = Self::__fma(
-            0.0000052283,
-            v14_c51,
-            (-0.0000639503893333) * v14_s51,
-        );
-        let v14_288 = Self::__fma(
-            0.0000338903173333,
-            v14_c51,
-            (-0.0000052283) * v14_s51,
-        );
-        let v14_290 = Self::__fma(
-            v14_c51,
-            v14_288,
-            Self::__fma(-(v14_s51), v14_286, 0.0000431323573125218),
-        );
-        let v14_292 = Self::__fma(v14_s43, v14_290, v14_285);
-        let v14_294 = v14_s43 * v14_284;
-        let v14_297 = Self::__fma(
-            v14_c51,
-            v14_282,
+        let v14_400 = Self::__fma(v14_c57, v14_397, -(v14_291) * v14_387);
+        let v14_403 = 1.3592181014861426 * v14_s57;
+        let v14_405 = Self::__fma(
+            v14_c57,
+            v14_400,
             Self::__fma(
-                v14_s51,
-                v14_280,
-                Self::__fma(0.000073053792, v14_c51, 0.000190704793294825),
-            ),
-        );
-        let v14_299 = Self::__fma(v14_c43, v14_297, v14_294);
-        let v14_301 = Self::__fma(
-            v14_c43,
-            v14_299,
-            Self::__fma(
-                v14_s43,
-                v14_292,
-                Self::__fma(0.0354, v14_264, 0.0000337114550939419),
-            ),
-        );
-        let v14_303 = Self::__fma(v14_c24, v14_301, -(v14_s24) * v14_271);
-        let v14_305 = Self::__fma(
-            v14_c24,
-            v14_303,
-            Self::__fma(
-                -(v14_s24),
-                v14_273,
+                -(v14_291),
+                v14_391,
                 Self::__fma(
-                    0.01,
-                    v14_278,
-                    Self::__fma(0.0798, v14_263, 0.0001902677488544998),
+                    -(v14_403),
+                    v14_272,
+                    Self::__fma(10.846560449859417, v14_381, (-36.391895808293285)),
                 ),
             ),
         );
-        let v14_308 = Self::__fma(
-            v14_c43,
-            v14_292,
-            Self::__fma(
-                -(v14_s43),
-                v14_299,
-                Self::__fma((-0.0177), v14_277, 0.00000135226331844583),
-            ),
-        );
-        let v14_310 = v14_c43 * v14_269;
-        let v14_311 = v14_s43 * v14_267;
-        let v14_312 = 0.00000118904291699917 + v14_310 - v14_311;
-        let v14_314 = v14_c24 * v14_277;
-        let v14_315 = Self::__fma(
-            v14_c24,
-            v14_308,
-            Self::__fma(-(v14_s24), v14_312, (-0.0399) * v14_314),
-        );
-        let v14_317 = v14_s24 * v14_264;
-        let v14_318 = Self::__fma(
-            0.0177,
-            v14_264,
-            Self::__fma(0.000073053792, v14_c51, 0.0002092762955259103),
-        );
-        let v14_320 = v14_268 + v14_270;
-        let v14_322 = Self::__fma(
-            -(v14_s24),
-            v14_318,
-            Self::__fma(
-                (-0.0399),
-                v14_317,
-                Self::__fma(v14_c24, v14_320, (-0.005) * v14_277),
-            ),
-        );
-        let v14_324 = v14_c51 * v14_c43;
-        let v14_325 = 0.00071064 * (v14_324 - v14_262);
-        let v14_326 = Self::__fma(
-            0.0177,
-            v14_325,
-            Self::__fma(0.000036526896, v14_c51, 0.0000457773746667),
-        );
-        let v14_328 = v14_c51 * v14_s43;
-        let v14_329 = 0.00071064 * (v14_276 + v14_328);
-        let v14_330 = v14_s24 * v14_325;
-        let v14_331 = Self::__fma((-0.000011283525), v14_c51, 0.000008042076 * v14_s51);
-        let v14_333 = Self::__fma(0.000008042076, v14_c51, 0.000011283525 * v14_s51);
-        let v14_335 = Self::__fma(v14_c43, v14_333, -(v14_s43) * v14_331);
-        let v14_337 = Self::__fma(
-            v14_c24,
-            v14_335,
-            Self::__fma(
-                -(v14_s24),
-                v14_326,
-                Self::__fma((-0.0399), v14_330, (-0.005) * v14_329),
-            ),
-        );
-        let v14_340 = Self::__fma(-(v14_s43), v14_297, v14_285);
-        let v14_343 = Self::__fma(v14_c43, v14_290, -v14_294);
-        let v14_345 = Self::__fma(
-            v14_c43,
-            v14_343,
-            Self::__fma(-(v14_s43), v14_340, 0.00000434097290977866),
-        );
-        let v14_346 = v14_311 - v14_310;
-        let v14_350 = Self::__fma(v14_c43, v14_331, v14_s43 * v14_333);
-        let v14_352 = Self::__fma(0.000073053792, v14_c51, 0.0002092762955259103);
-        let v14_353 = Self::__fma(0.000036526896, v14_c51, 0.0000457773746667);
-        let v14_355 = v14_s45 * v14_s53;
-        let v14_356 = Self::__fma(0.00044856, v14_c53, 0.00101376);
-        let v14_358 = Self::__fma(v14_c45, v14_356, (-0.00044856) * v14_355);
-        let v14_359 = Self::__fma(0.0000012936, v14_c53, 0.000005669248 * v14_s53);
-        let v14_361 = Self::__fma(0.0000176458, v14_c53, 0.0000012936 * v14_s53);
-        let v14_363 = Self::__fma(
-            v14_c53,
-            v14_361,
-            Self::__fma(
-                v14_s53,
-                v14_359,
-                Self::__fma(0.000034449408, v14_c53, 0.000066037292376807),
-            ),
-        );
-        let v14_367 = Self::__fma(
-            v14_c53,
-            v14_359,
-            Self::__fma(
-                -(v14_s53),
-                v14_361,
-                Self::__fma((-0.000017224704), v14_s53, 0.00000285079817622615),
-            ),
-        );
-        let v14_368 = v14_s45 * v14_367;
-        let v14_369 = Self::__fma(v14_c45, v14_363, v14_368);
-        let v14_371 = v14_c45 * v14_367;
-        let v14_372 = Self::__fma(0.0000012936, v14_c53, (-0.0000176458) * v14_s53);
-        let v14_374 = Self::__fma(0.000005669248, v14_c53, (-0.0000012936) * v14_s53);
-        let v14_376 = Self::__fma(
-            v14_c53,
-            v14_374,
-            Self::__fma(-(v14_s53), v14_372, 0.0000266287347075153),
-        );
-        let v14_378 = Self::__fma(v14_s45, v14_376, v14_371);
-        let v14_380 = Self::__fma(
-            v14_s45,
-            v14_378,
-            Self::__fma(
-                v14_c45,
-                v14_369,
-                Self::__fma(0.108, v14_358, 0.0002613732875979549),
-            ),
-        );
-        let v14_384 = v14_c45 * v14_s53;
-        let v14_385 = Self::__fma(v14_s45, v14_356, 0.00044856 * v14_384);
-        let v14_387 = Self::__fma(
-            v14_c45,
-            v14_378,
-            Self::__fma(
-                -(v14_s45),
-                v14_369,
-                Self::__fma((-0.054), v14_385, 0.0000042343545689576),
-            ),
-        );
-        let v14_389 = Self::__fma(v14_c26, v14_387, -(v14_s26) * v14_380);
-        let v14_392 = Self::__fma(-(v14_s45), v14_363, v14_371);
-        let v14_395 = Self::__fma(v14_c45, v14_376, -v14_368);
-        let v14_397 = Self::__fma(
-            v14_c45,
-            v14_395,
-            Self::__fma(-(v14_s45), v14_392, 0.0000796647061621031),
-        );
-        let v14_400 = Self::__fma(-(v14_s26), v14_387, v14_c26 * v14_397);
-        let v14_402 = Self::__fma(
-            v14_c26,
-            v14_400,
-            Self::__fma(-(v14_s26), v14_389, 0.00000101666658333),
-        );
-        let v14_403 = Self::__fma(
-            0.000001255968,
-            v14_c53,
-            Self::__fma(0.0000017622, v14_s53, 0.0000054115225794551),
-        );
-        let v14_404 = v14_c45 * v14_403;
-        let v14_405 = Self::__fma(
-            0.0000017622,
-            v14_c53,
-            Self::__fma((-0.000001255968), v14_s53, 0.00000793657186922407),
-        );
-        let v14_406 = v14_s45 * v14_405;
-        let v14_407 = 0.0000148386162019941 + v14_404 + v14_406;
-        let v14_409 = v14_s45 * v14_403;
-        let v14_410 = v14_c45 * v14_405;
-        let v14_411 = 0.0000214347646011766 - v14_409 + v14_410;
-        let v14_413 = Self::__fma(-(v14_c26), v14_411, v14_s26 * v14_407);
-        let v14_415 = v14_404 + v14_406;
-        let v14_417 = v14_409 - v14_410;
-        let v14_419 = Self::__fma(v14_c26, v14_417, v14_s26 * v14_415);
-        let v14_421 = Self::__fma((-0.0000017622), v14_c53, 0.000001255968 * v14_s53);
-        let v14_423 = Self::__fma(0.000001255968, v14_c53, 0.0000017622 * v14_s53);
-        let v14_425 = Self::__fma(v14_c45, v14_423, -(v14_s45) * v14_421);
-        let v14_429 = Self::__fma(v14_c45, v14_421, v14_s45 * v14_423);
-        let v14_431 = Self::__fma(v14_c26, v14_429, v14_s26 * v14_425);
-        let v14_433 = Self::__fma(
-            0.108,
-            v14_358,
-            Self::__fma(0.000034449408, v14_c53, 0.0002795643264997944),
-        );
-        let v14_434 = Self::__fma(
-            0.054,
-            v14_358,
-            Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206),
-        );
-        let v14_435 = v14_c45 * v14_c53;
-        let v14_436 = 0.00044856 * (v14_435 - v14_355);
-        let v14_437 = Self::__fma(
-            0.054,
+        let v14_407 = Self::__fma((-0.7127272727272728), v14_s107, v14_c107);
+        let v14_409 = Self::__fma(0.7127272727272728, v14_c107, v14_s107);
+        let v14_411 = Self::__fma(v14_c105, v14_409, v14_s105 * v14_407);
+        let v14_415 = Self::__fma(v14_c105, v14_407, -(v14_s105) * v14_409);
+        let v14_417 = Self::__fma(v14_c187, v14_415, -(v14_s187) * v14_411);
+        let v14_419 = Self::__fma((-1.4222222222222223), v14_c1, (-2.910295556592644))
+            + v14_161;
+        let v14_423 = 0.7127272727272728 * v14_s49;
+        let v14_425 = Self::__fma(v14_c49, v14_64, -(v14_423) * v14_66);
+        let v14_427 = v14_285 + v14_287;
+        let v14_429 = qd[11] * qd[11];
+        let v14_430 = 2.046301563229203 + v14_c5;
+        let v14_432 = qd[3] * qd[3];
+        let v14_434 = Self::__fma((-5.807909604519773), v14_c47, (-16.63784690031221))
+            + v14_382;
+        let v14_436 = v14_386 - v14_385;
+        let v14_441 = Self::__fma(
+            v14_77,
             v14_436,
-            Self::__fma(0.000017224704, v14_c53, 0.000016593864),
+            Self::__fma(-(v14_73), v14_434, Self::__fma(-(v14_75), v14_382, v14_272)),
         );
-        let v14_438 = Self::__fma(0.000034449408, v14_c53, 0.0000704938774427206);
-        let v14_439 = Self::__fma(0.000017224704, v14_c53, 0.000016593864);
-        let v14_440 = Self::__fma(0.00044856, v14_c55, 0.00101376);
-        let v14_442 = v14_s55 * v14_c47;
-        let v14_443 = Self::__fma(v14_s47, v14_440, 0.00044856 * v14_442);
-        let v14_444 = Self::__fma(0.0000012936, v14_s55, 0.0000176458 * v14_c55);
-        let v14_446 = Self::__fma(0.000005669248, v14_s55, 0.0000012936 * v14_c55);
-        let v14_448 = Self::__fma(
-            v14_c55,
-            v14_446,
+        let v14_443 = qd[15] * qd[15];
+        let v14_444 = Self::__fma((-1.4222222222222223), v14_c107, (-2.910295556592644))
+            + v14_191;
+        let v14_446 = 0.9633758583021224 + v14_c107;
+        let v14_448 = 2.046301563229203 + v14_c107;
+        let v14_450 = 0.000017224704 * v14_3;
+        let v14_452 = 0.00002422224 * v14_15;
+        let v14_454 = 0.000001255968 * qd[0];
+        let v14_456 = 0.00002422224 * qd[14];
+        let v14_458 = 0.000017224704 * qd[14];
+        let v14_460 = 0.0000035532 * qd[7];
+        let v14_462 = 0.000036526896 * qd[6];
+        let v14_465 = 0.0000017622 * qd[0];
+        let v14_467 = 0.00002422224 * qd[11];
+        let v14_469 = 0.00002422224 * qd[15];
+        let v14_471 = 0.000001255968 * qd[12];
+        let v14_473 = 0.0000006468 * v14_184;
+        let v14_475 = 0.0000006468 * v14_236;
+        let v14_477 = 0.000017224704 * qd[2];
+        let v14_479 = 0.000001255968 * qd[8];
+        let v14_481 = 0.00002422224 * qd[1];
+        let v14_483 = 0.0000052283 * qd[5];
+        let v14_485 = 0.000001255968 * qd[14];
+        let v14_487 = 0.00002422224 * v14_303;
+        let v14_489 = 0.00002422224 * v14_305;
+        let v14_491 = 0.0000006468 * v14_350;
+        let v14_493 = 0.000036526896 * v14_352;
+        let v14_495 = 0.0000017622 * qd[15];
+        let v14_497 = 0.00000261415 * v14_372;
+        let v14_500 = 0.00000261415 * v14_405;
+        let v14_502 = 0.0000017622 * qd[8];
+        let v14_505 = 0.000011283525 * qd[7];
+        let v14_507 = 0.000008042076 * qd[6];
+        let v14_509 = 0.000017224704 * v14_430;
+        let v14_511 = 0.0000035532 * qd[6];
+        let v14_513 = 0.00002422224 * qd[10];
+        let v14_515 = 0.000017224704 * qd[10];
+        let v14_517 = 0.000017224704 * v14_448;
+        let v14_519_0 = Self::__fma(
+            -(qd[12] * qd[12]),
+            v14_491,
             Self::__fma(
-                -(v14_s55),
-                v14_444,
-                Self::__fma((-0.000017224704), v14_s55, 0.00000285079817622615),
-            ),
-        );
-        let v14_449 = v14_s47 * v14_448;
-        let v14_452 = Self::__fma(
-            v14_c55,
-            v14_444,
-            Self::__fma(
-                v14_s55,
-                v14_446,
-                Self::__fma(0.000034449408, v14_c55, 0.000066037292376807),
-            ),
-        );
-        let v14_454 = Self::__fma(v14_c47, v14_452, v14_449);
-        let v14_456 = Self::__fma((-0.0000012936), v14_s55, 0.000005669248 * v14_c55);
-        let v14_458 = Self::__fma((-0.0000176458), v14_s55, 0.0000012936 * v14_c55);
-        let v14_460 = Self::__fma(
-            -(v14_s55),
-            v14_458,
-            Self::__fma(v14_c55, v14_456, 0.0000266287347075153),
-        );
-        let v14_462 = v14_c47 * v14_448;
-        let v14_463 = Self::__fma(v14_s47, v14_460, v14_462);
-        let v14_465 = Self::__fma(
-            v14_c47,
-            v14_463,
-            Self::__fma(
-                -(v14_s47),
-                v14_454,
-                Self::__fma((-0.054), v14_443, 0.0000042343545689576),
-            ),
-        );
-        let v14_468 = v14_s55 * v14_s47;
-        let v14_470 = Self::__fma(v14_c47, v14_440, (-0.00044856) * v14_468);
-        let v14_472 = Self::__fma(
-            v14_s47,
-            v14_463,
-            Self::__fma(
-                v14_c47,
-                v14_454,
-                Self::__fma(0.108, v14_470, 0.0002613732875979549),
-            ),
-        );
-        let v14_474 = Self::__fma(-(v14_s28), v14_472, v14_c28 * v14_465);
-        let v14_478 = Self::__fma(-(v14_s47), v14_452, v14_462);
-        let v14_481 = Self::__fma(v14_c47, v14_460, -v14_449);
-        let v14_483 = Self::__fma(
-            v14_c47,
-            v14_481,
-            Self::__fma(-(v14_s47), v14_478, 0.0000796647061621031),
-        );
-        let v14_485 = Self::__fma(v14_c28, v14_483, -(v14_s28) * v14_465);
-        let v14_487 = Self::__fma(
-            v14_c28,
-            v14_485,
-            Self::__fma(-(v14_s28), v14_474, 0.00000101666658333),
-        );
-        let v14_488 = Self::__fma(
-            0.0000017622,
-            v14_s55,
-            Self::__fma(0.000001255968, v14_c55, 0.0000054115225794551),
-        );
-        let v14_489 = v14_c47 * v14_488;
-        let v14_490 = Self::__fma(
-            (-0.000001255968),
-            v14_s55,
-            Self::__fma(0.0000017622, v14_c55, 0.00000793657186922407),
-        );
-        let v14_491 = v14_s47 * v14_490;
-        let v14_492 = 0.0000148386162019941 + v14_489 + v14_491;
-        let v14_494 = v14_s47 * v14_488;
-        let v14_495 = v14_c47 * v14_490;
-        let v14_496 = 0.0000214347646011766 - v14_494 + v14_495;
-        let v14_498 = Self::__fma(-(v14_c28), v14_496, v14_s28 * v14_492);
-        let v14_500 = v14_489 + v14_491;
-        let v14_502 = v14_494 - v14_495;
-        let v14_504 = Self::__fma(v14_c28, v14_502, v14_s28 * v14_500);
-        let v14_506 = Self::__fma(0.000001255968, v14_s55, (-0.0000017622) * v14_c55);
-        let v14_508 = Self::__fma(0.0000017622, v14_s55, 0.000001255968 * v14_c55);
-        let v14_510 = Self::__fma(v14_c47, v14_508, -(v14_s47) * v14_506);
-        let v14_514 = Self::__fma(v14_c47, v14_506, v14_s47 * v14_508);
-        let v14_516 = Self::__fma(v14_c28, v14_514, v14_s28 * v14_510);
-        let v14_518 = Self::__fma(
-            0.108,
-            v14_470,
-            Self::__fma(0.000034449408, v14_c55, 0.0002795643264997944),
-        );
-        let v14_519 = Self::__fma(
-            0.054,
-            v14_470,
-            Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206),
-        );
-        let v14_520 = v14_c55 * v14_c47;
-        let v14_521 = 0.00044856 * (v14_520 - v14_468);
-        let v14_522 = Self::__fma(
-            0.054,
-            v14_521,
-            Self::__fma(0.000017224704, v14_c55, 0.000016593864),
-        );
-        let v14_523 = Self::__fma(0.000034449408, v14_c55, 0.0000704938774427206);
-        let v14_524 = Self::__fma(0.000017224704, v14_c55, 0.000016593864);
-        let v14_16893 = qd[2] * qd[2] * v14_257;
-        let v14_16894 = qd[13] * qd[13] * v14_518;
-        let v14_16904 = qd[7] * qd[7];
-        let v14_16906 = qd[0] * qd[0] * v14_221;
-        let v14_16907 = qd[8] * qd[8] * v14_402;
-        let v14_16913 = qd[9] * qd[9] * v14_433;
-        let v14_16914 = qd[1] * qd[1] * v14_252;
-        let v14_16915 = qd[12] * qd[12] * v14_487;
-        let v14_16916 = qd[6] * qd[6] * v14_352;
-        let v14_16918 = qd[5] * qd[5] * v14_345;
-        let v14_16920 = qd[4] * qd[4] * v14_305;
-        let v14_16925 = qd[11] * qd[11];
-        let v14_16926 = qd[14] * qd[14] * v14_523;
-        let v14_16927 = qd[3] * qd[3];
-        let v14_16929 = qd[15] * qd[15];
-        let v14_16932 = qd[10] * qd[10] * v14_438;
-        let v14_16933_0 = Self::__fma(
-            0.5,
-            v14_16893 + v14_16916 + v14_16894 + v14_16913 + v14_16914 + v14_16906
-                + v14_16907 + v14_16915,
-            Self::__fma(
-                -(qd[5] * qd[4]),
-                v14_315,
+                -(qd[8] * qd[8]),
+                v14_475,
                 Self::__fma(
-                    -(qd[7] * qd[4]),
-                    v14_337,
+                    -(qd[0] * qd[0]),
+                    v14_473,
                     Self::__fma(
-                        -(qd[12] * qd[13]),
-                        v14_498,
+                        qd[4] * v14_483,
+                        v14_295,
                         Self::__fma(
-                            -(qd[0] * qd[1]),
-                            v14_232,
+                            qd[13] * v14_471,
+                            v14_135,
                             Self::__fma(
-                                -(qd[0] * qd[3]),
-                                v14_250,
+                                qd[1] * v14_454,
+                                v14_37,
                                 Self::__fma(
-                                    -(qd[14] * qd[12]),
-                                    v14_504,
+                                    qd[4] * v14_460,
+                                    v14_79,
                                     Self::__fma(
-                                        -(qd[8] * qd[10]),
-                                        v14_419,
+                                        qd[12] * v14_485,
+                                        v14_301,
                                         Self::__fma(
-                                            -(qd[0] * qd[2]),
-                                            v14_238,
+                                            qd[10] * v14_479,
+                                            v14_250,
                                             Self::__fma(
-                                                qd[14] * qd[13],
-                                                v14_519,
+                                                qd[3] * v14_465,
+                                                v14_100,
                                                 Self::__fma(
-                                                    qd[1] * qd[3],
-                                                    v14_256,
+                                                    qd[2] * v14_454,
+                                                    v14_88,
                                                     Self::__fma(
-                                                        qd[15] * qd[13],
-                                                        v14_522,
+                                                        -(qd[1] * qd[1]),
+                                                        v14_489,
                                                         Self::__fma(
-                                                            qd[11] * qd[9],
-                                                            v14_437,
+                                                            -(qd[9] * qd[9]),
+                                                            v14_487,
                                                             Self::__fma(
-                                                                qd[2] * qd[3],
-                                                                v14_258,
+                                                                -(qd[13] * qd[13]),
+                                                                v14_452,
                                                                 Self::__fma(
-                                                                    qd[6] * qd[7],
-                                                                    v14_353,
+                                                                    -(qd[3] * v14_481),
+                                                                    v14_255,
                                                                     Self::__fma(
-                                                                        qd[14] * qd[15],
-                                                                        v14_524,
-                                                                        0.00002288868733335 * v14_16904,
+                                                                        -(qd[13] * v14_469),
+                                                                        v14_118,
+                                                                        Self::__fma(
+                                                                            -(qd[9] * v14_467),
+                                                                            v14_114,
+                                                                            Self::__fma(
+                                                                                -(qd[13] * v14_456),
+                                                                                v14_40,
+                                                                                Self::__fma(
+                                                                                    qd[6] * qd[6],
+                                                                                    v14_493,
+                                                                                    Self::__fma(
+                                                                                        qd[2] * qd[2],
+                                                                                        v14_450,
+                                                                                        Self::__fma(
+                                                                                            qd[3] * v14_477,
+                                                                                            v14_238,
+                                                                                            Self::__fma(
+                                                                                                qd[7] * v14_462,
+                                                                                                v14_82,
+                                                                                                Self::__fma(
+                                                                                                    qd[15] * v14_458,
+                                                                                                    v14_43,
+                                                                                                    0.00002288868733335 * v14_120,
+                                                                                                ),
+                                                                                            ),
+                                                                                        ),
+                                                                                    ),
+                                                                                ),
+                                                                            ),
+                                                                        ),
                                                                     ),
                                                                 ),
                                                             ),
@@ -14889,37 +15038,49 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16933_1 = Self::__fma(
-            0.5,
-            v14_16926 + v14_16932 + v14_16918 + v14_16920,
+        let v14_519_1 = Self::__fma(
+            -(qd[4] * qd[4]),
+            v14_500,
             Self::__fma(
-                -(qd[6] * qd[4]),
-                v14_322,
+                -(qd[5] * qd[5]),
+                v14_497,
                 Self::__fma(
-                    -(qd[8] * qd[9]),
-                    v14_413,
+                    qd[9] * v14_479,
+                    v14_378,
                     Self::__fma(
-                        -(qd[8] * qd[11]),
-                        v14_431,
+                        qd[4] * v14_511,
+                        v14_441,
                         Self::__fma(
-                            -(qd[15] * qd[12]),
-                            v14_516,
+                            qd[11] * v14_502,
+                            v14_417,
                             Self::__fma(
-                                qd[10] * qd[9],
-                                v14_434,
+                                qd[12] * v14_495,
+                                v14_364,
                                 Self::__fma(
-                                    -(qd[7] * qd[5]),
-                                    v14_350,
+                                    -(qd[5] * v14_507),
+                                    v14_427,
                                     Self::__fma(
-                                        qd[1] * qd[2],
-                                        v14_253,
+                                        qd[5] * v14_505,
+                                        v14_425,
                                         Self::__fma(
-                                            -(qd[6] * qd[5]),
-                                            v14_346,
+                                            -(qd[9] * v14_513),
+                                            v14_444,
                                             Self::__fma(
-                                                qd[10] * qd[11],
-                                                v14_439,
-                                                0.000008296932 * (v14_16925 + v14_16927 + v14_16929),
+                                                -(qd[2] * v14_481),
+                                                v14_419,
+                                                Self::__fma(
+                                                    qd[10] * qd[10],
+                                                    v14_517,
+                                                    Self::__fma(
+                                                        qd[14] * qd[14],
+                                                        v14_509,
+                                                        Self::__fma(
+                                                            qd[11] * v14_515,
+                                                            v14_446,
+                                                            0.000008296932 * (v14_429 + v14_432 + v14_443),
+                                                        ),
+                                                    ),
+                                                ),
                                             ),
                                         ),
                                     ),
@@ -14930,12 +15091,12 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v14_16933 = v14_16933_0 + v14_16933_1 + 0.0;
-        <::nalgebra::SVector<f64, 1>>::from([v14_16933])
+        let v14_519 = v14_519_0 + v14_519_1 + 0.0;
+        <::nalgebra::SVector<f64, 1>>::from([v14_519])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 63 multiplications, 46 additions, 15 trigonometric calls.
+    /// Operations: 52 multiplications, 46 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
@@ -14958,134 +15119,130 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v15_s5, v15_s1, v15_s98, _], [v15_c5, v15_c1, v15_c98, _]) = Self::__sin_cos4_in(
+        let ([v15_s5, v15_s1, v15_s106, _], [v15_c5, v15_c1, v15_c106, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v15_within,
         );
         let (
-            [v15_s104,
-            v15_s47,
-            v15_s45,
-            v15_s43,
+            [v15_s112,
+            v15_s53,
+            v15_s51,
+            v15_s49,
             ],
-            [v15_c104,
-            v15_c47,
-            v15_c45,
-            v15_c43,
+            [v15_c112,
+            v15_c53,
+            v15_c51,
+            v15_c49,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v15_within);
         let (
-            [v15_s63,
-            v15_s40,
-            v15_s78,
-            v15_s85,
+            [v15_s69,
+            v15_s46,
+            v15_s84,
+            v15_s91,
             ],
-            [v15_c63,
-            v15_c40,
-            v15_c78,
-            v15_c85,
+            [v15_c69,
+            v15_c46,
+            v15_c84,
+            v15_c91,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v15_within);
         let (
-            [v15_s18,
+            [v15_s20,
+            v15_s16,
             v15_s14,
-            v15_s12,
-            v15_s30,
+            v15_s36,
             ],
-            [v15_c18,
+            [v15_c20,
+            v15_c16,
             v15_c14,
-            v15_c12,
-            v15_c30,
+            v15_c36,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v15_within);
-        let v15_8 = 0.08715574269813088 * v15_s5;
-        let v15_10 = Self::__fma(v15_s1, v15_8, -(0.9961946980960786) * v15_c1);
-        let v15_11 = Self::__fma((-0.054), v15_10, 0.01479559304877569);
-        let v15_20 = 0.08715574269813088 * v15_s18;
-        let v15_22 = Self::__fma(v15_c14, v15_20, -(0.9961946980960786) * v15_s14);
-        let v15_26 = Self::__fma(-(v15_s14), v15_20, -(0.9961946980960786) * v15_c14);
-        let v15_29 = Self::__fma(v15_c12, v15_26, -(v15_s12) * v15_22);
-        let v15_36 = Self::__fma(v15_s12, v15_26, v15_c12 * v15_22);
-        let v15_38 = Self::__fma(-(v15_s30), v15_36, v15_c30 * v15_29);
-        let v15_39 = Self::__fma(
-            (-0.01699090909090909),
-            v15_38,
+        let v15_10 = 0.08748866347582698 * v15_s1;
+        let v15_12 = Self::__fma(-(v15_s5), v15_10, v15_c1);
+        let v15_13 = 0.2750390705650906 + v15_12;
+        let v15_24 = 0.08748866347582698 * v15_c16;
+        let v15_26 = Self::__fma(-(v15_s20), v15_24, v15_s16);
+        let v15_30 = 0.08748866347582698 * v15_s16;
+        let v15_32 = Self::__fma(v15_s20, v15_30, v15_c16);
+        let v15_35 = Self::__fma(v15_c14, v15_32, -(v15_s14) * v15_26);
+        let v15_42 = Self::__fma(v15_s14, v15_32, v15_c14 * v15_26);
+        let v15_44 = Self::__fma(-(v15_s36), v15_42, v15_c36 * v15_35);
+        let v15_45 = Self::__fma(
+            2.2600321027287316,
+            v15_35,
+            Self::__fma(3.178170144462279, v15_32, 0.8741209626306249),
+        ) + v15_44;
+        let v15_48 = 0.3166666666666667 + v15_c46;
+        let v15_61 = Self::__fma(11.430052427115957, v15_c51, v15_s51 * v15_s53);
+        let v15_67 = Self::__fma(v15_s49, v15_61, -(v15_c49) * v15_c53);
+        let v15_73 = Self::__fma(v15_c49, v15_61, v15_s49 * v15_c53);
+        let v15_77 = Self::__fma(v15_c69, v15_67, v15_s69 * v15_73);
+        let v15_79 = Self::__fma(
+            (-0.22189748201438853),
+            v15_77,
             Self::__fma(
-                (-0.0384),
-                v15_29,
-                Self::__fma((-0.054), v15_26, 0.01479559304877569),
+                (-0.8923611111111112),
+                v15_67,
+                Self::__fma((-0.08680555555555557), v15_s53, 14.51828250447369 + v15_c53),
             ),
         );
-        let v15_42 = Self::__fma(0.054, v15_c40, 0.0171);
-        let v15_50 = -(0.08715574180663972 * v15_s47);
-        let v15_55 = Self::__fma(-(v15_s45), v15_50, 0.996194698174074 * v15_c45);
-        let v15_59 = -(0.08715574180663972 * v15_c47);
-        let v15_61 = Self::__fma(-(v15_s43), v15_55, -(v15_c43) * v15_59);
-        let v15_67 = Self::__fma(v15_c43, v15_55, -(v15_s43) * v15_59);
-        let v15_71 = Self::__fma(v15_c63, v15_61, -(v15_s63) * v15_67);
-        let v15_73 = Self::__fma(
-            (-0.012781294964028777),
-            v15_71,
+        let v15_80 = Self::__fma(
+            (-0.12531328320802007),
+            v15_s53,
+            20.958723615480817 + v15_c53,
+        );
+        let v15_81 = 0.2750390705650906 + v15_32;
+        let v15_82 = Self::__fma(
+            (-0.08680555555555557),
+            v15_s53,
+            14.51828250447369 + v15_c53,
+        );
+        let v15_90 = Self::__fma(-(v15_c46), v15_s84, -(v15_c84) * v15_s46);
+        let v15_96 = Self::__fma(v15_s84, v15_s46, -(v15_c46) * v15_c84);
+        let v15_99 = Self::__fma(v15_c91, v15_96, -(v15_s91) * v15_90);
+        let v15_100 = Self::__fma(
+            0.44247159090909094,
+            v15_99,
+            Self::__fma((-1.40625), v15_c46, (-0.44531250000000006)) + v15_96,
+        );
+        let v15_103 = 0.08748866347582698 * v15_c1;
+        let v15_105 = Self::__fma(v15_s5, v15_103, v15_s1);
+        let v15_111 = Self::__fma(v15_s106, v15_12, v15_c106 * v15_105);
+        let v15_117 = Self::__fma(v15_c106, v15_12, -(v15_s106) * v15_105);
+        let v15_120 = Self::__fma(v15_c112, v15_117, -(v15_s112) * v15_111);
+        let v15_121 = Self::__fma(
+            2.2600321027287316,
+            v15_117,
+            Self::__fma(3.178170144462279, v15_12, 0.8741209626306249),
+        ) + v15_120;
+        let v15_122 = Self::__fma(
+            0.004383628849961955,
+            v15_45 + v15_121,
             Self::__fma(
-                (-0.0514),
-                v15_61,
+                (-0.0027381818412314696),
+                v15_79,
                 Self::__fma(
-                    (-0.005),
-                    v15_50,
-                    Self::__fma(0.0576, v15_59, (-0.07288425685069999)),
-                ),
-            ),
-        );
-        let v15_74 = Self::__fma(
-            (-0.005),
-            v15_50,
-            Self::__fma(0.0399, v15_59, (-0.07288425685069999)),
-        );
-        let v15_75 = Self::__fma((-0.054), v15_26, 0.01479559304877569);
-        let v15_76 = Self::__fma(
-            (-0.005),
-            v15_50,
-            Self::__fma(0.0576, v15_59, (-0.07288425685069999)),
-        );
-        let v15_84 = Self::__fma(-(v15_c40), v15_s78, -(v15_c78) * v15_s40);
-        let v15_90 = Self::__fma(v15_s78, v15_s40, -(v15_c40) * v15_c78);
-        let v15_93 = Self::__fma(v15_c85, v15_90, -(v15_s85) * v15_84);
-        let v15_94 = Self::__fma(
-            (-0.01699090909090909),
-            v15_93,
-            Self::__fma((-0.0384), v15_90, Self::__fma(0.054, v15_c40, 0.0171)),
-        );
-        let v15_97 = Self::__fma(-(v15_c1), v15_8, -(0.9961946980960786) * v15_s1);
-        let v15_103 = Self::__fma(v15_s98, v15_10, v15_c98 * v15_97);
-        let v15_109 = Self::__fma(v15_c98, v15_10, -(v15_s98) * v15_97);
-        let v15_112 = Self::__fma(v15_c104, v15_109, -(v15_s104) * v15_103);
-        let v15_113 = Self::__fma(
-            (-0.01699090909090909),
-            v15_112,
-            Self::__fma(
-                (-0.0384),
-                v15_109,
-                Self::__fma((-0.054), v15_10, 0.01479559304877569),
-            ),
-        );
-        let v15_114 = Self::__fma(
-            0.258984,
-            v15_94 + v15_39 + v15_113,
-            Self::__fma(
-                0.545436,
-                v15_73,
-                Self::__fma(
-                    0.348255,
-                    v15_42 + v15_11 + v15_75,
+                    (-0.0099449856),
+                    v15_100,
                     Self::__fma(
-                        0.37278,
-                        v15_76,
-                        Self::__fma(0.116739, v15_74, 0.021554397567103638),
+                        0.018734208367614292,
+                        v15_13 + v15_81,
+                        Self::__fma(
+                            (-0.0018714192440071194),
+                            v15_82,
+                            Self::__fma(
+                                (-0.000405961518296336),
+                                v15_80,
+                                Self::__fma(0.01880577, v15_48, 0.021554397567103638),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_114])
+        <::nalgebra::SVector<f64, 1>>::from([v15_122])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, both with the alike subtrees of the root four at a time in 4-lane vectors, in one pass.
@@ -16740,7 +16897,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0` (see `link_jacobian`).
     ///
-    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -16760,68 +16917,65 @@ impl AllegroHandRight {
         let v18_19 = Self::__fma(v18_s4, v18_15, -v18_17);
         let v18_22 = Self::__fma(-(v18_s2), v18_19, v18_c2 * v18_13);
         let v18_23 = Self::__fma(
-            (-0.0384),
+            0.711111111111111,
             v18_22,
-            Self::__fma((-0.054), v18_13, 0.0014293541802493466),
+            (-0.02646952185646938) + v18_13,
         );
         let v18_27 = Self::__fma(v18_s4, v18_17, -v18_15);
         let v18_30 = Self::__fma(-(v18_s4), v18_11, -v18_8);
         let v18_33 = Self::__fma(v18_c2, v18_27, -(v18_s2) * v18_30);
         let v18_34 = Self::__fma(
-            (-0.0384),
+            0.711111111111111,
             v18_33,
-            Self::__fma((-0.054), v18_27, 0.01633759304877569),
+            (-0.302548019421772) + v18_27,
         );
         let v18_36 = Self::__fma(
-            0.08715574269813088,
+            -(0.004706410105699068),
             v18_34,
-            -(0.9961946980960786) * v18_23,
+            0.05379451369718825 * v18_23,
         );
-        let v18_37 = Self::__fma((-0.0384), v18_33, (-0.054) * v18_27);
+        let v18_37 = Self::__fma(1.40625, v18_27, v18_33);
         let v18_39 = 0.9961946980960786 * v18_c4;
-        let v18_41 = Self::__fma((-0.0384), v18_22, (-0.054) * v18_13);
+        let v18_41 = Self::__fma(1.40625, v18_13, v18_22);
         let v18_42 = 0.08715574269813088 * v18_c4;
-        let v18_44 = Self::__fma(v18_42, v18_41, v18_39 * v18_37);
-        let v18_45 = v18_42 * v18_22;
-        let v18_46 = v18_39 * v18_33;
-        let v18_47 = (-0.0384) * (v18_45 + v18_46);
-        let v18_49 = v18_c4 * v18_s6;
-        let v18_53 = Self::__fma(-(v18_c2), v18_49, -(v18_s2 * v18_c6) * v18_c4);
-        let v18_54 = Self::__fma((-0.0384), v18_53, 0.054 * v18_49);
-        let v18_55 = 0.9961946980960786 * v18_54;
-        let v18_58 = Self::__fma(v18_s4, v18_37, -(v18_42) * v18_54);
-        let v18_59 = v18_s4 * v18_33;
-        let v18_60 = v18_42 * v18_53;
-        let v18_61 = Self::__fma((-0.0384), v18_59, 0.0384 * v18_60);
-        let v18_62 = -(0.08715574269813088 * v18_54);
-        let v18_65 = Self::__fma(-(v18_s4), v18_41, -(v18_39) * v18_54);
-        let v18_66 = v18_s4 * v18_22;
-        let v18_67 = v18_39 * v18_53;
-        let v18_68 = Self::__fma(0.0384, v18_66, 0.0384 * v18_67);
-        let v18_69 = -(v18_s4);
-        let v18_71 = -(v18_42);
+        let v18_44 = 0.0384 * v18_39;
+        let v18_46 = 0.0384 * v18_42;
+        let v18_48 = Self::__fma(-(v18_46), v18_41, -(v18_44) * v18_37);
+        let v18_53 = Self::__fma(-(v18_44), v18_33, -(v18_46) * v18_22);
+        let v18_55 = v18_c4 * v18_s6;
+        let v18_59 = Self::__fma(-(v18_c2), v18_55, -(v18_s2 * v18_c6) * v18_c4);
+        let v18_60 = Self::__fma((-1.40625), v18_55, v18_59);
+        let v18_61 = -(0.03825387640688942 * v18_60);
+        let v18_64 = 0.0384 * v18_s4;
+        let v18_67 = Self::__fma(-(v18_64), v18_37, v18_46 * v18_60);
+        let v18_72 = Self::__fma(-(v18_64), v18_33, v18_46 * v18_59);
+        let v18_73 = 0.0033467805196082255 * v18_60;
+        let v18_78 = Self::__fma(v18_64, v18_41, v18_44 * v18_60);
+        let v18_83 = Self::__fma(v18_64, v18_22, v18_44 * v18_59);
+        let v18_84 = -(v18_s4);
+        let v18_86 = -(v18_42);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 0)] = v18_36;
-            m[(0, 1)] = v18_44;
-            m[(0, 2)] = v18_47;
-            m[(1, 0)] = v18_55;
-            m[(1, 1)] = v18_58;
-            m[(1, 2)] = v18_61;
-            m[(2, 0)] = v18_62;
-            m[(2, 1)] = v18_65;
-            m[(2, 2)] = v18_68;
-            m[(3, 1)] = v18_69;
-            m[(3, 2)] = v18_69;
-            m[(3, 3)] = v18_69;
+            m[(0, 1)] = v18_48;
+            m[(0, 2)] = v18_53;
+            m[(1, 0)] = v18_61;
+            m[(1, 1)] = v18_67;
+            m[(1, 2)] = v18_72;
+            m[(2, 0)] = v18_73;
+            m[(2, 1)] = v18_78;
+            m[(2, 2)] = v18_83;
+            m[(3, 1)] = v18_84;
+            m[(3, 2)] = v18_84;
+            m[(3, 3)] = v18_84;
             m[(4, 0)] = 0.08715574269813088;
             m[(4, 1)] = v18_39;
             m[(4, 2)] = v18_39;
             m[(4, 3)] = v18_39;
             m[(5, 0)] = 0.9961946980960786;
-            m[(5, 1)] = v18_71;
-            m[(5, 2)] = v18_71;
-            m[(5, 3)] = v18_71;
+            m[(5, 1)] = v18_86;
+            m[(5, 2)] = v18_86;
+            m[(5, 3)] = v18_86;
             m
         }
     }
@@ -16910,7 +17064,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_3.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 78 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 68 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_1(
         &self,
@@ -16932,13 +17086,9 @@ impl AllegroHandRight {
         let v20_28 = Self::__fma(v20_c12, v20_20, -(v20_s12) * v20_11);
         let v20_31 = Self::__fma(v20_c23, v20_28, -(v20_s23) * v20_22);
         let v20_32 = Self::__fma(
-            (-0.0267),
+            0.49444444444444446,
             v20_31,
-            Self::__fma(
-                (-0.0384),
-                v20_28,
-                Self::__fma((-0.054), v20_20, 0.01633759304877569),
-            ),
+            Self::__fma(0.711111111111111, v20_28, (-0.302548019421772) + v20_20),
         );
         let v20_36 = Self::__fma(-(v20_s0), v20_9, -v20_5);
         let v20_40 = Self::__fma(v20_s0, v20_16, -v20_18);
@@ -16946,88 +17096,81 @@ impl AllegroHandRight {
         let v20_46 = Self::__fma(v20_s12, v20_36, v20_c12 * v20_40);
         let v20_48 = Self::__fma(-(v20_s23), v20_46, v20_c23 * v20_42);
         let v20_49 = Self::__fma(
-            (-0.0267),
+            0.49444444444444446,
             v20_48,
-            Self::__fma(
-                (-0.0384),
-                v20_42,
-                Self::__fma((-0.054), v20_36, 0.0014293541802493466),
-            ),
+            Self::__fma(0.711111111111111, v20_42, (-0.02646952185646938) + v20_36),
         );
         let v20_51 = Self::__fma(
-            -(0.9961946980960786),
+            0.05379451369718825,
             v20_49,
-            0.08715574269813088 * v20_32,
+            -(0.004706410105699068) * v20_32,
         );
         let v20_52 = Self::__fma(
-            (-0.0267),
-            v20_48,
-            Self::__fma((-0.0384), v20_42, (-0.054) * v20_36),
+            1.438202247191011,
+            v20_42,
+            Self::__fma(2.0224719101123596, v20_36, v20_48),
         );
         let v20_54 = 0.08715574269813088 * v20_c0;
         let v20_56 = Self::__fma(
-            (-0.0267),
-            v20_31,
-            Self::__fma((-0.0384), v20_28, (-0.054) * v20_20),
+            1.438202247191011,
+            v20_28,
+            Self::__fma(2.0224719101123596, v20_20, v20_31),
         );
         let v20_57 = 0.9961946980960786 * v20_c0;
-        let v20_59 = Self::__fma(v20_57, v20_56, v20_54 * v20_52);
-        let v20_60 = Self::__fma((-0.0267), v20_48, (-0.0384) * v20_42);
-        let v20_62 = Self::__fma((-0.0267), v20_31, (-0.0384) * v20_28);
-        let v20_64 = Self::__fma(v20_57, v20_62, v20_54 * v20_60);
-        let v20_65 = v20_54 * v20_48;
-        let v20_66 = v20_57 * v20_31;
-        let v20_67 = (-0.0267) * (v20_65 + v20_66);
-        let v20_69 = v20_c0 * v20_c3;
-        let v20_71 = v20_c0 * v20_s3;
-        let v20_73 = Self::__fma(-(v20_c12), v20_71, -(v20_s12) * v20_69);
-        let v20_77 = Self::__fma(v20_c12, v20_69, -(v20_s12) * v20_71);
-        let v20_79 = Self::__fma(-(v20_s23), v20_77, v20_c23 * v20_73);
-        let v20_81 = Self::__fma(
-            (-0.0267),
-            v20_79,
-            Self::__fma((-0.0384), v20_73, 0.054 * v20_71),
+        let v20_59 = 0.0267 * v20_54;
+        let v20_61 = 0.0267 * v20_57;
+        let v20_63 = Self::__fma(-(v20_61), v20_56, -(v20_59) * v20_52);
+        let v20_64 = Self::__fma(1.438202247191011, v20_42, v20_48);
+        let v20_66 = Self::__fma(1.438202247191011, v20_28, v20_31);
+        let v20_70 = Self::__fma(-(v20_61), v20_66, -(v20_59) * v20_64);
+        let v20_75 = Self::__fma(-(v20_61), v20_31, -(v20_59) * v20_48);
+        let v20_77 = v20_c0 * v20_c3;
+        let v20_79 = v20_c0 * v20_s3;
+        let v20_81 = Self::__fma(-(v20_c12), v20_79, -(v20_s12) * v20_77);
+        let v20_85 = Self::__fma(v20_c12, v20_77, -(v20_s12) * v20_79);
+        let v20_87 = Self::__fma(-(v20_s23), v20_85, v20_c23 * v20_81);
+        let v20_89 = Self::__fma(
+            1.438202247191011,
+            v20_81,
+            Self::__fma((-2.0224719101123596), v20_79, v20_87),
         );
-        let v20_82 = 0.9961946980960786 * v20_81;
-        let v20_85 = Self::__fma(v20_s0, v20_56, -(v20_54) * v20_81);
-        let v20_87 = Self::__fma((-0.0267), v20_79, (-0.0384) * v20_73);
-        let v20_89 = Self::__fma(v20_s0, v20_62, -(v20_54) * v20_87);
-        let v20_90 = v20_54 * v20_79;
-        let v20_91 = v20_s0 * v20_31;
-        let v20_92 = Self::__fma((-0.0267), v20_91, 0.0267 * v20_90);
-        let v20_93 = -(0.08715574269813088 * v20_81);
-        let v20_96 = Self::__fma(-(v20_s0), v20_52, -(v20_57) * v20_81);
-        let v20_99 = Self::__fma(-(v20_s0), v20_60, -(v20_57) * v20_87);
-        let v20_100 = v20_s0 * v20_48;
-        let v20_101 = v20_57 * v20_79;
-        let v20_102 = Self::__fma(0.0267, v20_100, 0.0267 * v20_101);
-        let v20_103 = -(v20_s0);
-        let v20_105 = -(v20_54);
+        let v20_90 = -(0.0265983984391653 * v20_89);
+        let v20_94 = 0.0267 * v20_s0;
+        let v20_96 = Self::__fma(-(v20_94), v20_56, v20_59 * v20_89);
+        let v20_98 = Self::__fma(1.438202247191011, v20_81, v20_87);
+        let v20_102 = Self::__fma(-(v20_94), v20_66, v20_59 * v20_98);
+        let v20_107 = Self::__fma(-(v20_94), v20_31, v20_59 * v20_87);
+        let v20_108 = 0.0023270583300400946 * v20_89;
+        let v20_113 = Self::__fma(v20_94, v20_52, v20_61 * v20_89);
+        let v20_118 = Self::__fma(v20_94, v20_64, v20_61 * v20_98);
+        let v20_123 = Self::__fma(v20_94, v20_48, v20_61 * v20_87);
+        let v20_124 = -(v20_s0);
+        let v20_126 = -(v20_54);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 0)] = v20_51;
-            m[(0, 1)] = v20_59;
-            m[(0, 2)] = v20_64;
-            m[(0, 3)] = v20_67;
-            m[(1, 0)] = v20_82;
-            m[(1, 1)] = v20_85;
-            m[(1, 2)] = v20_89;
-            m[(1, 3)] = v20_92;
-            m[(2, 0)] = v20_93;
-            m[(2, 1)] = v20_96;
-            m[(2, 2)] = v20_99;
-            m[(2, 3)] = v20_102;
-            m[(3, 1)] = v20_103;
-            m[(3, 2)] = v20_103;
-            m[(3, 3)] = v20_103;
+            m[(0, 1)] = v20_63;
+            m[(0, 2)] = v20_70;
+            m[(0, 3)] = v20_75;
+            m[(1, 0)] = v20_90;
+            m[(1, 1)] = v20_96;
+            m[(1, 2)] = v20_102;
+            m[(1, 3)] = v20_107;
+            m[(2, 0)] = v20_108;
+            m[(2, 1)] = v20_113;
+            m[(2, 2)] = v20_118;
+            m[(2, 3)] = v20_123;
+            m[(3, 1)] = v20_124;
+            m[(3, 2)] = v20_124;
+            m[(3, 3)] = v20_124;
             m[(4, 0)] = 0.08715574269813088;
             m[(4, 1)] = v20_57;
             m[(4, 2)] = v20_57;
             m[(4, 3)] = v20_57;
             m[(5, 0)] = 0.9961946980960786;
-            m[(5, 1)] = v20_105;
-            m[(5, 2)] = v20_105;
-            m[(5, 3)] = v20_105;
+            m[(5, 1)] = v20_126;
+            m[(5, 2)] = v20_126;
+            m[(5, 3)] = v20_126;
             m
         }
     }
@@ -17113,7 +17256,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0` (see `link_jacobian`).
     ///
-    /// Operations: 56 multiplications, 25 additions, 3 trigonometric calls.
+    /// Operations: 52 multiplications, 25 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_2(
         &self,
@@ -17130,72 +17273,62 @@ impl AllegroHandRight {
         let v22_17 = -(0.08715574180663972 * v22_c6);
         let v22_19 = Self::__fma(-(v22_s2), v22_13, -(v22_c2) * v22_17);
         let v22_22 = Self::__fma(
-            (-0.0514),
-            v22_19,
-            Self::__fma(
-                (-0.005),
-                v22_8,
-                Self::__fma(0.0576, v22_17, (-0.026897256850699998)),
-            ),
-        );
+            0.09727626459143969,
+            v22_8,
+            Self::__fma((-1.1206225680933852), v22_17, 0.5232929348385214),
+        ) + v22_19;
         let v22_24 = 0.996194698174074 * v22_c6;
         let v22_27 = 0.996194698174074 * v22_s6;
         let v22_29 = Self::__fma(-(v22_s4), v22_27, 0.08715574180663972 * v22_c4);
         let v22_31 = Self::__fma(-(v22_s2), v22_29, -(v22_c2) * v22_24);
         let v22_34 = Self::__fma(
-            (-0.0514),
-            v22_31,
-            Self::__fma(
-                (-0.005),
-                v22_27,
-                Self::__fma(0.0576, v22_24, (-0.0023532050287792725)),
-            ),
-        );
+            0.09727626459143969,
+            v22_27,
+            Self::__fma((-1.1206225680933852), v22_24, 0.04578219900348779),
+        ) + v22_31;
         let v22_36 = Self::__fma(
-            -(0.08715574180663972),
+            0.004479805128861282,
             v22_22,
-            0.996194698174074 * v22_34,
+            -(0.05120440748614741) * v22_34,
         );
         let v22_37 = Self::__fma((-0.0514), v22_31, 0.0177 * v22_24);
         let v22_39 = Self::__fma((-0.0514), v22_19, 0.0177 * v22_17);
         let v22_41 = Self::__fma(v22_24, v22_39, -(v22_17) * v22_37);
         let v22_44 = Self::__fma(-(v22_c4), v22_8, -(0.996194698174074) * v22_s4);
-        let v22_45 = v22_44 * v22_31;
         let v22_48 = Self::__fma(-(v22_c4), v22_27, -(0.08715574180663972) * v22_s4);
-        let v22_49 = v22_48 * v22_19;
-        let v22_50 = 0.0514 * (v22_45 - v22_49);
-        let v22_53 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
-        let v22_54 = Self::__fma(
-            (-0.0514),
-            v22_53,
-            Self::__fma(0.005, v22_c6, 0.0576 * v22_s6),
+        let v22_50 = 0.0514 * v22_44;
+        let v22_52 = 0.0514 * v22_48;
+        let v22_54 = Self::__fma(-(v22_52), v22_19, v22_31 * v22_50);
+        let v22_57 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
+        let v22_58 = Self::__fma(
+            (-0.09727626459143969),
+            v22_c6,
+            Self::__fma((-1.1206225680933852), v22_s6, v22_57),
         );
-        let v22_55 = -(0.996194698174074 * v22_54);
-        let v22_56 = Self::__fma((-0.0514), v22_53, 0.0177 * v22_s6);
-        let v22_59 = Self::__fma(-(v22_s6), v22_39, v22_17 * v22_56);
-        let v22_60 = v22_c6 * v22_c4;
-        let v22_61 = v22_60 * v22_19;
-        let v22_62 = v22_53 * v22_44;
-        let v22_63 = Self::__fma(0.0514, v22_61, (-0.0514) * v22_62);
-        let v22_64 = 0.08715574180663972 * v22_54;
-        let v22_67 = Self::__fma(v22_s6, v22_37, -(v22_24) * v22_56);
-        let v22_68 = v22_60 * v22_31;
-        let v22_69 = v22_53 * v22_48;
-        let v22_70 = Self::__fma((-0.0514), v22_68, 0.0514 * v22_69);
+        let v22_59 = 0.05120440748614741 * v22_58;
+        let v22_60 = Self::__fma((-0.0514), v22_57, 0.0177 * v22_s6);
+        let v22_63 = Self::__fma(-(v22_s6), v22_39, v22_17 * v22_60);
+        let v22_64 = v22_c6 * v22_c4;
+        let v22_67 = 0.0514 * v22_19;
+        let v22_70 = Self::__fma(v22_64, v22_67, -(v22_57) * v22_50);
+        let v22_71 = -(0.004479805128861282 * v22_58);
+        let v22_74 = Self::__fma(v22_s6, v22_37, -(v22_24) * v22_60);
+        let v22_77 = 0.0514 * v22_31;
+        let v22_80 = Self::__fma(-(v22_64), v22_77, v22_57 * v22_52);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 4)] = v22_36;
             m[(0, 5)] = v22_41;
-            m[(0, 6)] = v22_50;
-            m[(1, 4)] = v22_55;
-            m[(1, 5)] = v22_59;
-            m[(1, 6)] = v22_63;
-            m[(2, 4)] = v22_64;
-            m[(2, 5)] = v22_67;
-            m[(2, 6)] = v22_70;
+            m[(0, 6)] = v22_54;
+            m[(1, 4)] = v22_59;
+            m[(1, 5)] = v22_63;
+            m[(1, 6)] = v22_70;
+            m[(2, 4)] = v22_71;
+            m[(2, 5)] = v22_74;
+            m[(2, 6)] = v22_80;
             m[(3, 5)] = v22_s6;
-            m[(3, 6)] = v22_60;
-            m[(3, 7)] = v22_60;
+            m[(3, 6)] = v22_64;
+            m[(3, 7)] = v22_64;
             m[(4, 4)] = (-0.08715574180663972);
             m[(4, 5)] = v22_24;
             m[(4, 6)] = v22_48;
@@ -17301,7 +17434,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_15.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 86 multiplications, 43 additions, 4 trigonometric calls.
+    /// Operations: 81 multiplications, 43 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_3(
         &self,
@@ -17320,17 +17453,13 @@ impl AllegroHandRight {
         let v24_26 = Self::__fma(-(v24_s3), v24_18, -(v24_c3) * v24_8);
         let v24_28 = Self::__fma(v24_c1, v24_26, -(v24_s1) * v24_21);
         let v24_31 = Self::__fma(
-            (-0.0423),
+            0.8229571984435797,
             v24_28,
             Self::__fma(
-                (-0.0514),
-                v24_26,
-                Self::__fma(
-                    (-0.005),
-                    v24_16,
-                    Self::__fma(0.0576, v24_8, (-0.0023532050287792725)),
-                ),
-            ),
+                0.09727626459143969,
+                v24_16,
+                Self::__fma((-1.1206225680933852), v24_8, 0.04578219900348779),
+            ) + v24_26,
         );
         let v24_33 = -(0.08715574180663972 * v24_s5);
         let v24_36 = Self::__fma(-(v24_s10), v24_33, 0.996194698174074 * v24_c10);
@@ -17339,22 +17468,18 @@ impl AllegroHandRight {
         let v24_44 = Self::__fma(v24_c3, v24_36, -(v24_s3) * v24_38);
         let v24_47 = Self::__fma(v24_c1, v24_40, -(v24_s1) * v24_44);
         let v24_49 = Self::__fma(
-            (-0.0423),
+            0.8229571984435797,
             v24_47,
             Self::__fma(
-                (-0.0514),
-                v24_40,
-                Self::__fma(
-                    (-0.005),
-                    v24_33,
-                    Self::__fma(0.0576, v24_38, (-0.026897256850699998)),
-                ),
-            ),
+                0.09727626459143969,
+                v24_33,
+                Self::__fma((-1.1206225680933852), v24_38, 0.5232929348385214),
+            ) + v24_40,
         );
         let v24_51 = Self::__fma(
-            -(0.08715574180663972),
+            0.004479805128861282,
             v24_49,
-            0.996194698174074 * v24_31,
+            -(0.05120440748614741) * v24_31,
         );
         let v24_52 = Self::__fma(
             (-0.0423),
@@ -17372,54 +17497,56 @@ impl AllegroHandRight {
         let v24_62 = Self::__fma((-0.0423), v24_28, (-0.0514) * v24_26);
         let v24_65 = Self::__fma(-(v24_c10), v24_33, -(0.996194698174074) * v24_s10);
         let v24_67 = Self::__fma(v24_60, v24_57, -(v24_65) * v24_62);
-        let v24_68 = v24_65 * v24_28;
-        let v24_69 = v24_60 * v24_47;
-        let v24_70 = 0.0423 * (v24_68 - v24_69);
-        let v24_72 = v24_c5 * v24_s10;
-        let v24_74 = Self::__fma(-(v24_s3), v24_72, -(v24_s5) * v24_c3);
-        let v24_77 = Self::__fma(v24_c3, v24_72, -(v24_s5) * v24_s3);
-        let v24_80 = Self::__fma(v24_c1, v24_74, -(v24_s1) * v24_77);
-        let v24_81 = Self::__fma(
-            (-0.0423),
-            v24_80,
-            Self::__fma((-0.0514), v24_74, Self::__fma(0.005, v24_c5, 0.0576 * v24_s5)),
+        let v24_70 = 0.0423 * v24_65;
+        let v24_72 = 0.0423 * v24_60;
+        let v24_74 = Self::__fma(-(v24_72), v24_47, v24_70 * v24_28);
+        let v24_76 = v24_c5 * v24_s10;
+        let v24_78 = Self::__fma(-(v24_s3), v24_76, -(v24_s5) * v24_c3);
+        let v24_81 = Self::__fma(v24_c3, v24_76, -(v24_s5) * v24_s3);
+        let v24_84 = Self::__fma(v24_c1, v24_78, -(v24_s1) * v24_81);
+        let v24_85 = Self::__fma(
+            0.8229571984435797,
+            v24_84,
+            Self::__fma(
+                (-0.09727626459143969),
+                v24_c5,
+                Self::__fma((-1.1206225680933852), v24_s5, v24_78),
+            ),
         );
-        let v24_82 = -(0.996194698174074 * v24_81);
-        let v24_83 = Self::__fma(
+        let v24_86 = 0.05120440748614741 * v24_85;
+        let v24_87 = Self::__fma(
             (-0.0423),
-            v24_80,
-            Self::__fma((-0.0514), v24_74, 0.0177 * v24_s5),
+            v24_84,
+            Self::__fma((-0.0514), v24_78, 0.0177 * v24_s5),
         );
-        let v24_86 = Self::__fma(-(v24_s5), v24_54, v24_38 * v24_83);
-        let v24_87 = Self::__fma((-0.0423), v24_80, (-0.0514) * v24_74);
-        let v24_89 = v24_c5 * v24_c10;
-        let v24_91 = Self::__fma(-(v24_89), v24_57, v24_65 * v24_87);
-        let v24_92 = v24_89 * v24_47;
-        let v24_93 = v24_65 * v24_80;
-        let v24_94 = Self::__fma(0.0423, v24_92, (-0.0423) * v24_93);
-        let v24_95 = 0.08715574180663972 * v24_81;
-        let v24_98 = Self::__fma(v24_s5, v24_52, -(v24_8) * v24_83);
-        let v24_101 = Self::__fma(v24_89, v24_62, -(v24_60) * v24_87);
-        let v24_102 = v24_60 * v24_80;
-        let v24_103 = v24_89 * v24_28;
-        let v24_104 = Self::__fma((-0.0423), v24_103, 0.0423 * v24_102);
+        let v24_90 = Self::__fma(-(v24_s5), v24_54, v24_38 * v24_87);
+        let v24_91 = Self::__fma(1.2151300236406621, v24_78, v24_84);
+        let v24_93 = v24_c5 * v24_c10;
+        let v24_96 = Self::__fma(-(v24_93), v24_57, -(v24_70) * v24_91);
+        let v24_99 = 0.0423 * v24_47;
+        let v24_102 = Self::__fma(v24_93, v24_99, -(v24_70) * v24_84);
+        let v24_103 = -(0.004479805128861282 * v24_85);
+        let v24_106 = Self::__fma(v24_s5, v24_52, -(v24_8) * v24_87);
+        let v24_110 = Self::__fma(v24_93, v24_62, v24_72 * v24_91);
+        let v24_114 = 0.0423 * v24_28;
+        let v24_116 = Self::__fma(-(v24_93), v24_114, v24_72 * v24_84);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 4)] = v24_51;
             m[(0, 5)] = v24_56;
             m[(0, 6)] = v24_67;
-            m[(0, 7)] = v24_70;
-            m[(1, 4)] = v24_82;
-            m[(1, 5)] = v24_86;
-            m[(1, 6)] = v24_91;
-            m[(1, 7)] = v24_94;
-            m[(2, 4)] = v24_95;
-            m[(2, 5)] = v24_98;
-            m[(2, 6)] = v24_101;
-            m[(2, 7)] = v24_104;
+            m[(0, 7)] = v24_74;
+            m[(1, 4)] = v24_86;
+            m[(1, 5)] = v24_90;
+            m[(1, 6)] = v24_96;
+            m[(1, 7)] = v24_102;
+            m[(2, 4)] = v24_103;
+            m[(2, 5)] = v24_106;
+            m[(2, 6)] = v24_110;
+            m[(2, 7)] = v24_116;
             m[(3, 5)] = v24_s5;
-            m[(3, 6)] = v24_89;
-            m[(3, 7)] = v24_89;
+            m[(3, 6)] = v24_93;
+            m[(3, 7)] = v24_93;
             m[(4, 4)] = (-0.08715574180663972);
             m[(4, 5)] = v24_8;
             m[(4, 6)] = v24_60;
@@ -17611,7 +17738,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_7.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 53 multiplications, 23 additions, 4 trigonometric calls.
+    /// Operations: 51 multiplications, 23 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_5(
         &self,
@@ -17623,72 +17750,72 @@ impl AllegroHandRight {
             q[10],
             q[11],
         ]);
+        let v28_5 = v28_s1 * v28_s3;
         let v28_8 = v28_s3 * v28_s6;
         let v28_12 = v28_c3 * v28_c6;
+        let v28_14 = Self::__fma(v28_s1, v28_12, -(v28_s1) * v28_8);
         let v28_18 = v28_c3 * v28_s6;
         let v28_20 = v28_s3 * v28_c6;
-        let v28_14 = Self::__fma(v28_s1, v28_12, -(v28_s1) * v28_8);
         let v28_22 = Self::__fma(-(v28_s1), v28_20, -(v28_s1) * v28_18);
-        let v28_44 = Self::__fma(-(v28_c1), v28_18, -(v28_c1) * v28_20);
-        let v28_48 = Self::__fma(v28_c1, v28_12, -(v28_c1) * v28_8);
         let v28_25 = Self::__fma(v28_c15, v28_22, -(v28_s15) * v28_14);
-        let v28_50 = Self::__fma(-(v28_s15), v28_48, v28_c15 * v28_44);
-        let v28_30 = -v28_20 - v28_18;
-        let v28_34 = v28_8 - v28_12;
-        let v28_5 = v28_s1 * v28_s3;
-        let v28_51 = v28_c1 * v28_s3;
-        let v28_36 = Self::__fma(-(v28_s15), v28_30, v28_c15 * v28_34);
-        let v28_52 = Self::__fma(
-            (-0.0267),
-            v28_50,
-            Self::__fma((-0.0384), v28_44, 0.054 * v28_51),
-        );
-        let v28_57 = Self::__fma(
-            (-0.0267),
-            v28_25,
-            Self::__fma((-0.0384), v28_22, 0.054 * v28_5),
-        );
-        let v28_60 = Self::__fma((-0.0267), v28_25, (-0.0384) * v28_22);
-        let v28_62 = Self::__fma((-0.0267), v28_50, (-0.0384) * v28_44);
-        let v28_65 = v28_c1 * v28_50;
-        let v28_66 = v28_s1 * v28_25;
-        let v28_37 = Self::__fma(
-            (-0.0267),
-            v28_36,
-            Self::__fma((-0.0384), v28_34, 0.054 * v28_c3),
-        );
-        let v28_39 = Self::__fma((-0.0267), v28_36, (-0.0384) * v28_34);
-        let v28_59 = Self::__fma(-(v28_s1), v28_57, -(v28_c1) * v28_52);
-        let v28_64 = Self::__fma(-(v28_c1), v28_62, -(v28_s1) * v28_60);
-        let v28_67 = 0.0267 * (v28_65 + v28_66);
         let v28_26 = Self::__fma(
             0.0267,
             v28_25,
             Self::__fma(0.0384, v28_22, (-0.054) * v28_5),
         );
-        let v28_41 = -(0.0267 * v28_c1 * v28_36);
-        let v28_55 = -(0.0267 * v28_s1 * v28_36);
+        let v28_30 = -v28_20 - v28_18;
+        let v28_34 = v28_8 - v28_12;
+        let v28_36 = Self::__fma(-(v28_s15), v28_30, v28_c15 * v28_34);
+        let v28_37 = Self::__fma(
+            (-0.0267),
+            v28_36,
+            Self::__fma((-0.0384), v28_34, 0.054 * v28_c3),
+        );
         let v28_38 = v28_c1 * v28_37;
+        let v28_39 = Self::__fma((-0.0267), v28_36, (-0.0384) * v28_34);
         let v28_40 = v28_c1 * v28_39;
-        let v28_53 = v28_s1 * v28_37;
-        let v28_54 = v28_s1 * v28_39;
-        let v28_68 = -(v28_s1);
+        let v28_41 = -(0.0267 * v28_c1 * v28_36);
+        let v28_44 = Self::__fma(-(v28_c1), v28_18, -(v28_c1) * v28_20);
+        let v28_48 = Self::__fma(v28_c1, v28_12, -(v28_c1) * v28_8);
+        let v28_50 = Self::__fma(-(v28_s15), v28_48, v28_c15 * v28_44);
+        let v28_52 = 0.054 * v28_c1;
+        let v28_54 = Self::__fma(
+            (-0.0267),
+            v28_50,
+            Self::__fma((-0.0384), v28_44, v28_s3 * v28_52),
+        );
+        let v28_55 = v28_s1 * v28_37;
+        let v28_56 = v28_s1 * v28_39;
+        let v28_57 = -(0.0267 * v28_s1 * v28_36);
+        let v28_59 = Self::__fma(
+            1.438202247191011,
+            v28_22,
+            Self::__fma((-2.0224719101123596), v28_5, v28_25),
+        );
+        let v28_61 = 0.0267 * v28_s1;
+        let v28_63 = Self::__fma(v28_61, v28_59, -(v28_c1) * v28_54);
+        let v28_64 = Self::__fma(1.438202247191011, v28_22, v28_25);
+        let v28_66 = Self::__fma(1.438202247191011, v28_44, v28_50);
+        let v28_69 = 0.0267 * v28_c1;
+        let v28_71 = Self::__fma(v28_69, v28_66, v28_61 * v28_64);
+        let v28_76 = Self::__fma(v28_61, v28_25, v28_69 * v28_50);
+        let v28_77 = -(v28_s1);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 8)] = v28_26;
             m[(0, 9)] = v28_38;
             m[(0, 10)] = v28_40;
             m[(0, 11)] = v28_41;
-            m[(1, 8)] = v28_52;
-            m[(1, 9)] = v28_53;
-            m[(1, 10)] = v28_54;
-            m[(1, 11)] = v28_55;
-            m[(2, 9)] = v28_59;
-            m[(2, 10)] = v28_64;
-            m[(2, 11)] = v28_67;
-            m[(3, 9)] = v28_68;
-            m[(3, 10)] = v28_68;
-            m[(3, 11)] = v28_68;
+            m[(1, 8)] = v28_54;
+            m[(1, 9)] = v28_55;
+            m[(1, 10)] = v28_56;
+            m[(1, 11)] = v28_57;
+            m[(2, 9)] = v28_63;
+            m[(2, 10)] = v28_71;
+            m[(2, 11)] = v28_76;
+            m[(3, 9)] = v28_77;
+            m[(3, 10)] = v28_77;
+            m[(3, 11)] = v28_77;
             m[(4, 9)] = v28_c1;
             m[(4, 10)] = v28_c1;
             m[(4, 11)] = v28_c1;
@@ -17769,7 +17896,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0` (see `link_jacobian`).
     ///
-    /// Operations: 49 multiplications, 21 additions, 3 trigonometric calls.
+    /// Operations: 42 multiplications, 21 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_6(
         &self,
@@ -17789,59 +17916,56 @@ impl AllegroHandRight {
         let v30_20 = Self::__fma(-(v30_s2), v30_18, v30_16);
         let v30_23 = Self::__fma(v30_c13, v30_20, -(v30_s13) * v30_12);
         let v30_24 = Self::__fma(
-            (-0.0384),
+            0.711111111111111,
             v30_23,
-            Self::__fma((-0.054), v30_20, (-0.0014293541802493466)),
+            0.02646952185646938 + v30_20,
         );
         let v30_28 = Self::__fma(v30_s2, v30_16, -v30_18);
         let v30_32 = Self::__fma(-(v30_s2), v30_10, -v30_6);
         let v30_34 = Self::__fma(v30_c13, v30_32, -(v30_s13) * v30_28);
         let v30_35 = Self::__fma(
-            (-0.0384),
+            0.711111111111111,
             v30_34,
-            Self::__fma((-0.054), v30_32, 0.01633759304877569),
+            (-0.302548019421772) + v30_32,
         );
         let v30_37 = Self::__fma(
-            -(0.08715574269813088),
+            0.004706410105699068,
             v30_35,
-            -(0.9961946980960786) * v30_24,
+            0.05379451369718825 * v30_24,
         );
-        let v30_38 = Self::__fma((-0.0384), v30_34, (-0.054) * v30_32);
+        let v30_38 = Self::__fma(1.40625, v30_32, v30_34);
         let v30_40 = 0.9961946980960786 * v30_c2;
-        let v30_42 = Self::__fma((-0.0384), v30_23, (-0.054) * v30_20);
+        let v30_42 = Self::__fma(1.40625, v30_20, v30_23);
         let v30_43 = 0.08715574269813088 * v30_c2;
-        let v30_45 = Self::__fma(v30_40, v30_38, -(v30_43) * v30_42);
-        let v30_46 = v30_43 * v30_23;
-        let v30_47 = v30_40 * v30_34;
-        let v30_48 = 0.0384 * (v30_46 - v30_47);
-        let v30_49 = v30_c2 * v30_s4;
-        let v30_53 = Self::__fma(-(v30_c13), v30_49, -(v30_c4 * v30_c2) * v30_s13);
-        let v30_54 = Self::__fma((-0.0384), v30_53, 0.054 * v30_49);
-        let v30_55 = 0.9961946980960786 * v30_54;
-        let v30_58 = Self::__fma(v30_s2, v30_38, v30_43 * v30_54);
-        let v30_59 = v30_43 * v30_53;
-        let v30_60 = v30_s2 * v30_34;
-        let v30_61 = Self::__fma((-0.0384), v30_60, (-0.0384) * v30_59);
-        let v30_62 = 0.08715574269813088 * v30_54;
-        let v30_65 = Self::__fma(-(v30_s2), v30_42, -(v30_40) * v30_54);
-        let v30_66 = v30_s2 * v30_23;
-        let v30_67 = v30_40 * v30_53;
-        let v30_68 = Self::__fma(0.0384, v30_66, 0.0384 * v30_67);
-        let v30_69 = -(v30_s2);
+        let v30_45 = 0.0384 * v30_40;
+        let v30_47 = 0.0384 * v30_43;
+        let v30_49 = Self::__fma(-(v30_45), v30_38, v30_47 * v30_42);
+        let v30_54 = Self::__fma(-(v30_45), v30_34, v30_47 * v30_23);
+        let v30_55 = v30_c2 * v30_s4;
+        let v30_59 = Self::__fma(-(v30_c13), v30_55, -(v30_c4 * v30_c2) * v30_s13);
+        let v30_60 = Self::__fma((-1.40625), v30_55, v30_59);
+        let v30_61 = -(0.03825387640688942 * v30_60);
+        let v30_65 = 0.0384 * v30_s2;
+        let v30_67 = Self::__fma(-(v30_65), v30_38, -(v30_47) * v30_60);
+        let v30_72 = Self::__fma(-(v30_65), v30_34, -(v30_47) * v30_59);
+        let v30_73 = -(0.0033467805196082255 * v30_60);
+        let v30_78 = Self::__fma(v30_65, v30_42, v30_45 * v30_60);
+        let v30_83 = Self::__fma(v30_65, v30_23, v30_45 * v30_59);
+        let v30_84 = -(v30_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 12)] = v30_37;
-            m[(0, 13)] = v30_45;
-            m[(0, 14)] = v30_48;
-            m[(1, 12)] = v30_55;
-            m[(1, 13)] = v30_58;
-            m[(1, 14)] = v30_61;
-            m[(2, 12)] = v30_62;
-            m[(2, 13)] = v30_65;
-            m[(2, 14)] = v30_68;
-            m[(3, 13)] = v30_69;
-            m[(3, 14)] = v30_69;
-            m[(3, 15)] = v30_69;
+            m[(0, 13)] = v30_49;
+            m[(0, 14)] = v30_54;
+            m[(1, 12)] = v30_61;
+            m[(1, 13)] = v30_67;
+            m[(1, 14)] = v30_72;
+            m[(2, 12)] = v30_73;
+            m[(2, 13)] = v30_78;
+            m[(2, 14)] = v30_83;
+            m[(3, 13)] = v30_84;
+            m[(3, 14)] = v30_84;
+            m[(3, 15)] = v30_84;
             m[(4, 12)] = (-0.08715574269813088);
             m[(4, 13)] = v30_40;
             m[(4, 14)] = v30_40;
@@ -17938,7 +18062,7 @@ impl AllegroHandRight {
     }
     /// The Jacobian of frame `link_11.0_tip` (see `link_jacobian`).
     ///
-    /// Operations: 78 multiplications, 38 additions, 4 trigonometric calls.
+    /// Operations: 68 multiplications, 38 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_7(
         &self,
@@ -17960,13 +18084,9 @@ impl AllegroHandRight {
         let v32_30 = Self::__fma(v32_s13, v32_20, v32_c13 * v32_12);
         let v32_32 = Self::__fma(-(v32_s24), v32_30, v32_c24 * v32_23);
         let v32_33 = Self::__fma(
-            (-0.0267),
+            0.49444444444444446,
             v32_32,
-            Self::__fma(
-                (-0.0384),
-                v32_23,
-                Self::__fma((-0.054), v32_20, (-0.0014293541802493466)),
-            ),
+            Self::__fma(0.711111111111111, v32_23, 0.02646952185646938 + v32_20),
         );
         let v32_37 = Self::__fma(v32_s2, v32_16, -v32_18);
         let v32_41 = Self::__fma(-(v32_s2), v32_10, -v32_6);
@@ -17974,79 +18094,72 @@ impl AllegroHandRight {
         let v32_47 = Self::__fma(v32_s13, v32_41, v32_c13 * v32_37);
         let v32_49 = Self::__fma(-(v32_s24), v32_47, v32_c24 * v32_43);
         let v32_50 = Self::__fma(
-            (-0.0267),
+            0.49444444444444446,
             v32_49,
-            Self::__fma(
-                (-0.0384),
-                v32_43,
-                Self::__fma((-0.054), v32_41, 0.01633759304877569),
-            ),
+            Self::__fma(0.711111111111111, v32_43, (-0.302548019421772) + v32_41),
         );
         let v32_52 = Self::__fma(
-            -(0.08715574269813088),
+            0.004706410105699068,
             v32_50,
-            -(0.9961946980960786) * v32_33,
+            0.05379451369718825 * v32_33,
         );
         let v32_53 = Self::__fma(
-            (-0.0267),
-            v32_32,
-            Self::__fma((-0.0384), v32_23, (-0.054) * v32_20),
+            1.438202247191011,
+            v32_23,
+            Self::__fma(2.0224719101123596, v32_20, v32_32),
         );
         let v32_55 = 0.08715574269813088 * v32_c2;
         let v32_57 = Self::__fma(
-            (-0.0267),
-            v32_49,
-            Self::__fma((-0.0384), v32_43, (-0.054) * v32_41),
+            1.438202247191011,
+            v32_43,
+            Self::__fma(2.0224719101123596, v32_41, v32_49),
         );
         let v32_58 = 0.9961946980960786 * v32_c2;
-        let v32_60 = Self::__fma(v32_58, v32_57, -(v32_55) * v32_53);
-        let v32_61 = Self::__fma((-0.0267), v32_49, (-0.0384) * v32_43);
-        let v32_63 = Self::__fma((-0.0267), v32_32, (-0.0384) * v32_23);
-        let v32_65 = Self::__fma(v32_58, v32_61, -(v32_55) * v32_63);
-        let v32_66 = v32_55 * v32_32;
-        let v32_67 = v32_58 * v32_49;
-        let v32_68 = 0.0267 * (v32_66 - v32_67);
-        let v32_69 = v32_c2 * v32_c4;
-        let v32_71 = v32_c2 * v32_s4;
-        let v32_73 = Self::__fma(-(v32_c13), v32_71, -(v32_s13) * v32_69);
-        let v32_77 = Self::__fma(-(v32_s13), v32_71, v32_c13 * v32_69);
-        let v32_79 = Self::__fma(-(v32_s24), v32_77, v32_c24 * v32_73);
-        let v32_81 = Self::__fma(
-            (-0.0267),
-            v32_79,
-            Self::__fma((-0.0384), v32_73, 0.054 * v32_71),
+        let v32_60 = 0.0267 * v32_55;
+        let v32_62 = 0.0267 * v32_58;
+        let v32_64 = Self::__fma(-(v32_62), v32_57, v32_60 * v32_53);
+        let v32_65 = Self::__fma(1.438202247191011, v32_43, v32_49);
+        let v32_67 = Self::__fma(1.438202247191011, v32_23, v32_32);
+        let v32_71 = Self::__fma(-(v32_62), v32_65, v32_60 * v32_67);
+        let v32_76 = Self::__fma(-(v32_62), v32_49, v32_60 * v32_32);
+        let v32_77 = v32_c2 * v32_c4;
+        let v32_79 = v32_c2 * v32_s4;
+        let v32_81 = Self::__fma(-(v32_c13), v32_79, -(v32_s13) * v32_77);
+        let v32_85 = Self::__fma(-(v32_s13), v32_79, v32_c13 * v32_77);
+        let v32_87 = Self::__fma(-(v32_s24), v32_85, v32_c24 * v32_81);
+        let v32_89 = Self::__fma(
+            1.438202247191011,
+            v32_81,
+            Self::__fma((-2.0224719101123596), v32_79, v32_87),
         );
-        let v32_82 = 0.9961946980960786 * v32_81;
-        let v32_85 = Self::__fma(v32_s2, v32_57, v32_55 * v32_81);
-        let v32_86 = Self::__fma((-0.0267), v32_79, (-0.0384) * v32_73);
-        let v32_89 = Self::__fma(v32_s2, v32_61, v32_55 * v32_86);
-        let v32_90 = v32_s2 * v32_49;
-        let v32_91 = v32_55 * v32_79;
-        let v32_92 = Self::__fma((-0.0267), v32_90, (-0.0267) * v32_91);
-        let v32_93 = 0.08715574269813088 * v32_81;
-        let v32_96 = Self::__fma(-(v32_s2), v32_53, -(v32_58) * v32_81);
-        let v32_99 = Self::__fma(-(v32_s2), v32_63, -(v32_58) * v32_86);
-        let v32_100 = v32_58 * v32_79;
-        let v32_101 = v32_s2 * v32_32;
-        let v32_102 = Self::__fma(0.0267, v32_101, 0.0267 * v32_100);
-        let v32_103 = -(v32_s2);
+        let v32_90 = -(0.0265983984391653 * v32_89);
+        let v32_94 = 0.0267 * v32_s2;
+        let v32_96 = Self::__fma(-(v32_94), v32_57, -(v32_60) * v32_89);
+        let v32_97 = Self::__fma(1.438202247191011, v32_81, v32_87);
+        let v32_102 = Self::__fma(-(v32_94), v32_65, -(v32_60) * v32_97);
+        let v32_107 = Self::__fma(-(v32_94), v32_49, -(v32_60) * v32_87);
+        let v32_108 = -(0.0023270583300400946 * v32_89);
+        let v32_113 = Self::__fma(v32_94, v32_53, v32_62 * v32_89);
+        let v32_118 = Self::__fma(v32_94, v32_67, v32_62 * v32_97);
+        let v32_123 = Self::__fma(v32_94, v32_32, v32_62 * v32_87);
+        let v32_124 = -(v32_s2);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 16>>::zeros();
             m[(0, 12)] = v32_52;
-            m[(0, 13)] = v32_60;
-            m[(0, 14)] = v32_65;
-            m[(0, 15)] = v32_68;
-            m[(1, 12)] = v32_82;
-            m[(1, 13)] = v32_85;
-            m[(1, 14)] = v32_89;
-            m[(1, 15)] = v32_92;
-            m[(2, 12)] = v32_93;
-            m[(2, 13)] = v32_96;
-            m[(2, 14)] = v32_99;
-            m[(2, 15)] = v32_102;
-            m[(3, 13)] = v32_103;
-            m[(3, 14)] = v32_103;
-            m[(3, 15)] = v32_103;
+            m[(0, 13)] = v32_64;
+            m[(0, 14)] = v32_71;
+            m[(0, 15)] = v32_76;
+            m[(1, 12)] = v32_90;
+            m[(1, 13)] = v32_96;
+            m[(1, 14)] = v32_102;
+            m[(1, 15)] = v32_107;
+            m[(2, 12)] = v32_108;
+            m[(2, 13)] = v32_113;
+            m[(2, 14)] = v32_118;
+            m[(2, 15)] = v32_123;
+            m[(3, 13)] = v32_124;
+            m[(3, 14)] = v32_124;
+            m[(3, 15)] = v32_124;
             m[(4, 12)] = (-0.08715574269813088);
             m[(4, 13)] = v32_58;
             m[(4, 14)] = v32_58;

@@ -235,7 +235,7 @@ impl BicycleFlatPlan {
     /// s = 1 moving forward, −1 in reverse (the sign of v; it flips where the
     /// plan stops, ẋ = ẏ = 0, where the recovery is singular).
     ///
-    /// Operations: 86 multiplications, 30 additions, 6 trigonometric calls.
+    /// Operations: 82 multiplications, 30 additions, 6 trigonometric calls.
     pub fn sample(&self, t: f64, s: f64) -> ::nalgebra::SVector<f64, 5> {
         let ([v1_s3, v1_s7, _, _], [v1_c3, v1_c7, _, _]) = Self::__sin_cos4([
             self.theta_f,
@@ -279,33 +279,38 @@ impl BicycleFlatPlan {
             v1_45,
             Self::__fma(t * t * t, v1_37, Self::__fma(t, v1_35, self.y_i)),
         );
-        let v1_48 = t * v1_45;
-        let v1_49 = t * t * v1_37;
-        let v1_51 = Self::__fma(2.0, v1_48, Self::__fma(3.0, v1_49, v1_35));
-        let v1_53 = s * v1_51;
-        let v1_54 = t * t * v1_24;
-        let v1_56 = t * v1_16;
-        let v1_57 = Self::__fma(2.0, v1_56, Self::__fma(3.0, v1_54, v1_10));
-        let v1_58 = s * v1_57;
-        let v1_59 = <f64 as ::nalgebra::RealField>::atan2(v1_53, v1_58);
-        let v1_62 = Self::__fma(v1_57, v1_57, v1_51 * v1_51);
-        let v1_63 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_62);
-        let v1_64 = t * v1_37;
-        let v1_65 = Self::__fma(
-            6.0,
-            v1_64,
-            Self::__fma((-4.0), v1_41, Self::__fma((-2.0), v1_40, (-6.0) * v1_44)),
+        let v1_51 = 2.0 * t;
+        let v1_53 = 3.0 * v1_37;
+        let v1_55 = Self::__fma(t * t, v1_53, Self::__fma(v1_51, v1_45, v1_35));
+        let v1_57 = s * v1_55;
+        let v1_61 = 3.0 * v1_24;
+        let v1_64 = Self::__fma(v1_51, v1_16, Self::__fma(t * t, v1_61, v1_10));
+        let v1_65 = s * v1_64;
+        let v1_66 = <f64 as ::nalgebra::RealField>::atan2(v1_57, v1_65);
+        let v1_69 = Self::__fma(v1_64, v1_64, v1_55 * v1_55);
+        let v1_70 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_69);
+        let v1_72 = Self::__fma(
+            -(t),
+            v1_37,
+            Self::__fma(
+                0.6666666666666666,
+                v1_41,
+                Self::__fma(0.3333333333333333, v1_40, v1_44),
+            ),
         );
-        let v1_67 = t * v1_24;
-        let v1_68 = Self::__fma(
-            6.0,
-            v1_67,
-            Self::__fma((-4.0), v1_11, Self::__fma((-2.0), v1_6, (-6.0) * v1_15)),
+        let v1_75 = Self::__fma(
+            -(t),
+            v1_24,
+            Self::__fma(
+                0.6666666666666666,
+                v1_11,
+                Self::__fma(0.3333333333333333, v1_6, v1_15),
+            ),
         );
-        let v1_70 = Self::__fma(-(v1_68), v1_51, v1_65 * v1_57);
-        let v1_72 = self.l * v1_70
-            * <f64 as ::nalgebra::ComplexField>::powf(v1_62, (-1.5)) / (s * s * s);
-        let v1_73 = <f64 as ::nalgebra::ComplexField>::atan(v1_72);
-        <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_59, v1_63, v1_73])
+        let v1_77 = Self::__fma(-(v1_75), v1_55, v1_72 * v1_64);
+        let v1_79 = -(6.0 * self.l * v1_77
+            * <f64 as ::nalgebra::ComplexField>::powf(v1_69, (-1.5)) / (s * s * s));
+        let v1_80 = <f64 as ::nalgebra::ComplexField>::atan(v1_79);
+        <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_66, v1_70, v1_80])
     }
 }

@@ -207,7 +207,7 @@ impl Puma560 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 123 multiplications, 81 additions, 4 trigonometric calls.
+    /// Operations: 117 multiplications, 81 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -216,7 +216,7 @@ impl Puma560 {
         let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
         m[(4, 4)] = 0.00064216;
         m[(5, 5)] = 0.00004;
-        let ([v0_s37, v0_s14, v0_s3, v0_s0], [v0_c37, v0_c14, v0_c3, v0_c0]) = Self::__sin_cos4([
+        let ([v0_s41, v0_s14, v0_s3, v0_s0], [v0_c41, v0_c14, v0_c3, v0_c0]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -224,178 +224,180 @@ impl Puma560 {
         ]);
         let v0_2 = v0_s0 * v0_s0;
         let v0_5 = v0_s0 * v0_c3;
-        let v0_7 = Self::__fma((-0.00288), v0_5, 0.025375);
+        let v0_7 = (-8.81076388888889) + v0_5;
         let v0_9 = v0_c0 * v0_c0;
         let v0_11 = v0_s0 * v0_s3;
         let v0_13 = Self::__fma(
-            0.0406,
+            (-2.9232),
             v0_7,
             Self::__fma(
-                0.000864288,
+                21.607199999999995,
                 v0_11,
-                Self::__fma(0.00004, v0_9, Self::__fma(0.00024216, v0_2, 0.0016)),
+                Self::__fma(6.053999999999999, v0_2, 40.0) + v0_9,
             ),
         );
-        let v0_17 = Self::__fma(0.00288, v0_c0, 0.89133);
-        let v0_18 = v0_c0 * v0_s0;
-        let v0_19 = Self::__fma(0.00020216, v0_18, 0.001243584 * v0_s0);
-        let v0_20 = v0_c3 * v0_19;
-        let v0_22 = Self::__fma((-0.0203), v0_17, 0.0068208) + v0_20;
-        let v0_24 = v0_c14 * v0_22;
-        let v0_25 = Self::__fma(-(v0_s14), v0_13, v0_24);
-        let v0_27 = v0_s14 * v0_22;
-        let v0_28 = Self::__fma(0.002487168, v0_c0, 0.00064216);
-        let v0_30 = Self::__fma(
+        let v0_17 = 309.4895833333333 + v0_c0;
+        let v0_19 = 0.00020216 * v0_c0;
+        let v0_21 = Self::__fma(v0_s0, v0_19, 0.001243584 * v0_s0);
+        let v0_22 = v0_c3 * v0_21;
+        let v0_24 = Self::__fma((-0.000058464), v0_17, 0.0068208) + v0_22;
+        let v0_26 = v0_c14 * v0_24;
+        let v0_27 = 0.00004 * v0_s14;
+        let v0_29 = Self::__fma(-(v0_27), v0_13, v0_26);
+        let v0_31 = v0_s14 * v0_24;
+        let v0_32 = Self::__fma(0.002487168, v0_c0, 0.00064216);
+        let v0_34 = Self::__fma(
             0.00024216,
             v0_9,
             Self::__fma(0.00004, v0_2, Self::__fma(0.002487168, v0_c0, 0.0003)),
         );
-        let v0_32 = Self::__fma(
+        let v0_36 = Self::__fma(
             v0_c3 * v0_c3,
-            v0_30,
+            v0_34,
             Self::__fma(
                 v0_s3 * v0_s3,
-                v0_28,
+                v0_32,
                 Self::__fma(0.000864288, v0_11, 0.3261500705),
             ),
         );
-        let v0_34 = Self::__fma(v0_c14, v0_32, -v0_27);
-        let v0_36 = Self::__fma(
+        let v0_38 = Self::__fma(v0_c14, v0_36, -v0_31);
+        let v0_40 = Self::__fma(
             -(v0_s14),
-            v0_25,
-            Self::__fma(v0_c14, v0_34, 1.676010322),
+            v0_29,
+            Self::__fma(v0_c14, v0_38, 1.676010322),
         );
-        let v0_45 = Self::__fma(v0_s14, v0_7, Self::__fma(v0_c14, v0_17, 0.1044));
-        let v0_46 = Self::__fma(
+        let v0_49 = 0.00288 * v0_s14;
+        let v0_51 = 0.00288 * v0_c14;
+        let v0_53 = Self::__fma(-(v0_49), v0_7, Self::__fma(v0_17, v0_51, 0.1044));
+        let v0_54 = Self::__fma(
             v0_c14,
-            v0_25,
-            Self::__fma(v0_s14, v0_34, Self::__fma((-0.4318), v0_45, 0.03798072)),
+            v0_29,
+            Self::__fma(v0_s14, v0_38, Self::__fma((-0.4318), v0_53, 0.03798072)),
         );
-        let v0_48 = Self::__fma(v0_c37, v0_46, v0_s37 * v0_36);
-        let v0_51 = Self::__fma(v0_c14, v0_13, v0_27);
-        let v0_55 = Self::__fma(-(v0_c14), v0_7, v0_s14 * v0_17);
-        let v0_56 = 3.79559 - v0_55;
-        let v0_58 = Self::__fma(v0_s14, v0_32, v0_24);
-        let v0_60 = Self::__fma(
+        let v0_56 = Self::__fma(v0_c41, v0_54, v0_s41 * v0_40);
+        let v0_59 = 0.00004 * v0_c14;
+        let v0_61 = Self::__fma(v0_59, v0_13, v0_31);
+        let v0_67 = Self::__fma(v0_51, v0_7, v0_17 * v0_49);
+        let v0_68 = 3.79559 - v0_67;
+        let v0_70 = Self::__fma(v0_s14, v0_36, v0_26);
+        let v0_72 = Self::__fma(
             v0_c14,
-            v0_51,
-            Self::__fma(v0_s14, v0_58, 0.8636 * v0_56),
+            v0_61,
+            Self::__fma(v0_s14, v0_70, 0.8636 * v0_68),
         );
-        let v0_63 = Self::__fma(v0_s37, v0_46, v0_c37 * v0_60);
-        let v0_65 = Self::__fma(
-            v0_c37,
-            v0_63,
-            Self::__fma(v0_s37, v0_48, (-0.125359463375)),
+        let v0_75 = Self::__fma(v0_s41, v0_54, v0_c41 * v0_72);
+        let v0_77 = Self::__fma(
+            v0_c41,
+            v0_75,
+            Self::__fma(v0_s41, v0_56, (-0.125359463375)),
         );
-        m[(0, 0)] = v0_65;
-        let v0_66 = v0_s3 * v0_19;
-        let v0_68 = 0.0047376 + v0_66;
-        let v0_69 = Self::__fma((-0.15005), v0_17, -v0_68);
-        let v0_71 = v0_c3 * v0_s3;
-        let v0_74 = Self::__fma(v0_71, v0_30, -(v0_71) * v0_28);
-        let v0_75 = Self::__fma(
-            (-0.15005),
+        m[(0, 0)] = v0_77;
+        let v0_78 = v0_s3 * v0_21;
+        let v0_80 = 0.0047376 + v0_78;
+        let v0_81 = Self::__fma((-0.000432144), v0_17, -v0_80);
+        let v0_83 = v0_c3 * v0_s3;
+        let v0_86 = Self::__fma(v0_83, v0_34, -(v0_83) * v0_32);
+        let v0_87 = Self::__fma(
+            0.000432144,
             v0_7,
-            Self::__fma((-0.000058464), v0_11, -v0_74),
+            Self::__fma((-0.000058464), v0_11, -v0_86),
         );
-        let v0_77 = Self::__fma(-(v0_c14), v0_75, v0_s14 * v0_69);
-        let v0_78 = Self::__fma((-0.001243584), v0_11, (-0.6903913435)) - v0_77;
-        let v0_82 = Self::__fma(v0_s14, v0_75, v0_c14 * v0_69);
-        let v0_83 = (-0.023751) + v0_82;
-        let v0_85 = Self::__fma(v0_c37, v0_83, v0_s37 * v0_78);
-        m[(0, 1)] = v0_85;
-        m[(1, 0)] = v0_85;
-        let v0_86 = -v0_77;
-        let v0_90 = Self::__fma(v0_s37, v0_86, v0_c37 * v0_82);
-        m[(0, 2)] = v0_90;
-        m[(2, 0)] = v0_90;
-        let v0_91 = Self::__fma(
-            (-0.000058464),
+        let v0_89 = Self::__fma(-(v0_c14), v0_87, v0_s14 * v0_81);
+        let v0_90 = Self::__fma((-0.001243584), v0_11, (-0.6903913435)) - v0_89;
+        let v0_94 = Self::__fma(v0_s14, v0_87, v0_c14 * v0_81);
+        let v0_95 = (-0.023751) + v0_94;
+        let v0_97 = Self::__fma(v0_c41, v0_95, v0_s41 * v0_90);
+        m[(0, 1)] = v0_97;
+        m[(1, 0)] = v0_97;
+        let v0_98 = -v0_89;
+        let v0_102 = Self::__fma(v0_s41, v0_98, v0_c41 * v0_94);
+        m[(0, 2)] = v0_102;
+        m[(2, 0)] = v0_102;
+        let v0_103 = Self::__fma(
+            (-1.4616),
             v0_5,
             Self::__fma(
-                0.000432144,
+                10.803599999999998,
                 v0_11,
-                Self::__fma(0.00004, v0_9, Self::__fma(0.00024216, v0_2, 0.0016)),
+                Self::__fma(6.053999999999999, v0_2, 40.0) + v0_9,
             ),
         );
-        let v0_94 = Self::__fma(-(v0_s14), v0_91, v0_c14 * v0_20);
-        let v0_98 = Self::__fma(
-            v0_c14,
-            v0_91,
-            Self::__fma(v0_s14, v0_20, (-0.001243584) * v0_5),
+        let v0_107 = Self::__fma(-(v0_27), v0_103, v0_c14 * v0_22);
+        let v0_112 = Self::__fma(
+            v0_59,
+            v0_103,
+            Self::__fma(v0_s14, v0_22, (-0.001243584) * v0_5),
         );
-        let v0_100 = Self::__fma(v0_c37, v0_98, v0_s37 * v0_94);
-        m[(0, 3)] = v0_100;
-        m[(3, 0)] = v0_100;
-        let v0_101 = Self::__fma((-0.001243584), v0_c0, (-0.00064216));
-        let v0_103 = Self::__fma(-(v0_s3), v0_101, 0.000432144 * v0_s0);
-        let v0_105 = v0_c0 * v0_s3;
-        let v0_106 = v0_c0 * v0_c3;
-        let v0_108 = Self::__fma((-0.000432144), v0_106, (-0.000058464) * v0_105);
-        let v0_110 = Self::__fma(
+        let v0_114 = Self::__fma(v0_c41, v0_112, v0_s41 * v0_107);
+        m[(0, 3)] = v0_114;
+        m[(3, 0)] = v0_114;
+        let v0_115 = Self::__fma((-0.001243584), v0_c0, (-0.00064216));
+        let v0_117 = Self::__fma(-(v0_s3), v0_115, 0.000432144 * v0_s0);
+        let v0_119 = v0_c0 * v0_s3;
+        let v0_120 = v0_c0 * v0_c3;
+        let v0_122 = Self::__fma((-0.000432144), v0_120, (-0.000058464) * v0_119);
+        let v0_124 = Self::__fma(
             v0_c14,
-            v0_108,
-            Self::__fma(v0_s14, v0_103, (-0.001243584) * v0_105),
+            v0_122,
+            Self::__fma(v0_s14, v0_117, (-0.001243584) * v0_119),
         );
-        let v0_114 = Self::__fma(-(v0_s14), v0_108, v0_c14 * v0_103);
-        let v0_116 = Self::__fma(v0_c37, v0_110, v0_s37 * v0_114);
-        m[(0, 4)] = v0_116;
-        m[(4, 0)] = v0_116;
-        let v0_117 = v0_c14 * v0_5;
-        let v0_118 = v0_c0 * v0_s14;
-        let v0_119 = Self::__fma((-0.00004), v0_117, (-0.00004) * v0_118);
-        let v0_121 = v0_c0 * v0_c14;
-        let v0_122 = v0_s14 * v0_5;
-        let v0_123 = Self::__fma((-0.00004), v0_122, 0.00004 * v0_121);
-        let v0_125 = Self::__fma(v0_c37, v0_123, v0_s37 * v0_119);
-        m[(0, 5)] = v0_125;
-        m[(5, 0)] = v0_125;
-        let v0_128 = Self::__fma(v0_s3 * v0_s3, v0_30, v0_c3 * v0_c3 * v0_28);
-        let v0_129 = Self::__fma(
+        let v0_128 = Self::__fma(-(v0_s14), v0_122, v0_c14 * v0_117);
+        let v0_130 = Self::__fma(v0_c41, v0_124, v0_s41 * v0_128);
+        m[(0, 4)] = v0_130;
+        m[(4, 0)] = v0_130;
+        let v0_135 = Self::__fma(-(v0_c0), v0_27, -(v0_59) * v0_5);
+        let v0_141 = Self::__fma(-(v0_27), v0_5, v0_c0 * v0_59);
+        let v0_143 = Self::__fma(v0_c41, v0_141, v0_s41 * v0_135);
+        m[(0, 5)] = v0_143;
+        m[(5, 0)] = v0_143;
+        let v0_146 = Self::__fma(v0_s3 * v0_s3, v0_34, v0_c3 * v0_c3 * v0_32);
+        let v0_147 = Self::__fma(
             0.8636,
-            v0_56,
-            Self::__fma(0.0406, v0_7, (-1.1721376765)),
-        ) + v0_128;
-        m[(1, 1)] = v0_129;
-        let v0_130 = 0.3576198455 + v0_128;
-        let v0_131 = Self::__fma((-0.0203), v0_7, -v0_130);
-        let v0_132 = -v0_55;
-        let v0_133 = Self::__fma(0.4318, v0_132, Self::__fma(0.0203, v0_7, -v0_131));
-        m[(1, 2)] = v0_133;
-        m[(2, 1)] = v0_133;
-        let v0_134 = v0_s14 * v0_11;
-        let v0_135 = Self::__fma(0.001243584, v0_134, -v0_66);
-        m[(1, 3)] = v0_135;
-        m[(3, 1)] = v0_135;
-        let v0_136 = v0_c3 * v0_101;
-        let v0_137 = v0_s14 * v0_106;
-        let v0_138 = v0_s0 * v0_c14;
-        let v0_139 = Self::__fma((-0.00288), v0_137, (-0.00288) * v0_138);
-        let v0_140 = Self::__fma(
+            v0_68,
+            Self::__fma((-0.000116928), v0_7, (-1.1721376765)),
+        ) + v0_146;
+        m[(1, 1)] = v0_147;
+        let v0_148 = 0.3576198455 + v0_146;
+        let v0_149 = Self::__fma(0.000058464, v0_7, -v0_148);
+        let v0_150 = -v0_67;
+        let v0_151 = Self::__fma(
             0.4318,
-            v0_139,
-            Self::__fma((-0.000058464), v0_s0, -v0_136),
+            v0_150,
+            Self::__fma((-0.000058464), v0_7, -v0_149),
         );
-        m[(1, 4)] = v0_140;
-        m[(4, 1)] = v0_140;
-        let v0_141 = 0.00004 * v0_11;
-        m[(1, 5)] = v0_141;
-        m[(5, 1)] = v0_141;
-        m[(2, 5)] = v0_141;
-        m[(5, 2)] = v0_141;
-        let v0_142 = Self::__fma(0.0203, v0_7, -v0_131);
-        m[(2, 2)] = v0_142;
-        let v0_143 = -(v0_66);
-        m[(2, 3)] = v0_143;
-        m[(3, 2)] = v0_143;
-        let v0_144 = Self::__fma((-0.000058464), v0_s0, -v0_136);
-        m[(2, 4)] = v0_144;
-        m[(4, 2)] = v0_144;
-        let v0_145 = Self::__fma(0.00004, v0_9, Self::__fma(0.00024216, v0_2, 0.0016));
-        m[(3, 3)] = v0_145;
-        let v0_147 = 0.00004 * v0_c0;
-        m[(3, 5)] = v0_147;
-        m[(5, 3)] = v0_147;
+        m[(1, 2)] = v0_151;
+        m[(2, 1)] = v0_151;
+        let v0_153 = 0.001243584 * v0_s14;
+        let v0_155 = Self::__fma(v0_153, v0_11, -v0_78);
+        m[(1, 3)] = v0_155;
+        m[(3, 1)] = v0_155;
+        let v0_156 = v0_c3 * v0_115;
+        let v0_161 = Self::__fma(-(v0_s0), v0_51, -(v0_49) * v0_120);
+        let v0_162 = Self::__fma(
+            0.4318,
+            v0_161,
+            Self::__fma((-0.000058464), v0_s0, -v0_156),
+        );
+        m[(1, 4)] = v0_162;
+        m[(4, 1)] = v0_162;
+        let v0_163 = 0.00004 * v0_11;
+        m[(1, 5)] = v0_163;
+        m[(5, 1)] = v0_163;
+        m[(2, 5)] = v0_163;
+        m[(5, 2)] = v0_163;
+        let v0_164 = Self::__fma((-0.000058464), v0_7, -v0_149);
+        m[(2, 2)] = v0_164;
+        let v0_165 = -(v0_78);
+        m[(2, 3)] = v0_165;
+        m[(3, 2)] = v0_165;
+        let v0_166 = Self::__fma((-0.000058464), v0_s0, -v0_156);
+        m[(2, 4)] = v0_166;
+        m[(4, 2)] = v0_166;
+        let v0_167 = Self::__fma(0.00004, v0_9, Self::__fma(0.00024216, v0_2, 0.0016));
+        m[(3, 3)] = v0_167;
+        let v0_169 = 0.00004 * v0_c0;
+        m[(3, 5)] = v0_169;
+        m[(5, 3)] = v0_169;
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -403,7 +405,7 @@ impl Puma560 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 37 multiplications, 15 additions, 4 trigonometric calls.
+    /// Operations: 34 multiplications, 15 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -416,26 +418,22 @@ impl Puma560 {
             q[4],
         ]);
         let v1_12 = Self::__fma(v1_c0, v1_s7, v1_s0 * v1_c7);
-        let v1_13 = 9.81 * v1_12;
-        let v1_14 = v1_c4 * v1_13;
+        let v1_14 = v1_c4 * v1_12;
         let v1_18 = Self::__fma(-(v1_s0), v1_s7, v1_c0 * v1_c7);
-        let v1_19 = 9.81 * v1_18;
-        let v1_22 = Self::__fma(v1_c2, v1_14, v1_s4 * v1_19);
-        let v1_23 = 0.00288 * v1_22;
-        let v1_26 = v1_s2 * v1_13;
-        let v1_27 = v1_c4 * v1_c2 * v1_26;
-        let v1_28 = Self::__fma(-(v1_s2), v1_23, 0.00288 * v1_27);
+        let v1_22 = Self::__fma(v1_c2, v1_14, v1_s4 * v1_18);
+        let v1_26 = v1_s2 * v1_12;
+        let v1_28 = Self::__fma(v1_s2, v1_22, -(v1_c4 * v1_c2) * v1_26);
         let v1_30 = v1_s4 * v1_26;
-        let v1_31 = v1_c7 * v1_30;
-        let v1_32 = Self::__fma(v1_s7, v1_28, 0.00288 * v1_31);
-        let v1_35 = v1_s7 * v1_30;
-        let v1_36 = Self::__fma(v1_c7, v1_28, (-0.00288) * v1_35);
-        let v1_38 = Self::__fma(v1_s0, v1_36, v1_c0 * v1_32);
-        let v1_39 = v1_s2 * v1_s2 * v1_14;
-        let v1_40 = v1_c2 * v1_23;
-        let v1_41 = Self::__fma(
-            (-0.00288),
-            v1_39,
+        let v1_32 = Self::__fma(v1_s7, v1_28, -(v1_c7) * v1_30);
+        let v1_36 = Self::__fma(v1_c7, v1_28, v1_s7 * v1_30);
+        let v1_38 = 0.0282528 * v1_c0;
+        let v1_40 = 0.0282528 * v1_s0;
+        let v1_42 = Self::__fma(-(v1_40), v1_36, -(v1_38) * v1_32);
+        let v1_43 = v1_s2 * v1_s2 * v1_14;
+        let v1_44 = v1_c2 * v1_22;
+        let v1_45 = Self::__fma(
+            (-0.0282528),
+            v1_43 + v1_44,
             Self::__fma(
                 (-8.7439473),
                 v1_12,
@@ -445,23 +443,27 @@ impl Puma560 {
                     Self::__fma((-1.024164), v1_s0, 37.2347379 * v1_c0),
                 ),
             ),
-        ) - v1_40;
-        let v1_42 = Self::__fma(
-            (-0.00288),
-            v1_39,
-            Self::__fma((-8.7439473), v1_12, Self::__fma(0.24892875, v1_18, -v1_40)),
         );
-        let v1_43 = 0.00288 * v1_30;
-        let v1_44 = (-0.00288) * v1_22;
+        let v1_46 = Self::__fma(
+            (-0.0282528),
+            v1_44,
+            Self::__fma(
+                (-0.0282528),
+                v1_43,
+                Self::__fma((-8.7439473), v1_12, 0.24892875 * v1_18),
+            ),
+        );
+        let v1_47 = 0.0282528 * v1_30;
+        let v1_48 = (-0.0282528) * v1_22;
         <::nalgebra::SVector<
             f64,
             6,
         >>::from([
-            v1_38,
-            ::core::hint::black_box(v1_41),
             v1_42,
-            ::core::hint::black_box(v1_43),
-            v1_44,
+            ::core::hint::black_box(v1_45),
+            v1_46,
+            ::core::hint::black_box(v1_47),
+            v1_48,
             0.0,
         ])
     }
@@ -2445,7 +2447,7 @@ impl Puma560 {
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 6, rows [linear; angular].
     ///
-    /// Operations: 57 multiplications, 30 additions, 5 trigonometric calls.
+    /// Operations: 56 multiplications, 30 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn jacobian(
         &self,
@@ -2453,7 +2455,7 @@ impl Puma560 {
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
         let v7_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
         let (v7_s0, v7_c0) = Self::__sin_cos_in(q[0], v7_within);
-        let ([v7_s4, v7_s2, v7_s52, v7_s59], [v7_c4, v7_c2, v7_c52, v7_c59]) = Self::__sin_cos4_in(
+        let ([v7_s4, v7_s2, v7_s57, v7_s64], [v7_c4, v7_c2, v7_c57, v7_c64]) = Self::__sin_cos4_in(
             [q[1], q[2], q[3], q[4]],
             v7_within,
         );
@@ -2485,33 +2487,35 @@ impl Puma560 {
         let v7_41 = -(v7_s0 * v7_27);
         let v7_42 = -(v7_s0 * v7_29);
         let v7_44 = Self::__fma(
-            0.4318,
+            (-2.8777074308563817),
             v7_19,
-            Self::__fma(0.0203, v7_13, (-0.15005) * v7_c0),
+            Self::__fma((-0.13528823725424857), v7_13, v7_c0),
         );
-        let v7_46 = Self::__fma(v7_s0, v7_44, v7_c0 * v7_40);
-        let v7_47 = Self::__fma(
-            0.0203,
-            v7_39,
-            Self::__fma(0.4318, v7_35, 0.15005 * v7_s0),
-        );
+        let v7_46 = 0.15005 * v7_s0;
+        let v7_48 = Self::__fma(-(v7_46), v7_44, v7_c0 * v7_40);
         let v7_49 = Self::__fma(
-            0.0203,
-            v7_13,
-            Self::__fma(0.4318, v7_17, (-0.15005) * v7_c0),
+            21.270935960591135,
+            v7_35,
+            Self::__fma(7.391625615763547, v7_s0, v7_39),
         );
-        let v7_51 = Self::__fma(v7_s0, v7_49, v7_c0 * v7_47);
-        let v7_57 = Self::__fma(-(v7_s52), v7_39, -(v7_s0) * v7_c52);
-        let v7_58 = -(v7_57);
-        let v7_63 = Self::__fma(v7_c52, v7_39, -(v7_s0) * v7_s52);
-        let v7_67 = Self::__fma(-(v7_s59), v7_63, v7_c59 * v7_35);
-        let v7_68 = -(v7_c0);
-        let v7_71 = Self::__fma(-(v7_s52), v7_13, v7_c0 * v7_c52);
-        let v7_72 = -(v7_71);
-        let v7_76 = Self::__fma(v7_c52, v7_13, v7_c0 * v7_s52);
-        let v7_78 = Self::__fma(-(v7_s59), v7_76, v7_c59 * v7_17);
-        let v7_80 = v7_s52 * v7_23;
-        let v7_83 = Self::__fma(v7_c59, v7_26, -(v7_s59 * v7_c52) * v7_23);
+        let v7_51 = Self::__fma(
+            (-0.13528823725424857),
+            v7_13,
+            Self::__fma((-2.8777074308563817), v7_17, v7_c0),
+        );
+        let v7_53 = 0.0203 * v7_c0;
+        let v7_56 = Self::__fma(-(v7_46), v7_51, v7_53 * v7_49);
+        let v7_62 = Self::__fma(-(v7_s57), v7_39, -(v7_s0) * v7_c57);
+        let v7_63 = -(v7_62);
+        let v7_68 = Self::__fma(v7_c57, v7_39, -(v7_s0) * v7_s57);
+        let v7_72 = Self::__fma(-(v7_s64), v7_68, v7_c64 * v7_35);
+        let v7_73 = -(v7_c0);
+        let v7_76 = Self::__fma(-(v7_s57), v7_13, v7_c0 * v7_c57);
+        let v7_77 = -(v7_76);
+        let v7_81 = Self::__fma(v7_c57, v7_13, v7_c0 * v7_s57);
+        let v7_83 = Self::__fma(-(v7_s64), v7_81, v7_c64 * v7_17);
+        let v7_85 = v7_s57 * v7_23;
+        let v7_88 = Self::__fma(v7_c64, v7_26, -(v7_s64 * v7_c57) * v7_23);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             m[(0, 0)] = v7_20;
@@ -2520,29 +2524,29 @@ impl Puma560 {
             m[(1, 0)] = v7_40;
             m[(1, 1)] = v7_41;
             m[(1, 2)] = v7_42;
-            m[(2, 1)] = v7_46;
-            m[(2, 2)] = v7_51;
+            m[(2, 1)] = v7_48;
+            m[(2, 2)] = v7_56;
             m[(3, 1)] = v7_s0;
             m[(3, 2)] = v7_s0;
             m[(3, 3)] = v7_35;
-            m[(3, 4)] = v7_58;
-            m[(3, 5)] = v7_67;
-            m[(4, 1)] = v7_68;
-            m[(4, 2)] = v7_68;
+            m[(3, 4)] = v7_63;
+            m[(3, 5)] = v7_72;
+            m[(4, 1)] = v7_73;
+            m[(4, 2)] = v7_73;
             m[(4, 3)] = v7_17;
-            m[(4, 4)] = v7_72;
-            m[(4, 5)] = v7_78;
+            m[(4, 4)] = v7_77;
+            m[(4, 5)] = v7_83;
             m[(5, 0)] = 1.0;
             m[(5, 3)] = v7_26;
-            m[(5, 4)] = v7_80;
-            m[(5, 5)] = v7_83;
+            m[(5, 4)] = v7_85;
+            m[(5, 5)] = v7_88;
             m
         }
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 594 multiplications, 380 additions, 5 trigonometric calls.
+    /// Operations: 582 multiplications, 380 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
@@ -2556,7 +2560,7 @@ impl Puma560 {
             v8_within,
         );
         let v8_5 = v8_s3 * v8_s3;
-        let v8_6 = Self::__fma(0.00041209, v8_5, 0.0225150025);
+        let v8_6 = 54.63612924361183 + v8_5;
         let v8_11 = v8_s7 * v8_c9;
         let v8_13 = Self::__fma((-0.00288), v8_11, (-0.09744));
         let v8_16 = Self::__fma(0.00288, v8_c7, 0.89133);
@@ -2577,20 +2581,20 @@ impl Puma560 {
         let v8_42 = Self::__fma(0.001243584, v8_11, 0.0068208) + v8_41;
         let v8_43 = v8_c3 * v8_42;
         let v8_44 = Self::__fma(-(v8_s3), v8_35, v8_43);
-        let v8_46 = Self::__fma(0.00288, v8_c7, 0.01558);
+        let v8_46 = 5.409722222222222 + v8_c7;
         let v8_47 = v8_s7 * v8_s7;
         let v8_48 = v8_c7 * v8_c7 * v8_33;
         let v8_49 = Self::__fma(0.00034, v8_47, 0.00209602) + v8_48;
         let v8_51 = Self::__fma(0.00024216, v8_32, 0.00249602);
         let v8_53 = Self::__fma(v8_c9 * v8_c9, v8_49, v8_s9 * v8_s9 * v8_51);
-        let v8_54 = Self::__fma(0.8636, v8_46, 0.323538338) + v8_53;
+        let v8_54 = Self::__fma(0.002487168, v8_46, 0.323538338) + v8_53;
         let v8_56 = v8_s3 * v8_42;
         let v8_57 = Self::__fma(v8_c3, v8_54, -v8_56);
         let v8_59 = Self::__fma(-(v8_c3), v8_57, v8_s3 * v8_44);
         let v8_60 = Self::__fma(
             0.0406,
             v8_21,
-            Self::__fma((-0.3001), v8_25, Self::__fma(6.05, v8_6, 1.03118515)),
+            Self::__fma((-0.3001), v8_25, Self::__fma(0.0024931445, v8_6, 1.03118515)),
         ) - v8_59;
         let v8_62 = v8_s3 * v8_c3;
         let v8_65 = Self::__fma(v8_s3, v8_57, v8_c3 * v8_44);
@@ -2606,9 +2610,8 @@ impl Puma560 {
         ) + v8_65;
         let v8_74 = v8_s0 * v8_73;
         let v8_75 = Self::__fma(v8_c0, v8_60, -v8_74);
-        let v8_77 = v8_c0 * v8_s0;
         let v8_78 = v8_c3 * v8_c3;
-        let v8_79 = Self::__fma(0.00041209, v8_78, 0.0225150025);
+        let v8_79 = 54.63612924361183 + v8_78;
         let v8_81 = Self::__fma(v8_s3, v8_54, v8_43);
         let v8_85 = Self::__fma(v8_c3, v8_35, v8_56);
         let v8_88 = v8_c3 * v8_70;
@@ -2621,7 +2624,11 @@ impl Puma560 {
                 Self::__fma(
                     0.0406,
                     v8_88,
-                    Self::__fma(6.05, v8_79, Self::__fma((-0.3001), v8_25, 3.727456406)),
+                    Self::__fma(
+                        (-0.3001),
+                        v8_25,
+                        Self::__fma(0.0024931445, v8_79, 3.727456406),
+                    ),
                 ),
             ),
         );
@@ -2631,11 +2638,12 @@ impl Puma560 {
         let v8_97 = Self::__fma(0.122815, v8_c3, (-6.33012)) - v8_69;
         let v8_99 = Self::__fma(0.122815, v8_s3, 0.1044) + v8_19;
         let v8_101 = Self::__fma(-(v8_c0), v8_99, -(v8_s0) * v8_97);
-        let v8_102 = v8_c0 * v8_101;
         let v8_105 = Self::__fma(-(v8_s0), v8_99, v8_c0 * v8_97);
-        let v8_106 = v8_s0 * v8_105;
         let v8_108 = Self::__fma(v8_s0, v8_60, v8_93);
-        let v8_110 = Self::__fma(
+        let v8_110 = 8.744563156 * v8_s0;
+        let v8_112 = 0.8636 * v8_c0;
+        let v8_114 = 0.8636 * v8_s0;
+        let v8_116 = Self::__fma(
             v8_s0,
             v8_75,
             Self::__fma(
@@ -2647,60 +2655,59 @@ impl Puma560 {
                     Self::__fma(
                         -(v8_s0),
                         v8_91,
-                        Self::__fma(0.8636, v8_102 - v8_106, (-8.744563156) * v8_77),
+                        Self::__fma(
+                            -(v8_114),
+                            v8_105,
+                            Self::__fma(v8_112, v8_101, -(v8_c0) * v8_110),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_112 = qd[1] * v8_110;
-        let v8_114 = v8_c3 * v8_23;
-        let v8_115 = v8_c0 * v8_114;
-        let v8_116 = v8_s3 * v8_23;
-        let v8_117 = v8_s0 * v8_116;
-        let v8_118 = 0.00288 * (v8_115 - v8_117);
-        let v8_119 = v8_c0 * v8_118;
-        let v8_120 = v8_c9 * v8_s9;
-        let v8_123 = Self::__fma(-(v8_120), v8_49, v8_120 * v8_51);
-        let v8_124 = 2.0 * v8_123;
-        let v8_126 = v8_s9 * v8_40;
-        let v8_127 = Self::__fma((-0.001243584), v8_23, -v8_126);
-        let v8_129 = Self::__fma(-(v8_s3), v8_127, v8_c3 * v8_124);
-        let v8_131 = v8_s3 * v8_114;
-        let v8_133 = Self::__fma(
+        let v8_120 = v8_c3 * v8_23;
+        let v8_122 = v8_s3 * v8_23;
+        let v8_124 = Self::__fma(v8_s0, v8_122, -(v8_c0) * v8_120);
+        let v8_126 = v8_c9 * v8_s9;
+        let v8_129 = Self::__fma(-(v8_126), v8_49, v8_126 * v8_51);
+        let v8_130 = 2.0 * v8_129;
+        let v8_132 = v8_s9 * v8_40;
+        let v8_133 = Self::__fma((-0.001243584), v8_23, -v8_132);
+        let v8_135 = Self::__fma(-(v8_s3), v8_133, v8_c3 * v8_130);
+        let v8_139 = 0.000116928 * v8_s3;
+        let v8_141 = Self::__fma(
             v8_s3,
-            v8_129,
-            Self::__fma(v8_c3 * v8_c3, v8_127, (-0.000116928) * v8_131),
+            v8_135,
+            Self::__fma(v8_c3 * v8_c3, v8_133, -(v8_139) * v8_120),
         );
-        let v8_135 = v8_c3 * v8_c3 * v8_23;
-        let v8_136 = v8_c3 * v8_127;
-        let v8_139 = Self::__fma(v8_s3, v8_124, v8_136);
-        let v8_141 = v8_s3 * v8_136;
-        let v8_142 = Self::__fma(
+        let v8_143 = v8_c3 * v8_c3 * v8_23;
+        let v8_144 = v8_c3 * v8_133;
+        let v8_147 = Self::__fma(v8_s3, v8_130, v8_144);
+        let v8_149 = v8_s3 * v8_144;
+        let v8_150 = Self::__fma(
             v8_s3,
-            v8_139,
-            Self::__fma(0.000116928, v8_135, Self::__fma(0.000864288, v8_11, v8_141)),
+            v8_147,
+            Self::__fma(0.000116928, v8_143, Self::__fma(0.000864288, v8_11, v8_149)),
         );
-        let v8_144 = Self::__fma(v8_c0, v8_142, v8_s0 * v8_133);
-        let v8_146 = v8_s3 * v8_s3 * v8_23;
-        let v8_148 = Self::__fma(
+        let v8_152 = Self::__fma(v8_c0, v8_150, v8_s0 * v8_141);
+        let v8_154 = v8_s3 * v8_s3 * v8_23;
+        let v8_156 = Self::__fma(
             v8_c3,
-            v8_129,
-            Self::__fma(0.000116928, v8_146, Self::__fma(0.000864288, v8_11, -v8_141)),
+            v8_135,
+            Self::__fma(0.000116928, v8_154, Self::__fma(0.000864288, v8_11, -v8_149)),
         );
-        let v8_151 = Self::__fma(v8_s0, v8_148, v8_c0 * v8_133);
-        let v8_153 = Self::__fma(
+        let v8_159 = Self::__fma(v8_s0, v8_156, v8_c0 * v8_141);
+        let v8_161 = 0.002487168 * v8_c0;
+        let v8_163 = Self::__fma(
             v8_s0,
-            v8_151,
-            Self::__fma(v8_c0, v8_144, 0.8636 * v8_119),
+            v8_159,
+            Self::__fma(v8_c0, v8_152, -(v8_161) * v8_124),
         );
-        let v8_154 = qd[3] * v8_153;
-        let v8_156 = Self::__fma(0.122815, v8_c3, -v8_69);
-        let v8_158 = Self::__fma((-0.122815), v8_s3, -v8_19);
-        let v8_160 = Self::__fma(v8_c0, v8_158, -(v8_s0) * v8_156);
-        let v8_161 = v8_c0 * v8_160;
-        let v8_164 = -v8_19;
-        let v8_165 = v8_c3 * v8_164;
-        let v8_166 = Self::__fma(
+        let v8_166 = Self::__fma(0.122815, v8_c3, -v8_69);
+        let v8_168 = Self::__fma((-0.122815), v8_s3, -v8_19);
+        let v8_170 = Self::__fma(v8_c0, v8_168, -(v8_s0) * v8_166);
+        let v8_174 = -v8_19;
+        let v8_175 = v8_c3 * v8_174;
+        let v8_176 = Self::__fma(
             v8_c3,
             v8_81,
             Self::__fma(
@@ -2709,586 +2716,592 @@ impl Puma560 {
                 Self::__fma(
                     (-0.0406),
                     v8_71,
-                    Self::__fma(0.0406, v8_165, (-0.004986289) * v8_62),
+                    Self::__fma(0.0406, v8_175, (-0.004986289) * v8_62),
                 ),
             ),
         ) + v8_65;
-        let v8_168 = -v8_85;
-        let v8_170 = -v8_81;
-        let v8_172 = v8_s3 * v8_164;
-        let v8_173 = Self::__fma(
+        let v8_178 = -v8_85;
+        let v8_180 = -v8_81;
+        let v8_183 = 0.0203 * v8_s3;
+        let v8_185 = Self::__fma(
             v8_s3,
-            v8_170,
+            v8_180,
             Self::__fma(
                 v8_c3,
-                v8_168,
+                v8_178,
                 Self::__fma(
-                    0.0203,
-                    v8_21 - v8_172,
-                    Self::__fma((-0.0406), v8_88, 0.0024931445 * (v8_5 - v8_78)),
+                    (-0.0406),
+                    v8_88,
+                    Self::__fma(
+                        0.0203,
+                        v8_21,
+                        Self::__fma(-(v8_183), v8_174, 0.0024931445 * (v8_5 - v8_78)),
+                    ),
                 ),
             ),
         ) - v8_59;
-        let v8_175 = Self::__fma(v8_s0, v8_173, v8_c0 * v8_166);
-        let v8_180 = Self::__fma(
+        let v8_187 = Self::__fma(v8_s0, v8_185, v8_c0 * v8_176);
+        let v8_192 = Self::__fma(
             -(v8_s3),
-            v8_168,
+            v8_178,
             Self::__fma(
                 v8_c3,
-                v8_170,
+                v8_180,
                 Self::__fma(0.0406, v8_72, Self::__fma(0.004986289, v8_62, -v8_65)),
             ),
         );
-        let v8_182 = Self::__fma(v8_s0, v8_180, v8_c0 * v8_173);
-        let v8_184 = Self::__fma(
+        let v8_194 = Self::__fma(v8_s0, v8_192, v8_c0 * v8_185);
+        let v8_197 = Self::__fma(
             v8_s0,
-            v8_182,
-            Self::__fma(v8_c0, v8_175, 0.8636 * v8_161),
+            v8_194,
+            Self::__fma(v8_c0, v8_187, v8_112 * v8_170),
         );
-        let v8_185 = qd[2] * v8_184;
-        let v8_186 = v8_s3 * v8_c9;
-        let v8_189 = Self::__fma(v8_c7, v8_186, v8_s7 * v8_c3);
-        let v8_190 = (-0.00288) * v8_189;
-        let v8_193 = v8_c9 * v8_c3;
-        let v8_195 = Self::__fma(-(v8_c7), v8_193, v8_s7 * v8_s3);
-        let v8_196 = 0.00288 * v8_195;
-        let v8_198 = Self::__fma(v8_c0, v8_196, -(v8_s0) * v8_190);
-        let v8_199 = v8_c0 * v8_198;
-        let v8_200 = v8_c3 * v8_196;
-        let v8_201 = Self::__fma(2.0, v8_39, (-0.00068) * v8_37);
-        let v8_203 = v8_c7 * v8_c9;
-        let v8_204 = v8_48 - v8_34;
-        let v8_205 = v8_47 - v8_26;
-        let v8_206 = Self::__fma(0.00034, v8_205, v8_204);
-        let v8_208 = Self::__fma(v8_c9, v8_206, 0.001243584 * v8_203);
-        let v8_209 = v8_s3 * v8_208;
-        let v8_210 = Self::__fma(v8_c3, v8_201, v8_209);
-        let v8_212 = v8_c3 * v8_208;
-        let v8_213 = Self::__fma((-2.0), v8_39, 0.00068 * v8_37);
-        let v8_215 = Self::__fma(v8_c9 * v8_c9, v8_213, (-0.002487168) * v8_s7);
-        let v8_217 = Self::__fma(v8_s3, v8_215, v8_212);
-        let v8_219 = v8_c7 * v8_s9;
-        let v8_221 = Self::__fma(
+        let v8_199 = v8_s3 * v8_c9;
+        let v8_202 = Self::__fma(v8_c7, v8_199, v8_s7 * v8_c3);
+        let v8_203 = (-0.00288) * v8_202;
+        let v8_206 = v8_c9 * v8_c3;
+        let v8_208 = Self::__fma(-(v8_c7), v8_206, v8_s7 * v8_s3);
+        let v8_209 = 0.00288 * v8_208;
+        let v8_211 = Self::__fma(v8_c0, v8_209, -(v8_s0) * v8_203);
+        let v8_213 = v8_c3 * v8_209;
+        let v8_214 = Self::__fma(2.0, v8_39, (-0.00068) * v8_37);
+        let v8_216 = v8_c7 * v8_c9;
+        let v8_217 = v8_48 - v8_34;
+        let v8_218 = v8_47 - v8_26;
+        let v8_219 = Self::__fma(0.00034, v8_218, v8_217);
+        let v8_221 = Self::__fma(v8_c9, v8_219, 0.001243584 * v8_216);
+        let v8_222 = v8_s3 * v8_221;
+        let v8_223 = Self::__fma(v8_c3, v8_214, v8_222);
+        let v8_225 = v8_c3 * v8_221;
+        let v8_226 = Self::__fma((-2.0), v8_39, 0.00068 * v8_37);
+        let v8_228 = Self::__fma(v8_c9 * v8_c9, v8_226, (-0.002487168) * v8_s7);
+        let v8_230 = Self::__fma(v8_s3, v8_228, v8_225);
+        let v8_232 = v8_c7 * v8_s9;
+        let v8_234 = Self::__fma(
             v8_s3,
-            v8_217,
-            Self::__fma(v8_c3, v8_210, Self::__fma(0.0406, v8_200, 0.000864288 * v8_219)),
+            v8_230,
+            Self::__fma(v8_c3, v8_223, Self::__fma(0.0406, v8_213, 0.000864288 * v8_232)),
         );
-        let v8_224 = Self::__fma(v8_c3, v8_215, -v8_209);
-        let v8_226 = v8_s3 * v8_196;
-        let v8_227 = v8_c3 * v8_190;
-        let v8_229 = Self::__fma(-(v8_s3), v8_201, v8_212);
-        let v8_231 = Self::__fma(
+        let v8_237 = Self::__fma(v8_c3, v8_228, -v8_222);
+        let v8_242 = Self::__fma(-(v8_s3), v8_214, v8_225);
+        let v8_245 = 0.0203 * v8_c3;
+        let v8_247 = Self::__fma(
             v8_s3,
-            v8_224,
-            Self::__fma(v8_c3, v8_229, (-0.0203) * (v8_226 + v8_227)),
-        );
-        let v8_233 = Self::__fma(v8_s0, v8_231, v8_c0 * v8_221);
-        let v8_236 = v8_s3 * v8_190;
-        let v8_238 = Self::__fma(
-            v8_c3,
-            v8_224,
+            v8_237,
             Self::__fma(
-                -(v8_s3),
-                v8_229,
-                Self::__fma(0.0406, v8_236, 0.000864288 * v8_219),
+                v8_c3,
+                v8_242,
+                Self::__fma(-(v8_245), v8_203, -(v8_183) * v8_209),
             ),
         );
-        let v8_241 = Self::__fma(v8_c0, v8_231, v8_s0 * v8_238);
-        let v8_243 = Self::__fma(
-            v8_s0,
-            v8_241,
-            Self::__fma(v8_c0, v8_233, 0.8636 * v8_199),
-        );
-        let v8_245 = qd[4] * v8_243;
-        let v8_246 = 0.5 * (v8_245 + v8_154 + v8_112 + v8_185);
-        let v8_247 = (-0.001373904) - v8_123;
-        let v8_249 = Self::__fma(0.001243584, v8_23, 0.0047376) + v8_126;
-        let v8_251 = Self::__fma(v8_c3, v8_249, v8_s3 * v8_247);
-        let v8_253 = v8_s3 * v8_25;
+        let v8_249 = Self::__fma(v8_s0, v8_247, v8_c0 * v8_234);
+        let v8_252 = v8_s3 * v8_203;
         let v8_254 = Self::__fma(
+            v8_c3,
+            v8_237,
+            Self::__fma(
+                -(v8_s3),
+                v8_242,
+                Self::__fma(0.0406, v8_252, 0.000864288 * v8_232),
+            ),
+        );
+        let v8_257 = Self::__fma(v8_c0, v8_247, v8_s0 * v8_254);
+        let v8_260 = Self::__fma(
+            v8_s0,
+            v8_257,
+            Self::__fma(v8_c0, v8_249, v8_112 * v8_211),
+        );
+        let v8_263 = 0.5 * qd[1];
+        let v8_265 = 0.5 * qd[3];
+        let v8_267 = 0.5 * qd[2];
+        let v8_269 = 0.5 * qd[4];
+        let v8_271 = Self::__fma(
+            v8_267,
+            v8_197,
+            Self::__fma(v8_263, v8_116, Self::__fma(v8_265, v8_163, v8_269 * v8_260)),
+        );
+        let v8_272 = (-0.001373904) - v8_129;
+        let v8_274 = Self::__fma(0.001243584, v8_23, 0.0047376) + v8_132;
+        let v8_276 = Self::__fma(v8_c3, v8_274, v8_s3 * v8_272);
+        let v8_278 = v8_s3 * v8_25;
+        let v8_279 = Self::__fma(
             (-0.15005),
             v8_19,
             Self::__fma(
                 0.0203,
-                v8_253,
+                v8_278,
                 Self::__fma((-0.01842839075), v8_s3, (-0.023751)),
             ),
-        ) - v8_251;
-        let v8_256 = v8_c3 * v8_25;
-        let v8_257 = 4.8663025 - v8_25;
-        let v8_260 = Self::__fma(v8_s3, v8_249, -(v8_c3) * v8_247);
-        let v8_261 = -v8_260;
-        let v8_262 = Self::__fma(
+        ) - v8_276;
+        let v8_281 = v8_c3 * v8_25;
+        let v8_282 = 4.8663025 - v8_25;
+        let v8_285 = Self::__fma(v8_s3, v8_274, -(v8_c3) * v8_272);
+        let v8_286 = -v8_285;
+        let v8_287 = Self::__fma(
             (-0.15005),
             v8_70,
             Self::__fma(
                 0.0203,
-                v8_256,
+                v8_281,
                 Self::__fma(
                     (-0.4318),
-                    v8_257,
+                    v8_282,
                     Self::__fma((-0.01842839075), v8_c3, 1.4401023),
                 ),
             ),
-        ) - v8_261;
-        let v8_264 = Self::__fma(v8_c0, v8_262, -(v8_s0) * v8_254);
-        let v8_266 = v8_c3 * v8_219;
-        let v8_267 = v8_s9 * v8_206;
-        let v8_268 = Self::__fma(0.001243584, v8_219, v8_267);
-        let v8_270 = v8_120 * v8_213;
-        let v8_272 = Self::__fma(
+        ) - v8_286;
+        let v8_289 = Self::__fma(v8_c0, v8_287, -(v8_s0) * v8_279);
+        let v8_292 = v8_s9 * v8_219;
+        let v8_293 = Self::__fma(0.001243584, v8_232, v8_292);
+        let v8_295 = v8_126 * v8_226;
+        let v8_297 = 0.000058464 * v8_c3;
+        let v8_299 = Self::__fma(
             v8_s3,
-            v8_268,
+            v8_293,
             Self::__fma(
                 -(v8_c3),
-                v8_270,
+                v8_295,
                 Self::__fma(
                     (-0.000432144),
-                    v8_195,
-                    Self::__fma((-0.000058464), v8_266, (-0.001243584) * v8_219),
+                    v8_208,
+                    Self::__fma((-0.001243584), v8_232, -(v8_297) * v8_232),
                 ),
             ),
         );
-        let v8_276 = v8_s3 * v8_219;
-        let v8_277 = Self::__fma(
+        let v8_303 = v8_s3 * v8_232;
+        let v8_304 = Self::__fma(
             -(v8_c3),
-            v8_268,
+            v8_293,
             Self::__fma(
                 -(v8_s3),
-                v8_270,
-                Self::__fma(0.000432144, v8_189, (-0.000058464) * v8_276),
+                v8_295,
+                Self::__fma(0.000432144, v8_202, (-0.000058464) * v8_303),
             ),
         );
-        let v8_279 = Self::__fma(v8_c0, v8_277, v8_s0 * v8_272);
-        let v8_281 = v8_s3 * v8_11;
-        let v8_285 = Self::__fma(v8_s9 * v8_s9, v8_49, -v8_53);
-        let v8_286 = Self::__fma(v8_c9 * v8_c9, v8_51, v8_285);
-        let v8_287 = -v8_286;
-        let v8_289 = Self::__fma(0.001243584, v8_11, v8_41);
-        let v8_291 = Self::__fma(
+        let v8_306 = Self::__fma(v8_c0, v8_304, v8_s0 * v8_299);
+        let v8_308 = v8_s3 * v8_11;
+        let v8_312 = Self::__fma(v8_s9 * v8_s9, v8_49, -v8_53);
+        let v8_313 = Self::__fma(v8_c9 * v8_c9, v8_51, v8_312);
+        let v8_314 = -v8_313;
+        let v8_316 = Self::__fma(0.001243584, v8_11, v8_41);
+        let v8_318 = Self::__fma(
             -(v8_s3),
-            v8_287,
+            v8_314,
             Self::__fma(
                 -(v8_c3),
-                v8_289,
-                Self::__fma((-0.000432144), v8_116, (-0.000058464) * v8_281),
+                v8_316,
+                Self::__fma((-0.000432144), v8_122, (-0.000058464) * v8_308),
             ),
         );
-        let v8_293 = v8_c3 * v8_11;
-        let v8_297 = Self::__fma(
+        let v8_320 = v8_c3 * v8_11;
+        let v8_324 = Self::__fma(
             -(v8_c3),
-            v8_287,
+            v8_314,
             Self::__fma(
                 v8_s3,
-                v8_289,
+                v8_316,
                 Self::__fma(
                     (-0.000432144),
-                    v8_114,
-                    Self::__fma((-0.000058464), v8_293, (-0.001243584) * v8_11),
+                    v8_120,
+                    Self::__fma((-0.000058464), v8_320, (-0.001243584) * v8_11),
                 ),
             ),
         );
-        let v8_299 = Self::__fma(v8_s0, v8_297, v8_c0 * v8_291);
-        let v8_301 = Self::__fma(
+        let v8_326 = Self::__fma(v8_s0, v8_324, v8_c0 * v8_318);
+        let v8_328 = Self::__fma(
             0.15005,
             v8_69,
-            Self::__fma(0.0203, v8_256, Self::__fma((-0.01842839075), v8_c3, v8_260)),
+            Self::__fma(0.0203, v8_281, Self::__fma((-0.01842839075), v8_c3, v8_285)),
         );
-        let v8_303 = Self::__fma(
+        let v8_330 = Self::__fma(
             0.15005,
             v8_19,
-            Self::__fma((-0.0203), v8_253, Self::__fma(0.01842839075, v8_s3, v8_251)),
+            Self::__fma((-0.0203), v8_278, Self::__fma(0.01842839075, v8_s3, v8_276)),
         );
-        let v8_305 = Self::__fma(v8_s0, v8_303, v8_c0 * v8_301);
-        let v8_307 = Self::__fma(qd[2], v8_305, qd[3] * v8_299);
-        let v8_308 = Self::__fma(qd[4], v8_279, v8_307);
-        let v8_312 = v8_c7 * v8_s3;
-        let v8_313 = Self::__fma((-0.00004), v8_293, (-0.00004) * v8_312);
-        let v8_314 = v8_c0 * v8_313;
-        let v8_316 = Self::__fma(v8_c7, v8_c3, -v8_281);
-        let v8_317 = 0.00004 * v8_316;
-        let v8_319 = Self::__fma(-(v8_s0), v8_317, v8_314);
-        let v8_321 = Self::__fma((-0.000432144), v8_203, (-0.000058464) * v8_219);
-        let v8_323 = Self::__fma(0.00024216, v8_32, 0.0004);
-        let v8_324 = Self::__fma((-0.001243584), v8_c7, -v8_323);
-        let v8_325 = v8_s9 * v8_324;
-        let v8_327 = Self::__fma(0.000432144, v8_s7, -v8_325);
-        let v8_329 = Self::__fma(v8_s3, v8_327, v8_c3 * v8_321);
-        let v8_330 = Self::__fma((-0.001243584), v8_219, v8_329);
-        let v8_334 = Self::__fma(v8_c3, v8_327, -(v8_s3) * v8_321);
-        let v8_335 = v8_c0 * v8_334;
-        let v8_336 = Self::__fma(-(v8_s0), v8_330, v8_335);
-        let v8_338 = Self::__fma(
+        let v8_332 = Self::__fma(v8_s0, v8_330, v8_c0 * v8_328);
+        let v8_334 = Self::__fma(qd[2], v8_332, qd[3] * v8_326);
+        let v8_335 = Self::__fma(qd[4], v8_306, v8_334);
+        let v8_340 = Self::__fma(v8_c7, v8_s3, v8_320);
+        let v8_341 = -(0.00004 * v8_c0 * v8_340);
+        let v8_343 = Self::__fma(v8_c7, v8_c3, -v8_308);
+        let v8_346 = 0.00004 * v8_s0;
+        let v8_348 = Self::__fma(-(v8_346), v8_343, v8_341);
+        let v8_350 = Self::__fma((-0.000432144), v8_216, (-0.000058464) * v8_232);
+        let v8_352 = Self::__fma(0.00024216, v8_32, 0.0004);
+        let v8_353 = Self::__fma((-0.001243584), v8_c7, -v8_352);
+        let v8_354 = v8_s9 * v8_353;
+        let v8_356 = Self::__fma(0.000432144, v8_s7, -v8_354);
+        let v8_358 = Self::__fma(v8_s3, v8_356, v8_c3 * v8_350);
+        let v8_359 = Self::__fma((-0.001243584), v8_232, v8_358);
+        let v8_363 = Self::__fma(v8_c3, v8_356, -(v8_s3) * v8_350);
+        let v8_364 = v8_c0 * v8_363;
+        let v8_365 = Self::__fma(-(v8_s0), v8_359, v8_364);
+        let v8_367 = Self::__fma(
             (-0.00034),
             v8_37,
             Self::__fma(0.001243584, v8_s7, v8_39),
         );
-        let v8_339 = v8_c9 * v8_338;
-        let v8_341 = Self::__fma(
+        let v8_368 = v8_c9 * v8_367;
+        let v8_370 = Self::__fma(
             (-0.000058464),
             v8_11,
             Self::__fma(0.000432144, v8_23, Self::__fma(0.00034, v8_26, 0.0013)),
         ) + v8_34;
-        let v8_343 = Self::__fma(v8_s3, v8_339, v8_c3 * v8_341);
-        let v8_344 = Self::__fma((-0.001243584), v8_11, v8_343);
-        let v8_348 = Self::__fma(v8_c3, v8_339, -(v8_s3) * v8_341);
-        let v8_349 = v8_c0 * v8_348;
-        let v8_350 = Self::__fma(-(v8_s0), v8_344, v8_349);
-        let v8_352 = Self::__fma((-0.15005), v8_16, -v8_249);
-        let v8_354 = Self::__fma((-0.00288), v8_11, 0.025375);
-        let v8_355 = Self::__fma(
+        let v8_372 = Self::__fma(v8_s3, v8_368, v8_c3 * v8_370);
+        let v8_373 = Self::__fma((-0.001243584), v8_11, v8_372);
+        let v8_377 = Self::__fma(v8_c3, v8_368, -(v8_s3) * v8_370);
+        let v8_378 = v8_c0 * v8_377;
+        let v8_379 = Self::__fma(-(v8_s0), v8_373, v8_378);
+        let v8_381 = Self::__fma((-0.15005), v8_16, -v8_274);
+        let v8_383 = (-8.81076388888889) + v8_11;
+        let v8_384 = Self::__fma(
             0.0203,
             v8_25,
-            Self::__fma((-0.15005), v8_354, -v8_247),
+            Self::__fma(0.000432144, v8_383, -v8_272),
         );
-        let v8_357 = Self::__fma(v8_s3, v8_355, v8_c3 * v8_352);
-        let v8_362 = Self::__fma(v8_c3, v8_355, -(v8_s3) * v8_352);
-        let v8_363 = v8_c0 * v8_362;
-        let v8_364 = Self::__fma(-(v8_s0), v8_357, v8_363);
-        let v8_366 = Self::__fma(qd[2], v8_364, qd[3] * v8_350);
-        let v8_367 = Self::__fma(qd[4], v8_336, v8_366);
-        let v8_368 = Self::__fma(qd[5], v8_319, v8_367);
-        let v8_369 = Self::__fma(qd[0], v8_110, v8_368);
-        let v8_370 = Self::__fma(0.5, v8_369, Self::__fma(0.5, v8_308, qd[1] * v8_264));
-        let v8_371 = -v8_357;
-        let v8_373 = Self::__fma(v8_s0, v8_371, v8_363);
-        let v8_375 = (-0.00004) * v8_316;
-        let v8_377 = Self::__fma(v8_s0, v8_375, v8_314);
-        let v8_380 = -v8_329;
-        let v8_382 = Self::__fma(v8_s0, v8_380, v8_335);
-        let v8_385 = -v8_343;
-        let v8_387 = Self::__fma(v8_s0, v8_385, v8_349);
-        let v8_389 = Self::__fma(qd[1], v8_305, qd[3] * v8_387);
-        let v8_390 = Self::__fma(qd[4], v8_382, v8_389);
-        let v8_391 = Self::__fma(qd[0], v8_184, v8_390);
-        let v8_392 = Self::__fma(qd[5], v8_377, v8_391);
-        let v8_393 = Self::__fma((-0.001243584), v8_11, -v8_41);
-        let v8_395 = Self::__fma(
+        let v8_386 = Self::__fma(v8_s3, v8_384, v8_c3 * v8_381);
+        let v8_391 = Self::__fma(v8_c3, v8_384, -(v8_s3) * v8_381);
+        let v8_392 = v8_c0 * v8_391;
+        let v8_393 = Self::__fma(-(v8_s0), v8_386, v8_392);
+        let v8_395 = Self::__fma(qd[2], v8_393, qd[3] * v8_379);
+        let v8_396 = Self::__fma(qd[4], v8_365, v8_395);
+        let v8_397 = Self::__fma(qd[5], v8_348, v8_396);
+        let v8_398 = Self::__fma(qd[0], v8_116, v8_397);
+        let v8_399 = Self::__fma(0.5, v8_398, Self::__fma(0.5, v8_335, qd[1] * v8_289));
+        let v8_400 = -v8_386;
+        let v8_402 = Self::__fma(v8_s0, v8_400, v8_392);
+        let v8_407 = Self::__fma(-(v8_346), v8_343, v8_341);
+        let v8_410 = -v8_358;
+        let v8_412 = Self::__fma(v8_s0, v8_410, v8_364);
+        let v8_415 = -v8_372;
+        let v8_417 = Self::__fma(v8_s0, v8_415, v8_378);
+        let v8_419 = Self::__fma(qd[1], v8_332, qd[3] * v8_417);
+        let v8_420 = Self::__fma(qd[4], v8_412, v8_419);
+        let v8_421 = Self::__fma(qd[0], v8_197, v8_420);
+        let v8_422 = Self::__fma(qd[5], v8_407, v8_421);
+        let v8_423 = Self::__fma((-0.001243584), v8_11, -v8_41);
+        let v8_425 = Self::__fma(
             (-0.000058464),
             v8_11,
-            Self::__fma((-0.000432144), v8_23, v8_286),
+            Self::__fma((-0.000432144), v8_23, v8_313),
         );
-        let v8_397 = Self::__fma(v8_c3, v8_395, -(v8_s3) * v8_393);
-        let v8_401 = Self::__fma(v8_s3, v8_395, v8_c3 * v8_393);
-        let v8_403 = Self::__fma(v8_c0, v8_401, v8_s0 * v8_397);
-        let v8_406 = Self::__fma(
+        let v8_427 = Self::__fma(v8_c3, v8_425, -(v8_s3) * v8_423);
+        let v8_431 = Self::__fma(v8_s3, v8_425, v8_c3 * v8_423);
+        let v8_433 = Self::__fma(v8_c0, v8_431, v8_s0 * v8_427);
+        let v8_436 = Self::__fma(
             (-0.001243584),
-            v8_219,
-            Self::__fma(0.000432144, v8_s7, -v8_267),
+            v8_232,
+            Self::__fma(0.000432144, v8_s7, -v8_292),
         );
-        let v8_409 = Self::__fma(
+        let v8_439 = Self::__fma(
             0.000432144,
-            v8_203,
-            Self::__fma((-0.000058464), v8_219, -v8_270),
+            v8_216,
+            Self::__fma((-0.000058464), v8_232, -v8_295),
         );
-        let v8_411 = Self::__fma(-(v8_s3), v8_406, v8_c3 * v8_409);
-        let v8_415 = Self::__fma(v8_c3, v8_406, v8_s3 * v8_409);
-        let v8_417 = Self::__fma(v8_c0, v8_415, v8_s0 * v8_411);
-        let v8_419 = Self::__fma(qd[4], v8_417, qd[1] * v8_364);
-        let v8_420 = Self::__fma(qd[3], v8_403, v8_419);
-        let v8_421 = Self::__fma(0.5, v8_392, Self::__fma(0.5, v8_420, qd[2] * v8_373));
-        let v8_422 = v8_s9 * v8_338;
-        let v8_424 = Self::__fma(0.000432144, v8_11, 0.000058464 * v8_23);
-        let v8_425 = v8_c3 * v8_424;
-        let v8_426 = Self::__fma(
-            -(v8_s3),
-            v8_422,
-            Self::__fma(0.001243584, v8_23, v8_425),
-        );
-        let v8_428 = v8_s3 * v8_424;
-        let v8_430 = Self::__fma(-(v8_c3), v8_422, -v8_428);
-        let v8_432 = Self::__fma(v8_s0, v8_430, v8_c0 * v8_426);
-        let v8_435 = v8_c0 * v8_116;
-        let v8_436 = v8_s0 * v8_114;
-        let v8_437 = 0.00004 * (v8_435 + v8_436);
-        let v8_441 = Self::__fma((-0.000058464), v8_203, 0.000432144 * v8_219);
-        let v8_444 = Self::__fma(-(v8_193), v8_324, -(v8_s3) * v8_441);
-        let v8_448 = Self::__fma(
-            -(v8_186),
-            v8_324,
-            Self::__fma(v8_c3, v8_441, (-0.001243584) * v8_203),
-        );
-        let v8_450 = Self::__fma(v8_c0, v8_448, v8_s0 * v8_444);
-        let v8_452 = Self::__fma(qd[0], v8_153, qd[4] * v8_450);
-        let v8_453 = Self::__fma(qd[1], v8_299, v8_452);
-        let v8_454 = Self::__fma(qd[5], v8_437, v8_453);
-        let v8_455 = Self::__fma(qd[2], v8_403, v8_454);
+        let v8_441 = Self::__fma(-(v8_s3), v8_436, v8_c3 * v8_439);
+        let v8_445 = Self::__fma(v8_c3, v8_436, v8_s3 * v8_439);
+        let v8_447 = Self::__fma(v8_c0, v8_445, v8_s0 * v8_441);
+        let v8_449 = Self::__fma(qd[4], v8_447, qd[1] * v8_393);
+        let v8_450 = Self::__fma(qd[3], v8_433, v8_449);
+        let v8_451 = Self::__fma(0.5, v8_422, Self::__fma(0.5, v8_450, qd[2] * v8_402));
+        let v8_452 = v8_s9 * v8_367;
+        let v8_454 = Self::__fma(0.000432144, v8_11, 0.000058464 * v8_23);
+        let v8_455 = v8_c3 * v8_454;
         let v8_456 = Self::__fma(
-            0.00034,
-            v8_205,
-            Self::__fma(0.001243584, v8_c7, v8_204),
+            -(v8_s3),
+            v8_452,
+            Self::__fma(0.001243584, v8_23, v8_455),
         );
-        let v8_458 = Self::__fma(
+        let v8_458 = v8_s3 * v8_454;
+        let v8_460 = Self::__fma(-(v8_c3), v8_452, -v8_458);
+        let v8_462 = Self::__fma(v8_s0, v8_460, v8_c0 * v8_456);
+        let v8_467 = 0.00004 * v8_c0;
+        let v8_470 = Self::__fma(v8_346, v8_120, v8_467 * v8_122);
+        let v8_474 = Self::__fma((-0.000058464), v8_216, 0.000432144 * v8_232);
+        let v8_477 = Self::__fma(-(v8_206), v8_353, -(v8_s3) * v8_474);
+        let v8_481 = Self::__fma(
+            -(v8_199),
+            v8_353,
+            Self::__fma(v8_c3, v8_474, (-0.001243584) * v8_216),
+        );
+        let v8_483 = Self::__fma(v8_c0, v8_481, v8_s0 * v8_477);
+        let v8_485 = Self::__fma(qd[0], v8_163, qd[4] * v8_483);
+        let v8_486 = Self::__fma(qd[1], v8_326, v8_485);
+        let v8_487 = Self::__fma(qd[5], v8_470, v8_486);
+        let v8_488 = Self::__fma(qd[2], v8_433, v8_487);
+        let v8_489 = Self::__fma(
+            0.00034,
+            v8_218,
+            Self::__fma(0.001243584, v8_c7, v8_217),
+        );
+        let v8_491 = Self::__fma(
             2.0,
             v8_39,
             Self::__fma(
                 (-0.000058464),
-                v8_203,
-                Self::__fma((-0.00068), v8_37, 0.000432144 * v8_219),
+                v8_216,
+                Self::__fma((-0.00068), v8_37, 0.000432144 * v8_232),
             ),
         );
-        let v8_460 = Self::__fma(
-            v8_186,
-            v8_456,
-            Self::__fma(v8_c3, v8_458, (-0.001243584) * v8_203),
+        let v8_493 = Self::__fma(
+            v8_199,
+            v8_489,
+            Self::__fma(v8_c3, v8_491, (-0.001243584) * v8_216),
         );
-        let v8_464 = Self::__fma(v8_193, v8_456, -(v8_s3) * v8_458);
-        let v8_466 = Self::__fma(v8_s0, v8_464, v8_c0 * v8_460);
-        let v8_470 = Self::__fma(qd[1], v8_350, qd[2] * v8_387);
-        let v8_471 = Self::__fma(qd[4], v8_466, v8_470);
-        let v8_472 = Self::__fma(0.5, v8_455, Self::__fma(0.5, v8_471, qd[3] * v8_432));
-        let v8_473 = Self::__fma((-0.001243584), v8_23, 0.000432144 * v8_c7);
-        let v8_475 = Self::__fma(v8_s3, v8_473, Self::__fma(0.001243584, v8_23, v8_425));
-        let v8_478 = Self::__fma(v8_c3, v8_473, -v8_428);
-        let v8_480 = Self::__fma(v8_c0, v8_475, v8_s0 * v8_478);
-        let v8_483 = (-0.00004) * v8_189;
-        let v8_485 = 0.00004 * v8_195;
-        let v8_487 = Self::__fma(v8_s0, v8_485, v8_c0 * v8_483);
-        let v8_492 = Self::__fma(qd[0], v8_243, qd[3] * v8_466);
-        let v8_493 = Self::__fma(qd[2], v8_417, v8_492);
-        let v8_494 = Self::__fma(qd[5], v8_487, v8_493);
-        let v8_495 = Self::__fma(qd[1], v8_279, v8_494);
-        let v8_499 = Self::__fma(qd[2], v8_382, qd[3] * v8_450);
-        let v8_500 = Self::__fma(qd[1], v8_336, v8_499);
-        let v8_501 = Self::__fma(0.5, v8_495, Self::__fma(0.5, v8_500, qd[4] * v8_480));
-        let v8_502 = qd[2] * v8_377;
-        let v8_503 = qd[4] * v8_487;
-        let v8_504 = qd[1] * v8_319;
-        let v8_505 = qd[3] * v8_437;
-        let v8_506 = 0.5 * (v8_505 + v8_503 + v8_502 + v8_504);
-        let v8_507 = Self::__fma((-0.5), v8_369, 0.5 * v8_308);
-        let v8_508 = Self::__fma(
+        let v8_497 = Self::__fma(v8_206, v8_489, -(v8_s3) * v8_491);
+        let v8_499 = Self::__fma(v8_s0, v8_497, v8_c0 * v8_493);
+        let v8_503 = Self::__fma(qd[1], v8_379, qd[2] * v8_417);
+        let v8_504 = Self::__fma(qd[4], v8_499, v8_503);
+        let v8_505 = Self::__fma(0.5, v8_488, Self::__fma(0.5, v8_504, qd[3] * v8_462));
+        let v8_506 = Self::__fma((-0.001243584), v8_23, 0.000432144 * v8_c7);
+        let v8_508 = Self::__fma(v8_s3, v8_506, Self::__fma(0.001243584, v8_23, v8_455));
+        let v8_511 = Self::__fma(v8_c3, v8_506, -v8_458);
+        let v8_513 = Self::__fma(v8_c0, v8_508, v8_s0 * v8_511);
+        let v8_522 = Self::__fma(v8_346, v8_208, -(v8_467) * v8_202);
+        let v8_527 = Self::__fma(qd[0], v8_260, qd[3] * v8_499);
+        let v8_528 = Self::__fma(qd[2], v8_447, v8_527);
+        let v8_529 = Self::__fma(qd[5], v8_522, v8_528);
+        let v8_530 = Self::__fma(qd[1], v8_306, v8_529);
+        let v8_534 = Self::__fma(qd[2], v8_412, qd[3] * v8_483);
+        let v8_535 = Self::__fma(qd[1], v8_365, v8_534);
+        let v8_536 = Self::__fma(0.5, v8_530, Self::__fma(0.5, v8_535, qd[4] * v8_513));
+        let v8_545 = Self::__fma(
+            v8_263,
+            v8_348,
+            Self::__fma(v8_267, v8_407, Self::__fma(v8_269, v8_522, v8_265 * v8_470)),
+        );
+        let v8_546 = Self::__fma((-0.5), v8_398, 0.5 * v8_335);
+        let v8_547 = Self::__fma(
             0.0406,
-            v8_66 + v8_165,
+            v8_66 + v8_175,
             Self::__fma((-0.8636), v8_19, (-0.106063034) * v8_s3),
         );
-        let v8_509 = qd[2] * v8_508;
-        let v8_510 = Self::__fma(
+        let v8_549 = Self::__fma(
             (-2.0),
-            v8_123,
-            Self::__fma(0.000116928, v8_135 + v8_146, 0.002487168 * v8_114),
+            v8_129,
+            Self::__fma(0.000116928, v8_143 + v8_154, 0.002487168 * v8_120),
         );
-        let v8_511 = qd[3] * v8_510;
-        let v8_512 = v8_s9 * v8_s9 * v8_213;
-        let v8_513 = Self::__fma(
+        let v8_551 = v8_s9 * v8_s9 * v8_226;
+        let v8_552 = Self::__fma(
             0.0406,
-            v8_200 + v8_236,
-            Self::__fma(0.002487168, v8_195 - v8_s7, v8_512),
+            v8_213 + v8_252,
+            Self::__fma(0.002487168, v8_208 - v8_s7, v8_551),
         );
-        let v8_514 = qd[4] * v8_513;
-        let v8_515 = Self::__fma(0.5, v8_514, Self::__fma(0.5, v8_511, 0.5 * v8_509));
-        let v8_516 = v8_s3 * v8_354;
-        let v8_517 = Self::__fma((-0.4318), v8_516, (-0.4318) * v8_18);
-        let v8_519 = qd[3] * v8_114;
-        let v8_520 = 0.001243584 * v8_195;
-        let v8_525 = Self::__fma(qd[0], v8_305, -(qd[0]) * v8_364);
-        let v8_526 = Self::__fma(qd[1], v8_508, v8_525);
-        let v8_527 = Self::__fma(qd[4], v8_520, v8_526);
-        let v8_528 = Self::__fma(
+        let v8_557 = Self::__fma(
+            v8_269,
+            v8_552,
+            Self::__fma(v8_265, v8_549, v8_267 * v8_547),
+        );
+        let v8_559 = 0.001243584 * v8_s3;
+        let v8_561 = Self::__fma((-0.4318), v8_18, v8_559 * v8_383);
+        let v8_563 = qd[3] * v8_120;
+        let v8_564 = 0.001243584 * v8_208;
+        let v8_569 = Self::__fma(qd[0], v8_332, -(qd[0]) * v8_393);
+        let v8_570 = Self::__fma(qd[1], v8_547, v8_569);
+        let v8_571 = Self::__fma(qd[4], v8_564, v8_570);
+        let v8_572 = Self::__fma(
             (-2.0),
-            v8_123,
-            Self::__fma(0.001243584, v8_114, 0.000116928 * v8_23),
+            v8_129,
+            Self::__fma(0.001243584, v8_120, 0.000116928 * v8_23),
         );
-        let v8_530 = Self::__fma(
+        let v8_574 = Self::__fma(
             0.001243584,
-            v8_195,
+            v8_208,
             Self::__fma(
                 (-0.000116928),
-                v8_203,
-                Self::__fma((-0.002487168), v8_s7, v8_512),
+                v8_216,
+                Self::__fma((-0.002487168), v8_s7, v8_551),
             ),
         );
-        let v8_532 = Self::__fma(qd[4], v8_530, qd[3] * v8_528);
-        let v8_533 = Self::__fma(
+        let v8_576 = Self::__fma(qd[4], v8_574, qd[3] * v8_572);
+        let v8_577 = Self::__fma(
             0.5,
-            v8_527,
-            Self::__fma(0.5, v8_532, Self::__fma(qd[2], v8_517, 0.000621792 * v8_519)),
+            v8_571,
+            Self::__fma(0.5, v8_576, Self::__fma(qd[2], v8_561, 0.000621792 * v8_563)),
         );
-        let v8_535 = Self::__fma(0.001243584, v8_281, -v8_339);
-        let v8_537 = qd[5] * v8_11;
-        let v8_538 = qd[2] * v8_114;
-        let v8_539 = v8_s9 * v8_456;
-        let v8_541 = Self::__fma(0.001243584, v8_276, -v8_539);
-        let v8_542 = qd[4] * v8_541;
-        let v8_547 = Self::__fma(0.001243584, v8_276, v8_325);
-        let v8_549 = Self::__fma(qd[2], v8_528, qd[4] * v8_547);
-        let v8_550 = Self::__fma(qd[0], v8_350, -v8_549);
-        let v8_551 = Self::__fma(qd[0], v8_299, -v8_550);
-        let v8_552 = Self::__fma(qd[1], v8_510, v8_551);
-        let v8_553 = Self::__fma(
+        let v8_579 = Self::__fma(0.001243584, v8_308, -v8_368);
+        let v8_581 = qd[5] * v8_11;
+        let v8_582 = qd[2] * v8_120;
+        let v8_583 = v8_s9 * v8_489;
+        let v8_585 = Self::__fma(0.001243584, v8_303, -v8_583);
+        let v8_586 = qd[4] * v8_585;
+        let v8_591 = Self::__fma(0.001243584, v8_303, v8_354);
+        let v8_593 = Self::__fma(qd[2], v8_572, qd[4] * v8_591);
+        let v8_594 = Self::__fma(qd[0], v8_379, -v8_593);
+        let v8_595 = Self::__fma(qd[0], v8_326, -v8_594);
+        let v8_596 = Self::__fma(qd[1], v8_549, v8_595);
+        let v8_597 = Self::__fma(
             0.5,
-            v8_552,
+            v8_596,
             Self::__fma(
                 0.5,
-                v8_542,
+                v8_586,
                 Self::__fma(
                     qd[3],
-                    v8_535,
-                    Self::__fma(0.000621792, v8_538, 0.00002 * v8_537),
+                    v8_579,
+                    Self::__fma(0.000621792, v8_582, 0.00002 * v8_581),
                 ),
             ),
         );
-        let v8_554 = Self::__fma(
+        let v8_598 = Self::__fma(
             (-0.001243584),
-            v8_316,
+            v8_343,
             Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7),
         );
-        let v8_556 = qd[5] * v8_219;
-        let v8_559 = Self::__fma(qd[3], v8_547, qd[2] * v8_520);
-        let v8_565 = Self::__fma(qd[3], v8_541, qd[1] * v8_513);
-        let v8_566 = Self::__fma(qd[2], v8_530, v8_565);
-        let v8_567 = Self::__fma(qd[0], v8_336, -v8_566);
-        let v8_568 = Self::__fma(qd[0], v8_279, -v8_567);
-        let v8_569 = Self::__fma(
+        let v8_600 = qd[5] * v8_232;
+        let v8_603 = Self::__fma(qd[3], v8_591, qd[2] * v8_564);
+        let v8_609 = Self::__fma(qd[3], v8_585, qd[1] * v8_552);
+        let v8_610 = Self::__fma(qd[2], v8_574, v8_609);
+        let v8_611 = Self::__fma(qd[0], v8_365, -v8_610);
+        let v8_612 = Self::__fma(qd[0], v8_306, -v8_611);
+        let v8_613 = Self::__fma(
             0.5,
-            v8_568,
-            Self::__fma(0.5, v8_559, Self::__fma(qd[4], v8_554, 0.00002 * v8_556)),
+            v8_612,
+            Self::__fma(0.5, v8_603, Self::__fma(qd[4], v8_598, 0.00002 * v8_600)),
         );
-        let v8_570 = qd[0] * v8_319;
-        let v8_573 = Self::__fma(qd[3], v8_11, qd[4] * v8_219);
-        let v8_574 = Self::__fma((-0.5), v8_570, 0.00002 * v8_573);
-        let v8_575 = Self::__fma((-0.5), v8_392, 0.5 * v8_420);
-        let v8_576 = Self::__fma(
+        let v8_614 = qd[0] * v8_348;
+        let v8_617 = Self::__fma(qd[3], v8_11, qd[4] * v8_232);
+        let v8_618 = Self::__fma((-0.5), v8_614, 0.00002 * v8_617);
+        let v8_619 = Self::__fma((-0.5), v8_422, 0.5 * v8_450);
+        let v8_620 = Self::__fma(
             (-0.5),
-            v8_527,
-            Self::__fma(0.5, v8_532, (-0.000621792) * v8_519),
+            v8_571,
+            Self::__fma(0.5, v8_576, (-0.000621792) * v8_563),
         );
-        let v8_577 = Self::__fma((-2.0), v8_123, 0.000116928 * v8_23);
-        let v8_578 = qd[3] * v8_577;
-        let v8_579 = Self::__fma(
+        let v8_621 = Self::__fma((-2.0), v8_129, 0.000116928 * v8_23);
+        let v8_623 = Self::__fma(
             (-0.000116928),
-            v8_203,
-            Self::__fma((-0.002487168), v8_s7, v8_512),
+            v8_216,
+            Self::__fma((-0.002487168), v8_s7, v8_551),
         );
-        let v8_580 = qd[4] * v8_579;
-        let v8_581 = Self::__fma(0.5, v8_580, 0.5 * v8_578);
-        let v8_582 = qd[4] * v8_539;
-        let v8_584 = qd[1] * v8_114;
-        let v8_590 = Self::__fma(-(qd[0]), v8_387, qd[4] * v8_325);
-        let v8_591 = Self::__fma(qd[1], v8_528, v8_590);
-        let v8_592 = Self::__fma(qd[0], v8_403, v8_591);
-        let v8_593 = Self::__fma(qd[2], v8_577, v8_592);
-        let v8_594 = Self::__fma(
+        let v8_627 = Self::__fma(v8_269, v8_623, v8_265 * v8_621);
+        let v8_628 = qd[4] * v8_583;
+        let v8_630 = qd[1] * v8_120;
+        let v8_636 = Self::__fma(-(qd[0]), v8_417, qd[4] * v8_354);
+        let v8_637 = Self::__fma(qd[1], v8_572, v8_636);
+        let v8_638 = Self::__fma(qd[0], v8_433, v8_637);
+        let v8_639 = Self::__fma(qd[2], v8_621, v8_638);
+        let v8_640 = Self::__fma(
             0.5,
-            v8_593,
+            v8_639,
             Self::__fma(
                 (-0.5),
-                v8_582,
+                v8_628,
                 Self::__fma(
                     -(qd[3]),
-                    v8_339,
-                    Self::__fma((-0.000621792), v8_584, 0.00002 * v8_537),
+                    v8_368,
+                    Self::__fma((-0.000621792), v8_630, 0.00002 * v8_581),
                 ),
             ),
         );
-        let v8_595 = qd[3] * v8_325;
-        let v8_596 = Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7);
-        let v8_604 = Self::__fma(qd[1], v8_530, qd[2] * v8_579);
-        let v8_605 = Self::__fma(qd[3], v8_539, -v8_604);
-        let v8_606 = Self::__fma(qd[1], v8_520, v8_605);
-        let v8_607 = Self::__fma(qd[0], v8_417, -v8_606);
-        let v8_608 = Self::__fma(qd[0], v8_382, -v8_607);
-        let v8_609 = Self::__fma(
+        let v8_641 = qd[3] * v8_354;
+        let v8_642 = Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7);
+        let v8_650 = Self::__fma(qd[1], v8_574, qd[2] * v8_623);
+        let v8_651 = Self::__fma(qd[3], v8_583, -v8_650);
+        let v8_652 = Self::__fma(qd[1], v8_564, v8_651);
+        let v8_653 = Self::__fma(qd[0], v8_447, -v8_652);
+        let v8_654 = Self::__fma(qd[0], v8_412, -v8_653);
+        let v8_655 = Self::__fma(
             (-0.5),
-            v8_608,
-            Self::__fma(0.5, v8_595, Self::__fma(qd[4], v8_596, 0.00002 * v8_556)),
+            v8_654,
+            Self::__fma(0.5, v8_641, Self::__fma(qd[4], v8_642, 0.00002 * v8_600)),
         );
-        let v8_610 = qd[0] * v8_377;
-        let v8_611 = Self::__fma((-0.5), v8_610, 0.00002 * v8_573);
-        let v8_612 = Self::__fma((-0.5), v8_455, 0.5 * v8_471);
-        let v8_613 = Self::__fma(
+        let v8_656 = qd[0] * v8_407;
+        let v8_657 = Self::__fma((-0.5), v8_656, 0.00002 * v8_617);
+        let v8_658 = Self::__fma((-0.5), v8_488, 0.5 * v8_504);
+        let v8_659 = Self::__fma(
             (-0.5),
-            v8_552,
+            v8_596,
             Self::__fma(
                 0.5,
-                v8_542,
-                Self::__fma(0.000621792, v8_538, (-0.00002) * v8_537),
+                v8_586,
+                Self::__fma(0.000621792, v8_582, (-0.00002) * v8_581),
             ),
         );
-        let v8_614 = Self::__fma(
+        let v8_660 = Self::__fma(
             (-0.5),
-            v8_593,
+            v8_639,
             Self::__fma(
                 (-0.5),
-                v8_582,
-                Self::__fma(0.000621792, v8_584, (-0.00002) * v8_537),
+                v8_628,
+                Self::__fma(0.000621792, v8_630, (-0.00002) * v8_581),
             ),
         );
-        let v8_615 = 0.5 * qd[4] * v8_201;
-        let v8_616 = qd[5] * v8_s7;
-        let v8_624 = Self::__fma(qd[0], v8_466, qd[3] * v8_201);
-        let v8_625 = Self::__fma(qd[2], v8_325, -v8_624);
-        let v8_626 = Self::__fma(qd[1], v8_547, v8_625);
-        let v8_627 = Self::__fma(qd[2], v8_539, v8_626);
-        let v8_628 = Self::__fma(qd[1], v8_541, -v8_627);
-        let v8_629 = Self::__fma(qd[0], v8_450, -v8_628);
-        let v8_630 = Self::__fma((-0.5), v8_629, (-0.00002) * v8_616);
-        let v8_631 = qd[4] * v8_s7;
-        let v8_632 = qd[0] * v8_437;
-        let v8_635 = Self::__fma(qd[1], v8_11, qd[2] * v8_11);
-        let v8_636 = Self::__fma((-0.5), v8_632, (-0.00002) * (v8_631 + v8_635));
-        let v8_637 = Self::__fma((-0.5), v8_495, 0.5 * v8_500);
-        let v8_638 = Self::__fma(
+        let v8_661 = 0.5 * qd[4] * v8_214;
+        let v8_662 = qd[5] * v8_s7;
+        let v8_670 = Self::__fma(qd[0], v8_499, qd[3] * v8_214);
+        let v8_671 = Self::__fma(qd[2], v8_354, -v8_670);
+        let v8_672 = Self::__fma(qd[1], v8_591, v8_671);
+        let v8_673 = Self::__fma(qd[2], v8_583, v8_672);
+        let v8_674 = Self::__fma(qd[1], v8_585, -v8_673);
+        let v8_675 = Self::__fma(qd[0], v8_483, -v8_674);
+        let v8_676 = Self::__fma((-0.5), v8_675, (-0.00002) * v8_662);
+        let v8_677 = qd[4] * v8_s7;
+        let v8_678 = qd[0] * v8_470;
+        let v8_681 = Self::__fma(qd[1], v8_11, qd[2] * v8_11);
+        let v8_682 = Self::__fma((-0.5), v8_678, (-0.00002) * (v8_677 + v8_681));
+        let v8_683 = Self::__fma((-0.5), v8_530, 0.5 * v8_535);
+        let v8_684 = Self::__fma(
             (-0.5),
-            v8_568,
-            Self::__fma(0.5, v8_559, (-0.00002) * v8_556),
+            v8_612,
+            Self::__fma(0.5, v8_603, (-0.00002) * v8_600),
         );
-        let v8_639 = Self::__fma(
+        let v8_685 = Self::__fma(
             0.5,
-            v8_608,
-            Self::__fma(0.5, v8_595, (-0.00002) * v8_556),
+            v8_654,
+            Self::__fma(0.5, v8_641, (-0.00002) * v8_600),
         );
-        let v8_640 = Self::__fma(0.5, v8_629, 0.00002 * v8_616);
-        let v8_642 = qd[0] * v8_487;
-        let v8_646 = Self::__fma(qd[1], v8_219, qd[2] * v8_219);
-        let v8_647 = Self::__fma(qd[3], v8_s7, -v8_646);
-        let v8_648 = Self::__fma((-0.5), v8_642, 0.00002 * v8_647);
-        let v8_649 = Self::__fma(0.5, v8_570, 0.00002 * v8_573);
-        let v8_650 = Self::__fma(0.5, v8_610, 0.00002 * v8_573);
-        let v8_651 = Self::__fma(0.5, v8_632, 0.00002 * (v8_635 - v8_631));
-        let v8_652 = Self::__fma(0.5, v8_642, (-0.00002) * v8_647);
+        let v8_686 = Self::__fma(0.5, v8_675, 0.00002 * v8_662);
+        let v8_688 = qd[0] * v8_522;
+        let v8_692 = Self::__fma(qd[1], v8_232, qd[2] * v8_232);
+        let v8_693 = Self::__fma(qd[3], v8_s7, -v8_692);
+        let v8_694 = Self::__fma((-0.5), v8_688, 0.00002 * v8_693);
+        let v8_695 = Self::__fma(0.5, v8_614, 0.00002 * v8_617);
+        let v8_696 = Self::__fma(0.5, v8_656, 0.00002 * v8_617);
+        let v8_697 = Self::__fma(0.5, v8_678, 0.00002 * (v8_681 - v8_677));
+        let v8_698 = Self::__fma(0.5, v8_688, (-0.00002) * v8_693);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m[(0, 0)] = v8_246;
-            m[(0, 1)] = v8_370;
-            m[(0, 2)] = v8_421;
-            m[(0, 3)] = v8_472;
-            m[(0, 4)] = v8_501;
-            m[(0, 5)] = v8_506;
-            m[(1, 0)] = v8_507;
-            m[(1, 1)] = v8_515;
-            m[(1, 2)] = v8_533;
-            m[(1, 3)] = v8_553;
-            m[(1, 4)] = v8_569;
-            m[(1, 5)] = v8_574;
-            m[(2, 0)] = v8_575;
-            m[(2, 1)] = v8_576;
-            m[(2, 2)] = v8_581;
-            m[(2, 3)] = v8_594;
-            m[(2, 4)] = v8_609;
-            m[(2, 5)] = v8_611;
-            m[(3, 0)] = v8_612;
-            m[(3, 1)] = v8_613;
-            m[(3, 2)] = v8_614;
-            m[(3, 3)] = v8_615;
-            m[(3, 4)] = v8_630;
-            m[(3, 5)] = v8_636;
-            m[(4, 0)] = v8_637;
-            m[(4, 1)] = v8_638;
-            m[(4, 2)] = v8_639;
-            m[(4, 3)] = v8_640;
-            m[(4, 5)] = v8_648;
-            m[(5, 0)] = v8_506;
-            m[(5, 1)] = v8_649;
-            m[(5, 2)] = v8_650;
-            m[(5, 3)] = v8_651;
-            m[(5, 4)] = v8_652;
+            m[(0, 0)] = v8_271;
+            m[(0, 1)] = v8_399;
+            m[(0, 2)] = v8_451;
+            m[(0, 3)] = v8_505;
+            m[(0, 4)] = v8_536;
+            m[(0, 5)] = v8_545;
+            m[(1, 0)] = v8_546;
+            m[(1, 1)] = v8_557;
+            m[(1, 2)] = v8_577;
+            m[(1, 3)] = v8_597;
+            m[(1, 4)] = v8_613;
+            m[(1, 5)] = v8_618;
+            m[(2, 0)] = v8_619;
+            m[(2, 1)] = v8_620;
+            m[(2, 2)] = v8_627;
+            m[(2, 3)] = v8_640;
+            m[(2, 4)] = v8_655;
+            m[(2, 5)] = v8_657;
+            m[(3, 0)] = v8_658;
+            m[(3, 1)] = v8_659;
+            m[(3, 2)] = v8_660;
+            m[(3, 3)] = v8_661;
+            m[(3, 4)] = v8_676;
+            m[(3, 5)] = v8_682;
+            m[(4, 0)] = v8_683;
+            m[(4, 1)] = v8_684;
+            m[(4, 2)] = v8_685;
+            m[(4, 3)] = v8_686;
+            m[(4, 5)] = v8_694;
+            m[(5, 0)] = v8_545;
+            m[(5, 1)] = v8_695;
+            m[(5, 2)] = v8_696;
+            m[(5, 3)] = v8_697;
+            m[(5, 4)] = v8_698;
             m
         }
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, by differentiation of τ on the base parameters (their values folded in).
     ///
-    /// Operations: 1236 multiplications, 895 additions, 5 trigonometric calls.
+    /// Operations: 1207 multiplications, 895 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -3298,7 +3311,7 @@ impl Puma560 {
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
         let v9_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
         let (v9_s3, v9_c3) = Self::__sin_cos_in(q[1], v9_within);
-        let ([v9_s13, v9_s46, v9_s48, v9_s146], [v9_c13, v9_c46, v9_c48, v9_c146]) = Self::__sin_cos4_in(
+        let ([v9_s13, v9_s46, v9_s48, v9_s154], [v9_c13, v9_c46, v9_c48, v9_c154]) = Self::__sin_cos4_in(
             [q[2], q[3], q[4], q[5]],
             v9_within,
         );
@@ -3321,7 +3334,6 @@ impl Puma560 {
         let v9_36 = Self::__fma(-(v9_c13), v9_6, v9_s13 * v9_17);
         let v9_37 = -v9_36;
         let v9_38 = v9_32 * v9_37;
-        let v9_39 = v9_32 * v9_19;
         let v9_43 = Self::__fma(qd[2], v9_37, v9_s13 * v9_26);
         let v9_44 = Self::__fma(v9_c13, v9_11, v9_43);
         let v9_51 = qd[3] - v9_36;
@@ -3338,7 +3350,7 @@ impl Puma560 {
         let v9_83 = v9_70 - qd[4];
         let v9_84 = -v9_83;
         let v9_85 = v9_84 * v9_60;
-        let v9_86 = Self::__fma((-0.00288), v9_81, (-0.00288) * v9_85);
+        let v9_86 = v9_85 + v9_81;
         let v9_90 = Self::__fma(v9_c48, v9_56, v9_s48 * v9_51);
         let v9_92 = v9_90 * v9_60;
         let v9_97 = Self::__fma(v9_s46, v9_44, v9_73 * v9_c46);
@@ -3349,101 +3361,104 @@ impl Puma560 {
         let v9_104 = v9_90 * v9_90;
         let v9_105 = (-0.00288) * (v9_103 + v9_104);
         let v9_107 = Self::__fma(v9_c48, v9_101, -(v9_s48) * v9_105);
-        let v9_110 = Self::__fma(v9_c46, v9_86, v9_s46 * v9_107);
-        let v9_111 = Self::__fma(
+        let v9_110 = 0.00288 * v9_c46;
+        let v9_112 = Self::__fma(v9_s46, v9_107, -(v9_110) * v9_86);
+        let v9_113 = 0.025375 * v9_19;
+        let v9_115 = Self::__fma(
             (-0.89133),
             v9_38 + v9_44,
-            Self::__fma(0.025375, v9_31 - v9_39, v9_110),
+            Self::__fma(0.025375, v9_31, Self::__fma(-(v9_32), v9_113, v9_112)),
         );
-        let v9_112 = v9_23 - v9_26;
-        let v9_113 = Self::__fma(
-            3.79559,
-            v9_112,
-            Self::__fma(0.1044, v9_7 + v9_11, -v9_111),
+        let v9_116 = v9_23 - v9_26;
+        let v9_117 = Self::__fma(
+            (-0.26346365123735704),
+            v9_115,
+            Self::__fma(0.027505605189180077, v9_7 + v9_11, v9_116),
         );
-        let v9_116 = Self::__fma(
+        let v9_120 = Self::__fma(
             (-0.6903913435),
             v9_17,
             Self::__fma((-0.023751), v9_6, (-1.529757522) * qd[1]),
         );
-        let v9_117 = v9_17 * v9_116;
-        let v9_118 = 0.4318 * v9_112;
-        let v9_119 = Self::__fma(
+        let v9_121 = v9_17 * v9_120;
+        let v9_123 = Self::__fma(
             1.676010322,
             v9_17,
             Self::__fma(0.03798072, v9_6, (-0.6903913435) * qd[1]),
         );
-        let v9_121 = Self::__fma(0.0047376, v9_37, (-0.3576198455) * v9_32);
-        let v9_123 = Self::__fma(0.0068208, v9_37, 0.3261500705 * v9_19);
-        let v9_125 = v9_56 * v9_70;
-        let v9_126 = Self::__fma(0.025375, v9_37, (-0.89133) * v9_19);
-        let v9_127 = v9_37 * v9_126;
-        let v9_128 = v9_32 * v9_32;
-        let v9_131 = Self::__fma(v9_s46, v9_86, -(v9_c46) * v9_107);
-        let v9_132 = Self::__fma(
+        let v9_125 = Self::__fma(0.0047376, v9_37, (-0.3576198455) * v9_32);
+        let v9_127 = Self::__fma(0.0068208, v9_37, 0.3261500705 * v9_19);
+        let v9_129 = v9_56 * v9_70;
+        let v9_130 = Self::__fma(0.025375, v9_37, (-0.89133) * v9_19);
+        let v9_131 = v9_37 * v9_130;
+        let v9_132 = v9_32 * v9_32;
+        let v9_135 = 0.00288 * v9_s46;
+        let v9_137 = Self::__fma(-(v9_c46), v9_107, -(v9_135) * v9_86);
+        let v9_138 = Self::__fma(
             (-0.025375),
-            v9_128,
-            Self::__fma((-0.89133), v9_73, -v9_127),
-        ) - v9_131;
-        let v9_133 = v9_37 * v9_37;
-        let v9_134 = Self::__fma((-0.15005), v9_19, 0.0203 * v9_32);
-        let v9_136 = Self::__fma(
+            v9_132,
+            Self::__fma((-0.89133), v9_73, -v9_131),
+        ) - v9_137;
+        let v9_139 = v9_37 * v9_37;
+        let v9_140 = Self::__fma((-0.15005), v9_19, 0.0203 * v9_32);
+        let v9_142 = Self::__fma(
             (-0.0203),
             v9_31,
-            Self::__fma(v9_19, v9_134, Self::__fma((-0.15005), v9_133, 0.4318 * v9_112)),
+            Self::__fma(v9_19, v9_140, Self::__fma((-0.15005), v9_139, 0.4318 * v9_116)),
         );
-        let v9_141 = Self::__fma(-(v9_s48), v9_77, v9_c48 * v9_65);
-        let v9_142 = Self::__fma(-(qd[4]), v9_90, qdd[5]) + v9_141;
-        let v9_143 = v9_84 * v9_90;
-        let v9_144 = Self::__fma(0.00004, v9_142, (-0.0004) * v9_143);
-        let v9_151 = Self::__fma(-(v9_s146), v9_90, -(v9_c146) * v9_84);
-        let v9_153 = qd[5] + v9_60;
-        let v9_154 = v9_c146 * v9_153;
-        let v9_155 = v9_154 * v9_151;
-        let v9_156 = v9_51 * v9_70;
-        let v9_158 = qd[0] * qd[0] * v9_c3 * v9_c3;
-        let v9_159 = qd[1] * qd[1];
-        let v9_160 = Self::__fma(
-            (-0.4318),
-            v9_158,
-            Self::__fma(9.81, v9_s3, (-0.4318) * v9_159),
+        let v9_147 = Self::__fma(-(v9_s48), v9_77, v9_c48 * v9_65);
+        let v9_148 = Self::__fma(-(qd[4]), v9_90, qdd[5]) + v9_147;
+        let v9_150 = 0.0004 * v9_90;
+        let v9_152 = Self::__fma(0.00004, v9_148, -(v9_84) * v9_150);
+        let v9_159 = Self::__fma(-(v9_s154), v9_90, -(v9_c154) * v9_84);
+        let v9_161 = qd[5] + v9_60;
+        let v9_162 = v9_c154 * v9_161;
+        let v9_164 = v9_51 * v9_70;
+        let v9_166 = qd[0] * qd[0] * v9_c3 * v9_c3;
+        let v9_168 = Self::__fma(
+            (-22.71885132005558),
+            v9_s3,
+            Self::__fma(qd[1], qd[1], v9_166),
         );
-        let v9_162 = qd[0] * qd[0] * v9_c3 * v9_s3;
-        let v9_163 = Self::__fma(
-            0.4318,
-            v9_162,
-            Self::__fma(9.81, v9_c3, 0.4318 * qdd[1]),
-        );
-        let v9_165 = Self::__fma(v9_s13, v9_163, v9_c13 * v9_160);
-        let v9_166 = Self::__fma(
+        let v9_170 = qd[0] * qd[0] * v9_c3 * v9_s3;
+        let v9_171 = Self::__fma(22.71885132005558, v9_c3, qdd[1]) + v9_170;
+        let v9_173 = 0.4318 * v9_c13;
+        let v9_175 = 0.4318 * v9_s13;
+        let v9_177 = Self::__fma(-(v9_173), v9_168, v9_175 * v9_171);
+        let v9_178 = Self::__fma(
             0.15005,
             v9_31,
-            Self::__fma(-(v9_32), v9_134, Self::__fma((-0.0203), v9_133, v9_165)),
+            Self::__fma(-(v9_32), v9_140, Self::__fma((-0.0203), v9_139, v9_177)),
         );
-        let v9_169 = Self::__fma(v9_s46, v9_166, v9_c46 * v9_136);
-        let v9_170 = Self::__fma(0.4318, v9_156 - v9_77, -v9_169);
-        let v9_173 = Self::__fma(v9_c146, v9_90, -(v9_s146) * v9_84);
-        let v9_175 = v9_s146 * v9_153;
-        let v9_176 = v9_175 * v9_173;
-        let v9_177 = Self::__fma(
+        let v9_181 = Self::__fma(v9_s46, v9_178, v9_c46 * v9_142);
+        let v9_182 = Self::__fma(0.4318, v9_164 - v9_77, -v9_181);
+        let v9_185 = Self::__fma(v9_c154, v9_90, -(v9_s154) * v9_84);
+        let v9_187 = v9_s154 * v9_161;
+        let v9_188 = v9_187 * v9_185;
+        let v9_189 = 0.00004 * v9_162;
+        let v9_191 = Self::__fma(
             (-0.00288),
-            v9_170,
+            v9_182,
             Self::__fma(
                 0.00024216,
                 v9_81,
-                Self::__fma(0.00004, v9_155 + v9_176, 0.00064216 * v9_85),
+                Self::__fma(
+                    0.00004,
+                    v9_188,
+                    Self::__fma(v9_159, v9_189, 0.00064216 * v9_85),
+                ),
             ),
         );
-        let v9_179 = Self::__fma(v9_s48, v9_177, v9_c48 * v9_144);
-        let v9_180 = Self::__fma(
+        let v9_193 = Self::__fma(v9_s48, v9_191, v9_c48 * v9_152);
+        let v9_194 = Self::__fma(
             0.0203,
-            v9_111,
+            v9_115,
             Self::__fma(
                 0.15005,
-                v9_132,
+                v9_138,
                 Self::__fma(
                     (-0.025375),
-                    v9_136,
+                    v9_142,
                     Self::__fma(
                         0.0016,
                         v9_65,
@@ -3452,96 +3467,96 @@ impl Puma560 {
                             v9_44,
                             Self::__fma(
                                 (-0.0003),
-                                v9_125,
+                                v9_129,
                                 Self::__fma(
                                     v9_32,
-                                    v9_123,
-                                    Self::__fma(v9_19, v9_121, (-0.0047376) * v9_73),
+                                    v9_127,
+                                    Self::__fma(v9_19, v9_125, (-0.0047376) * v9_73),
                                 ),
                             ),
                         ),
                     ),
                 ),
-            ) + v9_179,
+            ) + v9_193,
         );
-        let v9_182 = Self::__fma(0.0068208, v9_19, (-0.0047376) * v9_32);
-        let v9_184 = v9_37 * v9_121;
-        let v9_188 = Self::__fma(v9_s48, v9_101, v9_c48 * v9_105);
-        let v9_189 = Self::__fma(
+        let v9_196 = Self::__fma(0.0068208, v9_19, (-0.0047376) * v9_32);
+        let v9_198 = v9_37 * v9_125;
+        let v9_202 = Self::__fma(v9_s48, v9_101, v9_c48 * v9_105);
+        let v9_203 = Self::__fma(
             v9_19,
-            v9_126,
-            Self::__fma((-0.89133), v9_128, Self::__fma(0.025375, v9_73, v9_188)),
+            v9_130,
+            Self::__fma((-0.89133), v9_132, Self::__fma(0.025375, v9_73, v9_202)),
         );
-        let v9_192 = Self::__fma(v9_c48, v9_177, -(v9_s48) * v9_144);
-        let v9_193 = Self::__fma(
-            (-0.4318),
+        let v9_206 = Self::__fma(v9_c48, v9_191, -(v9_s48) * v9_152);
+        let v9_207 = Self::__fma(
+            0.001243584,
             v9_86,
-            Self::__fma(0.0003, v9_77, Self::__fma(0.0016, v9_156, v9_192)),
+            Self::__fma(0.0003, v9_77, Self::__fma(0.0016, v9_164, v9_206)),
         );
-        let v9_195 = v9_51 * v9_56;
-        let v9_196 = v9_56 * v9_56;
-        let v9_197 = v9_70 * v9_70;
-        let v9_198 = v9_19 * v9_37;
-        let v9_201 = Self::__fma(-(v9_c13), v9_163, v9_s13 * v9_160);
-        let v9_202 = Self::__fma(
+        let v9_209 = v9_51 * v9_56;
+        let v9_210 = v9_56 * v9_56;
+        let v9_211 = v9_70 * v9_70;
+        let v9_217 = Self::__fma(-(v9_175), v9_168, -(v9_173) * v9_171);
+        let v9_218 = 0.0203 * v9_19;
+        let v9_220 = Self::__fma(
             0.15005,
             v9_38 - v9_44,
             Self::__fma(
                 (-0.4318),
-                v9_196 + v9_197,
-                Self::__fma(0.0203, v9_73 + v9_198, -v9_201),
+                v9_210 + v9_211,
+                Self::__fma(v9_37, v9_218, Self::__fma(0.0203, v9_73, -v9_217)),
             ),
         );
-        let v9_206 = Self::__fma(v9_c46, v9_166, -(v9_s46) * v9_136);
-        let v9_207 = Self::__fma(0.4318, v9_195 + v9_98, v9_206);
-        let v9_209 = Self::__fma(v9_c48, v9_207, v9_s48 * v9_202);
-        let v9_210 = v9_154 * v9_173;
-        let v9_211 = v9_175 * v9_151;
-        let v9_212 = Self::__fma(
+        let v9_224 = Self::__fma(v9_c46, v9_178, -(v9_s46) * v9_142);
+        let v9_225 = Self::__fma(0.4318, v9_209 + v9_98, v9_224);
+        let v9_227 = Self::__fma(v9_c48, v9_225, v9_s48 * v9_220);
+        let v9_228 = v9_162 * v9_185;
+        let v9_230 = 0.00004 * v9_187;
+        let v9_232 = Self::__fma(
             0.00288,
-            v9_209,
+            v9_227,
             Self::__fma(
                 (-0.00064216),
                 v9_100,
-                Self::__fma(0.00004, v9_211 - v9_210, 0.00024216 * v9_92),
+                Self::__fma(
+                    (-0.00004),
+                    v9_228,
+                    Self::__fma(v9_159, v9_230, 0.00024216 * v9_92),
+                ),
             ),
         );
-        let v9_213 = Self::__fma(0.0013, v9_195, -v9_212);
-        let v9_214 = Self::__fma(0.4318, v9_107, -v9_213);
-        let v9_216 = Self::__fma(v9_c46, v9_193, -(v9_s46) * v9_214);
-        let v9_217 = Self::__fma(
+        let v9_233 = Self::__fma(0.0013, v9_209, -v9_232);
+        let v9_234 = Self::__fma(0.4318, v9_107, -v9_233);
+        let v9_236 = Self::__fma(v9_c46, v9_207, -(v9_s46) * v9_234);
+        let v9_237 = Self::__fma(
             (-0.15005),
-            v9_189,
+            v9_203,
             Self::__fma(
                 0.89133,
-                v9_136,
+                v9_142,
                 Self::__fma(
                     0.3261500705,
                     v9_44,
-                    Self::__fma(0.0068208, v9_31, -(v9_32) * v9_182 - v9_184),
+                    Self::__fma(0.0068208, v9_31, -(v9_32) * v9_196 - v9_198),
                 ),
             ),
-        ) + v9_216;
-        let v9_219 = Self::__fma(v9_s13, v9_217, v9_c13 * v9_180);
-        let v9_220 = Self::__fma(
-            (-0.4318),
-            v9_113,
+        ) + v9_236;
+        let v9_239 = Self::__fma(v9_s13, v9_237, v9_c13 * v9_194);
+        let v9_240 = Self::__fma(
+            (-1.638935762),
+            v9_116 + v9_117,
             Self::__fma(
-                (-3.79559),
-                v9_118,
-                Self::__fma(
-                    qd[1],
-                    v9_119,
-                    Self::__fma(0.03798072, v9_11, (-0.023751) * qdd[1]),
-                ) - v9_117,
-            ),
-        ) + v9_219;
-        let v9_222 = Self::__fma(0.03798072, v9_17, (-0.023751) * qd[1]);
-        let v9_224 = v9_6 * v9_116;
-        let v9_227 = Self::__fma(v9_c13, v9_217, -(v9_s13) * v9_180);
-        let v9_228 = Self::__fma(
-            0.1044,
-            v9_118,
+                qd[1],
+                v9_123,
+                Self::__fma(0.03798072, v9_11, (-0.023751) * qdd[1]),
+            ) - v9_121,
+        ) + v9_239;
+        let v9_242 = Self::__fma(0.03798072, v9_17, (-0.023751) * qd[1]);
+        let v9_244 = v9_6 * v9_120;
+        let v9_247 = Self::__fma(v9_c13, v9_237, -(v9_s13) * v9_194);
+        let v9_248 = Self::__fma(
+            0.04507992,
+            v9_116,
             Self::__fma(
                 0.03798072,
                 v9_26,
@@ -3550,135 +3565,136 @@ impl Puma560 {
                     v9_11,
                     Self::__fma(
                         -(qd[1]),
-                        v9_222,
-                        Self::__fma((-0.6903913435), qdd[1], v9_224),
+                        v9_242,
+                        Self::__fma((-0.6903913435), qdd[1], v9_244),
                     ),
                 ),
             ),
-        ) + v9_227;
-        let v9_230 = -v9_19;
-        let v9_231 = v9_32 * v9_230;
-        let v9_232 = v9_230 * v9_37;
-        let v9_233 = -v9_11;
-        let v9_235 = Self::__fma(v9_c13, v9_233, -v9_43);
-        let v9_238 = Self::__fma(qd[2], v9_230, v9_27);
-        let v9_239 = Self::__fma(v9_s13, v9_233, v9_238);
-        let v9_241 = 0.15005 * v9_36;
-        let v9_243 = Self::__fma(v9_37, v9_134, v9_19 * v9_241);
-        let v9_244 = v9_c46 * v9_37;
-        let v9_246 = v9_s46 * v9_37;
-        let v9_248 = Self::__fma(v9_244, v9_70, -(v9_56) * v9_246);
-        let v9_249 = v9_c48 * v9_230;
-        let v9_251 = Self::__fma(-(v9_s48), v9_244, v9_249);
-        let v9_252 = qd[4] * v9_251;
-        let v9_255 = Self::__fma(v9_246, v9_60, v9_251 * v9_84);
-        let v9_256 = v9_252 + v9_255;
-        let v9_261 = qd[3] * v9_246;
-        let v9_262 = Self::__fma(v9_c46, v9_239, -v9_261);
-        let v9_265 = Self::__fma(v9_c48, v9_262, v9_s48 * v9_235);
-        let v9_266 = v9_256 + v9_265;
-        let v9_267 = (-0.00288) * v9_266;
-        let v9_270 = v9_s48 * v9_230;
-        let v9_271 = Self::__fma(v9_c48, v9_244, v9_270);
-        let v9_272 = v9_271 * v9_90;
-        let v9_273 = v9_246 * v9_84;
-        let v9_274 = (-0.00576) * (v9_273 + v9_272);
-        let v9_275 = v9_s48 * v9_274;
-        let v9_278 = Self::__fma(v9_251, v9_90, v9_271 * v9_60);
-        let v9_280 = qd[3] * v9_244;
-        let v9_281 = Self::__fma(v9_s46, v9_239, v9_280);
-        let v9_282 = 0.00288 * (v9_278 - v9_281);
-        let v9_284 = Self::__fma(-(v9_c48), v9_282, v9_275);
-        let v9_285 = -v9_284;
-        let v9_287 = Self::__fma(v9_s46, v9_285, v9_c46 * v9_267);
-        let v9_288 = qd[4] * v9_271;
-        let v9_291 = Self::__fma(v9_s48, v9_262, -(v9_c48) * v9_235);
-        let v9_292 = v9_288 + v9_291;
-        let v9_295 = Self::__fma(v9_246, v9_90, v9_271 * v9_84);
-        let v9_296 = Self::__fma((-0.00004), v9_292, (-0.0004) * v9_295);
-        let v9_299 = Self::__fma(-(qd[0] * qd[0] * v9_s3), v9_s3, v9_158);
-        let v9_300 = Self::__fma(0.4318, v9_299, (-9.81) * v9_s3);
-        let v9_302 = Self::__fma(0.8636, v9_162, 9.81 * v9_c3);
-        let v9_304 = v9_32 * v9_241;
-        let v9_305 = Self::__fma(v9_c13, v9_302, -v9_304);
-        let v9_306 = Self::__fma(v9_s13, v9_300, v9_305);
-        let v9_307 = Self::__fma(
+        ) + v9_247;
+        let v9_250 = -v9_19;
+        let v9_251 = v9_32 * v9_250;
+        let v9_252 = v9_250 * v9_37;
+        let v9_253 = -v9_11;
+        let v9_255 = Self::__fma(v9_c13, v9_253, -v9_43);
+        let v9_258 = Self::__fma(qd[2], v9_250, v9_27);
+        let v9_259 = Self::__fma(v9_s13, v9_253, v9_258);
+        let v9_261 = 0.15005 * v9_36;
+        let v9_263 = Self::__fma(v9_37, v9_140, v9_19 * v9_261);
+        let v9_264 = v9_c46 * v9_37;
+        let v9_266 = v9_s46 * v9_37;
+        let v9_268 = Self::__fma(v9_264, v9_70, -(v9_56) * v9_266);
+        let v9_269 = v9_c48 * v9_250;
+        let v9_271 = Self::__fma(-(v9_s48), v9_264, v9_269);
+        let v9_272 = qd[4] * v9_271;
+        let v9_275 = Self::__fma(v9_266, v9_60, v9_271 * v9_84);
+        let v9_276 = v9_272 + v9_275;
+        let v9_281 = qd[3] * v9_266;
+        let v9_282 = Self::__fma(v9_c46, v9_259, -v9_281);
+        let v9_285 = Self::__fma(v9_c48, v9_282, v9_s48 * v9_255);
+        let v9_286 = v9_276 + v9_285;
+        let v9_290 = v9_s48 * v9_250;
+        let v9_291 = Self::__fma(v9_c48, v9_264, v9_290);
+        let v9_294 = 0.00576 * v9_90;
+        let v9_296 = 0.00576 * v9_84;
+        let v9_298 = Self::__fma(-(v9_291), v9_294, -(v9_266) * v9_296);
+        let v9_299 = v9_s48 * v9_298;
+        let v9_302 = Self::__fma(v9_271, v9_90, v9_291 * v9_60);
+        let v9_304 = qd[3] * v9_264;
+        let v9_305 = Self::__fma(v9_s46, v9_259, v9_304);
+        let v9_306 = 0.00288 * (v9_302 - v9_305);
+        let v9_308 = Self::__fma(-(v9_c48), v9_306, v9_299);
+        let v9_309 = -v9_308;
+        let v9_312 = Self::__fma(v9_s46, v9_309, -(v9_110) * v9_286);
+        let v9_313 = qd[4] * v9_291;
+        let v9_316 = Self::__fma(v9_s48, v9_282, -(v9_c48) * v9_255);
+        let v9_317 = v9_313 + v9_316;
+        let v9_320 = Self::__fma(v9_266, v9_90, v9_291 * v9_84);
+        let v9_321 = Self::__fma((-0.00004), v9_317, (-0.0004) * v9_320);
+        let v9_324 = Self::__fma(-(qd[0] * qd[0] * v9_s3), v9_s3, v9_166);
+        let v9_325 = Self::__fma((-22.71885132005558), v9_s3, v9_324);
+        let v9_327 = Self::__fma(0.8636, v9_170, 9.81 * v9_c3);
+        let v9_329 = v9_32 * v9_261;
+        let v9_330 = Self::__fma(v9_c13, v9_327, -v9_329);
+        let v9_332 = Self::__fma(v9_175, v9_325, v9_330);
+        let v9_333 = Self::__fma(
             0.15005,
-            v9_235,
-            Self::__fma((-0.0406), v9_232, v9_306),
+            v9_255,
+            Self::__fma((-0.0406), v9_252, v9_332),
         );
-        let v9_308 = v9_s46 * v9_307;
-        let v9_309 = Self::__fma(
+        let v9_335 = Self::__fma(
             (-0.0203),
-            v9_235,
+            v9_255,
             Self::__fma(
                 (-0.3001),
-                v9_232,
-                Self::__fma(0.8636, v9_7, Self::__fma(0.4318, v9_10, v9_243)),
+                v9_252,
+                Self::__fma(0.8636, v9_7, Self::__fma(0.4318, v9_10, v9_263)),
             ),
         );
-        let v9_310 = v9_c46 * v9_309;
-        let v9_313 = Self::__fma(-(v9_230), v9_70, v9_51 * v9_246);
-        let v9_316 = Self::__fma(v9_c146, v9_271, -(v9_s146) * v9_246);
-        let v9_320 = Self::__fma(-(v9_s146), v9_271, -(v9_c146) * v9_246);
-        let v9_322 = v9_c146 * v9_151;
-        let v9_324 = v9_s146 * v9_173;
-        let v9_326 = Self::__fma(v9_251, v9_324, v9_251 * v9_322);
-        let v9_327 = Self::__fma(v9_320, v9_154, v9_326);
-        let v9_328 = Self::__fma(v9_316, v9_175, v9_327);
-        let v9_329 = Self::__fma(
+        let v9_339 = Self::__fma(-(v9_250), v9_70, v9_51 * v9_266);
+        let v9_342 = Self::__fma(v9_c154, v9_291, -(v9_s154) * v9_266);
+        let v9_346 = Self::__fma(-(v9_s154), v9_291, -(v9_c154) * v9_266);
+        let v9_348 = v9_c154 * v9_159;
+        let v9_350 = v9_s154 * v9_185;
+        let v9_352 = Self::__fma(v9_271, v9_350, v9_271 * v9_348);
+        let v9_353 = Self::__fma(v9_346, v9_162, v9_352);
+        let v9_354 = Self::__fma(v9_342, v9_187, v9_353);
+        let v9_357 = Self::__fma(
             0.00004,
-            v9_328,
+            v9_354,
             Self::__fma(
-                0.00288,
-                v9_308 + v9_310,
+                v9_110,
+                v9_335,
                 Self::__fma(
-                    0.00024216,
-                    v9_252 + v9_265,
-                    Self::__fma(0.001243584, v9_313 + v9_262, 0.00064216 * v9_255),
+                    v9_135,
+                    v9_333,
+                    Self::__fma(
+                        0.00024216,
+                        v9_272 + v9_285,
+                        Self::__fma(0.001243584, v9_339 + v9_282, 0.00064216 * v9_275),
+                    ),
                 ),
             ),
         );
-        let v9_331 = Self::__fma(v9_s48, v9_329, v9_c48 * v9_296);
-        let v9_334 = Self::__fma(0.89133, v9_36, (-0.025375) * v9_19);
-        let v9_337 = Self::__fma(v9_230, v9_126, v9_37 * v9_334);
-        let v9_338 = Self::__fma(v9_c46, v9_285, -v9_337);
-        let v9_339 = Self::__fma(v9_s46, v9_267, -v9_338);
-        let v9_340 = (-0.0047376) * v9_19;
-        let v9_342 = Self::__fma((-0.3261500705), v9_36, (-0.0068208) * v9_19);
-        let v9_344 = Self::__fma(v9_32, v9_342, v9_19 * v9_340);
-        let v9_345 = v9_184 + v9_344;
-        let v9_346 = Self::__fma(
+        let v9_359 = Self::__fma(v9_s48, v9_357, v9_c48 * v9_321);
+        let v9_362 = Self::__fma(0.89133, v9_36, (-0.025375) * v9_19);
+        let v9_365 = Self::__fma(v9_250, v9_130, v9_37 * v9_362);
+        let v9_366 = Self::__fma(v9_c46, v9_309, -v9_365);
+        let v9_368 = Self::__fma(-(v9_135), v9_286, -v9_366);
+        let v9_369 = (-0.0047376) * v9_19;
+        let v9_371 = Self::__fma((-0.3261500705), v9_36, (-0.0068208) * v9_19);
+        let v9_373 = Self::__fma(v9_32, v9_371, v9_19 * v9_369);
+        let v9_374 = v9_198 + v9_373;
+        let v9_375 = Self::__fma(
             (-0.15005),
-            v9_339,
+            v9_368,
             Self::__fma(
                 0.0203,
-                v9_287,
+                v9_312,
                 Self::__fma(
                     (-0.0003),
-                    v9_248,
+                    v9_268,
                     Self::__fma(
                         0.002630225,
-                        v9_235,
+                        v9_255,
                         Self::__fma(
                             (-0.025375),
-                            v9_243,
+                            v9_263,
                             Self::__fma(
                                 (-0.011273199),
-                                v9_239,
+                                v9_259,
                                 Self::__fma(
                                     (-0.0005151125),
                                     v9_38,
                                     Self::__fma(
                                         0.0076150375,
-                                        v9_232,
+                                        v9_252,
                                         Self::__fma(
                                             (-0.018093999),
-                                            v9_231,
+                                            v9_251,
                                             Self::__fma(
                                                 (-0.02191385),
                                                 v9_7,
-                                                Self::__fma((-0.010956925), v9_10, v9_345),
+                                                Self::__fma((-0.010956925), v9_10, v9_374),
                                             ),
                                         ),
                                     ),
@@ -3688,91 +3704,91 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v9_331;
-        let v9_348 = Self::__fma(0.023751, v9_17, (-0.6903913435) * v9_6);
-        let v9_350 = Self::__fma((-0.03798072), v9_17, 1.676010322 * v9_6);
-        let v9_354 = Self::__fma(
+        ) + v9_359;
+        let v9_377 = Self::__fma(0.023751, v9_17, (-0.6903913435) * v9_6);
+        let v9_379 = Self::__fma((-0.03798072), v9_17, 1.676010322 * v9_6);
+        let v9_383 = Self::__fma(
             v9_c48,
-            v9_329,
+            v9_357,
             Self::__fma(
                 -(v9_s48),
-                v9_296,
+                v9_321,
                 Self::__fma(
                     0.001243584,
-                    v9_266,
-                    Self::__fma(0.0003, v9_262, (-0.0016) * v9_313),
+                    v9_286,
+                    Self::__fma(0.0003, v9_282, (-0.0016) * v9_339),
                 ),
             ),
         );
-        let v9_357 = v9_c146 * v9_173;
-        let v9_360 = v9_s146 * v9_151;
-        let v9_362 = Self::__fma(-(v9_251), v9_360, v9_316 * v9_154);
-        let v9_363 = Self::__fma(v9_251, v9_357, v9_362);
-        let v9_364 = Self::__fma(v9_320, v9_175, -v9_363);
-        let v9_367 = Self::__fma(v9_51, v9_244, v9_230 * v9_56);
-        let v9_369 = Self::__fma(v9_19, v9_230, v9_133);
-        let v9_372 = Self::__fma(-(v9_c13), v9_300, v9_s13 * v9_302);
-        let v9_373 = v9_231 - v9_239;
-        let v9_376 = Self::__fma(v9_246, v9_70, -(v9_56) * v9_244);
-        let v9_377 = Self::__fma(
+        let v9_386 = v9_c154 * v9_185;
+        let v9_389 = v9_s154 * v9_159;
+        let v9_391 = Self::__fma(-(v9_271), v9_389, v9_342 * v9_162);
+        let v9_392 = Self::__fma(v9_271, v9_386, v9_391);
+        let v9_393 = Self::__fma(v9_346, v9_187, -v9_392);
+        let v9_396 = Self::__fma(v9_51, v9_264, v9_250 * v9_56);
+        let v9_398 = Self::__fma(v9_19, v9_250, v9_139);
+        let v9_402 = Self::__fma(-(v9_173), v9_325, v9_s13 * v9_327);
+        let v9_403 = v9_251 - v9_259;
+        let v9_406 = Self::__fma(v9_266, v9_70, -(v9_56) * v9_264);
+        let v9_407 = Self::__fma(
             0.15005,
-            v9_373,
-            Self::__fma(0.8636, v9_376, Self::__fma(0.0203, v9_369, -v9_372)),
+            v9_403,
+            Self::__fma(0.8636, v9_406, Self::__fma(0.0203, v9_398, -v9_402)),
         );
-        let v9_381 = Self::__fma(
+        let v9_411 = Self::__fma(
             -(v9_s46),
-            v9_309,
-            Self::__fma(v9_c46, v9_307, 0.4318 * (v9_367 - v9_281)),
+            v9_335,
+            Self::__fma(v9_c46, v9_333, 0.4318 * (v9_396 - v9_305)),
         );
-        let v9_383 = Self::__fma(v9_c48, v9_381, v9_s48 * v9_377);
-        let v9_384 = Self::__fma(
-            0.00288,
-            v9_383,
+        let v9_413 = Self::__fma(v9_c48, v9_411, v9_s48 * v9_407);
+        let v9_414 = Self::__fma(
+            0.01388888888888889,
+            v9_393,
             Self::__fma(
-                0.00004,
-                v9_364,
+                (-149.93055555555554),
+                v9_308,
                 Self::__fma(
-                    (-0.4318),
-                    v9_284,
+                    0.08408333333333333,
+                    v9_302,
                     Self::__fma(
-                        0.00024216,
-                        v9_278,
-                        Self::__fma((-0.00064216), v9_281, (-0.0013) * v9_367),
+                        (-0.2229722222222222),
+                        v9_305,
+                        (-0.45138888888888884) * v9_396,
                     ),
                 ),
             ),
-        );
-        let v9_389 = Self::__fma(v9_c48, v9_274, v9_19 * v9_334);
-        let v9_390 = v9_127 + v9_389;
-        let v9_391 = Self::__fma(v9_s48, v9_282, v9_390);
-        let v9_392 = (-0.0068208) * v9_36;
-        let v9_396 = Self::__fma(v9_230, v9_121, v9_37 * v9_340);
-        let v9_397 = Self::__fma(v9_32, v9_392, v9_396);
-        let v9_398 = Self::__fma(
+        ) + v9_413;
+        let v9_419 = Self::__fma(v9_c48, v9_298, v9_19 * v9_362);
+        let v9_420 = v9_131 + v9_419;
+        let v9_421 = Self::__fma(v9_s48, v9_306, v9_420);
+        let v9_422 = (-0.0068208) * v9_36;
+        let v9_426 = Self::__fma(v9_250, v9_125, v9_37 * v9_369);
+        let v9_427 = Self::__fma(v9_32, v9_422, v9_426);
+        let v9_429 = Self::__fma(
             v9_c46,
-            v9_354,
+            v9_383,
             Self::__fma(
-                -(v9_s46),
-                v9_384,
+                -(v9_135),
+                v9_414,
                 Self::__fma(
                     (-0.15005),
-                    v9_391,
+                    v9_421,
                     Self::__fma(
                         (-0.011273199),
-                        v9_235,
+                        v9_255,
                         Self::__fma(
                             0.89133,
-                            v9_243,
+                            v9_263,
                             Self::__fma(
                                 0.3261500705,
-                                v9_239,
+                                v9_259,
                                 Self::__fma(
                                     (-0.267488133),
-                                    v9_232,
+                                    v9_252,
                                     Self::__fma(
                                         0.769752588,
                                         v9_7,
-                                        Self::__fma(0.384876294, v9_10, -v9_397),
+                                        Self::__fma(0.384876294, v9_10, -v9_427),
                                     ),
                                 ),
                             ),
@@ -3781,27 +3797,27 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_400 = Self::__fma(
+        let v9_431 = Self::__fma(
             v9_c13,
-            v9_346,
+            v9_375,
             Self::__fma(
                 v9_s13,
-                v9_398,
+                v9_429,
                 Self::__fma(
                     0.4318,
-                    v9_287,
+                    v9_312,
                     Self::__fma(
                         0.010956925,
-                        v9_235 - v9_38,
+                        v9_255 - v9_38,
                         Self::__fma(
                             (-0.384876294),
-                            v9_231 + v9_239,
+                            v9_251 + v9_259,
                             Self::__fma(
                                 qd[1],
-                                v9_350,
+                                v9_379,
                                 Self::__fma(
                                     -(v9_17),
-                                    v9_348,
+                                    v9_377,
                                     Self::__fma(
                                         (-6.555743048),
                                         v9_7,
@@ -3811,7 +3827,7 @@ impl Puma560 {
                                             Self::__fma(
                                                 (-3.277871524),
                                                 v9_10,
-                                                Self::__fma((-0.0070992), v9_24, -v9_224),
+                                                Self::__fma((-0.0070992), v9_24, -v9_244),
                                             ),
                                         ),
                                     ),
@@ -3822,98 +3838,99 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_405 = Self::__fma(
+        let v9_436 = Self::__fma(
             -(v9_s13),
-            v9_346,
+            v9_375,
             Self::__fma(
                 v9_c13,
-                v9_398,
+                v9_429,
                 Self::__fma(
                     v9_6,
-                    v9_348,
+                    v9_377,
                     Self::__fma(
                         (-1.676010322),
                         v9_25,
                         Self::__fma(
                             0.0141984,
                             v9_7,
-                            Self::__fma(0.0070992, v9_10, -v9_117),
+                            Self::__fma(0.0070992, v9_10, -v9_121),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_407 = Self::__fma(
+        let v9_438 = Self::__fma(
             v9_s3,
-            v9_405,
-            Self::__fma(v9_c3, v9_400, Self::__fma(v9_c3, v9_228, -(v9_s3) * v9_220)),
+            v9_436,
+            Self::__fma(v9_c3, v9_431, Self::__fma(v9_c3, v9_248, -(v9_s3) * v9_240)),
         );
-        let v9_408 = v9_28 - v9_238;
-        let v9_409 = v9_304 + v9_201;
-        let v9_410 = Self::__fma(
+        let v9_439 = v9_28 - v9_258;
+        let v9_440 = v9_329 + v9_217;
+        let v9_441 = Self::__fma(
             (-0.15005),
             v9_44,
-            Self::__fma((-0.0406), v9_232, -v9_409),
+            Self::__fma((-0.0406), v9_252, -v9_440),
         );
-        let v9_411 = v9_s46 * v9_410;
-        let v9_412 = Self::__fma(0.0203, v9_44, Self::__fma((-0.3001), v9_232, v9_243));
-        let v9_413 = v9_c46 * v9_412;
-        let v9_414 = -v9_44;
-        let v9_416 = -v9_408;
-        let v9_418 = Self::__fma(-(v9_c46), v9_416, v9_261);
-        let v9_419 = -v9_418;
-        let v9_421 = Self::__fma(v9_c48, v9_419, v9_s48 * v9_414);
-        let v9_422 = Self::__fma(
+        let v9_443 = Self::__fma(0.0203, v9_44, Self::__fma((-0.3001), v9_252, v9_263));
+        let v9_445 = -v9_44;
+        let v9_447 = -v9_439;
+        let v9_449 = Self::__fma(-(v9_c46), v9_447, v9_281);
+        let v9_450 = -v9_449;
+        let v9_452 = Self::__fma(v9_c48, v9_450, v9_s48 * v9_445);
+        let v9_455 = Self::__fma(
             0.00004,
-            v9_328,
+            v9_354,
             Self::__fma(
-                0.00288,
-                v9_411 + v9_413,
+                0.00024216,
+                v9_272 + v9_452,
                 Self::__fma(
-                    0.00024216,
-                    v9_252 + v9_421,
-                    Self::__fma(0.001243584, v9_313 - v9_418, 0.00064216 * v9_255),
+                    v9_135,
+                    v9_441,
+                    Self::__fma(
+                        v9_110,
+                        v9_443,
+                        Self::__fma(0.001243584, v9_339 - v9_449, 0.00064216 * v9_275),
+                    ),
                 ),
             ),
         );
-        let v9_426 = Self::__fma(-(v9_s48), v9_419, v9_c48 * v9_414);
-        let v9_427 = v9_288 - v9_426;
-        let v9_428 = Self::__fma((-0.00004), v9_427, (-0.0004) * v9_295);
-        let v9_430 = Self::__fma(v9_s48, v9_422, v9_c48 * v9_428);
-        let v9_431 = v9_256 + v9_421;
-        let v9_432 = (-0.00288) * v9_431;
-        let v9_435 = Self::__fma(v9_s46, v9_416, v9_280);
-        let v9_436 = Self::__fma(0.00288, v9_278, (-0.00288) * v9_435);
-        let v9_438 = Self::__fma(-(v9_c48), v9_436, v9_275);
-        let v9_439 = -v9_438;
-        let v9_441 = Self::__fma(v9_s46, v9_439, v9_c46 * v9_432);
-        let v9_444 = Self::__fma(v9_c46, v9_439, -v9_337);
-        let v9_445 = Self::__fma(v9_s46, v9_432, -v9_444);
-        let v9_446 = Self::__fma(
+        let v9_459 = Self::__fma(-(v9_s48), v9_450, v9_c48 * v9_445);
+        let v9_460 = v9_313 - v9_459;
+        let v9_461 = Self::__fma((-0.00004), v9_460, (-0.0004) * v9_320);
+        let v9_463 = Self::__fma(v9_s48, v9_455, v9_c48 * v9_461);
+        let v9_464 = v9_276 + v9_452;
+        let v9_468 = Self::__fma(v9_s46, v9_447, v9_304);
+        let v9_469 = Self::__fma(0.00288, v9_302, (-0.00288) * v9_468);
+        let v9_471 = Self::__fma(-(v9_c48), v9_469, v9_299);
+        let v9_472 = -v9_471;
+        let v9_475 = Self::__fma(v9_s46, v9_472, -(v9_110) * v9_464);
+        let v9_478 = Self::__fma(v9_c46, v9_472, -v9_365);
+        let v9_480 = Self::__fma(-(v9_135), v9_464, -v9_478);
+        let v9_481 = Self::__fma(
             (-0.15005),
-            v9_445,
+            v9_480,
             Self::__fma(
                 0.0203,
-                v9_441,
+                v9_475,
                 Self::__fma(
                     (-0.0003),
-                    v9_248,
+                    v9_268,
                     Self::__fma(
                         (-0.025375),
-                        v9_243,
+                        v9_263,
                         Self::__fma(
                             (-0.002630225),
                             v9_44,
                             Self::__fma(
                                 0.011273199,
-                                v9_408,
+                                v9_439,
                                 Self::__fma(
                                     (-0.0005151125),
                                     v9_38,
                                     Self::__fma(
                                         0.0076150375,
-                                        v9_232,
-                                        Self::__fma((-0.018093999), v9_231, v9_345),
+                                        v9_252,
+                                        Self::__fma((-0.018093999), v9_251, v9_374),
                                     ),
                                 ),
                             ),
@@ -3921,440 +3938,463 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v9_430;
-        let v9_450 = Self::__fma(
+        ) + v9_463;
+        let v9_485 = Self::__fma(
             v9_c48,
-            v9_422,
+            v9_455,
             Self::__fma(
                 -(v9_s48),
-                v9_428,
+                v9_461,
                 Self::__fma(
                     0.001243584,
-                    v9_431,
-                    Self::__fma((-0.0003), v9_418, (-0.0016) * v9_313),
+                    v9_464,
+                    Self::__fma((-0.0003), v9_449, (-0.0016) * v9_339),
                 ),
             ),
         );
-        let v9_454 = Self::__fma(
+        let v9_489 = Self::__fma(
             v9_c46,
-            v9_410,
-            Self::__fma(-(v9_s46), v9_412, 0.4318 * (v9_367 - v9_435)),
+            v9_441,
+            Self::__fma(-(v9_s46), v9_443, 0.4318 * (v9_396 - v9_468)),
         );
-        let v9_456 = v9_231 + v9_408;
-        let v9_457 = Self::__fma(
+        let v9_491 = v9_251 + v9_439;
+        let v9_492 = Self::__fma(
             0.8636,
-            v9_376,
-            Self::__fma(0.15005, v9_456, Self::__fma(0.0203, v9_369, -v9_165)),
+            v9_406,
+            Self::__fma(0.15005, v9_491, Self::__fma(0.0203, v9_398, -v9_177)),
         );
-        let v9_459 = Self::__fma(v9_c48, v9_454, v9_s48 * v9_457);
-        let v9_460 = Self::__fma(
-            0.00004,
-            v9_364,
+        let v9_494 = Self::__fma(v9_c48, v9_489, v9_s48 * v9_492);
+        let v9_495 = Self::__fma(
+            0.01388888888888889,
+            v9_393,
             Self::__fma(
-                0.00288,
-                v9_459,
+                (-149.93055555555554),
+                v9_471,
                 Self::__fma(
-                    (-0.4318),
-                    v9_438,
+                    0.08408333333333333,
+                    v9_302,
                     Self::__fma(
-                        0.00024216,
-                        v9_278,
-                        Self::__fma((-0.00064216), v9_435, (-0.0013) * v9_367),
+                        (-0.2229722222222222),
+                        v9_468,
+                        Self::__fma((-0.45138888888888884), v9_396, v9_494),
                     ),
                 ),
             ),
         );
-        let v9_463 = Self::__fma(v9_s48, v9_436, v9_390);
-        let v9_464 = Self::__fma(
-            v9_c46,
-            v9_450,
+        let v9_498 = Self::__fma(v9_s48, v9_469, v9_420);
+        let v9_500 = Self::__fma(
+            -(v9_135),
+            v9_495,
             Self::__fma(
-                -(v9_s46),
-                v9_460,
+                v9_c46,
+                v9_485,
                 Self::__fma(
                     (-0.15005),
-                    v9_463,
+                    v9_498,
                     Self::__fma(
                         0.89133,
-                        v9_243,
+                        v9_263,
                         Self::__fma(
                             0.011273199,
                             v9_44,
                             Self::__fma(
                                 (-0.3261500705),
-                                v9_408,
-                                Self::__fma((-0.267488133), v9_232, -v9_397),
+                                v9_439,
+                                Self::__fma((-0.267488133), v9_252, -v9_427),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v9_466 = Self::__fma(
-            v9_c13,
-            v9_446,
+        let v9_502 = Self::__fma(
+            v9_s13,
+            v9_500,
             Self::__fma(
-                v9_s13,
-                v9_464,
+                v9_c13,
+                v9_481,
                 Self::__fma(
                     0.4318,
-                    v9_441,
+                    v9_475,
                     Self::__fma(
                         (-0.010956925),
                         v9_38 + v9_44,
-                        0.384876294 * (v9_408 - v9_231),
+                        0.384876294 * (v9_439 - v9_251),
                     ),
                 ),
             ),
-        ) + v9_227;
-        let v9_470 = Self::__fma(
-            -(v9_s13),
-            v9_446,
-            Self::__fma(v9_c13, v9_464, -v9_219),
+        ) + v9_247;
+        let v9_506 = Self::__fma(
+            v9_c13,
+            v9_500,
+            Self::__fma(-(v9_s13), v9_481, -v9_239),
         );
-        let v9_472 = Self::__fma(v9_s3, v9_470, v9_c3 * v9_466);
-        let v9_474 = v9_s48 * v9_70;
-        let v9_476 = Self::__fma(v9_56, v9_60, -(v9_84) * v9_474);
-        let v9_478 = -v9_56;
-        let v9_480 = Self::__fma(qd[3], v9_478, -v9_97);
-        let v9_483 = Self::__fma(-(v9_c48), v9_480, qd[4] * v9_474);
-        let v9_484 = v9_476 - v9_483;
-        let v9_485 = (-0.00288) * v9_484;
-        let v9_487 = v9_c48 * v9_70;
-        let v9_488 = v9_487 * v9_90;
-        let v9_489 = v9_56 * v9_84;
-        let v9_490 = (-0.00576) * (v9_489 + v9_488);
-        let v9_494 = Self::__fma(-(v9_474), v9_90, v9_487 * v9_60);
-        let v9_495 = Self::__fma((-0.00288), v9_77, 0.00288 * v9_494);
-        let v9_497 = Self::__fma(-(v9_c48), v9_495, v9_s48 * v9_490);
-        let v9_498 = -v9_497;
-        let v9_500 = Self::__fma(v9_c46, v9_498, -v9_110);
-        let v9_501 = Self::__fma(v9_s46, v9_485, -v9_500);
-        let v9_504 = Self::__fma(v9_c46, v9_485, -v9_131);
-        let v9_505 = Self::__fma(v9_s46, v9_498, v9_504);
-        let v9_508 = Self::__fma(v9_c146, v9_487, -(v9_s146) * v9_56);
-        let v9_509 = v9_508 * v9_175;
-        let v9_510 = v9_51 * v9_478;
-        let v9_513 = Self::__fma(-(v9_s146), v9_487, -(v9_c146) * v9_56);
-        let v9_514 = v9_513 * v9_154;
-        let v9_515 = v9_474 * v9_322;
-        let v9_516 = v9_474 * v9_324;
-        let v9_517 = Self::__fma(
-            0.00004,
-            v9_509 + v9_514 - v9_515 - v9_516,
+        let v9_508 = Self::__fma(v9_s3, v9_506, v9_c3 * v9_502);
+        let v9_510 = v9_s48 * v9_70;
+        let v9_512 = Self::__fma(v9_56, v9_60, -(v9_84) * v9_510);
+        let v9_514 = -v9_56;
+        let v9_516 = Self::__fma(qd[3], v9_514, -v9_97);
+        let v9_519 = Self::__fma(-(v9_c48), v9_516, qd[4] * v9_510);
+        let v9_520 = v9_512 - v9_519;
+        let v9_523 = v9_c48 * v9_70;
+        let v9_527 = 0.00576 * v9_56;
+        let v9_529 = Self::__fma(-(v9_523), v9_294, -(v9_527) * v9_84);
+        let v9_533 = Self::__fma(-(v9_510), v9_90, v9_523 * v9_60);
+        let v9_534 = Self::__fma((-0.00288), v9_77, 0.00288 * v9_533);
+        let v9_536 = Self::__fma(-(v9_c48), v9_534, v9_s48 * v9_529);
+        let v9_537 = -v9_536;
+        let v9_539 = Self::__fma(v9_c46, v9_537, -v9_112);
+        let v9_541 = Self::__fma(-(v9_135), v9_520, -v9_539);
+        let v9_545 = Self::__fma(-(v9_110), v9_520, -v9_137);
+        let v9_546 = Self::__fma(v9_s46, v9_537, v9_545);
+        let v9_549 = Self::__fma(v9_c154, v9_523, -(v9_s154) * v9_56);
+        let v9_551 = v9_51 * v9_514;
+        let v9_554 = Self::__fma(-(v9_s154), v9_523, -(v9_c154) * v9_56);
+        let v9_560 = 0.00004 * v9_510;
+        let v9_563 = Self::__fma(
+            0.00288,
+            v9_224,
             Self::__fma(
-                0.00288,
-                v9_206,
-                Self::__fma(
-                    (-0.00024216),
-                    v9_483,
-                    Self::__fma(0.001243584, v9_480 - v9_510, 0.00064216 * v9_476),
-                ),
-            ),
-        );
-        let v9_519 = v9_84 * v9_487;
-        let v9_520 = v9_56 * v9_90;
-        let v9_523 = Self::__fma(v9_s48, v9_480, qd[4] * v9_487);
-        let v9_524 = Self::__fma((-0.00004), v9_523, (-0.0004) * (v9_519 + v9_520));
-        let v9_526 = Self::__fma(v9_s48, v9_517, v9_c48 * v9_524);
-        let v9_528 = Self::__fma(v9_56, v9_478, v9_197);
-        let v9_529 = Self::__fma(
-            (-0.15005),
-            v9_501,
-            Self::__fma(0.0203, v9_505, Self::__fma((-0.0003), v9_528, v9_526)),
-        );
-        let v9_534 = Self::__fma(
-            v9_c48,
-            v9_517,
-            Self::__fma(
-                -(v9_s48),
-                v9_524,
+                (-0.00024216),
+                v9_519,
                 Self::__fma(
                     0.001243584,
-                    v9_484,
-                    Self::__fma(0.0003, v9_480, 0.0016 * v9_510),
-                ),
-            ),
-        );
-        let v9_540 = Self::__fma(v9_474, v9_357, -(v9_508) * v9_154);
-        let v9_541 = Self::__fma(v9_474, v9_360, -v9_540);
-        let v9_542 = Self::__fma(v9_513, v9_175, -v9_541);
-        let v9_543 = v9_70 * v9_478;
-        let v9_544 = (-0.8636) * (v9_125 + v9_543);
-        let v9_546 = Self::__fma(0.4318, v9_156 - v9_77, -v9_169);
-        let v9_548 = Self::__fma(v9_c48, v9_546, v9_s48 * v9_544);
-        let v9_549 = Self::__fma(
-            0.00288,
-            v9_548,
-            Self::__fma(
-                0.00004,
-                v9_542,
-                Self::__fma(
-                    (-0.4318),
-                    v9_497,
+                    v9_516 - v9_551,
                     Self::__fma(
-                        (-0.00064216),
-                        v9_77,
-                        Self::__fma(0.00024216, v9_494, (-0.0013) * v9_156),
+                        -(v9_560),
+                        v9_350,
+                        Self::__fma(
+                            -(v9_560),
+                            v9_348,
+                            Self::__fma(
+                                v9_554,
+                                v9_189,
+                                Self::__fma(v9_549, v9_230, 0.00064216 * v9_512),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v9_554 = Self::__fma(v9_s48, v9_495, v9_c48 * v9_490);
-        let v9_555 = Self::__fma(
-            -(v9_s46),
-            v9_193,
+        let v9_569 = Self::__fma(v9_s48, v9_516, qd[4] * v9_523);
+        let v9_570 = 0.0004 * v9_84;
+        let v9_573 = Self::__fma(
+            (-0.00004),
+            v9_569,
+            Self::__fma(-(v9_56), v9_150, -(v9_523) * v9_570),
+        );
+        let v9_575 = Self::__fma(v9_s48, v9_563, v9_c48 * v9_573);
+        let v9_577 = Self::__fma(v9_56, v9_514, v9_211);
+        let v9_578 = Self::__fma(
+            (-0.15005),
+            v9_541,
+            Self::__fma(0.0203, v9_546, Self::__fma((-0.0003), v9_577, v9_575)),
+        );
+        let v9_583 = Self::__fma(
+            v9_c48,
+            v9_563,
             Self::__fma(
-                -(v9_c46),
-                v9_214,
+                -(v9_s48),
+                v9_573,
                 Self::__fma(
-                    v9_c46,
-                    v9_534,
-                    Self::__fma(-(v9_s46), v9_549, (-0.15005) * v9_554),
+                    0.001243584,
+                    v9_520,
+                    Self::__fma(0.0003, v9_516, 0.0016 * v9_551),
                 ),
             ),
         );
-        let v9_557 = Self::__fma(v9_c13, v9_555, -(v9_s13) * v9_529);
-        let v9_561 = Self::__fma(
-            v9_s13,
-            v9_555,
-            Self::__fma(v9_c13, v9_529, 0.4318 * v9_505),
-        );
-        let v9_563 = Self::__fma(v9_c3, v9_561, v9_s3 * v9_557);
-        let v9_564 = Self::__fma((-0.00004), v9_81, (-0.0004) * v9_85);
-        let v9_566 = -v9_90;
-        let v9_567 = v9_84 * v9_566;
-        let v9_568 = v9_566 * v9_322;
-        let v9_569 = v9_566 * v9_324;
-        let v9_571 = Self::__fma(qd[4], v9_566, v9_141);
-        let v9_572 = Self::__fma(
-            0.00024216,
-            v9_571,
-            Self::__fma(0.00004, v9_568 + v9_569, 0.00064216 * v9_567),
-        );
-        let v9_574 = Self::__fma(v9_s48, v9_572, v9_192);
-        let v9_575 = Self::__fma(v9_c48, v9_564, v9_574);
-        let v9_576 = v9_567 + v9_571;
-        let v9_577 = (-0.00288) * v9_576;
-        let v9_579 = v9_s48 * v9_92;
-        let v9_582 = Self::__fma(v9_90, v9_566, v9_60 * v9_60);
-        let v9_583 = 0.00288 * v9_582;
-        let v9_585 = Self::__fma(v9_c48, v9_583, -v9_188);
-        let v9_586 = Self::__fma(0.00576, v9_579, v9_585);
-        let v9_588 = Self::__fma(-(v9_c46), v9_586, v9_s46 * v9_577);
-        let v9_591 = Self::__fma(v9_s46, v9_586, v9_c46 * v9_577);
-        let v9_592 = Self::__fma(
-            0.0203,
+        let v9_589 = Self::__fma(v9_510, v9_386, -(v9_549) * v9_162);
+        let v9_590 = Self::__fma(v9_510, v9_389, -v9_589);
+        let v9_591 = Self::__fma(v9_554, v9_187, -v9_590);
+        let v9_593 = Self::__fma(v9_70, v9_514, v9_129);
+        let v9_595 = Self::__fma(0.4318, v9_164 - v9_77, -v9_181);
+        let v9_597 = 0.8636 * v9_s48;
+        let v9_599 = Self::__fma(v9_c48, v9_595, -(v9_597) * v9_593);
+        let v9_600 = Self::__fma(
+            0.01388888888888889,
             v9_591,
-            Self::__fma((-0.15005), v9_588, v9_575),
-        );
-        let v9_594 = v9_c48 * v9_92;
-        let v9_596 = v9_s146 * v9_s146 * v9_153;
-        let v9_599 = v9_c146 * v9_c146 * v9_153;
-        let v9_601 = Self::__fma(v9_566, v9_357, v9_60 * v9_599);
-        let v9_602 = Self::__fma(v9_60, v9_596, v9_601);
-        let v9_603 = Self::__fma(v9_566, v9_360, -v9_602);
-        let v9_606 = Self::__fma(v9_s48, v9_207, -(v9_c48) * v9_202);
-        let v9_607 = Self::__fma(
-            0.4318,
-            v9_585,
             Self::__fma(
-                (-0.00288),
-                v9_606,
+                (-149.93055555555554),
+                v9_536,
                 Self::__fma(
-                    0.00004,
-                    v9_603,
-                    Self::__fma(0.00024216, v9_582, 0.002487168 * v9_579),
+                    (-0.2229722222222222),
+                    v9_77,
+                    Self::__fma(
+                        0.08408333333333333,
+                        v9_533,
+                        Self::__fma((-0.45138888888888884), v9_164, v9_599),
+                    ),
                 ),
             ),
         );
-        let v9_611 = Self::__fma(
-            -(v9_s48),
-            v9_564,
-            Self::__fma(v9_c48, v9_572, Self::__fma(0.001243584, v9_576, -v9_179)),
-        );
-        let v9_614 = Self::__fma(v9_s48, v9_583, v9_107);
-        let v9_615 = Self::__fma(
-            v9_c46,
-            v9_611,
+        let v9_605 = Self::__fma(v9_s48, v9_534, v9_c48 * v9_529);
+        let v9_607 = Self::__fma(
+            -(v9_135),
+            v9_600,
             Self::__fma(
                 -(v9_s46),
-                v9_607,
-                Self::__fma((-0.15005), v9_614, 0.000864288 * v9_594),
+                v9_207,
+                Self::__fma(
+                    v9_c46,
+                    v9_583,
+                    Self::__fma(-(v9_c46), v9_234, (-0.15005) * v9_605),
+                ),
             ),
         );
-        let v9_617 = Self::__fma(
-            v9_s13,
-            v9_615,
-            Self::__fma(v9_c13, v9_592, 0.4318 * v9_591),
+        let v9_609 = Self::__fma(v9_c13, v9_607, -(v9_s13) * v9_578);
+        let v9_613 = Self::__fma(
+            v9_c13,
+            v9_578,
+            Self::__fma(v9_s13, v9_607, 0.4318 * v9_546),
         );
-        let v9_621 = Self::__fma(v9_c13, v9_615, -(v9_s13) * v9_592);
-        let v9_623 = Self::__fma(v9_c3, v9_617, v9_s3 * v9_621);
-        let v9_624 = -v9_173;
-        let v9_625 = v9_154 * v9_624;
-        let v9_626 = 0.00004 * (v9_210 + v9_625);
-        let v9_627 = v9_s48 * v9_626;
-        let v9_629 = v9_175 * v9_624;
-        let v9_630 = 0.00004 * (v9_176 + v9_629);
-        let v9_632 = v9_c48 * v9_c46;
-        let v9_634 = Self::__fma(v9_632, v9_626, -(v9_s46) * v9_630);
-        let v9_636 = Self::__fma(v9_c13, v9_634, -(v9_s13) * v9_627);
-        let v9_640 = Self::__fma(v9_s13, v9_634, v9_c13 * v9_627);
-        let v9_642 = Self::__fma(v9_c3, v9_640, v9_s3 * v9_636);
-        let v9_645 = Self::__fma(-(v9_s3), v9_s13, v9_c3 * v9_c13);
-        let v9_648 = 0.0047376 * v9_645;
-        let v9_650 = qd[1] * v9_s3;
-        let v9_654 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
-        let v9_655 = 0.0068208 * v9_654;
-        let v9_657 = v9_645 * v9_37;
-        let v9_659 = v9_c46 * v9_654;
-        let v9_662 = qd[1] * v9_c3;
-        let v9_665 = Self::__fma(-(v9_s13), v9_650, v9_c13 * v9_662);
-        let v9_666 = Self::__fma(qd[2], v9_645, v9_665);
-        let v9_669 = Self::__fma(v9_s46, v9_666, qd[3] * v9_659);
-        let v9_672 = Self::__fma(v9_c48, v9_659, v9_s48 * v9_645);
-        let v9_676 = Self::__fma(-(v9_s48), v9_659, v9_c48 * v9_645);
-        let v9_678 = Self::__fma(v9_676, v9_90, v9_672 * v9_60);
-        let v9_679 = v9_s46 * v9_654;
-        let v9_680 = v9_679 * v9_84;
-        let v9_681 = v9_672 * v9_90;
-        let v9_682 = (-0.00576) * (v9_680 + v9_681);
-        let v9_684 = Self::__fma(0.00288, v9_678, (-0.00288) * v9_669);
-        let v9_686 = Self::__fma(-(v9_c48), v9_684, v9_s48 * v9_682);
-        let v9_689 = Self::__fma(-(v9_s146), v9_672, -(v9_c146) * v9_679);
-        let v9_693 = Self::__fma(v9_c146, v9_672, -(v9_s146) * v9_679);
-        let v9_697 = Self::__fma(-(v9_676), v9_357, v9_676 * v9_360);
-        let v9_698 = Self::__fma(v9_693, v9_154, -v9_697);
-        let v9_699 = Self::__fma(v9_689, v9_175, -v9_698);
-        let v9_703 = Self::__fma(v9_c13, v9_650, v9_s13 * v9_662);
-        let v9_704 = Self::__fma(qd[2], v9_654, v9_703);
-        let v9_705 = (-0.15005) * v9_654;
-        let v9_708 = Self::__fma(v9_654, v9_134, v9_19 * v9_705);
-        let v9_709 = Self::__fma(
+        let v9_615 = Self::__fma(v9_c3, v9_613, v9_s3 * v9_609);
+        let v9_616 = Self::__fma((-0.00004), v9_81, (-0.0004) * v9_85);
+        let v9_618 = -v9_90;
+        let v9_619 = v9_84 * v9_618;
+        let v9_623 = Self::__fma(qd[4], v9_618, v9_147);
+        let v9_624 = 0.00004 * v9_618;
+        let v9_627 = Self::__fma(
+            0.00024216,
+            v9_623,
+            Self::__fma(v9_624, v9_350, Self::__fma(v9_624, v9_348, 0.00064216 * v9_619)),
+        );
+        let v9_629 = Self::__fma(v9_s48, v9_627, v9_206);
+        let v9_630 = Self::__fma(v9_c48, v9_616, v9_629);
+        let v9_631 = v9_619 + v9_623;
+        let v9_634 = v9_s48 * v9_92;
+        let v9_637 = Self::__fma(v9_90, v9_618, v9_60 * v9_60);
+        let v9_638 = 0.00288 * v9_637;
+        let v9_640 = Self::__fma(v9_c48, v9_638, -v9_202);
+        let v9_641 = Self::__fma(0.00576, v9_634, v9_640);
+        let v9_644 = Self::__fma(-(v9_c46), v9_641, -(v9_135) * v9_631);
+        let v9_648 = Self::__fma(v9_s46, v9_641, -(v9_110) * v9_631);
+        let v9_649 = Self::__fma(
             0.0203,
-            v9_704,
-            Self::__fma((-0.3001), v9_657, Self::__fma(0.8636, v9_650, v9_708)),
+            v9_648,
+            Self::__fma((-0.15005), v9_644, v9_630),
         );
-        let v9_711 = v9_32 * v9_705;
-        let v9_712 = v9_s3 * v9_6;
-        let v9_714 = qd[0] * v9_c3 * v9_c3;
-        let v9_716 = Self::__fma(-(v9_c13), v9_714, v9_s13 * v9_712);
-        let v9_717 = Self::__fma(
-            (-0.15005),
-            v9_704,
-            Self::__fma((-0.0406), v9_657, Self::__fma(0.8636, v9_716, -v9_711)),
-        );
-        let v9_721 = Self::__fma(v9_645, v9_56, v9_659 * v9_51);
-        let v9_722 = Self::__fma(
-            -(v9_s46),
-            v9_709,
-            Self::__fma(v9_c46, v9_717, 0.4318 * (v9_721 - v9_669)),
-        );
-        let v9_724 = v9_659 * v9_56;
-        let v9_725 = v9_679 * v9_70;
-        let v9_728 = Self::__fma(v9_654, v9_37, v9_645 * v9_19);
-        let v9_731 = Self::__fma(v9_s13, v9_714, v9_c13 * v9_712);
-        let v9_732 = v9_32 * v9_645;
-        let v9_733 = v9_732 - v9_666;
-        let v9_734 = Self::__fma(
-            0.8636,
-            v9_731 - v9_724 + v9_725,
-            Self::__fma(0.0203, v9_728, 0.15005 * v9_733),
-        );
-        let v9_736 = Self::__fma(v9_c48, v9_722, v9_s48 * v9_734);
-        let v9_737 = Self::__fma(
-            0.00004,
-            v9_699,
+        let v9_651 = v9_c48 * v9_92;
+        let v9_653 = v9_s154 * v9_s154 * v9_161;
+        let v9_656 = v9_c154 * v9_c154 * v9_161;
+        let v9_658 = Self::__fma(v9_618, v9_386, v9_60 * v9_656);
+        let v9_659 = Self::__fma(v9_60, v9_653, v9_658);
+        let v9_660 = Self::__fma(v9_618, v9_389, -v9_659);
+        let v9_663 = Self::__fma(v9_s48, v9_225, -(v9_c48) * v9_220);
+        let v9_664 = Self::__fma(
+            (-149.93055555555554),
+            v9_640,
             Self::__fma(
-                0.00288,
-                v9_736,
+                (-0.01388888888888889),
+                v9_660,
                 Self::__fma(
-                    (-0.4318),
-                    v9_686,
+                    (-0.08408333333333333),
+                    v9_637,
+                    Self::__fma((-0.8636), v9_634, v9_663),
+                ),
+            ),
+        );
+        let v9_668 = Self::__fma(
+            -(v9_s48),
+            v9_616,
+            Self::__fma(v9_c48, v9_627, Self::__fma(0.001243584, v9_631, -v9_193)),
+        );
+        let v9_671 = Self::__fma(v9_s48, v9_638, v9_107);
+        let v9_673 = Self::__fma(
+            v9_c46,
+            v9_668,
+            Self::__fma(
+                v9_135,
+                v9_664,
+                Self::__fma((-0.15005), v9_671, 0.000864288 * v9_651),
+            ),
+        );
+        let v9_675 = Self::__fma(
+            v9_s13,
+            v9_673,
+            Self::__fma(v9_c13, v9_649, 0.4318 * v9_648),
+        );
+        let v9_679 = Self::__fma(v9_c13, v9_673, -(v9_s13) * v9_649);
+        let v9_681 = Self::__fma(v9_c3, v9_675, v9_s3 * v9_679);
+        let v9_682 = -v9_185;
+        let v9_685 = Self::__fma(0.00004, v9_228, v9_682 * v9_189);
+        let v9_686 = v9_s48 * v9_685;
+        let v9_690 = Self::__fma(0.00004, v9_188, v9_682 * v9_230);
+        let v9_692 = v9_c48 * v9_c46;
+        let v9_694 = Self::__fma(v9_692, v9_685, -(v9_s46) * v9_690);
+        let v9_696 = Self::__fma(v9_c13, v9_694, -(v9_s13) * v9_686);
+        let v9_700 = Self::__fma(v9_s13, v9_694, v9_c13 * v9_686);
+        let v9_702 = Self::__fma(v9_c3, v9_700, v9_s3 * v9_696);
+        let v9_705 = Self::__fma(-(v9_s3), v9_s13, v9_c3 * v9_c13);
+        let v9_708 = 0.0047376 * v9_705;
+        let v9_710 = qd[1] * v9_s3;
+        let v9_714 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
+        let v9_715 = 0.0068208 * v9_714;
+        let v9_717 = v9_705 * v9_37;
+        let v9_719 = v9_c46 * v9_714;
+        let v9_722 = qd[1] * v9_c3;
+        let v9_725 = Self::__fma(-(v9_s13), v9_710, v9_c13 * v9_722);
+        let v9_726 = Self::__fma(qd[2], v9_705, v9_725);
+        let v9_729 = Self::__fma(v9_s46, v9_726, qd[3] * v9_719);
+        let v9_732 = Self::__fma(v9_c48, v9_719, v9_s48 * v9_705);
+        let v9_736 = Self::__fma(-(v9_s48), v9_719, v9_c48 * v9_705);
+        let v9_738 = Self::__fma(v9_736, v9_90, v9_732 * v9_60);
+        let v9_739 = v9_s46 * v9_714;
+        let v9_744 = Self::__fma(-(v9_732), v9_294, -(v9_739) * v9_296);
+        let v9_746 = Self::__fma(0.00288, v9_738, (-0.00288) * v9_729);
+        let v9_748 = Self::__fma(-(v9_c48), v9_746, v9_s48 * v9_744);
+        let v9_751 = Self::__fma(-(v9_s154), v9_732, -(v9_c154) * v9_739);
+        let v9_755 = Self::__fma(v9_c154, v9_732, -(v9_s154) * v9_739);
+        let v9_759 = Self::__fma(-(v9_736), v9_386, v9_736 * v9_389);
+        let v9_760 = Self::__fma(v9_755, v9_162, -v9_759);
+        let v9_761 = Self::__fma(v9_751, v9_187, -v9_760);
+        let v9_765 = Self::__fma(v9_c13, v9_710, v9_s13 * v9_722);
+        let v9_766 = Self::__fma(qd[2], v9_714, v9_765);
+        let v9_767 = (-0.15005) * v9_714;
+        let v9_770 = Self::__fma(v9_714, v9_140, v9_19 * v9_767);
+        let v9_771 = Self::__fma(
+            0.0203,
+            v9_766,
+            Self::__fma((-0.3001), v9_717, Self::__fma(0.8636, v9_710, v9_770)),
+        );
+        let v9_773 = v9_32 * v9_767;
+        let v9_774 = v9_s3 * v9_6;
+        let v9_776 = qd[0] * v9_c3 * v9_c3;
+        let v9_778 = Self::__fma(-(v9_c13), v9_776, v9_s13 * v9_774);
+        let v9_779 = Self::__fma(
+            (-0.15005),
+            v9_766,
+            Self::__fma((-0.0406), v9_717, Self::__fma(0.8636, v9_778, -v9_773)),
+        );
+        let v9_783 = Self::__fma(v9_705, v9_56, v9_719 * v9_51);
+        let v9_784 = Self::__fma(
+            -(v9_s46),
+            v9_771,
+            Self::__fma(v9_c46, v9_779, 0.4318 * (v9_783 - v9_729)),
+        );
+        let v9_790 = Self::__fma(v9_714, v9_37, v9_705 * v9_19);
+        let v9_793 = Self::__fma(v9_s13, v9_776, v9_c13 * v9_774);
+        let v9_794 = v9_32 * v9_705;
+        let v9_795 = v9_794 - v9_726;
+        let v9_796 = Self::__fma(
+            (-0.023506252894858727),
+            v9_790,
+            Self::__fma(
+                (-0.1737494210282538),
+                v9_795,
+                Self::__fma(-(v9_739), v9_70, Self::__fma(v9_719, v9_56, -v9_793)),
+            ),
+        );
+        let v9_799 = Self::__fma(v9_c48, v9_784, -(v9_597) * v9_796);
+        let v9_800 = Self::__fma(
+            0.01388888888888889,
+            v9_761,
+            Self::__fma(
+                (-149.93055555555554),
+                v9_748,
+                Self::__fma(
+                    0.08408333333333333,
+                    v9_738,
                     Self::__fma(
-                        0.00024216,
-                        v9_678,
-                        Self::__fma((-0.0013), v9_721, (-0.00064216) * v9_669),
+                        (-0.45138888888888884),
+                        v9_783,
+                        Self::__fma((-0.2229722222222222), v9_729, v9_799),
                     ),
                 ),
             ),
         );
-        let v9_739 = v9_679 * v9_90;
-        let v9_740 = v9_672 * v9_84;
-        let v9_743 = Self::__fma(v9_c46, v9_666, -(qd[3]) * v9_679);
-        let v9_747 = -v9_704;
-        let v9_749 = Self::__fma(-(v9_c48), v9_747, qd[4] * v9_672);
-        let v9_750 = Self::__fma(v9_s48, v9_743, v9_749);
-        let v9_751 = Self::__fma((-0.00004), v9_750, (-0.0004) * (v9_740 + v9_739));
-        let v9_753 = v9_689 * v9_154;
-        let v9_754 = v9_676 * v9_322;
-        let v9_755 = v9_676 * v9_324;
-        let v9_756 = v9_c46 * v9_709;
-        let v9_757 = v9_s46 * v9_717;
-        let v9_758 = v9_693 * v9_175;
-        let v9_761 = Self::__fma(v9_679, v9_60, v9_676 * v9_84);
-        let v9_765 = Self::__fma(v9_c48, v9_743, qd[4] * v9_676);
-        let v9_766 = Self::__fma(v9_s48, v9_747, v9_765);
-        let v9_769 = Self::__fma(-(v9_645), v9_70, v9_679 * v9_51);
-        let v9_770 = Self::__fma(
-            0.00288,
-            v9_757 + v9_756,
+        let v9_806 = Self::__fma(v9_c46, v9_726, -(qd[3]) * v9_739);
+        let v9_810 = -v9_766;
+        let v9_812 = Self::__fma(-(v9_c48), v9_810, qd[4] * v9_732);
+        let v9_813 = Self::__fma(v9_s48, v9_806, v9_812);
+        let v9_816 = Self::__fma(
+            (-0.00004),
+            v9_813,
+            Self::__fma(-(v9_739), v9_150, -(v9_732) * v9_570),
+        );
+        let v9_826 = Self::__fma(v9_739, v9_60, v9_736 * v9_84);
+        let v9_830 = Self::__fma(v9_c48, v9_806, qd[4] * v9_736);
+        let v9_831 = Self::__fma(v9_s48, v9_810, v9_830);
+        let v9_834 = Self::__fma(-(v9_705), v9_70, v9_739 * v9_51);
+        let v9_836 = 0.00004 * v9_736;
+        let v9_842 = Self::__fma(
+            v9_110,
+            v9_771,
             Self::__fma(
-                0.00004,
-                v9_753 + v9_758 + v9_754 + v9_755,
+                v9_836,
+                v9_350,
                 Self::__fma(
-                    0.00024216,
-                    v9_766,
-                    Self::__fma(0.00064216, v9_761, 0.001243584 * (v9_743 + v9_769)),
+                    v9_836,
+                    v9_348,
+                    Self::__fma(
+                        v9_755,
+                        v9_230,
+                        Self::__fma(
+                            v9_751,
+                            v9_189,
+                            Self::__fma(
+                                0.00024216,
+                                v9_831,
+                                Self::__fma(
+                                    v9_135,
+                                    v9_779,
+                                    Self::__fma(
+                                        0.00064216,
+                                        v9_826,
+                                        0.001243584 * (v9_806 + v9_834),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v9_772 = v9_761 + v9_766;
-        let v9_773 = Self::__fma(
+        let v9_844 = v9_826 + v9_831;
+        let v9_845 = Self::__fma(
             v9_c48,
-            v9_770,
+            v9_842,
             Self::__fma(
                 -(v9_s48),
-                v9_751,
+                v9_816,
                 Self::__fma(
                     0.001243584,
-                    v9_772,
-                    Self::__fma((-0.0016), v9_769, 0.0003 * v9_743),
+                    v9_844,
+                    Self::__fma((-0.0016), v9_834, 0.0003 * v9_806),
                 ),
             ),
         );
-        let v9_775 = Self::__fma(0.025375, v9_645, (-0.89133) * v9_654);
-        let v9_780 = Self::__fma(v9_c48, v9_682, v9_654 * v9_126);
-        let v9_781 = Self::__fma(v9_s48, v9_684, v9_780);
-        let v9_782 = Self::__fma(v9_19, v9_775, v9_781);
-        let v9_783 = Self::__fma(
-            -(v9_s46),
-            v9_737,
+        let v9_847 = Self::__fma(0.025375, v9_705, (-0.89133) * v9_714);
+        let v9_852 = Self::__fma(v9_c48, v9_744, v9_714 * v9_130);
+        let v9_853 = Self::__fma(v9_s48, v9_746, v9_852);
+        let v9_854 = Self::__fma(v9_19, v9_847, v9_853);
+        let v9_856 = Self::__fma(
+            v9_c46,
+            v9_845,
             Self::__fma(
-                v9_c46,
-                v9_773,
+                -(v9_135),
+                v9_800,
                 Self::__fma(
                     (-0.15005),
-                    v9_782,
+                    v9_854,
                     Self::__fma(
                         0.89133,
-                        v9_708,
+                        v9_770,
                         Self::__fma(
-                            -(v9_645),
-                            v9_121,
+                            -(v9_705),
+                            v9_125,
                             Self::__fma(
                                 0.3261500705,
-                                v9_666,
+                                v9_726,
                                 Self::__fma(
                                     0.011273199,
-                                    v9_704,
+                                    v9_766,
                                     Self::__fma(
                                         (-0.267488133),
-                                        v9_657,
+                                        v9_717,
                                         Self::__fma(
-                                            -(v9_648),
+                                            -(v9_708),
                                             v9_37,
-                                            Self::__fma(-(v9_32), v9_655, 0.769752588 * v9_650),
+                                            Self::__fma(-(v9_32), v9_715, 0.769752588 * v9_710),
                                         ),
                                     ),
                                 ),
@@ -4364,50 +4404,49 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_786 = v9_32 * v9_654;
-        let v9_789 = Self::__fma(0.0068208, v9_645, 0.3261500705 * v9_654);
-        let v9_791 = -v9_686;
-        let v9_793 = (-0.00288) * v9_772;
-        let v9_795 = Self::__fma(v9_s46, v9_791, v9_c46 * v9_793);
-        let v9_798 = Self::__fma(-(v9_659), v9_70, v9_679 * v9_56);
-        let v9_803 = Self::__fma(v9_645, v9_126, v9_37 * v9_775);
-        let v9_804 = Self::__fma(v9_c46, v9_791, -v9_803);
-        let v9_805 = Self::__fma(v9_s46, v9_793, -v9_804);
-        let v9_808 = Self::__fma(v9_s48, v9_770, v9_c48 * v9_751);
-        let v9_809 = Self::__fma(
+        let v9_859 = v9_32 * v9_714;
+        let v9_862 = Self::__fma(0.0068208, v9_705, 0.3261500705 * v9_714);
+        let v9_864 = -v9_748;
+        let v9_869 = Self::__fma(v9_s46, v9_864, -(v9_110) * v9_844);
+        let v9_872 = Self::__fma(-(v9_719), v9_70, v9_739 * v9_56);
+        let v9_877 = Self::__fma(v9_705, v9_130, v9_37 * v9_847);
+        let v9_878 = Self::__fma(v9_c46, v9_864, -v9_877);
+        let v9_880 = Self::__fma(-(v9_135), v9_844, -v9_878);
+        let v9_883 = Self::__fma(v9_s48, v9_842, v9_c48 * v9_816);
+        let v9_884 = Self::__fma(
             (-0.15005),
-            v9_805,
+            v9_880,
             Self::__fma(
                 0.0203,
-                v9_795,
+                v9_869,
                 Self::__fma(
                     0.0003,
-                    v9_798,
+                    v9_872,
                     Self::__fma(
                         (-0.025375),
-                        v9_708,
+                        v9_770,
                         Self::__fma(
-                            v9_654,
-                            v9_121,
+                            v9_714,
+                            v9_125,
                             Self::__fma(
                                 (-0.011273199),
-                                v9_666,
+                                v9_726,
                                 Self::__fma(
                                     (-0.002630225),
-                                    v9_704,
+                                    v9_766,
                                     Self::__fma(
                                         0.0076150375,
-                                        v9_657,
+                                        v9_717,
                                         Self::__fma(
                                             v9_32,
-                                            v9_789,
+                                            v9_862,
                                             Self::__fma(
-                                                v9_648,
+                                                v9_708,
                                                 v9_19,
                                                 Self::__fma(
                                                     (-0.018093999),
-                                                    v9_732,
-                                                    Self::__fma((-0.0005151125), v9_786, (-0.02191385) * v9_650),
+                                                    v9_794,
+                                                    Self::__fma((-0.0005151125), v9_859, (-0.02191385) * v9_710),
                                                 ),
                                             ),
                                         ),
@@ -4418,51 +4457,51 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v9_808;
-        let v9_812 = Self::__fma((-0.6903913435), v9_s3, (-0.023751) * v9_c3);
-        let v9_814 = Self::__fma(
-            -(v9_s13),
-            v9_809,
+        ) + v9_883;
+        let v9_887 = Self::__fma((-0.6903913435), v9_s3, (-0.023751) * v9_c3);
+        let v9_889 = Self::__fma(
+            v9_c13,
+            v9_856,
             Self::__fma(
-                v9_c13,
-                v9_783,
+                -(v9_s13),
+                v9_884,
                 Self::__fma(
                     v9_c3,
-                    v9_116,
+                    v9_120,
                     Self::__fma(
                         v9_6,
-                        v9_812,
-                        Self::__fma(1.676010322, v9_662, 0.0141984 * v9_650),
+                        v9_887,
+                        Self::__fma(1.676010322, v9_722, 0.0141984 * v9_710),
                     ),
                 ),
             ),
         );
-        let v9_820 = Self::__fma(1.676010322, v9_s3, 0.03798072 * v9_c3);
-        let v9_822 = Self::__fma(
-            v9_c13,
-            v9_809,
+        let v9_895 = Self::__fma(1.676010322, v9_s3, 0.03798072 * v9_c3);
+        let v9_897 = Self::__fma(
+            v9_s13,
+            v9_856,
             Self::__fma(
-                v9_s13,
-                v9_783,
+                v9_c13,
+                v9_884,
                 Self::__fma(
                     0.4318,
-                    v9_795,
+                    v9_869,
                     Self::__fma(
                         (-0.384876294),
-                        v9_732 + v9_666,
+                        v9_794 + v9_726,
                         Self::__fma(
                             (-0.010956925),
-                            v9_786 + v9_704,
+                            v9_859 + v9_766,
                             Self::__fma(
                                 -(v9_s3),
-                                v9_116,
+                                v9_120,
                                 Self::__fma(
                                     qd[1],
-                                    v9_820,
+                                    v9_895,
                                     Self::__fma(
                                         -(v9_17),
-                                        v9_812,
-                                        Self::__fma((-0.05217912), v9_662, (-6.555743048) * v9_650),
+                                        v9_887,
+                                        Self::__fma((-0.05217912), v9_722, (-6.555743048) * v9_710),
                                     ),
                                 ),
                             ),
@@ -4471,74 +4510,77 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_824 = Self::__fma(v9_c3, v9_822, v9_s3 * v9_814);
-        let v9_827 = Self::__fma(v9_s46, v9_70, v9_c46 * v9_56);
-        let v9_828 = v9_c48 * v9_s46;
-        let v9_829 = v9_828 * v9_90;
-        let v9_830 = v9_c46 * v9_84;
-        let v9_831 = 0.00576 * (v9_829 - v9_830);
-        let v9_835 = Self::__fma(qd[3], v9_s46, -v9_246);
-        let v9_836 = v9_s48 * v9_s46;
-        let v9_839 = Self::__fma(-(v9_828), v9_60, v9_836 * v9_90);
-        let v9_840 = Self::__fma(0.00288, v9_839, 0.00288 * v9_835);
-        let v9_842 = Self::__fma(-(v9_c48), v9_840, v9_s48 * v9_831);
-        let v9_843 = -v9_842;
-        let v9_847 = Self::__fma(v9_c46, v9_60, v9_836 * v9_84);
-        let v9_851 = Self::__fma(qd[3], v9_c46, -v9_244);
-        let v9_852 = -v9_851;
-        let v9_854 = Self::__fma(v9_c48, v9_852, qd[4] * v9_836);
-        let v9_855 = v9_270 + v9_854;
-        let v9_856 = v9_847 + v9_855;
-        let v9_857 = (-0.00288) * v9_856;
-        let v9_859 = Self::__fma(v9_s46, v9_843, v9_c46 * v9_857);
-        let v9_862 = Self::__fma(v9_c46, v9_843, -(v9_s46) * v9_857);
-        let v9_863 = v9_19 + v9_19;
-        let v9_864 = Self::__fma(0.0203, v9_863, 0.8636 * v9_17);
-        let v9_865 = v9_c46 * v9_864;
-        let v9_866 = qd[1] * v9_c13;
-        let v9_867 = v9_19 - v9_19;
-        let v9_868 = Self::__fma(
+        let v9_899 = Self::__fma(v9_c3, v9_897, v9_s3 * v9_889);
+        let v9_902 = Self::__fma(v9_s46, v9_70, v9_c46 * v9_56);
+        let v9_903 = v9_c48 * v9_s46;
+        let v9_907 = 0.00576 * v9_c46;
+        let v9_909 = Self::__fma(v9_903, v9_294, -(v9_907) * v9_84);
+        let v9_913 = Self::__fma(qd[3], v9_s46, -v9_266);
+        let v9_914 = v9_s48 * v9_s46;
+        let v9_917 = Self::__fma(-(v9_903), v9_60, v9_914 * v9_90);
+        let v9_918 = Self::__fma(0.00288, v9_917, 0.00288 * v9_913);
+        let v9_920 = Self::__fma(-(v9_c48), v9_918, v9_s48 * v9_909);
+        let v9_921 = -v9_920;
+        let v9_925 = Self::__fma(v9_c46, v9_60, v9_914 * v9_84);
+        let v9_929 = Self::__fma(qd[3], v9_c46, -v9_264);
+        let v9_930 = -v9_929;
+        let v9_932 = Self::__fma(v9_c48, v9_930, qd[4] * v9_914);
+        let v9_933 = v9_290 + v9_932;
+        let v9_934 = v9_925 + v9_933;
+        let v9_938 = Self::__fma(v9_s46, v9_921, -(v9_110) * v9_934);
+        let v9_942 = Self::__fma(v9_c46, v9_921, v9_135 * v9_934);
+        let v9_943 = v9_19 + v9_19;
+        let v9_944 = Self::__fma(0.0203, v9_943, 0.8636 * v9_17);
+        let v9_946 = qd[1] * v9_c13;
+        let v9_947 = v9_19 - v9_19;
+        let v9_948 = Self::__fma(
             0.15005,
-            v9_867,
-            Self::__fma((-0.8636), v9_866, (-0.0406) * v9_32),
+            v9_947,
+            Self::__fma((-0.8636), v9_946, (-0.0406) * v9_32),
         );
-        let v9_869 = v9_s46 * v9_868;
-        let v9_873 = Self::__fma(v9_s146, v9_828, -(v9_c146) * v9_c46);
-        let v9_878 = Self::__fma(-(v9_c146), v9_828, -(v9_c46) * v9_s146);
-        let v9_880 = Self::__fma(v9_836, v9_322, v9_878 * v9_175);
-        let v9_881 = Self::__fma(v9_873, v9_154, v9_880);
-        let v9_882 = Self::__fma(v9_836, v9_324, v9_881);
-        let v9_883 = v9_c46 * v9_51;
-        let v9_884 = v9_883 - v9_851;
-        let v9_885 = Self::__fma(
+        let v9_953 = Self::__fma(v9_s154, v9_903, -(v9_c154) * v9_c46);
+        let v9_958 = Self::__fma(-(v9_c154), v9_903, -(v9_c46) * v9_s154);
+        let v9_960 = Self::__fma(v9_914, v9_348, v9_958 * v9_187);
+        let v9_961 = Self::__fma(v9_953, v9_162, v9_960);
+        let v9_962 = Self::__fma(v9_914, v9_350, v9_961);
+        let v9_963 = v9_c46 * v9_51;
+        let v9_964 = v9_963 - v9_929;
+        let v9_967 = Self::__fma(
             0.00004,
-            v9_882,
+            v9_962,
             Self::__fma(
                 0.00024216,
-                v9_855,
+                v9_933,
                 Self::__fma(
                     0.00064216,
-                    v9_847,
-                    Self::__fma(0.001243584, v9_884, 0.00288 * (v9_865 + v9_869)),
+                    v9_925,
+                    Self::__fma(
+                        0.001243584,
+                        v9_964,
+                        Self::__fma(v9_135, v9_948, v9_110 * v9_944),
+                    ),
                 ),
             ),
         );
-        let v9_887 = v9_828 * v9_84;
-        let v9_888 = v9_c46 * v9_90;
-        let v9_891 = Self::__fma(-(v9_s48), v9_852, v9_249);
-        let v9_892 = Self::__fma(qd[4], v9_828, v9_891);
-        let v9_893 = Self::__fma(0.00004, v9_892, 0.0004 * (v9_887 - v9_888));
-        let v9_894 = v9_c48 * v9_893;
-        let v9_895 = Self::__fma(v9_s48, v9_885, v9_894);
-        let v9_896 = Self::__fma(
+        let v9_973 = Self::__fma(-(v9_s48), v9_930, v9_269);
+        let v9_974 = Self::__fma(qd[4], v9_903, v9_973);
+        let v9_976 = 0.0004 * v9_c46;
+        let v9_978 = Self::__fma(
+            0.00004,
+            v9_974,
+            Self::__fma(v9_903, v9_570, -(v9_976) * v9_90),
+        );
+        let v9_979 = v9_c48 * v9_978;
+        let v9_980 = Self::__fma(v9_s48, v9_967, v9_979);
+        let v9_981 = Self::__fma(
             0.15005,
-            v9_862,
+            v9_942,
             Self::__fma(
                 0.0203,
-                v9_859,
+                v9_938,
                 Self::__fma(
                     0.0003,
-                    v9_827,
+                    v9_902,
                     Self::__fma(
                         0.0068208,
                         v9_37,
@@ -4558,61 +4600,61 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v9_895;
-        let v9_898 = v9_s48 * v9_893;
-        let v9_900 = Self::__fma(
+        ) + v9_980;
+        let v9_983 = v9_s48 * v9_978;
+        let v9_985 = Self::__fma(
             v9_c48,
-            v9_885,
+            v9_967,
             Self::__fma(
                 0.001243584,
-                v9_856,
-                Self::__fma((-0.0003), v9_851, Self::__fma((-0.0016), v9_883, -v9_898)),
+                v9_934,
+                Self::__fma((-0.0003), v9_929, Self::__fma((-0.0016), v9_963, -v9_983)),
             ),
         );
-        let v9_902 = v9_s46 * v9_51;
-        let v9_907 = Self::__fma(-(v9_836), v9_360, v9_836 * v9_357);
-        let v9_908 = Self::__fma(v9_873, v9_175, -v9_907);
-        let v9_909 = Self::__fma(v9_878, v9_154, -v9_908);
-        let v9_912 = v9_902 - v9_835;
-        let v9_913 = Self::__fma(
+        let v9_987 = v9_s46 * v9_51;
+        let v9_992 = Self::__fma(-(v9_914), v9_389, v9_914 * v9_386);
+        let v9_993 = Self::__fma(v9_953, v9_187, -v9_992);
+        let v9_994 = Self::__fma(v9_958, v9_162, -v9_993);
+        let v9_997 = v9_987 - v9_913;
+        let v9_998 = Self::__fma(
             (-0.4318),
-            v9_912,
-            Self::__fma(v9_c46, v9_868, -(v9_s46) * v9_864),
+            v9_997,
+            Self::__fma(v9_c46, v9_948, -(v9_s46) * v9_944),
         );
-        let v9_915 = qd[1] * v9_s13;
-        let v9_918 = Self::__fma(v9_c46, v9_70, v9_s46 * v9_56);
-        let v9_919 = Self::__fma(0.8636, v9_918, 0.8636 * v9_915);
-        let v9_921 = Self::__fma(v9_c48, v9_913, v9_s48 * v9_919);
-        let v9_922 = Self::__fma(
-            (-0.00004),
-            v9_909,
+        let v9_1000 = qd[1] * v9_s13;
+        let v9_1003 = Self::__fma(v9_c46, v9_70, v9_s46 * v9_56);
+        let v9_1004 = v9_1000 + v9_1003;
+        let v9_1007 = Self::__fma(v9_c48, v9_998, v9_597 * v9_1004);
+        let v9_1008 = Self::__fma(
+            (-0.01388888888888889),
+            v9_994,
             Self::__fma(
-                (-0.4318),
-                v9_842,
+                (-149.93055555555554),
+                v9_920,
                 Self::__fma(
-                    0.00288,
-                    v9_921,
+                    0.08408333333333333,
+                    v9_917,
                     Self::__fma(
-                        0.00024216,
-                        v9_839,
-                        Self::__fma(0.00064216, v9_835, 0.0013 * v9_902),
+                        0.2229722222222222,
+                        v9_913,
+                        Self::__fma(0.45138888888888884, v9_987, v9_1007),
                     ),
                 ),
             ),
         );
-        let v9_926 = Self::__fma(v9_s48, v9_840, v9_c48 * v9_831);
-        let v9_927 = Self::__fma(
+        let v9_1012 = Self::__fma(v9_s48, v9_918, v9_c48 * v9_909);
+        let v9_1014 = Self::__fma(
             v9_c46,
-            v9_900,
+            v9_985,
             Self::__fma(
-                -(v9_s46),
-                v9_922,
+                -(v9_135),
+                v9_1008,
                 Self::__fma(
                     (-0.15005),
-                    v9_926,
+                    v9_1012,
                     Self::__fma(
                         0.011273199,
-                        v9_863,
+                        v9_943,
                         Self::__fma(
                             0.3576198455,
                             v9_37,
@@ -4630,15 +4672,15 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_929 = Self::__fma(
+        let v9_1016 = Self::__fma(
             v9_s13,
-            v9_927,
+            v9_1014,
             Self::__fma(
                 v9_c13,
-                v9_896,
+                v9_981,
                 Self::__fma(
                     0.4318,
-                    v9_859,
+                    v9_938,
                     Self::__fma(
                         0.769752588,
                         v9_36,
@@ -4655,12 +4697,12 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_933 = Self::__fma(
+        let v9_1020 = Self::__fma(
             v9_c13,
-            v9_927,
+            v9_1014,
             Self::__fma(
                 -(v9_s13),
-                v9_896,
+                v9_981,
                 Self::__fma(
                     0.0141984,
                     v9_17,
@@ -4668,69 +4710,70 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_935 = Self::__fma(v9_s3, v9_933, v9_c3 * v9_929);
-        let v9_936 = Self::__fma(0.15005, v9_867, (-0.0406) * v9_32);
-        let v9_937 = v9_s46 * v9_936;
-        let v9_938 = 0.0203 * v9_863;
-        let v9_939 = v9_c46 * v9_938;
-        let v9_940 = Self::__fma(
+        let v9_1022 = Self::__fma(v9_s3, v9_1020, v9_c3 * v9_1016);
+        let v9_1023 = Self::__fma(0.15005, v9_947, (-0.0406) * v9_32);
+        let v9_1025 = 0.0203 * v9_943;
+        let v9_1029 = Self::__fma(
             0.00004,
-            v9_882,
+            v9_962,
             Self::__fma(
                 0.00024216,
-                v9_855,
+                v9_933,
                 Self::__fma(
                     0.00064216,
-                    v9_847,
-                    Self::__fma(0.001243584, v9_884, 0.00288 * (v9_939 + v9_937)),
-                ),
-            ),
-        );
-        let v9_942 = Self::__fma(
-            v9_c48,
-            v9_940,
-            Self::__fma(
-                0.001243584,
-                v9_856,
-                Self::__fma((-0.0003), v9_851, Self::__fma((-0.0016), v9_883, -v9_898)),
-            ),
-        );
-        let v9_946 = Self::__fma(
-            (-0.4318),
-            v9_912,
-            Self::__fma(v9_c46, v9_936, -(v9_s46) * v9_938),
-        );
-        let v9_948 = 0.8636 * v9_918;
-        let v9_950 = Self::__fma(v9_c48, v9_946, v9_s48 * v9_948);
-        let v9_951 = Self::__fma(
-            (-0.00004),
-            v9_909,
-            Self::__fma(
-                (-0.4318),
-                v9_842,
-                Self::__fma(
-                    0.00288,
-                    v9_950,
+                    v9_925,
                     Self::__fma(
-                        0.00024216,
-                        v9_839,
-                        Self::__fma(0.00064216, v9_835, 0.0013 * v9_902),
+                        0.001243584,
+                        v9_964,
+                        Self::__fma(v9_135, v9_1023, v9_110 * v9_1025),
                     ),
                 ),
             ),
         );
-        let v9_953 = Self::__fma(
-            v9_c46,
-            v9_942,
+        let v9_1031 = Self::__fma(
+            v9_c48,
+            v9_1029,
             Self::__fma(
-                -(v9_s46),
-                v9_951,
+                0.001243584,
+                v9_934,
+                Self::__fma((-0.0003), v9_929, Self::__fma((-0.0016), v9_963, -v9_983)),
+            ),
+        );
+        let v9_1035 = Self::__fma(
+            (-0.4318),
+            v9_997,
+            Self::__fma(v9_c46, v9_1023, -(v9_s46) * v9_1025),
+        );
+        let v9_1040 = Self::__fma(v9_c48, v9_1035, v9_597 * v9_1003);
+        let v9_1041 = Self::__fma(
+            (-0.01388888888888889),
+            v9_994,
+            Self::__fma(
+                (-149.93055555555554),
+                v9_920,
+                Self::__fma(
+                    0.08408333333333333,
+                    v9_917,
+                    Self::__fma(
+                        0.2229722222222222,
+                        v9_913,
+                        Self::__fma(0.45138888888888884, v9_987, v9_1040),
+                    ),
+                ),
+            ),
+        );
+        let v9_1044 = Self::__fma(
+            v9_c46,
+            v9_1031,
+            Self::__fma(
+                -(v9_135),
+                v9_1041,
                 Self::__fma(
                     (-0.15005),
-                    v9_926,
+                    v9_1012,
                     Self::__fma(
                         0.011273199,
-                        v9_863,
+                        v9_943,
                         Self::__fma(
                             0.3576198455,
                             v9_37,
@@ -4744,16 +4787,16 @@ impl Puma560 {
                 ),
             ),
         );
-        let v9_956 = Self::__fma(v9_s48, v9_940, v9_894);
-        let v9_957 = Self::__fma(
+        let v9_1047 = Self::__fma(v9_s48, v9_1029, v9_979);
+        let v9_1048 = Self::__fma(
             0.15005,
-            v9_862,
+            v9_942,
             Self::__fma(
                 0.0203,
-                v9_859,
+                v9_938,
                 Self::__fma(
                     0.0003,
-                    v9_827,
+                    v9_902,
                     Self::__fma(
                         0.0068208,
                         v9_37,
@@ -4769,190 +4812,202 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v9_956;
-        let v9_959 = Self::__fma(
+        ) + v9_1047;
+        let v9_1050 = Self::__fma(
             v9_s13,
-            v9_953,
+            v9_1044,
             Self::__fma(
                 v9_c13,
-                v9_957,
+                v9_1048,
                 Self::__fma(
                     0.4318,
-                    v9_859,
+                    v9_938,
                     Self::__fma(0.769752588, v9_36, (-0.02191385) * v9_19),
                 ),
             ),
         );
-        let v9_963 = Self::__fma(v9_c13, v9_953, -(v9_s13) * v9_957);
-        let v9_965 = Self::__fma(v9_s3, v9_963, v9_c3 * v9_959);
-        let v9_966 = v9_c48 * v9_90;
-        let v9_967 = v9_s48 * v9_966;
-        let v9_970 = Self::__fma(v9_s48, v9_60, v9_966);
-        let v9_971 = Self::__fma(0.00288, v9_970, (-0.00288) * v9_56);
-        let v9_972 = v9_s48 * v9_971;
-        let v9_973 = v9_s48 * v9_84;
-        let v9_976 = Self::__fma(qd[4], v9_s48, v9_474);
-        let v9_977 = Self::__fma((-0.00004), v9_976, (-0.0004) * v9_973);
-        let v9_979 = v9_c48 * v9_322;
-        let v9_980 = v9_c48 * v9_324;
-        let v9_981 = v9_c48 * v9_84;
-        let v9_984 = Self::__fma(qd[4], v9_c48, v9_487);
-        let v9_985 = Self::__fma(
-            0.00004,
-            v9_979 + v9_980,
-            Self::__fma(0.00024216, v9_984, 0.00064216 * v9_981),
-        );
-        let v9_987 = v9_981 + v9_984;
-        let v9_988 = Self::__fma(
-            v9_c48,
-            v9_985,
+        let v9_1054 = Self::__fma(v9_c13, v9_1044, -(v9_s13) * v9_1048);
+        let v9_1056 = Self::__fma(v9_s3, v9_1054, v9_c3 * v9_1050);
+        let v9_1057 = v9_c48 * v9_90;
+        let v9_1058 = v9_s48 * v9_1057;
+        let v9_1061 = Self::__fma(v9_s48, v9_60, v9_1057);
+        let v9_1062 = Self::__fma(0.00288, v9_1061, (-0.00288) * v9_56);
+        let v9_1063 = v9_s48 * v9_1062;
+        let v9_1067 = Self::__fma(qd[4], v9_s48, v9_510);
+        let v9_1068 = 0.0004 * v9_s48;
+        let v9_1070 = Self::__fma((-0.00004), v9_1067, -(v9_1068) * v9_84);
+        let v9_1074 = v9_c48 * v9_84;
+        let v9_1077 = Self::__fma(qd[4], v9_c48, v9_523);
+        let v9_1078 = 0.00004 * v9_c48;
+        let v9_1081 = Self::__fma(
+            v9_1078,
+            v9_350,
             Self::__fma(
-                -(v9_s48),
-                v9_977,
-                Self::__fma(0.001243584, v9_987, (-0.0019) * v9_69),
+                v9_1078,
+                v9_348,
+                Self::__fma(0.00024216, v9_1077, 0.00064216 * v9_1074),
             ),
         );
-        let v9_990 = v9_c48 * v9_971;
-        let v9_991 = v9_s48 * v9_s48 * v9_90;
-        let v9_996 = Self::__fma(v9_c48, v9_357, v9_s48 * v9_596);
-        let v9_997 = Self::__fma(v9_s48, v9_599, v9_996);
-        let v9_998 = Self::__fma(v9_c48, v9_360, -v9_997);
-        let v9_999 = Self::__fma(
+        let v9_1083 = v9_1074 + v9_1077;
+        let v9_1084 = Self::__fma(
+            v9_c48,
+            v9_1081,
+            Self::__fma(
+                -(v9_s48),
+                v9_1070,
+                Self::__fma(0.001243584, v9_1083, (-0.0019) * v9_69),
+            ),
+        );
+        let v9_1086 = v9_c48 * v9_1062;
+        let v9_1087 = v9_s48 * v9_s48 * v9_90;
+        let v9_1092 = Self::__fma(v9_c48, v9_386, v9_s48 * v9_653);
+        let v9_1093 = Self::__fma(v9_s48, v9_656, v9_1092);
+        let v9_1094 = Self::__fma(v9_c48, v9_389, -v9_1093);
+        let v9_1095 = Self::__fma(
             0.00004,
-            v9_998,
+            v9_1094,
             Self::__fma(
                 0.4318,
-                v9_990,
+                v9_1086,
                 Self::__fma(
                     0.00024216,
-                    v9_970,
-                    Self::__fma(0.002487168, v9_991, (-0.00194216) * v9_56),
+                    v9_1061,
+                    Self::__fma(0.002487168, v9_1087, (-0.00194216) * v9_56),
                 ),
             ),
         );
-        let v9_1001 = Self::__fma(
+        let v9_1097 = Self::__fma(
             -(v9_s46),
-            v9_999,
+            v9_1095,
             Self::__fma(
                 v9_c46,
-                v9_988,
-                Self::__fma((-0.15005), v9_972, 0.000864288 * v9_967),
+                v9_1084,
+                Self::__fma((-0.15005), v9_1063, 0.000864288 * v9_1058),
             ),
         );
-        let v9_1003 = (-0.00288) * v9_987;
-        let v9_1005 = Self::__fma(0.00576, v9_991, v9_990);
-        let v9_1007 = Self::__fma(v9_s46, v9_1005, v9_c46 * v9_1003);
-        let v9_1010 = Self::__fma(v9_s48, v9_985, v9_c48 * v9_977);
-        let v9_1013 = Self::__fma(v9_c46, v9_1005, -(v9_s46) * v9_1003);
-        let v9_1014 = Self::__fma(
+        let v9_1101 = Self::__fma(0.00576, v9_1087, v9_1086);
+        let v9_1104 = Self::__fma(v9_s46, v9_1101, -(v9_110) * v9_1083);
+        let v9_1107 = Self::__fma(v9_s48, v9_1081, v9_c48 * v9_1070);
+        let v9_1111 = Self::__fma(v9_c46, v9_1101, v9_135 * v9_1083);
+        let v9_1112 = Self::__fma(
             0.15005,
-            v9_1013,
-            Self::__fma(0.0203, v9_1007, v9_1010),
+            v9_1111,
+            Self::__fma(0.0203, v9_1104, v9_1107),
         );
-        let v9_1016 = Self::__fma(
+        let v9_1114 = Self::__fma(
             v9_c13,
-            v9_1014,
-            Self::__fma(v9_s13, v9_1001, 0.4318 * v9_1007),
+            v9_1112,
+            Self::__fma(v9_s13, v9_1097, 0.4318 * v9_1104),
         );
-        let v9_1020 = Self::__fma(-(v9_s13), v9_1014, v9_c13 * v9_1001);
-        let v9_1022 = Self::__fma(v9_c3, v9_1016, v9_s3 * v9_1020);
-        let v9_1023 = 0.00576 * v9_83;
-        let v9_1024 = v9_c48 * v9_1023;
-        let v9_1026 = v9_836 * v9_1023;
-        let v9_1027 = (-0.00044) * v9_90;
-        let v9_1031 = Self::__fma((-0.00004), v9_599 + v9_596, 0.00088432 * v9_60);
-        let v9_1033 = Self::__fma(
+        let v9_1118 = Self::__fma(-(v9_s13), v9_1112, v9_c13 * v9_1097);
+        let v9_1120 = Self::__fma(v9_c3, v9_1114, v9_s3 * v9_1118);
+        let v9_1121 = 0.00576 * v9_83;
+        let v9_1122 = v9_c48 * v9_1121;
+        let v9_1124 = v9_914 * v9_1121;
+        let v9_1125 = (-0.00044) * v9_90;
+        let v9_1129 = Self::__fma((-0.00004), v9_656 + v9_653, 0.00088432 * v9_60);
+        let v9_1131 = Self::__fma(
             v9_c48,
-            v9_1031,
-            Self::__fma(-(v9_s48), v9_1027, 0.002487168 * v9_60),
+            v9_1129,
+            Self::__fma(-(v9_s48), v9_1125, 0.002487168 * v9_60),
         );
-        let v9_1035 = Self::__fma(
+        let v9_1133 = Self::__fma(
             v9_c46,
-            v9_1033,
-            Self::__fma(0.4318, v9_1026, (-0.15005) * v9_1024),
+            v9_1131,
+            Self::__fma(0.4318, v9_1124, (-0.15005) * v9_1122),
         );
-        let v9_1037 = (-0.00576) * v9_60;
-        let v9_1039 = v9_s48 * v9_c46 * v9_1023;
-        let v9_1040 = Self::__fma(v9_s46, v9_1037, v9_1039);
-        let v9_1042 = Self::__fma(-(v9_c46), v9_1037, v9_1026);
-        let v9_1045 = Self::__fma(v9_s48, v9_1031, v9_c48 * v9_1027);
-        let v9_1046 = Self::__fma(
+        let v9_1135 = (-0.00576) * v9_60;
+        let v9_1137 = v9_s48 * v9_c46 * v9_1121;
+        let v9_1138 = Self::__fma(v9_s46, v9_1135, v9_1137);
+        let v9_1140 = Self::__fma(-(v9_c46), v9_1135, v9_1124);
+        let v9_1143 = Self::__fma(v9_s48, v9_1129, v9_c48 * v9_1125);
+        let v9_1144 = Self::__fma(
             (-0.0203),
-            v9_1042,
-            Self::__fma((-0.15005), v9_1040, v9_1045),
+            v9_1140,
+            Self::__fma((-0.15005), v9_1138, v9_1143),
         );
-        let v9_1048 = Self::__fma(
+        let v9_1146 = Self::__fma(
             v9_c13,
-            v9_1046,
-            Self::__fma(v9_s13, v9_1035, (-0.4318) * v9_1042),
+            v9_1144,
+            Self::__fma(v9_s13, v9_1133, (-0.4318) * v9_1140),
         );
-        let v9_1052 = Self::__fma(-(v9_s13), v9_1046, v9_c13 * v9_1035);
-        let v9_1054 = Self::__fma(v9_s3, v9_1052, v9_c3 * v9_1048);
-        let v9_1057 = 0.00004 * (v9_360 - v9_357);
-        let v9_1061 = 0.00004 * (v9_324 + v9_322);
-        let v9_1063 = Self::__fma(v9_632, v9_1061, -(v9_s46) * v9_1057);
-        let v9_1065 = v9_s48 * v9_1061;
-        let v9_1067 = Self::__fma(v9_s13, v9_1063, v9_c13 * v9_1065);
-        let v9_1071 = Self::__fma(v9_c13, v9_1063, -(v9_s13) * v9_1065);
-        let v9_1073 = Self::__fma(v9_s3, v9_1071, v9_c3 * v9_1067);
-        let v9_1074 = Self::__fma(0.1044, v9_17, (-3.79559) * v9_6);
-        let v9_1075 = v9_6 * v9_1074;
-        let v9_1077 = -v9_339;
-        let v9_1078 = v9_s13 * v9_1077;
-        let v9_1079 = Self::__fma(3.79559, v9_17, 0.1044 * v9_6);
-        let v9_1080 = v9_17 * v9_1079;
-        let v9_1082 = v9_c13 * v9_391;
-        let v9_1091 = Self::__fma(-(v9_230), v9_123, v9_19 * v9_392);
-        let v9_1092 = Self::__fma(v9_37, v9_342, -v9_1091);
-        let v9_1093 = Self::__fma(v9_37, v9_182, -v9_1092);
-        let v9_1094 = Self::__fma(v9_s46, v9_354, -v9_1093);
-        let v9_1095 = Self::__fma(v9_c46, v9_384, v9_1094);
-        let v9_1096 = Self::__fma(
-            0.4318,
-            v9_1082 - v9_1075 - v9_1080 + v9_1078,
+        let v9_1150 = Self::__fma(-(v9_s13), v9_1144, v9_c13 * v9_1133);
+        let v9_1152 = Self::__fma(v9_s3, v9_1150, v9_c3 * v9_1146);
+        let v9_1155 = 0.00004 * (v9_389 - v9_386);
+        let v9_1159 = 0.00004 * (v9_350 + v9_348);
+        let v9_1161 = Self::__fma(v9_692, v9_1159, -(v9_s46) * v9_1155);
+        let v9_1163 = v9_s48 * v9_1159;
+        let v9_1165 = Self::__fma(v9_s13, v9_1161, v9_c13 * v9_1163);
+        let v9_1169 = Self::__fma(v9_c13, v9_1161, -(v9_s13) * v9_1163);
+        let v9_1171 = Self::__fma(v9_s3, v9_1169, v9_c3 * v9_1165);
+        let v9_1172 = Self::__fma((-0.027505605189180077), v9_17, v9_6);
+        let v9_1175 = -v9_368;
+        let v9_1177 = Self::__fma(3.79559, v9_17, 0.1044 * v9_6);
+        let v9_1189 = Self::__fma(-(v9_250), v9_127, v9_19 * v9_422);
+        let v9_1190 = Self::__fma(v9_37, v9_371, -v9_1189);
+        let v9_1191 = Self::__fma(v9_37, v9_196, -v9_1190);
+        let v9_1192 = Self::__fma(v9_s46, v9_383, -v9_1191);
+        let v9_1194 = Self::__fma(v9_110, v9_414, v9_1192);
+        let v9_1195 = 1.638935762 * v9_6;
+        let v9_1198 = 0.4318 * v9_17;
+        let v9_1201 = Self::__fma(
+            v9_175,
+            v9_1175,
             Self::__fma(
                 0.0203,
-                v9_391,
+                v9_421,
                 Self::__fma(
-                    (-0.89133),
-                    v9_306,
+                    v9_173,
+                    v9_421,
                     Self::__fma(
-                        0.00380751875,
-                        v9_373,
+                        (-0.89133),
+                        v9_332,
                         Self::__fma(
-                            (-0.1384816665),
-                            v9_235,
+                            0.00380751875,
+                            v9_403,
                             Self::__fma(
-                                (-0.025375),
-                                v9_372,
+                                (-0.1384816665),
+                                v9_255,
                                 Self::__fma(
-                                    0.0005151125,
-                                    v9_369,
+                                    (-0.025375),
+                                    v9_402,
                                     Self::__fma(
-                                        0.036187998,
-                                        v9_232,
+                                        0.0005151125,
+                                        v9_398,
                                         Self::__fma(
-                                            v9_17,
-                                            v9_119,
+                                            0.036187998,
+                                            v9_252,
                                             Self::__fma(
-                                                1.638935762,
-                                                v9_299,
+                                                v9_17,
+                                                v9_123,
                                                 Self::__fma(
-                                                    -(v9_6),
-                                                    v9_350,
+                                                    1.638935762,
+                                                    v9_324,
                                                     Self::__fma(
-                                                        0.6903913435,
-                                                        v9_25,
+                                                        -(v9_6),
+                                                        v9_379,
                                                         Self::__fma(
-                                                            0.023751,
-                                                            v9_11,
+                                                            -(v9_1198),
+                                                            v9_1177,
                                                             Self::__fma(
-                                                                v9_6,
-                                                                v9_222,
+                                                                0.6903913435,
+                                                                v9_25,
                                                                 Self::__fma(
-                                                                    (-0.05217912),
-                                                                    v9_162,
-                                                                    Self::__fma((-37.2347379), v9_s3, (-1.024164) * v9_c3),
+                                                                    0.023751,
+                                                                    v9_11,
+                                                                    Self::__fma(
+                                                                        v9_6,
+                                                                        v9_242,
+                                                                        Self::__fma(
+                                                                            v9_1195,
+                                                                            v9_1172,
+                                                                            Self::__fma(
+                                                                                (-0.05217912),
+                                                                                v9_170,
+                                                                                Self::__fma((-37.2347379), v9_s3, (-1.024164) * v9_c3),
+                                                                            ),
+                                                                        ),
+                                                                    ),
                                                                 ),
                                                             ),
                                                         ),
@@ -4967,465 +5022,498 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) - v9_1095;
-        let v9_1097 = -v9_445;
-        let v9_1098 = v9_s13 * v9_1097;
-        let v9_1099 = v9_s13 * v9_189;
-        let v9_1101 = v9_c13 * v9_463;
-        let v9_1102 = v9_c13 * v9_132;
-        let v9_1105 = Self::__fma(v9_s46, v9_450, -v9_1093);
-        let v9_1106 = Self::__fma(v9_c46, v9_460, v9_1105);
-        let v9_1107 = Self::__fma(
-            0.4318,
-            v9_1101 + v9_1098 + v9_1102 - v9_1099,
+        ) - v9_1194;
+        let v9_1202 = -v9_480;
+        let v9_1210 = Self::__fma(v9_s46, v9_485, -v9_1191);
+        let v9_1212 = Self::__fma(v9_110, v9_495, v9_1210);
+        let v9_1217 = Self::__fma(
+            -(v9_175),
+            v9_203,
+            Self::__fma(
+                v9_173,
+                v9_138,
+                Self::__fma(
+                    v9_175,
+                    v9_1202,
+                    Self::__fma(
+                        0.0203,
+                        v9_498,
+                        Self::__fma(
+                            v9_173,
+                            v9_498,
+                            Self::__fma(
+                                0.89133,
+                                v9_440,
+                                Self::__fma(
+                                    0.00380751875,
+                                    v9_491,
+                                    Self::__fma(
+                                        0.1384816665,
+                                        v9_44,
+                                        Self::__fma(
+                                            (-0.025375),
+                                            v9_177,
+                                            Self::__fma(0.0005151125, v9_398, 0.036187998 * v9_252),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v9_1212;
+        let v9_1218 = -v9_541;
+        let v9_1225 = Self::__fma(v9_110, v9_600, v9_236);
+        let v9_1226 = Self::__fma(v9_s46, v9_583, v9_1225);
+        let v9_1229 = Self::__fma(
+            v9_175,
+            v9_1218,
+            Self::__fma(0.0203, v9_605, Self::__fma(v9_173, v9_605, -v9_1226)),
+        );
+        let v9_1230 = -v9_644;
+        let v9_1232 = Self::__fma((-0.00576), v9_651, v9_671);
+        let v9_1237 = Self::__fma(v9_s46, v9_668, -(v9_110) * v9_664);
+        let v9_1240 = Self::__fma(
+            v9_175,
+            v9_1230,
+            Self::__fma(
+                v9_173,
+                v9_1232,
+                Self::__fma(
+                    0.0203,
+                    v9_671,
+                    Self::__fma((-0.000116928), v9_651, -v9_1237),
+                ),
+            ),
+        );
+        let v9_1243 = Self::__fma(-(v9_c46), v9_690, -(v9_903) * v9_685);
+        let v9_1247 = Self::__fma(0.1044, v9_s3, (-3.79559) * v9_c3);
+        let v9_1253 = -v9_880;
+        let v9_1263 = Self::__fma(v9_705, v9_127, v9_37 * v9_862);
+        let v9_1264 = Self::__fma(v9_19, v9_715, -v9_1263);
+        let v9_1265 = Self::__fma(v9_714, v9_196, v9_1264);
+        let v9_1267 = Self::__fma(v9_110, v9_800, -v9_1265);
+        let v9_1268 = Self::__fma(v9_s46, v9_845, v9_1267);
+        let v9_1269 = 0.03798072 * qd[0];
+        let v9_1273 = 1.638935762 * v9_s3;
+        let v9_1276 = Self::__fma(
+            v9_175,
+            v9_1253,
             Self::__fma(
                 0.0203,
-                v9_463,
+                v9_854,
+                Self::__fma(
+                    v9_173,
+                    v9_854,
+                    Self::__fma(
+                        0.0005151125,
+                        v9_790,
+                        Self::__fma(
+                            0.00380751875,
+                            v9_795,
+                            Self::__fma(
+                                0.1384816665,
+                                v9_766,
+                                Self::__fma(
+                                    0.036187998,
+                                    v9_717,
+                                    Self::__fma(
+                                        0.02191385,
+                                        v9_793,
+                                        Self::__fma(
+                                            (-0.769752588),
+                                            v9_778,
+                                            Self::__fma(
+                                                0.89133,
+                                                v9_773,
+                                                Self::__fma(
+                                                    -(v9_c3),
+                                                    v9_123,
+                                                    Self::__fma(
+                                                        v9_1273,
+                                                        v9_1172,
+                                                        Self::__fma(
+                                                            -(v9_6),
+                                                            v9_895,
+                                                            Self::__fma(
+                                                                -(v9_1198),
+                                                                v9_1247,
+                                                                Self::__fma(
+                                                                    v9_s3,
+                                                                    v9_242,
+                                                                    Self::__fma(
+                                                                        0.09015984,
+                                                                        v9_776,
+                                                                        Self::__fma(
+                                                                            3.277871524,
+                                                                            v9_774,
+                                                                            Self::__fma(
+                                                                                (-0.6903913435),
+                                                                                v9_722,
+                                                                                Self::__fma(0.023751, v9_710, v9_1269 * v9_s3 * v9_s3),
+                                                                            ),
+                                                                        ),
+                                                                    ),
+                                                                ),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v9_1268;
+        let v9_1277 = v9_32 - v9_32;
+        let v9_1281 = Self::__fma(v9_s46, v9_985, v9_110 * v9_1008);
+        let v9_1282 = Self::__fma((-1.78266), v9_32, v9_1012);
+        let v9_1284 = Self::__fma((-0.05075), v9_32, v9_942);
+        let v9_1286 = Self::__fma(v9_s13, v9_1284, v9_c13 * v9_1282);
+        let v9_1287 = Self::__fma(
+            0.4318,
+            v9_1286,
+            Self::__fma(
+                0.0203,
+                v9_1012,
+                Self::__fma(
+                    (-0.1384816665),
+                    v9_947,
+                    Self::__fma(
+                        0.02191385,
+                        v9_1000,
+                        Self::__fma(0.769752588, v9_946, 0.036187998 * v9_1277),
+                    ),
+                ),
+            ),
+        ) - v9_1281;
+        let v9_1291 = Self::__fma(v9_s46, v9_1031, v9_110 * v9_1041);
+        let v9_1292 = Self::__fma(
+            0.4318,
+            v9_1286,
+            Self::__fma(
+                0.0203,
+                v9_1012,
+                Self::__fma(
+                    (-0.1384816665),
+                    v9_947,
+                    Self::__fma(0.036187998, v9_1277, -v9_1291),
+                ),
+            ),
+        );
+        let v9_1293 = Self::__fma((-0.00576), v9_1058, v9_1063);
+        let v9_1299 = Self::__fma(v9_c46, v9_1095, v9_s46 * v9_1084);
+        let v9_1302 = Self::__fma(
+            v9_175,
+            v9_1111,
+            Self::__fma(
+                v9_173,
+                v9_1293,
+                Self::__fma(
+                    0.0203,
+                    v9_1063,
+                    Self::__fma((-0.000116928), v9_1058, -v9_1299),
+                ),
+            ),
+        );
+        let v9_1303 = v9_s46 * v9_1131;
+        let v9_1304 = -v9_1138;
+        let v9_1309 = Self::__fma(
+            v9_175,
+            v9_1304,
+            Self::__fma(
+                v9_173,
+                v9_1122,
+                Self::__fma(0.4318, v9_1137, Self::__fma(0.0203, v9_1122, -v9_1303)),
+            ),
+        );
+        let v9_1312 = Self::__fma(-(v9_c46), v9_1155, -(v9_903) * v9_1159);
+        let v9_1313 = Self::__fma(
+            0.0203,
+            v9_421,
+            Self::__fma(
+                (-0.89133),
+                v9_332,
                 Self::__fma(
                     0.00380751875,
-                    v9_456,
+                    v9_403,
+                    Self::__fma(
+                        (-0.1384816665),
+                        v9_255,
+                        Self::__fma(
+                            (-0.025375),
+                            v9_402,
+                            Self::__fma(0.0005151125, v9_398, 0.036187998 * v9_252),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v9_1194;
+        let v9_1314 = Self::__fma(
+            0.0203,
+            v9_498,
+            Self::__fma(
+                0.89133,
+                v9_440,
+                Self::__fma(
+                    0.00380751875,
+                    v9_491,
                     Self::__fma(
                         0.1384816665,
                         v9_44,
                         Self::__fma(
-                            0.89133,
-                            v9_409,
-                            Self::__fma(
-                                0.0005151125,
-                                v9_369,
-                                Self::__fma((-0.025375), v9_165, 0.036187998 * v9_232),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) - v9_1106;
-        let v9_1108 = -v9_501;
-        let v9_1109 = v9_s13 * v9_1108;
-        let v9_1111 = v9_c13 * v9_554;
-        let v9_1114 = Self::__fma(v9_c46, v9_549, v9_216);
-        let v9_1115 = Self::__fma(v9_s46, v9_534, v9_1114);
-        let v9_1116 = Self::__fma(
-            0.4318,
-            v9_1111 + v9_1109,
-            Self::__fma(0.0203, v9_554, -v9_1115),
-        );
-        let v9_1117 = -v9_588;
-        let v9_1118 = v9_s13 * v9_1117;
-        let v9_1119 = Self::__fma((-0.00576), v9_594, v9_614);
-        let v9_1120 = v9_c13 * v9_1119;
-        let v9_1123 = Self::__fma(v9_s46, v9_611, v9_c46 * v9_607);
-        let v9_1124 = Self::__fma(
-            0.4318,
-            v9_1120 + v9_1118,
-            Self::__fma(0.0203, v9_614, Self::__fma((-0.000116928), v9_594, -v9_1123)),
-        );
-        let v9_1127 = Self::__fma(-(v9_c46), v9_630, -(v9_828) * v9_626);
-        let v9_1130 = qd[0] * v9_s3 * v9_s3;
-        let v9_1131 = Self::__fma(0.1044, v9_s3, (-3.79559) * v9_c3);
-        let v9_1132 = v9_17 * v9_1131;
-        let v9_1135 = v9_c13 * v9_782;
-        let v9_1136 = v9_s3 * v9_1074;
-        let v9_1137 = -v9_805;
-        let v9_1138 = v9_s13 * v9_1137;
-        let v9_1147 = Self::__fma(v9_645, v9_123, v9_37 * v9_789);
-        let v9_1148 = Self::__fma(v9_19, v9_655, -v9_1147);
-        let v9_1149 = Self::__fma(v9_654, v9_182, v9_1148);
-        let v9_1150 = Self::__fma(v9_c46, v9_737, -v9_1149);
-        let v9_1151 = Self::__fma(v9_s46, v9_773, v9_1150);
-        let v9_1152 = Self::__fma(
-            0.4318,
-            v9_1135 - v9_1132 - v9_1136 + v9_1138,
-            Self::__fma(
-                0.0203,
-                v9_782,
-                Self::__fma(
-                    0.0005151125,
-                    v9_728,
-                    Self::__fma(
-                        0.00380751875,
-                        v9_733,
-                        Self::__fma(
-                            0.1384816665,
-                            v9_704,
-                            Self::__fma(
-                                0.036187998,
-                                v9_657,
-                                Self::__fma(
-                                    0.02191385,
-                                    v9_731,
-                                    Self::__fma(
-                                        (-0.769752588),
-                                        v9_716,
-                                        Self::__fma(
-                                            0.89133,
-                                            v9_711,
-                                            Self::__fma(
-                                                -(v9_c3),
-                                                v9_119,
-                                                Self::__fma(
-                                                    -(v9_6),
-                                                    v9_820,
-                                                    Self::__fma(
-                                                        v9_s3,
-                                                        v9_222,
-                                                        Self::__fma(
-                                                            0.09015984,
-                                                            v9_714,
-                                                            Self::__fma(
-                                                                0.03798072,
-                                                                v9_1130,
-                                                                Self::__fma(
-                                                                    3.277871524,
-                                                                    v9_712,
-                                                                    Self::__fma((-0.6903913435), v9_662, 0.023751 * v9_650),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) - v9_1151;
-        let v9_1153 = v9_32 - v9_32;
-        let v9_1156 = Self::__fma(v9_s46, v9_900, v9_c46 * v9_922);
-        let v9_1157 = Self::__fma((-1.78266), v9_32, v9_926);
-        let v9_1159 = Self::__fma((-0.05075), v9_32, v9_862);
-        let v9_1161 = Self::__fma(v9_s13, v9_1159, v9_c13 * v9_1157);
-        let v9_1162 = Self::__fma(
-            0.4318,
-            v9_1161,
-            Self::__fma(
-                0.0203,
-                v9_926,
-                Self::__fma(
-                    (-0.1384816665),
-                    v9_867,
-                    Self::__fma(
-                        0.02191385,
-                        v9_915,
-                        Self::__fma(0.769752588, v9_866, 0.036187998 * v9_1153),
-                    ),
-                ),
-            ),
-        ) - v9_1156;
-        let v9_1165 = Self::__fma(v9_s46, v9_942, v9_c46 * v9_951);
-        let v9_1166 = Self::__fma(
-            0.4318,
-            v9_1161,
-            Self::__fma(
-                0.0203,
-                v9_926,
-                Self::__fma(
-                    (-0.1384816665),
-                    v9_867,
-                    Self::__fma(0.036187998, v9_1153, -v9_1165),
-                ),
-            ),
-        );
-        let v9_1167 = Self::__fma((-0.00576), v9_967, v9_972);
-        let v9_1168 = v9_c13 * v9_1167;
-        let v9_1170 = v9_s13 * v9_1013;
-        let v9_1173 = Self::__fma(v9_c46, v9_999, v9_s46 * v9_988);
-        let v9_1174 = Self::__fma(
-            0.4318,
-            v9_1168 + v9_1170,
-            Self::__fma(0.0203, v9_972, Self::__fma((-0.000116928), v9_967, -v9_1173)),
-        );
-        let v9_1175 = v9_s46 * v9_1033;
-        let v9_1176 = -v9_1040;
-        let v9_1177 = v9_s13 * v9_1176;
-        let v9_1178 = v9_c13 * v9_1024;
-        let v9_1179 = Self::__fma(
-            0.4318,
-            v9_1039 + v9_1178 + v9_1177,
-            Self::__fma(0.0203, v9_1024, -v9_1175),
-        );
-        let v9_1182 = Self::__fma(-(v9_c46), v9_1057, -(v9_828) * v9_1061);
-        let v9_1183 = Self::__fma(
-            0.0203,
-            v9_391,
-            Self::__fma(
-                (-0.89133),
-                v9_306,
-                Self::__fma(
-                    0.00380751875,
-                    v9_373,
-                    Self::__fma(
-                        (-0.1384816665),
-                        v9_235,
-                        Self::__fma(
                             (-0.025375),
-                            v9_372,
-                            Self::__fma(0.0005151125, v9_369, 0.036187998 * v9_232),
+                            v9_177,
+                            Self::__fma(0.0005151125, v9_398, 0.036187998 * v9_252),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1095;
-        let v9_1184 = Self::__fma(
+        ) - v9_1212;
+        let v9_1315 = Self::__fma(0.0203, v9_605, -v9_1226);
+        let v9_1316 = Self::__fma(
             0.0203,
-            v9_463,
-            Self::__fma(
-                0.00380751875,
-                v9_456,
-                Self::__fma(
-                    0.1384816665,
-                    v9_44,
-                    Self::__fma(
-                        0.89133,
-                        v9_409,
-                        Self::__fma(
-                            0.0005151125,
-                            v9_369,
-                            Self::__fma((-0.025375), v9_165, 0.036187998 * v9_232),
-                        ),
-                    ),
-                ),
-            ),
-        ) - v9_1106;
-        let v9_1185 = Self::__fma(0.0203, v9_554, -v9_1115);
-        let v9_1186 = Self::__fma(
-            0.0203,
-            v9_614,
-            Self::__fma((-0.000116928), v9_594, -v9_1123),
+            v9_671,
+            Self::__fma((-0.000116928), v9_651, -v9_1237),
         );
-        let v9_1187 = Self::__fma(
+        let v9_1317 = Self::__fma(
             0.0203,
-            v9_782,
+            v9_854,
             Self::__fma(
                 0.0005151125,
-                v9_728,
+                v9_790,
                 Self::__fma(
                     0.00380751875,
-                    v9_733,
+                    v9_795,
                     Self::__fma(
                         0.1384816665,
-                        v9_704,
+                        v9_766,
                         Self::__fma(
                             0.036187998,
-                            v9_657,
+                            v9_717,
                             Self::__fma(
                                 0.02191385,
-                                v9_731,
-                                Self::__fma((-0.769752588), v9_716, 0.89133 * v9_711),
+                                v9_793,
+                                Self::__fma((-0.769752588), v9_778, 0.89133 * v9_773),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1151;
-        let v9_1188 = Self::__fma(
+        ) - v9_1268;
+        let v9_1318 = Self::__fma(
             0.0203,
-            v9_926,
+            v9_1012,
             Self::__fma(
                 (-0.1384816665),
-                v9_867,
+                v9_947,
                 Self::__fma(
                     0.02191385,
-                    v9_915,
-                    Self::__fma(0.769752588, v9_866, 0.036187998 * v9_1153),
+                    v9_1000,
+                    Self::__fma(0.769752588, v9_946, 0.036187998 * v9_1277),
                 ),
             ),
-        ) - v9_1156;
-        let v9_1189 = Self::__fma(
+        ) - v9_1281;
+        let v9_1319 = Self::__fma(
             0.0203,
-            v9_926,
+            v9_1012,
             Self::__fma(
                 (-0.1384816665),
-                v9_867,
-                Self::__fma(0.036187998, v9_1153, -v9_1165),
+                v9_947,
+                Self::__fma(0.036187998, v9_1277, -v9_1291),
             ),
         );
-        let v9_1190 = Self::__fma(
+        let v9_1320 = Self::__fma(
             0.0203,
-            v9_972,
-            Self::__fma((-0.000116928), v9_967, -v9_1173),
+            v9_1063,
+            Self::__fma((-0.000116928), v9_1058, -v9_1299),
         );
-        let v9_1191 = Self::__fma(
+        let v9_1321 = Self::__fma(
             0.4318,
-            v9_1039,
-            Self::__fma(0.0203, v9_1024, -v9_1175),
+            v9_1137,
+            Self::__fma(0.0203, v9_1122, -v9_1303),
         );
-        let v9_1192 = Self::__fma(
+        let v9_1322 = Self::__fma(
             (-0.0003),
-            v9_248,
-            Self::__fma(0.0016, v9_235, v9_331),
+            v9_268,
+            Self::__fma(0.0016, v9_255, v9_359),
         );
-        let v9_1193 = Self::__fma(
+        let v9_1323 = Self::__fma(
             (-0.0003),
-            v9_248,
-            Self::__fma((-0.0016), v9_44, v9_430),
+            v9_268,
+            Self::__fma((-0.0016), v9_44, v9_463),
         );
-        let v9_1194 = Self::__fma((-0.0003), v9_528, v9_526);
-        let v9_1197 = Self::__fma(
+        let v9_1324 = Self::__fma((-0.0003), v9_577, v9_575);
+        let v9_1327 = Self::__fma(
             0.0003,
-            v9_798,
-            Self::__fma((-0.0016), v9_704, v9_808),
+            v9_872,
+            Self::__fma((-0.0016), v9_766, v9_883),
         );
-        let v9_1198 = Self::__fma(0.0003, v9_827, Self::__fma((-0.0016), v9_19, v9_895));
-        let v9_1199 = Self::__fma(0.0003, v9_827, Self::__fma((-0.0016), v9_19, v9_956));
-        let v9_1203 = Self::__fma(
+        let v9_1328 = Self::__fma(0.0003, v9_902, Self::__fma((-0.0016), v9_19, v9_980));
+        let v9_1329 = Self::__fma(
+            0.0003,
+            v9_902,
+            Self::__fma((-0.0016), v9_19, v9_1047),
+        );
+        let v9_1333 = Self::__fma(
             0.00288,
-            v9_383,
+            v9_413,
             Self::__fma(
                 0.00004,
-                v9_364,
-                Self::__fma(0.00024216, v9_278, (-0.00064216) * v9_281),
+                v9_393,
+                Self::__fma(0.00024216, v9_302, (-0.00064216) * v9_305),
             ),
         );
-        let v9_1204 = -(v9_1203);
-        let v9_1205 = Self::__fma(
+        let v9_1334 = -(v9_1333);
+        let v9_1335 = Self::__fma(
             0.00004,
-            v9_364,
+            v9_393,
             Self::__fma(
                 0.00288,
-                v9_459,
-                Self::__fma(0.00024216, v9_278, (-0.00064216) * v9_435),
+                v9_494,
+                Self::__fma(0.00024216, v9_302, (-0.00064216) * v9_468),
             ),
         );
-        let v9_1206 = -(v9_1205);
-        let v9_1207 = Self::__fma(
+        let v9_1336 = -(v9_1335);
+        let v9_1337 = Self::__fma(
             0.00288,
-            v9_548,
+            v9_599,
             Self::__fma(
                 0.00004,
-                v9_542,
-                Self::__fma((-0.00064216), v9_77, 0.00024216 * v9_494),
+                v9_591,
+                Self::__fma((-0.00064216), v9_77, 0.00024216 * v9_533),
             ),
         );
-        let v9_1208 = -(v9_1207);
-        let v9_1209 = Self::__fma(
+        let v9_1338 = -(v9_1337);
+        let v9_1339 = Self::__fma(
             (-0.00288),
-            v9_606,
-            Self::__fma(0.00004, v9_603, 0.00024216 * v9_582),
+            v9_663,
+            Self::__fma(0.00004, v9_660, 0.00024216 * v9_637),
         );
-        let v9_1210 = -(v9_1209);
-        let v9_1211 = -(v9_630);
-        let v9_1212 = Self::__fma(
+        let v9_1340 = -(v9_1339);
+        let v9_1341 = -(v9_690);
+        let v9_1342 = Self::__fma(
             0.00004,
-            v9_699,
+            v9_761,
             Self::__fma(
                 0.00288,
-                v9_736,
-                Self::__fma(0.00024216, v9_678, (-0.00064216) * v9_669),
+                v9_799,
+                Self::__fma(0.00024216, v9_738, (-0.00064216) * v9_729),
             ),
         );
-        let v9_1213 = -(v9_1212);
-        let v9_1214 = Self::__fma(
+        let v9_1343 = -(v9_1342);
+        let v9_1344 = Self::__fma(
             (-0.00004),
-            v9_909,
+            v9_994,
             Self::__fma(
                 0.00288,
-                v9_921,
-                Self::__fma(0.00024216, v9_839, 0.00064216 * v9_835),
+                v9_1007,
+                Self::__fma(0.00024216, v9_917, 0.00064216 * v9_913),
             ),
         );
-        let v9_1215 = -(v9_1214);
-        let v9_1216 = Self::__fma(
+        let v9_1345 = -(v9_1344);
+        let v9_1346 = Self::__fma(
             (-0.00004),
-            v9_909,
+            v9_994,
             Self::__fma(
                 0.00288,
-                v9_950,
-                Self::__fma(0.00024216, v9_839, 0.00064216 * v9_835),
+                v9_1040,
+                Self::__fma(0.00024216, v9_917, 0.00064216 * v9_913),
             ),
         );
-        let v9_1217 = -(v9_1216);
-        let v9_1218 = Self::__fma(
+        let v9_1347 = -(v9_1346);
+        let v9_1348 = Self::__fma(
             0.00004,
-            v9_998,
-            Self::__fma(0.00024216, v9_970, (-0.00064216) * v9_56),
+            v9_1094,
+            Self::__fma(0.00024216, v9_1061, (-0.00064216) * v9_56),
         );
-        let v9_1219 = -(v9_1218);
-        let v9_1220 = -(v9_1057);
-        let v9_1221 = -v9_292;
-        let v9_1222 = 0.00004 * v9_1221;
-        let v9_1223 = -v9_427;
-        let v9_1224 = 0.00004 * v9_1223;
-        let v9_1225 = -v9_523;
-        let v9_1226 = 0.00004 * v9_1225;
-        let v9_1227 = -v9_81;
-        let v9_1228 = 0.00004 * v9_1227;
-        let v9_1229 = -v9_750;
-        let v9_1230 = 0.00004 * v9_1229;
-        let v9_1232 = 0.00004 * v9_892;
-        let v9_1233 = -v9_976;
-        let v9_1234 = 0.00004 * v9_1233;
-        let v9_1235 = 0.00004 * v9_566;
+        let v9_1349 = -(v9_1348);
+        let v9_1350 = -(v9_1155);
+        let v9_1351 = -v9_317;
+        let v9_1352 = 0.00004 * v9_1351;
+        let v9_1353 = -v9_460;
+        let v9_1354 = 0.00004 * v9_1353;
+        let v9_1355 = -v9_569;
+        let v9_1356 = 0.00004 * v9_1355;
+        let v9_1357 = -v9_81;
+        let v9_1358 = 0.00004 * v9_1357;
+        let v9_1359 = -v9_813;
+        let v9_1360 = 0.00004 * v9_1359;
+        let v9_1362 = 0.00004 * v9_974;
+        let v9_1363 = -v9_1067;
+        let v9_1364 = 0.00004 * v9_1363;
+        let v9_1365 = 0.00004 * v9_618;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
-            m0[(0, 1)] = v9_407;
-            m0[(0, 2)] = v9_472;
-            m0[(0, 3)] = v9_563;
-            m0[(0, 4)] = v9_623;
-            m0[(0, 5)] = v9_642;
-            m0[(1, 1)] = v9_1096;
-            m0[(1, 2)] = v9_1107;
-            m0[(1, 3)] = v9_1116;
-            m0[(1, 4)] = v9_1124;
-            m0[(1, 5)] = v9_1127;
-            m0[(2, 1)] = v9_1183;
-            m0[(2, 2)] = v9_1184;
-            m0[(2, 3)] = v9_1185;
-            m0[(2, 4)] = v9_1186;
-            m0[(2, 5)] = v9_1127;
-            m0[(3, 1)] = v9_1192;
-            m0[(3, 2)] = v9_1193;
-            m0[(3, 3)] = v9_1194;
-            m0[(3, 4)] = v9_575;
-            m0[(3, 5)] = v9_627;
-            m0[(4, 1)] = v9_1204;
-            m0[(4, 2)] = v9_1206;
-            m0[(4, 3)] = v9_1208;
-            m0[(4, 4)] = v9_1210;
-            m0[(4, 5)] = v9_1211;
-            m0[(5, 1)] = v9_1222;
-            m0[(5, 2)] = v9_1224;
-            m0[(5, 3)] = v9_1226;
-            m0[(5, 4)] = v9_1228;
-            m1[(0, 0)] = v9_824;
-            m1[(0, 1)] = v9_935;
-            m1[(0, 2)] = v9_965;
-            m1[(0, 3)] = v9_1022;
-            m1[(0, 4)] = v9_1054;
-            m1[(0, 5)] = v9_1073;
-            m1[(1, 0)] = v9_1152;
-            m1[(1, 1)] = v9_1162;
-            m1[(1, 2)] = v9_1166;
-            m1[(1, 3)] = v9_1174;
-            m1[(1, 4)] = v9_1179;
-            m1[(1, 5)] = v9_1182;
-            m1[(2, 0)] = v9_1187;
-            m1[(2, 1)] = v9_1188;
-            m1[(2, 2)] = v9_1189;
-            m1[(2, 3)] = v9_1190;
-            m1[(2, 4)] = v9_1191;
-            m1[(2, 5)] = v9_1182;
-            m1[(3, 0)] = v9_1197;
-            m1[(3, 1)] = v9_1198;
-            m1[(3, 2)] = v9_1199;
-            m1[(3, 3)] = v9_1010;
-            m1[(3, 4)] = v9_1045;
-            m1[(3, 5)] = v9_1065;
-            m1[(4, 0)] = v9_1213;
-            m1[(4, 1)] = v9_1215;
-            m1[(4, 2)] = v9_1217;
-            m1[(4, 3)] = v9_1219;
-            m1[(4, 5)] = v9_1220;
-            m1[(5, 0)] = v9_1230;
-            m1[(5, 1)] = v9_1232;
-            m1[(5, 2)] = v9_1232;
-            m1[(5, 3)] = v9_1234;
-            m1[(5, 4)] = v9_1235;
+            m0[(0, 1)] = v9_438;
+            m0[(0, 2)] = v9_508;
+            m0[(0, 3)] = v9_615;
+            m0[(0, 4)] = v9_681;
+            m0[(0, 5)] = v9_702;
+            m0[(1, 1)] = v9_1201;
+            m0[(1, 2)] = v9_1217;
+            m0[(1, 3)] = v9_1229;
+            m0[(1, 4)] = v9_1240;
+            m0[(1, 5)] = v9_1243;
+            m0[(2, 1)] = v9_1313;
+            m0[(2, 2)] = v9_1314;
+            m0[(2, 3)] = v9_1315;
+            m0[(2, 4)] = v9_1316;
+            m0[(2, 5)] = v9_1243;
+            m0[(3, 1)] = v9_1322;
+            m0[(3, 2)] = v9_1323;
+            m0[(3, 3)] = v9_1324;
+            m0[(3, 4)] = v9_630;
+            m0[(3, 5)] = v9_686;
+            m0[(4, 1)] = v9_1334;
+            m0[(4, 2)] = v9_1336;
+            m0[(4, 3)] = v9_1338;
+            m0[(4, 4)] = v9_1340;
+            m0[(4, 5)] = v9_1341;
+            m0[(5, 1)] = v9_1352;
+            m0[(5, 2)] = v9_1354;
+            m0[(5, 3)] = v9_1356;
+            m0[(5, 4)] = v9_1358;
+            m1[(0, 0)] = v9_899;
+            m1[(0, 1)] = v9_1022;
+            m1[(0, 2)] = v9_1056;
+            m1[(0, 3)] = v9_1120;
+            m1[(0, 4)] = v9_1152;
+            m1[(0, 5)] = v9_1171;
+            m1[(1, 0)] = v9_1276;
+            m1[(1, 1)] = v9_1287;
+            m1[(1, 2)] = v9_1292;
+            m1[(1, 3)] = v9_1302;
+            m1[(1, 4)] = v9_1309;
+            m1[(1, 5)] = v9_1312;
+            m1[(2, 0)] = v9_1317;
+            m1[(2, 1)] = v9_1318;
+            m1[(2, 2)] = v9_1319;
+            m1[(2, 3)] = v9_1320;
+            m1[(2, 4)] = v9_1321;
+            m1[(2, 5)] = v9_1312;
+            m1[(3, 0)] = v9_1327;
+            m1[(3, 1)] = v9_1328;
+            m1[(3, 2)] = v9_1329;
+            m1[(3, 3)] = v9_1107;
+            m1[(3, 4)] = v9_1143;
+            m1[(3, 5)] = v9_1163;
+            m1[(4, 0)] = v9_1343;
+            m1[(4, 1)] = v9_1345;
+            m1[(4, 2)] = v9_1347;
+            m1[(4, 3)] = v9_1349;
+            m1[(4, 5)] = v9_1350;
+            m1[(5, 0)] = v9_1360;
+            m1[(5, 1)] = v9_1362;
+            m1[(5, 2)] = v9_1362;
+            m1[(5, 3)] = v9_1364;
+            m1[(5, 4)] = v9_1365;
             (m0, m1)
         }
     }
@@ -5853,7 +5941,7 @@ impl Puma560 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1232 multiplications, 785 additions, 5 trigonometric calls.
+    /// Operations: 1126 multiplications, 785 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -5865,15 +5953,15 @@ impl Puma560 {
         let v11_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
         let (v11_s1, v11_c1) = Self::__sin_cos_in(q[1], v11_within);
         let (
-            [v11_s51,
-            v11_s257,
-            v11_s553,
-            v11_s923,
+            [v11_s55,
+            v11_s303,
+            v11_s637,
+            v11_s1060,
             ],
-            [v11_c51,
-            v11_c257,
-            v11_c553,
-            v11_c923,
+            [v11_c55,
+            v11_c303,
+            v11_c637,
+            v11_c1060,
             ],
         ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v11_within);
         let v11_7 = qd_r[0] * v11_c1;
@@ -5898,1509 +5986,1522 @@ impl Puma560 {
         let v11_26 = qd_r[1] * qd[1];
         let v11_27 = qd[0] * qd_r[0];
         let v11_28 = v11_27 * v11_s1 * v11_s1;
-        let v11_29 = Self::__fma((-2.0), v11_28, 2.0 * v11_26);
-        let v11_30 = v11_c1 * v11_29;
+        let v11_29 = v11_28 - v11_26;
         let v11_31 = qd[0] * v11_7;
         let v11_35 = Self::__fma(
-            0.5,
-            v11_30,
+            -(v11_c1),
+            v11_29,
             Self::__fma(v11_s1 * v11_s1, v11_31, qdd_r[1] * v11_s1),
         );
         let v11_37 = v11_27 * v11_c1 * v11_c1;
-        let v11_40 = Self::__fma(2.0, v11_37, (-2.0) * v11_26);
-        let v11_41 = v11_s1 * v11_40;
+        let v11_40 = v11_26 - v11_37;
         let v11_42 = Self::__fma(
-            0.5,
-            v11_41,
+            -(v11_s1),
+            v11_40,
             Self::__fma(-(v11_s1), v11_37, qdd_r[1] * v11_c1),
         );
-        let v11_44 = qdd_r[0] * v11_c1 * v11_c1;
-        let v11_45 = Self::__fma((-0.8636), v11_15, 0.8636 * v11_44);
-        let v11_46 = v11_12 * v11_c1;
-        let v11_48 = Self::__fma(2.0, v11_8, 2.0 * v11_46);
-        let v11_49 = v11_c1 * v11_48;
-        let v11_50 = Self::__fma(
-            (-0.2159),
-            v11_49,
-            Self::__fma(0.4318, v11_24, (-0.8636) * v11_21),
+        let v11_45 = 0.8636 * qdd_r[0];
+        let v11_47 = Self::__fma((-0.8636), v11_15, v11_45 * v11_c1 * v11_c1);
+        let v11_50 = Self::__fma(v11_12, v11_c1, v11_8);
+        let v11_52 = 0.4318 * v11_c1;
+        let v11_54 = Self::__fma(
+            0.4318,
+            v11_24,
+            Self::__fma(-(v11_52), v11_50, (-0.8636) * v11_21),
         );
-        let v11_54 = v11_s51 * v11_s1;
-        let v11_57 = Self::__fma(-(v11_c51), v11_7, qd_r[0] * v11_54);
-        let v11_58 = -v11_57;
-        let v11_64 = v11_c1 * v11_c51;
-        let v11_66 = Self::__fma(-(qd[0]), v11_64, qd[0] * v11_54);
-        let v11_67 = -v11_66;
-        let v11_72 = Self::__fma(v11_c51, v11_8, v11_12 * v11_64);
-        let v11_73 = Self::__fma(v11_12, v11_54, -v11_72);
-        let v11_74 = Self::__fma(qd_r[2], v11_67, -v11_73);
-        let v11_75 = Self::__fma(v11_17, v11_54, -v11_74);
-        let v11_76 = Self::__fma(qd[2], v11_58, -v11_75);
-        let v11_79 = v11_c1 * v11_s51;
-        let v11_81 = v11_c51 * v11_s1;
-        let v11_83 = Self::__fma(qd[0], v11_81, qd[0] * v11_79);
-        let v11_85 = qd_r[1] + qd_r[2];
-        let v11_87 = v11_85 * v11_83;
-        let v11_89 = qd[1] + qd[2];
-        let v11_93 = Self::__fma(v11_s51, v11_7, qd_r[0] * v11_81);
-        let v11_95 = v11_89 * v11_93;
-        let v11_97 = Self::__fma(v11_s51, v11_95, v11_s51 * v11_87);
-        let v11_98 = Self::__fma(v11_c51, v11_76, -v11_97);
-        let v11_99 = v11_s1 * v11_98;
-        let v11_103 = Self::__fma(v11_c51, v11_87, v11_c51 * v11_95);
-        let v11_104 = Self::__fma(v11_s51, v11_76, v11_103);
-        let v11_105 = v11_c1 * v11_104;
-        let v11_108 = Self::__fma(qdd_r[0], v11_79, qdd_r[0] * v11_81);
-        let v11_112 = Self::__fma(
-            0.5,
-            v11_99 + v11_105,
-            Self::__fma(v11_81, v11_108, v11_79 * v11_108),
+        let v11_58 = v11_s55 * v11_s1;
+        let v11_61 = Self::__fma(-(v11_c55), v11_7, qd_r[0] * v11_58);
+        let v11_62 = -v11_61;
+        let v11_68 = v11_c1 * v11_c55;
+        let v11_70 = Self::__fma(-(qd[0]), v11_68, qd[0] * v11_58);
+        let v11_71 = -v11_70;
+        let v11_76 = Self::__fma(v11_c55, v11_8, v11_12 * v11_68);
+        let v11_77 = Self::__fma(v11_12, v11_58, -v11_76);
+        let v11_78 = Self::__fma(qd_r[2], v11_71, -v11_77);
+        let v11_79 = Self::__fma(v11_17, v11_58, -v11_78);
+        let v11_80 = Self::__fma(qd[2], v11_62, -v11_79);
+        let v11_83 = v11_c1 * v11_s55;
+        let v11_85 = v11_c55 * v11_s1;
+        let v11_87 = Self::__fma(qd[0], v11_85, qd[0] * v11_83);
+        let v11_89 = qd_r[1] + qd_r[2];
+        let v11_91 = v11_89 * v11_87;
+        let v11_93 = qd[1] + qd[2];
+        let v11_97 = Self::__fma(v11_s55, v11_7, qd_r[0] * v11_85);
+        let v11_99 = v11_93 * v11_97;
+        let v11_101 = Self::__fma(v11_s55, v11_99, v11_s55 * v11_91);
+        let v11_102 = Self::__fma(v11_c55, v11_80, -v11_101);
+        let v11_107 = Self::__fma(v11_c55, v11_91, v11_c55 * v11_99);
+        let v11_108 = Self::__fma(v11_s55, v11_80, v11_107);
+        let v11_112 = Self::__fma(qdd_r[0], v11_83, qdd_r[0] * v11_85);
+        let v11_116 = 0.5 * v11_s1;
+        let v11_118 = 0.5 * v11_c1;
+        let v11_120 = Self::__fma(
+            v11_118,
+            v11_108,
+            Self::__fma(v11_116, v11_102, Self::__fma(v11_85, v11_112, v11_83 * v11_112)),
         );
-        let v11_113 = v11_83 * v11_93;
-        let v11_114 = v11_89 * v11_85;
-        let v11_115 = Self::__fma(2.0, v11_113, (-2.0) * v11_114);
-        let v11_117 = v11_83 * v11_58;
-        let v11_119 = v11_93 * v11_67;
-        let v11_121 = Self::__fma(v11_s51, v11_119, v11_s51 * v11_117);
-        let v11_122 = Self::__fma(v11_c51, v11_115, -v11_121);
-        let v11_123 = v11_c1 * v11_122;
-        let v11_125 = qdd_r[1] + qdd_r[2];
-        let v11_131 = Self::__fma(v11_c51, v11_117, v11_c51 * v11_119);
-        let v11_132 = Self::__fma(-(v11_s51), v11_115, -v11_131);
-        let v11_133 = v11_s1 * v11_132;
-        let v11_134 = Self::__fma(
-            0.5,
-            v11_123 + v11_133,
-            Self::__fma(-(v11_125), v11_81, -(v11_125) * v11_79),
+        let v11_121 = v11_87 * v11_97;
+        let v11_122 = v11_93 * v11_89;
+        let v11_123 = v11_122 - v11_121;
+        let v11_125 = v11_87 * v11_62;
+        let v11_127 = v11_97 * v11_71;
+        let v11_129 = Self::__fma(v11_s55, v11_127, v11_s55 * v11_125);
+        let v11_130 = 2.0 * v11_c55;
+        let v11_132 = Self::__fma(-(v11_130), v11_123, -v11_129);
+        let v11_135 = qdd_r[1] + qdd_r[2];
+        let v11_141 = Self::__fma(v11_c55, v11_125, v11_c55 * v11_127);
+        let v11_142 = 2.0 * v11_s55;
+        let v11_144 = Self::__fma(v11_142, v11_123, -v11_141);
+        let v11_148 = Self::__fma(
+            v11_116,
+            v11_144,
+            Self::__fma(
+                v11_118,
+                v11_132,
+                Self::__fma(-(v11_135), v11_85, -(v11_135) * v11_83),
+            ),
         );
-        let v11_141 = Self::__fma(v11_s51, v11_8, v11_12 * v11_79);
-        let v11_142 = Self::__fma(qd_r[2], v11_83, v11_141);
-        let v11_143 = Self::__fma(qd[2], v11_93, v11_142);
-        let v11_144 = Self::__fma(v11_17, v11_81, v11_143);
-        let v11_145 = Self::__fma(v11_12, v11_81, v11_144);
-        let v11_148 = v11_95 + v11_87;
-        let v11_149 = v11_148 + v11_145;
-        let v11_150 = -v11_149;
-        let v11_152 = v11_85 * v11_67;
-        let v11_154 = v11_89 * v11_58;
-        let v11_156 = v11_152 + v11_154;
-        let v11_157 = v11_156 + v11_76;
-        let v11_160 = Self::__fma(-(v11_s51), v11_157, v11_c51 * v11_150);
-        let v11_161 = v11_s1 * v11_160;
-        let v11_164 = Self::__fma(-(qdd_r[0]), v11_54, qdd_r[0] * v11_64);
-        let v11_168 = Self::__fma(v11_c51, v11_108, v11_s51 * v11_164);
-        let v11_172 = Self::__fma(-(v11_s51), v11_108, v11_c51 * v11_164);
-        let v11_176 = Self::__fma(v11_c51, v11_157, v11_s51 * v11_150);
-        let v11_177 = v11_c1 * v11_176;
-        let v11_178 = Self::__fma(
-            0.5,
-            v11_161 + v11_177,
-            Self::__fma(v11_s1, v11_172, v11_c1 * v11_168),
+        let v11_155 = Self::__fma(v11_s55, v11_8, v11_12 * v11_83);
+        let v11_156 = Self::__fma(qd_r[2], v11_87, v11_155);
+        let v11_157 = Self::__fma(qd[2], v11_97, v11_156);
+        let v11_158 = Self::__fma(v11_17, v11_85, v11_157);
+        let v11_159 = Self::__fma(v11_12, v11_85, v11_158);
+        let v11_162 = v11_99 + v11_91;
+        let v11_163 = v11_162 + v11_159;
+        let v11_164 = -v11_163;
+        let v11_166 = v11_89 * v11_71;
+        let v11_168 = v11_93 * v11_62;
+        let v11_170 = v11_166 + v11_168;
+        let v11_171 = v11_170 + v11_80;
+        let v11_174 = Self::__fma(-(v11_s55), v11_171, v11_c55 * v11_164);
+        let v11_178 = Self::__fma(-(qdd_r[0]), v11_58, qdd_r[0] * v11_68);
+        let v11_182 = Self::__fma(v11_c55, v11_112, v11_s55 * v11_178);
+        let v11_186 = Self::__fma(-(v11_s55), v11_112, v11_c55 * v11_178);
+        let v11_190 = Self::__fma(v11_c55, v11_171, v11_s55 * v11_164);
+        let v11_194 = Self::__fma(
+            v11_118,
+            v11_190,
+            Self::__fma(v11_116, v11_174, Self::__fma(v11_s1, v11_186, v11_c1 * v11_182)),
         );
-        let v11_179 = v11_58 * v11_67;
-        let v11_180 = v11_114 - v11_179;
-        let v11_181 = 2.0 * v11_180;
-        let v11_183 = Self::__fma(v11_c51, v11_181, -v11_121);
-        let v11_184 = v11_s1 * v11_183;
-        let v11_186 = Self::__fma(v11_s51, v11_181, v11_131);
-        let v11_187 = v11_c1 * v11_186;
-        let v11_190 = Self::__fma(
-            0.5,
-            v11_187 + v11_184,
-            Self::__fma(v11_125, v11_54, -(v11_125) * v11_64),
-        );
-        let v11_191 = v11_125 * v11_c51;
-        let v11_192 = qdd_r[0] * v11_c1;
-        let v11_193 = Self::__fma((-0.0203), v11_164, (-0.4318) * v11_192);
-        let v11_194 = Self::__fma(0.0203, v11_164, -v11_193);
-        let v11_196 = Self::__fma(-(v11_s51), v11_194, (-0.15005) * v11_191);
-        let v11_198 = v11_125 * v11_s51;
-        let v11_200 = Self::__fma(
-            v11_c51,
-            v11_194,
-            Self::__fma(0.4318, v11_164, (-0.15005) * v11_198),
-        );
-        let v11_204 = Self::__fma(v11_17, v11_s1, v11_13);
-        let v11_205 = Self::__fma((-0.15005), v11_83, 0.0203 * v11_89);
-        let v11_207 = Self::__fma((-0.15005), v11_93, 0.0203 * v11_85);
-        let v11_209 = Self::__fma(v11_83, v11_207, v11_93 * v11_205);
+        let v11_195 = v11_62 * v11_71;
+        let v11_196 = v11_122 - v11_195;
+        let v11_200 = Self::__fma(v11_130, v11_196, -v11_129);
+        let v11_204 = Self::__fma(v11_142, v11_196, v11_141);
         let v11_210 = Self::__fma(
-            (-0.0406),
-            v11_145,
+            v11_116,
+            v11_200,
             Self::__fma(
-                (-0.0203),
-                v11_148,
-                Self::__fma(
-                    (-0.8636),
-                    v11_204,
-                    Self::__fma((-0.3001), v11_114, -v11_209),
-                ),
+                v11_118,
+                v11_204,
+                Self::__fma(v11_135, v11_58, -(v11_135) * v11_68),
             ),
         );
-        let v11_212 = Self::__fma(-(v11_s51), v11_210, (-0.15005) * v11_131);
-        let v11_213 = v11_s1 * v11_212;
-        let v11_215 = Self::__fma(
-            v11_c51,
-            v11_210,
-            Self::__fma((-0.4318), v11_149, (-0.15005) * v11_121),
-        );
-        let v11_216 = v11_c1 * v11_215;
-        let v11_217 = Self::__fma(
-            0.5,
-            v11_213 + v11_216,
-            Self::__fma(v11_c1, v11_200, v11_s1 * v11_196),
-        );
-        let v11_220 = Self::__fma(
-            v11_c51,
-            v11_154,
-            Self::__fma(v11_c51, v11_152, v11_97),
-        );
-        let v11_221 = v11_s1 * v11_220;
+        let v11_211 = v11_135 * v11_c55;
+        let v11_212 = qdd_r[0] * v11_c1;
+        let v11_213 = Self::__fma(0.047012505789717454, v11_178, v11_212);
+        let v11_214 = Self::__fma(21.270935960591135, v11_213, v11_178);
+        let v11_216 = 0.13528823725424857 * v11_s55;
+        let v11_218 = Self::__fma(v11_216, v11_214, v11_211);
+        let v11_220 = v11_135 * v11_s55;
+        let v11_222 = 0.047012505789717454 * v11_c55;
         let v11_224 = Self::__fma(
-            v11_s51,
-            v11_154,
-            Self::__fma(v11_s51, v11_152, -v11_103),
+            v11_222,
+            v11_214,
+            Self::__fma((-0.3474988420565076), v11_220, v11_178),
         );
-        let v11_225 = v11_c1 * v11_224;
-        let v11_226 = 0.5 * (v11_221 + v11_225);
-        let v11_227 = -v11_108;
-        let v11_228 = Self::__fma(0.0203, v11_227, (-0.15005) * v11_125);
-        let v11_231 = Self::__fma(
-            v11_c51,
-            v11_228,
-            Self::__fma(v11_s51, v11_193, 0.4318 * v11_227),
-        );
-        let v11_235 = Self::__fma(-(v11_s51), v11_228, v11_c51 * v11_193);
-        let v11_237 = -v11_93;
-        let v11_239 = -v11_83;
-        let v11_241 = Self::__fma(v11_93, v11_239, v11_83 * v11_237);
-        let v11_242 = Self::__fma(
-            0.0203,
-            v11_145,
+        let v11_228 = Self::__fma(v11_17, v11_s1, v11_13);
+        let v11_229 = Self::__fma((-0.13528823725424857), v11_93, v11_87);
+        let v11_231 = Self::__fma((-0.13528823725424857), v11_89, v11_97);
+        let v11_233 = Self::__fma(v11_87, v11_231, v11_97 * v11_229);
+        let v11_234 = Self::__fma(
+            2.0,
+            v11_159,
             Self::__fma(
-                (-0.15005),
-                v11_241,
-                Self::__fma(0.3001, v11_180, Self::__fma(0.8636, v11_204, v11_209)),
+                (-7.391625615763547),
+                v11_233,
+                Self::__fma(
+                    42.54187192118227,
+                    v11_228,
+                    Self::__fma(14.783251231527094, v11_122, v11_162),
+                ),
             ),
         );
-        let v11_244 = v11_239 * v11_58;
-        let v11_246 = v11_67 * v11_237;
-        let v11_248 = Self::__fma((-0.0203), v11_157, (-0.15005) * (v11_244 + v11_246));
-        let v11_250 = Self::__fma(v11_c51, v11_242, -(v11_s51) * v11_248);
-        let v11_251 = v11_s1 * v11_250;
-        let v11_254 = Self::__fma(
-            v11_s51,
-            v11_242,
-            Self::__fma(v11_c51, v11_248, (-0.4318) * v11_157),
+        let v11_237 = Self::__fma(-(v11_216), v11_234, v11_141);
+        let v11_241 = Self::__fma(
+            v11_222,
+            v11_234,
+            Self::__fma(0.3474988420565076, v11_129, v11_163),
         );
-        let v11_255 = v11_c1 * v11_254;
-        let v11_256 = Self::__fma(
-            0.5,
-            v11_251 + v11_255,
-            Self::__fma(v11_c1, v11_231, v11_s1 * v11_235),
+        let v11_243 = 0.15005 * v11_s1;
+        let v11_246 = 0.075025 * v11_s1;
+        let v11_248 = 0.2159 * v11_c1;
+        let v11_250 = Self::__fma(
+            -(v11_248),
+            v11_241,
+            Self::__fma(
+                -(v11_246),
+                v11_237,
+                Self::__fma(v11_52, v11_224, -(v11_243) * v11_218),
+            ),
         );
-        let v11_262 = Self::__fma(v11_c257, v11_108, -(v11_125) * v11_s257);
-        let v11_264 = v11_c257 * v11_262;
-        let v11_269 = Self::__fma(v11_s257, v11_93, v11_85 * v11_c257);
-        let v11_270 = -v11_269;
-        let v11_275 = Self::__fma(v11_s257, v11_83, v11_89 * v11_c257);
-        let v11_276 = -v11_275;
-        let v11_279 = Self::__fma(v11_c257, v11_76, qd_r[3] * v11_276);
-        let v11_280 = Self::__fma(qd[3], v11_270, v11_279);
-        let v11_283 = qd[3] - v11_66;
-        let v11_287 = Self::__fma(v11_c257, v11_93, -(v11_85) * v11_s257);
-        let v11_289 = v11_283 * v11_287;
-        let v11_293 = Self::__fma(v11_c257, v11_83, -(v11_89) * v11_s257);
-        let v11_295 = qd_r[3] - v11_57;
-        let v11_297 = v11_295 * v11_293;
-        let v11_299 = Self::__fma(v11_s257, v11_297, v11_s257 * v11_289);
-        let v11_300 = Self::__fma(v11_c257, v11_280, -v11_299);
-        let v11_302 = v11_293 * v11_270;
-        let v11_304 = v11_287 * v11_276;
-        let v11_306 = Self::__fma(
-            v11_s51,
-            v11_300,
-            Self::__fma(-(v11_c51), v11_304, -(v11_c51) * v11_302),
+        let v11_253 = Self::__fma(
+            v11_c55,
+            v11_168,
+            Self::__fma(v11_c55, v11_166, v11_101),
         );
-        let v11_307 = v11_c1 * v11_306;
-        let v11_312 = Self::__fma(
-            v11_c51,
-            v11_300,
-            Self::__fma(v11_s51, v11_304, v11_s51 * v11_302),
+        let v11_257 = Self::__fma(
+            v11_s55,
+            v11_168,
+            Self::__fma(v11_s55, v11_166, -v11_107),
         );
-        let v11_313 = v11_s1 * v11_312;
-        let v11_314 = Self::__fma(
-            0.5,
-            v11_307 + v11_313,
-            Self::__fma(v11_81, v11_264, v11_79 * v11_264),
+        let v11_261 = Self::__fma(v11_118, v11_257, v11_116 * v11_253);
+        let v11_262 = -v11_112;
+        let v11_263 = Self::__fma((-0.13528823725424857), v11_262, v11_135);
+        let v11_266 = 0.3474988420565076 * v11_c55;
+        let v11_268 = Self::__fma(
+            v11_266,
+            v11_263,
+            Self::__fma(v11_s55, v11_213, -v11_262),
         );
-        let v11_316 = qdd_r[3] + v11_164;
-        let v11_318 = v11_s51 * v11_c257;
-        let v11_319 = v11_318 * v11_316;
-        let v11_321 = Self::__fma(v11_c51, v11_262, v11_319);
-        let v11_325 = v11_302 + v11_304;
-        let v11_326 = v11_145 - v11_325;
-        let v11_327 = -v11_326;
-        let v11_329 = v11_283 * v11_295;
-        let v11_330 = v11_293 * v11_287;
-        let v11_331 = 2.0 * (v11_330 - v11_329);
-        let v11_333 = Self::__fma(v11_c257, v11_327, v11_s257 * v11_331);
-        let v11_335 = v11_283 * v11_270;
-        let v11_337 = v11_295 * v11_276;
-        let v11_339 = v11_335 + v11_337;
-        let v11_340 = v11_280 - v11_339;
-        let v11_343 = Self::__fma(-(v11_s51), v11_340, v11_c51 * v11_333);
-        let v11_344 = v11_s1 * v11_343;
-        let v11_347 = Self::__fma(v11_c51, v11_340, v11_s51 * v11_333);
-        let v11_348 = v11_c1 * v11_347;
-        let v11_349 = v11_c257 * v11_c51;
-        let v11_352 = Self::__fma(-(v11_s51), v11_262, v11_349 * v11_316);
-        let v11_354 = Self::__fma(
-            0.5,
-            v11_344 + v11_348,
-            Self::__fma(v11_s1, v11_352, v11_c1 * v11_321),
+        let v11_272 = 0.3474988420565076 * v11_s55;
+        let v11_274 = Self::__fma(-(v11_272), v11_263, v11_c55 * v11_213);
+        let v11_276 = -v11_97;
+        let v11_278 = -v11_87;
+        let v11_280 = Self::__fma(v11_97, v11_278, v11_87 * v11_276);
+        let v11_281 = Self::__fma(
+            (-0.13528823725424857),
+            v11_159,
+            Self::__fma(
+                (-2.0),
+                v11_196,
+                Self::__fma((-5.755414861712763), v11_228, v11_280),
+            ) + v11_233,
         );
-        let v11_355 = v11_s257 * v11_262;
-        let v11_358 = Self::__fma(-(v11_s257), v11_108, -(v11_125) * v11_c257);
-        let v11_360 = Self::__fma(-(v11_c257), v11_358, v11_355);
-        let v11_362 = v11_276 * v11_270;
-        let v11_363 = v11_330 - v11_362;
-        let v11_364 = (-2.0) * v11_363;
-        let v11_366 = v11_339 + v11_280;
-        let v11_372 = Self::__fma(v11_s257, v11_76, qd[3] * v11_287);
-        let v11_373 = Self::__fma(qd_r[3], v11_293, v11_372);
-        let v11_376 = v11_289 + v11_297;
-        let v11_377 = v11_376 + v11_373;
-        let v11_379 = Self::__fma(v11_c257, v11_377, v11_s257 * v11_366);
-        let v11_381 = Self::__fma(v11_s51, v11_379, v11_c51 * v11_364);
-        let v11_382 = v11_c1 * v11_381;
-        let v11_386 = Self::__fma(v11_c51, v11_379, -(v11_s51) * v11_364);
-        let v11_387 = v11_s1 * v11_386;
-        let v11_388 = Self::__fma(
-            0.5,
-            v11_382 + v11_387,
-            Self::__fma(v11_79, v11_360, v11_81 * v11_360),
+        let v11_283 = v11_278 * v11_62;
+        let v11_285 = v11_71 * v11_276;
+        let v11_287 = Self::__fma(0.13528823725424857, v11_171, v11_283 + v11_285);
+        let v11_289 = Self::__fma(-(v11_s55), v11_287, v11_c55 * v11_281);
+        let v11_295 = Self::__fma(
+            v11_266,
+            v11_287,
+            Self::__fma(v11_272, v11_281, v11_171),
         );
-        let v11_389 = v11_373 - v11_376;
-        let v11_392 = -v11_325 - v11_145;
-        let v11_394 = Self::__fma((-2.0), v11_362, 2.0 * v11_329);
-        let v11_396 = Self::__fma(v11_s257, v11_392, v11_c257 * v11_394);
-        let v11_398 = Self::__fma(-(v11_s51), v11_389, v11_c51 * v11_396);
-        let v11_399 = v11_s1 * v11_398;
-        let v11_402 = Self::__fma(v11_c51, v11_389, v11_s51 * v11_396);
-        let v11_403 = v11_c1 * v11_402;
-        let v11_404 = v11_s257 * v11_316;
-        let v11_407 = Self::__fma(v11_c51, v11_404, v11_s51 * v11_358);
-        let v11_410 = v11_c51 * v11_358;
-        let v11_411 = Self::__fma(v11_s51, v11_404, -v11_410);
-        let v11_413 = Self::__fma(
-            0.5,
-            v11_399 + v11_403,
-            Self::__fma(v11_c1, v11_411, v11_s1 * v11_407),
+        let v11_298 = 0.4318 * v11_s1;
+        let v11_302 = Self::__fma(
+            -(v11_248),
+            v11_295,
+            Self::__fma(
+                -(v11_246),
+                v11_289,
+                Self::__fma(-(v11_52), v11_268, -(v11_298) * v11_274),
+            ),
         );
-        let v11_414 = -v11_316;
-        let v11_415 = v11_c257 * v11_414;
-        let v11_416 = Self::__fma(9.81, v11_c1, 0.4318 * qdd_r[1]);
-        let v11_417 = v11_c51 * v11_416;
-        let v11_419 = Self::__fma(
-            (-0.15005),
-            v11_108,
-            Self::__fma((-9.81), v11_54, Self::__fma(0.0203, v11_125, v11_417)),
+        let v11_308 = Self::__fma(v11_c303, v11_112, -(v11_135) * v11_s303);
+        let v11_310 = v11_c303 * v11_308;
+        let v11_315 = Self::__fma(v11_s303, v11_97, v11_89 * v11_c303);
+        let v11_316 = -v11_315;
+        let v11_321 = Self::__fma(v11_s303, v11_87, v11_93 * v11_c303);
+        let v11_322 = -v11_321;
+        let v11_325 = Self::__fma(v11_c303, v11_80, qd_r[3] * v11_322);
+        let v11_326 = Self::__fma(qd[3], v11_316, v11_325);
+        let v11_329 = qd[3] - v11_70;
+        let v11_333 = Self::__fma(v11_c303, v11_97, -(v11_89) * v11_s303);
+        let v11_335 = v11_329 * v11_333;
+        let v11_339 = Self::__fma(v11_c303, v11_87, -(v11_93) * v11_s303);
+        let v11_341 = qd_r[3] - v11_61;
+        let v11_343 = v11_341 * v11_339;
+        let v11_345 = Self::__fma(v11_s303, v11_343, v11_s303 * v11_335);
+        let v11_346 = Self::__fma(v11_c303, v11_326, -v11_345);
+        let v11_348 = v11_339 * v11_316;
+        let v11_350 = v11_333 * v11_322;
+        let v11_352 = Self::__fma(
+            v11_s55,
+            v11_346,
+            Self::__fma(-(v11_c55), v11_350, -(v11_c55) * v11_348),
         );
-        let v11_421 = Self::__fma(
-            v11_s257,
-            v11_419,
-            Self::__fma(0.4318, v11_415, 0.15005 * v11_358),
+        let v11_358 = Self::__fma(
+            v11_c55,
+            v11_346,
+            Self::__fma(v11_s55, v11_350, v11_s55 * v11_348),
         );
-        let v11_423 = v11_s257 * v11_414;
-        let v11_428 = Self::__fma(
-            0.15005,
-            v11_164,
-            Self::__fma(v11_s51, v11_416, 9.81 * v11_81),
+        let v11_362 = Self::__fma(
+            v11_116,
+            v11_358,
+            Self::__fma(v11_118, v11_352, Self::__fma(v11_85, v11_310, v11_83 * v11_310)),
         );
-        let v11_430 = Self::__fma(v11_s257, v11_428, v11_c257 * v11_193);
-        let v11_431 = Self::__fma(
-            0.15005,
-            v11_423,
-            Self::__fma((-0.0203), v11_415, Self::__fma((-0.4318), v11_262, -v11_430)),
+        let v11_364 = qdd_r[3] + v11_178;
+        let v11_366 = v11_s55 * v11_c303;
+        let v11_367 = v11_366 * v11_364;
+        let v11_369 = Self::__fma(v11_c55, v11_308, v11_367);
+        let v11_373 = v11_348 + v11_350;
+        let v11_374 = v11_159 - v11_373;
+        let v11_375 = -v11_374;
+        let v11_377 = v11_329 * v11_341;
+        let v11_378 = v11_339 * v11_333;
+        let v11_379 = v11_377 - v11_378;
+        let v11_381 = 2.0 * v11_s303;
+        let v11_383 = Self::__fma(v11_c303, v11_375, -(v11_381) * v11_379);
+        let v11_385 = v11_329 * v11_316;
+        let v11_387 = v11_341 * v11_322;
+        let v11_389 = v11_385 + v11_387;
+        let v11_390 = v11_326 - v11_389;
+        let v11_393 = Self::__fma(-(v11_s55), v11_390, v11_c55 * v11_383);
+        let v11_397 = Self::__fma(v11_c55, v11_390, v11_s55 * v11_383);
+        let v11_399 = v11_c303 * v11_c55;
+        let v11_402 = Self::__fma(-(v11_s55), v11_308, v11_399 * v11_364);
+        let v11_406 = Self::__fma(
+            v11_118,
+            v11_397,
+            Self::__fma(v11_116, v11_393, Self::__fma(v11_s1, v11_402, v11_c1 * v11_369)),
         );
-        let v11_433 = Self::__fma(-(v11_s51), v11_431, v11_c51 * v11_421);
-        let v11_437 = Self::__fma(
-            v11_c51,
-            v11_431,
-            Self::__fma(v11_s51, v11_421, (-0.4318) * v11_415),
+        let v11_407 = v11_s303 * v11_308;
+        let v11_410 = Self::__fma(-(v11_s303), v11_112, -(v11_135) * v11_c303);
+        let v11_412 = Self::__fma(-(v11_c303), v11_410, v11_407);
+        let v11_414 = v11_322 * v11_316;
+        let v11_415 = v11_378 - v11_414;
+        let v11_418 = v11_389 + v11_326;
+        let v11_424 = Self::__fma(v11_s303, v11_80, qd[3] * v11_333);
+        let v11_425 = Self::__fma(qd_r[3], v11_339, v11_424);
+        let v11_428 = v11_335 + v11_343;
+        let v11_429 = v11_428 + v11_425;
+        let v11_431 = Self::__fma(v11_c303, v11_429, v11_s303 * v11_418);
+        let v11_434 = Self::__fma(v11_s55, v11_431, -(v11_130) * v11_415);
+        let v11_440 = Self::__fma(v11_c55, v11_431, v11_142 * v11_415);
+        let v11_444 = Self::__fma(
+            v11_116,
+            v11_440,
+            Self::__fma(v11_118, v11_434, Self::__fma(v11_83, v11_412, v11_85 * v11_412)),
         );
-        let v11_439 = v11_54 * v11_31;
-        let v11_441 = Self::__fma((-0.8636), v11_37, (-0.8636) * v11_26);
-        let v11_444 = Self::__fma(-(v11_89), v11_207, v11_c51 * v11_441);
-        let v11_445 = Self::__fma(v11_85, v11_205, -v11_444);
-        let v11_446 = Self::__fma(
-            (-0.15005),
-            v11_145,
-            Self::__fma((-0.0406), v11_179, Self::__fma(0.8636, v11_439, -v11_445)),
-        );
-        let v11_448 = Self::__fma(
-            0.0203,
-            v11_145,
-            Self::__fma((-0.3001), v11_179, Self::__fma(0.8636, v11_204, v11_209)),
-        );
-        let v11_450 = Self::__fma(v11_s257, v11_446, v11_c257 * v11_448);
-        let v11_452 = v11_c257 * v11_326;
-        let v11_453 = -v11_295;
-        let v11_455 = -v11_283;
-        let v11_457 = Self::__fma(v11_295, v11_455, v11_283 * v11_453);
-        let v11_458 = Self::__fma((-2.0), v11_362, v11_457);
-        let v11_460 = Self::__fma(-(v11_s257), v11_458, v11_452);
-        let v11_462 = v11_s257 * v11_326;
-        let v11_463 = Self::__fma(v11_c257, v11_458, v11_462);
-        let v11_464 = Self::__fma(
-            (-0.4318),
-            v11_340,
-            Self::__fma(0.15005, v11_463, Self::__fma((-0.0203), v11_460, -v11_450)),
-        );
-        let v11_466 = v11_s51 * v11_441;
-        let v11_467 = v11_76 - v11_156;
-        let v11_470 = v11_117 + v11_119;
-        let v11_471 = v11_81 * v11_31;
-        let v11_472 = v11_330 - v11_471;
+        let v11_445 = v11_425 - v11_428;
+        let v11_448 = -v11_373 - v11_159;
+        let v11_450 = v11_414 - v11_377;
+        let v11_452 = 2.0 * v11_c303;
+        let v11_454 = Self::__fma(v11_s303, v11_448, -(v11_452) * v11_450);
+        let v11_456 = Self::__fma(-(v11_s55), v11_445, v11_c55 * v11_454);
+        let v11_460 = Self::__fma(v11_c55, v11_445, v11_s55 * v11_454);
+        let v11_462 = v11_s303 * v11_364;
+        let v11_465 = Self::__fma(v11_c55, v11_462, v11_s55 * v11_410);
+        let v11_468 = v11_c55 * v11_410;
+        let v11_469 = Self::__fma(v11_s55, v11_462, -v11_468);
         let v11_473 = Self::__fma(
-            0.15005,
-            v11_467,
-            Self::__fma(
-                0.4318,
-                v11_457,
-                Self::__fma(0.8636, v11_472, Self::__fma((-0.0203), v11_470, v11_466)),
-            ),
+            v11_118,
+            v11_460,
+            Self::__fma(v11_116, v11_456, Self::__fma(v11_c1, v11_469, v11_s1 * v11_465)),
         );
-        let v11_477 = Self::__fma(v11_453, v11_293, -v11_373);
-        let v11_478 = Self::__fma(v11_455, v11_287, v11_477);
+        let v11_474 = -v11_364;
+        let v11_475 = v11_c303 * v11_474;
+        let v11_476 = Self::__fma(22.71885132005558, v11_c1, qdd_r[1]);
+        let v11_477 = v11_c55 * v11_476;
         let v11_479 = Self::__fma(
-            0.15005,
-            v11_478,
-            Self::__fma(-(v11_s257), v11_473, 0.4318 * v11_452),
+            0.015295616717635064,
+            v11_112,
+            Self::__fma(
+                (-0.04401630988786952),
+                v11_477,
+                Self::__fma((-0.0020693170234454637), v11_135, v11_58),
+            ),
         );
-        let v11_481 = Self::__fma(
-            v11_c51,
-            v11_464,
-            Self::__fma(v11_s51, v11_479, (-0.4318) * v11_460),
+        let v11_481 = 65.37820726424526 * v11_s303;
+        let v11_483 = Self::__fma(
+            2.8777074308563817,
+            v11_475,
+            Self::__fma(-(v11_481), v11_479, v11_410),
         );
-        let v11_482 = v11_c1 * v11_481;
-        let v11_485 = Self::__fma(-(v11_s51), v11_464, v11_c51 * v11_479);
-        let v11_486 = v11_s1 * v11_485;
-        let v11_487 = Self::__fma(
-            0.5,
-            v11_486 + v11_482,
-            Self::__fma(v11_c1, v11_437, v11_s1 * v11_433),
+        let v11_485 = v11_s303 * v11_474;
+        let v11_490 = Self::__fma(
+            0.3474988420565076,
+            v11_178,
+            Self::__fma(v11_s55, v11_476, 22.71885132005558 * v11_85),
         );
-        let v11_488 = -v11_145;
-        let v11_492 = Self::__fma(
-            v11_c257,
-            v11_335,
-            Self::__fma(v11_c257, v11_337, v11_299),
-        );
-        let v11_494 = Self::__fma(v11_s51, v11_492, v11_c51 * v11_488);
-        let v11_495 = v11_c1 * v11_494;
-        let v11_500 = Self::__fma(v11_c51, v11_492, -(v11_s51) * v11_488);
-        let v11_501 = v11_s1 * v11_500;
+        let v11_492 = Self::__fma(-(v11_s303), v11_490, v11_c303 * v11_213);
+        let v11_493 = Self::__fma(
+            (-0.3474988420565076),
+            v11_485,
+            Self::__fma(0.047012505789717454, v11_475, v11_308),
+        ) - v11_492;
+        let v11_495 = 2.8777074308563817 * v11_s55;
+        let v11_497 = Self::__fma(v11_495, v11_493, v11_c55 * v11_483);
         let v11_502 = Self::__fma(
-            0.5,
-            v11_495 + v11_501,
-            Self::__fma(v11_64, v11_316, -(v11_54) * v11_316),
+            v11_c55,
+            v11_493,
+            Self::__fma(-(v11_272), v11_483, v11_475),
         );
-        let v11_503 = -v11_287;
-        let v11_505 = -v11_293;
-        let v11_507 = Self::__fma(v11_287, v11_505, v11_293 * v11_503);
-        let v11_508 = v11_362 + v11_472;
-        let v11_509 = Self::__fma(
-            0.15005,
-            v11_467,
-            Self::__fma(
-                0.8636,
-                v11_508 - v11_329,
-                Self::__fma(0.4318, v11_507, Self::__fma((-0.0203), v11_470, v11_466)),
-            ),
-        );
+        let v11_504 = v11_58 * v11_31;
+        let v11_506 = v11_26 + v11_37;
+        let v11_509 = 5.755414861712763 * v11_c55;
+        let v11_511 = Self::__fma(v11_93, v11_231, -(v11_509) * v11_506);
+        let v11_512 = Self::__fma(v11_89, v11_229, v11_511);
         let v11_513 = Self::__fma(
-            v11_270,
-            v11_505,
-            Self::__fma(v11_276, v11_503, -v11_145),
-        );
-        let v11_514 = v11_s257 * v11_513;
+            0.27057647450849714,
+            v11_195,
+            Self::__fma((-5.755414861712763), v11_504, v11_159),
+        ) - v11_512;
         let v11_515 = Self::__fma(
-            0.15005,
-            v11_366,
-            Self::__fma((-0.4318), v11_514, v11_c257 * v11_509),
-        );
-        let v11_519 = Self::__fma(-(v11_c257), v11_446, v11_s257 * v11_448);
-        let v11_520 = v11_c257 * v11_513;
-        let v11_521 = Self::__fma((-2.0), v11_329, v11_507);
-        let v11_523 = Self::__fma(v11_s257, v11_521, v11_520);
-        let v11_525 = Self::__fma(-(v11_c257), v11_521, v11_514);
-        let v11_526 = Self::__fma(
-            0.0203,
-            v11_525,
-            Self::__fma(0.15005, v11_523, Self::__fma((-0.4318), v11_389, -v11_519)),
-        );
-        let v11_528 = Self::__fma(
-            v11_c51,
-            v11_526,
-            Self::__fma(v11_s51, v11_515, 0.4318 * v11_525),
-        );
-        let v11_529 = v11_c1 * v11_528;
-        let v11_532 = Self::__fma(-(v11_s51), v11_526, v11_c51 * v11_515);
-        let v11_533 = v11_s1 * v11_532;
-        let v11_535 = -v11_262;
-        let v11_536 = Self::__fma(
-            0.15005,
-            v11_108,
-            Self::__fma(9.81, v11_54, Self::__fma((-0.0203), v11_125, -v11_417)),
-        );
-        let v11_538 = Self::__fma(
-            v11_c257,
-            v11_536,
-            Self::__fma((-0.15005), v11_535, (-0.4318) * v11_404),
-        );
-        let v11_540 = v11_c257 * v11_316;
-        let v11_543 = Self::__fma(-(v11_s257), v11_193, v11_c257 * v11_428);
-        let v11_544 = Self::__fma(
-            0.15005,
-            v11_540,
-            Self::__fma(0.0203, v11_404, Self::__fma(0.4318, v11_358, v11_543)),
-        );
-        let v11_546 = Self::__fma(
-            v11_c51,
-            v11_544,
-            Self::__fma(v11_s51, v11_538, 0.4318 * v11_404),
-        );
-        let v11_550 = Self::__fma(-(v11_s51), v11_544, v11_c51 * v11_538);
-        let v11_552 = Self::__fma(
-            0.5,
-            v11_529 + v11_533,
-            Self::__fma(v11_s1, v11_550, v11_c1 * v11_546),
-        );
-        let v11_558 = Self::__fma(-(v11_s553), v11_293, v11_c553 * v11_283);
-        let v11_562 = Self::__fma(v11_c553, v11_287, v11_s553 * v11_295);
-        let v11_564 = v11_558 * v11_562;
-        let v11_569 = Self::__fma(-(v11_s553), v11_287, v11_c553 * v11_295);
-        let v11_576 = Self::__fma(v11_c553, v11_280, qd_r[4] * v11_558);
-        let v11_577 = Self::__fma(qd[4], v11_569, v11_576);
-        let v11_578 = Self::__fma(v11_s553, v11_488, v11_577);
-        let v11_581 = qd[4] + v11_275;
-        let v11_582 = v11_581 * v11_562;
-        let v11_586 = Self::__fma(v11_c553, v11_293, v11_s553 * v11_283);
-        let v11_588 = qd_r[4] + v11_269;
-        let v11_589 = v11_588 * v11_586;
-        let v11_591 = Self::__fma(v11_s553, v11_589, v11_s553 * v11_582);
-        let v11_592 = Self::__fma(v11_c553, v11_578, -v11_591);
-        let v11_594 = v11_586 * v11_569;
-        let v11_596 = Self::__fma(
-            v11_c257,
-            v11_592,
-            Self::__fma(-(v11_s257), v11_594, -(v11_s257) * v11_564),
-        );
-        let v11_601 = Self::__fma(v11_c553, v11_582, v11_c553 * v11_589);
-        let v11_602 = Self::__fma(v11_s553, v11_578, v11_601);
-        let v11_605 = Self::__fma(v11_c51, v11_596, -(v11_s51) * v11_602);
-        let v11_606 = v11_s1 * v11_605;
-        let v11_609 = Self::__fma(v11_s51, v11_596, v11_c51 * v11_602);
-        let v11_610 = v11_c1 * v11_609;
-        let v11_613 = Self::__fma(v11_c553, v11_262, v11_s553 * v11_316);
-        let v11_615 = v11_c553 * v11_613;
-        let v11_617 = v11_s553 * v11_613;
-        let v11_619 = Self::__fma(-(v11_s51), v11_617, v11_349 * v11_615);
-        let v11_623 = Self::__fma(v11_318, v11_615, v11_c51 * v11_617);
-        let v11_625 = Self::__fma(
-            0.5,
-            v11_606 + v11_610,
-            Self::__fma(v11_c1, v11_623, v11_s1 * v11_619),
-        );
-        let v11_626 = v11_562 * v11_586;
-        let v11_627 = v11_588 * v11_581;
-        let v11_628 = Self::__fma(2.0, v11_626, (-2.0) * v11_627);
-        let v11_632 = v11_594 + v11_564;
-        let v11_633 = v11_632 + v11_373;
-        let v11_634 = -v11_633;
-        let v11_636 = Self::__fma(v11_c553, v11_634, -(v11_s553) * v11_628);
-        let v11_638 = v11_581 * v11_569;
-        let v11_640 = v11_588 * v11_558;
-        let v11_642 = v11_638 + v11_640;
-        let v11_643 = v11_578 - v11_642;
-        let v11_646 = Self::__fma(-(v11_s257), v11_643, v11_c257 * v11_636);
-        let v11_650 = Self::__fma(v11_s553, v11_634, v11_c553 * v11_628);
-        let v11_653 = Self::__fma(v11_c51, v11_646, -(v11_s51) * v11_650);
-        let v11_654 = v11_s1 * v11_653;
-        let v11_656 = v11_358 - qdd_r[4];
-        let v11_657 = -v11_656;
-        let v11_658 = v11_c553 * v11_657;
-        let v11_659 = v11_c257 * v11_658;
-        let v11_661 = Self::__fma(-(v11_s257), v11_613, -v11_659);
-        let v11_663 = v11_s553 * v11_657;
-        let v11_665 = Self::__fma(v11_c51, v11_661, v11_s51 * v11_663);
-        let v11_668 = v11_c51 * v11_663;
-        let v11_669 = Self::__fma(v11_s51, v11_661, -v11_668);
-        let v11_673 = Self::__fma(v11_s51, v11_646, v11_c51 * v11_650);
-        let v11_674 = v11_c1 * v11_673;
-        let v11_675 = Self::__fma(
-            0.5,
-            v11_654 + v11_674,
-            Self::__fma(v11_c1, v11_669, v11_s1 * v11_665),
-        );
-        let v11_678 = Self::__fma(-(v11_s553), v11_262, v11_c553 * v11_316);
-        let v11_682 = Self::__fma(v11_s553, v11_678, v11_615);
-        let v11_687 = Self::__fma(v11_c553, v11_678, -v11_617);
-        let v11_689 = Self::__fma(v11_349, v11_687, -(v11_s51) * v11_682);
-        let v11_693 = Self::__fma(v11_318, v11_687, v11_c51 * v11_682);
-        let v11_695 = v11_558 * v11_569;
-        let v11_696 = v11_626 - v11_695;
-        let v11_697 = (-2.0) * v11_696;
-        let v11_703 = Self::__fma(v11_s553, v11_280, -(v11_c553) * v11_488);
-        let v11_704 = Self::__fma(qd[4], v11_562, v11_703);
-        let v11_705 = Self::__fma(qd_r[4], v11_586, v11_704);
-        let v11_708 = v11_589 + v11_582;
-        let v11_709 = v11_708 + v11_705;
-        let v11_710 = -v11_709;
-        let v11_712 = v11_642 + v11_578;
-        let v11_715 = Self::__fma(v11_c553, v11_710, -(v11_s553) * v11_712);
-        let v11_717 = Self::__fma(v11_c257, v11_715, -(v11_s257) * v11_697);
-        let v11_721 = Self::__fma(v11_s553, v11_710, v11_c553 * v11_712);
-        let v11_724 = Self::__fma(v11_c51, v11_717, -(v11_s51) * v11_721);
-        let v11_725 = v11_s1 * v11_724;
-        let v11_728 = Self::__fma(v11_s51, v11_717, v11_c51 * v11_721);
-        let v11_729 = v11_c1 * v11_728;
-        let v11_730 = Self::__fma(
-            0.5,
-            v11_725 + v11_729,
-            Self::__fma(v11_c1, v11_693, v11_s1 * v11_689),
-        );
-        let v11_731 = v11_c257 * v11_663;
-        let v11_732 = v11_s257 * v11_678;
-        let v11_733 = v11_731 - v11_732;
-        let v11_735 = v11_c51 * v11_658;
-        let v11_736 = Self::__fma(v11_s51, v11_733, -v11_735);
-        let v11_738 = Self::__fma((-2.0), v11_695, 2.0 * v11_627);
-        let v11_740 = v11_632 - v11_373;
-        let v11_742 = Self::__fma(-(v11_s553), v11_740, v11_c553 * v11_738);
-        let v11_744 = v11_705 - v11_708;
-        let v11_745 = -v11_744;
-        let v11_747 = Self::__fma(-(v11_s257), v11_745, v11_c257 * v11_742);
-        let v11_751 = Self::__fma(v11_c553, v11_740, v11_s553 * v11_738);
-        let v11_754 = Self::__fma(v11_c51, v11_747, -(v11_s51) * v11_751);
-        let v11_755 = v11_s1 * v11_754;
-        let v11_758 = Self::__fma(v11_c51, v11_733, v11_s51 * v11_658);
-        let v11_762 = Self::__fma(v11_s51, v11_747, v11_c51 * v11_751);
-        let v11_763 = v11_c1 * v11_762;
-        let v11_764 = Self::__fma(
-            0.5,
-            v11_755 + v11_763,
-            Self::__fma(v11_s1, v11_758, v11_c1 * v11_736),
-        );
-        let v11_765 = Self::__fma((-0.4318), v11_389, -v11_519);
-        let v11_767 = Self::__fma(
-            (-0.15005),
-            v11_467,
-            Self::__fma((-0.8636), v11_508, Self::__fma(0.0203, v11_470, -v11_466)),
-        );
-        let v11_769 = Self::__fma(v11_s553, v11_765, -(v11_c553) * v11_767);
-        let v11_772 = Self::__fma((-2.0), v11_695, (-2.0) * v11_627);
-        let v11_774 = Self::__fma(v11_s553, v11_633, -(v11_c553) * v11_772);
-        let v11_775 = Self::__fma((-0.4318), v11_774, v11_769);
-        let v11_777 = Self::__fma((-0.4318), v11_340, -v11_450);
-        let v11_779 = Self::__fma(0.4318, v11_709, -(v11_s553) * v11_777);
-        let v11_783 = Self::__fma(v11_c553, v11_633, v11_s553 * v11_772);
-        let v11_784 = Self::__fma(
-            v11_c257,
-            v11_779,
-            Self::__fma(-(v11_s257), v11_775, (-0.15005) * v11_783),
-        );
-        let v11_786 = v11_c553 * v11_777;
-        let v11_787 = -v11_774;
-        let v11_790 = Self::__fma(-(v11_s257), v11_710, v11_c257 * v11_787);
-        let v11_793 = Self::__fma(v11_c257, v11_710, v11_s257 * v11_787);
-        let v11_794 = Self::__fma(
-            0.0203,
-            v11_793,
-            Self::__fma(0.15005, v11_790, v11_786),
-        );
-        let v11_796 = Self::__fma(
-            v11_c51,
-            v11_794,
-            Self::__fma(v11_s51, v11_784, 0.4318 * v11_793),
-        );
-        let v11_797 = v11_c1 * v11_796;
-        let v11_800 = Self::__fma(-(v11_s51), v11_794, v11_c51 * v11_784);
-        let v11_801 = v11_s1 * v11_800;
-        let v11_802 = v11_c257 * v11_678;
-        let v11_803 = v11_s257 * v11_663;
-        let v11_804 = v11_802 - v11_803;
-        let v11_805 = -v11_732 - v11_731;
-        let v11_806 = Self::__fma((-0.4318), v11_262, -v11_430);
-        let v11_807 = v11_c553 * v11_806;
-        let v11_808 = Self::__fma(
-            0.15005,
-            v11_805,
-            Self::__fma(0.0203, v11_804, v11_807),
-        );
-        let v11_811 = Self::__fma(-(v11_s553), v11_806, (-0.4318) * v11_678);
-        let v11_815 = Self::__fma(0.4318, v11_358, v11_543);
-        let v11_818 = Self::__fma(v11_s553, v11_815, -(v11_c553) * v11_419);
-        let v11_819 = Self::__fma((-0.4318), v11_663, v11_818);
-        let v11_821 = Self::__fma(
-            -(v11_s257),
-            v11_819,
-            Self::__fma(v11_c257, v11_811, (-0.15005) * v11_658),
-        );
-        let v11_823 = Self::__fma(
-            v11_s51,
-            v11_821,
-            Self::__fma(v11_c51, v11_808, 0.4318 * v11_804),
-        );
-        let v11_827 = Self::__fma(v11_c51, v11_821, -(v11_s51) * v11_808);
-        let v11_829 = Self::__fma(
-            0.5,
-            v11_797 + v11_801,
-            Self::__fma(v11_c1, v11_823, v11_s1 * v11_827),
-        );
-        let v11_830 = v11_s257 * v11_657;
-        let v11_834 = Self::__fma(
-            v11_c553,
-            v11_640,
-            Self::__fma(v11_c553, v11_638, v11_591),
-        );
-        let v11_836 = -v11_373;
-        let v11_838 = Self::__fma(-(v11_s257), v11_836, v11_c257 * v11_834);
-        let v11_842 = Self::__fma(v11_s553, v11_638, -v11_601);
-        let v11_843 = Self::__fma(v11_s553, v11_640, v11_842);
-        let v11_846 = Self::__fma(v11_s51, v11_838, v11_c51 * v11_843);
-        let v11_847 = v11_c1 * v11_846;
-        let v11_851 = Self::__fma(v11_c51, v11_838, -(v11_s51) * v11_843);
-        let v11_852 = v11_s1 * v11_851;
-        let v11_853 = Self::__fma(
-            0.5,
-            v11_847 + v11_852,
-            Self::__fma(v11_79, v11_830, v11_81 * v11_830),
-        );
-        let v11_854 = v11_s257 * v11_658;
-        let v11_855 = -v11_613;
-        let v11_857 = Self::__fma(v11_c257, v11_855, -v11_854);
-        let v11_860 = Self::__fma(v11_c553, v11_815, v11_s553 * v11_419);
-        let v11_861 = Self::__fma((-0.4318), v11_658, v11_860);
-        let v11_863 = Self::__fma(0.4318, v11_262, v11_430);
-        let v11_865 = Self::__fma(v11_c553, v11_863, (-0.4318) * v11_855);
-        let v11_867 = Self::__fma(
-            -(v11_s257),
-            v11_861,
-            Self::__fma(v11_c257, v11_865, 0.15005 * v11_663),
-        );
-        let v11_869 = v11_s553 * v11_863;
-        let v11_871 = Self::__fma(-(v11_s257), v11_855, -v11_659);
-        let v11_872 = Self::__fma(
-            0.15005,
-            v11_871,
-            Self::__fma(0.0203, v11_857, v11_869),
-        );
-        let v11_874 = Self::__fma(
-            v11_s51,
-            v11_867,
-            Self::__fma(v11_c51, v11_872, 0.4318 * v11_857),
-        );
-        let v11_876 = Self::__fma(0.4318, v11_340, v11_450);
-        let v11_878 = Self::__fma(0.4318, v11_712, v11_c553 * v11_876);
-        let v11_882 = Self::__fma(v11_c553, v11_765, v11_s553 * v11_767);
-        let v11_883 = -v11_586;
-        let v11_885 = -v11_562;
-        let v11_887 = Self::__fma(
-            -(v11_558),
-            v11_885,
-            Self::__fma(-(v11_569), v11_883, -v11_373),
-        );
-        let v11_891 = Self::__fma(
-            v11_586,
-            v11_885,
-            Self::__fma(v11_562, v11_883, (-2.0) * v11_627),
-        );
-        let v11_893 = Self::__fma(v11_c553, v11_887, -(v11_s553) * v11_891);
-        let v11_894 = Self::__fma(0.4318, v11_893, v11_882);
-        let v11_898 = Self::__fma(v11_s553, v11_887, v11_c553 * v11_891);
-        let v11_899 = Self::__fma(
-            v11_c257,
-            v11_878,
-            Self::__fma(-(v11_s257), v11_894, (-0.15005) * v11_898),
-        );
-        let v11_901 = v11_s553 * v11_876;
-        let v11_902 = -v11_712;
-        let v11_906 = Self::__fma(v11_s257, v11_902, -(v11_c257) * v11_893);
-        let v11_909 = Self::__fma(v11_c257, v11_902, v11_s257 * v11_893);
-        let v11_910 = Self::__fma(
-            0.0203,
-            v11_909,
-            Self::__fma((-0.15005), v11_906, v11_901),
-        );
-        let v11_912 = Self::__fma(
-            v11_c51,
-            v11_910,
-            Self::__fma(v11_s51, v11_899, 0.4318 * v11_909),
-        );
-        let v11_913 = v11_c1 * v11_912;
-        let v11_916 = Self::__fma(v11_c51, v11_867, -(v11_s51) * v11_872);
-        let v11_920 = Self::__fma(-(v11_s51), v11_910, v11_c51 * v11_899);
-        let v11_921 = v11_s1 * v11_920;
-        let v11_922 = Self::__fma(
-            0.5,
-            v11_921 + v11_913,
-            Self::__fma(v11_c1, v11_874, v11_s1 * v11_916),
-        );
-        let v11_928 = Self::__fma(v11_c923, v11_613, -(v11_s923) * v11_657);
-        let v11_930 = v11_s553 * v11_c923;
-        let v11_931 = v11_930 * v11_928;
-        let v11_933 = v11_c553 * v11_c923;
-        let v11_934 = v11_933 * v11_928;
-        let v11_936 = v11_s923 * v11_928;
-        let v11_938 = Self::__fma(-(v11_s257), v11_936, v11_c257 * v11_934);
-        let v11_940 = Self::__fma(v11_s51, v11_938, v11_c51 * v11_931);
-        let v11_944 = Self::__fma(v11_c51, v11_938, -(v11_s51) * v11_931);
-        let v11_948 = Self::__fma(v11_s923, v11_586, v11_c923 * v11_581);
-        let v11_949 = -v11_948;
-        let v11_957 = Self::__fma(v11_s923, v11_562, v11_c923 * v11_588);
-        let v11_958 = -v11_957;
-        let v11_960 = Self::__fma(v11_c923, v11_578, qd[5] * v11_958);
-        let v11_961 = Self::__fma(v11_s923, v11_836, v11_960);
-        let v11_962 = Self::__fma(qd_r[5], v11_949, v11_961);
-        let v11_967 = Self::__fma(v11_c923, v11_586, -(v11_s923) * v11_581);
-        let v11_968 = qd_r[5] + v11_569;
-        let v11_970 = v11_968 * v11_967;
-        let v11_972 = qd[5] + v11_558;
-        let v11_976 = Self::__fma(v11_c923, v11_562, -(v11_s923) * v11_588);
-        let v11_977 = v11_972 * v11_976;
-        let v11_979 = Self::__fma(v11_c923, v11_977, v11_c923 * v11_970);
-        let v11_980 = Self::__fma(v11_s923, v11_962, v11_979);
-        let v11_983 = v11_976 * v11_949;
-        let v11_988 = Self::__fma(v11_s923, v11_970, v11_s923 * v11_977);
-        let v11_989 = Self::__fma(v11_c923, v11_962, -v11_988);
-        let v11_991 = v11_967 * v11_958;
-        let v11_993 = Self::__fma(
-            v11_c553,
-            v11_989,
-            Self::__fma(v11_s553, v11_991, v11_s553 * v11_983),
-        );
-        let v11_995 = Self::__fma(v11_c257, v11_993, -(v11_s257) * v11_980);
-        let v11_1000 = Self::__fma(-(v11_s553), v11_989, v11_c553 * v11_991);
-        let v11_1001 = Self::__fma(v11_c553, v11_983, v11_1000);
-        let v11_1002 = -v11_1001;
-        let v11_1004 = Self::__fma(v11_c51, v11_1002, v11_s51 * v11_995);
-        let v11_1005 = v11_c1 * v11_1004;
-        let v11_1008 = Self::__fma(-(v11_s51), v11_1002, v11_c51 * v11_995);
-        let v11_1009 = v11_s1 * v11_1008;
-        let v11_1010 = Self::__fma(
-            0.5,
-            v11_1005 + v11_1009,
-            Self::__fma(v11_s1, v11_944, v11_c1 * v11_940),
-        );
-        let v11_1011 = v11_976 * v11_967;
-        let v11_1012 = v11_949 * v11_958;
-        let v11_1013 = v11_1011 - v11_1012;
-        let v11_1014 = 2.0 * v11_1013;
-        let v11_1018 = v11_970 + v11_977;
-        let v11_1023 = Self::__fma(v11_s923, v11_578, qd[5] * v11_976);
-        let v11_1024 = Self::__fma(qd_r[5], v11_967, v11_1023);
-        let v11_1025 = Self::__fma(v11_c923, v11_836, -v11_1024);
-        let v11_1026 = v11_1018 - v11_1025;
-        let v11_1027 = -v11_1026;
-        let v11_1029 = v11_968 * v11_949;
-        let v11_1031 = v11_972 * v11_958;
-        let v11_1033 = v11_1029 + v11_1031;
-        let v11_1034 = v11_1033 + v11_962;
-        let v11_1036 = Self::__fma(v11_c923, v11_1027, -(v11_s923) * v11_1034);
-        let v11_1038 = Self::__fma(v11_s553, v11_1036, v11_c553 * v11_1014);
-        let v11_1043 = Self::__fma(v11_s923, v11_1027, v11_c923 * v11_1034);
-        let v11_1048 = Self::__fma(v11_c553, v11_1036, -(v11_s553) * v11_1014);
-        let v11_1050 = Self::__fma(v11_c257, v11_1048, -(v11_s257) * v11_1043);
-        let v11_1052 = Self::__fma(v11_s51, v11_1050, v11_c51 * v11_1038);
-        let v11_1053 = v11_c1 * v11_1052;
-        let v11_1057 = Self::__fma(v11_s923, v11_613, v11_c923 * v11_657);
-        let v11_1058 = -v11_1057;
-        let v11_1060 = Self::__fma(v11_s923, v11_1058, v11_c923 * v11_928);
-        let v11_1064 = Self::__fma(v11_c923, v11_1058, -v11_936);
-        let v11_1065 = v11_c553 * v11_1064;
-        let v11_1067 = Self::__fma(v11_c257, v11_1065, -(v11_s257) * v11_1060);
-        let v11_1069 = v11_s553 * v11_1064;
-        let v11_1071 = Self::__fma(v11_s51, v11_1067, v11_c51 * v11_1069);
-        let v11_1075 = Self::__fma(v11_c51, v11_1050, -(v11_s51) * v11_1038);
-        let v11_1076 = v11_s1 * v11_1075;
-        let v11_1079 = Self::__fma(v11_c51, v11_1067, -(v11_s51) * v11_1069);
-        let v11_1081 = Self::__fma(
-            0.5,
-            v11_1053 + v11_1076,
-            Self::__fma(v11_s1, v11_1079, v11_c1 * v11_1071),
-        );
-        let v11_1082 = v11_972 * v11_968;
-        let v11_1083 = 2.0 * (v11_1082 - v11_1011);
-        let v11_1087 = v11_991 + v11_983;
-        let v11_1088 = v11_1087 - v11_705;
-        let v11_1090 = Self::__fma(v11_s923, v11_1088, v11_c923 * v11_1083);
-        let v11_1093 = v11_962 - v11_1033;
-        let v11_1098 = Self::__fma(v11_c923, v11_1088, -(v11_s923) * v11_1083);
-        let v11_1100 = Self::__fma(-(v11_s553), v11_1093, v11_c553 * v11_1098);
-        let v11_1102 = Self::__fma(v11_c257, v11_1100, -(v11_s257) * v11_1090);
-        let v11_1106 = Self::__fma(v11_c553, v11_1093, v11_s553 * v11_1098);
-        let v11_1109 = Self::__fma(v11_s51, v11_1102, v11_c51 * v11_1106);
-        let v11_1110 = v11_c1 * v11_1109;
-        let v11_1113 = Self::__fma(v11_c51, v11_1102, -(v11_s51) * v11_1106);
-        let v11_1114 = v11_s1 * v11_1113;
-        let v11_1116 = qdd_r[5] + v11_678;
-        let v11_1118 = v11_s923 * v11_1116;
-        let v11_1120 = v11_s553 * v11_928;
-        let v11_1122 = Self::__fma(v11_933, v11_1116, -v11_1120);
-        let v11_1124 = Self::__fma(v11_c257, v11_1122, -(v11_s257) * v11_1118);
-        let v11_1126 = v11_c553 * v11_928;
-        let v11_1128 = Self::__fma(v11_930, v11_1116, v11_1126);
-        let v11_1131 = Self::__fma(v11_s51, v11_1124, v11_c51 * v11_1128);
-        let v11_1135 = Self::__fma(v11_c51, v11_1124, -(v11_s51) * v11_1128);
-        let v11_1137 = Self::__fma(
-            0.5,
-            v11_1110 + v11_1114,
-            Self::__fma(v11_s1, v11_1135, v11_c1 * v11_1131),
-        );
-        let v11_1138 = v11_1087 + v11_705;
-        let v11_1139 = -v11_1138;
-        let v11_1141 = Self::__fma(2.0, v11_1012, (-2.0) * v11_1082);
-        let v11_1143 = Self::__fma(-(v11_s923), v11_1139, v11_c923 * v11_1141);
-        let v11_1145 = v11_1018 + v11_1025;
-        let v11_1148 = Self::__fma(-(v11_s553), v11_1145, v11_c553 * v11_1143);
-        let v11_1152 = Self::__fma(v11_c923, v11_1139, v11_s923 * v11_1141);
-        let v11_1155 = Self::__fma(v11_c257, v11_1148, -(v11_s257) * v11_1152);
-        let v11_1159 = Self::__fma(v11_c553, v11_1145, v11_s553 * v11_1143);
-        let v11_1162 = Self::__fma(v11_c51, v11_1155, -(v11_s51) * v11_1159);
-        let v11_1163 = v11_s1 * v11_1162;
-        let v11_1166 = Self::__fma(v11_s51, v11_1155, v11_c51 * v11_1159);
-        let v11_1167 = v11_c1 * v11_1166;
-        let v11_1168 = v11_c553 * v11_1118;
-        let v11_1170 = Self::__fma(-(v11_s553), v11_1058, -v11_1168);
-        let v11_1172 = v11_c923 * v11_1116;
-        let v11_1173 = v11_s257 * v11_1172;
-        let v11_1174 = Self::__fma(v11_c257, v11_1170, -v11_1173);
-        let v11_1176 = v11_s553 * v11_1118;
-        let v11_1178 = Self::__fma(-(v11_c553), v11_1058, v11_1176);
-        let v11_1179 = -v11_1178;
-        let v11_1181 = Self::__fma(v11_s51, v11_1174, v11_c51 * v11_1179);
-        let v11_1185 = Self::__fma(v11_c51, v11_1174, -(v11_s51) * v11_1179);
-        let v11_1187 = Self::__fma(
-            0.5,
-            v11_1163 + v11_1167,
-            Self::__fma(v11_s1, v11_1185, v11_c1 * v11_1181),
-        );
-        let v11_1188 = v11_s553 * v11_1116;
-        let v11_1190 = v11_c553 * v11_1116;
-        let v11_1192 = Self::__fma(v11_c51, v11_1190, -(v11_318) * v11_1188);
-        let v11_1196 = Self::__fma(
-            v11_c923,
-            v11_1031,
-            Self::__fma(v11_c923, v11_1029, v11_988),
-        );
-        let v11_1198 = -v11_705;
-        let v11_1200 = Self::__fma(-(v11_s553), v11_1198, v11_c553 * v11_1196);
-        let v11_1204 = Self::__fma(v11_s923, v11_1031, -v11_979);
-        let v11_1205 = Self::__fma(v11_s923, v11_1029, v11_1204);
-        let v11_1208 = Self::__fma(v11_c257, v11_1200, -(v11_s257) * v11_1205);
-        let v11_1212 = Self::__fma(v11_c553, v11_1198, v11_s553 * v11_1196);
-        let v11_1215 = Self::__fma(v11_c51, v11_1208, -(v11_s51) * v11_1212);
-        let v11_1216 = v11_s1 * v11_1215;
-        let v11_1219 = Self::__fma(-(v11_349), v11_1188, -(v11_s51) * v11_1190);
-        let v11_1223 = Self::__fma(v11_s51, v11_1208, v11_c51 * v11_1212);
-        let v11_1224 = v11_c1 * v11_1223;
-        let v11_1225 = Self::__fma(
-            0.5,
-            v11_1216 + v11_1224,
-            Self::__fma(v11_s1, v11_1219, v11_c1 * v11_1192),
-        );
-        let v11_1230 = Self::__fma(-(v11_s923), v11_860, v11_c923 * v11_806);
-        let v11_1234 = v11_s923 * v11_818;
-        let v11_1236 = Self::__fma(
-            -(v11_s553),
-            v11_1230,
-            Self::__fma(-(v11_c553), v11_1234, (-0.4318) * v11_1172),
-        );
-        let v11_1240 = Self::__fma(-(v11_s553), v11_1057, -v11_1168);
-        let v11_1241 = v11_c923 * v11_818;
-        let v11_1242 = Self::__fma(0.4318, v11_1240, v11_1241);
-        let v11_1245 = Self::__fma(v11_c553, v11_1057, -v11_1176);
-        let v11_1246 = Self::__fma(
-            v11_c257,
-            v11_1236,
-            Self::__fma(-(v11_s257), v11_1242, (-0.15005) * v11_1245),
-        );
-        let v11_1249 = v11_c257 * v11_1172;
-        let v11_1250 = Self::__fma(v11_s257, v11_1240, v11_1249);
-        let v11_1252 = Self::__fma(v11_c257, v11_1240, -v11_1173);
-        let v11_1255 = Self::__fma(-(v11_c553), v11_1230, v11_s553 * v11_1234);
-        let v11_1256 = Self::__fma(
-            0.0203,
-            v11_1250,
-            Self::__fma(0.15005, v11_1252, -v11_1255),
-        );
-        let v11_1258 = Self::__fma(
-            v11_c51,
-            v11_1256,
-            Self::__fma(v11_s51, v11_1246, 0.4318 * v11_1250),
-        );
-        let v11_1262 = Self::__fma(-(v11_s51), v11_1256, v11_c51 * v11_1246);
-        let v11_1265 = v11_s923 * v11_769;
-        let v11_1270 = Self::__fma(-(v11_s923), v11_882, v11_c923 * v11_777);
-        let v11_1273 = Self::__fma(-(v11_c553), v11_1270, v11_s553 * v11_1265);
-        let v11_1280 = Self::__fma(
-            -(v11_957),
-            v11_967,
-            Self::__fma(-(v11_976), v11_948, -v11_705),
-        );
-        let v11_1284 = Self::__fma(
-            v11_948,
-            v11_958,
-            Self::__fma(v11_957, v11_949, (-2.0) * v11_1082),
-        );
-        let v11_1286 = Self::__fma(-(v11_s923), v11_1280, v11_c923 * v11_1284);
-        let v11_1288 = Self::__fma(v11_s553, v11_1026, -(v11_c553) * v11_1286);
-        let v11_1289 = -v11_1288;
-        let v11_1293 = Self::__fma(v11_c923, v11_1280, v11_s923 * v11_1284);
-        let v11_1296 = Self::__fma(v11_c257, v11_1289, -(v11_s257) * v11_1293);
-        let v11_1299 = Self::__fma(v11_s257, v11_1289, v11_c257 * v11_1293);
-        let v11_1300 = Self::__fma(
-            0.0203,
-            v11_1299,
-            Self::__fma(0.15005, v11_1296, -v11_1273),
-        );
-        let v11_1302 = v11_c923 * v11_769;
-        let v11_1303 = Self::__fma((-0.4318), v11_1288, v11_1302);
-        let v11_1307 = Self::__fma(
-            (-0.4318),
-            v11_1293,
-            Self::__fma(-(v11_s553), v11_1270, -(v11_c553) * v11_1265),
-        );
-        let v11_1311 = Self::__fma(v11_c553, v11_1026, v11_s553 * v11_1286);
-        let v11_1312 = Self::__fma(
-            -(v11_s257),
-            v11_1303,
-            Self::__fma((-0.15005), v11_1311, v11_c257 * v11_1307),
-        );
-        let v11_1314 = Self::__fma(-(v11_s51), v11_1300, v11_c51 * v11_1312);
-        let v11_1315 = v11_s1 * v11_1314;
-        let v11_1318 = Self::__fma(
-            v11_c51,
-            v11_1300,
-            Self::__fma(v11_s51, v11_1312, 0.4318 * v11_1299),
-        );
-        let v11_1319 = v11_c1 * v11_1318;
-        let v11_1320 = Self::__fma(
-            0.5,
-            v11_1315 + v11_1319,
-            Self::__fma(v11_s1, v11_1262, v11_c1 * v11_1258),
-        );
-        let v11_1323 = Self::__fma(v11_c923, v11_860, v11_s923 * v11_806);
-        let v11_1324 = -v11_1323;
-        let v11_1326 = -v11_1116;
-        let v11_1327 = v11_s923 * v11_1326;
-        let v11_1329 = -v11_818;
-        let v11_1331 = Self::__fma(
-            -(v11_s553),
-            v11_1324,
-            Self::__fma(v11_933, v11_1329, (-0.4318) * v11_1327),
-        );
-        let v11_1334 = Self::__fma(v11_930, v11_1326, v11_1126);
-        let v11_1335 = v11_s923 * v11_1329;
-        let v11_1337 = Self::__fma(v11_933, v11_1326, -v11_1120);
-        let v11_1338 = Self::__fma(0.4318, v11_1337, v11_1335);
-        let v11_1340 = Self::__fma(
-            v11_c257,
-            v11_1331,
-            Self::__fma(-(v11_s257), v11_1338, (-0.15005) * v11_1334),
-        );
-        let v11_1344 = Self::__fma(v11_c257, v11_1337, -(v11_s257) * v11_1327);
-        let v11_1347 = Self::__fma(v11_s257, v11_1337, v11_c257 * v11_1327);
-        let v11_1350 = Self::__fma(v11_c553, v11_1324, v11_930 * v11_1329);
-        let v11_1351 = Self::__fma(
-            0.0203,
-            v11_1347,
-            Self::__fma(0.15005, v11_1344, v11_1350),
-        );
-        let v11_1353 = Self::__fma(
-            v11_c51,
-            v11_1351,
-            Self::__fma(v11_s51, v11_1340, 0.4318 * v11_1347),
-        );
-        let v11_1357 = Self::__fma(-(v11_s51), v11_1351, v11_c51 * v11_1340);
-        let v11_1361 = Self::__fma(v11_c923, v11_882, v11_s923 * v11_777);
-        let v11_1362 = -v11_1361;
-        let v11_1364 = -v11_769;
-        let v11_1366 = -v11_968;
-        let v11_1368 = -v11_972;
-        let v11_1370 = Self::__fma(
-            (-2.0),
-            v11_1011,
-            Self::__fma(v11_968, v11_1368, v11_972 * v11_1366),
-        );
-        let v11_1374 = Self::__fma(v11_s923, v11_1138, v11_c923 * v11_1370);
-        let v11_1375 = Self::__fma(
-            (-0.4318),
-            v11_1374,
-            Self::__fma(-(v11_s553), v11_1362, v11_933 * v11_1364),
-        );
-        let v11_1377 = v11_s923 * v11_1364;
-        let v11_1380 = Self::__fma(
-            -(v11_1366),
-            v11_949,
-            Self::__fma(-(v11_1368), v11_958, v11_962),
-        );
-        let v11_1384 = Self::__fma(v11_c923, v11_1138, -(v11_s923) * v11_1370);
-        let v11_1386 = Self::__fma(v11_s553, v11_1380, -(v11_c553) * v11_1384);
-        let v11_1387 = Self::__fma((-0.4318), v11_1386, v11_1377);
-        let v11_1391 = Self::__fma(v11_c553, v11_1380, v11_s553 * v11_1384);
-        let v11_1392 = Self::__fma(
-            -(v11_s257),
-            v11_1387,
-            Self::__fma((-0.15005), v11_1391, v11_c257 * v11_1375),
-        );
-        let v11_1396 = Self::__fma(v11_c553, v11_1362, v11_930 * v11_1364);
-        let v11_1399 = -v11_1386;
-        let v11_1401 = Self::__fma(-(v11_c257), v11_1399, v11_s257 * v11_1374);
-        let v11_1404 = Self::__fma(v11_s257, v11_1399, v11_c257 * v11_1374);
-        let v11_1405 = Self::__fma(
-            0.0203,
-            v11_1404,
-            Self::__fma((-0.15005), v11_1401, v11_1396),
-        );
-        let v11_1407 = Self::__fma(
-            v11_c51,
-            v11_1405,
-            Self::__fma(v11_s51, v11_1392, 0.4318 * v11_1404),
-        );
-        let v11_1408 = v11_c1 * v11_1407;
-        let v11_1411 = Self::__fma(-(v11_s51), v11_1405, v11_c51 * v11_1392);
-        let v11_1412 = v11_s1 * v11_1411;
-        let v11_1413 = Self::__fma(
-            0.5,
-            v11_1408 + v11_1412,
-            Self::__fma(v11_c1, v11_1353, v11_s1 * v11_1357),
-        );
-        let v11_1414 = v11_s1 * v11_31;
-        let v11_1415 = -(v11_1414);
-        let v11_1416 = v11_28 - v11_37;
-        let v11_1420 = Self::__fma(
-            0.8636,
-            v11_1414,
-            Self::__fma(9.81, v11_c1, 0.8636 * qdd_r[1]),
-        );
-        let v11_1421 = Self::__fma((-0.4318), v11_1416, (-9.81) * v11_s1);
-        let v11_1422 = (-0.5) * v11_470;
-        let v11_1423 = Self::__fma((-0.5), v11_467, -v11_108);
-        let v11_1424 = v11_113 - v11_179;
-        let v11_1425 = Self::__fma(0.5, v11_145, Self::__fma((-0.5), v11_148, -v11_164));
-        let v11_1426 = Self::__fma((-2.0), v11_179, (-2.0) * v11_114);
-        let v11_1427 = v11_s51 * v11_1426;
-        let v11_1428 = v11_125 + v11_470;
-        let v11_1429 = Self::__fma(
-            (-0.075025),
-            v11_467,
-            Self::__fma(
-                0.2159,
-                v11_1427 + v11_131,
-                Self::__fma(
-                    0.0203,
-                    v11_1428,
-                    Self::__fma(
-                        (-0.5),
-                        v11_466,
-                        Self::__fma(0.4318, v11_191 + v11_471, -v11_536),
-                    ),
-                ),
-            ),
-        );
-        let v11_1430 = v11_s51 * v11_246;
-        let v11_1431 = v11_s51 * v11_244;
-        let v11_1432 = Self::__fma((-2.0), v11_114, v11_241);
-        let v11_1433 = v11_c51 * v11_1432;
-        let v11_1434 = Self::__fma(
-            (-0.2159),
-            v11_1430 + v11_1431 - v11_1433,
-            Self::__fma(
-                0.075025,
-                v11_145,
-                Self::__fma(
-                    0.5,
-                    v11_445,
-                    Self::__fma(
-                        0.01015,
-                        v11_241,
-                        Self::__fma(
-                            (-0.0203),
-                            v11_180,
-                            Self::__fma((-0.4318), v11_198 + v11_439, -v11_428),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v11_1435 = v11_s257 * v11_280;
-        let v11_1438 = Self::__fma(v11_c257, v11_297, v11_c257 * v11_289);
-        let v11_1439 = Self::__fma(
-            (-0.5),
-            v11_1435,
-            Self::__fma((-0.5), v11_1438, -v11_355),
-        );
-        let v11_1440 = v11_s257 * v11_327;
-        let v11_1441 = v11_c257 * v11_331;
-        let v11_1442 = Self::__fma(
-            (-0.5),
-            v11_1440,
-            Self::__fma(0.5, v11_1441, -v11_404),
-        );
-        let v11_1443 = v11_s257 * v11_377;
-        let v11_1446 = Self::__fma(-(v11_s257), v11_358, -v11_264);
-        let v11_1447 = v11_c257 * v11_366;
-        let v11_1448 = Self::__fma(0.5, v11_1447 - v11_1443, -v11_1446);
-        let v11_1449 = v11_c257 * v11_392;
-        let v11_1450 = v11_s257 * v11_394;
-        let v11_1451 = Self::__fma(
-            0.5,
-            v11_1449,
-            Self::__fma((-0.5), v11_1450, v11_540),
-        );
-        let v11_1452 = -v11_478;
-        let v11_1453 = v11_c51 * v11_1452;
-        let v11_1455 = v11_s51 * v11_463;
-        let v11_1456 = v11_c257 * v11_473;
-        let v11_1458 = Self::__fma(-(v11_c257), v11_419, 0.4318 * v11_423);
-        let v11_1460 = Self::__fma(v11_s51, v11_423, -v11_410);
-        let v11_1461 = Self::__fma(
-            0.2159,
-            v11_1453,
-            Self::__fma(
-                (-0.01015),
-                v11_478,
-                Self::__fma(
-                    (-0.5),
-                    v11_1456,
-                    Self::__fma(
-                        0.2159,
-                        v11_1455,
-                        Self::__fma(
-                            (-0.2159),
-                            v11_462,
-                            Self::__fma(
-                                0.4318,
-                                v11_1460,
-                                Self::__fma((-0.0203), v11_358, -v11_1458),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v11_1462 = v11_s257 * v11_337;
-        let v11_1463 = v11_s257 * v11_335;
-        let v11_1464 = (-0.5) * (v11_1462 + v11_1463 - v11_1438);
-        let v11_1466 = v11_s51 * v11_523;
-        let v11_1468 = Self::__fma(v11_c51, v11_535, v11_319);
-        let v11_1469 = -v11_366;
-        let v11_1470 = v11_c51 * v11_1469;
-        let v11_1472 = Self::__fma(v11_s257, v11_536, 0.4318 * v11_540);
-        let v11_1473 = v11_s257 * v11_509;
-        let v11_1474 = Self::__fma(
-            0.2159,
-            v11_1470 - v11_520 + v11_1466,
-            Self::__fma(
-                (-0.01015),
-                v11_366,
-                Self::__fma(
-                    (-0.5),
-                    v11_1473,
-                    Self::__fma(
-                        0.4318,
-                        v11_1468,
-                        Self::__fma(0.0203, v11_535, -v11_1472),
-                    ),
-                ),
-            ),
-        );
-        let v11_1476 = v11_c257 * v11_564;
-        let v11_1477 = v11_c257 * v11_594;
-        let v11_1478 = v11_s257 * v11_592;
-        let v11_1479 = Self::__fma(
-            (-0.5),
-            v11_1478,
-            Self::__fma(
-                (-0.5),
-                v11_1477,
-                Self::__fma((-0.5), v11_1476, -(v11_s257) * v11_615),
-            ),
-        );
-        let v11_1480 = v11_c257 * v11_643;
-        let v11_1482 = Self::__fma(v11_c257, v11_613, -v11_854);
-        let v11_1483 = v11_s257 * v11_636;
-        let v11_1484 = Self::__fma(
-            (-0.5),
-            v11_1480,
-            Self::__fma((-0.5), v11_1483, -v11_1482),
-        );
-        let v11_1485 = v11_c257 * v11_697;
-        let v11_1486 = v11_s257 * v11_715;
-        let v11_1488 = Self::__fma(
-            (-0.5),
-            v11_1486,
-            Self::__fma((-0.5), v11_1485, -(v11_s257) * v11_687),
-        );
-        let v11_1489 = v11_c257 * v11_745;
-        let v11_1490 = v11_802 + v11_803;
-        let v11_1491 = v11_s257 * v11_742;
-        let v11_1492 = Self::__fma(
-            (-0.5),
-            v11_1489,
-            Self::__fma((-0.5), v11_1491, -v11_1490),
-        );
-        let v11_1494 = v11_s51 * v11_790;
-        let v11_1496 = v11_c51 * v11_783;
-        let v11_1498 = Self::__fma(v11_s51, v11_805, v11_735);
-        let v11_1501 = Self::__fma(v11_c257, v11_819, v11_s257 * v11_811);
-        let v11_1504 = Self::__fma(v11_s257, v11_779, v11_c257 * v11_775);
-        let v11_1505 = Self::__fma(
-            0.2159,
-            v11_1496 + v11_1494,
-            Self::__fma(
-                (-0.5),
-                v11_1504,
-                Self::__fma(
-                    0.01015,
-                    v11_783,
-                    Self::__fma(
-                        0.4318,
-                        v11_1498,
-                        Self::__fma(0.0203, v11_658, -v11_1501),
-                    ),
-                ),
-            ),
-        );
-        let v11_1507 = v11_c257 * v11_836;
-        let v11_1508 = v11_s257 * v11_834;
-        let v11_1509 = Self::__fma((-0.5), v11_1508 + v11_1507, v11_c257 * v11_657);
-        let v11_1512 = Self::__fma(v11_c257, v11_861, v11_s257 * v11_865);
-        let v11_1514 = v11_c51 * v11_898;
-        let v11_1516 = Self::__fma(v11_s51, v11_871, -v11_668);
-        let v11_1517 = -v11_906;
-        let v11_1518 = v11_s51 * v11_1517;
-        let v11_1521 = Self::__fma(v11_s257, v11_878, v11_c257 * v11_894);
-        let v11_1522 = Self::__fma(
-            0.2159,
-            v11_1514 + v11_1518,
-            Self::__fma(
-                (-0.5),
-                v11_1521,
-                Self::__fma(
-                    0.01015,
-                    v11_898,
-                    Self::__fma(
-                        0.4318,
-                        v11_1516,
-                        Self::__fma((-0.0203), v11_663, -v11_1512),
-                    ),
-                ),
-            ),
-        );
-        let v11_1523 = v11_s257 * v11_993;
-        let v11_1524 = v11_c257 * v11_980;
-        let v11_1527 = Self::__fma(v11_c257, v11_936, v11_s257 * v11_934);
-        let v11_1528 = Self::__fma(
-            (-0.5),
-            v11_1523,
-            Self::__fma((-0.5), v11_1524, -v11_1527),
-        );
-        let v11_1529 = v11_c257 * v11_1043;
-        let v11_1530 = v11_s257 * v11_1048;
-        let v11_1533 = Self::__fma(v11_s257, v11_1065, v11_c257 * v11_1060);
-        let v11_1534 = Self::__fma(
-            (-0.5),
-            v11_1530,
-            Self::__fma((-0.5), v11_1529, -v11_1533),
-        );
-        let v11_1535 = v11_c257 * v11_1090;
-        let v11_1536 = v11_s257 * v11_1100;
-        let v11_1539 = Self::__fma(v11_s257, v11_1122, v11_c257 * v11_1118);
-        let v11_1540 = Self::__fma(
-            (-0.5),
-            v11_1536,
-            Self::__fma((-0.5), v11_1535, -v11_1539),
-        );
-        let v11_1541 = v11_c257 * v11_1152;
-        let v11_1543 = Self::__fma(v11_s257, v11_1170, v11_1249);
-        let v11_1544 = v11_s257 * v11_1148;
-        let v11_1545 = Self::__fma(
-            (-0.5),
-            v11_1544,
-            Self::__fma((-0.5), v11_1541, -v11_1543),
-        );
-        let v11_1546 = v11_s257 * v11_1200;
-        let v11_1548 = v11_c257 * v11_1205;
-        let v11_1549 = Self::__fma(
-            (-0.5),
-            v11_1546,
-            Self::__fma((-0.5), v11_1548, v11_s257 * v11_1188),
-        );
-        let v11_1552 = Self::__fma(v11_s51, v11_1252, v11_c51 * v11_1245);
-        let v11_1555 = Self::__fma(v11_s257, v11_1236, v11_c257 * v11_1242);
-        let v11_1557 = v11_s51 * v11_1296;
-        let v11_1559 = v11_c51 * v11_1311;
-        let v11_1562 = Self::__fma(v11_c257, v11_1303, v11_s257 * v11_1307);
-        let v11_1563 = Self::__fma(
-            0.2159,
-            v11_1559 + v11_1557,
-            Self::__fma(
-                (-0.5),
-                v11_1562,
-                Self::__fma(
-                    0.01015,
-                    v11_1311,
-                    Self::__fma(
-                        0.4318,
-                        v11_1552,
-                        Self::__fma(0.0203, v11_1245, -v11_1555),
-                    ),
-                ),
-            ),
-        );
-        let v11_1565 = v11_c51 * v11_1391;
-        let v11_1568 = Self::__fma(v11_s51, v11_1344, v11_c51 * v11_1334);
-        let v11_1571 = Self::__fma(v11_s257, v11_1331, v11_c257 * v11_1338);
-        let v11_1572 = -v11_1401;
-        let v11_1573 = v11_s51 * v11_1572;
-        let v11_1576 = Self::__fma(v11_c257, v11_1387, v11_s257 * v11_1375);
-        let v11_1577 = Self::__fma(
-            0.2159,
-            v11_1565 + v11_1573,
-            Self::__fma(
-                (-0.5),
-                v11_1576,
-                Self::__fma(
-                    0.01015,
-                    v11_1391,
-                    Self::__fma(
-                        0.4318,
-                        v11_1568,
-                        Self::__fma(0.0203, v11_1334, -v11_1571),
-                    ),
-                ),
-            ),
-        );
-        let v11_1578 = Self::__fma(
-            (-0.075025),
-            v11_467,
-            Self::__fma(
-                0.0203,
-                v11_1428,
-                Self::__fma((-0.5), v11_466, Self::__fma(0.4318, v11_471, -v11_536)),
-            ),
-        );
-        let v11_1579 = Self::__fma(
-            0.075025,
-            v11_145,
+            (-0.06764411862712429),
+            v11_159,
             Self::__fma(
                 0.5,
-                v11_445,
+                v11_233,
+                Self::__fma((-2.8777074308563817), v11_228, v11_195),
+            ),
+        );
+        let v11_518 = Self::__fma(v11_s303, v11_513, v11_452 * v11_515);
+        let v11_520 = v11_c303 * v11_374;
+        let v11_521 = -v11_341;
+        let v11_523 = -v11_329;
+        let v11_525 = Self::__fma(v11_341, v11_523, v11_329 * v11_521);
+        let v11_526 = Self::__fma((-2.0), v11_414, v11_525);
+        let v11_528 = Self::__fma(-(v11_s303), v11_526, v11_520);
+        let v11_530 = v11_s303 * v11_374;
+        let v11_531 = Self::__fma(v11_c303, v11_526, v11_530);
+        let v11_532 = Self::__fma(
+            (-0.3474988420565076),
+            v11_531 + v11_518,
+            Self::__fma(0.047012505789717454, v11_528, v11_390),
+        );
+        let v11_534 = v11_s55 * v11_506;
+        let v11_535 = v11_80 - v11_170;
+        let v11_538 = v11_125 + v11_127;
+        let v11_539 = v11_85 * v11_31;
+        let v11_540 = v11_378 - v11_539;
+        let v11_541 = Self::__fma(
+            (-0.1737494210282538),
+            v11_535,
+            Self::__fma(
+                (-0.5),
+                v11_525,
+                Self::__fma(0.023506252894858727, v11_538, v11_534) - v11_540,
+            ),
+        );
+        let v11_545 = Self::__fma(v11_521, v11_339, -v11_425);
+        let v11_546 = Self::__fma(v11_523, v11_333, v11_545);
+        let v11_548 = Self::__fma(
+            0.3474988420565076,
+            v11_546,
+            Self::__fma(v11_381, v11_541, v11_520),
+        );
+        let v11_550 = Self::__fma(
+            -(v11_s55),
+            v11_548,
+            Self::__fma(v11_c55, v11_532, v11_528),
+        );
+        let v11_554 = Self::__fma(v11_c55, v11_548, v11_s55 * v11_532);
+        let v11_559 = 0.2159 * v11_s1;
+        let v11_561 = Self::__fma(
+            -(v11_248),
+            v11_550,
+            Self::__fma(
+                v11_559,
+                v11_554,
+                Self::__fma(-(v11_52), v11_502, v11_243 * v11_497),
+            ),
+        );
+        let v11_562 = -v11_159;
+        let v11_566 = Self::__fma(
+            v11_c303,
+            v11_385,
+            Self::__fma(v11_c303, v11_387, v11_345),
+        );
+        let v11_568 = Self::__fma(v11_s55, v11_566, v11_c55 * v11_562);
+        let v11_574 = Self::__fma(v11_c55, v11_566, -(v11_s55) * v11_562);
+        let v11_578 = Self::__fma(
+            v11_116,
+            v11_574,
+            Self::__fma(
+                v11_118,
+                v11_568,
+                Self::__fma(v11_68, v11_364, -(v11_58) * v11_364),
+            ),
+        );
+        let v11_579 = -v11_333;
+        let v11_581 = -v11_339;
+        let v11_583 = Self::__fma(v11_333, v11_581, v11_339 * v11_579);
+        let v11_584 = v11_414 + v11_540;
+        let v11_585 = Self::__fma(
+            (-0.1737494210282538),
+            v11_535,
+            Self::__fma(
+                (-0.5),
+                v11_583,
+                Self::__fma(0.023506252894858727, v11_538, v11_534 + v11_377) - v11_584,
+            ),
+        );
+        let v11_589 = Self::__fma(
+            v11_316,
+            v11_581,
+            Self::__fma(v11_322, v11_579, -v11_159),
+        );
+        let v11_590 = v11_s303 * v11_589;
+        let v11_592 = Self::__fma(
+            (-0.3474988420565076),
+            v11_418,
+            Self::__fma(v11_452, v11_585, v11_590),
+        );
+        let v11_597 = Self::__fma(v11_c303, v11_513, -(v11_381) * v11_515);
+        let v11_598 = v11_c303 * v11_589;
+        let v11_599 = Self::__fma((-2.0), v11_377, v11_583);
+        let v11_601 = Self::__fma(v11_s303, v11_599, v11_598);
+        let v11_603 = Self::__fma(-(v11_c303), v11_599, v11_590);
+        let v11_604 = Self::__fma(
+            0.3474988420565076,
+            v11_597 - v11_601,
+            Self::__fma((-0.047012505789717454), v11_603, v11_445),
+        );
+        let v11_606 = Self::__fma(
+            v11_c55,
+            v11_604,
+            Self::__fma(v11_s55, v11_592, -v11_603),
+        );
+        let v11_610 = Self::__fma(-(v11_s55), v11_604, v11_c55 * v11_592);
+        let v11_613 = -v11_308;
+        let v11_614 = Self::__fma(
+            (-0.3474988420565076),
+            v11_112,
+            Self::__fma(
+                (-22.71885132005558),
+                v11_58,
+                Self::__fma(0.047012505789717454, v11_135, v11_477),
+            ),
+        );
+        let v11_616 = Self::__fma(
+            v11_c303,
+            v11_614,
+            Self::__fma(0.3474988420565076, v11_613, v11_462),
+        );
+        let v11_618 = v11_c303 * v11_364;
+        let v11_621 = Self::__fma(v11_s303, v11_213, v11_c303 * v11_490);
+        let v11_622 = Self::__fma(
+            2.8777074308563817,
+            v11_410 + v11_621,
+            Self::__fma(0.13528823725424857, v11_462, v11_618),
+        );
+        let v11_625 = Self::__fma(
+            -(v11_266),
+            v11_622,
+            Self::__fma(v11_s55, v11_616, -v11_462),
+        );
+        let v11_630 = Self::__fma(v11_272, v11_622, v11_c55 * v11_616);
+        let v11_636 = Self::__fma(
+            -(v11_559),
+            v11_610,
+            Self::__fma(
+                -(v11_248),
+                v11_606,
+                Self::__fma(-(v11_298), v11_630, -(v11_52) * v11_625),
+            ),
+        );
+        let v11_642 = Self::__fma(-(v11_s637), v11_339, v11_c637 * v11_329);
+        let v11_646 = Self::__fma(v11_c637, v11_333, v11_s637 * v11_341);
+        let v11_648 = v11_642 * v11_646;
+        let v11_653 = Self::__fma(-(v11_s637), v11_333, v11_c637 * v11_341);
+        let v11_660 = Self::__fma(v11_c637, v11_326, qd_r[4] * v11_642);
+        let v11_661 = Self::__fma(qd[4], v11_653, v11_660);
+        let v11_662 = Self::__fma(v11_s637, v11_562, v11_661);
+        let v11_665 = qd[4] + v11_321;
+        let v11_666 = v11_665 * v11_646;
+        let v11_670 = Self::__fma(v11_c637, v11_339, v11_s637 * v11_329);
+        let v11_672 = qd_r[4] + v11_315;
+        let v11_673 = v11_672 * v11_670;
+        let v11_675 = Self::__fma(v11_s637, v11_673, v11_s637 * v11_666);
+        let v11_676 = Self::__fma(v11_c637, v11_662, -v11_675);
+        let v11_678 = v11_670 * v11_653;
+        let v11_680 = Self::__fma(
+            v11_c303,
+            v11_676,
+            Self::__fma(-(v11_s303), v11_678, -(v11_s303) * v11_648),
+        );
+        let v11_685 = Self::__fma(v11_c637, v11_666, v11_c637 * v11_673);
+        let v11_686 = Self::__fma(v11_s637, v11_662, v11_685);
+        let v11_689 = Self::__fma(v11_c55, v11_680, -(v11_s55) * v11_686);
+        let v11_693 = Self::__fma(v11_s55, v11_680, v11_c55 * v11_686);
+        let v11_697 = Self::__fma(v11_c637, v11_308, v11_s637 * v11_364);
+        let v11_699 = v11_c637 * v11_697;
+        let v11_701 = v11_s637 * v11_697;
+        let v11_703 = Self::__fma(-(v11_s55), v11_701, v11_399 * v11_699);
+        let v11_707 = Self::__fma(v11_366, v11_699, v11_c55 * v11_701);
+        let v11_711 = Self::__fma(
+            v11_118,
+            v11_693,
+            Self::__fma(v11_116, v11_689, Self::__fma(v11_c1, v11_707, v11_s1 * v11_703)),
+        );
+        let v11_712 = v11_646 * v11_670;
+        let v11_713 = v11_672 * v11_665;
+        let v11_714 = v11_713 - v11_712;
+        let v11_718 = v11_678 + v11_648;
+        let v11_719 = v11_718 + v11_425;
+        let v11_720 = -v11_719;
+        let v11_722 = 2.0 * v11_s637;
+        let v11_724 = Self::__fma(v11_c637, v11_720, v11_722 * v11_714);
+        let v11_726 = v11_665 * v11_653;
+        let v11_728 = v11_672 * v11_642;
+        let v11_730 = v11_726 + v11_728;
+        let v11_731 = v11_662 - v11_730;
+        let v11_734 = Self::__fma(-(v11_s303), v11_731, v11_c303 * v11_724);
+        let v11_738 = 2.0 * v11_c637;
+        let v11_740 = Self::__fma(v11_s637, v11_720, -(v11_738) * v11_714);
+        let v11_743 = Self::__fma(v11_c55, v11_734, -(v11_s55) * v11_740);
+        let v11_746 = v11_410 - qdd_r[4];
+        let v11_747 = -v11_746;
+        let v11_748 = v11_c637 * v11_747;
+        let v11_749 = v11_c303 * v11_748;
+        let v11_751 = Self::__fma(-(v11_s303), v11_697, -v11_749);
+        let v11_753 = v11_s637 * v11_747;
+        let v11_755 = Self::__fma(v11_c55, v11_751, v11_s55 * v11_753);
+        let v11_758 = v11_c55 * v11_753;
+        let v11_759 = Self::__fma(v11_s55, v11_751, -v11_758);
+        let v11_763 = Self::__fma(v11_s55, v11_734, v11_c55 * v11_740);
+        let v11_767 = Self::__fma(
+            v11_118,
+            v11_763,
+            Self::__fma(v11_116, v11_743, Self::__fma(v11_c1, v11_759, v11_s1 * v11_755)),
+        );
+        let v11_770 = Self::__fma(-(v11_s637), v11_308, v11_c637 * v11_364);
+        let v11_774 = Self::__fma(v11_s637, v11_770, v11_699);
+        let v11_779 = Self::__fma(v11_c637, v11_770, -v11_701);
+        let v11_781 = Self::__fma(v11_399, v11_779, -(v11_s55) * v11_774);
+        let v11_785 = Self::__fma(v11_366, v11_779, v11_c55 * v11_774);
+        let v11_787 = v11_642 * v11_653;
+        let v11_788 = v11_712 - v11_787;
+        let v11_795 = Self::__fma(v11_s637, v11_326, -(v11_c637) * v11_562);
+        let v11_796 = Self::__fma(qd[4], v11_646, v11_795);
+        let v11_797 = Self::__fma(qd_r[4], v11_670, v11_796);
+        let v11_800 = v11_673 + v11_666;
+        let v11_801 = v11_800 + v11_797;
+        let v11_802 = -v11_801;
+        let v11_804 = v11_730 + v11_662;
+        let v11_807 = Self::__fma(v11_c637, v11_802, -(v11_s637) * v11_804);
+        let v11_810 = Self::__fma(v11_c303, v11_807, v11_381 * v11_788);
+        let v11_814 = Self::__fma(v11_s637, v11_802, v11_c637 * v11_804);
+        let v11_817 = Self::__fma(v11_c55, v11_810, -(v11_s55) * v11_814);
+        let v11_821 = Self::__fma(v11_s55, v11_810, v11_c55 * v11_814);
+        let v11_825 = Self::__fma(
+            v11_118,
+            v11_821,
+            Self::__fma(v11_116, v11_817, Self::__fma(v11_c1, v11_785, v11_s1 * v11_781)),
+        );
+        let v11_826 = v11_c303 * v11_753;
+        let v11_827 = v11_s303 * v11_770;
+        let v11_828 = v11_826 - v11_827;
+        let v11_830 = v11_c55 * v11_748;
+        let v11_831 = Self::__fma(v11_s55, v11_828, -v11_830);
+        let v11_833 = v11_787 - v11_713;
+        let v11_835 = v11_718 - v11_425;
+        let v11_838 = Self::__fma(-(v11_s637), v11_835, -(v11_738) * v11_833);
+        let v11_840 = v11_797 - v11_800;
+        let v11_841 = -v11_840;
+        let v11_843 = Self::__fma(-(v11_s303), v11_841, v11_c303 * v11_838);
+        let v11_848 = Self::__fma(v11_c637, v11_835, -(v11_722) * v11_833);
+        let v11_851 = Self::__fma(v11_c55, v11_843, -(v11_s55) * v11_848);
+        let v11_855 = Self::__fma(v11_c55, v11_828, v11_s55 * v11_748);
+        let v11_859 = Self::__fma(v11_s55, v11_843, v11_c55 * v11_848);
+        let v11_863 = Self::__fma(
+            v11_118,
+            v11_859,
+            Self::__fma(v11_116, v11_851, Self::__fma(v11_s1, v11_855, v11_c1 * v11_831)),
+        );
+        let v11_864 = Self::__fma(0.3474988420565076, v11_597, v11_445);
+        let v11_866 = Self::__fma(
+            0.1737494210282538,
+            v11_535,
+            Self::__fma((-0.023506252894858727), v11_538, v11_584 - v11_534),
+        );
+        let v11_869 = Self::__fma(v11_s637, v11_864, -(v11_738) * v11_866);
+        let v11_872 = v11_713 + v11_787;
+        let v11_875 = Self::__fma(v11_s637, v11_719, v11_738 * v11_872);
+        let v11_876 = v11_875 + v11_869;
+        let v11_878 = Self::__fma((-0.3474988420565076), v11_518, v11_390);
+        let v11_880 = Self::__fma(v11_s637, v11_878, v11_801);
+        let v11_885 = Self::__fma(v11_c637, v11_719, -(v11_722) * v11_872);
+        let v11_886 = 2.8777074308563817 * v11_s303;
+        let v11_888 = 2.8777074308563817 * v11_c303;
+        let v11_890 = Self::__fma(
+            -(v11_888),
+            v11_880,
+            Self::__fma(-(v11_886), v11_876, v11_885),
+        );
+        let v11_892 = v11_c637 * v11_878;
+        let v11_893 = -v11_875;
+        let v11_896 = Self::__fma(-(v11_s303), v11_802, v11_c303 * v11_893);
+        let v11_899 = Self::__fma(v11_c303, v11_802, v11_s303 * v11_893);
+        let v11_900 = Self::__fma(
+            (-0.047012505789717454),
+            v11_899,
+            Self::__fma((-0.3474988420565076), v11_896, v11_892),
+        );
+        let v11_903 = Self::__fma(
+            v11_c55,
+            v11_900,
+            Self::__fma(v11_272, v11_890, -v11_899),
+        );
+        let v11_908 = Self::__fma(-(v11_495), v11_900, v11_c55 * v11_890);
+        let v11_910 = v11_c303 * v11_770;
+        let v11_911 = v11_s303 * v11_753;
+        let v11_912 = v11_910 - v11_911;
+        let v11_913 = -v11_827 - v11_826;
+        let v11_914 = v11_308 - v11_492;
+        let v11_915 = v11_c637 * v11_914;
+        let v11_916 = Self::__fma(
+            (-0.3474988420565076),
+            v11_913,
+            Self::__fma((-0.047012505789717454), v11_912, v11_915),
+        );
+        let v11_919 = Self::__fma(-(v11_s637), v11_914, v11_770);
+        let v11_923 = Self::__fma(
+            2.8777074308563817,
+            v11_621,
+            2.8777074308563817 * v11_410,
+        );
+        let v11_926 = 65.37820726424526 * v11_c637;
+        let v11_928 = Self::__fma(v11_s637, v11_923, v11_926 * v11_479);
+        let v11_929 = Self::__fma((-0.3474988420565076), v11_928, v11_753);
+        let v11_933 = Self::__fma(
+            -(v11_886),
+            v11_929,
+            Self::__fma(v11_888, v11_919, v11_748),
+        );
+        let v11_936 = Self::__fma(
+            v11_272,
+            v11_933,
+            Self::__fma(v11_c55, v11_916, -v11_912),
+        );
+        let v11_941 = Self::__fma(v11_c55, v11_933, -(v11_495) * v11_916);
+        let v11_947 = Self::__fma(
+            -(v11_246),
+            v11_908,
+            Self::__fma(
+                -(v11_248),
+                v11_903,
+                Self::__fma(-(v11_52), v11_936, -(v11_243) * v11_941),
+            ),
+        );
+        let v11_948 = v11_s303 * v11_747;
+        let v11_952 = Self::__fma(
+            v11_c637,
+            v11_728,
+            Self::__fma(v11_c637, v11_726, v11_675),
+        );
+        let v11_954 = -v11_425;
+        let v11_956 = Self::__fma(-(v11_s303), v11_954, v11_c303 * v11_952);
+        let v11_960 = Self::__fma(v11_s637, v11_726, -v11_685);
+        let v11_961 = Self::__fma(v11_s637, v11_728, v11_960);
+        let v11_964 = Self::__fma(v11_s55, v11_956, v11_c55 * v11_961);
+        let v11_969 = Self::__fma(v11_c55, v11_956, -(v11_s55) * v11_961);
+        let v11_973 = Self::__fma(
+            v11_116,
+            v11_969,
+            Self::__fma(v11_118, v11_964, Self::__fma(v11_83, v11_948, v11_85 * v11_948)),
+        );
+        let v11_974 = v11_s303 * v11_748;
+        let v11_975 = -v11_697;
+        let v11_977 = Self::__fma(v11_c303, v11_975, -v11_974);
+        let v11_980 = 0.015295616717635064 * v11_c637;
+        let v11_982 = Self::__fma(-(v11_980), v11_923, v11_s637 * v11_479);
+        let v11_983 = Self::__fma(0.04401630988786952, v11_748, v11_982);
+        let v11_985 = v11_492 - v11_308;
+        let v11_987 = Self::__fma(v11_c637, v11_985, v11_975);
+        let v11_991 = Self::__fma(
+            v11_481,
+            v11_983,
+            Self::__fma(-(v11_888), v11_987, v11_753),
+        );
+        let v11_993 = v11_s637 * v11_985;
+        let v11_995 = Self::__fma(-(v11_s303), v11_975, -v11_749);
+        let v11_996 = Self::__fma(
+            (-0.3474988420565076),
+            v11_995,
+            Self::__fma((-0.047012505789717454), v11_977, v11_993),
+        );
+        let v11_999 = Self::__fma(
+            -(v11_272),
+            v11_991,
+            Self::__fma(v11_c55, v11_996, -v11_977),
+        );
+        let v11_1001 = Self::__fma((-2.8777074308563817), v11_390, v11_518);
+        let v11_1003 = 0.3474988420565076 * v11_c637;
+        let v11_1005 = Self::__fma(-(v11_1003), v11_1001, v11_804);
+        let v11_1010 = Self::__fma(v11_c637, v11_864, v11_722 * v11_866);
+        let v11_1011 = -v11_670;
+        let v11_1013 = -v11_646;
+        let v11_1015 = Self::__fma(
+            -(v11_642),
+            v11_1013,
+            Self::__fma(-(v11_653), v11_1011, -v11_425),
+        );
+        let v11_1019 = Self::__fma(
+            v11_670,
+            v11_1013,
+            Self::__fma(v11_646, v11_1011, (-2.0) * v11_713),
+        );
+        let v11_1021 = Self::__fma(v11_c637, v11_1015, -(v11_s637) * v11_1019);
+        let v11_1022 = v11_1010 - v11_1021;
+        let v11_1026 = Self::__fma(v11_s637, v11_1015, v11_c637 * v11_1019);
+        let v11_1029 = Self::__fma(
+            -(v11_888),
+            v11_1005,
+            Self::__fma(-(v11_886), v11_1022, v11_1026),
+        );
+        let v11_1031 = v11_s637 * v11_1001;
+        let v11_1032 = -v11_804;
+        let v11_1036 = Self::__fma(v11_s303, v11_1032, -(v11_c303) * v11_1021);
+        let v11_1039 = Self::__fma(v11_c303, v11_1032, v11_s303 * v11_1021);
+        let v11_1040 = Self::__fma(
+            (-0.13528823725424857),
+            v11_1039,
+            v11_1031 + v11_1036,
+        );
+        let v11_1044 = Self::__fma(
+            -(v11_266),
+            v11_1040,
+            Self::__fma(-(v11_272), v11_1029, v11_1039),
+        );
+        let v11_1049 = Self::__fma(v11_c55, v11_991, v11_495 * v11_996);
+        let v11_1053 = Self::__fma(-(v11_s55), v11_1040, v11_c55 * v11_1029);
+        let v11_1059 = Self::__fma(
+            v11_248,
+            v11_1044,
+            Self::__fma(
+                -(v11_246),
+                v11_1053,
+                Self::__fma(-(v11_52), v11_999, v11_243 * v11_1049),
+            ),
+        );
+        let v11_1065 = Self::__fma(v11_c1060, v11_697, -(v11_s1060) * v11_747);
+        let v11_1067 = v11_s637 * v11_c1060;
+        let v11_1068 = v11_1067 * v11_1065;
+        let v11_1070 = v11_c637 * v11_c1060;
+        let v11_1071 = v11_1070 * v11_1065;
+        let v11_1073 = v11_s1060 * v11_1065;
+        let v11_1075 = Self::__fma(-(v11_s303), v11_1073, v11_c303 * v11_1071);
+        let v11_1077 = Self::__fma(v11_s55, v11_1075, v11_c55 * v11_1068);
+        let v11_1081 = Self::__fma(v11_c55, v11_1075, -(v11_s55) * v11_1068);
+        let v11_1085 = Self::__fma(v11_s1060, v11_670, v11_c1060 * v11_665);
+        let v11_1086 = -v11_1085;
+        let v11_1094 = Self::__fma(v11_s1060, v11_646, v11_c1060 * v11_672);
+        let v11_1095 = -v11_1094;
+        let v11_1097 = Self::__fma(v11_c1060, v11_662, qd[5] * v11_1095);
+        let v11_1098 = Self::__fma(v11_s1060, v11_954, v11_1097);
+        let v11_1099 = Self::__fma(qd_r[5], v11_1086, v11_1098);
+        let v11_1104 = Self::__fma(v11_c1060, v11_670, -(v11_s1060) * v11_665);
+        let v11_1105 = qd_r[5] + v11_653;
+        let v11_1107 = v11_1105 * v11_1104;
+        let v11_1109 = qd[5] + v11_642;
+        let v11_1113 = Self::__fma(v11_c1060, v11_646, -(v11_s1060) * v11_672);
+        let v11_1114 = v11_1109 * v11_1113;
+        let v11_1116 = Self::__fma(v11_c1060, v11_1114, v11_c1060 * v11_1107);
+        let v11_1117 = Self::__fma(v11_s1060, v11_1099, v11_1116);
+        let v11_1120 = v11_1113 * v11_1086;
+        let v11_1125 = Self::__fma(v11_s1060, v11_1107, v11_s1060 * v11_1114);
+        let v11_1126 = Self::__fma(v11_c1060, v11_1099, -v11_1125);
+        let v11_1128 = v11_1104 * v11_1095;
+        let v11_1130 = Self::__fma(
+            v11_c637,
+            v11_1126,
+            Self::__fma(v11_s637, v11_1128, v11_s637 * v11_1120),
+        );
+        let v11_1132 = Self::__fma(v11_c303, v11_1130, -(v11_s303) * v11_1117);
+        let v11_1137 = Self::__fma(-(v11_s637), v11_1126, v11_c637 * v11_1128);
+        let v11_1138 = Self::__fma(v11_c637, v11_1120, v11_1137);
+        let v11_1139 = -v11_1138;
+        let v11_1141 = Self::__fma(v11_c55, v11_1139, v11_s55 * v11_1132);
+        let v11_1145 = Self::__fma(-(v11_s55), v11_1139, v11_c55 * v11_1132);
+        let v11_1149 = Self::__fma(
+            v11_116,
+            v11_1145,
+            Self::__fma(
+                v11_118,
+                v11_1141,
+                Self::__fma(v11_s1, v11_1081, v11_c1 * v11_1077),
+            ),
+        );
+        let v11_1150 = v11_1113 * v11_1104;
+        let v11_1151 = v11_1086 * v11_1095;
+        let v11_1152 = v11_1150 - v11_1151;
+        let v11_1157 = v11_1107 + v11_1114;
+        let v11_1162 = Self::__fma(v11_s1060, v11_662, qd[5] * v11_1113);
+        let v11_1163 = Self::__fma(qd_r[5], v11_1104, v11_1162);
+        let v11_1164 = Self::__fma(v11_c1060, v11_954, -v11_1163);
+        let v11_1165 = v11_1157 - v11_1164;
+        let v11_1166 = -v11_1165;
+        let v11_1168 = v11_1105 * v11_1086;
+        let v11_1170 = v11_1109 * v11_1095;
+        let v11_1172 = v11_1168 + v11_1170;
+        let v11_1173 = v11_1172 + v11_1099;
+        let v11_1175 = Self::__fma(v11_c1060, v11_1166, -(v11_s1060) * v11_1173);
+        let v11_1178 = Self::__fma(v11_s637, v11_1175, v11_738 * v11_1152);
+        let v11_1183 = Self::__fma(v11_s1060, v11_1166, v11_c1060 * v11_1173);
+        let v11_1189 = Self::__fma(v11_c637, v11_1175, -(v11_722) * v11_1152);
+        let v11_1191 = Self::__fma(v11_c303, v11_1189, -(v11_s303) * v11_1183);
+        let v11_1193 = Self::__fma(v11_s55, v11_1191, v11_c55 * v11_1178);
+        let v11_1198 = Self::__fma(v11_s1060, v11_697, v11_c1060 * v11_747);
+        let v11_1199 = -v11_1198;
+        let v11_1201 = Self::__fma(v11_s1060, v11_1199, v11_c1060 * v11_1065);
+        let v11_1205 = Self::__fma(v11_c1060, v11_1199, -v11_1073);
+        let v11_1206 = v11_c637 * v11_1205;
+        let v11_1208 = Self::__fma(v11_c303, v11_1206, -(v11_s303) * v11_1201);
+        let v11_1210 = v11_s637 * v11_1205;
+        let v11_1212 = Self::__fma(v11_s55, v11_1208, v11_c55 * v11_1210);
+        let v11_1216 = Self::__fma(v11_c55, v11_1191, -(v11_s55) * v11_1178);
+        let v11_1220 = Self::__fma(v11_c55, v11_1208, -(v11_s55) * v11_1210);
+        let v11_1224 = Self::__fma(
+            v11_116,
+            v11_1216,
+            Self::__fma(
+                v11_118,
+                v11_1193,
+                Self::__fma(v11_s1, v11_1220, v11_c1 * v11_1212),
+            ),
+        );
+        let v11_1225 = v11_1109 * v11_1105;
+        let v11_1226 = v11_1150 - v11_1225;
+        let v11_1230 = v11_1128 + v11_1120;
+        let v11_1231 = v11_1230 - v11_797;
+        let v11_1233 = 2.0 * v11_c1060;
+        let v11_1235 = Self::__fma(v11_s1060, v11_1231, -(v11_1233) * v11_1226);
+        let v11_1238 = v11_1099 - v11_1172;
+        let v11_1243 = 2.0 * v11_s1060;
+        let v11_1245 = Self::__fma(v11_c1060, v11_1231, v11_1243 * v11_1226);
+        let v11_1247 = Self::__fma(-(v11_s637), v11_1238, v11_c637 * v11_1245);
+        let v11_1249 = Self::__fma(v11_c303, v11_1247, -(v11_s303) * v11_1235);
+        let v11_1253 = Self::__fma(v11_c637, v11_1238, v11_s637 * v11_1245);
+        let v11_1256 = Self::__fma(v11_s55, v11_1249, v11_c55 * v11_1253);
+        let v11_1260 = Self::__fma(v11_c55, v11_1249, -(v11_s55) * v11_1253);
+        let v11_1263 = qdd_r[5] + v11_770;
+        let v11_1265 = v11_s1060 * v11_1263;
+        let v11_1267 = v11_s637 * v11_1065;
+        let v11_1269 = Self::__fma(v11_1070, v11_1263, -v11_1267);
+        let v11_1271 = Self::__fma(v11_c303, v11_1269, -(v11_s303) * v11_1265);
+        let v11_1273 = v11_c637 * v11_1065;
+        let v11_1275 = Self::__fma(v11_1067, v11_1263, v11_1273);
+        let v11_1278 = Self::__fma(v11_s55, v11_1271, v11_c55 * v11_1275);
+        let v11_1282 = Self::__fma(v11_c55, v11_1271, -(v11_s55) * v11_1275);
+        let v11_1286 = Self::__fma(
+            v11_116,
+            v11_1260,
+            Self::__fma(
+                v11_118,
+                v11_1256,
+                Self::__fma(v11_s1, v11_1282, v11_c1 * v11_1278),
+            ),
+        );
+        let v11_1287 = v11_1230 + v11_797;
+        let v11_1288 = -v11_1287;
+        let v11_1290 = v11_1225 - v11_1151;
+        let v11_1293 = Self::__fma(-(v11_s1060), v11_1288, -(v11_1233) * v11_1290);
+        let v11_1295 = v11_1157 + v11_1164;
+        let v11_1298 = Self::__fma(-(v11_s637), v11_1295, v11_c637 * v11_1293);
+        let v11_1303 = Self::__fma(v11_c1060, v11_1288, -(v11_1243) * v11_1290);
+        let v11_1306 = Self::__fma(v11_c303, v11_1298, -(v11_s303) * v11_1303);
+        let v11_1310 = Self::__fma(v11_c637, v11_1295, v11_s637 * v11_1293);
+        let v11_1313 = Self::__fma(v11_c55, v11_1306, -(v11_s55) * v11_1310);
+        let v11_1317 = Self::__fma(v11_s55, v11_1306, v11_c55 * v11_1310);
+        let v11_1319 = v11_c637 * v11_1265;
+        let v11_1321 = Self::__fma(-(v11_s637), v11_1199, -v11_1319);
+        let v11_1323 = v11_c1060 * v11_1263;
+        let v11_1324 = v11_s303 * v11_1323;
+        let v11_1325 = Self::__fma(v11_c303, v11_1321, -v11_1324);
+        let v11_1327 = v11_s637 * v11_1265;
+        let v11_1329 = Self::__fma(-(v11_c637), v11_1199, v11_1327);
+        let v11_1330 = -v11_1329;
+        let v11_1332 = Self::__fma(v11_s55, v11_1325, v11_c55 * v11_1330);
+        let v11_1336 = Self::__fma(v11_c55, v11_1325, -(v11_s55) * v11_1330);
+        let v11_1340 = Self::__fma(
+            v11_118,
+            v11_1317,
+            Self::__fma(
+                v11_116,
+                v11_1313,
+                Self::__fma(v11_s1, v11_1336, v11_c1 * v11_1332),
+            ),
+        );
+        let v11_1341 = v11_s637 * v11_1263;
+        let v11_1343 = v11_c637 * v11_1263;
+        let v11_1345 = Self::__fma(v11_c55, v11_1343, -(v11_366) * v11_1341);
+        let v11_1349 = Self::__fma(
+            v11_c1060,
+            v11_1170,
+            Self::__fma(v11_c1060, v11_1168, v11_1125),
+        );
+        let v11_1351 = -v11_797;
+        let v11_1353 = Self::__fma(-(v11_s637), v11_1351, v11_c637 * v11_1349);
+        let v11_1357 = Self::__fma(v11_s1060, v11_1170, -v11_1116);
+        let v11_1358 = Self::__fma(v11_s1060, v11_1168, v11_1357);
+        let v11_1361 = Self::__fma(v11_c303, v11_1353, -(v11_s303) * v11_1358);
+        let v11_1365 = Self::__fma(v11_c637, v11_1351, v11_s637 * v11_1349);
+        let v11_1368 = Self::__fma(v11_c55, v11_1361, -(v11_s55) * v11_1365);
+        let v11_1372 = Self::__fma(-(v11_399), v11_1341, -(v11_s55) * v11_1343);
+        let v11_1376 = Self::__fma(v11_s55, v11_1361, v11_c55 * v11_1365);
+        let v11_1380 = Self::__fma(
+            v11_118,
+            v11_1376,
+            Self::__fma(
+                v11_116,
+                v11_1368,
+                Self::__fma(v11_s1, v11_1372, v11_c1 * v11_1345),
+            ),
+        );
+        let v11_1385 = 22.71885132005558 * v11_s1060;
+        let v11_1387 = Self::__fma(-(v11_1385), v11_982, v11_c1060 * v11_914);
+        let v11_1391 = v11_s1060 * v11_928;
+        let v11_1394 = Self::__fma(
+            -(v11_s637),
+            v11_1387,
+            Self::__fma(v11_1003, v11_1391, v11_1323),
+        );
+        let v11_1398 = Self::__fma(-(v11_s637), v11_1198, -v11_1319);
+        let v11_1399 = v11_c1060 * v11_928;
+        let v11_1400 = Self::__fma(2.8777074308563817, v11_1398, v11_1399);
+        let v11_1403 = Self::__fma(v11_c637, v11_1198, -v11_1327);
+        let v11_1405 = Self::__fma(
+            v11_888,
+            v11_1394,
+            Self::__fma(v11_s303, v11_1400, v11_1403),
+        );
+        let v11_1408 = v11_c303 * v11_1323;
+        let v11_1409 = Self::__fma(v11_s303, v11_1398, v11_1408);
+        let v11_1411 = Self::__fma(v11_c303, v11_1398, -v11_1324);
+        let v11_1414 = 2.8777074308563817 * v11_c637;
+        let v11_1416 = Self::__fma(v11_1414, v11_1387, v11_s637 * v11_1391);
+        let v11_1417 = Self::__fma(
+            (-0.13528823725424857),
+            v11_1409,
+            v11_1416 - v11_1411,
+        );
+        let v11_1421 = Self::__fma(
+            -(v11_266),
+            v11_1417,
+            Self::__fma(-(v11_272), v11_1405, v11_1409),
+        );
+        let v11_1425 = Self::__fma(-(v11_s55), v11_1417, v11_c55 * v11_1405);
+        let v11_1428 = v11_s1060 * v11_869;
+        let v11_1433 = Self::__fma(-(v11_s1060), v11_1010, v11_c1060 * v11_878);
+        let v11_1436 = Self::__fma(-(v11_c637), v11_1433, v11_s637 * v11_1428);
+        let v11_1443 = Self::__fma(
+            -(v11_1094),
+            v11_1104,
+            Self::__fma(-(v11_1113), v11_1085, -v11_797),
+        );
+        let v11_1447 = Self::__fma(
+            v11_1085,
+            v11_1095,
+            Self::__fma(v11_1094, v11_1086, (-2.0) * v11_1225),
+        );
+        let v11_1449 = Self::__fma(-(v11_s1060), v11_1443, v11_c1060 * v11_1447);
+        let v11_1451 = Self::__fma(v11_s637, v11_1165, -(v11_c637) * v11_1449);
+        let v11_1452 = -v11_1451;
+        let v11_1456 = Self::__fma(v11_c1060, v11_1443, v11_s1060 * v11_1447);
+        let v11_1459 = Self::__fma(v11_c303, v11_1452, -(v11_s303) * v11_1456);
+        let v11_1462 = Self::__fma(v11_s303, v11_1452, v11_c303 * v11_1456);
+        let v11_1463 = Self::__fma(
+            7.391625615763547,
+            v11_1459,
+            Self::__fma(21.270935960591135, v11_1436, v11_1462),
+        );
+        let v11_1465 = v11_c1060 * v11_869;
+        let v11_1466 = v11_1465 + v11_1451;
+        let v11_1470 = Self::__fma(
+            -(v11_s637),
+            v11_1433,
+            Self::__fma(-(v11_c637), v11_1428, v11_1456),
+        );
+        let v11_1474 = Self::__fma(v11_c637, v11_1165, v11_s637 * v11_1449);
+        let v11_1477 = Self::__fma(
+            -(v11_886),
+            v11_1466,
+            Self::__fma(v11_888, v11_1470, v11_1474),
+        );
+        let v11_1480 = Self::__fma(v11_216, v11_1463, v11_c55 * v11_1477);
+        let v11_1486 = Self::__fma(
+            v11_222,
+            v11_1463,
+            Self::__fma(-(v11_272), v11_1477, v11_1462),
+        );
+        let v11_1492 = Self::__fma(
+            v11_248,
+            v11_1486,
+            Self::__fma(
+                -(v11_246),
+                v11_1480,
+                Self::__fma(v11_52, v11_1421, -(v11_243) * v11_1425),
+            ),
+        );
+        let v11_1495 = 0.04401630988786952 * v11_s1060;
+        let v11_1497 = Self::__fma(v11_c1060, v11_982, v11_1495 * v11_914);
+        let v11_1500 = -v11_1263;
+        let v11_1501 = v11_s1060 * v11_1500;
+        let v11_1505 = 22.71885132005558 * v11_s637;
+        let v11_1507 = 0.3474988420565076 * v11_1070;
+        let v11_1509 = Self::__fma(
+            v11_1505,
+            v11_1497,
+            Self::__fma(v11_1507, v11_928, v11_1501),
+        );
+        let v11_1512 = Self::__fma(v11_1067, v11_1500, v11_1273);
+        let v11_1513 = v11_s1060 * v11_928;
+        let v11_1515 = Self::__fma(v11_1070, v11_1500, -v11_1267);
+        let v11_1516 = Self::__fma((-2.8777074308563817), v11_1515, v11_1513);
+        let v11_1519 = Self::__fma(
+            v11_888,
+            v11_1509,
+            Self::__fma(-(v11_s303), v11_1516, v11_1512),
+        );
+        let v11_1523 = Self::__fma(v11_c303, v11_1515, -(v11_s303) * v11_1501);
+        let v11_1526 = Self::__fma(v11_s303, v11_1515, v11_c303 * v11_1501);
+        let v11_1530 = Self::__fma(-(v11_926), v11_1497, v11_1067 * v11_928);
+        let v11_1531 = Self::__fma(
+            (-0.13528823725424857),
+            v11_1526,
+            v11_1530 - v11_1523,
+        );
+        let v11_1535 = Self::__fma(
+            -(v11_272),
+            v11_1519,
+            Self::__fma(-(v11_266), v11_1531, v11_1526),
+        );
+        let v11_1539 = Self::__fma(v11_c55, v11_1519, -(v11_s55) * v11_1531);
+        let v11_1543 = Self::__fma(v11_c1060, v11_1010, v11_s1060 * v11_878);
+        let v11_1548 = -v11_1105;
+        let v11_1550 = -v11_1109;
+        let v11_1552 = Self::__fma(
+            (-2.0),
+            v11_1150,
+            Self::__fma(v11_1105, v11_1550, v11_1109 * v11_1548),
+        );
+        let v11_1556 = Self::__fma(v11_s1060, v11_1287, v11_c1060 * v11_1552);
+        let v11_1557 = Self::__fma(
+            v11_s637,
+            v11_1543,
+            Self::__fma(-(v11_1070), v11_869, v11_1556),
+        );
+        let v11_1559 = v11_s1060 * v11_869;
+        let v11_1562 = Self::__fma(
+            -(v11_1548),
+            v11_1086,
+            Self::__fma(-(v11_1550), v11_1095, v11_1099),
+        );
+        let v11_1566 = Self::__fma(v11_c1060, v11_1287, -(v11_s1060) * v11_1552);
+        let v11_1568 = Self::__fma(v11_s637, v11_1562, -(v11_c637) * v11_1566);
+        let v11_1569 = v11_1568 - v11_1559;
+        let v11_1573 = Self::__fma(v11_c637, v11_1562, v11_s637 * v11_1566);
+        let v11_1576 = Self::__fma(
+            -(v11_886),
+            v11_1569,
+            Self::__fma(v11_888, v11_1557, v11_1573),
+        );
+        let v11_1580 = Self::__fma(v11_c637, v11_1543, v11_1067 * v11_869);
+        let v11_1583 = -v11_1568;
+        let v11_1585 = Self::__fma(-(v11_c303), v11_1583, v11_s303 * v11_1556);
+        let v11_1588 = Self::__fma(v11_s303, v11_1583, v11_c303 * v11_1556);
+        let v11_1589 = Self::__fma(
+            (-0.13528823725424857),
+            v11_1588,
+            Self::__fma((-2.8777074308563817), v11_1580, v11_1585),
+        );
+        let v11_1593 = Self::__fma(
+            -(v11_266),
+            v11_1589,
+            Self::__fma(-(v11_272), v11_1576, v11_1588),
+        );
+        let v11_1597 = Self::__fma(-(v11_s55), v11_1589, v11_c55 * v11_1576);
+        let v11_1603 = Self::__fma(
+            -(v11_246),
+            v11_1597,
+            Self::__fma(
+                v11_248,
+                v11_1593,
+                Self::__fma(v11_52, v11_1535, -(v11_243) * v11_1539),
+            ),
+        );
+        let v11_1604 = v11_s1 * v11_31;
+        let v11_1605 = -(v11_1604);
+        let v11_1606 = v11_28 - v11_37;
+        let v11_1610 = Self::__fma(
+            0.8636,
+            v11_1604,
+            Self::__fma(9.81, v11_c1, 0.8636 * qdd_r[1]),
+        );
+        let v11_1611 = Self::__fma((-0.4318), v11_1606, (-9.81) * v11_s1);
+        let v11_1612 = (-0.5) * v11_538;
+        let v11_1613 = Self::__fma((-0.5), v11_535, -v11_112);
+        let v11_1614 = v11_121 - v11_195;
+        let v11_1615 = Self::__fma(0.5, v11_159, Self::__fma((-0.5), v11_162, -v11_178));
+        let v11_1616 = v11_122 + v11_195;
+        let v11_1618 = v11_135 + v11_538;
+        let v11_1619 = 0.4318 * v11_s55;
+        let v11_1621 = Self::__fma(
+            (-0.075025),
+            v11_535,
+            Self::__fma(
+                0.2159,
+                v11_141,
+                Self::__fma(
+                    0.4318,
+                    v11_211 + v11_539 + v11_534 + v11_614,
+                    Self::__fma(0.0203, v11_1618, -(v11_1619) * v11_1616),
+                ),
+            ),
+        );
+        let v11_1624 = Self::__fma((-2.0), v11_122, v11_280);
+        let v11_1626 = 0.2159 * v11_s55;
+        let v11_1629 = 0.2159 * v11_c55;
+        let v11_1631 = Self::__fma(
+            0.075025,
+            v11_159 - v11_512,
+            Self::__fma(
+                v11_1629,
+                v11_1624,
                 Self::__fma(
                     0.01015,
-                    v11_241,
+                    v11_280,
                     Self::__fma(
                         (-0.0203),
-                        v11_180,
-                        Self::__fma((-0.4318), v11_439, -v11_428),
+                        v11_196,
+                        Self::__fma(
+                            (-0.4318),
+                            v11_220 + v11_504 + v11_490,
+                            Self::__fma(-(v11_1626), v11_283, -(v11_1626) * v11_285),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_1580 = Self::__fma(
-            (-0.01015),
-            v11_478,
+        let v11_1635 = Self::__fma(v11_c303, v11_343, v11_c303 * v11_335);
+        let v11_1636 = 0.5 * v11_s303;
+        let v11_1638 = Self::__fma(
+            -(v11_1636),
+            v11_326,
+            Self::__fma((-0.5), v11_1635, -v11_407),
+        );
+        let v11_1642 = Self::__fma(
+            -(v11_1636),
+            v11_375,
+            Self::__fma(-(v11_c303), v11_379, -v11_462),
+        );
+        let v11_1646 = Self::__fma(-(v11_s303), v11_410, -v11_310);
+        let v11_1649 = 0.5 * v11_c303;
+        let v11_1651 = Self::__fma(
+            v11_1649,
+            v11_418,
+            Self::__fma(-(v11_1636), v11_429, -v11_1646),
+        );
+        let v11_1655 = Self::__fma(
+            v11_1649,
+            v11_448,
+            Self::__fma(v11_s303, v11_450, v11_618),
+        );
+        let v11_1656 = -v11_546;
+        let v11_1660 = v11_c303 * v11_541;
+        let v11_1662 = 22.71885132005558 * v11_c303;
+        let v11_1664 = Self::__fma(v11_1662, v11_479, v11_485);
+        let v11_1666 = Self::__fma(v11_s55, v11_485, -v11_468);
+        let v11_1669 = Self::__fma(
+            v11_1629,
+            v11_1656,
             Self::__fma(
-                (-0.5),
-                v11_1456,
+                (-0.01015),
+                v11_546,
                 Self::__fma(
-                    (-0.2159),
-                    v11_462,
-                    Self::__fma((-0.0203), v11_358, -v11_1458),
+                    0.4318,
+                    v11_1666 - v11_1664 + v11_1660,
+                    Self::__fma(
+                        v11_1626,
+                        v11_531,
+                        Self::__fma((-0.2159), v11_530, (-0.0203) * v11_410),
+                    ),
                 ),
             ),
         );
-        let v11_1581 = Self::__fma(
-            (-0.01015),
-            v11_366,
+        let v11_1674 = Self::__fma(
+            0.5,
+            v11_1635,
+            Self::__fma(-(v11_1636), v11_385, -(v11_1636) * v11_387),
+        );
+        let v11_1678 = Self::__fma(v11_c55, v11_613, v11_367);
+        let v11_1679 = -v11_418;
+        let v11_1682 = Self::__fma(v11_s303, v11_614, -v11_618);
+        let v11_1683 = v11_s303 * v11_585;
+        let v11_1686 = Self::__fma(
+            v11_1626,
+            v11_601,
             Self::__fma(
-                (-0.5),
-                v11_1473,
-                Self::__fma((-0.2159), v11_520, Self::__fma(0.0203, v11_535, -v11_1472)),
+                v11_1629,
+                v11_1679,
+                Self::__fma(
+                    0.4318,
+                    v11_1678 + v11_1682 + v11_1683,
+                    Self::__fma(
+                        (-0.01015),
+                        v11_418,
+                        Self::__fma((-0.2159), v11_598, 0.0203 * v11_613),
+                    ),
+                ),
             ),
         );
-        let v11_1582 = Self::__fma(
-            (-0.5),
-            v11_1504,
-            Self::__fma(0.01015, v11_783, Self::__fma(0.0203, v11_658, -v11_1501)),
+        let v11_1694 = Self::__fma(
+            -(v11_1636),
+            v11_676,
+            Self::__fma(
+                -(v11_1649),
+                v11_678,
+                Self::__fma(-(v11_1649), v11_648, -(v11_s303) * v11_699),
+            ),
         );
-        let v11_1583 = Self::__fma(
-            (-0.5),
-            v11_1521,
-            Self::__fma(0.01015, v11_898, Self::__fma((-0.0203), v11_663, -v11_1512)),
+        let v11_1697 = Self::__fma(v11_c303, v11_697, -v11_974);
+        let v11_1701 = Self::__fma(
+            -(v11_1649),
+            v11_731,
+            Self::__fma(-(v11_1636), v11_724, -v11_1697),
         );
-        let v11_1584 = Self::__fma(
-            (-0.5),
-            v11_1562,
-            Self::__fma(0.01015, v11_1311, Self::__fma(0.0203, v11_1245, -v11_1555)),
+        let v11_1706 = Self::__fma(
+            -(v11_1636),
+            v11_807,
+            Self::__fma(-(v11_s303), v11_779, v11_c303 * v11_788),
         );
-        let v11_1585 = Self::__fma(
-            (-0.5),
-            v11_1576,
-            Self::__fma(0.01015, v11_1391, Self::__fma(0.0203, v11_1334, -v11_1571)),
+        let v11_1708 = v11_910 + v11_911;
+        let v11_1712 = Self::__fma(
+            -(v11_1649),
+            v11_841,
+            Self::__fma(-(v11_1636), v11_838, -v11_1708),
         );
-        let v11_1586 = (-0.5) * v11_325;
-        let v11_1587 = Self::__fma(0.5, v11_340, v11_262);
-        let v11_1588 = -v11_363;
-        let v11_1589 = Self::__fma(0.5, v11_389, -v11_358);
-        let v11_1590 = Self::__fma(
-            (-0.5),
-            v11_450,
-            Self::__fma((-0.2159), v11_340, Self::__fma((-0.4318), v11_262, -v11_430)),
+        let v11_1718 = Self::__fma(v11_s55, v11_913, v11_830);
+        let v11_1721 = Self::__fma(v11_c303, v11_929, v11_s303 * v11_919);
+        let v11_1724 = Self::__fma(-(v11_s303), v11_880, v11_c303 * v11_876);
+        let v11_1727 = Self::__fma(
+            0.2159,
+            v11_1724,
+            Self::__fma(
+                v11_1626,
+                v11_896,
+                Self::__fma(
+                    0.01015,
+                    v11_885,
+                    Self::__fma(
+                        v11_1629,
+                        v11_885,
+                        Self::__fma(0.4318, v11_1718 + v11_1721, 0.0203 * v11_748),
+                    ),
+                ),
+            ),
         );
-        let v11_1591 = Self::__fma((-0.5), v11_145, v11_316);
-        let v11_1592 = Self::__fma(
-            (-0.5),
-            v11_519,
-            Self::__fma((-0.2159), v11_389, Self::__fma(0.4318, v11_358, v11_543)),
+        let v11_1733 = Self::__fma(
+            -(v11_1649),
+            v11_954,
+            Self::__fma(-(v11_1636), v11_952, v11_c303 * v11_747),
         );
-        let v11_1593 = Self::__fma(0.5, v11_602, v11_617);
-        let v11_1594 = Self::__fma(0.5, v11_650, -v11_663);
-        let v11_1595 = Self::__fma(0.5, v11_721, v11_682);
-        let v11_1596 = Self::__fma(0.5, v11_751, -v11_658);
-        let v11_1597 = Self::__fma(0.5, v11_786, v11_807);
-        let v11_1598 = 0.5 * v11_843;
-        let v11_1599 = Self::__fma(0.5, v11_901, v11_869);
-        let v11_1601 = Self::__fma((-0.5), v11_1001, v11_931);
-        let v11_1603 = Self::__fma(0.5, v11_1038, v11_1069);
-        let v11_1604 = Self::__fma(0.5, v11_1106, v11_1128);
-        let v11_1605 = Self::__fma(0.5, v11_1159, -v11_1178);
-        let v11_1607 = Self::__fma(0.5, v11_1212, v11_1190);
-        let v11_1608 = Self::__fma((-0.5), v11_1273, -v11_1255);
-        let v11_1609 = Self::__fma(0.5, v11_1396, v11_1350);
-        let v11_1610 = (-0.5) * v11_632;
-        let v11_1611 = Self::__fma((-0.5), v11_643, -v11_613);
-        let v11_1613 = Self::__fma(0.5, v11_744, -v11_678);
-        let v11_1614 = Self::__fma((-0.5), v11_769, -v11_818);
-        let v11_1615 = Self::__fma(0.5, v11_373, -v11_656);
-        let v11_1616 = Self::__fma((-0.5), v11_882, -v11_860);
-        let v11_1617 = Self::__fma((-0.5), v11_980, -v11_936);
-        let v11_1618 = Self::__fma((-0.5), v11_1043, -v11_1060);
-        let v11_1620 = Self::__fma((-0.5), v11_1090, -v11_1118);
-        let v11_1621 = Self::__fma((-0.5), v11_1152, -v11_1172);
-        let v11_1622 = (-0.5) * v11_1205;
-        let v11_1623 = Self::__fma((-0.5), v11_1302, -v11_1241);
-        let v11_1624 = Self::__fma((-0.5), v11_1377, -v11_1335);
-        let v11_1625 = (-0.5) * v11_1087;
-        let v11_1627 = Self::__fma(0.5, v11_1093, v11_928);
-        let v11_1628 = Self::__fma(0.5, v11_1145, -v11_1057);
-        let v11_1629 = Self::__fma((-0.5), v11_705, v11_1116);
-        let v11_1630 = Self::__fma(0.5, v11_1270, v11_1230);
-        let v11_1631 = Self::__fma((-0.5), v11_1361, -v11_1323);
+        let v11_1737 = Self::__fma(v11_1662, v11_983, v11_s303 * v11_987);
+        let v11_1741 = Self::__fma(v11_s55, v11_995, -v11_758);
+        let v11_1742 = -v11_1036;
+        let v11_1746 = Self::__fma(-(v11_s303), v11_1005, v11_c303 * v11_1022);
+        let v11_1749 = Self::__fma(
+            0.2159,
+            v11_1746,
+            Self::__fma(
+                v11_1626,
+                v11_1742,
+                Self::__fma(
+                    0.01015,
+                    v11_1026,
+                    Self::__fma(
+                        v11_1629,
+                        v11_1026,
+                        Self::__fma(0.4318, v11_1741 + v11_1737, (-0.0203) * v11_753),
+                    ),
+                ),
+            ),
+        );
+        let v11_1754 = Self::__fma(v11_c303, v11_1073, v11_s303 * v11_1071);
+        let v11_1757 = Self::__fma(
+            -(v11_1636),
+            v11_1130,
+            Self::__fma(-(v11_1649), v11_1117, -v11_1754),
+        );
+        let v11_1762 = Self::__fma(v11_s303, v11_1206, v11_c303 * v11_1201);
+        let v11_1765 = Self::__fma(
+            -(v11_1636),
+            v11_1189,
+            Self::__fma(-(v11_1649), v11_1183, -v11_1762),
+        );
+        let v11_1770 = Self::__fma(v11_s303, v11_1269, v11_c303 * v11_1265);
+        let v11_1773 = Self::__fma(
+            -(v11_1636),
+            v11_1247,
+            Self::__fma(-(v11_1649), v11_1235, -v11_1770),
+        );
+        let v11_1776 = Self::__fma(v11_s303, v11_1321, v11_1408);
+        let v11_1780 = Self::__fma(
+            -(v11_1636),
+            v11_1298,
+            Self::__fma(-(v11_1649), v11_1303, -v11_1776),
+        );
+        let v11_1786 = Self::__fma(
+            -(v11_1636),
+            v11_1353,
+            Self::__fma(-(v11_1649), v11_1358, v11_s303 * v11_1341),
+        );
+        let v11_1789 = Self::__fma(v11_s55, v11_1411, v11_c55 * v11_1403);
+        let v11_1793 = Self::__fma(-(v11_886), v11_1394, v11_c303 * v11_1400);
+        let v11_1800 = Self::__fma(v11_c303, v11_1466, v11_s303 * v11_1470);
+        let v11_1803 = Self::__fma(
+            0.2159,
+            v11_1800,
+            Self::__fma(
+                v11_1626,
+                v11_1459,
+                Self::__fma(
+                    0.01015,
+                    v11_1474,
+                    Self::__fma(
+                        v11_1629,
+                        v11_1474,
+                        Self::__fma(
+                            (-0.15005),
+                            v11_1793,
+                            Self::__fma(0.4318, v11_1789, 0.0203 * v11_1403),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1808 = Self::__fma(v11_s55, v11_1523, v11_c55 * v11_1512);
+        let v11_1812 = Self::__fma(v11_886, v11_1509, v11_c303 * v11_1516);
+        let v11_1813 = -v11_1585;
+        let v11_1817 = Self::__fma(v11_c303, v11_1569, v11_s303 * v11_1557);
+        let v11_1820 = Self::__fma(
+            0.2159,
+            v11_1817,
+            Self::__fma(
+                v11_1626,
+                v11_1813,
+                Self::__fma(
+                    0.01015,
+                    v11_1573,
+                    Self::__fma(
+                        v11_1629,
+                        v11_1573,
+                        Self::__fma(
+                            0.15005,
+                            v11_1812,
+                            Self::__fma(0.4318, v11_1808, 0.0203 * v11_1512),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1821 = Self::__fma(
+            (-0.075025),
+            v11_535,
+            Self::__fma(0.4318, v11_539 + v11_534 + v11_614, 0.0203 * v11_1618),
+        );
+        let v11_1822 = Self::__fma(
+            0.075025,
+            v11_159 - v11_512,
+            Self::__fma(
+                0.01015,
+                v11_280,
+                Self::__fma((-0.0203), v11_196, (-0.4318) * (v11_504 + v11_490)),
+            ),
+        );
+        let v11_1823 = Self::__fma(
+            (-0.01015),
+            v11_546,
+            Self::__fma(
+                0.4318,
+                v11_1660 - v11_1664,
+                Self::__fma((-0.2159), v11_530, (-0.0203) * v11_410),
+            ),
+        );
+        let v11_1824 = Self::__fma(
+            0.4318,
+            v11_1682 + v11_1683,
+            Self::__fma(
+                (-0.01015),
+                v11_418,
+                Self::__fma((-0.2159), v11_598, 0.0203 * v11_613),
+            ),
+        );
+        let v11_1825 = Self::__fma(
+            0.2159,
+            v11_1724,
+            Self::__fma(
+                0.01015,
+                v11_885,
+                Self::__fma(0.4318, v11_1721, 0.0203 * v11_748),
+            ),
+        );
+        let v11_1826 = Self::__fma(
+            0.2159,
+            v11_1746,
+            Self::__fma(
+                0.01015,
+                v11_1026,
+                Self::__fma(0.4318, v11_1737, (-0.0203) * v11_753),
+            ),
+        );
+        let v11_1827 = Self::__fma(
+            0.2159,
+            v11_1800,
+            Self::__fma(
+                0.01015,
+                v11_1474,
+                Self::__fma((-0.15005), v11_1793, 0.0203 * v11_1403),
+            ),
+        );
+        let v11_1828 = Self::__fma(
+            0.2159,
+            v11_1817,
+            Self::__fma(
+                0.01015,
+                v11_1573,
+                Self::__fma(0.15005, v11_1812, 0.0203 * v11_1512),
+            ),
+        );
+        let v11_1829 = (-0.5) * v11_373;
+        let v11_1830 = Self::__fma(0.5, v11_390, v11_308);
+        let v11_1831 = -v11_415;
+        let v11_1832 = Self::__fma(0.5, v11_445, -v11_410);
+        let v11_1833 = Self::__fma(
+            0.075025,
+            v11_518,
+            Self::__fma((-0.2159), v11_390, 0.4318 * (v11_492 - v11_308)),
+        );
+        let v11_1834 = Self::__fma((-0.5), v11_159, v11_364);
+        let v11_1835 = Self::__fma(
+            (-0.075025),
+            v11_597,
+            Self::__fma((-0.2159), v11_445, 0.4318 * (v11_410 + v11_621)),
+        );
+        let v11_1836 = Self::__fma(0.5, v11_686, v11_701);
+        let v11_1837 = Self::__fma(0.5, v11_740, -v11_753);
+        let v11_1838 = Self::__fma(0.5, v11_814, v11_774);
+        let v11_1839 = Self::__fma(0.5, v11_848, -v11_748);
+        let v11_1840 = Self::__fma((-0.2159), v11_892, (-0.4318) * v11_915);
+        let v11_1841 = 0.5 * v11_961;
+        let v11_1842 = Self::__fma((-0.075025), v11_1031, (-0.4318) * v11_993);
+        let v11_1844 = Self::__fma((-0.5), v11_1138, v11_1068);
+        let v11_1846 = Self::__fma(0.5, v11_1178, v11_1210);
+        let v11_1847 = Self::__fma(0.5, v11_1253, v11_1275);
+        let v11_1848 = Self::__fma(0.5, v11_1310, -v11_1329);
+        let v11_1850 = Self::__fma(0.5, v11_1365, v11_1343);
+        let v11_1851 = Self::__fma(0.2159, v11_1436, (-0.15005) * v11_1416);
+        let v11_1852 = Self::__fma(0.2159, v11_1580, (-0.15005) * v11_1530);
+        let v11_1853 = (-0.5) * v11_718;
+        let v11_1854 = Self::__fma((-0.5), v11_731, -v11_697);
+        let v11_1856 = Self::__fma(0.5, v11_840, -v11_770);
+        let v11_1857 = Self::__fma(0.2159, v11_869, (-0.15005) * v11_928);
+        let v11_1858 = Self::__fma(0.5, v11_425, -v11_746);
+        let v11_1859 = Self::__fma(0.2159, v11_1010, 9.81 * v11_982);
+        let v11_1860 = Self::__fma((-0.5), v11_1117, -v11_1073);
+        let v11_1861 = Self::__fma((-0.5), v11_1183, -v11_1201);
+        let v11_1863 = Self::__fma((-0.5), v11_1235, -v11_1265);
+        let v11_1864 = Self::__fma((-0.5), v11_1303, -v11_1323);
+        let v11_1865 = (-0.5) * v11_1358;
+        let v11_1866 = Self::__fma(0.2159, v11_1465, (-0.15005) * v11_1399);
+        let v11_1867 = Self::__fma((-0.2159), v11_1559, 0.15005 * v11_1513);
+        let v11_1868 = (-0.5) * v11_1230;
+        let v11_1870 = Self::__fma(0.5, v11_1238, v11_1065);
+        let v11_1871 = Self::__fma(0.5, v11_1295, -v11_1198);
+        let v11_1872 = Self::__fma((-0.5), v11_797, v11_1263);
+        let v11_1873 = Self::__fma((-0.2159), v11_1433, (-0.4318) * v11_1387);
+        let v11_1874 = Self::__fma(0.2159, v11_1543, 9.81 * v11_1497);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd_r[0];
@@ -7408,141 +7509,141 @@ impl Puma560 {
             m[(0, 2)] = v11_25;
             m[(0, 3)] = v11_35;
             m[(0, 4)] = v11_42;
-            m[(0, 6)] = v11_45;
-            m[(0, 7)] = v11_50;
-            m[(0, 8)] = v11_112;
-            m[(0, 9)] = v11_134;
-            m[(0, 10)] = v11_178;
-            m[(0, 11)] = v11_190;
-            m[(0, 12)] = v11_217;
-            m[(0, 13)] = v11_226;
-            m[(0, 14)] = v11_256;
-            m[(0, 15)] = v11_314;
-            m[(0, 16)] = v11_354;
-            m[(0, 17)] = v11_388;
-            m[(0, 18)] = v11_413;
-            m[(0, 19)] = v11_487;
-            m[(0, 20)] = v11_502;
-            m[(0, 21)] = v11_552;
-            m[(0, 22)] = v11_625;
-            m[(0, 23)] = v11_675;
-            m[(0, 24)] = v11_730;
-            m[(0, 25)] = v11_764;
-            m[(0, 26)] = v11_829;
-            m[(0, 27)] = v11_853;
-            m[(0, 28)] = v11_922;
-            m[(0, 29)] = v11_1010;
-            m[(0, 30)] = v11_1081;
-            m[(0, 31)] = v11_1137;
-            m[(0, 32)] = v11_1187;
-            m[(0, 33)] = v11_1225;
-            m[(0, 34)] = v11_1320;
-            m[(0, 35)] = v11_1413;
-            m[(1, 1)] = v11_1415;
-            m[(1, 2)] = v11_1416;
+            m[(0, 6)] = v11_47;
+            m[(0, 7)] = v11_54;
+            m[(0, 8)] = v11_120;
+            m[(0, 9)] = v11_148;
+            m[(0, 10)] = v11_194;
+            m[(0, 11)] = v11_210;
+            m[(0, 12)] = v11_250;
+            m[(0, 13)] = v11_261;
+            m[(0, 14)] = v11_302;
+            m[(0, 15)] = v11_362;
+            m[(0, 16)] = v11_406;
+            m[(0, 17)] = v11_444;
+            m[(0, 18)] = v11_473;
+            m[(0, 19)] = v11_561;
+            m[(0, 20)] = v11_578;
+            m[(0, 21)] = v11_636;
+            m[(0, 22)] = v11_711;
+            m[(0, 23)] = v11_767;
+            m[(0, 24)] = v11_825;
+            m[(0, 25)] = v11_863;
+            m[(0, 26)] = v11_947;
+            m[(0, 27)] = v11_973;
+            m[(0, 28)] = v11_1059;
+            m[(0, 29)] = v11_1149;
+            m[(0, 30)] = v11_1224;
+            m[(0, 31)] = v11_1286;
+            m[(0, 32)] = v11_1340;
+            m[(0, 33)] = v11_1380;
+            m[(0, 34)] = v11_1492;
+            m[(0, 35)] = v11_1603;
+            m[(1, 1)] = v11_1605;
+            m[(1, 2)] = v11_1606;
             m[(1, 3)] = v11_20;
-            m[(1, 4)] = v11_192;
+            m[(1, 4)] = v11_212;
             m[(1, 5)] = qdd_r[1];
-            m[(1, 6)] = v11_1420;
-            m[(1, 7)] = v11_1421;
-            m[(1, 8)] = v11_1422;
-            m[(1, 9)] = v11_1423;
-            m[(1, 10)] = v11_1424;
-            m[(1, 11)] = v11_1425;
-            m[(1, 12)] = v11_1429;
-            m[(1, 13)] = v11_125;
-            m[(1, 14)] = v11_1434;
-            m[(1, 15)] = v11_1439;
-            m[(1, 16)] = v11_1442;
-            m[(1, 17)] = v11_1448;
-            m[(1, 18)] = v11_1451;
-            m[(1, 19)] = v11_1461;
-            m[(1, 20)] = v11_1464;
-            m[(1, 21)] = v11_1474;
-            m[(1, 22)] = v11_1479;
-            m[(1, 23)] = v11_1484;
-            m[(1, 24)] = v11_1488;
-            m[(1, 25)] = v11_1492;
-            m[(1, 26)] = v11_1505;
-            m[(1, 27)] = v11_1509;
-            m[(1, 28)] = v11_1522;
-            m[(1, 29)] = v11_1528;
-            m[(1, 30)] = v11_1534;
-            m[(1, 31)] = v11_1540;
-            m[(1, 32)] = v11_1545;
-            m[(1, 33)] = v11_1549;
-            m[(1, 34)] = v11_1563;
-            m[(1, 35)] = v11_1577;
-            m[(2, 8)] = v11_1422;
-            m[(2, 9)] = v11_1423;
-            m[(2, 10)] = v11_1424;
-            m[(2, 11)] = v11_1425;
-            m[(2, 12)] = v11_1578;
-            m[(2, 13)] = v11_125;
-            m[(2, 14)] = v11_1579;
-            m[(2, 15)] = v11_1439;
-            m[(2, 16)] = v11_1442;
-            m[(2, 17)] = v11_1448;
-            m[(2, 18)] = v11_1451;
-            m[(2, 19)] = v11_1580;
-            m[(2, 20)] = v11_1464;
-            m[(2, 21)] = v11_1581;
-            m[(2, 22)] = v11_1479;
-            m[(2, 23)] = v11_1484;
-            m[(2, 24)] = v11_1488;
-            m[(2, 25)] = v11_1492;
-            m[(2, 26)] = v11_1582;
-            m[(2, 27)] = v11_1509;
-            m[(2, 28)] = v11_1583;
-            m[(2, 29)] = v11_1528;
-            m[(2, 30)] = v11_1534;
-            m[(2, 31)] = v11_1540;
-            m[(2, 32)] = v11_1545;
-            m[(2, 33)] = v11_1549;
-            m[(2, 34)] = v11_1584;
-            m[(2, 35)] = v11_1585;
-            m[(3, 15)] = v11_1586;
-            m[(3, 16)] = v11_1587;
-            m[(3, 17)] = v11_1588;
-            m[(3, 18)] = v11_1589;
-            m[(3, 19)] = v11_1590;
-            m[(3, 20)] = v11_1591;
-            m[(3, 21)] = v11_1592;
-            m[(3, 22)] = v11_1593;
-            m[(3, 23)] = v11_1594;
-            m[(3, 24)] = v11_1595;
-            m[(3, 25)] = v11_1596;
-            m[(3, 26)] = v11_1597;
-            m[(3, 27)] = v11_1598;
-            m[(3, 28)] = v11_1599;
-            m[(3, 29)] = v11_1601;
-            m[(3, 30)] = v11_1603;
-            m[(3, 31)] = v11_1604;
-            m[(3, 32)] = v11_1605;
-            m[(3, 33)] = v11_1607;
-            m[(3, 34)] = v11_1608;
-            m[(3, 35)] = v11_1609;
-            m[(4, 22)] = v11_1610;
-            m[(4, 23)] = v11_1611;
-            m[(4, 24)] = v11_696;
-            m[(4, 25)] = v11_1613;
-            m[(4, 26)] = v11_1614;
-            m[(4, 27)] = v11_1615;
-            m[(4, 28)] = v11_1616;
-            m[(4, 29)] = v11_1617;
-            m[(4, 30)] = v11_1618;
-            m[(4, 31)] = v11_1620;
-            m[(4, 32)] = v11_1621;
-            m[(4, 33)] = v11_1622;
-            m[(4, 34)] = v11_1623;
-            m[(4, 35)] = v11_1624;
-            m[(5, 29)] = v11_1625;
-            m[(5, 30)] = v11_1013;
-            m[(5, 31)] = v11_1627;
-            m[(5, 32)] = v11_1628;
-            m[(5, 33)] = v11_1629;
-            m[(5, 34)] = v11_1630;
-            m[(5, 35)] = v11_1631;
+            m[(1, 6)] = v11_1610;
+            m[(1, 7)] = v11_1611;
+            m[(1, 8)] = v11_1612;
+            m[(1, 9)] = v11_1613;
+            m[(1, 10)] = v11_1614;
+            m[(1, 11)] = v11_1615;
+            m[(1, 12)] = v11_1621;
+            m[(1, 13)] = v11_135;
+            m[(1, 14)] = v11_1631;
+            m[(1, 15)] = v11_1638;
+            m[(1, 16)] = v11_1642;
+            m[(1, 17)] = v11_1651;
+            m[(1, 18)] = v11_1655;
+            m[(1, 19)] = v11_1669;
+            m[(1, 20)] = v11_1674;
+            m[(1, 21)] = v11_1686;
+            m[(1, 22)] = v11_1694;
+            m[(1, 23)] = v11_1701;
+            m[(1, 24)] = v11_1706;
+            m[(1, 25)] = v11_1712;
+            m[(1, 26)] = v11_1727;
+            m[(1, 27)] = v11_1733;
+            m[(1, 28)] = v11_1749;
+            m[(1, 29)] = v11_1757;
+            m[(1, 30)] = v11_1765;
+            m[(1, 31)] = v11_1773;
+            m[(1, 32)] = v11_1780;
+            m[(1, 33)] = v11_1786;
+            m[(1, 34)] = v11_1803;
+            m[(1, 35)] = v11_1820;
+            m[(2, 8)] = v11_1612;
+            m[(2, 9)] = v11_1613;
+            m[(2, 10)] = v11_1614;
+            m[(2, 11)] = v11_1615;
+            m[(2, 12)] = v11_1821;
+            m[(2, 13)] = v11_135;
+            m[(2, 14)] = v11_1822;
+            m[(2, 15)] = v11_1638;
+            m[(2, 16)] = v11_1642;
+            m[(2, 17)] = v11_1651;
+            m[(2, 18)] = v11_1655;
+            m[(2, 19)] = v11_1823;
+            m[(2, 20)] = v11_1674;
+            m[(2, 21)] = v11_1824;
+            m[(2, 22)] = v11_1694;
+            m[(2, 23)] = v11_1701;
+            m[(2, 24)] = v11_1706;
+            m[(2, 25)] = v11_1712;
+            m[(2, 26)] = v11_1825;
+            m[(2, 27)] = v11_1733;
+            m[(2, 28)] = v11_1826;
+            m[(2, 29)] = v11_1757;
+            m[(2, 30)] = v11_1765;
+            m[(2, 31)] = v11_1773;
+            m[(2, 32)] = v11_1780;
+            m[(2, 33)] = v11_1786;
+            m[(2, 34)] = v11_1827;
+            m[(2, 35)] = v11_1828;
+            m[(3, 15)] = v11_1829;
+            m[(3, 16)] = v11_1830;
+            m[(3, 17)] = v11_1831;
+            m[(3, 18)] = v11_1832;
+            m[(3, 19)] = v11_1833;
+            m[(3, 20)] = v11_1834;
+            m[(3, 21)] = v11_1835;
+            m[(3, 22)] = v11_1836;
+            m[(3, 23)] = v11_1837;
+            m[(3, 24)] = v11_1838;
+            m[(3, 25)] = v11_1839;
+            m[(3, 26)] = v11_1840;
+            m[(3, 27)] = v11_1841;
+            m[(3, 28)] = v11_1842;
+            m[(3, 29)] = v11_1844;
+            m[(3, 30)] = v11_1846;
+            m[(3, 31)] = v11_1847;
+            m[(3, 32)] = v11_1848;
+            m[(3, 33)] = v11_1850;
+            m[(3, 34)] = v11_1851;
+            m[(3, 35)] = v11_1852;
+            m[(4, 22)] = v11_1853;
+            m[(4, 23)] = v11_1854;
+            m[(4, 24)] = v11_788;
+            m[(4, 25)] = v11_1856;
+            m[(4, 26)] = v11_1857;
+            m[(4, 27)] = v11_1858;
+            m[(4, 28)] = v11_1859;
+            m[(4, 29)] = v11_1860;
+            m[(4, 30)] = v11_1861;
+            m[(4, 31)] = v11_1863;
+            m[(4, 32)] = v11_1864;
+            m[(4, 33)] = v11_1865;
+            m[(4, 34)] = v11_1866;
+            m[(4, 35)] = v11_1867;
+            m[(5, 29)] = v11_1868;
+            m[(5, 30)] = v11_1152;
+            m[(5, 31)] = v11_1870;
+            m[(5, 32)] = v11_1871;
+            m[(5, 33)] = v11_1872;
+            m[(5, 34)] = v11_1873;
+            m[(5, 35)] = v11_1874;
             m
         }
     }
@@ -8082,73 +8183,61 @@ impl Puma560 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 24 multiplications, 21 additions, 4 trigonometric calls.
+    /// Operations: 19 multiplications, 21 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s5, v15_s9, v15_s2], [v15_c0, v15_c5, v15_c9, v15_c2]) = Self::__sin_cos4([
+        let ([v15_s0, v15_s2, v15_s16, v15_s14], [v15_c0, v15_c2, v15_c16, v15_c14]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             q[4],
         ]);
-        let v15_3289 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
-        let v15_3294 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
-        let v15_3356 = Self::__fma(v15_c2, v15_3289, -(v15_s2 * v15_c9) * v15_3294);
-        let v15_7614 = Self::__fma(
-            0.4318,
-            v15_s0 + v15_3289,
-            Self::__fma(0.0203, v15_3294, 0.6718299999999999),
+        let v15_8 = Self::__fma(v15_c0, v15_s2, v15_s0 * v15_c2);
+        let v15_11 = Self::__fma(-(v15_s0), v15_s2, v15_c0 * v15_c2);
+        let v15_12 = Self::__fma(
+            21.270935960591135,
+            v15_s0 + v15_11,
+            33.09507389162562 + v15_8,
         );
-        let v15_9059 = Self::__fma(
-            0.07,
-            v15_3289,
-            Self::__fma(0.4318, v15_s0, 0.6718299999999999),
+        let v15_13 = Self::__fma(6.168571428571428, v15_s0, 9.597571428571426) + v15_11;
+        let v15_21 = Self::__fma(v15_c14, v15_11, -(v15_s14 * v15_c16) * v15_8);
+        let v15_22 = Self::__fma(
+            1.5763546798029557,
+            v15_21,
+            Self::__fma(21.270935960591135, v15_s0 + v15_11, 33.09507389162562 + v15_8),
         );
-        let v15_9060 = Self::__fma(
-            0.032,
-            v15_3356,
-            Self::__fma(
-                0.4318,
-                v15_s0 + v15_3289,
-                Self::__fma(0.0203, v15_3294, 0.6718299999999999),
-            ),
-        );
-        let v15_9061 = Self::__fma(
-            0.068,
+        let v15_23 = Self::__fma(
+            11.333333333333334,
             v15_s0,
-            Self::__fma(0.006, v15_c0, 0.6718299999999999),
+            111.97166666666665 + v15_c0,
         );
-        let v15_9062 = Self::__fma(
-            0.4508,
-            v15_3289,
-            Self::__fma(
-                0.0203,
-                v15_3294,
-                Self::__fma(0.4318, v15_s0, 0.6718299999999999),
-            ),
+        let v15_24 = Self::__fma(
+            22.20689655172414,
+            v15_11,
+            Self::__fma(21.270935960591135, v15_s0, 33.09507389162562) + v15_8,
         );
-        let v15_9063 = Self::__fma(
-            0.8829,
-            v15_9060,
+        let v15_25 = Self::__fma(
+            0.01792287,
+            v15_22,
             Self::__fma(
-                8.0442,
-                v15_9062,
+                0.16329726,
+                v15_24,
                 Self::__fma(
-                    3.3354,
-                    v15_7614,
-                    Self::__fma(47.088, v15_9059, 170.694 * v15_9061),
+                    0.06770862,
+                    v15_12,
+                    Self::__fma(3.2961600000000004, v15_13, 1.0241639999999999 * v15_23),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_9063])
+        <::nalgebra::SVector<f64, 1>>::from([v15_25])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 345 multiplications, 235 additions, 5 trigonometric calls.
+    /// Operations: 337 multiplications, 235 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -8156,296 +8245,305 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
         let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
-        let (v16_s37, v16_c37) = Self::__sin_cos_in(q[1], v16_within);
-        let ([v16_s14, v16_s3, v16_s0, v16_s217], [v16_c14, v16_c3, v16_c0, v16_c217]) = Self::__sin_cos4_in(
+        let (v16_s41, v16_c41) = Self::__sin_cos_in(q[1], v16_within);
+        let ([v16_s14, v16_s3, v16_s0, v16_s241], [v16_c14, v16_c3, v16_c0, v16_c241]) = Self::__sin_cos4_in(
             [q[2], q[3], q[4], q[5]],
             v16_within,
         );
         let v16_2 = v16_s0 * v16_s0;
         let v16_5 = v16_s0 * v16_c3;
-        let v16_7 = Self::__fma((-0.00288), v16_5, 0.025375);
+        let v16_7 = (-8.81076388888889) + v16_5;
         let v16_9 = v16_c0 * v16_c0;
         let v16_11 = v16_s0 * v16_s3;
         let v16_13 = Self::__fma(
-            0.0406,
+            (-2.9232),
             v16_7,
             Self::__fma(
-                0.000864288,
+                21.607199999999995,
                 v16_11,
-                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
+                Self::__fma(6.053999999999999, v16_2, 40.0) + v16_9,
             ),
         );
-        let v16_17 = Self::__fma(0.00288, v16_c0, 0.89133);
-        let v16_18 = v16_c0 * v16_s0;
-        let v16_19 = Self::__fma(0.00020216, v16_18, 0.001243584 * v16_s0);
-        let v16_20 = v16_c3 * v16_19;
-        let v16_22 = Self::__fma((-0.0203), v16_17, 0.0068208) + v16_20;
-        let v16_24 = v16_c14 * v16_22;
-        let v16_25 = Self::__fma(-(v16_s14), v16_13, v16_24);
-        let v16_27 = v16_s14 * v16_22;
-        let v16_28 = Self::__fma(0.002487168, v16_c0, 0.00064216);
-        let v16_30 = Self::__fma(
+        let v16_17 = 309.4895833333333 + v16_c0;
+        let v16_19 = 0.00020216 * v16_c0;
+        let v16_21 = Self::__fma(v16_s0, v16_19, 0.001243584 * v16_s0);
+        let v16_22 = v16_c3 * v16_21;
+        let v16_24 = Self::__fma((-0.000058464), v16_17, 0.0068208) + v16_22;
+        let v16_26 = v16_c14 * v16_24;
+        let v16_27 = 0.00004 * v16_s14;
+        let v16_29 = Self::__fma(-(v16_27), v16_13, v16_26);
+        let v16_31 = v16_s14 * v16_24;
+        let v16_32 = Self::__fma(0.002487168, v16_c0, 0.00064216);
+        let v16_34 = Self::__fma(
             0.00024216,
             v16_9,
             Self::__fma(0.00004, v16_2, Self::__fma(0.002487168, v16_c0, 0.0003)),
         );
-        let v16_32 = Self::__fma(
+        let v16_36 = Self::__fma(
             v16_c3 * v16_c3,
-            v16_30,
+            v16_34,
             Self::__fma(
                 v16_s3 * v16_s3,
-                v16_28,
+                v16_32,
                 Self::__fma(0.000864288, v16_11, 0.3261500705),
             ),
         );
-        let v16_34 = Self::__fma(v16_c14, v16_32, -v16_27);
-        let v16_36 = Self::__fma(
+        let v16_38 = Self::__fma(v16_c14, v16_36, -v16_31);
+        let v16_40 = Self::__fma(
             -(v16_s14),
-            v16_25,
-            Self::__fma(v16_c14, v16_34, 1.676010322),
+            v16_29,
+            Self::__fma(v16_c14, v16_38, 1.676010322),
         );
-        let v16_45 = Self::__fma(v16_s14, v16_7, Self::__fma(v16_c14, v16_17, 0.1044));
-        let v16_46 = Self::__fma(
+        let v16_49 = 0.00288 * v16_s14;
+        let v16_51 = 0.00288 * v16_c14;
+        let v16_53 = Self::__fma(-(v16_49), v16_7, Self::__fma(v16_17, v16_51, 0.1044));
+        let v16_54 = Self::__fma(
             v16_c14,
-            v16_25,
-            Self::__fma(v16_s14, v16_34, Self::__fma((-0.4318), v16_45, 0.03798072)),
+            v16_29,
+            Self::__fma(v16_s14, v16_38, Self::__fma((-0.4318), v16_53, 0.03798072)),
         );
-        let v16_48 = Self::__fma(v16_c37, v16_46, v16_s37 * v16_36);
-        let v16_51 = Self::__fma(v16_c14, v16_13, v16_27);
-        let v16_55 = Self::__fma(-(v16_c14), v16_7, v16_s14 * v16_17);
-        let v16_56 = 3.79559 - v16_55;
-        let v16_58 = Self::__fma(v16_s14, v16_32, v16_24);
-        let v16_60 = Self::__fma(
+        let v16_56 = Self::__fma(v16_c41, v16_54, v16_s41 * v16_40);
+        let v16_59 = 0.00004 * v16_c14;
+        let v16_61 = Self::__fma(v16_59, v16_13, v16_31);
+        let v16_67 = Self::__fma(v16_51, v16_7, v16_17 * v16_49);
+        let v16_68 = 3.79559 - v16_67;
+        let v16_70 = Self::__fma(v16_s14, v16_36, v16_26);
+        let v16_72 = Self::__fma(
             v16_c14,
-            v16_51,
-            Self::__fma(v16_s14, v16_58, 0.8636 * v16_56),
+            v16_61,
+            Self::__fma(v16_s14, v16_70, 0.8636 * v16_68),
         );
-        let v16_63 = Self::__fma(v16_s37, v16_46, v16_c37 * v16_60);
-        let v16_65 = Self::__fma(
-            v16_c37,
-            v16_63,
-            Self::__fma(v16_s37, v16_48, (-0.125359463375)),
+        let v16_75 = Self::__fma(v16_s41, v16_54, v16_c41 * v16_72);
+        let v16_77 = Self::__fma(
+            v16_c41,
+            v16_75,
+            Self::__fma(v16_s41, v16_56, (-0.125359463375)),
         );
-        let v16_66 = v16_s3 * v16_19;
-        let v16_68 = 0.0047376 + v16_66;
-        let v16_69 = Self::__fma((-0.15005), v16_17, -v16_68);
-        let v16_71 = v16_c3 * v16_s3;
-        let v16_74 = Self::__fma(v16_71, v16_30, -(v16_71) * v16_28);
-        let v16_75 = Self::__fma(
-            (-0.15005),
+        let v16_78 = v16_s3 * v16_21;
+        let v16_80 = 0.0047376 + v16_78;
+        let v16_81 = Self::__fma((-0.000432144), v16_17, -v16_80);
+        let v16_83 = v16_c3 * v16_s3;
+        let v16_86 = Self::__fma(v16_83, v16_34, -(v16_83) * v16_32);
+        let v16_87 = Self::__fma(
+            0.000432144,
             v16_7,
-            Self::__fma((-0.000058464), v16_11, -v16_74),
+            Self::__fma((-0.000058464), v16_11, -v16_86),
         );
-        let v16_77 = Self::__fma(-(v16_c14), v16_75, v16_s14 * v16_69);
-        let v16_78 = Self::__fma((-0.001243584), v16_11, (-0.6903913435)) - v16_77;
-        let v16_82 = Self::__fma(v16_s14, v16_75, v16_c14 * v16_69);
-        let v16_83 = (-0.023751) + v16_82;
-        let v16_85 = Self::__fma(v16_c37, v16_83, v16_s37 * v16_78);
-        let v16_86 = -v16_77;
-        let v16_90 = Self::__fma(v16_s37, v16_86, v16_c37 * v16_82);
-        let v16_91 = Self::__fma(
-            (-0.000058464),
+        let v16_89 = Self::__fma(-(v16_c14), v16_87, v16_s14 * v16_81);
+        let v16_90 = Self::__fma((-0.001243584), v16_11, (-0.6903913435)) - v16_89;
+        let v16_94 = Self::__fma(v16_s14, v16_87, v16_c14 * v16_81);
+        let v16_95 = (-0.023751) + v16_94;
+        let v16_97 = Self::__fma(v16_c41, v16_95, v16_s41 * v16_90);
+        let v16_98 = -v16_89;
+        let v16_102 = Self::__fma(v16_s41, v16_98, v16_c41 * v16_94);
+        let v16_103 = Self::__fma(
+            (-1.4616),
             v16_5,
             Self::__fma(
-                0.000432144,
+                10.803599999999998,
                 v16_11,
-                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
+                Self::__fma(6.053999999999999, v16_2, 40.0) + v16_9,
             ),
         );
-        let v16_94 = Self::__fma(-(v16_s14), v16_91, v16_c14 * v16_20);
-        let v16_98 = Self::__fma(
-            v16_c14,
-            v16_91,
-            Self::__fma(v16_s14, v16_20, (-0.001243584) * v16_5),
+        let v16_107 = Self::__fma(-(v16_27), v16_103, v16_c14 * v16_22);
+        let v16_112 = Self::__fma(
+            v16_59,
+            v16_103,
+            Self::__fma(v16_s14, v16_22, (-0.001243584) * v16_5),
         );
-        let v16_100 = Self::__fma(v16_c37, v16_98, v16_s37 * v16_94);
-        let v16_101 = Self::__fma((-0.001243584), v16_c0, (-0.00064216));
-        let v16_103 = Self::__fma(-(v16_s3), v16_101, 0.000432144 * v16_s0);
-        let v16_105 = v16_c0 * v16_s3;
-        let v16_106 = v16_c0 * v16_c3;
-        let v16_108 = Self::__fma((-0.000432144), v16_106, (-0.000058464) * v16_105);
-        let v16_110 = Self::__fma(
+        let v16_114 = Self::__fma(v16_c41, v16_112, v16_s41 * v16_107);
+        let v16_115 = Self::__fma((-0.001243584), v16_c0, (-0.00064216));
+        let v16_117 = Self::__fma(-(v16_s3), v16_115, 0.000432144 * v16_s0);
+        let v16_119 = v16_c0 * v16_s3;
+        let v16_120 = v16_c0 * v16_c3;
+        let v16_122 = Self::__fma((-0.000432144), v16_120, (-0.000058464) * v16_119);
+        let v16_124 = Self::__fma(
             v16_c14,
-            v16_108,
-            Self::__fma(v16_s14, v16_103, (-0.001243584) * v16_105),
+            v16_122,
+            Self::__fma(v16_s14, v16_117, (-0.001243584) * v16_119),
         );
-        let v16_114 = Self::__fma(-(v16_s14), v16_108, v16_c14 * v16_103);
-        let v16_116 = Self::__fma(v16_c37, v16_110, v16_s37 * v16_114);
-        let v16_117 = v16_c14 * v16_5;
-        let v16_118 = v16_c0 * v16_s14;
-        let v16_119 = Self::__fma((-0.00004), v16_117, (-0.00004) * v16_118);
-        let v16_121 = v16_c0 * v16_c14;
-        let v16_122 = v16_s14 * v16_5;
-        let v16_123 = Self::__fma((-0.00004), v16_122, 0.00004 * v16_121);
-        let v16_125 = Self::__fma(v16_c37, v16_123, v16_s37 * v16_119);
-        let v16_128 = qd[1] + qd[2];
-        let v16_131 = qd[0] * v16_c37;
-        let v16_133 = qd[0] * v16_s37;
-        let v16_135 = Self::__fma(v16_c14, v16_133, v16_s14 * v16_131);
-        let v16_136 = Self::__fma(0.0068208, v16_135, (-0.0047376) * v16_128);
-        let v16_141 = Self::__fma(v16_c3, v16_135, -(v16_128) * v16_s3);
-        let v16_145 = Self::__fma(-(v16_c14), v16_131, v16_s14 * v16_133);
-        let v16_146 = qd[3] - v16_145;
-        let v16_147 = v16_146 * v16_141;
-        let v16_150 = Self::__fma(-(v16_s0), v16_141, v16_c0 * v16_146);
-        let v16_154 = Self::__fma(v16_c0, v16_141, v16_s0 * v16_146);
-        let v16_155 = v16_150 * v16_154;
-        let v16_156 = qd[1] * v16_131;
-        let v16_158 = qd[1] * v16_133;
-        let v16_160 = -v16_145;
-        let v16_162 = Self::__fma(-(qd[2]), v16_160, v16_s14 * v16_158);
-        let v16_163 = Self::__fma(v16_c14, v16_156, -v16_162);
-        let v16_167 = Self::__fma(v16_s3, v16_163, qd[3] * v16_141);
-        let v16_168 = 0.00288 * (v16_155 - v16_167);
-        let v16_173 = Self::__fma(v16_s3, v16_135, v16_128 * v16_c3);
-        let v16_174 = qd[4] + v16_173;
-        let v16_175 = v16_174 * v16_174;
-        let v16_176 = v16_154 * v16_154;
-        let v16_177 = Self::__fma((-0.00288), v16_176, (-0.00288) * v16_175);
-        let v16_179 = Self::__fma(v16_c0, v16_168, -(v16_s0) * v16_177);
-        let v16_180 = v16_160 * v16_160;
-        let v16_182 = Self::__fma((-0.15005), v16_135, 0.0203 * v16_128);
-        let v16_183 = v16_135 * v16_182;
-        let v16_187 = Self::__fma(qd[2], v16_135, v16_s14 * v16_156);
-        let v16_188 = Self::__fma(v16_c14, v16_158, v16_187);
-        let v16_189 = Self::__fma(
+        let v16_128 = Self::__fma(-(v16_s14), v16_122, v16_c14 * v16_117);
+        let v16_130 = Self::__fma(v16_c41, v16_124, v16_s41 * v16_128);
+        let v16_135 = Self::__fma(-(v16_c0), v16_27, -(v16_59) * v16_5);
+        let v16_141 = Self::__fma(-(v16_27), v16_5, v16_c0 * v16_59);
+        let v16_143 = Self::__fma(v16_c41, v16_141, v16_s41 * v16_135);
+        let v16_146 = qd[1] + qd[2];
+        let v16_149 = qd[0] * v16_c41;
+        let v16_151 = qd[0] * v16_s41;
+        let v16_153 = Self::__fma(v16_c14, v16_151, v16_s14 * v16_149);
+        let v16_154 = Self::__fma(0.0068208, v16_153, (-0.0047376) * v16_146);
+        let v16_159 = Self::__fma(v16_c3, v16_153, -(v16_146) * v16_s3);
+        let v16_163 = Self::__fma(-(v16_c14), v16_149, v16_s14 * v16_151);
+        let v16_164 = qd[3] - v16_163;
+        let v16_165 = v16_164 * v16_159;
+        let v16_168 = Self::__fma(-(v16_s0), v16_159, v16_c0 * v16_164);
+        let v16_172 = Self::__fma(v16_c0, v16_159, v16_s0 * v16_164);
+        let v16_173 = v16_168 * v16_172;
+        let v16_174 = qd[1] * v16_149;
+        let v16_176 = qd[1] * v16_151;
+        let v16_178 = -v16_163;
+        let v16_180 = Self::__fma(-(qd[2]), v16_178, v16_s14 * v16_176);
+        let v16_181 = Self::__fma(v16_c14, v16_174, -v16_180);
+        let v16_185 = Self::__fma(v16_s3, v16_181, qd[3] * v16_159);
+        let v16_186 = 0.00288 * (v16_173 - v16_185);
+        let v16_191 = Self::__fma(v16_s3, v16_153, v16_146 * v16_c3);
+        let v16_192 = qd[4] + v16_191;
+        let v16_193 = v16_192 * v16_192;
+        let v16_194 = v16_172 * v16_172;
+        let v16_195 = Self::__fma((-0.00288), v16_194, (-0.00288) * v16_193);
+        let v16_197 = Self::__fma(v16_c0, v16_186, -(v16_s0) * v16_195);
+        let v16_198 = v16_178 * v16_178;
+        let v16_200 = Self::__fma((-0.15005), v16_153, 0.0203 * v16_146);
+        let v16_201 = v16_153 * v16_200;
+        let v16_205 = Self::__fma(qd[2], v16_153, v16_s14 * v16_174);
+        let v16_206 = Self::__fma(v16_c14, v16_176, v16_205);
+        let v16_207 = Self::__fma(
             0.0203,
-            v16_188,
-            Self::__fma((-0.15005), v16_180, Self::__fma(0.8636, v16_158, v16_183)),
+            v16_206,
+            Self::__fma((-0.15005), v16_198, Self::__fma(0.8636, v16_176, v16_201)),
         );
-        let v16_191 = qd[0] * qd[0] * v16_c37 * v16_s37;
-        let v16_192 = Self::__fma(0.4318, v16_191, 9.81 * v16_c37);
-        let v16_194 = qd[0] * qd[0] * v16_c37 * v16_c37;
-        let v16_195 = qd[1] * qd[1];
-        let v16_196 = Self::__fma(
-            (-0.4318),
-            v16_194,
-            Self::__fma(9.81, v16_s37, (-0.4318) * v16_195),
-        );
-        let v16_199 = Self::__fma(-(v16_128), v16_182, v16_c14 * v16_196);
-        let v16_200 = Self::__fma(v16_s14, v16_192, v16_199);
-        let v16_201 = Self::__fma(
-            (-0.15005),
-            v16_188,
-            Self::__fma((-0.0203), v16_180, v16_200),
-        );
-        let v16_203 = Self::__fma(
-            v16_c3,
-            v16_201,
-            Self::__fma(-(v16_s3), v16_189, 0.4318 * (v16_147 - v16_167)),
-        );
-        let v16_205 = v16_141 * v16_141;
-        let v16_206 = -v16_173;
-        let v16_207 = v16_206 * v16_206;
-        let v16_208 = v16_135 * v16_160;
-        let v16_209 = v16_128 * v16_160;
-        let v16_210 = v16_209 - v16_163;
-        let v16_213 = Self::__fma(-(v16_s14), v16_196, v16_c14 * v16_192);
+        let v16_209 = qd[0] * qd[0] * v16_c41 * v16_s41;
+        let v16_210 = Self::__fma(22.71885132005558, v16_c41, v16_209);
+        let v16_212 = qd[0] * qd[0] * v16_c41 * v16_c41;
         let v16_214 = Self::__fma(
+            (-22.71885132005558),
+            v16_s41,
+            Self::__fma(qd[1], qd[1], v16_212),
+        );
+        let v16_217 = 0.4318 * v16_c14;
+        let v16_219 = Self::__fma(-(v16_146), v16_200, -(v16_217) * v16_214);
+        let v16_220 = 0.4318 * v16_s14;
+        let v16_222 = Self::__fma(v16_220, v16_210, v16_219);
+        let v16_223 = Self::__fma(
+            (-0.15005),
+            v16_206,
+            Self::__fma((-0.0203), v16_198, v16_222),
+        );
+        let v16_225 = Self::__fma(
+            v16_c3,
+            v16_223,
+            Self::__fma(-(v16_s3), v16_207, 0.4318 * (v16_165 - v16_185)),
+        );
+        let v16_227 = v16_159 * v16_159;
+        let v16_228 = -v16_191;
+        let v16_229 = v16_228 * v16_228;
+        let v16_230 = v16_153 * v16_178;
+        let v16_231 = v16_146 * v16_178;
+        let v16_232 = v16_231 - v16_181;
+        let v16_237 = Self::__fma(v16_220, v16_214, v16_217 * v16_210);
+        let v16_238 = Self::__fma(
             0.15005,
-            v16_210,
+            v16_232,
             Self::__fma(
                 (-0.4318),
-                v16_205 + v16_207,
-                Self::__fma(0.0203, v16_208, v16_213),
+                v16_227 + v16_229,
+                Self::__fma(0.0203, v16_230, v16_237),
             ),
         );
-        let v16_216 = Self::__fma(v16_c0, v16_203, v16_s0 * v16_214);
-        let v16_220 = qd[5] + v16_150;
-        let v16_224 = Self::__fma(v16_c217, v16_154, -(v16_s217) * v16_174);
-        let v16_225 = v16_220 * v16_224;
-        let v16_229 = Self::__fma(-(v16_s217), v16_154, -(v16_c217) * v16_174);
-        let v16_230 = v16_220 * v16_229;
-        let v16_232 = Self::__fma(-(v16_s217), v16_230, v16_c217 * v16_225);
-        let v16_233 = Self::__fma(
-            0.00288,
-            v16_216,
+        let v16_240 = Self::__fma(v16_c0, v16_225, v16_s0 * v16_238);
+        let v16_244 = qd[5] + v16_168;
+        let v16_248 = Self::__fma(v16_c241, v16_172, -(v16_s241) * v16_192);
+        let v16_249 = v16_244 * v16_248;
+        let v16_253 = Self::__fma(-(v16_s241), v16_172, -(v16_c241) * v16_192);
+        let v16_254 = v16_244 * v16_253;
+        let v16_256 = Self::__fma(-(v16_s241), v16_254, v16_c241 * v16_249);
+        let v16_257 = Self::__fma(
+            (-0.01388888888888889),
+            v16_256,
             Self::__fma(
-                (-0.00004),
-                v16_232,
+                149.93055555555554,
+                v16_197,
                 Self::__fma(
-                    0.4318,
-                    v16_179,
+                    (-0.2229722222222222),
+                    v16_185,
                     Self::__fma(
-                        (-0.00064216),
-                        v16_167,
-                        Self::__fma(0.00024216, v16_155, (-0.0013) * v16_147),
+                        0.08408333333333333,
+                        v16_173,
+                        (-0.45138888888888884) * v16_165,
+                    ),
+                ),
+            ),
+        ) + v16_240;
+        let v16_262 = Self::__fma(v16_c3, v16_181, qd[3] * v16_228);
+        let v16_266 = -v16_206;
+        let v16_268 = Self::__fma(-(v16_c0), v16_266, qd[4] * v16_172);
+        let v16_269 = Self::__fma(v16_s0, v16_262, v16_268);
+        let v16_270 = 0.0004 * v16_172;
+        let v16_272 = Self::__fma((-0.00004), v16_269, -(v16_192) * v16_270);
+        let v16_274 = v16_192 * v16_168;
+        let v16_279 = v16_164 * v16_228;
+        let v16_283 = Self::__fma(v16_s0, v16_266, qd[4] * v16_168);
+        let v16_284 = Self::__fma(v16_c0, v16_262, v16_283);
+        let v16_285 = 0.00288 * v16_c3;
+        let v16_287 = 0.00004 * v16_c241;
+        let v16_289 = 0.00288 * v16_s3;
+        let v16_291 = 0.00004 * v16_s241;
+        let v16_293 = Self::__fma(
+            v16_289,
+            v16_223,
+            Self::__fma(
+                0.00024216,
+                v16_284,
+                Self::__fma(
+                    v16_285,
+                    v16_207,
+                    Self::__fma(
+                        0.001243584,
+                        v16_262 - v16_279,
+                        Self::__fma(
+                            v16_291,
+                            v16_249,
+                            Self::__fma(v16_287, v16_254, 0.00064216 * v16_274),
+                        ),
                     ),
                 ),
             ),
         );
-        let v16_235 = v16_174 * v16_154;
-        let v16_238 = Self::__fma(v16_c3, v16_163, qd[3] * v16_206);
-        let v16_242 = -v16_188;
-        let v16_244 = Self::__fma(-(v16_c0), v16_242, qd[4] * v16_154);
-        let v16_245 = Self::__fma(v16_s0, v16_238, v16_244);
-        let v16_246 = Self::__fma((-0.00004), v16_245, (-0.0004) * v16_235);
-        let v16_248 = v16_174 * v16_150;
-        let v16_249 = v16_c3 * v16_189;
-        let v16_250 = v16_c217 * v16_230;
-        let v16_251 = v16_s3 * v16_201;
-        let v16_252 = v16_s217 * v16_225;
-        let v16_253 = v16_146 * v16_206;
-        let v16_257 = Self::__fma(v16_s0, v16_242, qd[4] * v16_150);
-        let v16_258 = Self::__fma(v16_c0, v16_238, v16_257);
-        let v16_259 = Self::__fma(
-            0.00288,
-            v16_249 + v16_251,
-            Self::__fma(
-                0.00004,
-                v16_250 + v16_252,
-                Self::__fma(
-                    0.00024216,
-                    v16_258,
-                    Self::__fma(0.001243584, v16_238 - v16_253, 0.00064216 * v16_248),
-                ),
-            ),
-        );
-        let v16_261 = v16_248 + v16_258;
-        let v16_262 = Self::__fma(
+        let v16_295 = v16_274 + v16_284;
+        let v16_296 = Self::__fma(
             v16_c0,
-            v16_259,
+            v16_293,
             Self::__fma(
                 -(v16_s0),
-                v16_246,
+                v16_272,
                 Self::__fma(
                     0.001243584,
-                    v16_261,
-                    Self::__fma(0.0003, v16_238, 0.0016 * v16_253),
+                    v16_295,
+                    Self::__fma(0.0003, v16_262, 0.0016 * v16_279),
                 ),
             ),
         );
-        let v16_264 = Self::__fma((-0.0047376), v16_145, (-0.3576198455) * v16_128);
-        let v16_267 = Self::__fma((-0.89133), v16_135, (-0.025375) * v16_145);
-        let v16_270 = Self::__fma(v16_s0, v16_168, v16_135 * v16_267);
-        let v16_271 = Self::__fma(v16_c0, v16_177, v16_270);
-        let v16_272 = v16_128 * v16_128;
-        let v16_273 = v16_180 - v16_272;
-        let v16_274 = Self::__fma(
+        let v16_298 = Self::__fma((-0.0047376), v16_163, (-0.3576198455) * v16_146);
+        let v16_301 = Self::__fma((-0.89133), v16_153, (-0.025375) * v16_163);
+        let v16_304 = Self::__fma(v16_s0, v16_186, v16_153 * v16_301);
+        let v16_305 = Self::__fma(v16_c0, v16_195, v16_304);
+        let v16_306 = v16_146 * v16_146;
+        let v16_307 = v16_198 - v16_306;
+        let v16_309 = Self::__fma(
             v16_c3,
-            v16_262,
+            v16_296,
             Self::__fma(
-                -(v16_s3),
-                v16_233,
+                -(v16_289),
+                v16_257,
                 Self::__fma(
                     (-0.15005),
-                    v16_271,
+                    v16_305,
                     Self::__fma(
                         0.3261500705,
-                        v16_163,
+                        v16_181,
                         Self::__fma(
                             0.011273199,
-                            v16_188,
+                            v16_206,
                             Self::__fma(
                                 0.89133,
-                                v16_183,
+                                v16_201,
                                 Self::__fma(
                                     (-0.1337440665),
-                                    v16_273,
+                                    v16_307,
                                     Self::__fma(
-                                        -(v16_160),
-                                        v16_264,
-                                        Self::__fma(-(v16_128), v16_136, 0.769752588 * v16_158),
+                                        -(v16_178),
+                                        v16_298,
+                                        Self::__fma(-(v16_146), v16_154, 0.769752588 * v16_176),
                                     ),
                                 ),
                             ),
@@ -8454,58 +8552,57 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_278 = Self::__fma(
+        let v16_313 = Self::__fma(
             (-0.6903913435),
-            v16_133,
-            Self::__fma((-0.023751), v16_131, (-1.529757522) * qd[1]),
+            v16_151,
+            Self::__fma((-0.023751), v16_149, (-1.529757522) * qd[1]),
         );
-        let v16_280 = Self::__fma(
+        let v16_315 = Self::__fma(
             1.676010322,
-            v16_133,
-            Self::__fma(0.03798072, v16_131, (-0.6903913435) * qd[1]),
+            v16_151,
+            Self::__fma(0.03798072, v16_149, (-0.6903913435) * qd[1]),
         );
-        let v16_282 = v16_128 * v16_135;
-        let v16_283 = v16_141 * v16_206;
-        let v16_284 = Self::__fma(0.3261500705, v16_135, (-0.0068208) * v16_145);
-        let v16_289 = Self::__fma(v16_s0, v16_259, v16_c0 * v16_246);
-        let v16_293 = (-0.00288) * v16_261;
-        let v16_295 = Self::__fma(-(v16_s3), v16_293, v16_c3 * v16_179);
-        let v16_296 = Self::__fma(v16_160, v16_267, -v16_295);
-        let v16_299 = Self::__fma(v16_c3, v16_293, v16_s3 * v16_179);
-        let v16_300 = Self::__fma(
+        let v16_317 = v16_146 * v16_153;
+        let v16_318 = v16_159 * v16_228;
+        let v16_319 = Self::__fma(0.3261500705, v16_153, (-0.0068208) * v16_163);
+        let v16_324 = Self::__fma(v16_s0, v16_293, v16_c0 * v16_272);
+        let v16_331 = Self::__fma(v16_c3, v16_197, v16_289 * v16_295);
+        let v16_332 = Self::__fma(v16_178, v16_301, -v16_331);
+        let v16_336 = Self::__fma(v16_s3, v16_197, -(v16_285) * v16_295);
+        let v16_337 = Self::__fma(
             (-0.15005),
-            v16_296,
+            v16_332,
             Self::__fma(
                 0.0203,
-                v16_299,
+                v16_336,
                 Self::__fma(
                     (-0.011273199),
-                    v16_163,
+                    v16_181,
                     Self::__fma(
                         (-0.002630225),
-                        v16_188,
+                        v16_206,
                         Self::__fma(
                             (-0.0003),
-                            v16_283,
+                            v16_318,
                             Self::__fma(
                                 (-0.025375),
-                                v16_183,
+                                v16_201,
                                 Self::__fma(
-                                    v16_128,
-                                    v16_284,
+                                    v16_146,
+                                    v16_319,
                                     Self::__fma(
                                         0.00380751875,
-                                        v16_273,
+                                        v16_307,
                                         Self::__fma(
-                                            v16_135,
-                                            v16_264,
+                                            v16_153,
+                                            v16_298,
                                             Self::__fma(
                                                 (-0.018093999),
-                                                v16_209,
+                                                v16_231,
                                                 Self::__fma(
                                                     (-0.0005151125),
-                                                    v16_282,
-                                                    (-0.02191385) * v16_158,
+                                                    v16_317,
+                                                    (-0.02191385) * v16_176,
                                                 ),
                                             ),
                                         ),
@@ -8516,32 +8613,32 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v16_289;
-        let v16_303 = Self::__fma(
+        ) + v16_324;
+        let v16_340 = Self::__fma(
             v16_c14,
-            v16_300,
+            v16_337,
             Self::__fma(
                 v16_s14,
-                v16_274,
+                v16_309,
                 Self::__fma(
                     0.4318,
-                    v16_299,
+                    v16_336,
                     Self::__fma(
                         (-0.384876294),
-                        v16_209 + v16_163,
+                        v16_231 + v16_181,
                         Self::__fma(
                             (-0.010956925),
-                            v16_282 + v16_188,
+                            v16_317 + v16_206,
                             Self::__fma(
                                 qd[1],
-                                v16_280,
+                                v16_315,
                                 Self::__fma(
-                                    -(v16_133),
-                                    v16_278,
+                                    -(v16_151),
+                                    v16_313,
                                     Self::__fma(
                                         (-0.05217912),
-                                        v16_156,
-                                        (-6.555743048) * v16_158,
+                                        v16_174,
+                                        (-6.555743048) * v16_176,
                                     ),
                                 ),
                             ),
@@ -8550,99 +8647,107 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_305 = Self::__fma(0.03798072, v16_133, (-0.023751) * qd[1]);
-        let v16_310 = Self::__fma(
+        let v16_342 = Self::__fma(0.03798072, v16_151, (-0.023751) * qd[1]);
+        let v16_347 = Self::__fma(
             -(v16_s14),
-            v16_300,
+            v16_337,
             Self::__fma(
                 v16_c14,
-                v16_274,
+                v16_309,
                 Self::__fma(
-                    v16_131,
-                    v16_278,
+                    v16_149,
+                    v16_313,
                     Self::__fma(
                         -(qd[1]),
-                        v16_305,
-                        Self::__fma(1.676010322, v16_156, 0.05217912 * v16_158),
+                        v16_342,
+                        Self::__fma(1.676010322, v16_174, 0.05217912 * v16_176),
                     ),
                 ),
             ),
         );
-        let v16_312 = Self::__fma(v16_s37, v16_310, v16_c37 * v16_303);
-        let v16_315 = Self::__fma(v16_s3 * v16_s3, v16_30, v16_c3 * v16_c3 * v16_28);
-        let v16_316 = Self::__fma(
+        let v16_349 = Self::__fma(v16_s41, v16_347, v16_c41 * v16_340);
+        let v16_352 = Self::__fma(v16_s3 * v16_s3, v16_34, v16_c3 * v16_c3 * v16_32);
+        let v16_353 = Self::__fma(
             0.8636,
-            v16_56,
-            Self::__fma(0.0406, v16_7, (-1.1721376765)),
-        ) + v16_315;
-        let v16_317 = 0.3576198455 + v16_315;
-        let v16_318 = Self::__fma((-0.0203), v16_7, -v16_317);
-        let v16_319 = -v16_55;
-        let v16_320 = Self::__fma(0.4318, v16_319, Self::__fma(0.0203, v16_7, -v16_318));
-        let v16_321 = v16_s14 * v16_11;
-        let v16_322 = Self::__fma(0.001243584, v16_321, -v16_66);
-        let v16_323 = v16_c3 * v16_101;
-        let v16_324 = v16_s14 * v16_106;
-        let v16_325 = v16_s0 * v16_c14;
-        let v16_326 = Self::__fma((-0.00288), v16_324, (-0.00288) * v16_325);
-        let v16_327 = Self::__fma(
+            v16_68,
+            Self::__fma((-0.000116928), v16_7, (-1.1721376765)),
+        ) + v16_352;
+        let v16_354 = 0.3576198455 + v16_352;
+        let v16_355 = Self::__fma(0.000058464, v16_7, -v16_354);
+        let v16_356 = -v16_67;
+        let v16_357 = Self::__fma(
             0.4318,
-            v16_326,
-            Self::__fma((-0.000058464), v16_s0, -v16_323),
+            v16_356,
+            Self::__fma((-0.000058464), v16_7, -v16_355),
         );
-        let v16_328 = 0.00004 * v16_11;
-        let v16_329 = Self::__fma((-0.025375), v16_272, -v16_296);
-        let v16_330 = v16_s14 * v16_329;
-        let v16_332 = Self::__fma((-0.89133), v16_272, v16_271);
-        let v16_333 = v16_c14 * v16_332;
-        let v16_334 = Self::__fma(0.1044, v16_133, (-3.79559) * v16_131);
-        let v16_335 = v16_133 * v16_334;
-        let v16_341 = Self::__fma(v16_c3, v16_233, -(v16_135) * v16_136);
-        let v16_342 = Self::__fma(v16_160, v16_284, v16_341);
-        let v16_343 = Self::__fma(v16_s3, v16_262, v16_342);
-        let v16_344 = Self::__fma(
+        let v16_359 = 0.001243584 * v16_s14;
+        let v16_361 = Self::__fma(v16_359, v16_11, -v16_78);
+        let v16_362 = v16_c3 * v16_115;
+        let v16_367 = Self::__fma(-(v16_s0), v16_51, -(v16_49) * v16_120);
+        let v16_368 = Self::__fma(
             0.4318,
-            v16_333 - v16_335 + v16_330,
+            v16_367,
+            Self::__fma((-0.000058464), v16_s0, -v16_362),
+        );
+        let v16_369 = 0.00004 * v16_11;
+        let v16_370 = Self::__fma((-0.025375), v16_306, -v16_332);
+        let v16_373 = Self::__fma((-0.89133), v16_306, v16_305);
+        let v16_375 = Self::__fma((-0.027505605189180077), v16_151, v16_149);
+        let v16_383 = Self::__fma(v16_285, v16_257, -(v16_153) * v16_154);
+        let v16_384 = Self::__fma(v16_178, v16_319, v16_383);
+        let v16_385 = Self::__fma(v16_s3, v16_296, v16_384);
+        let v16_388 = 1.638935762 * v16_151;
+        let v16_390 = Self::__fma(
+            v16_220,
+            v16_370,
             Self::__fma(
-                0.0203,
-                v16_271,
+                v16_217,
+                v16_373,
                 Self::__fma(
-                    0.00380751875,
-                    v16_210,
+                    0.0203,
+                    v16_305,
                     Self::__fma(
                         (-0.89133),
-                        v16_200,
+                        v16_222,
                         Self::__fma(
-                            0.1384816665,
-                            v16_188,
+                            0.00380751875,
+                            v16_232,
                             Self::__fma(
                                 0.025375,
-                                v16_213,
+                                v16_237,
                                 Self::__fma(
-                                    0.018093999,
-                                    v16_273,
+                                    0.1384816665,
+                                    v16_206,
                                     Self::__fma(
-                                        0.0005151125,
-                                        v16_208,
+                                        0.018093999,
+                                        v16_307,
                                         Self::__fma(
-                                            -(v16_131),
-                                            v16_280,
+                                            0.0005151125,
+                                            v16_230,
                                             Self::__fma(
-                                                v16_133,
-                                                v16_305,
+                                                -(v16_149),
+                                                v16_315,
                                                 Self::__fma(
-                                                    (-0.6903913435),
-                                                    v16_156,
+                                                    v16_151,
+                                                    v16_342,
                                                     Self::__fma(
-                                                        1.638935762,
-                                                        v16_191,
+                                                        v16_388,
+                                                        v16_375,
                                                         Self::__fma(
-                                                            0.023751,
-                                                            v16_158,
+                                                            (-0.6903913435),
+                                                            v16_174,
                                                             Self::__fma(
-                                                                0.04507992,
-                                                                v16_194,
-                                                                Self::__fma((-1.024164), v16_s37, 37.2347379 * v16_c37),
+                                                                1.638935762,
+                                                                v16_209,
+                                                                Self::__fma(
+                                                                    0.023751,
+                                                                    v16_176,
+                                                                    Self::__fma(
+                                                                        0.04507992,
+                                                                        v16_212,
+                                                                        Self::__fma((-1.024164), v16_s41, 37.2347379 * v16_c41),
+                                                                    ),
+                                                                ),
                                                             ),
                                                         ),
                                                     ),
@@ -8656,93 +8761,93 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) - v16_343;
-        let v16_345 = Self::__fma(0.0203, v16_7, -v16_318);
-        let v16_346 = -(v16_66);
-        let v16_347 = Self::__fma((-0.000058464), v16_s0, -v16_323);
-        let v16_348 = Self::__fma(
+        ) - v16_385;
+        let v16_391 = Self::__fma((-0.000058464), v16_7, -v16_355);
+        let v16_392 = -(v16_78);
+        let v16_393 = Self::__fma((-0.000058464), v16_s0, -v16_362);
+        let v16_394 = Self::__fma(
             0.0203,
-            v16_271,
+            v16_305,
             Self::__fma(
-                0.00380751875,
-                v16_210,
+                (-0.89133),
+                v16_222,
                 Self::__fma(
-                    (-0.89133),
-                    v16_200,
+                    0.00380751875,
+                    v16_232,
                     Self::__fma(
-                        0.1384816665,
-                        v16_188,
+                        0.025375,
+                        v16_237,
                         Self::__fma(
-                            0.025375,
-                            v16_213,
-                            Self::__fma(0.018093999, v16_273, 0.0005151125 * v16_208),
+                            0.1384816665,
+                            v16_206,
+                            Self::__fma(0.018093999, v16_307, 0.0005151125 * v16_230),
                         ),
                     ),
                 ),
             ),
-        ) - v16_343;
-        let v16_349 = Self::__fma(
+        ) - v16_385;
+        let v16_395 = Self::__fma(
             0.00004,
             v16_9,
             Self::__fma(0.00024216, v16_2, 0.0016),
         );
-        let v16_351 = 0.00004 * v16_c0;
-        let v16_352 = Self::__fma(
+        let v16_397 = 0.00004 * v16_c0;
+        let v16_398 = Self::__fma(
             (-0.0016),
-            v16_188,
-            Self::__fma((-0.0003), v16_283, v16_289),
+            v16_206,
+            Self::__fma((-0.0003), v16_318, v16_324),
         );
-        let v16_354 = Self::__fma(
+        let v16_400 = Self::__fma(
             (-0.00288),
-            v16_216,
+            v16_240,
             Self::__fma(
                 0.00004,
-                v16_232,
-                Self::__fma(0.00064216, v16_167, (-0.00024216) * v16_155),
+                v16_256,
+                Self::__fma(0.00064216, v16_185, (-0.00024216) * v16_173),
             ),
         );
-        let v16_356 = (-0.00004) * v16_245;
+        let v16_402 = (-0.00004) * v16_269;
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 6, 1>>::zeros();
-            m0[(0, 0)] = v16_65;
-            m0[(0, 1)] = v16_85;
-            m0[(0, 2)] = v16_90;
-            m0[(0, 3)] = v16_100;
-            m0[(0, 4)] = v16_116;
-            m0[(0, 5)] = v16_125;
-            m0[(1, 0)] = v16_85;
-            m0[(1, 1)] = v16_316;
-            m0[(1, 2)] = v16_320;
-            m0[(1, 3)] = v16_322;
-            m0[(1, 4)] = v16_327;
-            m0[(1, 5)] = v16_328;
-            m0[(2, 0)] = v16_90;
-            m0[(2, 1)] = v16_320;
-            m0[(2, 2)] = v16_345;
-            m0[(2, 3)] = v16_346;
-            m0[(2, 4)] = v16_347;
-            m0[(2, 5)] = v16_328;
-            m0[(3, 0)] = v16_100;
-            m0[(3, 1)] = v16_322;
-            m0[(3, 2)] = v16_346;
-            m0[(3, 3)] = v16_349;
-            m0[(3, 5)] = v16_351;
-            m0[(4, 0)] = v16_116;
-            m0[(4, 1)] = v16_327;
-            m0[(4, 2)] = v16_347;
+            m0[(0, 0)] = v16_77;
+            m0[(0, 1)] = v16_97;
+            m0[(0, 2)] = v16_102;
+            m0[(0, 3)] = v16_114;
+            m0[(0, 4)] = v16_130;
+            m0[(0, 5)] = v16_143;
+            m0[(1, 0)] = v16_97;
+            m0[(1, 1)] = v16_353;
+            m0[(1, 2)] = v16_357;
+            m0[(1, 3)] = v16_361;
+            m0[(1, 4)] = v16_368;
+            m0[(1, 5)] = v16_369;
+            m0[(2, 0)] = v16_102;
+            m0[(2, 1)] = v16_357;
+            m0[(2, 2)] = v16_391;
+            m0[(2, 3)] = v16_392;
+            m0[(2, 4)] = v16_393;
+            m0[(2, 5)] = v16_369;
+            m0[(3, 0)] = v16_114;
+            m0[(3, 1)] = v16_361;
+            m0[(3, 2)] = v16_392;
+            m0[(3, 3)] = v16_395;
+            m0[(3, 5)] = v16_397;
+            m0[(4, 0)] = v16_130;
+            m0[(4, 1)] = v16_368;
+            m0[(4, 2)] = v16_393;
             m0[(4, 4)] = 0.00064216;
-            m0[(5, 0)] = v16_125;
-            m0[(5, 1)] = v16_328;
-            m0[(5, 2)] = v16_328;
-            m0[(5, 3)] = v16_351;
+            m0[(5, 0)] = v16_143;
+            m0[(5, 1)] = v16_369;
+            m0[(5, 2)] = v16_369;
+            m0[(5, 3)] = v16_397;
             m0[(5, 5)] = 0.00004;
-            m1[(0, 0)] = v16_312;
-            m1[(1, 0)] = v16_344;
-            m1[(2, 0)] = v16_348;
-            m1[(3, 0)] = v16_352;
-            m1[(4, 0)] = v16_354;
-            m1[(5, 0)] = v16_356;
+            m1[(0, 0)] = v16_349;
+            m1[(1, 0)] = v16_390;
+            m1[(2, 0)] = v16_394;
+            m1[(3, 0)] = v16_398;
+            m1[(4, 0)] = v16_400;
+            m1[(5, 0)] = v16_402;
             (m0, m1)
         }
     }
@@ -8826,7 +8931,7 @@ impl Puma560 {
     }
     /// The Jacobian of frame `link6` (see `link_jacobian`).
     ///
-    /// Operations: 57 multiplications, 30 additions, 5 trigonometric calls.
+    /// Operations: 56 multiplications, 30 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_0(
         &self,
@@ -8834,7 +8939,7 @@ impl Puma560 {
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
         let v18_within = Self::__trig_within([q[0], q[1], q[2], q[3], q[4]]);
         let (v18_s0, v18_c0) = Self::__sin_cos_in(q[0], v18_within);
-        let ([v18_s4, v18_s2, v18_s52, v18_s59], [v18_c4, v18_c2, v18_c52, v18_c59]) = Self::__sin_cos4_in(
+        let ([v18_s4, v18_s2, v18_s57, v18_s64], [v18_c4, v18_c2, v18_c57, v18_c64]) = Self::__sin_cos4_in(
             [q[1], q[2], q[3], q[4]],
             v18_within,
         );
@@ -8866,33 +8971,35 @@ impl Puma560 {
         let v18_41 = -(v18_s0 * v18_27);
         let v18_42 = -(v18_s0 * v18_29);
         let v18_44 = Self::__fma(
-            0.4318,
+            (-2.8777074308563817),
             v18_19,
-            Self::__fma(0.0203, v18_13, (-0.15005) * v18_c0),
+            Self::__fma((-0.13528823725424857), v18_13, v18_c0),
         );
-        let v18_46 = Self::__fma(v18_s0, v18_44, v18_c0 * v18_40);
-        let v18_47 = Self::__fma(
-            0.0203,
-            v18_39,
-            Self::__fma(0.4318, v18_35, 0.15005 * v18_s0),
-        );
+        let v18_46 = 0.15005 * v18_s0;
+        let v18_48 = Self::__fma(-(v18_46), v18_44, v18_c0 * v18_40);
         let v18_49 = Self::__fma(
-            0.0203,
-            v18_13,
-            Self::__fma(0.4318, v18_17, (-0.15005) * v18_c0),
+            21.270935960591135,
+            v18_35,
+            Self::__fma(7.391625615763547, v18_s0, v18_39),
         );
-        let v18_51 = Self::__fma(v18_s0, v18_49, v18_c0 * v18_47);
-        let v18_57 = Self::__fma(-(v18_s52), v18_39, -(v18_s0) * v18_c52);
-        let v18_58 = -(v18_57);
-        let v18_63 = Self::__fma(v18_c52, v18_39, -(v18_s0) * v18_s52);
-        let v18_67 = Self::__fma(-(v18_s59), v18_63, v18_c59 * v18_35);
-        let v18_68 = -(v18_c0);
-        let v18_71 = Self::__fma(-(v18_s52), v18_13, v18_c0 * v18_c52);
-        let v18_72 = -(v18_71);
-        let v18_76 = Self::__fma(v18_c52, v18_13, v18_c0 * v18_s52);
-        let v18_78 = Self::__fma(-(v18_s59), v18_76, v18_c59 * v18_17);
-        let v18_80 = v18_s52 * v18_23;
-        let v18_83 = Self::__fma(v18_c59, v18_26, -(v18_s59 * v18_c52) * v18_23);
+        let v18_51 = Self::__fma(
+            (-0.13528823725424857),
+            v18_13,
+            Self::__fma((-2.8777074308563817), v18_17, v18_c0),
+        );
+        let v18_53 = 0.0203 * v18_c0;
+        let v18_56 = Self::__fma(-(v18_46), v18_51, v18_53 * v18_49);
+        let v18_62 = Self::__fma(-(v18_s57), v18_39, -(v18_s0) * v18_c57);
+        let v18_63 = -(v18_62);
+        let v18_68 = Self::__fma(v18_c57, v18_39, -(v18_s0) * v18_s57);
+        let v18_72 = Self::__fma(-(v18_s64), v18_68, v18_c64 * v18_35);
+        let v18_73 = -(v18_c0);
+        let v18_76 = Self::__fma(-(v18_s57), v18_13, v18_c0 * v18_c57);
+        let v18_77 = -(v18_76);
+        let v18_81 = Self::__fma(v18_c57, v18_13, v18_c0 * v18_s57);
+        let v18_83 = Self::__fma(-(v18_s64), v18_81, v18_c64 * v18_17);
+        let v18_85 = v18_s57 * v18_23;
+        let v18_88 = Self::__fma(v18_c64, v18_26, -(v18_s64 * v18_c57) * v18_23);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             m[(0, 0)] = v18_20;
@@ -8901,22 +9008,22 @@ impl Puma560 {
             m[(1, 0)] = v18_40;
             m[(1, 1)] = v18_41;
             m[(1, 2)] = v18_42;
-            m[(2, 1)] = v18_46;
-            m[(2, 2)] = v18_51;
+            m[(2, 1)] = v18_48;
+            m[(2, 2)] = v18_56;
             m[(3, 1)] = v18_s0;
             m[(3, 2)] = v18_s0;
             m[(3, 3)] = v18_35;
-            m[(3, 4)] = v18_58;
-            m[(3, 5)] = v18_67;
-            m[(4, 1)] = v18_68;
-            m[(4, 2)] = v18_68;
+            m[(3, 4)] = v18_63;
+            m[(3, 5)] = v18_72;
+            m[(4, 1)] = v18_73;
+            m[(4, 2)] = v18_73;
             m[(4, 3)] = v18_17;
-            m[(4, 4)] = v18_72;
-            m[(4, 5)] = v18_78;
+            m[(4, 4)] = v18_77;
+            m[(4, 5)] = v18_83;
             m[(5, 0)] = 1.0;
             m[(5, 3)] = v18_26;
-            m[(5, 4)] = v18_80;
-            m[(5, 5)] = v18_83;
+            m[(5, 4)] = v18_85;
+            m[(5, 5)] = v18_88;
             m
         }
     }

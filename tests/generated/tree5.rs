@@ -214,7 +214,7 @@ impl Tree5 {
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 65 multiplications, 40 additions, 3 trigonometric calls.
+    /// Operations: 62 multiplications, 40 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn mass_matrix(
         &self,
@@ -224,96 +224,90 @@ impl Tree5 {
         m[(3, 4)] = (-0.21);
         m[(4, 3)] = (-0.21);
         m[(4, 4)] = 0.7;
-        let ([v0_s10, v0_s16, v0_s2, _], [v0_c10, v0_c16, v0_c2, _]) = Self::__sin_cos4([
+        let ([v0_s10, v0_s13, v0_s3, _], [v0_c10, v0_c13, v0_c3, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v0_28 = self.m3 * v0_s16 * v0_c16;
-        let v0_53 = self.m3 * v0_c16;
-        let v0_18 = self.m3 * v0_c16 * v0_c16;
-        let v0_121 = Self::__fma(0.0525, self.m3, (-0.006));
-        let v0_86 = self.m3 * v0_s16;
-        let v0_117 = Self::__fma(0.15, v0_53, Self::__fma(0.3, self.m3, 0.21));
-        let v0_1 = Self::__fma(0.7, q[4], (-0.044));
-        let v0_39 = self.m3 * v0_s16 * v0_s16;
-        let v0_46 = q[4] * q[4];
-        let v0_149 = Self::__fma(
-            (-0.075),
+        let v0_1 = (-0.06285714285714286) + q[4];
+        let v0_2 = Self::__fma(0.21, v0_1, (-0.00364));
+        let v0_7 = Self::__fma((-0.1948), v0_s3, v0_2 * v0_c3);
+        let v0_12 = Self::__fma(0.0525, self.m3, (-0.006));
+        let v0_19 = 0.045 * self.m3;
+        let v0_21 = 0.075 * self.m3;
+        let v0_23 = Self::__fma(
+            -(v0_21 * v0_s13),
+            v0_c13,
+            Self::__fma(v0_12 * v0_s13, v0_c13, -(v0_19) * v0_s13),
+        );
+        let v0_27 = self.m3 * v0_c13;
+        let v0_28 = Self::__fma(2.0, self.m3, 1.4) + v0_27;
+        let v0_30 = Self::__fma(
+            0.09,
             v0_28,
-            Self::__fma((-0.045), v0_86, v0_121 * v0_s16 * v0_c16),
+            Self::__fma(v0_21 * v0_c13, v0_c13, v0_12 * v0_s13 * v0_s13),
         );
-        let v0_151 = Self::__fma(
-            0.6,
-            v0_117,
-            Self::__fma(0.075, v0_18, v0_121 * v0_s16 * v0_s16),
+        let v0_33 = Self::__fma(v0_c10, v0_30, v0_s10 * v0_23);
+        let v0_35 = q[4] * q[4];
+        let v0_36 = Self::__fma(0.7, v0_35, Self::__fma((-0.14), q[4], 0.10104));
+        let v0_39 = Self::__fma(-(v0_2), v0_s3, v0_36 * v0_c3);
+        let v0_44 = Self::__fma(
+            v0_12 * v0_c13,
+            v0_c13,
+            Self::__fma(v0_21 * v0_s13, v0_s13, Self::__fma(0.09, self.m3, 0.0855)),
         );
-        let v0_155 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.10104));
-        let v0_66 = Self::__fma((-0.035), q[4], 0.0039);
-        let v0_96 = Self::__fma(0.3, v0_1, (-0.00364));
-        let v0_132 = Self::__fma(
-            0.075,
-            v0_39,
-            Self::__fma(v0_121 * v0_c16, v0_c16, Self::__fma(0.09, self.m3, 0.0855)),
-        );
-        let v0_143 = Self::__fma((-0.0525), self.m3, 0.008);
-        let v0_67 = Self::__fma((-0.15), v0_1, -v0_66);
-        let v0_147 = Self::__fma((-0.1948), v0_s2, v0_96 * v0_c2);
-        let v0_153 = Self::__fma(v0_c10, v0_151, v0_s10 * v0_149);
-        let v0_157 = Self::__fma(-(v0_96), v0_s2, v0_155 * v0_c2);
-        let v0_62 = self.m3 * v0_c10 * v0_s16;
-        let v0_64 = self.m3 * v0_s10 * v0_c16;
-        let v0_144 = Self::__fma((-0.0375), self.m3, -v0_143);
-        let v0_160 = Self::__fma(v0_c10, v0_149, v0_s10 * v0_132);
-        let v0_139 = Self::__fma(
-            (-0.15),
-            v0_117,
-            Self::__fma(0.0015, v0_53, Self::__fma(0.003, self.m3, (-0.0016))),
-        );
-        let v0_69 = Self::__fma(0.0522, v0_c2, -(v0_67) * v0_s2);
-        m[(0, 3)] = v0_69;
-        m[(3, 0)] = v0_69;
-        let v0_65 = (-0.021) * (v0_64 + v0_62);
-        m[(0, 2)] = v0_65;
-        m[(2, 0)] = v0_65;
-        let v0_81 = Self::__fma(0.7, v0_46, Self::__fma((-0.14), q[4], 0.3688));
-        m[(3, 3)] = v0_81;
-        let v0_146 = Self::__fma(0.0375, self.m3, -v0_144);
-        m[(2, 2)] = v0_146;
-        let v0_162 = Self::__fma(
-            v0_c10,
-            v0_153,
+        let v0_47 = Self::__fma(v0_c10, v0_23, v0_s10 * v0_44);
+        let v0_49 = Self::__fma(
+            v0_s10,
+            v0_47,
             Self::__fma(
-                v0_s10,
-                v0_160,
+                v0_c10,
+                v0_33,
                 Self::__fma(
-                    v0_c2,
-                    v0_157,
+                    v0_c3,
+                    v0_39,
                     Self::__fma(
-                        -(v0_s2),
-                        v0_147,
+                        -(v0_s3),
+                        v0_7,
                         Self::__fma((-0.1229), self.m3, (-0.04893)),
                     ),
                 ),
             ),
         );
-        m[(0, 0)] = v0_162;
-        let v0_70 = -(0.07 * v0_c2);
-        m[(0, 4)] = v0_70;
-        m[(4, 0)] = v0_70;
-        let v0_141 = Self::__fma(v0_s10, v0_139, (-0.021) * v0_62);
-        m[(0, 1)] = v0_141;
-        m[(1, 0)] = v0_141;
-        let v0_145 = Self::__fma(0.045, v0_53, Self::__fma(0.0375, self.m3, -v0_144));
-        m[(1, 2)] = v0_145;
-        m[(2, 1)] = v0_145;
-        let v0_163 = Self::__fma(
-            0.6,
-            v0_117,
-            Self::__fma((-0.0675), self.m3, (-0.0745)),
+        m[(0, 0)] = v0_49;
+        let v0_50 = self.m3 * v0_c10 * v0_s13;
+        let v0_51 = Self::__fma(
+            (-0.0225),
+            v0_28,
+            Self::__fma(0.0015, v0_27, Self::__fma(0.003, self.m3, (-0.0016))),
         );
-        m[(1, 1)] = v0_163;
+        let v0_53 = Self::__fma(v0_s10, v0_51, (-0.021) * v0_50);
+        m[(0, 1)] = v0_53;
+        m[(1, 0)] = v0_53;
+        let v0_55 = 0.021 * self.m3;
+        let v0_57 = Self::__fma((-0.021), v0_50, -(v0_55 * v0_s10) * v0_c13);
+        m[(0, 2)] = v0_57;
+        m[(2, 0)] = v0_57;
+        let v0_58 = Self::__fma((-0.035), q[4], 0.0039);
+        let v0_59 = Self::__fma((-0.105), v0_1, -v0_58);
+        let v0_61 = Self::__fma(0.0522, v0_c3, -(v0_59) * v0_s3);
+        m[(0, 3)] = v0_61;
+        m[(3, 0)] = v0_61;
+        let v0_62 = -(0.07 * v0_c3);
+        m[(0, 4)] = v0_62;
+        m[(4, 0)] = v0_62;
+        let v0_63 = Self::__fma(0.09, v0_28, Self::__fma((-0.0675), self.m3, (-0.0745)));
+        m[(1, 1)] = v0_63;
+        let v0_64 = Self::__fma((-0.0525), self.m3, 0.008);
+        let v0_65 = Self::__fma((-0.0375), self.m3, -v0_64);
+        let v0_66 = Self::__fma(0.045, v0_27, Self::__fma(0.0375, self.m3, -v0_65));
+        m[(1, 2)] = v0_66;
+        m[(2, 1)] = v0_66;
+        let v0_68 = Self::__fma(0.0375, self.m3, -v0_65);
+        m[(2, 2)] = v0_68;
+        let v0_69 = Self::__fma(0.7, v0_35, Self::__fma((-0.14), q[4], 0.3688));
+        m[(3, 3)] = v0_69;
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
@@ -1099,7 +1093,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 229 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 220 multiplications, 174 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1107,7 +1101,7 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v4_s76, v4_s74, v4_s1, _], [v4_c76, v4_c74, v4_c1, _]) = Self::__sin_cos4([
+        let ([v4_s83, v4_s81, v4_s1, _], [v4_c83, v4_c81, v4_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1119,14 +1113,14 @@ impl Tree5 {
         let v4_10 = qd[0] * qd[0] * v4_s1 * v4_s1;
         let v4_12 = qd[4] * v4_7;
         let v4_13 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_16 = Self::__fma(0.15, v4_7, 0.3 * qd[3]);
+        let v4_16 = Self::__fma(2.0, qd[3], v4_7);
         let v4_17 = v4_7 * v4_16;
         let v4_19 = qd[3] * v4_s1;
         let v4_20 = qd[0] * v4_19;
         let v4_23 = qdd[0] * v4_c1;
         let v4_24 = v4_23 - v4_20;
         let v4_26 = Self::__fma(-(q[4]), v4_24, q[4] * v4_20);
-        let v4_27 = v4_17 + v4_26;
+        let v4_27 = Self::__fma(0.15, v4_17, v4_26);
         let v4_28 = Self::__fma(
             (-0.3),
             v4_9,
@@ -1140,136 +1134,134 @@ impl Tree5 {
         let v4_30 = v4_8 + v4_9;
         let v4_31 = qd[0] * qd[0] * v4_s1;
         let v4_32 = v4_c1 * v4_31;
-        let v4_39 = Self::__fma(qd[3], v4_16, -(self.g) * v4_c1);
-        let v4_40 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_10, -v4_39));
-        let v4_41 = Self::__fma(q[4], qdd[3], v4_40);
-        let v4_42 = Self::__fma(q[4], v4_32, v4_41);
-        let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
-        let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
-        let v4_47 = self.g * v4_s1;
-        let v4_49 = v4_32 - qdd[3];
-        let v4_50 = v4_20 + v4_24;
-        let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
-        let v4_54 = Self::__fma(
+        let v4_39 = 0.15 * qd[3];
+        let v4_41 = Self::__fma(v4_39, v4_16, -(self.g) * v4_c1);
+        let v4_42 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_10, -v4_41));
+        let v4_43 = Self::__fma(q[4], qdd[3], v4_42);
+        let v4_44 = Self::__fma(q[4], v4_32, v4_43);
+        let v4_45 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_44));
+        let v4_46 = Self::__fma((-0.33333333333333337), v4_45, v4_28);
+        let v4_49 = self.g * v4_s1;
+        let v4_51 = v4_32 - qdd[3];
+        let v4_52 = v4_20 + v4_24;
+        let v4_53 = Self::__fma(0.15, v4_52, Self::__fma((-0.3), v4_51, -v4_49));
+        let v4_56 = Self::__fma(
             0.05,
-            v4_50,
+            v4_52,
             Self::__fma(-(q[4]), v4_13, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
-        ) - v4_51;
-        let v4_56 = Self::__fma(q[4], v4_28, (-0.05) * v4_54);
-        let v4_57 = Self::__fma((-0.15), v4_54, -v4_56);
-        let v4_59 = Self::__fma(-(v4_s1), v4_44, v4_c1 * v4_57);
-        let v4_61 = v4_c1 * v4_49;
-        let v4_62 = v4_8 - v4_9;
-        let v4_63 = qd[3] * qd[3];
-        let v4_64 = -v4_63 - v4_10;
-        let v4_65 = Self::__fma((-0.3), v4_9, Self::__fma(0.15, v4_10, v4_17));
-        let v4_66 = Self::__fma((-0.3), v4_62, Self::__fma((-0.15), v4_64, -v4_65));
-        let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
-        let v4_70 = Self::__fma((-2.0), v4_20, v4_23);
-        let v4_72 = Self::__fma(v4_c1, v4_62, v4_s1 * v4_70);
-        let v4_78 = qd[0] * v4_s76;
-        let v4_82 = qd[0] * v4_c76;
-        let v4_84 = Self::__fma(v4_c74, v4_82, -(v4_s74) * v4_78);
-        let v4_87 = qd[1] * v4_82;
-        let v4_88 = qdd[0] * v4_s76;
-        let v4_89 = v4_88 + v4_87;
-        let v4_91 = qd[1] * v4_78;
-        let v4_93 = qdd[0] * v4_c76;
-        let v4_94 = v4_93 - v4_91;
-        let v4_96 = Self::__fma(v4_s74, v4_94, v4_c74 * v4_89);
-        let v4_97 = Self::__fma(qd[2], v4_84, v4_96);
-        let v4_102 = Self::__fma(v4_s74, v4_82, v4_c74 * v4_78);
-        let v4_103 = qd[2] + qd[1];
-        let v4_104 = v4_103 * v4_102;
-        let v4_105 = v4_s74 * v4_104;
-        let v4_106 = Self::__fma(v4_c74, v4_97, -v4_105);
-        let v4_108 = v4_c74 * v4_104;
-        let v4_110 = Self::__fma(v4_s74, v4_97, v4_108);
-        let v4_112 = Self::__fma(v4_c76, v4_110, v4_s76 * v4_106);
-        let v4_113 = v4_103 * v4_84;
-        let v4_115 = Self::__fma(v4_s74, v4_113, -v4_108);
-        let v4_118 = Self::__fma(v4_c74, v4_113, v4_105);
-        let v4_120 = Self::__fma(v4_c76, v4_115, v4_s76 * v4_118);
-        let v4_123 = Self::__fma(v4_s76, v4_89, v4_c76 * v4_91);
-        let v4_124 = qd[1] * qd[1];
-        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s76), v4_s76, v4_124);
-        let v4_128 = qd[0] * qd[0] * v4_c76 * v4_s76;
-        let v4_130 = qdd[1] + v4_128;
-        let v4_132 = v4_s76 * v4_130;
-        let v4_133 = Self::__fma(v4_c76, v4_126, v4_132);
-        let v4_134 = -v4_63 - v4_13;
-        let v4_135 = v4_10 + v4_134;
-        let v4_136 = Self::__fma(0.3, v4_9, Self::__fma((-0.15), v4_135, -v4_17));
-        let v4_138 = Self::__fma(2.0, v4_20, -v4_23);
-        let v4_139 = qdd[3] + v4_32;
-        let v4_141 = Self::__fma((-0.3), v4_138, (-0.15) * v4_139);
-        let v4_143 = Self::__fma(v4_c1, v4_136, -(v4_s1) * v4_141);
-        let v4_144 = -v4_139;
-        let v4_145 = v4_20 - v4_24;
-        let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
-        let v4_149 = Self::__fma(
+        ) - v4_53;
+        let v4_58 = Self::__fma(q[4], v4_28, (-0.05) * v4_56);
+        let v4_59 = Self::__fma((-0.15), v4_56, -v4_58);
+        let v4_61 = 0.3 * v4_s1;
+        let v4_63 = Self::__fma(v4_c1, v4_59, v4_61 * v4_46);
+        let v4_66 = v4_8 - v4_9;
+        let v4_67 = qd[3] * qd[3];
+        let v4_68 = -v4_67 - v4_10;
+        let v4_69 = Self::__fma((-0.5), v4_10 + v4_17, v4_9);
+        let v4_70 = Self::__fma(0.5, v4_68, v4_66) - v4_69;
+        let v4_72 = 0.15 * v4_c1;
+        let v4_75 = Self::__fma(v4_61, v4_70, -(v4_72) * v4_51);
+        let v4_77 = Self::__fma((-2.0), v4_20, v4_23);
+        let v4_79 = Self::__fma(v4_c1, v4_66, v4_s1 * v4_77);
+        let v4_85 = qd[0] * v4_s83;
+        let v4_89 = qd[0] * v4_c83;
+        let v4_91 = Self::__fma(v4_c81, v4_89, -(v4_s81) * v4_85);
+        let v4_94 = qd[1] * v4_89;
+        let v4_95 = qdd[0] * v4_s83;
+        let v4_96 = v4_95 + v4_94;
+        let v4_98 = qd[1] * v4_85;
+        let v4_100 = qdd[0] * v4_c83;
+        let v4_101 = v4_100 - v4_98;
+        let v4_103 = Self::__fma(v4_s81, v4_101, v4_c81 * v4_96);
+        let v4_104 = Self::__fma(qd[2], v4_91, v4_103);
+        let v4_109 = Self::__fma(v4_s81, v4_89, v4_c81 * v4_85);
+        let v4_110 = qd[2] + qd[1];
+        let v4_111 = v4_110 * v4_109;
+        let v4_112 = v4_s81 * v4_111;
+        let v4_113 = Self::__fma(v4_c81, v4_104, -v4_112);
+        let v4_115 = v4_c81 * v4_111;
+        let v4_117 = Self::__fma(v4_s81, v4_104, v4_115);
+        let v4_119 = Self::__fma(v4_c83, v4_117, v4_s83 * v4_113);
+        let v4_120 = v4_110 * v4_91;
+        let v4_122 = Self::__fma(v4_s81, v4_120, -v4_115);
+        let v4_125 = Self::__fma(v4_c81, v4_120, v4_112);
+        let v4_127 = Self::__fma(v4_c83, v4_122, v4_s83 * v4_125);
+        let v4_130 = Self::__fma(v4_s83, v4_96, v4_c83 * v4_98);
+        let v4_131 = qd[1] * qd[1];
+        let v4_133 = Self::__fma(-(qd[0] * qd[0] * v4_s83), v4_s83, v4_131);
+        let v4_135 = qd[0] * qd[0] * v4_c83 * v4_s83;
+        let v4_137 = qdd[1] + v4_135;
+        let v4_139 = v4_s83 * v4_137;
+        let v4_140 = Self::__fma(v4_c83, v4_133, v4_139);
+        let v4_141 = -v4_67 - v4_13;
+        let v4_142 = v4_10 + v4_141;
+        let v4_143 = Self::__fma((-2.0), v4_9, v4_17 + v4_142);
+        let v4_145 = Self::__fma(2.0, v4_20, -v4_23);
+        let v4_146 = qdd[3] + v4_32;
+        let v4_148 = Self::__fma(0.5, v4_146, v4_145);
+        let v4_152 = Self::__fma(-(v4_72), v4_143, v4_61 * v4_148);
+        let v4_153 = -v4_146;
+        let v4_154 = v4_20 - v4_24;
+        let v4_155 = Self::__fma((-0.33333333333333337), v4_153, v4_154);
+        let v4_158 = Self::__fma(
             (-0.3),
             v4_9,
             Self::__fma(
                 q[4],
-                v4_145,
+                v4_154,
                 Self::__fma(
                     (-0.05),
-                    v4_13 + v4_134,
+                    v4_13 + v4_141,
                     Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
                 ),
             ),
         );
-        let v4_150 = Self::__fma((-0.15), v4_134, -v4_149);
-        let v4_152 = Self::__fma(v4_c1, v4_150, -(v4_s1) * v4_146);
-        let v4_155 = Self::__fma(v4_c1, v4_24, -(v4_7) * v4_19);
-        let v4_156 = v4_63 - v4_10;
-        let v4_159 = Self::__fma(v4_s1, v4_139, v4_c1 * v4_156);
-        let v4_161 = Self::__fma((-0.15), v4_78, 0.3 * qd[1]);
-        let v4_162 = v4_78 * v4_161;
-        let v4_163 = Self::__fma(2.0, v4_91, -v4_93);
-        let v4_164 = qd[0] * qd[0] * v4_c76 * v4_c76;
-        let v4_165 = -v4_124 - v4_164;
-        let v4_166 = Self::__fma(
-            0.3,
-            v4_94 - v4_163,
-            Self::__fma(0.15, v4_164 + v4_165, -v4_162),
-        );
-        let v4_168 = Self::__fma(v4_c76, v4_166, (-0.15) * v4_132);
-        let v4_169 = Self::__fma(
+        let v4_159 = Self::__fma((-0.15), v4_141, -v4_158);
+        let v4_162 = Self::__fma(v4_c1, v4_159, v4_61 * v4_155);
+        let v4_165 = Self::__fma(v4_c1, v4_24, -(v4_7) * v4_19);
+        let v4_166 = v4_67 - v4_10;
+        let v4_169 = Self::__fma(v4_s1, v4_146, v4_c1 * v4_166);
+        let v4_171 = Self::__fma((-2.0), qd[1], v4_85);
+        let v4_172 = v4_85 * v4_171;
+        let v4_173 = Self::__fma(2.0, v4_98, -v4_100);
+        let v4_174 = qd[0] * qd[0] * v4_c83 * v4_c83;
+        let v4_175 = -v4_131 - v4_174;
+        let v4_176 = Self::__fma((-0.5), v4_174 + v4_175 + v4_172, v4_173 - v4_101);
+        let v4_178 = Self::__fma(v4_c83, v4_176, 0.5 * v4_139);
+        let v4_179 = Self::__fma(
             0.7,
-            v4_59,
+            v4_63,
             Self::__fma(
                 (-0.07),
-                v4_152,
+                v4_162,
                 Self::__fma(
-                    0.208,
-                    v4_68,
+                    (-0.006),
+                    v4_119,
                     Self::__fma(
-                        (-0.006),
-                        v4_112,
+                        0.008,
+                        v4_127,
                         Self::__fma(
-                            0.008,
-                            v4_120,
+                            0.208,
+                            v4_75,
                             Self::__fma(
-                                0.21,
-                                v4_168,
+                                0.026,
+                                v4_152,
                                 Self::__fma(
-                                    0.026,
-                                    v4_143,
+                                    (-0.063),
+                                    v4_178,
                                     Self::__fma(
                                         0.00364,
-                                        v4_72,
+                                        v4_79,
                                         Self::__fma(
                                             0.0004,
-                                            v4_159,
+                                            v4_169,
                                             Self::__fma(
                                                 (-0.0016),
-                                                v4_133,
+                                                v4_140,
                                                 Self::__fma(
                                                     0.0855,
-                                                    v4_123,
-                                                    Self::__fma(0.09404, v4_155, (-0.04893) * qdd[0]),
+                                                    v4_130,
+                                                    Self::__fma(0.09404, v4_165, (-0.04893) * qdd[0]),
                                                 ),
                                             ),
                                         ),
@@ -1281,159 +1273,146 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_170 = v4_102 * v4_84;
-        let v4_172 = qdd[1] + qdd[2];
-        let v4_173 = v4_172 + v4_170;
-        let v4_175 = v4_103 * v4_103;
-        let v4_177 = Self::__fma(-(v4_84), v4_84, -v4_175);
-        let v4_179 = Self::__fma(v4_c74, v4_173, v4_s74 * v4_177);
-        let v4_184 = Self::__fma(-(v4_c74), v4_94, v4_s74 * v4_89);
-        let v4_185 = Self::__fma(qd[2], v4_102, v4_184);
-        let v4_186 = -v4_185;
-        let v4_187 = Self::__fma(
-            0.25,
-            v4_104 - v4_186,
-            Self::__fma((-0.3), v4_94, Self::__fma((-0.15), v4_164, v4_162)),
-        );
-        let v4_188 = -v4_104 - v4_185;
-        let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
-        let v4_191 = Self::__fma(-(v4_s74), v4_189, (-0.15) * v4_179);
-        let v4_195 = Self::__fma(-(v4_s74), v4_173, v4_c74 * v4_177);
-        let v4_197 = Self::__fma(
-            v4_c74,
-            v4_189,
-            Self::__fma(0.15, v4_195, 0.3 * v4_188),
-        );
-        let v4_199 = Self::__fma(v4_c76, v4_197, v4_s76 * v4_191);
-        let v4_201 = Self::__fma(v4_102, v4_102, -v4_175);
-        let v4_204 = v4_172 + v4_170;
-        let v4_205 = -v4_204;
-        let v4_207 = Self::__fma(v4_s74, v4_205, v4_c74 * v4_201);
-        let v4_211 = Self::__fma(v4_c74, v4_205, -(v4_s74) * v4_201);
-        let v4_213 = Self::__fma(v4_s76, v4_211, v4_c76 * v4_207);
-        let v4_214 = Self::__fma(
-            0.15,
-            v4_199,
+        let v4_180 = v4_109 * v4_91;
+        let v4_182 = qdd[1] + qdd[2];
+        let v4_183 = v4_182 + v4_180;
+        let v4_185 = v4_110 * v4_110;
+        let v4_187 = Self::__fma(-(v4_91), v4_91, -v4_185);
+        let v4_189 = Self::__fma(v4_c81, v4_183, v4_s81 * v4_187);
+        let v4_194 = Self::__fma(-(v4_c81), v4_101, v4_s81 * v4_96);
+        let v4_195 = Self::__fma(qd[2], v4_109, v4_194);
+        let v4_196 = -v4_195;
+        let v4_197 = Self::__fma(0.6, v4_174 + v4_172, Self::__fma(1.2, v4_101, v4_196))
+            - v4_111;
+        let v4_198 = -v4_111 - v4_195;
+        let v4_199 = v4_198 + v4_197;
+        let v4_201 = Self::__fma(v4_s81, v4_199, 0.6 * v4_189);
+        let v4_205 = Self::__fma(-(v4_s81), v4_183, v4_c81 * v4_187);
+        let v4_207 = Self::__fma(v4_c81, v4_199, Self::__fma(0.6, v4_205, 1.2 * v4_198));
+        let v4_209 = Self::__fma(-(v4_c83), v4_207, v4_s83 * v4_201);
+        let v4_211 = Self::__fma(v4_109, v4_109, -v4_185);
+        let v4_214 = v4_182 + v4_180;
+        let v4_215 = -v4_214;
+        let v4_217 = Self::__fma(v4_s81, v4_215, v4_c81 * v4_211);
+        let v4_221 = Self::__fma(v4_c81, v4_215, -(v4_s81) * v4_211);
+        let v4_223 = Self::__fma(v4_s83, v4_221, v4_c83 * v4_217);
+        let v4_224 = Self::__fma(
+            (-0.0375),
+            v4_209,
             Self::__fma(
                 0.0525,
-                v4_112 - v4_120,
+                v4_119 - v4_127,
                 Self::__fma(
                     (-0.0015),
-                    v4_213,
+                    v4_223,
                     Self::__fma(
-                        0.3,
-                        v4_168,
-                        Self::__fma(
-                            0.003,
-                            v4_133,
-                            Self::__fma(0.09, v4_123, (-0.1229) * qdd[0]),
-                        ),
+                        0.09,
+                        v4_130 - v4_178,
+                        Self::__fma(0.003, v4_140, (-0.1229) * qdd[0]),
                     ),
                 ),
             ),
         );
-        let v4_215 = self.g * v4_c76;
-        let v4_216 = v4_87 - v4_89;
-        let v4_217 = Self::__fma(
-            0.15,
-            v4_216,
-            Self::__fma(0.3, v4_130 + v4_130, v4_215),
+        let v4_225 = self.g * v4_c83;
+        let v4_226 = v4_94 - v4_96;
+        let v4_227 = Self::__fma(
+            0.5,
+            v4_226,
+            Self::__fma(3.3333333333333335, v4_225, v4_137) + v4_137,
         );
-        let v4_218 = Self::__fma(
-            0.21,
-            v4_217,
+        let v4_228 = Self::__fma(
+            0.063,
+            v4_227,
             Self::__fma(
                 0.006,
-                v4_170,
+                v4_180,
                 Self::__fma(
                     (-0.0855),
-                    v4_128,
+                    v4_135,
                     Self::__fma(
                         (-0.0016),
-                        v4_88,
-                        Self::__fma(0.008, v4_172, (-0.0825) * qdd[1]),
+                        v4_95,
+                        Self::__fma(0.008, v4_182, (-0.0825) * qdd[1]),
                     ),
                 ),
             ),
         );
-        let v4_219 = Self::__fma(0.15, v4_216, Self::__fma(0.3, v4_130, v4_215));
-        let v4_223 = Self::__fma(
-            0.15,
-            v4_94,
-            Self::__fma(-(qd[1]), v4_161, Self::__fma((-0.3), v4_164, self.g * v4_s76)),
+        let v4_229 = Self::__fma(0.15, v4_226, Self::__fma(0.3, v4_137, v4_225));
+        let v4_233 = 6.666666666666667 * v4_s83;
+        let v4_235 = Self::__fma(
+            qd[1],
+            v4_171,
+            Self::__fma((-2.0), v4_174, Self::__fma(self.g, v4_233, v4_101)),
         );
-        let v4_225 = Self::__fma(
-            v4_s74,
-            v4_223,
-            Self::__fma(-(v4_c74), v4_219, (-0.25) * v4_204),
+        let v4_237 = 0.15 * v4_s81;
+        let v4_239 = Self::__fma(
+            v4_237,
+            v4_235,
+            Self::__fma(-(v4_c81), v4_229, (-0.25) * v4_214),
         );
-        let v4_226 = Self::__fma(0.3, v4_179, Self::__fma(0.25, v4_173, -v4_225));
-        let v4_228 = v4_97 - v4_113;
-        let v4_229 = Self::__fma(
+        let v4_240 = Self::__fma(0.3, v4_189, Self::__fma(0.25, v4_183, -v4_239));
+        let v4_242 = v4_104 - v4_120;
+        let v4_243 = Self::__fma(
             0.15,
-            v4_226,
+            v4_240,
             Self::__fma(
                 0.0015,
-                v4_228,
+                v4_242,
                 Self::__fma(
-                    0.3,
-                    v4_217,
-                    Self::__fma(
-                        (-0.0525),
-                        v4_204,
-                        Self::__fma((-0.09), v4_130, 0.003 * v4_88),
-                    ),
+                    0.09,
+                    v4_227 - v4_137,
+                    Self::__fma((-0.0525), v4_214, 0.003 * v4_95),
                 ),
             ),
         );
-        let v4_230 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_231 = Self::__fma(
+        let v4_244 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_245 = Self::__fma(
             0.006,
-            v4_170,
-            Self::__fma(0.05, v4_230, Self::__fma(0.008, v4_172, 0.1 * qd[2])),
+            v4_180,
+            Self::__fma(0.05, v4_244, Self::__fma(0.008, v4_182, 0.1 * qd[2])),
         );
-        let v4_232 = Self::__fma(0.25, v4_173, -v4_225);
-        let v4_233 = Self::__fma(
+        let v4_246 = Self::__fma(0.25, v4_183, -v4_239);
+        let v4_247 = Self::__fma(
             0.15,
-            v4_232,
-            Self::__fma(0.0015, v4_228, (-0.0525) * v4_204),
+            v4_246,
+            Self::__fma(0.0015, v4_242, (-0.0525) * v4_214),
         );
-        let v4_234 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_135, -v4_39));
-        let v4_235 = -v4_30;
-        let v4_236 = Self::__fma(
+        let v4_248 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_142, -v4_41));
+        let v4_249 = -v4_30;
+        let v4_250 = Self::__fma(
             0.15,
-            v4_50,
-            Self::__fma((-0.3), v4_49 + v4_49, -v4_47),
+            v4_52,
+            Self::__fma((-0.3), v4_51 + v4_51, -v4_49),
         );
-        let v4_237 = v4_10 - v4_13;
-        let v4_239 = Self::__fma(
+        let v4_251 = v4_10 - v4_13;
+        let v4_253 = Self::__fma(
             0.05,
             v4_30,
             Self::__fma(
                 -(q[4]),
-                v4_144,
-                Self::__fma((-0.3), v4_134, Self::__fma(2.0, v4_29, v4_42)),
+                v4_153,
+                Self::__fma((-0.3), v4_141, Self::__fma(2.0, v4_29, v4_44)),
             ),
         );
-        let v4_241 = Self::__fma(-(q[4]), v4_43, (-0.3) * v4_54);
-        let v4_242 = Self::__fma(
+        let v4_255 = Self::__fma(-(q[4]), v4_45, (-0.3) * v4_56);
+        let v4_256 = Self::__fma(
             (-0.07),
-            v4_239,
+            v4_253,
             Self::__fma(
                 0.7,
-                v4_241,
+                v4_255,
                 Self::__fma(
                     0.026,
-                    v4_234,
+                    v4_248,
                     Self::__fma(
                         0.208,
-                        v4_236,
+                        v4_250,
                         Self::__fma(
                             0.0004,
-                            v4_235,
+                            v4_249,
                             Self::__fma(
                                 0.00364,
-                                v4_237,
+                                v4_251,
                                 Self::__fma(0.09404, v4_32, 0.181 * qdd[3]),
                             ),
                         ),
@@ -1441,17 +1420,17 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_244 = Self::__fma(0.7, v4_54, (-0.07) * v4_134);
+        let v4_258 = Self::__fma(0.7, v4_56, (-0.07) * v4_141);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v4_169;
-            m[(0, 1)] = v4_214;
-            m[(1, 0)] = v4_218;
-            m[(1, 1)] = v4_229;
-            m[(2, 0)] = v4_231;
-            m[(2, 1)] = v4_233;
-            m[(3, 0)] = v4_242;
-            m[(4, 0)] = v4_244;
+            m[(0, 0)] = v4_179;
+            m[(0, 1)] = v4_224;
+            m[(1, 0)] = v4_228;
+            m[(1, 1)] = v4_243;
+            m[(2, 0)] = v4_245;
+            m[(2, 1)] = v4_247;
+            m[(3, 0)] = v4_256;
+            m[(4, 0)] = v4_258;
             m
         }
     }
@@ -1547,14 +1526,14 @@ impl Tree5 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 142 multiplications, 74 additions, 3 trigonometric calls.
+    /// Operations: 133 multiplications, 74 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
-        let ([v8_s1, v8_s4, v8_s56, _], [v8_c1, v8_c4, v8_c56, _]) = Self::__sin_cos4([
+        let ([v8_s1, v8_s4, v8_s69, _], [v8_c1, v8_c4, v8_c69, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1563,148 +1542,192 @@ impl Tree5 {
         let v8_6 = self.m3 * v8_s4;
         let v8_7 = v8_s1 * v8_6;
         let v8_9 = self.m3 * v8_c4;
-        let v8_11 = Self::__fma(0.15, v8_9, (-0.21));
-        let v8_14 = Self::__fma(v8_c1, v8_11, (-0.15) * v8_7);
-        let v8_15 = v8_s1 * v8_14;
+        let v8_11 = (-1.4) + v8_9;
+        let v8_14 = Self::__fma(-(v8_c1), v8_11, v8_7);
         let v8_16 = 1.4 + self.m3;
-        let v8_17 = v8_16 * v8_c1 * v8_s1;
         let v8_18 = v8_c4 * v8_6;
-        let v8_19 = Self::__fma(0.0001, self.m3, 0.002);
+        let v8_19 = 20.0 + self.m3;
         let v8_20 = v8_c4 * v8_s4;
-        let v8_22 = Self::__fma(0.0101, self.m3, 0.008);
-        let v8_24 = Self::__fma(-(v8_22), v8_20, v8_19 * v8_20);
-        let v8_25 = Self::__fma((-0.0125), v8_18, v8_24);
-        let v8_26 = v8_c1 * v8_25;
-        let v8_27 = self.m3 * v8_c4 * v8_c4;
-        let v8_30 = Self::__fma(v8_22 * v8_c4, v8_c4, v8_19 * v8_s4 * v8_s4);
-        let v8_31 = Self::__fma(0.0125, v8_27, 0.04364) + v8_30;
-        let v8_33 = Self::__fma(-(v8_s1), v8_31, v8_26);
-        let v8_36 = v8_c1 * v8_6;
-        let v8_37 = Self::__fma(-(v8_s1), v8_11, (-0.15) * v8_36);
-        let v8_38 = v8_c1 * v8_37;
-        let v8_39 = v8_s1 * v8_25;
-        let v8_40 = self.m3 * v8_s4 * v8_s4;
-        let v8_43 = Self::__fma(v8_22 * v8_s4, v8_s4, v8_19 * v8_c4 * v8_c4);
-        let v8_44 = Self::__fma(0.0125, v8_40, 0.00314) + v8_43;
-        let v8_46 = Self::__fma(v8_c1, v8_44, -v8_39);
-        let v8_49 = Self::__fma(v8_c1, v8_31, v8_39);
-        let v8_52 = Self::__fma(v8_s1, v8_44, v8_26);
-        let v8_54 = Self::__fma(
-            v8_s1,
-            v8_46,
+        let v8_22 = 0.7920792079207921 + self.m3;
+        let v8_24 = 0.009900990099009901 * v8_19;
+        let v8_26 = Self::__fma(v8_22, v8_20, -(v8_24) * v8_20);
+        let v8_27 = Self::__fma(0.8079999999999999, v8_26, v8_18);
+        let v8_28 = v8_c1 * v8_27;
+        let v8_29 = self.m3 * v8_c4 * v8_c4;
+        let v8_33 = Self::__fma(v8_22 * v8_c4, v8_c4, v8_24 * v8_s4 * v8_s4);
+        let v8_34 = Self::__fma(0.8079999999999999, v8_33, 3.4911999999999996 + v8_29);
+        let v8_36 = Self::__fma(v8_s1, v8_34, v8_28);
+        let v8_39 = v8_c1 * v8_6;
+        let v8_40 = Self::__fma(v8_s1, v8_11, v8_39);
+        let v8_42 = v8_s1 * v8_27;
+        let v8_43 = self.m3 * v8_s4 * v8_s4;
+        let v8_47 = Self::__fma(v8_22 * v8_s4, v8_s4, v8_24 * v8_c4 * v8_c4);
+        let v8_48 = Self::__fma(1.2376237623762378, v8_43, 0.3108910891089109) + v8_47;
+        let v8_50 = Self::__fma(1.2376237623762378, v8_42, v8_c1 * v8_48);
+        let v8_53 = Self::__fma(-(v8_c1), v8_34, v8_42);
+        let v8_56 = 0.8079999999999999 * v8_s1;
+        let v8_58 = Self::__fma(-(v8_56), v8_48, v8_28);
+        let v8_60 = 7.199999999999999 * v8_s1;
+        let v8_62 = 14.399999999999999 * v8_c1;
+        let v8_64 = 7.199999999999999 * v8_c1;
+        let v8_67 = Self::__fma(
+            v8_c1,
+            v8_58,
             Self::__fma(
-                v8_c1,
-                v8_52,
+                -(v8_s1),
+                v8_53,
                 Self::__fma(
-                    -(v8_s1),
-                    v8_49,
+                    -(v8_56),
+                    v8_50,
                     Self::__fma(
                         v8_c1,
-                        v8_33,
-                        Self::__fma(0.6, v8_38 - v8_15, (-0.18) * v8_17),
+                        v8_36,
+                        Self::__fma(
+                            v8_64,
+                            v8_40,
+                            Self::__fma(-(v8_60), v8_14, v8_16 * v8_s1 * v8_62),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_55 = qd[1] * v8_54;
-        let v8_59 = Self::__fma(0.00364, v8_c56, 0.03923 * v8_s56);
-        let v8_62 = Self::__fma(0.7, q[4], (-0.044));
-        let v8_64 = Self::__fma(0.182, v8_c56, -(v8_62) * v8_s56);
-        let v8_65 = v8_s56 * v8_64;
-        let v8_66 = Self::__fma(0.03923, v8_c56, (-0.00364) * v8_s56);
-        let v8_69 = Self::__fma(0.182, v8_s56, v8_62 * v8_c56);
-        let v8_70 = v8_c56 * v8_69;
-        let v8_71 = v8_s56 * v8_c56;
-        let v8_73 = Self::__fma(q[4], q[4], 0.0025);
-        let v8_74 = Self::__fma(0.7, v8_73, Self::__fma((-0.14), q[4], 0.01452));
-        let v8_76 = Self::__fma(0.00364, v8_s56, v8_74 * v8_c56);
-        let v8_79 = Self::__fma(-(v8_74), v8_s56, 0.00364 * v8_c56);
-        let v8_81 = Self::__fma(
-            (-0.6),
-            v8_65 + v8_70,
+        let v8_72 = Self::__fma(10.777472527472527, v8_s69, v8_c69);
+        let v8_75 = (-0.06285714285714286) + q[4];
+        let v8_77 = Self::__fma((-0.26), v8_c69, v8_75 * v8_s69);
+        let v8_79 = Self::__fma((-10.777472527472527), v8_c69, v8_s69);
+        let v8_82 = 3.846153846153846 * v8_c69;
+        let v8_84 = Self::__fma(v8_75, v8_82, v8_s69);
+        let v8_86 = v8_s69 * v8_c69;
+        let v8_88 = Self::__fma(q[4], q[4], 0.0025);
+        let v8_89 = Self::__fma(
+            (-4.999999999999999),
+            v8_88,
+            (-0.1037142857142857) + q[4],
+        );
+        let v8_91 = Self::__fma((-0.026), v8_s69, v8_89 * v8_c69);
+        let v8_94 = 38.46153846153847 * v8_s69;
+        let v8_96 = Self::__fma(v8_89, v8_94, v8_c69);
+        let v8_98 = 115.38461538461539 * v8_s69;
+        let v8_100 = 29.999999999999996 * v8_c69;
+        let v8_103 = Self::__fma(
+            -(v8_c69),
+            v8_96,
             Self::__fma(
-                v8_c56,
-                v8_79,
+                -(v8_94),
+                v8_91,
                 Self::__fma(
-                    -(v8_s56),
-                    v8_76,
-                    Self::__fma(v8_s56, v8_66, Self::__fma(v8_c56, v8_59, 0.36 * v8_71)),
+                    v8_100,
+                    v8_84,
+                    Self::__fma(
+                        -(v8_98),
+                        v8_77,
+                        Self::__fma(
+                            v8_s69,
+                            v8_79,
+                            Self::__fma(-(v8_c69), v8_72, (-98.90109890109889) * v8_86),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v8_83 = qd[3] * v8_81;
-        let v8_85 = Self::__fma(0.0125, v8_40 - v8_27, v8_43) - v8_30;
-        let v8_87 = Self::__fma(2.0, v8_24, (-0.025) * v8_18);
-        let v8_89 = Self::__fma(v8_s1, v8_85, v8_c1 * v8_87);
-        let v8_91 = v8_s1 * v8_9;
-        let v8_92 = (-0.15) * (v8_91 + v8_36);
-        let v8_93 = v8_c1 * v8_92;
-        let v8_95 = Self::__fma((-2.0), v8_24, 0.025 * v8_18);
-        let v8_97 = Self::__fma(v8_c1, v8_85, v8_s1 * v8_95);
-        let v8_99 = Self::__fma(v8_s1, v8_97, Self::__fma(v8_c1, v8_89, 0.6 * v8_93));
-        let v8_100 = qd[2] * v8_99;
-        let v8_101 = Self::__fma(1.4, q[4], (-0.14));
-        let v8_103 = Self::__fma(v8_101 * v8_c56, v8_c56, (-0.42) * v8_71);
-        let v8_105 = qd[4] * v8_103;
-        let v8_106 = Self::__fma(
-            0.5,
-            v8_55,
-            Self::__fma(0.5, v8_100, Self::__fma(0.5, v8_83, 0.5 * v8_105)),
+        let v8_107 = Self::__fma(0.8079999999999999, v8_33 - v8_47, v8_29 - v8_43);
+        let v8_109 = Self::__fma(0.8079999999999999, v8_26, v8_18);
+        let v8_111 = 0.5 * v8_s1;
+        let v8_113 = Self::__fma(v8_111, v8_107, v8_c1 * v8_109);
+        let v8_116 = Self::__fma(v8_s1, v8_9, v8_39);
+        let v8_119 = Self::__fma(1.2376237623762378, v8_18, v8_26);
+        let v8_121 = 1.6159999999999999 * v8_s1;
+        let v8_123 = Self::__fma(v8_c1, v8_107, -(v8_121) * v8_119);
+        let v8_125 = 3.5999999999999996 * v8_c1;
+        let v8_128 = Self::__fma(
+            v8_111,
+            v8_123,
+            Self::__fma(v8_c1, v8_113, v8_125 * v8_116),
         );
-        let v8_107 = Self::__fma((-0.01), self.m3, 0.014);
-        let v8_108 = Self::__fma(0.15, v8_9, Self::__fma(0.3, v8_16, (-0.21)));
-        let v8_109 = Self::__fma(
-            (-0.15),
-            v8_108,
-            Self::__fma(0.0015, v8_9, Self::__fma((-0.3), v8_107, 0.0026)),
+        let v8_130 = (-0.10000000000000002) + q[4];
+        let v8_132 = 3.333333333333333 * v8_130;
+        let v8_134 = Self::__fma(-(v8_132 * v8_c69), v8_c69, v8_86);
+        let v8_137 = 0.00625 * qd[1];
+        let v8_139 = 0.00182 * qd[3];
+        let v8_141 = 0.0125 * qd[2];
+        let v8_143 = 0.21 * qd[4];
+        let v8_145 = Self::__fma(
+            -(v8_137),
+            v8_67,
+            Self::__fma(
+                -(v8_139),
+                v8_103,
+                Self::__fma(-(v8_141), v8_128, -(v8_143) * v8_134),
+            ),
         );
-        let v8_111 = Self::__fma(v8_c1, v8_109, 0.021 * v8_7);
-        let v8_113 = v8_c1 * v8_9;
-        let v8_114 = 0.021 * (v8_7 - v8_113);
-        let v8_115 = qd[2] * v8_114;
-        let v8_117 = qd[0] * v8_54;
-        let v8_119 = Self::__fma(0.5, v8_117, Self::__fma(qd[1], v8_111, v8_115));
-        let v8_121 = qd[0] * v8_99;
-        let v8_123 = Self::__fma(0.5, v8_121, Self::__fma(qd[1], v8_114, v8_115));
-        let v8_124 = qd[0] * v8_81;
-        let v8_126 = Self::__fma((-0.035), q[4], 0.0039);
-        let v8_127 = Self::__fma((-0.15), v8_62, -v8_126);
-        let v8_129 = Self::__fma((-0.0522), v8_s56, -(v8_127) * v8_c56);
-        let v8_131 = qd[4] * v8_s56;
-        let v8_132 = Self::__fma(0.5, v8_124, Self::__fma(qd[3], v8_129, 0.07 * v8_131));
-        let v8_133 = qd[0] * v8_103;
-        let v8_135 = qd[3] * v8_s56;
-        let v8_136 = Self::__fma(0.5, v8_133, 0.07 * v8_135);
-        let v8_137 = -(0.5 * v8_117);
-        let v8_138 = qd[2] * v8_6;
-        let v8_139 = -(0.045 * v8_138);
-        let v8_141 = qd[1] * v8_6;
-        let v8_143 = (-0.045) * (v8_138 + v8_141);
-        let v8_145 = -(0.5 * v8_121);
-        let v8_146 = 0.045 * v8_141;
-        let v8_147 = -(0.5 * v8_124);
-        let v8_148 = 0.5 * qd[4] * v8_101;
-        let v8_149 = qd[3] * v8_101;
-        let v8_150 = 0.5 * v8_149;
-        let v8_151 = -(0.5 * v8_133);
-        let v8_152 = -(0.5 * v8_149);
+        let v8_146 = (-1.4) + self.m3;
+        let v8_147 = Self::__fma(2.0, v8_16, (-1.4)) + v8_9;
+        let v8_148 = Self::__fma(
+            (-0.06666666666666667),
+            v8_9,
+            Self::__fma((-0.13333333333333333), v8_146, (-0.11555555555555555)),
+        ) + v8_147;
+        let v8_150 = 1.0714285714285714 * v8_c1;
+        let v8_152 = Self::__fma(-(v8_150), v8_148, v8_7);
+        let v8_155 = Self::__fma(v8_c1, v8_9, -v8_7);
+        let v8_156 = -(0.021 * qd[2] * v8_155);
+        let v8_158 = qd[0] * v8_67;
+        let v8_160 = 0.021 * qd[1];
+        let v8_162 = Self::__fma(
+            (-0.00625),
+            v8_158,
+            Self::__fma(v8_160, v8_152, v8_156),
+        );
+        let v8_164 = qd[0] * v8_128;
+        let v8_167 = Self::__fma(
+            (-0.0125),
+            v8_164,
+            Self::__fma(-(v8_160), v8_155, v8_156),
+        );
+        let v8_168 = qd[0] * v8_103;
+        let v8_170 = (-0.11142857142857142) + q[4];
+        let v8_171 = Self::__fma((-0.33333333333333337), v8_170, v8_75);
+        let v8_173 = 2.011494252873563 * v8_c69;
+        let v8_175 = Self::__fma(-(v8_171), v8_173, v8_s69);
+        let v8_178 = 0.0522 * qd[3];
+        let v8_180 = 0.07 * v8_s69;
+        let v8_182 = Self::__fma(
+            (-0.00182),
+            v8_168,
+            Self::__fma(-(v8_178), v8_175, qd[4] * v8_180),
+        );
+        let v8_183 = qd[0] * v8_134;
+        let v8_187 = Self::__fma((-0.21), v8_183, qd[3] * v8_180);
+        let v8_188 = 0.00625 * v8_158;
+        let v8_189 = qd[2] * v8_6;
+        let v8_190 = -(0.045 * v8_189);
+        let v8_192 = qd[1] * v8_6;
+        let v8_194 = (-0.045) * (v8_189 + v8_192);
+        let v8_196 = 0.0125 * v8_164;
+        let v8_197 = 0.045 * v8_192;
+        let v8_198 = 0.00182 * v8_168;
+        let v8_199 = 0.7 * qd[4] * v8_130;
+        let v8_200 = qd[3] * v8_130;
+        let v8_201 = 0.7 * v8_200;
+        let v8_202 = 0.21 * v8_183;
+        let v8_203 = -(0.7 * v8_200);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v8_106;
-            m[(0, 1)] = v8_119;
-            m[(0, 2)] = v8_123;
-            m[(0, 3)] = v8_132;
-            m[(0, 4)] = v8_136;
-            m[(1, 0)] = v8_137;
-            m[(1, 1)] = v8_139;
-            m[(1, 2)] = v8_143;
-            m[(2, 0)] = v8_145;
-            m[(2, 1)] = v8_146;
-            m[(3, 0)] = v8_147;
-            m[(3, 3)] = v8_148;
-            m[(3, 4)] = v8_150;
-            m[(4, 0)] = v8_151;
-            m[(4, 3)] = v8_152;
+            m[(0, 0)] = v8_145;
+            m[(0, 1)] = v8_162;
+            m[(0, 2)] = v8_167;
+            m[(0, 3)] = v8_182;
+            m[(0, 4)] = v8_187;
+            m[(1, 0)] = v8_188;
+            m[(1, 1)] = v8_190;
+            m[(1, 2)] = v8_194;
+            m[(2, 0)] = v8_196;
+            m[(2, 1)] = v8_197;
+            m[(3, 0)] = v8_198;
+            m[(3, 3)] = v8_199;
+            m[(3, 4)] = v8_201;
+            m[(4, 0)] = v8_202;
+            m[(4, 3)] = v8_203;
             m
         }
     }
@@ -2525,14 +2548,14 @@ impl Tree5 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 219 multiplications, 139 additions, 3 trigonometric calls.
+    /// Operations: 212 multiplications, 139 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let ([v10_s44, v10_s59, v10_s1, _], [v10_c44, v10_c59, v10_c1, _]) = Self::__sin_cos4([
+        let ([v10_s50, v10_s65, v10_s1, _], [v10_c50, v10_c65, v10_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -2542,222 +2565,242 @@ impl Tree5 {
         let v10_5 = qd[3] * v10_4;
         let v10_7 = qd[0] * qd[0] * v10_s1 * v10_s1;
         let v10_9 = qd[0] * v10_c1;
-        let v10_11 = Self::__fma(0.15, v10_9, 0.3 * qd[3]);
+        let v10_11 = Self::__fma(2.0, qd[3], v10_9);
         let v10_12 = v10_9 * v10_11;
         let v10_13 = qd[3] * v10_9;
-        let v10_14 = Self::__fma(0.3, v10_13, Self::__fma(0.15, v10_7, v10_12));
-        let v10_16 = qd[4] * v10_9;
+        let v10_14 = Self::__fma(2.0, v10_13, v10_7) + v10_12;
         let v10_17 = qd[0] * qd[0] * v10_c1 * v10_c1;
-        let v10_20 = q[4] * v10_5;
         let v10_21 = Self::__fma(
-            2.0,
-            v10_20 - v10_16,
+            (-0.075),
+            v10_12,
             Self::__fma(
-                0.3,
-                v10_13,
-                Self::__fma((-0.05), v10_17, Self::__fma(0.1, v10_7, v10_12)),
+                -(q[4]),
+                v10_5,
+                Self::__fma(
+                    (-0.15),
+                    v10_13,
+                    Self::__fma(
+                        0.025,
+                        v10_17,
+                        Self::__fma((-0.05), v10_7, qd[4] * v10_9),
+                    ),
+                ),
             ),
         );
         let v10_22 = Self::__fma(
-            0.7,
-            v10_21,
-            Self::__fma(1.3, v10_14, Self::__fma((-0.364), v10_13, (-0.088) * v10_5)),
+            (-0.1392857142857143),
+            v10_14,
+            Self::__fma(0.26, v10_13, Self::__fma(0.06285714285714286, v10_5, v10_21)),
         );
-        let v10_24 = Self::__fma((-0.182), v10_4, (-0.026) * v10_9);
-        let v10_27 = Self::__fma(
-            -(qd[3]),
-            v10_11,
-            Self::__fma(0.15, v10_13, (-0.3) * v10_7),
-        );
+        let v10_24 = Self::__fma(0.14285714285714285, v10_9, v10_4);
+        let v10_27 = Self::__fma(qd[3], v10_11, Self::__fma(2.0, v10_7, -v10_13));
         let v10_28 = qd[0] * qd[0] * v10_s1;
         let v10_29 = v10_c1 * v10_28;
-        let v10_32 = qd[4] * qd[3];
-        let v10_33 = Self::__fma(-(q[4]), v10_29, Self::__fma((-2.0), v10_32, -v10_27));
-        let v10_34 = Self::__fma(0.7, v10_33, 0.07 * v10_29);
-        let v10_35 = qd[3] * qd[3];
-        let v10_36 = Self::__fma(
-            1.3,
+        let v10_33 = 2.0 * qd[3];
+        let v10_35 = Self::__fma(
+            0.15,
             v10_27,
-            Self::__fma(-(v10_4), v10_24, Self::__fma(0.182, v10_35, -v10_34)),
+            Self::__fma(-(q[4]), v10_29, -(qd[4]) * v10_33),
         );
-        let v10_37 = Self::__fma(0.00364, v10_4, 0.00352 * v10_9);
-        let v10_39 = Self::__fma(0.0004, v10_4, 0.037 * qd[3]);
-        let v10_41 = Self::__fma(
-            0.05,
-            v10_34,
+        let v10_36 = Self::__fma(9.999999999999998, v10_35, v10_29);
+        let v10_37 = qd[3] * qd[3];
+        let v10_38 = Self::__fma(
+            (-0.38461538461538464),
+            v10_36,
             Self::__fma(
-                (-0.182),
-                v10_14,
+                (-1.0714285714285714),
+                v10_27,
+                Self::__fma(v10_4, v10_24, v10_37),
+            ),
+        );
+        let v10_39 = Self::__fma(1.034090909090909, v10_4, v10_9);
+        let v10_41 = Self::__fma(92.49999999999999, qd[3], v10_4);
+        let v10_43 = 0.12893772893772895 * qd[3];
+        let v10_45 = 0.014652014652014654 * v10_9;
+        let v10_47 = Self::__fma(
+            (-0.12820512820512822),
+            v10_36,
+            Self::__fma(
+                -(v10_45),
+                v10_41,
                 Self::__fma(
-                    -(qd[3]),
-                    v10_37,
+                    v10_43,
+                    v10_39,
                     Self::__fma(
-                        v10_9,
-                        v10_39,
-                        Self::__fma(0.03748, v10_13, (-0.00364) * v10_5),
+                        (-1.372893772893773),
+                        v10_13,
+                        Self::__fma(0.13333333333333333, v10_5, v10_14),
                     ),
                 ),
             ),
         );
-        let v10_42 = Self::__fma((-0.15), v10_36, Self::__fma((-0.3), v10_22, -v10_41));
-        let v10_48 = qd[0] * v10_s44;
-        let v10_49 = qd[1] * v10_48;
-        let v10_52 = Self::__fma((-0.15), v10_48, 0.3 * qd[1]);
-        let v10_53 = v10_48 * v10_52;
-        let v10_54 = qd[0] * qd[0] * v10_c44 * v10_c44;
-        let v10_55 = Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53));
-        let v10_56 = Self::__fma((-0.014), v10_48, (-0.21) * qd[1]);
-        let v10_63 = qd[0] * v10_c44;
-        let v10_65 = Self::__fma(v10_c59, v10_63, -(v10_s59) * v10_48);
-        let v10_66 = self.m3 * v10_65 * v10_65;
-        let v10_69 = Self::__fma(v10_s59, v10_63, v10_c59 * v10_48);
-        let v10_70 = self.m3 * v10_69;
-        let v10_72 = qd[2] + qd[1];
-        let v10_73 = self.m3 * v10_72;
-        let v10_74 = Self::__fma(0.01, v10_70, (-0.1) * v10_73);
-        let v10_76 = v10_72 * v10_69;
-        let v10_77 = qd[1] * v10_63;
-        let v10_81 = Self::__fma(
+        let v10_48 = Self::__fma((-15.384615384615385), v10_22, v10_38 - v10_47);
+        let v10_54 = qd[0] * v10_s50;
+        let v10_55 = qd[1] * v10_54;
+        let v10_58 = Self::__fma((-2.0), qd[1], v10_54);
+        let v10_59 = v10_54 * v10_58;
+        let v10_60 = qd[0] * qd[0] * v10_c50 * v10_c50;
+        let v10_61 = Self::__fma((-2.0), v10_55, v10_60) + v10_59;
+        let v10_62 = Self::__fma(0.06666666666666667, v10_54, qd[1]);
+        let v10_69 = qd[0] * v10_c50;
+        let v10_71 = Self::__fma(v10_c65, v10_69, -(v10_s65) * v10_54);
+        let v10_72 = self.m3 * v10_71 * v10_71;
+        let v10_75 = Self::__fma(v10_s65, v10_69, v10_c65 * v10_54);
+        let v10_76 = self.m3 * v10_75;
+        let v10_78 = qd[2] + qd[1];
+        let v10_79 = self.m3 * v10_78;
+        let v10_80 = Self::__fma((-0.09999999999999999), v10_76, v10_79);
+        let v10_83 = qd[1] * v10_69;
+        let v10_87 = Self::__fma(
             -(qd[2]),
-            v10_69,
-            Self::__fma(-(v10_c59), v10_49, -(v10_s59) * v10_77),
+            v10_75,
+            Self::__fma(-(v10_c65), v10_55, -(v10_s65) * v10_83),
         );
-        let v10_82 = Self::__fma(
-            0.25,
-            v10_76 - v10_81,
-            Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53)),
+        let v10_88 = Self::__fma(
+            0.6,
+            v10_60 + v10_59,
+            Self::__fma(-(v10_78), v10_75, Self::__fma((-1.2), v10_55, v10_87)),
         );
-        let v10_83 = self.m3 * v10_82;
-        let v10_84 = self.m3 * v10_81;
-        let v10_85 = Self::__fma(
-            (-0.1),
-            v10_84,
-            Self::__fma(-(v10_69), v10_74, Self::__fma((-0.01), v10_66, -v10_83)),
-        );
-        let v10_86 = Self::__fma(
-            1.4,
-            v10_55,
+        let v10_89 = self.m3 * v10_88;
+        let v10_90 = self.m3 * v10_87;
+        let v10_91 = Self::__fma(
+            (-2.5),
+            v10_89,
             Self::__fma(
-                v10_48,
-                v10_56,
-                Self::__fma((-0.014), v10_54, Self::__fma((-0.21), v10_49, -v10_85)),
+                -(v10_75),
+                v10_80,
+                Self::__fma(0.09999999999999999, v10_72, v10_90),
             ),
         );
-        let v10_87 = Self::__fma(0.00314, v10_48, 0.0026 * qd[1]);
-        let v10_90 = v10_72 * v10_72;
         let v10_92 = Self::__fma(
-            -(qd[1]),
-            v10_52,
-            Self::__fma((-0.3), v10_54, (-0.15) * v10_49),
+            (-0.4761904761904762),
+            v10_91,
+            Self::__fma(v10_54, v10_62, Self::__fma(0.06666666666666667, v10_60, v10_55))
+                + v10_61,
         );
-        let v10_94 = v10_65 * v10_65;
-        let v10_95 = qd[0] * qd[0] * v10_s44;
-        let v10_96 = v10_c44 * v10_95;
-        let v10_97 = v10_s59 * v10_96;
-        let v10_98 = Self::__fma(
-            v10_c59,
-            v10_92,
-            Self::__fma((-0.25), v10_94, Self::__fma(0.3, v10_97, (-0.25) * v10_90)),
+        let v10_93 = Self::__fma(1.2076923076923078, v10_54, qd[1]);
+        let v10_98 = Self::__fma(-(qd[1]), v10_58, Self::__fma(2.0, v10_60, v10_55));
+        let v10_101 = qd[0] * qd[0] * v10_s50;
+        let v10_102 = v10_c50 * v10_101;
+        let v10_104 = 0.6 * v10_c65;
+        let v10_106 = 1.2 * v10_s65;
+        let v10_108 = Self::__fma(
+            v10_104,
+            v10_98,
+            Self::__fma(
+                v10_71,
+                v10_71,
+                Self::__fma(-(v10_106), v10_102, v10_78 * v10_78),
+            ),
         );
-        let v10_99 = self.m3 * v10_98;
-        let v10_100 = Self::__fma(
-            (-0.01),
-            v10_84,
-            Self::__fma(-(v10_72), v10_74, Self::__fma(0.1, v10_66, v10_99)),
+        let v10_109 = self.m3 * v10_108;
+        let v10_110 = Self::__fma(
+            (-2.5),
+            v10_109,
+            Self::__fma(
+                (-0.09999999999999999),
+                v10_90,
+                Self::__fma(v10_78, v10_80, v10_72),
+            ),
         );
-        let v10_102 = v10_65 * v10_69;
-        let v10_103 = self.m3 * v10_102;
-        let v10_107 = Self::__fma(
+        let v10_112 = v10_71 * v10_75;
+        let v10_117 = Self::__fma(
             qd[2],
-            v10_65,
-            Self::__fma(v10_c59, v10_77, -(v10_s59) * v10_49),
+            v10_71,
+            Self::__fma(v10_c65, v10_83, -(v10_s65) * v10_55),
         );
-        let v10_108 = self.m3 * v10_107;
-        let v10_111 = v10_c59 * v10_96;
-        let v10_112 = Self::__fma(
-            -(v10_s59),
-            v10_92,
-            Self::__fma(0.25, v10_102, 0.3 * v10_111),
+        let v10_118 = self.m3 * v10_117;
+        let v10_122 = 2.0 * v10_c65;
+        let v10_124 = Self::__fma(
+            v10_s65,
+            v10_98,
+            Self::__fma(1.6666666666666667, v10_112, v10_122 * v10_102),
         );
-        let v10_113 = self.m3 * v10_112;
-        let v10_114 = v10_72 * v10_65;
-        let v10_115 = self.m3 * v10_114;
-        let v10_116 = Self::__fma(
-            0.01,
-            v10_108 - v10_115,
-            Self::__fma((-0.1), v10_103, v10_113),
+        let v10_125 = self.m3 * v10_124;
+        let v10_126 = v10_78 * v10_71;
+        let v10_128 = 10.0 * self.m3;
+        let v10_130 = Self::__fma(
+            (-15.0),
+            v10_125,
+            Self::__fma(self.m3, v10_126, Self::__fma(v10_128, v10_112, -v10_118)),
         );
-        let v10_119 = Self::__fma(
-            v10_c59,
-            v10_100,
+        let v10_133 = 0.4761904761904762 * v10_c65;
+        let v10_135 = 0.04761904761904762 * v10_s65;
+        let v10_137 = Self::__fma(
+            -(v10_135),
+            v10_130,
             Self::__fma(
-                -(v10_s59),
-                v10_116,
+                -(v10_133),
+                v10_110,
                 Self::__fma(
-                    1.4,
-                    v10_92,
+                    -(qd[1]),
+                    v10_62,
+                    Self::__fma(0.06666666666666667, v10_55, v10_98) - v10_60,
+                ),
+            ),
+        );
+        let v10_138 = 0.8 + self.m3;
+        let v10_140 = 10.0 * v10_78;
+        let v10_142 = Self::__fma(-(v10_138), v10_140, v10_76);
+        let v10_144 = 20.0 + self.m3;
+        let v10_146 = 0.7920792079207921 + self.m3;
+        let v10_148 = 0.1 * v10_117;
+        let v10_150 = 10.1 * v10_146;
+        let v10_152 = Self::__fma(
+            (-1.5),
+            v10_125,
+            Self::__fma(
+                -(v10_144),
+                v10_148,
+                Self::__fma(v10_71, v10_142, v10_150 * v10_126),
+            ),
+        );
+        let v10_156 = 0.1 * v10_75;
+        let v10_158 = Self::__fma(-(v10_144), v10_156, v10_79);
+        let v10_162 = Self::__fma(
+            25.0,
+            v10_91,
+            Self::__fma(
+                25.0,
+                v10_89,
+                Self::__fma(
+                    (-2.5),
+                    v10_109,
                     Self::__fma(
-                        -(qd[1]),
-                        v10_56,
-                        Self::__fma(0.21, v10_54, (-0.014) * v10_49),
+                        -(v10_75),
+                        v10_142,
+                        Self::__fma(v10_78, v10_158, -(v10_150) * v10_87),
                     ),
                 ),
             ),
         );
-        let v10_120 = Self::__fma(0.01, self.m3, 0.008);
-        let v10_122 = Self::__fma(0.001, v10_70, -(v10_72) * v10_120);
-        let v10_124 = Self::__fma(0.0001, self.m3, 0.002);
-        let v10_126 = Self::__fma(0.0101, self.m3, 0.008);
-        let v10_128 = Self::__fma(
-            0.01,
-            v10_113,
+        let v10_164 = Self::__fma(16.73076923076923, qd[1], v10_54);
+        let v10_166 = 0.0026 * qd[1];
+        let v10_168 = 0.001 * v10_s65;
+        let v10_170 = 0.001 * v10_c65;
+        let v10_172 = 0.0026 * v10_54;
+        let v10_174 = Self::__fma(
+            -(v10_170),
+            v10_162,
             Self::__fma(
-                v10_124,
-                v10_107,
-                Self::__fma(-(v10_65), v10_122, -(v10_126) * v10_114),
-            ),
-        );
-        let v10_132 = Self::__fma(v10_124, v10_69, (-0.001) * v10_73);
-        let v10_135 = Self::__fma(
-            0.25,
-            v10_85,
-            Self::__fma(
-                0.1,
-                v10_83,
+                0.063,
+                v10_92,
                 Self::__fma(
-                    (-0.01),
-                    v10_99,
+                    (-0.0315),
+                    v10_137,
                     Self::__fma(
-                        v10_69,
-                        v10_122,
-                        Self::__fma(v10_126, v10_81, v10_72 * v10_132),
-                    ),
-                ),
-            ),
-        );
-        let v10_137 = Self::__fma(0.0026, v10_48, 0.0435 * qd[1]);
-        let v10_139 = Self::__fma(
-            (-0.3),
-            v10_86,
-            Self::__fma(
-                v10_c59,
-                v10_135,
-                Self::__fma(
-                    0.15,
-                    v10_119,
-                    Self::__fma(
-                        v10_s59,
-                        v10_128,
+                        -(v10_168),
+                        v10_152,
                         Self::__fma(
-                            0.21,
-                            v10_55,
+                            (-0.0021),
+                            v10_98,
                             Self::__fma(
-                                0.014,
-                                v10_92,
+                                (-0.0315),
+                                v10_61,
                                 Self::__fma(
-                                    -(v10_48),
-                                    v10_137,
-                                    Self::__fma(qd[1], v10_87, (-0.04364) * v10_49),
+                                    -(v10_172),
+                                    v10_164,
+                                    Self::__fma(v10_166, v10_93, (-0.04364) * v10_55),
                                 ),
                             ),
                         ),
@@ -2765,125 +2808,148 @@ impl Tree5 {
                 ),
             ),
         );
-        let v10_144 = Self::__fma(
-            v10_s59,
-            v10_100,
-            Self::__fma(v10_c59, v10_116, 0.21 * v10_96),
+        let v10_179 = 10.0 * v10_s65;
+        let v10_181 = Self::__fma(
+            v10_c65,
+            v10_130,
+            Self::__fma(-(v10_179), v10_110, (-21.0) * v10_102),
         );
-        let v10_149 = Self::__fma(
-            -(v10_s59),
-            v10_135,
+        let v10_187 = 0.0026 * v10_69;
+        let v10_190 = Self::__fma(
+            v10_168,
+            v10_162,
             Self::__fma(
-                (-0.15),
-                v10_144,
+                0.0015,
+                v10_181,
                 Self::__fma(
-                    v10_c59,
-                    v10_128,
+                    -(v10_170),
+                    v10_152,
                     Self::__fma(
-                        v10_63,
-                        v10_137,
-                        Self::__fma((-0.0405), v10_77, (-0.0042) * v10_96),
+                        v10_187,
+                        v10_164,
+                        Self::__fma((-0.0405), v10_83, (-0.0042) * v10_102),
                     ),
                 ),
             ),
         );
-        let v10_151 = Self::__fma(
-            0.03648,
+        let v10_192 = Self::__fma(
+            91.19999999999999,
             v10_4,
-            Self::__fma(0.00364, v10_9, 0.0004 * qd[3]),
+            Self::__fma(9.1, v10_9, qd[3]),
         );
-        let v10_154 = Self::__fma(0.7, v10_21, (-0.14) * v10_5);
-        let v10_158 = Self::__fma(
+        let v10_195 = Self::__fma(0.10000000000000002, v10_5, v10_21);
+        let v10_199 = Self::__fma(
             -(q[4]),
             v10_17,
             Self::__fma(0.3, v10_29, -(q[4] * qd[3]) * qd[3]),
         );
-        let v10_159 = Self::__fma(0.7, v10_158, 0.07 * (v10_35 + v10_17));
-        let v10_160 = Self::__fma(
+        let v10_200 = Self::__fma(0.7, v10_199, 0.07 * (v10_37 + v10_17));
+        let v10_201 = Self::__fma(
             q[4],
-            v10_154,
-            Self::__fma((-0.07), v10_21, Self::__fma((-0.05), v10_159, 0.021 * v10_5)),
+            v10_195,
+            Self::__fma(
+                (-0.10000000000000002),
+                v10_21,
+                Self::__fma(
+                    0.03571428571428572,
+                    v10_200,
+                    (-0.015000000000000001) * v10_5,
+                ),
+            ),
         );
-        let v10_162 = Self::__fma(
-            0.7,
-            v10_158,
+        let v10_203 = Self::__fma(
+            (-3.846153846153846),
+            v10_199,
             Self::__fma(
                 v10_9,
                 v10_24,
-                Self::__fma(0.07, v10_17, Self::__fma(0.39, v10_29, 0.044 * v10_35)),
-            ),
-        );
-        let v10_163 = Self::__fma(
-            (-0.15),
-            v10_162,
-            Self::__fma(
-                (-0.026),
-                v10_14,
                 Self::__fma(
-                    qd[3],
-                    v10_151,
+                    (-0.38461538461538464),
+                    v10_17,
                     Self::__fma(
-                        -(v10_4),
-                        v10_39,
-                        Self::__fma(0.00364, v10_13, (-0.00352) * v10_5),
+                        (-2.142857142857143),
+                        v10_29,
+                        (-0.24175824175824176) * v10_37,
                     ),
                 ),
             ),
-        ) - v10_160;
-        let v10_165 = Self::__fma(
-            v10_c44,
-            v10_139,
+        );
+        let v10_204 = Self::__fma(
+            (-3499.9999999999995),
+            v10_201,
             Self::__fma(
-                v10_s44,
-                v10_149,
-                Self::__fma(-(v10_s1), v10_42, v10_c1 * v10_163),
+                (-68.24999999999999),
+                v10_203,
+                Self::__fma(
+                    9.749999999999998,
+                    v10_14,
+                    Self::__fma(
+                        -(qd[3]),
+                        v10_192,
+                        Self::__fma(
+                            v10_4,
+                            v10_41,
+                            Self::__fma((-9.1), v10_13, 8.8 * v10_5),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v10_169 = Self::__fma(
-            0.1,
-            v10_113,
+        let v10_206 = 0.027299999999999998 * v10_s1;
+        let v10_208 = 0.0004 * v10_c1;
+        let v10_210 = Self::__fma(
+            v10_c50,
+            v10_174,
+            Self::__fma(
+                v10_s50,
+                v10_190,
+                Self::__fma(v10_206, v10_48, -(v10_208) * v10_204),
+            ),
+        );
+        let v10_215 = Self::__fma(
+            (-15.0),
+            v10_125,
+            Self::__fma(v10_71, v10_158, Self::__fma(v10_150, v10_112, -v10_118)),
+        );
+        let v10_217 = Self::__fma(
+            (-0.003),
+            v10_181,
             Self::__fma(
                 0.001,
-                v10_108,
-                Self::__fma(v10_65, v10_132, -(v10_126) * v10_102),
-            ),
-        );
-        let v10_170 = Self::__fma(
-            0.3,
-            v10_144,
-            Self::__fma(
-                0.25,
-                v10_116,
+                v10_215,
                 Self::__fma(
-                    -(v10_63),
-                    v10_87,
+                    (-0.0025),
+                    v10_130,
                     Self::__fma(
-                        0.0026,
-                        v10_77,
-                        Self::__fma((-0.01936), v10_96, -v10_169),
+                        -(v10_187),
+                        v10_93,
+                        Self::__fma(0.0026, v10_83, (-0.01936) * v10_102),
                     ),
                 ),
             ),
         );
-        let v10_171 = Self::__fma(0.25, v10_116, -v10_169);
-        let v10_175 = Self::__fma(
-            -(q[4]),
-            v10_34,
+        let v10_218 = Self::__fma(0.001, v10_215, (-0.0025) * v10_130);
+        let v10_222 = 0.00352 * v10_4;
+        let v10_224 = 0.0004 * v10_9;
+        let v10_226 = 0.07 * q[4];
+        let v10_228 = Self::__fma(
+            -(v10_226),
+            v10_36,
             Self::__fma(
-                0.07,
-                v10_33,
+                0.054599999999999996,
+                v10_203,
                 Self::__fma(
-                    (-0.3),
-                    v10_162,
+                    0.07,
+                    v10_35,
                     Self::__fma(
-                        0.026,
+                        (-0.0039),
                         v10_27,
                         Self::__fma(
-                            -(v10_9),
-                            v10_151,
+                            -(v10_224),
+                            v10_192,
                             Self::__fma(
-                                v10_4,
-                                v10_37,
+                                v10_222,
+                                v10_39,
                                 Self::__fma(0.0004, v10_13, 0.0646 * v10_29),
                             ),
                         ),
@@ -2895,18 +2961,18 @@ impl Tree5 {
             f64,
             5,
         >>::from([
-            v10_165,
-            ::core::hint::black_box(v10_170),
-            v10_171,
-            ::core::hint::black_box(v10_175),
-            v10_159,
+            v10_210,
+            ::core::hint::black_box(v10_217),
+            v10_218,
+            ::core::hint::black_box(v10_228),
+            v10_200,
         ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 5 × 2, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 353 multiplications, 234 additions, 3 trigonometric calls.
+    /// Operations: 317 multiplications, 234 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -2915,178 +2981,168 @@ impl Tree5 {
         qd_r: &::nalgebra::SVector<f64, 5>,
         qdd_r: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v11_s103, v11_s161, v11_s1, _], [v11_c103, v11_c161, v11_c1, _]) = Self::__sin_cos4([
+        let ([v11_s116, v11_s176, v11_s1, _], [v11_c116, v11_c176, v11_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v11_4 = qdd_r[3] * v11_c1;
         let v11_8 = qd[0] * qd_r[0];
         let v11_9 = v11_8 * v11_c1 * v11_c1;
-        let v11_10 = v11_s1 * v11_9;
-        let v11_11 = qdd_r[0] * v11_s1 * v11_s1;
         let v11_14 = qd[3] * qd_r[3];
         let v11_16 = qd[0] * qd_r[3];
         let v11_18 = qd[3] * qd_r[0];
         let v11_20 = Self::__fma(v11_18, v11_c1, v11_16 * v11_c1);
         let v11_21 = qd[0] * v11_c1;
-        let v11_23 = Self::__fma(0.15, v11_21, 0.3 * qd[3]);
+        let v11_23 = Self::__fma(2.0, qd[3], v11_21);
         let v11_24 = qd_r[0] * v11_c1;
-        let v11_27 = Self::__fma(0.15, v11_24, 0.3 * qd_r[3]);
+        let v11_27 = Self::__fma(2.0, qd_r[3], v11_24);
         let v11_29 = Self::__fma(v11_21, v11_27, v11_24 * v11_23);
-        let v11_30 = Self::__fma((-0.9), v11_20, Self::__fma(0.3, v11_14, -v11_29));
-        let v11_31 = v11_s1 * v11_30;
-        let v11_32 = Self::__fma(
-            (-0.5),
-            v11_31,
-            Self::__fma(0.15, v11_4 - v11_10, 0.6 * v11_11),
-        );
-        let v11_36 = Self::__fma(qd[3], v11_27, qd_r[3] * v11_23);
-        let v11_38 = v11_18 * v11_s1;
-        let v11_44 = v11_16 * v11_s1;
-        let v11_46 = Self::__fma(-(q[4]), v11_44, qd[4] * v11_24);
-        let v11_47 = Self::__fma(qd_r[4], v11_21, v11_46);
-        let v11_48 = Self::__fma(q[4], v11_38, -v11_47);
-        let v11_49 = v11_c1 * v11_s1;
-        let v11_50 = v11_8 * v11_49;
-        let v11_51 = q[4] * v11_50;
-        let v11_54 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
-        let v11_55 = v11_54 + v11_51;
-        let v11_56 = Self::__fma(
-            (-0.6),
-            v11_48,
+        let v11_30 = Self::__fma(6.0, v11_20, Self::__fma((-2.0), v11_14, v11_29));
+        let v11_32 = 4.0 * qdd_r[0];
+        let v11_34 = 0.5 * v11_s1;
+        let v11_36 = Self::__fma(
+            -(v11_34),
+            v11_30,
             Self::__fma(
-                0.1,
-                v11_36,
+                v11_s1,
+                v11_9,
+                Self::__fma(-(v11_32 * v11_s1), v11_s1, -(qdd_r[3]) * v11_c1),
+            ),
+        );
+        let v11_40 = Self::__fma(qd[3], v11_27, qd_r[3] * v11_23);
+        let v11_42 = v11_18 * v11_s1;
+        let v11_48 = v11_16 * v11_s1;
+        let v11_50 = Self::__fma(-(q[4]), v11_48, qd[4] * v11_24);
+        let v11_51 = Self::__fma(qd_r[4], v11_21, v11_50);
+        let v11_52 = Self::__fma(q[4], v11_42, -v11_51);
+        let v11_53 = v11_c1 * v11_s1;
+        let v11_54 = v11_8 * v11_53;
+        let v11_55 = q[4] * v11_54;
+        let v11_58 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
+        let v11_59 = v11_58 + v11_55;
+        let v11_60 = Self::__fma(
+            (-0.025),
+            v11_40,
+            Self::__fma(
+                0.075,
+                v11_29,
                 Self::__fma(
-                    (-0.3),
-                    v11_29,
-                    Self::__fma(
-                        (-0.2),
-                        v11_55,
-                        Self::__fma((-0.105), v11_20, 0.03 * v11_9),
-                    ),
+                    0.33333333333333337,
+                    v11_59,
+                    Self::__fma(0.175, v11_20, Self::__fma((-0.05), v11_9, v11_52)),
                 ),
             ),
         );
-        let v11_57 = v11_s1 * v11_56;
-        let v11_58 = qdd_r[0] * v11_c1;
-        let v11_61 = self.g * v11_s1;
-        let v11_62 = Self::__fma(0.15, v11_58, Self::__fma(0.3, qdd_r[3], -v11_61));
-        let v11_64 = v11_62 - qdd_r[4];
-        let v11_65 = Self::__fma(0.05, v11_58, -v11_64);
-        let v11_66 = qdd_r[0] * v11_s1;
-        let v11_67 = q[4] * v11_58;
-        let v11_68 = Self::__fma(0.3, v11_66, -v11_67);
-        let v11_70 = Self::__fma((-0.05), v11_65, q[4] * v11_68);
-        let v11_71 = Self::__fma((-0.15), v11_65, -v11_70);
-        let v11_73 = q[4] * qdd_r[3];
-        let v11_74 = self.g * v11_c1;
-        let v11_75 = Self::__fma(0.15, v11_66, v11_74);
-        let v11_76 = Self::__fma(0.05, v11_66, -v11_73) - v11_75;
-        let v11_77 = Self::__fma((-0.3), v11_68, 0.1 * v11_76);
-        let v11_79 = v11_8 * v11_s1 * v11_s1;
-        let v11_81 = Self::__fma(
-            2.0,
-            v11_48,
+        let v11_62 = qdd_r[0] * v11_c1;
+        let v11_65 = self.g * v11_s1;
+        let v11_66 = Self::__fma(0.15, v11_62, Self::__fma(0.3, qdd_r[3], -v11_65));
+        let v11_68 = v11_66 - qdd_r[4];
+        let v11_69 = Self::__fma(0.05, v11_62, -v11_68);
+        let v11_70 = qdd_r[0] * v11_s1;
+        let v11_71 = q[4] * v11_62;
+        let v11_72 = Self::__fma(0.3, v11_70, -v11_71);
+        let v11_74 = Self::__fma((-0.05), v11_69, q[4] * v11_72);
+        let v11_75 = Self::__fma((-0.15), v11_69, -v11_74);
+        let v11_77 = q[4] * qdd_r[3];
+        let v11_78 = self.g * v11_c1;
+        let v11_79 = Self::__fma(0.15, v11_70, v11_78);
+        let v11_80 = Self::__fma(0.05, v11_70, -v11_77) - v11_79;
+        let v11_81 = Self::__fma((-0.33333333333333337), v11_80, v11_72);
+        let v11_83 = v11_8 * v11_s1 * v11_s1;
+        let v11_85 = Self::__fma(
+            (-20.0),
+            v11_52,
             Self::__fma(
-                0.3,
-                v11_20,
-                Self::__fma((-0.1), v11_9, Self::__fma(0.2, v11_79, v11_29)),
+                (-1.4999999999999998),
+                v11_29,
+                Self::__fma(
+                    (-2.9999999999999996),
+                    v11_20,
+                    Self::__fma((-2.0), v11_83, v11_9),
+                ),
             ),
         );
-        let v11_86 = Self::__fma(q[4], v11_9, q[4] * v11_14);
-        let v11_87 = Self::__fma(
-            -(q[4]),
-            v11_81,
-            Self::__fma(0.2, v11_86, (-0.06) * v11_50),
+        let v11_90 = Self::__fma(q[4], v11_9, q[4] * v11_14);
+        let v11_91 = 1.6666666666666667 * q[4];
+        let v11_93 = Self::__fma(
+            -(v11_91),
+            v11_85,
+            Self::__fma((-3.3333333333333335), v11_90, v11_54),
         );
-        let v11_88 = v11_c1 * v11_87;
-        let v11_89 = Self::__fma(
-            0.5,
-            v11_88,
-            Self::__fma((-0.5), v11_57, Self::__fma(v11_c1, v11_71, -(v11_s1) * v11_77)),
+        let v11_95 = 3.3333333333333335 * v11_c1;
+        let v11_97 = 0.1 * v11_c1;
+        let v11_99 = Self::__fma(
+            v11_s1,
+            v11_60,
+            Self::__fma(v11_95, v11_75, Self::__fma(-(v11_97), v11_93, v11_s1 * v11_81)),
         );
-        let v11_90 = Self::__fma(0.3, v11_58, (-0.15) * qdd_r[3]);
-        let v11_92 = v11_14 - v11_79;
-        let v11_93 = v11_9 + v11_92;
-        let v11_94 = Self::__fma(0.3, v11_93 - v11_20, -v11_29);
-        let v11_95 = v11_c1 * v11_94;
-        let v11_96 = qdd_r[0] * v11_49;
-        let v11_99 = v11_44 + v11_38;
-        let v11_100 = Self::__fma((-0.3), v11_50, (-0.6) * v11_99);
-        let v11_101 = v11_s1 * v11_100;
-        let v11_102 = Self::__fma(
-            0.5,
-            v11_95,
-            Self::__fma((-0.5), v11_101, Self::__fma(-(v11_s1), v11_90, (-0.3) * v11_96)),
+        let v11_100 = Self::__fma((-2.0), v11_62, qdd_r[3]);
+        let v11_102 = v11_14 - v11_83;
+        let v11_103 = v11_9 + v11_102;
+        let v11_104 = Self::__fma(0.5, v11_29, v11_20 - v11_103);
+        let v11_106 = qdd_r[0] * v11_53;
+        let v11_109 = v11_48 + v11_42;
+        let v11_110 = Self::__fma(0.5, v11_54, v11_109);
+        let v11_113 = 0.5 * v11_c1;
+        let v11_115 = Self::__fma(
+            v11_113,
+            v11_104,
+            Self::__fma(-(v11_s1), v11_110, Self::__fma(-(v11_34), v11_100, v11_106)),
         );
-        let v11_106 = v11_8 * v11_s103 * v11_s103;
-        let v11_110 = qd[1] * qd_r[1];
-        let v11_111 = Self::__fma((-2.0), v11_106, 2.0 * v11_110);
-        let v11_112 = v11_c103 * v11_111;
-        let v11_116 = Self::__fma(v11_c103, v11_106, qdd_r[1] * v11_s103);
-        let v11_117 = Self::__fma(0.5, v11_112, v11_116);
-        let v11_121 = Self::__fma(
+        let v11_119 = v11_8 * v11_s116 * v11_s116;
+        let v11_123 = qd[1] * qd_r[1];
+        let v11_124 = v11_119 - v11_123;
+        let v11_129 = Self::__fma(v11_c116, v11_119, qdd_r[1] * v11_s116);
+        let v11_130 = Self::__fma(-(v11_c116), v11_124, v11_129);
+        let v11_134 = Self::__fma(
             -(v11_18),
-            v11_49,
-            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_16) * v11_49),
+            v11_53,
+            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_16) * v11_53),
         );
-        let v11_124 = 2.0 * v11_92;
-        let v11_125 = v11_c1 * v11_124;
-        let v11_126 = Self::__fma(
-            0.5,
-            v11_125,
-            Self::__fma(v11_c1, v11_79, qdd_r[3] * v11_s1),
+        let v11_139 = Self::__fma(
+            v11_c1,
+            v11_102,
+            Self::__fma(v11_c1, v11_83, qdd_r[3] * v11_s1),
         );
-        let v11_127 = qdd_r[0] * v11_c103 * v11_c103;
-        let v11_128 = qd[0] * v11_s103;
-        let v11_129 = qd_r[1] * v11_128;
-        let v11_131 = qd_r[0] * v11_s103;
-        let v11_132 = qd[1] * v11_131;
-        let v11_134 = v11_129 + v11_132;
-        let v11_136 = Self::__fma((-0.15), v11_131, 0.3 * qd_r[1]);
-        let v11_139 = Self::__fma((-0.15), v11_128, 0.3 * qd[1]);
-        let v11_141 = Self::__fma(v11_131, v11_139, v11_128 * v11_136);
-        let v11_142 = Self::__fma(
-            (-0.9),
-            v11_134,
-            Self::__fma((-0.3), v11_110, -v11_141),
+        let v11_141 = qd[0] * v11_s116;
+        let v11_142 = qd_r[1] * v11_141;
+        let v11_144 = qd_r[0] * v11_s116;
+        let v11_145 = qd[1] * v11_144;
+        let v11_147 = v11_142 + v11_145;
+        let v11_149 = Self::__fma((-2.0), qd_r[1], v11_144);
+        let v11_152 = Self::__fma((-2.0), qd[1], v11_141);
+        let v11_154 = Self::__fma(v11_144, v11_152, v11_141 * v11_149);
+        let v11_155 = Self::__fma((-0.5), v11_154, Self::__fma(3.0, v11_147, v11_123));
+        let v11_158 = Self::__fma(
+            v11_c116,
+            v11_155,
+            Self::__fma(-(v11_32 * v11_c116), v11_c116, v11_129),
         );
-        let v11_143 = v11_c103 * v11_142;
-        let v11_144 = Self::__fma(
-            0.5,
-            v11_143,
-            Self::__fma((-0.15), v11_116, 0.6 * v11_127),
-        );
-        let v11_145 = 2.0 * v11_99;
-        let v11_147 = Self::__fma(
-            (-2.0),
-            v11_48,
+        let v11_161 = Self::__fma(
+            0.075,
+            v11_29,
             Self::__fma(
-                0.3,
-                v11_9 - v11_20,
-                Self::__fma(0.2, v11_92, Self::__fma(-(q[4]), v11_145, -v11_29)),
+                0.15,
+                v11_20 - v11_9,
+                Self::__fma((-0.1), v11_102, Self::__fma(q[4], v11_109, v11_52)),
             ),
         );
-        let v11_148 = v11_c1 * v11_147;
-        let v11_149 = Self::__fma((-2.0), v11_67, 0.3 * v11_66);
-        let v11_151 = Self::__fma(0.3, v11_58, (-0.1) * qdd_r[3]);
-        let v11_153 = Self::__fma((-0.2), v11_50, (-0.6) * v11_99);
-        let v11_154 = v11_s1 * v11_153;
-        let v11_155 = Self::__fma(
-            0.5,
-            v11_148,
+        let v11_163 = Self::__fma((-6.666666666666667), v11_71, v11_70);
+        let v11_165 = Self::__fma((-0.33333333333333337), qdd_r[3], v11_62);
+        let v11_167 = Self::__fma(0.33333333333333337, v11_54, v11_109);
+        let v11_170 = Self::__fma(
+            -(v11_95),
+            v11_161,
             Self::__fma(
-                (-0.5),
-                v11_154,
-                Self::__fma(-(v11_c1), v11_149, -(v11_s1) * v11_151),
+                v11_s1,
+                v11_167,
+                Self::__fma(-(v11_c1), v11_163, -(v11_s1) * v11_165),
             ),
         );
-        let v11_160 = Self::__fma(
+        let v11_175 = Self::__fma(
             2.0,
-            v11_96,
+            v11_106,
             Self::__fma(
                 v11_18 * v11_c1,
                 v11_c1,
@@ -3097,92 +3153,94 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_164 = qd[2] + qd[1];
-        let v11_166 = v11_c103 * v11_c161;
-        let v11_167 = qd_r[0] * v11_166;
-        let v11_170 = Self::__fma(-(v11_s161), v11_131, v11_167);
-        let v11_171 = v11_164 * v11_170;
-        let v11_174 = qd[0] * v11_166;
-        let v11_176 = Self::__fma(-(v11_s161), v11_128, v11_174);
-        let v11_178 = qd_r[2] + qd_r[1];
-        let v11_179 = v11_178 * v11_176;
-        let v11_182 = v11_c103 * v11_s161;
-        let v11_183 = qd[0] * v11_182;
-        let v11_185 = Self::__fma(v11_c161, v11_128, v11_183);
-        let v11_186 = v11_178 * v11_185;
-        let v11_188 = qd_r[0] * v11_182;
-        let v11_191 = Self::__fma(v11_c161, v11_131, v11_188);
-        let v11_192 = v11_164 * v11_191;
-        let v11_194 = Self::__fma(v11_c161, v11_192, v11_c161 * v11_186);
-        let v11_195 = Self::__fma(
-            v11_s161,
-            v11_179,
-            Self::__fma(v11_s161, v11_171, -v11_194),
+        let v11_179 = qd[2] + qd[1];
+        let v11_181 = v11_c116 * v11_c176;
+        let v11_182 = qd_r[0] * v11_181;
+        let v11_185 = Self::__fma(-(v11_s176), v11_144, v11_182);
+        let v11_186 = v11_179 * v11_185;
+        let v11_189 = qd[0] * v11_181;
+        let v11_191 = Self::__fma(-(v11_s176), v11_141, v11_189);
+        let v11_193 = qd_r[2] + qd_r[1];
+        let v11_194 = v11_193 * v11_191;
+        let v11_197 = v11_c116 * v11_s176;
+        let v11_198 = qd[0] * v11_197;
+        let v11_200 = Self::__fma(v11_c176, v11_141, v11_198);
+        let v11_201 = v11_193 * v11_200;
+        let v11_203 = qd_r[0] * v11_197;
+        let v11_206 = Self::__fma(v11_c176, v11_144, v11_203);
+        let v11_207 = v11_179 * v11_206;
+        let v11_209 = Self::__fma(v11_c176, v11_207, v11_c176 * v11_201);
+        let v11_210 = Self::__fma(
+            v11_s176,
+            v11_194,
+            Self::__fma(v11_s176, v11_186, -v11_209),
         );
-        let v11_196 = v11_c103 * v11_195;
-        let v11_201 = Self::__fma(v11_s161, v11_192, v11_s161 * v11_186);
-        let v11_202 = Self::__fma(
-            v11_c161,
-            v11_171,
-            Self::__fma(v11_c161, v11_179, v11_201),
+        let v11_216 = Self::__fma(v11_s176, v11_207, v11_s176 * v11_201);
+        let v11_217 = Self::__fma(
+            v11_c176,
+            v11_186,
+            Self::__fma(v11_c176, v11_194, v11_216),
         );
-        let v11_203 = v11_s103 * v11_202;
-        let v11_204 = 0.5 * (v11_203 + v11_196);
-        let v11_208 = Self::__fma(
-            v11_c103,
-            v11_132,
-            Self::__fma(v11_c103, v11_129, qdd_r[0] * v11_s103 * v11_s103),
+        let v11_219 = 0.5 * v11_c116;
+        let v11_221 = 0.5 * v11_s116;
+        let v11_223 = Self::__fma(v11_219, v11_210, v11_221 * v11_217);
+        let v11_227 = Self::__fma(
+            v11_c116,
+            v11_145,
+            Self::__fma(v11_c116, v11_142, qdd_r[0] * v11_s116 * v11_s116),
         );
-        let v11_215 = Self::__fma(qd[2], v11_170, -(v11_s161) * v11_132);
-        let v11_216 = Self::__fma(qd_r[2], v11_176, v11_215);
-        let v11_217 = Self::__fma(v11_s161, v11_129, -v11_216);
-        let v11_218 = Self::__fma(qd_r[1], v11_174, -v11_217);
-        let v11_219 = Self::__fma(qd[1], v11_167, v11_218);
-        let v11_222 = Self::__fma(v11_s161, v11_219, v11_194);
-        let v11_223 = v11_c103 * v11_222;
-        let v11_225 = qdd_r[0] * v11_s103;
-        let v11_227 = Self::__fma(v11_c161, v11_225, qdd_r[0] * v11_182);
-        let v11_231 = Self::__fma(v11_c161, v11_219, -v11_201);
-        let v11_232 = v11_s103 * v11_231;
-        let v11_233 = Self::__fma(
-            0.5,
-            v11_223 + v11_232,
-            Self::__fma(v11_182, v11_227, v11_s103 * v11_c161 * v11_227),
-        );
-        let v11_234 = Self::__fma(
-            (-0.006),
-            v11_233,
+        let v11_234 = Self::__fma(qd[2], v11_185, -(v11_s176) * v11_145);
+        let v11_235 = Self::__fma(qd_r[2], v11_191, v11_234);
+        let v11_236 = Self::__fma(v11_s176, v11_142, -v11_235);
+        let v11_237 = Self::__fma(qd_r[1], v11_189, -v11_236);
+        let v11_238 = Self::__fma(qd[1], v11_182, v11_237);
+        let v11_241 = Self::__fma(v11_s176, v11_238, v11_209);
+        let v11_244 = qdd_r[0] * v11_s116;
+        let v11_246 = Self::__fma(v11_c176, v11_244, qdd_r[0] * v11_197);
+        let v11_250 = Self::__fma(v11_c176, v11_238, -v11_216);
+        let v11_254 = Self::__fma(
+            v11_221,
+            v11_250,
             Self::__fma(
-                0.7,
-                v11_89,
+                v11_219,
+                v11_241,
+                Self::__fma(v11_197, v11_246, v11_s116 * v11_c176 * v11_246),
+            ),
+        );
+        let v11_255 = Self::__fma(
+            (-0.006),
+            v11_254,
+            Self::__fma(
+                0.21,
+                v11_99,
                 Self::__fma(
-                    (-0.07),
-                    v11_155,
+                    (-0.021),
+                    v11_170,
                     Self::__fma(
                         0.008,
-                        v11_204,
+                        v11_223,
                         Self::__fma(
-                            0.21,
-                            v11_144,
+                            (-0.0312),
+                            v11_36,
                             Self::__fma(
-                                0.208,
-                                v11_32,
+                                0.00364,
+                                v11_175,
                                 Self::__fma(
-                                    0.026,
-                                    v11_102,
+                                    (-0.0315),
+                                    v11_158,
                                     Self::__fma(
-                                        0.00364,
-                                        v11_160,
+                                        (-0.0078),
+                                        v11_115,
                                         Self::__fma(
-                                            0.0004,
-                                            v11_126,
+                                            0.0855,
+                                            v11_227,
                                             Self::__fma(
-                                                (-0.0016),
-                                                v11_117,
+                                                0.0004,
+                                                v11_139,
                                                 Self::__fma(
-                                                    0.0855,
-                                                    v11_208,
-                                                    Self::__fma(0.09404, v11_121, (-0.04893) * qdd_r[0]),
+                                                    0.09404,
+                                                    v11_134,
+                                                    Self::__fma((-0.0016), v11_130, (-0.04893) * qdd_r[0]),
                                                 ),
                                             ),
                                         ),
@@ -3194,270 +3252,260 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_237 = Self::__fma(-(v11_s161), v11_225, qdd_r[0] * v11_166);
-        let v11_238 = qdd_r[0] * v11_c103;
-        let v11_239 = Self::__fma((-0.25), v11_237, (-0.3) * v11_238);
-        let v11_240 = Self::__fma(0.25, v11_237, -v11_239);
-        let v11_243 = qdd_r[1] + qdd_r[2];
-        let v11_244 = v11_243 * v11_c161;
-        let v11_246 = Self::__fma(-(v11_s161), v11_240, (-0.15) * v11_244);
-        let v11_248 = v11_8 * v11_c103 * v11_c103;
-        let v11_257 = Self::__fma(qd_r[2], v11_185, v11_c161 * v11_132);
-        let v11_258 = Self::__fma(v11_c161, v11_129, v11_257);
-        let v11_259 = v11_186 + v11_258;
-        let v11_260 = v11_192 + v11_259;
-        let v11_261 = Self::__fma(qd[1], v11_188, v11_260);
-        let v11_262 = Self::__fma(qd[2], v11_191, v11_261);
-        let v11_263 = Self::__fma(qd_r[1], v11_183, v11_262);
-        let v11_264 = Self::__fma(
-            (-0.5),
-            v11_263,
-            Self::__fma(0.3, v11_248 - v11_134, -v11_141),
-        );
-        let v11_266 = v11_164 * v11_178;
-        let v11_267 = v11_170 * v11_176;
-        let v11_268 = Self::__fma((-2.0), v11_267, (-2.0) * v11_266);
-        let v11_270 = v11_185 * v11_170;
-        let v11_272 = v11_176 * v11_191;
-        let v11_274 = Self::__fma(v11_c161, v11_272, v11_c161 * v11_270);
-        let v11_275 = Self::__fma(v11_s161, v11_268, v11_274);
-        let v11_276 = Self::__fma(-(v11_s161), v11_264, (-0.15) * v11_275);
-        let v11_277 = v11_s103 * v11_276;
-        let v11_278 = v11_243 * v11_s161;
-        let v11_280 = Self::__fma(
-            v11_c161,
-            v11_240,
-            Self::__fma(0.3, v11_237, (-0.15) * v11_278),
-        );
-        let v11_283 = v11_c161 * v11_268;
-        let v11_286 = Self::__fma(v11_s161, v11_270, v11_s161 * v11_272);
+        let v11_258 = Self::__fma(-(v11_s176), v11_244, qdd_r[0] * v11_181);
+        let v11_259 = qdd_r[0] * v11_c116;
+        let v11_260 = Self::__fma(1.2, v11_259, v11_258);
+        let v11_261 = v11_258 + v11_260;
+        let v11_264 = qdd_r[1] + qdd_r[2];
+        let v11_265 = v11_264 * v11_c176;
+        let v11_267 = 1.6666666666666667 * v11_s176;
+        let v11_269 = Self::__fma(v11_267, v11_261, v11_265);
+        let v11_271 = v11_8 * v11_c116 * v11_c116;
+        let v11_280 = Self::__fma(qd_r[2], v11_200, v11_c176 * v11_145);
+        let v11_281 = Self::__fma(v11_c176, v11_142, v11_280);
+        let v11_282 = v11_201 + v11_281;
+        let v11_283 = v11_207 + v11_282;
+        let v11_284 = Self::__fma(qd[1], v11_203, v11_283);
+        let v11_285 = Self::__fma(qd[2], v11_206, v11_284);
+        let v11_286 = Self::__fma(qd_r[1], v11_198, v11_285);
         let v11_287 = Self::__fma(
-            v11_c161,
-            v11_264,
-            Self::__fma((-0.3), v11_263, 0.15 * (v11_283 - v11_286)),
+            1.6666666666666667,
+            v11_286,
+            Self::__fma((-0.5), v11_154, v11_147 - v11_271),
         );
-        let v11_288 = v11_c103 * v11_287;
-        let v11_289 = Self::__fma(
-            0.5,
-            v11_277 + v11_288,
-            Self::__fma(v11_c103, v11_280, v11_s103 * v11_246),
+        let v11_289 = v11_179 * v11_193;
+        let v11_291 = Self::__fma(v11_185, v11_191, v11_289);
+        let v11_293 = v11_200 * v11_185;
+        let v11_295 = v11_191 * v11_206;
+        let v11_297 = Self::__fma(v11_c176, v11_295, v11_c176 * v11_293);
+        let v11_298 = 2.0 * v11_s176;
+        let v11_300 = Self::__fma(-(v11_298), v11_291, v11_297);
+        let v11_302 = Self::__fma(-(v11_298), v11_287, v11_300);
+        let v11_306 = 1.6666666666666667 * v11_c176;
+        let v11_308 = Self::__fma(
+            -(v11_306),
+            v11_261,
+            Self::__fma((-2.0), v11_258, v11_264 * v11_s176),
         );
-        let v11_290 = v11_185 * v11_191;
-        let v11_291 = Self::__fma(2.0, v11_290, (-2.0) * v11_266);
-        let v11_293 = Self::__fma(-(v11_s161), v11_291, -v11_274);
-        let v11_294 = v11_s103 * v11_293;
-        let v11_298 = Self::__fma(v11_c161, v11_291, -v11_286);
-        let v11_299 = v11_c103 * v11_298;
-        let v11_300 = Self::__fma(
-            0.5,
-            v11_294 + v11_299,
-            Self::__fma(-(v11_s103), v11_244, -(v11_243) * v11_182),
+        let v11_314 = Self::__fma(v11_s176, v11_293, v11_s176 * v11_295);
+        let v11_315 = Self::__fma(
+            v11_c176,
+            v11_287,
+            Self::__fma(0.5, v11_314, Self::__fma(v11_c176, v11_291, v11_286)),
         );
-        let v11_301 = Self::__fma(
-            0.15,
-            v11_289,
+        let v11_318 = Self::__fma(
+            v11_c116,
+            v11_315,
+            Self::__fma(
+                v11_221,
+                v11_302,
+                Self::__fma(v11_c116, v11_308, v11_s116 * v11_269),
+            ),
+        );
+        let v11_320 = Self::__fma(-(v11_200), v11_206, v11_289);
+        let v11_323 = Self::__fma(v11_298, v11_320, -v11_297);
+        let v11_328 = 2.0 * v11_c176;
+        let v11_330 = Self::__fma(-(v11_328), v11_320, -v11_314);
+        let v11_334 = Self::__fma(
+            v11_219,
+            v11_330,
+            Self::__fma(
+                v11_221,
+                v11_323,
+                Self::__fma(-(v11_s116), v11_265, -(v11_264) * v11_197),
+            ),
+        );
+        let v11_335 = Self::__fma(
+            (-0.0225),
+            v11_318,
             Self::__fma(
                 0.0525,
-                v11_233 - v11_204,
+                v11_254 - v11_223,
                 Self::__fma(
                     (-0.0015),
-                    v11_300,
+                    v11_334,
                     Self::__fma(
-                        0.3,
-                        v11_144,
+                        (-0.045),
+                        v11_158,
                         Self::__fma(
-                            0.003,
-                            v11_117,
-                            Self::__fma(0.09, v11_208, (-0.1229) * qdd_r[0]),
+                            0.09,
+                            v11_227,
+                            Self::__fma(0.003, v11_130, (-0.1229) * qdd_r[0]),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_302 = v11_8 * v11_s103;
-        let v11_303 = v11_c103 * v11_302;
-        let v11_305 = self.g * v11_c103;
-        let v11_306 = qdd_r[1] + v11_303;
-        let v11_307 = Self::__fma(0.6, v11_306, Self::__fma((-0.15), v11_225, v11_305));
-        let v11_310 = v11_270 + v11_272;
-        let v11_311 = (-0.5) * v11_310;
-        let v11_312 = Self::__fma(
-            (-0.006),
-            v11_311,
+        let v11_336 = v11_8 * v11_s116;
+        let v11_337 = v11_c116 * v11_336;
+        let v11_339 = self.g * v11_c116;
+        let v11_340 = qdd_r[1] + v11_337;
+        let v11_341 = Self::__fma(0.6, v11_340, Self::__fma((-0.15), v11_244, v11_339));
+        let v11_344 = v11_293 + v11_295;
+        let v11_346 = Self::__fma(
+            0.003,
+            v11_344,
             Self::__fma(
                 0.21,
-                v11_307,
+                v11_341,
                 Self::__fma(
                     (-0.0855),
-                    v11_303,
-                    Self::__fma(
-                        (-0.0016),
-                        v11_225,
-                        Self::__fma(0.008, v11_243, (-0.0825) * qdd_r[1]),
-                    ),
-                ),
-            ),
-        );
-        let v11_315 = Self::__fma(
-            (-0.5),
-            v11_219,
-            Self::__fma(0.5, v11_179, Self::__fma(0.5, v11_171, -v11_227)),
-        );
-        let v11_316 = Self::__fma((-0.15), v11_225, Self::__fma(0.3, qdd_r[1], v11_305));
-        let v11_319 = Self::__fma(0.15, v11_238, self.g * v11_s103);
-        let v11_321 = Self::__fma(
-            -(v11_c161),
-            v11_316,
-            Self::__fma(v11_s161, v11_319, (-0.25) * v11_243),
-        );
-        let v11_322 = v11_166 * v11_302;
-        let v11_325 = Self::__fma(
-            (-0.15),
-            v11_134,
-            Self::__fma(
-                -(qd_r[1]),
-                v11_139,
-                Self::__fma(-(qd[1]), v11_136, (-0.6) * v11_248),
-            ),
-        );
-        let v11_326 = v11_s161 * v11_325;
-        let v11_327 = v11_243 + v11_310;
-        let v11_328 = Self::__fma(
-            0.15,
-            v11_275,
-            Self::__fma(
-                (-0.5),
-                v11_326,
-                Self::__fma(0.25, v11_327, Self::__fma(0.3, v11_244 + v11_322, -v11_321)),
-            ),
-        );
-        let v11_329 = v11_243 - v11_311;
-        let v11_330 = Self::__fma(
-            (-0.0015),
-            v11_315,
-            Self::__fma(
-                0.15,
-                v11_328,
-                Self::__fma(
-                    (-0.0525),
-                    v11_329,
-                    Self::__fma(
-                        0.3,
-                        v11_307,
-                        Self::__fma((-0.09), v11_306, 0.003 * v11_225),
-                    ),
-                ),
-            ),
-        );
-        let v11_331 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_332 = Self::__fma(
-            (-0.006),
-            v11_311,
-            Self::__fma(0.05, v11_331, Self::__fma(0.008, v11_243, 0.1 * qd[2])),
-        );
-        let v11_333 = Self::__fma(
-            (-0.5),
-            v11_326,
-            Self::__fma(0.25, v11_327, Self::__fma(0.3, v11_322, -v11_321)),
-        );
-        let v11_334 = Self::__fma(
-            (-0.0015),
-            v11_315,
-            Self::__fma(0.15, v11_333, (-0.0525) * v11_329),
-        );
-        let v11_335 = Self::__fma(
-            0.6,
-            qdd_r[3] - v11_50,
-            Self::__fma(0.15, v11_58, -v11_61),
-        );
-        let v11_336 = v11_79 - v11_9;
-        let v11_337 = Self::__fma(
-            (-0.5),
-            v11_36,
-            Self::__fma(
-                0.3,
-                v11_93,
-                Self::__fma(0.075, v11_20, Self::__fma(0.15, v11_66, v11_74)),
-            ),
-        );
-        let v11_338 = Self::__fma(
-            (-2.0),
-            v11_55,
-            Self::__fma((-0.15), v11_20, Self::__fma(0.6, v11_79, v11_36)),
-        );
-        let v11_339 = q[4] * v11_338;
-        let v11_341 = Self::__fma(
-            (-0.5),
-            v11_339,
-            Self::__fma(
-                0.3,
-                v11_86 - v11_65,
-                Self::__fma(-(q[4]), v11_76, (-0.09) * v11_50),
-            ),
-        );
-        let v11_342 = Self::__fma(
-            (-0.5),
-            v11_36,
-            Self::__fma(
-                2.0,
-                v11_73 + v11_51,
-                Self::__fma(
-                    0.3,
-                    v11_93,
-                    Self::__fma(
-                        0.075,
-                        v11_20,
-                        Self::__fma((-0.05), v11_66, v11_54) + v11_75,
-                    ),
-                ),
-            ),
-        );
-        let v11_343 = Self::__fma(
-            0.7,
-            v11_341,
-            Self::__fma(
-                (-0.07),
-                v11_342,
-                Self::__fma(
-                    0.026,
                     v11_337,
                     Self::__fma(
+                        (-0.0016),
+                        v11_244,
+                        Self::__fma(0.008, v11_264, (-0.0825) * qdd_r[1]),
+                    ),
+                ),
+            ),
+        );
+        let v11_349 = Self::__fma(
+            (-0.5),
+            v11_238,
+            Self::__fma(0.5, v11_194, Self::__fma(0.5, v11_186, -v11_246)),
+        );
+        let v11_350 = Self::__fma((-0.15), v11_244, Self::__fma(0.3, qdd_r[1], v11_339));
+        let v11_353 = Self::__fma(0.15, v11_259, self.g * v11_s116);
+        let v11_355 = Self::__fma(
+            -(v11_c176),
+            v11_350,
+            Self::__fma(v11_s176, v11_353, (-0.25) * v11_264),
+        );
+        let v11_356 = v11_181 * v11_336;
+        let v11_359 = Self::__fma(
+            -(qd_r[1]),
+            v11_152,
+            Self::__fma(-(qd[1]), v11_149, Self::__fma(4.0, v11_271, v11_147)),
+        );
+        let v11_360 = v11_s176 * v11_359;
+        let v11_361 = v11_264 + v11_344;
+        let v11_362 = Self::__fma(
+            0.15,
+            v11_300,
+            Self::__fma(
+                0.075,
+                v11_360,
+                Self::__fma(0.25, v11_361, Self::__fma(0.3, v11_265 + v11_356, -v11_355)),
+            ),
+        );
+        let v11_363 = Self::__fma(0.5, v11_344, v11_264);
+        let v11_364 = Self::__fma(
+            (-0.0015),
+            v11_349,
+            Self::__fma(
+                0.15,
+                v11_362,
+                Self::__fma(
+                    (-0.0525),
+                    v11_363,
+                    Self::__fma(
+                        0.3,
+                        v11_341,
+                        Self::__fma((-0.09), v11_340, 0.003 * v11_244),
+                    ),
+                ),
+            ),
+        );
+        let v11_365 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_366 = Self::__fma(
+            0.003,
+            v11_344,
+            Self::__fma(0.05, v11_365, Self::__fma(0.008, v11_264, 0.1 * qd[2])),
+        );
+        let v11_367 = Self::__fma(
+            0.075,
+            v11_360,
+            Self::__fma(0.25, v11_361, Self::__fma(0.3, v11_356, -v11_355)),
+        );
+        let v11_368 = Self::__fma(
+            (-0.0015),
+            v11_349,
+            Self::__fma(0.15, v11_367, (-0.0525) * v11_363),
+        );
+        let v11_369 = Self::__fma(
+            0.6,
+            qdd_r[3] - v11_54,
+            Self::__fma(0.15, v11_62, -v11_65),
+        );
+        let v11_370 = v11_83 - v11_9;
+        let v11_371 = Self::__fma(
+            (-0.075),
+            v11_40,
+            Self::__fma(
+                0.3,
+                v11_103,
+                Self::__fma(0.075, v11_20, Self::__fma(0.15, v11_70, v11_78)),
+            ),
+        );
+        let v11_372 = Self::__fma(
+            0.075,
+            v11_20 - v11_40,
+            Self::__fma((-0.3), v11_83, v11_59),
+        );
+        let v11_375 = Self::__fma(
+            q[4],
+            v11_372,
+            Self::__fma(
+                (-0.3),
+                v11_69,
+                Self::__fma(0.3, v11_90, Self::__fma(-(q[4]), v11_80, (-0.09) * v11_54)),
+            ),
+        );
+        let v11_376 = Self::__fma(
+            0.075,
+            v11_20 - v11_40,
+            Self::__fma(
+                2.0,
+                v11_77 + v11_55,
+                Self::__fma(0.3, v11_103, Self::__fma((-0.05), v11_70, v11_58) + v11_79),
+            ),
+        );
+        let v11_377 = Self::__fma(
+            0.7,
+            v11_375,
+            Self::__fma(
+                (-0.07),
+                v11_376,
+                Self::__fma(
+                    0.026,
+                    v11_371,
+                    Self::__fma(
                         0.208,
-                        v11_335,
+                        v11_369,
                         Self::__fma(
                             0.00364,
-                            v11_336,
+                            v11_370,
                             Self::__fma(
                                 0.09404,
-                                v11_50,
-                                Self::__fma(0.0004, v11_66, 0.181 * qdd_r[3]),
+                                v11_54,
+                                Self::__fma(0.0004, v11_70, 0.181 * qdd_r[3]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_345 = Self::__fma(0.3, v11_50, Self::__fma(0.05, v11_58, -v11_86))
-            - v11_64;
-        let v11_346 = -v11_14 - v11_9;
-        let v11_347 = Self::__fma(0.7, v11_345, (-0.07) * v11_346);
+        let v11_379 = Self::__fma(0.3, v11_54, Self::__fma(0.05, v11_62, -v11_90))
+            - v11_68;
+        let v11_380 = -v11_14 - v11_9;
+        let v11_381 = Self::__fma(0.7, v11_379, (-0.07) * v11_380);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v11_234;
-            m[(0, 1)] = v11_301;
-            m[(1, 0)] = v11_312;
-            m[(1, 1)] = v11_330;
-            m[(2, 0)] = v11_332;
-            m[(2, 1)] = v11_334;
-            m[(3, 0)] = v11_343;
-            m[(4, 0)] = v11_347;
+            m[(0, 0)] = v11_255;
+            m[(0, 1)] = v11_335;
+            m[(1, 0)] = v11_346;
+            m[(1, 1)] = v11_364;
+            m[(2, 0)] = v11_366;
+            m[(2, 1)] = v11_368;
+            m[(3, 0)] = v11_377;
+            m[(4, 0)] = v11_381;
             m
         }
     }
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
     ///
-    /// Operations: 81 multiplications, 41 additions, 3 trigonometric calls.
+    /// Operations: 75 multiplications, 41 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn kinetic_energy_regressor(
         &self,
@@ -3474,17 +3522,17 @@ impl Tree5 {
         let v12_5 = qd[3] * v12_4;
         let v12_6 = qd[0] * qd[0] * v12_s1 * v12_s1;
         let v12_8 = qd[0] * v12_c1;
-        let v12_10 = Self::__fma(0.15, v12_8, 0.3 * qd[3]);
-        let v12_12 = Self::__fma(qd[3], v12_10, 0.3 * v12_6);
+        let v12_10 = Self::__fma(2.0, qd[3], v12_8);
+        let v12_12 = Self::__fma(qd[3], v12_10, 2.0 * v12_6);
         let v12_15 = qd[2] + qd[1];
         let v12_16 = v12_15 * v12_15;
         let v12_19 = qd[0] * v12_s17;
         let v12_20 = qd[1] * v12_19;
         let v12_21 = qd[0] * qd[0] * v12_s1 * v12_c1;
         let v12_22 = qd[1] * qd[1];
-        let v12_24 = Self::__fma((-0.15), v12_19, 0.3 * qd[1]);
+        let v12_24 = Self::__fma((-2.0), qd[1], v12_19);
         let v12_27 = qd[0] * qd[0] * v12_c17 * v12_c17;
-        let v12_28 = Self::__fma(qd[1], v12_24, 0.3 * v12_27);
+        let v12_28 = Self::__fma(qd[1], v12_24, (-2.0) * v12_27);
         let v12_29 = qd[0] * qd[0] * v12_s17 * v12_s17;
         let v12_30 = qd[0] * qd[0];
         let v12_31 = qd[0] * qd[0] * v12_c1 * v12_c1;
@@ -3492,18 +3540,19 @@ impl Tree5 {
         let v12_36 = Self::__fma((-0.1), v12_4, -(q[4]) * qd[3]);
         let v12_39 = Self::__fma(0.3, v12_4, -(q[4]) * v12_8);
         let v12_41 = Self::__fma(-(v12_8), v12_39, -(qd[3]) * v12_36);
-        let v12_42 = Self::__fma((-0.3), v12_21, 0.15 * v12_5);
-        let v12_43 = v12_36 * v12_36;
-        let v12_44 = v12_39 * v12_39;
-        let v12_46 = Self::__fma(0.05, v12_8, qd[4]) - v12_10;
-        let v12_47 = v12_46 * v12_46;
-        let v12_48 = 0.5 * (v12_43 + v12_47 + v12_44);
+        let v12_42 = Self::__fma((-0.5), v12_5, v12_21);
+        let v12_46 = Self::__fma((-0.15), v12_10, Self::__fma(0.05, v12_8, qd[4]));
+        let v12_48 = Self::__fma(
+            v12_46,
+            v12_46,
+            Self::__fma(v12_39, v12_39, v12_36 * v12_36),
+        );
         let v12_53 = qd[0] * v12_c17;
         let v12_54 = v12_s49 * v12_53;
         let v12_55 = Self::__fma(v12_c49, v12_19, v12_54);
         let v12_56 = v12_55 * v12_55;
         let v12_57 = Self::__fma(
-            0.7,
+            0.35,
             v12_48,
             Self::__fma(
                 (-0.07),
@@ -3512,14 +3561,14 @@ impl Tree5 {
                     (-0.003),
                     v12_56,
                     Self::__fma(
-                        0.026,
-                        v12_42,
+                        (-0.0315),
+                        v12_28,
                         Self::__fma(
-                            0.21,
-                            v12_28,
+                            0.0312,
+                            v12_12,
                             Self::__fma(
-                                0.208,
-                                v12_12,
+                                (-0.0078),
+                                v12_42,
                                 Self::__fma(
                                     0.04702,
                                     v12_31,
@@ -3555,37 +3604,30 @@ impl Tree5 {
                 ),
             ),
         );
-        let v12_58 = v12_15 * v12_55;
         let v12_60 = Self::__fma(
             v12_c49,
             v12_24,
-            Self::__fma((-0.15), v12_54, 0.25 * v12_15),
+            Self::__fma((-1.6666666666666667), v12_15, v12_54),
         );
         let v12_65 = Self::__fma(v12_c49, v12_53, -(v12_s49) * v12_19);
-        let v12_66 = Self::__fma((-0.25), v12_65, (-0.3) * v12_53);
-        let v12_68 = Self::__fma(-(v12_65), v12_66, v12_15 * v12_60);
-        let v12_69 = Self::__fma(
-            0.15,
-            v12_68,
+        let v12_66 = Self::__fma(0.8333333333333334, v12_65, v12_53);
+        let v12_68 = 0.5 * v12_15;
+        let v12_70 = Self::__fma(v12_65, v12_66, -(v12_68) * v12_60);
+        let v12_71 = 0.0015 * v12_15;
+        let v12_73 = Self::__fma(
+            0.045,
+            v12_29 - v12_22 - v12_28 + v12_70,
             Self::__fma(
                 0.02625,
                 v12_56 - v12_16,
                 Self::__fma(
-                    0.3,
-                    v12_28,
-                    Self::__fma(
-                        0.0015,
-                        v12_58,
-                        Self::__fma(
-                            0.045,
-                            v12_29 - v12_22,
-                            Self::__fma(0.003, v12_20, (-0.06145) * v12_30),
-                        ),
-                    ),
+                    v12_71,
+                    v12_55,
+                    Self::__fma(0.003, v12_20, (-0.06145) * v12_30),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 2>>::from([v12_57, ::core::hint::black_box(v12_69)])
+        <::nalgebra::SVector<f64, 2>>::from([v12_57, ::core::hint::black_box(v12_73)])
     }
     /// The potential energy's regressor y_U(q) (2 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the
@@ -3788,44 +3830,40 @@ impl Tree5 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 19 multiplications, 13 additions, 3 trigonometric calls.
+    /// Operations: 16 multiplications, 13 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s10, v15_s16, v15_s2, _], [v15_c10, v15_c16, v15_c2, _]) = Self::__sin_cos4([
+        let ([v15_s2, v15_s5, v15_s13, _], [v15_c2, v15_c5, v15_c13, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v15_1337 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_3170 = Self::__fma(0.15, v15_1337, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_3172 = Self::__fma(
-            0.3,
-            v15_c2,
-            Self::__fma((-0.1), v15_s2, Self::__fma(q[4], v15_s2, 0.4)),
+        let v15_10 = Self::__fma(v15_s2, v15_c5, v15_c2 * v15_s5);
+        let v15_11 = Self::__fma(0.15, v15_10, Self::__fma(0.3, v15_s2, 0.4));
+        let v15_18 = 3.3333333333333335 * v15_s13;
+        let v15_20 = Self::__fma(
+            q[4],
+            v15_18,
+            Self::__fma((-0.33333333333333337), v15_s13, 1.3333333333333335) + v15_c13,
         );
-        let v15_3173 = self.g * v15_3172;
-        let v15_3174 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_3175 = self.g * v15_3174;
-        let v15_3176 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_3177 = self.g * v15_3176;
-        let v15_3178 = Self::__fma(
-            0.7,
-            v15_3173,
+        let v15_22 = 2.666666666666667 + v15_s2;
+        let v15_24 = Self::__fma(8.0, v15_c13, 20.0 + v15_s13);
+        let v15_26 = 0.21 * self.g;
+        let v15_29 = 0.026000000000000002 * self.g;
+        let v15_31 = Self::__fma(
+            self.m3 * self.g,
+            v15_11,
             Self::__fma(
-                1.3,
-                v15_3177,
-                Self::__fma(
-                    self.m3 * self.g,
-                    v15_3170,
-                    Self::__fma(1.4, v15_3175, 0.9 * self.g),
-                ),
+                v15_26,
+                v15_20,
+                Self::__fma(v15_29, v15_24, Self::__fma(v15_26, v15_22, 0.9 * self.g)),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_3178])
+        <::nalgebra::SVector<f64, 1>>::from([v15_31])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

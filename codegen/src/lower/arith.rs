@@ -78,7 +78,7 @@ pub(super) fn call(
 /// pair of literals the sharing pass made folds on into the nodes that use it). After the sharing
 /// pass, so that a sub-product with a literal that several nodes use is still shared. `None` for
 /// any other operation, or where the number would not be finite.
-pub(super) fn fold_literals(literals: &[Option<f64>], op: &Op) -> Option<Op> {
+pub(crate) fn fold_literals(literals: &[Option<f64>], op: &Op) -> Option<Op> {
     let value = |id: NodeId| literals[id];
     match op {
         Op::Mul(c, factors) if factors.iter().any(|(f, _)| value(*f).is_some()) => {
