@@ -22,99 +22,123 @@ const LARGEST: f64 = 1e8;
 /// The graph with scaled nodes, and the outputs' ids in it (their values unchanged); `None`
 /// where no divisor saves a multiplication.
 pub(crate) fn rescale(graph: &Graph, outputs: &[NodeId]) -> Option<(Graph, Vec<NodeId>)> {
-    let n = graph.nodes.len();
-    // Literal factors and terms folded first, as the lowering folds them
-    // (`arith::fold_literals`): a product's literal is then its coefficient, which moves.
-    let mut literals: Vec<Option<f64>> = vec![None; n];
-    let ops: Vec<Op> = graph
-        .nodes
-        .iter()
-        .enumerate()
-        .map(|(i, op)| {
-            let op = crate::lower::fold_literals(&literals, op).unwrap_or_else(|| op.clone());
-            if let Op::Const(x) = op {
-                literals[i] = Some(x);
-            }
-            op
-        })
-        .collect();
-    let mut uses = vec![0usize; n];
-    let mut pinned = vec![false; n];
-    let mut by_sum = vec![false; n];
-    for &o in outputs {
-        uses[o] += 2;
-        pinned[o] = true;
-    }
-    for op in &ops {
-        match op {
-            Op::Add(_, ts) => ts.iter().for_each(|(t, _)| {
-                uses[*t] += 1;
-                by_sum[*t] = true;
-            }),
-            Op::Mul(_, fs) => fs.iter().for_each(|(f, p)| {
-                uses[*f] += 1;
-                if !matches!(p, Power::Int(_)) {
-                    pinned[*f] = true;
-                }
-            }),
-            Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => {
-                uses[*a] += 1;
-                pinned[*a] = true;
-            }
-            Op::Atan2(y, x) => {
-                for a in [*y, *x] {
-                    uses[a] += 1;
-                    pinned[a] = true;
-                }
-            }
-            Op::Const(_) | Op::Input(_) => {}
-        }
-    }
-    // The products that the one sum using them fuses, once their coefficient is ±1, and the
-    // factor of each that takes a co-factor where it is not.
-    let fused: Vec<bool> = (0..n)
-        .map(|i| {
-            uses[i] == 1
-                && by_sum[i]
-                && matches!(&ops[i], Op::Mul(_, fs)
-                    if fs.iter().all(|(_, p)| matches!(p, Power::Int(k) if *k > 0))
-                        && (fs.len() > 1 || matches!(fs[0].1, Power::Int(k) if k > 1)))
-        })
-        .collect();
-    let factor: Vec<Option<usize>> = (0..n)
-        .map(|i| match &ops[i] {
-            Op::Mul(_, fs) if fused[i] => fs
-                .iter()
-                .enumerate()
-                .filter(|(_, (f, p))| *p == Power::Int(1) && !matches!(ops[*f], Op::Const(_)))
-                .max_by_key(|(j, (f, _))| (uses[*f], usize::MAX - j))
-                .map(|(j, _)| j),
-            _ => None,
-        })
-        .collect();
+    let a = Analysis::of(graph, outputs);
     let model = search::Model {
-        ops: &ops,
-        pinned: &pinned,
-        fused: &fused,
-        factor: &factor,
+        ops: &a.ops,
+        pinned: &a.pinned,
+        fused: &a.fused,
+        factor: &a.factor,
     };
     let scale = model.scales()?;
+    let n = a.ops.len();
     let mut s = Scaling {
         out: Graph::default(),
         id: vec![0; n],
         scale,
         cofactors: HashMap::new(),
     };
-    for (i, op) in ops.iter().enumerate() {
+    for (i, op) in a.ops.iter().enumerate() {
         let op = match op {
-            Op::Mul(c, fs) => s.product(i, *c, fs, fused[i]),
-            Op::Add(c, ts) => s.sum(i, *c, ts, &fused, &factor),
+            Op::Mul(c, fs) => s.product(i, *c, fs, a.fused[i]),
+            Op::Add(c, ts) => s.sum(i, *c, ts, &a.fused, &a.factor),
             other => s.mapped(other),
         };
         s.id[i] = s.out.push(op);
     }
     let outs = outputs.iter().map(|&o| s.id[o]).collect();
     Some((s.out, outs))
+}
+
+/// What the choice needs of the graph.
+struct Analysis {
+    /// The nodes with their literal factors and terms folded, as the lowering folds them
+    /// (`arith::fold_literals`): a product's literal is then its coefficient, which moves.
+    ops: Vec<Op>,
+    /// The nodes that keep their true values: outputs, the arguments of sines, tangents, arc
+    /// tangents and signs, and the bases of square roots and real powers.
+    pinned: Vec<bool>,
+    /// The products that the one sum using them fuses, once their coefficient is ±1.
+    fused: Vec<bool>,
+    /// The factor of each fused product that takes a co-factor (a plain factor, the one with the
+    /// most users: the likeliest to share it).
+    factor: Vec<Option<usize>>,
+}
+
+impl Analysis {
+    fn of(graph: &Graph, outputs: &[NodeId]) -> Analysis {
+        let n = graph.nodes.len();
+        let mut literals: Vec<Option<f64>> = vec![None; n];
+        let ops: Vec<Op> = graph
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, op)| {
+                let op = crate::lower::fold_literals(&literals, op).unwrap_or_else(|| op.clone());
+                if let Op::Const(x) = op {
+                    literals[i] = Some(x);
+                }
+                op
+            })
+            .collect();
+        let mut uses = vec![0usize; n];
+        let mut pinned = vec![false; n];
+        let mut by_sum = vec![false; n];
+        for &o in outputs {
+            uses[o] += 2;
+            pinned[o] = true;
+        }
+        for op in &ops {
+            match op {
+                Op::Add(_, ts) => ts.iter().for_each(|(t, _)| {
+                    uses[*t] += 1;
+                    by_sum[*t] = true;
+                }),
+                Op::Mul(_, fs) => fs.iter().for_each(|(f, p)| {
+                    uses[*f] += 1;
+                    if !matches!(p, Power::Int(_)) {
+                        pinned[*f] = true;
+                    }
+                }),
+                Op::Sin(a) | Op::Cos(a) | Op::Tan(a) | Op::Atan(a) | Op::Sign(a) => {
+                    uses[*a] += 1;
+                    pinned[*a] = true;
+                }
+                Op::Atan2(y, x) => {
+                    for a in [*y, *x] {
+                        uses[a] += 1;
+                        pinned[a] = true;
+                    }
+                }
+                Op::Const(_) | Op::Input(_) => {}
+            }
+        }
+        let fused: Vec<bool> = (0..n)
+            .map(|i| {
+                uses[i] == 1
+                    && by_sum[i]
+                    && matches!(&ops[i], Op::Mul(_, fs)
+                        if fs.iter().all(|(_, p)| matches!(p, Power::Int(k) if *k > 0))
+                            && (fs.len() > 1 || matches!(fs[0].1, Power::Int(k) if k > 1)))
+            })
+            .collect();
+        let factor = (0..n)
+            .map(|i| match &ops[i] {
+                Op::Mul(_, fs) if fused[i] => fs
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, (f, p))| *p == Power::Int(1) && !matches!(ops[*f], Op::Const(_)))
+                    .max_by_key(|(j, (f, _))| (uses[*f], usize::MAX - j))
+                    .map(|(j, _)| j),
+                _ => None,
+            })
+            .collect();
+        Analysis {
+            ops,
+            pinned,
+            fused,
+            factor,
+        }
+    }
 }
 
 struct Scaling {

@@ -300,9 +300,15 @@ fn reorder(nodes: &[Op], outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
 /// 0.985 × the time shared (A/B, BENCHMARKS.md); the bar itself was not measured again.
 const WORTH: f64 = 0.05;
 
+/// The smallest saving of instructions, in percent, for which the scaled graph is used (it must
+/// save multiplications too): a scaled function's statements differ in shape and order, and where
+/// that saved one or two instructions it could run slower (A/B, stop 43: the URDF Panda's B, 275 →
+/// 274 instructions with 5 multiplications fewer, 1.10; the Puma's, 130 → 128, 0.97).
+const SCALED_WORTH_PERCENT: usize = 2;
+
 /// Lowers `outputs`, after sharing pairs when that saves at least `WORTH` of the instructions,
-/// then, with `scaled`, with scaled nodes (`rescale`) where that saves multiplications without
-/// adding an instruction; the values are keyed by the original node ids.
+/// then, with `scaled`, with scaled nodes (`rescale`) where that saves multiplications and
+/// `SCALED_WORTH_PERCENT` of the instructions; the values are keyed by the original node ids.
 pub(crate) fn lower_shared(
     graph: &Graph,
     outputs: &[NodeId],
@@ -329,7 +335,8 @@ pub(crate) fn lower_shared(
     };
     let scaled = crate::lower::lower(&h, &scaled_outs, prefix);
     let fewer = scaled.stats.mul < best.stats.mul;
-    if fewer && scaled.stats.instructions() <= best.stats.instructions() {
+    let (a, b) = (scaled.stats.instructions(), best.stats.instructions());
+    if fewer && a * 100 <= b * (100 - SCALED_WORTH_PERCENT) {
         return keyed(scaled, outputs, &scaled_outs);
     }
     best

@@ -43099,7 +43099,7 @@ impl Quadruped18 {
     }
     /// The Jacobian of frame `LH_SHANK` (see `link_jacobian`).
     ///
-    /// Operations: 107 multiplications, 66 additions, 2 trigonometric calls.
+    /// Operations: 109 multiplications, 66 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_2(
         &self,
@@ -43143,9 +43143,9 @@ impl Quadruped18 {
             Self::__fma(0.15, v21_25, (-0.0031736772486880742)),
         );
         let v21_50 = Self::__fma(
-            1.6666666666666667,
+            0.25,
             v21_37,
-            0.42280427690053574 + v21_33,
+            Self::__fma(0.15, v21_33, 0.06342064153508035),
         );
         let v21_73 = Self::__fma(-(v21_33), v21_60, v21_25 * v21_66);
         let v21_4 = Self::__fma((-2.0), v21_1 + v21_3, 1.0);
@@ -43165,11 +43165,11 @@ impl Quadruped18 {
             Self::__fma((-0.15), v21_33, 0.21357935846491966),
         );
         let v21_52 = Self::__fma(
-            -(0.007496875390601749),
+            -(0.04997916927067833),
             v21_50,
             -(0.9987502603949663) * v21_40,
         );
-        let v21_54 = Self::__fma(1.6666666666666667, v21_29, v21_c15);
+        let v21_54 = Self::__fma(0.25, v21_29, 0.15 * v21_c15);
         let v21_30 = Self::__fma(0.25, v21_29, Self::__fma(0.15, v21_c15, 0.116));
         let v21_43 = Self::__fma(
             (-0.25),
@@ -43217,8 +43217,8 @@ impl Quadruped18 {
             Self::__fma(v21_101, v21_25, v21_100 * v21_c15),
         );
         let v21_42 = Self::__fma(v21_4, v21_40, v21_12 * v21_38);
-        let v21_55 = 0.14981253905924494 * v21_54;
-        let v21_57 = 0.007496875390601749 * v21_54;
+        let v21_55 = 0.9987502603949663 * v21_54;
+        let v21_57 = 0.04997916927067833 * v21_54;
         let v21_87 = Self::__fma(v21_76, v21_40, v21_81 * v21_38);
         let v21_107 = Self::__fma(v21_101, v21_38, v21_99 * v21_40);
         let v21_128 = Self::__fma(
@@ -44522,7 +44522,7 @@ impl Quadruped18 {
     }
     /// The Jacobian of frame `RH_SHANK` (see `link_jacobian`).
     ///
-    /// Operations: 107 multiplications, 66 additions, 2 trigonometric calls.
+    /// Operations: 109 multiplications, 66 additions, 2 trigonometric calls.
     #[allow(unused_variables)]
     fn __link_jacobian_6(
         &self,
@@ -44566,9 +44566,9 @@ impl Quadruped18 {
             Self::__fma(0.15, v29_25, (-0.0031736772486880742)),
         );
         let v29_52 = Self::__fma(
-            (-1.6666666666666667),
+            0.25,
             v29_37,
-            0.42280427690053574 + v29_33,
+            Self::__fma((-0.15), v29_33, (-0.06342064153508035)),
         );
         let v29_73 = Self::__fma(v29_33, v29_62, v29_25 * v29_67);
         let v29_4 = Self::__fma((-2.0), v29_1 + v29_3, 1.0);
@@ -44580,7 +44580,6 @@ impl Quadruped18 {
         let v29_81 = 2.0 * (v29_79 - v29_80);
         let v29_99 = 2.0 * (v29_10 - v29_11);
         let v29_100 = 2.0 * (v29_79 + v29_80);
-        let v29_49 = Self::__fma(0.6, v29_c15, v29_29);
         let v29_64 = Self::__fma(-(v29_c15), v29_62, -(v29_25) * v29_60);
         let v29_69 = Self::__fma(v29_c15, v29_67, -(v29_33) * v29_60);
         let v29_38 = Self::__fma(
@@ -44588,10 +44587,11 @@ impl Quadruped18 {
             v29_37,
             Self::__fma(0.15, v29_33, 0.3404206415350804),
         );
+        let v29_49 = Self::__fma((-0.25), v29_29, (-0.15) * v29_c15);
         let v29_55 = Self::__fma(
             0.9987502603949663,
             v29_40,
-            0.007496875390601749 * v29_52,
+            -(0.04997916927067833) * v29_52,
         );
         let v29_30 = Self::__fma(
             (-0.25),
@@ -44609,8 +44609,6 @@ impl Quadruped18 {
             v29_37,
             Self::__fma((-0.15), v29_33, (-0.3404206415350804)),
         );
-        let v29_50 = -(0.24968756509874157 * v29_49);
-        let v29_57 = -(0.012494792317669583 * v29_49);
         let v29_75 = Self::__fma(
             v29_9,
             v29_73,
@@ -44642,6 +44640,8 @@ impl Quadruped18 {
             Self::__fma(-(v29_99), v29_33, -(v29_100) * v29_c15),
         );
         let v29_42 = Self::__fma(v29_4, v29_40, v29_12 * v29_38);
+        let v29_50 = 0.9987502603949663 * v29_49;
+        let v29_57 = 0.04997916927067833 * v29_49;
         let v29_87 = Self::__fma(v29_76, v29_40, v29_81 * v29_38);
         let v29_107 = Self::__fma(v29_99, v29_40, v29_101 * v29_38);
         let v29_128 = Self::__fma(

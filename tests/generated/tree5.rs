@@ -1093,7 +1093,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 220 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 229 multiplications, 174 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1101,7 +1101,7 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v4_s83, v4_s81, v4_s1, _], [v4_c83, v4_c81, v4_c1, _]) = Self::__sin_cos4([
+        let ([v4_s76, v4_s74, v4_s1, _], [v4_c76, v4_c74, v4_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1113,14 +1113,14 @@ impl Tree5 {
         let v4_10 = qd[0] * qd[0] * v4_s1 * v4_s1;
         let v4_12 = qd[4] * v4_7;
         let v4_13 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_16 = Self::__fma(2.0, qd[3], v4_7);
+        let v4_16 = Self::__fma(0.15, v4_7, 0.3 * qd[3]);
         let v4_17 = v4_7 * v4_16;
         let v4_19 = qd[3] * v4_s1;
         let v4_20 = qd[0] * v4_19;
         let v4_23 = qdd[0] * v4_c1;
         let v4_24 = v4_23 - v4_20;
         let v4_26 = Self::__fma(-(q[4]), v4_24, q[4] * v4_20);
-        let v4_27 = Self::__fma(0.15, v4_17, v4_26);
+        let v4_27 = v4_17 + v4_26;
         let v4_28 = Self::__fma(
             (-0.3),
             v4_9,
@@ -1134,134 +1134,136 @@ impl Tree5 {
         let v4_30 = v4_8 + v4_9;
         let v4_31 = qd[0] * qd[0] * v4_s1;
         let v4_32 = v4_c1 * v4_31;
-        let v4_39 = 0.15 * qd[3];
-        let v4_41 = Self::__fma(v4_39, v4_16, -(self.g) * v4_c1);
-        let v4_42 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_10, -v4_41));
-        let v4_43 = Self::__fma(q[4], qdd[3], v4_42);
-        let v4_44 = Self::__fma(q[4], v4_32, v4_43);
-        let v4_45 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_44));
-        let v4_46 = Self::__fma((-0.33333333333333337), v4_45, v4_28);
-        let v4_49 = self.g * v4_s1;
-        let v4_51 = v4_32 - qdd[3];
-        let v4_52 = v4_20 + v4_24;
-        let v4_53 = Self::__fma(0.15, v4_52, Self::__fma((-0.3), v4_51, -v4_49));
-        let v4_56 = Self::__fma(
+        let v4_39 = Self::__fma(qd[3], v4_16, -(self.g) * v4_c1);
+        let v4_40 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_10, -v4_39));
+        let v4_41 = Self::__fma(q[4], qdd[3], v4_40);
+        let v4_42 = Self::__fma(q[4], v4_32, v4_41);
+        let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
+        let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
+        let v4_47 = self.g * v4_s1;
+        let v4_49 = v4_32 - qdd[3];
+        let v4_50 = v4_20 + v4_24;
+        let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
+        let v4_54 = Self::__fma(
             0.05,
-            v4_52,
+            v4_50,
             Self::__fma(-(q[4]), v4_13, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
-        ) - v4_53;
-        let v4_58 = Self::__fma(q[4], v4_28, (-0.05) * v4_56);
-        let v4_59 = Self::__fma((-0.15), v4_56, -v4_58);
-        let v4_61 = 0.3 * v4_s1;
-        let v4_63 = Self::__fma(v4_c1, v4_59, v4_61 * v4_46);
-        let v4_66 = v4_8 - v4_9;
-        let v4_67 = qd[3] * qd[3];
-        let v4_68 = -v4_67 - v4_10;
-        let v4_69 = Self::__fma((-0.5), v4_10 + v4_17, v4_9);
-        let v4_70 = Self::__fma(0.5, v4_68, v4_66) - v4_69;
-        let v4_72 = 0.15 * v4_c1;
-        let v4_75 = Self::__fma(v4_61, v4_70, -(v4_72) * v4_51);
-        let v4_77 = Self::__fma((-2.0), v4_20, v4_23);
-        let v4_79 = Self::__fma(v4_c1, v4_66, v4_s1 * v4_77);
-        let v4_85 = qd[0] * v4_s83;
-        let v4_89 = qd[0] * v4_c83;
-        let v4_91 = Self::__fma(v4_c81, v4_89, -(v4_s81) * v4_85);
-        let v4_94 = qd[1] * v4_89;
-        let v4_95 = qdd[0] * v4_s83;
-        let v4_96 = v4_95 + v4_94;
-        let v4_98 = qd[1] * v4_85;
-        let v4_100 = qdd[0] * v4_c83;
-        let v4_101 = v4_100 - v4_98;
-        let v4_103 = Self::__fma(v4_s81, v4_101, v4_c81 * v4_96);
-        let v4_104 = Self::__fma(qd[2], v4_91, v4_103);
-        let v4_109 = Self::__fma(v4_s81, v4_89, v4_c81 * v4_85);
-        let v4_110 = qd[2] + qd[1];
-        let v4_111 = v4_110 * v4_109;
-        let v4_112 = v4_s81 * v4_111;
-        let v4_113 = Self::__fma(v4_c81, v4_104, -v4_112);
-        let v4_115 = v4_c81 * v4_111;
-        let v4_117 = Self::__fma(v4_s81, v4_104, v4_115);
-        let v4_119 = Self::__fma(v4_c83, v4_117, v4_s83 * v4_113);
-        let v4_120 = v4_110 * v4_91;
-        let v4_122 = Self::__fma(v4_s81, v4_120, -v4_115);
-        let v4_125 = Self::__fma(v4_c81, v4_120, v4_112);
-        let v4_127 = Self::__fma(v4_c83, v4_122, v4_s83 * v4_125);
-        let v4_130 = Self::__fma(v4_s83, v4_96, v4_c83 * v4_98);
-        let v4_131 = qd[1] * qd[1];
-        let v4_133 = Self::__fma(-(qd[0] * qd[0] * v4_s83), v4_s83, v4_131);
-        let v4_135 = qd[0] * qd[0] * v4_c83 * v4_s83;
-        let v4_137 = qdd[1] + v4_135;
-        let v4_139 = v4_s83 * v4_137;
-        let v4_140 = Self::__fma(v4_c83, v4_133, v4_139);
-        let v4_141 = -v4_67 - v4_13;
-        let v4_142 = v4_10 + v4_141;
-        let v4_143 = Self::__fma((-2.0), v4_9, v4_17 + v4_142);
-        let v4_145 = Self::__fma(2.0, v4_20, -v4_23);
-        let v4_146 = qdd[3] + v4_32;
-        let v4_148 = Self::__fma(0.5, v4_146, v4_145);
-        let v4_152 = Self::__fma(-(v4_72), v4_143, v4_61 * v4_148);
-        let v4_153 = -v4_146;
-        let v4_154 = v4_20 - v4_24;
-        let v4_155 = Self::__fma((-0.33333333333333337), v4_153, v4_154);
-        let v4_158 = Self::__fma(
+        ) - v4_51;
+        let v4_56 = Self::__fma(q[4], v4_28, (-0.05) * v4_54);
+        let v4_57 = Self::__fma((-0.15), v4_54, -v4_56);
+        let v4_59 = Self::__fma(-(v4_s1), v4_44, v4_c1 * v4_57);
+        let v4_61 = v4_c1 * v4_49;
+        let v4_62 = v4_8 - v4_9;
+        let v4_63 = qd[3] * qd[3];
+        let v4_64 = -v4_63 - v4_10;
+        let v4_65 = Self::__fma((-0.3), v4_9, Self::__fma(0.15, v4_10, v4_17));
+        let v4_66 = Self::__fma((-0.3), v4_62, Self::__fma((-0.15), v4_64, -v4_65));
+        let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
+        let v4_70 = Self::__fma((-2.0), v4_20, v4_23);
+        let v4_72 = Self::__fma(v4_c1, v4_62, v4_s1 * v4_70);
+        let v4_78 = qd[0] * v4_s76;
+        let v4_82 = qd[0] * v4_c76;
+        let v4_84 = Self::__fma(v4_c74, v4_82, -(v4_s74) * v4_78);
+        let v4_87 = qd[1] * v4_82;
+        let v4_88 = qdd[0] * v4_s76;
+        let v4_89 = v4_88 + v4_87;
+        let v4_91 = qd[1] * v4_78;
+        let v4_93 = qdd[0] * v4_c76;
+        let v4_94 = v4_93 - v4_91;
+        let v4_96 = Self::__fma(v4_s74, v4_94, v4_c74 * v4_89);
+        let v4_97 = Self::__fma(qd[2], v4_84, v4_96);
+        let v4_102 = Self::__fma(v4_s74, v4_82, v4_c74 * v4_78);
+        let v4_103 = qd[2] + qd[1];
+        let v4_104 = v4_103 * v4_102;
+        let v4_105 = v4_s74 * v4_104;
+        let v4_106 = Self::__fma(v4_c74, v4_97, -v4_105);
+        let v4_108 = v4_c74 * v4_104;
+        let v4_110 = Self::__fma(v4_s74, v4_97, v4_108);
+        let v4_112 = Self::__fma(v4_c76, v4_110, v4_s76 * v4_106);
+        let v4_113 = v4_103 * v4_84;
+        let v4_115 = Self::__fma(v4_s74, v4_113, -v4_108);
+        let v4_118 = Self::__fma(v4_c74, v4_113, v4_105);
+        let v4_120 = Self::__fma(v4_c76, v4_115, v4_s76 * v4_118);
+        let v4_123 = Self::__fma(v4_s76, v4_89, v4_c76 * v4_91);
+        let v4_124 = qd[1] * qd[1];
+        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s76), v4_s76, v4_124);
+        let v4_128 = qd[0] * qd[0] * v4_c76 * v4_s76;
+        let v4_130 = qdd[1] + v4_128;
+        let v4_132 = v4_s76 * v4_130;
+        let v4_133 = Self::__fma(v4_c76, v4_126, v4_132);
+        let v4_134 = -v4_63 - v4_13;
+        let v4_135 = v4_10 + v4_134;
+        let v4_136 = Self::__fma(0.3, v4_9, Self::__fma((-0.15), v4_135, -v4_17));
+        let v4_138 = Self::__fma(2.0, v4_20, -v4_23);
+        let v4_139 = qdd[3] + v4_32;
+        let v4_141 = Self::__fma((-0.3), v4_138, (-0.15) * v4_139);
+        let v4_143 = Self::__fma(v4_c1, v4_136, -(v4_s1) * v4_141);
+        let v4_144 = -v4_139;
+        let v4_145 = v4_20 - v4_24;
+        let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
+        let v4_149 = Self::__fma(
             (-0.3),
             v4_9,
             Self::__fma(
                 q[4],
-                v4_154,
+                v4_145,
                 Self::__fma(
                     (-0.05),
-                    v4_13 + v4_141,
+                    v4_13 + v4_134,
                     Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
                 ),
             ),
         );
-        let v4_159 = Self::__fma((-0.15), v4_141, -v4_158);
-        let v4_162 = Self::__fma(v4_c1, v4_159, v4_61 * v4_155);
-        let v4_165 = Self::__fma(v4_c1, v4_24, -(v4_7) * v4_19);
-        let v4_166 = v4_67 - v4_10;
-        let v4_169 = Self::__fma(v4_s1, v4_146, v4_c1 * v4_166);
-        let v4_171 = Self::__fma((-2.0), qd[1], v4_85);
-        let v4_172 = v4_85 * v4_171;
-        let v4_173 = Self::__fma(2.0, v4_98, -v4_100);
-        let v4_174 = qd[0] * qd[0] * v4_c83 * v4_c83;
-        let v4_175 = -v4_131 - v4_174;
-        let v4_176 = Self::__fma((-0.5), v4_174 + v4_175 + v4_172, v4_173 - v4_101);
-        let v4_178 = Self::__fma(v4_c83, v4_176, 0.5 * v4_139);
-        let v4_179 = Self::__fma(
+        let v4_150 = Self::__fma((-0.15), v4_134, -v4_149);
+        let v4_152 = Self::__fma(v4_c1, v4_150, -(v4_s1) * v4_146);
+        let v4_155 = Self::__fma(v4_c1, v4_24, -(v4_7) * v4_19);
+        let v4_156 = v4_63 - v4_10;
+        let v4_159 = Self::__fma(v4_s1, v4_139, v4_c1 * v4_156);
+        let v4_161 = Self::__fma((-0.15), v4_78, 0.3 * qd[1]);
+        let v4_162 = v4_78 * v4_161;
+        let v4_163 = Self::__fma(2.0, v4_91, -v4_93);
+        let v4_164 = qd[0] * qd[0] * v4_c76 * v4_c76;
+        let v4_165 = -v4_124 - v4_164;
+        let v4_166 = Self::__fma(
+            0.3,
+            v4_94 - v4_163,
+            Self::__fma(0.15, v4_164 + v4_165, -v4_162),
+        );
+        let v4_168 = Self::__fma(v4_c76, v4_166, (-0.15) * v4_132);
+        let v4_169 = Self::__fma(
             0.7,
-            v4_63,
+            v4_59,
             Self::__fma(
                 (-0.07),
-                v4_162,
+                v4_152,
                 Self::__fma(
-                    (-0.006),
-                    v4_119,
+                    0.208,
+                    v4_68,
                     Self::__fma(
-                        0.008,
-                        v4_127,
+                        (-0.006),
+                        v4_112,
                         Self::__fma(
-                            0.208,
-                            v4_75,
+                            0.008,
+                            v4_120,
                             Self::__fma(
-                                0.026,
-                                v4_152,
+                                0.21,
+                                v4_168,
                                 Self::__fma(
-                                    (-0.063),
-                                    v4_178,
+                                    0.026,
+                                    v4_143,
                                     Self::__fma(
                                         0.00364,
-                                        v4_79,
+                                        v4_72,
                                         Self::__fma(
                                             0.0004,
-                                            v4_169,
+                                            v4_159,
                                             Self::__fma(
                                                 (-0.0016),
-                                                v4_140,
+                                                v4_133,
                                                 Self::__fma(
                                                     0.0855,
-                                                    v4_130,
-                                                    Self::__fma(0.09404, v4_165, (-0.04893) * qdd[0]),
+                                                    v4_123,
+                                                    Self::__fma(0.09404, v4_155, (-0.04893) * qdd[0]),
                                                 ),
                                             ),
                                         ),
@@ -1273,146 +1275,159 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_180 = v4_109 * v4_91;
-        let v4_182 = qdd[1] + qdd[2];
-        let v4_183 = v4_182 + v4_180;
-        let v4_185 = v4_110 * v4_110;
-        let v4_187 = Self::__fma(-(v4_91), v4_91, -v4_185);
-        let v4_189 = Self::__fma(v4_c81, v4_183, v4_s81 * v4_187);
-        let v4_194 = Self::__fma(-(v4_c81), v4_101, v4_s81 * v4_96);
-        let v4_195 = Self::__fma(qd[2], v4_109, v4_194);
-        let v4_196 = -v4_195;
-        let v4_197 = Self::__fma(0.6, v4_174 + v4_172, Self::__fma(1.2, v4_101, v4_196))
-            - v4_111;
-        let v4_198 = -v4_111 - v4_195;
-        let v4_199 = v4_198 + v4_197;
-        let v4_201 = Self::__fma(v4_s81, v4_199, 0.6 * v4_189);
-        let v4_205 = Self::__fma(-(v4_s81), v4_183, v4_c81 * v4_187);
-        let v4_207 = Self::__fma(v4_c81, v4_199, Self::__fma(0.6, v4_205, 1.2 * v4_198));
-        let v4_209 = Self::__fma(-(v4_c83), v4_207, v4_s83 * v4_201);
-        let v4_211 = Self::__fma(v4_109, v4_109, -v4_185);
-        let v4_214 = v4_182 + v4_180;
-        let v4_215 = -v4_214;
-        let v4_217 = Self::__fma(v4_s81, v4_215, v4_c81 * v4_211);
-        let v4_221 = Self::__fma(v4_c81, v4_215, -(v4_s81) * v4_211);
-        let v4_223 = Self::__fma(v4_s83, v4_221, v4_c83 * v4_217);
-        let v4_224 = Self::__fma(
-            (-0.0375),
-            v4_209,
+        let v4_170 = v4_102 * v4_84;
+        let v4_172 = qdd[1] + qdd[2];
+        let v4_173 = v4_172 + v4_170;
+        let v4_175 = v4_103 * v4_103;
+        let v4_177 = Self::__fma(-(v4_84), v4_84, -v4_175);
+        let v4_179 = Self::__fma(v4_c74, v4_173, v4_s74 * v4_177);
+        let v4_184 = Self::__fma(-(v4_c74), v4_94, v4_s74 * v4_89);
+        let v4_185 = Self::__fma(qd[2], v4_102, v4_184);
+        let v4_186 = -v4_185;
+        let v4_187 = Self::__fma(
+            0.25,
+            v4_104 - v4_186,
+            Self::__fma((-0.3), v4_94, Self::__fma((-0.15), v4_164, v4_162)),
+        );
+        let v4_188 = -v4_104 - v4_185;
+        let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
+        let v4_191 = Self::__fma(-(v4_s74), v4_189, (-0.15) * v4_179);
+        let v4_195 = Self::__fma(-(v4_s74), v4_173, v4_c74 * v4_177);
+        let v4_197 = Self::__fma(
+            v4_c74,
+            v4_189,
+            Self::__fma(0.15, v4_195, 0.3 * v4_188),
+        );
+        let v4_199 = Self::__fma(v4_c76, v4_197, v4_s76 * v4_191);
+        let v4_201 = Self::__fma(v4_102, v4_102, -v4_175);
+        let v4_204 = v4_172 + v4_170;
+        let v4_205 = -v4_204;
+        let v4_207 = Self::__fma(v4_s74, v4_205, v4_c74 * v4_201);
+        let v4_211 = Self::__fma(v4_c74, v4_205, -(v4_s74) * v4_201);
+        let v4_213 = Self::__fma(v4_s76, v4_211, v4_c76 * v4_207);
+        let v4_214 = Self::__fma(
+            0.15,
+            v4_199,
             Self::__fma(
                 0.0525,
-                v4_119 - v4_127,
+                v4_112 - v4_120,
                 Self::__fma(
                     (-0.0015),
-                    v4_223,
+                    v4_213,
                     Self::__fma(
-                        0.09,
-                        v4_130 - v4_178,
-                        Self::__fma(0.003, v4_140, (-0.1229) * qdd[0]),
+                        0.3,
+                        v4_168,
+                        Self::__fma(
+                            0.003,
+                            v4_133,
+                            Self::__fma(0.09, v4_123, (-0.1229) * qdd[0]),
+                        ),
                     ),
                 ),
             ),
         );
-        let v4_225 = self.g * v4_c83;
-        let v4_226 = v4_94 - v4_96;
-        let v4_227 = Self::__fma(
-            0.5,
-            v4_226,
-            Self::__fma(3.3333333333333335, v4_225, v4_137) + v4_137,
+        let v4_215 = self.g * v4_c76;
+        let v4_216 = v4_87 - v4_89;
+        let v4_217 = Self::__fma(
+            0.15,
+            v4_216,
+            Self::__fma(0.3, v4_130 + v4_130, v4_215),
         );
-        let v4_228 = Self::__fma(
-            0.063,
-            v4_227,
+        let v4_218 = Self::__fma(
+            0.21,
+            v4_217,
             Self::__fma(
                 0.006,
-                v4_180,
+                v4_170,
                 Self::__fma(
                     (-0.0855),
-                    v4_135,
+                    v4_128,
                     Self::__fma(
                         (-0.0016),
-                        v4_95,
-                        Self::__fma(0.008, v4_182, (-0.0825) * qdd[1]),
+                        v4_88,
+                        Self::__fma(0.008, v4_172, (-0.0825) * qdd[1]),
                     ),
                 ),
             ),
         );
-        let v4_229 = Self::__fma(0.15, v4_226, Self::__fma(0.3, v4_137, v4_225));
-        let v4_233 = 6.666666666666667 * v4_s83;
-        let v4_235 = Self::__fma(
-            qd[1],
-            v4_171,
-            Self::__fma((-2.0), v4_174, Self::__fma(self.g, v4_233, v4_101)),
-        );
-        let v4_237 = 0.15 * v4_s81;
-        let v4_239 = Self::__fma(
-            v4_237,
-            v4_235,
-            Self::__fma(-(v4_c81), v4_229, (-0.25) * v4_214),
-        );
-        let v4_240 = Self::__fma(0.3, v4_189, Self::__fma(0.25, v4_183, -v4_239));
-        let v4_242 = v4_104 - v4_120;
-        let v4_243 = Self::__fma(
+        let v4_219 = Self::__fma(0.15, v4_216, Self::__fma(0.3, v4_130, v4_215));
+        let v4_223 = Self::__fma(
             0.15,
-            v4_240,
+            v4_94,
+            Self::__fma(-(qd[1]), v4_161, Self::__fma((-0.3), v4_164, self.g * v4_s76)),
+        );
+        let v4_225 = Self::__fma(
+            v4_s74,
+            v4_223,
+            Self::__fma(-(v4_c74), v4_219, (-0.25) * v4_204),
+        );
+        let v4_226 = Self::__fma(0.3, v4_179, Self::__fma(0.25, v4_173, -v4_225));
+        let v4_228 = v4_97 - v4_113;
+        let v4_229 = Self::__fma(
+            0.15,
+            v4_226,
             Self::__fma(
                 0.0015,
-                v4_242,
+                v4_228,
                 Self::__fma(
-                    0.09,
-                    v4_227 - v4_137,
-                    Self::__fma((-0.0525), v4_214, 0.003 * v4_95),
+                    0.3,
+                    v4_217,
+                    Self::__fma(
+                        (-0.0525),
+                        v4_204,
+                        Self::__fma((-0.09), v4_130, 0.003 * v4_88),
+                    ),
                 ),
             ),
         );
-        let v4_244 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_245 = Self::__fma(
+        let v4_230 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_231 = Self::__fma(
             0.006,
-            v4_180,
-            Self::__fma(0.05, v4_244, Self::__fma(0.008, v4_182, 0.1 * qd[2])),
+            v4_170,
+            Self::__fma(0.05, v4_230, Self::__fma(0.008, v4_172, 0.1 * qd[2])),
         );
-        let v4_246 = Self::__fma(0.25, v4_183, -v4_239);
-        let v4_247 = Self::__fma(
+        let v4_232 = Self::__fma(0.25, v4_173, -v4_225);
+        let v4_233 = Self::__fma(
             0.15,
-            v4_246,
-            Self::__fma(0.0015, v4_242, (-0.0525) * v4_214),
+            v4_232,
+            Self::__fma(0.0015, v4_228, (-0.0525) * v4_204),
         );
-        let v4_248 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_142, -v4_41));
-        let v4_249 = -v4_30;
-        let v4_250 = Self::__fma(
+        let v4_234 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_135, -v4_39));
+        let v4_235 = -v4_30;
+        let v4_236 = Self::__fma(
             0.15,
-            v4_52,
-            Self::__fma((-0.3), v4_51 + v4_51, -v4_49),
+            v4_50,
+            Self::__fma((-0.3), v4_49 + v4_49, -v4_47),
         );
-        let v4_251 = v4_10 - v4_13;
-        let v4_253 = Self::__fma(
+        let v4_237 = v4_10 - v4_13;
+        let v4_239 = Self::__fma(
             0.05,
             v4_30,
             Self::__fma(
                 -(q[4]),
-                v4_153,
-                Self::__fma((-0.3), v4_141, Self::__fma(2.0, v4_29, v4_44)),
+                v4_144,
+                Self::__fma((-0.3), v4_134, Self::__fma(2.0, v4_29, v4_42)),
             ),
         );
-        let v4_255 = Self::__fma(-(q[4]), v4_45, (-0.3) * v4_56);
-        let v4_256 = Self::__fma(
+        let v4_241 = Self::__fma(-(q[4]), v4_43, (-0.3) * v4_54);
+        let v4_242 = Self::__fma(
             (-0.07),
-            v4_253,
+            v4_239,
             Self::__fma(
                 0.7,
-                v4_255,
+                v4_241,
                 Self::__fma(
                     0.026,
-                    v4_248,
+                    v4_234,
                     Self::__fma(
                         0.208,
-                        v4_250,
+                        v4_236,
                         Self::__fma(
                             0.0004,
-                            v4_249,
+                            v4_235,
                             Self::__fma(
                                 0.00364,
-                                v4_251,
+                                v4_237,
                                 Self::__fma(0.09404, v4_32, 0.181 * qdd[3]),
                             ),
                         ),
@@ -1420,17 +1435,17 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_258 = Self::__fma(0.7, v4_56, (-0.07) * v4_141);
+        let v4_244 = Self::__fma(0.7, v4_54, (-0.07) * v4_134);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v4_179;
-            m[(0, 1)] = v4_224;
-            m[(1, 0)] = v4_228;
-            m[(1, 1)] = v4_243;
-            m[(2, 0)] = v4_245;
-            m[(2, 1)] = v4_247;
-            m[(3, 0)] = v4_256;
-            m[(4, 0)] = v4_258;
+            m[(0, 0)] = v4_169;
+            m[(0, 1)] = v4_214;
+            m[(1, 0)] = v4_218;
+            m[(1, 1)] = v4_229;
+            m[(2, 0)] = v4_231;
+            m[(2, 1)] = v4_233;
+            m[(3, 0)] = v4_242;
+            m[(4, 0)] = v4_244;
             m
         }
     }
@@ -1526,14 +1541,14 @@ impl Tree5 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 133 multiplications, 74 additions, 3 trigonometric calls.
+    /// Operations: 142 multiplications, 74 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
-        let ([v8_s1, v8_s4, v8_s69, _], [v8_c1, v8_c4, v8_c69, _]) = Self::__sin_cos4([
+        let ([v8_s1, v8_s4, v8_s56, _], [v8_c1, v8_c4, v8_c56, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1542,192 +1557,148 @@ impl Tree5 {
         let v8_6 = self.m3 * v8_s4;
         let v8_7 = v8_s1 * v8_6;
         let v8_9 = self.m3 * v8_c4;
-        let v8_11 = (-1.4) + v8_9;
-        let v8_14 = Self::__fma(-(v8_c1), v8_11, v8_7);
+        let v8_11 = Self::__fma(0.15, v8_9, (-0.21));
+        let v8_14 = Self::__fma(v8_c1, v8_11, (-0.15) * v8_7);
+        let v8_15 = v8_s1 * v8_14;
         let v8_16 = 1.4 + self.m3;
+        let v8_17 = v8_16 * v8_c1 * v8_s1;
         let v8_18 = v8_c4 * v8_6;
-        let v8_19 = 20.0 + self.m3;
+        let v8_19 = Self::__fma(0.0001, self.m3, 0.002);
         let v8_20 = v8_c4 * v8_s4;
-        let v8_22 = 0.7920792079207921 + self.m3;
-        let v8_24 = 0.009900990099009901 * v8_19;
-        let v8_26 = Self::__fma(v8_22, v8_20, -(v8_24) * v8_20);
-        let v8_27 = Self::__fma(0.8079999999999999, v8_26, v8_18);
-        let v8_28 = v8_c1 * v8_27;
-        let v8_29 = self.m3 * v8_c4 * v8_c4;
-        let v8_33 = Self::__fma(v8_22 * v8_c4, v8_c4, v8_24 * v8_s4 * v8_s4);
-        let v8_34 = Self::__fma(0.8079999999999999, v8_33, 3.4911999999999996 + v8_29);
-        let v8_36 = Self::__fma(v8_s1, v8_34, v8_28);
-        let v8_39 = v8_c1 * v8_6;
-        let v8_40 = Self::__fma(v8_s1, v8_11, v8_39);
-        let v8_42 = v8_s1 * v8_27;
-        let v8_43 = self.m3 * v8_s4 * v8_s4;
-        let v8_47 = Self::__fma(v8_22 * v8_s4, v8_s4, v8_24 * v8_c4 * v8_c4);
-        let v8_48 = Self::__fma(1.2376237623762378, v8_43, 0.3108910891089109) + v8_47;
-        let v8_50 = Self::__fma(1.2376237623762378, v8_42, v8_c1 * v8_48);
-        let v8_53 = Self::__fma(-(v8_c1), v8_34, v8_42);
-        let v8_56 = 0.8079999999999999 * v8_s1;
-        let v8_58 = Self::__fma(-(v8_56), v8_48, v8_28);
-        let v8_60 = 7.199999999999999 * v8_s1;
-        let v8_62 = 14.399999999999999 * v8_c1;
-        let v8_64 = 7.199999999999999 * v8_c1;
-        let v8_67 = Self::__fma(
-            v8_c1,
-            v8_58,
+        let v8_22 = Self::__fma(0.0101, self.m3, 0.008);
+        let v8_24 = Self::__fma(-(v8_22), v8_20, v8_19 * v8_20);
+        let v8_25 = Self::__fma((-0.0125), v8_18, v8_24);
+        let v8_26 = v8_c1 * v8_25;
+        let v8_27 = self.m3 * v8_c4 * v8_c4;
+        let v8_30 = Self::__fma(v8_22 * v8_c4, v8_c4, v8_19 * v8_s4 * v8_s4);
+        let v8_31 = Self::__fma(0.0125, v8_27, 0.04364) + v8_30;
+        let v8_33 = Self::__fma(-(v8_s1), v8_31, v8_26);
+        let v8_36 = v8_c1 * v8_6;
+        let v8_37 = Self::__fma(-(v8_s1), v8_11, (-0.15) * v8_36);
+        let v8_38 = v8_c1 * v8_37;
+        let v8_39 = v8_s1 * v8_25;
+        let v8_40 = self.m3 * v8_s4 * v8_s4;
+        let v8_43 = Self::__fma(v8_22 * v8_s4, v8_s4, v8_19 * v8_c4 * v8_c4);
+        let v8_44 = Self::__fma(0.0125, v8_40, 0.00314) + v8_43;
+        let v8_46 = Self::__fma(v8_c1, v8_44, -v8_39);
+        let v8_49 = Self::__fma(v8_c1, v8_31, v8_39);
+        let v8_52 = Self::__fma(v8_s1, v8_44, v8_26);
+        let v8_54 = Self::__fma(
+            v8_s1,
+            v8_46,
             Self::__fma(
-                -(v8_s1),
-                v8_53,
+                v8_c1,
+                v8_52,
                 Self::__fma(
-                    -(v8_56),
-                    v8_50,
+                    -(v8_s1),
+                    v8_49,
                     Self::__fma(
                         v8_c1,
-                        v8_36,
-                        Self::__fma(
-                            v8_64,
-                            v8_40,
-                            Self::__fma(-(v8_60), v8_14, v8_16 * v8_s1 * v8_62),
-                        ),
+                        v8_33,
+                        Self::__fma(0.6, v8_38 - v8_15, (-0.18) * v8_17),
                     ),
                 ),
             ),
         );
-        let v8_72 = Self::__fma(10.777472527472527, v8_s69, v8_c69);
-        let v8_75 = (-0.06285714285714286) + q[4];
-        let v8_77 = Self::__fma((-0.26), v8_c69, v8_75 * v8_s69);
-        let v8_79 = Self::__fma((-10.777472527472527), v8_c69, v8_s69);
-        let v8_82 = 3.846153846153846 * v8_c69;
-        let v8_84 = Self::__fma(v8_75, v8_82, v8_s69);
-        let v8_86 = v8_s69 * v8_c69;
-        let v8_88 = Self::__fma(q[4], q[4], 0.0025);
-        let v8_89 = Self::__fma(
-            (-4.999999999999999),
-            v8_88,
-            (-0.1037142857142857) + q[4],
-        );
-        let v8_91 = Self::__fma((-0.026), v8_s69, v8_89 * v8_c69);
-        let v8_94 = 38.46153846153847 * v8_s69;
-        let v8_96 = Self::__fma(v8_89, v8_94, v8_c69);
-        let v8_98 = 115.38461538461539 * v8_s69;
-        let v8_100 = 29.999999999999996 * v8_c69;
-        let v8_103 = Self::__fma(
-            -(v8_c69),
-            v8_96,
+        let v8_55 = qd[1] * v8_54;
+        let v8_59 = Self::__fma(0.00364, v8_c56, 0.03923 * v8_s56);
+        let v8_62 = Self::__fma(0.7, q[4], (-0.044));
+        let v8_64 = Self::__fma(0.182, v8_c56, -(v8_62) * v8_s56);
+        let v8_65 = v8_s56 * v8_64;
+        let v8_66 = Self::__fma(0.03923, v8_c56, (-0.00364) * v8_s56);
+        let v8_69 = Self::__fma(0.182, v8_s56, v8_62 * v8_c56);
+        let v8_70 = v8_c56 * v8_69;
+        let v8_71 = v8_s56 * v8_c56;
+        let v8_73 = Self::__fma(q[4], q[4], 0.0025);
+        let v8_74 = Self::__fma(0.7, v8_73, Self::__fma((-0.14), q[4], 0.01452));
+        let v8_76 = Self::__fma(0.00364, v8_s56, v8_74 * v8_c56);
+        let v8_79 = Self::__fma(-(v8_74), v8_s56, 0.00364 * v8_c56);
+        let v8_81 = Self::__fma(
+            (-0.6),
+            v8_65 + v8_70,
             Self::__fma(
-                -(v8_94),
-                v8_91,
+                v8_c56,
+                v8_79,
                 Self::__fma(
-                    v8_100,
-                    v8_84,
-                    Self::__fma(
-                        -(v8_98),
-                        v8_77,
-                        Self::__fma(
-                            v8_s69,
-                            v8_79,
-                            Self::__fma(-(v8_c69), v8_72, (-98.90109890109889) * v8_86),
-                        ),
-                    ),
+                    -(v8_s56),
+                    v8_76,
+                    Self::__fma(v8_s56, v8_66, Self::__fma(v8_c56, v8_59, 0.36 * v8_71)),
                 ),
             ),
         );
-        let v8_107 = Self::__fma(0.8079999999999999, v8_33 - v8_47, v8_29 - v8_43);
-        let v8_109 = Self::__fma(0.8079999999999999, v8_26, v8_18);
-        let v8_111 = 0.5 * v8_s1;
-        let v8_113 = Self::__fma(v8_111, v8_107, v8_c1 * v8_109);
-        let v8_116 = Self::__fma(v8_s1, v8_9, v8_39);
-        let v8_119 = Self::__fma(1.2376237623762378, v8_18, v8_26);
-        let v8_121 = 1.6159999999999999 * v8_s1;
-        let v8_123 = Self::__fma(v8_c1, v8_107, -(v8_121) * v8_119);
-        let v8_125 = 3.5999999999999996 * v8_c1;
-        let v8_128 = Self::__fma(
-            v8_111,
-            v8_123,
-            Self::__fma(v8_c1, v8_113, v8_125 * v8_116),
+        let v8_83 = qd[3] * v8_81;
+        let v8_85 = Self::__fma(0.0125, v8_40 - v8_27, v8_43) - v8_30;
+        let v8_87 = Self::__fma(2.0, v8_24, (-0.025) * v8_18);
+        let v8_89 = Self::__fma(v8_s1, v8_85, v8_c1 * v8_87);
+        let v8_91 = v8_s1 * v8_9;
+        let v8_92 = (-0.15) * (v8_91 + v8_36);
+        let v8_93 = v8_c1 * v8_92;
+        let v8_95 = Self::__fma((-2.0), v8_24, 0.025 * v8_18);
+        let v8_97 = Self::__fma(v8_c1, v8_85, v8_s1 * v8_95);
+        let v8_99 = Self::__fma(v8_s1, v8_97, Self::__fma(v8_c1, v8_89, 0.6 * v8_93));
+        let v8_100 = qd[2] * v8_99;
+        let v8_101 = Self::__fma(1.4, q[4], (-0.14));
+        let v8_103 = Self::__fma(v8_101 * v8_c56, v8_c56, (-0.42) * v8_71);
+        let v8_105 = qd[4] * v8_103;
+        let v8_106 = Self::__fma(
+            0.5,
+            v8_55,
+            Self::__fma(0.5, v8_100, Self::__fma(0.5, v8_83, 0.5 * v8_105)),
         );
-        let v8_130 = (-0.10000000000000002) + q[4];
-        let v8_132 = 3.333333333333333 * v8_130;
-        let v8_134 = Self::__fma(-(v8_132 * v8_c69), v8_c69, v8_86);
-        let v8_137 = 0.00625 * qd[1];
-        let v8_139 = 0.00182 * qd[3];
-        let v8_141 = 0.0125 * qd[2];
-        let v8_143 = 0.21 * qd[4];
-        let v8_145 = Self::__fma(
-            -(v8_137),
-            v8_67,
-            Self::__fma(
-                -(v8_139),
-                v8_103,
-                Self::__fma(-(v8_141), v8_128, -(v8_143) * v8_134),
-            ),
+        let v8_107 = Self::__fma((-0.01), self.m3, 0.014);
+        let v8_108 = Self::__fma(0.15, v8_9, Self::__fma(0.3, v8_16, (-0.21)));
+        let v8_109 = Self::__fma(
+            (-0.15),
+            v8_108,
+            Self::__fma(0.0015, v8_9, Self::__fma((-0.3), v8_107, 0.0026)),
         );
-        let v8_146 = (-1.4) + self.m3;
-        let v8_147 = Self::__fma(2.0, v8_16, (-1.4)) + v8_9;
-        let v8_148 = Self::__fma(
-            (-0.06666666666666667),
-            v8_9,
-            Self::__fma((-0.13333333333333333), v8_146, (-0.11555555555555555)),
-        ) + v8_147;
-        let v8_150 = 1.0714285714285714 * v8_c1;
-        let v8_152 = Self::__fma(-(v8_150), v8_148, v8_7);
-        let v8_155 = Self::__fma(v8_c1, v8_9, -v8_7);
-        let v8_156 = -(0.021 * qd[2] * v8_155);
-        let v8_158 = qd[0] * v8_67;
-        let v8_160 = 0.021 * qd[1];
-        let v8_162 = Self::__fma(
-            (-0.00625),
-            v8_158,
-            Self::__fma(v8_160, v8_152, v8_156),
-        );
-        let v8_164 = qd[0] * v8_128;
-        let v8_167 = Self::__fma(
-            (-0.0125),
-            v8_164,
-            Self::__fma(-(v8_160), v8_155, v8_156),
-        );
-        let v8_168 = qd[0] * v8_103;
-        let v8_170 = (-0.11142857142857142) + q[4];
-        let v8_171 = Self::__fma((-0.33333333333333337), v8_170, v8_75);
-        let v8_173 = 2.011494252873563 * v8_c69;
-        let v8_175 = Self::__fma(-(v8_171), v8_173, v8_s69);
-        let v8_178 = 0.0522 * qd[3];
-        let v8_180 = 0.07 * v8_s69;
-        let v8_182 = Self::__fma(
-            (-0.00182),
-            v8_168,
-            Self::__fma(-(v8_178), v8_175, qd[4] * v8_180),
-        );
-        let v8_183 = qd[0] * v8_134;
-        let v8_187 = Self::__fma((-0.21), v8_183, qd[3] * v8_180);
-        let v8_188 = 0.00625 * v8_158;
-        let v8_189 = qd[2] * v8_6;
-        let v8_190 = -(0.045 * v8_189);
-        let v8_192 = qd[1] * v8_6;
-        let v8_194 = (-0.045) * (v8_189 + v8_192);
-        let v8_196 = 0.0125 * v8_164;
-        let v8_197 = 0.045 * v8_192;
-        let v8_198 = 0.00182 * v8_168;
-        let v8_199 = 0.7 * qd[4] * v8_130;
-        let v8_200 = qd[3] * v8_130;
-        let v8_201 = 0.7 * v8_200;
-        let v8_202 = 0.21 * v8_183;
-        let v8_203 = -(0.7 * v8_200);
+        let v8_111 = Self::__fma(v8_c1, v8_109, 0.021 * v8_7);
+        let v8_113 = v8_c1 * v8_9;
+        let v8_114 = 0.021 * (v8_7 - v8_113);
+        let v8_115 = qd[2] * v8_114;
+        let v8_117 = qd[0] * v8_54;
+        let v8_119 = Self::__fma(0.5, v8_117, Self::__fma(qd[1], v8_111, v8_115));
+        let v8_121 = qd[0] * v8_99;
+        let v8_123 = Self::__fma(0.5, v8_121, Self::__fma(qd[1], v8_114, v8_115));
+        let v8_124 = qd[0] * v8_81;
+        let v8_126 = Self::__fma((-0.035), q[4], 0.0039);
+        let v8_127 = Self::__fma((-0.15), v8_62, -v8_126);
+        let v8_129 = Self::__fma((-0.0522), v8_s56, -(v8_127) * v8_c56);
+        let v8_131 = qd[4] * v8_s56;
+        let v8_132 = Self::__fma(0.5, v8_124, Self::__fma(qd[3], v8_129, 0.07 * v8_131));
+        let v8_133 = qd[0] * v8_103;
+        let v8_135 = qd[3] * v8_s56;
+        let v8_136 = Self::__fma(0.5, v8_133, 0.07 * v8_135);
+        let v8_137 = -(0.5 * v8_117);
+        let v8_138 = qd[2] * v8_6;
+        let v8_139 = -(0.045 * v8_138);
+        let v8_141 = qd[1] * v8_6;
+        let v8_143 = (-0.045) * (v8_138 + v8_141);
+        let v8_145 = -(0.5 * v8_121);
+        let v8_146 = 0.045 * v8_141;
+        let v8_147 = -(0.5 * v8_124);
+        let v8_148 = 0.5 * qd[4] * v8_101;
+        let v8_149 = qd[3] * v8_101;
+        let v8_150 = 0.5 * v8_149;
+        let v8_151 = -(0.5 * v8_133);
+        let v8_152 = -(0.5 * v8_149);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v8_145;
-            m[(0, 1)] = v8_162;
-            m[(0, 2)] = v8_167;
-            m[(0, 3)] = v8_182;
-            m[(0, 4)] = v8_187;
-            m[(1, 0)] = v8_188;
-            m[(1, 1)] = v8_190;
-            m[(1, 2)] = v8_194;
-            m[(2, 0)] = v8_196;
-            m[(2, 1)] = v8_197;
-            m[(3, 0)] = v8_198;
-            m[(3, 3)] = v8_199;
-            m[(3, 4)] = v8_201;
-            m[(4, 0)] = v8_202;
-            m[(4, 3)] = v8_203;
+            m[(0, 0)] = v8_106;
+            m[(0, 1)] = v8_119;
+            m[(0, 2)] = v8_123;
+            m[(0, 3)] = v8_132;
+            m[(0, 4)] = v8_136;
+            m[(1, 0)] = v8_137;
+            m[(1, 1)] = v8_139;
+            m[(1, 2)] = v8_143;
+            m[(2, 0)] = v8_145;
+            m[(2, 1)] = v8_146;
+            m[(3, 0)] = v8_147;
+            m[(3, 3)] = v8_148;
+            m[(3, 4)] = v8_150;
+            m[(4, 0)] = v8_151;
+            m[(4, 3)] = v8_152;
             m
         }
     }
@@ -2548,14 +2519,14 @@ impl Tree5 {
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
     ///
-    /// Operations: 212 multiplications, 139 additions, 3 trigonometric calls.
+    /// Operations: 219 multiplications, 139 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 5> {
-        let ([v10_s50, v10_s65, v10_s1, _], [v10_c50, v10_c65, v10_c1, _]) = Self::__sin_cos4([
+        let ([v10_s44, v10_s59, v10_s1, _], [v10_c44, v10_c59, v10_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -2565,242 +2536,222 @@ impl Tree5 {
         let v10_5 = qd[3] * v10_4;
         let v10_7 = qd[0] * qd[0] * v10_s1 * v10_s1;
         let v10_9 = qd[0] * v10_c1;
-        let v10_11 = Self::__fma(2.0, qd[3], v10_9);
+        let v10_11 = Self::__fma(0.15, v10_9, 0.3 * qd[3]);
         let v10_12 = v10_9 * v10_11;
         let v10_13 = qd[3] * v10_9;
-        let v10_14 = Self::__fma(2.0, v10_13, v10_7) + v10_12;
+        let v10_14 = Self::__fma(0.3, v10_13, Self::__fma(0.15, v10_7, v10_12));
+        let v10_16 = qd[4] * v10_9;
         let v10_17 = qd[0] * qd[0] * v10_c1 * v10_c1;
+        let v10_20 = q[4] * v10_5;
         let v10_21 = Self::__fma(
-            (-0.075),
-            v10_12,
+            2.0,
+            v10_20 - v10_16,
             Self::__fma(
-                -(q[4]),
-                v10_5,
-                Self::__fma(
-                    (-0.15),
-                    v10_13,
-                    Self::__fma(
-                        0.025,
-                        v10_17,
-                        Self::__fma((-0.05), v10_7, qd[4] * v10_9),
-                    ),
-                ),
+                0.3,
+                v10_13,
+                Self::__fma((-0.05), v10_17, Self::__fma(0.1, v10_7, v10_12)),
             ),
         );
         let v10_22 = Self::__fma(
-            (-0.1392857142857143),
-            v10_14,
-            Self::__fma(0.26, v10_13, Self::__fma(0.06285714285714286, v10_5, v10_21)),
+            0.7,
+            v10_21,
+            Self::__fma(1.3, v10_14, Self::__fma((-0.364), v10_13, (-0.088) * v10_5)),
         );
-        let v10_24 = Self::__fma(0.14285714285714285, v10_9, v10_4);
-        let v10_27 = Self::__fma(qd[3], v10_11, Self::__fma(2.0, v10_7, -v10_13));
+        let v10_24 = Self::__fma((-0.182), v10_4, (-0.026) * v10_9);
+        let v10_27 = Self::__fma(
+            -(qd[3]),
+            v10_11,
+            Self::__fma(0.15, v10_13, (-0.3) * v10_7),
+        );
         let v10_28 = qd[0] * qd[0] * v10_s1;
         let v10_29 = v10_c1 * v10_28;
-        let v10_33 = 2.0 * qd[3];
-        let v10_35 = Self::__fma(
-            0.15,
+        let v10_32 = qd[4] * qd[3];
+        let v10_33 = Self::__fma(-(q[4]), v10_29, Self::__fma((-2.0), v10_32, -v10_27));
+        let v10_34 = Self::__fma(0.7, v10_33, 0.07 * v10_29);
+        let v10_35 = qd[3] * qd[3];
+        let v10_36 = Self::__fma(
+            1.3,
             v10_27,
-            Self::__fma(-(q[4]), v10_29, -(qd[4]) * v10_33),
+            Self::__fma(-(v10_4), v10_24, Self::__fma(0.182, v10_35, -v10_34)),
         );
-        let v10_36 = Self::__fma(9.999999999999998, v10_35, v10_29);
-        let v10_37 = qd[3] * qd[3];
-        let v10_38 = Self::__fma(
-            (-0.38461538461538464),
-            v10_36,
+        let v10_37 = Self::__fma(0.00364, v10_4, 0.00352 * v10_9);
+        let v10_39 = Self::__fma(0.0004, v10_4, 0.037 * qd[3]);
+        let v10_41 = Self::__fma(
+            0.05,
+            v10_34,
             Self::__fma(
-                (-1.0714285714285714),
-                v10_27,
-                Self::__fma(v10_4, v10_24, v10_37),
-            ),
-        );
-        let v10_39 = Self::__fma(1.034090909090909, v10_4, v10_9);
-        let v10_41 = Self::__fma(92.49999999999999, qd[3], v10_4);
-        let v10_43 = 0.12893772893772895 * qd[3];
-        let v10_45 = 0.014652014652014654 * v10_9;
-        let v10_47 = Self::__fma(
-            (-0.12820512820512822),
-            v10_36,
-            Self::__fma(
-                -(v10_45),
-                v10_41,
+                (-0.182),
+                v10_14,
                 Self::__fma(
-                    v10_43,
-                    v10_39,
+                    -(qd[3]),
+                    v10_37,
                     Self::__fma(
-                        (-1.372893772893773),
-                        v10_13,
-                        Self::__fma(0.13333333333333333, v10_5, v10_14),
+                        v10_9,
+                        v10_39,
+                        Self::__fma(0.03748, v10_13, (-0.00364) * v10_5),
                     ),
                 ),
             ),
         );
-        let v10_48 = Self::__fma((-15.384615384615385), v10_22, v10_38 - v10_47);
-        let v10_54 = qd[0] * v10_s50;
-        let v10_55 = qd[1] * v10_54;
-        let v10_58 = Self::__fma((-2.0), qd[1], v10_54);
-        let v10_59 = v10_54 * v10_58;
-        let v10_60 = qd[0] * qd[0] * v10_c50 * v10_c50;
-        let v10_61 = Self::__fma((-2.0), v10_55, v10_60) + v10_59;
-        let v10_62 = Self::__fma(0.06666666666666667, v10_54, qd[1]);
-        let v10_69 = qd[0] * v10_c50;
-        let v10_71 = Self::__fma(v10_c65, v10_69, -(v10_s65) * v10_54);
-        let v10_72 = self.m3 * v10_71 * v10_71;
-        let v10_75 = Self::__fma(v10_s65, v10_69, v10_c65 * v10_54);
-        let v10_76 = self.m3 * v10_75;
-        let v10_78 = qd[2] + qd[1];
-        let v10_79 = self.m3 * v10_78;
-        let v10_80 = Self::__fma((-0.09999999999999999), v10_76, v10_79);
-        let v10_83 = qd[1] * v10_69;
-        let v10_87 = Self::__fma(
+        let v10_42 = Self::__fma((-0.15), v10_36, Self::__fma((-0.3), v10_22, -v10_41));
+        let v10_48 = qd[0] * v10_s44;
+        let v10_49 = qd[1] * v10_48;
+        let v10_52 = Self::__fma((-0.15), v10_48, 0.3 * qd[1]);
+        let v10_53 = v10_48 * v10_52;
+        let v10_54 = qd[0] * qd[0] * v10_c44 * v10_c44;
+        let v10_55 = Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53));
+        let v10_56 = Self::__fma((-0.014), v10_48, (-0.21) * qd[1]);
+        let v10_63 = qd[0] * v10_c44;
+        let v10_65 = Self::__fma(v10_c59, v10_63, -(v10_s59) * v10_48);
+        let v10_66 = self.m3 * v10_65 * v10_65;
+        let v10_69 = Self::__fma(v10_s59, v10_63, v10_c59 * v10_48);
+        let v10_70 = self.m3 * v10_69;
+        let v10_72 = qd[2] + qd[1];
+        let v10_73 = self.m3 * v10_72;
+        let v10_74 = Self::__fma(0.01, v10_70, (-0.1) * v10_73);
+        let v10_76 = v10_72 * v10_69;
+        let v10_77 = qd[1] * v10_63;
+        let v10_81 = Self::__fma(
             -(qd[2]),
-            v10_75,
-            Self::__fma(-(v10_c65), v10_55, -(v10_s65) * v10_83),
+            v10_69,
+            Self::__fma(-(v10_c59), v10_49, -(v10_s59) * v10_77),
         );
-        let v10_88 = Self::__fma(
-            0.6,
-            v10_60 + v10_59,
-            Self::__fma(-(v10_78), v10_75, Self::__fma((-1.2), v10_55, v10_87)),
+        let v10_82 = Self::__fma(
+            0.25,
+            v10_76 - v10_81,
+            Self::__fma((-0.15), v10_54, Self::__fma(0.3, v10_49, v10_53)),
         );
-        let v10_89 = self.m3 * v10_88;
-        let v10_90 = self.m3 * v10_87;
-        let v10_91 = Self::__fma(
-            (-2.5),
-            v10_89,
+        let v10_83 = self.m3 * v10_82;
+        let v10_84 = self.m3 * v10_81;
+        let v10_85 = Self::__fma(
+            (-0.1),
+            v10_84,
+            Self::__fma(-(v10_69), v10_74, Self::__fma((-0.01), v10_66, -v10_83)),
+        );
+        let v10_86 = Self::__fma(
+            1.4,
+            v10_55,
             Self::__fma(
-                -(v10_75),
-                v10_80,
-                Self::__fma(0.09999999999999999, v10_72, v10_90),
+                v10_48,
+                v10_56,
+                Self::__fma((-0.014), v10_54, Self::__fma((-0.21), v10_49, -v10_85)),
             ),
         );
+        let v10_87 = Self::__fma(0.00314, v10_48, 0.0026 * qd[1]);
+        let v10_90 = v10_72 * v10_72;
         let v10_92 = Self::__fma(
-            (-0.4761904761904762),
-            v10_91,
-            Self::__fma(v10_54, v10_62, Self::__fma(0.06666666666666667, v10_60, v10_55))
-                + v10_61,
+            -(qd[1]),
+            v10_52,
+            Self::__fma((-0.3), v10_54, (-0.15) * v10_49),
         );
-        let v10_93 = Self::__fma(1.2076923076923078, v10_54, qd[1]);
-        let v10_98 = Self::__fma(-(qd[1]), v10_58, Self::__fma(2.0, v10_60, v10_55));
-        let v10_101 = qd[0] * qd[0] * v10_s50;
-        let v10_102 = v10_c50 * v10_101;
-        let v10_104 = 0.6 * v10_c65;
-        let v10_106 = 1.2 * v10_s65;
-        let v10_108 = Self::__fma(
-            v10_104,
-            v10_98,
-            Self::__fma(
-                v10_71,
-                v10_71,
-                Self::__fma(-(v10_106), v10_102, v10_78 * v10_78),
-            ),
+        let v10_94 = v10_65 * v10_65;
+        let v10_95 = qd[0] * qd[0] * v10_s44;
+        let v10_96 = v10_c44 * v10_95;
+        let v10_97 = v10_s59 * v10_96;
+        let v10_98 = Self::__fma(
+            v10_c59,
+            v10_92,
+            Self::__fma((-0.25), v10_94, Self::__fma(0.3, v10_97, (-0.25) * v10_90)),
         );
-        let v10_109 = self.m3 * v10_108;
-        let v10_110 = Self::__fma(
-            (-2.5),
-            v10_109,
-            Self::__fma(
-                (-0.09999999999999999),
-                v10_90,
-                Self::__fma(v10_78, v10_80, v10_72),
-            ),
+        let v10_99 = self.m3 * v10_98;
+        let v10_100 = Self::__fma(
+            (-0.01),
+            v10_84,
+            Self::__fma(-(v10_72), v10_74, Self::__fma(0.1, v10_66, v10_99)),
         );
-        let v10_112 = v10_71 * v10_75;
-        let v10_117 = Self::__fma(
+        let v10_102 = v10_65 * v10_69;
+        let v10_103 = self.m3 * v10_102;
+        let v10_107 = Self::__fma(
             qd[2],
-            v10_71,
-            Self::__fma(v10_c65, v10_83, -(v10_s65) * v10_55),
+            v10_65,
+            Self::__fma(v10_c59, v10_77, -(v10_s59) * v10_49),
         );
-        let v10_118 = self.m3 * v10_117;
-        let v10_122 = 2.0 * v10_c65;
-        let v10_124 = Self::__fma(
-            v10_s65,
-            v10_98,
-            Self::__fma(1.6666666666666667, v10_112, v10_122 * v10_102),
+        let v10_108 = self.m3 * v10_107;
+        let v10_111 = v10_c59 * v10_96;
+        let v10_112 = Self::__fma(
+            -(v10_s59),
+            v10_92,
+            Self::__fma(0.25, v10_102, 0.3 * v10_111),
         );
-        let v10_125 = self.m3 * v10_124;
-        let v10_126 = v10_78 * v10_71;
-        let v10_128 = 10.0 * self.m3;
-        let v10_130 = Self::__fma(
-            (-15.0),
-            v10_125,
-            Self::__fma(self.m3, v10_126, Self::__fma(v10_128, v10_112, -v10_118)),
+        let v10_113 = self.m3 * v10_112;
+        let v10_114 = v10_72 * v10_65;
+        let v10_115 = self.m3 * v10_114;
+        let v10_116 = Self::__fma(
+            0.01,
+            v10_108 - v10_115,
+            Self::__fma((-0.1), v10_103, v10_113),
         );
-        let v10_133 = 0.4761904761904762 * v10_c65;
-        let v10_135 = 0.04761904761904762 * v10_s65;
-        let v10_137 = Self::__fma(
-            -(v10_135),
-            v10_130,
+        let v10_119 = Self::__fma(
+            v10_c59,
+            v10_100,
             Self::__fma(
-                -(v10_133),
-                v10_110,
+                -(v10_s59),
+                v10_116,
                 Self::__fma(
-                    -(qd[1]),
-                    v10_62,
-                    Self::__fma(0.06666666666666667, v10_55, v10_98) - v10_60,
-                ),
-            ),
-        );
-        let v10_138 = 0.8 + self.m3;
-        let v10_140 = 10.0 * v10_78;
-        let v10_142 = Self::__fma(-(v10_138), v10_140, v10_76);
-        let v10_144 = 20.0 + self.m3;
-        let v10_146 = 0.7920792079207921 + self.m3;
-        let v10_148 = 0.1 * v10_117;
-        let v10_150 = 10.1 * v10_146;
-        let v10_152 = Self::__fma(
-            (-1.5),
-            v10_125,
-            Self::__fma(
-                -(v10_144),
-                v10_148,
-                Self::__fma(v10_71, v10_142, v10_150 * v10_126),
-            ),
-        );
-        let v10_156 = 0.1 * v10_75;
-        let v10_158 = Self::__fma(-(v10_144), v10_156, v10_79);
-        let v10_162 = Self::__fma(
-            25.0,
-            v10_91,
-            Self::__fma(
-                25.0,
-                v10_89,
-                Self::__fma(
-                    (-2.5),
-                    v10_109,
+                    1.4,
+                    v10_92,
                     Self::__fma(
-                        -(v10_75),
-                        v10_142,
-                        Self::__fma(v10_78, v10_158, -(v10_150) * v10_87),
+                        -(qd[1]),
+                        v10_56,
+                        Self::__fma(0.21, v10_54, (-0.014) * v10_49),
                     ),
                 ),
             ),
         );
-        let v10_164 = Self::__fma(16.73076923076923, qd[1], v10_54);
-        let v10_166 = 0.0026 * qd[1];
-        let v10_168 = 0.001 * v10_s65;
-        let v10_170 = 0.001 * v10_c65;
-        let v10_172 = 0.0026 * v10_54;
-        let v10_174 = Self::__fma(
-            -(v10_170),
-            v10_162,
+        let v10_120 = Self::__fma(0.01, self.m3, 0.008);
+        let v10_122 = Self::__fma(0.001, v10_70, -(v10_72) * v10_120);
+        let v10_124 = Self::__fma(0.0001, self.m3, 0.002);
+        let v10_126 = Self::__fma(0.0101, self.m3, 0.008);
+        let v10_128 = Self::__fma(
+            0.01,
+            v10_113,
             Self::__fma(
-                0.063,
-                v10_92,
+                v10_124,
+                v10_107,
+                Self::__fma(-(v10_65), v10_122, -(v10_126) * v10_114),
+            ),
+        );
+        let v10_132 = Self::__fma(v10_124, v10_69, (-0.001) * v10_73);
+        let v10_135 = Self::__fma(
+            0.25,
+            v10_85,
+            Self::__fma(
+                0.1,
+                v10_83,
                 Self::__fma(
-                    (-0.0315),
-                    v10_137,
+                    (-0.01),
+                    v10_99,
                     Self::__fma(
-                        -(v10_168),
-                        v10_152,
+                        v10_69,
+                        v10_122,
+                        Self::__fma(v10_126, v10_81, v10_72 * v10_132),
+                    ),
+                ),
+            ),
+        );
+        let v10_137 = Self::__fma(0.0026, v10_48, 0.0435 * qd[1]);
+        let v10_139 = Self::__fma(
+            (-0.3),
+            v10_86,
+            Self::__fma(
+                v10_c59,
+                v10_135,
+                Self::__fma(
+                    0.15,
+                    v10_119,
+                    Self::__fma(
+                        v10_s59,
+                        v10_128,
                         Self::__fma(
-                            (-0.0021),
-                            v10_98,
+                            0.21,
+                            v10_55,
                             Self::__fma(
-                                (-0.0315),
-                                v10_61,
+                                0.014,
+                                v10_92,
                                 Self::__fma(
-                                    -(v10_172),
-                                    v10_164,
-                                    Self::__fma(v10_166, v10_93, (-0.04364) * v10_55),
+                                    -(v10_48),
+                                    v10_137,
+                                    Self::__fma(qd[1], v10_87, (-0.04364) * v10_49),
                                 ),
                             ),
                         ),
@@ -2808,148 +2759,125 @@ impl Tree5 {
                 ),
             ),
         );
-        let v10_179 = 10.0 * v10_s65;
-        let v10_181 = Self::__fma(
-            v10_c65,
-            v10_130,
-            Self::__fma(-(v10_179), v10_110, (-21.0) * v10_102),
+        let v10_144 = Self::__fma(
+            v10_s59,
+            v10_100,
+            Self::__fma(v10_c59, v10_116, 0.21 * v10_96),
         );
-        let v10_187 = 0.0026 * v10_69;
-        let v10_190 = Self::__fma(
-            v10_168,
-            v10_162,
+        let v10_149 = Self::__fma(
+            -(v10_s59),
+            v10_135,
             Self::__fma(
-                0.0015,
-                v10_181,
+                (-0.15),
+                v10_144,
                 Self::__fma(
-                    -(v10_170),
-                    v10_152,
+                    v10_c59,
+                    v10_128,
                     Self::__fma(
-                        v10_187,
-                        v10_164,
-                        Self::__fma((-0.0405), v10_83, (-0.0042) * v10_102),
+                        v10_63,
+                        v10_137,
+                        Self::__fma((-0.0405), v10_77, (-0.0042) * v10_96),
                     ),
                 ),
             ),
         );
-        let v10_192 = Self::__fma(
-            91.19999999999999,
+        let v10_151 = Self::__fma(
+            0.03648,
             v10_4,
-            Self::__fma(9.1, v10_9, qd[3]),
+            Self::__fma(0.00364, v10_9, 0.0004 * qd[3]),
         );
-        let v10_195 = Self::__fma(0.10000000000000002, v10_5, v10_21);
-        let v10_199 = Self::__fma(
+        let v10_154 = Self::__fma(0.7, v10_21, (-0.14) * v10_5);
+        let v10_158 = Self::__fma(
             -(q[4]),
             v10_17,
             Self::__fma(0.3, v10_29, -(q[4] * qd[3]) * qd[3]),
         );
-        let v10_200 = Self::__fma(0.7, v10_199, 0.07 * (v10_37 + v10_17));
-        let v10_201 = Self::__fma(
+        let v10_159 = Self::__fma(0.7, v10_158, 0.07 * (v10_35 + v10_17));
+        let v10_160 = Self::__fma(
             q[4],
-            v10_195,
-            Self::__fma(
-                (-0.10000000000000002),
-                v10_21,
-                Self::__fma(
-                    0.03571428571428572,
-                    v10_200,
-                    (-0.015000000000000001) * v10_5,
-                ),
-            ),
+            v10_154,
+            Self::__fma((-0.07), v10_21, Self::__fma((-0.05), v10_159, 0.021 * v10_5)),
         );
-        let v10_203 = Self::__fma(
-            (-3.846153846153846),
-            v10_199,
+        let v10_162 = Self::__fma(
+            0.7,
+            v10_158,
             Self::__fma(
                 v10_9,
                 v10_24,
+                Self::__fma(0.07, v10_17, Self::__fma(0.39, v10_29, 0.044 * v10_35)),
+            ),
+        );
+        let v10_163 = Self::__fma(
+            (-0.15),
+            v10_162,
+            Self::__fma(
+                (-0.026),
+                v10_14,
                 Self::__fma(
-                    (-0.38461538461538464),
-                    v10_17,
+                    qd[3],
+                    v10_151,
                     Self::__fma(
-                        (-2.142857142857143),
-                        v10_29,
-                        (-0.24175824175824176) * v10_37,
+                        -(v10_4),
+                        v10_39,
+                        Self::__fma(0.00364, v10_13, (-0.00352) * v10_5),
                     ),
                 ),
             ),
-        );
-        let v10_204 = Self::__fma(
-            (-3499.9999999999995),
-            v10_201,
+        ) - v10_160;
+        let v10_165 = Self::__fma(
+            v10_c44,
+            v10_139,
             Self::__fma(
-                (-68.24999999999999),
-                v10_203,
-                Self::__fma(
-                    9.749999999999998,
-                    v10_14,
-                    Self::__fma(
-                        -(qd[3]),
-                        v10_192,
-                        Self::__fma(
-                            v10_4,
-                            v10_41,
-                            Self::__fma((-9.1), v10_13, 8.8 * v10_5),
-                        ),
-                    ),
-                ),
+                v10_s44,
+                v10_149,
+                Self::__fma(-(v10_s1), v10_42, v10_c1 * v10_163),
             ),
         );
-        let v10_206 = 0.027299999999999998 * v10_s1;
-        let v10_208 = 0.0004 * v10_c1;
-        let v10_210 = Self::__fma(
-            v10_c50,
-            v10_174,
-            Self::__fma(
-                v10_s50,
-                v10_190,
-                Self::__fma(v10_206, v10_48, -(v10_208) * v10_204),
-            ),
-        );
-        let v10_215 = Self::__fma(
-            (-15.0),
-            v10_125,
-            Self::__fma(v10_71, v10_158, Self::__fma(v10_150, v10_112, -v10_118)),
-        );
-        let v10_217 = Self::__fma(
-            (-0.003),
-            v10_181,
+        let v10_169 = Self::__fma(
+            0.1,
+            v10_113,
             Self::__fma(
                 0.001,
-                v10_215,
+                v10_108,
+                Self::__fma(v10_65, v10_132, -(v10_126) * v10_102),
+            ),
+        );
+        let v10_170 = Self::__fma(
+            0.3,
+            v10_144,
+            Self::__fma(
+                0.25,
+                v10_116,
                 Self::__fma(
-                    (-0.0025),
-                    v10_130,
+                    -(v10_63),
+                    v10_87,
                     Self::__fma(
-                        -(v10_187),
-                        v10_93,
-                        Self::__fma(0.0026, v10_83, (-0.01936) * v10_102),
+                        0.0026,
+                        v10_77,
+                        Self::__fma((-0.01936), v10_96, -v10_169),
                     ),
                 ),
             ),
         );
-        let v10_218 = Self::__fma(0.001, v10_215, (-0.0025) * v10_130);
-        let v10_222 = 0.00352 * v10_4;
-        let v10_224 = 0.0004 * v10_9;
-        let v10_226 = 0.07 * q[4];
-        let v10_228 = Self::__fma(
-            -(v10_226),
-            v10_36,
+        let v10_171 = Self::__fma(0.25, v10_116, -v10_169);
+        let v10_175 = Self::__fma(
+            -(q[4]),
+            v10_34,
             Self::__fma(
-                0.054599999999999996,
-                v10_203,
+                0.07,
+                v10_33,
                 Self::__fma(
-                    0.07,
-                    v10_35,
+                    (-0.3),
+                    v10_162,
                     Self::__fma(
-                        (-0.0039),
+                        0.026,
                         v10_27,
                         Self::__fma(
-                            -(v10_224),
-                            v10_192,
+                            -(v10_9),
+                            v10_151,
                             Self::__fma(
-                                v10_222,
-                                v10_39,
+                                v10_4,
+                                v10_37,
                                 Self::__fma(0.0004, v10_13, 0.0646 * v10_29),
                             ),
                         ),
@@ -2961,11 +2889,11 @@ impl Tree5 {
             f64,
             5,
         >>::from([
-            v10_210,
-            ::core::hint::black_box(v10_217),
-            v10_218,
-            ::core::hint::black_box(v10_228),
-            v10_200,
+            v10_165,
+            ::core::hint::black_box(v10_170),
+            v10_171,
+            ::core::hint::black_box(v10_175),
+            v10_159,
         ])
     }
     /// The Slotine–Li regressor Y_r(q, q̇, q̇_r, q̈_r), 5 × 2, with Y_r·Π = B(q)q̈_r + C(q, q̇)q̇_r + g(q) + friction(q̇)
@@ -3830,40 +3758,44 @@ impl Tree5 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 16 multiplications, 13 additions, 3 trigonometric calls.
+    /// Operations: 19 multiplications, 13 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s2, v15_s5, v15_s13, _], [v15_c2, v15_c5, v15_c13, _]) = Self::__sin_cos4([
+        let ([v15_s10, v15_s16, v15_s2, _], [v15_c10, v15_c16, v15_c2, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v15_10 = Self::__fma(v15_s2, v15_c5, v15_c2 * v15_s5);
-        let v15_11 = Self::__fma(0.15, v15_10, Self::__fma(0.3, v15_s2, 0.4));
-        let v15_18 = 3.3333333333333335 * v15_s13;
-        let v15_20 = Self::__fma(
-            q[4],
-            v15_18,
-            Self::__fma((-0.33333333333333337), v15_s13, 1.3333333333333335) + v15_c13,
+        let v15_1337 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
+        let v15_3170 = Self::__fma(0.15, v15_1337, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_3172 = Self::__fma(
+            0.3,
+            v15_c2,
+            Self::__fma((-0.1), v15_s2, Self::__fma(q[4], v15_s2, 0.4)),
         );
-        let v15_22 = 2.666666666666667 + v15_s2;
-        let v15_24 = Self::__fma(8.0, v15_c13, 20.0 + v15_s13);
-        let v15_26 = 0.21 * self.g;
-        let v15_29 = 0.026000000000000002 * self.g;
-        let v15_31 = Self::__fma(
-            self.m3 * self.g,
-            v15_11,
+        let v15_3173 = self.g * v15_3172;
+        let v15_3174 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_3175 = self.g * v15_3174;
+        let v15_3176 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_3177 = self.g * v15_3176;
+        let v15_3178 = Self::__fma(
+            0.7,
+            v15_3173,
             Self::__fma(
-                v15_26,
-                v15_20,
-                Self::__fma(v15_29, v15_24, Self::__fma(v15_26, v15_22, 0.9 * self.g)),
+                1.3,
+                v15_3177,
+                Self::__fma(
+                    self.m3 * self.g,
+                    v15_3170,
+                    Self::__fma(1.4, v15_3175, 0.9 * self.g),
+                ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_31])
+        <::nalgebra::SVector<f64, 1>>::from([v15_3178])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

@@ -1435,7 +1435,7 @@ impl Ur5 {
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3R, mx3, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4R, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5R, Izz5R, mx5, my5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6).
     ///
-    /// Operations: 646 multiplications, 428 additions, 5 trigonometric calls.
+    /// Operations: 652 multiplications, 428 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1445,7 +1445,7 @@ impl Ur5 {
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
         let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
         let (v4_s1, v4_c1) = Self::__sin_cos_in(q[1], v4_within);
-        let ([v4_s61, v4_s203, v4_s396, v4_s670], [v4_c61, v4_c203, v4_c396, v4_c670]) = Self::__sin_cos4_in(
+        let ([v4_s59, v4_s201, v4_s394, v4_s666], [v4_c59, v4_c201, v4_c394, v4_c666]) = Self::__sin_cos4_in(
             [q[2], q[3], q[4], q[5]],
             v4_within,
         );
@@ -1480,618 +1480,609 @@ impl Ur5 {
         let v4_45 = -(v4_44);
         let v4_48 = -v4_17 - v4_38;
         let v4_50 = Self::__fma(v4_s1, v4_48, -(v4_c1) * v4_23);
-        let v4_52 = 0.13585 * v4_s1;
-        let v4_54 = Self::__fma(0.13585, v4_50, qd[0] * qd[0] * v4_52);
-        let v4_56 = -v4_17 - v4_16;
-        let v4_58 = Self::__fma(-(v4_c1), v4_56, v4_43);
-        let v4_60 = Self::__fma(0.13585, v4_58, (-0.13585) * v4_20);
-        let v4_66 = Self::__fma(-(v4_s61), v4_6, v4_c61 * v4_28);
-        let v4_67 = -v4_66;
-        let v4_69 = qd[2] + qd[1];
-        let v4_71 = v4_69 * v4_67;
-        let v4_72 = v4_s61 * v4_71;
-        let v4_75 = Self::__fma(v4_c61, v4_6, v4_s61 * v4_28);
-        let v4_79 = Self::__fma(v4_s61, v4_31, v4_c61 * v4_12);
-        let v4_80 = Self::__fma(qd[2], v4_75, v4_79);
-        let v4_83 = Self::__fma(v4_c61, v4_80, -v4_72);
-        let v4_86 = v4_c61 * v4_71;
-        let v4_87 = Self::__fma(v4_s61, v4_80, v4_86);
-        let v4_89 = Self::__fma(-(v4_s1), v4_87, v4_c1 * v4_83);
-        let v4_90 = -(v4_89);
-        let v4_91 = v4_75 * v4_67;
-        let v4_94 = qdd[1] + qdd[2];
-        let v4_95 = v4_94 + v4_91;
-        let v4_98 = v4_69 * v4_69;
-        let v4_99 = v4_67 * v4_67;
-        let v4_100 = v4_99 - v4_98;
-        let v4_102 = Self::__fma(v4_s61, v4_100, v4_c61 * v4_95);
-        let v4_106 = Self::__fma(v4_s61, v4_95, -(v4_c61) * v4_100);
-        let v4_108 = Self::__fma(-(v4_s1), v4_106, v4_c1 * v4_102);
-        let v4_109 = -(v4_108);
-        let v4_113 = Self::__fma(
+        let v4_51 = qd[0] * qd[0] * v4_s1;
+        let v4_52 = Self::__fma(0.13585, v4_50, 0.13585 * v4_51);
+        let v4_54 = -v4_17 - v4_16;
+        let v4_56 = Self::__fma(-(v4_c1), v4_54, v4_43);
+        let v4_58 = Self::__fma(0.13585, v4_56, (-0.13585) * v4_20);
+        let v4_64 = Self::__fma(-(v4_s59), v4_6, v4_c59 * v4_28);
+        let v4_65 = -v4_64;
+        let v4_67 = qd[2] + qd[1];
+        let v4_69 = v4_67 * v4_65;
+        let v4_70 = v4_s59 * v4_69;
+        let v4_73 = Self::__fma(v4_c59, v4_6, v4_s59 * v4_28);
+        let v4_77 = Self::__fma(v4_s59, v4_31, v4_c59 * v4_12);
+        let v4_78 = Self::__fma(qd[2], v4_73, v4_77);
+        let v4_81 = Self::__fma(v4_c59, v4_78, -v4_70);
+        let v4_84 = v4_c59 * v4_69;
+        let v4_85 = Self::__fma(v4_s59, v4_78, v4_84);
+        let v4_87 = Self::__fma(-(v4_s1), v4_85, v4_c1 * v4_81);
+        let v4_88 = -(v4_87);
+        let v4_89 = v4_73 * v4_65;
+        let v4_92 = qdd[1] + qdd[2];
+        let v4_93 = v4_92 + v4_89;
+        let v4_96 = v4_67 * v4_67;
+        let v4_97 = v4_65 * v4_65;
+        let v4_98 = v4_97 - v4_96;
+        let v4_100 = Self::__fma(v4_s59, v4_98, v4_c59 * v4_93);
+        let v4_104 = Self::__fma(v4_s59, v4_93, -(v4_c59) * v4_98);
+        let v4_106 = Self::__fma(-(v4_s1), v4_104, v4_c1 * v4_100);
+        let v4_107 = -(v4_106);
+        let v4_111 = Self::__fma(
             -(qd[2]),
-            v4_67,
-            Self::__fma(-(v4_s61), v4_12, v4_c61 * v4_31),
+            v4_65,
+            Self::__fma(-(v4_s59), v4_12, v4_c59 * v4_31),
         );
-        let v4_115 = v4_71 - v4_113;
-        let v4_117 = v4_69 * v4_75;
-        let v4_119 = v4_117 + v4_80;
-        let v4_122 = Self::__fma(v4_s61, v4_119, v4_c61 * v4_115);
-        let v4_126 = Self::__fma(v4_s61, v4_115, -(v4_c61) * v4_119);
-        let v4_128 = Self::__fma(-(v4_s1), v4_126, v4_c1 * v4_122);
-        let v4_129 = -(v4_128);
-        let v4_130 = v4_75 * v4_75;
-        let v4_131 = v4_98 - v4_130;
-        let v4_133 = v4_94 - v4_91;
-        let v4_135 = Self::__fma(-(v4_c61), v4_133, v4_s61 * v4_131);
-        let v4_139 = Self::__fma(v4_s61, v4_133, v4_c61 * v4_131);
-        let v4_141 = Self::__fma(v4_c1, v4_139, -(v4_s1) * v4_135);
-        let v4_142 = -(v4_141);
-        let v4_143 = -v4_95;
-        let v4_145 = -v4_69;
-        let v4_147 = Self::__fma(v4_69, v4_145, -v4_130);
-        let v4_149 = Self::__fma(v4_c61, v4_147, v4_s61 * v4_143);
-        let v4_151 = Self::__fma((-3.5505430242272347), qd[1], v4_6);
-        let v4_152 = v4_6 * v4_151;
-        let v4_153 = qd[0] * qd[0];
-        let v4_154 = Self::__fma(
-            (-0.2816470588235294),
-            v4_16 + v4_152,
-            Self::__fma(0.3196470588235294, v4_153, v4_12),
-        );
-        let v4_156 = Self::__fma((-0.2816470588235294), v4_149, v4_c61 * v4_154);
-        let v4_161 = Self::__fma(v4_s61, v4_147, -(v4_c61) * v4_143);
-        let v4_163 = Self::__fma(-(v4_145), v4_67, -v4_113);
-        let v4_164 = Self::__fma(
-            (-0.2816470588235294),
-            v4_161,
-            Self::__fma(v4_s61, v4_154, v4_163),
-        );
-        let v4_166 = Self::__fma(v4_c1, v4_164, v4_s1 * v4_156);
-        let v4_169 = Self::__fma(v4_c1, v4_161, v4_s1 * v4_149);
-        let v4_170 = Self::__fma(0.425, v4_166, 0.13585 * v4_169);
-        let v4_172 = Self::__fma(v4_s61, v4_117, -v4_86);
-        let v4_175 = Self::__fma(v4_c61, v4_117, v4_72);
-        let v4_177 = Self::__fma(-(v4_s1), v4_172, v4_c1 * v4_175);
-        let v4_178 = -(v4_177);
-        let v4_181 = Self::__fma(v4_66, v4_67, -v4_98);
-        let v4_184 = Self::__fma(v4_75, v4_66, v4_94);
-        let v4_186 = Self::__fma(-(v4_c61), v4_181, v4_s61 * v4_184);
-        let v4_190 = Self::__fma(v4_s61, v4_181, v4_c61 * v4_184);
-        let v4_192 = Self::__fma(v4_s1, v4_190, v4_c1 * v4_186);
-        let v4_193 = Self::__fma(
-            (-3.5505430242272347),
+        let v4_113 = v4_69 - v4_111;
+        let v4_115 = v4_67 * v4_73;
+        let v4_117 = v4_115 + v4_78;
+        let v4_120 = Self::__fma(v4_s59, v4_117, v4_c59 * v4_113);
+        let v4_124 = Self::__fma(v4_s59, v4_113, -(v4_c59) * v4_117);
+        let v4_126 = Self::__fma(-(v4_s1), v4_124, v4_c1 * v4_120);
+        let v4_127 = -(v4_126);
+        let v4_128 = v4_73 * v4_73;
+        let v4_129 = v4_96 - v4_128;
+        let v4_131 = v4_92 - v4_89;
+        let v4_133 = Self::__fma(-(v4_c59), v4_131, v4_s59 * v4_129);
+        let v4_137 = Self::__fma(v4_s59, v4_131, v4_c59 * v4_129);
+        let v4_139 = Self::__fma(v4_c1, v4_137, -(v4_s1) * v4_133);
+        let v4_140 = -(v4_139);
+        let v4_141 = -v4_93;
+        let v4_143 = -v4_67;
+        let v4_145 = Self::__fma(v4_67, v4_143, -v4_128);
+        let v4_147 = Self::__fma(v4_c59, v4_145, v4_s59 * v4_141);
+        let v4_149 = Self::__fma((-0.1197), v4_6, 0.425 * qd[1]);
+        let v4_150 = v4_6 * v4_149;
+        let v4_151 = qd[0] * qd[0];
+        let v4_152 = Self::__fma(
+            (-0.425),
             v4_12,
-            Self::__fma((-1.1349206349206349), v4_153, v4_16),
-        ) + v4_152;
-        let v4_195 = Self::__fma(v4_s61, v4_193, v4_190);
-        let v4_198 = -v4_119;
-        let v4_199 = Self::__fma(
-            3.5505430242272347,
-            v4_198,
-            Self::__fma(v4_c61, v4_193, -v4_186),
+            Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
         );
-        let v4_201 = Self::__fma(v4_c1, v4_199, -(v4_s1) * v4_195);
-        let v4_202 = Self::__fma(0.1197, v4_201, 0.13585 * v4_192);
-        let v4_206 = qd[3] + v4_69;
-        let v4_211 = Self::__fma(v4_s203, v4_67, -(v4_c203) * v4_75);
-        let v4_212 = -v4_211;
-        let v4_213 = v4_206 * v4_212;
-        let v4_214 = v4_s203 * v4_213;
-        let v4_217 = Self::__fma(-(v4_c203), v4_67, -(v4_s203) * v4_75);
-        let v4_221 = Self::__fma(-(v4_s203), v4_80, v4_c203 * v4_113);
-        let v4_222 = Self::__fma(qd[3], v4_217, v4_221);
-        let v4_225 = Self::__fma(v4_c203, v4_222, -v4_214);
-        let v4_228 = v4_c203 * v4_213;
-        let v4_229 = Self::__fma(v4_s203, v4_222, v4_228);
-        let v4_231 = Self::__fma(-(v4_c61), v4_229, -(v4_s61) * v4_225);
-        let v4_235 = Self::__fma(-(v4_s61), v4_229, v4_c61 * v4_225);
-        let v4_237 = Self::__fma(-(v4_s1), v4_235, v4_c1 * v4_231);
-        let v4_238 = -(v4_237);
-        let v4_239 = v4_212 * v4_212;
-        let v4_240 = v4_206 * v4_206;
-        let v4_241 = v4_239 - v4_240;
-        let v4_243 = v4_217 * v4_212;
-        let v4_246 = qdd[3] + v4_94;
-        let v4_247 = v4_246 + v4_243;
-        let v4_250 = Self::__fma(v4_s203, v4_247, -(v4_c203) * v4_241);
-        let v4_254 = Self::__fma(v4_c203, v4_247, v4_s203 * v4_241);
-        let v4_256 = Self::__fma(v4_c61, v4_254, -(v4_s61) * v4_250);
-        let v4_260 = Self::__fma(-(v4_s61), v4_254, -(v4_c61) * v4_250);
-        let v4_262 = Self::__fma(v4_c1, v4_260, -(v4_s1) * v4_256);
-        let v4_263 = -(v4_262);
-        let v4_267 = Self::__fma(
-            -(v4_s203),
-            v4_113,
-            Self::__fma(-(v4_c203), v4_80, -(qd[3]) * v4_212),
+        let v4_154 = Self::__fma(0.1197, v4_147, v4_c59 * v4_152);
+        let v4_159 = Self::__fma(v4_s59, v4_145, -(v4_c59) * v4_141);
+        let v4_161 = Self::__fma(-(v4_143), v4_65, -v4_111);
+        let v4_162 = Self::__fma(
+            (-0.425),
+            v4_161,
+            Self::__fma(0.1197, v4_159, v4_s59 * v4_152),
         );
-        let v4_269 = v4_213 - v4_267;
-        let v4_271 = v4_206 * v4_217;
-        let v4_273 = v4_271 + v4_222;
-        let v4_276 = Self::__fma(-(v4_c203), v4_273, v4_s203 * v4_269);
-        let v4_280 = Self::__fma(v4_s203, v4_273, v4_c203 * v4_269);
-        let v4_282 = Self::__fma(-(v4_s61), v4_280, -(v4_c61) * v4_276);
-        let v4_286 = Self::__fma(-(v4_s61), v4_276, v4_c61 * v4_280);
-        let v4_288 = Self::__fma(-(v4_s1), v4_286, v4_c1 * v4_282);
-        let v4_289 = -(v4_288);
-        let v4_290 = v4_246 - v4_243;
-        let v4_292 = v4_217 * v4_217;
-        let v4_293 = v4_240 - v4_292;
-        let v4_295 = Self::__fma(v4_s203, v4_290, v4_c203 * v4_293);
-        let v4_299 = Self::__fma(-(v4_c203), v4_290, v4_s203 * v4_293);
-        let v4_301 = Self::__fma(-(v4_c61), v4_299, -(v4_s61) * v4_295);
-        let v4_305 = Self::__fma(v4_c61, v4_295, -(v4_s61) * v4_299);
-        let v4_307 = Self::__fma(-(v4_s1), v4_305, v4_c1 * v4_301);
-        let v4_308 = -(v4_307);
-        let v4_309 = v4_117 + v4_80;
-        let v4_310 = Self::__fma(
-            0.9229411764705883,
-            v4_309,
+        let v4_164 = Self::__fma(v4_c1, v4_162, v4_s1 * v4_154);
+        let v4_167 = Self::__fma(v4_c1, v4_159, v4_s1 * v4_147);
+        let v4_168 = Self::__fma(0.13585, v4_167, -v4_164);
+        let v4_170 = Self::__fma(v4_s59, v4_115, -v4_84);
+        let v4_173 = Self::__fma(v4_c59, v4_115, v4_70);
+        let v4_175 = Self::__fma(-(v4_s1), v4_170, v4_c1 * v4_173);
+        let v4_176 = -(v4_175);
+        let v4_179 = Self::__fma(v4_64, v4_65, -v4_96);
+        let v4_182 = Self::__fma(v4_73, v4_64, v4_92);
+        let v4_184 = Self::__fma(-(v4_c59), v4_179, v4_s59 * v4_182);
+        let v4_188 = Self::__fma(v4_s59, v4_179, v4_c59 * v4_182);
+        let v4_190 = Self::__fma(v4_s1, v4_188, v4_c1 * v4_184);
+        let v4_191 = Self::__fma(
+            0.425,
+            v4_12,
+            Self::__fma((-0.1197), v4_16, Self::__fma(0.13585, v4_151, v4_150)),
+        );
+        let v4_193 = Self::__fma(-(v4_s59), v4_191, 0.1197 * v4_188);
+        let v4_196 = -v4_117;
+        let v4_197 = Self::__fma(
+            (-0.425),
+            v4_196,
+            Self::__fma(v4_c59, v4_191, 0.1197 * v4_184),
+        );
+        let v4_199 = Self::__fma(v4_c1, v4_197, v4_s1 * v4_193);
+        let v4_200 = Self::__fma(0.13585, v4_190, -v4_199);
+        let v4_204 = qd[3] + v4_67;
+        let v4_209 = Self::__fma(v4_s201, v4_65, -(v4_c201) * v4_73);
+        let v4_210 = -v4_209;
+        let v4_211 = v4_204 * v4_210;
+        let v4_212 = v4_s201 * v4_211;
+        let v4_215 = Self::__fma(-(v4_c201), v4_65, -(v4_s201) * v4_73);
+        let v4_219 = Self::__fma(-(v4_s201), v4_78, v4_c201 * v4_111);
+        let v4_220 = Self::__fma(qd[3], v4_215, v4_219);
+        let v4_223 = Self::__fma(v4_c201, v4_220, -v4_212);
+        let v4_226 = v4_c201 * v4_211;
+        let v4_227 = Self::__fma(v4_s201, v4_220, v4_226);
+        let v4_229 = Self::__fma(-(v4_c59), v4_227, -(v4_s59) * v4_223);
+        let v4_233 = Self::__fma(-(v4_s59), v4_227, v4_c59 * v4_223);
+        let v4_235 = Self::__fma(-(v4_s1), v4_233, v4_c1 * v4_229);
+        let v4_236 = -(v4_235);
+        let v4_237 = v4_210 * v4_210;
+        let v4_238 = v4_204 * v4_204;
+        let v4_239 = v4_237 - v4_238;
+        let v4_241 = v4_215 * v4_210;
+        let v4_244 = qdd[3] + v4_92;
+        let v4_245 = v4_244 + v4_241;
+        let v4_248 = Self::__fma(v4_s201, v4_245, -(v4_c201) * v4_239);
+        let v4_252 = Self::__fma(v4_c201, v4_245, v4_s201 * v4_239);
+        let v4_254 = Self::__fma(v4_c59, v4_252, -(v4_s59) * v4_248);
+        let v4_258 = Self::__fma(-(v4_s59), v4_252, -(v4_c59) * v4_248);
+        let v4_260 = Self::__fma(v4_c1, v4_258, -(v4_s1) * v4_254);
+        let v4_261 = -(v4_260);
+        let v4_265 = Self::__fma(
+            -(v4_s201),
+            v4_111,
+            Self::__fma(-(v4_c201), v4_78, -(qd[3]) * v4_210),
+        );
+        let v4_267 = v4_211 - v4_265;
+        let v4_269 = v4_204 * v4_215;
+        let v4_271 = v4_269 + v4_220;
+        let v4_274 = Self::__fma(-(v4_c201), v4_271, v4_s201 * v4_267);
+        let v4_278 = Self::__fma(v4_s201, v4_271, v4_c201 * v4_267);
+        let v4_280 = Self::__fma(-(v4_s59), v4_278, -(v4_c59) * v4_274);
+        let v4_284 = Self::__fma(-(v4_s59), v4_274, v4_c59 * v4_278);
+        let v4_286 = Self::__fma(-(v4_s1), v4_284, v4_c1 * v4_280);
+        let v4_287 = -(v4_286);
+        let v4_288 = v4_244 - v4_241;
+        let v4_290 = v4_215 * v4_215;
+        let v4_291 = v4_238 - v4_290;
+        let v4_293 = Self::__fma(v4_s201, v4_288, v4_c201 * v4_291);
+        let v4_297 = Self::__fma(-(v4_c201), v4_288, v4_s201 * v4_291);
+        let v4_299 = Self::__fma(-(v4_c59), v4_297, -(v4_s59) * v4_293);
+        let v4_303 = Self::__fma(v4_c59, v4_293, -(v4_s59) * v4_297);
+        let v4_305 = Self::__fma(-(v4_s1), v4_303, v4_c1 * v4_299);
+        let v4_306 = -(v4_305);
+        let v4_307 = v4_115 + v4_78;
+        let v4_308 = Self::__fma(
+            (-0.39225),
+            v4_307,
             Self::__fma(
-                (-0.2816470588235294),
-                v4_16 + v4_152,
-                Self::__fma(0.3196470588235294, v4_153, v4_12),
-            ),
-        );
-        let v4_311 = v4_s203 * v4_310;
-        let v4_314 = -v4_206;
-        let v4_316 = Self::__fma(-(v4_314), v4_212, -v4_267);
-        let v4_317 = Self::__fma(0.9229411764705883, v4_316, v4_c203 * v4_310);
-        let v4_319 = Self::__fma(v4_s61, v4_317, v4_c61 * v4_311);
-        let v4_320 = -v4_247;
-        let v4_323 = Self::__fma(v4_206, v4_314, -v4_292);
-        let v4_325 = Self::__fma(v4_s203, v4_323, -(v4_c203) * v4_320);
-        let v4_329 = Self::__fma(v4_c203, v4_323, v4_s203 * v4_320);
-        let v4_331 = Self::__fma(-(v4_s61), v4_329, -(v4_c61) * v4_325);
-        let v4_332 = Self::__fma(0.2816470588235294, v4_331, v4_319);
-        let v4_336 = Self::__fma(v4_c61, v4_329, -(v4_s61) * v4_325);
-        let v4_339 = Self::__fma(
-            v4_c61,
-            v4_317,
-            Self::__fma(
-                (-0.2816470588235294),
-                v4_336,
-                Self::__fma(-(v4_s61), v4_311, v4_316),
-            ),
-        );
-        let v4_341 = Self::__fma(v4_c1, v4_339, -(v4_s1) * v4_332);
-        let v4_344 = Self::__fma(v4_c1, v4_336, v4_s1 * v4_331);
-        let v4_345 = Self::__fma(0.425, v4_341, 0.13585 * v4_344);
-        let v4_347 = Self::__fma(v4_s203, v4_271, -v4_228);
-        let v4_350 = Self::__fma(v4_c203, v4_271, v4_214);
-        let v4_352 = Self::__fma(-(v4_s61), v4_347, v4_c61 * v4_350);
-        let v4_356 = Self::__fma(-(v4_c61), v4_347, -(v4_s61) * v4_350);
-        let v4_358 = Self::__fma(v4_c1, v4_356, -(v4_s1) * v4_352);
-        let v4_359 = -(v4_358);
-        let v4_362 = Self::__fma(v4_211, v4_217, v4_246);
-        let v4_365 = Self::__fma(v4_211, v4_212, -v4_240);
-        let v4_367 = Self::__fma(-(v4_c203), v4_365, v4_s203 * v4_362);
-        let v4_371 = Self::__fma(v4_s203, v4_365, v4_c203 * v4_362);
-        let v4_373 = Self::__fma(v4_c61, v4_371, -(v4_s61) * v4_367);
-        let v4_377 = Self::__fma(-(v4_c61), v4_367, -(v4_s61) * v4_371);
-        let v4_379 = Self::__fma(v4_s1, v4_377, v4_c1 * v4_373);
-        let v4_380 = -v4_273;
-        let v4_381 = Self::__fma(
-            (-3.2769423558897244),
-            v4_309,
-            Self::__fma(
-                (-3.5505430242272347),
+                (-0.425),
                 v4_12,
-                Self::__fma((-1.1349206349206349), v4_153, v4_16),
-            ) + v4_152,
-        );
-        let v4_382 = v4_c203 * v4_381;
-        let v4_385 = Self::__fma((-3.2769423558897244), v4_380, v4_s203 * v4_381);
-        let v4_387 = Self::__fma(
-            v4_c61,
-            v4_385,
-            Self::__fma(
-                (-3.5505430242272347),
-                v4_380,
-                Self::__fma(v4_s61, v4_382, v4_373),
+                Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
             ),
         );
-        let v4_391 = Self::__fma(-(v4_s61), v4_385, v4_c61 * v4_382);
-        let v4_392 = v4_377 + v4_391;
-        let v4_394 = Self::__fma(v4_c1, v4_387, v4_s1 * v4_392);
-        let v4_395 = Self::__fma((-0.1197), v4_394, 0.13585 * v4_379);
-        let v4_401 = Self::__fma(v4_c396, v4_212, v4_206 * v4_s396);
-        let v4_404 = Self::__fma(v4_s396, v4_212, -(v4_206) * v4_c396);
-        let v4_405 = -v4_404;
-        let v4_406 = v4_401 * v4_405;
-        let v4_409 = v4_217 - qd[4];
-        let v4_410 = -v4_409;
-        let v4_411 = v4_410 * v4_401;
-        let v4_412 = v4_s396 * v4_411;
-        let v4_417 = Self::__fma(v4_c396, v4_222, v4_246 * v4_s396);
-        let v4_418 = Self::__fma(qd[4], v4_405, v4_417);
-        let v4_421 = Self::__fma(v4_c396, v4_418, -v4_412);
-        let v4_423 = Self::__fma(v4_c203, v4_421, -(v4_s203) * v4_406);
-        let v4_427 = Self::__fma(v4_s203, v4_421, v4_c203 * v4_406);
-        let v4_429 = Self::__fma(-(v4_c61), v4_427, -(v4_s61) * v4_423);
-        let v4_433 = Self::__fma(-(v4_s61), v4_427, v4_c61 * v4_423);
-        let v4_435 = Self::__fma(-(v4_s1), v4_433, v4_c1 * v4_429);
-        let v4_436 = -(v4_435);
-        let v4_437 = v4_410 * v4_405;
-        let v4_439 = v4_437 + v4_418;
-        let v4_445 = Self::__fma(-(v4_s396), v4_222, v4_246 * v4_c396);
-        let v4_446 = Self::__fma(qd[4], v4_401, -v4_445);
-        let v4_447 = v4_411 + v4_446;
-        let v4_448 = -v4_447;
-        let v4_450 = Self::__fma(v4_c396, v4_448, -(v4_s396) * v4_439);
-        let v4_452 = v4_405 * v4_405;
-        let v4_453 = v4_401 * v4_401;
-        let v4_454 = v4_453 - v4_452;
-        let v4_456 = Self::__fma(v4_c203, v4_450, v4_s203 * v4_454);
-        let v4_460 = Self::__fma(v4_s203, v4_450, -(v4_c203) * v4_454);
-        let v4_462 = Self::__fma(-(v4_s61), v4_460, v4_c61 * v4_456);
-        let v4_466 = Self::__fma(-(v4_s61), v4_456, -(v4_c61) * v4_460);
-        let v4_468 = Self::__fma(v4_c1, v4_466, -(v4_s1) * v4_462);
-        let v4_469 = -(v4_468);
-        let v4_470 = v4_418 - v4_437;
-        let v4_472 = v4_410 * v4_410;
-        let v4_473 = v4_472 - v4_453;
-        let v4_477 = v4_267 - qdd[4];
-        let v4_478 = v4_406 - v4_477;
-        let v4_480 = Self::__fma(v4_c396, v4_478, -(v4_s396) * v4_473);
-        let v4_482 = Self::__fma(-(v4_c203), v4_470, v4_s203 * v4_480);
-        let v4_486 = Self::__fma(v4_s203, v4_470, v4_c203 * v4_480);
-        let v4_488 = Self::__fma(v4_c61, v4_486, -(v4_s61) * v4_482);
-        let v4_492 = Self::__fma(-(v4_s61), v4_486, -(v4_c61) * v4_482);
-        let v4_494 = Self::__fma(v4_c1, v4_492, -(v4_s1) * v4_488);
-        let v4_495 = -(v4_494);
-        let v4_496 = v4_406 + v4_477;
-        let v4_497 = -v4_496;
-        let v4_499 = v4_452 - v4_472;
-        let v4_501 = Self::__fma(-(v4_s396), v4_497, v4_c396 * v4_499);
-        let v4_503 = v4_411 - v4_446;
-        let v4_505 = Self::__fma(v4_s203, v4_503, v4_c203 * v4_501);
-        let v4_509 = Self::__fma(-(v4_c203), v4_503, v4_s203 * v4_501);
-        let v4_511 = Self::__fma(-(v4_c61), v4_509, -(v4_s61) * v4_505);
-        let v4_515 = Self::__fma(v4_c61, v4_505, -(v4_s61) * v4_509);
-        let v4_517 = Self::__fma(-(v4_s1), v4_515, v4_c1 * v4_511);
-        let v4_518 = -(v4_517);
-        let v4_519 = -v4_477;
-        let v4_522 = Self::__fma(v4_c396, v4_437, v4_412);
-        let v4_524 = Self::__fma(v4_c203, v4_522, v4_s203 * v4_519);
-        let v4_528 = Self::__fma(v4_s203, v4_522, -(v4_c203) * v4_519);
-        let v4_530 = Self::__fma(-(v4_c61), v4_528, -(v4_s61) * v4_524);
-        let v4_534 = Self::__fma(-(v4_s61), v4_528, v4_c61 * v4_524);
-        let v4_536 = Self::__fma(-(v4_s1), v4_534, v4_c1 * v4_530);
-        let v4_537 = -(v4_536);
-        let v4_540 = Self::__fma(v4_404, v4_405, -v4_472);
-        let v4_543 = Self::__fma(-(v4_401), v4_404, -v4_477);
-        let v4_545 = Self::__fma(v4_c396, v4_543, v4_s396 * v4_540);
-        let v4_550 = Self::__fma(-(v4_s396), v4_543, v4_c396 * v4_540);
-        let v4_552 = Self::__fma(v4_s203, v4_447, v4_c203 * v4_550);
-        let v4_556 = Self::__fma(-(v4_c203), v4_447, v4_s203 * v4_550);
-        let v4_558 = Self::__fma(-(v4_s61), v4_556, v4_c61 * v4_552);
-        let v4_559 = Self::__fma(
+        let v4_309 = v4_s201 * v4_308;
+        let v4_312 = -v4_204;
+        let v4_314 = Self::__fma(-(v4_312), v4_210, -v4_265);
+        let v4_315 = Self::__fma((-0.39225), v4_314, v4_c201 * v4_308);
+        let v4_317 = Self::__fma(v4_s59, v4_315, v4_c59 * v4_309);
+        let v4_318 = -v4_245;
+        let v4_321 = Self::__fma(v4_204, v4_312, -v4_290);
+        let v4_323 = Self::__fma(v4_s201, v4_321, -(v4_c201) * v4_318);
+        let v4_327 = Self::__fma(v4_c201, v4_321, v4_s201 * v4_318);
+        let v4_329 = Self::__fma(-(v4_s59), v4_327, -(v4_c59) * v4_323);
+        let v4_330 = Self::__fma(0.1197, v4_329, -v4_317);
+        let v4_334 = Self::__fma(v4_c59, v4_327, -(v4_s59) * v4_323);
+        let v4_337 = Self::__fma(
+            v4_c59,
+            v4_315,
+            Self::__fma(
+                0.1197,
+                v4_334,
+                Self::__fma((-0.425), v4_314, -(v4_s59) * v4_309),
+            ),
+        );
+        let v4_339 = Self::__fma(v4_s1, v4_330, v4_c1 * v4_337);
+        let v4_342 = Self::__fma(v4_c1, v4_334, v4_s1 * v4_329);
+        let v4_343 = Self::__fma(0.13585, v4_342, -v4_339);
+        let v4_345 = Self::__fma(v4_s201, v4_269, -v4_226);
+        let v4_348 = Self::__fma(v4_c201, v4_269, v4_212);
+        let v4_350 = Self::__fma(-(v4_s59), v4_345, v4_c59 * v4_348);
+        let v4_354 = Self::__fma(-(v4_c59), v4_345, -(v4_s59) * v4_348);
+        let v4_356 = Self::__fma(v4_c1, v4_354, -(v4_s1) * v4_350);
+        let v4_357 = -(v4_356);
+        let v4_360 = Self::__fma(v4_209, v4_215, v4_244);
+        let v4_363 = Self::__fma(v4_209, v4_210, -v4_238);
+        let v4_365 = Self::__fma(-(v4_c201), v4_363, v4_s201 * v4_360);
+        let v4_369 = Self::__fma(v4_s201, v4_363, v4_c201 * v4_360);
+        let v4_371 = Self::__fma(v4_c59, v4_369, -(v4_s59) * v4_365);
+        let v4_375 = Self::__fma(-(v4_c59), v4_365, -(v4_s59) * v4_369);
+        let v4_377 = Self::__fma(v4_s1, v4_375, v4_c1 * v4_371);
+        let v4_378 = -v4_271;
+        let v4_379 = Self::__fma(
+            0.39225,
+            v4_307,
+            Self::__fma(
+                0.425,
+                v4_12,
+                Self::__fma((-0.1197), v4_16, Self::__fma(0.13585, v4_151, v4_150)),
+            ),
+        );
+        let v4_380 = v4_c201 * v4_379;
+        let v4_383 = Self::__fma((-0.39225), v4_378, -(v4_s201) * v4_379);
+        let v4_385 = Self::__fma(
+            v4_c59,
+            v4_383,
+            Self::__fma(
+                0.1197,
+                v4_371,
+                Self::__fma((-0.425), v4_378, -(v4_s59) * v4_380),
+            ),
+        );
+        let v4_389 = Self::__fma(v4_s59, v4_383, v4_c59 * v4_380);
+        let v4_390 = Self::__fma(0.1197, v4_375, -v4_389);
+        let v4_392 = Self::__fma(v4_s1, v4_390, v4_c1 * v4_385);
+        let v4_393 = Self::__fma(0.13585, v4_377, -v4_392);
+        let v4_399 = Self::__fma(v4_c394, v4_210, v4_204 * v4_s394);
+        let v4_402 = Self::__fma(v4_s394, v4_210, -(v4_204) * v4_c394);
+        let v4_403 = -v4_402;
+        let v4_404 = v4_399 * v4_403;
+        let v4_407 = v4_215 - qd[4];
+        let v4_408 = -v4_407;
+        let v4_409 = v4_408 * v4_399;
+        let v4_410 = v4_s394 * v4_409;
+        let v4_415 = Self::__fma(v4_c394, v4_220, v4_244 * v4_s394);
+        let v4_416 = Self::__fma(qd[4], v4_403, v4_415);
+        let v4_419 = Self::__fma(v4_c394, v4_416, -v4_410);
+        let v4_421 = Self::__fma(v4_c201, v4_419, -(v4_s201) * v4_404);
+        let v4_425 = Self::__fma(v4_s201, v4_419, v4_c201 * v4_404);
+        let v4_427 = Self::__fma(-(v4_c59), v4_425, -(v4_s59) * v4_421);
+        let v4_431 = Self::__fma(-(v4_s59), v4_425, v4_c59 * v4_421);
+        let v4_433 = Self::__fma(-(v4_s1), v4_431, v4_c1 * v4_427);
+        let v4_434 = -(v4_433);
+        let v4_435 = v4_408 * v4_403;
+        let v4_437 = v4_435 + v4_416;
+        let v4_443 = Self::__fma(-(v4_s394), v4_220, v4_244 * v4_c394);
+        let v4_444 = Self::__fma(qd[4], v4_399, -v4_443);
+        let v4_445 = v4_409 + v4_444;
+        let v4_446 = -v4_445;
+        let v4_448 = Self::__fma(v4_c394, v4_446, -(v4_s394) * v4_437);
+        let v4_450 = v4_403 * v4_403;
+        let v4_451 = v4_399 * v4_399;
+        let v4_452 = v4_451 - v4_450;
+        let v4_454 = Self::__fma(v4_c201, v4_448, v4_s201 * v4_452);
+        let v4_458 = Self::__fma(v4_s201, v4_448, -(v4_c201) * v4_452);
+        let v4_460 = Self::__fma(-(v4_s59), v4_458, v4_c59 * v4_454);
+        let v4_464 = Self::__fma(-(v4_s59), v4_454, -(v4_c59) * v4_458);
+        let v4_466 = Self::__fma(v4_c1, v4_464, -(v4_s1) * v4_460);
+        let v4_467 = -(v4_466);
+        let v4_468 = v4_416 - v4_435;
+        let v4_470 = v4_408 * v4_408;
+        let v4_471 = v4_470 - v4_451;
+        let v4_475 = v4_265 - qdd[4];
+        let v4_476 = v4_404 - v4_475;
+        let v4_478 = Self::__fma(v4_c394, v4_476, -(v4_s394) * v4_471);
+        let v4_480 = Self::__fma(-(v4_c201), v4_468, v4_s201 * v4_478);
+        let v4_484 = Self::__fma(v4_s201, v4_468, v4_c201 * v4_478);
+        let v4_486 = Self::__fma(v4_c59, v4_484, -(v4_s59) * v4_480);
+        let v4_490 = Self::__fma(-(v4_s59), v4_484, -(v4_c59) * v4_480);
+        let v4_492 = Self::__fma(v4_c1, v4_490, -(v4_s1) * v4_486);
+        let v4_493 = -(v4_492);
+        let v4_494 = v4_404 + v4_475;
+        let v4_495 = -v4_494;
+        let v4_497 = v4_450 - v4_470;
+        let v4_499 = Self::__fma(-(v4_s394), v4_495, v4_c394 * v4_497);
+        let v4_501 = v4_409 - v4_444;
+        let v4_503 = Self::__fma(v4_s201, v4_501, v4_c201 * v4_499);
+        let v4_507 = Self::__fma(-(v4_c201), v4_501, v4_s201 * v4_499);
+        let v4_509 = Self::__fma(-(v4_c59), v4_507, -(v4_s59) * v4_503);
+        let v4_513 = Self::__fma(v4_c59, v4_503, -(v4_s59) * v4_507);
+        let v4_515 = Self::__fma(-(v4_s1), v4_513, v4_c1 * v4_509);
+        let v4_516 = -(v4_515);
+        let v4_517 = -v4_475;
+        let v4_520 = Self::__fma(v4_c394, v4_435, v4_410);
+        let v4_522 = Self::__fma(v4_c201, v4_520, v4_s201 * v4_517);
+        let v4_526 = Self::__fma(v4_s201, v4_520, -(v4_c201) * v4_517);
+        let v4_528 = Self::__fma(-(v4_c59), v4_526, -(v4_s59) * v4_522);
+        let v4_532 = Self::__fma(-(v4_s59), v4_526, v4_c59 * v4_522);
+        let v4_534 = Self::__fma(-(v4_s1), v4_532, v4_c1 * v4_528);
+        let v4_535 = -(v4_534);
+        let v4_538 = Self::__fma(v4_402, v4_403, -v4_470);
+        let v4_541 = Self::__fma(-(v4_399), v4_402, -v4_475);
+        let v4_543 = Self::__fma(v4_c394, v4_541, v4_s394 * v4_538);
+        let v4_548 = Self::__fma(-(v4_s394), v4_541, v4_c394 * v4_538);
+        let v4_550 = Self::__fma(v4_s201, v4_445, v4_c201 * v4_548);
+        let v4_554 = Self::__fma(-(v4_c201), v4_445, v4_s201 * v4_548);
+        let v4_556 = Self::__fma(-(v4_s59), v4_554, v4_c59 * v4_550);
+        let v4_557 = Self::__fma(
             (-0.093),
-            v4_292 + v4_239,
+            v4_290 + v4_237,
             Self::__fma(
                 (-0.39225),
-                v4_309,
+                v4_307,
                 Self::__fma(
-                    0.1197,
-                    v4_16 + v4_152,
-                    Self::__fma((-0.425), v4_12, (-0.13585) * v4_153),
+                    (-0.425),
+                    v4_12,
+                    Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
                 ),
             ),
         );
-        let v4_563 = Self::__fma(0.13585, v4_9, 9.81 * v4_s1);
-        let v4_564 = 0.1197 * qd[1];
-        let v4_566 = Self::__fma(
-            0.1197,
+        let v4_561 = Self::__fma(0.13585, v4_9, 9.81 * v4_s1);
+        let v4_562 = Self::__fma(
+            (-0.1197),
             v4_12,
-            Self::__fma(-(v4_564), v4_151, Self::__fma(0.425, v4_16, v4_563)),
+            Self::__fma(-(qd[1]), v4_149, Self::__fma((-0.425), v4_16, -v4_561)),
         );
-        let v4_568 = v4_29 - v4_31;
-        let v4_569 = Self::__fma(
+        let v4_564 = v4_29 - v4_31;
+        let v4_565 = Self::__fma(
             0.1197,
-            v4_568,
+            v4_564,
             Self::__fma(0.425, v4_41, Self::__fma(0.13585, v4_30, (-9.81) * v4_c1)),
         );
-        let v4_571 = Self::__fma(-(v4_s61), v4_566, -(v4_c61) * v4_569);
-        let v4_572 = Self::__fma(0.39225, v4_91 - v4_94, v4_571);
-        let v4_576 = Self::__fma(-(v4_c61), v4_566, v4_s61 * v4_569);
-        let v4_577 = -v4_576;
-        let v4_578 = Self::__fma((-0.39225), v4_98 + v4_99, -v4_577);
-        let v4_580 = Self::__fma(v4_c203, v4_578, -(v4_s203) * v4_572);
-        let v4_581 = v4_213 + v4_267;
-        let v4_582 = Self::__fma(0.093, v4_581, -v4_580);
-        let v4_584 = Self::__fma(-(v4_s396), v4_582, v4_c396 * v4_559);
-        let v4_585 = Self::__fma((-0.093), v4_550, v4_584);
-        let v4_589 = Self::__fma(-(v4_s203), v4_578, -(v4_c203) * v4_572);
-        let v4_590 = -v4_589;
-        let v4_591 = v4_271 - v4_222;
-        let v4_592 = Self::__fma(0.093, v4_591, v4_590);
-        let v4_594 = Self::__fma(0.093, v4_447, -(v4_s396) * v4_592);
-        let v4_596 = Self::__fma(v4_s203, v4_585, v4_c203 * v4_594);
-        let v4_600 = Self::__fma(-(v4_c203), v4_585, v4_s203 * v4_594);
-        let v4_601 = Self::__fma((-0.39225), v4_545, -v4_600);
-        let v4_603 = Self::__fma(
-            v4_c61,
-            v4_601,
+        let v4_567 = Self::__fma(v4_s59, v4_562, -(v4_c59) * v4_565);
+        let v4_568 = Self::__fma(0.39225, v4_92 - v4_89, -v4_567);
+        let v4_572 = Self::__fma(v4_c59, v4_562, v4_s59 * v4_565);
+        let v4_573 = -v4_572;
+        let v4_574 = Self::__fma((-0.39225), v4_96 + v4_97, -v4_573);
+        let v4_576 = Self::__fma(v4_c201, v4_574, v4_s201 * v4_568);
+        let v4_577 = v4_211 + v4_265;
+        let v4_578 = Self::__fma(0.093, v4_577, -v4_576);
+        let v4_580 = Self::__fma(-(v4_s394), v4_578, v4_c394 * v4_557);
+        let v4_581 = Self::__fma((-0.093), v4_548, v4_580);
+        let v4_585 = Self::__fma(-(v4_s201), v4_574, v4_c201 * v4_568);
+        let v4_586 = -v4_585;
+        let v4_587 = v4_269 - v4_220;
+        let v4_588 = Self::__fma(0.093, v4_587, v4_586);
+        let v4_590 = Self::__fma(-(v4_s394), v4_588, 0.093 * v4_445);
+        let v4_592 = Self::__fma(v4_s201, v4_581, v4_c201 * v4_590);
+        let v4_596 = Self::__fma(-(v4_c201), v4_581, v4_s201 * v4_590);
+        let v4_597 = Self::__fma((-0.39225), v4_543, -v4_596);
+        let v4_599 = Self::__fma(
+            v4_c59,
+            v4_597,
             Self::__fma(
-                0.1197,
-                v4_558,
-                Self::__fma(-(v4_s61), v4_596, (-0.425) * v4_545),
+                -(v4_s59),
+                v4_592,
+                Self::__fma(0.1197, v4_556, (-0.425) * v4_543),
             ),
         );
-        let v4_607 = Self::__fma(v4_s61, v4_601, v4_c61 * v4_596);
-        let v4_610 = Self::__fma(-(v4_s61), v4_552, -(v4_c61) * v4_556);
-        let v4_611 = Self::__fma(0.1197, v4_610, -v4_607);
-        let v4_613 = Self::__fma(v4_s1, v4_611, v4_c1 * v4_603);
-        let v4_616 = Self::__fma(v4_c1, v4_558, v4_s1 * v4_610);
-        let v4_617 = Self::__fma(0.13585, v4_616, -v4_613);
-        let v4_618 = Self::__fma((-0.093), v4_591, -v4_590);
-        let v4_622 = Self::__fma(-(v4_409), v4_405, v4_418);
-        let v4_623 = Self::__fma(0.093, v4_622, v4_c396 * v4_618);
-        let v4_628 = Self::__fma(v4_409, v4_410, -v4_453);
-        let v4_630 = Self::__fma(v4_c396, v4_496, -(v4_s396) * v4_628);
-        let v4_633 = Self::__fma(v4_c396, v4_582, v4_s396 * v4_559);
-        let v4_634 = Self::__fma((-0.093), v4_630, -v4_633);
-        let v4_636 = Self::__fma(-(v4_c203), v4_634, v4_s203 * v4_623);
-        let v4_639 = Self::__fma(v4_s396, v4_496, v4_c396 * v4_628);
-        let v4_640 = Self::__fma((-0.39225), v4_639, -v4_636);
-        let v4_644 = Self::__fma(v4_s203, v4_634, v4_c203 * v4_623);
-        let v4_646 = Self::__fma(v4_s61, v4_640, v4_c61 * v4_644);
-        let v4_649 = Self::__fma(-(v4_c203), v4_622, v4_s203 * v4_630);
-        let v4_653 = Self::__fma(v4_s203, v4_622, v4_c203 * v4_630);
-        let v4_655 = Self::__fma(-(v4_s61), v4_653, -(v4_c61) * v4_649);
-        let v4_656 = Self::__fma(0.1197, v4_655, -v4_646);
-        let v4_660 = Self::__fma(-(v4_s61), v4_649, v4_c61 * v4_653);
-        let v4_663 = Self::__fma(
-            v4_c61,
-            v4_640,
+        let v4_603 = Self::__fma(v4_s59, v4_597, v4_c59 * v4_592);
+        let v4_606 = Self::__fma(-(v4_s59), v4_550, -(v4_c59) * v4_554);
+        let v4_607 = Self::__fma(0.1197, v4_606, -v4_603);
+        let v4_609 = Self::__fma(v4_s1, v4_607, v4_c1 * v4_599);
+        let v4_612 = Self::__fma(v4_c1, v4_556, v4_s1 * v4_606);
+        let v4_613 = Self::__fma(0.13585, v4_612, -v4_609);
+        let v4_614 = Self::__fma((-0.093), v4_587, -v4_586);
+        let v4_618 = Self::__fma(-(v4_407), v4_403, v4_416);
+        let v4_619 = Self::__fma(0.093, v4_618, v4_c394 * v4_614);
+        let v4_624 = Self::__fma(v4_407, v4_408, -v4_451);
+        let v4_626 = Self::__fma(v4_c394, v4_494, -(v4_s394) * v4_624);
+        let v4_629 = Self::__fma(v4_c394, v4_578, v4_s394 * v4_557);
+        let v4_630 = Self::__fma((-0.093), v4_626, -v4_629);
+        let v4_632 = Self::__fma(-(v4_c201), v4_630, v4_s201 * v4_619);
+        let v4_635 = Self::__fma(v4_s394, v4_494, v4_c394 * v4_624);
+        let v4_636 = Self::__fma((-0.39225), v4_635, -v4_632);
+        let v4_640 = Self::__fma(v4_s201, v4_630, v4_c201 * v4_619);
+        let v4_642 = Self::__fma(v4_s59, v4_636, v4_c59 * v4_640);
+        let v4_645 = Self::__fma(-(v4_c201), v4_618, v4_s201 * v4_626);
+        let v4_649 = Self::__fma(v4_s201, v4_618, v4_c201 * v4_626);
+        let v4_651 = Self::__fma(-(v4_s59), v4_649, -(v4_c59) * v4_645);
+        let v4_652 = Self::__fma(0.1197, v4_651, -v4_642);
+        let v4_656 = Self::__fma(-(v4_s59), v4_645, v4_c59 * v4_649);
+        let v4_659 = Self::__fma(
+            v4_c59,
+            v4_636,
             Self::__fma(
-                -(v4_s61),
-                v4_644,
-                Self::__fma(0.1197, v4_660, (-0.425) * v4_639),
+                -(v4_s59),
+                v4_640,
+                Self::__fma(0.1197, v4_656, (-0.425) * v4_635),
             ),
         );
-        let v4_665 = Self::__fma(v4_s1, v4_656, v4_c1 * v4_663);
-        let v4_668 = Self::__fma(v4_s1, v4_655, v4_c1 * v4_660);
-        let v4_669 = Self::__fma(0.13585, v4_668, -v4_665);
-        let v4_675 = Self::__fma(v4_c670, v4_401, -(v4_s670) * v4_410);
-        let v4_679 = Self::__fma(-(v4_s670), v4_401, -(v4_c670) * v4_410);
-        let v4_680 = v4_675 * v4_679;
-        let v4_683 = qd[5] - v4_404;
-        let v4_685 = v4_683 * v4_675;
-        let v4_686 = v4_s670 * v4_685;
-        let v4_690 = Self::__fma(-(v4_c670), v4_418, v4_s670 * v4_519);
-        let v4_691 = Self::__fma(qd[5], v4_679, -v4_690);
-        let v4_694 = Self::__fma(v4_c670, v4_691, -v4_686);
-        let v4_696 = Self::__fma(v4_c396, v4_694, v4_s396 * v4_680);
-        let v4_698 = v4_c670 * v4_685;
-        let v4_700 = Self::__fma(v4_s670, v4_691, v4_698);
-        let v4_702 = Self::__fma(v4_c203, v4_696, -(v4_s203) * v4_700);
-        let v4_706 = Self::__fma(v4_s203, v4_696, v4_c203 * v4_700);
-        let v4_708 = Self::__fma(-(v4_c61), v4_706, -(v4_s61) * v4_702);
-        let v4_712 = Self::__fma(v4_c61, v4_702, -(v4_s61) * v4_706);
-        let v4_714 = Self::__fma(-(v4_s1), v4_712, v4_c1 * v4_708);
-        let v4_715 = -(v4_714);
-        let v4_718 = qdd[5] - v4_446;
-        let v4_719 = v4_680 + v4_718;
-        let v4_722 = v4_675 * v4_675;
-        let v4_723 = v4_683 * v4_683;
-        let v4_724 = v4_722 - v4_723;
-        let v4_726 = Self::__fma(v4_s670, v4_719, -(v4_c670) * v4_724);
-        let v4_728 = v4_683 * v4_679;
-        let v4_730 = v4_691 - v4_728;
-        let v4_734 = Self::__fma(v4_c670, v4_719, v4_s670 * v4_724);
-        let v4_736 = Self::__fma(-(v4_s396), v4_730, v4_c396 * v4_734);
-        let v4_738 = Self::__fma(v4_c203, v4_736, -(v4_s203) * v4_726);
-        let v4_742 = Self::__fma(v4_s203, v4_736, v4_c203 * v4_726);
-        let v4_744 = Self::__fma(-(v4_c61), v4_742, -(v4_s61) * v4_738);
-        let v4_748 = Self::__fma(-(v4_s61), v4_742, v4_c61 * v4_738);
-        let v4_750 = Self::__fma(-(v4_s1), v4_748, v4_c1 * v4_744);
-        let v4_751 = -(v4_750);
-        let v4_752 = v4_728 + v4_691;
-        let v4_758 = Self::__fma(
-            -(v4_s670),
-            v4_418,
-            Self::__fma(-(v4_c670), v4_519, -(qd[5]) * v4_675),
+        let v4_661 = Self::__fma(v4_s1, v4_652, v4_c1 * v4_659);
+        let v4_664 = Self::__fma(v4_s1, v4_651, v4_c1 * v4_656);
+        let v4_665 = Self::__fma(0.13585, v4_664, -v4_661);
+        let v4_671 = Self::__fma(v4_c666, v4_399, -(v4_s666) * v4_408);
+        let v4_675 = Self::__fma(-(v4_s666), v4_399, -(v4_c666) * v4_408);
+        let v4_676 = v4_671 * v4_675;
+        let v4_679 = qd[5] - v4_402;
+        let v4_681 = v4_679 * v4_671;
+        let v4_682 = v4_s666 * v4_681;
+        let v4_686 = Self::__fma(-(v4_c666), v4_416, v4_s666 * v4_517);
+        let v4_687 = Self::__fma(qd[5], v4_675, -v4_686);
+        let v4_690 = Self::__fma(v4_c666, v4_687, -v4_682);
+        let v4_692 = Self::__fma(v4_c394, v4_690, v4_s394 * v4_676);
+        let v4_694 = v4_c666 * v4_681;
+        let v4_696 = Self::__fma(v4_s666, v4_687, v4_694);
+        let v4_698 = Self::__fma(v4_c201, v4_692, -(v4_s201) * v4_696);
+        let v4_702 = Self::__fma(v4_s201, v4_692, v4_c201 * v4_696);
+        let v4_704 = Self::__fma(-(v4_c59), v4_702, -(v4_s59) * v4_698);
+        let v4_708 = Self::__fma(v4_c59, v4_698, -(v4_s59) * v4_702);
+        let v4_710 = Self::__fma(-(v4_s1), v4_708, v4_c1 * v4_704);
+        let v4_711 = -(v4_710);
+        let v4_714 = qdd[5] - v4_444;
+        let v4_715 = v4_676 + v4_714;
+        let v4_718 = v4_671 * v4_671;
+        let v4_719 = v4_679 * v4_679;
+        let v4_720 = v4_718 - v4_719;
+        let v4_722 = Self::__fma(v4_s666, v4_715, -(v4_c666) * v4_720);
+        let v4_724 = v4_679 * v4_675;
+        let v4_726 = v4_687 - v4_724;
+        let v4_730 = Self::__fma(v4_c666, v4_715, v4_s666 * v4_720);
+        let v4_732 = Self::__fma(-(v4_s394), v4_726, v4_c394 * v4_730);
+        let v4_734 = Self::__fma(v4_c201, v4_732, -(v4_s201) * v4_722);
+        let v4_738 = Self::__fma(v4_s201, v4_732, v4_c201 * v4_722);
+        let v4_740 = Self::__fma(-(v4_c59), v4_738, -(v4_s59) * v4_734);
+        let v4_744 = Self::__fma(-(v4_s59), v4_738, v4_c59 * v4_734);
+        let v4_746 = Self::__fma(-(v4_s1), v4_744, v4_c1 * v4_740);
+        let v4_747 = -(v4_746);
+        let v4_748 = v4_724 + v4_687;
+        let v4_754 = Self::__fma(
+            -(v4_s666),
+            v4_416,
+            Self::__fma(-(v4_c666), v4_517, -(qd[5]) * v4_671),
         );
-        let v4_760 = v4_685 - v4_758;
-        let v4_762 = Self::__fma(v4_s670, v4_752, v4_c670 * v4_760);
-        let v4_764 = v4_679 * v4_679;
-        let v4_765 = v4_764 - v4_722;
-        let v4_767 = Self::__fma(v4_c396, v4_762, -(v4_s396) * v4_765);
-        let v4_771 = Self::__fma(-(v4_c670), v4_752, v4_s670 * v4_760);
-        let v4_773 = Self::__fma(v4_s203, v4_767, v4_c203 * v4_771);
-        let v4_777 = Self::__fma(v4_c203, v4_767, -(v4_s203) * v4_771);
-        let v4_779 = Self::__fma(v4_c61, v4_777, -(v4_s61) * v4_773);
-        let v4_783 = Self::__fma(-(v4_c61), v4_773, -(v4_s61) * v4_777);
-        let v4_785 = Self::__fma(v4_c1, v4_783, -(v4_s1) * v4_779);
-        let v4_786 = -(v4_785);
-        let v4_787 = v4_718 - v4_680;
-        let v4_789 = v4_723 - v4_764;
-        let v4_791 = Self::__fma(v4_s670, v4_787, v4_c670 * v4_789);
-        let v4_793 = -v4_685 - v4_758;
-        let v4_795 = Self::__fma(v4_c396, v4_791, -(v4_s396) * v4_793);
-        let v4_799 = Self::__fma(-(v4_c670), v4_787, v4_s670 * v4_789);
-        let v4_801 = Self::__fma(v4_s203, v4_795, v4_c203 * v4_799);
-        let v4_805 = Self::__fma(v4_c203, v4_795, -(v4_s203) * v4_799);
-        let v4_807 = Self::__fma(-(v4_s61), v4_805, -(v4_c61) * v4_801);
-        let v4_811 = Self::__fma(v4_c61, v4_805, -(v4_s61) * v4_801);
-        let v4_813 = Self::__fma(-(v4_s1), v4_811, v4_c1 * v4_807);
-        let v4_814 = -(v4_813);
-        let v4_815 = -v4_719;
-        let v4_817 = -v4_683;
-        let v4_819 = Self::__fma(v4_683, v4_817, -v4_764);
-        let v4_821 = Self::__fma(-(v4_c670), v4_815, v4_s670 * v4_819);
-        let v4_825 = Self::__fma(v4_s670, v4_815, v4_c670 * v4_819);
-        let v4_828 = Self::__fma(-(v4_817), v4_675, -v4_758);
-        let v4_830 = Self::__fma(v4_c396, v4_825, -(v4_s396) * v4_828);
-        let v4_832 = Self::__fma(v4_c203, v4_830, -(v4_s203) * v4_821);
-        let v4_836 = Self::__fma(v4_s203, v4_830, v4_c203 * v4_821);
-        let v4_838 = Self::__fma(-(v4_s61), v4_836, v4_c61 * v4_832);
-        let v4_842 = Self::__fma(-(v4_s61), v4_832, -(v4_c61) * v4_836);
-        let v4_844 = Self::__fma(v4_s1, v4_842, v4_c1 * v4_838);
-        let v4_847 = Self::__fma(v4_s396, v4_825, v4_c396 * v4_828);
-        let v4_848 = Self::__fma(
+        let v4_756 = v4_681 - v4_754;
+        let v4_758 = Self::__fma(v4_s666, v4_748, v4_c666 * v4_756);
+        let v4_760 = v4_675 * v4_675;
+        let v4_761 = v4_760 - v4_718;
+        let v4_763 = Self::__fma(v4_c394, v4_758, -(v4_s394) * v4_761);
+        let v4_767 = Self::__fma(-(v4_c666), v4_748, v4_s666 * v4_756);
+        let v4_769 = Self::__fma(v4_s201, v4_763, v4_c201 * v4_767);
+        let v4_773 = Self::__fma(v4_c201, v4_763, -(v4_s201) * v4_767);
+        let v4_775 = Self::__fma(v4_c59, v4_773, -(v4_s59) * v4_769);
+        let v4_779 = Self::__fma(-(v4_c59), v4_769, -(v4_s59) * v4_773);
+        let v4_781 = Self::__fma(v4_c1, v4_779, -(v4_s1) * v4_775);
+        let v4_782 = -(v4_781);
+        let v4_783 = v4_714 - v4_676;
+        let v4_785 = v4_719 - v4_760;
+        let v4_787 = Self::__fma(v4_s666, v4_783, v4_c666 * v4_785);
+        let v4_789 = -v4_681 - v4_754;
+        let v4_791 = Self::__fma(v4_c394, v4_787, -(v4_s394) * v4_789);
+        let v4_795 = Self::__fma(-(v4_c666), v4_783, v4_s666 * v4_785);
+        let v4_797 = Self::__fma(v4_s201, v4_791, v4_c201 * v4_795);
+        let v4_801 = Self::__fma(v4_c201, v4_791, -(v4_s201) * v4_795);
+        let v4_803 = Self::__fma(-(v4_s59), v4_801, -(v4_c59) * v4_797);
+        let v4_807 = Self::__fma(v4_c59, v4_801, -(v4_s59) * v4_797);
+        let v4_809 = Self::__fma(-(v4_s1), v4_807, v4_c1 * v4_803);
+        let v4_810 = -(v4_809);
+        let v4_811 = -v4_715;
+        let v4_813 = -v4_679;
+        let v4_815 = Self::__fma(v4_679, v4_813, -v4_760);
+        let v4_817 = Self::__fma(-(v4_c666), v4_811, v4_s666 * v4_815);
+        let v4_821 = Self::__fma(v4_s666, v4_811, v4_c666 * v4_815);
+        let v4_824 = Self::__fma(-(v4_813), v4_671, -v4_754);
+        let v4_826 = Self::__fma(v4_c394, v4_821, -(v4_s394) * v4_824);
+        let v4_828 = Self::__fma(v4_c201, v4_826, -(v4_s201) * v4_817);
+        let v4_832 = Self::__fma(v4_s201, v4_826, v4_c201 * v4_817);
+        let v4_834 = Self::__fma(-(v4_s59), v4_832, v4_c59 * v4_828);
+        let v4_838 = Self::__fma(-(v4_s59), v4_828, -(v4_c59) * v4_832);
+        let v4_840 = Self::__fma(v4_s1, v4_838, v4_c1 * v4_834);
+        let v4_843 = Self::__fma(v4_s394, v4_821, v4_c394 * v4_824);
+        let v4_844 = Self::__fma(
             (-0.093),
-            v4_591,
-            Self::__fma((-0.09465), v4_453 + v4_452, -v4_590),
+            v4_587,
+            Self::__fma((-0.09465), v4_451 + v4_450, -v4_586),
         );
-        let v4_850 = -v4_446;
-        let v4_851 = Self::__fma(0.09465, v4_411 + v4_850, v4_633);
-        let v4_853 = Self::__fma(v4_s670, v4_851, v4_c670 * v4_848);
-        let v4_854 = Self::__fma(0.09465, v4_825, -v4_853);
-        let v4_856 = v4_437 - v4_418;
-        let v4_857 = Self::__fma(0.09465, v4_856, v4_584);
-        let v4_859 = Self::__fma((-0.09465), v4_828, v4_s670 * v4_857);
-        let v4_861 = Self::__fma(
-            -(v4_s396),
-            v4_854,
-            Self::__fma(v4_c396, v4_859, (-0.093) * v4_821),
+        let v4_846 = -v4_444;
+        let v4_847 = Self::__fma(0.09465, v4_409 + v4_846, v4_629);
+        let v4_849 = Self::__fma(v4_s666, v4_847, v4_c666 * v4_844);
+        let v4_850 = Self::__fma(0.09465, v4_821, -v4_849);
+        let v4_852 = v4_435 - v4_416;
+        let v4_853 = Self::__fma(0.09465, v4_852, v4_580);
+        let v4_855 = Self::__fma(v4_s666, v4_853, (-0.09465) * v4_824);
+        let v4_857 = Self::__fma(
+            -(v4_s394),
+            v4_850,
+            Self::__fma(v4_c394, v4_855, (-0.093) * v4_817),
         );
-        let v4_863 = v4_c670 * v4_857;
-        let v4_864 = Self::__fma((-0.093), v4_830, v4_863);
-        let v4_866 = Self::__fma(v4_s203, v4_861, -(v4_c203) * v4_864);
-        let v4_867 = Self::__fma((-0.39225), v4_847, -v4_866);
-        let v4_871 = Self::__fma(v4_c203, v4_861, v4_s203 * v4_864);
-        let v4_873 = Self::__fma(v4_s61, v4_867, v4_c61 * v4_871);
-        let v4_874 = Self::__fma(0.1197, v4_842, -v4_873);
-        let v4_878 = Self::__fma(
-            v4_c61,
-            v4_867,
+        let v4_859 = v4_c666 * v4_853;
+        let v4_860 = Self::__fma((-0.093), v4_826, v4_859);
+        let v4_862 = Self::__fma(v4_s201, v4_857, -(v4_c201) * v4_860);
+        let v4_863 = Self::__fma((-0.39225), v4_843, -v4_862);
+        let v4_867 = Self::__fma(v4_c201, v4_857, v4_s201 * v4_860);
+        let v4_869 = Self::__fma(v4_s59, v4_863, v4_c59 * v4_867);
+        let v4_870 = Self::__fma(0.1197, v4_838, -v4_869);
+        let v4_874 = Self::__fma(
+            v4_c59,
+            v4_863,
             Self::__fma(
-                -(v4_s61),
-                v4_871,
-                Self::__fma(0.1197, v4_838, (-0.425) * v4_847),
+                -(v4_s59),
+                v4_867,
+                Self::__fma(0.1197, v4_834, (-0.425) * v4_843),
             ),
         );
-        let v4_880 = Self::__fma(v4_s1, v4_874, v4_c1 * v4_878);
-        let v4_881 = Self::__fma(0.13585, v4_844, -v4_880);
-        let v4_883 = Self::__fma(v4_s670, v4_728, -v4_698);
-        let v4_888 = Self::__fma(v4_c670, v4_728, v4_686);
-        let v4_890 = Self::__fma(-(v4_s396), v4_718, v4_c396 * v4_888);
-        let v4_892 = Self::__fma(v4_c203, v4_890, -(v4_s203) * v4_883);
-        let v4_896 = Self::__fma(v4_s203, v4_890, v4_c203 * v4_883);
-        let v4_898 = Self::__fma(-(v4_c61), v4_896, -(v4_s61) * v4_892);
-        let v4_902 = Self::__fma(-(v4_s61), v4_896, v4_c61 * v4_892);
-        let v4_904 = Self::__fma(-(v4_s1), v4_902, v4_c1 * v4_898);
-        let v4_905 = -(v4_904);
-        let v4_906 = -v4_675;
-        let v4_908 = Self::__fma(v4_675, v4_906, -v4_723);
-        let v4_911 = Self::__fma(v4_679, v4_906, v4_718);
-        let v4_913 = Self::__fma(v4_s670, v4_911, -(v4_c670) * v4_908);
-        let v4_915 = -v4_752;
-        let v4_919 = Self::__fma(v4_c670, v4_911, v4_s670 * v4_908);
-        let v4_921 = Self::__fma(-(v4_s396), v4_915, v4_c396 * v4_919);
-        let v4_923 = Self::__fma(v4_s203, v4_921, v4_c203 * v4_913);
-        let v4_927 = Self::__fma(v4_c203, v4_921, -(v4_s203) * v4_913);
-        let v4_929 = Self::__fma(v4_c61, v4_927, -(v4_s61) * v4_923);
-        let v4_933 = Self::__fma(-(v4_s61), v4_927, -(v4_c61) * v4_923);
-        let v4_935 = Self::__fma(v4_s1, v4_933, v4_c1 * v4_929);
-        let v4_936 = Self::__fma((-0.09465), v4_856, -v4_584);
-        let v4_937 = v4_s670 * v4_936;
-        let v4_939 = Self::__fma((-0.093), v4_921, -v4_937);
-        let v4_943 = Self::__fma(-(v4_c670), v4_851, v4_s670 * v4_848);
-        let v4_944 = Self::__fma(0.09465, v4_919, -v4_943);
-        let v4_947 = Self::__fma((-0.09465), v4_915, v4_c670 * v4_936);
-        let v4_949 = Self::__fma(
-            -(v4_s396),
-            v4_944,
-            Self::__fma(v4_c396, v4_947, (-0.093) * v4_913),
+        let v4_876 = Self::__fma(v4_s1, v4_870, v4_c1 * v4_874);
+        let v4_877 = Self::__fma(0.13585, v4_840, -v4_876);
+        let v4_879 = Self::__fma(v4_s666, v4_724, -v4_694);
+        let v4_884 = Self::__fma(v4_c666, v4_724, v4_682);
+        let v4_886 = Self::__fma(-(v4_s394), v4_714, v4_c394 * v4_884);
+        let v4_888 = Self::__fma(v4_c201, v4_886, -(v4_s201) * v4_879);
+        let v4_892 = Self::__fma(v4_s201, v4_886, v4_c201 * v4_879);
+        let v4_894 = Self::__fma(-(v4_c59), v4_892, -(v4_s59) * v4_888);
+        let v4_898 = Self::__fma(-(v4_s59), v4_892, v4_c59 * v4_888);
+        let v4_900 = Self::__fma(-(v4_s1), v4_898, v4_c1 * v4_894);
+        let v4_901 = -(v4_900);
+        let v4_902 = -v4_671;
+        let v4_904 = Self::__fma(v4_671, v4_902, -v4_719);
+        let v4_907 = Self::__fma(v4_675, v4_902, v4_714);
+        let v4_909 = Self::__fma(v4_s666, v4_907, -(v4_c666) * v4_904);
+        let v4_911 = -v4_748;
+        let v4_915 = Self::__fma(v4_c666, v4_907, v4_s666 * v4_904);
+        let v4_917 = Self::__fma(-(v4_s394), v4_911, v4_c394 * v4_915);
+        let v4_919 = Self::__fma(v4_s201, v4_917, v4_c201 * v4_909);
+        let v4_923 = Self::__fma(v4_c201, v4_917, -(v4_s201) * v4_909);
+        let v4_925 = Self::__fma(v4_c59, v4_923, -(v4_s59) * v4_919);
+        let v4_929 = Self::__fma(-(v4_s59), v4_923, -(v4_c59) * v4_919);
+        let v4_931 = Self::__fma(v4_s1, v4_929, v4_c1 * v4_925);
+        let v4_932 = Self::__fma((-0.09465), v4_852, -v4_580);
+        let v4_933 = v4_s666 * v4_932;
+        let v4_935 = Self::__fma((-0.093), v4_917, -v4_933);
+        let v4_939 = Self::__fma(-(v4_c666), v4_847, v4_s666 * v4_844);
+        let v4_940 = Self::__fma(0.09465, v4_915, -v4_939);
+        let v4_943 = Self::__fma((-0.09465), v4_911, v4_c666 * v4_932);
+        let v4_945 = Self::__fma(
+            -(v4_s394),
+            v4_940,
+            Self::__fma(v4_c394, v4_943, (-0.093) * v4_909),
         );
-        let v4_951 = Self::__fma(v4_s203, v4_949, -(v4_c203) * v4_939);
-        let v4_954 = Self::__fma(v4_c396, v4_915, v4_s396 * v4_919);
-        let v4_955 = Self::__fma((-0.39225), v4_954, -v4_951);
-        let v4_959 = Self::__fma(v4_c203, v4_949, v4_s203 * v4_939);
-        let v4_961 = Self::__fma(
-            v4_c61,
-            v4_955,
+        let v4_947 = Self::__fma(v4_s201, v4_945, -(v4_c201) * v4_935);
+        let v4_950 = Self::__fma(v4_c394, v4_911, v4_s394 * v4_915);
+        let v4_951 = Self::__fma((-0.39225), v4_950, -v4_947);
+        let v4_955 = Self::__fma(v4_c201, v4_945, v4_s201 * v4_935);
+        let v4_957 = Self::__fma(
+            v4_c59,
+            v4_951,
             Self::__fma(
-                -(v4_s61),
-                v4_959,
-                Self::__fma(0.1197, v4_929, (-0.425) * v4_954),
+                -(v4_s59),
+                v4_955,
+                Self::__fma(0.1197, v4_925, (-0.425) * v4_950),
             ),
         );
-        let v4_965 = Self::__fma(v4_s61, v4_955, v4_c61 * v4_959);
-        let v4_966 = Self::__fma(0.1197, v4_933, -v4_965);
-        let v4_968 = Self::__fma(v4_s1, v4_966, v4_c1 * v4_961);
-        let v4_969 = Self::__fma(0.13585, v4_935, -v4_968);
-        let v4_970 = -(v4_9);
-        let v4_971 = v4_38 - v4_16;
-        let v4_973 = Self::__fma(0.13585, v4_30, (-9.81) * v4_c1);
-        let v4_974 = -(v4_91);
-        let v4_975 = v4_80 - v4_117;
-        let v4_976 = v4_130 - v4_99;
-        let v4_977 = -v4_71 - v4_113;
-        let v4_978 = Self::__fma(0.425, v4_149, -v4_576);
-        let v4_979 = Self::__fma(0.425, v4_190, -v4_571);
-        let v4_980 = -(v4_243);
-        let v4_981 = v4_222 - v4_271;
-        let v4_982 = v4_292 - v4_239;
-        let v4_983 = -v4_581;
-        let v4_984 = Self::__fma(
+        let v4_961 = Self::__fma(v4_s59, v4_951, v4_c59 * v4_955);
+        let v4_962 = Self::__fma(0.1197, v4_929, -v4_961);
+        let v4_964 = Self::__fma(v4_s1, v4_962, v4_c1 * v4_957);
+        let v4_965 = Self::__fma(0.13585, v4_931, -v4_964);
+        let v4_966 = -(v4_9);
+        let v4_967 = v4_38 - v4_16;
+        let v4_969 = Self::__fma(0.13585, v4_30, (-9.81) * v4_c1);
+        let v4_970 = -(v4_89);
+        let v4_971 = v4_78 - v4_115;
+        let v4_972 = v4_128 - v4_97;
+        let v4_973 = -v4_69 - v4_111;
+        let v4_974 = Self::__fma(0.425, v4_147, -v4_572);
+        let v4_975 = Self::__fma(0.425, v4_188, -v4_567);
+        let v4_976 = -(v4_241);
+        let v4_977 = v4_220 - v4_269;
+        let v4_978 = v4_290 - v4_237;
+        let v4_979 = -v4_577;
+        let v4_980 = Self::__fma(
             0.425,
-            v4_331,
-            Self::__fma((-0.39225), v4_325, -v4_589),
+            v4_329,
+            Self::__fma((-0.39225), v4_323, -v4_585),
         );
-        let v4_985 = Self::__fma(
+        let v4_981 = Self::__fma(
             0.425,
-            v4_377,
-            Self::__fma((-0.39225), v4_367, -v4_580),
+            v4_375,
+            Self::__fma((-0.39225), v4_365, -v4_576),
         );
-        let v4_987 = v4_c396 * v4_411;
-        let v4_988 = Self::__fma(v4_s396, v4_418, v4_987);
-        let v4_991 = Self::__fma(v4_s396, v4_448, v4_c396 * v4_439);
-        let v4_994 = Self::__fma(v4_s396, v4_478, v4_c396 * v4_473);
-        let v4_997 = Self::__fma(v4_c396, v4_497, v4_s396 * v4_499);
-        let v4_999 = Self::__fma(v4_s396, v4_437, -v4_987);
-        let v4_1000 = v4_c396 * v4_592;
-        let v4_1001 = Self::__fma(
+        let v4_983 = v4_c394 * v4_409;
+        let v4_984 = Self::__fma(v4_s394, v4_416, v4_983);
+        let v4_987 = Self::__fma(v4_s394, v4_446, v4_c394 * v4_437);
+        let v4_990 = Self::__fma(v4_s394, v4_476, v4_c394 * v4_471);
+        let v4_993 = Self::__fma(v4_c394, v4_495, v4_s394 * v4_497);
+        let v4_995 = Self::__fma(v4_s394, v4_435, -v4_983);
+        let v4_996 = v4_c394 * v4_588;
+        let v4_997 = Self::__fma(0.425, v4_606, Self::__fma((-0.39225), v4_554, v4_996));
+        let v4_998 = v4_s394 * v4_614;
+        let v4_999 = Self::__fma(0.425, v4_651, Self::__fma((-0.39225), v4_645, v4_998));
+        let v4_1002 = Self::__fma(v4_s394, v4_690, -(v4_c394) * v4_676);
+        let v4_1005 = Self::__fma(v4_c394, v4_726, v4_s394 * v4_730);
+        let v4_1008 = Self::__fma(v4_s394, v4_758, v4_c394 * v4_761);
+        let v4_1011 = Self::__fma(v4_s394, v4_787, v4_c394 * v4_789);
+        let v4_1014 = Self::__fma(v4_c394, v4_850, v4_s394 * v4_855);
+        let v4_1015 = Self::__fma(
             0.425,
-            v4_610,
-            Self::__fma((-0.39225), v4_556, v4_1000),
+            v4_838,
+            Self::__fma((-0.39225), v4_832, v4_1014),
         );
-        let v4_1002 = v4_s396 * v4_618;
-        let v4_1003 = Self::__fma(
+        let v4_1018 = Self::__fma(v4_c394, v4_714, v4_s394 * v4_884);
+        let v4_1021 = Self::__fma(v4_c394, v4_940, v4_s394 * v4_943);
+        let v4_1022 = Self::__fma(
             0.425,
-            v4_655,
-            Self::__fma((-0.39225), v4_649, v4_1002),
+            v4_929,
+            Self::__fma((-0.39225), v4_919, v4_1021),
         );
-        let v4_1006 = Self::__fma(v4_s396, v4_694, -(v4_c396) * v4_680);
-        let v4_1009 = Self::__fma(v4_c396, v4_730, v4_s396 * v4_734);
-        let v4_1012 = Self::__fma(v4_s396, v4_762, v4_c396 * v4_765);
-        let v4_1015 = Self::__fma(v4_s396, v4_791, v4_c396 * v4_793);
-        let v4_1018 = Self::__fma(v4_c396, v4_854, v4_s396 * v4_859);
-        let v4_1019 = Self::__fma(
-            0.425,
-            v4_842,
-            Self::__fma((-0.39225), v4_836, v4_1018),
-        );
-        let v4_1022 = Self::__fma(v4_c396, v4_718, v4_s396 * v4_888);
-        let v4_1025 = Self::__fma(v4_c396, v4_944, v4_s396 * v4_947);
-        let v4_1026 = Self::__fma(
-            0.425,
-            v4_933,
-            Self::__fma((-0.39225), v4_923, v4_1025),
-        );
-        let v4_1027 = -v4_571;
-        let v4_1028 = Self::__fma((-0.39225), v4_325, -v4_589);
-        let v4_1029 = Self::__fma((-0.39225), v4_367, -v4_580);
-        let v4_1030 = Self::__fma((-0.39225), v4_556, v4_1000);
-        let v4_1031 = Self::__fma((-0.39225), v4_649, v4_1002);
-        let v4_1032 = Self::__fma((-0.39225), v4_836, v4_1018);
-        let v4_1033 = Self::__fma((-0.39225), v4_923, v4_1025);
-        let v4_1034 = -v4_580;
-        let v4_1037 = -(v4_406);
-        let v4_1039 = -v4_633;
-        let v4_1040 = -(v4_700);
-        let v4_1041 = -(v4_726);
-        let v4_1042 = -(v4_771);
-        let v4_1043 = -(v4_799);
-        let v4_1044 = -(v4_883);
-        let v4_1045 = -(v4_937);
-        let v4_1046 = -(v4_680);
-        let v4_1047 = -v4_853;
-        let v4_1048 = -v4_943;
+        let v4_1023 = -v4_567;
+        let v4_1024 = Self::__fma((-0.39225), v4_323, -v4_585);
+        let v4_1025 = Self::__fma((-0.39225), v4_365, -v4_576);
+        let v4_1026 = Self::__fma((-0.39225), v4_554, v4_996);
+        let v4_1027 = Self::__fma((-0.39225), v4_645, v4_998);
+        let v4_1028 = Self::__fma((-0.39225), v4_832, v4_1014);
+        let v4_1029 = Self::__fma((-0.39225), v4_919, v4_1021);
+        let v4_1030 = -v4_576;
+        let v4_1033 = -(v4_404);
+        let v4_1035 = -v4_629;
+        let v4_1036 = -(v4_696);
+        let v4_1037 = -(v4_722);
+        let v4_1038 = -(v4_767);
+        let v4_1039 = -(v4_795);
+        let v4_1040 = -(v4_879);
+        let v4_1041 = -(v4_933);
+        let v4_1042 = -(v4_676);
+        let v4_1043 = -v4_849;
+        let v4_1044 = -v4_939;
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd[0];
@@ -2099,141 +2090,141 @@ impl Ur5 {
             m[(0, 2)] = v4_27;
             m[(0, 3)] = v4_37;
             m[(0, 4)] = v4_45;
-            m[(0, 5)] = v4_54;
-            m[(0, 7)] = v4_60;
-            m[(0, 8)] = v4_90;
-            m[(0, 9)] = v4_109;
-            m[(0, 10)] = v4_129;
-            m[(0, 11)] = v4_142;
-            m[(0, 12)] = v4_170;
-            m[(0, 13)] = v4_178;
-            m[(0, 14)] = v4_202;
-            m[(0, 15)] = v4_238;
-            m[(0, 16)] = v4_263;
-            m[(0, 17)] = v4_289;
-            m[(0, 18)] = v4_308;
-            m[(0, 19)] = v4_345;
-            m[(0, 20)] = v4_359;
-            m[(0, 21)] = v4_395;
-            m[(0, 22)] = v4_436;
-            m[(0, 23)] = v4_469;
-            m[(0, 24)] = v4_495;
-            m[(0, 25)] = v4_518;
-            m[(0, 26)] = v4_537;
-            m[(0, 27)] = v4_617;
-            m[(0, 28)] = v4_669;
-            m[(0, 29)] = v4_715;
-            m[(0, 30)] = v4_751;
-            m[(0, 31)] = v4_786;
-            m[(0, 32)] = v4_814;
-            m[(0, 33)] = v4_881;
-            m[(0, 34)] = v4_905;
-            m[(0, 35)] = v4_969;
+            m[(0, 5)] = v4_52;
+            m[(0, 7)] = v4_58;
+            m[(0, 8)] = v4_88;
+            m[(0, 9)] = v4_107;
+            m[(0, 10)] = v4_127;
+            m[(0, 11)] = v4_140;
+            m[(0, 12)] = v4_168;
+            m[(0, 13)] = v4_176;
+            m[(0, 14)] = v4_200;
+            m[(0, 15)] = v4_236;
+            m[(0, 16)] = v4_261;
+            m[(0, 17)] = v4_287;
+            m[(0, 18)] = v4_306;
+            m[(0, 19)] = v4_343;
+            m[(0, 20)] = v4_357;
+            m[(0, 21)] = v4_393;
+            m[(0, 22)] = v4_434;
+            m[(0, 23)] = v4_467;
+            m[(0, 24)] = v4_493;
+            m[(0, 25)] = v4_516;
+            m[(0, 26)] = v4_535;
+            m[(0, 27)] = v4_613;
+            m[(0, 28)] = v4_665;
+            m[(0, 29)] = v4_711;
+            m[(0, 30)] = v4_747;
+            m[(0, 31)] = v4_782;
+            m[(0, 32)] = v4_810;
+            m[(0, 33)] = v4_877;
+            m[(0, 34)] = v4_901;
+            m[(0, 35)] = v4_965;
             m[(1, 1)] = v4_21;
-            m[(1, 2)] = v4_970;
-            m[(1, 3)] = v4_971;
-            m[(1, 4)] = v4_568;
-            m[(1, 5)] = v4_563;
+            m[(1, 2)] = v4_966;
+            m[(1, 3)] = v4_967;
+            m[(1, 4)] = v4_564;
+            m[(1, 5)] = v4_561;
             m[(1, 6)] = qdd[1];
-            m[(1, 7)] = v4_973;
-            m[(1, 8)] = v4_974;
-            m[(1, 9)] = v4_975;
-            m[(1, 10)] = v4_976;
-            m[(1, 11)] = v4_977;
-            m[(1, 12)] = v4_978;
-            m[(1, 13)] = v4_94;
-            m[(1, 14)] = v4_979;
-            m[(1, 15)] = v4_980;
-            m[(1, 16)] = v4_981;
-            m[(1, 17)] = v4_982;
-            m[(1, 18)] = v4_983;
-            m[(1, 19)] = v4_984;
-            m[(1, 20)] = v4_246;
-            m[(1, 21)] = v4_985;
-            m[(1, 22)] = v4_988;
-            m[(1, 23)] = v4_991;
-            m[(1, 24)] = v4_994;
-            m[(1, 25)] = v4_997;
-            m[(1, 26)] = v4_999;
-            m[(1, 27)] = v4_1001;
-            m[(1, 28)] = v4_1003;
-            m[(1, 29)] = v4_1006;
-            m[(1, 30)] = v4_1009;
-            m[(1, 31)] = v4_1012;
-            m[(1, 32)] = v4_1015;
-            m[(1, 33)] = v4_1019;
-            m[(1, 34)] = v4_1022;
-            m[(1, 35)] = v4_1026;
-            m[(2, 8)] = v4_974;
-            m[(2, 9)] = v4_975;
-            m[(2, 10)] = v4_976;
-            m[(2, 11)] = v4_977;
-            m[(2, 12)] = v4_577;
-            m[(2, 13)] = v4_94;
-            m[(2, 14)] = v4_1027;
-            m[(2, 15)] = v4_980;
-            m[(2, 16)] = v4_981;
-            m[(2, 17)] = v4_982;
-            m[(2, 18)] = v4_983;
-            m[(2, 19)] = v4_1028;
-            m[(2, 20)] = v4_246;
-            m[(2, 21)] = v4_1029;
-            m[(2, 22)] = v4_988;
-            m[(2, 23)] = v4_991;
-            m[(2, 24)] = v4_994;
-            m[(2, 25)] = v4_997;
-            m[(2, 26)] = v4_999;
-            m[(2, 27)] = v4_1030;
-            m[(2, 28)] = v4_1031;
-            m[(2, 29)] = v4_1006;
-            m[(2, 30)] = v4_1009;
-            m[(2, 31)] = v4_1012;
-            m[(2, 32)] = v4_1015;
-            m[(2, 33)] = v4_1032;
-            m[(2, 34)] = v4_1022;
-            m[(2, 35)] = v4_1033;
-            m[(3, 15)] = v4_980;
-            m[(3, 16)] = v4_981;
-            m[(3, 17)] = v4_982;
-            m[(3, 18)] = v4_983;
-            m[(3, 19)] = v4_590;
-            m[(3, 20)] = v4_246;
-            m[(3, 21)] = v4_1034;
-            m[(3, 22)] = v4_988;
-            m[(3, 23)] = v4_991;
-            m[(3, 24)] = v4_994;
-            m[(3, 25)] = v4_997;
-            m[(3, 26)] = v4_999;
-            m[(3, 27)] = v4_1000;
-            m[(3, 28)] = v4_1002;
-            m[(3, 29)] = v4_1006;
-            m[(3, 30)] = v4_1009;
-            m[(3, 31)] = v4_1012;
-            m[(3, 32)] = v4_1015;
-            m[(3, 33)] = v4_1018;
-            m[(3, 34)] = v4_1022;
-            m[(3, 35)] = v4_1025;
-            m[(4, 22)] = v4_1037;
-            m[(4, 23)] = v4_454;
-            m[(4, 24)] = v4_470;
-            m[(4, 25)] = v4_503;
-            m[(4, 26)] = v4_519;
-            m[(4, 27)] = v4_584;
-            m[(4, 28)] = v4_1039;
-            m[(4, 29)] = v4_1040;
-            m[(4, 30)] = v4_1041;
-            m[(4, 31)] = v4_1042;
-            m[(4, 32)] = v4_1043;
-            m[(4, 33)] = v4_863;
-            m[(4, 34)] = v4_1044;
-            m[(4, 35)] = v4_1045;
-            m[(5, 29)] = v4_1046;
-            m[(5, 30)] = v4_730;
-            m[(5, 31)] = v4_765;
-            m[(5, 32)] = v4_793;
-            m[(5, 33)] = v4_1047;
-            m[(5, 34)] = v4_718;
-            m[(5, 35)] = v4_1048;
+            m[(1, 7)] = v4_969;
+            m[(1, 8)] = v4_970;
+            m[(1, 9)] = v4_971;
+            m[(1, 10)] = v4_972;
+            m[(1, 11)] = v4_973;
+            m[(1, 12)] = v4_974;
+            m[(1, 13)] = v4_92;
+            m[(1, 14)] = v4_975;
+            m[(1, 15)] = v4_976;
+            m[(1, 16)] = v4_977;
+            m[(1, 17)] = v4_978;
+            m[(1, 18)] = v4_979;
+            m[(1, 19)] = v4_980;
+            m[(1, 20)] = v4_244;
+            m[(1, 21)] = v4_981;
+            m[(1, 22)] = v4_984;
+            m[(1, 23)] = v4_987;
+            m[(1, 24)] = v4_990;
+            m[(1, 25)] = v4_993;
+            m[(1, 26)] = v4_995;
+            m[(1, 27)] = v4_997;
+            m[(1, 28)] = v4_999;
+            m[(1, 29)] = v4_1002;
+            m[(1, 30)] = v4_1005;
+            m[(1, 31)] = v4_1008;
+            m[(1, 32)] = v4_1011;
+            m[(1, 33)] = v4_1015;
+            m[(1, 34)] = v4_1018;
+            m[(1, 35)] = v4_1022;
+            m[(2, 8)] = v4_970;
+            m[(2, 9)] = v4_971;
+            m[(2, 10)] = v4_972;
+            m[(2, 11)] = v4_973;
+            m[(2, 12)] = v4_573;
+            m[(2, 13)] = v4_92;
+            m[(2, 14)] = v4_1023;
+            m[(2, 15)] = v4_976;
+            m[(2, 16)] = v4_977;
+            m[(2, 17)] = v4_978;
+            m[(2, 18)] = v4_979;
+            m[(2, 19)] = v4_1024;
+            m[(2, 20)] = v4_244;
+            m[(2, 21)] = v4_1025;
+            m[(2, 22)] = v4_984;
+            m[(2, 23)] = v4_987;
+            m[(2, 24)] = v4_990;
+            m[(2, 25)] = v4_993;
+            m[(2, 26)] = v4_995;
+            m[(2, 27)] = v4_1026;
+            m[(2, 28)] = v4_1027;
+            m[(2, 29)] = v4_1002;
+            m[(2, 30)] = v4_1005;
+            m[(2, 31)] = v4_1008;
+            m[(2, 32)] = v4_1011;
+            m[(2, 33)] = v4_1028;
+            m[(2, 34)] = v4_1018;
+            m[(2, 35)] = v4_1029;
+            m[(3, 15)] = v4_976;
+            m[(3, 16)] = v4_977;
+            m[(3, 17)] = v4_978;
+            m[(3, 18)] = v4_979;
+            m[(3, 19)] = v4_586;
+            m[(3, 20)] = v4_244;
+            m[(3, 21)] = v4_1030;
+            m[(3, 22)] = v4_984;
+            m[(3, 23)] = v4_987;
+            m[(3, 24)] = v4_990;
+            m[(3, 25)] = v4_993;
+            m[(3, 26)] = v4_995;
+            m[(3, 27)] = v4_996;
+            m[(3, 28)] = v4_998;
+            m[(3, 29)] = v4_1002;
+            m[(3, 30)] = v4_1005;
+            m[(3, 31)] = v4_1008;
+            m[(3, 32)] = v4_1011;
+            m[(3, 33)] = v4_1014;
+            m[(3, 34)] = v4_1018;
+            m[(3, 35)] = v4_1021;
+            m[(4, 22)] = v4_1033;
+            m[(4, 23)] = v4_452;
+            m[(4, 24)] = v4_468;
+            m[(4, 25)] = v4_501;
+            m[(4, 26)] = v4_517;
+            m[(4, 27)] = v4_580;
+            m[(4, 28)] = v4_1035;
+            m[(4, 29)] = v4_1036;
+            m[(4, 30)] = v4_1037;
+            m[(4, 31)] = v4_1038;
+            m[(4, 32)] = v4_1039;
+            m[(4, 33)] = v4_859;
+            m[(4, 34)] = v4_1040;
+            m[(4, 35)] = v4_1041;
+            m[(5, 29)] = v4_1042;
+            m[(5, 30)] = v4_726;
+            m[(5, 31)] = v4_761;
+            m[(5, 32)] = v4_789;
+            m[(5, 33)] = v4_1043;
+            m[(5, 34)] = v4_714;
+            m[(5, 35)] = v4_1044;
             m
         }
     }
@@ -7547,56 +7538,56 @@ impl Ur5 {
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
-    /// Operations: 14 multiplications, 15 additions, 3 trigonometric calls.
+    /// Operations: 18 multiplications, 15 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     fn __potential_energy(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s3, v15_s10, _], [v15_c0, v15_c3, v15_c10, _]) = Self::__sin_cos4([
+        let ([v15_s0, v15_s2, v15_s4, _], [v15_c0, v15_c2, v15_c4, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v15_9 = Self::__fma(-(v15_c3), v15_c0, v15_s3 * v15_s0);
-        let v15_16 = Self::__fma(v15_s3, v15_c0, v15_c3 * v15_s0);
-        let v15_18 = Self::__fma(-(v15_s10), v15_16, -(v15_c10) * v15_9);
-        let v15_19 = Self::__fma(
-            0.22270588235294117,
-            v15_18,
-            Self::__fma(0.9229411764705883, v15_16, (-0.20978588235294118) + v15_s0),
+        let v15_3312 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
+        let v15_3316 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
+        let v15_3322 = Self::__fma(-(v15_s4), v15_3316, -(v15_c4) * v15_3312);
+        let v15_7328 = Self::__fma(
+            (-0.09465),
+            v15_3322,
+            Self::__fma((-0.39225), v15_3316, Self::__fma((-0.425), v15_s0, 0.089159)),
         );
-        let v15_20 = Self::__fma(
-            0.9229411764705883,
-            v15_16,
-            (-0.20978588235294118) + v15_s0,
+        let v15_8903 = Self::__fma((-0.28), v15_s0, 0.089159);
+        let v15_8904 = Self::__fma(
+            (-0.39225),
+            v15_3316,
+            Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_21 = Self::__fma(
-            0.5882352941176471,
-            v15_16,
-            (-0.20978588235294118) + v15_s0,
+        let v15_8905 = Self::__fma(
+            (-0.25),
+            v15_3316,
+            Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_2 = (-0.31842499999999996) + v15_s0;
-        let v15_22 = Self::__fma(
-            (-0.783402075),
-            v15_19,
+        let v15_8906 = Self::__fma(
+            1.843299,
+            v15_7328,
             Self::__fma(
-                (-9.485043749999999),
-                v15_21,
+                22.31775,
+                v15_8905,
                 Self::__fma(
-                    (-10.164631499999999),
-                    v15_20,
-                    Self::__fma((-23.053892400000002), v15_2, 3.236204223),
+                    23.91678,
+                    v15_8904,
+                    Self::__fma(82.33533, v15_8903, 3.236204223),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_22])
+        <::nalgebra::SVector<f64, 1>>::from([v15_8906])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
     ///
-    /// Operations: 312 multiplications, 213 additions, 5 trigonometric calls.
+    /// Operations: 320 multiplications, 213 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
@@ -7610,9 +7601,9 @@ impl Ur5 {
             v16_within,
         );
         let v16_6 = v16_s2 * v16_c4;
-        let v16_9 = (-89.89502936085356) + v16_s4;
+        let v16_9 = Self::__fma((-0.017784735), v16_s4, 1.598759275);
         let v16_10 = v16_c2 * v16_9;
-        let v16_11 = v16_6 + v16_10;
+        let v16_11 = Self::__fma(0.017784735, v16_6, -v16_10);
         let v16_14 = v16_s12 * v16_s12;
         let v16_15 = Self::__fma((-0.0166855268546), v16_14, 0.253242);
         let v16_16 = v16_s4 * v16_15;
@@ -7620,430 +7611,245 @@ impl Ur5 {
         let v16_21 = v16_c17 * v16_20;
         let v16_22 = v16_c4 * v16_21;
         let v16_23 = Self::__fma((-0.0166855268546), v16_22, -v16_16);
-        let v16_26 = Self::__fma(v16_c12, v16_c12, (-2.0270261943017807));
+        let v16_25 = v16_c12 * v16_c12;
+        let v16_26 = Self::__fma((-0.0166855268546), v16_25, 0.033822);
         let v16_29 = v16_s17 * v16_s17;
         let v16_30 = Self::__fma(
             v16_c17 * v16_c17,
             v16_26,
-            Self::__fma((-1.0270261943017807), v16_29, (-0.2762176028310067)),
+            Self::__fma(0.0171364731454, v16_29, 0.00460883622975),
         );
         let v16_32 = v16_s4 * v16_21;
-        let v16_33 = Self::__fma(v16_c4, v16_30, -v16_32);
-        let v16_35 = 0.0166855268546 * v16_s4;
-        let v16_37 = Self::__fma(
-            -(v16_35),
+        let v16_33 = Self::__fma(v16_c4, v16_30, 0.0166855268546 * v16_32);
+        let v16_35 = Self::__fma(
+            v16_s4,
             v16_33,
             Self::__fma(v16_c4, v16_23, (-0.00697606230375) * v16_c4),
         );
-        let v16_38 = v16_c2 * v16_37;
-        let v16_41 = 0.0166855268546 * v16_c4;
-        let v16_43 = Self::__fma(-(v16_s4), v16_23, -(v16_41) * v16_33);
-        let v16_45 = Self::__fma(-(v16_s2), v16_43, -v16_38);
-        let v16_48 = Self::__fma(v16_s4, v16_30, v16_22);
-        let v16_50 = v16_c4 * v16_15;
-        let v16_51 = Self::__fma((-0.0166855268546), v16_32, v16_50);
-        let v16_54 = Self::__fma(
-            -(v16_35),
-            v16_48,
+        let v16_36 = v16_c2 * v16_35;
+        let v16_39 = Self::__fma(v16_c4, v16_33, -(v16_s4) * v16_23);
+        let v16_41 = Self::__fma(-(v16_s2), v16_39, -v16_36);
+        let v16_44 = Self::__fma(v16_s4, v16_30, (-0.0166855268546) * v16_22);
+        let v16_46 = v16_c4 * v16_15;
+        let v16_47 = Self::__fma((-0.0166855268546), v16_32, v16_46);
+        let v16_49 = Self::__fma(
+            v16_s4,
+            v16_44,
             Self::__fma(
                 v16_c4,
-                v16_51,
+                v16_47,
                 Self::__fma((-0.0139521246075), v16_s4, 0.59155695167475),
             ),
         );
-        let v16_56 = v16_s2 * v16_37;
-        let v16_57 = Self::__fma(v16_c2, v16_54, v16_56);
-        let v16_59 = Self::__fma(
+        let v16_51 = v16_s2 * v16_35;
+        let v16_52 = Self::__fma(v16_c2, v16_49, v16_51);
+        let v16_54 = Self::__fma(
             -(v16_s2),
-            v16_45,
+            v16_41,
+            Self::__fma(v16_c2, v16_52, Self::__fma((-0.85), v16_11, 1.75501953841)),
+        );
+        let v16_58 = Self::__fma(v16_c2, v16_41, v16_s2 * v16_52);
+        let v16_59 = v16_c2 * v16_c4;
+        let v16_60 = v16_s2 * v16_9;
+        let v16_61 = Self::__fma(0.017784735, v16_59, v16_60);
+        let v16_62 = Self::__fma((-0.425), v16_61, -v16_58);
+        let v16_65 = Self::__fma(v16_s0, v16_62, v16_c0 * v16_54);
+        let v16_69 = Self::__fma(v16_s2, v16_49, -v16_36);
+        let v16_72 = Self::__fma(v16_c2, v16_39, -v16_51);
+        let v16_74 = Self::__fma(v16_c2, v16_72, v16_s2 * v16_69);
+        let v16_76 = Self::__fma(-(v16_c0), v16_62, -(v16_s0) * v16_74);
+        let v16_78 = Self::__fma(
+            -(v16_s0),
+            v16_76,
+            Self::__fma(v16_c0, v16_65, 0.41784981244275),
+        );
+        let v16_79 = 4.4329225 - v16_11;
+        let v16_81 = Self::__fma((-0.017784735), v16_59, -v16_60);
+        let v16_83 = Self::__fma(v16_s0, v16_79, -(v16_c0) * v16_81);
+        let v16_84 = v16_s17 * v16_20;
+        let v16_86 = Self::__fma(0.0166855268546, v16_84, (-0.001653980355));
+        let v16_88 = v16_c17 * v16_s17;
+        let v16_91 = Self::__fma(v16_88, v16_26, (-0.0171364731454) * v16_88);
+        let v16_93 = Self::__fma(v16_s4, v16_91, -(v16_c4) * v16_86);
+        let v16_94 = v16_c2 * v16_93;
+        let v16_97 = Self::__fma(v16_c4, v16_91, v16_s4 * v16_86);
+        let v16_98 = (-0.051322656825) - v16_97;
+        let v16_100 = Self::__fma(v16_s2, v16_98, Self::__fma(0.1197, v16_61, -v16_94));
+        let v16_101 = v16_c0 * v16_100;
+        let v16_102 = v16_s2 * v16_93;
+        let v16_104 = Self::__fma(-(v16_c2), v16_98, -v16_102);
+        let v16_105 = Self::__fma((-0.1197), v16_11, 0.19371331275) - v16_104;
+        let v16_107 = Self::__fma(v16_s0, v16_105, v16_101);
+        let v16_108 = Self::__fma(0.13585, v16_83, -v16_107);
+        let v16_109 = Self::__fma((-0.017784735), v16_6, v16_10);
+        let v16_110 = Self::__fma(0.1197, v16_109, -v16_104);
+        let v16_112 = Self::__fma(v16_s0, v16_110, v16_101);
+        let v16_115 = Self::__fma(v16_c0, v16_61, v16_s0 * v16_109);
+        let v16_116 = Self::__fma(0.13585, v16_115, -v16_112);
+        let v16_118 = Self::__fma(v16_c2, v16_97, -v16_102);
+        let v16_119 = v16_c2 * v16_s4;
+        let v16_120 = (-0.017784735) * (v16_119 + v16_6);
+        let v16_121 = Self::__fma(0.1197, v16_120, -v16_118);
+        let v16_123 = v16_s2 * v16_s4;
+        let v16_124 = 0.017784735 * (v16_59 - v16_123);
+        let v16_126 = Self::__fma(
+            -(v16_s2),
+            v16_97,
+            Self::__fma(0.1197, v16_124, -v16_94),
+        );
+        let v16_128 = Self::__fma(v16_s0, v16_121, v16_c0 * v16_126);
+        let v16_131 = Self::__fma(v16_c0, v16_124, v16_s0 * v16_120);
+        let v16_132 = Self::__fma(0.13585, v16_131, -v16_128);
+        let v16_133 = Self::__fma(0.0166855268546, v16_22, v16_16);
+        let v16_135 = Self::__fma(0.0166855268546, v16_32, -v16_46);
+        let v16_137 = Self::__fma(-(v16_s2), v16_135, v16_c2 * v16_133);
+        let v16_141 = Self::__fma(-(v16_c2), v16_135, -(v16_s2) * v16_133);
+        let v16_143 = Self::__fma(v16_c0, v16_141, -(v16_s0) * v16_137);
+        let v16_144 = -(v16_143);
+        let v16_145 = v16_s2 * v16_s17;
+        let v16_146 = v16_c4 * v16_145;
+        let v16_147 = v16_s17 * v16_c2;
+        let v16_148 = v16_s4 * v16_147;
+        let v16_149 = 0.0171364731454 * (v16_146 + v16_148);
+        let v16_151 = v16_c4 * v16_147;
+        let v16_152 = v16_s4 * v16_145;
+        let v16_153 = 0.0171364731454 * (v16_152 - v16_151);
+        let v16_155 = Self::__fma(-(v16_s0), v16_153, v16_c0 * v16_149);
+        let v16_156 = -(v16_155);
+        let v16_158 = qd[0] * qd[0] * v16_c0 * v16_c0;
+        let v16_160 = qd[1] * qd[1];
+        let v16_161 = qd[0] * v16_c0;
+        let v16_163 = qd[0] * v16_s0;
+        let v16_165 = Self::__fma(v16_c2, v16_163, v16_s2 * v16_161);
+        let v16_169 = Self::__fma(v16_s2, v16_163, -(v16_c2) * v16_161);
+        let v16_170 = v16_165 * v16_169;
+        let v16_173 = Self::__fma(v16_s4, v16_165, v16_c4 * v16_169);
+        let v16_174 = -v16_173;
+        let v16_177 = Self::__fma(v16_c4, v16_165, -(v16_s4) * v16_169);
+        let v16_178 = v16_177 * v16_174;
+        let v16_179 = v16_s4 * v16_178;
+        let v16_180 = v16_177 * v16_177;
+        let v16_183 = qd[2] + qd[1];
+        let v16_184 = qd[3] + v16_183;
+        let v16_186 = v16_184 * v16_184;
+        let v16_187 = Self::__fma((-0.017784735), v16_180, (-0.017784735) * v16_186);
+        let v16_188 = v16_c4 * v16_187;
+        let v16_189 = Self::__fma(
+            0.017784735,
+            v16_179,
+            Self::__fma((-1.598759275), v16_170, v16_188),
+        );
+        let v16_192 = v16_c4 * v16_178;
+        let v16_194 = v16_183 * v16_183;
+        let v16_196 = Self::__fma(v16_169, v16_169, v16_194);
+        let v16_197 = Self::__fma(
+            0.017784735,
+            v16_192,
+            Self::__fma(-(v16_s4), v16_187, (-1.598759275) * v16_196),
+        );
+        let v16_199 = Self::__fma(v16_s2, v16_189, -(v16_c2) * v16_197);
+        let v16_200 = Self::__fma((-4.4329225), v16_160 + v16_158, -v16_199);
+        let v16_201 = v16_c0 * v16_200;
+        let v16_202 = qd[0] * qd[0] * v16_c0 * v16_s0;
+        let v16_205 = Self::__fma(v16_c2, v16_189, v16_s2 * v16_197);
+        let v16_206 = Self::__fma(4.4329225, v16_202, v16_205);
+        let v16_207 = v16_s0 * v16_206;
+        let v16_209 = Self::__fma((-0.1197), v16_163, 0.425 * qd[1]);
+        let v16_210 = v16_163 * v16_209;
+        let v16_212 = qd[1] * v16_163;
+        let v16_215 = qd[1] * v16_161;
+        let v16_217 = Self::__fma(qd[2], v16_165, v16_s2 * v16_215);
+        let v16_218 = Self::__fma(v16_c2, v16_212, v16_217);
+        let v16_224 = Self::__fma(qd[2], v16_169, v16_s2 * v16_212);
+        let v16_225 = Self::__fma(v16_c2, v16_215, -v16_224);
+        let v16_228 = Self::__fma(-(v16_c4), v16_225, v16_s4 * v16_218);
+        let v16_229 = Self::__fma(qd[3], v16_174, -v16_228);
+        let v16_234 = Self::__fma(v16_s17, v16_177, -(v16_184) * v16_c17);
+        let v16_235 = -v16_234;
+        let v16_238 = Self::__fma(v16_c17, v16_229, qd[4] * v16_235);
+        let v16_240 = v16_c12 * v16_238;
+        let v16_244 = Self::__fma(v16_c4, v16_218, qd[3] * v16_177);
+        let v16_245 = Self::__fma(v16_s4, v16_225, v16_244);
+        let v16_247 = v16_s12 * v16_245;
+        let v16_251 = Self::__fma(v16_c17, v16_177, v16_184 * v16_s17);
+        let v16_253 = qd[4] + v16_173;
+        let v16_255 = Self::__fma(-(v16_s12), v16_251, -(v16_c12) * v16_253);
+        let v16_256 = qd[5] * v16_255;
+        let v16_257 = qd[5] - v16_234;
+        let v16_258 = v16_257 * v16_255;
+        let v16_259 = Self::__fma(
+            (-0.0166855268546),
+            v16_256 - v16_247 + v16_240,
+            0.0171364731454 * v16_258,
+        );
+        let v16_260 = v16_s12 * v16_259;
+        let v16_261 = Self::__fma(
+            (-0.001653980355),
+            v16_173,
+            0.22402883622975 * v16_184,
+        );
+        let v16_263 = v16_184 * v16_177;
+        let v16_267 = Self::__fma(v16_c12, v16_251, -(v16_s12) * v16_253);
+        let v16_268 = v16_257 * v16_267;
+        let v16_270 = Self::__fma(-(v16_c12), v16_268, v16_251 * v16_235);
+        let v16_271 = Self::__fma(
+            (-0.033822),
+            v16_270,
             Self::__fma(
-                v16_c2,
-                v16_57,
-                Self::__fma((-0.01511702475), v16_11, 1.75501953841),
+                0.253242,
+                v16_245,
+                Self::__fma(
+                    v16_177,
+                    v16_261,
+                    Self::__fma((-0.00460883622975), v16_263, -v16_260),
+                ),
             ),
         );
-        let v16_63 = Self::__fma(v16_c2, v16_45, v16_s2 * v16_57);
-        let v16_64 = v16_c2 * v16_c4;
-        let v16_65 = v16_s2 * v16_9;
-        let v16_66 = v16_65 - v16_64;
-        let v16_67 = Self::__fma(0.007558512375, v16_66, -v16_63);
-        let v16_70 = Self::__fma(v16_s0, v16_67, v16_c0 * v16_59);
-        let v16_74 = Self::__fma(v16_s2, v16_54, -v16_38);
-        let v16_77 = Self::__fma(v16_c2, v16_43, -v16_56);
-        let v16_79 = Self::__fma(v16_c2, v16_77, v16_s2 * v16_74);
-        let v16_81 = Self::__fma(-(v16_c0), v16_67, -(v16_s0) * v16_79);
-        let v16_83 = Self::__fma(
-            -(v16_s0),
-            v16_81,
-            Self::__fma(v16_c0, v16_70, 0.41784981244275),
-        );
-        let v16_84 = (-249.25434649433913) + v16_11;
-        let v16_86 = v16_64 - v16_65;
-        let v16_88 = Self::__fma(v16_s0, v16_84, -(v16_c0) * v16_86);
-        let v16_89 = v16_s17 * v16_20;
-        let v16_91 = (-0.09912664846684283) + v16_89;
-        let v16_93 = v16_c17 * v16_s17;
-        let v16_96 = 0.9736850000012373 * v16_26;
-        let v16_98 = Self::__fma(v16_93, v16_96, v16_93);
-        let v16_101 = 0.0171364731454 * v16_s4;
-        let v16_103 = Self::__fma(-(v16_101), v16_98, -(v16_41) * v16_91);
-        let v16_104 = v16_c2 * v16_103;
-        let v16_107 = 0.0171364731454 * v16_c4;
-        let v16_110 = Self::__fma(-(v16_107), v16_98, v16_35 * v16_91);
-        let v16_111 = (-0.051322656825) - v16_110;
-        let v16_113 = Self::__fma(
-            v16_s2,
-            v16_111,
-            Self::__fma((-0.0021288327795), v16_66, -v16_104),
-        );
-        let v16_114 = v16_c0 * v16_113;
-        let v16_115 = v16_s2 * v16_103;
-        let v16_117 = Self::__fma(-(v16_c2), v16_111, -v16_115);
-        let v16_118 = Self::__fma((-0.0021288327795), v16_11, 0.19371331275) - v16_117;
-        let v16_120 = Self::__fma(v16_s0, v16_118, v16_114);
-        let v16_121 = Self::__fma((-0.00241605624975), v16_88, -v16_120);
-        let v16_122 = v16_6 + v16_10;
-        let v16_123 = Self::__fma((-0.0021288327795), v16_122, -v16_117);
-        let v16_125 = Self::__fma(v16_s0, v16_123, v16_114);
-        let v16_128 = Self::__fma(v16_c0, v16_66, v16_s0 * v16_122);
-        let v16_129 = Self::__fma((-0.00241605624975), v16_128, -v16_125);
-        let v16_131 = Self::__fma(v16_c2, v16_110, -v16_115);
-        let v16_133 = Self::__fma(v16_c2, v16_s4, v16_6);
-        let v16_134 = Self::__fma((-0.0021288327795), v16_133, -v16_131);
-        let v16_137 = Self::__fma(v16_s2, v16_s4, -v16_64);
-        let v16_139 = Self::__fma(
-            -(v16_s2),
-            v16_110,
-            Self::__fma((-0.0021288327795), v16_137, -v16_104),
-        );
-        let v16_141 = Self::__fma(v16_s0, v16_134, v16_c0 * v16_139);
-        let v16_144 = Self::__fma(v16_c0, v16_137, v16_s0 * v16_133);
-        let v16_145 = Self::__fma((-0.00241605624975), v16_144, -v16_141);
-        let v16_146 = Self::__fma(0.0166855268546, v16_22, v16_16);
-        let v16_148 = Self::__fma(0.0166855268546, v16_32, -v16_50);
-        let v16_150 = Self::__fma(-(v16_s2), v16_148, v16_c2 * v16_146);
-        let v16_154 = Self::__fma(-(v16_c2), v16_148, -(v16_s2) * v16_146);
-        let v16_156 = Self::__fma(v16_c0, v16_154, -(v16_s0) * v16_150);
-        let v16_157 = -(v16_156);
-        let v16_158 = v16_s2 * v16_s17;
-        let v16_160 = v16_s17 * v16_c2;
-        let v16_164 = Self::__fma(v16_101, v16_160, v16_107 * v16_158);
-        let v16_170 = Self::__fma(v16_101, v16_158, -(v16_107) * v16_160);
-        let v16_172 = Self::__fma(-(v16_s0), v16_170, v16_c0 * v16_164);
-        let v16_173 = -(v16_172);
-        let v16_175 = qd[0] * qd[0] * v16_c0 * v16_c0;
-        let v16_177 = qd[1] * qd[1];
-        let v16_178 = qd[0] * v16_c0;
-        let v16_180 = qd[0] * v16_s0;
-        let v16_182 = Self::__fma(v16_c2, v16_180, v16_s2 * v16_178);
-        let v16_186 = Self::__fma(v16_s2, v16_180, -(v16_c2) * v16_178);
-        let v16_187 = v16_182 * v16_186;
-        let v16_190 = Self::__fma(v16_s4, v16_182, v16_c4 * v16_186);
-        let v16_191 = -v16_190;
-        let v16_194 = Self::__fma(v16_c4, v16_182, -(v16_s4) * v16_186);
-        let v16_195 = v16_194 * v16_191;
-        let v16_196 = v16_s4 * v16_195;
-        let v16_200 = qd[2] + qd[1];
-        let v16_201 = qd[3] + v16_200;
-        let v16_203 = v16_201 * v16_201;
-        let v16_204 = Self::__fma(v16_194, v16_194, v16_203);
-        let v16_205 = v16_c4 * v16_204;
-        let v16_206 = Self::__fma(0.011124085581927273, v16_205 - v16_196, v16_187);
-        let v16_211 = v16_200 * v16_200;
-        let v16_213 = Self::__fma(v16_186, v16_186, v16_211);
-        let v16_214 = 0.011124085581927273 * v16_s4;
-        let v16_216 = 0.011124085581927273 * v16_c4;
-        let v16_218 = Self::__fma(
-            -(v16_216),
-            v16_195,
-            Self::__fma(-(v16_214), v16_204, v16_213),
-        );
-        let v16_220 = Self::__fma(v16_s2, v16_206, -(v16_c2) * v16_218);
-        let v16_221 = Self::__fma((-0.36065581453318885), v16_220, v16_177 + v16_175);
-        let v16_223 = qd[0] * qd[0] * v16_c0 * v16_s0;
-        let v16_226 = Self::__fma(v16_c2, v16_206, v16_s2 * v16_218);
-        let v16_227 = Self::__fma((-2.7727266820703824), v16_223, v16_226);
-        let v16_230 = Self::__fma((-3.5505430242272347), qd[1], v16_180);
-        let v16_231 = v16_180 * v16_230;
-        let v16_233 = qd[1] * v16_180;
-        let v16_236 = qd[1] * v16_178;
-        let v16_238 = Self::__fma(qd[2], v16_182, v16_s2 * v16_236);
-        let v16_239 = Self::__fma(v16_c2, v16_233, v16_238);
-        let v16_245 = Self::__fma(qd[2], v16_186, v16_s2 * v16_233);
-        let v16_246 = Self::__fma(v16_c2, v16_236, -v16_245);
-        let v16_249 = Self::__fma(-(v16_c4), v16_246, v16_s4 * v16_239);
-        let v16_250 = Self::__fma(qd[3], v16_191, -v16_249);
-        let v16_255 = Self::__fma(v16_s17, v16_194, -(v16_201) * v16_c17);
-        let v16_256 = -v16_255;
-        let v16_259 = Self::__fma(v16_c17, v16_250, qd[4] * v16_256);
-        let v16_265 = Self::__fma(v16_c4, v16_239, qd[3] * v16_194);
-        let v16_266 = Self::__fma(v16_s4, v16_246, v16_265);
-        let v16_272 = Self::__fma(v16_c17, v16_194, v16_201 * v16_s17);
-        let v16_274 = qd[4] + v16_190;
-        let v16_276 = Self::__fma(-(v16_s12), v16_272, -(v16_c12) * v16_274);
-        let v16_278 = qd[5] - v16_255;
-        let v16_280 = 1.0270261943017807 * v16_276;
-        let v16_282 = Self::__fma(
+        let v16_275 = v16_s12 * v16_268;
+        let v16_276 = v16_253 * v16_235;
+        let v16_278 = Self::__fma(
             v16_c12,
             v16_259,
-            Self::__fma(
-                -(v16_278),
-                v16_280,
-                Self::__fma(-(v16_s12), v16_266, qd[5] * v16_276),
-            ),
+            Self::__fma(0.033822, v16_275 + v16_238, 0.253242 * v16_276),
         );
-        let v16_283 = v16_s12 * v16_282;
-        let v16_284 = Self::__fma((-135.44830538797422), v16_201, v16_190);
-        let v16_286 = v16_201 * v16_194;
-        let v16_290 = Self::__fma(v16_c12, v16_272, -(v16_s12) * v16_274);
-        let v16_291 = v16_278 * v16_290;
-        let v16_293 = Self::__fma(-(v16_c12), v16_291, v16_272 * v16_256);
-        let v16_294 = 0.04890250000000001 * v16_194;
-        let v16_296 = Self::__fma(
-            (-0.4933335360002366),
-            v16_283,
+        let v16_280 = qd[0] * qd[0];
+        let v16_281 = v16_253 * v16_251;
+        let v16_282 = v16_267 * v16_255;
+        let v16_285 = Self::__fma(v16_s17, v16_229, qd[4] * v16_251);
+        let v16_286 = Self::__fma(
+            (-0.0171364731454),
+            v16_285,
+            Self::__fma(0.0166855268546, v16_282, (-0.21942) * v16_281),
+        );
+        let v16_289 = Self::__fma(v16_183, v16_165, v16_218);
+        let v16_290 = Self::__fma(
+            v16_c17,
+            v16_278,
             Self::__fma(
-                (-7.48749334752528),
-                v16_266,
+                -(v16_s17),
+                v16_286,
                 Self::__fma(
-                    v16_294,
-                    v16_284,
-                    Self::__fma(0.13626740671012952, v16_286, v16_293),
-                ),
-            ),
-        );
-        let v16_303 = 7.48749334752528 * v16_274;
-        let v16_305 = 0.4933335360002366 * v16_c12;
-        let v16_307 = Self::__fma(
-            -(v16_305),
-            v16_282,
-            Self::__fma(v16_s12, v16_291, Self::__fma(v16_303, v16_256, v16_259)),
-        );
-        let v16_309 = qd[0] * qd[0];
-        let v16_311 = v16_290 * v16_276;
-        let v16_314 = Self::__fma(v16_s17, v16_250, qd[4] * v16_272);
-        let v16_315 = Self::__fma(
-            0.07809895700209643,
-            v16_314,
-            Self::__fma((-0.0760437829486829), v16_311, v16_274 * v16_272),
-        );
-        let v16_318 = Self::__fma(v16_200, v16_182, v16_239);
-        let v16_319 = 20.448852308164202 * v16_c17;
-        let v16_321 = 132.66179331374224 * v16_s17;
-        let v16_323 = Self::__fma(
-            -(v16_319),
-            v16_307,
-            Self::__fma(
-                -(v16_321),
-                v16_315,
-                Self::__fma(
-                    (-2.786512074231982),
-                    v16_250,
-                    Self::__fma(
-                        (-4.217741935483871),
-                        v16_318,
-                        Self::__fma(
-                            v16_191,
-                            v16_284,
-                            Self::__fma(
-                                1.2870967741935482,
-                                v16_175 + v16_231,
-                                Self::__fma(
-                                    (-4.569892473118279),
-                                    v16_233,
-                                    Self::__fma((-1.460752688172043), v16_309, v16_203),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_325 = Self::__fma(11.606023314533465, v16_200, v16_182);
-        let v16_328 = Self::__fma(v16_201, v16_191, v16_250);
-        let v16_329 = 0.65900719277504 * v16_c4;
-        let v16_331 = 0.032227099244681395 * v16_s4;
-        let v16_333 = Self::__fma(
-            -(v16_331),
-            v16_323,
-            Self::__fma(
-                v16_329,
-                v16_296,
-                Self::__fma(
-                    (-0.1359255879432933),
-                    v16_328,
-                    Self::__fma(
-                        (-11.526233992364054),
-                        v16_239,
-                        Self::__fma(
-                            -(v16_182),
-                            v16_325,
-                            Self::__fma(
-                                3.728791474495144,
-                                v16_175 + v16_231,
-                                Self::__fma(
-                                    (-13.239234558566718),
-                                    v16_233,
-                                    Self::__fma((-4.231882387720679), v16_309, v16_211),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_337 = v16_200 * v16_186;
-        let v16_339 = 0.08675860655462002 * v16_186;
-        let v16_341 = 0.0027959782237660055 * v16_c4;
-        let v16_343 = 0.05717454575463432 * v16_s4;
-        let v16_345 = Self::__fma(
-            -(v16_341),
-            v16_323,
-            Self::__fma(-(v16_343), v16_296, Self::__fma(-(v16_339), v16_325, v16_337)),
-        );
-        let v16_347 = Self::__fma((-9.137869324936213), qd[1], v16_180);
-        let v16_349 = 0.26494129957518886 * v16_c2;
-        let v16_351 = 3.0537754131446495 * v16_s2;
-        let v16_353 = Self::__fma(
-            v16_351,
-            v16_345,
-            Self::__fma(
-                v16_349,
-                v16_333,
-                Self::__fma(
-                    0.987910859097628,
-                    v16_220,
-                    Self::__fma(
-                        (-0.039019065172638735),
-                        v16_328,
-                        Self::__fma(
-                            (-3.5076200093274177),
-                            v16_318,
-                            Self::__fma(
-                                v16_180,
-                                v16_347,
-                                Self::__fma(
-                                    (-9.0598808801281),
-                                    v16_233,
-                                    Self::__fma((-3.108782318963259), v16_309, -v16_177),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_359 = 0.32746350491120174 * v16_178;
-        let v16_361 = 0.08675860655462002 * v16_s2;
-        let v16_363 = Self::__fma(
-            -(v16_361),
-            v16_333,
-            Self::__fma(
-                v16_c2,
-                v16_345,
-                Self::__fma(
-                    0.3235047524599456,
-                    v16_226,
-                    Self::__fma(-(v16_359), v16_347, (-2.9667803470847307) * v16_236),
-                ),
-            ),
-        );
-        let v16_365 = 0.602212521625 * v16_c0;
-        let v16_367 = 0.21719144750875 * v16_s0;
-        let v16_369 = 0.19371331275 * v16_c0;
-        let v16_371 = 0.59155695167475 * v16_s0;
-        let v16_373 = Self::__fma(
-            v16_371,
-            v16_363,
-            Self::__fma(
-                v16_369,
-                v16_353,
-                Self::__fma(-(v16_367), v16_227, v16_365 * v16_221),
-            ),
-        );
-        let v16_374 = v16_c17 * v16_c17;
-        let v16_375 = -(0.0166855268546 * v16_s17 * v16_s17 * v16_26);
-        let v16_376 = Self::__fma(
-            (-0.01511702475),
-            v16_11,
-            Self::__fma(
-                0.0171364731454,
-                v16_374,
-                Self::__fma((-0.0139521246075), v16_s4, 2.5898077263145),
-            ),
-        ) + v16_375;
-        let v16_377 = Self::__fma(
-            (-0.007558512375),
-            v16_122,
-            Self::__fma(
-                0.0171364731454,
-                v16_374,
-                Self::__fma((-0.0139521246075), v16_s4, 0.8196807879045),
-            ),
-        ) + v16_375;
-        let v16_378 = Self::__fma(
-            (-0.007558512375),
-            v16_133,
-            Self::__fma(
-                0.0171364731454,
-                v16_374,
-                Self::__fma((-0.00697606230375), v16_s4, 0.22402883622975),
-            ),
-        ) + v16_375;
-        let v16_379 = 0.0166855268546 * v16_89;
-        let v16_380 = 0.0171364731454 * v16_c17;
-        let v16_384 = 0.033822 * v16_s17;
-        let v16_386 = 0.21942 * v16_c17;
-        let v16_388 = Self::__fma(v16_384, v16_307, -(v16_386) * v16_315);
-        let v16_389 = v16_286 - v16_266;
-        let v16_390 = Self::__fma((-0.04332313965341488), v16_223, v16_c0);
-        let v16_393 = 0.012201834862385321 * qd[1];
-        let v16_395 = Self::__fma(
-            -(v16_393),
-            v16_230,
-            Self::__fma(
-                0.012201834862385321,
-                v16_233,
-                Self::__fma(0.04332313965341488, v16_175, v16_s0),
-            ),
-        );
-        let v16_397 = Self::__fma(-(v16_s2), v16_395, v16_c2 * v16_390);
-        let v16_398 = Self::__fma(0.039984709480122324, v16_187, v16_397);
-        let v16_402 = Self::__fma(
-            v16_c2,
-            v16_395,
-            Self::__fma(0.039984709480122324, v16_213, v16_s2 * v16_390),
-        );
-        let v16_404 = Self::__fma(v16_s4, v16_398, v16_c4 * v16_402);
-        let v16_405 = v16_337 + v16_246;
-        let v16_406 = Self::__fma(
-            (-0.6794726918749999),
-            v16_226,
-            Self::__fma(
-                0.17446825035,
-                v16_404,
-                Self::__fma(
-                    0.001653980355,
-                    v16_389,
+                    0.00460883622975,
+                    v16_229,
                     Self::__fma(
                         0.00697606230375,
-                        v16_196 - v16_205,
+                        v16_289,
                         Self::__fma(
-                            (-15.68382848775),
-                            v16_397,
+                            v16_174,
+                            v16_261,
                             Self::__fma(
-                                0.051322656825,
-                                v16_405,
+                                0.017784735,
+                                v16_210,
                                 Self::__fma(
-                                    (-0.00460883622975),
-                                    v16_195,
+                                    0.007558512375,
+                                    v16_212,
                                     Self::__fma(
-                                        (-0.59155695167475),
-                                        v16_187,
+                                        (-0.0021288327795),
+                                        v16_158,
                                         Self::__fma(
-                                            1.75501953841,
-                                            v16_223,
-                                            (-43.486969725) * v16_c0,
+                                            (-0.001653980355),
+                                            v16_186,
+                                            0.00241605624975 * v16_280,
                                         ),
                                     ),
                                 ),
@@ -8052,105 +7858,303 @@ impl Ur5 {
                     ),
                 ),
             ),
-        ) + v16_388;
-        let v16_407 = Self::__fma(
-            0.0171364731454,
-            v16_374,
-            Self::__fma((-0.0139521246075), v16_s4, 0.8196807879045),
-        ) + v16_375;
-        let v16_408 = Self::__fma(
-            0.0171364731454,
-            v16_374,
-            Self::__fma((-0.00697606230375), v16_s4, 0.22402883622975),
-        ) + v16_375;
-        let v16_409 = Self::__fma(
-            0.17446825035,
-            v16_404,
+        );
+        let v16_292 = Self::__fma(0.051322656825, v16_165, 0.59565195167475 * v16_183);
+        let v16_295 = Self::__fma(v16_184, v16_174, v16_229);
+        let v16_296 = Self::__fma(
+            v16_c4,
+            v16_271,
             Self::__fma(
-                0.001653980355,
-                v16_389,
+                -(v16_s4),
+                v16_290,
                 Self::__fma(
                     0.00697606230375,
-                    v16_196 - v16_205,
+                    v16_295,
                     Self::__fma(
-                        (-15.68382848775),
-                        v16_397,
+                        0.59155695167475,
+                        v16_218,
                         Self::__fma(
-                            0.051322656825,
-                            v16_405,
+                            v16_165,
+                            v16_292,
                             Self::__fma(
-                                (-0.00460883622975),
-                                v16_195,
-                                (-0.59155695167475) * v16_187,
+                                1.598759275,
+                                v16_210,
+                                Self::__fma(
+                                    0.679472691875,
+                                    v16_212,
+                                    Self::__fma(
+                                        (-0.1913714852175),
+                                        v16_158,
+                                        Self::__fma(
+                                            (-0.051322656825),
+                                            v16_194,
+                                            0.21719144750875 * v16_280,
+                                        ),
+                                    ),
+                                ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) + v16_388;
-        let v16_410 = Self::__fma(0.0171364731454, v16_374, 0.22402883622975) + v16_375;
-        let v16_411 = Self::__fma(
-            0.17446825035,
-            v16_404,
+        );
+        let v16_300 = v16_183 * v16_169;
+        let v16_302 = Self::__fma(
+            -(v16_s4),
+            v16_271,
             Self::__fma(
-                0.001653980355,
-                v16_389,
-                Self::__fma((-0.00460883622975), v16_195, v16_388),
+                -(v16_c4),
+                v16_290,
+                Self::__fma(v16_169, v16_292, (-0.59155695167475) * v16_300),
             ),
         );
-        let v16_413 = Self::__fma(
-            0.0166855268546,
-            v16_283,
-            Self::__fma((-0.033822), v16_293, 0.253242 * v16_266),
+        let v16_304 = Self::__fma((-0.19371331275), v16_163, 1.77012693841 * qd[1]);
+        let v16_306 = Self::__fma(
+            v16_s2,
+            v16_302,
+            Self::__fma(
+                v16_c2,
+                v16_296,
+                Self::__fma(
+                    0.1197,
+                    v16_199,
+                    Self::__fma(
+                        0.007558512375,
+                        v16_295,
+                        Self::__fma(
+                            0.679472691875,
+                            v16_289,
+                            Self::__fma(
+                                v16_163,
+                                v16_304,
+                                Self::__fma(
+                                    1.75501953841,
+                                    v16_212,
+                                    Self::__fma(
+                                        0.602212521625,
+                                        v16_280,
+                                        0.19371331275 * v16_160,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
         );
-        let v16_415 = Self::__fma(
+        let v16_312 = Self::__fma(
+            -(v16_s2),
+            v16_296,
+            Self::__fma(
+                v16_c2,
+                v16_302,
+                Self::__fma(
+                    0.1197,
+                    v16_205,
+                    Self::__fma(-(v16_161), v16_304, 1.75501953841 * v16_215),
+                ),
+            ),
+        );
+        let v16_314 = Self::__fma(
+            -(v16_s0),
+            v16_312,
+            Self::__fma(-(v16_c0), v16_306, 0.13585 * (v16_207 - v16_201)),
+        );
+        let v16_315 = v16_c17 * v16_c17;
+        let v16_316 = v16_s17 * v16_s17 * v16_26;
+        let v16_317 = Self::__fma(
+            (-0.85),
+            v16_11,
+            Self::__fma(
+                0.0171364731454,
+                v16_315,
+                Self::__fma((-0.0139521246075), v16_s4, 2.5898077263145),
+            ) + v16_316,
+        );
+        let v16_318 = Self::__fma(
+            0.425,
+            v16_109,
+            Self::__fma(
+                0.0171364731454,
+                v16_315,
+                Self::__fma((-0.0139521246075), v16_s4, 0.8196807879045),
+            ) + v16_316,
+        );
+        let v16_319 = Self::__fma(
+            0.425,
+            v16_120,
+            Self::__fma(
+                0.0171364731454,
+                v16_315,
+                Self::__fma((-0.00697606230375), v16_s4, 0.22402883622975),
+            ),
+        ) + v16_316;
+        let v16_320 = 0.0166855268546 * v16_84;
+        let v16_321 = 0.0171364731454 * v16_c17;
+        let v16_325 = Self::__fma(v16_s17, v16_278, v16_c17 * v16_286);
+        let v16_326 = v16_263 - v16_245;
+        let v16_327 = Self::__fma(0.425, v16_202, (-9.81) * v16_c0);
+        let v16_330 = Self::__fma(
+            -(qd[1]),
+            v16_209,
+            Self::__fma(
+                (-0.1197),
+                v16_212,
+                Self::__fma((-0.425), v16_158, (-9.81) * v16_s0),
+            ),
+        );
+        let v16_332 = Self::__fma(-(v16_s2), v16_330, v16_c2 * v16_327);
+        let v16_333 = Self::__fma((-0.39225), v16_170, v16_332);
+        let v16_337 = Self::__fma(
+            v16_c2,
+            v16_330,
+            Self::__fma((-0.39225), v16_196, v16_s2 * v16_327),
+        );
+        let v16_339 = Self::__fma(v16_s4, v16_333, v16_c4 * v16_337);
+        let v16_340 = v16_300 + v16_225;
+        let v16_341 = Self::__fma(
+            0.425,
+            v16_205,
+            Self::__fma(
+                (-0.017784735),
+                v16_339,
+                Self::__fma(
+                    0.001653980355,
+                    v16_326,
+                    Self::__fma(
+                        0.39225,
+                        v16_188,
+                        Self::__fma(
+                            0.00697606230375,
+                            v16_179,
+                            Self::__fma(
+                                1.598759275,
+                                v16_332,
+                                Self::__fma(
+                                    0.051322656825,
+                                    v16_340,
+                                    Self::__fma(
+                                        (-0.00460883622975),
+                                        v16_178,
+                                        Self::__fma(
+                                            (-0.59155695167475),
+                                            v16_170,
+                                            Self::__fma(
+                                                1.75501953841,
+                                                v16_202,
+                                                (-43.486969725) * v16_c0,
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) + v16_325;
+        let v16_342 = Self::__fma(
+            0.0171364731454,
+            v16_315,
+            Self::__fma((-0.0139521246075), v16_s4, 0.8196807879045),
+        ) + v16_316;
+        let v16_343 = Self::__fma(
+            0.0171364731454,
+            v16_315,
+            Self::__fma((-0.00697606230375), v16_s4, 0.22402883622975),
+        ) + v16_316;
+        let v16_344 = Self::__fma(
+            (-0.017784735),
+            v16_339,
+            Self::__fma(
+                0.001653980355,
+                v16_326,
+                Self::__fma(
+                    0.39225,
+                    v16_188,
+                    Self::__fma(
+                        0.00697606230375,
+                        v16_179,
+                        Self::__fma(
+                            1.598759275,
+                            v16_332,
+                            Self::__fma(
+                                0.051322656825,
+                                v16_340,
+                                Self::__fma(
+                                    (-0.00460883622975),
+                                    v16_178,
+                                    (-0.59155695167475) * v16_170,
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) + v16_325;
+        let v16_345 = Self::__fma(0.0171364731454, v16_315, 0.22402883622975) + v16_316;
+        let v16_346 = Self::__fma(
+            (-0.017784735),
+            v16_339,
+            Self::__fma(
+                0.001653980355,
+                v16_326,
+                Self::__fma((-0.00460883622975), v16_178, v16_325),
+            ),
+        );
+        let v16_348 = Self::__fma(
+            (-0.033822),
+            v16_270,
+            Self::__fma(0.253242, v16_245, -v16_260),
+        );
+        let v16_350 = Self::__fma(
             (-0.0171364731454),
-            v16_314,
-            0.0166855268546 * v16_311,
+            v16_285,
+            0.0166855268546 * v16_282,
         );
         {
             let mut m0 = <::nalgebra::SMatrix<f64, 6, 6>>::zeros();
             let mut m1 = <::nalgebra::SMatrix<f64, 6, 1>>::zeros();
-            m0[(0, 0)] = v16_83;
-            m0[(0, 1)] = v16_121;
-            m0[(0, 2)] = v16_129;
-            m0[(0, 3)] = v16_145;
-            m0[(0, 4)] = v16_157;
-            m0[(0, 5)] = v16_173;
-            m0[(1, 0)] = v16_121;
-            m0[(1, 1)] = v16_376;
-            m0[(1, 2)] = v16_377;
-            m0[(1, 3)] = v16_378;
-            m0[(1, 4)] = v16_379;
-            m0[(1, 5)] = v16_380;
-            m0[(2, 0)] = v16_129;
-            m0[(2, 1)] = v16_377;
-            m0[(2, 2)] = v16_407;
-            m0[(2, 3)] = v16_408;
-            m0[(2, 4)] = v16_379;
-            m0[(2, 5)] = v16_380;
-            m0[(3, 0)] = v16_145;
-            m0[(3, 1)] = v16_378;
-            m0[(3, 2)] = v16_408;
-            m0[(3, 3)] = v16_410;
-            m0[(3, 4)] = v16_379;
-            m0[(3, 5)] = v16_380;
-            m0[(4, 0)] = v16_157;
-            m0[(4, 1)] = v16_379;
-            m0[(4, 2)] = v16_379;
-            m0[(4, 3)] = v16_379;
+            m0[(0, 0)] = v16_78;
+            m0[(0, 1)] = v16_108;
+            m0[(0, 2)] = v16_116;
+            m0[(0, 3)] = v16_132;
+            m0[(0, 4)] = v16_144;
+            m0[(0, 5)] = v16_156;
+            m0[(1, 0)] = v16_108;
+            m0[(1, 1)] = v16_317;
+            m0[(1, 2)] = v16_318;
+            m0[(1, 3)] = v16_319;
+            m0[(1, 4)] = v16_320;
+            m0[(1, 5)] = v16_321;
+            m0[(2, 0)] = v16_116;
+            m0[(2, 1)] = v16_318;
+            m0[(2, 2)] = v16_342;
+            m0[(2, 3)] = v16_343;
+            m0[(2, 4)] = v16_320;
+            m0[(2, 5)] = v16_321;
+            m0[(3, 0)] = v16_132;
+            m0[(3, 1)] = v16_319;
+            m0[(3, 2)] = v16_343;
+            m0[(3, 3)] = v16_345;
+            m0[(3, 4)] = v16_320;
+            m0[(3, 5)] = v16_321;
+            m0[(4, 0)] = v16_144;
+            m0[(4, 1)] = v16_320;
+            m0[(4, 2)] = v16_320;
+            m0[(4, 3)] = v16_320;
             m0[(4, 4)] = v16_15;
-            m0[(5, 0)] = v16_173;
-            m0[(5, 1)] = v16_380;
-            m0[(5, 2)] = v16_380;
-            m0[(5, 3)] = v16_380;
+            m0[(5, 0)] = v16_156;
+            m0[(5, 1)] = v16_321;
+            m0[(5, 2)] = v16_321;
+            m0[(5, 3)] = v16_321;
             m0[(5, 5)] = 0.0171364731454;
-            m1[(0, 0)] = v16_373;
-            m1[(1, 0)] = v16_406;
-            m1[(2, 0)] = v16_409;
-            m1[(3, 0)] = v16_411;
-            m1[(4, 0)] = v16_413;
-            m1[(5, 0)] = v16_415;
+            m1[(0, 0)] = v16_314;
+            m1[(1, 0)] = v16_341;
+            m1[(2, 0)] = v16_344;
+            m1[(3, 0)] = v16_346;
+            m1[(4, 0)] = v16_348;
+            m1[(5, 0)] = v16_350;
             (m0, m1)
         }
     }

@@ -3,9 +3,11 @@
 //! among its terms (terms that share one are summed first and scaled once, as the lowering does);
 //! a product costs one for a coefficient other than ±1; a fused product whose coefficient is not
 //! ±1 costs one co-factor, shared by every product that scales the same factor by the same
-//! number. Each sum and each product not fused tries, in turn, every divisor that makes one of
-//! its terms' coefficients ±1 (and 1 itself), and keeps the one that lowers the cost of itself
-//! and its users; sweeps repeat while one changes.
+//! number. From two starts, no divisor at all and each node's greedy choice in order (what costs
+//! the node itself least: it finds the rotations whose co-factors pay only once three vectors
+//! share them, which no single change from no divisor finds), each sum and each product not
+//! fused tries every divisor that makes one of its terms' coefficients ±1 (and 1 itself) and
+//! keeps one that lowers the cost of itself and its users; the cheaper end is kept.
 
 use super::{unit, usable};
 use crate::ir::{NodeId, Op, Power};
@@ -19,8 +21,8 @@ const SWEEPS: usize = 2;
 /// it).
 const WORTH_PERCENT: usize = 3;
 
-/// A node whose divisor would change the cost of more nodes than this keeps the greedy one (a
-/// joint's sine, say, that every product of its rotation reads): each try costs them all.
+/// A node whose divisor would change the cost of more nodes than this keeps the one it starts
+/// with (a joint's sine, say, that every product of its rotation reads): each try costs them all.
 const FAN_OUT: usize = 16;
 
 pub(super) struct Model<'a> {
