@@ -458,30 +458,13 @@ mod tests {
             .count();
         assert_eq!(sums, 4, "{:?}", h.nodes);
         // Values are kept: evaluate both graphs.
-        let eval = |g: &Graph, o: NodeId| -> f64 {
-            let mut v = vec![0.0; g.nodes.len()];
-            for (i, op) in g.nodes.iter().enumerate() {
-                v[i] = match op {
-                    Op::Input(Input::Field(n)) => match n.as_str() {
-                        "a" => 1.5,
-                        "b" => -0.7,
-                        "c" => 2.0,
-                        _ => 0.3,
-                    },
-                    Op::Add(c, t) => c + t.iter().map(|(n, k)| k * v[*n]).sum::<f64>(),
-                    Op::Mul(c, f) => {
-                        c * f
-                            .iter()
-                            .map(|(n, p)| match p {
-                                Power::Int(e) => v[*n].powi(*e),
-                                _ => f64::NAN,
-                            })
-                            .product::<f64>()
-                    }
-                    _ => f64::NAN,
-                };
-            }
-            v[o]
+        let eval = |g: &Graph, o: NodeId| {
+            crate::ir::eval(g, o, |x| match x {
+                Input::Field(n) if n == "a" => 1.5,
+                Input::Field(n) if n == "b" => -0.7,
+                Input::Field(n) if n == "c" => 2.0,
+                _ => 0.3,
+            })
         };
         for (old, new) in [s1, s2, s3, p1, p2].iter().zip(&outs) {
             assert!((eval(&g, *old) - eval(&h, *new)).abs() < 1e-12);

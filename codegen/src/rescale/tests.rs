@@ -9,30 +9,12 @@ fn int(n: NodeId) -> (NodeId, Power) {
     (n, Power::Int(1))
 }
 
-/// The value of node `o`, each input named `x<k>` set to 0.3 + 0.37·k, and the rest as named.
+/// The value of node `o`, each input named `x<k>` set to 0.3 + 0.37·k.
 fn eval(g: &Graph, o: NodeId) -> f64 {
-    let mut v = vec![0.0; g.nodes.len()];
-    for (i, op) in g.nodes.iter().enumerate() {
-        v[i] = match op {
-            Op::Const(x) => *x,
-            Op::Input(Input::Field(n)) => 0.3 + 0.37 * n[1..].parse::<f64>().expect("x<k>"),
-            Op::Add(c, t) => c + t.iter().map(|(n, k)| k * v[*n]).sum::<f64>(),
-            Op::Mul(c, f) => {
-                c * f
-                    .iter()
-                    .map(|(n, p)| match p {
-                        Power::Int(e) => v[*n].powi(*e),
-                        Power::Sqrt => v[*n].sqrt(),
-                        Power::Real(e) => v[*n].powf(*e),
-                    })
-                    .product::<f64>()
-            }
-            Op::Sin(a) => v[*a].sin(),
-            Op::Cos(a) => v[*a].cos(),
-            _ => f64::NAN,
-        };
-    }
-    v[o]
+    crate::ir::eval(g, o, |x| match x {
+        Input::Field(n) => 0.3 + 0.37 * n[1..].parse::<f64>().expect("x<k>"),
+        _ => f64::NAN,
+    })
 }
 
 /// Links of a chain with constant twists: each turns three vectors (ω, ω̇, v̇ say) by the joint's angle
