@@ -319,17 +319,22 @@ pub(crate) fn lower_shared(
     let (g, outs) = share_pairs(graph, outputs);
     let shared = crate::lower::lower(&g, &outs, prefix);
     let instructions = |s: &crate::emit::Stats| s.instructions() as f64;
-    let (g, outs, best) =
-        if instructions(&shared.stats) > instructions(&plain.stats) * (1.0 - WORTH) {
-            let (g, outs) = reorder(&graph.nodes, outputs);
-            (g, outs, plain)
-        } else {
-            let best = keyed(shared, outputs, &outs);
-            (g, outs, best)
-        };
+    let unshared = instructions(&shared.stats) > instructions(&plain.stats) * (1.0 - WORTH);
     if !scaled {
-        return best;
+        return if unshared {
+            plain
+        } else {
+            keyed(shared, outputs, &outs)
+        };
     }
+    // The graph to scale holds only what the function needs (as the shared one does).
+    let (g, outs, best) = if unshared {
+        let (g, outs) = reorder(&graph.nodes, outputs);
+        (g, outs, plain)
+    } else {
+        let best = keyed(shared, outputs, &outs);
+        (g, outs, best)
+    };
     let Some((h, scaled_outs)) = crate::rescale::rescale(&g, &outs) else {
         return best;
     };
