@@ -10,7 +10,7 @@ use denavit::dynamics::coriolis::coriolis_matrix;
 use denavit::dynamics::newton_euler::State;
 use denavit::dynamics::{inverse_dynamics, Terms};
 use denavit::expr::Symbol;
-use denavit_codegen::{Input, LaneOp, Op, Output, Power, RobotCode};
+use denavit_codegen::{Input, LaneOp, Output, RobotCode};
 use support::{random_robot, random_state, rel_err, Lcg};
 
 /// Every node's value at (q, q̇, q̈) and the fields' values.
@@ -21,47 +21,18 @@ fn evaluate(
     qdd: &[f64],
     fields: &[(Symbol, f64)],
 ) -> Vec<f64> {
-    let mut v: Vec<f64> = Vec::with_capacity(code.graph.nodes.len());
-    for op in &code.graph.nodes {
-        let x = match op {
-            Op::Const(c) => *c,
-            Op::Input(Input::Entry("q", i)) => q[*i],
-            Op::Input(Input::Entry("qd", i)) => qd[*i],
-            Op::Input(Input::Entry("qdd", i)) => qdd[*i],
-            Op::Input(Input::Field(name)) => fields
-                .iter()
-                .find(|(s, _)| &*s.name() == name.as_str())
-                .map(|(_, x)| *x)
-                .unwrap_or(f64::NAN),
-            Op::Input(Input::Path(p)) if *p == denavit::generate::PI => std::f64::consts::PI,
-            Op::Input(_) => f64::NAN,
-            Op::Add(c, ts) => c + ts.iter().map(|(t, k)| k * v[*t]).sum::<f64>(),
-            Op::Mul(c, fs) => {
-                c * fs
-                    .iter()
-                    .map(|(f, p)| match p {
-                        Power::Int(n) => v[*f].powi(*n),
-                        Power::Sqrt => v[*f].sqrt(),
-                        Power::Real(r) => v[*f].powf(*r),
-                    })
-                    .product::<f64>()
-            }
-            Op::Sin(a) => v[*a].sin(),
-            Op::Cos(a) => v[*a].cos(),
-            Op::Tan(a) => v[*a].tan(),
-            Op::Atan(a) => v[*a].atan(),
-            Op::Atan2(y, x) => v[*y].atan2(v[*x]),
-            Op::Sign(a) => {
-                if v[*a] == 0.0 {
-                    0.0
-                } else {
-                    v[*a].signum()
-                }
-            }
-        };
-        v.push(x);
-    }
-    v
+    code.graph.values(|input| match input {
+        Input::Entry("q", i) => q[*i],
+        Input::Entry("qd", i) => qd[*i],
+        Input::Entry("qdd", i) => qdd[*i],
+        Input::Field(name) => fields
+            .iter()
+            .find(|(s, _)| &*s.name() == name.as_str())
+            .map(|(_, x)| *x)
+            .unwrap_or(f64::NAN),
+        Input::Path(p) if *p == denavit::generate::PI => std::f64::consts::PI,
+        _ => f64::NAN,
+    })
 }
 
 /// A function's outputs, row-major, with its vector code added.

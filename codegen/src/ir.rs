@@ -45,33 +45,36 @@ impl Graph {
     }
 }
 
-/// The value of node `o`, each input's from `input`: for tests that check a rewrite of a graph
-/// keeps its values.
-#[cfg(test)]
-pub(crate) fn eval(g: &Graph, o: NodeId, input: impl Fn(&crate::emit::Input) -> f64) -> f64 {
-    let mut v = vec![0.0; g.nodes.len()];
-    for (i, op) in g.nodes.iter().enumerate() {
-        v[i] = match op {
-            Op::Const(x) => *x,
-            Op::Input(x) => input(x),
-            Op::Add(c, t) => c + t.iter().map(|(n, k)| k * v[*n]).sum::<f64>(),
-            Op::Mul(c, f) => {
-                c * f
-                    .iter()
-                    .map(|(n, p)| match p {
-                        Power::Int(e) => v[*n].powi(*e),
-                        Power::Sqrt => v[*n].sqrt(),
-                        Power::Real(e) => v[*n].powf(*e),
-                    })
-                    .product::<f64>()
-            }
-            Op::Sin(a) => v[*a].sin(),
-            Op::Cos(a) => v[*a].cos(),
-            Op::Tan(a) => v[*a].tan(),
-            Op::Atan(a) => v[*a].atan(),
-            Op::Atan2(y, x) => v[*y].atan2(v[*x]),
-            Op::Sign(a) => v[*a].signum(),
-        };
+impl Graph {
+    /// Every node's value, each input's from `input`, as the emitted code computes them (the sign
+    /// of 0 is 0): for tests that check a lowering or a rewrite of a graph.
+    pub fn values(&self, input: impl Fn(&crate::emit::Input) -> f64) -> Vec<f64> {
+        let mut v: Vec<f64> = Vec::with_capacity(self.nodes.len());
+        for op in &self.nodes {
+            let x = match op {
+                Op::Const(x) => *x,
+                Op::Input(x) => input(x),
+                Op::Add(c, t) => c + t.iter().map(|(n, k)| k * v[*n]).sum::<f64>(),
+                Op::Mul(c, f) => {
+                    c * f
+                        .iter()
+                        .map(|(n, p)| match p {
+                            Power::Int(e) => v[*n].powi(*e),
+                            Power::Sqrt => v[*n].sqrt(),
+                            Power::Real(e) => v[*n].powf(*e),
+                        })
+                        .product::<f64>()
+                }
+                Op::Sin(a) => v[*a].sin(),
+                Op::Cos(a) => v[*a].cos(),
+                Op::Tan(a) => v[*a].tan(),
+                Op::Atan(a) => v[*a].atan(),
+                Op::Atan2(y, x) => v[*y].atan2(v[*x]),
+                Op::Sign(a) if v[*a] == 0.0 => 0.0,
+                Op::Sign(a) => v[*a].signum(),
+            };
+            v.push(x);
+        }
+        v
     }
-    v[o]
 }

@@ -464,12 +464,12 @@ mod tests {
         assert_eq!(sums, 4, "{:?}", h.nodes);
         // Values are kept: evaluate both graphs.
         let eval = |g: &Graph, o: NodeId| {
-            crate::ir::eval(g, o, |x| match x {
+            g.values(|x| match x {
                 Input::Field(n) if n == "a" => 1.5,
                 Input::Field(n) if n == "b" => -0.7,
                 Input::Field(n) if n == "c" => 2.0,
                 _ => 0.3,
-            })
+            })[o]
         };
         for (old, new) in [s1, s2, s3, p1, p2].iter().zip(&outs) {
             assert!((eval(&g, *old) - eval(&h, *new)).abs() < 1e-12);

@@ -11,10 +11,10 @@ fn int(n: NodeId) -> (NodeId, Power) {
 
 /// The value of node `o`, each input named `x<k>` set to 0.3 + 0.37·k.
 fn eval(g: &Graph, o: NodeId) -> f64 {
-    crate::ir::eval(g, o, |x| match x {
+    g.values(|x| match x {
         Input::Field(n) => 0.3 + 0.37 * n[1..].parse::<f64>().expect("x<k>"),
         _ => f64::NAN,
-    })
+    })[o]
 }
 
 /// Links of a chain with constant twists: each turns three vectors (ω, ω̇, v̇ say) by the joint's angle
