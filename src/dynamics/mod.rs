@@ -19,6 +19,7 @@ pub mod coriolis_lanes;
 mod coriolis_setup;
 pub mod crba;
 pub mod energy;
+pub mod gravity_moments;
 pub mod floating;
 pub mod grouping_fit;
 pub mod lagrange;

@@ -133,6 +133,9 @@ fn forms_with_base_parameters(
             outputs::tau_derivatives_with_coriolis(robot, &dq_on_base, c),
         ));
     }
+    // g also from the subtrees' first moments (after the base parameters' form, `ON_BASE`).
+    let mut gravity = gravity;
+    gravity.extend(forms.gravity_moments.iter().cloned());
     (forms, [gravity, tau, coriolis_times_qd])
 }
 

@@ -1321,11 +1321,11 @@ impl AllegroHandRight {
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
-    /// (computed by Newton–Euler with q̇ = q̈ = 0).
-    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
-    /// algorithm: the regrouped parameters are zero, so their products are never formed).
+    /// (computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a
+    /// revolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the
+    /// first moments in to the base side by side).
     ///
-    /// Operations: 97 multiplications, 45 additions, 15 trigonometric calls.
+    /// Operations: 96 multiplications, 45 additions, 15 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
@@ -1348,149 +1348,114 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v1_s3, v1_s17, v1_s0, _], [v1_c3, v1_c17, v1_c0, _]) = Self::__sin_cos4_in(
+        let ([v1_s3, v1_s22, v1_s41, _], [v1_c3, v1_c22, v1_c41, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v1_within,
         );
-        let ([v1_s7, v1_s58, v1_s53, v1_s71], [v1_c7, v1_c58, v1_c53, v1_c71]) = Self::__sin_cos4_in(
+        let ([v1_s49, v1_s5, v1_s24, v1_s43], [v1_c49, v1_c5, v1_c24, v1_c43]) = Self::__sin_cos4_in(
             [q[3], q[4], q[5], q[6]],
             v1_within,
         );
-        let ([v1_s65, v1_s112, v1_s114, v1_s122], [v1_c65, v1_c112, v1_c114, v1_c122]) = Self::__sin_cos4_in(
+        let ([v1_s51, v1_s26, v1_s45, v1_s53], [v1_c51, v1_c26, v1_c45, v1_c53]) = Self::__sin_cos4_in(
             [q[7], q[9], q[10], q[11]],
             v1_within,
         );
-        let (
-            [v1_s134,
-            v1_s150,
-            v1_s142,
-            v1_s138,
-            ],
-            [v1_c134,
-            v1_c150,
-            v1_c142,
-            v1_c138,
-            ],
-        ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v1_within);
-        let v1_10 = Self::__fma(v1_c7, v1_c3, 2.2600321027287316 * v1_c3);
-        let v1_14 = v1_s7 * v1_c3;
-        let v1_16 = Self::__fma(v1_s0, v1_10, v1_c0 * v1_14);
-        let v1_23 = Self::__fma(
-            -(v1_c0),
-            v1_10,
-            Self::__fma(v1_s0, v1_14, (-7.451845906902086) * v1_c3),
+        let ([v1_s9, v1_s28, v1_s47, v1_s55], [v1_c9, v1_c28, v1_c47, v1_c55]) = Self::__sin_cos4_in(
+            [q[12], q[13], q[14], q[15]],
+            v1_within,
         );
-        let v1_25 = 0.00038351782925724793 * v1_c17;
-        let v1_27 = 0.00038351782925724793 * v1_s17;
-        let v1_29 = Self::__fma(v1_27, v1_23, -(v1_25) * v1_16);
-        let v1_35 = Self::__fma(11.430052309306324, v1_s17, v1_c17 * v1_s3);
-        let v1_40 = Self::__fma(v1_s17, v1_s3, (-11.430052309306324) * v1_c17);
-        let v1_42 = Self::__fma(-(v1_s0), v1_40, v1_c0 * v1_35);
-        let v1_47 = Self::__fma(v1_c0, v1_40, v1_s0 * v1_35);
-        let v1_49 = Self::__fma(-(v1_s7), v1_47, v1_c7 * v1_42);
-        let v1_50 = Self::__fma(
-            (-0.0003835178292572479),
-            v1_49,
-            Self::__fma(
-                (-0.0008667626060902168),
-                v1_42,
-                (-0.0028579157661745964) * v1_35,
-            ),
+        let v1_195 = Self::__fma(0.00044856, v1_c49, 0.00101376);
+        let v1_260 = Self::__fma(0.00071064, v1_c51, 0.00285784);
+        let v1_356 = Self::__fma(0.00044856, v1_c53, 0.00101376);
+        let v1_440 = Self::__fma(0.00044856, v1_c55, 0.00101376);
+        let v1_3085 = 0.00044856 * v1_s49;
+        let v1_3399 = 0.00071064 * v1_s51;
+        let v1_3769 = 0.00044856 * v1_s53;
+        let v1_4059 = 0.00044856 * v1_s55;
+        let v1_4712 = Self::__fma(v1_s41, v1_195, v1_c41 * v1_3085);
+        let v1_4715 = Self::__fma(-(v1_c41), v1_195, v1_s41 * v1_3085);
+        let v1_4716 = 0.0033426 - v1_4715;
+        let v1_4718 = Self::__fma(v1_s22, v1_4716, v1_c22 * v1_4712);
+        let v1_4719 = -(0.854997835868664 * v1_c3 * v1_4718);
+        let v1_4720 = 0.854997835868664 * v1_s3;
+        let v1_4724 = Self::__fma(v1_c22, v1_4720, 9.772669988322532 * v1_s22);
+        let v1_4728 = Self::__fma(-(v1_s22), v1_4720, 9.772669988322532 * v1_c22);
+        let v1_4730 = Self::__fma(-(v1_4724), v1_4716, -(v1_4728) * v1_4712);
+        let v1_4733 = Self::__fma(v1_c41, v1_4724, v1_s41 * v1_4728);
+        let v1_4737 = Self::__fma(-(v1_s41), v1_4724, v1_c41 * v1_4728);
+        let v1_4739 = Self::__fma(-(v1_3085), v1_4737, -(v1_195) * v1_4733);
+        let v1_4740 = v1_s49 * v1_4737;
+        let v1_4741 = v1_c49 * v1_4733;
+        let v1_4742 = (-0.00044856) * (v1_4740 + v1_4741);
+        let v1_4743 = 0.8549978271231358 * v1_c5;
+        let v1_4745 = Self::__fma(v1_s43, v1_260, v1_c43 * v1_3399);
+        let v1_4747 = Self::__fma(v1_s24, v1_4745, 0.0005275);
+        let v1_4749 = -(0.8549978271231358 * v1_s5);
+        let v1_4751 = Self::__fma(
+            v1_c43,
+            v1_260,
+            Self::__fma(-(v1_s43), v1_3399, 0.00586617),
         );
-        let v1_51 = Self::__fma(
-            (-0.0003835178292572479),
-            v1_49,
-            (-0.0008667626060902168) * v1_42,
+        let v1_4753 = Self::__fma(v1_4743, v1_4747, -(v1_4749) * v1_4751);
+        let v1_4757 = Self::__fma(v1_c24, v1_4749, 9.772669989087667 * v1_s24);
+        let v1_4758 = -(v1_4757 * v1_4745);
+        let v1_4761 = Self::__fma(v1_s24, v1_4749, -(9.772669989087667) * v1_c24);
+        let v1_4764 = Self::__fma(-(v1_s43), v1_4761, -(v1_c43) * v1_4743);
+        let v1_4768 = Self::__fma(v1_c43, v1_4761, -(v1_s43) * v1_4743);
+        let v1_4770 = Self::__fma(-(v1_260), v1_4768, -(v1_3399) * v1_4764);
+        let v1_4771 = v1_c51 * v1_4768;
+        let v1_4772 = v1_s51 * v1_4764;
+        let v1_4773 = (-0.00071064) * (v1_4771 + v1_4772);
+        let v1_4775 = Self::__fma(
+            v1_c45,
+            v1_356,
+            Self::__fma(-(v1_s45), v1_3769, 0.0033426),
         );
-        let v1_52 = (-0.0003835178292572479) * v1_49;
-        let v1_63 = Self::__fma(v1_c53, v1_s58, (-11.430052427115957) * v1_s53);
-        let v1_68 = 0.24866332614841982 * v1_63;
-        let v1_70 = Self::__fma(v1_c65, v1_68, v1_63);
-        let v1_76 = v1_s65 * v1_63;
-        let v1_78 = 0.24866332614841982 * v1_s71;
-        let v1_80 = Self::__fma(v1_c71, v1_70, -(v1_78) * v1_76);
-        let v1_87 = Self::__fma(11.430052427115957, v1_c53, v1_s53 * v1_s58);
-        let v1_88 = v1_c71 * v1_87;
-        let v1_89 = v1_s71 * v1_c58;
-        let v1_90 = v1_89 + v1_88;
-        let v1_94 = Self::__fma(-(v1_s71), v1_87, v1_c71 * v1_c58);
-        let v1_96 = Self::__fma(v1_c65, v1_90, v1_s65 * v1_94);
-        let v1_97 = Self::__fma(
-            0.0006075956558667852,
-            v1_96,
-            Self::__fma(0.0024434469902655824, v1_88, 0.002443446990265582 * v1_89),
-        );
-        let v1_100 = 0.002443446990265582 * v1_c53;
-        let v1_102 = Self::__fma(
-            v1_s53,
-            v1_97,
-            Self::__fma(
-                v1_100,
-                v1_80,
-                Self::__fma(0.005015562603534925, v1_s58, 0.0004510113538074541 * v1_c58),
-            ),
-        );
-        let v1_105 = 0.0006075956558667852 * v1_c71;
-        let v1_107 = 0.002443446990265582 * v1_s71;
-        let v1_109 = Self::__fma(v1_107, v1_70, v1_105 * v1_76);
-        let v1_110 = 0.0006075956558667852 * v1_96;
-        let v1_120 = Self::__fma(v1_c112, v1_s114, v1_c114 * v1_s112);
-        let v1_127 = Self::__fma(v1_s114, v1_s112, -(v1_c112) * v1_c114);
-        let v1_130 = Self::__fma(-(v1_s122), v1_127, v1_c122 * v1_120);
-        let v1_131 = Self::__fma(
-            (-0.0044003736),
-            v1_130,
-            Self::__fma((-0.0099449856), v1_120, (-0.032790906) * v1_s112),
-        );
-        let v1_132 = Self::__fma((-0.0044003736), v1_130, (-0.0099449856) * v1_120);
-        let v1_133 = (-0.0044003736) * v1_130;
-        let v1_141 = Self::__fma(v1_c138, v1_c134, 2.2600321027287316 * v1_c134);
-        let v1_147 = v1_s138 * v1_c134;
-        let v1_149 = Self::__fma(v1_s142, v1_141, v1_c142 * v1_147);
-        let v1_155 = Self::__fma(
-            v1_c142,
-            v1_141,
-            Self::__fma(-(v1_s142), v1_147, 7.451845906902086 * v1_c134),
-        );
-        let v1_158 = 0.00038351782925724793 * v1_c150;
-        let v1_160 = 0.00038351782925724793 * v1_s150;
-        let v1_162 = Self::__fma(v1_160, v1_155, v1_158 * v1_149);
-        let v1_167 = Self::__fma(v1_c150, v1_s134, (-11.430052309306324) * v1_s150);
-        let v1_172 = Self::__fma(v1_s150, v1_s134, 11.430052309306324 * v1_c150);
-        let v1_174 = Self::__fma(v1_s142, v1_172, -(v1_c142) * v1_167);
-        let v1_179 = Self::__fma(v1_s142, v1_167, v1_c142 * v1_172);
-        let v1_181 = Self::__fma(v1_s138, v1_179, v1_c138 * v1_174);
-        let v1_182 = Self::__fma(
-            (-0.0003835178292572479),
-            v1_181,
-            Self::__fma((-0.0008667626060902168), v1_174, 0.0028579157661745964 * v1_167),
-        );
-        let v1_183 = Self::__fma(
-            (-0.0003835178292572479),
-            v1_181,
-            (-0.0008667626060902168) * v1_174,
-        );
-        let v1_184 = (-0.0003835178292572479) * v1_181;
+        let v1_4776 = 9.81 * v1_s26;
+        let v1_4779 = Self::__fma(v1_s45, v1_356, v1_c45 * v1_3769);
+        let v1_4780 = 9.81 * v1_c26;
+        let v1_4782 = Self::__fma(-(v1_4776), v1_4775, -(v1_4780) * v1_4779);
+        let v1_4785 = Self::__fma(v1_c45, v1_4776, v1_s45 * v1_4780);
+        let v1_4789 = Self::__fma(v1_c45, v1_4780, -(v1_s45) * v1_4776);
+        let v1_4791 = Self::__fma(-(v1_3769), v1_4789, -(v1_356) * v1_4785);
+        let v1_4792 = v1_c53 * v1_4785;
+        let v1_4793 = v1_s53 * v1_4789;
+        let v1_4794 = (-0.00044856) * (v1_4792 + v1_4793);
+        let v1_4796 = Self::__fma(-(v1_c47), v1_440, v1_s47 * v1_4059);
+        let v1_4797 = 0.0033426 - v1_4796;
+        let v1_4800 = Self::__fma(v1_s47, v1_440, v1_c47 * v1_4059);
+        let v1_4802 = Self::__fma(v1_s28, v1_4797, v1_c28 * v1_4800);
+        let v1_4803 = 0.854997835868664 * v1_c9 * v1_4802;
+        let v1_4804 = -(0.854997835868664 * v1_s9);
+        let v1_4807 = Self::__fma(v1_c28, v1_4804, 9.772669988322532 * v1_s28);
+        let v1_4811 = Self::__fma(-(v1_s28), v1_4804, 9.772669988322532 * v1_c28);
+        let v1_4813 = Self::__fma(-(v1_4807), v1_4797, -(v1_4811) * v1_4800);
+        let v1_4816 = Self::__fma(v1_s47, v1_4811, v1_c47 * v1_4807);
+        let v1_4820 = Self::__fma(-(v1_s47), v1_4807, v1_c47 * v1_4811);
+        let v1_4822 = Self::__fma(-(v1_4059), v1_4820, -(v1_440) * v1_4816);
+        let v1_4823 = v1_c55 * v1_4816;
+        let v1_4824 = v1_s55 * v1_4820;
+        let v1_4825 = (-0.00044856) * (v1_4823 + v1_4824);
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v1_29,
-            ::core::hint::black_box(v1_50),
-            v1_51,
-            ::core::hint::black_box(v1_52),
-            v1_102,
-            ::core::hint::black_box(v1_109),
-            v1_97,
-            ::core::hint::black_box(v1_110),
+            v1_4719,
+            ::core::hint::black_box(v1_4730),
+            v1_4739,
+            ::core::hint::black_box(v1_4742),
+            v1_4753,
+            ::core::hint::black_box(v1_4758),
+            v1_4770,
+            ::core::hint::black_box(v1_4773),
             0.0,
-            ::core::hint::black_box(v1_131),
-            v1_132,
-            ::core::hint::black_box(v1_133),
-            v1_162,
-            ::core::hint::black_box(v1_182),
-            v1_183,
-            ::core::hint::black_box(v1_184),
+            ::core::hint::black_box(v1_4782),
+            v1_4791,
+            ::core::hint::black_box(v1_4794),
+            v1_4803,
+            ::core::hint::black_box(v1_4813),
+            v1_4822,
+            ::core::hint::black_box(v1_4825),
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive

@@ -524,204 +524,62 @@ impl MimicGripper {
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
-    /// (computed by Newton–Euler with q̇ = q̈ = 0).
-    /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
-    /// algorithm: the regrouped parameters are zero, so their products are never formed).
+    /// (computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a
+    /// revolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the
+    /// first moments in to the base side by side).
     ///
-    /// Operations: 81 multiplications, 59 additions, 4 trigonometric calls.
+    /// Operations: 31 multiplications, 22 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v1_s0, v1_s13, _, _], [v1_c0, v1_c13, _, _]) = Self::__sin_cos4([
+        let ([v1_s4, v1_s7, _, _], [v1_c4, v1_c7, _, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             0.0,
             0.0,
         ]);
-        let v1_5 = (-1.0) + v1_c0;
-        let v1_8 = Self::__fma(5.3878802396097125, v1_s0, v1_5);
-        let v1_12 = Self::__fma((-1.9396368862594968), v1_5, v1_s0);
-        let v1_16 = 0.5625 + v1_c0;
-        let v1_19 = 2.7070906894592985 * v1_s13;
-        let v1_21 = Self::__fma(v1_c13, v1_12, -(v1_16) * v1_19);
-        let v1_26 = 0.3694002583266744 * v1_s13;
-        let v1_28 = Self::__fma(v1_26, v1_12, v1_c13 * v1_16);
-        let v1_32 = Self::__fma(v1_19, v1_28, v1_c13 * v1_21);
-        let v1_34 = Self::__fma(1.9396368862594968, v1_8, v1_32);
-        let v1_38 = Self::__fma((-0.18560174976577395), v1_8, v1_32);
-        let v1_41 = 0.36940025832667445 * v1_s13;
-        let v1_43 = Self::__fma(v1_c13, v1_28, -(v1_41) * v1_21);
-        let v1_46 = q[3] * v1_21;
-        let v1_48 = q[3] * v1_21;
-        let v1_49 = Self::__fma(0.5, q[2], (-0.2));
-        let (v1_s49, v1_c49) = Self::__sin_cos(v1_49);
-        let v1_55 = 2.7070906894592985 * v1_s49;
-        let v1_57 = Self::__fma(v1_c49, v1_21, v1_55 * v1_28);
-        let v1_58 = Self::__fma(
-            (-0.025000000000000005),
-            v1_57,
-            Self::__fma(
-                (-0.8333333333333335),
-                v1_46,
-                Self::__fma(
-                    0.0041666666666666675,
-                    v1_21,
-                    Self::__fma(0.27070906894593166, v1_28, v1_48),
-                ),
-            ),
+        let v1_1 = Self::__fma(2.0, q[0], (-0.1));
+        let (v1_s1, v1_c1) = Self::__sin_cos(v1_1);
+        let v1_3 = 1.7658 * v1_c1;
+        let v1_9 = Self::__fma(0.5, q[2], (-0.2));
+        let (v1_s9, v1_c9) = Self::__sin_cos(v1_9);
+        let v1_11 = Self::__fma((-0.003), v1_s9, 0.012);
+        let v1_14 = Self::__fma(0.12, q[3], 0.0006);
+        let v1_17 = Self::__fma(0.003, v1_c9, (-0.0024) - v1_14);
+        let v1_18 = Self::__fma(0.1, q[3], 0.0025) + v1_17;
+        let v1_24 = Self::__fma(-(v1_s7), v1_18, -(v1_c7) * v1_11);
+        let v1_27 = Self::__fma(
+            (-0.7165023668442044),
+            v1_24,
+            Self::__fma(-(v1_c7), v1_18, Self::__fma(v1_s7, v1_11, 0.012815030080255705)),
         );
-        let v1_60 = Self::__fma(5.3878802396097125, v1_s0, v1_5);
-        let v1_62 = Self::__fma(5.3878802396097125, v1_s0, v1_5);
-        let v1_64 = Self::__fma(5.387880239609712, v1_s0, v1_5);
-        let v1_66 = 1.2886055523023525 * q[3];
-        let v1_68 = 1.5463266627628232 * q[3];
-        let v1_70 = 0.03865816656907058 * v1_64;
-        let v1_72 = Self::__fma(
-            -(v1_c49),
-            v1_70,
-            Self::__fma(
-                v1_68,
-                v1_62,
-                Self::__fma(
-                    -(v1_66),
-                    v1_60,
-                    Self::__fma(
-                        0.006443027761511763,
-                        v1_5,
-                        Self::__fma(0.03471426195950603, v1_s0, v1_28),
-                    ),
-                ),
-            ),
+        let v1_30 = -(7.848 * v1_c4);
+        let v1_32 = Self::__fma(-(0.29552020666133955), v1_24, 0.5461415353040387);
+        let v1_34 = 6.2784 * v1_s4;
+        let v1_36 = Self::__fma(v1_34, v1_27, -(v1_30) * v1_32);
+        let v1_37 = Self::__fma(0.8, v1_30, (-3.5316));
+        let v1_39 = 7.848000000000001 + v1_30;
+        let v1_42 = Self::__fma(0.5732018934753635, v1_39, 2.3192425818781928 * v1_s4);
+        let v1_44 = Self::__fma(-(v1_s7), v1_42, v1_c7 * v1_37);
+        let v1_49 = Self::__fma(v1_c7, v1_42, v1_s7 * v1_37);
+        let v1_52 = 0.0015 * v1_44;
+        let v1_54 = 0.0015 * v1_c9;
+        let v1_56 = Self::__fma(
+            v1_s9,
+            v1_52,
+            Self::__fma(v1_18, v1_49, Self::__fma(-(v1_54), v1_49, v1_11 * v1_44)),
         );
-        let v1_75 = 0.1046511627906977 * v1_64;
-        let v1_77 = Self::__fma(
-            v1_s49,
-            v1_75,
-            Self::__fma(
-                (-0.4186046511627935),
-                v1_5,
-                Self::__fma((-2.2553917282087315), v1_s0, v1_21),
-            ),
-        );
-        let v1_79 = 2.7070906894592985 * v1_c13;
-        let v1_81 = Self::__fma(-(v1_79), v1_72, v1_s13 * v1_77);
-        let v1_83 = Self::__fma((-0.4633577006064353), v1_81, v1_58);
-        let v1_87 = Self::__fma(v1_19, v1_72, v1_c13 * v1_77);
-        let v1_88 = Self::__fma(
-            0.2381787069413477,
-            v1_83,
-            Self::__fma(
-                0.1540287137750012,
-                v1_87,
-                Self::__fma(
-                    0.47053539449586274,
-                    v1_38,
-                    Self::__fma(0.37789183514061225, v1_s0, 13.486072377587456) + v1_43,
-                ),
-            ),
-        );
-        let v1_92 = Self::__fma(
-            0.04433819577737933,
-            v1_81,
-            Self::__fma((-0.29447378703575117), v1_c0, 0.29447378703575117) + v1_58,
-        );
-        let v1_94 = Self::__fma((-3.7782020196004824), v1_43, v1_38);
-        let v1_97 = Self::__fma(2.0, q[0], (-0.1));
-        let (v1_s97, v1_c97) = Self::__sin_cos(v1_97);
-        let v1_99 = 0.004523528110823186 * v1_s0;
-        let v1_101 = 0.16574976 * v1_c0;
-        let v1_103 = 0.21270307829780336 * v1_s0;
-        let v1_105 = 0.008774001979784387 * v1_c0;
-        let v1_107 = Self::__fma(
-            -(v1_101),
-            v1_88,
-            Self::__fma(
-                0.03947806351263872,
-                v1_83,
-                Self::__fma(
-                    -(v1_103),
-                    v1_92,
-                    Self::__fma(
-                        (-0.014360750066989768),
-                        v1_87,
-                        Self::__fma(
-                            -(v1_105),
-                            v1_94,
-                            Self::__fma(
-                                (-0.059468235640760855),
-                                v1_38,
-                                Self::__fma(
-                                    v1_99,
-                                    v1_34,
-                                    Self::__fma(
-                                        0.132599808,
-                                        v1_43,
-                                        Self::__fma(
-                                            1.7658,
-                                            v1_c97,
-                                            Self::__fma(
-                                                0.06263548098051604,
-                                                v1_s0,
-                                                2.2353132599277497 * v1_c0,
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v1_108 = Self::__fma(
-            0.06579677252106453,
-            v1_83,
-            Self::__fma(
-                (-0.02393458344498295),
-                v1_87,
-                Self::__fma(
-                    (-0.0731166831648699),
-                    v1_38,
-                    Self::__fma(
-                        0.27624960000000004,
-                        v1_43,
-                        Self::__fma(
-                            0.10439246830086008,
-                            v1_s0,
-                            3.725522099879583 * v1_c0,
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v1_109 = Self::__fma(
-            0.0034788638728172894,
-            v1_57,
-            Self::__fma(
-                (-0.2783091098253831),
-                v1_48,
-                Self::__fma(
-                    0.23192425818781928,
-                    v1_46,
-                    Self::__fma(
-                        (-0.0011596212909390964),
-                        v1_21,
-                        (-0.0753408000000005) * v1_28,
-                    ),
-                ),
-            ),
-        );
-        let v1_110 = (-0.125568) * v1_28;
+        let v1_57 = 0.02 * v1_44;
         <::nalgebra::SVector<
             f64,
             4,
         >>::from([
-            v1_107,
-            ::core::hint::black_box(v1_108),
-            v1_109,
-            ::core::hint::black_box(v1_110),
+            v1_3,
+            ::core::hint::black_box(v1_36),
+            v1_56,
+            ::core::hint::black_box(v1_57),
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive

@@ -1069,195 +1069,128 @@ impl Mixed7 {
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
-    /// (computed by Newton–Euler with q̇ = q̈ = 0).
+    /// (computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a
+    /// revolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the
+    /// first moments in to the base side by side).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 104 multiplications, 64 additions, 5 trigonometric calls.
+    /// Operations: 70 multiplications, 46 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
         let v1_within = Self::__trig_within([q[0], q[2], q[3], q[5], q[6]]);
-        let (v1_s3, v1_c3) = Self::__sin_cos_in(q[0], v1_within);
-        let ([v1_s15, v1_s33, v1_s58, v1_s43], [v1_c15, v1_c33, v1_c58, v1_c43]) = Self::__sin_cos4_in(
+        let (v1_s41, v1_c41) = Self::__sin_cos_in(q[0], v1_within);
+        let ([v1_s59, v1_s32, v1_s11, v1_s2], [v1_c59, v1_c32, v1_c11, v1_c2]) = Self::__sin_cos4_in(
             [q[2], q[3], q[5], q[6]],
             v1_within,
         );
-        let v1_5 = self.g * v1_c3;
-        let v1_9 = self.g * v1_s3;
-        let v1_11 = Self::__fma(0.9800665778412416, v1_9, 0.19866933079506122 * v1_5);
-        let v1_13 = self.M * v1_11;
-        let v1_19 = Self::__fma(-(0.19866933079506122), v1_9, 0.9800665778412416 * v1_5);
-        let v1_20 = -v1_19;
-        let v1_21 = v1_c15 * v1_20;
-        let v1_25 = Self::__fma(
-            -(0.955336489125606),
-            v1_21,
-            0.29552020666133955 * v1_11,
+        let v1_5 = Self::__fma(2.0, v1_s2, v1_c2);
+        let v1_8 = Self::__fma((-2.0), v1_c2, v1_s2);
+        let v1_10 = Self::__fma(
+            0.0015576733692346022,
+            v1_8,
+            Self::__fma(0.0036842439760115405, v1_5, 0.003),
         );
-        let v1_27 = Self::__fma(2.5, self.L3, (-0.225));
-        let v1_31 = v1_s15 * v1_20;
-        let v1_38 = Self::__fma(v1_s33, v1_25, -(v1_c33) * v1_31);
-        let v1_41 = Self::__fma(v1_c33, v1_25, v1_s33 * v1_31);
-        let v1_45 = (-0.008) * v1_38;
-        let v1_47 = 0.004 * v1_38;
-        let v1_50 = Self::__fma(v1_s43, v1_47, v1_c43 * v1_45);
-        let v1_55 = Self::__fma(-(v1_s43), v1_45, v1_c43 * v1_47);
-        let v1_57 = Self::__fma(
-            -(0.3894183423086505),
-            v1_55,
-            0.9210609940028851 * v1_50,
+        let v1_17 = Self::__fma(
+            -(0.0036842439760115405),
+            v1_8,
+            0.0015576733692346022 * v1_5,
         );
-        let v1_64 = Self::__fma(
-            0.9210609940028851,
-            v1_55,
-            Self::__fma(0.3894183423086505, v1_50, 0.003 * v1_38),
+        let v1_19 = Self::__fma(-(v1_s11), v1_10, Self::__fma(v1_c11, v1_17, 0.006));
+        let v1_20 = 0.022 + v1_19;
+        let v1_21 = 0.275 - v1_20;
+        let v1_25 = 3.6 + self.M;
+        let v1_30 = Self::__fma(v1_c11, v1_10, v1_s11 * v1_17);
+        let v1_31 = Self::__fma(1.1, q[4], 0.01) + v1_30;
+        let v1_36 = Self::__fma(
+            v1_c32,
+            v1_31,
+            Self::__fma(0.045, v1_s32, (-0.05614733741021334)),
         );
-        let v1_66 = 1.1 * v1_38;
-        let v1_69 = Self::__fma(v1_c58, v1_64, q[4] * v1_66);
-        let v1_70 = Self::__fma(v1_s58, v1_57, -v1_69);
-        let v1_71 = Self::__fma(
-            0.045,
-            v1_41,
-            Self::__fma(
-                (-0.01),
-                v1_38,
-                Self::__fma(
-                    v1_27,
-                    v1_25,
-                    Self::__fma(-(0.05614733741021334), v1_31, v1_70),
-                ),
-            ),
-        );
-        let v1_77 = Self::__fma(0.29552020666133955, v1_21, 0.955336489125606 * v1_11);
-        let v1_78 = Self::__fma(
-            v1_s58,
-            v1_64,
-            Self::__fma(v1_c58, v1_57, Self::__fma(0.247, v1_38, (-0.045) * v1_77)),
-        );
-        let v1_82 = (-1.1) * v1_77;
-        let v1_84 = -v1_77;
-        let v1_88 = Self::__fma(v1_c58, v1_41, -(v1_s58) * v1_84);
-        let v1_92 = Self::__fma(v1_s58, v1_41, v1_c58 * v1_84);
-        let v1_95 = Self::__fma(
-            0.9210609940028851,
-            v1_92,
-            -(0.3894183423086505) * v1_88,
-        );
-        let v1_99 = Self::__fma(0.9210609940028851, v1_88, 0.3894183423086505 * v1_92);
-        let v1_101 = Self::__fma(v1_s43, v1_99, v1_c43 * v1_95);
-        let v1_104 = Self::__fma(-(v1_s43), v1_95, v1_c43 * v1_99);
-        let v1_105 = Self::__fma(
-            0.008,
-            v1_104,
-            Self::__fma(
-                (-0.004),
-                v1_101,
-                Self::__fma(
-                    (-0.003),
-                    v1_92,
-                    Self::__fma(
-                        (-0.247),
-                        v1_41,
-                        Self::__fma(-(q[4]), v1_82, 0.01 * v1_77),
-                    ),
-                ),
-            ),
-        );
-        let v1_107 = Self::__fma(
-            v1_s33,
-            v1_105,
-            Self::__fma(v1_c33, v1_78, -(v1_27) * v1_77),
-        );
-        let v1_109 = 1.1 * v1_77;
-        let v1_111 = 1.1 * v1_41;
-        let v1_114 = Self::__fma(v1_s33, v1_66, v1_c33 * v1_111);
-        let v1_116 = Self::__fma(
+        let v1_39 = Self::__fma(
             0.29552020666133955,
-            v1_114,
-            0.955336489125606 * v1_109,
-        );
-        let v1_121 = Self::__fma(-(v1_c33), v1_66, v1_s33 * v1_111);
-        let v1_122 = Self::__fma(
-            -(0.29552020666133955),
-            v1_71,
+            v1_36,
             Self::__fma(
                 0.955336489125606,
-                v1_107,
-                Self::__fma(-(self.L3), v1_116, (-0.05) * v1_121),
+                v1_21,
+                Self::__fma(0.1, v1_25, Self::__fma((-0.2), self.M, 0.6607528683537597)),
             ),
         );
-        let v1_125 = 2.5 + self.M;
-        let v1_127 = Self::__fma(v1_125, v1_11, v1_116);
-        let v1_135 = Self::__fma(
-            -(0.955336489125606),
-            v1_114,
-            0.29552020666133955 * v1_109,
+        let v1_48 = 0.9800665778412416 * self.g;
+        let v1_50 = 0.19866933079506122 * self.g;
+        let v1_52 = Self::__fma(v1_50, v1_s41, -(v1_48) * v1_c41);
+        let v1_58 = Self::__fma(
+            0.955336489125606,
+            v1_36,
+            -(0.29552020666133955) * v1_21,
         );
-        let v1_136 = Self::__fma(
-            v1_c33,
-            v1_105,
-            Self::__fma(
-                -(v1_s33),
-                v1_78,
-                Self::__fma(0.05, v1_135, -(0.05614733741021334) * v1_77),
-            ),
+        let v1_64 = Self::__fma(
+            -(v1_s32),
+            v1_31,
+            Self::__fma(0.045, v1_c32, Self::__fma(2.5, self.L3, (-0.225))),
         );
-        let v1_139 = Self::__fma((-0.2), self.M, 0.3657528683537597);
-        let v1_142 = -v1_135;
-        let v1_144 = -v1_121;
-        let v1_146 = Self::__fma(v1_c15, v1_142, v1_s15 * v1_144);
-        let v1_147 = Self::__fma(v1_125, v1_20, -v1_146);
-        let v1_148 = Self::__fma(
-            v1_s15,
-            v1_122,
+        let v1_65 = Self::__fma(1.1, self.L3, v1_64);
+        let v1_68 = Self::__fma(
+            -(v1_c59),
+            v1_58,
             Self::__fma(
-                -(v1_c15),
-                v1_136,
+                -(v1_s59),
+                v1_65,
                 Self::__fma(
                     0.1,
-                    v1_127 - v1_147,
-                    Self::__fma(
-                        q[1],
-                        v1_127,
-                        Self::__fma(
-                            (-0.03),
-                            v1_13,
-                            Self::__fma(
-                                -(v1_139),
-                                v1_20,
-                                Self::__fma(0.24, v1_19, 0.02 * v1_11),
-                            ),
-                        ),
-                    ),
+                    v1_25,
+                    Self::__fma(q[1], v1_25, Self::__fma((-0.03), self.M, 0.02)),
                 ),
             ),
         );
-        let v1_153 = Self::__fma(
-            0.955336489125606,
-            v1_71,
-            Self::__fma(0.29552020666133955, v1_107, self.L3 * v1_142),
+        let v1_73 = Self::__fma(-(v1_48), v1_s41, -(v1_50) * v1_c41);
+        let v1_75 = Self::__fma(-(v1_73), v1_68, -(v1_52) * v1_39);
+        let v1_76 = v1_25 * v1_52;
+        let v1_77 = v1_s59 * v1_52;
+        let v1_79 = v1_c59 * v1_52;
+        let v1_81 = Self::__fma(v1_77, v1_58, -(v1_79) * v1_65);
+        let v1_84 = Self::__fma(0.955336489125606, v1_79, 0.29552020666133955 * v1_73);
+        let v1_87 = Self::__fma(v1_c32, v1_84, -(v1_s32) * v1_77);
+        let v1_90 = Self::__fma(v1_s32, v1_84, v1_c32 * v1_77);
+        let v1_92 = Self::__fma(v1_90, v1_31, (-0.045) * v1_87);
+        let v1_93 = -(1.1 * v1_87);
+        let v1_97 = Self::__fma(
+            -(0.29552020666133955),
+            v1_79,
+            0.955336489125606 * v1_73,
         );
-        let v1_154 = Self::__fma(0.045, v1_41, Self::__fma((-0.01), v1_38, v1_70));
-        let v1_155 = Self::__fma(
-            0.008,
-            v1_104,
-            Self::__fma((-0.004), v1_101, (-0.003) * v1_92),
+        let v1_99 = Self::__fma(v1_c11, v1_87, v1_s11 * v1_97);
+        let v1_103 = Self::__fma(v1_s11, v1_87, -(v1_c11) * v1_97);
+        let v1_105 = Self::__fma(v1_10, v1_103, -(v1_17) * v1_99);
+        let v1_108 = Self::__fma(0.9210609940028851, v1_99, 0.3894183423086505 * v1_103);
+        let v1_113 = Self::__fma(
+            0.9210609940028851,
+            v1_103,
+            -(0.3894183423086505) * v1_99,
         );
-        let v1_156 = Self::__fma(0.008, v1_104, (-0.004) * v1_101);
+        let v1_116 = 0.004 * v1_s2;
+        let v1_118 = 0.008 * v1_c2;
+        let v1_120 = 0.008 * v1_s2;
+        let v1_122 = 0.004 * v1_c2;
+        let v1_124 = Self::__fma(
+            v1_122,
+            v1_113,
+            Self::__fma(v1_120, v1_113, Self::__fma(-(v1_118), v1_108, v1_116 * v1_108)),
+        );
         <::nalgebra::SVector<
             f64,
             7,
         >>::from([
-            v1_148,
-            ::core::hint::black_box(v1_147),
-            v1_153,
-            ::core::hint::black_box(v1_154),
-            v1_111,
-            ::core::hint::black_box(v1_155),
-            v1_156,
+            v1_75,
+            ::core::hint::black_box(v1_76),
+            v1_81,
+            ::core::hint::black_box(v1_92),
+            v1_93,
+            ::core::hint::black_box(v1_105),
+            v1_124,
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive

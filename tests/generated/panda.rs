@@ -906,167 +906,99 @@ impl Panda {
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
-    /// (computed by Newton–Euler with q̇ = q̈ = 0).
+    /// (computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a
+    /// revolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the
+    /// first moments in to the base side by side).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 82 multiplications, 53 additions, 6 trigonometric calls.
+    /// Operations: 50 multiplications, 32 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SVector<f64, 7> {
         let v1_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
-        let ([v1_s2, v1_s0, _, _], [v1_c2, v1_c0, _, _]) = Self::__sin_cos4_in(
+        let ([v1_s0, v1_s106, _, _], [v1_c0, v1_c106, _, _]) = Self::__sin_cos4_in(
             [q[1], q[2], 0.0, 0.0],
             v1_within,
         );
-        let ([v1_s15, v1_s9, v1_s25, v1_s36], [v1_c15, v1_c9, v1_c25, v1_c36]) = Self::__sin_cos4_in(
+        let ([v1_s2, v1_s9, v1_s12, v1_s4], [v1_c2, v1_c9, v1_c12, v1_c4]) = Self::__sin_cos4_in(
             [q[3], q[4], q[5], q[6]],
             v1_within,
         );
-        let v1_4 = v1_s0 * v1_s2;
-        let v1_7 = v1_c0 * v1_s2;
-        let v1_11 = v1_s9 * v1_4;
-        let v1_13 = v1_c9 * v1_4;
-        let v1_20 = Self::__fma(-(v1_c15), v1_7, v1_c2 * v1_s15);
-        let v1_21 = 9.81 * v1_20;
-        let v1_22 = v1_c9 * v1_21;
-        let v1_23 = v1_s9 * v1_21;
-        let v1_24 = Self::__fma(9.81, v1_11, v1_22);
-        let v1_31 = Self::__fma(v1_s15, v1_7, v1_c2 * v1_c15);
-        let v1_32 = 9.81 * v1_31;
-        let v1_34 = Self::__fma(v1_s25, v1_24, -(v1_c25) * v1_32);
-        let v1_35 = (-0.007735484874) * v1_34;
-        let v1_39 = (-0.003127439544) * v1_34;
-        let v1_42 = Self::__fma(
-            v1_c36,
-            v1_39,
-            Self::__fma(
-                -(v1_s36),
-                v1_35,
-                Self::__fma((-0.068832705569), v1_23, 0.67524884163189 * v1_13),
-            ),
+        let v1_14 = Self::__fma(
+            0.003127439544,
+            v1_s4,
+            Self::__fma(0.007735484874, v1_c4, 0.164967552695),
         );
-        let v1_46 = Self::__fma(v1_c25, v1_24, v1_s25 * v1_32);
-        let v1_49 = Self::__fma((-9.81), v1_13, v1_23);
-        let v1_51 = Self::__fma(v1_s36, v1_46, -(v1_c36) * v1_49);
-        let v1_54 = Self::__fma(v1_c36, v1_46, v1_s36 * v1_49);
-        let v1_55 = Self::__fma(
-            (-0.003127439544),
-            v1_54,
-            Self::__fma(
-                0.007735484874,
-                v1_51,
-                Self::__fma((-0.164967552695), v1_23, 1.61833169193795 * v1_13),
-            ),
+        let v1_34 = Self::__fma(0.007735484874, v1_s4, (-0.003127439544) * v1_c4);
+        let v1_2023 = 0.067870631425 - v1_34;
+        let v1_4542 = 9.81 * v1_s0;
+        let v1_4549 = Self::__fma(
+            v1_c12,
+            v1_14,
+            Self::__fma(0.068832705569, v1_s12, (-0.014653732538)),
         );
-        let v1_57 = Self::__fma(v1_c25, v1_55, v1_s25 * v1_42);
-        let v1_58 = Self::__fma(
-            0.014653732538,
-            v1_23,
-            Self::__fma(
-                (-0.067870631425),
-                v1_22,
-                Self::__fma(
-                    (-0.14375311619778),
-                    v1_13,
-                    Self::__fma((-0.66581089427925), v1_11, (-4.8076874943165) * v1_4),
-                ),
-            ),
-        ) + v1_57;
-        let v1_62 = Self::__fma(
-            -(v1_s25),
-            v1_55,
-            Self::__fma(v1_c25, v1_42, 0.66581089427925 * v1_31),
+        let v1_4557 = 9.81 * v1_c0;
+        let v1_4571 = -(v1_s106 * v1_4542);
+        let v1_4573 = v1_c106 * v1_4542;
+        let v1_4578 = Self::__fma(v1_c2, v1_4573, -(v1_s2) * v1_4557);
+        let v1_4582 = Self::__fma(-(v1_s2), v1_4573, -(v1_c2) * v1_4557);
+        let v1_4587 = Self::__fma(-(v1_s9), v1_4578, v1_c9 * v1_4571);
+        let v1_4591 = Self::__fma(v1_c9, v1_4578, v1_s9 * v1_4571);
+        let v1_4596 = Self::__fma(-(v1_s12), v1_4591, v1_c12 * v1_4582);
+        let v1_4600 = Self::__fma(v1_c12, v1_4591, v1_s12 * v1_4582);
+        let v1_4601 = Self::__fma((-0.068832705569), v1_4600, -(v1_14) * v1_4596);
+        let v1_4602 = v1_s4 * v1_4600;
+        let v1_4603 = v1_c4 * v1_4587;
+        let v1_4604 = v1_c4 * v1_4600;
+        let v1_4605 = v1_s4 * v1_4587;
+        let v1_4606 = Self::__fma(
+            0.003127439544,
+            v1_4605 - v1_4604,
+            0.007735484874 * (v1_4603 + v1_4602),
         );
-        let v1_66 = Self::__fma(v1_c36, v1_35, v1_s36 * v1_39);
-        let v1_67 = Self::__fma(
-            (-0.068832705569),
-            v1_46,
-            Self::__fma(
-                0.164967552695,
-                v1_34,
-                Self::__fma(0.14375311619778, v1_31, -v1_66),
-            ),
+        let v1_4607 = Self::__fma(v1_s9, v1_4549, v1_c9 * v1_2023);
+        let v1_4608 = -(v1_4607);
+        let v1_4609 = 0.028227094878 - v1_4608;
+        let v1_4611 = Self::__fma(
+            v1_c9,
+            v1_4549,
+            Self::__fma(-(v1_s9), v1_2023, (-0.49008027465)),
         );
-        let v1_69 = Self::__fma(
-            -(v1_s9),
-            v1_67,
-            Self::__fma(v1_c9, v1_62, (-16.87990566084543) * v1_4),
+        let v1_4613 = Self::__fma(v1_s12, v1_14, (-0.068832705569) * v1_c12);
+        let v1_4614 = 1.720683553603 + v1_4613;
+        let v1_4616 = Self::__fma(
+            v1_c2,
+            v1_4611,
+            Self::__fma(-(v1_s2), v1_4614, 0.684157959872),
         );
-        let v1_71 = Self::__fma(v1_s15, v1_69, v1_c15 * v1_58);
-        let v1_72 = Self::__fma(
-            (-0.27690780075318),
-            v1_7,
-            Self::__fma((-6.71158958634432), v1_4, -v1_71),
+        let v1_4618 = Self::__fma(
+            v1_c106,
+            v1_4616,
+            Self::__fma(-(v1_s106), v1_4609, (-0.002031994566)),
         );
-        let v1_76 = Self::__fma(
-            v1_c15,
-            v1_69,
-            Self::__fma(-(v1_s15), v1_58, 0.27690780075318 * v1_c2),
+        let v1_4622 = Self::__fma(
+            -(v1_s2),
+            v1_4611,
+            Self::__fma(-(v1_c2), v1_4614, (-3.104340043512)),
         );
-        let v1_80 = Self::__fma(v1_c9, v1_67, v1_s9 * v1_62);
-        let v1_81 = Self::__fma(
-            16.87990566084543,
-            v1_20,
-            Self::__fma(
-                4.8076874943165,
-                v1_31,
-                Self::__fma((-6.71158958634432), v1_c2, v1_80),
-            ),
-        );
-        let v1_83 = Self::__fma(-(v1_s0), v1_81, v1_c0 * v1_76);
-        let v1_85 = Self::__fma(-(v1_s2), v1_83, -(v1_c2) * v1_72);
-        let v1_88 = Self::__fma(
-            v1_c0,
-            v1_81,
-            Self::__fma(
-                v1_s0,
-                v1_76,
-                Self::__fma((-30.45357582685272), v1_s2, 0.01993386669246 * v1_c2),
-            ),
-        );
-        let v1_89 = Self::__fma(
-            0.27690780075318,
-            v1_7,
-            Self::__fma(6.71158958634432, v1_4, v1_71),
-        );
-        let v1_90 = Self::__fma(
-            (-16.87990566084543),
-            v1_20,
-            Self::__fma((-4.8076874943165), v1_31, -v1_80),
-        );
-        let v1_91 = Self::__fma(
-            0.014653732538,
-            v1_23,
-            Self::__fma(
-                (-0.067870631425),
-                v1_22,
-                Self::__fma(
-                    (-0.14375311619778),
-                    v1_13,
-                    Self::__fma((-0.66581089427925), v1_11, v1_57),
-                ),
-            ),
-        );
-        let v1_92 = Self::__fma(
-            0.068832705569,
-            v1_46,
-            Self::__fma((-0.164967552695), v1_34, v1_66),
-        );
-        let v1_93 = Self::__fma(0.003127439544, v1_54, (-0.007735484874) * v1_51);
+        let v1_4624 = Self::__fma(-(v1_4557), v1_4618, v1_4542 * v1_4622);
+        let v1_4627 = Self::__fma(-(v1_4571), v1_4616, v1_4573 * v1_4609);
+        let v1_4630 = Self::__fma(-(v1_4582), v1_4611, v1_4578 * v1_4614);
+        let v1_4632 = Self::__fma(-(v1_4549), v1_4587, v1_2023 * v1_4591);
         <::nalgebra::SVector<
             f64,
             7,
         >>::from([
-            v1_85,
-            ::core::hint::black_box(v1_88),
-            v1_89,
-            ::core::hint::black_box(v1_90),
-            v1_91,
-            ::core::hint::black_box(v1_92),
-            v1_93,
+            0.0,
+            ::core::hint::black_box(v1_4624),
+            v1_4627,
+            ::core::hint::black_box(v1_4630),
+            v1_4632,
+            ::core::hint::black_box(v1_4601),
+            v1_4606,
         ])
     }
     /// The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive

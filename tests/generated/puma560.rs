@@ -399,69 +399,52 @@ impl Puma560 {
         m
     }
     /// The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)
-    /// (computed by Newton–Euler with q̇ = q̈ = 0).
+    /// (computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a
+    /// revolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the
+    /// first moments in to the base side by side).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
     ///
-    /// Operations: 34 multiplications, 15 additions, 4 trigonometric calls.
+    /// Operations: 23 multiplications, 11 additions, 4 trigonometric calls.
     #[allow(unused_variables)]
     pub fn gravity(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let ([v1_s0, v1_s7, v1_s2, v1_s4], [v1_c0, v1_c7, v1_c2, v1_c4]) = Self::__sin_cos4([
+        let ([v1_s0, v1_s5, v1_s9, v1_s2], [v1_c0, v1_c5, v1_c9, v1_c2]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             q[4],
         ]);
-        let v1_12 = Self::__fma(v1_c0, v1_s7, v1_s0 * v1_c7);
-        let v1_14 = v1_c4 * v1_12;
-        let v1_18 = Self::__fma(-(v1_s0), v1_s7, v1_c0 * v1_c7);
-        let v1_22 = Self::__fma(v1_c2, v1_14, v1_s4 * v1_18);
-        let v1_26 = v1_s2 * v1_12;
-        let v1_28 = Self::__fma(v1_s2, v1_22, -(v1_c4 * v1_c2) * v1_26);
-        let v1_30 = v1_s4 * v1_26;
-        let v1_32 = Self::__fma(v1_s7, v1_28, -(v1_c7) * v1_30);
-        let v1_36 = Self::__fma(v1_c7, v1_28, v1_s7 * v1_30);
-        let v1_38 = 0.0282528 * v1_c0;
-        let v1_40 = 0.0282528 * v1_s0;
-        let v1_42 = Self::__fma(-(v1_40), v1_36, -(v1_38) * v1_32);
-        let v1_43 = v1_s2 * v1_s2 * v1_14;
-        let v1_44 = v1_c2 * v1_22;
-        let v1_45 = Self::__fma(
-            (-0.0282528),
-            v1_43 + v1_44,
-            Self::__fma(
-                (-8.7439473),
-                v1_12,
-                Self::__fma(
-                    0.24892875,
-                    v1_18,
-                    Self::__fma((-1.024164), v1_s0, 37.2347379 * v1_c0),
-                ),
-            ),
+        let v1_973 = -(0.00288 * v1_s2);
+        let v1_1045 = Self::__fma(0.00288, v1_c2, 0.89133);
+        let v1_2293 = -(9.81 * v1_c0);
+        let v1_2295 = -(9.81 * v1_s0);
+        let v1_2303 = Self::__fma(-(v1_s5), v1_2295, v1_c5 * v1_2293);
+        let v1_2307 = Self::__fma(v1_c5, v1_2295, v1_s5 * v1_2293);
+        let v1_2310 = v1_s9 * v1_973 * v1_2307;
+        let v1_2311 = v1_s2 * v1_2303;
+        let v1_2312 = v1_c2 * v1_c9 * v1_2307;
+        let v1_2313 = 0.00288 * (v1_2311 + v1_2312);
+        let v1_2314 = Self::__fma(v1_c9, v1_973, 0.025375);
+        let v1_2316 = Self::__fma(v1_s5, v1_2314, Self::__fma(v1_c5, v1_1045, 0.1044));
+        let v1_2319 = Self::__fma(
+            v1_c5,
+            v1_2314,
+            Self::__fma(-(v1_s5), v1_1045, 3.79559),
         );
-        let v1_46 = Self::__fma(
-            (-0.0282528),
-            v1_44,
-            Self::__fma(
-                (-0.0282528),
-                v1_43,
-                Self::__fma((-8.7439473), v1_12, 0.24892875 * v1_18),
-            ),
-        );
-        let v1_47 = 0.0282528 * v1_30;
-        let v1_48 = (-0.0282528) * v1_22;
+        let v1_2321 = Self::__fma(-(v1_2293), v1_2319, v1_2295 * v1_2316);
+        let v1_2324 = Self::__fma(v1_1045, v1_2307, -(v1_2314) * v1_2303);
         <::nalgebra::SVector<
             f64,
             6,
         >>::from([
-            v1_42,
-            ::core::hint::black_box(v1_45),
-            v1_46,
-            ::core::hint::black_box(v1_47),
-            v1_48,
+            0.0,
+            ::core::hint::black_box(v1_2321),
+            v1_2324,
+            ::core::hint::black_box(v1_2310),
+            v1_2313,
             0.0,
         ])
     }
@@ -8191,56 +8174,56 @@ impl Puma560 {
             q[3],
             q[4],
         ]);
-        let v15_3289 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
-        let v15_3294 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
-        let v15_3356 = Self::__fma(v15_c2, v15_3289, -(v15_s2 * v15_c9) * v15_3294);
-        let v15_7614 = Self::__fma(
+        let v15_3328 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
+        let v15_3333 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
+        let v15_3395 = Self::__fma(v15_c2, v15_3328, -(v15_s2 * v15_c9) * v15_3333);
+        let v15_7653 = Self::__fma(
             0.4318,
-            v15_s0 + v15_3289,
-            Self::__fma(0.0203, v15_3294, 0.6718299999999999),
+            v15_s0 + v15_3328,
+            Self::__fma(0.0203, v15_3333, 0.6718299999999999),
         );
-        let v15_9059 = Self::__fma(
+        let v15_9098 = Self::__fma(
             0.07,
-            v15_3289,
+            v15_3328,
             Self::__fma(0.4318, v15_s0, 0.6718299999999999),
         );
-        let v15_9060 = Self::__fma(
+        let v15_9099 = Self::__fma(
             0.032,
-            v15_3356,
+            v15_3395,
             Self::__fma(
                 0.4318,
-                v15_s0 + v15_3289,
-                Self::__fma(0.0203, v15_3294, 0.6718299999999999),
+                v15_s0 + v15_3328,
+                Self::__fma(0.0203, v15_3333, 0.6718299999999999),
             ),
         );
-        let v15_9061 = Self::__fma(
+        let v15_9100 = Self::__fma(
             0.068,
             v15_s0,
             Self::__fma(0.006, v15_c0, 0.6718299999999999),
         );
-        let v15_9062 = Self::__fma(
+        let v15_9101 = Self::__fma(
             0.4508,
-            v15_3289,
+            v15_3328,
             Self::__fma(
                 0.0203,
-                v15_3294,
+                v15_3333,
                 Self::__fma(0.4318, v15_s0, 0.6718299999999999),
             ),
         );
-        let v15_9063 = Self::__fma(
+        let v15_9102 = Self::__fma(
             0.8829,
-            v15_9060,
+            v15_9099,
             Self::__fma(
                 8.0442,
-                v15_9062,
+                v15_9101,
                 Self::__fma(
                     3.3354,
-                    v15_7614,
-                    Self::__fma(47.088, v15_9059, 170.694 * v15_9061),
+                    v15_7653,
+                    Self::__fma(47.088, v15_9098, 170.694 * v15_9100),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_9063])
+        <::nalgebra::SVector<f64, 1>>::from([v15_9102])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

@@ -7550,39 +7550,39 @@ impl Ur5 {
             q[3],
             0.0,
         ]);
-        let v15_3312 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
-        let v15_3316 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
-        let v15_3322 = Self::__fma(-(v15_s4), v15_3316, -(v15_c4) * v15_3312);
-        let v15_7328 = Self::__fma(
+        let v15_3333 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
+        let v15_3337 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
+        let v15_3343 = Self::__fma(-(v15_s4), v15_3337, -(v15_c4) * v15_3333);
+        let v15_7349 = Self::__fma(
             (-0.09465),
-            v15_3322,
-            Self::__fma((-0.39225), v15_3316, Self::__fma((-0.425), v15_s0, 0.089159)),
+            v15_3343,
+            Self::__fma((-0.39225), v15_3337, Self::__fma((-0.425), v15_s0, 0.089159)),
         );
-        let v15_8903 = Self::__fma((-0.28), v15_s0, 0.089159);
-        let v15_8904 = Self::__fma(
+        let v15_8923 = Self::__fma((-0.28), v15_s0, 0.089159);
+        let v15_8924 = Self::__fma(
             (-0.39225),
-            v15_3316,
+            v15_3337,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8905 = Self::__fma(
+        let v15_8925 = Self::__fma(
             (-0.25),
-            v15_3316,
+            v15_3337,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8906 = Self::__fma(
+        let v15_8926 = Self::__fma(
             1.843299,
-            v15_7328,
+            v15_7349,
             Self::__fma(
                 22.31775,
-                v15_8905,
+                v15_8925,
                 Self::__fma(
                     23.91678,
-                    v15_8904,
-                    Self::__fma(82.33533, v15_8903, 3.236204223),
+                    v15_8924,
+                    Self::__fma(82.33533, v15_8923, 3.236204223),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_8906])
+        <::nalgebra::SVector<f64, 1>>::from([v15_8926])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

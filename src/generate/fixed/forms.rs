@@ -4,6 +4,7 @@
 //! sums put back where used once.
 
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
+use crate::dynamics::gravity_moments::gravity_from_moments;
 use crate::dynamics::crba::{
     mass_matrix_crba, mass_matrix_crba_by, mass_matrix_crba_with, Transport,
 };
@@ -38,6 +39,9 @@ pub(super) struct DynamicsForms {
     pub(super) mass_matrix_lanes: Vec<(bool, LaneCandidate)>,
     /// g, τ and C q̇ by Newton–Euler on the expressions, and on named ones.
     pub(super) gravity: [Vec<Expr>; 2],
+    /// g from the subtrees' masses and first moments, on the links and on the base parameters'
+    /// bodies (none for a floating base).
+    pub(super) gravity_moments: Vec<Vec<Expr>>,
     pub(super) tau: [Vec<Expr>; 2],
     pub(super) coriolis_times_qd: [Vec<Expr>; 2],
     /// [∂τ/∂q | ∂τ/∂q̇], row-major, each with how it was made; and in vector lanes.
@@ -141,6 +145,7 @@ pub(super) fn dynamics_forms(
         mass_matrix_lanes,
         newton_euler: [gravity, tau, coriolis_times_qd, bias],
         dtau_lanes,
+        gravity_moments,
     } = named;
     // Names used once are put back where they are used (their sums then cancel exactly).
     let inline = |v: &[Expr]| intermediates::inline_single_use(v, &names);
@@ -158,12 +163,14 @@ pub(super) fn dynamics_forms(
         .collect();
     let [gravity, tau, coriolis_times_qd, bias] =
         [gravity, tau, coriolis_times_qd, bias].map(|[a, b]| [a, inline(&b)]);
+    let gravity_moments = gravity_moments.iter().map(|g| inline(g)).collect();
     DynamicsForms {
         mass_matrices,
         coriolis,
         coriolis_lanes,
         mass_matrix_lanes,
         gravity,
+        gravity_moments,
         tau,
         coriolis_times_qd,
         dtau,
@@ -193,6 +200,8 @@ struct Recursive {
     newton_euler: [[Vec<Expr>; 2]; 4],
     /// ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
     dtau_lanes: Vec<Option<LaneForm<Expr>>>,
+    /// g from the subtrees' first moments, on the links and on the base parameters' bodies.
+    gravity_moments: Vec<Vec<Expr>>,
 }
 
 /// The recursive forms, for the robot moving at `moving` (q̇ its joints' symbols), with ∂B/∂q
@@ -240,6 +249,10 @@ fn recursive_forms(
     ]
     .map(|(bodies, rotors)| mass_matrix_lanes(chain, &bodies, rotors, &at_rest, &bind));
     let newton_euler = newton_euler_forms(robot, chain, q, &qd, &qdd);
+    let gravity_moments = [chain.link_inertias(), on_base.to_vec()]
+        .iter()
+        .filter_map(|bodies| gravity_from_moments(chain, bodies, &at_rest, &bind))
+        .collect();
     // ∂τ with its pairs in vector lanes, on the links and on the base parameters' bodies.
     let dtau_lanes: Vec<_> = [chain.link_inertias(), on_base.to_vec()]
         .iter()
@@ -252,6 +265,7 @@ fn recursive_forms(
         mass_matrix_lanes,
         newton_euler,
         dtau_lanes,
+        gravity_moments,
     }
 }
 
