@@ -92,12 +92,13 @@ fn generated_graph_matches_the_engine_on_random_robots() {
         let chain = robot.instance_f64(&values).expect("bound");
         let (q, qd, qdd) = random_state(seed + 7, n);
         let v = evaluate(&code, &q, &qd, &qdd, &values);
-        let trig: Vec<(f64, f64)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+        let positions = chain.joint_positions(&q);
+        let trig: Vec<(f64, f64)> = positions.iter().map(|x| (x.cos(), x.sin())).collect();
         let zero = vec![0.0; n];
         let c = coriolis_matrix(
             &chain,
             &State {
-                q: &q,
+                q: &positions,
                 trig: &trig,
                 qd: &qd,
                 qdd: &zero,
@@ -298,12 +299,13 @@ fn dynamics_match(
     let v = evaluate(code, q, qd, qdd, &[]);
     let chain = robot.instance_f64(&[]).expect("numeric");
     let joint_q = &q[at..];
-    let trig: Vec<(f64, f64)> = joint_q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let positions = chain.joint_positions(joint_q);
+    let trig: Vec<(f64, f64)> = positions.iter().map(|x| (x.cos(), x.sin())).collect();
     let still = vec![0.0; robot.joint_dof()];
     let want = denavit::dynamics::crba::mass_matrix_crba(
         &chain,
         &State {
-            q: joint_q,
+            q: &positions,
             trig: &trig,
             qd: &still,
             qdd: &still,

@@ -212,8 +212,9 @@ proptest! {
         let chain = robot.instance();
         let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
         let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
-        let trig = Expr::cos_sin(&q);
-        let state = State { q: &q, trig: &trig, qd: &qd, qdd: &qdd, base: None };
+        let positions = chain.joint_positions(&q);
+        let trig = Expr::cos_sin(&positions);
+        let state = State { q: &positions, trig: &trig, qd: &qd, qdd: &qdd, base: None };
         let forms = [
             mass_matrix_crba(&chain, &state),
             mass_matrix_crba_by(&chain, Transport::Stepwise, &state),
@@ -242,12 +243,13 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
     values.extend(state_values(&robot, &q, &qd, &qdd));
     let m = d.eval(&values).expect("bound");
     let chain = robot.instance_f64(&symbol_values()).expect("bound");
-    let trig: Vec<(f64, f64)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let positions = chain.joint_positions(&q);
+    let trig: Vec<(f64, f64)> = positions.iter().map(|x| (x.cos(), x.sin())).collect();
     let zero = vec![0.0; n];
     let c = coriolis_matrix(
         &chain,
         &State {
-            q: &q,
+            q: &positions,
             trig: &trig,
             qd: &qd,
             qdd: &zero,
@@ -265,7 +267,7 @@ fn check_recursive_coriolis(seed: u64, symbolic: bool) {
     let lanes = denavit::dynamics::coriolis_lanes::coriolis_lanes(
         &chain,
         &State {
-            q: &q,
+            q: &positions,
             trig: &trig,
             qd: &qd,
             qdd: &zero,
@@ -319,12 +321,13 @@ fn check_exact_coriolis(
     let d = Dynamics::derive(&robot, Options::default());
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd) = (sym(robot.q()), sym(robot.qd()));
-    let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let positions = robot.instance().joint_positions(&q);
+    let trig: Vec<(Expr, Expr)> = positions.iter().map(|x| (x.cos(), x.sin())).collect();
     let zero = vec![Expr::zero(); n];
     let c = c_of(
         &robot,
         &State {
-            q: &q,
+            q: &positions,
             trig: &trig,
             qd: &qd,
             qdd: &zero,
@@ -356,9 +359,10 @@ fn check_exact_dtau_in_lanes(seed: u64, symbolic: bool) -> Result<(), TestCaseEr
     let d = Dynamics::derive(&robot, Options::default());
     let sym = |v: Vec<Symbol>| -> Vec<Expr> { v.into_iter().map(Expr::symbol).collect() };
     let (q, qd, qdd) = (sym(robot.q()), sym(robot.qd()), sym(robot.qdd()));
-    let trig: Vec<(Expr, Expr)> = q.iter().map(|x| (x.cos(), x.sin())).collect();
+    let positions = robot.instance().joint_positions(&q);
+    let trig: Vec<(Expr, Expr)> = positions.iter().map(|x| (x.cos(), x.sin())).collect();
     let x = State {
-        q: &q,
+        q: &positions,
         trig: &trig,
         qd: &qd,
         qdd: &qdd,

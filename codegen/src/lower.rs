@@ -161,38 +161,54 @@ fn batch_trig(
         &mut Vec<TokenStream>,
         &mut Stats,
     ),
-) {
-    let mut angles: Vec<(NodeId, &Input)> = trig
+) -> Vec<NodeId> {
+    let mut angles: Vec<(NodeId, Angle)> = trig
         .keys()
-        .filter_map(|&a| match &graph.nodes[a] {
-            Op::Input(input) => Some((a, input)),
-            _ => None,
-        })
+        .filter_map(|&a| Angle::of(graph, a).map(|angle| (a, angle)))
         .collect();
     // In the joints' order (q's entries by index): the order the recursions need them in.
-    angles.sort_unstable_by_key(|&(a, input)| match input {
-        Input::Entry(name, k) => (0, *name, *k, a),
-        _ => (1, "", 0, a),
+    angles.sort_unstable_by_key(|(a, angle)| match angle.input {
+        Input::Entry(name, k) => (0, *name, *k, *a),
+        _ => (1, "", 0, *a),
     });
+    // An angle computed from its input (k·q + c) once, for the call and for any other use.
+    let mut computed = Vec::new();
+    for (a, angle) in &angles {
+        if angle.affine.is_some() {
+            angle.count(stats);
+            let name = format_ident!("{}{}", prefix, a);
+            let value = angle.tokens();
+            stmts.push(quote!(let #name = #value;));
+            tok[*a] = Some(quote!(#name));
+            computed.push(*a);
+        }
+    }
+    let arg = |a: NodeId, angle: &Angle, tok: &[Option<TokenStream>]| match angle.affine {
+        Some(_) => tok[a].clone().expect("computed above"),
+        None => input_tokens(angle.input),
+    };
     let (left_over, fours) = angles.split_at(angles.len() % 4);
-    let groups: Vec<&[(NodeId, &Input)]> = std::iter::once(left_over)
+    let groups: Vec<&[(NodeId, Angle)]> = std::iter::once(left_over)
         .filter(|g| !g.is_empty())
         .chain(fours.chunks(4))
         .collect();
     let within = (groups.len() > 1).then(|| {
         let name = format_ident!("{}within", prefix);
-        let args = angles.iter().map(|(_, input)| input_tokens(input));
+        let args: Vec<TokenStream> = angles
+            .iter()
+            .map(|(a, angle)| arg(*a, angle, tok))
+            .collect();
         stmts.push(quote!(let #name = Self::__trig_within([#(#args),*]);));
         name
     });
     for group in groups {
         let (mut sines, mut cosines, mut args) = (Vec::new(), Vec::new(), Vec::new());
-        for &(a, input) in group {
-            let (sn, cn) = sin_cos_names(a, trig[&a], prefix, tok);
+        for (a, angle) in group {
+            let (sn, cn) = sin_cos_names(*a, trig[a], prefix, tok);
             stats.trig += 1;
             sines.push(quote!(#sn));
             cosines.push(quote!(#cn));
-            args.push(input_tokens(input));
+            args.push(arg(*a, angle, tok));
         }
         if group.len() == 1 {
             let (sn, cn, arg) = (&sines[0], &cosines[0], &args[0]);
@@ -216,6 +232,65 @@ fn batch_trig(
             ),
         });
     }
+    computed
+}
+
+/// An angle the batched sines and cosines take: an input, or an input times a constant plus one
+/// (a joint's offset, a mimic joint's multiplier and offset), computed where the call reads it.
+struct Angle<'g> {
+    input: &'g Input,
+    /// k·input + c, where not (1, 0).
+    affine: Option<(f64, f64)>,
+}
+
+impl<'g> Angle<'g> {
+    fn of(graph: &'g Graph, a: NodeId) -> Option<Self> {
+        match &graph.nodes[a] {
+            Op::Input(input) => Some(Angle {
+                input,
+                affine: None,
+            }),
+            Op::Add(c, terms) => match terms[..] {
+                [(t, k)] => match &graph.nodes[t] {
+                    Op::Input(input) => Some(Angle {
+                        input,
+                        affine: Some((k, *c)),
+                    }),
+                    _ => None,
+                },
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// The angle's value from its input (`x`, `c + x` or `Self::__fma(k, x, c)`).
+    fn tokens(&self) -> TokenStream {
+        let x = input_tokens(self.input);
+        match self.affine {
+            None => x,
+            Some((k, c)) => {
+                let c = literal(c);
+                if k == 1.0 {
+                    quote!(#c + #x)
+                } else {
+                    let k = literal(k);
+                    quote!(Self::__fma(#k, #x, #c))
+                }
+            }
+        }
+    }
+
+    /// Its operations, into the function's counts.
+    fn count(&self, stats: &mut Stats) {
+        if let Some((k, _)) = self.affine {
+            stats.add += 1;
+            if k != 1.0 {
+                stats.mul += 1;
+                stats.fused += 1;
+            }
+        }
+    }
 }
 
 pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered {
@@ -226,7 +301,7 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
     let mut tok: Vec<Option<TokenStream>> = vec![None; graph.nodes.len()];
     let mut stmts = Vec::new();
     let mut stats = Stats::default();
-    batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
+    let computed = batch_trig(graph, &trig, prefix, (&mut tok, &mut stmts, &mut stats));
     // The cycle each statement's value is ready, for their order.
     let mut stmt_ready: Vec<u32> = vec![latency::SIN_COS; stmts.len()];
     // The cycle each node's value is ready (inputs and constants at 0, the inputs' sines and
@@ -235,6 +310,9 @@ pub(crate) fn lower(graph: &Graph, outputs: &[NodeId], prefix: &str) -> Lowered 
         .iter()
         .map(|t| latency::SIN_COS * u32::from(t.is_some()))
         .collect();
+    for a in computed {
+        ready[a] = latency::FMA;
+    }
     let mut literals: Vec<Option<f64>> = vec![None; graph.nodes.len()];
     let cf = quote!(<f64 as ::nalgebra::ComplexField>);
     for (i, op) in graph.nodes.iter().enumerate() {

@@ -126,11 +126,12 @@ pub fn rest(chain: &Instance<Expr>, groups: &[Alike]) -> (Instance<Expr>, Vec<us
     (rest, kept)
 }
 
-/// The groups of two to four alike subtrees of the root, for a chain without mimic joints whose
-/// constants that differ between the subtrees are constants (no symbols); larger sets of alike subtrees are cut
-/// into groups of four (a lone one left over stays alone).
+/// The groups of two to four alike subtrees of the root, for a chain without mimic joints or
+/// joint offsets (its joints' positions are then its coordinates, which the lanes' substitution
+/// maps) whose constants that differ between the subtrees are constants (no symbols); larger sets
+/// of alike subtrees are cut into groups of four (a lone one left over stays alone).
 pub fn alike_subtrees(chain: &Instance<Expr>) -> Vec<Alike> {
-    if chain.has_mimic() {
+    if chain.has_mimic() || chain.has_offsets() {
         return Vec::new();
     }
     let mut by_shape: Vec<(Shape, Vec<Vec<usize>>)> = Vec::new();
@@ -208,6 +209,7 @@ fn template(chain: &Instance<Expr>, lanes: Vec<Vec<usize>>, group: usize) -> Opt
             parent: j.parent.and_then(|p| first.iter().position(|&m| m == p)),
             before,
             after,
+            offset: Expr::zero(),
             mass,
             com,
             inertia,

@@ -114,6 +114,7 @@ fn geometry_exprs(robot: &Robot) -> Vec<Expr> {
     let mut v: Vec<Expr> = robot.gravity.to_vec();
     for j in &robot.joints {
         v.extend(j.mimic.iter().flat_map(|m| [m.multiplier, m.offset]));
+        v.push(j.offset);
         for t in [&j.before, &j.after] {
             v.extend(t.rot.iter().flatten().copied());
             v.extend(t.pos.iter().copied());
@@ -147,6 +148,7 @@ pub fn with_geometry_values(robot: &Robot, values: &[(Symbol, f64)]) -> Robot {
         if let Some(m) = &mut j.mimic {
             (m.multiplier, m.offset) = (subst.apply(m.multiplier), subst.apply(m.offset));
         }
+        j.offset = subst.apply(j.offset);
     }
     bound
 }
@@ -385,6 +387,10 @@ impl LinearModel {
         options: Options,
         parameterisation: Parameterisation,
     ) -> Result<LinearModel, BaseParameterError> {
+        // On the same robot with its joint offsets as constant motions in `before`: the same link
+        // frames and parameters, and the grouping's exact search sees the offsets' angles among
+        // the geometry's constants, as it always has.
+        let robot = &robot.with_offsets_in_before();
         let standard = StandardBase::derive(robot, options)?;
         let dynamic = dynamic_symbols(robot);
         if parameterisation == Parameterisation::Standard || dynamic.is_empty() {

@@ -134,6 +134,10 @@ fn robot_size(robot: &Robot) -> Option<f64> {
             let p: Option<Vec<f64>> = t.pos.iter().map(|e| constant_value(*e)).collect();
             total += p?.iter().map(|x| x * x).sum::<f64>().sqrt();
         }
+        // A prismatic joint's offset is a length (a revolute one's an angle).
+        if j.kind == crate::model::JointType::Prismatic {
+            total += constant_value(j.offset)?.abs();
+        }
     }
     Some(total)
 }

@@ -61,10 +61,10 @@ impl Robot {
             .into_iter()
             .enumerate()
             .map(|(i, row)| {
-                // The fixed part before the joint motion, the motion's own offset included.
+                // The fixed part before the joint motion (its offset is the joint's own, `Joint::offset`).
                 let offset = match row.kind {
-                    JointType::Revolute => rot_z(row.offset),
-                    JointType::Prismatic => rot_z(row.theta).then(&trans_z(row.offset)),
+                    JointType::Revolute => Transform::identity(),
+                    JointType::Prismatic => rot_z(row.theta),
                 };
                 let (before, after) = match convention {
                     Convention::Dh => {
@@ -90,6 +90,7 @@ impl Robot {
                     parent: i.checked_sub(1),
                     before,
                     after,
+                    offset: row.offset,
                     link: row.link,
                     friction: row.friction,
                     rotor: row.rotor,

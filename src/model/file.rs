@@ -232,13 +232,11 @@ impl Reader<'_> {
             (Ok(name), Ok(convention), Ok(gravity), Ok(_), Ok(base)) if errors.is_empty() => {
                 self.check_joint_variables(&vars)?;
                 let parents = self.parents(&rows, &vars)?;
-                let offsets: Vec<Expr> = rows.iter().map(|r| r.offset).collect();
                 let mut robot = Robot::from_dh(&name, convention, gravity, rows);
                 for (i, (joint, parent)) in robot.joints.iter_mut().zip(parents).enumerate() {
                     joint.parent = parent;
                     if let Some(g) = &geometry[i] {
-                        (joint.before, joint.after) =
-                            joint_frames(&g.origin, &g.axis_frame, joint.kind, offsets[i]);
+                        (joint.before, joint.after) = joint_frames(&g.origin, &g.axis_frame);
                     }
                 }
                 robot.floating = base;

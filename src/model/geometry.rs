@@ -2,7 +2,6 @@
 //! the rotation of roll-pitch-yaw angles, the unit axis, a rotation taking z to the axis, and the
 //! model's fixed transforms around the joint's motion. Exact: entries are expressions.
 
-use super::JointType;
 use crate::expr::{constant_value, Expr};
 use crate::spatial::{identity3, mat_mul, transpose, Transform, M3, V3};
 
@@ -55,27 +54,18 @@ pub fn z_to_axis(a: &V3<Expr>) -> M3<Expr> {
 }
 
 /// The model's transforms of a joint at `origin` (parent link frame → the child link frame at
-/// q = 0) moving about or along `axis_frame`'s z axis, with a joint `offset`: `before` =
-/// origin · axis_frame · (the offset's motion), `after` = axis_frameᵀ, so that the link frame is
-/// the child link's own frame.
+/// q = 0) moving about or along `axis_frame`'s z axis (a joint offset is the joint's own,
+/// `Joint::offset`): `before` = origin · axis_frame, `after` = axis_frameᵀ, so that the link frame
+/// is the child link's own frame.
 pub fn joint_frames(
     origin: &Transform<Expr>,
     axis_frame: &M3<Expr>,
-    kind: JointType,
-    offset: Expr,
 ) -> (Transform<Expr>, Transform<Expr>) {
     let axis = Transform {
         rot: *axis_frame,
         pos: [Expr::zero(); 3],
     };
-    let mut before = origin.then(&axis);
-    if !offset.is_zero() {
-        let motion = match kind {
-            JointType::Revolute => Transform::rot_z(offset.cos(), offset.sin()),
-            JointType::Prismatic => Transform::trans(Expr::zero(), Expr::zero(), offset),
-        };
-        before = before.then(&motion);
-    }
+    let before = origin.then(&axis);
     let after = Transform {
         rot: transpose(axis_frame),
         pos: [Expr::zero(); 3],

@@ -13,6 +13,8 @@ pub struct InstanceJoint<S> {
     pub parent: Option<usize>,
     pub before: Transform<S>,
     pub after: Transform<S>,
+    /// The joint's position at q = 0 (`Joint::offset`): it moves by q + offset.
+    pub offset: S,
     pub mass: S,
     pub com: V3<S>,
     /// About the centre of mass, link-frame axes.
@@ -146,9 +148,21 @@ impl<S: Scalar> Instance<S> {
         self.joints.iter().filter(|j| j.mimic.is_none()).count()
     }
 
-    /// Each joint's position from the coordinates (q_j = m q_i + o for a mimic joint).
+    /// Each joint's position from the coordinates: q_i + offset_i, for a mimic joint
+    /// m q_i + o + offset_j (its own offset, `InstanceJoint::offset`, beside the mimic's).
     pub fn joint_positions(&self, q: &[S]) -> Vec<S> {
-        self.expand(q, true)
+        let mut x = self.expand(q, true);
+        for (x, j) in x.iter_mut().zip(&self.joints) {
+            if !j.offset.is_exact_zero() {
+                *x = x.clone() + j.offset.clone();
+            }
+        }
+        x
+    }
+
+    /// Whether a joint has an offset of its own (its position is not its coordinate).
+    pub fn has_offsets(&self) -> bool {
+        self.joints.iter().any(|j| !j.offset.is_exact_zero())
     }
 
     /// Each joint's rate (velocity or acceleration) from the coordinates' (m q̇_i for a mimic).
@@ -318,6 +332,7 @@ impl Robot {
                 parent: j.parent,
                 before,
                 after,
+                offset: f(j.offset)?,
                 mass: f(l.mass)?,
                 com: map3(&l.com, &mut f)?,
                 inertia: [

@@ -75,6 +75,11 @@ pub struct Joint {
     pub before: Transform<Expr>,
     /// Joint frame after the motion → link frame, in which `link` is given.
     pub after: Transform<Expr>,
+    /// The joint's position at q = 0 (a DH table's offset: θ = q + offset for a revolute joint,
+    /// d = q + offset for a prismatic one), not in `before`: the joint moves by q + offset about or
+    /// along z, so that a constant angle costs one addition before the joint's sine and cosine
+    /// instead of a constant rotation of every vector carried through the joint.
+    pub offset: Expr,
     pub link: Inertial,
     pub friction: Option<Friction>,
     pub rotor: Option<Rotor>,
@@ -297,6 +302,25 @@ impl Robot {
         let r = |s: Symbol| Symbol::new(&format!("{}_r", s.name()));
         self.qdd().into_iter().map(r).collect()
     }
+    /// The same robot with each joint's offset a constant motion at the end of its `before` (and
+    /// `offset` zero): the same link frames, so the same parameters and dynamics, each joint's
+    /// position its coordinate.
+    pub fn with_offsets_in_before(&self) -> Robot {
+        let mut robot = self.clone();
+        for j in &mut robot.joints {
+            if j.offset.is_zero() {
+                continue;
+            }
+            let motion = match j.kind {
+                JointType::Revolute => Transform::rot_z(j.offset.cos(), j.offset.sin()),
+                JointType::Prismatic => Transform::trans(Expr::zero(), Expr::zero(), j.offset),
+            };
+            j.before = j.before.then(&motion);
+            j.offset = Expr::zero();
+        }
+        robot
+    }
+
     /// Every expression of the model's constants (not the joint variables).
     pub fn constants(&self) -> Vec<Expr> {
         let mut out: Vec<Expr> = self.gravity.to_vec();
@@ -306,6 +330,7 @@ impl Robot {
             out.extend(j.friction.iter().flat_map(friction_exprs));
             out.extend(j.rotor.iter().flat_map(|r| [r.inertia, r.gear]));
             out.extend(j.mimic.iter().flat_map(|m| [m.multiplier, m.offset]));
+            out.push(j.offset);
             for t in [&j.before, &j.after] {
                 out.extend(t.rot.iter().flatten().copied());
                 out.extend(t.pos.iter().copied());

@@ -229,14 +229,14 @@ impl MimicGripper {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
         m[(3, 3)] = 0.22;
-        let ([v0_s0, v0_s2, _, _], [v0_c0, v0_c2, _, _]) = Self::__sin_cos4([
+        let v0_31 = Self::__fma(2.0, q[0], (-0.1));
+        let v0_3 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v0_s31, v0_s0, v0_s2, v0_s3], [v0_c31, v0_c0, v0_c2, v0_c3]) = Self::__sin_cos4([
+            v0_31,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v0_3,
         ]);
-        let v0_3 = Self::__fma(0.5, q[2], (-0.2));
-        let (v0_s3, v0_c3) = Self::__sin_cos(v0_3);
         let v0_5 = (-4.000000000000026) + v0_s3;
         let v0_10 = Self::__fma((-0.15), v0_c3, 0.025 + q[3]);
         let v0_12 = v0_c2 * v0_10;
@@ -249,8 +249,6 @@ impl MimicGripper {
         let v0_26 = (-616.0227772285708) + v0_17;
         let v0_27 = v0_c0 * v0_26;
         let v0_28 = Self::__fma(v0_s0, v0_22, 0.5155604160160387 * v0_27);
-        let v0_31 = Self::__fma(2.0, q[0], (-0.1));
-        let (v0_s31, v0_c31) = Self::__sin_cos(v0_31);
         let v0_33 = v0_s31 * v0_s31;
         let v0_34 = Self::__fma(2.3, v0_c3, v0_s3);
         let v0_37 = Self::__fma(v0_s3, v0_34, -(v0_c3) * v0_c3);
@@ -389,9 +387,9 @@ impl MimicGripper {
         m[(0, 1)] = v0_154;
         m[(1, 0)] = v0_154;
         let v0_155 = (-3.583333333333333) + v0_s3;
-        let v0_159 = Self::__fma(-(v0_s2), v0_c3, v0_c2 * v0_s3);
+        let v0_159 = Self::__fma(-(v0_c3), v0_s2, v0_s3 * v0_c2);
         let v0_162 = Self::__fma((-0.5413384368168406), v0_159, v0_155);
-        let v0_166 = Self::__fma(v0_s2, v0_s3, v0_c2 * v0_c3);
+        let v0_166 = Self::__fma(v0_s3, v0_s2, v0_c3 * v0_c2);
         let v0_169 = Self::__fma(0.293090448430664, v0_166, v0_166);
         let v0_173 = Self::__fma(
             21.149146011400767,
@@ -534,17 +532,15 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v1_s4, v1_s7, _, _], [v1_c4, v1_c7, _, _]) = Self::__sin_cos4([
+        let v1_1 = Self::__fma(2.0, q[0], (-0.1));
+        let v1_9 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v1_s1, v1_s4, v1_s7, v1_s9], [v1_c1, v1_c4, v1_c7, v1_c9]) = Self::__sin_cos4([
+            v1_1,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v1_9,
         ]);
-        let v1_1 = Self::__fma(2.0, q[0], (-0.1));
-        let (v1_s1, v1_c1) = Self::__sin_cos(v1_1);
         let v1_3 = 1.7658 * v1_c1;
-        let v1_9 = Self::__fma(0.5, q[2], (-0.2));
-        let (v1_s9, v1_c9) = Self::__sin_cos(v1_9);
         let v1_11 = Self::__fma((-0.003), v1_s9, 0.012);
         let v1_14 = Self::__fma(0.12, q[3], 0.0006);
         let v1_17 = Self::__fma(0.003, v1_c9, (-0.0024) - v1_14);
@@ -595,11 +591,13 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v2_s3, v2_s17, _, _], [v2_c3, v2_c17, _, _]) = Self::__sin_cos4([
+        let v2_204 = Self::__fma(2.0, q[0], (-0.1));
+        let v2_94 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v2_s204, v2_s3, v2_s17, v2_s94], [v2_c204, v2_c3, v2_c17, v2_c94]) = Self::__sin_cos4([
+            v2_204,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v2_94,
         ]);
         let v2_2 = Self::__fma(1.6666666666666667, qd[1], qd[0]);
         let v2_5 = qd[0] * v2_c3;
@@ -690,8 +688,6 @@ impl MimicGripper {
                 Self::__fma((-0.08), v2_65, Self::__fma((-2.0), v2_69, -v2_85)),
             ),
         ) - v2_89;
-        let v2_94 = Self::__fma(0.5, q[2], (-0.2));
-        let (v2_s94, v2_c94) = Self::__sin_cos(v2_94);
         let v2_101 = Self::__fma(v2_s94, v2_31, v2_c94 * v2_26);
         let v2_103 = 0.5 * v2_101;
         let v2_105 = Self::__fma(
@@ -884,8 +880,6 @@ impl MimicGripper {
         let v2_200 = Self::__fma(v2_c3, v2_198, v2_s3 * v2_183);
         let v2_201 = Self::__fma(1.3333333333333335, v2_191, v2_197);
         let v2_202 = Self::__fma(0.6, v2_200, (-0.48) * v2_201);
-        let v2_204 = Self::__fma(2.0, q[0], (-0.1));
-        let (v2_s204, v2_c204) = Self::__sin_cos(v2_204);
         let v2_209 = 0.5 * qdd[0];
         let v2_211 = Self::__fma(v2_209, v2_s204, qd[0] * qd[0] * v2_c204);
         let v2_213 = qd[0] * qd[0] * v2_s204;
@@ -1324,11 +1318,13 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v3_s6, v3_s67, _, _], [v3_c6, v3_c67, _, _]) = Self::__sin_cos4([
+        let v3_465 = Self::__fma(2.0, q[0], (-0.1));
+        let v3_113 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v3_s465, v3_s6, v3_s67, v3_s113], [v3_c465, v3_c6, v3_c67, v3_c113]) = Self::__sin_cos4([
+            v3_465,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v3_113,
         ]);
         let v3_5 = Self::__fma(1.6666666666666667, qd[1], qd[0]);
         let v3_8 = qd[0] * v3_c6;
@@ -1416,8 +1412,6 @@ impl MimicGripper {
             Self::__fma(0.02, v3_98, Self::__fma((-2.0), v3_82, v3_96)) - v3_76,
         );
         let v3_111 = pi[27] * v3_109;
-        let v3_113 = Self::__fma(0.5, q[2], (-0.2));
-        let (v3_s113, v3_c113) = Self::__sin_cos(v3_113);
         let v3_116 = Self::__fma(0.5, qdd[2], -v3_44);
         let v3_118 = Self::__fma(
             0.7642691913004849,
@@ -1821,8 +1815,6 @@ impl MimicGripper {
             ),
         );
         let v3_462 = Self::__fma(1.3333333333333335, v3_461, v3_391);
-        let v3_465 = Self::__fma(2.0, q[0], (-0.1));
-        let (v3_s465, v3_c465) = Self::__sin_cos(v3_465);
         let v3_467 = qd[0] * qd[0] * v3_s465;
         let v3_471 = qd[0] * qd[0] * v3_c465;
         let v3_474 = Self::__fma((-2.0), v3_471, -(qdd[0]) * v3_s465);
@@ -1970,14 +1962,14 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 35> {
-        let ([v4_s47, v4_s169, _, _], [v4_c47, v4_c169, _, _]) = Self::__sin_cos4([
+        let v4_3 = Self::__fma(2.0, q[0], (-0.1));
+        let v4_633 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v4_s3, v4_s47, v4_s169, v4_s633], [v4_c3, v4_c47, v4_c169, v4_c633]) = Self::__sin_cos4([
+            v4_3,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v4_633,
         ]);
-        let v4_3 = Self::__fma(2.0, q[0], (-0.1));
-        let (v4_s3, v4_c3) = Self::__sin_cos(v4_3);
         let v4_5 = qd[0] * qd[0] * v4_c3;
         let v4_7 = qdd[0] * v4_s3;
         let v4_8 = Self::__fma((-2.0), v4_5, -v4_7);
@@ -2602,8 +2594,6 @@ impl MimicGripper {
             v4_631,
             Self::__fma(0.6, v4_623, (-0.024) * v4_611),
         );
-        let v4_633 = Self::__fma(0.5, q[2], (-0.2));
-        let (v4_s633, v4_c633) = Self::__sin_cos(v4_633);
         let v4_638 = Self::__fma(v4_c633, v4_190, v4_s633 * v4_179);
         let v4_640 = qd[2] * v4_638;
         let v4_643 = Self::__fma(v4_s633, v4_432, -(v4_c633) * v4_266);
@@ -3013,14 +3003,13 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v6_s5, v6_s12, v6_s0, _], [v6_c5, v6_c12, v6_c0, _]) = Self::__sin_cos4([
+        let v6_1 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v6_s5, v6_s12, v6_s0, v6_s1], [v6_c5, v6_c12, v6_c0, v6_c1]) = Self::__sin_cos4([
             q[0],
             q[1],
             q[2],
-            0.0,
+            v6_1,
         ]);
-        let v6_1 = Self::__fma(0.5, q[2], (-0.2));
-        let (v6_s1, v6_c1) = Self::__sin_cos(v6_1);
         let v6_7 = 0.9210609940028851 * v6_s5;
         let v6_10 = 0.3894183423086505 * v6_c5;
         let v6_11 = -v6_7 - v6_10;
@@ -3228,14 +3217,14 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v8_s1, v8_s3, _, _], [v8_c1, v8_c3, _, _]) = Self::__sin_cos4([
+        let v8_165 = Self::__fma(2.0, q[0], (-0.1));
+        let v8_5 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v8_s165, v8_s1, v8_s3, v8_s5], [v8_c165, v8_c1, v8_c3, v8_c5]) = Self::__sin_cos4([
+            v8_165,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v8_5,
         ]);
-        let v8_5 = Self::__fma(0.5, q[2], (-0.2));
-        let (v8_s5, v8_c5) = Self::__sin_cos(v8_5);
         let v8_8 = 0.02 + q[3];
         let v8_9 = (-0.02) - q[3];
         let v8_10 = Self::__fma(
@@ -3447,8 +3436,6 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v8_165 = Self::__fma(2.0, q[0], (-0.1));
-        let (v8_s165, v8_c165) = Self::__sin_cos(v8_165);
         let v8_169 = Self::__fma(0.44999999999999996, v8_s165, v8_s165 * v8_c165);
         let v8_175 = v8_c1 * v8_22;
         let v8_176 = Self::__fma((-0.24), v8_9, Self::__fma(0.2, q[3], 0.0062));
@@ -3522,7 +3509,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v8_234 = Self::__fma(v8_63, v8_c5, v8_68 * v8_s5);
+        let v8_234 = Self::__fma(v8_c5, v8_63, v8_s5 * v8_68);
         let v8_237 = Self::__fma(-(v8_63), v8_32, v8_68 * v8_34);
         let v8_238 = Self::__fma((-0.0015), v8_234, -v8_237);
         let v8_242 = Self::__fma((-0.00036), v8_s5, (-0.00005) * v8_c5);
@@ -3572,7 +3559,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v8_277 = Self::__fma(v8_22, v8_s5, v8_28 * v8_c5);
+        let v8_277 = Self::__fma(v8_s5, v8_22, v8_c5 * v8_28);
         let v8_278 = Self::__fma(
             0.000105,
             v8_277,
@@ -3600,7 +3587,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v8_295 = Self::__fma(-(v8_s3), v8_c5, v8_c3 * v8_s5);
+        let v8_295 = Self::__fma(-(v8_c5), v8_s3, v8_s5 * v8_c3);
         let v8_296 = v8_s3 * v8_32;
         let v8_298 = Self::__fma(v8_c3, v8_34, v8_296);
         let v8_303 = Self::__fma(v8_s3, v8_30, v8_c3 * v8_50);
@@ -3843,7 +3830,7 @@ impl MimicGripper {
             ),
         );
         let v8_436 = Self::__fma(qd[2], v8_423, qd[3] * v8_434);
-        let v8_439 = Self::__fma(v8_s3, v8_s5, v8_c3 * v8_c5);
+        let v8_439 = Self::__fma(v8_s5, v8_s3, v8_c5 * v8_c3);
         let v8_443 = (-3.583333333333333) + v8_s5;
         let v8_447 = Self::__fma(
             0.0000620592433988813,
@@ -4288,14 +4275,14 @@ impl MimicGripper {
         qd: &::nalgebra::SVector<f64, 4>,
         qdd: &::nalgebra::SVector<f64, 4>,
     ) -> (::nalgebra::SMatrix<f64, 4, 4>, ::nalgebra::SMatrix<f64, 4, 4>) {
-        let ([v9_s25, v9_s34, _, _], [v9_c25, v9_c34, _, _]) = Self::__sin_cos4([
+        let v9_2 = Self::__fma(2.0, q[0], (-0.1));
+        let v9_58 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v9_s2, v9_s25, v9_s34, v9_s58], [v9_c2, v9_c25, v9_c34, v9_c58]) = Self::__sin_cos4([
+            v9_2,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v9_58,
         ]);
-        let v9_2 = Self::__fma(2.0, q[0], (-0.1));
-        let (v9_s2, v9_c2) = Self::__sin_cos(v9_2);
         let v9_4 = qd[0] * qd[0] * v9_s2;
         let v9_8 = 0.5 * qdd[0];
         let v9_10 = Self::__fma(-(v9_8), v9_c2, v9_4);
@@ -4349,8 +4336,6 @@ impl MimicGripper {
         let v9_53 = Self::__fma((-0.64), v9_48, v9_52);
         let v9_54 = v9_46 * v9_53;
         let v9_56 = qd[3] * v9_53;
-        let v9_58 = Self::__fma(0.5, q[2], (-0.2));
-        let (v9_s58, v9_c58) = Self::__sin_cos(v9_58);
         let v9_60 = v9_s34 * v9_51;
         let v9_61 = v9_c34 * v9_41;
         let v9_62 = Self::__fma((-0.64), v9_61, -v9_60);
@@ -6741,7 +6726,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v9_1024 = Self::__fma(v9_862, v9_c58, v9_867 * v9_s58);
+        let v9_1024 = Self::__fma(v9_c58, v9_862, v9_s58 * v9_867);
         let v9_1027 = Self::__fma(-(v9_862), v9_832, v9_867 * v9_834);
         let v9_1028 = Self::__fma((-0.0015), v9_1024, -v9_1027);
         let v9_1032 = Self::__fma((-0.00036), v9_s58, (-0.00005) * v9_c58);
@@ -6803,7 +6788,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v9_1067 = Self::__fma(v9_822, v9_s58, v9_828 * v9_c58);
+        let v9_1067 = Self::__fma(v9_s58, v9_822, v9_c58 * v9_828);
         let v9_1068 = Self::__fma(
             0.000105,
             v9_1067,
@@ -6835,7 +6820,7 @@ impl MimicGripper {
                 ),
             ),
         );
-        let v9_1085 = Self::__fma(-(v9_s34), v9_c58, v9_c34 * v9_s58);
+        let v9_1085 = Self::__fma(-(v9_c58), v9_s34, v9_s58 * v9_c34);
         let v9_1086 = v9_s34 * v9_832;
         let v9_1088 = Self::__fma(v9_c34, v9_834, v9_1086);
         let v9_1093 = Self::__fma(v9_s34, v9_830, v9_c34 * v9_850);
@@ -7088,7 +7073,7 @@ impl MimicGripper {
             ),
         );
         let v9_1216 = Self::__fma(qd[2], v9_1203, qd[3] * v9_1214);
-        let v9_1219 = Self::__fma(v9_s34, v9_s58, v9_c34 * v9_c58);
+        let v9_1219 = Self::__fma(v9_s58, v9_s34, v9_c58 * v9_c34);
         let v9_1223 = (-3.583333333333333) + v9_s58;
         let v9_1227 = Self::__fma(
             0.0000620592433988813,
@@ -7753,12 +7738,20 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 4> {
-        let ([v10_s2, v10_s28, _, _], [v10_c2, v10_c28, _, _]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            0.0,
-            0.0,
-        ]);
+        let v10_283 = Self::__fma(2.0, q[0], (-0.1));
+        let v10_34 = Self::__fma(0.5, q[2], (-0.2));
+        let (
+            [v10_s283,
+            v10_s2,
+            v10_s28,
+            v10_s34,
+            ],
+            [v10_c283,
+            v10_c2,
+            v10_c28,
+            v10_c34,
+            ],
+        ) = Self::__sin_cos4([v10_283, q[1], q[2], v10_34]);
         let v10_4 = 0.8 * qd[0] * v10_s2;
         let v10_5 = qd[1] * v10_4;
         let v10_6 = -(0.8 * v10_5);
@@ -7785,8 +7778,6 @@ impl MimicGripper {
             -(0.29552020666133955) * v10_4,
         );
         let v10_33 = Self::__fma(v10_c28, v10_27, v10_s28 * v10_17);
-        let v10_34 = Self::__fma(0.5, q[2], (-0.2));
-        let (v10_s34, v10_c34) = Self::__sin_cos(v10_34);
         let v10_39 = Self::__fma(-(v10_s28), v10_27, v10_c28 * v10_17);
         let v10_42 = Self::__fma(-(v10_s34), v10_39, v10_c34 * v10_33);
         let v10_46 = Self::__fma(
@@ -8189,8 +8180,6 @@ impl MimicGripper {
             ) + v10_274,
         );
         let v10_281 = Self::__fma(0.8, v10_264, 0.6 * v10_280);
-        let v10_283 = Self::__fma(2.0, q[0], (-0.1));
-        let (v10_s283, v10_c283) = Self::__sin_cos(v10_283);
         let v10_285 = qd[0] * v10_s283;
         let v10_286 = -(v10_285);
         let v10_287 = qd[0] * v10_286;
@@ -8311,24 +8300,24 @@ impl MimicGripper {
                                 -(v10_c283),
                                 v10_291,
                                 Self::__fma(
-                                    0.0045,
-                                    v10_290,
+                                    (-0.000864),
+                                    v10_302,
                                     Self::__fma(
-                                        0.009,
-                                        v10_289 + v10_287,
+                                        (-0.00432),
+                                        v10_76,
                                         Self::__fma(
-                                            (-0.000864),
-                                            v10_302,
+                                            0.001152,
+                                            v10_83,
                                             Self::__fma(
-                                                (-0.00432),
-                                                v10_76,
+                                                0.0045,
+                                                v10_290,
                                                 Self::__fma(
-                                                    (-0.002),
-                                                    v10_310,
+                                                    0.00576,
+                                                    v10_6,
                                                     Self::__fma(
-                                                        0.02,
-                                                        v10_309,
-                                                        Self::__fma(0.001152, v10_83, 0.00576 * v10_6),
+                                                        0.009,
+                                                        v10_289 + v10_287,
+                                                        Self::__fma((-0.002), v10_310, 0.02 * v10_309),
                                                     ),
                                                 ),
                                             ),
@@ -8366,14 +8355,20 @@ impl MimicGripper {
         qd_r: &::nalgebra::SVector<f64, 4>,
         qdd_r: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 35> {
-        let ([v11_s38, v11_s227, _, _], [v11_c38, v11_c227, _, _]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            0.0,
-            0.0,
-        ]);
         let v11_2 = Self::__fma(2.0, q[0], (-0.1));
-        let (v11_s2, v11_c2) = Self::__sin_cos(v11_2);
+        let v11_1155 = Self::__fma(0.5, q[2], (-0.2));
+        let (
+            [v11_s2,
+            v11_s38,
+            v11_s227,
+            v11_s1155,
+            ],
+            [v11_c2,
+            v11_c38,
+            v11_c227,
+            v11_c1155,
+            ],
+        ) = Self::__sin_cos4([v11_2, q[1], q[2], v11_1155]);
         let v11_7 = qd[0] * qd_r[0];
         let v11_8 = v11_7 * v11_s2;
         let v11_11 = 2.0 * v11_c2;
@@ -9984,8 +9979,6 @@ impl MimicGripper {
             ),
         );
         let v11_1154 = Self::__fma((-0.7165023668442044), v11_353, v11_343);
-        let v11_1155 = Self::__fma(0.5, q[2], (-0.2));
-        let (v11_s1155, v11_c1155) = Self::__sin_cos(v11_1155);
         let v11_1160 = Self::__fma(-(v11_c1155), v11_493, v11_s1155 * v11_1154);
         let v11_1163 = 0.7850637011535643 * v11_c1155;
         let v11_1165 = Self::__fma(v11_s1155, v11_265, -(v11_1163) * v11_237);
@@ -11262,15 +11255,21 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 35> {
-        let ([v12_s14, v12_s48, _, _], [v12_c14, v12_c48, _, _]) = Self::__sin_cos4([
-            q[1],
-            q[2],
-            0.0,
-            0.0,
-        ]);
-        let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_3 = Self::__fma(2.0, q[0], (-0.1));
-        let (v12_s3, v12_c3) = Self::__sin_cos(v12_3);
+        let v12_112 = Self::__fma(0.5, q[2], (-0.2));
+        let (
+            [v12_s3,
+            v12_s14,
+            v12_s48,
+            v12_s112,
+            ],
+            [v12_c3,
+            v12_c14,
+            v12_c48,
+            v12_c112,
+            ],
+        ) = Self::__sin_cos4([v12_3, q[1], q[2], v12_112]);
+        let v12_1 = 0.5 * qd[0] * qd[0];
         let v12_5 = 0.5 * qd[0] * qd[0] * v12_s3 * v12_s3;
         let v12_6 = qd[0] * qd[0] * v12_s3;
         let v12_7 = -(2.0 * v12_6);
@@ -11358,8 +11357,6 @@ impl MimicGripper {
             - v12_73;
         let v12_110 = v12_109 * v12_109;
         let v12_111 = 0.5 * (v12_110 + v12_108 + v12_106);
-        let v12_112 = Self::__fma(0.5, q[2], (-0.2));
-        let (v12_s112, v12_c112) = Self::__sin_cos(v12_112);
         let v12_117 = Self::__fma(v12_c112, v12_60, -(v12_s112) * v12_56);
         let v12_118 = 0.5 * v12_117 * v12_117;
         let v12_121 = Self::__fma(v12_s112, v12_60, v12_c112 * v12_56);
@@ -11438,16 +11435,14 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 35> {
-        let ([v13_s7, v13_s13, _, _], [v13_c7, v13_c13, _, _]) = Self::__sin_cos4([
+        let v13_2 = Self::__fma(2.0, q[0], (-0.1));
+        let v13_43 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v13_s2, v13_s7, v13_s13, v13_s43], [v13_c2, v13_c7, v13_c13, v13_c43]) = Self::__sin_cos4([
+            v13_2,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v13_43,
         ]);
-        let v13_43 = Self::__fma(0.5, q[2], (-0.2));
-        let (v13_s43, v13_c43) = Self::__sin_cos(v13_43);
-        let v13_2 = Self::__fma(2.0, q[0], (-0.1));
-        let (v13_s2, v13_c2) = Self::__sin_cos(v13_2);
         let v13_18 = (-1.0) + v13_c7;
         let v13_11 = 0.5625 + v13_c7;
         let v13_22 = Self::__fma((-1.9396368862594964), v13_18, v13_s7);
@@ -11537,14 +11532,14 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v14_s2, v14_s4, _, _], [v14_c2, v14_c4, _, _]) = Self::__sin_cos4([
+        let v14_267 = Self::__fma(2.0, q[0], (-0.1));
+        let v14_6 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v14_s267, v14_s2, v14_s4, v14_s6], [v14_c267, v14_c2, v14_c4, v14_c6]) = Self::__sin_cos4([
+            v14_267,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v14_6,
         ]);
-        let v14_6 = Self::__fma(0.5, q[2], (-0.2));
-        let (v14_s6, v14_c6) = Self::__sin_cos(v14_6);
         let v14_9 = 0.02 + q[3];
         let v14_10 = (-0.02) - q[3];
         let v14_11 = Self::__fma(
@@ -11656,7 +11651,7 @@ impl MimicGripper {
             ),
         );
         let v14_93 = Self::__fma(0.7850637011535642, v14_73, v14_92);
-        let v14_99 = Self::__fma(v14_c4, v14_11, v14_71 * v14_49);
+        let v14_99 = Self::__fma(v14_c4, v14_11, v14_49 * v14_71);
         let v14_104 = 9.999999999999998 * v14_s4;
         let v14_106 = Self::__fma(v14_c4, v14_34, -(v14_104) * v14_63);
         let v14_110 = 0.5 * v14_s4;
@@ -11683,7 +11678,7 @@ impl MimicGripper {
         let v14_138 = Self::__fma(
             (-0.03093362496096232),
             v14_82,
-            Self::__fma(v14_s4, v14_11, -(v14_90) * v14_49),
+            Self::__fma(v14_s4, v14_11, -(v14_49) * v14_90),
         );
         let v14_140 = 0.20000000000000004 * v14_s4;
         let v14_142 = Self::__fma(
@@ -11765,9 +11760,9 @@ impl MimicGripper {
         let v14_195 = (-4.0) + v14_s6;
         let v14_197 = Self::__fma(v14_s4, v14_195, v14_44);
         let v14_199 = Self::__fma(0.059708530570350374, v14_197, v14_99);
-        let v14_202 = Self::__fma(v14_s4, v14_s6, v14_c4 * v14_c6);
+        let v14_202 = Self::__fma(v14_s6, v14_s4, v14_c6 * v14_c4);
         let v14_205 = Self::__fma(0.293090448430664, v14_202, v14_202);
-        let v14_208 = Self::__fma(-(v14_s4), v14_c6, v14_c4 * v14_s6);
+        let v14_208 = Self::__fma(-(v14_c6), v14_s4, v14_s6 * v14_c4);
         let v14_212 = (-3.583333333333333) + v14_s6;
         let v14_214 = Self::__fma(
             21.149146011400767,
@@ -11821,8 +11816,6 @@ impl MimicGripper {
                 Self::__fma(0.5624999999999999, v14_229, v14_237),
             ),
         );
-        let v14_267 = Self::__fma(2.0, q[0], (-0.1));
-        let (v14_s267, v14_c267) = Self::__sin_cos(v14_267);
         let v14_269 = v14_c267 * v14_c267;
         let v14_270 = (-1.0) + v14_c2;
         let v14_273 = 0.5625 + v14_c2;
@@ -11963,11 +11956,13 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SVector<f64, 1> {
-        let ([v15_s0, v15_s10, _, _], [v15_c0, v15_c10, _, _]) = Self::__sin_cos4([
+        let v15_39 = Self::__fma(2.0, q[0], (-0.1));
+        let v15_31 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v15_s39, v15_s0, v15_s10, v15_s31], [v15_c39, v15_c0, v15_c10, v15_c31]) = Self::__sin_cos4([
+            v15_39,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v15_31,
         ]);
         let v15_5 = (-1.0) + v15_c0;
         let v15_8 = Self::__fma(5.387880239609713, v15_s0, v15_5);
@@ -11997,8 +11992,6 @@ impl MimicGripper {
             ) + v15_20,
         );
         let v15_30 = Self::__fma(v15_c10, v15_16, -(v15_s10) * v15_18);
-        let v15_31 = Self::__fma(0.5, q[2], (-0.2));
-        let (v15_s31, v15_c31) = Self::__sin_cos(v15_31);
         let v15_36 = Self::__fma(v15_s31, v15_30, -(v15_c31) * v15_20);
         let v15_37 = Self::__fma(
             (-4.0),
@@ -12009,8 +12002,6 @@ impl MimicGripper {
                 Self::__fma((-84.59658404560308), v15_s0, (-253.78975213680923)),
             ),
         ) + v15_36;
-        let v15_39 = Self::__fma(2.0, q[0], (-0.1));
-        let (v15_s39, v15_c39) = Self::__sin_cos(v15_39);
         let v15_41 = 4.0 + v15_s39;
         let v15_42 = Self::__fma(
             (-0.006957727745634578),
@@ -12025,9 +12016,9 @@ impl MimicGripper {
                         0.029222456531665227,
                         v15_25,
                         Self::__fma(
-                            0.8829000000000001,
-                            v15_41,
-                            Self::__fma((-0.1695168), v15_24, 15.45075),
+                            (-0.1695168),
+                            v15_24,
+                            Self::__fma(0.8829000000000001, v15_41, 15.45075),
                         ),
                     ),
                 ),
@@ -12045,14 +12036,14 @@ impl MimicGripper {
         q: &::nalgebra::SVector<f64, 4>,
         qd: &::nalgebra::SVector<f64, 4>,
     ) -> (::nalgebra::SMatrix<f64, 4, 4>, ::nalgebra::SMatrix<f64, 4, 1>) {
-        let ([v16_s0, v16_s2, _, _], [v16_c0, v16_c2, _, _]) = Self::__sin_cos4([
+        let v16_33 = Self::__fma(2.0, q[0], (-0.1));
+        let v16_3 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v16_s33, v16_s0, v16_s2, v16_s3], [v16_c33, v16_c0, v16_c2, v16_c3]) = Self::__sin_cos4([
+            v16_33,
             q[1],
             q[2],
-            0.0,
-            0.0,
+            v16_3,
         ]);
-        let v16_3 = Self::__fma(0.5, q[2], (-0.2));
-        let (v16_s3, v16_c3) = Self::__sin_cos(v16_3);
         let v16_5 = Self::__fma((-0.003), v16_s3, 0.012000000000000078);
         let v16_10 = Self::__fma(0.003, v16_c3, Self::__fma((-0.02), q[3], (-0.0005)));
         let v16_12 = v16_c2 * v16_10;
@@ -12067,8 +12058,6 @@ impl MimicGripper {
         let v16_27 = v16_c0 * v16_26;
         let v16_28 = 0.8 * v16_s0;
         let v16_30 = Self::__fma(-(v16_28), v16_22, v16_27);
-        let v16_33 = Self::__fma(2.0, q[0], (-0.1));
-        let (v16_s33, v16_c33) = Self::__sin_cos(v16_33);
         let v16_35 = v16_s33 * v16_s33;
         let v16_36 = Self::__fma(0.0001, v16_s3, 0.00023 * v16_c3);
         let v16_38 = v16_c3 * v16_c3;
@@ -12221,13 +12210,13 @@ impl MimicGripper {
             Self::__fma(0.6, v16_94, 0.03 * v16_139),
         );
         let v16_144 = Self::__fma((-0.00012), v16_s3, 0.00043);
-        let v16_148 = Self::__fma(-(v16_s2), v16_c3, v16_c2 * v16_s3);
+        let v16_148 = Self::__fma(-(v16_c3), v16_s2, v16_s3 * v16_c2);
         let v16_151 = Self::__fma(
             0.0000620592433988813,
             v16_148,
             0.955336489125606 * v16_144,
         );
-        let v16_155 = Self::__fma(v16_s2, v16_s3, v16_c2 * v16_c3);
+        let v16_155 = Self::__fma(v16_s3, v16_s2, v16_c3 * v16_c2);
         let v16_156 = (-0.003) * v16_155;
         let v16_158 = Self::__fma((-1137.30534419715), v16_156, v16_155);
         let v16_162 = Self::__fma(
@@ -12872,32 +12861,32 @@ impl MimicGripper {
                                         -(v16_c33),
                                         v16_505,
                                         Self::__fma(
-                                            0.009,
-                                            v16_426 + v16_426,
+                                            (-0.000864),
+                                            v16_390,
                                             Self::__fma(
-                                                (-0.000864),
-                                                v16_390,
+                                                (-0.00432),
+                                                v16_282,
                                                 Self::__fma(
-                                                    (-0.00432),
-                                                    v16_282,
+                                                    (-0.0576),
+                                                    v16_235,
                                                     Self::__fma(
-                                                        -(v16_424),
-                                                        v16_544,
+                                                        (-0.0432),
+                                                        v16_234,
                                                         Self::__fma(
-                                                            v16_425,
-                                                            v16_539,
+                                                            0.001152,
+                                                            v16_239,
                                                             Self::__fma(
-                                                                (-0.0576),
-                                                                v16_235,
+                                                                0.00576,
+                                                                v16_230,
                                                                 Self::__fma(
-                                                                    (-0.0432),
-                                                                    v16_234,
+                                                                    0.009,
+                                                                    v16_426 + v16_426,
                                                                     Self::__fma(
-                                                                        0.001152,
-                                                                        v16_239,
+                                                                        -(v16_424),
+                                                                        v16_544,
                                                                         Self::__fma(
-                                                                            0.00576,
-                                                                            v16_230,
+                                                                            v16_425,
+                                                                            v16_539,
                                                                             Self::__fma(qd[0] * qd[0], v16_536, 1.7658 * v16_c33),
                                                                         ),
                                                                     ),
@@ -12976,14 +12965,18 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let (v17_s1, v17_c1) = Self::__sin_cos(q[0]);
+        let v17_8 = Self::__fma(2.0, q[0], (-0.1));
+        let ([v17_s1, v17_s8, _, _], [v17_c1, v17_c8, _, _]) = Self::__sin_cos4([
+            q[0],
+            v17_8,
+            0.0,
+            0.0,
+        ]);
         let v17_7 = Self::__fma(
             0.9210609940028851,
             v17_c1,
             -(0.3894183423086505) * v17_s1,
         );
-        let v17_8 = Self::__fma(2.0, q[0], (-0.1));
-        let (v17_s8, v17_c8) = Self::__sin_cos(v17_8);
         let v17_10 = v17_c8 * v17_7;
         let v17_13 = Self::__fma(
             0.3894183423086505,
@@ -13544,14 +13537,13 @@ impl MimicGripper {
         &self,
         q: &::nalgebra::SVector<f64, 4>,
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
-        let ([v23_s5, v23_s12, v23_s0, _], [v23_c5, v23_c12, v23_c0, _]) = Self::__sin_cos4([
+        let v23_1 = Self::__fma(0.5, q[2], (-0.2));
+        let ([v23_s5, v23_s12, v23_s0, v23_s1], [v23_c5, v23_c12, v23_c0, v23_c1]) = Self::__sin_cos4([
             q[0],
             q[1],
             q[2],
-            0.0,
+            v23_1,
         ]);
-        let v23_1 = Self::__fma(0.5, q[2], (-0.2));
-        let (v23_s1, v23_c1) = Self::__sin_cos(v23_1);
         let v23_7 = 0.9210609940028851 * v23_s5;
         let v23_10 = 0.3894183423086505 * v23_c5;
         let v23_11 = -v23_7 - v23_10;

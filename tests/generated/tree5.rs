@@ -3577,19 +3577,19 @@ impl Tree5 {
         let v13_202 = self.g * v13_c2;
         let v13_265 = self.g * v13_s10;
         let v13_1349 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
-        let v13_2893 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
-        let v13_3168 = self.g * v13_2893;
-        let v13_3169 = Self::__fma(
+        let v13_2892 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
+        let v13_3167 = self.g * v13_2892;
+        let v13_3168 = Self::__fma(
             0.7,
-            v13_3168,
+            v13_3167,
             Self::__fma(0.208, v13_202, Self::__fma(0.21, v13_265, (-0.044) * v13_188)),
         );
-        let v13_3170 = self.g * v13_1349;
-        let v13_3171 = Self::__fma(0.15, v13_3170, 0.3 * v13_265);
+        let v13_3169 = self.g * v13_1349;
+        let v13_3170 = Self::__fma(0.15, v13_3169, 0.3 * v13_265);
         <::nalgebra::SVector<
             f64,
             2,
-        >>::from([v13_3169, ::core::hint::black_box(v13_3171)])
+        >>::from([v13_3168, ::core::hint::black_box(v13_3170)])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3712,17 +3712,17 @@ impl Tree5 {
         let v14_81 = Self::__fma(0.7, v14_46, Self::__fma((-0.14), q[4], 0.3688));
         let v14_175 = qd[0] * qd[4] * v14_c2;
         let v14_204 = qd[4] * qd[3];
-        let v14_3173 = qd[1] * qd[1] * v14_75;
-        let v14_3175 = qd[2] * qd[2] * v14_80;
-        let v14_3178 = qd[4] * qd[4];
-        let v14_3179 = qd[0] * qd[0] * v14_58;
-        let v14_3180 = qd[3] * qd[3] * v14_81;
-        let v14_3181 = Self::__fma(
+        let v14_3172 = qd[1] * qd[1] * v14_75;
+        let v14_3174 = qd[2] * qd[2] * v14_80;
+        let v14_3177 = qd[4] * qd[4];
+        let v14_3178 = qd[0] * qd[0] * v14_58;
+        let v14_3179 = qd[3] * qd[3] * v14_81;
+        let v14_3180 = Self::__fma(
             0.5,
-            v14_3179,
+            v14_3178,
             Self::__fma(
                 0.5,
-                v14_3173,
+                v14_3172,
                 Self::__fma(
                     qd[0] * qd[1],
                     v14_63,
@@ -3740,11 +3740,11 @@ impl Tree5 {
                                     v14_175,
                                     Self::__fma(
                                         0.5,
-                                        v14_3175,
+                                        v14_3174,
                                         Self::__fma(
                                             0.5,
-                                            v14_3180,
-                                            Self::__fma((-0.21), v14_204, 0.35 * v14_3178),
+                                            v14_3179,
+                                            Self::__fma((-0.21), v14_204, 0.35 * v14_3177),
                                         ),
                                     ),
                                 ),
@@ -3754,7 +3754,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_3181])
+        <::nalgebra::SVector<f64, 1>>::from([v14_3180])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3771,31 +3771,31 @@ impl Tree5 {
             0.0,
         ]);
         let v15_1349 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_3182 = Self::__fma(0.15, v15_1349, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_3184 = Self::__fma(
+        let v15_3181 = Self::__fma(0.15, v15_1349, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_3183 = Self::__fma(
             0.3,
             v15_c2,
             Self::__fma((-0.1), v15_s2, Self::__fma(q[4], v15_s2, 0.4)),
         );
-        let v15_3185 = self.g * v15_3184;
-        let v15_3186 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_3187 = self.g * v15_3186;
-        let v15_3188 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_3189 = self.g * v15_3188;
-        let v15_3190 = Self::__fma(
+        let v15_3184 = self.g * v15_3183;
+        let v15_3185 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_3186 = self.g * v15_3185;
+        let v15_3187 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_3188 = self.g * v15_3187;
+        let v15_3189 = Self::__fma(
             0.7,
-            v15_3185,
+            v15_3184,
             Self::__fma(
                 1.3,
-                v15_3189,
+                v15_3188,
                 Self::__fma(
                     self.m3 * self.g,
-                    v15_3182,
-                    Self::__fma(1.4, v15_3187, 0.9 * self.g),
+                    v15_3181,
+                    Self::__fma(1.4, v15_3186, 0.9 * self.g),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_3190])
+        <::nalgebra::SVector<f64, 1>>::from([v15_3189])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

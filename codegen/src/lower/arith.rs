@@ -17,7 +17,7 @@ use std::collections::HashMap;
 /// and a product's factors by it. The addition's 2 (Zen 3's 3 until stop 39: A/B Puma and Panda
 /// τ 0.989 and 0.988, the generic 6R's B 0.988, its C q̇ 1.009, the RX-90's τ 1.003).
 pub(super) mod latency {
-    pub(super) const FMA: u32 = 4;
+    pub(in crate::lower) const FMA: u32 = 4;
     pub(super) const MUL: u32 = 3;
     pub(super) const ADD: u32 = 2;
     pub(super) const NEG: u32 = 1;

@@ -4,10 +4,10 @@
 //! sums put back where used once.
 
 use crate::dynamics::coriolis::{coriolis_matrix_on, coriolis_matrix_with};
-use crate::dynamics::gravity_moments::gravity_from_moments;
 use crate::dynamics::crba::{
     mass_matrix_crba, mass_matrix_crba_by, mass_matrix_crba_with, Transport,
 };
+use crate::dynamics::gravity_moments::gravity_from_moments;
 use crate::dynamics::lanes::LaneForm;
 use crate::dynamics::mass_matrix_lanes::mass_matrix_lanes;
 use crate::dynamics::newton_euler::State;

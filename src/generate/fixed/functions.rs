@@ -280,9 +280,15 @@ fn vector(
         ALIKE_DOC.to_string()
     } else if which > ON_BASE {
         // g's forms from the first moments (`fixed.rs`): on the links, then on the base bodies.
-        format!("{GRAVITY_MOMENTS_DOC}{}", on_base_bodies(which == ON_BASE + 2))
+        format!(
+            "{GRAVITY_MOMENTS_DOC}{}",
+            on_base_bodies(which == ON_BASE + 2)
+        )
     } else if name == "gravity" {
-        format!("{GRAVITY_NEWTON_EULER_DOC}{}", on_base_bodies(which == ON_BASE))
+        format!(
+            "{GRAVITY_NEWTON_EULER_DOC}{}",
+            on_base_bodies(which == ON_BASE)
+        )
     } else {
         on_base_bodies(which == ON_BASE).to_string()
     };
@@ -338,7 +344,8 @@ const BIAS_BESIDE_COLUMNS_ON_BASE: &str = ",\nB on the base parameters' bodies w
 /// Said of forward dynamics' block when B and the bias are in lanes.
 const BLOCK_IN_LANES: &str =
     ", both with the alike subtrees of the root four at a time in 4-lane vectors";
-const GRAVITY_DOC: &str = "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)";
+const GRAVITY_DOC: &str =
+    "The gravity torques g(q) on the left-hand side of the model: g_i = −Σ_j m_j g₀ᵀ J_P,i^(l_j)";
 const GRAVITY_NEWTON_EULER_DOC: &str = "\n(computed by Newton–Euler with q̇ = q̈ = 0).";
 const GRAVITY_MOMENTS_DOC: &str = "\n(computed from each subtree's mass M_i and first moment h_i about joint i: g_i = −(h_i × g₀)_z for a\nrevolute joint, −M_i g₀,z for a prismatic one, in joint i's axes; gravity carried out to the leaves and the\nfirst moments in to the base side by side).";
 const TAU_DOC: &str = "The joint torques τ = B(q)q̈ + C(q, q̇)q̇ + F_v q̇ + F_c sgn(q̇) + g(q), by the recursive\nNewton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).";

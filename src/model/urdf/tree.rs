@@ -459,7 +459,7 @@ fn moving_joint(
     } else {
         JointType::Revolute
     };
-    let (before, after) = joint_frames(&pose.then(&j.origin), &j.axis_frame, kind, Expr::zero());
+    let (before, after) = joint_frames(&pose.then(&j.origin), &j.axis_frame);
     let z = Expr::zero();
     Joint {
         kind,
@@ -467,6 +467,7 @@ fn moving_joint(
         parent,
         before,
         after,
+        offset: z,
         link: Inertial {
             mass: z,
             com: [z; 3],
