@@ -449,3 +449,42 @@ fn is_plain_name(value: &TokenStream) -> bool {
         (Some(proc_macro2::TokenTree::Ident(_)), None)
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Angles q + c (a joint's offset) and k·q + c (a mimic joint's) join the 4-lane call beside
+    /// plain ones, each computed once before it and counted once.
+    #[test]
+    fn affine_angles_are_batched_with_plain_ones() {
+        let mut g = Graph::default();
+        let q: Vec<NodeId> = (0..3)
+            .map(|k| g.push(Op::Input(Input::Entry("q", k))))
+            .collect();
+        let offset = g.push(Op::Add(0.4, vec![(q[0], 1.0)]));
+        let mimic = g.push(Op::Add(-0.1, vec![(q[1], 2.0)]));
+        let mut outputs = Vec::new();
+        for a in [offset, mimic, q[2]] {
+            outputs.push(g.push(Op::Sin(a)));
+            outputs.push(g.push(Op::Cos(a)));
+        }
+        let low = lower(&g, &outputs, "v");
+        let text: Vec<String> = low.stmts.iter().map(|s| s.to_string()).collect();
+        let calls: Vec<&String> = text.iter().filter(|t| t.contains("__sin_cos")).collect();
+        assert_eq!(calls.len(), 1, "one call: {text:?}");
+        assert!(calls[0].contains("__sin_cos4"), "{text:?}");
+        let offset_let = format!("let v{offset} = 0.4 + q [0]");
+        assert_eq!(
+            text.iter().filter(|t| t.starts_with(&offset_let)).count(),
+            1,
+            "{text:?}"
+        );
+        assert!(
+            text.iter().any(|t| t.contains("__fma (2.0 , q [1]")),
+            "{text:?}"
+        );
+        // Two additions and one multiplication for the two angles, one of them fused.
+        assert_eq!((low.stats.add, low.stats.mul, low.stats.fused), (2, 1, 1));
+    }
+}

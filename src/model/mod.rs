@@ -302,6 +302,7 @@ impl Robot {
         let r = |s: Symbol| Symbol::new(&format!("{}_r", s.name()));
         self.qdd().into_iter().map(r).collect()
     }
+
     /// The same robot with each joint's offset a constant motion at the end of its `before` (and
     /// `offset` zero): the same link frames, so the same parameters and dynamics, each joint's
     /// position its coordinate.
