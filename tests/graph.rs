@@ -430,3 +430,32 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
         "only {vector_lanes} of τ, C q̇ and g of 10 legged robots are in lanes, {block_lanes} forward dynamics' blocks"
     );
 }
+
+/// A URDF with generic origins and axes (tests/data/urdf/generic_arm6.urdf): its dynamics are
+/// generated in its axis frames (`model::axis_frames`, Khalil's frames) and match the engine in
+/// the file's frames; in the file's frames its τ took some 900 instructions (stop 44).
+#[test]
+fn a_generic_urdf_is_generated_in_its_axis_frames() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/urdf/generic_arm6.urdf"
+    );
+    let text = std::fs::read_to_string(path).expect("the test robot");
+    let robot = denavit::model::Robot::from_urdf_str(&text).expect("a robot");
+    let code = denavit::generate::robot_code(&robot, "generic", Parameterisation::File)
+        .expect("generates");
+    for seed in 0..3u64 {
+        let (q, qd, qdd) = random_state(seed + 11, robot.dof());
+        dynamics_match(seed, &text, &robot, &code, [&q, &qd, &qdd], 0);
+    }
+    let tau = code
+        .functions
+        .iter()
+        .find(|f| f.name == "inverse_dynamics")
+        .expect("τ");
+    let Output::Vector(ids) = &tau.output else {
+        panic!("τ is a vector")
+    };
+    let instructions = denavit_codegen::operation_count(&code.graph, ids).instructions();
+    assert!(instructions < 700, "τ in {instructions} instructions");
+}

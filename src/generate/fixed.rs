@@ -18,6 +18,7 @@ use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::Options;
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
+use crate::model::axis_frames::{generic_rotation_entries, in_axis_frames};
 use crate::model::instance::Instance;
 use crate::model::{Frame, Robot};
 use denavit_codegen::{Graph, Input, RobotCode};
@@ -37,8 +38,29 @@ pub(super) fn robot_code(
     let options = Options::default();
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
-    let (mut forms, [gravity, tau, coriolis_times_qd]) =
-        forms_with_base_parameters(robot, &chain, &q, &linear, &pi);
+    // The dynamics' forms in the axis frames where the robot has them (a URDF of numbers: Khalil's
+    // frames, a constant twist between joints instead of a full rotation), on their own base
+    // parameters (values folded in, internal to those functions); the kinematics, the regressor
+    // and the base parameters stay in the file's frames.
+    let (mut forms, [gravity, tau, coriolis_times_qd]) = {
+        let file = forms_with_base_parameters(robot, &chain, &q, &linear, &pi);
+        // The axis frames where their rotations have a third fewer entries other than 0 and ±1
+        // (a generic URDF's become twists; an aligned one's permutations stay), and there where
+        // τ, B, g and C q̇ come to a tenth fewer instructions (counted unscaled: the emitted code's
+        // scaling gains more in some file frames, the tilted tree's τ 360 against 403; and their
+        // inertias, diagonal in the file's frames, may not be in the twin's).
+        let twin = in_axis_frames(robot)
+            .filter(|t| 3 * generic_rotation_entries(t) < 2 * generic_rotation_entries(robot))
+            .and_then(|t| {
+                let l = LinearModel::derive(&t, options, parameterisation).ok()?;
+                let p = l.parameters_in_file_values();
+                Some(forms_with_base_parameters(&t, &t.instance(), &q, &l, &p))
+            });
+        match twin {
+            Some(t) if 10 * forms_cost(&t) < 9 * forms_cost(&file) => t,
+            _ => file,
+        }
+    };
     let kinematics = kinematics(robot, &chain, &q, forms.mass_matrix());
     let (inputs, base_symbols) = inputs(robot, &linear);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
@@ -137,6 +159,35 @@ fn forms_with_base_parameters(
     let mut gravity = gravity;
     gravity.extend(forms.gravity_moments.iter().cloned());
     (forms, [gravity, tau, coriolis_times_qd])
+}
+
+/// The instructions of the cheapest candidate of each of τ, B, g and C q̇, as they would be
+/// emitted (scalar forms): what tells the file's frames and the axis frames apart.
+fn forms_cost((forms, vectors): &(DynamicsForms, [Vec<Vec<Expr>>; 3])) -> usize {
+    let mut b = Builder::new(FxHashMap::default());
+    b.lets = forms.names.clone();
+    let mut groups: Vec<Vec<super::Candidate>> = vec![forms
+        .mass_matrices
+        .iter()
+        .map(|m| super::Candidate::scalar(&mut b, &super::upper(&m.entries)))
+        .collect()];
+    for v in vectors {
+        groups.push(
+            v.iter()
+                .map(|c| super::Candidate::scalar(&mut b, c))
+                .collect(),
+        );
+    }
+    let graph = &b.graph;
+    groups
+        .iter()
+        .map(|g| {
+            denavit_codegen::parallel::parallel_map(g, |_, c| c.cost(graph))
+                .into_iter()
+                .min()
+                .unwrap_or(0)
+        })
+        .sum()
 }
 
 /// The struct's fields: every symbol of every candidate that is not an input or a name.

@@ -9,6 +9,7 @@
 //! DH and modified DH tables build this chain (`dh.rs`); the TOML file reader is `file.rs`, the
 //! URDF reader `urdf/`. The derivations see only the chain.
 
+pub mod axis_frames;
 mod consistency;
 mod dh;
 mod error;

@@ -1,0 +1,309 @@
+//! The same robot in frames chosen about its joint axes, for the generated dynamics: Khalil's
+//! modified Denavit–Hartenberg frames (z on each joint's axis, x on the common normal to its
+//! first child's axis, the origin at the normal's foot), each link's frame its joint's.
+//!
+//! A joint frame turned about its own axis (or slid along it) commutes with the joint's motion,
+//! so the kinematics and dynamics do not change; what changes is the constant transform between
+//! two joints: a URDF's generic origin and axis give a full rotation, where the axis frames give
+//! Rot_x(α)·Trans_x(a)·Trans_z(d) and a revolute joint's Rot_z(θ) joins its angle (q + θ, the
+//! joint's offset). The inertial data and the named frames are moved into the new link frames.
+//! Numbers only (the frames come from the geometry's values): `None` for a geometry with symbols,
+//! mimic joints or a floating base, and for a table of DH rows, whose frames are these already.
+
+use super::{Convention, Inertial, JointType, Robot};
+use crate::expr::{constant_value, Expr, Rational};
+use crate::spatial::{Transform, M3, V3};
+use nalgebra::{Matrix3, Vector3};
+
+/// A rigid transform of numbers: x ↦ r·x + p.
+#[derive(Clone, Copy)]
+struct Pose {
+    r: Matrix3<f64>,
+    p: Vector3<f64>,
+}
+
+impl Pose {
+    fn identity() -> Self {
+        Pose {
+            r: Matrix3::identity(),
+            p: Vector3::zeros(),
+        }
+    }
+    fn then(&self, o: &Pose) -> Pose {
+        Pose {
+            r: self.r * o.r,
+            p: self.r * o.p + self.p,
+        }
+    }
+    fn inverse(&self) -> Pose {
+        let rt = self.r.transpose();
+        Pose {
+            r: rt,
+            p: -(rt * self.p),
+        }
+    }
+    fn about_z(angle: f64, slide: f64) -> Pose {
+        let (s, c) = angle.sin_cos();
+        Pose {
+            r: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+            p: Vector3::new(0.0, 0.0, slide),
+        }
+    }
+    fn of(t: &Transform<Expr>) -> Option<Pose> {
+        let v = |e: Expr| constant_value(e);
+        let mut r = Matrix3::zeros();
+        let mut p = Vector3::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                r[(i, j)] = v(t.rot[i][j])?;
+            }
+            p[i] = v(t.pos[i])?;
+        }
+        Some(Pose { r, p })
+    }
+    #[cfg(test)]
+    fn of_numbers(t: &Transform<f64>) -> Pose {
+        Pose {
+            r: Matrix3::from_fn(|i, j| t.rot[i][j]),
+            p: Vector3::from_fn(|i, _| t.pos[i]),
+        }
+    }
+    fn exprs(&self) -> Option<Transform<Expr>> {
+        let mut t = Transform::<Expr>::identity();
+        for i in 0..3 {
+            for j in 0..3 {
+                t.rot[i][j] = number(self.r[(i, j)])?;
+            }
+            t.pos[i] = number(self.p[i])?;
+        }
+        Some(t)
+    }
+}
+
+/// A number as an expression, within 10⁻¹² of 0 or ±1 read as that (the rounding of the frames'
+/// construction, not the geometry).
+fn number(x: f64) -> Option<Expr> {
+    const SNAP: f64 = 1e-12;
+    for k in [0.0, 1.0, -1.0] {
+        if (x - k).abs() < SNAP {
+            return Some(Expr::num(Rational::from_f64_decimal(k)?));
+        }
+    }
+    Some(Expr::num(Rational::from_f64_decimal(x)?))
+}
+
+fn vector(v: &V3<Expr>) -> Option<Vector3<f64>> {
+    Some(Vector3::new(
+        constant_value(v[0])?,
+        constant_value(v[1])?,
+        constant_value(v[2])?,
+    ))
+}
+
+fn matrix(m: &M3<Expr>) -> Option<Matrix3<f64>> {
+    let mut out = Matrix3::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            out[(i, j)] = constant_value(m[i][j])?;
+        }
+    }
+    Some(out)
+}
+
+/// The turn φ about a joint's axis and the slide δ along it that put its frame's x axis on the
+/// common normal to the axis of the joint at `child` (that joint's frame before its motion, in
+/// this joint's frame after its motion) and its origin at the normal's foot.
+fn normal_to(child: &Pose) -> (f64, f64) {
+    const PARALLEL: f64 = 1e-9;
+    let z = child.r.column(2).into_owned();
+    let o = child.p;
+    let normal = Vector3::new(-z[1], z[0], 0.0);
+    if normal.norm() > PARALLEL {
+        // The point of this axis (t·e_z) nearest the child's (o + s·z).
+        let b = z[2];
+        let t = (o[2] - b * z.dot(&o)) / (1.0 - b * b);
+        (normal[1].atan2(normal[0]), t)
+    } else if o.xy().norm() > PARALLEL {
+        (o[1].atan2(o[0]), 0.0)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The entries of the robot's constant rotations (`before` and `after` of each joint) other than 0
+/// and ±1: each multiplies every vector carried through it.
+pub fn generic_rotation_entries(robot: &Robot) -> usize {
+    robot
+        .joints
+        .iter()
+        .flat_map(|j| j.before.rot.into_iter().chain(j.after.rot).flatten())
+        .filter(|e| !e.is_zero() && *e != Expr::one() && *e != -Expr::one())
+        .count()
+}
+
+/// The robot in its axis frames (see the module's first lines), or `None` where it does not
+/// apply or a number is out of reach.
+pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
+    if robot.convention != Convention::Urdf
+        || robot.floating.is_some()
+        || robot.joints.iter().any(|j| j.mimic.is_some())
+    {
+        return None;
+    }
+    let n = robot.joints.len();
+    let before: Vec<Pose> = robot
+        .joints
+        .iter()
+        .map(|j| Pose::of(&j.before))
+        .collect::<Option<_>>()?;
+    let after: Vec<Pose> = robot
+        .joints
+        .iter()
+        .map(|j| Pose::of(&j.after))
+        .collect::<Option<_>>()?;
+    // The joint frames and link frames in the base frame at q = 0.
+    let mut joint = Vec::with_capacity(n);
+    let mut link: Vec<Pose> = Vec::with_capacity(n);
+    for (i, j) in robot.joints.iter().enumerate() {
+        let parent = j.parent.map_or(Pose::identity(), |p| link[p]);
+        let at = parent.then(&before[i]);
+        link.push(at.then(&after[i]));
+        joint.push(at);
+    }
+    // Each joint's new frame: turned and slid to its first child's axis (a leaf's stays).
+    let mut frame = joint.clone();
+    for (i, f) in frame.iter_mut().enumerate() {
+        if let Some(c) = (i + 1..n).find(|&c| robot.joints[c].parent == Some(i)) {
+            let (phi, delta) = normal_to(&joint[i].inverse().then(&joint[c]));
+            *f = joint[i].then(&Pose::about_z(phi, delta));
+        }
+    }
+    let mut out = robot.clone();
+    for (i, j) in out.joints.iter_mut().enumerate() {
+        let parent = j.parent.map_or(Pose::identity(), |p| frame[p]);
+        let mut b = parent.inverse().then(&frame[i]);
+        if j.kind == JointType::Revolute {
+            // Rot_z(θ) at the end of `before` joins the angle: q + θ.
+            let theta = (-b.r[(0, 1)]).atan2(b.r[(0, 0)]);
+            b = b.then(&Pose::about_z(-theta, 0.0));
+            j.offset = j.offset + number(theta)?;
+        }
+        j.before = b.exprs()?;
+        j.after = Transform::identity();
+        // Old link coordinates to new ones: constant, the turn commuting with the motion.
+        let to_new = frame[i].inverse().then(&link[i]);
+        let l = &j.link;
+        constant_value(l.mass)?;
+        let com = to_new.r * vector(&l.com)? + to_new.p;
+        let inertia = to_new.r * matrix(&l.inertia)? * to_new.r.transpose();
+        let mut moved = Inertial {
+            mass: l.mass,
+            com: [number(com[0])?, number(com[1])?, number(com[2])?],
+            inertia: [[Expr::zero(); 3]; 3],
+        };
+        for r in 0..3 {
+            for c in 0..3 {
+                moved.inertia[r][c] = number(inertia[(r, c)])?;
+            }
+        }
+        j.link = moved;
+    }
+    for f in &mut out.frames {
+        if let Some(i) = f.body {
+            let to_new = frame[i].inverse().then(&link[i]);
+            f.pose = to_new.then(&Pose::of(&f.pose)?).exprs()?;
+        }
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::newton_euler::inverse_dynamics;
+    use crate::dynamics::Terms;
+    use crate::kinematics::forward_kinematics;
+
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
+    /// τ and the named frames' poses of the robot and of its axis-frame twin at random states.
+    fn check(path: &str) {
+        let robot = crate::model::load_file(std::path::Path::new(path)).expect("robot");
+        let twin = in_axis_frames(&robot).expect("numeric URDF");
+        let (a, b) = (
+            robot.instance_f64(&[]).expect("numeric"),
+            twin.instance_f64(&[]).expect("numeric"),
+        );
+        let n = robot.dof();
+        let mut r = uniform(5);
+        for _ in 0..4 {
+            let mut draw = || (0..n).map(|_| 2.0 * r()).collect::<Vec<f64>>();
+            let (q, qd, qdd) = (draw(), draw(), draw());
+            let want = inverse_dynamics(&a, &q, &qd, &qdd, Terms::ALL);
+            let got = inverse_dynamics(&b, &q, &qd, &qdd, Terms::ALL);
+            let scale = want.iter().fold(1.0f64, |m, w| m.max(w.abs()));
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert!(
+                    (g - w).abs() <= 1e-10 * scale,
+                    "{path} τ_{k}: {g} against {w}"
+                );
+            }
+            let (fa, fb) = (forward_kinematics(&a, &q), forward_kinematics(&b, &q));
+            for (f, g) in robot.frames.iter().zip(&twin.frames) {
+                let Some(i) = f.body else { continue };
+                let pose = |fr: &crate::kinematics::Frames<f64>, p: &Transform<Expr>| {
+                    Pose::of_numbers(&fr.link[i]).then(&Pose::of(p).expect("numeric"))
+                };
+                let (x, y) = (pose(&fa, &f.pose), pose(&fb, &g.pose));
+                assert!(
+                    (x.r - y.r).norm() + (x.p - y.p).norm() < 1e-10,
+                    "{path} {}",
+                    f.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_twin_has_the_same_dynamics_and_frames() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        for p in [
+            "examples/urdf/ur5.urdf",
+            "examples/urdf/panda.urdf",
+            "examples/urdf/allegro_right_hand.urdf",
+            "tests/data/urdf/tilted_tree.urdf",
+            "tests/data/urdf/humanoid30.urdf",
+        ] {
+            check(&format!("{root}/{p}"));
+        }
+    }
+
+    #[test]
+    fn a_generic_origin_becomes_a_twist_and_an_offset() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let path = format!("{root}/tests/data/urdf/tilted_tree.urdf");
+        let robot = crate::model::load_file(std::path::Path::new(&path)).expect("robot");
+        let twin = in_axis_frames(&robot).expect("numeric URDF");
+        let generic = generic_rotation_entries;
+        // (Fewer by a third here: the torso's three children, one aligned, and a prismatic joint.)
+        assert!(
+            3 * generic(&twin) < 2 * generic(&robot),
+            "{} against {}",
+            generic(&twin),
+            generic(&robot)
+        );
+        // A DH table keeps its frames.
+        let dh = crate::model::load_file(std::path::Path::new(&format!(
+            "{root}/examples/puma560.toml"
+        )))
+        .expect("robot");
+        assert!(in_axis_frames(&dh).is_none());
+    }
+}
