@@ -186,7 +186,7 @@ pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
             // Rot_z(θ) at the end of `before` joins the angle: q + θ.
             let theta = (-b.r[(0, 1)]).atan2(b.r[(0, 0)]);
             b = b.then(&Pose::about_z(-theta, 0.0));
-            j.offset = j.offset + number(theta)?;
+            j.offset += number(theta)?;
         }
         j.before = b.exprs()?;
         j.after = Transform::identity();
