@@ -13,7 +13,7 @@
 pub mod alike;
 pub mod base;
 pub mod base_newton_euler;
-mod carried_lanes;
+pub(crate) mod carried_lanes;
 pub mod coriolis;
 pub mod coriolis_lanes;
 mod coriolis_setup;

@@ -220,18 +220,10 @@ pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::carried_lanes::testing::uniform;
     use crate::dynamics::newton_euler::inverse_dynamics;
     use crate::dynamics::Terms;
     use crate::kinematics::forward_kinematics;
-
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
 
     /// τ and the named frames' poses of the robot and of its axis-frame twin at random states.
     fn check(path: &str) {
