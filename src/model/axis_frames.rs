@@ -112,16 +112,23 @@ fn matrix(m: &M3<Expr>) -> Option<Matrix3<f64>> {
 
 /// The turn φ about a joint's axis and the slide δ along it that put its frame's x axis on the
 /// common normal to the axis of the joint at `child` (that joint's frame before its motion, in
-/// this joint's frame after its motion) and its origin at the normal's foot.
+/// this joint's frame after its motion) and its origin at the normal's foot. Axes within some six
+/// degrees of parallel keep their origin (δ = 0): their normal's foot runs off as 1/sin of the
+/// angle between them, and the lengths with it.
 fn normal_to(child: &Pose) -> (f64, f64) {
     const PARALLEL: f64 = 1e-9;
+    const SLIDE: f64 = 0.1;
     let z = child.r.column(2).into_owned();
     let o = child.p;
     let normal = Vector3::new(-z[1], z[0], 0.0);
     if normal.norm() > PARALLEL {
         // The point of this axis (t·e_z) nearest the child's (o + s·z).
         let b = z[2];
-        let t = (o[2] - b * z.dot(&o)) / (1.0 - b * b);
+        let t = if normal.norm() > SLIDE {
+            (o[2] - b * z.dot(&o)) / (1.0 - b * b)
+        } else {
+            0.0
+        };
         (normal[1].atan2(normal[0]), t)
     } else if o.xy().norm() > PARALLEL {
         (o[1].atan2(o[0]), 0.0)
