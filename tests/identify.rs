@@ -101,6 +101,7 @@ fn rates_estimated_from_q() {
     let path = std::env::temp_dir().join(format!("denavit-noqd-{}.csv", std::process::id()));
     std::fs::write(&path, text).unwrap();
     let got = identify(&[path.to_str().unwrap()]);
+    std::fs::remove_file(&path).ok();
     assert!(
         got["rates"]
             .as_str()

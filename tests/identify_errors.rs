@@ -53,6 +53,7 @@ fn bad_data_are_located_errors() {
         std::fs::write(&path, text).unwrap();
         let (ok, out, err) =
             denavit(&["identify", "examples/puma560.toml", path.to_str().unwrap()]);
+        std::fs::remove_file(&path).ok();
         assert!(!ok && out.is_empty(), "case {k}: {out}");
         assert!(
             err.contains(want) && err.contains(path.to_str().unwrap()),
