@@ -3,15 +3,23 @@
 //! joint has friction (Fo, the Coulomb offset (Fc+ + Fc-)/2, where it is asymmetric) and Ia
 //! (gear²·rotor inertia) where it has a rotor; and the regressor Y_std with τ = Y_std·φ.
 //!
-//! Y_std is computed by Newton–Euler: the forward pass once, then, for each parameter, the wrench
-//! it causes on its link alone (the link wrench is linear in m, h, I_O) carried back to the base.
+//! Y_std is computed by Newton–Euler's forward pass once, then, for each parameter, the wrench
+//! it causes on its link alone (the link wrench is linear in m, h, I_O) paired with the unit
+//! screws of the joints on the link's path to the base, expressed in the link's axes: τ_i's share
+//! of a wrench w at link j is s_ij·w (Featherstone's Sᵀ X* w = (X S)ᵀ w). The screws are carried
+//! out from the base once per link, so each entry is one dot product of the link's wrench rather
+//! than a wrench carried back joint by joint for each of the link's ten parameters. A floating
+//! base's six rows are the wrench itself carried to the base in one transform (base_from_link):
+//! six screws per link would cost more.
 
-use super::newton_euler::{base_motion, forward, link_wrench, through_joint_back, State};
+use super::newton_euler::{base_motion, forward, link_wrench, State};
 use crate::expr::Symbol;
+use crate::kinematics::{forward_kinematics_with, joint_motion};
 use crate::model::instance::{Drive, Instance, InstanceJoint};
-use crate::model::{Coulomb, Robot};
+use crate::model::{Coulomb, JointType, Robot};
 use crate::scalar::Scalar;
-use crate::spatial::LinkInertia;
+use crate::spatial::motion::{force_to_parent, motion_to_child};
+use crate::spatial::{dot_terms, zero3, LinkInertia, Spatial};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {
@@ -247,6 +255,8 @@ pub fn standard_regressor<S: Scalar>(
         },
     };
     let motions = forward(chain, &motion_state, true);
+    let axes = axes_in_links(chain, x);
+    let base_from_link = (o > 0).then(|| forward_kinematics_with(chain, x.q, x.trig).link);
     let mut y = vec![vec![S::zero(); params.len()]; n + o];
     for (col, p) in params.iter().enumerate() {
         let j = p.joint;
@@ -269,21 +279,58 @@ pub fn standard_regressor<S: Scalar>(
             y[o + j][col] = v;
             continue;
         }
-        let mut w = link_wrench(&p.unit(), &motions[j]);
-        for i in chain.path_to_base(j) {
-            let (t, up) = through_joint_back(chain, i, x, &w);
-            y[o + i][col] = t;
-            w = up;
+        let w = link_wrench(&p.unit(), &motions[j]);
+        for (row, s) in &axes[j] {
+            y[*row][col] = pairing(s, &w);
         }
-        if o > 0 {
+        if let Some(t) = &base_from_link {
             // Force, then torque, as the base's rows.
-            let (m, f) = w;
+            let (m, f) = force_to_parent(&t[j], &w);
             for (k, e) in f.into_iter().chain(m).enumerate() {
                 y[k][col] = e;
             }
         }
     }
     chain.gather_rows(y, o)
+}
+
+/// Each link's rows of τ with the unit screw whose pairing with a wrench at the link's origin gives
+/// that row's share of it, in the link's axes: the axes of the joints on its path to the base (row
+/// `base_dof + joint`), carried out from the base through each joint's fixed transforms and
+/// motion, as velocities are.
+fn axes_in_links<S: Scalar>(chain: &Instance<S>, x: &State<S>) -> Vec<Vec<(usize, Spatial<S>)>> {
+    let o = chain.base_dof();
+    let ez = || [S::zero(), S::zero(), S::one()];
+    let mut out: Vec<Vec<(usize, Spatial<S>)>> = Vec::with_capacity(chain.joints.len());
+    for (i, j) in chain.joints.iter().enumerate() {
+        let motion = joint_motion(j.kind, &x.q[i], &x.trig[i]);
+        let mut axes: Vec<(usize, Spatial<S>)> = j.parent.map_or_else(Vec::new, |p| {
+            out[p]
+                .iter()
+                .map(|(row, s)| {
+                    (
+                        *row,
+                        motion_to_child(&motion, &motion_to_child(&j.before, s)),
+                    )
+                })
+                .collect()
+        });
+        axes.push(match j.kind {
+            JointType::Revolute => (o + i, (ez(), zero3())),
+            JointType::Prismatic => (o + i, (zero3(), ez())),
+        });
+        for (_, s) in &mut axes {
+            *s = motion_to_child(&j.after, s);
+        }
+        out.push(axes);
+    }
+    out
+}
+
+/// s·w = ω·n + v·f of a motion (ω, v) and a force (n, f).
+fn pairing<S: Scalar>(s: &Spatial<S>, w: &Spatial<S>) -> S {
+    let angular = (0..3).map(|k| (s.0[k].clone(), w.0[k].clone()));
+    dot_terms(angular.chain((0..3).map(|k| (s.1[k].clone(), w.1[k].clone()))))
 }
 
 /// The robot with its inertial data, friction and rotors written in the standard parameters:
@@ -348,5 +395,75 @@ fn standard_inertial(joint: usize) -> crate::model::Inertial {
         mass: m,
         com: h.map(|x| x / m),
         inertia,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::carried_lanes::testing::{numeric_chain, uniform};
+    use crate::dynamics::newton_euler::{rnea, Split};
+    use crate::dynamics::Terms;
+    use crate::scalar::Trig;
+
+    /// Y_std·φ against Newton–Euler with the links' and drives' parameters set to random φ, on
+    /// chains, trees, prismatic and mimic joints, drives and floating bases, at random states.
+    #[test]
+    fn times_random_standard_parameters_is_newton_euler() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let mut r = uniform(5u64);
+        for (path, values) in [
+            ("tests/data/generic_mdh5.toml", &[][..]),
+            ("tests/data/puma560_drives.toml", &[]),
+            ("tests/data/tree5.toml", &[("g", 9.81), ("m3", 0.8)]),
+            ("tests/data/floating_arm.toml", &[]),
+            ("tests/data/urdf/tilted_tree.urdf", &[]),
+            ("tests/data/urdf/mimic_gripper.urdf", &[]),
+            ("tests/data/urdf/quadruped18.urdf", &[]),
+            ("tests/data/urdf/generic_arm6.urdf", &[]),
+        ] {
+            let path = format!("{root}/{path}");
+            let robot = crate::model::load_file(std::path::Path::new(&path)).expect("test robot");
+            let mut chain = numeric_chain(&path, values);
+            let params = standard_parameters(&robot);
+            let phi: Vec<f64> = params.iter().map(|_| r()).collect();
+            let (mut links, mut drives): (Vec<_>, Vec<_>) = chain
+                .joints
+                .iter()
+                .map(|_| (LinkInertia::zero(), Drive::zero()))
+                .unzip();
+            let mut base = chain.base.as_ref().map(|_| LinkInertia::zero());
+            for (p, v) in params.iter().zip(&phi) {
+                match (p.joint, &mut base) {
+                    (BASE_BODY, Some(b)) => p.set_in(b, &mut Drive::zero(), *v),
+                    (j, _) => p.set_in(&mut links[j], &mut drives[j], *v),
+                }
+            }
+            chain.base = base;
+            let (nq, nv) = (robot.nq(), robot.dof());
+            for _ in 0..3 {
+                let mut q: Vec<f64> = (0..nq).map(|_| 2.0 * r()).collect();
+                if chain.base.is_some() {
+                    let norm = q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt();
+                    q[3..7].iter_mut().for_each(|x| *x /= norm);
+                }
+                let qd: Vec<f64> = (0..nv).map(|_| r()).collect();
+                let qdd: Vec<f64> = (0..nv).map(|_| r()).collect();
+                let split = Split::new(&chain, &q, &qd, &qdd);
+                let trig = f64::cos_sin(&split.q);
+                let x = split.state(&trig);
+                let want = rnea(&chain, &links, &drives, &x, Terms::ALL);
+                let y = standard_regressor(&chain, &params, &x, true);
+                assert_eq!(y.len(), want.len(), "{path}");
+                let scale = want.iter().fold(1.0f64, |m, w| m.max(w.abs()));
+                for (i, (row, w)) in y.iter().zip(&want).enumerate() {
+                    let got: f64 = row.iter().zip(&phi).map(|(a, b)| a * b).sum();
+                    assert!(
+                        (got - w).abs() <= 1e-12 * scale,
+                        "{path} τ{i}: Y·φ = {got} against Newton–Euler's {w}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -2645,7 +2645,7 @@ impl Panda {
     /// The regressor Y(q, q̇, q̈), 7 × 43, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2, Izz2R, mx2, my2R, Ixx3R, Ixy3R, Ixz3, Iyz3, Izz3R, mx3R, my3R, Ixx4R, Ixy4R, Ixz4, Iyz4, Izz4R, mx4R, my4R, Ixx5R, Ixy5, Ixz5, Iyz5, Izz5R, mx5, my5R, Ixx6R, Ixy6R, Ixz6, Iyz6, Izz6R, mx6R, my6R, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7, mx7, my7).
     ///
-    /// Operations: 793 multiplications, 512 additions, 6 trigonometric calls.
+    /// Operations: 762 multiplications, 551 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -2654,954 +2654,1315 @@ impl Panda {
         qdd: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
         let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
-        let ([v4_s1, v4_s46, _, _], [v4_c1, v4_c46, _, _]) = Self::__sin_cos4_in(
+        let ([v4_s1, v4_s40, _, _], [v4_c1, v4_c40, _, _]) = Self::__sin_cos4_in(
             [q[1], q[2], 0.0, 0.0],
             v4_within,
         );
         let (
-            [v4_s161,
-            v4_s328,
-            v4_s560,
-            v4_s840,
+            [v4_s138,
+            v4_s250,
+            v4_s370,
+            v4_s482,
             ],
-            [v4_c161,
-            v4_c328,
-            v4_c560,
-            v4_c840,
+            [v4_c138,
+            v4_c250,
+            v4_c370,
+            v4_c482,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v4_within);
-        let v4_6 = qd[0] * v4_c1;
-        let v4_7 = qd[1] * v4_6;
+        let v4_6 = qd[1] * qd[0];
+        let v4_7 = v4_6 * v4_c1;
         let v4_8 = qdd[0] * v4_s1;
-        let v4_10 = -v4_8 - v4_7;
-        let v4_12 = qd[0] * v4_s1;
-        let v4_13 = qd[1] * v4_12;
-        let v4_15 = Self::__fma(v4_s1, v4_10, -(v4_c1) * v4_13);
-        let v4_16 = -(v4_15);
-        let v4_17 = Self::__fma((-2.0), v4_7, -v4_8);
-        let v4_20 = qdd[0] * v4_c1;
-        let v4_22 = Self::__fma(2.0, v4_13, -v4_20);
-        let v4_24 = Self::__fma(v4_s1, v4_22, v4_c1 * v4_17);
-        let v4_25 = -(v4_24);
-        let v4_27 = qd[0] * qd[0] * v4_s1;
-        let v4_28 = v4_c1 * v4_27;
-        let v4_30 = qdd[1] + v4_28;
-        let v4_32 = qd[0] * qd[0] * v4_s1 * v4_s1;
-        let v4_33 = qd[1] * qd[1];
-        let v4_34 = v4_33 - v4_32;
-        let v4_36 = Self::__fma(v4_c1, v4_34, v4_s1 * v4_30);
-        let v4_37 = -(v4_36);
-        let v4_38 = qdd[1] - v4_28;
-        let v4_40 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_41 = v4_40 - v4_33;
-        let v4_43 = Self::__fma(v4_s1, v4_41, v4_c1 * v4_38);
-        let v4_44 = -(v4_43);
-        let v4_51 = Self::__fma(-(v4_c46), v4_12, qd[1] * v4_s46);
-        let v4_54 = Self::__fma(v4_s46, v4_12, qd[1] * v4_c46);
-        let v4_56 = v4_51 * v4_54;
-        let v4_62 = Self::__fma(v4_c46, v4_10, qdd[1] * v4_s46);
-        let v4_63 = Self::__fma(qd[2], v4_54, v4_62);
-        let v4_67 = qd[2] + v4_6;
-        let v4_69 = v4_67 * v4_51;
-        let v4_70 = v4_s46 * v4_69;
-        let v4_71 = Self::__fma(v4_c46, v4_63, -v4_70);
-        let v4_73 = Self::__fma(v4_s1, v4_71, v4_c1 * v4_56);
-        let v4_74 = -(v4_73);
-        let v4_75 = v4_67 * v4_54;
-        let v4_77 = v4_75 + v4_63;
-        let v4_83 = Self::__fma(v4_s46, v4_10, -(qdd[1]) * v4_c46);
-        let v4_84 = Self::__fma(qd[2], v4_51, v4_83);
-        let v4_85 = -v4_69 - v4_84;
-        let v4_87 = Self::__fma(v4_c46, v4_85, -(v4_s46) * v4_77);
-        let v4_89 = v4_51 * v4_51;
-        let v4_90 = v4_54 * v4_54;
-        let v4_91 = v4_89 - v4_90;
-        let v4_93 = Self::__fma(v4_s1, v4_87, -(v4_c1) * v4_91);
-        let v4_94 = -(v4_93);
-        let v4_96 = v4_13 - v4_20;
-        let v4_98 = v4_96 - qdd[2];
-        let v4_99 = v4_56 - v4_98;
-        let v4_101 = v4_67 * v4_67;
-        let v4_102 = v4_101 - v4_89;
-        let v4_104 = Self::__fma(-(v4_s46), v4_102, v4_c46 * v4_99);
-        let v4_106 = v4_63 - v4_75;
-        let v4_108 = Self::__fma(v4_s1, v4_104, -(v4_c1) * v4_106);
-        let v4_109 = -(v4_108);
-        let v4_110 = v4_56 + v4_98;
-        let v4_111 = -v4_110;
-        let v4_113 = v4_90 - v4_101;
-        let v4_115 = Self::__fma(-(v4_s46), v4_111, v4_c46 * v4_113);
-        let v4_117 = v4_69 - v4_84;
-        let v4_119 = Self::__fma(v4_s1, v4_115, -(v4_c1) * v4_117);
-        let v4_120 = -(v4_119);
-        let v4_122 = Self::__fma(v4_c46, v4_75, v4_70);
-        let v4_124 = -v4_98;
-        let v4_126 = Self::__fma(v4_s1, v4_122, -(v4_c1) * v4_124);
-        let v4_127 = -(v4_126);
-        let v4_128 = -v4_54;
-        let v4_130 = Self::__fma(v4_54, v4_128, -v4_101);
-        let v4_131 = v4_89 + v4_90;
-        let v4_132 = Self::__fma(0.316, v4_131 + v4_130, (-9.81) * v4_c1);
-        let v4_135 = Self::__fma(-(v4_51), v4_128, -v4_98);
-        let v4_136 = v4_c46 * v4_135;
-        let v4_137 = Self::__fma(-(v4_s46), v4_132, (-0.316) * v4_136);
-        let v4_139 = v4_s1 * v4_s46;
-        let v4_140 = v4_75 - v4_63;
-        let v4_141 = Self::__fma(0.316, v4_140, 9.81 * v4_139);
-        let v4_143 = Self::__fma(v4_s1, v4_137, -(v4_c1) * v4_141);
-        let v4_144 = -(v4_143);
-        let v4_145 = -v4_67;
-        let v4_147 = Self::__fma(v4_67, v4_145, -v4_89);
-        let v4_148 = Self::__fma(
-            (-0.316),
-            v4_147,
-            Self::__fma((-0.316), v4_131, 9.81 * v4_c1),
+        let v4_10 = -v4_7 - v4_8;
+        let v4_12 = v4_c1 * v4_s1;
+        let v4_14 = Self::__fma(-(v4_s1), v4_10, v4_6 * v4_12);
+        let v4_15 = Self::__fma((-2.0), v4_7, -v4_8);
+        let v4_17 = v4_6 * v4_s1;
+        let v4_18 = qdd[0] * v4_c1;
+        let v4_20 = Self::__fma(2.0, v4_17, -v4_18);
+        let v4_22 = Self::__fma(-(v4_s1), v4_20, -(v4_c1) * v4_15);
+        let v4_24 = qd[0] * qd[0] * v4_12;
+        let v4_26 = qdd[1] + v4_24;
+        let v4_28 = qd[0] * qd[0] * v4_s1 * v4_s1;
+        let v4_29 = qd[1] * qd[1];
+        let v4_30 = v4_29 - v4_28;
+        let v4_32 = Self::__fma(-(v4_c1), v4_30, -(v4_s1) * v4_26);
+        let v4_33 = qdd[1] - v4_24;
+        let v4_35 = qd[0] * qd[0] * v4_c1 * v4_c1;
+        let v4_36 = v4_35 - v4_29;
+        let v4_38 = Self::__fma(-(v4_s1), v4_36, -(v4_c1) * v4_33);
+        let v4_44 = v4_c40 * v4_s1;
+        let v4_46 = Self::__fma(-(qd[0]), v4_44, qd[1] * v4_s40);
+        let v4_48 = v4_s40 * v4_s1;
+        let v4_50 = Self::__fma(qd[0], v4_48, qd[1] * v4_c40);
+        let v4_52 = v4_46 * v4_50;
+        let v4_56 = Self::__fma(qd[0], v4_c1, qd[2]);
+        let v4_58 = v4_56 * v4_46;
+        let v4_59 = v4_48 * v4_58;
+        let v4_63 = Self::__fma(v4_c40, v4_10, qdd[1] * v4_s40);
+        let v4_64 = Self::__fma(qd[2], v4_50, v4_63);
+        let v4_67 = Self::__fma(-(v4_44), v4_64, Self::__fma(-(v4_c1), v4_52, v4_59));
+        let v4_68 = v4_56 * v4_50;
+        let v4_70 = v4_68 + v4_64;
+        let v4_76 = Self::__fma(v4_s40, v4_10, -(qdd[1]) * v4_c40);
+        let v4_77 = Self::__fma(qd[2], v4_46, v4_76);
+        let v4_78 = -v4_58 - v4_77;
+        let v4_80 = v4_46 * v4_46;
+        let v4_81 = v4_50 * v4_50;
+        let v4_82 = v4_80 - v4_81;
+        let v4_84 = Self::__fma(
+            -(v4_44),
+            v4_78,
+            Self::__fma(v4_48, v4_70, v4_c1 * v4_82),
         );
-        let v4_151 = v4_s46 * v4_110;
-        let v4_152 = Self::__fma(v4_c46, v4_148, (-0.316) * v4_151);
-        let v4_154 = v4_s1 * v4_c46;
-        let v4_155 = -v4_84;
-        let v4_156 = v4_69 + v4_155;
-        let v4_157 = Self::__fma((-0.316), v4_156, 9.81 * v4_154);
-        let v4_159 = Self::__fma(v4_s1, v4_152, -(v4_c1) * v4_157);
-        let v4_160 = -(v4_159);
-        let v4_164 = v4_54 - qd[3];
-        let v4_165 = -v4_164;
-        let v4_169 = Self::__fma(v4_c161, v4_51, v4_s161 * v4_67);
-        let v4_170 = v4_165 * v4_169;
-        let v4_171 = v4_c161 * v4_170;
-        let v4_174 = Self::__fma(-(v4_s161), v4_51, v4_c161 * v4_67);
-        let v4_179 = Self::__fma(v4_c161, v4_63, v4_s161 * v4_124);
-        let v4_180 = Self::__fma(qd[3], v4_174, v4_179);
-        let v4_183 = Self::__fma(v4_s161, v4_180, v4_171);
-        let v4_186 = v4_s161 * v4_170;
-        let v4_187 = Self::__fma(v4_c161, v4_180, -v4_186);
-        let v4_189 = v4_174 * v4_169;
-        let v4_191 = Self::__fma(v4_c46, v4_187, -(v4_s46) * v4_189);
-        let v4_193 = Self::__fma(v4_s1, v4_191, -(v4_c1) * v4_183);
-        let v4_194 = -(v4_193);
-        let v4_195 = v4_169 * v4_169;
-        let v4_196 = v4_174 * v4_174;
-        let v4_197 = v4_195 - v4_196;
-        let v4_203 = Self::__fma(-(v4_s161), v4_63, v4_c161 * v4_124);
-        let v4_204 = Self::__fma(qd[3], v4_169, -v4_203);
-        let v4_205 = v4_170 + v4_204;
-        let v4_206 = -v4_205;
-        let v4_208 = v4_165 * v4_174;
-        let v4_210 = v4_208 + v4_180;
-        let v4_212 = Self::__fma(v4_c161, v4_206, -(v4_s161) * v4_210);
-        let v4_214 = Self::__fma(v4_c46, v4_212, v4_s46 * v4_197);
-        let v4_218 = Self::__fma(v4_s161, v4_206, v4_c161 * v4_210);
-        let v4_220 = Self::__fma(v4_s1, v4_214, -(v4_c1) * v4_218);
-        let v4_221 = -(v4_220);
-        let v4_222 = v4_165 * v4_165;
-        let v4_223 = v4_222 - v4_195;
-        let v4_227 = v4_155 - qdd[3];
-        let v4_228 = v4_189 - v4_227;
-        let v4_230 = Self::__fma(v4_s161, v4_228, v4_c161 * v4_223);
-        let v4_234 = Self::__fma(v4_c161, v4_228, -(v4_s161) * v4_223);
-        let v4_236 = v4_180 - v4_208;
-        let v4_238 = Self::__fma(v4_s46, v4_236, v4_c46 * v4_234);
-        let v4_240 = Self::__fma(v4_s1, v4_238, -(v4_c1) * v4_230);
-        let v4_241 = -(v4_240);
-        let v4_242 = v4_196 - v4_222;
-        let v4_244 = v4_189 + v4_227;
-        let v4_245 = -v4_244;
-        let v4_247 = Self::__fma(v4_c161, v4_245, v4_s161 * v4_242);
-        let v4_251 = Self::__fma(-(v4_s161), v4_245, v4_c161 * v4_242);
-        let v4_253 = v4_170 - v4_204;
-        let v4_255 = Self::__fma(v4_s46, v4_253, v4_c46 * v4_251);
-        let v4_257 = Self::__fma(v4_s1, v4_255, -(v4_c1) * v4_247);
-        let v4_258 = -(v4_257);
-        let v4_259 = -v4_227;
-        let v4_262 = Self::__fma(v4_c161, v4_208, v4_186);
-        let v4_264 = Self::__fma(v4_c46, v4_262, v4_s46 * v4_259);
-        let v4_267 = Self::__fma(v4_s161, v4_208, -v4_171);
-        let v4_269 = Self::__fma(v4_s1, v4_264, -(v4_c1) * v4_267);
-        let v4_270 = -(v4_269);
-        let v4_272 = Self::__fma(
+        let v4_86 = v4_17 - v4_18;
+        let v4_88 = v4_86 - qdd[2];
+        let v4_89 = v4_52 - v4_88;
+        let v4_91 = v4_56 * v4_56;
+        let v4_92 = v4_91 - v4_80;
+        let v4_94 = v4_64 - v4_68;
+        let v4_96 = Self::__fma(
+            v4_c1,
+            v4_94,
+            Self::__fma(v4_48, v4_92, -(v4_44) * v4_89),
+        );
+        let v4_97 = v4_81 - v4_91;
+        let v4_99 = v4_58 - v4_77;
+        let v4_101 = v4_88 + v4_52;
+        let v4_102 = -v4_101;
+        let v4_104 = Self::__fma(
+            v4_c1,
+            v4_99,
+            Self::__fma(v4_48, v4_102, -(v4_44) * v4_97),
+        );
+        let v4_106 = -v4_88;
+        let v4_108 = Self::__fma(-(v4_44), v4_68, Self::__fma(v4_c1, v4_106, -v4_59));
+        let v4_109 = -v4_50;
+        let v4_111 = Self::__fma(-(v4_46), v4_109, -v4_88);
+        let v4_112 = v4_44 * v4_111;
+        let v4_113 = v4_80 + v4_81;
+        let v4_114 = Self::__fma(0.316, v4_113, (-9.81) * v4_c1);
+        let v4_117 = Self::__fma(v4_50, v4_109, -v4_91);
+        let v4_118 = v4_48 * v4_117;
+        let v4_120 = v4_68 - v4_64;
+        let v4_121 = Self::__fma(0.316, v4_120, 9.81 * v4_48);
+        let v4_123 = Self::__fma(
+            v4_c1,
+            v4_121,
+            Self::__fma(0.316, v4_112 + v4_118, v4_48 * v4_114),
+        );
+        let v4_124 = Self::__fma((-0.316), v4_113, 9.81 * v4_c1);
+        let v4_127 = -v4_77;
+        let v4_128 = v4_58 + v4_127;
+        let v4_129 = Self::__fma((-0.316), v4_128, 9.81 * v4_44);
+        let v4_132 = v4_48 * v4_101;
+        let v4_133 = -v4_56;
+        let v4_135 = Self::__fma(v4_56, v4_133, -v4_80);
+        let v4_136 = v4_44 * v4_135;
+        let v4_137 = Self::__fma(
+            v4_c1,
+            v4_129,
+            Self::__fma(0.316, v4_132 + v4_136, -(v4_44) * v4_124),
+        );
+        let v4_143 = Self::__fma(v4_s138, v4_44, v4_c1 * v4_c138);
+        let v4_145 = v4_50 - qd[3];
+        let v4_146 = -v4_145;
+        let v4_149 = Self::__fma(v4_c138, v4_46, v4_s138 * v4_56);
+        let v4_150 = v4_146 * v4_149;
+        let v4_151 = v4_143 * v4_150;
+        let v4_154 = Self::__fma(-(v4_s138), v4_46, v4_c138 * v4_56);
+        let v4_156 = v4_154 * v4_149;
+        let v4_160 = Self::__fma(-(v4_c138), v4_44, v4_c1 * v4_s138);
+        let v4_164 = Self::__fma(v4_c138, v4_64, v4_s138 * v4_106);
+        let v4_165 = Self::__fma(qd[3], v4_154, v4_164);
+        let v4_168 = Self::__fma(v4_160, v4_165, Self::__fma(v4_48, v4_156, v4_151));
+        let v4_169 = v4_149 * v4_149;
+        let v4_170 = v4_154 * v4_154;
+        let v4_171 = v4_169 - v4_170;
+        let v4_177 = Self::__fma(-(v4_s138), v4_64, v4_c138 * v4_106);
+        let v4_178 = Self::__fma(qd[3], v4_149, -v4_177);
+        let v4_179 = v4_150 + v4_178;
+        let v4_180 = -v4_179;
+        let v4_182 = v4_146 * v4_154;
+        let v4_184 = v4_182 + v4_165;
+        let v4_186 = Self::__fma(
+            v4_160,
+            v4_180,
+            Self::__fma(v4_143, v4_184, -(v4_48) * v4_171),
+        );
+        let v4_189 = v4_127 - qdd[3];
+        let v4_190 = v4_156 - v4_189;
+        let v4_192 = v4_165 - v4_182;
+        let v4_194 = v4_146 * v4_146;
+        let v4_195 = v4_194 - v4_169;
+        let v4_197 = Self::__fma(
+            -(v4_48),
+            v4_192,
+            Self::__fma(v4_160, v4_190, v4_143 * v4_195),
+        );
+        let v4_198 = v4_170 - v4_194;
+        let v4_200 = v4_156 + v4_189;
+        let v4_201 = -v4_200;
+        let v4_203 = v4_150 - v4_178;
+        let v4_205 = Self::__fma(
+            -(v4_48),
+            v4_203,
+            Self::__fma(v4_143, v4_201, v4_160 * v4_198),
+        );
+        let v4_207 = -v4_189;
+        let v4_209 = Self::__fma(-(v4_48), v4_207, Self::__fma(v4_160, v4_182, -v4_151));
+        let v4_210 = Self::__fma(
             0.316,
-            v4_140,
-            Self::__fma(0.0825, v4_56 + v4_124, 9.81 * v4_139),
+            v4_120,
+            Self::__fma(0.0825, v4_106 + v4_52, 9.81 * v4_48),
         );
-        let v4_273 = v4_c161 * v4_272;
-        let v4_274 = Self::__fma((-0.0825), v4_205, v4_273);
-        let v4_276 = v4_s161 * v4_272;
-        let v4_277 = Self::__fma(0.316, v4_205, -v4_276);
-        let v4_279 = Self::__fma(
-            (-0.0825),
-            v4_155,
-            Self::__fma((-0.316), v4_131, Self::__fma(0.0825, v4_69, 9.81 * v4_c1)),
-        );
-        let v4_281 = Self::__fma(
-            0.316,
-            v4_156,
-            Self::__fma((-0.0825), v4_101 + v4_90, (-9.81) * v4_154),
-        );
-        let v4_283 = Self::__fma(-(v4_s161), v4_281, v4_c161 * v4_279);
-        let v4_285 = -v4_174;
-        let v4_287 = Self::__fma(v4_174, v4_285, -v4_222);
-        let v4_290 = Self::__fma(-(v4_169), v4_285, -v4_227);
-        let v4_292 = Self::__fma(v4_c161, v4_290, v4_s161 * v4_287);
-        let v4_295 = Self::__fma(-(v4_s161), v4_290, v4_c161 * v4_287);
-        let v4_296 = Self::__fma(0.316, v4_295, Self::__fma((-0.0825), v4_292, -v4_283));
-        let v4_298 = Self::__fma(-(v4_s46), v4_296, v4_c46 * v4_277);
-        let v4_300 = Self::__fma(v4_s1, v4_298, -(v4_c1) * v4_274);
-        let v4_301 = -(v4_300);
-        let v4_304 = Self::__fma(v4_164, v4_165, -v4_195);
-        let v4_308 = Self::__fma(v4_s161, v4_244, v4_c161 * v4_304);
-        let v4_311 = Self::__fma(v4_c161, v4_244, -(v4_s161) * v4_304);
-        let v4_314 = Self::__fma(v4_c161, v4_281, v4_s161 * v4_279);
-        let v4_315 = -v4_314;
-        let v4_316 = Self::__fma(0.316, v4_311, Self::__fma((-0.0825), v4_308, -v4_315));
-        let v4_319 = Self::__fma(-(v4_164), v4_174, v4_180);
-        let v4_320 = Self::__fma(0.316, v4_319, -v4_273);
-        let v4_322 = Self::__fma(-(v4_s46), v4_316, v4_c46 * v4_320);
-        let v4_324 = Self::__fma((-0.0825), v4_319, -v4_276);
-        let v4_326 = Self::__fma(v4_s1, v4_322, -(v4_c1) * v4_324);
-        let v4_327 = -(v4_326);
-        let v4_333 = Self::__fma(v4_c328, v4_169, -(v4_s328) * v4_165);
-        let v4_335 = qd[4] + v4_174;
-        let v4_337 = v4_335 * v4_333;
-        let v4_338 = v4_c328 * v4_337;
-        let v4_341 = Self::__fma(v4_s328, v4_169, v4_c328 * v4_165);
-        let v4_342 = -v4_341;
-        let v4_346 = Self::__fma(-(v4_c328), v4_180, v4_s328 * v4_259);
-        let v4_347 = Self::__fma(qd[4], v4_342, -v4_346);
-        let v4_350 = Self::__fma(v4_s328, v4_347, v4_338);
-        let v4_352 = v4_333 * v4_342;
-        let v4_354 = v4_s328 * v4_337;
-        let v4_356 = Self::__fma(v4_c328, v4_347, -v4_354);
-        let v4_358 = Self::__fma(v4_c161, v4_356, v4_s161 * v4_352);
-        let v4_360 = Self::__fma(v4_c46, v4_358, -(v4_s46) * v4_350);
-        let v4_364 = Self::__fma(v4_s161, v4_356, -(v4_c161) * v4_352);
-        let v4_366 = Self::__fma(v4_s1, v4_360, -(v4_c1) * v4_364);
-        let v4_367 = -(v4_366);
-        let v4_368 = v4_335 * v4_342;
-        let v4_370 = v4_368 + v4_347;
-        let v4_376 = Self::__fma(v4_s328, v4_180, v4_c328 * v4_259);
-        let v4_377 = Self::__fma(qd[4], v4_333, v4_376);
-        let v4_378 = v4_337 + v4_377;
-        let v4_379 = -v4_378;
-        let v4_381 = Self::__fma(v4_c328, v4_379, -(v4_s328) * v4_370);
-        let v4_383 = v4_342 * v4_342;
-        let v4_384 = v4_333 * v4_333;
-        let v4_385 = v4_384 - v4_383;
-        let v4_387 = Self::__fma(v4_s161, v4_381, v4_c161 * v4_385);
-        let v4_391 = Self::__fma(v4_s328, v4_379, v4_c328 * v4_370);
-        let v4_395 = Self::__fma(v4_c161, v4_381, -(v4_s161) * v4_385);
-        let v4_397 = Self::__fma(v4_c46, v4_395, -(v4_s46) * v4_391);
-        let v4_399 = Self::__fma(v4_s1, v4_397, -(v4_c1) * v4_387);
-        let v4_400 = -(v4_399);
-        let v4_403 = qdd[4] - v4_204;
-        let v4_404 = v4_352 + v4_403;
-        let v4_406 = v4_335 * v4_335;
-        let v4_407 = v4_406 - v4_384;
-        let v4_409 = Self::__fma(v4_s328, v4_404, v4_c328 * v4_407);
-        let v4_413 = Self::__fma(v4_c328, v4_404, -(v4_s328) * v4_407);
-        let v4_415 = v4_347 - v4_368;
-        let v4_417 = Self::__fma(-(v4_s161), v4_415, v4_c161 * v4_413);
-        let v4_419 = Self::__fma(v4_c46, v4_417, -(v4_s46) * v4_409);
-        let v4_423 = Self::__fma(v4_c161, v4_415, v4_s161 * v4_413);
-        let v4_425 = Self::__fma(v4_s1, v4_419, -(v4_c1) * v4_423);
-        let v4_426 = -(v4_425);
-        let v4_427 = v4_337 - v4_377;
-        let v4_429 = v4_383 - v4_406;
-        let v4_431 = v4_352 - v4_403;
-        let v4_432 = -v4_431;
-        let v4_434 = Self::__fma(-(v4_s328), v4_432, v4_c328 * v4_429);
-        let v4_436 = Self::__fma(v4_s161, v4_434, v4_c161 * v4_427);
-        let v4_440 = Self::__fma(-(v4_s161), v4_427, v4_c161 * v4_434);
-        let v4_444 = Self::__fma(v4_c328, v4_432, v4_s328 * v4_429);
-        let v4_446 = Self::__fma(v4_c46, v4_440, -(v4_s46) * v4_444);
-        let v4_448 = Self::__fma(v4_s1, v4_446, -(v4_c1) * v4_436);
-        let v4_449 = -(v4_448);
-        let v4_451 = Self::__fma(v4_c328, v4_368, v4_354);
-        let v4_455 = Self::__fma(v4_c161, v4_403, v4_s161 * v4_451);
-        let v4_459 = Self::__fma(v4_c161, v4_451, -(v4_s161) * v4_403);
-        let v4_462 = Self::__fma(v4_s328, v4_368, -v4_338);
-        let v4_464 = Self::__fma(v4_c46, v4_459, -(v4_s46) * v4_462);
-        let v4_466 = Self::__fma(v4_s1, v4_464, -(v4_c1) * v4_455);
-        let v4_467 = -(v4_466);
-        let v4_470 = Self::__fma(-(v4_341), v4_333, v4_403);
-        let v4_471 = v4_c328 * v4_470;
-        let v4_473 = Self::__fma(v4_341, v4_342, -v4_406);
-        let v4_475 = Self::__fma(v4_s328, v4_473, v4_471);
-        let v4_476 = v4_189 + v4_259;
-        let v4_477 = v4_384 + v4_383;
-        let v4_478 = Self::__fma(
-            0.384,
-            v4_473 + v4_477,
-            Self::__fma(0.0825, v4_476, -v4_283),
-        );
-        let v4_480 = Self::__fma(-(v4_s328), v4_478, (-0.384) * v4_471);
-        let v4_482 = Self::__fma(0.0825, v4_222 + v4_196, v4_314);
-        let v4_484 = -v4_204;
-        let v4_485 = Self::__fma(
+        let v4_212 = v4_c138 * v4_48;
+        let v4_213 = v4_s138 * v4_48;
+        let v4_214 = Self::__fma((-0.0825), v4_213, 0.316 * v4_212);
+        let v4_215 = -v4_154;
+        let v4_217 = Self::__fma(v4_154, v4_215, -v4_194);
+        let v4_220 = Self::__fma(0.316, v4_44, 0.0825 * v4_c1);
+        let v4_222 = Self::__fma((-0.316), v4_213, (-0.0825) * v4_212);
+        let v4_224 = Self::__fma(-(v4_149), v4_215, -v4_189);
+        let v4_226 = Self::__fma(
             0.0825,
-            v4_484,
-            Self::__fma((-0.0825), v4_170, -v4_272),
+            v4_58 - v4_127,
+            Self::__fma((-0.316), v4_113, 9.81 * v4_c1),
         );
-        let v4_487 = Self::__fma(v4_s328, v4_482, v4_c328 * v4_485);
-        let v4_488 = v4_368 - v4_347;
-        let v4_489 = Self::__fma((-0.0825), v4_475, Self::__fma(0.384, v4_488, -v4_487));
-        let v4_491 = Self::__fma(
-            v4_c161,
-            v4_489,
-            Self::__fma(v4_s161, v4_480, 0.0825 * v4_475),
-        );
-        let v4_495 = v4_s328 * v4_470;
-        let v4_497 = Self::__fma(v4_c328, v4_473, -v4_495);
-        let v4_499 = Self::__fma(v4_s161, v4_497, v4_c161 * v4_378);
-        let v4_502 = Self::__fma(v4_c161, v4_497, -(v4_s161) * v4_378);
-        let v4_504 = Self::__fma(v4_c328, v4_478, (-0.384) * v4_495);
-        let v4_505 = Self::__fma((-0.0825), v4_378, -v4_504);
-        let v4_506 = Self::__fma(0.316, v4_502, Self::__fma((-0.0825), v4_499, -v4_505));
-        let v4_510 = Self::__fma(
-            -(v4_s161),
-            v4_489,
-            Self::__fma(v4_c161, v4_480, (-0.316) * v4_475),
-        );
-        let v4_512 = Self::__fma(-(v4_s46), v4_506, v4_c46 * v4_510);
-        let v4_514 = Self::__fma(v4_s1, v4_512, -(v4_c1) * v4_491);
-        let v4_515 = -(v4_514);
-        let v4_516 = -v4_335;
-        let v4_518 = Self::__fma(-(v4_516), v4_342, v4_347);
-        let v4_520 = Self::__fma(v4_335, v4_516, -v4_384);
-        let v4_521 = Self::__fma(
-            (-0.384),
-            v4_477 + v4_520,
-            Self::__fma((-0.0825), v4_476, v4_283),
-        );
-        let v4_524 = v4_c328 * v4_431;
-        let v4_525 = Self::__fma(v4_s328, v4_521, 0.384 * v4_524);
-        let v4_526 = Self::__fma((-0.0825), v4_518, -v4_525);
-        let v4_528 = Self::__fma(-(v4_s328), v4_520, v4_524);
-        let v4_531 = Self::__fma(v4_c161, v4_518, v4_s161 * v4_528);
-        let v4_534 = Self::__fma(-(v4_s161), v4_518, v4_c161 * v4_528);
-        let v4_535 = Self::__fma(0.316, v4_534, Self::__fma((-0.0825), v4_531, -v4_526));
-        let v4_538 = v4_s328 * v4_431;
-        let v4_539 = Self::__fma(v4_c328, v4_521, (-0.384) * v4_538);
-        let v4_542 = Self::__fma(v4_c328, v4_520, v4_538);
-        let v4_545 = Self::__fma(v4_c328, v4_482, -(v4_s328) * v4_485);
-        let v4_546 = -v4_377;
-        let v4_547 = v4_337 + v4_546;
-        let v4_548 = Self::__fma(
-            (-0.0825),
-            v4_542,
-            Self::__fma((-0.384), v4_547, -v4_545),
-        );
-        let v4_550 = Self::__fma(
-            -(v4_s161),
-            v4_548,
-            Self::__fma(v4_c161, v4_539, (-0.316) * v4_542),
-        );
-        let v4_552 = Self::__fma(-(v4_s46), v4_535, v4_c46 * v4_550);
-        let v4_556 = Self::__fma(
-            v4_c161,
-            v4_548,
-            Self::__fma(v4_s161, v4_539, 0.0825 * v4_542),
-        );
-        let v4_558 = Self::__fma(v4_s1, v4_552, -(v4_c1) * v4_556);
-        let v4_559 = -(v4_558);
-        let v4_563 = qd[5] - v4_342;
-        let v4_568 = Self::__fma(v4_c560, v4_333, v4_s560 * v4_335);
-        let v4_569 = v4_563 * v4_568;
-        let v4_570 = v4_s560 * v4_569;
-        let v4_573 = Self::__fma(-(v4_s560), v4_333, v4_c560 * v4_335);
-        let v4_578 = Self::__fma(v4_c560, v4_347, v4_s560 * v4_403);
-        let v4_579 = Self::__fma(qd[5], v4_573, v4_578);
-        let v4_582 = Self::__fma(v4_c560, v4_579, -v4_570);
-        let v4_584 = v4_568 * v4_573;
-        let v4_586 = Self::__fma(v4_c328, v4_582, -(v4_s328) * v4_584);
-        let v4_589 = v4_c560 * v4_569;
-        let v4_590 = Self::__fma(v4_s560, v4_579, v4_589);
-        let v4_592 = Self::__fma(v4_s161, v4_586, v4_c161 * v4_590);
-        let v4_596 = Self::__fma(v4_c161, v4_586, -(v4_s161) * v4_590);
-        let v4_600 = Self::__fma(v4_s328, v4_582, v4_c328 * v4_584);
-        let v4_602 = Self::__fma(v4_c46, v4_596, -(v4_s46) * v4_600);
-        let v4_604 = Self::__fma(v4_s1, v4_602, -(v4_c1) * v4_592);
-        let v4_605 = -(v4_604);
-        let v4_606 = v4_563 * v4_573;
-        let v4_608 = v4_606 + v4_579;
-        let v4_614 = Self::__fma(-(v4_s560), v4_347, v4_c560 * v4_403);
-        let v4_615 = Self::__fma(qd[5], v4_568, -v4_614);
-        let v4_616 = v4_569 + v4_615;
-        let v4_617 = -v4_616;
-        let v4_619 = Self::__fma(v4_c560, v4_617, -(v4_s560) * v4_608);
-        let v4_621 = v4_573 * v4_573;
-        let v4_622 = v4_568 * v4_568;
-        let v4_623 = v4_622 - v4_621;
-        let v4_625 = Self::__fma(v4_c328, v4_619, v4_s328 * v4_623);
-        let v4_629 = Self::__fma(v4_s560, v4_617, v4_c560 * v4_608);
-        let v4_631 = Self::__fma(v4_c161, v4_625, -(v4_s161) * v4_629);
-        let v4_635 = Self::__fma(v4_s328, v4_619, -(v4_c328) * v4_623);
-        let v4_637 = Self::__fma(v4_c46, v4_631, -(v4_s46) * v4_635);
-        let v4_641 = Self::__fma(v4_s161, v4_625, v4_c161 * v4_629);
-        let v4_643 = Self::__fma(v4_s1, v4_637, -(v4_c1) * v4_641);
-        let v4_644 = -(v4_643);
-        let v4_645 = v4_579 - v4_606;
-        let v4_649 = v4_546 - qdd[5];
-        let v4_650 = v4_584 - v4_649;
-        let v4_652 = v4_563 * v4_563;
-        let v4_653 = v4_652 - v4_622;
-        let v4_655 = Self::__fma(v4_c560, v4_650, -(v4_s560) * v4_653);
-        let v4_657 = Self::__fma(-(v4_c328), v4_645, v4_s328 * v4_655);
-        let v4_661 = Self::__fma(v4_s328, v4_645, v4_c328 * v4_655);
-        let v4_665 = Self::__fma(v4_s560, v4_650, v4_c560 * v4_653);
-        let v4_667 = Self::__fma(v4_c161, v4_661, -(v4_s161) * v4_665);
-        let v4_669 = Self::__fma(v4_c46, v4_667, -(v4_s46) * v4_657);
-        let v4_673 = Self::__fma(v4_s161, v4_661, v4_c161 * v4_665);
-        let v4_675 = Self::__fma(v4_s1, v4_669, -(v4_c1) * v4_673);
-        let v4_676 = -(v4_675);
-        let v4_677 = v4_584 + v4_649;
-        let v4_678 = -v4_677;
-        let v4_680 = v4_621 - v4_652;
-        let v4_682 = Self::__fma(-(v4_s560), v4_678, v4_c560 * v4_680);
-        let v4_684 = v4_569 - v4_615;
-        let v4_686 = Self::__fma(v4_s328, v4_684, v4_c328 * v4_682);
-        let v4_690 = Self::__fma(v4_c560, v4_678, v4_s560 * v4_680);
-        let v4_692 = Self::__fma(v4_c161, v4_686, -(v4_s161) * v4_690);
-        let v4_696 = Self::__fma(-(v4_c328), v4_684, v4_s328 * v4_682);
-        let v4_698 = Self::__fma(v4_c46, v4_692, -(v4_s46) * v4_696);
-        let v4_702 = Self::__fma(v4_s161, v4_686, v4_c161 * v4_690);
-        let v4_704 = Self::__fma(v4_s1, v4_698, -(v4_c1) * v4_702);
-        let v4_705 = -(v4_704);
-        let v4_707 = Self::__fma(v4_s560, v4_606, -v4_589);
-        let v4_709 = -v4_649;
-        let v4_712 = Self::__fma(v4_c560, v4_606, v4_570);
-        let v4_714 = Self::__fma(v4_s328, v4_709, v4_c328 * v4_712);
-        let v4_716 = Self::__fma(v4_s161, v4_714, v4_c161 * v4_707);
-        let v4_720 = Self::__fma(v4_c161, v4_714, -(v4_s161) * v4_707);
-        let v4_724 = Self::__fma(-(v4_c328), v4_709, v4_s328 * v4_712);
-        let v4_726 = Self::__fma(v4_c46, v4_720, -(v4_s46) * v4_724);
-        let v4_728 = Self::__fma(v4_s1, v4_726, -(v4_c1) * v4_716);
-        let v4_729 = -(v4_728);
-        let v4_730 = -v4_573;
-        let v4_732 = Self::__fma(-(v4_568), v4_730, -v4_649);
-        let v4_735 = Self::__fma(v4_573, v4_730, -v4_652);
-        let v4_737 = Self::__fma(-(v4_s560), v4_732, v4_c560 * v4_735);
-        let v4_741 = Self::__fma(v4_s328, v4_616, v4_c328 * v4_737);
-        let v4_745 = Self::__fma(v4_c560, v4_732, v4_s560 * v4_735);
-        let v4_747 = Self::__fma(v4_c161, v4_741, -(v4_s161) * v4_745);
-        let v4_750 = Self::__fma(v4_s161, v4_741, v4_c161 * v4_745);
-        let v4_751 = Self::__fma(0.384, v4_488, -v4_487);
-        let v4_752 = v4_s560 * v4_751;
-        let v4_754 = Self::__fma(0.384, v4_616, -v4_752);
-        let v4_756 = Self::__fma(0.384, v4_547, v4_545);
-        let v4_758 = Self::__fma(
-            (-0.384),
-            v4_477,
-            Self::__fma((-0.0825), v4_476, v4_283),
-        );
-        let v4_760 = Self::__fma(v4_s560, v4_756, -(v4_c560) * v4_758);
-        let v4_761 = -v4_760;
-        let v4_762 = Self::__fma(0.384, v4_737, -v4_761);
-        let v4_764 = Self::__fma(v4_c328, v4_762, v4_s328 * v4_754);
-        let v4_765 = Self::__fma((-0.0825), v4_745, -v4_764);
-        let v4_766 = Self::__fma((-0.0825), v4_750, Self::__fma(0.316, v4_747, -v4_765));
-        let v4_770 = Self::__fma(-(v4_c328), v4_616, v4_s328 * v4_737);
-        let v4_771 = v4_c560 * v4_751;
-        let v4_772 = Self::__fma((-0.0825), v4_770, v4_771);
-        let v4_776 = Self::__fma(-(v4_s328), v4_762, v4_c328 * v4_754);
-        let v4_778 = Self::__fma(
-            v4_c161,
-            v4_776,
-            Self::__fma(-(v4_s161), v4_772, (-0.316) * v4_770),
-        );
-        let v4_780 = Self::__fma(-(v4_s46), v4_766, v4_c46 * v4_778);
-        let v4_784 = Self::__fma(
-            v4_s161,
-            v4_776,
-            Self::__fma(v4_c161, v4_772, 0.0825 * v4_770),
-        );
-        let v4_786 = Self::__fma(v4_s1, v4_780, -(v4_c1) * v4_784);
-        let v4_787 = -(v4_786);
-        let v4_788 = -v4_563;
-        let v4_790 = Self::__fma(v4_563, v4_788, -v4_622);
-        let v4_794 = Self::__fma(v4_c560, v4_677, -(v4_s560) * v4_790);
-        let v4_797 = Self::__fma(-(v4_788), v4_573, v4_579);
-        let v4_799 = Self::__fma(-(v4_c328), v4_797, v4_s328 * v4_794);
-        let v4_800 = Self::__fma((-0.0825), v4_799, -v4_752);
-        let v4_802 = Self::__fma(0.384, v4_797, -v4_771);
-        let v4_806 = Self::__fma(v4_c560, v4_756, v4_s560 * v4_758);
-        let v4_807 = -v4_806;
-        let v4_808 = Self::__fma(0.384, v4_794, -v4_807);
-        let v4_810 = Self::__fma(-(v4_s328), v4_808, v4_c328 * v4_802);
-        let v4_812 = Self::__fma(
-            v4_s161,
-            v4_810,
-            Self::__fma(v4_c161, v4_800, 0.0825 * v4_799),
-        );
-        let v4_816 = Self::__fma(v4_c328, v4_808, v4_s328 * v4_802);
-        let v4_819 = Self::__fma(v4_s560, v4_677, v4_c560 * v4_790);
-        let v4_820 = Self::__fma((-0.0825), v4_819, -v4_816);
-        let v4_824 = Self::__fma(v4_s328, v4_797, v4_c328 * v4_794);
-        let v4_826 = Self::__fma(v4_s161, v4_824, v4_c161 * v4_819);
-        let v4_829 = Self::__fma(v4_c161, v4_824, -(v4_s161) * v4_819);
-        let v4_830 = Self::__fma(0.316, v4_829, Self::__fma((-0.0825), v4_826, -v4_820));
-        let v4_834 = Self::__fma(
-            v4_c161,
-            v4_810,
-            Self::__fma(-(v4_s161), v4_800, (-0.316) * v4_799),
-        );
-        let v4_836 = Self::__fma(-(v4_s46), v4_830, v4_c46 * v4_834);
-        let v4_838 = Self::__fma(v4_s1, v4_836, -(v4_c1) * v4_812);
-        let v4_839 = -(v4_838);
-        let v4_845 = Self::__fma(v4_c840, v4_568, v4_s840 * v4_563);
-        let v4_847 = qd[6] - v4_573;
-        let v4_849 = v4_847 * v4_845;
-        let v4_850 = v4_c840 * v4_849;
-        let v4_853 = Self::__fma(v4_s840, v4_568, -(v4_c840) * v4_563);
-        let v4_854 = -v4_853;
-        let v4_858 = Self::__fma(v4_c840, v4_579, v4_s840 * v4_709);
-        let v4_859 = Self::__fma(qd[6], v4_854, v4_858);
-        let v4_862 = Self::__fma(v4_s840, v4_859, v4_850);
-        let v4_864 = v4_845 * v4_854;
-        let v4_866 = v4_s840 * v4_849;
-        let v4_868 = Self::__fma(v4_c840, v4_859, -v4_866);
-        let v4_870 = Self::__fma(v4_c560, v4_868, -(v4_s560) * v4_864);
-        let v4_872 = Self::__fma(v4_c328, v4_870, v4_s328 * v4_862);
-        let v4_876 = Self::__fma(v4_s560, v4_868, v4_c560 * v4_864);
-        let v4_878 = Self::__fma(v4_s161, v4_872, v4_c161 * v4_876);
-        let v4_882 = Self::__fma(v4_s328, v4_870, -(v4_c328) * v4_862);
-        let v4_886 = Self::__fma(v4_c161, v4_872, -(v4_s161) * v4_876);
-        let v4_888 = Self::__fma(v4_c46, v4_886, -(v4_s46) * v4_882);
-        let v4_890 = Self::__fma(v4_s1, v4_888, -(v4_c1) * v4_878);
-        let v4_891 = -(v4_890);
-        let v4_892 = v4_847 * v4_854;
-        let v4_894 = v4_892 + v4_859;
-        let v4_900 = Self::__fma(-(v4_s840), v4_579, v4_c840 * v4_709);
-        let v4_901 = Self::__fma(qd[6], v4_845, -v4_900);
-        let v4_902 = v4_849 + v4_901;
-        let v4_903 = -v4_902;
-        let v4_905 = Self::__fma(v4_c840, v4_903, -(v4_s840) * v4_894);
-        let v4_907 = v4_854 * v4_854;
-        let v4_908 = v4_845 * v4_845;
-        let v4_909 = v4_908 - v4_907;
-        let v4_911 = Self::__fma(v4_c560, v4_905, v4_s560 * v4_909);
-        let v4_915 = Self::__fma(v4_s840, v4_903, v4_c840 * v4_894);
-        let v4_917 = Self::__fma(v4_s328, v4_911, -(v4_c328) * v4_915);
-        let v4_921 = Self::__fma(v4_c328, v4_911, v4_s328 * v4_915);
-        let v4_925 = Self::__fma(v4_s560, v4_905, -(v4_c560) * v4_909);
-        let v4_927 = Self::__fma(v4_c161, v4_921, -(v4_s161) * v4_925);
-        let v4_929 = Self::__fma(v4_c46, v4_927, -(v4_s46) * v4_917);
-        let v4_933 = Self::__fma(v4_s161, v4_921, v4_c161 * v4_925);
-        let v4_935 = Self::__fma(v4_s1, v4_929, -(v4_c1) * v4_933);
-        let v4_936 = -(v4_935);
-        let v4_937 = v4_859 - v4_892;
-        let v4_940 = -v4_615;
-        let v4_942 = v4_940 - qdd[6];
-        let v4_943 = v4_864 - v4_942;
-        let v4_945 = v4_847 * v4_847;
-        let v4_946 = v4_945 - v4_908;
-        let v4_948 = Self::__fma(v4_c840, v4_943, -(v4_s840) * v4_946);
-        let v4_950 = Self::__fma(v4_s560, v4_948, -(v4_c560) * v4_937);
-        let v4_954 = Self::__fma(v4_s560, v4_937, v4_c560 * v4_948);
-        let v4_958 = Self::__fma(v4_s840, v4_943, v4_c840 * v4_946);
-        let v4_960 = Self::__fma(v4_c328, v4_954, v4_s328 * v4_958);
-        let v4_962 = Self::__fma(v4_s161, v4_960, v4_c161 * v4_950);
-        let v4_966 = Self::__fma(v4_s328, v4_954, -(v4_c328) * v4_958);
-        let v4_970 = Self::__fma(v4_c161, v4_960, -(v4_s161) * v4_950);
-        let v4_972 = Self::__fma(v4_c46, v4_970, -(v4_s46) * v4_966);
-        let v4_974 = Self::__fma(v4_s1, v4_972, -(v4_c1) * v4_962);
-        let v4_975 = -(v4_974);
-        let v4_976 = v4_864 + v4_942;
-        let v4_977 = -v4_976;
-        let v4_979 = v4_907 - v4_945;
-        let v4_981 = Self::__fma(-(v4_s840), v4_977, v4_c840 * v4_979);
-        let v4_983 = v4_849 - v4_901;
-        let v4_985 = Self::__fma(-(v4_c560), v4_983, v4_s560 * v4_981);
-        let v4_989 = Self::__fma(v4_c560, v4_981, v4_s560 * v4_983);
-        let v4_993 = Self::__fma(v4_c840, v4_977, v4_s840 * v4_979);
-        let v4_995 = Self::__fma(v4_c328, v4_989, v4_s328 * v4_993);
-        let v4_997 = Self::__fma(v4_c161, v4_995, -(v4_s161) * v4_985);
-        let v4_1001 = Self::__fma(v4_s328, v4_989, -(v4_c328) * v4_993);
-        let v4_1003 = Self::__fma(v4_c46, v4_997, -(v4_s46) * v4_1001);
-        let v4_1007 = Self::__fma(v4_s161, v4_995, v4_c161 * v4_985);
-        let v4_1009 = Self::__fma(v4_s1, v4_1003, -(v4_c1) * v4_1007);
-        let v4_1010 = -(v4_1009);
-        let v4_1012 = Self::__fma(v4_s840, v4_892, -v4_850);
-        let v4_1015 = Self::__fma(v4_c840, v4_892, v4_866);
-        let v4_1017 = -v4_942;
-        let v4_1019 = Self::__fma(v4_s560, v4_1017, v4_c560 * v4_1015);
-        let v4_1021 = Self::__fma(v4_c328, v4_1019, v4_s328 * v4_1012);
-        let v4_1025 = Self::__fma(-(v4_c560), v4_1017, v4_s560 * v4_1015);
-        let v4_1027 = Self::__fma(v4_s161, v4_1021, v4_c161 * v4_1025);
-        let v4_1031 = Self::__fma(v4_s328, v4_1019, -(v4_c328) * v4_1012);
-        let v4_1035 = Self::__fma(v4_c161, v4_1021, -(v4_s161) * v4_1025);
-        let v4_1037 = Self::__fma(v4_c46, v4_1035, -(v4_s46) * v4_1031);
-        let v4_1039 = Self::__fma(v4_s1, v4_1037, -(v4_c1) * v4_1027);
-        let v4_1040 = -(v4_1039);
-        let v4_1043 = Self::__fma(-(v4_845), v4_853, -v4_942);
-        let v4_1044 = v4_s840 * v4_1043;
-        let v4_1046 = Self::__fma(0.088, v4_584 + v4_709, -v4_760);
-        let v4_1048 = Self::__fma(v4_853, v4_854, -v4_945);
-        let v4_1049 = v4_908 + v4_907;
-        let v4_1050 = Self::__fma(0.107, v4_1048 + v4_1049, v4_1046);
-        let v4_1052 = Self::__fma(
-            v4_c840,
-            v4_1050,
-            Self::__fma((-0.107), v4_1044, (-0.088) * v4_902),
-        );
-        let v4_1055 = Self::__fma(v4_c840, v4_1048, -v4_1044);
-        let v4_1057 = Self::__fma(v4_c560, v4_1055, v4_s560 * v4_902);
-        let v4_1058 = Self::__fma(0.384, v4_1057, -v4_1052);
-        let v4_1060 = v4_c840 * v4_1043;
-        let v4_1062 = Self::__fma(v4_s840, v4_1048, v4_1060);
-        let v4_1064 = Self::__fma(-(v4_s840), v4_1050, (-0.107) * v4_1060);
-        let v4_1066 = Self::__fma(0.088, v4_569 - v4_940, -v4_751);
-        let v4_1068 = Self::__fma((-0.088), v4_652 + v4_621, v4_806);
-        let v4_1070 = Self::__fma(
-            0.107,
-            v4_892 - v4_859,
-            Self::__fma(-(v4_s840), v4_1068, v4_c840 * v4_1066),
-        );
-        let v4_1071 = Self::__fma((-0.088), v4_1062, -v4_1070);
-        let v4_1073 = Self::__fma(
-            -(v4_s560),
-            v4_1071,
-            Self::__fma(v4_c560, v4_1064, 0.384 * v4_1062),
-        );
-        let v4_1075 = Self::__fma(v4_c328, v4_1073, -(v4_s328) * v4_1058);
-        let v4_1079 = Self::__fma(v4_s328, v4_1057, -(v4_c328) * v4_1062);
-        let v4_1082 = Self::__fma(v4_c560, v4_1071, v4_s560 * v4_1064);
-        let v4_1083 = Self::__fma((-0.0825), v4_1079, v4_1082);
-        let v4_1085 = Self::__fma(
-            v4_s161,
-            v4_1075,
-            Self::__fma(v4_c161, v4_1083, 0.0825 * v4_1079),
-        );
-        let v4_1089 = Self::__fma(v4_s560, v4_1055, -(v4_c560) * v4_902);
-        let v4_1093 = Self::__fma(v4_c328, v4_1057, v4_s328 * v4_1062);
-        let v4_1095 = Self::__fma(v4_s161, v4_1093, v4_c161 * v4_1089);
-        let v4_1098 = Self::__fma(v4_s328, v4_1073, v4_c328 * v4_1058);
-        let v4_1099 = Self::__fma((-0.0825), v4_1089, -v4_1098);
-        let v4_1102 = Self::__fma(v4_c161, v4_1093, -(v4_s161) * v4_1089);
-        let v4_1103 = Self::__fma(
+        let v4_228 = Self::__fma(
             0.316,
-            v4_1102,
-            Self::__fma((-0.0825), v4_1095, -v4_1099),
+            v4_128,
+            Self::__fma((-0.0825), v4_91 + v4_81, (-9.81) * v4_44),
         );
-        let v4_1107 = Self::__fma(
-            v4_c161,
-            v4_1075,
-            Self::__fma(-(v4_s161), v4_1083, (-0.316) * v4_1079),
+        let v4_230 = Self::__fma(-(v4_s138), v4_228, v4_c138 * v4_226);
+        let v4_233 = Self::__fma(
+            -(v4_48),
+            v4_230,
+            Self::__fma(
+                -(v4_220),
+                v4_179,
+                Self::__fma(v4_222, v4_224, Self::__fma(v4_143, v4_210, v4_214 * v4_217)),
+            ),
         );
-        let v4_1109 = Self::__fma(-(v4_s46), v4_1103, v4_c46 * v4_1107);
-        let v4_1111 = Self::__fma(v4_s1, v4_1109, -(v4_c1) * v4_1085);
-        let v4_1112 = -(v4_1111);
-        let v4_1113 = -v4_847;
-        let v4_1115 = Self::__fma(v4_847, v4_1113, -v4_908);
-        let v4_1118 = v4_c840 * v4_976;
-        let v4_1119 = Self::__fma(-(v4_s840), v4_1115, v4_1118);
-        let v4_1122 = Self::__fma(-(v4_1113), v4_854, v4_859);
-        let v4_1124 = Self::__fma(v4_c560, v4_1119, v4_s560 * v4_1122);
-        let v4_1125 = Self::__fma((-0.107), v4_1049 + v4_1115, -v4_1046);
-        let v4_1127 = Self::__fma(
-            v4_s840,
-            v4_1125,
-            Self::__fma((-0.088), v4_1122, 0.107 * v4_1118),
+        let v4_238 = Self::__fma(v4_145, v4_146, -v4_169);
+        let v4_241 = Self::__fma(-(v4_145), v4_154, v4_165);
+        let v4_246 = Self::__fma(v4_c138, v4_228, v4_s138 * v4_226);
+        let v4_247 = -v4_246;
+        let v4_249 = Self::__fma(
+            -(v4_48),
+            v4_247,
+            Self::__fma(
+                -(v4_220),
+                v4_241,
+                Self::__fma(
+                    -(v4_160),
+                    v4_210,
+                    Self::__fma(v4_222, v4_238, v4_214 * v4_200),
+                ),
+            ),
         );
-        let v4_1128 = Self::__fma(0.384, v4_1124, -v4_1127);
-        let v4_1131 = v4_s840 * v4_976;
-        let v4_1132 = Self::__fma(v4_c840, v4_1125, (-0.107) * v4_1131);
-        let v4_1135 = Self::__fma(v4_c840, v4_1115, v4_1131);
-        let v4_1138 = -v4_901;
-        let v4_1139 = Self::__fma(
+        let v4_255 = Self::__fma(v4_c250, v4_160, v4_s250 * v4_48);
+        let v4_258 = Self::__fma(v4_s250, v4_149, v4_c250 * v4_146);
+        let v4_259 = -v4_258;
+        let v4_264 = Self::__fma(-(v4_c250), v4_165, v4_s250 * v4_207);
+        let v4_265 = Self::__fma(qd[4], v4_259, -v4_264);
+        let v4_270 = Self::__fma(-(v4_s250), v4_160, v4_c250 * v4_48);
+        let v4_273 = Self::__fma(v4_c250, v4_149, -(v4_s250) * v4_146);
+        let v4_274 = qd[4] + v4_154;
+        let v4_276 = v4_274 * v4_273;
+        let v4_277 = v4_270 * v4_276;
+        let v4_278 = v4_273 * v4_259;
+        let v4_280 = Self::__fma(v4_255, v4_265, Self::__fma(-(v4_143), v4_278, v4_277));
+        let v4_281 = v4_274 * v4_259;
+        let v4_283 = v4_281 + v4_265;
+        let v4_289 = Self::__fma(v4_s250, v4_165, v4_c250 * v4_207);
+        let v4_290 = Self::__fma(qd[4], v4_273, v4_289);
+        let v4_291 = v4_276 + v4_290;
+        let v4_292 = -v4_291;
+        let v4_294 = v4_259 * v4_259;
+        let v4_295 = v4_273 * v4_273;
+        let v4_296 = v4_295 - v4_294;
+        let v4_298 = Self::__fma(
+            v4_255,
+            v4_292,
+            Self::__fma(v4_270, v4_283, v4_143 * v4_296),
+        );
+        let v4_299 = v4_265 - v4_281;
+        let v4_303 = qdd[4] - v4_178;
+        let v4_304 = v4_278 + v4_303;
+        let v4_306 = v4_274 * v4_274;
+        let v4_307 = v4_306 - v4_295;
+        let v4_309 = Self::__fma(
+            v4_143,
+            v4_299,
+            Self::__fma(v4_255, v4_304, v4_270 * v4_307),
+        );
+        let v4_310 = v4_294 - v4_306;
+        let v4_312 = v4_278 - v4_303;
+        let v4_313 = -v4_312;
+        let v4_315 = v4_276 - v4_290;
+        let v4_317 = Self::__fma(
+            v4_143,
+            v4_315,
+            Self::__fma(v4_270, v4_313, v4_255 * v4_310),
+        );
+        let v4_321 = Self::__fma(v4_143, v4_303, Self::__fma(v4_255, v4_281, -v4_277));
+        let v4_323 = Self::__fma(0.0825, v4_48 - v4_212, (-0.316) * v4_213);
+        let v4_327 = Self::__fma(v4_258, v4_259, -v4_306);
+        let v4_328 = Self::__fma(0.0825, v4_143, -v4_220);
+        let v4_331 = Self::__fma(
+            v4_c250,
+            v4_214,
+            Self::__fma(-(v4_s250), v4_328, 0.384 * v4_270),
+        );
+        let v4_333 = Self::__fma(0.0825, v4_194 + v4_170, v4_246);
+        let v4_335 = -v4_178;
+        let v4_336 = Self::__fma(
+            0.0825,
+            v4_335,
+            Self::__fma((-0.0825), v4_150, -v4_210),
+        );
+        let v4_338 = Self::__fma(
+            0.384,
+            v4_281 - v4_265,
+            Self::__fma(-(v4_s250), v4_333, -(v4_c250) * v4_336),
+        );
+        let v4_340 = v4_156 + v4_207;
+        let v4_341 = v4_295 + v4_294;
+        let v4_342 = Self::__fma(0.384, v4_341, Self::__fma(0.0825, v4_340, -v4_230));
+        let v4_345 = Self::__fma(-(v4_258), v4_273, v4_303);
+        let v4_348 = Self::__fma(
+            -(v4_s250),
+            v4_214,
+            Self::__fma(-(v4_c250), v4_328, (-0.384) * v4_255),
+        );
+        let v4_350 = Self::__fma(
+            v4_143,
+            v4_338,
+            Self::__fma(
+                v4_270,
+                v4_342,
+                Self::__fma(v4_323, v4_291, Self::__fma(v4_348, v4_345, v4_327 * v4_331)),
+            ),
+        );
+        let v4_351 = -v4_274;
+        let v4_353 = Self::__fma(v4_274, v4_351, -v4_295);
+        let v4_358 = Self::__fma(-(v4_351), v4_259, v4_265);
+        let v4_362 = Self::__fma(v4_c250, v4_333, -(v4_s250) * v4_336);
+        let v4_363 = -v4_290;
+        let v4_364 = v4_276 + v4_363;
+        let v4_365 = Self::__fma((-0.384), v4_364, -v4_362);
+        let v4_367 = Self::__fma(
+            (-0.384),
+            v4_341,
+            Self::__fma((-0.0825), v4_340, v4_230),
+        );
+        let v4_369 = Self::__fma(
+            v4_143,
+            v4_365,
+            Self::__fma(
+                v4_255,
+                v4_367,
+                Self::__fma(v4_323, v4_358, Self::__fma(v4_331, v4_312, v4_348 * v4_353)),
+            ),
+        );
+        let v4_375 = Self::__fma(v4_c370, v4_273, v4_s370 * v4_274);
+        let v4_378 = Self::__fma(-(v4_s370), v4_273, v4_c370 * v4_274);
+        let v4_380 = v4_375 * v4_378;
+        let v4_384 = Self::__fma(-(v4_s370), v4_255, v4_c370 * v4_143);
+        let v4_386 = qd[5] - v4_259;
+        let v4_388 = v4_386 * v4_375;
+        let v4_389 = v4_384 * v4_388;
+        let v4_393 = Self::__fma(v4_c370, v4_265, v4_s370 * v4_303);
+        let v4_394 = Self::__fma(qd[5], v4_378, v4_393);
+        let v4_398 = Self::__fma(v4_c370, v4_255, v4_s370 * v4_143);
+        let v4_400 = Self::__fma(v4_398, v4_394, Self::__fma(v4_270, v4_380, v4_389));
+        let v4_401 = v4_386 * v4_378;
+        let v4_403 = v4_401 + v4_394;
+        let v4_405 = v4_378 * v4_378;
+        let v4_406 = v4_375 * v4_375;
+        let v4_407 = v4_406 - v4_405;
+        let v4_413 = Self::__fma(-(v4_s370), v4_265, v4_c370 * v4_303);
+        let v4_414 = Self::__fma(qd[5], v4_375, -v4_413);
+        let v4_415 = v4_388 + v4_414;
+        let v4_416 = -v4_415;
+        let v4_418 = Self::__fma(
+            v4_398,
+            v4_416,
+            Self::__fma(v4_384, v4_403, -(v4_270) * v4_407),
+        );
+        let v4_421 = v4_363 - qdd[5];
+        let v4_422 = v4_380 - v4_421;
+        let v4_424 = v4_394 - v4_401;
+        let v4_426 = v4_386 * v4_386;
+        let v4_427 = v4_426 - v4_406;
+        let v4_429 = Self::__fma(
+            -(v4_270),
+            v4_424,
+            Self::__fma(v4_398, v4_422, v4_384 * v4_427),
+        );
+        let v4_430 = v4_388 - v4_414;
+        let v4_432 = v4_405 - v4_426;
+        let v4_434 = v4_380 + v4_421;
+        let v4_435 = -v4_434;
+        let v4_437 = Self::__fma(
+            -(v4_270),
+            v4_430,
+            Self::__fma(v4_384, v4_435, v4_398 * v4_432),
+        );
+        let v4_438 = -v4_421;
+        let v4_441 = Self::__fma(
+            -(v4_270),
+            v4_438,
+            Self::__fma(v4_398, v4_401, -v4_389),
+        );
+        let v4_442 = Self::__fma(0.384, v4_364, v4_362);
+        let v4_445 = Self::__fma(v4_s370, v4_442, -(v4_c370) * v4_367);
+        let v4_446 = -v4_445;
+        let v4_448 = -v4_378;
+        let v4_450 = Self::__fma(-(v4_375), v4_448, -v4_421);
+        let v4_453 = Self::__fma(-(v4_s370), v4_331, v4_c370 * v4_323);
+        let v4_460 = Self::__fma(v4_378, v4_448, -v4_426);
+        let v4_463 = Self::__fma(v4_c370, v4_331, v4_s370 * v4_323);
+        let v4_465 = Self::__fma(
+            -(v4_270),
+            v4_446,
+            Self::__fma(
+                -(v4_348),
+                v4_415,
+                Self::__fma(v4_384, v4_338, Self::__fma(v4_453, v4_450, v4_463 * v4_460)),
+            ),
+        );
+        let v4_470 = Self::__fma(v4_c370, v4_442, v4_s370 * v4_367);
+        let v4_471 = -v4_470;
+        let v4_474 = -v4_386;
+        let v4_476 = Self::__fma(v4_386, v4_474, -v4_406);
+        let v4_479 = Self::__fma(-(v4_474), v4_378, v4_394);
+        let v4_481 = Self::__fma(
+            -(v4_270),
+            v4_471,
+            Self::__fma(
+                -(v4_348),
+                v4_479,
+                Self::__fma(
+                    -(v4_398),
+                    v4_338,
+                    Self::__fma(v4_463, v4_434, v4_453 * v4_476),
+                ),
+            ),
+        );
+        let v4_487 = Self::__fma(v4_c482, v4_375, v4_s482 * v4_386);
+        let v4_490 = Self::__fma(v4_s482, v4_375, -(v4_c482) * v4_386);
+        let v4_491 = -v4_490;
+        let v4_492 = v4_487 * v4_491;
+        let v4_498 = Self::__fma(v4_c482, v4_394, v4_s482 * v4_438);
+        let v4_499 = Self::__fma(qd[6], v4_491, v4_498);
+        let v4_503 = Self::__fma(v4_c482, v4_398, -(v4_s482) * v4_270);
+        let v4_507 = Self::__fma(-(v4_s482), v4_398, -(v4_c482) * v4_270);
+        let v4_508 = qd[6] - v4_378;
+        let v4_510 = v4_508 * v4_487;
+        let v4_511 = v4_507 * v4_510;
+        let v4_512 = Self::__fma(v4_503, v4_499, Self::__fma(v4_384, v4_492, v4_511));
+        let v4_517 = Self::__fma(-(v4_s482), v4_394, v4_c482 * v4_438);
+        let v4_518 = Self::__fma(qd[6], v4_487, -v4_517);
+        let v4_519 = v4_510 + v4_518;
+        let v4_520 = -v4_519;
+        let v4_522 = v4_508 * v4_491;
+        let v4_524 = v4_522 + v4_499;
+        let v4_526 = v4_491 * v4_491;
+        let v4_527 = v4_487 * v4_487;
+        let v4_528 = v4_527 - v4_526;
+        let v4_530 = Self::__fma(
+            v4_503,
+            v4_520,
+            Self::__fma(v4_507, v4_524, -(v4_384) * v4_528),
+        );
+        let v4_531 = v4_499 - v4_522;
+        let v4_534 = -v4_414;
+        let v4_536 = v4_534 - qdd[6];
+        let v4_537 = v4_492 - v4_536;
+        let v4_539 = v4_508 * v4_508;
+        let v4_540 = v4_539 - v4_527;
+        let v4_542 = Self::__fma(
+            -(v4_384),
+            v4_531,
+            Self::__fma(v4_503, v4_537, v4_507 * v4_540),
+        );
+        let v4_543 = v4_526 - v4_539;
+        let v4_545 = v4_510 - v4_518;
+        let v4_547 = v4_492 + v4_536;
+        let v4_548 = -v4_547;
+        let v4_550 = Self::__fma(
+            -(v4_384),
+            v4_545,
+            Self::__fma(v4_507, v4_548, v4_503 * v4_543),
+        );
+        let v4_552 = -v4_536;
+        let v4_554 = Self::__fma(
+            -(v4_384),
+            v4_552,
+            Self::__fma(v4_503, v4_522, -v4_511),
+        );
+        let v4_555 = Self::__fma((-0.088), v4_384, -v4_348);
+        let v4_558 = Self::__fma(
+            v4_c482,
+            v4_555,
+            Self::__fma(-(v4_s482), v4_463, (-0.107) * v4_503),
+        );
+        let v4_561 = Self::__fma(-(v4_487), v4_490, -v4_536);
+        let v4_563 = Self::__fma((-0.088), v4_270, v4_453);
+        let v4_566 = Self::__fma(0.088, v4_388 - v4_534, -v4_338);
+        let v4_568 = Self::__fma((-0.088), v4_426 + v4_405, v4_470);
+        let v4_570 = Self::__fma(
+            0.107,
+            v4_522 - v4_499,
+            Self::__fma(-(v4_s482), v4_568, v4_c482 * v4_566),
+        );
+        let v4_574 = Self::__fma(
+            v4_s482,
+            v4_555,
+            Self::__fma(v4_c482, v4_463, 0.107 * v4_507),
+        );
+        let v4_576 = Self::__fma(v4_490, v4_491, -v4_539);
+        let v4_578 = Self::__fma(0.088, v4_380 + v4_438, -v4_445);
+        let v4_579 = v4_527 + v4_526;
+        let v4_580 = Self::__fma(0.107, v4_579, v4_578);
+        let v4_582 = Self::__fma(
+            -(v4_384),
+            v4_570,
+            Self::__fma(
+                v4_507,
+                v4_580,
+                Self::__fma(
+                    -(v4_563),
+                    v4_519,
+                    Self::__fma(v4_558, v4_561, v4_576 * v4_574),
+                ),
+            ),
+        );
+        let v4_583 = Self::__fma((-0.107), v4_579, -v4_578);
+        let v4_585 = -v4_508;
+        let v4_587 = Self::__fma(-(v4_585), v4_491, v4_499);
+        let v4_593 = -v4_518;
+        let v4_594 = Self::__fma(
             (-0.107),
-            v4_849 + v4_1138,
-            Self::__fma(-(v4_c840), v4_1068, -(v4_s840) * v4_1066),
+            v4_510 + v4_593,
+            Self::__fma(-(v4_c482), v4_568, -(v4_s482) * v4_566),
         );
-        let v4_1140 = Self::__fma((-0.088), v4_1135, -v4_1139);
-        let v4_1142 = Self::__fma(
-            -(v4_s560),
-            v4_1140,
-            Self::__fma(v4_c560, v4_1132, 0.384 * v4_1135),
+        let v4_597 = Self::__fma(v4_508, v4_585, -v4_527);
+        let v4_599 = Self::__fma(
+            -(v4_384),
+            v4_594,
+            Self::__fma(
+                v4_503,
+                v4_583,
+                Self::__fma(
+                    -(v4_563),
+                    v4_587,
+                    Self::__fma(v4_574, v4_547, v4_558 * v4_597),
+                ),
+            ),
         );
-        let v4_1144 = Self::__fma(v4_c328, v4_1142, -(v4_s328) * v4_1128);
-        let v4_1148 = Self::__fma(v4_s328, v4_1124, -(v4_c328) * v4_1135);
-        let v4_1151 = Self::__fma(v4_c560, v4_1140, v4_s560 * v4_1132);
-        let v4_1152 = Self::__fma((-0.0825), v4_1148, v4_1151);
-        let v4_1154 = Self::__fma(
-            -(v4_s161),
-            v4_1152,
-            Self::__fma(v4_c161, v4_1144, (-0.316) * v4_1148),
+        let v4_600 = -(v4_24);
+        let v4_601 = v4_28 - v4_35;
+        let v4_602 = -(v4_8);
+        let v4_603 = -(v4_18);
+        let v4_604 = -(9.81 * v4_c1);
+        let v4_605 = 9.81 * v4_s1;
+        let v4_607 = v4_c40 * v4_58;
+        let v4_608 = Self::__fma(v4_s40, v4_64, v4_607);
+        let v4_611 = Self::__fma(v4_c40, v4_70, v4_s40 * v4_78);
+        let v4_614 = Self::__fma(v4_s40, v4_89, v4_c40 * v4_92);
+        let v4_617 = Self::__fma(v4_c40, v4_102, v4_s40 * v4_97);
+        let v4_619 = Self::__fma(v4_s40, v4_68, -v4_607);
+        let v4_621 = v4_c40 * v4_117;
+        let v4_622 = v4_s40 * v4_111;
+        let v4_623 = Self::__fma(0.316, v4_621 - v4_622, v4_c40 * v4_114);
+        let v4_624 = v4_c40 * v4_101;
+        let v4_625 = v4_s40 * v4_135;
+        let v4_627 = Self::__fma(0.316, v4_624 - v4_625, v4_s40 * v4_124);
+        let v4_628 = v4_s138 * v4_s40;
+        let v4_629 = v4_628 * v4_150;
+        let v4_631 = v4_c138 * v4_s40;
+        let v4_633 = Self::__fma(v4_631, v4_165, Self::__fma(v4_c40, v4_156, -v4_629));
+        let v4_637 = Self::__fma(
+            v4_631,
+            v4_180,
+            Self::__fma(-(v4_628), v4_184, -(v4_c40) * v4_171),
         );
-        let v4_1158 = Self::__fma(v4_c328, v4_1124, v4_s328 * v4_1135);
-        let v4_1162 = Self::__fma(v4_s560, v4_1119, -(v4_c560) * v4_1122);
-        let v4_1164 = Self::__fma(v4_c161, v4_1158, -(v4_s161) * v4_1162);
-        let v4_1167 = Self::__fma(v4_s161, v4_1158, v4_c161 * v4_1162);
-        let v4_1170 = Self::__fma(v4_s328, v4_1142, v4_c328 * v4_1128);
-        let v4_1171 = Self::__fma((-0.0825), v4_1162, -v4_1170);
-        let v4_1172 = Self::__fma(
-            (-0.0825),
-            v4_1167,
-            Self::__fma(0.316, v4_1164, -v4_1171),
+        let v4_641 = Self::__fma(
+            -(v4_c40),
+            v4_192,
+            Self::__fma(v4_631, v4_190, -(v4_628) * v4_195),
         );
-        let v4_1174 = Self::__fma(-(v4_s46), v4_1172, v4_c46 * v4_1154);
-        let v4_1178 = Self::__fma(
-            v4_c161,
-            v4_1152,
-            Self::__fma(v4_s161, v4_1144, 0.0825 * v4_1148),
+        let v4_645 = Self::__fma(
+            -(v4_c40),
+            v4_203,
+            Self::__fma(-(v4_628), v4_201, v4_631 * v4_198),
         );
-        let v4_1180 = Self::__fma(v4_s1, v4_1174, -(v4_c1) * v4_1178);
-        let v4_1181 = -(v4_1180);
-        let v4_1182 = -(v4_28);
-        let v4_1183 = v4_32 - v4_40;
-        let v4_1184 = -(v4_8);
-        let v4_1185 = -(v4_20);
-        let v4_1186 = -(9.81 * v4_c1);
-        let v4_1187 = 9.81 * v4_s1;
-        let v4_1189 = v4_c46 * v4_69;
-        let v4_1190 = Self::__fma(v4_s46, v4_63, v4_1189);
-        let v4_1193 = Self::__fma(v4_c46, v4_77, v4_s46 * v4_85);
-        let v4_1196 = Self::__fma(v4_s46, v4_99, v4_c46 * v4_102);
-        let v4_1199 = Self::__fma(v4_c46, v4_111, v4_s46 * v4_113);
-        let v4_1201 = Self::__fma(v4_s46, v4_75, -v4_1189);
-        let v4_1203 = v4_s46 * v4_135;
-        let v4_1204 = Self::__fma(v4_c46, v4_132, (-0.316) * v4_1203);
-        let v4_1205 = v4_c46 * v4_110;
-        let v4_1207 = Self::__fma(v4_s46, v4_148, 0.316 * v4_1205);
-        let v4_1210 = Self::__fma(v4_s46, v4_187, v4_c46 * v4_189);
-        let v4_1213 = Self::__fma(v4_s46, v4_212, -(v4_c46) * v4_197);
-        let v4_1216 = Self::__fma(-(v4_c46), v4_236, v4_s46 * v4_234);
-        let v4_1219 = Self::__fma(-(v4_c46), v4_253, v4_s46 * v4_251);
-        let v4_1222 = Self::__fma(v4_s46, v4_262, -(v4_c46) * v4_259);
-        let v4_1225 = Self::__fma(v4_c46, v4_296, v4_s46 * v4_277);
-        let v4_1228 = Self::__fma(v4_c46, v4_316, v4_s46 * v4_320);
-        let v4_1231 = Self::__fma(v4_s46, v4_358, v4_c46 * v4_350);
-        let v4_1234 = Self::__fma(v4_s46, v4_395, v4_c46 * v4_391);
-        let v4_1237 = Self::__fma(v4_s46, v4_417, v4_c46 * v4_409);
-        let v4_1240 = Self::__fma(v4_s46, v4_440, v4_c46 * v4_444);
-        let v4_1243 = Self::__fma(v4_s46, v4_459, v4_c46 * v4_462);
-        let v4_1246 = Self::__fma(v4_c46, v4_506, v4_s46 * v4_510);
-        let v4_1249 = Self::__fma(v4_c46, v4_535, v4_s46 * v4_550);
-        let v4_1252 = Self::__fma(v4_s46, v4_596, v4_c46 * v4_600);
-        let v4_1255 = Self::__fma(v4_s46, v4_631, v4_c46 * v4_635);
-        let v4_1258 = Self::__fma(v4_s46, v4_667, v4_c46 * v4_657);
-        let v4_1261 = Self::__fma(v4_s46, v4_692, v4_c46 * v4_696);
-        let v4_1264 = Self::__fma(v4_s46, v4_720, v4_c46 * v4_724);
-        let v4_1267 = Self::__fma(v4_c46, v4_766, v4_s46 * v4_778);
-        let v4_1270 = Self::__fma(v4_c46, v4_830, v4_s46 * v4_834);
-        let v4_1273 = Self::__fma(v4_s46, v4_886, v4_c46 * v4_882);
-        let v4_1276 = Self::__fma(v4_s46, v4_927, v4_c46 * v4_917);
-        let v4_1279 = Self::__fma(v4_s46, v4_970, v4_c46 * v4_966);
-        let v4_1282 = Self::__fma(v4_s46, v4_997, v4_c46 * v4_1001);
-        let v4_1285 = Self::__fma(v4_s46, v4_1035, v4_c46 * v4_1031);
-        let v4_1288 = Self::__fma(v4_c46, v4_1103, v4_s46 * v4_1107);
-        let v4_1291 = Self::__fma(v4_c46, v4_1172, v4_s46 * v4_1154);
-        let v4_1292 = -(v4_56);
-        let v4_1293 = -(v4_189);
-        let v4_1294 = -(v4_350);
-        let v4_1295 = -(v4_391);
-        let v4_1296 = -(v4_409);
-        let v4_1297 = -(v4_444);
-        let v4_1298 = -(v4_462);
-        let v4_1299 = -(v4_600);
-        let v4_1300 = -(v4_635);
-        let v4_1301 = -(v4_657);
-        let v4_1302 = -(v4_696);
-        let v4_1303 = -(v4_724);
-        let v4_1304 = -(v4_882);
-        let v4_1305 = -(v4_917);
-        let v4_1306 = -(v4_966);
-        let v4_1307 = -(v4_1001);
-        let v4_1308 = -(v4_1031);
-        let v4_1309 = -(v4_352);
-        let v4_1310 = Self::__fma((-0.384), v4_547, -v4_545);
-        let v4_1311 = -(v4_752);
-        let v4_1314 = -(v4_584);
-        let v4_1315 = -(v4_864);
+        let v4_648 = Self::__fma(-(v4_c40), v4_207, Self::__fma(v4_631, v4_182, v4_629));
+        let v4_649 = v4_s40 * v4_179;
+        let v4_650 = v4_c138 * v4_c40;
+        let v4_651 = v4_c40 * v4_s138;
+        let v4_652 = Self::__fma((-0.316), v4_651, (-0.0825) * v4_650);
+        let v4_656 = Self::__fma((-0.0825), v4_651, 0.316 * v4_650);
+        let v4_658 = Self::__fma(
+            -(v4_c40),
+            v4_230,
+            Self::__fma(
+                0.316,
+                v4_649,
+                Self::__fma(
+                    v4_652,
+                    v4_224,
+                    Self::__fma(-(v4_628), v4_210, v4_656 * v4_217),
+                ),
+            ),
+        );
+        let v4_662 = v4_s40 * v4_241;
+        let v4_664 = Self::__fma(
+            0.316,
+            v4_662,
+            Self::__fma(
+                -(v4_c40),
+                v4_247,
+                Self::__fma(
+                    -(v4_631),
+                    v4_210,
+                    Self::__fma(v4_656, v4_200, v4_652 * v4_238),
+                ),
+            ),
+        );
+        let v4_667 = Self::__fma(-(v4_s250), v4_631, v4_c250 * v4_c40);
+        let v4_668 = v4_667 * v4_276;
+        let v4_671 = Self::__fma(v4_c250, v4_631, v4_s250 * v4_c40);
+        let v4_674 = Self::__fma(v4_671, v4_265, Self::__fma(v4_628, v4_278, v4_668));
+        let v4_678 = Self::__fma(
+            v4_671,
+            v4_292,
+            Self::__fma(v4_667, v4_283, -(v4_628) * v4_296),
+        );
+        let v4_682 = Self::__fma(
+            -(v4_628),
+            v4_299,
+            Self::__fma(v4_671, v4_304, v4_667 * v4_307),
+        );
+        let v4_686 = Self::__fma(
+            -(v4_628),
+            v4_315,
+            Self::__fma(v4_667, v4_313, v4_671 * v4_310),
+        );
+        let v4_689 = Self::__fma(
+            -(v4_628),
+            v4_303,
+            Self::__fma(v4_671, v4_281, -v4_668),
+        );
+        let v4_693 = Self::__fma((-0.0825), v4_628, 0.316 * v4_s40);
+        let v4_695 = Self::__fma(
+            v4_c250,
+            v4_656,
+            Self::__fma(-(v4_s250), v4_693, 0.384 * v4_667),
+        );
+        let v4_697 = Self::__fma(0.0825, v4_c40 - v4_650, (-0.316) * v4_651);
+        let v4_702 = Self::__fma(
+            -(v4_s250),
+            v4_656,
+            Self::__fma((-0.384), v4_671, -(v4_c250) * v4_693),
+        );
+        let v4_704 = Self::__fma(
+            -(v4_628),
+            v4_338,
+            Self::__fma(
+                v4_667,
+                v4_342,
+                Self::__fma(v4_697, v4_291, Self::__fma(v4_702, v4_345, v4_695 * v4_327)),
+            ),
+        );
+        let v4_710 = Self::__fma(
+            -(v4_628),
+            v4_365,
+            Self::__fma(
+                v4_671,
+                v4_367,
+                Self::__fma(v4_697, v4_358, Self::__fma(v4_695, v4_312, v4_702 * v4_353)),
+            ),
+        );
+        let v4_714 = Self::__fma(-(v4_s370), v4_671, -(v4_c370) * v4_628);
+        let v4_715 = v4_714 * v4_388;
+        let v4_718 = Self::__fma(v4_c370, v4_671, -(v4_s370) * v4_628);
+        let v4_720 = Self::__fma(v4_718, v4_394, Self::__fma(v4_667, v4_380, v4_715));
+        let v4_724 = Self::__fma(
+            v4_718,
+            v4_416,
+            Self::__fma(v4_714, v4_403, -(v4_667) * v4_407),
+        );
+        let v4_728 = Self::__fma(
+            -(v4_667),
+            v4_424,
+            Self::__fma(v4_718, v4_422, v4_714 * v4_427),
+        );
+        let v4_732 = Self::__fma(
+            -(v4_667),
+            v4_430,
+            Self::__fma(v4_714, v4_435, v4_718 * v4_432),
+        );
+        let v4_735 = Self::__fma(
+            -(v4_667),
+            v4_438,
+            Self::__fma(v4_718, v4_401, -v4_715),
+        );
+        let v4_738 = Self::__fma(v4_c370, v4_695, v4_s370 * v4_697);
+        let v4_744 = Self::__fma(v4_s370, v4_695, -(v4_c370) * v4_697);
+        let v4_745 = -v4_744;
+        let v4_748 = Self::__fma(
+            -(v4_667),
+            v4_446,
+            Self::__fma(
+                -(v4_702),
+                v4_415,
+                Self::__fma(v4_714, v4_338, Self::__fma(v4_745, v4_450, v4_738 * v4_460)),
+            ),
+        );
+        let v4_754 = Self::__fma(
+            -(v4_667),
+            v4_471,
+            Self::__fma(
+                -(v4_702),
+                v4_479,
+                Self::__fma(
+                    -(v4_718),
+                    v4_338,
+                    Self::__fma(v4_738, v4_434, v4_745 * v4_476),
+                ),
+            ),
+        );
+        let v4_757 = Self::__fma(-(v4_s482), v4_718, -(v4_c482) * v4_667);
+        let v4_758 = v4_757 * v4_510;
+        let v4_761 = Self::__fma(v4_c482, v4_718, -(v4_s482) * v4_667);
+        let v4_764 = Self::__fma(v4_761, v4_499, Self::__fma(v4_714, v4_492, v4_758));
+        let v4_768 = Self::__fma(
+            v4_761,
+            v4_520,
+            Self::__fma(v4_757, v4_524, -(v4_714) * v4_528),
+        );
+        let v4_772 = Self::__fma(
+            -(v4_714),
+            v4_531,
+            Self::__fma(v4_761, v4_537, v4_757 * v4_540),
+        );
+        let v4_776 = Self::__fma(
+            -(v4_714),
+            v4_545,
+            Self::__fma(v4_757, v4_548, v4_761 * v4_543),
+        );
+        let v4_779 = Self::__fma(
+            -(v4_714),
+            v4_552,
+            Self::__fma(v4_761, v4_522, -v4_758),
+        );
+        let v4_781 = Self::__fma((-0.088), v4_714, -v4_702);
+        let v4_783 = Self::__fma(
+            v4_c482,
+            v4_781,
+            Self::__fma(-(v4_s482), v4_738, (-0.107) * v4_761),
+        );
+        let v4_787 = Self::__fma(
+            v4_s482,
+            v4_781,
+            Self::__fma(v4_c482, v4_738, 0.107 * v4_757),
+        );
+        let v4_790 = Self::__fma((-0.088), v4_667, -v4_744);
+        let v4_793 = Self::__fma(
+            -(v4_714),
+            v4_570,
+            Self::__fma(
+                v4_757,
+                v4_580,
+                Self::__fma(
+                    -(v4_790),
+                    v4_519,
+                    Self::__fma(v4_783, v4_561, v4_787 * v4_576),
+                ),
+            ),
+        );
+        let v4_799 = Self::__fma(
+            -(v4_714),
+            v4_594,
+            Self::__fma(
+                v4_761,
+                v4_583,
+                Self::__fma(
+                    -(v4_790),
+                    v4_587,
+                    Self::__fma(v4_787, v4_547, v4_783 * v4_597),
+                ),
+            ),
+        );
+        let v4_800 = -(v4_52);
+        let v4_801 = v4_c138 * v4_150;
+        let v4_803 = Self::__fma(v4_s138, v4_165, v4_801);
+        let v4_806 = Self::__fma(v4_s138, v4_180, v4_c138 * v4_184);
+        let v4_809 = Self::__fma(v4_s138, v4_190, v4_c138 * v4_195);
+        let v4_812 = Self::__fma(v4_c138, v4_201, v4_s138 * v4_198);
+        let v4_814 = Self::__fma(v4_s138, v4_182, -v4_801);
+        let v4_816 = Self::__fma((-0.0825), v4_179, v4_c138 * v4_210);
+        let v4_818 = Self::__fma((-0.0825), v4_241, -(v4_s138) * v4_210);
+        let v4_819 = v4_c250 * v4_s138;
+        let v4_821 = v4_s250 * v4_s138;
+        let v4_822 = v4_821 * v4_276;
+        let v4_824 = Self::__fma(
+            v4_819,
+            v4_265,
+            Self::__fma(-(v4_c138), v4_278, -v4_822),
+        );
+        let v4_828 = Self::__fma(
+            -(v4_821),
+            v4_283,
+            Self::__fma(v4_819, v4_292, v4_c138 * v4_296),
+        );
+        let v4_832 = Self::__fma(
+            v4_c138,
+            v4_299,
+            Self::__fma(v4_819, v4_304, -(v4_821) * v4_307),
+        );
+        let v4_836 = Self::__fma(
+            v4_c138,
+            v4_315,
+            Self::__fma(-(v4_821), v4_313, v4_819 * v4_310),
+        );
+        let v4_839 = Self::__fma(v4_c138, v4_303, Self::__fma(v4_819, v4_281, v4_822));
+        let v4_841 = Self::__fma(0.0825, v4_c138, (-0.0825));
+        let v4_843 = Self::__fma(-(v4_s250), v4_841, (-0.384) * v4_821);
+        let v4_849 = Self::__fma(-(v4_c250), v4_841, (-0.384) * v4_819);
+        let v4_851 = Self::__fma(
+            v4_c138,
+            v4_338,
+            Self::__fma(-(v4_821), v4_342, Self::__fma(v4_849, v4_345, v4_843 * v4_327)),
+        );
+        let v4_856 = Self::__fma(
+            v4_c138,
+            v4_365,
+            Self::__fma(v4_819, v4_367, Self::__fma(v4_843, v4_312, v4_849 * v4_353)),
+        );
+        let v4_859 = Self::__fma(v4_c370, v4_819, v4_c138 * v4_s370);
+        let v4_863 = Self::__fma(-(v4_s370), v4_819, v4_c370 * v4_c138);
+        let v4_864 = v4_863 * v4_388;
+        let v4_866 = Self::__fma(v4_859, v4_394, Self::__fma(-(v4_821), v4_380, v4_864));
+        let v4_870 = Self::__fma(
+            v4_859,
+            v4_416,
+            Self::__fma(v4_863, v4_403, v4_821 * v4_407),
+        );
+        let v4_874 = Self::__fma(
+            v4_821,
+            v4_424,
+            Self::__fma(v4_859, v4_422, v4_863 * v4_427),
+        );
+        let v4_878 = Self::__fma(
+            v4_821,
+            v4_430,
+            Self::__fma(v4_863, v4_435, v4_859 * v4_432),
+        );
+        let v4_881 = Self::__fma(v4_821, v4_438, Self::__fma(v4_859, v4_401, -v4_864));
+        let v4_883 = v4_c370 * v4_843;
+        let v4_885 = v4_s370 * v4_843;
+        let v4_889 = Self::__fma(
+            v4_821,
+            v4_446,
+            Self::__fma(
+                -(v4_849),
+                v4_415,
+                Self::__fma(
+                    v4_863,
+                    v4_338,
+                    Self::__fma(-(v4_885), v4_450, v4_883 * v4_460),
+                ),
+            ),
+        );
+        let v4_895 = Self::__fma(
+            v4_821,
+            v4_471,
+            Self::__fma(
+                -(v4_849),
+                v4_479,
+                Self::__fma(
+                    -(v4_859),
+                    v4_338,
+                    Self::__fma(v4_883, v4_434, -(v4_885) * v4_476),
+                ),
+            ),
+        );
+        let v4_898 = Self::__fma(-(v4_s482), v4_859, v4_c482 * v4_821);
+        let v4_899 = v4_898 * v4_510;
+        let v4_902 = Self::__fma(v4_c482, v4_859, v4_s482 * v4_821);
+        let v4_905 = Self::__fma(v4_902, v4_499, Self::__fma(v4_863, v4_492, v4_899));
+        let v4_909 = Self::__fma(
+            v4_902,
+            v4_520,
+            Self::__fma(v4_898, v4_524, -(v4_863) * v4_528),
+        );
+        let v4_913 = Self::__fma(
+            -(v4_863),
+            v4_531,
+            Self::__fma(v4_902, v4_537, v4_898 * v4_540),
+        );
+        let v4_917 = Self::__fma(
+            -(v4_863),
+            v4_545,
+            Self::__fma(v4_898, v4_548, v4_902 * v4_543),
+        );
+        let v4_920 = Self::__fma(
+            -(v4_863),
+            v4_552,
+            Self::__fma(v4_902, v4_522, -v4_899),
+        );
+        let v4_922 = Self::__fma((-0.088), v4_863, -v4_849);
+        let v4_925 = Self::__fma(
+            v4_c482,
+            v4_922,
+            Self::__fma(-(v4_s482), v4_883, (-0.107) * v4_902),
+        );
+        let v4_929 = Self::__fma(
+            v4_s482,
+            v4_922,
+            Self::__fma(v4_c482, v4_883, 0.107 * v4_898),
+        );
+        let v4_933 = Self::__fma(0.088, v4_821, -v4_885);
+        let v4_935 = Self::__fma(
+            -(v4_863),
+            v4_570,
+            Self::__fma(
+                v4_898,
+                v4_580,
+                Self::__fma(
+                    -(v4_933),
+                    v4_519,
+                    Self::__fma(v4_925, v4_561, v4_929 * v4_576),
+                ),
+            ),
+        );
+        let v4_941 = Self::__fma(
+            -(v4_863),
+            v4_594,
+            Self::__fma(
+                v4_902,
+                v4_583,
+                Self::__fma(
+                    -(v4_933),
+                    v4_587,
+                    Self::__fma(v4_929, v4_547, v4_925 * v4_597),
+                ),
+            ),
+        );
+        let v4_942 = -(v4_156);
+        let v4_943 = v4_c250 * v4_276;
+        let v4_945 = Self::__fma(-(v4_s250), v4_265, -v4_943);
+        let v4_948 = Self::__fma(-(v4_s250), v4_292, -(v4_c250) * v4_283);
+        let v4_951 = Self::__fma(-(v4_s250), v4_304, -(v4_c250) * v4_307);
+        let v4_954 = Self::__fma(-(v4_c250), v4_313, -(v4_s250) * v4_310);
+        let v4_956 = Self::__fma(-(v4_s250), v4_281, v4_943);
+        let v4_958 = v4_s250 * v4_345;
+        let v4_959 = v4_c250 * v4_327;
+        let v4_960 = Self::__fma(
+            -(v4_c250),
+            v4_342,
+            Self::__fma(0.384, v4_958 - v4_959, (-0.0825) * v4_291),
+        );
+        let v4_961 = v4_c250 * v4_312;
+        let v4_963 = v4_s250 * v4_353;
+        let v4_964 = Self::__fma(
+            -(v4_s250),
+            v4_367,
+            Self::__fma((-0.0825), v4_358, 0.384 * (v4_963 - v4_961)),
+        );
+        let v4_965 = v4_s250 * v4_c370;
+        let v4_967 = v4_s250 * v4_s370;
+        let v4_968 = v4_967 * v4_388;
+        let v4_970 = Self::__fma(
+            -(v4_965),
+            v4_394,
+            Self::__fma(-(v4_c250), v4_380, v4_968),
+        );
+        let v4_974 = Self::__fma(
+            -(v4_965),
+            v4_416,
+            Self::__fma(v4_967, v4_403, v4_c250 * v4_407),
+        );
+        let v4_978 = Self::__fma(
+            v4_c250,
+            v4_424,
+            Self::__fma(-(v4_965), v4_422, v4_967 * v4_427),
+        );
+        let v4_982 = Self::__fma(
+            v4_c250,
+            v4_430,
+            Self::__fma(v4_967, v4_435, -(v4_965) * v4_432),
+        );
+        let v4_985 = Self::__fma(
+            v4_c250,
+            v4_438,
+            Self::__fma(-(v4_965), v4_401, -v4_968),
+        );
+        let v4_986 = v4_c250 * v4_s370;
+        let v4_987 = Self::__fma(0.384, v4_986, (-0.0825) * v4_c370);
+        let v4_989 = v4_c370 * v4_c250;
+        let v4_990 = Self::__fma((-0.384), v4_989, (-0.0825) * v4_s370);
+        let v4_993 = v4_s250 * v4_415;
+        let v4_995 = Self::__fma(
+            v4_c250,
+            v4_446,
+            Self::__fma(
+                (-0.384),
+                v4_993,
+                Self::__fma(v4_967, v4_338, Self::__fma(v4_987, v4_450, v4_990 * v4_460)),
+            ),
+        );
+        let v4_996 = v4_s250 * v4_479;
+        let v4_1001 = Self::__fma(
+            (-0.384),
+            v4_996,
+            Self::__fma(
+                v4_c250,
+                v4_471,
+                Self::__fma(v4_965, v4_338, Self::__fma(v4_990, v4_434, v4_987 * v4_476)),
+            ),
+        );
+        let v4_1004 = Self::__fma(-(v4_c482), v4_965, v4_c250 * v4_s482);
+        let v4_1009 = Self::__fma(v4_s482, v4_965, v4_c250 * v4_c482);
+        let v4_1010 = v4_1009 * v4_510;
+        let v4_1011 = Self::__fma(v4_1004, v4_499, Self::__fma(v4_967, v4_492, v4_1010));
+        let v4_1015 = Self::__fma(
+            v4_1004,
+            v4_520,
+            Self::__fma(v4_1009, v4_524, -(v4_967) * v4_528),
+        );
+        let v4_1019 = Self::__fma(
+            -(v4_967),
+            v4_531,
+            Self::__fma(v4_1004, v4_537, v4_1009 * v4_540),
+        );
+        let v4_1023 = Self::__fma(
+            -(v4_967),
+            v4_545,
+            Self::__fma(v4_1009, v4_548, v4_1004 * v4_543),
+        );
+        let v4_1026 = Self::__fma(
+            -(v4_967),
+            v4_552,
+            Self::__fma(v4_1004, v4_522, -v4_1010),
+        );
+        let v4_1027 = Self::__fma(
+            0.384,
+            v4_986,
+            Self::__fma(0.088, v4_c250, (-0.0825) * v4_c370),
+        );
+        let v4_1031 = Self::__fma((-0.088), v4_967, (-0.384) * v4_s250);
+        let v4_1034 = Self::__fma(
+            0.107,
+            v4_1009,
+            Self::__fma(v4_c482, v4_990, v4_s482 * v4_1031),
+        );
+        let v4_1038 = Self::__fma(
+            (-0.107),
+            v4_1004,
+            Self::__fma(-(v4_s482), v4_990, v4_c482 * v4_1031),
+        );
+        let v4_1041 = Self::__fma(
+            -(v4_967),
+            v4_570,
+            Self::__fma(
+                v4_1009,
+                v4_580,
+                Self::__fma(
+                    -(v4_1027),
+                    v4_519,
+                    Self::__fma(v4_1038, v4_561, v4_1034 * v4_576),
+                ),
+            ),
+        );
+        let v4_1047 = Self::__fma(
+            -(v4_967),
+            v4_594,
+            Self::__fma(
+                v4_1004,
+                v4_583,
+                Self::__fma(
+                    -(v4_1027),
+                    v4_587,
+                    Self::__fma(v4_1034, v4_547, v4_1038 * v4_597),
+                ),
+            ),
+        );
+        let v4_1048 = -(v4_278);
+        let v4_1050 = v4_c370 * v4_388;
+        let v4_1051 = Self::__fma(v4_s370, v4_394, v4_1050);
+        let v4_1054 = Self::__fma(v4_s370, v4_416, v4_c370 * v4_403);
+        let v4_1057 = Self::__fma(v4_s370, v4_422, v4_c370 * v4_427);
+        let v4_1060 = Self::__fma(v4_c370, v4_435, v4_s370 * v4_432);
+        let v4_1062 = Self::__fma(v4_s370, v4_401, -v4_1050);
+        let v4_1063 = v4_c370 * v4_338;
+        let v4_1064 = -(v4_s370 * v4_338);
+        let v4_1065 = v4_c482 * v4_s370;
+        let v4_1068 = v4_s482 * v4_s370;
+        let v4_1069 = v4_1068 * v4_510;
+        let v4_1070 = Self::__fma(
+            v4_1065,
+            v4_499,
+            Self::__fma(v4_c370, v4_492, -v4_1069),
+        );
+        let v4_1074 = Self::__fma(
+            v4_1065,
+            v4_520,
+            Self::__fma(-(v4_1068), v4_524, -(v4_c370) * v4_528),
+        );
+        let v4_1078 = Self::__fma(
+            -(v4_c370),
+            v4_531,
+            Self::__fma(v4_1065, v4_537, -(v4_1068) * v4_540),
+        );
+        let v4_1082 = Self::__fma(
+            -(v4_c370),
+            v4_545,
+            Self::__fma(-(v4_1068), v4_548, v4_1065 * v4_543),
+        );
+        let v4_1085 = Self::__fma(
+            -(v4_c370),
+            v4_552,
+            Self::__fma(v4_1065, v4_522, v4_1069),
+        );
+        let v4_1087 = v4_c370 * v4_s482;
+        let v4_1089 = Self::__fma((-0.107), v4_1068, (-0.088) * v4_1087);
+        let v4_1093 = v4_c370 * v4_c482;
+        let v4_1094 = Self::__fma((-0.088), v4_1093, (-0.107) * v4_1065);
+        let v4_1096 = Self::__fma(
+            -(v4_c370),
+            v4_570,
+            Self::__fma(
+                -(v4_1068),
+                v4_580,
+                Self::__fma(v4_1094, v4_561, v4_1089 * v4_576),
+            ),
+        );
+        let v4_1101 = Self::__fma(
+            -(v4_c370),
+            v4_594,
+            Self::__fma(v4_1065, v4_583, Self::__fma(v4_1089, v4_547, v4_1094 * v4_597)),
+        );
+        let v4_1102 = -(v4_380);
+        let v4_1103 = v4_c482 * v4_510;
+        let v4_1105 = Self::__fma(v4_s482, v4_499, v4_1103);
+        let v4_1108 = Self::__fma(v4_s482, v4_520, v4_c482 * v4_524);
+        let v4_1111 = Self::__fma(v4_s482, v4_537, v4_c482 * v4_540);
+        let v4_1114 = Self::__fma(v4_c482, v4_548, v4_s482 * v4_543);
+        let v4_1116 = Self::__fma(v4_s482, v4_522, -v4_1103);
+        let v4_1117 = v4_s482 * v4_561;
+        let v4_1119 = v4_c482 * v4_576;
+        let v4_1120 = Self::__fma(
+            v4_c482,
+            v4_580,
+            Self::__fma(0.107, v4_1119 - v4_1117, (-0.088) * v4_519),
+        );
+        let v4_1122 = v4_s482 * v4_597;
+        let v4_1123 = v4_c482 * v4_547;
+        let v4_1124 = Self::__fma(
+            v4_s482,
+            v4_583,
+            Self::__fma(
+                (-0.088),
+                v4_587,
+                Self::__fma(0.107, v4_1123, (-0.107) * v4_1122),
+            ),
+        );
+        let v4_1125 = -(v4_492);
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 43>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 1)] = v4_16;
-            m[(0, 2)] = v4_25;
-            m[(0, 3)] = v4_37;
-            m[(0, 4)] = v4_44;
-            m[(0, 8)] = v4_74;
-            m[(0, 9)] = v4_94;
-            m[(0, 10)] = v4_109;
-            m[(0, 11)] = v4_120;
-            m[(0, 12)] = v4_127;
-            m[(0, 13)] = v4_144;
-            m[(0, 14)] = v4_160;
-            m[(0, 15)] = v4_194;
-            m[(0, 16)] = v4_221;
-            m[(0, 17)] = v4_241;
-            m[(0, 18)] = v4_258;
-            m[(0, 19)] = v4_270;
-            m[(0, 20)] = v4_301;
-            m[(0, 21)] = v4_327;
-            m[(0, 22)] = v4_367;
-            m[(0, 23)] = v4_400;
-            m[(0, 24)] = v4_426;
-            m[(0, 25)] = v4_449;
-            m[(0, 26)] = v4_467;
-            m[(0, 27)] = v4_515;
-            m[(0, 28)] = v4_559;
-            m[(0, 29)] = v4_605;
-            m[(0, 30)] = v4_644;
-            m[(0, 31)] = v4_676;
-            m[(0, 32)] = v4_705;
-            m[(0, 33)] = v4_729;
-            m[(0, 34)] = v4_787;
-            m[(0, 35)] = v4_839;
-            m[(0, 36)] = v4_891;
-            m[(0, 37)] = v4_936;
-            m[(0, 38)] = v4_975;
-            m[(0, 39)] = v4_1010;
-            m[(0, 40)] = v4_1040;
-            m[(0, 41)] = v4_1112;
-            m[(0, 42)] = v4_1181;
-            m[(1, 1)] = v4_1182;
-            m[(1, 2)] = v4_1183;
-            m[(1, 3)] = v4_1184;
-            m[(1, 4)] = v4_1185;
+            m[(0, 1)] = v4_14;
+            m[(0, 2)] = v4_22;
+            m[(0, 3)] = v4_32;
+            m[(0, 4)] = v4_38;
+            m[(0, 8)] = v4_67;
+            m[(0, 9)] = v4_84;
+            m[(0, 10)] = v4_96;
+            m[(0, 11)] = v4_104;
+            m[(0, 12)] = v4_108;
+            m[(0, 13)] = v4_123;
+            m[(0, 14)] = v4_137;
+            m[(0, 15)] = v4_168;
+            m[(0, 16)] = v4_186;
+            m[(0, 17)] = v4_197;
+            m[(0, 18)] = v4_205;
+            m[(0, 19)] = v4_209;
+            m[(0, 20)] = v4_233;
+            m[(0, 21)] = v4_249;
+            m[(0, 22)] = v4_280;
+            m[(0, 23)] = v4_298;
+            m[(0, 24)] = v4_309;
+            m[(0, 25)] = v4_317;
+            m[(0, 26)] = v4_321;
+            m[(0, 27)] = v4_350;
+            m[(0, 28)] = v4_369;
+            m[(0, 29)] = v4_400;
+            m[(0, 30)] = v4_418;
+            m[(0, 31)] = v4_429;
+            m[(0, 32)] = v4_437;
+            m[(0, 33)] = v4_441;
+            m[(0, 34)] = v4_465;
+            m[(0, 35)] = v4_481;
+            m[(0, 36)] = v4_512;
+            m[(0, 37)] = v4_530;
+            m[(0, 38)] = v4_542;
+            m[(0, 39)] = v4_550;
+            m[(0, 40)] = v4_554;
+            m[(0, 41)] = v4_582;
+            m[(0, 42)] = v4_599;
+            m[(1, 1)] = v4_600;
+            m[(1, 2)] = v4_601;
+            m[(1, 3)] = v4_602;
+            m[(1, 4)] = v4_603;
             m[(1, 5)] = qdd[1];
-            m[(1, 6)] = v4_1186;
-            m[(1, 7)] = v4_1187;
-            m[(1, 8)] = v4_1190;
-            m[(1, 9)] = v4_1193;
-            m[(1, 10)] = v4_1196;
-            m[(1, 11)] = v4_1199;
-            m[(1, 12)] = v4_1201;
-            m[(1, 13)] = v4_1204;
-            m[(1, 14)] = v4_1207;
-            m[(1, 15)] = v4_1210;
-            m[(1, 16)] = v4_1213;
-            m[(1, 17)] = v4_1216;
-            m[(1, 18)] = v4_1219;
-            m[(1, 19)] = v4_1222;
-            m[(1, 20)] = v4_1225;
-            m[(1, 21)] = v4_1228;
-            m[(1, 22)] = v4_1231;
-            m[(1, 23)] = v4_1234;
-            m[(1, 24)] = v4_1237;
-            m[(1, 25)] = v4_1240;
-            m[(1, 26)] = v4_1243;
-            m[(1, 27)] = v4_1246;
-            m[(1, 28)] = v4_1249;
-            m[(1, 29)] = v4_1252;
-            m[(1, 30)] = v4_1255;
-            m[(1, 31)] = v4_1258;
-            m[(1, 32)] = v4_1261;
-            m[(1, 33)] = v4_1264;
-            m[(1, 34)] = v4_1267;
-            m[(1, 35)] = v4_1270;
-            m[(1, 36)] = v4_1273;
-            m[(1, 37)] = v4_1276;
-            m[(1, 38)] = v4_1279;
-            m[(1, 39)] = v4_1282;
-            m[(1, 40)] = v4_1285;
-            m[(1, 41)] = v4_1288;
-            m[(1, 42)] = v4_1291;
-            m[(2, 8)] = v4_1292;
-            m[(2, 9)] = v4_91;
-            m[(2, 10)] = v4_106;
-            m[(2, 11)] = v4_117;
-            m[(2, 12)] = v4_124;
-            m[(2, 13)] = v4_141;
-            m[(2, 14)] = v4_157;
-            m[(2, 15)] = v4_183;
-            m[(2, 16)] = v4_218;
-            m[(2, 17)] = v4_230;
-            m[(2, 18)] = v4_247;
-            m[(2, 19)] = v4_267;
-            m[(2, 20)] = v4_274;
-            m[(2, 21)] = v4_324;
-            m[(2, 22)] = v4_364;
-            m[(2, 23)] = v4_387;
-            m[(2, 24)] = v4_423;
-            m[(2, 25)] = v4_436;
-            m[(2, 26)] = v4_455;
-            m[(2, 27)] = v4_491;
-            m[(2, 28)] = v4_556;
-            m[(2, 29)] = v4_592;
-            m[(2, 30)] = v4_641;
-            m[(2, 31)] = v4_673;
-            m[(2, 32)] = v4_702;
-            m[(2, 33)] = v4_716;
-            m[(2, 34)] = v4_784;
-            m[(2, 35)] = v4_812;
-            m[(2, 36)] = v4_878;
-            m[(2, 37)] = v4_933;
-            m[(2, 38)] = v4_962;
-            m[(2, 39)] = v4_1007;
-            m[(2, 40)] = v4_1027;
-            m[(2, 41)] = v4_1085;
-            m[(2, 42)] = v4_1178;
-            m[(3, 15)] = v4_1293;
-            m[(3, 16)] = v4_197;
-            m[(3, 17)] = v4_236;
-            m[(3, 18)] = v4_253;
-            m[(3, 19)] = v4_259;
-            m[(3, 20)] = v4_283;
-            m[(3, 21)] = v4_315;
-            m[(3, 22)] = v4_1294;
-            m[(3, 23)] = v4_1295;
-            m[(3, 24)] = v4_1296;
-            m[(3, 25)] = v4_1297;
-            m[(3, 26)] = v4_1298;
-            m[(3, 27)] = v4_505;
-            m[(3, 28)] = v4_526;
-            m[(3, 29)] = v4_1299;
-            m[(3, 30)] = v4_1300;
-            m[(3, 31)] = v4_1301;
-            m[(3, 32)] = v4_1302;
-            m[(3, 33)] = v4_1303;
-            m[(3, 34)] = v4_765;
-            m[(3, 35)] = v4_820;
-            m[(3, 36)] = v4_1304;
-            m[(3, 37)] = v4_1305;
-            m[(3, 38)] = v4_1306;
-            m[(3, 39)] = v4_1307;
-            m[(3, 40)] = v4_1308;
-            m[(3, 41)] = v4_1099;
-            m[(3, 42)] = v4_1171;
-            m[(4, 22)] = v4_1309;
-            m[(4, 23)] = v4_385;
-            m[(4, 24)] = v4_415;
-            m[(4, 25)] = v4_427;
-            m[(4, 26)] = v4_403;
-            m[(4, 27)] = v4_751;
-            m[(4, 28)] = v4_1310;
-            m[(4, 29)] = v4_590;
-            m[(4, 30)] = v4_629;
-            m[(4, 31)] = v4_665;
-            m[(4, 32)] = v4_690;
-            m[(4, 33)] = v4_707;
-            m[(4, 34)] = v4_771;
-            m[(4, 35)] = v4_1311;
-            m[(4, 36)] = v4_876;
-            m[(4, 37)] = v4_925;
-            m[(4, 38)] = v4_950;
-            m[(4, 39)] = v4_985;
-            m[(4, 40)] = v4_1025;
-            m[(4, 41)] = v4_1082;
-            m[(4, 42)] = v4_1151;
-            m[(5, 29)] = v4_1314;
-            m[(5, 30)] = v4_623;
-            m[(5, 31)] = v4_645;
-            m[(5, 32)] = v4_684;
-            m[(5, 33)] = v4_709;
-            m[(5, 34)] = v4_761;
-            m[(5, 35)] = v4_807;
-            m[(5, 36)] = v4_862;
-            m[(5, 37)] = v4_915;
-            m[(5, 38)] = v4_958;
-            m[(5, 39)] = v4_993;
-            m[(5, 40)] = v4_1012;
-            m[(5, 41)] = v4_1052;
-            m[(5, 42)] = v4_1127;
-            m[(6, 36)] = v4_1315;
-            m[(6, 37)] = v4_909;
-            m[(6, 38)] = v4_937;
-            m[(6, 39)] = v4_983;
-            m[(6, 40)] = v4_1017;
-            m[(6, 41)] = v4_1070;
-            m[(6, 42)] = v4_1139;
+            m[(1, 6)] = v4_604;
+            m[(1, 7)] = v4_605;
+            m[(1, 8)] = v4_608;
+            m[(1, 9)] = v4_611;
+            m[(1, 10)] = v4_614;
+            m[(1, 11)] = v4_617;
+            m[(1, 12)] = v4_619;
+            m[(1, 13)] = v4_623;
+            m[(1, 14)] = v4_627;
+            m[(1, 15)] = v4_633;
+            m[(1, 16)] = v4_637;
+            m[(1, 17)] = v4_641;
+            m[(1, 18)] = v4_645;
+            m[(1, 19)] = v4_648;
+            m[(1, 20)] = v4_658;
+            m[(1, 21)] = v4_664;
+            m[(1, 22)] = v4_674;
+            m[(1, 23)] = v4_678;
+            m[(1, 24)] = v4_682;
+            m[(1, 25)] = v4_686;
+            m[(1, 26)] = v4_689;
+            m[(1, 27)] = v4_704;
+            m[(1, 28)] = v4_710;
+            m[(1, 29)] = v4_720;
+            m[(1, 30)] = v4_724;
+            m[(1, 31)] = v4_728;
+            m[(1, 32)] = v4_732;
+            m[(1, 33)] = v4_735;
+            m[(1, 34)] = v4_748;
+            m[(1, 35)] = v4_754;
+            m[(1, 36)] = v4_764;
+            m[(1, 37)] = v4_768;
+            m[(1, 38)] = v4_772;
+            m[(1, 39)] = v4_776;
+            m[(1, 40)] = v4_779;
+            m[(1, 41)] = v4_793;
+            m[(1, 42)] = v4_799;
+            m[(2, 8)] = v4_800;
+            m[(2, 9)] = v4_82;
+            m[(2, 10)] = v4_94;
+            m[(2, 11)] = v4_99;
+            m[(2, 12)] = v4_106;
+            m[(2, 13)] = v4_121;
+            m[(2, 14)] = v4_129;
+            m[(2, 15)] = v4_803;
+            m[(2, 16)] = v4_806;
+            m[(2, 17)] = v4_809;
+            m[(2, 18)] = v4_812;
+            m[(2, 19)] = v4_814;
+            m[(2, 20)] = v4_816;
+            m[(2, 21)] = v4_818;
+            m[(2, 22)] = v4_824;
+            m[(2, 23)] = v4_828;
+            m[(2, 24)] = v4_832;
+            m[(2, 25)] = v4_836;
+            m[(2, 26)] = v4_839;
+            m[(2, 27)] = v4_851;
+            m[(2, 28)] = v4_856;
+            m[(2, 29)] = v4_866;
+            m[(2, 30)] = v4_870;
+            m[(2, 31)] = v4_874;
+            m[(2, 32)] = v4_878;
+            m[(2, 33)] = v4_881;
+            m[(2, 34)] = v4_889;
+            m[(2, 35)] = v4_895;
+            m[(2, 36)] = v4_905;
+            m[(2, 37)] = v4_909;
+            m[(2, 38)] = v4_913;
+            m[(2, 39)] = v4_917;
+            m[(2, 40)] = v4_920;
+            m[(2, 41)] = v4_935;
+            m[(2, 42)] = v4_941;
+            m[(3, 15)] = v4_942;
+            m[(3, 16)] = v4_171;
+            m[(3, 17)] = v4_192;
+            m[(3, 18)] = v4_203;
+            m[(3, 19)] = v4_207;
+            m[(3, 20)] = v4_230;
+            m[(3, 21)] = v4_247;
+            m[(3, 22)] = v4_945;
+            m[(3, 23)] = v4_948;
+            m[(3, 24)] = v4_951;
+            m[(3, 25)] = v4_954;
+            m[(3, 26)] = v4_956;
+            m[(3, 27)] = v4_960;
+            m[(3, 28)] = v4_964;
+            m[(3, 29)] = v4_970;
+            m[(3, 30)] = v4_974;
+            m[(3, 31)] = v4_978;
+            m[(3, 32)] = v4_982;
+            m[(3, 33)] = v4_985;
+            m[(3, 34)] = v4_995;
+            m[(3, 35)] = v4_1001;
+            m[(3, 36)] = v4_1011;
+            m[(3, 37)] = v4_1015;
+            m[(3, 38)] = v4_1019;
+            m[(3, 39)] = v4_1023;
+            m[(3, 40)] = v4_1026;
+            m[(3, 41)] = v4_1041;
+            m[(3, 42)] = v4_1047;
+            m[(4, 22)] = v4_1048;
+            m[(4, 23)] = v4_296;
+            m[(4, 24)] = v4_299;
+            m[(4, 25)] = v4_315;
+            m[(4, 26)] = v4_303;
+            m[(4, 27)] = v4_338;
+            m[(4, 28)] = v4_365;
+            m[(4, 29)] = v4_1051;
+            m[(4, 30)] = v4_1054;
+            m[(4, 31)] = v4_1057;
+            m[(4, 32)] = v4_1060;
+            m[(4, 33)] = v4_1062;
+            m[(4, 34)] = v4_1063;
+            m[(4, 35)] = v4_1064;
+            m[(4, 36)] = v4_1070;
+            m[(4, 37)] = v4_1074;
+            m[(4, 38)] = v4_1078;
+            m[(4, 39)] = v4_1082;
+            m[(4, 40)] = v4_1085;
+            m[(4, 41)] = v4_1096;
+            m[(4, 42)] = v4_1101;
+            m[(5, 29)] = v4_1102;
+            m[(5, 30)] = v4_407;
+            m[(5, 31)] = v4_424;
+            m[(5, 32)] = v4_430;
+            m[(5, 33)] = v4_438;
+            m[(5, 34)] = v4_446;
+            m[(5, 35)] = v4_471;
+            m[(5, 36)] = v4_1105;
+            m[(5, 37)] = v4_1108;
+            m[(5, 38)] = v4_1111;
+            m[(5, 39)] = v4_1114;
+            m[(5, 40)] = v4_1116;
+            m[(5, 41)] = v4_1120;
+            m[(5, 42)] = v4_1124;
+            m[(6, 36)] = v4_1125;
+            m[(6, 37)] = v4_528;
+            m[(6, 38)] = v4_531;
+            m[(6, 39)] = v4_545;
+            m[(6, 40)] = v4_552;
+            m[(6, 41)] = v4_570;
+            m[(6, 42)] = v4_594;
             m
         }
     }
@@ -9901,7 +10262,7 @@ impl Panda {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1731 multiplications, 1072 additions, 6 trigonometric calls.
+    /// Operations: 1430 multiplications, 1036 additions, 6 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -9911,20 +10272,20 @@ impl Panda {
         qdd_r: &::nalgebra::SVector<f64, 7>,
     ) -> ::nalgebra::SMatrix<f64, 7, 43> {
         let v11_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5], q[6]]);
-        let ([v11_s1, v11_s42, _, _], [v11_c1, v11_c42, _, _]) = Self::__sin_cos4_in(
+        let ([v11_s1, v11_s44, _, _], [v11_c1, v11_c44, _, _]) = Self::__sin_cos4_in(
             [q[1], q[2], 0.0, 0.0],
             v11_within,
         );
         let (
-            [v11_s224,
-            v11_s504,
-            v11_s904,
-            v11_s1415,
+            [v11_s236,
+            v11_s457,
+            v11_s687,
+            v11_s908,
             ],
-            [v11_c224,
-            v11_c504,
-            v11_c904,
-            v11_c1415,
+            [v11_c236,
+            v11_c457,
+            v11_c687,
+            v11_c908,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v11_within);
         let v11_7 = qd[1] * qd_r[0];
@@ -9934,10 +10295,10 @@ impl Panda {
         let v11_15 = Self::__fma(v11_c1, v11_13, v11_c1 * v11_8);
         let v11_16 = Self::__fma(qdd_r[0] * v11_s1, v11_s1, v11_15);
         let v11_21 = qdd_r[0] * v11_c1;
-        let v11_22 = v11_s1 * v11_21;
-        let v11_23 = Self::__fma(
-            2.0,
-            v11_22,
+        let v11_23 = 2.0 * v11_s1;
+        let v11_25 = Self::__fma(
+            v11_23,
+            v11_21,
             Self::__fma(
                 -(v11_7 * v11_s1),
                 v11_s1,
@@ -9948,2093 +10309,3058 @@ impl Panda {
                 ),
             ),
         );
-        let v11_24 = qd_r[1] * qd[1];
-        let v11_25 = qd[0] * qd_r[0];
-        let v11_26 = v11_25 * v11_s1 * v11_s1;
-        let v11_28 = Self::__fma((-2.0), v11_26, 2.0 * v11_24);
-        let v11_29 = v11_c1 * v11_28;
-        let v11_33 = Self::__fma(
-            (-0.5),
-            v11_29,
-            Self::__fma(-(v11_c1), v11_26, -(qdd_r[1]) * v11_s1),
+        let v11_26 = qd_r[1] * qd[1];
+        let v11_27 = qd[0] * qd_r[0];
+        let v11_28 = v11_27 * v11_s1 * v11_s1;
+        let v11_30 = v11_28 - v11_26;
+        let v11_35 = Self::__fma(
+            v11_c1,
+            v11_30,
+            Self::__fma(-(v11_c1), v11_28, -(qdd_r[1]) * v11_s1),
         );
-        let v11_35 = v11_25 * v11_s1;
-        let v11_37 = v11_25 * v11_c1 * v11_c1;
-        let v11_38 = Self::__fma(2.0, v11_37, (-2.0) * v11_24);
-        let v11_39 = v11_s1 * v11_38;
-        let v11_40 = Self::__fma(
-            (-0.5),
-            v11_39,
-            Self::__fma(v11_c1 * v11_c1, v11_35, -(qdd_r[1]) * v11_c1),
+        let v11_37 = v11_27 * v11_s1;
+        let v11_39 = v11_27 * v11_c1 * v11_c1;
+        let v11_40 = v11_26 - v11_39;
+        let v11_42 = Self::__fma(
+            v11_s1,
+            v11_40,
+            Self::__fma(v11_c1 * v11_c1, v11_37, -(qdd_r[1]) * v11_c1),
         );
-        let v11_44 = v11_c42 * v11_s1;
-        let v11_48 = Self::__fma(qdd_r[0], v11_44, -(qdd_r[1]) * v11_s42);
-        let v11_49 = -v11_48;
-        let v11_53 = v11_s42 * v11_s1;
-        let v11_55 = Self::__fma(qd[0], v11_53, qd[1] * v11_c42);
-        let v11_60 = Self::__fma(qd_r[0], v11_53, qd_r[1] * v11_c42);
-        let v11_64 = v11_c1 * v11_c42;
-        let v11_67 = Self::__fma(v11_12, v11_64, v11_7 * v11_64);
-        let v11_68 = Self::__fma(qd[2], v11_60, -v11_67);
-        let v11_69 = Self::__fma(qd_r[2], v11_55, v11_68);
-        let v11_74 = Self::__fma(-(qd[0]), v11_44, qd[1] * v11_s42);
-        let v11_76 = Self::__fma(qd_r[0], v11_c1, qd_r[2]);
-        let v11_78 = v11_76 * v11_74;
-        let v11_81 = Self::__fma(qd[0], v11_c1, qd[2]);
-        let v11_85 = Self::__fma(-(qd_r[0]), v11_44, qd_r[1] * v11_s42);
-        let v11_86 = v11_81 * v11_85;
-        let v11_88 = Self::__fma(v11_s42, v11_86, v11_s42 * v11_78);
-        let v11_89 = Self::__fma(v11_c42, v11_69, -v11_88);
-        let v11_90 = v11_s1 * v11_89;
-        let v11_91 = v11_74 * v11_60;
-        let v11_92 = v11_c1 * v11_91;
-        let v11_93 = v11_55 * v11_85;
-        let v11_94 = v11_c1 * v11_93;
-        let v11_95 = Self::__fma(
-            (-0.5),
-            v11_90,
-            Self::__fma((-0.5), v11_94, Self::__fma((-0.5), v11_92, -(v11_44) * v11_49)),
-        );
-        let v11_96 = v11_76 * v11_55;
-        let v11_98 = v11_81 * v11_60;
-        let v11_100 = v11_96 + v11_98;
-        let v11_101 = v11_100 + v11_69;
-        let v11_105 = v11_c1 * v11_s42;
-        let v11_108 = Self::__fma(v11_12, v11_105, v11_7 * v11_105);
-        let v11_109 = Self::__fma(qd_r[2], v11_74, -v11_108);
-        let v11_110 = Self::__fma(qd[2], v11_85, v11_109);
-        let v11_113 = v11_86 + v11_78;
-        let v11_114 = v11_113 + v11_110;
-        let v11_115 = -v11_114;
-        let v11_117 = Self::__fma(v11_c42, v11_115, -(v11_s42) * v11_101);
-        let v11_118 = v11_s1 * v11_117;
-        let v11_119 = v11_s42 * v11_49;
-        let v11_122 = Self::__fma(qdd_r[0], v11_53, qdd_r[1] * v11_c42);
-        let v11_125 = Self::__fma(v11_c42, v11_122, -v11_119);
-        let v11_127 = v11_85 * v11_74;
-        let v11_128 = v11_60 * v11_55;
-        let v11_129 = v11_127 - v11_128;
-        let v11_130 = 2.0 * v11_129;
-        let v11_131 = v11_c1 * v11_130;
-        let v11_132 = Self::__fma(
-            (-0.5),
-            v11_118,
-            Self::__fma(0.5, v11_131, -(v11_s1) * v11_125),
-        );
-        let v11_133 = v11_81 * v11_76;
-        let v11_134 = Self::__fma((-2.0), v11_127, 2.0 * v11_133);
-        let v11_138 = v11_13 + v11_8;
-        let v11_141 = v11_93 + v11_91;
-        let v11_142 = v11_138 - v11_141;
-        let v11_143 = -v11_142;
-        let v11_145 = Self::__fma(v11_c42, v11_143, -(v11_s42) * v11_134);
-        let v11_146 = v11_s1 * v11_145;
-        let v11_150 = qdd_r[2] + v11_21;
-        let v11_153 = Self::__fma(-(v11_c1), v11_49, v11_44 * v11_150);
-        let v11_154 = v11_69 - v11_100;
-        let v11_156 = v11_c1 * v11_154;
-        let v11_157 = Self::__fma(0.5, v11_156 - v11_146, -v11_153);
-        let v11_160 = Self::__fma(-(v11_c1), v11_122, -(v11_53) * v11_150);
-        let v11_161 = v11_138 + v11_141;
-        let v11_162 = -v11_161;
-        let v11_164 = v11_128 - v11_133;
-        let v11_165 = 2.0 * v11_164;
-        let v11_167 = Self::__fma(v11_c42, v11_165, -(v11_s42) * v11_162);
-        let v11_168 = v11_s1 * v11_167;
-        let v11_169 = v11_110 - v11_113;
-        let v11_170 = -v11_169;
-        let v11_171 = v11_c1 * v11_170;
-        let v11_172 = Self::__fma(0.5, v11_171 - v11_168, -v11_160);
-        let v11_176 = Self::__fma(v11_c42, v11_96, Self::__fma(v11_c42, v11_98, v11_88));
-        let v11_177 = v11_s1 * v11_176;
-        let v11_178 = Self::__fma(
-            (-0.5),
-            v11_177,
-            Self::__fma((-0.5), v11_15, v11_c1 * v11_150),
-        );
-        let v11_179 = v11_c42 * v11_150;
-        let v11_181 = Self::__fma((-0.316), v11_179, 9.81 * v11_105);
-        let v11_184 = Self::__fma((-0.316), v11_49, 9.81 * v11_53);
-        let v11_186 = Self::__fma(-(v11_c1), v11_184, v11_s1 * v11_181);
-        let v11_187 = (-0.316) * v11_154;
-        let v11_188 = v11_c1 * v11_187;
-        let v11_189 = -v11_55;
-        let v11_191 = -v11_60;
-        let v11_193 = Self::__fma(
-            -(v11_74),
-            v11_191,
-            Self::__fma(-(v11_85), v11_189, -v11_138),
-        );
-        let v11_194 = v11_c42 * v11_193;
-        let v11_195 = v11_60 * v11_189;
-        let v11_196 = v11_55 * v11_191;
-        let v11_197 = Self::__fma(0.632, v11_127 + v11_164, 0.316 * (v11_195 + v11_196));
-        let v11_199 = Self::__fma(-(v11_s42), v11_197, (-0.316) * v11_194);
-        let v11_200 = v11_s1 * v11_199;
-        let v11_201 = Self::__fma(0.5, v11_188 - v11_200, -v11_186);
-        let v11_203 = -v11_150;
-        let v11_204 = v11_s42 * v11_203;
-        let v11_205 = Self::__fma((-0.316), v11_204, 9.81 * v11_64);
-        let v11_208 = Self::__fma((-0.316), v11_122, 9.81 * v11_44);
-        let v11_210 = Self::__fma(v11_s1, v11_205, -(v11_c1) * v11_208);
-        let v11_211 = 0.316 * v11_169;
-        let v11_212 = v11_c1 * v11_211;
-        let v11_214 = v11_s42 * v11_161;
-        let v11_215 = -v11_81;
-        let v11_216 = v11_76 * v11_215;
-        let v11_217 = -v11_76;
-        let v11_218 = v11_81 * v11_217;
-        let v11_219 = Self::__fma((-0.632), v11_128, (-0.316) * (v11_216 + v11_218));
-        let v11_221 = Self::__fma(v11_c42, v11_219, (-0.316) * v11_214);
-        let v11_222 = v11_s1 * v11_221;
-        let v11_223 = Self::__fma(0.5, v11_212 - v11_222, -v11_210);
-        let v11_229 = Self::__fma(v11_c224, v11_74, v11_s224 * v11_81);
-        let v11_232 = Self::__fma(-(v11_s224), v11_85, v11_c224 * v11_76);
-        let v11_234 = v11_229 * v11_232;
-        let v11_238 = Self::__fma(-(v11_s224), v11_74, v11_c224 * v11_81);
-        let v11_242 = Self::__fma(v11_c224, v11_85, v11_s224 * v11_76);
-        let v11_243 = v11_238 * v11_242;
-        let v11_252 = Self::__fma(v11_c224, v11_69, qd_r[3] * v11_238);
-        let v11_253 = Self::__fma(v11_s224, v11_13, -v11_252);
-        let v11_254 = Self::__fma(qd[3], v11_232, -v11_253);
-        let v11_255 = Self::__fma(v11_s224, v11_8, -v11_254);
-        let v11_256 = -v11_255;
-        let v11_258 = qd[3] - v11_55;
-        let v11_260 = v11_258 * v11_242;
-        let v11_262 = qd_r[3] - v11_60;
-        let v11_264 = v11_262 * v11_229;
-        let v11_266 = Self::__fma(v11_s224, v11_264, v11_s224 * v11_260);
-        let v11_267 = Self::__fma(v11_c224, v11_256, -v11_266);
-        let v11_269 = Self::__fma(
-            v11_c42,
-            v11_267,
-            Self::__fma(-(v11_s42), v11_243, -(v11_s42) * v11_234),
-        );
-        let v11_270 = v11_s1 * v11_269;
-        let v11_274 = Self::__fma(v11_c224, v11_260, v11_c224 * v11_264);
-        let v11_275 = Self::__fma(v11_s224, v11_256, v11_274);
-        let v11_277 = v11_c1 * v11_275;
-        let v11_280 = Self::__fma(v11_c224, v11_49, v11_s224 * v11_150);
-        let v11_282 = v11_c224 * v11_280;
-        let v11_284 = v11_c1 * v11_s224;
-        let v11_286 = Self::__fma(v11_44, v11_282, -(v11_284) * v11_280);
-        let v11_287 = Self::__fma((-0.5), v11_270, Self::__fma(0.5, v11_277, -v11_286));
-        let v11_291 = Self::__fma(v11_s224, v11_49, -(v11_c224) * v11_150);
-        let v11_292 = -v11_291;
-        let v11_294 = Self::__fma(v11_s224, v11_292, v11_282);
-        let v11_297 = v11_s224 * v11_280;
-        let v11_299 = Self::__fma(v11_c224, v11_292, -v11_297);
-        let v11_301 = Self::__fma(v11_44, v11_299, -(v11_c1) * v11_294);
-        let v11_302 = v11_242 * v11_229;
-        let v11_303 = v11_232 * v11_238;
-        let v11_304 = v11_302 - v11_303;
-        let v11_305 = 2.0 * v11_304;
-        let v11_312 = Self::__fma(v11_s224, v11_69, qd_r[3] * v11_229);
-        let v11_313 = Self::__fma(v11_c224, v11_13, v11_312);
-        let v11_314 = Self::__fma(v11_c224, v11_8, v11_313);
-        let v11_315 = Self::__fma(qd[3], v11_242, v11_314);
-        let v11_318 = v11_264 + v11_260;
-        let v11_319 = v11_318 + v11_315;
-        let v11_320 = -v11_319;
-        let v11_322 = v11_262 * v11_238;
-        let v11_324 = v11_258 * v11_232;
-        let v11_326 = v11_322 + v11_324;
-        let v11_327 = v11_326 - v11_255;
-        let v11_329 = Self::__fma(-(v11_s224), v11_327, v11_c224 * v11_320);
-        let v11_331 = Self::__fma(v11_c42, v11_329, v11_s42 * v11_305);
-        let v11_332 = v11_s1 * v11_331;
-        let v11_335 = Self::__fma(v11_c224, v11_327, v11_s224 * v11_320);
-        let v11_337 = v11_c1 * v11_335;
-        let v11_338 = Self::__fma((-0.5), v11_332, Self::__fma(0.5, v11_337, -v11_301));
-        let v11_340 = v11_122 - qdd_r[3];
-        let v11_341 = -v11_340;
-        let v11_342 = v11_s224 * v11_341;
-        let v11_345 = v11_c224 * v11_341;
-        let v11_347 = Self::__fma(v11_c42, v11_345, v11_s42 * v11_280);
-        let v11_349 = Self::__fma(v11_s1, v11_347, -(v11_c1) * v11_342);
-        let v11_352 = v11_243 + v11_234;
-        let v11_353 = v11_352 + v11_110;
-        let v11_356 = v11_258 * v11_262;
-        let v11_357 = 2.0 * (v11_356 - v11_302);
-        let v11_359 = Self::__fma(v11_s224, v11_353, v11_c224 * v11_357);
-        let v11_361 = v11_c1 * v11_359;
-        let v11_364 = Self::__fma(v11_c224, v11_353, -(v11_s224) * v11_357);
-        let v11_366 = v11_326 + v11_255;
-        let v11_367 = -v11_366;
-        let v11_369 = Self::__fma(v11_s42, v11_367, v11_c42 * v11_364);
-        let v11_370 = v11_s1 * v11_369;
-        let v11_371 = Self::__fma((-0.5), v11_370, Self::__fma(0.5, v11_361, -v11_349));
-        let v11_372 = v11_315 - v11_318;
-        let v11_373 = -v11_372;
-        let v11_375 = 2.0 * (v11_303 - v11_356);
-        let v11_377 = v11_110 - v11_352;
-        let v11_380 = Self::__fma(-(v11_s224), v11_377, v11_c224 * v11_375);
-        let v11_382 = Self::__fma(v11_s42, v11_373, v11_c42 * v11_380);
-        let v11_383 = v11_s1 * v11_382;
-        let v11_386 = Self::__fma(v11_s42, v11_292, -(v11_c42) * v11_342);
-        let v11_389 = Self::__fma(v11_s1, v11_386, -(v11_c1) * v11_345);
-        let v11_392 = Self::__fma(v11_c224, v11_377, v11_s224 * v11_375);
-        let v11_394 = v11_c1 * v11_392;
-        let v11_395 = Self::__fma((-0.5), v11_383, Self::__fma(0.5, v11_394, -v11_389));
-        let v11_398 = Self::__fma(
-            v11_c224,
-            v11_324,
-            Self::__fma(v11_c224, v11_322, v11_266),
-        );
-        let v11_400 = -v11_110;
-        let v11_402 = Self::__fma(v11_c42, v11_398, -(v11_s42) * v11_400);
-        let v11_403 = v11_s1 * v11_402;
-        let v11_407 = Self::__fma(v11_s224, v11_324, -v11_274);
-        let v11_408 = Self::__fma(v11_s224, v11_322, v11_407);
-        let v11_410 = v11_c1 * v11_408;
-        let v11_411 = Self::__fma(
-            (-0.5),
-            v11_403,
-            Self::__fma(0.5, v11_410, -(v11_53) * v11_341),
-        );
-        let v11_412 = -v11_232;
-        let v11_414 = -v11_238;
-        let v11_416 = Self::__fma(
-            -(v11_242),
-            v11_414,
-            Self::__fma(-(v11_229), v11_412, v11_110),
-        );
-        let v11_417 = v11_c224 * v11_416;
-        let v11_420 = Self::__fma(
-            (-2.0),
-            v11_356,
-            Self::__fma(v11_238, v11_412, v11_232 * v11_414),
-        );
-        let v11_421 = v11_s224 * v11_420;
-        let v11_422 = v11_s224 * v11_416;
-        let v11_423 = v11_c224 * v11_420;
-        let v11_424 = Self::__fma(0.0825, v11_114, (-0.632) * (v11_127 + v11_128));
-        let v11_426 = Self::__fma((-0.316), v11_169, (-0.165) * (v11_133 + v11_128));
-        let v11_428 = Self::__fma(-(v11_s224), v11_426, v11_c224 * v11_424);
-        let v11_429 = Self::__fma(
-            0.316,
-            v11_423 - v11_422,
-            Self::__fma((-0.0825), v11_421 + v11_417, -v11_428),
-        );
-        let v11_431 = Self::__fma((-0.316), v11_154, (-0.0825) * v11_142);
-        let v11_432 = v11_s224 * v11_431;
-        let v11_433 = Self::__fma(0.316, v11_319, -v11_432);
-        let v11_435 = Self::__fma(v11_c42, v11_433, -(v11_s42) * v11_429);
-        let v11_436 = v11_s1 * v11_435;
-        let v11_437 = Self::__fma(
-            (-0.316),
-            v11_49,
-            Self::__fma(0.0825, v11_150, 9.81 * v11_53),
-        );
-        let v11_438 = v11_c224 * v11_437;
-        let v11_440 = Self::__fma((-0.0825), v11_291, v11_438);
-        let v11_444 = Self::__fma((-0.0825), v11_122, 9.81 * v11_c1);
-        let v11_446 = Self::__fma(0.316, v11_122, (-9.81) * v11_44);
-        let v11_448 = Self::__fma(-(v11_s224), v11_446, v11_c224 * v11_444);
-        let v11_450 = Self::__fma(
-            (-0.0825),
-            v11_345,
-            Self::__fma((-0.316), v11_342, -v11_448),
-        );
-        let v11_452 = v11_s224 * v11_437;
-        let v11_453 = Self::__fma(0.316, v11_291, -v11_452);
-        let v11_455 = Self::__fma(-(v11_s42), v11_450, v11_c42 * v11_453);
-        let v11_457 = Self::__fma(v11_s1, v11_455, -(v11_c1) * v11_440);
-        let v11_458 = v11_c224 * v11_431;
-        let v11_459 = Self::__fma((-0.0825), v11_319, v11_458);
-        let v11_460 = v11_c1 * v11_459;
-        let v11_461 = Self::__fma((-0.5), v11_436, Self::__fma(0.5, v11_460, -v11_457));
-        let v11_462 = -v11_262;
-        let v11_464 = -v11_258;
-        let v11_466 = Self::__fma(v11_464, v11_232, v11_255);
-        let v11_467 = Self::__fma(v11_462, v11_238, v11_466);
-        let v11_468 = Self::__fma(0.0825, v11_467, -v11_432);
-        let v11_469 = v11_c1 * v11_468;
-        let v11_470 = Self::__fma((-0.316), v11_467, -v11_458);
-        let v11_472 = -v11_377;
-        let v11_473 = v11_s224 * v11_472;
-        let v11_476 = Self::__fma(
-            (-2.0),
-            v11_302,
-            Self::__fma(v11_258, v11_462, v11_262 * v11_464),
-        );
-        let v11_477 = v11_c224 * v11_476;
-        let v11_478 = v11_c224 * v11_472;
-        let v11_479 = v11_s224 * v11_476;
-        let v11_482 = Self::__fma(v11_c224, v11_426, v11_s224 * v11_424);
-        let v11_483 = Self::__fma(
-            0.316,
-            v11_478 - v11_479,
-            Self::__fma((-0.0825), v11_477 + v11_473, v11_482),
-        );
-        let v11_485 = Self::__fma(v11_c42, v11_470, -(v11_s42) * v11_483);
-        let v11_486 = v11_s1 * v11_485;
-        let v11_487 = Self::__fma(0.316, v11_280, -v11_438);
-        let v11_490 = v11_s224 * v11_340;
-        let v11_491 = v11_c224 * v11_340;
-        let v11_494 = Self::__fma(v11_s224, v11_444, v11_c224 * v11_446);
-        let v11_495 = -v11_494;
-        let v11_496 = Self::__fma(
-            0.316,
-            v11_491,
-            Self::__fma((-0.0825), v11_490, -v11_495),
-        );
-        let v11_498 = Self::__fma(-(v11_s42), v11_496, v11_c42 * v11_487);
-        let v11_500 = Self::__fma((-0.0825), v11_280, -v11_452);
-        let v11_502 = Self::__fma(v11_s1, v11_498, -(v11_c1) * v11_500);
-        let v11_503 = Self::__fma((-0.5), v11_486, Self::__fma(0.5, v11_469, -v11_502));
-        let v11_509 = Self::__fma(v11_c504, v11_229, -(v11_s504) * v11_258);
-        let v11_512 = Self::__fma(v11_s504, v11_242, v11_c504 * v11_262);
-        let v11_513 = -v11_512;
-        let v11_514 = v11_509 * v11_513;
-        let v11_518 = Self::__fma(v11_s504, v11_229, v11_c504 * v11_258);
-        let v11_519 = -v11_518;
-        let v11_522 = Self::__fma(v11_c504, v11_242, -(v11_s504) * v11_262);
-        let v11_523 = v11_522 * v11_519;
-        let v11_531 = Self::__fma(v11_c504, v11_256, qd_r[4] * v11_519);
-        let v11_532 = Self::__fma(v11_s504, v11_400, v11_531);
-        let v11_533 = Self::__fma(qd[4], v11_513, v11_532);
-        let v11_536 = qd[4] + v11_238;
-        let v11_538 = v11_536 * v11_522;
-        let v11_540 = qd_r[4] + v11_232;
-        let v11_542 = v11_540 * v11_509;
-        let v11_544 = Self::__fma(v11_s504, v11_542, v11_s504 * v11_538);
-        let v11_545 = Self::__fma(v11_c504, v11_533, -v11_544);
-        let v11_547 = Self::__fma(
-            v11_c224,
-            v11_545,
-            Self::__fma(v11_s224, v11_523, v11_s224 * v11_514),
-        );
-        let v11_552 = Self::__fma(v11_c504, v11_542, v11_c504 * v11_538);
-        let v11_553 = Self::__fma(v11_s504, v11_533, v11_552);
-        let v11_556 = Self::__fma(v11_c42, v11_547, -(v11_s42) * v11_553);
-        let v11_557 = v11_s1 * v11_556;
-        let v11_561 = Self::__fma(v11_c224, v11_523, v11_c224 * v11_514);
-        let v11_562 = Self::__fma(v11_s224, v11_545, -v11_561);
-        let v11_564 = v11_c1 * v11_562;
-        let v11_567 = Self::__fma(-(v11_c504), v11_280, v11_s504 * v11_341);
-        let v11_568 = -v11_567;
-        let v11_569 = v11_c504 * v11_s224;
-        let v11_570 = v11_569 * v11_568;
-        let v11_572 = v11_s504 * v11_568;
-        let v11_574 = v11_c224 * v11_c504;
-        let v11_575 = v11_574 * v11_568;
-        let v11_577 = Self::__fma(v11_c42, v11_575, -(v11_s42) * v11_572);
-        let v11_579 = Self::__fma(v11_s1, v11_577, -(v11_c1) * v11_570);
-        let v11_580 = Self::__fma((-0.5), v11_557, Self::__fma(0.5, v11_564, -v11_579));
-        let v11_581 = v11_509 * v11_522;
-        let v11_582 = v11_513 * v11_519;
-        let v11_583 = v11_581 - v11_582;
-        let v11_584 = 2.0 * v11_583;
-        let v11_586 = v11_540 * v11_519;
-        let v11_588 = v11_536 * v11_513;
-        let v11_590 = v11_586 + v11_588;
-        let v11_591 = v11_590 + v11_533;
-        let v11_597 = Self::__fma(v11_c504, v11_400, -(qd_r[4]) * v11_509);
-        let v11_598 = Self::__fma(v11_s504, v11_256, -v11_597);
-        let v11_599 = Self::__fma(qd[4], v11_522, v11_598);
-        let v11_602 = v11_538 + v11_542;
-        let v11_603 = v11_602 + v11_599;
-        let v11_604 = -v11_603;
-        let v11_606 = Self::__fma(-(v11_s504), v11_591, v11_c504 * v11_604);
-        let v11_608 = Self::__fma(v11_s224, v11_606, v11_c224 * v11_584);
-        let v11_610 = v11_c1 * v11_608;
-        let v11_614 = Self::__fma(v11_s504, v11_280, v11_c504 * v11_341);
-        let v11_615 = -v11_614;
-        let v11_617 = Self::__fma(v11_s504, v11_615, v11_c504 * v11_568);
-        let v11_621 = Self::__fma(v11_c504, v11_615, -v11_572);
-        let v11_622 = v11_c224 * v11_621;
-        let v11_624 = Self::__fma(v11_c42, v11_622, -(v11_s42) * v11_617);
-        let v11_627 = Self::__fma(v11_s1, v11_624, -(v11_284) * v11_621);
-        let v11_630 = Self::__fma(v11_c504, v11_591, v11_s504 * v11_604);
-        let v11_635 = Self::__fma(v11_c224, v11_606, -(v11_s224) * v11_584);
-        let v11_637 = Self::__fma(v11_c42, v11_635, -(v11_s42) * v11_630);
-        let v11_638 = v11_s1 * v11_637;
-        let v11_639 = Self::__fma((-0.5), v11_638, Self::__fma(0.5, v11_610, -v11_627));
-        let v11_641 = qdd_r[4] - v11_291;
-        let v11_643 = v11_s504 * v11_641;
-        let v11_646 = v11_s224 * v11_568;
-        let v11_647 = Self::__fma(v11_574, v11_641, -v11_646);
-        let v11_649 = Self::__fma(v11_c42, v11_647, -(v11_s42) * v11_643);
-        let v11_652 = v11_c224 * v11_568;
-        let v11_653 = Self::__fma(v11_569, v11_641, v11_652);
-        let v11_656 = Self::__fma(v11_s1, v11_649, -(v11_c1) * v11_653);
-        let v11_659 = v11_514 + v11_523;
-        let v11_660 = v11_659 - v11_315;
-        let v11_662 = v11_540 * v11_536;
-        let v11_663 = Self::__fma((-2.0), v11_581, 2.0 * v11_662);
-        let v11_665 = Self::__fma(v11_c504, v11_660, -(v11_s504) * v11_663);
-        let v11_667 = v11_533 - v11_590;
-        let v11_670 = Self::__fma(v11_c224, v11_667, v11_s224 * v11_665);
-        let v11_672 = v11_c1 * v11_670;
-        let v11_675 = Self::__fma(v11_s504, v11_660, v11_c504 * v11_663);
-        let v11_680 = Self::__fma(-(v11_s224), v11_667, v11_c224 * v11_665);
-        let v11_682 = Self::__fma(v11_c42, v11_680, -(v11_s42) * v11_675);
-        let v11_683 = v11_s1 * v11_682;
-        let v11_684 = Self::__fma((-0.5), v11_683, Self::__fma(0.5, v11_672, -v11_656));
-        let v11_685 = v11_582 - v11_662;
-        let v11_686 = 2.0 * v11_685;
-        let v11_688 = v11_659 + v11_315;
-        let v11_689 = -v11_688;
-        let v11_691 = Self::__fma(-(v11_s504), v11_689, v11_c504 * v11_686);
-        let v11_693 = v11_599 - v11_602;
-        let v11_694 = -v11_693;
-        let v11_696 = Self::__fma(-(v11_s224), v11_694, v11_c224 * v11_691);
-        let v11_700 = Self::__fma(v11_c504, v11_689, v11_s504 * v11_686);
-        let v11_703 = Self::__fma(v11_c42, v11_696, -(v11_s42) * v11_700);
-        let v11_704 = v11_s1 * v11_703;
-        let v11_705 = v11_c504 * v11_641;
-        let v11_708 = v11_c224 * v11_643;
-        let v11_709 = Self::__fma(-(v11_s224), v11_615, -v11_708);
-        let v11_711 = Self::__fma(v11_c42, v11_709, -(v11_s42) * v11_705);
-        let v11_714 = v11_s224 * v11_643;
-        let v11_715 = Self::__fma(v11_c224, v11_615, -v11_714);
-        let v11_718 = Self::__fma(v11_s1, v11_711, -(v11_c1) * v11_715);
-        let v11_721 = Self::__fma(v11_c224, v11_694, v11_s224 * v11_691);
-        let v11_723 = v11_c1 * v11_721;
-        let v11_724 = Self::__fma((-0.5), v11_704, Self::__fma(0.5, v11_723, -v11_718));
-        let v11_727 = Self::__fma(
-            v11_c504,
-            v11_586,
-            Self::__fma(v11_c504, v11_588, v11_544),
-        );
-        let v11_729 = -v11_315;
-        let v11_731 = Self::__fma(v11_c224, v11_729, v11_s224 * v11_727);
-        let v11_733 = v11_c1 * v11_731;
-        let v11_734 = v11_s224 * v11_641;
-        let v11_736 = v11_c224 * v11_641;
-        let v11_738 = Self::__fma(-(v11_c1), v11_736, -(v11_44) * v11_734);
-        let v11_741 = Self::__fma(v11_s504, v11_586, -v11_552);
-        let v11_742 = Self::__fma(v11_s504, v11_588, v11_741);
-        let v11_747 = Self::__fma(-(v11_s224), v11_729, v11_c224 * v11_727);
-        let v11_749 = Self::__fma(v11_c42, v11_747, -(v11_s42) * v11_742);
-        let v11_750 = v11_s1 * v11_749;
-        let v11_751 = Self::__fma((-0.5), v11_750, Self::__fma(0.5, v11_733, -v11_738));
-        let v11_753 = Self::__fma(0.0825, v11_341, -v11_448);
-        let v11_755 = Self::__fma(-(v11_s504), v11_753, (-0.384) * v11_705);
-        let v11_759 = Self::__fma(0.0825, v11_292, -v11_437);
-        let v11_761 = Self::__fma(v11_c504, v11_759, v11_s504 * v11_494);
-        let v11_762 = Self::__fma(
-            (-0.384),
-            v11_568,
-            Self::__fma((-0.0825), v11_705, -v11_761),
-        );
-        let v11_764 = Self::__fma(v11_c224, v11_762, v11_s224 * v11_755);
-        let v11_765 = Self::__fma(0.0825, v11_705, v11_764);
-        let v11_769 = Self::__fma(v11_c224, v11_614, -v11_714);
-        let v11_772 = Self::__fma(v11_c504, v11_753, (-0.384) * v11_643);
-        let v11_773 = Self::__fma((-0.0825), v11_614, -v11_772);
-        let v11_775 = Self::__fma(-(v11_s224), v11_614, -v11_708);
-        let v11_776 = Self::__fma(
-            0.316,
-            v11_775,
-            Self::__fma((-0.0825), v11_769, -v11_773),
-        );
-        let v11_780 = Self::__fma(
-            -(v11_s224),
-            v11_762,
-            Self::__fma(v11_c224, v11_755, (-0.316) * v11_705),
-        );
-        let v11_782 = Self::__fma(-(v11_s42), v11_776, v11_c42 * v11_780);
-        let v11_784 = Self::__fma(v11_s1, v11_782, -(v11_c1) * v11_765);
-        let v11_789 = Self::__fma(
-            -(v11_509),
-            v11_512,
-            Self::__fma(-(v11_518), v11_522, -v11_315),
-        );
-        let v11_790 = v11_c504 * v11_789;
-        let v11_793 = Self::__fma(v11_518, v11_513, v11_512 * v11_519);
-        let v11_794 = Self::__fma((-2.0), v11_662, v11_793);
-        let v11_796 = Self::__fma(v11_s504, v11_794, v11_790);
-        let v11_797 = Self::__fma(
-            0.384,
-            v11_793,
-            Self::__fma(0.768, v11_581 + v11_685, Self::__fma(0.0825, v11_353, -v11_428)),
-        );
-        let v11_799 = Self::__fma((-0.384), v11_790, -(v11_s504) * v11_797);
-        let v11_801 = Self::__fma(
-            (-0.0825),
-            v11_319,
-            Self::__fma(0.316, v11_154, 0.0825 * v11_142),
-        );
-        let v11_803 = Self::__fma(0.165, v11_356 + v11_303, v11_482);
-        let v11_805 = Self::__fma(v11_c504, v11_801, v11_s504 * v11_803);
-        let v11_806 = Self::__fma(
-            (-0.384),
-            v11_667,
-            Self::__fma((-0.0825), v11_796, -v11_805),
-        );
-        let v11_808 = Self::__fma(v11_c224, v11_806, v11_s224 * v11_799);
-        let v11_809 = Self::__fma(0.0825, v11_796, v11_808);
-        let v11_810 = v11_c1 * v11_809;
-        let v11_811 = v11_c504 * v11_797;
-        let v11_813 = v11_s224 * v11_603;
-        let v11_814 = v11_c224 * v11_603;
-        let v11_816 = v11_s504 * v11_789;
-        let v11_817 = Self::__fma(v11_c504, v11_794, -v11_816);
-        let v11_818 = v11_s224 * v11_817;
-        let v11_819 = v11_c224 * v11_817;
-        let v11_820 = Self::__fma(
-            (-0.0825),
-            v11_814 - v11_603 + v11_818,
+        let v11_46 = v11_c44 * v11_s1;
+        let v11_50 = Self::__fma(qdd_r[0], v11_46, -(qdd_r[1]) * v11_s44);
+        let v11_51 = -v11_50;
+        let v11_55 = v11_s44 * v11_s1;
+        let v11_57 = Self::__fma(qd[0], v11_55, qd[1] * v11_c44);
+        let v11_62 = Self::__fma(qd_r[0], v11_55, qd_r[1] * v11_c44);
+        let v11_66 = v11_c1 * v11_c44;
+        let v11_69 = Self::__fma(v11_12, v11_66, v11_7 * v11_66);
+        let v11_70 = Self::__fma(qd[2], v11_62, -v11_69);
+        let v11_71 = Self::__fma(qd_r[2], v11_57, v11_70);
+        let v11_76 = Self::__fma(-(qd[0]), v11_46, qd[1] * v11_s44);
+        let v11_77 = v11_76 * v11_62;
+        let v11_81 = Self::__fma(-(qd_r[0]), v11_46, qd_r[1] * v11_s44);
+        let v11_82 = v11_57 * v11_81;
+        let v11_85 = Self::__fma(qd_r[0], v11_c1, qd_r[2]);
+        let v11_87 = v11_85 * v11_76;
+        let v11_90 = Self::__fma(qd[0], v11_c1, qd[2]);
+        let v11_92 = v11_90 * v11_81;
+        let v11_94 = Self::__fma(v11_55, v11_92, v11_55 * v11_87);
+        let v11_95 = 0.5 * v11_46;
+        let v11_97 = 0.5 * v11_c1;
+        let v11_100 = Self::__fma(
+            -(v11_95),
+            v11_71,
             Self::__fma(
-                0.316,
-                v11_819 - v11_813,
-                Self::__fma((-0.384), v11_816, v11_811),
+                0.5,
+                v11_94,
+                Self::__fma(
+                    -(v11_97),
+                    v11_82,
+                    Self::__fma(-(v11_97), v11_77, -(v11_46) * v11_51),
+                ),
             ),
         );
-        let v11_824 = Self::__fma(
-            -(v11_s224),
-            v11_806,
-            Self::__fma(v11_c224, v11_799, (-0.316) * v11_796),
-        );
-        let v11_826 = Self::__fma(-(v11_s42), v11_820, v11_c42 * v11_824);
-        let v11_827 = v11_s1 * v11_826;
-        let v11_828 = Self::__fma((-0.5), v11_827, Self::__fma(0.5, v11_810, -v11_784));
-        let v11_829 = -v11_641;
-        let v11_830 = v11_s504 * v11_829;
-        let v11_831 = Self::__fma((-0.0825), v11_341, v11_448);
-        let v11_833 = Self::__fma(v11_c504, v11_831, (-0.384) * v11_830);
-        let v11_837 = Self::__fma(v11_s504, v11_759, -(v11_c504) * v11_494);
-        let v11_838 = Self::__fma(
-            (-0.0825),
-            v11_830,
-            Self::__fma((-0.384), v11_615, v11_837),
-        );
-        let v11_840 = Self::__fma(v11_c224, v11_838, v11_s224 * v11_833);
-        let v11_841 = Self::__fma(0.0825, v11_830, v11_840);
-        let v11_845 = Self::__fma(
-            -(v11_s224),
-            v11_838,
-            Self::__fma(v11_c224, v11_833, (-0.316) * v11_830),
-        );
-        let v11_848 = Self::__fma(v11_574, v11_829, -v11_646);
-        let v11_849 = v11_c504 * v11_829;
-        let v11_851 = Self::__fma(v11_s504, v11_831, 0.384 * v11_849);
-        let v11_852 = Self::__fma((-0.0825), v11_568, -v11_851);
-        let v11_854 = Self::__fma(v11_569, v11_829, v11_652);
-        let v11_855 = Self::__fma(
-            0.316,
-            v11_848,
-            Self::__fma((-0.0825), v11_854, -v11_852),
-        );
-        let v11_857 = Self::__fma(-(v11_s42), v11_855, v11_c42 * v11_845);
-        let v11_859 = Self::__fma(v11_s1, v11_857, -(v11_c1) * v11_841);
-        let v11_861 = v11_s504 * v11_688;
-        let v11_862 = -v11_540;
-        let v11_864 = -v11_536;
-        let v11_866 = Self::__fma(v11_540, v11_864, v11_536 * v11_862);
-        let v11_867 = Self::__fma((-2.0), v11_581, v11_866);
-        let v11_869 = Self::__fma(v11_c504, v11_867, v11_861);
-        let v11_872 = Self::__fma(-(v11_s504), v11_801, v11_c504 * v11_803);
-        let v11_873 = Self::__fma(
-            0.384,
-            v11_693,
-            Self::__fma((-0.0825), v11_869, -v11_872),
-        );
-        let v11_875 = Self::__fma(
-            (-0.384),
-            v11_866,
-            Self::__fma((-0.0825), v11_353, Self::__fma((-0.768), v11_582, v11_428)),
-        );
-        let v11_877 = Self::__fma(v11_c504, v11_875, (-0.384) * v11_861);
-        let v11_879 = Self::__fma(
-            -(v11_s224),
-            v11_873,
-            Self::__fma(v11_c224, v11_877, (-0.316) * v11_869),
-        );
-        let v11_882 = v11_c504 * v11_688;
-        let v11_883 = Self::__fma(-(v11_s504), v11_867, v11_882);
-        let v11_884 = v11_s224 * v11_883;
-        let v11_885 = v11_c224 * v11_883;
-        let v11_888 = Self::__fma(v11_864, v11_513, -v11_533);
-        let v11_889 = Self::__fma(v11_862, v11_519, v11_888);
-        let v11_890 = -v11_889;
-        let v11_891 = v11_c224 * v11_890;
-        let v11_892 = v11_s504 * v11_875;
-        let v11_893 = v11_s224 * v11_890;
-        let v11_894 = Self::__fma(
-            (-0.316),
-            v11_893,
+        let v11_103 = Self::__fma(qdd_r[0], v11_55, qdd_r[1] * v11_c44);
+        let v11_108 = v11_c1 * v11_s44;
+        let v11_111 = Self::__fma(v11_12, v11_108, v11_7 * v11_108);
+        let v11_112 = Self::__fma(qd_r[2], v11_76, -v11_111);
+        let v11_113 = Self::__fma(qd[2], v11_81, v11_112);
+        let v11_116 = v11_92 + v11_87;
+        let v11_117 = v11_116 + v11_113;
+        let v11_118 = -v11_117;
+        let v11_120 = v11_81 * v11_76;
+        let v11_121 = v11_62 * v11_57;
+        let v11_122 = v11_120 - v11_121;
+        let v11_125 = v11_85 * v11_57;
+        let v11_127 = v11_90 * v11_62;
+        let v11_129 = v11_125 + v11_127;
+        let v11_130 = v11_129 + v11_71;
+        let v11_134 = 0.5 * v11_55;
+        let v11_136 = Self::__fma(
+            -(v11_95),
+            v11_118,
             Self::__fma(
-                (-0.0825),
-                v11_891,
+                v11_134,
+                v11_130,
                 Self::__fma(
-                    (-0.0825),
-                    v11_889,
+                    v11_c1,
+                    v11_122,
+                    Self::__fma(v11_55, v11_51, -(v11_46) * v11_103),
+                ),
+            ),
+        );
+        let v11_139 = v11_13 + v11_8;
+        let v11_142 = v11_82 + v11_77;
+        let v11_143 = v11_139 - v11_142;
+        let v11_144 = -v11_143;
+        let v11_146 = v11_90 * v11_85;
+        let v11_147 = v11_120 - v11_146;
+        let v11_149 = v11_71 - v11_129;
+        let v11_155 = qdd_r[2] + v11_21;
+        let v11_157 = v11_46 * v11_155;
+        let v11_160 = Self::__fma(
+            v11_97,
+            v11_149,
+            Self::__fma(
+                -(v11_95),
+                v11_144,
+                Self::__fma(-(v11_55), v11_147, Self::__fma(v11_c1, v11_51, -v11_157)),
+            ),
+        );
+        let v11_162 = v11_113 - v11_116;
+        let v11_163 = -v11_162;
+        let v11_165 = v11_146 - v11_121;
+        let v11_168 = v11_139 + v11_142;
+        let v11_169 = -v11_168;
+        let v11_173 = Self::__fma(
+            v11_97,
+            v11_163,
+            Self::__fma(
+                v11_134,
+                v11_169,
+                Self::__fma(
+                    v11_46,
+                    v11_165,
+                    Self::__fma(v11_c1, v11_103, v11_55 * v11_155),
+                ),
+            ),
+        );
+        let v11_179 = Self::__fma(
+            (-0.5),
+            v11_15 + v11_94,
+            Self::__fma(
+                -(v11_95),
+                v11_125,
+                Self::__fma(-(v11_95), v11_127, v11_c1 * v11_155),
+            ),
+        );
+        let v11_180 = -v11_57;
+        let v11_182 = -v11_62;
+        let v11_184 = Self::__fma(
+            v11_57,
+            v11_182,
+            Self::__fma(v11_62, v11_180, (-2.0) * v11_146),
+        );
+        let v11_188 = Self::__fma(
+            -(v11_76),
+            v11_182,
+            Self::__fma(-(v11_81), v11_180, -v11_139),
+        );
+        let v11_190 = v11_120 + v11_121;
+        let v11_193 = (-0.316) * v11_149;
+        let v11_197 = Self::__fma((-0.03221202854230377), v11_51, v11_55);
+        let v11_199 = 0.158 * v11_55;
+        let v11_201 = 0.158 * v11_46;
+        let v11_203 = 0.316 * v11_55;
+        let v11_206 = 9.81 * v11_c1;
+        let v11_209 = Self::__fma(
+            v11_97,
+            v11_193,
+            Self::__fma(
+                v11_199,
+                v11_184,
+                Self::__fma(
+                    v11_201,
+                    v11_188,
                     Self::__fma(
-                        0.316,
-                        v11_885,
+                        v11_206,
+                        v11_197,
                         Self::__fma(
-                            (-0.0825),
-                            v11_884,
-                            Self::__fma(0.384, v11_882, v11_892),
+                            v11_203,
+                            v11_190,
+                            Self::__fma(0.316, v11_157, -(v11_206) * v11_55),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_896 = Self::__fma(-(v11_s42), v11_894, v11_c42 * v11_879);
-        let v11_897 = v11_s1 * v11_896;
-        let v11_900 = Self::__fma(v11_c224, v11_873, v11_s224 * v11_877);
-        let v11_901 = Self::__fma(0.0825, v11_869, v11_900);
-        let v11_902 = v11_c1 * v11_901;
-        let v11_903 = Self::__fma((-0.5), v11_897, Self::__fma(0.5, v11_902, -v11_859));
-        let v11_909 = Self::__fma(-(v11_s904), v11_509, v11_c904 * v11_536);
-        let v11_916 = Self::__fma(-(v11_s904), v11_522, v11_c904 * v11_540);
-        let v11_921 = Self::__fma(v11_c904, v11_533, v11_s904 * v11_729);
-        let v11_922 = Self::__fma(qd[5], v11_916, v11_921);
-        let v11_923 = Self::__fma(qd_r[5], v11_909, v11_922);
-        let v11_926 = qd[5] + v11_518;
-        let v11_930 = Self::__fma(v11_c904, v11_522, v11_s904 * v11_540);
-        let v11_931 = v11_926 * v11_930;
-        let v11_935 = Self::__fma(v11_c904, v11_509, v11_s904 * v11_536);
-        let v11_936 = qd_r[5] + v11_512;
-        let v11_938 = v11_936 * v11_935;
-        let v11_940 = Self::__fma(v11_c904, v11_938, v11_c904 * v11_931);
-        let v11_941 = Self::__fma(v11_s904, v11_923, v11_940);
-        let v11_947 = Self::__fma(v11_s904, v11_931, v11_s904 * v11_938);
-        let v11_948 = Self::__fma(v11_c904, v11_923, -v11_947);
-        let v11_950 = v11_909 * v11_930;
-        let v11_952 = v11_935 * v11_916;
-        let v11_954 = Self::__fma(
-            v11_c504,
-            v11_948,
-            Self::__fma(-(v11_s504), v11_952, -(v11_s504) * v11_950),
-        );
-        let v11_956 = Self::__fma(v11_s224, v11_954, v11_c224 * v11_941);
-        let v11_958 = v11_c1 * v11_956;
-        let v11_961 = Self::__fma(v11_c904, v11_568, v11_s904 * v11_641);
-        let v11_963 = v11_s504 * v11_c904;
-        let v11_964 = v11_963 * v11_961;
-        let v11_966 = v11_s904 * v11_s224;
-        let v11_968 = v11_c904 * v11_961;
-        let v11_970 = Self::__fma(v11_574, v11_968, -(v11_966) * v11_961);
-        let v11_972 = Self::__fma(v11_c42, v11_970, -(v11_s42) * v11_964);
-        let v11_975 = v11_c224 * v11_s904;
-        let v11_977 = Self::__fma(v11_569, v11_968, v11_975 * v11_961);
-        let v11_980 = Self::__fma(v11_s1, v11_972, -(v11_c1) * v11_977);
-        let v11_984 = Self::__fma(v11_c504, v11_952, v11_c504 * v11_950);
-        let v11_985 = Self::__fma(v11_s504, v11_948, v11_984);
-        let v11_990 = Self::__fma(v11_c224, v11_954, -(v11_s224) * v11_941);
-        let v11_992 = Self::__fma(v11_c42, v11_990, -(v11_s42) * v11_985);
-        let v11_993 = v11_s1 * v11_992;
-        let v11_994 = Self::__fma((-0.5), v11_993, Self::__fma(0.5, v11_958, -v11_980));
-        let v11_999 = Self::__fma(v11_s904, v11_533, qd[5] * v11_930);
-        let v11_1000 = Self::__fma(v11_c904, v11_729, -v11_999);
-        let v11_1001 = Self::__fma(qd_r[5], v11_935, -v11_1000);
-        let v11_1004 = v11_931 + v11_938;
-        let v11_1005 = v11_1004 + v11_1001;
-        let v11_1006 = -v11_1005;
-        let v11_1008 = v11_926 * v11_916;
-        let v11_1010 = v11_936 * v11_909;
-        let v11_1012 = v11_1008 + v11_1010;
-        let v11_1013 = v11_1012 + v11_923;
-        let v11_1015 = Self::__fma(v11_c904, v11_1006, -(v11_s904) * v11_1013);
-        let v11_1017 = v11_930 * v11_935;
-        let v11_1018 = v11_909 * v11_916;
-        let v11_1019 = v11_1017 - v11_1018;
-        let v11_1020 = 2.0 * v11_1019;
-        let v11_1022 = Self::__fma(v11_c504, v11_1015, v11_s504 * v11_1020);
-        let v11_1026 = Self::__fma(v11_s904, v11_1006, v11_c904 * v11_1013);
-        let v11_1029 = Self::__fma(v11_s224, v11_1022, v11_c224 * v11_1026);
-        let v11_1031 = v11_c1 * v11_1029;
-        let v11_1034 = Self::__fma(v11_s904, v11_568, -(v11_c904) * v11_641);
-        let v11_1035 = -v11_1034;
-        let v11_1037 = v11_s904 * v11_961;
-        let v11_1038 = Self::__fma(v11_c904, v11_1035, -v11_1037);
-        let v11_1039 = v11_s504 * v11_1038;
-        let v11_1044 = Self::__fma(v11_s904, v11_1035, v11_968);
-        let v11_1047 = Self::__fma(v11_574, v11_1038, -(v11_s224) * v11_1044);
-        let v11_1049 = Self::__fma(v11_c42, v11_1047, -(v11_s42) * v11_1039);
-        let v11_1053 = Self::__fma(v11_569, v11_1038, v11_c224 * v11_1044);
-        let v11_1056 = Self::__fma(v11_s1, v11_1049, -(v11_c1) * v11_1053);
-        let v11_1059 = Self::__fma(v11_c224, v11_1022, -(v11_s224) * v11_1026);
-        let v11_1063 = Self::__fma(-(v11_s504), v11_1015, v11_c504 * v11_1020);
-        let v11_1064 = -v11_1063;
-        let v11_1066 = Self::__fma(v11_c42, v11_1059, -(v11_s42) * v11_1064);
-        let v11_1067 = v11_s1 * v11_1066;
-        let v11_1068 = Self::__fma(
-            (-0.5),
-            v11_1067,
-            Self::__fma(0.5, v11_1031, -v11_1056),
-        );
-        let v11_1069 = v11_923 - v11_1012;
-        let v11_1074 = v11_950 + v11_952;
-        let v11_1075 = v11_1074 + v11_599;
-        let v11_1078 = v11_936 * v11_926;
-        let v11_1079 = 2.0 * (v11_1078 - v11_1017);
-        let v11_1081 = Self::__fma(v11_c904, v11_1075, -(v11_s904) * v11_1079);
-        let v11_1083 = Self::__fma(v11_s504, v11_1069, v11_c504 * v11_1081);
-        let v11_1087 = Self::__fma(v11_s904, v11_1075, v11_c904 * v11_1079);
-        let v11_1090 = Self::__fma(v11_c224, v11_1083, -(v11_s224) * v11_1087);
-        let v11_1094 = Self::__fma(v11_c504, v11_1069, -(v11_s504) * v11_1081);
-        let v11_1095 = -v11_1094;
-        let v11_1097 = Self::__fma(v11_c42, v11_1090, -(v11_s42) * v11_1095);
-        let v11_1098 = v11_s1 * v11_1097;
-        let v11_1101 = Self::__fma(v11_s224, v11_1083, v11_c224 * v11_1087);
-        let v11_1103 = v11_c1 * v11_1101;
-        let v11_1105 = v11_615 - qdd_r[5];
-        let v11_1106 = -v11_1105;
-        let v11_1108 = v11_c504 * v11_1106;
-        let v11_1110 = v11_s504 * v11_961;
-        let v11_1111 = Self::__fma(v11_c904, v11_1108, v11_1110);
-        let v11_1113 = Self::__fma(v11_c224, v11_1111, -(v11_966) * v11_1106);
-        let v11_1115 = v11_c504 * v11_961;
-        let v11_1117 = Self::__fma(v11_963, v11_1106, -v11_1115);
-        let v11_1119 = Self::__fma(v11_c42, v11_1113, -(v11_s42) * v11_1117);
-        let v11_1123 = Self::__fma(v11_s224, v11_1111, v11_975 * v11_1106);
-        let v11_1126 = Self::__fma(v11_s1, v11_1119, -(v11_c1) * v11_1123);
-        let v11_1127 = Self::__fma(
-            (-0.5),
-            v11_1098,
-            Self::__fma(0.5, v11_1103, -v11_1126),
-        );
-        let v11_1128 = v11_1001 - v11_1004;
-        let v11_1129 = -v11_1128;
-        let v11_1131 = 2.0 * (v11_1018 - v11_1078);
-        let v11_1133 = v11_599 - v11_1074;
-        let v11_1136 = Self::__fma(-(v11_s904), v11_1133, v11_c904 * v11_1131);
-        let v11_1138 = Self::__fma(v11_s504, v11_1129, v11_c504 * v11_1136);
-        let v11_1142 = Self::__fma(v11_c904, v11_1133, v11_s904 * v11_1131);
-        let v11_1145 = Self::__fma(v11_c224, v11_1138, -(v11_s224) * v11_1142);
-        let v11_1149 = Self::__fma(-(v11_c504), v11_1129, v11_s504 * v11_1136);
-        let v11_1152 = Self::__fma(v11_c42, v11_1145, -(v11_s42) * v11_1149);
-        let v11_1153 = v11_s1 * v11_1152;
-        let v11_1155 = v11_s504 * v11_1106;
-        let v11_1156 = v11_s904 * v11_1155;
-        let v11_1157 = Self::__fma(-(v11_c504), v11_1035, -v11_1156);
-        let v11_1159 = v11_c904 * v11_1106;
-        let v11_1160 = v11_s224 * v11_1159;
-        let v11_1161 = v11_s904 * v11_1108;
-        let v11_1163 = Self::__fma(v11_s504, v11_1035, -v11_1161);
-        let v11_1165 = Self::__fma(v11_c224, v11_1163, -v11_1160);
-        let v11_1167 = Self::__fma(v11_c42, v11_1165, -(v11_s42) * v11_1157);
-        let v11_1170 = v11_c224 * v11_1159;
-        let v11_1171 = Self::__fma(v11_s224, v11_1163, v11_1170);
-        let v11_1174 = Self::__fma(v11_s1, v11_1167, -(v11_c1) * v11_1171);
-        let v11_1177 = Self::__fma(v11_s224, v11_1138, v11_c224 * v11_1142);
-        let v11_1179 = v11_c1 * v11_1177;
-        let v11_1180 = Self::__fma(
-            (-0.5),
-            v11_1153,
-            Self::__fma(0.5, v11_1179, -v11_1174),
-        );
-        let v11_1181 = -v11_599;
-        let v11_1185 = Self::__fma(
-            v11_c904,
-            v11_1010,
-            Self::__fma(v11_c904, v11_1008, v11_947),
-        );
-        let v11_1187 = Self::__fma(v11_c504, v11_1181, v11_s504 * v11_1185);
-        let v11_1192 = Self::__fma(v11_s904, v11_1008, -v11_940);
-        let v11_1193 = Self::__fma(v11_s904, v11_1010, v11_1192);
-        let v11_1198 = Self::__fma(-(v11_s504), v11_1181, v11_c504 * v11_1185);
-        let v11_1200 = Self::__fma(v11_c224, v11_1198, -(v11_s224) * v11_1193);
-        let v11_1202 = Self::__fma(v11_c42, v11_1200, -(v11_s42) * v11_1187);
-        let v11_1203 = v11_s1 * v11_1202;
-        let v11_1205 = v11_c224 * v11_1155;
-        let v11_1208 = Self::__fma(v11_c42, v11_1205, v11_s42 * v11_1108);
-        let v11_1210 = Self::__fma(v11_s1, v11_1208, -(v11_284) * v11_1155);
-        let v11_1213 = Self::__fma(v11_s224, v11_1198, v11_c224 * v11_1193);
-        let v11_1215 = v11_c1 * v11_1213;
-        let v11_1216 = Self::__fma(
-            (-0.5),
-            v11_1203,
-            Self::__fma(0.5, v11_1215, -v11_1210),
-        );
-        let v11_1219 = -v11_916;
-        let v11_1221 = -v11_909;
-        let v11_1223 = Self::__fma(
-            v11_916,
-            v11_1221,
-            Self::__fma((-2.0), v11_1078, v11_909 * v11_1219),
-        );
-        let v11_1227 = Self::__fma(
-            -(v11_930),
-            v11_1221,
-            Self::__fma(-(v11_935), v11_1219, v11_599),
-        );
-        let v11_1229 = Self::__fma(-(v11_s904), v11_1227, v11_c904 * v11_1223);
-        let v11_1232 = Self::__fma(v11_c504, v11_1005, -(v11_s504) * v11_1229);
-        let v11_1233 = Self::__fma((-0.384), v11_667, -v11_805);
-        let v11_1234 = v11_c904 * v11_1233;
-        let v11_1235 = Self::__fma(0.0825, v11_1232, v11_1234);
-        let v11_1237 = v11_s904 * v11_1233;
-        let v11_1238 = Self::__fma(0.384, v11_1005, -v11_1237);
-        let v11_1240 = Self::__fma((-0.384), v11_693, v11_872);
-        let v11_1242 = Self::__fma(
-            (-0.768),
-            v11_581 + v11_582,
-            Self::__fma((-0.0825), v11_353, v11_428),
-        );
-        let v11_1244 = Self::__fma(v11_s904, v11_1240, -(v11_c904) * v11_1242);
-        let v11_1245 = Self::__fma(0.384, v11_1229, v11_1244);
-        let v11_1247 = Self::__fma(v11_c504, v11_1238, -(v11_s504) * v11_1245);
-        let v11_1249 = Self::__fma(v11_s224, v11_1247, v11_c224 * v11_1235);
-        let v11_1250 = Self::__fma((-0.0825), v11_1232, v11_1249);
-        let v11_1251 = v11_c1 * v11_1250;
-        let v11_1254 = Self::__fma(-(v11_c504), v11_1034, -v11_1156);
-        let v11_1255 = Self::__fma((-0.384), v11_568, -v11_761);
-        let v11_1256 = v11_s904 * v11_1255;
-        let v11_1257 = Self::__fma(0.384, v11_1034, -v11_1256);
-        let v11_1260 = Self::__fma(0.384, v11_615, -v11_837);
-        let v11_1262 = Self::__fma(-(v11_s904), v11_1260, v11_c904 * v11_831);
-        let v11_1264 = v11_s904 * v11_1106;
-        let v11_1265 = Self::__fma((-0.384), v11_1264, -v11_1262);
-        let v11_1267 = Self::__fma(-(v11_s504), v11_1265, v11_c504 * v11_1257);
-        let v11_1269 = v11_c904 * v11_1255;
-        let v11_1270 = Self::__fma((-0.0825), v11_1254, v11_1269);
-        let v11_1272 = Self::__fma(v11_s224, v11_1267, v11_c224 * v11_1270);
-        let v11_1273 = Self::__fma(0.0825, v11_1254, v11_1272);
-        let v11_1277 = Self::__fma(
-            v11_c224,
-            v11_1267,
-            Self::__fma(-(v11_s224), v11_1270, (-0.316) * v11_1254),
-        );
-        let v11_1281 = Self::__fma(v11_c504, v11_1265, v11_s504 * v11_1257);
-        let v11_1283 = Self::__fma((-0.0825), v11_1159, -v11_1281);
-        let v11_1285 = Self::__fma(v11_s504, v11_1034, -v11_1161);
-        let v11_1287 = Self::__fma(v11_s224, v11_1285, v11_1170);
-        let v11_1289 = Self::__fma(v11_c224, v11_1285, -v11_1160);
-        let v11_1290 = Self::__fma(
-            0.316,
-            v11_1289,
-            Self::__fma((-0.0825), v11_1287, -v11_1283),
-        );
-        let v11_1292 = Self::__fma(-(v11_s42), v11_1290, v11_c42 * v11_1277);
-        let v11_1294 = Self::__fma(v11_s1, v11_1292, -(v11_c1) * v11_1273);
-        let v11_1297 = Self::__fma(
-            -(v11_s224),
-            v11_1235,
-            Self::__fma(v11_c224, v11_1247, 0.316 * v11_1232),
-        );
-        let v11_1301 = Self::__fma(v11_c904, v11_1227, v11_s904 * v11_1223);
-        let v11_1303 = v11_c224 * v11_1301;
-        let v11_1306 = Self::__fma(v11_s504, v11_1005, v11_c504 * v11_1229);
-        let v11_1307 = v11_c224 * v11_1306;
-        let v11_1308 = v11_s224 * v11_1306;
-        let v11_1309 = v11_s224 * v11_1301;
-        let v11_1312 = Self::__fma(v11_s504, v11_1238, v11_c504 * v11_1245);
-        let v11_1313 = Self::__fma(
-            0.316,
-            v11_1307 - v11_1309,
-            Self::__fma((-0.0825), v11_1303 - v11_1301 + v11_1308, v11_1312),
-        );
-        let v11_1315 = Self::__fma(-(v11_s42), v11_1313, v11_c42 * v11_1297);
-        let v11_1316 = v11_s1 * v11_1315;
-        let v11_1317 = Self::__fma(
-            (-0.5),
-            v11_1316,
-            Self::__fma(0.5, v11_1251, -v11_1294),
-        );
-        let v11_1320 = Self::__fma(v11_963, v11_1105, -v11_1115);
-        let v11_1321 = Self::__fma((-0.0825), v11_1320, -v11_1256);
-        let v11_1325 = Self::__fma(v11_c904, v11_1260, v11_s904 * v11_831);
-        let v11_1326 = -v11_1325;
-        let v11_1327 = v11_c904 * v11_1105;
-        let v11_1328 = Self::__fma(0.384, v11_1327, -v11_1326);
-        let v11_1330 = Self::__fma(0.384, v11_961, -v11_1269);
-        let v11_1332 = Self::__fma(-(v11_s504), v11_1328, v11_c504 * v11_1330);
-        let v11_1334 = Self::__fma(v11_s224, v11_1332, v11_c224 * v11_1321);
-        let v11_1335 = Self::__fma(0.0825, v11_1320, v11_1334);
-        let v11_1338 = v11_c904 * v11_c504;
-        let v11_1340 = Self::__fma(v11_1338, v11_1105, v11_1110);
-        let v11_1342 = Self::__fma(v11_c224, v11_1340, -(v11_966) * v11_1105);
-        let v11_1345 = Self::__fma(v11_s224, v11_1340, v11_975 * v11_1105);
-        let v11_1346 = v11_s904 * v11_1105;
-        let v11_1349 = Self::__fma(v11_c504, v11_1328, v11_s504 * v11_1330);
-        let v11_1350 = Self::__fma((-0.0825), v11_1346, -v11_1349);
-        let v11_1351 = Self::__fma(
-            (-0.0825),
-            v11_1345,
-            Self::__fma(0.316, v11_1342, -v11_1350),
-        );
-        let v11_1355 = Self::__fma(
-            v11_c224,
-            v11_1332,
-            Self::__fma(-(v11_s224), v11_1321, (-0.316) * v11_1320),
-        );
-        let v11_1357 = Self::__fma(-(v11_s42), v11_1351, v11_c42 * v11_1355);
-        let v11_1359 = Self::__fma(v11_s1, v11_1357, -(v11_c1) * v11_1335);
-        let v11_1360 = -v11_1133;
-        let v11_1362 = -v11_936;
-        let v11_1364 = -v11_926;
-        let v11_1366 = Self::__fma(
+        let v11_210 = 0.316 * v11_162;
+        let v11_215 = (-0.632) * v11_190;
+        let v11_217 = -v11_90;
+        let v11_219 = -v11_85;
+        let v11_221 = Self::__fma(
             (-2.0),
-            v11_1017,
-            Self::__fma(v11_936, v11_1364, v11_926 * v11_1362),
+            v11_120,
+            Self::__fma(v11_90, v11_219, v11_85 * v11_217),
         );
-        let v11_1368 = Self::__fma(v11_c904, v11_1360, -(v11_s904) * v11_1366);
-        let v11_1373 = Self::__fma(v11_1362, v11_909, -v11_923);
-        let v11_1374 = Self::__fma(v11_1364, v11_916, v11_1373);
-        let v11_1375 = -v11_1374;
-        let v11_1377 = Self::__fma(-(v11_c504), v11_1375, v11_s504 * v11_1368);
-        let v11_1378 = Self::__fma((-0.0825), v11_1377, -v11_1237);
-        let v11_1380 = Self::__fma((-0.384), v11_1374, -v11_1234);
-        let v11_1384 = Self::__fma(v11_c904, v11_1240, v11_s904 * v11_1242);
-        let v11_1385 = Self::__fma(0.384, v11_1368, v11_1384);
-        let v11_1387 = Self::__fma(v11_c504, v11_1380, -(v11_s504) * v11_1385);
-        let v11_1389 = Self::__fma(
-            -(v11_s224),
-            v11_1378,
-            Self::__fma(v11_c224, v11_1387, (-0.316) * v11_1377),
-        );
-        let v11_1393 = Self::__fma(v11_s504, v11_1375, v11_c504 * v11_1368);
-        let v11_1394 = v11_c224 * v11_1393;
-        let v11_1395 = v11_s224 * v11_1393;
-        let v11_1398 = Self::__fma(v11_s904, v11_1360, v11_c904 * v11_1366);
-        let v11_1400 = v11_s224 * v11_1398;
-        let v11_1401 = v11_c224 * v11_1398;
-        let v11_1404 = Self::__fma(v11_s504, v11_1380, v11_c504 * v11_1385);
-        let v11_1405 = Self::__fma(
-            (-0.0825),
-            v11_1401 - v11_1398 + v11_1395,
-            Self::__fma(0.316, v11_1394 - v11_1400, v11_1404),
-        );
-        let v11_1407 = Self::__fma(-(v11_s42), v11_1405, v11_c42 * v11_1389);
-        let v11_1408 = v11_s1 * v11_1407;
-        let v11_1411 = Self::__fma(v11_c224, v11_1378, v11_s224 * v11_1387);
-        let v11_1412 = Self::__fma(0.0825, v11_1377, v11_1411);
-        let v11_1413 = v11_c1 * v11_1412;
-        let v11_1414 = Self::__fma(
-            (-0.5),
-            v11_1408,
-            Self::__fma(0.5, v11_1413, -v11_1359),
-        );
-        let v11_1423 = Self::__fma(v11_s1415, v11_930, -(v11_c1415) * v11_936);
-        let v11_1424 = -v11_1423;
-        let v11_1428 = Self::__fma(v11_s1415, v11_935, -(v11_c1415) * v11_926);
-        let v11_1429 = -v11_1428;
-        let v11_1432 = Self::__fma(qd_r[6], v11_1429, qd[6] * v11_1424);
-        let v11_1433 = Self::__fma(v11_c1415, v11_923, v11_1432);
-        let v11_1434 = Self::__fma(v11_s1415, v11_1181, -v11_1433);
-        let v11_1435 = -v11_1434;
-        let v11_1439 = Self::__fma(v11_c1415, v11_935, v11_s1415 * v11_926);
-        let v11_1440 = qd_r[6] - v11_916;
-        let v11_1442 = v11_1440 * v11_1439;
-        let v11_1444 = qd[6] - v11_909;
-        let v11_1448 = Self::__fma(v11_c1415, v11_930, v11_s1415 * v11_936);
-        let v11_1449 = v11_1444 * v11_1448;
-        let v11_1451 = Self::__fma(v11_c1415, v11_1449, v11_c1415 * v11_1442);
-        let v11_1452 = Self::__fma(v11_s1415, v11_1435, v11_1451);
-        let v11_1455 = v11_1448 * v11_1429;
-        let v11_1457 = v11_1439 * v11_1424;
-        let v11_1462 = Self::__fma(v11_s1415, v11_1449, v11_s1415 * v11_1442);
-        let v11_1463 = Self::__fma(v11_c1415, v11_1435, -v11_1462);
-        let v11_1465 = Self::__fma(
-            v11_c904,
-            v11_1463,
-            Self::__fma(-(v11_s904), v11_1457, -(v11_s904) * v11_1455),
-        );
-        let v11_1467 = Self::__fma(-(v11_s504), v11_1465, v11_c504 * v11_1452);
-        let v11_1468 = -v11_1467;
-        let v11_1473 = Self::__fma(v11_c904, v11_1455, v11_c904 * v11_1457);
-        let v11_1474 = Self::__fma(v11_s904, v11_1463, v11_1473);
-        let v11_1479 = Self::__fma(v11_c504, v11_1465, v11_s504 * v11_1452);
-        let v11_1481 = Self::__fma(v11_c224, v11_1479, -(v11_s224) * v11_1474);
-        let v11_1483 = Self::__fma(v11_c42, v11_1481, -(v11_s42) * v11_1468);
-        let v11_1484 = v11_s1 * v11_1483;
-        let v11_1487 = Self::__fma(v11_c1415, v11_961, v11_s1415 * v11_1106);
-        let v11_1489 = v11_s1415 * v11_1487;
-        let v11_1491 = v11_c1415 * v11_1487;
-        let v11_1493 = Self::__fma(v11_963, v11_1491, -(v11_c504) * v11_1489);
-        let v11_1497 = Self::__fma(v11_1338, v11_1491, v11_s504 * v11_1489);
-        let v11_1500 = Self::__fma(v11_c224, v11_1497, -(v11_966) * v11_1491);
-        let v11_1502 = Self::__fma(v11_c42, v11_1500, -(v11_s42) * v11_1493);
-        let v11_1506 = Self::__fma(v11_s224, v11_1497, v11_975 * v11_1491);
-        let v11_1509 = Self::__fma(v11_s1, v11_1502, -(v11_c1) * v11_1506);
-        let v11_1512 = Self::__fma(v11_s224, v11_1479, v11_c224 * v11_1474);
-        let v11_1514 = v11_c1 * v11_1512;
-        let v11_1515 = Self::__fma(
-            (-0.5),
-            v11_1484,
-            Self::__fma(0.5, v11_1514, -v11_1509),
-        );
-        let v11_1518 = Self::__fma(v11_s1415, v11_961, -(v11_c1415) * v11_1106);
-        let v11_1519 = -v11_1518;
-        let v11_1522 = Self::__fma(v11_c1415, v11_1519, -v11_1489);
-        let v11_1526 = Self::__fma(v11_s1415, v11_1519, v11_1491);
-        let v11_1529 = Self::__fma(v11_1338, v11_1522, v11_s504 * v11_1526);
-        let v11_1532 = Self::__fma(v11_c224, v11_1529, -(v11_966) * v11_1522);
-        let v11_1536 = Self::__fma(v11_963, v11_1522, -(v11_c504) * v11_1526);
-        let v11_1538 = Self::__fma(v11_c42, v11_1532, -(v11_s42) * v11_1536);
-        let v11_1542 = Self::__fma(v11_s224, v11_1529, v11_975 * v11_1522);
-        let v11_1545 = Self::__fma(v11_s1, v11_1538, -(v11_c1) * v11_1542);
-        let v11_1546 = v11_1439 * v11_1448;
-        let v11_1547 = v11_1429 * v11_1424;
-        let v11_1548 = v11_1546 - v11_1547;
-        let v11_1549 = 2.0 * v11_1548;
-        let v11_1553 = v11_1449 + v11_1442;
-        let v11_1558 = Self::__fma(qd_r[6], v11_1439, qd[6] * v11_1448);
-        let v11_1559 = Self::__fma(v11_s1415, v11_923, v11_1558);
-        let v11_1560 = Self::__fma(v11_c1415, v11_1181, v11_1559);
-        let v11_1561 = v11_1553 + v11_1560;
-        let v11_1562 = -v11_1561;
-        let v11_1564 = v11_1444 * v11_1424;
-        let v11_1566 = v11_1440 * v11_1429;
-        let v11_1568 = v11_1564 + v11_1566;
-        let v11_1569 = v11_1568 - v11_1434;
-        let v11_1571 = Self::__fma(-(v11_s1415), v11_1569, v11_c1415 * v11_1562);
-        let v11_1573 = Self::__fma(-(v11_s904), v11_1571, v11_c904 * v11_1549);
-        let v11_1574 = -v11_1573;
-        let v11_1578 = Self::__fma(v11_c1415, v11_1569, v11_s1415 * v11_1562);
-        let v11_1583 = Self::__fma(v11_c904, v11_1571, v11_s904 * v11_1549);
-        let v11_1585 = Self::__fma(v11_c504, v11_1583, v11_s504 * v11_1578);
-        let v11_1587 = Self::__fma(v11_s224, v11_1585, v11_c224 * v11_1574);
-        let v11_1589 = v11_c1 * v11_1587;
-        let v11_1592 = Self::__fma(v11_c224, v11_1585, -(v11_s224) * v11_1574);
-        let v11_1596 = Self::__fma(v11_s504, v11_1583, -(v11_c504) * v11_1578);
-        let v11_1599 = Self::__fma(v11_c42, v11_1592, -(v11_s42) * v11_1596);
-        let v11_1600 = v11_s1 * v11_1599;
-        let v11_1601 = Self::__fma(
-            (-0.5),
-            v11_1600,
-            Self::__fma(0.5, v11_1589, -v11_1545),
-        );
-        let v11_1602 = v11_1568 + v11_1434;
-        let v11_1603 = -v11_1602;
-        let v11_1607 = v11_1455 + v11_1457;
-        let v11_1608 = v11_1607 + v11_1001;
-        let v11_1610 = v11_1440 * v11_1444;
-        let v11_1611 = Self::__fma((-2.0), v11_1546, 2.0 * v11_1610);
-        let v11_1613 = Self::__fma(v11_c1415, v11_1608, -(v11_s1415) * v11_1611);
-        let v11_1615 = Self::__fma(v11_s904, v11_1603, v11_c904 * v11_1613);
-        let v11_1619 = Self::__fma(v11_s1415, v11_1608, v11_c1415 * v11_1611);
-        let v11_1622 = Self::__fma(v11_c504, v11_1615, v11_s504 * v11_1619);
-        let v11_1626 = Self::__fma(-(v11_c904), v11_1603, v11_s904 * v11_1613);
-        let v11_1629 = Self::__fma(v11_s224, v11_1622, v11_c224 * v11_1626);
-        let v11_1631 = v11_c1 * v11_1629;
-        let v11_1634 = Self::__fma(-(v11_s504), v11_1615, v11_c504 * v11_1619);
-        let v11_1635 = -v11_1634;
-        let v11_1639 = Self::__fma(v11_c224, v11_1622, -(v11_s224) * v11_1626);
-        let v11_1641 = Self::__fma(v11_c42, v11_1639, -(v11_s42) * v11_1635);
-        let v11_1642 = v11_s1 * v11_1641;
-        let v11_1643 = v11_s904 * v11_1487;
-        let v11_1645 = v11_1035 - qdd_r[6];
-        let v11_1646 = -v11_1645;
-        let v11_1647 = v11_c904 * v11_1646;
-        let v11_1649 = Self::__fma(v11_c1415, v11_1647, v11_1643);
-        let v11_1651 = v11_s1415 * v11_1646;
-        let v11_1653 = Self::__fma(v11_c504, v11_1649, v11_s504 * v11_1651);
-        let v11_1655 = v11_s904 * v11_1646;
-        let v11_1657 = v11_c904 * v11_1487;
-        let v11_1658 = Self::__fma(v11_c1415, v11_1655, -v11_1657);
-        let v11_1661 = Self::__fma(v11_c224, v11_1653, -(v11_s224) * v11_1658);
-        let v11_1665 = Self::__fma(v11_s504, v11_1649, -(v11_c504) * v11_1651);
-        let v11_1667 = Self::__fma(v11_c42, v11_1661, -(v11_s42) * v11_1665);
-        let v11_1671 = Self::__fma(v11_s224, v11_1653, v11_c224 * v11_1658);
-        let v11_1674 = Self::__fma(v11_s1, v11_1667, -(v11_c1) * v11_1671);
-        let v11_1675 = Self::__fma(
-            (-0.5),
-            v11_1642,
-            Self::__fma(0.5, v11_1631, -v11_1674),
-        );
-        let v11_1676 = v11_1553 - v11_1560;
-        let v11_1679 = v11_1547 - v11_1610;
-        let v11_1680 = 2.0 * v11_1679;
-        let v11_1682 = v11_1001 - v11_1607;
-        let v11_1685 = Self::__fma(-(v11_s1415), v11_1682, v11_c1415 * v11_1680);
-        let v11_1687 = Self::__fma(v11_c904, v11_1676, -(v11_s904) * v11_1685);
-        let v11_1688 = -v11_1687;
-        let v11_1692 = Self::__fma(v11_s904, v11_1676, v11_c904 * v11_1685);
-        let v11_1696 = Self::__fma(v11_c1415, v11_1682, v11_s1415 * v11_1680);
-        let v11_1699 = Self::__fma(v11_c504, v11_1692, v11_s504 * v11_1696);
-        let v11_1701 = Self::__fma(v11_s224, v11_1699, v11_c224 * v11_1688);
-        let v11_1703 = v11_c1 * v11_1701;
-        let v11_1706 = Self::__fma(-(v11_s504), v11_1692, v11_c504 * v11_1696);
-        let v11_1707 = -v11_1706;
-        let v11_1711 = Self::__fma(v11_c224, v11_1699, -(v11_s224) * v11_1688);
-        let v11_1713 = Self::__fma(v11_c42, v11_1711, -(v11_s42) * v11_1707);
-        let v11_1714 = v11_s1 * v11_1713;
-        let v11_1716 = v11_s1415 * v11_1647;
-        let v11_1717 = Self::__fma(v11_s904, v11_1519, -v11_1716);
-        let v11_1719 = v11_c1415 * v11_1646;
-        let v11_1720 = v11_c504 * v11_1719;
-        let v11_1721 = Self::__fma(v11_s504, v11_1717, -v11_1720);
-        let v11_1724 = v11_s504 * v11_1719;
-        let v11_1725 = Self::__fma(v11_c504, v11_1717, v11_1724);
-        let v11_1727 = v11_s1415 * v11_1655;
-        let v11_1729 = Self::__fma(v11_c904, v11_1519, v11_1727);
-        let v11_1730 = -v11_1729;
-        let v11_1732 = Self::__fma(v11_c224, v11_1725, -(v11_s224) * v11_1730);
-        let v11_1734 = Self::__fma(v11_c42, v11_1732, -(v11_s42) * v11_1721);
-        let v11_1738 = Self::__fma(v11_s224, v11_1725, v11_c224 * v11_1730);
-        let v11_1741 = Self::__fma(v11_s1, v11_1734, -(v11_c1) * v11_1738);
-        let v11_1742 = Self::__fma(
-            (-0.5),
-            v11_1714,
-            Self::__fma(0.5, v11_1703, -v11_1741),
-        );
-        let v11_1745 = Self::__fma(-(v11_569), v11_1655, v11_c224 * v11_1647);
-        let v11_1746 = -v11_1745;
-        let v11_1750 = Self::__fma(v11_574, v11_1655, v11_s224 * v11_1647);
-        let v11_1752 = v11_s504 * v11_1655;
-        let v11_1754 = Self::__fma(v11_c42, v11_1750, -(v11_s42) * v11_1752);
-        let v11_1756 = Self::__fma(v11_s1, v11_1754, -(v11_c1) * v11_1746);
-        let v11_1757 = -v11_1001;
-        let v11_1761 = Self::__fma(
-            v11_c1415,
-            v11_1566,
-            Self::__fma(v11_c1415, v11_1564, v11_1462),
-        );
-        let v11_1763 = Self::__fma(-(v11_s904), v11_1757, v11_c904 * v11_1761);
-        let v11_1767 = Self::__fma(v11_s1415, v11_1566, -v11_1451);
-        let v11_1768 = Self::__fma(v11_s1415, v11_1564, v11_1767);
-        let v11_1771 = Self::__fma(v11_c504, v11_1763, v11_s504 * v11_1768);
-        let v11_1775 = Self::__fma(v11_c904, v11_1757, v11_s904 * v11_1761);
-        let v11_1778 = Self::__fma(v11_s224, v11_1771, v11_c224 * v11_1775);
-        let v11_1780 = v11_c1 * v11_1778;
-        let v11_1783 = Self::__fma(v11_c224, v11_1771, -(v11_s224) * v11_1775);
-        let v11_1787 = Self::__fma(v11_s504, v11_1763, -(v11_c504) * v11_1768);
-        let v11_1790 = Self::__fma(v11_c42, v11_1783, -(v11_s42) * v11_1787);
-        let v11_1791 = v11_s1 * v11_1790;
-        let v11_1792 = Self::__fma(
-            (-0.5),
-            v11_1791,
-            Self::__fma(0.5, v11_1780, -v11_1756),
-        );
-        let v11_1799 = Self::__fma(
-            -(v11_1439),
-            v11_1423,
-            Self::__fma(-(v11_1428), v11_1448, v11_1001),
-        );
-        let v11_1800 = v11_s1415 * v11_1799;
-        let v11_1803 = Self::__fma(v11_1423, v11_1429, v11_1428 * v11_1424);
-        let v11_1804 = Self::__fma((-2.0), v11_1610, v11_1803);
-        let v11_1806 = Self::__fma(v11_c1415, v11_1804, -v11_1800);
-        let v11_1808 = Self::__fma(-(v11_s904), v11_1806, v11_c904 * v11_1561);
-        let v11_1809 = -v11_1808;
-        let v11_1810 = v11_s224 * v11_1809;
-        let v11_1811 = v11_c224 * v11_1809;
-        let v11_1812 = v11_c1415 * v11_1799;
-        let v11_1814 = Self::__fma(v11_s1415, v11_1804, v11_1812);
-        let v11_1819 = Self::__fma(v11_c904, v11_1806, v11_s904 * v11_1561);
-        let v11_1822 = Self::__fma(v11_c504, v11_1819, v11_s504 * v11_1814);
-        let v11_1823 = v11_s224 * v11_1822;
-        let v11_1824 = v11_c224 * v11_1822;
-        let v11_1825 = Self::__fma(
-            0.088,
-            v11_1075,
+        let v11_223 = -v11_155;
+        let v11_226 = Self::__fma((-0.03221202854230377), v11_103, v11_46);
+        let v11_235 = Self::__fma(
+            v11_97,
+            v11_210,
             Self::__fma(
-                0.107,
-                v11_1803,
-                Self::__fma(0.214, v11_1546 + v11_1679, -v11_1244),
+                v11_201,
+                v11_221,
+                Self::__fma(
+                    -(v11_95),
+                    v11_215,
+                    Self::__fma(
+                        v11_199,
+                        v11_168,
+                        Self::__fma(
+                            v11_206,
+                            v11_226,
+                            Self::__fma(v11_223, v11_203, -(v11_206) * v11_46),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_1827 = Self::__fma((-0.107), v11_1812, -(v11_s1415) * v11_1825);
-        let v11_1829 = Self::__fma(
-            0.088,
-            v11_1005,
-            Self::__fma(0.384, v11_667, v11_805),
+        let v11_241 = Self::__fma(-(v11_c236), v11_46, v11_c1 * v11_s236);
+        let v11_246 = Self::__fma(-(v11_s236), v11_81, v11_c236 * v11_85);
+        let v11_253 = Self::__fma(-(v11_s236), v11_76, v11_c236 * v11_90);
+        let v11_257 = Self::__fma(v11_c236, v11_71, qd_r[3] * v11_253);
+        let v11_258 = Self::__fma(v11_s236, v11_13, -v11_257);
+        let v11_259 = Self::__fma(qd[3], v11_246, -v11_258);
+        let v11_260 = Self::__fma(v11_s236, v11_8, -v11_259);
+        let v11_261 = -v11_260;
+        let v11_265 = Self::__fma(v11_c236, v11_81, v11_s236 * v11_85);
+        let v11_266 = v11_253 * v11_265;
+        let v11_270 = Self::__fma(v11_c236, v11_51, v11_s236 * v11_155);
+        let v11_275 = Self::__fma(v11_c236, v11_76, v11_s236 * v11_90);
+        let v11_276 = v11_275 * v11_246;
+        let v11_280 = Self::__fma(v11_s236, v11_46, v11_c1 * v11_c236);
+        let v11_282 = qd_r[3] - v11_62;
+        let v11_284 = v11_282 * v11_275;
+        let v11_286 = qd[3] - v11_57;
+        let v11_288 = v11_286 * v11_265;
+        let v11_290 = Self::__fma(v11_280, v11_288, v11_280 * v11_284);
+        let v11_291 = 0.5 * v11_241;
+        let v11_295 = Self::__fma(
+            v11_291,
+            v11_261,
+            Self::__fma(
+                0.5,
+                v11_290,
+                Self::__fma(
+                    v11_134,
+                    v11_276,
+                    Self::__fma(v11_134, v11_266, v11_241 * v11_270),
+                ),
+            ),
         );
-        let v11_1831 = Self::__fma((-0.176), v11_1078 + v11_1018, v11_1384);
-        let v11_1833 = Self::__fma(v11_c1415, v11_1829, -(v11_s1415) * v11_1831);
-        let v11_1834 = Self::__fma(
-            (-0.088),
-            v11_1814,
-            Self::__fma((-0.107), v11_1602, -v11_1833),
+        let v11_296 = v11_282 * v11_253;
+        let v11_298 = v11_286 * v11_246;
+        let v11_300 = v11_296 + v11_298;
+        let v11_301 = v11_300 - v11_260;
+        let v11_309 = Self::__fma(v11_s236, v11_71, qd_r[3] * v11_275);
+        let v11_310 = Self::__fma(v11_c236, v11_13, v11_309);
+        let v11_311 = Self::__fma(v11_c236, v11_8, v11_310);
+        let v11_312 = Self::__fma(qd[3], v11_265, v11_311);
+        let v11_315 = v11_284 + v11_288;
+        let v11_316 = v11_315 + v11_312;
+        let v11_317 = -v11_316;
+        let v11_321 = Self::__fma(v11_s236, v11_51, -(v11_c236) * v11_155);
+        let v11_322 = -v11_321;
+        let v11_324 = v11_265 * v11_275;
+        let v11_325 = v11_246 * v11_253;
+        let v11_326 = v11_324 - v11_325;
+        let v11_329 = 0.5 * v11_280;
+        let v11_332 = Self::__fma(
+            v11_329,
+            v11_301,
+            Self::__fma(
+                v11_291,
+                v11_317,
+                Self::__fma(
+                    -(v11_55),
+                    v11_326,
+                    Self::__fma(v11_241, v11_322, v11_280 * v11_270),
+                ),
+            ),
         );
-        let v11_1836 = Self::__fma(
-            -(v11_s904),
-            v11_1834,
-            Self::__fma(0.384, v11_1814, v11_c904 * v11_1827),
+        let v11_335 = v11_103 - qdd_r[3];
+        let v11_336 = -v11_335;
+        let v11_340 = v11_266 + v11_276;
+        let v11_341 = v11_340 + v11_113;
+        let v11_344 = v11_286 * v11_282;
+        let v11_345 = v11_324 - v11_344;
+        let v11_347 = v11_300 + v11_260;
+        let v11_348 = -v11_347;
+        let v11_352 = Self::__fma(
+            -(v11_134),
+            v11_348,
+            Self::__fma(
+                v11_291,
+                v11_341,
+                Self::__fma(
+                    -(v11_280),
+                    v11_345,
+                    Self::__fma(-(v11_55), v11_270, v11_241 * v11_336),
+                ),
+            ),
         );
-        let v11_1838 = v11_c1415 * v11_1825;
-        let v11_1839 = Self::__fma(
+        let v11_353 = v11_344 - v11_325;
+        let v11_357 = v11_312 - v11_315;
+        let v11_358 = -v11_357;
+        let v11_360 = v11_113 - v11_340;
+        let v11_365 = Self::__fma(
+            -(v11_134),
+            v11_358,
+            Self::__fma(
+                v11_329,
+                v11_360,
+                Self::__fma(
+                    -(v11_241),
+                    v11_353,
+                    Self::__fma(-(v11_55), v11_322, v11_280 * v11_336),
+                ),
+            ),
+        );
+        let v11_367 = -v11_113;
+        let v11_374 = Self::__fma(
+            (-0.5),
+            v11_290,
+            Self::__fma(
+                v11_134,
+                v11_367,
+                Self::__fma(
+                    v11_291,
+                    v11_296,
+                    Self::__fma(v11_291, v11_298, -(v11_55) * v11_336),
+                ),
+            ),
+        );
+        let v11_375 = Self::__fma((-0.0825), v11_103, 9.81 * v11_c1);
+        let v11_377 = Self::__fma(0.316, v11_103, (-9.81) * v11_46);
+        let v11_379 = Self::__fma(-(v11_s236), v11_377, v11_c236 * v11_375);
+        let v11_382 = v11_c236 * v11_55;
+        let v11_383 = v11_s236 * v11_55;
+        let v11_384 = Self::__fma((-0.0825), v11_383, 0.316 * v11_382);
+        let v11_385 = -v11_253;
+        let v11_387 = -v11_246;
+        let v11_389 = Self::__fma(
+            (-2.0),
+            v11_344,
+            Self::__fma(v11_253, v11_387, v11_246 * v11_385),
+        );
+        let v11_391 = Self::__fma(0.316, v11_46, 0.0825 * v11_c1);
+        let v11_394 = Self::__fma((-0.316), v11_383, (-0.0825) * v11_382);
+        let v11_398 = Self::__fma(0.0825, v11_117, (-0.632) * v11_190);
+        let v11_400 = Self::__fma((-0.316), v11_162, (-0.165) * (v11_146 + v11_121));
+        let v11_402 = Self::__fma(-(v11_s236), v11_400, v11_c236 * v11_398);
+        let v11_405 = Self::__fma(
+            (-0.316),
+            v11_51,
+            Self::__fma(0.0825, v11_155, 9.81 * v11_55),
+        );
+        let v11_409 = Self::__fma(
+            -(v11_265),
+            v11_385,
+            Self::__fma(-(v11_275), v11_387, v11_113),
+        );
+        let v11_411 = Self::__fma((-0.316), v11_149, (-0.0825) * v11_143);
+        let v11_413 = 0.5 * v11_384;
+        let v11_415 = 0.5 * v11_391;
+        let v11_418 = 0.5 * v11_394;
+        let v11_421 = Self::__fma(
+            -(v11_415),
+            v11_316,
+            Self::__fma(
+                -(v11_134),
+                v11_402,
+                Self::__fma(
+                    v11_418,
+                    v11_409,
+                    Self::__fma(
+                        v11_329,
+                        v11_411,
+                        Self::__fma(
+                            v11_413,
+                            v11_389,
+                            Self::__fma(
+                                -(v11_55),
+                                v11_379,
+                                Self::__fma(
+                                    v11_280,
+                                    v11_405,
+                                    Self::__fma(v11_336, v11_394, -(v11_391) * v11_321),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_424 = Self::__fma(v11_c236, v11_400, v11_s236 * v11_398);
+        let v11_425 = -v11_424;
+        let v11_429 = Self::__fma(v11_s236, v11_375, v11_c236 * v11_377);
+        let v11_430 = -v11_429;
+        let v11_432 = -v11_286;
+        let v11_434 = -v11_282;
+        let v11_436 = Self::__fma(
+            (-2.0),
+            v11_324,
+            Self::__fma(v11_286, v11_434, v11_282 * v11_432),
+        );
+        let v11_440 = Self::__fma(v11_432, v11_246, v11_260);
+        let v11_441 = Self::__fma(v11_434, v11_253, v11_440);
+        let v11_442 = -v11_441;
+        let v11_445 = -v11_360;
+        let v11_456 = Self::__fma(
+            -(v11_415),
+            v11_442,
+            Self::__fma(
+                -(v11_134),
+                v11_425,
+                Self::__fma(
+                    -(v11_291),
+                    v11_411,
+                    Self::__fma(
+                        v11_413,
+                        v11_445,
+                        Self::__fma(
+                            v11_418,
+                            v11_436,
+                            Self::__fma(
+                                -(v11_55),
+                                v11_430,
+                                Self::__fma(
+                                    -(v11_241),
+                                    v11_405,
+                                    Self::__fma(v11_335, v11_384, -(v11_391) * v11_270),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_462 = Self::__fma(v11_c457, v11_275, -(v11_s457) * v11_286);
+        let v11_465 = Self::__fma(v11_s457, v11_265, v11_c457 * v11_282);
+        let v11_466 = -v11_465;
+        let v11_467 = v11_462 * v11_466;
+        let v11_471 = Self::__fma(v11_c457, v11_241, v11_s457 * v11_55);
+        let v11_475 = Self::__fma(-(v11_c457), v11_270, v11_s457 * v11_336);
+        let v11_476 = -v11_475;
+        let v11_484 = Self::__fma(v11_s457, v11_275, v11_c457 * v11_286);
+        let v11_485 = -v11_484;
+        let v11_488 = Self::__fma(v11_c457, v11_261, qd_r[4] * v11_485);
+        let v11_489 = Self::__fma(v11_s457, v11_367, v11_488);
+        let v11_490 = Self::__fma(qd[4], v11_466, v11_489);
+        let v11_495 = Self::__fma(v11_c457, v11_265, -(v11_s457) * v11_282);
+        let v11_496 = v11_495 * v11_485;
+        let v11_500 = Self::__fma(-(v11_s457), v11_241, v11_c457 * v11_55);
+        let v11_502 = qd_r[4] + v11_246;
+        let v11_504 = v11_502 * v11_462;
+        let v11_506 = qd[4] + v11_253;
+        let v11_508 = v11_506 * v11_495;
+        let v11_510 = Self::__fma(v11_500, v11_508, v11_500 * v11_504);
+        let v11_512 = 0.5 * v11_471;
+        let v11_515 = Self::__fma(
+            v11_512,
+            v11_490,
+            Self::__fma(
+                0.5,
+                v11_510,
+                Self::__fma(
+                    -(v11_329),
+                    v11_496,
+                    Self::__fma(-(v11_329), v11_467, v11_471 * v11_476),
+                ),
+            ),
+        );
+        let v11_516 = v11_462 * v11_495;
+        let v11_517 = v11_466 * v11_485;
+        let v11_518 = v11_516 - v11_517;
+        let v11_522 = v11_502 * v11_485;
+        let v11_524 = v11_506 * v11_466;
+        let v11_526 = v11_522 + v11_524;
+        let v11_527 = v11_526 + v11_490;
+        let v11_531 = Self::__fma(v11_s457, v11_270, v11_c457 * v11_336);
+        let v11_532 = -v11_531;
+        let v11_538 = Self::__fma(v11_c457, v11_367, -(qd_r[4]) * v11_462);
+        let v11_539 = Self::__fma(v11_s457, v11_261, -v11_538);
+        let v11_540 = Self::__fma(qd[4], v11_495, v11_539);
+        let v11_543 = v11_508 + v11_504;
+        let v11_544 = v11_543 + v11_540;
+        let v11_545 = -v11_544;
+        let v11_547 = 0.5 * v11_500;
+        let v11_550 = Self::__fma(
+            v11_547,
+            v11_527,
+            Self::__fma(
+                v11_512,
+                v11_545,
+                Self::__fma(
+                    v11_280,
+                    v11_518,
+                    Self::__fma(v11_471, v11_532, v11_500 * v11_476),
+                ),
+            ),
+        );
+        let v11_553 = v11_467 + v11_496;
+        let v11_554 = v11_553 - v11_312;
+        let v11_556 = v11_490 - v11_526;
+        let v11_560 = qdd_r[4] - v11_321;
+        let v11_563 = v11_502 * v11_506;
+        let v11_564 = v11_516 - v11_563;
+        let v11_569 = Self::__fma(
+            v11_329,
+            v11_556,
+            Self::__fma(
+                v11_512,
+                v11_554,
+                Self::__fma(
+                    -(v11_500),
+                    v11_564,
+                    Self::__fma(v11_280, v11_476, v11_471 * v11_560),
+                ),
+            ),
+        );
+        let v11_571 = v11_553 + v11_312;
+        let v11_572 = -v11_571;
+        let v11_574 = v11_540 - v11_543;
+        let v11_575 = -v11_574;
+        let v11_577 = v11_563 - v11_517;
+        let v11_582 = Self::__fma(
+            v11_329,
+            v11_575,
+            Self::__fma(
+                v11_547,
+                v11_572,
+                Self::__fma(
+                    -(v11_471),
+                    v11_577,
+                    Self::__fma(v11_280, v11_532, v11_500 * v11_560),
+                ),
+            ),
+        );
+        let v11_585 = -v11_312;
+        let v11_591 = Self::__fma(
+            v11_329,
+            v11_585,
+            Self::__fma(
+                (-0.5),
+                v11_510,
+                Self::__fma(
+                    v11_512,
+                    v11_522,
+                    Self::__fma(v11_512, v11_524, v11_280 * v11_560),
+                ),
+            ),
+        );
+        let v11_594 = Self::__fma(0.0825, v11_322, -v11_405);
+        let v11_596 = Self::__fma(v11_c457, v11_594, v11_s457 * v11_429);
+        let v11_597 = Self::__fma((-0.384), v11_476, -v11_596);
+        let v11_599 = Self::__fma(
+            0.0825,
+            v11_280,
+            Self::__fma((-0.316), v11_46, (-0.0825) * v11_c1),
+        );
+        let v11_601 = v11_c457 * v11_384;
+        let v11_602 = Self::__fma(
             0.384,
-            v11_1819,
-            Self::__fma(0.107, v11_1800, Self::__fma(0.088, v11_1561, -v11_1838)),
+            v11_500,
+            Self::__fma(-(v11_s457), v11_599, v11_601),
         );
-        let v11_1841 = Self::__fma(v11_s504, v11_1836, v11_c504 * v11_1839);
-        let v11_1842 = Self::__fma(
+        let v11_607 = Self::__fma(
+            v11_484,
+            v11_466,
+            Self::__fma(v11_465, v11_485, (-2.0) * v11_563),
+        );
+        let v11_609 = Self::__fma(
             (-0.0825),
-            v11_1808 + v11_1811 + v11_1823,
-            Self::__fma(0.316, v11_1824 - v11_1810, v11_1841),
+            v11_316,
+            Self::__fma(0.316, v11_149, 0.0825 * v11_143),
         );
-        let v11_1846 = Self::__fma(v11_s504, v11_1819, -(v11_c504) * v11_1814);
-        let v11_1849 = Self::__fma(v11_c904, v11_1834, v11_s904 * v11_1827);
-        let v11_1850 = Self::__fma((-0.0825), v11_1846, v11_1849);
-        let v11_1854 = Self::__fma(v11_c504, v11_1836, -(v11_s504) * v11_1839);
-        let v11_1856 = Self::__fma(
-            v11_c224,
-            v11_1854,
-            Self::__fma(-(v11_s224), v11_1850, (-0.316) * v11_1846),
+        let v11_611 = Self::__fma(0.165, v11_344 + v11_325, v11_424);
+        let v11_613 = Self::__fma(v11_c457, v11_609, v11_s457 * v11_611);
+        let v11_614 = Self::__fma((-0.384), v11_556, -v11_613);
+        let v11_617 = Self::__fma(0.0825, v11_55 - v11_382, (-0.316) * v11_383);
+        let v11_619 = v11_s457 * v11_384;
+        let v11_620 = Self::__fma(0.0825, v11_280, -v11_391);
+        let v11_622 = Self::__fma(
+            -(v11_c457),
+            v11_620,
+            Self::__fma((-0.384), v11_471, -v11_619),
         );
-        let v11_1858 = Self::__fma(-(v11_s42), v11_1842, v11_c42 * v11_1856);
-        let v11_1859 = v11_s1 * v11_1858;
-        let v11_1862 = Self::__fma(v11_s904, v11_1518, -v11_1716);
-        let v11_1864 = Self::__fma(v11_s504, v11_1862, -v11_1720);
-        let v11_1866 = Self::__fma(0.088, v11_1106, v11_1262);
-        let v11_1867 = v11_s1415 * v11_1866;
-        let v11_1868 = Self::__fma((-0.107), v11_1719, -v11_1867);
-        let v11_1870 = Self::__fma((-0.088), v11_1035, -v11_1255);
-        let v11_1874 = Self::__fma(v11_c1415, v11_1870, -(v11_s1415) * v11_1325);
-        let v11_1875 = Self::__fma((-0.107), v11_1487, v11_1874);
-        let v11_1876 = Self::__fma((-0.088), v11_1719, -v11_1875);
-        let v11_1878 = Self::__fma(
-            -(v11_s904),
-            v11_1876,
-            Self::__fma(v11_c904, v11_1868, 0.384 * v11_1719),
+        let v11_626 = Self::__fma(0.0825, v11_336, -v11_379);
+        let v11_630 = Self::__fma(
+            -(v11_462),
+            v11_465,
+            Self::__fma(-(v11_484), v11_495, -v11_312),
         );
-        let v11_1880 = v11_c1415 * v11_1866;
-        let v11_1882 = Self::__fma(
-            (-0.107),
-            v11_1651,
-            Self::__fma((-0.088), v11_1518, v11_1880),
+        let v11_632 = Self::__fma(v11_c457, v11_599, v11_619);
+        let v11_633 = Self::__fma((-0.384), v11_471, -v11_632);
+        let v11_635 = v11_516 + v11_517;
+        let v11_636 = Self::__fma(
+            0.768,
+            v11_635,
+            Self::__fma(0.0825, v11_341, -v11_402),
         );
-        let v11_1883 = Self::__fma(0.384, v11_1862, -v11_1882);
-        let v11_1885 = Self::__fma(-(v11_s504), v11_1883, v11_c504 * v11_1878);
-        let v11_1889 = Self::__fma(v11_c904, v11_1876, v11_s904 * v11_1868);
-        let v11_1890 = Self::__fma((-0.0825), v11_1864, v11_1889);
-        let v11_1892 = Self::__fma(v11_s224, v11_1885, v11_c224 * v11_1890);
-        let v11_1893 = Self::__fma(0.0825, v11_1864, v11_1892);
-        let v11_1896 = Self::__fma(v11_c504, v11_1862, v11_1724);
-        let v11_1899 = Self::__fma(-(v11_c904), v11_1518, -v11_1727);
-        let v11_1901 = Self::__fma(v11_c224, v11_1896, -(v11_s224) * v11_1899);
-        let v11_1904 = Self::__fma(v11_c504, v11_1883, v11_s504 * v11_1878);
-        let v11_1905 = Self::__fma((-0.0825), v11_1899, -v11_1904);
-        let v11_1908 = Self::__fma(v11_s224, v11_1896, v11_c224 * v11_1899);
-        let v11_1909 = Self::__fma(
-            (-0.0825),
-            v11_1908,
-            Self::__fma(0.316, v11_1901, -v11_1905),
+        let v11_638 = 0.5 * v11_602;
+        let v11_641 = 0.5 * v11_617;
+        let v11_643 = 0.5 * v11_630;
+        let v11_646 = Self::__fma(
+            v11_329,
+            v11_614,
+            Self::__fma(
+                v11_641,
+                v11_544,
+                Self::__fma(
+                    v11_633,
+                    v11_643,
+                    Self::__fma(
+                        v11_547,
+                        v11_636,
+                        Self::__fma(
+                            v11_280,
+                            v11_597,
+                            Self::__fma(
+                                v11_638,
+                                v11_607,
+                                Self::__fma(
+                                    v11_560,
+                                    v11_622,
+                                    Self::__fma(v11_500, v11_626, v11_617 * v11_531),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
         );
-        let v11_1913 = Self::__fma(
-            v11_c224,
-            v11_1885,
-            Self::__fma(-(v11_s224), v11_1890, (-0.316) * v11_1864),
+        let v11_649 = -v11_560;
+        let v11_651 = Self::__fma(
+            -(v11_s457),
+            v11_620,
+            Self::__fma(0.384, v11_500, v11_601),
         );
-        let v11_1915 = Self::__fma(-(v11_s42), v11_1909, v11_c42 * v11_1913);
-        let v11_1917 = Self::__fma(v11_s1, v11_1915, -(v11_c1) * v11_1893);
-        let v11_1920 = Self::__fma(v11_s224, v11_1854, v11_c224 * v11_1850);
-        let v11_1921 = Self::__fma(0.0825, v11_1846, v11_1920);
-        let v11_1922 = v11_c1 * v11_1921;
-        let v11_1923 = Self::__fma(
-            (-0.5),
-            v11_1859,
-            Self::__fma(0.5, v11_1922, -v11_1917),
+        let v11_653 = -v11_502;
+        let v11_655 = -v11_506;
+        let v11_657 = Self::__fma(
+            (-2.0),
+            v11_516,
+            Self::__fma(v11_502, v11_655, v11_506 * v11_653),
         );
-        let v11_1925 = v11_c1415 * v11_1645;
-        let v11_1927 = Self::__fma(v11_c904, v11_1925, v11_1643);
-        let v11_1929 = v11_s1415 * v11_1645;
-        let v11_1931 = Self::__fma(v11_s504, v11_1927, -(v11_c504) * v11_1929);
-        let v11_1933 = Self::__fma(
+        let v11_662 = Self::__fma(v11_655, v11_466, -v11_490);
+        let v11_663 = Self::__fma(v11_653, v11_485, v11_662);
+        let v11_664 = -v11_663;
+        let v11_668 = Self::__fma(-(v11_s457), v11_609, v11_c457 * v11_611);
+        let v11_669 = Self::__fma(0.384, v11_574, -v11_668);
+        let v11_671 = Self::__fma(
+            (-0.768),
+            v11_635,
+            Self::__fma((-0.0825), v11_341, v11_402),
+        );
+        let v11_675 = Self::__fma(v11_s457, v11_594, -(v11_c457) * v11_429);
+        let v11_676 = Self::__fma((-0.384), v11_532, v11_675);
+        let v11_678 = Self::__fma((-0.0825), v11_336, v11_379);
+        let v11_681 = 0.5 * v11_657;
+        let v11_686 = Self::__fma(
+            v11_641,
+            v11_664,
+            Self::__fma(
+                v11_329,
+                v11_669,
+                Self::__fma(
+                    v11_512,
+                    v11_671,
+                    Self::__fma(
+                        v11_638,
+                        v11_571,
+                        Self::__fma(
+                            v11_280,
+                            v11_676,
+                            Self::__fma(
+                                v11_633,
+                                v11_681,
+                                Self::__fma(
+                                    v11_649,
+                                    v11_651,
+                                    Self::__fma(v11_471, v11_678, v11_617 * v11_476),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_692 = Self::__fma(v11_c687, v11_462, v11_s687 * v11_506);
+        let v11_695 = Self::__fma(-(v11_s687), v11_495, v11_c687 * v11_502);
+        let v11_697 = v11_692 * v11_695;
+        let v11_701 = Self::__fma(v11_c687, v11_471, v11_s687 * v11_280);
+        let v11_704 = Self::__fma(-(v11_s687), v11_462, v11_c687 * v11_506);
+        let v11_712 = Self::__fma(v11_c687, v11_490, v11_s687 * v11_585);
+        let v11_713 = Self::__fma(qd[5], v11_695, v11_712);
+        let v11_714 = Self::__fma(qd_r[5], v11_704, v11_713);
+        let v11_719 = Self::__fma(v11_c687, v11_495, v11_s687 * v11_502);
+        let v11_720 = v11_704 * v11_719;
+        let v11_724 = Self::__fma(v11_c687, v11_476, v11_s687 * v11_560);
+        let v11_729 = Self::__fma(-(v11_s687), v11_471, v11_c687 * v11_280);
+        let v11_731 = qd[5] + v11_484;
+        let v11_733 = v11_731 * v11_719;
+        let v11_735 = qd_r[5] + v11_465;
+        let v11_737 = v11_735 * v11_692;
+        let v11_739 = Self::__fma(v11_729, v11_737, v11_729 * v11_733);
+        let v11_741 = 0.5 * v11_701;
+        let v11_744 = Self::__fma(
+            v11_741,
+            v11_714,
+            Self::__fma(
+                0.5,
+                v11_739,
+                Self::__fma(
+                    v11_547,
+                    v11_720,
+                    Self::__fma(v11_547, v11_697, v11_701 * v11_724),
+                ),
+            ),
+        );
+        let v11_749 = Self::__fma(v11_s687, v11_490, qd[5] * v11_719);
+        let v11_750 = Self::__fma(v11_c687, v11_585, -v11_749);
+        let v11_751 = Self::__fma(qd_r[5], v11_692, -v11_750);
+        let v11_754 = v11_733 + v11_737;
+        let v11_755 = v11_754 + v11_751;
+        let v11_756 = -v11_755;
+        let v11_760 = Self::__fma(v11_s687, v11_476, -(v11_c687) * v11_560);
+        let v11_761 = -v11_760;
+        let v11_764 = v11_731 * v11_695;
+        let v11_766 = v11_735 * v11_704;
+        let v11_768 = v11_764 + v11_766;
+        let v11_769 = v11_768 + v11_714;
+        let v11_771 = v11_719 * v11_692;
+        let v11_772 = v11_704 * v11_695;
+        let v11_773 = v11_771 - v11_772;
+        let v11_777 = 0.5 * v11_729;
+        let v11_779 = Self::__fma(
+            v11_741,
+            v11_756,
+            Self::__fma(
+                v11_777,
+                v11_769,
+                Self::__fma(
+                    -(v11_500),
+                    v11_773,
+                    Self::__fma(v11_701, v11_761, v11_729 * v11_724),
+                ),
+            ),
+        );
+        let v11_782 = v11_720 + v11_697;
+        let v11_783 = v11_782 + v11_540;
+        let v11_787 = v11_735 * v11_731;
+        let v11_788 = v11_771 - v11_787;
+        let v11_791 = v11_532 - qdd_r[5];
+        let v11_792 = -v11_791;
+        let v11_794 = v11_714 - v11_768;
+        let v11_799 = Self::__fma(
+            -(v11_547),
+            v11_794,
+            Self::__fma(
+                v11_741,
+                v11_783,
+                Self::__fma(
+                    -(v11_729),
+                    v11_788,
+                    Self::__fma(-(v11_500), v11_724, v11_701 * v11_792),
+                ),
+            ),
+        );
+        let v11_800 = v11_751 - v11_754;
+        let v11_801 = -v11_800;
+        let v11_803 = v11_787 - v11_772;
+        let v11_806 = v11_540 - v11_782;
+        let v11_812 = Self::__fma(
+            -(v11_547),
+            v11_801,
+            Self::__fma(
+                v11_777,
+                v11_806,
+                Self::__fma(
+                    -(v11_701),
+                    v11_803,
+                    Self::__fma(-(v11_500), v11_761, v11_729 * v11_792),
+                ),
+            ),
+        );
+        let v11_813 = -v11_540;
+        let v11_821 = Self::__fma(
+            v11_547,
+            v11_813,
+            Self::__fma(
+                (-0.5),
+                v11_739,
+                Self::__fma(
+                    v11_741,
+                    v11_764,
+                    Self::__fma(v11_741, v11_766, -(v11_500) * v11_792),
+                ),
+            ),
+        );
+        let v11_825 = -v11_695;
+        let v11_827 = -v11_704;
+        let v11_829 = Self::__fma(
+            v11_695,
+            v11_827,
+            Self::__fma((-2.0), v11_787, v11_704 * v11_825),
+        );
+        let v11_831 = v11_s687 * v11_617;
+        let v11_832 = Self::__fma(v11_c687, v11_602, v11_831);
+        let v11_834 = v11_c687 * v11_617;
+        let v11_836 = Self::__fma(-(v11_s687), v11_651, v11_834);
+        let v11_841 = Self::__fma((-0.384), v11_574, v11_668);
+        let v11_844 = Self::__fma(v11_s687, v11_841, -(v11_c687) * v11_671);
+        let v11_845 = -v11_844;
+        let v11_849 = Self::__fma(
+            -(v11_719),
+            v11_827,
+            Self::__fma(-(v11_692), v11_825, v11_540),
+        );
+        let v11_851 = Self::__fma(-(v11_s687), v11_602, v11_834);
+        let v11_855 = Self::__fma(0.384, v11_532, -v11_675);
+        let v11_857 = Self::__fma(-(v11_s687), v11_855, v11_c687 * v11_678);
+        let v11_861 = 0.5 * v11_755;
+        let v11_863 = 0.5 * v11_829;
+        let v11_866 = 0.5 * v11_849;
+        let v11_869 = Self::__fma(
+            -(v11_633),
+            v11_861,
+            Self::__fma(
+                v11_851,
+                v11_866,
+                Self::__fma(
+                    -(v11_547),
+                    v11_845,
+                    Self::__fma(
+                        v11_777,
+                        v11_614,
+                        Self::__fma(
+                            v11_832,
+                            v11_863,
+                            Self::__fma(
+                                -(v11_500),
+                                v11_857,
+                                Self::__fma(
+                                    v11_729,
+                                    v11_597,
+                                    Self::__fma(v11_792, v11_836, -(v11_760) * v11_622),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_870 = -v11_806;
+        let v11_872 = -v11_735;
+        let v11_874 = -v11_731;
+        let v11_876 = Self::__fma(
+            (-2.0),
+            v11_771,
+            Self::__fma(v11_735, v11_874, v11_731 * v11_872),
+        );
+        let v11_880 = Self::__fma(v11_c687, v11_855, v11_s687 * v11_678);
+        let v11_881 = -v11_880;
+        let v11_885 = Self::__fma(v11_c687, v11_651, v11_831);
+        let v11_891 = Self::__fma(v11_c687, v11_841, v11_s687 * v11_671);
+        let v11_892 = -v11_891;
+        let v11_896 = Self::__fma(
+            -(v11_872),
+            v11_704,
+            Self::__fma(-(v11_874), v11_695, v11_714),
+        );
+        let v11_899 = 0.5 * v11_870;
+        let v11_901 = 0.5 * v11_876;
+        let v11_905 = 0.5 * v11_633;
+        let v11_907 = Self::__fma(
+            -(v11_905),
+            v11_896,
+            Self::__fma(
+                -(v11_547),
+                v11_892,
+                Self::__fma(
+                    -(v11_741),
+                    v11_614,
+                    Self::__fma(
+                        v11_832,
+                        v11_899,
+                        Self::__fma(
+                            -(v11_500),
+                            v11_881,
+                            Self::__fma(
+                                v11_851,
+                                v11_901,
+                                Self::__fma(
+                                    -(v11_701),
+                                    v11_597,
+                                    Self::__fma(v11_791, v11_885, -(v11_724) * v11_622),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_913 = Self::__fma(v11_c908, v11_692, v11_s908 * v11_731);
+        let v11_916 = Self::__fma(v11_s908, v11_719, -(v11_c908) * v11_735);
+        let v11_917 = -v11_916;
+        let v11_918 = v11_913 * v11_917;
+        let v11_922 = Self::__fma(v11_c908, v11_724, v11_s908 * v11_792);
+        let v11_926 = Self::__fma(v11_c908, v11_701, -(v11_s908) * v11_500);
+        let v11_931 = Self::__fma(v11_s908, v11_692, -(v11_c908) * v11_731);
+        let v11_932 = -v11_931;
+        let v11_935 = Self::__fma(v11_c908, v11_719, v11_s908 * v11_735);
+        let v11_936 = v11_935 * v11_932;
+        let v11_944 = Self::__fma(qd_r[6], v11_932, qd[6] * v11_917);
+        let v11_945 = Self::__fma(v11_c908, v11_714, v11_944);
+        let v11_946 = Self::__fma(v11_s908, v11_813, -v11_945);
+        let v11_947 = -v11_946;
+        let v11_951 = Self::__fma(v11_s908, v11_701, v11_c908 * v11_500);
+        let v11_952 = -v11_951;
+        let v11_953 = qd_r[6] - v11_695;
+        let v11_955 = v11_953 * v11_913;
+        let v11_957 = qd[6] - v11_704;
+        let v11_959 = v11_957 * v11_935;
+        let v11_961 = Self::__fma(v11_952, v11_959, v11_952 * v11_955);
+        let v11_964 = 0.5 * v11_926;
+        let v11_966 = Self::__fma(
+            v11_964,
+            v11_947,
+            Self::__fma(
+                0.5,
+                v11_961,
+                Self::__fma(
+                    v11_777,
+                    v11_936,
+                    Self::__fma(v11_777, v11_918, v11_926 * v11_922),
+                ),
+            ),
+        );
+        let v11_967 = v11_913 * v11_935;
+        let v11_968 = v11_932 * v11_917;
+        let v11_969 = v11_967 - v11_968;
+        let v11_975 = v11_959 + v11_955;
+        let v11_980 = Self::__fma(qd_r[6], v11_913, qd[6] * v11_935);
+        let v11_981 = Self::__fma(v11_s908, v11_714, v11_980);
+        let v11_982 = Self::__fma(v11_c908, v11_813, v11_981);
+        let v11_983 = v11_975 + v11_982;
+        let v11_984 = -v11_983;
+        let v11_988 = Self::__fma(v11_s908, v11_724, -(v11_c908) * v11_792);
+        let v11_989 = -v11_988;
+        let v11_991 = v11_957 * v11_917;
+        let v11_993 = v11_953 * v11_932;
+        let v11_995 = v11_991 + v11_993;
+        let v11_996 = v11_995 - v11_946;
+        let v11_999 = 0.5 * v11_952;
+        let v11_1001 = Self::__fma(
+            v11_999,
+            v11_996,
+            Self::__fma(
+                v11_964,
+                v11_984,
+                Self::__fma(
+                    -(v11_729),
+                    v11_969,
+                    Self::__fma(v11_926, v11_989, v11_952 * v11_922),
+                ),
+            ),
+        );
+        let v11_1004 = v11_936 + v11_918;
+        let v11_1005 = v11_1004 + v11_751;
+        let v11_1008 = v11_953 * v11_957;
+        let v11_1009 = v11_967 - v11_1008;
+        let v11_1012 = v11_761 - qdd_r[6];
+        let v11_1013 = -v11_1012;
+        let v11_1015 = v11_995 + v11_946;
+        let v11_1016 = -v11_1015;
+        let v11_1020 = Self::__fma(
+            -(v11_777),
+            v11_1016,
+            Self::__fma(
+                v11_964,
+                v11_1005,
+                Self::__fma(
+                    -(v11_952),
+                    v11_1009,
+                    Self::__fma(-(v11_729), v11_922, v11_926 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1021 = v11_751 - v11_1004;
+        let v11_1025 = v11_1008 - v11_968;
+        let v11_1028 = v11_975 - v11_982;
+        let v11_1033 = Self::__fma(
+            -(v11_777),
+            v11_1028,
+            Self::__fma(
+                v11_999,
+                v11_1021,
+                Self::__fma(
+                    -(v11_926),
+                    v11_1025,
+                    Self::__fma(-(v11_729), v11_989, v11_952 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1037 = -v11_751;
+        let v11_1042 = Self::__fma(
+            v11_777,
+            v11_1037,
+            Self::__fma(
+                (-0.5),
+                v11_961,
+                Self::__fma(
+                    v11_964,
+                    v11_993,
+                    Self::__fma(v11_964, v11_991, -(v11_729) * v11_1013),
+                ),
+            ),
+        );
+        let v11_1043 = Self::__fma((-0.088), v11_761, -v11_597);
+        let v11_1047 = Self::__fma(v11_c908, v11_1043, -(v11_s908) * v11_880);
+        let v11_1048 = Self::__fma((-0.107), v11_922, v11_1047);
+        let v11_1054 = Self::__fma(
+            v11_916,
+            v11_932,
+            Self::__fma(v11_931, v11_917, (-2.0) * v11_1008),
+        );
+        let v11_1055 = Self::__fma(
             (-0.088),
-            v11_1487,
-            Self::__fma(0.107, v11_1925, -v11_1867),
+            v11_729,
+            Self::__fma(0.384, v11_471, v11_632),
         );
-        let v11_1934 = Self::__fma(0.384, v11_1927, -v11_1933);
-        let v11_1939 = Self::__fma(v11_s1415, v11_1870, v11_c1415 * v11_1325);
-        let v11_1940 = Self::__fma((-0.107), v11_1519, -v11_1939);
-        let v11_1941 = Self::__fma((-0.088), v11_1929, -v11_1940);
-        let v11_1943 = Self::__fma((-0.107), v11_1929, -v11_1880);
-        let v11_1945 = Self::__fma(
-            -(v11_s904),
-            v11_1941,
-            Self::__fma(v11_c904, v11_1943, 0.384 * v11_1929),
+        let v11_1058 = Self::__fma(
+            v11_c908,
+            v11_832,
+            Self::__fma(v11_s908, v11_1055, (-0.107) * v11_951),
         );
-        let v11_1947 = Self::__fma(v11_c504, v11_1945, -(v11_s504) * v11_1934);
-        let v11_1951 = Self::__fma(v11_c904, v11_1941, v11_s904 * v11_1943);
-        let v11_1952 = Self::__fma((-0.0825), v11_1931, v11_1951);
-        let v11_1954 = Self::__fma(v11_s224, v11_1947, v11_c224 * v11_1952);
-        let v11_1955 = Self::__fma(0.0825, v11_1931, v11_1954);
-        let v11_1958 = Self::__fma(v11_s904, v11_1925, -v11_1657);
-        let v11_1962 = Self::__fma(v11_c504, v11_1927, v11_s504 * v11_1929);
-        let v11_1964 = Self::__fma(v11_c224, v11_1962, -(v11_s224) * v11_1958);
-        let v11_1967 = Self::__fma(v11_s504, v11_1945, v11_c504 * v11_1934);
-        let v11_1968 = Self::__fma((-0.0825), v11_1958, -v11_1967);
-        let v11_1971 = Self::__fma(v11_s224, v11_1962, v11_c224 * v11_1958);
-        let v11_1972 = Self::__fma(
-            (-0.0825),
-            v11_1971,
-            Self::__fma(0.316, v11_1964, -v11_1968),
+        let v11_1062 = Self::__fma(
+            -(v11_913),
+            v11_916,
+            Self::__fma(-(v11_931), v11_935, v11_751),
         );
-        let v11_1976 = Self::__fma(
-            v11_c224,
-            v11_1947,
-            Self::__fma(-(v11_s224), v11_1952, (-0.316) * v11_1931),
+        let v11_1065 = Self::__fma(
+            -(v11_s908),
+            v11_832,
+            Self::__fma(v11_c908, v11_1055, (-0.107) * v11_926),
         );
-        let v11_1978 = Self::__fma(-(v11_s42), v11_1972, v11_c42 * v11_1976);
-        let v11_1980 = Self::__fma(v11_s1, v11_1978, -(v11_c1) * v11_1955);
-        let v11_1981 = -v11_1440;
-        let v11_1983 = -v11_1444;
-        let v11_1985 = Self::__fma(v11_1440, v11_1983, v11_1444 * v11_1981);
-        let v11_1986 = Self::__fma((-2.0), v11_1546, v11_1985);
-        let v11_1988 = -v11_1682;
-        let v11_1989 = v11_c1415 * v11_1988;
-        let v11_1990 = Self::__fma(-(v11_s1415), v11_1986, v11_1989);
-        let v11_1994 = Self::__fma(v11_1981, v11_1429, v11_1434);
-        let v11_1995 = Self::__fma(v11_1983, v11_1424, v11_1994);
-        let v11_1996 = -v11_1995;
-        let v11_1998 = Self::__fma(v11_s904, v11_1996, v11_c904 * v11_1990);
-        let v11_2001 = v11_s1415 * v11_1988;
-        let v11_2003 = Self::__fma(v11_c1415, v11_1986, v11_2001);
-        let v11_2006 = Self::__fma(v11_s504, v11_1998, -(v11_c504) * v11_2003);
-        let v11_2007 = Self::__fma(
+        let v11_1067 = v11_967 + v11_968;
+        let v11_1068 = Self::__fma(
+            0.088,
+            v11_783,
+            Self::__fma(0.214, v11_1067, -v11_844),
+        );
+        let v11_1070 = Self::__fma((-0.088), v11_500, v11_836);
+        let v11_1073 = Self::__fma((-0.088), v11_729, -v11_622);
+        let v11_1076 = Self::__fma(
+            v11_c908,
+            v11_1073,
+            Self::__fma(-(v11_s908), v11_885, (-0.107) * v11_926),
+        );
+        let v11_1078 = Self::__fma(0.088, v11_755, Self::__fma(0.384, v11_556, v11_613));
+        let v11_1080 = Self::__fma((-0.176), v11_787 + v11_772, v11_891);
+        let v11_1082 = Self::__fma(v11_c908, v11_1078, -(v11_s908) * v11_1080);
+        let v11_1083 = Self::__fma(0.107, v11_1015, v11_1082);
+        let v11_1086 = Self::__fma((-0.088), v11_500, v11_851);
+        let v11_1088 = Self::__fma(0.088, v11_792, v11_857);
+        let v11_1090 = 0.5 * v11_1054;
+        let v11_1092 = 0.5 * v11_1062;
+        let v11_1096 = 0.5 * v11_983;
+        let v11_1098 = Self::__fma(
+            -(v11_777),
+            v11_1083,
+            Self::__fma(
+                -(v11_1086),
+                v11_1096,
+                Self::__fma(
+                    v11_1065,
+                    v11_1092,
+                    Self::__fma(
+                        v11_999,
+                        v11_1068,
+                        Self::__fma(
+                            -(v11_729),
+                            v11_1048,
+                            Self::__fma(
+                                v11_1058,
+                                v11_1090,
+                                Self::__fma(
+                                    v11_952,
+                                    v11_1088,
+                                    Self::__fma(v11_1013, v11_1076, -(v11_988) * v11_1070),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1101 = Self::__fma(
+            v11_s908,
+            v11_1073,
+            Self::__fma(v11_c908, v11_885, 0.107 * v11_952),
+        );
+        let v11_1104 = -v11_957;
+        let v11_1106 = -v11_953;
+        let v11_1108 = Self::__fma(v11_1106, v11_932, v11_946);
+        let v11_1109 = Self::__fma(v11_1104, v11_917, v11_1108);
+        let v11_1110 = -v11_1109;
+        let v11_1114 = Self::__fma(v11_s908, v11_1078, v11_c908 * v11_1080);
+        let v11_1115 = Self::__fma((-0.107), v11_1028, -v11_1114);
+        let v11_1118 = -v11_1021;
+        let v11_1120 = Self::__fma(
             (-0.088),
-            v11_1075,
-            Self::__fma((-0.107), v11_1985, Self::__fma((-0.214), v11_1547, v11_1244)),
+            v11_783,
+            Self::__fma((-0.214), v11_1067, v11_844),
         );
-        let v11_2009 = Self::__fma((-0.107), v11_2001, v11_c1415 * v11_2007);
-        let v11_2013 = Self::__fma(v11_s1415, v11_1829, v11_c1415 * v11_1831);
-        let v11_2014 = Self::__fma(
-            (-0.088),
-            v11_2003,
-            Self::__fma(0.107, v11_1676, v11_2013),
+        let v11_1124 = Self::__fma(v11_s908, v11_1043, v11_c908 * v11_880);
+        let v11_1125 = Self::__fma((-0.107), v11_989, -v11_1124);
+        let v11_1130 = Self::__fma(
+            (-2.0),
+            v11_967,
+            Self::__fma(v11_953, v11_1104, v11_957 * v11_1106),
         );
-        let v11_2016 = Self::__fma(v11_c904, v11_2014, v11_s904 * v11_2009);
-        let v11_2017 = Self::__fma((-0.0825), v11_2006, v11_2016);
-        let v11_2021 = Self::__fma(
-            -(v11_s904),
-            v11_2014,
-            Self::__fma(v11_c904, v11_2009, 0.384 * v11_2003),
-        );
-        let v11_2023 = v11_s1415 * v11_2007;
-        let v11_2024 = Self::__fma(
-            0.384,
-            v11_1998,
-            Self::__fma((-0.088), v11_1995, Self::__fma((-0.107), v11_1989, -v11_2023)),
-        );
-        let v11_2026 = Self::__fma(-(v11_s504), v11_2024, v11_c504 * v11_2021);
-        let v11_2028 = Self::__fma(
-            v11_c224,
-            v11_2026,
-            Self::__fma(-(v11_s224), v11_2017, (-0.316) * v11_2006),
-        );
-        let v11_2032 = Self::__fma(-(v11_c904), v11_1996, v11_s904 * v11_1990);
-        let v11_2034 = v11_s224 * v11_2032;
-        let v11_2035 = v11_c224 * v11_2032;
-        let v11_2038 = Self::__fma(v11_c504, v11_1998, v11_s504 * v11_2003);
-        let v11_2039 = v11_s224 * v11_2038;
-        let v11_2040 = v11_c224 * v11_2038;
-        let v11_2043 = Self::__fma(v11_c504, v11_2024, v11_s504 * v11_2021);
-        let v11_2044 = Self::__fma(
-            (-0.0825),
-            v11_2035 - v11_2032 + v11_2039,
-            Self::__fma(0.316, v11_2040 - v11_2034, v11_2043),
-        );
-        let v11_2046 = Self::__fma(-(v11_s42), v11_2044, v11_c42 * v11_2028);
-        let v11_2047 = v11_s1 * v11_2046;
-        let v11_2050 = Self::__fma(v11_s224, v11_2026, v11_c224 * v11_2017);
-        let v11_2051 = Self::__fma(0.0825, v11_2006, v11_2050);
-        let v11_2052 = v11_c1 * v11_2051;
-        let v11_2053 = Self::__fma(
-            (-0.5),
-            v11_2047,
-            Self::__fma(0.5, v11_2052, -v11_1980),
-        );
-        let v11_2054 = -(v11_c1 * v11_35);
-        let v11_2055 = v11_26 - v11_37;
-        let v11_2056 = -(qdd_r[0] * v11_s1);
-        let v11_2057 = -(v11_21);
-        let v11_2058 = -(9.81 * v11_c1);
-        let v11_2059 = 9.81 * v11_s1;
-        let v11_2060 = v11_s42 * v11_69;
-        let v11_2063 = Self::__fma(v11_c42, v11_78, v11_c42 * v11_86);
-        let v11_2064 = Self::__fma(0.5, v11_2060, Self::__fma(0.5, v11_2063, v11_119));
-        let v11_2067 = v11_c42 * v11_101;
-        let v11_2068 = v11_s42 * v11_115;
-        let v11_2069 = Self::__fma(
-            0.5,
-            v11_2067 + v11_2068,
-            Self::__fma(v11_c42, v11_49, v11_s42 * v11_122),
-        );
-        let v11_2070 = v11_c42 * v11_134;
-        let v11_2071 = v11_s42 * v11_150;
-        let v11_2072 = v11_s42 * v11_143;
-        let v11_2073 = Self::__fma(0.5, v11_2070 + v11_2072, v11_2071);
-        let v11_2074 = v11_c42 * v11_162;
-        let v11_2075 = v11_s42 * v11_165;
-        let v11_2076 = Self::__fma(0.5, v11_2074 + v11_2075, v11_179);
-        let v11_2077 = v11_s42 * v11_98;
-        let v11_2078 = v11_s42 * v11_96;
-        let v11_2079 = 0.5 * (v11_2077 + v11_2078 - v11_2063);
-        let v11_2080 = v11_c42 * v11_197;
-        let v11_2081 = v11_s42 * v11_193;
-        let v11_2082 = Self::__fma(
-            0.5,
-            v11_2080,
+        let v11_1132 = 0.5 * v11_1110;
+        let v11_1135 = 0.5 * v11_1118;
+        let v11_1138 = 0.5 * v11_1130;
+        let v11_1140 = Self::__fma(
+            -(v11_1086),
+            v11_1132,
             Self::__fma(
-                (-0.158),
-                v11_2081,
-                Self::__fma((-0.316), v11_2071, (-9.81) * v11_64),
+                -(v11_777),
+                v11_1115,
+                Self::__fma(
+                    v11_1058,
+                    v11_1135,
+                    Self::__fma(
+                        v11_964,
+                        v11_1120,
+                        Self::__fma(
+                            -(v11_729),
+                            v11_1125,
+                            Self::__fma(
+                                -(v11_926),
+                                v11_1088,
+                                Self::__fma(
+                                    v11_1065,
+                                    v11_1138,
+                                    Self::__fma(v11_1012, v11_1101, -(v11_922) * v11_1070),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_2083 = v11_s42 * v11_219;
-        let v11_2084 = v11_c42 * v11_203;
-        let v11_2085 = v11_c42 * v11_161;
-        let v11_2086 = Self::__fma(
-            0.5,
-            v11_2083,
-            Self::__fma(0.158, v11_2085, Self::__fma(0.316, v11_2084, 9.81 * v11_105)),
+        let v11_1141 = -(v11_c1 * v11_37);
+        let v11_1142 = v11_28 - v11_39;
+        let v11_1143 = -(qdd_r[0] * v11_s1);
+        let v11_1144 = -(v11_21);
+        let v11_1145 = -(9.81 * v11_c1);
+        let v11_1146 = 9.81 * v11_s1;
+        let v11_1151 = Self::__fma(v11_c44, v11_87, v11_c44 * v11_92);
+        let v11_1152 = 0.5 * v11_s44;
+        let v11_1154 = Self::__fma(
+            v11_1152,
+            v11_71,
+            Self::__fma(0.5, v11_1151, v11_s44 * v11_51),
         );
-        let v11_2087 = v11_s42 * v11_267;
-        let v11_2088 = v11_c42 * v11_243;
-        let v11_2090 = v11_c42 * v11_234;
-        let v11_2091 = Self::__fma(
-            0.5,
-            v11_2087,
-            Self::__fma(0.5, v11_2090, Self::__fma(0.5, v11_2088, v11_s42 * v11_282)),
-        );
-        let v11_2092 = v11_c42 * v11_305;
-        let v11_2093 = v11_s42 * v11_329;
-        let v11_2095 = Self::__fma(
-            0.5,
-            v11_2093,
-            Self::__fma((-0.5), v11_2092, v11_s42 * v11_299),
-        );
-        let v11_2098 = v11_s42 * v11_364;
-        let v11_2099 = v11_c42 * v11_367;
-        let v11_2100 = Self::__fma(
-            (-0.5),
-            v11_2099,
+        let v11_1159 = 0.5 * v11_c44;
+        let v11_1162 = Self::__fma(
+            v11_1152,
+            v11_118,
             Self::__fma(
-                0.5,
-                v11_2098,
-                Self::__fma(v11_s42, v11_345, -(v11_c42) * v11_280),
+                v11_1159,
+                v11_130,
+                Self::__fma(v11_c44, v11_51, v11_s44 * v11_103),
             ),
         );
-        let v11_2101 = v11_s42 * v11_380;
-        let v11_2103 = v11_c42 * v11_373;
-        let v11_2105 = Self::__fma(
-            (-0.5),
-            v11_2103,
-            Self::__fma(
-                0.5,
-                v11_2101,
-                Self::__fma(-(v11_c42), v11_292, -(v11_s42) * v11_342),
-            ),
+        let v11_1164 = v11_s44 * v11_155;
+        let v11_1167 = Self::__fma(
+            v11_1152,
+            v11_144,
+            Self::__fma(-(v11_c44), v11_147, v11_1164),
         );
-        let v11_2107 = v11_s42 * v11_398;
-        let v11_2108 = v11_c42 * v11_400;
-        let v11_2109 = Self::__fma(
-            0.5,
-            v11_2107,
-            Self::__fma(0.5, v11_2108, -(v11_c42) * v11_341),
-        );
-        let v11_2111 = v11_s42 * v11_433;
-        let v11_2113 = v11_c42 * v11_429;
-        let v11_2114 = Self::__fma(
-            0.5,
-            v11_2111 + v11_2113,
-            Self::__fma(v11_c42, v11_450, v11_s42 * v11_453),
-        );
-        let v11_2116 = v11_s42 * v11_470;
-        let v11_2117 = v11_c42 * v11_483;
-        let v11_2119 = Self::__fma(
-            0.5,
-            v11_2116,
-            Self::__fma(0.5, v11_2117, Self::__fma(v11_c42, v11_496, v11_s42 * v11_487)),
-        );
-        let v11_2121 = v11_s42 * v11_547;
-        let v11_2123 = v11_c42 * v11_553;
-        let v11_2124 = Self::__fma(
-            0.5,
-            v11_2121,
-            Self::__fma(0.5, v11_2123, Self::__fma(v11_s42, v11_575, v11_c42 * v11_572)),
-        );
-        let v11_2126 = v11_s42 * v11_635;
-        let v11_2128 = v11_c42 * v11_630;
-        let v11_2129 = Self::__fma(
-            0.5,
-            v11_2126,
-            Self::__fma(0.5, v11_2128, Self::__fma(v11_s42, v11_622, v11_c42 * v11_617)),
-        );
-        let v11_2130 = v11_c42 * v11_675;
-        let v11_2131 = v11_s42 * v11_680;
-        let v11_2134 = Self::__fma(
-            0.5,
-            v11_2131,
-            Self::__fma(0.5, v11_2130, Self::__fma(v11_s42, v11_647, v11_c42 * v11_643)),
-        );
-        let v11_2135 = v11_c42 * v11_700;
-        let v11_2138 = v11_s42 * v11_696;
-        let v11_2139 = Self::__fma(
-            0.5,
-            v11_2138,
-            Self::__fma(0.5, v11_2135, Self::__fma(v11_s42, v11_709, v11_c42 * v11_705)),
-        );
-        let v11_2140 = v11_c42 * v11_742;
-        let v11_2141 = v11_s42 * v11_747;
-        let v11_2143 = Self::__fma(
-            0.5,
-            v11_2141,
-            Self::__fma(0.5, v11_2140, -(v11_s42) * v11_734),
-        );
-        let v11_2144 = v11_c42 * v11_820;
-        let v11_2147 = v11_s42 * v11_824;
-        let v11_2148 = Self::__fma(
-            0.5,
-            v11_2147 + v11_2144,
-            Self::__fma(v11_c42, v11_776, v11_s42 * v11_780),
-        );
-        let v11_2151 = v11_s42 * v11_879;
-        let v11_2152 = v11_c42 * v11_894;
-        let v11_2153 = Self::__fma(
-            0.5,
-            v11_2152,
-            Self::__fma(0.5, v11_2151, Self::__fma(v11_c42, v11_855, v11_s42 * v11_845)),
-        );
-        let v11_2155 = v11_c42 * v11_985;
-        let v11_2157 = v11_s42 * v11_990;
-        let v11_2158 = Self::__fma(
-            0.5,
-            v11_2157,
-            Self::__fma(0.5, v11_2155, Self::__fma(v11_s42, v11_970, v11_c42 * v11_964)),
-        );
-        let v11_2161 = v11_s42 * v11_1059;
-        let v11_2162 = v11_c42 * v11_1064;
-        let v11_2163 = Self::__fma(
-            0.5,
-            v11_2161,
-            Self::__fma(
-                0.5,
-                v11_2162,
-                Self::__fma(v11_s42, v11_1047, v11_c42 * v11_1039),
-            ),
-        );
-        let v11_2165 = v11_s42 * v11_1090;
-        let v11_2167 = v11_c42 * v11_1095;
-        let v11_2168 = Self::__fma(
-            0.5,
-            v11_2165,
-            Self::__fma(
-                0.5,
-                v11_2167,
-                Self::__fma(v11_s42, v11_1113, v11_c42 * v11_1117),
-            ),
-        );
-        let v11_2170 = v11_c42 * v11_1149;
-        let v11_2171 = v11_s42 * v11_1145;
-        let v11_2173 = Self::__fma(
-            0.5,
-            v11_2171,
-            Self::__fma(
-                0.5,
-                v11_2170,
-                Self::__fma(v11_s42, v11_1165, v11_c42 * v11_1157),
-            ),
-        );
-        let v11_2175 = v11_c42 * v11_1187;
-        let v11_2177 = v11_s42 * v11_1200;
-        let v11_2178 = Self::__fma(
-            0.5,
-            v11_2177,
-            Self::__fma(
-                0.5,
-                v11_2175,
-                Self::__fma(v11_s42, v11_1205, -(v11_c42) * v11_1108),
-            ),
-        );
-        let v11_2181 = v11_c42 * v11_1313;
-        let v11_2182 = v11_s42 * v11_1297;
-        let v11_2183 = Self::__fma(
-            0.5,
-            v11_2182 + v11_2181,
-            Self::__fma(v11_c42, v11_1290, v11_s42 * v11_1277),
-        );
-        let v11_2184 = v11_s42 * v11_1389;
-        let v11_2187 = v11_c42 * v11_1405;
-        let v11_2188 = Self::__fma(
-            0.5,
-            v11_2184 + v11_2187,
-            Self::__fma(v11_c42, v11_1351, v11_s42 * v11_1355),
-        );
-        let v11_2190 = v11_c42 * v11_1468;
-        let v11_2192 = v11_s42 * v11_1481;
-        let v11_2193 = Self::__fma(
-            0.5,
-            v11_2192,
-            Self::__fma(
-                0.5,
-                v11_2190,
-                Self::__fma(v11_s42, v11_1500, v11_c42 * v11_1493),
-            ),
-        );
-        let v11_2196 = v11_s42 * v11_1592;
-        let v11_2197 = v11_c42 * v11_1596;
-        let v11_2198 = Self::__fma(
-            0.5,
-            v11_2196,
-            Self::__fma(
-                0.5,
-                v11_2197,
-                Self::__fma(v11_s42, v11_1532, v11_c42 * v11_1536),
-            ),
-        );
-        let v11_2199 = v11_c42 * v11_1635;
-        let v11_2201 = v11_s42 * v11_1639;
-        let v11_2203 = Self::__fma(
-            0.5,
-            v11_2201,
-            Self::__fma(
-                0.5,
-                v11_2199,
-                Self::__fma(v11_s42, v11_1661, v11_c42 * v11_1665),
-            ),
-        );
-        let v11_2204 = v11_s42 * v11_1711;
-        let v11_2205 = v11_c42 * v11_1707;
-        let v11_2208 = Self::__fma(
-            0.5,
-            v11_2204,
-            Self::__fma(
-                0.5,
-                v11_2205,
-                Self::__fma(v11_s42, v11_1732, v11_c42 * v11_1721),
-            ),
-        );
-        let v11_2210 = v11_s42 * v11_1783;
-        let v11_2211 = v11_c42 * v11_1787;
-        let v11_2213 = Self::__fma(
-            0.5,
-            v11_2210,
-            Self::__fma(
-                0.5,
-                v11_2211,
-                Self::__fma(v11_s42, v11_1750, v11_c42 * v11_1752),
-            ),
-        );
-        let v11_2216 = v11_c42 * v11_1842;
-        let v11_2217 = v11_s42 * v11_1856;
-        let v11_2218 = Self::__fma(
-            0.5,
-            v11_2216,
-            Self::__fma(
-                0.5,
-                v11_2217,
-                Self::__fma(v11_c42, v11_1909, v11_s42 * v11_1913),
-            ),
-        );
-        let v11_2220 = v11_c42 * v11_2044;
-        let v11_2221 = v11_s42 * v11_2028;
-        let v11_2223 = Self::__fma(
-            0.5,
-            v11_2221 + v11_2220,
-            Self::__fma(v11_c42, v11_1972, v11_s42 * v11_1976),
-        );
-        let v11_2224 = (-0.5) * v11_141;
-        let v11_2226 = Self::__fma(0.5, v11_154, -v11_48);
-        let v11_2227 = Self::__fma((-0.5), v11_169, v11_122);
-        let v11_2228 = Self::__fma((-0.5), v11_138, v11_150);
-        let v11_2229 = Self::__fma(
-            (-0.158),
-            v11_154,
-            Self::__fma((-0.316), v11_49, 9.81 * v11_53),
-        );
-        let v11_2230 = Self::__fma(
-            0.158,
+        let v11_1172 = Self::__fma(
+            v11_1159,
             v11_169,
-            Self::__fma((-0.316), v11_122, 9.81 * v11_44),
+            Self::__fma(-(v11_s44), v11_165, v11_c44 * v11_155),
         );
-        let v11_2231 = Self::__fma(0.5, v11_275, v11_297);
-        let v11_2232 = Self::__fma(0.5, v11_335, v11_294);
-        let v11_2233 = Self::__fma(0.5, v11_359, v11_342);
-        let v11_2234 = Self::__fma(0.5, v11_392, v11_345);
-        let v11_2235 = 0.5 * v11_408;
-        let v11_2236 = Self::__fma(
+        let v11_1177 = Self::__fma(
+            (-0.5),
+            v11_1151,
+            Self::__fma(v11_1152, v11_125, v11_1152 * v11_127),
+        );
+        let v11_1182 = 0.158 * v11_s44;
+        let v11_1184 = 0.316 * v11_c44;
+        let v11_1186 = 0.158 * v11_c44;
+        let v11_1188 = Self::__fma(
+            v11_1186,
+            v11_184,
+            Self::__fma(
+                -(v11_1182),
+                v11_188,
+                Self::__fma(
+                    v11_1184,
+                    v11_190,
+                    Self::__fma((-0.316), v11_1164, (-9.81) * v11_66),
+                ),
+            ),
+        );
+        let v11_1198 = Self::__fma(
+            -(v11_1182),
+            v11_221,
+            Self::__fma(
+                v11_1152,
+                v11_215,
+                Self::__fma(
+                    v11_1186,
+                    v11_168,
+                    Self::__fma(v11_1184, v11_223, 9.81 * v11_108),
+                ),
+            ),
+        );
+        let v11_1200 = v11_c236 * v11_s44;
+        let v11_1204 = v11_s236 * v11_s44;
+        let v11_1207 = Self::__fma(v11_1204, v11_288, v11_1204 * v11_284);
+        let v11_1209 = 0.5 * v11_1200;
+        let v11_1212 = Self::__fma(
+            v11_1209,
+            v11_261,
+            Self::__fma(
+                (-0.5),
+                v11_1207,
+                Self::__fma(
+                    v11_1159,
+                    v11_276,
+                    Self::__fma(v11_1159, v11_266, v11_1200 * v11_270),
+                ),
+            ),
+        );
+        let v11_1219 = 0.5 * v11_1204;
+        let v11_1221 = Self::__fma(
+            -(v11_1219),
+            v11_301,
+            Self::__fma(
+                v11_1209,
+                v11_317,
+                Self::__fma(
+                    -(v11_c44),
+                    v11_326,
+                    Self::__fma(v11_1200, v11_322, -(v11_1204) * v11_270),
+                ),
+            ),
+        );
+        let v11_1229 = Self::__fma(
+            -(v11_1159),
+            v11_348,
+            Self::__fma(
+                v11_1209,
+                v11_341,
+                Self::__fma(
+                    v11_1204,
+                    v11_345,
+                    Self::__fma(-(v11_c44), v11_270, v11_1200 * v11_336),
+                ),
+            ),
+        );
+        let v11_1237 = Self::__fma(
+            -(v11_1159),
+            v11_358,
+            Self::__fma(
+                -(v11_1219),
+                v11_360,
+                Self::__fma(
+                    -(v11_1200),
+                    v11_353,
+                    Self::__fma(-(v11_c44), v11_322, -(v11_1204) * v11_336),
+                ),
+            ),
+        );
+        let v11_1245 = Self::__fma(
+            0.5,
+            v11_1207,
+            Self::__fma(
+                v11_1159,
+                v11_367,
+                Self::__fma(
+                    v11_1209,
+                    v11_296,
+                    Self::__fma(v11_1209, v11_298, -(v11_c44) * v11_336),
+                ),
+            ),
+        );
+        let v11_1247 = v11_c236 * v11_c44;
+        let v11_1248 = v11_c44 * v11_s236;
+        let v11_1249 = Self::__fma((-0.0825), v11_1248, 0.316 * v11_1247);
+        let v11_1254 = Self::__fma((-0.316), v11_1248, (-0.0825) * v11_1247);
+        let v11_1259 = 0.5 * v11_1249;
+        let v11_1261 = 0.316 * v11_s44;
+        let v11_1265 = 0.5 * v11_1254;
+        let v11_1268 = Self::__fma(
+            v11_1182,
+            v11_316,
+            Self::__fma(
+                -(v11_1159),
+                v11_402,
+                Self::__fma(
+                    v11_1265,
+                    v11_409,
+                    Self::__fma(
+                        -(v11_1219),
+                        v11_411,
+                        Self::__fma(
+                            v11_1259,
+                            v11_389,
+                            Self::__fma(
+                                -(v11_c44),
+                                v11_379,
+                                Self::__fma(
+                                    -(v11_1204),
+                                    v11_405,
+                                    Self::__fma(v11_1261, v11_321, v11_1254 * v11_336),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1284 = Self::__fma(
+            v11_1182,
+            v11_442,
+            Self::__fma(
+                -(v11_1159),
+                v11_425,
+                Self::__fma(
+                    -(v11_1209),
+                    v11_411,
+                    Self::__fma(
+                        v11_1259,
+                        v11_445,
+                        Self::__fma(
+                            v11_1265,
+                            v11_436,
+                            Self::__fma(
+                                -(v11_c44),
+                                v11_430,
+                                Self::__fma(
+                                    -(v11_1200),
+                                    v11_405,
+                                    Self::__fma(v11_1261, v11_270, v11_335 * v11_1249),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1287 = Self::__fma(v11_c457, v11_1200, v11_s457 * v11_c44);
+        let v11_1295 = Self::__fma(-(v11_s457), v11_1200, v11_c457 * v11_c44);
+        let v11_1299 = Self::__fma(v11_1295, v11_504, v11_1295 * v11_508);
+        let v11_1300 = 0.5 * v11_1287;
+        let v11_1304 = Self::__fma(
+            v11_1300,
+            v11_490,
+            Self::__fma(
+                0.5,
+                v11_1299,
+                Self::__fma(
+                    v11_1219,
+                    v11_496,
+                    Self::__fma(v11_1219, v11_467, v11_1287 * v11_476),
+                ),
+            ),
+        );
+        let v11_1311 = 0.5 * v11_1295;
+        let v11_1313 = Self::__fma(
+            v11_1311,
+            v11_527,
+            Self::__fma(
+                v11_1300,
+                v11_545,
+                Self::__fma(
+                    -(v11_1204),
+                    v11_518,
+                    Self::__fma(v11_1287, v11_532, v11_1295 * v11_476),
+                ),
+            ),
+        );
+        let v11_1321 = Self::__fma(
+            -(v11_1219),
+            v11_556,
+            Self::__fma(
+                v11_1300,
+                v11_554,
+                Self::__fma(
+                    -(v11_1295),
+                    v11_564,
+                    Self::__fma(-(v11_1204), v11_476, v11_1287 * v11_560),
+                ),
+            ),
+        );
+        let v11_1329 = Self::__fma(
+            -(v11_1219),
+            v11_575,
+            Self::__fma(
+                v11_1311,
+                v11_572,
+                Self::__fma(
+                    -(v11_1287),
+                    v11_577,
+                    Self::__fma(-(v11_1204), v11_532, v11_1295 * v11_560),
+                ),
+            ),
+        );
+        let v11_1337 = Self::__fma(
+            -(v11_1219),
+            v11_585,
+            Self::__fma(
+                (-0.5),
+                v11_1299,
+                Self::__fma(
+                    v11_1300,
+                    v11_522,
+                    Self::__fma(v11_1300, v11_524, -(v11_1204) * v11_560),
+                ),
+            ),
+        );
+        let v11_1338 = Self::__fma(0.0825, v11_c44 - v11_1247, (-0.316) * v11_1248);
+        let v11_1346 = Self::__fma((-0.0825), v11_1204, 0.316 * v11_s44);
+        let v11_1349 = Self::__fma(v11_s457, v11_1249, v11_c457 * v11_1346);
+        let v11_1350 = Self::__fma((-0.384), v11_1287, -v11_1349);
+        let v11_1354 = Self::__fma(v11_c457, v11_1249, -(v11_s457) * v11_1346);
+        let v11_1355 = Self::__fma(0.384, v11_1295, v11_1354);
+        let v11_1357 = Self::__fma((-0.384), v11_1287, -v11_1349);
+        let v11_1359 = 0.5 * v11_1338;
+        let v11_1364 = 0.5 * v11_607;
+        let v11_1366 = Self::__fma(
+            -(v11_1219),
+            v11_614,
+            Self::__fma(
+                v11_1359,
+                v11_544,
+                Self::__fma(
+                    v11_1350,
+                    v11_643,
+                    Self::__fma(
+                        v11_1311,
+                        v11_636,
+                        Self::__fma(
+                            v11_1355,
+                            v11_1364,
+                            Self::__fma(
+                                -(v11_1204),
+                                v11_597,
+                                Self::__fma(
+                                    v11_1295,
+                                    v11_626,
+                                    Self::__fma(v11_560, v11_1357, v11_1338 * v11_531),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1367 = Self::__fma(0.384, v11_1295, v11_1354);
+        let v11_1380 = 0.5 * v11_571;
+        let v11_1383 = Self::__fma(
+            v11_1359,
+            v11_664,
+            Self::__fma(
+                -(v11_1219),
+                v11_669,
+                Self::__fma(
+                    v11_1355,
+                    v11_1380,
+                    Self::__fma(
+                        v11_1300,
+                        v11_671,
+                        Self::__fma(
+                            -(v11_1204),
+                            v11_676,
+                            Self::__fma(
+                                v11_1350,
+                                v11_681,
+                                Self::__fma(
+                                    v11_1287,
+                                    v11_678,
+                                    Self::__fma(v11_1338, v11_476, v11_649 * v11_1367),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1387 = Self::__fma(v11_c687, v11_1287, -(v11_s687) * v11_1204);
+        let v11_1393 = Self::__fma(v11_s687, v11_1287, v11_c687 * v11_1204);
+        let v11_1394 = -v11_1393;
+        let v11_1397 = Self::__fma(v11_1394, v11_733, v11_1394 * v11_737);
+        let v11_1399 = 0.5 * v11_1387;
+        let v11_1402 = Self::__fma(
+            v11_1399,
+            v11_714,
+            Self::__fma(
+                0.5,
+                v11_1397,
+                Self::__fma(
+                    v11_1311,
+                    v11_697,
+                    Self::__fma(v11_1311, v11_720, v11_1387 * v11_724),
+                ),
+            ),
+        );
+        let v11_1408 = 0.5 * v11_1394;
+        let v11_1411 = Self::__fma(
+            v11_1399,
+            v11_756,
+            Self::__fma(
+                v11_1408,
+                v11_769,
+                Self::__fma(
+                    -(v11_1295),
+                    v11_773,
+                    Self::__fma(v11_1387, v11_761, v11_1394 * v11_724),
+                ),
+            ),
+        );
+        let v11_1419 = Self::__fma(
+            -(v11_1311),
+            v11_794,
+            Self::__fma(
+                v11_1399,
+                v11_783,
+                Self::__fma(
+                    -(v11_1394),
+                    v11_788,
+                    Self::__fma(-(v11_1295), v11_724, v11_1387 * v11_792),
+                ),
+            ),
+        );
+        let v11_1427 = Self::__fma(
+            -(v11_1311),
+            v11_801,
+            Self::__fma(
+                v11_1408,
+                v11_806,
+                Self::__fma(
+                    -(v11_1387),
+                    v11_803,
+                    Self::__fma(-(v11_1295), v11_761, v11_1394 * v11_792),
+                ),
+            ),
+        );
+        let v11_1435 = Self::__fma(
+            v11_1311,
+            v11_813,
+            Self::__fma(
+                (-0.5),
+                v11_1397,
+                Self::__fma(
+                    v11_1399,
+                    v11_766,
+                    Self::__fma(v11_1399, v11_764, -(v11_1295) * v11_792),
+                ),
+            ),
+        );
+        let v11_1438 = v11_s687 * v11_1338;
+        let v11_1439 = Self::__fma(v11_c687, v11_1355, v11_1438);
+        let v11_1444 = v11_c687 * v11_1338;
+        let v11_1446 = Self::__fma(-(v11_s687), v11_1355, v11_1444);
+        let v11_1451 = Self::__fma(v11_s687, v11_1367, -v11_1444);
+        let v11_1452 = -v11_1451;
+        let v11_1460 = Self::__fma(
+            -(v11_1350),
+            v11_861,
+            Self::__fma(
+                -(v11_1311),
+                v11_845,
+                Self::__fma(
+                    v11_1446,
+                    v11_866,
+                    Self::__fma(
+                        v11_1408,
+                        v11_614,
+                        Self::__fma(
+                            v11_1439,
+                            v11_863,
+                            Self::__fma(
+                                -(v11_1295),
+                                v11_857,
+                                Self::__fma(
+                                    v11_1394,
+                                    v11_597,
+                                    Self::__fma(v11_792, v11_1452, -(v11_1357) * v11_760),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1464 = Self::__fma(v11_c687, v11_1367, v11_1438);
+        let v11_1475 = 0.5 * v11_1350;
+        let v11_1477 = 0.5 * v11_614;
+        let v11_1479 = Self::__fma(
+            -(v11_1475),
+            v11_896,
+            Self::__fma(
+                -(v11_1387),
+                v11_1477,
+                Self::__fma(
+                    -(v11_1311),
+                    v11_892,
+                    Self::__fma(
+                        v11_1439,
+                        v11_899,
+                        Self::__fma(
+                            -(v11_1295),
+                            v11_881,
+                            Self::__fma(
+                                v11_1446,
+                                v11_901,
+                                Self::__fma(
+                                    -(v11_1387),
+                                    v11_597,
+                                    Self::__fma(-(v11_1357), v11_724, v11_791 * v11_1464),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1483 = Self::__fma(v11_c908, v11_1387, -(v11_s908) * v11_1295);
+        let v11_1490 = Self::__fma(v11_s908, v11_1387, v11_c908 * v11_1295);
+        let v11_1491 = -v11_1490;
+        let v11_1494 = Self::__fma(v11_1491, v11_955, v11_1491 * v11_959);
+        let v11_1496 = 0.5 * v11_1483;
+        let v11_1499 = Self::__fma(
+            v11_1496,
+            v11_947,
+            Self::__fma(
+                0.5,
+                v11_1494,
+                Self::__fma(
+                    v11_1408,
+                    v11_936,
+                    Self::__fma(v11_1408, v11_918, v11_1483 * v11_922),
+                ),
+            ),
+        );
+        let v11_1505 = 0.5 * v11_1491;
+        let v11_1508 = Self::__fma(
+            v11_1496,
+            v11_984,
+            Self::__fma(
+                v11_1505,
+                v11_996,
+                Self::__fma(
+                    -(v11_1394),
+                    v11_969,
+                    Self::__fma(v11_1483, v11_989, v11_1491 * v11_922),
+                ),
+            ),
+        );
+        let v11_1516 = Self::__fma(
+            -(v11_1408),
+            v11_1016,
+            Self::__fma(
+                v11_1496,
+                v11_1005,
+                Self::__fma(
+                    -(v11_1491),
+                    v11_1009,
+                    Self::__fma(-(v11_1394), v11_922, v11_1483 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1524 = Self::__fma(
+            -(v11_1408),
+            v11_1028,
+            Self::__fma(
+                v11_1505,
+                v11_1021,
+                Self::__fma(
+                    -(v11_1483),
+                    v11_1025,
+                    Self::__fma(-(v11_1394), v11_989, v11_1491 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1532 = Self::__fma(
+            v11_1408,
+            v11_1037,
+            Self::__fma(
+                (-0.5),
+                v11_1494,
+                Self::__fma(
+                    v11_1496,
+                    v11_991,
+                    Self::__fma(v11_1496, v11_993, -(v11_1394) * v11_1013),
+                ),
+            ),
+        );
+        let v11_1535 = Self::__fma(
+            0.088,
+            v11_1393,
+            Self::__fma(0.384, v11_1287, v11_1349),
+        );
+        let v11_1538 = Self::__fma(
+            v11_c908,
+            v11_1439,
+            Self::__fma(v11_s908, v11_1535, (-0.107) * v11_1490),
+        );
+        let v11_1540 = Self::__fma((-0.088), v11_1295, -v11_1451);
+        let v11_1542 = Self::__fma((-0.088), v11_1295, v11_1446);
+        let v11_1545 = Self::__fma((-0.088), v11_1394, -v11_1357);
+        let v11_1547 = Self::__fma(
+            v11_c908,
+            v11_1545,
+            Self::__fma(-(v11_s908), v11_1464, (-0.107) * v11_1483),
+        );
+        let v11_1553 = Self::__fma(
+            v11_c908,
+            v11_1535,
+            Self::__fma(-(v11_s908), v11_1439, (-0.107) * v11_1483),
+        );
+        let v11_1560 = Self::__fma(
+            -(v11_1408),
+            v11_1083,
+            Self::__fma(
+                v11_1553,
+                v11_1092,
+                Self::__fma(
+                    -(v11_1542),
+                    v11_1096,
+                    Self::__fma(
+                        v11_1505,
+                        v11_1068,
+                        Self::__fma(
+                            -(v11_1394),
+                            v11_1048,
+                            Self::__fma(
+                                v11_1538,
+                                v11_1090,
+                                Self::__fma(
+                                    v11_1491,
+                                    v11_1088,
+                                    Self::__fma(v11_1013, v11_1547, -(v11_1540) * v11_988),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1564 = Self::__fma(
+            v11_s908,
+            v11_1545,
+            Self::__fma(v11_c908, v11_1464, 0.107 * v11_1491),
+        );
+        let v11_1578 = Self::__fma(
+            -(v11_1542),
+            v11_1132,
+            Self::__fma(
+                -(v11_1408),
+                v11_1115,
+                Self::__fma(
+                    v11_1538,
+                    v11_1135,
+                    Self::__fma(
+                        v11_1496,
+                        v11_1120,
+                        Self::__fma(
+                            -(v11_1394),
+                            v11_1125,
+                            Self::__fma(
+                                -(v11_1483),
+                                v11_1088,
+                                Self::__fma(
+                                    v11_1553,
+                                    v11_1138,
+                                    Self::__fma(v11_1012, v11_1564, -(v11_1540) * v11_922),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1579 = (-0.5) * v11_142;
+        let v11_1581 = Self::__fma(0.5, v11_149, -v11_50);
+        let v11_1582 = Self::__fma((-0.5), v11_162, v11_103);
+        let v11_1583 = Self::__fma((-0.5), v11_139, v11_155);
+        let v11_1584 = Self::__fma(
+            (-0.158),
+            v11_149,
+            Self::__fma((-0.316), v11_51, 9.81 * v11_55),
+        );
+        let v11_1585 = Self::__fma(
+            0.158,
+            v11_162,
+            Self::__fma((-0.316), v11_103, 9.81 * v11_46),
+        );
+        let v11_1590 = Self::__fma(v11_c236, v11_288, v11_c236 * v11_284);
+        let v11_1591 = 0.5 * v11_s236;
+        let v11_1593 = Self::__fma(
+            v11_1591,
+            v11_261,
+            Self::__fma(0.5, v11_1590, v11_s236 * v11_270),
+        );
+        let v11_1599 = 0.5 * v11_c236;
+        let v11_1601 = Self::__fma(
+            v11_1599,
+            v11_301,
+            Self::__fma(
+                v11_1591,
+                v11_317,
+                Self::__fma(v11_s236, v11_322, v11_c236 * v11_270),
+            ),
+        );
+        let v11_1606 = Self::__fma(
+            v11_1591,
+            v11_341,
+            Self::__fma(-(v11_c236), v11_345, v11_s236 * v11_336),
+        );
+        let v11_1611 = Self::__fma(
+            v11_1599,
+            v11_360,
+            Self::__fma(-(v11_s236), v11_353, v11_c236 * v11_336),
+        );
+        let v11_1616 = Self::__fma(
+            (-0.5),
+            v11_1590,
+            Self::__fma(v11_1591, v11_298, v11_1591 * v11_296),
+        );
+        let v11_1620 = Self::__fma(
             (-0.04125),
-            v11_319,
-            Self::__fma(0.5, v11_458, Self::__fma((-0.0825), v11_291, v11_438)),
+            v11_316,
+            Self::__fma(
+                v11_1599,
+                v11_411,
+                Self::__fma(v11_c236, v11_405, (-0.0825) * v11_321),
+            ),
         );
-        let v11_2237 = Self::__fma(
+        let v11_1624 = Self::__fma(
             0.04125,
-            v11_467,
-            Self::__fma((-0.5), v11_432, Self::__fma((-0.0825), v11_280, -v11_452)),
+            v11_441,
+            Self::__fma(
+                -(v11_1591),
+                v11_411,
+                Self::__fma(-(v11_s236), v11_405, (-0.0825) * v11_270),
+            ),
         );
-        let v11_2239 = Self::__fma(0.5, v11_562, v11_570);
-        let v11_2241 = Self::__fma(0.5, v11_608, v11_s224 * v11_621);
-        let v11_2242 = Self::__fma(0.5, v11_670, v11_653);
-        let v11_2243 = Self::__fma(0.5, v11_721, v11_715);
-        let v11_2245 = Self::__fma(0.5, v11_731, v11_736);
-        let v11_2246 = Self::__fma(
-            0.5,
-            v11_808,
-            Self::__fma(0.04125, v11_796, Self::__fma(0.0825, v11_705, v11_764)),
+        let v11_1626 = v11_c457 * v11_s236;
+        let v11_1630 = v11_s457 * v11_s236;
+        let v11_1633 = Self::__fma(v11_1630, v11_508, v11_1630 * v11_504);
+        let v11_1636 = 0.5 * v11_1626;
+        let v11_1638 = Self::__fma(
+            v11_1636,
+            v11_490,
+            Self::__fma(
+                (-0.5),
+                v11_1633,
+                Self::__fma(
+                    -(v11_1599),
+                    v11_496,
+                    Self::__fma(-(v11_1599), v11_467, v11_1626 * v11_476),
+                ),
+            ),
         );
-        let v11_2247 = Self::__fma(
-            0.5,
-            v11_900,
-            Self::__fma(0.04125, v11_869, Self::__fma(0.0825, v11_830, v11_840)),
+        let v11_1644 = 0.5 * v11_1630;
+        let v11_1647 = Self::__fma(
+            -(v11_1644),
+            v11_527,
+            Self::__fma(
+                v11_1636,
+                v11_545,
+                Self::__fma(
+                    v11_c236,
+                    v11_518,
+                    Self::__fma(-(v11_1630), v11_476, v11_1626 * v11_532),
+                ),
+            ),
         );
-        let v11_2248 = Self::__fma(0.5, v11_956, v11_977);
-        let v11_2249 = Self::__fma(0.5, v11_1029, v11_1053);
-        let v11_2250 = Self::__fma(0.5, v11_1101, v11_1123);
-        let v11_2251 = Self::__fma(0.5, v11_1177, v11_1171);
-        let v11_2253 = Self::__fma(0.5, v11_1213, v11_s224 * v11_1155);
-        let v11_2254 = Self::__fma(
+        let v11_1655 = Self::__fma(
+            v11_1599,
+            v11_556,
+            Self::__fma(
+                v11_1636,
+                v11_554,
+                Self::__fma(
+                    v11_1630,
+                    v11_564,
+                    Self::__fma(v11_c236, v11_476, v11_1626 * v11_560),
+                ),
+            ),
+        );
+        let v11_1663 = Self::__fma(
+            v11_1599,
+            v11_575,
+            Self::__fma(
+                -(v11_1644),
+                v11_572,
+                Self::__fma(
+                    -(v11_1626),
+                    v11_577,
+                    Self::__fma(v11_c236, v11_532, -(v11_1630) * v11_560),
+                ),
+            ),
+        );
+        let v11_1671 = Self::__fma(
+            v11_1599,
+            v11_585,
+            Self::__fma(
+                0.5,
+                v11_1633,
+                Self::__fma(
+                    v11_1636,
+                    v11_522,
+                    Self::__fma(v11_1636, v11_524, v11_c236 * v11_560),
+                ),
+            ),
+        );
+        let v11_1674 = Self::__fma(0.0825, v11_c236, (-0.0825));
+        let v11_1675 = v11_c457 * v11_1674;
+        let v11_1677 = Self::__fma((-0.384), v11_1626, -v11_1675);
+        let v11_1683 = Self::__fma(-(v11_s457), v11_1674, (-0.384) * v11_1630);
+        let v11_1687 = 0.5 * v11_1677;
+        let v11_1690 = 0.5 * v11_1683;
+        let v11_1692 = Self::__fma(
+            v11_1599,
+            v11_614,
+            Self::__fma(
+                v11_1687,
+                v11_630,
+                Self::__fma(
+                    -(v11_1644),
+                    v11_636,
+                    Self::__fma(
+                        v11_c236,
+                        v11_597,
+                        Self::__fma(
+                            v11_1690,
+                            v11_607,
+                            Self::__fma(-(v11_1630), v11_626, v11_1677 * v11_560),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1704 = Self::__fma(
+            v11_1599,
+            v11_669,
+            Self::__fma(
+                v11_1636,
+                v11_671,
+                Self::__fma(
+                    v11_1690,
+                    v11_571,
+                    Self::__fma(
+                        v11_c236,
+                        v11_676,
+                        Self::__fma(
+                            v11_1687,
+                            v11_657,
+                            Self::__fma(v11_1626, v11_678, v11_1683 * v11_649),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1707 = Self::__fma(v11_c687, v11_1626, v11_c236 * v11_s687);
+        let v11_1714 = Self::__fma(-(v11_s687), v11_1626, v11_c687 * v11_c236);
+        let v11_1718 = Self::__fma(v11_1714, v11_733, v11_1714 * v11_737);
+        let v11_1719 = 0.5 * v11_1707;
+        let v11_1723 = Self::__fma(
+            v11_1719,
+            v11_714,
+            Self::__fma(
+                0.5,
+                v11_1718,
+                Self::__fma(
+                    -(v11_1644),
+                    v11_697,
+                    Self::__fma(-(v11_1644), v11_720, v11_1707 * v11_724),
+                ),
+            ),
+        );
+        let v11_1729 = 0.5 * v11_1714;
+        let v11_1732 = Self::__fma(
+            v11_1719,
+            v11_756,
+            Self::__fma(
+                v11_1729,
+                v11_769,
+                Self::__fma(
+                    v11_1630,
+                    v11_773,
+                    Self::__fma(v11_1707, v11_761, v11_1714 * v11_724),
+                ),
+            ),
+        );
+        let v11_1740 = Self::__fma(
+            v11_1644,
+            v11_794,
+            Self::__fma(
+                v11_1719,
+                v11_783,
+                Self::__fma(
+                    -(v11_1714),
+                    v11_788,
+                    Self::__fma(v11_1630, v11_724, v11_1707 * v11_792),
+                ),
+            ),
+        );
+        let v11_1748 = Self::__fma(
+            v11_1644,
+            v11_801,
+            Self::__fma(
+                v11_1729,
+                v11_806,
+                Self::__fma(
+                    -(v11_1707),
+                    v11_803,
+                    Self::__fma(v11_1630, v11_761, v11_1714 * v11_792),
+                ),
+            ),
+        );
+        let v11_1756 = Self::__fma(
+            -(v11_1644),
+            v11_813,
+            Self::__fma(
+                (-0.5),
+                v11_1718,
+                Self::__fma(
+                    v11_1719,
+                    v11_766,
+                    Self::__fma(v11_1719, v11_764, v11_1630 * v11_792),
+                ),
+            ),
+        );
+        let v11_1761 = v11_c687 * v11_1683;
+        let v11_1764 = v11_s687 * v11_1683;
+        let v11_1771 = 0.5 * v11_1761;
+        let v11_1774 = Self::__fma(
+            -(v11_1687),
+            v11_755,
+            Self::__fma(
+                -(v11_1764),
+                v11_866,
+                Self::__fma(
+                    v11_1644,
+                    v11_845,
+                    Self::__fma(
+                        v11_1729,
+                        v11_614,
+                        Self::__fma(
+                            v11_1630,
+                            v11_857,
+                            Self::__fma(
+                                v11_1771,
+                                v11_829,
+                                Self::__fma(
+                                    v11_1714,
+                                    v11_597,
+                                    Self::__fma(-(v11_1677), v11_760, -(v11_1764) * v11_792),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1789 = Self::__fma(
+            -(v11_1687),
+            v11_896,
+            Self::__fma(
+                -(v11_1707),
+                v11_1477,
+                Self::__fma(
+                    v11_1644,
+                    v11_892,
+                    Self::__fma(
+                        v11_1771,
+                        v11_870,
+                        Self::__fma(
+                            v11_1630,
+                            v11_881,
+                            Self::__fma(
+                                -(v11_1764),
+                                v11_901,
+                                Self::__fma(
+                                    -(v11_1707),
+                                    v11_597,
+                                    Self::__fma(-(v11_1677), v11_724, v11_1761 * v11_791),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1792 = Self::__fma(v11_c908, v11_1707, v11_s908 * v11_1630);
+        let v11_1800 = Self::__fma(v11_s908, v11_1707, -(v11_c908) * v11_1630);
+        let v11_1801 = -v11_1800;
+        let v11_1804 = Self::__fma(v11_1801, v11_959, v11_1801 * v11_955);
+        let v11_1805 = 0.5 * v11_1792;
+        let v11_1809 = Self::__fma(
+            v11_1805,
+            v11_947,
+            Self::__fma(
+                0.5,
+                v11_1804,
+                Self::__fma(
+                    v11_1729,
+                    v11_936,
+                    Self::__fma(v11_1729, v11_918, v11_1792 * v11_922),
+                ),
+            ),
+        );
+        let v11_1815 = 0.5 * v11_1801;
+        let v11_1818 = Self::__fma(
+            v11_1805,
+            v11_984,
+            Self::__fma(
+                v11_1815,
+                v11_996,
+                Self::__fma(
+                    -(v11_1714),
+                    v11_969,
+                    Self::__fma(v11_1792, v11_989, v11_1801 * v11_922),
+                ),
+            ),
+        );
+        let v11_1826 = Self::__fma(
+            -(v11_1729),
+            v11_1016,
+            Self::__fma(
+                v11_1805,
+                v11_1005,
+                Self::__fma(
+                    -(v11_1801),
+                    v11_1009,
+                    Self::__fma(-(v11_1714), v11_922, v11_1792 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1834 = Self::__fma(
+            -(v11_1729),
+            v11_1028,
+            Self::__fma(
+                v11_1815,
+                v11_1021,
+                Self::__fma(
+                    -(v11_1792),
+                    v11_1025,
+                    Self::__fma(-(v11_1714), v11_989, v11_1801 * v11_1013),
+                ),
+            ),
+        );
+        let v11_1842 = Self::__fma(
+            v11_1729,
+            v11_1037,
+            Self::__fma(
+                (-0.5),
+                v11_1804,
+                Self::__fma(
+                    v11_1805,
+                    v11_993,
+                    Self::__fma(v11_1805, v11_991, -(v11_1714) * v11_1013),
+                ),
+            ),
+        );
+        let v11_1847 = Self::__fma(0.088, v11_1630, -v11_1764);
+        let v11_1849 = Self::__fma((-0.088), v11_1714, -v11_1677);
+        let v11_1851 = v11_s908 * v11_1761;
+        let v11_1852 = Self::__fma(
+            v11_c908,
+            v11_1849,
+            Self::__fma((-0.107), v11_1792, -v11_1851),
+        );
+        let v11_1855 = Self::__fma(
+            (-0.088),
+            v11_1714,
+            Self::__fma(0.384, v11_1626, v11_1675),
+        );
+        let v11_1857 = v11_c908 * v11_1761;
+        let v11_1858 = Self::__fma(
+            v11_s908,
+            v11_1855,
+            Self::__fma((-0.107), v11_1800, v11_1857),
+        );
+        let v11_1862 = Self::__fma(
+            v11_c908,
+            v11_1855,
+            Self::__fma((-0.107), v11_1792, -v11_1851),
+        );
+        let v11_1869 = Self::__fma(
+            -(v11_1729),
+            v11_1083,
+            Self::__fma(
+                v11_1862,
+                v11_1092,
+                Self::__fma(
+                    -(v11_1847),
+                    v11_1096,
+                    Self::__fma(
+                        v11_1815,
+                        v11_1068,
+                        Self::__fma(
+                            -(v11_1714),
+                            v11_1048,
+                            Self::__fma(
+                                v11_1858,
+                                v11_1090,
+                                Self::__fma(
+                                    v11_1801,
+                                    v11_1088,
+                                    Self::__fma(-(v11_1847), v11_988, v11_1852 * v11_1013),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1874 = Self::__fma(
+            v11_s908,
+            v11_1849,
+            Self::__fma(0.107, v11_1801, v11_1857),
+        );
+        let v11_1883 = 0.5 * v11_1847;
+        let v11_1887 = Self::__fma(
+            -(v11_1883),
+            v11_1110,
+            Self::__fma(
+                -(v11_1729),
+                v11_1115,
+                Self::__fma(
+                    v11_1858,
+                    v11_1135,
+                    Self::__fma(
+                        v11_1805,
+                        v11_1120,
+                        Self::__fma(
+                            -(v11_1714),
+                            v11_1125,
+                            Self::__fma(
+                                -(v11_1792),
+                                v11_1088,
+                                Self::__fma(
+                                    v11_1862,
+                                    v11_1138,
+                                    Self::__fma(-(v11_1847), v11_922, v11_1874 * v11_1012),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1888 = (-0.5) * v11_340;
+        let v11_1890 = Self::__fma((-0.5), v11_347, v11_270);
+        let v11_1891 = Self::__fma((-0.5), v11_357, -v11_321);
+        let v11_1892 = Self::__fma(0.5, v11_113, -v11_335);
+        let v11_1893 = Self::__fma(0.5, v11_402, v11_379);
+        let v11_1894 = Self::__fma((-0.5), v11_424, -v11_429);
+        let v11_1899 = Self::__fma(v11_c457, v11_504, v11_c457 * v11_508);
+        let v11_1900 = 0.5 * v11_s457;
+        let v11_1902 = Self::__fma(
+            -(v11_1900),
+            v11_490,
+            Self::__fma((-0.5), v11_1899, -(v11_s457) * v11_476),
+        );
+        let v11_1908 = 0.5 * v11_c457;
+        let v11_1910 = Self::__fma(
+            -(v11_1908),
+            v11_527,
+            Self::__fma(
+                -(v11_1900),
+                v11_545,
+                Self::__fma(-(v11_s457), v11_532, -(v11_c457) * v11_476),
+            ),
+        );
+        let v11_1911 = v11_s457 * v11_560;
+        let v11_1915 = Self::__fma(
+            -(v11_1900),
+            v11_554,
+            Self::__fma(v11_c457, v11_564, -v11_1911),
+        );
+        let v11_1920 = Self::__fma(
+            -(v11_1908),
+            v11_572,
+            Self::__fma(v11_s457, v11_577, -(v11_c457) * v11_560),
+        );
+        let v11_1925 = Self::__fma(
             0.5,
-            v11_1249,
-            Self::__fma((-0.04125), v11_1232, Self::__fma(0.0825, v11_1254, v11_1272)),
+            v11_1899,
+            Self::__fma(-(v11_1900), v11_522, -(v11_1900) * v11_524),
+        );
+        let v11_1930 = 0.192 * v11_c457;
+        let v11_1933 = 0.192 * v11_s457;
+        let v11_1935 = Self::__fma(
+            (-0.04125),
+            v11_544,
+            Self::__fma(
+                v11_1933,
+                v11_630,
+                Self::__fma(
+                    -(v11_1908),
+                    v11_636,
+                    Self::__fma(
+                        -(v11_1930),
+                        v11_607,
+                        Self::__fma(
+                            -(v11_c457),
+                            v11_626,
+                            Self::__fma(0.384, v11_1911, (-0.0825) * v11_531),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1941 = 0.384 * v11_c457;
+        let v11_1946 = Self::__fma(
+            0.04125,
+            v11_663,
+            Self::__fma(
+                -(v11_1900),
+                v11_671,
+                Self::__fma(
+                    -(v11_1930),
+                    v11_571,
+                    Self::__fma(
+                        v11_1933,
+                        v11_657,
+                        Self::__fma(
+                            -(v11_s457),
+                            v11_678,
+                            Self::__fma((-0.0825), v11_476, -(v11_1941) * v11_649),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1948 = v11_s457 * v11_c687;
+        let v11_1952 = v11_s457 * v11_s687;
+        let v11_1955 = Self::__fma(v11_1952, v11_737, v11_1952 * v11_733);
+        let v11_1958 = 0.5 * v11_1948;
+        let v11_1960 = Self::__fma(
+            -(v11_1958),
+            v11_714,
+            Self::__fma(
+                0.5,
+                v11_1955,
+                Self::__fma(
+                    -(v11_1908),
+                    v11_697,
+                    Self::__fma(-(v11_1908), v11_720, -(v11_1948) * v11_724),
+                ),
+            ),
+        );
+        let v11_1966 = 0.5 * v11_1952;
+        let v11_1969 = Self::__fma(
+            -(v11_1958),
+            v11_756,
+            Self::__fma(
+                v11_1966,
+                v11_769,
+                Self::__fma(
+                    v11_c457,
+                    v11_773,
+                    Self::__fma(-(v11_1948), v11_761, v11_1952 * v11_724),
+                ),
+            ),
+        );
+        let v11_1977 = Self::__fma(
+            v11_1908,
+            v11_794,
+            Self::__fma(
+                -(v11_1958),
+                v11_783,
+                Self::__fma(
+                    -(v11_1952),
+                    v11_788,
+                    Self::__fma(v11_c457, v11_724, -(v11_1948) * v11_792),
+                ),
+            ),
+        );
+        let v11_1985 = Self::__fma(
+            v11_1908,
+            v11_801,
+            Self::__fma(
+                v11_1966,
+                v11_806,
+                Self::__fma(
+                    v11_1948,
+                    v11_803,
+                    Self::__fma(v11_c457, v11_761, v11_1952 * v11_792),
+                ),
+            ),
+        );
+        let v11_1993 = Self::__fma(
+            -(v11_1908),
+            v11_813,
+            Self::__fma(
+                (-0.5),
+                v11_1955,
+                Self::__fma(
+                    -(v11_1958),
+                    v11_764,
+                    Self::__fma(-(v11_1958), v11_766, v11_c457 * v11_792),
+                ),
+            ),
+        );
+        let v11_1994 = v11_c457 * v11_s687;
+        let v11_1995 = Self::__fma(0.384, v11_1994, (-0.0825) * v11_c687);
+        let v11_2004 = 0.384 * v11_c687;
+        let v11_2006 = Self::__fma(-(v11_c457), v11_2004, (-0.0825) * v11_s687);
+        let v11_2010 = 0.384 * v11_s457;
+        let v11_2015 = 0.5 * v11_2006;
+        let v11_2017 = Self::__fma(
+            -(v11_1933),
+            v11_755,
+            Self::__fma(
+                v11_1908,
+                v11_845,
+                Self::__fma(
+                    v11_1995,
+                    v11_866,
+                    Self::__fma(
+                        v11_1966,
+                        v11_614,
+                        Self::__fma(
+                            v11_c457,
+                            v11_857,
+                            Self::__fma(
+                                v11_2015,
+                                v11_829,
+                                Self::__fma(
+                                    v11_1952,
+                                    v11_597,
+                                    Self::__fma(-(v11_2010), v11_760, v11_1995 * v11_792),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_2033 = Self::__fma(
+            -(v11_1933),
+            v11_896,
+            Self::__fma(
+                v11_1948,
+                v11_1477,
+                Self::__fma(
+                    v11_1908,
+                    v11_892,
+                    Self::__fma(
+                        v11_2015,
+                        v11_870,
+                        Self::__fma(
+                            v11_c457,
+                            v11_881,
+                            Self::__fma(
+                                v11_1995,
+                                v11_901,
+                                Self::__fma(
+                                    v11_1948,
+                                    v11_597,
+                                    Self::__fma(-(v11_2010), v11_724, v11_2006 * v11_791),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_2036 = Self::__fma(v11_c908, v11_1948, -(v11_c457) * v11_s908);
+        let v11_2037 = -v11_2036;
+        let v11_2044 = Self::__fma(v11_s908, v11_1948, v11_c457 * v11_c908);
+        let v11_2048 = Self::__fma(v11_2044, v11_955, v11_2044 * v11_959);
+        let v11_2049 = 0.5 * v11_2037;
+        let v11_2053 = Self::__fma(
+            v11_2049,
+            v11_947,
+            Self::__fma(
+                0.5,
+                v11_2048,
+                Self::__fma(
+                    v11_1966,
+                    v11_936,
+                    Self::__fma(v11_1966, v11_918, v11_2037 * v11_922),
+                ),
+            ),
+        );
+        let v11_2060 = 0.5 * v11_2044;
+        let v11_2062 = Self::__fma(
+            v11_2060,
+            v11_996,
+            Self::__fma(
+                v11_2049,
+                v11_984,
+                Self::__fma(
+                    -(v11_1952),
+                    v11_969,
+                    Self::__fma(v11_2037, v11_989, v11_2044 * v11_922),
+                ),
+            ),
+        );
+        let v11_2070 = Self::__fma(
+            -(v11_1966),
+            v11_1016,
+            Self::__fma(
+                v11_2049,
+                v11_1005,
+                Self::__fma(
+                    -(v11_2044),
+                    v11_1009,
+                    Self::__fma(-(v11_1952), v11_922, v11_2037 * v11_1013),
+                ),
+            ),
+        );
+        let v11_2078 = Self::__fma(
+            -(v11_1966),
+            v11_1028,
+            Self::__fma(
+                v11_2060,
+                v11_1021,
+                Self::__fma(
+                    -(v11_2037),
+                    v11_1025,
+                    Self::__fma(-(v11_1952), v11_989, v11_2044 * v11_1013),
+                ),
+            ),
+        );
+        let v11_2086 = Self::__fma(
+            v11_1966,
+            v11_1037,
+            Self::__fma(
+                (-0.5),
+                v11_2048,
+                Self::__fma(
+                    v11_2049,
+                    v11_993,
+                    Self::__fma(v11_2049, v11_991, -(v11_1952) * v11_1013),
+                ),
+            ),
+        );
+        let v11_2091 = Self::__fma((-0.088), v11_1952, (-0.384) * v11_s457);
+        let v11_2094 = Self::__fma(-(v11_s908), v11_2006, v11_c908 * v11_2091);
+        let v11_2095 = Self::__fma(0.107, v11_2036, v11_2094);
+        let v11_2097 = Self::__fma(
+            0.384,
+            v11_1994,
+            Self::__fma(0.088, v11_c457, (-0.0825) * v11_c687),
+        );
+        let v11_2102 = Self::__fma(v11_c908, v11_2006, v11_s908 * v11_2091);
+        let v11_2103 = Self::__fma(0.107, v11_2044, v11_2102);
+        let v11_2105 = Self::__fma((-0.107), v11_2037, v11_2094);
+        let v11_2113 = Self::__fma(
+            -(v11_1966),
+            v11_1083,
+            Self::__fma(
+                -(v11_2097),
+                v11_1096,
+                Self::__fma(
+                    v11_2095,
+                    v11_1092,
+                    Self::__fma(
+                        v11_2060,
+                        v11_1068,
+                        Self::__fma(
+                            -(v11_1952),
+                            v11_1048,
+                            Self::__fma(
+                                v11_2103,
+                                v11_1090,
+                                Self::__fma(
+                                    v11_2044,
+                                    v11_1088,
+                                    Self::__fma(-(v11_2097), v11_988, v11_2105 * v11_1013),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_2115 = Self::__fma(0.107, v11_2044, v11_2102);
+        let v11_2129 = Self::__fma(
+            -(v11_2097),
+            v11_1132,
+            Self::__fma(
+                -(v11_1966),
+                v11_1115,
+                Self::__fma(
+                    v11_2103,
+                    v11_1135,
+                    Self::__fma(
+                        v11_2049,
+                        v11_1120,
+                        Self::__fma(
+                            -(v11_1952),
+                            v11_1125,
+                            Self::__fma(
+                                -(v11_2037),
+                                v11_1088,
+                                Self::__fma(
+                                    v11_2095,
+                                    v11_1138,
+                                    Self::__fma(-(v11_2097), v11_922, v11_2115 * v11_1012),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_2130 = (-0.5) * v11_553;
+        let v11_2132 = Self::__fma(0.5, v11_556, -v11_475);
+        let v11_2133 = Self::__fma((-0.5), v11_574, -v11_531);
+        let v11_2134 = Self::__fma((-0.5), v11_312, v11_560);
+        let v11_2135 = Self::__fma(
+            (-0.192),
+            v11_556,
+            Self::__fma((-0.5), v11_613, Self::__fma((-0.384), v11_476, -v11_596)),
+        );
+        let v11_2136 = Self::__fma(
+            0.192,
+            v11_574,
+            Self::__fma((-0.5), v11_668, Self::__fma((-0.384), v11_532, v11_675)),
+        );
+        let v11_2141 = Self::__fma(v11_c687, v11_737, v11_c687 * v11_733);
+        let v11_2142 = 0.5 * v11_s687;
+        let v11_2144 = Self::__fma(
+            v11_2142,
+            v11_714,
+            Self::__fma(0.5, v11_2141, v11_s687 * v11_724),
+        );
+        let v11_2149 = 0.5 * v11_c687;
+        let v11_2152 = Self::__fma(
+            v11_2142,
+            v11_756,
+            Self::__fma(
+                v11_2149,
+                v11_769,
+                Self::__fma(v11_s687, v11_761, v11_c687 * v11_724),
+            ),
+        );
+        let v11_2157 = Self::__fma(
+            v11_2142,
+            v11_783,
+            Self::__fma(-(v11_c687), v11_788, v11_s687 * v11_792),
+        );
+        let v11_2162 = Self::__fma(
+            v11_2149,
+            v11_806,
+            Self::__fma(-(v11_s687), v11_803, v11_c687 * v11_792),
+        );
+        let v11_2167 = Self::__fma(
+            (-0.5),
+            v11_2141,
+            Self::__fma(v11_2142, v11_764, v11_2142 * v11_766),
+        );
+        let v11_2171 = Self::__fma(v11_2149, v11_614, v11_c687 * v11_597);
+        let v11_2175 = Self::__fma(-(v11_2142), v11_614, -(v11_s687) * v11_597);
+        let v11_2176 = v11_c908 * v11_s687;
+        let v11_2181 = v11_s908 * v11_s687;
+        let v11_2184 = Self::__fma(v11_2181, v11_955, v11_2181 * v11_959);
+        let v11_2185 = 0.5 * v11_2176;
+        let v11_2189 = Self::__fma(
+            v11_2185,
+            v11_947,
+            Self::__fma(
+                (-0.5),
+                v11_2184,
+                Self::__fma(
+                    v11_2149,
+                    v11_936,
+                    Self::__fma(v11_2149, v11_918, v11_2176 * v11_922),
+                ),
+            ),
+        );
+        let v11_2196 = 0.5 * v11_2181;
+        let v11_2198 = Self::__fma(
+            -(v11_2196),
+            v11_996,
+            Self::__fma(
+                v11_2185,
+                v11_984,
+                Self::__fma(
+                    -(v11_c687),
+                    v11_969,
+                    Self::__fma(v11_2176, v11_989, -(v11_2181) * v11_922),
+                ),
+            ),
+        );
+        let v11_2206 = Self::__fma(
+            -(v11_2149),
+            v11_1016,
+            Self::__fma(
+                v11_2185,
+                v11_1005,
+                Self::__fma(
+                    v11_2181,
+                    v11_1009,
+                    Self::__fma(-(v11_c687), v11_922, v11_2176 * v11_1013),
+                ),
+            ),
+        );
+        let v11_2214 = Self::__fma(
+            -(v11_2149),
+            v11_1028,
+            Self::__fma(
+                -(v11_2196),
+                v11_1021,
+                Self::__fma(
+                    -(v11_2176),
+                    v11_1025,
+                    Self::__fma(-(v11_c687), v11_989, -(v11_2181) * v11_1013),
+                ),
+            ),
+        );
+        let v11_2222 = Self::__fma(
+            v11_2149,
+            v11_1037,
+            Self::__fma(
+                0.5,
+                v11_2184,
+                Self::__fma(
+                    v11_2185,
+                    v11_991,
+                    Self::__fma(v11_2185, v11_993, -(v11_c687) * v11_1013),
+                ),
+            ),
+        );
+        let v11_2228 = 0.088 * v11_c687;
+        let v11_2230 = Self::__fma((-0.107), v11_2181, -(v11_s908) * v11_2228);
+        let v11_2235 = Self::__fma(-(v11_c908), v11_2228, (-0.107) * v11_2176);
+        let v11_2243 = Self::__fma(
+            -(v11_2149),
+            v11_1083,
+            Self::__fma(
+                v11_2235,
+                v11_1092,
+                Self::__fma(
+                    -(v11_2196),
+                    v11_1068,
+                    Self::__fma(
+                        -(v11_c687),
+                        v11_1048,
+                        Self::__fma(
+                            v11_2230,
+                            v11_1090,
+                            Self::__fma(-(v11_2181), v11_1088, v11_2235 * v11_1013),
+                        ),
+                    ),
+                ),
+            ),
         );
         let v11_2255 = Self::__fma(
-            0.5,
-            v11_1411,
-            Self::__fma(0.04125, v11_1377, Self::__fma(0.0825, v11_1320, v11_1334)),
-        );
-        let v11_2256 = Self::__fma(0.5, v11_1512, v11_1506);
-        let v11_2257 = Self::__fma(0.5, v11_1587, v11_1542);
-        let v11_2258 = Self::__fma(0.5, v11_1629, v11_1671);
-        let v11_2259 = Self::__fma(0.5, v11_1701, v11_1738);
-        let v11_2260 = Self::__fma(0.5, v11_1778, -v11_1745);
-        let v11_2261 = Self::__fma(
-            0.5,
-            v11_1920,
-            Self::__fma(0.04125, v11_1846, Self::__fma(0.0825, v11_1864, v11_1892)),
-        );
-        let v11_2262 = Self::__fma(
-            0.5,
-            v11_2050,
-            Self::__fma(0.04125, v11_2006, Self::__fma(0.0825, v11_1931, v11_1954)),
-        );
-        let v11_2263 = (-0.5) * v11_352;
-        let v11_2265 = Self::__fma((-0.5), v11_366, v11_280);
-        let v11_2266 = Self::__fma((-0.5), v11_372, -v11_291);
-        let v11_2267 = Self::__fma(0.5, v11_110, -v11_340);
-        let v11_2268 = Self::__fma(0.5, v11_428, v11_448);
-        let v11_2269 = Self::__fma((-0.5), v11_482, -v11_494);
-        let v11_2270 = Self::__fma((-0.5), v11_553, -v11_572);
-        let v11_2271 = Self::__fma((-0.5), v11_630, -v11_617);
-        let v11_2272 = Self::__fma((-0.5), v11_675, -v11_643);
-        let v11_2273 = Self::__fma((-0.5), v11_700, -v11_705);
-        let v11_2274 = (-0.5) * v11_742;
-        let v11_2275 = Self::__fma(
-            (-0.04125),
-            v11_603,
+            -(v11_2149),
+            v11_1115,
             Self::__fma(
-                (-0.5),
-                v11_811,
-                Self::__fma(0.192, v11_816, Self::__fma((-0.0825), v11_614, -v11_772)),
+                v11_2230,
+                v11_1135,
+                Self::__fma(
+                    v11_2185,
+                    v11_1120,
+                    Self::__fma(
+                        -(v11_c687),
+                        v11_1125,
+                        Self::__fma(
+                            -(v11_2176),
+                            v11_1088,
+                            Self::__fma(v11_2235, v11_1138, v11_2230 * v11_1012),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_2276 = Self::__fma(
-            0.04125,
-            v11_889,
+        let v11_2256 = (-0.5) * v11_782;
+        let v11_2258 = Self::__fma(0.5, v11_794, v11_724);
+        let v11_2259 = Self::__fma((-0.5), v11_800, -v11_760);
+        let v11_2260 = Self::__fma(0.5, v11_540, -v11_791);
+        let v11_2261 = Self::__fma((-0.5), v11_844, v11_857);
+        let v11_2262 = Self::__fma((-0.5), v11_891, -v11_880);
+        let v11_2267 = Self::__fma(v11_c908, v11_959, v11_c908 * v11_955);
+        let v11_2268 = 0.5 * v11_s908;
+        let v11_2270 = Self::__fma(
+            v11_2268,
+            v11_947,
+            Self::__fma(0.5, v11_2267, v11_s908 * v11_922),
+        );
+        let v11_2276 = 0.5 * v11_c908;
+        let v11_2278 = Self::__fma(
+            v11_2276,
+            v11_996,
             Self::__fma(
-                (-0.5),
-                v11_892,
-                Self::__fma((-0.192), v11_882, Self::__fma((-0.0825), v11_568, -v11_851)),
+                v11_2268,
+                v11_984,
+                Self::__fma(v11_s908, v11_989, v11_c908 * v11_922),
             ),
         );
-        let v11_2278 = Self::__fma((-0.5), v11_985, -v11_964);
-        let v11_2280 = Self::__fma(0.5, v11_1063, -v11_1039);
-        let v11_2281 = Self::__fma(0.5, v11_1094, -v11_1117);
-        let v11_2282 = Self::__fma((-0.5), v11_1149, -v11_1157);
-        let v11_2284 = Self::__fma((-0.5), v11_1187, v11_1108);
-        let v11_2285 = Self::__fma(
-            (-0.5),
-            v11_1312,
-            Self::__fma(
-                (-0.04125),
-                v11_1301,
-                Self::__fma((-0.0825), v11_1159, -v11_1281),
-            ),
+        let v11_2280 = v11_s908 * v11_1013;
+        let v11_2283 = Self::__fma(
+            v11_2268,
+            v11_1005,
+            Self::__fma(-(v11_c908), v11_1009, v11_2280),
         );
-        let v11_2286 = Self::__fma(
-            (-0.5),
-            v11_1404,
-            Self::__fma(
-                (-0.04125),
-                v11_1398,
-                Self::__fma((-0.0825), v11_1346, -v11_1349),
-            ),
+        let v11_2288 = Self::__fma(
+            v11_2276,
+            v11_1021,
+            Self::__fma(-(v11_s908), v11_1025, v11_c908 * v11_1013),
         );
-        let v11_2287 = Self::__fma(0.5, v11_1467, -v11_1493);
-        let v11_2288 = Self::__fma((-0.5), v11_1596, -v11_1536);
-        let v11_2289 = Self::__fma(0.5, v11_1634, -v11_1665);
-        let v11_2290 = Self::__fma(0.5, v11_1706, -v11_1721);
-        let v11_2292 = Self::__fma((-0.5), v11_1787, -v11_1752);
         let v11_2293 = Self::__fma(
             (-0.5),
-            v11_1841,
-            Self::__fma(0.04125, v11_1808, Self::__fma((-0.0825), v11_1899, -v11_1904)),
+            v11_2267,
+            Self::__fma(v11_2268, v11_993, v11_2268 * v11_991),
         );
-        let v11_2294 = Self::__fma(
-            (-0.5),
-            v11_2043,
+        let v11_2298 = 0.0535 * v11_s908;
+        let v11_2300 = 0.0535 * v11_c908;
+        let v11_2303 = Self::__fma(
+            (-0.044),
+            v11_983,
             Self::__fma(
-                (-0.04125),
-                v11_2032,
-                Self::__fma((-0.0825), v11_1958, -v11_1967),
-            ),
-        );
-        let v11_2295 = (-0.5) * v11_659;
-        let v11_2297 = Self::__fma(0.5, v11_667, -v11_567);
-        let v11_2298 = Self::__fma((-0.5), v11_693, -v11_614);
-        let v11_2299 = Self::__fma((-0.5), v11_315, v11_641);
-        let v11_2300 = Self::__fma(
-            (-0.192),
-            v11_667,
-            Self::__fma((-0.5), v11_805, Self::__fma((-0.384), v11_568, -v11_761)),
-        );
-        let v11_2301 = Self::__fma(
-            0.192,
-            v11_693,
-            Self::__fma((-0.5), v11_872, Self::__fma((-0.384), v11_615, v11_837)),
-        );
-        let v11_2302 = Self::__fma(0.5, v11_941, v11_1037);
-        let v11_2303 = Self::__fma(0.5, v11_1026, v11_1044);
-        let v11_2304 = Self::__fma(0.5, v11_1087, v11_1264);
-        let v11_2305 = Self::__fma(0.5, v11_1142, v11_1159);
-        let v11_2306 = 0.5 * v11_1193;
-        let v11_2307 = Self::__fma(0.5, v11_1234, v11_1269);
-        let v11_2308 = Self::__fma((-0.5), v11_1237, -v11_1256);
-        let v11_2310 = Self::__fma(0.5, v11_1474, v11_s904 * v11_1491);
-        let v11_2312 = Self::__fma((-0.5), v11_1573, v11_s904 * v11_1522);
-        let v11_2313 = Self::__fma(0.5, v11_1626, v11_1658);
-        let v11_2314 = Self::__fma((-0.5), v11_1687, -v11_1729);
-        let v11_2316 = Self::__fma(0.5, v11_1775, -v11_1647);
-        let v11_2317 = Self::__fma(0.5, v11_1849, v11_1889);
-        let v11_2318 = Self::__fma(0.5, v11_2016, v11_1951);
-        let v11_2319 = (-0.5) * v11_1074;
-        let v11_2321 = Self::__fma(0.5, v11_1069, v11_961);
-        let v11_2322 = Self::__fma((-0.5), v11_1128, -v11_1034);
-        let v11_2323 = Self::__fma(0.5, v11_599, -v11_1105);
-        let v11_2324 = Self::__fma((-0.5), v11_1244, v11_1262);
-        let v11_2325 = Self::__fma((-0.5), v11_1384, -v11_1325);
-        let v11_2326 = Self::__fma(0.5, v11_1452, v11_1489);
-        let v11_2327 = Self::__fma(0.5, v11_1578, v11_1526);
-        let v11_2328 = Self::__fma(0.5, v11_1619, v11_1651);
-        let v11_2329 = Self::__fma(0.5, v11_1696, v11_1719);
-        let v11_2330 = 0.5 * v11_1768;
-        let v11_2331 = Self::__fma(
-            (-0.0535),
-            v11_1800,
-            Self::__fma(
-                (-0.044),
-                v11_1561,
+                -(v11_2298),
+                v11_1062,
                 Self::__fma(
-                    0.5,
-                    v11_1838,
+                    v11_2276,
+                    v11_1068,
                     Self::__fma(
-                        (-0.107),
-                        v11_1651,
-                        Self::__fma((-0.088), v11_1518, v11_1880),
+                        v11_c908,
+                        v11_1088,
+                        Self::__fma(
+                            v11_2300,
+                            v11_1054,
+                            Self::__fma((-0.107), v11_2280, (-0.088) * v11_988),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_2332 = Self::__fma(
+        let v11_2311 = 0.107 * v11_c908;
+        let v11_2314 = Self::__fma(
             0.044,
-            v11_1995,
+            v11_1109,
             Self::__fma(
-                0.5,
-                v11_2023,
+                v11_2300,
+                v11_1118,
                 Self::__fma(
-                    0.0535,
-                    v11_1989,
+                    v11_2268,
+                    v11_1120,
                     Self::__fma(
-                        (-0.088),
-                        v11_1487,
-                        Self::__fma(0.107, v11_1925, -v11_1867),
+                        -(v11_s908),
+                        v11_1088,
+                        Self::__fma(
+                            -(v11_2298),
+                            v11_1130,
+                            Self::__fma((-0.088), v11_922, v11_2311 * v11_1012),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_2333 = (-0.5) * v11_1607;
-        let v11_2335 = Self::__fma((-0.5), v11_1602, v11_1487);
-        let v11_2336 = Self::__fma(0.5, v11_1676, -v11_1518);
-        let v11_2337 = Self::__fma(0.5, v11_1001, -v11_1645);
-        let v11_2338 = Self::__fma(
+        let v11_2315 = (-0.5) * v11_1004;
+        let v11_2317 = Self::__fma((-0.5), v11_1015, v11_922);
+        let v11_2318 = Self::__fma(0.5, v11_1028, -v11_988);
+        let v11_2319 = Self::__fma(0.5, v11_751, -v11_1012);
+        let v11_2320 = Self::__fma(
             0.5,
-            v11_1833,
-            Self::__fma(0.0535, v11_1602, Self::__fma((-0.107), v11_1487, v11_1874)),
+            v11_1082,
+            Self::__fma(0.0535, v11_1015, Self::__fma((-0.107), v11_922, v11_1047)),
         );
-        let v11_2339 = Self::__fma(
+        let v11_2321 = Self::__fma(
             (-0.5),
-            v11_2013,
-            Self::__fma((-0.0535), v11_1676, Self::__fma((-0.107), v11_1519, -v11_1939)),
+            v11_1114,
+            Self::__fma((-0.0535), v11_1028, Self::__fma((-0.107), v11_989, -v11_1124)),
         );
         {
             let mut m = <::nalgebra::SMatrix<f64, 7, 43>>::zeros();
             m[(0, 0)] = qdd_r[0];
             m[(0, 1)] = v11_16;
-            m[(0, 2)] = v11_23;
-            m[(0, 3)] = v11_33;
-            m[(0, 4)] = v11_40;
-            m[(0, 8)] = v11_95;
-            m[(0, 9)] = v11_132;
-            m[(0, 10)] = v11_157;
-            m[(0, 11)] = v11_172;
-            m[(0, 12)] = v11_178;
-            m[(0, 13)] = v11_201;
-            m[(0, 14)] = v11_223;
-            m[(0, 15)] = v11_287;
-            m[(0, 16)] = v11_338;
-            m[(0, 17)] = v11_371;
-            m[(0, 18)] = v11_395;
-            m[(0, 19)] = v11_411;
-            m[(0, 20)] = v11_461;
-            m[(0, 21)] = v11_503;
-            m[(0, 22)] = v11_580;
-            m[(0, 23)] = v11_639;
-            m[(0, 24)] = v11_684;
-            m[(0, 25)] = v11_724;
-            m[(0, 26)] = v11_751;
-            m[(0, 27)] = v11_828;
-            m[(0, 28)] = v11_903;
-            m[(0, 29)] = v11_994;
-            m[(0, 30)] = v11_1068;
-            m[(0, 31)] = v11_1127;
-            m[(0, 32)] = v11_1180;
-            m[(0, 33)] = v11_1216;
-            m[(0, 34)] = v11_1317;
-            m[(0, 35)] = v11_1414;
-            m[(0, 36)] = v11_1515;
-            m[(0, 37)] = v11_1601;
-            m[(0, 38)] = v11_1675;
-            m[(0, 39)] = v11_1742;
-            m[(0, 40)] = v11_1792;
-            m[(0, 41)] = v11_1923;
-            m[(0, 42)] = v11_2053;
-            m[(1, 1)] = v11_2054;
-            m[(1, 2)] = v11_2055;
-            m[(1, 3)] = v11_2056;
-            m[(1, 4)] = v11_2057;
+            m[(0, 2)] = v11_25;
+            m[(0, 3)] = v11_35;
+            m[(0, 4)] = v11_42;
+            m[(0, 8)] = v11_100;
+            m[(0, 9)] = v11_136;
+            m[(0, 10)] = v11_160;
+            m[(0, 11)] = v11_173;
+            m[(0, 12)] = v11_179;
+            m[(0, 13)] = v11_209;
+            m[(0, 14)] = v11_235;
+            m[(0, 15)] = v11_295;
+            m[(0, 16)] = v11_332;
+            m[(0, 17)] = v11_352;
+            m[(0, 18)] = v11_365;
+            m[(0, 19)] = v11_374;
+            m[(0, 20)] = v11_421;
+            m[(0, 21)] = v11_456;
+            m[(0, 22)] = v11_515;
+            m[(0, 23)] = v11_550;
+            m[(0, 24)] = v11_569;
+            m[(0, 25)] = v11_582;
+            m[(0, 26)] = v11_591;
+            m[(0, 27)] = v11_646;
+            m[(0, 28)] = v11_686;
+            m[(0, 29)] = v11_744;
+            m[(0, 30)] = v11_779;
+            m[(0, 31)] = v11_799;
+            m[(0, 32)] = v11_812;
+            m[(0, 33)] = v11_821;
+            m[(0, 34)] = v11_869;
+            m[(0, 35)] = v11_907;
+            m[(0, 36)] = v11_966;
+            m[(0, 37)] = v11_1001;
+            m[(0, 38)] = v11_1020;
+            m[(0, 39)] = v11_1033;
+            m[(0, 40)] = v11_1042;
+            m[(0, 41)] = v11_1098;
+            m[(0, 42)] = v11_1140;
+            m[(1, 1)] = v11_1141;
+            m[(1, 2)] = v11_1142;
+            m[(1, 3)] = v11_1143;
+            m[(1, 4)] = v11_1144;
             m[(1, 5)] = qdd_r[1];
-            m[(1, 6)] = v11_2058;
-            m[(1, 7)] = v11_2059;
-            m[(1, 8)] = v11_2064;
-            m[(1, 9)] = v11_2069;
-            m[(1, 10)] = v11_2073;
-            m[(1, 11)] = v11_2076;
-            m[(1, 12)] = v11_2079;
-            m[(1, 13)] = v11_2082;
-            m[(1, 14)] = v11_2086;
-            m[(1, 15)] = v11_2091;
-            m[(1, 16)] = v11_2095;
-            m[(1, 17)] = v11_2100;
-            m[(1, 18)] = v11_2105;
-            m[(1, 19)] = v11_2109;
-            m[(1, 20)] = v11_2114;
-            m[(1, 21)] = v11_2119;
-            m[(1, 22)] = v11_2124;
-            m[(1, 23)] = v11_2129;
-            m[(1, 24)] = v11_2134;
-            m[(1, 25)] = v11_2139;
-            m[(1, 26)] = v11_2143;
-            m[(1, 27)] = v11_2148;
-            m[(1, 28)] = v11_2153;
-            m[(1, 29)] = v11_2158;
-            m[(1, 30)] = v11_2163;
-            m[(1, 31)] = v11_2168;
-            m[(1, 32)] = v11_2173;
-            m[(1, 33)] = v11_2178;
-            m[(1, 34)] = v11_2183;
-            m[(1, 35)] = v11_2188;
-            m[(1, 36)] = v11_2193;
-            m[(1, 37)] = v11_2198;
-            m[(1, 38)] = v11_2203;
-            m[(1, 39)] = v11_2208;
-            m[(1, 40)] = v11_2213;
-            m[(1, 41)] = v11_2218;
-            m[(1, 42)] = v11_2223;
-            m[(2, 8)] = v11_2224;
-            m[(2, 9)] = v11_129;
-            m[(2, 10)] = v11_2226;
-            m[(2, 11)] = v11_2227;
-            m[(2, 12)] = v11_2228;
-            m[(2, 13)] = v11_2229;
-            m[(2, 14)] = v11_2230;
-            m[(2, 15)] = v11_2231;
-            m[(2, 16)] = v11_2232;
-            m[(2, 17)] = v11_2233;
-            m[(2, 18)] = v11_2234;
-            m[(2, 19)] = v11_2235;
-            m[(2, 20)] = v11_2236;
-            m[(2, 21)] = v11_2237;
-            m[(2, 22)] = v11_2239;
-            m[(2, 23)] = v11_2241;
-            m[(2, 24)] = v11_2242;
-            m[(2, 25)] = v11_2243;
-            m[(2, 26)] = v11_2245;
-            m[(2, 27)] = v11_2246;
-            m[(2, 28)] = v11_2247;
-            m[(2, 29)] = v11_2248;
-            m[(2, 30)] = v11_2249;
-            m[(2, 31)] = v11_2250;
-            m[(2, 32)] = v11_2251;
-            m[(2, 33)] = v11_2253;
-            m[(2, 34)] = v11_2254;
-            m[(2, 35)] = v11_2255;
-            m[(2, 36)] = v11_2256;
-            m[(2, 37)] = v11_2257;
-            m[(2, 38)] = v11_2258;
-            m[(2, 39)] = v11_2259;
-            m[(2, 40)] = v11_2260;
-            m[(2, 41)] = v11_2261;
-            m[(2, 42)] = v11_2262;
-            m[(3, 15)] = v11_2263;
-            m[(3, 16)] = v11_304;
-            m[(3, 17)] = v11_2265;
-            m[(3, 18)] = v11_2266;
-            m[(3, 19)] = v11_2267;
-            m[(3, 20)] = v11_2268;
-            m[(3, 21)] = v11_2269;
-            m[(3, 22)] = v11_2270;
-            m[(3, 23)] = v11_2271;
-            m[(3, 24)] = v11_2272;
-            m[(3, 25)] = v11_2273;
-            m[(3, 26)] = v11_2274;
-            m[(3, 27)] = v11_2275;
-            m[(3, 28)] = v11_2276;
-            m[(3, 29)] = v11_2278;
-            m[(3, 30)] = v11_2280;
-            m[(3, 31)] = v11_2281;
-            m[(3, 32)] = v11_2282;
-            m[(3, 33)] = v11_2284;
-            m[(3, 34)] = v11_2285;
-            m[(3, 35)] = v11_2286;
-            m[(3, 36)] = v11_2287;
-            m[(3, 37)] = v11_2288;
-            m[(3, 38)] = v11_2289;
-            m[(3, 39)] = v11_2290;
-            m[(3, 40)] = v11_2292;
-            m[(3, 41)] = v11_2293;
-            m[(3, 42)] = v11_2294;
-            m[(4, 22)] = v11_2295;
-            m[(4, 23)] = v11_583;
-            m[(4, 24)] = v11_2297;
-            m[(4, 25)] = v11_2298;
-            m[(4, 26)] = v11_2299;
-            m[(4, 27)] = v11_2300;
-            m[(4, 28)] = v11_2301;
-            m[(4, 29)] = v11_2302;
-            m[(4, 30)] = v11_2303;
-            m[(4, 31)] = v11_2304;
-            m[(4, 32)] = v11_2305;
-            m[(4, 33)] = v11_2306;
-            m[(4, 34)] = v11_2307;
-            m[(4, 35)] = v11_2308;
-            m[(4, 36)] = v11_2310;
-            m[(4, 37)] = v11_2312;
-            m[(4, 38)] = v11_2313;
-            m[(4, 39)] = v11_2314;
-            m[(4, 40)] = v11_2316;
-            m[(4, 41)] = v11_2317;
-            m[(4, 42)] = v11_2318;
-            m[(5, 29)] = v11_2319;
-            m[(5, 30)] = v11_1019;
-            m[(5, 31)] = v11_2321;
-            m[(5, 32)] = v11_2322;
-            m[(5, 33)] = v11_2323;
-            m[(5, 34)] = v11_2324;
-            m[(5, 35)] = v11_2325;
-            m[(5, 36)] = v11_2326;
-            m[(5, 37)] = v11_2327;
-            m[(5, 38)] = v11_2328;
-            m[(5, 39)] = v11_2329;
-            m[(5, 40)] = v11_2330;
-            m[(5, 41)] = v11_2331;
-            m[(5, 42)] = v11_2332;
-            m[(6, 36)] = v11_2333;
-            m[(6, 37)] = v11_1548;
-            m[(6, 38)] = v11_2335;
-            m[(6, 39)] = v11_2336;
-            m[(6, 40)] = v11_2337;
-            m[(6, 41)] = v11_2338;
-            m[(6, 42)] = v11_2339;
+            m[(1, 6)] = v11_1145;
+            m[(1, 7)] = v11_1146;
+            m[(1, 8)] = v11_1154;
+            m[(1, 9)] = v11_1162;
+            m[(1, 10)] = v11_1167;
+            m[(1, 11)] = v11_1172;
+            m[(1, 12)] = v11_1177;
+            m[(1, 13)] = v11_1188;
+            m[(1, 14)] = v11_1198;
+            m[(1, 15)] = v11_1212;
+            m[(1, 16)] = v11_1221;
+            m[(1, 17)] = v11_1229;
+            m[(1, 18)] = v11_1237;
+            m[(1, 19)] = v11_1245;
+            m[(1, 20)] = v11_1268;
+            m[(1, 21)] = v11_1284;
+            m[(1, 22)] = v11_1304;
+            m[(1, 23)] = v11_1313;
+            m[(1, 24)] = v11_1321;
+            m[(1, 25)] = v11_1329;
+            m[(1, 26)] = v11_1337;
+            m[(1, 27)] = v11_1366;
+            m[(1, 28)] = v11_1383;
+            m[(1, 29)] = v11_1402;
+            m[(1, 30)] = v11_1411;
+            m[(1, 31)] = v11_1419;
+            m[(1, 32)] = v11_1427;
+            m[(1, 33)] = v11_1435;
+            m[(1, 34)] = v11_1460;
+            m[(1, 35)] = v11_1479;
+            m[(1, 36)] = v11_1499;
+            m[(1, 37)] = v11_1508;
+            m[(1, 38)] = v11_1516;
+            m[(1, 39)] = v11_1524;
+            m[(1, 40)] = v11_1532;
+            m[(1, 41)] = v11_1560;
+            m[(1, 42)] = v11_1578;
+            m[(2, 8)] = v11_1579;
+            m[(2, 9)] = v11_122;
+            m[(2, 10)] = v11_1581;
+            m[(2, 11)] = v11_1582;
+            m[(2, 12)] = v11_1583;
+            m[(2, 13)] = v11_1584;
+            m[(2, 14)] = v11_1585;
+            m[(2, 15)] = v11_1593;
+            m[(2, 16)] = v11_1601;
+            m[(2, 17)] = v11_1606;
+            m[(2, 18)] = v11_1611;
+            m[(2, 19)] = v11_1616;
+            m[(2, 20)] = v11_1620;
+            m[(2, 21)] = v11_1624;
+            m[(2, 22)] = v11_1638;
+            m[(2, 23)] = v11_1647;
+            m[(2, 24)] = v11_1655;
+            m[(2, 25)] = v11_1663;
+            m[(2, 26)] = v11_1671;
+            m[(2, 27)] = v11_1692;
+            m[(2, 28)] = v11_1704;
+            m[(2, 29)] = v11_1723;
+            m[(2, 30)] = v11_1732;
+            m[(2, 31)] = v11_1740;
+            m[(2, 32)] = v11_1748;
+            m[(2, 33)] = v11_1756;
+            m[(2, 34)] = v11_1774;
+            m[(2, 35)] = v11_1789;
+            m[(2, 36)] = v11_1809;
+            m[(2, 37)] = v11_1818;
+            m[(2, 38)] = v11_1826;
+            m[(2, 39)] = v11_1834;
+            m[(2, 40)] = v11_1842;
+            m[(2, 41)] = v11_1869;
+            m[(2, 42)] = v11_1887;
+            m[(3, 15)] = v11_1888;
+            m[(3, 16)] = v11_326;
+            m[(3, 17)] = v11_1890;
+            m[(3, 18)] = v11_1891;
+            m[(3, 19)] = v11_1892;
+            m[(3, 20)] = v11_1893;
+            m[(3, 21)] = v11_1894;
+            m[(3, 22)] = v11_1902;
+            m[(3, 23)] = v11_1910;
+            m[(3, 24)] = v11_1915;
+            m[(3, 25)] = v11_1920;
+            m[(3, 26)] = v11_1925;
+            m[(3, 27)] = v11_1935;
+            m[(3, 28)] = v11_1946;
+            m[(3, 29)] = v11_1960;
+            m[(3, 30)] = v11_1969;
+            m[(3, 31)] = v11_1977;
+            m[(3, 32)] = v11_1985;
+            m[(3, 33)] = v11_1993;
+            m[(3, 34)] = v11_2017;
+            m[(3, 35)] = v11_2033;
+            m[(3, 36)] = v11_2053;
+            m[(3, 37)] = v11_2062;
+            m[(3, 38)] = v11_2070;
+            m[(3, 39)] = v11_2078;
+            m[(3, 40)] = v11_2086;
+            m[(3, 41)] = v11_2113;
+            m[(3, 42)] = v11_2129;
+            m[(4, 22)] = v11_2130;
+            m[(4, 23)] = v11_518;
+            m[(4, 24)] = v11_2132;
+            m[(4, 25)] = v11_2133;
+            m[(4, 26)] = v11_2134;
+            m[(4, 27)] = v11_2135;
+            m[(4, 28)] = v11_2136;
+            m[(4, 29)] = v11_2144;
+            m[(4, 30)] = v11_2152;
+            m[(4, 31)] = v11_2157;
+            m[(4, 32)] = v11_2162;
+            m[(4, 33)] = v11_2167;
+            m[(4, 34)] = v11_2171;
+            m[(4, 35)] = v11_2175;
+            m[(4, 36)] = v11_2189;
+            m[(4, 37)] = v11_2198;
+            m[(4, 38)] = v11_2206;
+            m[(4, 39)] = v11_2214;
+            m[(4, 40)] = v11_2222;
+            m[(4, 41)] = v11_2243;
+            m[(4, 42)] = v11_2255;
+            m[(5, 29)] = v11_2256;
+            m[(5, 30)] = v11_773;
+            m[(5, 31)] = v11_2258;
+            m[(5, 32)] = v11_2259;
+            m[(5, 33)] = v11_2260;
+            m[(5, 34)] = v11_2261;
+            m[(5, 35)] = v11_2262;
+            m[(5, 36)] = v11_2270;
+            m[(5, 37)] = v11_2278;
+            m[(5, 38)] = v11_2283;
+            m[(5, 39)] = v11_2288;
+            m[(5, 40)] = v11_2293;
+            m[(5, 41)] = v11_2303;
+            m[(5, 42)] = v11_2314;
+            m[(6, 36)] = v11_2315;
+            m[(6, 37)] = v11_969;
+            m[(6, 38)] = v11_2317;
+            m[(6, 39)] = v11_2318;
+            m[(6, 40)] = v11_2319;
+            m[(6, 41)] = v11_2320;
+            m[(6, 42)] = v11_2321;
             m
         }
     }

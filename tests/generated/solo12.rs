@@ -21713,7 +21713,7 @@ impl Solo {
     /// The regressor Y(q, v, v̇), 18 × 94, with τ = Y·Π for the base parameters Π
     /// (Ixx0R, Ixy0R, Ixz0, Iyz0, Izz0R, mx0R, my0R, Iyy0R, mz0, m0R, Ixx1R, Ixy1, Ixz1, Iyz1, Izz1R, my1R, mz1, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3, mx3, Iyy3, mz3, Ixx4R, Ixy4, Ixz4, Iyz4, Izz4R, my4R, mz4, Ixx5R, Ixy5, Ixz5, Iyz5R, mx5, Iyy5R, mz5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6, Ixx7R, Ixy7, Ixz7, Iyz7, Izz7R, my7R, mz7, Ixx8R, Ixy8, Ixz8, Iyz8R, mx8, Iyy8R, mz8R, Ixx9R, Ixy9, Ixz9, Iyz9, mx9, Iyy9, mz9, Ixx10R, Ixy10, Ixz10, Iyz10, Izz10R, my10R, mz10, Ixx11R, Ixy11, Ixz11, Iyz11R, mx11, Iyy11R, mz11R, Ixx12R, Ixy12, Ixz12, Iyz12, mx12, Iyy12, mz12).
     ///
-    /// Operations: 1415 multiplications, 1012 additions, 12 trigonometric calls.
+    /// Operations: 1394 multiplications, 1048 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -21735,1597 +21735,2072 @@ impl Solo {
             q[17],
             q[18],
         ]);
-        let v6_490 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
-        let v6_483 = q[5] * q[4];
-        let v6_484 = q[6] * q[3];
-        let v6_1284 = Self::__fma((-0.0875), qd[3], 0.1946 * qd[4]);
-        let v6_923 = Self::__fma(0.0875, qd[3], (-0.1946) * qd[4]);
-        let v6_1165 = Self::__fma(0.0875, qd[3], 0.1946 * qd[4]);
-        let v6_485 = 2.0 * (v6_483 + v6_484);
-        let v6_806 = q[4] * q[4];
-        let v6_807 = q[3] * q[3];
-        let v6_812 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
-        let v6_1042 = Self::__fma((-0.0875), qd[3], (-0.1946) * qd[4]);
+        let v6_474 = Self::__fma(-(qd[5]), qd[0], qd[3] * qd[2]);
+        let v6_467 = q[5] * q[4];
+        let v6_468 = q[6] * q[3];
+        let v6_1208 = Self::__fma((-0.0875), qd[3], 0.1946 * qd[4]);
+        let v6_469 = 2.0 * (v6_467 + v6_468);
+        let v6_790 = q[4] * q[4];
+        let v6_791 = q[3] * q[3];
+        let v6_796 = Self::__fma(-(qd[4]), qd[0], qd[3] * qd[1]);
+        let v6_931 = Self::__fma(0.0875, qd[3], (-0.1946) * qd[4]);
+        let v6_1022 = Self::__fma((-0.0875), qd[3], (-0.1946) * qd[4]);
+        let v6_1117 = Self::__fma(0.0875, qd[3], 0.1946 * qd[4]);
         let v6_4 = qd[5] * qd[5];
-        let v6_491 = qdd[1] - v6_490;
-        let v6_808 = Self::__fma((-2.0), v6_806 + v6_807, 1.0);
+        let v6_475 = qdd[1] - v6_474;
+        let v6_792 = Self::__fma((-2.0), v6_790 + v6_791, 1.0);
         let v6_12 = qd[5] * qd[3];
-        let v6_479 = qd[4] * qd[5];
-        let v6_1286 = Self::__fma(
+        let v6_463 = qd[4] * qd[5];
+        let v6_1210 = Self::__fma(
             9.81,
-            v6_485,
+            v6_469,
             Self::__fma(
                 -(qd[3]),
-                v6_1284,
-                Self::__fma(0.0875, v6_4, Self::__fma((-0.1946), qdd[5], v6_491)),
+                v6_1208,
+                Self::__fma(0.0875, v6_4, Self::__fma((-0.1946), qdd[5], v6_475)),
             ),
         );
-        let v6_925 = Self::__fma(
+        let v6_785 = qdd[4] - v6_12;
+        let v6_787 = qdd[3] + v6_463;
+        let v6_797 = qdd[2] + v6_796;
+        let v6_933 = Self::__fma(
             9.81,
-            v6_485,
+            v6_469,
             Self::__fma(
                 -(qd[3]),
-                v6_923,
-                Self::__fma((-0.0875), v6_4, Self::__fma(0.1946, qdd[5], v6_491)),
+                v6_931,
+                Self::__fma((-0.0875), v6_4, Self::__fma(0.1946, qdd[5], v6_475)),
             ),
         );
-        let v6_1167 = Self::__fma(
+        let v6_1024 = Self::__fma(
             9.81,
-            v6_485,
+            v6_469,
             Self::__fma(
                 -(qd[3]),
-                v6_1165,
-                Self::__fma((-0.0875), v6_4, Self::__fma((-0.1946), qdd[5], v6_491)),
+                v6_1022,
+                Self::__fma(0.0875, v6_4, Self::__fma(0.1946, qdd[5], v6_475)),
             ),
         );
-        let v6_801 = qdd[4] - v6_12;
-        let v6_803 = qdd[3] + v6_479;
-        let v6_813 = qdd[2] + v6_812;
-        let v6_1044 = Self::__fma(
+        let v6_1119 = Self::__fma(
             9.81,
-            v6_485,
+            v6_469,
             Self::__fma(
                 -(qd[3]),
-                v6_1042,
-                Self::__fma(0.0875, v6_4, Self::__fma(0.1946, qdd[5], v6_491)),
+                v6_1117,
+                Self::__fma((-0.0875), v6_4, Self::__fma((-0.1946), qdd[5], v6_475)),
             ),
         );
-        let (
-            [v6_s171,
-            v6_s206,
-            v6_s253,
-            v6_s282,
-            ],
-            [v6_c171,
-            v6_c206,
-            v6_c253,
-            v6_c282,
-            ],
-        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v6_within);
-        let v6_1288 = Self::__fma(
+        let v6_1212 = Self::__fma(
             9.81,
-            v6_808,
-            Self::__fma((-0.0875), v6_803, Self::__fma(0.1946, v6_801, v6_813)),
+            v6_792,
+            Self::__fma((-0.0875), v6_787, Self::__fma(0.1946, v6_785, v6_797)),
         );
-        let ([v6_s31, v6_s65, v6_s95, v6_s145], [v6_c31, v6_c65, v6_c95, v6_c145]) = Self::__sin_cos4_in(
+        let v6_929 = Self::__fma(
+            9.81,
+            v6_792,
+            Self::__fma(0.0875, v6_787, Self::__fma((-0.1946), v6_785, v6_797)),
+        );
+        let v6_1026 = Self::__fma(
+            9.81,
+            v6_792,
+            Self::__fma((-0.0875), v6_787, Self::__fma((-0.1946), v6_785, v6_797)),
+        );
+        let v6_1115 = Self::__fma(
+            9.81,
+            v6_792,
+            Self::__fma(0.0875, v6_787, Self::__fma(0.1946, v6_785, v6_797)),
+        );
+        let ([v6_s31, v6_s65, v6_s95, v6_s141], [v6_c31, v6_c65, v6_c95, v6_c141]) = Self::__sin_cos4_in(
             [q[7], q[8], q[9], q[10]],
             v6_within,
         );
         let (
-            [v6_s317,
-            v6_s364,
-            v6_s393,
-            v6_s428,
+            [v6_s167,
+            v6_s202,
+            v6_s245,
+            v6_s274,
             ],
-            [v6_c317,
-            v6_c364,
-            v6_c393,
-            v6_c428,
+            [v6_c167,
+            v6_c202,
+            v6_c245,
+            v6_c274,
+            ],
+        ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v6_within);
+        let (
+            [v6_s309,
+            v6_s352,
+            v6_s381,
+            v6_s416,
+            ],
+            [v6_c309,
+            v6_c352,
+            v6_c381,
+            v6_c416,
             ],
         ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v6_within);
-        let v6_258 = Self::__fma(qd[5], v6_s253, qd[4] * v6_c253);
-        let v6_921 = Self::__fma(
-            9.81,
-            v6_808,
-            Self::__fma(0.0875, v6_803, Self::__fma((-0.1946), v6_801, v6_813)),
-        );
-        let v6_1163 = Self::__fma(
-            9.81,
-            v6_808,
-            Self::__fma(0.0875, v6_803, Self::__fma(0.1946, v6_801, v6_813)),
-        );
         let v6_36 = Self::__fma(qd[4], v6_c31, qd[5] * v6_s31);
-        let v6_150 = Self::__fma(qd[4], v6_c145, qd[5] * v6_s145);
-        let v6_369 = Self::__fma(qd[4], v6_c364, qd[5] * v6_s364);
-        let v6_379 = Self::__fma(-(qdd[5]), v6_c364, qdd[4] * v6_s364);
-        let v6_384 = Self::__fma(qd[4], v6_s364, -(qd[5]) * v6_c364);
-        let v6_1046 = Self::__fma(
-            9.81,
-            v6_808,
-            Self::__fma((-0.0875), v6_803, Self::__fma((-0.1946), v6_801, v6_813)),
-        );
-        let v6_274 = Self::__fma(qd[4], v6_s253, -(qd[5]) * v6_c253);
-        let v6_51 = Self::__fma(-(qd[5]), v6_c31, qd[4] * v6_s31);
-        let v6_163 = Self::__fma(-(qd[5]), v6_c145, qd[4] * v6_s145);
-        let v6_372 = qd[3] + qd[15];
-        let v6_268 = Self::__fma(qd[12], v6_258, qdd[4] * v6_s253);
+        let v6_146 = Self::__fma(qd[4], v6_c141, qd[5] * v6_s141);
+        let v6_250 = Self::__fma(qd[5], v6_s245, qd[4] * v6_c245);
+        let v6_357 = Self::__fma(qd[4], v6_c352, qd[5] * v6_s352);
+        let v6_367 = Self::__fma(-(qdd[5]), v6_c352, qdd[4] * v6_s352);
+        let v6_372 = Self::__fma(qd[4], v6_s352, -(qd[5]) * v6_c352);
         let v6_28 = Self::__fma(-(qd[5]), qd[1], qdd[0]);
+        let v6_51 = Self::__fma(-(qd[5]), v6_c31, qd[4] * v6_s31);
+        let v6_159 = Self::__fma(-(qd[5]), v6_c141, qd[4] * v6_s141);
+        let v6_360 = qd[3] + qd[15];
+        let v6_266 = Self::__fma(qd[4], v6_s245, -(qd[5]) * v6_c245);
         let v6_46 = Self::__fma(-(qd[6]), v6_36, qdd[5] * v6_c31);
-        let v6_157 = Self::__fma(-(qd[9]), v6_150, qdd[5] * v6_c145);
-        let v6_261 = qd[12] + qd[3];
-        let v6_380 = Self::__fma(qd[15], v6_369, v6_379);
-        let v6_402 = Self::__fma(v6_c393, v6_384, -(v6_372) * v6_s393);
-        let v6_39 = qd[3] + qd[6];
-        let v6_57 = Self::__fma(qdd[4], v6_c31, qdd[5] * v6_s31);
-        let v6_143 = qd[3] + qd[9];
-        let v6_292 = Self::__fma(v6_c282, v6_274, -(v6_261) * v6_s282);
-        let v6_298 = Self::__fma(v6_s282, v6_274, v6_261 * v6_c282);
-        let v6_70 = Self::__fma(v6_c65, v6_51, -(v6_39) * v6_s65);
-        let v6_76 = Self::__fma(v6_s65, v6_51, v6_39 * v6_c65);
-        let v6_176 = Self::__fma(v6_c171, v6_163, -(v6_143) * v6_s171);
-        let v6_179 = Self::__fma(v6_s171, v6_163, v6_143 * v6_c171);
-        let v6_269 = Self::__fma(qdd[5], v6_c253, -v6_268);
-        let v6_398 = Self::__fma(v6_s393, v6_384, v6_372 * v6_c393);
-        let v6_1290 = Self::__fma(-(v6_1288), v6_c364, v6_1286 * v6_s364);
+        let v6_153 = Self::__fma(-(qd[9]), v6_146, qdd[5] * v6_c141);
+        let v6_260 = Self::__fma(qd[12], v6_250, qdd[4] * v6_s245);
+        let v6_368 = Self::__fma(qd[15], v6_357, v6_367);
+        let v6_390 = Self::__fma(v6_c381, v6_372, -(v6_360) * v6_s381);
+        let v6_1214 = Self::__fma(-(v6_1212), v6_c352, v6_1210 * v6_s352);
         let v6_18 = q[5] * q[3];
         let v6_21 = q[4] * q[6];
         let v6_29 = Self::__fma(qd[4], qd[2], v6_28);
-        let v6_47 = Self::__fma(qdd[4], v6_s31, -v6_46);
-        let v6_158 = Self::__fma(qdd[4], v6_s145, -v6_157);
-        let v6_390 = Self::__fma(-(qd[15]), v6_384, qdd[5] * v6_s364);
-        let v6_763 = Self::__fma(qd[16], v6_402, v6_s393 * v6_380);
-        let v6_927 = Self::__fma(v6_925, v6_s31, -(v6_921) * v6_c31);
-        let v6_1169 = Self::__fma(v6_1167, v6_s253, -(v6_1163) * v6_c253);
-        let v6_279 = Self::__fma(qd[12], v6_274, -(qdd[5]) * v6_s253);
-        let v6_412 = qd[16] + v6_369;
-        let v6_732 = qdd[3] + qdd[15];
-        let v6_1048 = Self::__fma(-(v6_1046), v6_c145, v6_1044 * v6_s145);
-        let v6_1294 = Self::__fma(v6_1288, v6_s364, v6_1286 * v6_c364);
-        let v6_168 = Self::__fma(qd[9], v6_163, -(qdd[4]) * v6_c145);
-        let v6_326 = Self::__fma(-(v6_s317), v6_298, v6_c317 * v6_292);
+        let v6_39 = qd[3] + qd[6];
+        let v6_139 = qd[3] + qd[9];
+        let v6_386 = Self::__fma(v6_s381, v6_372, v6_360 * v6_c381);
+        let v6_935 = Self::__fma(v6_933, v6_s31, -(v6_929) * v6_c31);
+        let v6_1028 = Self::__fma(-(v6_1026), v6_c141, v6_1024 * v6_s141);
+        let v6_1121 = Self::__fma(v6_1119, v6_s245, -(v6_1115) * v6_c245);
         let v6_22 = 2.0 * (v6_18 - v6_21);
-        let v6_61 = qd[7] + v6_36;
-        let v6_100 = Self::__fma(v6_c95, v6_70, -(v6_s95) * v6_76);
-        let v6_190 = qd[10] + v6_150;
-        let v6_211 = Self::__fma(v6_c206, v6_176, -(v6_s206) * v6_179);
-        let v6_285 = qd[13] + v6_258;
-        let v6_374 = v6_372 * v6_369;
-        let v6_433 = Self::__fma(v6_c428, v6_402, -(v6_s428) * v6_398);
-        let v6_650 = qdd[3] + qdd[12];
-        let v6_729 = v6_369 * v6_384;
-        let v6_749 = Self::__fma(
-            v6_c393,
-            v6_380,
-            Self::__fma(-(qd[16]), v6_398, -(v6_732) * v6_s393),
-        );
-        let v6_931 = Self::__fma(v6_925, v6_c31, v6_921 * v6_s31);
-        let v6_1052 = Self::__fma(v6_1044, v6_c145, v6_1046 * v6_s145);
-        let v6_1173 = Self::__fma(v6_1167, v6_c253, v6_1163 * v6_s253);
-        let v6_1371 = Self::__fma((-0.03745), v6_402, (-0.16) * v6_412);
+        let v6_47 = Self::__fma(qdd[4], v6_s31, -v6_46);
+        let v6_154 = Self::__fma(qdd[4], v6_s141, -v6_153);
+        let v6_253 = qd[12] + qd[3];
+        let v6_261 = Self::__fma(qdd[5], v6_c245, -v6_260);
+        let v6_362 = v6_360 * v6_357;
+        let v6_713 = v6_357 * v6_372;
+        let v6_747 = Self::__fma(qd[16], v6_390, v6_s381 * v6_368);
+        let v6_70 = Self::__fma(v6_c65, v6_51, -(v6_39) * v6_s65);
+        let v6_172 = Self::__fma(v6_c167, v6_159, -(v6_139) * v6_s167);
+        let v6_400 = qd[16] + v6_357;
+        let v6_716 = qdd[3] + qdd[15];
+        let v6_1218 = Self::__fma(v6_1212, v6_s352, v6_1210 * v6_c352);
+        let v6_1658 = Self::__fma(qd[4], v6_1208, v6_29);
+        let v6_76 = Self::__fma(v6_s65, v6_51, v6_39 * v6_c65);
+        let v6_175 = Self::__fma(v6_s167, v6_159, v6_139 * v6_c167);
+        let v6_284 = Self::__fma(v6_c274, v6_266, -(v6_253) * v6_s274);
         let v6_41 = v6_39 * v6_36;
-        let v6_58 = Self::__fma(qd[6], v6_51, -v6_57);
-        let v6_263 = v6_261 * v6_258;
-        let v6_322 = Self::__fma(v6_c317, v6_298, v6_s317 * v6_292);
-        let v6_391 = Self::__fma(qdd[4], v6_c364, v6_390);
-        let v6_436 = Self::__fma(v6_c428, v6_398, v6_s428 * v6_402);
-        let v6_493 = v6_51 * v6_36;
-        let v6_647 = v6_258 * v6_274;
-        let v6_675 = -v6_269;
-        let v6_1840 = Self::__fma(qd[4], v6_1284, v6_29);
-        let v6_111 = Self::__fma(v6_c95, v6_76, v6_s95 * v6_70);
-        let v6_152 = v6_143 * v6_150;
-        let v6_214 = Self::__fma(v6_s206, v6_176, v6_c206 * v6_179);
-        let v6_280 = Self::__fma(qdd[4], v6_c253, -v6_279);
-        let v6_496 = qdd[3] + qdd[6];
-        let v6_536 = Self::__fma(v6_s65, v6_47, qd[7] * v6_70);
-        let v6_570 = v6_150 * v6_163;
-        let v6_609 = Self::__fma(v6_s171, v6_158, qd[10] * v6_176);
-        let v6_690 = Self::__fma(v6_s282, v6_675, v6_650 * v6_c282);
-        let v6_1008 = Self::__fma(0.03745, v6_70, (-0.16) * v6_61);
-        let v6_1129 = Self::__fma((-0.03745), v6_176, (-0.16) * v6_190);
-        let v6_1250 = Self::__fma(0.03745, v6_292, (-0.16) * v6_285);
-        let v6_1423 = Self::__fma(qd[4], v6_923, v6_29);
-        let v6_1701 = Self::__fma(qd[4], v6_1165, v6_29);
-        let v6_169 = Self::__fma(qdd[5], v6_s145, -v6_168);
-        let v6_573 = qdd[9] + qdd[3];
-        let v6_1562 = Self::__fma(qd[4], v6_1042, v6_29);
-        let v6_1833 = v6_374 + v6_380;
-        let v6_1875 = Self::__fma(0.014, v6_729 - v6_732, -v6_1290);
-        let v6_447 = qd[17] + v6_412;
-        let v6_724 = v6_384 * v6_384;
-        let v6_725 = v6_372 * v6_372;
-        let v6_764 = Self::__fma(v6_732, v6_c393, v6_763);
-        let v6_1414 = v6_41 + v6_47;
-        let v6_1460 = Self::__fma(0.014, v6_496 - v6_493, -v6_927);
-        let v6_1692 = v6_263 + v6_675;
-        let v6_1741 = Self::__fma(0.014, v6_650 - v6_647, -v6_1169);
-        let v6_103 = qd[8] + v6_61;
-        let v6_406 = qdd[16] + v6_391;
-        let v6_1373 = Self::__fma(v6_402, v6_1371, -v6_1294);
-        let v6_1553 = v6_152 + v6_158;
-        let v6_1602 = Self::__fma(0.014, v6_570 - v6_573, -v6_1048);
-        let v6_1877 = Self::__fma(
+        let v6_61 = qd[7] + v6_36;
+        let v6_148 = v6_139 * v6_146;
+        let v6_186 = qd[10] + v6_146;
+        let v6_255 = v6_253 * v6_250;
+        let v6_290 = Self::__fma(v6_s274, v6_266, v6_253 * v6_c274);
+        let v6_477 = v6_51 * v6_36;
+        let v6_554 = v6_146 * v6_159;
+        let v6_631 = v6_250 * v6_266;
+        let v6_733 = Self::__fma(
+            v6_c381,
+            v6_368,
+            Self::__fma(-(qd[16]), v6_386, -(v6_716) * v6_s381),
+        );
+        let v6_939 = Self::__fma(v6_933, v6_c31, v6_929 * v6_s31);
+        let v6_1032 = Self::__fma(v6_1024, v6_c141, v6_1026 * v6_s141);
+        let v6_1276 = Self::__fma((-0.03745), v6_390, (-0.16) * v6_400);
+        let v6_1651 = v6_362 + v6_368;
+        let v6_1685 = Self::__fma(0.014, v6_713 - v6_716, -v6_1214);
+        let v6_57 = Self::__fma(qdd[4], v6_c31, qdd[5] * v6_s31);
+        let v6_277 = qd[13] + v6_250;
+        let v6_428 = Self::__fma(v6_c416, v6_386, v6_s416 * v6_390);
+        let v6_480 = qdd[3] + qdd[6];
+        let v6_557 = qdd[9] + qdd[3];
+        let v6_634 = qdd[3] + qdd[12];
+        let v6_1125 = Self::__fma(v6_1119, v6_c245, v6_1115 * v6_s245);
+        let v6_1319 = Self::__fma(qd[4], v6_931, v6_29);
+        let v6_1432 = Self::__fma(qd[4], v6_1022, v6_29);
+        let v6_1545 = Self::__fma(qd[4], v6_1117, v6_29);
+        let v6_517 = Self::__fma(v6_s65, v6_47, qd[7] * v6_70);
+        let v6_594 = Self::__fma(v6_s167, v6_154, qd[10] * v6_172);
+        let v6_659 = -v6_261;
+        let v6_1000 = Self::__fma(0.03745, v6_70, (-0.16) * v6_61);
+        let v6_1090 = Self::__fma((-0.03745), v6_172, (-0.16) * v6_186);
+        let v6_1687 = Self::__fma(
             (-0.014),
-            v6_1833,
+            v6_1651,
             Self::__fma(
                 9.81,
                 v6_22,
-                Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], v6_1840)),
+                Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], v6_1658)),
             ),
         );
-        let v6_81 = qdd[7] - v6_58;
-        let v6_334 = v6_326 * v6_326;
-        let v6_336 = qd[14] + v6_285;
-        let v6_464 = v6_447 * v6_447;
-        let v6_499 = v6_51 * v6_51;
-        let v6_500 = v6_39 * v6_39;
-        let v6_519 = Self::__fma(
+        let v6_115 = Self::__fma(v6_c95, v6_76, v6_s95 * v6_70);
+        let v6_214 = Self::__fma(v6_s202, v6_172, v6_c202 * v6_175);
+        let v6_425 = Self::__fma(v6_c416, v6_390, -(v6_s416) * v6_386);
+        let v6_672 = Self::__fma(v6_s274, v6_659, v6_634 * v6_c274);
+        let v6_1186 = Self::__fma(0.03745, v6_284, (-0.16) * v6_277);
+        let v6_1310 = v6_41 + v6_47;
+        let v6_1349 = Self::__fma(0.014, v6_480 - v6_477, -v6_935);
+        let v6_1423 = v6_148 + v6_154;
+        let v6_1463 = Self::__fma(0.014, v6_554 - v6_557, -v6_1028);
+        let v6_1536 = v6_255 + v6_659;
+        let v6_1574 = Self::__fma(0.014, v6_634 - v6_631, -v6_1121);
+        let v6_271 = Self::__fma(qd[12], v6_266, -(qdd[5]) * v6_s245);
+        let v6_329 = Self::__fma(v6_c309, v6_290, v6_s309 * v6_284);
+        let v6_708 = v6_372 * v6_372;
+        let v6_709 = v6_360 * v6_360;
+        let v6_748 = Self::__fma(v6_716, v6_c381, v6_747);
+        let v6_164 = Self::__fma(qd[9], v6_159, -(qdd[4]) * v6_c141);
+        let v6_318 = Self::__fma(-(v6_s309), v6_290, v6_c309 * v6_284);
+        let v6_1278 = Self::__fma(v6_390, v6_1276, -v6_1218);
+        let v6_1347 = Self::__fma(
+            0.014,
+            v6_1310,
+            Self::__fma(
+                9.81,
+                v6_22,
+                Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], v6_1319)),
+            ),
+        );
+        let v6_1461 = Self::__fma(
+            (-0.014),
+            v6_1423,
+            Self::__fma(
+                9.81,
+                v6_22,
+                Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], v6_1432)),
+            ),
+        );
+        let v6_1572 = Self::__fma(
+            0.014,
+            v6_1536,
+            Self::__fma(
+                9.81,
+                v6_22,
+                Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], v6_1545)),
+            ),
+        );
+        let v6_378 = Self::__fma(-(qd[15]), v6_372, qdd[5] * v6_s352);
+        let v6_483 = v6_51 * v6_51;
+        let v6_484 = v6_39 * v6_39;
+        let v6_503 = Self::__fma(
             v6_c65,
             v6_47,
-            Self::__fma(-(qd[7]), v6_76, -(v6_496) * v6_s65),
+            Self::__fma(-(qd[7]), v6_76, -(v6_480) * v6_s65),
         );
-        let v6_537 = Self::__fma(v6_496, v6_c65, v6_536);
-        let v6_576 = v6_163 * v6_163;
-        let v6_577 = v6_143 * v6_143;
-        let v6_596 = Self::__fma(
-            v6_c171,
-            v6_158,
-            Self::__fma(-(qd[10]), v6_179, -(v6_573) * v6_s171),
+        let v6_518 = Self::__fma(v6_480, v6_c65, v6_517);
+        let v6_560 = v6_159 * v6_159;
+        let v6_561 = v6_139 * v6_139;
+        let v6_582 = Self::__fma(
+            v6_c167,
+            v6_154,
+            Self::__fma(-(qd[10]), v6_175, -(v6_557) * v6_s167),
         );
-        let v6_610 = Self::__fma(v6_573, v6_c171, v6_609);
-        let v6_653 = v6_274 * v6_274;
-        let v6_654 = v6_261 * v6_261;
-        let v6_677 = Self::__fma(
-            v6_c282,
-            v6_675,
-            Self::__fma(-(qd[13]), v6_298, -(v6_650) * v6_s282),
+        let v6_595 = Self::__fma(v6_557, v6_c167, v6_594);
+        let v6_1224 = v6_386 * v6_386;
+        let v6_1689 = Self::__fma(-(v6_s381), v6_1687, -(v6_c381) * v6_1685);
+        let v6_637 = v6_266 * v6_266;
+        let v6_638 = v6_253 * v6_253;
+        let v6_661 = Self::__fma(
+            v6_c274,
+            v6_659,
+            Self::__fma(-(qd[13]), v6_290, -(v6_634) * v6_s274),
         );
-        let v6_691 = Self::__fma(qd[13], v6_292, v6_690);
-        let v6_1300 = v6_398 * v6_398;
-        let v6_1458 = Self::__fma(
-            0.014,
-            v6_1414,
-            Self::__fma(
-                9.81,
-                v6_22,
-                Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], v6_1423)),
-            ),
+        let v6_673 = Self::__fma(qd[13], v6_284, v6_672);
+        let v6_710 = v6_709 + v6_708;
+        let v6_1002 = Self::__fma(v6_70, v6_1000, -v6_939);
+        let v6_1092 = Self::__fma(v6_172, v6_1090, -v6_1032);
+        let v6_58 = Self::__fma(qd[6], v6_51, -v6_57);
+        let v6_100 = Self::__fma(v6_c95, v6_70, -(v6_s95) * v6_76);
+        let v6_211 = Self::__fma(v6_c202, v6_172, -(v6_s202) * v6_175);
+        let v6_272 = Self::__fma(qdd[4], v6_c245, -v6_271);
+        let v6_763 = Self::__fma(
+            -(v6_s416),
+            v6_748,
+            Self::__fma(v6_c416, v6_733, -(qd[17]) * v6_428),
         );
-        let v6_1739 = Self::__fma(
-            0.014,
-            v6_1692,
-            Self::__fma(
-                9.81,
-                v6_22,
-                Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], v6_1701)),
-            ),
-        );
-        let v6_101 = v6_100 * v6_100;
-        let v6_129 = v6_103 * v6_103;
-        let v6_223 = v6_211 * v6_211;
-        let v6_225 = qd[11] + v6_190;
-        let v6_303 = qdd[13] + v6_280;
-        let v6_441 = qdd[17] + v6_406;
-        let v6_445 = v6_433 * v6_433;
-        let v6_726 = v6_725 + v6_724;
-        let v6_1010 = Self::__fma(v6_70, v6_1008, -v6_931);
-        let v6_1131 = Self::__fma(v6_176, v6_1129, -v6_1052);
-        let v6_1252 = Self::__fma(v6_292, v6_1250, -v6_1173);
-        let v6_1600 = Self::__fma(
-            (-0.014),
-            v6_1553,
-            Self::__fma(
-                9.81,
-                v6_22,
-                Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], v6_1562)),
-            ),
-        );
-        let v6_116 = qdd[8] + v6_81;
-        let v6_184 = qdd[10] + v6_169;
-        let v6_327 = v6_322 * v6_326;
-        let v6_337 = -v6_336;
-        let v6_460 = -v6_436;
-        let v6_777 = Self::__fma(
-            -(v6_s428),
-            v6_764,
-            Self::__fma(v6_c428, v6_749, -(qd[17]) * v6_436),
-        );
-        let v6_939 = v6_76 * v6_76;
-        let v6_1058 = v6_179 * v6_179;
-        let v6_1179 = v6_298 * v6_298;
-        let v6_105 = -v6_103;
-        let v6_113 = v6_111 * v6_100;
-        let v6_127 = -v6_111;
-        let v6_216 = v6_211 * v6_214;
-        let v6_226 = -v6_225;
-        let v6_242 = v6_225 * v6_225;
-        let v6_330 = qdd[14] + v6_303;
-        let v6_340 = Self::__fma(v6_336, v6_337, -v6_334);
-        let v6_349 = v6_336 * v6_336;
-        let v6_438 = v6_433 * v6_436;
-        let v6_449 = -v6_447;
-        let v6_462 = Self::__fma(v6_433, v6_460, v6_441);
-        let v6_466 = Self::__fma(v6_436, v6_460, -v6_464);
-        let v6_501 = v6_500 + v6_499;
-        let v6_578 = v6_577 + v6_576;
-        let v6_655 = v6_654 + v6_653;
-        let v6_795 = Self::__fma(v6_c428, v6_764, qd[17] * v6_433);
-        let v6_1374 = Self::__fma(
+        let v6_947 = v6_76 * v6_76;
+        let v6_1038 = v6_175 * v6_175;
+        let v6_1188 = Self::__fma(v6_284, v6_1186, -v6_1125);
+        let v6_165 = Self::__fma(qdd[5], v6_s141, -v6_164);
+        let v6_485 = v6_484 + v6_483;
+        let v6_562 = v6_561 + v6_560;
+        let v6_1131 = v6_290 * v6_290;
+        let v6_1279 = Self::__fma(
             0.16,
-            v6_764,
-            Self::__fma(0.03745, v6_1300, Self::__fma(0.014, v6_726, -v6_1373)),
+            v6_748,
+            Self::__fma(0.03745, v6_1224, Self::__fma(0.014, v6_710, -v6_1278)),
         );
-        let v6_1879 = Self::__fma(-(v6_s393), v6_1877, -(v6_c393) * v6_1875);
-        let v6_107 = Self::__fma(v6_103, v6_105, -v6_101);
-        let v6_130 = Self::__fma(v6_111, v6_127, -v6_129);
-        let v6_133 = Self::__fma(v6_100, v6_127, v6_116);
-        let v6_219 = qdd[11] + v6_184;
-        let v6_229 = Self::__fma(v6_225, v6_226, -v6_223);
-        let v6_451 = Self::__fma(v6_447, v6_449, -v6_445);
-        let v6_546 = Self::__fma(
-            -(v6_s95),
-            v6_537,
-            Self::__fma(v6_c95, v6_519, -(qd[8]) * v6_111),
-        );
-        let v6_564 = Self::__fma(v6_c95, v6_537, v6_s95 * v6_519);
-        let v6_623 = Self::__fma(
-            -(v6_s206),
-            v6_610,
-            Self::__fma(v6_c206, v6_596, -(qd[11]) * v6_214),
-        );
-        let v6_705 = Self::__fma(
-            -(v6_s317),
-            v6_691,
-            Self::__fma(v6_c317, v6_677, -(qd[14]) * v6_322),
-        );
-        let v6_1390 = Self::__fma(
-            (-0.16),
-            v6_764,
-            Self::__fma((-0.03745), v6_1300, Self::__fma((-0.014), v6_726, v6_1373)),
-        );
-        let v6_1462 = Self::__fma(-(v6_s65), v6_1458, -(v6_c65) * v6_1460);
-        let v6_1743 = Self::__fma(-(v6_s282), v6_1739, -(v6_c282) * v6_1741);
-        let v6_238 = -v6_214;
-        let v6_331 = v6_330 + v6_327;
-        let v6_350 = -v6_322;
-        let v6_637 = Self::__fma(v6_c206, v6_610, v6_s206 * v6_596);
-        let v6_718 = Self::__fma(v6_c317, v6_691, qd[14] * v6_326);
-        let v6_1011 = Self::__fma(
-            0.16,
-            v6_537,
-            Self::__fma((-0.03745), v6_939, Self::__fma((-0.014), v6_501, -v6_1010)),
-        );
-        let v6_1132 = Self::__fma(
-            0.16,
-            v6_610,
-            Self::__fma(0.03745, v6_1058, Self::__fma(0.014, v6_578, -v6_1131)),
-        );
-        let v6_1253 = Self::__fma(
-            0.16,
-            v6_691,
-            Self::__fma((-0.03745), v6_1179, Self::__fma((-0.014), v6_655, -v6_1252)),
-        );
-        let v6_1604 = Self::__fma(-(v6_s171), v6_1600, -(v6_c171) * v6_1602);
-        let v6_117 = v6_116 + v6_113;
-        let v6_220 = v6_219 + v6_216;
-        let v6_240 = Self::__fma(v6_211, v6_238, v6_219);
-        let v6_244 = Self::__fma(v6_214, v6_238, -v6_242);
-        let v6_352 = Self::__fma(v6_322, v6_350, -v6_349);
-        let v6_355 = Self::__fma(v6_326, v6_350, v6_330);
-        let v6_442 = v6_441 + v6_438;
-        let v6_332 = -v6_331;
-        let v6_472 = Self::__fma(v6_s428, v6_462, -(v6_c428) * v6_466);
-        let v6_796 = Self::__fma(v6_s428, v6_749, v6_795);
-        let v6_1027 = Self::__fma(
-            (-0.16),
-            v6_537,
-            Self::__fma(0.03745, v6_939, Self::__fma(0.014, v6_501, v6_1010)),
-        );
-        let v6_118 = -v6_117;
-        let v6_135 = Self::__fma(v6_s95, v6_133, -(v6_c95) * v6_130);
-        let v6_221 = -v6_220;
-        let v6_342 = Self::__fma(v6_s317, v6_340, -(v6_c317) * v6_332);
-        let v6_443 = -v6_442;
-        let v6_565 = Self::__fma(qd[8], v6_100, v6_564);
-        let v6_706 = Self::__fma(-(v6_337), v6_322, -v6_705);
-        let v6_790 = v6_447 * v6_433;
-        let v6_934 = v6_61 * v6_76;
-        let v6_1148 = Self::__fma(
-            (-0.16),
-            v6_610,
-            Self::__fma((-0.03745), v6_1058, Self::__fma((-0.014), v6_578, v6_1131)),
-        );
-        let v6_1175 = v6_285 * v6_298;
-        let v6_1513 = Self::__fma(
-            0.03745,
-            v6_537,
-            Self::__fma(-(v6_61), v6_1008, Self::__fma(0.16, v6_939, -v6_1462)),
-        );
-        let v6_1789 = Self::__fma(
-            0.03745,
-            v6_691,
-            Self::__fma(-(v6_285), v6_1250, Self::__fma(0.16, v6_1179, -v6_1743)),
-        );
-        let v6_1893 = Self::__fma(v6_c393, v6_1877, -(v6_s393) * v6_1875);
-        let v6_120 = Self::__fma(v6_s95, v6_107, -(v6_c95) * v6_118);
-        let v6_139 = Self::__fma(v6_c95, v6_133, v6_s95 * v6_130);
-        let v6_231 = Self::__fma(v6_s206, v6_229, -(v6_c206) * v6_221);
-        let v6_457 = Self::__fma(v6_s428, v6_451, -(v6_c428) * v6_443);
-        let v6_548 = Self::__fma(-(v6_105), v6_111, -v6_546);
-        let v6_559 = v6_103 * v6_100;
-        let v6_625 = Self::__fma(-(v6_226), v6_214, -v6_623);
-        let v6_638 = Self::__fma(qd[11], v6_211, v6_637);
-        let v6_719 = Self::__fma(v6_s317, v6_677, v6_718);
-        let v6_779 = Self::__fma(-(v6_449), v6_436, -v6_777);
-        let v6_1054 = v6_190 * v6_179;
-        let v6_1269 = Self::__fma(
-            (-0.16),
-            v6_691,
-            Self::__fma(0.03745, v6_1179, Self::__fma(0.014, v6_655, v6_1252)),
-        );
-        let v6_1297 = v6_412 * v6_398;
-        let v6_1476 = Self::__fma(v6_c65, v6_1458, -(v6_s65) * v6_1460);
-        let v6_1657 = Self::__fma(
-            (-0.03745),
-            v6_610,
-            Self::__fma(-(v6_190), v6_1129, Self::__fma(0.16, v6_1058, -v6_1604)),
-        );
-        let v6_1754 = Self::__fma(v6_c282, v6_1739, -(v6_s282) * v6_1741);
-        let v6_1935 = Self::__fma(
-            (-0.03745),
-            v6_764,
-            Self::__fma(-(v6_412), v6_1371, Self::__fma(0.16, v6_1300, -v6_1879)),
-        );
-        let v6_78 = v6_70 * v6_76;
-        let v6_250 = Self::__fma(v6_s206, v6_240, -(v6_c206) * v6_244);
-        let v6_300 = v6_298 * v6_292;
-        let v6_357 = Self::__fma(v6_c317, v6_355, v6_s317 * v6_352);
-        let v6_361 = Self::__fma(v6_s317, v6_355, -(v6_c317) * v6_352);
-        let v6_468 = Self::__fma(v6_s428, v6_466, v6_c428 * v6_462);
-        let v6_632 = v6_225 * v6_211;
-        let v6_713 = v6_336 * v6_326;
-        let v6_1618 = Self::__fma(v6_c171, v6_1600, -(v6_s171) * v6_1602);
-        let v6_181 = v6_176 * v6_179;
-        let v6_246 = Self::__fma(v6_c206, v6_240, v6_s206 * v6_244);
-        let v6_346 = Self::__fma(v6_c317, v6_340, v6_s317 * v6_332);
-        let v6_403 = v6_398 * v6_402;
-        let v6_797 = v6_790 + v6_796;
-        let v6_1454 = v6_934 + v6_519;
-        let v6_1732 = v6_1175 + v6_677;
-        let v6_86 = v6_61 * v6_61;
-        let v6_124 = Self::__fma(v6_c95, v6_107, v6_s95 * v6_118);
-        let v6_235 = Self::__fma(v6_c206, v6_229, v6_s206 * v6_221);
-        let v6_453 = Self::__fma(v6_c428, v6_451, v6_s428 * v6_443);
-        let v6_566 = v6_559 + v6_565;
-        let v6_1589 = v6_1054 + v6_596;
-        let v6_1871 = v6_1297 + v6_749;
+        let v6_1351 = Self::__fma(-(v6_s65), v6_1347, -(v6_c65) * v6_1349);
+        let v6_1465 = Self::__fma(-(v6_s167), v6_1461, -(v6_c167) * v6_1463);
+        let v6_1576 = Self::__fma(-(v6_s274), v6_1572, -(v6_c274) * v6_1574);
         let v6_71 = v6_70 * v6_70;
-        let v6_410 = v6_402 * v6_402;
-        let v6_639 = v6_632 + v6_638;
-        let v6_720 = v6_713 + v6_719;
-        let v6_798 = -v6_797;
-        let v6_1255 = Self::__fma(
+        let v6_285 = v6_284 * v6_284;
+        let v6_379 = Self::__fma(qdd[4], v6_c352, v6_378);
+        let v6_528 = Self::__fma(
+            -(v6_s95),
+            v6_518,
+            Self::__fma(v6_c95, v6_503, -(qd[8]) * v6_115),
+        );
+        let v6_613 = Self::__fma(
+            -(v6_s202),
+            v6_595,
+            Self::__fma(v6_c202, v6_582, -(qd[11]) * v6_214),
+        );
+        let v6_639 = v6_638 + v6_637;
+        let v6_779 = Self::__fma(v6_c416, v6_748, qd[17] * v6_425);
+        let v6_86 = v6_61 * v6_61;
+        let v6_184 = v6_172 * v6_172;
+        let v6_398 = v6_390 * v6_390;
+        let v6_687 = Self::__fma(
+            -(v6_s309),
+            v6_673,
+            Self::__fma(v6_c309, v6_661, -(qd[14]) * v6_329),
+        );
+        let v6_1003 = Self::__fma(
             0.16,
-            v6_706,
-            Self::__fma(v6_s317, v6_1253, (-0.03745) * v6_342),
+            v6_518,
+            Self::__fma((-0.03745), v6_947, Self::__fma((-0.014), v6_485, -v6_1002)),
         );
-        let v6_1510 = Self::__fma(
-            0.03745,
-            v6_1454,
-            Self::__fma(0.16, v6_78 - v6_81, v6_1476),
-        );
-        let v6_1791 = Self::__fma(
-            0.03745,
-            v6_1732,
-            Self::__fma(0.16, v6_300 - v6_303, v6_1754),
-        );
-        let v6_87 = -v6_76;
-        let v6_188 = v6_176 * v6_176;
-        let v6_293 = v6_292 * v6_292;
-        let v6_567 = -v6_566;
-        let v6_1013 = Self::__fma(
+        let v6_1093 = Self::__fma(
             0.16,
-            v6_548,
-            Self::__fma(v6_s95, v6_1011, (-0.03745) * v6_120),
+            v6_595,
+            Self::__fma(0.03745, v6_1038, Self::__fma(0.014, v6_562, -v6_1092)),
         );
-        let v6_1134 = Self::__fma(
-            0.16,
-            v6_625,
-            Self::__fma(v6_s206, v6_1132, 0.03745 * v6_231),
+        let v6_1292 = Self::__fma(
+            (-0.16),
+            v6_748,
+            Self::__fma((-0.03745), v6_1224, Self::__fma((-0.014), v6_710, v6_1278)),
         );
-        let v6_1379 = Self::__fma(
-            0.16,
-            v6_779,
-            Self::__fma(v6_s428, v6_1374, 0.03745 * v6_457),
-        );
-        let v6_1392 = Self::__fma(
-            0.16,
-            v6_798,
-            Self::__fma(v6_c428, v6_1390, 0.03745 * v6_472),
-        );
-        let v6_1654 = Self::__fma(
-            (-0.03745),
-            v6_1589,
-            Self::__fma(0.16, v6_181 - v6_184, v6_1618),
-        );
-        let v6_1932 = Self::__fma(
-            (-0.03745),
-            v6_1871,
-            Self::__fma(0.16, v6_403 - v6_406, v6_1893),
-        );
+        let v6_1700 = Self::__fma(v6_c381, v6_1687, -(v6_s381) * v6_1685);
         let v6_63 = -v6_61;
-        let v6_89 = Self::__fma(v6_76, v6_87, -v6_86);
-        let v6_201 = v6_190 * v6_190;
-        let v6_310 = v6_285 * v6_285;
-        let v6_414 = -v6_412;
-        let v6_424 = v6_412 * v6_412;
-        let v6_640 = -v6_639;
-        let v6_721 = -v6_720;
-        let v6_1029 = Self::__fma(
+        let v6_78 = v6_70 * v6_76;
+        let v6_103 = qd[8] + v6_61;
+        let v6_125 = Self::__fma(v6_c65, v6_s95, v6_s65 * v6_c95);
+        let v6_207 = Self::__fma(v6_s167, v6_c202, v6_c167 * v6_s202);
+        let v6_225 = qd[11] + v6_186;
+        let v6_278 = -v6_277;
+        let v6_292 = v6_290 * v6_284;
+        let v6_321 = qd[14] + v6_277;
+        let v6_339 = Self::__fma(v6_c274, v6_s309, v6_c309 * v6_s274);
+        let v6_421 = Self::__fma(v6_s381, v6_c416, v6_s416 * v6_c381);
+        let v6_443 = qd[17] + v6_400;
+        let v6_546 = Self::__fma(v6_c95, v6_518, v6_s95 * v6_503);
+        let v6_623 = Self::__fma(v6_c202, v6_595, v6_s202 * v6_582);
+        let v6_702 = Self::__fma(v6_c309, v6_673, qd[14] * v6_318);
+        let v6_1189 = Self::__fma(
             0.16,
-            v6_567,
-            Self::__fma(v6_c95, v6_1027, (-0.03745) * v6_135),
+            v6_673,
+            Self::__fma((-0.03745), v6_1131, Self::__fma((-0.014), v6_639, -v6_1188)),
+        );
+        let v6_1221 = v6_400 * v6_386;
+        let v6_1729 = Self::__fma(
+            (-0.03745),
+            v6_748,
+            Self::__fma(-(v6_400), v6_1276, Self::__fma(0.16, v6_1224, -v6_1689)),
         );
         let v6_72 = Self::__fma(v6_61, v6_63, -v6_71);
-        let v6_92 = Self::__fma(v6_70, v6_87, v6_81);
-        let v6_192 = -v6_190;
-        let v6_286 = -v6_285;
-        let v6_416 = Self::__fma(v6_412, v6_414, -v6_410);
-        let v6_1032 = Self::__fma(-(v6_s95), v6_1027, (-0.03745) * v6_139);
-        let v6_1153 = Self::__fma(
-            0.16,
-            v6_640,
-            Self::__fma(v6_c206, v6_1148, 0.03745 * v6_250),
+        let v6_81 = qdd[7] - v6_58;
+        let v6_87 = -v6_76;
+        let v6_110 = Self::__fma(-(v6_c65), v6_c95, v6_s65 * v6_s95);
+        let v6_177 = v6_172 * v6_175;
+        let v6_188 = -v6_186;
+        let v6_197 = v6_186 * v6_186;
+        let v6_232 = Self::__fma(-(v6_c202), v6_c167, v6_s167 * v6_s202);
+        let v6_286 = Self::__fma(v6_277, v6_278, -v6_285);
+        let v6_295 = qdd[13] + v6_272;
+        let v6_302 = v6_277 * v6_277;
+        let v6_314 = Self::__fma(-(v6_c274), v6_c309, v6_s274 * v6_s309);
+        let v6_391 = v6_386 * v6_390;
+        let v6_402 = -v6_400;
+        let v6_412 = v6_400 * v6_400;
+        let v6_439 = Self::__fma(-(v6_s381), v6_s416, v6_c416 * v6_c381);
+        let v6_506 = v6_c65 * v6_s31;
+        let v6_508 = v6_s31 * v6_s65;
+        let v6_574 = v6_s167 * v6_s141;
+        let v6_585 = v6_s141 * v6_c167;
+        let v6_651 = v6_c274 * v6_s245;
+        let v6_653 = v6_s274 * v6_s245;
+        let v6_737 = v6_s352 * v6_c381;
+        let v6_739 = v6_s381 * v6_s352;
+        let v6_806 = v6_c31 * v6_s65;
+        let v6_808 = v6_c65 * v6_c31;
+        let v6_836 = v6_c141 * v6_c167;
+        let v6_838 = v6_s167 * v6_c141;
+        let v6_865 = v6_c274 * v6_c245;
+        let v6_868 = v6_s274 * v6_c245;
+        let v6_895 = v6_c352 * v6_c381;
+        let v6_898 = v6_s381 * v6_c352;
+        let v6_942 = v6_61 * v6_76;
+        let v6_1034 = v6_186 * v6_175;
+        let v6_1127 = v6_277 * v6_290;
+        let v6_1390 = Self::__fma(
+            0.03745,
+            v6_518,
+            Self::__fma(-(v6_61), v6_1000, Self::__fma(0.16, v6_947, -v6_1351)),
         );
-        let v6_1258 = Self::__fma(v6_c317, v6_1253, (-0.03745) * v6_346);
-        let v6_1271 = Self::__fma(-(v6_s317), v6_1269, (-0.03745) * v6_357);
-        let v6_1274 = Self::__fma(
-            0.16,
-            v6_721,
-            Self::__fma(v6_c317, v6_1269, (-0.03745) * v6_361),
+        let v6_1503 = Self::__fma(
+            (-0.03745),
+            v6_595,
+            Self::__fma(-(v6_186), v6_1090, Self::__fma(0.16, v6_1038, -v6_1465)),
         );
-        let v6_194 = Self::__fma(v6_190, v6_192, -v6_188);
-        let v6_197 = -v6_179;
-        let v6_294 = Self::__fma(v6_285, v6_286, -v6_293);
-        let v6_308 = -v6_298;
-        let v6_419 = -v6_398;
-        let v6_1016 = Self::__fma(v6_c95, v6_1011, (-0.03745) * v6_124);
-        let v6_1137 = Self::__fma(v6_c206, v6_1132, 0.03745 * v6_235);
-        let v6_1150 = Self::__fma(-(v6_s206), v6_1148, 0.03745 * v6_246);
-        let v6_1376 = Self::__fma(v6_c428, v6_1374, 0.03745 * v6_453);
-        let v6_1395 = Self::__fma(-(v6_s428), v6_1390, 0.03745 * v6_468);
+        let v6_1614 = Self::__fma(
+            0.03745,
+            v6_673,
+            Self::__fma(-(v6_277), v6_1186, Self::__fma(0.16, v6_1131, -v6_1576)),
+        );
+        let v6_89 = Self::__fma(v6_76, v6_87, -v6_86);
+        let v6_105 = -v6_103;
+        let v6_180 = qdd[10] + v6_165;
+        let v6_190 = Self::__fma(v6_186, v6_188, -v6_184);
+        let v6_226 = -v6_225;
+        let v6_322 = -v6_321;
+        let v6_394 = qdd[16] + v6_379;
+        let v6_404 = Self::__fma(v6_400, v6_402, -v6_398);
+        let v6_445 = -v6_443;
+        let v6_570 = v6_146 * v6_146;
+        let v6_643 = v6_250 * v6_250;
+        let v6_780 = Self::__fma(v6_s416, v6_733, v6_779);
+        let v6_1361 = Self::__fma(v6_c65, v6_1347, -(v6_s65) * v6_1349);
+        let v6_1475 = Self::__fma(v6_c167, v6_1461, -(v6_s167) * v6_1463);
+        let v6_1588 = Self::__fma(v6_c274, v6_1572, -(v6_s274) * v6_1574);
         let v6_82 = v6_78 + v6_81;
-        let v6_141 = Self::__fma(v6_c65, v6_139, -(v6_s65) * v6_135);
-        let v6_203 = Self::__fma(v6_179, v6_197, -v6_201);
-        let v6_311 = Self::__fma(v6_298, v6_308, -v6_310);
-        let v6_348 = Self::__fma(v6_c282, v6_346, -(v6_s282) * v6_342);
-        let v6_363 = Self::__fma(-(v6_s282), v6_361, v6_c282 * v6_357);
-        let v6_407 = v6_403 + v6_406;
-        let v6_425 = Self::__fma(v6_398, v6_419, -v6_424);
-        let v6_126 = Self::__fma(v6_c65, v6_124, -(v6_s65) * v6_120);
-        let v6_185 = v6_181 + v6_184;
-        let v6_199 = Self::__fma(v6_176, v6_197, v6_184);
-        let v6_237 = Self::__fma(v6_c171, v6_235, -(v6_s171) * v6_231);
-        let v6_252 = Self::__fma(-(v6_s171), v6_250, v6_c171 * v6_246);
-        let v6_304 = v6_300 + v6_303;
-        let v6_314 = Self::__fma(v6_292, v6_308, v6_303);
-        let v6_421 = Self::__fma(v6_402, v6_419, v6_406);
-        let v6_459 = Self::__fma(-(v6_s393), v6_457, v6_c393 * v6_453);
-        let v6_474 = Self::__fma(-(v6_s393), v6_472, v6_c393 * v6_468);
-        let v6_1215 = v6_322 * v6_322;
-        let v6_83 = -v6_82;
-        let v6_94 = Self::__fma(v6_c65, v6_92, v6_s65 * v6_89);
-        let v6_408 = -v6_407;
-        let v6_975 = v6_111 * v6_111;
-        let v6_1094 = v6_214 * v6_214;
-        let v6_1338 = v6_436 * v6_436;
-        let v6_85 = Self::__fma(v6_c65, v6_72, v6_s65 * v6_83);
-        let v6_186 = -v6_185;
-        let v6_305 = -v6_304;
-        let v6_418 = Self::__fma(v6_s393, v6_408, v6_c393 * v6_416);
-        let v6_1327 = v6_447 * v6_436;
-        let v6_1533 = Self::__fma(v6_s65, v6_1029, -(v6_c65) * v6_1032);
-        let v6_1538 = Self::__fma(v6_s95, v6_1513, -(v6_c95) * v6_1510);
-        let v6_1793 = Self::__fma(v6_c317, v6_1789, v6_s317 * v6_1791);
-        let v6_1798 = Self::__fma(v6_s282, v6_1255, -(v6_c282) * v6_1258);
-        let v6_1811 = Self::__fma(v6_s282, v6_1274, -(v6_c282) * v6_1271);
-        let v6_196 = Self::__fma(v6_s171, v6_186, v6_c171 * v6_194);
-        let v6_307 = Self::__fma(v6_s282, v6_305, v6_c282 * v6_294);
-        let v6_711 = Self::__fma(v6_s282, v6_357, v6_c282 * v6_361);
-        let v6_758 = v6_412 * v6_402;
-        let v6_954 = Self::__fma((-0.014), v6_501, v6_931);
-        let v6_959 = Self::__fma(0.014, v6_501, -v6_931);
-        let v6_962 = v6_103 * v6_111;
-        let v6_1085 = v6_225 * v6_214;
-        let v6_1206 = v6_336 * v6_322;
-        let v6_1216 = v6_1215 - v6_349;
-        let v6_1515 = Self::__fma(v6_c95, v6_1513, v6_s95 * v6_1510);
-        let v6_1520 = Self::__fma(v6_s65, v6_1013, -(v6_c65) * v6_1016);
-        let v6_1651 = Self::__fma(v6_s171, v6_1134, -(v6_c171) * v6_1137);
-        let v6_1659 = Self::__fma(v6_c206, v6_1657, v6_s206 * v6_1654);
-        let v6_1677 = Self::__fma(v6_s171, v6_1153, -(v6_c171) * v6_1150);
-        let v6_1816 = Self::__fma(-(v6_s317), v6_1789, v6_c317 * v6_1791);
-        let v6_1929 = Self::__fma(v6_s393, v6_1379, -(v6_c393) * v6_1376);
-        let v6_1937 = Self::__fma(v6_c428, v6_1935, v6_s428 * v6_1932);
-        let v6_1950 = Self::__fma(v6_s393, v6_1392, -(v6_c393) * v6_1395);
-        let v6_205 = Self::__fma(v6_c171, v6_199, v6_s171 * v6_203);
-        let v6_316 = Self::__fma(v6_c282, v6_314, v6_s282 * v6_311);
-        let v6_427 = Self::__fma(v6_c393, v6_421, v6_s393 * v6_425);
-        let v6_557 = Self::__fma(v6_s65, v6_139, v6_c65 * v6_135);
-        let v6_586 = v6_150 * v6_150;
-        let v6_604 = v6_190 * v6_176;
-        let v6_644 = Self::__fma(v6_s171, v6_246, v6_c171 * v6_250);
-        let v6_659 = v6_258 * v6_258;
-        let v6_669 = Self::__fma(-(v6_c282), v6_305, v6_s282 * v6_294);
-        let v6_678 = Self::__fma(-(v6_286), v6_298, -v6_677);
-        let v6_976 = v6_975 - v6_129;
-        let v6_997 = v6_116 - v6_113;
-        let v6_999 = v6_129 - v6_101;
-        let v6_1075 = Self::__fma(0.014, v6_578, v6_1052);
-        let v6_1080 = Self::__fma((-0.014), v6_578, -v6_1052);
-        let v6_1095 = v6_1094 - v6_242;
-        let v6_1118 = v6_219 - v6_216;
-        let v6_1120 = v6_242 - v6_223;
-        let v6_1196 = Self::__fma((-0.014), v6_655, v6_1173);
-        let v6_1201 = Self::__fma(0.014, v6_655, -v6_1173);
-        let v6_1239 = v6_330 - v6_327;
-        let v6_1241 = v6_349 - v6_334;
-        let v6_1317 = Self::__fma(0.014, v6_726, v6_1294);
-        let v6_1322 = Self::__fma((-0.014), v6_726, -v6_1294);
-        let v6_1339 = v6_1338 - v6_464;
-        let v6_1360 = v6_464 - v6_445;
-        let v6_1362 = v6_441 - v6_438;
-        let v6_1672 = Self::__fma(-(v6_s206), v6_1657, v6_c206 * v6_1654);
-        let v6_1955 = Self::__fma(-(v6_s428), v6_1935, v6_c428 * v6_1932);
-        let v6_520 = Self::__fma(-(v6_63), v6_76, -v6_519);
-        let v6_524 = Self::__fma(v6_s65, v6_72, -(v6_c65) * v6_83);
-        let v6_552 = Self::__fma(v6_s65, v6_124, v6_c65 * v6_120);
-        let v6_597 = Self::__fma(-(v6_192), v6_179, -v6_596);
-        let v6_601 = Self::__fma(-(v6_c171), v6_186, v6_s171 * v6_194);
-        let v6_629 = Self::__fma(v6_c171, v6_231, v6_s171 * v6_235);
-        let v6_685 = v6_285 * v6_292;
-        let v6_698 = Self::__fma(v6_s282, v6_346, v6_c282 * v6_342);
-        let v6_739 = v6_369 * v6_369;
-        let v6_755 = Self::__fma(-(v6_c393), v6_408, v6_s393 * v6_416);
-        let v6_770 = Self::__fma(v6_s393, v6_421, -(v6_c393) * v6_425);
-        let v6_783 = Self::__fma(v6_s393, v6_453, v6_c393 * v6_457);
-        let v6_788 = Self::__fma(v6_s393, v6_468, v6_c393 * v6_472);
-        let v6_1220 = Self::__fma(v6_c317, v6_331, v6_s317 * v6_1216);
-        let v6_1224 = Self::__fma(-(v6_c317), v6_1216, v6_s317 * v6_331);
-        let v6_1349 = v6_1327 - v6_777;
-        let v6_1566 = Self::__fma(
+        let v6_92 = Self::__fma(v6_70, v6_87, v6_81);
+        let v6_101 = v6_100 * v6_100;
+        let v6_193 = -v6_175;
+        let v6_223 = v6_211 * v6_211;
+        let v6_296 = v6_292 + v6_295;
+        let v6_300 = -v6_290;
+        let v6_319 = v6_318 * v6_318;
+        let v6_407 = -v6_386;
+        let v6_441 = v6_425 * v6_425;
+        let v6_530 = Self::__fma(-(v6_105), v6_115, -v6_528);
+        let v6_615 = Self::__fma(-(v6_226), v6_214, -v6_613);
+        let v6_688 = Self::__fma(-(v6_322), v6_329, -v6_687);
+        let v6_723 = v6_357 * v6_357;
+        let v6_765 = Self::__fma(-(v6_445), v6_428, -v6_763);
+        let v6_774 = v6_443 * v6_425;
+        let v6_1011 = Self::__fma(
+            (-0.16),
+            v6_518,
+            Self::__fma(0.03745, v6_947, Self::__fma(0.014, v6_485, v6_1002)),
+        );
+        let v6_1105 = Self::__fma(
+            (-0.16),
+            v6_595,
+            Self::__fma((-0.03745), v6_1038, Self::__fma((-0.014), v6_562, v6_1092)),
+        );
+        let v6_1436 = Self::__fma(
             9.81,
             v6_22,
-            Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], v6_1562)),
+            Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], v6_1432)),
+        );
+        let v6_1549 = Self::__fma(
+            9.81,
+            v6_22,
+            Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], v6_1545)),
+        );
+        let v6_1680 = v6_1221 + v6_733;
+        let v6_134 = v6_103 * v6_103;
+        let v6_156 = -v6_139;
+        let v6_181 = v6_177 + v6_180;
+        let v6_199 = Self::__fma(v6_175, v6_193, -v6_197);
+        let v6_236 = v6_225 * v6_225;
+        let v6_263 = -v6_253;
+        let v6_303 = Self::__fma(v6_290, v6_300, -v6_302);
+        let v6_347 = v6_321 * v6_321;
+        let v6_395 = v6_391 + v6_394;
+        let v6_413 = Self::__fma(v6_386, v6_407, -v6_412);
+        let v6_454 = v6_443 * v6_443;
+        let v6_534 = Self::__fma(v6_s95, v6_506, v6_c95 * v6_508);
+        let v6_538 = Self::__fma(-(v6_s95), v6_508, v6_c95 * v6_506);
+        let v6_547 = Self::__fma(qd[8], v6_100, v6_546);
+        let v6_603 = Self::__fma(v6_c202, v6_574, v6_s202 * v6_585);
+        let v6_607 = Self::__fma(v6_c202, v6_585, -(v6_s202) * v6_574);
+        let v6_624 = Self::__fma(qd[11], v6_211, v6_623);
+        let v6_680 = Self::__fma(v6_c309, v6_653, v6_s309 * v6_651);
+        let v6_692 = Self::__fma(v6_c309, v6_651, -(v6_s309) * v6_653);
+        let v6_703 = Self::__fma(v6_s309, v6_661, v6_702);
+        let v6_735 = Self::__fma(-(v6_402), v6_386, -v6_733);
+        let v6_757 = Self::__fma(-(v6_s416), v6_739, v6_c416 * v6_737);
+        let v6_769 = Self::__fma(v6_c416, v6_739, v6_s416 * v6_737);
+        let v6_817 = Self::__fma(v6_s95, v6_806, -(v6_c95) * v6_808);
+        let v6_822 = Self::__fma(-(v6_s95), v6_808, -(v6_c95) * v6_806);
+        let v6_848 = Self::__fma(-(v6_c202), v6_838, -(v6_s202) * v6_836);
+        let v6_852 = Self::__fma(v6_s202, v6_838, -(v6_c202) * v6_836);
+        let v6_877 = Self::__fma(-(v6_s309), v6_865, -(v6_c309) * v6_868);
+        let v6_882 = Self::__fma(v6_s309, v6_868, -(v6_c309) * v6_865);
+        let v6_908 = Self::__fma(-(v6_c416), v6_898, -(v6_s416) * v6_895);
+        let v6_912 = Self::__fma(-(v6_c416), v6_895, v6_s416 * v6_898);
+        let v6_1320 = Self::__fma(
+            (-9.81),
+            v6_22,
+            Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], -v6_1319)),
+        );
+        let v6_1342 = v6_942 + v6_503;
+        let v6_1433 = Self::__fma(
+            (-9.81),
+            v6_22,
+            Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], -v6_1432)),
+        );
+        let v6_1453 = v6_1034 + v6_582;
+        let v6_1546 = Self::__fma(
+            (-9.81),
+            v6_22,
+            Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], -v6_1545)),
+        );
+        let v6_1566 = v6_1127 + v6_661;
+        let v6_1662 = Self::__fma(
+            9.81,
+            v6_22,
+            Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], v6_1658)),
+        );
+        let v6_83 = -v6_82;
+        let v6_117 = v6_115 * v6_100;
+        let v6_120 = qdd[8] + v6_81;
+        let v6_195 = Self::__fma(v6_172, v6_193, v6_180);
+        let v6_216 = v6_211 * v6_214;
+        let v6_219 = qdd[11] + v6_180;
+        let v6_297 = -v6_296;
+        let v6_306 = Self::__fma(v6_284, v6_300, v6_295);
+        let v6_331 = v6_329 * v6_318;
+        let v6_334 = qdd[14] + v6_295;
+        let v6_373 = -v6_360;
+        let v6_409 = Self::__fma(v6_390, v6_407, v6_394);
+        let v6_430 = v6_425 * v6_428;
+        let v6_433 = qdd[17] + v6_394;
+        let v6_493 = v6_36 * v6_36;
+        let v6_504 = Self::__fma(-(v6_63), v6_76, -v6_503);
+        let v6_512 = v6_61 * v6_70;
+        let v6_541 = v6_103 * v6_100;
+        let v6_571 = Self::__fma(v6_139, v6_156, -v6_570);
+        let v6_583 = Self::__fma(-(v6_188), v6_175, -v6_582);
+        let v6_589 = v6_186 * v6_172;
+        let v6_618 = v6_225 * v6_211;
+        let v6_645 = Self::__fma(v6_253, v6_263, -v6_643);
+        let v6_662 = Self::__fma(-(v6_278), v6_290, -v6_661);
+        let v6_667 = v6_277 * v6_284;
+        let v6_697 = v6_321 * v6_318;
+        let v6_742 = v6_400 * v6_390;
+        let v6_1199 = Self::__fma(
+            (-0.16),
+            v6_673,
+            Self::__fma(0.03745, v6_1131, Self::__fma(0.014, v6_639, v6_1188)),
+        );
+        let v6_1726 = Self::__fma(
+            (-0.03745),
+            v6_1680,
+            Self::__fma(0.16, v6_391 - v6_394, v6_1700),
+        );
+        let v6_85 = Self::__fma(v6_c65, v6_72, v6_s65 * v6_83);
+        let v6_107 = Self::__fma(v6_103, v6_105, -v6_101);
+        let v6_129 = -v6_115;
+        let v6_182 = -v6_181;
+        let v6_229 = Self::__fma(v6_225, v6_226, -v6_223);
+        let v6_237 = -v6_214;
+        let v6_299 = Self::__fma(v6_s274, v6_297, v6_c274 * v6_286);
+        let v6_325 = Self::__fma(v6_321, v6_322, -v6_319);
+        let v6_343 = -v6_329;
+        let v6_396 = -v6_395;
+        let v6_447 = Self::__fma(v6_443, v6_445, -v6_441);
+        let v6_450 = -v6_428;
+        let v6_725 = Self::__fma(v6_360, v6_373, -v6_723);
+        let v6_781 = v6_774 + v6_780;
+        let v6_1323 = Self::__fma(
+            9.81,
+            v6_22,
+            Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], v6_1319)),
+        );
+        let v6_1387 = Self::__fma(
+            0.03745,
+            v6_1342,
+            Self::__fma(0.16, v6_78 - v6_81, v6_1361),
+        );
+        let v6_1500 = Self::__fma(
+            (-0.03745),
+            v6_1453,
+            Self::__fma(0.16, v6_177 - v6_180, v6_1475),
+        );
+        let v6_1616 = Self::__fma(
+            0.03745,
+            v6_1566,
+            Self::__fma(0.16, v6_292 - v6_295, v6_1588),
+        );
+        let v6_1659 = Self::__fma(
+            (-9.81),
+            v6_22,
+            Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], -v6_1658)),
+        );
+        let v6_52 = -v6_39;
+        let v6_94 = Self::__fma(v6_c65, v6_92, v6_s65 * v6_89);
+        let v6_126 = -v6_125;
+        let v6_131 = Self::__fma(v6_100, v6_129, v6_120);
+        let v6_135 = Self::__fma(v6_115, v6_129, -v6_134);
+        let v6_192 = Self::__fma(v6_s167, v6_182, v6_c167 * v6_190);
+        let v6_208 = -v6_207;
+        let v6_239 = Self::__fma(v6_214, v6_237, -v6_236);
+        let v6_242 = Self::__fma(v6_211, v6_237, v6_219);
+        let v6_340 = -v6_339;
+        let v6_345 = Self::__fma(v6_318, v6_343, v6_334);
+        let v6_349 = Self::__fma(v6_329, v6_343, -v6_347);
+        let v6_406 = Self::__fma(v6_s381, v6_396, v6_c381 * v6_404);
+        let v6_422 = -v6_421;
+        let v6_452 = Self::__fma(v6_425, v6_450, v6_433);
+        let v6_456 = Self::__fma(v6_428, v6_450, -v6_454);
+        let v6_481 = v6_480 - v6_477;
+        let v6_558 = v6_557 - v6_554;
+        let v6_566 = v6_557 + v6_554;
+        let v6_635 = v6_634 - v6_631;
+        let v6_647 = v6_634 + v6_631;
+        let v6_121 = v6_120 + v6_117;
+        let v6_220 = v6_219 + v6_216;
+        let v6_335 = v6_334 + v6_331;
+        let v6_434 = v6_433 + v6_430;
+        let v6_494 = Self::__fma(v6_39, v6_52, -v6_493);
+        let v6_519 = v6_512 + v6_518;
+        let v6_548 = v6_541 + v6_547;
+        let v6_596 = v6_589 + v6_595;
+        let v6_625 = v6_618 + v6_624;
+        let v6_674 = v6_667 + v6_673;
+        let v6_704 = v6_697 + v6_703;
+        let v6_720 = v6_716 + v6_713;
+        let v6_749 = v6_742 + v6_748;
+        let v6_782 = -v6_781;
+        let v6_977 = v6_103 * v6_115;
+        let v6_1004 = v6_126 * v6_1003;
+        let v6_1068 = v6_225 * v6_214;
+        let v6_1094 = v6_208 * v6_1093;
+        let v6_1163 = v6_321 * v6_329;
+        let v6_1190 = v6_340 * v6_1189;
+        let v6_1256 = v6_443 * v6_428;
+        let v6_1280 = v6_422 * v6_1279;
+        let v6_2055 = v6_c65 * v6_530;
+        let v6_2056 = (-0.05145) * v6_125;
+        let v6_2058 = 0.05145 * v6_110;
+        let v6_2081 = (-0.05145) * v6_232;
+        let v6_2083 = 0.05145 * v6_207;
+        let v6_2085 = v6_c167 * v6_615;
+        let v6_2107 = (-0.05145) * v6_339;
+        let v6_2109 = v6_c274 * v6_688;
+        let v6_2110 = 0.05145 * v6_314;
+        let v6_2133 = 0.05145 * v6_439;
+        let v6_2135 = 0.05145 * v6_421;
+        let v6_2137 = v6_c381 * v6_765;
+        let v6_201 = Self::__fma(v6_c167, v6_195, v6_s167 * v6_199);
+        let v6_308 = Self::__fma(v6_c274, v6_306, v6_s274 * v6_303);
+        let v6_415 = Self::__fma(v6_c381, v6_409, v6_s381 * v6_413);
+        let v6_482 = v6_s31 * v6_481;
+        let v6_559 = v6_s141 * v6_558;
+        let v6_567 = -v6_566;
+        let v6_636 = v6_s245 * v6_635;
+        let v6_648 = -v6_647;
+        let v6_717 = v6_716 - v6_713;
+        let v6_741 = Self::__fma(
+            v6_c352,
+            v6_735,
+            Self::__fma(-(v6_737), v6_396, v6_739 * v6_404),
+        );
+        let v6_1293 = v6_439 * v6_1292;
+        let v6_2140 = v6_c381 * v6_782;
+        let v6_111 = -v6_110;
+        let v6_122 = -v6_121;
+        let v6_221 = -v6_220;
+        let v6_233 = -v6_232;
+        let v6_336 = -v6_335;
+        let v6_435 = -v6_434;
+        let v6_489 = v6_480 + v6_477;
+        let v6_520 = -v6_519;
+        let v6_549 = -v6_548;
+        let v6_573 = Self::__fma(-(v6_s141), v6_571, v6_c141 * v6_567);
+        let v6_587 = Self::__fma(
+            v6_c141,
+            v6_583,
+            Self::__fma(-(v6_585), v6_182, v6_574 * v6_190),
+        );
+        let v6_597 = -v6_596;
+        let v6_626 = -v6_625;
+        let v6_650 = Self::__fma(-(v6_s245), v6_645, v6_c245 * v6_648);
+        let v6_675 = -v6_674;
+        let v6_705 = -v6_704;
+        let v6_721 = -v6_720;
+        let v6_750 = -v6_749;
+        let v6_810 = Self::__fma(
+            v6_s31,
+            v6_504,
+            Self::__fma(-(v6_806), v6_72, v6_808 * v6_83),
+        );
+        let v6_840 = Self::__fma(
+            v6_s141,
+            v6_583,
+            Self::__fma(v6_836, v6_182, -(v6_838) * v6_190),
+        );
+        let v6_870 = Self::__fma(
+            v6_s245,
+            v6_662,
+            Self::__fma(v6_865, v6_297, -(v6_868) * v6_286),
+        );
+        let v6_900 = Self::__fma(
+            v6_s352,
+            v6_735,
+            Self::__fma(v6_895, v6_396, -(v6_898) * v6_404),
+        );
+        let v6_963 = Self::__fma((-0.014), v6_485, v6_939);
+        let v6_972 = Self::__fma(0.014, v6_485, -v6_939);
+        let v6_1006 = Self::__fma(0.16, v6_506, Self::__fma(0.05145, v6_c31, 0.0875));
+        let v6_1055 = Self::__fma(0.014, v6_562, v6_1032);
+        let v6_1099 = Self::__fma(
+            0.16,
+            v6_585,
+            Self::__fma((-0.05145), v6_c141, (-0.0875)),
+        );
+        let v6_1149 = Self::__fma((-0.014), v6_639, v6_1125);
+        let v6_1184 = Self::__fma(0.16, v6_651, Self::__fma(0.05145, v6_c245, 0.0875));
+        let v6_1242 = Self::__fma(0.014, v6_710, v6_1218);
+        let v6_1285 = Self::__fma(
+            0.16,
+            v6_737,
+            Self::__fma((-0.05145), v6_c352, (-0.0875)),
+        );
+        let v6_166 = Self::__fma(v6_156, v6_159, v6_165);
+        let v6_273 = Self::__fma(v6_263, v6_266, v6_272);
+        let v6_315 = -v6_314;
+        let v6_458 = Self::__fma(-(v6_422), v6_456, v6_439 * v6_452);
+        let v6_486 = -v6_485;
+        let v6_510 = Self::__fma(
+            v6_c31,
+            v6_504,
+            Self::__fma(v6_508, v6_72, -(v6_506) * v6_83),
+        );
+        let v6_523 = Self::__fma(
+            v6_c31,
+            v6_520,
+            Self::__fma(v6_508, v6_92, -(v6_506) * v6_89),
+        );
+        let v6_540 = Self::__fma(
+            v6_c31,
+            v6_530,
+            Self::__fma(v6_534, v6_107, -(v6_538) * v6_122),
+        );
+        let v6_553 = Self::__fma(
+            v6_c31,
+            v6_549,
+            Self::__fma(-(v6_538), v6_135, v6_534 * v6_131),
+        );
+        let v6_563 = -v6_562;
+        let v6_600 = Self::__fma(
+            v6_c141,
+            v6_597,
+            Self::__fma(v6_574, v6_195, -(v6_585) * v6_199),
+        );
+        let v6_617 = Self::__fma(
+            v6_c141,
+            v6_615,
+            Self::__fma(v6_603, v6_229, -(v6_607) * v6_221),
+        );
+        let v6_630 = Self::__fma(
+            v6_c141,
+            v6_626,
+            Self::__fma(v6_603, v6_242, -(v6_607) * v6_239),
+        );
+        let v6_640 = -v6_639;
+        let v6_664 = Self::__fma(
+            v6_c245,
+            v6_662,
+            Self::__fma(-(v6_651), v6_297, v6_653 * v6_286),
+        );
+        let v6_677 = Self::__fma(
+            v6_c245,
+            v6_675,
+            Self::__fma(v6_653, v6_306, -(v6_651) * v6_303),
+        );
+        let v6_694 = Self::__fma(
+            v6_c245,
+            v6_688,
+            Self::__fma(v6_680, v6_325, -(v6_692) * v6_336),
+        );
+        let v6_707 = Self::__fma(
+            v6_c245,
+            v6_705,
+            Self::__fma(v6_680, v6_345, -(v6_692) * v6_349),
+        );
+        let v6_718 = v6_s352 * v6_717;
+        let v6_727 = Self::__fma(-(v6_s352), v6_725, v6_c352 * v6_721);
+        let v6_754 = Self::__fma(
+            v6_c352,
+            v6_750,
+            Self::__fma(v6_739, v6_409, -(v6_737) * v6_413),
+        );
+        let v6_771 = Self::__fma(
+            v6_c352,
+            v6_765,
+            Self::__fma(v6_769, v6_447, -(v6_757) * v6_435),
+        );
+        let v6_784 = Self::__fma(
+            v6_c352,
+            v6_782,
+            Self::__fma(-(v6_757), v6_456, v6_769 * v6_452),
+        );
+        let v6_824 = Self::__fma(
+            v6_s31,
+            v6_530,
+            Self::__fma(v6_822, v6_107, -(v6_817) * v6_122),
+        );
+        let v6_828 = Self::__fma(
+            v6_s31,
+            v6_549,
+            Self::__fma(v6_822, v6_131, -(v6_817) * v6_135),
+        );
+        let v6_854 = Self::__fma(
+            v6_s141,
+            v6_615,
+            Self::__fma(v6_848, v6_229, -(v6_852) * v6_221),
+        );
+        let v6_858 = Self::__fma(
+            v6_s141,
+            v6_626,
+            Self::__fma(v6_848, v6_242, -(v6_852) * v6_239),
+        );
+        let v6_884 = Self::__fma(
+            v6_s245,
+            v6_688,
+            Self::__fma(v6_877, v6_325, -(v6_882) * v6_336),
+        );
+        let v6_888 = Self::__fma(
+            v6_s245,
+            v6_705,
+            Self::__fma(v6_877, v6_345, -(v6_882) * v6_349),
+        );
+        let v6_914 = Self::__fma(
+            v6_s352,
+            v6_765,
+            Self::__fma(v6_908, v6_447, -(v6_912) * v6_435),
+        );
+        let v6_918 = Self::__fma(
+            v6_s352,
+            v6_782,
+            Self::__fma(v6_908, v6_452, -(v6_912) * v6_456),
+        );
+        let v6_982 = v6_115 * v6_115;
+        let v6_998 = Self::__fma((-0.16), v6_808, 0.05145 * v6_s31);
+        let v6_1012 = v6_111 * v6_1011;
+        let v6_1057 = Self::__fma((-0.014), v6_c141, (-0.0875));
+        let v6_1064 = Self::__fma((-0.014), v6_562, -v6_1032);
+        let v6_1073 = v6_214 * v6_214;
+        let v6_1096 = Self::__fma((-0.16), v6_836, (-0.05145) * v6_s141);
+        let v6_1106 = v6_233 * v6_1105;
+        let v6_1151 = Self::__fma(0.014, v6_c245, 0.0875);
+        let v6_1158 = Self::__fma(0.014, v6_639, -v6_1125);
+        let v6_1168 = v6_329 * v6_329;
+        let v6_1192 = Self::__fma((-0.16), v6_865, 0.05145 * v6_s245);
+        let v6_1251 = Self::__fma((-0.014), v6_710, -v6_1218);
+        let v6_1261 = v6_428 * v6_428;
+        let v6_1282 = Self::__fma((-0.16), v6_895, (-0.05145) * v6_s352);
+        let v6_1326 = v6_506 * v6_942;
+        let v6_1346 = v6_s31 * v6_85;
+        let v6_1367 = v6_538 * v6_977;
+        let v6_1481 = v6_607 * v6_1068;
+        let v6_1578 = v6_s245 * v6_299;
+        let v6_1594 = v6_692 * v6_1163;
+        let v6_1667 = v6_737 * v6_1221;
+        let v6_1708 = v6_757 * v6_1256;
+        let v6_1801 = v6_817 * v6_977;
+        let v6_1874 = v6_852 * v6_1068;
+        let v6_1945 = v6_882 * v6_1163;
+        let v6_2018 = v6_912 * v6_1256;
+        let v6_2060 = Self::__fma(
+            0.16,
+            v6_2055,
+            Self::__fma(v6_2056, v6_107, Self::__fma(-(v6_2058), v6_122, -v6_1004)),
+        );
+        let v6_2062 = v6_c65 * v6_549;
+        let v6_2086 = Self::__fma(
+            0.16,
+            v6_2085,
+            Self::__fma(v6_2083, v6_229, Self::__fma(-(v6_2081), v6_221, -v6_1094)),
+        );
+        let v6_2089 = v6_c167 * v6_626;
+        let v6_2112 = Self::__fma(
+            0.16,
+            v6_2109,
+            Self::__fma(v6_2107, v6_325, Self::__fma(-(v6_2110), v6_336, -v6_1190)),
+        );
+        let v6_2138 = Self::__fma(
+            0.16,
+            v6_2137,
+            Self::__fma(v6_2135, v6_447, Self::__fma(-(v6_2133), v6_435, -v6_1280)),
+        );
+        let v6_137 = Self::__fma(-(v6_126), v6_135, v6_111 * v6_131);
+        let v6_380 = Self::__fma(v6_373, v6_372, v6_379);
+        let v6_488 = Self::__fma(v6_c31, v6_486, -v6_482);
+        let v6_490 = -v6_489;
+        let v6_565 = Self::__fma(v6_c141, v6_563, -v6_559);
+        let v6_642 = Self::__fma(v6_c245, v6_640, -v6_636);
+        let v6_799 = v6_c31 * v6_481;
+        let v6_814 = Self::__fma(
+            v6_s31,
+            v6_520,
+            Self::__fma(-(v6_806), v6_92, v6_808 * v6_89),
+        );
+        let v6_830 = v6_c141 * v6_558;
+        let v6_844 = Self::__fma(
+            v6_s141,
+            v6_597,
+            Self::__fma(-(v6_838), v6_195, v6_836 * v6_199),
+        );
+        let v6_860 = v6_c245 * v6_635;
+        let v6_874 = Self::__fma(
+            v6_s245,
+            v6_675,
+            Self::__fma(-(v6_868), v6_306, v6_865 * v6_303),
+        );
+        let v6_890 = v6_c352 * v6_717;
+        let v6_904 = Self::__fma(
+            v6_s352,
+            v6_750,
+            Self::__fma(-(v6_898), v6_409, v6_895 * v6_413),
+        );
+        let v6_923 = v6_39 * v6_51;
+        let v6_965 = Self::__fma(0.014, v6_c31, 0.0875);
+        let v6_1016 = v6_139 * v6_159;
+        let v6_1109 = v6_253 * v6_266;
+        let v6_1200 = v6_315 * v6_1199;
+        let v6_1202 = v6_360 * v6_372;
+        let v6_1441 = v6_585 * v6_1034;
+        let v6_1460 = v6_s141 * v6_192;
+        let v6_1552 = v6_651 * v6_1127;
+        let v6_1772 = v6_808 * v6_942;
+        let v6_1992 = v6_895 * v6_1221;
+        let v6_2114 = v6_c274 * v6_705;
+        let v6_2142 = Self::__fma(
+            0.16,
+            v6_2140,
+            Self::__fma(v6_2135, v6_452, Self::__fma(-(v6_2133), v6_456, v6_1293)),
+        );
+        let v6_59 = Self::__fma(v6_52, v6_51, -v6_58);
+        let v6_244 = Self::__fma(v6_233, v6_242, -(v6_208) * v6_239);
+        let v6_351 = Self::__fma(v6_315, v6_345, -(v6_340) * v6_349);
+        let v6_449 = Self::__fma(v6_439, v6_447, -(v6_422) * v6_435);
+        let v6_496 = Self::__fma(-(v6_s31), v6_494, v6_c31 * v6_490);
+        let v6_711 = -v6_710;
+        let v6_1244 = Self::__fma((-0.014), v6_c352, (-0.0875));
+        let v6_1364 = v6_s31 * v6_94;
+        let v6_1478 = v6_s141 * v6_201;
+        let v6_1591 = v6_s245 * v6_308;
+        let v6_1691 = v6_s352 * v6_406;
+        let v6_1704 = v6_s352 * v6_415;
+        let v6_1731 = Self::__fma(v6_c416, v6_1729, v6_s416 * v6_1726);
+        let v6_1847 = v6_836 * v6_1034;
+        let v6_1919 = v6_865 * v6_1127;
+        let v6_128 = Self::__fma(v6_111, v6_107, -(v6_126) * v6_122);
+        let v6_235 = Self::__fma(v6_233, v6_229, -(v6_208) * v6_221);
+        let v6_342 = Self::__fma(v6_315, v6_325, -(v6_340) * v6_336);
+        let v6_719 = Self::__fma(v6_c352, v6_711, -v6_718);
+        let v6_804 = Self::__fma(v6_c31, v6_494, v6_s31 * v6_490);
+        let v6_834 = Self::__fma(v6_c141, v6_571, v6_s141 * v6_567);
+        let v6_864 = Self::__fma(v6_c245, v6_645, v6_s245 * v6_648);
+        let v6_894 = Self::__fma(v6_c352, v6_725, v6_s352 * v6_721);
+        let v6_948 = v6_947 - v6_86;
+        let v6_957 = v6_86 - v6_71;
+        let v6_959 = v6_81 - v6_78;
+        let v6_964 = v6_s65 * v6_963;
+        let v6_973 = v6_c65 * v6_972;
+        let v6_983 = v6_982 - v6_134;
+        let v6_992 = v6_134 - v6_101;
+        let v6_994 = v6_120 - v6_117;
+        let v6_1056 = v6_s167 * v6_1055;
+        let v6_1074 = v6_1073 - v6_236;
+        let v6_1085 = v6_236 - v6_223;
+        let v6_1087 = v6_219 - v6_216;
+        let v6_1150 = v6_s274 * v6_1149;
+        let v6_1169 = v6_1168 - v6_347;
+        let v6_1178 = v6_334 - v6_331;
+        let v6_1180 = v6_347 - v6_319;
+        let v6_1243 = v6_s381 * v6_1242;
+        let v6_1262 = v6_1261 - v6_454;
+        let v6_1268 = v6_1256 - v6_763;
+        let v6_1271 = v6_433 - v6_430;
+        let v6_1273 = v6_454 - v6_441;
+        let v6_1307 = v6_483 - v6_484;
+        let v6_1354 = Self::__fma(
+            (-0.1946),
+            v6_810,
+            Self::__fma(0.014, v6_1346, Self::__fma(v6_c31, v6_1351, -(v6_506) * v6_963)),
+        );
+        let v6_1358 = Self::__fma(v6_c31, v6_81, Self::__fma(v6_508, v6_512, -v6_1326));
+        let v6_1392 = Self::__fma(v6_c95, v6_1390, v6_s95 * v6_1387);
+        let v6_1402 = Self::__fma(v6_534, v6_541, Self::__fma(v6_c31, v6_120, -v6_1367));
+        let v6_1407 = Self::__fma(v6_s95, v6_1390, -(v6_c95) * v6_1387);
+        let v6_1420 = v6_560 - v6_561;
+        let v6_1505 = Self::__fma(v6_c202, v6_1503, v6_s202 * v6_1500);
+        let v6_1515 = Self::__fma(
+            v6_603,
+            v6_618,
+            Self::__fma(v6_c141, v6_219, -v6_1481),
+        );
+        let v6_1533 = v6_637 - v6_638;
+        let v6_1580 = Self::__fma(
+            0.1946,
+            v6_870,
+            Self::__fma(
+                0.014,
+                v6_1578,
+                Self::__fma(v6_c245, v6_1576, -(v6_651) * v6_1149),
+            ),
+        );
+        let v6_1618 = Self::__fma(v6_c309, v6_1614, v6_s309 * v6_1616);
+        let v6_1628 = Self::__fma(
+            v6_680,
+            v6_697,
+            Self::__fma(v6_c245, v6_334, -v6_1594),
+        );
+        let v6_1646 = v6_708 - v6_709;
+        let v6_1697 = Self::__fma(
+            v6_c352,
+            v6_394,
+            Self::__fma(v6_739, v6_742, -v6_1667),
+        );
+        let v6_1717 = v6_441 - v6_1261;
+        let v6_1734 = Self::__fma((-0.16), v6_s381, (-0.1946));
+        let v6_1741 = Self::__fma(
+            v6_769,
+            v6_774,
+            Self::__fma(v6_c352, v6_433, -v6_1708),
+        );
+        let v6_1745 = Self::__fma(-(v6_s416), v6_1729, v6_c416 * v6_1726);
+        let v6_1822 = Self::__fma(v6_822, v6_541, Self::__fma(v6_s31, v6_120, -v6_1801));
+        let v6_1895 = Self::__fma(
+            v6_848,
+            v6_618,
+            Self::__fma(v6_s141, v6_219, -v6_1874),
+        );
+        let v6_1968 = Self::__fma(
+            v6_877,
+            v6_697,
+            Self::__fma(v6_s245, v6_334, -v6_1945),
+        );
+        let v6_2041 = Self::__fma(
+            v6_908,
+            v6_774,
+            Self::__fma(v6_s352, v6_433, -v6_2018),
+        );
+        let v6_2049 = v6_s65 * v6_72;
+        let v6_2050 = v6_c65 * v6_83;
+        let v6_2052 = v6_s65 * v6_92;
+        let v6_2053 = v6_c65 * v6_89;
+        let v6_2064 = Self::__fma(
+            0.16,
+            v6_2062,
+            Self::__fma(v6_2056, v6_131, Self::__fma(-(v6_2058), v6_135, v6_1012)),
+        );
+        let v6_2075 = v6_s167 * v6_190;
+        let v6_2076 = v6_c167 * v6_182;
+        let v6_2090 = Self::__fma(
+            0.16,
+            v6_2089,
+            Self::__fma(v6_2083, v6_242, Self::__fma(-(v6_2081), v6_239, v6_1106)),
+        );
+        let v6_2101 = v6_c274 * v6_297;
+        let v6_2102 = v6_s274 * v6_286;
+        let v6_2127 = v6_c381 * v6_396;
+        let v6_2128 = v6_s381 * v6_404;
+        let v6_48 = v6_41 + v6_47;
+        let v6_155 = v6_148 + v6_154;
+        let v6_262 = v6_255 - v6_261;
+        let v6_801 = Self::__fma(v6_s31, v6_486, v6_799);
+        let v6_831 = Self::__fma(v6_s141, v6_563, v6_830);
+        let v6_861 = Self::__fma(v6_s245, v6_640, v6_860);
+        let v6_891 = Self::__fma(v6_s352, v6_711, v6_890);
+        let v6_962 = v6_s31 * v6_510;
+        let v6_971 = v6_s31 * v6_523;
+        let v6_978 = v6_126 * v6_977;
+        let v6_1008 = Self::__fma(
+            v6_1006,
+            v6_824,
+            Self::__fma(-(v6_998), v6_540, -v6_1004),
+        );
+        let v6_1015 = Self::__fma(
+            v6_1006,
+            v6_828,
+            Self::__fma(-(v6_998), v6_553, v6_1012),
+        );
+        let v6_1059 = v6_s141 * v6_587;
+        let v6_1063 = v6_s141 * v6_600;
+        let v6_1065 = v6_c167 * v6_1064;
+        let v6_1069 = v6_208 * v6_1068;
+        let v6_1101 = Self::__fma(
+            v6_1099,
+            v6_854,
+            Self::__fma(-(v6_1096), v6_617, -v6_1094),
+        );
+        let v6_1108 = Self::__fma(
+            v6_1099,
+            v6_858,
+            Self::__fma(-(v6_1096), v6_630, v6_1106),
+        );
+        let v6_1148 = v6_s245 * v6_664;
+        let v6_1157 = v6_s245 * v6_677;
+        let v6_1159 = v6_c274 * v6_1158;
+        let v6_1164 = v6_340 * v6_1163;
+        let v6_1194 = Self::__fma(
+            -(v6_1192),
+            v6_694,
+            Self::__fma(v6_1184, v6_884, -v6_1190),
+        );
+        let v6_1201 = Self::__fma(
+            -(v6_1192),
+            v6_707,
+            Self::__fma(v6_1184, v6_888, v6_1200),
+        );
+        let v6_1241 = v6_s352 * v6_741;
+        let v6_1249 = v6_s352 * v6_754;
+        let v6_1252 = v6_c381 * v6_1251;
+        let v6_1257 = v6_422 * v6_1256;
+        let v6_1287 = Self::__fma(
+            v6_1285,
+            v6_914,
+            Self::__fma(-(v6_1282), v6_771, -v6_1280),
+        );
+        let v6_1294 = Self::__fma(
+            -(v6_1282),
+            v6_784,
+            Self::__fma(v6_1285, v6_918, v6_1293),
+        );
+        let v6_1299 = v6_c31 * v6_923;
+        let v6_1395 = Self::__fma((-0.16), v6_s65, 0.1946);
+        let v6_1413 = v6_c141 * v6_1016;
+        let v6_1426 = v6_165 - v6_1016;
+        let v6_1467 = Self::__fma(
+            (-0.1946),
+            v6_840,
+            Self::__fma(
+                (-0.014),
+                v6_1460,
+                Self::__fma(v6_c141, v6_1465, -(v6_585) * v6_1055),
+            ),
+        );
+        let v6_1471 = Self::__fma(
+            v6_c141,
+            v6_180,
+            Self::__fma(v6_574, v6_589, -v6_1441),
+        );
+        let v6_1509 = Self::__fma((-0.16), v6_s167, 0.1946);
+        let v6_1518 = Self::__fma(-(v6_s202), v6_1503, v6_c202 * v6_1500);
+        let v6_1525 = v6_c245 * v6_1109;
+        let v6_1584 = Self::__fma(
+            v6_c245,
+            v6_295,
+            Self::__fma(v6_653, v6_667, -v6_1552),
+        );
+        let v6_1621 = Self::__fma((-0.16), v6_s274, (-0.1946));
+        let v6_1631 = Self::__fma(-(v6_s309), v6_1614, v6_c309 * v6_1616);
+        let v6_1638 = v6_c352 * v6_1202;
+        let v6_1755 = v6_s31 * v6_923;
+        let v6_1794 = Self::__fma(
+            v6_s31,
+            v6_81,
+            Self::__fma(-(v6_806), v6_512, v6_1772),
+        );
+        let v6_1828 = v6_s141 * v6_1016;
+        let v6_1844 = Self::__fma(
+            0.1946,
+            v6_573,
+            Self::__fma(0.0875, v6_166, v6_1436 * v6_s141),
+        );
+        let v6_1864 = Self::__fma(
+            0.1946,
+            v6_587,
+            Self::__fma(
+                v6_s141,
+                v6_1465,
+                Self::__fma(-(v6_1057), v6_192, v6_836 * v6_1055),
+            ),
+        );
+        let v6_1902 = v6_s245 * v6_1109;
+        let v6_1917 = Self::__fma(
+            (-0.0875),
+            v6_273,
+            Self::__fma((-0.1946), v6_650, v6_1549 * v6_s245),
+        );
+        let v6_1937 = Self::__fma(
+            (-0.1946),
+            v6_664,
+            Self::__fma(
+                v6_s245,
+                v6_1576,
+                Self::__fma(-(v6_1151), v6_299, v6_865 * v6_1149),
+            ),
+        );
+        let v6_1975 = v6_s352 * v6_1202;
+        let v6_2013 = Self::__fma(
+            v6_s352,
+            v6_394,
+            Self::__fma(-(v6_898), v6_742, v6_1992),
+        );
+        let v6_2067 = v6_s95 * v6_122;
+        let v6_2068 = v6_c95 * v6_107;
+        let v6_2070 = v6_s95 * v6_135;
+        let v6_2071 = v6_c95 * v6_131;
+        let v6_2093 = v6_c202 * v6_229;
+        let v6_2094 = v6_s202 * v6_221;
+        let v6_2116 = Self::__fma(
+            0.16,
+            v6_2114,
+            Self::__fma(v6_2107, v6_345, Self::__fma(-(v6_2110), v6_349, v6_1200)),
+        );
+        let v6_2119 = v6_s309 * v6_336;
+        let v6_2120 = v6_c309 * v6_325;
+        let v6_2145 = v6_s416 * v6_435;
+        let v6_2146 = v6_c416 * v6_447;
+        let v6_943 = v6_s65 * v6_942;
+        let v6_950 = Self::__fma(v6_s65, v6_948, v6_c65 * v6_82);
+        let v6_961 = Self::__fma(v6_s65, v6_959, v6_c65 * v6_957);
+        let v6_985 = Self::__fma(-(v6_126), v6_983, v6_111 * v6_121);
+        let v6_989 = v6_977 - v6_528;
+        let v6_996 = Self::__fma(-(v6_126), v6_994, v6_111 * v6_992);
+        let v6_1035 = v6_s167 * v6_1034;
+        let v6_1050 = v6_180 - v6_177;
+        let v6_1052 = v6_197 - v6_184;
+        let v6_1078 = Self::__fma(v6_233, v6_220, -(v6_208) * v6_1074);
+        let v6_1080 = v6_1068 - v6_613;
+        let v6_1089 = Self::__fma(-(v6_208), v6_1087, v6_233 * v6_1085);
+        let v6_1128 = v6_s274 * v6_1127;
+        let v6_1171 = Self::__fma(-(v6_340), v6_1169, v6_315 * v6_335);
+        let v6_1182 = Self::__fma(v6_315, v6_1180, -(v6_340) * v6_1178);
+        let v6_1222 = v6_s381 * v6_1221;
+        let v6_1231 = v6_1221 - v6_733;
+        let v6_1236 = v6_412 - v6_398;
+        let v6_1238 = v6_394 - v6_391;
+        let v6_1264 = Self::__fma(-(v6_422), v6_1262, v6_439 * v6_434);
+        let v6_1275 = Self::__fma(v6_439, v6_1273, -(v6_422) * v6_1271);
+        let v6_1309 = Self::__fma(v6_c31, v6_1307, -(v6_s31) * v6_489);
+        let v6_1366 = Self::__fma(
+            (-0.1946),
+            v6_814,
+            Self::__fma(0.014, v6_1364, Self::__fma(v6_c31, v6_1361, v6_508 * v6_972)),
+        );
+        let v6_1377 = v6_101 - v6_982;
+        let v6_1422 = Self::__fma(v6_c141, v6_1420, -(v6_s141) * v6_566);
+        let v6_1424 = -v6_1423;
+        let v6_1479 = Self::__fma(
+            (-0.1946),
+            v6_844,
+            Self::__fma(
+                (-0.014),
+                v6_1478,
+                Self::__fma(v6_c141, v6_1475, v6_574 * v6_1064),
+            ),
+        );
+        let v6_1490 = v6_223 - v6_1073;
+        let v6_1535 = Self::__fma(v6_c245, v6_1533, -(v6_s245) * v6_647);
+        let v6_1539 = v6_272 - v6_1109;
+        let v6_1592 = Self::__fma(
+            0.1946,
+            v6_874,
+            Self::__fma(0.014, v6_1591, Self::__fma(v6_c245, v6_1588, v6_653 * v6_1158)),
+        );
+        let v6_1648 = Self::__fma(v6_c352, v6_1646, -(v6_s352) * v6_720);
+        let v6_1674 = v6_398 - v6_1224;
+        let v6_1693 = Self::__fma(
+            0.1946,
+            v6_900,
+            Self::__fma(
+                (-0.014),
+                v6_1691,
+                Self::__fma(v6_c352, v6_1689, -(v6_737) * v6_1242),
+            ),
         );
         let v6_1705 = Self::__fma(
-            9.81,
-            v6_22,
-            Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], v6_1701)),
-        );
-        let v6_160 = -v6_143;
-        let v6_271 = -v6_261;
-        let v6_529 = Self::__fma(v6_s65, v6_92, -(v6_c65) * v6_89);
-        let v6_531 = v6_61 * v6_70;
-        let v6_616 = Self::__fma(v6_s171, v6_199, -(v6_c171) * v6_203);
-        let v6_751 = Self::__fma(-(v6_414), v6_398, -v6_749);
-        let v6_765 = v6_758 + v6_764;
-        let v6_963 = v6_s95 * v6_962;
-        let v6_969 = v6_c95 * v6_962;
-        let v6_978 = Self::__fma(-(v6_c95), v6_976, v6_s95 * v6_117);
-        let v6_982 = Self::__fma(v6_c95, v6_117, v6_s95 * v6_976);
-        let v6_1001 = Self::__fma(v6_c95, v6_999, v6_s95 * v6_997);
-        let v6_1005 = Self::__fma(-(v6_c95), v6_997, v6_s95 * v6_999);
-        let v6_1086 = v6_c206 * v6_1085;
-        let v6_1089 = v6_s206 * v6_1085;
-        let v6_1099 = Self::__fma(v6_s206, v6_220, -(v6_c206) * v6_1095);
-        let v6_1103 = Self::__fma(v6_c206, v6_220, v6_s206 * v6_1095);
-        let v6_1122 = Self::__fma(v6_s206, v6_1120, -(v6_c206) * v6_1118);
-        let v6_1126 = Self::__fma(v6_c206, v6_1120, v6_s206 * v6_1118);
-        let v6_1207 = v6_s317 * v6_1206;
-        let v6_1210 = v6_c317 * v6_1206;
-        let v6_1243 = Self::__fma(v6_s317, v6_1241, -(v6_c317) * v6_1239);
-        let v6_1247 = Self::__fma(v6_c317, v6_1241, v6_s317 * v6_1239);
-        let v6_1328 = v6_s428 * v6_1327;
-        let v6_1332 = v6_c428 * v6_1327;
-        let v6_1341 = Self::__fma(-(v6_c428), v6_1339, v6_s428 * v6_442);
-        let v6_1345 = Self::__fma(v6_s428, v6_1339, v6_c428 * v6_442);
-        let v6_1364 = Self::__fma(-(v6_c428), v6_1362, v6_s428 * v6_1360);
-        let v6_1368 = Self::__fma(v6_c428, v6_1360, v6_s428 * v6_1362);
-        let v6_1424 = Self::__fma(
-            (-9.81),
-            v6_22,
-            Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], -v6_1423)),
-        );
-        let v6_1534 = Self::__fma((-0.014), v6_141, -v6_1533);
-        let v6_1539 = Self::__fma((-0.16), v6_139, -v6_1538);
-        let v6_1563 = Self::__fma(
-            (-9.81),
-            v6_22,
-            Self::__fma(0.1946, v6_4, Self::__fma((-0.0875), qdd[5], -v6_1562)),
-        );
-        let v6_1702 = Self::__fma(
-            (-9.81),
-            v6_22,
-            Self::__fma((-0.1946), v6_4, Self::__fma(0.0875, qdd[5], -v6_1701)),
-        );
-        let v6_1794 = Self::__fma((-0.16), v6_346, -v6_1793);
-        let v6_1799 = Self::__fma((-0.014), v6_348, -v6_1798);
-        let v6_1812 = Self::__fma((-0.014), v6_363, -v6_1811);
-        let v6_1844 = Self::__fma(
-            9.81,
-            v6_22,
-            Self::__fma(0.1946, v6_4, Self::__fma(0.0875, qdd[5], v6_1840)),
-        );
-        let v6_385 = -v6_372;
-        let v6_509 = v6_36 * v6_36;
-        let v6_587 = Self::__fma(v6_143, v6_160, -v6_586);
-        let v6_611 = v6_604 + v6_610;
-        let v6_661 = Self::__fma(v6_261, v6_271, -v6_659);
-        let v6_683 = Self::__fma(v6_s282, v6_314, -(v6_c282) * v6_311);
-        let v6_988 = v6_962 - v6_546;
-        let v6_1109 = v6_1085 - v6_623;
-        let v6_1230 = v6_1206 - v6_705;
-        let v6_1353 = Self::__fma(v6_s428, v6_797, v6_c428 * v6_1349);
-        let v6_1357 = Self::__fma(-(v6_c428), v6_797, v6_s428 * v6_1349);
-        let v6_1465 = Self::__fma((-0.014), v6_85, v6_c65 * v6_954);
-        let v6_1480 = Self::__fma((-0.014), v6_94, -(v6_s65) * v6_959);
-        let v6_1516 = Self::__fma((-0.16), v6_124, -v6_1515);
-        let v6_1521 = Self::__fma((-0.014), v6_126, -v6_1520);
-        let v6_1652 = Self::__fma(0.014, v6_237, -v6_1651);
-        let v6_1660 = Self::__fma((-0.16), v6_235, -v6_1659);
-        let v6_1678 = Self::__fma(0.014, v6_252, -v6_1677);
-        let v6_1817 = Self::__fma((-0.16), v6_357, v6_1816);
-        let v6_1930 = Self::__fma(0.014, v6_459, -v6_1929);
-        let v6_1938 = Self::__fma((-0.16), v6_453, -v6_1937);
-        let v6_1951 = Self::__fma(0.014, v6_474, -v6_1950);
-        let v6_692 = v6_685 + v6_691;
-        let v6_741 = Self::__fma(v6_372, v6_385, -v6_739);
-        let v6_766 = -v6_765;
-        let v6_949 = v6_86 - v6_71;
-        let v6_951 = v6_81 - v6_78;
-        let v6_1427 = Self::__fma(
-            9.81,
-            v6_22,
-            Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], v6_1423)),
-        );
-        let v6_1598 = Self::__fma(0.014, v6_196, v6_c171 * v6_1075);
-        let v6_1614 = Self::__fma(0.014, v6_205, -(v6_s171) * v6_1080);
-        let v6_1673 = Self::__fma((-0.16), v6_246, v6_1672);
-        let v6_1737 = Self::__fma((-0.014), v6_307, v6_c282 * v6_1196);
-        let v6_1758 = Self::__fma((-0.014), v6_316, -(v6_s282) * v6_1201);
-        let v6_1841 = Self::__fma(
-            (-9.81),
-            v6_22,
-            Self::__fma((-0.1946), v6_4, Self::__fma((-0.0875), qdd[5], -v6_1840)),
-        );
-        let v6_1882 = Self::__fma(0.014, v6_418, v6_c393 * v6_1317);
-        let v6_1897 = Self::__fma(0.014, v6_427, -(v6_s393) * v6_1322);
-        let v6_1956 = Self::__fma((-0.16), v6_468, v6_1955);
-        let v6_52 = -v6_39;
-        let v6_497 = v6_496 - v6_493;
-        let v6_538 = v6_531 + v6_537;
-        let v6_574 = v6_573 - v6_570;
-        let v6_582 = v6_573 + v6_570;
-        let v6_612 = -v6_611;
-        let v6_651 = v6_650 - v6_647;
-        let v6_663 = v6_650 + v6_647;
-        let v6_680 = Self::__fma(v6_c253, v6_678, v6_s253 * v6_669);
-        let v6_772 = Self::__fma(v6_s364, v6_770, v6_c364 * v6_766);
-        let v6_966 = Self::__fma(v6_c95, v6_565, -v6_963);
-        let v6_970 = Self::__fma(v6_s95, v6_565, v6_969);
-        let v6_990 = Self::__fma(-(v6_c95), v6_566, v6_s95 * v6_988);
-        let v6_994 = Self::__fma(v6_s95, v6_566, v6_c95 * v6_988);
-        let v6_1021 = Self::__fma(v6_s95, v6_559, -v6_969);
-        let v6_1087 = Self::__fma(v6_s206, v6_638, v6_1086);
-        let v6_1091 = Self::__fma(v6_c206, v6_638, -v6_1089);
-        let v6_1111 = Self::__fma(v6_s206, v6_639, v6_c206 * v6_1109);
-        let v6_1115 = Self::__fma(-(v6_c206), v6_639, v6_s206 * v6_1109);
-        let v6_1142 = Self::__fma(v6_s206, v6_632, -v6_1086);
-        let v6_1208 = Self::__fma(v6_c317, v6_719, -v6_1207);
-        let v6_1212 = Self::__fma(v6_s317, v6_719, v6_1210);
-        let v6_1232 = Self::__fma(-(v6_c317), v6_720, v6_s317 * v6_1230);
-        let v6_1236 = Self::__fma(v6_s317, v6_720, v6_c317 * v6_1230);
-        let v6_1263 = Self::__fma(v6_s317, v6_713, -v6_1210);
-        let v6_1329 = Self::__fma(v6_c428, v6_796, -v6_1328);
-        let v6_1333 = Self::__fma(v6_s428, v6_796, v6_1332);
-        let v6_1384 = Self::__fma(v6_s428, v6_790, -v6_1332);
-        let v6_510 = Self::__fma(v6_39, v6_52, -v6_509);
-        let v6_526 = Self::__fma(v6_c31, v6_520, v6_s31 * v6_524);
-        let v6_603 = Self::__fma(v6_s145, v6_601, v6_c145 * v6_597);
-        let v6_618 = Self::__fma(v6_c145, v6_612, v6_s145 * v6_616);
-        let v6_693 = -v6_692;
-        let v6_723 = Self::__fma(v6_s253, v6_711, v6_c253 * v6_721);
-        let v6_736 = v6_732 + v6_729;
-        let v6_1024 = Self::__fma(v6_c95, v6_559, v6_963);
-        let v6_1145 = Self::__fma(v6_c206, v6_632, v6_1089);
-        let v6_1266 = Self::__fma(v6_c317, v6_713, v6_1207);
-        let v6_1387 = Self::__fma(v6_c428, v6_790, v6_1328);
-        let v6_1452 = Self::__fma(v6_s65, v6_949, -(v6_c65) * v6_951);
-        let v6_498 = v6_s31 * v6_497;
-        let v6_539 = -v6_538;
-        let v6_569 = Self::__fma(v6_s31, v6_557, v6_c31 * v6_567);
-        let v6_575 = v6_s145 * v6_574;
-        let v6_583 = -v6_582;
-        let v6_646 = Self::__fma(v6_s145, v6_644, v6_c145 * v6_640);
-        let v6_652 = v6_s253 * v6_651;
-        let v6_664 = -v6_663;
-        let v6_695 = Self::__fma(v6_c253, v6_693, v6_s253 * v6_683);
-        let v6_733 = v6_732 - v6_729;
-        let v6_757 = Self::__fma(v6_s364, v6_755, v6_c364 * v6_751);
-        let v6_885 = Self::__fma(v6_c253, v6_711, -(v6_s253) * v6_721);
-        let v6_940 = v6_939 - v6_86;
-        let v6_1191 = v6_303 - v6_300;
-        let v6_1193 = v6_310 - v6_293;
-        let v6_2003 = Self::__fma(-(v6_c31), v6_1465, -(v6_s31) * v6_1462);
-        let v6_2011 = Self::__fma(-(v6_c31), v6_1480, -(v6_s31) * v6_1476);
-        let v6_2039 = Self::__fma(-(v6_c31), v6_1534, -(v6_s31) * v6_1539);
-        let v6_2187 = Self::__fma(-(v6_c253), v6_1799, -(v6_s253) * v6_1794);
-        let v6_2195 = Self::__fma(-(v6_c253), v6_1812, -(v6_s253) * v6_1817);
-        let v6_505 = v6_496 + v6_493;
-        let v6_541 = Self::__fma(v6_c31, v6_539, v6_s31 * v6_529);
-        let v6_554 = Self::__fma(v6_s31, v6_552, v6_c31 * v6_548);
-        let v6_589 = Self::__fma(-(v6_s145), v6_587, v6_c145 * v6_583);
-        let v6_631 = Self::__fma(v6_s145, v6_629, v6_c145 * v6_625);
-        let v6_666 = Self::__fma(-(v6_s253), v6_661, v6_c253 * v6_664);
-        let v6_708 = Self::__fma(v6_s253, v6_698, v6_c253 * v6_706);
-        let v6_737 = -v6_736;
-        let v6_785 = Self::__fma(v6_s364, v6_783, v6_c364 * v6_779);
-        let v6_800 = Self::__fma(v6_s364, v6_788, v6_c364 * v6_798);
-        let v6_837 = Self::__fma(v6_c31, v6_557, -(v6_s31) * v6_567);
-        let v6_861 = Self::__fma(v6_c145, v6_644, -(v6_s145) * v6_640);
-        let v6_1070 = v6_184 - v6_181;
-        let v6_1072 = v6_201 - v6_188;
-        let v6_1301 = v6_1300 - v6_424;
-        let v6_1312 = v6_424 - v6_410;
-        let v6_1314 = v6_406 - v6_403;
-        let v6_1431 = v6_c65 * v6_934;
-        let v6_1571 = v6_c171 * v6_1054;
-        let v6_1708 = v6_c282 * v6_1175;
-        let v6_1771 = Self::__fma(v6_s282, v6_1220, v6_c282 * v6_1224);
-        let v6_1848 = v6_c393 * v6_1297;
-        let v6_2031 = Self::__fma(-(v6_c31), v6_1521, -(v6_s31) * v6_1516);
-        let v6_2081 = Self::__fma(-(v6_c145), v6_1598, -(v6_s145) * v6_1604);
-        let v6_2089 = Self::__fma(-(v6_c145), v6_1614, -(v6_s145) * v6_1618);
-        let v6_2109 = Self::__fma(-(v6_c145), v6_1652, -(v6_s145) * v6_1660);
-        let v6_2117 = Self::__fma(-(v6_c145), v6_1678, -(v6_s145) * v6_1673);
-        let v6_2159 = Self::__fma(-(v6_c253), v6_1737, -(v6_s253) * v6_1743);
-        let v6_2167 = Self::__fma(-(v6_c253), v6_1758, -(v6_s253) * v6_1754);
-        let v6_2237 = Self::__fma(-(v6_c364), v6_1882, -(v6_s364) * v6_1879);
-        let v6_2245 = Self::__fma(-(v6_c364), v6_1897, -(v6_s364) * v6_1893);
-        let v6_2265 = Self::__fma(-(v6_c364), v6_1930, -(v6_s364) * v6_1938);
-        let v6_2273 = Self::__fma(-(v6_c364), v6_1951, -(v6_s364) * v6_1956);
-        let v6_170 = Self::__fma(v6_160, v6_163, v6_169);
-        let v6_281 = Self::__fma(v6_271, v6_274, v6_280);
-        let v6_502 = -v6_501;
-        let v6_579 = -v6_578;
-        let v6_656 = -v6_655;
-        let v6_734 = v6_s364 * v6_733;
-        let v6_743 = Self::__fma(-(v6_s364), v6_741, v6_c364 * v6_737);
-        let v6_815 = v6_c31 * v6_497;
-        let v6_825 = Self::__fma(-(v6_s31), v6_520, v6_c31 * v6_524);
-        let v6_833 = Self::__fma(v6_c31, v6_552, -(v6_s31) * v6_548);
-        let v6_840 = v6_c145 * v6_574;
-        let v6_849 = Self::__fma(v6_c145, v6_601, -(v6_s145) * v6_597);
-        let v6_857 = Self::__fma(v6_c145, v6_629, -(v6_s145) * v6_625);
-        let v6_864 = v6_c253 * v6_651;
-        let v6_873 = Self::__fma(-(v6_s253), v6_678, v6_c253 * v6_669);
-        let v6_881 = Self::__fma(v6_c253, v6_698, -(v6_s253) * v6_706);
-        let v6_888 = v6_c364 * v6_733;
-        let v6_897 = Self::__fma(v6_c364, v6_755, -(v6_s364) * v6_751);
-        let v6_901 = Self::__fma(v6_c364, v6_770, -(v6_s364) * v6_766);
-        let v6_905 = Self::__fma(v6_c364, v6_783, -(v6_s364) * v6_779);
-        let v6_909 = Self::__fma(v6_c364, v6_788, -(v6_s364) * v6_798);
-        let v6_1018 = Self::__fma(v6_c65, v6_1013, v6_s65 * v6_1016);
-        let v6_1034 = Self::__fma(v6_c65, v6_1029, v6_s65 * v6_1032);
-        let v6_1036 = v6_143 * v6_163;
-        let v6_1059 = v6_1058 - v6_201;
-        let v6_1139 = Self::__fma(v6_c171, v6_1134, v6_s171 * v6_1137);
-        let v6_1155 = Self::__fma(v6_c171, v6_1153, v6_s171 * v6_1150);
-        let v6_1260 = Self::__fma(v6_c282, v6_1255, v6_s282 * v6_1258);
-        let v6_1276 = Self::__fma(v6_c282, v6_1274, v6_s282 * v6_1271);
-        let v6_1278 = v6_372 * v6_384;
-        let v6_1381 = Self::__fma(v6_c393, v6_1379, v6_s393 * v6_1376);
-        let v6_1397 = Self::__fma(v6_c393, v6_1392, v6_s393 * v6_1395);
-        let v6_1440 = Self::__fma(-(v6_c65), v6_940, v6_s65 * v6_82);
-        let v6_1485 = Self::__fma(v6_s65, v6_966, v6_c65 * v6_970);
-        let v6_1493 = Self::__fma(v6_s65, v6_982, v6_c65 * v6_978);
-        let v6_1500 = Self::__fma(v6_c65, v6_990, v6_s65 * v6_994);
-        let v6_1505 = Self::__fma(v6_c65, v6_1005, v6_s65 * v6_1001);
-        let v6_1624 = Self::__fma(v6_s171, v6_1091, v6_c171 * v6_1087);
-        let v6_1630 = Self::__fma(v6_c171, v6_1099, v6_s171 * v6_1103);
-        let v6_1637 = Self::__fma(v6_s171, v6_1111, v6_c171 * v6_1115);
-        let v6_1644 = Self::__fma(v6_c171, v6_1122, v6_s171 * v6_1126);
-        let v6_1730 = Self::__fma(-(v6_c282), v6_1191, v6_s282 * v6_1193);
-        let v6_1763 = Self::__fma(v6_c282, v6_1212, v6_s282 * v6_1208);
-        let v6_1778 = Self::__fma(v6_c282, v6_1232, v6_s282 * v6_1236);
-        let v6_1783 = Self::__fma(v6_s282, v6_1247, v6_c282 * v6_1243);
-        let v6_1902 = Self::__fma(v6_c393, v6_1333, v6_s393 * v6_1329);
-        let v6_1908 = Self::__fma(v6_c393, v6_1341, v6_s393 * v6_1345);
-        let v6_1915 = Self::__fma(v6_c393, v6_1357, v6_s393 * v6_1353);
-        let v6_1922 = Self::__fma(v6_c393, v6_1364, v6_s393 * v6_1368);
-        let v6_392 = Self::__fma(v6_385, v6_384, v6_391);
-        let v6_504 = Self::__fma(v6_c31, v6_502, -v6_498);
-        let v6_506 = -v6_505;
-        let v6_581 = Self::__fma(v6_c145, v6_579, -v6_575);
-        let v6_658 = Self::__fma(v6_c253, v6_656, -v6_652);
-        let v6_853 = Self::__fma(-(v6_s145), v6_612, v6_c145 * v6_616);
-        let v6_915 = v6_39 * v6_51;
-        let v6_944 = v6_934 - v6_519;
-        let v6_1065 = v6_1054 - v6_596;
-        let v6_1157 = v6_261 * v6_274;
-        let v6_1180 = v6_1179 - v6_310;
-        let v6_1186 = v6_1175 - v6_677;
-        let v6_1307 = v6_1297 - v6_749;
-        let v6_1526 = Self::__fma(v6_c65, v6_1021, v6_s65 * v6_1024);
-        let v6_1594 = Self::__fma(-(v6_c171), v6_1070, v6_s171 * v6_1072);
-        let v6_1667 = Self::__fma(v6_c171, v6_1142, v6_s171 * v6_1145);
-        let v6_1804 = Self::__fma(v6_c282, v6_1263, v6_s282 * v6_1266);
-        let v6_1857 = Self::__fma(v6_s393, v6_407, -(v6_c393) * v6_1301);
-        let v6_1869 = Self::__fma(-(v6_c393), v6_1314, v6_s393 * v6_1312);
-        let v6_1943 = Self::__fma(v6_c393, v6_1384, v6_s393 * v6_1387);
-        let v6_59 = Self::__fma(v6_52, v6_51, -v6_58);
-        let v6_512 = Self::__fma(-(v6_s31), v6_510, v6_c31 * v6_506);
-        let v6_727 = -v6_726;
-        let v6_829 = Self::__fma(-(v6_s31), v6_539, v6_c31 * v6_529);
-        let v6_877 = Self::__fma(-(v6_s253), v6_693, v6_c253 * v6_683);
-        let v6_1411 = v6_499 - v6_500;
-        let v6_1469 = Self::__fma(v6_s65, v6_531, -v6_1431);
-        let v6_1550 = v6_576 - v6_577;
-        let v6_1577 = Self::__fma(v6_s171, v6_185, -(v6_c171) * v6_1059);
-        let v6_1610 = Self::__fma(v6_s171, v6_604, -v6_1571);
-        let v6_1689 = v6_653 - v6_654;
-        let v6_1749 = Self::__fma(v6_s282, v6_685, -v6_1708);
-        let v6_1828 = v6_724 - v6_725;
-        let v6_1888 = Self::__fma(v6_s393, v6_758, -v6_1848);
-        let v6_735 = Self::__fma(v6_c364, v6_727, -v6_734);
-        let v6_817 = Self::__fma(-(v6_s31), v6_502, -v6_815);
-        let v6_821 = Self::__fma(-(v6_c31), v6_510, -(v6_s31) * v6_506);
-        let v6_841 = Self::__fma(-(v6_s145), v6_579, -v6_840);
-        let v6_845 = Self::__fma(-(v6_c145), v6_587, -(v6_s145) * v6_583);
-        let v6_865 = Self::__fma(-(v6_s253), v6_656, -v6_864);
-        let v6_869 = Self::__fma(-(v6_c253), v6_661, -(v6_s253) * v6_664);
-        let v6_889 = Self::__fma(-(v6_s364), v6_727, -v6_888);
-        let v6_893 = Self::__fma(-(v6_c364), v6_741, -(v6_s364) * v6_737);
-        let v6_1432 = Self::__fma(v6_s65, v6_537, v6_1431);
-        let v6_1447 = Self::__fma(-(v6_c65), v6_538, v6_s65 * v6_944);
-        let v6_1455 = -v6_1454;
-        let v6_1556 = v6_169 - v6_1036;
-        let v6_1572 = Self::__fma(v6_s171, v6_610, v6_1571);
-        let v6_1586 = Self::__fma(-(v6_c171), v6_611, v6_s171 * v6_1065);
-        let v6_1710 = Self::__fma(v6_s282, v6_691, v6_1708);
-        let v6_1716 = Self::__fma(v6_s282, v6_304, -(v6_c282) * v6_1180);
-        let v6_1723 = Self::__fma(-(v6_c282), v6_692, v6_s282 * v6_1186);
-        let v6_1733 = -v6_1732;
-        let v6_1849 = Self::__fma(v6_s393, v6_764, v6_1848);
-        let v6_1853 = v6_764 - v6_758;
-        let v6_1864 = Self::__fma(-(v6_c393), v6_765, v6_s393 * v6_1307);
-        let v6_2004 = Self::__fma(
             0.1946,
-            v6_526,
-            Self::__fma((-0.0875), v6_85, -v6_2003),
+            v6_904,
+            Self::__fma(
+                (-0.014),
+                v6_1704,
+                Self::__fma(v6_c352, v6_1700, v6_739 * v6_1251),
+            ),
         );
-        let v6_2012 = Self::__fma(
+        let v6_1719 = Self::__fma(
+            -(v6_757),
+            v6_781,
+            Self::__fma(v6_769, v6_1268, v6_c352 * v6_1717),
+        );
+        let v6_1762 = Self::__fma(v6_c31, v6_489, v6_s31 * v6_1307);
+        let v6_1791 = Self::__fma(
             0.1946,
-            v6_541,
-            Self::__fma((-0.0875), v6_94, -v6_2011),
+            v6_510,
+            Self::__fma(v6_s31, v6_1351, Self::__fma(-(v6_965), v6_85, v6_808 * v6_963)),
         );
-        let v6_2032 = Self::__fma(
+        let v6_1835 = Self::__fma(v6_s141, v6_1420, v6_c141 * v6_566);
+        let v6_1867 = Self::__fma(
+            v6_s141,
+            v6_180,
+            Self::__fma(-(v6_838), v6_589, v6_1847),
+        );
+        let v6_1871 = Self::__fma(
             0.1946,
-            v6_554,
-            Self::__fma((-0.0875), v6_126, -v6_2031),
+            v6_600,
+            Self::__fma(
+                -(v6_1057),
+                v6_201,
+                Self::__fma(v6_s141, v6_1475, -(v6_838) * v6_1064),
+            ),
         );
-        let v6_2040 = Self::__fma(
-            0.1946,
-            v6_569,
-            Self::__fma((-0.0875), v6_141, -v6_2039),
+        let v6_1908 = Self::__fma(v6_c245, v6_647, v6_s245 * v6_1533);
+        let v6_1940 = Self::__fma(
+            v6_s245,
+            v6_295,
+            Self::__fma(-(v6_868), v6_667, v6_1919),
         );
-        let v6_2082 = Self::__fma(0.1946, v6_603, Self::__fma(0.0875, v6_196, -v6_2081));
-        let v6_2090 = Self::__fma(0.1946, v6_618, Self::__fma(0.0875, v6_205, -v6_2089));
-        let v6_2110 = Self::__fma(0.1946, v6_631, Self::__fma(0.0875, v6_237, -v6_2109));
-        let v6_2118 = Self::__fma(0.1946, v6_646, Self::__fma(0.0875, v6_252, -v6_2117));
-        let v6_2160 = Self::__fma(
+        let v6_1981 = Self::__fma(v6_s352, v6_1646, v6_c352 * v6_720);
+        let v6_1990 = Self::__fma(
             (-0.1946),
-            v6_680,
-            Self::__fma((-0.0875), v6_307, -v6_2159),
+            v6_727,
+            Self::__fma(0.0875, v6_380, v6_1662 * v6_s352),
         );
-        let v6_2168 = Self::__fma(
-            (-0.1946),
-            v6_695,
-            Self::__fma((-0.0875), v6_316, -v6_2167),
+        let v6_2029 = Self::__fma(
+            -(v6_912),
+            v6_781,
+            Self::__fma(v6_908, v6_1268, v6_s352 * v6_1717),
         );
-        let v6_2188 = Self::__fma(
-            (-0.1946),
-            v6_708,
-            Self::__fma((-0.0875), v6_348, -v6_2187),
-        );
-        let v6_2196 = Self::__fma(
-            (-0.1946),
-            v6_723,
-            Self::__fma((-0.0875), v6_363, -v6_2195),
-        );
-        let v6_2198 = v6_s364 * v6_1278;
-        let v6_2238 = Self::__fma(
-            (-0.1946),
-            v6_757,
-            Self::__fma(0.0875, v6_418, -v6_2237),
-        );
-        let v6_2246 = Self::__fma(
-            (-0.1946),
-            v6_772,
-            Self::__fma(0.0875, v6_427, -v6_2245),
-        );
-        let v6_2266 = Self::__fma(
-            (-0.1946),
-            v6_785,
-            Self::__fma(0.0875, v6_459, -v6_2265),
-        );
-        let v6_2274 = Self::__fma(
-            (-0.1946),
-            v6_800,
-            Self::__fma(0.0875, v6_474, -v6_2273),
-        );
-        let v6_48 = v6_41 + v6_47;
-        let v6_159 = v6_152 + v6_158;
-        let v6_270 = v6_263 - v6_269;
-        let v6_1019 = Self::__fma(
-            (-0.0875),
-            v6_833,
-            Self::__fma((-0.014), v6_552, v6_1018),
-        );
-        let v6_1035 = Self::__fma(
-            (-0.0875),
-            v6_837,
-            Self::__fma((-0.014), v6_557, v6_1034),
-        );
-        let v6_1140 = Self::__fma(0.0875, v6_857, Self::__fma(0.014, v6_629, v6_1139));
-        let v6_1156 = Self::__fma(0.0875, v6_861, Self::__fma(0.014, v6_644, v6_1155));
-        let v6_1261 = Self::__fma(
-            (-0.0875),
-            v6_881,
-            Self::__fma((-0.014), v6_698, v6_1260),
-        );
-        let v6_1277 = Self::__fma(
-            (-0.0875),
-            v6_885,
-            Self::__fma((-0.014), v6_711, v6_1276),
-        );
-        let v6_1382 = Self::__fma(0.0875, v6_905, Self::__fma(0.014, v6_783, v6_1381));
-        let v6_1398 = Self::__fma(0.0875, v6_909, Self::__fma(0.014, v6_788, v6_1397));
-        let v6_1403 = v6_c31 * v6_915;
-        let v6_1406 = v6_500 - v6_509;
-        let v6_1543 = v6_c145 * v6_1036;
-        let v6_1545 = v6_577 - v6_586;
-        let v6_1554 = -v6_1553;
-        let v6_1579 = v6_610 - v6_604;
-        let v6_1590 = -v6_1589;
-        let v6_1681 = v6_c253 * v6_1157;
-        let v6_1684 = v6_654 - v6_659;
-        let v6_1695 = v6_280 - v6_1157;
-        let v6_1767 = v6_719 - v6_713;
-        let v6_1820 = v6_c364 * v6_1278;
-        let v6_1823 = v6_725 - v6_739;
-        let v6_1872 = -v6_1871;
-        let v6_1963 = v6_s31 * v6_915;
-        let v6_1972 = Self::__fma(-(v6_c31), v6_505, -(v6_s31) * v6_1411);
-        let v6_1999 = Self::__fma(-(v6_s31), v6_1455, v6_c31 * v6_1452);
-        let v6_2041 = v6_s145 * v6_1036;
-        let v6_2050 = Self::__fma(-(v6_s145), v6_1550, -(v6_c145) * v6_582);
-        let v6_2062 = Self::__fma(
-            0.1946,
-            v6_589,
-            Self::__fma(0.0875, v6_170, v6_1566 * v6_s145),
-        );
-        let v6_2120 = v6_s253 * v6_1157;
-        let v6_2128 = Self::__fma(-(v6_c253), v6_663, -(v6_s253) * v6_1689);
-        let v6_2140 = Self::__fma(
-            (-0.0875),
-            v6_281,
-            Self::__fma((-0.1946), v6_666, v6_1705 * v6_s253),
-        );
-        let v6_2155 = Self::__fma(-(v6_s253), v6_1733, v6_c253 * v6_1730);
-        let v6_2206 = Self::__fma(-(v6_s364), v6_1828, -(v6_c364) * v6_736);
-        let v6_935 = v6_s65 * v6_934;
-        let v6_942 = Self::__fma(v6_s65, v6_940, v6_c65 * v6_82);
-        let v6_953 = Self::__fma(v6_s65, v6_951, v6_c65 * v6_949);
-        let v6_955 = v6_s65 * v6_954;
-        let v6_960 = v6_c65 * v6_959;
-        let v6_972 = Self::__fma(-(v6_s65), v6_970, v6_c65 * v6_966);
-        let v6_984 = Self::__fma(v6_c65, v6_982, -(v6_s65) * v6_978);
-        let v6_996 = Self::__fma(v6_c65, v6_994, -(v6_s65) * v6_990);
-        let v6_1007 = Self::__fma(-(v6_s65), v6_1005, v6_c65 * v6_1001);
-        let v6_1055 = v6_s171 * v6_1054;
-        let v6_1076 = v6_s171 * v6_1075;
-        let v6_1081 = v6_c171 * v6_1080;
-        let v6_1093 = Self::__fma(v6_c171, v6_1091, -(v6_s171) * v6_1087);
-        let v6_1105 = Self::__fma(v6_c171, v6_1103, -(v6_s171) * v6_1099);
-        let v6_1117 = Self::__fma(-(v6_s171), v6_1115, v6_c171 * v6_1111);
-        let v6_1128 = Self::__fma(v6_c171, v6_1126, -(v6_s171) * v6_1122);
-        let v6_1176 = v6_s282 * v6_1175;
-        let v6_1197 = v6_s282 * v6_1196;
-        let v6_1202 = v6_c282 * v6_1201;
-        let v6_1214 = Self::__fma(-(v6_s282), v6_1212, v6_c282 * v6_1208);
-        let v6_1226 = Self::__fma(-(v6_s282), v6_1224, v6_c282 * v6_1220);
-        let v6_1238 = Self::__fma(v6_c282, v6_1236, -(v6_s282) * v6_1232);
-        let v6_1249 = Self::__fma(v6_c282, v6_1247, -(v6_s282) * v6_1243);
-        let v6_1298 = v6_s393 * v6_1297;
-        let v6_1318 = v6_s393 * v6_1317;
-        let v6_1323 = v6_c393 * v6_1322;
-        let v6_1335 = Self::__fma(-(v6_s393), v6_1333, v6_c393 * v6_1329);
-        let v6_1347 = Self::__fma(v6_c393, v6_1345, -(v6_s393) * v6_1341);
-        let v6_1359 = Self::__fma(-(v6_s393), v6_1357, v6_c393 * v6_1353);
-        let v6_1370 = Self::__fma(v6_c393, v6_1368, -(v6_s393) * v6_1364);
-        let v6_1413 = Self::__fma(v6_c31, v6_1411, -(v6_s31) * v6_505);
-        let v6_1417 = -v6_915 - v6_58;
-        let v6_1436 = v6_537 - v6_531;
-        let v6_1443 = v6_71 - v6_939;
-        let v6_1457 = Self::__fma(v6_c31, v6_1455, v6_s31 * v6_1452);
-        let v6_1489 = v6_565 - v6_559;
-        let v6_1496 = v6_101 - v6_975;
-        let v6_1507 = -v6_962 - v6_546;
-        let v6_1552 = Self::__fma(v6_c145, v6_1550, -(v6_s145) * v6_582);
-        let v6_1582 = v6_188 - v6_1058;
-        let v6_1632 = v6_638 - v6_632;
-        let v6_1639 = v6_223 - v6_1094;
-        let v6_1646 = -v6_1085 - v6_623;
-        let v6_1691 = Self::__fma(v6_c253, v6_1689, -(v6_s253) * v6_663);
-        let v6_1693 = -v6_1692;
-        let v6_1718 = v6_691 - v6_685;
-        let v6_1725 = v6_293 - v6_1179;
-        let v6_1735 = Self::__fma(v6_c253, v6_1733, v6_s253 * v6_1730);
-        let v6_1774 = v6_334 - v6_1215;
-        let v6_1785 = -v6_1206 - v6_705;
-        let v6_1830 = Self::__fma(v6_c364, v6_1828, -(v6_s364) * v6_736);
-        let v6_1831 = v6_391 - v6_1278;
-        let v6_1860 = v6_410 - v6_1300;
-        let v6_1884 = Self::__fma(
-            (-0.1946),
-            v6_897,
-            Self::__fma(-(v6_s364), v6_1882, v6_c364 * v6_1879),
-        );
-        let v6_1910 = v6_796 - v6_790;
-        let v6_1917 = v6_445 - v6_1338;
-        let v6_1924 = -v6_1327 - v6_777;
-        let v6_2054 = Self::__fma(-(v6_s145), v6_1554, -(v6_c145) * v6_1556);
-        let v6_2077 = Self::__fma(v6_c145, v6_1594, -(v6_s145) * v6_1590);
-        let v6_2218 = Self::__fma(
-            (-0.1946),
-            v6_743,
-            Self::__fma(0.0875, v6_392, v6_1844 * v6_s364),
-        );
-        let v6_2225 = Self::__fma(-(v6_s364), v6_1853, v6_c364 * v6_1857);
-        let v6_2233 = Self::__fma(v6_c364, v6_1869, -(v6_s364) * v6_1872);
+        let v6_2078 = v6_c167 * v6_199;
+        let v6_2079 = v6_s167 * v6_195;
+        let v6_2096 = v6_c202 * v6_242;
+        let v6_2097 = v6_s202 * v6_239;
+        let v6_2104 = v6_c274 * v6_303;
+        let v6_2105 = v6_s274 * v6_306;
+        let v6_2122 = v6_s309 * v6_349;
+        let v6_2123 = v6_c309 * v6_345;
+        let v6_2130 = v6_c381 * v6_413;
+        let v6_2131 = v6_s381 * v6_409;
+        let v6_2148 = v6_c416 * v6_452;
+        let v6_2149 = v6_s416 * v6_456;
         let v6_2 = qd[4] * qd[4];
         let v6_8 = qd[4] * qd[3];
-        let v6_381 = v6_374 + v6_380;
-        let v6_476 = qd[3] * qd[3];
-        let v6_1026 = Self::__fma(-(v6_s65), v6_1021, v6_c65 * v6_1024);
-        let v6_1147 = Self::__fma(-(v6_s171), v6_1142, v6_c171 * v6_1145);
-        let v6_1268 = Self::__fma(-(v6_s282), v6_1263, v6_c282 * v6_1266);
-        let v6_1389 = Self::__fma(-(v6_s393), v6_1384, v6_c393 * v6_1387);
-        let v6_1415 = -v6_1414;
-        let v6_1467 = Self::__fma(
+        let v6_369 = v6_362 + v6_368;
+        let v6_460 = qd[3] * qd[3];
+        let v6_952 = v6_942 - v6_503;
+        let v6_1039 = v6_1038 - v6_197;
+        let v6_1045 = v6_1034 - v6_582;
+        let v6_1132 = v6_1131 - v6_302;
+        let v6_1138 = v6_1127 - v6_661;
+        let v6_1143 = v6_295 - v6_292;
+        let v6_1145 = v6_302 - v6_285;
+        let v6_1173 = v6_1163 - v6_687;
+        let v6_1225 = v6_1224 - v6_412;
+        let v6_1270 = Self::__fma(-(v6_422), v6_781, v6_439 * v6_1268);
+        let v6_1302 = v6_484 - v6_493;
+        let v6_1313 = -v6_923 - v6_58;
+        let v6_1332 = v6_518 - v6_512;
+        let v6_1335 = v6_71 - v6_947;
+        let v6_1371 = v6_547 - v6_541;
+        let v6_1382 = -v6_977 - v6_528;
+        let v6_1415 = v6_561 - v6_570;
+        let v6_1428 = Self::__fma(v6_c141, v6_1424, -(v6_s141) * v6_1426);
+        let v6_1445 = v6_595 - v6_589;
+        let v6_1448 = v6_184 - v6_1038;
+        let v6_1454 = -v6_1453;
+        let v6_1485 = v6_624 - v6_618;
+        let v6_1495 = -v6_1068 - v6_613;
+        let v6_1528 = v6_638 - v6_643;
+        let v6_1537 = -v6_1536;
+        let v6_1558 = v6_673 - v6_667;
+        let v6_1563 = v6_285 - v6_1131;
+        let v6_1597 = v6_703 - v6_697;
+        let v6_1603 = v6_319 - v6_1168;
+        let v6_1609 = -v6_1163 - v6_687;
+        let v6_1641 = v6_709 - v6_723;
+        let v6_1649 = v6_379 - v6_1202;
+        let v6_1669 = v6_748 - v6_742;
+        let v6_1681 = -v6_1680;
+        let v6_1712 = v6_780 - v6_774;
+        let v6_1722 = -v6_1256 - v6_763;
+        let v6_1732 = -v6_1731;
+        let v6_1769 = Self::__fma(
             0.1946,
-            v6_825,
-            Self::__fma(-(v6_s31), v6_1465, v6_c31 * v6_1462),
+            v6_488,
+            Self::__fma((-0.0875), v6_48, v6_1320 * v6_c31),
         );
-        let v6_1482 = Self::__fma(
+        let v6_1838 = Self::__fma(v6_s141, v6_1424, v6_c141 * v6_1426);
+        let v6_1842 = Self::__fma(
             0.1946,
-            v6_829,
-            Self::__fma(-(v6_s31), v6_1480, v6_c31 * v6_1476),
+            v6_565,
+            Self::__fma(0.0875, v6_155, v6_1433 * v6_c141),
         );
-        let v6_1541 = Self::__fma(
-            -(v6_s31),
-            v6_1534,
-            Self::__fma(v6_c31, v6_1539, 0.1946 * v6_837),
+        let v6_1915 = Self::__fma(
+            (-0.1946),
+            v6_642,
+            Self::__fma((-0.0875), v6_262, v6_1546 * v6_c245),
         );
-        let v6_1558 = Self::__fma(v6_c145, v6_1554, -(v6_s145) * v6_1556);
-        let v6_1596 = Self::__fma(v6_s145, v6_1594, v6_c145 * v6_1590);
+        let v6_1944 = Self::__fma(
+            (-0.1946),
+            v6_677,
+            Self::__fma(
+                v6_s245,
+                v6_1588,
+                Self::__fma(-(v6_1151), v6_308, -(v6_868) * v6_1158),
+            ),
+        );
+        let v6_2017 = Self::__fma(
+            (-0.1946),
+            v6_754,
+            Self::__fma(
+                -(v6_1244),
+                v6_415,
+                Self::__fma(v6_s352, v6_1700, -(v6_898) * v6_1251),
+            ),
+        );
+        let v6_2051 = Self::__fma(0.014, v6_2050 - v6_2049, v6_964);
+        let v6_2054 = Self::__fma(0.014, v6_2053 - v6_2052, v6_973);
+        let v6_2077 = Self::__fma(0.014, v6_2075 - v6_2076, v6_1056);
+        let v6_2103 = Self::__fma(0.014, v6_2101 - v6_2102, v6_1150);
+        let v6_2129 = Self::__fma(0.014, v6_2128 - v6_2127, v6_1243);
+        let v6_922 = Self::__fma((-9.81), v6_469, -v6_475);
+        let v6_967 = Self::__fma((-0.014), v6_962, Self::__fma(v6_965, v6_810, v6_964));
+        let v6_974 = Self::__fma((-0.014), v6_971, Self::__fma(v6_965, v6_814, v6_973));
+        let v6_1010 = Self::__fma(v6_111, v6_541, -v6_978);
+        let v6_1060 = Self::__fma(0.014, v6_1059, Self::__fma(v6_1057, v6_840, v6_1056));
+        let v6_1067 = Self::__fma(0.014, v6_1063, Self::__fma(v6_1057, v6_844, v6_1065));
+        let v6_1103 = Self::__fma(v6_233, v6_618, -v6_1069);
+        let v6_1153 = Self::__fma(
+            (-0.014),
+            v6_1148,
+            Self::__fma(v6_1151, v6_870, v6_1150),
+        );
+        let v6_1160 = Self::__fma(
+            (-0.014),
+            v6_1157,
+            Self::__fma(v6_1151, v6_874, v6_1159),
+        );
+        let v6_1196 = Self::__fma(v6_315, v6_697, -v6_1164);
+        let v6_1246 = Self::__fma(0.014, v6_1241, Self::__fma(v6_1244, v6_900, v6_1243));
+        let v6_1253 = Self::__fma(0.014, v6_1249, Self::__fma(v6_1244, v6_904, v6_1252));
+        let v6_1289 = Self::__fma(v6_439, v6_774, -v6_1257);
+        let v6_1298 = Self::__fma((-9.81), v6_792, -v6_797);
+        let v6_1301 = Self::__fma(v6_s31, v6_41, -v6_1299);
+        let v6_1311 = -v6_1310;
+        let v6_1343 = -v6_1342;
+        let v6_1380 = Self::__fma(
+            -(v6_538),
+            v6_548,
+            Self::__fma(v6_534, v6_989, v6_c31 * v6_1377),
+        );
+        let v6_1393 = -v6_1392;
+        let v6_1408 = -v6_1407;
+        let v6_1414 = Self::__fma(v6_s141, v6_148, -v6_1413);
+        let v6_1458 = Self::__fma(
+            v6_c141,
+            v6_1454,
+            Self::__fma(-(v6_585), v6_1050, v6_574 * v6_1052),
+        );
+        let v6_1493 = Self::__fma(
+            -(v6_607),
+            v6_625,
+            Self::__fma(v6_603, v6_1080, v6_c141 * v6_1490),
+        );
+        let v6_1506 = -v6_1505;
+        let v6_1527 = Self::__fma(v6_s245, v6_255, -v6_1525);
+        let v6_1541 = Self::__fma(v6_c245, v6_1537, -(v6_s245) * v6_1539);
+        let v6_1567 = -v6_1566;
+        let v6_1619 = -v6_1618;
+        let v6_1640 = Self::__fma(v6_s352, v6_362, -v6_1638);
+        let v6_1652 = -v6_1651;
+        let v6_1678 = Self::__fma(
+            -(v6_737),
+            v6_749,
+            Self::__fma(v6_739, v6_1231, v6_c352 * v6_1674),
+        );
+        let v6_1684 = Self::__fma(
+            v6_c352,
+            v6_1681,
+            Self::__fma(-(v6_737), v6_1238, v6_739 * v6_1236),
+        );
+        let v6_1737 = Self::__fma(
+            v6_c352,
+            v6_1732,
+            Self::__fma(
+                -(v6_1734),
+                v6_914,
+                Self::__fma(-(v6_757), v6_1279, v6_1282 * v6_449),
+            ),
+        );
+        let v6_1750 = Self::__fma(
+            v6_c352,
+            v6_1745,
+            Self::__fma(
+                -(v6_1734),
+                v6_918,
+                Self::__fma(v6_769, v6_1292, v6_1282 * v6_458),
+            ),
+        );
+        let v6_1754 = Self::__fma((-9.81), v6_22, -v6_29);
+        let v6_1757 = Self::__fma(-(v6_c31), v6_41, -v6_1755);
+        let v6_1771 = Self::__fma(
+            0.1946,
+            v6_496,
+            Self::__fma((-0.0875), v6_59, v6_1323 * v6_s31),
+        );
+        let v6_1798 = Self::__fma(
+            0.1946,
+            v6_523,
+            Self::__fma(
+                v6_s31,
+                v6_1361,
+                Self::__fma(-(v6_965), v6_94, -(v6_806) * v6_972),
+            ),
+        );
+        let v6_1810 = Self::__fma(
+            -(v6_817),
+            v6_548,
+            Self::__fma(v6_822, v6_989, v6_s31 * v6_1377),
+        );
+        let v6_1830 = Self::__fma(-(v6_c141), v6_148, -v6_1828);
+        let v6_1860 = Self::__fma(
+            v6_s141,
+            v6_1454,
+            Self::__fma(v6_836, v6_1050, -(v6_838) * v6_1052),
+        );
+        let v6_1883 = Self::__fma(
+            -(v6_852),
+            v6_625,
+            Self::__fma(v6_848, v6_1080, v6_s141 * v6_1490),
+        );
+        let v6_1903 = Self::__fma(-(v6_c245), v6_255, -v6_1902);
+        let v6_1911 = Self::__fma(v6_s245, v6_1537, v6_c245 * v6_1539);
+        let v6_1976 = Self::__fma(-(v6_c352), v6_362, -v6_1975);
+        let v6_2002 = Self::__fma(
+            v6_895,
+            v6_749,
+            Self::__fma(-(v6_898), v6_1231, v6_s352 * v6_1674),
+        );
+        let v6_2006 = Self::__fma(
+            v6_s352,
+            v6_1681,
+            Self::__fma(v6_895, v6_1238, -(v6_898) * v6_1236),
+        );
+        let v6_2010 = Self::__fma(
+            (-0.1946),
+            v6_741,
+            Self::__fma(
+                -(v6_1244),
+                v6_406,
+                Self::__fma(v6_s352, v6_1689, v6_895 * v6_1242),
+            ),
+        );
+        let v6_2038 = Self::__fma(
+            v6_s352,
+            v6_1732,
+            Self::__fma(
+                v6_1734,
+                v6_771,
+                Self::__fma(-(v6_912), v6_1279, -(v6_1285) * v6_449),
+            ),
+        );
+        let v6_2046 = Self::__fma(
+            v6_s352,
+            v6_1745,
+            Self::__fma(
+                v6_1734,
+                v6_784,
+                Self::__fma(v6_908, v6_1292, -(v6_1285) * v6_458),
+            ),
+        );
+        let v6_2069 = Self::__fma((-0.16), v6_2067 + v6_2068, -v6_1392);
+        let v6_2072 = Self::__fma((-0.16), v6_2070 + v6_2071, -v6_1407);
+        let v6_2095 = Self::__fma((-0.16), v6_2094 + v6_2093, -v6_1505);
+        let v6_2121 = Self::__fma((-0.16), v6_2119 + v6_2120, -v6_1618);
+        let v6_2147 = Self::__fma((-0.16), v6_2145 + v6_2146, -v6_1731);
+        let v6_30 = Self::__fma(9.81, v6_22, v6_29);
+        let v6_476 = Self::__fma(9.81, v6_469, v6_475);
+        let v6_798 = Self::__fma(9.81, v6_792, v6_797);
+        let v6_936 = Self::__fma(0.0875, v6_801, -v6_935);
+        let v6_940 = Self::__fma(0.0875, v6_804, -v6_939);
+        let v6_944 = Self::__fma(v6_c65, v6_518, -v6_943);
+        let v6_956 = Self::__fma(v6_s65, v6_519, v6_c65 * v6_952);
+        let v6_969 = Self::__fma(v6_c65, v6_512, v6_943);
+        let v6_979 = Self::__fma(v6_111, v6_547, v6_978);
+        let v6_991 = Self::__fma(-(v6_126), v6_548, v6_111 * v6_989);
+        let v6_1029 = Self::__fma((-0.0875), v6_831, -v6_1028);
+        let v6_1033 = Self::__fma((-0.0875), v6_834, -v6_1032);
+        let v6_1037 = Self::__fma(v6_c167, v6_595, -v6_1035);
+        let v6_1043 = Self::__fma(v6_c167, v6_181, v6_s167 * v6_1039);
+        let v6_1049 = Self::__fma(v6_s167, v6_596, v6_c167 * v6_1045);
+        let v6_1054 = Self::__fma(v6_s167, v6_1050, v6_c167 * v6_1052);
+        let v6_1062 = Self::__fma(v6_c167, v6_589, v6_1035);
+        let v6_1072 = Self::__fma(v6_233, v6_624, v6_1069);
+        let v6_1084 = Self::__fma(-(v6_208), v6_625, v6_233 * v6_1080);
+        let v6_1122 = Self::__fma(0.0875, v6_861, -v6_1121);
+        let v6_1126 = Self::__fma(0.0875, v6_864, -v6_1125);
+        let v6_1130 = Self::__fma(v6_c274, v6_673, -v6_1128);
+        let v6_1136 = Self::__fma(v6_c274, v6_296, v6_s274 * v6_1132);
+        let v6_1142 = Self::__fma(v6_s274, v6_674, v6_c274 * v6_1138);
+        let v6_1147 = Self::__fma(v6_s274, v6_1143, v6_c274 * v6_1145);
+        let v6_1155 = Self::__fma(v6_c274, v6_667, v6_1128);
+        let v6_1165 = Self::__fma(v6_315, v6_703, v6_1164);
+        let v6_1177 = Self::__fma(-(v6_340), v6_704, v6_315 * v6_1173);
+        let v6_1215 = Self::__fma((-0.0875), v6_891, -v6_1214);
+        let v6_1219 = Self::__fma((-0.0875), v6_894, -v6_1218);
+        let v6_1223 = Self::__fma(v6_c381, v6_748, -v6_1222);
+        let v6_1229 = Self::__fma(v6_c381, v6_395, v6_s381 * v6_1225);
+        let v6_1235 = Self::__fma(v6_s381, v6_749, v6_c381 * v6_1231);
+        let v6_1240 = Self::__fma(v6_s381, v6_1238, v6_c381 * v6_1236);
+        let v6_1248 = Self::__fma(v6_c381, v6_742, v6_1222);
+        let v6_1258 = Self::__fma(v6_439, v6_780, v6_1257);
+        let v6_1304 = Self::__fma(-(v6_s31), v6_1302, v6_799);
+        let v6_1315 = Self::__fma(v6_c31, v6_1311, -(v6_s31) * v6_1313);
+        let v6_1317 = Self::__fma(v6_s31, v6_47, v6_1299);
+        let v6_1322 = Self::__fma((-0.1946), v6_801, -(v6_1320) * v6_s31);
+        let v6_1325 = Self::__fma((-0.1946), v6_804, v6_1323 * v6_c31);
+        let v6_1329 = Self::__fma(
+            v6_508,
+            v6_518,
+            Self::__fma(-(v6_c31), v6_78, v6_1326),
+        );
+        let v6_1334 = Self::__fma(
+            v6_c31,
+            v6_1332,
+            Self::__fma(v6_508, v6_82, -(v6_506) * v6_948),
+        );
+        let v6_1339 = Self::__fma(
+            -(v6_506),
+            v6_519,
+            Self::__fma(v6_508, v6_952, v6_c31 * v6_1335),
+        );
+        let v6_1345 = Self::__fma(
+            v6_c31,
+            v6_1343,
+            Self::__fma(-(v6_506), v6_959, v6_508 * v6_957),
+        );
+        let v6_1370 = Self::__fma(
+            v6_534,
+            v6_547,
+            Self::__fma(-(v6_c31), v6_117, v6_1367),
+        );
+        let v6_1375 = Self::__fma(
+            v6_c31,
+            v6_1371,
+            Self::__fma(v6_534, v6_121, -(v6_538) * v6_983),
+        );
+        let v6_1385 = Self::__fma(
+            v6_c31,
+            v6_1382,
+            Self::__fma(-(v6_538), v6_994, v6_534 * v6_992),
+        );
+        let v6_1398 = Self::__fma(
+            v6_c31,
+            v6_1393,
+            Self::__fma(
+                -(v6_1395),
+                v6_824,
+                Self::__fma(-(v6_538), v6_1003, v6_998 * v6_128),
+            ),
+        );
+        let v6_1411 = Self::__fma(
+            v6_c31,
+            v6_1408,
+            Self::__fma(
+                -(v6_1395),
+                v6_828,
+                Self::__fma(v6_534, v6_1011, v6_998 * v6_137),
+            ),
+        );
+        let v6_1417 = Self::__fma(-(v6_s141), v6_1415, v6_830);
+        let v6_1430 = Self::__fma(v6_s141, v6_154, v6_1413);
+        let v6_1435 = Self::__fma((-0.1946), v6_831, -(v6_1433) * v6_s141);
+        let v6_1438 = Self::__fma((-0.1946), v6_834, v6_1436 * v6_c141);
+        let v6_1442 = Self::__fma(
+            v6_574,
+            v6_595,
+            Self::__fma(-(v6_c141), v6_177, v6_1441),
+        );
+        let v6_1447 = Self::__fma(
+            v6_c141,
+            v6_1445,
+            Self::__fma(v6_574, v6_181, -(v6_585) * v6_1039),
+        );
+        let v6_1452 = Self::__fma(
+            -(v6_585),
+            v6_596,
+            Self::__fma(v6_574, v6_1045, v6_c141 * v6_1448),
+        );
+        let v6_1483 = Self::__fma(
+            v6_603,
+            v6_624,
+            Self::__fma(-(v6_c141), v6_216, v6_1481),
+        );
+        let v6_1488 = Self::__fma(
+            v6_c141,
+            v6_1485,
+            Self::__fma(-(v6_607), v6_1074, v6_603 * v6_220),
+        );
+        let v6_1498 = Self::__fma(
+            v6_c141,
+            v6_1495,
+            Self::__fma(-(v6_607), v6_1087, v6_603 * v6_1085),
+        );
+        let v6_1511 = Self::__fma(
+            v6_c141,
+            v6_1506,
+            Self::__fma(
+                -(v6_1509),
+                v6_854,
+                Self::__fma(-(v6_607), v6_1093, v6_1096 * v6_235),
+            ),
+        );
+        let v6_1524 = Self::__fma(
+            v6_c141,
+            v6_1518,
+            Self::__fma(
+                -(v6_1509),
+                v6_858,
+                Self::__fma(v6_603, v6_1105, v6_1096 * v6_244),
+            ),
+        );
+        let v6_1530 = Self::__fma(-(v6_s245), v6_1528, v6_860);
+        let v6_1543 = Self::__fma(v6_s245, v6_659, v6_1525);
+        let v6_1548 = Self::__fma(0.1946, v6_861, -(v6_1546) * v6_s245);
+        let v6_1551 = Self::__fma(0.1946, v6_864, v6_1549 * v6_c245);
+        let v6_1555 = Self::__fma(
+            v6_653,
+            v6_673,
+            Self::__fma(-(v6_c245), v6_292, v6_1552),
+        );
+        let v6_1560 = Self::__fma(
+            v6_c245,
+            v6_1558,
+            Self::__fma(v6_653, v6_296, -(v6_651) * v6_1132),
+        );
+        let v6_1565 = Self::__fma(
+            -(v6_651),
+            v6_674,
+            Self::__fma(v6_653, v6_1138, v6_c245 * v6_1563),
+        );
+        let v6_1571 = Self::__fma(
+            v6_c245,
+            v6_1567,
+            Self::__fma(-(v6_651), v6_1143, v6_653 * v6_1145),
+        );
+        let v6_1596 = Self::__fma(
+            v6_680,
+            v6_703,
+            Self::__fma(-(v6_c245), v6_331, v6_1594),
+        );
+        let v6_1601 = Self::__fma(
+            v6_c245,
+            v6_1597,
+            Self::__fma(-(v6_692), v6_1169, v6_680 * v6_335),
+        );
         let v6_1606 = Self::__fma(
-            0.1946,
-            v6_849,
-            Self::__fma(-(v6_s145), v6_1598, v6_c145 * v6_1604),
+            -(v6_692),
+            v6_704,
+            Self::__fma(v6_680, v6_1173, v6_c245 * v6_1603),
         );
-        let v6_1801 = Self::__fma(
-            -(v6_s253),
-            v6_1799,
-            Self::__fma(v6_c253, v6_1794, (-0.1946) * v6_881),
+        let v6_1611 = Self::__fma(
+            v6_c245,
+            v6_1609,
+            Self::__fma(v6_680, v6_1180, -(v6_692) * v6_1178),
+        );
+        let v6_1624 = Self::__fma(
+            v6_c245,
+            v6_1619,
+            Self::__fma(
+                -(v6_1621),
+                v6_884,
+                Self::__fma(-(v6_692), v6_1189, v6_1192 * v6_342),
+            ),
+        );
+        let v6_1637 = Self::__fma(
+            v6_c245,
+            v6_1631,
+            Self::__fma(
+                -(v6_1621),
+                v6_888,
+                Self::__fma(v6_680, v6_1199, v6_1192 * v6_351),
+            ),
+        );
+        let v6_1643 = Self::__fma(-(v6_s352), v6_1641, v6_890);
+        let v6_1654 = Self::__fma(-(v6_s352), v6_1649, v6_c352 * v6_1652);
+        let v6_1656 = Self::__fma(v6_s352, v6_368, v6_1638);
+        let v6_1661 = Self::__fma(0.1946, v6_891, -(v6_1659) * v6_s352);
+        let v6_1664 = Self::__fma(0.1946, v6_894, v6_1662 * v6_c352);
+        let v6_1668 = Self::__fma(
+            v6_739,
+            v6_748,
+            Self::__fma(-(v6_c352), v6_391, v6_1667),
+        );
+        let v6_1673 = Self::__fma(
+            v6_c352,
+            v6_1669,
+            Self::__fma(v6_739, v6_395, -(v6_737) * v6_1225),
+        );
+        let v6_1709 = Self::__fma(
+            v6_769,
+            v6_780,
+            Self::__fma(-(v6_c352), v6_430, v6_1708),
+        );
+        let v6_1714 = Self::__fma(
+            v6_c352,
+            v6_1712,
+            Self::__fma(v6_769, v6_434, -(v6_757) * v6_1262),
+        );
+        let v6_1724 = Self::__fma(
+            v6_c352,
+            v6_1722,
+            Self::__fma(-(v6_757), v6_1271, v6_769 * v6_1273),
+        );
+        let v6_1759 = Self::__fma(v6_c31, v6_1302, v6_482);
+        let v6_1765 = Self::__fma(v6_s31, v6_1311, v6_c31 * v6_1313);
+        let v6_1767 = Self::__fma(-(v6_c31), v6_47, v6_1755);
+        let v6_1775 = Self::__fma(
+            -(v6_806),
+            v6_518,
+            Self::__fma(-(v6_s31), v6_78, -v6_1772),
+        );
+        let v6_1779 = Self::__fma(
+            v6_s31,
+            v6_1332,
+            Self::__fma(v6_808, v6_948, -(v6_806) * v6_82),
+        );
+        let v6_1783 = Self::__fma(
+            v6_808,
+            v6_519,
+            Self::__fma(-(v6_806), v6_952, v6_s31 * v6_1335),
+        );
+        let v6_1787 = Self::__fma(
+            v6_s31,
+            v6_1343,
+            Self::__fma(v6_808, v6_959, -(v6_806) * v6_957),
+        );
+        let v6_1802 = Self::__fma(
+            v6_822,
+            v6_547,
+            Self::__fma(-(v6_s31), v6_117, v6_1801),
+        );
+        let v6_1806 = Self::__fma(
+            v6_s31,
+            v6_1371,
+            Self::__fma(-(v6_817), v6_983, v6_822 * v6_121),
+        );
+        let v6_1814 = Self::__fma(
+            v6_s31,
+            v6_1382,
+            Self::__fma(v6_822, v6_992, -(v6_817) * v6_994),
         );
         let v6_1819 = Self::__fma(
-            -(v6_s253),
-            v6_1812,
-            Self::__fma(v6_c253, v6_1817, (-0.1946) * v6_885),
+            v6_s31,
+            v6_1393,
+            Self::__fma(
+                v6_1395,
+                v6_540,
+                Self::__fma(-(v6_817), v6_1003, -(v6_1006) * v6_128),
+            ),
         );
-        let v6_1834 = -v6_1833;
-        let v6_1859 = Self::__fma(v6_c364, v6_1853, v6_s364 * v6_1857);
-        let v6_1874 = Self::__fma(v6_s364, v6_1869, v6_c364 * v6_1872);
-        let v6_1968 = Self::__fma(-(v6_c31), v6_1406, -v6_498);
-        let v6_1982 = Self::__fma(
-            0.1946,
-            v6_504,
-            Self::__fma((-0.0875), v6_48, v6_1424 * v6_c31),
+        let v6_1827 = Self::__fma(
+            v6_s31,
+            v6_1408,
+            Self::__fma(
+                v6_1395,
+                v6_553,
+                Self::__fma(v6_822, v6_1011, -(v6_1006) * v6_137),
+            ),
         );
-        let v6_2046 = Self::__fma(-(v6_c145), v6_1545, -v6_575);
-        let v6_2060 = Self::__fma(
-            0.1946,
-            v6_581,
-            Self::__fma(0.0875, v6_159, v6_1563 * v6_c145),
+        let v6_1832 = Self::__fma(v6_c141, v6_1415, v6_559);
+        let v6_1840 = Self::__fma(-(v6_c141), v6_154, v6_1828);
+        let v6_1848 = Self::__fma(
+            -(v6_838),
+            v6_595,
+            Self::__fma(-(v6_s141), v6_177, -v6_1847),
         );
-        let v6_2069 = Self::__fma(-(v6_s145), v6_1579, v6_c145 * v6_1577);
-        let v6_2124 = Self::__fma(-(v6_c253), v6_1684, -v6_652);
-        let v6_2132 = Self::__fma(-(v6_s253), v6_1693, -(v6_c253) * v6_1695);
-        let v6_2138 = Self::__fma(
-            (-0.1946),
-            v6_658,
-            Self::__fma((-0.0875), v6_270, v6_1702 * v6_c253),
+        let v6_1852 = Self::__fma(
+            v6_s141,
+            v6_1445,
+            Self::__fma(-(v6_838), v6_181, v6_836 * v6_1039),
         );
-        let v6_2175 = Self::__fma(v6_c253, v6_1771, -(v6_s253) * v6_1767);
-        let v6_2202 = Self::__fma(-(v6_c364), v6_1823, -v6_734);
-        let v6_2213 = Self::__fma(v6_c364, v6_380, -v6_2198);
-        let v6_914 = Self::__fma((-9.81), v6_485, -v6_491);
-        let v6_1402 = Self::__fma((-9.81), v6_808, -v6_813);
-        let v6_1405 = Self::__fma(v6_s31, v6_41, -v6_1403);
-        let v6_1523 = Self::__fma(
-            -(v6_s31),
-            v6_1521,
-            Self::__fma(v6_c31, v6_1516, 0.1946 * v6_833),
+        let v6_1856 = Self::__fma(
+            v6_836,
+            v6_596,
+            Self::__fma(-(v6_838), v6_1045, v6_s141 * v6_1448),
         );
-        let v6_1544 = Self::__fma(v6_s145, v6_152, -v6_1543);
-        let v6_1581 = Self::__fma(v6_c145, v6_1579, v6_s145 * v6_1577);
-        let v6_1621 = Self::__fma(
-            0.1946,
-            v6_853,
-            Self::__fma(-(v6_s145), v6_1614, v6_c145 * v6_1618),
+        let v6_1875 = Self::__fma(
+            v6_848,
+            v6_624,
+            Self::__fma(-(v6_s141), v6_216, v6_1874),
         );
-        let v6_1662 = Self::__fma(
-            -(v6_s145),
-            v6_1652,
-            Self::__fma(v6_c145, v6_1660, 0.1946 * v6_857),
+        let v6_1879 = Self::__fma(
+            v6_s141,
+            v6_1485,
+            Self::__fma(-(v6_852), v6_1074, v6_848 * v6_220),
         );
-        let v6_1680 = Self::__fma(
-            -(v6_s145),
-            v6_1678,
-            Self::__fma(v6_c145, v6_1673, 0.1946 * v6_861),
+        let v6_1887 = Self::__fma(
+            v6_s141,
+            v6_1495,
+            Self::__fma(-(v6_852), v6_1087, v6_848 * v6_1085),
         );
-        let v6_1683 = Self::__fma(v6_s253, v6_263, -v6_1681);
-        let v6_1697 = Self::__fma(v6_c253, v6_1693, -(v6_s253) * v6_1695);
-        let v6_1745 = Self::__fma(
-            (-0.1946),
-            v6_873,
-            Self::__fma(-(v6_s253), v6_1737, v6_c253 * v6_1743),
+        let v6_1892 = Self::__fma(
+            v6_s141,
+            v6_1506,
+            Self::__fma(
+                v6_1509,
+                v6_617,
+                Self::__fma(-(v6_852), v6_1093, -(v6_1099) * v6_235),
+            ),
         );
-        let v6_1760 = Self::__fma(
-            (-0.1946),
+        let v6_1900 = Self::__fma(
+            v6_s141,
+            v6_1518,
+            Self::__fma(
+                v6_1509,
+                v6_630,
+                Self::__fma(v6_848, v6_1105, -(v6_1099) * v6_244),
+            ),
+        );
+        let v6_1905 = Self::__fma(v6_c245, v6_1528, v6_636);
+        let v6_1913 = Self::__fma(-(v6_c245), v6_659, v6_1902);
+        let v6_1921 = Self::__fma(
+            -(v6_868),
+            v6_673,
+            Self::__fma(-(v6_s245), v6_292, -v6_1919),
+        );
+        let v6_1925 = Self::__fma(
+            v6_s245,
+            v6_1558,
+            Self::__fma(-(v6_868), v6_296, v6_865 * v6_1132),
+        );
+        let v6_1929 = Self::__fma(
+            v6_865,
+            v6_674,
+            Self::__fma(-(v6_868), v6_1138, v6_s245 * v6_1563),
+        );
+        let v6_1933 = Self::__fma(
+            v6_s245,
+            v6_1567,
+            Self::__fma(v6_865, v6_1143, -(v6_868) * v6_1145),
+        );
+        let v6_1948 = Self::__fma(
             v6_877,
-            Self::__fma(-(v6_s253), v6_1758, v6_c253 * v6_1754),
+            v6_703,
+            Self::__fma(-(v6_s245), v6_331, v6_1945),
         );
-        let v6_1773 = Self::__fma(v6_s253, v6_1771, v6_c253 * v6_1767);
-        let v6_1822 = Self::__fma(v6_s364, v6_374, -v6_1820);
-        let v6_1899 = Self::__fma(
+        let v6_1952 = Self::__fma(
+            v6_s245,
+            v6_1597,
+            Self::__fma(-(v6_882), v6_1169, v6_877 * v6_335),
+        );
+        let v6_1956 = Self::__fma(
+            -(v6_882),
+            v6_704,
+            Self::__fma(v6_877, v6_1173, v6_s245 * v6_1603),
+        );
+        let v6_1960 = Self::__fma(
+            v6_s245,
+            v6_1609,
+            Self::__fma(v6_877, v6_1180, -(v6_882) * v6_1178),
+        );
+        let v6_1965 = Self::__fma(
+            v6_s245,
+            v6_1619,
+            Self::__fma(
+                v6_1621,
+                v6_694,
+                Self::__fma(-(v6_882), v6_1189, -(v6_1184) * v6_342),
+            ),
+        );
+        let v6_1973 = Self::__fma(
+            v6_s245,
+            v6_1631,
+            Self::__fma(
+                v6_1621,
+                v6_707,
+                Self::__fma(v6_877, v6_1199, -(v6_1184) * v6_351),
+            ),
+        );
+        let v6_1978 = Self::__fma(v6_c352, v6_1641, v6_718);
+        let v6_1984 = Self::__fma(v6_c352, v6_1649, v6_s352 * v6_1652);
+        let v6_1986 = Self::__fma(-(v6_c352), v6_368, v6_1975);
+        let v6_1988 = Self::__fma(
             (-0.1946),
-            v6_901,
-            Self::__fma(-(v6_s364), v6_1897, v6_c364 * v6_1893),
+            v6_719,
+            Self::__fma(0.0875, v6_369, v6_1659 * v6_c352),
         );
-        let v6_1962 = Self::__fma((-9.81), v6_22, -v6_29);
-        let v6_1965 = Self::__fma(v6_c31, v6_41, v6_1963);
-        let v6_1976 = Self::__fma(-(v6_s31), v6_1415, -(v6_c31) * v6_1417);
-        let v6_1979 = Self::__fma(v6_c31, v6_47, -v6_1963);
-        let v6_1984 = Self::__fma(
-            0.1946,
-            v6_512,
-            Self::__fma((-0.0875), v6_59, v6_1427 * v6_s31),
+        let v6_1994 = Self::__fma(
+            -(v6_898),
+            v6_748,
+            Self::__fma(-(v6_s352), v6_391, -v6_1992),
         );
-        let v6_1987 = Self::__fma(v6_c31, v6_1432, v6_s31 * v6_78);
-        let v6_1991 = Self::__fma(-(v6_s31), v6_1436, v6_c31 * v6_1440);
-        let v6_1995 = Self::__fma(v6_c31, v6_1447, -(v6_s31) * v6_1443);
-        let v6_2007 = Self::__fma(v6_c31, v6_1469, -(v6_s31) * v6_81);
-        let v6_2015 = Self::__fma(v6_c31, v6_1485, v6_s31 * v6_113);
-        let v6_2019 = Self::__fma(v6_c31, v6_1493, -(v6_s31) * v6_1489);
-        let v6_2023 = Self::__fma(v6_c31, v6_1500, -(v6_s31) * v6_1496);
-        let v6_2027 = Self::__fma(v6_c31, v6_1505, -(v6_s31) * v6_1507);
-        let v6_2035 = Self::__fma(v6_c31, v6_1526, -(v6_s31) * v6_116);
-        let v6_2043 = Self::__fma(v6_c145, v6_152, v6_2041);
-        let v6_2057 = Self::__fma(v6_c145, v6_158, -v6_2041);
-        let v6_2065 = Self::__fma(v6_c145, v6_1572, v6_s145 * v6_181);
-        let v6_2073 = Self::__fma(v6_c145, v6_1586, -(v6_s145) * v6_1582);
-        let v6_2085 = Self::__fma(v6_c145, v6_1610, -(v6_s145) * v6_184);
-        let v6_2093 = Self::__fma(v6_c145, v6_1624, v6_s145 * v6_216);
-        let v6_2097 = Self::__fma(v6_c145, v6_1630, -(v6_s145) * v6_1632);
-        let v6_2101 = Self::__fma(v6_c145, v6_1637, -(v6_s145) * v6_1639);
-        let v6_2105 = Self::__fma(v6_c145, v6_1644, -(v6_s145) * v6_1646);
-        let v6_2113 = Self::__fma(v6_c145, v6_1667, -(v6_s145) * v6_219);
-        let v6_2121 = Self::__fma(v6_c253, v6_263, v6_2120);
-        let v6_2135 = Self::__fma(v6_c253, v6_675, -v6_2120);
-        let v6_2143 = Self::__fma(v6_c253, v6_1710, v6_s253 * v6_300);
-        let v6_2147 = Self::__fma(-(v6_s253), v6_1718, v6_c253 * v6_1716);
-        let v6_2151 = Self::__fma(v6_c253, v6_1723, -(v6_s253) * v6_1725);
-        let v6_2163 = Self::__fma(v6_c253, v6_1749, -(v6_s253) * v6_303);
-        let v6_2171 = Self::__fma(v6_c253, v6_1763, v6_s253 * v6_327);
-        let v6_2179 = Self::__fma(v6_c253, v6_1778, -(v6_s253) * v6_1774);
-        let v6_2183 = Self::__fma(v6_c253, v6_1783, -(v6_s253) * v6_1785);
-        let v6_2191 = Self::__fma(v6_c253, v6_1804, -(v6_s253) * v6_330);
-        let v6_2199 = Self::__fma(v6_c364, v6_374, v6_2198);
-        let v6_2210 = Self::__fma(-(v6_c364), v6_1831, -(v6_s364) * v6_1834);
-        let v6_2221 = Self::__fma(v6_c364, v6_1849, v6_s364 * v6_403);
-        let v6_2229 = Self::__fma(v6_c364, v6_1864, -(v6_s364) * v6_1860);
-        let v6_2241 = Self::__fma(v6_c364, v6_1888, -(v6_s364) * v6_406);
-        let v6_2249 = Self::__fma(v6_c364, v6_1902, v6_s364 * v6_438);
-        let v6_2253 = Self::__fma(v6_c364, v6_1908, -(v6_s364) * v6_1910);
-        let v6_2257 = Self::__fma(v6_c364, v6_1915, -(v6_s364) * v6_1917);
-        let v6_2261 = Self::__fma(v6_c364, v6_1922, -(v6_s364) * v6_1924);
-        let v6_2269 = Self::__fma(v6_c364, v6_1943, -(v6_s364) * v6_441);
-        let v6_30 = Self::__fma(9.81, v6_22, v6_29);
-        let v6_492 = Self::__fma(9.81, v6_485, v6_491);
-        let v6_814 = Self::__fma(9.81, v6_808, v6_813);
-        let v6_928 = Self::__fma((-0.0875), v6_817, -v6_927);
-        let v6_932 = Self::__fma((-0.0875), v6_821, -v6_931);
-        let v6_936 = Self::__fma(v6_c65, v6_537, -v6_935);
-        let v6_948 = Self::__fma(v6_s65, v6_538, v6_c65 * v6_944);
-        let v6_956 = Self::__fma(
-            (-0.0875),
-            v6_825,
-            Self::__fma((-0.014), v6_524, v6_955),
+        let v6_1998 = Self::__fma(
+            v6_s352,
+            v6_1669,
+            Self::__fma(-(v6_898), v6_395, v6_895 * v6_1225),
         );
-        let v6_958 = Self::__fma(v6_c65, v6_531, v6_935);
-        let v6_961 = Self::__fma(
-            (-0.0875),
-            v6_829,
-            Self::__fma((-0.014), v6_529, v6_960),
+        let v6_2021 = Self::__fma(
+            v6_908,
+            v6_780,
+            Self::__fma(-(v6_s352), v6_430, v6_2018),
         );
-        let v6_1049 = Self::__fma(0.0875, v6_841, -v6_1048);
-        let v6_1053 = Self::__fma(0.0875, v6_845, -v6_1052);
-        let v6_1057 = Self::__fma(v6_c171, v6_610, -v6_1055);
-        let v6_1063 = Self::__fma(v6_c171, v6_185, v6_s171 * v6_1059);
-        let v6_1069 = Self::__fma(v6_s171, v6_611, v6_c171 * v6_1065);
-        let v6_1074 = Self::__fma(v6_s171, v6_1070, v6_c171 * v6_1072);
-        let v6_1077 = Self::__fma(0.0875, v6_849, Self::__fma(0.014, v6_601, v6_1076));
-        let v6_1079 = Self::__fma(v6_c171, v6_604, v6_1055);
-        let v6_1082 = Self::__fma(0.0875, v6_853, Self::__fma(0.014, v6_616, v6_1081));
-        let v6_1170 = Self::__fma((-0.0875), v6_865, -v6_1169);
-        let v6_1174 = Self::__fma((-0.0875), v6_869, -v6_1173);
-        let v6_1178 = Self::__fma(v6_c282, v6_691, -v6_1176);
-        let v6_1184 = Self::__fma(v6_c282, v6_304, v6_s282 * v6_1180);
-        let v6_1190 = Self::__fma(v6_s282, v6_692, v6_c282 * v6_1186);
-        let v6_1195 = Self::__fma(v6_s282, v6_1191, v6_c282 * v6_1193);
-        let v6_1198 = Self::__fma(
-            (-0.0875),
-            v6_873,
-            Self::__fma((-0.014), v6_669, v6_1197),
+        let v6_2025 = Self::__fma(
+            v6_s352,
+            v6_1712,
+            Self::__fma(-(v6_912), v6_1262, v6_908 * v6_434),
         );
-        let v6_1200 = Self::__fma(v6_c282, v6_685, v6_1176);
-        let v6_1203 = Self::__fma(
-            (-0.0875),
-            v6_877,
-            Self::__fma((-0.014), v6_683, v6_1202),
+        let v6_2033 = Self::__fma(
+            v6_s352,
+            v6_1722,
+            Self::__fma(-(v6_912), v6_1271, v6_908 * v6_1273),
         );
-        let v6_1291 = Self::__fma(0.0875, v6_889, -v6_1290);
-        let v6_1295 = Self::__fma(0.0875, v6_893, -v6_1294);
-        let v6_1299 = Self::__fma(v6_c393, v6_764, -v6_1298);
-        let v6_1305 = Self::__fma(v6_c393, v6_407, v6_s393 * v6_1301);
-        let v6_1311 = Self::__fma(v6_s393, v6_765, v6_c393 * v6_1307);
-        let v6_1316 = Self::__fma(v6_s393, v6_1314, v6_c393 * v6_1312);
-        let v6_1319 = Self::__fma(0.0875, v6_897, Self::__fma(0.014, v6_755, v6_1318));
-        let v6_1321 = Self::__fma(v6_c393, v6_758, v6_1298);
-        let v6_1324 = Self::__fma(0.0875, v6_901, Self::__fma(0.014, v6_770, v6_1323));
-        let v6_1408 = Self::__fma(-(v6_s31), v6_1406, v6_815);
-        let v6_1419 = Self::__fma(v6_c31, v6_1415, -(v6_s31) * v6_1417);
-        let v6_1421 = Self::__fma(v6_s31, v6_47, v6_1403);
-        let v6_1426 = Self::__fma(0.1946, v6_817, -(v6_1424) * v6_s31);
-        let v6_1429 = Self::__fma(0.1946, v6_821, v6_1427 * v6_c31);
-        let v6_1435 = Self::__fma(v6_s31, v6_1432, -(v6_c31) * v6_78);
-        let v6_1442 = Self::__fma(v6_c31, v6_1436, v6_s31 * v6_1440);
-        let v6_1449 = Self::__fma(v6_s31, v6_1447, v6_c31 * v6_1443);
-        let v6_1473 = Self::__fma(v6_s31, v6_1469, v6_c31 * v6_81);
-        let v6_1488 = Self::__fma(v6_s31, v6_1485, -(v6_c31) * v6_113);
-        let v6_1495 = Self::__fma(v6_s31, v6_1493, v6_c31 * v6_1489);
-        let v6_1502 = Self::__fma(v6_s31, v6_1500, v6_c31 * v6_1496);
-        let v6_1509 = Self::__fma(v6_s31, v6_1505, v6_c31 * v6_1507);
-        let v6_1530 = Self::__fma(v6_s31, v6_1526, v6_c31 * v6_116);
-        let v6_1547 = Self::__fma(-(v6_s145), v6_1545, v6_840);
-        let v6_1560 = Self::__fma(v6_s145, v6_158, v6_1543);
-        let v6_1565 = Self::__fma(0.1946, v6_841, -(v6_1563) * v6_s145);
-        let v6_1568 = Self::__fma(0.1946, v6_845, v6_1566 * v6_c145);
-        let v6_1574 = Self::__fma(v6_s145, v6_1572, -(v6_c145) * v6_181);
-        let v6_1588 = Self::__fma(v6_s145, v6_1586, v6_c145 * v6_1582);
-        let v6_1612 = Self::__fma(v6_s145, v6_1610, v6_c145 * v6_184);
-        let v6_1627 = Self::__fma(v6_s145, v6_1624, -(v6_c145) * v6_216);
-        let v6_1634 = Self::__fma(v6_s145, v6_1630, v6_c145 * v6_1632);
-        let v6_1641 = Self::__fma(v6_s145, v6_1637, v6_c145 * v6_1639);
-        let v6_1648 = Self::__fma(v6_s145, v6_1644, v6_c145 * v6_1646);
-        let v6_1669 = Self::__fma(v6_s145, v6_1667, v6_c145 * v6_219);
-        let v6_1686 = Self::__fma(-(v6_s253), v6_1684, v6_864);
-        let v6_1699 = Self::__fma(v6_s253, v6_675, v6_1681);
-        let v6_1704 = Self::__fma((-0.1946), v6_865, -(v6_1702) * v6_s253);
-        let v6_1707 = Self::__fma((-0.1946), v6_869, v6_1705 * v6_c253);
-        let v6_1713 = Self::__fma(v6_s253, v6_1710, -(v6_c253) * v6_300);
-        let v6_1720 = Self::__fma(v6_c253, v6_1718, v6_s253 * v6_1716);
-        let v6_1727 = Self::__fma(v6_s253, v6_1723, v6_c253 * v6_1725);
-        let v6_1751 = Self::__fma(v6_s253, v6_1749, v6_c253 * v6_303);
-        let v6_1766 = Self::__fma(v6_s253, v6_1763, -(v6_c253) * v6_327);
-        let v6_1780 = Self::__fma(v6_s253, v6_1778, v6_c253 * v6_1774);
-        let v6_1787 = Self::__fma(v6_s253, v6_1783, v6_c253 * v6_1785);
-        let v6_1808 = Self::__fma(v6_s253, v6_1804, v6_c253 * v6_330);
-        let v6_1825 = Self::__fma(-(v6_s364), v6_1823, v6_888);
-        let v6_1836 = Self::__fma(-(v6_s364), v6_1831, v6_c364 * v6_1834);
-        let v6_1838 = Self::__fma(v6_s364, v6_380, v6_1820);
-        let v6_1843 = Self::__fma((-0.1946), v6_889, -(v6_1841) * v6_s364);
-        let v6_1846 = Self::__fma((-0.1946), v6_893, v6_1844 * v6_c364);
-        let v6_1852 = Self::__fma(v6_s364, v6_1849, -(v6_c364) * v6_403);
-        let v6_1866 = Self::__fma(v6_s364, v6_1864, v6_c364 * v6_1860);
-        let v6_1890 = Self::__fma(v6_s364, v6_1888, v6_c364 * v6_406);
-        let v6_1905 = Self::__fma(v6_s364, v6_1902, -(v6_c364) * v6_438);
-        let v6_1912 = Self::__fma(v6_s364, v6_1908, v6_c364 * v6_1910);
-        let v6_1919 = Self::__fma(v6_s364, v6_1915, v6_c364 * v6_1917);
-        let v6_1926 = Self::__fma(v6_s364, v6_1922, v6_c364 * v6_1924);
-        let v6_1940 = Self::__fma(
-            -(v6_s364),
-            v6_1930,
-            Self::__fma(v6_c364, v6_1938, (-0.1946) * v6_905),
+        let v6_2080 = Self::__fma(
+            0.014,
+            v6_2079,
+            Self::__fma((-0.014), v6_2078, v6_1065),
         );
-        let v6_1947 = Self::__fma(v6_s364, v6_1943, v6_c364 * v6_441);
-        let v6_1958 = Self::__fma(
-            -(v6_s364),
-            v6_1951,
-            Self::__fma(v6_c364, v6_1956, (-0.1946) * v6_909),
+        let v6_2098 = Self::__fma((-0.16), v6_2097 + v6_2096, v6_1518);
+        let v6_2106 = Self::__fma(
+            (-0.014),
+            v6_2105,
+            Self::__fma(0.014, v6_2104, v6_1159),
         );
-        let v6_2216 = Self::__fma(
-            (-0.1946),
-            v6_735,
-            Self::__fma(0.0875, v6_381, v6_1841 * v6_c364),
+        let v6_2124 = Self::__fma((-0.16), v6_2122 + v6_2123, v6_1631);
+        let v6_2132 = Self::__fma(
+            0.014,
+            v6_2131,
+            Self::__fma((-0.014), v6_2130, v6_1252),
         );
-        let v6_2277 = Self::__fma((-0.014), v6_524, v6_955);
-        let v6_2278 = Self::__fma((-0.014), v6_529, v6_960);
-        let v6_2279 = Self::__fma((-0.014), v6_552, v6_1018);
-        let v6_2280 = Self::__fma((-0.014), v6_557, v6_1034);
-        let v6_2287 = Self::__fma(0.014, v6_601, v6_1076);
-        let v6_2288 = Self::__fma(0.014, v6_616, v6_1081);
-        let v6_2289 = Self::__fma(0.014, v6_629, v6_1139);
-        let v6_2290 = Self::__fma(0.014, v6_644, v6_1155);
-        let v6_2297 = Self::__fma((-0.014), v6_669, v6_1197);
-        let v6_2298 = Self::__fma((-0.014), v6_683, v6_1202);
-        let v6_2299 = Self::__fma((-0.014), v6_698, v6_1260);
-        let v6_2300 = Self::__fma((-0.014), v6_711, v6_1276);
-        let v6_2307 = Self::__fma(0.014, v6_755, v6_1318);
-        let v6_2308 = Self::__fma(0.014, v6_770, v6_1323);
-        let v6_2309 = Self::__fma(0.014, v6_783, v6_1381);
-        let v6_2310 = Self::__fma(0.014, v6_788, v6_1397);
+        let v6_2150 = Self::__fma((-0.16), v6_2148 + v6_2149, v6_1745);
         let v6_5 = -v6_2 - v6_4;
         let v6_10 = qdd[5] - v6_8;
-        let v6_477 = -v6_4 - v6_476;
-        let v6_481 = qdd[3] - v6_479;
-        let v6_805 = -v6_2 - v6_476;
+        let v6_461 = -v6_4 - v6_460;
+        let v6_465 = qdd[3] - v6_463;
+        let v6_789 = -v6_2 - v6_460;
         let v6_15 = qdd[4] + v6_12;
-        let v6_475 = qdd[5] + v6_8;
-        let v6_912 = v6_2 - v6_4;
-        let v6_917 = v6_915 - v6_58;
-        let v6_918 = v6_41 - v6_47;
-        let v6_919 = v6_509 - v6_499;
-        let v6_1038 = v6_1036 + v6_169;
-        let v6_1039 = v6_152 - v6_158;
-        let v6_1040 = v6_586 - v6_576;
-        let v6_1159 = v6_1157 + v6_280;
-        let v6_1160 = v6_263 - v6_675;
-        let v6_1161 = v6_659 - v6_653;
-        let v6_1280 = v6_1278 + v6_391;
-        let v6_1281 = v6_374 - v6_380;
-        let v6_1282 = v6_739 - v6_724;
-        let v6_1399 = v6_4 - v6_476;
-        let v6_1960 = v6_476 - v6_2;
+        let v6_459 = qdd[5] + v6_8;
+        let v6_920 = v6_2 - v6_4;
+        let v6_925 = v6_923 - v6_58;
+        let v6_926 = v6_41 - v6_47;
+        let v6_927 = v6_493 - v6_483;
+        let v6_1018 = v6_1016 + v6_165;
+        let v6_1019 = v6_148 - v6_154;
+        let v6_1020 = v6_570 - v6_560;
+        let v6_1111 = v6_1109 + v6_272;
+        let v6_1112 = v6_255 - v6_659;
+        let v6_1113 = v6_643 - v6_637;
+        let v6_1204 = v6_1202 + v6_379;
+        let v6_1205 = v6_362 - v6_368;
+        let v6_1206 = v6_723 - v6_708;
+        let v6_1295 = v6_4 - v6_460;
+        let v6_1752 = v6_460 - v6_2;
         let v6_11 = -v6_10;
-        let v6_482 = -v6_481;
-        let v6_802 = -v6_801;
-        let v6_818 = -(v6_817);
-        let v6_822 = -(v6_821);
-        let v6_826 = -(v6_825);
-        let v6_830 = -(v6_829);
-        let v6_834 = -(v6_833);
-        let v6_838 = -(v6_837);
-        let v6_842 = -(v6_841);
-        let v6_846 = -(v6_845);
-        let v6_850 = -(v6_849);
-        let v6_854 = -(v6_853);
-        let v6_858 = -(v6_857);
-        let v6_862 = -(v6_861);
-        let v6_866 = -(v6_865);
-        let v6_870 = -(v6_869);
-        let v6_874 = -(v6_873);
-        let v6_878 = -(v6_877);
-        let v6_882 = -(v6_881);
-        let v6_886 = -(v6_885);
-        let v6_890 = -(v6_889);
-        let v6_894 = -(v6_893);
-        let v6_898 = -(v6_897);
-        let v6_902 = -(v6_901);
-        let v6_906 = -(v6_905);
-        let v6_910 = -(v6_909);
-        let v6_913 = -(v6_479);
-        let v6_920 = -(v6_493);
-        let v6_1041 = -(v6_570);
-        let v6_1162 = -(v6_647);
-        let v6_1283 = -(v6_729);
-        let v6_1401 = -(v6_12);
-        let v6_1959 = -(v6_8);
-        let v6_1966 = -(v6_1965);
-        let v6_1969 = -(v6_1968);
-        let v6_1973 = -(v6_1972);
-        let v6_1977 = -(v6_1976);
-        let v6_1980 = -(v6_1979);
-        let v6_1988 = -(v6_1987);
-        let v6_1992 = -(v6_1991);
-        let v6_1996 = -(v6_1995);
-        let v6_2000 = -(v6_1999);
-        let v6_2008 = -(v6_2007);
-        let v6_2016 = -(v6_2015);
-        let v6_2020 = -(v6_2019);
-        let v6_2024 = -(v6_2023);
-        let v6_2028 = -(v6_2027);
-        let v6_2036 = -(v6_2035);
-        let v6_2044 = -(v6_2043);
-        let v6_2047 = -(v6_2046);
-        let v6_2051 = -(v6_2050);
-        let v6_2055 = -(v6_2054);
-        let v6_2058 = -(v6_2057);
-        let v6_2066 = -(v6_2065);
-        let v6_2070 = -(v6_2069);
-        let v6_2074 = -(v6_2073);
-        let v6_2078 = -(v6_2077);
-        let v6_2086 = -(v6_2085);
-        let v6_2094 = -(v6_2093);
-        let v6_2098 = -(v6_2097);
-        let v6_2102 = -(v6_2101);
-        let v6_2106 = -(v6_2105);
-        let v6_2114 = -(v6_2113);
-        let v6_2122 = -(v6_2121);
-        let v6_2125 = -(v6_2124);
-        let v6_2129 = -(v6_2128);
-        let v6_2133 = -(v6_2132);
-        let v6_2136 = -(v6_2135);
-        let v6_2144 = -(v6_2143);
-        let v6_2148 = -(v6_2147);
-        let v6_2152 = -(v6_2151);
-        let v6_2156 = -(v6_2155);
-        let v6_2164 = -(v6_2163);
-        let v6_2172 = -(v6_2171);
-        let v6_2176 = -(v6_2175);
-        let v6_2180 = -(v6_2179);
-        let v6_2184 = -(v6_2183);
-        let v6_2192 = -(v6_2191);
-        let v6_2200 = -(v6_2199);
-        let v6_2203 = -(v6_2202);
-        let v6_2207 = -(v6_2206);
-        let v6_2211 = -(v6_2210);
-        let v6_2214 = -(v6_2213);
-        let v6_2222 = -(v6_2221);
-        let v6_2226 = -(v6_2225);
-        let v6_2230 = -(v6_2229);
-        let v6_2234 = -(v6_2233);
-        let v6_2242 = -(v6_2241);
-        let v6_2250 = -(v6_2249);
-        let v6_2254 = -(v6_2253);
-        let v6_2258 = -(v6_2257);
-        let v6_2262 = -(v6_2261);
-        let v6_2270 = -(v6_2269);
-        let v6_2275 = -(v6_927);
-        let v6_2276 = -v6_931;
-        let v6_2281 = -(v6_78);
-        let v6_2282 = -(v6_113);
-        let v6_2283 = -v6_1515;
-        let v6_2284 = -v6_1538;
-        let v6_2285 = -(v6_1048);
-        let v6_2286 = -v6_1052;
-        let v6_2291 = -(v6_181);
-        let v6_2292 = -(v6_216);
-        let v6_2293 = -v6_1659;
-        let v6_2295 = -(v6_1169);
-        let v6_2296 = -v6_1173;
-        let v6_2301 = -(v6_300);
-        let v6_2302 = -(v6_327);
-        let v6_2303 = -v6_1793;
-        let v6_2305 = -(v6_1290);
-        let v6_2306 = -v6_1294;
-        let v6_2311 = -(v6_403);
-        let v6_2312 = -(v6_438);
-        let v6_2313 = -v6_1937;
+        let v6_466 = -v6_465;
+        let v6_786 = -v6_785;
+        let v6_921 = -(v6_463);
+        let v6_928 = -(v6_477);
+        let v6_1021 = -(v6_554);
+        let v6_1114 = -(v6_631);
+        let v6_1207 = -(v6_713);
+        let v6_1297 = -(v6_12);
+        let v6_1751 = -(v6_8);
+        let v6_2047 = -(v6_935);
+        let v6_2048 = -v6_939;
+        let v6_2065 = -(v6_78);
+        let v6_2066 = -(v6_117);
+        let v6_2073 = -(v6_1028);
+        let v6_2074 = -v6_1032;
+        let v6_2091 = -(v6_177);
+        let v6_2092 = -(v6_216);
+        let v6_2099 = -(v6_1121);
+        let v6_2100 = -v6_1125;
+        let v6_2117 = -(v6_292);
+        let v6_2118 = -(v6_331);
+        let v6_2125 = -(v6_1214);
+        let v6_2126 = -v6_1218;
+        let v6_2143 = -(v6_391);
+        let v6_2144 = -(v6_430);
         {
             let mut m = <::nalgebra::SMatrix<f64, 18, 94>>::zeros();
             m[(0, 5)] = v6_5;
@@ -23336,526 +23811,526 @@ impl Solo {
             m[(0, 16)] = v6_59;
             m[(0, 21)] = v6_85;
             m[(0, 23)] = v6_94;
-            m[(0, 28)] = v6_126;
-            m[(0, 30)] = v6_141;
-            m[(0, 36)] = v6_159;
-            m[(0, 37)] = v6_170;
-            m[(0, 42)] = v6_196;
-            m[(0, 44)] = v6_205;
-            m[(0, 49)] = v6_237;
-            m[(0, 51)] = v6_252;
-            m[(0, 57)] = v6_270;
-            m[(0, 58)] = v6_281;
-            m[(0, 63)] = v6_307;
-            m[(0, 65)] = v6_316;
-            m[(0, 70)] = v6_348;
-            m[(0, 72)] = v6_363;
-            m[(0, 78)] = v6_381;
-            m[(0, 79)] = v6_392;
-            m[(0, 84)] = v6_418;
-            m[(0, 86)] = v6_427;
-            m[(0, 91)] = v6_459;
-            m[(0, 93)] = v6_474;
-            m[(1, 5)] = v6_475;
-            m[(1, 6)] = v6_477;
-            m[(1, 8)] = v6_482;
-            m[(1, 9)] = v6_492;
-            m[(1, 15)] = v6_504;
-            m[(1, 16)] = v6_512;
-            m[(1, 21)] = v6_526;
-            m[(1, 23)] = v6_541;
-            m[(1, 28)] = v6_554;
-            m[(1, 30)] = v6_569;
-            m[(1, 36)] = v6_581;
-            m[(1, 37)] = v6_589;
-            m[(1, 42)] = v6_603;
-            m[(1, 44)] = v6_618;
-            m[(1, 49)] = v6_631;
-            m[(1, 51)] = v6_646;
-            m[(1, 57)] = v6_658;
-            m[(1, 58)] = v6_666;
-            m[(1, 63)] = v6_680;
-            m[(1, 65)] = v6_695;
-            m[(1, 70)] = v6_708;
-            m[(1, 72)] = v6_723;
-            m[(1, 78)] = v6_735;
-            m[(1, 79)] = v6_743;
-            m[(1, 84)] = v6_757;
-            m[(1, 86)] = v6_772;
-            m[(1, 91)] = v6_785;
-            m[(1, 93)] = v6_800;
-            m[(2, 5)] = v6_802;
-            m[(2, 6)] = v6_803;
-            m[(2, 8)] = v6_805;
-            m[(2, 9)] = v6_814;
-            m[(2, 15)] = v6_818;
-            m[(2, 16)] = v6_822;
-            m[(2, 21)] = v6_826;
-            m[(2, 23)] = v6_830;
-            m[(2, 28)] = v6_834;
-            m[(2, 30)] = v6_838;
-            m[(2, 36)] = v6_842;
-            m[(2, 37)] = v6_846;
-            m[(2, 42)] = v6_850;
-            m[(2, 44)] = v6_854;
-            m[(2, 49)] = v6_858;
-            m[(2, 51)] = v6_862;
-            m[(2, 57)] = v6_866;
-            m[(2, 58)] = v6_870;
-            m[(2, 63)] = v6_874;
-            m[(2, 65)] = v6_878;
-            m[(2, 70)] = v6_882;
-            m[(2, 72)] = v6_886;
-            m[(2, 78)] = v6_890;
+            m[(0, 28)] = v6_128;
+            m[(0, 30)] = v6_137;
+            m[(0, 36)] = v6_155;
+            m[(0, 37)] = v6_166;
+            m[(0, 42)] = v6_192;
+            m[(0, 44)] = v6_201;
+            m[(0, 49)] = v6_235;
+            m[(0, 51)] = v6_244;
+            m[(0, 57)] = v6_262;
+            m[(0, 58)] = v6_273;
+            m[(0, 63)] = v6_299;
+            m[(0, 65)] = v6_308;
+            m[(0, 70)] = v6_342;
+            m[(0, 72)] = v6_351;
+            m[(0, 78)] = v6_369;
+            m[(0, 79)] = v6_380;
+            m[(0, 84)] = v6_406;
+            m[(0, 86)] = v6_415;
+            m[(0, 91)] = v6_449;
+            m[(0, 93)] = v6_458;
+            m[(1, 5)] = v6_459;
+            m[(1, 6)] = v6_461;
+            m[(1, 8)] = v6_466;
+            m[(1, 9)] = v6_476;
+            m[(1, 15)] = v6_488;
+            m[(1, 16)] = v6_496;
+            m[(1, 21)] = v6_510;
+            m[(1, 23)] = v6_523;
+            m[(1, 28)] = v6_540;
+            m[(1, 30)] = v6_553;
+            m[(1, 36)] = v6_565;
+            m[(1, 37)] = v6_573;
+            m[(1, 42)] = v6_587;
+            m[(1, 44)] = v6_600;
+            m[(1, 49)] = v6_617;
+            m[(1, 51)] = v6_630;
+            m[(1, 57)] = v6_642;
+            m[(1, 58)] = v6_650;
+            m[(1, 63)] = v6_664;
+            m[(1, 65)] = v6_677;
+            m[(1, 70)] = v6_694;
+            m[(1, 72)] = v6_707;
+            m[(1, 78)] = v6_719;
+            m[(1, 79)] = v6_727;
+            m[(1, 84)] = v6_741;
+            m[(1, 86)] = v6_754;
+            m[(1, 91)] = v6_771;
+            m[(1, 93)] = v6_784;
+            m[(2, 5)] = v6_786;
+            m[(2, 6)] = v6_787;
+            m[(2, 8)] = v6_789;
+            m[(2, 9)] = v6_798;
+            m[(2, 15)] = v6_801;
+            m[(2, 16)] = v6_804;
+            m[(2, 21)] = v6_810;
+            m[(2, 23)] = v6_814;
+            m[(2, 28)] = v6_824;
+            m[(2, 30)] = v6_828;
+            m[(2, 36)] = v6_831;
+            m[(2, 37)] = v6_834;
+            m[(2, 42)] = v6_840;
+            m[(2, 44)] = v6_844;
+            m[(2, 49)] = v6_854;
+            m[(2, 51)] = v6_858;
+            m[(2, 57)] = v6_861;
+            m[(2, 58)] = v6_864;
+            m[(2, 63)] = v6_870;
+            m[(2, 65)] = v6_874;
+            m[(2, 70)] = v6_884;
+            m[(2, 72)] = v6_888;
+            m[(2, 78)] = v6_891;
             m[(2, 79)] = v6_894;
-            m[(2, 84)] = v6_898;
-            m[(2, 86)] = v6_902;
-            m[(2, 91)] = v6_906;
-            m[(2, 93)] = v6_910;
+            m[(2, 84)] = v6_900;
+            m[(2, 86)] = v6_904;
+            m[(2, 91)] = v6_914;
+            m[(2, 93)] = v6_918;
             m[(3, 0)] = qdd[3];
-            m[(3, 1)] = v6_801;
-            m[(3, 2)] = v6_475;
-            m[(3, 3)] = v6_912;
-            m[(3, 4)] = v6_479;
-            m[(3, 6)] = v6_814;
-            m[(3, 7)] = v6_913;
-            m[(3, 8)] = v6_914;
-            m[(3, 10)] = v6_496;
-            m[(3, 11)] = v6_917;
-            m[(3, 12)] = v6_918;
-            m[(3, 13)] = v6_919;
-            m[(3, 14)] = v6_920;
-            m[(3, 15)] = v6_928;
-            m[(3, 16)] = v6_932;
-            m[(3, 17)] = v6_936;
-            m[(3, 18)] = v6_942;
-            m[(3, 19)] = v6_948;
-            m[(3, 20)] = v6_953;
-            m[(3, 21)] = v6_956;
-            m[(3, 22)] = v6_958;
-            m[(3, 23)] = v6_961;
-            m[(3, 24)] = v6_972;
-            m[(3, 25)] = v6_984;
-            m[(3, 26)] = v6_996;
-            m[(3, 27)] = v6_1007;
-            m[(3, 28)] = v6_1019;
-            m[(3, 29)] = v6_1026;
-            m[(3, 30)] = v6_1035;
-            m[(3, 31)] = v6_573;
-            m[(3, 32)] = v6_1038;
-            m[(3, 33)] = v6_1039;
-            m[(3, 34)] = v6_1040;
-            m[(3, 35)] = v6_1041;
-            m[(3, 36)] = v6_1049;
-            m[(3, 37)] = v6_1053;
-            m[(3, 38)] = v6_1057;
-            m[(3, 39)] = v6_1063;
-            m[(3, 40)] = v6_1069;
-            m[(3, 41)] = v6_1074;
-            m[(3, 42)] = v6_1077;
-            m[(3, 43)] = v6_1079;
-            m[(3, 44)] = v6_1082;
-            m[(3, 45)] = v6_1093;
-            m[(3, 46)] = v6_1105;
-            m[(3, 47)] = v6_1117;
-            m[(3, 48)] = v6_1128;
-            m[(3, 49)] = v6_1140;
-            m[(3, 50)] = v6_1147;
-            m[(3, 51)] = v6_1156;
-            m[(3, 52)] = v6_650;
-            m[(3, 53)] = v6_1159;
-            m[(3, 54)] = v6_1160;
-            m[(3, 55)] = v6_1161;
-            m[(3, 56)] = v6_1162;
-            m[(3, 57)] = v6_1170;
-            m[(3, 58)] = v6_1174;
-            m[(3, 59)] = v6_1178;
-            m[(3, 60)] = v6_1184;
-            m[(3, 61)] = v6_1190;
-            m[(3, 62)] = v6_1195;
-            m[(3, 63)] = v6_1198;
-            m[(3, 64)] = v6_1200;
-            m[(3, 65)] = v6_1203;
-            m[(3, 66)] = v6_1214;
-            m[(3, 67)] = v6_1226;
-            m[(3, 68)] = v6_1238;
-            m[(3, 69)] = v6_1249;
-            m[(3, 70)] = v6_1261;
-            m[(3, 71)] = v6_1268;
-            m[(3, 72)] = v6_1277;
-            m[(3, 73)] = v6_732;
-            m[(3, 74)] = v6_1280;
-            m[(3, 75)] = v6_1281;
-            m[(3, 76)] = v6_1282;
-            m[(3, 77)] = v6_1283;
-            m[(3, 78)] = v6_1291;
-            m[(3, 79)] = v6_1295;
-            m[(3, 80)] = v6_1299;
-            m[(3, 81)] = v6_1305;
-            m[(3, 82)] = v6_1311;
-            m[(3, 83)] = v6_1316;
-            m[(3, 84)] = v6_1319;
-            m[(3, 85)] = v6_1321;
-            m[(3, 86)] = v6_1324;
-            m[(3, 87)] = v6_1335;
-            m[(3, 88)] = v6_1347;
-            m[(3, 89)] = v6_1359;
-            m[(3, 90)] = v6_1370;
-            m[(3, 91)] = v6_1382;
-            m[(3, 92)] = v6_1389;
-            m[(3, 93)] = v6_1398;
+            m[(3, 1)] = v6_785;
+            m[(3, 2)] = v6_459;
+            m[(3, 3)] = v6_920;
+            m[(3, 4)] = v6_463;
+            m[(3, 6)] = v6_798;
+            m[(3, 7)] = v6_921;
+            m[(3, 8)] = v6_922;
+            m[(3, 10)] = v6_480;
+            m[(3, 11)] = v6_925;
+            m[(3, 12)] = v6_926;
+            m[(3, 13)] = v6_927;
+            m[(3, 14)] = v6_928;
+            m[(3, 15)] = v6_936;
+            m[(3, 16)] = v6_940;
+            m[(3, 17)] = v6_944;
+            m[(3, 18)] = v6_950;
+            m[(3, 19)] = v6_956;
+            m[(3, 20)] = v6_961;
+            m[(3, 21)] = v6_967;
+            m[(3, 22)] = v6_969;
+            m[(3, 23)] = v6_974;
+            m[(3, 24)] = v6_979;
+            m[(3, 25)] = v6_985;
+            m[(3, 26)] = v6_991;
+            m[(3, 27)] = v6_996;
+            m[(3, 28)] = v6_1008;
+            m[(3, 29)] = v6_1010;
+            m[(3, 30)] = v6_1015;
+            m[(3, 31)] = v6_557;
+            m[(3, 32)] = v6_1018;
+            m[(3, 33)] = v6_1019;
+            m[(3, 34)] = v6_1020;
+            m[(3, 35)] = v6_1021;
+            m[(3, 36)] = v6_1029;
+            m[(3, 37)] = v6_1033;
+            m[(3, 38)] = v6_1037;
+            m[(3, 39)] = v6_1043;
+            m[(3, 40)] = v6_1049;
+            m[(3, 41)] = v6_1054;
+            m[(3, 42)] = v6_1060;
+            m[(3, 43)] = v6_1062;
+            m[(3, 44)] = v6_1067;
+            m[(3, 45)] = v6_1072;
+            m[(3, 46)] = v6_1078;
+            m[(3, 47)] = v6_1084;
+            m[(3, 48)] = v6_1089;
+            m[(3, 49)] = v6_1101;
+            m[(3, 50)] = v6_1103;
+            m[(3, 51)] = v6_1108;
+            m[(3, 52)] = v6_634;
+            m[(3, 53)] = v6_1111;
+            m[(3, 54)] = v6_1112;
+            m[(3, 55)] = v6_1113;
+            m[(3, 56)] = v6_1114;
+            m[(3, 57)] = v6_1122;
+            m[(3, 58)] = v6_1126;
+            m[(3, 59)] = v6_1130;
+            m[(3, 60)] = v6_1136;
+            m[(3, 61)] = v6_1142;
+            m[(3, 62)] = v6_1147;
+            m[(3, 63)] = v6_1153;
+            m[(3, 64)] = v6_1155;
+            m[(3, 65)] = v6_1160;
+            m[(3, 66)] = v6_1165;
+            m[(3, 67)] = v6_1171;
+            m[(3, 68)] = v6_1177;
+            m[(3, 69)] = v6_1182;
+            m[(3, 70)] = v6_1194;
+            m[(3, 71)] = v6_1196;
+            m[(3, 72)] = v6_1201;
+            m[(3, 73)] = v6_716;
+            m[(3, 74)] = v6_1204;
+            m[(3, 75)] = v6_1205;
+            m[(3, 76)] = v6_1206;
+            m[(3, 77)] = v6_1207;
+            m[(3, 78)] = v6_1215;
+            m[(3, 79)] = v6_1219;
+            m[(3, 80)] = v6_1223;
+            m[(3, 81)] = v6_1229;
+            m[(3, 82)] = v6_1235;
+            m[(3, 83)] = v6_1240;
+            m[(3, 84)] = v6_1246;
+            m[(3, 85)] = v6_1248;
+            m[(3, 86)] = v6_1253;
+            m[(3, 87)] = v6_1258;
+            m[(3, 88)] = v6_1264;
+            m[(3, 89)] = v6_1270;
+            m[(3, 90)] = v6_1275;
+            m[(3, 91)] = v6_1287;
+            m[(3, 92)] = v6_1289;
+            m[(3, 93)] = v6_1294;
             m[(4, 0)] = v6_12;
-            m[(4, 1)] = v6_803;
-            m[(4, 2)] = v6_1399;
+            m[(4, 1)] = v6_787;
+            m[(4, 2)] = v6_1295;
             m[(4, 3)] = v6_10;
-            m[(4, 4)] = v6_1401;
-            m[(4, 5)] = v6_1402;
+            m[(4, 4)] = v6_1297;
+            m[(4, 5)] = v6_1298;
             m[(4, 7)] = qdd[4];
             m[(4, 8)] = v6_30;
-            m[(4, 10)] = v6_1405;
-            m[(4, 11)] = v6_1408;
-            m[(4, 12)] = v6_1413;
-            m[(4, 13)] = v6_1419;
-            m[(4, 14)] = v6_1421;
-            m[(4, 15)] = v6_1426;
-            m[(4, 16)] = v6_1429;
-            m[(4, 17)] = v6_1435;
-            m[(4, 18)] = v6_1442;
-            m[(4, 19)] = v6_1449;
-            m[(4, 20)] = v6_1457;
-            m[(4, 21)] = v6_1467;
-            m[(4, 22)] = v6_1473;
-            m[(4, 23)] = v6_1482;
-            m[(4, 24)] = v6_1488;
-            m[(4, 25)] = v6_1495;
-            m[(4, 26)] = v6_1502;
-            m[(4, 27)] = v6_1509;
-            m[(4, 28)] = v6_1523;
-            m[(4, 29)] = v6_1530;
-            m[(4, 30)] = v6_1541;
-            m[(4, 31)] = v6_1544;
-            m[(4, 32)] = v6_1547;
-            m[(4, 33)] = v6_1552;
-            m[(4, 34)] = v6_1558;
-            m[(4, 35)] = v6_1560;
-            m[(4, 36)] = v6_1565;
-            m[(4, 37)] = v6_1568;
-            m[(4, 38)] = v6_1574;
-            m[(4, 39)] = v6_1581;
-            m[(4, 40)] = v6_1588;
-            m[(4, 41)] = v6_1596;
-            m[(4, 42)] = v6_1606;
-            m[(4, 43)] = v6_1612;
-            m[(4, 44)] = v6_1621;
-            m[(4, 45)] = v6_1627;
-            m[(4, 46)] = v6_1634;
-            m[(4, 47)] = v6_1641;
-            m[(4, 48)] = v6_1648;
-            m[(4, 49)] = v6_1662;
-            m[(4, 50)] = v6_1669;
-            m[(4, 51)] = v6_1680;
-            m[(4, 52)] = v6_1683;
-            m[(4, 53)] = v6_1686;
-            m[(4, 54)] = v6_1691;
-            m[(4, 55)] = v6_1697;
-            m[(4, 56)] = v6_1699;
-            m[(4, 57)] = v6_1704;
-            m[(4, 58)] = v6_1707;
-            m[(4, 59)] = v6_1713;
-            m[(4, 60)] = v6_1720;
-            m[(4, 61)] = v6_1727;
-            m[(4, 62)] = v6_1735;
-            m[(4, 63)] = v6_1745;
-            m[(4, 64)] = v6_1751;
-            m[(4, 65)] = v6_1760;
-            m[(4, 66)] = v6_1766;
-            m[(4, 67)] = v6_1773;
-            m[(4, 68)] = v6_1780;
-            m[(4, 69)] = v6_1787;
-            m[(4, 70)] = v6_1801;
-            m[(4, 71)] = v6_1808;
-            m[(4, 72)] = v6_1819;
-            m[(4, 73)] = v6_1822;
-            m[(4, 74)] = v6_1825;
-            m[(4, 75)] = v6_1830;
-            m[(4, 76)] = v6_1836;
-            m[(4, 77)] = v6_1838;
-            m[(4, 78)] = v6_1843;
-            m[(4, 79)] = v6_1846;
-            m[(4, 80)] = v6_1852;
-            m[(4, 81)] = v6_1859;
-            m[(4, 82)] = v6_1866;
-            m[(4, 83)] = v6_1874;
-            m[(4, 84)] = v6_1884;
-            m[(4, 85)] = v6_1890;
-            m[(4, 86)] = v6_1899;
-            m[(4, 87)] = v6_1905;
-            m[(4, 88)] = v6_1912;
-            m[(4, 89)] = v6_1919;
-            m[(4, 90)] = v6_1926;
-            m[(4, 91)] = v6_1940;
-            m[(4, 92)] = v6_1947;
-            m[(4, 93)] = v6_1958;
-            m[(5, 0)] = v6_1959;
-            m[(5, 1)] = v6_1960;
-            m[(5, 2)] = v6_481;
+            m[(4, 10)] = v6_1301;
+            m[(4, 11)] = v6_1304;
+            m[(4, 12)] = v6_1309;
+            m[(4, 13)] = v6_1315;
+            m[(4, 14)] = v6_1317;
+            m[(4, 15)] = v6_1322;
+            m[(4, 16)] = v6_1325;
+            m[(4, 17)] = v6_1329;
+            m[(4, 18)] = v6_1334;
+            m[(4, 19)] = v6_1339;
+            m[(4, 20)] = v6_1345;
+            m[(4, 21)] = v6_1354;
+            m[(4, 22)] = v6_1358;
+            m[(4, 23)] = v6_1366;
+            m[(4, 24)] = v6_1370;
+            m[(4, 25)] = v6_1375;
+            m[(4, 26)] = v6_1380;
+            m[(4, 27)] = v6_1385;
+            m[(4, 28)] = v6_1398;
+            m[(4, 29)] = v6_1402;
+            m[(4, 30)] = v6_1411;
+            m[(4, 31)] = v6_1414;
+            m[(4, 32)] = v6_1417;
+            m[(4, 33)] = v6_1422;
+            m[(4, 34)] = v6_1428;
+            m[(4, 35)] = v6_1430;
+            m[(4, 36)] = v6_1435;
+            m[(4, 37)] = v6_1438;
+            m[(4, 38)] = v6_1442;
+            m[(4, 39)] = v6_1447;
+            m[(4, 40)] = v6_1452;
+            m[(4, 41)] = v6_1458;
+            m[(4, 42)] = v6_1467;
+            m[(4, 43)] = v6_1471;
+            m[(4, 44)] = v6_1479;
+            m[(4, 45)] = v6_1483;
+            m[(4, 46)] = v6_1488;
+            m[(4, 47)] = v6_1493;
+            m[(4, 48)] = v6_1498;
+            m[(4, 49)] = v6_1511;
+            m[(4, 50)] = v6_1515;
+            m[(4, 51)] = v6_1524;
+            m[(4, 52)] = v6_1527;
+            m[(4, 53)] = v6_1530;
+            m[(4, 54)] = v6_1535;
+            m[(4, 55)] = v6_1541;
+            m[(4, 56)] = v6_1543;
+            m[(4, 57)] = v6_1548;
+            m[(4, 58)] = v6_1551;
+            m[(4, 59)] = v6_1555;
+            m[(4, 60)] = v6_1560;
+            m[(4, 61)] = v6_1565;
+            m[(4, 62)] = v6_1571;
+            m[(4, 63)] = v6_1580;
+            m[(4, 64)] = v6_1584;
+            m[(4, 65)] = v6_1592;
+            m[(4, 66)] = v6_1596;
+            m[(4, 67)] = v6_1601;
+            m[(4, 68)] = v6_1606;
+            m[(4, 69)] = v6_1611;
+            m[(4, 70)] = v6_1624;
+            m[(4, 71)] = v6_1628;
+            m[(4, 72)] = v6_1637;
+            m[(4, 73)] = v6_1640;
+            m[(4, 74)] = v6_1643;
+            m[(4, 75)] = v6_1648;
+            m[(4, 76)] = v6_1654;
+            m[(4, 77)] = v6_1656;
+            m[(4, 78)] = v6_1661;
+            m[(4, 79)] = v6_1664;
+            m[(4, 80)] = v6_1668;
+            m[(4, 81)] = v6_1673;
+            m[(4, 82)] = v6_1678;
+            m[(4, 83)] = v6_1684;
+            m[(4, 84)] = v6_1693;
+            m[(4, 85)] = v6_1697;
+            m[(4, 86)] = v6_1705;
+            m[(4, 87)] = v6_1709;
+            m[(4, 88)] = v6_1714;
+            m[(4, 89)] = v6_1719;
+            m[(4, 90)] = v6_1724;
+            m[(4, 91)] = v6_1737;
+            m[(4, 92)] = v6_1741;
+            m[(4, 93)] = v6_1750;
+            m[(5, 0)] = v6_1751;
+            m[(5, 1)] = v6_1752;
+            m[(5, 2)] = v6_465;
             m[(5, 3)] = v6_15;
             m[(5, 4)] = qdd[5];
-            m[(5, 5)] = v6_492;
-            m[(5, 6)] = v6_1962;
+            m[(5, 5)] = v6_476;
+            m[(5, 6)] = v6_1754;
             m[(5, 7)] = v6_8;
-            m[(5, 10)] = v6_1966;
-            m[(5, 11)] = v6_1969;
-            m[(5, 12)] = v6_1973;
-            m[(5, 13)] = v6_1977;
-            m[(5, 14)] = v6_1980;
-            m[(5, 15)] = v6_1982;
-            m[(5, 16)] = v6_1984;
-            m[(5, 17)] = v6_1988;
-            m[(5, 18)] = v6_1992;
-            m[(5, 19)] = v6_1996;
-            m[(5, 20)] = v6_2000;
-            m[(5, 21)] = v6_2004;
-            m[(5, 22)] = v6_2008;
-            m[(5, 23)] = v6_2012;
-            m[(5, 24)] = v6_2016;
-            m[(5, 25)] = v6_2020;
-            m[(5, 26)] = v6_2024;
-            m[(5, 27)] = v6_2028;
-            m[(5, 28)] = v6_2032;
-            m[(5, 29)] = v6_2036;
-            m[(5, 30)] = v6_2040;
-            m[(5, 31)] = v6_2044;
-            m[(5, 32)] = v6_2047;
-            m[(5, 33)] = v6_2051;
-            m[(5, 34)] = v6_2055;
-            m[(5, 35)] = v6_2058;
-            m[(5, 36)] = v6_2060;
-            m[(5, 37)] = v6_2062;
-            m[(5, 38)] = v6_2066;
-            m[(5, 39)] = v6_2070;
-            m[(5, 40)] = v6_2074;
-            m[(5, 41)] = v6_2078;
-            m[(5, 42)] = v6_2082;
-            m[(5, 43)] = v6_2086;
-            m[(5, 44)] = v6_2090;
-            m[(5, 45)] = v6_2094;
-            m[(5, 46)] = v6_2098;
-            m[(5, 47)] = v6_2102;
-            m[(5, 48)] = v6_2106;
-            m[(5, 49)] = v6_2110;
-            m[(5, 50)] = v6_2114;
-            m[(5, 51)] = v6_2118;
-            m[(5, 52)] = v6_2122;
-            m[(5, 53)] = v6_2125;
-            m[(5, 54)] = v6_2129;
-            m[(5, 55)] = v6_2133;
-            m[(5, 56)] = v6_2136;
-            m[(5, 57)] = v6_2138;
-            m[(5, 58)] = v6_2140;
-            m[(5, 59)] = v6_2144;
-            m[(5, 60)] = v6_2148;
-            m[(5, 61)] = v6_2152;
-            m[(5, 62)] = v6_2156;
-            m[(5, 63)] = v6_2160;
-            m[(5, 64)] = v6_2164;
-            m[(5, 65)] = v6_2168;
-            m[(5, 66)] = v6_2172;
-            m[(5, 67)] = v6_2176;
-            m[(5, 68)] = v6_2180;
-            m[(5, 69)] = v6_2184;
-            m[(5, 70)] = v6_2188;
-            m[(5, 71)] = v6_2192;
-            m[(5, 72)] = v6_2196;
-            m[(5, 73)] = v6_2200;
-            m[(5, 74)] = v6_2203;
-            m[(5, 75)] = v6_2207;
-            m[(5, 76)] = v6_2211;
-            m[(5, 77)] = v6_2214;
-            m[(5, 78)] = v6_2216;
-            m[(5, 79)] = v6_2218;
-            m[(5, 80)] = v6_2222;
-            m[(5, 81)] = v6_2226;
-            m[(5, 82)] = v6_2230;
-            m[(5, 83)] = v6_2234;
-            m[(5, 84)] = v6_2238;
-            m[(5, 85)] = v6_2242;
-            m[(5, 86)] = v6_2246;
-            m[(5, 87)] = v6_2250;
-            m[(5, 88)] = v6_2254;
-            m[(5, 89)] = v6_2258;
-            m[(5, 90)] = v6_2262;
-            m[(5, 91)] = v6_2266;
-            m[(5, 92)] = v6_2270;
-            m[(5, 93)] = v6_2274;
-            m[(6, 10)] = v6_496;
-            m[(6, 11)] = v6_917;
-            m[(6, 12)] = v6_918;
-            m[(6, 13)] = v6_919;
-            m[(6, 14)] = v6_920;
-            m[(6, 15)] = v6_2275;
-            m[(6, 16)] = v6_2276;
-            m[(6, 17)] = v6_936;
-            m[(6, 18)] = v6_942;
-            m[(6, 19)] = v6_948;
-            m[(6, 20)] = v6_953;
-            m[(6, 21)] = v6_2277;
-            m[(6, 22)] = v6_958;
-            m[(6, 23)] = v6_2278;
-            m[(6, 24)] = v6_972;
-            m[(6, 25)] = v6_984;
-            m[(6, 26)] = v6_996;
-            m[(6, 27)] = v6_1007;
-            m[(6, 28)] = v6_2279;
-            m[(6, 29)] = v6_1026;
-            m[(6, 30)] = v6_2280;
-            m[(7, 17)] = v6_2281;
-            m[(7, 18)] = v6_1436;
-            m[(7, 19)] = v6_1443;
-            m[(7, 20)] = v6_1455;
-            m[(7, 21)] = v6_1462;
+            m[(5, 10)] = v6_1757;
+            m[(5, 11)] = v6_1759;
+            m[(5, 12)] = v6_1762;
+            m[(5, 13)] = v6_1765;
+            m[(5, 14)] = v6_1767;
+            m[(5, 15)] = v6_1769;
+            m[(5, 16)] = v6_1771;
+            m[(5, 17)] = v6_1775;
+            m[(5, 18)] = v6_1779;
+            m[(5, 19)] = v6_1783;
+            m[(5, 20)] = v6_1787;
+            m[(5, 21)] = v6_1791;
+            m[(5, 22)] = v6_1794;
+            m[(5, 23)] = v6_1798;
+            m[(5, 24)] = v6_1802;
+            m[(5, 25)] = v6_1806;
+            m[(5, 26)] = v6_1810;
+            m[(5, 27)] = v6_1814;
+            m[(5, 28)] = v6_1819;
+            m[(5, 29)] = v6_1822;
+            m[(5, 30)] = v6_1827;
+            m[(5, 31)] = v6_1830;
+            m[(5, 32)] = v6_1832;
+            m[(5, 33)] = v6_1835;
+            m[(5, 34)] = v6_1838;
+            m[(5, 35)] = v6_1840;
+            m[(5, 36)] = v6_1842;
+            m[(5, 37)] = v6_1844;
+            m[(5, 38)] = v6_1848;
+            m[(5, 39)] = v6_1852;
+            m[(5, 40)] = v6_1856;
+            m[(5, 41)] = v6_1860;
+            m[(5, 42)] = v6_1864;
+            m[(5, 43)] = v6_1867;
+            m[(5, 44)] = v6_1871;
+            m[(5, 45)] = v6_1875;
+            m[(5, 46)] = v6_1879;
+            m[(5, 47)] = v6_1883;
+            m[(5, 48)] = v6_1887;
+            m[(5, 49)] = v6_1892;
+            m[(5, 50)] = v6_1895;
+            m[(5, 51)] = v6_1900;
+            m[(5, 52)] = v6_1903;
+            m[(5, 53)] = v6_1905;
+            m[(5, 54)] = v6_1908;
+            m[(5, 55)] = v6_1911;
+            m[(5, 56)] = v6_1913;
+            m[(5, 57)] = v6_1915;
+            m[(5, 58)] = v6_1917;
+            m[(5, 59)] = v6_1921;
+            m[(5, 60)] = v6_1925;
+            m[(5, 61)] = v6_1929;
+            m[(5, 62)] = v6_1933;
+            m[(5, 63)] = v6_1937;
+            m[(5, 64)] = v6_1940;
+            m[(5, 65)] = v6_1944;
+            m[(5, 66)] = v6_1948;
+            m[(5, 67)] = v6_1952;
+            m[(5, 68)] = v6_1956;
+            m[(5, 69)] = v6_1960;
+            m[(5, 70)] = v6_1965;
+            m[(5, 71)] = v6_1968;
+            m[(5, 72)] = v6_1973;
+            m[(5, 73)] = v6_1976;
+            m[(5, 74)] = v6_1978;
+            m[(5, 75)] = v6_1981;
+            m[(5, 76)] = v6_1984;
+            m[(5, 77)] = v6_1986;
+            m[(5, 78)] = v6_1988;
+            m[(5, 79)] = v6_1990;
+            m[(5, 80)] = v6_1994;
+            m[(5, 81)] = v6_1998;
+            m[(5, 82)] = v6_2002;
+            m[(5, 83)] = v6_2006;
+            m[(5, 84)] = v6_2010;
+            m[(5, 85)] = v6_2013;
+            m[(5, 86)] = v6_2017;
+            m[(5, 87)] = v6_2021;
+            m[(5, 88)] = v6_2025;
+            m[(5, 89)] = v6_2029;
+            m[(5, 90)] = v6_2033;
+            m[(5, 91)] = v6_2038;
+            m[(5, 92)] = v6_2041;
+            m[(5, 93)] = v6_2046;
+            m[(6, 10)] = v6_480;
+            m[(6, 11)] = v6_925;
+            m[(6, 12)] = v6_926;
+            m[(6, 13)] = v6_927;
+            m[(6, 14)] = v6_928;
+            m[(6, 15)] = v6_2047;
+            m[(6, 16)] = v6_2048;
+            m[(6, 17)] = v6_944;
+            m[(6, 18)] = v6_950;
+            m[(6, 19)] = v6_956;
+            m[(6, 20)] = v6_961;
+            m[(6, 21)] = v6_2051;
+            m[(6, 22)] = v6_969;
+            m[(6, 23)] = v6_2054;
+            m[(6, 24)] = v6_979;
+            m[(6, 25)] = v6_985;
+            m[(6, 26)] = v6_991;
+            m[(6, 27)] = v6_996;
+            m[(6, 28)] = v6_2060;
+            m[(6, 29)] = v6_1010;
+            m[(6, 30)] = v6_2064;
+            m[(7, 17)] = v6_2065;
+            m[(7, 18)] = v6_1332;
+            m[(7, 19)] = v6_1335;
+            m[(7, 20)] = v6_1343;
+            m[(7, 21)] = v6_1351;
             m[(7, 22)] = v6_81;
-            m[(7, 23)] = v6_1476;
-            m[(7, 24)] = v6_2282;
-            m[(7, 25)] = v6_1489;
-            m[(7, 26)] = v6_1496;
-            m[(7, 27)] = v6_1507;
-            m[(7, 28)] = v6_1516;
-            m[(7, 29)] = v6_116;
-            m[(7, 30)] = v6_1539;
-            m[(8, 24)] = v6_2282;
-            m[(8, 25)] = v6_1489;
-            m[(8, 26)] = v6_1496;
-            m[(8, 27)] = v6_1507;
-            m[(8, 28)] = v6_2283;
-            m[(8, 29)] = v6_116;
-            m[(8, 30)] = v6_2284;
-            m[(9, 31)] = v6_573;
-            m[(9, 32)] = v6_1038;
-            m[(9, 33)] = v6_1039;
-            m[(9, 34)] = v6_1040;
-            m[(9, 35)] = v6_1041;
-            m[(9, 36)] = v6_2285;
-            m[(9, 37)] = v6_2286;
-            m[(9, 38)] = v6_1057;
-            m[(9, 39)] = v6_1063;
-            m[(9, 40)] = v6_1069;
-            m[(9, 41)] = v6_1074;
-            m[(9, 42)] = v6_2287;
-            m[(9, 43)] = v6_1079;
-            m[(9, 44)] = v6_2288;
-            m[(9, 45)] = v6_1093;
-            m[(9, 46)] = v6_1105;
-            m[(9, 47)] = v6_1117;
-            m[(9, 48)] = v6_1128;
-            m[(9, 49)] = v6_2289;
-            m[(9, 50)] = v6_1147;
-            m[(9, 51)] = v6_2290;
-            m[(10, 38)] = v6_2291;
-            m[(10, 39)] = v6_1579;
-            m[(10, 40)] = v6_1582;
-            m[(10, 41)] = v6_1590;
-            m[(10, 42)] = v6_1604;
-            m[(10, 43)] = v6_184;
-            m[(10, 44)] = v6_1618;
-            m[(10, 45)] = v6_2292;
-            m[(10, 46)] = v6_1632;
-            m[(10, 47)] = v6_1639;
-            m[(10, 48)] = v6_1646;
-            m[(10, 49)] = v6_1660;
+            m[(7, 23)] = v6_1361;
+            m[(7, 24)] = v6_2066;
+            m[(7, 25)] = v6_1371;
+            m[(7, 26)] = v6_1377;
+            m[(7, 27)] = v6_1382;
+            m[(7, 28)] = v6_2069;
+            m[(7, 29)] = v6_120;
+            m[(7, 30)] = v6_2072;
+            m[(8, 24)] = v6_2066;
+            m[(8, 25)] = v6_1371;
+            m[(8, 26)] = v6_1377;
+            m[(8, 27)] = v6_1382;
+            m[(8, 28)] = v6_1393;
+            m[(8, 29)] = v6_120;
+            m[(8, 30)] = v6_1408;
+            m[(9, 31)] = v6_557;
+            m[(9, 32)] = v6_1018;
+            m[(9, 33)] = v6_1019;
+            m[(9, 34)] = v6_1020;
+            m[(9, 35)] = v6_1021;
+            m[(9, 36)] = v6_2073;
+            m[(9, 37)] = v6_2074;
+            m[(9, 38)] = v6_1037;
+            m[(9, 39)] = v6_1043;
+            m[(9, 40)] = v6_1049;
+            m[(9, 41)] = v6_1054;
+            m[(9, 42)] = v6_2077;
+            m[(9, 43)] = v6_1062;
+            m[(9, 44)] = v6_2080;
+            m[(9, 45)] = v6_1072;
+            m[(9, 46)] = v6_1078;
+            m[(9, 47)] = v6_1084;
+            m[(9, 48)] = v6_1089;
+            m[(9, 49)] = v6_2086;
+            m[(9, 50)] = v6_1103;
+            m[(9, 51)] = v6_2090;
+            m[(10, 38)] = v6_2091;
+            m[(10, 39)] = v6_1445;
+            m[(10, 40)] = v6_1448;
+            m[(10, 41)] = v6_1454;
+            m[(10, 42)] = v6_1465;
+            m[(10, 43)] = v6_180;
+            m[(10, 44)] = v6_1475;
+            m[(10, 45)] = v6_2092;
+            m[(10, 46)] = v6_1485;
+            m[(10, 47)] = v6_1490;
+            m[(10, 48)] = v6_1495;
+            m[(10, 49)] = v6_2095;
             m[(10, 50)] = v6_219;
-            m[(10, 51)] = v6_1673;
-            m[(11, 45)] = v6_2292;
-            m[(11, 46)] = v6_1632;
-            m[(11, 47)] = v6_1639;
-            m[(11, 48)] = v6_1646;
-            m[(11, 49)] = v6_2293;
+            m[(10, 51)] = v6_2098;
+            m[(11, 45)] = v6_2092;
+            m[(11, 46)] = v6_1485;
+            m[(11, 47)] = v6_1490;
+            m[(11, 48)] = v6_1495;
+            m[(11, 49)] = v6_1506;
             m[(11, 50)] = v6_219;
-            m[(11, 51)] = v6_1672;
-            m[(12, 52)] = v6_650;
-            m[(12, 53)] = v6_1159;
-            m[(12, 54)] = v6_1160;
-            m[(12, 55)] = v6_1161;
-            m[(12, 56)] = v6_1162;
-            m[(12, 57)] = v6_2295;
-            m[(12, 58)] = v6_2296;
-            m[(12, 59)] = v6_1178;
-            m[(12, 60)] = v6_1184;
-            m[(12, 61)] = v6_1190;
-            m[(12, 62)] = v6_1195;
-            m[(12, 63)] = v6_2297;
-            m[(12, 64)] = v6_1200;
-            m[(12, 65)] = v6_2298;
-            m[(12, 66)] = v6_1214;
-            m[(12, 67)] = v6_1226;
-            m[(12, 68)] = v6_1238;
-            m[(12, 69)] = v6_1249;
-            m[(12, 70)] = v6_2299;
-            m[(12, 71)] = v6_1268;
-            m[(12, 72)] = v6_2300;
-            m[(13, 59)] = v6_2301;
-            m[(13, 60)] = v6_1718;
-            m[(13, 61)] = v6_1725;
-            m[(13, 62)] = v6_1733;
-            m[(13, 63)] = v6_1743;
-            m[(13, 64)] = v6_303;
-            m[(13, 65)] = v6_1754;
-            m[(13, 66)] = v6_2302;
-            m[(13, 67)] = v6_1767;
-            m[(13, 68)] = v6_1774;
-            m[(13, 69)] = v6_1785;
-            m[(13, 70)] = v6_1794;
-            m[(13, 71)] = v6_330;
-            m[(13, 72)] = v6_1817;
-            m[(14, 66)] = v6_2302;
-            m[(14, 67)] = v6_1767;
-            m[(14, 68)] = v6_1774;
-            m[(14, 69)] = v6_1785;
-            m[(14, 70)] = v6_2303;
-            m[(14, 71)] = v6_330;
-            m[(14, 72)] = v6_1816;
-            m[(15, 73)] = v6_732;
-            m[(15, 74)] = v6_1280;
-            m[(15, 75)] = v6_1281;
-            m[(15, 76)] = v6_1282;
-            m[(15, 77)] = v6_1283;
-            m[(15, 78)] = v6_2305;
-            m[(15, 79)] = v6_2306;
-            m[(15, 80)] = v6_1299;
-            m[(15, 81)] = v6_1305;
-            m[(15, 82)] = v6_1311;
-            m[(15, 83)] = v6_1316;
-            m[(15, 84)] = v6_2307;
-            m[(15, 85)] = v6_1321;
-            m[(15, 86)] = v6_2308;
-            m[(15, 87)] = v6_1335;
-            m[(15, 88)] = v6_1347;
-            m[(15, 89)] = v6_1359;
-            m[(15, 90)] = v6_1370;
-            m[(15, 91)] = v6_2309;
-            m[(15, 92)] = v6_1389;
-            m[(15, 93)] = v6_2310;
-            m[(16, 80)] = v6_2311;
-            m[(16, 81)] = v6_1853;
-            m[(16, 82)] = v6_1860;
-            m[(16, 83)] = v6_1872;
-            m[(16, 84)] = v6_1879;
-            m[(16, 85)] = v6_406;
-            m[(16, 86)] = v6_1893;
-            m[(16, 87)] = v6_2312;
-            m[(16, 88)] = v6_1910;
-            m[(16, 89)] = v6_1917;
-            m[(16, 90)] = v6_1924;
-            m[(16, 91)] = v6_1938;
-            m[(16, 92)] = v6_441;
-            m[(16, 93)] = v6_1956;
-            m[(17, 87)] = v6_2312;
-            m[(17, 88)] = v6_1910;
-            m[(17, 89)] = v6_1917;
-            m[(17, 90)] = v6_1924;
-            m[(17, 91)] = v6_2313;
-            m[(17, 92)] = v6_441;
-            m[(17, 93)] = v6_1955;
+            m[(11, 51)] = v6_1518;
+            m[(12, 52)] = v6_634;
+            m[(12, 53)] = v6_1111;
+            m[(12, 54)] = v6_1112;
+            m[(12, 55)] = v6_1113;
+            m[(12, 56)] = v6_1114;
+            m[(12, 57)] = v6_2099;
+            m[(12, 58)] = v6_2100;
+            m[(12, 59)] = v6_1130;
+            m[(12, 60)] = v6_1136;
+            m[(12, 61)] = v6_1142;
+            m[(12, 62)] = v6_1147;
+            m[(12, 63)] = v6_2103;
+            m[(12, 64)] = v6_1155;
+            m[(12, 65)] = v6_2106;
+            m[(12, 66)] = v6_1165;
+            m[(12, 67)] = v6_1171;
+            m[(12, 68)] = v6_1177;
+            m[(12, 69)] = v6_1182;
+            m[(12, 70)] = v6_2112;
+            m[(12, 71)] = v6_1196;
+            m[(12, 72)] = v6_2116;
+            m[(13, 59)] = v6_2117;
+            m[(13, 60)] = v6_1558;
+            m[(13, 61)] = v6_1563;
+            m[(13, 62)] = v6_1567;
+            m[(13, 63)] = v6_1576;
+            m[(13, 64)] = v6_295;
+            m[(13, 65)] = v6_1588;
+            m[(13, 66)] = v6_2118;
+            m[(13, 67)] = v6_1597;
+            m[(13, 68)] = v6_1603;
+            m[(13, 69)] = v6_1609;
+            m[(13, 70)] = v6_2121;
+            m[(13, 71)] = v6_334;
+            m[(13, 72)] = v6_2124;
+            m[(14, 66)] = v6_2118;
+            m[(14, 67)] = v6_1597;
+            m[(14, 68)] = v6_1603;
+            m[(14, 69)] = v6_1609;
+            m[(14, 70)] = v6_1619;
+            m[(14, 71)] = v6_334;
+            m[(14, 72)] = v6_1631;
+            m[(15, 73)] = v6_716;
+            m[(15, 74)] = v6_1204;
+            m[(15, 75)] = v6_1205;
+            m[(15, 76)] = v6_1206;
+            m[(15, 77)] = v6_1207;
+            m[(15, 78)] = v6_2125;
+            m[(15, 79)] = v6_2126;
+            m[(15, 80)] = v6_1223;
+            m[(15, 81)] = v6_1229;
+            m[(15, 82)] = v6_1235;
+            m[(15, 83)] = v6_1240;
+            m[(15, 84)] = v6_2129;
+            m[(15, 85)] = v6_1248;
+            m[(15, 86)] = v6_2132;
+            m[(15, 87)] = v6_1258;
+            m[(15, 88)] = v6_1264;
+            m[(15, 89)] = v6_1270;
+            m[(15, 90)] = v6_1275;
+            m[(15, 91)] = v6_2138;
+            m[(15, 92)] = v6_1289;
+            m[(15, 93)] = v6_2142;
+            m[(16, 80)] = v6_2143;
+            m[(16, 81)] = v6_1669;
+            m[(16, 82)] = v6_1674;
+            m[(16, 83)] = v6_1681;
+            m[(16, 84)] = v6_1689;
+            m[(16, 85)] = v6_394;
+            m[(16, 86)] = v6_1700;
+            m[(16, 87)] = v6_2144;
+            m[(16, 88)] = v6_1712;
+            m[(16, 89)] = v6_1717;
+            m[(16, 90)] = v6_1722;
+            m[(16, 91)] = v6_2147;
+            m[(16, 92)] = v6_433;
+            m[(16, 93)] = v6_2150;
+            m[(17, 87)] = v6_2144;
+            m[(17, 88)] = v6_1712;
+            m[(17, 89)] = v6_1717;
+            m[(17, 90)] = v6_1722;
+            m[(17, 91)] = v6_1732;
+            m[(17, 92)] = v6_433;
+            m[(17, 93)] = v6_1745;
             m
         }
     }
@@ -23968,7 +24443,7 @@ impl Solo {
     /// symbols and the base's Euler terms, `dynamics::floating`), so that the adaptive law τ = Y_r·Π̂ − K_D s,
     /// dΠ̂/dt = −Γ Y_rᵀ s with s = v − v_r is stable. Y_r(q, v, v, v̇) = Y(q, v, v̇).
     ///
-    /// Operations: 2732 multiplications, 2064 additions, 12 trigonometric calls.
+    /// Operations: 2686 multiplications, 2044 additions, 12 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -23991,32 +24466,32 @@ impl Solo {
             q[17],
             q[18],
         ]);
-        let ([v8_s32, v8_s89, v8_s151, v8_s237], [v8_c32, v8_c89, v8_c151, v8_c237]) = Self::__sin_cos4_in(
+        let ([v8_s36, v8_s93, v8_s156, v8_s228], [v8_c36, v8_c93, v8_c156, v8_c228]) = Self::__sin_cos4_in(
             [q[7], q[8], q[9], q[10]],
             v8_within,
         );
         let (
-            [v8_s287,
-            v8_s349,
-            v8_s432,
-            v8_s488,
+            [v8_s278,
+            v8_s341,
+            v8_s410,
+            v8_s463,
             ],
-            [v8_c287,
-            v8_c349,
-            v8_c432,
-            v8_c488,
+            [v8_c278,
+            v8_c341,
+            v8_c410,
+            v8_c463,
             ],
         ) = Self::__sin_cos4_in([q[11], q[12], q[13], q[14]], v8_within);
         let (
-            [v8_s546,
-            v8_s632,
-            v8_s685,
-            v8_s744,
+            [v8_s526,
+            v8_s598,
+            v8_s648,
+            v8_s711,
             ],
-            [v8_c546,
-            v8_c632,
-            v8_c685,
-            v8_c744,
+            [v8_c526,
+            v8_c598,
+            v8_c648,
+            v8_c711,
             ],
         ) = Self::__sin_cos4_in([q[15], q[16], q[17], q[18]], v8_within);
         let v8_3 = qd[4] * qd_r[4];
@@ -24027,4597 +24502,5297 @@ impl Solo {
         let v8_12 = -v8_11;
         let v8_13 = qd[5] * qd_r[3];
         let v8_15 = qdd_r[4] + v8_13;
-        let v8_22 = Self::__fma(q[4], q[6], -(q[5]) * q[3]);
-        let v8_28 = Self::__fma(-(qd_r[2]), qd[4], qd[5] * qd_r[1]);
-        let v8_29 = qdd_r[0] - v8_28;
-        let v8_30 = Self::__fma((-19.62), v8_22, v8_29);
-        let v8_37 = Self::__fma(qd_r[5], v8_s32, qd_r[4] * v8_c32);
-        let v8_39 = qd[6] * v8_37;
-        let v8_43 = Self::__fma(qd[4], v8_c32, qd[5] * v8_s32);
-        let v8_46 = qd_r[6] * v8_43;
-        let v8_48 = v8_39 + v8_46;
-        let v8_49 = qd_r[3] + qd_r[6];
-        let v8_51 = v8_49 * v8_43;
-        let v8_54 = qd[3] + qd[6];
-        let v8_56 = v8_54 * v8_37;
-        let v8_58 = v8_51 + v8_56;
-        let v8_59 = v8_48 + v8_58;
-        let v8_60 = qd[3] * qd_r[4];
-        let v8_61 = Self::__fma(0.5, v8_60 - v8_10, qdd_r[5]);
-        let v8_63 = qd[3] * qd_r[5];
-        let v8_64 = Self::__fma(0.5, v8_13 - v8_63, qdd_r[4]);
-        let v8_66 = Self::__fma(-(v8_64), v8_s32, v8_61 * v8_c32);
-        let v8_67 = Self::__fma(0.5, v8_59, -v8_66);
-        let v8_70 = Self::__fma(v8_61, v8_s32, v8_64 * v8_c32);
-        let v8_73 = Self::__fma(-(qd[5]), v8_c32, qd[4] * v8_s32);
-        let v8_74 = -v8_49;
-        let v8_78 = Self::__fma(qd_r[4], v8_s32, -(qd_r[5]) * v8_c32);
-        let v8_79 = -v8_54;
-        let v8_81 = qd[6] * v8_78;
-        let v8_83 = qd_r[6] * v8_73;
-        let v8_85 = v8_81 + v8_83;
-        let v8_86 = Self::__fma(v8_79, v8_78, -v8_85);
-        let v8_87 = Self::__fma(v8_74, v8_73, v8_86);
-        let v8_88 = Self::__fma(0.5, v8_87, v8_70);
-        let v8_92 = qdd_r[7] + v8_70;
-        let v8_93 = -v8_92;
-        let v8_94 = v8_s89 * v8_93;
-        let v8_98 = Self::__fma(v8_s89, v8_73, v8_54 * v8_c89);
-        let v8_102 = Self::__fma(-(v8_c89), v8_78, v8_49 * v8_s89);
-        let v8_103 = -v8_102;
-        let v8_104 = v8_98 * v8_103;
-        let v8_108 = Self::__fma(v8_c89, v8_73, -(v8_54) * v8_s89);
-        let v8_112 = Self::__fma(v8_s89, v8_78, v8_49 * v8_c89);
-        let v8_114 = v8_108 * v8_112;
-        let v8_116 = v8_114 + v8_104;
-        let v8_117 = v8_85 - v8_116;
-        let v8_120 = v8_108 * v8_103;
-        let v8_122 = qd[7] + v8_43;
-        let v8_125 = qd_r[7] + v8_37;
-        let v8_126 = -v8_125;
-        let v8_129 = -v8_122;
-        let v8_131 = Self::__fma(
+        let v8_22 = 2.0 * q[3];
+        let v8_24 = 2.0 * q[4];
+        let v8_26 = Self::__fma(-(q[6]), v8_24, q[5] * v8_22);
+        let v8_32 = Self::__fma(-(qd_r[2]), qd[4], qd[5] * qd_r[1]);
+        let v8_33 = qdd_r[0] - v8_32;
+        let v8_34 = Self::__fma(9.81, v8_26, v8_33);
+        let v8_41 = Self::__fma(qd_r[5], v8_s36, qd_r[4] * v8_c36);
+        let v8_43 = qd[6] * v8_41;
+        let v8_47 = Self::__fma(qd[4], v8_c36, qd[5] * v8_s36);
+        let v8_50 = qd_r[6] * v8_47;
+        let v8_52 = v8_43 + v8_50;
+        let v8_53 = qd_r[3] + qd_r[6];
+        let v8_55 = v8_53 * v8_47;
+        let v8_58 = qd[3] + qd[6];
+        let v8_60 = v8_58 * v8_41;
+        let v8_62 = v8_55 + v8_60;
+        let v8_63 = v8_52 + v8_62;
+        let v8_64 = qd[3] * qd_r[4];
+        let v8_65 = Self::__fma(0.5, v8_64 - v8_10, qdd_r[5]);
+        let v8_67 = qd[3] * qd_r[5];
+        let v8_68 = Self::__fma(0.5, v8_13 - v8_67, qdd_r[4]);
+        let v8_70 = Self::__fma(-(v8_68), v8_s36, v8_65 * v8_c36);
+        let v8_71 = Self::__fma(0.5, v8_63, -v8_70);
+        let v8_74 = Self::__fma(v8_65, v8_s36, v8_68 * v8_c36);
+        let v8_77 = Self::__fma(-(qd[5]), v8_c36, qd[4] * v8_s36);
+        let v8_78 = -v8_53;
+        let v8_82 = Self::__fma(qd_r[4], v8_s36, -(qd_r[5]) * v8_c36);
+        let v8_83 = -v8_58;
+        let v8_85 = qd[6] * v8_82;
+        let v8_87 = qd_r[6] * v8_77;
+        let v8_89 = v8_85 + v8_87;
+        let v8_90 = Self::__fma(v8_83, v8_82, -v8_89);
+        let v8_91 = Self::__fma(v8_78, v8_77, v8_90);
+        let v8_92 = Self::__fma(0.5, v8_91, v8_74);
+        let v8_96 = qdd_r[7] + v8_74;
+        let v8_97 = -v8_96;
+        let v8_98 = v8_s93 * v8_97;
+        let v8_103 = Self::__fma(v8_s93, v8_77, v8_58 * v8_c93);
+        let v8_107 = Self::__fma(-(v8_c93), v8_82, v8_53 * v8_s93);
+        let v8_108 = -v8_107;
+        let v8_109 = v8_103 * v8_108;
+        let v8_113 = Self::__fma(v8_c93, v8_77, -(v8_58) * v8_s93);
+        let v8_117 = Self::__fma(v8_s93, v8_82, v8_53 * v8_c93);
+        let v8_119 = v8_113 * v8_117;
+        let v8_121 = v8_119 + v8_109;
+        let v8_122 = v8_89 - v8_121;
+        let v8_125 = v8_113 * v8_108;
+        let v8_127 = qd[7] + v8_47;
+        let v8_130 = qd_r[7] + v8_41;
+        let v8_131 = -v8_130;
+        let v8_134 = -v8_127;
+        let v8_136 = Self::__fma(
             (-2.0),
-            v8_120,
-            Self::__fma(v8_125, v8_129, v8_122 * v8_126),
+            v8_125,
+            Self::__fma(v8_130, v8_134, v8_127 * v8_131),
         );
-        let v8_133 = Self::__fma(v8_c89, v8_131, v8_s89 * v8_117);
-        let v8_134 = Self::__fma(0.5, v8_133, v8_94);
-        let v8_136 = v8_c89 * v8_92;
-        let v8_138 = -v8_112;
-        let v8_140 = -v8_98;
-        let v8_142 = Self::__fma(v8_103, v8_140, Self::__fma(v8_108, v8_138, -v8_85));
-        let v8_146 = v8_122 * v8_125;
-        let v8_147 = Self::__fma(
+        let v8_138 = Self::__fma(v8_c93, v8_136, v8_s93 * v8_122);
+        let v8_139 = Self::__fma(0.5, v8_138, v8_98);
+        let v8_141 = v8_c93 * v8_96;
+        let v8_143 = -v8_117;
+        let v8_145 = -v8_103;
+        let v8_147 = Self::__fma(v8_108, v8_145, Self::__fma(v8_113, v8_143, -v8_89));
+        let v8_151 = v8_127 * v8_130;
+        let v8_152 = Self::__fma(
             (-2.0),
-            v8_146,
-            Self::__fma(v8_112, v8_140, v8_98 * v8_138),
+            v8_151,
+            Self::__fma(v8_117, v8_145, v8_103 * v8_143),
         );
-        let v8_149 = Self::__fma(v8_s89, v8_147, v8_c89 * v8_142);
-        let v8_150 = Self::__fma(0.5, v8_149, v8_136);
-        let v8_156 = Self::__fma(v8_c151, v8_108, -(v8_s151) * v8_98);
-        let v8_159 = Self::__fma(v8_s151, v8_103, v8_c151 * v8_112);
-        let v8_161 = v8_156 * v8_159;
-        let v8_165 = Self::__fma(v8_c151, v8_98, v8_s151 * v8_108);
-        let v8_169 = Self::__fma(v8_c151, v8_103, -(v8_s151) * v8_112);
-        let v8_170 = v8_165 * v8_169;
-        let v8_172 = v8_161 + v8_170;
-        let v8_173 = v8_85 - v8_172;
-        let v8_177 = qd[8] + v8_122;
-        let v8_178 = -v8_177;
-        let v8_180 = qd_r[8] + v8_125;
-        let v8_183 = -v8_180;
-        let v8_186 = v8_156 * v8_169;
-        let v8_187 = Self::__fma(
+        let v8_154 = Self::__fma(v8_s93, v8_152, v8_c93 * v8_147);
+        let v8_155 = Self::__fma(0.5, v8_154, v8_141);
+        let v8_161 = Self::__fma(v8_c93, v8_s156, v8_s93 * v8_c156);
+        let v8_162 = -v8_161;
+        let v8_164 = qdd_r[8] + v8_96;
+        let v8_165 = -v8_164;
+        let v8_166 = v8_162 * v8_165;
+        let v8_169 = qd[8] + v8_127;
+        let v8_170 = -v8_169;
+        let v8_172 = qd_r[8] + v8_130;
+        let v8_175 = -v8_172;
+        let v8_180 = Self::__fma(v8_c156, v8_113, -(v8_s156) * v8_103);
+        let v8_183 = Self::__fma(v8_c156, v8_108, -(v8_s156) * v8_117);
+        let v8_184 = v8_180 * v8_183;
+        let v8_185 = Self::__fma(
             (-2.0),
-            v8_186,
-            Self::__fma(v8_177, v8_183, v8_180 * v8_178),
+            v8_184,
+            Self::__fma(v8_169, v8_175, v8_172 * v8_170),
         );
-        let v8_189 = Self::__fma(-(v8_s151), v8_187, v8_c151 * v8_173);
-        let v8_190 = -v8_189;
-        let v8_194 = Self::__fma(v8_c151, v8_187, v8_s151 * v8_173);
-        let v8_197 = Self::__fma(v8_s89, v8_190, -(v8_c89) * v8_194);
-        let v8_199 = qdd_r[8] + v8_92;
-        let v8_200 = -v8_199;
-        let v8_201 = v8_c151 * v8_200;
-        let v8_203 = v8_s151 * v8_200;
-        let v8_205 = Self::__fma(v8_c89, v8_203, v8_s89 * v8_201);
-        let v8_206 = Self::__fma((-0.5), v8_197, v8_205);
-        let v8_208 = v8_s151 * v8_199;
-        let v8_210 = v8_c151 * v8_199;
-        let v8_212 = Self::__fma(-(v8_c89), v8_210, v8_s89 * v8_208);
-        let v8_213 = -v8_159;
-        let v8_215 = -v8_165;
-        let v8_217 = Self::__fma(v8_169, v8_215, Self::__fma(v8_156, v8_213, -v8_85));
-        let v8_219 = v8_177 * v8_180;
-        let v8_222 = Self::__fma(
-            v8_165,
-            v8_213,
-            Self::__fma(v8_159, v8_215, (-2.0) * v8_219),
+        let v8_188 = Self::__fma(-(v8_c93), v8_c156, v8_s93 * v8_s156);
+        let v8_189 = -v8_188;
+        let v8_193 = Self::__fma(v8_s156, v8_108, v8_c156 * v8_117);
+        let v8_195 = v8_180 * v8_193;
+        let v8_199 = Self::__fma(v8_c156, v8_103, v8_s156 * v8_113);
+        let v8_201 = v8_199 * v8_183;
+        let v8_203 = v8_195 + v8_201;
+        let v8_204 = v8_89 - v8_203;
+        let v8_207 = Self::__fma(-(v8_162), v8_204, v8_189 * v8_185);
+        let v8_208 = Self::__fma(0.5, v8_207, -v8_166);
+        let v8_210 = v8_189 * v8_164;
+        let v8_212 = v8_169 * v8_172;
+        let v8_213 = -v8_199;
+        let v8_215 = -v8_193;
+        let v8_217 = Self::__fma(
+            v8_199,
+            v8_215,
+            Self::__fma(v8_193, v8_213, (-2.0) * v8_212),
         );
-        let v8_224 = Self::__fma(v8_s151, v8_222, v8_c151 * v8_217);
-        let v8_229 = Self::__fma(-(v8_c151), v8_222, v8_s151 * v8_217);
-        let v8_232 = Self::__fma(-(v8_s89), v8_229, v8_c89 * v8_224);
-        let v8_233 = Self::__fma(0.5, v8_232, -v8_212);
-        let v8_235 = qd[3] + qd[9];
-        let v8_242 = Self::__fma(qd_r[5], v8_s237, qd_r[4] * v8_c237);
-        let v8_244 = v8_235 * v8_242;
-        let v8_248 = Self::__fma(qd[4], v8_c237, qd[5] * v8_s237);
-        let v8_251 = qd_r[3] + qd_r[9];
-        let v8_253 = v8_251 * v8_248;
-        let v8_255 = v8_244 + v8_253;
-        let v8_256 = qd_r[9] * v8_248;
-        let v8_258 = qd[9] * v8_242;
-        let v8_260 = v8_256 + v8_258;
-        let v8_261 = v8_255 + v8_260;
-        let v8_264 = Self::__fma(-(v8_61), v8_c237, v8_64 * v8_s237);
-        let v8_265 = Self::__fma(0.5, v8_261, v8_264);
-        let v8_268 = Self::__fma(v8_61, v8_s237, v8_64 * v8_c237);
-        let v8_269 = -v8_235;
-        let v8_272 = Self::__fma(qd_r[4], v8_s237, -(qd_r[5]) * v8_c237);
-        let v8_276 = Self::__fma(-(qd[5]), v8_c237, qd[4] * v8_s237);
-        let v8_277 = -v8_251;
-        let v8_279 = qd[9] * v8_272;
-        let v8_281 = qd_r[9] * v8_276;
-        let v8_283 = v8_279 + v8_281;
-        let v8_284 = Self::__fma(v8_277, v8_276, -v8_283);
-        let v8_285 = Self::__fma(v8_269, v8_272, v8_284);
-        let v8_286 = Self::__fma(0.5, v8_285, v8_268);
-        let v8_290 = qdd_r[10] + v8_268;
-        let v8_291 = -v8_290;
-        let v8_292 = v8_s287 * v8_291;
-        let v8_296 = Self::__fma(-(v8_c287), v8_276, v8_235 * v8_s287);
-        let v8_297 = -v8_296;
-        let v8_300 = Self::__fma(v8_s287, v8_272, v8_251 * v8_c287);
-        let v8_302 = v8_300 * v8_297;
-        let v8_306 = Self::__fma(v8_s287, v8_276, v8_235 * v8_c287);
-        let v8_310 = Self::__fma(-(v8_c287), v8_272, v8_251 * v8_s287);
-        let v8_311 = -v8_310;
-        let v8_312 = v8_306 * v8_311;
-        let v8_314 = v8_302 + v8_312;
-        let v8_315 = v8_283 - v8_314;
-        let v8_318 = v8_297 * v8_311;
-        let v8_320 = qd[10] + v8_248;
-        let v8_323 = qd_r[10] + v8_242;
-        let v8_324 = -v8_323;
-        let v8_327 = -v8_320;
-        let v8_329 = Self::__fma(
+        let v8_221 = Self::__fma(v8_183, v8_213, Self::__fma(v8_180, v8_215, -v8_89));
+        let v8_223 = Self::__fma(-(v8_189), v8_221, v8_162 * v8_217);
+        let v8_224 = Self::__fma((-0.5), v8_223, v8_210);
+        let v8_226 = qd[3] + qd[9];
+        let v8_233 = Self::__fma(qd_r[5], v8_s228, qd_r[4] * v8_c228);
+        let v8_235 = v8_226 * v8_233;
+        let v8_239 = Self::__fma(qd[4], v8_c228, qd[5] * v8_s228);
+        let v8_242 = qd_r[3] + qd_r[9];
+        let v8_244 = v8_242 * v8_239;
+        let v8_246 = v8_235 + v8_244;
+        let v8_247 = qd_r[9] * v8_239;
+        let v8_249 = qd[9] * v8_233;
+        let v8_251 = v8_247 + v8_249;
+        let v8_252 = v8_246 + v8_251;
+        let v8_255 = Self::__fma(-(v8_65), v8_c228, v8_68 * v8_s228);
+        let v8_256 = Self::__fma(0.5, v8_252, v8_255);
+        let v8_259 = Self::__fma(v8_65, v8_s228, v8_68 * v8_c228);
+        let v8_260 = -v8_226;
+        let v8_263 = Self::__fma(qd_r[4], v8_s228, -(qd_r[5]) * v8_c228);
+        let v8_267 = Self::__fma(-(qd[5]), v8_c228, qd[4] * v8_s228);
+        let v8_268 = -v8_242;
+        let v8_270 = qd[9] * v8_263;
+        let v8_272 = qd_r[9] * v8_267;
+        let v8_274 = v8_270 + v8_272;
+        let v8_275 = Self::__fma(v8_268, v8_267, -v8_274);
+        let v8_276 = Self::__fma(v8_260, v8_263, v8_275);
+        let v8_277 = Self::__fma(0.5, v8_276, v8_259);
+        let v8_281 = qdd_r[10] + v8_259;
+        let v8_282 = -v8_281;
+        let v8_283 = v8_s278 * v8_282;
+        let v8_288 = Self::__fma(-(v8_c278), v8_267, v8_226 * v8_s278);
+        let v8_289 = -v8_288;
+        let v8_292 = Self::__fma(v8_s278, v8_263, v8_242 * v8_c278);
+        let v8_294 = v8_292 * v8_289;
+        let v8_298 = Self::__fma(v8_s278, v8_267, v8_226 * v8_c278);
+        let v8_302 = Self::__fma(-(v8_c278), v8_263, v8_242 * v8_s278);
+        let v8_303 = -v8_302;
+        let v8_304 = v8_298 * v8_303;
+        let v8_306 = v8_294 + v8_304;
+        let v8_307 = v8_274 - v8_306;
+        let v8_310 = v8_289 * v8_303;
+        let v8_312 = qd[10] + v8_239;
+        let v8_315 = qd_r[10] + v8_233;
+        let v8_316 = -v8_315;
+        let v8_319 = -v8_312;
+        let v8_321 = Self::__fma(
             (-2.0),
-            v8_318,
-            Self::__fma(v8_323, v8_327, v8_320 * v8_324),
+            v8_310,
+            Self::__fma(v8_315, v8_319, v8_312 * v8_316),
         );
-        let v8_331 = Self::__fma(v8_c287, v8_329, v8_s287 * v8_315);
-        let v8_332 = Self::__fma(0.5, v8_331, v8_292);
-        let v8_334 = v8_c287 * v8_290;
-        let v8_336 = -v8_306;
-        let v8_338 = -v8_300;
-        let v8_340 = v8_320 * v8_323;
-        let v8_341 = Self::__fma(
+        let v8_323 = Self::__fma(v8_c278, v8_321, v8_s278 * v8_307);
+        let v8_324 = Self::__fma(0.5, v8_323, v8_283);
+        let v8_326 = v8_c278 * v8_281;
+        let v8_328 = -v8_298;
+        let v8_330 = -v8_292;
+        let v8_332 = v8_312 * v8_315;
+        let v8_333 = Self::__fma(
             (-2.0),
-            v8_340,
-            Self::__fma(v8_306, v8_338, v8_300 * v8_336),
+            v8_332,
+            Self::__fma(v8_298, v8_330, v8_292 * v8_328),
         );
-        let v8_345 = Self::__fma(v8_297, v8_338, Self::__fma(v8_336, v8_311, -v8_283));
-        let v8_347 = Self::__fma(v8_s287, v8_341, v8_c287 * v8_345);
-        let v8_348 = Self::__fma(0.5, v8_347, v8_334);
-        let v8_352 = qd_r[11] + v8_323;
-        let v8_355 = qd[11] + v8_320;
-        let v8_356 = -v8_355;
-        let v8_361 = Self::__fma(v8_c349, v8_311, -(v8_s349) * v8_300);
-        let v8_364 = Self::__fma(v8_c349, v8_297, -(v8_s349) * v8_306);
-        let v8_365 = v8_361 * v8_364;
-        let v8_366 = -v8_352;
-        let v8_369 = Self::__fma(
+        let v8_337 = Self::__fma(v8_289, v8_330, Self::__fma(v8_328, v8_303, -v8_274));
+        let v8_339 = Self::__fma(v8_s278, v8_333, v8_c278 * v8_337);
+        let v8_340 = Self::__fma(0.5, v8_339, v8_326);
+        let v8_346 = Self::__fma(v8_s278, v8_c341, v8_c278 * v8_s341);
+        let v8_347 = -v8_346;
+        let v8_349 = qdd_r[11] + v8_281;
+        let v8_350 = -v8_349;
+        let v8_351 = v8_347 * v8_350;
+        let v8_355 = Self::__fma(v8_s341, v8_289, v8_c341 * v8_298);
+        let v8_359 = Self::__fma(v8_c341, v8_303, -(v8_s341) * v8_292);
+        let v8_360 = v8_355 * v8_359;
+        let v8_364 = Self::__fma(v8_c341, v8_289, -(v8_s341) * v8_298);
+        let v8_367 = Self::__fma(v8_s341, v8_303, v8_c341 * v8_292);
+        let v8_369 = v8_364 * v8_367;
+        let v8_371 = v8_360 + v8_369;
+        let v8_372 = v8_274 - v8_371;
+        let v8_377 = Self::__fma(-(v8_c341), v8_c278, v8_s278 * v8_s341);
+        let v8_378 = -v8_377;
+        let v8_380 = qd_r[11] + v8_315;
+        let v8_383 = qd[11] + v8_312;
+        let v8_384 = -v8_383;
+        let v8_386 = v8_359 * v8_364;
+        let v8_387 = -v8_380;
+        let v8_390 = Self::__fma(
             (-2.0),
-            v8_365,
-            Self::__fma(v8_355, v8_366, v8_352 * v8_356),
+            v8_386,
+            Self::__fma(v8_383, v8_387, v8_380 * v8_384),
         );
-        let v8_373 = Self::__fma(v8_s349, v8_297, v8_c349 * v8_306);
-        let v8_375 = v8_373 * v8_361;
-        let v8_379 = Self::__fma(v8_s349, v8_311, v8_c349 * v8_300);
-        let v8_381 = v8_364 * v8_379;
-        let v8_383 = v8_375 + v8_381;
-        let v8_384 = v8_283 - v8_383;
-        let v8_387 = Self::__fma(v8_s349, v8_384, v8_c349 * v8_369);
-        let v8_392 = Self::__fma(-(v8_c349), v8_384, v8_s349 * v8_369);
-        let v8_395 = Self::__fma(-(v8_s287), v8_392, v8_c287 * v8_387);
-        let v8_397 = qdd_r[11] + v8_290;
-        let v8_398 = -v8_397;
-        let v8_399 = v8_s349 * v8_398;
-        let v8_401 = v8_c349 * v8_398;
-        let v8_403 = Self::__fma(v8_s287, v8_401, v8_c287 * v8_399);
-        let v8_404 = Self::__fma(0.5, v8_395, v8_403);
-        let v8_406 = v8_s349 * v8_397;
-        let v8_408 = v8_c349 * v8_397;
-        let v8_410 = Self::__fma(-(v8_c287), v8_408, v8_s287 * v8_406);
-        let v8_411 = -v8_379;
-        let v8_413 = -v8_373;
-        let v8_415 = Self::__fma(v8_361, v8_413, Self::__fma(v8_364, v8_411, -v8_283));
-        let v8_417 = v8_352 * v8_355;
-        let v8_420 = Self::__fma(
-            v8_379,
-            v8_413,
-            Self::__fma(v8_373, v8_411, (-2.0) * v8_417),
+        let v8_392 = Self::__fma(-(v8_378), v8_390, v8_347 * v8_372);
+        let v8_393 = Self::__fma((-0.5), v8_392, -v8_351);
+        let v8_395 = v8_378 * v8_349;
+        let v8_397 = v8_380 * v8_383;
+        let v8_398 = -v8_367;
+        let v8_400 = -v8_355;
+        let v8_402 = Self::__fma(
+            v8_367,
+            v8_400,
+            Self::__fma(v8_355, v8_398, (-2.0) * v8_397),
         );
-        let v8_422 = Self::__fma(-(v8_c349), v8_420, v8_s349 * v8_415);
-        let v8_427 = Self::__fma(v8_c349, v8_415, v8_s349 * v8_420);
-        let v8_430 = Self::__fma(-(v8_c287), v8_427, v8_s287 * v8_422);
-        let v8_431 = Self::__fma((-0.5), v8_430, -v8_410);
-        let v8_437 = Self::__fma(qd[5], v8_s432, qd[4] * v8_c432);
-        let v8_440 = qd_r[12] * v8_437;
-        let v8_445 = Self::__fma(qd_r[5], v8_s432, qd_r[4] * v8_c432);
-        let v8_447 = qd[12] * v8_445;
-        let v8_449 = v8_440 + v8_447;
-        let v8_450 = qd_r[3] + qd_r[12];
-        let v8_452 = v8_450 * v8_437;
-        let v8_454 = qd[12] + qd[3];
-        let v8_456 = v8_454 * v8_445;
-        let v8_458 = v8_452 + v8_456;
-        let v8_459 = v8_449 + v8_458;
-        let v8_462 = Self::__fma(-(v8_61), v8_c432, v8_64 * v8_s432);
-        let v8_463 = Self::__fma(0.5, v8_459, v8_462);
-        let v8_466 = Self::__fma(v8_61, v8_s432, v8_64 * v8_c432);
-        let v8_467 = -v8_450;
-        let v8_470 = Self::__fma(qd[4], v8_s432, -(qd[5]) * v8_c432);
-        let v8_474 = Self::__fma(-(qd_r[5]), v8_c432, qd_r[4] * v8_s432);
-        let v8_475 = -v8_454;
-        let v8_477 = qd_r[12] * v8_470;
-        let v8_479 = qd[12] * v8_474;
-        let v8_481 = v8_477 + v8_479;
-        let v8_482 = Self::__fma(v8_475, v8_474, -v8_481);
-        let v8_483 = Self::__fma(v8_467, v8_470, v8_482);
-        let v8_484 = Self::__fma(0.5, v8_483, v8_466);
-        let v8_486 = qdd_r[13] + v8_466;
-        let v8_487 = -v8_486;
-        let v8_490 = v8_s488 * v8_487;
-        let v8_493 = qd_r[13] + v8_445;
-        let v8_494 = -v8_493;
-        let v8_496 = qd[13] + v8_437;
-        let v8_500 = -v8_496;
-        let v8_504 = Self::__fma(v8_c488, v8_470, -(v8_454) * v8_s488);
-        let v8_508 = Self::__fma(-(v8_c488), v8_474, v8_450 * v8_s488);
-        let v8_509 = -v8_508;
-        let v8_510 = v8_504 * v8_509;
-        let v8_511 = Self::__fma(
+        let v8_406 = Self::__fma(v8_359, v8_400, Self::__fma(v8_364, v8_398, -v8_274));
+        let v8_408 = Self::__fma(-(v8_378), v8_406, v8_347 * v8_402);
+        let v8_409 = Self::__fma((-0.5), v8_408, v8_395);
+        let v8_415 = Self::__fma(qd[5], v8_s410, qd[4] * v8_c410);
+        let v8_418 = qd_r[12] * v8_415;
+        let v8_423 = Self::__fma(qd_r[5], v8_s410, qd_r[4] * v8_c410);
+        let v8_425 = qd[12] * v8_423;
+        let v8_427 = v8_418 + v8_425;
+        let v8_428 = qd_r[3] + qd_r[12];
+        let v8_430 = v8_428 * v8_415;
+        let v8_432 = qd[12] + qd[3];
+        let v8_434 = v8_432 * v8_423;
+        let v8_436 = v8_430 + v8_434;
+        let v8_437 = v8_427 + v8_436;
+        let v8_440 = Self::__fma(-(v8_65), v8_c410, v8_68 * v8_s410);
+        let v8_441 = Self::__fma(0.5, v8_437, v8_440);
+        let v8_444 = Self::__fma(v8_65, v8_s410, v8_68 * v8_c410);
+        let v8_445 = -v8_428;
+        let v8_448 = Self::__fma(qd[4], v8_s410, -(qd[5]) * v8_c410);
+        let v8_452 = Self::__fma(-(qd_r[5]), v8_c410, qd_r[4] * v8_s410);
+        let v8_453 = -v8_432;
+        let v8_455 = qd_r[12] * v8_448;
+        let v8_457 = qd[12] * v8_452;
+        let v8_459 = v8_455 + v8_457;
+        let v8_460 = Self::__fma(v8_453, v8_452, -v8_459);
+        let v8_461 = Self::__fma(v8_445, v8_448, v8_460);
+        let v8_462 = Self::__fma(0.5, v8_461, v8_444);
+        let v8_466 = qdd_r[13] + v8_444;
+        let v8_467 = -v8_466;
+        let v8_468 = v8_s463 * v8_467;
+        let v8_472 = qd_r[13] + v8_423;
+        let v8_473 = -v8_472;
+        let v8_475 = qd[13] + v8_415;
+        let v8_479 = -v8_475;
+        let v8_483 = Self::__fma(v8_c463, v8_448, -(v8_432) * v8_s463);
+        let v8_487 = Self::__fma(-(v8_c463), v8_452, v8_428 * v8_s463);
+        let v8_488 = -v8_487;
+        let v8_489 = v8_483 * v8_488;
+        let v8_490 = Self::__fma(
             (-2.0),
-            v8_510,
-            Self::__fma(v8_493, v8_500, v8_496 * v8_494),
+            v8_489,
+            Self::__fma(v8_472, v8_479, v8_475 * v8_473),
         );
-        let v8_515 = Self::__fma(v8_s488, v8_474, v8_450 * v8_c488);
-        let v8_517 = v8_504 * v8_515;
-        let v8_521 = Self::__fma(v8_s488, v8_470, v8_454 * v8_c488);
-        let v8_523 = v8_521 * v8_509;
-        let v8_525 = v8_517 + v8_523;
-        let v8_526 = v8_481 - v8_525;
-        let v8_529 = Self::__fma(v8_c488, v8_511, v8_s488 * v8_526);
-        let v8_530 = Self::__fma(0.5, v8_529, v8_490);
-        let v8_532 = v8_c488 * v8_486;
-        let v8_533 = v8_493 * v8_496;
-        let v8_534 = -v8_515;
-        let v8_536 = -v8_521;
-        let v8_538 = Self::__fma(
-            v8_515,
-            v8_536,
-            Self::__fma(v8_521, v8_534, (-2.0) * v8_533),
+        let v8_494 = Self::__fma(v8_s463, v8_452, v8_428 * v8_c463);
+        let v8_496 = v8_483 * v8_494;
+        let v8_500 = Self::__fma(v8_s463, v8_448, v8_432 * v8_c463);
+        let v8_502 = v8_500 * v8_488;
+        let v8_504 = v8_496 + v8_502;
+        let v8_505 = v8_459 - v8_504;
+        let v8_508 = Self::__fma(v8_c463, v8_490, v8_s463 * v8_505);
+        let v8_509 = Self::__fma(0.5, v8_508, v8_468);
+        let v8_511 = v8_c463 * v8_466;
+        let v8_513 = v8_472 * v8_475;
+        let v8_514 = -v8_494;
+        let v8_516 = -v8_500;
+        let v8_518 = Self::__fma(
+            v8_494,
+            v8_516,
+            Self::__fma(v8_500, v8_514, (-2.0) * v8_513),
         );
-        let v8_542 = Self::__fma(v8_504, v8_534, Self::__fma(v8_509, v8_536, -v8_481));
-        let v8_544 = Self::__fma(v8_s488, v8_538, v8_c488 * v8_542);
-        let v8_545 = Self::__fma(0.5, v8_544, v8_532);
-        let v8_551 = Self::__fma(v8_c546, v8_521, v8_s546 * v8_504);
-        let v8_555 = Self::__fma(v8_c546, v8_509, -(v8_s546) * v8_515);
-        let v8_556 = v8_551 * v8_555;
-        let v8_560 = Self::__fma(-(v8_s546), v8_521, v8_c546 * v8_504);
-        let v8_563 = Self::__fma(v8_s546, v8_509, v8_c546 * v8_515);
-        let v8_565 = v8_560 * v8_563;
-        let v8_567 = v8_556 + v8_565;
-        let v8_568 = v8_481 - v8_567;
-        let v8_572 = qd[14] + v8_496;
-        let v8_573 = -v8_572;
-        let v8_575 = qd_r[14] + v8_493;
-        let v8_578 = v8_555 * v8_560;
-        let v8_579 = -v8_575;
-        let v8_582 = Self::__fma(
+        let v8_522 = Self::__fma(v8_483, v8_514, Self::__fma(v8_488, v8_516, -v8_459));
+        let v8_524 = Self::__fma(v8_s463, v8_518, v8_c463 * v8_522);
+        let v8_525 = Self::__fma(0.5, v8_524, v8_511);
+        let v8_531 = Self::__fma(v8_c463, v8_s526, v8_c526 * v8_s463);
+        let v8_532 = -v8_531;
+        let v8_534 = qdd_r[14] + v8_466;
+        let v8_535 = -v8_534;
+        let v8_536 = v8_532 * v8_535;
+        let v8_540 = Self::__fma(v8_c526, v8_500, v8_s526 * v8_483);
+        let v8_544 = Self::__fma(v8_c526, v8_488, -(v8_s526) * v8_494);
+        let v8_545 = v8_540 * v8_544;
+        let v8_549 = Self::__fma(-(v8_s526), v8_500, v8_c526 * v8_483);
+        let v8_552 = Self::__fma(v8_s526, v8_488, v8_c526 * v8_494);
+        let v8_554 = v8_549 * v8_552;
+        let v8_556 = v8_545 + v8_554;
+        let v8_557 = v8_459 - v8_556;
+        let v8_562 = Self::__fma(-(v8_c463), v8_c526, v8_s463 * v8_s526);
+        let v8_563 = -v8_562;
+        let v8_565 = qd[14] + v8_475;
+        let v8_566 = -v8_565;
+        let v8_568 = qd_r[14] + v8_472;
+        let v8_571 = v8_544 * v8_549;
+        let v8_572 = -v8_568;
+        let v8_575 = Self::__fma(
             (-2.0),
-            v8_578,
-            Self::__fma(v8_572, v8_579, v8_575 * v8_573),
+            v8_571,
+            Self::__fma(v8_565, v8_572, v8_568 * v8_566),
         );
-        let v8_584 = Self::__fma(v8_c546, v8_582, v8_s546 * v8_568);
-        let v8_589 = Self::__fma(-(v8_s546), v8_582, v8_c546 * v8_568);
-        let v8_590 = -v8_589;
-        let v8_592 = Self::__fma(-(v8_s488), v8_590, v8_c488 * v8_584);
-        let v8_594 = qdd_r[14] + v8_486;
-        let v8_595 = -v8_594;
-        let v8_596 = v8_s546 * v8_595;
-        let v8_598 = v8_c546 * v8_595;
-        let v8_600 = Self::__fma(v8_s488, v8_598, v8_c488 * v8_596);
-        let v8_601 = Self::__fma(0.5, v8_592, v8_600);
-        let v8_603 = v8_s546 * v8_594;
-        let v8_605 = v8_c546 * v8_594;
-        let v8_607 = Self::__fma(-(v8_c488), v8_605, v8_s488 * v8_603);
-        let v8_608 = -v8_551;
-        let v8_610 = -v8_563;
-        let v8_612 = Self::__fma(v8_560, v8_610, Self::__fma(v8_555, v8_608, -v8_481));
-        let v8_615 = v8_575 * v8_572;
-        let v8_617 = Self::__fma(
-            v8_563,
-            v8_608,
-            Self::__fma(v8_551, v8_610, (-2.0) * v8_615),
+        let v8_577 = Self::__fma(-(v8_563), v8_575, v8_532 * v8_557);
+        let v8_578 = Self::__fma((-0.5), v8_577, -v8_536);
+        let v8_580 = v8_563 * v8_534;
+        let v8_582 = -v8_552;
+        let v8_584 = v8_568 * v8_565;
+        let v8_585 = -v8_540;
+        let v8_587 = Self::__fma(
+            v8_552,
+            v8_585,
+            Self::__fma(v8_540, v8_582, (-2.0) * v8_584),
         );
-        let v8_619 = Self::__fma(-(v8_c546), v8_617, v8_s546 * v8_612);
-        let v8_624 = Self::__fma(v8_s546, v8_617, v8_c546 * v8_612);
-        let v8_627 = Self::__fma(-(v8_c488), v8_624, v8_s488 * v8_619);
-        let v8_628 = Self::__fma((-0.5), v8_627, -v8_607);
-        let v8_630 = qd[3] + qd[15];
-        let v8_637 = Self::__fma(qd_r[4], v8_c632, qd_r[5] * v8_s632);
-        let v8_639 = v8_630 * v8_637;
-        let v8_643 = Self::__fma(qd[4], v8_c632, qd[5] * v8_s632);
-        let v8_646 = qd_r[3] + qd_r[15];
-        let v8_648 = v8_646 * v8_643;
-        let v8_650 = v8_639 + v8_648;
-        let v8_651 = qd[15] * v8_637;
-        let v8_653 = qd_r[15] * v8_643;
-        let v8_655 = v8_651 + v8_653;
-        let v8_656 = v8_650 + v8_655;
-        let v8_659 = Self::__fma(-(v8_61), v8_c632, v8_64 * v8_s632);
-        let v8_660 = Self::__fma(0.5, v8_656, v8_659);
-        let v8_663 = Self::__fma(v8_64, v8_c632, v8_61 * v8_s632);
-        let v8_666 = Self::__fma(qd[4], v8_s632, -(qd[5]) * v8_c632);
-        let v8_667 = -v8_646;
-        let v8_671 = Self::__fma(qd_r[4], v8_s632, -(qd_r[5]) * v8_c632);
-        let v8_672 = -v8_630;
-        let v8_674 = qd[15] * v8_671;
-        let v8_676 = qd_r[15] * v8_666;
-        let v8_678 = v8_674 + v8_676;
-        let v8_679 = Self::__fma(v8_672, v8_671, -v8_678);
-        let v8_680 = Self::__fma(v8_667, v8_666, v8_679);
-        let v8_681 = Self::__fma(0.5, v8_680, v8_663);
-        let v8_683 = qdd_r[16] + v8_663;
-        let v8_684 = -v8_683;
-        let v8_687 = v8_s685 * v8_684;
-        let v8_691 = Self::__fma(v8_s685, v8_666, v8_630 * v8_c685);
-        let v8_695 = Self::__fma(-(v8_c685), v8_671, v8_646 * v8_s685);
-        let v8_696 = -v8_695;
-        let v8_697 = v8_691 * v8_696;
-        let v8_701 = Self::__fma(v8_c685, v8_666, -(v8_630) * v8_s685);
-        let v8_705 = Self::__fma(v8_s685, v8_671, v8_646 * v8_c685);
-        let v8_707 = v8_701 * v8_705;
-        let v8_709 = v8_707 + v8_697;
-        let v8_710 = v8_678 - v8_709;
-        let v8_714 = qd_r[16] + v8_637;
-        let v8_717 = qd[16] + v8_643;
-        let v8_718 = -v8_717;
-        let v8_720 = v8_701 * v8_696;
-        let v8_721 = -v8_714;
-        let v8_724 = Self::__fma(
+        let v8_591 = Self::__fma(v8_549, v8_582, Self::__fma(v8_544, v8_585, -v8_459));
+        let v8_593 = Self::__fma(-(v8_563), v8_591, v8_532 * v8_587);
+        let v8_594 = Self::__fma((-0.5), v8_593, v8_580);
+        let v8_596 = qd[3] + qd[15];
+        let v8_603 = Self::__fma(qd_r[4], v8_c598, qd_r[5] * v8_s598);
+        let v8_605 = v8_596 * v8_603;
+        let v8_609 = Self::__fma(qd[4], v8_c598, qd[5] * v8_s598);
+        let v8_612 = qd_r[3] + qd_r[15];
+        let v8_614 = v8_612 * v8_609;
+        let v8_616 = v8_605 + v8_614;
+        let v8_617 = qd[15] * v8_603;
+        let v8_619 = qd_r[15] * v8_609;
+        let v8_621 = v8_617 + v8_619;
+        let v8_622 = v8_616 + v8_621;
+        let v8_625 = Self::__fma(-(v8_65), v8_c598, v8_68 * v8_s598);
+        let v8_626 = Self::__fma(0.5, v8_622, v8_625);
+        let v8_629 = Self::__fma(v8_68, v8_c598, v8_65 * v8_s598);
+        let v8_632 = Self::__fma(qd[4], v8_s598, -(qd[5]) * v8_c598);
+        let v8_633 = -v8_612;
+        let v8_637 = Self::__fma(qd_r[4], v8_s598, -(qd_r[5]) * v8_c598);
+        let v8_638 = -v8_596;
+        let v8_640 = qd[15] * v8_637;
+        let v8_642 = qd_r[15] * v8_632;
+        let v8_644 = v8_640 + v8_642;
+        let v8_645 = Self::__fma(v8_638, v8_637, -v8_644);
+        let v8_646 = Self::__fma(v8_633, v8_632, v8_645);
+        let v8_647 = Self::__fma(0.5, v8_646, v8_629);
+        let v8_651 = qdd_r[16] + v8_629;
+        let v8_652 = -v8_651;
+        let v8_653 = v8_s648 * v8_652;
+        let v8_658 = Self::__fma(v8_s648, v8_632, v8_596 * v8_c648);
+        let v8_662 = Self::__fma(-(v8_c648), v8_637, v8_612 * v8_s648);
+        let v8_663 = -v8_662;
+        let v8_664 = v8_658 * v8_663;
+        let v8_668 = Self::__fma(v8_c648, v8_632, -(v8_596) * v8_s648);
+        let v8_672 = Self::__fma(v8_s648, v8_637, v8_612 * v8_c648);
+        let v8_674 = v8_668 * v8_672;
+        let v8_676 = v8_674 + v8_664;
+        let v8_677 = v8_644 - v8_676;
+        let v8_681 = qd_r[16] + v8_603;
+        let v8_684 = qd[16] + v8_609;
+        let v8_685 = -v8_684;
+        let v8_687 = v8_668 * v8_663;
+        let v8_688 = -v8_681;
+        let v8_691 = Self::__fma(
             (-2.0),
-            v8_720,
-            Self::__fma(v8_717, v8_721, v8_714 * v8_718),
+            v8_687,
+            Self::__fma(v8_684, v8_688, v8_681 * v8_685),
         );
-        let v8_726 = Self::__fma(v8_c685, v8_724, v8_s685 * v8_710);
-        let v8_727 = Self::__fma(0.5, v8_726, v8_687);
-        let v8_729 = v8_c685 * v8_683;
-        let v8_731 = -v8_691;
-        let v8_733 = -v8_705;
-        let v8_735 = Self::__fma(v8_701, v8_733, Self::__fma(v8_696, v8_731, -v8_678));
-        let v8_737 = v8_717 * v8_714;
-        let v8_740 = Self::__fma(
-            v8_705,
-            v8_731,
-            Self::__fma(v8_691, v8_733, (-2.0) * v8_737),
+        let v8_693 = Self::__fma(v8_c648, v8_691, v8_s648 * v8_677);
+        let v8_694 = Self::__fma(0.5, v8_693, v8_653);
+        let v8_696 = v8_c648 * v8_651;
+        let v8_698 = -v8_658;
+        let v8_700 = -v8_672;
+        let v8_702 = Self::__fma(v8_668, v8_700, Self::__fma(v8_663, v8_698, -v8_644));
+        let v8_704 = v8_684 * v8_681;
+        let v8_707 = Self::__fma(
+            v8_672,
+            v8_698,
+            Self::__fma(v8_658, v8_700, (-2.0) * v8_704),
         );
-        let v8_742 = Self::__fma(v8_s685, v8_740, v8_c685 * v8_735);
-        let v8_743 = Self::__fma(0.5, v8_742, v8_729);
-        let v8_749 = Self::__fma(v8_c744, v8_701, -(v8_s744) * v8_691);
-        let v8_752 = Self::__fma(v8_s744, v8_696, v8_c744 * v8_705);
-        let v8_754 = v8_749 * v8_752;
-        let v8_758 = Self::__fma(v8_c744, v8_691, v8_s744 * v8_701);
-        let v8_762 = Self::__fma(v8_c744, v8_696, -(v8_s744) * v8_705);
-        let v8_763 = v8_758 * v8_762;
-        let v8_765 = v8_754 + v8_763;
-        let v8_766 = v8_678 - v8_765;
-        let v8_770 = qd_r[17] + v8_714;
-        let v8_771 = -v8_770;
-        let v8_773 = qd[17] + v8_717;
-        let v8_777 = -v8_773;
-        let v8_779 = v8_762 * v8_749;
-        let v8_780 = Self::__fma(
+        let v8_709 = Self::__fma(v8_s648, v8_707, v8_c648 * v8_702);
+        let v8_710 = Self::__fma(0.5, v8_709, v8_696);
+        let v8_716 = Self::__fma(v8_s648, v8_c711, v8_s711 * v8_c648);
+        let v8_717 = -v8_716;
+        let v8_719 = qdd_r[17] + v8_651;
+        let v8_720 = -v8_719;
+        let v8_721 = v8_717 * v8_720;
+        let v8_725 = Self::__fma(v8_c711, v8_668, -(v8_s711) * v8_658);
+        let v8_728 = Self::__fma(v8_s711, v8_663, v8_c711 * v8_672);
+        let v8_730 = v8_725 * v8_728;
+        let v8_734 = Self::__fma(v8_c711, v8_658, v8_s711 * v8_668);
+        let v8_738 = Self::__fma(v8_c711, v8_663, -(v8_s711) * v8_672);
+        let v8_739 = v8_734 * v8_738;
+        let v8_741 = v8_730 + v8_739;
+        let v8_742 = v8_644 - v8_741;
+        let v8_746 = qd_r[17] + v8_681;
+        let v8_747 = -v8_746;
+        let v8_749 = qd[17] + v8_684;
+        let v8_753 = -v8_749;
+        let v8_755 = v8_738 * v8_725;
+        let v8_756 = Self::__fma(
             (-2.0),
-            v8_779,
-            Self::__fma(v8_770, v8_777, v8_773 * v8_771),
+            v8_755,
+            Self::__fma(v8_746, v8_753, v8_749 * v8_747),
         );
-        let v8_782 = Self::__fma(v8_c744, v8_780, v8_s744 * v8_766);
-        let v8_787 = Self::__fma(-(v8_c744), v8_766, v8_s744 * v8_780);
-        let v8_790 = Self::__fma(-(v8_s685), v8_787, v8_c685 * v8_782);
-        let v8_792 = qdd_r[17] + v8_683;
-        let v8_793 = -v8_792;
-        let v8_794 = v8_c744 * v8_793;
-        let v8_796 = v8_s744 * v8_793;
-        let v8_798 = Self::__fma(v8_c685, v8_796, v8_s685 * v8_794);
-        let v8_799 = Self::__fma(0.5, v8_790, v8_798);
-        let v8_801 = v8_c744 * v8_792;
-        let v8_803 = v8_s744 * v8_792;
-        let v8_805 = Self::__fma(-(v8_s685), v8_803, v8_c685 * v8_801);
-        let v8_806 = -v8_752;
-        let v8_808 = -v8_758;
-        let v8_810 = v8_770 * v8_773;
-        let v8_811 = Self::__fma(
-            v8_752,
-            v8_808,
-            Self::__fma(v8_758, v8_806, (-2.0) * v8_810),
+        let v8_759 = Self::__fma(-(v8_s648), v8_s711, v8_c711 * v8_c648);
+        let v8_762 = Self::__fma(-(v8_759), v8_756, v8_717 * v8_742);
+        let v8_763 = Self::__fma((-0.5), v8_762, -v8_721);
+        let v8_765 = v8_759 * v8_719;
+        let v8_767 = -v8_728;
+        let v8_769 = -v8_734;
+        let v8_771 = v8_746 * v8_749;
+        let v8_772 = Self::__fma(
+            v8_728,
+            v8_769,
+            Self::__fma(v8_734, v8_767, (-2.0) * v8_771),
         );
-        let v8_815 = Self::__fma(v8_749, v8_806, Self::__fma(v8_762, v8_808, -v8_678));
-        let v8_817 = Self::__fma(-(v8_s744), v8_815, v8_c744 * v8_811);
-        let v8_818 = -v8_817;
-        let v8_822 = Self::__fma(v8_c744, v8_815, v8_s744 * v8_811);
-        let v8_825 = Self::__fma(v8_s685, v8_818, -(v8_c685) * v8_822);
-        let v8_826 = Self::__fma((-0.5), v8_825, v8_805);
-        let v8_827 = qdd_r[5] + v8_60;
-        let v8_828 = qd[3] * qd_r[3];
-        let v8_829 = -v8_6 - v8_828;
-        let v8_830 = qd[5] * qd_r[4];
-        let v8_832 = v8_830 - qdd_r[3];
-        let v8_836 = Self::__fma(q[6], q[3], q[5] * q[4]);
-        let v8_841 = Self::__fma(-(qd_r[0]), qd[5], qd_r[2] * qd[3]);
-        let v8_842 = qdd_r[1] - v8_841;
-        let v8_843 = Self::__fma(19.62, v8_836, v8_842);
-        let v8_844 = qd[4] * qd_r[5];
-        let v8_845 = v8_830 - v8_844;
-        let v8_847 = qdd_r[3] + qdd_r[6];
-        let v8_848 = Self::__fma((-0.5), v8_845, v8_847);
-        let v8_849 = v8_848 * v8_s32;
-        let v8_850 = v8_73 * v8_78;
-        let v8_851 = v8_49 * v8_54;
-        let v8_852 = v8_851 + v8_850;
-        let v8_853 = (-2.0) * v8_852;
-        let v8_855 = v8_73 * v8_37;
-        let v8_857 = v8_43 * v8_78;
-        let v8_859 = Self::__fma(v8_s32, v8_857, v8_s32 * v8_855);
-        let v8_860 = Self::__fma(v8_c32, v8_853, v8_859);
-        let v8_861 = Self::__fma(0.5, v8_860, -v8_849);
-        let v8_862 = Self::__fma(0.5, v8_845, -v8_847);
-        let v8_863 = v8_862 * v8_c32;
-        let v8_865 = v8_37 * v8_43;
-        let v8_867 = Self::__fma(
+        let v8_776 = Self::__fma(v8_725, v8_767, Self::__fma(v8_738, v8_769, -v8_644));
+        let v8_778 = Self::__fma(-(v8_759), v8_776, v8_717 * v8_772);
+        let v8_779 = Self::__fma((-0.5), v8_778, v8_765);
+        let v8_780 = qdd_r[5] + v8_64;
+        let v8_781 = qd[3] * qd_r[3];
+        let v8_782 = -v8_6 - v8_781;
+        let v8_783 = qd[5] * qd_r[4];
+        let v8_785 = v8_783 - qdd_r[3];
+        let v8_791 = Self::__fma(q[6], v8_22, q[5] * v8_24);
+        let v8_796 = Self::__fma(-(qd_r[0]), qd[5], qd_r[2] * qd[3]);
+        let v8_797 = qdd_r[1] - v8_796;
+        let v8_798 = Self::__fma(9.81, v8_791, v8_797);
+        let v8_799 = qd[4] * qd_r[5];
+        let v8_800 = v8_783 - v8_799;
+        let v8_802 = qdd_r[3] + qdd_r[6];
+        let v8_803 = Self::__fma((-0.5), v8_800, v8_802);
+        let v8_804 = v8_803 * v8_s36;
+        let v8_805 = v8_77 * v8_82;
+        let v8_806 = v8_53 * v8_58;
+        let v8_807 = v8_806 + v8_805;
+        let v8_808 = (-2.0) * v8_807;
+        let v8_810 = v8_77 * v8_41;
+        let v8_812 = v8_47 * v8_82;
+        let v8_814 = Self::__fma(v8_s36, v8_812, v8_s36 * v8_810);
+        let v8_815 = Self::__fma(v8_c36, v8_808, v8_814);
+        let v8_816 = Self::__fma(0.5, v8_815, -v8_804);
+        let v8_817 = Self::__fma(0.5, v8_800, -v8_802);
+        let v8_818 = v8_817 * v8_c36;
+        let v8_820 = v8_41 * v8_47;
+        let v8_822 = Self::__fma(
             (-2.0),
-            v8_865,
-            Self::__fma(v8_54, v8_74, v8_49 * v8_79),
+            v8_820,
+            Self::__fma(v8_58, v8_78, v8_53 * v8_83),
         );
-        let v8_871 = Self::__fma(v8_c32, v8_857, v8_c32 * v8_855);
-        let v8_872 = Self::__fma(v8_s32, v8_867, v8_871);
-        let v8_873 = Self::__fma((-0.5), v8_872, v8_863);
-        let v8_880 = Self::__fma(-(qd_r[7]), v8_98, v8_c89 * v8_39);
-        let v8_881 = Self::__fma(qd[7], v8_112, -v8_880);
-        let v8_882 = Self::__fma(v8_c89, v8_46, -v8_881);
-        let v8_883 = Self::__fma(
-            -(v8_129),
-            v8_112,
-            Self::__fma(-(v8_126), v8_98, -v8_882),
+        let v8_826 = Self::__fma(v8_c36, v8_812, v8_c36 * v8_810);
+        let v8_827 = Self::__fma(v8_s36, v8_822, v8_826);
+        let v8_828 = Self::__fma((-0.5), v8_827, v8_818);
+        let v8_829 = v8_s36 * v8_s93;
+        let v8_837 = Self::__fma(-(qd_r[7]), v8_103, v8_c93 * v8_43);
+        let v8_838 = Self::__fma(qd[7], v8_117, -v8_837);
+        let v8_839 = Self::__fma(v8_c93, v8_50, -v8_838);
+        let v8_840 = Self::__fma(
+            -(v8_134),
+            v8_117,
+            Self::__fma(-(v8_131), v8_103, -v8_839),
         );
-        let v8_887 = Self::__fma(v8_s89, v8_131, -(v8_c89) * v8_117);
-        let v8_890 = Self::__fma(v8_c32, v8_883, v8_s32 * v8_887);
-        let v8_891 = -v8_66;
-        let v8_894 = Self::__fma(v8_c89, v8_891, -(v8_848) * v8_s89);
-        let v8_895 = v8_c32 * v8_894;
-        let v8_896 = v8_c89 * v8_93;
-        let v8_898 = Self::__fma(v8_s32, v8_896, v8_895);
-        let v8_899 = Self::__fma(0.5, v8_890, -v8_898);
-        let v8_902 = Self::__fma(v8_c89, v8_147, -(v8_s89) * v8_142);
-        let v8_903 = -v8_902;
-        let v8_909 = Self::__fma(qd_r[7], v8_108, v8_s89 * v8_39);
-        let v8_910 = Self::__fma(v8_s89, v8_46, v8_909);
-        let v8_911 = Self::__fma(qd[7], v8_103, v8_910);
-        let v8_912 = v8_125 * v8_108;
-        let v8_914 = v8_122 * v8_103;
-        let v8_916 = v8_912 + v8_914;
-        let v8_917 = v8_916 + v8_911;
-        let v8_918 = -v8_917;
-        let v8_920 = Self::__fma(v8_s32, v8_903, v8_c32 * v8_918);
-        let v8_921 = v8_s89 * v8_92;
-        let v8_922 = v8_s32 * v8_921;
-        let v8_925 = Self::__fma(v8_s89, v8_891, v8_848 * v8_c89);
-        let v8_926 = -v8_925;
-        let v8_928 = Self::__fma(v8_c32, v8_926, v8_922);
-        let v8_929 = Self::__fma(0.5, v8_920, v8_928);
-        let v8_932 = Self::__fma(-(v8_c89), v8_201, v8_s89 * v8_203);
-        let v8_937 = Self::__fma(-(v8_s151), v8_925, v8_c151 * v8_894);
-        let v8_938 = v8_c32 * v8_937;
-        let v8_939 = Self::__fma(v8_s32, v8_932, -v8_938);
-        let v8_948 = Self::__fma(-(v8_c151), v8_882, v8_s151 * v8_911);
-        let v8_949 = Self::__fma(qd_r[8], v8_165, v8_948);
-        let v8_950 = Self::__fma(qd[8], v8_159, v8_949);
-        let v8_951 = Self::__fma(v8_183, v8_165, -v8_950);
-        let v8_952 = Self::__fma(v8_178, v8_159, v8_951);
-        let v8_953 = -v8_952;
-        let v8_957 = Self::__fma(v8_c89, v8_190, v8_s89 * v8_194);
-        let v8_960 = Self::__fma(v8_c32, v8_953, v8_s32 * v8_957);
-        let v8_961 = Self::__fma(0.5, v8_960, v8_939);
-        let v8_964 = Self::__fma(v8_s89, v8_210, v8_c89 * v8_208);
-        let v8_966 = v8_s32 * v8_964;
-        let v8_969 = Self::__fma(v8_c151, v8_925, v8_s151 * v8_894);
-        let v8_970 = -v8_969;
-        let v8_972 = Self::__fma(v8_c32, v8_970, v8_966);
-        let v8_975 = Self::__fma(v8_c89, v8_229, v8_s89 * v8_224);
-        let v8_982 = Self::__fma(v8_s151, v8_882, qd_r[8] * v8_156);
-        let v8_983 = Self::__fma(v8_c151, v8_911, v8_982);
-        let v8_984 = Self::__fma(qd[8], v8_169, v8_983);
-        let v8_985 = v8_180 * v8_156;
-        let v8_987 = v8_177 * v8_169;
-        let v8_989 = v8_985 + v8_987;
-        let v8_990 = v8_989 + v8_984;
-        let v8_991 = -v8_990;
-        let v8_993 = Self::__fma(v8_c32, v8_991, v8_s32 * v8_975);
-        let v8_994 = Self::__fma(0.5, v8_993, v8_972);
-        let v8_996 = qdd_r[3] + qdd_r[9];
-        let v8_997 = Self::__fma((-0.5), v8_845, v8_996);
-        let v8_998 = v8_997 * v8_s237;
-        let v8_999 = v8_235 * v8_251;
-        let v8_1000 = v8_272 * v8_276;
-        let v8_1001 = v8_999 + v8_1000;
-        let v8_1002 = (-2.0) * v8_1001;
-        let v8_1004 = v8_276 * v8_242;
-        let v8_1006 = v8_248 * v8_272;
-        let v8_1008 = Self::__fma(v8_s237, v8_1006, v8_s237 * v8_1004);
-        let v8_1009 = Self::__fma(v8_c237, v8_1002, v8_1008);
-        let v8_1010 = Self::__fma(0.5, v8_1009, -v8_998);
-        let v8_1011 = Self::__fma(0.5, v8_845, -v8_996);
-        let v8_1012 = v8_1011 * v8_c237;
-        let v8_1014 = v8_248 * v8_242;
-        let v8_1016 = Self::__fma(
+        let v8_842 = v8_c93 * v8_s36;
+        let v8_844 = Self::__fma(v8_c36, v8_840, -(v8_842) * v8_122);
+        let v8_845 = Self::__fma(v8_829, v8_136, v8_844);
+        let v8_846 = -v8_70;
+        let v8_849 = Self::__fma(v8_c93, v8_846, -(v8_803) * v8_s93);
+        let v8_850 = v8_c36 * v8_849;
+        let v8_852 = Self::__fma(v8_842, v8_97, v8_850);
+        let v8_853 = Self::__fma(0.5, v8_845, -v8_852);
+        let v8_860 = Self::__fma(qd_r[7], v8_113, v8_s93 * v8_43);
+        let v8_861 = Self::__fma(v8_s93, v8_50, v8_860);
+        let v8_862 = Self::__fma(qd[7], v8_108, v8_861);
+        let v8_863 = v8_130 * v8_113;
+        let v8_865 = v8_127 * v8_108;
+        let v8_867 = v8_863 + v8_865;
+        let v8_868 = v8_867 + v8_862;
+        let v8_869 = -v8_868;
+        let v8_871 = Self::__fma(v8_c36, v8_869, v8_829 * v8_147);
+        let v8_872 = Self::__fma(v8_842, v8_152, -v8_871);
+        let v8_873 = v8_829 * v8_96;
+        let v8_876 = Self::__fma(v8_s93, v8_846, v8_803 * v8_c93);
+        let v8_877 = -v8_876;
+        let v8_879 = Self::__fma(v8_c36, v8_877, v8_873);
+        let v8_880 = Self::__fma((-0.5), v8_872, v8_879);
+        let v8_883 = Self::__fma(-(v8_s156), v8_829, v8_c156 * v8_842);
+        let v8_888 = Self::__fma(-(v8_s156), v8_876, v8_c156 * v8_849);
+        let v8_889 = v8_c36 * v8_888;
+        let v8_890 = Self::__fma(v8_883, v8_165, v8_889);
+        let v8_899 = Self::__fma(-(v8_c156), v8_839, v8_s156 * v8_862);
+        let v8_900 = Self::__fma(qd_r[8], v8_199, v8_899);
+        let v8_901 = Self::__fma(qd[8], v8_193, v8_900);
+        let v8_902 = Self::__fma(
+            -(v8_175),
+            v8_199,
+            Self::__fma(-(v8_170), v8_193, v8_901),
+        );
+        let v8_907 = Self::__fma(v8_s156, v8_842, v8_c156 * v8_829);
+        let v8_909 = Self::__fma(-(v8_907), v8_185, v8_883 * v8_204);
+        let v8_910 = Self::__fma(v8_c36, v8_902, -v8_909);
+        let v8_911 = Self::__fma(0.5, v8_910, -v8_890);
+        let v8_914 = Self::__fma(v8_c156, v8_876, v8_s156 * v8_849);
+        let v8_915 = -v8_914;
+        let v8_917 = v8_907 * v8_164;
+        let v8_918 = Self::__fma(v8_c36, v8_915, v8_917);
+        let v8_924 = Self::__fma(v8_s156, v8_839, qd_r[8] * v8_180);
+        let v8_925 = Self::__fma(v8_c156, v8_862, v8_924);
+        let v8_926 = Self::__fma(qd[8], v8_183, v8_925);
+        let v8_927 = v8_172 * v8_180;
+        let v8_929 = v8_169 * v8_183;
+        let v8_931 = v8_927 + v8_929;
+        let v8_932 = v8_931 + v8_926;
+        let v8_933 = -v8_932;
+        let v8_936 = Self::__fma(v8_c36, v8_933, v8_907 * v8_221);
+        let v8_937 = Self::__fma(v8_883, v8_217, -v8_936);
+        let v8_938 = Self::__fma((-0.5), v8_937, v8_918);
+        let v8_940 = qdd_r[3] + qdd_r[9];
+        let v8_941 = Self::__fma((-0.5), v8_800, v8_940);
+        let v8_942 = v8_941 * v8_s228;
+        let v8_943 = v8_226 * v8_242;
+        let v8_944 = v8_263 * v8_267;
+        let v8_945 = v8_943 + v8_944;
+        let v8_946 = (-2.0) * v8_945;
+        let v8_948 = v8_267 * v8_233;
+        let v8_950 = v8_239 * v8_263;
+        let v8_952 = Self::__fma(v8_s228, v8_950, v8_s228 * v8_948);
+        let v8_953 = Self::__fma(v8_c228, v8_946, v8_952);
+        let v8_954 = Self::__fma(0.5, v8_953, -v8_942);
+        let v8_955 = Self::__fma(0.5, v8_800, -v8_940);
+        let v8_956 = v8_955 * v8_c228;
+        let v8_958 = v8_239 * v8_233;
+        let v8_960 = Self::__fma(
             (-2.0),
-            v8_1014,
-            Self::__fma(v8_251, v8_269, v8_235 * v8_277),
+            v8_958,
+            Self::__fma(v8_242, v8_260, v8_226 * v8_268),
         );
-        let v8_1020 = Self::__fma(v8_c237, v8_1004, v8_c237 * v8_1006);
-        let v8_1021 = Self::__fma(v8_s237, v8_1016, v8_1020);
-        let v8_1022 = Self::__fma((-0.5), v8_1021, v8_1012);
-        let v8_1029 = Self::__fma(qd_r[10], v8_306, -(v8_c287) * v8_258);
-        let v8_1030 = Self::__fma(v8_c287, v8_256, -v8_1029);
-        let v8_1031 = Self::__fma(qd[10], v8_300, -v8_1030);
-        let v8_1032 = Self::__fma(
-            -(v8_327),
-            v8_300,
-            Self::__fma(-(v8_324), v8_306, v8_1031),
+        let v8_964 = Self::__fma(v8_c228, v8_948, v8_c228 * v8_950);
+        let v8_965 = Self::__fma(v8_s228, v8_960, v8_964);
+        let v8_966 = Self::__fma((-0.5), v8_965, v8_956);
+        let v8_973 = Self::__fma(qd_r[10], v8_298, -(v8_c278) * v8_249);
+        let v8_974 = Self::__fma(v8_c278, v8_247, -v8_973);
+        let v8_975 = Self::__fma(qd[10], v8_292, -v8_974);
+        let v8_976 = Self::__fma(
+            -(v8_319),
+            v8_292,
+            Self::__fma(-(v8_316), v8_298, v8_975),
         );
-        let v8_1036 = Self::__fma(v8_s287, v8_329, -(v8_c287) * v8_315);
-        let v8_1039 = Self::__fma(v8_c237, v8_1032, v8_s237 * v8_1036);
-        let v8_1040 = v8_c287 * v8_291;
-        let v8_1045 = Self::__fma(v8_c287, v8_264, -(v8_997) * v8_s287);
-        let v8_1046 = v8_c237 * v8_1045;
-        let v8_1047 = Self::__fma(v8_s237, v8_1040, v8_1046);
-        let v8_1048 = Self::__fma(0.5, v8_1039, -v8_1047);
-        let v8_1051 = Self::__fma(v8_c287, v8_341, -(v8_s287) * v8_345);
-        let v8_1052 = -v8_1051;
-        let v8_1058 = Self::__fma(qd_r[10], v8_297, v8_s287 * v8_258);
-        let v8_1059 = Self::__fma(v8_s287, v8_256, v8_1058);
-        let v8_1060 = Self::__fma(qd[10], v8_311, v8_1059);
-        let v8_1061 = v8_323 * v8_297;
-        let v8_1063 = v8_320 * v8_311;
-        let v8_1065 = v8_1061 + v8_1063;
-        let v8_1066 = v8_1065 + v8_1060;
-        let v8_1067 = -v8_1066;
-        let v8_1069 = Self::__fma(v8_s237, v8_1052, v8_c237 * v8_1067);
-        let v8_1072 = Self::__fma(v8_s287, v8_264, v8_997 * v8_c287);
-        let v8_1073 = -v8_1072;
-        let v8_1075 = v8_s287 * v8_290;
-        let v8_1076 = v8_s237 * v8_1075;
-        let v8_1077 = Self::__fma(v8_c237, v8_1073, v8_1076);
-        let v8_1078 = Self::__fma(0.5, v8_1069, v8_1077);
-        let v8_1081 = Self::__fma(-(v8_c287), v8_401, v8_s287 * v8_399);
-        let v8_1086 = Self::__fma(v8_c349, v8_1045, -(v8_s349) * v8_1072);
-        let v8_1087 = v8_c237 * v8_1086;
-        let v8_1088 = Self::__fma(v8_s237, v8_1081, -v8_1087);
-        let v8_1091 = -v8_1031;
-        let v8_1097 = Self::__fma(qd[11], v8_379, qd_r[11] * v8_373);
-        let v8_1098 = Self::__fma(v8_s349, v8_1060, v8_1097);
-        let v8_1099 = Self::__fma(v8_c349, v8_1091, -v8_1098);
-        let v8_1100 = Self::__fma(v8_366, v8_373, v8_1099);
-        let v8_1101 = Self::__fma(v8_356, v8_379, v8_1100);
-        let v8_1102 = -v8_1101;
-        let v8_1106 = Self::__fma(v8_c287, v8_392, v8_s287 * v8_387);
-        let v8_1109 = Self::__fma(v8_c237, v8_1102, v8_s237 * v8_1106);
-        let v8_1110 = Self::__fma(0.5, v8_1109, v8_1088);
-        let v8_1113 = Self::__fma(v8_s287, v8_408, v8_c287 * v8_406);
-        let v8_1115 = v8_s237 * v8_1113;
-        let v8_1118 = Self::__fma(v8_s349, v8_1045, v8_c349 * v8_1072);
-        let v8_1119 = -v8_1118;
-        let v8_1121 = Self::__fma(v8_c237, v8_1119, v8_1115);
-        let v8_1124 = Self::__fma(v8_s287, v8_427, v8_c287 * v8_422);
-        let v8_1131 = Self::__fma(v8_s349, v8_1091, v8_c349 * v8_1060);
-        let v8_1132 = Self::__fma(qd[11], v8_361, v8_1131);
-        let v8_1133 = Self::__fma(qd_r[11], v8_364, v8_1132);
-        let v8_1134 = v8_352 * v8_364;
-        let v8_1136 = v8_355 * v8_361;
-        let v8_1138 = v8_1134 + v8_1136;
-        let v8_1139 = v8_1138 + v8_1133;
-        let v8_1140 = -v8_1139;
-        let v8_1142 = Self::__fma(v8_c237, v8_1140, v8_s237 * v8_1124);
-        let v8_1143 = Self::__fma(0.5, v8_1142, v8_1121);
-        let v8_1145 = qdd_r[3] + qdd_r[12];
-        let v8_1146 = Self::__fma((-0.5), v8_845, v8_1145);
-        let v8_1147 = v8_1146 * v8_s432;
-        let v8_1148 = v8_474 * v8_470;
-        let v8_1149 = v8_450 * v8_454;
-        let v8_1150 = v8_1149 + v8_1148;
-        let v8_1151 = (-2.0) * v8_1150;
-        let v8_1153 = v8_437 * v8_474;
-        let v8_1155 = v8_470 * v8_445;
-        let v8_1157 = Self::__fma(v8_s432, v8_1155, v8_s432 * v8_1153);
-        let v8_1158 = Self::__fma(v8_c432, v8_1151, v8_1157);
-        let v8_1159 = Self::__fma(0.5, v8_1158, -v8_1147);
-        let v8_1160 = Self::__fma(0.5, v8_845, -v8_1145);
-        let v8_1161 = v8_1160 * v8_c432;
-        let v8_1162 = v8_437 * v8_445;
-        let v8_1165 = Self::__fma(
+        let v8_978 = v8_s278 * v8_s228;
+        let v8_980 = v8_s228 * v8_c278;
+        let v8_982 = Self::__fma(v8_978, v8_321, -(v8_980) * v8_307);
+        let v8_983 = Self::__fma(v8_c228, v8_976, v8_982);
+        let v8_988 = Self::__fma(v8_c278, v8_255, -(v8_941) * v8_s278);
+        let v8_989 = v8_c228 * v8_988;
+        let v8_990 = Self::__fma(v8_980, v8_282, v8_989);
+        let v8_991 = Self::__fma(0.5, v8_983, -v8_990);
+        let v8_996 = Self::__fma(qd_r[10], v8_289, v8_s278 * v8_249);
+        let v8_997 = Self::__fma(v8_s278, v8_247, v8_996);
+        let v8_998 = Self::__fma(qd[10], v8_303, v8_997);
+        let v8_999 = v8_315 * v8_289;
+        let v8_1001 = v8_312 * v8_303;
+        let v8_1003 = v8_999 + v8_1001;
+        let v8_1004 = v8_1003 + v8_998;
+        let v8_1005 = -v8_1004;
+        let v8_1009 = Self::__fma(-(v8_980), v8_333, v8_978 * v8_337);
+        let v8_1010 = Self::__fma(v8_c228, v8_1005, v8_1009);
+        let v8_1013 = Self::__fma(v8_s278, v8_255, v8_941 * v8_c278);
+        let v8_1014 = -v8_1013;
+        let v8_1016 = v8_978 * v8_281;
+        let v8_1017 = Self::__fma(v8_c228, v8_1014, v8_1016);
+        let v8_1018 = Self::__fma(0.5, v8_1010, v8_1017);
+        let v8_1021 = Self::__fma(v8_c341, v8_980, -(v8_s341) * v8_978);
+        let v8_1026 = Self::__fma(v8_c341, v8_988, -(v8_s341) * v8_1013);
+        let v8_1027 = v8_c228 * v8_1026;
+        let v8_1028 = Self::__fma(v8_1021, v8_350, v8_1027);
+        let v8_1031 = -v8_975;
+        let v8_1037 = Self::__fma(qd[11], v8_367, qd_r[11] * v8_355);
+        let v8_1038 = Self::__fma(v8_s341, v8_998, v8_1037);
+        let v8_1039 = Self::__fma(v8_c341, v8_1031, -v8_1038);
+        let v8_1040 = Self::__fma(
+            -(v8_387),
+            v8_355,
+            Self::__fma(-(v8_384), v8_367, -v8_1039),
+        );
+        let v8_1044 = Self::__fma(v8_c341, v8_978, v8_s341 * v8_980);
+        let v8_1047 = Self::__fma(-(v8_1021), v8_372, v8_1044 * v8_390);
+        let v8_1048 = Self::__fma(v8_c228, v8_1040, v8_1047);
+        let v8_1049 = Self::__fma(0.5, v8_1048, -v8_1028);
+        let v8_1050 = v8_1044 * v8_349;
+        let v8_1053 = Self::__fma(v8_s341, v8_988, v8_c341 * v8_1013);
+        let v8_1054 = -v8_1053;
+        let v8_1056 = Self::__fma(v8_c228, v8_1054, v8_1050);
+        let v8_1063 = Self::__fma(v8_s341, v8_1031, v8_c341 * v8_998);
+        let v8_1064 = Self::__fma(qd[11], v8_359, v8_1063);
+        let v8_1065 = Self::__fma(qd_r[11], v8_364, v8_1064);
+        let v8_1066 = v8_380 * v8_364;
+        let v8_1068 = v8_383 * v8_359;
+        let v8_1070 = v8_1066 + v8_1068;
+        let v8_1071 = v8_1070 + v8_1065;
+        let v8_1072 = -v8_1071;
+        let v8_1074 = Self::__fma(-(v8_c228), v8_1072, v8_1021 * v8_402);
+        let v8_1075 = Self::__fma(v8_1044, v8_406, -v8_1074);
+        let v8_1076 = Self::__fma(0.5, v8_1075, v8_1056);
+        let v8_1078 = qdd_r[3] + qdd_r[12];
+        let v8_1079 = Self::__fma((-0.5), v8_800, v8_1078);
+        let v8_1080 = v8_1079 * v8_s410;
+        let v8_1081 = v8_452 * v8_448;
+        let v8_1082 = v8_428 * v8_432;
+        let v8_1083 = v8_1082 + v8_1081;
+        let v8_1084 = (-2.0) * v8_1083;
+        let v8_1086 = v8_415 * v8_452;
+        let v8_1088 = v8_448 * v8_423;
+        let v8_1090 = Self::__fma(v8_s410, v8_1088, v8_s410 * v8_1086);
+        let v8_1091 = Self::__fma(v8_c410, v8_1084, v8_1090);
+        let v8_1092 = Self::__fma(0.5, v8_1091, -v8_1080);
+        let v8_1093 = Self::__fma(0.5, v8_800, -v8_1078);
+        let v8_1094 = v8_1093 * v8_c410;
+        let v8_1095 = v8_415 * v8_423;
+        let v8_1098 = Self::__fma(
             (-2.0),
-            v8_1162,
-            Self::__fma(v8_454, v8_467, v8_450 * v8_475),
+            v8_1095,
+            Self::__fma(v8_432, v8_445, v8_428 * v8_453),
         );
-        let v8_1169 = Self::__fma(v8_c432, v8_1153, v8_c432 * v8_1155);
-        let v8_1170 = Self::__fma(v8_s432, v8_1165, v8_1169);
-        let v8_1171 = Self::__fma((-0.5), v8_1170, v8_1161);
-        let v8_1175 = Self::__fma(v8_c488, v8_462, -(v8_1146) * v8_s488);
-        let v8_1176 = v8_c432 * v8_1175;
-        let v8_1177 = v8_c488 * v8_487;
-        let v8_1179 = Self::__fma(v8_s432, v8_1177, v8_1176);
-        let v8_1186 = Self::__fma(qd_r[13], v8_521, qd[13] * v8_515);
-        let v8_1187 = Self::__fma(v8_c488, v8_440, -v8_1186);
-        let v8_1188 = Self::__fma(v8_c488, v8_447, v8_1187);
-        let v8_1189 = Self::__fma(
-            -(v8_494),
-            v8_521,
-            Self::__fma(-(v8_500), v8_515, -v8_1188),
+        let v8_1102 = Self::__fma(v8_c410, v8_1086, v8_c410 * v8_1088);
+        let v8_1103 = Self::__fma(v8_s410, v8_1098, v8_1102);
+        let v8_1104 = Self::__fma((-0.5), v8_1103, v8_1094);
+        let v8_1105 = v8_c463 * v8_s410;
+        let v8_1113 = Self::__fma(qd_r[13], v8_500, qd[13] * v8_494);
+        let v8_1114 = Self::__fma(v8_c463, v8_418, -v8_1113);
+        let v8_1115 = Self::__fma(v8_c463, v8_425, v8_1114);
+        let v8_1116 = Self::__fma(
+            -(v8_473),
+            v8_500,
+            Self::__fma(-(v8_479), v8_494, -v8_1115),
         );
-        let v8_1193 = Self::__fma(-(v8_s488), v8_511, v8_c488 * v8_526);
-        let v8_1194 = -v8_1193;
-        let v8_1196 = Self::__fma(v8_c432, v8_1189, v8_s432 * v8_1194);
-        let v8_1197 = Self::__fma(0.5, v8_1196, -v8_1179);
-        let v8_1202 = Self::__fma(qd_r[13], v8_504, v8_s488 * v8_440);
-        let v8_1203 = Self::__fma(v8_s488, v8_447, v8_1202);
-        let v8_1204 = Self::__fma(qd[13], v8_509, v8_1203);
-        let v8_1205 = v8_493 * v8_504;
-        let v8_1207 = v8_496 * v8_509;
-        let v8_1209 = v8_1205 + v8_1207;
-        let v8_1210 = v8_1209 + v8_1204;
-        let v8_1211 = -v8_1210;
-        let v8_1215 = Self::__fma(v8_c488, v8_538, -(v8_s488) * v8_542);
-        let v8_1216 = -v8_1215;
-        let v8_1218 = Self::__fma(v8_s432, v8_1216, v8_c432 * v8_1211);
-        let v8_1219 = v8_s432 * v8_486;
-        let v8_1220 = v8_s488 * v8_1219;
-        let v8_1223 = Self::__fma(v8_s488, v8_462, v8_1146 * v8_c488);
-        let v8_1224 = -v8_1223;
-        let v8_1226 = Self::__fma(v8_c432, v8_1224, v8_1220);
-        let v8_1227 = Self::__fma(0.5, v8_1218, v8_1226);
-        let v8_1236 = Self::__fma(-(v8_c546), v8_1188, qd_r[14] * v8_551);
-        let v8_1237 = Self::__fma(qd[14], v8_563, v8_1236);
-        let v8_1238 = Self::__fma(v8_s546, v8_1204, v8_1237);
-        let v8_1239 = Self::__fma(v8_579, v8_551, -v8_1238);
-        let v8_1240 = Self::__fma(v8_573, v8_563, v8_1239);
-        let v8_1241 = -v8_1240;
-        let v8_1245 = Self::__fma(v8_c488, v8_590, v8_s488 * v8_584);
-        let v8_1248 = Self::__fma(v8_c432, v8_1241, v8_s432 * v8_1245);
-        let v8_1252 = Self::__fma(-(v8_s546), v8_1223, v8_c546 * v8_1175);
-        let v8_1253 = v8_c432 * v8_1252;
-        let v8_1256 = Self::__fma(-(v8_c488), v8_598, v8_s488 * v8_596);
-        let v8_1258 = Self::__fma(-(v8_s432), v8_1256, v8_1253);
-        let v8_1259 = Self::__fma(0.5, v8_1248, -v8_1258);
-        let v8_1262 = Self::__fma(v8_c546, v8_1223, v8_s546 * v8_1175);
-        let v8_1263 = -v8_1262;
-        let v8_1267 = Self::__fma(v8_c488, v8_603, v8_s488 * v8_605);
-        let v8_1269 = v8_s432 * v8_1267;
-        let v8_1270 = Self::__fma(v8_c432, v8_1263, v8_1269);
-        let v8_1273 = Self::__fma(v8_s488, v8_624, v8_c488 * v8_619);
-        let v8_1280 = Self::__fma(v8_s546, v8_1188, v8_c546 * v8_1204);
-        let v8_1281 = Self::__fma(qd_r[14], v8_560, v8_1280);
-        let v8_1282 = Self::__fma(qd[14], v8_555, v8_1281);
-        let v8_1283 = v8_572 * v8_555;
-        let v8_1285 = v8_575 * v8_560;
-        let v8_1287 = v8_1283 + v8_1285;
-        let v8_1288 = v8_1287 + v8_1282;
-        let v8_1289 = -v8_1288;
-        let v8_1291 = Self::__fma(v8_c432, v8_1289, v8_s432 * v8_1273);
-        let v8_1292 = Self::__fma(0.5, v8_1291, v8_1270);
-        let v8_1294 = qdd_r[3] + qdd_r[15];
-        let v8_1295 = Self::__fma((-0.5), v8_845, v8_1294);
-        let v8_1296 = v8_1295 * v8_s632;
-        let v8_1297 = v8_630 * v8_646;
-        let v8_1298 = v8_666 * v8_671;
-        let v8_1299 = v8_1297 + v8_1298;
-        let v8_1300 = (-2.0) * v8_1299;
-        let v8_1302 = v8_643 * v8_671;
-        let v8_1304 = v8_666 * v8_637;
-        let v8_1306 = Self::__fma(v8_s632, v8_1304, v8_s632 * v8_1302);
-        let v8_1307 = Self::__fma(v8_c632, v8_1300, v8_1306);
-        let v8_1308 = Self::__fma(0.5, v8_1307, -v8_1296);
-        let v8_1309 = Self::__fma(0.5, v8_845, -v8_1294);
-        let v8_1310 = v8_1309 * v8_c632;
-        let v8_1312 = v8_643 * v8_637;
-        let v8_1314 = Self::__fma(
+        let v8_1118 = v8_s463 * v8_s410;
+        let v8_1120 = Self::__fma(v8_c410, v8_1116, v8_1118 * v8_490);
+        let v8_1121 = Self::__fma(v8_1105, v8_505, -v8_1120);
+        let v8_1125 = Self::__fma(v8_c463, v8_440, -(v8_1079) * v8_s463);
+        let v8_1126 = v8_c410 * v8_1125;
+        let v8_1128 = Self::__fma(v8_1105, v8_467, v8_1126);
+        let v8_1129 = Self::__fma((-0.5), v8_1121, -v8_1128);
+        let v8_1135 = Self::__fma(qd_r[13], v8_483, v8_s463 * v8_418);
+        let v8_1136 = Self::__fma(v8_s463, v8_425, v8_1135);
+        let v8_1137 = Self::__fma(qd[13], v8_488, v8_1136);
+        let v8_1138 = v8_472 * v8_483;
+        let v8_1140 = v8_475 * v8_488;
+        let v8_1142 = v8_1138 + v8_1140;
+        let v8_1143 = v8_1142 + v8_1137;
+        let v8_1144 = -v8_1143;
+        let v8_1147 = Self::__fma(v8_c410, v8_1144, -(v8_1105) * v8_518);
+        let v8_1148 = Self::__fma(v8_1118, v8_522, v8_1147);
+        let v8_1149 = v8_1118 * v8_466;
+        let v8_1152 = Self::__fma(v8_s463, v8_440, v8_1079 * v8_c463);
+        let v8_1153 = -v8_1152;
+        let v8_1155 = Self::__fma(v8_c410, v8_1153, v8_1149);
+        let v8_1156 = Self::__fma(0.5, v8_1148, v8_1155);
+        let v8_1160 = Self::__fma(-(v8_s526), v8_1152, v8_c526 * v8_1125);
+        let v8_1161 = v8_c410 * v8_1160;
+        let v8_1164 = Self::__fma(v8_c526, v8_1105, -(v8_s526) * v8_1118);
+        let v8_1166 = Self::__fma(v8_1164, v8_535, v8_1161);
+        let v8_1169 = Self::__fma(v8_c526, v8_1118, v8_s526 * v8_1105);
+        let v8_1180 = Self::__fma(-(v8_c526), v8_1115, qd_r[14] * v8_540);
+        let v8_1181 = Self::__fma(qd[14], v8_552, v8_1180);
+        let v8_1182 = Self::__fma(v8_s526, v8_1137, v8_1181);
+        let v8_1183 = Self::__fma(
+            -(v8_572),
+            v8_540,
+            Self::__fma(-(v8_566), v8_552, v8_1182),
+        );
+        let v8_1185 = Self::__fma(-(v8_c410), v8_1183, v8_1164 * v8_557);
+        let v8_1186 = Self::__fma(v8_1169, v8_575, -v8_1185);
+        let v8_1187 = Self::__fma(0.5, v8_1186, -v8_1166);
+        let v8_1188 = v8_1169 * v8_534;
+        let v8_1191 = Self::__fma(v8_c526, v8_1152, v8_s526 * v8_1125);
+        let v8_1192 = -v8_1191;
+        let v8_1194 = Self::__fma(v8_c410, v8_1192, v8_1188);
+        let v8_1201 = Self::__fma(v8_s526, v8_1115, v8_c526 * v8_1137);
+        let v8_1202 = Self::__fma(qd_r[14], v8_549, v8_1201);
+        let v8_1203 = Self::__fma(qd[14], v8_544, v8_1202);
+        let v8_1204 = v8_565 * v8_544;
+        let v8_1206 = v8_568 * v8_549;
+        let v8_1208 = v8_1204 + v8_1206;
+        let v8_1209 = v8_1208 + v8_1203;
+        let v8_1210 = -v8_1209;
+        let v8_1212 = Self::__fma(v8_c410, v8_1210, v8_1169 * v8_591);
+        let v8_1213 = Self::__fma(v8_1164, v8_587, -v8_1212);
+        let v8_1214 = Self::__fma((-0.5), v8_1213, v8_1194);
+        let v8_1216 = qdd_r[3] + qdd_r[15];
+        let v8_1217 = Self::__fma((-0.5), v8_800, v8_1216);
+        let v8_1218 = v8_1217 * v8_s598;
+        let v8_1219 = v8_596 * v8_612;
+        let v8_1220 = v8_632 * v8_637;
+        let v8_1221 = v8_1219 + v8_1220;
+        let v8_1222 = (-2.0) * v8_1221;
+        let v8_1224 = v8_609 * v8_637;
+        let v8_1226 = v8_632 * v8_603;
+        let v8_1228 = Self::__fma(v8_s598, v8_1226, v8_s598 * v8_1224);
+        let v8_1229 = Self::__fma(v8_c598, v8_1222, v8_1228);
+        let v8_1230 = Self::__fma(0.5, v8_1229, -v8_1218);
+        let v8_1231 = Self::__fma(0.5, v8_800, -v8_1216);
+        let v8_1232 = v8_1231 * v8_c598;
+        let v8_1234 = v8_609 * v8_603;
+        let v8_1236 = Self::__fma(
             (-2.0),
-            v8_1312,
-            Self::__fma(v8_646, v8_672, v8_630 * v8_667),
+            v8_1234,
+            Self::__fma(v8_612, v8_638, v8_596 * v8_633),
         );
-        let v8_1318 = Self::__fma(v8_c632, v8_1304, v8_c632 * v8_1302);
-        let v8_1319 = Self::__fma(v8_s632, v8_1314, v8_1318);
-        let v8_1320 = Self::__fma((-0.5), v8_1319, v8_1310);
-        let v8_1324 = Self::__fma(v8_c685, v8_659, -(v8_1295) * v8_s685);
-        let v8_1325 = v8_c632 * v8_1324;
-        let v8_1326 = v8_c685 * v8_684;
-        let v8_1328 = Self::__fma(v8_s632, v8_1326, v8_1325);
-        let v8_1335 = Self::__fma(v8_c685, v8_653, v8_c685 * v8_651);
-        let v8_1336 = Self::__fma(qd[16], v8_705, -v8_1335);
-        let v8_1337 = Self::__fma(qd_r[16], v8_691, v8_1336);
-        let v8_1338 = Self::__fma(
-            -(v8_718),
-            v8_705,
-            Self::__fma(-(v8_721), v8_691, v8_1337),
+        let v8_1240 = Self::__fma(v8_c598, v8_1226, v8_c598 * v8_1224);
+        let v8_1241 = Self::__fma(v8_s598, v8_1236, v8_1240);
+        let v8_1242 = Self::__fma((-0.5), v8_1241, v8_1232);
+        let v8_1249 = Self::__fma(v8_c648, v8_619, v8_c648 * v8_617);
+        let v8_1250 = Self::__fma(qd[16], v8_672, -v8_1249);
+        let v8_1251 = Self::__fma(qd_r[16], v8_658, v8_1250);
+        let v8_1252 = Self::__fma(
+            -(v8_685),
+            v8_672,
+            Self::__fma(-(v8_688), v8_658, v8_1251),
         );
-        let v8_1342 = Self::__fma(-(v8_s685), v8_724, v8_c685 * v8_710);
-        let v8_1343 = -v8_1342;
-        let v8_1345 = Self::__fma(v8_c632, v8_1338, v8_s632 * v8_1343);
-        let v8_1346 = Self::__fma(0.5, v8_1345, -v8_1328);
-        let v8_1351 = Self::__fma(qd_r[16], v8_701, v8_s685 * v8_653);
-        let v8_1352 = Self::__fma(v8_s685, v8_651, v8_1351);
-        let v8_1353 = Self::__fma(qd[16], v8_696, v8_1352);
-        let v8_1354 = v8_717 * v8_696;
-        let v8_1356 = v8_714 * v8_701;
-        let v8_1358 = v8_1356 + v8_1354;
-        let v8_1359 = v8_1358 + v8_1353;
-        let v8_1360 = -v8_1359;
-        let v8_1364 = Self::__fma(v8_c685, v8_740, -(v8_s685) * v8_735);
-        let v8_1365 = -v8_1364;
-        let v8_1367 = Self::__fma(v8_s632, v8_1365, v8_c632 * v8_1360);
-        let v8_1370 = Self::__fma(v8_s685, v8_659, v8_1295 * v8_c685);
-        let v8_1371 = -v8_1370;
-        let v8_1373 = v8_s685 * v8_683;
-        let v8_1374 = v8_s632 * v8_1373;
-        let v8_1375 = Self::__fma(v8_c632, v8_1371, v8_1374);
-        let v8_1376 = Self::__fma(0.5, v8_1367, v8_1375);
-        let v8_1379 = -v8_1337;
-        let v8_1385 = Self::__fma(v8_s744, v8_1353, qd[17] * v8_752);
-        let v8_1386 = Self::__fma(qd_r[17], v8_758, v8_1385);
-        let v8_1387 = Self::__fma(v8_c744, v8_1379, -v8_1386);
-        let v8_1388 = Self::__fma(v8_771, v8_758, v8_1387);
-        let v8_1389 = Self::__fma(v8_777, v8_752, v8_1388);
-        let v8_1390 = -v8_1389;
-        let v8_1394 = Self::__fma(v8_s685, v8_782, v8_c685 * v8_787);
-        let v8_1397 = Self::__fma(v8_c632, v8_1390, v8_s632 * v8_1394);
-        let v8_1401 = Self::__fma(-(v8_s744), v8_1370, v8_c744 * v8_1324);
-        let v8_1402 = v8_c632 * v8_1401;
-        let v8_1405 = Self::__fma(v8_s685, v8_796, -(v8_c685) * v8_794);
-        let v8_1407 = Self::__fma(-(v8_s632), v8_1405, v8_1402);
-        let v8_1408 = Self::__fma(0.5, v8_1397, -v8_1407);
-        let v8_1411 = Self::__fma(v8_c744, v8_1370, v8_s744 * v8_1324);
-        let v8_1412 = -v8_1411;
-        let v8_1416 = Self::__fma(v8_s685, v8_801, v8_c685 * v8_803);
-        let v8_1418 = v8_s632 * v8_1416;
-        let v8_1419 = Self::__fma(v8_c632, v8_1412, v8_1418);
-        let v8_1422 = Self::__fma(v8_c685, v8_818, v8_s685 * v8_822);
-        let v8_1429 = Self::__fma(v8_c744, v8_1353, qd[17] * v8_762);
-        let v8_1430 = Self::__fma(qd_r[17], v8_749, v8_1429);
-        let v8_1431 = Self::__fma(v8_s744, v8_1379, v8_1430);
-        let v8_1432 = v8_770 * v8_749;
-        let v8_1434 = v8_773 * v8_762;
-        let v8_1436 = v8_1432 + v8_1434;
-        let v8_1437 = v8_1436 + v8_1431;
-        let v8_1438 = -v8_1437;
-        let v8_1440 = Self::__fma(v8_s632, v8_1422, v8_c632 * v8_1438);
-        let v8_1441 = Self::__fma(0.5, v8_1440, v8_1419);
-        let v8_1442 = qdd_r[4] - v8_63;
-        let v8_1443 = -v8_1442;
-        let v8_1444 = qdd_r[3] + v8_844;
-        let v8_1445 = -v8_3 - v8_828;
-        let v8_1448 = Self::__fma(q[3], q[3], Self::__fma(q[4], q[4], (-0.5)));
-        let v8_1452 = Self::__fma(-(qd[3]), qd_r[1], qd_r[0] * qd[4]);
-        let v8_1453 = qdd_r[2] - v8_1452;
-        let v8_1454 = Self::__fma((-19.62), v8_1448, v8_1453);
-        let v8_1455 = v8_848 * v8_c32;
-        let v8_1457 = Self::__fma(v8_s32, v8_853, -v8_871);
-        let v8_1458 = Self::__fma(0.5, v8_1457, v8_1455);
-        let v8_1459 = v8_862 * v8_s32;
-        let v8_1461 = Self::__fma(v8_c32, v8_867, -v8_859);
-        let v8_1462 = Self::__fma(0.5, v8_1461, v8_1459);
-        let v8_1463 = v8_s32 * v8_894;
-        let v8_1465 = Self::__fma(-(v8_c32), v8_896, v8_1463);
-        let v8_1468 = Self::__fma(-(v8_s32), v8_883, v8_c32 * v8_887);
-        let v8_1469 = Self::__fma((-0.5), v8_1468, -v8_1465);
-        let v8_1471 = v8_c32 * v8_921;
-        let v8_1472 = Self::__fma(-(v8_s32), v8_926, v8_1471);
-        let v8_1475 = Self::__fma(v8_c32, v8_903, -(v8_s32) * v8_918);
-        let v8_1476 = Self::__fma((-0.5), v8_1475, -v8_1472);
-        let v8_1478 = v8_s32 * v8_937;
-        let v8_1479 = Self::__fma(v8_c32, v8_932, v8_1478);
-        let v8_1482 = Self::__fma(-(v8_s32), v8_953, v8_c32 * v8_957);
-        let v8_1483 = Self::__fma((-0.5), v8_1482, -v8_1479);
-        let v8_1485 = v8_c32 * v8_964;
-        let v8_1486 = Self::__fma(-(v8_s32), v8_970, v8_1485);
-        let v8_1489 = Self::__fma(v8_s32, v8_991, -(v8_c32) * v8_975);
-        let v8_1490 = Self::__fma(0.5, v8_1489, -v8_1486);
-        let v8_1491 = v8_997 * v8_c237;
-        let v8_1493 = Self::__fma(v8_s237, v8_1002, -v8_1020);
-        let v8_1494 = Self::__fma(0.5, v8_1493, v8_1491);
-        let v8_1495 = v8_1011 * v8_s237;
-        let v8_1497 = Self::__fma(v8_c237, v8_1016, -v8_1008);
-        let v8_1498 = Self::__fma(0.5, v8_1497, v8_1495);
-        let v8_1499 = v8_s237 * v8_1045;
-        let v8_1501 = Self::__fma(-(v8_c237), v8_1040, v8_1499);
-        let v8_1504 = Self::__fma(-(v8_s237), v8_1032, v8_c237 * v8_1036);
-        let v8_1505 = Self::__fma((-0.5), v8_1504, -v8_1501);
-        let v8_1506 = v8_c237 * v8_1075;
-        let v8_1508 = Self::__fma(-(v8_s237), v8_1073, v8_1506);
-        let v8_1511 = Self::__fma(v8_c237, v8_1052, -(v8_s237) * v8_1067);
-        let v8_1512 = Self::__fma((-0.5), v8_1511, -v8_1508);
-        let v8_1514 = v8_s237 * v8_1086;
-        let v8_1515 = Self::__fma(v8_c237, v8_1081, v8_1514);
-        let v8_1518 = Self::__fma(-(v8_s237), v8_1102, v8_c237 * v8_1106);
-        let v8_1519 = Self::__fma((-0.5), v8_1518, -v8_1515);
-        let v8_1520 = v8_c237 * v8_1113;
-        let v8_1522 = Self::__fma(-(v8_s237), v8_1119, v8_1520);
-        let v8_1525 = Self::__fma(-(v8_s237), v8_1140, v8_c237 * v8_1124);
-        let v8_1526 = Self::__fma((-0.5), v8_1525, -v8_1522);
-        let v8_1527 = v8_1146 * v8_c432;
-        let v8_1529 = Self::__fma(v8_s432, v8_1151, -v8_1169);
-        let v8_1530 = Self::__fma(0.5, v8_1529, v8_1527);
-        let v8_1531 = v8_1160 * v8_s432;
-        let v8_1533 = Self::__fma(v8_c432, v8_1165, -v8_1157);
-        let v8_1534 = Self::__fma(0.5, v8_1533, v8_1531);
-        let v8_1536 = v8_s432 * v8_1175;
-        let v8_1537 = Self::__fma(-(v8_c432), v8_1177, v8_1536);
-        let v8_1540 = Self::__fma(v8_s432, v8_1189, -(v8_c432) * v8_1194);
-        let v8_1541 = Self::__fma(0.5, v8_1540, -v8_1537);
-        let v8_1543 = v8_c432 * v8_486;
-        let v8_1544 = v8_s488 * v8_1543;
-        let v8_1545 = Self::__fma(-(v8_s432), v8_1224, v8_1544);
-        let v8_1548 = Self::__fma(v8_c432, v8_1216, -(v8_s432) * v8_1211);
-        let v8_1549 = Self::__fma((-0.5), v8_1548, -v8_1545);
-        let v8_1550 = v8_s432 * v8_1252;
-        let v8_1552 = Self::__fma(v8_c432, v8_1256, v8_1550);
-        let v8_1555 = Self::__fma(v8_s432, v8_1241, -(v8_c432) * v8_1245);
-        let v8_1556 = Self::__fma(0.5, v8_1555, -v8_1552);
-        let v8_1557 = v8_c432 * v8_1267;
-        let v8_1559 = Self::__fma(-(v8_s432), v8_1263, v8_1557);
-        let v8_1562 = Self::__fma(-(v8_s432), v8_1289, v8_c432 * v8_1273);
-        let v8_1563 = Self::__fma((-0.5), v8_1562, -v8_1559);
-        let v8_1564 = v8_1295 * v8_c632;
-        let v8_1566 = Self::__fma(v8_s632, v8_1300, -v8_1318);
-        let v8_1567 = Self::__fma(0.5, v8_1566, v8_1564);
-        let v8_1568 = v8_1309 * v8_s632;
-        let v8_1570 = Self::__fma(v8_c632, v8_1314, -v8_1306);
-        let v8_1571 = Self::__fma(0.5, v8_1570, v8_1568);
-        let v8_1572 = v8_s632 * v8_1324;
-        let v8_1574 = Self::__fma(-(v8_c632), v8_1326, v8_1572);
-        let v8_1577 = Self::__fma(v8_s632, v8_1338, -(v8_c632) * v8_1343);
-        let v8_1578 = Self::__fma(0.5, v8_1577, -v8_1574);
-        let v8_1580 = v8_c632 * v8_1373;
-        let v8_1581 = Self::__fma(-(v8_s632), v8_1371, v8_1580);
-        let v8_1584 = Self::__fma(v8_c632, v8_1365, -(v8_s632) * v8_1360);
-        let v8_1585 = Self::__fma((-0.5), v8_1584, -v8_1581);
-        let v8_1587 = v8_s632 * v8_1401;
-        let v8_1588 = Self::__fma(v8_c632, v8_1405, v8_1587);
-        let v8_1591 = Self::__fma(v8_s632, v8_1390, -(v8_c632) * v8_1394);
-        let v8_1592 = Self::__fma(0.5, v8_1591, -v8_1588);
-        let v8_1593 = v8_c632 * v8_1416;
-        let v8_1595 = Self::__fma(-(v8_s632), v8_1412, v8_1593);
-        let v8_1598 = Self::__fma(-(v8_c632), v8_1422, v8_s632 * v8_1438);
-        let v8_1599 = Self::__fma(0.5, v8_1598, -v8_1595);
-        let v8_1600 = Self::__fma((-0.5), v8_845, qdd_r[3]);
-        let v8_1602 = v8_3 - v8_6;
-        let v8_1603 = v8_830 + v8_844;
-        let v8_1604 = 0.5 * v8_1603;
-        let v8_1605 = (-0.5) * v8_1603;
-        let v8_1606 = Self::__fma((-19.62), v8_836, -v8_842);
-        let v8_1607 = v8_49 * v8_73;
-        let v8_1609 = v8_54 * v8_78;
-        let v8_1611 = v8_1607 + v8_1609;
-        let v8_1612 = Self::__fma(0.5, v8_1611 - v8_85, v8_70);
-        let v8_1613 = Self::__fma(0.5, v8_58 - v8_48, -v8_891);
-        let v8_1614 = v8_865 - v8_850;
-        let v8_1617 = v8_855 + v8_857;
-        let v8_1618 = (-0.5) * v8_1617;
-        let v8_1623 = Self::__fma(-(qd_r[3]), qd[1], qd_r[4] * qd[0]);
-        let v8_1624 = v8_1452 - v8_1623;
-        let v8_1625 = Self::__fma(
+        let v8_1254 = v8_s598 * v8_c648;
+        let v8_1256 = v8_s648 * v8_s598;
+        let v8_1258 = Self::__fma(-(v8_1256), v8_691, v8_1254 * v8_677);
+        let v8_1259 = Self::__fma(v8_c598, v8_1252, -v8_1258);
+        let v8_1263 = Self::__fma(v8_c648, v8_625, -(v8_1217) * v8_s648);
+        let v8_1264 = v8_c598 * v8_1263;
+        let v8_1266 = Self::__fma(v8_1254, v8_652, v8_1264);
+        let v8_1267 = Self::__fma(0.5, v8_1259, -v8_1266);
+        let v8_1273 = Self::__fma(qd_r[16], v8_668, v8_s648 * v8_619);
+        let v8_1274 = Self::__fma(v8_s648, v8_617, v8_1273);
+        let v8_1275 = Self::__fma(qd[16], v8_663, v8_1274);
+        let v8_1276 = v8_684 * v8_663;
+        let v8_1278 = v8_681 * v8_668;
+        let v8_1280 = v8_1278 + v8_1276;
+        let v8_1281 = v8_1280 + v8_1275;
+        let v8_1282 = -v8_1281;
+        let v8_1285 = Self::__fma(v8_c598, v8_1282, -(v8_1254) * v8_707);
+        let v8_1286 = Self::__fma(v8_1256, v8_702, v8_1285);
+        let v8_1289 = Self::__fma(v8_s648, v8_625, v8_1217 * v8_c648);
+        let v8_1290 = -v8_1289;
+        let v8_1292 = v8_1256 * v8_651;
+        let v8_1293 = Self::__fma(v8_c598, v8_1290, v8_1292);
+        let v8_1294 = Self::__fma(0.5, v8_1286, v8_1293);
+        let v8_1297 = -v8_1251;
+        let v8_1303 = Self::__fma(v8_s711, v8_1275, qd[17] * v8_728);
+        let v8_1304 = Self::__fma(qd_r[17], v8_734, v8_1303);
+        let v8_1305 = Self::__fma(v8_c711, v8_1297, -v8_1304);
+        let v8_1306 = Self::__fma(
+            -(v8_747),
+            v8_734,
+            Self::__fma(-(v8_753), v8_728, -v8_1305),
+        );
+        let v8_1310 = Self::__fma(-(v8_s711), v8_1256, v8_c711 * v8_1254);
+        let v8_1314 = Self::__fma(v8_c711, v8_1256, v8_s711 * v8_1254);
+        let v8_1316 = Self::__fma(-(v8_1314), v8_756, v8_1310 * v8_742);
+        let v8_1317 = Self::__fma(v8_c598, v8_1306, -v8_1316);
+        let v8_1321 = Self::__fma(-(v8_s711), v8_1289, v8_c711 * v8_1263);
+        let v8_1322 = v8_c598 * v8_1321;
+        let v8_1324 = Self::__fma(v8_1310, v8_720, v8_1322);
+        let v8_1325 = Self::__fma(0.5, v8_1317, -v8_1324);
+        let v8_1326 = v8_1314 * v8_719;
+        let v8_1329 = Self::__fma(v8_c711, v8_1289, v8_s711 * v8_1263);
+        let v8_1330 = -v8_1329;
+        let v8_1332 = Self::__fma(v8_c598, v8_1330, v8_1326);
+        let v8_1339 = Self::__fma(v8_c711, v8_1275, qd[17] * v8_738);
+        let v8_1340 = Self::__fma(qd_r[17], v8_725, v8_1339);
+        let v8_1341 = Self::__fma(v8_s711, v8_1297, v8_1340);
+        let v8_1342 = v8_746 * v8_725;
+        let v8_1344 = v8_749 * v8_738;
+        let v8_1346 = v8_1342 + v8_1344;
+        let v8_1347 = v8_1346 + v8_1341;
+        let v8_1348 = -v8_1347;
+        let v8_1350 = Self::__fma(v8_c598, v8_1348, v8_1314 * v8_776);
+        let v8_1351 = Self::__fma(v8_1310, v8_772, -v8_1350);
+        let v8_1352 = Self::__fma((-0.5), v8_1351, v8_1332);
+        let v8_1353 = qdd_r[4] - v8_67;
+        let v8_1354 = -v8_1353;
+        let v8_1355 = qdd_r[3] + v8_799;
+        let v8_1356 = -v8_3 - v8_781;
+        let v8_1359 = Self::__fma(q[3], q[3], Self::__fma(q[4], q[4], (-0.5)));
+        let v8_1363 = Self::__fma(-(qd[3]), qd_r[1], qd_r[0] * qd[4]);
+        let v8_1364 = qdd_r[2] - v8_1363;
+        let v8_1365 = Self::__fma((-19.62), v8_1359, v8_1364);
+        let v8_1366 = v8_803 * v8_c36;
+        let v8_1368 = Self::__fma(v8_s36, v8_808, -v8_826);
+        let v8_1369 = Self::__fma(0.5, v8_1368, v8_1366);
+        let v8_1370 = v8_817 * v8_s36;
+        let v8_1372 = Self::__fma(v8_c36, v8_822, -v8_814);
+        let v8_1373 = Self::__fma(0.5, v8_1372, v8_1370);
+        let v8_1374 = v8_c93 * v8_c36;
+        let v8_1377 = v8_c36 * v8_s93;
+        let v8_1379 = Self::__fma(v8_s36, v8_840, -(v8_1377) * v8_136);
+        let v8_1380 = Self::__fma(v8_1374, v8_122, v8_1379);
+        let v8_1381 = v8_s36 * v8_849;
+        let v8_1383 = Self::__fma(-(v8_1374), v8_97, v8_1381);
+        let v8_1384 = Self::__fma(0.5, v8_1380, -v8_1383);
+        let v8_1388 = Self::__fma(-(v8_s36), v8_869, v8_1377 * v8_147);
+        let v8_1389 = Self::__fma(v8_1374, v8_152, -v8_1388);
+        let v8_1391 = v8_1377 * v8_96;
+        let v8_1392 = Self::__fma(v8_s36, v8_877, -v8_1391);
+        let v8_1393 = Self::__fma(0.5, v8_1389, v8_1392);
+        let v8_1396 = Self::__fma(v8_s156, v8_1377, -(v8_c156) * v8_1374);
+        let v8_1398 = v8_s36 * v8_888;
+        let v8_1399 = Self::__fma(v8_1396, v8_165, v8_1398);
+        let v8_1402 = Self::__fma(-(v8_s156), v8_1374, -(v8_c156) * v8_1377);
+        let v8_1406 = Self::__fma(-(v8_s36), v8_902, v8_1396 * v8_204);
+        let v8_1407 = Self::__fma(v8_1402, v8_185, -v8_1406);
+        let v8_1408 = Self::__fma(0.5, v8_1407, -v8_1399);
+        let v8_1412 = Self::__fma(-(v8_1396), v8_217, v8_1402 * v8_221);
+        let v8_1413 = Self::__fma(v8_s36, v8_933, v8_1412);
+        let v8_1415 = v8_1402 * v8_164;
+        let v8_1416 = Self::__fma(v8_s36, v8_915, v8_1415);
+        let v8_1417 = Self::__fma(0.5, v8_1413, v8_1416);
+        let v8_1418 = v8_941 * v8_c228;
+        let v8_1420 = Self::__fma(v8_s228, v8_946, -v8_964);
+        let v8_1421 = Self::__fma(0.5, v8_1420, v8_1418);
+        let v8_1422 = v8_955 * v8_s228;
+        let v8_1424 = Self::__fma(v8_c228, v8_960, -v8_952);
+        let v8_1425 = Self::__fma(0.5, v8_1424, v8_1422);
+        let v8_1426 = v8_c228 * v8_c278;
+        let v8_1429 = v8_s278 * v8_c228;
+        let v8_1431 = Self::__fma(v8_s228, v8_976, -(v8_1429) * v8_321);
+        let v8_1432 = Self::__fma(v8_1426, v8_307, v8_1431);
+        let v8_1433 = v8_s228 * v8_988;
+        let v8_1435 = Self::__fma(-(v8_1426), v8_282, v8_1433);
+        let v8_1436 = Self::__fma(0.5, v8_1432, -v8_1435);
+        let v8_1440 = Self::__fma(v8_s228, v8_1005, v8_1426 * v8_333);
+        let v8_1441 = Self::__fma(v8_1429, v8_337, -v8_1440);
+        let v8_1442 = v8_1429 * v8_281;
+        let v8_1444 = Self::__fma(-(v8_s228), v8_1014, v8_1442);
+        let v8_1445 = Self::__fma((-0.5), v8_1441, -v8_1444);
+        let v8_1446 = v8_s228 * v8_1026;
+        let v8_1449 = Self::__fma(v8_s341, v8_1429, -(v8_c341) * v8_1426);
+        let v8_1451 = Self::__fma(v8_1449, v8_350, v8_1446);
+        let v8_1454 = Self::__fma(-(v8_c341), v8_1429, -(v8_s341) * v8_1426);
+        let v8_1458 = Self::__fma(-(v8_s228), v8_1040, v8_1449 * v8_372);
+        let v8_1459 = Self::__fma(v8_1454, v8_390, -v8_1458);
+        let v8_1460 = Self::__fma(0.5, v8_1459, -v8_1451);
+        let v8_1464 = Self::__fma(-(v8_1449), v8_402, v8_1454 * v8_406);
+        let v8_1465 = Self::__fma(v8_s228, v8_1072, v8_1464);
+        let v8_1466 = v8_1454 * v8_349;
+        let v8_1468 = Self::__fma(v8_s228, v8_1054, v8_1466);
+        let v8_1469 = Self::__fma(0.5, v8_1465, v8_1468);
+        let v8_1470 = v8_1079 * v8_c410;
+        let v8_1472 = Self::__fma(v8_s410, v8_1084, -v8_1102);
+        let v8_1473 = Self::__fma(0.5, v8_1472, v8_1470);
+        let v8_1474 = v8_1093 * v8_s410;
+        let v8_1476 = Self::__fma(v8_c410, v8_1098, -v8_1090);
+        let v8_1477 = Self::__fma(0.5, v8_1476, v8_1474);
+        let v8_1478 = v8_c463 * v8_c410;
+        let v8_1480 = v8_s463 * v8_c410;
+        let v8_1483 = Self::__fma(-(v8_s410), v8_1116, v8_1480 * v8_490);
+        let v8_1484 = Self::__fma(v8_1478, v8_505, -v8_1483);
+        let v8_1486 = v8_s410 * v8_1125;
+        let v8_1487 = Self::__fma(v8_1478, v8_467, -v8_1486);
+        let v8_1488 = Self::__fma(0.5, v8_1484, v8_1487);
+        let v8_1492 = Self::__fma(v8_s410, v8_1144, v8_1478 * v8_518);
+        let v8_1493 = Self::__fma(v8_1480, v8_522, -v8_1492);
+        let v8_1495 = v8_1480 * v8_466;
+        let v8_1496 = Self::__fma(v8_s410, v8_1153, -v8_1495);
+        let v8_1497 = Self::__fma((-0.5), v8_1493, v8_1496);
+        let v8_1501 = Self::__fma(v8_s526, v8_1480, -(v8_c526) * v8_1478);
+        let v8_1505 = Self::__fma(-(v8_s526), v8_1478, -(v8_c526) * v8_1480);
+        let v8_1507 = Self::__fma(-(v8_1505), v8_575, v8_1501 * v8_557);
+        let v8_1508 = Self::__fma(v8_s410, v8_1183, -v8_1507);
+        let v8_1509 = v8_s410 * v8_1160;
+        let v8_1511 = Self::__fma(v8_1501, v8_535, v8_1509);
+        let v8_1512 = Self::__fma(0.5, v8_1508, -v8_1511);
+        let v8_1516 = Self::__fma(-(v8_1505), v8_591, v8_1501 * v8_587);
+        let v8_1517 = Self::__fma(v8_s410, v8_1210, -v8_1516);
+        let v8_1519 = v8_1505 * v8_534;
+        let v8_1520 = Self::__fma(v8_s410, v8_1192, v8_1519);
+        let v8_1521 = Self::__fma(0.5, v8_1517, v8_1520);
+        let v8_1522 = v8_1217 * v8_c598;
+        let v8_1524 = Self::__fma(v8_s598, v8_1222, -v8_1240);
+        let v8_1525 = Self::__fma(0.5, v8_1524, v8_1522);
+        let v8_1526 = v8_1231 * v8_s598;
+        let v8_1528 = Self::__fma(v8_c598, v8_1236, -v8_1228);
+        let v8_1529 = Self::__fma(0.5, v8_1528, v8_1526);
+        let v8_1530 = v8_c598 * v8_c648;
+        let v8_1533 = v8_s648 * v8_c598;
+        let v8_1535 = Self::__fma(v8_s598, v8_1252, -(v8_1533) * v8_691);
+        let v8_1536 = Self::__fma(v8_1530, v8_677, v8_1535);
+        let v8_1537 = v8_s598 * v8_1263;
+        let v8_1539 = Self::__fma(-(v8_1530), v8_652, v8_1537);
+        let v8_1540 = Self::__fma(0.5, v8_1536, -v8_1539);
+        let v8_1544 = Self::__fma(v8_s598, v8_1282, v8_1530 * v8_707);
+        let v8_1545 = Self::__fma(v8_1533, v8_702, -v8_1544);
+        let v8_1547 = v8_1533 * v8_651;
+        let v8_1548 = Self::__fma(v8_s598, v8_1290, -v8_1547);
+        let v8_1549 = Self::__fma((-0.5), v8_1545, v8_1548);
+        let v8_1550 = v8_s598 * v8_1321;
+        let v8_1553 = Self::__fma(-(v8_c711), v8_1530, v8_s711 * v8_1533);
+        let v8_1555 = Self::__fma(v8_1553, v8_720, v8_1550);
+        let v8_1560 = Self::__fma(-(v8_c711), v8_1533, -(v8_s711) * v8_1530);
+        let v8_1562 = Self::__fma(-(v8_1560), v8_756, v8_1553 * v8_742);
+        let v8_1563 = Self::__fma(v8_s598, v8_1306, -v8_1562);
+        let v8_1564 = Self::__fma(0.5, v8_1563, -v8_1555);
+        let v8_1565 = v8_1560 * v8_719;
+        let v8_1567 = Self::__fma(v8_s598, v8_1330, v8_1565);
+        let v8_1571 = Self::__fma(-(v8_1560), v8_776, v8_1553 * v8_772);
+        let v8_1572 = Self::__fma(v8_s598, v8_1348, -v8_1571);
+        let v8_1573 = Self::__fma(0.5, v8_1572, v8_1567);
+        let v8_1574 = Self::__fma((-0.5), v8_800, qdd_r[3]);
+        let v8_1576 = v8_3 - v8_6;
+        let v8_1577 = v8_783 + v8_799;
+        let v8_1578 = 0.5 * v8_1577;
+        let v8_1579 = (-0.5) * v8_1577;
+        let v8_1580 = Self::__fma((-9.81), v8_791, -v8_797);
+        let v8_1581 = v8_53 * v8_77;
+        let v8_1583 = v8_58 * v8_82;
+        let v8_1585 = v8_1581 + v8_1583;
+        let v8_1586 = Self::__fma(0.5, v8_1585 - v8_89, v8_74);
+        let v8_1587 = Self::__fma(0.5, v8_62 - v8_52, -v8_846);
+        let v8_1588 = v8_820 - v8_805;
+        let v8_1591 = v8_810 + v8_812;
+        let v8_1592 = (-0.5) * v8_1591;
+        let v8_1597 = Self::__fma(-(qd_r[3]), qd[1], qd_r[4] * qd[0]);
+        let v8_1598 = v8_1363 - v8_1597;
+        let v8_1599 = Self::__fma(
             (-0.5),
-            v8_1624,
+            v8_1598,
             Self::__fma(
                 0.0875,
-                v8_1600,
-                Self::__fma((-0.1946), v8_64, Self::__fma((-19.62), v8_1448, qdd_r[2])),
+                v8_1574,
+                Self::__fma((-0.1946), v8_68, Self::__fma((-19.62), v8_1359, qdd_r[2])),
             ),
         );
-        let v8_1630 = Self::__fma(-(qd[2]), qd_r[3], qd_r[5] * qd[0]);
-        let v8_1631 = v8_841 + v8_1630;
-        let v8_1632 = Self::__fma(
-            (-0.5),
-            v8_1631,
-            Self::__fma(0.1946, v8_61, Self::__fma(19.62, v8_836, qdd_r[1])),
+        let v8_1604 = Self::__fma(-(qd[2]), qd_r[3], qd_r[5] * qd[0]);
+        let v8_1605 = v8_796 + v8_1604;
+        let v8_1606 = Self::__fma(
+            9.81,
+            v8_791,
+            Self::__fma((-0.5), v8_1605, Self::__fma(0.1946, v8_65, qdd_r[1])),
         );
-        let v8_1634 = Self::__fma(v8_1632, v8_s32, -(v8_1625) * v8_c32);
-        let v8_1635 = v8_13 + v8_63;
-        let v8_1636 = v8_1452 + v8_1623;
-        let v8_1637 = Self::__fma(
+        let v8_1608 = Self::__fma(v8_1606, v8_s36, -(v8_1599) * v8_c36);
+        let v8_1609 = v8_13 + v8_67;
+        let v8_1610 = v8_1363 + v8_1597;
+        let v8_1611 = Self::__fma(
             0.1946,
-            v8_1635,
-            Self::__fma(0.0875, v8_1603, -v8_1636),
+            v8_1609,
+            Self::__fma(0.0875, v8_1577, -v8_1610),
         );
-        let v8_1639 = Self::__fma((-0.44964028776978415), qd[3], qd[4]);
-        let v8_1641 = Self::__fma((-0.44964028776978415), qd_r[3], qd_r[4]);
-        let v8_1643 = v8_841 - v8_1630;
-        let v8_1644 = 0.1946 * qd_r[3];
-        let v8_1646 = 0.1946 * qd[3];
-        let v8_1648 = Self::__fma(
-            -(v8_1646),
-            v8_1641,
-            Self::__fma(-(v8_1644), v8_1639, Self::__fma(0.175, v8_6, v8_1643)),
+        let v8_1613 = Self::__fma(0.0875, qd[3], (-0.1946) * qd[4]);
+        let v8_1615 = Self::__fma(0.0875, qd_r[3], (-0.1946) * qd_r[4]);
+        let v8_1617 = v8_796 - v8_1604;
+        let v8_1618 = Self::__fma(
+            -(qd[3]),
+            v8_1615,
+            Self::__fma(-(qd_r[3]), v8_1613, Self::__fma((-0.175), v8_6, -v8_1617)),
         );
-        let v8_1650 = Self::__fma(v8_1648, v8_s32, v8_1637 * v8_c32);
-        let v8_1651 = Self::__fma(
+        let v8_1620 = Self::__fma(-(v8_1618), v8_s36, v8_1611 * v8_c36);
+        let v8_1621 = Self::__fma(
             0.04375,
-            v8_1457,
-            Self::__fma(0.5, v8_1650, Self::__fma(0.0875, v8_1455, -v8_1634)),
+            v8_1368,
+            Self::__fma(0.5, v8_1620, Self::__fma(0.0875, v8_1366, -v8_1608)),
         );
-        let v8_1654 = Self::__fma(-(v8_1648), v8_c32, v8_1637 * v8_s32);
-        let v8_1657 = Self::__fma(v8_1625, v8_s32, v8_1632 * v8_c32);
+        let v8_1624 = Self::__fma(v8_1618, v8_c36, v8_1611 * v8_s36);
+        let v8_1627 = Self::__fma(v8_1599, v8_s36, v8_1606 * v8_c36);
+        let v8_1628 = Self::__fma(
+            0.04375,
+            v8_1372,
+            Self::__fma((-0.5), v8_1624, Self::__fma(0.0875, v8_1370, -v8_1627)),
+        );
+        let v8_1631 = v8_127 * v8_117;
+        let v8_1633 = v8_130 * v8_103;
+        let v8_1635 = Self::__fma(v8_s93, v8_1633, v8_s93 * v8_1631);
+        let v8_1636 = 0.5 * v8_c93;
+        let v8_1638 = Self::__fma(
+            v8_1636,
+            v8_862,
+            Self::__fma((-0.5), v8_1635, v8_c93 * v8_876),
+        );
+        let v8_1639 = v8_103 * v8_117;
+        let v8_1640 = v8_151 - v8_1639;
+        let v8_1642 = -v8_122;
+        let v8_1645 = Self::__fma(
+            v8_1636,
+            v8_1642,
+            Self::__fma(-(v8_s93), v8_1640, v8_141),
+        );
+        let v8_1650 = v8_1633 + v8_1631;
+        let v8_1651 = v8_1650 - v8_839;
+        let v8_1655 = 0.5 * v8_s93;
         let v8_1658 = Self::__fma(
-            0.04375,
-            v8_1461,
-            Self::__fma((-0.5), v8_1654, Self::__fma(0.0875, v8_1459, -v8_1657)),
+            v8_1636,
+            v8_1651,
+            Self::__fma(v8_1655, v8_868, Self::__fma(-(v8_c93), v8_849, v8_s93 * v8_876)),
         );
-        let v8_1660 = v8_c89 * v8_925;
-        let v8_1661 = v8_122 * v8_112;
-        let v8_1663 = v8_125 * v8_98;
-        let v8_1665 = Self::__fma(v8_s89, v8_1663, v8_s89 * v8_1661);
-        let v8_1666 = 0.5 * v8_c89;
-        let v8_1668 = Self::__fma(
-            v8_1666,
-            v8_911,
-            Self::__fma((-0.5), v8_1665, v8_1660),
+        let v8_1659 = v8_s93 * v8_96;
+        let v8_1660 = v8_89 + v8_121;
+        let v8_1661 = -v8_1660;
+        let v8_1663 = v8_125 - v8_151;
+        let v8_1666 = Self::__fma(
+            v8_1655,
+            v8_1661,
+            Self::__fma(-(v8_c93), v8_1663, v8_1659),
         );
-        let v8_1669 = v8_98 * v8_112;
-        let v8_1670 = v8_146 - v8_1669;
-        let v8_1672 = -v8_117;
-        let v8_1675 = Self::__fma(
-            v8_1666,
-            v8_1672,
-            Self::__fma(-(v8_s89), v8_1670, v8_136),
-        );
-        let v8_1680 = v8_1663 + v8_1661;
-        let v8_1681 = v8_1680 - v8_882;
-        let v8_1683 = v8_s89 * v8_925;
-        let v8_1686 = 0.5 * v8_s89;
-        let v8_1689 = Self::__fma(
-            v8_1666,
-            v8_1681,
-            Self::__fma(v8_1686, v8_917, Self::__fma(-(v8_c89), v8_894, v8_1683)),
-        );
-        let v8_1691 = v8_85 + v8_116;
-        let v8_1692 = -v8_1691;
-        let v8_1694 = v8_120 - v8_146;
-        let v8_1697 = Self::__fma(
-            v8_1686,
-            v8_1692,
-            Self::__fma(-(v8_c89), v8_1694, v8_921),
-        );
-        let v8_1698 = Self::__fma((-0.028), v8_852, v8_1654);
-        let v8_1699 = v8_s89 * v8_1698;
-        let v8_1701 = v8_s89 * v8_1657;
-        let v8_1703 = Self::__fma(
-            (-0.04375),
-            v8_1468,
+        let v8_1667 = -v8_852;
+        let v8_1671 = Self::__fma((-0.028), v8_807, v8_1624);
+        let v8_1672 = v8_s93 * v8_1671;
+        let v8_1673 = Self::__fma(0.014, v8_c36, 0.0875);
+        let v8_1674 = -v8_1383;
+        let v8_1677 = v8_s93 * v8_1627;
+        let v8_1680 = 0.014 * v8_s36;
+        let v8_1682 = 0.007 * v8_s36;
+        let v8_1684 = 0.5 * v8_1673;
+        let v8_1686 = Self::__fma(
+            v8_1684,
+            v8_1380,
             Self::__fma(
-                (-0.007),
-                v8_887,
+                -(v8_1682),
+                v8_845,
+                Self::__fma(
+                    v8_1673,
+                    v8_1674,
+                    Self::__fma(-(v8_1680), v8_1667, Self::__fma(0.5, v8_1672, v8_1677)),
+                ),
+            ),
+        );
+        let v8_1691 = Self::__fma(
+            0.5,
+            v8_1635,
+            Self::__fma(v8_1636, v8_865, v8_1636 * v8_863),
+        );
+        let v8_1692 = -v8_1627;
+        let v8_1693 = v8_c93 * v8_1692;
+        let v8_1694 = Self::__fma(0.028, v8_807, -v8_1624);
+        let v8_1695 = v8_c93 * v8_1694;
+        let v8_1696 = -v8_872;
+        let v8_1707 = Self::__fma(
+            -(v8_1682),
+            v8_1696,
+            Self::__fma(
+                v8_1684,
+                v8_1389,
                 Self::__fma(
                     0.5,
-                    v8_1699,
-                    Self::__fma((-0.0875), v8_1465, Self::__fma(0.014, v8_896, v8_1701)),
+                    v8_1695,
+                    Self::__fma(
+                        -(v8_1680),
+                        v8_879,
+                        Self::__fma(v8_1673, v8_1392, v8_1693),
+                    ),
                 ),
             ),
         );
-        let v8_1708 = Self::__fma(
-            0.5,
-            v8_1665,
-            Self::__fma(v8_1666, v8_914, v8_1666 * v8_912),
+        let v8_1712 = v8_169 * v8_193;
+        let v8_1714 = v8_172 * v8_199;
+        let v8_1716 = Self::__fma(v8_162, v8_1714, v8_162 * v8_1712);
+        let v8_1717 = 0.5 * v8_189;
+        let v8_1719 = Self::__fma(
+            v8_1717,
+            v8_926,
+            Self::__fma(0.5, v8_1716, v8_189 * v8_914),
         );
-        let v8_1709 = -v8_1657;
-        let v8_1710 = v8_c89 * v8_1709;
-        let v8_1711 = Self::__fma(0.028, v8_852, -v8_1654);
-        let v8_1712 = v8_c89 * v8_1711;
-        let v8_1713 = Self::__fma(
-            (-0.04375),
-            v8_1475,
-            Self::__fma(
-                0.007,
-                v8_902,
-                Self::__fma(
-                    (-0.0875),
-                    v8_1472,
-                    Self::__fma(0.5, v8_1712, Self::__fma((-0.014), v8_921, v8_1710)),
-                ),
-            ),
+        let v8_1720 = v8_193 * v8_199;
+        let v8_1721 = v8_212 - v8_1720;
+        let v8_1723 = -v8_204;
+        let v8_1726 = Self::__fma(
+            v8_1717,
+            v8_1723,
+            Self::__fma(v8_162, v8_1721, v8_210),
         );
-        let v8_1715 = v8_s151 * v8_969;
-        let v8_1719 = v8_177 * v8_159;
-        let v8_1721 = v8_180 * v8_165;
-        let v8_1723 = Self::__fma(v8_c151, v8_1721, v8_c151 * v8_1719);
-        let v8_1724 = Self::__fma(v8_s151, v8_984, v8_1723);
-        let v8_1726 = v8_c151 * v8_969;
-        let v8_1731 = Self::__fma(v8_s151, v8_1721, v8_s151 * v8_1719);
-        let v8_1732 = Self::__fma(v8_c151, v8_984, -v8_1731);
-        let v8_1736 = Self::__fma(
-            v8_1666,
+        let v8_1731 = v8_1712 + v8_1714;
+        let v8_1732 = v8_1731 + v8_901;
+        let v8_1737 = 0.5 * v8_162;
+        let v8_1739 = Self::__fma(
+            v8_1717,
             v8_1732,
             Self::__fma(
-                -(v8_1686),
-                v8_1724,
-                Self::__fma(v8_c89, v8_1726, -(v8_s89) * v8_1715),
+                -(v8_1737),
+                v8_932,
+                Self::__fma(-(v8_189), v8_888, -(v8_162) * v8_914),
             ),
         );
-        let v8_1737 = v8_159 * v8_165;
-        let v8_1738 = v8_219 - v8_1737;
-        let v8_1740 = -v8_173;
-        let v8_1742 = 2.0 * v8_s151;
-        let v8_1744 = Self::__fma(v8_c151, v8_1740, -(v8_1742) * v8_1738);
-        let v8_1748 = 2.0 * v8_c151;
-        let v8_1750 = Self::__fma(v8_s151, v8_1740, v8_1748 * v8_1738);
-        let v8_1754 = Self::__fma(
-            -(v8_1686),
-            v8_1750,
-            Self::__fma(v8_1666, v8_1744, -v8_212),
+        let v8_1741 = -v8_89 - v8_203;
+        let v8_1743 = v8_184 - v8_212;
+        let v8_1746 = Self::__fma(
+            -(v8_1737),
+            v8_1741,
+            Self::__fma(-(v8_189), v8_1743, -(v8_162) * v8_164),
         );
-        let v8_1759 = v8_1719 + v8_1721;
-        let v8_1760 = v8_1759 + v8_950;
-        let v8_1762 = Self::__fma(v8_s151, v8_1760, -(v8_c151) * v8_990);
-        let v8_1766 = Self::__fma(-(v8_s151), v8_937, -v8_1726);
-        let v8_1770 = Self::__fma(-(v8_c151), v8_937, v8_1715);
-        let v8_1774 = Self::__fma(v8_c151, v8_1760, v8_s151 * v8_990);
+        let v8_1749 = Self::__fma(0.16, v8_842, Self::__fma(0.05145, v8_c36, 0.0875));
+        let v8_1751 = -v8_1399;
+        let v8_1753 = Self::__fma(0.16, v8_876, v8_1627);
+        let v8_1754 = v8_162 * v8_1753;
+        let v8_1756 = Self::__fma((-0.16), v8_1374, 0.05145 * v8_s36);
+        let v8_1757 = -v8_890;
+        let v8_1761 = Self::__fma(0.03745, v8_113, (-0.16) * v8_127);
+        let v8_1763 = Self::__fma((-0.03745), v8_107, (-0.16) * v8_130);
+        let v8_1765 = Self::__fma(v8_113, v8_1763, -v8_1624);
+        let v8_1766 = Self::__fma(v8_108, v8_1761, v8_1765);
+        let v8_1767 = Self::__fma(
+            0.16,
+            v8_862,
+            Self::__fma((-0.0749), v8_1639, Self::__fma((-0.028), v8_807, -v8_1766)),
+        );
+        let v8_1768 = v8_162 * v8_1767;
+        let v8_1769 = 0.5 * v8_1749;
+        let v8_1771 = 0.5 * v8_1756;
+        let v8_1773 = Self::__fma(
+            v8_1769,
+            v8_1407,
+            Self::__fma(
+                -(v8_1771),
+                v8_910,
+                Self::__fma(
+                    (-0.5),
+                    v8_1768,
+                    Self::__fma(
+                        -(v8_1756),
+                        v8_1757,
+                        Self::__fma(v8_1749, v8_1751, -v8_1754),
+                    ),
+                ),
+            ),
+        );
         let v8_1778 = Self::__fma(
-            v8_1666,
-            v8_1774,
-            Self::__fma(
-                -(v8_1686),
-                v8_1762,
-                Self::__fma(-(v8_s89), v8_1766, v8_c89 * v8_1770),
-            ),
-        );
-        let v8_1779 = v8_186 - v8_219;
-        let v8_1781 = -v8_85 - v8_172;
-        let v8_1784 = Self::__fma(v8_s151, v8_1781, -(v8_1748) * v8_1779);
-        let v8_1789 = Self::__fma(-(v8_c151), v8_1781, -(v8_1742) * v8_1779);
-        let v8_1793 = Self::__fma(
-            -(v8_1686),
-            v8_1789,
-            Self::__fma(v8_1666, v8_1784, v8_964),
-        );
-        let v8_1794 = Self::__fma(0.16, v8_925, v8_1657);
-        let v8_1797 = Self::__fma(
-            (-0.16),
-            v8_937,
-            Self::__fma(v8_s151, v8_1794, 0.03745 * v8_201),
-        );
-        let v8_1801 = Self::__fma(v8_c151, v8_1794, (-0.03745) * v8_203);
-        let v8_1803 = Self::__fma(v8_c89, v8_1797, v8_s89 * v8_1801);
-        let v8_1804 = Self::__fma(0.03745, v8_108, (-0.16) * v8_122);
-        let v8_1806 = Self::__fma((-0.03745), v8_102, (-0.16) * v8_125);
-        let v8_1808 = Self::__fma(v8_108, v8_1806, -v8_1654);
-        let v8_1809 = Self::__fma(v8_103, v8_1804, v8_1808);
-        let v8_1810 = Self::__fma(
-            0.16,
-            v8_911,
-            Self::__fma((-0.0749), v8_1669, Self::__fma((-0.028), v8_852, -v8_1809)),
-        );
-        let v8_1812 = Self::__fma(
-            (-0.16),
-            v8_952,
-            Self::__fma(v8_s151, v8_1810, 0.03745 * v8_189),
-        );
-        let v8_1815 = Self::__fma(v8_c151, v8_1810, (-0.03745) * v8_194);
-        let v8_1817 = Self::__fma(v8_c89, v8_1812, v8_s89 * v8_1815);
-        let v8_1818 = Self::__fma(
-            0.5,
-            v8_1817,
-            Self::__fma(
-                (-0.04375),
-                v8_1482,
-                Self::__fma(
-                    (-0.007),
-                    v8_957,
-                    Self::__fma(
-                        (-0.0875),
-                        v8_1479,
-                        Self::__fma((-0.014), v8_932, v8_1803),
-                    ),
-                ),
-            ),
-        );
-        let v8_1821 = Self::__fma(
-            v8_s151,
-            v8_987,
-            Self::__fma(v8_s151, v8_985, -v8_1723),
-        );
-        let v8_1825 = Self::__fma(
-            v8_c151,
-            v8_985,
-            Self::__fma(v8_c151, v8_987, v8_1731),
-        );
-        let v8_1829 = Self::__fma(-(v8_1686), v8_1821, v8_1666 * v8_1825);
-        let v8_1830 = Self::__fma(
-            (-0.16),
-            v8_911,
-            Self::__fma(0.0749, v8_1669, Self::__fma(0.028, v8_852, v8_1809)),
-        );
-        let v8_1832 = Self::__fma(
-            (-0.16),
-            v8_990,
-            Self::__fma(v8_c151, v8_1830, (-0.03745) * v8_229),
-        );
-        let v8_1835 = Self::__fma(-(v8_s151), v8_1830, (-0.03745) * v8_224);
-        let v8_1837 = Self::__fma(v8_c89, v8_1832, v8_s89 * v8_1835);
-        let v8_1838 = Self::__fma((-0.16), v8_925, -v8_1657);
-        let v8_1841 = Self::__fma(
-            0.16,
-            v8_970,
-            Self::__fma(v8_c151, v8_1838, (-0.03745) * v8_208),
-        );
-        let v8_1845 = Self::__fma(-(v8_s151), v8_1838, (-0.03745) * v8_210);
-        let v8_1847 = Self::__fma(v8_c89, v8_1841, v8_s89 * v8_1845);
-        let v8_1848 = Self::__fma(
-            0.5,
-            v8_1837,
-            Self::__fma(
-                0.04375,
-                v8_1489,
-                Self::__fma(
-                    (-0.007),
-                    v8_975,
-                    Self::__fma(
-                        (-0.0875),
-                        v8_1486,
-                        Self::__fma((-0.014), v8_964, v8_1847),
-                    ),
-                ),
-            ),
-        );
-        let v8_1849 = v8_235 * v8_272;
-        let v8_1851 = v8_251 * v8_276;
-        let v8_1853 = v8_1849 + v8_1851;
-        let v8_1854 = Self::__fma(0.5, v8_1853 - v8_283, v8_268);
-        let v8_1855 = Self::__fma(0.5, v8_255 - v8_260, -v8_264);
-        let v8_1856 = v8_1014 - v8_1000;
-        let v8_1859 = v8_1004 + v8_1006;
-        let v8_1860 = (-0.5) * v8_1859;
-        let v8_1861 = Self::__fma(
             (-0.5),
-            v8_1624,
+            v8_1716,
+            Self::__fma(v8_1717, v8_929, v8_1717 * v8_927),
+        );
+        let v8_1781 = Self::__fma((-0.16), v8_876, -v8_1627);
+        let v8_1782 = v8_189 * v8_1781;
+        let v8_1783 = Self::__fma(
+            (-0.16),
+            v8_862,
+            Self::__fma(0.0749, v8_1639, Self::__fma(0.028, v8_807, v8_1766)),
+        );
+        let v8_1784 = v8_189 * v8_1783;
+        let v8_1785 = -v8_937;
+        let v8_1793 = Self::__fma(
+            -(v8_1771),
+            v8_1785,
             Self::__fma(
-                (-0.0875),
-                v8_1600,
-                Self::__fma((-0.1946), v8_64, Self::__fma((-19.62), v8_1448, qdd_r[2])),
-            ),
-        );
-        let v8_1864 = Self::__fma(v8_1632, v8_s237, -(v8_1861) * v8_c237);
-        let v8_1865 = Self::__fma(
-            0.1946,
-            v8_1635,
-            Self::__fma((-0.0875), v8_1603, -v8_1636),
-        );
-        let v8_1867 = Self::__fma(0.44964028776978415, qd[3], qd[4]);
-        let v8_1869 = Self::__fma(0.44964028776978415, qd_r[3], qd_r[4]);
-        let v8_1873 = Self::__fma(
-            -(v8_1646),
-            v8_1869,
-            Self::__fma(-(v8_1644), v8_1867, Self::__fma((-0.175), v8_6, v8_1643)),
-        );
-        let v8_1875 = Self::__fma(v8_1873, v8_s237, v8_1865 * v8_c237);
-        let v8_1876 = Self::__fma(
-            (-0.04375),
-            v8_1493,
-            Self::__fma(0.5, v8_1875, Self::__fma((-0.0875), v8_1491, -v8_1864)),
-        );
-        let v8_1879 = Self::__fma(-(v8_1873), v8_c237, v8_1865 * v8_s237);
-        let v8_1882 = Self::__fma(v8_1632, v8_c237, v8_1861 * v8_s237);
-        let v8_1883 = Self::__fma(
-            (-0.04375),
-            v8_1497,
-            Self::__fma((-0.5), v8_1879, Self::__fma((-0.0875), v8_1495, -v8_1882)),
-        );
-        let v8_1884 = v8_c287 * v8_1072;
-        let v8_1886 = v8_320 * v8_300;
-        let v8_1888 = v8_323 * v8_306;
-        let v8_1890 = Self::__fma(v8_s287, v8_1888, v8_s287 * v8_1886);
-        let v8_1891 = 0.5 * v8_c287;
-        let v8_1893 = Self::__fma(
-            v8_1891,
-            v8_1060,
-            Self::__fma((-0.5), v8_1890, v8_1884),
-        );
-        let v8_1894 = -v8_315;
-        let v8_1896 = v8_300 * v8_306;
-        let v8_1897 = v8_340 - v8_1896;
-        let v8_1900 = Self::__fma(
-            v8_1891,
-            v8_1894,
-            Self::__fma(-(v8_s287), v8_1897, v8_334),
-        );
-        let v8_1903 = v8_1886 + v8_1888;
-        let v8_1904 = v8_1903 + v8_1031;
-        let v8_1909 = v8_s287 * v8_1072;
-        let v8_1912 = 0.5 * v8_s287;
-        let v8_1914 = Self::__fma(
-            v8_1891,
-            v8_1904,
-            Self::__fma(v8_1912, v8_1066, Self::__fma(-(v8_c287), v8_1045, v8_1909)),
-        );
-        let v8_1915 = v8_318 - v8_340;
-        let v8_1917 = v8_283 + v8_314;
-        let v8_1918 = -v8_1917;
-        let v8_1922 = Self::__fma(
-            v8_1912,
-            v8_1918,
-            Self::__fma(-(v8_c287), v8_1915, v8_1075),
-        );
-        let v8_1923 = Self::__fma(0.028, v8_1001, v8_1879);
-        let v8_1924 = v8_s287 * v8_1923;
-        let v8_1927 = v8_s287 * v8_1882;
-        let v8_1928 = Self::__fma(
-            0.04375,
-            v8_1504,
-            Self::__fma(
-                0.007,
-                v8_1036,
+                v8_1769,
+                v8_1413,
                 Self::__fma(
                     0.5,
-                    v8_1924,
-                    Self::__fma(0.0875, v8_1501, Self::__fma((-0.014), v8_1040, v8_1927)),
+                    v8_1784,
+                    Self::__fma(
+                        -(v8_1756),
+                        v8_918,
+                        Self::__fma(v8_1749, v8_1416, v8_1782),
+                    ),
                 ),
             ),
         );
-        let v8_1933 = Self::__fma(
-            0.5,
-            v8_1890,
-            Self::__fma(v8_1891, v8_1061, v8_1891 * v8_1063),
-        );
-        let v8_1934 = Self::__fma((-0.028), v8_1001, -v8_1879);
-        let v8_1935 = v8_c287 * v8_1934;
-        let v8_1936 = -v8_1882;
-        let v8_1937 = v8_c287 * v8_1936;
-        let v8_1938 = Self::__fma(
-            0.04375,
-            v8_1511,
-            Self::__fma(
-                (-0.007),
-                v8_1051,
-                Self::__fma(
-                    0.0875,
-                    v8_1508,
-                    Self::__fma(0.5, v8_1935, Self::__fma(0.014, v8_1075, v8_1937)),
-                ),
-            ),
-        );
-        let v8_1940 = v8_s349 * v8_1118;
-        let v8_1944 = v8_355 * v8_379;
-        let v8_1946 = v8_352 * v8_373;
-        let v8_1948 = Self::__fma(v8_c349, v8_1946, v8_c349 * v8_1944);
-        let v8_1949 = Self::__fma(v8_s349, v8_1133, v8_1948);
-        let v8_1954 = Self::__fma(v8_s349, v8_1944, v8_s349 * v8_1946);
-        let v8_1955 = Self::__fma(v8_c349, v8_1133, -v8_1954);
-        let v8_1957 = v8_c349 * v8_1118;
-        let v8_1961 = Self::__fma(
-            v8_1891,
-            v8_1955,
-            Self::__fma(
-                -(v8_1912),
-                v8_1949,
-                Self::__fma(v8_c287, v8_1957, -(v8_s287) * v8_1940),
-            ),
-        );
-        let v8_1962 = -v8_384;
-        let v8_1964 = v8_373 * v8_379;
-        let v8_1965 = v8_417 - v8_1964;
-        let v8_1967 = 2.0 * v8_s349;
-        let v8_1969 = Self::__fma(v8_c349, v8_1962, -(v8_1967) * v8_1965);
-        let v8_1973 = 2.0 * v8_c349;
-        let v8_1975 = Self::__fma(v8_s349, v8_1962, v8_1973 * v8_1965);
-        let v8_1979 = Self::__fma(
-            -(v8_1912),
-            v8_1975,
-            Self::__fma(v8_1891, v8_1969, -v8_410),
-        );
-        let v8_1982 = Self::__fma(-(v8_s349), v8_1086, -v8_1957);
-        let v8_1988 = v8_1946 + v8_1944;
-        let v8_1989 = v8_1988 - v8_1099;
-        let v8_1991 = Self::__fma(-(v8_c349), v8_1139, v8_s349 * v8_1989);
-        let v8_1995 = Self::__fma(-(v8_c349), v8_1086, v8_1940);
-        let v8_1999 = Self::__fma(v8_s349, v8_1139, v8_c349 * v8_1989);
-        let v8_2003 = Self::__fma(
-            v8_1891,
-            v8_1999,
-            Self::__fma(
-                -(v8_1912),
-                v8_1991,
-                Self::__fma(-(v8_s287), v8_1982, v8_c287 * v8_1995),
-            ),
-        );
-        let v8_2004 = v8_365 - v8_417;
-        let v8_2006 = -v8_283 - v8_383;
-        let v8_2009 = Self::__fma(-(v8_c349), v8_2006, -(v8_1967) * v8_2004);
-        let v8_2014 = Self::__fma(v8_s349, v8_2006, -(v8_1973) * v8_2004);
-        let v8_2018 = Self::__fma(
-            v8_1891,
-            v8_2014,
-            Self::__fma(-(v8_1912), v8_2009, v8_1113),
-        );
-        let v8_2019 = Self::__fma(0.03745, v8_310, (-0.16) * v8_323);
-        let v8_2021 = Self::__fma(0.03745, v8_296, (-0.16) * v8_320);
-        let v8_2023 = Self::__fma(v8_311, v8_2021, -v8_1879);
-        let v8_2024 = Self::__fma(v8_297, v8_2019, v8_2023);
-        let v8_2025 = Self::__fma(
-            0.16,
-            v8_1060,
-            Self::__fma(0.0749, v8_1896, Self::__fma(0.028, v8_1001, -v8_2024)),
-        );
-        let v8_2027 = Self::__fma(v8_c349, v8_2025, 0.03745 * v8_387);
-        let v8_2030 = Self::__fma(
-            (-0.16),
-            v8_1101,
-            Self::__fma(v8_s349, v8_2025, 0.03745 * v8_392),
-        );
-        let v8_2032 = Self::__fma(v8_c287, v8_2030, v8_s287 * v8_2027);
-        let v8_2033 = Self::__fma(0.16, v8_1072, v8_1882);
-        let v8_2036 = Self::__fma(
-            (-0.16),
-            v8_1086,
-            Self::__fma((-0.03745), v8_401, v8_s349 * v8_2033),
-        );
-        let v8_2040 = Self::__fma(0.03745, v8_399, v8_c349 * v8_2033);
-        let v8_2042 = Self::__fma(v8_c287, v8_2036, v8_s287 * v8_2040);
-        let v8_2043 = Self::__fma(
-            0.5,
-            v8_2032,
-            Self::__fma(
-                0.04375,
-                v8_1518,
-                Self::__fma(
-                    0.007,
-                    v8_1106,
-                    Self::__fma(0.0875, v8_1515, Self::__fma(0.014, v8_1081, v8_2042)),
-                ),
-            ),
-        );
-        let v8_2046 = Self::__fma(
-            v8_c349,
-            v8_1134,
-            Self::__fma(v8_c349, v8_1136, v8_1954),
-        );
-        let v8_2050 = Self::__fma(
-            v8_s349,
-            v8_1134,
-            Self::__fma(v8_s349, v8_1136, -v8_1948),
-        );
-        let v8_2054 = Self::__fma(-(v8_1912), v8_2050, v8_1891 * v8_2046);
-        let v8_2055 = Self::__fma(
-            (-0.16),
-            v8_1060,
-            Self::__fma((-0.0749), v8_1896, Self::__fma((-0.028), v8_1001, v8_2024)),
-        );
-        let v8_2057 = Self::__fma(-(v8_s349), v8_2055, 0.03745 * v8_427);
-        let v8_2060 = Self::__fma(
-            (-0.16),
-            v8_1139,
-            Self::__fma(v8_c349, v8_2055, 0.03745 * v8_422),
-        );
-        let v8_2062 = Self::__fma(v8_c287, v8_2060, v8_s287 * v8_2057);
-        let v8_2064 = Self::__fma((-0.16), v8_1072, -v8_1882);
-        let v8_2066 = Self::__fma(-(v8_s349), v8_2064, 0.03745 * v8_408);
-        let v8_2070 = Self::__fma(
-            0.16,
-            v8_1119,
-            Self::__fma(v8_c349, v8_2064, 0.03745 * v8_406),
-        );
-        let v8_2072 = Self::__fma(v8_c287, v8_2070, v8_s287 * v8_2066);
-        let v8_2073 = Self::__fma(
-            0.5,
-            v8_2062,
-            Self::__fma(
-                0.04375,
-                v8_1525,
-                Self::__fma(
-                    0.007,
-                    v8_1124,
-                    Self::__fma(0.0875, v8_1522, Self::__fma(0.014, v8_1113, v8_2072)),
-                ),
-            ),
-        );
-        let v8_2074 = v8_450 * v8_470;
-        let v8_2076 = v8_454 * v8_474;
-        let v8_2078 = v8_2074 + v8_2076;
-        let v8_2079 = Self::__fma(0.5, v8_2078 - v8_481, v8_466);
-        let v8_2080 = Self::__fma(0.5, v8_458 - v8_449, -v8_462);
-        let v8_2081 = v8_1162 - v8_1148;
-        let v8_2084 = v8_1153 + v8_1155;
-        let v8_2085 = (-0.5) * v8_2084;
-        let v8_2086 = Self::__fma(
+        let v8_1794 = v8_226 * v8_263;
+        let v8_1796 = v8_242 * v8_267;
+        let v8_1798 = v8_1794 + v8_1796;
+        let v8_1799 = Self::__fma(0.5, v8_1798 - v8_274, v8_259);
+        let v8_1800 = Self::__fma(0.5, v8_246 - v8_251, -v8_255);
+        let v8_1801 = v8_958 - v8_944;
+        let v8_1804 = v8_948 + v8_950;
+        let v8_1805 = (-0.5) * v8_1804;
+        let v8_1806 = Self::__fma(
             (-0.5),
-            v8_1631,
-            Self::__fma((-0.1946), v8_61, Self::__fma(19.62, v8_836, qdd_r[1])),
+            v8_1598,
+            Self::__fma(
+                (-0.0875),
+                v8_1574,
+                Self::__fma((-0.1946), v8_68, Self::__fma((-19.62), v8_1359, qdd_r[2])),
+            ),
         );
-        let v8_2088 = Self::__fma(
+        let v8_1809 = Self::__fma(v8_1606, v8_s228, -(v8_1806) * v8_c228);
+        let v8_1810 = Self::__fma(
+            0.1946,
+            v8_1609,
+            Self::__fma((-0.0875), v8_1577, -v8_1610),
+        );
+        let v8_1812 = Self::__fma((-0.0875), qd[3], (-0.1946) * qd[4]);
+        let v8_1814 = Self::__fma((-0.0875), qd_r[3], (-0.1946) * qd_r[4]);
+        let v8_1816 = Self::__fma(
+            -(qd[3]),
+            v8_1814,
+            Self::__fma(-(qd_r[3]), v8_1812, Self::__fma(0.175, v8_6, -v8_1617)),
+        );
+        let v8_1818 = Self::__fma(-(v8_1816), v8_s228, v8_1810 * v8_c228);
+        let v8_1819 = Self::__fma(
+            (-0.04375),
+            v8_1420,
+            Self::__fma(0.5, v8_1818, Self::__fma((-0.0875), v8_1418, -v8_1809)),
+        );
+        let v8_1822 = Self::__fma(v8_1816, v8_c228, v8_1810 * v8_s228);
+        let v8_1825 = Self::__fma(v8_1606, v8_c228, v8_1806 * v8_s228);
+        let v8_1826 = Self::__fma(
+            (-0.04375),
+            v8_1424,
+            Self::__fma((-0.5), v8_1822, Self::__fma((-0.0875), v8_1422, -v8_1825)),
+        );
+        let v8_1829 = v8_312 * v8_292;
+        let v8_1831 = v8_315 * v8_298;
+        let v8_1833 = Self::__fma(v8_s278, v8_1831, v8_s278 * v8_1829);
+        let v8_1834 = 0.5 * v8_c278;
+        let v8_1836 = Self::__fma(
+            v8_1834,
+            v8_998,
+            Self::__fma((-0.5), v8_1833, v8_c278 * v8_1013),
+        );
+        let v8_1837 = -v8_307;
+        let v8_1839 = v8_292 * v8_298;
+        let v8_1840 = v8_332 - v8_1839;
+        let v8_1843 = Self::__fma(
+            v8_1834,
+            v8_1837,
+            Self::__fma(-(v8_s278), v8_1840, v8_326),
+        );
+        let v8_1846 = v8_1829 + v8_1831;
+        let v8_1847 = v8_1846 + v8_975;
+        let v8_1854 = 0.5 * v8_s278;
+        let v8_1856 = Self::__fma(
+            v8_1834,
+            v8_1847,
+            Self::__fma(
+                v8_1854,
+                v8_1004,
+                Self::__fma(v8_s278, v8_1013, -(v8_c278) * v8_988),
+            ),
+        );
+        let v8_1857 = v8_310 - v8_332;
+        let v8_1859 = v8_274 + v8_306;
+        let v8_1860 = -v8_1859;
+        let v8_1862 = v8_s278 * v8_281;
+        let v8_1864 = Self::__fma(
+            v8_1854,
+            v8_1860,
+            Self::__fma(-(v8_c278), v8_1857, v8_1862),
+        );
+        let v8_1865 = Self::__fma(0.028, v8_945, v8_1822);
+        let v8_1866 = v8_s278 * v8_1865;
+        let v8_1867 = -v8_990;
+        let v8_1869 = Self::__fma((-0.014), v8_c228, (-0.0875));
+        let v8_1870 = -v8_1435;
+        let v8_1875 = v8_s278 * v8_1825;
+        let v8_1878 = 0.014 * v8_s228;
+        let v8_1880 = 0.5 * v8_1869;
+        let v8_1882 = 0.007 * v8_s228;
+        let v8_1884 = Self::__fma(
+            v8_1880,
+            v8_1432,
+            Self::__fma(
+                v8_1882,
+                v8_983,
+                Self::__fma(
+                    v8_1869,
+                    v8_1870,
+                    Self::__fma(v8_1878, v8_1867, Self::__fma(0.5, v8_1866, v8_1875)),
+                ),
+            ),
+        );
+        let v8_1889 = Self::__fma(
+            0.5,
+            v8_1833,
+            Self::__fma(v8_1834, v8_999, v8_1834 * v8_1001),
+        );
+        let v8_1890 = Self::__fma((-0.028), v8_945, -v8_1822);
+        let v8_1891 = v8_c278 * v8_1890;
+        let v8_1892 = -v8_1441;
+        let v8_1898 = -v8_1444;
+        let v8_1900 = -v8_1825;
+        let v8_1901 = v8_c278 * v8_1900;
+        let v8_1905 = Self::__fma(
+            v8_1880,
+            v8_1892,
+            Self::__fma(
+                v8_1882,
+                v8_1010,
+                Self::__fma(
+                    0.5,
+                    v8_1891,
+                    Self::__fma(v8_1869, v8_1898, Self::__fma(v8_1878, v8_1017, v8_1901)),
+                ),
+            ),
+        );
+        let v8_1910 = v8_383 * v8_367;
+        let v8_1912 = v8_380 * v8_355;
+        let v8_1914 = Self::__fma(v8_347, v8_1912, v8_347 * v8_1910);
+        let v8_1915 = 0.5 * v8_378;
+        let v8_1917 = Self::__fma(
+            v8_1915,
+            v8_1065,
+            Self::__fma(0.5, v8_1914, v8_378 * v8_1053),
+        );
+        let v8_1918 = -v8_372;
+        let v8_1920 = v8_355 * v8_367;
+        let v8_1921 = v8_397 - v8_1920;
+        let v8_1924 = Self::__fma(
+            v8_1915,
+            v8_1918,
+            Self::__fma(v8_347, v8_1921, v8_395),
+        );
+        let v8_1928 = v8_1912 + v8_1910;
+        let v8_1929 = v8_1928 - v8_1039;
+        let v8_1935 = 0.5 * v8_347;
+        let v8_1937 = Self::__fma(
+            -(v8_1935),
+            v8_1071,
+            Self::__fma(
+                v8_1915,
+                v8_1929,
+                Self::__fma(-(v8_347), v8_1053, -(v8_378) * v8_1026),
+            ),
+        );
+        let v8_1938 = -v8_274 - v8_371;
+        let v8_1941 = v8_386 - v8_397;
+        let v8_1944 = Self::__fma(
+            -(v8_1935),
+            v8_1938,
+            Self::__fma(-(v8_378), v8_1941, -(v8_347) * v8_349),
+        );
+        let v8_1945 = Self::__fma(0.16, v8_1013, v8_1825);
+        let v8_1946 = v8_347 * v8_1945;
+        let v8_1949 = Self::__fma(
+            0.16,
+            v8_980,
+            Self::__fma((-0.05145), v8_c228, (-0.0875)),
+        );
+        let v8_1951 = -v8_1451;
+        let v8_1954 = Self::__fma((-0.16), v8_1426, (-0.05145) * v8_s228);
+        let v8_1955 = -v8_1028;
+        let v8_1959 = Self::__fma(0.03745, v8_302, (-0.16) * v8_315);
+        let v8_1961 = Self::__fma(0.03745, v8_288, (-0.16) * v8_312);
+        let v8_1963 = Self::__fma(v8_303, v8_1961, -v8_1822);
+        let v8_1964 = Self::__fma(v8_289, v8_1959, v8_1963);
+        let v8_1965 = Self::__fma(
+            0.16,
+            v8_998,
+            Self::__fma(0.0749, v8_1839, Self::__fma(0.028, v8_945, -v8_1964)),
+        );
+        let v8_1966 = v8_347 * v8_1965;
+        let v8_1967 = 0.5 * v8_1949;
+        let v8_1969 = 0.5 * v8_1954;
+        let v8_1971 = Self::__fma(
+            v8_1967,
+            v8_1459,
+            Self::__fma(
+                -(v8_1969),
+                v8_1048,
+                Self::__fma(
+                    (-0.5),
+                    v8_1966,
+                    Self::__fma(
+                        -(v8_1954),
+                        v8_1955,
+                        Self::__fma(v8_1949, v8_1951, -v8_1946),
+                    ),
+                ),
+            ),
+        );
+        let v8_1976 = Self::__fma(
             (-0.5),
-            v8_1624,
+            v8_1914,
+            Self::__fma(v8_1915, v8_1066, v8_1915 * v8_1068),
+        );
+        let v8_1979 = Self::__fma((-0.16), v8_1013, -v8_1825);
+        let v8_1980 = v8_378 * v8_1979;
+        let v8_1985 = Self::__fma(
+            (-0.16),
+            v8_998,
+            Self::__fma((-0.0749), v8_1839, Self::__fma((-0.028), v8_945, v8_1964)),
+        );
+        let v8_1986 = v8_378 * v8_1985;
+        let v8_1991 = Self::__fma(
+            -(v8_1969),
+            v8_1075,
+            Self::__fma(
+                v8_1967,
+                v8_1465,
+                Self::__fma(
+                    0.5,
+                    v8_1986,
+                    Self::__fma(
+                        -(v8_1954),
+                        v8_1056,
+                        Self::__fma(v8_1949, v8_1468, v8_1980),
+                    ),
+                ),
+            ),
+        );
+        let v8_1992 = v8_428 * v8_448;
+        let v8_1994 = v8_432 * v8_452;
+        let v8_1996 = v8_1992 + v8_1994;
+        let v8_1997 = Self::__fma(0.5, v8_1996 - v8_459, v8_444);
+        let v8_1998 = Self::__fma(0.5, v8_436 - v8_427, -v8_440);
+        let v8_1999 = v8_1095 - v8_1081;
+        let v8_2002 = v8_1086 + v8_1088;
+        let v8_2003 = (-0.5) * v8_2002;
+        let v8_2004 = Self::__fma(
+            9.81,
+            v8_791,
+            Self::__fma((-0.5), v8_1605, Self::__fma((-0.1946), v8_65, qdd_r[1])),
+        );
+        let v8_2006 = Self::__fma(
+            (-0.5),
+            v8_1598,
             Self::__fma(
                 0.0875,
-                v8_1600,
-                Self::__fma(0.1946, v8_64, Self::__fma((-19.62), v8_1448, qdd_r[2])),
+                v8_1574,
+                Self::__fma(0.1946, v8_68, Self::__fma((-19.62), v8_1359, qdd_r[2])),
             ),
         );
-        let v8_2090 = Self::__fma(-(v8_2088), v8_c432, v8_2086 * v8_s432);
-        let v8_2091 = Self::__fma(
+        let v8_2008 = Self::__fma(-(v8_2006), v8_c410, v8_2004 * v8_s410);
+        let v8_2009 = Self::__fma(
             (-0.1946),
-            v8_1635,
-            Self::__fma(0.0875, v8_1603, -v8_1636),
+            v8_1609,
+            Self::__fma(0.0875, v8_1577, -v8_1610),
         );
-        let v8_2093 = Self::__fma(2.224, qd_r[4], qd_r[3]);
-        let v8_2095 = Self::__fma(2.224, qd[4], qd[3]);
-        let v8_2097 = 0.0875 * qd[3];
-        let v8_2099 = 0.0875 * qd_r[3];
-        let v8_2101 = Self::__fma(
-            v8_2099,
-            v8_2095,
-            Self::__fma(v8_2097, v8_2093, Self::__fma(0.175, v8_6, v8_1643)),
+        let v8_2011 = Self::__fma(0.0875, qd_r[3], 0.1946 * qd_r[4]);
+        let v8_2013 = Self::__fma(0.0875, qd[3], 0.1946 * qd[4]);
+        let v8_2015 = Self::__fma(
+            -(qd_r[3]),
+            v8_2013,
+            Self::__fma(-(qd[3]), v8_2011, Self::__fma((-0.175), v8_6, -v8_1617)),
         );
-        let v8_2103 = Self::__fma(v8_2101, v8_s432, v8_2091 * v8_c432);
-        let v8_2104 = Self::__fma(
+        let v8_2017 = Self::__fma(-(v8_2015), v8_s410, v8_2009 * v8_c410);
+        let v8_2018 = Self::__fma(
             0.04375,
-            v8_1529,
-            Self::__fma(0.5, v8_2103, Self::__fma(0.0875, v8_1527, -v8_2090)),
+            v8_1472,
+            Self::__fma(0.5, v8_2017, Self::__fma(0.0875, v8_1470, -v8_2008)),
         );
-        let v8_2107 = Self::__fma(v8_2088, v8_s432, v8_2086 * v8_c432);
-        let v8_2110 = Self::__fma(v8_2091, v8_s432, -(v8_2101) * v8_c432);
-        let v8_2111 = Self::__fma(
+        let v8_2021 = Self::__fma(v8_2006, v8_s410, v8_2004 * v8_c410);
+        let v8_2024 = Self::__fma(v8_2009, v8_s410, v8_2015 * v8_c410);
+        let v8_2025 = Self::__fma(
             0.04375,
-            v8_1533,
-            Self::__fma((-0.5), v8_2110, Self::__fma(0.0875, v8_1531, -v8_2107)),
+            v8_1476,
+            Self::__fma((-0.5), v8_2024, Self::__fma(0.0875, v8_1474, -v8_2021)),
         );
-        let v8_2112 = v8_c488 * v8_1223;
-        let v8_2114 = v8_496 * v8_515;
-        let v8_2116 = v8_493 * v8_521;
-        let v8_2118 = Self::__fma(v8_s488, v8_2116, v8_s488 * v8_2114);
-        let v8_2119 = 0.5 * v8_c488;
-        let v8_2121 = Self::__fma(
-            v8_2119,
-            v8_1204,
-            Self::__fma((-0.5), v8_2118, v8_2112),
+        let v8_2028 = v8_475 * v8_494;
+        let v8_2030 = v8_472 * v8_500;
+        let v8_2032 = Self::__fma(v8_s463, v8_2030, v8_s463 * v8_2028);
+        let v8_2033 = 0.5 * v8_c463;
+        let v8_2035 = Self::__fma(
+            v8_2033,
+            v8_1137,
+            Self::__fma((-0.5), v8_2032, v8_c463 * v8_1152),
         );
-        let v8_2122 = -v8_526;
-        let v8_2124 = v8_515 * v8_521;
-        let v8_2125 = v8_533 - v8_2124;
-        let v8_2128 = Self::__fma(
-            v8_2119,
-            v8_2122,
-            Self::__fma(-(v8_s488), v8_2125, v8_532),
+        let v8_2036 = -v8_505;
+        let v8_2038 = v8_494 * v8_500;
+        let v8_2039 = v8_513 - v8_2038;
+        let v8_2042 = Self::__fma(
+            v8_2033,
+            v8_2036,
+            Self::__fma(-(v8_s463), v8_2039, v8_511),
         );
-        let v8_2129 = v8_s488 * v8_1223;
-        let v8_2136 = v8_2116 + v8_2114;
-        let v8_2137 = v8_2136 - v8_1188;
-        let v8_2139 = 0.5 * v8_s488;
-        let v8_2142 = Self::__fma(
-            v8_2119,
-            v8_2137,
-            Self::__fma(v8_2139, v8_1210, Self::__fma(-(v8_c488), v8_1175, v8_2129)),
-        );
-        let v8_2143 = v8_481 + v8_525;
-        let v8_2144 = -v8_2143;
-        let v8_2146 = v8_s488 * v8_486;
-        let v8_2147 = v8_510 - v8_533;
-        let v8_2150 = Self::__fma(
-            v8_2139,
-            v8_2144,
-            Self::__fma(-(v8_c488), v8_2147, v8_2146),
-        );
-        let v8_2153 = v8_s488 * v8_2107;
-        let v8_2154 = Self::__fma((-0.028), v8_1150, v8_2110);
-        let v8_2155 = v8_s488 * v8_2154;
-        let v8_2156 = Self::__fma(
-            0.04375,
-            v8_1540,
+        let v8_2049 = v8_2030 + v8_2028;
+        let v8_2050 = v8_2049 - v8_1115;
+        let v8_2052 = 0.5 * v8_s463;
+        let v8_2055 = Self::__fma(
+            v8_2033,
+            v8_2050,
             Self::__fma(
-                0.007,
-                v8_1193,
+                v8_2052,
+                v8_1143,
+                Self::__fma(-(v8_c463), v8_1125, v8_s463 * v8_1152),
+            ),
+        );
+        let v8_2056 = v8_459 + v8_504;
+        let v8_2057 = -v8_2056;
+        let v8_2059 = v8_s463 * v8_466;
+        let v8_2060 = v8_489 - v8_513;
+        let v8_2063 = Self::__fma(
+            v8_2052,
+            v8_2057,
+            Self::__fma(-(v8_c463), v8_2060, v8_2059),
+        );
+        let v8_2064 = -v8_1121;
+        let v8_2066 = -v8_1128;
+        let v8_2069 = v8_s463 * v8_2021;
+        let v8_2070 = Self::__fma((-0.028), v8_1083, v8_2024);
+        let v8_2071 = v8_s463 * v8_2070;
+        let v8_2072 = Self::__fma(0.014, v8_c410, 0.0875);
+        let v8_2077 = 0.007 * v8_s410;
+        let v8_2079 = 0.014 * v8_s410;
+        let v8_2081 = 0.5 * v8_2072;
+        let v8_2083 = Self::__fma(
+            -(v8_2077),
+            v8_2064,
+            Self::__fma(
+                v8_2081,
+                v8_1484,
+                Self::__fma(
+                    v8_2072,
+                    v8_1487,
+                    Self::__fma(0.5, v8_2071, Self::__fma(-(v8_2079), v8_2066, v8_2069)),
+                ),
+            ),
+        );
+        let v8_2088 = Self::__fma(
+            0.5,
+            v8_2032,
+            Self::__fma(v8_2033, v8_1140, v8_2033 * v8_1138),
+        );
+        let v8_2089 = Self::__fma(0.028, v8_1083, -v8_2024);
+        let v8_2090 = v8_c463 * v8_2089;
+        let v8_2095 = -v8_2021;
+        let v8_2096 = v8_c463 * v8_2095;
+        let v8_2099 = -v8_1493;
+        let v8_2104 = Self::__fma(
+            v8_2081,
+            v8_2099,
+            Self::__fma(
+                -(v8_2077),
+                v8_1148,
                 Self::__fma(
                     0.5,
-                    v8_2155,
-                    Self::__fma((-0.0875), v8_1537, Self::__fma(0.014, v8_1177, v8_2153)),
-                ),
-            ),
-        );
-        let v8_2161 = Self::__fma(
-            0.5,
-            v8_2118,
-            Self::__fma(v8_2119, v8_1207, v8_2119 * v8_1205),
-        );
-        let v8_2162 = Self::__fma(0.028, v8_1150, -v8_2110);
-        let v8_2163 = v8_c488 * v8_2162;
-        let v8_2164 = -v8_2107;
-        let v8_2165 = v8_c488 * v8_2164;
-        let v8_2166 = Self::__fma(
-            (-0.04375),
-            v8_1548,
-            Self::__fma(
-                0.007,
-                v8_1215,
-                Self::__fma(
-                    (-0.0875),
-                    v8_1545,
-                    Self::__fma(0.5, v8_2163, Self::__fma((-0.014), v8_2146, v8_2165)),
-                ),
-            ),
-        );
-        let v8_2168 = v8_s546 * v8_1262;
-        let v8_2172 = v8_572 * v8_563;
-        let v8_2174 = v8_575 * v8_551;
-        let v8_2176 = Self::__fma(v8_s546, v8_2174, v8_s546 * v8_2172);
-        let v8_2177 = Self::__fma(v8_c546, v8_1282, -v8_2176);
-        let v8_2182 = Self::__fma(v8_c546, v8_2174, v8_c546 * v8_2172);
-        let v8_2183 = Self::__fma(v8_s546, v8_1282, v8_2182);
-        let v8_2185 = v8_c546 * v8_1262;
-        let v8_2189 = Self::__fma(
-            -(v8_2139),
-            v8_2183,
-            Self::__fma(
-                v8_2119,
-                v8_2177,
-                Self::__fma(v8_c488, v8_2185, -(v8_s488) * v8_2168),
-            ),
-        );
-        let v8_2190 = v8_551 * v8_563;
-        let v8_2191 = v8_615 - v8_2190;
-        let v8_2193 = -v8_568;
-        let v8_2195 = 2.0 * v8_s546;
-        let v8_2197 = Self::__fma(v8_c546, v8_2193, -(v8_2195) * v8_2191);
-        let v8_2201 = 2.0 * v8_c546;
-        let v8_2203 = Self::__fma(v8_s546, v8_2193, v8_2201 * v8_2191);
-        let v8_2207 = Self::__fma(
-            -(v8_2139),
-            v8_2203,
-            Self::__fma(v8_2119, v8_2197, -v8_607),
-        );
-        let v8_2210 = Self::__fma(-(v8_c546), v8_1252, v8_2168);
-        let v8_2214 = Self::__fma(-(v8_s546), v8_1252, -v8_2185);
-        let v8_2218 = v8_2174 + v8_2172;
-        let v8_2219 = v8_2218 + v8_1238;
-        let v8_2223 = Self::__fma(v8_s546, v8_1288, v8_c546 * v8_2219);
-        let v8_2227 = Self::__fma(-(v8_c546), v8_1288, v8_s546 * v8_2219);
-        let v8_2231 = Self::__fma(
-            -(v8_2139),
-            v8_2227,
-            Self::__fma(
-                v8_2119,
-                v8_2223,
-                Self::__fma(-(v8_s488), v8_2214, v8_c488 * v8_2210),
-            ),
-        );
-        let v8_2232 = v8_578 - v8_615;
-        let v8_2234 = -v8_481 - v8_567;
-        let v8_2237 = Self::__fma(v8_s546, v8_2234, -(v8_2201) * v8_2232);
-        let v8_2242 = Self::__fma(-(v8_c546), v8_2234, -(v8_2195) * v8_2232);
-        let v8_2246 = Self::__fma(
-            -(v8_2139),
-            v8_2242,
-            Self::__fma(v8_2119, v8_2237, v8_1267),
-        );
-        let v8_2248 = Self::__fma(0.16, v8_1223, v8_2107);
-        let v8_2250 = Self::__fma(v8_c546, v8_2248, (-0.03745) * v8_596);
-        let v8_2254 = Self::__fma(
-            (-0.16),
-            v8_1252,
-            Self::__fma(v8_s546, v8_2248, 0.03745 * v8_598),
-        );
-        let v8_2256 = Self::__fma(v8_c488, v8_2254, v8_s488 * v8_2250);
-        let v8_2257 = Self::__fma(0.03745, v8_504, (-0.16) * v8_496);
-        let v8_2259 = Self::__fma((-0.03745), v8_508, (-0.16) * v8_493);
-        let v8_2261 = Self::__fma(v8_504, v8_2259, -v8_2110);
-        let v8_2262 = Self::__fma(v8_509, v8_2257, v8_2261);
-        let v8_2263 = Self::__fma(
-            0.16,
-            v8_1204,
-            Self::__fma((-0.0749), v8_2124, Self::__fma((-0.028), v8_1150, -v8_2262)),
-        );
-        let v8_2265 = Self::__fma(
-            (-0.16),
-            v8_1240,
-            Self::__fma(v8_s546, v8_2263, 0.03745 * v8_589),
-        );
-        let v8_2268 = Self::__fma(v8_c546, v8_2263, (-0.03745) * v8_584);
-        let v8_2270 = Self::__fma(v8_c488, v8_2265, v8_s488 * v8_2268);
-        let v8_2271 = Self::__fma(
-            0.5,
-            v8_2270,
-            Self::__fma(
-                0.04375,
-                v8_1555,
-                Self::__fma(
-                    (-0.007),
-                    v8_1245,
+                    v8_2090,
                     Self::__fma(
-                        (-0.0875),
-                        v8_1552,
-                        Self::__fma((-0.014), v8_1256, v8_2256),
+                        v8_2072,
+                        v8_1496,
+                        Self::__fma(-(v8_2079), v8_1155, v8_2096),
                     ),
                 ),
             ),
         );
-        let v8_2274 = Self::__fma(
-            v8_s546,
-            v8_1283,
-            Self::__fma(v8_s546, v8_1285, -v8_2182),
+        let v8_2109 = v8_568 * v8_540;
+        let v8_2111 = v8_565 * v8_552;
+        let v8_2113 = Self::__fma(v8_532, v8_2111, v8_532 * v8_2109);
+        let v8_2114 = 0.5 * v8_563;
+        let v8_2116 = Self::__fma(
+            v8_2114,
+            v8_1203,
+            Self::__fma(0.5, v8_2113, v8_563 * v8_1191),
         );
-        let v8_2278 = Self::__fma(
-            v8_c546,
-            v8_1283,
-            Self::__fma(v8_c546, v8_1285, v8_2176),
+        let v8_2117 = v8_540 * v8_552;
+        let v8_2118 = v8_584 - v8_2117;
+        let v8_2120 = -v8_557;
+        let v8_2123 = Self::__fma(
+            v8_2114,
+            v8_2120,
+            Self::__fma(v8_532, v8_2118, v8_580),
         );
-        let v8_2282 = Self::__fma(-(v8_2139), v8_2274, v8_2119 * v8_2278);
-        let v8_2283 = Self::__fma((-0.16), v8_1223, -v8_2107);
-        let v8_2286 = Self::__fma(
-            0.16,
-            v8_1263,
-            Self::__fma(v8_c546, v8_2283, (-0.03745) * v8_603),
-        );
-        let v8_2290 = Self::__fma(-(v8_s546), v8_2283, (-0.03745) * v8_605);
-        let v8_2292 = Self::__fma(v8_c488, v8_2286, v8_s488 * v8_2290);
-        let v8_2293 = Self::__fma(
-            (-0.16),
-            v8_1204,
-            Self::__fma(0.0749, v8_2124, Self::__fma(0.028, v8_1150, v8_2262)),
-        );
-        let v8_2295 = Self::__fma(-(v8_s546), v8_2293, (-0.03745) * v8_624);
-        let v8_2298 = Self::__fma(
-            (-0.16),
-            v8_1288,
-            Self::__fma(v8_c546, v8_2293, (-0.03745) * v8_619),
-        );
-        let v8_2300 = Self::__fma(v8_c488, v8_2298, v8_s488 * v8_2295);
-        let v8_2301 = Self::__fma(
-            0.5,
-            v8_2300,
+        let v8_2127 = v8_2109 + v8_2111;
+        let v8_2128 = v8_2127 + v8_1182;
+        let v8_2134 = 0.5 * v8_532;
+        let v8_2136 = Self::__fma(
+            -(v8_2134),
+            v8_1209,
             Self::__fma(
-                (-0.04375),
-                v8_1562,
+                v8_2114,
+                v8_2128,
+                Self::__fma(-(v8_563), v8_1160, -(v8_532) * v8_1191),
+            ),
+        );
+        let v8_2138 = v8_571 - v8_584;
+        let v8_2140 = -v8_459 - v8_556;
+        let v8_2143 = Self::__fma(
+            -(v8_2134),
+            v8_2140,
+            Self::__fma(-(v8_563), v8_2138, -(v8_532) * v8_534),
+        );
+        let v8_2145 = Self::__fma((-0.16), v8_1478, 0.05145 * v8_s410);
+        let v8_2148 = Self::__fma(0.16, v8_1152, v8_2021);
+        let v8_2149 = v8_532 * v8_2148;
+        let v8_2151 = Self::__fma(0.16, v8_1105, Self::__fma(0.05145, v8_c410, 0.0875));
+        let v8_2152 = -v8_1511;
+        let v8_2154 = -v8_1166;
+        let v8_2158 = Self::__fma(0.03745, v8_483, (-0.16) * v8_475);
+        let v8_2160 = Self::__fma((-0.03745), v8_487, (-0.16) * v8_472);
+        let v8_2162 = Self::__fma(v8_483, v8_2160, -v8_2024);
+        let v8_2163 = Self::__fma(v8_488, v8_2158, v8_2162);
+        let v8_2164 = Self::__fma(
+            0.16,
+            v8_1137,
+            Self::__fma((-0.0749), v8_2038, Self::__fma((-0.028), v8_1083, -v8_2163)),
+        );
+        let v8_2165 = v8_532 * v8_2164;
+        let v8_2166 = 0.5 * v8_2145;
+        let v8_2168 = 0.5 * v8_2151;
+        let v8_2170 = Self::__fma(
+            -(v8_2166),
+            v8_1186,
+            Self::__fma(
+                v8_2168,
+                v8_1508,
                 Self::__fma(
-                    (-0.007),
-                    v8_1273,
+                    (-0.5),
+                    v8_2165,
                     Self::__fma(
-                        (-0.0875),
-                        v8_1559,
-                        Self::__fma((-0.014), v8_1267, v8_2292),
+                        -(v8_2145),
+                        v8_2154,
+                        Self::__fma(v8_2151, v8_2152, -v8_2149),
                     ),
                 ),
             ),
         );
-        let v8_2302 = v8_646 * v8_666;
-        let v8_2304 = v8_630 * v8_671;
-        let v8_2306 = v8_2302 + v8_2304;
-        let v8_2307 = Self::__fma(0.5, v8_2306 - v8_678, v8_663);
-        let v8_2308 = Self::__fma(0.5, v8_650 - v8_655, -v8_659);
-        let v8_2309 = v8_1312 - v8_1298;
-        let v8_2312 = v8_1302 + v8_1304;
-        let v8_2313 = (-0.5) * v8_2312;
-        let v8_2315 = Self::__fma(
+        let v8_2175 = Self::__fma(
             (-0.5),
-            v8_1624,
+            v8_2113,
+            Self::__fma(v8_2114, v8_1206, v8_2114 * v8_1204),
+        );
+        let v8_2176 = Self::__fma(
+            (-0.16),
+            v8_1137,
+            Self::__fma(0.0749, v8_2038, Self::__fma(0.028, v8_1083, v8_2163)),
+        );
+        let v8_2177 = v8_563 * v8_2176;
+        let v8_2180 = Self::__fma((-0.16), v8_1152, -v8_2021);
+        let v8_2181 = v8_563 * v8_2180;
+        let v8_2184 = -v8_1213;
+        let v8_2190 = Self::__fma(
+            -(v8_2166),
+            v8_2184,
+            Self::__fma(
+                v8_2168,
+                v8_1517,
+                Self::__fma(
+                    0.5,
+                    v8_2177,
+                    Self::__fma(
+                        -(v8_2145),
+                        v8_1194,
+                        Self::__fma(v8_2151, v8_1520, v8_2181),
+                    ),
+                ),
+            ),
+        );
+        let v8_2191 = v8_612 * v8_632;
+        let v8_2193 = v8_596 * v8_637;
+        let v8_2195 = v8_2191 + v8_2193;
+        let v8_2196 = Self::__fma(0.5, v8_2195 - v8_644, v8_629);
+        let v8_2197 = Self::__fma(0.5, v8_616 - v8_621, -v8_625);
+        let v8_2198 = v8_1234 - v8_1220;
+        let v8_2201 = v8_1224 + v8_1226;
+        let v8_2202 = (-0.5) * v8_2201;
+        let v8_2204 = Self::__fma(
+            (-0.5),
+            v8_1598,
             Self::__fma(
                 (-0.0875),
-                v8_1600,
-                Self::__fma(0.1946, v8_64, Self::__fma((-19.62), v8_1448, qdd_r[2])),
+                v8_1574,
+                Self::__fma(0.1946, v8_68, Self::__fma((-19.62), v8_1359, qdd_r[2])),
             ),
         );
-        let v8_2317 = Self::__fma(-(v8_2315), v8_c632, v8_2086 * v8_s632);
-        let v8_2318 = Self::__fma(
+        let v8_2206 = Self::__fma(-(v8_2204), v8_c598, v8_2004 * v8_s598);
+        let v8_2207 = Self::__fma(
             (-0.1946),
-            v8_1635,
-            Self::__fma((-0.0875), v8_1603, -v8_1636),
+            v8_1609,
+            Self::__fma((-0.0875), v8_1577, -v8_1610),
         );
-        let v8_2320 = Self::__fma((-2.224), qd[4], qd[3]);
-        let v8_2322 = Self::__fma((-2.224), qd_r[4], qd_r[3]);
-        let v8_2326 = Self::__fma(
-            -(v8_2097),
-            v8_2322,
-            Self::__fma(-(v8_2099), v8_2320, Self::__fma((-0.175), v8_6, v8_1643)),
+        let v8_2209 = Self::__fma((-0.0875), qd[3], 0.1946 * qd[4]);
+        let v8_2211 = Self::__fma((-0.0875), qd_r[3], 0.1946 * qd_r[4]);
+        let v8_2213 = Self::__fma(
+            -(qd[3]),
+            v8_2211,
+            Self::__fma(-(qd_r[3]), v8_2209, Self::__fma(0.175, v8_6, -v8_1617)),
         );
-        let v8_2328 = Self::__fma(v8_2326, v8_s632, v8_2318 * v8_c632);
-        let v8_2329 = Self::__fma(
+        let v8_2215 = Self::__fma(-(v8_2213), v8_s598, v8_2207 * v8_c598);
+        let v8_2216 = Self::__fma(
             (-0.04375),
-            v8_1566,
-            Self::__fma(0.5, v8_2328, Self::__fma((-0.0875), v8_1564, -v8_2317)),
+            v8_1524,
+            Self::__fma(0.5, v8_2215, Self::__fma((-0.0875), v8_1522, -v8_2206)),
         );
-        let v8_2332 = Self::__fma(v8_2318, v8_s632, -(v8_2326) * v8_c632);
-        let v8_2335 = Self::__fma(v8_2315, v8_s632, v8_2086 * v8_c632);
-        let v8_2336 = Self::__fma(
+        let v8_2219 = Self::__fma(v8_2207, v8_s598, v8_2213 * v8_c598);
+        let v8_2222 = Self::__fma(v8_2204, v8_s598, v8_2004 * v8_c598);
+        let v8_2223 = Self::__fma(
             (-0.04375),
-            v8_1570,
-            Self::__fma((-0.5), v8_2332, Self::__fma((-0.0875), v8_1568, -v8_2335)),
+            v8_1528,
+            Self::__fma((-0.5), v8_2219, Self::__fma((-0.0875), v8_1526, -v8_2222)),
         );
-        let v8_2337 = v8_c685 * v8_1370;
-        let v8_2339 = v8_714 * v8_691;
-        let v8_2341 = v8_717 * v8_705;
-        let v8_2343 = Self::__fma(v8_s685, v8_2341, v8_s685 * v8_2339);
-        let v8_2344 = 0.5 * v8_c685;
-        let v8_2346 = Self::__fma(
-            v8_2344,
-            v8_1353,
-            Self::__fma((-0.5), v8_2343, v8_2337),
+        let v8_2226 = v8_681 * v8_658;
+        let v8_2228 = v8_684 * v8_672;
+        let v8_2230 = Self::__fma(v8_s648, v8_2228, v8_s648 * v8_2226);
+        let v8_2231 = 0.5 * v8_c648;
+        let v8_2233 = Self::__fma(
+            v8_2231,
+            v8_1275,
+            Self::__fma((-0.5), v8_2230, v8_c648 * v8_1289),
         );
-        let v8_2347 = -v8_710;
-        let v8_2349 = v8_705 * v8_691;
-        let v8_2350 = v8_737 - v8_2349;
-        let v8_2353 = Self::__fma(
-            v8_2344,
-            v8_2347,
-            Self::__fma(-(v8_s685), v8_2350, v8_729),
+        let v8_2234 = -v8_677;
+        let v8_2236 = v8_672 * v8_658;
+        let v8_2237 = v8_704 - v8_2236;
+        let v8_2240 = Self::__fma(
+            v8_2231,
+            v8_2234,
+            Self::__fma(-(v8_s648), v8_2237, v8_696),
         );
-        let v8_2356 = v8_2341 + v8_2339;
-        let v8_2357 = v8_2356 + v8_1337;
-        let v8_2359 = v8_s685 * v8_1370;
-        let v8_2365 = 0.5 * v8_s685;
-        let v8_2367 = Self::__fma(
-            v8_2344,
-            v8_2357,
-            Self::__fma(v8_2365, v8_1359, Self::__fma(-(v8_c685), v8_1324, v8_2359)),
-        );
-        let v8_2369 = v8_720 - v8_737;
-        let v8_2371 = v8_678 + v8_709;
-        let v8_2372 = -v8_2371;
-        let v8_2375 = Self::__fma(
-            v8_2365,
-            v8_2372,
-            Self::__fma(-(v8_c685), v8_2369, v8_1373),
-        );
-        let v8_2378 = v8_s685 * v8_2335;
-        let v8_2379 = Self::__fma(0.028, v8_1299, v8_2332);
-        let v8_2380 = v8_s685 * v8_2379;
-        let v8_2381 = Self::__fma(
-            (-0.04375),
-            v8_1577,
+        let v8_2243 = v8_2228 + v8_2226;
+        let v8_2244 = v8_2243 + v8_1251;
+        let v8_2251 = 0.5 * v8_s648;
+        let v8_2253 = Self::__fma(
+            v8_2231,
+            v8_2244,
             Self::__fma(
-                (-0.007),
-                v8_1342,
+                v8_2251,
+                v8_1281,
+                Self::__fma(-(v8_c648), v8_1263, v8_s648 * v8_1289),
+            ),
+        );
+        let v8_2254 = v8_s648 * v8_651;
+        let v8_2255 = v8_687 - v8_704;
+        let v8_2257 = v8_644 + v8_676;
+        let v8_2258 = -v8_2257;
+        let v8_2261 = Self::__fma(
+            v8_2251,
+            v8_2258,
+            Self::__fma(-(v8_c648), v8_2255, v8_2254),
+        );
+        let v8_2265 = Self::__fma((-0.014), v8_c598, (-0.0875));
+        let v8_2268 = v8_s648 * v8_2222;
+        let v8_2269 = -v8_1266;
+        let v8_2271 = -v8_1539;
+        let v8_2273 = Self::__fma(0.028, v8_1221, v8_2219);
+        let v8_2274 = v8_s648 * v8_2273;
+        let v8_2275 = 0.007 * v8_s598;
+        let v8_2277 = 0.5 * v8_2265;
+        let v8_2279 = 0.014 * v8_s598;
+        let v8_2281 = Self::__fma(
+            v8_2277,
+            v8_1536,
+            Self::__fma(
+                v8_2275,
+                v8_1259,
                 Self::__fma(
                     0.5,
-                    v8_2380,
-                    Self::__fma(0.0875, v8_1574, Self::__fma((-0.014), v8_1326, v8_2378)),
+                    v8_2274,
+                    Self::__fma(v8_2265, v8_2271, Self::__fma(v8_2279, v8_2269, v8_2268)),
                 ),
             ),
         );
-        let v8_2386 = Self::__fma(
+        let v8_2286 = Self::__fma(
             0.5,
-            v8_2343,
-            Self::__fma(v8_2344, v8_1354, v8_2344 * v8_1356),
+            v8_2230,
+            Self::__fma(v8_2231, v8_1276, v8_2231 * v8_1278),
         );
-        let v8_2387 = -v8_2335;
-        let v8_2388 = v8_c685 * v8_2387;
-        let v8_2389 = Self::__fma((-0.028), v8_1299, -v8_2332);
-        let v8_2390 = v8_c685 * v8_2389;
-        let v8_2391 = Self::__fma(
-            0.04375,
-            v8_1584,
+        let v8_2289 = -v8_1545;
+        let v8_2291 = -v8_2222;
+        let v8_2292 = v8_c648 * v8_2291;
+        let v8_2297 = Self::__fma((-0.028), v8_1221, -v8_2219);
+        let v8_2298 = v8_c648 * v8_2297;
+        let v8_2302 = Self::__fma(
+            v8_2277,
+            v8_2289,
             Self::__fma(
-                (-0.007),
-                v8_1364,
+                v8_2275,
+                v8_1286,
                 Self::__fma(
-                    0.0875,
-                    v8_1581,
-                    Self::__fma(0.5, v8_2390, Self::__fma(0.014, v8_1373, v8_2388)),
+                    0.5,
+                    v8_2298,
+                    Self::__fma(v8_2265, v8_1548, Self::__fma(v8_2279, v8_1293, v8_2292)),
                 ),
             ),
         );
-        let v8_2394 = v8_773 * v8_752;
-        let v8_2396 = v8_770 * v8_758;
-        let v8_2398 = Self::__fma(v8_c744, v8_2396, v8_c744 * v8_2394);
-        let v8_2399 = Self::__fma(v8_s744, v8_1431, v8_2398);
-        let v8_2402 = v8_s744 * v8_1411;
-        let v8_2404 = v8_c744 * v8_1411;
-        let v8_2409 = Self::__fma(v8_s744, v8_2394, v8_s744 * v8_2396);
-        let v8_2410 = Self::__fma(v8_c744, v8_1431, -v8_2409);
-        let v8_2414 = Self::__fma(
-            v8_2344,
-            v8_2410,
+        let v8_2307 = v8_749 * v8_728;
+        let v8_2309 = v8_746 * v8_734;
+        let v8_2311 = Self::__fma(v8_717, v8_2309, v8_717 * v8_2307);
+        let v8_2312 = 0.5 * v8_759;
+        let v8_2314 = Self::__fma(
+            v8_2312,
+            v8_1341,
+            Self::__fma(0.5, v8_2311, v8_759 * v8_1329),
+        );
+        let v8_2315 = v8_728 * v8_734;
+        let v8_2316 = v8_771 - v8_2315;
+        let v8_2318 = -v8_742;
+        let v8_2321 = Self::__fma(
+            v8_2312,
+            v8_2318,
+            Self::__fma(v8_717, v8_2316, v8_765),
+        );
+        let v8_2326 = v8_2309 + v8_2307;
+        let v8_2327 = v8_2326 - v8_1305;
+        let v8_2331 = 0.5 * v8_717;
+        let v8_2334 = Self::__fma(
+            v8_2312,
+            v8_2327,
             Self::__fma(
-                -(v8_2365),
+                -(v8_2331),
+                v8_1347,
+                Self::__fma(-(v8_759), v8_1321, -(v8_717) * v8_1329),
+            ),
+        );
+        let v8_2336 = v8_755 - v8_771;
+        let v8_2338 = -v8_644 - v8_741;
+        let v8_2341 = Self::__fma(
+            -(v8_2331),
+            v8_2338,
+            Self::__fma(-(v8_759), v8_2336, -(v8_717) * v8_719),
+        );
+        let v8_2343 = Self::__fma(
+            0.16,
+            v8_1254,
+            Self::__fma((-0.05145), v8_c598, (-0.0875)),
+        );
+        let v8_2344 = -v8_1555;
+        let v8_2346 = Self::__fma(0.16, v8_1289, v8_2222);
+        let v8_2347 = v8_717 * v8_2346;
+        let v8_2349 = Self::__fma((-0.16), v8_1530, (-0.05145) * v8_s598);
+        let v8_2350 = -v8_1324;
+        let v8_2354 = Self::__fma(0.03745, v8_662, (-0.16) * v8_681);
+        let v8_2356 = Self::__fma((-0.03745), v8_668, (-0.16) * v8_684);
+        let v8_2358 = Self::__fma(v8_663, v8_2356, -v8_2219);
+        let v8_2359 = Self::__fma(v8_668, v8_2354, v8_2358);
+        let v8_2360 = Self::__fma(
+            0.16,
+            v8_1275,
+            Self::__fma(0.0749, v8_2236, Self::__fma(0.028, v8_1221, -v8_2359)),
+        );
+        let v8_2361 = v8_717 * v8_2360;
+        let v8_2364 = 0.5 * v8_2349;
+        let v8_2366 = 0.5 * v8_2343;
+        let v8_2368 = Self::__fma(
+            v8_2366,
+            v8_1563,
+            Self::__fma(
+                -(v8_2364),
+                v8_1317,
+                Self::__fma(
+                    (-0.5),
+                    v8_2361,
+                    Self::__fma(
+                        -(v8_2349),
+                        v8_2350,
+                        Self::__fma(v8_2343, v8_2344, -v8_2347),
+                    ),
+                ),
+            ),
+        );
+        let v8_2373 = Self::__fma(
+            (-0.5),
+            v8_2311,
+            Self::__fma(v8_2312, v8_1342, v8_2312 * v8_1344),
+        );
+        let v8_2374 = Self::__fma((-0.16), v8_1289, -v8_2222);
+        let v8_2375 = v8_759 * v8_2374;
+        let v8_2378 = -v8_1351;
+        let v8_2380 = Self::__fma(
+            (-0.16),
+            v8_1275,
+            Self::__fma((-0.0749), v8_2236, Self::__fma((-0.028), v8_1221, v8_2359)),
+        );
+        let v8_2381 = v8_759 * v8_2380;
+        let v8_2388 = Self::__fma(
+            -(v8_2364),
+            v8_2378,
+            Self::__fma(
+                v8_2366,
+                v8_1572,
+                Self::__fma(
+                    0.5,
+                    v8_2381,
+                    Self::__fma(
+                        -(v8_2349),
+                        v8_1332,
+                        Self::__fma(v8_2343, v8_1567, v8_2375),
+                    ),
+                ),
+            ),
+        );
+        let v8_2389 = 0.5 * v8_1609;
+        let v8_2390 = v8_6 - v8_781;
+        let v8_2392 = (-0.5) * v8_1609;
+        let v8_2393 = Self::__fma(19.62, v8_1359, -v8_1364);
+        let v8_2398 = Self::__fma(v8_c36, v8_1581, v8_c36 * v8_1583);
+        let v8_2399 = 0.5 * v8_s36;
+        let v8_2402 = Self::__fma(
+            (-0.5),
+            v8_2398,
+            Self::__fma(v8_2399, v8_55, v8_2399 * v8_60),
+        );
+        let v8_2403 = v8_820 - v8_806;
+        let v8_2405 = Self::__fma((-0.5), v8_826, Self::__fma(v8_s36, v8_2403, v8_1366));
+        let v8_2406 = v8_806 - v8_805;
+        let v8_2408 = Self::__fma(
+            (-0.5),
+            v8_814,
+            Self::__fma(-(v8_c36), v8_2406, -v8_804),
+        );
+        let v8_2409 = -v8_89 - v8_1585;
+        let v8_2413 = v8_c36 * v8_846;
+        let v8_2414 = -v8_63;
+        let v8_2417 = 0.5 * v8_c36;
+        let v8_2419 = Self::__fma(
+            v8_2417,
+            v8_2414,
+            Self::__fma(-(v8_2399), v8_2409, Self::__fma(-(v8_s36), v8_74, -v8_2413)),
+        );
+        let v8_2420 = v8_s36 * v8_846;
+        let v8_2425 = Self::__fma(
+            0.5,
+            v8_2398,
+            Self::__fma(v8_2399, v8_50, Self::__fma(v8_2399, v8_43, v8_2420)),
+        );
+        let v8_2428 = Self::__fma(-(qd_r[5]), qd[1], qd[2] * qd_r[4]);
+        let v8_2429 = v8_32 + v8_2428;
+        let v8_2430 = Self::__fma(
+            (-9.81),
+            v8_26,
+            Self::__fma(0.5, v8_2429, Self::__fma(0.0875, v8_65, -qdd_r[0])),
+        );
+        let v8_2434 = v8_32 - v8_2428;
+        let v8_2435 = Self::__fma(qd_r[4], v8_1613, -v8_2434);
+        let v8_2436 = Self::__fma(qd[4], v8_1615, v8_2435);
+        let v8_2437 = Self::__fma(0.3892, v8_6, -v8_2436);
+        let v8_2440 = Self::__fma(
+            (-0.0973),
+            v8_1368,
+            Self::__fma(
+                -(v8_2437),
                 v8_2399,
-                Self::__fma(v8_c685, v8_2404, -(v8_s685) * v8_2402),
+                Self::__fma((-0.1946), v8_1366, -(v8_2430) * v8_s36),
             ),
         );
-        let v8_2415 = -v8_766;
-        let v8_2417 = v8_752 * v8_758;
-        let v8_2418 = v8_810 - v8_2417;
-        let v8_2420 = 2.0 * v8_c744;
-        let v8_2422 = Self::__fma(v8_s744, v8_2415, v8_2420 * v8_2418);
-        let v8_2426 = 2.0 * v8_s744;
-        let v8_2428 = Self::__fma(v8_c744, v8_2415, -(v8_2426) * v8_2418);
-        let v8_2432 = Self::__fma(
-            v8_2344,
-            v8_2428,
-            Self::__fma(-(v8_2365), v8_2422, v8_805),
+        let v8_2441 = Self::__fma(
+            9.81,
+            v8_26,
+            Self::__fma((-0.5), v8_2429, Self::__fma((-0.0875), v8_65, qdd_r[0])),
         );
-        let v8_2435 = Self::__fma(-(v8_c744), v8_1401, v8_2402);
-        let v8_2439 = Self::__fma(-(v8_s744), v8_1401, -v8_2404);
-        let v8_2443 = v8_2396 + v8_2394;
-        let v8_2444 = v8_2443 - v8_1387;
-        let v8_2448 = Self::__fma(v8_c744, v8_2444, v8_s744 * v8_1437);
-        let v8_2452 = Self::__fma(v8_s744, v8_2444, -(v8_c744) * v8_1437);
-        let v8_2456 = Self::__fma(
-            -(v8_2365),
-            v8_2452,
+        let v8_2443 = Self::__fma((-0.3892), v8_6, v8_2436);
+        let v8_2446 = Self::__fma(
+            (-0.0973),
+            v8_1372,
             Self::__fma(
-                v8_2344,
-                v8_2448,
-                Self::__fma(-(v8_s685), v8_2439, v8_c685 * v8_2435),
+                v8_2443,
+                v8_2417,
+                Self::__fma((-0.1946), v8_1370, v8_2441 * v8_c36),
             ),
         );
-        let v8_2457 = v8_779 - v8_810;
-        let v8_2459 = -v8_678 - v8_765;
-        let v8_2462 = Self::__fma(v8_s744, v8_2459, -(v8_2420) * v8_2457);
-        let v8_2467 = Self::__fma(-(v8_c744), v8_2459, -(v8_2426) * v8_2457);
-        let v8_2471 = Self::__fma(
-            -(v8_2365),
-            v8_2467,
-            Self::__fma(v8_2344, v8_2462, v8_1416),
+        let v8_2453 = Self::__fma(v8_842, v8_1633, v8_842 * v8_1631);
+        let v8_2454 = 0.5 * v8_829;
+        let v8_2458 = Self::__fma(
+            v8_2454,
+            v8_862,
+            Self::__fma(
+                0.5,
+                v8_2453,
+                Self::__fma(
+                    -(v8_2417),
+                    v8_109,
+                    Self::__fma(-(v8_2417), v8_119, v8_829 * v8_876),
+                ),
+            ),
         );
-        let v8_2472 = Self::__fma(0.03745, v8_695, (-0.16) * v8_714);
-        let v8_2474 = Self::__fma((-0.03745), v8_701, (-0.16) * v8_717);
-        let v8_2476 = Self::__fma(v8_696, v8_2474, -v8_2332);
-        let v8_2477 = Self::__fma(v8_701, v8_2472, v8_2476);
+        let v8_2462 = v8_862 - v8_867;
+        let v8_2467 = Self::__fma(
+            v8_2417,
+            v8_2462,
+            Self::__fma(
+                v8_2454,
+                v8_1642,
+                Self::__fma(v8_842, v8_1640, Self::__fma(v8_c36, v8_876, v8_873)),
+            ),
+        );
+        let v8_2470 = v8_125 - v8_1639;
+        let v8_2475 = 0.5 * v8_842;
         let v8_2478 = Self::__fma(
-            0.16,
-            v8_1353,
-            Self::__fma(0.0749, v8_2349, Self::__fma(0.028, v8_1299, -v8_2477)),
-        );
-        let v8_2480 = Self::__fma(
-            (-0.16),
-            v8_1389,
-            Self::__fma(v8_s744, v8_2478, 0.03745 * v8_787),
-        );
-        let v8_2483 = Self::__fma(v8_c744, v8_2478, 0.03745 * v8_782);
-        let v8_2485 = Self::__fma(v8_c685, v8_2480, v8_s685 * v8_2483);
-        let v8_2486 = Self::__fma(0.16, v8_1370, v8_2335);
-        let v8_2489 = Self::__fma(0.03745, v8_796, v8_c744 * v8_2486);
-        let v8_2493 = Self::__fma(
-            (-0.16),
-            v8_1401,
-            Self::__fma((-0.03745), v8_794, v8_s744 * v8_2486),
-        );
-        let v8_2495 = Self::__fma(v8_c685, v8_2493, v8_s685 * v8_2489);
-        let v8_2496 = Self::__fma(
-            0.5,
-            v8_2485,
+            v8_2454,
+            v8_1651,
             Self::__fma(
-                (-0.04375),
-                v8_1591,
+                -(v8_2475),
+                v8_868,
                 Self::__fma(
-                    0.007,
-                    v8_1394,
-                    Self::__fma(0.0875, v8_1588, Self::__fma(0.014, v8_1405, v8_2495)),
+                    v8_c36,
+                    v8_2470,
+                    Self::__fma(-(v8_829), v8_849, -(v8_842) * v8_876),
                 ),
             ),
         );
-        let v8_2499 = Self::__fma(
-            v8_s744,
-            v8_1434,
-            Self::__fma(v8_s744, v8_1432, -v8_2398),
-        );
-        let v8_2503 = Self::__fma(
-            v8_c744,
-            v8_1434,
-            Self::__fma(v8_c744, v8_1432, v8_2409),
-        );
-        let v8_2507 = Self::__fma(-(v8_2365), v8_2499, v8_2344 * v8_2503);
-        let v8_2508 = Self::__fma((-0.16), v8_1370, -v8_2335);
-        let v8_2511 = Self::__fma(-(v8_s744), v8_2508, 0.03745 * v8_801);
-        let v8_2515 = Self::__fma(
-            0.16,
-            v8_1412,
-            Self::__fma(v8_c744, v8_2508, 0.03745 * v8_803),
-        );
-        let v8_2517 = Self::__fma(v8_c685, v8_2515, v8_s685 * v8_2511);
-        let v8_2518 = Self::__fma(
-            (-0.16),
-            v8_1353,
-            Self::__fma((-0.0749), v8_2349, Self::__fma((-0.028), v8_1299, v8_2477)),
-        );
-        let v8_2520 = Self::__fma(-(v8_s744), v8_2518, 0.03745 * v8_822);
-        let v8_2523 = Self::__fma(
-            (-0.16),
-            v8_1437,
-            Self::__fma(v8_c744, v8_2518, (-0.03745) * v8_817),
-        );
-        let v8_2525 = Self::__fma(v8_c685, v8_2523, v8_s685 * v8_2520);
-        let v8_2526 = Self::__fma(
-            0.5,
-            v8_2525,
+        let v8_2479 = v8_842 * v8_96;
+        let v8_2480 = v8_1650 + v8_839;
+        let v8_2481 = -v8_2480;
+        let v8_2487 = Self::__fma(
+            v8_2417,
+            v8_2481,
             Self::__fma(
-                (-0.04375),
-                v8_1598,
-                Self::__fma(
-                    0.007,
-                    v8_1422,
-                    Self::__fma(0.0875, v8_1595, Self::__fma(0.014, v8_1416, v8_2517)),
-                ),
+                -(v8_2475),
+                v8_1661,
+                Self::__fma(-(v8_829), v8_1663, -v8_2479 - v8_850),
             ),
         );
-        let v8_2527 = 0.5 * v8_1635;
-        let v8_2528 = v8_6 - v8_828;
-        let v8_2530 = (-0.5) * v8_1635;
-        let v8_2531 = Self::__fma(19.62, v8_1448, -v8_1453);
-        let v8_2536 = Self::__fma(v8_c32, v8_1607, v8_c32 * v8_1609);
-        let v8_2537 = 0.5 * v8_s32;
-        let v8_2540 = Self::__fma(
-            (-0.5),
-            v8_2536,
-            Self::__fma(v8_2537, v8_51, v8_2537 * v8_56),
-        );
-        let v8_2541 = v8_865 - v8_851;
-        let v8_2543 = Self::__fma((-0.5), v8_871, Self::__fma(v8_s32, v8_2541, v8_1455));
-        let v8_2544 = v8_851 - v8_850;
-        let v8_2546 = Self::__fma(
-            (-0.5),
-            v8_859,
-            Self::__fma(-(v8_c32), v8_2544, -v8_849),
-        );
-        let v8_2547 = -v8_85 - v8_1611;
-        let v8_2551 = v8_c32 * v8_891;
-        let v8_2552 = -v8_59;
-        let v8_2555 = 0.5 * v8_c32;
-        let v8_2557 = Self::__fma(
-            v8_2555,
-            v8_2552,
-            Self::__fma(-(v8_2537), v8_2547, Self::__fma(-(v8_s32), v8_70, -v8_2551)),
-        );
-        let v8_2558 = v8_s32 * v8_891;
-        let v8_2563 = Self::__fma(
-            0.5,
-            v8_2536,
-            Self::__fma(v8_2537, v8_46, Self::__fma(v8_2537, v8_39, v8_2558)),
-        );
-        let v8_2566 = Self::__fma(-(qd_r[5]), qd[1], qd[2] * qd_r[4]);
-        let v8_2567 = v8_28 + v8_2566;
-        let v8_2568 = Self::__fma(
-            0.5,
-            v8_2567,
-            Self::__fma(0.0875, v8_61, Self::__fma(19.62, v8_22, -qdd_r[0])),
-        );
-        let v8_2572 = v8_28 - v8_2566;
-        let v8_2573 = 0.1946 * qd_r[4];
-        let v8_2575 = Self::__fma(-(v8_2573), v8_1639, -v8_2572);
-        let v8_2576 = 0.1946 * qd[4];
-        let v8_2578 = Self::__fma(-(v8_2576), v8_1641, v8_2575);
-        let v8_2579 = Self::__fma(0.3892, v8_6, -v8_2578);
-        let v8_2582 = Self::__fma(
-            (-0.0973),
-            v8_1457,
-            Self::__fma(
-                -(v8_2579),
-                v8_2537,
-                Self::__fma((-0.1946), v8_1455, -(v8_2568) * v8_s32),
-            ),
-        );
-        let v8_2583 = Self::__fma(
-            (-0.5),
-            v8_2567,
-            Self::__fma((-0.0875), v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
-        );
-        let v8_2585 = Self::__fma((-0.3892), v8_6, v8_2578);
-        let v8_2588 = Self::__fma(
-            (-0.0973),
-            v8_1461,
-            Self::__fma(
-                v8_2585,
-                v8_2555,
-                Self::__fma((-0.1946), v8_1459, v8_2583 * v8_c32),
-            ),
-        );
-        let v8_2594 = Self::__fma(v8_c89, v8_1661, v8_c89 * v8_1663);
-        let v8_2595 = Self::__fma(v8_s89, v8_911, v8_2594);
-        let v8_2601 = Self::__fma(
-            v8_2537,
-            v8_2595,
-            Self::__fma(
-                v8_s32,
-                v8_1683,
-                Self::__fma(-(v8_2555), v8_104, -(v8_2555) * v8_114),
-            ),
-        );
-        let v8_2603 = v8_911 - v8_916;
-        let v8_2609 = Self::__fma(v8_1686, v8_1672, v8_c89 * v8_1670);
-        let v8_2612 = Self::__fma(
-            v8_2555,
-            v8_2603,
-            Self::__fma(v8_s32, v8_2609, Self::__fma(v8_c32, v8_925, v8_922)),
-        );
-        let v8_2615 = Self::__fma(v8_s89, v8_1681, -(v8_c89) * v8_917);
-        let v8_2617 = v8_120 - v8_1669;
-        let v8_2621 = Self::__fma(-(v8_s89), v8_894, -v8_1660);
-        let v8_2624 = Self::__fma(
-            v8_2537,
-            v8_2615,
-            Self::__fma(v8_s32, v8_2621, v8_c32 * v8_2617),
-        );
-        let v8_2629 = Self::__fma(v8_1666, v8_1692, v8_s89 * v8_1694);
-        let v8_2631 = v8_1680 + v8_882;
-        let v8_2632 = -v8_2631;
-        let v8_2635 = Self::__fma(
-            v8_2555,
-            v8_2632,
-            Self::__fma(-(v8_s32), v8_2629, Self::__fma(-(v8_s32), v8_136, -v8_895)),
-        );
-        let v8_2637 = Self::__fma((-0.014), v8_133, v8_c89 * v8_1698);
-        let v8_2639 = Self::__fma((-0.014), v8_1617, v8_1650);
-        let v8_2641 = Self::__fma(0.014, v8_59, Self::__fma((-0.3892), v8_6, v8_2578));
-        let v8_2643 = Self::__fma(v8_s89, v8_2641, v8_c89 * v8_2639);
-        let v8_2644 = -v8_2643;
-        let v8_2647 = Self::__fma((-0.014), v8_94, v8_c89 * v8_1657);
-        let v8_2649 = Self::__fma(0.014, v8_848, -v8_1634);
-        let v8_2651 = Self::__fma(
+        let v8_2493 = Self::__fma((-0.014), v8_1591, v8_1620);
+        let v8_2495 = Self::__fma(0.014, v8_63, Self::__fma((-0.3892), v8_6, v8_2436));
+        let v8_2497 = Self::__fma(v8_s93, v8_2495, v8_c93 * v8_2493);
+        let v8_2498 = -v8_2497;
+        let v8_2500 = Self::__fma(0.014, v8_803, -v8_1608);
+        let v8_2502 = Self::__fma(
             0.014,
-            v8_891,
+            v8_846,
             Self::__fma(
-                (-0.5),
-                v8_2567,
-                Self::__fma((-0.0875), v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
+                9.81,
+                v8_26,
+                Self::__fma((-0.5), v8_2429, Self::__fma((-0.0875), v8_65, qdd_r[0])),
             ),
         );
-        let v8_2653 = Self::__fma(v8_s89, v8_2651, v8_c89 * v8_2649);
-        let v8_2654 = -v8_2653;
-        let v8_2658 = Self::__fma(
-            0.0973,
-            v8_1468,
+        let v8_2504 = Self::__fma(v8_s93, v8_2502, v8_c93 * v8_2500);
+        let v8_2505 = -v8_2504;
+        let v8_2507 = 0.014 * v8_829;
+        let v8_2512 = Self::__fma(
+            (-0.0973),
+            v8_1380,
             Self::__fma(
-                -(v8_2537),
-                v8_2637,
+                v8_1682,
+                v8_138,
                 Self::__fma(
-                    v8_2555,
-                    v8_2644,
+                    v8_2417,
+                    v8_2498,
                     Self::__fma(
-                        v8_c32,
-                        v8_2654,
-                        Self::__fma(0.1946, v8_1465, -(v8_s32) * v8_2647),
+                        (-0.1946),
+                        v8_1674,
+                        Self::__fma(
+                            v8_c36,
+                            v8_2505,
+                            Self::__fma(
+                                -(v8_2475),
+                                v8_1671,
+                                Self::__fma(v8_2507, v8_97, -(v8_842) * v8_1627),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2662 = Self::__fma(v8_s89, v8_914, Self::__fma(v8_s89, v8_912, -v8_2594));
-        let v8_2666 = Self::__fma(v8_c32, v8_81, v8_c32 * v8_83);
-        let v8_2668 = Self::__fma(
-            v8_2537,
-            v8_2662,
-            Self::__fma((-0.5), v8_2666, v8_c32 * v8_92),
+        let v8_2518 = Self::__fma(v8_c36, v8_85, v8_c36 * v8_87);
+        let v8_2521 = Self::__fma(
+            (-0.5),
+            v8_2518 + v8_2453,
+            Self::__fma(v8_2454, v8_865, Self::__fma(v8_2454, v8_863, v8_c36 * v8_96)),
         );
-        let v8_2670 = Self::__fma((-0.014), v8_136, -(v8_s89) * v8_1709);
-        let v8_2674 = Self::__fma(v8_c89, v8_2641, -(v8_s89) * v8_2639);
-        let v8_2678 = Self::__fma((-0.014), v8_149, -(v8_s89) * v8_1711);
-        let v8_2682 = Self::__fma(-(v8_s89), v8_2649, v8_c89 * v8_2651);
-        let v8_2687 = Self::__fma(
-            0.0973,
-            v8_1475,
+        let v8_2526 = Self::__fma(v8_c93, v8_2495, -(v8_s93) * v8_2493);
+        let v8_2531 = Self::__fma(-(v8_s93), v8_2500, v8_c93 * v8_2502);
+        let v8_2539 = Self::__fma(
+            (-0.0973),
+            v8_1389,
             Self::__fma(
-                -(v8_2537),
-                v8_2678,
+                v8_1682,
+                v8_154,
                 Self::__fma(
-                    v8_2555,
-                    v8_2674,
+                    v8_2417,
+                    v8_2526,
                     Self::__fma(
-                        v8_c32,
-                        v8_2682,
-                        Self::__fma(0.1946, v8_1472, -(v8_s32) * v8_2670),
+                        v8_c36,
+                        v8_2531,
+                        Self::__fma(
+                            (-0.1946),
+                            v8_1392,
+                            Self::__fma(
+                                v8_2454,
+                                v8_1694,
+                                Self::__fma(0.014, v8_2479, v8_829 * v8_1692),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2692 = Self::__fma(v8_s89, v8_1726, v8_c89 * v8_1715);
-        let v8_2696 = Self::__fma(v8_c89, v8_1724, v8_s89 * v8_1732);
-        let v8_2701 = Self::__fma(
-            v8_2537,
-            v8_2696,
+        let v8_2546 = Self::__fma(v8_883, v8_1712, v8_883 * v8_1714);
+        let v8_2549 = 0.5 * v8_907;
+        let v8_2551 = Self::__fma(
+            v8_2549,
+            v8_926,
             Self::__fma(
-                v8_s32,
-                v8_2692,
-                Self::__fma(-(v8_2555), v8_161, -(v8_2555) * v8_170),
+                0.5,
+                v8_2546,
+                Self::__fma(
+                    -(v8_2417),
+                    v8_195,
+                    Self::__fma(-(v8_2417), v8_201, v8_907 * v8_914),
+                ),
             ),
         );
-        let v8_2702 = v8_984 - v8_989;
-        let v8_2708 = Self::__fma(v8_s89, v8_1744, v8_c89 * v8_1750);
-        let v8_2712 = Self::__fma(
-            v8_2555,
-            v8_2702,
-            Self::__fma(v8_2537, v8_2708, Self::__fma(v8_c32, v8_969, v8_966)),
+        let v8_2553 = v8_926 - v8_931;
+        let v8_2560 = Self::__fma(
+            v8_2417,
+            v8_2553,
+            Self::__fma(
+                v8_2549,
+                v8_1723,
+                Self::__fma(v8_883, v8_1721, Self::__fma(v8_c36, v8_914, v8_917)),
+            ),
         );
-        let v8_2713 = v8_186 - v8_1737;
-        let v8_2718 = Self::__fma(v8_c89, v8_1766, v8_s89 * v8_1770);
-        let v8_2722 = Self::__fma(v8_c89, v8_1762, v8_s89 * v8_1774);
-        let v8_2725 = Self::__fma(
-            v8_2537,
-            v8_2722,
-            Self::__fma(v8_s32, v8_2718, v8_c32 * v8_2713),
+        let v8_2561 = v8_184 - v8_1720;
+        let v8_2569 = 0.5 * v8_883;
+        let v8_2571 = Self::__fma(
+            v8_2549,
+            v8_1732,
+            Self::__fma(
+                -(v8_2569),
+                v8_932,
+                Self::__fma(
+                    v8_c36,
+                    v8_2561,
+                    Self::__fma(-(v8_907), v8_888, -(v8_883) * v8_914),
+                ),
+            ),
         );
-        let v8_2730 = Self::__fma(v8_s89, v8_1784, v8_c89 * v8_1789);
-        let v8_2732 = v8_950 - v8_1759;
-        let v8_2737 = Self::__fma(
-            v8_2555,
-            v8_2732,
-            Self::__fma(v8_2537, v8_2730, Self::__fma(v8_s32, v8_212, -v8_938)),
+        let v8_2575 = v8_901 - v8_1731;
+        let v8_2580 = Self::__fma(
+            v8_2417,
+            v8_2575,
+            Self::__fma(
+                -(v8_2569),
+                v8_1741,
+                Self::__fma(-(v8_907), v8_1743, Self::__fma(-(v8_883), v8_164, -v8_889)),
+            ),
         );
-        let v8_2740 = Self::__fma(v8_s89, v8_1797, -(v8_c89) * v8_1801);
-        let v8_2742 = Self::__fma((-0.014), v8_205, -v8_2740);
-        let v8_2744 = Self::__fma(0.03745, v8_894, Self::__fma((-0.16), v8_92, v8_2682));
-        let v8_2746 = Self::__fma(0.03745, v8_925, -v8_2654);
-        let v8_2748 = Self::__fma(v8_s151, v8_2744, v8_c151 * v8_2746);
-        let v8_2749 = Self::__fma((-0.16), v8_203, -v8_2748);
-        let v8_2753 = Self::__fma(
-            -(v8_s89),
-            v8_1812,
-            Self::__fma(v8_c89, v8_1815, 0.014 * v8_197),
-        );
-        let v8_2757 = Self::__fma(
+        let v8_2581 = Self::__fma((-0.16), v8_s93, 0.1946);
+        let v8_2585 = Self::__fma(0.03745, v8_849, Self::__fma((-0.16), v8_96, v8_2531));
+        let v8_2587 = Self::__fma(0.03745, v8_876, -v8_2505);
+        let v8_2589 = Self::__fma(v8_s156, v8_2585, v8_c156 * v8_2587);
+        let v8_2590 = -v8_2589;
+        let v8_2598 = Self::__fma(
             0.03745,
-            v8_911,
+            v8_862,
             Self::__fma(
-                -(v8_125),
-                v8_1804,
-                Self::__fma(-(v8_122), v8_1806, Self::__fma(0.32, v8_1669, v8_2643)),
+                -(v8_130),
+                v8_1761,
+                Self::__fma(-(v8_127), v8_1763, Self::__fma(0.32, v8_1639, v8_2497)),
             ),
         );
-        let v8_2759 = Self::__fma(0.03745, v8_2631, Self::__fma(0.16, v8_1691, v8_2674));
-        let v8_2761 = Self::__fma(v8_c151, v8_2757, v8_s151 * v8_2759);
-        let v8_2762 = Self::__fma((-0.16), v8_194, -v8_2761);
-        let v8_2766 = Self::__fma(
-            -(v8_2537),
-            v8_2753,
+        let v8_2600 = Self::__fma(0.03745, v8_2480, Self::__fma(0.16, v8_1660, v8_2526));
+        let v8_2602 = Self::__fma(v8_c156, v8_2598, v8_s156 * v8_2600);
+        let v8_2603 = -v8_2602;
+        let v8_2605 = 0.5 * v8_2581;
+        let v8_2610 = Self::__fma(
+            -(v8_2605),
+            v8_1407,
             Self::__fma(
-                0.0973,
-                v8_1482,
+                v8_2417,
+                v8_2603,
                 Self::__fma(
-                    v8_2555,
-                    v8_2762,
+                    -(v8_2569),
+                    v8_1767,
                     Self::__fma(
-                        v8_c32,
-                        v8_2749,
-                        Self::__fma(-(v8_s32), v8_2742, 0.1946 * v8_1479),
+                        v8_c36,
+                        v8_2590,
+                        Self::__fma(
+                            v8_1771,
+                            v8_207,
+                            Self::__fma(
+                                -(v8_2581),
+                                v8_1751,
+                                Self::__fma(-(v8_883), v8_1753, -(v8_1756) * v8_166),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2770 = Self::__fma(v8_c89, v8_1821, v8_s89 * v8_1825);
-        let v8_2773 = Self::__fma(
-            v8_2537,
-            v8_2770,
-            Self::__fma((-0.5), v8_2666, v8_c32 * v8_199),
-        );
-        let v8_2776 = Self::__fma(
-            -(v8_s89),
-            v8_1832,
-            Self::__fma((-0.014), v8_232, v8_c89 * v8_1835),
-        );
-        let v8_2780 = Self::__fma(-(v8_c151), v8_2744, v8_s151 * v8_2746);
-        let v8_2781 = Self::__fma((-0.16), v8_210, -v8_2780);
-        let v8_2785 = Self::__fma(v8_s151, v8_2757, -(v8_c151) * v8_2759);
-        let v8_2786 = Self::__fma((-0.16), v8_224, -v8_2785);
-        let v8_2790 = Self::__fma(v8_s89, v8_1841, -(v8_c89) * v8_1845);
-        let v8_2791 = -v8_212;
-        let v8_2792 = Self::__fma((-0.014), v8_2791, -v8_2790);
-        let v8_2796 = Self::__fma(
-            -(v8_2537),
-            v8_2776,
+        let v8_2616 = Self::__fma(
+            (-0.5),
+            v8_2546,
             Self::__fma(
-                (-0.0973),
-                v8_1489,
+                v8_2549,
+                v8_929,
                 Self::__fma(
-                    v8_2555,
-                    v8_2786,
+                    v8_2549,
+                    v8_927,
+                    Self::__fma((-0.5), v8_2518, v8_c36 * v8_164),
+                ),
+            ),
+        );
+        let v8_2619 = Self::__fma(v8_s156, v8_2598, -(v8_c156) * v8_2600);
+        let v8_2620 = -v8_2619;
+        let v8_2624 = Self::__fma(-(v8_c156), v8_2585, v8_s156 * v8_2587);
+        let v8_2625 = -v8_2624;
+        let v8_2627 = -v8_223;
+        let v8_2638 = Self::__fma(
+            -(v8_2605),
+            v8_1413,
+            Self::__fma(
+                v8_2417,
+                v8_2620,
+                Self::__fma(
+                    v8_2549,
+                    v8_1783,
                     Self::__fma(
-                        v8_c32,
-                        v8_2781,
-                        Self::__fma(-(v8_s32), v8_2792, 0.1946 * v8_1486),
+                        v8_1771,
+                        v8_2627,
+                        Self::__fma(
+                            v8_c36,
+                            v8_2625,
+                            Self::__fma(
+                                -(v8_2581),
+                                v8_1416,
+                                Self::__fma(v8_907, v8_1781, v8_1756 * v8_210),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2801 = Self::__fma(v8_c237, v8_1851, v8_c237 * v8_1849);
-        let v8_2802 = 0.5 * v8_s237;
-        let v8_2805 = Self::__fma(
+        let v8_2643 = Self::__fma(v8_c228, v8_1796, v8_c228 * v8_1794);
+        let v8_2644 = 0.5 * v8_s228;
+        let v8_2647 = Self::__fma(
             (-0.5),
-            v8_2801,
-            Self::__fma(v8_2802, v8_244, v8_2802 * v8_253),
+            v8_2643,
+            Self::__fma(v8_2644, v8_235, v8_2644 * v8_244),
         );
-        let v8_2806 = v8_1014 - v8_999;
-        let v8_2808 = Self::__fma(
+        let v8_2648 = v8_958 - v8_943;
+        let v8_2650 = Self::__fma(
             (-0.5),
-            v8_1020,
-            Self::__fma(v8_s237, v8_2806, v8_1491),
+            v8_964,
+            Self::__fma(v8_s228, v8_2648, v8_1418),
         );
-        let v8_2809 = v8_999 - v8_1000;
+        let v8_2651 = v8_943 - v8_944;
+        let v8_2653 = Self::__fma(
+            (-0.5),
+            v8_952,
+            Self::__fma(-(v8_c228), v8_2651, -v8_942),
+        );
+        let v8_2656 = -v8_252;
+        let v8_2658 = v8_c228 * v8_255;
+        let v8_2659 = -v8_274 - v8_1798;
+        let v8_2661 = 0.5 * v8_c228;
+        let v8_2664 = Self::__fma(
+            -(v8_2644),
+            v8_2659,
+            Self::__fma(v8_2661, v8_2656, Self::__fma(-(v8_s228), v8_259, -v8_2658)),
+        );
+        let v8_2666 = v8_s228 * v8_255;
+        let v8_2670 = Self::__fma(
+            0.5,
+            v8_2643,
+            Self::__fma(v8_2644, v8_247, Self::__fma(v8_2644, v8_249, v8_2666)),
+        );
+        let v8_2673 = Self::__fma(qd[4], v8_1814, -v8_2434);
+        let v8_2674 = Self::__fma(qd_r[4], v8_1812, v8_2673);
+        let v8_2675 = Self::__fma(0.3892, v8_6, -v8_2674);
+        let v8_2677 = Self::__fma(
+            (-9.81),
+            v8_26,
+            Self::__fma(0.5, v8_2429, Self::__fma((-0.0875), v8_65, -qdd_r[0])),
+        );
+        let v8_2680 = Self::__fma(
+            (-0.0973),
+            v8_1420,
+            Self::__fma(
+                (-0.1946),
+                v8_1418,
+                Self::__fma(-(v8_2675), v8_2644, -(v8_2677) * v8_s228),
+            ),
+        );
+        let v8_2681 = Self::__fma(
+            9.81,
+            v8_26,
+            Self::__fma((-0.5), v8_2429, Self::__fma(0.0875, v8_65, qdd_r[0])),
+        );
+        let v8_2683 = Self::__fma((-0.3892), v8_6, v8_2674);
+        let v8_2686 = Self::__fma(
+            (-0.0973),
+            v8_1424,
+            Self::__fma(
+                v8_2683,
+                v8_2661,
+                Self::__fma((-0.1946), v8_1422, v8_2681 * v8_c228),
+            ),
+        );
+        let v8_2693 = Self::__fma(v8_980, v8_1829, v8_980 * v8_1831);
+        let v8_2694 = 0.5 * v8_978;
+        let v8_2698 = Self::__fma(
+            v8_2694,
+            v8_998,
+            Self::__fma(
+                0.5,
+                v8_2693,
+                Self::__fma(
+                    -(v8_2661),
+                    v8_304,
+                    Self::__fma(-(v8_2661), v8_294, v8_978 * v8_1013),
+                ),
+            ),
+        );
+        let v8_2701 = v8_998 - v8_1003;
+        let v8_2707 = Self::__fma(
+            v8_2661,
+            v8_2701,
+            Self::__fma(
+                v8_2694,
+                v8_1837,
+                Self::__fma(v8_980, v8_1840, Self::__fma(v8_c228, v8_1013, v8_1016)),
+            ),
+        );
+        let v8_2710 = v8_310 - v8_1839;
+        let v8_2716 = 0.5 * v8_980;
+        let v8_2718 = Self::__fma(
+            v8_2694,
+            v8_1847,
+            Self::__fma(
+                -(v8_2716),
+                v8_1004,
+                Self::__fma(
+                    v8_c228,
+                    v8_2710,
+                    Self::__fma(-(v8_978), v8_988, -(v8_980) * v8_1013),
+                ),
+            ),
+        );
+        let v8_2719 = v8_975 - v8_1846;
+        let v8_2722 = v8_980 * v8_281;
+        let v8_2727 = Self::__fma(
+            v8_2661,
+            v8_2719,
+            Self::__fma(
+                -(v8_2716),
+                v8_1860,
+                Self::__fma(-(v8_978), v8_1857, -v8_2722 - v8_989),
+            ),
+        );
+        let v8_2732 = Self::__fma(
+            (-0.014),
+            v8_255,
+            Self::__fma(
+                9.81,
+                v8_26,
+                Self::__fma((-0.5), v8_2429, Self::__fma(0.0875, v8_65, qdd_r[0])),
+            ),
+        );
+        let v8_2734 = Self::__fma((-0.014), v8_941, -v8_1809);
+        let v8_2736 = Self::__fma(v8_c278, v8_2734, v8_s278 * v8_2732);
+        let v8_2737 = -v8_2736;
+        let v8_2740 = Self::__fma(0.014, v8_1804, v8_1818);
+        let v8_2742 = Self::__fma(
+            (-0.014),
+            v8_252,
+            Self::__fma((-0.3892), v8_6, v8_2674),
+        );
+        let v8_2744 = Self::__fma(v8_s278, v8_2742, v8_c278 * v8_2740);
+        let v8_2745 = -v8_2744;
+        let v8_2747 = 0.014 * v8_978;
+        let v8_2752 = Self::__fma(
+            (-0.0973),
+            v8_1432,
+            Self::__fma(
+                -(v8_1882),
+                v8_323,
+                Self::__fma(
+                    v8_2661,
+                    v8_2745,
+                    Self::__fma(
+                        v8_c228,
+                        v8_2737,
+                        Self::__fma(
+                            (-0.1946),
+                            v8_1870,
+                            Self::__fma(
+                                -(v8_2716),
+                                v8_1865,
+                                Self::__fma(-(v8_2747), v8_282, -(v8_980) * v8_1825),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_2758 = Self::__fma(v8_c228, v8_270, v8_c228 * v8_272);
+        let v8_2761 = Self::__fma(
+            (-0.5),
+            v8_2758 + v8_2693,
+            Self::__fma(v8_2694, v8_1001, Self::__fma(v8_2694, v8_999, v8_c228 * v8_281)),
+        );
+        let v8_2766 = Self::__fma(v8_s278, v8_2734, -(v8_c278) * v8_2732);
+        let v8_2767 = -v8_2766;
+        let v8_2772 = Self::__fma(v8_c278, v8_2742, -(v8_s278) * v8_2740);
+        let v8_2779 = Self::__fma(
+            0.0973,
+            v8_1441,
+            Self::__fma(
+                -(v8_1882),
+                v8_339,
+                Self::__fma(
+                    v8_2661,
+                    v8_2772,
+                    Self::__fma(
+                        v8_c228,
+                        v8_2767,
+                        Self::__fma(
+                            (-0.1946),
+                            v8_1898,
+                            Self::__fma(
+                                v8_2694,
+                                v8_1890,
+                                Self::__fma((-0.014), v8_2722, v8_978 * v8_1900),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_2786 = Self::__fma(v8_1021, v8_1912, v8_1021 * v8_1910);
+        let v8_2787 = 0.5 * v8_1044;
+        let v8_2791 = Self::__fma(
+            v8_2787,
+            v8_1065,
+            Self::__fma(
+                0.5,
+                v8_2786,
+                Self::__fma(
+                    -(v8_2661),
+                    v8_360,
+                    Self::__fma(-(v8_2661), v8_369, v8_1044 * v8_1053),
+                ),
+            ),
+        );
+        let v8_2793 = v8_1065 - v8_1070;
+        let v8_2800 = Self::__fma(
+            v8_2661,
+            v8_2793,
+            Self::__fma(
+                v8_2787,
+                v8_1918,
+                Self::__fma(v8_1021, v8_1921, Self::__fma(v8_c228, v8_1053, v8_1050)),
+            ),
+        );
+        let v8_2804 = v8_386 - v8_1920;
+        let v8_2808 = 0.5 * v8_1021;
         let v8_2811 = Self::__fma(
+            -(v8_2808),
+            v8_1071,
+            Self::__fma(
+                v8_2787,
+                v8_1929,
+                Self::__fma(
+                    v8_c228,
+                    v8_2804,
+                    Self::__fma(-(v8_1044), v8_1026, -(v8_1021) * v8_1053),
+                ),
+            ),
+        );
+        let v8_2813 = v8_1928 + v8_1039;
+        let v8_2814 = -v8_2813;
+        let v8_2820 = Self::__fma(
+            v8_2661,
+            v8_2814,
+            Self::__fma(
+                -(v8_2808),
+                v8_1938,
+                Self::__fma(
+                    -(v8_1044),
+                    v8_1941,
+                    Self::__fma(-(v8_1021), v8_349, -v8_1027),
+                ),
+            ),
+        );
+        let v8_2823 = Self::__fma(
+            (-0.03745),
+            v8_998,
+            Self::__fma(
+                -(v8_315),
+                v8_1961,
+                Self::__fma(-(v8_312), v8_1959, Self::__fma(0.32, v8_1839, v8_2744)),
+            ),
+        );
+        let v8_2825 = Self::__fma(0.03745, v8_2719, Self::__fma(0.16, v8_1859, v8_2772));
+        let v8_2827 = Self::__fma(v8_c341, v8_2823, v8_s341 * v8_2825);
+        let v8_2828 = -v8_2827;
+        let v8_2830 = Self::__fma(
+            (-0.03745),
+            v8_988,
+            Self::__fma((-0.16), v8_281, -v8_2766),
+        );
+        let v8_2832 = Self::__fma((-0.03745), v8_1013, -v8_2737);
+        let v8_2834 = Self::__fma(v8_s341, v8_2830, v8_c341 * v8_2832);
+        let v8_2835 = -v8_2834;
+        let v8_2838 = Self::__fma((-0.16), v8_s278, 0.1946);
+        let v8_2841 = -v8_392;
+        let v8_2848 = 0.5 * v8_2838;
+        let v8_2850 = Self::__fma(
+            -(v8_2848),
+            v8_1459,
+            Self::__fma(
+                v8_2661,
+                v8_2828,
+                Self::__fma(
+                    -(v8_2808),
+                    v8_1965,
+                    Self::__fma(
+                        v8_1969,
+                        v8_2841,
+                        Self::__fma(
+                            v8_c228,
+                            v8_2835,
+                            Self::__fma(
+                                -(v8_2838),
+                                v8_1951,
+                                Self::__fma(-(v8_1021), v8_1945, -(v8_1954) * v8_351),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_2856 = Self::__fma(
             (-0.5),
-            v8_1008,
-            Self::__fma(-(v8_c237), v8_2809, -v8_998),
+            v8_2786,
+            Self::__fma(
+                v8_2787,
+                v8_1068,
+                Self::__fma(
+                    v8_2787,
+                    v8_1066,
+                    Self::__fma((-0.5), v8_2758, v8_c228 * v8_349),
+                ),
+            ),
         );
-        let v8_2814 = -v8_261;
-        let v8_2816 = v8_c237 * v8_264;
-        let v8_2817 = -v8_283 - v8_1853;
-        let v8_2819 = 0.5 * v8_c237;
-        let v8_2822 = Self::__fma(
-            -(v8_2802),
-            v8_2817,
-            Self::__fma(v8_2819, v8_2814, Self::__fma(-(v8_s237), v8_268, -v8_2816)),
+        let v8_2857 = -v8_408;
+        let v8_2863 = Self::__fma(v8_s341, v8_2823, -(v8_c341) * v8_2825);
+        let v8_2864 = -v8_2863;
+        let v8_2870 = Self::__fma(-(v8_c341), v8_2830, v8_s341 * v8_2832);
+        let v8_2871 = -v8_2870;
+        let v8_2878 = Self::__fma(
+            -(v8_2848),
+            v8_1465,
+            Self::__fma(
+                v8_2661,
+                v8_2864,
+                Self::__fma(
+                    v8_2787,
+                    v8_1985,
+                    Self::__fma(
+                        v8_1969,
+                        v8_2857,
+                        Self::__fma(
+                            v8_c228,
+                            v8_2871,
+                            Self::__fma(
+                                -(v8_2838),
+                                v8_1468,
+                                Self::__fma(v8_1044, v8_1979, v8_1954 * v8_395),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
         );
-        let v8_2824 = v8_s237 * v8_264;
-        let v8_2828 = Self::__fma(
+        let v8_2883 = Self::__fma(v8_c410, v8_1992, v8_c410 * v8_1994);
+        let v8_2884 = 0.5 * v8_s410;
+        let v8_2887 = Self::__fma(
+            (-0.5),
+            v8_2883,
+            Self::__fma(v8_2884, v8_430, v8_2884 * v8_434),
+        );
+        let v8_2888 = v8_1095 - v8_1082;
+        let v8_2890 = Self::__fma(
+            (-0.5),
+            v8_1102,
+            Self::__fma(v8_s410, v8_2888, v8_1470),
+        );
+        let v8_2891 = v8_1082 - v8_1081;
+        let v8_2893 = Self::__fma(
+            (-0.5),
+            v8_1090,
+            Self::__fma(-(v8_c410), v8_2891, -v8_1080),
+        );
+        let v8_2896 = -v8_437;
+        let v8_2898 = v8_c410 * v8_440;
+        let v8_2899 = -v8_459 - v8_1996;
+        let v8_2901 = 0.5 * v8_c410;
+        let v8_2904 = Self::__fma(
+            -(v8_2884),
+            v8_2899,
+            Self::__fma(v8_2901, v8_2896, Self::__fma(-(v8_s410), v8_444, -v8_2898)),
+        );
+        let v8_2905 = v8_s410 * v8_440;
+        let v8_2910 = Self::__fma(
             0.5,
-            v8_2801,
-            Self::__fma(v8_2802, v8_256, Self::__fma(v8_2802, v8_258, v8_2824)),
+            v8_2883,
+            Self::__fma(v8_2884, v8_425, Self::__fma(v8_2884, v8_418, v8_2905)),
         );
-        let v8_2832 = Self::__fma(-(v8_2576), v8_1869, -v8_2572);
-        let v8_2834 = Self::__fma(-(v8_2573), v8_1867, v8_2832);
-        let v8_2835 = Self::__fma(0.3892, v8_6, -v8_2834);
-        let v8_2837 = Self::__fma(
-            0.5,
-            v8_2567,
-            Self::__fma((-0.0875), v8_61, Self::__fma(19.62, v8_22, -qdd_r[0])),
+        let v8_2914 = Self::__fma(qd_r[4], v8_2013, -v8_2434);
+        let v8_2915 = Self::__fma(qd[4], v8_2011, v8_2914);
+        let v8_2916 = Self::__fma((-0.3892), v8_6, -v8_2915);
+        let v8_2919 = Self::__fma(
+            0.0973,
+            v8_1472,
+            Self::__fma(
+                0.1946,
+                v8_1470,
+                Self::__fma(-(v8_2916), v8_2884, -(v8_2430) * v8_s410),
+            ),
         );
-        let v8_2840 = Self::__fma(
+        let v8_2920 = Self::__fma(0.3892, v8_6, v8_2915);
+        let v8_2924 = Self::__fma(
+            0.0973,
+            v8_1476,
+            Self::__fma(
+                0.1946,
+                v8_1474,
+                Self::__fma(v8_2920, v8_2901, v8_2441 * v8_c410),
+            ),
+        );
+        let v8_2931 = Self::__fma(v8_1105, v8_2028, v8_1105 * v8_2030);
+        let v8_2932 = 0.5 * v8_1118;
+        let v8_2936 = Self::__fma(
+            v8_2932,
+            v8_1137,
+            Self::__fma(
+                0.5,
+                v8_2931,
+                Self::__fma(
+                    -(v8_2901),
+                    v8_502,
+                    Self::__fma(-(v8_2901), v8_496, v8_1118 * v8_1152),
+                ),
+            ),
+        );
+        let v8_2939 = v8_1137 - v8_1142;
+        let v8_2945 = Self::__fma(
+            v8_2901,
+            v8_2939,
+            Self::__fma(
+                v8_2932,
+                v8_2036,
+                Self::__fma(v8_1105, v8_2039, Self::__fma(v8_c410, v8_1152, v8_1149)),
+            ),
+        );
+        let v8_2948 = v8_489 - v8_2038;
+        let v8_2953 = 0.5 * v8_1105;
+        let v8_2956 = Self::__fma(
+            v8_2932,
+            v8_2050,
+            Self::__fma(
+                -(v8_2953),
+                v8_1143,
+                Self::__fma(
+                    v8_c410,
+                    v8_2948,
+                    Self::__fma(-(v8_1105), v8_1152, -(v8_1118) * v8_1125),
+                ),
+            ),
+        );
+        let v8_2958 = v8_2049 + v8_1115;
+        let v8_2959 = -v8_2958;
+        let v8_2961 = v8_1105 * v8_466;
+        let v8_2965 = Self::__fma(
+            v8_2901,
+            v8_2959,
+            Self::__fma(
+                -(v8_2953),
+                v8_2057,
+                Self::__fma(-(v8_1118), v8_2060, -v8_2961 - v8_1126),
+            ),
+        );
+        let v8_2971 = Self::__fma(
+            0.014,
+            v8_440,
+            Self::__fma(
+                9.81,
+                v8_26,
+                Self::__fma((-0.5), v8_2429, Self::__fma((-0.0875), v8_65, qdd_r[0])),
+            ),
+        );
+        let v8_2973 = Self::__fma(0.014, v8_1079, -v8_2008);
+        let v8_2975 = Self::__fma(v8_c463, v8_2973, v8_s463 * v8_2971);
+        let v8_2976 = -v8_2975;
+        let v8_2978 = Self::__fma(0.014, v8_437, Self::__fma(0.3892, v8_6, v8_2915));
+        let v8_2980 = Self::__fma((-0.014), v8_2002, v8_2017);
+        let v8_2982 = Self::__fma(v8_s463, v8_2978, v8_c463 * v8_2980);
+        let v8_2983 = -v8_2982;
+        let v8_2985 = 0.014 * v8_1118;
+        let v8_2990 = Self::__fma(
+            0.0973,
+            v8_1484,
+            Self::__fma(
+                v8_2077,
+                v8_508,
+                Self::__fma(
+                    v8_2901,
+                    v8_2983,
+                    Self::__fma(
+                        v8_c410,
+                        v8_2976,
+                        Self::__fma(
+                            0.1946,
+                            v8_1487,
+                            Self::__fma(
+                                -(v8_2953),
+                                v8_2070,
+                                Self::__fma(v8_2985, v8_467, -(v8_1105) * v8_2021),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_2996 = Self::__fma(v8_c410, v8_455, v8_c410 * v8_457);
+        let v8_2999 = Self::__fma(
+            (-0.5),
+            v8_2996 + v8_2931,
+            Self::__fma(
+                v8_2932,
+                v8_1140,
+                Self::__fma(v8_2932, v8_1138, v8_c410 * v8_466),
+            ),
+        );
+        let v8_3002 = Self::__fma(-(v8_c463), v8_2978, v8_s463 * v8_2980);
+        let v8_3003 = -v8_3002;
+        let v8_3007 = Self::__fma(v8_s463, v8_2973, -(v8_c463) * v8_2971);
+        let v8_3008 = -v8_3007;
+        let v8_3017 = Self::__fma(
             (-0.0973),
             v8_1493,
             Self::__fma(
-                (-0.1946),
-                v8_1491,
-                Self::__fma(-(v8_2835), v8_2802, -(v8_2837) * v8_s237),
-            ),
-        );
-        let v8_2841 = Self::__fma(
-            (-0.5),
-            v8_2567,
-            Self::__fma(0.0875, v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
-        );
-        let v8_2843 = Self::__fma((-0.3892), v8_6, v8_2834);
-        let v8_2846 = Self::__fma(
-            (-0.0973),
-            v8_1497,
-            Self::__fma(
-                v8_2843,
-                v8_2819,
-                Self::__fma((-0.1946), v8_1495, v8_2841 * v8_c237),
-            ),
-        );
-        let v8_2850 = Self::__fma(v8_c287, v8_1888, v8_c287 * v8_1886);
-        let v8_2851 = Self::__fma(v8_s287, v8_1060, v8_2850);
-        let v8_2859 = Self::__fma(
-            v8_2802,
-            v8_2851,
-            Self::__fma(
-                -(v8_2819),
-                v8_312,
-                Self::__fma(-(v8_2819), v8_302, v8_s237 * v8_1909),
-            ),
-        );
-        let v8_2863 = Self::__fma(v8_1912, v8_1894, v8_c287 * v8_1897);
-        let v8_2866 = v8_1060 - v8_1065;
-        let v8_2870 = Self::__fma(
-            v8_2819,
-            v8_2866,
-            Self::__fma(v8_s237, v8_2863, Self::__fma(v8_c237, v8_1072, v8_1076)),
-        );
-        let v8_2871 = v8_318 - v8_1896;
-        let v8_2876 = Self::__fma(v8_s287, v8_1904, -(v8_c287) * v8_1066);
-        let v8_2879 = Self::__fma(-(v8_s287), v8_1045, -v8_1884);
-        let v8_2882 = Self::__fma(
-            v8_2802,
-            v8_2876,
-            Self::__fma(v8_s237, v8_2879, v8_c237 * v8_2871),
-        );
-        let v8_2886 = Self::__fma(v8_1891, v8_1918, v8_s287 * v8_1915);
-        let v8_2888 = v8_1031 - v8_1903;
-        let v8_2893 = Self::__fma(
-            v8_2819,
-            v8_2888,
-            Self::__fma(-(v8_s237), v8_2886, Self::__fma(-(v8_s237), v8_334, -v8_1046)),
-        );
-        let v8_2895 = Self::__fma(0.014, v8_331, v8_c287 * v8_1923);
-        let v8_2898 = Self::__fma(0.014, v8_292, v8_c287 * v8_1882);
-        let v8_2900 = Self::__fma(
-            (-0.014),
-            v8_264,
-            Self::__fma(
-                (-0.5),
-                v8_2567,
-                Self::__fma(0.0875, v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
-            ),
-        );
-        let v8_2902 = Self::__fma((-0.014), v8_997, -v8_1864);
-        let v8_2904 = Self::__fma(v8_c287, v8_2902, v8_s287 * v8_2900);
-        let v8_2905 = -v8_2904;
-        let v8_2907 = Self::__fma(0.014, v8_1859, v8_1875);
-        let v8_2909 = Self::__fma(
-            (-0.014),
-            v8_261,
-            Self::__fma((-0.3892), v8_6, v8_2834),
-        );
-        let v8_2911 = Self::__fma(v8_s287, v8_2909, v8_c287 * v8_2907);
-        let v8_2912 = -v8_2911;
-        let v8_2916 = Self::__fma(
-            0.0973,
-            v8_1504,
-            Self::__fma(
-                -(v8_2802),
-                v8_2895,
+                v8_2077,
+                v8_524,
                 Self::__fma(
-                    v8_2819,
-                    v8_2912,
+                    v8_2901,
+                    v8_3003,
                     Self::__fma(
-                        v8_c237,
-                        v8_2905,
-                        Self::__fma(0.1946, v8_1501, -(v8_s237) * v8_2898),
+                        v8_c410,
+                        v8_3008,
+                        Self::__fma(
+                            0.1946,
+                            v8_1496,
+                            Self::__fma(
+                                v8_2932,
+                                v8_2089,
+                                Self::__fma(0.014, v8_2961, v8_1118 * v8_2095),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2919 = Self::__fma(
-            v8_s287,
-            v8_1061,
-            Self::__fma(v8_s287, v8_1063, -v8_2850),
-        );
-        let v8_2924 = Self::__fma(v8_c237, v8_279, v8_c237 * v8_281);
-        let v8_2926 = Self::__fma(
-            v8_2802,
-            v8_2919,
-            Self::__fma((-0.5), v8_2924, v8_c237 * v8_290),
-        );
-        let v8_2929 = Self::__fma(v8_s287, v8_2902, -(v8_c287) * v8_2900);
-        let v8_2930 = -v8_2929;
-        let v8_2933 = Self::__fma(0.014, v8_334, -(v8_s287) * v8_1936);
-        let v8_2937 = Self::__fma(v8_c287, v8_2909, -(v8_s287) * v8_2907);
-        let v8_2941 = Self::__fma(0.014, v8_347, -(v8_s287) * v8_1934);
-        let v8_2945 = Self::__fma(
-            0.0973,
-            v8_1511,
+        let v8_3024 = Self::__fma(v8_1164, v8_2111, v8_1164 * v8_2109);
+        let v8_3027 = 0.5 * v8_1169;
+        let v8_3029 = Self::__fma(
+            v8_3027,
+            v8_1203,
             Self::__fma(
-                -(v8_2802),
-                v8_2941,
+                0.5,
+                v8_3024,
                 Self::__fma(
-                    v8_2819,
-                    v8_2937,
+                    -(v8_2901),
+                    v8_554,
+                    Self::__fma(-(v8_2901), v8_545, v8_1169 * v8_1191),
+                ),
+            ),
+        );
+        let v8_3032 = v8_1203 - v8_1208;
+        let v8_3038 = Self::__fma(
+            v8_2901,
+            v8_3032,
+            Self::__fma(
+                v8_3027,
+                v8_2120,
+                Self::__fma(v8_1164, v8_2118, Self::__fma(v8_c410, v8_1191, v8_1188)),
+            ),
+        );
+        let v8_3043 = v8_571 - v8_2117;
+        let v8_3046 = 0.5 * v8_1164;
+        let v8_3049 = Self::__fma(
+            -(v8_3046),
+            v8_1209,
+            Self::__fma(
+                v8_3027,
+                v8_2128,
+                Self::__fma(
+                    v8_c410,
+                    v8_3043,
+                    Self::__fma(-(v8_1169), v8_1160, -(v8_1164) * v8_1191),
+                ),
+            ),
+        );
+        let v8_3051 = v8_1182 - v8_2127;
+        let v8_3058 = Self::__fma(
+            v8_2901,
+            v8_3051,
+            Self::__fma(
+                -(v8_3046),
+                v8_2140,
+                Self::__fma(
+                    -(v8_1169),
+                    v8_2138,
+                    Self::__fma(-(v8_1164), v8_534, -v8_1161),
+                ),
+            ),
+        );
+        let v8_3059 = Self::__fma(
+            0.03745,
+            v8_2958,
+            Self::__fma(0.16, v8_2056, -v8_3002),
+        );
+        let v8_3063 = Self::__fma(
+            0.03745,
+            v8_1137,
+            Self::__fma(
+                -(v8_475),
+                v8_2160,
+                Self::__fma(-(v8_472), v8_2158, Self::__fma(0.32, v8_2038, v8_2982)),
+            ),
+        );
+        let v8_3065 = Self::__fma(v8_c526, v8_3063, v8_s526 * v8_3059);
+        let v8_3066 = -v8_3065;
+        let v8_3068 = Self::__fma(
+            0.03745,
+            v8_1125,
+            Self::__fma((-0.16), v8_466, -v8_3007),
+        );
+        let v8_3070 = Self::__fma(0.03745, v8_1152, -v8_2976);
+        let v8_3072 = Self::__fma(v8_s526, v8_3068, v8_c526 * v8_3070);
+        let v8_3073 = -v8_3072;
+        let v8_3076 = Self::__fma((-0.16), v8_s463, (-0.1946));
+        let v8_3081 = -v8_577;
+        let v8_3084 = 0.5 * v8_3076;
+        let v8_3088 = Self::__fma(
+            -(v8_3084),
+            v8_1508,
+            Self::__fma(
+                v8_2901,
+                v8_3066,
+                Self::__fma(
+                    -(v8_3046),
+                    v8_2164,
+                    Self::__fma(
+                        v8_2166,
+                        v8_3081,
+                        Self::__fma(
+                            v8_c410,
+                            v8_3073,
+                            Self::__fma(
+                                -(v8_3076),
+                                v8_2152,
+                                Self::__fma(-(v8_1164), v8_2148, -(v8_2145) * v8_536),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3094 = Self::__fma(
+            (-0.5),
+            v8_3024,
+            Self::__fma(
+                v8_3027,
+                v8_1204,
+                Self::__fma(
+                    v8_3027,
+                    v8_1206,
+                    Self::__fma((-0.5), v8_2996, v8_c410 * v8_534),
+                ),
+            ),
+        );
+        let v8_3095 = -v8_593;
+        let v8_3103 = Self::__fma(v8_s526, v8_3063, -(v8_c526) * v8_3059);
+        let v8_3104 = -v8_3103;
+        let v8_3109 = Self::__fma(v8_c526, v8_3068, -(v8_s526) * v8_3070);
+        let v8_3116 = Self::__fma(
+            -(v8_3084),
+            v8_1517,
+            Self::__fma(
+                v8_2901,
+                v8_3104,
+                Self::__fma(
+                    v8_3027,
+                    v8_2176,
+                    Self::__fma(
+                        v8_2166,
+                        v8_3095,
+                        Self::__fma(
+                            v8_c410,
+                            v8_3109,
+                            Self::__fma(
+                                -(v8_3076),
+                                v8_1520,
+                                Self::__fma(v8_1169, v8_2180, v8_2145 * v8_580),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3121 = Self::__fma(v8_c598, v8_2191, v8_c598 * v8_2193);
+        let v8_3122 = 0.5 * v8_s598;
+        let v8_3125 = Self::__fma(
+            (-0.5),
+            v8_3121,
+            Self::__fma(v8_3122, v8_605, v8_3122 * v8_614),
+        );
+        let v8_3126 = v8_1234 - v8_1219;
+        let v8_3128 = Self::__fma(
+            (-0.5),
+            v8_1240,
+            Self::__fma(v8_s598, v8_3126, v8_1522),
+        );
+        let v8_3129 = v8_1219 - v8_1220;
+        let v8_3131 = Self::__fma(
+            (-0.5),
+            v8_1228,
+            Self::__fma(-(v8_c598), v8_3129, -v8_1218),
+        );
+        let v8_3132 = -v8_622;
+        let v8_3136 = v8_c598 * v8_625;
+        let v8_3137 = -v8_644 - v8_2195;
+        let v8_3139 = 0.5 * v8_c598;
+        let v8_3142 = Self::__fma(
+            -(v8_3122),
+            v8_3137,
+            Self::__fma(v8_3139, v8_3132, Self::__fma(-(v8_s598), v8_629, -v8_3136)),
+        );
+        let v8_3144 = v8_s598 * v8_625;
+        let v8_3148 = Self::__fma(
+            0.5,
+            v8_3121,
+            Self::__fma(v8_3122, v8_617, Self::__fma(v8_3122, v8_619, v8_3144)),
+        );
+        let v8_3151 = Self::__fma(qd[4], v8_2211, -v8_2434);
+        let v8_3152 = Self::__fma(qd_r[4], v8_2209, v8_3151);
+        let v8_3153 = Self::__fma((-0.3892), v8_6, -v8_3152);
+        let v8_3157 = Self::__fma(
+            0.0973,
+            v8_1524,
+            Self::__fma(
+                -(v8_3153),
+                v8_3122,
+                Self::__fma(0.1946, v8_1522, -(v8_2677) * v8_s598),
+            ),
+        );
+        let v8_3159 = Self::__fma(0.3892, v8_6, v8_3152);
+        let v8_3162 = Self::__fma(
+            0.0973,
+            v8_1528,
+            Self::__fma(
+                v8_3159,
+                v8_3139,
+                Self::__fma(0.1946, v8_1526, v8_2681 * v8_c598),
+            ),
+        );
+        let v8_3169 = Self::__fma(v8_1254, v8_2226, v8_1254 * v8_2228);
+        let v8_3171 = 0.5 * v8_1256;
+        let v8_3174 = Self::__fma(
+            v8_3171,
+            v8_1275,
+            Self::__fma(
+                0.5,
+                v8_3169,
+                Self::__fma(
+                    -(v8_3139),
+                    v8_664,
+                    Self::__fma(-(v8_3139), v8_674, v8_1256 * v8_1289),
+                ),
+            ),
+        );
+        let v8_3175 = v8_1275 - v8_1280;
+        let v8_3183 = Self::__fma(
+            v8_3139,
+            v8_3175,
+            Self::__fma(
+                v8_3171,
+                v8_2234,
+                Self::__fma(v8_1254, v8_2237, Self::__fma(v8_c598, v8_1289, v8_1292)),
+            ),
+        );
+        let v8_3187 = v8_687 - v8_2236;
+        let v8_3191 = 0.5 * v8_1254;
+        let v8_3194 = Self::__fma(
+            v8_3171,
+            v8_2244,
+            Self::__fma(
+                -(v8_3191),
+                v8_1281,
+                Self::__fma(
+                    v8_c598,
+                    v8_3187,
+                    Self::__fma(-(v8_1256), v8_1263, -(v8_1254) * v8_1289),
+                ),
+            ),
+        );
+        let v8_3195 = v8_1251 - v8_2243;
+        let v8_3200 = v8_1254 * v8_651;
+        let v8_3203 = Self::__fma(
+            v8_3139,
+            v8_3195,
+            Self::__fma(
+                -(v8_3191),
+                v8_2258,
+                Self::__fma(-(v8_1256), v8_2255, -v8_3200 - v8_1264),
+            ),
+        );
+        let v8_3204 = Self::__fma(
+            (-0.014),
+            v8_625,
+            Self::__fma(
+                9.81,
+                v8_26,
+                Self::__fma((-0.5), v8_2429, Self::__fma(0.0875, v8_65, qdd_r[0])),
+            ),
+        );
+        let v8_3206 = Self::__fma((-0.014), v8_1217, -v8_2206);
+        let v8_3208 = Self::__fma(v8_c648, v8_3206, v8_s648 * v8_3204);
+        let v8_3209 = -v8_3208;
+        let v8_3214 = Self::__fma((-0.014), v8_622, Self::__fma(0.3892, v8_6, v8_3152));
+        let v8_3216 = Self::__fma(0.014, v8_2201, v8_2215);
+        let v8_3218 = Self::__fma(v8_s648, v8_3214, v8_c648 * v8_3216);
+        let v8_3219 = -v8_3218;
+        let v8_3224 = 0.014 * v8_1256;
+        let v8_3228 = Self::__fma(
+            0.0973,
+            v8_1536,
+            Self::__fma(
+                -(v8_2275),
+                v8_693,
+                Self::__fma(
+                    v8_3139,
+                    v8_3219,
                     Self::__fma(
                         0.1946,
-                        v8_1508,
-                        Self::__fma(v8_c237, v8_2930, -(v8_s237) * v8_2933),
+                        v8_2271,
+                        Self::__fma(
+                            v8_c598,
+                            v8_3209,
+                            Self::__fma(
+                                -(v8_3191),
+                                v8_2273,
+                                Self::__fma(-(v8_3224), v8_652, -(v8_1254) * v8_2222),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_2948 = Self::__fma(v8_s287, v8_1957, v8_c287 * v8_1940);
-        let v8_2954 = Self::__fma(v8_c287, v8_1949, v8_s287 * v8_1955);
-        let v8_2959 = Self::__fma(
-            v8_2802,
-            v8_2954,
-            Self::__fma(
-                v8_s237,
-                v8_2948,
-                Self::__fma(-(v8_2819), v8_375, -(v8_2819) * v8_381),
-            ),
-        );
-        let v8_2960 = v8_1133 - v8_1138;
-        let v8_2966 = Self::__fma(v8_s287, v8_1969, v8_c287 * v8_1975);
-        let v8_2970 = Self::__fma(
-            v8_2819,
-            v8_2960,
-            Self::__fma(v8_2802, v8_2966, Self::__fma(v8_c237, v8_1118, v8_1115)),
-        );
-        let v8_2973 = Self::__fma(v8_c287, v8_1982, v8_s287 * v8_1995);
-        let v8_2975 = v8_365 - v8_1964;
-        let v8_2980 = Self::__fma(v8_c287, v8_1991, v8_s287 * v8_1999);
-        let v8_2983 = Self::__fma(
-            v8_2802,
-            v8_2980,
-            Self::__fma(v8_s237, v8_2973, v8_c237 * v8_2975),
-        );
-        let v8_2986 = v8_1988 + v8_1099;
-        let v8_2987 = -v8_2986;
-        let v8_2991 = Self::__fma(v8_c287, v8_2009, v8_s287 * v8_2014);
-        let v8_2995 = Self::__fma(
-            v8_2802,
-            v8_2991,
-            Self::__fma(v8_2819, v8_2987, Self::__fma(v8_s237, v8_410, -v8_1087)),
-        );
-        let v8_2999 = Self::__fma(v8_s287, v8_2036, -(v8_c287) * v8_2040);
-        let v8_3000 = Self::__fma(0.014, v8_403, -v8_2999);
-        let v8_3002 = Self::__fma(
-            (-0.03745),
-            v8_1045,
-            Self::__fma((-0.16), v8_290, -v8_2929),
-        );
-        let v8_3004 = Self::__fma((-0.03745), v8_1072, -v8_2905);
-        let v8_3006 = Self::__fma(v8_s349, v8_3002, v8_c349 * v8_3004);
-        let v8_3007 = Self::__fma((-0.16), v8_399, -v8_3006);
-        let v8_3011 = Self::__fma(
-            (-0.03745),
-            v8_1060,
-            Self::__fma(
-                -(v8_323),
-                v8_2021,
-                Self::__fma(-(v8_320), v8_2019, Self::__fma(0.32, v8_1896, v8_2911)),
-            ),
-        );
-        let v8_3013 = Self::__fma(0.03745, v8_2888, Self::__fma(0.16, v8_1917, v8_2937));
-        let v8_3015 = Self::__fma(v8_c349, v8_3011, v8_s349 * v8_3013);
-        let v8_3016 = Self::__fma((-0.16), v8_387, -v8_3015);
-        let v8_3020 = Self::__fma(
-            -(v8_s287),
-            v8_2030,
-            Self::__fma(v8_c287, v8_2027, 0.014 * v8_395),
-        );
-        let v8_3024 = Self::__fma(
-            -(v8_2802),
-            v8_3020,
-            Self::__fma(
-                v8_2819,
-                v8_3016,
-                Self::__fma(
-                    0.0973,
-                    v8_1518,
-                    Self::__fma(
-                        v8_c237,
-                        v8_3007,
-                        Self::__fma(-(v8_s237), v8_3000, 0.1946 * v8_1515),
-                    ),
-                ),
-            ),
-        );
-        let v8_3028 = Self::__fma(v8_c287, v8_2050, v8_s287 * v8_2046);
-        let v8_3031 = Self::__fma(
-            v8_2802,
-            v8_3028,
-            Self::__fma((-0.5), v8_2924, v8_c237 * v8_397),
-        );
-        let v8_3032 = -v8_410;
-        let v8_3035 = Self::__fma(v8_s287, v8_2070, -(v8_c287) * v8_2066);
-        let v8_3036 = Self::__fma(0.014, v8_3032, -v8_3035);
-        let v8_3040 = Self::__fma(-(v8_c349), v8_3002, v8_s349 * v8_3004);
-        let v8_3041 = Self::__fma((-0.16), v8_408, -v8_3040);
-        let v8_3045 = Self::__fma(
-            -(v8_s287),
-            v8_2060,
-            Self::__fma((-0.014), v8_430, v8_c287 * v8_2057),
-        );
-        let v8_3049 = Self::__fma(v8_s349, v8_3011, -(v8_c349) * v8_3013);
-        let v8_3050 = Self::__fma((-0.16), v8_427, -v8_3049);
-        let v8_3054 = Self::__fma(
-            -(v8_2802),
-            v8_3045,
-            Self::__fma(
-                0.0973,
-                v8_1525,
-                Self::__fma(
-                    v8_2819,
-                    v8_3050,
-                    Self::__fma(
-                        v8_c237,
-                        v8_3041,
-                        Self::__fma(-(v8_s237), v8_3036, 0.1946 * v8_1522),
-                    ),
-                ),
-            ),
-        );
-        let v8_3059 = Self::__fma(v8_c432, v8_2074, v8_c432 * v8_2076);
-        let v8_3060 = 0.5 * v8_s432;
-        let v8_3063 = Self::__fma(
+        let v8_3234 = Self::__fma(v8_c598, v8_640, v8_c598 * v8_642);
+        let v8_3237 = Self::__fma(
             (-0.5),
-            v8_3059,
-            Self::__fma(v8_3060, v8_452, v8_3060 * v8_456),
-        );
-        let v8_3064 = v8_1162 - v8_1149;
-        let v8_3066 = Self::__fma(
-            (-0.5),
-            v8_1169,
-            Self::__fma(v8_s432, v8_3064, v8_1527),
-        );
-        let v8_3067 = v8_1149 - v8_1148;
-        let v8_3069 = Self::__fma(
-            (-0.5),
-            v8_1157,
-            Self::__fma(-(v8_c432), v8_3067, -v8_1147),
-        );
-        let v8_3072 = -v8_459;
-        let v8_3074 = v8_c432 * v8_462;
-        let v8_3075 = -v8_481 - v8_2078;
-        let v8_3077 = 0.5 * v8_c432;
-        let v8_3080 = Self::__fma(
-            -(v8_3060),
-            v8_3075,
-            Self::__fma(v8_3077, v8_3072, Self::__fma(-(v8_s432), v8_466, -v8_3074)),
-        );
-        let v8_3081 = v8_s432 * v8_462;
-        let v8_3086 = Self::__fma(
-            0.5,
-            v8_3059,
-            Self::__fma(v8_3060, v8_447, Self::__fma(v8_3060, v8_440, v8_3081)),
-        );
-        let v8_3090 = 0.0875 * qd_r[4];
-        let v8_3092 = Self::__fma(v8_3090, v8_2095, -v8_2572);
-        let v8_3093 = 0.0875 * qd[4];
-        let v8_3095 = Self::__fma(v8_3093, v8_2093, v8_3092);
-        let v8_3096 = Self::__fma((-0.3892), v8_6, -v8_3095);
-        let v8_3099 = Self::__fma(
-            0.0973,
-            v8_1529,
+            v8_3234 + v8_3169,
             Self::__fma(
-                0.1946,
-                v8_1527,
-                Self::__fma(-(v8_3096), v8_3060, -(v8_2568) * v8_s432),
+                v8_3171,
+                v8_1276,
+                Self::__fma(v8_3171, v8_1278, v8_c598 * v8_651),
             ),
         );
-        let v8_3100 = Self::__fma(0.3892, v8_6, v8_3095);
-        let v8_3104 = Self::__fma(
-            0.0973,
-            v8_1533,
-            Self::__fma(
-                0.1946,
-                v8_1531,
-                Self::__fma(v8_3100, v8_3077, v8_2583 * v8_c432),
-            ),
-        );
-        let v8_3111 = Self::__fma(v8_c488, v8_2114, v8_c488 * v8_2116);
-        let v8_3112 = Self::__fma(v8_s488, v8_1204, v8_3111);
-        let v8_3117 = Self::__fma(
-            v8_3060,
-            v8_3112,
-            Self::__fma(
-                -(v8_3077),
-                v8_523,
-                Self::__fma(-(v8_3077), v8_517, v8_s432 * v8_2129),
-            ),
-        );
-        let v8_3118 = v8_1204 - v8_1209;
-        let v8_3125 = Self::__fma(v8_2139, v8_2122, v8_c488 * v8_2125);
-        let v8_3128 = Self::__fma(
-            v8_3077,
-            v8_3118,
-            Self::__fma(v8_s432, v8_3125, Self::__fma(v8_c432, v8_1223, v8_1220)),
-        );
-        let v8_3130 = Self::__fma(-(v8_s488), v8_1175, -v8_2112);
-        let v8_3132 = v8_510 - v8_2124;
-        let v8_3137 = Self::__fma(v8_s488, v8_2137, -(v8_c488) * v8_1210);
-        let v8_3140 = Self::__fma(
-            v8_3060,
-            v8_3137,
-            Self::__fma(v8_s432, v8_3130, v8_c432 * v8_3132),
-        );
-        let v8_3141 = v8_2136 + v8_1188;
-        let v8_3142 = -v8_3141;
-        let v8_3148 = Self::__fma(v8_2119, v8_2144, v8_s488 * v8_2147);
-        let v8_3151 = Self::__fma(
-            v8_3077,
-            v8_3142,
-            Self::__fma(-(v8_s432), v8_3148, Self::__fma(-(v8_c488), v8_1219, -v8_1176)),
-        );
-        let v8_3153 = Self::__fma((-0.014), v8_490, v8_c488 * v8_2107);
-        let v8_3156 = Self::__fma((-0.014), v8_529, v8_c488 * v8_2154);
-        let v8_3158 = Self::__fma(
-            0.014,
-            v8_462,
-            Self::__fma(
-                (-0.5),
-                v8_2567,
-                Self::__fma((-0.0875), v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
-            ),
-        );
-        let v8_3160 = Self::__fma(0.014, v8_1146, -v8_2090);
-        let v8_3162 = Self::__fma(v8_c488, v8_3160, v8_s488 * v8_3158);
-        let v8_3163 = -v8_3162;
-        let v8_3165 = Self::__fma(0.014, v8_459, Self::__fma(0.3892, v8_6, v8_3095));
-        let v8_3167 = Self::__fma((-0.014), v8_2084, v8_2103);
-        let v8_3169 = Self::__fma(v8_s488, v8_3165, v8_c488 * v8_3167);
-        let v8_3170 = -v8_3169;
-        let v8_3174 = Self::__fma(
-            0.0973,
-            v8_1540,
-            Self::__fma(
-                -(v8_3060),
-                v8_3156,
-                Self::__fma(
-                    v8_3077,
-                    v8_3170,
-                    Self::__fma(
-                        v8_c432,
-                        v8_3163,
-                        Self::__fma((-0.1946), v8_1537, -(v8_s432) * v8_3153),
-                    ),
-                ),
-            ),
-        );
-        let v8_3178 = Self::__fma(
-            v8_s488,
-            v8_1207,
-            Self::__fma(v8_s488, v8_1205, -v8_3111),
-        );
-        let v8_3182 = Self::__fma(v8_c432, v8_477, v8_c432 * v8_479);
-        let v8_3184 = Self::__fma(
-            v8_3060,
-            v8_3178,
-            Self::__fma((-0.5), v8_3182, v8_1543),
-        );
-        let v8_3187 = Self::__fma(-(v8_c488), v8_3165, v8_s488 * v8_3167);
-        let v8_3188 = -v8_3187;
-        let v8_3192 = Self::__fma(v8_s488, v8_3160, -(v8_c488) * v8_3158);
-        let v8_3193 = -v8_3192;
-        let v8_3196 = Self::__fma((-0.014), v8_532, -(v8_s488) * v8_2164);
-        let v8_3199 = Self::__fma((-0.014), v8_544, -(v8_s488) * v8_2162);
-        let v8_3203 = Self::__fma(
+        let v8_3240 = Self::__fma(-(v8_c648), v8_3214, v8_s648 * v8_3216);
+        let v8_3241 = -v8_3240;
+        let v8_3248 = Self::__fma(v8_s648, v8_3206, -(v8_c648) * v8_3204);
+        let v8_3249 = -v8_3248;
+        let v8_3255 = Self::__fma(
             (-0.0973),
-            v8_1548,
+            v8_1545,
             Self::__fma(
-                -(v8_3060),
-                v8_3199,
+                -(v8_2275),
+                v8_709,
                 Self::__fma(
-                    v8_3077,
-                    v8_3188,
+                    v8_3139,
+                    v8_3241,
                     Self::__fma(
-                        (-0.1946),
-                        v8_1545,
-                        Self::__fma(v8_c432, v8_3193, -(v8_s432) * v8_3196),
+                        v8_c598,
+                        v8_3249,
+                        Self::__fma(
+                            0.1946,
+                            v8_1548,
+                            Self::__fma(
+                                v8_3171,
+                                v8_2297,
+                                Self::__fma((-0.014), v8_3200, v8_1256 * v8_2291),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_3208 = Self::__fma(v8_s488, v8_2185, v8_c488 * v8_2168);
-        let v8_3212 = Self::__fma(v8_c488, v8_2183, v8_s488 * v8_2177);
-        let v8_3217 = Self::__fma(
-            v8_3060,
-            v8_3212,
+        let v8_3262 = Self::__fma(v8_1310, v8_2309, v8_1310 * v8_2307);
+        let v8_3264 = 0.5 * v8_1314;
+        let v8_3267 = Self::__fma(
+            v8_3264,
+            v8_1341,
             Self::__fma(
-                v8_s432,
-                v8_3208,
-                Self::__fma(-(v8_3077), v8_565, -(v8_3077) * v8_556),
-            ),
-        );
-        let v8_3218 = v8_1282 - v8_1287;
-        let v8_3224 = Self::__fma(v8_c488, v8_2203, v8_s488 * v8_2197);
-        let v8_3228 = Self::__fma(
-            v8_3077,
-            v8_3218,
-            Self::__fma(v8_3060, v8_3224, Self::__fma(v8_c432, v8_1262, v8_1269)),
-        );
-        let v8_3231 = Self::__fma(v8_c488, v8_2214, v8_s488 * v8_2210);
-        let v8_3233 = v8_578 - v8_2190;
-        let v8_3238 = Self::__fma(v8_s488, v8_2223, v8_c488 * v8_2227);
-        let v8_3241 = Self::__fma(
-            v8_3060,
-            v8_3238,
-            Self::__fma(v8_s432, v8_3231, v8_c432 * v8_3233),
-        );
-        let v8_3242 = v8_1238 - v8_2218;
-        let v8_3249 = Self::__fma(v8_s488, v8_2237, v8_c488 * v8_2242);
-        let v8_3253 = Self::__fma(
-            v8_3077,
-            v8_3242,
-            Self::__fma(v8_3060, v8_3249, Self::__fma(v8_s432, v8_607, -v8_1253)),
-        );
-        let v8_3256 = Self::__fma(
-            -(v8_s488),
-            v8_2265,
-            Self::__fma(v8_c488, v8_2268, (-0.014) * v8_592),
-        );
-        let v8_3261 = Self::__fma(v8_s488, v8_2254, -(v8_c488) * v8_2250);
-        let v8_3262 = Self::__fma((-0.014), v8_600, -v8_3261);
-        let v8_3264 = Self::__fma(
-            0.03745,
-            v8_1175,
-            Self::__fma((-0.16), v8_486, -v8_3192),
-        );
-        let v8_3266 = Self::__fma(0.03745, v8_1223, -v8_3163);
-        let v8_3268 = Self::__fma(v8_s546, v8_3264, v8_c546 * v8_3266);
-        let v8_3269 = Self::__fma((-0.16), v8_596, -v8_3268);
-        let v8_3271 = Self::__fma(
-            0.03745,
-            v8_3141,
-            Self::__fma(0.16, v8_2143, -v8_3187),
-        );
-        let v8_3275 = Self::__fma(
-            0.03745,
-            v8_1204,
-            Self::__fma(
-                -(v8_496),
-                v8_2259,
-                Self::__fma(-(v8_493), v8_2257, Self::__fma(0.32, v8_2124, v8_3169)),
-            ),
-        );
-        let v8_3277 = Self::__fma(v8_c546, v8_3275, v8_s546 * v8_3271);
-        let v8_3278 = Self::__fma((-0.16), v8_584, -v8_3277);
-        let v8_3282 = Self::__fma(
-            -(v8_3060),
-            v8_3256,
-            Self::__fma(
-                0.0973,
-                v8_1555,
+                0.5,
+                v8_3262,
                 Self::__fma(
-                    v8_3077,
+                    -(v8_3139),
+                    v8_730,
+                    Self::__fma(-(v8_3139), v8_739, v8_1314 * v8_1329),
+                ),
+            ),
+        );
+        let v8_3270 = v8_1341 - v8_1346;
+        let v8_3276 = Self::__fma(
+            v8_3139,
+            v8_3270,
+            Self::__fma(
+                v8_3264,
+                v8_2318,
+                Self::__fma(v8_1310, v8_2316, Self::__fma(v8_c598, v8_1329, v8_1326)),
+            ),
+        );
+        let v8_3278 = v8_755 - v8_2315;
+        let v8_3284 = 0.5 * v8_1310;
+        let v8_3287 = Self::__fma(
+            v8_3264,
+            v8_2327,
+            Self::__fma(
+                -(v8_3284),
+                v8_1347,
+                Self::__fma(
+                    v8_c598,
                     v8_3278,
-                    Self::__fma(
-                        v8_c432,
-                        v8_3269,
-                        Self::__fma(-(v8_s432), v8_3262, (-0.1946) * v8_1552),
-                    ),
+                    Self::__fma(-(v8_1314), v8_1321, -(v8_1310) * v8_1329),
                 ),
             ),
         );
-        let v8_3286 = Self::__fma(v8_c488, v8_2274, v8_s488 * v8_2278);
-        let v8_3289 = Self::__fma(
-            v8_3060,
-            v8_3286,
-            Self::__fma((-0.5), v8_3182, v8_c432 * v8_594),
-        );
-        let v8_3292 = Self::__fma(v8_s488, v8_2286, -(v8_c488) * v8_2290);
-        let v8_3293 = -v8_607;
-        let v8_3294 = Self::__fma((-0.014), v8_3293, -v8_3292);
-        let v8_3298 = Self::__fma(v8_s546, v8_3275, -(v8_c546) * v8_3271);
-        let v8_3299 = Self::__fma((-0.16), v8_624, -v8_3298);
-        let v8_3303 = Self::__fma(v8_c546, v8_3264, -(v8_s546) * v8_3266);
-        let v8_3304 = Self::__fma((-0.16), v8_605, v8_3303);
-        let v8_3308 = Self::__fma(
-            -(v8_s488),
-            v8_2298,
-            Self::__fma(0.014, v8_627, v8_c488 * v8_2295),
-        );
-        let v8_3312 = Self::__fma(
-            -(v8_3060),
-            v8_3308,
+        let v8_3290 = v8_2326 + v8_1305;
+        let v8_3291 = -v8_3290;
+        let v8_3296 = Self::__fma(
+            v8_3139,
+            v8_3291,
             Self::__fma(
-                (-0.0973),
-                v8_1562,
+                -(v8_3284),
+                v8_2338,
                 Self::__fma(
-                    v8_3077,
-                    v8_3299,
-                    Self::__fma(
-                        v8_c432,
-                        v8_3304,
-                        Self::__fma(-(v8_s432), v8_3294, (-0.1946) * v8_1559),
-                    ),
+                    -(v8_1314),
+                    v8_2336,
+                    Self::__fma(-(v8_1310), v8_719, -v8_1322),
                 ),
             ),
         );
-        let v8_3317 = Self::__fma(v8_c632, v8_2302, v8_c632 * v8_2304);
-        let v8_3318 = 0.5 * v8_s632;
-        let v8_3321 = Self::__fma(
-            (-0.5),
-            v8_3317,
-            Self::__fma(v8_3318, v8_639, v8_3318 * v8_648),
-        );
-        let v8_3322 = v8_1312 - v8_1297;
-        let v8_3324 = Self::__fma(
-            (-0.5),
-            v8_1318,
-            Self::__fma(v8_s632, v8_3322, v8_1564),
-        );
-        let v8_3325 = v8_1297 - v8_1298;
-        let v8_3327 = Self::__fma(
-            (-0.5),
-            v8_1306,
-            Self::__fma(-(v8_c632), v8_3325, -v8_1296),
-        );
-        let v8_3328 = -v8_656;
-        let v8_3332 = v8_c632 * v8_659;
-        let v8_3333 = -v8_678 - v8_2306;
-        let v8_3335 = 0.5 * v8_c632;
-        let v8_3338 = Self::__fma(
-            -(v8_3318),
-            v8_3333,
-            Self::__fma(v8_3335, v8_3328, Self::__fma(-(v8_s632), v8_663, -v8_3332)),
-        );
-        let v8_3340 = v8_s632 * v8_659;
-        let v8_3344 = Self::__fma(
-            0.5,
-            v8_3317,
-            Self::__fma(v8_3318, v8_651, Self::__fma(v8_3318, v8_653, v8_3340)),
-        );
-        let v8_3348 = Self::__fma(-(v8_3093), v8_2322, -v8_2572);
-        let v8_3350 = Self::__fma(-(v8_3090), v8_2320, v8_3348);
-        let v8_3351 = Self::__fma((-0.3892), v8_6, -v8_3350);
-        let v8_3355 = Self::__fma(
-            0.0973,
-            v8_1566,
-            Self::__fma(
-                -(v8_3351),
-                v8_3318,
-                Self::__fma(0.1946, v8_1564, -(v8_2837) * v8_s632),
-            ),
-        );
-        let v8_3357 = Self::__fma(0.3892, v8_6, v8_3350);
-        let v8_3360 = Self::__fma(
-            0.0973,
-            v8_1570,
-            Self::__fma(
-                v8_3357,
-                v8_3335,
-                Self::__fma(0.1946, v8_1568, v8_2841 * v8_c632),
-            ),
-        );
-        let v8_3365 = Self::__fma(v8_c685, v8_2341, v8_c685 * v8_2339);
-        let v8_3366 = Self::__fma(v8_s685, v8_1353, v8_3365);
-        let v8_3373 = Self::__fma(
-            v8_3318,
-            v8_3366,
-            Self::__fma(
-                -(v8_3335),
-                v8_697,
-                Self::__fma(v8_s632, v8_2359, -(v8_3335) * v8_707),
-            ),
-        );
-        let v8_3374 = v8_1353 - v8_1358;
-        let v8_3381 = Self::__fma(v8_2365, v8_2347, v8_c685 * v8_2350);
-        let v8_3384 = Self::__fma(
-            v8_3335,
-            v8_3374,
-            Self::__fma(v8_s632, v8_3381, Self::__fma(v8_c632, v8_1370, v8_1374)),
-        );
-        let v8_3387 = Self::__fma(v8_s685, v8_2357, -(v8_c685) * v8_1359);
-        let v8_3389 = v8_720 - v8_2349;
-        let v8_3393 = Self::__fma(-(v8_s685), v8_1324, -v8_2337);
-        let v8_3396 = Self::__fma(
-            v8_3318,
-            v8_3387,
-            Self::__fma(v8_s632, v8_3393, v8_c632 * v8_3389),
-        );
-        let v8_3400 = Self::__fma(v8_2344, v8_2372, v8_s685 * v8_2369);
-        let v8_3402 = v8_1337 - v8_2356;
-        let v8_3407 = Self::__fma(
-            v8_3335,
-            v8_3402,
-            Self::__fma(-(v8_s632), v8_3400, Self::__fma(-(v8_s632), v8_729, -v8_1325)),
-        );
-        let v8_3408 = Self::__fma(
-            (-0.014),
-            v8_659,
-            Self::__fma(
-                (-0.5),
-                v8_2567,
-                Self::__fma(0.0875, v8_61, Self::__fma((-19.62), v8_22, qdd_r[0])),
-            ),
-        );
-        let v8_3410 = Self::__fma((-0.014), v8_1295, -v8_2317);
-        let v8_3412 = Self::__fma(v8_c685, v8_3410, v8_s685 * v8_3408);
-        let v8_3413 = -v8_3412;
-        let v8_3416 = Self::__fma(0.014, v8_687, v8_c685 * v8_2335);
-        let v8_3418 = Self::__fma((-0.014), v8_656, Self::__fma(0.3892, v8_6, v8_3350));
-        let v8_3420 = Self::__fma(0.014, v8_2312, v8_2328);
-        let v8_3422 = Self::__fma(v8_s685, v8_3418, v8_c685 * v8_3420);
-        let v8_3423 = -v8_3422;
-        let v8_3426 = Self::__fma(0.014, v8_726, v8_c685 * v8_2379);
-        let v8_3430 = Self::__fma(
-            0.0973,
-            v8_1577,
-            Self::__fma(
-                -(v8_3318),
-                v8_3426,
-                Self::__fma(
-                    v8_3335,
-                    v8_3423,
-                    Self::__fma(
-                        v8_c632,
-                        v8_3413,
-                        Self::__fma((-0.1946), v8_1574, -(v8_s632) * v8_3416),
-                    ),
-                ),
-            ),
-        );
-        let v8_3433 = Self::__fma(
-            v8_s685,
-            v8_1354,
-            Self::__fma(v8_s685, v8_1356, -v8_3365),
-        );
-        let v8_3438 = Self::__fma(v8_c632, v8_674, v8_c632 * v8_676);
-        let v8_3440 = Self::__fma(
-            v8_3318,
-            v8_3433,
-            Self::__fma((-0.5), v8_3438, v8_c632 * v8_683),
-        );
-        let v8_3443 = Self::__fma(-(v8_c685), v8_3418, v8_s685 * v8_3420);
-        let v8_3444 = -v8_3443;
-        let v8_3447 = Self::__fma(0.014, v8_729, -(v8_s685) * v8_2387);
-        let v8_3451 = Self::__fma(v8_s685, v8_3410, -(v8_c685) * v8_3408);
-        let v8_3452 = -v8_3451;
-        let v8_3455 = Self::__fma(0.014, v8_742, -(v8_s685) * v8_2389);
-        let v8_3459 = Self::__fma(
-            (-0.0973),
-            v8_1584,
-            Self::__fma(
-                -(v8_3318),
-                v8_3455,
-                Self::__fma(
-                    v8_3335,
-                    v8_3444,
-                    Self::__fma(
-                        (-0.1946),
-                        v8_1581,
-                        Self::__fma(v8_c632, v8_3452, -(v8_s632) * v8_3447),
-                    ),
-                ),
-            ),
-        );
-        let v8_3463 = Self::__fma(v8_c685, v8_2402, v8_s685 * v8_2404);
-        let v8_3467 = Self::__fma(v8_s685, v8_2410, v8_c685 * v8_2399);
-        let v8_3473 = Self::__fma(
-            v8_3318,
-            v8_3467,
-            Self::__fma(
-                v8_s632,
-                v8_3463,
-                Self::__fma(-(v8_3335), v8_754, -(v8_3335) * v8_763),
-            ),
-        );
-        let v8_3475 = v8_1431 - v8_1436;
-        let v8_3480 = Self::__fma(v8_c685, v8_2422, v8_s685 * v8_2428);
-        let v8_3484 = Self::__fma(
-            v8_3335,
-            v8_3475,
-            Self::__fma(v8_3318, v8_3480, Self::__fma(v8_c632, v8_1411, v8_1418)),
-        );
-        let v8_3485 = v8_779 - v8_2417;
-        let v8_3490 = Self::__fma(v8_c685, v8_2439, v8_s685 * v8_2435);
-        let v8_3494 = Self::__fma(v8_s685, v8_2448, v8_c685 * v8_2452);
-        let v8_3497 = Self::__fma(
-            v8_3318,
-            v8_3494,
-            Self::__fma(v8_s632, v8_3490, v8_c632 * v8_3485),
-        );
-        let v8_3498 = -v8_805;
-        let v8_3500 = v8_2443 + v8_1387;
-        let v8_3501 = -v8_3500;
-        let v8_3505 = Self::__fma(v8_c685, v8_2467, v8_s685 * v8_2462);
-        let v8_3509 = Self::__fma(
-            v8_3335,
-            v8_3501,
-            Self::__fma(v8_3318, v8_3505, Self::__fma(v8_s632, v8_3498, -v8_1402)),
-        );
-        let v8_3512 = Self::__fma(
+        let v8_3298 = Self::__fma((-0.16), v8_s648, (-0.1946));
+        let v8_3300 = -v8_762;
+        let v8_3303 = Self::__fma(
             (-0.03745),
-            v8_1353,
+            v8_1263,
+            Self::__fma((-0.16), v8_651, -v8_3248),
+        );
+        let v8_3305 = Self::__fma((-0.03745), v8_1289, -v8_3209);
+        let v8_3307 = Self::__fma(v8_s711, v8_3303, v8_c711 * v8_3305);
+        let v8_3308 = -v8_3307;
+        let v8_3313 = Self::__fma(
+            (-0.03745),
+            v8_1275,
             Self::__fma(
-                -(v8_714),
-                v8_2474,
-                Self::__fma(-(v8_717), v8_2472, Self::__fma(0.32, v8_2349, v8_3422)),
+                -(v8_681),
+                v8_2356,
+                Self::__fma(-(v8_684), v8_2354, Self::__fma(0.32, v8_2236, v8_3218)),
             ),
         );
-        let v8_3514 = Self::__fma(
+        let v8_3315 = Self::__fma(
             0.03745,
-            v8_3402,
-            Self::__fma(0.16, v8_2371, -v8_3443),
+            v8_3195,
+            Self::__fma(0.16, v8_2257, -v8_3240),
         );
-        let v8_3516 = Self::__fma(v8_c744, v8_3512, v8_s744 * v8_3514);
-        let v8_3517 = Self::__fma((-0.16), v8_782, -v8_3516);
-        let v8_3519 = Self::__fma(
-            (-0.03745),
-            v8_1324,
-            Self::__fma((-0.16), v8_683, -v8_3451),
-        );
-        let v8_3521 = Self::__fma((-0.03745), v8_1370, -v8_3413);
-        let v8_3523 = Self::__fma(v8_s744, v8_3519, v8_c744 * v8_3521);
-        let v8_3524 = Self::__fma((-0.16), v8_796, -v8_3523);
-        let v8_3529 = Self::__fma(v8_s685, v8_2493, -(v8_c685) * v8_2489);
-        let v8_3530 = Self::__fma(0.014, v8_798, -v8_3529);
-        let v8_3534 = Self::__fma(
-            -(v8_s685),
-            v8_2480,
-            Self::__fma(v8_c685, v8_2483, 0.014 * v8_790),
-        );
-        let v8_3538 = Self::__fma(
-            -(v8_3318),
-            v8_3534,
+        let v8_3317 = Self::__fma(v8_c711, v8_3313, v8_s711 * v8_3315);
+        let v8_3318 = -v8_3317;
+        let v8_3322 = 0.5 * v8_3298;
+        let v8_3326 = Self::__fma(
+            -(v8_3322),
+            v8_1563,
             Self::__fma(
-                0.0973,
-                v8_1591,
+                v8_3139,
+                v8_3318,
                 Self::__fma(
-                    v8_3335,
-                    v8_3517,
+                    -(v8_3284),
+                    v8_2360,
                     Self::__fma(
-                        v8_c632,
-                        v8_3524,
-                        Self::__fma(-(v8_s632), v8_3530, (-0.1946) * v8_1588),
+                        v8_2364,
+                        v8_3300,
+                        Self::__fma(
+                            v8_c598,
+                            v8_3308,
+                            Self::__fma(
+                                -(v8_3298),
+                                v8_2344,
+                                Self::__fma(-(v8_2349), v8_721, -(v8_1310) * v8_2346),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_3541 = Self::__fma(v8_c685, v8_2499, v8_s685 * v8_2503);
-        let v8_3545 = Self::__fma(
-            v8_3318,
-            v8_3541,
-            Self::__fma((-0.5), v8_3438, v8_c632 * v8_792),
-        );
-        let v8_3548 = Self::__fma(-(v8_s744), v8_3512, v8_c744 * v8_3514);
-        let v8_3549 = Self::__fma((-0.16), v8_822, v8_3548);
-        let v8_3553 = Self::__fma(v8_s685, v8_2515, -(v8_c685) * v8_2511);
-        let v8_3555 = Self::__fma(0.014, v8_805, -v8_3553);
-        let v8_3559 = Self::__fma(
-            -(v8_s685),
-            v8_2523,
-            Self::__fma((-0.014), v8_825, v8_c685 * v8_2520),
-        );
-        let v8_3563 = Self::__fma(v8_c744, v8_3519, -(v8_s744) * v8_3521);
-        let v8_3564 = Self::__fma((-0.16), v8_801, v8_3563);
-        let v8_3568 = Self::__fma(
-            -(v8_3318),
-            v8_3559,
+        let v8_3332 = Self::__fma(
+            (-0.5),
+            v8_3262,
             Self::__fma(
-                0.0973,
-                v8_1598,
+                v8_3264,
+                v8_1344,
                 Self::__fma(
-                    v8_3335,
-                    v8_3549,
+                    v8_3264,
+                    v8_1342,
+                    Self::__fma((-0.5), v8_3234, v8_c598 * v8_719),
+                ),
+            ),
+        );
+        let v8_3335 = Self::__fma(-(v8_s711), v8_3313, v8_c711 * v8_3315);
+        let v8_3339 = -v8_778;
+        let v8_3347 = Self::__fma(v8_c711, v8_3303, -(v8_s711) * v8_3305);
+        let v8_3354 = Self::__fma(
+            -(v8_3322),
+            v8_1572,
+            Self::__fma(
+                v8_3139,
+                v8_3335,
+                Self::__fma(
+                    v8_3264,
+                    v8_2380,
                     Self::__fma(
-                        v8_c632,
-                        v8_3564,
-                        Self::__fma(-(v8_s632), v8_3555, (-0.1946) * v8_1595),
+                        v8_2364,
+                        v8_3339,
+                        Self::__fma(
+                            v8_c598,
+                            v8_3347,
+                            Self::__fma(
+                                -(v8_3298),
+                                v8_1567,
+                                Self::__fma(v8_1314, v8_2374, v8_2349 * v8_765),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_3569 = v8_10 + v8_60;
-        let v8_3570 = (-0.5) * v8_3569;
-        let v8_3571 = v8_828 - v8_3;
-        let v8_3572 = -v8_832;
-        let v8_3573 = Self::__fma(19.62, v8_22, -v8_29);
-        let v8_3574 = 0.5 * v8_3569;
-        let v8_3579 = Self::__fma(v8_s32, v8_1609, v8_s32 * v8_1607);
-        let v8_3582 = Self::__fma(
+        let v8_3355 = v8_10 + v8_64;
+        let v8_3356 = (-0.5) * v8_3355;
+        let v8_3357 = v8_781 - v8_3;
+        let v8_3358 = -v8_785;
+        let v8_3359 = Self::__fma((-9.81), v8_26, -v8_33);
+        let v8_3360 = 0.5 * v8_3355;
+        let v8_3365 = Self::__fma(v8_s36, v8_1583, v8_s36 * v8_1581);
+        let v8_3368 = Self::__fma(
             (-0.5),
-            v8_3579,
-            Self::__fma(-(v8_2555), v8_56, -(v8_2555) * v8_51),
+            v8_3365,
+            Self::__fma(-(v8_2417), v8_60, -(v8_2417) * v8_55),
         );
-        let v8_3584 = Self::__fma(
+        let v8_3370 = Self::__fma(
             (-0.5),
-            v8_859,
-            Self::__fma(-(v8_c32), v8_2541, v8_849),
+            v8_814,
+            Self::__fma(-(v8_c36), v8_2403, v8_804),
         );
-        let v8_3586 = Self::__fma(0.5, v8_871, Self::__fma(-(v8_s32), v8_2544, v8_1455));
-        let v8_3589 = Self::__fma(-(v8_c32), v8_70, v8_2558);
-        let v8_3593 = Self::__fma(
-            v8_2555,
-            v8_2547,
-            Self::__fma(v8_2537, v8_2552, -v8_3589),
+        let v8_3372 = Self::__fma(0.5, v8_826, Self::__fma(-(v8_s36), v8_2406, v8_1366));
+        let v8_3378 = Self::__fma(
+            v8_2417,
+            v8_2409,
+            Self::__fma(v8_2399, v8_2414, Self::__fma(v8_c36, v8_74, -v8_2420)),
         );
-        let v8_3598 = Self::__fma(
+        let v8_3383 = Self::__fma(
             0.5,
-            v8_3579,
-            Self::__fma(-(v8_2555), v8_46, Self::__fma(-(v8_2555), v8_39, -v8_2551)),
+            v8_3365,
+            Self::__fma(-(v8_2417), v8_50, Self::__fma(-(v8_2417), v8_43, -v8_2413)),
         );
-        let v8_3602 = Self::__fma(
+        let v8_3387 = Self::__fma(
             0.0973,
-            v8_860,
+            v8_815,
             Self::__fma(
                 (-0.04375),
-                v8_59,
+                v8_63,
                 Self::__fma(
                     (-0.0875),
-                    v8_891,
+                    v8_846,
                     Self::__fma(
-                        v8_2579,
-                        v8_2555,
-                        Self::__fma((-0.1946), v8_849, v8_2568 * v8_c32),
+                        v8_2437,
+                        v8_2417,
+                        Self::__fma((-0.1946), v8_804, v8_2430 * v8_c36),
                     ),
                 ),
             ),
         );
-        let v8_3606 = Self::__fma(
+        let v8_3391 = Self::__fma(
             (-0.04375),
-            v8_87,
+            v8_91,
             Self::__fma(
                 (-0.0973),
-                v8_872,
+                v8_827,
                 Self::__fma(
                     (-0.0875),
-                    v8_70,
+                    v8_74,
                     Self::__fma(
-                        v8_2585,
-                        v8_2537,
-                        Self::__fma(0.1946, v8_863, v8_2583 * v8_s32),
+                        v8_2443,
+                        v8_2399,
+                        Self::__fma(0.1946, v8_818, v8_2441 * v8_s36),
                     ),
                 ),
             ),
         );
-        let v8_3614 = Self::__fma(
-            -(v8_2555),
-            v8_2595,
+        let v8_3398 = Self::__fma(v8_1374, v8_1633, v8_1374 * v8_1631);
+        let v8_3401 = 0.5 * v8_1377;
+        let v8_3403 = Self::__fma(
+            -(v8_3401),
+            v8_862,
             Self::__fma(
-                -(v8_2537),
-                v8_104,
-                Self::__fma(-(v8_c32), v8_1683, -(v8_2537) * v8_114),
+                (-0.5),
+                v8_3398,
+                Self::__fma(
+                    -(v8_2399),
+                    v8_109,
+                    Self::__fma(-(v8_2399), v8_119, -(v8_1377) * v8_876),
+                ),
             ),
         );
-        let v8_3616 = Self::__fma(-(v8_s32), v8_925, v8_1471);
-        let v8_3620 = Self::__fma(
-            v8_2537,
-            v8_2603,
-            Self::__fma(-(v8_c32), v8_2609, -v8_3616),
+        let v8_3410 = Self::__fma(
+            v8_2399,
+            v8_2462,
+            Self::__fma(
+                -(v8_3401),
+                v8_1642,
+                Self::__fma(-(v8_1374), v8_1640, Self::__fma(v8_s36, v8_876, -v8_1391)),
+            ),
         );
-        let v8_3625 = Self::__fma(
-            -(v8_2555),
-            v8_2615,
-            Self::__fma(-(v8_c32), v8_2621, v8_s32 * v8_2617),
+        let v8_3417 = 0.5 * v8_1374;
+        let v8_3419 = Self::__fma(
+            -(v8_3401),
+            v8_1651,
+            Self::__fma(
+                v8_3417,
+                v8_868,
+                Self::__fma(
+                    v8_s36,
+                    v8_2470,
+                    Self::__fma(v8_1377, v8_849, v8_1374 * v8_876),
+                ),
+            ),
         );
-        let v8_3629 = Self::__fma(-(v8_c32), v8_136, v8_1463);
-        let v8_3631 = Self::__fma(
-            v8_2537,
-            v8_2632,
-            Self::__fma(v8_c32, v8_2629, -v8_3629),
+        let v8_3426 = Self::__fma(
+            v8_2399,
+            v8_2481,
+            Self::__fma(
+                v8_3417,
+                v8_1661,
+                Self::__fma(v8_1377, v8_1663, Self::__fma(v8_1374, v8_96, -v8_1381)),
+            ),
         );
-        let v8_3634 = -v8_898;
-        let v8_3637 = Self::__fma(-(v8_s32), v8_2654, -(v8_c32) * v8_2647);
-        let v8_3640 = Self::__fma(
+        let v8_3436 = Self::__fma(
             0.0973,
-            v8_890,
+            v8_845,
             Self::__fma(
-                v8_2555,
-                v8_2637,
+                -(v8_1684),
+                v8_138,
                 Self::__fma(
-                    (-0.04375),
-                    v8_133,
-                    Self::__fma(
-                        v8_2537,
-                        v8_2644,
-                        Self::__fma(
-                            0.1946,
-                            v8_3634,
-                            Self::__fma((-0.0875), v8_94, -v8_3637),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3645 = Self::__fma(v8_s32, v8_81, v8_s32 * v8_83);
-        let v8_3647 = Self::__fma(
-            -(v8_2555),
-            v8_2662,
-            Self::__fma((-0.5), v8_3645, v8_s32 * v8_92),
-        );
-        let v8_3653 = Self::__fma(-(v8_s32), v8_2682, -(v8_c32) * v8_2670);
-        let v8_3656 = Self::__fma(
-            0.0973,
-            v8_920,
-            Self::__fma(
-                v8_2555,
-                v8_2678,
-                Self::__fma(
-                    (-0.04375),
-                    v8_149,
-                    Self::__fma(
-                        v8_2537,
-                        v8_2674,
-                        Self::__fma(
-                            0.1946,
-                            v8_928,
-                            Self::__fma((-0.0875), v8_136, -v8_3653),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3664 = Self::__fma(
-            -(v8_2555),
-            v8_2696,
-            Self::__fma(
-                -(v8_c32),
-                v8_2692,
-                Self::__fma(-(v8_2537), v8_161, -(v8_2537) * v8_170),
-            ),
-        );
-        let v8_3667 = Self::__fma(-(v8_s32), v8_969, v8_1485);
-        let v8_3671 = Self::__fma(
-            v8_2537,
-            v8_2702,
-            Self::__fma(-(v8_2555), v8_2708, -v8_3667),
-        );
-        let v8_3676 = Self::__fma(
-            -(v8_2555),
-            v8_2722,
-            Self::__fma(-(v8_c32), v8_2718, v8_s32 * v8_2713),
-        );
-        let v8_3679 = Self::__fma(v8_c32, v8_212, v8_1478);
-        let v8_3683 = Self::__fma(
-            v8_2537,
-            v8_2732,
-            Self::__fma(-(v8_2555), v8_2730, -v8_3679),
-        );
-        let v8_3686 = Self::__fma(-(v8_s32), v8_2749, -(v8_c32) * v8_2742);
-        let v8_3692 = Self::__fma(
-            v8_2555,
-            v8_2753,
-            Self::__fma(
-                0.0973,
-                v8_960,
-                Self::__fma(
-                    v8_2537,
-                    v8_2762,
-                    Self::__fma(
-                        0.04375,
-                        v8_197,
-                        Self::__fma(
-                            0.1946,
-                            v8_939,
-                            Self::__fma((-0.0875), v8_205, -v8_3686),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3696 = Self::__fma(
-            -(v8_2555),
-            v8_2770,
-            Self::__fma((-0.5), v8_3645, v8_s32 * v8_199),
-        );
-        let v8_3701 = Self::__fma(-(v8_s32), v8_2781, -(v8_c32) * v8_2792);
-        let v8_3705 = Self::__fma(
-            v8_2555,
-            v8_2776,
-            Self::__fma(
-                0.0973,
-                v8_993,
-                Self::__fma(
-                    v8_2537,
-                    v8_2786,
-                    Self::__fma(
-                        (-0.04375),
-                        v8_232,
-                        Self::__fma(
-                            0.1946,
-                            v8_972,
-                            Self::__fma((-0.0875), v8_2791, -v8_3701),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3710 = Self::__fma(v8_s237, v8_1849, v8_s237 * v8_1851);
-        let v8_3713 = Self::__fma(
-            (-0.5),
-            v8_3710,
-            Self::__fma(-(v8_2819), v8_244, -(v8_2819) * v8_253),
-        );
-        let v8_3715 = Self::__fma(
-            (-0.5),
-            v8_1008,
-            Self::__fma(-(v8_c237), v8_2806, v8_998),
-        );
-        let v8_3717 = Self::__fma(
-            0.5,
-            v8_1020,
-            Self::__fma(-(v8_s237), v8_2809, v8_1491),
-        );
-        let v8_3720 = Self::__fma(-(v8_c237), v8_268, v8_2824);
-        let v8_3724 = Self::__fma(
-            v8_2819,
-            v8_2817,
-            Self::__fma(v8_2802, v8_2814, -v8_3720),
-        );
-        let v8_3729 = Self::__fma(
-            0.5,
-            v8_3710,
-            Self::__fma(-(v8_2819), v8_256, Self::__fma(-(v8_2819), v8_258, -v8_2816)),
-        );
-        let v8_3733 = Self::__fma(
-            0.0973,
-            v8_1009,
-            Self::__fma(
-                0.04375,
-                v8_261,
-                Self::__fma(
-                    0.0875,
-                    v8_264,
-                    Self::__fma(
-                        (-0.1946),
-                        v8_998,
-                        Self::__fma(v8_2835, v8_2819, v8_2837 * v8_c237),
-                    ),
-                ),
-            ),
-        );
-        let v8_3737 = Self::__fma(
-            0.04375,
-            v8_285,
-            Self::__fma(
-                (-0.0973),
-                v8_1021,
-                Self::__fma(
-                    0.0875,
-                    v8_268,
+                    v8_2399,
+                    v8_2498,
                     Self::__fma(
                         0.1946,
-                        v8_1012,
-                        Self::__fma(v8_2843, v8_2802, v8_2841 * v8_s237),
-                    ),
-                ),
-            ),
-        );
-        let v8_3745 = Self::__fma(
-            -(v8_2819),
-            v8_2851,
-            Self::__fma(
-                -(v8_2802),
-                v8_302,
-                Self::__fma(-(v8_2802), v8_312, -(v8_c237) * v8_1909),
-            ),
-        );
-        let v8_3749 = Self::__fma(-(v8_s237), v8_1072, v8_1506);
-        let v8_3751 = Self::__fma(
-            v8_2802,
-            v8_2866,
-            Self::__fma(-(v8_c237), v8_2863, -v8_3749),
-        );
-        let v8_3756 = Self::__fma(
-            -(v8_2819),
-            v8_2876,
-            Self::__fma(-(v8_c237), v8_2879, v8_s237 * v8_2871),
-        );
-        let v8_3758 = Self::__fma(-(v8_c237), v8_334, v8_1499);
-        let v8_3762 = Self::__fma(
-            v8_2802,
-            v8_2888,
-            Self::__fma(v8_c237, v8_2886, -v8_3758),
-        );
-        let v8_3765 = Self::__fma(-(v8_s237), v8_2905, -(v8_c237) * v8_2898);
-        let v8_3766 = -v8_1047;
-        let v8_3771 = Self::__fma(
-            0.0973,
-            v8_1039,
-            Self::__fma(
-                v8_2819,
-                v8_2895,
-                Self::__fma(
-                    0.04375,
-                    v8_331,
-                    Self::__fma(
-                        v8_2802,
-                        v8_2912,
+                        v8_1667,
                         Self::__fma(
-                            0.1946,
-                            v8_3766,
-                            Self::__fma(0.0875, v8_292, -v8_3765),
+                            v8_s36,
+                            v8_2505,
+                            Self::__fma(
+                                v8_3417,
+                                v8_1671,
+                                Self::__fma(-(v8_1673), v8_98, v8_1374 * v8_1627),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_3776 = Self::__fma(v8_s237, v8_281, v8_s237 * v8_279);
-        let v8_3778 = Self::__fma(
-            -(v8_2819),
-            v8_2919,
-            Self::__fma((-0.5), v8_3776, v8_s237 * v8_290),
-        );
-        let v8_3781 = Self::__fma(-(v8_s237), v8_2930, -(v8_c237) * v8_2933);
-        let v8_3787 = Self::__fma(
-            0.0973,
-            v8_1069,
+        let v8_3442 = Self::__fma(v8_s36, v8_85, v8_s36 * v8_87);
+        let v8_3445 = Self::__fma(
+            0.5,
+            v8_3398 - v8_3442,
             Self::__fma(
-                v8_2819,
-                v8_2941,
+                -(v8_3401),
+                v8_865,
+                Self::__fma(-(v8_3401), v8_863, v8_s36 * v8_96),
+            ),
+        );
+        let v8_3455 = Self::__fma(
+            (-0.0973),
+            v8_872,
+            Self::__fma(
+                -(v8_1684),
+                v8_154,
                 Self::__fma(
-                    0.04375,
-                    v8_347,
+                    v8_2399,
+                    v8_2526,
                     Self::__fma(
-                        v8_2802,
-                        v8_2937,
+                        v8_s36,
+                        v8_2531,
                         Self::__fma(
                             0.1946,
-                            v8_1077,
-                            Self::__fma(0.0875, v8_334, -v8_3781),
+                            v8_879,
+                            Self::__fma(
+                                -(v8_3401),
+                                v8_1694,
+                                Self::__fma(-(v8_1673), v8_141, -(v8_1377) * v8_1692),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_3795 = Self::__fma(
-            -(v8_2819),
-            v8_2954,
+        let v8_3462 = Self::__fma(v8_1396, v8_1714, v8_1396 * v8_1712);
+        let v8_3465 = 0.5 * v8_1402;
+        let v8_3467 = Self::__fma(
+            v8_3465,
+            v8_926,
             Self::__fma(
-                -(v8_c237),
-                v8_2948,
-                Self::__fma(-(v8_2802), v8_381, -(v8_2802) * v8_375),
+                0.5,
+                v8_3462,
+                Self::__fma(
+                    -(v8_2399),
+                    v8_195,
+                    Self::__fma(-(v8_2399), v8_201, v8_1402 * v8_914),
+                ),
             ),
         );
-        let v8_3798 = Self::__fma(-(v8_s237), v8_1118, v8_1520);
-        let v8_3802 = Self::__fma(
-            v8_2802,
-            v8_2960,
-            Self::__fma(-(v8_2819), v8_2966, -v8_3798),
+        let v8_3474 = Self::__fma(
+            v8_2399,
+            v8_2553,
+            Self::__fma(
+                v8_3465,
+                v8_1723,
+                Self::__fma(v8_1396, v8_1721, Self::__fma(v8_s36, v8_914, v8_1415)),
+            ),
         );
+        let v8_3480 = 0.5 * v8_1396;
+        let v8_3483 = Self::__fma(
+            v8_3465,
+            v8_1732,
+            Self::__fma(
+                -(v8_3480),
+                v8_932,
+                Self::__fma(
+                    v8_s36,
+                    v8_2561,
+                    Self::__fma(-(v8_1396), v8_914, -(v8_1402) * v8_888),
+                ),
+            ),
+        );
+        let v8_3490 = Self::__fma(
+            v8_2399,
+            v8_2575,
+            Self::__fma(
+                -(v8_3480),
+                v8_1741,
+                Self::__fma(
+                    -(v8_1402),
+                    v8_1743,
+                    Self::__fma(-(v8_1396), v8_164, -v8_1398),
+                ),
+            ),
+        );
+        let v8_3503 = Self::__fma(
+            v8_2605,
+            v8_910,
+            Self::__fma(
+                v8_2399,
+                v8_2603,
+                Self::__fma(
+                    -(v8_3480),
+                    v8_1767,
+                    Self::__fma(
+                        v8_s36,
+                        v8_2590,
+                        Self::__fma(
+                            -(v8_1769),
+                            v8_207,
+                            Self::__fma(
+                                v8_2581,
+                                v8_1757,
+                                Self::__fma(-(v8_1396), v8_1753, v8_1749 * v8_166),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3509 = Self::__fma(
+            (-0.5),
+            v8_3462,
+            Self::__fma(
+                v8_3465,
+                v8_927,
+                Self::__fma(
+                    v8_3465,
+                    v8_929,
+                    Self::__fma((-0.5), v8_3442, v8_s36 * v8_164),
+                ),
+            ),
+        );
+        let v8_3522 = Self::__fma(
+            v8_2605,
+            v8_1785,
+            Self::__fma(
+                v8_2399,
+                v8_2620,
+                Self::__fma(
+                    v8_3465,
+                    v8_1783,
+                    Self::__fma(
+                        -(v8_1769),
+                        v8_2627,
+                        Self::__fma(
+                            v8_s36,
+                            v8_2625,
+                            Self::__fma(
+                                v8_2581,
+                                v8_918,
+                                Self::__fma(v8_1402, v8_1781, -(v8_1749) * v8_210),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3527 = Self::__fma(v8_s228, v8_1794, v8_s228 * v8_1796);
+        let v8_3530 = Self::__fma(
+            (-0.5),
+            v8_3527,
+            Self::__fma(-(v8_2661), v8_235, -(v8_2661) * v8_244),
+        );
+        let v8_3532 = Self::__fma(
+            (-0.5),
+            v8_952,
+            Self::__fma(-(v8_c228), v8_2648, v8_942),
+        );
+        let v8_3534 = Self::__fma(
+            0.5,
+            v8_964,
+            Self::__fma(-(v8_s228), v8_2651, v8_1418),
+        );
+        let v8_3540 = Self::__fma(
+            v8_2661,
+            v8_2659,
+            Self::__fma(v8_2644, v8_2656, Self::__fma(v8_c228, v8_259, -v8_2666)),
+        );
+        let v8_3545 = Self::__fma(
+            0.5,
+            v8_3527,
+            Self::__fma(-(v8_2661), v8_247, Self::__fma(-(v8_2661), v8_249, -v8_2658)),
+        );
+        let v8_3549 = Self::__fma(
+            0.0973,
+            v8_953,
+            Self::__fma(
+                0.04375,
+                v8_252,
+                Self::__fma(
+                    0.0875,
+                    v8_255,
+                    Self::__fma(
+                        (-0.1946),
+                        v8_942,
+                        Self::__fma(v8_2675, v8_2661, v8_2677 * v8_c228),
+                    ),
+                ),
+            ),
+        );
+        let v8_3553 = Self::__fma(
+            0.04375,
+            v8_276,
+            Self::__fma(
+                (-0.0973),
+                v8_965,
+                Self::__fma(
+                    0.0875,
+                    v8_259,
+                    Self::__fma(
+                        0.1946,
+                        v8_956,
+                        Self::__fma(v8_2683, v8_2644, v8_2681 * v8_s228),
+                    ),
+                ),
+            ),
+        );
+        let v8_3560 = Self::__fma(v8_1426, v8_1831, v8_1426 * v8_1829);
+        let v8_3563 = 0.5 * v8_1429;
+        let v8_3565 = Self::__fma(
+            -(v8_3563),
+            v8_998,
+            Self::__fma(
+                (-0.5),
+                v8_3560,
+                Self::__fma(
+                    -(v8_2644),
+                    v8_294,
+                    Self::__fma(-(v8_2644), v8_304, -(v8_1429) * v8_1013),
+                ),
+            ),
+        );
+        let v8_3572 = Self::__fma(
+            v8_2644,
+            v8_2701,
+            Self::__fma(
+                -(v8_3563),
+                v8_1837,
+                Self::__fma(-(v8_1426), v8_1840, Self::__fma(v8_s228, v8_1013, -v8_1442)),
+            ),
+        );
+        let v8_3578 = 0.5 * v8_1426;
+        let v8_3581 = Self::__fma(
+            -(v8_3563),
+            v8_1847,
+            Self::__fma(
+                v8_3578,
+                v8_1004,
+                Self::__fma(
+                    v8_s228,
+                    v8_2710,
+                    Self::__fma(v8_1426, v8_1013, v8_1429 * v8_988),
+                ),
+            ),
+        );
+        let v8_3588 = Self::__fma(
+            v8_2644,
+            v8_2719,
+            Self::__fma(
+                v8_3578,
+                v8_1860,
+                Self::__fma(v8_1429, v8_1857, Self::__fma(v8_1426, v8_281, -v8_1433)),
+            ),
+        );
+        let v8_3598 = Self::__fma(
+            0.0973,
+            v8_983,
+            Self::__fma(
+                -(v8_1880),
+                v8_323,
+                Self::__fma(
+                    v8_2644,
+                    v8_2745,
+                    Self::__fma(
+                        v8_s228,
+                        v8_2737,
+                        Self::__fma(
+                            0.1946,
+                            v8_1867,
+                            Self::__fma(
+                                v8_3578,
+                                v8_1865,
+                                Self::__fma(-(v8_1869), v8_283, v8_1426 * v8_1825),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3604 = Self::__fma(v8_s228, v8_272, v8_s228 * v8_270);
+        let v8_3607 = Self::__fma(
+            0.5,
+            v8_3560 - v8_3604,
+            Self::__fma(
+                -(v8_3563),
+                v8_1001,
+                Self::__fma(-(v8_3563), v8_999, v8_s228 * v8_281),
+            ),
+        );
+        let v8_3617 = Self::__fma(
+            0.0973,
+            v8_1010,
+            Self::__fma(
+                -(v8_1880),
+                v8_339,
+                Self::__fma(
+                    v8_2644,
+                    v8_2772,
+                    Self::__fma(
+                        v8_s228,
+                        v8_2767,
+                        Self::__fma(
+                            0.1946,
+                            v8_1017,
+                            Self::__fma(
+                                -(v8_3563),
+                                v8_1890,
+                                Self::__fma(-(v8_1869), v8_326, -(v8_1429) * v8_1900),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3624 = Self::__fma(v8_1449, v8_1910, v8_1449 * v8_1912);
+        let v8_3627 = 0.5 * v8_1454;
+        let v8_3629 = Self::__fma(
+            v8_3627,
+            v8_1065,
+            Self::__fma(
+                0.5,
+                v8_3624,
+                Self::__fma(
+                    -(v8_2644),
+                    v8_369,
+                    Self::__fma(-(v8_2644), v8_360, v8_1454 * v8_1053),
+                ),
+            ),
+        );
+        let v8_3636 = Self::__fma(
+            v8_2644,
+            v8_2793,
+            Self::__fma(
+                v8_3627,
+                v8_1918,
+                Self::__fma(v8_1449, v8_1921, Self::__fma(v8_s228, v8_1053, v8_1466)),
+            ),
+        );
+        let v8_3642 = 0.5 * v8_1449;
+        let v8_3645 = Self::__fma(
+            -(v8_3642),
+            v8_1071,
+            Self::__fma(
+                v8_3627,
+                v8_1929,
+                Self::__fma(
+                    v8_s228,
+                    v8_2804,
+                    Self::__fma(-(v8_1449), v8_1053, -(v8_1454) * v8_1026),
+                ),
+            ),
+        );
+        let v8_3652 = Self::__fma(
+            v8_2644,
+            v8_2814,
+            Self::__fma(
+                -(v8_3642),
+                v8_1938,
+                Self::__fma(
+                    -(v8_1454),
+                    v8_1941,
+                    Self::__fma(-(v8_1449), v8_349, -v8_1446),
+                ),
+            ),
+        );
+        let v8_3665 = Self::__fma(
+            v8_2848,
+            v8_1048,
+            Self::__fma(
+                v8_2644,
+                v8_2828,
+                Self::__fma(
+                    -(v8_3642),
+                    v8_1965,
+                    Self::__fma(
+                        -(v8_1967),
+                        v8_2841,
+                        Self::__fma(
+                            v8_s228,
+                            v8_2835,
+                            Self::__fma(
+                                v8_2838,
+                                v8_1955,
+                                Self::__fma(-(v8_1449), v8_1945, v8_1949 * v8_351),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3671 = Self::__fma(
+            (-0.5),
+            v8_3624,
+            Self::__fma(
+                v8_3627,
+                v8_1068,
+                Self::__fma(
+                    v8_3627,
+                    v8_1066,
+                    Self::__fma((-0.5), v8_3604, v8_s228 * v8_349),
+                ),
+            ),
+        );
+        let v8_3684 = Self::__fma(
+            v8_2848,
+            v8_1075,
+            Self::__fma(
+                v8_2644,
+                v8_2864,
+                Self::__fma(
+                    v8_3627,
+                    v8_1985,
+                    Self::__fma(
+                        -(v8_1967),
+                        v8_2857,
+                        Self::__fma(
+                            v8_s228,
+                            v8_2871,
+                            Self::__fma(
+                                v8_2838,
+                                v8_1056,
+                                Self::__fma(v8_1454, v8_1979, -(v8_1949) * v8_395),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3689 = Self::__fma(v8_s410, v8_1994, v8_s410 * v8_1992);
+        let v8_3692 = Self::__fma(
+            (-0.5),
+            v8_3689,
+            Self::__fma(-(v8_2901), v8_430, -(v8_2901) * v8_434),
+        );
+        let v8_3694 = Self::__fma(
+            (-0.5),
+            v8_1090,
+            Self::__fma(-(v8_c410), v8_2888, v8_1080),
+        );
+        let v8_3696 = Self::__fma(
+            0.5,
+            v8_1102,
+            Self::__fma(-(v8_s410), v8_2891, v8_1470),
+        );
+        let v8_3702 = Self::__fma(
+            v8_2884,
+            v8_2896,
+            Self::__fma(v8_2901, v8_2899, Self::__fma(v8_c410, v8_444, -v8_2905)),
+        );
+        let v8_3707 = Self::__fma(
+            0.5,
+            v8_3689,
+            Self::__fma(-(v8_2901), v8_425, Self::__fma(-(v8_2901), v8_418, -v8_2898)),
+        );
+        let v8_3711 = Self::__fma(
+            (-0.0973),
+            v8_1091,
+            Self::__fma(
+                (-0.04375),
+                v8_437,
+                Self::__fma(
+                    (-0.0875),
+                    v8_440,
+                    Self::__fma(
+                        0.1946,
+                        v8_1080,
+                        Self::__fma(v8_2916, v8_2901, v8_2430 * v8_c410),
+                    ),
+                ),
+            ),
+        );
+        let v8_3715 = Self::__fma(
+            (-0.04375),
+            v8_461,
+            Self::__fma(
+                0.0973,
+                v8_1103,
+                Self::__fma(
+                    (-0.0875),
+                    v8_444,
+                    Self::__fma(
+                        (-0.1946),
+                        v8_1094,
+                        Self::__fma(v8_2920, v8_2884, v8_2441 * v8_s410),
+                    ),
+                ),
+            ),
+        );
+        let v8_3722 = Self::__fma(v8_1478, v8_2030, v8_1478 * v8_2028);
+        let v8_3724 = 0.5 * v8_1480;
+        let v8_3727 = Self::__fma(
+            -(v8_3724),
+            v8_1137,
+            Self::__fma(
+                (-0.5),
+                v8_3722,
+                Self::__fma(
+                    -(v8_2884),
+                    v8_502,
+                    Self::__fma(-(v8_2884), v8_496, -(v8_1480) * v8_1152),
+                ),
+            ),
+        );
+        let v8_3734 = Self::__fma(
+            v8_2884,
+            v8_2939,
+            Self::__fma(
+                -(v8_3724),
+                v8_2036,
+                Self::__fma(-(v8_1478), v8_2039, Self::__fma(v8_s410, v8_1152, -v8_1495)),
+            ),
+        );
+        let v8_3740 = 0.5 * v8_1478;
+        let v8_3743 = Self::__fma(
+            -(v8_3724),
+            v8_2050,
+            Self::__fma(
+                v8_3740,
+                v8_1143,
+                Self::__fma(
+                    v8_s410,
+                    v8_2948,
+                    Self::__fma(v8_1478, v8_1152, v8_1480 * v8_1125),
+                ),
+            ),
+        );
+        let v8_3750 = Self::__fma(
+            v8_2884,
+            v8_2959,
+            Self::__fma(
+                v8_3740,
+                v8_2057,
+                Self::__fma(v8_1480, v8_2060, Self::__fma(v8_1478, v8_466, -v8_1486)),
+            ),
+        );
+        let v8_3760 = Self::__fma(
+            0.0973,
+            v8_1121,
+            Self::__fma(
+                -(v8_2081),
+                v8_508,
+                Self::__fma(
+                    v8_2884,
+                    v8_2983,
+                    Self::__fma(
+                        v8_s410,
+                        v8_2976,
+                        Self::__fma(
+                            (-0.1946),
+                            v8_2066,
+                            Self::__fma(
+                                v8_3740,
+                                v8_2070,
+                                Self::__fma(-(v8_2072), v8_468, v8_1478 * v8_2021),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3766 = Self::__fma(v8_s410, v8_455, v8_s410 * v8_457);
+        let v8_3769 = Self::__fma(
+            0.5,
+            v8_3722 - v8_3766,
+            Self::__fma(
+                -(v8_3724),
+                v8_1140,
+                Self::__fma(-(v8_3724), v8_1138, v8_s410 * v8_466),
+            ),
+        );
+        let v8_3779 = Self::__fma(
+            (-0.0973),
+            v8_1148,
+            Self::__fma(
+                -(v8_2081),
+                v8_524,
+                Self::__fma(
+                    v8_2884,
+                    v8_3003,
+                    Self::__fma(
+                        v8_s410,
+                        v8_3008,
+                        Self::__fma(
+                            (-0.1946),
+                            v8_1155,
+                            Self::__fma(
+                                -(v8_3724),
+                                v8_2089,
+                                Self::__fma(-(v8_2072), v8_511, -(v8_1480) * v8_2095),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3786 = Self::__fma(v8_1501, v8_2111, v8_1501 * v8_2109);
+        let v8_3787 = 0.5 * v8_1505;
+        let v8_3791 = Self::__fma(
+            v8_3787,
+            v8_1203,
+            Self::__fma(
+                0.5,
+                v8_3786,
+                Self::__fma(
+                    -(v8_2884),
+                    v8_554,
+                    Self::__fma(-(v8_2884), v8_545, v8_1505 * v8_1191),
+                ),
+            ),
+        );
+        let v8_3798 = Self::__fma(
+            v8_2884,
+            v8_3032,
+            Self::__fma(
+                v8_3787,
+                v8_2120,
+                Self::__fma(v8_1501, v8_2118, Self::__fma(v8_s410, v8_1191, v8_1519)),
+            ),
+        );
+        let v8_3805 = 0.5 * v8_1501;
         let v8_3807 = Self::__fma(
-            -(v8_2819),
-            v8_2980,
-            Self::__fma(-(v8_c237), v8_2973, v8_s237 * v8_2975),
-        );
-        let v8_3811 = Self::__fma(v8_c237, v8_410, v8_1514);
-        let v8_3814 = Self::__fma(
-            -(v8_2819),
-            v8_2991,
-            Self::__fma(v8_2802, v8_2987, -v8_3811),
-        );
-        let v8_3819 = Self::__fma(-(v8_s237), v8_3007, -(v8_c237) * v8_3000);
-        let v8_3823 = Self::__fma(
-            v8_2819,
-            v8_3020,
+            -(v8_3805),
+            v8_1209,
             Self::__fma(
-                v8_2802,
-                v8_3016,
+                v8_3787,
+                v8_2128,
                 Self::__fma(
-                    0.0973,
-                    v8_1109,
-                    Self::__fma(
-                        0.04375,
-                        v8_395,
-                        Self::__fma(
-                            0.1946,
-                            v8_1088,
-                            Self::__fma(0.0875, v8_403, -v8_3819),
-                        ),
-                    ),
+                    v8_s410,
+                    v8_3043,
+                    Self::__fma(-(v8_1505), v8_1160, -(v8_1501) * v8_1191),
+                ),
+            ),
+        );
+        let v8_3814 = Self::__fma(
+            v8_2884,
+            v8_3051,
+            Self::__fma(
+                -(v8_3805),
+                v8_2140,
+                Self::__fma(
+                    -(v8_1505),
+                    v8_2138,
+                    Self::__fma(-(v8_1501), v8_534, -v8_1509),
                 ),
             ),
         );
         let v8_3827 = Self::__fma(
-            -(v8_2819),
-            v8_3028,
-            Self::__fma((-0.5), v8_3776, v8_s237 * v8_397),
-        );
-        let v8_3830 = Self::__fma(-(v8_s237), v8_3041, -(v8_c237) * v8_3036);
-        let v8_3836 = Self::__fma(
-            v8_2819,
-            v8_3045,
+            v8_3084,
+            v8_1186,
             Self::__fma(
-                0.0973,
-                v8_1142,
+                v8_2884,
+                v8_3066,
                 Self::__fma(
-                    v8_2802,
-                    v8_3050,
+                    -(v8_3805),
+                    v8_2164,
                     Self::__fma(
-                        (-0.04375),
-                        v8_430,
+                        -(v8_2168),
+                        v8_3081,
                         Self::__fma(
-                            0.1946,
-                            v8_1121,
-                            Self::__fma(0.0875, v8_3032, -v8_3830),
+                            v8_s410,
+                            v8_3073,
+                            Self::__fma(
+                                v8_3076,
+                                v8_2154,
+                                Self::__fma(-(v8_1501), v8_2148, v8_2151 * v8_536),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_3841 = Self::__fma(v8_s432, v8_2076, v8_s432 * v8_2074);
-        let v8_3844 = Self::__fma(
+        let v8_3833 = Self::__fma(
             (-0.5),
-            v8_3841,
-            Self::__fma(-(v8_3077), v8_452, -(v8_3077) * v8_456),
+            v8_3786,
+            Self::__fma(
+                v8_3787,
+                v8_1204,
+                Self::__fma(
+                    v8_3787,
+                    v8_1206,
+                    Self::__fma((-0.5), v8_3766, v8_s410 * v8_534),
+                ),
+            ),
         );
         let v8_3846 = Self::__fma(
+            v8_3084,
+            v8_2184,
+            Self::__fma(
+                v8_2884,
+                v8_3104,
+                Self::__fma(
+                    v8_3787,
+                    v8_2176,
+                    Self::__fma(
+                        -(v8_2168),
+                        v8_3095,
+                        Self::__fma(
+                            v8_s410,
+                            v8_3109,
+                            Self::__fma(
+                                v8_3076,
+                                v8_1194,
+                                Self::__fma(v8_1505, v8_2180, -(v8_2151) * v8_580),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3851 = Self::__fma(v8_s598, v8_2191, v8_s598 * v8_2193);
+        let v8_3854 = Self::__fma(
             (-0.5),
-            v8_1157,
-            Self::__fma(-(v8_c432), v8_3064, v8_1147),
+            v8_3851,
+            Self::__fma(-(v8_3139), v8_605, -(v8_3139) * v8_614),
         );
-        let v8_3848 = Self::__fma(
+        let v8_3856 = Self::__fma(
+            (-0.5),
+            v8_1228,
+            Self::__fma(-(v8_c598), v8_3126, v8_1218),
+        );
+        let v8_3858 = Self::__fma(
             0.5,
-            v8_1169,
-            Self::__fma(-(v8_s432), v8_3067, v8_1527),
-        );
-        let v8_3851 = Self::__fma(-(v8_c432), v8_466, v8_3081);
-        let v8_3855 = Self::__fma(
-            v8_3060,
-            v8_3072,
-            Self::__fma(v8_3077, v8_3075, -v8_3851),
-        );
-        let v8_3860 = Self::__fma(
-            0.5,
-            v8_3841,
-            Self::__fma(-(v8_3077), v8_447, Self::__fma(-(v8_3077), v8_440, -v8_3074)),
+            v8_1240,
+            Self::__fma(-(v8_s598), v8_3129, v8_1522),
         );
         let v8_3864 = Self::__fma(
-            (-0.0973),
-            v8_1158,
-            Self::__fma(
-                (-0.04375),
-                v8_459,
-                Self::__fma(
-                    (-0.0875),
-                    v8_462,
-                    Self::__fma(
-                        0.1946,
-                        v8_1147,
-                        Self::__fma(v8_3096, v8_3077, v8_2568 * v8_c432),
-                    ),
-                ),
-            ),
+            v8_3122,
+            v8_3132,
+            Self::__fma(v8_3139, v8_3137, Self::__fma(v8_c598, v8_629, -v8_3144)),
         );
-        let v8_3868 = Self::__fma(
-            (-0.04375),
-            v8_483,
-            Self::__fma(
-                0.0973,
-                v8_1170,
-                Self::__fma(
-                    (-0.0875),
-                    v8_466,
-                    Self::__fma(
-                        (-0.1946),
-                        v8_1161,
-                        Self::__fma(v8_3100, v8_3060, v8_2583 * v8_s432),
-                    ),
-                ),
-            ),
-        );
-        let v8_3876 = Self::__fma(
-            -(v8_3077),
-            v8_3112,
-            Self::__fma(
-                -(v8_3060),
-                v8_523,
-                Self::__fma(-(v8_c432), v8_2129, -(v8_3060) * v8_517),
-            ),
-        );
-        let v8_3880 = Self::__fma(-(v8_s432), v8_1223, v8_1544);
-        let v8_3882 = Self::__fma(
-            v8_3060,
-            v8_3118,
-            Self::__fma(-(v8_c432), v8_3125, -v8_3880),
-        );
-        let v8_3887 = Self::__fma(
-            -(v8_3077),
-            v8_3137,
-            Self::__fma(-(v8_c432), v8_3130, v8_s432 * v8_3132),
-        );
-        let v8_3890 = Self::__fma(-(v8_c488), v8_1543, v8_1536);
-        let v8_3893 = Self::__fma(
-            v8_3060,
-            v8_3142,
-            Self::__fma(v8_c432, v8_3148, -v8_3890),
-        );
-        let v8_3895 = -v8_1179;
-        let v8_3898 = Self::__fma(-(v8_s432), v8_3163, -(v8_c432) * v8_3153);
-        let v8_3902 = Self::__fma(
-            (-0.0973),
-            v8_1196,
-            Self::__fma(
-                v8_3077,
-                v8_3156,
-                Self::__fma(
-                    (-0.04375),
-                    v8_529,
-                    Self::__fma(
-                        v8_3060,
-                        v8_3170,
-                        Self::__fma(
-                            (-0.1946),
-                            v8_3895,
-                            Self::__fma((-0.0875), v8_490, -v8_3898),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3907 = Self::__fma(v8_s432, v8_477, v8_s432 * v8_479);
-        let v8_3909 = Self::__fma(
-            -(v8_3077),
-            v8_3178,
-            Self::__fma((-0.5), v8_3907, v8_1219),
-        );
-        let v8_3912 = Self::__fma(-(v8_s432), v8_3193, -(v8_c432) * v8_3196);
-        let v8_3918 = Self::__fma(
-            (-0.0973),
-            v8_1218,
-            Self::__fma(
-                v8_3077,
-                v8_3199,
-                Self::__fma(
-                    (-0.04375),
-                    v8_544,
-                    Self::__fma(
-                        v8_3060,
-                        v8_3188,
-                        Self::__fma(
-                            (-0.1946),
-                            v8_1226,
-                            Self::__fma((-0.0875), v8_532, -v8_3912),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3926 = Self::__fma(
-            -(v8_3077),
-            v8_3212,
-            Self::__fma(
-                -(v8_c432),
-                v8_3208,
-                Self::__fma(-(v8_3060), v8_565, -(v8_3060) * v8_556),
-            ),
-        );
-        let v8_3929 = Self::__fma(-(v8_s432), v8_1262, v8_1557);
-        let v8_3933 = Self::__fma(
-            v8_3060,
-            v8_3218,
-            Self::__fma(-(v8_3077), v8_3224, -v8_3929),
-        );
-        let v8_3938 = Self::__fma(
-            -(v8_3077),
-            v8_3238,
-            Self::__fma(-(v8_c432), v8_3231, v8_s432 * v8_3233),
-        );
-        let v8_3941 = Self::__fma(v8_c432, v8_607, v8_1550);
-        let v8_3945 = Self::__fma(
-            v8_3060,
-            v8_3242,
-            Self::__fma(-(v8_3077), v8_3249, -v8_3941),
-        );
-        let v8_3946 = -v8_1258;
-        let v8_3949 = Self::__fma(-(v8_s432), v8_3269, -(v8_c432) * v8_3262);
-        let v8_3954 = Self::__fma(
-            v8_3077,
-            v8_3256,
-            Self::__fma(
-                (-0.0973),
-                v8_1248,
-                Self::__fma(
-                    v8_3060,
-                    v8_3278,
-                    Self::__fma(
-                        (-0.04375),
-                        v8_592,
-                        Self::__fma(
-                            (-0.1946),
-                            v8_3946,
-                            Self::__fma((-0.0875), v8_600, -v8_3949),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3958 = Self::__fma(
-            -(v8_3077),
-            v8_3286,
-            Self::__fma((-0.5), v8_3907, v8_s432 * v8_594),
-        );
-        let v8_3961 = Self::__fma(-(v8_s432), v8_3304, -(v8_c432) * v8_3294);
-        let v8_3967 = Self::__fma(
-            v8_3077,
-            v8_3308,
-            Self::__fma(
-                (-0.0973),
-                v8_1291,
-                Self::__fma(
-                    v8_3060,
-                    v8_3299,
-                    Self::__fma(
-                        0.04375,
-                        v8_627,
-                        Self::__fma(
-                            (-0.1946),
-                            v8_1270,
-                            Self::__fma((-0.0875), v8_3293, -v8_3961),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v8_3972 = Self::__fma(v8_s632, v8_2302, v8_s632 * v8_2304);
-        let v8_3975 = Self::__fma(
-            (-0.5),
-            v8_3972,
-            Self::__fma(-(v8_3335), v8_639, -(v8_3335) * v8_648),
-        );
-        let v8_3977 = Self::__fma(
-            (-0.5),
-            v8_1306,
-            Self::__fma(-(v8_c632), v8_3322, v8_1296),
-        );
-        let v8_3979 = Self::__fma(
+        let v8_3869 = Self::__fma(
             0.5,
-            v8_1318,
-            Self::__fma(-(v8_s632), v8_3325, v8_1564),
+            v8_3851,
+            Self::__fma(-(v8_3139), v8_617, Self::__fma(-(v8_3139), v8_619, -v8_3136)),
         );
-        let v8_3982 = Self::__fma(-(v8_c632), v8_663, v8_3340);
-        let v8_3986 = Self::__fma(
-            v8_3318,
-            v8_3328,
-            Self::__fma(v8_3335, v8_3333, -v8_3982),
-        );
-        let v8_3991 = Self::__fma(
-            0.5,
-            v8_3972,
-            Self::__fma(-(v8_3335), v8_651, Self::__fma(-(v8_3335), v8_653, -v8_3332)),
-        );
-        let v8_3995 = Self::__fma(
+        let v8_3873 = Self::__fma(
             (-0.0973),
-            v8_1307,
+            v8_1229,
             Self::__fma(
                 0.04375,
-                v8_656,
+                v8_622,
                 Self::__fma(
                     0.0875,
-                    v8_659,
+                    v8_625,
                     Self::__fma(
-                        v8_3351,
-                        v8_3335,
-                        Self::__fma(0.1946, v8_1296, v8_2837 * v8_c632),
+                        v8_3153,
+                        v8_3139,
+                        Self::__fma(0.1946, v8_1218, v8_2677 * v8_c598),
                     ),
                 ),
             ),
         );
-        let v8_3999 = Self::__fma(
+        let v8_3877 = Self::__fma(
             0.04375,
-            v8_680,
+            v8_646,
             Self::__fma(
                 0.0973,
-                v8_1319,
+                v8_1241,
                 Self::__fma(
                     0.0875,
-                    v8_663,
+                    v8_629,
                     Self::__fma(
-                        v8_3357,
-                        v8_3318,
-                        Self::__fma((-0.1946), v8_1310, v8_2841 * v8_s632),
+                        v8_3159,
+                        v8_3122,
+                        Self::__fma((-0.1946), v8_1232, v8_2681 * v8_s598),
                     ),
                 ),
             ),
         );
-        let v8_4007 = Self::__fma(
-            -(v8_3335),
-            v8_3366,
+        let v8_3884 = Self::__fma(v8_1530, v8_2228, v8_1530 * v8_2226);
+        let v8_3885 = 0.5 * v8_1533;
+        let v8_3889 = Self::__fma(
+            -(v8_3885),
+            v8_1275,
             Self::__fma(
-                -(v8_3318),
-                v8_697,
-                Self::__fma(-(v8_3318), v8_707, -(v8_c632) * v8_2359),
+                (-0.5),
+                v8_3884,
+                Self::__fma(
+                    -(v8_3122),
+                    v8_664,
+                    Self::__fma(-(v8_3122), v8_674, -(v8_1533) * v8_1289),
+                ),
             ),
         );
-        let v8_4011 = Self::__fma(-(v8_s632), v8_1370, v8_1580);
-        let v8_4013 = Self::__fma(
-            v8_3318,
-            v8_3374,
-            Self::__fma(-(v8_c632), v8_3381, -v8_4011),
+        let v8_3896 = Self::__fma(
+            v8_3122,
+            v8_3175,
+            Self::__fma(
+                -(v8_3885),
+                v8_2234,
+                Self::__fma(-(v8_1530), v8_2237, Self::__fma(v8_s598, v8_1289, -v8_1547)),
+            ),
         );
-        let v8_4018 = Self::__fma(
-            -(v8_3335),
-            v8_3387,
-            Self::__fma(-(v8_c632), v8_3393, v8_s632 * v8_3389),
+        let v8_3903 = 0.5 * v8_1530;
+        let v8_3905 = Self::__fma(
+            -(v8_3885),
+            v8_2244,
+            Self::__fma(
+                v8_3903,
+                v8_1281,
+                Self::__fma(
+                    v8_s598,
+                    v8_3187,
+                    Self::__fma(v8_1530, v8_1289, v8_1533 * v8_1263),
+                ),
+            ),
         );
-        let v8_4021 = Self::__fma(-(v8_c632), v8_729, v8_1572);
-        let v8_4024 = Self::__fma(
-            v8_3318,
-            v8_3402,
-            Self::__fma(v8_c632, v8_3400, -v8_4021),
+        let v8_3912 = Self::__fma(
+            v8_3122,
+            v8_3195,
+            Self::__fma(
+                v8_3903,
+                v8_2258,
+                Self::__fma(v8_1533, v8_2255, Self::__fma(v8_1530, v8_651, -v8_1537)),
+            ),
         );
-        let v8_4027 = Self::__fma(-(v8_s632), v8_3413, -(v8_c632) * v8_3416);
-        let v8_4029 = -v8_1328;
-        let v8_4033 = Self::__fma(
+        let v8_3922 = Self::__fma(
             (-0.0973),
-            v8_1345,
+            v8_1259,
             Self::__fma(
-                v8_3335,
-                v8_3426,
+                -(v8_2277),
+                v8_693,
                 Self::__fma(
-                    0.04375,
-                    v8_726,
+                    v8_3122,
+                    v8_3219,
                     Self::__fma(
-                        v8_3318,
-                        v8_3423,
+                        (-0.1946),
+                        v8_2269,
                         Self::__fma(
-                            (-0.1946),
-                            v8_4029,
-                            Self::__fma(0.0875, v8_687, -v8_4027),
+                            v8_s598,
+                            v8_3209,
+                            Self::__fma(
+                                v8_3903,
+                                v8_2273,
+                                Self::__fma(-(v8_2265), v8_653, v8_1530 * v8_2222),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_4038 = Self::__fma(v8_s632, v8_674, v8_s632 * v8_676);
-        let v8_4040 = Self::__fma(
-            -(v8_3335),
-            v8_3433,
-            Self::__fma((-0.5), v8_4038, v8_s632 * v8_683),
+        let v8_3928 = Self::__fma(v8_s598, v8_640, v8_s598 * v8_642);
+        let v8_3931 = Self::__fma(
+            0.5,
+            v8_3884 - v8_3928,
+            Self::__fma(
+                -(v8_3885),
+                v8_1276,
+                Self::__fma(-(v8_3885), v8_1278, v8_s598 * v8_651),
+            ),
         );
-        let v8_4044 = Self::__fma(-(v8_s632), v8_3452, -(v8_c632) * v8_3447);
-        let v8_4049 = Self::__fma(
+        let v8_3941 = Self::__fma(
             (-0.0973),
-            v8_1367,
+            v8_1286,
             Self::__fma(
+                -(v8_2277),
+                v8_709,
+                Self::__fma(
+                    v8_3122,
+                    v8_3241,
+                    Self::__fma(
+                        v8_s598,
+                        v8_3249,
+                        Self::__fma(
+                            -(v8_3885),
+                            v8_2297,
+                            Self::__fma(
+                                (-0.1946),
+                                v8_1293,
+                                Self::__fma(-(v8_2265), v8_696, -(v8_1533) * v8_2291),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3948 = Self::__fma(v8_1553, v8_2309, v8_1553 * v8_2307);
+        let v8_3950 = 0.5 * v8_1560;
+        let v8_3953 = Self::__fma(
+            v8_3950,
+            v8_1341,
+            Self::__fma(
+                0.5,
+                v8_3948,
+                Self::__fma(
+                    -(v8_3122),
+                    v8_730,
+                    Self::__fma(-(v8_3122), v8_739, v8_1560 * v8_1329),
+                ),
+            ),
+        );
+        let v8_3960 = Self::__fma(
+            v8_3122,
+            v8_3270,
+            Self::__fma(
+                v8_3950,
+                v8_2318,
+                Self::__fma(v8_1553, v8_2316, Self::__fma(v8_s598, v8_1329, v8_1565)),
+            ),
+        );
+        let v8_3966 = 0.5 * v8_1553;
+        let v8_3969 = Self::__fma(
+            v8_3950,
+            v8_2327,
+            Self::__fma(
+                -(v8_3966),
+                v8_1347,
+                Self::__fma(
+                    v8_s598,
+                    v8_3278,
+                    Self::__fma(-(v8_1560), v8_1321, -(v8_1553) * v8_1329),
+                ),
+            ),
+        );
+        let v8_3976 = Self::__fma(
+            v8_3122,
+            v8_3291,
+            Self::__fma(
+                -(v8_3966),
+                v8_2338,
+                Self::__fma(
+                    -(v8_1560),
+                    v8_2336,
+                    Self::__fma(-(v8_1553), v8_719, -v8_1550),
+                ),
+            ),
+        );
+        let v8_3989 = Self::__fma(
+            v8_3322,
+            v8_1317,
+            Self::__fma(
+                v8_3122,
+                v8_3318,
+                Self::__fma(
+                    -(v8_3966),
+                    v8_2360,
+                    Self::__fma(
+                        -(v8_2366),
+                        v8_3300,
+                        Self::__fma(
+                            v8_s598,
+                            v8_3308,
+                            Self::__fma(
+                                v8_3298,
+                                v8_2350,
+                                Self::__fma(-(v8_1553), v8_2346, v8_2343 * v8_721),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_3995 = Self::__fma(
+            (-0.5),
+            v8_3948,
+            Self::__fma(
+                v8_3950,
+                v8_1344,
+                Self::__fma(
+                    v8_3950,
+                    v8_1342,
+                    Self::__fma((-0.5), v8_3928, v8_s598 * v8_719),
+                ),
+            ),
+        );
+        let v8_4008 = Self::__fma(
+            v8_3322,
+            v8_2378,
+            Self::__fma(
+                v8_3122,
                 v8_3335,
-                v8_3455,
                 Self::__fma(
-                    0.04375,
-                    v8_742,
+                    v8_3950,
+                    v8_2380,
                     Self::__fma(
-                        v8_3318,
-                        v8_3444,
+                        -(v8_2366),
+                        v8_3339,
                         Self::__fma(
-                            (-0.1946),
-                            v8_1375,
-                            Self::__fma(0.0875, v8_729, -v8_4044),
+                            v8_s598,
+                            v8_3347,
+                            Self::__fma(
+                                v8_3298,
+                                v8_1332,
+                                Self::__fma(v8_1560, v8_2374, -(v8_2343) * v8_765),
+                            ),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_4057 = Self::__fma(
-            -(v8_3335),
-            v8_3467,
+        let v8_4009 = Self::__fma(0.5, v8_1620, -v8_1608);
+        let v8_4010 = Self::__fma((-0.5), v8_1624, -v8_1627);
+        let v8_4014 = 0.007 * v8_s93;
+        let v8_4016 = 0.007 * v8_c93;
+        let v8_4018 = 0.014 * v8_c93;
+        let v8_4020 = Self::__fma(
+            -(v8_4014),
+            v8_136,
             Self::__fma(
-                -(v8_c632),
-                v8_3463,
-                Self::__fma(-(v8_3318), v8_754, -(v8_3318) * v8_763),
+                0.5,
+                v8_1672,
+                Self::__fma(v8_4016, v8_122, Self::__fma(v8_4018, v8_97, v8_1677)),
             ),
         );
-        let v8_4060 = Self::__fma(-(v8_s632), v8_1411, v8_1593);
-        let v8_4064 = Self::__fma(
-            v8_3318,
-            v8_3475,
-            Self::__fma(-(v8_3335), v8_3480, -v8_4060),
-        );
-        let v8_4069 = Self::__fma(
-            -(v8_3335),
-            v8_3494,
-            Self::__fma(-(v8_c632), v8_3490, v8_s632 * v8_3485),
-        );
-        let v8_4073 = Self::__fma(v8_c632, v8_3498, v8_1587);
-        let v8_4076 = Self::__fma(
-            v8_3318,
-            v8_3501,
-            Self::__fma(-(v8_3335), v8_3505, -v8_4073),
-        );
-        let v8_4078 = -v8_1407;
-        let v8_4082 = Self::__fma(-(v8_s632), v8_3524, -(v8_c632) * v8_3530);
-        let v8_4085 = Self::__fma(
-            v8_3335,
-            v8_3534,
+        let v8_4025 = Self::__fma(
+            v8_4016,
+            v8_152,
             Self::__fma(
-                (-0.0973),
-                v8_1397,
+                -(v8_4014),
+                v8_147,
+                Self::__fma(0.5, v8_1695, Self::__fma((-0.014), v8_1659, v8_1693)),
+            ),
+        );
+        let v8_4026 = 0.05145 * v8_188;
+        let v8_4029 = (-0.05145) * v8_161;
+        let v8_4033 = 0.5 * v8_204;
+        let v8_4035 = 0.5 * v8_185;
+        let v8_4037 = 0.16 * v8_c93;
+        let v8_4039 = 0.08 * v8_c93;
+        let v8_4041 = Self::__fma(
+            v8_4039,
+            v8_902,
+            Self::__fma(
+                (-0.5),
+                v8_1768,
                 Self::__fma(
-                    v8_3318,
-                    v8_3517,
+                    v8_4029,
+                    v8_4035,
                     Self::__fma(
-                        0.04375,
-                        v8_790,
+                        -(v8_4026),
+                        v8_4033,
                         Self::__fma(
-                            (-0.1946),
-                            v8_4078,
-                            Self::__fma(0.0875, v8_798, -v8_4082),
+                            -(v8_4037),
+                            v8_888,
+                            Self::__fma(-(v8_4026), v8_165, -v8_1754),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_4089 = Self::__fma(
-            -(v8_3335),
-            v8_3541,
-            Self::__fma((-0.5), v8_4038, v8_s632 * v8_792),
-        );
-        let v8_4093 = Self::__fma(-(v8_s632), v8_3564, -(v8_c632) * v8_3555);
-        let v8_4098 = Self::__fma(
-            v8_3335,
-            v8_3559,
+        let v8_4047 = 0.5 * v8_221;
+        let v8_4051 = 0.5 * v8_217;
+        let v8_4053 = Self::__fma(
+            v8_4039,
+            v8_933,
             Self::__fma(
-                (-0.0973),
-                v8_1440,
+                0.5,
+                v8_1784,
                 Self::__fma(
-                    v8_3318,
-                    v8_3549,
+                    -(v8_4026),
+                    v8_4051,
                     Self::__fma(
-                        (-0.04375),
-                        v8_825,
+                        v8_4029,
+                        v8_4047,
                         Self::__fma(
-                            (-0.1946),
-                            v8_1419,
-                            Self::__fma(0.0875, v8_805, -v8_4093),
+                            v8_4037,
+                            v8_915,
+                            Self::__fma(v8_4029, v8_164, v8_1782),
                         ),
                     ),
                 ),
             ),
         );
-        let v8_4099 = Self::__fma(0.5, v8_1650, -v8_1634);
-        let v8_4100 = Self::__fma((-0.5), v8_1654, -v8_1657);
-        let v8_4101 = Self::__fma(
-            (-0.007),
-            v8_887,
-            Self::__fma(0.5, v8_1699, Self::__fma(0.014, v8_896, v8_1701)),
+        let v8_4054 = (-0.5) * v8_121;
+        let v8_4055 = Self::__fma(0.5, v8_2462, v8_876);
+        let v8_4057 = Self::__fma((-0.5), v8_2480, -v8_849);
+        let v8_4058 = Self::__fma((-0.5), v8_2497, -v8_2504);
+        let v8_4059 = Self::__fma((-0.5), v8_89, v8_96);
+        let v8_4060 = Self::__fma(0.5, v8_2526, v8_2531);
+        let v8_4061 = (-0.5) * v8_203;
+        let v8_4062 = Self::__fma(0.5, v8_2553, v8_914);
+        let v8_4064 = Self::__fma(0.5, v8_2575, -v8_888);
+        let v8_4068 = 0.16 * v8_s156;
+        let v8_4070 = 0.08 * v8_s156;
+        let v8_4072 = 0.08 * v8_c156;
+        let v8_4074 = Self::__fma(
+            (-0.5),
+            v8_2602,
+            Self::__fma(
+                -(v8_4072),
+                v8_185,
+                Self::__fma(
+                    -(v8_4070),
+                    v8_204,
+                    Self::__fma(-(v8_4068), v8_165, -v8_2589),
+                ),
+            ),
+        );
+        let v8_4075 = Self::__fma((-0.5), v8_89, v8_164);
+        let v8_4080 = 0.16 * v8_c156;
+        let v8_4083 = Self::__fma(
+            (-0.5),
+            v8_2619,
+            Self::__fma(
+                -(v8_4070),
+                v8_217,
+                Self::__fma(
+                    -(v8_4072),
+                    v8_221,
+                    Self::__fma(-(v8_4080), v8_164, -v8_2624),
+                ),
+            ),
+        );
+        let v8_4084 = Self::__fma((-0.5), v8_2602, -v8_2589);
+        let v8_4085 = Self::__fma((-0.5), v8_2619, -v8_2624);
+        let v8_4086 = Self::__fma(0.5, v8_1818, -v8_1809);
+        let v8_4087 = Self::__fma((-0.5), v8_1822, -v8_1825);
+        let v8_4091 = 0.007 * v8_s278;
+        let v8_4093 = 0.014 * v8_c278;
+        let v8_4095 = 0.007 * v8_c278;
+        let v8_4097 = Self::__fma(
+            v8_4091,
+            v8_321,
+            Self::__fma(
+                -(v8_4095),
+                v8_307,
+                Self::__fma(0.5, v8_1866, Self::__fma(-(v8_4093), v8_282, v8_1875)),
+            ),
         );
         let v8_4102 = Self::__fma(
-            0.007,
-            v8_902,
-            Self::__fma(0.5, v8_1712, Self::__fma((-0.014), v8_921, v8_1710)),
+            -(v8_4095),
+            v8_333,
+            Self::__fma(
+                v8_4091,
+                v8_337,
+                Self::__fma(0.5, v8_1891, Self::__fma(0.014, v8_1862, v8_1901)),
+            ),
         );
-        let v8_4103 = Self::__fma(
-            0.5,
-            v8_1817,
-            Self::__fma((-0.007), v8_957, Self::__fma((-0.014), v8_932, v8_1803)),
-        );
-        let v8_4104 = Self::__fma(
-            0.5,
-            v8_1837,
-            Self::__fma((-0.007), v8_975, Self::__fma((-0.014), v8_964, v8_1847)),
-        );
-        let v8_4105 = (-0.5) * v8_116;
-        let v8_4106 = Self::__fma(0.5, v8_2603, v8_925);
-        let v8_4108 = Self::__fma((-0.5), v8_2631, -v8_894);
-        let v8_4109 = Self::__fma((-0.5), v8_2643, -v8_2653);
-        let v8_4110 = Self::__fma((-0.5), v8_85, v8_92);
-        let v8_4111 = Self::__fma(0.5, v8_2674, v8_2682);
-        let v8_4112 = (-0.5) * v8_172;
-        let v8_4113 = Self::__fma(0.5, v8_2702, v8_969);
-        let v8_4115 = Self::__fma(0.5, v8_2732, -v8_937);
-        let v8_4116 = Self::__fma(
-            (-0.5),
-            v8_2761,
-            Self::__fma((-0.08), v8_194, Self::__fma((-0.16), v8_203, -v8_2748)),
-        );
-        let v8_4117 = Self::__fma((-0.5), v8_85, v8_199);
+        let v8_4103 = (-0.05145) * v8_377;
+        let v8_4107 = 0.05145 * v8_346;
+        let v8_4110 = 0.16 * v8_c278;
+        let v8_4112 = 0.5 * v8_372;
+        let v8_4114 = 0.5 * v8_390;
+        let v8_4116 = 0.08 * v8_c278;
         let v8_4118 = Self::__fma(
+            v8_4116,
+            v8_1040,
+            Self::__fma(
+                (-0.5),
+                v8_1966,
+                Self::__fma(
+                    v8_4107,
+                    v8_4114,
+                    Self::__fma(
+                        -(v8_4103),
+                        v8_4112,
+                        Self::__fma(
+                            -(v8_4110),
+                            v8_1026,
+                            Self::__fma(-(v8_4103), v8_350, -v8_1946),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4126 = 0.5 * v8_402;
+        let v8_4128 = 0.5 * v8_406;
+        let v8_4130 = Self::__fma(
+            v8_4116,
+            v8_1072,
+            Self::__fma(
+                0.5,
+                v8_1986,
+                Self::__fma(
+                    v8_4107,
+                    v8_4128,
+                    Self::__fma(
+                        -(v8_4103),
+                        v8_4126,
+                        Self::__fma(
+                            v8_4110,
+                            v8_1054,
+                            Self::__fma(v8_4107, v8_349, v8_1980),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4131 = (-0.5) * v8_306;
+        let v8_4132 = Self::__fma(0.5, v8_2701, v8_1013);
+        let v8_4134 = Self::__fma(0.5, v8_2719, -v8_988);
+        let v8_4135 = Self::__fma((-0.5), v8_2744, -v8_2736);
+        let v8_4136 = Self::__fma((-0.5), v8_274, v8_281);
+        let v8_4137 = Self::__fma(0.5, v8_2772, -v8_2766);
+        let v8_4138 = (-0.5) * v8_371;
+        let v8_4139 = Self::__fma(0.5, v8_2793, v8_1053);
+        let v8_4141 = Self::__fma((-0.5), v8_2813, -v8_1026);
+        let v8_4145 = 0.08 * v8_c341;
+        let v8_4147 = 0.16 * v8_s341;
+        let v8_4149 = 0.08 * v8_s341;
+        let v8_4151 = Self::__fma(
             (-0.5),
-            v8_2785,
-            Self::__fma((-0.08), v8_224, Self::__fma((-0.16), v8_210, -v8_2780)),
+            v8_2827,
+            Self::__fma(
+                -(v8_4149),
+                v8_372,
+                Self::__fma(
+                    -(v8_4145),
+                    v8_390,
+                    Self::__fma(-(v8_4147), v8_350, -v8_2834),
+                ),
+            ),
         );
-        let v8_4119 = Self::__fma((-0.5), v8_2761, -v8_2748);
-        let v8_4120 = Self::__fma((-0.5), v8_2785, -v8_2780);
-        let v8_4121 = Self::__fma(0.5, v8_1875, -v8_1864);
-        let v8_4122 = Self::__fma((-0.5), v8_1879, -v8_1882);
-        let v8_4123 = Self::__fma(
-            0.007,
-            v8_1036,
-            Self::__fma(0.5, v8_1924, Self::__fma((-0.014), v8_1040, v8_1927)),
-        );
-        let v8_4124 = Self::__fma(
-            (-0.007),
-            v8_1051,
-            Self::__fma(0.5, v8_1935, Self::__fma(0.014, v8_1075, v8_1937)),
-        );
-        let v8_4125 = Self::__fma(
-            0.5,
-            v8_2032,
-            Self::__fma(0.007, v8_1106, Self::__fma(0.014, v8_1081, v8_2042)),
-        );
-        let v8_4126 = Self::__fma(
-            0.5,
-            v8_2062,
-            Self::__fma(0.007, v8_1124, Self::__fma(0.014, v8_1113, v8_2072)),
-        );
-        let v8_4127 = (-0.5) * v8_314;
-        let v8_4128 = Self::__fma(0.5, v8_2866, v8_1072);
-        let v8_4130 = Self::__fma(0.5, v8_2888, -v8_1045);
-        let v8_4131 = Self::__fma((-0.5), v8_2911, -v8_2904);
-        let v8_4132 = Self::__fma((-0.5), v8_283, v8_290);
-        let v8_4133 = Self::__fma(0.5, v8_2937, -v8_2929);
-        let v8_4134 = (-0.5) * v8_383;
-        let v8_4135 = Self::__fma(0.5, v8_2960, v8_1118);
-        let v8_4137 = Self::__fma((-0.5), v8_2986, -v8_1086);
-        let v8_4138 = Self::__fma(
-            (-0.5),
-            v8_3015,
-            Self::__fma((-0.08), v8_387, Self::__fma((-0.16), v8_399, -v8_3006)),
-        );
-        let v8_4139 = Self::__fma((-0.5), v8_283, v8_397);
-        let v8_4140 = Self::__fma(
-            (-0.5),
-            v8_3049,
-            Self::__fma((-0.08), v8_427, Self::__fma((-0.16), v8_408, -v8_3040)),
-        );
-        let v8_4141 = Self::__fma((-0.5), v8_3015, -v8_3006);
-        let v8_4142 = Self::__fma((-0.5), v8_3049, -v8_3040);
-        let v8_4143 = Self::__fma(0.5, v8_2103, -v8_2090);
-        let v8_4144 = Self::__fma((-0.5), v8_2110, -v8_2107);
-        let v8_4145 = Self::__fma(
-            0.007,
-            v8_1193,
-            Self::__fma(0.5, v8_2155, Self::__fma(0.014, v8_1177, v8_2153)),
-        );
-        let v8_4146 = Self::__fma(
-            0.007,
-            v8_1215,
-            Self::__fma(0.5, v8_2163, Self::__fma((-0.014), v8_2146, v8_2165)),
-        );
-        let v8_4147 = Self::__fma(
-            0.5,
-            v8_2270,
-            Self::__fma((-0.007), v8_1245, Self::__fma((-0.014), v8_1256, v8_2256)),
-        );
-        let v8_4148 = Self::__fma(
-            0.5,
-            v8_2300,
-            Self::__fma((-0.007), v8_1273, Self::__fma((-0.014), v8_1267, v8_2292)),
-        );
-        let v8_4149 = (-0.5) * v8_525;
-        let v8_4150 = Self::__fma(0.5, v8_3118, v8_1223);
-        let v8_4152 = Self::__fma((-0.5), v8_3141, -v8_1175);
-        let v8_4153 = Self::__fma((-0.5), v8_3169, -v8_3162);
-        let v8_4154 = Self::__fma((-0.5), v8_481, v8_486);
-        let v8_4155 = Self::__fma((-0.5), v8_3187, -v8_3192);
-        let v8_4156 = (-0.5) * v8_567;
-        let v8_4157 = Self::__fma(0.5, v8_3218, v8_1262);
-        let v8_4159 = Self::__fma(0.5, v8_3242, -v8_1252);
+        let v8_4152 = Self::__fma((-0.5), v8_274, v8_349);
+        let v8_4156 = 0.16 * v8_c341;
         let v8_4160 = Self::__fma(
             (-0.5),
-            v8_3277,
-            Self::__fma((-0.08), v8_584, Self::__fma((-0.16), v8_596, -v8_3268)),
+            v8_2863,
+            Self::__fma(
+                -(v8_4145),
+                v8_406,
+                Self::__fma(
+                    -(v8_4149),
+                    v8_402,
+                    Self::__fma(-(v8_4156), v8_349, -v8_2870),
+                ),
+            ),
         );
-        let v8_4161 = Self::__fma((-0.5), v8_481, v8_594);
-        let v8_4162 = Self::__fma(
+        let v8_4161 = Self::__fma((-0.5), v8_2827, -v8_2834);
+        let v8_4162 = Self::__fma((-0.5), v8_2863, -v8_2870);
+        let v8_4163 = Self::__fma(0.5, v8_2017, -v8_2008);
+        let v8_4164 = Self::__fma((-0.5), v8_2024, -v8_2021);
+        let v8_4168 = 0.014 * v8_c463;
+        let v8_4170 = 0.007 * v8_c463;
+        let v8_4172 = 0.007 * v8_s463;
+        let v8_4174 = Self::__fma(
+            -(v8_4172),
+            v8_490,
+            Self::__fma(
+                0.5,
+                v8_2071,
+                Self::__fma(v8_4170, v8_505, Self::__fma(v8_4168, v8_467, v8_2069)),
+            ),
+        );
+        let v8_4179 = Self::__fma(
+            v8_4170,
+            v8_518,
+            Self::__fma(
+                -(v8_4172),
+                v8_522,
+                Self::__fma(0.5, v8_2090, Self::__fma((-0.014), v8_2059, v8_2096)),
+            ),
+        );
+        let v8_4180 = (-0.05145) * v8_531;
+        let v8_4182 = 0.05145 * v8_562;
+        let v8_4187 = 0.5 * v8_575;
+        let v8_4189 = 0.5 * v8_557;
+        let v8_4191 = 0.08 * v8_c463;
+        let v8_4193 = 0.16 * v8_c463;
+        let v8_4195 = Self::__fma(
+            v8_4191,
+            v8_1183,
+            Self::__fma(
+                (-0.5),
+                v8_2165,
+                Self::__fma(
+                    -(v8_4182),
+                    v8_4189,
+                    Self::__fma(
+                        v8_4180,
+                        v8_4187,
+                        Self::__fma(
+                            -(v8_4193),
+                            v8_1160,
+                            Self::__fma(-(v8_4182), v8_535, -v8_2149),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4201 = 0.5 * v8_587;
+        let v8_4205 = 0.5 * v8_591;
+        let v8_4207 = Self::__fma(
+            v8_4191,
+            v8_1210,
+            Self::__fma(
+                0.5,
+                v8_2177,
+                Self::__fma(
+                    v8_4180,
+                    v8_4205,
+                    Self::__fma(
+                        -(v8_4182),
+                        v8_4201,
+                        Self::__fma(
+                            v8_4193,
+                            v8_1192,
+                            Self::__fma(v8_4180, v8_534, v8_2181),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4208 = (-0.5) * v8_504;
+        let v8_4209 = Self::__fma(0.5, v8_2939, v8_1152);
+        let v8_4211 = Self::__fma((-0.5), v8_2958, -v8_1125);
+        let v8_4212 = Self::__fma((-0.5), v8_2982, -v8_2975);
+        let v8_4213 = Self::__fma((-0.5), v8_459, v8_466);
+        let v8_4214 = Self::__fma((-0.5), v8_3002, -v8_3007);
+        let v8_4215 = (-0.5) * v8_556;
+        let v8_4216 = Self::__fma(0.5, v8_3032, v8_1191);
+        let v8_4218 = Self::__fma(0.5, v8_3051, -v8_1160);
+        let v8_4222 = 0.16 * v8_s526;
+        let v8_4224 = 0.08 * v8_s526;
+        let v8_4226 = 0.08 * v8_c526;
+        let v8_4228 = Self::__fma(
             (-0.5),
-            v8_3298,
-            Self::__fma((-0.08), v8_624, Self::__fma((-0.16), v8_605, v8_3303)),
+            v8_3065,
+            Self::__fma(
+                -(v8_4226),
+                v8_575,
+                Self::__fma(
+                    -(v8_4224),
+                    v8_557,
+                    Self::__fma(-(v8_4222), v8_535, -v8_3072),
+                ),
+            ),
         );
-        let v8_4163 = Self::__fma((-0.5), v8_3277, -v8_3268);
-        let v8_4164 = Self::__fma((-0.5), v8_3298, v8_3303);
-        let v8_4165 = Self::__fma(0.5, v8_2328, -v8_2317);
-        let v8_4166 = Self::__fma((-0.5), v8_2332, -v8_2335);
-        let v8_4167 = Self::__fma(
-            (-0.007),
-            v8_1342,
-            Self::__fma(0.5, v8_2380, Self::__fma((-0.014), v8_1326, v8_2378)),
-        );
-        let v8_4168 = Self::__fma(
-            (-0.007),
-            v8_1364,
-            Self::__fma(0.5, v8_2390, Self::__fma(0.014, v8_1373, v8_2388)),
-        );
-        let v8_4169 = Self::__fma(
-            0.5,
-            v8_2485,
-            Self::__fma(0.007, v8_1394, Self::__fma(0.014, v8_1405, v8_2495)),
-        );
-        let v8_4170 = Self::__fma(
-            0.5,
-            v8_2525,
-            Self::__fma(0.007, v8_1422, Self::__fma(0.014, v8_1416, v8_2517)),
-        );
-        let v8_4171 = (-0.5) * v8_709;
-        let v8_4172 = Self::__fma(0.5, v8_3374, v8_1370);
-        let v8_4174 = Self::__fma(0.5, v8_3402, -v8_1324);
-        let v8_4175 = Self::__fma((-0.5), v8_3422, -v8_3412);
-        let v8_4176 = Self::__fma((-0.5), v8_678, v8_683);
-        let v8_4177 = Self::__fma((-0.5), v8_3443, -v8_3451);
-        let v8_4178 = (-0.5) * v8_765;
-        let v8_4179 = Self::__fma(0.5, v8_3475, v8_1411);
-        let v8_4181 = Self::__fma((-0.5), v8_3500, -v8_1401);
-        let v8_4182 = Self::__fma(
+        let v8_4229 = Self::__fma((-0.5), v8_459, v8_534);
+        let v8_4234 = 0.16 * v8_c526;
+        let v8_4237 = Self::__fma(
             (-0.5),
-            v8_3516,
-            Self::__fma((-0.08), v8_782, Self::__fma((-0.16), v8_796, -v8_3523)),
+            v8_3103,
+            Self::__fma(
+                -(v8_4224),
+                v8_587,
+                Self::__fma(-(v8_4226), v8_591, Self::__fma(-(v8_4234), v8_534, v8_3109)),
+            ),
         );
-        let v8_4183 = Self::__fma((-0.5), v8_678, v8_792);
-        let v8_4184 = Self::__fma(
+        let v8_4238 = Self::__fma((-0.5), v8_3065, -v8_3072);
+        let v8_4239 = Self::__fma((-0.5), v8_3103, v8_3109);
+        let v8_4240 = Self::__fma(0.5, v8_2215, -v8_2206);
+        let v8_4241 = Self::__fma((-0.5), v8_2219, -v8_2222);
+        let v8_4245 = 0.007 * v8_c648;
+        let v8_4247 = 0.007 * v8_s648;
+        let v8_4249 = 0.014 * v8_c648;
+        let v8_4251 = Self::__fma(
+            v8_4247,
+            v8_691,
+            Self::__fma(
+                0.5,
+                v8_2274,
+                Self::__fma(-(v8_4245), v8_677, Self::__fma(-(v8_4249), v8_652, v8_2268)),
+            ),
+        );
+        let v8_4256 = Self::__fma(
+            -(v8_4245),
+            v8_707,
+            Self::__fma(
+                v8_4247,
+                v8_702,
+                Self::__fma(0.5, v8_2298, Self::__fma(0.014, v8_2254, v8_2292)),
+            ),
+        );
+        let v8_4257 = 0.05145 * v8_716;
+        let v8_4259 = 0.05145 * v8_759;
+        let v8_4264 = 0.5 * v8_756;
+        let v8_4266 = 0.5 * v8_742;
+        let v8_4268 = 0.16 * v8_c648;
+        let v8_4270 = 0.08 * v8_c648;
+        let v8_4272 = Self::__fma(
+            v8_4270,
+            v8_1306,
+            Self::__fma(
+                (-0.5),
+                v8_2361,
+                Self::__fma(
+                    -(v8_4259),
+                    v8_4266,
+                    Self::__fma(
+                        v8_4257,
+                        v8_4264,
+                        Self::__fma(
+                            -(v8_4268),
+                            v8_1321,
+                            Self::__fma(-(v8_4259), v8_720, -v8_2347),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4279 = 0.5 * v8_772;
+        let v8_4282 = 0.5 * v8_776;
+        let v8_4284 = Self::__fma(
+            v8_4270,
+            v8_1348,
+            Self::__fma(
+                0.5,
+                v8_2381,
+                Self::__fma(
+                    v8_4257,
+                    v8_4282,
+                    Self::__fma(
+                        -(v8_4259),
+                        v8_4279,
+                        Self::__fma(
+                            v8_4268,
+                            v8_1330,
+                            Self::__fma(v8_4257, v8_719, v8_2375),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v8_4285 = (-0.5) * v8_676;
+        let v8_4286 = Self::__fma(0.5, v8_3175, v8_1289);
+        let v8_4288 = Self::__fma(0.5, v8_3195, -v8_1263);
+        let v8_4289 = Self::__fma((-0.5), v8_3218, -v8_3208);
+        let v8_4290 = Self::__fma((-0.5), v8_644, v8_651);
+        let v8_4291 = Self::__fma((-0.5), v8_3240, -v8_3248);
+        let v8_4292 = (-0.5) * v8_741;
+        let v8_4293 = Self::__fma(0.5, v8_3270, v8_1329);
+        let v8_4295 = Self::__fma((-0.5), v8_3290, -v8_1321);
+        let v8_4299 = 0.08 * v8_s711;
+        let v8_4301 = 0.16 * v8_s711;
+        let v8_4303 = 0.08 * v8_c711;
+        let v8_4305 = Self::__fma(
+            (-0.5),
+            v8_3317,
+            Self::__fma(
+                -(v8_4303),
+                v8_756,
+                Self::__fma(
+                    -(v8_4299),
+                    v8_742,
+                    Self::__fma(-(v8_4301), v8_720, -v8_3307),
+                ),
+            ),
+        );
+        let v8_4306 = Self::__fma((-0.5), v8_644, v8_719);
+        let v8_4311 = 0.16 * v8_c711;
+        let v8_4314 = Self::__fma(
             0.5,
-            v8_3548,
-            Self::__fma((-0.08), v8_822, Self::__fma((-0.16), v8_801, v8_3563)),
+            v8_3335,
+            Self::__fma(
+                -(v8_4303),
+                v8_776,
+                Self::__fma(-(v8_4299), v8_772, Self::__fma(-(v8_4311), v8_719, v8_3347)),
+            ),
         );
-        let v8_4185 = Self::__fma((-0.5), v8_3516, -v8_3523);
-        let v8_4186 = Self::__fma(0.5, v8_3548, v8_3563);
+        let v8_4315 = Self::__fma((-0.5), v8_3317, -v8_3307);
+        let v8_4316 = Self::__fma(0.5, v8_3335, v8_3347);
         {
             let mut m = <::nalgebra::SMatrix<f64, 18, 94>>::zeros();
             m[(0, 5)] = v8_7;
             m[(0, 6)] = v8_12;
             m[(0, 8)] = v8_15;
-            m[(0, 9)] = v8_30;
-            m[(0, 15)] = v8_67;
-            m[(0, 16)] = v8_88;
-            m[(0, 21)] = v8_134;
-            m[(0, 23)] = v8_150;
-            m[(0, 28)] = v8_206;
-            m[(0, 30)] = v8_233;
-            m[(0, 36)] = v8_265;
-            m[(0, 37)] = v8_286;
-            m[(0, 42)] = v8_332;
-            m[(0, 44)] = v8_348;
-            m[(0, 49)] = v8_404;
-            m[(0, 51)] = v8_431;
-            m[(0, 57)] = v8_463;
-            m[(0, 58)] = v8_484;
-            m[(0, 63)] = v8_530;
-            m[(0, 65)] = v8_545;
-            m[(0, 70)] = v8_601;
-            m[(0, 72)] = v8_628;
-            m[(0, 78)] = v8_660;
-            m[(0, 79)] = v8_681;
-            m[(0, 84)] = v8_727;
-            m[(0, 86)] = v8_743;
-            m[(0, 91)] = v8_799;
-            m[(0, 93)] = v8_826;
-            m[(1, 5)] = v8_827;
-            m[(1, 6)] = v8_829;
-            m[(1, 8)] = v8_832;
-            m[(1, 9)] = v8_843;
-            m[(1, 15)] = v8_861;
-            m[(1, 16)] = v8_873;
-            m[(1, 21)] = v8_899;
-            m[(1, 23)] = v8_929;
-            m[(1, 28)] = v8_961;
-            m[(1, 30)] = v8_994;
-            m[(1, 36)] = v8_1010;
-            m[(1, 37)] = v8_1022;
-            m[(1, 42)] = v8_1048;
-            m[(1, 44)] = v8_1078;
-            m[(1, 49)] = v8_1110;
-            m[(1, 51)] = v8_1143;
-            m[(1, 57)] = v8_1159;
-            m[(1, 58)] = v8_1171;
-            m[(1, 63)] = v8_1197;
-            m[(1, 65)] = v8_1227;
-            m[(1, 70)] = v8_1259;
-            m[(1, 72)] = v8_1292;
-            m[(1, 78)] = v8_1308;
-            m[(1, 79)] = v8_1320;
-            m[(1, 84)] = v8_1346;
-            m[(1, 86)] = v8_1376;
-            m[(1, 91)] = v8_1408;
-            m[(1, 93)] = v8_1441;
-            m[(2, 5)] = v8_1443;
-            m[(2, 6)] = v8_1444;
-            m[(2, 8)] = v8_1445;
-            m[(2, 9)] = v8_1454;
-            m[(2, 15)] = v8_1458;
-            m[(2, 16)] = v8_1462;
-            m[(2, 21)] = v8_1469;
-            m[(2, 23)] = v8_1476;
-            m[(2, 28)] = v8_1483;
-            m[(2, 30)] = v8_1490;
-            m[(2, 36)] = v8_1494;
-            m[(2, 37)] = v8_1498;
-            m[(2, 42)] = v8_1505;
-            m[(2, 44)] = v8_1512;
-            m[(2, 49)] = v8_1519;
-            m[(2, 51)] = v8_1526;
-            m[(2, 57)] = v8_1530;
-            m[(2, 58)] = v8_1534;
-            m[(2, 63)] = v8_1541;
-            m[(2, 65)] = v8_1549;
-            m[(2, 70)] = v8_1556;
-            m[(2, 72)] = v8_1563;
-            m[(2, 78)] = v8_1567;
-            m[(2, 79)] = v8_1571;
-            m[(2, 84)] = v8_1578;
-            m[(2, 86)] = v8_1585;
-            m[(2, 91)] = v8_1592;
-            m[(2, 93)] = v8_1599;
-            m[(3, 0)] = v8_1600;
-            m[(3, 1)] = v8_1442;
-            m[(3, 2)] = v8_827;
-            m[(3, 3)] = v8_1602;
-            m[(3, 4)] = v8_1604;
-            m[(3, 6)] = v8_1454;
-            m[(3, 7)] = v8_1605;
-            m[(3, 8)] = v8_1606;
-            m[(3, 10)] = v8_848;
-            m[(3, 11)] = v8_1612;
-            m[(3, 12)] = v8_1613;
-            m[(3, 13)] = v8_1614;
-            m[(3, 14)] = v8_1618;
-            m[(3, 15)] = v8_1651;
-            m[(3, 16)] = v8_1658;
-            m[(3, 17)] = v8_1668;
-            m[(3, 18)] = v8_1675;
-            m[(3, 19)] = v8_1689;
-            m[(3, 20)] = v8_1697;
-            m[(3, 21)] = v8_1703;
-            m[(3, 22)] = v8_1708;
-            m[(3, 23)] = v8_1713;
-            m[(3, 24)] = v8_1736;
-            m[(3, 25)] = v8_1754;
-            m[(3, 26)] = v8_1778;
-            m[(3, 27)] = v8_1793;
-            m[(3, 28)] = v8_1818;
-            m[(3, 29)] = v8_1829;
-            m[(3, 30)] = v8_1848;
-            m[(3, 31)] = v8_997;
-            m[(3, 32)] = v8_1854;
-            m[(3, 33)] = v8_1855;
-            m[(3, 34)] = v8_1856;
-            m[(3, 35)] = v8_1860;
-            m[(3, 36)] = v8_1876;
-            m[(3, 37)] = v8_1883;
-            m[(3, 38)] = v8_1893;
-            m[(3, 39)] = v8_1900;
-            m[(3, 40)] = v8_1914;
-            m[(3, 41)] = v8_1922;
-            m[(3, 42)] = v8_1928;
-            m[(3, 43)] = v8_1933;
-            m[(3, 44)] = v8_1938;
-            m[(3, 45)] = v8_1961;
-            m[(3, 46)] = v8_1979;
-            m[(3, 47)] = v8_2003;
-            m[(3, 48)] = v8_2018;
-            m[(3, 49)] = v8_2043;
-            m[(3, 50)] = v8_2054;
-            m[(3, 51)] = v8_2073;
-            m[(3, 52)] = v8_1146;
-            m[(3, 53)] = v8_2079;
-            m[(3, 54)] = v8_2080;
-            m[(3, 55)] = v8_2081;
-            m[(3, 56)] = v8_2085;
-            m[(3, 57)] = v8_2104;
-            m[(3, 58)] = v8_2111;
-            m[(3, 59)] = v8_2121;
-            m[(3, 60)] = v8_2128;
-            m[(3, 61)] = v8_2142;
-            m[(3, 62)] = v8_2150;
-            m[(3, 63)] = v8_2156;
-            m[(3, 64)] = v8_2161;
-            m[(3, 65)] = v8_2166;
-            m[(3, 66)] = v8_2189;
-            m[(3, 67)] = v8_2207;
-            m[(3, 68)] = v8_2231;
-            m[(3, 69)] = v8_2246;
-            m[(3, 70)] = v8_2271;
-            m[(3, 71)] = v8_2282;
-            m[(3, 72)] = v8_2301;
-            m[(3, 73)] = v8_1295;
-            m[(3, 74)] = v8_2307;
-            m[(3, 75)] = v8_2308;
-            m[(3, 76)] = v8_2309;
-            m[(3, 77)] = v8_2313;
-            m[(3, 78)] = v8_2329;
-            m[(3, 79)] = v8_2336;
-            m[(3, 80)] = v8_2346;
-            m[(3, 81)] = v8_2353;
-            m[(3, 82)] = v8_2367;
-            m[(3, 83)] = v8_2375;
-            m[(3, 84)] = v8_2381;
-            m[(3, 85)] = v8_2386;
-            m[(3, 86)] = v8_2391;
-            m[(3, 87)] = v8_2414;
-            m[(3, 88)] = v8_2432;
-            m[(3, 89)] = v8_2456;
-            m[(3, 90)] = v8_2471;
-            m[(3, 91)] = v8_2496;
-            m[(3, 92)] = v8_2507;
-            m[(3, 93)] = v8_2526;
-            m[(4, 0)] = v8_2527;
-            m[(4, 1)] = v8_1444;
-            m[(4, 2)] = v8_2528;
+            m[(0, 9)] = v8_34;
+            m[(0, 15)] = v8_71;
+            m[(0, 16)] = v8_92;
+            m[(0, 21)] = v8_139;
+            m[(0, 23)] = v8_155;
+            m[(0, 28)] = v8_208;
+            m[(0, 30)] = v8_224;
+            m[(0, 36)] = v8_256;
+            m[(0, 37)] = v8_277;
+            m[(0, 42)] = v8_324;
+            m[(0, 44)] = v8_340;
+            m[(0, 49)] = v8_393;
+            m[(0, 51)] = v8_409;
+            m[(0, 57)] = v8_441;
+            m[(0, 58)] = v8_462;
+            m[(0, 63)] = v8_509;
+            m[(0, 65)] = v8_525;
+            m[(0, 70)] = v8_578;
+            m[(0, 72)] = v8_594;
+            m[(0, 78)] = v8_626;
+            m[(0, 79)] = v8_647;
+            m[(0, 84)] = v8_694;
+            m[(0, 86)] = v8_710;
+            m[(0, 91)] = v8_763;
+            m[(0, 93)] = v8_779;
+            m[(1, 5)] = v8_780;
+            m[(1, 6)] = v8_782;
+            m[(1, 8)] = v8_785;
+            m[(1, 9)] = v8_798;
+            m[(1, 15)] = v8_816;
+            m[(1, 16)] = v8_828;
+            m[(1, 21)] = v8_853;
+            m[(1, 23)] = v8_880;
+            m[(1, 28)] = v8_911;
+            m[(1, 30)] = v8_938;
+            m[(1, 36)] = v8_954;
+            m[(1, 37)] = v8_966;
+            m[(1, 42)] = v8_991;
+            m[(1, 44)] = v8_1018;
+            m[(1, 49)] = v8_1049;
+            m[(1, 51)] = v8_1076;
+            m[(1, 57)] = v8_1092;
+            m[(1, 58)] = v8_1104;
+            m[(1, 63)] = v8_1129;
+            m[(1, 65)] = v8_1156;
+            m[(1, 70)] = v8_1187;
+            m[(1, 72)] = v8_1214;
+            m[(1, 78)] = v8_1230;
+            m[(1, 79)] = v8_1242;
+            m[(1, 84)] = v8_1267;
+            m[(1, 86)] = v8_1294;
+            m[(1, 91)] = v8_1325;
+            m[(1, 93)] = v8_1352;
+            m[(2, 5)] = v8_1354;
+            m[(2, 6)] = v8_1355;
+            m[(2, 8)] = v8_1356;
+            m[(2, 9)] = v8_1365;
+            m[(2, 15)] = v8_1369;
+            m[(2, 16)] = v8_1373;
+            m[(2, 21)] = v8_1384;
+            m[(2, 23)] = v8_1393;
+            m[(2, 28)] = v8_1408;
+            m[(2, 30)] = v8_1417;
+            m[(2, 36)] = v8_1421;
+            m[(2, 37)] = v8_1425;
+            m[(2, 42)] = v8_1436;
+            m[(2, 44)] = v8_1445;
+            m[(2, 49)] = v8_1460;
+            m[(2, 51)] = v8_1469;
+            m[(2, 57)] = v8_1473;
+            m[(2, 58)] = v8_1477;
+            m[(2, 63)] = v8_1488;
+            m[(2, 65)] = v8_1497;
+            m[(2, 70)] = v8_1512;
+            m[(2, 72)] = v8_1521;
+            m[(2, 78)] = v8_1525;
+            m[(2, 79)] = v8_1529;
+            m[(2, 84)] = v8_1540;
+            m[(2, 86)] = v8_1549;
+            m[(2, 91)] = v8_1564;
+            m[(2, 93)] = v8_1573;
+            m[(3, 0)] = v8_1574;
+            m[(3, 1)] = v8_1353;
+            m[(3, 2)] = v8_780;
+            m[(3, 3)] = v8_1576;
+            m[(3, 4)] = v8_1578;
+            m[(3, 6)] = v8_1365;
+            m[(3, 7)] = v8_1579;
+            m[(3, 8)] = v8_1580;
+            m[(3, 10)] = v8_803;
+            m[(3, 11)] = v8_1586;
+            m[(3, 12)] = v8_1587;
+            m[(3, 13)] = v8_1588;
+            m[(3, 14)] = v8_1592;
+            m[(3, 15)] = v8_1621;
+            m[(3, 16)] = v8_1628;
+            m[(3, 17)] = v8_1638;
+            m[(3, 18)] = v8_1645;
+            m[(3, 19)] = v8_1658;
+            m[(3, 20)] = v8_1666;
+            m[(3, 21)] = v8_1686;
+            m[(3, 22)] = v8_1691;
+            m[(3, 23)] = v8_1707;
+            m[(3, 24)] = v8_1719;
+            m[(3, 25)] = v8_1726;
+            m[(3, 26)] = v8_1739;
+            m[(3, 27)] = v8_1746;
+            m[(3, 28)] = v8_1773;
+            m[(3, 29)] = v8_1778;
+            m[(3, 30)] = v8_1793;
+            m[(3, 31)] = v8_941;
+            m[(3, 32)] = v8_1799;
+            m[(3, 33)] = v8_1800;
+            m[(3, 34)] = v8_1801;
+            m[(3, 35)] = v8_1805;
+            m[(3, 36)] = v8_1819;
+            m[(3, 37)] = v8_1826;
+            m[(3, 38)] = v8_1836;
+            m[(3, 39)] = v8_1843;
+            m[(3, 40)] = v8_1856;
+            m[(3, 41)] = v8_1864;
+            m[(3, 42)] = v8_1884;
+            m[(3, 43)] = v8_1889;
+            m[(3, 44)] = v8_1905;
+            m[(3, 45)] = v8_1917;
+            m[(3, 46)] = v8_1924;
+            m[(3, 47)] = v8_1937;
+            m[(3, 48)] = v8_1944;
+            m[(3, 49)] = v8_1971;
+            m[(3, 50)] = v8_1976;
+            m[(3, 51)] = v8_1991;
+            m[(3, 52)] = v8_1079;
+            m[(3, 53)] = v8_1997;
+            m[(3, 54)] = v8_1998;
+            m[(3, 55)] = v8_1999;
+            m[(3, 56)] = v8_2003;
+            m[(3, 57)] = v8_2018;
+            m[(3, 58)] = v8_2025;
+            m[(3, 59)] = v8_2035;
+            m[(3, 60)] = v8_2042;
+            m[(3, 61)] = v8_2055;
+            m[(3, 62)] = v8_2063;
+            m[(3, 63)] = v8_2083;
+            m[(3, 64)] = v8_2088;
+            m[(3, 65)] = v8_2104;
+            m[(3, 66)] = v8_2116;
+            m[(3, 67)] = v8_2123;
+            m[(3, 68)] = v8_2136;
+            m[(3, 69)] = v8_2143;
+            m[(3, 70)] = v8_2170;
+            m[(3, 71)] = v8_2175;
+            m[(3, 72)] = v8_2190;
+            m[(3, 73)] = v8_1217;
+            m[(3, 74)] = v8_2196;
+            m[(3, 75)] = v8_2197;
+            m[(3, 76)] = v8_2198;
+            m[(3, 77)] = v8_2202;
+            m[(3, 78)] = v8_2216;
+            m[(3, 79)] = v8_2223;
+            m[(3, 80)] = v8_2233;
+            m[(3, 81)] = v8_2240;
+            m[(3, 82)] = v8_2253;
+            m[(3, 83)] = v8_2261;
+            m[(3, 84)] = v8_2281;
+            m[(3, 85)] = v8_2286;
+            m[(3, 86)] = v8_2302;
+            m[(3, 87)] = v8_2314;
+            m[(3, 88)] = v8_2321;
+            m[(3, 89)] = v8_2334;
+            m[(3, 90)] = v8_2341;
+            m[(3, 91)] = v8_2368;
+            m[(3, 92)] = v8_2373;
+            m[(3, 93)] = v8_2388;
+            m[(4, 0)] = v8_2389;
+            m[(4, 1)] = v8_1355;
+            m[(4, 2)] = v8_2390;
             m[(4, 3)] = v8_11;
-            m[(4, 4)] = v8_2530;
-            m[(4, 5)] = v8_2531;
-            m[(4, 7)] = v8_64;
-            m[(4, 8)] = v8_30;
-            m[(4, 10)] = v8_2540;
-            m[(4, 11)] = v8_2543;
-            m[(4, 12)] = v8_2546;
-            m[(4, 13)] = v8_2557;
-            m[(4, 14)] = v8_2563;
-            m[(4, 15)] = v8_2582;
-            m[(4, 16)] = v8_2588;
-            m[(4, 17)] = v8_2601;
-            m[(4, 18)] = v8_2612;
-            m[(4, 19)] = v8_2624;
-            m[(4, 20)] = v8_2635;
-            m[(4, 21)] = v8_2658;
-            m[(4, 22)] = v8_2668;
-            m[(4, 23)] = v8_2687;
-            m[(4, 24)] = v8_2701;
-            m[(4, 25)] = v8_2712;
-            m[(4, 26)] = v8_2725;
-            m[(4, 27)] = v8_2737;
-            m[(4, 28)] = v8_2766;
-            m[(4, 29)] = v8_2773;
-            m[(4, 30)] = v8_2796;
-            m[(4, 31)] = v8_2805;
-            m[(4, 32)] = v8_2808;
-            m[(4, 33)] = v8_2811;
-            m[(4, 34)] = v8_2822;
-            m[(4, 35)] = v8_2828;
-            m[(4, 36)] = v8_2840;
-            m[(4, 37)] = v8_2846;
-            m[(4, 38)] = v8_2859;
-            m[(4, 39)] = v8_2870;
-            m[(4, 40)] = v8_2882;
-            m[(4, 41)] = v8_2893;
-            m[(4, 42)] = v8_2916;
-            m[(4, 43)] = v8_2926;
-            m[(4, 44)] = v8_2945;
-            m[(4, 45)] = v8_2959;
-            m[(4, 46)] = v8_2970;
-            m[(4, 47)] = v8_2983;
-            m[(4, 48)] = v8_2995;
-            m[(4, 49)] = v8_3024;
-            m[(4, 50)] = v8_3031;
-            m[(4, 51)] = v8_3054;
-            m[(4, 52)] = v8_3063;
-            m[(4, 53)] = v8_3066;
-            m[(4, 54)] = v8_3069;
-            m[(4, 55)] = v8_3080;
-            m[(4, 56)] = v8_3086;
-            m[(4, 57)] = v8_3099;
-            m[(4, 58)] = v8_3104;
-            m[(4, 59)] = v8_3117;
-            m[(4, 60)] = v8_3128;
-            m[(4, 61)] = v8_3140;
-            m[(4, 62)] = v8_3151;
-            m[(4, 63)] = v8_3174;
-            m[(4, 64)] = v8_3184;
-            m[(4, 65)] = v8_3203;
-            m[(4, 66)] = v8_3217;
-            m[(4, 67)] = v8_3228;
-            m[(4, 68)] = v8_3241;
-            m[(4, 69)] = v8_3253;
-            m[(4, 70)] = v8_3282;
-            m[(4, 71)] = v8_3289;
-            m[(4, 72)] = v8_3312;
-            m[(4, 73)] = v8_3321;
-            m[(4, 74)] = v8_3324;
-            m[(4, 75)] = v8_3327;
-            m[(4, 76)] = v8_3338;
-            m[(4, 77)] = v8_3344;
-            m[(4, 78)] = v8_3355;
-            m[(4, 79)] = v8_3360;
-            m[(4, 80)] = v8_3373;
-            m[(4, 81)] = v8_3384;
-            m[(4, 82)] = v8_3396;
-            m[(4, 83)] = v8_3407;
-            m[(4, 84)] = v8_3430;
-            m[(4, 85)] = v8_3440;
-            m[(4, 86)] = v8_3459;
-            m[(4, 87)] = v8_3473;
-            m[(4, 88)] = v8_3484;
-            m[(4, 89)] = v8_3497;
-            m[(4, 90)] = v8_3509;
-            m[(4, 91)] = v8_3538;
-            m[(4, 92)] = v8_3545;
-            m[(4, 93)] = v8_3568;
-            m[(5, 0)] = v8_3570;
-            m[(5, 1)] = v8_3571;
-            m[(5, 2)] = v8_3572;
+            m[(4, 4)] = v8_2392;
+            m[(4, 5)] = v8_2393;
+            m[(4, 7)] = v8_68;
+            m[(4, 8)] = v8_34;
+            m[(4, 10)] = v8_2402;
+            m[(4, 11)] = v8_2405;
+            m[(4, 12)] = v8_2408;
+            m[(4, 13)] = v8_2419;
+            m[(4, 14)] = v8_2425;
+            m[(4, 15)] = v8_2440;
+            m[(4, 16)] = v8_2446;
+            m[(4, 17)] = v8_2458;
+            m[(4, 18)] = v8_2467;
+            m[(4, 19)] = v8_2478;
+            m[(4, 20)] = v8_2487;
+            m[(4, 21)] = v8_2512;
+            m[(4, 22)] = v8_2521;
+            m[(4, 23)] = v8_2539;
+            m[(4, 24)] = v8_2551;
+            m[(4, 25)] = v8_2560;
+            m[(4, 26)] = v8_2571;
+            m[(4, 27)] = v8_2580;
+            m[(4, 28)] = v8_2610;
+            m[(4, 29)] = v8_2616;
+            m[(4, 30)] = v8_2638;
+            m[(4, 31)] = v8_2647;
+            m[(4, 32)] = v8_2650;
+            m[(4, 33)] = v8_2653;
+            m[(4, 34)] = v8_2664;
+            m[(4, 35)] = v8_2670;
+            m[(4, 36)] = v8_2680;
+            m[(4, 37)] = v8_2686;
+            m[(4, 38)] = v8_2698;
+            m[(4, 39)] = v8_2707;
+            m[(4, 40)] = v8_2718;
+            m[(4, 41)] = v8_2727;
+            m[(4, 42)] = v8_2752;
+            m[(4, 43)] = v8_2761;
+            m[(4, 44)] = v8_2779;
+            m[(4, 45)] = v8_2791;
+            m[(4, 46)] = v8_2800;
+            m[(4, 47)] = v8_2811;
+            m[(4, 48)] = v8_2820;
+            m[(4, 49)] = v8_2850;
+            m[(4, 50)] = v8_2856;
+            m[(4, 51)] = v8_2878;
+            m[(4, 52)] = v8_2887;
+            m[(4, 53)] = v8_2890;
+            m[(4, 54)] = v8_2893;
+            m[(4, 55)] = v8_2904;
+            m[(4, 56)] = v8_2910;
+            m[(4, 57)] = v8_2919;
+            m[(4, 58)] = v8_2924;
+            m[(4, 59)] = v8_2936;
+            m[(4, 60)] = v8_2945;
+            m[(4, 61)] = v8_2956;
+            m[(4, 62)] = v8_2965;
+            m[(4, 63)] = v8_2990;
+            m[(4, 64)] = v8_2999;
+            m[(4, 65)] = v8_3017;
+            m[(4, 66)] = v8_3029;
+            m[(4, 67)] = v8_3038;
+            m[(4, 68)] = v8_3049;
+            m[(4, 69)] = v8_3058;
+            m[(4, 70)] = v8_3088;
+            m[(4, 71)] = v8_3094;
+            m[(4, 72)] = v8_3116;
+            m[(4, 73)] = v8_3125;
+            m[(4, 74)] = v8_3128;
+            m[(4, 75)] = v8_3131;
+            m[(4, 76)] = v8_3142;
+            m[(4, 77)] = v8_3148;
+            m[(4, 78)] = v8_3157;
+            m[(4, 79)] = v8_3162;
+            m[(4, 80)] = v8_3174;
+            m[(4, 81)] = v8_3183;
+            m[(4, 82)] = v8_3194;
+            m[(4, 83)] = v8_3203;
+            m[(4, 84)] = v8_3228;
+            m[(4, 85)] = v8_3237;
+            m[(4, 86)] = v8_3255;
+            m[(4, 87)] = v8_3267;
+            m[(4, 88)] = v8_3276;
+            m[(4, 89)] = v8_3287;
+            m[(4, 90)] = v8_3296;
+            m[(4, 91)] = v8_3326;
+            m[(4, 92)] = v8_3332;
+            m[(4, 93)] = v8_3354;
+            m[(5, 0)] = v8_3356;
+            m[(5, 1)] = v8_3357;
+            m[(5, 2)] = v8_3358;
             m[(5, 3)] = v8_15;
-            m[(5, 4)] = v8_61;
-            m[(5, 5)] = v8_843;
-            m[(5, 6)] = v8_3573;
-            m[(5, 7)] = v8_3574;
-            m[(5, 10)] = v8_3582;
-            m[(5, 11)] = v8_3584;
-            m[(5, 12)] = v8_3586;
-            m[(5, 13)] = v8_3593;
-            m[(5, 14)] = v8_3598;
-            m[(5, 15)] = v8_3602;
-            m[(5, 16)] = v8_3606;
-            m[(5, 17)] = v8_3614;
-            m[(5, 18)] = v8_3620;
-            m[(5, 19)] = v8_3625;
-            m[(5, 20)] = v8_3631;
-            m[(5, 21)] = v8_3640;
-            m[(5, 22)] = v8_3647;
-            m[(5, 23)] = v8_3656;
-            m[(5, 24)] = v8_3664;
-            m[(5, 25)] = v8_3671;
-            m[(5, 26)] = v8_3676;
-            m[(5, 27)] = v8_3683;
-            m[(5, 28)] = v8_3692;
-            m[(5, 29)] = v8_3696;
-            m[(5, 30)] = v8_3705;
-            m[(5, 31)] = v8_3713;
-            m[(5, 32)] = v8_3715;
-            m[(5, 33)] = v8_3717;
-            m[(5, 34)] = v8_3724;
-            m[(5, 35)] = v8_3729;
-            m[(5, 36)] = v8_3733;
-            m[(5, 37)] = v8_3737;
-            m[(5, 38)] = v8_3745;
-            m[(5, 39)] = v8_3751;
-            m[(5, 40)] = v8_3756;
-            m[(5, 41)] = v8_3762;
-            m[(5, 42)] = v8_3771;
-            m[(5, 43)] = v8_3778;
-            m[(5, 44)] = v8_3787;
-            m[(5, 45)] = v8_3795;
-            m[(5, 46)] = v8_3802;
-            m[(5, 47)] = v8_3807;
-            m[(5, 48)] = v8_3814;
-            m[(5, 49)] = v8_3823;
-            m[(5, 50)] = v8_3827;
-            m[(5, 51)] = v8_3836;
-            m[(5, 52)] = v8_3844;
-            m[(5, 53)] = v8_3846;
-            m[(5, 54)] = v8_3848;
-            m[(5, 55)] = v8_3855;
-            m[(5, 56)] = v8_3860;
-            m[(5, 57)] = v8_3864;
-            m[(5, 58)] = v8_3868;
-            m[(5, 59)] = v8_3876;
-            m[(5, 60)] = v8_3882;
-            m[(5, 61)] = v8_3887;
-            m[(5, 62)] = v8_3893;
-            m[(5, 63)] = v8_3902;
-            m[(5, 64)] = v8_3909;
-            m[(5, 65)] = v8_3918;
-            m[(5, 66)] = v8_3926;
-            m[(5, 67)] = v8_3933;
-            m[(5, 68)] = v8_3938;
-            m[(5, 69)] = v8_3945;
-            m[(5, 70)] = v8_3954;
-            m[(5, 71)] = v8_3958;
-            m[(5, 72)] = v8_3967;
-            m[(5, 73)] = v8_3975;
-            m[(5, 74)] = v8_3977;
-            m[(5, 75)] = v8_3979;
-            m[(5, 76)] = v8_3986;
-            m[(5, 77)] = v8_3991;
-            m[(5, 78)] = v8_3995;
-            m[(5, 79)] = v8_3999;
-            m[(5, 80)] = v8_4007;
-            m[(5, 81)] = v8_4013;
-            m[(5, 82)] = v8_4018;
-            m[(5, 83)] = v8_4024;
-            m[(5, 84)] = v8_4033;
-            m[(5, 85)] = v8_4040;
-            m[(5, 86)] = v8_4049;
-            m[(5, 87)] = v8_4057;
-            m[(5, 88)] = v8_4064;
-            m[(5, 89)] = v8_4069;
-            m[(5, 90)] = v8_4076;
-            m[(5, 91)] = v8_4085;
-            m[(5, 92)] = v8_4089;
-            m[(5, 93)] = v8_4098;
-            m[(6, 10)] = v8_848;
-            m[(6, 11)] = v8_1612;
-            m[(6, 12)] = v8_1613;
-            m[(6, 13)] = v8_1614;
-            m[(6, 14)] = v8_1618;
-            m[(6, 15)] = v8_4099;
-            m[(6, 16)] = v8_4100;
-            m[(6, 17)] = v8_1668;
-            m[(6, 18)] = v8_1675;
-            m[(6, 19)] = v8_1689;
-            m[(6, 20)] = v8_1697;
-            m[(6, 21)] = v8_4101;
-            m[(6, 22)] = v8_1708;
-            m[(6, 23)] = v8_4102;
-            m[(6, 24)] = v8_1736;
-            m[(6, 25)] = v8_1754;
-            m[(6, 26)] = v8_1778;
-            m[(6, 27)] = v8_1793;
-            m[(6, 28)] = v8_4103;
-            m[(6, 29)] = v8_1829;
-            m[(6, 30)] = v8_4104;
-            m[(7, 17)] = v8_4105;
-            m[(7, 18)] = v8_4106;
-            m[(7, 19)] = v8_2617;
-            m[(7, 20)] = v8_4108;
-            m[(7, 21)] = v8_4109;
-            m[(7, 22)] = v8_4110;
-            m[(7, 23)] = v8_4111;
-            m[(7, 24)] = v8_4112;
-            m[(7, 25)] = v8_4113;
-            m[(7, 26)] = v8_2713;
-            m[(7, 27)] = v8_4115;
-            m[(7, 28)] = v8_4116;
-            m[(7, 29)] = v8_4117;
-            m[(7, 30)] = v8_4118;
-            m[(8, 24)] = v8_4112;
-            m[(8, 25)] = v8_4113;
-            m[(8, 26)] = v8_2713;
-            m[(8, 27)] = v8_4115;
-            m[(8, 28)] = v8_4119;
-            m[(8, 29)] = v8_4117;
-            m[(8, 30)] = v8_4120;
-            m[(9, 31)] = v8_997;
-            m[(9, 32)] = v8_1854;
-            m[(9, 33)] = v8_1855;
-            m[(9, 34)] = v8_1856;
-            m[(9, 35)] = v8_1860;
-            m[(9, 36)] = v8_4121;
-            m[(9, 37)] = v8_4122;
-            m[(9, 38)] = v8_1893;
-            m[(9, 39)] = v8_1900;
-            m[(9, 40)] = v8_1914;
-            m[(9, 41)] = v8_1922;
-            m[(9, 42)] = v8_4123;
-            m[(9, 43)] = v8_1933;
-            m[(9, 44)] = v8_4124;
-            m[(9, 45)] = v8_1961;
-            m[(9, 46)] = v8_1979;
-            m[(9, 47)] = v8_2003;
-            m[(9, 48)] = v8_2018;
-            m[(9, 49)] = v8_4125;
-            m[(9, 50)] = v8_2054;
-            m[(9, 51)] = v8_4126;
-            m[(10, 38)] = v8_4127;
-            m[(10, 39)] = v8_4128;
-            m[(10, 40)] = v8_2871;
-            m[(10, 41)] = v8_4130;
-            m[(10, 42)] = v8_4131;
-            m[(10, 43)] = v8_4132;
-            m[(10, 44)] = v8_4133;
-            m[(10, 45)] = v8_4134;
-            m[(10, 46)] = v8_4135;
-            m[(10, 47)] = v8_2975;
-            m[(10, 48)] = v8_4137;
-            m[(10, 49)] = v8_4138;
-            m[(10, 50)] = v8_4139;
-            m[(10, 51)] = v8_4140;
-            m[(11, 45)] = v8_4134;
-            m[(11, 46)] = v8_4135;
-            m[(11, 47)] = v8_2975;
-            m[(11, 48)] = v8_4137;
-            m[(11, 49)] = v8_4141;
-            m[(11, 50)] = v8_4139;
-            m[(11, 51)] = v8_4142;
-            m[(12, 52)] = v8_1146;
-            m[(12, 53)] = v8_2079;
-            m[(12, 54)] = v8_2080;
-            m[(12, 55)] = v8_2081;
-            m[(12, 56)] = v8_2085;
-            m[(12, 57)] = v8_4143;
-            m[(12, 58)] = v8_4144;
-            m[(12, 59)] = v8_2121;
-            m[(12, 60)] = v8_2128;
-            m[(12, 61)] = v8_2142;
-            m[(12, 62)] = v8_2150;
-            m[(12, 63)] = v8_4145;
-            m[(12, 64)] = v8_2161;
-            m[(12, 65)] = v8_4146;
-            m[(12, 66)] = v8_2189;
-            m[(12, 67)] = v8_2207;
-            m[(12, 68)] = v8_2231;
-            m[(12, 69)] = v8_2246;
-            m[(12, 70)] = v8_4147;
-            m[(12, 71)] = v8_2282;
-            m[(12, 72)] = v8_4148;
-            m[(13, 59)] = v8_4149;
-            m[(13, 60)] = v8_4150;
-            m[(13, 61)] = v8_3132;
-            m[(13, 62)] = v8_4152;
-            m[(13, 63)] = v8_4153;
-            m[(13, 64)] = v8_4154;
-            m[(13, 65)] = v8_4155;
-            m[(13, 66)] = v8_4156;
-            m[(13, 67)] = v8_4157;
-            m[(13, 68)] = v8_3233;
-            m[(13, 69)] = v8_4159;
-            m[(13, 70)] = v8_4160;
-            m[(13, 71)] = v8_4161;
-            m[(13, 72)] = v8_4162;
-            m[(14, 66)] = v8_4156;
-            m[(14, 67)] = v8_4157;
-            m[(14, 68)] = v8_3233;
-            m[(14, 69)] = v8_4159;
-            m[(14, 70)] = v8_4163;
-            m[(14, 71)] = v8_4161;
-            m[(14, 72)] = v8_4164;
-            m[(15, 73)] = v8_1295;
-            m[(15, 74)] = v8_2307;
-            m[(15, 75)] = v8_2308;
-            m[(15, 76)] = v8_2309;
-            m[(15, 77)] = v8_2313;
-            m[(15, 78)] = v8_4165;
-            m[(15, 79)] = v8_4166;
-            m[(15, 80)] = v8_2346;
-            m[(15, 81)] = v8_2353;
-            m[(15, 82)] = v8_2367;
-            m[(15, 83)] = v8_2375;
-            m[(15, 84)] = v8_4167;
-            m[(15, 85)] = v8_2386;
-            m[(15, 86)] = v8_4168;
-            m[(15, 87)] = v8_2414;
-            m[(15, 88)] = v8_2432;
-            m[(15, 89)] = v8_2456;
-            m[(15, 90)] = v8_2471;
-            m[(15, 91)] = v8_4169;
-            m[(15, 92)] = v8_2507;
-            m[(15, 93)] = v8_4170;
-            m[(16, 80)] = v8_4171;
-            m[(16, 81)] = v8_4172;
-            m[(16, 82)] = v8_3389;
-            m[(16, 83)] = v8_4174;
-            m[(16, 84)] = v8_4175;
-            m[(16, 85)] = v8_4176;
-            m[(16, 86)] = v8_4177;
-            m[(16, 87)] = v8_4178;
-            m[(16, 88)] = v8_4179;
-            m[(16, 89)] = v8_3485;
-            m[(16, 90)] = v8_4181;
-            m[(16, 91)] = v8_4182;
-            m[(16, 92)] = v8_4183;
-            m[(16, 93)] = v8_4184;
-            m[(17, 87)] = v8_4178;
-            m[(17, 88)] = v8_4179;
-            m[(17, 89)] = v8_3485;
-            m[(17, 90)] = v8_4181;
-            m[(17, 91)] = v8_4185;
-            m[(17, 92)] = v8_4183;
-            m[(17, 93)] = v8_4186;
+            m[(5, 4)] = v8_65;
+            m[(5, 5)] = v8_798;
+            m[(5, 6)] = v8_3359;
+            m[(5, 7)] = v8_3360;
+            m[(5, 10)] = v8_3368;
+            m[(5, 11)] = v8_3370;
+            m[(5, 12)] = v8_3372;
+            m[(5, 13)] = v8_3378;
+            m[(5, 14)] = v8_3383;
+            m[(5, 15)] = v8_3387;
+            m[(5, 16)] = v8_3391;
+            m[(5, 17)] = v8_3403;
+            m[(5, 18)] = v8_3410;
+            m[(5, 19)] = v8_3419;
+            m[(5, 20)] = v8_3426;
+            m[(5, 21)] = v8_3436;
+            m[(5, 22)] = v8_3445;
+            m[(5, 23)] = v8_3455;
+            m[(5, 24)] = v8_3467;
+            m[(5, 25)] = v8_3474;
+            m[(5, 26)] = v8_3483;
+            m[(5, 27)] = v8_3490;
+            m[(5, 28)] = v8_3503;
+            m[(5, 29)] = v8_3509;
+            m[(5, 30)] = v8_3522;
+            m[(5, 31)] = v8_3530;
+            m[(5, 32)] = v8_3532;
+            m[(5, 33)] = v8_3534;
+            m[(5, 34)] = v8_3540;
+            m[(5, 35)] = v8_3545;
+            m[(5, 36)] = v8_3549;
+            m[(5, 37)] = v8_3553;
+            m[(5, 38)] = v8_3565;
+            m[(5, 39)] = v8_3572;
+            m[(5, 40)] = v8_3581;
+            m[(5, 41)] = v8_3588;
+            m[(5, 42)] = v8_3598;
+            m[(5, 43)] = v8_3607;
+            m[(5, 44)] = v8_3617;
+            m[(5, 45)] = v8_3629;
+            m[(5, 46)] = v8_3636;
+            m[(5, 47)] = v8_3645;
+            m[(5, 48)] = v8_3652;
+            m[(5, 49)] = v8_3665;
+            m[(5, 50)] = v8_3671;
+            m[(5, 51)] = v8_3684;
+            m[(5, 52)] = v8_3692;
+            m[(5, 53)] = v8_3694;
+            m[(5, 54)] = v8_3696;
+            m[(5, 55)] = v8_3702;
+            m[(5, 56)] = v8_3707;
+            m[(5, 57)] = v8_3711;
+            m[(5, 58)] = v8_3715;
+            m[(5, 59)] = v8_3727;
+            m[(5, 60)] = v8_3734;
+            m[(5, 61)] = v8_3743;
+            m[(5, 62)] = v8_3750;
+            m[(5, 63)] = v8_3760;
+            m[(5, 64)] = v8_3769;
+            m[(5, 65)] = v8_3779;
+            m[(5, 66)] = v8_3791;
+            m[(5, 67)] = v8_3798;
+            m[(5, 68)] = v8_3807;
+            m[(5, 69)] = v8_3814;
+            m[(5, 70)] = v8_3827;
+            m[(5, 71)] = v8_3833;
+            m[(5, 72)] = v8_3846;
+            m[(5, 73)] = v8_3854;
+            m[(5, 74)] = v8_3856;
+            m[(5, 75)] = v8_3858;
+            m[(5, 76)] = v8_3864;
+            m[(5, 77)] = v8_3869;
+            m[(5, 78)] = v8_3873;
+            m[(5, 79)] = v8_3877;
+            m[(5, 80)] = v8_3889;
+            m[(5, 81)] = v8_3896;
+            m[(5, 82)] = v8_3905;
+            m[(5, 83)] = v8_3912;
+            m[(5, 84)] = v8_3922;
+            m[(5, 85)] = v8_3931;
+            m[(5, 86)] = v8_3941;
+            m[(5, 87)] = v8_3953;
+            m[(5, 88)] = v8_3960;
+            m[(5, 89)] = v8_3969;
+            m[(5, 90)] = v8_3976;
+            m[(5, 91)] = v8_3989;
+            m[(5, 92)] = v8_3995;
+            m[(5, 93)] = v8_4008;
+            m[(6, 10)] = v8_803;
+            m[(6, 11)] = v8_1586;
+            m[(6, 12)] = v8_1587;
+            m[(6, 13)] = v8_1588;
+            m[(6, 14)] = v8_1592;
+            m[(6, 15)] = v8_4009;
+            m[(6, 16)] = v8_4010;
+            m[(6, 17)] = v8_1638;
+            m[(6, 18)] = v8_1645;
+            m[(6, 19)] = v8_1658;
+            m[(6, 20)] = v8_1666;
+            m[(6, 21)] = v8_4020;
+            m[(6, 22)] = v8_1691;
+            m[(6, 23)] = v8_4025;
+            m[(6, 24)] = v8_1719;
+            m[(6, 25)] = v8_1726;
+            m[(6, 26)] = v8_1739;
+            m[(6, 27)] = v8_1746;
+            m[(6, 28)] = v8_4041;
+            m[(6, 29)] = v8_1778;
+            m[(6, 30)] = v8_4053;
+            m[(7, 17)] = v8_4054;
+            m[(7, 18)] = v8_4055;
+            m[(7, 19)] = v8_2470;
+            m[(7, 20)] = v8_4057;
+            m[(7, 21)] = v8_4058;
+            m[(7, 22)] = v8_4059;
+            m[(7, 23)] = v8_4060;
+            m[(7, 24)] = v8_4061;
+            m[(7, 25)] = v8_4062;
+            m[(7, 26)] = v8_2561;
+            m[(7, 27)] = v8_4064;
+            m[(7, 28)] = v8_4074;
+            m[(7, 29)] = v8_4075;
+            m[(7, 30)] = v8_4083;
+            m[(8, 24)] = v8_4061;
+            m[(8, 25)] = v8_4062;
+            m[(8, 26)] = v8_2561;
+            m[(8, 27)] = v8_4064;
+            m[(8, 28)] = v8_4084;
+            m[(8, 29)] = v8_4075;
+            m[(8, 30)] = v8_4085;
+            m[(9, 31)] = v8_941;
+            m[(9, 32)] = v8_1799;
+            m[(9, 33)] = v8_1800;
+            m[(9, 34)] = v8_1801;
+            m[(9, 35)] = v8_1805;
+            m[(9, 36)] = v8_4086;
+            m[(9, 37)] = v8_4087;
+            m[(9, 38)] = v8_1836;
+            m[(9, 39)] = v8_1843;
+            m[(9, 40)] = v8_1856;
+            m[(9, 41)] = v8_1864;
+            m[(9, 42)] = v8_4097;
+            m[(9, 43)] = v8_1889;
+            m[(9, 44)] = v8_4102;
+            m[(9, 45)] = v8_1917;
+            m[(9, 46)] = v8_1924;
+            m[(9, 47)] = v8_1937;
+            m[(9, 48)] = v8_1944;
+            m[(9, 49)] = v8_4118;
+            m[(9, 50)] = v8_1976;
+            m[(9, 51)] = v8_4130;
+            m[(10, 38)] = v8_4131;
+            m[(10, 39)] = v8_4132;
+            m[(10, 40)] = v8_2710;
+            m[(10, 41)] = v8_4134;
+            m[(10, 42)] = v8_4135;
+            m[(10, 43)] = v8_4136;
+            m[(10, 44)] = v8_4137;
+            m[(10, 45)] = v8_4138;
+            m[(10, 46)] = v8_4139;
+            m[(10, 47)] = v8_2804;
+            m[(10, 48)] = v8_4141;
+            m[(10, 49)] = v8_4151;
+            m[(10, 50)] = v8_4152;
+            m[(10, 51)] = v8_4160;
+            m[(11, 45)] = v8_4138;
+            m[(11, 46)] = v8_4139;
+            m[(11, 47)] = v8_2804;
+            m[(11, 48)] = v8_4141;
+            m[(11, 49)] = v8_4161;
+            m[(11, 50)] = v8_4152;
+            m[(11, 51)] = v8_4162;
+            m[(12, 52)] = v8_1079;
+            m[(12, 53)] = v8_1997;
+            m[(12, 54)] = v8_1998;
+            m[(12, 55)] = v8_1999;
+            m[(12, 56)] = v8_2003;
+            m[(12, 57)] = v8_4163;
+            m[(12, 58)] = v8_4164;
+            m[(12, 59)] = v8_2035;
+            m[(12, 60)] = v8_2042;
+            m[(12, 61)] = v8_2055;
+            m[(12, 62)] = v8_2063;
+            m[(12, 63)] = v8_4174;
+            m[(12, 64)] = v8_2088;
+            m[(12, 65)] = v8_4179;
+            m[(12, 66)] = v8_2116;
+            m[(12, 67)] = v8_2123;
+            m[(12, 68)] = v8_2136;
+            m[(12, 69)] = v8_2143;
+            m[(12, 70)] = v8_4195;
+            m[(12, 71)] = v8_2175;
+            m[(12, 72)] = v8_4207;
+            m[(13, 59)] = v8_4208;
+            m[(13, 60)] = v8_4209;
+            m[(13, 61)] = v8_2948;
+            m[(13, 62)] = v8_4211;
+            m[(13, 63)] = v8_4212;
+            m[(13, 64)] = v8_4213;
+            m[(13, 65)] = v8_4214;
+            m[(13, 66)] = v8_4215;
+            m[(13, 67)] = v8_4216;
+            m[(13, 68)] = v8_3043;
+            m[(13, 69)] = v8_4218;
+            m[(13, 70)] = v8_4228;
+            m[(13, 71)] = v8_4229;
+            m[(13, 72)] = v8_4237;
+            m[(14, 66)] = v8_4215;
+            m[(14, 67)] = v8_4216;
+            m[(14, 68)] = v8_3043;
+            m[(14, 69)] = v8_4218;
+            m[(14, 70)] = v8_4238;
+            m[(14, 71)] = v8_4229;
+            m[(14, 72)] = v8_4239;
+            m[(15, 73)] = v8_1217;
+            m[(15, 74)] = v8_2196;
+            m[(15, 75)] = v8_2197;
+            m[(15, 76)] = v8_2198;
+            m[(15, 77)] = v8_2202;
+            m[(15, 78)] = v8_4240;
+            m[(15, 79)] = v8_4241;
+            m[(15, 80)] = v8_2233;
+            m[(15, 81)] = v8_2240;
+            m[(15, 82)] = v8_2253;
+            m[(15, 83)] = v8_2261;
+            m[(15, 84)] = v8_4251;
+            m[(15, 85)] = v8_2286;
+            m[(15, 86)] = v8_4256;
+            m[(15, 87)] = v8_2314;
+            m[(15, 88)] = v8_2321;
+            m[(15, 89)] = v8_2334;
+            m[(15, 90)] = v8_2341;
+            m[(15, 91)] = v8_4272;
+            m[(15, 92)] = v8_2373;
+            m[(15, 93)] = v8_4284;
+            m[(16, 80)] = v8_4285;
+            m[(16, 81)] = v8_4286;
+            m[(16, 82)] = v8_3187;
+            m[(16, 83)] = v8_4288;
+            m[(16, 84)] = v8_4289;
+            m[(16, 85)] = v8_4290;
+            m[(16, 86)] = v8_4291;
+            m[(16, 87)] = v8_4292;
+            m[(16, 88)] = v8_4293;
+            m[(16, 89)] = v8_3278;
+            m[(16, 90)] = v8_4295;
+            m[(16, 91)] = v8_4305;
+            m[(16, 92)] = v8_4306;
+            m[(16, 93)] = v8_4314;
+            m[(17, 87)] = v8_4292;
+            m[(17, 88)] = v8_4293;
+            m[(17, 89)] = v8_3278;
+            m[(17, 90)] = v8_4295;
+            m[(17, 91)] = v8_4315;
+            m[(17, 92)] = v8_4306;
+            m[(17, 93)] = v8_4316;
             m
         }
     }

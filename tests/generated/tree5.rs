@@ -1093,7 +1093,7 @@ impl Tree5 {
     /// The regressor Y(q, q̇, q̈), 5 × 2, with τ = Y·Π for the base parameters Π
     /// (1, m3).
     ///
-    /// Operations: 229 multiplications, 174 additions, 3 trigonometric calls.
+    /// Operations: 210 multiplications, 162 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1101,169 +1101,179 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v4_s76, v4_s74, v4_s1, _], [v4_c76, v4_c74, v4_c1, _]) = Self::__sin_cos4([
+        let ([v4_s0, v4_s48, v4_s30, _], [v4_c0, v4_c48, v4_c30, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v4_7 = qd[0] * v4_c1;
-        let v4_8 = qd[3] * v4_7;
-        let v4_9 = Self::__fma(-(qdd[0]), v4_s1, -v4_8);
-        let v4_10 = qd[0] * qd[0] * v4_s1 * v4_s1;
-        let v4_12 = qd[4] * v4_7;
-        let v4_13 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_16 = Self::__fma(0.15, v4_7, 0.3 * qd[3]);
-        let v4_17 = v4_7 * v4_16;
-        let v4_19 = qd[3] * v4_s1;
-        let v4_20 = qd[0] * v4_19;
-        let v4_23 = qdd[0] * v4_c1;
-        let v4_24 = v4_23 - v4_20;
-        let v4_26 = Self::__fma(-(q[4]), v4_24, q[4] * v4_20);
-        let v4_27 = v4_17 + v4_26;
-        let v4_28 = Self::__fma(
-            (-0.3),
-            v4_9,
-            Self::__fma(
-                (-0.05),
-                v4_13,
-                Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
-            ),
+        let v4_3 = qd[1] * qd[1];
+        let v4_5 = qd[0] * qd[0] * v4_c0 * v4_c0;
+        let v4_6 = -v4_3 - v4_5;
+        let v4_9 = qd[0] * qd[0] * v4_c0 * v4_s0;
+        let v4_11 = qdd[1] + v4_9;
+        let v4_13 = v4_s0 * v4_11;
+        let v4_14 = qd[0] * v4_s0;
+        let v4_15 = qd[1] * v4_14;
+        let v4_18 = qdd[0] * v4_c0;
+        let v4_19 = Self::__fma(2.0, v4_15, -v4_18);
+        let v4_22 = Self::__fma((-2.0), qd[1], v4_14);
+        let v4_23 = v4_14 * v4_22;
+        let v4_24 = v4_18 - v4_15;
+        let v4_25 = Self::__fma(2.0, v4_24, v4_5) + v4_23;
+        let v4_27 = 2.0 * v4_c0;
+        let v4_29 = Self::__fma(
+            -(v4_c0),
+            v4_25,
+            Self::__fma(v4_27, v4_19, Self::__fma(-(v4_c0), v4_6, v4_13)),
         );
-        let v4_29 = qd[4] * qd[3];
-        let v4_30 = v4_8 + v4_9;
-        let v4_31 = qd[0] * qd[0] * v4_s1;
-        let v4_32 = v4_c1 * v4_31;
-        let v4_39 = Self::__fma(qd[3], v4_16, -(self.g) * v4_c1);
-        let v4_40 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_10, -v4_39));
-        let v4_41 = Self::__fma(q[4], qdd[3], v4_40);
-        let v4_42 = Self::__fma(q[4], v4_32, v4_41);
-        let v4_43 = Self::__fma((-0.05), v4_30, Self::__fma((-2.0), v4_29, -v4_42));
-        let v4_44 = Self::__fma(0.1, v4_43, (-0.3) * v4_28);
-        let v4_47 = self.g * v4_s1;
-        let v4_49 = v4_32 - qdd[3];
-        let v4_50 = v4_20 + v4_24;
-        let v4_51 = Self::__fma(0.15, v4_50, Self::__fma((-0.3), v4_49, -v4_47));
-        let v4_54 = Self::__fma(
+        let v4_35 = qd[0] * v4_c30;
+        let v4_36 = qd[3] * v4_35;
+        let v4_37 = Self::__fma(-(qdd[0]), v4_s30, -v4_36);
+        let v4_38 = v4_36 - v4_37;
+        let v4_40 = qd[3] * v4_s30;
+        let v4_41 = qd[0] * v4_40;
+        let v4_43 = qdd[0] * v4_c30;
+        let v4_44 = Self::__fma((-2.0), v4_41, v4_43);
+        let v4_46 = Self::__fma(v4_c30, v4_38, v4_s30 * v4_44);
+        let v4_52 = qd[0] * v4_c0;
+        let v4_54 = Self::__fma(v4_c48, v4_52, -(v4_s48) * v4_14);
+        let v4_56 = qd[1] * v4_52;
+        let v4_57 = qdd[0] * v4_s0;
+        let v4_58 = v4_57 + v4_56;
+        let v4_61 = Self::__fma(v4_s48, v4_24, v4_c48 * v4_58);
+        let v4_62 = Self::__fma(qd[2], v4_54, v4_61);
+        let v4_66 = Self::__fma(v4_s0, v4_c48, v4_c0 * v4_s48);
+        let v4_71 = Self::__fma(-(v4_c0), v4_c48, v4_s0 * v4_s48);
+        let v4_72 = -v4_71;
+        let v4_75 = Self::__fma(v4_s48, v4_52, v4_c48 * v4_14);
+        let v4_76 = qd[2] + qd[1];
+        let v4_77 = v4_76 * v4_75;
+        let v4_78 = v4_72 * v4_77;
+        let v4_79 = Self::__fma(v4_66, v4_62, v4_78);
+        let v4_80 = qd[0] * qd[0] * v4_s30 * v4_s30;
+        let v4_81 = qd[3] * qd[3];
+        let v4_82 = -v4_81 - v4_80;
+        let v4_85 = Self::__fma(2.0, qd[3], v4_35);
+        let v4_86 = v4_35 * v4_85;
+        let v4_87 = Self::__fma((-0.5), v4_80 + v4_86, v4_37);
+        let v4_89 = qd[0] * qd[0] * v4_s30;
+        let v4_90 = v4_c30 * v4_89;
+        let v4_93 = v4_90 - qdd[3];
+        let v4_97 = 2.0 * v4_s30;
+        let v4_100 = Self::__fma(
+            v4_97,
+            v4_87,
+            Self::__fma(-(v4_97), v4_38, Self::__fma(v4_c30, v4_93, -(v4_s30) * v4_82)),
+        );
+        let v4_103 = Self::__fma(v4_s0, v4_58, v4_c0 * v4_15);
+        let v4_105 = Self::__fma(-(qd[0] * qd[0] * v4_s0), v4_s0, v4_3);
+        let v4_107 = Self::__fma(v4_c0, v4_105, v4_13);
+        let v4_109 = qd[4] * qd[3];
+        let v4_110 = v4_36 + v4_37;
+        let v4_117 = 0.15 * qd[3];
+        let v4_119 = Self::__fma(v4_117, v4_85, -(self.g) * v4_c30);
+        let v4_120 = Self::__fma((-0.15), v4_37, Self::__fma((-0.3), v4_80, -v4_119));
+        let v4_121 = Self::__fma(q[4], qdd[3], v4_120);
+        let v4_122 = Self::__fma(q[4], v4_90, v4_121);
+        let v4_123 = Self::__fma((-0.05), v4_110, Self::__fma((-2.0), v4_109, -v4_122));
+        let v4_126 = self.g * v4_s30;
+        let v4_127 = v4_43 - v4_41;
+        let v4_128 = v4_41 + v4_127;
+        let v4_129 = Self::__fma(0.15, v4_128, Self::__fma((-0.3), v4_93, -v4_126));
+        let v4_130 = qd[0] * qd[0] * v4_c30 * v4_c30;
+        let v4_133 = Self::__fma(
             0.05,
-            v4_50,
-            Self::__fma(-(q[4]), v4_13, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
-        ) - v4_51;
-        let v4_56 = Self::__fma(q[4], v4_28, (-0.05) * v4_54);
-        let v4_57 = Self::__fma((-0.15), v4_54, -v4_56);
-        let v4_59 = Self::__fma(-(v4_s1), v4_44, v4_c1 * v4_57);
-        let v4_61 = v4_c1 * v4_49;
-        let v4_62 = v4_8 - v4_9;
-        let v4_63 = qd[3] * qd[3];
-        let v4_64 = -v4_63 - v4_10;
-        let v4_65 = Self::__fma((-0.3), v4_9, Self::__fma(0.15, v4_10, v4_17));
-        let v4_66 = Self::__fma((-0.3), v4_62, Self::__fma((-0.15), v4_64, -v4_65));
-        let v4_68 = Self::__fma(-(v4_s1), v4_66, (-0.15) * v4_61);
-        let v4_70 = Self::__fma((-2.0), v4_20, v4_23);
-        let v4_72 = Self::__fma(v4_c1, v4_62, v4_s1 * v4_70);
-        let v4_78 = qd[0] * v4_s76;
-        let v4_82 = qd[0] * v4_c76;
-        let v4_84 = Self::__fma(v4_c74, v4_82, -(v4_s74) * v4_78);
-        let v4_87 = qd[1] * v4_82;
-        let v4_88 = qdd[0] * v4_s76;
-        let v4_89 = v4_88 + v4_87;
-        let v4_91 = qd[1] * v4_78;
-        let v4_93 = qdd[0] * v4_c76;
-        let v4_94 = v4_93 - v4_91;
-        let v4_96 = Self::__fma(v4_s74, v4_94, v4_c74 * v4_89);
-        let v4_97 = Self::__fma(qd[2], v4_84, v4_96);
-        let v4_102 = Self::__fma(v4_s74, v4_82, v4_c74 * v4_78);
-        let v4_103 = qd[2] + qd[1];
-        let v4_104 = v4_103 * v4_102;
-        let v4_105 = v4_s74 * v4_104;
-        let v4_106 = Self::__fma(v4_c74, v4_97, -v4_105);
-        let v4_108 = v4_c74 * v4_104;
-        let v4_110 = Self::__fma(v4_s74, v4_97, v4_108);
-        let v4_112 = Self::__fma(v4_c76, v4_110, v4_s76 * v4_106);
-        let v4_113 = v4_103 * v4_84;
-        let v4_115 = Self::__fma(v4_s74, v4_113, -v4_108);
-        let v4_118 = Self::__fma(v4_c74, v4_113, v4_105);
-        let v4_120 = Self::__fma(v4_c76, v4_115, v4_s76 * v4_118);
-        let v4_123 = Self::__fma(v4_s76, v4_89, v4_c76 * v4_91);
-        let v4_124 = qd[1] * qd[1];
-        let v4_126 = Self::__fma(-(qd[0] * qd[0] * v4_s76), v4_s76, v4_124);
-        let v4_128 = qd[0] * qd[0] * v4_c76 * v4_s76;
-        let v4_130 = qdd[1] + v4_128;
-        let v4_132 = v4_s76 * v4_130;
-        let v4_133 = Self::__fma(v4_c76, v4_126, v4_132);
-        let v4_134 = -v4_63 - v4_13;
-        let v4_135 = v4_10 + v4_134;
-        let v4_136 = Self::__fma(0.3, v4_9, Self::__fma((-0.15), v4_135, -v4_17));
-        let v4_138 = Self::__fma(2.0, v4_20, -v4_23);
-        let v4_139 = qdd[3] + v4_32;
-        let v4_141 = Self::__fma((-0.3), v4_138, (-0.15) * v4_139);
-        let v4_143 = Self::__fma(v4_c1, v4_136, -(v4_s1) * v4_141);
-        let v4_144 = -v4_139;
-        let v4_145 = v4_20 - v4_24;
-        let v4_146 = Self::__fma((-0.3), v4_145, 0.1 * v4_144);
-        let v4_149 = Self::__fma(
+            v4_128,
+            Self::__fma(-(q[4]), v4_130, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
+        ) - v4_129;
+        let v4_139 = 2.0 * v4_35;
+        let v4_141 = Self::__fma(
             (-0.3),
-            v4_9,
+            v4_37,
             Self::__fma(
-                q[4],
-                v4_145,
+                0.15,
+                v4_86,
                 Self::__fma(
-                    (-0.05),
-                    v4_13 + v4_134,
-                    Self::__fma((-2.0), v4_12, Self::__fma(0.1, v4_10, v4_27)),
+                    -(q[4]),
+                    v4_127,
+                    Self::__fma(
+                        q[4],
+                        v4_41,
+                        Self::__fma(
+                            (-0.05),
+                            v4_130,
+                            Self::__fma(-(qd[4]), v4_139, 0.1 * v4_80),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v4_150 = Self::__fma((-0.15), v4_134, -v4_149);
-        let v4_152 = Self::__fma(v4_c1, v4_150, -(v4_s1) * v4_146);
-        let v4_155 = Self::__fma(v4_c1, v4_24, -(v4_7) * v4_19);
-        let v4_156 = v4_63 - v4_10;
-        let v4_159 = Self::__fma(v4_s1, v4_139, v4_c1 * v4_156);
-        let v4_161 = Self::__fma((-0.15), v4_78, 0.3 * qd[1]);
-        let v4_162 = v4_78 * v4_161;
-        let v4_163 = Self::__fma(2.0, v4_91, -v4_93);
-        let v4_164 = qd[0] * qd[0] * v4_c76 * v4_c76;
-        let v4_165 = -v4_124 - v4_164;
-        let v4_166 = Self::__fma(
-            0.3,
-            v4_94 - v4_163,
-            Self::__fma(0.15, v4_164 + v4_165, -v4_162),
+        let v4_143 = Self::__fma(0.3, v4_s30, -(q[4]) * v4_c30);
+        let v4_145 = 10.0 * v4_141;
+        let v4_147 = Self::__fma(
+            v4_s30,
+            v4_123,
+            Self::__fma(-(v4_143), v4_145, v4_c30 * v4_133),
         );
-        let v4_168 = Self::__fma(v4_c76, v4_166, (-0.15) * v4_132);
+        let v4_148 = -v4_81 - v4_130;
+        let v4_149 = v4_c30 * v4_148;
+        let v4_150 = qdd[3] + v4_90;
+        let v4_152 = v4_s30 * v4_150;
+        let v4_153 = Self::__fma(2.0, v4_41, -v4_43);
+        let v4_155 = Self::__fma((-2.0), v4_37, v4_80 + v4_86);
+        let v4_158 = Self::__fma(
+            v4_c30,
+            v4_155,
+            Self::__fma(-(v4_97), v4_153, v4_149) - v4_152,
+        );
+        let v4_161 = Self::__fma(v4_c30, v4_127, -(v4_35) * v4_40);
+        let v4_162 = v4_41 - v4_127;
+        let v4_164 = -v4_150;
+        let v4_167 = 0.1 * v4_s30;
         let v4_169 = Self::__fma(
-            0.7,
-            v4_59,
+            -(v4_c30),
+            v4_141,
+            Self::__fma((-0.1), v4_149, Self::__fma(v4_143, v4_162, -(v4_167) * v4_164)),
+        );
+        let v4_170 = v4_81 - v4_80;
+        let v4_172 = Self::__fma(v4_c30, v4_170, v4_152);
+        let v4_173 = v4_76 * v4_54;
+        let v4_175 = Self::__fma(v4_66, v4_173, -v4_78);
+        let v4_176 = Self::__fma(
+            (-0.06999999999999999),
+            v4_147,
             Self::__fma(
                 (-0.07),
-                v4_152,
+                v4_169,
                 Self::__fma(
-                    0.208,
-                    v4_68,
+                    (-0.0312),
+                    v4_100,
                     Self::__fma(
                         (-0.006),
-                        v4_112,
+                        v4_79,
                         Self::__fma(
-                            0.008,
-                            v4_120,
+                            (-0.0315),
+                            v4_29,
                             Self::__fma(
-                                0.21,
-                                v4_168,
+                                0.008,
+                                v4_175,
                                 Self::__fma(
-                                    0.026,
-                                    v4_143,
+                                    (-0.0039),
+                                    v4_158,
                                     Self::__fma(
                                         0.00364,
-                                        v4_72,
+                                        v4_46,
                                         Self::__fma(
                                             0.0004,
-                                            v4_159,
+                                            v4_172,
                                             Self::__fma(
                                                 (-0.0016),
-                                                v4_133,
+                                                v4_107,
                                                 Self::__fma(
                                                     0.0855,
-                                                    v4_123,
-                                                    Self::__fma(0.09404, v4_155, (-0.04893) * qdd[0]),
+                                                    v4_103,
+                                                    Self::__fma(0.09404, v4_161, (-0.04893) * qdd[0]),
                                                 ),
                                             ),
                                         ),
@@ -1275,177 +1285,187 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_170 = v4_102 * v4_84;
-        let v4_172 = qdd[1] + qdd[2];
-        let v4_173 = v4_172 + v4_170;
-        let v4_175 = v4_103 * v4_103;
-        let v4_177 = Self::__fma(-(v4_84), v4_84, -v4_175);
-        let v4_179 = Self::__fma(v4_c74, v4_173, v4_s74 * v4_177);
-        let v4_184 = Self::__fma(-(v4_c74), v4_94, v4_s74 * v4_89);
-        let v4_185 = Self::__fma(qd[2], v4_102, v4_184);
-        let v4_186 = -v4_185;
-        let v4_187 = Self::__fma(
-            0.25,
-            v4_104 - v4_186,
-            Self::__fma((-0.3), v4_94, Self::__fma((-0.15), v4_164, v4_162)),
+        let v4_177 = v4_75 * v4_54;
+        let v4_179 = qdd[1] + qdd[2];
+        let v4_181 = v4_179 + v4_177;
+        let v4_182 = -v4_181;
+        let v4_184 = v4_76 * v4_76;
+        let v4_186 = Self::__fma(v4_75, v4_75, -v4_184);
+        let v4_188 = Self::__fma(v4_66, v4_182, v4_72 * v4_186);
+        let v4_189 = Self::__fma(0.8333333333333334, v4_72, v4_c0);
+        let v4_194 = Self::__fma(-(v4_c48), v4_24, v4_s48 * v4_58);
+        let v4_195 = Self::__fma(qd[2], v4_75, v4_194);
+        let v4_196 = -v4_77 - v4_195;
+        let v4_198 = v4_179 + v4_177;
+        let v4_202 = Self::__fma(-(v4_54), v4_54, -v4_184);
+        let v4_205 = -v4_195;
+        let v4_206 = Self::__fma(
+            1.6666666666666667,
+            v4_205,
+            Self::__fma(
+                (-1.6666666666666667),
+                v4_77,
+                Self::__fma(2.0, v4_24, v4_5) + v4_23,
+            ),
         );
-        let v4_188 = -v4_104 - v4_185;
-        let v4_189 = Self::__fma(0.25, v4_188, -v4_187);
-        let v4_191 = Self::__fma(-(v4_s74), v4_189, (-0.15) * v4_179);
-        let v4_195 = Self::__fma(-(v4_s74), v4_173, v4_c74 * v4_177);
-        let v4_197 = Self::__fma(
-            v4_c74,
-            v4_189,
-            Self::__fma(0.15, v4_195, 0.3 * v4_188),
+        let v4_208 = 2.0 * v4_189;
+        let v4_210 = Self::__fma(
+            -(v4_72),
+            v4_206,
+            Self::__fma(-(v4_208), v4_196, Self::__fma(v4_66, v4_198, v4_71 * v4_202)),
         );
-        let v4_199 = Self::__fma(v4_c76, v4_197, v4_s76 * v4_191);
-        let v4_201 = Self::__fma(v4_102, v4_102, -v4_175);
-        let v4_204 = v4_172 + v4_170;
-        let v4_205 = -v4_204;
-        let v4_207 = Self::__fma(v4_s74, v4_205, v4_c74 * v4_201);
-        let v4_211 = Self::__fma(v4_c74, v4_205, -(v4_s74) * v4_201);
-        let v4_213 = Self::__fma(v4_s76, v4_211, v4_c76 * v4_207);
-        let v4_214 = Self::__fma(
-            0.15,
-            v4_199,
+        let v4_211 = Self::__fma(
+            (-0.0225),
+            v4_210,
             Self::__fma(
                 0.0525,
-                v4_112 - v4_120,
+                v4_79 - v4_175,
                 Self::__fma(
-                    (-0.0015),
-                    v4_213,
+                    (-0.045),
+                    v4_29,
                     Self::__fma(
-                        0.3,
-                        v4_168,
+                        (-0.0015),
+                        v4_188,
                         Self::__fma(
                             0.003,
-                            v4_133,
-                            Self::__fma(0.09, v4_123, (-0.1229) * qdd[0]),
+                            v4_107,
+                            Self::__fma(0.09, v4_103, (-0.1229) * qdd[0]),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_215 = self.g * v4_c76;
-        let v4_216 = v4_87 - v4_89;
-        let v4_217 = Self::__fma(
-            0.15,
-            v4_216,
-            Self::__fma(0.3, v4_130 + v4_130, v4_215),
+        let v4_212 = self.g * v4_c0;
+        let v4_213 = v4_56 - v4_58;
+        let v4_214 = Self::__fma(
+            2.0,
+            v4_11 + v4_11,
+            Self::__fma(6.666666666666667, v4_212, v4_213),
         );
-        let v4_218 = Self::__fma(
-            0.21,
-            v4_217,
+        let v4_215 = Self::__fma(
+            0.0315,
+            v4_214,
             Self::__fma(
                 0.006,
-                v4_170,
+                v4_177,
                 Self::__fma(
                     (-0.0855),
-                    v4_128,
+                    v4_9,
                     Self::__fma(
                         (-0.0016),
-                        v4_88,
-                        Self::__fma(0.008, v4_172, (-0.0825) * qdd[1]),
+                        v4_57,
+                        Self::__fma(0.008, v4_179, (-0.0825) * qdd[1]),
                     ),
                 ),
             ),
         );
-        let v4_219 = Self::__fma(0.15, v4_216, Self::__fma(0.3, v4_130, v4_215));
-        let v4_223 = Self::__fma(
-            0.15,
-            v4_94,
-            Self::__fma(-(qd[1]), v4_161, Self::__fma((-0.3), v4_164, self.g * v4_s76)),
+        let v4_216 = 0.8333333333333334 + v4_c48;
+        let v4_218 = Self::__fma(0.15, v4_213, Self::__fma(0.3, v4_11, v4_212));
+        let v4_222 = 6.666666666666667 * v4_s0;
+        let v4_224 = Self::__fma(
+            qd[1],
+            v4_22,
+            Self::__fma((-2.0), v4_5, Self::__fma(self.g, v4_222, v4_24)),
         );
-        let v4_225 = Self::__fma(
-            v4_s74,
-            v4_223,
-            Self::__fma(-(v4_c74), v4_219, (-0.25) * v4_204),
-        );
-        let v4_226 = Self::__fma(0.3, v4_179, Self::__fma(0.25, v4_173, -v4_225));
-        let v4_228 = v4_97 - v4_113;
-        let v4_229 = Self::__fma(
-            0.15,
+        let v4_226 = 0.15 * v4_s48;
+        let v4_228 = Self::__fma(
             v4_226,
+            v4_224,
+            Self::__fma(-(v4_c48), v4_218, (-0.25) * v4_181),
+        );
+        let v4_230 = Self::__fma(
+            (-3.3333333333333335),
+            v4_228,
+            Self::__fma(v4_216, v4_198, v4_s48 * v4_202),
+        );
+        let v4_232 = v4_62 - v4_173;
+        let v4_233 = Self::__fma(
+            0.045,
+            v4_230,
             Self::__fma(
                 0.0015,
-                v4_228,
+                v4_232,
                 Self::__fma(
-                    0.3,
-                    v4_217,
+                    0.045,
+                    v4_214,
                     Self::__fma(
                         (-0.0525),
-                        v4_204,
-                        Self::__fma((-0.09), v4_130, 0.003 * v4_88),
+                        v4_181,
+                        Self::__fma((-0.09), v4_11, 0.003 * v4_57),
                     ),
                 ),
             ),
         );
-        let v4_230 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_231 = Self::__fma(
+        let v4_234 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_235 = Self::__fma(
             0.006,
-            v4_170,
-            Self::__fma(0.05, v4_230, Self::__fma(0.008, v4_172, 0.1 * qd[2])),
+            v4_177,
+            Self::__fma(0.05, v4_234, Self::__fma(0.008, v4_179, 0.1 * qd[2])),
         );
-        let v4_232 = Self::__fma(0.25, v4_173, -v4_225);
-        let v4_233 = Self::__fma(
+        let v4_236 = Self::__fma(0.25, v4_198, -v4_228);
+        let v4_237 = Self::__fma(
             0.15,
-            v4_232,
-            Self::__fma(0.0015, v4_228, (-0.0525) * v4_204),
+            v4_236,
+            Self::__fma(0.0015, v4_232, (-0.0525) * v4_181),
         );
-        let v4_234 = Self::__fma((-0.15), v4_9, Self::__fma((-0.3), v4_135, -v4_39));
-        let v4_235 = -v4_30;
-        let v4_236 = Self::__fma(
+        let v4_238 = Self::__fma(
+            (-0.15),
+            v4_37,
+            Self::__fma((-0.3), v4_80 + v4_148, -v4_119),
+        );
+        let v4_239 = -v4_110;
+        let v4_240 = Self::__fma(
             0.15,
-            v4_50,
-            Self::__fma((-0.3), v4_49 + v4_49, -v4_47),
+            v4_128,
+            Self::__fma((-0.3), v4_93 + v4_93, -v4_126),
         );
-        let v4_237 = v4_10 - v4_13;
-        let v4_239 = Self::__fma(
+        let v4_241 = v4_80 - v4_130;
+        let v4_243 = Self::__fma(
             0.05,
-            v4_30,
+            v4_110,
             Self::__fma(
                 -(q[4]),
-                v4_144,
-                Self::__fma((-0.3), v4_134, Self::__fma(2.0, v4_29, v4_42)),
+                v4_164,
+                Self::__fma((-0.3), v4_148, Self::__fma(2.0, v4_109, v4_122)),
             ),
         );
-        let v4_241 = Self::__fma(-(q[4]), v4_43, (-0.3) * v4_54);
-        let v4_242 = Self::__fma(
+        let v4_245 = Self::__fma(-(q[4]), v4_123, (-0.3) * v4_133);
+        let v4_246 = Self::__fma(
             (-0.07),
-            v4_239,
+            v4_243,
             Self::__fma(
                 0.7,
-                v4_241,
+                v4_245,
                 Self::__fma(
                     0.026,
-                    v4_234,
+                    v4_238,
                     Self::__fma(
                         0.208,
-                        v4_236,
+                        v4_240,
                         Self::__fma(
                             0.0004,
-                            v4_235,
+                            v4_239,
                             Self::__fma(
                                 0.00364,
-                                v4_237,
-                                Self::__fma(0.09404, v4_32, 0.181 * qdd[3]),
+                                v4_241,
+                                Self::__fma(0.09404, v4_90, 0.181 * qdd[3]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_244 = Self::__fma(0.7, v4_54, (-0.07) * v4_134);
+        let v4_248 = Self::__fma(0.7, v4_133, (-0.07) * v4_148);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v4_169;
-            m[(0, 1)] = v4_214;
-            m[(1, 0)] = v4_218;
-            m[(1, 1)] = v4_229;
-            m[(2, 0)] = v4_231;
-            m[(2, 1)] = v4_233;
-            m[(3, 0)] = v4_242;
-            m[(4, 0)] = v4_244;
+            m[(0, 0)] = v4_176;
+            m[(0, 1)] = v4_211;
+            m[(1, 0)] = v4_215;
+            m[(1, 1)] = v4_233;
+            m[(2, 0)] = v4_235;
+            m[(2, 1)] = v4_237;
+            m[(3, 0)] = v4_246;
+            m[(4, 0)] = v4_248;
             m
         }
     }
@@ -2900,7 +2920,7 @@ impl Tree5 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 317 multiplications, 234 additions, 3 trigonometric calls.
+    /// Operations: 286 multiplications, 216 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -2909,266 +2929,256 @@ impl Tree5 {
         qd_r: &::nalgebra::SVector<f64, 5>,
         qdd_r: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v11_s116, v11_s176, v11_s1, _], [v11_c116, v11_c176, v11_c1, _]) = Self::__sin_cos4([
+        let ([v11_s45, v11_s47, v11_s1, _], [v11_c45, v11_c47, v11_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
             0.0,
         ]);
-        let v11_8 = qd[0] * qd_r[0];
-        let v11_9 = v11_8 * v11_c1 * v11_c1;
-        let v11_14 = qd[3] * qd_r[3];
-        let v11_16 = qd[0] * qd_r[3];
-        let v11_18 = qd[3] * qd_r[0];
-        let v11_20 = Self::__fma(v11_18, v11_c1, v11_16 * v11_c1);
-        let v11_21 = qd[0] * v11_c1;
-        let v11_23 = Self::__fma(2.0, qd[3], v11_21);
-        let v11_24 = qd_r[0] * v11_c1;
-        let v11_27 = Self::__fma(2.0, qd_r[3], v11_24);
-        let v11_29 = Self::__fma(v11_21, v11_27, v11_24 * v11_23);
-        let v11_30 = Self::__fma(6.0, v11_20, Self::__fma((-2.0), v11_14, v11_29));
-        let v11_32 = 4.0 * qdd_r[0];
-        let v11_34 = 0.5 * v11_s1;
-        let v11_36 = Self::__fma(
-            -(v11_34),
+        let v11_7 = qd[0] * qd_r[3];
+        let v11_11 = qd[3] * qd_r[0];
+        let v11_13 = Self::__fma(v11_11, v11_c1, v11_7 * v11_c1);
+        let v11_17 = qd[0] * v11_c1;
+        let v11_19 = Self::__fma(2.0, qd[3], v11_17);
+        let v11_20 = qd_r[0] * v11_c1;
+        let v11_23 = Self::__fma(2.0, qd_r[3], v11_20);
+        let v11_25 = Self::__fma(v11_17, v11_23, v11_20 * v11_19);
+        let v11_26 = qd[0] * qd_r[0];
+        let v11_27 = v11_26 * v11_s1 * v11_s1;
+        let v11_29 = v11_27 + v11_13;
+        let v11_30 = Self::__fma(0.5, v11_25, v11_29);
+        let v11_32 = qd[3] * qd_r[3];
+        let v11_34 = v11_32 + v11_27;
+        let v11_36 = v11_26 * v11_c1 * v11_c1;
+        let v11_39 = 2.0 * v11_s1;
+        let v11_41 = 4.0 * qdd_r[0];
+        let v11_43 = Self::__fma(
+            -(v11_s1),
             v11_30,
             Self::__fma(
                 v11_s1,
-                v11_9,
-                Self::__fma(-(v11_32 * v11_s1), v11_s1, -(qdd_r[3]) * v11_c1),
-            ),
-        );
-        let v11_40 = Self::__fma(qd[3], v11_27, qd_r[3] * v11_23);
-        let v11_42 = v11_18 * v11_s1;
-        let v11_48 = v11_16 * v11_s1;
-        let v11_50 = Self::__fma(-(q[4]), v11_48, qd[4] * v11_24);
-        let v11_51 = Self::__fma(qd_r[4], v11_21, v11_50);
-        let v11_52 = Self::__fma(q[4], v11_42, -v11_51);
-        let v11_53 = v11_c1 * v11_s1;
-        let v11_54 = v11_8 * v11_53;
-        let v11_55 = q[4] * v11_54;
-        let v11_58 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
-        let v11_59 = v11_58 + v11_55;
-        let v11_60 = Self::__fma(
-            (-0.025),
-            v11_40,
-            Self::__fma(
-                0.075,
-                v11_29,
+                v11_34,
                 Self::__fma(
-                    0.33333333333333337,
-                    v11_59,
-                    Self::__fma(0.175, v11_20, Self::__fma((-0.05), v11_9, v11_52)),
-                ),
-            ),
-        );
-        let v11_62 = qdd_r[0] * v11_c1;
-        let v11_65 = self.g * v11_s1;
-        let v11_66 = Self::__fma(0.15, v11_62, Self::__fma(0.3, qdd_r[3], -v11_65));
-        let v11_68 = v11_66 - qdd_r[4];
-        let v11_69 = Self::__fma(0.05, v11_62, -v11_68);
-        let v11_70 = qdd_r[0] * v11_s1;
-        let v11_71 = q[4] * v11_62;
-        let v11_72 = Self::__fma(0.3, v11_70, -v11_71);
-        let v11_74 = Self::__fma((-0.05), v11_69, q[4] * v11_72);
-        let v11_75 = Self::__fma((-0.15), v11_69, -v11_74);
-        let v11_77 = q[4] * qdd_r[3];
-        let v11_78 = self.g * v11_c1;
-        let v11_79 = Self::__fma(0.15, v11_70, v11_78);
-        let v11_80 = Self::__fma(0.05, v11_70, -v11_77) - v11_79;
-        let v11_81 = Self::__fma((-0.33333333333333337), v11_80, v11_72);
-        let v11_83 = v11_8 * v11_s1 * v11_s1;
-        let v11_85 = Self::__fma(
-            (-20.0),
-            v11_52,
-            Self::__fma(
-                (-1.4999999999999998),
-                v11_29,
-                Self::__fma(
-                    (-2.9999999999999996),
-                    v11_20,
-                    Self::__fma((-2.0), v11_83, v11_9),
-                ),
-            ),
-        );
-        let v11_90 = Self::__fma(q[4], v11_9, q[4] * v11_14);
-        let v11_91 = 1.6666666666666667 * q[4];
-        let v11_93 = Self::__fma(
-            -(v11_91),
-            v11_85,
-            Self::__fma((-3.3333333333333335), v11_90, v11_54),
-        );
-        let v11_95 = 3.3333333333333335 * v11_c1;
-        let v11_97 = 0.1 * v11_c1;
-        let v11_99 = Self::__fma(
-            v11_s1,
-            v11_60,
-            Self::__fma(v11_95, v11_75, Self::__fma(-(v11_97), v11_93, v11_s1 * v11_81)),
-        );
-        let v11_100 = Self::__fma((-2.0), v11_62, qdd_r[3]);
-        let v11_102 = v11_14 - v11_83;
-        let v11_103 = v11_9 + v11_102;
-        let v11_104 = Self::__fma(0.5, v11_29, v11_20 - v11_103);
-        let v11_106 = qdd_r[0] * v11_53;
-        let v11_109 = v11_48 + v11_42;
-        let v11_110 = Self::__fma(0.5, v11_54, v11_109);
-        let v11_113 = 0.5 * v11_c1;
-        let v11_115 = Self::__fma(
-            v11_113,
-            v11_104,
-            Self::__fma(-(v11_s1), v11_110, Self::__fma(-(v11_34), v11_100, v11_106)),
-        );
-        let v11_119 = v11_8 * v11_s116 * v11_s116;
-        let v11_123 = qd[1] * qd_r[1];
-        let v11_124 = v11_119 - v11_123;
-        let v11_129 = Self::__fma(v11_c116, v11_119, qdd_r[1] * v11_s116);
-        let v11_130 = Self::__fma(-(v11_c116), v11_124, v11_129);
-        let v11_134 = Self::__fma(
-            -(v11_18),
-            v11_53,
-            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_16) * v11_53),
-        );
-        let v11_139 = Self::__fma(
-            v11_c1,
-            v11_102,
-            Self::__fma(v11_c1, v11_83, qdd_r[3] * v11_s1),
-        );
-        let v11_141 = qd[0] * v11_s116;
-        let v11_142 = qd_r[1] * v11_141;
-        let v11_144 = qd_r[0] * v11_s116;
-        let v11_145 = qd[1] * v11_144;
-        let v11_147 = v11_142 + v11_145;
-        let v11_149 = Self::__fma((-2.0), qd_r[1], v11_144);
-        let v11_152 = Self::__fma((-2.0), qd[1], v11_141);
-        let v11_154 = Self::__fma(v11_144, v11_152, v11_141 * v11_149);
-        let v11_155 = Self::__fma((-0.5), v11_154, Self::__fma(3.0, v11_147, v11_123));
-        let v11_158 = Self::__fma(
-            v11_c116,
-            v11_155,
-            Self::__fma(-(v11_32 * v11_c116), v11_c116, v11_129),
-        );
-        let v11_161 = Self::__fma(
-            0.075,
-            v11_29,
-            Self::__fma(
-                0.15,
-                v11_20 - v11_9,
-                Self::__fma((-0.1), v11_102, Self::__fma(q[4], v11_109, v11_52)),
-            ),
-        );
-        let v11_163 = Self::__fma((-6.666666666666667), v11_71, v11_70);
-        let v11_165 = Self::__fma((-0.33333333333333337), qdd_r[3], v11_62);
-        let v11_167 = Self::__fma(0.33333333333333337, v11_54, v11_109);
-        let v11_170 = Self::__fma(
-            -(v11_95),
-            v11_161,
-            Self::__fma(
-                v11_s1,
-                v11_167,
-                Self::__fma(-(v11_c1), v11_163, -(v11_s1) * v11_165),
-            ),
-        );
-        let v11_175 = Self::__fma(
-            2.0,
-            v11_106,
-            Self::__fma(
-                v11_18 * v11_c1,
-                v11_c1,
-                Self::__fma(
-                    -(v11_18 * v11_s1),
-                    v11_s1,
-                    Self::__fma(v11_16 * v11_c1, v11_c1, -(v11_16 * v11_s1) * v11_s1),
-                ),
-            ),
-        );
-        let v11_179 = qd[2] + qd[1];
-        let v11_181 = v11_c116 * v11_c176;
-        let v11_182 = qd_r[0] * v11_181;
-        let v11_185 = Self::__fma(-(v11_s176), v11_144, v11_182);
-        let v11_186 = v11_179 * v11_185;
-        let v11_189 = qd[0] * v11_181;
-        let v11_191 = Self::__fma(-(v11_s176), v11_141, v11_189);
-        let v11_193 = qd_r[2] + qd_r[1];
-        let v11_194 = v11_193 * v11_191;
-        let v11_197 = v11_c116 * v11_s176;
-        let v11_198 = qd[0] * v11_197;
-        let v11_200 = Self::__fma(v11_c176, v11_141, v11_198);
-        let v11_201 = v11_193 * v11_200;
-        let v11_203 = qd_r[0] * v11_197;
-        let v11_206 = Self::__fma(v11_c176, v11_144, v11_203);
-        let v11_207 = v11_179 * v11_206;
-        let v11_209 = Self::__fma(v11_c176, v11_207, v11_c176 * v11_201);
-        let v11_210 = Self::__fma(
-            v11_s176,
-            v11_194,
-            Self::__fma(v11_s176, v11_186, -v11_209),
-        );
-        let v11_216 = Self::__fma(v11_s176, v11_207, v11_s176 * v11_201);
-        let v11_217 = Self::__fma(
-            v11_c176,
-            v11_186,
-            Self::__fma(v11_c176, v11_194, v11_216),
-        );
-        let v11_219 = 0.5 * v11_c116;
-        let v11_221 = 0.5 * v11_s116;
-        let v11_223 = Self::__fma(v11_219, v11_210, v11_221 * v11_217);
-        let v11_227 = Self::__fma(
-            v11_c116,
-            v11_145,
-            Self::__fma(v11_c116, v11_142, qdd_r[0] * v11_s116 * v11_s116),
-        );
-        let v11_234 = Self::__fma(qd[2], v11_185, -(v11_s176) * v11_145);
-        let v11_235 = Self::__fma(qd_r[2], v11_191, v11_234);
-        let v11_236 = Self::__fma(v11_s176, v11_142, -v11_235);
-        let v11_237 = Self::__fma(qd_r[1], v11_189, -v11_236);
-        let v11_238 = Self::__fma(qd[1], v11_182, v11_237);
-        let v11_241 = Self::__fma(v11_s176, v11_238, v11_209);
-        let v11_244 = qdd_r[0] * v11_s116;
-        let v11_246 = Self::__fma(v11_c176, v11_244, qdd_r[0] * v11_197);
-        let v11_250 = Self::__fma(v11_c176, v11_238, -v11_216);
-        let v11_254 = Self::__fma(
-            v11_221,
-            v11_250,
-            Self::__fma(
-                v11_219,
-                v11_241,
-                Self::__fma(v11_197, v11_246, v11_s116 * v11_c176 * v11_246),
-            ),
-        );
-        let v11_255 = Self::__fma(
-            (-0.006),
-            v11_254,
-            Self::__fma(
-                0.21,
-                v11_99,
-                Self::__fma(
-                    (-0.021),
-                    v11_170,
+                    -(v11_39),
+                    v11_13,
                     Self::__fma(
-                        0.008,
-                        v11_223,
+                        v11_s1,
+                        v11_36,
+                        Self::__fma(-(v11_41 * v11_s1), v11_s1, -(qdd_r[3]) * v11_c1),
+                    ),
+                ),
+            ),
+        );
+        let v11_49 = v11_c45 * v11_c47;
+        let v11_50 = qd_r[0] * v11_49;
+        let v11_53 = qd[0] * v11_49;
+        let v11_57 = qd[0] * v11_s45;
+        let v11_58 = qd_r[1] * v11_57;
+        let v11_63 = Self::__fma(-(v11_s47), v11_57, v11_53);
+        let v11_67 = qd_r[0] * v11_s45;
+        let v11_69 = Self::__fma(-(v11_s47), v11_67, v11_50);
+        let v11_71 = qd[1] * v11_67;
+        let v11_73 = Self::__fma(qd[2], v11_69, -(v11_s47) * v11_71);
+        let v11_74 = Self::__fma(qd_r[2], v11_63, v11_73);
+        let v11_75 = Self::__fma(v11_s47, v11_58, -v11_74);
+        let v11_76 = Self::__fma(qd_r[1], v11_53, -v11_75);
+        let v11_77 = Self::__fma(qd[1], v11_50, v11_76);
+        let v11_79 = v11_c45 * v11_s47;
+        let v11_82 = Self::__fma(v11_s45, v11_c47, v11_79);
+        let v11_86 = qdd_r[0] * v11_s45;
+        let v11_88 = Self::__fma(v11_c47, v11_86, qdd_r[0] * v11_79);
+        let v11_92 = Self::__fma(v11_s45, v11_s47, -v11_49);
+        let v11_93 = -v11_92;
+        let v11_94 = qd[2] + qd[1];
+        let v11_95 = qd_r[0] * v11_79;
+        let v11_98 = Self::__fma(v11_c47, v11_67, v11_95);
+        let v11_99 = v11_94 * v11_98;
+        let v11_102 = qd[0] * v11_79;
+        let v11_104 = Self::__fma(v11_c47, v11_57, v11_102);
+        let v11_105 = qd_r[2] + qd_r[1];
+        let v11_106 = v11_105 * v11_104;
+        let v11_108 = Self::__fma(v11_93, v11_106, v11_93 * v11_99);
+        let v11_109 = 2.0 * v11_82;
+        let v11_111 = Self::__fma(v11_82, v11_77, Self::__fma(v11_88, v11_109, v11_108));
+        let v11_114 = Self::__fma(0.3, v11_s1, -(q[4]) * v11_c1);
+        let v11_115 = v11_11 * v11_s1;
+        let v11_121 = v11_7 * v11_s1;
+        let v11_124 = Self::__fma(
+            (-0.075),
+            v11_25,
+            Self::__fma(
+                (-0.15),
+                v11_13,
+                Self::__fma(
+                    0.05,
+                    v11_36,
+                    Self::__fma(
+                        (-0.1),
+                        v11_27,
                         Self::__fma(
-                            (-0.0312),
-                            v11_36,
+                            -(q[4]),
+                            v11_121,
                             Self::__fma(
-                                0.00364,
-                                v11_175,
+                                qd[4],
+                                v11_20,
+                                Self::__fma(qd_r[4], v11_17, -(q[4]) * v11_115),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_126 = v11_c1 * v11_s1;
+        let v11_127 = v11_26 * v11_126;
+        let v11_131 = Self::__fma(q[4], v11_36, q[4] * v11_32);
+        let v11_132 = Self::__fma((-0.3), v11_127, v11_131);
+        let v11_134 = qdd_r[0] * v11_s1;
+        let v11_135 = qdd_r[0] * v11_c1;
+        let v11_137 = Self::__fma(-(q[4]), v11_135, 0.3 * v11_134);
+        let v11_141 = self.g * v11_s1;
+        let v11_142 = Self::__fma(0.15, v11_135, Self::__fma(0.3, qdd_r[3], -v11_141));
+        let v11_144 = v11_142 - qdd_r[4];
+        let v11_145 = Self::__fma(0.05, v11_135, -v11_144);
+        let v11_147 = q[4] * qdd_r[3];
+        let v11_148 = self.g * v11_c1;
+        let v11_149 = Self::__fma(0.15, v11_134, v11_148);
+        let v11_150 = Self::__fma(0.05, v11_134, -v11_147) - v11_149;
+        let v11_152 = q[4] * v11_127;
+        let v11_155 = Self::__fma(qd[3], v11_23, qd_r[3] * v11_19);
+        let v11_158 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
+        let v11_159 = Self::__fma(
+            0.075,
+            v11_13 - v11_155,
+            Self::__fma((-0.3), v11_27, v11_158) + v11_152,
+        );
+        let v11_161 = 10.0 * v11_114;
+        let v11_164 = Self::__fma(
+            v11_161,
+            v11_124,
+            Self::__fma(
+                -(v11_s1),
+                v11_159,
+                Self::__fma(
+                    v11_c1,
+                    v11_145,
+                    Self::__fma(
+                        -(v11_c1),
+                        v11_132,
+                        Self::__fma(-(v11_137), v11_161, v11_s1 * v11_150),
+                    ),
+                ),
+            ),
+        );
+        let v11_165 = v11_105 * v11_63;
+        let v11_167 = v11_94 * v11_69;
+        let v11_169 = Self::__fma(
+            -(v11_82),
+            v11_167,
+            Self::__fma(-(v11_82), v11_165, v11_108),
+        );
+        let v11_171 = v11_26 * v11_c45 * v11_c45;
+        let v11_174 = v11_58 + v11_71;
+        let v11_175 = v11_171 - v11_174;
+        let v11_177 = Self::__fma((-2.0), qd_r[1], v11_67);
+        let v11_180 = Self::__fma((-2.0), qd[1], v11_57);
+        let v11_182 = Self::__fma(v11_67, v11_180, v11_57 * v11_177);
+        let v11_183 = Self::__fma(0.5, v11_182, v11_175);
+        let v11_185 = qd[1] * qd_r[1];
+        let v11_186 = v11_185 + v11_171;
+        let v11_188 = v11_26 * v11_s45 * v11_s45;
+        let v11_192 = Self::__fma(v11_c45, v11_188, qdd_r[1] * v11_s45);
+        let v11_195 = Self::__fma(v11_c45, v11_71, v11_c45 * v11_58);
+        let v11_197 = Self::__fma(
+            -(v11_c45),
+            v11_183,
+            Self::__fma(
+                2.0,
+                v11_195,
+                Self::__fma(
+                    v11_c45,
+                    v11_186,
+                    Self::__fma(-(v11_41 * v11_c45), v11_c45, v11_192),
+                ),
+            ),
+        );
+        let v11_199 = v11_188 - v11_185;
+        let v11_201 = Self::__fma(-(v11_c45), v11_199, v11_192);
+        let v11_205 = Self::__fma(
+            -(v11_11),
+            v11_126,
+            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_7) * v11_126),
+        );
+        let v11_210 = v11_121 + v11_115;
+        let v11_213 = v11_32 + v11_36;
+        let v11_215 = v11_c1 * v11_213;
+        let v11_218 = Self::__fma(v11_c1, v11_27, qdd_r[3] * v11_s1);
+        let v11_219 = Self::__fma(
+            v11_c1,
+            v11_124,
+            Self::__fma(
+                0.1,
+                v11_218 + v11_215,
+                Self::__fma(
+                    -(v11_c1),
+                    v11_137,
+                    Self::__fma(v11_210, v11_114, -(v11_135) * v11_114),
+                ),
+            ),
+        );
+        let v11_220 = v11_27 - v11_32;
+        let v11_222 = Self::__fma(-(v11_c1), v11_220, v11_218);
+        let v11_224 = qdd_r[0] * v11_126;
+        let v11_228 = Self::__fma(v11_11 * v11_s1, v11_s1, v11_7 * v11_s1 * v11_s1);
+        let v11_229 = Self::__fma(
+            2.0,
+            v11_224,
+            Self::__fma(
+                v11_11 * v11_c1,
+                v11_c1,
+                Self::__fma(v11_7 * v11_c1, v11_c1, -v11_228),
+            ),
+        );
+        let v11_231 = Self::__fma(qdd_r[0] * v11_s45, v11_s45, v11_195);
+        let v11_232 = Self::__fma(0.5, v11_25, v11_29);
+        let v11_234 = Self::__fma(
+            v11_c1,
+            v11_232,
+            Self::__fma((-2.0), v11_228, Self::__fma(4.0, v11_224, -v11_218)) - v11_215,
+        );
+        let v11_235 = Self::__fma(
+            (-0.07),
+            v11_219,
+            Self::__fma(
+                (-0.06999999999999999),
+                v11_164,
+                Self::__fma(
+                    (-0.003),
+                    v11_111,
+                    Self::__fma(
+                        (-0.004),
+                        v11_169,
+                        Self::__fma(
+                            (-0.0315),
+                            v11_197,
+                            Self::__fma(
+                                (-0.0039),
+                                v11_234,
                                 Self::__fma(
-                                    (-0.0315),
-                                    v11_158,
+                                    0.00364,
+                                    v11_229,
                                     Self::__fma(
-                                        (-0.0078),
-                                        v11_115,
+                                        (-0.0312),
+                                        v11_43,
                                         Self::__fma(
                                             0.0855,
-                                            v11_227,
+                                            v11_231,
                                             Self::__fma(
                                                 0.0004,
-                                                v11_139,
+                                                v11_222,
                                                 Self::__fma(
                                                     0.09404,
-                                                    v11_134,
-                                                    Self::__fma((-0.0016), v11_130, (-0.04893) * qdd_r[0]),
+                                                    v11_205,
+                                                    Self::__fma((-0.0016), v11_201, (-0.04893) * qdd_r[0]),
                                                 ),
                                             ),
                                         ),
@@ -3180,253 +3190,269 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_258 = Self::__fma(-(v11_s176), v11_244, qdd_r[0] * v11_181);
-        let v11_259 = qdd_r[0] * v11_c116;
-        let v11_260 = Self::__fma(1.2, v11_259, v11_258);
-        let v11_261 = v11_258 + v11_260;
-        let v11_264 = qdd_r[1] + qdd_r[2];
-        let v11_265 = v11_264 * v11_c176;
-        let v11_267 = 1.6666666666666667 * v11_s176;
-        let v11_269 = Self::__fma(v11_267, v11_261, v11_265);
-        let v11_271 = v11_8 * v11_c116 * v11_c116;
-        let v11_280 = Self::__fma(qd_r[2], v11_200, v11_c176 * v11_145);
-        let v11_281 = Self::__fma(v11_c176, v11_142, v11_280);
-        let v11_282 = v11_201 + v11_281;
-        let v11_283 = v11_207 + v11_282;
-        let v11_284 = Self::__fma(qd[1], v11_203, v11_283);
-        let v11_285 = Self::__fma(qd[2], v11_206, v11_284);
-        let v11_286 = Self::__fma(qd_r[1], v11_198, v11_285);
-        let v11_287 = Self::__fma(
-            1.6666666666666667,
-            v11_286,
-            Self::__fma((-0.5), v11_154, v11_147 - v11_271),
+        let v11_236 = Self::__fma(0.8333333333333334, v11_93, v11_c45);
+        let v11_239 = Self::__fma(-(v11_s47), v11_86, qdd_r[0] * v11_49);
+        let v11_241 = qdd_r[0] * v11_c45;
+        let v11_242 = Self::__fma(0.8333333333333334, v11_239, v11_241);
+        let v11_245 = v11_104 * v11_69;
+        let v11_248 = qdd_r[1] + qdd_r[2];
+        let v11_258 = Self::__fma(qd_r[2], v11_104, v11_c47 * v11_71);
+        let v11_259 = Self::__fma(v11_c47, v11_58, v11_258);
+        let v11_260 = v11_106 + v11_259;
+        let v11_261 = v11_99 + v11_260;
+        let v11_262 = Self::__fma(qd[1], v11_95, v11_261);
+        let v11_263 = Self::__fma(qd[2], v11_98, v11_262);
+        let v11_264 = Self::__fma(qd_r[1], v11_102, v11_263);
+        let v11_265 = Self::__fma(
+            (-0.8333333333333334),
+            v11_264,
+            Self::__fma(0.5, v11_182, v11_175),
         );
-        let v11_289 = v11_179 * v11_193;
-        let v11_291 = Self::__fma(v11_185, v11_191, v11_289);
-        let v11_293 = v11_200 * v11_185;
-        let v11_295 = v11_191 * v11_206;
-        let v11_297 = Self::__fma(v11_c176, v11_295, v11_c176 * v11_293);
-        let v11_298 = 2.0 * v11_s176;
-        let v11_300 = Self::__fma(-(v11_298), v11_291, v11_297);
-        let v11_302 = Self::__fma(-(v11_298), v11_287, v11_300);
-        let v11_306 = 1.6666666666666667 * v11_c176;
-        let v11_308 = Self::__fma(
-            -(v11_306),
-            v11_261,
-            Self::__fma((-2.0), v11_258, v11_264 * v11_s176),
-        );
-        let v11_314 = Self::__fma(v11_s176, v11_293, v11_s176 * v11_295);
-        let v11_315 = Self::__fma(
-            v11_c176,
-            v11_287,
-            Self::__fma(0.5, v11_314, Self::__fma(v11_c176, v11_291, v11_286)),
-        );
-        let v11_318 = Self::__fma(
-            v11_c116,
-            v11_315,
+        let v11_267 = v11_94 * v11_105;
+        let v11_269 = Self::__fma(v11_69, v11_63, v11_267);
+        let v11_272 = v11_63 * v11_98;
+        let v11_274 = Self::__fma((-0.8333333333333334), v11_92, v11_c45);
+        let v11_275 = -v11_264;
+        let v11_277 = 2.0 * v11_239;
+        let v11_279 = 2.0 * v11_93;
+        let v11_281 = 0.5 * v11_245;
+        let v11_283 = 0.5 * v11_272;
+        let v11_285 = Self::__fma(
+            -(v11_93),
+            v11_265,
             Self::__fma(
-                v11_221,
-                v11_302,
-                Self::__fma(v11_c116, v11_308, v11_s116 * v11_269),
-            ),
-        );
-        let v11_320 = Self::__fma(-(v11_200), v11_206, v11_289);
-        let v11_323 = Self::__fma(v11_298, v11_320, -v11_297);
-        let v11_328 = 2.0 * v11_c176;
-        let v11_330 = Self::__fma(-(v11_328), v11_320, -v11_314);
-        let v11_334 = Self::__fma(
-            v11_219,
-            v11_330,
-            Self::__fma(
-                v11_221,
-                v11_323,
-                Self::__fma(-(v11_s116), v11_265, -(v11_264) * v11_197),
-            ),
-        );
-        let v11_335 = Self::__fma(
-            (-0.0225),
-            v11_318,
-            Self::__fma(
-                0.0525,
-                v11_254 - v11_223,
+                -(v11_274),
+                v11_275,
                 Self::__fma(
-                    (-0.0015),
-                    v11_334,
+                    v11_82,
+                    v11_283,
                     Self::__fma(
-                        (-0.045),
-                        v11_158,
+                        v11_82,
+                        v11_281,
                         Self::__fma(
-                            0.09,
-                            v11_227,
-                            Self::__fma(0.003, v11_130, (-0.1229) * qdd_r[0]),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v11_336 = v11_8 * v11_s116;
-        let v11_337 = v11_c116 * v11_336;
-        let v11_339 = self.g * v11_c116;
-        let v11_340 = qdd_r[1] + v11_337;
-        let v11_341 = Self::__fma(0.6, v11_340, Self::__fma((-0.15), v11_244, v11_339));
-        let v11_344 = v11_293 + v11_295;
-        let v11_346 = Self::__fma(
-            0.003,
-            v11_344,
-            Self::__fma(
-                0.21,
-                v11_341,
-                Self::__fma(
-                    (-0.0855),
-                    v11_337,
-                    Self::__fma(
-                        (-0.0016),
-                        v11_244,
-                        Self::__fma(0.008, v11_264, (-0.0825) * qdd_r[1]),
-                    ),
-                ),
-            ),
-        );
-        let v11_349 = Self::__fma(
-            (-0.5),
-            v11_238,
-            Self::__fma(0.5, v11_194, Self::__fma(0.5, v11_186, -v11_246)),
-        );
-        let v11_350 = Self::__fma((-0.15), v11_244, Self::__fma(0.3, qdd_r[1], v11_339));
-        let v11_353 = Self::__fma(0.15, v11_259, self.g * v11_s116);
-        let v11_355 = Self::__fma(
-            -(v11_c176),
-            v11_350,
-            Self::__fma(v11_s176, v11_353, (-0.25) * v11_264),
-        );
-        let v11_356 = v11_181 * v11_336;
-        let v11_359 = Self::__fma(
-            -(qd_r[1]),
-            v11_152,
-            Self::__fma(-(qd[1]), v11_149, Self::__fma(4.0, v11_271, v11_147)),
-        );
-        let v11_360 = v11_s176 * v11_359;
-        let v11_361 = v11_264 + v11_344;
-        let v11_362 = Self::__fma(
-            0.15,
-            v11_300,
-            Self::__fma(
-                0.075,
-                v11_360,
-                Self::__fma(0.25, v11_361, Self::__fma(0.3, v11_265 + v11_356, -v11_355)),
-            ),
-        );
-        let v11_363 = Self::__fma(0.5, v11_344, v11_264);
-        let v11_364 = Self::__fma(
-            (-0.0015),
-            v11_349,
-            Self::__fma(
-                0.15,
-                v11_362,
-                Self::__fma(
-                    (-0.0525),
-                    v11_363,
-                    Self::__fma(
-                        0.3,
-                        v11_341,
-                        Self::__fma((-0.09), v11_340, 0.003 * v11_244),
-                    ),
-                ),
-            ),
-        );
-        let v11_365 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_366 = Self::__fma(
-            0.003,
-            v11_344,
-            Self::__fma(0.05, v11_365, Self::__fma(0.008, v11_264, 0.1 * qd[2])),
-        );
-        let v11_367 = Self::__fma(
-            0.075,
-            v11_360,
-            Self::__fma(0.25, v11_361, Self::__fma(0.3, v11_356, -v11_355)),
-        );
-        let v11_368 = Self::__fma(
-            (-0.0015),
-            v11_349,
-            Self::__fma(0.15, v11_367, (-0.0525) * v11_363),
-        );
-        let v11_369 = Self::__fma(
-            0.6,
-            qdd_r[3] - v11_54,
-            Self::__fma(0.15, v11_62, -v11_65),
-        );
-        let v11_370 = v11_83 - v11_9;
-        let v11_371 = Self::__fma(
-            (-0.075),
-            v11_40,
-            Self::__fma(
-                0.3,
-                v11_103,
-                Self::__fma(0.075, v11_20, Self::__fma(0.15, v11_70, v11_78)),
-            ),
-        );
-        let v11_372 = Self::__fma(
-            0.075,
-            v11_20 - v11_40,
-            Self::__fma((-0.3), v11_83, v11_59),
-        );
-        let v11_375 = Self::__fma(
-            q[4],
-            v11_372,
-            Self::__fma(
-                (-0.3),
-                v11_69,
-                Self::__fma(0.3, v11_90, Self::__fma(-(q[4]), v11_80, (-0.09) * v11_54)),
-            ),
-        );
-        let v11_376 = Self::__fma(
-            0.075,
-            v11_20 - v11_40,
-            Self::__fma(
-                2.0,
-                v11_77 + v11_55,
-                Self::__fma(0.3, v11_103, Self::__fma((-0.05), v11_70, v11_58) + v11_79),
-            ),
-        );
-        let v11_377 = Self::__fma(
-            0.7,
-            v11_375,
-            Self::__fma(
-                (-0.07),
-                v11_376,
-                Self::__fma(
-                    0.026,
-                    v11_371,
-                    Self::__fma(
-                        0.208,
-                        v11_369,
-                        Self::__fma(
-                            0.00364,
-                            v11_370,
+                            -(v11_92),
+                            v11_269,
                             Self::__fma(
-                                0.09404,
-                                v11_54,
-                                Self::__fma(0.0004, v11_70, 0.181 * qdd_r[3]),
+                                -(v11_279),
+                                v11_242,
+                                Self::__fma(-(v11_236), v11_277, v11_248 * v11_82),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_379 = Self::__fma(0.3, v11_54, Self::__fma(0.05, v11_62, -v11_90))
-            - v11_68;
-        let v11_380 = -v11_14 - v11_9;
-        let v11_381 = Self::__fma(0.7, v11_379, (-0.07) * v11_380);
+        let v11_290 = Self::__fma(-(v11_104), v11_98, v11_267);
+        let v11_292 = 2.0 * v11_248;
+        let v11_295 = Self::__fma(
+            v11_279,
+            v11_290,
+            Self::__fma(v11_82, v11_245, Self::__fma(v11_82, v11_272, v11_292 * v11_82)),
+        );
+        let v11_296 = Self::__fma(
+            (-0.0225),
+            v11_285,
+            Self::__fma(
+                0.02625,
+                v11_169 + v11_111,
+                Self::__fma(
+                    (-0.045),
+                    v11_197,
+                    Self::__fma(
+                        0.00075,
+                        v11_295,
+                        Self::__fma(
+                            0.09,
+                            v11_231,
+                            Self::__fma(0.003, v11_201, (-0.1229) * qdd_r[0]),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_297 = v11_26 * v11_s45;
+        let v11_298 = v11_c45 * v11_297;
+        let v11_300 = self.g * v11_c45;
+        let v11_301 = qdd_r[1] + v11_298;
+        let v11_302 = Self::__fma(
+            (-4.0),
+            v11_301,
+            Self::__fma((-6.666666666666667), v11_300, v11_86),
+        );
+        let v11_305 = v11_245 + v11_272;
+        let v11_307 = Self::__fma(
+            0.003,
+            v11_305,
+            Self::__fma(
+                (-0.0315),
+                v11_302,
+                Self::__fma(
+                    (-0.0855),
+                    v11_298,
+                    Self::__fma(
+                        (-0.0016),
+                        v11_86,
+                        Self::__fma(0.008, v11_248, (-0.0825) * qdd_r[1]),
+                    ),
+                ),
+            ),
+        );
+        let v11_310 = Self::__fma(
+            (-0.5),
+            v11_77,
+            Self::__fma(0.5, v11_165, Self::__fma(0.5, v11_167, -v11_88)),
+        );
+        let v11_311 = Self::__fma((-0.15), v11_86, Self::__fma(0.3, qdd_r[1], v11_300));
+        let v11_314 = Self::__fma(0.15, v11_241, self.g * v11_s45);
+        let v11_316 = Self::__fma(
+            -(v11_c47),
+            v11_311,
+            Self::__fma(v11_s47, v11_314, (-0.25) * v11_248),
+        );
+        let v11_317 = v11_49 * v11_297;
+        let v11_318 = 0.8333333333333334 + v11_c47;
+        let v11_324 = Self::__fma(
+            -(qd_r[1]),
+            v11_180,
+            Self::__fma(-(qd[1]), v11_177, Self::__fma(4.0, v11_171, v11_174)),
+        );
+        let v11_325 = v11_s47 * v11_324;
+        let v11_329 = Self::__fma(
+            (-0.25),
+            v11_325,
+            Self::__fma(
+                -(v11_318),
+                v11_283,
+                Self::__fma(
+                    -(v11_318),
+                    v11_281,
+                    Self::__fma(
+                        (-0.4166666666666667),
+                        v11_305,
+                        Self::__fma(
+                            3.3333333333333335,
+                            v11_316,
+                            Self::__fma(
+                                v11_s47,
+                                v11_269,
+                                Self::__fma(-(v11_248), v11_318, -v11_317),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_330 = Self::__fma(0.5, v11_305, v11_248);
+        let v11_331 = Self::__fma(
+            (-0.045),
+            v11_302 + v11_329,
+            Self::__fma(
+                (-0.0015),
+                v11_310,
+                Self::__fma(
+                    (-0.0525),
+                    v11_330,
+                    Self::__fma((-0.09), v11_301, 0.003 * v11_86),
+                ),
+            ),
+        );
+        let v11_332 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_333 = Self::__fma(
+            0.003,
+            v11_305,
+            Self::__fma(0.05, v11_332, Self::__fma(0.008, v11_248, 0.1 * qd[2])),
+        );
+        let v11_334 = Self::__fma(
+            0.075,
+            v11_325,
+            Self::__fma(0.25, v11_248 + v11_305, Self::__fma(0.3, v11_317, -v11_316)),
+        );
+        let v11_335 = Self::__fma(
+            (-0.0015),
+            v11_310,
+            Self::__fma(0.15, v11_334, (-0.0525) * v11_330),
+        );
+        let v11_336 = Self::__fma(
+            0.6,
+            qdd_r[3] - v11_127,
+            Self::__fma(0.15, v11_135, -v11_141),
+        );
+        let v11_337 = v11_27 - v11_36;
+        let v11_338 = v11_27 - v11_213;
+        let v11_339 = Self::__fma(
+            (-0.075),
+            v11_155,
+            Self::__fma(
+                (-0.3),
+                v11_338,
+                Self::__fma(0.075, v11_13, Self::__fma(0.15, v11_134, v11_148)),
+            ),
+        );
+        let v11_342 = Self::__fma(
+            q[4],
+            v11_159,
+            Self::__fma(
+                (-0.3),
+                v11_145,
+                Self::__fma(
+                    0.3,
+                    v11_131,
+                    Self::__fma(-(q[4]), v11_150, (-0.09) * v11_127),
+                ),
+            ),
+        );
+        let v11_343 = Self::__fma(
+            0.075,
+            v11_13 - v11_155,
+            Self::__fma(
+                2.0,
+                v11_147 + v11_152,
+                Self::__fma(
+                    (-0.3),
+                    v11_338,
+                    Self::__fma((-0.05), v11_134, v11_158) + v11_149,
+                ),
+            ),
+        );
+        let v11_344 = Self::__fma(
+            0.7,
+            v11_342,
+            Self::__fma(
+                (-0.07),
+                v11_343,
+                Self::__fma(
+                    0.026,
+                    v11_339,
+                    Self::__fma(
+                        0.208,
+                        v11_336,
+                        Self::__fma(
+                            0.00364,
+                            v11_337,
+                            Self::__fma(
+                                0.09404,
+                                v11_127,
+                                Self::__fma(0.0004, v11_134, 0.181 * qdd_r[3]),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_346 = Self::__fma(0.3, v11_127, Self::__fma(0.05, v11_135, -v11_131))
+            - v11_144;
+        let v11_347 = -v11_213;
+        let v11_348 = Self::__fma(0.7, v11_346, (-0.07) * v11_347);
         {
             let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v11_255;
-            m[(0, 1)] = v11_335;
-            m[(1, 0)] = v11_346;
-            m[(1, 1)] = v11_364;
-            m[(2, 0)] = v11_366;
-            m[(2, 1)] = v11_368;
-            m[(3, 0)] = v11_377;
-            m[(4, 0)] = v11_381;
+            m[(0, 0)] = v11_235;
+            m[(0, 1)] = v11_296;
+            m[(1, 0)] = v11_307;
+            m[(1, 1)] = v11_331;
+            m[(2, 0)] = v11_333;
+            m[(2, 1)] = v11_335;
+            m[(3, 0)] = v11_344;
+            m[(4, 0)] = v11_348;
             m
         }
     }
@@ -3577,19 +3603,19 @@ impl Tree5 {
         let v13_202 = self.g * v13_c2;
         let v13_265 = self.g * v13_s10;
         let v13_1349 = Self::__fma(v13_s10, v13_c16, v13_c10 * v13_s16);
-        let v13_2892 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
-        let v13_3167 = self.g * v13_2892;
-        let v13_3168 = Self::__fma(
+        let v13_2871 = Self::__fma(0.3, v13_c2, Self::__fma(q[4], v13_s2, 0.4));
+        let v13_3116 = self.g * v13_2871;
+        let v13_3117 = Self::__fma(
             0.7,
-            v13_3167,
+            v13_3116,
             Self::__fma(0.208, v13_202, Self::__fma(0.21, v13_265, (-0.044) * v13_188)),
         );
-        let v13_3169 = self.g * v13_1349;
-        let v13_3170 = Self::__fma(0.15, v13_3169, 0.3 * v13_265);
+        let v13_3118 = self.g * v13_1349;
+        let v13_3119 = Self::__fma(0.15, v13_3118, 0.3 * v13_265);
         <::nalgebra::SVector<
             f64,
             2,
-        >>::from([v13_3168, ::core::hint::black_box(v13_3170)])
+        >>::from([v13_3117, ::core::hint::black_box(v13_3119)])
     }
     /// T = ½ q̇ᵀB(q)q̇.
     ///
@@ -3712,17 +3738,17 @@ impl Tree5 {
         let v14_81 = Self::__fma(0.7, v14_46, Self::__fma((-0.14), q[4], 0.3688));
         let v14_175 = qd[0] * qd[4] * v14_c2;
         let v14_204 = qd[4] * qd[3];
-        let v14_3172 = qd[1] * qd[1] * v14_75;
-        let v14_3174 = qd[2] * qd[2] * v14_80;
-        let v14_3177 = qd[4] * qd[4];
-        let v14_3178 = qd[0] * qd[0] * v14_58;
-        let v14_3179 = qd[3] * qd[3] * v14_81;
-        let v14_3180 = Self::__fma(
+        let v14_3121 = qd[1] * qd[1] * v14_75;
+        let v14_3123 = qd[2] * qd[2] * v14_80;
+        let v14_3126 = qd[4] * qd[4];
+        let v14_3127 = qd[0] * qd[0] * v14_58;
+        let v14_3128 = qd[3] * qd[3] * v14_81;
+        let v14_3129 = Self::__fma(
             0.5,
-            v14_3178,
+            v14_3127,
             Self::__fma(
                 0.5,
-                v14_3172,
+                v14_3121,
                 Self::__fma(
                     qd[0] * qd[1],
                     v14_63,
@@ -3740,11 +3766,11 @@ impl Tree5 {
                                     v14_175,
                                     Self::__fma(
                                         0.5,
-                                        v14_3174,
+                                        v14_3123,
                                         Self::__fma(
                                             0.5,
-                                            v14_3179,
-                                            Self::__fma((-0.21), v14_204, 0.35 * v14_3177),
+                                            v14_3128,
+                                            Self::__fma((-0.21), v14_204, 0.35 * v14_3126),
                                         ),
                                     ),
                                 ),
@@ -3754,7 +3780,7 @@ impl Tree5 {
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v14_3180])
+        <::nalgebra::SVector<f64, 1>>::from([v14_3129])
     }
     /// U = −Σ_i m_i g₀ᵀ p_ci.
     ///
@@ -3771,31 +3797,31 @@ impl Tree5 {
             0.0,
         ]);
         let v15_1349 = Self::__fma(v15_s10, v15_c16, v15_c10 * v15_s16);
-        let v15_3181 = Self::__fma(0.15, v15_1349, Self::__fma(0.3, v15_s10, 0.4));
-        let v15_3183 = Self::__fma(
+        let v15_3130 = Self::__fma(0.15, v15_1349, Self::__fma(0.3, v15_s10, 0.4));
+        let v15_3132 = Self::__fma(
             0.3,
             v15_c2,
             Self::__fma((-0.1), v15_s2, Self::__fma(q[4], v15_s2, 0.4)),
         );
-        let v15_3184 = self.g * v15_3183;
-        let v15_3185 = Self::__fma(0.15, v15_s10, 0.4);
-        let v15_3186 = self.g * v15_3185;
-        let v15_3187 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
-        let v15_3188 = self.g * v15_3187;
-        let v15_3189 = Self::__fma(
+        let v15_3133 = self.g * v15_3132;
+        let v15_3134 = Self::__fma(0.15, v15_s10, 0.4);
+        let v15_3135 = self.g * v15_3134;
+        let v15_3136 = Self::__fma(0.16, v15_c2, Self::__fma(0.02, v15_s2, 0.4));
+        let v15_3137 = self.g * v15_3136;
+        let v15_3138 = Self::__fma(
             0.7,
-            v15_3184,
+            v15_3133,
             Self::__fma(
                 1.3,
-                v15_3188,
+                v15_3137,
                 Self::__fma(
                     self.m3 * self.g,
-                    v15_3181,
-                    Self::__fma(1.4, v15_3186, 0.9 * self.g),
+                    v15_3130,
+                    Self::__fma(1.4, v15_3135, 0.9 * self.g),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_3189])
+        <::nalgebra::SVector<f64, 1>>::from([v15_3138])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.

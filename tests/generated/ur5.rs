@@ -1435,7 +1435,7 @@ impl Ur5 {
     /// The regressor Y(q, q̇, q̈), 6 × 36, with τ = Y·Π for the base parameters Π
     /// (Izz1R, Ixx2R, Ixy2, Ixz2, Iyz2R, mx2, Iyy2R, mz2R, Ixx3R, Ixy3, Ixz3, Iyz3R, mx3, Iyy3R, mz3R, Ixx4R, Ixy4, Ixz4, Iyz4R, mx4, Iyy4R, mz4R, Ixx5R, Ixy5, Ixz5, Iyz5R, Izz5R, mx5, my5R, Ixx6R, Ixy6, Ixz6, Iyz6, mx6, Iyy6, mz6).
     ///
-    /// Operations: 652 multiplications, 428 additions, 5 trigonometric calls.
+    /// Operations: 411 multiplications, 308 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor(
         &self,
@@ -1445,7 +1445,7 @@ impl Ur5 {
     ) -> ::nalgebra::SMatrix<f64, 6, 36> {
         let v4_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
         let (v4_s1, v4_c1) = Self::__sin_cos_in(q[1], v4_within);
-        let ([v4_s59, v4_s201, v4_s394, v4_s666], [v4_c59, v4_c201, v4_c394, v4_c666]) = Self::__sin_cos4_in(
+        let ([v4_s53, v4_s147, v4_s242, v4_s381], [v4_c53, v4_c147, v4_c242, v4_c381]) = Self::__sin_cos4_in(
             [q[2], q[3], q[4], q[5]],
             v4_within,
         );
@@ -1453,778 +1453,685 @@ impl Ur5 {
         let v4_7 = qd[1] * v4_6;
         let v4_9 = qdd[0] * v4_c1;
         let v4_12 = v4_7 - v4_9;
-        let v4_14 = Self::__fma(v4_c1, v4_12, v4_c1 * v4_7);
-        let v4_15 = -(v4_14);
-        let v4_16 = qd[0] * qd[0] * v4_c1 * v4_c1;
-        let v4_17 = qd[1] * qd[1];
-        let v4_18 = v4_16 - v4_17;
-        let v4_20 = qd[0] * qd[0] * v4_c1;
-        let v4_21 = v4_s1 * v4_20;
-        let v4_23 = v4_21 - qdd[1];
-        let v4_24 = -v4_23;
-        let v4_26 = Self::__fma(v4_c1, v4_24, v4_s1 * v4_18);
-        let v4_27 = -(v4_26);
-        let v4_28 = qd[0] * v4_c1;
-        let v4_29 = qd[1] * v4_28;
-        let v4_30 = qdd[0] * v4_s1;
-        let v4_31 = v4_30 + v4_29;
-        let v4_32 = -v4_29 - v4_31;
-        let v4_34 = Self::__fma(2.0, v4_7, -v4_9);
-        let v4_36 = Self::__fma(v4_s1, v4_34, v4_c1 * v4_32);
-        let v4_37 = -(v4_36);
-        let v4_38 = qd[0] * qd[0] * v4_s1 * v4_s1;
-        let v4_39 = v4_17 - v4_38;
-        let v4_41 = qdd[1] + v4_21;
-        let v4_43 = v4_s1 * v4_41;
-        let v4_44 = Self::__fma(v4_c1, v4_39, v4_43);
-        let v4_45 = -(v4_44);
-        let v4_48 = -v4_17 - v4_38;
-        let v4_50 = Self::__fma(v4_s1, v4_48, -(v4_c1) * v4_23);
-        let v4_51 = qd[0] * qd[0] * v4_s1;
-        let v4_52 = Self::__fma(0.13585, v4_50, 0.13585 * v4_51);
-        let v4_54 = -v4_17 - v4_16;
-        let v4_56 = Self::__fma(-(v4_c1), v4_54, v4_43);
-        let v4_58 = Self::__fma(0.13585, v4_56, (-0.13585) * v4_20);
-        let v4_64 = Self::__fma(-(v4_s59), v4_6, v4_c59 * v4_28);
-        let v4_65 = -v4_64;
-        let v4_67 = qd[2] + qd[1];
-        let v4_69 = v4_67 * v4_65;
-        let v4_70 = v4_s59 * v4_69;
-        let v4_73 = Self::__fma(v4_c59, v4_6, v4_s59 * v4_28);
-        let v4_77 = Self::__fma(v4_s59, v4_31, v4_c59 * v4_12);
-        let v4_78 = Self::__fma(qd[2], v4_73, v4_77);
-        let v4_81 = Self::__fma(v4_c59, v4_78, -v4_70);
-        let v4_84 = v4_c59 * v4_69;
-        let v4_85 = Self::__fma(v4_s59, v4_78, v4_84);
-        let v4_87 = Self::__fma(-(v4_s1), v4_85, v4_c1 * v4_81);
-        let v4_88 = -(v4_87);
-        let v4_89 = v4_73 * v4_65;
-        let v4_92 = qdd[1] + qdd[2];
-        let v4_93 = v4_92 + v4_89;
-        let v4_96 = v4_67 * v4_67;
-        let v4_97 = v4_65 * v4_65;
-        let v4_98 = v4_97 - v4_96;
-        let v4_100 = Self::__fma(v4_s59, v4_98, v4_c59 * v4_93);
-        let v4_104 = Self::__fma(v4_s59, v4_93, -(v4_c59) * v4_98);
-        let v4_106 = Self::__fma(-(v4_s1), v4_104, v4_c1 * v4_100);
-        let v4_107 = -(v4_106);
-        let v4_111 = Self::__fma(
+        let v4_14 = Self::__fma(-(v4_c1), v4_12, -(v4_c1) * v4_7);
+        let v4_15 = qd[0] * qd[0] * v4_c1 * v4_c1;
+        let v4_16 = qd[1] * qd[1];
+        let v4_17 = v4_15 - v4_16;
+        let v4_19 = qd[0] * qd[0] * v4_c1;
+        let v4_20 = v4_s1 * v4_19;
+        let v4_22 = v4_20 - qdd[1];
+        let v4_23 = -v4_22;
+        let v4_25 = Self::__fma(-(v4_c1), v4_23, -(v4_s1) * v4_17);
+        let v4_26 = qd[0] * v4_c1;
+        let v4_27 = qd[1] * v4_26;
+        let v4_28 = qdd[0] * v4_s1;
+        let v4_29 = v4_28 + v4_27;
+        let v4_30 = -v4_27 - v4_29;
+        let v4_32 = Self::__fma(2.0, v4_7, -v4_9);
+        let v4_34 = Self::__fma(-(v4_s1), v4_32, -(v4_c1) * v4_30);
+        let v4_35 = qd[0] * qd[0] * v4_s1 * v4_s1;
+        let v4_36 = v4_16 - v4_35;
+        let v4_38 = qdd[1] + v4_20;
+        let v4_40 = v4_s1 * v4_38;
+        let v4_41 = Self::__fma(-(v4_c1), v4_36, -v4_40);
+        let v4_43 = v4_c1 * v4_22;
+        let v4_44 = -v4_16 - v4_35;
+        let v4_45 = v4_s1 * v4_44;
+        let v4_46 = qd[0] * qd[0] * v4_s1;
+        let v4_47 = 0.13585 * (v4_46 - v4_43 + v4_45);
+        let v4_49 = -v4_16 - v4_15;
+        let v4_50 = v4_c1 * v4_49;
+        let v4_52 = (-0.13585) * (v4_19 + v4_50 - v4_40);
+        let v4_58 = Self::__fma(v4_c53, v4_6, v4_s53 * v4_26);
+        let v4_63 = Self::__fma(v4_s53, v4_29, v4_c53 * v4_12);
+        let v4_64 = Self::__fma(qd[2], v4_58, v4_63);
+        let v4_68 = Self::__fma(-(v4_c53), v4_c1, v4_s53 * v4_s1);
+        let v4_73 = Self::__fma(v4_s53, v4_c1, v4_c53 * v4_s1);
+        let v4_77 = Self::__fma(-(v4_s53), v4_6, v4_c53 * v4_26);
+        let v4_78 = -v4_77;
+        let v4_79 = qd[2] + qd[1];
+        let v4_81 = v4_79 * v4_78;
+        let v4_82 = v4_73 * v4_81;
+        let v4_83 = Self::__fma(v4_68, v4_64, v4_82);
+        let v4_84 = v4_58 * v4_78;
+        let v4_87 = qdd[1] + qdd[2];
+        let v4_88 = v4_87 + v4_84;
+        let v4_91 = v4_79 * v4_79;
+        let v4_92 = v4_78 * v4_78;
+        let v4_93 = v4_92 - v4_91;
+        let v4_95 = Self::__fma(-(v4_73), v4_93, v4_68 * v4_88);
+        let v4_99 = Self::__fma(
             -(qd[2]),
-            v4_65,
-            Self::__fma(-(v4_s59), v4_12, v4_c59 * v4_31),
+            v4_78,
+            Self::__fma(-(v4_s53), v4_12, v4_c53 * v4_29),
         );
-        let v4_113 = v4_69 - v4_111;
-        let v4_115 = v4_67 * v4_73;
-        let v4_117 = v4_115 + v4_78;
-        let v4_120 = Self::__fma(v4_s59, v4_117, v4_c59 * v4_113);
-        let v4_124 = Self::__fma(v4_s59, v4_113, -(v4_c59) * v4_117);
-        let v4_126 = Self::__fma(-(v4_s1), v4_124, v4_c1 * v4_120);
-        let v4_127 = -(v4_126);
-        let v4_128 = v4_73 * v4_73;
-        let v4_129 = v4_96 - v4_128;
-        let v4_131 = v4_92 - v4_89;
-        let v4_133 = Self::__fma(-(v4_c59), v4_131, v4_s59 * v4_129);
-        let v4_137 = Self::__fma(v4_s59, v4_131, v4_c59 * v4_129);
-        let v4_139 = Self::__fma(v4_c1, v4_137, -(v4_s1) * v4_133);
-        let v4_140 = -(v4_139);
-        let v4_141 = -v4_93;
-        let v4_143 = -v4_67;
-        let v4_145 = Self::__fma(v4_67, v4_143, -v4_128);
-        let v4_147 = Self::__fma(v4_c59, v4_145, v4_s59 * v4_141);
-        let v4_149 = Self::__fma((-0.1197), v4_6, 0.425 * qd[1]);
-        let v4_150 = v4_6 * v4_149;
-        let v4_151 = qd[0] * qd[0];
-        let v4_152 = Self::__fma(
+        let v4_101 = v4_81 - v4_99;
+        let v4_103 = v4_79 * v4_58;
+        let v4_105 = v4_103 + v4_64;
+        let v4_108 = Self::__fma(-(v4_73), v4_105, v4_68 * v4_101);
+        let v4_109 = v4_58 * v4_58;
+        let v4_110 = v4_91 - v4_109;
+        let v4_112 = v4_87 - v4_84;
+        let v4_114 = Self::__fma(-(v4_73), v4_112, v4_68 * v4_110);
+        let v4_115 = -v4_79;
+        let v4_117 = Self::__fma(-(v4_115), v4_78, -v4_99);
+        let v4_118 = v4_c1 * v4_117;
+        let v4_120 = Self::__fma((-0.1197), v4_6, 0.425 * qd[1]);
+        let v4_121 = v4_6 * v4_120;
+        let v4_122 = qd[0] * qd[0];
+        let v4_123 = Self::__fma(
             (-0.425),
             v4_12,
-            Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
+            Self::__fma(0.1197, v4_15, Self::__fma((-0.13585), v4_122, -v4_121)),
         );
-        let v4_154 = Self::__fma(0.1197, v4_147, v4_c59 * v4_152);
-        let v4_159 = Self::__fma(v4_s59, v4_145, -(v4_c59) * v4_141);
-        let v4_161 = Self::__fma(-(v4_143), v4_65, -v4_111);
-        let v4_162 = Self::__fma(
-            (-0.425),
-            v4_161,
-            Self::__fma(0.1197, v4_159, v4_s59 * v4_152),
+        let v4_125 = (-0.01615) * v4_68;
+        let v4_126 = -v4_88;
+        let v4_129 = Self::__fma(v4_79, v4_115, -v4_109);
+        let v4_130 = 0.01615 * v4_73;
+        let v4_132 = Self::__fma(
+            0.425,
+            v4_118,
+            Self::__fma(
+                -(v4_73),
+                v4_123,
+                Self::__fma(v4_130, v4_129, -(v4_125) * v4_126),
+            ),
         );
-        let v4_164 = Self::__fma(v4_c1, v4_162, v4_s1 * v4_154);
-        let v4_167 = Self::__fma(v4_c1, v4_159, v4_s1 * v4_147);
-        let v4_168 = Self::__fma(0.13585, v4_167, -v4_164);
-        let v4_170 = Self::__fma(v4_s59, v4_115, -v4_84);
-        let v4_173 = Self::__fma(v4_c59, v4_115, v4_70);
-        let v4_175 = Self::__fma(-(v4_s1), v4_170, v4_c1 * v4_173);
-        let v4_176 = -(v4_175);
-        let v4_179 = Self::__fma(v4_64, v4_65, -v4_96);
-        let v4_182 = Self::__fma(v4_73, v4_64, v4_92);
-        let v4_184 = Self::__fma(-(v4_c59), v4_179, v4_s59 * v4_182);
-        let v4_188 = Self::__fma(v4_s59, v4_179, v4_c59 * v4_182);
-        let v4_190 = Self::__fma(v4_s1, v4_188, v4_c1 * v4_184);
-        let v4_191 = Self::__fma(
+        let v4_134 = Self::__fma(v4_68, v4_103, -v4_82);
+        let v4_135 = Self::__fma(
             0.425,
             v4_12,
-            Self::__fma((-0.1197), v4_16, Self::__fma(0.13585, v4_151, v4_150)),
+            Self::__fma((-0.1197), v4_15, Self::__fma(0.13585, v4_122, v4_121)),
         );
-        let v4_193 = Self::__fma(-(v4_s59), v4_191, 0.1197 * v4_188);
-        let v4_196 = -v4_117;
-        let v4_197 = Self::__fma(
-            (-0.425),
-            v4_196,
-            Self::__fma(v4_c59, v4_191, 0.1197 * v4_184),
+        let v4_137 = -v4_105;
+        let v4_138 = v4_c1 * v4_137;
+        let v4_141 = Self::__fma(v4_77, v4_78, -v4_91);
+        let v4_144 = Self::__fma(v4_58, v4_77, v4_87);
+        let v4_146 = Self::__fma(
+            0.425,
+            v4_138,
+            Self::__fma(v4_68, v4_135, Self::__fma(-(v4_125), v4_141, v4_130 * v4_144)),
         );
-        let v4_199 = Self::__fma(v4_c1, v4_197, v4_s1 * v4_193);
-        let v4_200 = Self::__fma(0.13585, v4_190, -v4_199);
-        let v4_204 = qd[3] + v4_67;
-        let v4_209 = Self::__fma(v4_s201, v4_65, -(v4_c201) * v4_73);
+        let v4_152 = Self::__fma(-(v4_s147), v4_68, v4_c147 * v4_73);
+        let v4_155 = Self::__fma(-(v4_c147), v4_78, -(v4_s147) * v4_58);
+        let v4_160 = Self::__fma(-(v4_s147), v4_64, v4_c147 * v4_99);
+        let v4_161 = Self::__fma(qd[3], v4_155, v4_160);
+        let v4_166 = Self::__fma(-(v4_s147), v4_73, -(v4_c147) * v4_68);
+        let v4_167 = qd[3] + v4_79;
+        let v4_171 = Self::__fma(v4_s147, v4_78, -(v4_c147) * v4_58);
+        let v4_172 = -v4_171;
+        let v4_173 = v4_167 * v4_172;
+        let v4_174 = v4_166 * v4_173;
+        let v4_175 = Self::__fma(v4_152, v4_161, v4_174);
+        let v4_176 = v4_155 * v4_172;
+        let v4_179 = qdd[3] + v4_87;
+        let v4_180 = v4_179 + v4_176;
+        let v4_183 = v4_172 * v4_172;
+        let v4_184 = v4_167 * v4_167;
+        let v4_185 = v4_183 - v4_184;
+        let v4_187 = Self::__fma(-(v4_166), v4_185, v4_152 * v4_180);
+        let v4_191 = Self::__fma(
+            -(v4_s147),
+            v4_99,
+            Self::__fma(-(v4_c147), v4_64, -(qd[3]) * v4_172),
+        );
+        let v4_193 = v4_173 - v4_191;
+        let v4_195 = v4_167 * v4_155;
+        let v4_197 = v4_195 + v4_161;
+        let v4_200 = Self::__fma(-(v4_166), v4_197, v4_152 * v4_193);
+        let v4_201 = v4_179 - v4_176;
+        let v4_203 = v4_155 * v4_155;
+        let v4_204 = v4_184 - v4_203;
+        let v4_206 = Self::__fma(-(v4_166), v4_201, v4_152 * v4_204);
+        let v4_209 = Self::__fma(-(v4_c147), v4_125, v4_s147 * v4_130);
         let v4_210 = -v4_209;
-        let v4_211 = v4_204 * v4_210;
-        let v4_212 = v4_s201 * v4_211;
-        let v4_215 = Self::__fma(-(v4_c201), v4_65, -(v4_s201) * v4_73);
-        let v4_219 = Self::__fma(-(v4_s201), v4_78, v4_c201 * v4_111);
-        let v4_220 = Self::__fma(qd[3], v4_215, v4_219);
-        let v4_223 = Self::__fma(v4_c201, v4_220, -v4_212);
-        let v4_226 = v4_c201 * v4_211;
-        let v4_227 = Self::__fma(v4_s201, v4_220, v4_226);
-        let v4_229 = Self::__fma(-(v4_c59), v4_227, -(v4_s59) * v4_223);
-        let v4_233 = Self::__fma(-(v4_s59), v4_227, v4_c59 * v4_223);
-        let v4_235 = Self::__fma(-(v4_s1), v4_233, v4_c1 * v4_229);
-        let v4_236 = -(v4_235);
-        let v4_237 = v4_210 * v4_210;
-        let v4_238 = v4_204 * v4_204;
-        let v4_239 = v4_237 - v4_238;
-        let v4_241 = v4_215 * v4_210;
-        let v4_244 = qdd[3] + v4_92;
-        let v4_245 = v4_244 + v4_241;
-        let v4_248 = Self::__fma(v4_s201, v4_245, -(v4_c201) * v4_239);
-        let v4_252 = Self::__fma(v4_c201, v4_245, v4_s201 * v4_239);
-        let v4_254 = Self::__fma(v4_c59, v4_252, -(v4_s59) * v4_248);
-        let v4_258 = Self::__fma(-(v4_s59), v4_252, -(v4_c59) * v4_248);
-        let v4_260 = Self::__fma(v4_c1, v4_258, -(v4_s1) * v4_254);
-        let v4_261 = -(v4_260);
-        let v4_265 = Self::__fma(
-            -(v4_s201),
-            v4_111,
-            Self::__fma(-(v4_c201), v4_78, -(qd[3]) * v4_210),
-        );
-        let v4_267 = v4_211 - v4_265;
-        let v4_269 = v4_204 * v4_215;
-        let v4_271 = v4_269 + v4_220;
-        let v4_274 = Self::__fma(-(v4_c201), v4_271, v4_s201 * v4_267);
-        let v4_278 = Self::__fma(v4_s201, v4_271, v4_c201 * v4_267);
-        let v4_280 = Self::__fma(-(v4_s59), v4_278, -(v4_c59) * v4_274);
-        let v4_284 = Self::__fma(-(v4_s59), v4_274, v4_c59 * v4_278);
-        let v4_286 = Self::__fma(-(v4_s1), v4_284, v4_c1 * v4_280);
-        let v4_287 = -(v4_286);
-        let v4_288 = v4_244 - v4_241;
-        let v4_290 = v4_215 * v4_215;
-        let v4_291 = v4_238 - v4_290;
-        let v4_293 = Self::__fma(v4_s201, v4_288, v4_c201 * v4_291);
-        let v4_297 = Self::__fma(-(v4_c201), v4_288, v4_s201 * v4_291);
-        let v4_299 = Self::__fma(-(v4_c59), v4_297, -(v4_s59) * v4_293);
-        let v4_303 = Self::__fma(v4_c59, v4_293, -(v4_s59) * v4_297);
-        let v4_305 = Self::__fma(-(v4_s1), v4_303, v4_c1 * v4_299);
-        let v4_306 = -(v4_305);
-        let v4_307 = v4_115 + v4_78;
-        let v4_308 = Self::__fma(
+        let v4_211 = -v4_167;
+        let v4_213 = Self::__fma(v4_167, v4_211, -v4_203);
+        let v4_215 = -v4_180;
+        let v4_218 = Self::__fma(-(v4_c147), v4_130, -(v4_s147) * v4_125);
+        let v4_220 = Self::__fma((-0.39225), v4_68, 0.425 * v4_c1);
+        let v4_222 = Self::__fma(-(v4_211), v4_172, -v4_191);
+        let v4_224 = v4_103 + v4_64;
+        let v4_225 = Self::__fma(
             (-0.39225),
-            v4_307,
+            v4_224,
             Self::__fma(
                 (-0.425),
                 v4_12,
-                Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
+                Self::__fma(0.1197, v4_15, Self::__fma((-0.13585), v4_122, -v4_121)),
             ),
         );
-        let v4_309 = v4_s201 * v4_308;
-        let v4_312 = -v4_204;
-        let v4_314 = Self::__fma(-(v4_312), v4_210, -v4_265);
-        let v4_315 = Self::__fma((-0.39225), v4_314, v4_c201 * v4_308);
-        let v4_317 = Self::__fma(v4_s59, v4_315, v4_c59 * v4_309);
-        let v4_318 = -v4_245;
-        let v4_321 = Self::__fma(v4_204, v4_312, -v4_290);
-        let v4_323 = Self::__fma(v4_s201, v4_321, -(v4_c201) * v4_318);
-        let v4_327 = Self::__fma(v4_c201, v4_321, v4_s201 * v4_318);
-        let v4_329 = Self::__fma(-(v4_s59), v4_327, -(v4_c59) * v4_323);
-        let v4_330 = Self::__fma(0.1197, v4_329, -v4_317);
-        let v4_334 = Self::__fma(v4_c59, v4_327, -(v4_s59) * v4_323);
-        let v4_337 = Self::__fma(
-            v4_c59,
-            v4_315,
+        let v4_227 = Self::__fma(
+            v4_220,
+            v4_222,
             Self::__fma(
-                0.1197,
-                v4_334,
-                Self::__fma((-0.425), v4_314, -(v4_s59) * v4_309),
+                -(v4_166),
+                v4_225,
+                Self::__fma(v4_210, v4_213, -(v4_218) * v4_215),
             ),
         );
-        let v4_339 = Self::__fma(v4_s1, v4_330, v4_c1 * v4_337);
-        let v4_342 = Self::__fma(v4_c1, v4_334, v4_s1 * v4_329);
-        let v4_343 = Self::__fma(0.13585, v4_342, -v4_339);
-        let v4_345 = Self::__fma(v4_s201, v4_269, -v4_226);
-        let v4_348 = Self::__fma(v4_c201, v4_269, v4_212);
-        let v4_350 = Self::__fma(-(v4_s59), v4_345, v4_c59 * v4_348);
-        let v4_354 = Self::__fma(-(v4_c59), v4_345, -(v4_s59) * v4_348);
-        let v4_356 = Self::__fma(v4_c1, v4_354, -(v4_s1) * v4_350);
-        let v4_357 = -(v4_356);
-        let v4_360 = Self::__fma(v4_209, v4_215, v4_244);
-        let v4_363 = Self::__fma(v4_209, v4_210, -v4_238);
-        let v4_365 = Self::__fma(-(v4_c201), v4_363, v4_s201 * v4_360);
-        let v4_369 = Self::__fma(v4_s201, v4_363, v4_c201 * v4_360);
-        let v4_371 = Self::__fma(v4_c59, v4_369, -(v4_s59) * v4_365);
-        let v4_375 = Self::__fma(-(v4_c59), v4_365, -(v4_s59) * v4_369);
-        let v4_377 = Self::__fma(v4_s1, v4_375, v4_c1 * v4_371);
-        let v4_378 = -v4_271;
-        let v4_379 = Self::__fma(
+        let v4_229 = Self::__fma(v4_152, v4_195, -v4_174);
+        let v4_230 = Self::__fma(
             0.39225,
-            v4_307,
+            v4_224,
             Self::__fma(
                 0.425,
                 v4_12,
-                Self::__fma((-0.1197), v4_16, Self::__fma(0.13585, v4_151, v4_150)),
+                Self::__fma((-0.1197), v4_15, Self::__fma(0.13585, v4_122, v4_121)),
             ),
         );
-        let v4_380 = v4_c201 * v4_379;
-        let v4_383 = Self::__fma((-0.39225), v4_378, -(v4_s201) * v4_379);
-        let v4_385 = Self::__fma(
-            v4_c59,
-            v4_383,
-            Self::__fma(
-                0.1197,
-                v4_371,
-                Self::__fma((-0.425), v4_378, -(v4_s59) * v4_380),
-            ),
+        let v4_234 = Self::__fma(v4_171, v4_172, -v4_184);
+        let v4_237 = Self::__fma(v4_171, v4_155, v4_179);
+        let v4_239 = -v4_197;
+        let v4_241 = Self::__fma(
+            v4_220,
+            v4_239,
+            Self::__fma(v4_152, v4_230, Self::__fma(-(v4_218), v4_234, v4_210 * v4_237)),
         );
-        let v4_389 = Self::__fma(v4_s59, v4_383, v4_c59 * v4_380);
-        let v4_390 = Self::__fma(0.1197, v4_375, -v4_389);
-        let v4_392 = Self::__fma(v4_s1, v4_390, v4_c1 * v4_385);
-        let v4_393 = Self::__fma(0.13585, v4_377, -v4_392);
-        let v4_399 = Self::__fma(v4_c394, v4_210, v4_204 * v4_s394);
-        let v4_402 = Self::__fma(v4_s394, v4_210, -(v4_204) * v4_c394);
-        let v4_403 = -v4_402;
-        let v4_404 = v4_399 * v4_403;
-        let v4_407 = v4_215 - qd[4];
-        let v4_408 = -v4_407;
-        let v4_409 = v4_408 * v4_399;
-        let v4_410 = v4_s394 * v4_409;
-        let v4_415 = Self::__fma(v4_c394, v4_220, v4_244 * v4_s394);
-        let v4_416 = Self::__fma(qd[4], v4_403, v4_415);
-        let v4_419 = Self::__fma(v4_c394, v4_416, -v4_410);
-        let v4_421 = Self::__fma(v4_c201, v4_419, -(v4_s201) * v4_404);
-        let v4_425 = Self::__fma(v4_s201, v4_419, v4_c201 * v4_404);
-        let v4_427 = Self::__fma(-(v4_c59), v4_425, -(v4_s59) * v4_421);
-        let v4_431 = Self::__fma(-(v4_s59), v4_425, v4_c59 * v4_421);
-        let v4_433 = Self::__fma(-(v4_s1), v4_431, v4_c1 * v4_427);
-        let v4_434 = -(v4_433);
-        let v4_435 = v4_408 * v4_403;
-        let v4_437 = v4_435 + v4_416;
-        let v4_443 = Self::__fma(-(v4_s394), v4_220, v4_244 * v4_c394);
-        let v4_444 = Self::__fma(qd[4], v4_399, -v4_443);
-        let v4_445 = v4_409 + v4_444;
-        let v4_446 = -v4_445;
-        let v4_448 = Self::__fma(v4_c394, v4_446, -(v4_s394) * v4_437);
-        let v4_450 = v4_403 * v4_403;
-        let v4_451 = v4_399 * v4_399;
-        let v4_452 = v4_451 - v4_450;
-        let v4_454 = Self::__fma(v4_c201, v4_448, v4_s201 * v4_452);
-        let v4_458 = Self::__fma(v4_s201, v4_448, -(v4_c201) * v4_452);
-        let v4_460 = Self::__fma(-(v4_s59), v4_458, v4_c59 * v4_454);
-        let v4_464 = Self::__fma(-(v4_s59), v4_454, -(v4_c59) * v4_458);
-        let v4_466 = Self::__fma(v4_c1, v4_464, -(v4_s1) * v4_460);
-        let v4_467 = -(v4_466);
-        let v4_468 = v4_416 - v4_435;
-        let v4_470 = v4_408 * v4_408;
-        let v4_471 = v4_470 - v4_451;
-        let v4_475 = v4_265 - qdd[4];
-        let v4_476 = v4_404 - v4_475;
-        let v4_478 = Self::__fma(v4_c394, v4_476, -(v4_s394) * v4_471);
-        let v4_480 = Self::__fma(-(v4_c201), v4_468, v4_s201 * v4_478);
-        let v4_484 = Self::__fma(v4_s201, v4_468, v4_c201 * v4_478);
-        let v4_486 = Self::__fma(v4_c59, v4_484, -(v4_s59) * v4_480);
-        let v4_490 = Self::__fma(-(v4_s59), v4_484, -(v4_c59) * v4_480);
-        let v4_492 = Self::__fma(v4_c1, v4_490, -(v4_s1) * v4_486);
-        let v4_493 = -(v4_492);
-        let v4_494 = v4_404 + v4_475;
-        let v4_495 = -v4_494;
-        let v4_497 = v4_450 - v4_470;
-        let v4_499 = Self::__fma(-(v4_s394), v4_495, v4_c394 * v4_497);
-        let v4_501 = v4_409 - v4_444;
-        let v4_503 = Self::__fma(v4_s201, v4_501, v4_c201 * v4_499);
-        let v4_507 = Self::__fma(-(v4_c201), v4_501, v4_s201 * v4_499);
-        let v4_509 = Self::__fma(-(v4_c59), v4_507, -(v4_s59) * v4_503);
-        let v4_513 = Self::__fma(v4_c59, v4_503, -(v4_s59) * v4_507);
-        let v4_515 = Self::__fma(-(v4_s1), v4_513, v4_c1 * v4_509);
-        let v4_516 = -(v4_515);
-        let v4_517 = -v4_475;
-        let v4_520 = Self::__fma(v4_c394, v4_435, v4_410);
-        let v4_522 = Self::__fma(v4_c201, v4_520, v4_s201 * v4_517);
-        let v4_526 = Self::__fma(v4_s201, v4_520, -(v4_c201) * v4_517);
-        let v4_528 = Self::__fma(-(v4_c59), v4_526, -(v4_s59) * v4_522);
-        let v4_532 = Self::__fma(-(v4_s59), v4_526, v4_c59 * v4_522);
-        let v4_534 = Self::__fma(-(v4_s1), v4_532, v4_c1 * v4_528);
-        let v4_535 = -(v4_534);
-        let v4_538 = Self::__fma(v4_402, v4_403, -v4_470);
-        let v4_541 = Self::__fma(-(v4_399), v4_402, -v4_475);
-        let v4_543 = Self::__fma(v4_c394, v4_541, v4_s394 * v4_538);
-        let v4_548 = Self::__fma(-(v4_s394), v4_541, v4_c394 * v4_538);
-        let v4_550 = Self::__fma(v4_s201, v4_445, v4_c201 * v4_548);
-        let v4_554 = Self::__fma(-(v4_c201), v4_445, v4_s201 * v4_548);
-        let v4_556 = Self::__fma(-(v4_s59), v4_554, v4_c59 * v4_550);
-        let v4_557 = Self::__fma(
+        let v4_247 = Self::__fma(v4_s242, v4_172, -(v4_167) * v4_c242);
+        let v4_248 = -v4_247;
+        let v4_254 = Self::__fma(v4_c242, v4_161, v4_179 * v4_s242);
+        let v4_255 = Self::__fma(qd[4], v4_248, v4_254);
+        let v4_257 = v4_c242 * v4_152;
+        let v4_261 = Self::__fma(v4_c242, v4_172, v4_167 * v4_s242);
+        let v4_262 = v4_261 * v4_248;
+        let v4_264 = v4_s242 * v4_152;
+        let v4_265 = v4_155 - qd[4];
+        let v4_266 = -v4_265;
+        let v4_267 = v4_266 * v4_261;
+        let v4_268 = v4_264 * v4_267;
+        let v4_269 = Self::__fma(v4_257, v4_255, Self::__fma(v4_166, v4_262, -v4_268));
+        let v4_274 = Self::__fma(-(v4_s242), v4_161, v4_179 * v4_c242);
+        let v4_275 = Self::__fma(qd[4], v4_261, -v4_274);
+        let v4_276 = v4_267 + v4_275;
+        let v4_277 = -v4_276;
+        let v4_279 = v4_248 * v4_248;
+        let v4_280 = v4_261 * v4_261;
+        let v4_281 = v4_280 - v4_279;
+        let v4_283 = v4_266 * v4_248;
+        let v4_285 = v4_283 + v4_255;
+        let v4_287 = Self::__fma(
+            v4_257,
+            v4_277,
+            Self::__fma(-(v4_264), v4_285, -(v4_166) * v4_281),
+        );
+        let v4_288 = v4_255 - v4_283;
+        let v4_290 = v4_266 * v4_266;
+        let v4_291 = v4_290 - v4_280;
+        let v4_295 = v4_191 - qdd[4];
+        let v4_296 = v4_262 - v4_295;
+        let v4_298 = Self::__fma(
+            -(v4_166),
+            v4_288,
+            Self::__fma(v4_257, v4_296, -(v4_264) * v4_291),
+        );
+        let v4_299 = v4_279 - v4_290;
+        let v4_301 = v4_267 - v4_275;
+        let v4_303 = v4_262 + v4_295;
+        let v4_304 = -v4_303;
+        let v4_306 = Self::__fma(
+            -(v4_166),
+            v4_301,
+            Self::__fma(-(v4_264), v4_304, v4_257 * v4_299),
+        );
+        let v4_307 = -v4_295;
+        let v4_310 = Self::__fma(-(v4_166), v4_307, Self::__fma(v4_257, v4_283, v4_268));
+        let v4_311 = Self::__fma(0.093, v4_152, -v4_218);
+        let v4_314 = Self::__fma(0.093, v4_166, -v4_209);
+        let v4_317 = Self::__fma(v4_s242, v4_314, -(v4_c242) * v4_220);
+        let v4_318 = -v4_317;
+        let v4_321 = Self::__fma(-(v4_261), v4_247, -v4_295);
+        let v4_325 = Self::__fma(v4_c242, v4_314, v4_s242 * v4_220);
+        let v4_328 = Self::__fma(v4_247, v4_248, -v4_290);
+        let v4_330 = Self::__fma(
             (-0.093),
-            v4_290 + v4_237,
+            v4_203 + v4_183,
             Self::__fma(
                 (-0.39225),
-                v4_307,
+                v4_224,
                 Self::__fma(
                     (-0.425),
                     v4_12,
-                    Self::__fma(0.1197, v4_16, Self::__fma((-0.13585), v4_151, -v4_150)),
+                    Self::__fma(0.1197, v4_15, Self::__fma((-0.13585), v4_122, -v4_121)),
                 ),
             ),
         );
-        let v4_561 = Self::__fma(0.13585, v4_9, 9.81 * v4_s1);
-        let v4_562 = Self::__fma(
+        let v4_334 = Self::__fma(0.13585, v4_9, 9.81 * v4_s1);
+        let v4_335 = Self::__fma(
             (-0.1197),
             v4_12,
-            Self::__fma(-(qd[1]), v4_149, Self::__fma((-0.425), v4_16, -v4_561)),
+            Self::__fma(-(qd[1]), v4_120, Self::__fma((-0.425), v4_15, -v4_334)),
         );
-        let v4_564 = v4_29 - v4_31;
-        let v4_565 = Self::__fma(
+        let v4_337 = v4_27 - v4_29;
+        let v4_338 = Self::__fma(
             0.1197,
-            v4_564,
-            Self::__fma(0.425, v4_41, Self::__fma(0.13585, v4_30, (-9.81) * v4_c1)),
+            v4_337,
+            Self::__fma(0.425, v4_38, Self::__fma(0.13585, v4_28, (-9.81) * v4_c1)),
         );
-        let v4_567 = Self::__fma(v4_s59, v4_562, -(v4_c59) * v4_565);
-        let v4_568 = Self::__fma(0.39225, v4_92 - v4_89, -v4_567);
-        let v4_572 = Self::__fma(v4_c59, v4_562, v4_s59 * v4_565);
-        let v4_573 = -v4_572;
-        let v4_574 = Self::__fma((-0.39225), v4_96 + v4_97, -v4_573);
-        let v4_576 = Self::__fma(v4_c201, v4_574, v4_s201 * v4_568);
-        let v4_577 = v4_211 + v4_265;
-        let v4_578 = Self::__fma(0.093, v4_577, -v4_576);
-        let v4_580 = Self::__fma(-(v4_s394), v4_578, v4_c394 * v4_557);
-        let v4_581 = Self::__fma((-0.093), v4_548, v4_580);
-        let v4_585 = Self::__fma(-(v4_s201), v4_574, v4_c201 * v4_568);
-        let v4_586 = -v4_585;
-        let v4_587 = v4_269 - v4_220;
-        let v4_588 = Self::__fma(0.093, v4_587, v4_586);
-        let v4_590 = Self::__fma(-(v4_s394), v4_588, 0.093 * v4_445);
-        let v4_592 = Self::__fma(v4_s201, v4_581, v4_c201 * v4_590);
-        let v4_596 = Self::__fma(-(v4_c201), v4_581, v4_s201 * v4_590);
-        let v4_597 = Self::__fma((-0.39225), v4_543, -v4_596);
-        let v4_599 = Self::__fma(
-            v4_c59,
-            v4_597,
+        let v4_340 = Self::__fma(v4_s53, v4_335, -(v4_c53) * v4_338);
+        let v4_341 = Self::__fma(0.39225, v4_87 - v4_84, -v4_340);
+        let v4_345 = Self::__fma(v4_c53, v4_335, v4_s53 * v4_338);
+        let v4_346 = -v4_345;
+        let v4_347 = Self::__fma((-0.39225), v4_91 + v4_92, -v4_346);
+        let v4_349 = Self::__fma(v4_c147, v4_347, v4_s147 * v4_341);
+        let v4_350 = v4_173 + v4_191;
+        let v4_351 = Self::__fma(0.093, v4_350, -v4_349);
+        let v4_353 = Self::__fma(-(v4_s242), v4_351, v4_c242 * v4_330);
+        let v4_358 = Self::__fma(-(v4_s147), v4_347, v4_c147 * v4_341);
+        let v4_359 = -v4_358;
+        let v4_360 = v4_195 - v4_161;
+        let v4_361 = Self::__fma(0.093, v4_360, v4_359);
+        let v4_363 = Self::__fma(
+            -(v4_166),
+            v4_353,
             Self::__fma(
-                -(v4_s59),
-                v4_592,
-                Self::__fma(0.1197, v4_556, (-0.425) * v4_543),
+                -(v4_264),
+                v4_361,
+                Self::__fma(v4_311, v4_276, Self::__fma(v4_318, v4_321, v4_325 * v4_328)),
             ),
         );
-        let v4_603 = Self::__fma(v4_s59, v4_597, v4_c59 * v4_592);
-        let v4_606 = Self::__fma(-(v4_s59), v4_550, -(v4_c59) * v4_554);
-        let v4_607 = Self::__fma(0.1197, v4_606, -v4_603);
-        let v4_609 = Self::__fma(v4_s1, v4_607, v4_c1 * v4_599);
-        let v4_612 = Self::__fma(v4_c1, v4_556, v4_s1 * v4_606);
-        let v4_613 = Self::__fma(0.13585, v4_612, -v4_609);
-        let v4_614 = Self::__fma((-0.093), v4_587, -v4_586);
-        let v4_618 = Self::__fma(-(v4_407), v4_403, v4_416);
-        let v4_619 = Self::__fma(0.093, v4_618, v4_c394 * v4_614);
-        let v4_624 = Self::__fma(v4_407, v4_408, -v4_451);
-        let v4_626 = Self::__fma(v4_c394, v4_494, -(v4_s394) * v4_624);
-        let v4_629 = Self::__fma(v4_c394, v4_578, v4_s394 * v4_557);
-        let v4_630 = Self::__fma((-0.093), v4_626, -v4_629);
-        let v4_632 = Self::__fma(-(v4_c201), v4_630, v4_s201 * v4_619);
-        let v4_635 = Self::__fma(v4_s394, v4_494, v4_c394 * v4_624);
-        let v4_636 = Self::__fma((-0.39225), v4_635, -v4_632);
-        let v4_640 = Self::__fma(v4_s201, v4_630, v4_c201 * v4_619);
-        let v4_642 = Self::__fma(v4_s59, v4_636, v4_c59 * v4_640);
-        let v4_645 = Self::__fma(-(v4_c201), v4_618, v4_s201 * v4_626);
-        let v4_649 = Self::__fma(v4_s201, v4_618, v4_c201 * v4_626);
-        let v4_651 = Self::__fma(-(v4_s59), v4_649, -(v4_c59) * v4_645);
-        let v4_652 = Self::__fma(0.1197, v4_651, -v4_642);
-        let v4_656 = Self::__fma(-(v4_s59), v4_645, v4_c59 * v4_649);
-        let v4_659 = Self::__fma(
-            v4_c59,
-            v4_636,
+        let v4_366 = Self::__fma(-(v4_265), v4_248, v4_255);
+        let v4_371 = Self::__fma(v4_265, v4_266, -v4_280);
+        let v4_373 = Self::__fma((-0.093), v4_360, -v4_359);
+        let v4_377 = Self::__fma(v4_c242, v4_351, v4_s242 * v4_330);
+        let v4_378 = -v4_377;
+        let v4_380 = Self::__fma(
+            -(v4_166),
+            v4_378,
             Self::__fma(
-                -(v4_s59),
-                v4_640,
-                Self::__fma(0.1197, v4_656, (-0.425) * v4_635),
+                v4_257,
+                v4_373,
+                Self::__fma(v4_311, v4_366, Self::__fma(v4_325, v4_303, v4_318 * v4_371)),
             ),
         );
-        let v4_661 = Self::__fma(v4_s1, v4_652, v4_c1 * v4_659);
-        let v4_664 = Self::__fma(v4_s1, v4_651, v4_c1 * v4_656);
-        let v4_665 = Self::__fma(0.13585, v4_664, -v4_661);
-        let v4_671 = Self::__fma(v4_c666, v4_399, -(v4_s666) * v4_408);
-        let v4_675 = Self::__fma(-(v4_s666), v4_399, -(v4_c666) * v4_408);
-        let v4_676 = v4_671 * v4_675;
-        let v4_679 = qd[5] - v4_402;
-        let v4_681 = v4_679 * v4_671;
-        let v4_682 = v4_s666 * v4_681;
-        let v4_686 = Self::__fma(-(v4_c666), v4_416, v4_s666 * v4_517);
-        let v4_687 = Self::__fma(qd[5], v4_675, -v4_686);
-        let v4_690 = Self::__fma(v4_c666, v4_687, -v4_682);
-        let v4_692 = Self::__fma(v4_c394, v4_690, v4_s394 * v4_676);
-        let v4_694 = v4_c666 * v4_681;
-        let v4_696 = Self::__fma(v4_s666, v4_687, v4_694);
-        let v4_698 = Self::__fma(v4_c201, v4_692, -(v4_s201) * v4_696);
-        let v4_702 = Self::__fma(v4_s201, v4_692, v4_c201 * v4_696);
-        let v4_704 = Self::__fma(-(v4_c59), v4_702, -(v4_s59) * v4_698);
-        let v4_708 = Self::__fma(v4_c59, v4_698, -(v4_s59) * v4_702);
-        let v4_710 = Self::__fma(-(v4_s1), v4_708, v4_c1 * v4_704);
-        let v4_711 = -(v4_710);
-        let v4_714 = qdd[5] - v4_444;
-        let v4_715 = v4_676 + v4_714;
-        let v4_718 = v4_671 * v4_671;
-        let v4_719 = v4_679 * v4_679;
-        let v4_720 = v4_718 - v4_719;
-        let v4_722 = Self::__fma(v4_s666, v4_715, -(v4_c666) * v4_720);
-        let v4_724 = v4_679 * v4_675;
-        let v4_726 = v4_687 - v4_724;
-        let v4_730 = Self::__fma(v4_c666, v4_715, v4_s666 * v4_720);
-        let v4_732 = Self::__fma(-(v4_s394), v4_726, v4_c394 * v4_730);
-        let v4_734 = Self::__fma(v4_c201, v4_732, -(v4_s201) * v4_722);
-        let v4_738 = Self::__fma(v4_s201, v4_732, v4_c201 * v4_722);
-        let v4_740 = Self::__fma(-(v4_c59), v4_738, -(v4_s59) * v4_734);
-        let v4_744 = Self::__fma(-(v4_s59), v4_738, v4_c59 * v4_734);
-        let v4_746 = Self::__fma(-(v4_s1), v4_744, v4_c1 * v4_740);
-        let v4_747 = -(v4_746);
-        let v4_748 = v4_724 + v4_687;
-        let v4_754 = Self::__fma(
-            -(v4_s666),
-            v4_416,
-            Self::__fma(-(v4_c666), v4_517, -(qd[5]) * v4_671),
+        let v4_386 = Self::__fma(v4_c381, v4_261, -(v4_s381) * v4_266);
+        let v4_390 = Self::__fma(-(v4_s381), v4_261, -(v4_c381) * v4_266);
+        let v4_391 = v4_386 * v4_390;
+        let v4_395 = Self::__fma(-(v4_s381), v4_257, v4_c381 * v4_166);
+        let v4_397 = qd[5] - v4_247;
+        let v4_399 = v4_397 * v4_386;
+        let v4_400 = v4_395 * v4_399;
+        let v4_403 = Self::__fma(v4_c381, v4_257, v4_s381 * v4_166);
+        let v4_407 = Self::__fma(-(v4_c381), v4_255, v4_s381 * v4_307);
+        let v4_408 = Self::__fma(qd[5], v4_390, -v4_407);
+        let v4_411 = Self::__fma(v4_403, v4_408, Self::__fma(v4_264, v4_391, v4_400));
+        let v4_414 = qdd[5] - v4_275;
+        let v4_415 = v4_391 + v4_414;
+        let v4_418 = v4_386 * v4_386;
+        let v4_419 = v4_397 * v4_397;
+        let v4_420 = v4_418 - v4_419;
+        let v4_422 = v4_397 * v4_390;
+        let v4_424 = v4_408 - v4_422;
+        let v4_426 = Self::__fma(
+            -(v4_264),
+            v4_424,
+            Self::__fma(v4_403, v4_415, -(v4_395) * v4_420),
         );
-        let v4_756 = v4_681 - v4_754;
-        let v4_758 = Self::__fma(v4_s666, v4_748, v4_c666 * v4_756);
-        let v4_760 = v4_675 * v4_675;
-        let v4_761 = v4_760 - v4_718;
-        let v4_763 = Self::__fma(v4_c394, v4_758, -(v4_s394) * v4_761);
-        let v4_767 = Self::__fma(-(v4_c666), v4_748, v4_s666 * v4_756);
-        let v4_769 = Self::__fma(v4_s201, v4_763, v4_c201 * v4_767);
-        let v4_773 = Self::__fma(v4_c201, v4_763, -(v4_s201) * v4_767);
-        let v4_775 = Self::__fma(v4_c59, v4_773, -(v4_s59) * v4_769);
-        let v4_779 = Self::__fma(-(v4_c59), v4_769, -(v4_s59) * v4_773);
-        let v4_781 = Self::__fma(v4_c1, v4_779, -(v4_s1) * v4_775);
-        let v4_782 = -(v4_781);
-        let v4_783 = v4_714 - v4_676;
-        let v4_785 = v4_719 - v4_760;
-        let v4_787 = Self::__fma(v4_s666, v4_783, v4_c666 * v4_785);
-        let v4_789 = -v4_681 - v4_754;
-        let v4_791 = Self::__fma(v4_c394, v4_787, -(v4_s394) * v4_789);
-        let v4_795 = Self::__fma(-(v4_c666), v4_783, v4_s666 * v4_785);
-        let v4_797 = Self::__fma(v4_s201, v4_791, v4_c201 * v4_795);
-        let v4_801 = Self::__fma(v4_c201, v4_791, -(v4_s201) * v4_795);
-        let v4_803 = Self::__fma(-(v4_s59), v4_801, -(v4_c59) * v4_797);
-        let v4_807 = Self::__fma(v4_c59, v4_801, -(v4_s59) * v4_797);
-        let v4_809 = Self::__fma(-(v4_s1), v4_807, v4_c1 * v4_803);
-        let v4_810 = -(v4_809);
-        let v4_811 = -v4_715;
-        let v4_813 = -v4_679;
-        let v4_815 = Self::__fma(v4_679, v4_813, -v4_760);
-        let v4_817 = Self::__fma(-(v4_c666), v4_811, v4_s666 * v4_815);
-        let v4_821 = Self::__fma(v4_s666, v4_811, v4_c666 * v4_815);
-        let v4_824 = Self::__fma(-(v4_813), v4_671, -v4_754);
-        let v4_826 = Self::__fma(v4_c394, v4_821, -(v4_s394) * v4_824);
-        let v4_828 = Self::__fma(v4_c201, v4_826, -(v4_s201) * v4_817);
-        let v4_832 = Self::__fma(v4_s201, v4_826, v4_c201 * v4_817);
-        let v4_834 = Self::__fma(-(v4_s59), v4_832, v4_c59 * v4_828);
-        let v4_838 = Self::__fma(-(v4_s59), v4_828, -(v4_c59) * v4_832);
-        let v4_840 = Self::__fma(v4_s1, v4_838, v4_c1 * v4_834);
-        let v4_843 = Self::__fma(v4_s394, v4_821, v4_c394 * v4_824);
-        let v4_844 = Self::__fma(
+        let v4_427 = v4_390 * v4_390;
+        let v4_428 = v4_427 - v4_418;
+        let v4_433 = Self::__fma(
+            -(v4_s381),
+            v4_255,
+            Self::__fma(-(v4_c381), v4_307, -(qd[5]) * v4_386),
+        );
+        let v4_435 = v4_399 - v4_433;
+        let v4_437 = v4_422 + v4_408;
+        let v4_440 = Self::__fma(
+            -(v4_395),
+            v4_437,
+            Self::__fma(v4_403, v4_435, -(v4_264) * v4_428),
+        );
+        let v4_441 = -v4_399 - v4_433;
+        let v4_443 = v4_419 - v4_427;
+        let v4_445 = v4_414 - v4_391;
+        let v4_447 = Self::__fma(
+            -(v4_264),
+            v4_441,
+            Self::__fma(-(v4_395), v4_445, v4_403 * v4_443),
+        );
+        let v4_448 = v4_283 - v4_255;
+        let v4_449 = Self::__fma(0.09465, v4_448, v4_353);
+        let v4_452 = Self::__fma((-0.09465), v4_257, -v4_317);
+        let v4_453 = -v4_397;
+        let v4_455 = Self::__fma(-(v4_453), v4_386, -v4_433);
+        let v4_458 = Self::__fma((-0.09465), v4_264, v4_325);
+        let v4_461 = Self::__fma(-(v4_s381), v4_458, -(v4_c381) * v4_311);
+        let v4_462 = -v4_415;
+        let v4_465 = Self::__fma(v4_397, v4_453, -v4_427);
+        let v4_468 = Self::__fma(v4_c381, v4_458, -(v4_s381) * v4_311);
+        let v4_470 = Self::__fma(
             (-0.093),
-            v4_587,
-            Self::__fma((-0.09465), v4_451 + v4_450, -v4_586),
+            v4_360,
+            Self::__fma((-0.09465), v4_280 + v4_279, -v4_359),
         );
-        let v4_846 = -v4_444;
-        let v4_847 = Self::__fma(0.09465, v4_409 + v4_846, v4_629);
-        let v4_849 = Self::__fma(v4_s666, v4_847, v4_c666 * v4_844);
-        let v4_850 = Self::__fma(0.09465, v4_821, -v4_849);
-        let v4_852 = v4_435 - v4_416;
-        let v4_853 = Self::__fma(0.09465, v4_852, v4_580);
-        let v4_855 = Self::__fma(v4_s666, v4_853, (-0.09465) * v4_824);
-        let v4_857 = Self::__fma(
-            -(v4_s394),
-            v4_850,
-            Self::__fma(v4_c394, v4_855, (-0.093) * v4_817),
-        );
-        let v4_859 = v4_c666 * v4_853;
-        let v4_860 = Self::__fma((-0.093), v4_826, v4_859);
-        let v4_862 = Self::__fma(v4_s201, v4_857, -(v4_c201) * v4_860);
-        let v4_863 = Self::__fma((-0.39225), v4_843, -v4_862);
-        let v4_867 = Self::__fma(v4_c201, v4_857, v4_s201 * v4_860);
-        let v4_869 = Self::__fma(v4_s59, v4_863, v4_c59 * v4_867);
-        let v4_870 = Self::__fma(0.1197, v4_838, -v4_869);
-        let v4_874 = Self::__fma(
-            v4_c59,
-            v4_863,
+        let v4_472 = -v4_275;
+        let v4_473 = Self::__fma(0.09465, v4_267 + v4_472, v4_377);
+        let v4_475 = Self::__fma(-(v4_s381), v4_473, -(v4_c381) * v4_470);
+        let v4_477 = Self::__fma(
+            -(v4_264),
+            v4_475,
             Self::__fma(
-                -(v4_s59),
-                v4_867,
-                Self::__fma(0.1197, v4_834, (-0.425) * v4_843),
+                -(v4_395),
+                v4_449,
+                Self::__fma(
+                    v4_452,
+                    v4_455,
+                    Self::__fma(-(v4_461), v4_462, v4_468 * v4_465),
+                ),
             ),
         );
-        let v4_876 = Self::__fma(v4_s1, v4_870, v4_c1 * v4_874);
-        let v4_877 = Self::__fma(0.13585, v4_840, -v4_876);
-        let v4_879 = Self::__fma(v4_s666, v4_724, -v4_694);
-        let v4_884 = Self::__fma(v4_c666, v4_724, v4_682);
-        let v4_886 = Self::__fma(-(v4_s394), v4_714, v4_c394 * v4_884);
-        let v4_888 = Self::__fma(v4_c201, v4_886, -(v4_s201) * v4_879);
-        let v4_892 = Self::__fma(v4_s201, v4_886, v4_c201 * v4_879);
-        let v4_894 = Self::__fma(-(v4_c59), v4_892, -(v4_s59) * v4_888);
-        let v4_898 = Self::__fma(-(v4_s59), v4_892, v4_c59 * v4_888);
-        let v4_900 = Self::__fma(-(v4_s1), v4_898, v4_c1 * v4_894);
-        let v4_901 = -(v4_900);
-        let v4_902 = -v4_671;
-        let v4_904 = Self::__fma(v4_671, v4_902, -v4_719);
-        let v4_907 = Self::__fma(v4_675, v4_902, v4_714);
-        let v4_909 = Self::__fma(v4_s666, v4_907, -(v4_c666) * v4_904);
-        let v4_911 = -v4_748;
-        let v4_915 = Self::__fma(v4_c666, v4_907, v4_s666 * v4_904);
-        let v4_917 = Self::__fma(-(v4_s394), v4_911, v4_c394 * v4_915);
-        let v4_919 = Self::__fma(v4_s201, v4_917, v4_c201 * v4_909);
-        let v4_923 = Self::__fma(v4_c201, v4_917, -(v4_s201) * v4_909);
-        let v4_925 = Self::__fma(v4_c59, v4_923, -(v4_s59) * v4_919);
-        let v4_929 = Self::__fma(-(v4_s59), v4_923, -(v4_c59) * v4_919);
-        let v4_931 = Self::__fma(v4_s1, v4_929, v4_c1 * v4_925);
-        let v4_932 = Self::__fma((-0.09465), v4_852, -v4_580);
-        let v4_933 = v4_s666 * v4_932;
-        let v4_935 = Self::__fma((-0.093), v4_917, -v4_933);
-        let v4_939 = Self::__fma(-(v4_c666), v4_847, v4_s666 * v4_844);
-        let v4_940 = Self::__fma(0.09465, v4_915, -v4_939);
-        let v4_943 = Self::__fma((-0.09465), v4_911, v4_c666 * v4_932);
-        let v4_945 = Self::__fma(
-            -(v4_s394),
-            v4_940,
-            Self::__fma(v4_c394, v4_943, (-0.093) * v4_909),
+        let v4_481 = Self::__fma(
+            -(v4_264),
+            v4_414,
+            Self::__fma(v4_403, v4_422, -v4_400),
         );
-        let v4_947 = Self::__fma(v4_s201, v4_945, -(v4_c201) * v4_935);
-        let v4_950 = Self::__fma(v4_c394, v4_911, v4_s394 * v4_915);
-        let v4_951 = Self::__fma((-0.39225), v4_950, -v4_947);
-        let v4_955 = Self::__fma(v4_c201, v4_945, v4_s201 * v4_935);
-        let v4_957 = Self::__fma(
-            v4_c59,
-            v4_951,
+        let v4_482 = -v4_386;
+        let v4_484 = Self::__fma(v4_390, v4_482, v4_414);
+        let v4_488 = Self::__fma(v4_c381, v4_473, -(v4_s381) * v4_470);
+        let v4_490 = -v4_437;
+        let v4_493 = Self::__fma(v4_386, v4_482, -v4_419);
+        let v4_495 = Self::__fma((-0.09465), v4_448, -v4_353);
+        let v4_497 = Self::__fma(
+            -(v4_264),
+            v4_488,
             Self::__fma(
-                -(v4_s59),
-                v4_955,
-                Self::__fma(0.1197, v4_925, (-0.425) * v4_950),
+                v4_403,
+                v4_495,
+                Self::__fma(
+                    v4_452,
+                    v4_490,
+                    Self::__fma(v4_468, v4_484, -(v4_493) * v4_461),
+                ),
             ),
         );
-        let v4_961 = Self::__fma(v4_s59, v4_951, v4_c59 * v4_955);
-        let v4_962 = Self::__fma(0.1197, v4_929, -v4_961);
-        let v4_964 = Self::__fma(v4_s1, v4_962, v4_c1 * v4_957);
-        let v4_965 = Self::__fma(0.13585, v4_931, -v4_964);
-        let v4_966 = -(v4_9);
-        let v4_967 = v4_38 - v4_16;
-        let v4_969 = Self::__fma(0.13585, v4_30, (-9.81) * v4_c1);
-        let v4_970 = -(v4_89);
-        let v4_971 = v4_78 - v4_115;
-        let v4_972 = v4_128 - v4_97;
-        let v4_973 = -v4_69 - v4_111;
-        let v4_974 = Self::__fma(0.425, v4_147, -v4_572);
-        let v4_975 = Self::__fma(0.425, v4_188, -v4_567);
-        let v4_976 = -(v4_241);
-        let v4_977 = v4_220 - v4_269;
-        let v4_978 = v4_290 - v4_237;
-        let v4_979 = -v4_577;
-        let v4_980 = Self::__fma(
-            0.425,
-            v4_329,
-            Self::__fma((-0.39225), v4_323, -v4_585),
+        let v4_498 = -(v4_9);
+        let v4_499 = v4_35 - v4_15;
+        let v4_501 = Self::__fma(0.13585, v4_28, (-9.81) * v4_c1);
+        let v4_502 = -(v4_84);
+        let v4_503 = v4_64 - v4_103;
+        let v4_504 = v4_109 - v4_92;
+        let v4_505 = -v4_81 - v4_99;
+        let v4_506 = v4_s53 * v4_126;
+        let v4_507 = v4_c53 * v4_129;
+        let v4_508 = Self::__fma(0.425, v4_506 + v4_507, -v4_345);
+        let v4_509 = v4_s53 * v4_141;
+        let v4_510 = v4_c53 * v4_144;
+        let v4_511 = Self::__fma(0.425, v4_510 + v4_509, -v4_340);
+        let v4_512 = -(v4_176);
+        let v4_513 = v4_161 - v4_195;
+        let v4_514 = v4_203 - v4_183;
+        let v4_515 = -v4_350;
+        let v4_516 = Self::__fma(0.425, v4_c53, 0.39225);
+        let v4_518 = v4_s53 * v4_c147;
+        let v4_519 = Self::__fma(-(v4_s147), v4_516, (-0.425) * v4_518);
+        let v4_521 = v4_s53 * v4_s147;
+        let v4_523 = Self::__fma(-(v4_c147), v4_516, 0.425 * v4_521);
+        let v4_525 = Self::__fma(
+            v4_519,
+            v4_213,
+            Self::__fma(-(v4_523), v4_215, -v4_358),
         );
-        let v4_981 = Self::__fma(
-            0.425,
-            v4_375,
-            Self::__fma((-0.39225), v4_365, -v4_576),
+        let v4_528 = Self::__fma(
+            -(v4_523),
+            v4_234,
+            Self::__fma(v4_519, v4_237, -v4_349),
         );
-        let v4_983 = v4_c394 * v4_409;
-        let v4_984 = Self::__fma(v4_s394, v4_416, v4_983);
-        let v4_987 = Self::__fma(v4_s394, v4_446, v4_c394 * v4_437);
-        let v4_990 = Self::__fma(v4_s394, v4_476, v4_c394 * v4_471);
-        let v4_993 = Self::__fma(v4_c394, v4_495, v4_s394 * v4_497);
-        let v4_995 = Self::__fma(v4_s394, v4_435, -v4_983);
-        let v4_996 = v4_c394 * v4_588;
-        let v4_997 = Self::__fma(0.425, v4_606, Self::__fma((-0.39225), v4_554, v4_996));
-        let v4_998 = v4_s394 * v4_614;
-        let v4_999 = Self::__fma(0.425, v4_651, Self::__fma((-0.39225), v4_645, v4_998));
-        let v4_1002 = Self::__fma(v4_s394, v4_690, -(v4_c394) * v4_676);
-        let v4_1005 = Self::__fma(v4_c394, v4_726, v4_s394 * v4_730);
-        let v4_1008 = Self::__fma(v4_s394, v4_758, v4_c394 * v4_761);
-        let v4_1011 = Self::__fma(v4_s394, v4_787, v4_c394 * v4_789);
-        let v4_1014 = Self::__fma(v4_c394, v4_850, v4_s394 * v4_855);
-        let v4_1015 = Self::__fma(
-            0.425,
-            v4_838,
-            Self::__fma((-0.39225), v4_832, v4_1014),
+        let v4_530 = v4_c242 * v4_267;
+        let v4_531 = Self::__fma(v4_s242, v4_255, v4_530);
+        let v4_534 = Self::__fma(v4_s242, v4_277, v4_c242 * v4_285);
+        let v4_537 = Self::__fma(v4_s242, v4_296, v4_c242 * v4_291);
+        let v4_540 = Self::__fma(v4_c242, v4_304, v4_s242 * v4_299);
+        let v4_542 = Self::__fma(v4_s242, v4_283, -v4_530);
+        let v4_543 = v4_s242 * v4_519;
+        let v4_546 = v4_c242 * v4_519;
+        let v4_548 = v4_c242 * v4_361;
+        let v4_549 = Self::__fma(
+            -(v4_523),
+            v4_276,
+            Self::__fma(-(v4_543), v4_321, Self::__fma(v4_546, v4_328, v4_548)),
         );
-        let v4_1018 = Self::__fma(v4_c394, v4_714, v4_s394 * v4_884);
-        let v4_1021 = Self::__fma(v4_c394, v4_940, v4_s394 * v4_943);
-        let v4_1022 = Self::__fma(
-            0.425,
-            v4_929,
-            Self::__fma((-0.39225), v4_919, v4_1021),
+        let v4_551 = v4_s242 * v4_373;
+        let v4_554 = Self::__fma(
+            -(v4_523),
+            v4_366,
+            Self::__fma(v4_546, v4_303, Self::__fma(-(v4_543), v4_371, v4_551)),
         );
-        let v4_1023 = -v4_567;
-        let v4_1024 = Self::__fma((-0.39225), v4_323, -v4_585);
-        let v4_1025 = Self::__fma((-0.39225), v4_365, -v4_576);
-        let v4_1026 = Self::__fma((-0.39225), v4_554, v4_996);
-        let v4_1027 = Self::__fma((-0.39225), v4_645, v4_998);
-        let v4_1028 = Self::__fma((-0.39225), v4_832, v4_1014);
-        let v4_1029 = Self::__fma((-0.39225), v4_919, v4_1021);
-        let v4_1030 = -v4_576;
-        let v4_1033 = -(v4_404);
-        let v4_1035 = -v4_629;
-        let v4_1036 = -(v4_696);
-        let v4_1037 = -(v4_722);
-        let v4_1038 = -(v4_767);
-        let v4_1039 = -(v4_795);
-        let v4_1040 = -(v4_879);
-        let v4_1041 = -(v4_933);
-        let v4_1042 = -(v4_676);
-        let v4_1043 = -v4_849;
-        let v4_1044 = -v4_939;
+        let v4_556 = v4_c381 * v4_s242;
+        let v4_558 = v4_s381 * v4_s242;
+        let v4_559 = v4_558 * v4_399;
+        let v4_560 = Self::__fma(
+            v4_556,
+            v4_408,
+            Self::__fma(-(v4_c242), v4_391, -v4_559),
+        );
+        let v4_564 = Self::__fma(
+            v4_c242,
+            v4_424,
+            Self::__fma(v4_556, v4_415, v4_558 * v4_420),
+        );
+        let v4_568 = Self::__fma(
+            v4_558,
+            v4_437,
+            Self::__fma(v4_556, v4_435, v4_c242 * v4_428),
+        );
+        let v4_572 = Self::__fma(
+            v4_c242,
+            v4_441,
+            Self::__fma(v4_558, v4_445, v4_556 * v4_443),
+        );
+        let v4_574 = Self::__fma(0.09465, v4_c242, v4_546);
+        let v4_577 = Self::__fma(v4_c381, v4_574, v4_s381 * v4_523);
+        let v4_580 = Self::__fma((-0.09465), v4_s242, -v4_543);
+        let v4_584 = Self::__fma(-(v4_s381), v4_574, v4_c381 * v4_523);
+        let v4_588 = Self::__fma(v4_c242, v4_475, v4_558 * v4_449);
+        let v4_589 = Self::__fma(
+            v4_580,
+            v4_455,
+            Self::__fma(-(v4_584), v4_462, Self::__fma(v4_577, v4_465, v4_588)),
+        );
+        let v4_592 = Self::__fma(v4_c242, v4_414, Self::__fma(v4_556, v4_422, v4_559));
+        let v4_598 = Self::__fma(v4_c242, v4_488, v4_556 * v4_495);
+        let v4_599 = Self::__fma(
+            v4_580,
+            v4_490,
+            Self::__fma(v4_577, v4_484, Self::__fma(-(v4_584), v4_493, v4_598)),
+        );
+        let v4_600 = -v4_340;
+        let v4_601 = v4_c147 * v4_215;
+        let v4_602 = v4_s147 * v4_213;
+        let v4_603 = Self::__fma(0.39225, v4_601 - v4_602, -v4_358);
+        let v4_604 = v4_s147 * v4_237;
+        let v4_605 = v4_c147 * v4_234;
+        let v4_606 = Self::__fma(0.39225, v4_605 - v4_604, -v4_349);
+        let v4_607 = v4_s147 * v4_s242;
+        let v4_608 = v4_607 * v4_321;
+        let v4_609 = v4_c147 * v4_276;
+        let v4_610 = v4_s147 * v4_c242;
+        let v4_611 = v4_610 * v4_328;
+        let v4_612 = Self::__fma(0.39225, v4_608 - v4_611 + v4_609, v4_548);
+        let v4_613 = v4_610 * v4_303;
+        let v4_614 = v4_c147 * v4_366;
+        let v4_615 = v4_607 * v4_371;
+        let v4_616 = Self::__fma(0.39225, v4_615 - v4_613 + v4_614, v4_551);
+        let v4_618 = Self::__fma((-0.39225), v4_610, 0.09465 * v4_c242);
+        let v4_620 = v4_c147 * v4_c381;
+        let v4_621 = Self::__fma(-(v4_s381), v4_618, (-0.39225) * v4_620);
+        let v4_624 = Self::__fma(0.39225, v4_607, (-0.09465) * v4_s242);
+        let v4_626 = v4_c147 * v4_s381;
+        let v4_628 = Self::__fma(v4_c381, v4_618, (-0.39225) * v4_626);
+        let v4_630 = Self::__fma(
+            v4_624,
+            v4_455,
+            Self::__fma(-(v4_621), v4_462, Self::__fma(v4_628, v4_465, v4_588)),
+        );
+        let v4_634 = Self::__fma(
+            v4_624,
+            v4_490,
+            Self::__fma(v4_628, v4_484, Self::__fma(-(v4_621), v4_493, v4_598)),
+        );
+        let v4_635 = -v4_349;
+        let v4_636 = v4_s242 * v4_455;
+        let v4_637 = v4_c381 * v4_c242;
+        let v4_638 = v4_637 * v4_465;
+        let v4_639 = v4_s381 * v4_c242;
+        let v4_640 = v4_639 * v4_462;
+        let v4_641 = Self::__fma(0.09465, v4_638 + v4_640 - v4_636, v4_588);
+        let v4_642 = v4_637 * v4_484;
+        let v4_643 = v4_639 * v4_493;
+        let v4_644 = v4_s242 * v4_490;
+        let v4_645 = Self::__fma(0.09465, v4_643 + v4_642 - v4_644, v4_598);
+        let v4_646 = -(v4_262);
+        let v4_647 = v4_c381 * v4_399;
+        let v4_649 = Self::__fma(-(v4_s381), v4_408, -v4_647);
+        let v4_652 = Self::__fma(-(v4_s381), v4_415, v4_c381 * v4_420);
+        let v4_655 = Self::__fma(v4_c381, v4_437, -(v4_s381) * v4_435);
+        let v4_658 = Self::__fma(v4_c381, v4_445, -(v4_s381) * v4_443);
+        let v4_659 = v4_c381 * v4_449;
+        let v4_661 = Self::__fma(-(v4_s381), v4_422, v4_647);
+        let v4_662 = -(v4_s381 * v4_495);
+        let v4_663 = -(v4_391);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd[0];
-            m[(0, 1)] = v4_15;
-            m[(0, 2)] = v4_27;
-            m[(0, 3)] = v4_37;
-            m[(0, 4)] = v4_45;
-            m[(0, 5)] = v4_52;
-            m[(0, 7)] = v4_58;
-            m[(0, 8)] = v4_88;
-            m[(0, 9)] = v4_107;
-            m[(0, 10)] = v4_127;
-            m[(0, 11)] = v4_140;
-            m[(0, 12)] = v4_168;
-            m[(0, 13)] = v4_176;
-            m[(0, 14)] = v4_200;
-            m[(0, 15)] = v4_236;
-            m[(0, 16)] = v4_261;
-            m[(0, 17)] = v4_287;
-            m[(0, 18)] = v4_306;
-            m[(0, 19)] = v4_343;
-            m[(0, 20)] = v4_357;
-            m[(0, 21)] = v4_393;
-            m[(0, 22)] = v4_434;
-            m[(0, 23)] = v4_467;
-            m[(0, 24)] = v4_493;
-            m[(0, 25)] = v4_516;
-            m[(0, 26)] = v4_535;
-            m[(0, 27)] = v4_613;
-            m[(0, 28)] = v4_665;
-            m[(0, 29)] = v4_711;
-            m[(0, 30)] = v4_747;
-            m[(0, 31)] = v4_782;
-            m[(0, 32)] = v4_810;
-            m[(0, 33)] = v4_877;
-            m[(0, 34)] = v4_901;
-            m[(0, 35)] = v4_965;
-            m[(1, 1)] = v4_21;
-            m[(1, 2)] = v4_966;
-            m[(1, 3)] = v4_967;
-            m[(1, 4)] = v4_564;
-            m[(1, 5)] = v4_561;
+            m[(0, 1)] = v4_14;
+            m[(0, 2)] = v4_25;
+            m[(0, 3)] = v4_34;
+            m[(0, 4)] = v4_41;
+            m[(0, 5)] = v4_47;
+            m[(0, 7)] = v4_52;
+            m[(0, 8)] = v4_83;
+            m[(0, 9)] = v4_95;
+            m[(0, 10)] = v4_108;
+            m[(0, 11)] = v4_114;
+            m[(0, 12)] = v4_132;
+            m[(0, 13)] = v4_134;
+            m[(0, 14)] = v4_146;
+            m[(0, 15)] = v4_175;
+            m[(0, 16)] = v4_187;
+            m[(0, 17)] = v4_200;
+            m[(0, 18)] = v4_206;
+            m[(0, 19)] = v4_227;
+            m[(0, 20)] = v4_229;
+            m[(0, 21)] = v4_241;
+            m[(0, 22)] = v4_269;
+            m[(0, 23)] = v4_287;
+            m[(0, 24)] = v4_298;
+            m[(0, 25)] = v4_306;
+            m[(0, 26)] = v4_310;
+            m[(0, 27)] = v4_363;
+            m[(0, 28)] = v4_380;
+            m[(0, 29)] = v4_411;
+            m[(0, 30)] = v4_426;
+            m[(0, 31)] = v4_440;
+            m[(0, 32)] = v4_447;
+            m[(0, 33)] = v4_477;
+            m[(0, 34)] = v4_481;
+            m[(0, 35)] = v4_497;
+            m[(1, 1)] = v4_20;
+            m[(1, 2)] = v4_498;
+            m[(1, 3)] = v4_499;
+            m[(1, 4)] = v4_337;
+            m[(1, 5)] = v4_334;
             m[(1, 6)] = qdd[1];
-            m[(1, 7)] = v4_969;
-            m[(1, 8)] = v4_970;
-            m[(1, 9)] = v4_971;
-            m[(1, 10)] = v4_972;
-            m[(1, 11)] = v4_973;
-            m[(1, 12)] = v4_974;
-            m[(1, 13)] = v4_92;
-            m[(1, 14)] = v4_975;
-            m[(1, 15)] = v4_976;
-            m[(1, 16)] = v4_977;
-            m[(1, 17)] = v4_978;
-            m[(1, 18)] = v4_979;
-            m[(1, 19)] = v4_980;
-            m[(1, 20)] = v4_244;
-            m[(1, 21)] = v4_981;
-            m[(1, 22)] = v4_984;
-            m[(1, 23)] = v4_987;
-            m[(1, 24)] = v4_990;
-            m[(1, 25)] = v4_993;
-            m[(1, 26)] = v4_995;
-            m[(1, 27)] = v4_997;
-            m[(1, 28)] = v4_999;
-            m[(1, 29)] = v4_1002;
-            m[(1, 30)] = v4_1005;
-            m[(1, 31)] = v4_1008;
-            m[(1, 32)] = v4_1011;
-            m[(1, 33)] = v4_1015;
-            m[(1, 34)] = v4_1018;
-            m[(1, 35)] = v4_1022;
-            m[(2, 8)] = v4_970;
-            m[(2, 9)] = v4_971;
-            m[(2, 10)] = v4_972;
-            m[(2, 11)] = v4_973;
-            m[(2, 12)] = v4_573;
-            m[(2, 13)] = v4_92;
-            m[(2, 14)] = v4_1023;
-            m[(2, 15)] = v4_976;
-            m[(2, 16)] = v4_977;
-            m[(2, 17)] = v4_978;
-            m[(2, 18)] = v4_979;
-            m[(2, 19)] = v4_1024;
-            m[(2, 20)] = v4_244;
-            m[(2, 21)] = v4_1025;
-            m[(2, 22)] = v4_984;
-            m[(2, 23)] = v4_987;
-            m[(2, 24)] = v4_990;
-            m[(2, 25)] = v4_993;
-            m[(2, 26)] = v4_995;
-            m[(2, 27)] = v4_1026;
-            m[(2, 28)] = v4_1027;
-            m[(2, 29)] = v4_1002;
-            m[(2, 30)] = v4_1005;
-            m[(2, 31)] = v4_1008;
-            m[(2, 32)] = v4_1011;
-            m[(2, 33)] = v4_1028;
-            m[(2, 34)] = v4_1018;
-            m[(2, 35)] = v4_1029;
-            m[(3, 15)] = v4_976;
-            m[(3, 16)] = v4_977;
-            m[(3, 17)] = v4_978;
-            m[(3, 18)] = v4_979;
-            m[(3, 19)] = v4_586;
-            m[(3, 20)] = v4_244;
-            m[(3, 21)] = v4_1030;
-            m[(3, 22)] = v4_984;
-            m[(3, 23)] = v4_987;
-            m[(3, 24)] = v4_990;
-            m[(3, 25)] = v4_993;
-            m[(3, 26)] = v4_995;
-            m[(3, 27)] = v4_996;
-            m[(3, 28)] = v4_998;
-            m[(3, 29)] = v4_1002;
-            m[(3, 30)] = v4_1005;
-            m[(3, 31)] = v4_1008;
-            m[(3, 32)] = v4_1011;
-            m[(3, 33)] = v4_1014;
-            m[(3, 34)] = v4_1018;
-            m[(3, 35)] = v4_1021;
-            m[(4, 22)] = v4_1033;
-            m[(4, 23)] = v4_452;
-            m[(4, 24)] = v4_468;
-            m[(4, 25)] = v4_501;
-            m[(4, 26)] = v4_517;
-            m[(4, 27)] = v4_580;
-            m[(4, 28)] = v4_1035;
-            m[(4, 29)] = v4_1036;
-            m[(4, 30)] = v4_1037;
-            m[(4, 31)] = v4_1038;
-            m[(4, 32)] = v4_1039;
-            m[(4, 33)] = v4_859;
-            m[(4, 34)] = v4_1040;
-            m[(4, 35)] = v4_1041;
-            m[(5, 29)] = v4_1042;
-            m[(5, 30)] = v4_726;
-            m[(5, 31)] = v4_761;
-            m[(5, 32)] = v4_789;
-            m[(5, 33)] = v4_1043;
-            m[(5, 34)] = v4_714;
-            m[(5, 35)] = v4_1044;
+            m[(1, 7)] = v4_501;
+            m[(1, 8)] = v4_502;
+            m[(1, 9)] = v4_503;
+            m[(1, 10)] = v4_504;
+            m[(1, 11)] = v4_505;
+            m[(1, 12)] = v4_508;
+            m[(1, 13)] = v4_87;
+            m[(1, 14)] = v4_511;
+            m[(1, 15)] = v4_512;
+            m[(1, 16)] = v4_513;
+            m[(1, 17)] = v4_514;
+            m[(1, 18)] = v4_515;
+            m[(1, 19)] = v4_525;
+            m[(1, 20)] = v4_179;
+            m[(1, 21)] = v4_528;
+            m[(1, 22)] = v4_531;
+            m[(1, 23)] = v4_534;
+            m[(1, 24)] = v4_537;
+            m[(1, 25)] = v4_540;
+            m[(1, 26)] = v4_542;
+            m[(1, 27)] = v4_549;
+            m[(1, 28)] = v4_554;
+            m[(1, 29)] = v4_560;
+            m[(1, 30)] = v4_564;
+            m[(1, 31)] = v4_568;
+            m[(1, 32)] = v4_572;
+            m[(1, 33)] = v4_589;
+            m[(1, 34)] = v4_592;
+            m[(1, 35)] = v4_599;
+            m[(2, 8)] = v4_502;
+            m[(2, 9)] = v4_503;
+            m[(2, 10)] = v4_504;
+            m[(2, 11)] = v4_505;
+            m[(2, 12)] = v4_346;
+            m[(2, 13)] = v4_87;
+            m[(2, 14)] = v4_600;
+            m[(2, 15)] = v4_512;
+            m[(2, 16)] = v4_513;
+            m[(2, 17)] = v4_514;
+            m[(2, 18)] = v4_515;
+            m[(2, 19)] = v4_603;
+            m[(2, 20)] = v4_179;
+            m[(2, 21)] = v4_606;
+            m[(2, 22)] = v4_531;
+            m[(2, 23)] = v4_534;
+            m[(2, 24)] = v4_537;
+            m[(2, 25)] = v4_540;
+            m[(2, 26)] = v4_542;
+            m[(2, 27)] = v4_612;
+            m[(2, 28)] = v4_616;
+            m[(2, 29)] = v4_560;
+            m[(2, 30)] = v4_564;
+            m[(2, 31)] = v4_568;
+            m[(2, 32)] = v4_572;
+            m[(2, 33)] = v4_630;
+            m[(2, 34)] = v4_592;
+            m[(2, 35)] = v4_634;
+            m[(3, 15)] = v4_512;
+            m[(3, 16)] = v4_513;
+            m[(3, 17)] = v4_514;
+            m[(3, 18)] = v4_515;
+            m[(3, 19)] = v4_359;
+            m[(3, 20)] = v4_179;
+            m[(3, 21)] = v4_635;
+            m[(3, 22)] = v4_531;
+            m[(3, 23)] = v4_534;
+            m[(3, 24)] = v4_537;
+            m[(3, 25)] = v4_540;
+            m[(3, 26)] = v4_542;
+            m[(3, 27)] = v4_548;
+            m[(3, 28)] = v4_551;
+            m[(3, 29)] = v4_560;
+            m[(3, 30)] = v4_564;
+            m[(3, 31)] = v4_568;
+            m[(3, 32)] = v4_572;
+            m[(3, 33)] = v4_641;
+            m[(3, 34)] = v4_592;
+            m[(3, 35)] = v4_645;
+            m[(4, 22)] = v4_646;
+            m[(4, 23)] = v4_281;
+            m[(4, 24)] = v4_288;
+            m[(4, 25)] = v4_301;
+            m[(4, 26)] = v4_307;
+            m[(4, 27)] = v4_353;
+            m[(4, 28)] = v4_378;
+            m[(4, 29)] = v4_649;
+            m[(4, 30)] = v4_652;
+            m[(4, 31)] = v4_655;
+            m[(4, 32)] = v4_658;
+            m[(4, 33)] = v4_659;
+            m[(4, 34)] = v4_661;
+            m[(4, 35)] = v4_662;
+            m[(5, 29)] = v4_663;
+            m[(5, 30)] = v4_424;
+            m[(5, 31)] = v4_428;
+            m[(5, 32)] = v4_441;
+            m[(5, 33)] = v4_475;
+            m[(5, 34)] = v4_414;
+            m[(5, 35)] = v4_488;
             m
         }
     }
@@ -5343,7 +5250,7 @@ impl Ur5 {
     /// for the base parameters Π of `regressor` (C of the Christoffel symbols, so that Ḃ − 2C is skew:
     /// the adaptive law τ = Y_r·Π̂ − K_D s, dΠ̂/dt = −Γ Y_rᵀ s with s = q̇ − q̇_r is stable). Y_r(q, q̇, q̇, q̈) = Y(q, q̇, q̈).
     ///
-    /// Operations: 1202 multiplications, 800 additions, 5 trigonometric calls.
+    /// Operations: 794 multiplications, 554 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn regressor_slotine_li(
         &self,
@@ -5356,14 +5263,14 @@ impl Ur5 {
         let (v11_s1, v11_c1) = Self::__sin_cos_in(q[1], v11_within);
         let (
             [v11_s59,
-            v11_s330,
-            v11_s665,
-            v11_s1181,
+            v11_s254,
+            v11_s434,
+            v11_s701,
             ],
             [v11_c59,
-            v11_c330,
-            v11_c665,
-            v11_c1181,
+            v11_c254,
+            v11_c434,
+            v11_c701,
             ],
         ) = Self::__sin_cos4_in([q[2], q[3], q[4], q[5]], v11_within);
         let v11_7 = qd_r[0] * v11_s1;
@@ -5384,8 +5291,8 @@ impl Ur5 {
         let v11_26 = Self::__fma(v11_s1, v11_19, -v11_25);
         let v11_27 = qd[0] * qd_r[1];
         let v11_29 = qd[1] * qd_r[0];
-        let v11_32 = qdd_r[0] * v11_s1;
-        let v11_35 = 2.0 * v11_c1;
+        let v11_32 = qdd_r[0] * v11_c1;
+        let v11_35 = 2.0 * v11_s1;
         let v11_37 = Self::__fma(
             -(v11_29 * v11_s1),
             v11_s1,
@@ -5410,1489 +5317,1411 @@ impl Ur5 {
         let v11_53 = v11_16 + v11_18;
         let v11_56 = 0.13585 * v11_c1;
         let v11_58 = Self::__fma(0.13585, v11_44 - v11_41, v11_56 * v11_53);
-        let v11_63 = v11_s59 * v11_c1;
-        let v11_65 = Self::__fma(qd_r[0], v11_63, v11_c59 * v11_7);
-        let v11_71 = qd[0] * v11_s1;
-        let v11_73 = Self::__fma(v11_c59, v11_71, v11_s59 * v11_12);
-        let v11_76 = qd_r[1] * v11_71;
-        let v11_79 = Self::__fma(v11_s59, v11_13, v11_c59 * v11_76);
-        let v11_80 = Self::__fma(qd_r[2], v11_73, v11_79);
-        let v11_81 = Self::__fma(v11_29, v11_63, v11_80);
-        let v11_82 = Self::__fma(v11_c59, v11_8, v11_81);
-        let v11_83 = Self::__fma(qd[2], v11_65, v11_82);
-        let v11_86 = qd[2] + qd[1];
-        let v11_89 = v11_c59 * v11_c1;
-        let v11_91 = Self::__fma(-(qd_r[0]), v11_89, v11_s59 * v11_7);
-        let v11_93 = v11_86 * v11_91;
-        let v11_97 = Self::__fma(-(v11_s59), v11_71, v11_c59 * v11_12);
-        let v11_98 = -v11_97;
-        let v11_99 = qd_r[1] + qd_r[2];
-        let v11_101 = v11_99 * v11_98;
-        let v11_103 = Self::__fma(v11_c59, v11_101, v11_c59 * v11_93);
-        let v11_104 = Self::__fma(v11_s59, v11_83, v11_103);
-        let v11_109 = Self::__fma(v11_s59, v11_101, v11_s59 * v11_93);
-        let v11_110 = Self::__fma(v11_c59, v11_83, -v11_109);
-        let v11_113 = qdd_r[0] * v11_89;
-        let v11_114 = Self::__fma(v11_s59, v11_32, -v11_113);
-        let v11_116 = v11_s1 * v11_s59;
-        let v11_119 = Self::__fma(v11_89, v11_114, -(v11_116) * v11_114);
-        let v11_120 = 0.5 * v11_s1;
-        let v11_122 = 0.5 * v11_c1;
-        let v11_124 = Self::__fma(
-            -(v11_122),
-            v11_110,
-            Self::__fma(v11_120, v11_104, -v11_119),
+        let v11_63 = v11_c59 * v11_c1;
+        let v11_65 = Self::__fma(v11_s59, v11_s1, -v11_63);
+        let v11_67 = qdd_r[0] * v11_s1;
+        let v11_70 = Self::__fma(-(v11_c59), v11_32, v11_s59 * v11_67);
+        let v11_74 = v11_s59 * v11_c1;
+        let v11_76 = Self::__fma(qd_r[0], v11_74, v11_c59 * v11_7);
+        let v11_82 = qd[0] * v11_s1;
+        let v11_84 = Self::__fma(v11_c59, v11_82, v11_s59 * v11_12);
+        let v11_87 = qd_r[1] * v11_82;
+        let v11_90 = Self::__fma(v11_s59, v11_13, v11_c59 * v11_87);
+        let v11_91 = Self::__fma(qd_r[2], v11_84, v11_90);
+        let v11_92 = Self::__fma(v11_29, v11_74, v11_91);
+        let v11_93 = Self::__fma(v11_c59, v11_8, v11_92);
+        let v11_94 = Self::__fma(qd[2], v11_76, v11_93);
+        let v11_99 = Self::__fma(v11_c59, v11_s1, v11_74);
+        let v11_101 = qd[2] + qd[1];
+        let v11_105 = Self::__fma(-(qd_r[0]), v11_63, v11_s59 * v11_7);
+        let v11_107 = v11_101 * v11_105;
+        let v11_111 = Self::__fma(-(v11_s59), v11_82, v11_c59 * v11_12);
+        let v11_112 = -v11_111;
+        let v11_113 = qd_r[1] + qd_r[2];
+        let v11_115 = v11_113 * v11_112;
+        let v11_117 = Self::__fma(v11_99, v11_115, v11_99 * v11_107);
+        let v11_118 = 0.5 * v11_65;
+        let v11_120 = Self::__fma(
+            v11_118,
+            v11_94,
+            Self::__fma(0.5, v11_117, v11_65 * v11_70),
         );
-        let v11_126 = qdd_r[1] + qdd_r[2];
-        let v11_130 = Self::__fma(v11_126, v11_89, -(v11_126) * v11_116);
-        let v11_131 = v11_99 * v11_86;
-        let v11_132 = v11_91 * v11_98;
-        let v11_133 = v11_131 - v11_132;
-        let v11_135 = v11_73 * v11_91;
-        let v11_137 = v11_65 * v11_98;
-        let v11_139 = Self::__fma(v11_c59, v11_137, v11_c59 * v11_135);
-        let v11_140 = 2.0 * v11_s59;
-        let v11_142 = Self::__fma(-(v11_140), v11_133, v11_139);
-        let v11_147 = Self::__fma(v11_s59, v11_137, v11_s59 * v11_135);
-        let v11_148 = 2.0 * v11_c59;
-        let v11_150 = Self::__fma(v11_148, v11_133, v11_147);
-        let v11_154 = Self::__fma(
-            v11_120,
-            v11_150,
-            Self::__fma(-(v11_122), v11_142, -v11_130),
+        let v11_122 = qdd_r[1] + qdd_r[2];
+        let v11_125 = v11_76 * v11_112;
+        let v11_127 = v11_113 * v11_101;
+        let v11_128 = v11_105 * v11_112;
+        let v11_129 = v11_127 - v11_128;
+        let v11_131 = v11_84 * v11_105;
+        let v11_135 = Self::__fma(
+            v11_99,
+            v11_129,
+            Self::__fma(
+                v11_118,
+                v11_125,
+                Self::__fma(v11_118, v11_131, v11_122 * v11_65),
+            ),
         );
-        let v11_155 = v11_99 * v11_73;
-        let v11_157 = v11_86 * v11_65;
-        let v11_159 = v11_155 + v11_157;
-        let v11_160 = v11_159 + v11_83;
-        let v11_169 = Self::__fma(v11_s59, v11_76, -(v11_29) * v11_89);
-        let v11_170 = Self::__fma(v11_c59, v11_13, -v11_169);
-        let v11_171 = Self::__fma(qd_r[2], v11_98, -v11_170);
-        let v11_172 = Self::__fma(qd[2], v11_91, v11_171);
-        let v11_173 = Self::__fma(v11_s59, v11_8, v11_172);
-        let v11_176 = v11_93 + v11_101;
-        let v11_177 = v11_176 + v11_173;
-        let v11_179 = Self::__fma(-(v11_c59), v11_160, v11_s59 * v11_177);
-        let v11_181 = qdd_r[0] * v11_63;
-        let v11_183 = Self::__fma(v11_c59, v11_32, v11_181);
-        let v11_186 = Self::__fma(-(v11_c59), v11_114, -(v11_s59) * v11_183);
-        let v11_190 = Self::__fma(v11_s59, v11_114, -(v11_c59) * v11_183);
-        let v11_192 = Self::__fma(v11_c1, v11_190, -(v11_s1) * v11_186);
-        let v11_195 = Self::__fma(v11_s59, v11_160, v11_c59 * v11_177);
-        let v11_199 = Self::__fma(
-            -(v11_122),
-            v11_195,
-            Self::__fma(v11_120, v11_179, -v11_192),
+        let v11_142 = Self::__fma(v11_s59, v11_87, -(v11_29) * v11_63);
+        let v11_143 = Self::__fma(v11_c59, v11_13, -v11_142);
+        let v11_144 = Self::__fma(qd_r[2], v11_112, -v11_143);
+        let v11_145 = Self::__fma(qd[2], v11_105, v11_144);
+        let v11_146 = Self::__fma(v11_s59, v11_8, v11_145);
+        let v11_149 = v11_107 + v11_115;
+        let v11_150 = v11_149 + v11_146;
+        let v11_154 = Self::__fma(v11_c59, v11_67, v11_s59 * v11_32);
+        let v11_156 = v11_113 * v11_84;
+        let v11_158 = v11_101 * v11_76;
+        let v11_160 = v11_156 + v11_158;
+        let v11_161 = v11_160 + v11_94;
+        let v11_166 = 0.5 * v11_99;
+        let v11_168 = Self::__fma(
+            -(v11_166),
+            v11_161,
+            Self::__fma(
+                v11_118,
+                v11_150,
+                Self::__fma(-(v11_99), v11_70, -(v11_65) * v11_154),
+            ),
         );
-        let v11_200 = v11_73 * v11_65;
-        let v11_201 = v11_200 - v11_131;
-        let v11_204 = Self::__fma(-(v11_140), v11_201, v11_139);
-        let v11_207 = v11_126 * v11_c59;
-        let v11_209 = Self::__fma(v11_s1, v11_207, v11_126 * v11_63);
-        let v11_212 = Self::__fma(-(v11_148), v11_201, -v11_147);
-        let v11_216 = Self::__fma(
-            -(v11_122),
-            v11_212,
-            Self::__fma(v11_120, v11_204, -v11_209),
+        let v11_171 = v11_84 * v11_76;
+        let v11_172 = v11_171 - v11_127;
+        let v11_177 = Self::__fma(
+            -(v11_65),
+            v11_172,
+            Self::__fma(
+                v11_166,
+                v11_125,
+                Self::__fma(v11_166, v11_131, -(v11_122) * v11_99),
+            ),
         );
-        let v11_217 = -v11_86;
-        let v11_219 = -v11_99;
+        let v11_178 = (-0.01615) * v11_65;
+        let v11_181 = -v11_101;
+        let v11_183 = -v11_113;
+        let v11_185 = Self::__fma(
+            (-2.0),
+            v11_171,
+            Self::__fma(v11_101, v11_183, v11_113 * v11_181),
+        );
+        let v11_186 = 0.01615 * v11_99;
+        let v11_188 = -v11_122;
+        let v11_192 = Self::__fma(
+            -(v11_183),
+            v11_112,
+            Self::__fma(-(v11_181), v11_105, v11_146),
+        );
+        let v11_198 = v11_8 + v11_87;
+        let v11_200 = Self::__fma((-0.1197), v11_7, 0.425 * qd_r[1]);
+        let v11_203 = Self::__fma((-0.1197), v11_82, 0.425 * qd[1]);
+        let v11_205 = Self::__fma(v11_7, v11_203, v11_82 * v11_200);
+        let v11_206 = Self::__fma(
+            (-0.425),
+            v11_198,
+            Self::__fma(0.2394, v11_18, Self::__fma((-0.2717), v11_17, -v11_205)),
+        );
+        let v11_209 = 0.5 * v11_178;
+        let v11_211 = 0.425 * v11_c1;
+        let v11_213 = 0.5 * v11_186;
+        let v11_215 = 0.2125 * v11_c1;
+        let v11_219 = 0.425 * v11_99;
         let v11_221 = Self::__fma(
-            (-2.0),
-            v11_200,
-            Self::__fma(v11_86, v11_219, v11_99 * v11_217),
-        );
-        let v11_223 = Self::__fma(v11_s59, v11_221, v11_139);
-        let v11_227 = Self::__fma(v11_c59, v11_221, -v11_147);
-        let v11_230 = -v11_126;
-        let v11_233 = Self::__fma(-(v11_230), v11_89, v11_230 * v11_116);
-        let v11_237 = v11_8 + v11_76;
-        let v11_239 = Self::__fma((-3.5505430242272347), qd_r[1], v11_7);
-        let v11_242 = Self::__fma((-3.5505430242272347), qd[1], v11_71);
-        let v11_244 = Self::__fma(v11_7, v11_242, v11_71 * v11_239);
-        let v11_245 = Self::__fma(
-            (-0.2816470588235294),
-            v11_244,
+            v11_215,
+            v11_192,
             Self::__fma(
-                (-0.5632941176470588),
-                v11_18,
-                Self::__fma(0.6392941176470588, v11_17, v11_237),
-            ),
-        );
-        let v11_249 = Self::__fma(
-            (-0.2816470588235294),
-            v11_223,
-            Self::__fma(
-                v11_s59,
-                v11_245,
-                Self::__fma(-(v11_219), v11_98, Self::__fma(-(v11_217), v11_91, v11_173)),
-            ),
-        );
-        let v11_251 = v11_230 * v11_s59;
-        let v11_252 = Self::__fma(3.5505430242272347, v11_113, v11_251);
-        let v11_255 = Self::__fma(
-            (-3.5505430242272347),
-            v11_183,
-            Self::__fma((-3.5505430242272347), v11_181, v11_230 * v11_c59),
-        );
-        let v11_257 = Self::__fma(v11_c1, v11_255, -(v11_s1) * v11_252);
-        let v11_259 = Self::__fma((-0.2816470588235294), v11_227, v11_c59 * v11_245);
-        let v11_261 = 0.067925 * v11_c1;
-        let v11_263 = 0.067925 * v11_s1;
-        let v11_265 = 0.2125 * v11_c1;
-        let v11_267 = 0.2125 * v11_s1;
-        let v11_269 = Self::__fma(
-            v11_265,
-            v11_249,
-            Self::__fma(
-                v11_267,
-                v11_259,
+                -(v11_166),
+                v11_206,
                 Self::__fma(
-                    v11_263,
-                    v11_227,
+                    v11_213,
+                    v11_185,
                     Self::__fma(
-                        v11_261,
-                        v11_223,
-                        Self::__fma(0.1197, v11_257, 0.13585 * v11_233),
+                        v11_209,
+                        v11_125,
+                        Self::__fma(
+                            v11_131,
+                            v11_209,
+                            Self::__fma(
+                                -(v11_188),
+                                v11_178,
+                                Self::__fma(-(v11_32), v11_219, -(v11_211) * v11_154),
+                            ),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_272 = Self::__fma(
-            v11_s59,
-            v11_155,
-            Self::__fma(v11_s59, v11_157, -v11_103),
-        );
-        let v11_276 = Self::__fma(
-            v11_c59,
-            v11_157,
-            Self::__fma(v11_c59, v11_155, v11_109),
-        );
-        let v11_280 = Self::__fma(v11_120, v11_272, -(v11_122) * v11_276);
-        let v11_281 = Self::__fma(
-            0.5,
-            v11_244,
-            Self::__fma(
-                (-1.7752715121136173),
-                v11_237,
-                Self::__fma((-1.1349206349206349), v11_17, v11_18),
-            ),
-        );
-        let v11_285 = -v11_91;
-        let v11_287 = Self::__fma(
-            v11_98,
-            v11_285,
-            Self::__fma(v11_97, v11_91, (-2.0) * v11_131),
-        );
-        let v11_289 = v11_73 * v11_285;
-        let v11_291 = v11_97 * v11_65;
-        let v11_293 = Self::__fma(v11_s59, v11_289, v11_s59 * v11_291);
-        let v11_294 = Self::__fma(v11_c59, v11_287, -v11_293);
-        let v11_296 = Self::__fma(
-            (-3.5505430242272347),
-            v11_160,
-            Self::__fma(v11_148, v11_281, v11_294),
-        );
-        let v11_301 = Self::__fma(v11_s59, v11_287, v11_c59 * v11_291);
-        let v11_302 = Self::__fma(v11_c59, v11_289, v11_301);
-        let v11_306 = Self::__fma(3.5505430242272347, v11_181, v11_207);
-        let v11_309 = -v11_114;
-        let v11_310 = 0.2816470588235294 * v11_s59;
-        let v11_312 = Self::__fma(-(v11_126), v11_310, v11_113) + v11_309;
-        let v11_314 = 0.2816470588235294 * v11_s1;
-        let v11_316 = Self::__fma(v11_c1, v11_312, -(v11_314) * v11_306);
-        let v11_317 = -v11_294;
-        let v11_321 = Self::__fma(v11_140, v11_281, v11_302);
-        let v11_323 = 0.05985 * v11_c1;
-        let v11_327 = 0.05985 * v11_s1;
-        let v11_329 = Self::__fma(
-            v11_323,
-            v11_296,
-            Self::__fma(
-                -(v11_327),
-                v11_321,
-                Self::__fma(
-                    v11_261,
-                    v11_317,
-                    Self::__fma(
-                        v11_263,
-                        v11_302,
-                        Self::__fma(0.425, v11_316, 0.13585 * v11_209),
-                    ),
-                ),
-            ),
-        );
-        let v11_335 = Self::__fma(-(v11_s330), v11_114, v11_c330 * v11_183);
-        let v11_337 = v11_c330 * v11_c59;
-        let v11_339 = v11_s59 * v11_s330;
-        let v11_341 = Self::__fma(-(v11_339), v11_335, v11_337 * v11_335);
-        let v11_343 = v11_s330 * v11_c59;
-        let v11_345 = v11_s59 * v11_c330;
-        let v11_347 = Self::__fma(-(v11_345), v11_335, -(v11_343) * v11_335);
-        let v11_349 = Self::__fma(v11_c1, v11_347, -(v11_s1) * v11_341);
-        let v11_352 = Self::__fma(v11_c330, v11_98, v11_s330 * v11_73);
-        let v11_353 = -v11_352;
-        let v11_358 = Self::__fma(v11_s330, v11_65, v11_c330 * v11_91);
-        let v11_359 = -v11_358;
-        let v11_362 = -v11_173;
-        let v11_365 = Self::__fma(-(v11_s330), v11_83, v11_c330 * v11_362);
-        let v11_366 = Self::__fma(qd[3], v11_359, v11_365);
-        let v11_367 = Self::__fma(qd_r[3], v11_353, v11_366);
-        let v11_372 = Self::__fma(v11_s330, v11_98, -(v11_c330) * v11_73);
-        let v11_373 = -v11_372;
-        let v11_374 = qd_r[3] + v11_99;
-        let v11_376 = v11_374 * v11_373;
-        let v11_378 = qd[3] + v11_86;
-        let v11_382 = Self::__fma(-(v11_s330), v11_91, v11_c330 * v11_65);
-        let v11_384 = v11_378 * v11_382;
-        let v11_386 = Self::__fma(v11_c330, v11_376, v11_c330 * v11_384);
-        let v11_387 = Self::__fma(v11_s330, v11_367, v11_386);
-        let v11_392 = Self::__fma(v11_s330, v11_376, v11_s330 * v11_384);
-        let v11_393 = Self::__fma(v11_c330, v11_367, -v11_392);
-        let v11_395 = Self::__fma(-(v11_s59), v11_393, -(v11_c59) * v11_387);
-        let v11_399 = Self::__fma(v11_c59, v11_393, -(v11_s59) * v11_387);
-        let v11_403 = Self::__fma(
-            v11_120,
-            v11_399,
-            Self::__fma(-(v11_122), v11_395, -v11_349),
-        );
-        let v11_404 = v11_378 * v11_374;
-        let v11_405 = v11_382 * v11_373;
-        let v11_406 = v11_404 - v11_405;
-        let v11_408 = v11_373 * v11_359;
-        let v11_410 = v11_382 * v11_353;
-        let v11_412 = Self::__fma(v11_c330, v11_410, v11_c330 * v11_408);
-        let v11_413 = 2.0 * v11_s330;
-        let v11_415 = Self::__fma(-(v11_413), v11_406, v11_412);
-        let v11_420 = Self::__fma(v11_s330, v11_410, v11_s330 * v11_408);
-        let v11_421 = 2.0 * v11_c330;
-        let v11_423 = Self::__fma(v11_421, v11_406, v11_420);
-        let v11_425 = Self::__fma(-(v11_s59), v11_423, v11_c59 * v11_415);
-        let v11_428 = qdd_r[3] + v11_126;
-        let v11_432 = Self::__fma(v11_428, v11_345, v11_428 * v11_343);
-        let v11_433 = -v11_432;
-        let v11_437 = Self::__fma(v11_428, v11_337, -(v11_428) * v11_339);
-        let v11_439 = Self::__fma(v11_c1, v11_433, -(v11_s1) * v11_437);
-        let v11_442 = Self::__fma(-(v11_c59), v11_423, -(v11_s59) * v11_415);
-        let v11_446 = Self::__fma(
-            -(v11_122),
-            v11_442,
-            Self::__fma(v11_120, v11_425, -v11_439),
-        );
-        let v11_451 = Self::__fma(qd_r[3], v11_373, qd[3] * v11_382);
-        let v11_452 = Self::__fma(v11_s330, v11_362, v11_451);
-        let v11_453 = Self::__fma(v11_c330, v11_83, v11_452);
-        let v11_456 = v11_384 + v11_376;
-        let v11_457 = v11_456 + v11_453;
-        let v11_459 = v11_378 * v11_359;
-        let v11_461 = v11_374 * v11_353;
-        let v11_463 = v11_459 + v11_461;
-        let v11_464 = v11_463 + v11_367;
-        let v11_467 = Self::__fma(-(v11_c330), v11_464, v11_s330 * v11_457);
-        let v11_471 = Self::__fma(v11_s330, v11_464, v11_c330 * v11_457);
-        let v11_473 = Self::__fma(v11_c59, v11_471, -(v11_s59) * v11_467);
-        let v11_477 = Self::__fma(-(v11_c330), v11_114, -(v11_s330) * v11_183);
-        let v11_480 = Self::__fma(v11_s330, v11_335, -(v11_c330) * v11_477);
-        let v11_484 = Self::__fma(-(v11_s330), v11_477, -(v11_c330) * v11_335);
-        let v11_486 = Self::__fma(-(v11_c59), v11_484, -(v11_s59) * v11_480);
-        let v11_490 = Self::__fma(v11_c59, v11_480, -(v11_s59) * v11_484);
-        let v11_492 = Self::__fma(-(v11_s1), v11_490, v11_c1 * v11_486);
-        let v11_495 = Self::__fma(-(v11_c59), v11_467, -(v11_s59) * v11_471);
-        let v11_499 = Self::__fma(
-            -(v11_122),
-            v11_495,
-            Self::__fma(v11_120, v11_473, -v11_492),
-        );
-        let v11_502 = v11_c1 * v11_437;
-        let v11_503 = Self::__fma(-(v11_s1), v11_432, v11_502);
-        let v11_504 = v11_359 * v11_353;
-        let v11_505 = v11_504 - v11_404;
-        let v11_508 = Self::__fma(-(v11_413), v11_505, v11_412);
-        let v11_512 = Self::__fma(-(v11_421), v11_505, -v11_420);
-        let v11_514 = Self::__fma(-(v11_s59), v11_512, -(v11_c59) * v11_508);
-        let v11_518 = Self::__fma(v11_c59, v11_512, -(v11_s59) * v11_508);
-        let v11_522 = Self::__fma(
-            v11_120,
-            v11_518,
-            Self::__fma(-(v11_122), v11_514, -v11_503),
-        );
-        let v11_523 = -v11_428;
-        let v11_526 = Self::__fma(-(v11_523), v11_339, v11_523 * v11_337);
-        let v11_530 = Self::__fma(v11_523, v11_343, v11_523 * v11_345);
-        let v11_532 = Self::__fma(v11_c1, v11_530, v11_s1 * v11_526);
-        let v11_533 = -v11_378;
-        let v11_535 = -v11_374;
-        let v11_537 = Self::__fma(
-            (-2.0),
-            v11_504,
-            Self::__fma(v11_378, v11_535, v11_374 * v11_533),
-        );
-        let v11_539 = Self::__fma(v11_s330, v11_537, v11_412);
-        let v11_543 = Self::__fma(v11_c330, v11_537, -v11_420);
-        let v11_545 = Self::__fma(v11_s59, v11_543, v11_c59 * v11_539);
-        let v11_546 = -v11_545;
-        let v11_548 = Self::__fma(
-            0.9229411764705883,
-            v11_160,
-            Self::__fma(
-                (-0.2816470588235294),
-                v11_244,
-                Self::__fma(
-                    (-0.5632941176470588),
-                    v11_18,
-                    Self::__fma(0.6392941176470588, v11_17, v11_237),
-                ),
-            ),
-        );
-        let v11_552 = Self::__fma(v11_533, v11_382, -v11_453);
-        let v11_553 = Self::__fma(v11_535, v11_373, v11_552);
-        let v11_554 = Self::__fma((-0.9229411764705883), v11_553, v11_c330 * v11_548);
-        let v11_559 = Self::__fma(-(v11_c59), v11_543, v11_s59 * v11_539);
-        let v11_560 = Self::__fma(
-            v11_c59,
-            v11_554,
-            Self::__fma(
-                0.2816470588235294,
-                v11_559,
-                Self::__fma(-(v11_339), v11_548, -v11_553),
-            ),
-        );
-        let v11_564 = Self::__fma(
-            v11_s59,
-            v11_554,
-            Self::__fma((-0.2816470588235294), v11_545, v11_343 * v11_548),
-        );
-        let v11_566 = qdd_r[0] * v11_c1;
-        let v11_568 = Self::__fma((-1.0834926704907584), v11_566, v11_114);
-        let v11_571 = Self::__fma(v11_c330, v11_568, -v11_477);
-        let v11_573 = Self::__fma(v11_s59, v11_571, v11_343 * v11_568);
-        let v11_574 = Self::__fma(0.30516252390057363, v11_526, v11_573);
-        let v11_578 = Self::__fma(
-            v11_c59,
-            v11_571,
-            Self::__fma(
-                (-1.0834926704907584),
-                v11_477,
-                Self::__fma(-(v11_339), v11_568, (-0.30516252390057363) * v11_530),
-            ),
-        );
-        let v11_580 = Self::__fma(-(v11_s1), v11_574, v11_c1 * v11_578);
-        let v11_581 = -v11_559;
-        let v11_587 = Self::__fma(
-            v11_265,
-            v11_560,
-            Self::__fma(
-                -(v11_267),
-                v11_564,
-                Self::__fma(
-                    v11_261,
-                    v11_581,
-                    Self::__fma(
-                        v11_263,
-                        v11_546,
-                        Self::__fma(0.39225, v11_580, 0.13585 * v11_532),
-                    ),
-                ),
-            ),
-        );
-        let v11_590 = Self::__fma(
-            v11_c330,
-            v11_459,
-            Self::__fma(v11_c330, v11_461, v11_392),
-        );
-        let v11_594 = Self::__fma(
-            v11_s330,
-            v11_459,
-            Self::__fma(v11_s330, v11_461, -v11_386),
-        );
-        let v11_596 = Self::__fma(-(v11_c59), v11_594, -(v11_s59) * v11_590);
-        let v11_600 = Self::__fma(-(v11_s59), v11_594, v11_c59 * v11_590);
-        let v11_604 = Self::__fma(v11_120, v11_600, -(v11_122) * v11_596);
-        let v11_606 = Self::__fma(v11_s1, v11_433, v11_502);
-        let v11_607 = Self::__fma(
-            (-3.2769423558897244),
-            v11_160,
-            Self::__fma(
-                (-3.5505430242272347),
-                v11_237,
-                Self::__fma(
-                    2.0,
-                    v11_18,
-                    Self::__fma((-2.2698412698412698), v11_17, v11_244),
-                ),
-            ),
-        );
-        let v11_609 = Self::__fma(3.2769423558897244, v11_464, v11_s330 * v11_607);
-        let v11_614 = -v11_382;
-        let v11_616 = Self::__fma(
-            v11_373,
-            v11_614,
-            Self::__fma(v11_382, v11_372, (-2.0) * v11_404),
-        );
-        let v11_618 = v11_372 * v11_359;
-        let v11_620 = v11_353 * v11_614;
-        let v11_622 = Self::__fma(
-            v11_s330,
-            v11_616,
-            Self::__fma(v11_c330, v11_620, v11_c330 * v11_618),
-        );
-        let v11_627 = Self::__fma(v11_s330, v11_620, v11_s330 * v11_618);
-        let v11_628 = Self::__fma(v11_c330, v11_616, -v11_627);
-        let v11_629 = -v11_628;
-        let v11_631 = Self::__fma(-(v11_s59), v11_629, v11_c59 * v11_622);
-        let v11_632 = Self::__fma(
-            v11_c59,
-            v11_609,
-            Self::__fma(
-                3.5505430242272347,
-                v11_464,
-                Self::__fma(v11_345, v11_607, v11_631),
-            ),
-        );
-        let v11_640 = Self::__fma(v11_c59, v11_629, v11_s59 * v11_622);
-        let v11_641 = Self::__fma(
-            v11_s59,
-            v11_609,
-            Self::__fma(-(v11_337), v11_607, v11_640),
-        );
-        let v11_643 = -v11_335;
-        let v11_644 = Self::__fma((-0.9229411764705883), v11_114, v11_566);
-        let v11_646 = Self::__fma((-0.9229411764705883), v11_643, v11_s330 * v11_644);
-        let v11_649 = Self::__fma(
-            -(v11_c59),
-            v11_646,
-            Self::__fma(
-                -(v11_345),
-                v11_644,
-                Self::__fma((-0.2816470588235294), v11_437, v11_643),
-            ),
-        );
-        let v11_653 = Self::__fma(-(v11_s59), v11_646, v11_337 * v11_644);
-        let v11_654 = Self::__fma(3.5505430242272347, v11_653, v11_433);
-        let v11_657 = Self::__fma(-(v11_314), v11_654, v11_c1 * v11_649);
-        let v11_658 = -v11_640;
-        let v11_664 = Self::__fma(
-            v11_327,
-            v11_641,
-            Self::__fma(
-                -(v11_323),
-                v11_632,
-                Self::__fma(
-                    v11_263,
-                    v11_658,
-                    Self::__fma(
-                        v11_261,
-                        v11_631,
-                        Self::__fma(0.425, v11_657, 0.13585 * v11_606),
-                    ),
-                ),
-            ),
-        );
-        let v11_670 = Self::__fma(v11_c665, v11_373, v11_378 * v11_s665);
-        let v11_673 = Self::__fma(-(v11_s665), v11_382, v11_374 * v11_c665);
-        let v11_675 = v11_673 * v11_670;
-        let v11_679 = Self::__fma(v11_s665, v11_373, -(v11_378) * v11_c665);
-        let v11_680 = -v11_679;
-        let v11_686 = Self::__fma(v11_c665, v11_367, qd[4] * v11_673);
-        let v11_687 = Self::__fma(qd_r[4], v11_680, v11_686);
-        let v11_690 = qd[4] + v11_352;
-        let v11_694 = Self::__fma(v11_c665, v11_382, v11_374 * v11_s665);
-        let v11_695 = v11_690 * v11_694;
-        let v11_697 = qd_r[4] + v11_358;
-        let v11_699 = v11_697 * v11_670;
-        let v11_701 = Self::__fma(v11_s665, v11_699, v11_s665 * v11_695);
-        let v11_702 = Self::__fma(v11_c665, v11_687, -v11_701);
-        let v11_704 = v11_694 * v11_680;
-        let v11_706 = Self::__fma(
-            v11_s330,
-            v11_702,
-            Self::__fma(v11_c330, v11_704, v11_c330 * v11_675),
-        );
-        let v11_711 = Self::__fma(
-            v11_c330,
-            v11_702,
-            Self::__fma(-(v11_s330), v11_704, -(v11_s330) * v11_675),
-        );
-        let v11_713 = Self::__fma(-(v11_s59), v11_711, -(v11_c59) * v11_706);
-        let v11_717 = Self::__fma(v11_c59, v11_711, -(v11_s59) * v11_706);
-        let v11_721 = Self::__fma(v11_c665, v11_335, v11_428 * v11_s665);
-        let v11_723 = v11_c665 * v11_721;
-        let v11_726 = Self::__fma(v11_337, v11_723, -(v11_339) * v11_723);
-        let v11_730 = Self::__fma(-(v11_345), v11_723, -(v11_343) * v11_723);
-        let v11_732 = Self::__fma(v11_c1, v11_730, -(v11_s1) * v11_726);
-        let v11_735 = Self::__fma(
-            v11_120,
-            v11_717,
-            Self::__fma(-(v11_122), v11_713, -v11_732),
-        );
-        let v11_736 = v11_s665 * v11_721;
-        let v11_739 = Self::__fma(-(v11_s665), v11_335, v11_428 * v11_c665);
-        let v11_742 = Self::__fma(v11_c665, v11_739, -v11_736);
-        let v11_745 = Self::__fma(-(v11_345), v11_742, -(v11_343) * v11_742);
-        let v11_749 = Self::__fma(v11_337, v11_742, -(v11_339) * v11_742);
-        let v11_751 = Self::__fma(-(v11_s1), v11_749, v11_c1 * v11_745);
-        let v11_755 = Self::__fma(qd_r[4], v11_670, qd[4] * v11_694);
-        let v11_756 = Self::__fma(v11_s665, v11_367, v11_755);
-        let v11_759 = v11_695 + v11_699;
-        let v11_760 = v11_759 + v11_756;
-        let v11_761 = -v11_760;
-        let v11_763 = v11_697 * v11_680;
-        let v11_765 = v11_690 * v11_673;
-        let v11_767 = v11_765 + v11_763;
-        let v11_768 = v11_767 + v11_687;
-        let v11_770 = Self::__fma(-(v11_s665), v11_768, v11_c665 * v11_761);
-        let v11_772 = v11_694 * v11_670;
-        let v11_773 = v11_673 * v11_680;
-        let v11_774 = v11_772 - v11_773;
-        let v11_778 = Self::__fma(v11_s330, v11_770, -(v11_421) * v11_774);
-        let v11_783 = Self::__fma(v11_c330, v11_770, v11_413 * v11_774);
-        let v11_785 = Self::__fma(v11_c59, v11_783, -(v11_s59) * v11_778);
-        let v11_789 = Self::__fma(-(v11_c59), v11_778, -(v11_s59) * v11_783);
-        let v11_793 = Self::__fma(
-            -(v11_122),
-            v11_789,
-            Self::__fma(v11_120, v11_785, -v11_751),
-        );
-        let v11_795 = v11_477 - qdd_r[4];
-        let v11_796 = -v11_795;
-        let v11_797 = v11_s330 * v11_c665;
-        let v11_799 = v11_c330 * v11_721;
-        let v11_800 = Self::__fma(v11_797, v11_796, -v11_799);
-        let v11_802 = v11_c330 * v11_c665;
-        let v11_804 = v11_s330 * v11_721;
-        let v11_805 = Self::__fma(v11_802, v11_796, v11_804);
-        let v11_807 = Self::__fma(-(v11_s59), v11_800, v11_c59 * v11_805);
-        let v11_811 = Self::__fma(-(v11_c59), v11_800, -(v11_s59) * v11_805);
-        let v11_813 = Self::__fma(v11_c1, v11_811, -(v11_s1) * v11_807);
-        let v11_814 = v11_687 - v11_767;
-        let v11_817 = v11_690 * v11_697;
-        let v11_818 = v11_772 - v11_817;
-        let v11_822 = v11_675 + v11_704;
-        let v11_823 = v11_822 + v11_453;
-        let v11_825 = 2.0 * v11_s665;
-        let v11_827 = Self::__fma(v11_c665, v11_823, v11_825 * v11_818);
-        let v11_829 = Self::__fma(-(v11_c330), v11_814, v11_s330 * v11_827);
-        let v11_833 = Self::__fma(v11_s330, v11_814, v11_c330 * v11_827);
-        let v11_835 = Self::__fma(v11_c59, v11_833, -(v11_s59) * v11_829);
-        let v11_839 = Self::__fma(-(v11_s59), v11_833, -(v11_c59) * v11_829);
-        let v11_843 = Self::__fma(
-            -(v11_122),
-            v11_839,
-            Self::__fma(v11_120, v11_835, -v11_813),
-        );
-        let v11_844 = v11_s665 * v11_796;
-        let v11_845 = v11_s330 * v11_844;
-        let v11_847 = Self::__fma(-(v11_c330), v11_739, -v11_845);
-        let v11_850 = v11_c330 * v11_844;
-        let v11_851 = Self::__fma(v11_s330, v11_739, -v11_850);
-        let v11_853 = Self::__fma(-(v11_s59), v11_851, -(v11_c59) * v11_847);
-        let v11_857 = Self::__fma(-(v11_s59), v11_847, v11_c59 * v11_851);
-        let v11_859 = Self::__fma(-(v11_s1), v11_857, v11_c1 * v11_853);
-        let v11_860 = v11_756 - v11_759;
-        let v11_861 = -v11_860;
-        let v11_863 = v11_453 - v11_822;
-        let v11_866 = v11_817 - v11_773;
-        let v11_868 = 0.5 * v11_s665;
-        let v11_870 = Self::__fma(v11_868, v11_863, v11_c665 * v11_866);
-        let v11_873 = Self::__fma(-(v11_c330), v11_861, -(v11_413) * v11_870);
-        let v11_878 = Self::__fma(v11_s330, v11_861, -(v11_421) * v11_870);
-        let v11_880 = Self::__fma(-(v11_s59), v11_878, -(v11_c59) * v11_873);
-        let v11_884 = Self::__fma(-(v11_s59), v11_873, v11_c59 * v11_878);
-        let v11_888 = Self::__fma(
-            v11_120,
-            v11_884,
-            Self::__fma(-(v11_122), v11_880, -v11_859),
-        );
-        let v11_889 = -v11_453;
-        let v11_893 = Self::__fma(
-            v11_c665,
-            v11_763,
-            Self::__fma(v11_c665, v11_765, v11_701),
-        );
-        let v11_895 = Self::__fma(v11_s330, v11_893, v11_c330 * v11_889);
-        let v11_899 = Self::__fma(v11_c330, v11_893, -(v11_s330) * v11_889);
-        let v11_901 = Self::__fma(v11_c59, v11_899, -(v11_s59) * v11_895);
-        let v11_905 = Self::__fma(-(v11_339), v11_796, v11_337 * v11_796);
-        let v11_909 = Self::__fma(v11_343, v11_796, v11_345 * v11_796);
-        let v11_911 = Self::__fma(-(v11_s1), v11_909, v11_c1 * v11_905);
-        let v11_914 = Self::__fma(-(v11_c59), v11_895, -(v11_s59) * v11_899);
-        let v11_918 = Self::__fma(
-            -(v11_122),
-            v11_914,
-            Self::__fma(v11_120, v11_901, -v11_911),
-        );
-        let v11_919 = v11_7 * v11_12;
-        let v11_920 = v11_s59 * v11_919;
-        let v11_923 = Self::__fma(
-            -(qd_r[1]),
-            v11_242,
-            Self::__fma(
-                -(qd[1]),
-                v11_239,
-                Self::__fma(7.101086048454469, v11_18, v11_237),
-            ),
-        );
-        let v11_924 = v11_c59 * v11_923;
-        let v11_925 = Self::__fma(
-            0.15258126195028682,
-            v11_924,
-            Self::__fma((-1.0834926704907584), v11_920, v11_131) + v11_132,
-        );
-        let v11_927 = v11_c59 * v11_919;
-        let v11_928 = v11_s59 * v11_923;
-        let v11_931 = v11_135 + v11_137;
-        let v11_932 = Self::__fma(
-            (-0.30516252390057363),
-            v11_928,
-            Self::__fma((-2.1669853409815167), v11_927, v11_931),
-        );
-        let v11_935 = Self::__fma(v11_s330, v11_932, v11_421 * v11_925);
-        let v11_936 = v11_453 - v11_456;
-        let v11_937 = Self::__fma((-4.217741935483871), v11_935, v11_936);
-        let v11_939 = Self::__fma(
-            0.9229411764705883,
-            v11_160,
-            Self::__fma(
-                0.43764705882352944,
-                v11_504 + v11_405,
-                Self::__fma(
-                    (-0.2816470588235294),
-                    v11_244,
-                    Self::__fma(
-                        (-0.5632941176470588),
-                        v11_18,
-                        Self::__fma(0.6392941176470588, v11_17, v11_237),
-                    ),
-                ),
-            ),
-        );
-        let v11_941 = 4.569892473118279 * v11_c665;
-        let v11_943 = Self::__fma(v11_s665, v11_937, -(v11_941) * v11_939);
-        let v11_946 = -v11_673;
-        let v11_948 = Self::__fma(
-            v11_946,
-            v11_680,
-            Self::__fma((-2.0), v11_817, v11_673 * v11_679),
-        );
-        let v11_952 = Self::__fma(
-            -(v11_694),
-            v11_679,
-            Self::__fma(-(v11_946), v11_670, v11_453),
-        );
-        let v11_954 = Self::__fma(-(v11_s665), v11_952, v11_c665 * v11_948);
-        let v11_955 = v11_954 - v11_943;
-        let v11_960 = Self::__fma(v11_c330, v11_932, -(v11_413) * v11_925);
-        let v11_961 = v11_367 - v11_463;
-        let v11_962 = Self::__fma((-4.217741935483871), v11_960, v11_961);
-        let v11_964 = Self::__fma(v11_s665, v11_962, v11_760);
-        let v11_966 = Self::__fma(-(v11_c330), v11_964, v11_s330 * v11_955);
-        let v11_972 = Self::__fma(v11_c665, v11_952, v11_s665 * v11_948);
-        let v11_973 = Self::__fma(
-            v11_s330,
-            v11_964,
-            Self::__fma(v11_c330, v11_955, 4.217741935483871 * v11_972),
-        );
-        let v11_979 = Self::__fma(-(v11_c330), v11_760, v11_s330 * v11_954);
-        let v11_984 = Self::__fma(v11_s330, v11_760, v11_c330 * v11_954);
-        let v11_986 = Self::__fma(-(v11_c59), v11_984, v11_s59 * v11_979);
-        let v11_987 = Self::__fma(
-            1.2870967741935484,
-            v11_986,
-            Self::__fma(
-                v11_c59,
-                v11_973,
-                Self::__fma(-(v11_s59), v11_966, 4.569892473118279 * v11_972),
-            ),
-        );
-        let v11_991 = Self::__fma(v11_s59, v11_984, v11_c59 * v11_979);
-        let v11_992 = -v11_991;
-        let v11_994 = -v11_739;
-        let v11_996 = Self::__fma(v11_s330, v11_994, -v11_850);
-        let v11_999 = Self::__fma(-(v11_c330), v11_994, -v11_845);
-        let v11_1001 = Self::__fma(-(v11_s59), v11_999, v11_c59 * v11_996);
-        let v11_1005 = Self::__fma(-(v11_s59), v11_996, -(v11_c59) * v11_999);
-        let v11_1007 = Self::__fma(v11_s1, v11_1005, v11_c1 * v11_1001);
-        let v11_1010 = Self::__fma(
-            (-1.2870967741935484),
-            v11_991,
-            Self::__fma(v11_s59, v11_973, v11_c59 * v11_966),
-        );
-        let v11_1013 = Self::__fma(
-            0.01615,
-            v11_32,
-            Self::__fma((-9.81), v11_c1, 0.425 * qdd_r[1]),
-        );
-        let v11_1015 = Self::__fma(0.13585, v11_566, 9.81 * v11_s1);
-        let v11_1016 = Self::__fma(0.1197, v11_566, -v11_1015);
-        let v11_1018 = Self::__fma(v11_c59, v11_1016, v11_s59 * v11_1013);
-        let v11_1019 = -v11_1018;
-        let v11_1023 = Self::__fma(v11_s59, v11_1016, -(v11_c59) * v11_1013);
-        let v11_1024 = Self::__fma(0.39225, v11_126, -v11_1023);
-        let v11_1026 = Self::__fma(v11_c330, v11_1024, v11_s330 * v11_1019);
-        let v11_1027 = -v11_1026;
-        let v11_1028 = Self::__fma((-0.093), v11_335, v11_1027);
-        let v11_1030 = Self::__fma(-(v11_s665), v11_1028, 0.093 * v11_994);
-        let v11_1036 = Self::__fma(v11_s330, v11_1024, -(v11_c330) * v11_1019);
-        let v11_1037 = Self::__fma(0.093, v11_477, -v11_1036);
-        let v11_1039 = 0.39225 * v11_c665;
-        let v11_1041 = Self::__fma(-(v11_s665), v11_1037, -(v11_1039) * v11_568);
-        let v11_1042 = Self::__fma(0.093, v11_844, v11_1041);
-        let v11_1044 = Self::__fma(-(v11_c330), v11_1042, v11_s330 * v11_1030);
-        let v11_1045 = v11_c665 * v11_796;
-        let v11_1046 = Self::__fma((-0.39225), v11_1045, -v11_1044);
-        let v11_1050 = Self::__fma(v11_s330, v11_1042, v11_c330 * v11_1030);
-        let v11_1052 = Self::__fma(v11_s59, v11_1046, v11_c59 * v11_1050);
-        let v11_1053 = Self::__fma(0.1197, v11_1005, -v11_1052);
-        let v11_1057 = Self::__fma(
-            v11_c59,
-            v11_1046,
-            Self::__fma(
-                -(v11_s59),
-                v11_1050,
-                Self::__fma(0.1197, v11_1001, (-0.425) * v11_1045),
-            ),
-        );
-        let v11_1059 = Self::__fma(v11_s1, v11_1053, v11_c1 * v11_1057);
-        let v11_1060 = -v11_986;
-        let v11_1062 = 0.0465 * v11_c1;
-        let v11_1065 = 0.0465 * v11_s1;
-        let v11_1068 = Self::__fma(
-            v11_1062,
-            v11_987,
-            Self::__fma(
-                -(v11_1065),
-                v11_1010,
-                Self::__fma(
-                    v11_261,
-                    v11_1060,
-                    Self::__fma(
-                        v11_263,
-                        v11_992,
-                        Self::__fma(0.13585, v11_1007, -v11_1059),
-                    ),
-                ),
-            ),
-        );
-        let v11_1071 = 4.569892473118279 * v11_s665;
-        let v11_1073 = Self::__fma(v11_c665, v11_937, v11_1071 * v11_939);
-        let v11_1074 = -v11_863;
-        let v11_1076 = -v11_690;
-        let v11_1078 = -v11_697;
-        let v11_1080 = Self::__fma(
-            (-2.0),
-            v11_772,
-            Self::__fma(v11_690, v11_1078, v11_697 * v11_1076),
-        );
-        let v11_1082 = Self::__fma(v11_c665, v11_1074, -(v11_s665) * v11_1080);
-        let v11_1083 = v11_1082 - v11_1073;
-        let v11_1085 = Self::__fma((-0.23709369024856597), v11_961, v11_960);
-        let v11_1089 = Self::__fma(v11_1076, v11_673, -v11_687);
-        let v11_1090 = Self::__fma(v11_1078, v11_680, v11_1089);
-        let v11_1092 = Self::__fma((-0.093), v11_1090, -(v11_1039) * v11_1085);
-        let v11_1094 = 0.093 * v11_s330;
-        let v11_1096 = Self::__fma(v11_c330, v11_1092, -(v11_1094) * v11_1083);
-        let v11_1102 = Self::__fma(v11_s665, v11_1074, v11_c665 * v11_1080);
-        let v11_1103 = 0.093 * v11_c330;
-        let v11_1105 = Self::__fma(
-            -(v11_s330),
-            v11_1092,
-            Self::__fma(-(v11_1103), v11_1083, (-0.39225) * v11_1102),
-        );
-        let v11_1107 = -v11_1090;
-        let v11_1111 = Self::__fma(v11_c330, v11_1107, -(v11_s330) * v11_1082);
-        let v11_1112 = -v11_1111;
-        let v11_1116 = Self::__fma(v11_s330, v11_1107, v11_c330 * v11_1082);
-        let v11_1118 = Self::__fma(v11_s59, v11_1112, -(v11_c59) * v11_1116);
-        let v11_1119 = Self::__fma(
-            (-0.1197),
-            v11_1118,
-            Self::__fma(
-                v11_c59,
-                v11_1105,
-                Self::__fma(-(v11_s59), v11_1096, (-0.425) * v11_1102),
-            ),
-        );
-        let v11_1123 = Self::__fma(v11_c59, v11_1112, v11_s59 * v11_1116);
-        let v11_1124 = -v11_1123;
-        let v11_1128 = Self::__fma(v11_802, v11_795, v11_804);
-        let v11_1131 = Self::__fma(v11_797, v11_795, -v11_799);
-        let v11_1133 = Self::__fma(-(v11_c59), v11_1131, -(v11_s59) * v11_1128);
-        let v11_1137 = Self::__fma(-(v11_s59), v11_1131, v11_c59 * v11_1128);
-        let v11_1139 = Self::__fma(v11_c1, v11_1137, v11_s1 * v11_1133);
-        let v11_1142 = Self::__fma(
-            (-0.1197),
-            v11_1123,
-            Self::__fma(-(v11_s59), v11_1105, -(v11_c59) * v11_1096),
-        );
-        let v11_1144 = -v11_1118;
-        let v11_1146 = Self::__fma(0.093, v11_335, -v11_1027);
-        let v11_1148 = Self::__fma(v11_c665, v11_1146, 0.093 * v11_721);
-        let v11_1153 = 0.39225 * v11_s665;
-        let v11_1155 = Self::__fma(v11_c665, v11_1037, -(v11_1153) * v11_568);
-        let v11_1156 = 0.093 * v11_c665;
-        let v11_1158 = Self::__fma(-(v11_1156), v11_795, -v11_1155);
-        let v11_1160 = Self::__fma(v11_s330, v11_1158, v11_c330 * v11_1148);
-        let v11_1162 = v11_s665 * v11_795;
-        let v11_1165 = Self::__fma(-(v11_c330), v11_1158, v11_s330 * v11_1148);
-        let v11_1166 = Self::__fma((-0.39225), v11_1162, -v11_1165);
-        let v11_1168 = Self::__fma(v11_s59, v11_1166, v11_c59 * v11_1160);
-        let v11_1169 = Self::__fma(0.1197, v11_1133, -v11_1168);
-        let v11_1173 = Self::__fma(
-            v11_c59,
-            v11_1166,
-            Self::__fma(
-                -(v11_s59),
-                v11_1160,
-                Self::__fma(0.1197, v11_1137, (-0.425) * v11_1162),
-            ),
-        );
-        let v11_1175 = Self::__fma(v11_s1, v11_1169, v11_c1 * v11_1173);
-        let v11_1180 = Self::__fma(
-            -(v11_122),
-            v11_1119,
-            Self::__fma(
-                -(v11_120),
-                v11_1142,
-                Self::__fma(
-                    v11_261,
-                    v11_1144,
-                    Self::__fma(
-                        v11_263,
-                        v11_1124,
-                        Self::__fma(0.13585, v11_1139, -v11_1175),
-                    ),
-                ),
-            ),
-        );
-        let v11_1186 = Self::__fma(v11_c1181, v11_721, -(v11_s1181) * v11_796);
-        let v11_1188 = v11_c1181 * v11_1186;
-        let v11_1190 = v11_s1181 * v11_1186;
-        let v11_1192 = Self::__fma(v11_c330, v11_1190, v11_797 * v11_1188);
-        let v11_1196 = Self::__fma(-(v11_s330), v11_1190, v11_802 * v11_1188);
-        let v11_1198 = Self::__fma(v11_c59, v11_1196, -(v11_s59) * v11_1192);
-        let v11_1202 = Self::__fma(-(v11_c59), v11_1192, -(v11_s59) * v11_1196);
-        let v11_1204 = Self::__fma(v11_c1, v11_1202, -(v11_s1) * v11_1198);
-        let v11_1209 = Self::__fma(-(v11_s1181), v11_670, -(v11_c1181) * v11_690);
-        let v11_1214 = Self::__fma(-(v11_s1181), v11_694, -(v11_c1181) * v11_697);
-        let v11_1217 = Self::__fma(v11_s1181, v11_889, qd[5] * v11_1214);
-        let v11_1218 = Self::__fma(qd_r[5], v11_1209, v11_1217);
-        let v11_1219 = Self::__fma(v11_c1181, v11_687, v11_1218);
-        let v11_1222 = qd[5] - v11_679;
-        let v11_1226 = Self::__fma(v11_c1181, v11_694, -(v11_s1181) * v11_697);
-        let v11_1228 = v11_1222 * v11_1226;
-        let v11_1232 = Self::__fma(v11_c1181, v11_670, -(v11_s1181) * v11_690);
-        let v11_1234 = qd_r[5] + v11_673;
-        let v11_1236 = v11_1234 * v11_1232;
-        let v11_1238 = Self::__fma(v11_c1181, v11_1236, v11_c1181 * v11_1228);
-        let v11_1239 = Self::__fma(v11_s1181, v11_1219, v11_1238);
-        let v11_1242 = v11_1232 * v11_1214;
-        let v11_1244 = v11_1209 * v11_1226;
-        let v11_1249 = Self::__fma(v11_s1181, v11_1236, v11_s1181 * v11_1228);
-        let v11_1250 = Self::__fma(v11_c1181, v11_1219, -v11_1249);
-        let v11_1252 = Self::__fma(
-            v11_c665,
-            v11_1250,
-            Self::__fma(v11_s665, v11_1244, v11_s665 * v11_1242),
-        );
-        let v11_1254 = Self::__fma(v11_s330, v11_1252, v11_c330 * v11_1239);
-        let v11_1258 = Self::__fma(v11_c330, v11_1252, -(v11_s330) * v11_1239);
-        let v11_1260 = Self::__fma(v11_c59, v11_1258, -(v11_s59) * v11_1254);
-        let v11_1264 = Self::__fma(-(v11_c59), v11_1254, -(v11_s59) * v11_1258);
-        let v11_1268 = Self::__fma(
-            -(v11_122),
-            v11_1264,
-            Self::__fma(v11_120, v11_1260, -v11_1204),
-        );
-        let v11_1271 = v11_1244 + v11_1242;
-        let v11_1272 = v11_756 - v11_1271;
-        let v11_1273 = -v11_1272;
-        let v11_1275 = v11_1234 * v11_1222;
-        let v11_1276 = v11_1226 * v11_1232;
-        let v11_1277 = v11_1275 - v11_1276;
-        let v11_1279 = 2.0 * v11_s1181;
-        let v11_1281 = Self::__fma(v11_c1181, v11_1273, -(v11_1279) * v11_1277);
-        let v11_1283 = v11_1234 * v11_1209;
-        let v11_1285 = v11_1222 * v11_1214;
-        let v11_1287 = v11_1283 + v11_1285;
-        let v11_1288 = v11_1219 - v11_1287;
-        let v11_1291 = Self::__fma(-(v11_s665), v11_1288, v11_c665 * v11_1281);
-        let v11_1295 = 2.0 * v11_c1181;
-        let v11_1297 = Self::__fma(-(v11_s1181), v11_1273, -(v11_1295) * v11_1277);
-        let v11_1298 = -v11_1297;
-        let v11_1300 = Self::__fma(v11_c330, v11_1291, -(v11_s330) * v11_1298);
-        let v11_1304 = Self::__fma(v11_s330, v11_1291, v11_c330 * v11_1298);
-        let v11_1306 = Self::__fma(-(v11_s59), v11_1304, v11_c59 * v11_1300);
-        let v11_1309 = qdd_r[5] + v11_739;
-        let v11_1311 = v11_s1181 * v11_1309;
-        let v11_1312 = v11_s330 * v11_1311;
-        let v11_1314 = v11_c1181 * v11_1309;
-        let v11_1315 = v11_c665 * v11_1314;
-        let v11_1316 = Self::__fma(-(v11_s665), v11_1186, v11_1315);
-        let v11_1318 = Self::__fma(v11_c330, v11_1316, -v11_1312);
-        let v11_1321 = v11_c330 * v11_1311;
-        let v11_1322 = Self::__fma(v11_s330, v11_1316, v11_1321);
-        let v11_1324 = Self::__fma(-(v11_c59), v11_1322, -(v11_s59) * v11_1318);
-        let v11_1328 = Self::__fma(v11_c59, v11_1318, -(v11_s59) * v11_1322);
-        let v11_1330 = Self::__fma(-(v11_s1), v11_1328, v11_c1 * v11_1324);
-        let v11_1333 = Self::__fma(-(v11_s59), v11_1300, -(v11_c59) * v11_1304);
-        let v11_1337 = Self::__fma(
-            -(v11_122),
-            v11_1333,
-            Self::__fma(v11_120, v11_1306, -v11_1330),
-        );
-        let v11_1338 = v11_1214 * v11_1209;
-        let v11_1339 = v11_1276 - v11_1338;
-        let v11_1346 = Self::__fma(v11_s1181, v11_687, qd_r[5] * v11_1232);
-        let v11_1347 = Self::__fma(v11_c1181, v11_889, -v11_1346);
-        let v11_1348 = Self::__fma(qd[5], v11_1226, -v11_1347);
-        let v11_1351 = v11_1236 + v11_1228;
-        let v11_1352 = v11_1351 + v11_1348;
-        let v11_1354 = v11_1287 + v11_1219;
-        let v11_1357 = Self::__fma(v11_c1181, v11_1352, v11_s1181 * v11_1354);
-        let v11_1360 = Self::__fma(v11_c665, v11_1357, v11_825 * v11_1339);
-        let v11_1364 = Self::__fma(-(v11_s1181), v11_1352, v11_c1181 * v11_1354);
-        let v11_1365 = -v11_1364;
-        let v11_1367 = Self::__fma(v11_s330, v11_1360, v11_c330 * v11_1365);
-        let v11_1371 = Self::__fma(v11_c330, v11_1360, -(v11_s330) * v11_1365);
-        let v11_1373 = Self::__fma(v11_c59, v11_1371, -(v11_s59) * v11_1367);
-        let v11_1377 = Self::__fma(-(v11_s59), v11_1371, -(v11_c59) * v11_1367);
-        let v11_1381 = Self::__fma(-(v11_s1181), v11_721, -(v11_c1181) * v11_796);
-        let v11_1384 = Self::__fma(-(v11_s1181), v11_1381, -v11_1188);
-        let v11_1388 = Self::__fma(-(v11_c1181), v11_1381, v11_1190);
-        let v11_1390 = Self::__fma(v11_c330, v11_1384, v11_797 * v11_1388);
-        let v11_1394 = Self::__fma(-(v11_s330), v11_1384, v11_802 * v11_1388);
-        let v11_1396 = Self::__fma(v11_c59, v11_1394, -(v11_s59) * v11_1390);
-        let v11_1400 = Self::__fma(-(v11_c59), v11_1390, -(v11_s59) * v11_1394);
-        let v11_1402 = Self::__fma(v11_c1, v11_1400, -(v11_s1) * v11_1396);
-        let v11_1405 = Self::__fma(
-            -(v11_122),
-            v11_1377,
-            Self::__fma(v11_120, v11_1373, -v11_1402),
-        );
-        let v11_1407 = v11_s665 * v11_1381;
-        let v11_1408 = Self::__fma(v11_c665, v11_1311, v11_1407);
-        let v11_1411 = Self::__fma(v11_s330, v11_1408, -(v11_c330) * v11_1314);
-        let v11_1415 = Self::__fma(v11_c330, v11_1408, v11_s330 * v11_1314);
-        let v11_1417 = Self::__fma(-(v11_s59), v11_1415, -(v11_c59) * v11_1411);
-        let v11_1421 = Self::__fma(-(v11_s59), v11_1411, v11_c59 * v11_1415);
-        let v11_1423 = Self::__fma(-(v11_s1), v11_1421, v11_c1 * v11_1417);
-        let v11_1424 = -v11_1271 - v11_756;
-        let v11_1426 = v11_1338 - v11_1275;
-        let v11_1429 = Self::__fma(v11_s1181, v11_1424, -(v11_1295) * v11_1426);
-        let v11_1431 = v11_1348 - v11_1351;
-        let v11_1434 = Self::__fma(-(v11_s665), v11_1431, v11_c665 * v11_1429);
-        let v11_1439 = Self::__fma(v11_c1181, v11_1424, v11_1279 * v11_1426);
-        let v11_1440 = -v11_1439;
-        let v11_1442 = Self::__fma(v11_s330, v11_1434, v11_c330 * v11_1440);
-        let v11_1446 = Self::__fma(v11_c330, v11_1434, -(v11_s330) * v11_1440);
-        let v11_1448 = Self::__fma(-(v11_s59), v11_1446, -(v11_c59) * v11_1442);
-        let v11_1452 = Self::__fma(v11_c59, v11_1446, -(v11_s59) * v11_1442);
-        let v11_1456 = Self::__fma(
-            v11_120,
-            v11_1452,
-            Self::__fma(-(v11_122), v11_1448, -v11_1423),
-        );
-        let v11_1459 = -v11_1234;
-        let v11_1461 = -v11_1222;
-        let v11_1463 = Self::__fma(
-            (-2.0),
-            v11_1338,
-            Self::__fma(v11_1234, v11_1461, v11_1222 * v11_1459),
-        );
-        let v11_1465 = Self::__fma(v11_c1181, v11_1272, -(v11_s1181) * v11_1463);
-        let v11_1466 = -v11_1465;
-        let v11_1470 = Self::__fma(v11_1461, v11_1226, -v11_1348);
-        let v11_1471 = Self::__fma(v11_1459, v11_1232, v11_1470);
-        let v11_1472 = -v11_1471;
-        let v11_1476 = Self::__fma(v11_s1181, v11_1272, v11_c1181 * v11_1463);
-        let v11_1479 = Self::__fma(v11_s665, v11_1472, -(v11_c665) * v11_1476);
-        let v11_1480 = -v11_1479;
-        let v11_1482 = Self::__fma(v11_s330, v11_1480, v11_c330 * v11_1466);
-        let v11_1487 = Self::__fma(v11_c330, v11_1480, -(v11_s330) * v11_1466);
-        let v11_1489 = Self::__fma(v11_s59, v11_1487, v11_c59 * v11_1482);
-        let v11_1490 = -v11_1489;
-        let v11_1494 = Self::__fma(-(v11_s59), v11_1482, v11_c59 * v11_1487);
-        let v11_1497 = -v11_1309;
-        let v11_1498 = v11_s1181 * v11_1497;
-        let v11_1500 = Self::__fma(v11_c665, v11_1498, v11_1407);
-        let v11_1502 = v11_c1181 * v11_1497;
-        let v11_1504 = Self::__fma(v11_c330, v11_1500, v11_s330 * v11_1502);
-        let v11_1508 = Self::__fma(v11_s330, v11_1500, -(v11_c330) * v11_1502);
-        let v11_1510 = Self::__fma(-(v11_c59), v11_1508, -(v11_s59) * v11_1504);
-        let v11_1514 = Self::__fma(v11_c59, v11_1504, -(v11_s59) * v11_1508);
-        let v11_1516 = Self::__fma(v11_c1, v11_1514, v11_s1 * v11_1510);
-        let v11_1517 = Self::__fma((-0.9825673534072901), v11_943, v11_814);
-        let v11_1518 = v11_c1181 * v11_1517;
-        let v11_1519 = Self::__fma((-0.9825673534072901), v11_1479, v11_1518);
-        let v11_1521 = Self::__fma(
-            0.22270588235294117,
-            v11_860,
-            0.21882352941176472 * v11_1073,
-        );
-        let v11_1523 = Self::__fma(
-            (-0.23709369024856597),
-            v11_961,
-            Self::__fma(0.48260038240917785, v11_772 + v11_773, v11_960),
-        );
-        let v11_1525 = 0.9229411764705883 * v11_c1181;
-        let v11_1527 = Self::__fma(v11_s1181, v11_1521, v11_1525 * v11_1523);
-        let v11_1528 = Self::__fma(4.490227152667723, v11_1527, v11_1476);
-        let v11_1531 = Self::__fma(v11_s1181, v11_1517, -v11_1471);
-        let v11_1533 = Self::__fma(
-            v11_c665,
-            v11_1531,
-            Self::__fma(v11_s665, v11_1528, (-0.9825673534072901) * v11_1465),
-        );
-        let v11_1537 = Self::__fma(v11_c665, v11_1472, v11_s665 * v11_1476);
-        let v11_1538 = Self::__fma(
-            -(v11_s330),
-            v11_1533,
-            Self::__fma(v11_c330, v11_1519, 4.144215530903328 * v11_1537),
-        );
-        let v11_1542 = Self::__fma(v11_c330, v11_1533, v11_s330 * v11_1519);
-        let v11_1544 = Self::__fma(
-            (-1.2646592709984152),
-            v11_1489,
-            Self::__fma(v11_s59, v11_1538, v11_c59 * v11_1542),
-        );
-        let v11_1548 = Self::__fma(
-            (-1.2646592709984152),
-            v11_1494,
-            Self::__fma(
-                v11_c59,
-                v11_1538,
-                Self::__fma(-(v11_s59), v11_1542, 4.490227152667723 * v11_1537),
-            ),
-        );
-        let v11_1551 = Self::__fma((-0.09465), v11_721, v11_1041);
-        let v11_1553 = Self::__fma(v11_s1181, v11_1551, 0.09465 * v11_1381);
-        let v11_1557 = Self::__fma(0.09465, v11_739, v11_1155);
-        let v11_1559 = Self::__fma(v11_s1181, v11_1557, v11_c1181 * v11_1146);
-        let v11_1560 = Self::__fma(0.09465, v11_1498, -v11_1559);
-        let v11_1562 = Self::__fma(
-            -(v11_s665),
-            v11_1560,
-            Self::__fma(v11_c665, v11_1553, 0.093 * v11_1502),
-        );
-        let v11_1564 = v11_c1181 * v11_1551;
-        let v11_1565 = Self::__fma((-0.093), v11_1500, v11_1564);
-        let v11_1567 = Self::__fma(v11_c330, v11_1562, v11_s330 * v11_1565);
-        let v11_1571 = Self::__fma(v11_s330, v11_1562, -(v11_c330) * v11_1565);
-        let v11_1573 = v11_c665 * v11_1381;
-        let v11_1574 = Self::__fma(v11_s665, v11_1498, -v11_1573);
-        let v11_1575 = Self::__fma((-0.39225), v11_1574, -v11_1571);
-        let v11_1577 = Self::__fma(v11_s59, v11_1575, v11_c59 * v11_1567);
-        let v11_1578 = Self::__fma(0.1197, v11_1510, -v11_1577);
-        let v11_1582 = Self::__fma(
-            v11_c59,
-            v11_1575,
-            Self::__fma(
-                -(v11_s59),
-                v11_1567,
-                Self::__fma(0.1197, v11_1514, (-0.425) * v11_1574),
-            ),
-        );
-        let v11_1584 = Self::__fma(v11_s1, v11_1578, v11_c1 * v11_1582);
-        let v11_1587 = 0.047325 * v11_s1;
-        let v11_1589 = 0.047325 * v11_c1;
-        let v11_1591 = Self::__fma(
-            v11_1589,
-            v11_1548,
-            Self::__fma(
-                -(v11_1587),
-                v11_1544,
-                Self::__fma(
-                    v11_263,
-                    v11_1490,
-                    Self::__fma(
-                        v11_261,
-                        v11_1494,
-                        Self::__fma(0.13585, v11_1516, -v11_1584),
-                    ),
-                ),
-            ),
-        );
-        let v11_1594 = Self::__fma(
-            v11_c1181,
-            v11_1285,
-            Self::__fma(v11_c1181, v11_1283, v11_1249),
-        );
-        let v11_1596 = -v11_756;
-        let v11_1598 = Self::__fma(-(v11_s665), v11_1596, v11_c665 * v11_1594);
-        let v11_1602 = Self::__fma(v11_s1181, v11_1285, -v11_1238);
-        let v11_1603 = Self::__fma(v11_s1181, v11_1283, v11_1602);
-        let v11_1606 = Self::__fma(v11_s330, v11_1598, v11_c330 * v11_1603);
-        let v11_1610 = Self::__fma(v11_c330, v11_1598, -(v11_s330) * v11_1603);
-        let v11_1612 = Self::__fma(-(v11_s59), v11_1610, -(v11_c59) * v11_1606);
-        let v11_1614 = v11_s665 * v11_1309;
-        let v11_1617 = Self::__fma(v11_339, v11_1614, -(v11_337) * v11_1614);
-        let v11_1621 = Self::__fma(v11_343, v11_1614, v11_345 * v11_1614);
-        let v11_1623 = Self::__fma(v11_c1, v11_1621, -(v11_s1) * v11_1617);
-        let v11_1626 = Self::__fma(v11_c59, v11_1610, -(v11_s59) * v11_1606);
-        let v11_1630 = Self::__fma(
-            v11_120,
-            v11_1626,
-            Self::__fma(-(v11_122), v11_1612, -v11_1623),
-        );
-        let v11_1631 = -v11_1232;
-        let v11_1633 = -v11_1226;
-        let v11_1635 = Self::__fma(
-            v11_1209,
-            v11_1633,
-            Self::__fma(v11_1214, v11_1631, -v11_756),
-        );
-        let v11_1639 = Self::__fma(
-            (-2.0),
-            v11_1275,
-            Self::__fma(v11_1226, v11_1631, v11_1232 * v11_1633),
-        );
-        let v11_1641 = Self::__fma(v11_s1181, v11_1635, -(v11_c1181) * v11_1639);
-        let v11_1644 = -v11_1354;
-        let v11_1648 = Self::__fma(v11_c1181, v11_1635, v11_s1181 * v11_1639);
-        let v11_1651 = Self::__fma(-(v11_c665), v11_1648, v11_s665 * v11_1644);
-        let v11_1652 = -v11_1651;
-        let v11_1654 = Self::__fma(v11_s330, v11_1652, v11_c330 * v11_1641);
-        let v11_1659 = Self::__fma(v11_c330, v11_1652, -(v11_s330) * v11_1641);
-        let v11_1661 = Self::__fma(v11_s59, v11_1659, v11_c59 * v11_1654);
-        let v11_1662 = -v11_1661;
-        let v11_1664 = -v11_1186;
-        let v11_1666 = Self::__fma(-(v11_s665), v11_1664, v11_1315);
-        let v11_1668 = Self::__fma(v11_c330, v11_1666, -v11_1312);
-        let v11_1671 = Self::__fma(v11_s330, v11_1666, v11_1321);
-        let v11_1673 = Self::__fma(-(v11_c59), v11_1671, -(v11_s59) * v11_1668);
-        let v11_1677 = Self::__fma(v11_c59, v11_1668, -(v11_s59) * v11_1671);
-        let v11_1679 = Self::__fma(v11_c1, v11_1677, v11_s1 * v11_1673);
-        let v11_1680 = Self::__fma((-1.017741935483871), v11_814, v11_943);
-        let v11_1681 = v11_s1181 * v11_1680;
-        let v11_1682 = v11_1681 + v11_1651;
-        let v11_1685 = Self::__fma((-1.017741935483871), v11_1354, v11_c1181 * v11_1680);
-        let v11_1689 = 0.9229411764705883 * v11_s1181;
-        let v11_1691 = Self::__fma(v11_c1181, v11_1521, -(v11_1689) * v11_1523);
-        let v11_1692 = Self::__fma((-0.22270588235294117), v11_1648, v11_1691);
-        let v11_1695 = Self::__fma(
-            -(v11_1071),
-            v11_1692,
-            Self::__fma(v11_c665, v11_1685, v11_1641),
-        );
-        let v11_1699 = Self::__fma(v11_s665, v11_1648, v11_c665 * v11_1644);
-        let v11_1702 = Self::__fma(
-            v11_1094,
-            v11_1695,
-            Self::__fma(v11_1103, v11_1682, (-0.39225) * v11_1699),
-        );
-        let v11_1708 = Self::__fma(-(v11_1103), v11_1695, v11_1094 * v11_1682);
-        let v11_1712 = Self::__fma(-(v11_s59), v11_1654, v11_c59 * v11_1659);
-        let v11_1713 = Self::__fma(
-            0.1197,
-            v11_1712,
-            Self::__fma(
-                -(v11_s59),
-                v11_1708,
-                Self::__fma(v11_c59, v11_1702, (-0.425) * v11_1699),
-            ),
-        );
-        let v11_1717 = Self::__fma(
-            (-0.1197),
-            v11_1661,
-            Self::__fma(-(v11_c59), v11_1708, -(v11_s59) * v11_1702),
-        );
-        let v11_1719 = Self::__fma(0.09465, v11_721, -v11_1041);
-        let v11_1720 = v11_s1181 * v11_1719;
-        let v11_1721 = Self::__fma((-0.093), v11_1666, -v11_1720);
-        let v11_1726 = Self::__fma(v11_c1181, v11_1557, -(v11_s1181) * v11_1146);
-        let v11_1727 = Self::__fma(0.09465, v11_1314, v11_1726);
-        let v11_1730 = Self::__fma(v11_c1181, v11_1719, (-0.09465) * v11_1664);
-        let v11_1733 = Self::__fma(
-            -(v11_s665),
-            v11_1727,
-            Self::__fma(v11_c665, v11_1730, (-0.093) * v11_1311),
-        );
-        let v11_1735 = Self::__fma(v11_s330, v11_1733, -(v11_c330) * v11_1721);
-        let v11_1737 = v11_c1181 * v11_1614;
-        let v11_1738 = Self::__fma(v11_c665, v11_1664, v11_1737);
-        let v11_1739 = Self::__fma((-0.39225), v11_1738, -v11_1735);
-        let v11_1743 = Self::__fma(v11_c330, v11_1733, v11_s330 * v11_1721);
-        let v11_1745 = Self::__fma(v11_s59, v11_1739, v11_c59 * v11_1743);
-        let v11_1746 = Self::__fma(0.1197, v11_1673, -v11_1745);
-        let v11_1750 = Self::__fma(
-            v11_c59,
-            v11_1739,
-            Self::__fma(
-                -(v11_s59),
-                v11_1743,
-                Self::__fma(0.1197, v11_1677, (-0.425) * v11_1738),
-            ),
-        );
-        let v11_1752 = Self::__fma(v11_s1, v11_1746, v11_c1 * v11_1750);
-        let v11_1759 = Self::__fma(
-            -(v11_122),
-            v11_1713,
-            Self::__fma(
-                -(v11_120),
-                v11_1717,
-                Self::__fma(
-                    v11_263,
-                    v11_1662,
-                    Self::__fma(
-                        v11_261,
-                        v11_1712,
-                        Self::__fma(0.13585, v11_1679, -v11_1752),
-                    ),
-                ),
-            ),
-        );
-        let v11_1761 = -(v11_566);
-        let v11_1762 = v11_38 - v11_18;
-        let v11_1763 = -(v11_32);
-        let v11_1764 = Self::__fma(0.13585, v11_32, (-9.81) * v11_c1);
-        let v11_1765 = (-0.5) * v11_931;
-        let v11_1766 = Self::__fma(0.5, v11_83, Self::__fma((-0.5), v11_159, v11_114));
-        let v11_1767 = v11_200 - v11_132;
-        let v11_1768 = Self::__fma(0.5, v11_173, Self::__fma((-0.5), v11_176, -v11_183));
-        let v11_1769 = Self::__fma(
-            0.2125,
+        let v11_226 = Self::__fma(
+            (-0.5),
+            v11_117,
+            Self::__fma(v11_118, v11_156, v11_118 * v11_158),
+        );
+        let v11_227 = -v11_105;
+        let v11_228 = v11_84 * v11_227;
+        let v11_232 = v11_111 * v11_76;
+        let v11_234 = -v11_161;
+        let v11_239 = Self::__fma(
+            v11_112,
             v11_227,
+            Self::__fma(v11_111, v11_105, (-2.0) * v11_127),
+        );
+        let v11_241 = Self::__fma(
+            0.425,
+            v11_198,
+            Self::__fma((-0.2394), v11_18, Self::__fma(0.2717, v11_17, v11_205)),
+        );
+        let v11_243 = -v11_70;
+        let v11_246 = 0.425 * v11_65;
+        let v11_253 = Self::__fma(
+            v11_215,
+            v11_234,
             Self::__fma(
-                0.05985,
-                v11_924,
-                Self::__fma(0.425, v11_251 - v11_920, -v11_1018),
+                v11_118,
+                v11_241,
+                Self::__fma(
+                    -(v11_209),
+                    v11_239,
+                    Self::__fma(
+                        v11_213,
+                        v11_228,
+                        Self::__fma(
+                            v11_213,
+                            v11_232,
+                            Self::__fma(
+                                v11_211,
+                                v11_243,
+                                Self::__fma(-(v11_32), v11_246, v11_122 * v11_186),
+                            ),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_1770 = Self::__fma(
-            0.2125,
-            v11_302,
+        let v11_259 = Self::__fma(-(v11_s254), v11_65, v11_c254 * v11_99);
+        let v11_263 = Self::__fma(v11_c254, v11_112, v11_s254 * v11_84);
+        let v11_264 = -v11_263;
+        let v11_269 = Self::__fma(v11_s254, v11_76, v11_c254 * v11_105);
+        let v11_270 = -v11_269;
+        let v11_273 = -v11_146;
+        let v11_276 = Self::__fma(-(v11_s254), v11_94, v11_c254 * v11_273);
+        let v11_277 = Self::__fma(qd[3], v11_270, v11_276);
+        let v11_278 = Self::__fma(qd_r[3], v11_264, v11_277);
+        let v11_283 = Self::__fma(-(v11_s254), v11_70, v11_c254 * v11_154);
+        let v11_288 = Self::__fma(v11_c254, v11_65, v11_s254 * v11_99);
+        let v11_289 = -v11_288;
+        let v11_290 = qd[3] + v11_101;
+        let v11_294 = Self::__fma(-(v11_s254), v11_105, v11_c254 * v11_76);
+        let v11_296 = v11_290 * v11_294;
+        let v11_300 = Self::__fma(v11_s254, v11_112, -(v11_c254) * v11_84);
+        let v11_301 = -v11_300;
+        let v11_302 = qd_r[3] + v11_113;
+        let v11_304 = v11_302 * v11_301;
+        let v11_306 = Self::__fma(v11_289, v11_304, v11_289 * v11_296);
+        let v11_307 = 0.5 * v11_259;
+        let v11_309 = Self::__fma(
+            v11_307,
+            v11_278,
+            Self::__fma(0.5, v11_306, v11_259 * v11_283),
+        );
+        let v11_311 = qdd_r[3] + v11_122;
+        let v11_314 = v11_294 * v11_264;
+        let v11_316 = v11_301 * v11_270;
+        let v11_318 = v11_290 * v11_302;
+        let v11_319 = v11_294 * v11_301;
+        let v11_320 = v11_318 - v11_319;
+        let v11_324 = Self::__fma(
+            v11_289,
+            v11_320,
             Self::__fma(
-                0.05985,
-                v11_928,
-                Self::__fma(0.425, v11_207 + v11_927, -v11_1023),
+                v11_307,
+                v11_316,
+                Self::__fma(v11_307, v11_314, v11_311 * v11_259),
             ),
         );
-        let v11_1773 = (-0.5) * (v11_410 + v11_408);
-        let v11_1774 = Self::__fma(0.5, v11_961, v11_335);
-        let v11_1775 = v11_504 - v11_405;
-        let v11_1776 = Self::__fma(0.5, v11_936, -v11_477);
-        let v11_1777 = v11_523 * v11_c330;
-        let v11_1778 = Self::__fma(
-            (-0.2125),
+        let v11_326 = v11_290 * v11_270;
+        let v11_328 = v11_302 * v11_264;
+        let v11_330 = v11_326 + v11_328;
+        let v11_331 = v11_330 + v11_278;
+        let v11_338 = Self::__fma(qd_r[3], v11_301, qd[3] * v11_294);
+        let v11_339 = Self::__fma(v11_s254, v11_273, v11_338);
+        let v11_340 = Self::__fma(v11_c254, v11_94, v11_339);
+        let v11_343 = v11_296 + v11_304;
+        let v11_344 = v11_343 + v11_340;
+        let v11_348 = Self::__fma(-(v11_s254), v11_154, -(v11_c254) * v11_70);
+        let v11_350 = 0.5 * v11_289;
+        let v11_353 = Self::__fma(
+            -(v11_350),
+            v11_331,
+            Self::__fma(
+                v11_307,
+                v11_344,
+                Self::__fma(-(v11_259), v11_348, -(v11_289) * v11_283),
+            ),
+        );
+        let v11_356 = v11_270 * v11_264;
+        let v11_357 = v11_356 - v11_318;
+        let v11_362 = Self::__fma(
+            -(v11_259),
+            v11_357,
+            Self::__fma(
+                v11_350,
+                v11_316,
+                Self::__fma(v11_350, v11_314, -(v11_311) * v11_289),
+            ),
+        );
+        let v11_363 = -v11_290;
+        let v11_365 = -v11_302;
+        let v11_367 = Self::__fma(
+            (-2.0),
+            v11_356,
+            Self::__fma(v11_290, v11_365, v11_302 * v11_363),
+        );
+        let v11_370 = Self::__fma(-(v11_c254), v11_178, v11_s254 * v11_186);
+        let v11_371 = -v11_370;
+        let v11_373 = Self::__fma(
+            (-0.39225),
+            v11_161,
+            Self::__fma(
+                (-0.425),
+                v11_198,
+                Self::__fma(0.2394, v11_18, Self::__fma((-0.2717), v11_17, -v11_205)),
+            ),
+        );
+        let v11_375 = Self::__fma((-0.39225), v11_65, 0.425 * v11_c1);
+        let v11_378 = Self::__fma((-0.39225), v11_70, 0.425 * v11_32);
+        let v11_382 = Self::__fma(
+            -(v11_365),
+            v11_301,
+            Self::__fma(-(v11_363), v11_294, v11_340),
+        );
+        let v11_383 = Self::__fma((-0.39225), v11_65, 0.425 * v11_c1);
+        let v11_387 = Self::__fma(v11_s254, v11_178, v11_c254 * v11_186);
+        let v11_388 = -v11_387;
+        let v11_391 = -v11_311;
+        let v11_393 = 0.5 * v11_371;
+        let v11_396 = 0.5 * v11_383;
+        let v11_398 = 0.5 * v11_314;
+        let v11_400 = 0.5 * v11_316;
+        let v11_402 = Self::__fma(
+            v11_396,
+            v11_382,
+            Self::__fma(
+                -(v11_350),
+                v11_373,
+                Self::__fma(
+                    v11_393,
+                    v11_367,
+                    Self::__fma(
+                        v11_388,
+                        v11_400,
+                        Self::__fma(
+                            v11_388,
+                            v11_398,
+                            Self::__fma(
+                                -(v11_391),
+                                v11_388,
+                                Self::__fma(-(v11_375), v11_348, -(v11_378) * v11_289),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_407 = Self::__fma(
+            (-0.5),
+            v11_306,
+            Self::__fma(v11_307, v11_326, v11_307 * v11_328),
+        );
+        let v11_408 = -v11_294;
+        let v11_409 = v11_264 * v11_408;
+        let v11_411 = Self::__fma(
+            0.39225,
+            v11_161,
+            Self::__fma(
+                0.425,
+                v11_198,
+                Self::__fma((-0.2394), v11_18, Self::__fma(0.2717, v11_17, v11_205)),
+            ),
+        );
+        let v11_414 = -v11_331;
+        let v11_416 = -v11_283;
+        let v11_421 = Self::__fma(
+            v11_301,
+            v11_408,
+            Self::__fma(v11_294, v11_300, (-2.0) * v11_318),
+        );
+        let v11_423 = Self::__fma(0.39225, v11_70, (-0.425) * v11_32);
+        let v11_425 = v11_300 * v11_270;
+        let v11_430 = 0.5 * v11_388;
+        let v11_433 = Self::__fma(
+            v11_396,
+            v11_414,
+            Self::__fma(
+                v11_307,
+                v11_411,
+                Self::__fma(
+                    -(v11_430),
+                    v11_421,
+                    Self::__fma(
+                        v11_393,
+                        v11_425,
+                        Self::__fma(
+                            v11_393,
+                            v11_409,
+                            Self::__fma(
+                                v11_375,
+                                v11_416,
+                                Self::__fma(v11_311, v11_371, v11_259 * v11_423),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_439 = Self::__fma(v11_s434, v11_301, -(v11_290) * v11_c434);
+        let v11_440 = -v11_439;
+        let v11_446 = Self::__fma(-(v11_s434), v11_294, v11_302 * v11_c434);
+        let v11_450 = Self::__fma(v11_c434, v11_278, qd[4] * v11_446);
+        let v11_451 = Self::__fma(qd_r[4], v11_440, v11_450);
+        let v11_453 = v11_c434 * v11_259;
+        let v11_457 = Self::__fma(v11_c434, v11_283, v11_311 * v11_s434);
+        let v11_462 = Self::__fma(v11_c434, v11_294, v11_302 * v11_s434);
+        let v11_463 = v11_462 * v11_440;
+        let v11_467 = Self::__fma(v11_c434, v11_301, v11_290 * v11_s434);
+        let v11_468 = v11_446 * v11_467;
+        let v11_470 = v11_s434 * v11_259;
+        let v11_471 = qd[4] + v11_263;
+        let v11_473 = v11_471 * v11_462;
+        let v11_475 = qd_r[4] + v11_269;
+        let v11_477 = v11_475 * v11_467;
+        let v11_479 = Self::__fma(v11_470, v11_477, v11_470 * v11_473);
+        let v11_480 = 0.5 * v11_453;
+        let v11_484 = Self::__fma(
+            v11_480,
+            v11_451,
+            Self::__fma(
+                (-0.5),
+                v11_479,
+                Self::__fma(
+                    v11_350,
+                    v11_463,
+                    Self::__fma(v11_350, v11_468, v11_453 * v11_457),
+                ),
+            ),
+        );
+        let v11_489 = Self::__fma(qd_r[4], v11_467, qd[4] * v11_462);
+        let v11_490 = Self::__fma(v11_s434, v11_278, v11_489);
+        let v11_493 = v11_473 + v11_477;
+        let v11_494 = v11_493 + v11_490;
+        let v11_495 = -v11_494;
+        let v11_497 = v11_475 * v11_440;
+        let v11_499 = v11_471 * v11_446;
+        let v11_501 = v11_499 + v11_497;
+        let v11_502 = v11_501 + v11_451;
+        let v11_506 = Self::__fma(-(v11_s434), v11_283, v11_311 * v11_c434);
+        let v11_509 = v11_462 * v11_467;
+        let v11_510 = v11_446 * v11_440;
+        let v11_511 = v11_509 - v11_510;
+        let v11_515 = 0.5 * v11_470;
+        let v11_517 = Self::__fma(
+            -(v11_515),
+            v11_502,
+            Self::__fma(
+                v11_480,
+                v11_495,
+                Self::__fma(
+                    -(v11_289),
+                    v11_511,
+                    Self::__fma(v11_453, v11_506, -(v11_470) * v11_457),
+                ),
+            ),
+        );
+        let v11_519 = v11_348 - qdd_r[4];
+        let v11_520 = -v11_519;
+        let v11_524 = v11_468 + v11_463;
+        let v11_525 = v11_524 + v11_340;
+        let v11_528 = v11_451 - v11_501;
+        let v11_531 = v11_471 * v11_475;
+        let v11_532 = v11_509 - v11_531;
+        let v11_536 = Self::__fma(
+            -(v11_350),
+            v11_528,
+            Self::__fma(
+                v11_480,
+                v11_525,
+                Self::__fma(
+                    v11_470,
+                    v11_532,
+                    Self::__fma(-(v11_289), v11_457, v11_453 * v11_520),
+                ),
+            ),
+        );
+        let v11_539 = v11_531 - v11_510;
+        let v11_541 = v11_340 - v11_524;
+        let v11_544 = v11_490 - v11_493;
+        let v11_545 = -v11_544;
+        let v11_549 = Self::__fma(
+            -(v11_350),
             v11_545,
             Self::__fma(
-                0.196125,
-                v11_960 - v11_539,
-                Self::__fma(0.425, v11_526, Self::__fma(0.39225, v11_1777, -v11_1026)),
+                -(v11_515),
+                v11_541,
+                Self::__fma(
+                    -(v11_453),
+                    v11_539,
+                    Self::__fma(-(v11_289), v11_506, -(v11_470) * v11_520),
+                ),
             ),
         );
-        let v11_1779 = v11_428 * v11_s330;
-        let v11_1780 = Self::__fma(
-            (-0.2125),
-            v11_640,
+        let v11_551 = -v11_340;
+        let v11_558 = Self::__fma(
+            v11_350,
+            v11_551,
             Self::__fma(
-                0.196125,
-                v11_628 + v11_935,
-                Self::__fma(0.425, v11_433, Self::__fma((-0.39225), v11_1779, -v11_1036)),
+                0.5,
+                v11_479,
+                Self::__fma(
+                    v11_480,
+                    v11_497,
+                    Self::__fma(v11_480, v11_499, -(v11_289) * v11_520),
+                ),
             ),
         );
-        let v11_1784 = Self::__fma(v11_c665, v11_699, v11_c665 * v11_695);
-        let v11_1786 = Self::__fma(
-            v11_868,
-            v11_687,
-            Self::__fma(0.5, v11_1784, v11_736),
+        let v11_559 = Self::__fma(0.093, v11_259, -v11_388);
+        let v11_560 = -v11_506;
+        let v11_562 = Self::__fma(0.093, v11_259, v11_387);
+        let v11_565 = v11_7 * v11_12;
+        let v11_566 = v11_s59 * v11_565;
+        let v11_569 = Self::__fma(
+            (-0.1197),
+            v11_198,
+            Self::__fma(
+                -(qd_r[1]),
+                v11_203,
+                Self::__fma(-(qd[1]), v11_200, (-0.85) * v11_18),
+            ),
         );
-        let v11_1792 = 0.5 * v11_c665;
-        let v11_1794 = Self::__fma(
-            v11_1792,
-            v11_768,
-            Self::__fma(v11_868, v11_761, Self::__fma(v11_s665, v11_739, v11_723)),
+        let v11_570 = v11_c59 * v11_569;
+        let v11_571 = Self::__fma(
+            (-0.7845),
+            v11_127 + v11_128,
+            Self::__fma(0.85, v11_566, v11_570),
         );
-        let v11_1798 = Self::__fma(
-            v11_868,
-            v11_823,
-            Self::__fma(-(v11_c665), v11_818, v11_844),
+        let v11_573 = v11_c59 * v11_565;
+        let v11_574 = v11_s59 * v11_569;
+        let v11_577 = v11_131 + v11_125;
+        let v11_578 = Self::__fma(
+            (-0.39225),
+            v11_577,
+            Self::__fma(0.85, v11_573, -v11_574),
         );
-        let v11_1802 = Self::__fma(
-            v11_1792,
-            v11_863,
-            Self::__fma(-(v11_s665), v11_866, v11_1045),
+        let v11_580 = Self::__fma(-(v11_c254), v11_578, v11_s254 * v11_571);
+        let v11_581 = v11_278 - v11_330;
+        let v11_582 = Self::__fma((-0.093), v11_581, v11_580);
+        let v11_585 = Self::__fma(
+            0.038000000000000006,
+            v11_67,
+            Self::__fma((-23.082352941176474), v11_c1, qdd_r[1]),
         );
-        let v11_1807 = Self::__fma(
+        let v11_587 = Self::__fma(0.13585, v11_32, 9.81 * v11_s1);
+        let v11_588 = Self::__fma(0.1197, v11_32, -v11_587);
+        let v11_590 = 0.425 * v11_s59;
+        let v11_592 = Self::__fma(v11_c59, v11_588, v11_590 * v11_585);
+        let v11_593 = -v11_592;
+        let v11_597 = 0.425 * v11_c59;
+        let v11_599 = Self::__fma(v11_s59, v11_588, -(v11_597) * v11_585);
+        let v11_600 = Self::__fma(0.39225, v11_122, -v11_599);
+        let v11_602 = Self::__fma(v11_c254, v11_600, v11_s254 * v11_593);
+        let v11_603 = -v11_602;
+        let v11_604 = Self::__fma((-0.093), v11_283, v11_603);
+        let v11_609 = Self::__fma(v11_s254, v11_600, -(v11_c254) * v11_593);
+        let v11_610 = Self::__fma(0.093, v11_348, -v11_609);
+        let v11_612 = Self::__fma(-(v11_s434), v11_610, v11_c434 * v11_378);
+        let v11_616 = Self::__fma((-0.093), v11_288, -v11_370);
+        let v11_618 = Self::__fma(-(v11_s434), v11_616, v11_c434 * v11_383);
+        let v11_620 = -v11_446;
+        let v11_624 = Self::__fma(
+            -(v11_462),
+            v11_439,
+            Self::__fma(-(v11_620), v11_467, v11_340),
+        );
+        let v11_626 = Self::__fma(0.093, v11_289, -v11_370);
+        let v11_629 = Self::__fma(v11_s434, v11_626, -(v11_c434) * v11_375);
+        let v11_630 = -v11_629;
+        let v11_634 = Self::__fma(v11_c434, v11_616, v11_s434 * v11_383);
+        let v11_638 = Self::__fma(
+            v11_620,
+            v11_440,
+            Self::__fma((-2.0), v11_531, v11_446 * v11_439),
+        );
+        let v11_642 = Self::__fma(v11_s254, v11_578, v11_c254 * v11_571);
+        let v11_643 = v11_340 - v11_343;
+        let v11_644 = Self::__fma((-0.093), v11_643, -v11_642);
+        let v11_646 = Self::__fma(
+            (-0.39225),
+            v11_161,
+            Self::__fma(
+                (-0.186),
+                v11_356 + v11_319,
+                Self::__fma(
+                    (-0.425),
+                    v11_198,
+                    Self::__fma(0.2394, v11_18, Self::__fma((-0.2717), v11_17, -v11_205)),
+                ),
+            ),
+        );
+        let v11_648 = Self::__fma(v11_s434, v11_644, -(v11_c434) * v11_646);
+        let v11_649 = -v11_648;
+        let v11_651 = 0.5 * v11_562;
+        let v11_654 = 0.5 * v11_624;
+        let v11_656 = 0.5 * v11_638;
+        let v11_659 = Self::__fma(
+            -(v11_515),
+            v11_582,
+            Self::__fma(
+                v11_651,
+                v11_494,
+                Self::__fma(
+                    -(v11_350),
+                    v11_649,
+                    Self::__fma(
+                        v11_618,
+                        v11_654,
+                        Self::__fma(
+                            v11_634,
+                            v11_656,
+                            Self::__fma(
+                                -(v11_289),
+                                v11_612,
+                                Self::__fma(
+                                    -(v11_470),
+                                    v11_604,
+                                    Self::__fma(v11_520, v11_630, v11_560 * v11_559),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_660 = -v11_475;
+        let v11_662 = -v11_471;
+        let v11_664 = Self::__fma(
+            -(v11_660),
+            v11_440,
+            Self::__fma(-(v11_662), v11_446, v11_451),
+        );
+        let v11_669 = Self::__fma(v11_c434, v11_626, v11_s434 * v11_375);
+        let v11_672 = Self::__fma(0.093, v11_581, -v11_580);
+        let v11_674 = Self::__fma(0.093, v11_283, -v11_603);
+        let v11_676 = -v11_541;
+        let v11_680 = Self::__fma(v11_c434, v11_610, v11_s434 * v11_378);
+        let v11_681 = -v11_680;
+        let v11_685 = Self::__fma(v11_c434, v11_644, v11_s434 * v11_646);
+        let v11_686 = -v11_685;
+        let v11_690 = Self::__fma(
+            (-2.0),
+            v11_509,
+            Self::__fma(v11_471, v11_660, v11_475 * v11_662),
+        );
+        let v11_695 = 0.5 * v11_676;
+        let v11_698 = 0.5 * v11_690;
+        let v11_700 = Self::__fma(
+            v11_651,
+            v11_664,
+            Self::__fma(
+                v11_480,
+                v11_672,
+                Self::__fma(
+                    -(v11_350),
+                    v11_686,
+                    Self::__fma(
+                        v11_634,
+                        v11_695,
+                        Self::__fma(
+                            -(v11_289),
+                            v11_681,
+                            Self::__fma(
+                                v11_618,
+                                v11_698,
+                                Self::__fma(
+                                    v11_453,
+                                    v11_674,
+                                    Self::__fma(v11_519, v11_669, v11_457 * v11_559),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_708 = Self::__fma(-(v11_s701), v11_467, -(v11_c701) * v11_471);
+        let v11_713 = Self::__fma(-(v11_s701), v11_462, -(v11_c701) * v11_475);
+        let v11_716 = Self::__fma(v11_s701, v11_551, qd[5] * v11_713);
+        let v11_717 = Self::__fma(qd_r[5], v11_708, v11_716);
+        let v11_718 = Self::__fma(v11_c701, v11_451, v11_717);
+        let v11_722 = Self::__fma(v11_c701, v11_453, v11_s701 * v11_289);
+        let v11_726 = Self::__fma(v11_c701, v11_462, -(v11_s701) * v11_475);
+        let v11_728 = v11_708 * v11_726;
+        let v11_732 = Self::__fma(v11_c701, v11_457, -(v11_s701) * v11_520);
+        let v11_737 = Self::__fma(v11_c701, v11_467, -(v11_s701) * v11_471);
+        let v11_739 = v11_737 * v11_713;
+        let v11_743 = Self::__fma(-(v11_s701), v11_453, v11_c701 * v11_289);
+        let v11_744 = qd[5] - v11_439;
+        let v11_746 = v11_744 * v11_726;
+        let v11_748 = qd_r[5] + v11_446;
+        let v11_750 = v11_748 * v11_737;
+        let v11_752 = Self::__fma(v11_743, v11_750, v11_743 * v11_746);
+        let v11_753 = 0.5 * v11_722;
+        let v11_757 = Self::__fma(
+            v11_753,
+            v11_718,
+            Self::__fma(
+                0.5,
+                v11_752,
+                Self::__fma(
+                    v11_515,
+                    v11_739,
+                    Self::__fma(v11_515, v11_728, v11_722 * v11_732),
+                ),
+            ),
+        );
+        let v11_758 = v11_748 * v11_744;
+        let v11_759 = v11_726 * v11_737;
+        let v11_760 = v11_758 - v11_759;
+        let v11_765 = v11_728 + v11_739;
+        let v11_766 = v11_490 - v11_765;
+        let v11_767 = -v11_766;
+        let v11_769 = v11_748 * v11_708;
+        let v11_771 = v11_744 * v11_713;
+        let v11_773 = v11_769 + v11_771;
+        let v11_774 = v11_718 - v11_773;
+        let v11_778 = qdd_r[5] + v11_506;
+        let v11_783 = Self::__fma(
+            -(v11_515),
+            v11_774,
+            Self::__fma(
+                v11_753,
+                v11_767,
+                Self::__fma(
+                    v11_743,
+                    v11_760,
+                    Self::__fma(-(v11_470), v11_732, v11_722 * v11_778),
+                ),
+            ),
+        );
+        let v11_789 = Self::__fma(v11_s701, v11_451, qd_r[5] * v11_737);
+        let v11_790 = Self::__fma(v11_c701, v11_551, -v11_789);
+        let v11_791 = Self::__fma(qd[5], v11_726, -v11_790);
+        let v11_794 = v11_750 + v11_746;
+        let v11_795 = v11_794 + v11_791;
+        let v11_797 = v11_713 * v11_708;
+        let v11_798 = v11_759 - v11_797;
+        let v11_801 = v11_773 + v11_718;
+        let v11_806 = Self::__fma(-(v11_s701), v11_457, -(v11_c701) * v11_520);
+        let v11_809 = 0.5 * v11_743;
+        let v11_811 = Self::__fma(
+            v11_753,
+            v11_795,
+            Self::__fma(
+                -(v11_809),
+                v11_801,
+                Self::__fma(
+                    v11_470,
+                    v11_798,
+                    Self::__fma(-(v11_722), v11_806, -(v11_743) * v11_732),
+                ),
+            ),
+        );
+        let v11_813 = -v11_765 - v11_490;
+        let v11_815 = v11_797 - v11_758;
+        let v11_818 = v11_791 - v11_794;
+        let v11_823 = Self::__fma(
+            -(v11_515),
+            v11_818,
+            Self::__fma(
+                -(v11_809),
+                v11_813,
+                Self::__fma(
+                    -(v11_722),
+                    v11_815,
+                    Self::__fma(v11_470, v11_806, -(v11_743) * v11_778),
+                ),
+            ),
+        );
+        let v11_824 = Self::__fma((-0.09465), v11_544, v11_685);
+        let v11_826 = Self::__fma(
+            0.093,
+            v11_581,
+            Self::__fma((-0.1893), v11_509 + v11_510, -v11_580),
+        );
+        let v11_828 = Self::__fma(v11_s701, v11_824, v11_c701 * v11_826);
+        let v11_829 = -v11_828;
+        let v11_831 = -v11_748;
+        let v11_833 = -v11_744;
+        let v11_835 = Self::__fma(
+            -(v11_833),
+            v11_726,
+            Self::__fma(-(v11_831), v11_737, v11_791),
+        );
+        let v11_837 = Self::__fma((-0.09465), v11_453, v11_618);
+        let v11_840 = Self::__fma(0.09465, v11_506, v11_680);
+        let v11_842 = Self::__fma(v11_s701, v11_840, v11_c701 * v11_674);
+        let v11_843 = -v11_842;
+        let v11_845 = Self::__fma((-0.09465), v11_453, -v11_629);
+        let v11_848 = Self::__fma((-0.09465), v11_470, v11_669);
+        let v11_851 = Self::__fma(-(v11_s701), v11_848, -(v11_c701) * v11_559);
+        let v11_852 = -v11_778;
+        let v11_855 = Self::__fma((-0.09465), v11_470, v11_634);
+        let v11_858 = Self::__fma(-(v11_s701), v11_855, -(v11_c701) * v11_562);
+        let v11_862 = Self::__fma(
+            (-2.0),
+            v11_797,
+            Self::__fma(v11_748, v11_833, v11_744 * v11_831),
+        );
+        let v11_865 = Self::__fma(v11_c701, v11_855, -(v11_s701) * v11_562);
+        let v11_867 = Self::__fma((-0.09465), v11_457, v11_612);
+        let v11_869 = Self::__fma((-0.09465), v11_528, -v11_648);
+        let v11_872 = 0.5 * v11_835;
+        let v11_874 = 0.5 * v11_766;
+        let v11_876 = 0.5 * v11_862;
+        let v11_879 = Self::__fma(
+            v11_837,
+            v11_872,
+            Self::__fma(
+                -(v11_515),
+                v11_829,
+                Self::__fma(
+                    -(v11_809),
+                    v11_869,
+                    Self::__fma(
+                        -(v11_858),
+                        v11_874,
+                        Self::__fma(
+                            -(v11_470),
+                            v11_843,
+                            Self::__fma(
+                                -(v11_743),
+                                v11_867,
+                                Self::__fma(
+                                    v11_865,
+                                    v11_876,
+                                    Self::__fma(-(v11_852), v11_851, -(v11_806) * v11_845),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_880 = -v11_490;
+        let v11_888 = Self::__fma(
+            -(v11_515),
+            v11_880,
+            Self::__fma(
+                (-0.5),
+                v11_752,
+                Self::__fma(
+                    v11_753,
+                    v11_771,
+                    Self::__fma(v11_753, v11_769, -(v11_470) * v11_778),
+                ),
+            ),
+        );
+        let v11_891 = Self::__fma(v11_c701, v11_848, -(v11_s701) * v11_559);
+        let v11_893 = -v11_726;
+        let v11_895 = -v11_737;
+        let v11_897 = Self::__fma(
+            (-2.0),
+            v11_758,
+            Self::__fma(v11_726, v11_895, v11_737 * v11_893),
+        );
+        let v11_901 = Self::__fma(v11_c701, v11_824, -(v11_s701) * v11_826);
+        let v11_906 = Self::__fma(v11_c701, v11_840, -(v11_s701) * v11_674);
+        let v11_909 = Self::__fma(0.09465, v11_457, -v11_612);
+        let v11_911 = Self::__fma(0.09465, v11_528, v11_648);
+        let v11_913 = -v11_801;
+        let v11_917 = Self::__fma(
+            v11_708,
+            v11_893,
+            Self::__fma(v11_713, v11_895, -v11_490),
+        );
+        let v11_919 = -v11_732;
+        let v11_921 = 0.5 * v11_897;
+        let v11_925 = 0.5 * v11_913;
+        let v11_927 = 0.5 * v11_917;
+        let v11_929 = Self::__fma(
+            v11_837,
+            v11_925,
+            Self::__fma(
+                v11_865,
+                v11_927,
+                Self::__fma(
+                    v11_753,
+                    v11_911,
+                    Self::__fma(
+                        -(v11_515),
+                        v11_901,
+                        Self::__fma(
+                            -(v11_470),
+                            v11_906,
+                            Self::__fma(
+                                -(v11_858),
+                                v11_921,
+                                Self::__fma(
+                                    v11_722,
+                                    v11_909,
+                                    Self::__fma(v11_778, v11_891, v11_919 * v11_845),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_931 = -(v11_32);
+        let v11_932 = v11_38 - v11_18;
+        let v11_933 = -(v11_67);
+        let v11_934 = Self::__fma(0.13585, v11_67, (-9.81) * v11_c1);
+        let v11_935 = (-0.5) * v11_577;
+        let v11_936 = Self::__fma(0.5, v11_94, Self::__fma((-0.5), v11_160, v11_70));
+        let v11_937 = v11_171 - v11_128;
+        let v11_938 = Self::__fma(0.5, v11_146, Self::__fma((-0.5), v11_149, -v11_154));
+        let v11_943 = 0.2125 * v11_s59;
+        let v11_947 = 0.2125 * v11_c59;
+        let v11_949 = Self::__fma(
             (-0.5),
-            v11_1784,
-            Self::__fma(v11_868, v11_763, v11_868 * v11_765),
-        );
-        let v11_1808 = v11_c665 * v11_962;
-        let v11_1809 = v11_c665 * v11_1028;
-        let v11_1810 = Self::__fma(
-            (-0.2125),
-            v11_991,
+            v11_570,
             Self::__fma(
-                (-0.196125),
-                v11_979,
+                v11_947,
+                v11_185,
                 Self::__fma(
-                    (-0.0465),
-                    v11_1808,
+                    -(v11_943),
+                    v11_125,
                     Self::__fma(
-                        0.425,
-                        v11_1005,
-                        Self::__fma((-0.39225), v11_999, v11_1809),
+                        -(v11_943),
+                        v11_131,
+                        Self::__fma(
+                            (-0.425),
+                            v11_566,
+                            Self::__fma(v11_188, v11_590, -v11_592),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_1811 = v11_s665 * v11_1146;
-        let v11_1812 = v11_s665 * v11_1085;
-        let v11_1813 = Self::__fma(
-            (-0.2125),
-            v11_1123,
+        let v11_958 = Self::__fma(
+            (-0.5),
+            v11_574,
             Self::__fma(
-                0.196125,
-                v11_1111 - v11_1812,
-                Self::__fma(0.425, v11_1133, Self::__fma((-0.39225), v11_1131, v11_1811)),
-            ),
-        );
-        let v11_1821 = Self::__fma(
-            v11_868,
-            v11_1250,
-            Self::__fma(
-                v11_s665,
-                v11_1188,
-                Self::__fma(-(v11_1792), v11_1244, -(v11_1792) * v11_1242),
-            ),
-        );
-        let v11_1827 = Self::__fma(
-            v11_1792,
-            v11_1288,
-            Self::__fma(v11_868, v11_1281, Self::__fma(v11_c665, v11_1186, v11_1737)),
-        );
-        let v11_1832 = Self::__fma(
-            v11_868,
-            v11_1357,
-            Self::__fma(v11_s665, v11_1388, -(v11_c665) * v11_1339),
-        );
-        let v11_1838 = Self::__fma(
-            v11_1792,
-            v11_1431,
-            Self::__fma(v11_868, v11_1429, Self::__fma(v11_s1181, v11_1614, -v11_1573)),
-        );
-        let v11_1841 = Self::__fma(v11_c665, v11_1560, v11_s665 * v11_1553);
-        let v11_1844 = Self::__fma(v11_s665, v11_1531, -(v11_c665) * v11_1528);
-        let v11_1845 = Self::__fma(
-            (-0.2125),
-            v11_1489,
-            Self::__fma(
-                (-0.196125),
-                v11_1482,
+                v11_943,
+                v11_239,
                 Self::__fma(
-                    (-0.047325),
-                    v11_1844,
+                    v11_947,
+                    v11_228,
                     Self::__fma(
-                        0.425,
-                        v11_1510,
-                        Self::__fma((-0.39225), v11_1508, v11_1841),
+                        v11_947,
+                        v11_232,
+                        Self::__fma(
+                            0.425,
+                            v11_573,
+                            Self::__fma(v11_122, v11_597, -v11_599),
+                        ),
                     ),
                 ),
             ),
         );
-        let v11_1851 = Self::__fma(
-            v11_1792,
-            v11_1596,
-            Self::__fma(v11_868, v11_1594, v11_c665 * v11_1309),
-        );
-        let v11_1855 = Self::__fma(v11_s665, v11_1685, v11_941 * v11_1692);
-        let v11_1858 = Self::__fma(v11_c665, v11_1727, v11_s665 * v11_1730);
-        let v11_1859 = Self::__fma(
-            (-0.2125),
-            v11_1661,
+        let v11_961 = (-0.5) * (v11_314 + v11_316);
+        let v11_962 = Self::__fma(0.5, v11_581, v11_283);
+        let v11_963 = v11_356 - v11_319;
+        let v11_964 = Self::__fma(0.5, v11_643, -v11_348);
+        let v11_966 = 0.9229411764705883 + v11_c59;
+        let v11_968 = 0.425 * v11_s254;
+        let v11_970 = 0.425 * v11_c254;
+        let v11_972 = Self::__fma(-(v11_966), v11_970, v11_s59 * v11_968);
+        let v11_978 = Self::__fma(-(v11_s59), v11_970, -(v11_966) * v11_968);
+        let v11_982 = 0.5 * v11_972;
+        let v11_984 = 0.5 * v11_978;
+        let v11_987 = Self::__fma(
+            0.5,
+            v11_580,
             Self::__fma(
-                (-0.0465),
-                v11_1855,
+                v11_984,
+                v11_367,
                 Self::__fma(
-                    (-0.196125),
-                    v11_1654,
+                    v11_982,
+                    v11_316,
                     Self::__fma(
-                        0.425,
-                        v11_1673,
-                        Self::__fma((-0.39225), v11_1671, v11_1858),
+                        v11_982,
+                        v11_314,
+                        Self::__fma(-(v11_391), v11_972, -v11_602),
                     ),
                 ),
             ),
         );
-        let v11_1860 = Self::__fma(
-            0.05985,
-            v11_924,
-            Self::__fma((-0.425), v11_920, -v11_1018),
-        );
-        let v11_1861 = Self::__fma(
-            0.05985,
-            v11_928,
-            Self::__fma(0.425, v11_927, -v11_1023),
-        );
-        let v11_1862 = Self::__fma(
-            0.196125,
-            v11_960 - v11_539,
-            Self::__fma(0.39225, v11_1777, -v11_1026),
-        );
-        let v11_1863 = Self::__fma(
-            0.196125,
-            v11_628 + v11_935,
-            Self::__fma((-0.39225), v11_1779, -v11_1036),
-        );
-        let v11_1864 = Self::__fma(
-            (-0.196125),
-            v11_979,
-            Self::__fma((-0.0465), v11_1808, Self::__fma((-0.39225), v11_999, v11_1809)),
-        );
-        let v11_1865 = Self::__fma(
-            0.196125,
-            v11_1111,
+        let v11_995 = Self::__fma(
+            (-0.5),
+            v11_642,
             Self::__fma(
-                (-0.196125),
-                v11_1812,
-                Self::__fma((-0.39225), v11_1131, v11_1811),
+                -(v11_982),
+                v11_421,
+                Self::__fma(
+                    v11_984,
+                    v11_425,
+                    Self::__fma(
+                        v11_984,
+                        v11_409,
+                        Self::__fma(v11_311, v11_978, -v11_609),
+                    ),
+                ),
             ),
         );
-        let v11_1866 = Self::__fma(
-            (-0.196125),
-            v11_1482,
+        let v11_1000 = Self::__fma(v11_c434, v11_477, v11_c434 * v11_473);
+        let v11_1001 = 0.5 * v11_s434;
+        let v11_1003 = Self::__fma(
+            v11_1001,
+            v11_451,
+            Self::__fma(0.5, v11_1000, v11_s434 * v11_457),
+        );
+        let v11_1009 = 0.5 * v11_c434;
+        let v11_1011 = Self::__fma(
+            v11_1009,
+            v11_502,
             Self::__fma(
-                (-0.047325),
-                v11_1844,
-                Self::__fma((-0.39225), v11_1508, v11_1841),
+                v11_1001,
+                v11_495,
+                Self::__fma(v11_s434, v11_506, v11_c434 * v11_457),
             ),
         );
-        let v11_1867 = Self::__fma(
-            (-0.0465),
-            v11_1855,
+        let v11_1016 = Self::__fma(
+            v11_1001,
+            v11_525,
+            Self::__fma(-(v11_c434), v11_532, v11_s434 * v11_520),
+        );
+        let v11_1021 = Self::__fma(
+            v11_1009,
+            v11_541,
+            Self::__fma(-(v11_s434), v11_539, v11_c434 * v11_520),
+        );
+        let v11_1026 = Self::__fma(
+            (-0.5),
+            v11_1000,
+            Self::__fma(v11_1001, v11_497, v11_1001 * v11_499),
+        );
+        let v11_1027 = v11_s434 * v11_978;
+        let v11_1029 = v11_c434 * v11_582;
+        let v11_1031 = v11_c434 * v11_604;
+        let v11_1032 = v11_c434 * v11_978;
+        let v11_1036 = 0.5 * v11_1027;
+        let v11_1038 = 0.5 * v11_1032;
+        let v11_1041 = Self::__fma(
+            0.5,
+            v11_1029,
             Self::__fma(
-                (-0.196125),
-                v11_1654,
-                Self::__fma((-0.39225), v11_1671, v11_1858),
+                -(v11_982),
+                v11_494,
+                Self::__fma(
+                    -(v11_1036),
+                    v11_624,
+                    Self::__fma(
+                        v11_1038,
+                        v11_638,
+                        Self::__fma(
+                            -(v11_972),
+                            v11_560,
+                            Self::__fma(-(v11_1027), v11_520, v11_1031),
+                        ),
+                    ),
+                ),
             ),
         );
-        let v11_1868 = Self::__fma(0.196125, v11_960, -v11_1026);
-        let v11_1869 = Self::__fma(0.196125, v11_935, -v11_1036);
-        let v11_1870 = Self::__fma((-0.0465), v11_1808, v11_1809);
-        let v11_1871 = Self::__fma((-0.196125), v11_1812, v11_1811);
-        let v11_1872 = Self::__fma((-0.047325), v11_1844, v11_1841);
-        let v11_1873 = Self::__fma((-0.0465), v11_1855, v11_1858);
-        let v11_1874 = (-0.5) * v11_822;
-        let v11_1876 = Self::__fma(0.5, v11_814, v11_721);
-        let v11_1877 = Self::__fma((-0.5), v11_860, v11_739);
-        let v11_1878 = Self::__fma(0.5, v11_453, -v11_795);
-        let v11_1879 = Self::__fma(0.0465, v11_943, v11_1041);
-        let v11_1880 = Self::__fma(0.0465, v11_1073, -v11_1155);
-        let v11_1881 = Self::__fma((-0.5), v11_1239, -v11_1190);
-        let v11_1882 = Self::__fma(0.5, v11_1297, -v11_1311);
-        let v11_1883 = Self::__fma(0.5, v11_1364, -v11_1384);
-        let v11_1884 = Self::__fma(0.5, v11_1439, v11_1314);
-        let v11_1885 = Self::__fma((-0.047325), v11_1518, v11_1564);
-        let v11_1886 = (-0.5) * v11_1603;
-        let v11_1887 = Self::__fma(0.0465, v11_1681, -v11_1720);
-        let v11_1888 = (-0.5) * v11_1271;
-        let v11_1889 = Self::__fma(0.5, v11_1288, v11_1186);
-        let v11_1890 = -v11_1339;
-        let v11_1891 = Self::__fma(0.5, v11_1431, -v11_1381);
-        let v11_1892 = Self::__fma(0.2125, v11_1527, -v11_1559);
-        let v11_1893 = Self::__fma((-0.5), v11_756, v11_1309);
-        let v11_1894 = Self::__fma((-0.2125), v11_1691, v11_1726);
+        let v11_1043 = v11_s434 * v11_674;
+        let v11_1047 = v11_s434 * v11_672;
+        let v11_1052 = Self::__fma(
+            -(v11_982),
+            v11_664,
+            Self::__fma(
+                0.5,
+                v11_1047,
+                Self::__fma(
+                    v11_1038,
+                    v11_676,
+                    Self::__fma(
+                        -(v11_1036),
+                        v11_690,
+                        Self::__fma(
+                            -(v11_972),
+                            v11_457,
+                            Self::__fma(v11_1032, v11_519, v11_1043),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1054 = v11_c701 * v11_s434;
+        let v11_1058 = v11_s701 * v11_s434;
+        let v11_1061 = Self::__fma(v11_1058, v11_746, v11_1058 * v11_750);
+        let v11_1064 = 0.5 * v11_1054;
+        let v11_1066 = Self::__fma(
+            v11_1064,
+            v11_718,
+            Self::__fma(
+                (-0.5),
+                v11_1061,
+                Self::__fma(
+                    -(v11_1009),
+                    v11_728,
+                    Self::__fma(-(v11_1009), v11_739, v11_1054 * v11_732),
+                ),
+            ),
+        );
+        let v11_1074 = Self::__fma(
+            v11_1009,
+            v11_774,
+            Self::__fma(
+                v11_1064,
+                v11_767,
+                Self::__fma(
+                    -(v11_1058),
+                    v11_760,
+                    Self::__fma(v11_c434, v11_732, v11_1054 * v11_778),
+                ),
+            ),
+        );
+        let v11_1081 = 0.5 * v11_1058;
+        let v11_1083 = Self::__fma(
+            v11_1064,
+            v11_795,
+            Self::__fma(
+                v11_1081,
+                v11_801,
+                Self::__fma(
+                    -(v11_c434),
+                    v11_798,
+                    Self::__fma(-(v11_1054), v11_806, v11_1058 * v11_732),
+                ),
+            ),
+        );
+        let v11_1091 = Self::__fma(
+            v11_1009,
+            v11_818,
+            Self::__fma(
+                v11_1081,
+                v11_813,
+                Self::__fma(
+                    -(v11_1054),
+                    v11_815,
+                    Self::__fma(-(v11_c434), v11_806, v11_1058 * v11_778),
+                ),
+            ),
+        );
+        let v11_1093 = Self::__fma(0.09465, v11_c434, v11_1032);
+        let v11_1096 = Self::__fma(-(v11_s701), v11_1093, v11_c701 * v11_972);
+        let v11_1100 = Self::__fma(v11_c701, v11_1093, v11_s701 * v11_972);
+        let v11_1103 = Self::__fma((-0.09465), v11_s434, -v11_1027);
+        let v11_1109 = Self::__fma(v11_c434, v11_829, v11_1058 * v11_869);
+        let v11_1112 = Self::__fma(v11_c434, v11_843, v11_1058 * v11_867);
+        let v11_1116 = Self::__fma(
+            v11_1103,
+            v11_872,
+            Self::__fma(
+                0.5,
+                v11_1109,
+                Self::__fma(
+                    -(v11_1096),
+                    v11_874,
+                    Self::__fma(
+                        v11_1100,
+                        v11_876,
+                        Self::__fma(
+                            -(v11_1103),
+                            v11_806,
+                            Self::__fma(-(v11_1096), v11_852, v11_1112),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1124 = Self::__fma(
+            v11_1009,
+            v11_880,
+            Self::__fma(
+                0.5,
+                v11_1061,
+                Self::__fma(
+                    v11_1064,
+                    v11_771,
+                    Self::__fma(v11_1064, v11_769, v11_c434 * v11_778),
+                ),
+            ),
+        );
+        let v11_1132 = Self::__fma(v11_c434, v11_906, v11_1054 * v11_909);
+        let v11_1135 = Self::__fma(v11_c434, v11_901, v11_1054 * v11_911);
+        let v11_1139 = Self::__fma(
+            0.5,
+            v11_1135,
+            Self::__fma(
+                v11_1103,
+                v11_925,
+                Self::__fma(
+                    v11_1100,
+                    v11_927,
+                    Self::__fma(
+                        -(v11_1096),
+                        v11_921,
+                        Self::__fma(
+                            v11_1103,
+                            v11_919,
+                            Self::__fma(v11_1100, v11_778, v11_1132),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1140 = Self::__fma(
+            (-0.5),
+            v11_570,
+            Self::__fma((-0.425), v11_566, -v11_592),
+        );
+        let v11_1141 = Self::__fma(
+            (-0.5),
+            v11_574,
+            Self::__fma(0.425, v11_573, -v11_599),
+        );
+        let v11_1146 = 0.196125 * v11_s254;
+        let v11_1148 = 0.196125 * v11_c254;
+        let v11_1150 = 0.39225 * v11_c254;
+        let v11_1153 = Self::__fma(
+            0.5,
+            v11_580,
+            Self::__fma(
+                -(v11_1146),
+                v11_367,
+                Self::__fma(
+                    -(v11_1148),
+                    v11_314,
+                    Self::__fma(
+                        -(v11_1148),
+                        v11_316,
+                        Self::__fma(v11_391, v11_1150, -v11_602),
+                    ),
+                ),
+            ),
+        );
+        let v11_1160 = 0.39225 * v11_s254;
+        let v11_1163 = Self::__fma(
+            (-0.5),
+            v11_642,
+            Self::__fma(
+                v11_1148,
+                v11_421,
+                Self::__fma(
+                    -(v11_1146),
+                    v11_409,
+                    Self::__fma(
+                        -(v11_1146),
+                        v11_425,
+                        Self::__fma(-(v11_311), v11_1160, -v11_609),
+                    ),
+                ),
+            ),
+        );
+        let v11_1164 = v11_s254 * v11_c434;
+        let v11_1167 = v11_s254 * v11_s434;
+        let v11_1171 = 0.196125 * v11_1164;
+        let v11_1174 = 0.39225 * v11_520;
+        let v11_1176 = 0.196125 * v11_1167;
+        let v11_1179 = Self::__fma(
+            0.5,
+            v11_1029,
+            Self::__fma(
+                v11_1148,
+                v11_494,
+                Self::__fma(
+                    v11_1176,
+                    v11_624,
+                    Self::__fma(
+                        -(v11_1171),
+                        v11_638,
+                        Self::__fma(
+                            v11_1167,
+                            v11_1174,
+                            Self::__fma(v11_1150, v11_560, v11_1031),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1189 = 0.39225 * v11_1164;
+        let v11_1191 = Self::__fma(
+            v11_1148,
+            v11_664,
+            Self::__fma(
+                0.5,
+                v11_1047,
+                Self::__fma(
+                    -(v11_1171),
+                    v11_676,
+                    Self::__fma(
+                        v11_1176,
+                        v11_690,
+                        Self::__fma(
+                            v11_1150,
+                            v11_457,
+                            Self::__fma(-(v11_1189), v11_519, v11_1043),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1193 = Self::__fma((-0.24130019120458893), v11_c434, v11_1164);
+        let v11_1196 = 0.39225 * v11_s701;
+        let v11_1198 = 0.39225 * v11_c701;
+        let v11_1200 = Self::__fma(v11_1196, v11_1193, -(v11_c254) * v11_1198);
+        let v11_1206 = Self::__fma(-(v11_1198), v11_1193, -(v11_c254) * v11_1196);
+        let v11_1210 = Self::__fma(0.39225, v11_1167, (-0.09465) * v11_s434);
+        let v11_1216 = Self::__fma(
+            v11_1210,
+            v11_872,
+            Self::__fma(
+                0.5,
+                v11_1109,
+                Self::__fma(
+                    -(v11_1200),
+                    v11_874,
+                    Self::__fma(
+                        v11_1206,
+                        v11_876,
+                        Self::__fma(
+                            -(v11_1210),
+                            v11_806,
+                            Self::__fma(-(v11_1200), v11_852, v11_1112),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1225 = Self::__fma(
+            0.5,
+            v11_1135,
+            Self::__fma(
+                v11_1210,
+                v11_925,
+                Self::__fma(
+                    v11_1206,
+                    v11_927,
+                    Self::__fma(
+                        -(v11_1200),
+                        v11_921,
+                        Self::__fma(
+                            v11_1210,
+                            v11_919,
+                            Self::__fma(v11_1206, v11_778, v11_1132),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1226 = Self::__fma(0.5, v11_580, -v11_602);
+        let v11_1227 = Self::__fma((-0.5), v11_642, -v11_609);
+        let v11_1228 = Self::__fma(0.5, v11_1029, v11_1031);
+        let v11_1229 = Self::__fma(0.5, v11_1047, v11_1043);
+        let v11_1231 = v11_c701 * v11_c434;
+        let v11_1234 = v11_s701 * v11_c434;
+        let v11_1237 = 0.047325 * v11_s434;
+        let v11_1239 = 0.047325 * v11_862;
+        let v11_1241 = 0.09465 * v11_s434;
+        let v11_1243 = 0.047325 * v11_766;
+        let v11_1245 = 0.09465 * v11_852;
+        let v11_1247 = Self::__fma(
+            -(v11_1237),
+            v11_835,
+            Self::__fma(
+                0.5,
+                v11_1109,
+                Self::__fma(
+                    v11_1234,
+                    v11_1243,
+                    Self::__fma(
+                        v11_1231,
+                        v11_1239,
+                        Self::__fma(
+                            v11_1234,
+                            v11_1245,
+                            Self::__fma(v11_1241, v11_806, v11_1112),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1253 = 0.047325 * v11_917;
+        let v11_1256 = 0.047325 * v11_897;
+        let v11_1259 = 0.09465 * v11_778;
+        let v11_1261 = Self::__fma(
+            0.5,
+            v11_1135,
+            Self::__fma(
+                v11_1231,
+                v11_1253,
+                Self::__fma(
+                    -(v11_1237),
+                    v11_913,
+                    Self::__fma(
+                        v11_1234,
+                        v11_1256,
+                        Self::__fma(
+                            -(v11_1241),
+                            v11_919,
+                            Self::__fma(v11_1231, v11_1259, v11_1132),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1262 = (-0.5) * v11_524;
+        let v11_1264 = Self::__fma(0.5, v11_528, v11_457);
+        let v11_1265 = Self::__fma((-0.5), v11_544, v11_506);
+        let v11_1266 = Self::__fma(0.5, v11_340, -v11_519);
+        let v11_1267 = Self::__fma((-0.5), v11_648, v11_612);
+        let v11_1268 = Self::__fma((-0.5), v11_685, -v11_680);
+        let v11_1273 = Self::__fma(v11_c701, v11_750, v11_c701 * v11_746);
+        let v11_1274 = 0.5 * v11_s701;
+        let v11_1276 = Self::__fma(
+            -(v11_1274),
+            v11_718,
+            Self::__fma((-0.5), v11_1273, -(v11_s701) * v11_732),
+        );
+        let v11_1281 = Self::__fma(
+            -(v11_1274),
+            v11_767,
+            Self::__fma(-(v11_c701), v11_760, -(v11_s701) * v11_778),
+        );
+        let v11_1286 = 0.5 * v11_c701;
+        let v11_1289 = Self::__fma(
+            -(v11_1274),
+            v11_795,
+            Self::__fma(
+                v11_1286,
+                v11_801,
+                Self::__fma(v11_c701, v11_732, v11_s701 * v11_806),
+            ),
+        );
+        let v11_1294 = Self::__fma(
+            v11_1286,
+            v11_813,
+            Self::__fma(v11_s701, v11_815, v11_c701 * v11_778),
+        );
+        let v11_1298 = Self::__fma(v11_1286, v11_869, v11_c701 * v11_867);
+        let v11_1303 = Self::__fma(
+            0.5,
+            v11_1273,
+            Self::__fma(-(v11_1274), v11_771, -(v11_1274) * v11_769),
+        );
+        let v11_1307 = Self::__fma(-(v11_1274), v11_911, -(v11_s701) * v11_909);
+        let v11_1308 = (-0.5) * v11_765;
+        let v11_1309 = Self::__fma(0.5, v11_774, v11_732);
+        let v11_1310 = -v11_798;
+        let v11_1311 = Self::__fma(0.5, v11_818, -v11_806);
+        let v11_1312 = Self::__fma((-0.5), v11_828, -v11_842);
+        let v11_1313 = Self::__fma((-0.5), v11_490, v11_778);
+        let v11_1314 = Self::__fma(0.5, v11_901, v11_906);
         {
             let mut m = <::nalgebra::SMatrix<f64, 6, 36>>::zeros();
             m[(0, 0)] = qdd_r[0];
@@ -6902,139 +6731,139 @@ impl Ur5 {
             m[(0, 4)] = v11_45;
             m[(0, 5)] = v11_51;
             m[(0, 7)] = v11_58;
-            m[(0, 8)] = v11_124;
-            m[(0, 9)] = v11_154;
-            m[(0, 10)] = v11_199;
-            m[(0, 11)] = v11_216;
-            m[(0, 12)] = v11_269;
-            m[(0, 13)] = v11_280;
-            m[(0, 14)] = v11_329;
-            m[(0, 15)] = v11_403;
-            m[(0, 16)] = v11_446;
-            m[(0, 17)] = v11_499;
-            m[(0, 18)] = v11_522;
-            m[(0, 19)] = v11_587;
-            m[(0, 20)] = v11_604;
-            m[(0, 21)] = v11_664;
-            m[(0, 22)] = v11_735;
-            m[(0, 23)] = v11_793;
-            m[(0, 24)] = v11_843;
-            m[(0, 25)] = v11_888;
-            m[(0, 26)] = v11_918;
-            m[(0, 27)] = v11_1068;
-            m[(0, 28)] = v11_1180;
-            m[(0, 29)] = v11_1268;
-            m[(0, 30)] = v11_1337;
-            m[(0, 31)] = v11_1405;
-            m[(0, 32)] = v11_1456;
-            m[(0, 33)] = v11_1591;
-            m[(0, 34)] = v11_1630;
-            m[(0, 35)] = v11_1759;
-            m[(1, 1)] = v11_919;
-            m[(1, 2)] = v11_1761;
-            m[(1, 3)] = v11_1762;
-            m[(1, 4)] = v11_1763;
-            m[(1, 5)] = v11_1015;
+            m[(0, 8)] = v11_120;
+            m[(0, 9)] = v11_135;
+            m[(0, 10)] = v11_168;
+            m[(0, 11)] = v11_177;
+            m[(0, 12)] = v11_221;
+            m[(0, 13)] = v11_226;
+            m[(0, 14)] = v11_253;
+            m[(0, 15)] = v11_309;
+            m[(0, 16)] = v11_324;
+            m[(0, 17)] = v11_353;
+            m[(0, 18)] = v11_362;
+            m[(0, 19)] = v11_402;
+            m[(0, 20)] = v11_407;
+            m[(0, 21)] = v11_433;
+            m[(0, 22)] = v11_484;
+            m[(0, 23)] = v11_517;
+            m[(0, 24)] = v11_536;
+            m[(0, 25)] = v11_549;
+            m[(0, 26)] = v11_558;
+            m[(0, 27)] = v11_659;
+            m[(0, 28)] = v11_700;
+            m[(0, 29)] = v11_757;
+            m[(0, 30)] = v11_783;
+            m[(0, 31)] = v11_811;
+            m[(0, 32)] = v11_823;
+            m[(0, 33)] = v11_879;
+            m[(0, 34)] = v11_888;
+            m[(0, 35)] = v11_929;
+            m[(1, 1)] = v11_565;
+            m[(1, 2)] = v11_931;
+            m[(1, 3)] = v11_932;
+            m[(1, 4)] = v11_933;
+            m[(1, 5)] = v11_587;
             m[(1, 6)] = qdd_r[1];
-            m[(1, 7)] = v11_1764;
-            m[(1, 8)] = v11_1765;
-            m[(1, 9)] = v11_1766;
-            m[(1, 10)] = v11_1767;
-            m[(1, 11)] = v11_1768;
-            m[(1, 12)] = v11_1769;
-            m[(1, 13)] = v11_126;
-            m[(1, 14)] = v11_1770;
-            m[(1, 15)] = v11_1773;
-            m[(1, 16)] = v11_1774;
-            m[(1, 17)] = v11_1775;
-            m[(1, 18)] = v11_1776;
-            m[(1, 19)] = v11_1778;
-            m[(1, 20)] = v11_428;
-            m[(1, 21)] = v11_1780;
-            m[(1, 22)] = v11_1786;
-            m[(1, 23)] = v11_1794;
-            m[(1, 24)] = v11_1798;
-            m[(1, 25)] = v11_1802;
-            m[(1, 26)] = v11_1807;
-            m[(1, 27)] = v11_1810;
-            m[(1, 28)] = v11_1813;
-            m[(1, 29)] = v11_1821;
-            m[(1, 30)] = v11_1827;
-            m[(1, 31)] = v11_1832;
-            m[(1, 32)] = v11_1838;
-            m[(1, 33)] = v11_1845;
-            m[(1, 34)] = v11_1851;
-            m[(1, 35)] = v11_1859;
-            m[(2, 8)] = v11_1765;
-            m[(2, 9)] = v11_1766;
-            m[(2, 10)] = v11_1767;
-            m[(2, 11)] = v11_1768;
-            m[(2, 12)] = v11_1860;
-            m[(2, 13)] = v11_126;
-            m[(2, 14)] = v11_1861;
-            m[(2, 15)] = v11_1773;
-            m[(2, 16)] = v11_1774;
-            m[(2, 17)] = v11_1775;
-            m[(2, 18)] = v11_1776;
-            m[(2, 19)] = v11_1862;
-            m[(2, 20)] = v11_428;
-            m[(2, 21)] = v11_1863;
-            m[(2, 22)] = v11_1786;
-            m[(2, 23)] = v11_1794;
-            m[(2, 24)] = v11_1798;
-            m[(2, 25)] = v11_1802;
-            m[(2, 26)] = v11_1807;
-            m[(2, 27)] = v11_1864;
-            m[(2, 28)] = v11_1865;
-            m[(2, 29)] = v11_1821;
-            m[(2, 30)] = v11_1827;
-            m[(2, 31)] = v11_1832;
-            m[(2, 32)] = v11_1838;
-            m[(2, 33)] = v11_1866;
-            m[(2, 34)] = v11_1851;
-            m[(2, 35)] = v11_1867;
-            m[(3, 15)] = v11_1773;
-            m[(3, 16)] = v11_1774;
-            m[(3, 17)] = v11_1775;
-            m[(3, 18)] = v11_1776;
-            m[(3, 19)] = v11_1868;
-            m[(3, 20)] = v11_428;
-            m[(3, 21)] = v11_1869;
-            m[(3, 22)] = v11_1786;
-            m[(3, 23)] = v11_1794;
-            m[(3, 24)] = v11_1798;
-            m[(3, 25)] = v11_1802;
-            m[(3, 26)] = v11_1807;
-            m[(3, 27)] = v11_1870;
-            m[(3, 28)] = v11_1871;
-            m[(3, 29)] = v11_1821;
-            m[(3, 30)] = v11_1827;
-            m[(3, 31)] = v11_1832;
-            m[(3, 32)] = v11_1838;
-            m[(3, 33)] = v11_1872;
-            m[(3, 34)] = v11_1851;
-            m[(3, 35)] = v11_1873;
-            m[(4, 22)] = v11_1874;
-            m[(4, 23)] = v11_774;
-            m[(4, 24)] = v11_1876;
-            m[(4, 25)] = v11_1877;
-            m[(4, 26)] = v11_1878;
-            m[(4, 27)] = v11_1879;
-            m[(4, 28)] = v11_1880;
-            m[(4, 29)] = v11_1881;
-            m[(4, 30)] = v11_1882;
-            m[(4, 31)] = v11_1883;
-            m[(4, 32)] = v11_1884;
-            m[(4, 33)] = v11_1885;
-            m[(4, 34)] = v11_1886;
-            m[(4, 35)] = v11_1887;
-            m[(5, 29)] = v11_1888;
-            m[(5, 30)] = v11_1889;
-            m[(5, 31)] = v11_1890;
-            m[(5, 32)] = v11_1891;
-            m[(5, 33)] = v11_1892;
-            m[(5, 34)] = v11_1893;
-            m[(5, 35)] = v11_1894;
+            m[(1, 7)] = v11_934;
+            m[(1, 8)] = v11_935;
+            m[(1, 9)] = v11_936;
+            m[(1, 10)] = v11_937;
+            m[(1, 11)] = v11_938;
+            m[(1, 12)] = v11_949;
+            m[(1, 13)] = v11_122;
+            m[(1, 14)] = v11_958;
+            m[(1, 15)] = v11_961;
+            m[(1, 16)] = v11_962;
+            m[(1, 17)] = v11_963;
+            m[(1, 18)] = v11_964;
+            m[(1, 19)] = v11_987;
+            m[(1, 20)] = v11_311;
+            m[(1, 21)] = v11_995;
+            m[(1, 22)] = v11_1003;
+            m[(1, 23)] = v11_1011;
+            m[(1, 24)] = v11_1016;
+            m[(1, 25)] = v11_1021;
+            m[(1, 26)] = v11_1026;
+            m[(1, 27)] = v11_1041;
+            m[(1, 28)] = v11_1052;
+            m[(1, 29)] = v11_1066;
+            m[(1, 30)] = v11_1074;
+            m[(1, 31)] = v11_1083;
+            m[(1, 32)] = v11_1091;
+            m[(1, 33)] = v11_1116;
+            m[(1, 34)] = v11_1124;
+            m[(1, 35)] = v11_1139;
+            m[(2, 8)] = v11_935;
+            m[(2, 9)] = v11_936;
+            m[(2, 10)] = v11_937;
+            m[(2, 11)] = v11_938;
+            m[(2, 12)] = v11_1140;
+            m[(2, 13)] = v11_122;
+            m[(2, 14)] = v11_1141;
+            m[(2, 15)] = v11_961;
+            m[(2, 16)] = v11_962;
+            m[(2, 17)] = v11_963;
+            m[(2, 18)] = v11_964;
+            m[(2, 19)] = v11_1153;
+            m[(2, 20)] = v11_311;
+            m[(2, 21)] = v11_1163;
+            m[(2, 22)] = v11_1003;
+            m[(2, 23)] = v11_1011;
+            m[(2, 24)] = v11_1016;
+            m[(2, 25)] = v11_1021;
+            m[(2, 26)] = v11_1026;
+            m[(2, 27)] = v11_1179;
+            m[(2, 28)] = v11_1191;
+            m[(2, 29)] = v11_1066;
+            m[(2, 30)] = v11_1074;
+            m[(2, 31)] = v11_1083;
+            m[(2, 32)] = v11_1091;
+            m[(2, 33)] = v11_1216;
+            m[(2, 34)] = v11_1124;
+            m[(2, 35)] = v11_1225;
+            m[(3, 15)] = v11_961;
+            m[(3, 16)] = v11_962;
+            m[(3, 17)] = v11_963;
+            m[(3, 18)] = v11_964;
+            m[(3, 19)] = v11_1226;
+            m[(3, 20)] = v11_311;
+            m[(3, 21)] = v11_1227;
+            m[(3, 22)] = v11_1003;
+            m[(3, 23)] = v11_1011;
+            m[(3, 24)] = v11_1016;
+            m[(3, 25)] = v11_1021;
+            m[(3, 26)] = v11_1026;
+            m[(3, 27)] = v11_1228;
+            m[(3, 28)] = v11_1229;
+            m[(3, 29)] = v11_1066;
+            m[(3, 30)] = v11_1074;
+            m[(3, 31)] = v11_1083;
+            m[(3, 32)] = v11_1091;
+            m[(3, 33)] = v11_1247;
+            m[(3, 34)] = v11_1124;
+            m[(3, 35)] = v11_1261;
+            m[(4, 22)] = v11_1262;
+            m[(4, 23)] = v11_511;
+            m[(4, 24)] = v11_1264;
+            m[(4, 25)] = v11_1265;
+            m[(4, 26)] = v11_1266;
+            m[(4, 27)] = v11_1267;
+            m[(4, 28)] = v11_1268;
+            m[(4, 29)] = v11_1276;
+            m[(4, 30)] = v11_1281;
+            m[(4, 31)] = v11_1289;
+            m[(4, 32)] = v11_1294;
+            m[(4, 33)] = v11_1298;
+            m[(4, 34)] = v11_1303;
+            m[(4, 35)] = v11_1307;
+            m[(5, 29)] = v11_1308;
+            m[(5, 30)] = v11_1309;
+            m[(5, 31)] = v11_1310;
+            m[(5, 32)] = v11_1311;
+            m[(5, 33)] = v11_1312;
+            m[(5, 34)] = v11_1313;
+            m[(5, 35)] = v11_1314;
             m
         }
     }
@@ -7553,36 +7382,36 @@ impl Ur5 {
         let v15_3333 = Self::__fma(-(v15_c2), v15_c0, v15_s2 * v15_s0);
         let v15_3337 = Self::__fma(v15_s2, v15_c0, v15_c2 * v15_s0);
         let v15_3343 = Self::__fma(-(v15_s4), v15_3337, -(v15_c4) * v15_3333);
-        let v15_7349 = Self::__fma(
+        let v15_6940 = Self::__fma(
             (-0.09465),
             v15_3343,
             Self::__fma((-0.39225), v15_3337, Self::__fma((-0.425), v15_s0, 0.089159)),
         );
-        let v15_8923 = Self::__fma((-0.28), v15_s0, 0.089159);
-        let v15_8924 = Self::__fma(
+        let v15_7829 = Self::__fma((-0.28), v15_s0, 0.089159);
+        let v15_7830 = Self::__fma(
             (-0.39225),
             v15_3337,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8925 = Self::__fma(
+        let v15_7831 = Self::__fma(
             (-0.25),
             v15_3337,
             Self::__fma((-0.425), v15_s0, 0.089159),
         );
-        let v15_8926 = Self::__fma(
+        let v15_7832 = Self::__fma(
             1.843299,
-            v15_7349,
+            v15_6940,
             Self::__fma(
                 22.31775,
-                v15_8925,
+                v15_7831,
                 Self::__fma(
                     23.91678,
-                    v15_8924,
-                    Self::__fma(82.33533, v15_8923, 3.236204223),
+                    v15_7830,
+                    Self::__fma(82.33533, v15_7829, 3.236204223),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_8926])
+        <::nalgebra::SVector<f64, 1>>::from([v15_7832])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
