@@ -433,7 +433,8 @@ fn floating_mass_matrix_in_lanes_matches_the_engine_on_random_legged_robots() {
 
 /// A URDF with generic origins and axes (tests/data/urdf/generic_arm6.urdf): its dynamics are
 /// generated in its axis frames (`model::axis_frames`, Khalil's frames) and match the engine in
-/// the file's frames; in the file's frames its τ took some 900 instructions (stop 44).
+/// the file's frames; in the file's frames its τ took some 900 instructions, in its axis frames
+/// with rotations of numbers 600 (stop 44), with twists in sines and cosines 515 (stop 45).
 #[test]
 fn a_generic_urdf_is_generated_in_its_axis_frames() {
     let path = concat!(
@@ -457,5 +458,5 @@ fn a_generic_urdf_is_generated_in_its_axis_frames() {
         panic!("τ is a vector")
     };
     let instructions = denavit_codegen::operation_count(&code.graph, ids).instructions();
-    assert!(instructions < 700, "τ in {instructions} instructions");
+    assert!(instructions < 560, "τ in {instructions} instructions");
 }

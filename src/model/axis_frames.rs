@@ -5,14 +5,17 @@
 //! A joint frame turned about its own axis (or slid along it) commutes with the joint's motion,
 //! so the kinematics and dynamics do not change; what changes is the constant transform between
 //! two joints: a URDF's generic origin and axis give a full rotation, where the axis frames give
-//! Rot_x(α)·Trans_x(a)·Trans_z(d) and a revolute joint's Rot_z(θ) joins its angle (q + θ, the
-//! joint's offset). The inertial data and the named frames are moved into the new link frames.
+//! Rot_x(α)·Trans_x(a) before the joint's motion and Trans_z(d) after it, and a revolute joint's
+//! Rot_z(θ) joins its angle (q + θ, the joint's offset); the twists are written in sines and
+//! cosines of their angles (a joint that is not its parent's first child: Rot_x(α)·Rot_y(β)), so
+//! that the symbolic engine cancels what cos² + sin² = 1 cancels. The inertial data and the named
+//! frames are moved into the new link frames.
 //! Numbers only (the frames come from the geometry's values): `None` for a geometry with symbols,
 //! mimic joints or a floating base, and for a table of DH rows, whose frames are these already.
 
 use super::{Convention, Inertial, JointType, Robot};
 use crate::expr::{constant_value, Expr, Rational};
-use crate::spatial::{Transform, M3, V3};
+use crate::spatial::{mat_mul, Transform, M3, V3};
 use nalgebra::{Matrix3, Vector3};
 
 /// A rigid transform of numbers: x ↦ r·x + p.
@@ -90,6 +93,38 @@ fn number(x: f64) -> Option<Expr> {
         }
     }
     Some(Expr::num(Rational::from_f64_decimal(x)?))
+}
+
+/// A rotation written as Rot_x(α)·Rot_y(β)·Rot_z(θ) in the cosines and sines of its angles (exact
+/// at multiples of π/2; a first child's joint after its θ joined the angle is Rot_x(α) alone): the
+/// symbolic engine knows cos² + sin² = 1, which entries of numbers do not satisfy exactly, so their
+/// products cancel in the model's sums (the generic 6R's τ 581 → 515 instructions).
+fn trig_rotation(r: &Matrix3<f64>) -> Option<M3<Expr>> {
+    let theta = (-r[(0, 1)]).atan2(r[(0, 0)]);
+    // r·Rot_z(−θ) has no (0, 1) entry: Rot_x(α)·Rot_y(β).
+    let xy = r * Pose::about_z(-theta, 0.0).r;
+    let beta = xy[(0, 2)].atan2(xy[(0, 0)]);
+    let alpha = xy[(2, 1)].atan2(xy[(1, 1)]);
+    let (o, z) = (Expr::one(), Expr::zero());
+    let [(ca, sa), (cb, sb), (ct, st)] = [alpha, beta, theta].map(|a| {
+        let e = angle(a);
+        (e.map(Expr::cos), e.map(Expr::sin))
+    });
+    let (ca, sa, cb, sb, ct, st) = (ca?, sa?, cb?, sb?, ct?, st?);
+    let rx = [[o, z, z], [z, ca, -sa], [z, sa, ca]];
+    let ry = [[cb, z, sb], [z, o, z], [-sb, z, cb]];
+    let rz = [[ct, -st, z], [st, ct, z], [z, z, o]];
+    Some(mat_mul(&rx, &mat_mul(&ry, &rz)))
+}
+
+/// An angle as an expression: an exact multiple of π/2 within 10⁻¹² of one.
+fn angle(a: f64) -> Option<Expr> {
+    const SNAP: f64 = 1e-12;
+    let quarters = (a / std::f64::consts::FRAC_PI_2).round();
+    if (a - quarters * std::f64::consts::FRAC_PI_2).abs() < SNAP {
+        return Some(Expr::pi() * Expr::num(Rational::new(quarters as i64, 2)));
+    }
+    number(a)
 }
 
 fn vector(v: &V3<Expr>) -> Option<Vector3<f64>> {
@@ -195,8 +230,13 @@ pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
             b = b.then(&Pose::about_z(-theta, 0.0));
             j.offset += number(theta)?;
         }
+        // The slide along the joint's own axis goes after its motion (the two commute): `before`
+        // keeps Rot_x(α)·Trans_x(a), with one translation entry, and `after` is Trans_z(d).
+        let d = b.r.column(2).dot(&b.p);
+        b.p -= d * b.r.column(2);
         j.before = b.exprs()?;
-        j.after = Transform::identity();
+        j.before.rot = trig_rotation(&b.r)?;
+        j.after = Pose::about_z(0.0, d).exprs()?;
         // Old link coordinates to new ones: constant, the turn commuting with the motion.
         let to_new = frame[i].inverse().then(&link[i]);
         let l = &j.link;
@@ -281,6 +321,28 @@ mod tests {
             "tests/data/urdf/humanoid30.urdf",
         ] {
             check(&format!("{root}/{p}"));
+        }
+    }
+
+    #[test]
+    fn a_chains_joints_are_twists_in_sines_and_cosines_and_slides_after_the_motion() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let path = format!("{root}/tests/data/urdf/generic_arm6.urdf");
+        let robot = crate::model::load_file(std::path::Path::new(&path)).expect("robot");
+        let twin = in_axis_frames(&robot).expect("numeric URDF");
+        let mut nf = crate::expr::Normalizer::new();
+        for (i, j) in twin.joints.iter().enumerate().skip(1) {
+            let (r, p) = (&j.before.rot, &j.before.pos);
+            // Rot_x(α)·Trans_x(a) before the motion, Trans_z(d) after it.
+            assert!(r[0][0].is_one(), "joint {i}");
+            for e in [r[0][1], r[0][2], r[1][0], r[2][0], p[1], p[2]] {
+                assert!(e.is_zero(), "joint {i}: {}", crate::expr::to_text(e));
+            }
+            assert!(j.after.rot == Transform::identity().rot && j.after.pos[0].is_zero());
+            // cos² α + sin² α = 1 exactly, as numbers would not.
+            let unit = r[1][1] * r[1][1] + r[2][1] * r[2][1] - Expr::one();
+            assert!(nf.poly(unit).is_zero(), "joint {i}");
+            assert!(r[2][2] == r[1][1] && r[1][2] == -r[2][1], "joint {i}");
         }
     }
 
