@@ -117,14 +117,11 @@ fn trig_rotation(r: &Matrix3<f64>) -> Option<M3<Expr>> {
     Some(mat_mul(&rx, &mat_mul(&ry, &rz)))
 }
 
-/// An angle as an expression: an exact multiple of π/2 within 10⁻¹² of one.
+/// An angle as an expression: an exact multiple of π/2 within 10⁻¹² of one (the rounding of the
+/// frames' construction), as a URDF's angles are read.
 fn angle(a: f64) -> Option<Expr> {
     const SNAP: f64 = 1e-12;
-    let quarters = (a / std::f64::consts::FRAC_PI_2).round();
-    if (a - quarters * std::f64::consts::FRAC_PI_2).abs() < SNAP {
-        return Some(Expr::pi() * Expr::num(Rational::new(quarters as i64, 2)));
-    }
-    number(a)
+    Some(super::urdf::numbers::angle(&Rational::from_f64_decimal(a)?, SNAP).0)
 }
 
 fn vector(v: &V3<Expr>) -> Option<Vector3<f64>> {

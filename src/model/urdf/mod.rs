@@ -9,7 +9,7 @@
 #![allow(clippy::result_large_err)]
 
 mod mimic;
-mod numbers;
+pub(crate) mod numbers;
 mod read;
 mod tree;
 
