@@ -2,9 +2,10 @@
 //! store goes. A symmetric matrix (B) is stored as its entries are computed: stored at the end,
 //! every output value of a long function stays live to the end, and a mirrored entry was read back
 //! from the entry just stored. The quadruped's floating-base B ran 3 % faster so, in both orders
-//! of the A/B (BENCHMARKS.md, stop 32). The other outputs are stored at the end: stored as
-//! computed, the UR5's ∂τ (blocks) and the Panda's regressor ran 2–5 % slower, τ and C q̇ (vectors)
-//! the same.
+//! of the A/B (BENCHMARKS.md, stop 32). The other outputs are built at the end, whole, as one
+//! array (zeros included): stored as computed, the UR5's ∂τ (blocks) and the Panda's regressor
+//! ran 2–5 % slower, τ and C q̇ (vectors) the same; zeroed and then written entry by entry, a
+//! large matrix was built in the function's own frame and copied out (`literal`).
 //!
 //! A large symmetric matrix with few operations per entry (a floating base's B) is bound by its
 //! stores: Solo-12's B ran 16 % faster without its mirrored stores. Where it saves stores (`pack`),
@@ -18,7 +19,7 @@ use crate::emit::Output;
 use crate::emit::{lit, matrix_type, vector_type};
 use crate::ir::{Graph, NodeId, Op};
 use proc_macro2::{TokenStream, TokenTree};
-use quote::{format_ident, quote};
+use quote::quote;
 use std::collections::HashMap;
 
 /// Whether a symmetric n × n matrix of `operations` with `written` entries not zero (mirrored
@@ -45,22 +46,13 @@ pub(crate) fn returned(
         build,
         stores,
     } = layout(graph, output, values, lane_entries, packed);
-    // A symmetric matrix (B) is stored as its entries are computed, the others at the end (see
-    // the module's first lines).
-    match output {
-        Output::Matrix {
-            symmetric: true, ..
-        } => (
-            ret,
-            decls.into_iter().chain(interleave(body, stores)).collect(),
-            build,
-        ),
-        _ if decls.is_empty() => (ret, body, build),
-        _ => {
-            let sets = stores.into_iter().map(|(_, set)| set);
-            (ret, body, quote!({ #(#decls)* #(#sets)* #build }))
-        }
-    }
+    // A symmetric matrix (B) is stored as its entries are computed, the others built whole at
+    // the end (see the module's first lines).
+    (
+        ret,
+        decls.into_iter().chain(interleave(body, stores)).collect(),
+        build,
+    )
 }
 
 /// A function's returned value laid out: its type, the declarations before the body (the matrices
@@ -119,16 +111,10 @@ fn layout(
         Output::Matrix {
             rows,
             cols,
-            symmetric,
+            symmetric: true,
             entries,
         } => {
-            stores = matrix_stores(
-                graph,
-                (*rows, *cols, *symmetric),
-                entries,
-                values,
-                lane_entries,
-            );
+            stores = matrix_stores(graph, (*rows, *cols), entries, values, lane_entries);
             let ty = matrix_type(*rows, *cols);
             (
                 ty.clone(),
@@ -136,16 +122,28 @@ fn layout(
                 quote!(m),
             )
         }
+        Output::Matrix {
+            rows, cols, entries, ..
+        } => {
+            let at = |i: usize, j: usize| i * cols + j;
+            let ty = matrix_type(*rows, *cols);
+            let build = literal(graph, (*rows, *cols), at, entries, values, lane_entries);
+            (ty, Vec::new(), build)
+        }
         Output::Blocks {
             rows,
             widths,
             entries,
         } => {
-            let (types, decls);
-            (types, decls, stores) =
-                block_stores(graph, (*rows, widths), entries, values, lane_entries);
-            let names = (0..widths.len()).map(|k| format_ident!("m{}", k));
-            (quote!((#(#types),*)), decls, quote!((#(#names),*)))
+            let cols: usize = widths.iter().sum();
+            let (mut types, mut builds, mut start) = (Vec::new(), Vec::new(), 0);
+            for &w in widths.iter() {
+                let at = |i: usize, j: usize| i * cols + start + j;
+                types.push(matrix_type(*rows, w));
+                builds.push(literal(graph, (*rows, w), at, entries, values, lane_entries));
+                start += w;
+            }
+            (quote!((#(#types),*)), Vec::new(), quote!((#(#builds),*)))
         }
     };
     Layout {
@@ -221,11 +219,11 @@ fn pair_stores(
         .collect()
 }
 
-/// A matrix's stores, each with the value it writes: the entries that are not zero (the matrix
-/// starts at zero), a symmetric one's upper triangle written to both places, lane values added.
+/// A symmetric matrix's stores, each with the value it writes: the entries of its upper triangle
+/// that are not zero (the matrix starts at zero), each written to both places, lane values added.
 fn matrix_stores(
     graph: &Graph,
-    (rows, cols, symmetric): (usize, usize, bool),
+    (rows, cols): (usize, usize),
     entries: &[NodeId],
     values: &HashMap<NodeId, TokenStream>,
     lane_entries: &HashMap<usize, TokenStream>,
@@ -233,7 +231,7 @@ fn matrix_stores(
     let mut stores = Vec::new();
     for i in 0..rows {
         for j in 0..cols {
-            if symmetric && j < i {
+            if j < i {
                 continue;
             }
             let k = i * cols + j;
@@ -242,9 +240,9 @@ fn matrix_stores(
                 continue;
             };
             let (a, b) = (lit(i), lit(j));
-            let store = if symmetric && j > i && lane_entries.contains_key(&k) {
+            let store = if j > i && lane_entries.contains_key(&k) {
                 quote!({ let e = #v; m[(#a, #b)] = e; m[(#b, #a)] = e; })
-            } else if symmetric && j > i {
+            } else if j > i {
                 quote!(m[(#a, #b)] = #v; m[(#b, #a)] = #v;)
             } else {
                 quote!(m[(#a, #b)] = #v;)
@@ -255,39 +253,28 @@ fn matrix_stores(
     stores
 }
 
-/// Side-by-side matrices' types, declarations and stores (entries that are not zero).
-#[allow(clippy::type_complexity)]
-fn block_stores(
+/// A rows × cols matrix written whole as its column-major array, zeros included, entry (i, j)
+/// being `entries[at(i, j)]`: the returned value is built in the caller's place. Zeroed first and
+/// then written entry by entry, the Allegro hand's 16 × 126 regressor was built in the function's
+/// own frame and copied out (250 loads and 250 stores of 64 bytes).
+fn literal(
     graph: &Graph,
-    (rows, widths): (usize, &[usize]),
+    (rows, cols): (usize, usize),
+    at: impl Fn(usize, usize) -> usize,
     entries: &[NodeId],
     values: &HashMap<NodeId, TokenStream>,
     lane_entries: &HashMap<usize, TokenStream>,
-) -> (
-    Vec<TokenStream>,
-    Vec<TokenStream>,
-    Vec<(TokenStream, TokenStream)>,
-) {
-    let mut stores = Vec::new();
-    let cols: usize = widths.iter().sum();
-    let (mut types, mut decls, mut start) = (Vec::new(), Vec::new(), 0);
-    for (k, &w) in widths.iter().enumerate() {
-        let name = format_ident!("m{}", k);
-        let ty = matrix_type(rows, w);
-        for i in 0..rows {
-            for j in 0..w {
-                let k = i * cols + start + j;
-                if let Some(v) = entry_value(graph, entries[k], values, lane_entries.get(&k)) {
-                    let (a, b) = (lit(i), lit(j));
-                    stores.push((v.clone(), quote!(#name[(#a, #b)] = #v;)));
-                }
-            }
-        }
-        decls.push(quote!(let mut #name = <#ty>::zeros();));
-        types.push(ty);
-        start += w;
-    }
-    (types, decls, stores)
+) -> TokenStream {
+    let ty = matrix_type(rows, cols);
+    let columns = (0..cols).map(|j| {
+        let column = (0..rows).map(|i| {
+            let k = at(i, j);
+            entry_value(graph, entries[k], values, lane_entries.get(&k))
+                .unwrap_or_else(|| quote!(0.0))
+        });
+        quote!([#(#column),*])
+    });
+    quote!(<#ty>::from_array_storage(::nalgebra::ArrayStorage([#(#columns),*])))
 }
 
 /// The names a statement `let PATTERN = VALUE;` binds (every identifier of its pattern but
@@ -388,28 +375,64 @@ mod tests {
     }
 
     #[test]
-    fn a_zero_matrix_is_declared_and_returned() {
+    fn a_zero_symmetric_matrix_is_declared_and_returned() {
         let mut g = Graph::default();
         let zero = g.push(Op::Const(0.0));
-        for symmetric in [false, true] {
-            let output = Output::Matrix {
-                rows: 2,
-                cols: 2,
-                entries: vec![zero; 4],
-                symmetric,
-            };
-            let (_, body, build) = returned(
-                &g,
-                &output,
-                Vec::new(),
-                &HashMap::new(),
-                &HashMap::new(),
-                false,
-            );
-            let code = quote!(#(#body)* #build).to_string();
-            assert!(code.contains("let mut m ="), "{code}");
-            assert!(!code.contains("m ["), "{code}");
-        }
+        let output = Output::Matrix {
+            rows: 2,
+            cols: 2,
+            entries: vec![zero; 4],
+            symmetric: true,
+        };
+        let (_, body, build) = returned(
+            &g,
+            &output,
+            Vec::new(),
+            &HashMap::new(),
+            &HashMap::new(),
+            false,
+        );
+        let code = quote!(#(#body)* #build).to_string();
+        assert!(code.contains("let mut m ="), "{code}");
+        assert!(!code.contains("m ["), "{code}");
+    }
+
+    /// A 2 × 3 matrix [[v1, 0, q], [0, v2, 0]] and side-by-side blocks of it are returned as
+    /// their column-major arrays, zeros written, with no statement of their own.
+    #[test]
+    fn a_matrix_and_blocks_are_built_whole_in_column_order() {
+        let mut g = Graph::default();
+        let zero = g.push(Op::Const(0.0));
+        let q = g.push(Op::Input(crate::emit::Input::Field("q".into())));
+        let (x, y) = (g.push(Op::Const(2.0)), g.push(Op::Const(3.0)));
+        let values: HashMap<NodeId, TokenStream> =
+            [(x, quote!(v1)), (y, quote!(v2)), (q, quote!(q))].into_iter().collect();
+        let entries = vec![x, zero, q, zero, y, zero];
+        let matrix = Output::Matrix {
+            rows: 2,
+            cols: 3,
+            entries: entries.clone(),
+            symmetric: false,
+        };
+        let body = vec![quote!(let v1 = q[0];)];
+        let (_, out, build) = returned(&g, &matrix, body.clone(), &values, &HashMap::new(), false);
+        assert_eq!(text(&out), text(&body));
+        let code = build.to_string().replace(' ', "");
+        assert!(
+            code.ends_with("ArrayStorage([[v1,0.0],[0.0,v2],[q,0.0]]))"),
+            "{code}"
+        );
+        let blocks = Output::Blocks {
+            rows: 2,
+            widths: vec![1, 2],
+            entries,
+        };
+        let (ret, out, build) = returned(&g, &blocks, body.clone(), &values, &HashMap::new(), false);
+        assert_eq!(text(&out), text(&body));
+        let (ret, code) = (ret.to_string().replace(' ', ""), build.to_string().replace(' ', ""));
+        assert!(ret.contains("SMatrix<f64,2,1>") && ret.contains("SMatrix<f64,2,2>"), "{ret}");
+        assert!(code.contains("ArrayStorage([[v1,0.0]]))"), "{code}");
+        assert!(code.contains("ArrayStorage([[0.0,v2],[q,0.0]]))"), "{code}");
     }
 
     /// A returned vector passes its computed entries at odd places through the barrier, and no
