@@ -182,10 +182,10 @@ impl Scaling {
         if fused {
             return Op::Mul(1.0, factors);
         }
-        Op::Mul(
-            search::coefficient(c, fs, &self.scale) / self.scale[i],
-            factors,
-        )
+        // Within rounding of ±1 (c·(1/c) is 0.9999999999999999 for some c) it is ±1, as the
+        // cost model counts it: no multiplication.
+        let k = search::coefficient(c, fs, &self.scale) / self.scale[i];
+        Op::Mul(if unit(k) { k.signum() } else { k }, factors)
     }
 
     /// c + Σ k·t with each term scaled, divided by the sum's divisor; a fused product whose

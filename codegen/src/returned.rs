@@ -123,7 +123,10 @@ fn layout(
             )
         }
         Output::Matrix {
-            rows, cols, entries, ..
+            rows,
+            cols,
+            entries,
+            ..
         } => {
             let at = |i: usize, j: usize| i * cols + j;
             let ty = matrix_type(*rows, *cols);
@@ -140,7 +143,14 @@ fn layout(
             for &w in widths.iter() {
                 let at = |i: usize, j: usize| i * cols + start + j;
                 types.push(matrix_type(*rows, w));
-                builds.push(literal(graph, (*rows, w), at, entries, values, lane_entries));
+                builds.push(literal(
+                    graph,
+                    (*rows, w),
+                    at,
+                    entries,
+                    values,
+                    lane_entries,
+                ));
                 start += w;
             }
             (quote!((#(#types),*)), Vec::new(), quote!((#(#builds),*)))
@@ -265,7 +275,6 @@ fn literal(
     values: &HashMap<NodeId, TokenStream>,
     lane_entries: &HashMap<usize, TokenStream>,
 ) -> TokenStream {
-    let ty = matrix_type(rows, cols);
     let columns = (0..cols).map(|j| {
         let column = (0..rows).map(|i| {
             let k = at(i, j);
@@ -274,7 +283,8 @@ fn literal(
         });
         quote!([#(#column),*])
     });
-    quote!(<#ty>::from_array_storage(::nalgebra::ArrayStorage([#(#columns),*])))
+    // The matrix's type is the array's (R and C from its lengths).
+    quote!(::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([#(#columns),*])))
 }
 
 /// The names a statement `let PATTERN = VALUE;` binds (every identifier of its pattern but
@@ -406,7 +416,9 @@ mod tests {
         let q = g.push(Op::Input(crate::emit::Input::Field("q".into())));
         let (x, y) = (g.push(Op::Const(2.0)), g.push(Op::Const(3.0)));
         let values: HashMap<NodeId, TokenStream> =
-            [(x, quote!(v1)), (y, quote!(v2)), (q, quote!(q))].into_iter().collect();
+            [(x, quote!(v1)), (y, quote!(v2)), (q, quote!(q))]
+                .into_iter()
+                .collect();
         let entries = vec![x, zero, q, zero, y, zero];
         let matrix = Output::Matrix {
             rows: 2,
@@ -427,10 +439,17 @@ mod tests {
             widths: vec![1, 2],
             entries,
         };
-        let (ret, out, build) = returned(&g, &blocks, body.clone(), &values, &HashMap::new(), false);
+        let (ret, out, build) =
+            returned(&g, &blocks, body.clone(), &values, &HashMap::new(), false);
         assert_eq!(text(&out), text(&body));
-        let (ret, code) = (ret.to_string().replace(' ', ""), build.to_string().replace(' ', ""));
-        assert!(ret.contains("SMatrix<f64,2,1>") && ret.contains("SMatrix<f64,2,2>"), "{ret}");
+        let (ret, code) = (
+            ret.to_string().replace(' ', ""),
+            build.to_string().replace(' ', ""),
+        );
+        assert!(
+            ret.contains("SMatrix<f64,2,1>") && ret.contains("SMatrix<f64,2,2>"),
+            "{ret}"
+        );
         assert!(code.contains("ArrayStorage([[v1,0.0]]))"), "{code}");
         assert!(code.contains("ArrayStorage([[0.0,v2],[q,0.0]]))"), "{code}");
     }

@@ -3945,19 +3945,16 @@ impl Mixed7 {
                 ),
             ),
         );
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 7, 2>>::zeros();
-            m[(0, 0)] = v4_565;
-            m[(0, 1)] = v4_568;
-            m[(1, 0)] = v4_629;
-            m[(1, 1)] = v4_630;
-            m[(2, 0)] = v4_798;
-            m[(3, 0)] = v4_865;
-            m[(4, 0)] = v4_878;
-            m[(5, 0)] = v4_881;
-            m[(6, 0)] = v4_882;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            7,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v4_565, v4_629, v4_798, v4_865, v4_878, v4_881, v4_882],
+                [v4_568, v4_630, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ]),
+        )
     }
     /// The 2 base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈).
     ///
@@ -4070,23 +4067,18 @@ impl Mixed7 {
                 ),
             ),
         );
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v6_41;
-            m[(0, 1)] = v6_45;
-            m[(0, 2)] = v6_48;
-            m[(0, 3)] = v6_56;
-            m[(1, 0)] = v6_75;
-            m[(1, 1)] = v6_79;
-            m[(1, 2)] = v6_82;
-            m[(1, 3)] = v6_86;
-            m[(2, 0)] = v6_100;
-            m[(2, 1)] = v6_104;
-            m[(2, 2)] = v6_107;
-            m[(2, 3)] = v6_111;
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v6_41, v6_75, v6_100, 0.0],
+                [v6_45, v6_79, v6_104, 0.0],
+                [v6_48, v6_82, v6_107, 0.0],
+                [v6_56, v6_86, v6_111, 1.0],
+            ]),
+        )
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 7, rows [linear; angular].
     ///
@@ -4225,41 +4217,21 @@ impl Mixed7 {
         let v7_75 = v7_s5 * v7_74;
         let v7_118 = -(v7_c5);
         let v7_148 = -(v7_54);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 7>>::zeros();
-            m[(0, 0)] = v7_53;
-            m[(0, 1)] = v7_s5;
-            m[(0, 2)] = v7_75;
-            m[(0, 3)] = v7_80;
-            m[(0, 4)] = v7_87;
-            m[(0, 5)] = v7_92;
-            m[(0, 6)] = v7_97;
-            m[(1, 0)] = v7_117;
-            m[(1, 1)] = v7_118;
-            m[(1, 2)] = v7_119;
-            m[(1, 3)] = v7_123;
-            m[(1, 4)] = v7_35;
-            m[(1, 5)] = v7_127;
-            m[(1, 6)] = v7_131;
-            m[(2, 2)] = v7_137;
-            m[(2, 3)] = v7_140;
-            m[(2, 4)] = v7_60;
-            m[(2, 5)] = v7_143;
-            m[(2, 6)] = v7_146;
-            m[(3, 2)] = v7_c5;
-            m[(3, 3)] = v7_100;
-            m[(3, 5)] = v7_103;
-            m[(3, 6)] = v7_103;
-            m[(4, 2)] = v7_s5;
-            m[(4, 3)] = v7_28;
-            m[(4, 5)] = v7_20;
-            m[(4, 6)] = v7_20;
-            m[(5, 0)] = 1.0;
-            m[(5, 3)] = v7_148;
-            m[(5, 5)] = v7_72;
-            m[(5, 6)] = v7_72;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            7,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v7_53, v7_117, 0.0, 0.0, 0.0, 1.0],
+                [v7_s5, v7_118, 0.0, 0.0, 0.0, 0.0],
+                [v7_75, v7_119, v7_137, v7_c5, v7_s5, 0.0],
+                [v7_80, v7_123, v7_140, v7_100, v7_28, v7_148],
+                [v7_87, v7_35, v7_60, 0.0, 0.0, 0.0],
+                [v7_92, v7_127, v7_143, v7_103, v7_20, v7_72],
+                [v7_97, v7_131, v7_146, v7_103, v7_20, v7_72],
+            ]),
+        )
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, of the Christoffel symbols of B:
     /// c_ij = Σ_k ½(∂b_ij/∂q_k + ∂b_ik/∂q_j − ∂b_jk/∂q_i) q̇_k (computed by the recursive algorithm of Echeandía and Wensing, 2021, in joint frames,
@@ -5487,57 +5459,77 @@ impl Mixed7 {
             Self::__lfma(v8_l139, v8_1778, Self::__ladd(v8_l140, v8_l147)),
         );
         let v8_l157 = Self::__lfma(v8_l143, 0.1, Self::__lneg(v8_l151));
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            m[(0, 0)] = v8_2912;
-            m[(0, 1)] = Self::__lane::<3>(v8_l157);
-            m[(0, 2)] = Self::__lane::<0>(v8_l157);
-            m[(0, 3)] = Self::__lane::<1>(v8_l133);
-            m[(0, 4)] = Self::__lane::<2>(v8_l99);
-            m[(0, 5)] = Self::__lane::<3>(v8_l54);
-            m[(0, 6)] = Self::__lane::<0>(v8_l54);
-            m[(1, 0)] = v8_3404;
-            m[(1, 2)] = -Self::__lane::<0>(v8_l143);
-            m[(1, 3)] = -Self::__lane::<1>(v8_l125);
-            m[(1, 4)] = -Self::__lane::<2>(v8_l91);
-            m[(1, 5)] = -Self::__lane::<3>(v8_l46);
-            m[(1, 6)] = -Self::__lane::<0>(v8_l46);
-            m[(2, 0)] = Self::__lane::<1>(v8_l157);
-            m[(2, 1)] = -Self::__lane::<1>(v8_l143) + Self::__lane::<2>(v8_l146);
-            m[(2, 2)] = v8_3724;
-            m[(2, 3)] = Self::__lane::<1>(v8_l118);
-            m[(2, 4)] = Self::__lane::<2>(v8_l84);
-            m[(2, 5)] = Self::__lane::<3>(v8_l39);
-            m[(2, 6)] = Self::__lane::<0>(v8_l39);
-            m[(3, 0)] = Self::__lane::<2>(v8_l133);
-            m[(3, 1)] = -Self::__lane::<2>(v8_l125) + Self::__lane::<3>(v8_l128);
-            m[(3, 2)] = Self::__lane::<2>(v8_l118) + Self::__lane::<3>(v8_l121);
-            m[(3, 3)] = v8_3198;
-            m[(3, 4)] = -Self::__lane::<2>(v8_l71);
-            m[(3, 5)] = -Self::__lane::<3>(v8_l28);
-            m[(3, 6)] = -Self::__lane::<0>(v8_l28);
-            m[(4, 0)] = Self::__lane::<3>(v8_l99);
-            m[(4, 1)] = -Self::__lane::<3>(v8_l91) + Self::__lane::<0>(v8_l128);
-            m[(4, 2)] = Self::__lane::<3>(v8_l84) + Self::__lane::<0>(v8_l121);
-            m[(4, 3)] = -Self::__lane::<3>(v8_l71) + Self::__lane::<0>(v8_l104);
-            m[(4, 5)] = Self::__lane::<3>(v8_l23);
-            m[(4, 6)] = Self::__lane::<0>(v8_l23);
-            m[(5, 0)] = Self::__lane::<0>(v8_l99);
-            m[(5, 1)] = -Self::__lane::<0>(v8_l91) + Self::__lane::<1>(v8_l94);
-            m[(5, 2)] = Self::__lane::<0>(v8_l84) + Self::__lane::<1>(v8_l87);
-            m[(5, 3)] = -Self::__lane::<0>(v8_l71) + Self::__lane::<1>(v8_l77);
-            m[(5, 4)] = Self::__lane::<0>(v8_l63) + Self::__lane::<1>(v8_l65);
-            m[(5, 5)] = v8_3274;
-            m[(5, 6)] = Self::__lane::<0>(v8_l2);
-            m[(6, 0)] = Self::__lane::<1>(v8_l54);
-            m[(6, 1)] = -Self::__lane::<1>(v8_l46) + Self::__lane::<2>(v8_l49);
-            m[(6, 2)] = Self::__lane::<1>(v8_l39) + Self::__lane::<2>(v8_l42);
-            m[(6, 3)] = -Self::__lane::<1>(v8_l28) + Self::__lane::<2>(v8_l32);
-            m[(6, 4)] = Self::__lane::<1>(v8_l23) + Self::__lane::<2>(v8_l27);
-            m[(6, 5)] = Self::__lane::<1>(v8_l2) + Self::__lane::<2>(v8_l12);
-            m[(6, 6)] = v8_3383;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            7,
+            7,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [
+                    v8_2912,
+                    v8_3404,
+                    Self::__lane::<1>(v8_l157),
+                    Self::__lane::<2>(v8_l133),
+                    Self::__lane::<3>(v8_l99),
+                    Self::__lane::<0>(v8_l99),
+                    Self::__lane::<1>(v8_l54),
+                ],
+                [
+                    Self::__lane::<3>(v8_l157),
+                    0.0,
+                    -Self::__lane::<1>(v8_l143) + Self::__lane::<2>(v8_l146),
+                    -Self::__lane::<2>(v8_l125) + Self::__lane::<3>(v8_l128),
+                    -Self::__lane::<3>(v8_l91) + Self::__lane::<0>(v8_l128),
+                    -Self::__lane::<0>(v8_l91) + Self::__lane::<1>(v8_l94),
+                    -Self::__lane::<1>(v8_l46) + Self::__lane::<2>(v8_l49),
+                ],
+                [
+                    Self::__lane::<0>(v8_l157),
+                    -Self::__lane::<0>(v8_l143),
+                    v8_3724,
+                    Self::__lane::<2>(v8_l118) + Self::__lane::<3>(v8_l121),
+                    Self::__lane::<3>(v8_l84) + Self::__lane::<0>(v8_l121),
+                    Self::__lane::<0>(v8_l84) + Self::__lane::<1>(v8_l87),
+                    Self::__lane::<1>(v8_l39) + Self::__lane::<2>(v8_l42),
+                ],
+                [
+                    Self::__lane::<1>(v8_l133),
+                    -Self::__lane::<1>(v8_l125),
+                    Self::__lane::<1>(v8_l118),
+                    v8_3198,
+                    -Self::__lane::<3>(v8_l71) + Self::__lane::<0>(v8_l104),
+                    -Self::__lane::<0>(v8_l71) + Self::__lane::<1>(v8_l77),
+                    -Self::__lane::<1>(v8_l28) + Self::__lane::<2>(v8_l32),
+                ],
+                [
+                    Self::__lane::<2>(v8_l99),
+                    -Self::__lane::<2>(v8_l91),
+                    Self::__lane::<2>(v8_l84),
+                    -Self::__lane::<2>(v8_l71),
+                    0.0,
+                    Self::__lane::<0>(v8_l63) + Self::__lane::<1>(v8_l65),
+                    Self::__lane::<1>(v8_l23) + Self::__lane::<2>(v8_l27),
+                ],
+                [
+                    Self::__lane::<3>(v8_l54),
+                    -Self::__lane::<3>(v8_l46),
+                    Self::__lane::<3>(v8_l39),
+                    -Self::__lane::<3>(v8_l28),
+                    Self::__lane::<3>(v8_l23),
+                    v8_3274,
+                    Self::__lane::<1>(v8_l2) + Self::__lane::<2>(v8_l12),
+                ],
+                [
+                    Self::__lane::<0>(v8_l54),
+                    -Self::__lane::<0>(v8_l46),
+                    Self::__lane::<0>(v8_l39),
+                    -Self::__lane::<0>(v8_l28),
+                    Self::__lane::<0>(v8_l23),
+                    Self::__lane::<0>(v8_l2),
+                    v8_3383,
+                ],
+            ]),
+        )
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 7 × 7, ∂τ/∂q by the analytical recursion of Singh, Russell and Wensing (2022), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols by the recursive algorithm, sharing its wrenches), both on the base parameters' bodies, the wrenches carried from joint to joint four at a time in 4-lane vectors.
     ///
@@ -8679,108 +8671,150 @@ impl Mixed7 {
         let v9_l214 = Self::__lfma(v9_l210, (-0.1), Self::__lneg(v9_l211));
         let v9_l215 = Self::__lmul(v9_l214, 2.0);
         let v9_l216 = Self::__lfma(v9_l210, v9_4, Self::__lmul(v9_l209, v9_65));
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            m0[(0, 0)] = v9_67;
-            m0[(0, 1)] = Self::__lane::<3>(v9_l214);
-            m0[(0, 2)] = Self::__lane::<3>(v9_l203);
-            m0[(0, 3)] = Self::__lane::<3>(v9_l181);
-            m0[(0, 4)] = Self::__lane::<3>(v9_l147);
-            m0[(0, 5)] = Self::__lane::<3>(v9_l106);
-            m0[(0, 6)] = Self::__lane::<3>(v9_l56);
-            m0[(1, 0)] = Self::__lane::<2>(v9_l216);
-            m0[(1, 1)] = v9_369;
-            m0[(1, 2)] = -Self::__lane::<3>(v9_l193);
-            m0[(1, 3)] = -Self::__lane::<3>(v9_l171);
-            m0[(1, 4)] = -Self::__lane::<3>(v9_l137);
-            m0[(1, 5)] = -Self::__lane::<3>(v9_l96);
-            m0[(1, 6)] = -Self::__lane::<3>(v9_l46);
-            m0[(2, 0)] = Self::__lane::<2>(v9_l205);
-            m0[(2, 1)] = Self::__lane::<1>(v9_l197) + Self::__lane::<2>(v9_l198);
-            m0[(2, 2)] = v9_656;
-            m0[(2, 3)] = Self::__lane::<3>(v9_l162);
-            m0[(2, 4)] = Self::__lane::<3>(v9_l128);
-            m0[(2, 5)] = Self::__lane::<3>(v9_l87);
-            m0[(2, 6)] = Self::__lane::<3>(v9_l37);
-            m0[(3, 0)] = Self::__lane::<2>(v9_l183);
-            m0[(3, 1)] = Self::__lane::<1>(v9_l175) + Self::__lane::<2>(v9_l176);
-            m0[(3, 2)] = Self::__lane::<1>(v9_l166) + Self::__lane::<2>(v9_l167);
-            m0[(3, 3)] = v9_783;
-            m0[(3, 4)] = -Self::__lane::<3>(v9_l115);
-            m0[(3, 5)] = -Self::__lane::<3>(v9_l74);
-            m0[(3, 6)] = -Self::__lane::<3>(v9_l24);
-            m0[(4, 0)] = Self::__lane::<2>(v9_l149);
-            m0[(4, 1)] = Self::__lane::<1>(v9_l141) + Self::__lane::<2>(v9_l142);
-            m0[(4, 2)] = Self::__lane::<1>(v9_l132) + Self::__lane::<2>(v9_l133);
-            m0[(4, 3)] = Self::__lane::<1>(v9_l120) + Self::__lane::<2>(v9_l121);
-            m0[(4, 4)] = v9_798;
-            m0[(4, 5)] = Self::__lane::<3>(v9_l68);
-            m0[(4, 6)] = Self::__lane::<3>(v9_l18);
-            m0[(5, 0)] = Self::__lane::<2>(v9_l108);
-            m0[(5, 1)] = Self::__lane::<1>(v9_l100) + Self::__lane::<2>(v9_l101);
-            m0[(5, 2)] = Self::__lane::<1>(v9_l91) + Self::__lane::<2>(v9_l92);
-            m0[(5, 3)] = Self::__lane::<1>(v9_l79) + Self::__lane::<2>(v9_l80);
-            m0[(5, 4)] = Self::__lane::<1>(v9_l72) + Self::__lane::<2>(v9_l73);
-            m0[(5, 5)] = v9_901;
-            m0[(5, 6)] = Self::__lane::<3>(v9_l2);
-            m0[(6, 0)] = Self::__lane::<2>(v9_l58);
-            m0[(6, 1)] = Self::__lane::<1>(v9_l50) + Self::__lane::<2>(v9_l51);
-            m0[(6, 2)] = Self::__lane::<1>(v9_l41) + Self::__lane::<2>(v9_l42);
-            m0[(6, 3)] = Self::__lane::<1>(v9_l29) + Self::__lane::<2>(v9_l30);
-            m0[(6, 4)] = Self::__lane::<1>(v9_l22) + Self::__lane::<2>(v9_l23);
-            m0[(6, 5)] = Self::__lane::<1>(v9_l13) + Self::__lane::<2>(v9_l14);
-            m0[(6, 6)] = v9_973;
-            m1[(0, 0)] = v9_366;
-            m1[(0, 1)] = Self::__lane::<0>(v9_l215);
-            m1[(0, 2)] = Self::__lane::<0>(v9_l204);
-            m1[(0, 3)] = Self::__lane::<0>(v9_l182);
-            m1[(0, 4)] = Self::__lane::<0>(v9_l148);
-            m1[(0, 5)] = Self::__lane::<0>(v9_l107);
-            m1[(0, 6)] = Self::__lane::<0>(v9_l57);
-            m1[(1, 0)] = Self::__lane::<1>(v9_l215);
-            m1[(1, 1)] = 0.5;
-            m1[(1, 2)] = Self::__lane::<0>(v9_l196);
-            m1[(1, 3)] = Self::__lane::<0>(v9_l174);
-            m1[(1, 4)] = Self::__lane::<0>(v9_l140);
-            m1[(1, 5)] = Self::__lane::<0>(v9_l99);
-            m1[(1, 6)] = Self::__lane::<0>(v9_l49);
-            m1[(2, 0)] = Self::__lane::<1>(v9_l204);
-            m1[(2, 1)] = Self::__lane::<1>(v9_l196) + Self::__lane::<2>(v9_l197);
-            m1[(2, 2)] = v9_674;
-            m1[(2, 3)] = Self::__lane::<0>(v9_l165);
-            m1[(2, 4)] = Self::__lane::<0>(v9_l131);
-            m1[(2, 5)] = Self::__lane::<0>(v9_l90);
-            m1[(2, 6)] = Self::__lane::<0>(v9_l40);
-            m1[(3, 0)] = Self::__lane::<1>(v9_l182);
-            m1[(3, 1)] = Self::__lane::<1>(v9_l174) + Self::__lane::<2>(v9_l175);
-            m1[(3, 2)] = Self::__lane::<1>(v9_l165) + Self::__lane::<2>(v9_l166);
-            m1[(3, 3)] = v9_792;
-            m1[(3, 4)] = Self::__lane::<0>(v9_l119);
-            m1[(3, 5)] = Self::__lane::<0>(v9_l78);
-            m1[(3, 6)] = Self::__lane::<0>(v9_l28);
-            m1[(4, 0)] = Self::__lane::<1>(v9_l148);
-            m1[(4, 1)] = Self::__lane::<1>(v9_l140) + Self::__lane::<2>(v9_l141);
-            m1[(4, 2)] = Self::__lane::<1>(v9_l131) + Self::__lane::<2>(v9_l132);
-            m1[(4, 3)] = Self::__lane::<1>(v9_l119) + Self::__lane::<2>(v9_l120);
-            m1[(4, 5)] = Self::__lane::<0>(v9_l71);
-            m1[(4, 6)] = Self::__lane::<0>(v9_l21);
-            m1[(5, 0)] = Self::__lane::<1>(v9_l107);
-            m1[(5, 1)] = Self::__lane::<1>(v9_l99) + Self::__lane::<2>(v9_l100);
-            m1[(5, 2)] = Self::__lane::<1>(v9_l90) + Self::__lane::<2>(v9_l91);
-            m1[(5, 3)] = Self::__lane::<1>(v9_l78) + Self::__lane::<2>(v9_l79);
-            m1[(5, 4)] = Self::__lane::<1>(v9_l71) + Self::__lane::<2>(v9_l72);
-            m1[(5, 5)] = v9_912;
-            m1[(5, 6)] = Self::__lane::<0>(v9_l12);
-            m1[(6, 0)] = Self::__lane::<1>(v9_l57);
-            m1[(6, 1)] = Self::__lane::<1>(v9_l49) + Self::__lane::<2>(v9_l50);
-            m1[(6, 2)] = Self::__lane::<1>(v9_l40) + Self::__lane::<2>(v9_l41);
-            m1[(6, 3)] = Self::__lane::<1>(v9_l28) + Self::__lane::<2>(v9_l29);
-            m1[(6, 4)] = Self::__lane::<1>(v9_l21) + Self::__lane::<2>(v9_l22);
-            m1[(6, 5)] = Self::__lane::<1>(v9_l12) + Self::__lane::<2>(v9_l13);
-            m1[(6, 6)] = v9_977;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                7,
+                7,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [
+                        v9_67,
+                        Self::__lane::<2>(v9_l216),
+                        Self::__lane::<2>(v9_l205),
+                        Self::__lane::<2>(v9_l183),
+                        Self::__lane::<2>(v9_l149),
+                        Self::__lane::<2>(v9_l108),
+                        Self::__lane::<2>(v9_l58),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l214),
+                        v9_369,
+                        Self::__lane::<1>(v9_l197) + Self::__lane::<2>(v9_l198),
+                        Self::__lane::<1>(v9_l175) + Self::__lane::<2>(v9_l176),
+                        Self::__lane::<1>(v9_l141) + Self::__lane::<2>(v9_l142),
+                        Self::__lane::<1>(v9_l100) + Self::__lane::<2>(v9_l101),
+                        Self::__lane::<1>(v9_l50) + Self::__lane::<2>(v9_l51),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l203),
+                        -Self::__lane::<3>(v9_l193),
+                        v9_656,
+                        Self::__lane::<1>(v9_l166) + Self::__lane::<2>(v9_l167),
+                        Self::__lane::<1>(v9_l132) + Self::__lane::<2>(v9_l133),
+                        Self::__lane::<1>(v9_l91) + Self::__lane::<2>(v9_l92),
+                        Self::__lane::<1>(v9_l41) + Self::__lane::<2>(v9_l42),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l181),
+                        -Self::__lane::<3>(v9_l171),
+                        Self::__lane::<3>(v9_l162),
+                        v9_783,
+                        Self::__lane::<1>(v9_l120) + Self::__lane::<2>(v9_l121),
+                        Self::__lane::<1>(v9_l79) + Self::__lane::<2>(v9_l80),
+                        Self::__lane::<1>(v9_l29) + Self::__lane::<2>(v9_l30),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l147),
+                        -Self::__lane::<3>(v9_l137),
+                        Self::__lane::<3>(v9_l128),
+                        -Self::__lane::<3>(v9_l115),
+                        v9_798,
+                        Self::__lane::<1>(v9_l72) + Self::__lane::<2>(v9_l73),
+                        Self::__lane::<1>(v9_l22) + Self::__lane::<2>(v9_l23),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l106),
+                        -Self::__lane::<3>(v9_l96),
+                        Self::__lane::<3>(v9_l87),
+                        -Self::__lane::<3>(v9_l74),
+                        Self::__lane::<3>(v9_l68),
+                        v9_901,
+                        Self::__lane::<1>(v9_l13) + Self::__lane::<2>(v9_l14),
+                    ],
+                    [
+                        Self::__lane::<3>(v9_l56),
+                        -Self::__lane::<3>(v9_l46),
+                        Self::__lane::<3>(v9_l37),
+                        -Self::__lane::<3>(v9_l24),
+                        Self::__lane::<3>(v9_l18),
+                        Self::__lane::<3>(v9_l2),
+                        v9_973,
+                    ],
+                ]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                7,
+                7,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [
+                        v9_366,
+                        Self::__lane::<1>(v9_l215),
+                        Self::__lane::<1>(v9_l204),
+                        Self::__lane::<1>(v9_l182),
+                        Self::__lane::<1>(v9_l148),
+                        Self::__lane::<1>(v9_l107),
+                        Self::__lane::<1>(v9_l57),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l215),
+                        0.5,
+                        Self::__lane::<1>(v9_l196) + Self::__lane::<2>(v9_l197),
+                        Self::__lane::<1>(v9_l174) + Self::__lane::<2>(v9_l175),
+                        Self::__lane::<1>(v9_l140) + Self::__lane::<2>(v9_l141),
+                        Self::__lane::<1>(v9_l99) + Self::__lane::<2>(v9_l100),
+                        Self::__lane::<1>(v9_l49) + Self::__lane::<2>(v9_l50),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l204),
+                        Self::__lane::<0>(v9_l196),
+                        v9_674,
+                        Self::__lane::<1>(v9_l165) + Self::__lane::<2>(v9_l166),
+                        Self::__lane::<1>(v9_l131) + Self::__lane::<2>(v9_l132),
+                        Self::__lane::<1>(v9_l90) + Self::__lane::<2>(v9_l91),
+                        Self::__lane::<1>(v9_l40) + Self::__lane::<2>(v9_l41),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l182),
+                        Self::__lane::<0>(v9_l174),
+                        Self::__lane::<0>(v9_l165),
+                        v9_792,
+                        Self::__lane::<1>(v9_l119) + Self::__lane::<2>(v9_l120),
+                        Self::__lane::<1>(v9_l78) + Self::__lane::<2>(v9_l79),
+                        Self::__lane::<1>(v9_l28) + Self::__lane::<2>(v9_l29),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l148),
+                        Self::__lane::<0>(v9_l140),
+                        Self::__lane::<0>(v9_l131),
+                        Self::__lane::<0>(v9_l119),
+                        0.0,
+                        Self::__lane::<1>(v9_l71) + Self::__lane::<2>(v9_l72),
+                        Self::__lane::<1>(v9_l21) + Self::__lane::<2>(v9_l22),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l107),
+                        Self::__lane::<0>(v9_l99),
+                        Self::__lane::<0>(v9_l90),
+                        Self::__lane::<0>(v9_l78),
+                        Self::__lane::<0>(v9_l71),
+                        v9_912,
+                        Self::__lane::<1>(v9_l12) + Self::__lane::<2>(v9_l13),
+                    ],
+                    [
+                        Self::__lane::<0>(v9_l57),
+                        Self::__lane::<0>(v9_l49),
+                        Self::__lane::<0>(v9_l40),
+                        Self::__lane::<0>(v9_l28),
+                        Self::__lane::<0>(v9_l21),
+                        Self::__lane::<0>(v9_l12),
+                        v9_977,
+                    ],
+                ]),
+            ),
+        )
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
@@ -11903,19 +11937,16 @@ impl Mixed7 {
                 ),
             ),
         );
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 7, 2>>::zeros();
-            m[(0, 0)] = v11_980;
-            m[(0, 1)] = v11_982;
-            m[(1, 0)] = v11_1083;
-            m[(1, 1)] = v11_1084;
-            m[(2, 0)] = v11_1390;
-            m[(3, 0)] = v11_1500;
-            m[(4, 0)] = v11_1516;
-            m[(5, 0)] = v11_1528;
-            m[(6, 0)] = v11_1529;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            7,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v11_980, v11_1083, v11_1390, v11_1500, v11_1516, v11_1528, v11_1529],
+                [v11_982, v11_1084, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ]),
+        )
     }
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
@@ -14191,67 +14222,88 @@ impl Mixed7 {
         let v16_l47 = Self::__lfma(v16_l42, v16_c113, Self::__lmul(v16_l37, v16_s113));
         let v16_l50 = Self::__lfma(v16_l43, v16_525, v16_l44);
         let v16_l54 = Self::__lfma(v16_l47, 0.1, Self::__lneg(v16_l50));
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 7, 7>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 7, 1>>::zeros();
-            m0[(0, 0)] = v16_145;
-            m0[(0, 1)] = v16_146;
-            m0[(0, 2)] = v16_163;
-            m0[(0, 3)] = Self::__lane::<3>(v16_l54);
-            m0[(0, 4)] = Self::__lane::<2>(v16_l54);
-            m0[(0, 5)] = Self::__lane::<1>(v16_l54);
-            m0[(0, 6)] = Self::__lane::<0>(v16_l54);
-            m0[(1, 0)] = v16_146;
-            m0[(1, 1)] = v16_109;
-            m0[(1, 2)] = v16_475;
-            m0[(1, 3)] = -Self::__lane::<3>(v16_l47);
-            m0[(1, 4)] = -Self::__lane::<2>(v16_l47);
-            m0[(1, 5)] = -Self::__lane::<1>(v16_l47);
-            m0[(1, 6)] = -Self::__lane::<0>(v16_l47);
-            m0[(2, 0)] = v16_163;
-            m0[(2, 1)] = v16_475;
-            m0[(2, 2)] = v16_486;
-            m0[(2, 3)] = Self::__lane::<3>(v16_l41);
-            m0[(2, 4)] = Self::__lane::<2>(v16_l41);
-            m0[(2, 5)] = Self::__lane::<1>(v16_l41);
-            m0[(2, 6)] = Self::__lane::<0>(v16_l41);
-            m0[(3, 0)] = Self::__lane::<3>(v16_l54);
-            m0[(3, 1)] = -Self::__lane::<3>(v16_l47);
-            m0[(3, 2)] = Self::__lane::<3>(v16_l41);
-            m0[(3, 3)] = v16_67;
-            m0[(3, 4)] = -Self::__lane::<2>(v16_l25);
-            m0[(3, 5)] = -Self::__lane::<1>(v16_l25);
-            m0[(3, 6)] = -Self::__lane::<0>(v16_l25);
-            m0[(4, 0)] = Self::__lane::<2>(v16_l54);
-            m0[(4, 1)] = -Self::__lane::<2>(v16_l47);
-            m0[(4, 2)] = Self::__lane::<2>(v16_l41);
-            m0[(4, 3)] = -Self::__lane::<2>(v16_l25);
-            m0[(4, 4)] = 1.1;
-            m0[(4, 5)] = Self::__lane::<1>(v16_l20);
-            m0[(4, 6)] = Self::__lane::<0>(v16_l20);
-            m0[(5, 0)] = Self::__lane::<1>(v16_l54);
-            m0[(5, 1)] = -Self::__lane::<1>(v16_l47);
-            m0[(5, 2)] = Self::__lane::<1>(v16_l41);
-            m0[(5, 3)] = -Self::__lane::<1>(v16_l25);
-            m0[(5, 4)] = Self::__lane::<1>(v16_l20);
-            m0[(5, 5)] = 0.00123;
-            m0[(5, 6)] = Self::__lane::<0>(v16_l2);
-            m0[(6, 0)] = Self::__lane::<0>(v16_l54);
-            m0[(6, 1)] = -Self::__lane::<0>(v16_l47);
-            m0[(6, 2)] = Self::__lane::<0>(v16_l41);
-            m0[(6, 3)] = -Self::__lane::<0>(v16_l25);
-            m0[(6, 4)] = Self::__lane::<0>(v16_l20);
-            m0[(6, 5)] = Self::__lane::<0>(v16_l2);
-            m0[(6, 6)] = 0.0008;
-            m1[(0, 0)] = v16_474;
-            m1[(1, 0)] = v16_477;
-            m1[(2, 0)] = v16_490;
-            m1[(3, 0)] = v16_491;
-            m1[(4, 0)] = v16_431;
-            m1[(5, 0)] = v16_494;
-            m1[(6, 0)] = v16_496;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                7,
+                7,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [
+                        v16_145,
+                        v16_146,
+                        v16_163,
+                        Self::__lane::<3>(v16_l54),
+                        Self::__lane::<2>(v16_l54),
+                        Self::__lane::<1>(v16_l54),
+                        Self::__lane::<0>(v16_l54),
+                    ],
+                    [
+                        v16_146,
+                        v16_109,
+                        v16_475,
+                        -Self::__lane::<3>(v16_l47),
+                        -Self::__lane::<2>(v16_l47),
+                        -Self::__lane::<1>(v16_l47),
+                        -Self::__lane::<0>(v16_l47),
+                    ],
+                    [
+                        v16_163,
+                        v16_475,
+                        v16_486,
+                        Self::__lane::<3>(v16_l41),
+                        Self::__lane::<2>(v16_l41),
+                        Self::__lane::<1>(v16_l41),
+                        Self::__lane::<0>(v16_l41),
+                    ],
+                    [
+                        Self::__lane::<3>(v16_l54),
+                        -Self::__lane::<3>(v16_l47),
+                        Self::__lane::<3>(v16_l41),
+                        v16_67,
+                        -Self::__lane::<2>(v16_l25),
+                        -Self::__lane::<1>(v16_l25),
+                        -Self::__lane::<0>(v16_l25),
+                    ],
+                    [
+                        Self::__lane::<2>(v16_l54),
+                        -Self::__lane::<2>(v16_l47),
+                        Self::__lane::<2>(v16_l41),
+                        -Self::__lane::<2>(v16_l25),
+                        1.1,
+                        Self::__lane::<1>(v16_l20),
+                        Self::__lane::<0>(v16_l20),
+                    ],
+                    [
+                        Self::__lane::<1>(v16_l54),
+                        -Self::__lane::<1>(v16_l47),
+                        Self::__lane::<1>(v16_l41),
+                        -Self::__lane::<1>(v16_l25),
+                        Self::__lane::<1>(v16_l20),
+                        0.00123,
+                        Self::__lane::<0>(v16_l2),
+                    ],
+                    [
+                        Self::__lane::<0>(v16_l54),
+                        -Self::__lane::<0>(v16_l47),
+                        Self::__lane::<0>(v16_l41),
+                        -Self::__lane::<0>(v16_l25),
+                        Self::__lane::<0>(v16_l20),
+                        Self::__lane::<0>(v16_l2),
+                        0.0008,
+                    ],
+                ]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                7,
+                1,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [v16_474, v16_477, v16_490, v16_491, v16_431, v16_494, v16_496],
+                ]),
+            ),
+        )
     }
     /// The pose of frame `link7` (see `link_pose`).
     ///
@@ -14358,23 +14410,18 @@ impl Mixed7 {
                 ),
             ),
         );
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v17_41;
-            m[(0, 1)] = v17_45;
-            m[(0, 2)] = v17_48;
-            m[(0, 3)] = v17_56;
-            m[(1, 0)] = v17_75;
-            m[(1, 1)] = v17_79;
-            m[(1, 2)] = v17_82;
-            m[(1, 3)] = v17_86;
-            m[(2, 0)] = v17_100;
-            m[(2, 1)] = v17_104;
-            m[(2, 2)] = v17_107;
-            m[(2, 3)] = v17_111;
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v17_41, v17_75, v17_100, 0.0],
+                [v17_45, v17_79, v17_104, 0.0],
+                [v17_48, v17_82, v17_107, 0.0],
+                [v17_56, v17_86, v17_111, 1.0],
+            ]),
+        )
     }
     /// The Jacobian of frame `link7` (see `link_jacobian`).
     ///
@@ -14513,41 +14560,21 @@ impl Mixed7 {
         let v18_75 = v18_s5 * v18_74;
         let v18_118 = -(v18_c5);
         let v18_148 = -(v18_54);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 7>>::zeros();
-            m[(0, 0)] = v18_53;
-            m[(0, 1)] = v18_s5;
-            m[(0, 2)] = v18_75;
-            m[(0, 3)] = v18_80;
-            m[(0, 4)] = v18_87;
-            m[(0, 5)] = v18_92;
-            m[(0, 6)] = v18_97;
-            m[(1, 0)] = v18_117;
-            m[(1, 1)] = v18_118;
-            m[(1, 2)] = v18_119;
-            m[(1, 3)] = v18_123;
-            m[(1, 4)] = v18_35;
-            m[(1, 5)] = v18_127;
-            m[(1, 6)] = v18_131;
-            m[(2, 2)] = v18_137;
-            m[(2, 3)] = v18_140;
-            m[(2, 4)] = v18_60;
-            m[(2, 5)] = v18_143;
-            m[(2, 6)] = v18_146;
-            m[(3, 2)] = v18_c5;
-            m[(3, 3)] = v18_100;
-            m[(3, 5)] = v18_103;
-            m[(3, 6)] = v18_103;
-            m[(4, 2)] = v18_s5;
-            m[(4, 3)] = v18_28;
-            m[(4, 5)] = v18_20;
-            m[(4, 6)] = v18_20;
-            m[(5, 0)] = 1.0;
-            m[(5, 3)] = v18_148;
-            m[(5, 5)] = v18_72;
-            m[(5, 6)] = v18_72;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            7,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v18_53, v18_117, 0.0, 0.0, 0.0, 1.0],
+                [v18_s5, v18_118, 0.0, 0.0, 0.0, 0.0],
+                [v18_75, v18_119, v18_137, v18_c5, v18_s5, 0.0],
+                [v18_80, v18_123, v18_140, v18_100, v18_28, v18_148],
+                [v18_87, v18_35, v18_60, 0.0, 0.0, 0.0],
+                [v18_92, v18_127, v18_143, v18_103, v18_20, v18_72],
+                [v18_97, v18_131, v18_146, v18_103, v18_20, v18_72],
+            ]),
+        )
     }
     /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]

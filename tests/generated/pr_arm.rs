@@ -329,14 +329,13 @@ impl PrArm {
         let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
         let v4_44 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
         let v4_153 = Self::__fma(-(qd[1] * qd[1]), v4_s3, qdd[1] * v4_c3);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-            m[(0, 0)] = qdd[0];
-            m[(0, 2)] = v4_153;
-            m[(1, 1)] = qdd[1];
-            m[(1, 2)] = v4_44;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            2,
+            3,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([[qdd[0], 0.0], [0.0, qdd[1]], [v4_153, v4_44]]),
+        )
     }
     /// The 3 base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈).
     ///
@@ -360,18 +359,18 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v6_s0, v6_c0) = Self::__sin_cos(q[1]);
         let v6_3 = -(v6_s0);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v6_c0;
-            m[(0, 1)] = v6_3;
-            m[(0, 3)] = self.a1;
-            m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v6_s0;
-            m[(2, 1)] = v6_c0;
-            m[(2, 3)] = q[0];
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v6_c0, 0.0, v6_s0, 0.0],
+                [v6_3, 0.0, v6_c0, 0.0],
+                [0.0, (-1.0), 0.0, 0.0],
+                [self.a1, 0.0, q[0], 1.0],
+            ]),
+        )
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 2, rows [linear; angular].
     ///
@@ -381,12 +380,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 6, 2> {
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 2>>::zeros();
-            m[(2, 0)] = 1.0;
-            m[(4, 1)] = (-1.0);
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, (-1.0), 0.0],
+            ]),
+        )
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
@@ -400,11 +403,11 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v8_s3, v8_c3) = Self::__sin_cos(q[1]);
         let v8_26 = -(self.m2 * qd[1] * self.l2 * v8_s3);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m[(0, 1)] = v8_26;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            2,
+            2,
+        >>::from_array_storage(::nalgebra::ArrayStorage([[0.0, 0.0], [v8_26, 0.0]]))
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 2 × 2, by differentiation of τ on the base parameters (their values folded in).
     ///
@@ -423,14 +426,20 @@ impl PrArm {
         let v9_13 = -(2.0 * qd[1] * v9_10);
         let v9_18 = Self::__fma(-(self.g), v9_c2, -(qdd[0]) * v9_s2);
         let v9_19 = v9_6 * v9_18;
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            m0[(0, 1)] = v9_12;
-            m0[(1, 1)] = v9_19;
-            m1[(0, 1)] = v9_13;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                2,
+                2,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([[0.0, 0.0], [v9_12, v9_19]]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                2,
+                2,
+            >>::from_array_storage(::nalgebra::ArrayStorage([[0.0, 0.0], [v9_13, 0.0]])),
+        )
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
@@ -462,14 +471,17 @@ impl PrArm {
         let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
         let v11_161 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
         let v11_163 = Self::__fma(qdd_r[0], v11_c3, -(self.g) * v11_s3);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 2, 3>>::zeros();
-            m[(0, 0)] = qdd_r[0];
-            m[(0, 2)] = v11_161;
-            m[(1, 1)] = qdd_r[1];
-            m[(1, 2)] = v11_163;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            2,
+            3,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [qdd_r[0], 0.0],
+                [0.0, qdd_r[1]],
+                [v11_161, v11_163],
+            ]),
+        )
     }
     /// The kinetic energy's regressor y_T(q, q̇) (3 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
@@ -557,17 +569,20 @@ impl PrArm {
         let v16_11 = -(qd[1] * qd[1] * v16_10);
         let v16_14 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v16_16 = -(self.g * v16_10);
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 2, 2>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 2, 1>>::zeros();
-            m0[(0, 0)] = v16_2;
-            m0[(0, 1)] = v16_7;
-            m0[(1, 0)] = v16_7;
-            m0[(1, 1)] = v16_14;
-            m1[(0, 0)] = v16_11;
-            m1[(1, 0)] = v16_16;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                2,
+                2,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([[v16_2, v16_7], [v16_7, v16_14]]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                2,
+                1,
+            >>::from_array_storage(::nalgebra::ArrayStorage([[v16_11, v16_16]])),
+        )
     }
     /// The pose of frame `link2` (see `link_pose`).
     ///
@@ -579,18 +594,18 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v17_s0, v17_c0) = Self::__sin_cos(q[1]);
         let v17_3 = -(v17_s0);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v17_c0;
-            m[(0, 1)] = v17_3;
-            m[(0, 3)] = self.a1;
-            m[(1, 2)] = (-1.0);
-            m[(2, 0)] = v17_s0;
-            m[(2, 1)] = v17_c0;
-            m[(2, 3)] = q[0];
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v17_c0, 0.0, v17_s0, 0.0],
+                [v17_3, 0.0, v17_c0, 0.0],
+                [0.0, (-1.0), 0.0, 0.0],
+                [self.a1, 0.0, q[0], 1.0],
+            ]),
+        )
     }
     /// The Jacobian of frame `link2` (see `link_jacobian`).
     ///
@@ -600,12 +615,16 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 6, 2> {
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 2>>::zeros();
-            m[(2, 0)] = 1.0;
-            m[(4, 1)] = (-1.0);
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, (-1.0), 0.0],
+            ]),
+        )
     }
     /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]

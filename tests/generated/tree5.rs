@@ -1456,18 +1456,16 @@ impl Tree5 {
             ),
         );
         let v4_248 = Self::__fma(0.7, v4_133, (-0.07) * v4_148);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v4_176;
-            m[(0, 1)] = v4_211;
-            m[(1, 0)] = v4_215;
-            m[(1, 1)] = v4_233;
-            m[(2, 0)] = v4_235;
-            m[(2, 1)] = v4_237;
-            m[(3, 0)] = v4_246;
-            m[(4, 0)] = v4_248;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            5,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v4_176, v4_215, v4_235, v4_246, v4_248],
+                [v4_211, v4_233, v4_237, 0.0, 0.0],
+            ]),
+        )
     }
     /// The 2 base parameters Π, so that regressor(q, q̇, q̈)·Π = inverse_dynamics(q, q̇, q̈).
     ///
@@ -1498,22 +1496,18 @@ impl Tree5 {
         let v6_17 = Self::__fma(q[4], v6_14, Self::__fma((-0.3), v6_13, 0.1 * v6_c0));
         let v6_19 = -(v6_c3);
         let v6_21 = Self::__fma(0.3, v6_c3, Self::__fma(q[4], v6_s3, 0.4));
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v6_s0;
-            m[(0, 1)] = v6_5;
-            m[(0, 2)] = v6_7;
-            m[(0, 3)] = v6_11;
-            m[(1, 0)] = v6_12;
-            m[(1, 1)] = v6_13;
-            m[(1, 2)] = v6_14;
-            m[(1, 3)] = v6_17;
-            m[(2, 1)] = v6_19;
-            m[(2, 2)] = v6_s3;
-            m[(2, 3)] = v6_21;
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v6_s0, v6_12, 0.0, 0.0],
+                [v6_5, v6_13, v6_19, 0.0],
+                [v6_7, v6_14, v6_s3, 0.0],
+                [v6_11, v6_17, v6_21, 1.0],
+            ]),
+        )
     }
     /// The end-effector geometric Jacobian in the base frame, 6 × 5, rows [linear; angular].
     ///
@@ -1542,21 +1536,19 @@ impl Tree5 {
         let v7_20 = -(v7_s0 * v7_13);
         let v7_25 = Self::__fma(v7_s0, v7_23, v7_c0 * v7_19);
         let v7_26 = -(v7_c0);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v7_10;
-            m[(0, 3)] = v7_14;
-            m[(0, 4)] = v7_15;
-            m[(1, 0)] = v7_19;
-            m[(1, 3)] = v7_20;
-            m[(1, 4)] = v7_8;
-            m[(2, 3)] = v7_25;
-            m[(2, 4)] = v7_s3;
-            m[(3, 3)] = v7_s0;
-            m[(4, 3)] = v7_26;
-            m[(5, 0)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            5,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v7_10, v7_19, 0.0, 0.0, 0.0, 1.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [v7_14, v7_20, v7_25, v7_s0, v7_26, 0.0],
+                [v7_15, v7_8, v7_s3, 0.0, 0.0, 0.0],
+            ]),
+        )
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
@@ -1702,25 +1694,19 @@ impl Tree5 {
         let v8_150 = 0.5 * v8_149;
         let v8_151 = -(0.5 * v8_133);
         let v8_152 = -(0.5 * v8_149);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m[(0, 0)] = v8_106;
-            m[(0, 1)] = v8_119;
-            m[(0, 2)] = v8_123;
-            m[(0, 3)] = v8_132;
-            m[(0, 4)] = v8_136;
-            m[(1, 0)] = v8_137;
-            m[(1, 1)] = v8_139;
-            m[(1, 2)] = v8_143;
-            m[(2, 0)] = v8_145;
-            m[(2, 1)] = v8_146;
-            m[(3, 0)] = v8_147;
-            m[(3, 3)] = v8_148;
-            m[(3, 4)] = v8_150;
-            m[(4, 0)] = v8_151;
-            m[(4, 3)] = v8_152;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            5,
+            5,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v8_106, v8_137, v8_145, v8_147, v8_151],
+                [v8_119, v8_139, v8_146, 0.0, 0.0],
+                [v8_123, v8_143, 0.0, 0.0, 0.0],
+                [v8_132, 0.0, 0.0, v8_148, v8_152],
+                [v8_136, 0.0, 0.0, v8_150, 0.0],
+            ]),
+        )
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 5 × 5, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
     ///
@@ -2502,39 +2488,34 @@ impl Tree5 {
         let v9_471 = (-0.7) * v9_269;
         let v9_472 = -(v9_411);
         let v9_473 = -(v9_468);
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            m0[(0, 1)] = v9_174;
-            m0[(0, 2)] = v9_192;
-            m0[(0, 3)] = v9_288;
-            m0[(0, 4)] = v9_295;
-            m0[(1, 1)] = v9_435;
-            m0[(1, 2)] = v9_444;
-            m0[(2, 1)] = v9_452;
-            m0[(2, 2)] = v9_453;
-            m0[(3, 3)] = v9_462;
-            m0[(3, 4)] = v9_465;
-            m0[(4, 3)] = v9_470;
-            m0[(4, 4)] = v9_471;
-            m1[(0, 0)] = v9_385;
-            m1[(0, 1)] = v9_397;
-            m1[(0, 2)] = v9_401;
-            m1[(0, 3)] = v9_410;
-            m1[(0, 4)] = v9_414;
-            m1[(1, 0)] = v9_445;
-            m1[(1, 1)] = v9_447;
-            m1[(1, 2)] = v9_451;
-            m1[(2, 0)] = v9_454;
-            m1[(2, 1)] = v9_455;
-            m1[(2, 2)] = 0.1;
-            m1[(3, 0)] = v9_466;
-            m1[(3, 3)] = v9_467;
-            m1[(3, 4)] = v9_468;
-            m1[(4, 0)] = v9_472;
-            m1[(4, 3)] = v9_473;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                5,
+                5,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [0.0, 0.0, 0.0, 0.0, 0.0],
+                    [v9_174, v9_435, v9_452, 0.0, 0.0],
+                    [v9_192, v9_444, v9_453, 0.0, 0.0],
+                    [v9_288, 0.0, 0.0, v9_462, v9_470],
+                    [v9_295, 0.0, 0.0, v9_465, v9_471],
+                ]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                5,
+                5,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [v9_385, v9_445, v9_454, v9_466, v9_472],
+                    [v9_397, v9_447, v9_455, 0.0, 0.0],
+                    [v9_401, v9_451, 0.1, 0.0, 0.0],
+                    [v9_410, 0.0, 0.0, v9_467, v9_473],
+                    [v9_414, 0.0, 0.0, v9_468, 0.0],
+                ]),
+            ),
+        )
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
     /// and no gravity, friction or rotor).
@@ -3443,18 +3424,16 @@ impl Tree5 {
             - v11_144;
         let v11_347 = -v11_213;
         let v11_348 = Self::__fma(0.7, v11_346, (-0.07) * v11_347);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 5, 2>>::zeros();
-            m[(0, 0)] = v11_235;
-            m[(0, 1)] = v11_296;
-            m[(1, 0)] = v11_307;
-            m[(1, 1)] = v11_331;
-            m[(2, 0)] = v11_333;
-            m[(2, 1)] = v11_335;
-            m[(3, 0)] = v11_344;
-            m[(4, 0)] = v11_348;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            5,
+            2,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v11_235, v11_307, v11_333, v11_344, v11_348],
+                [v11_296, v11_331, v11_335, 0.0, 0.0],
+            ]),
+        )
     }
     /// The kinetic energy's regressor y_T(q, q̇) (2 entries): T = y_T·Π = ½ q̇ᵀB(q)q̇ for the base parameters Π of
     /// `regressor` (energy-based identification: the power balance needs no accelerations).
@@ -4267,33 +4246,28 @@ impl Tree5 {
             v16_181,
             Self::__fma(0.07, v16_85 + v16_76, 0.21 * v16_70),
         );
-        {
-            let mut m0 = <::nalgebra::SMatrix<f64, 5, 5>>::zeros();
-            let mut m1 = <::nalgebra::SMatrix<f64, 5, 1>>::zeros();
-            m0[(0, 0)] = v16_45;
-            m0[(0, 1)] = v16_49;
-            m0[(0, 2)] = v16_51;
-            m0[(0, 3)] = v16_55;
-            m0[(0, 4)] = v16_56;
-            m0[(1, 0)] = v16_49;
-            m0[(1, 1)] = v16_196;
-            m0[(1, 2)] = v16_198;
-            m0[(2, 0)] = v16_51;
-            m0[(2, 1)] = v16_198;
-            m0[(2, 2)] = v16_218;
-            m0[(3, 0)] = v16_55;
-            m0[(3, 3)] = v16_221;
-            m0[(3, 4)] = (-0.21);
-            m0[(4, 0)] = v16_56;
-            m0[(4, 3)] = (-0.21);
-            m0[(4, 4)] = 0.7;
-            m1[(0, 0)] = v16_195;
-            m1[(1, 0)] = v16_217;
-            m1[(2, 0)] = v16_220;
-            m1[(3, 0)] = v16_227;
-            m1[(4, 0)] = v16_229;
-            (m0, m1)
-        }
+        (
+            <::nalgebra::SMatrix<
+                f64,
+                5,
+                5,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([
+                    [v16_45, v16_49, v16_51, v16_55, v16_56],
+                    [v16_49, v16_196, v16_198, 0.0, 0.0],
+                    [v16_51, v16_198, v16_218, 0.0, 0.0],
+                    [v16_55, 0.0, 0.0, v16_221, (-0.21)],
+                    [v16_56, 0.0, 0.0, (-0.21), 0.7],
+                ]),
+            ),
+            <::nalgebra::SMatrix<
+                f64,
+                5,
+                1,
+            >>::from_array_storage(
+                ::nalgebra::ArrayStorage([[v16_195, v16_217, v16_220, v16_227, v16_229]]),
+            ),
+        )
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
@@ -4327,22 +4301,18 @@ impl Tree5 {
         let v17_32 = Self::__fma(v17_c4, v17_s2, v17_16);
         let v17_36 = Self::__fma(v17_c4, v17_c2, -v17_6);
         let v17_37 = Self::__fma(0.25, v17_32, Self::__fma(0.3, v17_s4, 0.4));
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v17_12;
-            m[(0, 1)] = v17_14;
-            m[(0, 2)] = v17_18;
-            m[(0, 3)] = v17_20;
-            m[(1, 0)] = v17_24;
-            m[(1, 1)] = v17_c0;
-            m[(1, 2)] = v17_27;
-            m[(1, 3)] = v17_29;
-            m[(2, 0)] = v17_32;
-            m[(2, 2)] = v17_36;
-            m[(2, 3)] = v17_37;
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v17_12, v17_24, v17_32, 0.0],
+                [v17_14, v17_c0, 0.0, 0.0],
+                [v17_18, v17_27, v17_36, 0.0],
+                [v17_20, v17_29, v17_37, 1.0],
+            ]),
+        )
     }
     /// The Jacobian of frame `link3` (see `link_jacobian`).
     ///
@@ -4385,23 +4355,19 @@ impl Tree5 {
         let v18_36 = v18_c0 * v18_27;
         let v18_37 = 0.25 * (v18_35 + v18_36);
         let v18_38 = -(v18_c0);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v18_15;
-            m[(0, 1)] = v18_20;
-            m[(0, 2)] = v18_21;
-            m[(1, 0)] = v18_28;
-            m[(1, 1)] = v18_29;
-            m[(1, 2)] = v18_30;
-            m[(2, 1)] = v18_34;
-            m[(2, 2)] = v18_37;
-            m[(3, 1)] = v18_s0;
-            m[(3, 2)] = v18_s0;
-            m[(4, 1)] = v18_38;
-            m[(4, 2)] = v18_38;
-            m[(5, 0)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            5,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v18_15, v18_28, 0.0, 0.0, 0.0, 1.0],
+                [v18_20, v18_29, v18_34, v18_s0, v18_38, 0.0],
+                [v18_21, v18_30, v18_37, v18_s0, v18_38, 0.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ]),
+        )
     }
     /// The pose of frame `link5` (see `link_pose`).
     ///
@@ -4434,22 +4400,18 @@ impl Tree5 {
         );
         let v19_19 = -(v19_c3);
         let v19_21 = Self::__fma(0.3, v19_c3, Self::__fma(q[4], v19_s3, 0.4));
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 4, 4>>::zeros();
-            m[(0, 0)] = v19_s0;
-            m[(0, 1)] = v19_5;
-            m[(0, 2)] = v19_7;
-            m[(0, 3)] = v19_11;
-            m[(1, 0)] = v19_12;
-            m[(1, 1)] = v19_13;
-            m[(1, 2)] = v19_14;
-            m[(1, 3)] = v19_17;
-            m[(2, 1)] = v19_19;
-            m[(2, 2)] = v19_s3;
-            m[(2, 3)] = v19_21;
-            m[(3, 3)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            4,
+            4,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v19_s0, v19_12, 0.0, 0.0],
+                [v19_5, v19_13, v19_19, 0.0],
+                [v19_7, v19_14, v19_s3, 0.0],
+                [v19_11, v19_17, v19_21, 1.0],
+            ]),
+        )
     }
     /// The Jacobian of frame `link5` (see `link_jacobian`).
     ///
@@ -4482,21 +4444,19 @@ impl Tree5 {
         let v20_20 = -(v20_s0 * v20_13);
         let v20_25 = Self::__fma(v20_s0, v20_23, v20_c0 * v20_19);
         let v20_26 = -(v20_c0);
-        {
-            let mut m = <::nalgebra::SMatrix<f64, 6, 5>>::zeros();
-            m[(0, 0)] = v20_10;
-            m[(0, 3)] = v20_14;
-            m[(0, 4)] = v20_15;
-            m[(1, 0)] = v20_19;
-            m[(1, 3)] = v20_20;
-            m[(1, 4)] = v20_8;
-            m[(2, 3)] = v20_25;
-            m[(2, 4)] = v20_s3;
-            m[(3, 3)] = v20_s0;
-            m[(4, 3)] = v20_26;
-            m[(5, 0)] = 1.0;
-            m
-        }
+        <::nalgebra::SMatrix<
+            f64,
+            6,
+            5,
+        >>::from_array_storage(
+            ::nalgebra::ArrayStorage([
+                [v20_10, v20_19, 0.0, 0.0, 0.0, 1.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [v20_14, v20_20, v20_25, v20_s0, v20_26, 0.0],
+                [v20_15, v20_8, v20_s3, 0.0, 0.0, 0.0],
+            ]),
+        )
     }
     /// H = LᵀDL in place, for H with the tree's sparsity (D⁻¹ kept on the diagonal).
     #[inline(always)]

@@ -155,3 +155,29 @@ fn a_graph_with_nothing_to_save_is_left_as_it_is() {
     let s = g.push(Op::Add(0.0, vec![(ab, 1.0), (c, 1.0)]));
     assert!(rescale(&g, &[s]).is_none());
 }
+
+/// A product whose coefficient comes out within rounding of 1 (49 · (1/49) is
+/// 0.9999999999999999) is written with coefficient 1, as the cost model counts it: not a
+/// multiplication by 0.9999999999999999.
+#[test]
+fn a_coefficient_within_rounding_of_one_is_one() {
+    let mut g = Graph::default();
+    let x = input(&mut g, "x1");
+    let scaling = Scaling {
+        out: g.clone(),
+        id: vec![x],
+        scale: vec![1.0 / 49.0, 1.0],
+        cofactors: HashMap::new(),
+    };
+    assert_ne!(49.0 * (1.0 / 49.0), 1.0);
+    for (c, want) in [
+        (49.0, 1.0),
+        (-49.0, -1.0),
+        (98.0, 2.0 * 49.0 * (1.0 / 49.0)),
+    ] {
+        let Op::Mul(k, _) = scaling.product(1, c, &[int(x)], false) else {
+            panic!("a product")
+        };
+        assert_eq!(k, want, "coefficient {c}");
+    }
+}
