@@ -4752,11 +4752,7 @@ impl AllegroHandRight {
         );
         let v4_1295 = -v4_1267;
         let v4_1297 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
-        <::nalgebra::SMatrix<
-            f64,
-            16,
-            126,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     qdd[0],
@@ -7218,11 +7214,7 @@ impl AllegroHandRight {
             v6_69,
             Self::__fma((-0.054), v6_63, 0.01479559304877569),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_21, v6_50, v6_71, 0.0],
                 [v6_23, v6_51, v6_72, 0.0],
@@ -7281,11 +7273,7 @@ impl AllegroHandRight {
         let v7_78 = Self::__fma(v7_65, v7_42, v7_45 * v7_60);
         let v7_83 = Self::__fma(v7_65, v7_23, v7_45 * v7_59);
         let v7_84 = -(v7_s2);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -8294,11 +8282,7 @@ impl AllegroHandRight {
         let v8_1110 = Self::__fma((-0.5), v8_1064, (-0.5) * v8_1059);
         let v8_1111 = Self::__fma((-0.5), v8_1094, 0.5 * v8_1087);
         let v8_1112 = Self::__fma((-0.5), v8_1108, 0.000017224704 * v8_1100);
-        <::nalgebra::SMatrix<
-            f64,
-            16,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     v8_137,
@@ -12194,11 +12178,7 @@ impl AllegroHandRight {
         let v9_l1682 = Self::__lanes(10.0, 3.0, 10.0, 10.0);
         let v9_l1683 = Self::__lsub(Self::__lsub(v9_l1682, v9_l1564), v9_l918);
         (
-            <::nalgebra::SMatrix<
-                f64,
-                16,
-                16,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         Self::__lane::<0>(v9_l134),
@@ -12490,11 +12470,7 @@ impl AllegroHandRight {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                16,
-                16,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         Self::__lane::<0>(v9_l1303),
@@ -15904,11 +15880,7 @@ impl AllegroHandRight {
         } else {
             0.0
         };
-        <::nalgebra::SMatrix<
-            f64,
-            16,
-            126,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     qdd_r[0],
@@ -21084,11 +21056,7 @@ impl AllegroHandRight {
             ),
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                16,
-                16,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         Self::__lane::<0>(v16_l209),
@@ -21380,11 +21348,7 @@ impl AllegroHandRight {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                16,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         Self::__lane::<0>(v16_l664),
@@ -21461,11 +21425,7 @@ impl AllegroHandRight {
             v17_69,
             Self::__fma((-0.054), v17_63, 0.01479559304877569),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_21, v17_50, v17_71, 0.0],
                 [v17_23, v17_51, v17_72, 0.0],
@@ -21533,11 +21493,7 @@ impl AllegroHandRight {
         let v18_83 = Self::__fma(v18_64, v18_22, v18_44 * v18_59);
         let v18_84 = -(v18_s4);
         let v18_86 = -(v18_42);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_36, v18_61, v18_73, 0.0, 0.08715574269813088, 0.9961946980960786],
                 [v18_48, v18_67, v18_78, v18_84, v18_39, v18_86],
@@ -21623,11 +21579,7 @@ impl AllegroHandRight {
         let v19_27 = -(v19_26);
         let v19_55 = -(v19_54);
         let v19_76 = -(v19_75);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_21, v19_50, v19_71, 0.0],
                 [v19_23, v19_51, v19_72, 0.0],
@@ -21720,11 +21672,7 @@ impl AllegroHandRight {
         let v20_123 = Self::__fma(v20_94, v20_48, v20_61 * v20_87);
         let v20_124 = -(v20_s0);
         let v20_126 = -(v20_54);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_51, v20_90, v20_108, 0.0, 0.08715574269813088, 0.9961946980960786],
                 [v20_63, v20_96, v20_113, v20_124, v20_57, v20_126],
@@ -21807,11 +21755,7 @@ impl AllegroHandRight {
                 Self::__fma(0.0576, v21_59, (-0.07288425685069999)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v21_20, v21_43, v21_67, 0.0],
                 [v21_22, v21_46, v21_70, 0.0],
@@ -21881,11 +21825,7 @@ impl AllegroHandRight {
         let v22_74 = Self::__fma(v22_s6, v22_37, -(v22_24) * v22_60);
         let v22_77 = 0.0514 * v22_31;
         let v22_80 = Self::__fma(-(v22_64), v22_77, v22_57 * v22_52);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -21987,11 +21927,7 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v23_20, v23_43, v23_67, 0.0],
                 [v23_22, v23_46, v23_70, 0.0],
@@ -22098,11 +22034,7 @@ impl AllegroHandRight {
         let v24_110 = Self::__fma(v24_93, v24_62, v24_72 * v24_91);
         let v24_114 = 0.0423 * v24_28;
         let v24_116 = Self::__fma(-(v24_93), v24_114, v24_72 * v24_84);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22169,11 +22101,7 @@ impl AllegroHandRight {
         let v25_59 = Self::__fma(-(v25_s13), v25_53, v25_c13 * v25_49);
         let v25_60 = -(v25_59);
         let v25_61 = Self::__fma((-0.0384), v25_49, Self::__fma(0.054, v25_c2, 0.0171));
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v25_23, v25_40, v25_55, 0.0],
                 [v25_25, v25_c0, 0.0, 0.0],
@@ -22216,11 +22144,7 @@ impl AllegroHandRight {
         let v26_35 = v26_s1 * v26_14;
         let v26_36 = 0.0384 * (v26_34 + v26_35);
         let v26_37 = -(v26_s1);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22292,11 +22216,7 @@ impl AllegroHandRight {
         let v27_29 = -(v27_28);
         let v27_44 = -(v27_43);
         let v27_60 = -(v27_59);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v27_23, v27_40, v27_55, 0.0],
                 [v27_25, v27_c0, 0.0, 0.0],
@@ -22369,11 +22289,7 @@ impl AllegroHandRight {
         let v28_71 = Self::__fma(v28_69, v28_66, v28_61 * v28_64);
         let v28_76 = Self::__fma(v28_61, v28_25, v28_69 * v28_50);
         let v28_77 = -(v28_s1);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22447,11 +22363,7 @@ impl AllegroHandRight {
             v29_69,
             Self::__fma((-0.054), v29_63, 0.01479559304877569),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v29_21, v29_50, v29_71, 0.0],
                 [v29_23, v29_51, v29_72, 0.0],
@@ -22518,11 +22430,7 @@ impl AllegroHandRight {
         let v30_78 = Self::__fma(v30_65, v30_42, v30_45 * v30_60);
         let v30_83 = Self::__fma(v30_65, v30_23, v30_45 * v30_59);
         let v30_84 = -(v30_s2);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22615,11 +22523,7 @@ impl AllegroHandRight {
         let v31_27 = -(v31_26);
         let v31_55 = -(v31_54);
         let v31_76 = -(v31_75);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v31_21, v31_50, v31_71, 0.0],
                 [v31_23, v31_51, v31_72, 0.0],
@@ -22711,11 +22615,7 @@ impl AllegroHandRight {
         let v32_118 = Self::__fma(v32_94, v32_67, v32_62 * v32_97);
         let v32_123 = Self::__fma(v32_94, v32_32, v32_62 * v32_87);
         let v32_124 = -(v32_s2);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            16,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],

@@ -4941,11 +4941,7 @@ impl FloatingArm {
         let v2_1142 = -v2_1141;
         let v2_1176 = -v2_1175;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                9,
-                9,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -5018,11 +5014,7 @@ impl FloatingArm {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                9,
-                9,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v2_580,
@@ -5998,11 +5990,7 @@ impl FloatingArm {
         let v4_218 = -(v4_217);
         let v4_223 = -(v4_222);
         (
-            <::nalgebra::SMatrix<
-                f64,
-                9,
-                9,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [6.5, 0.0, 0.0, 0.0, v4_15, v4_23, v4_24, v4_28, v4_33],
                     [0.0, 6.5, 0.0, v4_201, 0.0, v4_203, v4_204, v4_205, v4_206],
@@ -6045,11 +6033,7 @@ impl FloatingArm {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                9,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v4_200,
@@ -6873,11 +6857,7 @@ impl FloatingArm {
         let v6_533 = -(v6_59);
         let v6_581 = -v6_218;
         let v6_614 = -(v6_104);
-        <::nalgebra::SMatrix<
-            f64,
-            9,
-            28,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, qdd[3], v6_12, v6_529, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, v6_322, v6_324, v6_530, 0.0, 0.0, 0.0],
@@ -8247,11 +8227,7 @@ impl FloatingArm {
         let v8_1216 = Self::__fma(0.5, v8_281, v8_264);
         let v8_1217 = Self::__fma(0.5, v8_309, v8_174);
         let v8_1218 = Self::__fma(0.5, v8_437, v8_1206);
-        <::nalgebra::SMatrix<
-            f64,
-            9,
-            28,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, v8_162, v8_851, v8_1017, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, v8_574, v8_576, v8_1018, 0.0, 0.0, 0.0],
@@ -8646,11 +8622,9 @@ impl FloatingArm {
             v11_45,
             Self::__fma(v11_66, v11_47, Self::__fma(v11_71, v11_49, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v11_51, v11_65, v11_76]]))
+        ::nalgebra::SMatrix::from_array_storage(
+            ::nalgebra::ArrayStorage([[v11_51, v11_65, v11_76]]),
+        )
     }
     /// The Jacobian of the centre of mass in the world frame, 3 × 9: ċ = J_c v (from the linear
     /// momentum, B's first three rows, over the total mass).
@@ -8776,11 +8750,7 @@ impl FloatingArm {
         let v12_134 = 0.15384615384615385 * v12_133;
         let v12_139 = 0.15384615384615385 * v12_138;
         let v12_144 = 0.15384615384615385 * v12_143;
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            9,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v12_4, v12_84, v12_116],
                 [v12_9, v12_86, v12_117],
@@ -9240,11 +9210,7 @@ impl FloatingArm {
         let v13_331 = v13_117 * v13_139;
         let v13_332 = v13_113 * v13_141;
         let v13_333 = v13_115 * v13_143;
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            9,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v13_5, v13_85, v13_114, v13_140, v13_304, v13_331],
                 [v13_11, v13_88, v13_116, v13_142, v13_305, v13_332],
@@ -9575,11 +9541,7 @@ impl FloatingArm {
             ),
         );
         let v14_202 = v14_202_0 + v14_202_1 + 0.0;
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v14_202]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v14_202]]))
     }
     /// U = −g₀ᵀ(m p_base + R h_base).
     ///
@@ -9631,11 +9593,7 @@ impl FloatingArm {
             ),
         );
         let v15_46 = -(2.3192425818781928 * v15_45);
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v15_46]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v15_46]]))
     }
     /// The pose of frame `link3` (see `link_pose`).
     ///
@@ -9736,11 +9694,7 @@ impl FloatingArm {
             v16_58,
             Self::__fma(v16_94, v16_62, Self::__fma(v16_90, v16_65, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v16_37, v16_77, v16_96, 0.0],
                 [v16_40, v16_80, v16_99, 0.0],
@@ -9858,11 +9812,7 @@ impl FloatingArm {
             v17_60,
             Self::__fma(v17_97, v17_65, v17_98 * v17_63),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            9,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_4, v17_72, v17_97, 0.0, 0.0, 0.0],
                 [v17_9, v17_74, v17_98, 0.0, 0.0, 0.0],

@@ -2696,11 +2696,7 @@ impl MimicGripper {
             v4_493,
             Self::__fma(v4_644, v4_489, Self::__fma(-(v4_646), v4_499, v4_493)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            35,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd[0], 0.0, 0.0, 0.0],
                 [v4_9, 0.0, 0.0, 0.0],
@@ -2868,11 +2864,7 @@ impl MimicGripper {
             v6_90,
             Self::__fma(0.05, v6_98, Self::__fma(0.2, v6_s12, 0.6)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_43, v6_71, v6_92, 0.0],
                 [v6_46, v6_74, v6_95, 0.0],
@@ -2972,11 +2964,7 @@ impl MimicGripper {
             v7_44,
             Self::__fma(0.7642691913004849, v7_s0, -v7_43),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_40, v7_84, 0.0, 0.0, 0.0, 1.0],
                 [v7_57, v7_89, v7_98, v7_102, v7_104, 0.6],
@@ -4023,11 +4011,7 @@ impl MimicGripper {
         let v8_648 = Self::__fma((-0.5), v8_598, 0.5 * v8_593);
         let v8_649 = Self::__fma((-0.5), v8_628, 0.5 * v8_621);
         let v8_650 = (-0.5) * v8_646;
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v8_398, v8_600, v8_630, v8_648],
                 [v8_518, v8_607, v8_631, v8_649],
@@ -7450,11 +7434,7 @@ impl MimicGripper {
         let v9_1441 = v9_1409 - v9_1416;
         let v9_1442 = -v9_1435;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                4,
-                4,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v9_24, 0.0, 0.0, 0.0],
                     [v9_592, v9_1386, v9_1418, v9_1437],
@@ -7462,11 +7442,7 @@ impl MimicGripper {
                     [v9_811, v9_1388, v9_776, v9_1439],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                4,
-                4,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v9_1180, v9_1389, v9_1420, v9_1440],
                     [v9_1300, v9_1394, v9_1421, v9_1441],
@@ -10094,11 +10070,7 @@ impl MimicGripper {
                     - v11_548,
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            35,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd_r[0], 0.0, 0.0, 0.0],
                 [v11_13, 0.0, 0.0, 0.0],
@@ -11823,11 +11795,7 @@ impl MimicGripper {
         let v16_554 = Self::__fma((-0.5), v16_434, v16_451);
         let v16_556 = v16_374 + v16_384;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                4,
-                4,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_135, v16_143, v16_196, v16_225],
                     [v16_143, v16_99, v16_547, v16_548],
@@ -11835,11 +11803,7 @@ impl MimicGripper {
                     [v16_225, v16_548, 0.0, 0.22],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                4,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([[v16_546, v16_550, v16_554, v16_556]]),
             ),
         )
@@ -11877,11 +11841,7 @@ impl MimicGripper {
         let v17_20 = v17_s8 * v17_13;
         let v17_21 = -(0.05 * v17_13);
         let v17_22 = -(v17_s8);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_10, v17_19, v17_22, 0.0],
                 [v17_14, v17_7, 0.0, 0.0],
@@ -11905,11 +11865,7 @@ impl MimicGripper {
         let v18_14 = 0.01947091711543253 * v18_13;
         let v18_16 = -(0.778836684617301 * v18_7);
         let v18_17 = -(0.778836684617301 * v18_13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_9, v18_14, 0.0, v18_16, v18_17, 1.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -12013,11 +11969,7 @@ impl MimicGripper {
                 Self::__fma(0.08, v19_72, Self::__fma(0.2, v19_s8, 0.6)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_27, v19_55, v19_72, 0.0],
                 [v19_37, v19_62, v19_79, 0.0],
@@ -12137,11 +12089,7 @@ impl MimicGripper {
         let v20_102 = Self::__fma(-(v20_39), v20_91, v20_82 * v20_61);
         let v20_103 = -(0.8 * v20_64);
         let v20_104 = -(0.8 * v20_12);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_40, v20_84, 0.0, 0.0, 0.0, 1.0],
                 [v20_58, v20_89, v20_99, v20_103, v20_104, 0.6],
@@ -12245,11 +12193,7 @@ impl MimicGripper {
                 Self::__fma(0.08, v21_72, Self::__fma(0.2, v21_s8, 0.6)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v21_27, v21_55, v21_72, 0.0],
                 [v21_37, v21_62, v21_79, 0.0],
@@ -12372,11 +12316,7 @@ impl MimicGripper {
         let v22_105 = -(v22_51);
         let v22_106 = -(0.8 * v22_64);
         let v22_107 = -(0.8 * v22_12);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v22_40, v22_85, 0.0, 0.0, 0.0, 1.0],
                 [v22_58, v22_90, v22_101, v22_106, v22_107, 0.6],
@@ -12472,11 +12412,7 @@ impl MimicGripper {
             v23_90,
             Self::__fma(0.05, v23_98, Self::__fma(0.2, v23_s12, 0.6)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v23_43, v23_71, v23_92, 0.0],
                 [v23_46, v23_74, v23_95, 0.0],
@@ -12596,11 +12532,7 @@ impl MimicGripper {
             v24_44,
             Self::__fma(0.7642691913004849, v24_s0, -v24_43),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v24_40, v24_84, 0.0, 0.0, 0.0, 1.0],
                 [v24_57, v24_89, v24_98, v24_102, v24_104, 0.6],

@@ -3945,11 +3945,7 @@ impl Mixed7 {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v4_565, v4_629, v4_798, v4_865, v4_878, v4_881, v4_882],
                 [v4_568, v4_630, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -4067,11 +4063,7 @@ impl Mixed7 {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_41, v6_75, v6_100, 0.0],
                 [v6_45, v6_79, v6_104, 0.0],
@@ -4217,11 +4209,7 @@ impl Mixed7 {
         let v7_75 = v7_s5 * v7_74;
         let v7_118 = -(v7_c5);
         let v7_148 = -(v7_54);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_53, v7_117, 0.0, 0.0, 0.0, 1.0],
                 [v7_s5, v7_118, 0.0, 0.0, 0.0, 0.0],
@@ -5459,11 +5447,7 @@ impl Mixed7 {
             Self::__lfma(v8_l139, v8_1778, Self::__ladd(v8_l140, v8_l147)),
         );
         let v8_l157 = Self::__lfma(v8_l143, 0.1, Self::__lneg(v8_l151));
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     v8_2912,
@@ -8672,11 +8656,7 @@ impl Mixed7 {
         let v9_l215 = Self::__lmul(v9_l214, 2.0);
         let v9_l216 = Self::__lfma(v9_l210, v9_4, Self::__lmul(v9_l209, v9_65));
         (
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v9_67,
@@ -8743,11 +8723,7 @@ impl Mixed7 {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v9_366,
@@ -11937,11 +11913,7 @@ impl Mixed7 {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v11_980, v11_1083, v11_1390, v11_1500, v11_1516, v11_1528, v11_1529],
                 [v11_982, v11_1084, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -14223,11 +14195,7 @@ impl Mixed7 {
         let v16_l50 = Self::__lfma(v16_l43, v16_525, v16_l44);
         let v16_l54 = Self::__lfma(v16_l47, 0.1, Self::__lneg(v16_l50));
         (
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v16_145,
@@ -14294,11 +14262,7 @@ impl Mixed7 {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_474, v16_477, v16_490, v16_491, v16_431, v16_494, v16_496],
                 ]),
@@ -14410,11 +14374,7 @@ impl Mixed7 {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_41, v17_75, v17_100, 0.0],
                 [v17_45, v17_79, v17_104, 0.0],
@@ -14560,11 +14520,7 @@ impl Mixed7 {
         let v18_75 = v18_s5 * v18_74;
         let v18_118 = -(v18_c5);
         let v18_148 = -(v18_54);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_53, v18_117, 0.0, 0.0, 0.0, 1.0],
                 [v18_s5, v18_118, 0.0, 0.0, 0.0, 0.0],

@@ -3774,11 +3774,7 @@ impl Panda {
             ),
         );
         let v4_1125 = -(v4_492);
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            43,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v4_14, v4_600, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -3974,11 +3970,7 @@ impl Panda {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_49, v6_83, v6_112, 0.0],
                 [v6_52, v6_86, v6_115, 0.0],
@@ -4141,11 +4133,7 @@ impl Panda {
         let v7_159 = -(v7_51);
         let v7_160 = -(v7_88);
         let v7_161 = -(v7_63);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_46, v7_116, 0.0, 0.0, 0.0, 1.0],
                 [v7_66, v7_117, v7_138, v7_151, v7_c2, 0.0],
@@ -5451,11 +5439,7 @@ impl Panda {
                 Self::__lfma(v8_l148, v8_s0, Self::__lmul(v8_l143, v8_s0)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     v8_3363,
@@ -9006,11 +8990,7 @@ impl Panda {
         let v9_l201 = Self::__lfma(v9_l195, v9_c121, Self::__lmul(v9_l194, v9_s121));
         let v9_l206 = Self::__lmul(v9_l201, (-2.0));
         (
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [
@@ -9069,11 +9049,7 @@ impl Panda {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v9_360,
@@ -13061,11 +13037,7 @@ impl Panda {
             v11_1114,
             Self::__fma((-0.0535), v11_1028, Self::__fma((-0.107), v11_989, -v11_1124)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            7,
-            43,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd_r[0], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v11_16, v11_1141, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -15335,11 +15307,7 @@ impl Panda {
             ),
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                7,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_165, v16_176, v16_183, v16_197, v16_224, v16_258, v16_305],
                     [v16_176, v16_652, v16_654, v16_657, v16_660, v16_663, v16_666],
@@ -15358,11 +15326,7 @@ impl Panda {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                7,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_645, v16_671, v16_672, v16_675, v16_678, v16_679, v16_681],
                 ]),
@@ -15464,11 +15428,7 @@ impl Panda {
                 ),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_49, v17_83, v17_112, 0.0],
                 [v17_52, v17_86, v17_115, 0.0],
@@ -15631,11 +15591,7 @@ impl Panda {
         let v18_159 = -(v18_51);
         let v18_160 = -(v18_88);
         let v18_161 = -(v18_63);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            7,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_46, v18_116, 0.0, 0.0, 0.0, 1.0],
                 [v18_66, v18_117, v18_138, v18_151, v18_c2, 0.0],

@@ -329,11 +329,7 @@ impl PrArm {
         let (v4_s3, v4_c3) = Self::__sin_cos(q[1]);
         let v4_44 = Self::__fma(qdd[0], v4_c3, -(self.g) * v4_s3);
         let v4_153 = Self::__fma(-(qd[1] * qd[1]), v4_s3, qdd[1] * v4_c3);
-        <::nalgebra::SMatrix<
-            f64,
-            2,
-            3,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([[qdd[0], 0.0], [0.0, qdd[1]], [v4_153, v4_44]]),
         )
     }
@@ -359,11 +355,7 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v6_s0, v6_c0) = Self::__sin_cos(q[1]);
         let v6_3 = -(v6_s0);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_c0, 0.0, v6_s0, 0.0],
                 [v6_3, 0.0, v6_c0, 0.0],
@@ -380,11 +372,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 6, 2> {
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, (-1.0), 0.0],
@@ -403,11 +391,9 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 2, 2> {
         let (v8_s3, v8_c3) = Self::__sin_cos(q[1]);
         let v8_26 = -(self.m2 * qd[1] * self.l2 * v8_s3);
-        <::nalgebra::SMatrix<
-            f64,
-            2,
-            2,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[0.0, 0.0], [v8_26, 0.0]]))
+        ::nalgebra::SMatrix::from_array_storage(
+            ::nalgebra::ArrayStorage([[0.0, 0.0], [v8_26, 0.0]]),
+        )
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each 2 × 2, by differentiation of τ on the base parameters (their values folded in).
     ///
@@ -427,18 +413,12 @@ impl PrArm {
         let v9_18 = Self::__fma(-(self.g), v9_c2, -(qdd[0]) * v9_s2);
         let v9_19 = v9_6 * v9_18;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                2,
-                2,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([[0.0, 0.0], [v9_12, v9_19]]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                2,
-                2,
-            >>::from_array_storage(::nalgebra::ArrayStorage([[0.0, 0.0], [v9_13, 0.0]])),
+            ::nalgebra::SMatrix::from_array_storage(
+                ::nalgebra::ArrayStorage([[0.0, 0.0], [v9_13, 0.0]]),
+            ),
         )
     }
     /// The Coriolis and centrifugal torques C(q, q̇)q̇, without forming C (by Newton–Euler with q̈ = 0
@@ -471,11 +451,7 @@ impl PrArm {
         let (v11_s3, v11_c3) = Self::__sin_cos(q[1]);
         let v11_161 = Self::__fma(qdd_r[1], v11_c3, -(qd_r[1] * qd[1]) * v11_s3);
         let v11_163 = Self::__fma(qdd_r[0], v11_c3, -(self.g) * v11_s3);
-        <::nalgebra::SMatrix<
-            f64,
-            2,
-            3,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd_r[0], 0.0],
                 [0.0, qdd_r[1]],
@@ -570,18 +546,12 @@ impl PrArm {
         let v16_14 = Self::__fma(self.m2 * self.l2, self.l2, self.I2);
         let v16_16 = -(self.g * v16_10);
         (
-            <::nalgebra::SMatrix<
-                f64,
-                2,
-                2,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([[v16_2, v16_7], [v16_7, v16_14]]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                2,
-                1,
-            >>::from_array_storage(::nalgebra::ArrayStorage([[v16_11, v16_16]])),
+            ::nalgebra::SMatrix::from_array_storage(
+                ::nalgebra::ArrayStorage([[v16_11, v16_16]]),
+            ),
         )
     }
     /// The pose of frame `link2` (see `link_pose`).
@@ -594,11 +564,7 @@ impl PrArm {
     ) -> ::nalgebra::SMatrix<f64, 4, 4> {
         let (v17_s0, v17_c0) = Self::__sin_cos(q[1]);
         let v17_3 = -(v17_s0);
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_c0, 0.0, v17_s0, 0.0],
                 [v17_3, 0.0, v17_c0, 0.0],
@@ -615,11 +581,7 @@ impl PrArm {
         &self,
         q: &::nalgebra::SVector<f64, 2>,
     ) -> ::nalgebra::SMatrix<f64, 6, 2> {
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, (-1.0), 0.0],

@@ -2173,11 +2173,7 @@ impl Puma560 {
         let v4_706 = -(v4_c365 * v4_336);
         let v4_707 = -(v4_s365 * v4_458);
         let v4_708 = -(v4_375);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            36,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd[0], 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v4_14, v4_474, 0.0, 0.0, 0.0, 0.0],
@@ -2324,11 +2320,7 @@ impl Puma560 {
             v6_s6 + v6_76,
             Self::__fma(0.0203, v6_80, 0.6718299999999999),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_38, v6_65, v6_87, 0.0],
                 [v6_41, v6_68, v6_90, 0.0],
@@ -2406,11 +2398,7 @@ impl Puma560 {
         let v7_78 = Self::__fma(-(v7_s59), v7_76, v7_c59 * v7_17);
         let v7_80 = v7_s52 * v7_23;
         let v7_83 = Self::__fma(v7_c59, v7_26, -(v7_s59 * v7_c52) * v7_23);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_20, v7_40, 0.0, 0.0, 0.0, 1.0],
                 [v7_28, v7_41, v7_46, v7_s0, v7_68, 0.0],
@@ -3138,11 +3126,7 @@ impl Puma560 {
         let v8_696 = Self::__fma(0.5, v8_656, 0.00002 * v8_617);
         let v8_697 = Self::__fma(0.5, v8_678, 0.00002 * (v8_681 - v8_677));
         let v8_698 = Self::__fma(0.5, v8_688, (-0.00002) * v8_693);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v8_271, v8_546, v8_619, v8_658, v8_683, v8_545],
                 [v8_399, v8_557, v8_620, v8_659, v8_684, v8_695],
@@ -5303,11 +5287,7 @@ impl Puma560 {
         let v9_1364 = 0.00004 * v9_1363;
         let v9_1365 = 0.00004 * v9_618;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [v9_438, v9_1201, v9_1313, v9_1322, v9_1334, v9_1352],
@@ -5317,11 +5297,7 @@ impl Puma560 {
                     [v9_702, v9_1243, v9_1243, v9_686, v9_1341, 0.0],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v9_899, v9_1276, v9_1317, v9_1327, v9_1343, v9_1360],
                     [v9_1022, v9_1287, v9_1318, v9_1328, v9_1345, v9_1362],
@@ -7392,11 +7368,7 @@ impl Puma560 {
         let v11_1377 = Self::__fma((-0.5), v11_567, v11_765);
         let v11_1378 = Self::__fma(0.5, v11_822, v11_804);
         let v11_1379 = Self::__fma((-0.5), v11_875, -v11_870);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            36,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd_r[0], 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v11_16, v11_886, 0.0, 0.0, 0.0, 0.0],
@@ -8594,11 +8566,7 @@ impl Puma560 {
         );
         let v16_356 = (-0.00004) * v16_245;
         (
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_65, v16_85, v16_90, v16_100, v16_116, v16_125],
                     [v16_85, v16_316, v16_320, v16_322, v16_327, v16_328],
@@ -8608,11 +8576,7 @@ impl Puma560 {
                     [v16_125, v16_328, v16_328, v16_351, 0.0, 0.00004],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_312, v16_344, v16_348, v16_352, v16_354, v16_356],
                 ]),
@@ -8679,11 +8643,7 @@ impl Puma560 {
             v17_s6 + v17_76,
             Self::__fma(0.0203, v17_80, 0.6718299999999999),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_38, v17_65, v17_87, 0.0],
                 [v17_41, v17_68, v17_90, 0.0],
@@ -8761,11 +8721,7 @@ impl Puma560 {
         let v18_78 = Self::__fma(-(v18_s59), v18_76, v18_c59 * v18_17);
         let v18_80 = v18_s52 * v18_23;
         let v18_83 = Self::__fma(v18_c59, v18_26, -(v18_s59 * v18_c52) * v18_23);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_20, v18_40, 0.0, 0.0, 0.0, 1.0],
                 [v18_28, v18_41, v18_46, v18_s0, v18_68, 0.0],

@@ -22647,11 +22647,7 @@ impl Quadruped18 {
         );
         v2_7494 = Self::__fma((-0.00016696), v2_5965, 0.00055352 * v2_5964);
         (
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         0.0,
@@ -23015,11 +23011,7 @@ impl Quadruped18 {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         0.0,
@@ -25665,11 +25657,7 @@ impl Quadruped18 {
             ),
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         36.8,
@@ -26063,11 +26051,7 @@ impl Quadruped18 {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v4_25 + Self::__lane::<0>(v4_l419) + Self::__lane::<1>(v4_l419)
@@ -29845,11 +29829,7 @@ impl Quadruped18 {
         let v6_2459 = v6_s549 * v6_592;
         let v6_2460 = v6_c549 * v6_595;
         let v6_2461 = Self::__fma((-0.25), v6_2459 + v6_2460, v6_1544);
-        <::nalgebra::SMatrix<
-            f64,
-            18,
-            94,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     0.0,
@@ -37537,11 +37517,7 @@ impl Quadruped18 {
         );
         let v8_4990 = Self::__fma((-0.5), v8_2846, -v8_2861);
         let v8_4991 = Self::__fma(0.5, v8_2888, v8_2895);
-        <::nalgebra::SMatrix<
-            f64,
-            18,
-            94,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     0.0,
@@ -40388,11 +40364,9 @@ impl Quadruped18 {
             v11_119,
             Self::__fma(v11_141, v11_115, Self::__fma(-(v11_139), v11_117, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v11_121, v11_135, v11_146]]))
+        ::nalgebra::SMatrix::from_array_storage(
+            ::nalgebra::ArrayStorage([[v11_121, v11_135, v11_146]]),
+        )
     }
     /// The Jacobian of the centre of mass in the world frame, 3 × 18: ċ = J_c v (from the linear
     /// momentum, B's first three rows, over the total mass).
@@ -40846,11 +40820,7 @@ impl Quadruped18 {
             Self::__fma(v12_380, v12_298, -(v12_379) * v12_288),
         );
         let v12_450 = 0.02717391304347826 * v12_449;
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v12_4, v12_302, v12_378],
                 [v12_9, v12_304, v12_379],
@@ -42570,11 +42540,7 @@ impl Quadruped18 {
         let v13_1193 = v13_365 * v13_422;
         let v13_1194 = v13_361 * v13_424;
         let v13_1195 = v13_363 * v13_426;
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v13_5, v13_298, v13_362, v13_423, v13_1130, v13_1193],
                 [v13_11, v13_301, v13_364, v13_425, v13_1131, v13_1194],
@@ -44049,11 +44015,7 @@ impl Quadruped18 {
             ),
         );
         let v14_899 = v14_899_0 + v14_899_1 + v14_899_2 + v14_899_3 + v14_899_4 + 0.0;
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v14_899]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v14_899]]))
     }
     /// U = −g₀ᵀ(m p_base + R h_base).
     ///
@@ -44257,11 +44219,7 @@ impl Quadruped18 {
             ),
         );
         let v15_116 = -(1.5868655999999999 * v15_115);
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v15_116]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v15_116]]))
     }
     /// The pose of frame `LF_SHANK` (see `link_pose`).
     ///
@@ -44358,11 +44316,7 @@ impl Quadruped18 {
             v16_62,
             Self::__fma(v16_87, v16_59, Self::__fma(v16_91, v16_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v16_38, v16_74, v16_93, 0.0],
                 [v16_41, v16_77, v16_96, 0.0],
@@ -44454,11 +44408,7 @@ impl Quadruped18 {
         let v17_100 = Self::__fma(v17_12, v17_s13, v17_9 * v17_c13);
         let v17_103 = Self::__fma(v17_60, v17_s13, v17_57 * v17_c13);
         let v17_106 = Self::__fma(v17_80, v17_s13, v17_79 * v17_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_4, v17_55, v17_78, 0.0, 0.0, 0.0],
                 [v17_9, v17_57, v17_79, 0.0, 0.0, 0.0],
@@ -44592,11 +44542,7 @@ impl Quadruped18 {
             v18_57,
             Self::__fma(v18_89, v18_60, Self::__fma(v18_91, v18_62, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_38, v18_74, v18_93, 0.0],
                 [v18_41, v18_77, v18_96, 0.0],
@@ -44772,11 +44718,7 @@ impl Quadruped18 {
         let v19_138 = Self::__fma(v19_12, v19_s13, v19_9 * v19_c13);
         let v19_141 = Self::__fma(v19_94, v19_s13, v19_91 * v19_c13);
         let v19_144 = Self::__fma(v19_116, v19_s13, v19_115 * v19_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_4, v19_89, v19_114, 0.0, 0.0, 0.0],
                 [v19_9, v19_91, v19_115, 0.0, 0.0, 0.0],
@@ -44920,11 +44862,7 @@ impl Quadruped18 {
             v20_79,
             Self::__fma(v20_108, v20_82, Self::__fma(v20_112, v20_76, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_54, v20_94, v20_114, 0.0],
                 [v20_60, v20_98, v20_118, 0.0],
@@ -45093,11 +45031,7 @@ impl Quadruped18 {
             v21_52,
             Self::__fma(v21_99, v21_57, v21_101 * v21_55),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v21_4, v21_76, v21_99, 0.0, 0.0, 0.0],
                 [v21_9, v21_78, v21_100, 0.0, 0.0, 0.0],
@@ -45265,11 +45199,7 @@ impl Quadruped18 {
             v22_79,
             Self::__fma(v22_108, v22_82, Self::__fma(v22_112, v22_76, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v22_54, v22_94, v22_114, 0.0],
                 [v22_60, v22_98, v22_118, 0.0],
@@ -45539,11 +45469,7 @@ impl Quadruped18 {
             v23_87,
             Self::__fma(v23_153, v23_89, v23_151 * v23_82),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v23_4, v23_124, v23_151, 0.0, 0.0, 0.0],
                 [v23_9, v23_126, v23_152, 0.0, 0.0, 0.0],
@@ -45665,11 +45591,7 @@ impl Quadruped18 {
             v24_59,
             Self::__fma(v24_89, v24_62, Self::__fma(v24_87, v24_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v24_38, v24_74, v24_93, 0.0],
                 [v24_41, v24_77, v24_96, 0.0],
@@ -45761,11 +45683,7 @@ impl Quadruped18 {
         let v25_108 = Self::__fma(-(v25_58), v25_c13, v25_61 * v25_s13);
         let v25_109 = -(v25_80);
         let v25_112 = Self::__fma(v25_82, v25_s13, -(v25_81) * v25_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v25_4, v25_56, v25_80, 0.0, 0.0, 0.0],
                 [v25_9, v25_58, v25_81, 0.0, 0.0, 0.0],
@@ -45899,11 +45817,7 @@ impl Quadruped18 {
             v26_59,
             Self::__fma(v26_91, v26_62, Self::__fma(v26_87, v26_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v26_38, v26_74, v26_93, 0.0],
                 [v26_41, v26_77, v26_96, 0.0],
@@ -46071,11 +45985,7 @@ impl Quadruped18 {
         let v27_139 = -(v27_4);
         let v27_143 = -(v27_90);
         let v27_147 = -(v27_116);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v27_4, v27_90, v27_116, 0.0, 0.0, 0.0],
                 [v27_9, v27_92, v27_117, 0.0, 0.0, 0.0],
@@ -46237,11 +46147,7 @@ impl Quadruped18 {
             v28_61,
             Self::__fma(-(v28_110), v28_69, -(v28_106) * v28_65),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v28_52, v28_92, v28_112, 0.0],
                 [v28_58, v28_96, v28_116, 0.0],
@@ -46410,11 +46316,7 @@ impl Quadruped18 {
             v29_55,
             Self::__fma(v29_99, v29_57, -(v29_101) * v29_50),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v29_4, v29_76, v29_99, 0.0, 0.0, 0.0],
                 [v29_9, v29_78, v29_100, 0.0, 0.0, 0.0],
@@ -46596,11 +46498,7 @@ impl Quadruped18 {
             v30_80,
             Self::__fma(v30_110, v30_74, Self::__fma(v30_106, v30_77, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v30_52, v30_92, v30_112, 0.0],
                 [v30_58, v30_96, v30_116, 0.0],
@@ -46880,11 +46778,7 @@ impl Quadruped18 {
             v31_85,
             Self::__fma(-(v31_151), v31_87, v31_149 * v31_80),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v31_4, v31_122, v31_149, 0.0, 0.0, 0.0],
                 [v31_9, v31_124, v31_150, 0.0, 0.0, 0.0],

@@ -17782,11 +17782,7 @@ impl Solo {
             0.000033497340042275575 * v2_5242,
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         0.0,
@@ -18150,11 +18146,7 @@ impl Solo {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         0.0,
@@ -20612,11 +20604,7 @@ impl Solo {
             ),
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                18,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         2.50000279,
@@ -21004,11 +20992,7 @@ impl Solo {
                     ],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                18,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [
                         v4_18 + Self::__lane::<0>(v4_l339) + Self::__lane::<1>(v4_l339)
@@ -24345,11 +24329,7 @@ impl Solo {
         let v6_2126 = -v6_1218;
         let v6_2143 = -(v6_391);
         let v6_2144 = -(v6_430);
-        <::nalgebra::SMatrix<
-            f64,
-            18,
-            94,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     0.0,
@@ -31163,11 +31143,7 @@ impl Solo {
         );
         let v8_4315 = Self::__fma((-0.5), v8_3317, -v8_3307);
         let v8_4316 = Self::__fma(0.5, v8_3335, v8_3347);
-        <::nalgebra::SMatrix<
-            f64,
-            18,
-            94,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
                     0.0,
@@ -33874,11 +33850,9 @@ impl Solo {
             v11_92,
             Self::__fma(v11_118, v11_96, Self::__fma(v11_116, v11_94, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v11_98, v11_112, v11_123]]))
+        ::nalgebra::SMatrix::from_array_storage(
+            ::nalgebra::ArrayStorage([[v11_98, v11_112, v11_123]]),
+        )
     }
     /// The Jacobian of the centre of mass in the world frame, 3 × 18: ċ = J_c v (from the linear
     /// momentum, B's first three rows, over the total mass).
@@ -34237,11 +34211,7 @@ impl Solo {
         let v12_174 = 0.0015392989530388884 * v12_173;
         let v12_309 = 0.0015392989530388884 * v12_308;
         let v12_382 = 0.0015392989530388884 * v12_381;
-        <::nalgebra::SMatrix<
-            f64,
-            3,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v12_4, v12_272, v12_348],
                 [v12_9, v12_274, v12_349],
@@ -35593,11 +35563,7 @@ impl Solo {
             v13_903,
             Self::__fma(v13_324, v13_920, v13_322 * v13_912),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v13_5, v13_259, v13_321, v13_380, v13_923, v13_986],
                 [v13_11, v13_262, v13_323, v13_382, v13_924, v13_987],
@@ -36717,11 +36683,7 @@ impl Solo {
             ),
         );
         let v14_708 = v14_708_0 + v14_708_1 + v14_708_2 + v14_708_3 + v14_708_4 + 0.0;
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v14_708]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v14_708]]))
     }
     /// U = −g₀ᵀ(m p_base + R h_base).
     ///
@@ -36849,11 +36811,7 @@ impl Solo {
             ),
         );
         let v15_93 = 0.07550269790747431 * v15_92;
-        <::nalgebra::SMatrix<
-            f64,
-            1,
-            1,
-        >>::from_array_storage(::nalgebra::ArrayStorage([[v15_93]]))
+        ::nalgebra::SMatrix::from_array_storage(::nalgebra::ArrayStorage([[v15_93]]))
     }
     /// The pose of frame `FL_LOWER_LEG` (see `link_pose`).
     ///
@@ -36950,11 +36908,7 @@ impl Solo {
             v16_60,
             Self::__fma(v16_91, v16_57, Self::__fma(v16_87, v16_62, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v16_38, v16_74, v16_93, 0.0],
                 [v16_41, v16_77, v16_96, 0.0],
@@ -37046,11 +37000,7 @@ impl Solo {
         let v17_100 = Self::__fma(v17_9, v17_c13, v17_12 * v17_s13);
         let v17_103 = Self::__fma(v17_60, v17_s13, v17_57 * v17_c13);
         let v17_106 = Self::__fma(v17_80, v17_s13, v17_79 * v17_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_4, v17_55, v17_78, 0.0, 0.0, 0.0],
                 [v17_9, v17_57, v17_79, 0.0, 0.0, 0.0],
@@ -37176,11 +37126,7 @@ impl Solo {
             v18_62,
             Self::__fma(v18_89, v18_59, Self::__fma(v18_87, v18_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_38, v18_74, v18_93, 0.0],
                 [v18_41, v18_77, v18_96, 0.0],
@@ -37294,11 +37240,7 @@ impl Solo {
         let v19_130 = Self::__fma(v19_9, v19_c13, v19_12 * v19_s13);
         let v19_133 = Self::__fma(v19_86, v19_s13, v19_83 * v19_c13);
         let v19_136 = Self::__fma(v19_108, v19_s13, v19_107 * v19_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_4, v19_81, v19_106, 0.0, 0.0, 0.0],
                 [v19_9, v19_83, v19_107, 0.0, 0.0, 0.0],
@@ -37420,11 +37362,7 @@ impl Solo {
             v20_59,
             Self::__fma(v20_91, v20_62, Self::__fma(v20_87, v20_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_38, v20_74, v20_93, 0.0],
                 [v20_41, v20_77, v20_96, 0.0],
@@ -37516,11 +37454,7 @@ impl Solo {
         let v21_100 = Self::__fma(v21_12, v21_s13, v21_9 * v21_c13);
         let v21_103 = Self::__fma(v21_60, v21_s13, v21_57 * v21_c13);
         let v21_106 = Self::__fma(v21_80, v21_s13, v21_79 * v21_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v21_4, v21_55, v21_78, 0.0, 0.0, 0.0],
                 [v21_9, v21_57, v21_79, 0.0, 0.0, 0.0],
@@ -37646,11 +37580,7 @@ impl Solo {
             v22_57,
             Self::__fma(v22_89, v22_60, Self::__fma(v22_87, v22_62, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v22_38, v22_74, v22_93, 0.0],
                 [v22_41, v22_77, v22_96, 0.0],
@@ -37764,11 +37694,7 @@ impl Solo {
         let v23_130 = Self::__fma(v23_12, v23_s13, v23_9 * v23_c13);
         let v23_133 = Self::__fma(v23_86, v23_s13, v23_83 * v23_c13);
         let v23_136 = Self::__fma(v23_108, v23_s13, v23_107 * v23_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v23_4, v23_81, v23_106, 0.0, 0.0, 0.0],
                 [v23_9, v23_83, v23_107, 0.0, 0.0, 0.0],
@@ -37886,11 +37812,7 @@ impl Solo {
             v24_59,
             Self::__fma(v24_89, v24_62, Self::__fma(v24_91, v24_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v24_38, v24_74, v24_93, 0.0],
                 [v24_41, v24_77, v24_96, 0.0],
@@ -37982,11 +37904,7 @@ impl Solo {
         let v25_100 = Self::__fma(v25_12, v25_s13, v25_9 * v25_c13);
         let v25_103 = Self::__fma(v25_57, v25_c13, v25_60 * v25_s13);
         let v25_106 = Self::__fma(v25_79, v25_c13, v25_80 * v25_s13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v25_4, v25_55, v25_78, 0.0, 0.0, 0.0],
                 [v25_9, v25_57, v25_79, 0.0, 0.0, 0.0],
@@ -38112,11 +38030,7 @@ impl Solo {
             v26_62,
             Self::__fma(v26_87, v26_59, Self::__fma(v26_91, v26_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v26_38, v26_74, v26_93, 0.0],
                 [v26_41, v26_77, v26_96, 0.0],
@@ -38230,11 +38144,7 @@ impl Solo {
         let v27_130 = Self::__fma(v27_12, v27_s13, v27_9 * v27_c13);
         let v27_133 = Self::__fma(v27_83, v27_c13, v27_86 * v27_s13);
         let v27_136 = Self::__fma(v27_107, v27_c13, v27_108 * v27_s13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v27_4, v27_81, v27_106, 0.0, 0.0, 0.0],
                 [v27_9, v27_83, v27_107, 0.0, 0.0, 0.0],
@@ -38356,11 +38266,7 @@ impl Solo {
             v28_59,
             Self::__fma(v28_87, v28_62, Self::__fma(v28_91, v28_56, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v28_38, v28_74, v28_93, 0.0],
                 [v28_41, v28_77, v28_96, 0.0],
@@ -38452,11 +38358,7 @@ impl Solo {
         let v29_100 = Self::__fma(v29_9, v29_c13, v29_12 * v29_s13);
         let v29_103 = Self::__fma(v29_60, v29_s13, v29_57 * v29_c13);
         let v29_106 = Self::__fma(v29_80, v29_s13, v29_79 * v29_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v29_4, v29_55, v29_78, 0.0, 0.0, 0.0],
                 [v29_9, v29_57, v29_79, 0.0, 0.0, 0.0],
@@ -38582,11 +38484,7 @@ impl Solo {
             v30_60,
             Self::__fma(v30_89, v30_57, Self::__fma(v30_91, v30_62, q[2])),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v30_38, v30_74, v30_93, 0.0],
                 [v30_41, v30_77, v30_96, 0.0],
@@ -38700,11 +38598,7 @@ impl Solo {
         let v31_130 = Self::__fma(v31_9, v31_c13, v31_12 * v31_s13);
         let v31_133 = Self::__fma(v31_86, v31_s13, v31_83 * v31_c13);
         let v31_136 = Self::__fma(v31_108, v31_s13, v31_107 * v31_c13);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            18,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v31_4, v31_81, v31_106, 0.0, 0.0, 0.0],
                 [v31_9, v31_83, v31_107, 0.0, 0.0, 0.0],

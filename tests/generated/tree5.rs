@@ -1456,11 +1456,7 @@ impl Tree5 {
             ),
         );
         let v4_248 = Self::__fma(0.7, v4_133, (-0.07) * v4_148);
-        <::nalgebra::SMatrix<
-            f64,
-            5,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v4_176, v4_215, v4_235, v4_246, v4_248],
                 [v4_211, v4_233, v4_237, 0.0, 0.0],
@@ -1496,11 +1492,7 @@ impl Tree5 {
         let v6_17 = Self::__fma(q[4], v6_14, Self::__fma((-0.3), v6_13, 0.1 * v6_c0));
         let v6_19 = -(v6_c3);
         let v6_21 = Self::__fma(0.3, v6_c3, Self::__fma(q[4], v6_s3, 0.4));
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_s0, v6_12, 0.0, 0.0],
                 [v6_5, v6_13, v6_19, 0.0],
@@ -1536,11 +1528,7 @@ impl Tree5 {
         let v7_20 = -(v7_s0 * v7_13);
         let v7_25 = Self::__fma(v7_s0, v7_23, v7_c0 * v7_19);
         let v7_26 = -(v7_c0);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            5,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_10, v7_19, 0.0, 0.0, 0.0, 1.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -1694,11 +1682,7 @@ impl Tree5 {
         let v8_150 = 0.5 * v8_149;
         let v8_151 = -(0.5 * v8_133);
         let v8_152 = -(0.5 * v8_149);
-        <::nalgebra::SMatrix<
-            f64,
-            5,
-            5,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v8_106, v8_137, v8_145, v8_147, v8_151],
                 [v8_119, v8_139, v8_146, 0.0, 0.0],
@@ -2489,11 +2473,7 @@ impl Tree5 {
         let v9_472 = -(v9_411);
         let v9_473 = -(v9_468);
         (
-            <::nalgebra::SMatrix<
-                f64,
-                5,
-                5,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0],
                     [v9_174, v9_435, v9_452, 0.0, 0.0],
@@ -2502,11 +2482,7 @@ impl Tree5 {
                     [v9_295, 0.0, 0.0, v9_465, v9_471],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                5,
-                5,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v9_385, v9_445, v9_454, v9_466, v9_472],
                     [v9_397, v9_447, v9_455, 0.0, 0.0],
@@ -3424,11 +3400,7 @@ impl Tree5 {
             - v11_144;
         let v11_347 = -v11_213;
         let v11_348 = Self::__fma(0.7, v11_346, (-0.07) * v11_347);
-        <::nalgebra::SMatrix<
-            f64,
-            5,
-            2,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v11_235, v11_307, v11_333, v11_344, v11_348],
                 [v11_296, v11_331, v11_335, 0.0, 0.0],
@@ -4247,11 +4219,7 @@ impl Tree5 {
             Self::__fma(0.07, v16_85 + v16_76, 0.21 * v16_70),
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                5,
-                5,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_45, v16_49, v16_51, v16_55, v16_56],
                     [v16_49, v16_196, v16_198, 0.0, 0.0],
@@ -4260,11 +4228,7 @@ impl Tree5 {
                     [v16_56, 0.0, 0.0, (-0.21), 0.7],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                5,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([[v16_195, v16_217, v16_220, v16_227, v16_229]]),
             ),
         )
@@ -4301,11 +4265,7 @@ impl Tree5 {
         let v17_32 = Self::__fma(v17_c4, v17_s2, v17_16);
         let v17_36 = Self::__fma(v17_c4, v17_c2, -v17_6);
         let v17_37 = Self::__fma(0.25, v17_32, Self::__fma(0.3, v17_s4, 0.4));
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_12, v17_24, v17_32, 0.0],
                 [v17_14, v17_c0, 0.0, 0.0],
@@ -4355,11 +4315,7 @@ impl Tree5 {
         let v18_36 = v18_c0 * v18_27;
         let v18_37 = 0.25 * (v18_35 + v18_36);
         let v18_38 = -(v18_c0);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            5,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_15, v18_28, 0.0, 0.0, 0.0, 1.0],
                 [v18_20, v18_29, v18_34, v18_s0, v18_38, 0.0],
@@ -4400,11 +4356,7 @@ impl Tree5 {
         );
         let v19_19 = -(v19_c3);
         let v19_21 = Self::__fma(0.3, v19_c3, Self::__fma(q[4], v19_s3, 0.4));
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_s0, v19_12, 0.0, 0.0],
                 [v19_5, v19_13, v19_19, 0.0],
@@ -4444,11 +4396,7 @@ impl Tree5 {
         let v20_20 = -(v20_s0 * v20_13);
         let v20_25 = Self::__fma(v20_s0, v20_23, v20_c0 * v20_19);
         let v20_26 = -(v20_c0);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            5,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_10, v20_19, 0.0, 0.0, 0.0, 1.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],

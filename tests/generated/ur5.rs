@@ -1990,11 +1990,7 @@ impl Ur5 {
         let v4_661 = Self::__fma(-(v4_s381), v4_422, v4_647);
         let v4_662 = -(v4_s381 * v4_495);
         let v4_663 = -(v4_391);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            36,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd[0], 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v4_14, v4_20, 0.0, 0.0, 0.0, 0.0],
@@ -2144,11 +2140,7 @@ impl Ur5 {
             v6_89,
             Self::__fma((-0.39225), v6_78, Self::__fma((-0.425), v6_s2, 0.089159)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v6_38, v6_66, v6_91, 0.0],
                 [v6_41, v6_69, v6_92, 0.0],
@@ -2253,11 +2245,7 @@ impl Ur5 {
         let v7_100 = -(v7_34);
         let v7_103 = Self::__fma(-(v7_s14), v7_28, v7_c14 * v7_32);
         let v7_104 = -(v7_s83 * v7_103);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v7_25, v7_52, 0.0, 0.0, 0.0, 1.0],
                 [v7_36, v7_53, v7_64, v7_81, v7_c2, 0.0],
@@ -2899,11 +2887,7 @@ impl Ur5 {
             v8_670,
             Self::__fma((-0.0085682365727), v8_675, 0.0166855268546 * v8_598),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v8_265, v8_562, v8_624, v8_644, v8_656, v8_677],
                 [v8_416, v8_571, v8_625, v8_645, v8_657, v8_678],
@@ -4654,11 +4638,7 @@ impl Ur5 {
             (-0.0171364731454) * v9_123,
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [v9_357, v9_926, v9_1003, v9_1010, v9_1017, v9_1023],
@@ -4668,11 +4648,7 @@ impl Ur5 {
                     [v9_580, v9_964, v9_964, v9_964, v9_556, v9_560],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v9_732, v9_980, v9_1006, v9_1013, v9_1020, v9_1027],
                     [v9_801, v9_991, v9_1007, v9_1014, v9_1021, v9_1028],
@@ -6538,11 +6514,7 @@ impl Ur5 {
         let v11_1312 = Self::__fma((-0.5), v11_828, -v11_842);
         let v11_1313 = Self::__fma((-0.5), v11_490, v11_778);
         let v11_1314 = Self::__fma(0.5, v11_901, v11_906);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            36,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [qdd_r[0], 0.0, 0.0, 0.0, 0.0, 0.0],
                 [v11_15, v11_565, 0.0, 0.0, 0.0, 0.0],
@@ -7658,11 +7630,7 @@ impl Ur5 {
             0.0166855268546 * v16_282,
         );
         (
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                6,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_78, v16_108, v16_116, v16_132, v16_144, v16_156],
                     [v16_108, v16_317, v16_318, v16_319, v16_320, v16_321],
@@ -7672,11 +7640,7 @@ impl Ur5 {
                     [v16_156, v16_321, v16_321, v16_321, 0.0, 0.0171364731454],
                 ]),
             ),
-            <::nalgebra::SMatrix<
-                f64,
-                6,
-                1,
-            >>::from_array_storage(
+            ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [v16_314, v16_341, v16_344, v16_346, v16_348, v16_350],
                 ]),
@@ -7750,11 +7714,7 @@ impl Ur5 {
             v17_89,
             Self::__fma((-0.39225), v17_78, Self::__fma((-0.425), v17_s2, 0.089159)),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v17_38, v17_66, v17_91, 0.0],
                 [v17_41, v17_69, v17_92, 0.0],
@@ -7867,11 +7827,7 @@ impl Ur5 {
         let v18_100 = -(v18_34);
         let v18_103 = Self::__fma(-(v18_s14), v18_28, v18_c14 * v18_32);
         let v18_104 = -(v18_s83 * v18_103);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v18_25, v18_52, 0.0, 0.0, 0.0, 1.0],
                 [v18_36, v18_53, v18_64, v18_81, v18_c2, 0.0],
@@ -7969,11 +7925,7 @@ impl Ur5 {
                 Self::__fma((-0.39225), v19_80, Self::__fma((-0.425), v19_s7, 0.089159)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v19_29, v19_61, v19_88, 0.0],
                 [v19_42, v19_71, v19_96, 0.0],
@@ -8129,11 +8081,7 @@ impl Ur5 {
         let v20_105 = -(v20_23);
         let v20_107 = -(v20_43);
         let v20_108 = -(v20_47);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v20_34, v20_77, 0.0, 0.0, 0.0, 1.0],
                 [v20_50, v20_78, v20_89, v20_103, v20_c2, 0.0],
@@ -8225,11 +8173,7 @@ impl Ur5 {
                 Self::__fma((-0.39225), v21_76, Self::__fma((-0.425), v21_s2, 0.089159)),
             ),
         );
-        <::nalgebra::SMatrix<
-            f64,
-            4,
-            4,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v21_38, v21_65, v21_89, 0.0],
                 [v21_41, v21_68, v21_92, 0.0],
@@ -8385,11 +8329,7 @@ impl Ur5 {
         let v22_105 = -(v22_23);
         let v22_107 = -(v22_43);
         let v22_108 = -(v22_47);
-        <::nalgebra::SMatrix<
-            f64,
-            6,
-            6,
-        >>::from_array_storage(
+        ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [v22_34, v22_77, 0.0, 0.0, 0.0, 1.0],
                 [v22_50, v22_78, v22_89, v22_103, v22_c2, 0.0],
