@@ -30,6 +30,13 @@ pub(crate) fn rescale(graph: &Graph, outputs: &[NodeId]) -> Option<(Graph, Vec<N
         factor: &a.factor,
     };
     let scale = model.scales()?;
+    Some(scaled(&a, scale, outputs))
+}
+
+/// The graph with each node divided by its `scale`, and the outputs' ids in it. A product that
+/// its divisor makes 1·x is x itself (no node), and a sum's terms on one node are one term: c·x
+/// taken three times with three divisors c is x three times, then 3·x.
+fn scaled(a: &Analysis, scale: Vec<f64>, outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
     let n = a.ops.len();
     let mut s = Scaling {
         out: Graph::default(),
@@ -43,10 +50,13 @@ pub(crate) fn rescale(graph: &Graph, outputs: &[NodeId]) -> Option<(Graph, Vec<N
             Op::Add(c, ts) => s.sum(i, *c, ts, &a.fused, &a.factor),
             other => s.mapped(other),
         };
-        s.id[i] = s.out.push(op);
+        s.id[i] = match op {
+            Op::Mul(k, fs) if k == 1.0 && matches!(fs[..], [(_, Power::Int(1))]) => fs[0].0,
+            op => s.out.push(op),
+        };
     }
     let outs = outputs.iter().map(|&o| s.id[o]).collect();
-    Some((s.out, outs))
+    (s.out, outs)
 }
 
 /// What the choice needs of the graph.
@@ -207,9 +217,16 @@ impl Scaling {
                 Some(j) if fused[*t] => (self.cofactor(self.id[*t], j, r.abs()), r.signum()),
                 _ => (self.id[*t], r),
             };
-            terms.push(term);
+            match terms.iter_mut().find(|(id, _)| *id == term.0) {
+                Some(same) => same.1 += term.1,
+                None => terms.push(term),
+            }
         }
-        Op::Add(c / d, terms)
+        terms.retain(|(_, k)| *k != 0.0);
+        match terms.is_empty() {
+            true => Op::Const(c / d),
+            false => Op::Add(c / d, terms),
+        }
     }
 
     /// Product `p` (in `out`, coefficient 1) times r, r taken into its factor `j`: the new

@@ -2389,176 +2389,176 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v3_s1, v3_s21, v3_s56, _], [v3_c1, v3_c21, v3_c56, _]) = Self::__sin_cos4_in(
+        let ([v3_s1, v3_s19, v3_s53, _], [v3_c1, v3_c19, v3_c53, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v3_within,
         );
-        let ([v3_s88, v3_s444, v3_s341, v3_s357], [v3_c88, v3_c444, v3_c341, v3_c357]) = Self::__sin_cos4_in(
+        let ([v3_s84, v3_s435, v3_s335, v3_s350], [v3_c84, v3_c435, v3_c335, v3_c350]) = Self::__sin_cos4_in(
             [q[3], q[4], q[5], q[6]],
             v3_within,
         );
         let (
-            [v3_s376,
-            v3_s719,
-            v3_s751,
-            v3_s779,
+            [v3_s369,
+            v3_s703,
+            v3_s735,
+            v3_s762,
             ],
-            [v3_c376,
-            v3_c719,
-            v3_c751,
-            v3_c779,
+            [v3_c369,
+            v3_c703,
+            v3_c735,
+            v3_c762,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v3_within);
         let (
-            [v3_s1029,
-            v3_s1042,
-            v3_s1056,
-            v3_s1069,
+            [v3_s1012,
+            v3_s1024,
+            v3_s1038,
+            v3_s1051,
             ],
-            [v3_c1029,
-            v3_c1042,
-            v3_c1056,
-            v3_c1069,
+            [v3_c1012,
+            v3_c1024,
+            v3_c1038,
+            v3_c1051,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v3_within);
-        let v3_16 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v3_23 = qd[0] * v3_c21;
-        let v3_29 = qd[0] * v3_s21;
-        let v3_31 = Self::__fma(
+        let v3_14 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v3_21 = qd[0] * v3_c19;
+        let v3_27 = qd[0] * v3_s19;
+        let v3_29 = Self::__fma(
             -(pi[5]),
-            v3_29,
-            Self::__fma(pi[7], v3_23, qd[1] * pi[6]),
+            v3_27,
+            Self::__fma(pi[7], v3_21, qd[1] * pi[6]),
         );
-        let v3_40 = Self::__fma(
+        let v3_38 = Self::__fma(
             pi[8],
-            v3_23,
-            Self::__fma(-(pi[6]), v3_29, qd[1] * pi[10]),
+            v3_21,
+            Self::__fma(-(pi[6]), v3_27, qd[1] * pi[10]),
         );
-        let v3_43 = qd[1] * v3_23;
-        let v3_45 = Self::__fma(-(qdd[0]), v3_s21, -v3_43);
-        let v3_46 = v3_43 - v3_45;
-        let v3_47 = Self::__fma((-15.83329325682711), v3_c1, v3_46);
-        let v3_51 = qd[1] + qd[2];
-        let v3_61 = Self::__fma(v3_s56, v3_29, -(v3_c56) * v3_23);
-        let v3_65 = Self::__fma(-(v3_c56), v3_29, -(v3_s56) * v3_23);
-        let v3_68 = Self::__fma(
+        let v3_40 = qd[1] * v3_21;
+        let v3_42 = Self::__fma(-(qdd[0]), v3_s19, -v3_40);
+        let v3_43 = v3_40 - v3_42;
+        let v3_44 = Self::__fma((-15.83329325682711), v3_c1, v3_43);
+        let v3_48 = qd[1] + qd[2];
+        let v3_58 = Self::__fma(v3_s53, v3_27, -(v3_c53) * v3_21);
+        let v3_62 = Self::__fma(-(v3_c53), v3_27, -(v3_s53) * v3_21);
+        let v3_65 = Self::__fma(
             pi[14],
-            v3_65,
-            Self::__fma(-(pi[16]), v3_61, pi[15] * v3_51),
+            v3_62,
+            Self::__fma(-(pi[16]), v3_58, pi[15] * v3_48),
         );
-        let v3_73 = qdd[2] + qdd[1];
-        let v3_76 = v3_51 * v3_61;
-        let v3_81 = Self::__fma(qd[1], v3_29, -(qdd[0]) * v3_c21);
-        let v3_84 = Self::__fma(
-            v3_c56,
-            v3_45,
-            Self::__fma(qd[2], v3_61, v3_s56 * v3_81),
+        let v3_70 = qdd[2] + qdd[1];
+        let v3_73 = v3_48 * v3_58;
+        let v3_77 = Self::__fma(qd[1], v3_27, -(qdd[0]) * v3_c19);
+        let v3_80 = Self::__fma(
+            v3_c53,
+            v3_42,
+            Self::__fma(qd[2], v3_58, v3_s53 * v3_77),
         );
-        let v3_85 = Self::__fma(
+        let v3_81 = Self::__fma(
             (-0.0384),
-            v3_76 + v3_84,
-            Self::__fma(0.054, v3_46, (-0.854997835868664) * v3_c1),
+            v3_73 + v3_80,
+            Self::__fma(0.054, v3_43, (-0.854997835868664) * v3_c1),
         );
-        let v3_93 = Self::__fma(v3_s88, v3_61, v3_c88 * v3_65);
-        let v3_95 = qd[3] + v3_51;
-        let v3_100 = Self::__fma(v3_c88, v3_61, -(v3_s88) * v3_65);
-        let v3_105 = Self::__fma(
+        let v3_89 = Self::__fma(v3_s84, v3_58, v3_c84 * v3_62);
+        let v3_91 = qd[3] + v3_48;
+        let v3_96 = Self::__fma(v3_c84, v3_58, -(v3_s84) * v3_62);
+        let v3_101 = Self::__fma(
             pi[24],
-            v3_93,
-            Self::__fma(-(pi[26]), v3_100, pi[28] * v3_95),
+            v3_89,
+            Self::__fma(-(pi[26]), v3_96, pi[28] * v3_91),
         );
-        let v3_112 = Self::__fma(
+        let v3_108 = Self::__fma(
             pi[23],
-            v3_93,
-            Self::__fma(-(pi[25]), v3_100, pi[24] * v3_95),
+            v3_89,
+            Self::__fma(-(pi[25]), v3_96, pi[24] * v3_91),
         );
-        let v3_115 = qdd[3] + v3_73;
-        let v3_121 = Self::__fma(
-            -(v3_s56),
-            v3_45,
-            Self::__fma(-(qd[2]), v3_65, v3_c56 * v3_81),
+        let v3_111 = qdd[3] + v3_70;
+        let v3_117 = Self::__fma(
+            -(v3_s53),
+            v3_42,
+            Self::__fma(-(qd[2]), v3_62, v3_c53 * v3_77),
         );
-        let v3_124 = Self::__fma(
-            v3_s88,
-            v3_121,
-            Self::__fma(v3_c88, v3_84, qd[3] * v3_100),
+        let v3_120 = Self::__fma(
+            v3_s84,
+            v3_117,
+            Self::__fma(v3_c84, v3_80, qd[3] * v3_96),
         );
-        let v3_126 = Self::__fma(
+        let v3_122 = Self::__fma(
             pi[25],
-            v3_124,
+            v3_120,
             Self::__fma(
-                -(v3_95),
-                v3_112,
-                Self::__fma(v3_93, v3_105, Self::__fma(pi[27], v3_85, pi[26] * v3_115)),
+                -(v3_91),
+                v3_108,
+                Self::__fma(v3_89, v3_101, Self::__fma(pi[27], v3_81, pi[26] * v3_111)),
             ),
         );
-        let v3_136 = Self::__fma(
-            v3_c88,
-            v3_121,
-            Self::__fma(-(v3_s88), v3_84, -(qd[3]) * v3_93),
+        let v3_132 = Self::__fma(
+            v3_c84,
+            v3_117,
+            Self::__fma(-(v3_s84), v3_80, -(qd[3]) * v3_89),
         );
-        let v3_140 = Self::__fma(pi[25], v3_93, pi[26] * v3_95);
-        let v3_142 = Self::__fma(
+        let v3_136 = Self::__fma(pi[25], v3_89, pi[26] * v3_91);
+        let v3_138 = Self::__fma(
             -(pi[25]),
-            v3_136,
+            v3_132,
             Self::__fma(
                 pi[23],
-                v3_124,
+                v3_120,
                 Self::__fma(
-                    v3_100,
-                    v3_105,
+                    v3_96,
+                    v3_101,
                     Self::__fma(
                         -(pi[29]),
-                        v3_85,
-                        Self::__fma(v3_95, v3_140, pi[24] * v3_115),
+                        v3_81,
+                        Self::__fma(v3_91, v3_136, pi[24] * v3_111),
                     ),
                 ),
             ),
         );
-        let v3_144 = Self::__fma(v3_s88, v3_142, -(v3_c88) * v3_126);
-        let v3_149 = Self::__fma(
+        let v3_140 = Self::__fma(v3_s84, v3_138, -(v3_c84) * v3_122);
+        let v3_145 = Self::__fma(
             -(pi[17]),
-            v3_61,
-            Self::__fma(pi[15], v3_65, pi[19] * v3_51),
+            v3_58,
+            Self::__fma(pi[15], v3_62, pi[19] * v3_48),
         );
-        let v3_152 = 0.054 * pi[18];
-        let v3_154 = Self::__fma(
+        let v3_148 = 0.054 * pi[18];
+        let v3_150 = Self::__fma(
             pi[16],
-            v3_84,
+            v3_80,
             Self::__fma(
-                v3_65,
-                v3_149,
-                Self::__fma(-(v3_51), v3_68, Self::__fma(v3_152, v3_47, pi[17] * v3_73)),
+                v3_62,
+                v3_145,
+                Self::__fma(-(v3_48), v3_65, Self::__fma(v3_148, v3_44, pi[17] * v3_70)),
             ),
-        ) - v3_144;
-        let v3_161 = Self::__fma(pi[29], v3_124, -(pi[27] * v3_95) * v3_93);
-        let v3_162 = Self::__fma(pi[29] * v3_95, v3_100, v3_161);
-        let v3_163 = Self::__fma(pi[27], v3_136, v3_162);
-        let v3_164 = -v3_163;
-        let v3_170 = Self::__fma(pi[16], v3_65, pi[17] * v3_51);
-        let v3_176 = 0.054 * pi[20];
-        let v3_178 = Self::__fma(
+        ) - v3_140;
+        let v3_157 = Self::__fma(pi[29], v3_120, -(pi[27] * v3_91) * v3_89);
+        let v3_158 = Self::__fma(pi[29] * v3_91, v3_96, v3_157);
+        let v3_159 = Self::__fma(pi[27], v3_132, v3_158);
+        let v3_160 = -v3_159;
+        let v3_166 = Self::__fma(pi[16], v3_62, pi[17] * v3_48);
+        let v3_172 = 0.054 * pi[20];
+        let v3_174 = Self::__fma(
             (-0.0384),
-            v3_164,
+            v3_160,
             Self::__fma(
-                v3_c88,
-                v3_142,
+                v3_c84,
+                v3_138,
                 Self::__fma(
-                    v3_s88,
-                    v3_126,
+                    v3_s84,
+                    v3_122,
                     Self::__fma(
                         pi[14],
-                        v3_84,
+                        v3_80,
                         Self::__fma(
-                            v3_61,
-                            v3_149,
+                            v3_58,
+                            v3_145,
                             Self::__fma(
                                 -(pi[16]),
-                                v3_121,
+                                v3_117,
                                 Self::__fma(
-                                    -(v3_176),
-                                    v3_47,
-                                    Self::__fma(v3_51, v3_170, pi[15] * v3_73),
+                                    -(v3_172),
+                                    v3_44,
+                                    Self::__fma(v3_48, v3_166, pi[15] * v3_70),
                                 ),
                             ),
                         ),
@@ -2566,57 +2566,57 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_180 = Self::__fma(v3_s56, v3_178, -(v3_c56) * v3_154);
-        let v3_183 = 0.854997835868664 * v3_c1;
-        let v3_185 = Self::__fma(
+        let v3_176 = Self::__fma(v3_s53, v3_174, -(v3_c53) * v3_150);
+        let v3_179 = 0.854997835868664 * v3_c1;
+        let v3_181 = Self::__fma(
             pi[7],
-            v3_45,
+            v3_42,
             Self::__fma(
-                -(v3_29),
-                v3_40,
+                -(v3_27),
+                v3_38,
                 Self::__fma(
                     -(qd[1]),
-                    v3_31,
-                    Self::__fma(-(pi[9]), v3_183, qdd[1] * pi[8]),
+                    v3_29,
+                    Self::__fma(-(pi[9]), v3_179, qdd[1] * pi[8]),
                 ),
             ),
-        ) - v3_180;
-        let v3_193 = Self::__fma(-(pi[7]), v3_29, qd[1] * pi[8]);
-        let v3_199 = Self::__fma(
+        ) - v3_176;
+        let v3_189 = Self::__fma(-(pi[7]), v3_27, qd[1] * pi[8]);
+        let v3_195 = Self::__fma(
             -(pi[20]),
-            v3_84,
+            v3_80,
             Self::__fma(
                 -(pi[18]),
-                v3_121,
+                v3_117,
                 Self::__fma(
                     -(pi[20]),
-                    v3_76,
-                    Self::__fma(pi[18] * v3_51, v3_65, -v3_163),
+                    v3_73,
+                    Self::__fma(pi[18] * v3_48, v3_62, -v3_159),
                 ),
             ),
         );
-        let v3_205 = Self::__fma(
+        let v3_201 = Self::__fma(
             (-0.054),
-            v3_199,
+            v3_195,
             Self::__fma(
-                v3_c56,
-                v3_178,
+                v3_c53,
+                v3_174,
                 Self::__fma(
-                    v3_s56,
-                    v3_154,
+                    v3_s53,
+                    v3_150,
                     Self::__fma(
                         pi[5],
-                        v3_45,
+                        v3_42,
                         Self::__fma(
-                            -(v3_23),
-                            v3_40,
+                            -(v3_21),
+                            v3_38,
                             Self::__fma(
                                 -(pi[7]),
-                                v3_81,
+                                v3_77,
                                 Self::__fma(
                                     qd[1],
-                                    v3_193,
-                                    Self::__fma(pi[11], v3_183, qdd[1] * pi[6]),
+                                    v3_189,
+                                    Self::__fma(pi[11], v3_179, qdd[1] * pi[6]),
                                 ),
                             ),
                         ),
@@ -2624,108 +2624,108 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_207 = Self::__fma(v3_s21, v3_205, -(v3_c21) * v3_185);
-        let v3_208 = 0.854997835868664 * v3_s1;
-        let v3_211 = Self::__fma(
+        let v3_203 = Self::__fma(v3_s19, v3_201, -(v3_c19) * v3_181);
+        let v3_204 = 0.854997835868664 * v3_s1;
+        let v3_207 = Self::__fma(
             -(pi[1]),
-            v3_183,
+            v3_179,
             Self::__fma(
                 pi[2],
-                v3_208,
-                Self::__fma(pi[4], v3_16, Self::__fma(qd[0], pi[3], pi[0] * qdd[0])),
+                v3_204,
+                Self::__fma(pi[4], v3_14, Self::__fma(qd[0], pi[3], pi[0] * qdd[0])),
             ),
-        ) - v3_207;
-        let v3_215 = 0.08748866347582698 * v3_s21;
-        let v3_217 = Self::__fma(-(v3_s1), v3_215, v3_c21);
-        let v3_222 = Self::__fma(-(pi[29]), v3_93, -(pi[27]) * v3_100);
-        let v3_226 = Self::__fma(
-            v3_93,
-            v3_222,
-            Self::__fma(-(pi[29] * v3_95), v3_95, -(pi[27]) * v3_115),
-        );
-        let v3_231 = Self::__fma(
-            v3_100,
-            v3_222,
-            Self::__fma(-(pi[27] * v3_95), v3_95, pi[29] * v3_115),
-        );
-        let v3_233 = Self::__fma(v3_s88, v3_231, -(v3_c88) * v3_226);
-        let v3_236 = Self::__fma(-(pi[18]), v3_61, -(pi[20]) * v3_65);
-        let v3_239 = Self::__fma(
-            v3_65,
-            v3_236,
-            Self::__fma(-(pi[20] * v3_51), v3_51, Self::__fma(-(pi[18]), v3_73, -v3_233)),
-        );
-        let v3_246 = Self::__fma(v3_s88, v3_226, v3_c88 * v3_231);
-        let v3_247 = Self::__fma(
-            v3_61,
-            v3_236,
-            Self::__fma(-(pi[18] * v3_51), v3_51, Self::__fma(pi[20], v3_73, v3_246)),
-        );
-        let v3_249 = Self::__fma(v3_s56, v3_239, v3_c56 * v3_247);
-        let v3_251 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v3_256 = Self::__fma(11.430052309306324, v3_s21, v3_c21 * v3_s1);
-        let v3_269 = Self::__fma(
-            (-180.97537015412095),
+        ) - v3_203;
+        let v3_210 = 0.08748866347582698 * v3_s19;
+        let v3_212 = Self::__fma(-(v3_s1), v3_210, v3_c19);
+        let v3_217 = Self::__fma(-(pi[29]), v3_89, -(pi[27]) * v3_96);
+        let v3_221 = Self::__fma(
+            v3_89,
             v3_217,
-            Self::__fma(qd[0] * qd[0] * v3_s21, v3_s21, qd[1] * qd[1]),
+            Self::__fma(-(pi[29] * v3_91), v3_91, -(pi[27]) * v3_111),
         );
-        let v3_272 = Self::__fma(
+        let v3_226 = Self::__fma(
+            v3_96,
+            v3_217,
+            Self::__fma(-(pi[27] * v3_91), v3_91, pi[29] * v3_111),
+        );
+        let v3_228 = Self::__fma(v3_s84, v3_226, -(v3_c84) * v3_221);
+        let v3_231 = Self::__fma(-(pi[18]), v3_58, -(pi[20]) * v3_62);
+        let v3_234 = Self::__fma(
+            v3_62,
+            v3_231,
+            Self::__fma(-(pi[20] * v3_48), v3_48, Self::__fma(-(pi[18]), v3_70, -v3_228)),
+        );
+        let v3_241 = Self::__fma(v3_s84, v3_221, v3_c84 * v3_226);
+        let v3_242 = Self::__fma(
+            v3_58,
+            v3_231,
+            Self::__fma(-(pi[18] * v3_48), v3_48, Self::__fma(pi[20], v3_70, v3_241)),
+        );
+        let v3_244 = Self::__fma(v3_s53, v3_234, v3_c53 * v3_242);
+        let v3_246 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v3_250 = Self::__fma(11.430052309306324, v3_s19, v3_c19 * v3_s1);
+        let v3_263 = Self::__fma(
+            (-180.97537015412095),
+            v3_212,
+            Self::__fma(qd[0] * qd[0] * v3_s19, v3_s19, qd[1] * qd[1]),
+        );
+        let v3_266 = Self::__fma(
             15.83329325682711,
-            v3_256,
-            Self::__fma(qd[0] * qd[0] * v3_c21, v3_s21, -qdd[1]),
+            v3_250,
+            Self::__fma(qd[0] * qd[0] * v3_c19, v3_s19, -qdd[1]),
         );
-        let v3_274 = Self::__fma(-(v3_c56), v3_272, v3_s56 * v3_269);
-        let v3_281 = Self::__fma(v3_c56, v3_269, v3_s56 * v3_272);
-        let v3_291 = Self::__fma((-1.40625), v3_274, Self::__fma(v3_65, v3_61, -v3_73));
-        let v3_295 = Self::__fma(
+        let v3_268 = Self::__fma(-(v3_c53), v3_266, v3_s53 * v3_263);
+        let v3_275 = Self::__fma(v3_c53, v3_263, v3_s53 * v3_266);
+        let v3_285 = Self::__fma((-1.40625), v3_268, Self::__fma(v3_62, v3_58, -v3_70));
+        let v3_289 = Self::__fma(
             1.40625,
-            v3_281,
-            Self::__fma(v3_65, v3_65, v3_51 * v3_51),
+            v3_275,
+            Self::__fma(v3_62, v3_62, v3_48 * v3_48),
         );
-        let v3_297 = Self::__fma(-(v3_s88), v3_295, v3_c88 * v3_291);
-        let v3_301 = Self::__fma(v3_s88, v3_291, v3_c88 * v3_295);
-        let v3_303 = Self::__fma(-(pi[27]), v3_301, pi[29] * v3_297);
-        let v3_304 = Self::__fma(0.0384, v3_303, v3_100 * v3_112);
-        let v3_305 = Self::__fma(pi[26], v3_136, v3_304);
-        let v3_306 = Self::__fma(pi[24], v3_124, -v3_305);
-        let v3_307 = Self::__fma(pi[28], v3_115, v3_306);
-        let v3_308 = Self::__fma(v3_93, v3_140, -v3_307);
-        let v3_309 = Self::__fma(v3_61, v3_68, v3_308);
-        let v3_310 = Self::__fma(pi[17], v3_121, v3_309);
-        let v3_312 = Self::__fma(v3_152, v3_281, -v3_310);
-        let v3_313 = Self::__fma(pi[19], v3_73, v3_312);
-        let v3_314 = Self::__fma(v3_65, v3_170, -v3_313);
-        let v3_316 = Self::__fma(v3_176, v3_274, -v3_314);
-        let v3_317 = Self::__fma(pi[15], v3_84, v3_316);
-        let v3_318 = 9.772669988322532 * v3_217;
-        let v3_320 = 0.854997835868664 * pi[11];
-        let v3_322 = Self::__fma(
+        let v3_291 = Self::__fma(-(v3_s84), v3_289, v3_c84 * v3_285);
+        let v3_295 = Self::__fma(v3_s84, v3_285, v3_c84 * v3_289);
+        let v3_297 = Self::__fma(-(pi[27]), v3_295, pi[29] * v3_291);
+        let v3_298 = Self::__fma(0.0384, v3_297, v3_96 * v3_108);
+        let v3_299 = Self::__fma(pi[26], v3_132, v3_298);
+        let v3_300 = Self::__fma(pi[24], v3_120, -v3_299);
+        let v3_301 = Self::__fma(pi[28], v3_111, v3_300);
+        let v3_302 = Self::__fma(v3_89, v3_136, -v3_301);
+        let v3_303 = Self::__fma(v3_58, v3_65, v3_302);
+        let v3_304 = Self::__fma(pi[17], v3_117, v3_303);
+        let v3_306 = Self::__fma(v3_148, v3_275, -v3_304);
+        let v3_307 = Self::__fma(pi[19], v3_70, v3_306);
+        let v3_308 = Self::__fma(v3_62, v3_166, -v3_307);
+        let v3_310 = Self::__fma(v3_172, v3_268, -v3_308);
+        let v3_311 = Self::__fma(pi[15], v3_80, v3_310);
+        let v3_312 = 9.772669988322532 * v3_212;
+        let v3_314 = 0.854997835868664 * pi[11];
+        let v3_316 = Self::__fma(
             0.054,
-            v3_249,
+            v3_244,
             Self::__fma(
                 0.0384,
-                v3_246,
+                v3_241,
                 Self::__fma(
-                    v3_23,
-                    v3_31,
+                    v3_21,
+                    v3_29,
                     Self::__fma(
                         pi[6],
-                        v3_45,
+                        v3_42,
                         Self::__fma(
                             -(pi[9]),
-                            v3_318,
+                            v3_312,
                             Self::__fma(
                                 -(pi[8]),
-                                v3_81,
+                                v3_77,
                                 Self::__fma(
-                                    v3_29,
-                                    v3_193,
+                                    v3_27,
+                                    v3_189,
                                     Self::__fma(
-                                        -(v3_320),
-                                        v3_256,
+                                        -(v3_314),
+                                        v3_250,
                                         Self::__fma(
                                             pi[13],
-                                            v3_251,
+                                            v3_246,
                                             Self::__fma(qd[1], pi[12], qdd[1] * pi[10]),
                                         ),
                                     ),
@@ -2735,305 +2735,305 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) + v3_317;
-        let v3_323 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v3_328 = Self::__fma(
+        ) + v3_311;
+        let v3_317 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v3_322 = Self::__fma(
             0.0384,
-            v3_246,
-            Self::__fma(pi[22], v3_323, Self::__fma(qd[2], pi[21], v3_317)),
+            v3_241,
+            Self::__fma(pi[22], v3_317, Self::__fma(qd[2], pi[21], v3_311)),
         );
-        let v3_332 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v3_334 = Self::__fma(pi[31], v3_332, Self::__fma(pi[30], qd[3], -v3_308));
-        let v3_337 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v3_343 = qd[4] * v3_s341;
-        let v3_344 = qd[5] * v3_343;
-        let v3_348 = qd[4] * v3_c341;
-        let v3_349 = qd[5] * v3_348;
-        let v3_353 = Self::__fma(qdd[4], v3_s341, v3_349);
-        let v3_362 = Self::__fma(v3_s357, v3_348, -(qd[5]) * v3_c357);
-        let v3_368 = Self::__fma(-(v3_c357), v3_348, -(qd[5]) * v3_s357);
-        let v3_370 = Self::__fma(-(pi[52]), v3_368, -(pi[50]) * v3_362);
-        let v3_373 = qdd[6] + v3_353;
-        let v3_380 = qdd[7] + v3_373;
-        let v3_385 = qd[6] + v3_343;
-        let v3_386 = qd[7] + v3_385;
-        let v3_392 = Self::__fma(-(v3_s376), v3_368, v3_c376 * v3_362);
-        let v3_396 = Self::__fma(v3_s376, v3_362, v3_c376 * v3_368);
-        let v3_398 = Self::__fma(-(pi[61]), v3_396, -(pi[59]) * v3_392);
-        let v3_400 = Self::__fma(
-            v3_396,
-            v3_398,
-            Self::__fma(-(pi[59]), v3_380, -(pi[61] * v3_386) * v3_386),
+        let v3_326 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v3_328 = Self::__fma(pi[31], v3_326, Self::__fma(pi[30], qd[3], -v3_302));
+        let v3_331 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v3_337 = qd[4] * v3_s335;
+        let v3_338 = qd[5] * v3_337;
+        let v3_342 = qd[4] * v3_c335;
+        let v3_343 = qd[5] * v3_342;
+        let v3_346 = Self::__fma(qdd[4], v3_s335, v3_343);
+        let v3_355 = Self::__fma(v3_s350, v3_342, -(qd[5]) * v3_c350);
+        let v3_361 = Self::__fma(-(v3_c350), v3_342, -(qd[5]) * v3_s350);
+        let v3_363 = Self::__fma(-(pi[52]), v3_361, -(pi[50]) * v3_355);
+        let v3_366 = qdd[6] + v3_346;
+        let v3_373 = qdd[7] + v3_366;
+        let v3_377 = qd[6] + v3_337;
+        let v3_378 = qd[7] + v3_377;
+        let v3_384 = Self::__fma(-(v3_s369), v3_361, v3_c369 * v3_355);
+        let v3_388 = Self::__fma(v3_s369, v3_355, v3_c369 * v3_361);
+        let v3_390 = Self::__fma(-(pi[61]), v3_388, -(pi[59]) * v3_384);
+        let v3_392 = Self::__fma(
+            v3_388,
+            v3_390,
+            Self::__fma(-(pi[59]), v3_373, -(pi[61] * v3_378) * v3_378),
         );
-        let v3_405 = Self::__fma(
-            v3_392,
-            v3_398,
-            Self::__fma(pi[61], v3_380, -(pi[59] * v3_386) * v3_386),
+        let v3_397 = Self::__fma(
+            v3_384,
+            v3_390,
+            Self::__fma(pi[61], v3_373, -(pi[59] * v3_378) * v3_378),
         );
-        let v3_407 = Self::__fma(v3_s376, v3_405, -(v3_c376) * v3_400);
-        let v3_410 = Self::__fma(
-            v3_368,
-            v3_370,
+        let v3_399 = Self::__fma(v3_s369, v3_397, -(v3_c369) * v3_392);
+        let v3_402 = Self::__fma(
+            v3_361,
+            v3_363,
             Self::__fma(
                 -(pi[50]),
-                v3_373,
-                Self::__fma(-(pi[52] * v3_385), v3_385, -v3_407),
+                v3_366,
+                Self::__fma(-(pi[52] * v3_377), v3_377, -v3_399),
             ),
         );
-        let v3_417 = Self::__fma(v3_c376, v3_405, v3_s376 * v3_400);
-        let v3_418 = Self::__fma(
-            v3_362,
-            v3_370,
-            Self::__fma(pi[52], v3_373, Self::__fma(-(pi[50] * v3_385), v3_385, v3_417)),
+        let v3_409 = Self::__fma(v3_c369, v3_397, v3_s369 * v3_392);
+        let v3_410 = Self::__fma(
+            v3_355,
+            v3_363,
+            Self::__fma(pi[52], v3_366, Self::__fma(-(pi[50] * v3_377), v3_377, v3_409)),
         );
-        let v3_420 = Self::__fma(-(v3_c357), v3_410, v3_s357 * v3_418);
-        let v3_423 = Self::__fma(-(qdd[4]), v3_c341, v3_344);
-        let v3_425 = Self::__fma(
+        let v3_412 = Self::__fma(-(v3_c350), v3_402, v3_s350 * v3_410);
+        let v3_414 = Self::__fma(-(qdd[4]), v3_c335, v3_338);
+        let v3_416 = Self::__fma(
             pi[43],
-            v3_423,
+            v3_414,
             Self::__fma(
                 -(pi[42]),
-                v3_353,
-                Self::__fma(-(pi[42]), v3_349, Self::__fma(pi[43], v3_344, -v3_420)),
+                v3_346,
+                Self::__fma(-(pi[42]), v3_343, Self::__fma(pi[43], v3_338, -v3_412)),
             ),
         );
-        let v3_432 = Self::__fma(
+        let v3_423 = Self::__fma(
             -(pi[37]),
-            v3_348,
-            Self::__fma(pi[38], v3_343, pi[39] * qd[5]),
+            v3_342,
+            Self::__fma(pi[38], v3_337, pi[39] * qd[5]),
         );
-        let v3_440 = Self::__fma(v3_s357, v3_410, v3_c357 * v3_418);
-        let v3_448 = qd[4] * qd[4];
-        let v3_449 = Self::__fma(
+        let v3_431 = Self::__fma(v3_s350, v3_402, v3_c350 * v3_410);
+        let v3_437 = qd[4] * qd[4];
+        let v3_438 = Self::__fma(
             170.99956542462715,
-            v3_c444,
-            Self::__fma(7.9799999999999995, v3_448, qdd[4]),
+            v3_c435,
+            Self::__fma(7.9799999999999995, v3_437, qdd[4]),
         );
-        let v3_455 = Self::__fma(
+        let v3_444 = Self::__fma(
             pi[40],
-            v3_343,
-            Self::__fma(-(pi[39]), v3_348, pi[41] * qd[5]),
+            v3_337,
+            Self::__fma(-(pi[39]), v3_342, pi[41] * qd[5]),
         );
-        let v3_460 = Self::__fma(
-            -(v3_s357),
-            v3_423,
-            Self::__fma(-(qd[6]), v3_368, -(qdd[5]) * v3_c357),
+        let v3_449 = Self::__fma(
+            -(v3_s350),
+            v3_414,
+            Self::__fma(-(qd[6]), v3_361, -(qdd[5]) * v3_c350),
         );
-        let v3_466 = Self::__fma(
+        let v3_453 = Self::__fma(
             (-170.99956542462715),
-            v3_s444,
-            Self::__fma((-7.9799999999999995), qdd[4], v3_448),
+            v3_s435,
+            Self::__fma((-7.9799999999999995), qdd[4], v3_437),
         );
-        let v3_467 = v3_s341 * v3_466;
-        let v3_470 = Self::__fma(
+        let v3_454 = v3_s335 * v3_453;
+        let v3_456 = Self::__fma(
             0.2824858757062147,
-            v3_467,
-            Self::__fma((-552.1282479710546), v3_c341, v3_349),
-        ) - v3_353;
-        let v3_472 = qd[4] * qd[4] * v3_s341 * v3_s341;
-        let v3_473 = qd[4] * qd[4] * v3_c341 * v3_c341;
-        let v3_474 = Self::__fma(
+            v3_454,
+            Self::__fma((-552.1282479710546), v3_c335, v3_343),
+        ) - v3_346;
+        let v3_458 = qd[4] * qd[4] * v3_s335 * v3_s335;
+        let v3_459 = qd[4] * qd[4] * v3_c335 * v3_c335;
+        let v3_460 = Self::__fma(
             0.020701806997049675,
-            v3_472 + v3_473,
+            v3_458 + v3_459,
             Self::__fma(
                 0.0466667852645357,
-                v3_448,
-                Self::__fma(0.00584796807826262, qdd[4], v3_c444),
+                v3_437,
+                Self::__fma(0.00584796807826262, qdd[4], v3_c435),
             ),
         );
-        let v3_476 = 48.30496198435795 * v3_c357;
-        let v3_478 = Self::__fma(v3_s357, v3_470, v3_476 * v3_474);
-        let v3_482 = 0.020701806997049675 * v3_c357;
-        let v3_484 = Self::__fma(-(v3_482), v3_470, v3_s357 * v3_474);
-        let v3_493 = Self::__fma(
-            v3_c357,
-            v3_423,
-            Self::__fma(qd[6], v3_362, -(qdd[5]) * v3_s357),
+        let v3_462 = 48.30496198435795 * v3_c350;
+        let v3_464 = Self::__fma(v3_s350, v3_456, v3_462 * v3_460);
+        let v3_468 = 0.020701806997049675 * v3_c350;
+        let v3_470 = Self::__fma(-(v3_468), v3_456, v3_s350 * v3_460);
+        let v3_479 = Self::__fma(
+            v3_c350,
+            v3_414,
+            Self::__fma(qd[6], v3_355, -(qdd[5]) * v3_s350),
         );
-        let v3_498 = Self::__fma(pi[48], v3_368, pi[49] * v3_385);
-        let v3_504 = Self::__fma(
+        let v3_484 = Self::__fma(pi[48], v3_361, pi[49] * v3_377);
+        let v3_490 = Self::__fma(
             -(pi[48]),
-            v3_362,
-            Self::__fma(pi[46], v3_368, pi[47] * v3_385),
+            v3_355,
+            Self::__fma(pi[46], v3_361, pi[47] * v3_377),
         );
-        let v3_509 = Self::__fma(
-            v3_s376,
-            v3_460,
-            Self::__fma(v3_c376, v3_493, qd[7] * v3_392),
+        let v3_495 = Self::__fma(
+            v3_s369,
+            v3_449,
+            Self::__fma(v3_c369, v3_479, qd[7] * v3_384),
         );
-        let v3_516 = Self::__fma(pi[57], v3_396, pi[58] * v3_386);
-        let v3_524 = Self::__fma(
+        let v3_502 = Self::__fma(pi[57], v3_388, pi[58] * v3_378);
+        let v3_510 = Self::__fma(
             -(pi[57]),
-            v3_392,
-            Self::__fma(pi[55], v3_396, pi[56] * v3_386),
+            v3_384,
+            Self::__fma(pi[55], v3_388, pi[56] * v3_378),
         );
-        let v3_527 = Self::__fma(
+        let v3_513 = Self::__fma(
             (-16.63419897126723),
-            v3_484,
-            Self::__fma(v3_362, v3_368, -v3_373),
+            v3_470,
+            Self::__fma(v3_355, v3_361, -v3_366),
         );
-        let v3_531 = Self::__fma(
+        let v3_517 = Self::__fma(
             0.3443579766536965,
-            v3_478,
-            Self::__fma(v3_368, v3_368, v3_385 * v3_385),
+            v3_464,
+            Self::__fma(v3_361, v3_361, v3_377 * v3_377),
         );
-        let v3_533 = Self::__fma(v3_c376, v3_531, v3_s376 * v3_527);
-        let v3_537 = Self::__fma(-(v3_s376), v3_531, v3_c376 * v3_527);
-        let v3_542 = Self::__fma(
-            -(v3_s376),
-            v3_493,
-            Self::__fma(v3_c376, v3_460, -(qd[7]) * v3_396),
+        let v3_519 = Self::__fma(v3_c369, v3_517, v3_s369 * v3_513);
+        let v3_523 = Self::__fma(-(v3_s369), v3_517, v3_c369 * v3_513);
+        let v3_528 = Self::__fma(
+            -(v3_s369),
+            v3_479,
+            Self::__fma(v3_c369, v3_449, -(qd[7]) * v3_388),
         );
-        let v3_544 = 0.0514 * pi[61];
-        let v3_546 = Self::__fma(-(v3_544), v3_537, -(pi[58]) * v3_542);
-        let v3_547 = 0.0514 * pi[59];
-        let v3_549 = Self::__fma(v3_547, v3_533, v3_546);
-        let v3_550 = Self::__fma(v3_392, v3_524, -v3_549);
-        let v3_551 = Self::__fma(pi[60], v3_380, -v3_550);
-        let v3_552 = Self::__fma(v3_396, v3_516, -v3_551);
-        let v3_553 = Self::__fma(pi[56], v3_509, -v3_552);
-        let v3_554 = Self::__fma(v3_362, v3_504, -v3_553);
-        let v3_555 = Self::__fma(v3_368, v3_498, v3_554);
-        let v3_556 = Self::__fma(pi[47], v3_493, -v3_555);
-        let v3_557 = Self::__fma(pi[51], v3_373, v3_556);
-        let v3_558 = 0.8549978271231358 * pi[52];
-        let v3_560 = Self::__fma(v3_558, v3_484, v3_557);
-        let v3_561 = 0.0177 * pi[50];
-        let v3_563 = Self::__fma(v3_561, v3_478, v3_560);
-        let v3_564 = Self::__fma(pi[49], v3_460, -v3_563);
-        let v3_565 = 0.005 * pi[42];
-        let v3_567 = Self::__fma(
+        let v3_530 = 0.0514 * pi[61];
+        let v3_532 = Self::__fma(-(v3_530), v3_523, -(pi[58]) * v3_528);
+        let v3_533 = 0.0514 * pi[59];
+        let v3_535 = Self::__fma(v3_533, v3_519, v3_532);
+        let v3_536 = Self::__fma(v3_384, v3_510, -v3_535);
+        let v3_537 = Self::__fma(pi[60], v3_373, -v3_536);
+        let v3_538 = Self::__fma(v3_388, v3_502, -v3_537);
+        let v3_539 = Self::__fma(pi[56], v3_495, -v3_538);
+        let v3_540 = Self::__fma(v3_355, v3_490, -v3_539);
+        let v3_541 = Self::__fma(v3_361, v3_484, v3_540);
+        let v3_542 = Self::__fma(pi[47], v3_479, -v3_541);
+        let v3_543 = Self::__fma(pi[51], v3_366, v3_542);
+        let v3_544 = 0.8549978271231358 * pi[52];
+        let v3_546 = Self::__fma(v3_544, v3_470, v3_543);
+        let v3_547 = 0.0177 * pi[50];
+        let v3_549 = Self::__fma(v3_547, v3_464, v3_546);
+        let v3_550 = Self::__fma(pi[49], v3_449, -v3_549);
+        let v3_551 = 0.005 * pi[42];
+        let v3_553 = Self::__fma(
             0.0177,
-            v3_440,
+            v3_431,
             Self::__fma(
                 0.0514,
-                v3_417,
+                v3_409,
                 Self::__fma(
-                    v3_348,
-                    v3_455,
+                    v3_342,
+                    v3_444,
                     Self::__fma(
                         qd[5],
-                        v3_432,
+                        v3_423,
                         Self::__fma(
                             pi[38],
-                            v3_423,
-                            Self::__fma(v3_565, v3_449, pi[40] * qdd[5]),
+                            v3_414,
+                            Self::__fma(v3_551, v3_438, pi[40] * qdd[5]),
                         ),
                     ),
                 ),
             ),
-        ) - v3_564;
-        let v3_573 = Self::__fma(-(pi[42]), v3_343, -(pi[43]) * v3_348);
-        let v3_580 = v3_385 * v3_362;
-        let v3_586 = Self::__fma(pi[59], v3_542, pi[61] * v3_509);
-        let v3_587 = Self::__fma(pi[59] * v3_386, v3_396, -v3_586);
-        let v3_588 = Self::__fma(pi[61] * v3_386, v3_392, -v3_587);
-        let v3_589 = Self::__fma(pi[52], v3_580, v3_588);
-        let v3_590 = Self::__fma(pi[50], v3_460, v3_589);
-        let v3_591 = Self::__fma(pi[52], v3_493, v3_590);
-        let v3_592 = Self::__fma(pi[50] * v3_385, v3_368, -v3_591);
-        let v3_593 = Self::__fma(
-            v3_348,
-            v3_573,
-            Self::__fma(-(qd[5] * qd[5]), pi[43], Self::__fma(pi[42], qdd[5], v3_592)),
+        ) - v3_550;
+        let v3_559 = Self::__fma(-(pi[42]), v3_337, -(pi[43]) * v3_342);
+        let v3_566 = v3_377 * v3_355;
+        let v3_572 = Self::__fma(pi[59], v3_528, pi[61] * v3_495);
+        let v3_573 = Self::__fma(pi[59] * v3_378, v3_388, -v3_572);
+        let v3_574 = Self::__fma(pi[61] * v3_378, v3_384, -v3_573);
+        let v3_575 = Self::__fma(pi[52], v3_566, v3_574);
+        let v3_576 = Self::__fma(pi[50], v3_449, v3_575);
+        let v3_577 = Self::__fma(pi[52], v3_479, v3_576);
+        let v3_578 = Self::__fma(pi[50] * v3_377, v3_361, -v3_577);
+        let v3_579 = Self::__fma(
+            v3_342,
+            v3_559,
+            Self::__fma(-(qd[5] * qd[5]), pi[43], Self::__fma(pi[42], qdd[5], v3_578)),
         );
-        let v3_598 = Self::__fma(
-            v3_343,
-            v3_573,
-            Self::__fma(-(qd[5] * qd[5]), pi[42], Self::__fma(-(pi[43]), qdd[5], v3_440)),
+        let v3_584 = Self::__fma(
+            v3_337,
+            v3_559,
+            Self::__fma(-(qd[5] * qd[5]), pi[42], Self::__fma(-(pi[43]), qdd[5], v3_431)),
         );
-        let v3_600 = Self::__fma(v3_c341, v3_593, v3_s341 * v3_598);
-        let v3_609 = Self::__fma(
+        let v3_586 = Self::__fma(v3_c335, v3_579, v3_s335 * v3_584);
+        let v3_595 = Self::__fma(
             -(pi[49]),
-            v3_362,
-            Self::__fma(pi[47], v3_368, pi[51] * v3_385),
+            v3_355,
+            Self::__fma(pi[47], v3_361, pi[51] * v3_377),
         );
-        let v3_617 = Self::__fma(
+        let v3_603 = Self::__fma(
             pi[56],
-            v3_396,
-            Self::__fma(-(pi[58]), v3_392, pi[60] * v3_386),
+            v3_388,
+            Self::__fma(-(pi[58]), v3_384, pi[60] * v3_378),
         );
-        let v3_622 = v3_c341 * v3_466;
-        let v3_623 = v3_344 - v3_423;
-        let v3_624 = Self::__fma(
+        let v3_606 = v3_c335 * v3_453;
+        let v3_607 = v3_338 - v3_414;
+        let v3_608 = Self::__fma(
             (-0.3443579766536965),
-            v3_623,
+            v3_607,
             Self::__fma(
                 0.09727626459143969,
-                v3_622,
-                Self::__fma(190.1297663246628, v3_s341, v3_580),
+                v3_606,
+                Self::__fma(190.1297663246628, v3_s335, v3_566),
             ),
-        ) + v3_493;
-        let v3_629 = Self::__fma(
+        ) + v3_479;
+        let v3_613 = Self::__fma(
             pi[57],
-            v3_509,
+            v3_495,
             Self::__fma(
-                -(v3_547),
-                v3_624,
+                -(v3_533),
+                v3_608,
                 Self::__fma(
-                    -(v3_386),
-                    v3_524,
-                    Self::__fma(v3_396, v3_617, pi[58] * v3_380),
+                    -(v3_378),
+                    v3_510,
+                    Self::__fma(v3_388, v3_603, pi[58] * v3_373),
                 ),
             ),
         );
-        let v3_638 = Self::__fma(
+        let v3_622 = Self::__fma(
             -(pi[57]),
-            v3_542,
+            v3_528,
             Self::__fma(
                 pi[55],
-                v3_509,
+                v3_495,
                 Self::__fma(
-                    v3_544,
-                    v3_624,
+                    v3_530,
+                    v3_608,
                     Self::__fma(
-                        v3_392,
-                        v3_617,
-                        Self::__fma(v3_386, v3_516, pi[56] * v3_380),
+                        v3_384,
+                        v3_603,
+                        Self::__fma(v3_378, v3_502, pi[56] * v3_373),
                     ),
                 ),
             ),
         );
-        let v3_640 = Self::__fma(v3_s376, v3_638, -(v3_c376) * v3_629);
-        let v3_641 = Self::__fma(
+        let v3_624 = Self::__fma(v3_s369, v3_622, -(v3_c369) * v3_613);
+        let v3_625 = Self::__fma(
             (-0.2824858757062147),
-            v3_622,
-            Self::__fma((-552.1282479710546), v3_s341, v3_623),
+            v3_606,
+            Self::__fma((-552.1282479710546), v3_s335, v3_607),
         );
-        let v3_644 = Self::__fma(
-            v3_561,
-            v3_641,
+        let v3_628 = Self::__fma(
+            v3_547,
+            v3_625,
             Self::__fma(
-                -(v3_385),
-                v3_504,
-                Self::__fma(v3_368, v3_609, Self::__fma(pi[48], v3_493, pi[49] * v3_373)),
+                -(v3_377),
+                v3_490,
+                Self::__fma(v3_361, v3_595, Self::__fma(pi[48], v3_479, pi[49] * v3_366)),
             ),
-        ) - v3_640;
-        let v3_651 = Self::__fma(-(pi[38]), v3_348, qd[5] * pi[40]);
-        let v3_656 = -v3_588;
-        let v3_663 = 0.0177 * pi[52];
-        let v3_665 = Self::__fma(
+        ) - v3_624;
+        let v3_635 = Self::__fma(-(pi[38]), v3_342, qd[5] * pi[40]);
+        let v3_640 = -v3_574;
+        let v3_647 = 0.0177 * pi[52];
+        let v3_649 = Self::__fma(
             (-0.0514),
-            v3_656,
+            v3_640,
             Self::__fma(
-                v3_s376,
-                v3_629,
+                v3_s369,
+                v3_613,
                 Self::__fma(
-                    v3_c376,
-                    v3_638,
+                    v3_c369,
+                    v3_622,
                     Self::__fma(
-                        -(v3_663),
-                        v3_641,
+                        -(v3_647),
+                        v3_625,
                         Self::__fma(
-                            v3_362,
-                            v3_609,
+                            v3_355,
+                            v3_595,
                             Self::__fma(
                                 pi[46],
-                                v3_493,
+                                v3_479,
                                 Self::__fma(
                                     -(pi[48]),
-                                    v3_460,
-                                    Self::__fma(pi[47], v3_373, v3_385 * v3_498),
+                                    v3_449,
+                                    Self::__fma(pi[47], v3_366, v3_377 * v3_484),
                                 ),
                             ),
                         ),
@@ -3041,29 +3041,29 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_668 = 0.005 * pi[43];
-        let v3_670 = Self::__fma(
+        let v3_652 = 0.005 * pi[43];
+        let v3_654 = Self::__fma(
             (-0.0177),
-            v3_592,
+            v3_578,
             Self::__fma(
-                v3_c357,
-                v3_665,
+                v3_c350,
+                v3_649,
                 Self::__fma(
-                    v3_s357,
-                    v3_644,
+                    v3_s350,
+                    v3_628,
                     Self::__fma(
-                        v3_343,
-                        v3_455,
+                        v3_337,
+                        v3_444,
                         Self::__fma(
                             pi[37],
-                            v3_423,
+                            v3_414,
                             Self::__fma(
                                 pi[38],
-                                v3_353,
+                                v3_346,
                                 Self::__fma(
                                     -(qd[5]),
-                                    v3_651,
-                                    Self::__fma(-(v3_668), v3_449, pi[39] * qdd[5]),
+                                    v3_635,
+                                    Self::__fma(-(v3_652), v3_438, pi[39] * qdd[5]),
                                 ),
                             ),
                         ),
@@ -3071,55 +3071,55 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_672 = 0.8549978271231358 * v3_s444;
-        let v3_674 = 0.8549978271231358 * v3_c444;
-        let v3_676 = Self::__fma(
-            -(v3_s341),
-            v3_567,
+        let v3_656 = 0.8549978271231358 * v3_s435;
+        let v3_658 = 0.8549978271231358 * v3_c435;
+        let v3_660 = Self::__fma(
+            -(v3_s335),
+            v3_553,
             Self::__fma(
                 (-0.0399),
-                v3_600,
+                v3_586,
                 Self::__fma(
                     0.005,
-                    v3_425,
+                    v3_416,
                     Self::__fma(
-                        v3_c341,
-                        v3_670,
+                        v3_c335,
+                        v3_654,
                         Self::__fma(
                             -(pi[33]),
-                            v3_674,
-                            Self::__fma(-(pi[34]), v3_672, -(pi[32]) * qdd[4]),
+                            v3_658,
+                            Self::__fma(-(pi[34]), v3_656, -(pi[32]) * qdd[4]),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_679 = Self::__fma(pi[36], v3_337, Self::__fma(qd[4], pi[35], -v3_676));
-        let v3_680 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v3_683 = Self::__fma(1954.5339978175334, v3_s341, v3_622);
-        let v3_688 = Self::__fma((-1954.5339978175334), v3_c341, v3_467);
-        let v3_696 = Self::__fma(v3_s357, v3_665, -(v3_c357) * v3_644);
-        let v3_699 = Self::__fma(
-            v3_668,
-            v3_688,
+        let v3_663 = Self::__fma(pi[36], v3_331, Self::__fma(qd[4], pi[35], -v3_660));
+        let v3_664 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v3_667 = Self::__fma(1954.5339978175334, v3_s335, v3_606);
+        let v3_672 = Self::__fma((-1954.5339978175334), v3_c335, v3_454);
+        let v3_680 = Self::__fma(v3_s350, v3_649, -(v3_c350) * v3_628);
+        let v3_683 = Self::__fma(
+            v3_652,
+            v3_672,
             Self::__fma(
-                -(v3_343),
-                v3_432,
+                -(v3_337),
+                v3_423,
                 Self::__fma(
-                    -(v3_565),
-                    v3_683,
+                    -(v3_551),
+                    v3_667,
                     Self::__fma(
                         pi[40],
-                        v3_353,
+                        v3_346,
                         Self::__fma(
                             pi[39],
-                            v3_423,
+                            v3_414,
                             Self::__fma(
-                                -(v3_348),
-                                v3_651,
+                                -(v3_342),
+                                v3_635,
                                 Self::__fma(
                                     pi[45],
-                                    v3_680,
+                                    v3_664,
                                     Self::__fma(qd[5], pi[44], pi[41] * qdd[5]),
                                 ),
                             ),
@@ -3127,137 +3127,137 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) - v3_696;
-        let v3_700 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v3_705 = Self::__fma(
+        ) - v3_680;
+        let v3_684 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v3_689 = Self::__fma(
             0.0514,
-            v3_417,
-            Self::__fma(pi[54], v3_700, Self::__fma(qd[6], pi[53], -v3_564)),
+            v3_409,
+            Self::__fma(pi[54], v3_684, Self::__fma(qd[6], pi[53], -v3_550)),
         );
-        let v3_707 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v3_711 = Self::__fma(pi[63], v3_707, Self::__fma(qd[7], pi[62], v3_553));
-        let v3_721 = qd[8] * v3_s719;
-        let v3_728 = qd[8] * v3_c719;
-        let v3_730 = Self::__fma(
+        let v3_691 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v3_695 = Self::__fma(pi[63], v3_691, Self::__fma(qd[7], pi[62], v3_539));
+        let v3_705 = qd[8] * v3_s703;
+        let v3_712 = qd[8] * v3_c703;
+        let v3_714 = Self::__fma(
             pi[69],
-            v3_728,
-            Self::__fma(-(pi[67]), v3_721, pi[68] * qd[9]),
+            v3_712,
+            Self::__fma(-(pi[67]), v3_705, pi[68] * qd[9]),
         );
-        let v3_739 = Self::__fma(
+        let v3_723 = Self::__fma(
             pi[70],
-            v3_728,
-            Self::__fma(-(pi[68]), v3_721, pi[72] * qd[9]),
+            v3_712,
+            Self::__fma(-(pi[68]), v3_705, pi[72] * qd[9]),
         );
-        let v3_743 = qdd[10] + qdd[9];
-        let v3_744 = qdd[11] + v3_743;
-        let v3_749 = qd[9] + qd[10];
-        let v3_756 = Self::__fma(-(v3_c751), v3_728, v3_s751 * v3_721);
-        let v3_757 = v3_749 * v3_756;
-        let v3_759 = qd[9] * v3_728;
-        let v3_761 = Self::__fma(-(qdd[8]), v3_s719, -v3_759);
-        let v3_765 = Self::__fma(qd[9], v3_721, -(qdd[8]) * v3_c719);
-        let v3_768 = Self::__fma(
-            v3_c751,
-            v3_761,
-            Self::__fma(qd[10], v3_756, v3_s751 * v3_765),
+        let v3_727 = qdd[10] + qdd[9];
+        let v3_728 = qdd[11] + v3_727;
+        let v3_733 = qd[9] + qd[10];
+        let v3_740 = Self::__fma(-(v3_c735), v3_712, v3_s735 * v3_705);
+        let v3_741 = v3_733 * v3_740;
+        let v3_742 = qd[9] * v3_712;
+        let v3_744 = Self::__fma(-(qdd[8]), v3_s703, -v3_742);
+        let v3_748 = Self::__fma(qd[9], v3_705, -(qdd[8]) * v3_c703);
+        let v3_751 = Self::__fma(
+            v3_c735,
+            v3_744,
+            Self::__fma(qd[10], v3_740, v3_s735 * v3_748),
         );
-        let v3_769 = v3_759 - v3_761;
-        let v3_770 = Self::__fma((-1.40625), v3_769, v3_757) + v3_768;
-        let v3_774 = qd[11] + v3_749;
-        let v3_778 = Self::__fma(-(v3_c751), v3_721, -(v3_s751) * v3_728);
-        let v3_784 = Self::__fma(v3_c779, v3_756, -(v3_s779) * v3_778);
-        let v3_788 = Self::__fma(v3_c779, v3_778, v3_s779 * v3_756);
-        let v3_791 = Self::__fma(
+        let v3_752 = v3_742 - v3_744;
+        let v3_753 = Self::__fma((-1.40625), v3_752, v3_741) + v3_751;
+        let v3_757 = qd[11] + v3_733;
+        let v3_761 = Self::__fma(-(v3_c735), v3_705, -(v3_s735) * v3_712);
+        let v3_767 = Self::__fma(v3_c762, v3_740, -(v3_s762) * v3_761);
+        let v3_771 = Self::__fma(v3_c762, v3_761, v3_s762 * v3_740);
+        let v3_774 = Self::__fma(
             pi[86],
-            v3_788,
-            Self::__fma(-(pi[88]), v3_784, pi[90] * v3_774),
+            v3_771,
+            Self::__fma(-(pi[88]), v3_767, pi[90] * v3_757),
         );
-        let v3_798 = Self::__fma(
+        let v3_781 = Self::__fma(
             -(pi[87]),
-            v3_784,
-            Self::__fma(pi[85], v3_788, pi[86] * v3_774),
+            v3_767,
+            Self::__fma(pi[85], v3_771, pi[86] * v3_757),
         );
-        let v3_805 = Self::__fma(
-            -(v3_s751),
-            v3_761,
-            Self::__fma(-(qd[10]), v3_778, v3_c751 * v3_765),
+        let v3_788 = Self::__fma(
+            -(v3_s735),
+            v3_744,
+            Self::__fma(-(qd[10]), v3_761, v3_c735 * v3_748),
         );
-        let v3_807 = Self::__fma(
-            v3_s779,
-            v3_805,
-            Self::__fma(v3_c779, v3_768, qd[11] * v3_784),
+        let v3_790 = Self::__fma(
+            v3_s762,
+            v3_788,
+            Self::__fma(v3_c762, v3_751, qd[11] * v3_767),
         );
-        let v3_809 = 0.0384 * pi[89];
-        let v3_811 = Self::__fma(
+        let v3_792 = 0.0384 * pi[89];
+        let v3_794 = Self::__fma(
             pi[87],
-            v3_807,
+            v3_790,
             Self::__fma(
-                -(v3_774),
-                v3_798,
+                -(v3_757),
+                v3_781,
                 Self::__fma(
-                    v3_788,
-                    v3_791,
-                    Self::__fma(-(v3_809), v3_770, pi[88] * v3_744),
+                    v3_771,
+                    v3_774,
+                    Self::__fma(-(v3_792), v3_753, pi[88] * v3_728),
                 ),
             ),
         );
-        let v3_820 = Self::__fma(
-            v3_c779,
-            v3_805,
-            Self::__fma(-(v3_s779), v3_768, -(qd[11]) * v3_788),
+        let v3_803 = Self::__fma(
+            v3_c762,
+            v3_788,
+            Self::__fma(-(v3_s762), v3_751, -(qd[11]) * v3_771),
         );
-        let v3_824 = Self::__fma(pi[91], v3_807, -(pi[89] * v3_774) * v3_788);
-        let v3_825 = Self::__fma(pi[89], v3_820, v3_824);
-        let v3_826 = Self::__fma(pi[91] * v3_774, v3_784, v3_825);
-        let v3_827 = -v3_826;
-        let v3_841 = Self::__fma(
+        let v3_807 = Self::__fma(pi[91], v3_790, -(pi[89] * v3_757) * v3_771);
+        let v3_808 = Self::__fma(pi[89], v3_803, v3_807);
+        let v3_809 = Self::__fma(pi[91] * v3_757, v3_767, v3_808);
+        let v3_810 = -v3_809;
+        let v3_824 = Self::__fma(
             -(pi[79]),
-            v3_756,
-            Self::__fma(pi[77], v3_778, pi[81] * v3_749),
+            v3_740,
+            Self::__fma(pi[77], v3_761, pi[81] * v3_733),
         );
-        let v3_847 = Self::__fma(pi[87], v3_788, pi[88] * v3_774);
-        let v3_852 = 0.0384 * pi[91];
-        let v3_854 = Self::__fma(
+        let v3_830 = Self::__fma(pi[87], v3_771, pi[88] * v3_757);
+        let v3_835 = 0.0384 * pi[91];
+        let v3_837 = Self::__fma(
             pi[85],
-            v3_807,
+            v3_790,
             Self::__fma(
                 -(pi[87]),
-                v3_820,
+                v3_803,
                 Self::__fma(
-                    v3_784,
-                    v3_791,
+                    v3_767,
+                    v3_774,
                     Self::__fma(
-                        v3_774,
-                        v3_847,
-                        Self::__fma(v3_852, v3_770, pi[86] * v3_744),
+                        v3_757,
+                        v3_830,
+                        Self::__fma(v3_835, v3_753, pi[86] * v3_728),
                     ),
                 ),
             ),
         );
-        let v3_858 = Self::__fma(pi[78], v3_778, pi[79] * v3_749);
-        let v3_860 = 0.054 * pi[82];
-        let v3_862 = Self::__fma(
+        let v3_841 = Self::__fma(pi[78], v3_761, pi[79] * v3_733);
+        let v3_843 = 0.054 * pi[82];
+        let v3_845 = Self::__fma(
             (-0.0384),
-            v3_827,
+            v3_810,
             Self::__fma(
-                v3_c779,
-                v3_854,
+                v3_c762,
+                v3_837,
                 Self::__fma(
-                    v3_s779,
-                    v3_811,
+                    v3_s762,
+                    v3_794,
                     Self::__fma(
-                        v3_756,
-                        v3_841,
+                        v3_740,
+                        v3_824,
                         Self::__fma(
                             pi[76],
-                            v3_768,
+                            v3_751,
                             Self::__fma(
                                 -(pi[78]),
-                                v3_805,
+                                v3_788,
                                 Self::__fma(
-                                    v3_749,
-                                    v3_858,
-                                    Self::__fma(-(v3_860), v3_769, pi[77] * v3_743),
+                                    v3_733,
+                                    v3_841,
+                                    Self::__fma(-(v3_843), v3_752, pi[77] * v3_727),
                                 ),
                             ),
                         ),
@@ -3265,178 +3265,178 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_869 = Self::__fma(
+        let v3_852 = Self::__fma(
             -(pi[78]),
-            v3_756,
-            Self::__fma(pi[76], v3_778, pi[77] * v3_749),
+            v3_740,
+            Self::__fma(pi[76], v3_761, pi[77] * v3_733),
         );
-        let v3_873 = Self::__fma(v3_s779, v3_854, -(v3_c779) * v3_811);
-        let v3_877 = 0.054 * pi[80];
-        let v3_879 = Self::__fma(
+        let v3_856 = Self::__fma(v3_s762, v3_837, -(v3_c762) * v3_794);
+        let v3_860 = 0.054 * pi[80];
+        let v3_862 = Self::__fma(
             pi[78],
-            v3_768,
+            v3_751,
             Self::__fma(
-                v3_778,
-                v3_841,
+                v3_761,
+                v3_824,
                 Self::__fma(
-                    -(v3_749),
-                    v3_869,
-                    Self::__fma(v3_877, v3_769, pi[79] * v3_743),
+                    -(v3_733),
+                    v3_852,
+                    Self::__fma(v3_860, v3_752, pi[79] * v3_727),
                 ),
             ),
-        ) - v3_873;
-        let v3_881 = Self::__fma(v3_s751, v3_862, -(v3_c751) * v3_879);
-        let v3_883 = Self::__fma(
+        ) - v3_856;
+        let v3_864 = Self::__fma(v3_s735, v3_845, -(v3_c735) * v3_862);
+        let v3_866 = Self::__fma(
             pi[69],
-            v3_761,
+            v3_744,
             Self::__fma(
-                -(v3_721),
-                v3_739,
-                Self::__fma(-(qd[9]), v3_730, Self::__fma(qdd[9], pi[70], -v3_881)),
+                -(v3_705),
+                v3_723,
+                Self::__fma(-(qd[9]), v3_714, Self::__fma(qdd[9], pi[70], -v3_864)),
             ),
         );
-        let v3_889 = Self::__fma(
+        let v3_872 = Self::__fma(
             -(pi[82]),
-            v3_768,
+            v3_751,
             Self::__fma(
                 -(pi[80]),
-                v3_805,
+                v3_788,
                 Self::__fma(
                     -(pi[82]),
-                    v3_757,
-                    Self::__fma(pi[80] * v3_749, v3_778, -v3_826),
+                    v3_741,
+                    Self::__fma(pi[80] * v3_733, v3_761, -v3_809),
                 ),
             ),
         );
-        let v3_893 = Self::__fma(-(pi[69]), v3_721, qd[9] * pi[70]);
-        let v3_900 = Self::__fma(
+        let v3_876 = Self::__fma(-(pi[69]), v3_705, qd[9] * pi[70]);
+        let v3_883 = Self::__fma(
             (-0.054),
-            v3_889,
+            v3_872,
             Self::__fma(
-                v3_c751,
-                v3_862,
+                v3_c735,
+                v3_845,
                 Self::__fma(
-                    v3_s751,
-                    v3_879,
+                    v3_s735,
+                    v3_862,
                     Self::__fma(
-                        -(v3_728),
-                        v3_739,
+                        -(v3_712),
+                        v3_723,
                         Self::__fma(
                             pi[67],
-                            v3_761,
+                            v3_744,
                             Self::__fma(
                                 -(pi[69]),
-                                v3_765,
-                                Self::__fma(qd[9], v3_893, qdd[9] * pi[68]),
+                                v3_748,
+                                Self::__fma(qd[9], v3_876, qdd[9] * pi[68]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v3_902 = Self::__fma(-(v3_c719), v3_883, v3_s719 * v3_900);
-        let v3_903 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v3_906 = Self::__fma(
+        let v3_885 = Self::__fma(-(v3_c703), v3_866, v3_s703 * v3_883);
+        let v3_886 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v3_889 = Self::__fma(
             pi[66],
-            v3_903,
-            Self::__fma(qdd[8], pi[64], Self::__fma(qd[8], pi[65], -v3_902)),
+            v3_886,
+            Self::__fma(qdd[8], pi[64], Self::__fma(qd[8], pi[65], -v3_885)),
         );
-        let v3_915 = Self::__fma(-(pi[82]), v3_778, -(pi[80]) * v3_756);
-        let v3_922 = Self::__fma(-(pi[91]), v3_788, -(pi[89]) * v3_784);
-        let v3_925 = Self::__fma(
-            v3_784,
-            v3_922,
-            Self::__fma(-(pi[89] * v3_774), v3_774, pi[91] * v3_744),
+        let v3_898 = Self::__fma(-(pi[82]), v3_761, -(pi[80]) * v3_740);
+        let v3_905 = Self::__fma(-(pi[91]), v3_771, -(pi[89]) * v3_767);
+        let v3_908 = Self::__fma(
+            v3_767,
+            v3_905,
+            Self::__fma(-(pi[89] * v3_757), v3_757, pi[91] * v3_728),
         );
-        let v3_930 = Self::__fma(
-            v3_788,
-            v3_922,
-            Self::__fma(-(pi[91] * v3_774), v3_774, -(pi[89]) * v3_744),
+        let v3_913 = Self::__fma(
+            v3_771,
+            v3_905,
+            Self::__fma(-(pi[91] * v3_757), v3_757, -(pi[89]) * v3_728),
         );
-        let v3_932 = Self::__fma(v3_s779, v3_930, v3_c779 * v3_925);
-        let v3_933 = Self::__fma(
-            v3_756,
-            v3_915,
-            Self::__fma(-(pi[80] * v3_749), v3_749, Self::__fma(pi[82], v3_743, v3_932)),
+        let v3_915 = Self::__fma(v3_s762, v3_913, v3_c762 * v3_908);
+        let v3_916 = Self::__fma(
+            v3_740,
+            v3_898,
+            Self::__fma(-(pi[80] * v3_733), v3_733, Self::__fma(pi[82], v3_727, v3_915)),
         );
-        let v3_940 = Self::__fma(v3_s779, v3_925, -(v3_c779) * v3_930);
-        let v3_941 = Self::__fma(
-            v3_778,
-            v3_915,
+        let v3_923 = Self::__fma(v3_s762, v3_908, -(v3_c762) * v3_913);
+        let v3_924 = Self::__fma(
+            v3_761,
+            v3_898,
             Self::__fma(
-                -(pi[82] * v3_749),
-                v3_749,
-                Self::__fma(-(pi[80]), v3_743, -v3_940),
+                -(pi[82] * v3_733),
+                v3_733,
+                Self::__fma(-(pi[80]), v3_727, -v3_923),
             ),
         );
-        let v3_943 = Self::__fma(v3_s751, v3_941, v3_c751 * v3_933);
-        let v3_947 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v3_955 = Self::__fma(
-            qd[8] * qd[8] * v3_c719,
-            v3_s719,
-            Self::__fma(181.66666666666669, v3_s719, -qdd[9]),
+        let v3_926 = Self::__fma(v3_s735, v3_924, v3_c735 * v3_916);
+        let v3_930 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v3_938 = Self::__fma(
+            qd[8] * qd[8] * v3_c703,
+            v3_s703,
+            Self::__fma(181.66666666666669, v3_s703, -qdd[9]),
         );
-        let v3_959 = Self::__fma(
-            qd[8] * qd[8] * v3_s719,
-            v3_s719,
-            Self::__fma((-181.66666666666669), v3_c719, qd[9] * qd[9]),
+        let v3_942 = Self::__fma(
+            qd[8] * qd[8] * v3_s703,
+            v3_s703,
+            Self::__fma((-181.66666666666669), v3_c703, qd[9] * qd[9]),
         );
-        let v3_961 = Self::__fma(v3_c751, v3_959, v3_s751 * v3_955);
-        let v3_966 = Self::__fma(-(v3_c751), v3_955, v3_s751 * v3_959);
-        let v3_974 = Self::__fma(
+        let v3_944 = Self::__fma(v3_c735, v3_942, v3_s735 * v3_938);
+        let v3_949 = Self::__fma(-(v3_c735), v3_938, v3_s735 * v3_942);
+        let v3_957 = Self::__fma(
             (-1.40625),
-            v3_966,
-            Self::__fma(v3_756, v3_778, -v3_743),
+            v3_949,
+            Self::__fma(v3_740, v3_761, -v3_727),
         );
-        let v3_978 = Self::__fma(
+        let v3_961 = Self::__fma(
             1.40625,
-            v3_961,
-            Self::__fma(v3_778, v3_778, v3_749 * v3_749),
+            v3_944,
+            Self::__fma(v3_761, v3_761, v3_733 * v3_733),
         );
-        let v3_980 = Self::__fma(v3_c779, v3_978, v3_s779 * v3_974);
-        let v3_988 = Self::__fma(-(v3_s779), v3_978, v3_c779 * v3_974);
-        let v3_991 = Self::__fma(pi[88], v3_820, v3_852 * v3_988);
-        let v3_992 = Self::__fma(v3_788, v3_847, v3_991);
-        let v3_993 = Self::__fma(pi[90], v3_744, -v3_992);
-        let v3_994 = Self::__fma(v3_784, v3_798, -v3_993);
-        let v3_996 = Self::__fma(v3_809, v3_980, -v3_994);
-        let v3_997 = Self::__fma(pi[86], v3_807, v3_996);
-        let v3_998 = Self::__fma(pi[79], v3_805, -v3_997);
-        let v3_999 = Self::__fma(v3_778, v3_858, v3_998);
-        let v3_1000 = Self::__fma(pi[81], v3_743, -v3_999);
-        let v3_1002 = Self::__fma(v3_860, v3_966, v3_1000);
-        let v3_1003 = Self::__fma(v3_756, v3_869, -v3_1002);
-        let v3_1005 = Self::__fma(v3_877, v3_961, -v3_1003);
-        let v3_1006 = Self::__fma(pi[77], v3_768, v3_1005);
-        let v3_1007 = 9.81 * v3_c719;
-        let v3_1009 = 9.81 * v3_s719;
-        let v3_1011 = Self::__fma(
+        let v3_963 = Self::__fma(v3_c762, v3_961, v3_s762 * v3_957);
+        let v3_971 = Self::__fma(-(v3_s762), v3_961, v3_c762 * v3_957);
+        let v3_974 = Self::__fma(pi[88], v3_803, v3_835 * v3_971);
+        let v3_975 = Self::__fma(v3_771, v3_830, v3_974);
+        let v3_976 = Self::__fma(pi[90], v3_728, -v3_975);
+        let v3_977 = Self::__fma(v3_767, v3_781, -v3_976);
+        let v3_979 = Self::__fma(v3_792, v3_963, -v3_977);
+        let v3_980 = Self::__fma(pi[86], v3_790, v3_979);
+        let v3_981 = Self::__fma(pi[79], v3_788, -v3_980);
+        let v3_982 = Self::__fma(v3_761, v3_841, v3_981);
+        let v3_983 = Self::__fma(pi[81], v3_727, -v3_982);
+        let v3_985 = Self::__fma(v3_843, v3_949, v3_983);
+        let v3_986 = Self::__fma(v3_740, v3_852, -v3_985);
+        let v3_988 = Self::__fma(v3_860, v3_944, -v3_986);
+        let v3_989 = Self::__fma(pi[77], v3_751, v3_988);
+        let v3_990 = 9.81 * v3_c703;
+        let v3_992 = 9.81 * v3_s703;
+        let v3_994 = Self::__fma(
             0.054,
-            v3_943,
+            v3_926,
             Self::__fma(
                 0.0384,
-                v3_932,
+                v3_915,
                 Self::__fma(
                     pi[68],
-                    v3_761,
+                    v3_744,
                     Self::__fma(
-                        v3_728,
-                        v3_730,
+                        v3_712,
+                        v3_714,
                         Self::__fma(
                             -(pi[70]),
-                            v3_765,
+                            v3_748,
                             Self::__fma(
-                                v3_721,
-                                v3_893,
+                                v3_705,
+                                v3_876,
                                 Self::__fma(
                                     -(pi[73]),
-                                    v3_1009,
+                                    v3_992,
                                     Self::__fma(
                                         -(pi[71]),
-                                        v3_1007,
+                                        v3_990,
                                         Self::__fma(
                                             pi[75],
-                                            v3_947,
+                                            v3_930,
                                             Self::__fma(qdd[9], pi[72], pi[74] * qd[9]),
                                         ),
                                     ),
@@ -3446,159 +3446,159 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) + v3_1006;
-        let v3_1015 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1017 = Self::__fma(
+        ) + v3_989;
+        let v3_998 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1000 = Self::__fma(
             0.0384,
-            v3_932,
-            Self::__fma(pi[84], v3_1015, Self::__fma(qd[10], pi[83], v3_1006)),
+            v3_915,
+            Self::__fma(pi[84], v3_998, Self::__fma(qd[10], pi[83], v3_989)),
         );
-        let v3_1021 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1023 = Self::__fma(pi[93], v3_1021, Self::__fma(qd[11], pi[92], v3_997));
-        let v3_1025 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1044 = qd[12] * v3_s1042;
-        let v3_1046 = Self::__fma(-(pi[101]), v3_1044, pi[102] * qd[13]);
-        let v3_1049 = qd[12] * v3_c1042;
-        let v3_1050 = qd[13] * v3_1049;
-        let v3_1053 = Self::__fma(-(qdd[12]), v3_s1042, -v3_1050);
-        let v3_1060 = qdd[14] + qdd[13];
-        let v3_1061 = qdd[15] + v3_1060;
-        let v3_1068 = Self::__fma(-(v3_s1056), v3_1049, -(v3_c1056) * v3_1044);
-        let v3_1074 = Self::__fma(-(v3_c1056), v3_1049, v3_s1056 * v3_1044);
-        let v3_1077 = Self::__fma(v3_s1069, v3_1074, v3_c1069 * v3_1068);
-        let v3_1081 = Self::__fma(qd[13], v3_1044, -(qdd[12]) * v3_c1042);
-        let v3_1086 = Self::__fma(
-            v3_c1056,
-            v3_1053,
-            Self::__fma(qd[14], v3_1074, v3_s1056 * v3_1081),
+        let v3_1004 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1006 = Self::__fma(pi[93], v3_1004, Self::__fma(qd[11], pi[92], v3_980));
+        let v3_1008 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1026 = qd[12] * v3_s1024;
+        let v3_1028 = Self::__fma(-(pi[101]), v3_1026, pi[102] * qd[13]);
+        let v3_1031 = qd[12] * v3_c1024;
+        let v3_1032 = qd[13] * v3_1031;
+        let v3_1035 = Self::__fma(-(qdd[12]), v3_s1024, -v3_1032);
+        let v3_1042 = qdd[14] + qdd[13];
+        let v3_1043 = qdd[15] + v3_1042;
+        let v3_1050 = Self::__fma(-(v3_s1038), v3_1031, -(v3_c1038) * v3_1026);
+        let v3_1056 = Self::__fma(-(v3_c1038), v3_1031, v3_s1038 * v3_1026);
+        let v3_1059 = Self::__fma(v3_s1051, v3_1056, v3_c1051 * v3_1050);
+        let v3_1063 = Self::__fma(qd[13], v3_1026, -(qdd[12]) * v3_c1024);
+        let v3_1068 = Self::__fma(
+            v3_c1038,
+            v3_1035,
+            Self::__fma(qd[14], v3_1056, v3_s1038 * v3_1063),
         );
-        let v3_1091 = Self::__fma(
-            -(v3_s1056),
-            v3_1053,
-            Self::__fma(-(qd[14]), v3_1068, v3_c1056 * v3_1081),
+        let v3_1073 = Self::__fma(
+            -(v3_s1038),
+            v3_1035,
+            Self::__fma(-(qd[14]), v3_1050, v3_c1038 * v3_1063),
         );
-        let v3_1093 = Self::__fma(
-            v3_c1069,
-            v3_1091,
-            Self::__fma(-(v3_s1069), v3_1086, -(qd[15]) * v3_1077),
+        let v3_1075 = Self::__fma(
+            v3_c1051,
+            v3_1073,
+            Self::__fma(-(v3_s1051), v3_1068, -(qd[15]) * v3_1059),
         );
-        let v3_1098 = Self::__fma(v3_c1069, v3_1074, -(v3_s1069) * v3_1068);
-        let v3_1100 = qd[13] + qd[14];
-        let v3_1101 = qd[15] + v3_1100;
-        let v3_1106 = Self::__fma(
+        let v3_1080 = Self::__fma(v3_c1051, v3_1056, -(v3_s1051) * v3_1050);
+        let v3_1082 = qd[13] + qd[14];
+        let v3_1083 = qd[15] + v3_1082;
+        let v3_1088 = Self::__fma(
             -(pi[120]),
-            v3_1098,
-            Self::__fma(pi[118], v3_1077, pi[122] * v3_1101),
+            v3_1080,
+            Self::__fma(pi[118], v3_1059, pi[122] * v3_1083),
         );
-        let v3_1110 = Self::__fma(pi[119], v3_1077, pi[120] * v3_1101);
-        let v3_1115 = Self::__fma(
-            v3_c1069,
-            v3_1086,
-            Self::__fma(v3_s1069, v3_1091, qd[15] * v3_1098),
+        let v3_1092 = Self::__fma(pi[119], v3_1059, pi[120] * v3_1083);
+        let v3_1097 = Self::__fma(
+            v3_c1051,
+            v3_1068,
+            Self::__fma(v3_s1051, v3_1073, qd[15] * v3_1080),
         );
-        let v3_1120 = v3_1100 * v3_1074;
-        let v3_1123 = v3_1050 - v3_1053;
-        let v3_1124 = Self::__fma(
+        let v3_1102 = v3_1082 * v3_1056;
+        let v3_1103 = v3_1032 - v3_1035;
+        let v3_1104 = Self::__fma(
             (-1.40625),
-            v3_1123,
-            Self::__fma((-22.265568642413125), v3_c1029, v3_1120),
-        ) + v3_1086;
-        let v3_1126 = 0.0384 * pi[123];
-        let v3_1128 = Self::__fma(
+            v3_1103,
+            Self::__fma((-22.265568642413125), v3_c1012, v3_1102),
+        ) + v3_1068;
+        let v3_1106 = 0.0384 * pi[123];
+        let v3_1108 = Self::__fma(
             pi[117],
-            v3_1115,
+            v3_1097,
             Self::__fma(
                 -(pi[119]),
-                v3_1093,
+                v3_1075,
                 Self::__fma(
-                    v3_1098,
-                    v3_1106,
+                    v3_1080,
+                    v3_1088,
                     Self::__fma(
-                        v3_1126,
-                        v3_1124,
-                        Self::__fma(v3_1101, v3_1110, pi[118] * v3_1061),
+                        v3_1106,
+                        v3_1104,
+                        Self::__fma(v3_1083, v3_1092, pi[118] * v3_1043),
                     ),
                 ),
             ),
         );
-        let v3_1134 = Self::__fma(
+        let v3_1114 = Self::__fma(
             pi[117],
-            v3_1077,
-            Self::__fma(-(pi[119]), v3_1098, pi[118] * v3_1101),
+            v3_1059,
+            Self::__fma(-(pi[119]), v3_1080, pi[118] * v3_1083),
         );
-        let v3_1140 = 0.0384 * pi[121];
-        let v3_1142 = Self::__fma(
+        let v3_1120 = 0.0384 * pi[121];
+        let v3_1122 = Self::__fma(
             pi[119],
-            v3_1115,
+            v3_1097,
             Self::__fma(
-                v3_1077,
-                v3_1106,
+                v3_1059,
+                v3_1088,
                 Self::__fma(
-                    -(v3_1101),
-                    v3_1134,
-                    Self::__fma(-(v3_1140), v3_1124, pi[120] * v3_1061),
+                    -(v3_1083),
+                    v3_1114,
+                    Self::__fma(-(v3_1120), v3_1104, pi[120] * v3_1043),
                 ),
             ),
         );
-        let v3_1144 = Self::__fma(v3_s1069, v3_1128, -(v3_c1069) * v3_1142);
-        let v3_1151 = Self::__fma(
+        let v3_1124 = Self::__fma(v3_s1051, v3_1108, -(v3_c1051) * v3_1122);
+        let v3_1131 = Self::__fma(
             -(pi[111]),
-            v3_1074,
-            Self::__fma(pi[109], v3_1068, pi[113] * v3_1100),
+            v3_1056,
+            Self::__fma(pi[109], v3_1050, pi[113] * v3_1082),
         );
-        let v3_1158 = Self::__fma(
+        let v3_1138 = Self::__fma(
             pi[108],
-            v3_1068,
-            Self::__fma(-(pi[110]), v3_1074, pi[109] * v3_1100),
+            v3_1050,
+            Self::__fma(-(pi[110]), v3_1056, pi[109] * v3_1082),
         );
-        let v3_1160 = Self::__fma(15.83329325682711, v3_c1029, v3_1123);
-        let v3_1166 = 0.054 * pi[112];
-        let v3_1168 = Self::__fma(
+        let v3_1140 = Self::__fma(15.83329325682711, v3_c1012, v3_1103);
+        let v3_1146 = 0.054 * pi[112];
+        let v3_1148 = Self::__fma(
             pi[110],
-            v3_1086,
+            v3_1068,
             Self::__fma(
-                -(v3_1100),
-                v3_1158,
+                -(v3_1082),
+                v3_1138,
                 Self::__fma(
-                    v3_1068,
-                    v3_1151,
-                    Self::__fma(v3_1166, v3_1160, pi[111] * v3_1060),
+                    v3_1050,
+                    v3_1131,
+                    Self::__fma(v3_1146, v3_1140, pi[111] * v3_1042),
                 ),
             ),
-        ) - v3_1144;
-        let v3_1174 = Self::__fma(
+        ) - v3_1124;
+        let v3_1154 = Self::__fma(
             -(pi[100]),
-            v3_1044,
-            Self::__fma(pi[102], v3_1049, qd[13] * pi[104]),
+            v3_1026,
+            Self::__fma(pi[102], v3_1031, qd[13] * pi[104]),
         );
-        let v3_1185 = Self::__fma(-(pi[123]), v3_1115, pi[121] * v3_1101 * v3_1077);
-        let v3_1186 = Self::__fma(pi[121], v3_1093, -v3_1185);
-        let v3_1187 = Self::__fma(pi[123] * v3_1101, v3_1098, v3_1186);
-        let v3_1188 = -v3_1187;
-        let v3_1194 = Self::__fma(pi[110], v3_1068, pi[111] * v3_1100);
-        let v3_1196 = 0.054 * pi[114];
-        let v3_1198 = Self::__fma(
+        let v3_1165 = Self::__fma(-(pi[123]), v3_1097, pi[121] * v3_1083 * v3_1059);
+        let v3_1166 = Self::__fma(pi[121], v3_1075, -v3_1165);
+        let v3_1167 = Self::__fma(pi[123] * v3_1083, v3_1080, v3_1166);
+        let v3_1168 = -v3_1167;
+        let v3_1174 = Self::__fma(pi[110], v3_1050, pi[111] * v3_1082);
+        let v3_1176 = 0.054 * pi[114];
+        let v3_1178 = Self::__fma(
             (-0.0384),
-            v3_1188,
+            v3_1168,
             Self::__fma(
-                v3_c1069,
-                v3_1128,
+                v3_c1051,
+                v3_1108,
                 Self::__fma(
-                    v3_s1069,
-                    v3_1142,
+                    v3_s1051,
+                    v3_1122,
                     Self::__fma(
-                        v3_1074,
-                        v3_1151,
+                        v3_1056,
+                        v3_1131,
                         Self::__fma(
                             pi[108],
-                            v3_1086,
+                            v3_1068,
                             Self::__fma(
                                 -(pi[110]),
-                                v3_1091,
+                                v3_1073,
                                 Self::__fma(
-                                    -(v3_1196),
-                                    v3_1160,
-                                    Self::__fma(v3_1100, v3_1194, pi[109] * v3_1060),
+                                    -(v3_1176),
+                                    v3_1140,
+                                    Self::__fma(v3_1082, v3_1174, pi[109] * v3_1042),
                                 ),
                             ),
                         ),
@@ -3606,42 +3606,42 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_1205 = Self::__fma(
+        let v3_1185 = Self::__fma(
             -(pi[114]),
-            v3_1086,
+            v3_1068,
             Self::__fma(
                 -(pi[112]),
-                v3_1091,
+                v3_1073,
                 Self::__fma(
                     -(pi[114]),
-                    v3_1120,
-                    Self::__fma(pi[112] * v3_1100, v3_1068, -v3_1187),
+                    v3_1102,
+                    Self::__fma(pi[112] * v3_1082, v3_1050, -v3_1167),
                 ),
             ),
         );
-        let v3_1206 = 0.854997835868664 * v3_c1029;
-        let v3_1208 = Self::__fma(
+        let v3_1186 = 0.854997835868664 * v3_c1012;
+        let v3_1188 = Self::__fma(
             (-0.054),
-            v3_1205,
+            v3_1185,
             Self::__fma(
-                v3_c1056,
-                v3_1198,
+                v3_c1038,
+                v3_1178,
                 Self::__fma(
-                    v3_s1056,
-                    v3_1168,
+                    v3_s1038,
+                    v3_1148,
                     Self::__fma(
-                        -(v3_1049),
-                        v3_1174,
+                        -(v3_1031),
+                        v3_1154,
                         Self::__fma(
                             pi[99],
-                            v3_1053,
+                            v3_1035,
                             Self::__fma(
                                 -(pi[101]),
-                                v3_1081,
+                                v3_1063,
                                 Self::__fma(
                                     qd[13],
-                                    v3_1046,
-                                    Self::__fma(-(pi[105]), v3_1206, qdd[13] * pi[100]),
+                                    v3_1028,
+                                    Self::__fma(-(pi[105]), v3_1186, qdd[13] * pi[100]),
                                 ),
                             ),
                         ),
@@ -3649,143 +3649,143 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v3_1216 = Self::__fma(v3_s1056, v3_1198, -(v3_c1056) * v3_1168);
-        let v3_1221 = Self::__fma(
+        let v3_1196 = Self::__fma(v3_s1038, v3_1178, -(v3_c1038) * v3_1148);
+        let v3_1201 = Self::__fma(
             pi[101],
-            v3_1049,
-            Self::__fma(-(pi[99]), v3_1044, qd[13] * pi[100]),
+            v3_1031,
+            Self::__fma(-(pi[99]), v3_1026, qd[13] * pi[100]),
         );
-        let v3_1224 = Self::__fma(
+        let v3_1204 = Self::__fma(
             -(qd[13]),
-            v3_1221,
+            v3_1201,
             Self::__fma(
-                -(v3_1044),
-                v3_1174,
+                -(v3_1026),
+                v3_1154,
                 Self::__fma(
                     pi[101],
-                    v3_1053,
-                    Self::__fma(pi[103], v3_1206, qdd[13] * pi[102]),
+                    v3_1035,
+                    Self::__fma(pi[103], v3_1186, qdd[13] * pi[102]),
                 ),
             ),
-        ) - v3_1216;
-        let v3_1226 = Self::__fma(v3_s1042, v3_1208, -(v3_c1042) * v3_1224);
-        let v3_1236 = 0.854997835868664 * v3_s1029;
-        let v3_1238 = Self::__fma(
+        ) - v3_1196;
+        let v3_1206 = Self::__fma(v3_s1024, v3_1188, -(v3_c1024) * v3_1204);
+        let v3_1215 = 0.854997835868664 * v3_s1012;
+        let v3_1217 = Self::__fma(
             -(pi[96]),
-            v3_1236,
+            v3_1215,
             Self::__fma(
                 pi[95],
-                v3_1206,
+                v3_1186,
                 Self::__fma(
                     pi[98],
-                    v3_1025,
+                    v3_1008,
                     Self::__fma(pi[94], qdd[12], qd[12] * pi[97]),
                 ),
             ),
-        ) - v3_1226;
-        let v3_1243 = Self::__fma(-(pi[112]), v3_1074, -(pi[114]) * v3_1068);
-        let v3_1251 = Self::__fma(-(pi[121]), v3_1098, -(pi[123]) * v3_1077);
-        let v3_1253 = Self::__fma(
-            v3_1077,
-            v3_1251,
-            Self::__fma(-(pi[123] * v3_1101), v3_1101, -(pi[121]) * v3_1061),
+        ) - v3_1206;
+        let v3_1222 = Self::__fma(-(pi[112]), v3_1056, -(pi[114]) * v3_1050);
+        let v3_1230 = Self::__fma(-(pi[121]), v3_1080, -(pi[123]) * v3_1059);
+        let v3_1232 = Self::__fma(
+            v3_1059,
+            v3_1230,
+            Self::__fma(-(pi[123] * v3_1083), v3_1083, -(pi[121]) * v3_1043),
         );
-        let v3_1258 = Self::__fma(
-            v3_1098,
-            v3_1251,
-            Self::__fma(-(pi[121] * v3_1101), v3_1101, pi[123] * v3_1061),
+        let v3_1237 = Self::__fma(
+            v3_1080,
+            v3_1230,
+            Self::__fma(-(pi[121] * v3_1083), v3_1083, pi[123] * v3_1043),
         );
-        let v3_1260 = Self::__fma(v3_c1069, v3_1258, v3_s1069 * v3_1253);
-        let v3_1261 = Self::__fma(
-            v3_1074,
-            v3_1243,
+        let v3_1239 = Self::__fma(v3_c1051, v3_1237, v3_s1051 * v3_1232);
+        let v3_1240 = Self::__fma(
+            v3_1056,
+            v3_1222,
             Self::__fma(
-                -(pi[112] * v3_1100),
-                v3_1100,
-                Self::__fma(pi[114], v3_1060, v3_1260),
+                -(pi[112] * v3_1082),
+                v3_1082,
+                Self::__fma(pi[114], v3_1042, v3_1239),
             ),
         );
-        let v3_1268 = Self::__fma(-(v3_c1069), v3_1253, v3_s1069 * v3_1258);
-        let v3_1269 = Self::__fma(
-            v3_1068,
-            v3_1243,
+        let v3_1247 = Self::__fma(-(v3_c1051), v3_1232, v3_s1051 * v3_1237);
+        let v3_1248 = Self::__fma(
+            v3_1050,
+            v3_1222,
             Self::__fma(
-                -(pi[114] * v3_1100),
-                v3_1100,
-                Self::__fma(-(pi[112]), v3_1060, -v3_1268),
+                -(pi[114] * v3_1082),
+                v3_1082,
+                Self::__fma(-(pi[112]), v3_1042, -v3_1247),
             ),
         );
-        let v3_1271 = Self::__fma(v3_s1056, v3_1269, v3_c1056 * v3_1261);
-        let v3_1274 = Self::__fma(v3_c1042, v3_s1029, (-11.430052309306324) * v3_s1042);
-        let v3_1278 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1288 = 0.08748866347582698 * v3_s1042;
-        let v3_1290 = Self::__fma(v3_s1029, v3_1288, v3_c1042);
-        let v3_1299 = Self::__fma(
+        let v3_1250 = Self::__fma(v3_s1038, v3_1248, v3_c1038 * v3_1240);
+        let v3_1252 = Self::__fma(v3_c1024, v3_s1012, (-11.430052309306324) * v3_s1024);
+        let v3_1256 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1265 = 0.08748866347582698 * v3_s1024;
+        let v3_1267 = Self::__fma(v3_s1012, v3_1265, v3_c1024);
+        let v3_1276 = Self::__fma(
             (-180.97537015412095),
-            v3_1290,
-            Self::__fma(qd[12] * qd[12] * v3_s1042, v3_s1042, qd[13] * qd[13]),
+            v3_1267,
+            Self::__fma(qd[12] * qd[12] * v3_s1024, v3_s1024, qd[13] * qd[13]),
         );
-        let v3_1302 = Self::__fma(
+        let v3_1279 = Self::__fma(
             (-15.83329325682711),
-            v3_1274,
-            Self::__fma(qd[12] * qd[12] * v3_c1042, v3_s1042, -qdd[13]),
+            v3_1252,
+            Self::__fma(qd[12] * qd[12] * v3_c1024, v3_s1024, -qdd[13]),
         );
-        let v3_1304 = Self::__fma(v3_s1056, v3_1302, v3_c1056 * v3_1299);
-        let v3_1308 = Self::__fma(-(v3_c1056), v3_1302, v3_s1056 * v3_1299);
-        let v3_1314 = Self::__fma(
+        let v3_1281 = Self::__fma(v3_s1038, v3_1279, v3_c1038 * v3_1276);
+        let v3_1285 = Self::__fma(-(v3_c1038), v3_1279, v3_s1038 * v3_1276);
+        let v3_1291 = Self::__fma(
             1.40625,
-            v3_1304,
-            Self::__fma(v3_1068, v3_1068, v3_1100 * v3_1100),
+            v3_1281,
+            Self::__fma(v3_1050, v3_1050, v3_1082 * v3_1082),
         );
-        let v3_1317 = Self::__fma(
+        let v3_1294 = Self::__fma(
             (-1.40625),
-            v3_1308,
-            Self::__fma(v3_1074, v3_1068, -v3_1060),
+            v3_1285,
+            Self::__fma(v3_1056, v3_1050, -v3_1042),
         );
-        let v3_1319 = Self::__fma(v3_s1069, v3_1317, v3_c1069 * v3_1314);
-        let v3_1327 = Self::__fma(-(v3_s1069), v3_1314, v3_c1069 * v3_1317);
-        let v3_1330 = Self::__fma(v3_1126, v3_1327, v3_1098 * v3_1134);
-        let v3_1331 = Self::__fma(pi[120], v3_1093, v3_1330);
-        let v3_1332 = Self::__fma(v3_1077, v3_1110, v3_1331);
-        let v3_1333 = Self::__fma(pi[118], v3_1115, -v3_1332);
-        let v3_1335 = Self::__fma(v3_1140, v3_1319, v3_1333);
-        let v3_1336 = Self::__fma(pi[122], v3_1061, v3_1335);
-        let v3_1338 = Self::__fma(v3_1196, v3_1308, v3_1336);
-        let v3_1340 = Self::__fma(v3_1166, v3_1304, v3_1338);
-        let v3_1341 = Self::__fma(pi[109], v3_1086, v3_1340);
-        let v3_1342 = Self::__fma(pi[113], v3_1060, v3_1341);
-        let v3_1343 = Self::__fma(v3_1068, v3_1194, -v3_1342);
-        let v3_1344 = Self::__fma(v3_1074, v3_1158, v3_1343);
-        let v3_1345 = Self::__fma(pi[111], v3_1091, v3_1344);
-        let v3_1346 = 0.854997835868664 * pi[105];
-        let v3_1348 = 9.772669988322532 * pi[103];
-        let v3_1350 = Self::__fma(
+        let v3_1296 = Self::__fma(v3_s1051, v3_1294, v3_c1051 * v3_1291);
+        let v3_1304 = Self::__fma(-(v3_s1051), v3_1291, v3_c1051 * v3_1294);
+        let v3_1307 = Self::__fma(v3_1106, v3_1304, v3_1080 * v3_1114);
+        let v3_1308 = Self::__fma(pi[120], v3_1075, v3_1307);
+        let v3_1309 = Self::__fma(v3_1059, v3_1092, v3_1308);
+        let v3_1310 = Self::__fma(pi[118], v3_1097, -v3_1309);
+        let v3_1312 = Self::__fma(v3_1120, v3_1296, v3_1310);
+        let v3_1313 = Self::__fma(pi[122], v3_1043, v3_1312);
+        let v3_1315 = Self::__fma(v3_1176, v3_1285, v3_1313);
+        let v3_1317 = Self::__fma(v3_1146, v3_1281, v3_1315);
+        let v3_1318 = Self::__fma(pi[109], v3_1068, v3_1317);
+        let v3_1319 = Self::__fma(pi[113], v3_1042, v3_1318);
+        let v3_1320 = Self::__fma(v3_1050, v3_1174, -v3_1319);
+        let v3_1321 = Self::__fma(v3_1056, v3_1138, v3_1320);
+        let v3_1322 = Self::__fma(pi[111], v3_1073, v3_1321);
+        let v3_1323 = 0.854997835868664 * pi[105];
+        let v3_1325 = 9.772669988322532 * pi[103];
+        let v3_1327 = Self::__fma(
             0.054,
-            v3_1271,
+            v3_1250,
             Self::__fma(
                 0.0384,
-                v3_1260,
+                v3_1239,
                 Self::__fma(
                     pi[100],
-                    v3_1053,
+                    v3_1035,
                     Self::__fma(
-                        v3_1049,
-                        v3_1221,
+                        v3_1031,
+                        v3_1201,
                         Self::__fma(
-                            -(v3_1348),
-                            v3_1290,
+                            -(v3_1325),
+                            v3_1267,
                             Self::__fma(
                                 -(pi[102]),
-                                v3_1081,
+                                v3_1063,
                                 Self::__fma(
-                                    v3_1346,
-                                    v3_1274,
+                                    v3_1323,
+                                    v3_1252,
                                     Self::__fma(
-                                        v3_1044,
-                                        v3_1046,
+                                        v3_1026,
+                                        v3_1028,
                                         Self::__fma(
                                             pi[107],
-                                            v3_1278,
+                                            v3_1256,
                                             Self::__fma(pi[106], qd[13], qdd[13] * pi[104]),
                                         ),
                                     ),
@@ -3795,39 +3795,39 @@ impl AllegroHandRight {
                     ),
                 ),
             ),
-        ) - v3_1345;
-        let v3_1351 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1356 = Self::__fma(
+        ) - v3_1322;
+        let v3_1328 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1333 = Self::__fma(
             0.0384,
-            v3_1260,
-            Self::__fma(pi[116], v3_1351, Self::__fma(qd[14], pi[115], -v3_1345)),
+            v3_1239,
+            Self::__fma(pi[116], v3_1328, Self::__fma(qd[14], pi[115], -v3_1322)),
         );
-        let v3_1357 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
-        let v3_1362 = Self::__fma(
+        let v3_1334 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v3_1339 = Self::__fma(
             pi[125],
-            v3_1357,
-            Self::__fma(qd[15], pi[124], v3_1336),
+            v3_1334,
+            Self::__fma(qd[15], pi[124], v3_1313),
         );
         <::nalgebra::SVector<
             f64,
             16,
         >>::from([
-            v3_211,
-            ::core::hint::black_box(v3_322),
-            v3_328,
-            ::core::hint::black_box(v3_334),
-            v3_679,
-            ::core::hint::black_box(v3_699),
-            v3_705,
-            ::core::hint::black_box(v3_711),
-            v3_906,
-            ::core::hint::black_box(v3_1011),
-            v3_1017,
-            ::core::hint::black_box(v3_1023),
-            v3_1238,
-            ::core::hint::black_box(v3_1350),
-            v3_1356,
-            ::core::hint::black_box(v3_1362),
+            v3_207,
+            ::core::hint::black_box(v3_316),
+            v3_322,
+            ::core::hint::black_box(v3_328),
+            v3_663,
+            ::core::hint::black_box(v3_683),
+            v3_689,
+            ::core::hint::black_box(v3_695),
+            v3_889,
+            ::core::hint::black_box(v3_994),
+            v3_1000,
+            ::core::hint::black_box(v3_1006),
+            v3_1217,
+            ::core::hint::black_box(v3_1327),
+            v3_1333,
+            ::core::hint::black_box(v3_1339),
         ])
     }
     /// The regressor Y(q, q̇, q̈), 16 × 126, with τ = Y·Π for the base parameters Π
@@ -3858,44 +3858,44 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v4_s2, v4_s11, v4_s54, _], [v4_c2, v4_c11, v4_c54, _]) = Self::__sin_cos4_in(
+        let ([v4_s2, v4_s11, v4_s51, _], [v4_c2, v4_c11, v4_c51, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v4_within,
         );
         let (
-            [v4_s133,
-            v4_s315,
-            v4_s324,
-            v4_s383,
+            [v4_s126,
+            v4_s304,
+            v4_s313,
+            v4_s369,
             ],
-            [v4_c133,
-            v4_c315,
-            v4_c324,
-            v4_c383,
+            [v4_c126,
+            v4_c304,
+            v4_c313,
+            v4_c369,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v4_within);
         let (
-            [v4_s504,
-            v4_s693,
-            v4_s732,
-            v4_s810,
+            [v4_s484,
+            v4_s669,
+            v4_s705,
+            v4_s780,
             ],
-            [v4_c504,
-            v4_c693,
-            v4_c732,
-            v4_c810,
+            [v4_c484,
+            v4_c669,
+            v4_c705,
+            v4_c780,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v4_within);
         let (
-            [v4_s985,
-            v4_s995,
-            v4_s1036,
-            v4_s1115,
+            [v4_s952,
+            v4_s962,
+            v4_s1000,
+            v4_s1075,
             ],
-            [v4_c985,
-            v4_c995,
-            v4_c1036,
-            v4_c1115,
+            [v4_c952,
+            v4_c962,
+            v4_c1000,
+            v4_c1075,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v4_within);
         let v4_4 = 0.08715574269813088 * v4_c2;
@@ -3906,852 +3906,852 @@ impl AllegroHandRight {
         let v4_15 = qd[0] * v4_c11;
         let v4_16 = qd[1] * v4_15;
         let v4_18 = qdd[0] * v4_s11;
-        let v4_21 = -v4_18 - v4_16;
-        let v4_23 = Self::__fma(-(v4_s11), v4_21, v4_s11 * v4_16);
-        let v4_25 = qd[0] * qd[0] * v4_c11;
-        let v4_26 = v4_s11 * v4_25;
-        let v4_28 = qdd[1] + v4_26;
-        let v4_30 = qd[0] * qd[0] * v4_s11 * v4_s11;
-        let v4_31 = qd[1] * qd[1];
-        let v4_32 = v4_30 - v4_31;
-        let v4_34 = Self::__fma(v4_c11, v4_32, -(v4_s11) * v4_28);
-        let v4_35 = Self::__fma((-2.0), v4_16, -v4_18);
-        let v4_38 = qd[0] * v4_s11;
-        let v4_39 = qd[1] * v4_38;
-        let v4_40 = Self::__fma(-(qdd[0]), v4_c11, v4_39);
-        let v4_41 = -v4_39 - v4_40;
-        let v4_43 = Self::__fma(-(v4_s11), v4_41, v4_c11 * v4_35);
-        let v4_44 = qd[0] * qd[0] * v4_c11 * v4_c11;
-        let v4_45 = v4_31 - v4_44;
-        let v4_47 = qdd[1] - v4_26;
-        let v4_50 = Self::__fma(v4_c11, v4_47, -(v4_s11) * v4_45);
-        let v4_51 = -(9.81 * v4_c11 * v4_4);
-        let v4_53 = -(9.81 * v4_s11 * v4_4);
-        let v4_59 = Self::__fma(-(v4_c11), v4_c54, v4_s54 * v4_s11);
-        let v4_62 = Self::__fma(v4_c54, v4_38, v4_s54 * v4_15);
-        let v4_63 = -v4_62;
-        let v4_65 = qd[1] + qd[2];
-        let v4_67 = v4_65 * v4_63;
-        let v4_68 = v4_59 * v4_67;
-        let v4_71 = Self::__fma(-(v4_s54), v4_c11, -(v4_c54) * v4_s11);
-        let v4_74 = Self::__fma(v4_s54, v4_38, -(v4_c54) * v4_15);
-        let v4_78 = Self::__fma(v4_s54, v4_40, v4_c54 * v4_21);
-        let v4_79 = Self::__fma(qd[2], v4_74, v4_78);
-        let v4_82 = Self::__fma(v4_71, v4_79, v4_68);
-        let v4_83 = v4_74 * v4_63;
-        let v4_86 = qdd[2] + qdd[1];
-        let v4_87 = v4_86 + v4_83;
-        let v4_90 = v4_65 * v4_65;
-        let v4_91 = v4_63 * v4_63;
-        let v4_92 = v4_91 - v4_90;
-        let v4_94 = Self::__fma(-(v4_59), v4_92, v4_71 * v4_87);
-        let v4_99 = Self::__fma(
+        let v4_19 = -v4_18 - v4_16;
+        let v4_21 = Self::__fma(-(v4_s11), v4_19, v4_s11 * v4_16);
+        let v4_23 = qd[0] * qd[0] * v4_c11;
+        let v4_24 = v4_s11 * v4_23;
+        let v4_25 = qdd[1] + v4_24;
+        let v4_27 = qd[0] * qd[0] * v4_s11 * v4_s11;
+        let v4_28 = qd[1] * qd[1];
+        let v4_29 = v4_27 - v4_28;
+        let v4_31 = Self::__fma(v4_c11, v4_29, -(v4_s11) * v4_25);
+        let v4_32 = Self::__fma((-2.0), v4_16, -v4_18);
+        let v4_35 = qd[0] * v4_s11;
+        let v4_36 = qd[1] * v4_35;
+        let v4_37 = Self::__fma(-(qdd[0]), v4_c11, v4_36);
+        let v4_38 = -v4_36 - v4_37;
+        let v4_40 = Self::__fma(-(v4_s11), v4_38, v4_c11 * v4_32);
+        let v4_41 = qd[0] * qd[0] * v4_c11 * v4_c11;
+        let v4_42 = v4_28 - v4_41;
+        let v4_44 = qdd[1] - v4_24;
+        let v4_47 = Self::__fma(v4_c11, v4_44, -(v4_s11) * v4_42);
+        let v4_48 = -(9.81 * v4_c11 * v4_4);
+        let v4_50 = -(9.81 * v4_s11 * v4_4);
+        let v4_56 = Self::__fma(-(v4_c11), v4_c51, v4_s51 * v4_s11);
+        let v4_59 = Self::__fma(v4_c51, v4_35, v4_s51 * v4_15);
+        let v4_60 = -v4_59;
+        let v4_62 = qd[1] + qd[2];
+        let v4_64 = v4_62 * v4_60;
+        let v4_65 = v4_56 * v4_64;
+        let v4_68 = Self::__fma(-(v4_s51), v4_c11, -(v4_c51) * v4_s11);
+        let v4_71 = Self::__fma(v4_s51, v4_35, -(v4_c51) * v4_15);
+        let v4_75 = Self::__fma(v4_s51, v4_37, v4_c51 * v4_19);
+        let v4_76 = Self::__fma(qd[2], v4_71, v4_75);
+        let v4_79 = Self::__fma(v4_68, v4_76, v4_65);
+        let v4_80 = v4_71 * v4_60;
+        let v4_82 = qdd[2] + qdd[1];
+        let v4_83 = v4_82 + v4_80;
+        let v4_86 = v4_62 * v4_62;
+        let v4_87 = v4_60 * v4_60;
+        let v4_88 = v4_87 - v4_86;
+        let v4_90 = Self::__fma(-(v4_56), v4_88, v4_68 * v4_83);
+        let v4_94 = Self::__fma(
             -(qd[2]),
-            v4_63,
-            Self::__fma(v4_c54, v4_40, -(v4_s54) * v4_21),
+            v4_60,
+            Self::__fma(v4_c51, v4_37, -(v4_s51) * v4_19),
         );
-        let v4_100 = v4_67 - v4_99;
-        let v4_102 = v4_65 * v4_74;
-        let v4_104 = v4_102 + v4_79;
-        let v4_107 = Self::__fma(-(v4_59), v4_104, v4_71 * v4_100);
-        let v4_108 = v4_86 - v4_83;
-        let v4_110 = v4_74 * v4_74;
-        let v4_111 = v4_90 - v4_110;
-        let v4_113 = Self::__fma(-(v4_59), v4_108, v4_71 * v4_111);
-        let v4_115 = v4_16 - v4_21;
-        let v4_116 = Self::__fma(0.054, v4_115, (-9.81) * v4_4);
-        let v4_118 = -v4_65;
-        let v4_120 = Self::__fma(-(v4_118), v4_63, -v4_99);
-        let v4_122 = 0.054 * v4_s11;
-        let v4_124 = Self::__fma(v4_122, v4_120, -(v4_59) * v4_116);
-        let v4_126 = Self::__fma(v4_71, v4_102, -v4_68);
-        let v4_127 = -v4_104;
-        let v4_129 = Self::__fma((-0.054), v4_115, 9.81 * v4_4);
-        let v4_132 = Self::__fma(v4_122, v4_127, v4_71 * v4_129);
-        let v4_138 = Self::__fma(v4_c133, v4_59, -(v4_s133) * v4_71);
-        let v4_140 = qd[3] + v4_65;
-        let v4_144 = Self::__fma(v4_c133, v4_63, v4_s133 * v4_74);
-        let v4_146 = v4_140 * v4_144;
-        let v4_147 = v4_138 * v4_146;
-        let v4_150 = Self::__fma(v4_s133, v4_59, v4_c133 * v4_71);
-        let v4_153 = Self::__fma(-(v4_s133), v4_63, v4_c133 * v4_74);
-        let v4_157 = Self::__fma(v4_s133, v4_99, v4_c133 * v4_79);
-        let v4_158 = Self::__fma(qd[3], v4_153, v4_157);
-        let v4_161 = Self::__fma(v4_150, v4_158, v4_147);
-        let v4_162 = v4_153 * v4_144;
-        let v4_165 = qdd[3] + v4_86;
-        let v4_166 = v4_165 + v4_162;
-        let v4_169 = v4_144 * v4_144;
-        let v4_170 = v4_140 * v4_140;
-        let v4_171 = v4_169 - v4_170;
-        let v4_173 = Self::__fma(-(v4_138), v4_171, v4_150 * v4_166);
-        let v4_174 = v4_140 * v4_153;
-        let v4_176 = v4_174 + v4_158;
-        let v4_182 = Self::__fma(
-            v4_c133,
-            v4_99,
-            Self::__fma(-(v4_s133), v4_79, -(qd[3]) * v4_144),
+        let v4_95 = v4_64 - v4_94;
+        let v4_97 = v4_62 * v4_71;
+        let v4_98 = v4_97 + v4_76;
+        let v4_101 = Self::__fma(-(v4_56), v4_98, v4_68 * v4_95);
+        let v4_102 = v4_82 - v4_80;
+        let v4_104 = v4_71 * v4_71;
+        let v4_105 = v4_86 - v4_104;
+        let v4_107 = Self::__fma(-(v4_56), v4_102, v4_68 * v4_105);
+        let v4_108 = v4_16 - v4_19;
+        let v4_109 = Self::__fma(0.054, v4_108, (-9.81) * v4_4);
+        let v4_111 = -v4_62;
+        let v4_113 = Self::__fma(-(v4_111), v4_60, -v4_94);
+        let v4_115 = 0.054 * v4_s11;
+        let v4_117 = Self::__fma(v4_115, v4_113, -(v4_56) * v4_109);
+        let v4_119 = Self::__fma(v4_68, v4_97, -v4_65);
+        let v4_120 = -v4_98;
+        let v4_122 = Self::__fma((-0.054), v4_108, 9.81 * v4_4);
+        let v4_125 = Self::__fma(v4_115, v4_120, v4_68 * v4_122);
+        let v4_131 = Self::__fma(v4_c126, v4_56, -(v4_s126) * v4_68);
+        let v4_133 = qd[3] + v4_62;
+        let v4_137 = Self::__fma(v4_c126, v4_60, v4_s126 * v4_71);
+        let v4_139 = v4_133 * v4_137;
+        let v4_140 = v4_131 * v4_139;
+        let v4_143 = Self::__fma(v4_s126, v4_56, v4_c126 * v4_68);
+        let v4_146 = Self::__fma(-(v4_s126), v4_60, v4_c126 * v4_71);
+        let v4_150 = Self::__fma(v4_s126, v4_94, v4_c126 * v4_76);
+        let v4_151 = Self::__fma(qd[3], v4_146, v4_150);
+        let v4_154 = Self::__fma(v4_143, v4_151, v4_140);
+        let v4_155 = v4_146 * v4_137;
+        let v4_157 = qdd[3] + v4_82;
+        let v4_158 = v4_157 + v4_155;
+        let v4_161 = v4_137 * v4_137;
+        let v4_162 = v4_133 * v4_133;
+        let v4_163 = v4_161 - v4_162;
+        let v4_165 = Self::__fma(-(v4_131), v4_163, v4_143 * v4_158);
+        let v4_166 = v4_133 * v4_146;
+        let v4_167 = v4_166 + v4_151;
+        let v4_173 = Self::__fma(
+            v4_c126,
+            v4_94,
+            Self::__fma(-(v4_s126), v4_76, -(qd[3]) * v4_137),
         );
-        let v4_184 = v4_146 - v4_182;
-        let v4_186 = Self::__fma(-(v4_138), v4_176, v4_150 * v4_184);
-        let v4_187 = v4_153 * v4_153;
-        let v4_188 = v4_170 - v4_187;
-        let v4_190 = v4_165 - v4_162;
-        let v4_192 = Self::__fma(-(v4_138), v4_190, v4_150 * v4_188);
-        let v4_193 = Self::__fma((-0.0384), v4_71, 0.054 * v4_s11);
-        let v4_194 = -v4_140;
-        let v4_196 = Self::__fma(-(v4_194), v4_144, -v4_182);
-        let v4_198 = v4_102 + v4_79;
-        let v4_199 = Self::__fma(
+        let v4_174 = v4_139 - v4_173;
+        let v4_176 = Self::__fma(-(v4_131), v4_167, v4_143 * v4_174);
+        let v4_177 = v4_146 * v4_146;
+        let v4_178 = v4_162 - v4_177;
+        let v4_180 = v4_157 - v4_155;
+        let v4_182 = Self::__fma(-(v4_131), v4_180, v4_143 * v4_178);
+        let v4_183 = Self::__fma((-0.0384), v4_68, 0.054 * v4_s11);
+        let v4_184 = -v4_133;
+        let v4_186 = Self::__fma(-(v4_184), v4_137, -v4_173);
+        let v4_188 = v4_97 + v4_76;
+        let v4_189 = Self::__fma(
             (-0.0384),
-            v4_198,
-            Self::__fma(0.054, v4_115, (-9.81) * v4_4),
+            v4_188,
+            Self::__fma(0.054, v4_108, (-9.81) * v4_4),
         );
-        let v4_201 = Self::__fma(v4_193, v4_196, -(v4_138) * v4_199);
-        let v4_203 = Self::__fma(v4_150, v4_174, -v4_147);
-        let v4_204 = -v4_176;
-        let v4_206 = Self::__fma(
+        let v4_191 = Self::__fma(v4_183, v4_186, -(v4_131) * v4_189);
+        let v4_193 = Self::__fma(v4_143, v4_166, -v4_140);
+        let v4_194 = -v4_167;
+        let v4_196 = Self::__fma(
             0.0384,
-            v4_198,
-            Self::__fma((-0.054), v4_115, 9.81 * v4_4),
+            v4_188,
+            Self::__fma((-0.054), v4_108, 9.81 * v4_4),
         );
-        let v4_208 = Self::__fma(v4_193, v4_204, v4_150 * v4_206);
-        let v4_209 = -(v4_26);
-        let v4_210 = -(v4_18);
-        let v4_211 = v4_44 - v4_30;
-        let v4_212 = v4_39 - v4_40;
-        let v4_216 = 9.81 * v4_s11;
-        let v4_218 = Self::__fma(v4_216, v4_7, (-9.772669988322532) * v4_c11);
-        let v4_221 = Self::__fma(v4_c11, v4_7, 0.9961946980960786 * v4_s11);
-        let v4_222 = (-9.81) * v4_221;
-        let v4_223 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v4_224 = -(v4_83);
-        let v4_225 = v4_79 - v4_102;
-        let v4_226 = v4_110 - v4_91;
-        let v4_227 = -v4_67 - v4_99;
-        let v4_229 = Self::__fma(v4_65, v4_118, -v4_110);
-        let v4_231 = -v4_87;
-        let v4_233 = Self::__fma((-0.054), v4_31 + v4_30, -v4_218);
-        let v4_235 = Self::__fma((-181.66666666666669), v4_221, v4_47);
-        let v4_237 = 0.054 * v4_s54;
-        let v4_239 = Self::__fma(v4_237, v4_235, v4_c54 * v4_233);
-        let v4_240 = 0.054 * v4_c54;
-        let v4_243 = Self::__fma(v4_240, v4_229, Self::__fma(v4_237, v4_231, -v4_239));
-        let v4_247 = Self::__fma(v4_74, v4_62, v4_86);
-        let v4_250 = Self::__fma(v4_62, v4_63, -v4_90);
-        let v4_255 = Self::__fma(-(v4_240), v4_235, v4_s54 * v4_233);
-        let v4_258 = Self::__fma(v4_237, v4_250, Self::__fma(v4_240, v4_247, -v4_255));
-        let v4_259 = -(v4_162);
-        let v4_260 = v4_158 - v4_174;
-        let v4_261 = v4_187 - v4_169;
-        let v4_262 = -v4_146 - v4_182;
-        let v4_263 = Self::__fma(0.054, v4_c54, 0.0384);
-        let v4_267 = Self::__fma(v4_c133, v4_263, -(v4_s133) * v4_237);
-        let v4_269 = Self::__fma(v4_140, v4_194, -v4_187);
-        let v4_274 = Self::__fma(-(v4_s133), v4_263, -(v4_c133) * v4_237);
-        let v4_275 = -v4_166;
-        let v4_277 = -v4_239;
-        let v4_278 = Self::__fma((-0.0384), v4_90 + v4_91, -v4_277);
-        let v4_280 = Self::__fma(0.0384, v4_86 - v4_83, -v4_255);
-        let v4_282 = Self::__fma(v4_c133, v4_278, v4_s133 * v4_280);
-        let v4_283 = Self::__fma(
-            v4_267,
-            v4_269,
-            Self::__fma(-(v4_274), v4_275, -v4_282),
+        let v4_198 = Self::__fma(v4_183, v4_194, v4_143 * v4_196);
+        let v4_199 = -(v4_24);
+        let v4_200 = -(v4_18);
+        let v4_201 = v4_41 - v4_27;
+        let v4_202 = v4_36 - v4_37;
+        let v4_205 = 9.81 * v4_s11;
+        let v4_207 = Self::__fma(v4_205, v4_7, (-9.772669988322532) * v4_c11);
+        let v4_210 = Self::__fma(v4_c11, v4_7, 0.9961946980960786 * v4_s11);
+        let v4_211 = (-9.81) * v4_210;
+        let v4_212 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v4_213 = -(v4_80);
+        let v4_214 = v4_76 - v4_97;
+        let v4_215 = v4_104 - v4_87;
+        let v4_216 = -v4_64 - v4_94;
+        let v4_218 = Self::__fma(v4_62, v4_111, -v4_104);
+        let v4_220 = -v4_83;
+        let v4_222 = Self::__fma((-0.054), v4_28 + v4_27, -v4_207);
+        let v4_224 = Self::__fma((-181.66666666666669), v4_210, v4_44);
+        let v4_226 = 0.054 * v4_s51;
+        let v4_228 = Self::__fma(v4_226, v4_224, v4_c51 * v4_222);
+        let v4_229 = 0.054 * v4_c51;
+        let v4_232 = Self::__fma(v4_229, v4_218, Self::__fma(v4_226, v4_220, -v4_228));
+        let v4_236 = Self::__fma(v4_71, v4_59, v4_82);
+        let v4_239 = Self::__fma(v4_59, v4_60, -v4_86);
+        let v4_244 = Self::__fma(-(v4_229), v4_224, v4_s51 * v4_222);
+        let v4_247 = Self::__fma(v4_226, v4_239, Self::__fma(v4_229, v4_236, -v4_244));
+        let v4_248 = -(v4_155);
+        let v4_249 = v4_151 - v4_166;
+        let v4_250 = v4_177 - v4_161;
+        let v4_251 = -v4_139 - v4_173;
+        let v4_252 = Self::__fma(0.054, v4_c51, 0.0384);
+        let v4_256 = Self::__fma(v4_c126, v4_252, -(v4_s126) * v4_226);
+        let v4_258 = Self::__fma(v4_133, v4_184, -v4_177);
+        let v4_263 = Self::__fma(-(v4_s126), v4_252, -(v4_c126) * v4_226);
+        let v4_264 = -v4_158;
+        let v4_266 = -v4_228;
+        let v4_267 = Self::__fma((-0.0384), v4_86 + v4_87, -v4_266);
+        let v4_269 = Self::__fma(0.0384, v4_82 - v4_80, -v4_244);
+        let v4_271 = Self::__fma(v4_c126, v4_267, v4_s126 * v4_269);
+        let v4_272 = Self::__fma(
+            v4_256,
+            v4_258,
+            Self::__fma(-(v4_263), v4_264, -v4_271),
         );
-        let v4_285 = -v4_144;
-        let v4_287 = Self::__fma(v4_153, v4_285, v4_165);
-        let v4_290 = Self::__fma(v4_144, v4_285, -v4_170);
-        let v4_294 = Self::__fma(-(v4_s133), v4_278, v4_c133 * v4_280);
-        let v4_295 = Self::__fma(-(v4_274), v4_290, Self::__fma(v4_267, v4_287, v4_294));
-        let v4_296 = -v4_255;
-        let v4_297 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_300 = 0.0384 * v4_c133;
-        let v4_302 = 0.0384 * v4_s133;
-        let v4_304 = Self::__fma(v4_300, v4_269, Self::__fma(v4_302, v4_275, -v4_282));
-        let v4_309 = Self::__fma(v4_302, v4_290, Self::__fma(v4_300, v4_287, v4_294));
-        let v4_310 = -v4_282;
-        let v4_312 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v4_317 = -(0.08715574180663972 * v4_c315);
-        let v4_318 = -(9.81 * v4_317);
-        let v4_320 = -(0.08715574180663972 * v4_s315);
-        let v4_321 = -(9.81 * v4_320);
-        let v4_323 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v4_326 = qdd[4] * v4_c324;
-        let v4_330 = qd[5] * qd[4];
-        let v4_331 = v4_330 * v4_s324;
-        let v4_332 = v4_331 - v4_326;
-        let v4_334 = v4_330 * v4_c324;
-        let v4_336 = Self::__fma(-(v4_c324), v4_332, -(v4_s324) * v4_334);
-        let v4_338 = qdd[4] * v4_s324;
-        let v4_339 = Self::__fma(2.0, v4_334, v4_338);
-        let v4_341 = Self::__fma(2.0, v4_331, -v4_326);
-        let v4_343 = Self::__fma(v4_s324, v4_341, -(v4_c324) * v4_339);
-        let v4_344 = qd[4] * qd[4] * v4_c324 * v4_s324;
-        let v4_346 = qdd[5] - v4_344;
-        let v4_347 = v4_c324 * v4_346;
-        let v4_348 = qd[4] * qd[4] * v4_c324 * v4_c324;
-        let v4_349 = qd[5] * qd[5];
-        let v4_350 = v4_349 - v4_348;
-        let v4_352 = Self::__fma(v4_s324, v4_350, -v4_347);
-        let v4_353 = qdd[5] + v4_344;
-        let v4_356 = qd[4] * qd[4] * v4_s324 * v4_s324;
-        let v4_357 = v4_356 - v4_349;
-        let v4_359 = Self::__fma(-(v4_c324), v4_357, v4_s324 * v4_353);
-        let v4_361 = qd[4] * qd[4];
-        let v4_362 = Self::__fma(
+        let v4_274 = -v4_137;
+        let v4_276 = Self::__fma(v4_146, v4_274, v4_157);
+        let v4_279 = Self::__fma(v4_137, v4_274, -v4_162);
+        let v4_283 = Self::__fma(-(v4_s126), v4_267, v4_c126 * v4_269);
+        let v4_284 = Self::__fma(-(v4_263), v4_279, Self::__fma(v4_256, v4_276, v4_283));
+        let v4_285 = -v4_244;
+        let v4_286 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_289 = 0.0384 * v4_c126;
+        let v4_291 = 0.0384 * v4_s126;
+        let v4_293 = Self::__fma(v4_289, v4_258, Self::__fma(v4_291, v4_264, -v4_271));
+        let v4_298 = Self::__fma(v4_291, v4_279, Self::__fma(v4_289, v4_276, v4_283));
+        let v4_299 = -v4_271;
+        let v4_301 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v4_306 = -(0.08715574180663972 * v4_c304);
+        let v4_307 = -(9.81 * v4_306);
+        let v4_309 = -(0.08715574180663972 * v4_s304);
+        let v4_310 = -(9.81 * v4_309);
+        let v4_312 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v4_315 = qdd[4] * v4_c313;
+        let v4_318 = qd[5] * qd[4];
+        let v4_319 = v4_318 * v4_s313;
+        let v4_320 = v4_319 - v4_315;
+        let v4_322 = v4_318 * v4_c313;
+        let v4_324 = Self::__fma(-(v4_c313), v4_320, -(v4_s313) * v4_322);
+        let v4_325 = qdd[4] * v4_s313;
+        let v4_326 = Self::__fma(2.0, v4_322, v4_325);
+        let v4_328 = Self::__fma(2.0, v4_319, -v4_315);
+        let v4_330 = Self::__fma(v4_s313, v4_328, -(v4_c313) * v4_326);
+        let v4_331 = qd[4] * qd[4] * v4_c313 * v4_s313;
+        let v4_333 = qdd[5] - v4_331;
+        let v4_334 = v4_c313 * v4_333;
+        let v4_335 = qd[4] * qd[4] * v4_c313 * v4_c313;
+        let v4_336 = qd[5] * qd[5];
+        let v4_337 = v4_336 - v4_335;
+        let v4_339 = Self::__fma(v4_s313, v4_337, -v4_334);
+        let v4_340 = qdd[5] + v4_331;
+        let v4_343 = qd[4] * qd[4] * v4_s313 * v4_s313;
+        let v4_344 = v4_343 - v4_336;
+        let v4_346 = Self::__fma(-(v4_c313), v4_344, v4_s313 * v4_340);
+        let v4_347 = qd[4] * qd[4];
+        let v4_348 = Self::__fma(
             (-245.86466165413538),
-            v4_317,
-            Self::__fma(0.12531328320802007, qdd[4], v4_361),
+            v4_306,
+            Self::__fma(0.12531328320802007, qdd[4], v4_347),
         );
-        let v4_364 = -v4_349 - v4_356;
-        let v4_366 = Self::__fma((-2.0), v4_334, -v4_338);
-        let v4_367 = 0.0399 * v4_s324;
-        let v4_370 = Self::__fma(
+        let v4_350 = -v4_336 - v4_343;
+        let v4_352 = Self::__fma((-2.0), v4_322, -v4_325);
+        let v4_353 = 0.0399 * v4_s313;
+        let v4_356 = Self::__fma(
             0.0399,
-            v4_347,
-            Self::__fma((-0.005), v4_366, Self::__fma(v4_367, v4_364, v4_367 * v4_362)),
+            v4_334,
+            Self::__fma((-0.005), v4_352, Self::__fma(v4_353, v4_350, v4_353 * v4_348)),
         );
-        let v4_371 = Self::__fma(
+        let v4_357 = Self::__fma(
             (-245.86466165413538),
-            v4_317,
-            Self::__fma(0.12531328320802007, qdd[4], v4_361),
+            v4_306,
+            Self::__fma(0.12531328320802007, qdd[4], v4_347),
         );
-        let v4_373 = -v4_353;
-        let v4_375 = -v4_349 - v4_348;
-        let v4_377 = 0.0399 * v4_c324;
-        let v4_381 = Self::__fma(
-            v4_367,
-            v4_373,
-            Self::__fma((-0.005), v4_341, Self::__fma(v4_377, v4_375, v4_377 * v4_371)),
+        let v4_359 = -v4_340;
+        let v4_361 = -v4_336 - v4_335;
+        let v4_363 = 0.0399 * v4_c313;
+        let v4_367 = Self::__fma(
+            v4_353,
+            v4_359,
+            Self::__fma((-0.005), v4_328, Self::__fma(v4_363, v4_361, v4_363 * v4_357)),
         );
-        let v4_385 = v4_c324 * v4_s383;
-        let v4_389 = Self::__fma(qd[4], v4_385, -(qd[5]) * v4_c383);
-        let v4_393 = Self::__fma(v4_c383, v4_332, -(qdd[5]) * v4_s383);
-        let v4_394 = Self::__fma(qd[6], v4_389, v4_393);
-        let v4_396 = v4_c324 * v4_c383;
-        let v4_400 = Self::__fma(qd[4], v4_396, qd[5] * v4_s383);
-        let v4_401 = -v4_400;
-        let v4_403 = Self::__fma(qd[4], v4_s324, qd[6]);
-        let v4_405 = v4_403 * v4_401;
-        let v4_406 = v4_385 * v4_405;
-        let v4_407 = v4_389 * v4_401;
+        let v4_371 = v4_c313 * v4_s369;
+        let v4_375 = Self::__fma(qd[4], v4_371, -(qd[5]) * v4_c369);
+        let v4_379 = Self::__fma(v4_c369, v4_320, -(qdd[5]) * v4_s369);
+        let v4_380 = Self::__fma(qd[6], v4_375, v4_379);
+        let v4_382 = v4_c313 * v4_c369;
+        let v4_386 = Self::__fma(qd[4], v4_382, qd[5] * v4_s369);
+        let v4_387 = -v4_386;
+        let v4_389 = Self::__fma(qd[4], v4_s313, qd[6]);
+        let v4_391 = v4_389 * v4_387;
+        let v4_392 = v4_371 * v4_391;
+        let v4_393 = v4_375 * v4_387;
+        let v4_395 = Self::__fma(
+            -(v4_382),
+            v4_380,
+            Self::__fma(-(v4_s313), v4_393, v4_392),
+        );
+        let v4_397 = v4_322 + v4_325;
+        let v4_398 = qdd[6] + v4_397;
+        let v4_399 = v4_398 + v4_393;
+        let v4_402 = v4_387 * v4_387;
+        let v4_403 = v4_389 * v4_389;
+        let v4_404 = v4_402 - v4_403;
+        let v4_406 = v4_389 * v4_375;
+        let v4_407 = v4_380 - v4_406;
         let v4_409 = Self::__fma(
-            -(v4_396),
-            v4_394,
-            Self::__fma(-(v4_s324), v4_407, v4_406),
+            v4_s313,
+            v4_407,
+            Self::__fma(-(v4_371), v4_404, -(v4_382) * v4_399),
         );
-        let v4_412 = v4_334 + v4_338;
-        let v4_413 = qdd[6] + v4_412;
-        let v4_414 = v4_413 + v4_407;
-        let v4_417 = v4_401 * v4_401;
-        let v4_418 = v4_403 * v4_403;
-        let v4_419 = v4_417 - v4_418;
-        let v4_421 = v4_403 * v4_389;
-        let v4_423 = v4_394 - v4_421;
-        let v4_425 = Self::__fma(
-            v4_s324,
-            v4_423,
-            Self::__fma(-(v4_385), v4_419, -(v4_396) * v4_414),
-        );
-        let v4_426 = v4_389 * v4_389;
-        let v4_427 = v4_426 - v4_417;
-        let v4_429 = v4_421 + v4_394;
-        let v4_435 = Self::__fma(
+        let v4_410 = v4_375 * v4_375;
+        let v4_411 = v4_410 - v4_402;
+        let v4_413 = v4_406 + v4_380;
+        let v4_419 = Self::__fma(
             -(qd[6]),
-            v4_401,
-            Self::__fma(-(v4_s383), v4_332, -(qdd[5]) * v4_c383),
+            v4_387,
+            Self::__fma(-(v4_s369), v4_320, -(qdd[5]) * v4_c369),
         );
-        let v4_437 = v4_405 - v4_435;
-        let v4_439 = Self::__fma(
-            -(v4_396),
-            v4_437,
-            Self::__fma(-(v4_385), v4_429, v4_s324 * v4_427),
+        let v4_420 = v4_391 - v4_419;
+        let v4_422 = Self::__fma(
+            -(v4_382),
+            v4_420,
+            Self::__fma(-(v4_371), v4_413, v4_s313 * v4_411),
         );
-        let v4_440 = v4_418 - v4_426;
-        let v4_442 = v4_413 - v4_407;
-        let v4_444 = -v4_405 - v4_435;
-        let v4_446 = Self::__fma(
-            v4_s324,
-            v4_444,
-            Self::__fma(-(v4_385), v4_442, -(v4_396) * v4_440),
+        let v4_423 = v4_403 - v4_410;
+        let v4_425 = v4_398 - v4_393;
+        let v4_427 = -v4_391 - v4_419;
+        let v4_429 = Self::__fma(
+            v4_s313,
+            v4_427,
+            Self::__fma(-(v4_371), v4_425, -(v4_382) * v4_423),
         );
-        let v4_447 = v4_s324 * v4_c383;
-        let v4_448 = Self::__fma(0.0576, v4_447, 0.005 * v4_s383);
-        let v4_449 = -v4_403;
-        let v4_451 = Self::__fma(v4_403, v4_449, -v4_426);
-        let v4_454 = Self::__fma(-(v4_449), v4_401, -v4_435);
-        let v4_459 = Self::__fma(
+        let v4_430 = v4_s313 * v4_c369;
+        let v4_431 = Self::__fma(0.0576, v4_430, 0.005 * v4_s369);
+        let v4_432 = -v4_389;
+        let v4_434 = Self::__fma(v4_389, v4_432, -v4_410);
+        let v4_437 = Self::__fma(-(v4_432), v4_387, -v4_419);
+        let v4_440 = Self::__fma(
             (-9.81),
-            v4_320,
-            Self::__fma((-0.005), v4_361, 0.0399 * qdd[4]),
+            v4_309,
+            Self::__fma((-0.005), v4_347, 0.0399 * qdd[4]),
         );
-        let v4_460 = v4_c324 * v4_459;
-        let v4_461 = v4_331 - v4_332;
-        let v4_462 = Self::__fma(
+        let v4_441 = v4_c313 * v4_440;
+        let v4_442 = v4_319 - v4_320;
+        let v4_443 = Self::__fma(
             0.0177,
-            v4_461,
-            Self::__fma((-9.772669989087667), v4_s324, v4_460),
+            v4_442,
+            Self::__fma((-9.772669989087667), v4_s313, v4_441),
         );
-        let v4_465 = 0.0576 * v4_s324;
-        let v4_467 = Self::__fma(-(v4_s383), v4_465, 0.005 * v4_c383);
-        let v4_468 = -v4_414;
-        let v4_470 = v4_s324 * v4_459;
-        let v4_473 = Self::__fma(
+        let v4_446 = 0.0576 * v4_s313;
+        let v4_448 = Self::__fma(-(v4_s369), v4_446, 0.005 * v4_c369);
+        let v4_449 = -v4_399;
+        let v4_451 = v4_s313 * v4_440;
+        let v4_453 = Self::__fma(
             0.0177,
-            v4_412 - v4_334,
-            Self::__fma(9.772669989087667, v4_c324, v4_470),
+            v4_397 - v4_322,
+            Self::__fma(9.772669989087667, v4_c313, v4_451),
         );
-        let v4_475 = Self::__fma(
+        let v4_455 = Self::__fma(
             (-0.0177),
-            v4_356 + v4_348,
-            Self::__fma(9.81, v4_317, Self::__fma((-0.0399), v4_361, (-0.005) * qdd[4])),
+            v4_343 + v4_335,
+            Self::__fma(9.81, v4_306, Self::__fma((-0.0399), v4_347, (-0.005) * qdd[4])),
         );
-        let v4_477 = Self::__fma(-(v4_s383), v4_473, -(v4_c383) * v4_475);
-        let v4_479 = 0.0576 * v4_c324;
-        let v4_481 = Self::__fma(
-            v4_s324,
+        let v4_457 = Self::__fma(-(v4_s369), v4_453, -(v4_c369) * v4_455);
+        let v4_459 = 0.0576 * v4_c313;
+        let v4_461 = Self::__fma(
+            v4_s313,
+            v4_457,
+            Self::__fma(
+                -(v4_371),
+                v4_443,
+                Self::__fma(
+                    v4_459,
+                    v4_437,
+                    Self::__fma(v4_431, v4_434, -(v4_448) * v4_449),
+                ),
+            ),
+        );
+        let v4_465 = Self::__fma(
+            -(v4_382),
+            v4_406,
+            Self::__fma(v4_s313, v4_398, -v4_392),
+        );
+        let v4_466 = Self::__fma(
+            (-0.0177),
+            v4_442,
+            Self::__fma(9.772669989087667, v4_s313, -v4_441),
+        );
+        let v4_470 = Self::__fma(v4_375, v4_386, v4_398);
+        let v4_472 = -v4_413;
+        let v4_476 = Self::__fma(-(v4_c369), v4_453, v4_s369 * v4_455);
+        let v4_477 = -v4_476;
+        let v4_480 = Self::__fma(v4_386, v4_387, -v4_403);
+        let v4_483 = Self::__fma(
+            v4_s313,
             v4_477,
             Self::__fma(
-                -(v4_385),
-                v4_462,
+                -(v4_382),
+                v4_466,
                 Self::__fma(
-                    v4_479,
-                    v4_454,
-                    Self::__fma(v4_448, v4_451, -(v4_467) * v4_468),
+                    v4_459,
+                    v4_472,
+                    Self::__fma(-(v4_448), v4_480, v4_431 * v4_470),
                 ),
             ),
         );
-        let v4_485 = Self::__fma(
-            -(v4_396),
-            v4_421,
-            Self::__fma(v4_s324, v4_413, -v4_406),
+        let v4_489 = Self::__fma(v4_c484, v4_387, v4_s484 * v4_375);
+        let v4_493 = Self::__fma(-(v4_s484), v4_387, v4_c484 * v4_375);
+        let v4_494 = v4_489 * v4_493;
+        let v4_500 = Self::__fma(v4_s484, v4_419, v4_c484 * v4_380);
+        let v4_501 = Self::__fma(qd[7], v4_493, v4_500);
+        let v4_505 = Self::__fma(-(v4_c484), v4_382, v4_s484 * v4_371);
+        let v4_509 = Self::__fma(v4_s484, v4_382, v4_c484 * v4_371);
+        let v4_510 = qd[7] + v4_389;
+        let v4_512 = v4_510 * v4_489;
+        let v4_513 = v4_509 * v4_512;
+        let v4_514 = Self::__fma(
+            v4_505,
+            v4_501,
+            Self::__fma(-(v4_s313), v4_494, v4_513),
         );
-        let v4_486 = Self::__fma(
-            (-0.0177),
-            v4_461,
-            Self::__fma(9.772669989087667, v4_s324, -v4_460),
-        );
-        let v4_490 = Self::__fma(v4_389, v4_400, v4_413);
-        let v4_492 = -v4_429;
-        let v4_496 = Self::__fma(-(v4_c383), v4_473, v4_s383 * v4_475);
-        let v4_497 = -v4_496;
-        let v4_500 = Self::__fma(v4_400, v4_401, -v4_418);
-        let v4_503 = Self::__fma(
-            v4_s324,
-            v4_497,
-            Self::__fma(
-                -(v4_396),
-                v4_486,
-                Self::__fma(
-                    v4_479,
-                    v4_492,
-                    Self::__fma(-(v4_467), v4_500, v4_448 * v4_490),
-                ),
-            ),
-        );
-        let v4_509 = Self::__fma(v4_c504, v4_401, v4_s504 * v4_389);
-        let v4_513 = Self::__fma(-(v4_s504), v4_401, v4_c504 * v4_389);
-        let v4_514 = v4_509 * v4_513;
-        let v4_520 = Self::__fma(v4_s504, v4_435, v4_c504 * v4_394);
-        let v4_521 = Self::__fma(qd[7], v4_513, v4_520);
-        let v4_525 = Self::__fma(-(v4_c504), v4_396, v4_s504 * v4_385);
-        let v4_529 = Self::__fma(v4_s504, v4_396, v4_c504 * v4_385);
-        let v4_530 = qd[7] + v4_403;
-        let v4_532 = v4_530 * v4_509;
-        let v4_533 = v4_529 * v4_532;
-        let v4_534 = Self::__fma(
+        let v4_515 = v4_489 * v4_489;
+        let v4_516 = v4_510 * v4_510;
+        let v4_517 = v4_515 - v4_516;
+        let v4_520 = qdd[7] + v4_398;
+        let v4_521 = v4_520 + v4_494;
+        let v4_524 = v4_510 * v4_493;
+        let v4_525 = v4_501 - v4_524;
+        let v4_527 = Self::__fma(
+            v4_s313,
             v4_525,
-            v4_521,
-            Self::__fma(-(v4_s324), v4_514, v4_533),
+            Self::__fma(v4_505, v4_521, -(v4_509) * v4_517),
         );
-        let v4_535 = v4_509 * v4_509;
-        let v4_536 = v4_530 * v4_530;
-        let v4_537 = v4_535 - v4_536;
-        let v4_541 = qdd[7] + v4_413;
-        let v4_542 = v4_541 + v4_514;
-        let v4_545 = v4_530 * v4_513;
-        let v4_547 = v4_521 - v4_545;
-        let v4_549 = Self::__fma(
-            v4_s324,
-            v4_547,
-            Self::__fma(v4_525, v4_542, -(v4_529) * v4_537),
-        );
-        let v4_554 = Self::__fma(
+        let v4_531 = Self::__fma(
             -(qd[7]),
-            v4_509,
-            Self::__fma(-(v4_s504), v4_394, v4_c504 * v4_435),
+            v4_489,
+            Self::__fma(-(v4_s484), v4_380, v4_c484 * v4_419),
         );
-        let v4_555 = v4_532 - v4_554;
-        let v4_557 = v4_513 * v4_513;
-        let v4_558 = v4_557 - v4_535;
-        let v4_560 = v4_545 + v4_521;
-        let v4_563 = Self::__fma(
-            -(v4_529),
-            v4_560,
-            Self::__fma(v4_525, v4_555, v4_s324 * v4_558),
+        let v4_532 = v4_512 - v4_531;
+        let v4_534 = v4_493 * v4_493;
+        let v4_535 = v4_534 - v4_515;
+        let v4_537 = v4_524 + v4_501;
+        let v4_540 = Self::__fma(
+            -(v4_509),
+            v4_537,
+            Self::__fma(v4_505, v4_532, v4_s313 * v4_535),
         );
-        let v4_564 = v4_536 - v4_557;
-        let v4_566 = v4_541 - v4_514;
-        let v4_568 = -v4_532 - v4_554;
-        let v4_570 = Self::__fma(
-            v4_s324,
-            v4_568,
-            Self::__fma(-(v4_529), v4_566, v4_525 * v4_564),
+        let v4_541 = v4_516 - v4_534;
+        let v4_543 = v4_520 - v4_494;
+        let v4_545 = -v4_512 - v4_531;
+        let v4_547 = Self::__fma(
+            v4_s313,
+            v4_545,
+            Self::__fma(-(v4_509), v4_543, v4_505 * v4_541),
         );
-        let v4_571 = Self::__fma(
+        let v4_548 = Self::__fma(
             1.1206225680933852,
-            v4_447,
-            Self::__fma(0.09727626459143969, v4_s383, v4_s324),
+            v4_430,
+            Self::__fma(0.09727626459143969, v4_s369, v4_s313),
         );
-        let v4_574 = 0.0514 * v4_s504;
-        let v4_576 = Self::__fma(-(v4_574), v4_571, v4_c504 * v4_467);
-        let v4_577 = -v4_542;
-        let v4_579 = -v4_530;
-        let v4_581 = Self::__fma(-(v4_579), v4_509, -v4_554);
-        let v4_583 = Self::__fma(0.0514, v4_396, 0.0576 * v4_c324);
-        let v4_587 = 0.0514 * v4_c504;
-        let v4_589 = Self::__fma(v4_587, v4_571, v4_s504 * v4_467);
-        let v4_591 = Self::__fma(v4_530, v4_579, -v4_557);
-        let v4_593 = v4_421 + v4_394;
-        let v4_594 = Self::__fma(
+        let v4_551 = 0.0514 * v4_s484;
+        let v4_553 = Self::__fma(-(v4_551), v4_548, v4_c484 * v4_448);
+        let v4_554 = -v4_521;
+        let v4_556 = -v4_510;
+        let v4_558 = Self::__fma(-(v4_556), v4_489, -v4_531);
+        let v4_559 = Self::__fma(0.0514, v4_382, 0.0576 * v4_c313);
+        let v4_563 = 0.0514 * v4_c484;
+        let v4_565 = Self::__fma(v4_563, v4_548, v4_s484 * v4_448);
+        let v4_567 = Self::__fma(v4_510, v4_556, -v4_534);
+        let v4_569 = v4_406 + v4_380;
+        let v4_570 = Self::__fma(
             (-0.0514),
-            v4_593,
+            v4_569,
             Self::__fma(
                 0.0177,
-                v4_461,
-                Self::__fma((-9.772669989087667), v4_s324, v4_460),
+                v4_442,
+                Self::__fma((-9.772669989087667), v4_s313, v4_441),
             ),
         );
-        let v4_596 = Self::__fma(0.0514, v4_413 - v4_407, -v4_496);
-        let v4_598 = Self::__fma((-0.0514), v4_418 + v4_417, -v4_477);
-        let v4_600 = Self::__fma(v4_c504, v4_598, v4_s504 * v4_596);
-        let v4_601 = -v4_600;
-        let v4_603 = Self::__fma(
-            v4_s324,
-            v4_601,
+        let v4_572 = Self::__fma(0.0514, v4_398 - v4_393, -v4_476);
+        let v4_574 = Self::__fma((-0.0514), v4_403 + v4_402, -v4_457);
+        let v4_576 = Self::__fma(v4_c484, v4_574, v4_s484 * v4_572);
+        let v4_577 = -v4_576;
+        let v4_579 = Self::__fma(
+            v4_s313,
+            v4_577,
             Self::__fma(
-                v4_583,
-                v4_581,
+                v4_559,
+                v4_558,
                 Self::__fma(
-                    -(v4_529),
-                    v4_594,
-                    Self::__fma(v4_589, v4_591, -(v4_576) * v4_577),
+                    -(v4_509),
+                    v4_570,
+                    Self::__fma(v4_565, v4_567, -(v4_553) * v4_554),
                 ),
             ),
         );
-        let v4_607 = Self::__fma(v4_525, v4_545, Self::__fma(v4_s324, v4_541, -v4_533));
-        let v4_608 = Self::__fma(
+        let v4_583 = Self::__fma(v4_505, v4_524, Self::__fma(v4_s313, v4_520, -v4_513));
+        let v4_584 = Self::__fma(
             0.0514,
-            v4_593,
+            v4_569,
             Self::__fma(
                 (-0.0177),
-                v4_461,
-                Self::__fma(9.772669989087667, v4_s324, -v4_460),
+                v4_442,
+                Self::__fma(9.772669989087667, v4_s313, -v4_441),
             ),
         );
-        let v4_610 = -v4_560;
-        let v4_612 = -v4_509;
-        let v4_614 = Self::__fma(v4_513, v4_612, v4_541);
-        let v4_618 = Self::__fma(-(v4_s504), v4_598, v4_c504 * v4_596);
-        let v4_622 = Self::__fma(v4_509, v4_612, -v4_536);
-        let v4_624 = Self::__fma(
-            v4_s324,
-            v4_618,
+        let v4_586 = -v4_537;
+        let v4_588 = -v4_489;
+        let v4_590 = Self::__fma(v4_493, v4_588, v4_520);
+        let v4_594 = Self::__fma(-(v4_s484), v4_574, v4_c484 * v4_572);
+        let v4_598 = Self::__fma(v4_489, v4_588, -v4_516);
+        let v4_600 = Self::__fma(
+            v4_s313,
+            v4_594,
             Self::__fma(
-                v4_583,
-                v4_610,
+                v4_559,
+                v4_586,
                 Self::__fma(
-                    v4_525,
-                    v4_608,
-                    Self::__fma(-(v4_576), v4_622, v4_589 * v4_614),
+                    v4_505,
+                    v4_584,
+                    Self::__fma(-(v4_553), v4_598, v4_565 * v4_590),
                 ),
             ),
         );
-        let v4_625 = v4_348 - v4_356;
-        let v4_626 = -(v4_326);
-        let v4_627 = Self::__fma((-9.772669989087667), v4_s324, v4_460);
-        let v4_628 = Self::__fma((-9.772669989087667), v4_c324, -v4_470);
-        let v4_629 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v4_630 = v4_c383 * v4_405;
-        let v4_632 = Self::__fma(-(v4_s383), v4_394, -v4_630);
-        let v4_635 = Self::__fma(v4_c383, v4_419, -(v4_s383) * v4_414);
-        let v4_638 = Self::__fma(v4_c383, v4_429, -(v4_s383) * v4_437);
-        let v4_641 = Self::__fma(v4_c383, v4_442, -(v4_s383) * v4_440);
-        let v4_642 = v4_c383 * v4_462;
-        let v4_644 = Self::__fma(-(v4_s383), v4_421, v4_630);
-        let v4_645 = -(v4_s383 * v4_486);
-        let v4_648 = Self::__fma(v4_s504, v4_s383, -(v4_c504) * v4_c383);
-        let v4_649 = v4_648 * v4_532;
-        let v4_652 = Self::__fma(-(v4_c504), v4_s383, -(v4_s504) * v4_c383);
-        let v4_654 = Self::__fma(v4_652, v4_521, v4_649);
-        let v4_657 = Self::__fma(v4_652, v4_542, -(v4_648) * v4_537);
-        let v4_660 = Self::__fma(v4_652, v4_555, -(v4_648) * v4_560);
-        let v4_663 = Self::__fma(v4_652, v4_564, -(v4_648) * v4_566);
-        let v4_666 = 0.0514 * v4_s383;
-        let v4_668 = Self::__fma(v4_666, v4_581, -(v4_648) * v4_594);
-        let v4_670 = Self::__fma(v4_652, v4_545, -v4_649);
-        let v4_674 = Self::__fma(v4_666, v4_610, v4_652 * v4_608);
-        let v4_675 = -(v4_407);
-        let v4_676 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v4_677 = -(v4_514);
-        let v4_682 = Self::__fma(v4_587, v4_591, Self::__fma(v4_574, v4_577, -v4_600));
-        let v4_687 = Self::__fma(v4_574, v4_622, Self::__fma(v4_587, v4_614, v4_618));
-        let v4_688 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v4_691 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v4_695 = qd[8] * v4_c693;
-        let v4_696 = qd[9] * v4_695;
-        let v4_699 = qdd[8] * v4_s693;
-        let v4_701 = -v4_699 - v4_696;
-        let v4_704 = Self::__fma(-(v4_s693), v4_701, v4_s693 * v4_696);
-        let v4_705 = qd[9] * qd[9];
-        let v4_706 = qd[8] * qd[8] * v4_s693 * v4_s693;
-        let v4_707 = v4_706 - v4_705;
-        let v4_710 = qd[8] * qd[8] * v4_c693;
-        let v4_711 = v4_s693 * v4_710;
-        let v4_713 = qdd[9] + v4_711;
-        let v4_715 = Self::__fma(-(v4_s693), v4_713, v4_c693 * v4_707);
-        let v4_716 = Self::__fma((-2.0), v4_696, -v4_699);
-        let v4_719 = qd[8] * v4_s693;
-        let v4_720 = qd[9] * v4_719;
-        let v4_721 = Self::__fma(-(qdd[8]), v4_c693, v4_720);
-        let v4_722 = -v4_720 - v4_721;
-        let v4_724 = Self::__fma(-(v4_s693), v4_722, v4_c693 * v4_716);
-        let v4_725 = qdd[9] - v4_711;
-        let v4_728 = qd[8] * qd[8] * v4_c693 * v4_c693;
-        let v4_729 = v4_705 - v4_728;
-        let v4_731 = Self::__fma(-(v4_s693), v4_729, v4_c693 * v4_725);
-        let v4_737 = Self::__fma(v4_s732, v4_s693, -(v4_c693) * v4_c732);
-        let v4_739 = qd[9] + qd[10];
-        let v4_743 = Self::__fma(v4_c732, v4_719, v4_s732 * v4_695);
-        let v4_744 = -v4_743;
-        let v4_745 = v4_739 * v4_744;
-        let v4_746 = v4_737 * v4_745;
-        let v4_749 = Self::__fma(-(v4_c693), v4_s732, -(v4_c732) * v4_s693);
-        let v4_752 = Self::__fma(-(v4_c732), v4_695, v4_s732 * v4_719);
-        let v4_756 = Self::__fma(v4_s732, v4_721, v4_c732 * v4_701);
-        let v4_757 = Self::__fma(qd[10], v4_752, v4_756);
-        let v4_760 = Self::__fma(v4_749, v4_757, v4_746);
-        let v4_761 = v4_752 * v4_744;
-        let v4_764 = qdd[10] + qdd[9];
-        let v4_765 = v4_764 + v4_761;
-        let v4_768 = v4_744 * v4_744;
-        let v4_769 = v4_739 * v4_739;
-        let v4_770 = v4_768 - v4_769;
-        let v4_772 = Self::__fma(-(v4_737), v4_770, v4_749 * v4_765);
-        let v4_776 = Self::__fma(
+        let v4_601 = v4_335 - v4_343;
+        let v4_602 = -(v4_315);
+        let v4_603 = Self::__fma((-9.772669989087667), v4_s313, v4_441);
+        let v4_604 = Self::__fma((-9.772669989087667), v4_c313, -v4_451);
+        let v4_605 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v4_606 = v4_c369 * v4_391;
+        let v4_608 = Self::__fma(-(v4_s369), v4_380, -v4_606);
+        let v4_611 = Self::__fma(v4_c369, v4_404, -(v4_s369) * v4_399);
+        let v4_614 = Self::__fma(v4_c369, v4_413, -(v4_s369) * v4_420);
+        let v4_617 = Self::__fma(v4_c369, v4_425, -(v4_s369) * v4_423);
+        let v4_618 = v4_c369 * v4_443;
+        let v4_620 = Self::__fma(-(v4_s369), v4_406, v4_606);
+        let v4_621 = -(v4_s369 * v4_466);
+        let v4_624 = Self::__fma(v4_s484, v4_s369, -(v4_c484) * v4_c369);
+        let v4_625 = v4_624 * v4_512;
+        let v4_628 = Self::__fma(-(v4_c484), v4_s369, -(v4_s484) * v4_c369);
+        let v4_630 = Self::__fma(v4_628, v4_501, v4_625);
+        let v4_633 = Self::__fma(v4_628, v4_521, -(v4_624) * v4_517);
+        let v4_636 = Self::__fma(v4_628, v4_532, -(v4_624) * v4_537);
+        let v4_639 = Self::__fma(v4_628, v4_541, -(v4_624) * v4_543);
+        let v4_642 = 0.0514 * v4_s369;
+        let v4_644 = Self::__fma(v4_642, v4_558, -(v4_624) * v4_570);
+        let v4_646 = Self::__fma(v4_628, v4_524, -v4_625);
+        let v4_650 = Self::__fma(v4_642, v4_586, v4_628 * v4_584);
+        let v4_651 = -(v4_393);
+        let v4_652 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v4_653 = -(v4_494);
+        let v4_658 = Self::__fma(v4_563, v4_567, Self::__fma(v4_551, v4_554, -v4_576));
+        let v4_663 = Self::__fma(v4_551, v4_598, Self::__fma(v4_563, v4_590, v4_594));
+        let v4_664 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v4_667 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v4_671 = qd[8] * v4_c669;
+        let v4_672 = qd[9] * v4_671;
+        let v4_674 = qdd[8] * v4_s669;
+        let v4_675 = -v4_674 - v4_672;
+        let v4_678 = Self::__fma(-(v4_s669), v4_675, v4_s669 * v4_672);
+        let v4_679 = qd[9] * qd[9];
+        let v4_680 = qd[8] * qd[8] * v4_s669 * v4_s669;
+        let v4_681 = v4_680 - v4_679;
+        let v4_684 = qd[8] * qd[8] * v4_c669;
+        let v4_685 = v4_s669 * v4_684;
+        let v4_686 = qdd[9] + v4_685;
+        let v4_688 = Self::__fma(-(v4_s669), v4_686, v4_c669 * v4_681);
+        let v4_689 = Self::__fma((-2.0), v4_672, -v4_674);
+        let v4_692 = qd[8] * v4_s669;
+        let v4_693 = qd[9] * v4_692;
+        let v4_694 = Self::__fma(-(qdd[8]), v4_c669, v4_693);
+        let v4_695 = -v4_693 - v4_694;
+        let v4_697 = Self::__fma(-(v4_s669), v4_695, v4_c669 * v4_689);
+        let v4_698 = qdd[9] - v4_685;
+        let v4_701 = qd[8] * qd[8] * v4_c669 * v4_c669;
+        let v4_702 = v4_679 - v4_701;
+        let v4_704 = Self::__fma(-(v4_s669), v4_702, v4_c669 * v4_698);
+        let v4_710 = Self::__fma(v4_s705, v4_s669, -(v4_c669) * v4_c705);
+        let v4_712 = qd[9] + qd[10];
+        let v4_716 = Self::__fma(v4_c705, v4_692, v4_s705 * v4_671);
+        let v4_717 = -v4_716;
+        let v4_718 = v4_712 * v4_717;
+        let v4_719 = v4_710 * v4_718;
+        let v4_722 = Self::__fma(-(v4_c669), v4_s705, -(v4_c705) * v4_s669);
+        let v4_725 = Self::__fma(-(v4_c705), v4_671, v4_s705 * v4_692);
+        let v4_729 = Self::__fma(v4_s705, v4_694, v4_c705 * v4_675);
+        let v4_730 = Self::__fma(qd[10], v4_725, v4_729);
+        let v4_733 = Self::__fma(v4_722, v4_730, v4_719);
+        let v4_734 = v4_725 * v4_717;
+        let v4_736 = qdd[10] + qdd[9];
+        let v4_737 = v4_736 + v4_734;
+        let v4_740 = v4_717 * v4_717;
+        let v4_741 = v4_712 * v4_712;
+        let v4_742 = v4_740 - v4_741;
+        let v4_744 = Self::__fma(-(v4_710), v4_742, v4_722 * v4_737);
+        let v4_748 = Self::__fma(
             -(qd[10]),
-            v4_744,
-            Self::__fma(v4_c732, v4_721, -(v4_s732) * v4_701),
+            v4_717,
+            Self::__fma(v4_c705, v4_694, -(v4_s705) * v4_675),
         );
-        let v4_778 = v4_745 - v4_776;
-        let v4_780 = v4_739 * v4_752;
-        let v4_782 = v4_780 + v4_757;
-        let v4_785 = Self::__fma(-(v4_737), v4_782, v4_749 * v4_778);
-        let v4_786 = v4_764 - v4_761;
-        let v4_788 = v4_752 * v4_752;
-        let v4_789 = v4_769 - v4_788;
-        let v4_791 = Self::__fma(-(v4_737), v4_786, v4_749 * v4_789);
-        let v4_792 = v4_696 - v4_701;
-        let v4_793 = 0.054 * v4_792;
-        let v4_795 = -v4_739;
-        let v4_797 = Self::__fma(-(v4_795), v4_744, -v4_776);
-        let v4_799 = 0.054 * v4_s693;
-        let v4_801 = Self::__fma(v4_799, v4_797, -(v4_737) * v4_793);
-        let v4_803 = Self::__fma(v4_749, v4_780, -v4_746);
-        let v4_804 = -v4_782;
-        let v4_806 = (-0.054) * v4_792;
-        let v4_809 = Self::__fma(v4_799, v4_804, v4_749 * v4_806);
-        let v4_815 = Self::__fma(v4_c810, v4_749, v4_s810 * v4_737);
-        let v4_819 = Self::__fma(-(v4_s810), v4_744, v4_c810 * v4_752);
-        let v4_823 = Self::__fma(v4_s810, v4_776, v4_c810 * v4_757);
-        let v4_824 = Self::__fma(qd[11], v4_819, v4_823);
-        let v4_829 = Self::__fma(v4_c810, v4_737, -(v4_s810) * v4_749);
-        let v4_832 = Self::__fma(v4_c810, v4_744, v4_s810 * v4_752);
-        let v4_834 = qd[11] + v4_739;
-        let v4_836 = v4_834 * v4_832;
-        let v4_837 = v4_829 * v4_836;
-        let v4_838 = Self::__fma(v4_815, v4_824, v4_837);
-        let v4_839 = v4_834 * v4_834;
-        let v4_840 = v4_832 * v4_832;
-        let v4_841 = v4_840 - v4_839;
-        let v4_843 = v4_832 * v4_819;
-        let v4_846 = qdd[11] + v4_764;
-        let v4_847 = v4_846 + v4_843;
-        let v4_850 = Self::__fma(v4_815, v4_847, -(v4_829) * v4_841);
-        let v4_851 = v4_834 * v4_819;
-        let v4_853 = v4_851 + v4_824;
-        let v4_860 = Self::__fma(
-            v4_c810,
-            v4_776,
-            Self::__fma(-(v4_s810), v4_757, -(qd[11]) * v4_832),
+        let v4_749 = v4_718 - v4_748;
+        let v4_751 = v4_712 * v4_725;
+        let v4_752 = v4_751 + v4_730;
+        let v4_755 = Self::__fma(-(v4_710), v4_752, v4_722 * v4_749);
+        let v4_756 = v4_736 - v4_734;
+        let v4_758 = v4_725 * v4_725;
+        let v4_759 = v4_741 - v4_758;
+        let v4_761 = Self::__fma(-(v4_710), v4_756, v4_722 * v4_759);
+        let v4_762 = v4_672 - v4_675;
+        let v4_763 = 0.054 * v4_762;
+        let v4_765 = -v4_712;
+        let v4_767 = Self::__fma(-(v4_765), v4_717, -v4_748);
+        let v4_769 = 0.054 * v4_s669;
+        let v4_771 = Self::__fma(v4_769, v4_767, -(v4_710) * v4_763);
+        let v4_773 = Self::__fma(v4_722, v4_751, -v4_719);
+        let v4_774 = -v4_752;
+        let v4_776 = (-0.054) * v4_762;
+        let v4_779 = Self::__fma(v4_769, v4_774, v4_722 * v4_776);
+        let v4_785 = Self::__fma(v4_c780, v4_722, v4_s780 * v4_710);
+        let v4_789 = Self::__fma(-(v4_s780), v4_717, v4_c780 * v4_725);
+        let v4_793 = Self::__fma(v4_s780, v4_748, v4_c780 * v4_730);
+        let v4_794 = Self::__fma(qd[11], v4_789, v4_793);
+        let v4_799 = Self::__fma(v4_c780, v4_710, -(v4_s780) * v4_722);
+        let v4_802 = Self::__fma(v4_c780, v4_717, v4_s780 * v4_725);
+        let v4_804 = qd[11] + v4_712;
+        let v4_806 = v4_804 * v4_802;
+        let v4_807 = v4_799 * v4_806;
+        let v4_808 = Self::__fma(v4_785, v4_794, v4_807);
+        let v4_809 = v4_804 * v4_804;
+        let v4_810 = v4_802 * v4_802;
+        let v4_811 = v4_810 - v4_809;
+        let v4_813 = v4_802 * v4_789;
+        let v4_815 = qdd[11] + v4_736;
+        let v4_816 = v4_815 + v4_813;
+        let v4_819 = Self::__fma(v4_785, v4_816, -(v4_799) * v4_811);
+        let v4_820 = v4_804 * v4_789;
+        let v4_821 = v4_820 + v4_794;
+        let v4_827 = Self::__fma(
+            v4_c780,
+            v4_748,
+            Self::__fma(-(v4_s780), v4_730, -(qd[11]) * v4_802),
         );
-        let v4_861 = v4_836 - v4_860;
-        let v4_863 = Self::__fma(-(v4_829), v4_853, v4_815 * v4_861);
-        let v4_864 = v4_819 * v4_819;
-        let v4_865 = v4_839 - v4_864;
-        let v4_867 = v4_846 - v4_843;
-        let v4_869 = Self::__fma(-(v4_829), v4_867, v4_815 * v4_865);
-        let v4_870 = -v4_834;
-        let v4_872 = Self::__fma(-(v4_870), v4_832, -v4_860);
-        let v4_873 = Self::__fma((-0.0384), v4_749, 0.054 * v4_s693);
-        let v4_875 = v4_780 + v4_757;
-        let v4_876 = Self::__fma((-0.0384), v4_875, 0.054 * v4_792);
-        let v4_878 = Self::__fma(v4_873, v4_872, -(v4_829) * v4_876);
-        let v4_880 = Self::__fma(v4_815, v4_851, -v4_837);
-        let v4_881 = Self::__fma(0.0384, v4_875, (-0.054) * v4_792);
-        let v4_883 = -v4_853;
-        let v4_885 = Self::__fma(v4_873, v4_883, v4_815 * v4_881);
-        let v4_886 = -(v4_711);
-        let v4_887 = -(v4_699);
-        let v4_888 = v4_728 - v4_706;
-        let v4_889 = v4_720 - v4_721;
-        let v4_890 = -(9.81 * v4_c693);
-        let v4_891 = -(9.81 * v4_s693);
-        let v4_892 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v4_893 = -(v4_761);
-        let v4_894 = v4_757 - v4_780;
-        let v4_895 = v4_788 - v4_768;
-        let v4_896 = -v4_745 - v4_776;
-        let v4_897 = -v4_765;
-        let v4_900 = Self::__fma(v4_739, v4_795, -v4_788);
-        let v4_902 = Self::__fma((-181.66666666666669), v4_c693, v4_705) + v4_706;
-        let v4_904 = Self::__fma((-181.66666666666669), v4_s693, v4_725);
-        let v4_906 = 0.054 * v4_c732;
-        let v4_908 = 0.054 * v4_s732;
-        let v4_910 = Self::__fma(v4_908, v4_904, -(v4_906) * v4_902);
-        let v4_913 = Self::__fma(v4_906, v4_900, Self::__fma(v4_908, v4_897, -v4_910));
-        let v4_917 = Self::__fma(v4_743, v4_744, -v4_769);
-        let v4_920 = Self::__fma(v4_752, v4_743, v4_764);
-        let v4_926 = Self::__fma(-(v4_906), v4_904, -(v4_908) * v4_902);
-        let v4_929 = Self::__fma(v4_908, v4_917, Self::__fma(v4_906, v4_920, -v4_926));
-        let v4_930 = -(v4_843);
-        let v4_931 = v4_824 - v4_851;
-        let v4_932 = v4_864 - v4_840;
-        let v4_933 = -v4_836 - v4_860;
-        let v4_934 = Self::__fma(0.054, v4_c732, 0.0384);
-        let v4_938 = Self::__fma(-(v4_s810), v4_934, -(v4_c810) * v4_908);
-        let v4_939 = -v4_847;
-        let v4_944 = Self::__fma(v4_c810, v4_934, -(v4_s810) * v4_908);
-        let v4_946 = Self::__fma(v4_834, v4_870, -v4_864);
-        let v4_948 = Self::__fma(0.0384, v4_764 - v4_761, -v4_926);
-        let v4_950 = -v4_910;
-        let v4_951 = Self::__fma((-0.0384), v4_769 + v4_768, -v4_950);
-        let v4_953 = Self::__fma(v4_c810, v4_951, v4_s810 * v4_948);
-        let v4_954 = Self::__fma(
-            v4_944,
-            v4_946,
-            Self::__fma(-(v4_938), v4_939, -v4_953),
+        let v4_828 = v4_806 - v4_827;
+        let v4_830 = Self::__fma(-(v4_799), v4_821, v4_785 * v4_828);
+        let v4_831 = v4_789 * v4_789;
+        let v4_832 = v4_809 - v4_831;
+        let v4_834 = v4_815 - v4_813;
+        let v4_836 = Self::__fma(-(v4_799), v4_834, v4_785 * v4_832);
+        let v4_837 = -v4_804;
+        let v4_839 = Self::__fma(-(v4_837), v4_802, -v4_827);
+        let v4_840 = Self::__fma((-0.0384), v4_722, 0.054 * v4_s669);
+        let v4_842 = v4_751 + v4_730;
+        let v4_843 = Self::__fma((-0.0384), v4_842, 0.054 * v4_762);
+        let v4_845 = Self::__fma(v4_840, v4_839, -(v4_799) * v4_843);
+        let v4_847 = Self::__fma(v4_785, v4_820, -v4_807);
+        let v4_848 = Self::__fma(0.0384, v4_842, (-0.054) * v4_762);
+        let v4_850 = -v4_821;
+        let v4_852 = Self::__fma(v4_840, v4_850, v4_785 * v4_848);
+        let v4_853 = -(v4_685);
+        let v4_854 = -(v4_674);
+        let v4_855 = v4_701 - v4_680;
+        let v4_856 = v4_693 - v4_694;
+        let v4_857 = -(9.81 * v4_c669);
+        let v4_858 = -(9.81 * v4_s669);
+        let v4_859 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v4_860 = -(v4_734);
+        let v4_861 = v4_730 - v4_751;
+        let v4_862 = v4_758 - v4_740;
+        let v4_863 = -v4_718 - v4_748;
+        let v4_864 = -v4_737;
+        let v4_867 = Self::__fma(v4_712, v4_765, -v4_758);
+        let v4_869 = Self::__fma((-181.66666666666669), v4_c669, v4_679) + v4_680;
+        let v4_871 = Self::__fma((-181.66666666666669), v4_s669, v4_698);
+        let v4_873 = 0.054 * v4_c705;
+        let v4_875 = 0.054 * v4_s705;
+        let v4_877 = Self::__fma(v4_875, v4_871, -(v4_873) * v4_869);
+        let v4_880 = Self::__fma(v4_873, v4_867, Self::__fma(v4_875, v4_864, -v4_877));
+        let v4_884 = Self::__fma(v4_716, v4_717, -v4_741);
+        let v4_887 = Self::__fma(v4_725, v4_716, v4_736);
+        let v4_893 = Self::__fma(-(v4_873), v4_871, -(v4_875) * v4_869);
+        let v4_896 = Self::__fma(v4_875, v4_884, Self::__fma(v4_873, v4_887, -v4_893));
+        let v4_897 = -(v4_813);
+        let v4_898 = v4_794 - v4_820;
+        let v4_899 = v4_831 - v4_810;
+        let v4_900 = -v4_806 - v4_827;
+        let v4_901 = Self::__fma(0.054, v4_c705, 0.0384);
+        let v4_905 = Self::__fma(-(v4_s780), v4_901, -(v4_c780) * v4_875);
+        let v4_906 = -v4_816;
+        let v4_911 = Self::__fma(v4_c780, v4_901, -(v4_s780) * v4_875);
+        let v4_913 = Self::__fma(v4_804, v4_837, -v4_831);
+        let v4_915 = Self::__fma(0.0384, v4_736 - v4_734, -v4_893);
+        let v4_917 = -v4_877;
+        let v4_918 = Self::__fma((-0.0384), v4_741 + v4_740, -v4_917);
+        let v4_920 = Self::__fma(v4_c780, v4_918, v4_s780 * v4_915);
+        let v4_921 = Self::__fma(
+            v4_911,
+            v4_913,
+            Self::__fma(-(v4_905), v4_906, -v4_920),
         );
-        let v4_956 = -v4_832;
-        let v4_958 = Self::__fma(v4_832, v4_956, -v4_839);
-        let v4_961 = Self::__fma(v4_819, v4_956, v4_846);
-        let v4_965 = Self::__fma(-(v4_s810), v4_951, v4_c810 * v4_948);
-        let v4_966 = Self::__fma(v4_944, v4_961, Self::__fma(-(v4_938), v4_958, v4_965));
-        let v4_967 = -v4_926;
-        let v4_968 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
-        let v4_971 = 0.0384 * v4_c810;
-        let v4_973 = 0.0384 * v4_s810;
-        let v4_975 = Self::__fma(v4_971, v4_946, Self::__fma(v4_973, v4_939, -v4_953));
-        let v4_980 = Self::__fma(v4_973, v4_958, Self::__fma(v4_971, v4_961, v4_965));
-        let v4_981 = -v4_953;
-        let v4_983 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
-        let v4_987 = 0.08715574269813088 * v4_c985;
-        let v4_988 = 9.81 * v4_987;
-        let v4_990 = 0.08715574269813088 * v4_s985;
-        let v4_991 = -(9.81 * v4_990);
-        let v4_993 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
-        let v4_997 = qd[12] * v4_c995;
-        let v4_998 = qd[13] * v4_997;
-        let v4_1001 = qdd[12] * v4_s995;
-        let v4_1003 = -v4_1001 - v4_998;
-        let v4_1006 = Self::__fma(-(v4_s995), v4_1003, v4_s995 * v4_998);
-        let v4_1007 = qd[12] * qd[12] * v4_c995;
-        let v4_1008 = v4_s995 * v4_1007;
-        let v4_1011 = qdd[13] + v4_1008;
-        let v4_1013 = qd[13] * qd[13];
-        let v4_1014 = qd[12] * qd[12] * v4_s995 * v4_s995;
-        let v4_1015 = v4_1014 - v4_1013;
-        let v4_1017 = Self::__fma(v4_c995, v4_1015, -(v4_s995) * v4_1011);
-        let v4_1018 = qd[12] * v4_s995;
-        let v4_1019 = qd[13] * v4_1018;
-        let v4_1021 = Self::__fma(-(qdd[12]), v4_c995, v4_1019);
-        let v4_1022 = -v4_1019 - v4_1021;
-        let v4_1024 = Self::__fma((-2.0), v4_998, -v4_1001);
-        let v4_1026 = Self::__fma(-(v4_s995), v4_1022, v4_c995 * v4_1024);
-        let v4_1027 = qdd[13] - v4_1008;
-        let v4_1030 = qd[12] * qd[12] * v4_c995 * v4_c995;
-        let v4_1031 = v4_1013 - v4_1030;
-        let v4_1033 = Self::__fma(-(v4_s995), v4_1031, v4_c995 * v4_1027);
-        let v4_1034 = 9.81 * v4_c995 * v4_987;
-        let v4_1035 = 9.81 * v4_s995 * v4_987;
-        let v4_1041 = Self::__fma(v4_s995, v4_s1036, -(v4_c995) * v4_c1036);
-        let v4_1044 = Self::__fma(v4_s1036, v4_997, v4_c1036 * v4_1018);
-        let v4_1045 = -v4_1044;
-        let v4_1047 = qd[13] + qd[14];
-        let v4_1049 = v4_1047 * v4_1045;
-        let v4_1050 = v4_1041 * v4_1049;
-        let v4_1053 = Self::__fma(-(v4_c1036), v4_s995, -(v4_c995) * v4_s1036);
-        let v4_1056 = Self::__fma(-(v4_c1036), v4_997, v4_s1036 * v4_1018);
-        let v4_1060 = Self::__fma(v4_s1036, v4_1021, v4_c1036 * v4_1003);
-        let v4_1061 = Self::__fma(qd[14], v4_1056, v4_1060);
-        let v4_1064 = Self::__fma(v4_1053, v4_1061, v4_1050);
-        let v4_1065 = v4_1045 * v4_1045;
-        let v4_1066 = v4_1047 * v4_1047;
-        let v4_1067 = v4_1065 - v4_1066;
-        let v4_1069 = v4_1056 * v4_1045;
-        let v4_1072 = qdd[14] + qdd[13];
-        let v4_1073 = v4_1072 + v4_1069;
-        let v4_1076 = Self::__fma(v4_1053, v4_1073, -(v4_1041) * v4_1067);
-        let v4_1077 = v4_1047 * v4_1056;
-        let v4_1079 = v4_1077 + v4_1061;
-        let v4_1085 = Self::__fma(
+        let v4_923 = -v4_802;
+        let v4_925 = Self::__fma(v4_802, v4_923, -v4_809);
+        let v4_928 = Self::__fma(v4_789, v4_923, v4_815);
+        let v4_932 = Self::__fma(-(v4_s780), v4_918, v4_c780 * v4_915);
+        let v4_933 = Self::__fma(v4_911, v4_928, Self::__fma(-(v4_905), v4_925, v4_932));
+        let v4_934 = -v4_893;
+        let v4_935 = if qd[10] > 0.0 { 1.0 } else if qd[10] < 0.0 { -1.0 } else { 0.0 };
+        let v4_938 = 0.0384 * v4_c780;
+        let v4_940 = 0.0384 * v4_s780;
+        let v4_942 = Self::__fma(v4_938, v4_913, Self::__fma(v4_940, v4_906, -v4_920));
+        let v4_947 = Self::__fma(v4_940, v4_925, Self::__fma(v4_938, v4_928, v4_932));
+        let v4_948 = -v4_920;
+        let v4_950 = if qd[11] > 0.0 { 1.0 } else if qd[11] < 0.0 { -1.0 } else { 0.0 };
+        let v4_954 = 0.08715574269813088 * v4_c952;
+        let v4_955 = 9.81 * v4_954;
+        let v4_957 = 0.08715574269813088 * v4_s952;
+        let v4_958 = -(9.81 * v4_957);
+        let v4_960 = if qd[12] > 0.0 { 1.0 } else if qd[12] < 0.0 { -1.0 } else { 0.0 };
+        let v4_964 = qd[12] * v4_c962;
+        let v4_965 = qd[13] * v4_964;
+        let v4_967 = qdd[12] * v4_s962;
+        let v4_968 = -v4_967 - v4_965;
+        let v4_971 = Self::__fma(-(v4_s962), v4_968, v4_s962 * v4_965);
+        let v4_972 = qd[12] * qd[12] * v4_c962;
+        let v4_973 = v4_s962 * v4_972;
+        let v4_975 = qdd[13] + v4_973;
+        let v4_977 = qd[13] * qd[13];
+        let v4_978 = qd[12] * qd[12] * v4_s962 * v4_s962;
+        let v4_979 = v4_978 - v4_977;
+        let v4_981 = Self::__fma(v4_c962, v4_979, -(v4_s962) * v4_975);
+        let v4_982 = qd[12] * v4_s962;
+        let v4_983 = qd[13] * v4_982;
+        let v4_985 = Self::__fma(-(qdd[12]), v4_c962, v4_983);
+        let v4_986 = -v4_983 - v4_985;
+        let v4_988 = Self::__fma((-2.0), v4_965, -v4_967);
+        let v4_990 = Self::__fma(-(v4_s962), v4_986, v4_c962 * v4_988);
+        let v4_991 = qdd[13] - v4_973;
+        let v4_994 = qd[12] * qd[12] * v4_c962 * v4_c962;
+        let v4_995 = v4_977 - v4_994;
+        let v4_997 = Self::__fma(-(v4_s962), v4_995, v4_c962 * v4_991);
+        let v4_998 = 9.81 * v4_c962 * v4_954;
+        let v4_999 = 9.81 * v4_s962 * v4_954;
+        let v4_1005 = Self::__fma(v4_s962, v4_s1000, -(v4_c962) * v4_c1000);
+        let v4_1008 = Self::__fma(v4_s1000, v4_964, v4_c1000 * v4_982);
+        let v4_1009 = -v4_1008;
+        let v4_1011 = qd[13] + qd[14];
+        let v4_1013 = v4_1011 * v4_1009;
+        let v4_1014 = v4_1005 * v4_1013;
+        let v4_1017 = Self::__fma(-(v4_c1000), v4_s962, -(v4_c962) * v4_s1000);
+        let v4_1020 = Self::__fma(-(v4_c1000), v4_964, v4_s1000 * v4_982);
+        let v4_1024 = Self::__fma(v4_s1000, v4_985, v4_c1000 * v4_968);
+        let v4_1025 = Self::__fma(qd[14], v4_1020, v4_1024);
+        let v4_1028 = Self::__fma(v4_1017, v4_1025, v4_1014);
+        let v4_1029 = v4_1009 * v4_1009;
+        let v4_1030 = v4_1011 * v4_1011;
+        let v4_1031 = v4_1029 - v4_1030;
+        let v4_1033 = v4_1020 * v4_1009;
+        let v4_1035 = qdd[14] + qdd[13];
+        let v4_1036 = v4_1035 + v4_1033;
+        let v4_1039 = Self::__fma(v4_1017, v4_1036, -(v4_1005) * v4_1031);
+        let v4_1040 = v4_1011 * v4_1020;
+        let v4_1041 = v4_1040 + v4_1025;
+        let v4_1047 = Self::__fma(
             -(qd[14]),
-            v4_1045,
-            Self::__fma(v4_c1036, v4_1021, -(v4_s1036) * v4_1003),
+            v4_1009,
+            Self::__fma(v4_c1000, v4_985, -(v4_s1000) * v4_968),
         );
-        let v4_1087 = v4_1049 - v4_1085;
-        let v4_1089 = Self::__fma(v4_1053, v4_1087, -(v4_1041) * v4_1079);
-        let v4_1090 = v4_1072 - v4_1069;
-        let v4_1092 = v4_1056 * v4_1056;
-        let v4_1093 = v4_1066 - v4_1092;
-        let v4_1095 = Self::__fma(-(v4_1041), v4_1090, v4_1053 * v4_1093);
-        let v4_1096 = -v4_1047;
-        let v4_1098 = Self::__fma(-(v4_1096), v4_1045, -v4_1085);
-        let v4_1101 = v4_998 - v4_1003;
-        let v4_1102 = Self::__fma(0.054, v4_1101, 9.81 * v4_987);
-        let v4_1104 = 0.054 * v4_s995;
-        let v4_1106 = Self::__fma(v4_1104, v4_1098, -(v4_1041) * v4_1102);
-        let v4_1108 = Self::__fma(v4_1053, v4_1077, -v4_1050);
-        let v4_1109 = Self::__fma((-0.054), v4_1101, (-9.81) * v4_987);
-        let v4_1111 = -v4_1079;
-        let v4_1114 = Self::__fma(v4_1104, v4_1111, v4_1053 * v4_1109);
-        let v4_1120 = Self::__fma(v4_c1115, v4_1053, v4_s1115 * v4_1041);
-        let v4_1124 = Self::__fma(-(v4_s1115), v4_1045, v4_c1115 * v4_1056);
-        let v4_1128 = Self::__fma(v4_c1115, v4_1061, v4_s1115 * v4_1085);
-        let v4_1129 = Self::__fma(qd[15], v4_1124, v4_1128);
-        let v4_1134 = Self::__fma(-(v4_s1115), v4_1053, v4_c1115 * v4_1041);
-        let v4_1135 = qd[15] + v4_1047;
-        let v4_1139 = Self::__fma(v4_c1115, v4_1045, v4_s1115 * v4_1056);
-        let v4_1141 = v4_1135 * v4_1139;
-        let v4_1142 = v4_1134 * v4_1141;
-        let v4_1143 = Self::__fma(v4_1120, v4_1129, v4_1142);
-        let v4_1144 = v4_1124 * v4_1139;
-        let v4_1147 = qdd[15] + v4_1072;
-        let v4_1148 = v4_1147 + v4_1144;
-        let v4_1151 = v4_1139 * v4_1139;
-        let v4_1152 = v4_1135 * v4_1135;
-        let v4_1153 = v4_1151 - v4_1152;
-        let v4_1155 = Self::__fma(-(v4_1134), v4_1153, v4_1120 * v4_1148);
-        let v4_1156 = v4_1135 * v4_1124;
-        let v4_1158 = v4_1156 + v4_1129;
-        let v4_1165 = Self::__fma(
-            v4_c1115,
-            v4_1085,
-            Self::__fma(-(v4_s1115), v4_1061, -(qd[15]) * v4_1139),
+        let v4_1048 = v4_1013 - v4_1047;
+        let v4_1050 = Self::__fma(v4_1017, v4_1048, -(v4_1005) * v4_1041);
+        let v4_1051 = v4_1035 - v4_1033;
+        let v4_1053 = v4_1020 * v4_1020;
+        let v4_1054 = v4_1030 - v4_1053;
+        let v4_1056 = Self::__fma(-(v4_1005), v4_1051, v4_1017 * v4_1054);
+        let v4_1057 = -v4_1011;
+        let v4_1059 = Self::__fma(-(v4_1057), v4_1009, -v4_1047);
+        let v4_1061 = v4_965 - v4_968;
+        let v4_1062 = Self::__fma(0.054, v4_1061, 9.81 * v4_954);
+        let v4_1064 = 0.054 * v4_s962;
+        let v4_1066 = Self::__fma(v4_1064, v4_1059, -(v4_1005) * v4_1062);
+        let v4_1068 = Self::__fma(v4_1017, v4_1040, -v4_1014);
+        let v4_1069 = Self::__fma((-0.054), v4_1061, (-9.81) * v4_954);
+        let v4_1071 = -v4_1041;
+        let v4_1074 = Self::__fma(v4_1064, v4_1071, v4_1017 * v4_1069);
+        let v4_1080 = Self::__fma(v4_c1075, v4_1017, v4_s1075 * v4_1005);
+        let v4_1084 = Self::__fma(-(v4_s1075), v4_1009, v4_c1075 * v4_1020);
+        let v4_1088 = Self::__fma(v4_c1075, v4_1025, v4_s1075 * v4_1047);
+        let v4_1089 = Self::__fma(qd[15], v4_1084, v4_1088);
+        let v4_1094 = Self::__fma(-(v4_s1075), v4_1017, v4_c1075 * v4_1005);
+        let v4_1095 = qd[15] + v4_1011;
+        let v4_1099 = Self::__fma(v4_c1075, v4_1009, v4_s1075 * v4_1020);
+        let v4_1101 = v4_1095 * v4_1099;
+        let v4_1102 = v4_1094 * v4_1101;
+        let v4_1103 = Self::__fma(v4_1080, v4_1089, v4_1102);
+        let v4_1104 = v4_1084 * v4_1099;
+        let v4_1106 = qdd[15] + v4_1035;
+        let v4_1107 = v4_1106 + v4_1104;
+        let v4_1110 = v4_1099 * v4_1099;
+        let v4_1111 = v4_1095 * v4_1095;
+        let v4_1112 = v4_1110 - v4_1111;
+        let v4_1114 = Self::__fma(-(v4_1094), v4_1112, v4_1080 * v4_1107);
+        let v4_1115 = v4_1095 * v4_1084;
+        let v4_1116 = v4_1115 + v4_1089;
+        let v4_1122 = Self::__fma(
+            v4_c1075,
+            v4_1047,
+            Self::__fma(-(v4_s1075), v4_1025, -(qd[15]) * v4_1099),
         );
-        let v4_1166 = v4_1141 - v4_1165;
-        let v4_1168 = Self::__fma(-(v4_1134), v4_1158, v4_1120 * v4_1166);
-        let v4_1169 = v4_1147 - v4_1144;
-        let v4_1171 = v4_1124 * v4_1124;
-        let v4_1172 = v4_1152 - v4_1171;
-        let v4_1174 = Self::__fma(v4_1120, v4_1172, -(v4_1134) * v4_1169);
-        let v4_1175 = v4_1077 + v4_1061;
-        let v4_1176 = Self::__fma(
+        let v4_1123 = v4_1101 - v4_1122;
+        let v4_1125 = Self::__fma(-(v4_1094), v4_1116, v4_1080 * v4_1123);
+        let v4_1126 = v4_1106 - v4_1104;
+        let v4_1128 = v4_1084 * v4_1084;
+        let v4_1129 = v4_1111 - v4_1128;
+        let v4_1131 = Self::__fma(v4_1080, v4_1129, -(v4_1094) * v4_1126);
+        let v4_1132 = v4_1040 + v4_1025;
+        let v4_1133 = Self::__fma(
             (-0.0384),
-            v4_1175,
-            Self::__fma(0.054, v4_1101, 9.81 * v4_987),
+            v4_1132,
+            Self::__fma(0.054, v4_1061, 9.81 * v4_954),
         );
-        let v4_1178 = Self::__fma((-0.0384), v4_1053, 0.054 * v4_s995);
-        let v4_1179 = -v4_1135;
-        let v4_1181 = Self::__fma(-(v4_1179), v4_1139, -v4_1165);
-        let v4_1183 = Self::__fma(v4_1178, v4_1181, -(v4_1134) * v4_1176);
-        let v4_1185 = Self::__fma(v4_1120, v4_1156, -v4_1142);
-        let v4_1186 = Self::__fma(
+        let v4_1135 = Self::__fma((-0.0384), v4_1017, 0.054 * v4_s962);
+        let v4_1136 = -v4_1095;
+        let v4_1138 = Self::__fma(-(v4_1136), v4_1099, -v4_1122);
+        let v4_1140 = Self::__fma(v4_1135, v4_1138, -(v4_1094) * v4_1133);
+        let v4_1142 = Self::__fma(v4_1080, v4_1115, -v4_1102);
+        let v4_1143 = Self::__fma(
             0.0384,
-            v4_1175,
-            Self::__fma((-0.054), v4_1101, (-9.81) * v4_987),
+            v4_1132,
+            Self::__fma((-0.054), v4_1061, (-9.81) * v4_954),
         );
-        let v4_1188 = -v4_1158;
-        let v4_1190 = Self::__fma(v4_1178, v4_1188, v4_1120 * v4_1186);
-        let v4_1191 = -(v4_1008);
-        let v4_1192 = -(v4_1001);
-        let v4_1193 = v4_1030 - v4_1014;
-        let v4_1194 = v4_1019 - v4_1021;
-        let v4_1197 = 9.81 * v4_s995;
-        let v4_1199 = Self::__fma(-(v4_1197), v4_990, (-9.772669988322532) * v4_c995);
-        let v4_1202 = Self::__fma(-(v4_c995), v4_990, 0.9961946980960786 * v4_s995);
-        let v4_1203 = (-9.81) * v4_1202;
-        let v4_1204 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1205 = -(v4_1069);
-        let v4_1206 = v4_1061 - v4_1077;
-        let v4_1207 = v4_1092 - v4_1065;
-        let v4_1208 = -v4_1049 - v4_1085;
-        let v4_1209 = -v4_1073;
-        let v4_1212 = Self::__fma(v4_1047, v4_1096, -v4_1092);
-        let v4_1214 = Self::__fma((-0.054), v4_1013 + v4_1014, -v4_1199);
-        let v4_1216 = Self::__fma((-181.66666666666669), v4_1202, v4_1027);
-        let v4_1218 = 0.054 * v4_s1036;
-        let v4_1220 = Self::__fma(v4_1218, v4_1216, v4_c1036 * v4_1214);
-        let v4_1222 = 0.054 * v4_c1036;
+        let v4_1145 = -v4_1116;
+        let v4_1147 = Self::__fma(v4_1135, v4_1145, v4_1080 * v4_1143);
+        let v4_1148 = -(v4_973);
+        let v4_1149 = -(v4_967);
+        let v4_1150 = v4_994 - v4_978;
+        let v4_1151 = v4_983 - v4_985;
+        let v4_1153 = 9.81 * v4_s962;
+        let v4_1155 = Self::__fma(-(v4_1153), v4_957, (-9.772669988322532) * v4_c962);
+        let v4_1158 = Self::__fma(-(v4_c962), v4_957, 0.9961946980960786 * v4_s962);
+        let v4_1159 = (-9.81) * v4_1158;
+        let v4_1160 = if qd[13] > 0.0 { 1.0 } else if qd[13] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1161 = -(v4_1033);
+        let v4_1162 = v4_1025 - v4_1040;
+        let v4_1163 = v4_1053 - v4_1029;
+        let v4_1164 = -v4_1013 - v4_1047;
+        let v4_1165 = -v4_1036;
+        let v4_1168 = Self::__fma(v4_1011, v4_1057, -v4_1053);
+        let v4_1170 = Self::__fma((-0.054), v4_977 + v4_978, -v4_1155);
+        let v4_1172 = Self::__fma((-181.66666666666669), v4_1158, v4_991);
+        let v4_1174 = 0.054 * v4_s1000;
+        let v4_1176 = Self::__fma(v4_1174, v4_1172, v4_c1000 * v4_1170);
+        let v4_1178 = 0.054 * v4_c1000;
+        let v4_1180 = Self::__fma(
+            v4_1178,
+            v4_1168,
+            Self::__fma(v4_1174, v4_1165, -v4_1176),
+        );
+        let v4_1184 = Self::__fma(v4_1020, v4_1008, v4_1035);
+        let v4_1187 = Self::__fma(v4_1008, v4_1009, -v4_1030);
+        let v4_1192 = Self::__fma(-(v4_1178), v4_1172, v4_s1000 * v4_1170);
+        let v4_1195 = Self::__fma(
+            v4_1174,
+            v4_1187,
+            Self::__fma(v4_1178, v4_1184, -v4_1192),
+        );
+        let v4_1196 = -(v4_1104);
+        let v4_1197 = v4_1089 - v4_1115;
+        let v4_1198 = v4_1128 - v4_1110;
+        let v4_1199 = -v4_1101 - v4_1122;
+        let v4_1200 = 0.711111111111111 + v4_c1000;
+        let v4_1203 = 0.054 * v4_c1075;
+        let v4_1205 = 0.054 * v4_s1075;
+        let v4_1207 = Self::__fma(-(v4_s1000), v4_1205, v4_1200 * v4_1203);
+        let v4_1209 = Self::__fma(v4_1095, v4_1136, -v4_1128);
+        let v4_1211 = -v4_1107;
+        let v4_1216 = Self::__fma(-(v4_s1000), v4_1203, -(v4_1200) * v4_1205);
+        let v4_1218 = -v4_1176;
+        let v4_1219 = Self::__fma((-0.0384), v4_1030 + v4_1029, -v4_1218);
+        let v4_1221 = Self::__fma(0.0384, v4_1035 - v4_1033, -v4_1192);
+        let v4_1223 = Self::__fma(v4_c1075, v4_1219, v4_s1075 * v4_1221);
         let v4_1224 = Self::__fma(
-            v4_1222,
-            v4_1212,
-            Self::__fma(v4_1218, v4_1209, -v4_1220),
+            v4_1207,
+            v4_1209,
+            Self::__fma(-(v4_1216), v4_1211, -v4_1223),
         );
-        let v4_1228 = Self::__fma(v4_1056, v4_1044, v4_1072);
-        let v4_1231 = Self::__fma(v4_1044, v4_1045, -v4_1066);
-        let v4_1236 = Self::__fma(-(v4_1222), v4_1216, v4_s1036 * v4_1214);
-        let v4_1239 = Self::__fma(
-            v4_1218,
+        let v4_1226 = -v4_1099;
+        let v4_1228 = Self::__fma(v4_1099, v4_1226, -v4_1111);
+        let v4_1231 = Self::__fma(v4_1084, v4_1226, v4_1106);
+        let v4_1235 = Self::__fma(-(v4_s1075), v4_1219, v4_c1075 * v4_1221);
+        let v4_1236 = Self::__fma(
+            v4_1207,
             v4_1231,
-            Self::__fma(v4_1222, v4_1228, -v4_1236),
+            Self::__fma(-(v4_1216), v4_1228, v4_1235),
         );
-        let v4_1240 = -(v4_1144);
-        let v4_1241 = v4_1129 - v4_1156;
-        let v4_1242 = v4_1171 - v4_1151;
-        let v4_1243 = -v4_1141 - v4_1165;
-        let v4_1244 = 0.711111111111111 + v4_c1036;
-        let v4_1247 = 0.054 * v4_c1115;
-        let v4_1249 = 0.054 * v4_s1115;
-        let v4_1251 = Self::__fma(-(v4_s1036), v4_1249, v4_1244 * v4_1247);
-        let v4_1253 = Self::__fma(v4_1135, v4_1179, -v4_1171);
-        let v4_1255 = -v4_1148;
-        let v4_1260 = Self::__fma(-(v4_s1036), v4_1247, -(v4_1244) * v4_1249);
-        let v4_1262 = -v4_1220;
-        let v4_1263 = Self::__fma((-0.0384), v4_1066 + v4_1065, -v4_1262);
-        let v4_1265 = Self::__fma(0.0384, v4_1072 - v4_1069, -v4_1236);
-        let v4_1267 = Self::__fma(v4_c1115, v4_1263, v4_s1115 * v4_1265);
-        let v4_1268 = Self::__fma(
-            v4_1251,
-            v4_1253,
-            Self::__fma(-(v4_1260), v4_1255, -v4_1267),
+        let v4_1237 = -v4_1192;
+        let v4_1238 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1241 = 0.0384 * v4_c1075;
+        let v4_1243 = 0.0384 * v4_s1075;
+        let v4_1245 = Self::__fma(
+            v4_1241,
+            v4_1209,
+            Self::__fma(v4_1243, v4_1211, -v4_1223),
         );
-        let v4_1270 = -v4_1139;
-        let v4_1272 = Self::__fma(v4_1139, v4_1270, -v4_1152);
-        let v4_1275 = Self::__fma(v4_1124, v4_1270, v4_1147);
-        let v4_1279 = Self::__fma(-(v4_s1115), v4_1263, v4_c1115 * v4_1265);
-        let v4_1280 = Self::__fma(
-            v4_1251,
-            v4_1275,
-            Self::__fma(-(v4_1260), v4_1272, v4_1279),
+        let v4_1250 = Self::__fma(
+            v4_1241,
+            v4_1231,
+            Self::__fma(v4_1243, v4_1228, v4_1235),
         );
-        let v4_1281 = -v4_1236;
-        let v4_1282 = if qd[14] > 0.0 { 1.0 } else if qd[14] < 0.0 { -1.0 } else { 0.0 };
-        let v4_1285 = 0.0384 * v4_c1115;
-        let v4_1287 = 0.0384 * v4_s1115;
-        let v4_1289 = Self::__fma(
-            v4_1285,
-            v4_1253,
-            Self::__fma(v4_1287, v4_1255, -v4_1267),
-        );
-        let v4_1294 = Self::__fma(
-            v4_1285,
-            v4_1275,
-            Self::__fma(v4_1287, v4_1272, v4_1279),
-        );
-        let v4_1295 = -v4_1267;
-        let v4_1297 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
+        let v4_1251 = -v4_1223;
+        let v4_1253 = if qd[15] > 0.0 { 1.0 } else if qd[15] < 0.0 { -1.0 } else { 0.0 };
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [
@@ -4845,8 +4845,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_23,
-                    v4_209,
+                    v4_21,
+                    v4_199,
                     0.0,
                     0.0,
                     0.0,
@@ -4863,8 +4863,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_34,
-                    v4_210,
+                    v4_31,
+                    v4_200,
                     0.0,
                     0.0,
                     0.0,
@@ -4881,8 +4881,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_43,
-                    v4_211,
+                    v4_40,
+                    v4_201,
                     0.0,
                     0.0,
                     0.0,
@@ -4899,8 +4899,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_50,
-                    v4_212,
+                    v4_47,
+                    v4_202,
                     0.0,
                     0.0,
                     0.0,
@@ -4917,8 +4917,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_51,
-                    v4_218,
+                    v4_48,
+                    v4_207,
                     0.0,
                     0.0,
                     0.0,
@@ -4953,8 +4953,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_53,
-                    v4_222,
+                    v4_50,
+                    v4_211,
                     0.0,
                     0.0,
                     0.0,
@@ -4990,7 +4990,7 @@ impl AllegroHandRight {
                 ],
                 [
                     0.0,
-                    v4_223,
+                    v4_212,
                     0.0,
                     0.0,
                     0.0,
@@ -5007,9 +5007,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_82,
-                    v4_224,
-                    v4_224,
+                    v4_79,
+                    v4_213,
+                    v4_213,
                     0.0,
                     0.0,
                     0.0,
@@ -5025,9 +5025,27 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_94,
-                    v4_225,
-                    v4_225,
+                    v4_90,
+                    v4_214,
+                    v4_214,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v4_101,
+                    v4_215,
+                    v4_215,
                     0.0,
                     0.0,
                     0.0,
@@ -5044,8 +5062,8 @@ impl AllegroHandRight {
                 ],
                 [
                     v4_107,
-                    v4_226,
-                    v4_226,
+                    v4_216,
+                    v4_216,
                     0.0,
                     0.0,
                     0.0,
@@ -5061,9 +5079,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_113,
-                    v4_227,
-                    v4_227,
+                    v4_117,
+                    v4_232,
+                    v4_266,
                     0.0,
                     0.0,
                     0.0,
@@ -5079,9 +5097,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_124,
-                    v4_243,
-                    v4_277,
+                    v4_119,
+                    v4_82,
+                    v4_82,
                     0.0,
                     0.0,
                     0.0,
@@ -5097,27 +5115,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_126,
-                    v4_86,
-                    v4_86,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v4_132,
-                    v4_258,
-                    v4_296,
+                    v4_125,
+                    v4_247,
+                    v4_285,
                     0.0,
                     0.0,
                     0.0,
@@ -5153,7 +5153,7 @@ impl AllegroHandRight {
                 [
                     0.0,
                     0.0,
-                    v4_297,
+                    v4_286,
                     0.0,
                     0.0,
                     0.0,
@@ -5169,10 +5169,10 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_161,
-                    v4_259,
-                    v4_259,
-                    v4_259,
+                    v4_154,
+                    v4_248,
+                    v4_248,
+                    v4_248,
                     0.0,
                     0.0,
                     0.0,
@@ -5187,10 +5187,10 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_173,
-                    v4_260,
-                    v4_260,
-                    v4_260,
+                    v4_165,
+                    v4_249,
+                    v4_249,
+                    v4_249,
                     0.0,
                     0.0,
                     0.0,
@@ -5205,10 +5205,10 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_186,
-                    v4_261,
-                    v4_261,
-                    v4_261,
+                    v4_176,
+                    v4_250,
+                    v4_250,
+                    v4_250,
                     0.0,
                     0.0,
                     0.0,
@@ -5223,10 +5223,10 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_192,
-                    v4_262,
-                    v4_262,
-                    v4_262,
+                    v4_182,
+                    v4_251,
+                    v4_251,
+                    v4_251,
                     0.0,
                     0.0,
                     0.0,
@@ -5241,46 +5241,46 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v4_201,
+                    v4_191,
+                    v4_272,
+                    v4_293,
+                    v4_299,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v4_193,
+                    v4_157,
+                    v4_157,
+                    v4_157,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v4_198,
+                    v4_284,
+                    v4_298,
                     v4_283,
-                    v4_304,
-                    v4_310,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v4_203,
-                    v4_165,
-                    v4_165,
-                    v4_165,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v4_208,
-                    v4_295,
-                    v4_309,
-                    v4_294,
                     0.0,
                     0.0,
                     0.0,
@@ -5316,7 +5316,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_312,
+                    v4_301,
                     0.0,
                     0.0,
                     0.0,
@@ -5353,7 +5353,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_318,
+                    v4_307,
                     0.0,
                     0.0,
                     0.0,
@@ -5371,7 +5371,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_321,
+                    v4_310,
                     0.0,
                     0.0,
                     0.0,
@@ -5407,7 +5407,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_323,
+                    v4_312,
                     0.0,
                     0.0,
                     0.0,
@@ -5425,8 +5425,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_336,
-                    v4_344,
+                    v4_324,
+                    v4_331,
                     0.0,
                     0.0,
                     0.0,
@@ -5443,8 +5443,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_343,
-                    v4_625,
+                    v4_330,
+                    v4_601,
                     0.0,
                     0.0,
                     0.0,
@@ -5461,8 +5461,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_352,
-                    v4_626,
+                    v4_339,
+                    v4_602,
                     0.0,
                     0.0,
                     0.0,
@@ -5479,8 +5479,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_359,
-                    v4_338,
+                    v4_346,
+                    v4_325,
                     0.0,
                     0.0,
                     0.0,
@@ -5515,8 +5515,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_370,
-                    v4_627,
+                    v4_356,
+                    v4_603,
                     0.0,
                     0.0,
                     0.0,
@@ -5533,8 +5533,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_381,
-                    v4_628,
+                    v4_367,
+                    v4_604,
                     0.0,
                     0.0,
                     0.0,
@@ -5570,8 +5570,26 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_629,
+                    v4_605,
                     0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_395,
+                    v4_608,
+                    v4_651,
                     0.0,
                     0.0,
                     0.0,
@@ -5588,8 +5606,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     v4_409,
-                    v4_632,
-                    v4_675,
+                    v4_611,
+                    v4_407,
                     0.0,
                     0.0,
                     0.0,
@@ -5605,9 +5623,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_425,
-                    v4_635,
-                    v4_423,
+                    v4_422,
+                    v4_614,
+                    v4_411,
                     0.0,
                     0.0,
                     0.0,
@@ -5623,8 +5641,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_439,
-                    v4_638,
+                    v4_429,
+                    v4_617,
                     v4_427,
                     0.0,
                     0.0,
@@ -5641,9 +5659,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_446,
-                    v4_641,
-                    v4_444,
+                    v4_461,
+                    v4_618,
+                    v4_457,
                     0.0,
                     0.0,
                     0.0,
@@ -5659,45 +5677,27 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_481,
-                    v4_642,
+                    v4_465,
+                    v4_620,
+                    v4_398,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_483,
+                    v4_621,
                     v4_477,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_485,
-                    v4_644,
-                    v4_413,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_503,
-                    v4_645,
-                    v4_497,
                     0.0,
                     0.0,
                     0.0,
@@ -5733,7 +5733,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_676,
+                    v4_652,
                     0.0,
                     0.0,
                     0.0,
@@ -5749,10 +5749,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_534,
-                    v4_654,
-                    v4_677,
-                    v4_677,
+                    v4_514,
+                    v4_630,
+                    v4_653,
+                    v4_653,
                     0.0,
                     0.0,
                     0.0,
@@ -5767,10 +5767,46 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_549,
-                    v4_657,
+                    v4_527,
+                    v4_633,
+                    v4_525,
+                    v4_525,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_540,
+                    v4_636,
+                    v4_535,
+                    v4_535,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
                     v4_547,
-                    v4_547,
+                    v4_639,
+                    v4_545,
+                    v4_545,
                     0.0,
                     0.0,
                     0.0,
@@ -5785,10 +5821,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_563,
-                    v4_660,
-                    v4_558,
-                    v4_558,
+                    v4_579,
+                    v4_644,
+                    v4_658,
+                    v4_577,
                     0.0,
                     0.0,
                     0.0,
@@ -5803,64 +5839,28 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_570,
+                    v4_583,
+                    v4_646,
+                    v4_520,
+                    v4_520,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_600,
+                    v4_650,
                     v4_663,
-                    v4_568,
-                    v4_568,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_603,
-                    v4_668,
-                    v4_682,
-                    v4_601,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_607,
-                    v4_670,
-                    v4_541,
-                    v4_541,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_624,
-                    v4_674,
-                    v4_687,
-                    v4_618,
+                    v4_594,
                     0.0,
                     0.0,
                     0.0,
@@ -5896,7 +5896,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_688,
+                    v4_664,
                     0.0,
                     0.0,
                     0.0,
@@ -5951,8 +5951,62 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_691,
+                    v4_667,
                     0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_678,
+                    v4_853,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_688,
+                    v4_854,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_697,
+                    v4_855,
                     0.0,
                     0.0,
                     0.0,
@@ -5970,61 +6024,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     v4_704,
-                    v4_886,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_715,
-                    v4_887,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_724,
-                    v4_888,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_731,
-                    v4_889,
+                    v4_856,
                     0.0,
                     0.0,
                     0.0,
@@ -6042,7 +6042,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_890,
+                    v4_857,
                     0.0,
                     0.0,
                     0.0,
@@ -6078,7 +6078,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_891,
+                    v4_858,
                     0.0,
                     0.0,
                     0.0,
@@ -6114,7 +6114,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_892,
+                    v4_859,
                     0.0,
                     0.0,
                     0.0,
@@ -6131,9 +6131,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_760,
-                    v4_893,
-                    v4_893,
+                    v4_733,
+                    v4_860,
+                    v4_860,
                     0.0,
                     0.0,
                     0.0,
@@ -6149,9 +6149,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_772,
-                    v4_894,
-                    v4_894,
+                    v4_744,
+                    v4_861,
+                    v4_861,
                     0.0,
                     0.0,
                     0.0,
@@ -6167,9 +6167,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_785,
-                    v4_895,
-                    v4_895,
+                    v4_755,
+                    v4_862,
+                    v4_862,
                     0.0,
                     0.0,
                     0.0,
@@ -6185,63 +6185,63 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_791,
+                    v4_761,
+                    v4_863,
+                    v4_863,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_771,
+                    v4_880,
+                    v4_917,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_773,
+                    v4_736,
+                    v4_736,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_779,
                     v4_896,
-                    v4_896,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_801,
-                    v4_913,
-                    v4_950,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_803,
-                    v4_764,
-                    v4_764,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_809,
-                    v4_929,
-                    v4_967,
+                    v4_934,
                     0.0,
                     0.0,
                     0.0,
@@ -6277,7 +6277,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_968,
+                    v4_935,
                     0.0,
                     0.0,
                     0.0,
@@ -6293,10 +6293,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_838,
-                    v4_930,
-                    v4_930,
-                    v4_930,
+                    v4_808,
+                    v4_897,
+                    v4_897,
+                    v4_897,
                     0.0,
                     0.0,
                     0.0,
@@ -6311,10 +6311,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_850,
-                    v4_931,
-                    v4_931,
-                    v4_931,
+                    v4_819,
+                    v4_898,
+                    v4_898,
+                    v4_898,
                     0.0,
                     0.0,
                     0.0,
@@ -6329,10 +6329,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_863,
-                    v4_932,
-                    v4_932,
-                    v4_932,
+                    v4_830,
+                    v4_899,
+                    v4_899,
+                    v4_899,
                     0.0,
                     0.0,
                     0.0,
@@ -6347,64 +6347,64 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_869,
+                    v4_836,
+                    v4_900,
+                    v4_900,
+                    v4_900,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_845,
+                    v4_921,
+                    v4_942,
+                    v4_948,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_847,
+                    v4_815,
+                    v4_815,
+                    v4_815,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v4_852,
                     v4_933,
-                    v4_933,
-                    v4_933,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_878,
-                    v4_954,
-                    v4_975,
-                    v4_981,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_880,
-                    v4_846,
-                    v4_846,
-                    v4_846,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_885,
-                    v4_966,
-                    v4_980,
-                    v4_965,
+                    v4_947,
+                    v4_932,
                     0.0,
                     0.0,
                     0.0,
@@ -6440,7 +6440,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_983,
+                    v4_950,
                     0.0,
                     0.0,
                     0.0,
@@ -6477,7 +6477,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_988,
+                    v4_955,
                     0.0,
                     0.0,
                     0.0,
@@ -6495,7 +6495,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_991,
+                    v4_958,
                     0.0,
                     0.0,
                     0.0,
@@ -6531,7 +6531,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_993,
+                    v4_960,
                     0.0,
                     0.0,
                     0.0,
@@ -6549,8 +6549,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1006,
-                    v4_1191,
+                    v4_971,
+                    v4_1148,
                     0.0,
                     0.0,
                 ],
@@ -6567,8 +6567,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1017,
-                    v4_1192,
+                    v4_981,
+                    v4_1149,
                     0.0,
                     0.0,
                 ],
@@ -6585,8 +6585,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1026,
-                    v4_1193,
+                    v4_990,
+                    v4_1150,
                     0.0,
                     0.0,
                 ],
@@ -6603,8 +6603,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1033,
-                    v4_1194,
+                    v4_997,
+                    v4_1151,
                     0.0,
                     0.0,
                 ],
@@ -6621,8 +6621,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1034,
-                    v4_1199,
+                    v4_998,
+                    v4_1155,
                     0.0,
                     0.0,
                 ],
@@ -6657,8 +6657,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1035,
-                    v4_1203,
+                    v4_999,
+                    v4_1159,
                     0.0,
                     0.0,
                 ],
@@ -6694,7 +6694,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1204,
+                    v4_1160,
                     0.0,
                     0.0,
                 ],
@@ -6711,9 +6711,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1064,
-                    v4_1205,
-                    v4_1205,
+                    v4_1028,
+                    v4_1161,
+                    v4_1161,
                     0.0,
                 ],
                 [
@@ -6729,9 +6729,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1076,
-                    v4_1206,
-                    v4_1206,
+                    v4_1039,
+                    v4_1162,
+                    v4_1162,
                     0.0,
                 ],
                 [
@@ -6747,9 +6747,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1089,
-                    v4_1207,
-                    v4_1207,
+                    v4_1050,
+                    v4_1163,
+                    v4_1163,
                     0.0,
                 ],
                 [
@@ -6765,9 +6765,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1095,
-                    v4_1208,
-                    v4_1208,
+                    v4_1056,
+                    v4_1164,
+                    v4_1164,
                     0.0,
                 ],
                 [
@@ -6783,9 +6783,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1106,
-                    v4_1224,
-                    v4_1262,
+                    v4_1066,
+                    v4_1180,
+                    v4_1218,
                     0.0,
                 ],
                 [
@@ -6801,9 +6801,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1108,
-                    v4_1072,
-                    v4_1072,
+                    v4_1068,
+                    v4_1035,
+                    v4_1035,
                     0.0,
                 ],
                 [
@@ -6819,9 +6819,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1114,
-                    v4_1239,
-                    v4_1281,
+                    v4_1074,
+                    v4_1195,
+                    v4_1237,
                     0.0,
                 ],
                 [
@@ -6857,7 +6857,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1282,
+                    v4_1238,
                     0.0,
                 ],
                 [
@@ -6873,10 +6873,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1143,
-                    v4_1240,
-                    v4_1240,
-                    v4_1240,
+                    v4_1103,
+                    v4_1196,
+                    v4_1196,
+                    v4_1196,
                 ],
                 [
                     0.0,
@@ -6891,10 +6891,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1155,
-                    v4_1241,
-                    v4_1241,
-                    v4_1241,
+                    v4_1114,
+                    v4_1197,
+                    v4_1197,
+                    v4_1197,
                 ],
                 [
                     0.0,
@@ -6909,10 +6909,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1168,
-                    v4_1242,
-                    v4_1242,
-                    v4_1242,
+                    v4_1125,
+                    v4_1198,
+                    v4_1198,
+                    v4_1198,
                 ],
                 [
                     0.0,
@@ -6927,10 +6927,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1174,
-                    v4_1243,
-                    v4_1243,
-                    v4_1243,
+                    v4_1131,
+                    v4_1199,
+                    v4_1199,
+                    v4_1199,
                 ],
                 [
                     0.0,
@@ -6945,10 +6945,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1183,
-                    v4_1268,
-                    v4_1289,
-                    v4_1295,
+                    v4_1140,
+                    v4_1224,
+                    v4_1245,
+                    v4_1251,
                 ],
                 [
                     0.0,
@@ -6963,28 +6963,28 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1185,
+                    v4_1142,
+                    v4_1106,
+                    v4_1106,
+                    v4_1106,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
                     v4_1147,
-                    v4_1147,
-                    v4_1147,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v4_1190,
-                    v4_1280,
-                    v4_1294,
-                    v4_1279,
+                    v4_1236,
+                    v4_1250,
+                    v4_1235,
                 ],
                 [
                     0.0,
@@ -7020,7 +7020,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v4_1297,
+                    v4_1253,
                 ],
             ]),
         )
@@ -7231,7 +7231,7 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v7_s2, v7_s4, v7_s13, _], [v7_c2, v7_c4, v7_c13, _]) = Self::__sin_cos4([
+        let ([v7_s2, v7_s4, v7_s12, _], [v7_c2, v7_c4, v7_c12, _]) = Self::__sin_cos4([
             q[12],
             q[13],
             q[14],
@@ -7239,40 +7239,40 @@ impl AllegroHandRight {
         ]);
         let v7_6 = 0.9961946980960786 * v7_c4;
         let v7_10 = 0.08715574269813088 * v7_s4;
-        let v7_12 = Self::__fma(v7_s2, v7_6, v7_10);
-        let v7_16 = 0.08715574269813088 * v7_c4;
-        let v7_18 = 0.9961946980960786 * v7_s4;
-        let v7_20 = Self::__fma(-(v7_s2), v7_18, v7_16);
-        let v7_23 = Self::__fma(v7_c13, v7_20, -(v7_s13) * v7_12);
-        let v7_24 = Self::__fma(0.711111111111111, v7_23, 0.02646952185646938 + v7_20);
-        let v7_28 = Self::__fma(v7_s2, v7_16, -v7_18);
-        let v7_32 = Self::__fma(-(v7_s2), v7_10, -v7_6);
-        let v7_34 = Self::__fma(v7_c13, v7_32, -(v7_s13) * v7_28);
-        let v7_35 = Self::__fma(0.711111111111111, v7_34, (-0.302548019421772) + v7_32);
-        let v7_37 = Self::__fma(
+        let v7_11 = Self::__fma(v7_s2, v7_6, v7_10);
+        let v7_15 = 0.08715574269813088 * v7_c4;
+        let v7_16 = 0.9961946980960786 * v7_s4;
+        let v7_18 = Self::__fma(-(v7_s2), v7_16, v7_15);
+        let v7_21 = Self::__fma(v7_c12, v7_18, -(v7_s12) * v7_11);
+        let v7_22 = Self::__fma(0.711111111111111, v7_21, 0.02646952185646938 + v7_18);
+        let v7_25 = Self::__fma(v7_s2, v7_15, -v7_16);
+        let v7_28 = Self::__fma(-(v7_s2), v7_10, -v7_6);
+        let v7_30 = Self::__fma(v7_c12, v7_28, -(v7_s12) * v7_25);
+        let v7_31 = Self::__fma(0.711111111111111, v7_30, (-0.302548019421772) + v7_28);
+        let v7_33 = Self::__fma(
             0.004706410105699068,
-            v7_35,
-            0.05379451369718825 * v7_24,
+            v7_31,
+            0.05379451369718825 * v7_22,
         );
-        let v7_38 = Self::__fma(1.40625, v7_32, v7_34);
-        let v7_40 = 0.9961946980960786 * v7_c2;
-        let v7_42 = Self::__fma(1.40625, v7_20, v7_23);
-        let v7_43 = 0.08715574269813088 * v7_c2;
-        let v7_45 = 0.0384 * v7_40;
-        let v7_47 = 0.0384 * v7_43;
-        let v7_49 = Self::__fma(-(v7_45), v7_38, v7_47 * v7_42);
-        let v7_54 = Self::__fma(-(v7_45), v7_34, v7_47 * v7_23);
-        let v7_55 = v7_c2 * v7_s4;
-        let v7_59 = Self::__fma(-(v7_c13), v7_55, -(v7_c4 * v7_c2) * v7_s13);
-        let v7_60 = Self::__fma((-1.40625), v7_55, v7_59);
-        let v7_61 = -(0.03825387640688942 * v7_60);
-        let v7_65 = 0.0384 * v7_s2;
-        let v7_67 = Self::__fma(-(v7_65), v7_38, -(v7_47) * v7_60);
-        let v7_72 = Self::__fma(-(v7_65), v7_34, -(v7_47) * v7_59);
-        let v7_73 = -(0.0033467805196082255 * v7_60);
-        let v7_78 = Self::__fma(v7_65, v7_42, v7_45 * v7_60);
-        let v7_83 = Self::__fma(v7_65, v7_23, v7_45 * v7_59);
-        let v7_84 = -(v7_s2);
+        let v7_34 = Self::__fma(1.40625, v7_28, v7_30);
+        let v7_36 = 0.9961946980960786 * v7_c2;
+        let v7_38 = Self::__fma(1.40625, v7_18, v7_21);
+        let v7_39 = 0.08715574269813088 * v7_c2;
+        let v7_41 = 0.0384 * v7_36;
+        let v7_43 = 0.0384 * v7_39;
+        let v7_45 = Self::__fma(-(v7_41), v7_34, v7_43 * v7_38);
+        let v7_50 = Self::__fma(-(v7_41), v7_30, v7_43 * v7_21);
+        let v7_51 = v7_c2 * v7_s4;
+        let v7_54 = Self::__fma(-(v7_c12), v7_51, -(v7_c4 * v7_c2) * v7_s12);
+        let v7_55 = Self::__fma((-1.40625), v7_51, v7_54);
+        let v7_56 = -(0.03825387640688942 * v7_55);
+        let v7_60 = 0.0384 * v7_s2;
+        let v7_62 = Self::__fma(-(v7_60), v7_34, -(v7_43) * v7_55);
+        let v7_67 = Self::__fma(-(v7_60), v7_30, -(v7_43) * v7_54);
+        let v7_68 = -(0.0033467805196082255 * v7_55);
+        let v7_73 = Self::__fma(v7_60, v7_38, v7_41 * v7_55);
+        let v7_78 = Self::__fma(v7_60, v7_21, v7_41 * v7_54);
+        let v7_79 = -(v7_s2);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -7287,10 +7287,10 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                [v7_37, v7_61, v7_73, 0.0, (-0.08715574269813088), 0.9961946980960786],
-                [v7_49, v7_67, v7_78, v7_84, v7_40, v7_43],
-                [v7_54, v7_72, v7_83, v7_84, v7_40, v7_43],
-                [0.0, 0.0, 0.0, v7_84, v7_40, v7_43],
+                [v7_33, v7_56, v7_68, 0.0, (-0.08715574269813088), 0.9961946980960786],
+                [v7_45, v7_62, v7_73, v7_79, v7_36, v7_39],
+                [v7_50, v7_67, v7_78, v7_79, v7_36, v7_39],
+                [0.0, 0.0, 0.0, v7_79, v7_36, v7_39],
             ]),
         )
     }
@@ -13629,746 +13629,746 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v11_s2, v11_s11, v11_s54, _], [v11_c2, v11_c11, v11_c54, _]) = Self::__sin_cos4_in(
+        let ([v11_s2, v11_s9, v11_s52, _], [v11_c2, v11_c9, v11_c52, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v11_within,
         );
         let (
-            [v11_s214,
-            v11_s519,
-            v11_s528,
-            v11_s600,
+            [v11_s201,
+            v11_s496,
+            v11_s503,
+            v11_s568,
             ],
-            [v11_c214,
-            v11_c519,
-            v11_c528,
-            v11_c600,
+            [v11_c201,
+            v11_c496,
+            v11_c503,
+            v11_c568,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v11_within);
         let (
-            [v11_s828,
-            v11_s1197,
-            v11_s1237,
-            v11_s1392,
+            [v11_s786,
+            v11_s1148,
+            v11_s1188,
+            v11_s1337,
             ],
-            [v11_c828,
-            v11_c1197,
-            v11_c1237,
-            v11_c1392,
+            [v11_c786,
+            v11_c1148,
+            v11_c1188,
+            v11_c1337,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v11_within);
         let (
-            [v11_s1692,
-            v11_s1701,
-            v11_s1743,
-            v11_s1903,
+            [v11_s1625,
+            v11_s1632,
+            v11_s1674,
+            v11_s1823,
             ],
-            [v11_c1692,
-            v11_c1701,
-            v11_c1743,
-            v11_c1903,
+            [v11_c1625,
+            v11_c1632,
+            v11_c1674,
+            v11_c1823,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v11_within);
-        let v11_5 = -(0.854997835868664 * v11_c2);
-        let v11_8 = 0.854997835868664 * v11_s2;
-        let v11_10 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
-        let v11_16 = qd_r[0] * v11_c11;
-        let v11_17 = qd[1] * v11_16;
-        let v11_21 = qd[0] * v11_s11;
-        let v11_22 = qd_r[1] * v11_21;
-        let v11_24 = Self::__fma(
-            v11_c11,
-            v11_22,
-            Self::__fma(v11_s11, v11_17, qdd_r[0] * v11_s11 * v11_s11),
+        let v11_4 = -(0.854997835868664 * v11_c2);
+        let v11_6 = 0.854997835868664 * v11_s2;
+        let v11_8 = if qd[0] > 0.0 { 1.0 } else if qd[0] < 0.0 { -1.0 } else { 0.0 };
+        let v11_14 = qd_r[0] * v11_c9;
+        let v11_15 = qd[1] * v11_14;
+        let v11_19 = qd[0] * v11_s9;
+        let v11_20 = qd_r[1] * v11_19;
+        let v11_22 = Self::__fma(
+            v11_c9,
+            v11_20,
+            Self::__fma(v11_s9, v11_15, qdd_r[0] * v11_s9 * v11_s9),
         );
-        let v11_25 = qd[0] * qd_r[0];
-        let v11_26 = v11_25 * v11_s11 * v11_s11;
-        let v11_27 = qd[1] * qd_r[1];
-        let v11_28 = v11_27 - v11_26;
-        let v11_33 = Self::__fma(
-            -(v11_c11),
-            v11_28,
-            Self::__fma(-(qd[0] * v11_s11 * v11_s11), v11_16, -(qdd_r[1]) * v11_s11),
+        let v11_23 = qd[0] * qd_r[0];
+        let v11_24 = v11_23 * v11_s9 * v11_s9;
+        let v11_25 = qd[1] * qd_r[1];
+        let v11_26 = v11_25 - v11_24;
+        let v11_31 = Self::__fma(
+            -(v11_c9),
+            v11_26,
+            Self::__fma(-(qd[0] * v11_s9 * v11_s9), v11_14, -(qdd_r[1]) * v11_s9),
         );
-        let v11_34 = qd[1] * qd_r[0];
-        let v11_36 = qdd_r[0] * v11_s11;
-        let v11_38 = qd[0] * qd_r[1];
-        let v11_42 = 2.0 * v11_c11;
-        let v11_44 = Self::__fma(
-            v11_34 * v11_s11,
-            v11_s11,
+        let v11_32 = qd[1] * qd_r[0];
+        let v11_34 = qdd_r[0] * v11_s9;
+        let v11_36 = qd[0] * qd_r[1];
+        let v11_40 = 2.0 * v11_c9;
+        let v11_42 = Self::__fma(
+            v11_32 * v11_s9,
+            v11_s9,
             Self::__fma(
-                v11_38 * v11_s11,
-                v11_s11,
+                v11_36 * v11_s9,
+                v11_s9,
                 Self::__fma(
-                    -(v11_38 * v11_c11),
-                    v11_c11,
-                    Self::__fma(-(v11_42), v11_36, -(v11_34 * v11_c11) * v11_c11),
+                    -(v11_36 * v11_c9),
+                    v11_c9,
+                    Self::__fma(-(v11_40), v11_34, -(v11_32 * v11_c9) * v11_c9),
                 ),
             ),
         );
-        let v11_47 = v11_25 * v11_c11 * v11_c11;
-        let v11_48 = v11_47 - v11_27;
-        let v11_50 = Self::__fma(
-            v11_s11,
-            v11_48,
-            Self::__fma(-(qd_r[0] * v11_c11 * v11_c11), v11_21, qdd_r[1] * v11_c11),
+        let v11_45 = v11_23 * v11_c9 * v11_c9;
+        let v11_46 = v11_45 - v11_25;
+        let v11_48 = Self::__fma(
+            v11_s9,
+            v11_46,
+            Self::__fma(-(qd_r[0] * v11_c9 * v11_c9), v11_19, qdd_r[1] * v11_c9),
         );
-        let v11_51 = -(0.854997835868664 * v11_c11 * v11_c2);
-        let v11_53 = -(0.854997835868664 * v11_s11 * v11_c2);
-        let v11_58 = v11_c11 * v11_s54;
-        let v11_60 = Self::__fma(qdd_r[0], v11_58, v11_c54 * v11_36);
-        let v11_61 = -v11_60;
-        let v11_62 = v11_s11 * v11_c54;
-        let v11_65 = v11_62 + v11_58;
-        let v11_66 = -v11_65;
-        let v11_70 = v11_s11 * v11_s54;
-        let v11_72 = Self::__fma(qd_r[0], v11_70, -(v11_c54) * v11_16);
-        let v11_77 = v11_c11 * v11_c54;
-        let v11_80 = Self::__fma(v11_s54, v11_21, -(qd[0]) * v11_77);
-        let v11_84 = Self::__fma(v11_c54, v11_17, v11_38 * v11_77);
-        let v11_85 = Self::__fma(qd_r[2], v11_80, -v11_84);
-        let v11_86 = Self::__fma(v11_s54, v11_22, v11_85);
-        let v11_87 = Self::__fma(v11_34, v11_70, v11_86);
-        let v11_88 = Self::__fma(qd[2], v11_72, v11_87);
-        let v11_93 = v11_70 - v11_77;
-        let v11_96 = Self::__fma(v11_c54, v11_21, qd[0] * v11_58);
-        let v11_97 = -v11_96;
-        let v11_98 = qd_r[1] + qd_r[2];
-        let v11_100 = v11_98 * v11_97;
-        let v11_102 = qd[1] + qd[2];
-        let v11_106 = Self::__fma(v11_s54, v11_16, qd_r[0] * v11_62);
-        let v11_107 = -v11_106;
-        let v11_108 = v11_102 * v11_107;
-        let v11_110 = Self::__fma(v11_93, v11_108, v11_93 * v11_100);
-        let v11_111 = 0.5 * v11_66;
-        let v11_113 = Self::__fma(
-            v11_111,
-            v11_88,
-            Self::__fma(0.5, v11_110, v11_66 * v11_61),
+        let v11_49 = -(0.854997835868664 * v11_c9 * v11_c2);
+        let v11_51 = -(0.854997835868664 * v11_s9 * v11_c2);
+        let v11_56 = v11_c9 * v11_s52;
+        let v11_58 = Self::__fma(qdd_r[0], v11_56, v11_c52 * v11_34);
+        let v11_59 = -v11_58;
+        let v11_60 = v11_s9 * v11_c52;
+        let v11_61 = v11_60 + v11_56;
+        let v11_62 = -v11_61;
+        let v11_66 = v11_s9 * v11_s52;
+        let v11_68 = Self::__fma(qd_r[0], v11_66, -(v11_c52) * v11_14);
+        let v11_73 = v11_c9 * v11_c52;
+        let v11_76 = Self::__fma(v11_s52, v11_19, -(qd[0]) * v11_73);
+        let v11_80 = Self::__fma(v11_c52, v11_15, v11_36 * v11_73);
+        let v11_81 = Self::__fma(qd_r[2], v11_76, -v11_80);
+        let v11_82 = Self::__fma(v11_s52, v11_20, v11_81);
+        let v11_83 = Self::__fma(v11_32, v11_66, v11_82);
+        let v11_84 = Self::__fma(qd[2], v11_68, v11_83);
+        let v11_87 = v11_66 - v11_73;
+        let v11_90 = Self::__fma(v11_c52, v11_19, qd[0] * v11_56);
+        let v11_91 = -v11_90;
+        let v11_92 = qd_r[1] + qd_r[2];
+        let v11_94 = v11_92 * v11_91;
+        let v11_96 = qd[1] + qd[2];
+        let v11_100 = Self::__fma(v11_s52, v11_14, qd_r[0] * v11_60);
+        let v11_101 = -v11_100;
+        let v11_102 = v11_96 * v11_101;
+        let v11_104 = Self::__fma(v11_87, v11_102, v11_87 * v11_94);
+        let v11_105 = 0.5 * v11_62;
+        let v11_107 = Self::__fma(
+            v11_105,
+            v11_84,
+            Self::__fma(0.5, v11_104, v11_62 * v11_59),
         );
-        let v11_114 = v11_72 * v11_97;
-        let v11_117 = qdd_r[1] + qdd_r[2];
-        let v11_120 = v11_80 * v11_107;
-        let v11_122 = v11_102 * v11_98;
-        let v11_123 = v11_97 * v11_107;
-        let v11_124 = v11_122 - v11_123;
-        let v11_128 = Self::__fma(
-            v11_93,
-            v11_124,
+        let v11_108 = v11_68 * v11_91;
+        let v11_111 = qdd_r[1] + qdd_r[2];
+        let v11_114 = v11_76 * v11_101;
+        let v11_116 = v11_96 * v11_92;
+        let v11_117 = v11_91 * v11_101;
+        let v11_118 = v11_116 - v11_117;
+        let v11_122 = Self::__fma(
+            v11_87,
+            v11_118,
             Self::__fma(
-                v11_111,
-                v11_120,
-                Self::__fma(v11_111, v11_114, v11_117 * v11_66),
+                v11_105,
+                v11_114,
+                Self::__fma(v11_105, v11_108, v11_111 * v11_62),
             ),
         );
-        let v11_131 = Self::__fma(v11_s54, v11_36, -(qdd_r[0]) * v11_77);
-        let v11_134 = v11_102 * v11_72;
-        let v11_136 = v11_98 * v11_80;
-        let v11_138 = v11_134 + v11_136;
-        let v11_139 = v11_138 + v11_88;
-        let v11_148 = Self::__fma(v11_c54, v11_22, v11_34 * v11_62);
-        let v11_149 = Self::__fma(qd[2], v11_107, -v11_148);
-        let v11_150 = Self::__fma(qd_r[2], v11_97, v11_149);
-        let v11_151 = Self::__fma(v11_s54, v11_17, -v11_150);
-        let v11_152 = Self::__fma(v11_38, v11_58, v11_151);
-        let v11_155 = v11_108 + v11_100;
-        let v11_156 = v11_155 - v11_152;
-        let v11_158 = 0.5 * v11_93;
-        let v11_161 = Self::__fma(
-            v11_111,
+        let v11_125 = Self::__fma(v11_s52, v11_34, -(qdd_r[0]) * v11_73);
+        let v11_128 = v11_96 * v11_68;
+        let v11_129 = v11_92 * v11_76;
+        let v11_130 = v11_128 + v11_129;
+        let v11_131 = v11_130 + v11_84;
+        let v11_140 = Self::__fma(v11_c52, v11_20, v11_32 * v11_60);
+        let v11_141 = Self::__fma(qd[2], v11_101, -v11_140);
+        let v11_142 = Self::__fma(qd_r[2], v11_91, v11_141);
+        let v11_143 = Self::__fma(v11_s52, v11_15, -v11_142);
+        let v11_144 = Self::__fma(v11_36, v11_56, v11_143);
+        let v11_145 = v11_102 + v11_94;
+        let v11_146 = v11_145 - v11_144;
+        let v11_148 = 0.5 * v11_87;
+        let v11_151 = Self::__fma(
+            v11_105,
+            v11_146,
+            Self::__fma(
+                -(v11_148),
+                v11_131,
+                Self::__fma(-(v11_87), v11_59, -(v11_62) * v11_125),
+            ),
+        );
+        let v11_155 = v11_76 * v11_68;
+        let v11_156 = v11_155 - v11_116;
+        let v11_160 = Self::__fma(
+            -(v11_62),
             v11_156,
             Self::__fma(
-                -(v11_158),
-                v11_139,
-                Self::__fma(-(v11_93), v11_61, -(v11_66) * v11_131),
+                v11_148,
+                v11_108,
+                Self::__fma(v11_148, v11_114, -(v11_111) * v11_87),
             ),
         );
-        let v11_165 = v11_80 * v11_72;
-        let v11_166 = v11_165 - v11_122;
-        let v11_170 = Self::__fma(
-            -(v11_66),
+        let v11_162 = -v11_96;
+        let v11_164 = -v11_92;
+        let v11_166 = Self::__fma(
+            -(v11_164),
+            v11_91,
+            Self::__fma(-(v11_162), v11_101, -v11_144),
+        );
+        let v11_169 = Self::__fma(v11_36, v11_c9, v11_15);
+        let v11_172 = Self::__fma((-15.83329325682711), v11_c2, v11_34);
+        let v11_174 = 0.054 * v11_s9;
+        let v11_176 = 0.027 * v11_s9;
+        let v11_178 = 0.054 * v11_87;
+        let v11_181 = Self::__fma(
+            v11_176,
             v11_166,
             Self::__fma(
-                v11_158,
-                v11_114,
-                Self::__fma(v11_158, v11_120, -(v11_117) * v11_93),
+                -(v11_178),
+                v11_169,
+                Self::__fma(-(v11_174), v11_125, -(v11_172) * v11_178),
             ),
         );
-        let v11_172 = -v11_102;
-        let v11_174 = -v11_98;
-        let v11_176 = Self::__fma(
-            -(v11_174),
-            v11_97,
-            Self::__fma(-(v11_172), v11_107, -v11_152),
-        );
-        let v11_180 = Self::__fma(v11_38, v11_c11, v11_17);
-        let v11_185 = Self::__fma((-15.83329325682711), v11_c2, v11_36);
-        let v11_187 = 0.054 * v11_s11;
-        let v11_189 = 0.027 * v11_s11;
-        let v11_191 = 0.054 * v11_93;
-        let v11_194 = Self::__fma(
-            v11_189,
-            v11_176,
-            Self::__fma(
-                -(v11_191),
-                v11_180,
-                Self::__fma(-(v11_187), v11_131, -(v11_185) * v11_191),
-            ),
-        );
-        let v11_199 = Self::__fma(
+        let v11_186 = Self::__fma(
             (-0.5),
-            v11_110,
-            Self::__fma(v11_111, v11_136, v11_111 * v11_134),
+            v11_104,
+            Self::__fma(v11_105, v11_129, v11_105 * v11_128),
         );
-        let v11_200 = Self::__fma((-15.83329325682711), v11_c2, v11_36);
-        let v11_202 = -v11_139;
-        let v11_208 = 0.054 * v11_66;
-        let v11_213 = Self::__fma(
+        let v11_187 = Self::__fma((-15.83329325682711), v11_c2, v11_34);
+        let v11_189 = -v11_131;
+        let v11_195 = 0.054 * v11_62;
+        let v11_200 = Self::__fma(
+            v11_176,
             v11_189,
-            v11_202,
             Self::__fma(
-                v11_187,
-                v11_60,
-                Self::__fma(-(v11_208), v11_180, -(v11_200) * v11_208),
+                v11_174,
+                v11_58,
+                Self::__fma(-(v11_195), v11_169, -(v11_187) * v11_195),
             ),
         );
-        let v11_219 = Self::__fma(v11_c214, v11_66, v11_s214 * v11_93);
-        let v11_222 = Self::__fma(v11_c214, v11_61, v11_s214 * v11_131);
-        let v11_228 = Self::__fma(-(v11_s214), v11_97, v11_c214 * v11_80);
-        let v11_234 = Self::__fma(-(v11_s214), v11_107, v11_c214 * v11_72);
-        let v11_238 = Self::__fma(v11_c214, v11_88, qd[3] * v11_234);
-        let v11_239 = Self::__fma(v11_s214, v11_152, v11_238);
-        let v11_240 = Self::__fma(qd_r[3], v11_228, v11_239);
-        let v11_245 = Self::__fma(-(v11_s214), v11_66, v11_c214 * v11_93);
-        let v11_248 = Self::__fma(v11_c214, v11_97, v11_s214 * v11_80);
-        let v11_250 = qd_r[3] + v11_98;
-        let v11_252 = v11_250 * v11_248;
-        let v11_254 = qd[3] + v11_102;
-        let v11_258 = Self::__fma(v11_c214, v11_107, v11_s214 * v11_72);
-        let v11_260 = v11_254 * v11_258;
-        let v11_262 = Self::__fma(v11_245, v11_260, v11_245 * v11_252);
-        let v11_263 = 0.5 * v11_219;
-        let v11_265 = Self::__fma(
-            v11_263,
-            v11_240,
-            Self::__fma(0.5, v11_262, v11_219 * v11_222),
+        let v11_206 = Self::__fma(v11_c201, v11_62, v11_s201 * v11_87);
+        let v11_209 = Self::__fma(v11_c201, v11_59, v11_s201 * v11_125);
+        let v11_215 = Self::__fma(-(v11_s201), v11_91, v11_c201 * v11_76);
+        let v11_221 = Self::__fma(-(v11_s201), v11_101, v11_c201 * v11_68);
+        let v11_225 = Self::__fma(v11_c201, v11_84, qd[3] * v11_221);
+        let v11_226 = Self::__fma(v11_s201, v11_144, v11_225);
+        let v11_227 = Self::__fma(qd_r[3], v11_215, v11_226);
+        let v11_232 = Self::__fma(-(v11_s201), v11_62, v11_c201 * v11_87);
+        let v11_235 = Self::__fma(v11_c201, v11_91, v11_s201 * v11_76);
+        let v11_237 = qd_r[3] + v11_92;
+        let v11_239 = v11_237 * v11_235;
+        let v11_241 = qd[3] + v11_96;
+        let v11_245 = Self::__fma(v11_c201, v11_101, v11_s201 * v11_68);
+        let v11_247 = v11_241 * v11_245;
+        let v11_249 = Self::__fma(v11_232, v11_247, v11_232 * v11_239);
+        let v11_250 = 0.5 * v11_206;
+        let v11_252 = Self::__fma(
+            v11_250,
+            v11_227,
+            Self::__fma(0.5, v11_249, v11_206 * v11_209),
         );
-        let v11_266 = v11_248 * v11_234;
-        let v11_268 = v11_248 * v11_258;
-        let v11_269 = v11_250 * v11_254;
-        let v11_270 = v11_269 - v11_268;
-        let v11_272 = v11_228 * v11_258;
-        let v11_275 = qdd_r[3] + v11_117;
-        let v11_280 = Self::__fma(
-            v11_245,
-            v11_270,
+        let v11_253 = v11_235 * v11_221;
+        let v11_255 = v11_235 * v11_245;
+        let v11_256 = v11_237 * v11_241;
+        let v11_257 = v11_256 - v11_255;
+        let v11_259 = v11_215 * v11_245;
+        let v11_262 = qdd_r[3] + v11_111;
+        let v11_267 = Self::__fma(
+            v11_232,
+            v11_257,
             Self::__fma(
-                v11_263,
-                v11_272,
-                Self::__fma(v11_263, v11_266, v11_275 * v11_219),
+                v11_250,
+                v11_259,
+                Self::__fma(v11_250, v11_253, v11_262 * v11_206),
             ),
         );
-        let v11_283 = Self::__fma(-(v11_s214), v11_61, v11_c214 * v11_131);
-        let v11_289 = Self::__fma(v11_s214, v11_88, qd_r[3] * v11_248);
-        let v11_290 = Self::__fma(v11_c214, v11_152, -v11_289);
-        let v11_291 = Self::__fma(qd[3], v11_258, -v11_290);
-        let v11_294 = v11_260 + v11_252;
-        let v11_295 = v11_294 + v11_291;
-        let v11_297 = v11_254 * v11_234;
-        let v11_299 = v11_250 * v11_228;
-        let v11_301 = v11_297 + v11_299;
-        let v11_302 = v11_301 + v11_240;
-        let v11_307 = 0.5 * v11_245;
-        let v11_309 = Self::__fma(
-            v11_263,
+        let v11_270 = Self::__fma(-(v11_s201), v11_59, v11_c201 * v11_125);
+        let v11_276 = Self::__fma(v11_s201, v11_84, qd_r[3] * v11_235);
+        let v11_277 = Self::__fma(v11_c201, v11_144, -v11_276);
+        let v11_278 = Self::__fma(qd[3], v11_245, -v11_277);
+        let v11_279 = v11_247 + v11_239;
+        let v11_280 = v11_279 + v11_278;
+        let v11_282 = v11_241 * v11_221;
+        let v11_283 = v11_237 * v11_215;
+        let v11_284 = v11_282 + v11_283;
+        let v11_285 = v11_284 + v11_227;
+        let v11_290 = 0.5 * v11_232;
+        let v11_292 = Self::__fma(
+            v11_250,
+            v11_280,
+            Self::__fma(
+                -(v11_290),
+                v11_285,
+                Self::__fma(-(v11_232), v11_209, -(v11_206) * v11_270),
+            ),
+        );
+        let v11_294 = v11_221 * v11_215;
+        let v11_295 = v11_294 - v11_256;
+        let v11_301 = Self::__fma(
+            -(v11_206),
             v11_295,
             Self::__fma(
-                -(v11_307),
-                v11_302,
-                Self::__fma(-(v11_245), v11_222, -(v11_219) * v11_283),
+                v11_290,
+                v11_259,
+                Self::__fma(v11_290, v11_253, -(v11_262) * v11_232),
             ),
         );
-        let v11_311 = v11_234 * v11_228;
-        let v11_312 = v11_311 - v11_269;
-        let v11_318 = Self::__fma(
-            -(v11_219),
-            v11_312,
-            Self::__fma(
-                v11_307,
-                v11_272,
-                Self::__fma(v11_307, v11_266, -(v11_275) * v11_245),
-            ),
+        let v11_302 = Self::__fma((-0.0384), v11_62, 0.054 * v11_s9);
+        let v11_304 = Self::__fma(1.40625, v11_s9, v11_61);
+        let v11_305 = -v11_241;
+        let v11_307 = -v11_237;
+        let v11_309 = Self::__fma(
+            -(v11_307),
+            v11_235,
+            Self::__fma(-(v11_305), v11_245, v11_278),
         );
-        let v11_319 = Self::__fma((-0.0384), v11_66, 0.054 * v11_s11);
-        let v11_321 = Self::__fma(1.40625, v11_s11, v11_65);
-        let v11_322 = -v11_254;
-        let v11_324 = -v11_250;
-        let v11_326 = Self::__fma(
-            -(v11_324),
-            v11_248,
-            Self::__fma(-(v11_322), v11_258, v11_291),
-        );
-        let v11_328 = Self::__fma((-2.8125), v11_180, v11_139);
-        let v11_330 = Self::__fma(
+        let v11_311 = Self::__fma((-2.8125), v11_169, v11_131);
+        let v11_313 = Self::__fma(
             0.044912394381660885,
-            v11_61,
-            Self::__fma((-0.06315805459921062), v11_36, v11_c2),
+            v11_59,
+            Self::__fma((-0.06315805459921062), v11_34, v11_c2),
         );
-        let v11_332 = 0.0192 * v11_321;
-        let v11_334 = 0.0192 * v11_245;
-        let v11_336 = 0.854997835868664 * v11_245;
-        let v11_338 = Self::__fma(
-            v11_332,
-            v11_326,
+        let v11_315 = 0.0192 * v11_304;
+        let v11_317 = 0.0192 * v11_232;
+        let v11_319 = 0.854997835868664 * v11_232;
+        let v11_321 = Self::__fma(
+            v11_315,
+            v11_309,
             Self::__fma(
-                v11_334,
-                v11_328,
-                Self::__fma(-(v11_319), v11_283, v11_330 * v11_336),
+                v11_317,
+                v11_311,
+                Self::__fma(-(v11_302), v11_270, v11_313 * v11_319),
             ),
         );
-        let v11_343 = Self::__fma(
+        let v11_326 = Self::__fma(
             (-0.5),
-            v11_262,
-            Self::__fma(v11_263, v11_297, v11_263 * v11_299),
+            v11_249,
+            Self::__fma(v11_250, v11_282, v11_250 * v11_283),
         );
-        let v11_344 = Self::__fma(
+        let v11_327 = Self::__fma(
             (-0.711111111111111),
-            v11_61,
-            Self::__fma((-15.83329325682711), v11_c2, v11_36),
+            v11_59,
+            Self::__fma((-15.83329325682711), v11_c2, v11_34),
         );
-        let v11_346 = Self::__fma((-0.3555555555555555), v11_139, v11_180);
-        let v11_348 = -v11_302;
-        let v11_350 = -v11_222;
-        let v11_352 = 0.054 * v11_219;
-        let v11_356 = Self::__fma(
-            v11_332,
-            v11_348,
+        let v11_329 = Self::__fma((-0.3555555555555555), v11_131, v11_169);
+        let v11_331 = -v11_285;
+        let v11_333 = -v11_209;
+        let v11_335 = 0.054 * v11_206;
+        let v11_339 = Self::__fma(
+            v11_315,
+            v11_331,
             Self::__fma(
-                -(v11_352),
-                v11_346,
-                Self::__fma(v11_319, v11_350, -(v11_344) * v11_352),
+                -(v11_335),
+                v11_329,
+                Self::__fma(v11_302, v11_333, -(v11_327) * v11_335),
             ),
         );
-        let v11_357 = v11_16 * v11_21;
-        let v11_358 = -(v11_357);
-        let v11_359 = -(v11_36);
-        let v11_360 = v11_47 - v11_26;
-        let v11_361 = qdd_r[0] * v11_c11;
-        let v11_365 = 0.854997835868664 * v11_s11;
-        let v11_367 = Self::__fma(v11_s2, v11_365, (-9.772669988322532) * v11_c11);
-        let v11_370 = Self::__fma(11.430052309306324, v11_s11, v11_c11 * v11_s2);
-        let v11_371 = (-0.854997835868664) * v11_370;
-        let v11_372 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
-        let v11_375 = v11_114 + v11_120;
-        let v11_376 = (-0.5) * v11_375;
-        let v11_377 = Self::__fma(0.5, v11_88, Self::__fma((-0.5), v11_138, -v11_60));
-        let v11_378 = v11_165 - v11_123;
-        let v11_379 = Self::__fma(
+        let v11_340 = v11_14 * v11_19;
+        let v11_341 = -(v11_340);
+        let v11_342 = -(v11_34);
+        let v11_343 = v11_45 - v11_24;
+        let v11_344 = qdd_r[0] * v11_c9;
+        let v11_347 = 0.854997835868664 * v11_s9;
+        let v11_349 = Self::__fma(v11_s2, v11_347, (-9.772669988322532) * v11_c9);
+        let v11_351 = Self::__fma(11.430052309306324, v11_s9, v11_c9 * v11_s2);
+        let v11_352 = (-0.854997835868664) * v11_351;
+        let v11_353 = if qd[1] > 0.0 { 1.0 } else if qd[1] < 0.0 { -1.0 } else { 0.0 };
+        let v11_354 = v11_108 + v11_114;
+        let v11_355 = (-0.5) * v11_354;
+        let v11_356 = Self::__fma(0.5, v11_84, Self::__fma((-0.5), v11_130, -v11_58));
+        let v11_357 = v11_155 - v11_117;
+        let v11_358 = Self::__fma(
             (-0.5),
-            v11_152,
-            Self::__fma((-0.5), v11_155, -v11_131),
+            v11_144,
+            Self::__fma((-0.5), v11_145, -v11_125),
         );
-        let v11_380 = v11_27 + v11_26;
-        let v11_381 = v11_c54 * v11_380;
-        let v11_382 = -v11_117;
-        let v11_386 = Self::__fma(
+        let v11_359 = v11_25 + v11_24;
+        let v11_360 = v11_c52 * v11_359;
+        let v11_361 = -v11_111;
+        let v11_365 = Self::__fma(
             (-2.0),
-            v11_165,
-            Self::__fma(v11_102, v11_174, v11_98 * v11_172),
+            v11_155,
+            Self::__fma(v11_96, v11_164, v11_92 * v11_162),
         );
-        let v11_388 = v11_s54 * v11_357;
-        let v11_392 = Self::__fma((-15.83329325682711), v11_370, qdd_r[1]);
-        let v11_394 = 0.054 * v11_s54;
-        let v11_396 = Self::__fma(-(v11_394), v11_392, v11_c54 * v11_367);
-        let v11_398 = 0.027 * v11_c54;
-        let v11_400 = 0.027 * v11_s54;
-        let v11_403 = Self::__fma(
-            v11_398,
-            v11_386,
+        let v11_367 = v11_s52 * v11_340;
+        let v11_371 = Self::__fma((-15.83329325682711), v11_351, qdd_r[1]);
+        let v11_373 = 0.054 * v11_s52;
+        let v11_375 = Self::__fma(-(v11_373), v11_371, v11_c52 * v11_349);
+        let v11_377 = 0.027 * v11_c52;
+        let v11_379 = 0.027 * v11_s52;
+        let v11_382 = Self::__fma(
+            v11_377,
+            v11_365,
             Self::__fma(
-                -(v11_400),
-                v11_120,
+                -(v11_379),
+                v11_114,
                 Self::__fma(
-                    -(v11_400),
-                    v11_114,
+                    -(v11_379),
+                    v11_108,
                     Self::__fma(
                         0.054,
-                        v11_388 + v11_381,
-                        Self::__fma(v11_382, v11_394, v11_396),
+                        v11_367 + v11_360,
+                        Self::__fma(v11_361, v11_373, v11_375),
                     ),
                 ),
             ),
         );
-        let v11_408 = Self::__fma(
-            v11_106,
-            v11_97,
-            Self::__fma(v11_96, v11_107, (-2.0) * v11_122),
+        let v11_387 = Self::__fma(
+            v11_100,
+            v11_91,
+            Self::__fma(v11_90, v11_101, (-2.0) * v11_116),
         );
-        let v11_412 = v11_c54 * v11_357;
-        let v11_414 = v11_s54 * v11_380;
-        let v11_417 = 0.054 * v11_c54;
-        let v11_419 = Self::__fma(v11_417, v11_392, v11_s54 * v11_367);
-        let v11_424 = Self::__fma(
-            v11_400,
-            v11_408,
+        let v11_391 = v11_c52 * v11_340;
+        let v11_393 = v11_s52 * v11_359;
+        let v11_396 = 0.054 * v11_c52;
+        let v11_398 = Self::__fma(v11_396, v11_371, v11_s52 * v11_349);
+        let v11_403 = Self::__fma(
+            v11_379,
+            v11_387,
             Self::__fma(
                 0.054,
-                v11_414 - v11_412,
+                v11_393 - v11_391,
                 Self::__fma(
-                    v11_398 * v11_72,
-                    v11_96,
+                    v11_377 * v11_68,
+                    v11_90,
                     Self::__fma(
-                        v11_398 * v11_80,
-                        v11_106,
-                        Self::__fma(v11_117, v11_417, v11_419),
+                        v11_377 * v11_76,
+                        v11_100,
+                        Self::__fma(v11_111, v11_396, v11_398),
                     ),
                 ),
             ),
         );
-        let v11_427 = (-0.5) * (v11_266 + v11_272);
-        let v11_428 = Self::__fma(0.5, v11_240, Self::__fma((-0.5), v11_301, v11_222));
-        let v11_429 = v11_311 - v11_268;
-        let v11_430 = Self::__fma(0.5, v11_291, Self::__fma((-0.5), v11_294, -v11_283));
-        let v11_432 = 0.711111111111111 + v11_c54;
-        let v11_434 = Self::__fma(v11_s214, v11_432, v11_s54 * v11_c214);
-        let v11_439 = Self::__fma(-(v11_c214), v11_432, v11_s54 * v11_s214);
-        let v11_442 = Self::__fma(
+        let v11_404 = (-0.5) * (v11_253 + v11_259);
+        let v11_405 = Self::__fma(0.5, v11_227, Self::__fma((-0.5), v11_284, v11_209));
+        let v11_406 = v11_294 - v11_255;
+        let v11_407 = Self::__fma(0.5, v11_278, Self::__fma((-0.5), v11_279, -v11_270));
+        let v11_409 = 0.711111111111111 + v11_c52;
+        let v11_411 = Self::__fma(v11_s201, v11_409, v11_s52 * v11_c201);
+        let v11_416 = Self::__fma(-(v11_c201), v11_409, v11_s52 * v11_s201);
+        let v11_419 = Self::__fma(
             (-2.0),
-            v11_311,
-            Self::__fma(v11_250, v11_322, v11_254 * v11_324),
+            v11_294,
+            Self::__fma(v11_237, v11_305, v11_241 * v11_307),
         );
-        let v11_444 = -v11_275;
-        let v11_446 = Self::__fma(0.3555555555555555, v11_375, v11_412 - v11_414);
-        let v11_448 = Self::__fma(
+        let v11_421 = -v11_262;
+        let v11_423 = Self::__fma(0.3555555555555555, v11_354, v11_391 - v11_393);
+        let v11_425 = Self::__fma(
             0.711111111111111,
-            v11_123,
-            Self::__fma(0.711111111111111, v11_122, v11_388) + v11_381,
+            v11_117,
+            Self::__fma(0.711111111111111, v11_116, v11_367) + v11_360,
         );
-        let v11_450 = Self::__fma(v11_s214, v11_446, v11_c214 * v11_448);
-        let v11_453 = Self::__fma(0.0384, v11_117, v11_419);
-        let v11_455 = Self::__fma(-(v11_s214), v11_453, v11_c214 * v11_396);
-        let v11_456 = 0.027 * v11_272;
-        let v11_458 = 0.027 * v11_266;
-        let v11_460 = 0.027 * v11_439;
-        let v11_462 = 0.054 * v11_434;
-        let v11_464 = Self::__fma(
+        let v11_427 = Self::__fma(v11_s201, v11_423, v11_c201 * v11_425);
+        let v11_430 = Self::__fma(0.0384, v11_111, v11_398);
+        let v11_432 = Self::__fma(-(v11_s201), v11_430, v11_c201 * v11_375);
+        let v11_433 = 0.027 * v11_259;
+        let v11_435 = 0.027 * v11_253;
+        let v11_437 = 0.027 * v11_416;
+        let v11_439 = 0.054 * v11_411;
+        let v11_441 = Self::__fma(
             0.054,
-            v11_450,
+            v11_427,
             Self::__fma(
-                -(v11_460),
-                v11_442,
+                -(v11_437),
+                v11_419,
                 Self::__fma(
-                    -(v11_434),
-                    v11_458,
+                    -(v11_411),
+                    v11_435,
                     Self::__fma(
-                        -(v11_434),
-                        v11_456,
-                        Self::__fma(v11_444, v11_462, v11_455),
+                        -(v11_411),
+                        v11_433,
+                        Self::__fma(v11_421, v11_439, v11_432),
                     ),
                 ),
             ),
         );
-        let v11_466 = -v11_258;
-        let v11_468 = -v11_248;
-        let v11_470 = Self::__fma(
-            v11_258,
-            v11_468,
-            Self::__fma(v11_248, v11_466, (-2.0) * v11_269),
+        let v11_443 = -v11_245;
+        let v11_445 = -v11_235;
+        let v11_447 = Self::__fma(
+            v11_245,
+            v11_445,
+            Self::__fma(v11_235, v11_443, (-2.0) * v11_256),
         );
-        let v11_472 = v11_234 * v11_468;
-        let v11_474 = v11_228 * v11_466;
-        let v11_478 = Self::__fma(v11_c214, v11_453, v11_s214 * v11_396);
-        let v11_481 = Self::__fma(v11_c214, v11_446, -(v11_s214) * v11_448);
-        let v11_482 = 0.054 * v11_275;
-        let v11_484 = 0.027 * v11_434;
-        let v11_488 = Self::__fma(
+        let v11_449 = v11_221 * v11_445;
+        let v11_451 = v11_215 * v11_443;
+        let v11_455 = Self::__fma(v11_c201, v11_430, v11_s201 * v11_375);
+        let v11_458 = Self::__fma(v11_c201, v11_423, -(v11_s201) * v11_425);
+        let v11_459 = 0.054 * v11_262;
+        let v11_461 = 0.027 * v11_411;
+        let v11_465 = Self::__fma(
             (-0.054),
-            v11_481,
+            v11_458,
             Self::__fma(
-                v11_484,
-                v11_470,
+                v11_461,
+                v11_447,
                 Self::__fma(
-                    -(v11_460),
-                    v11_474,
+                    -(v11_437),
+                    v11_451,
                     Self::__fma(
-                        -(v11_460),
-                        v11_472,
-                        Self::__fma(-(v11_482), v11_439, v11_478),
+                        -(v11_437),
+                        v11_449,
+                        Self::__fma(-(v11_459), v11_416, v11_455),
                     ),
                 ),
             ),
         );
-        let v11_489 = Self::__fma(0.054, v11_388 + v11_381, v11_396);
-        let v11_490 = Self::__fma(0.054, v11_414 - v11_412, v11_419);
-        let v11_491 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_496 = 0.0192 * v11_c214;
-        let v11_498 = 0.0192 * v11_s214;
-        let v11_500 = 0.0384 * v11_s214;
-        let v11_503 = Self::__fma(
+        let v11_466 = Self::__fma(0.054, v11_367 + v11_360, v11_375);
+        let v11_467 = Self::__fma(0.054, v11_393 - v11_391, v11_398);
+        let v11_468 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_473 = 0.0192 * v11_c201;
+        let v11_475 = 0.0192 * v11_s201;
+        let v11_477 = 0.0384 * v11_s201;
+        let v11_480 = Self::__fma(
             0.054,
-            v11_450,
+            v11_427,
             Self::__fma(
-                v11_496,
-                v11_442,
+                v11_473,
+                v11_419,
                 Self::__fma(
-                    -(v11_498),
-                    v11_272,
+                    -(v11_475),
+                    v11_259,
                     Self::__fma(
-                        -(v11_498),
-                        v11_266,
-                        Self::__fma(v11_444, v11_500, v11_455),
+                        -(v11_475),
+                        v11_253,
+                        Self::__fma(v11_421, v11_477, v11_432),
                     ),
                 ),
             ),
         );
-        let v11_510 = 0.0384 * v11_c214;
-        let v11_513 = Self::__fma(
+        let v11_487 = 0.0384 * v11_c201;
+        let v11_490 = Self::__fma(
             (-0.054),
-            v11_481,
+            v11_458,
             Self::__fma(
-                v11_498,
-                v11_470,
+                v11_475,
+                v11_447,
                 Self::__fma(
-                    v11_496,
-                    v11_474,
-                    Self::__fma(v11_496, v11_472, Self::__fma(v11_275, v11_510, v11_478)),
+                    v11_473,
+                    v11_451,
+                    Self::__fma(v11_473, v11_449, Self::__fma(v11_262, v11_487, v11_455)),
                 ),
             ),
         );
-        let v11_514 = Self::__fma(0.054, v11_450, v11_455);
-        let v11_515 = Self::__fma((-0.054), v11_481, v11_478);
-        let v11_516 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
-        let v11_522 = 0.8549978271231358 * v11_c519;
-        let v11_525 = 0.8549978271231358 * v11_s519;
-        let v11_527 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
-        let v11_533 = qd[4] * qd_r[5];
-        let v11_534 = v11_533 * v11_s528;
-        let v11_538 = qd[5] * qd_r[4];
-        let v11_539 = v11_538 * v11_s528;
-        let v11_541 = Self::__fma(v11_c528, v11_539, v11_c528 * v11_534);
-        let v11_542 = Self::__fma(qdd_r[4] * v11_c528, v11_c528, -v11_541);
-        let v11_545 = qdd_r[4] * v11_c528;
-        let v11_549 = 2.0 * v11_s528;
-        let v11_551 = Self::__fma(
-            -(v11_533 * v11_c528),
-            v11_c528,
+        let v11_491 = Self::__fma(0.054, v11_427, v11_432);
+        let v11_492 = Self::__fma((-0.054), v11_458, v11_455);
+        let v11_493 = if qd[3] > 0.0 { 1.0 } else if qd[3] < 0.0 { -1.0 } else { 0.0 };
+        let v11_498 = 0.8549978271231358 * v11_c496;
+        let v11_500 = 0.8549978271231358 * v11_s496;
+        let v11_502 = if qd[4] > 0.0 { 1.0 } else if qd[4] < 0.0 { -1.0 } else { 0.0 };
+        let v11_508 = qd[4] * qd_r[5];
+        let v11_509 = v11_508 * v11_s503;
+        let v11_513 = qd[5] * qd_r[4];
+        let v11_514 = v11_513 * v11_s503;
+        let v11_516 = Self::__fma(v11_c503, v11_514, v11_c503 * v11_509);
+        let v11_517 = Self::__fma(qdd_r[4] * v11_c503, v11_c503, -v11_516);
+        let v11_520 = qdd_r[4] * v11_c503;
+        let v11_524 = 2.0 * v11_s503;
+        let v11_526 = Self::__fma(
+            -(v11_508 * v11_c503),
+            v11_c503,
             Self::__fma(
-                v11_533 * v11_s528,
-                v11_s528,
+                v11_508 * v11_s503,
+                v11_s503,
                 Self::__fma(
-                    -(v11_549),
-                    v11_545,
+                    -(v11_524),
+                    v11_520,
                     Self::__fma(
-                        -(v11_538 * v11_c528),
-                        v11_c528,
-                        v11_538 * v11_s528 * v11_s528,
+                        -(v11_513 * v11_c503),
+                        v11_c503,
+                        v11_513 * v11_s503 * v11_s503,
                     ),
                 ),
             ),
         );
-        let v11_552 = qd[4] * qd_r[4];
-        let v11_553 = v11_552 * v11_c528 * v11_c528;
-        let v11_555 = qd_r[5] * qd[5];
-        let v11_556 = v11_553 - v11_555;
-        let v11_560 = v11_552 * v11_s528;
-        let v11_562 = Self::__fma(-(v11_c528 * v11_c528), v11_560, qdd_r[5] * v11_c528);
-        let v11_563 = Self::__fma(-(v11_s528), v11_556, -v11_562);
-        let v11_564 = v11_552 * v11_s528 * v11_s528;
-        let v11_565 = v11_555 - v11_564;
-        let v11_568 = v11_552 * v11_c528;
-        let v11_570 = Self::__fma(v11_s528 * v11_s528, v11_568, qdd_r[5] * v11_s528);
-        let v11_571 = Self::__fma(v11_c528, v11_565, v11_570);
-        let v11_573 = Self::__fma(170.99956542462715, v11_c519, qdd_r[4]);
-        let v11_576 = v11_555 + v11_564;
-        let v11_578 = qdd_r[4] * v11_s528;
-        let v11_581 = Self::__fma(v11_538, v11_c528, v11_533 * v11_c528);
-        let v11_582 = 0.005 * v11_s528;
-        let v11_584 = 0.0399 * v11_s528;
-        let v11_586 = Self::__fma(
+        let v11_527 = qd[4] * qd_r[4];
+        let v11_528 = v11_527 * v11_c503 * v11_c503;
+        let v11_529 = qd_r[5] * qd[5];
+        let v11_530 = v11_528 - v11_529;
+        let v11_534 = v11_527 * v11_s503;
+        let v11_536 = Self::__fma(-(v11_c503 * v11_c503), v11_534, qdd_r[5] * v11_c503);
+        let v11_537 = Self::__fma(-(v11_s503), v11_530, -v11_536);
+        let v11_538 = v11_527 * v11_s503 * v11_s503;
+        let v11_539 = v11_529 - v11_538;
+        let v11_542 = v11_527 * v11_c503;
+        let v11_544 = Self::__fma(v11_s503 * v11_s503, v11_542, qdd_r[5] * v11_s503);
+        let v11_545 = Self::__fma(v11_c503, v11_539, v11_544);
+        let v11_546 = Self::__fma(170.99956542462715, v11_c496, qdd_r[4]);
+        let v11_548 = v11_529 + v11_538;
+        let v11_550 = qdd_r[4] * v11_s503;
+        let v11_553 = Self::__fma(v11_513, v11_c503, v11_508 * v11_c503);
+        let v11_554 = 0.005 * v11_s503;
+        let v11_556 = 0.0399 * v11_s503;
+        let v11_558 = Self::__fma(
             0.005,
-            v11_578 + v11_581,
+            v11_550 + v11_553,
             Self::__fma(
                 0.0399,
-                v11_560 + v11_562,
-                Self::__fma(-(v11_584), v11_576, v11_582 * v11_573),
+                v11_534 + v11_536,
+                Self::__fma(-(v11_556), v11_548, v11_554 * v11_546),
             ),
         );
-        let v11_588 = Self::__fma(0.00584796807826262, qdd_r[4], v11_c519);
-        let v11_591 = v11_555 + v11_553;
-        let v11_595 = 0.8549978271231358 * v11_c528;
-        let v11_597 = 0.0399 * v11_c528;
-        let v11_599 = Self::__fma(
+        let v11_559 = Self::__fma(0.00584796807826262, qdd_r[4], v11_c496);
+        let v11_561 = v11_529 + v11_528;
+        let v11_563 = 0.8549978271231358 * v11_c503;
+        let v11_565 = 0.0399 * v11_c503;
+        let v11_567 = Self::__fma(
             0.0399,
-            v11_568 - v11_570,
+            v11_542 - v11_544,
             Self::__fma(
-                -(v11_597),
-                v11_591,
-                Self::__fma((-0.005), v11_539 + v11_534 - v11_545, v11_595 * v11_588),
+                -(v11_565),
+                v11_561,
+                Self::__fma((-0.005), v11_514 + v11_509 - v11_520, v11_563 * v11_559),
             ),
         );
-        let v11_602 = v11_c528 * v11_s600;
-        let v11_606 = Self::__fma(qd[4], v11_602, -(qd[5]) * v11_c600);
-        let v11_607 = v11_c528 * v11_c600;
-        let v11_610 = Self::__fma(qd_r[4], v11_607, qd_r[5] * v11_s600);
-        let v11_611 = -v11_610;
-        let v11_612 = v11_606 * v11_611;
-        let v11_620 = Self::__fma(qd_r[4], v11_602, -(qd_r[5]) * v11_c600);
-        let v11_623 = Self::__fma(qd[6], v11_620, v11_c600 * v11_534);
-        let v11_624 = Self::__fma(v11_c600, v11_539, v11_623);
-        let v11_625 = Self::__fma(qd_r[6], v11_606, v11_624);
-        let v11_630 = Self::__fma(qdd_r[4], v11_607, qdd_r[5] * v11_s600);
-        let v11_631 = -v11_630;
-        let v11_635 = Self::__fma(qd[4], v11_607, qd[5] * v11_s600);
-        let v11_636 = -v11_635;
-        let v11_637 = v11_620 * v11_636;
-        let v11_640 = Self::__fma(qd_r[4], v11_s528, qd_r[6]);
-        let v11_642 = v11_640 * v11_636;
-        let v11_645 = Self::__fma(qd[4], v11_s528, qd[6]);
-        let v11_647 = v11_645 * v11_611;
-        let v11_649 = Self::__fma(v11_602, v11_647, v11_602 * v11_642);
-        let v11_650 = 0.5 * v11_s528;
-        let v11_652 = 0.5 * v11_607;
-        let v11_655 = Self::__fma(
-            -(v11_652),
-            v11_625,
+        let v11_570 = v11_c503 * v11_s568;
+        let v11_574 = Self::__fma(qd[4], v11_570, -(qd[5]) * v11_c568);
+        let v11_575 = v11_c503 * v11_c568;
+        let v11_578 = Self::__fma(qd_r[4], v11_575, qd_r[5] * v11_s568);
+        let v11_579 = -v11_578;
+        let v11_580 = v11_574 * v11_579;
+        let v11_588 = Self::__fma(qd_r[4], v11_570, -(qd_r[5]) * v11_c568);
+        let v11_591 = Self::__fma(qd[6], v11_588, v11_c568 * v11_509);
+        let v11_592 = Self::__fma(v11_c568, v11_514, v11_591);
+        let v11_593 = Self::__fma(qd_r[6], v11_574, v11_592);
+        let v11_598 = Self::__fma(qdd_r[4], v11_575, qdd_r[5] * v11_s568);
+        let v11_599 = -v11_598;
+        let v11_603 = Self::__fma(qd[4], v11_575, qd[5] * v11_s568);
+        let v11_604 = -v11_603;
+        let v11_605 = v11_588 * v11_604;
+        let v11_608 = Self::__fma(qd_r[4], v11_s503, qd_r[6]);
+        let v11_610 = v11_608 * v11_604;
+        let v11_613 = Self::__fma(qd[4], v11_s503, qd[6]);
+        let v11_615 = v11_613 * v11_579;
+        let v11_617 = Self::__fma(v11_570, v11_615, v11_570 * v11_610);
+        let v11_618 = 0.5 * v11_s503;
+        let v11_620 = 0.5 * v11_575;
+        let v11_623 = Self::__fma(
+            -(v11_620),
+            v11_593,
             Self::__fma(
                 0.5,
-                v11_649,
+                v11_617,
                 Self::__fma(
-                    -(v11_650),
-                    v11_637,
-                    Self::__fma(-(v11_650), v11_612, -(v11_607) * v11_631),
+                    -(v11_618),
+                    v11_605,
+                    Self::__fma(-(v11_618), v11_580, -(v11_575) * v11_599),
                 ),
             ),
         );
-        let v11_658 = v11_612 + v11_637;
-        let v11_659 = v11_581 + v11_658;
-        let v11_663 = qdd_r[6] + v11_578;
-        let v11_666 = v11_645 * v11_640;
-        let v11_667 = v11_611 * v11_636;
-        let v11_668 = v11_666 - v11_667;
-        let v11_671 = v11_640 * v11_606;
-        let v11_673 = v11_645 * v11_620;
-        let v11_675 = v11_671 + v11_673;
-        let v11_676 = v11_625 - v11_675;
-        let v11_681 = Self::__fma(
-            v11_650,
-            v11_676,
+        let v11_624 = v11_580 + v11_605;
+        let v11_625 = v11_553 + v11_624;
+        let v11_629 = qdd_r[6] + v11_550;
+        let v11_632 = v11_613 * v11_608;
+        let v11_633 = v11_579 * v11_604;
+        let v11_634 = v11_632 - v11_633;
+        let v11_637 = v11_608 * v11_574;
+        let v11_638 = v11_613 * v11_588;
+        let v11_639 = v11_637 + v11_638;
+        let v11_640 = v11_593 - v11_639;
+        let v11_645 = Self::__fma(
+            v11_618,
+            v11_640,
             Self::__fma(
-                -(v11_652),
-                v11_659,
+                -(v11_620),
+                v11_625,
                 Self::__fma(
-                    v11_602,
-                    v11_668,
-                    Self::__fma(v11_s528, v11_631, -(v11_607) * v11_663),
+                    v11_570,
+                    v11_634,
+                    Self::__fma(v11_s503, v11_599, -(v11_575) * v11_629),
                 ),
             ),
         );
-        let v11_686 = Self::__fma(qd_r[6], v11_636, v11_s600 * v11_539);
-        let v11_687 = Self::__fma(qd[6], v11_611, v11_686);
-        let v11_688 = Self::__fma(v11_s600, v11_534, v11_687);
-        let v11_691 = v11_647 + v11_642;
-        let v11_692 = v11_691 + v11_688;
-        let v11_694 = v11_675 + v11_625;
-        let v11_700 = Self::__fma(qdd_r[4], v11_602, -(qdd_r[5]) * v11_c600);
-        let v11_702 = v11_606 * v11_620;
-        let v11_703 = v11_667 - v11_702;
-        let v11_707 = 0.5 * v11_602;
-        let v11_709 = Self::__fma(
-            -(v11_652),
-            v11_692,
+        let v11_650 = Self::__fma(qd_r[6], v11_604, v11_s568 * v11_514);
+        let v11_651 = Self::__fma(qd[6], v11_579, v11_650);
+        let v11_652 = Self::__fma(v11_s568, v11_509, v11_651);
+        let v11_653 = v11_615 + v11_610;
+        let v11_654 = v11_653 + v11_652;
+        let v11_656 = v11_639 + v11_593;
+        let v11_662 = Self::__fma(qdd_r[4], v11_570, -(qdd_r[5]) * v11_c568);
+        let v11_664 = v11_574 * v11_588;
+        let v11_665 = v11_633 - v11_664;
+        let v11_669 = 0.5 * v11_570;
+        let v11_671 = Self::__fma(
+            -(v11_620),
+            v11_654,
             Self::__fma(
-                -(v11_707),
+                -(v11_669),
+                v11_656,
+                Self::__fma(
+                    -(v11_s503),
+                    v11_665,
+                    Self::__fma(-(v11_570), v11_599, v11_575 * v11_662),
+                ),
+            ),
+        );
+        let v11_672 = v11_553 - v11_624;
+        let v11_675 = v11_664 - v11_632;
+        let v11_678 = v11_652 - v11_653;
+        let v11_684 = Self::__fma(
+            v11_618,
+            v11_678,
+            Self::__fma(
+                -(v11_669),
+                v11_672,
+                Self::__fma(
+                    v11_575,
+                    v11_675,
+                    Self::__fma(-(v11_s503), v11_662, -(v11_570) * v11_629),
+                ),
+            ),
+        );
+        let v11_685 = -v11_608;
+        let v11_687 = -v11_613;
+        let v11_689 = Self::__fma(
+            -(v11_687),
+            v11_579,
+            Self::__fma(-(v11_685), v11_604, v11_652),
+        );
+        let v11_691 = v11_s568 * v11_534;
+        let v11_692 = Self::__fma(0.443609022556391, v11_538 + v11_528, v11_527);
+        let v11_693 = v11_c568 * v11_692;
+        let v11_694 = Self::__fma(7.9799999999999995, v11_693, v11_691);
+        let v11_697 = Self::__fma(21.428516970504656, v11_s496, qdd_r[4]);
+        let v11_698 = 0.0399 * v11_c503 * v11_697;
+        let v11_699 = Self::__fma(
+            0.0177,
+            v11_520,
+            Self::__fma((-9.772669989087667), v11_s503, v11_698),
+        );
+        let v11_701 = v11_s503 * v11_c568;
+        let v11_702 = Self::__fma(11.52, v11_701, v11_s568);
+        let v11_705 = Self::__fma(
+            (-2.0),
+            v11_664,
+            Self::__fma(v11_608, v11_687, v11_613 * v11_685),
+        );
+        let v11_710 = Self::__fma((-0.08680555555555557), v11_c568, v11_s568 * v11_s503);
+        let v11_711 = -v11_625;
+        let v11_713 = -v11_629;
+        let v11_716 = v11_s503 * v11_697;
+        let v11_717 = Self::__fma(
+            2.254237288135593,
+            v11_716,
+            Self::__fma(552.1282479710546, v11_c503, v11_550),
+        );
+        let v11_719 = 0.020701806997049675 * v11_s568;
+        let v11_721 = Self::__fma(-(v11_719), v11_717, v11_c568 * v11_559);
+        let v11_724 = 0.0288 * v11_c503;
+        let v11_727 = 0.0025 * v11_702;
+        let v11_729 = 0.0576 * v11_c503;
+        let v11_731 = 0.005 * v11_s568;
+        let v11_733 = 0.0288 * v11_710;
+        let v11_735 = 0.0576 * v11_710;
+        let v11_737 = 0.8549978271231358 * v11_s503;
+        let v11_739 = Self::__fma(
+            v11_724,
+            v11_689,
+            Self::__fma(
+                v11_554,
                 v11_694,
                 Self::__fma(
-                    -(v11_s528),
-                    v11_703,
-                    Self::__fma(-(v11_602), v11_631, v11_607 * v11_700),
-                ),
-            ),
-        );
-        let v11_710 = v11_581 - v11_658;
-        let v11_713 = v11_702 - v11_666;
-        let v11_716 = v11_688 - v11_691;
-        let v11_722 = Self::__fma(
-            v11_650,
-            v11_716,
-            Self::__fma(
-                -(v11_707),
-                v11_710,
-                Self::__fma(
-                    v11_607,
-                    v11_713,
-                    Self::__fma(-(v11_s528), v11_700, -(v11_602) * v11_663),
-                ),
-            ),
-        );
-        let v11_723 = -v11_640;
-        let v11_725 = -v11_645;
-        let v11_727 = Self::__fma(
-            -(v11_725),
-            v11_611,
-            Self::__fma(-(v11_723), v11_636, v11_688),
-        );
-        let v11_729 = v11_s600 * v11_560;
-        let v11_731 = Self::__fma(0.443609022556391, v11_564 + v11_553, v11_552);
-        let v11_732 = v11_c600 * v11_731;
-        let v11_733 = Self::__fma(7.9799999999999995, v11_732, v11_729);
-        let v11_738 = Self::__fma(21.428516970504656, v11_s519, qdd_r[4]);
-        let v11_739 = 0.0399 * v11_c528 * v11_738;
-        let v11_740 = Self::__fma(
-            0.0177,
-            v11_545,
-            Self::__fma((-9.772669989087667), v11_s528, v11_739),
-        );
-        let v11_742 = v11_s528 * v11_c600;
-        let v11_743 = Self::__fma(11.52, v11_742, v11_s600);
-        let v11_746 = Self::__fma(
-            (-2.0),
-            v11_702,
-            Self::__fma(v11_640, v11_725, v11_645 * v11_723),
-        );
-        let v11_751 = Self::__fma((-0.08680555555555557), v11_c600, v11_s600 * v11_s528);
-        let v11_752 = -v11_659;
-        let v11_754 = -v11_663;
-        let v11_758 = v11_s528 * v11_738;
-        let v11_759 = Self::__fma(
-            2.254237288135593,
-            v11_758,
-            Self::__fma(552.1282479710546, v11_c528, v11_578),
-        );
-        let v11_761 = 0.020701806997049675 * v11_s600;
-        let v11_763 = Self::__fma(-(v11_761), v11_759, v11_c600 * v11_588);
-        let v11_766 = 0.0288 * v11_c528;
-        let v11_769 = 0.0025 * v11_743;
-        let v11_771 = 0.0576 * v11_c528;
-        let v11_773 = 0.005 * v11_s600;
-        let v11_775 = 0.0288 * v11_751;
-        let v11_777 = 0.0576 * v11_751;
-        let v11_779 = 0.8549978271231358 * v11_s528;
-        let v11_781 = Self::__fma(
-            v11_766,
-            v11_727,
-            Self::__fma(
-                v11_582,
-                v11_733,
-                Self::__fma(
-                    v11_775,
-                    v11_752,
+                    v11_733,
+                    v11_711,
                     Self::__fma(
-                        v11_769,
-                        v11_746,
+                        v11_727,
+                        v11_705,
                         Self::__fma(
-                            v11_779,
-                            v11_763,
+                            v11_737,
+                            v11_721,
                             Self::__fma(
-                                -(v11_602),
-                                v11_740,
+                                -(v11_570),
+                                v11_699,
                                 Self::__fma(
-                                    v11_754,
-                                    v11_777,
-                                    Self::__fma(-(v11_771), v11_700, v11_773 * v11_553),
+                                    v11_713,
+                                    v11_735,
+                                    Self::__fma(-(v11_729), v11_662, v11_731 * v11_528),
                                 ),
                             ),
                         ),
@@ -14376,60 +14376,60 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v11_787 = Self::__fma(
+        let v11_745 = Self::__fma(
             0.5,
-            v11_541 - v11_649,
+            v11_516 - v11_617,
             Self::__fma(
-                -(v11_652),
-                v11_671,
-                Self::__fma(-(v11_652), v11_673, v11_s528 * v11_663),
+                -(v11_620),
+                v11_637,
+                Self::__fma(-(v11_620), v11_638, v11_s503 * v11_629),
             ),
         );
-        let v11_792 = Self::__fma(
-            v11_606,
-            v11_610,
-            Self::__fma(v11_635, v11_620, v11_581),
+        let v11_750 = Self::__fma(
+            v11_574,
+            v11_578,
+            Self::__fma(v11_603, v11_588, v11_553),
         );
-        let v11_796 = 0.020701806997049675 * v11_c600;
-        let v11_798 = Self::__fma(v11_796, v11_759, v11_s600 * v11_588);
-        let v11_803 = Self::__fma(
-            v11_610,
-            v11_636,
-            Self::__fma(v11_635, v11_611, (-2.0) * v11_666),
+        let v11_754 = 0.020701806997049675 * v11_c568;
+        let v11_756 = Self::__fma(v11_754, v11_717, v11_s568 * v11_559);
+        let v11_761 = Self::__fma(
+            v11_578,
+            v11_604,
+            Self::__fma(v11_603, v11_579, (-2.0) * v11_632),
         );
-        let v11_805 = v11_c600 * v11_560;
-        let v11_806 = v11_s600 * v11_731;
-        let v11_807 = Self::__fma((-7.9799999999999995), v11_806, v11_805);
-        let v11_809 = Self::__fma(
+        let v11_763 = v11_c568 * v11_534;
+        let v11_764 = v11_s568 * v11_692;
+        let v11_765 = Self::__fma((-7.9799999999999995), v11_764, v11_763);
+        let v11_767 = Self::__fma(
             (-0.0177),
-            v11_545,
-            Self::__fma(9.772669989087667, v11_s528, -v11_739),
+            v11_520,
+            Self::__fma(9.772669989087667, v11_s503, -v11_698),
         );
-        let v11_814 = -v11_694;
-        let v11_822 = 0.005 * v11_c600;
-        let v11_825 = 0.005 * v11_663;
-        let v11_827 = Self::__fma(
-            v11_766,
-            v11_814,
+        let v11_772 = -v11_656;
+        let v11_780 = 0.005 * v11_c568;
+        let v11_783 = 0.005 * v11_629;
+        let v11_785 = Self::__fma(
+            v11_724,
+            v11_772,
             Self::__fma(
-                -(v11_582),
-                v11_807,
+                -(v11_554),
+                v11_765,
                 Self::__fma(
-                    v11_775,
-                    v11_803,
+                    v11_733,
+                    v11_761,
                     Self::__fma(
-                        -(v11_607),
-                        v11_809,
+                        -(v11_575),
+                        v11_767,
                         Self::__fma(
-                            v11_779,
-                            v11_798,
+                            v11_737,
+                            v11_756,
                             Self::__fma(
-                                v11_769,
-                                v11_792,
+                                v11_727,
+                                v11_750,
                                 Self::__fma(
-                                    v11_743,
-                                    v11_825,
-                                    Self::__fma(v11_771, v11_630, -(v11_822) * v11_553),
+                                    v11_702,
+                                    v11_783,
+                                    Self::__fma(v11_729, v11_598, -(v11_780) * v11_528),
                                 ),
                             ),
                         ),
@@ -14437,245 +14437,174 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v11_833 = Self::__fma(-(v11_s828), v11_636, v11_c828 * v11_606);
-        let v11_836 = Self::__fma(v11_c828, v11_611, v11_s828 * v11_620);
-        let v11_838 = v11_833 * v11_836;
-        let v11_842 = Self::__fma(-(v11_c828), v11_607, v11_s828 * v11_602);
-        let v11_845 = Self::__fma(v11_c828, v11_631, v11_s828 * v11_700);
-        let v11_850 = Self::__fma(v11_c828, v11_636, v11_s828 * v11_606);
-        let v11_854 = Self::__fma(-(v11_s828), v11_611, v11_c828 * v11_620);
-        let v11_855 = v11_850 * v11_854;
-        let v11_862 = -v11_688;
-        let v11_864 = Self::__fma(v11_s828, v11_862, v11_c828 * v11_625);
-        let v11_865 = Self::__fma(qd[7], v11_854, v11_864);
-        let v11_866 = Self::__fma(qd_r[7], v11_833, v11_865);
-        let v11_871 = Self::__fma(v11_s828, v11_607, v11_c828 * v11_602);
-        let v11_872 = qd[7] + v11_645;
-        let v11_874 = v11_872 * v11_836;
-        let v11_876 = qd_r[7] + v11_640;
-        let v11_878 = v11_876 * v11_850;
-        let v11_880 = Self::__fma(v11_871, v11_878, v11_871 * v11_874);
-        let v11_883 = 0.5 * v11_842;
-        let v11_885 = Self::__fma(
-            v11_883,
-            v11_866,
+        let v11_791 = Self::__fma(-(v11_s786), v11_604, v11_c786 * v11_574);
+        let v11_794 = Self::__fma(v11_c786, v11_579, v11_s786 * v11_588);
+        let v11_796 = v11_791 * v11_794;
+        let v11_800 = Self::__fma(-(v11_c786), v11_575, v11_s786 * v11_570);
+        let v11_803 = Self::__fma(v11_c786, v11_599, v11_s786 * v11_662);
+        let v11_808 = Self::__fma(v11_c786, v11_604, v11_s786 * v11_574);
+        let v11_812 = Self::__fma(-(v11_s786), v11_579, v11_c786 * v11_588);
+        let v11_813 = v11_808 * v11_812;
+        let v11_820 = -v11_652;
+        let v11_822 = Self::__fma(v11_s786, v11_820, v11_c786 * v11_593);
+        let v11_823 = Self::__fma(qd[7], v11_812, v11_822);
+        let v11_824 = Self::__fma(qd_r[7], v11_791, v11_823);
+        let v11_829 = Self::__fma(v11_s786, v11_575, v11_c786 * v11_570);
+        let v11_830 = qd[7] + v11_613;
+        let v11_832 = v11_830 * v11_794;
+        let v11_834 = qd_r[7] + v11_608;
+        let v11_836 = v11_834 * v11_808;
+        let v11_838 = Self::__fma(v11_829, v11_836, v11_829 * v11_832);
+        let v11_841 = 0.5 * v11_800;
+        let v11_843 = Self::__fma(
+            v11_841,
+            v11_824,
             Self::__fma(
                 0.5,
-                v11_880,
+                v11_838,
                 Self::__fma(
-                    -(v11_650),
-                    v11_855,
-                    Self::__fma(-(v11_650), v11_838, v11_842 * v11_845),
+                    -(v11_618),
+                    v11_813,
+                    Self::__fma(-(v11_618), v11_796, v11_800 * v11_803),
                 ),
             ),
         );
-        let v11_886 = v11_836 * v11_850;
-        let v11_887 = v11_872 * v11_876;
-        let v11_888 = v11_887 - v11_886;
-        let v11_891 = qdd_r[7] + v11_663;
-        let v11_897 = v11_855 + v11_838;
-        let v11_898 = v11_581 + v11_897;
-        let v11_901 = v11_876 * v11_833;
-        let v11_903 = v11_872 * v11_854;
-        let v11_905 = v11_901 + v11_903;
-        let v11_906 = v11_866 - v11_905;
-        let v11_911 = Self::__fma(
-            v11_650,
-            v11_906,
+        let v11_844 = v11_794 * v11_808;
+        let v11_845 = v11_830 * v11_834;
+        let v11_846 = v11_845 - v11_844;
+        let v11_849 = qdd_r[7] + v11_629;
+        let v11_853 = v11_813 + v11_796;
+        let v11_854 = v11_553 + v11_853;
+        let v11_857 = v11_834 * v11_791;
+        let v11_858 = v11_830 * v11_812;
+        let v11_859 = v11_857 + v11_858;
+        let v11_860 = v11_824 - v11_859;
+        let v11_865 = Self::__fma(
+            v11_618,
+            v11_860,
             Self::__fma(
-                v11_883,
-                v11_898,
+                v11_841,
+                v11_854,
                 Self::__fma(
-                    v11_871,
-                    v11_888,
-                    Self::__fma(v11_s528, v11_845, v11_891 * v11_842),
+                    v11_829,
+                    v11_846,
+                    Self::__fma(v11_s503, v11_803, v11_849 * v11_800),
                 ),
             ),
         );
-        let v11_912 = v11_854 * v11_833;
-        let v11_913 = v11_886 - v11_912;
-        let v11_920 = Self::__fma(-(v11_c828), v11_862, v11_s828 * v11_625);
-        let v11_921 = Self::__fma(qd_r[7], v11_850, v11_920);
-        let v11_922 = Self::__fma(qd[7], v11_836, v11_921);
-        let v11_925 = v11_874 + v11_878;
-        let v11_926 = v11_925 + v11_922;
-        let v11_928 = v11_905 + v11_866;
-        let v11_933 = Self::__fma(-(v11_s828), v11_631, v11_c828 * v11_700);
-        let v11_937 = 0.5 * v11_871;
-        let v11_939 = Self::__fma(
-            -(v11_937),
-            v11_928,
-            Self::__fma(
-                v11_883,
-                v11_926,
-                Self::__fma(
-                    -(v11_s528),
-                    v11_913,
-                    Self::__fma(-(v11_871), v11_845, -(v11_842) * v11_933),
-                ),
-            ),
-        );
-        let v11_940 = v11_912 - v11_887;
-        let v11_944 = v11_581 - v11_897;
-        let v11_946 = v11_922 - v11_925;
-        let v11_951 = Self::__fma(
-            v11_650,
-            v11_946,
-            Self::__fma(
-                -(v11_937),
-                v11_944,
-                Self::__fma(
-                    -(v11_842),
-                    v11_940,
-                    Self::__fma(-(v11_s528), v11_933, -(v11_891) * v11_871),
-                ),
-            ),
-        );
-        let v11_952 = -v11_898;
-        let v11_953 = Self::__fma(
-            0.8923611111111112,
-            v11_s528,
-            Self::__fma(0.08680555555555557, v11_s600, v11_742),
-        );
-        let v11_956 = Self::__fma(v11_s828, v11_953, v11_c828 * v11_751);
-        let v11_958 = Self::__fma(
-            0.7762645914396886,
-            v11_732,
-            Self::__fma(0.09727626459143969, v11_729, v11_666) + v11_667,
-        );
-        let v11_960 = Self::__fma(
-            (-5.14),
-            v11_710,
-            Self::__fma((-7.9799999999999995), v11_806, v11_805),
-        );
-        let v11_962 = 0.09727626459143969 * v11_s828;
-        let v11_964 = Self::__fma(v11_962, v11_960, v11_c828 * v11_958);
-        let v11_967 = Self::__fma((-0.0514), v11_694, (-0.01) * v11_568);
-        let v11_970 = Self::__fma(0.0514, v11_607, 0.0576 * v11_c528);
-        let v11_971 = -v11_876;
-        let v11_973 = -v11_872;
-        let v11_975 = Self::__fma(
-            -(v11_973),
-            v11_836,
-            Self::__fma(-(v11_971), v11_850, v11_922),
-        );
-        let v11_977 = Self::__fma(16.63419897126723, v11_798, v11_663);
-        let v11_980 = 16.63419897126723 * v11_c828;
-        let v11_982 = Self::__fma(v11_s828, v11_977, -(v11_980) * v11_763);
-        let v11_986 = Self::__fma(
-            (-0.0514),
-            v11_631,
-            Self::__fma(
-                0.0177,
-                v11_545,
-                Self::__fma((-9.772669989087667), v11_s528, v11_739),
-            ),
-        );
-        let v11_990 = Self::__fma(-(v11_c828), v11_953, v11_s828 * v11_751);
-        let v11_993 = Self::__fma(
-            (-2.0),
-            v11_912,
-            Self::__fma(v11_872, v11_971, v11_876 * v11_973),
-        );
-        let v11_995 = -v11_891;
-        let v11_997 = 0.0288 * v11_956;
-        let v11_999 = 0.0514 * v11_s528;
-        let v11_1002 = 0.5 * v11_970;
-        let v11_1005 = 0.0288 * v11_990;
-        let v11_1007 = 0.0576 * v11_956;
-        let v11_1009 = Self::__fma(
-            v11_1002,
-            v11_975,
-            Self::__fma(
-                v11_999,
-                v11_964,
-                Self::__fma(
-                    -(v11_937),
-                    v11_967,
-                    Self::__fma(
-                        -(v11_999),
-                        v11_982,
-                        Self::__fma(
-                            v11_997,
-                            v11_952,
-                            Self::__fma(
-                                -(v11_1005),
-                                v11_993,
-                                Self::__fma(
-                                    -(v11_871),
-                                    v11_986,
-                                    Self::__fma(v11_995, v11_1007, -(v11_970) * v11_933),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v11_1015 = Self::__fma(
-            (-0.5),
+        let v11_866 = v11_812 * v11_791;
+        let v11_867 = v11_844 - v11_866;
+        let v11_874 = Self::__fma(-(v11_c786), v11_820, v11_s786 * v11_593);
+        let v11_875 = Self::__fma(qd_r[7], v11_808, v11_874);
+        let v11_876 = Self::__fma(qd[7], v11_794, v11_875);
+        let v11_877 = v11_832 + v11_836;
+        let v11_878 = v11_877 + v11_876;
+        let v11_880 = v11_859 + v11_824;
+        let v11_885 = Self::__fma(-(v11_s786), v11_599, v11_c786 * v11_662);
+        let v11_889 = 0.5 * v11_829;
+        let v11_891 = Self::__fma(
+            -(v11_889),
             v11_880,
             Self::__fma(
-                v11_883,
-                v11_901,
+                v11_841,
+                v11_878,
                 Self::__fma(
-                    v11_883,
-                    v11_903,
-                    Self::__fma(0.5, v11_541, v11_s528 * v11_891),
+                    -(v11_s503),
+                    v11_867,
+                    Self::__fma(-(v11_829), v11_803, -(v11_800) * v11_885),
                 ),
             ),
         );
-        let v11_1016 = Self::__fma(0.0514, v11_694, 0.01 * v11_568);
-        let v11_1018 = Self::__fma(
-            0.0514,
-            v11_631,
+        let v11_892 = v11_866 - v11_845;
+        let v11_896 = v11_553 - v11_853;
+        let v11_898 = v11_876 - v11_877;
+        let v11_903 = Self::__fma(
+            v11_618,
+            v11_898,
             Self::__fma(
-                (-0.0177),
-                v11_545,
-                Self::__fma(9.772669989087667, v11_s528, -v11_739),
+                -(v11_889),
+                v11_896,
+                Self::__fma(
+                    -(v11_800),
+                    v11_892,
+                    Self::__fma(-(v11_s503), v11_885, -(v11_849) * v11_829),
+                ),
             ),
         );
-        let v11_1020 = -v11_836;
-        let v11_1022 = -v11_850;
-        let v11_1024 = Self::__fma(
-            v11_836,
-            v11_1022,
-            Self::__fma(v11_850, v11_1020, (-2.0) * v11_887),
+        let v11_904 = -v11_854;
+        let v11_905 = Self::__fma(
+            0.8923611111111112,
+            v11_s503,
+            Self::__fma(0.08680555555555557, v11_s568, v11_701),
         );
-        let v11_1028 = 0.09727626459143969 * v11_c828;
-        let v11_1030 = Self::__fma(-(v11_1028), v11_960, v11_s828 * v11_958);
-        let v11_1033 = -v11_845;
-        let v11_1035 = -v11_928;
-        let v11_1039 = Self::__fma(
-            v11_833,
-            v11_1020,
-            Self::__fma(v11_854, v11_1022, v11_581),
+        let v11_908 = Self::__fma(v11_s786, v11_905, v11_c786 * v11_710);
+        let v11_910 = Self::__fma(
+            0.7762645914396886,
+            v11_693,
+            Self::__fma(0.09727626459143969, v11_691, v11_632) + v11_633,
         );
-        let v11_1044 = 16.63419897126723 * v11_s828;
-        let v11_1046 = Self::__fma(v11_c828, v11_977, v11_1044 * v11_763);
-        let v11_1054 = 0.0576 * v11_891;
-        let v11_1057 = Self::__fma(
-            v11_1002,
-            v11_1035,
+        let v11_912 = Self::__fma(
+            (-5.14),
+            v11_672,
+            Self::__fma((-7.9799999999999995), v11_764, v11_763),
+        );
+        let v11_914 = 0.09727626459143969 * v11_s786;
+        let v11_916 = Self::__fma(v11_914, v11_912, v11_c786 * v11_910);
+        let v11_919 = Self::__fma((-0.0514), v11_656, (-0.01) * v11_542);
+        let v11_921 = Self::__fma(0.0514, v11_575, 0.0576 * v11_c503);
+        let v11_922 = -v11_834;
+        let v11_924 = -v11_830;
+        let v11_926 = Self::__fma(
+            -(v11_924),
+            v11_794,
+            Self::__fma(-(v11_922), v11_808, v11_876),
+        );
+        let v11_928 = Self::__fma(16.63419897126723, v11_756, v11_629);
+        let v11_931 = 16.63419897126723 * v11_c786;
+        let v11_933 = Self::__fma(v11_s786, v11_928, -(v11_931) * v11_721);
+        let v11_937 = Self::__fma(
+            (-0.0514),
+            v11_599,
             Self::__fma(
-                v11_999,
-                v11_1030,
+                0.0177,
+                v11_520,
+                Self::__fma((-9.772669989087667), v11_s503, v11_698),
+            ),
+        );
+        let v11_941 = Self::__fma(-(v11_c786), v11_905, v11_s786 * v11_710);
+        let v11_944 = Self::__fma(
+            (-2.0),
+            v11_866,
+            Self::__fma(v11_830, v11_922, v11_834 * v11_924),
+        );
+        let v11_946 = -v11_849;
+        let v11_948 = 0.0288 * v11_908;
+        let v11_950 = 0.0514 * v11_s503;
+        let v11_953 = 0.5 * v11_921;
+        let v11_956 = 0.0288 * v11_941;
+        let v11_958 = 0.0576 * v11_908;
+        let v11_960 = Self::__fma(
+            v11_953,
+            v11_926,
+            Self::__fma(
+                v11_950,
+                v11_916,
                 Self::__fma(
-                    v11_883,
-                    v11_1016,
+                    -(v11_889),
+                    v11_919,
                     Self::__fma(
-                        v11_999,
-                        v11_1046,
+                        -(v11_950),
+                        v11_933,
                         Self::__fma(
-                            -(v11_1005),
-                            v11_1039,
+                            v11_948,
+                            v11_904,
                             Self::__fma(
-                                v11_997,
-                                v11_1024,
+                                -(v11_956),
+                                v11_944,
                                 Self::__fma(
-                                    v11_842,
-                                    v11_1018,
-                                    Self::__fma(-(v11_1054), v11_990, v11_970 * v11_1033),
+                                    -(v11_829),
+                                    v11_937,
+                                    Self::__fma(v11_946, v11_958, -(v11_921) * v11_885),
                                 ),
                             ),
                         ),
@@ -14683,1197 +14612,1268 @@ impl AllegroHandRight {
                 ),
             ),
         );
-        let v11_1058 = v11_c528 * v11_560;
-        let v11_1059 = v11_553 - v11_564;
-        let v11_1060 = -(v11_545);
-        let v11_1061 = Self::__fma(
+        let v11_966 = Self::__fma(
+            (-0.5),
+            v11_838,
+            Self::__fma(
+                v11_841,
+                v11_857,
+                Self::__fma(
+                    v11_841,
+                    v11_858,
+                    Self::__fma(0.5, v11_516, v11_s503 * v11_849),
+                ),
+            ),
+        );
+        let v11_967 = Self::__fma(0.0514, v11_656, 0.01 * v11_542);
+        let v11_969 = Self::__fma(
+            0.0514,
+            v11_599,
+            Self::__fma(
+                (-0.0177),
+                v11_520,
+                Self::__fma(9.772669989087667, v11_s503, -v11_698),
+            ),
+        );
+        let v11_971 = -v11_794;
+        let v11_973 = -v11_808;
+        let v11_975 = Self::__fma(
+            v11_794,
+            v11_973,
+            Self::__fma(v11_808, v11_971, (-2.0) * v11_845),
+        );
+        let v11_979 = 0.09727626459143969 * v11_c786;
+        let v11_981 = Self::__fma(-(v11_979), v11_912, v11_s786 * v11_910);
+        let v11_984 = -v11_803;
+        let v11_986 = -v11_880;
+        let v11_990 = Self::__fma(
+            v11_791,
+            v11_971,
+            Self::__fma(v11_812, v11_973, v11_553),
+        );
+        let v11_995 = 16.63419897126723 * v11_s786;
+        let v11_997 = Self::__fma(v11_c786, v11_928, v11_995 * v11_721);
+        let v11_1005 = 0.0576 * v11_849;
+        let v11_1008 = Self::__fma(
+            v11_953,
+            v11_986,
+            Self::__fma(
+                v11_950,
+                v11_981,
+                Self::__fma(
+                    v11_841,
+                    v11_967,
+                    Self::__fma(
+                        v11_950,
+                        v11_997,
+                        Self::__fma(
+                            -(v11_956),
+                            v11_990,
+                            Self::__fma(
+                                v11_948,
+                                v11_975,
+                                Self::__fma(
+                                    v11_800,
+                                    v11_969,
+                                    Self::__fma(-(v11_1005), v11_941, v11_921 * v11_984),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v11_1009 = v11_c503 * v11_534;
+        let v11_1010 = v11_528 - v11_538;
+        let v11_1011 = -(v11_520);
+        let v11_1012 = Self::__fma(
             (-0.005),
-            v11_568,
-            Self::__fma((-9.772669989087667), v11_s528, v11_739),
+            v11_542,
+            Self::__fma((-9.772669989087667), v11_s503, v11_698),
         );
-        let v11_1062 = Self::__fma(
+        let v11_1013 = Self::__fma(
             (-0.0399),
-            v11_758,
-            Self::__fma(0.005, v11_560, (-9.772669989087667) * v11_c528),
+            v11_716,
+            Self::__fma(0.005, v11_534, (-9.772669989087667) * v11_c503),
         );
-        let v11_1063 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1068 = Self::__fma(v11_c600, v11_647, v11_c600 * v11_642);
-        let v11_1069 = 0.5 * v11_s600;
-        let v11_1071 = Self::__fma(
-            -(v11_1069),
+        let v11_1014 = if qd[5] > 0.0 { 1.0 } else if qd[5] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1019 = Self::__fma(v11_c568, v11_615, v11_c568 * v11_610);
+        let v11_1020 = 0.5 * v11_s568;
+        let v11_1022 = Self::__fma(
+            -(v11_1020),
+            v11_593,
+            Self::__fma((-0.5), v11_1019, -(v11_s568) * v11_599),
+        );
+        let v11_1027 = Self::__fma(
+            -(v11_1020),
             v11_625,
-            Self::__fma((-0.5), v11_1068, -(v11_s600) * v11_631),
+            Self::__fma(-(v11_c568), v11_634, -(v11_s568) * v11_629),
         );
-        let v11_1076 = Self::__fma(
-            -(v11_1069),
-            v11_659,
-            Self::__fma(-(v11_c600), v11_668, -(v11_s600) * v11_663),
-        );
-        let v11_1082 = 0.5 * v11_c600;
-        let v11_1084 = Self::__fma(
-            -(v11_1069),
-            v11_692,
+        let v11_1033 = 0.5 * v11_c568;
+        let v11_1035 = Self::__fma(
+            -(v11_1020),
+            v11_654,
             Self::__fma(
-                v11_1082,
-                v11_694,
-                Self::__fma(v11_c600, v11_631, v11_s600 * v11_700),
+                v11_1033,
+                v11_656,
+                Self::__fma(v11_c568, v11_599, v11_s568 * v11_662),
             ),
         );
-        let v11_1089 = Self::__fma(
-            v11_1082,
-            v11_710,
-            Self::__fma(v11_s600, v11_713, v11_c600 * v11_663),
+        let v11_1040 = Self::__fma(
+            v11_1033,
+            v11_672,
+            Self::__fma(v11_s568, v11_675, v11_c568 * v11_629),
         );
-        let v11_1092 = 0.005 * v11_607;
-        let v11_1094 = Self::__fma(v11_c600, v11_740, -(v11_552) * v11_1092);
-        let v11_1099 = Self::__fma(
+        let v11_1043 = 0.005 * v11_575;
+        let v11_1045 = Self::__fma(v11_c568, v11_699, -(v11_527) * v11_1043);
+        let v11_1050 = Self::__fma(
             0.5,
-            v11_1068,
-            Self::__fma(-(v11_1069), v11_671, -(v11_1069) * v11_673),
+            v11_1019,
+            Self::__fma(-(v11_1020), v11_637, -(v11_1020) * v11_638),
         );
-        let v11_1102 = 0.005 * v11_602;
-        let v11_1104 = Self::__fma(-(v11_s600), v11_809, -(v11_552) * v11_1102);
-        let v11_1107 = Self::__fma(-(v11_c828), v11_s600, -(v11_s828) * v11_c600);
-        let v11_1112 = Self::__fma(v11_s828, v11_s600, -(v11_c828) * v11_c600);
-        let v11_1115 = Self::__fma(v11_1112, v11_878, v11_1112 * v11_874);
-        let v11_1116 = 0.5 * v11_1107;
-        let v11_1118 = Self::__fma(
-            v11_1116,
-            v11_866,
-            Self::__fma(0.5, v11_1115, v11_1107 * v11_845),
+        let v11_1053 = 0.005 * v11_570;
+        let v11_1055 = Self::__fma(-(v11_s568), v11_767, -(v11_527) * v11_1053);
+        let v11_1058 = Self::__fma(-(v11_c786), v11_s568, -(v11_s786) * v11_c568);
+        let v11_1063 = Self::__fma(v11_s786, v11_s568, -(v11_c786) * v11_c568);
+        let v11_1066 = Self::__fma(v11_1063, v11_836, v11_1063 * v11_832);
+        let v11_1067 = 0.5 * v11_1058;
+        let v11_1069 = Self::__fma(
+            v11_1067,
+            v11_824,
+            Self::__fma(0.5, v11_1066, v11_1058 * v11_803),
         );
-        let v11_1123 = Self::__fma(
-            v11_1116,
-            v11_898,
-            Self::__fma(v11_1112, v11_888, v11_1107 * v11_891),
+        let v11_1074 = Self::__fma(
+            v11_1067,
+            v11_854,
+            Self::__fma(v11_1063, v11_846, v11_1058 * v11_849),
         );
-        let v11_1129 = 0.5 * v11_1112;
-        let v11_1131 = Self::__fma(
-            -(v11_1129),
-            v11_928,
+        let v11_1080 = 0.5 * v11_1063;
+        let v11_1082 = Self::__fma(
+            -(v11_1080),
+            v11_880,
             Self::__fma(
-                v11_1116,
-                v11_926,
-                Self::__fma(-(v11_1107), v11_933, -(v11_1112) * v11_845),
+                v11_1067,
+                v11_878,
+                Self::__fma(-(v11_1058), v11_885, -(v11_1063) * v11_803),
             ),
         );
-        let v11_1136 = Self::__fma(
-            -(v11_1129),
-            v11_944,
-            Self::__fma(-(v11_1107), v11_940, -(v11_891) * v11_1112),
+        let v11_1087 = Self::__fma(
+            -(v11_1080),
+            v11_896,
+            Self::__fma(-(v11_1058), v11_892, -(v11_849) * v11_1063),
         );
-        let v11_1141 = 0.0257 * v11_s600;
-        let v11_1143 = 0.0514 * v11_s600;
-        let v11_1146 = Self::__fma(
-            v11_1141,
-            v11_975,
+        let v11_1092 = 0.0257 * v11_s568;
+        let v11_1094 = 0.0514 * v11_s568;
+        let v11_1097 = Self::__fma(
+            v11_1092,
+            v11_926,
             Self::__fma(
-                -(v11_1129),
+                -(v11_1080),
+                v11_919,
+                Self::__fma(-(v11_1063), v11_937, -(v11_1094) * v11_885),
+            ),
+        );
+        let v11_1102 = Self::__fma(
+            (-0.5),
+            v11_1066,
+            Self::__fma(v11_1067, v11_858, v11_1067 * v11_857),
+        );
+        let v11_1110 = Self::__fma(
+            v11_1092,
+            v11_986,
+            Self::__fma(
+                v11_1067,
                 v11_967,
-                Self::__fma(-(v11_1112), v11_986, -(v11_1143) * v11_933),
+                Self::__fma(v11_1058, v11_969, v11_1094 * v11_984),
             ),
         );
-        let v11_1151 = Self::__fma(
-            (-0.5),
-            v11_1115,
-            Self::__fma(v11_1116, v11_903, v11_1116 * v11_901),
-        );
-        let v11_1159 = Self::__fma(
-            v11_1141,
-            v11_1035,
-            Self::__fma(
-                v11_1116,
-                v11_1016,
-                Self::__fma(v11_1107, v11_1018, v11_1143 * v11_1033),
-            ),
-        );
-        let v11_1160 = (-0.5) * v11_658;
-        let v11_1161 = Self::__fma(0.5, v11_676, -v11_630);
-        let v11_1162 = -v11_703;
-        let v11_1163 = Self::__fma(0.5, v11_716, -v11_700);
-        let v11_1164 = Self::__fma(
+        let v11_1111 = (-0.5) * v11_624;
+        let v11_1112 = Self::__fma(0.5, v11_640, -v11_598);
+        let v11_1113 = -v11_665;
+        let v11_1114 = Self::__fma(0.5, v11_678, -v11_662);
+        let v11_1115 = Self::__fma(
             0.8549978271231358,
-            v11_763,
-            Self::__fma(0.0399, v11_732, 0.005 * v11_729),
+            v11_721,
+            Self::__fma(0.0399, v11_693, 0.005 * v11_691),
         );
-        let v11_1165 = Self::__fma(0.5, v11_581, v11_663);
-        let v11_1166 = Self::__fma(
+        let v11_1116 = Self::__fma(0.5, v11_553, v11_629);
+        let v11_1117 = Self::__fma(
             0.8549978271231358,
-            v11_798,
-            Self::__fma(0.0399, v11_806, (-0.005) * v11_805),
+            v11_756,
+            Self::__fma(0.0399, v11_764, (-0.005) * v11_763),
         );
-        let v11_1167 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1168 = (-0.5) * v11_897;
-        let v11_1169 = Self::__fma(0.5, v11_906, v11_845);
-        let v11_1170 = -v11_913;
-        let v11_1171 = Self::__fma(0.5, v11_946, -v11_933);
-        let v11_1175 = 0.0257 * v11_c828;
-        let v11_1177 = 0.0257 * v11_s828;
-        let v11_1179 = 0.0514 * v11_s828;
-        let v11_1181 = Self::__fma(
+        let v11_1118 = if qd[6] > 0.0 { 1.0 } else if qd[6] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1119 = (-0.5) * v11_853;
+        let v11_1120 = Self::__fma(0.5, v11_860, v11_803);
+        let v11_1121 = -v11_867;
+        let v11_1122 = Self::__fma(0.5, v11_898, -v11_885);
+        let v11_1126 = 0.0257 * v11_c786;
+        let v11_1128 = 0.0257 * v11_s786;
+        let v11_1130 = 0.0514 * v11_s786;
+        let v11_1132 = Self::__fma(
             0.0514,
-            v11_964 - v11_982,
+            v11_916 - v11_933,
             Self::__fma(
-                v11_1177,
-                v11_952,
-                Self::__fma(v11_1175, v11_993, v11_1179 * v11_995),
+                v11_1128,
+                v11_904,
+                Self::__fma(v11_1126, v11_944, v11_1130 * v11_946),
             ),
         );
-        let v11_1182 = Self::__fma(0.5, v11_581, v11_891);
-        let v11_1188 = 0.0514 * v11_c828;
-        let v11_1190 = Self::__fma(
+        let v11_1133 = Self::__fma(0.5, v11_553, v11_849);
+        let v11_1139 = 0.0514 * v11_c786;
+        let v11_1141 = Self::__fma(
             0.0514,
-            v11_1046 + v11_1030,
+            v11_997 + v11_981,
             Self::__fma(
-                v11_1175,
-                v11_1039,
-                Self::__fma(v11_1177, v11_1024, v11_1188 * v11_891),
+                v11_1126,
+                v11_990,
+                Self::__fma(v11_1128, v11_975, v11_1139 * v11_849),
             ),
         );
-        let v11_1191 = Self::__fma(0.0514, v11_964, (-0.0514) * v11_982);
-        let v11_1192 = Self::__fma(0.0514, v11_1030, 0.0514 * v11_1046);
-        let v11_1193 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1196 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1201 = qd[8] * qd_r[9];
-        let v11_1202 = v11_1201 * v11_c1197;
-        let v11_1207 = qd_r[8] * v11_c1197;
-        let v11_1208 = qd[9] * v11_1207;
-        let v11_1210 = Self::__fma(
-            v11_s1197,
-            v11_1208,
-            Self::__fma(qdd_r[8] * v11_s1197, v11_s1197, v11_s1197 * v11_1202),
+        let v11_1142 = Self::__fma(0.0514, v11_916, (-0.0514) * v11_933);
+        let v11_1143 = Self::__fma(0.0514, v11_981, 0.0514 * v11_997);
+        let v11_1144 = if qd[7] > 0.0 { 1.0 } else if qd[7] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1147 = if qd[8] > 0.0 { 1.0 } else if qd[8] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1152 = qd[8] * qd_r[9];
+        let v11_1153 = v11_1152 * v11_c1148;
+        let v11_1158 = qd_r[8] * v11_c1148;
+        let v11_1159 = qd[9] * v11_1158;
+        let v11_1161 = Self::__fma(
+            v11_s1148,
+            v11_1159,
+            Self::__fma(qdd_r[8] * v11_s1148, v11_s1148, v11_s1148 * v11_1153),
         );
-        let v11_1214 = qd[8] * qd_r[8];
-        let v11_1215 = v11_1214 * v11_s1197 * v11_s1197;
-        let v11_1216 = qd_r[9] * qd[9];
-        let v11_1217 = v11_1216 - v11_1215;
-        let v11_1219 = Self::__fma(
-            -(v11_c1197),
-            v11_1217,
+        let v11_1165 = qd[8] * qd_r[8];
+        let v11_1166 = v11_1165 * v11_s1148 * v11_s1148;
+        let v11_1167 = qd_r[9] * qd[9];
+        let v11_1168 = v11_1167 - v11_1166;
+        let v11_1170 = Self::__fma(
+            -(v11_c1148),
+            v11_1168,
             Self::__fma(
-                -(qd[8] * v11_s1197 * v11_s1197),
-                v11_1207,
-                -(qdd_r[9]) * v11_s1197,
+                -(qd[8] * v11_s1148 * v11_s1148),
+                v11_1158,
+                -(qdd_r[9]) * v11_s1148,
             ),
         );
-        let v11_1220 = qd[9] * qd_r[8];
-        let v11_1222 = qdd_r[8] * v11_s1197;
-        let v11_1227 = 2.0 * v11_c1197;
-        let v11_1229 = Self::__fma(
-            v11_1220 * v11_s1197,
-            v11_s1197,
+        let v11_1171 = qd[9] * qd_r[8];
+        let v11_1173 = qdd_r[8] * v11_s1148;
+        let v11_1178 = 2.0 * v11_c1148;
+        let v11_1180 = Self::__fma(
+            v11_1171 * v11_s1148,
+            v11_s1148,
             Self::__fma(
-                -(v11_1201 * v11_c1197),
-                v11_c1197,
+                -(v11_1152 * v11_c1148),
+                v11_c1148,
                 Self::__fma(
-                    v11_1201 * v11_s1197,
-                    v11_s1197,
+                    v11_1152 * v11_s1148,
+                    v11_s1148,
                     Self::__fma(
-                        -(v11_1227),
-                        v11_1222,
-                        -(v11_1220 * v11_c1197) * v11_c1197,
+                        -(v11_1178),
+                        v11_1173,
+                        -(v11_1171 * v11_c1148) * v11_c1148,
                     ),
                 ),
             ),
         );
-        let v11_1230 = qd[8] * v11_s1197;
-        let v11_1232 = v11_1214 * v11_c1197 * v11_c1197;
-        let v11_1233 = v11_1232 - v11_1216;
-        let v11_1236 = Self::__fma(
-            v11_s1197,
-            v11_1233,
+        let v11_1181 = qd[8] * v11_s1148;
+        let v11_1183 = v11_1165 * v11_c1148 * v11_c1148;
+        let v11_1184 = v11_1183 - v11_1167;
+        let v11_1187 = Self::__fma(
+            v11_s1148,
+            v11_1184,
             Self::__fma(
-                -(qd_r[8] * v11_c1197 * v11_c1197),
-                v11_1230,
-                qdd_r[9] * v11_c1197,
+                -(qd_r[8] * v11_c1148 * v11_c1148),
+                v11_1181,
+                qdd_r[9] * v11_c1148,
             ),
         );
-        let v11_1239 = v11_s1197 * v11_c1237;
-        let v11_1242 = v11_c1197 * v11_s1237;
-        let v11_1243 = v11_1239 + v11_1242;
-        let v11_1244 = -v11_1243;
-        let v11_1245 = v11_s1197 * v11_s1237;
-        let v11_1252 = Self::__fma(-(v11_c1237), v11_1207, qd_r[8] * v11_1245);
-        let v11_1255 = qd[8] * v11_c1197;
-        let v11_1257 = Self::__fma(-(v11_c1237), v11_1255, v11_s1237 * v11_1230);
-        let v11_1261 = Self::__fma(qd_r[10], v11_1257, -(v11_c1237) * v11_1202);
-        let v11_1262 = Self::__fma(qd[10], v11_1252, v11_1261);
-        let v11_1263 = Self::__fma(v11_1201, v11_1245, v11_1262);
-        let v11_1264 = Self::__fma(v11_c1237, v11_1208, -v11_1263);
-        let v11_1265 = Self::__fma(v11_1220, v11_1245, -v11_1264);
-        let v11_1268 = qdd_r[8] * v11_c1197;
-        let v11_1271 = Self::__fma(v11_c1237, v11_1222, v11_s1237 * v11_1268);
-        let v11_1272 = -v11_1271;
-        let v11_1274 = v11_c1197 * v11_c1237;
-        let v11_1276 = v11_1245 - v11_1274;
-        let v11_1277 = qd[9] + qd[10];
-        let v11_1281 = Self::__fma(qd_r[8], v11_1239, v11_s1237 * v11_1207);
-        let v11_1282 = -v11_1281;
-        let v11_1283 = v11_1277 * v11_1282;
-        let v11_1287 = Self::__fma(v11_c1237, v11_1230, v11_s1237 * v11_1255);
-        let v11_1288 = -v11_1287;
-        let v11_1289 = qd_r[9] + qd_r[10];
-        let v11_1291 = v11_1289 * v11_1288;
-        let v11_1293 = Self::__fma(v11_1276, v11_1291, v11_1276 * v11_1283);
-        let v11_1294 = 0.5 * v11_1244;
-        let v11_1296 = Self::__fma(
+        let v11_1190 = v11_s1148 * v11_c1188;
+        let v11_1192 = v11_c1148 * v11_s1188;
+        let v11_1193 = v11_1190 + v11_1192;
+        let v11_1194 = -v11_1193;
+        let v11_1195 = v11_s1148 * v11_s1188;
+        let v11_1202 = Self::__fma(-(v11_c1188), v11_1158, qd_r[8] * v11_1195);
+        let v11_1205 = qd[8] * v11_c1148;
+        let v11_1207 = Self::__fma(-(v11_c1188), v11_1205, v11_s1188 * v11_1181);
+        let v11_1211 = Self::__fma(qd_r[10], v11_1207, -(v11_c1188) * v11_1153);
+        let v11_1212 = Self::__fma(qd[10], v11_1202, v11_1211);
+        let v11_1213 = Self::__fma(v11_1152, v11_1195, v11_1212);
+        let v11_1214 = Self::__fma(v11_c1188, v11_1159, -v11_1213);
+        let v11_1215 = Self::__fma(v11_1171, v11_1195, -v11_1214);
+        let v11_1218 = qdd_r[8] * v11_c1148;
+        let v11_1221 = Self::__fma(v11_c1188, v11_1173, v11_s1188 * v11_1218);
+        let v11_1222 = -v11_1221;
+        let v11_1224 = v11_c1148 * v11_c1188;
+        let v11_1225 = v11_1195 - v11_1224;
+        let v11_1226 = qd[9] + qd[10];
+        let v11_1230 = Self::__fma(qd_r[8], v11_1190, v11_s1188 * v11_1158);
+        let v11_1231 = -v11_1230;
+        let v11_1232 = v11_1226 * v11_1231;
+        let v11_1236 = Self::__fma(v11_c1188, v11_1181, v11_s1188 * v11_1205);
+        let v11_1237 = -v11_1236;
+        let v11_1238 = qd_r[9] + qd_r[10];
+        let v11_1240 = v11_1238 * v11_1237;
+        let v11_1242 = Self::__fma(v11_1225, v11_1240, v11_1225 * v11_1232);
+        let v11_1243 = 0.5 * v11_1194;
+        let v11_1245 = Self::__fma(
+            v11_1243,
+            v11_1215,
+            Self::__fma(0.5, v11_1242, v11_1194 * v11_1222),
+        );
+        let v11_1246 = v11_1202 * v11_1237;
+        let v11_1248 = v11_1237 * v11_1231;
+        let v11_1249 = v11_1238 * v11_1226;
+        let v11_1250 = v11_1249 - v11_1248;
+        let v11_1253 = qdd_r[9] + qdd_r[10];
+        let v11_1256 = v11_1207 * v11_1231;
+        let v11_1260 = Self::__fma(
+            v11_1225,
+            v11_1250,
+            Self::__fma(
+                v11_1243,
+                v11_1256,
+                Self::__fma(v11_1243, v11_1246, v11_1253 * v11_1194),
+            ),
+        );
+        let v11_1267 = Self::__fma(qd_r[10], v11_1237, -(v11_s1188) * v11_1153);
+        let v11_1268 = Self::__fma(v11_1171, v11_1190, -v11_1267);
+        let v11_1269 = Self::__fma(v11_s1188, v11_1159, v11_1268);
+        let v11_1270 = Self::__fma(v11_1152, v11_1190, v11_1269);
+        let v11_1271 = Self::__fma(qd[10], v11_1231, -v11_1270);
+        let v11_1272 = v11_1240 + v11_1232;
+        let v11_1273 = v11_1272 + v11_1271;
+        let v11_1276 = v11_1238 * v11_1207;
+        let v11_1277 = v11_1226 * v11_1202;
+        let v11_1278 = v11_1276 + v11_1277;
+        let v11_1279 = v11_1278 + v11_1215;
+        let v11_1284 = Self::__fma(-(v11_c1188), v11_1218, v11_s1188 * v11_1173);
+        let v11_1287 = 0.5 * v11_1225;
+        let v11_1289 = Self::__fma(
+            v11_1243,
+            v11_1273,
+            Self::__fma(
+                -(v11_1287),
+                v11_1279,
+                Self::__fma(-(v11_1225), v11_1222, -(v11_1194) * v11_1284),
+            ),
+        );
+        let v11_1293 = v11_1202 * v11_1207;
+        let v11_1294 = v11_1293 - v11_1249;
+        let v11_1298 = Self::__fma(
+            -(v11_1194),
             v11_1294,
-            v11_1265,
-            Self::__fma(0.5, v11_1293, v11_1244 * v11_1272),
-        );
-        let v11_1297 = v11_1252 * v11_1288;
-        let v11_1299 = v11_1288 * v11_1282;
-        let v11_1300 = v11_1289 * v11_1277;
-        let v11_1301 = v11_1300 - v11_1299;
-        let v11_1304 = qdd_r[9] + qdd_r[10];
-        let v11_1307 = v11_1257 * v11_1282;
-        let v11_1311 = Self::__fma(
-            v11_1276,
-            v11_1301,
             Self::__fma(
-                v11_1294,
-                v11_1307,
-                Self::__fma(v11_1294, v11_1297, v11_1304 * v11_1244),
-            ),
-        );
-        let v11_1318 = Self::__fma(qd_r[10], v11_1288, -(v11_s1237) * v11_1202);
-        let v11_1319 = Self::__fma(v11_1220, v11_1239, -v11_1318);
-        let v11_1320 = Self::__fma(v11_s1237, v11_1208, v11_1319);
-        let v11_1321 = Self::__fma(v11_1201, v11_1239, v11_1320);
-        let v11_1322 = Self::__fma(qd[10], v11_1282, -v11_1321);
-        let v11_1325 = v11_1291 + v11_1283;
-        let v11_1326 = v11_1325 + v11_1322;
-        let v11_1329 = v11_1289 * v11_1257;
-        let v11_1331 = v11_1277 * v11_1252;
-        let v11_1333 = v11_1329 + v11_1331;
-        let v11_1334 = v11_1333 + v11_1265;
-        let v11_1339 = Self::__fma(-(v11_c1237), v11_1268, v11_s1237 * v11_1222);
-        let v11_1342 = 0.5 * v11_1276;
-        let v11_1344 = Self::__fma(
-            v11_1294,
-            v11_1326,
-            Self::__fma(
-                -(v11_1342),
-                v11_1334,
-                Self::__fma(-(v11_1276), v11_1272, -(v11_1244) * v11_1339),
-            ),
-        );
-        let v11_1348 = v11_1252 * v11_1257;
-        let v11_1349 = v11_1348 - v11_1300;
-        let v11_1353 = Self::__fma(
-            -(v11_1244),
-            v11_1349,
-            Self::__fma(
-                v11_1342,
-                v11_1297,
-                Self::__fma(v11_1342, v11_1307, -(v11_1304) * v11_1276),
-            ),
-        );
-        let v11_1354 = -v11_1289;
-        let v11_1356 = -v11_1277;
-        let v11_1358 = Self::__fma(
-            -(v11_1356),
-            v11_1282,
-            Self::__fma(-(v11_1354), v11_1288, v11_1322),
-        );
-        let v11_1364 = 0.027 * v11_s1197;
-        let v11_1366 = 0.054 * v11_1276;
-        let v11_1369 = 0.054 * v11_s1197;
-        let v11_1372 = Self::__fma(
-            v11_1364,
-            v11_1358,
-            Self::__fma(
-                -(v11_1369),
-                v11_1339,
-                Self::__fma(
-                    -(v11_1202),
-                    v11_1366,
-                    Self::__fma(-(v11_1208), v11_1366, -(v11_1222) * v11_1366),
-                ),
-            ),
-        );
-        let v11_1377 = Self::__fma(
-            (-0.5),
-            v11_1293,
-            Self::__fma(v11_1294, v11_1329, v11_1294 * v11_1331),
-        );
-        let v11_1383 = -v11_1334;
-        let v11_1385 = 0.054 * v11_1244;
-        let v11_1391 = Self::__fma(
-            v11_1364,
-            v11_1383,
-            Self::__fma(
-                v11_1369,
-                v11_1271,
-                Self::__fma(
-                    -(v11_1208),
-                    v11_1385,
-                    Self::__fma(-(v11_1202), v11_1385, -(v11_1222) * v11_1385),
-                ),
-            ),
-        );
-        let v11_1397 = Self::__fma(v11_c1392, v11_1244, v11_s1392 * v11_1276);
-        let v11_1399 = -v11_1322;
-        let v11_1404 = Self::__fma(-(v11_s1392), v11_1288, v11_c1392 * v11_1257);
-        let v11_1409 = Self::__fma(-(v11_s1392), v11_1282, v11_c1392 * v11_1252);
-        let v11_1411 = Self::__fma(qd[11], v11_1409, qd_r[11] * v11_1404);
-        let v11_1412 = Self::__fma(v11_s1392, v11_1399, v11_1411);
-        let v11_1413 = Self::__fma(v11_c1392, v11_1265, v11_1412);
-        let v11_1418 = Self::__fma(v11_c1392, v11_1272, v11_s1392 * v11_1339);
-        let v11_1423 = Self::__fma(-(v11_s1392), v11_1244, v11_c1392 * v11_1276);
-        let v11_1426 = Self::__fma(v11_c1392, v11_1288, v11_s1392 * v11_1257);
-        let v11_1428 = qd_r[11] + v11_1289;
-        let v11_1430 = v11_1428 * v11_1426;
-        let v11_1432 = qd[11] + v11_1277;
-        let v11_1436 = Self::__fma(v11_c1392, v11_1282, v11_s1392 * v11_1252);
-        let v11_1438 = v11_1432 * v11_1436;
-        let v11_1440 = Self::__fma(v11_1423, v11_1438, v11_1423 * v11_1430);
-        let v11_1441 = 0.5 * v11_1397;
-        let v11_1443 = Self::__fma(
-            v11_1441,
-            v11_1413,
-            Self::__fma(0.5, v11_1440, v11_1397 * v11_1418),
-        );
-        let v11_1445 = qdd_r[11] + v11_1304;
-        let v11_1448 = v11_1426 * v11_1409;
-        let v11_1450 = v11_1436 * v11_1426;
-        let v11_1451 = v11_1428 * v11_1432;
-        let v11_1452 = v11_1451 - v11_1450;
-        let v11_1454 = v11_1404 * v11_1436;
-        let v11_1458 = Self::__fma(
-            v11_1423,
-            v11_1452,
-            Self::__fma(
-                v11_1441,
-                v11_1454,
-                Self::__fma(v11_1441, v11_1448, v11_1445 * v11_1397),
-            ),
-        );
-        let v11_1461 = Self::__fma(-(v11_s1392), v11_1272, v11_c1392 * v11_1339);
-        let v11_1463 = v11_1428 * v11_1404;
-        let v11_1465 = v11_1432 * v11_1409;
-        let v11_1467 = v11_1463 + v11_1465;
-        let v11_1468 = v11_1467 + v11_1413;
-        let v11_1475 = Self::__fma(v11_s1392, v11_1265, qd[11] * v11_1436);
-        let v11_1476 = Self::__fma(qd_r[11], v11_1426, v11_1475);
-        let v11_1477 = Self::__fma(v11_c1392, v11_1399, -v11_1476);
-        let v11_1480 = v11_1430 + v11_1438;
-        let v11_1481 = v11_1480 - v11_1477;
-        let v11_1484 = 0.5 * v11_1423;
-        let v11_1487 = Self::__fma(
-            v11_1441,
-            v11_1481,
-            Self::__fma(
-                -(v11_1484),
-                v11_1468,
-                Self::__fma(-(v11_1423), v11_1418, -(v11_1397) * v11_1461),
-            ),
-        );
-        let v11_1488 = v11_1409 * v11_1404;
-        let v11_1489 = v11_1488 - v11_1451;
-        let v11_1496 = Self::__fma(
-            -(v11_1397),
-            v11_1489,
-            Self::__fma(
-                v11_1484,
-                v11_1448,
-                Self::__fma(v11_1484, v11_1454, -(v11_1445) * v11_1423),
-            ),
-        );
-        let v11_1498 = Self::__fma((-1.40625), v11_1222, v11_1272);
-        let v11_1502 = v11_1202 + v11_1208;
-        let v11_1503 = Self::__fma((-2.8125), v11_1502, v11_1334);
-        let v11_1505 = -v11_1432;
-        let v11_1507 = -v11_1428;
-        let v11_1509 = Self::__fma(
-            -(v11_1507),
-            v11_1426,
-            Self::__fma(-(v11_1505), v11_1436, -v11_1477),
-        );
-        let v11_1510 = Self::__fma(1.40625, v11_s1197, v11_1243);
-        let v11_1512 = Self::__fma((-0.0384), v11_1244, 0.054 * v11_s1197);
-        let v11_1514 = 0.0384 * v11_1423;
-        let v11_1516 = 0.0192 * v11_1423;
-        let v11_1518 = 0.0192 * v11_1510;
-        let v11_1520 = Self::__fma(
-            v11_1518,
-            v11_1509,
-            Self::__fma(
-                v11_1516,
-                v11_1503,
-                Self::__fma(-(v11_1512), v11_1461, v11_1498 * v11_1514),
-            ),
-        );
-        let v11_1525 = Self::__fma(
-            (-0.5),
-            v11_1440,
-            Self::__fma(v11_1441, v11_1463, v11_1441 * v11_1465),
-        );
-        let v11_1526 = -v11_1418;
-        let v11_1528 = -v11_1468;
-        let v11_1530 = Self::__fma((-0.711111111111111), v11_1272, v11_1222);
-        let v11_1532 = Self::__fma((-0.3555555555555555), v11_1334, v11_1502);
-        let v11_1535 = 0.054 * v11_1397;
-        let v11_1538 = Self::__fma(
-            v11_1518,
-            v11_1528,
-            Self::__fma(
-                -(v11_1535),
-                v11_1532,
-                Self::__fma(v11_1512, v11_1526, -(v11_1535) * v11_1530),
-            ),
-        );
-        let v11_1539 = v11_1207 * v11_1230;
-        let v11_1540 = -(v11_1539);
-        let v11_1541 = -(v11_1222);
-        let v11_1542 = v11_1232 - v11_1215;
-        let v11_1544 = -(9.81 * v11_c1197);
-        let v11_1545 = -(9.81 * v11_s1197);
-        let v11_1546 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
-        let v11_1549 = v11_1307 + v11_1297;
-        let v11_1550 = (-0.5) * v11_1549;
-        let v11_1551 = Self::__fma(
-            0.5,
-            v11_1265,
-            Self::__fma((-0.5), v11_1333, -v11_1271),
-        );
-        let v11_1552 = v11_1348 - v11_1299;
-        let v11_1553 = Self::__fma(
-            0.5,
-            v11_1322,
-            Self::__fma((-0.5), v11_1325, -v11_1339),
-        );
-        let v11_1554 = v11_1216 + v11_1215;
-        let v11_1555 = v11_c1237 * v11_1554;
-        let v11_1558 = Self::__fma(
-            (-2.0),
-            v11_1348,
-            Self::__fma(v11_1277, v11_1354, v11_1289 * v11_1356),
-        );
-        let v11_1560 = v11_s1237 * v11_1539;
-        let v11_1561 = Self::__fma((-0.005504587155963302), qdd_r[9], v11_s1197);
-        let v11_1562 = v11_s1237 * v11_1561;
-        let v11_1564 = -v11_1304;
-        let v11_1567 = 0.027 * v11_c1237;
-        let v11_1569 = 0.027 * v11_s1237;
-        let v11_1571 = 0.054 * v11_s1237;
-        let v11_1574 = Self::__fma(
-            v11_1567,
-            v11_1558,
-            Self::__fma(
-                -(v11_1569),
-                v11_1307,
-                Self::__fma(
-                    -(v11_1569),
-                    v11_1297,
-                    Self::__fma(
-                        0.054,
-                        v11_1560 + v11_1555,
-                        Self::__fma(9.81, v11_1562 - v11_1274, v11_1564 * v11_1571),
-                    ),
-                ),
-            ),
-        );
-        let v11_1575 = v11_s1237 * v11_1554;
-        let v11_1579 = v11_c1237 * v11_1539;
-        let v11_1580 = v11_c1237 * v11_1561;
-        let v11_1585 = Self::__fma(
-            v11_1281,
-            v11_1288,
-            Self::__fma(v11_1287, v11_1282, (-2.0) * v11_1300),
-        );
-        let v11_1588 = 0.054 * v11_c1237;
-        let v11_1592 = Self::__fma(
-            v11_1569,
-            v11_1585,
-            Self::__fma(
-                v11_1567 * v11_1252,
                 v11_1287,
+                v11_1246,
+                Self::__fma(v11_1287, v11_1256, -(v11_1253) * v11_1225),
+            ),
+        );
+        let v11_1299 = -v11_1238;
+        let v11_1301 = -v11_1226;
+        let v11_1303 = Self::__fma(
+            -(v11_1301),
+            v11_1231,
+            Self::__fma(-(v11_1299), v11_1237, v11_1271),
+        );
+        let v11_1309 = 0.027 * v11_s1148;
+        let v11_1311 = 0.054 * v11_1225;
+        let v11_1314 = 0.054 * v11_s1148;
+        let v11_1317 = Self::__fma(
+            v11_1309,
+            v11_1303,
+            Self::__fma(
+                -(v11_1314),
+                v11_1284,
                 Self::__fma(
-                    v11_1567 * v11_1281,
-                    v11_1257,
+                    -(v11_1153),
+                    v11_1311,
+                    Self::__fma(-(v11_1159), v11_1311, -(v11_1173) * v11_1311),
+                ),
+            ),
+        );
+        let v11_1322 = Self::__fma(
+            (-0.5),
+            v11_1242,
+            Self::__fma(v11_1243, v11_1276, v11_1243 * v11_1277),
+        );
+        let v11_1328 = -v11_1279;
+        let v11_1330 = 0.054 * v11_1194;
+        let v11_1336 = Self::__fma(
+            v11_1309,
+            v11_1328,
+            Self::__fma(
+                v11_1314,
+                v11_1221,
+                Self::__fma(
+                    -(v11_1159),
+                    v11_1330,
+                    Self::__fma(-(v11_1153), v11_1330, -(v11_1173) * v11_1330),
+                ),
+            ),
+        );
+        let v11_1342 = Self::__fma(v11_c1337, v11_1194, v11_s1337 * v11_1225);
+        let v11_1344 = -v11_1271;
+        let v11_1349 = Self::__fma(-(v11_s1337), v11_1237, v11_c1337 * v11_1207);
+        let v11_1354 = Self::__fma(-(v11_s1337), v11_1231, v11_c1337 * v11_1202);
+        let v11_1356 = Self::__fma(qd[11], v11_1354, qd_r[11] * v11_1349);
+        let v11_1357 = Self::__fma(v11_s1337, v11_1344, v11_1356);
+        let v11_1358 = Self::__fma(v11_c1337, v11_1215, v11_1357);
+        let v11_1363 = Self::__fma(v11_c1337, v11_1222, v11_s1337 * v11_1284);
+        let v11_1368 = Self::__fma(-(v11_s1337), v11_1194, v11_c1337 * v11_1225);
+        let v11_1371 = Self::__fma(v11_c1337, v11_1237, v11_s1337 * v11_1207);
+        let v11_1373 = qd_r[11] + v11_1238;
+        let v11_1375 = v11_1373 * v11_1371;
+        let v11_1377 = qd[11] + v11_1226;
+        let v11_1381 = Self::__fma(v11_c1337, v11_1231, v11_s1337 * v11_1202);
+        let v11_1383 = v11_1377 * v11_1381;
+        let v11_1385 = Self::__fma(v11_1368, v11_1383, v11_1368 * v11_1375);
+        let v11_1386 = 0.5 * v11_1342;
+        let v11_1388 = Self::__fma(
+            v11_1386,
+            v11_1358,
+            Self::__fma(0.5, v11_1385, v11_1342 * v11_1363),
+        );
+        let v11_1390 = qdd_r[11] + v11_1253;
+        let v11_1393 = v11_1371 * v11_1354;
+        let v11_1395 = v11_1381 * v11_1371;
+        let v11_1396 = v11_1373 * v11_1377;
+        let v11_1397 = v11_1396 - v11_1395;
+        let v11_1399 = v11_1349 * v11_1381;
+        let v11_1403 = Self::__fma(
+            v11_1368,
+            v11_1397,
+            Self::__fma(
+                v11_1386,
+                v11_1399,
+                Self::__fma(v11_1386, v11_1393, v11_1390 * v11_1342),
+            ),
+        );
+        let v11_1406 = Self::__fma(-(v11_s1337), v11_1222, v11_c1337 * v11_1284);
+        let v11_1408 = v11_1373 * v11_1349;
+        let v11_1409 = v11_1377 * v11_1354;
+        let v11_1410 = v11_1408 + v11_1409;
+        let v11_1411 = v11_1410 + v11_1358;
+        let v11_1418 = Self::__fma(v11_s1337, v11_1215, qd[11] * v11_1381);
+        let v11_1419 = Self::__fma(qd_r[11], v11_1371, v11_1418);
+        let v11_1420 = Self::__fma(v11_c1337, v11_1344, -v11_1419);
+        let v11_1421 = v11_1375 + v11_1383;
+        let v11_1422 = v11_1421 - v11_1420;
+        let v11_1425 = 0.5 * v11_1368;
+        let v11_1428 = Self::__fma(
+            v11_1386,
+            v11_1422,
+            Self::__fma(
+                -(v11_1425),
+                v11_1411,
+                Self::__fma(-(v11_1368), v11_1363, -(v11_1342) * v11_1406),
+            ),
+        );
+        let v11_1429 = v11_1354 * v11_1349;
+        let v11_1430 = v11_1429 - v11_1396;
+        let v11_1437 = Self::__fma(
+            -(v11_1342),
+            v11_1430,
+            Self::__fma(
+                v11_1425,
+                v11_1393,
+                Self::__fma(v11_1425, v11_1399, -(v11_1390) * v11_1368),
+            ),
+        );
+        let v11_1438 = Self::__fma((-1.40625), v11_1173, v11_1222);
+        let v11_1440 = v11_1153 + v11_1159;
+        let v11_1441 = Self::__fma((-2.8125), v11_1440, v11_1279);
+        let v11_1443 = -v11_1377;
+        let v11_1445 = -v11_1373;
+        let v11_1447 = Self::__fma(
+            -(v11_1445),
+            v11_1371,
+            Self::__fma(-(v11_1443), v11_1381, -v11_1420),
+        );
+        let v11_1448 = Self::__fma(1.40625, v11_s1148, v11_1193);
+        let v11_1450 = Self::__fma((-0.0384), v11_1194, 0.054 * v11_s1148);
+        let v11_1452 = 0.0384 * v11_1368;
+        let v11_1454 = 0.0192 * v11_1368;
+        let v11_1456 = 0.0192 * v11_1448;
+        let v11_1458 = Self::__fma(
+            v11_1456,
+            v11_1447,
+            Self::__fma(
+                v11_1454,
+                v11_1441,
+                Self::__fma(-(v11_1450), v11_1406, v11_1438 * v11_1452),
+            ),
+        );
+        let v11_1463 = Self::__fma(
+            (-0.5),
+            v11_1385,
+            Self::__fma(v11_1386, v11_1408, v11_1386 * v11_1409),
+        );
+        let v11_1464 = -v11_1363;
+        let v11_1466 = -v11_1411;
+        let v11_1468 = Self::__fma((-0.711111111111111), v11_1222, v11_1173);
+        let v11_1470 = Self::__fma((-0.3555555555555555), v11_1279, v11_1440);
+        let v11_1473 = 0.054 * v11_1342;
+        let v11_1476 = Self::__fma(
+            v11_1456,
+            v11_1466,
+            Self::__fma(
+                -(v11_1473),
+                v11_1470,
+                Self::__fma(v11_1450, v11_1464, -(v11_1473) * v11_1468),
+            ),
+        );
+        let v11_1477 = v11_1158 * v11_1181;
+        let v11_1478 = -(v11_1477);
+        let v11_1479 = -(v11_1173);
+        let v11_1480 = v11_1183 - v11_1166;
+        let v11_1481 = -(9.81 * v11_c1148);
+        let v11_1482 = -(9.81 * v11_s1148);
+        let v11_1483 = if qd[9] > 0.0 { 1.0 } else if qd[9] < 0.0 { -1.0 } else { 0.0 };
+        let v11_1484 = v11_1256 + v11_1246;
+        let v11_1485 = (-0.5) * v11_1484;
+        let v11_1486 = Self::__fma(
+            0.5,
+            v11_1215,
+            Self::__fma((-0.5), v11_1278, -v11_1221),
+        );
+        let v11_1487 = v11_1293 - v11_1248;
+        let v11_1488 = Self::__fma(
+            0.5,
+            v11_1271,
+            Self::__fma((-0.5), v11_1272, -v11_1284),
+        );
+        let v11_1489 = v11_1167 + v11_1166;
+        let v11_1490 = v11_c1188 * v11_1489;
+        let v11_1493 = Self::__fma(
+            (-2.0),
+            v11_1293,
+            Self::__fma(v11_1226, v11_1299, v11_1238 * v11_1301),
+        );
+        let v11_1495 = v11_s1188 * v11_1477;
+        let v11_1496 = Self::__fma((-0.005504587155963302), qdd_r[9], v11_s1148);
+        let v11_1497 = v11_s1188 * v11_1496;
+        let v11_1499 = -v11_1253;
+        let v11_1502 = 0.027 * v11_c1188;
+        let v11_1504 = 0.027 * v11_s1188;
+        let v11_1506 = 0.054 * v11_s1188;
+        let v11_1509 = Self::__fma(
+            v11_1502,
+            v11_1493,
+            Self::__fma(
+                -(v11_1504),
+                v11_1256,
+                Self::__fma(
+                    -(v11_1504),
+                    v11_1246,
                     Self::__fma(
                         0.054,
-                        v11_1575 - v11_1579,
-                        Self::__fma((-9.81), v11_1242 + v11_1580, v11_1304 * v11_1588),
+                        v11_1495 + v11_1490,
+                        Self::__fma(9.81, v11_1497 - v11_1224, v11_1499 * v11_1506),
                     ),
                 ),
             ),
         );
-        let v11_1595 = (-0.5) * (v11_1448 + v11_1454);
-        let v11_1596 = Self::__fma(
+        let v11_1510 = v11_s1188 * v11_1489;
+        let v11_1514 = v11_c1188 * v11_1477;
+        let v11_1515 = v11_c1188 * v11_1496;
+        let v11_1520 = Self::__fma(
+            v11_1230,
+            v11_1237,
+            Self::__fma(v11_1236, v11_1231, (-2.0) * v11_1249),
+        );
+        let v11_1523 = 0.054 * v11_c1188;
+        let v11_1527 = Self::__fma(
+            v11_1504,
+            v11_1520,
+            Self::__fma(
+                v11_1502 * v11_1202,
+                v11_1236,
+                Self::__fma(
+                    v11_1502 * v11_1230,
+                    v11_1207,
+                    Self::__fma(
+                        0.054,
+                        v11_1510 - v11_1514,
+                        Self::__fma((-9.81), v11_1192 + v11_1515, v11_1253 * v11_1523),
+                    ),
+                ),
+            ),
+        );
+        let v11_1528 = (-0.5) * (v11_1393 + v11_1399);
+        let v11_1529 = Self::__fma(
             0.5,
-            v11_1413,
-            Self::__fma((-0.5), v11_1467, v11_1418),
+            v11_1358,
+            Self::__fma((-0.5), v11_1410, v11_1363),
         );
-        let v11_1597 = v11_1488 - v11_1450;
-        let v11_1598 = Self::__fma(
+        let v11_1530 = v11_1429 - v11_1395;
+        let v11_1531 = Self::__fma(
             (-0.5),
-            v11_1477,
-            Self::__fma((-0.5), v11_1480, -v11_1461),
+            v11_1420,
+            Self::__fma((-0.5), v11_1421, -v11_1406),
         );
-        let v11_1601 = Self::__fma(
+        let v11_1534 = Self::__fma(
             (-2.0),
-            v11_1488,
-            Self::__fma(v11_1432, v11_1507, v11_1428 * v11_1505),
+            v11_1429,
+            Self::__fma(v11_1377, v11_1445, v11_1373 * v11_1443),
         );
-        let v11_1603 = 0.711111111111111 + v11_c1237;
-        let v11_1605 = Self::__fma(-(v11_c1392), v11_1603, v11_s1237 * v11_s1392);
-        let v11_1609 = Self::__fma(v11_s1392, v11_1603, v11_s1237 * v11_c1392);
-        let v11_1611 = -v11_1445;
-        let v11_1614 = v11_1274 - v11_1562;
-        let v11_1616 = Self::__fma((-0.003914373088685015), v11_1304, v11_1242)
-            + v11_1580;
-        let v11_1618 = 9.81 * v11_c1392;
-        let v11_1620 = 9.81 * v11_s1392;
-        let v11_1622 = Self::__fma(v11_1620, v11_1616, -(v11_1618) * v11_1614);
-        let v11_1623 = Self::__fma(
+        let v11_1536 = 0.711111111111111 + v11_c1188;
+        let v11_1538 = Self::__fma(-(v11_c1337), v11_1536, v11_s1188 * v11_s1337);
+        let v11_1542 = Self::__fma(v11_s1337, v11_1536, v11_s1188 * v11_c1337);
+        let v11_1544 = -v11_1390;
+        let v11_1547 = v11_1224 - v11_1497;
+        let v11_1549 = Self::__fma((-0.003914373088685015), v11_1253, v11_1192)
+            + v11_1515;
+        let v11_1551 = 9.81 * v11_c1337;
+        let v11_1553 = 9.81 * v11_s1337;
+        let v11_1555 = Self::__fma(v11_1553, v11_1549, -(v11_1551) * v11_1547);
+        let v11_1556 = Self::__fma(
             0.711111111111111,
-            v11_1299,
-            Self::__fma(0.711111111111111, v11_1300, v11_1560) + v11_1555,
+            v11_1248,
+            Self::__fma(0.711111111111111, v11_1249, v11_1495) + v11_1490,
         );
-        let v11_1625 = Self::__fma(0.3555555555555555, v11_1549, v11_1579 - v11_1575);
-        let v11_1627 = Self::__fma(v11_s1392, v11_1625, v11_c1392 * v11_1623);
-        let v11_1628 = 0.027 * v11_1605;
-        let v11_1630 = 0.027 * v11_1454;
-        let v11_1632 = 0.054 * v11_1609;
-        let v11_1634 = 0.027 * v11_1448;
-        let v11_1636 = Self::__fma(
+        let v11_1558 = Self::__fma(0.3555555555555555, v11_1484, v11_1514 - v11_1510);
+        let v11_1560 = Self::__fma(v11_s1337, v11_1558, v11_c1337 * v11_1556);
+        let v11_1561 = 0.027 * v11_1538;
+        let v11_1563 = 0.027 * v11_1399;
+        let v11_1565 = 0.054 * v11_1542;
+        let v11_1567 = 0.027 * v11_1393;
+        let v11_1569 = Self::__fma(
             0.054,
-            v11_1627,
+            v11_1560,
             Self::__fma(
-                -(v11_1628),
-                v11_1601,
+                -(v11_1561),
+                v11_1534,
                 Self::__fma(
-                    -(v11_1609),
-                    v11_1634,
+                    -(v11_1542),
+                    v11_1567,
                     Self::__fma(
-                        -(v11_1609),
-                        v11_1630,
-                        Self::__fma(v11_1611, v11_1632, v11_1622),
+                        -(v11_1542),
+                        v11_1563,
+                        Self::__fma(v11_1544, v11_1565, v11_1555),
                     ),
                 ),
             ),
         );
-        let v11_1637 = -v11_1426;
-        let v11_1638 = v11_1409 * v11_1637;
-        let v11_1641 = -v11_1436;
-        let v11_1643 = Self::__fma(
-            v11_1426,
-            v11_1641,
-            Self::__fma(v11_1436, v11_1637, (-2.0) * v11_1451),
+        let v11_1570 = -v11_1371;
+        let v11_1571 = v11_1354 * v11_1570;
+        let v11_1574 = -v11_1381;
+        let v11_1576 = Self::__fma(
+            v11_1371,
+            v11_1574,
+            Self::__fma(v11_1381, v11_1570, (-2.0) * v11_1396),
         );
-        let v11_1645 = v11_1404 * v11_1641;
-        let v11_1650 = Self::__fma(-(v11_c1392), v11_1625, v11_s1392 * v11_1623);
-        let v11_1655 = Self::__fma(-(v11_1620), v11_1614, -(v11_1618) * v11_1616);
-        let v11_1657 = 0.027 * v11_1609;
-        let v11_1660 = 0.054 * v11_1445;
-        let v11_1662 = Self::__fma(
+        let v11_1578 = v11_1349 * v11_1574;
+        let v11_1583 = Self::__fma(-(v11_c1337), v11_1558, v11_s1337 * v11_1556);
+        let v11_1588 = Self::__fma(-(v11_1553), v11_1547, -(v11_1551) * v11_1549);
+        let v11_1590 = 0.027 * v11_1542;
+        let v11_1593 = 0.054 * v11_1390;
+        let v11_1595 = Self::__fma(
             0.054,
-            v11_1650,
+            v11_1583,
             Self::__fma(
-                v11_1657,
-                v11_1643,
+                v11_1590,
+                v11_1576,
                 Self::__fma(
-                    -(v11_1628),
-                    v11_1645,
+                    -(v11_1561),
+                    v11_1578,
                     Self::__fma(
-                        -(v11_1628),
-                        v11_1638,
-                        Self::__fma(-(v11_1660), v11_1605, v11_1655),
+                        -(v11_1561),
+                        v11_1571,
+                        Self::__fma(-(v11_1593), v11_1538, v11_1588),
                     ),
                 ),
             ),
         );
-        let v11_1663 = Self::__fma(
+        let v11_1596 = Self::__fma(
             0.054,
-            v11_1560 + v11_1555,
-            9.81 * (v11_1562 - v11_1274),
+            v11_1495 + v11_1490,
+            9.81 * (v11_1497 - v11_1224),
         );
-        let v11_1664 = Self::__fma(
+        let v11_1597 = Self::__fma(
             0.054,
-            v11_1575 - v11_1579,
-            (-9.81) * (v11_1242 + v11_1580),
+            v11_1510 - v11_1514,
+            (-9.81) * (v11_1192 + v11_1515),
         );
-        let v11_1665 = if qd[10] > 0.0 {
+        let v11_1598 = if qd[10] > 0.0 {
             1.0
         } else if qd[10] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1670 = 0.0192 * v11_s1392;
-        let v11_1672 = 0.0192 * v11_c1392;
-        let v11_1675 = 0.0384 * v11_s1392;
-        let v11_1677 = Self::__fma(
+        let v11_1603 = 0.0192 * v11_s1337;
+        let v11_1605 = 0.0192 * v11_c1337;
+        let v11_1608 = 0.0384 * v11_s1337;
+        let v11_1610 = Self::__fma(
             0.054,
-            v11_1627,
+            v11_1560,
             Self::__fma(
-                v11_1672,
-                v11_1601,
+                v11_1605,
+                v11_1534,
                 Self::__fma(
-                    -(v11_1670),
-                    v11_1448,
+                    -(v11_1603),
+                    v11_1393,
                     Self::__fma(
-                        -(v11_1670),
-                        v11_1454,
-                        Self::__fma(v11_1611, v11_1675, v11_1622),
+                        -(v11_1603),
+                        v11_1399,
+                        Self::__fma(v11_1544, v11_1608, v11_1555),
                     ),
                 ),
             ),
         );
-        let v11_1682 = 0.0384 * v11_c1392;
-        let v11_1687 = Self::__fma(
+        let v11_1615 = 0.0384 * v11_c1337;
+        let v11_1620 = Self::__fma(
             0.054,
-            v11_1650,
+            v11_1583,
             Self::__fma(
-                v11_1670,
-                v11_1643,
+                v11_1603,
+                v11_1576,
                 Self::__fma(
-                    v11_1672,
-                    v11_1645,
+                    v11_1605,
+                    v11_1578,
                     Self::__fma(
-                        v11_1672,
-                        v11_1638,
-                        Self::__fma(v11_1445, v11_1682, v11_1655),
+                        v11_1605,
+                        v11_1571,
+                        Self::__fma(v11_1390, v11_1615, v11_1588),
                     ),
                 ),
             ),
         );
-        let v11_1688 = Self::__fma(0.054, v11_1627, v11_1622);
-        let v11_1689 = Self::__fma(0.054, v11_1650, v11_1655);
-        let v11_1690 = if qd[11] > 0.0 {
+        let v11_1621 = Self::__fma(0.054, v11_1560, v11_1555);
+        let v11_1622 = Self::__fma(0.054, v11_1583, v11_1588);
+        let v11_1623 = if qd[11] > 0.0 {
             1.0
         } else if qd[11] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1695 = 0.854997835868664 * v11_c1692;
-        let v11_1698 = -(0.854997835868664 * v11_s1692);
-        let v11_1700 = if qd[12] > 0.0 {
+        let v11_1627 = 0.854997835868664 * v11_c1625;
+        let v11_1629 = -(0.854997835868664 * v11_s1625);
+        let v11_1631 = if qd[12] > 0.0 {
             1.0
         } else if qd[12] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_1706 = qd[12] * v11_s1701;
-        let v11_1707 = qd_r[13] * v11_1706;
-        let v11_1711 = qd_r[12] * v11_c1701;
-        let v11_1712 = qd[13] * v11_1711;
-        let v11_1714 = Self::__fma(
-            v11_s1701,
-            v11_1712,
-            Self::__fma(v11_c1701, v11_1707, qdd_r[12] * v11_s1701 * v11_s1701),
+        let v11_1637 = qd[12] * v11_s1632;
+        let v11_1638 = qd_r[13] * v11_1637;
+        let v11_1642 = qd_r[12] * v11_c1632;
+        let v11_1643 = qd[13] * v11_1642;
+        let v11_1645 = Self::__fma(
+            v11_s1632,
+            v11_1643,
+            Self::__fma(v11_c1632, v11_1638, qdd_r[12] * v11_s1632 * v11_s1632),
         );
-        let v11_1718 = qd[13] * qd_r[13];
-        let v11_1719 = qd[12] * qd_r[12];
-        let v11_1720 = v11_1719 * v11_s1701 * v11_s1701;
-        let v11_1721 = v11_1718 - v11_1720;
-        let v11_1723 = Self::__fma(
-            -(v11_c1701),
-            v11_1721,
+        let v11_1649 = qd[13] * qd_r[13];
+        let v11_1650 = qd[12] * qd_r[12];
+        let v11_1651 = v11_1650 * v11_s1632 * v11_s1632;
+        let v11_1652 = v11_1649 - v11_1651;
+        let v11_1654 = Self::__fma(
+            -(v11_c1632),
+            v11_1652,
             Self::__fma(
-                -(qd[12] * v11_s1701 * v11_s1701),
-                v11_1711,
-                -(qdd_r[13]) * v11_s1701,
+                -(qd[12] * v11_s1632 * v11_s1632),
+                v11_1642,
+                -(qdd_r[13]) * v11_s1632,
             ),
         );
-        let v11_1724 = qd[12] * qd_r[13];
-        let v11_1726 = qd[13] * qd_r[12];
-        let v11_1729 = qdd_r[12] * v11_s1701;
-        let v11_1732 = 2.0 * v11_c1701;
-        let v11_1734 = Self::__fma(
-            -(v11_1726 * v11_c1701),
-            v11_c1701,
+        let v11_1655 = qd[12] * qd_r[13];
+        let v11_1657 = qd[13] * qd_r[12];
+        let v11_1660 = qdd_r[12] * v11_s1632;
+        let v11_1663 = 2.0 * v11_c1632;
+        let v11_1665 = Self::__fma(
+            -(v11_1657 * v11_c1632),
+            v11_c1632,
             Self::__fma(
-                -(v11_1732),
-                v11_1729,
+                -(v11_1663),
+                v11_1660,
                 Self::__fma(
-                    -(v11_1724 * v11_c1701),
-                    v11_c1701,
+                    -(v11_1655 * v11_c1632),
+                    v11_c1632,
                     Self::__fma(
-                        v11_1726 * v11_s1701,
-                        v11_s1701,
-                        v11_1724 * v11_s1701 * v11_s1701,
+                        v11_1657 * v11_s1632,
+                        v11_s1632,
+                        v11_1655 * v11_s1632 * v11_s1632,
                     ),
                 ),
             ),
         );
-        let v11_1735 = v11_1719 * v11_c1701 * v11_c1701;
-        let v11_1736 = v11_1735 - v11_1718;
-        let v11_1740 = Self::__fma(
-            v11_s1701,
-            v11_1736,
+        let v11_1666 = v11_1650 * v11_c1632 * v11_c1632;
+        let v11_1667 = v11_1666 - v11_1649;
+        let v11_1671 = Self::__fma(
+            v11_s1632,
+            v11_1667,
             Self::__fma(
-                -(qd_r[12] * v11_c1701 * v11_c1701),
-                v11_1706,
-                qdd_r[13] * v11_c1701,
+                -(qd_r[12] * v11_c1632 * v11_c1632),
+                v11_1637,
+                qdd_r[13] * v11_c1632,
             ),
         );
-        let v11_1741 = 0.854997835868664 * v11_c1701 * v11_c1692;
-        let v11_1742 = 0.854997835868664 * v11_s1701 * v11_c1692;
-        let v11_1745 = v11_c1701 * v11_s1743;
-        let v11_1748 = v11_s1701 * v11_c1743;
-        let v11_1750 = v11_1745 + v11_1748;
-        let v11_1751 = -v11_1750;
-        let v11_1754 = Self::__fma(qdd_r[12], v11_1745, v11_c1743 * v11_1729);
-        let v11_1755 = -v11_1754;
-        let v11_1758 = v11_s1701 * v11_s1743;
-        let v11_1763 = v11_c1701 * v11_c1743;
-        let v11_1765 = Self::__fma(-(qd[12]), v11_1763, v11_s1743 * v11_1706);
-        let v11_1771 = Self::__fma(qd_r[12], v11_1758, -(v11_c1743) * v11_1711);
-        let v11_1773 = Self::__fma(-(qd[14]), v11_1771, v11_1724 * v11_1763);
-        let v11_1774 = Self::__fma(qd_r[14], v11_1765, -v11_1773);
-        let v11_1775 = Self::__fma(v11_s1743, v11_1707, v11_1774);
-        let v11_1776 = Self::__fma(v11_1726, v11_1758, v11_1775);
-        let v11_1777 = Self::__fma(v11_c1743, v11_1712, -v11_1776);
-        let v11_1778 = -v11_1777;
-        let v11_1782 = v11_1758 - v11_1763;
-        let v11_1783 = qd[13] + qd[14];
-        let v11_1787 = Self::__fma(qd_r[12], v11_1748, v11_s1743 * v11_1711);
-        let v11_1788 = -v11_1787;
-        let v11_1789 = v11_1783 * v11_1788;
-        let v11_1793 = Self::__fma(qd[12], v11_1745, v11_c1743 * v11_1706);
-        let v11_1794 = -v11_1793;
-        let v11_1795 = qd_r[13] + qd_r[14];
-        let v11_1797 = v11_1795 * v11_1794;
-        let v11_1799 = Self::__fma(v11_1782, v11_1797, v11_1782 * v11_1789);
-        let v11_1800 = 0.5 * v11_1751;
-        let v11_1802 = Self::__fma(
-            v11_1800,
+        let v11_1672 = 0.854997835868664 * v11_c1632 * v11_c1625;
+        let v11_1673 = 0.854997835868664 * v11_s1632 * v11_c1625;
+        let v11_1676 = v11_c1632 * v11_s1674;
+        let v11_1678 = v11_s1632 * v11_c1674;
+        let v11_1679 = v11_1676 + v11_1678;
+        let v11_1680 = -v11_1679;
+        let v11_1683 = Self::__fma(qdd_r[12], v11_1676, v11_c1674 * v11_1660);
+        let v11_1684 = -v11_1683;
+        let v11_1687 = v11_s1632 * v11_s1674;
+        let v11_1692 = v11_c1632 * v11_c1674;
+        let v11_1694 = Self::__fma(-(qd[12]), v11_1692, v11_s1674 * v11_1637);
+        let v11_1700 = Self::__fma(qd_r[12], v11_1687, -(v11_c1674) * v11_1642);
+        let v11_1702 = Self::__fma(-(qd[14]), v11_1700, v11_1655 * v11_1692);
+        let v11_1703 = Self::__fma(qd_r[14], v11_1694, -v11_1702);
+        let v11_1704 = Self::__fma(v11_s1674, v11_1638, v11_1703);
+        let v11_1705 = Self::__fma(v11_1657, v11_1687, v11_1704);
+        let v11_1706 = Self::__fma(v11_c1674, v11_1643, -v11_1705);
+        let v11_1707 = -v11_1706;
+        let v11_1709 = v11_1687 - v11_1692;
+        let v11_1710 = qd[13] + qd[14];
+        let v11_1714 = Self::__fma(qd_r[12], v11_1678, v11_s1674 * v11_1642);
+        let v11_1715 = -v11_1714;
+        let v11_1716 = v11_1710 * v11_1715;
+        let v11_1720 = Self::__fma(qd[12], v11_1676, v11_c1674 * v11_1637);
+        let v11_1721 = -v11_1720;
+        let v11_1722 = qd_r[13] + qd_r[14];
+        let v11_1724 = v11_1722 * v11_1721;
+        let v11_1726 = Self::__fma(v11_1709, v11_1724, v11_1709 * v11_1716);
+        let v11_1727 = 0.5 * v11_1680;
+        let v11_1729 = Self::__fma(
+            v11_1727,
+            v11_1707,
+            Self::__fma(0.5, v11_1726, v11_1680 * v11_1684),
+        );
+        let v11_1730 = v11_1700 * v11_1721;
+        let v11_1733 = qdd_r[13] + qdd_r[14];
+        let v11_1736 = v11_1694 * v11_1715;
+        let v11_1738 = v11_1710 * v11_1722;
+        let v11_1739 = v11_1721 * v11_1715;
+        let v11_1740 = v11_1738 - v11_1739;
+        let v11_1744 = Self::__fma(
+            v11_1709,
+            v11_1740,
+            Self::__fma(
+                v11_1727,
+                v11_1736,
+                Self::__fma(v11_1727, v11_1730, v11_1733 * v11_1680),
+            ),
+        );
+        let v11_1748 = Self::__fma(-(qdd_r[12]), v11_1692, v11_s1674 * v11_1660);
+        let v11_1756 = Self::__fma(qd_r[14], v11_1721, -(v11_s1674) * v11_1643);
+        let v11_1757 = Self::__fma(v11_1657, v11_1678, -v11_1756);
+        let v11_1758 = Self::__fma(qd[14], v11_1715, -v11_1757);
+        let v11_1759 = Self::__fma(v11_1655, v11_1676, -v11_1758);
+        let v11_1760 = Self::__fma(v11_c1674, v11_1638, v11_1759);
+        let v11_1761 = v11_1724 + v11_1716;
+        let v11_1762 = v11_1761 - v11_1760;
+        let v11_1764 = v11_1710 * v11_1700;
+        let v11_1765 = v11_1722 * v11_1694;
+        let v11_1766 = v11_1764 + v11_1765;
+        let v11_1767 = v11_1706 - v11_1766;
+        let v11_1768 = -v11_1767;
+        let v11_1771 = 0.5 * v11_1709;
+        let v11_1773 = Self::__fma(
+            v11_1727,
+            v11_1762,
+            Self::__fma(
+                -(v11_1771),
+                v11_1768,
+                Self::__fma(-(v11_1709), v11_1684, -(v11_1680) * v11_1748),
+            ),
+        );
+        let v11_1777 = v11_1694 * v11_1700;
+        let v11_1778 = v11_1777 - v11_1738;
+        let v11_1782 = Self::__fma(
+            -(v11_1680),
             v11_1778,
-            Self::__fma(0.5, v11_1799, v11_1751 * v11_1755),
-        );
-        let v11_1803 = v11_1771 * v11_1794;
-        let v11_1806 = qdd_r[13] + qdd_r[14];
-        let v11_1809 = v11_1765 * v11_1788;
-        let v11_1811 = v11_1783 * v11_1795;
-        let v11_1812 = v11_1794 * v11_1788;
-        let v11_1813 = v11_1811 - v11_1812;
-        let v11_1817 = Self::__fma(
-            v11_1782,
-            v11_1813,
             Self::__fma(
-                v11_1800,
-                v11_1809,
-                Self::__fma(v11_1800, v11_1803, v11_1806 * v11_1751),
+                v11_1771,
+                v11_1730,
+                Self::__fma(v11_1771, v11_1736, -(v11_1733) * v11_1709),
             ),
         );
-        let v11_1821 = Self::__fma(-(qdd_r[12]), v11_1763, v11_s1743 * v11_1729);
-        let v11_1829 = Self::__fma(qd_r[14], v11_1794, -(v11_s1743) * v11_1712);
-        let v11_1830 = Self::__fma(v11_1726, v11_1748, -v11_1829);
-        let v11_1831 = Self::__fma(qd[14], v11_1788, -v11_1830);
-        let v11_1832 = Self::__fma(v11_1724, v11_1745, -v11_1831);
-        let v11_1833 = Self::__fma(v11_c1743, v11_1707, v11_1832);
-        let v11_1836 = v11_1797 + v11_1789;
-        let v11_1837 = v11_1836 - v11_1833;
-        let v11_1839 = v11_1783 * v11_1771;
-        let v11_1841 = v11_1795 * v11_1765;
-        let v11_1843 = v11_1839 + v11_1841;
-        let v11_1844 = v11_1777 - v11_1843;
-        let v11_1845 = -v11_1844;
-        let v11_1848 = 0.5 * v11_1782;
-        let v11_1850 = Self::__fma(
-            v11_1800,
-            v11_1837,
+        let v11_1785 = Self::__fma(v11_1655, v11_c1632, v11_1643);
+        let v11_1788 = Self::__fma(15.83329325682711, v11_c1625, v11_1660);
+        let v11_1790 = -v11_1722;
+        let v11_1792 = -v11_1710;
+        let v11_1794 = Self::__fma(
+            -(v11_1792),
+            v11_1715,
+            Self::__fma(-(v11_1790), v11_1721, -v11_1760),
+        );
+        let v11_1796 = 0.054 * v11_s1632;
+        let v11_1798 = 0.054 * v11_1709;
+        let v11_1801 = 0.027 * v11_s1632;
+        let v11_1803 = Self::__fma(
+            v11_1801,
+            v11_1794,
             Self::__fma(
-                -(v11_1848),
-                v11_1845,
-                Self::__fma(-(v11_1782), v11_1755, -(v11_1751) * v11_1821),
+                -(v11_1798),
+                v11_1785,
+                Self::__fma(-(v11_1796), v11_1748, -(v11_1788) * v11_1798),
             ),
         );
-        let v11_1854 = v11_1765 * v11_1771;
-        let v11_1855 = v11_1854 - v11_1811;
-        let v11_1859 = Self::__fma(
-            -(v11_1751),
-            v11_1855,
+        let v11_1808 = Self::__fma(
+            (-0.5),
+            v11_1726,
+            Self::__fma(v11_1727, v11_1764, v11_1727 * v11_1765),
+        );
+        let v11_1813 = Self::__fma(15.83329325682711, v11_c1625, v11_1660);
+        let v11_1817 = 0.054 * v11_1680;
+        let v11_1822 = Self::__fma(
+            v11_1801,
+            v11_1767,
             Self::__fma(
-                v11_1848,
-                v11_1803,
-                Self::__fma(v11_1848, v11_1809, -(v11_1806) * v11_1782),
+                v11_1796,
+                v11_1683,
+                Self::__fma(-(v11_1817), v11_1785, -(v11_1813) * v11_1817),
             ),
         );
-        let v11_1863 = Self::__fma(v11_1724, v11_c1701, v11_1712);
-        let v11_1868 = Self::__fma(15.83329325682711, v11_c1692, v11_1729);
-        let v11_1870 = -v11_1795;
-        let v11_1872 = -v11_1783;
+        let v11_1828 = Self::__fma(v11_c1823, v11_1680, v11_s1823 * v11_1709);
+        let v11_1831 = Self::__fma(v11_c1823, v11_1684, v11_s1823 * v11_1748);
+        let v11_1840 = Self::__fma(-(v11_s1823), v11_1715, v11_c1823 * v11_1700);
+        let v11_1845 = Self::__fma(-(v11_s1823), v11_1721, v11_c1823 * v11_1694);
+        let v11_1847 = Self::__fma(qd_r[15], v11_1845, qd[15] * v11_1840);
+        let v11_1848 = Self::__fma(v11_c1823, v11_1707, v11_1847);
+        let v11_1849 = Self::__fma(v11_s1823, v11_1760, v11_1848);
+        let v11_1854 = Self::__fma(-(v11_s1823), v11_1680, v11_c1823 * v11_1709);
+        let v11_1855 = qd[15] + v11_1710;
+        let v11_1859 = Self::__fma(v11_c1823, v11_1715, v11_s1823 * v11_1700);
+        let v11_1861 = v11_1855 * v11_1859;
+        let v11_1865 = Self::__fma(v11_c1823, v11_1721, v11_s1823 * v11_1694);
+        let v11_1867 = qd_r[15] + v11_1722;
+        let v11_1869 = v11_1867 * v11_1865;
+        let v11_1871 = Self::__fma(v11_1854, v11_1869, v11_1854 * v11_1861);
+        let v11_1872 = 0.5 * v11_1828;
         let v11_1874 = Self::__fma(
-            -(v11_1872),
-            v11_1788,
-            Self::__fma(-(v11_1870), v11_1794, -v11_1833),
+            v11_1872,
+            v11_1849,
+            Self::__fma(0.5, v11_1871, v11_1828 * v11_1831),
         );
-        let v11_1876 = 0.054 * v11_s1701;
-        let v11_1878 = 0.054 * v11_1782;
-        let v11_1881 = 0.027 * v11_s1701;
-        let v11_1883 = Self::__fma(
-            v11_1881,
-            v11_1874,
+        let v11_1875 = v11_1867 * v11_1855;
+        let v11_1876 = v11_1865 * v11_1859;
+        let v11_1877 = v11_1875 - v11_1876;
+        let v11_1880 = qdd_r[15] + v11_1733;
+        let v11_1883 = v11_1845 * v11_1859;
+        let v11_1885 = v11_1865 * v11_1840;
+        let v11_1889 = Self::__fma(
+            v11_1854,
+            v11_1877,
             Self::__fma(
-                -(v11_1878),
-                v11_1863,
-                Self::__fma(-(v11_1876), v11_1821, -(v11_1868) * v11_1878),
+                v11_1872,
+                v11_1885,
+                Self::__fma(v11_1872, v11_1883, v11_1880 * v11_1828),
             ),
         );
-        let v11_1888 = Self::__fma(
-            (-0.5),
-            v11_1799,
-            Self::__fma(v11_1800, v11_1839, v11_1800 * v11_1841),
-        );
-        let v11_1893 = Self::__fma(15.83329325682711, v11_c1692, v11_1729);
-        let v11_1897 = 0.054 * v11_1751;
-        let v11_1902 = Self::__fma(
-            v11_1881,
-            v11_1844,
+        let v11_1890 = v11_1855 * v11_1840;
+        let v11_1891 = v11_1867 * v11_1845;
+        let v11_1892 = v11_1890 + v11_1891;
+        let v11_1893 = v11_1892 + v11_1849;
+        let v11_1898 = Self::__fma(-(v11_s1823), v11_1684, v11_c1823 * v11_1748);
+        let v11_1905 = Self::__fma(qd_r[15], v11_1865, qd[15] * v11_1859);
+        let v11_1906 = Self::__fma(v11_s1823, v11_1707, v11_1905);
+        let v11_1907 = Self::__fma(v11_c1823, v11_1760, -v11_1906);
+        let v11_1908 = v11_1861 + v11_1869;
+        let v11_1909 = v11_1908 - v11_1907;
+        let v11_1911 = 0.5 * v11_1854;
+        let v11_1914 = Self::__fma(
+            v11_1872,
+            v11_1909,
             Self::__fma(
-                v11_1876,
-                v11_1754,
-                Self::__fma(-(v11_1897), v11_1863, -(v11_1893) * v11_1897),
+                -(v11_1911),
+                v11_1893,
+                Self::__fma(-(v11_1854), v11_1831, -(v11_1828) * v11_1898),
             ),
         );
-        let v11_1908 = Self::__fma(v11_c1903, v11_1751, v11_s1903 * v11_1782);
-        let v11_1911 = Self::__fma(v11_c1903, v11_1755, v11_s1903 * v11_1821);
-        let v11_1920 = Self::__fma(-(v11_s1903), v11_1788, v11_c1903 * v11_1771);
-        let v11_1925 = Self::__fma(-(v11_s1903), v11_1794, v11_c1903 * v11_1765);
-        let v11_1927 = Self::__fma(qd_r[15], v11_1925, qd[15] * v11_1920);
-        let v11_1928 = Self::__fma(v11_c1903, v11_1778, v11_1927);
-        let v11_1929 = Self::__fma(v11_s1903, v11_1833, v11_1928);
-        let v11_1934 = Self::__fma(-(v11_s1903), v11_1751, v11_c1903 * v11_1782);
-        let v11_1935 = qd[15] + v11_1783;
-        let v11_1939 = Self::__fma(v11_c1903, v11_1788, v11_s1903 * v11_1771);
-        let v11_1941 = v11_1935 * v11_1939;
-        let v11_1945 = Self::__fma(v11_c1903, v11_1794, v11_s1903 * v11_1765);
-        let v11_1947 = qd_r[15] + v11_1795;
-        let v11_1949 = v11_1947 * v11_1945;
-        let v11_1951 = Self::__fma(v11_1934, v11_1949, v11_1934 * v11_1941);
-        let v11_1952 = 0.5 * v11_1908;
-        let v11_1954 = Self::__fma(
-            v11_1952,
-            v11_1929,
-            Self::__fma(0.5, v11_1951, v11_1908 * v11_1911),
-        );
-        let v11_1955 = v11_1947 * v11_1935;
-        let v11_1956 = v11_1945 * v11_1939;
-        let v11_1957 = v11_1955 - v11_1956;
-        let v11_1960 = qdd_r[15] + v11_1806;
-        let v11_1963 = v11_1925 * v11_1939;
-        let v11_1965 = v11_1945 * v11_1920;
-        let v11_1969 = Self::__fma(
-            v11_1934,
-            v11_1957,
+        let v11_1916 = v11_1840 * v11_1845;
+        let v11_1917 = v11_1916 - v11_1875;
+        let v11_1923 = Self::__fma(
+            -(v11_1828),
+            v11_1917,
             Self::__fma(
-                v11_1952,
-                v11_1965,
-                Self::__fma(v11_1952, v11_1963, v11_1960 * v11_1908),
+                v11_1911,
+                v11_1885,
+                Self::__fma(v11_1911, v11_1883, -(v11_1880) * v11_1854),
             ),
         );
-        let v11_1970 = v11_1935 * v11_1920;
-        let v11_1972 = v11_1947 * v11_1925;
-        let v11_1974 = v11_1970 + v11_1972;
-        let v11_1975 = v11_1974 + v11_1929;
-        let v11_1980 = Self::__fma(-(v11_s1903), v11_1755, v11_c1903 * v11_1821);
-        let v11_1987 = Self::__fma(qd_r[15], v11_1945, qd[15] * v11_1939);
-        let v11_1988 = Self::__fma(v11_s1903, v11_1778, v11_1987);
-        let v11_1989 = Self::__fma(v11_c1903, v11_1833, -v11_1988);
-        let v11_1992 = v11_1941 + v11_1949;
-        let v11_1993 = v11_1992 - v11_1989;
-        let v11_1995 = 0.5 * v11_1934;
-        let v11_1998 = Self::__fma(
-            v11_1952,
-            v11_1993,
-            Self::__fma(
-                -(v11_1995),
-                v11_1975,
-                Self::__fma(-(v11_1934), v11_1911, -(v11_1908) * v11_1980),
-            ),
+        let v11_1924 = Self::__fma(2.8125, v11_1785, v11_1767);
+        let v11_1926 = Self::__fma(1.40625, v11_s1632, v11_1679);
+        let v11_1927 = -v11_1867;
+        let v11_1929 = -v11_1855;
+        let v11_1931 = Self::__fma(
+            -(v11_1929),
+            v11_1859,
+            Self::__fma(-(v11_1927), v11_1865, -v11_1907),
         );
-        let v11_2000 = v11_1920 * v11_1925;
-        let v11_2001 = v11_2000 - v11_1955;
-        let v11_2007 = Self::__fma(
-            -(v11_1908),
-            v11_2001,
-            Self::__fma(
-                v11_1995,
-                v11_1965,
-                Self::__fma(v11_1995, v11_1963, -(v11_1960) * v11_1934),
-            ),
-        );
-        let v11_2008 = Self::__fma(2.8125, v11_1863, v11_1844);
-        let v11_2010 = Self::__fma(1.40625, v11_s1701, v11_1750);
-        let v11_2011 = -v11_1947;
-        let v11_2013 = -v11_1935;
-        let v11_2015 = Self::__fma(
-            -(v11_2013),
-            v11_1939,
-            Self::__fma(-(v11_2011), v11_1945, -v11_1989),
-        );
-        let v11_2017 = Self::__fma(
+        let v11_1933 = Self::__fma(
             (-1.40625),
-            v11_1729,
-            Self::__fma((-22.265568642413125), v11_c1692, v11_1755),
+            v11_1660,
+            Self::__fma((-22.265568642413125), v11_c1625, v11_1684),
         );
-        let v11_2019 = Self::__fma((-0.0384), v11_1751, 0.054 * v11_s1701);
-        let v11_2021 = 0.0192 * v11_1934;
-        let v11_2023 = 0.0192 * v11_2010;
-        let v11_2025 = 0.0384 * v11_1934;
-        let v11_2027 = Self::__fma(
-            v11_2023,
-            v11_2015,
+        let v11_1935 = Self::__fma((-0.0384), v11_1680, 0.054 * v11_s1632);
+        let v11_1937 = 0.0192 * v11_1854;
+        let v11_1939 = 0.0192 * v11_1926;
+        let v11_1941 = 0.0384 * v11_1854;
+        let v11_1943 = Self::__fma(
+            v11_1939,
+            v11_1931,
             Self::__fma(
-                -(v11_2021),
-                v11_2008,
-                Self::__fma(v11_2025, v11_2017, -(v11_2019) * v11_1980),
+                -(v11_1937),
+                v11_1924,
+                Self::__fma(v11_1941, v11_1933, -(v11_1935) * v11_1898),
             ),
         );
-        let v11_2032 = Self::__fma(
+        let v11_1948 = Self::__fma(
             (-0.5),
-            v11_1951,
-            Self::__fma(v11_1952, v11_1972, v11_1952 * v11_1970),
+            v11_1871,
+            Self::__fma(v11_1872, v11_1891, v11_1872 * v11_1890),
         );
-        let v11_2033 = -v11_1911;
-        let v11_2035 = Self::__fma(0.3555555555555555, v11_1844, v11_1863);
-        let v11_2037 = -v11_1975;
-        let v11_2039 = Self::__fma(
+        let v11_1949 = -v11_1831;
+        let v11_1951 = Self::__fma(0.3555555555555555, v11_1767, v11_1785);
+        let v11_1953 = -v11_1893;
+        let v11_1955 = Self::__fma(
             (-0.711111111111111),
-            v11_1755,
-            Self::__fma(15.83329325682711, v11_c1692, v11_1729),
+            v11_1684,
+            Self::__fma(15.83329325682711, v11_c1625, v11_1660),
         );
-        let v11_2041 = 0.054 * v11_1908;
-        let v11_2045 = Self::__fma(
-            v11_2023,
-            v11_2037,
+        let v11_1957 = 0.054 * v11_1828;
+        let v11_1961 = Self::__fma(
+            v11_1939,
+            v11_1953,
             Self::__fma(
-                -(v11_2041),
-                v11_2035,
-                Self::__fma(v11_2019, v11_2033, -(v11_2041) * v11_2039),
+                -(v11_1957),
+                v11_1951,
+                Self::__fma(v11_1935, v11_1949, -(v11_1957) * v11_1955),
             ),
         );
-        let v11_2046 = v11_1711 * v11_1706;
-        let v11_2047 = -(v11_2046);
-        let v11_2048 = -(v11_1729);
-        let v11_2049 = v11_1735 - v11_1720;
-        let v11_2050 = qdd_r[12] * v11_c1701;
-        let v11_2053 = 0.854997835868664 * v11_s1701;
-        let v11_2055 = Self::__fma(
-            -(v11_s1692),
-            v11_2053,
-            (-9.772669988322532) * v11_c1701,
+        let v11_1962 = v11_1642 * v11_1637;
+        let v11_1963 = -(v11_1962);
+        let v11_1964 = -(v11_1660);
+        let v11_1965 = v11_1666 - v11_1651;
+        let v11_1966 = qdd_r[12] * v11_c1632;
+        let v11_1968 = 0.854997835868664 * v11_s1632;
+        let v11_1970 = Self::__fma(
+            -(v11_s1625),
+            v11_1968,
+            (-9.772669988322532) * v11_c1632,
         );
-        let v11_2058 = Self::__fma(
-            v11_c1701,
-            v11_s1692,
-            (-11.430052309306324) * v11_s1701,
+        let v11_1972 = Self::__fma(
+            v11_c1632,
+            v11_s1625,
+            (-11.430052309306324) * v11_s1632,
         );
-        let v11_2059 = 0.854997835868664 * v11_2058;
-        let v11_2060 = if qd[13] > 0.0 {
+        let v11_1973 = 0.854997835868664 * v11_1972;
+        let v11_1974 = if qd[13] > 0.0 {
             1.0
         } else if qd[13] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_2063 = v11_1809 + v11_1803;
-        let v11_2064 = (-0.5) * v11_2063;
-        let v11_2065 = Self::__fma(
+        let v11_1975 = v11_1736 + v11_1730;
+        let v11_1976 = (-0.5) * v11_1975;
+        let v11_1977 = Self::__fma(
             (-0.5),
+            v11_1706,
+            Self::__fma((-0.5), v11_1766, -v11_1683),
+        );
+        let v11_1978 = v11_1777 - v11_1739;
+        let v11_1979 = Self::__fma(
+            (-0.5),
+            v11_1760,
+            Self::__fma((-0.5), v11_1761, -v11_1748),
+        );
+        let v11_1982 = Self::__fma(
+            (-2.0),
             v11_1777,
-            Self::__fma((-0.5), v11_1843, -v11_1754),
+            Self::__fma(v11_1722, v11_1792, v11_1710 * v11_1790),
         );
-        let v11_2066 = v11_1854 - v11_1812;
-        let v11_2067 = Self::__fma(
-            (-0.5),
-            v11_1833,
-            Self::__fma((-0.5), v11_1836, -v11_1821),
-        );
-        let v11_2070 = Self::__fma(
-            (-2.0),
-            v11_1854,
-            Self::__fma(v11_1795, v11_1872, v11_1783 * v11_1870),
-        );
-        let v11_2073 = v11_1718 + v11_1720;
-        let v11_2074 = v11_c1743 * v11_2073;
-        let v11_2075 = v11_s1743 * v11_2046;
-        let v11_2077 = -v11_1806;
-        let v11_2080 = Self::__fma(15.83329325682711, v11_2058, qdd_r[13]);
-        let v11_2082 = 0.054 * v11_s1743;
-        let v11_2084 = Self::__fma(-(v11_2082), v11_2080, v11_c1743 * v11_2055);
-        let v11_2085 = 0.027 * v11_c1743;
-        let v11_2087 = 0.027 * v11_s1743;
-        let v11_2091 = Self::__fma(
-            v11_2085,
-            v11_2070,
+        let v11_1985 = v11_1649 + v11_1651;
+        let v11_1986 = v11_c1674 * v11_1985;
+        let v11_1987 = v11_s1674 * v11_1962;
+        let v11_1989 = -v11_1733;
+        let v11_1992 = Self::__fma(15.83329325682711, v11_1972, qdd_r[13]);
+        let v11_1994 = 0.054 * v11_s1674;
+        let v11_1996 = Self::__fma(-(v11_1994), v11_1992, v11_c1674 * v11_1970);
+        let v11_1997 = 0.027 * v11_c1674;
+        let v11_1999 = 0.027 * v11_s1674;
+        let v11_2003 = Self::__fma(
+            v11_1997,
+            v11_1982,
             Self::__fma(
-                -(v11_2087),
-                v11_1803,
+                -(v11_1999),
+                v11_1730,
                 Self::__fma(
-                    -(v11_2087),
-                    v11_1809,
+                    -(v11_1999),
+                    v11_1736,
                     Self::__fma(
                         0.054,
-                        v11_2075 + v11_2074,
-                        Self::__fma(v11_2077, v11_2082, v11_2084),
+                        v11_1987 + v11_1986,
+                        Self::__fma(v11_1989, v11_1994, v11_1996),
                     ),
                 ),
             ),
         );
-        let v11_2092 = v11_c1743 * v11_2046;
-        let v11_2095 = v11_s1743 * v11_2073;
-        let v11_2099 = Self::__fma(
-            v11_1793,
-            v11_1788,
-            Self::__fma(v11_1787, v11_1794, (-2.0) * v11_1811),
+        let v11_2004 = v11_c1674 * v11_1962;
+        let v11_2007 = v11_s1674 * v11_1985;
+        let v11_2011 = Self::__fma(
+            v11_1720,
+            v11_1715,
+            Self::__fma(v11_1714, v11_1721, (-2.0) * v11_1738),
         );
-        let v11_2105 = 0.054 * v11_c1743;
-        let v11_2107 = Self::__fma(v11_2105, v11_2080, v11_s1743 * v11_2055);
-        let v11_2112 = Self::__fma(
-            v11_2087,
-            v11_2099,
+        let v11_2017 = 0.054 * v11_c1674;
+        let v11_2019 = Self::__fma(v11_2017, v11_1992, v11_s1674 * v11_1970);
+        let v11_2024 = Self::__fma(
+            v11_1999,
+            v11_2011,
             Self::__fma(
-                v11_2085 * v11_1765,
-                v11_1787,
+                v11_1997 * v11_1694,
+                v11_1714,
                 Self::__fma(
-                    v11_2085 * v11_1771,
-                    v11_1793,
+                    v11_1997 * v11_1700,
+                    v11_1720,
                     Self::__fma(
                         0.054,
-                        v11_2095 - v11_2092,
-                        Self::__fma(v11_1806, v11_2105, v11_2107),
+                        v11_2007 - v11_2004,
+                        Self::__fma(v11_1733, v11_2017, v11_2019),
                     ),
                 ),
             ),
         );
-        let v11_2115 = (-0.5) * (v11_1963 + v11_1965);
-        let v11_2116 = Self::__fma(
+        let v11_2025 = (-0.5) * (v11_1883 + v11_1885);
+        let v11_2026 = Self::__fma(
             0.5,
-            v11_1929,
-            Self::__fma((-0.5), v11_1974, v11_1911),
+            v11_1849,
+            Self::__fma((-0.5), v11_1892, v11_1831),
         );
-        let v11_2117 = v11_2000 - v11_1956;
-        let v11_2118 = Self::__fma(
+        let v11_2027 = v11_1916 - v11_1876;
+        let v11_2028 = Self::__fma(
             (-0.5),
-            v11_1989,
-            Self::__fma((-0.5), v11_1992, -v11_1980),
+            v11_1907,
+            Self::__fma((-0.5), v11_1908, -v11_1898),
         );
-        let v11_2121 = Self::__fma(
+        let v11_2031 = Self::__fma(
             (-2.0),
-            v11_2000,
-            Self::__fma(v11_1935, v11_2011, v11_1947 * v11_2013),
+            v11_1916,
+            Self::__fma(v11_1855, v11_1927, v11_1867 * v11_1929),
         );
-        let v11_2122 = 0.711111111111111 + v11_c1743;
-        let v11_2125 = Self::__fma(-(v11_c1903), v11_2122, v11_s1903 * v11_s1743);
-        let v11_2129 = Self::__fma(v11_s1903, v11_2122, v11_c1903 * v11_s1743);
-        let v11_2131 = -v11_1960;
-        let v11_2136 = Self::__fma(0.0384, v11_1806, v11_2107);
-        let v11_2138 = Self::__fma(-(v11_s1903), v11_2136, v11_c1903 * v11_2084);
-        let v11_2139 = Self::__fma(0.3555555555555555, v11_2063, v11_2092 - v11_2095);
-        let v11_2141 = Self::__fma(
+        let v11_2032 = 0.711111111111111 + v11_c1674;
+        let v11_2035 = Self::__fma(-(v11_c1823), v11_2032, v11_s1823 * v11_s1674);
+        let v11_2039 = Self::__fma(v11_s1823, v11_2032, v11_c1823 * v11_s1674);
+        let v11_2041 = -v11_1880;
+        let v11_2046 = Self::__fma(0.0384, v11_1733, v11_2019);
+        let v11_2048 = Self::__fma(-(v11_s1823), v11_2046, v11_c1823 * v11_1996);
+        let v11_2049 = Self::__fma(0.3555555555555555, v11_1975, v11_2004 - v11_2007);
+        let v11_2051 = Self::__fma(
             0.711111111111111,
-            v11_1812,
-            Self::__fma(0.711111111111111, v11_1811, v11_2075) + v11_2074,
+            v11_1739,
+            Self::__fma(0.711111111111111, v11_1738, v11_1987) + v11_1986,
         );
-        let v11_2143 = Self::__fma(v11_s1903, v11_2139, v11_c1903 * v11_2141);
-        let v11_2144 = 0.027 * v11_2125;
-        let v11_2146 = 0.027 * v11_1965;
-        let v11_2148 = 0.054 * v11_2129;
-        let v11_2150 = 0.027 * v11_1963;
-        let v11_2152 = Self::__fma(
+        let v11_2053 = Self::__fma(v11_s1823, v11_2049, v11_c1823 * v11_2051);
+        let v11_2054 = 0.027 * v11_2035;
+        let v11_2056 = 0.027 * v11_1885;
+        let v11_2058 = 0.054 * v11_2039;
+        let v11_2060 = 0.027 * v11_1883;
+        let v11_2062 = Self::__fma(
             0.054,
-            v11_2143,
+            v11_2053,
             Self::__fma(
-                -(v11_2144),
-                v11_2121,
+                -(v11_2054),
+                v11_2031,
                 Self::__fma(
-                    -(v11_2129),
-                    v11_2150,
+                    -(v11_2039),
+                    v11_2060,
                     Self::__fma(
-                        -(v11_2129),
-                        v11_2146,
-                        Self::__fma(v11_2131, v11_2148, v11_2138),
+                        -(v11_2039),
+                        v11_2056,
+                        Self::__fma(v11_2041, v11_2058, v11_2048),
                     ),
                 ),
             ),
         );
-        let v11_2154 = -v11_1939;
-        let v11_2155 = v11_1925 * v11_2154;
-        let v11_2158 = -v11_1945;
-        let v11_2160 = Self::__fma(
-            v11_1939,
-            v11_2158,
-            Self::__fma(v11_1945, v11_2154, (-2.0) * v11_1955),
+        let v11_2064 = -v11_1859;
+        let v11_2065 = v11_1845 * v11_2064;
+        let v11_2068 = -v11_1865;
+        let v11_2070 = Self::__fma(
+            v11_1859,
+            v11_2068,
+            Self::__fma(v11_1865, v11_2064, (-2.0) * v11_1875),
         );
-        let v11_2162 = v11_1920 * v11_2158;
-        let v11_2166 = Self::__fma(v11_c1903, v11_2136, v11_s1903 * v11_2084);
-        let v11_2169 = Self::__fma(v11_c1903, v11_2139, -(v11_s1903) * v11_2141);
-        let v11_2170 = 0.054 * v11_1960;
-        let v11_2173 = 0.027 * v11_2129;
-        let v11_2176 = Self::__fma(
+        let v11_2072 = v11_1840 * v11_2068;
+        let v11_2076 = Self::__fma(v11_c1823, v11_2046, v11_s1823 * v11_1996);
+        let v11_2079 = Self::__fma(v11_c1823, v11_2049, -(v11_s1823) * v11_2051);
+        let v11_2080 = 0.054 * v11_1880;
+        let v11_2083 = 0.027 * v11_2039;
+        let v11_2086 = Self::__fma(
             (-0.054),
-            v11_2169,
+            v11_2079,
             Self::__fma(
-                v11_2173,
-                v11_2160,
+                v11_2083,
+                v11_2070,
                 Self::__fma(
-                    -(v11_2144),
-                    v11_2162,
+                    -(v11_2054),
+                    v11_2072,
                     Self::__fma(
-                        -(v11_2144),
-                        v11_2155,
-                        Self::__fma(-(v11_2170), v11_2125, v11_2166),
+                        -(v11_2054),
+                        v11_2065,
+                        Self::__fma(-(v11_2080), v11_2035, v11_2076),
                     ),
                 ),
             ),
         );
-        let v11_2177 = Self::__fma(0.054, v11_2075 + v11_2074, v11_2084);
-        let v11_2178 = Self::__fma(0.054, v11_2095 - v11_2092, v11_2107);
-        let v11_2179 = if qd[14] > 0.0 {
+        let v11_2087 = Self::__fma(0.054, v11_1987 + v11_1986, v11_1996);
+        let v11_2088 = Self::__fma(0.054, v11_2007 - v11_2004, v11_2019);
+        let v11_2089 = if qd[14] > 0.0 {
             1.0
         } else if qd[14] < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let v11_2184 = 0.0192 * v11_c1903;
-        let v11_2186 = 0.0384 * v11_s1903;
-        let v11_2188 = 0.0192 * v11_s1903;
-        let v11_2191 = Self::__fma(
+        let v11_2094 = 0.0192 * v11_c1823;
+        let v11_2096 = 0.0384 * v11_s1823;
+        let v11_2098 = 0.0192 * v11_s1823;
+        let v11_2101 = Self::__fma(
             0.054,
-            v11_2143,
+            v11_2053,
             Self::__fma(
-                v11_2184,
-                v11_2121,
+                v11_2094,
+                v11_2031,
                 Self::__fma(
-                    -(v11_2188),
-                    v11_1963,
+                    -(v11_2098),
+                    v11_1883,
                     Self::__fma(
-                        -(v11_2188),
-                        v11_1965,
-                        Self::__fma(v11_2131, v11_2186, v11_2138),
+                        -(v11_2098),
+                        v11_1885,
+                        Self::__fma(v11_2041, v11_2096, v11_2048),
                     ),
                 ),
             ),
         );
-        let v11_2199 = 0.0384 * v11_c1903;
-        let v11_2201 = Self::__fma(
+        let v11_2109 = 0.0384 * v11_c1823;
+        let v11_2111 = Self::__fma(
             (-0.054),
-            v11_2169,
+            v11_2079,
             Self::__fma(
-                v11_2188,
-                v11_2160,
+                v11_2098,
+                v11_2070,
                 Self::__fma(
-                    v11_2184,
-                    v11_2155,
+                    v11_2094,
+                    v11_2065,
                     Self::__fma(
-                        v11_2184,
-                        v11_2162,
-                        Self::__fma(v11_1960, v11_2199, v11_2166),
+                        v11_2094,
+                        v11_2072,
+                        Self::__fma(v11_1880, v11_2109, v11_2076),
                     ),
                 ),
             ),
         );
-        let v11_2202 = Self::__fma(0.054, v11_2143, v11_2138);
-        let v11_2203 = Self::__fma((-0.054), v11_2169, v11_2166);
-        let v11_2204 = if qd[15] > 0.0 {
+        let v11_2112 = Self::__fma(0.054, v11_2053, v11_2048);
+        let v11_2113 = Self::__fma((-0.054), v11_2079, v11_2076);
+        let v11_2114 = if qd[15] > 0.0 {
             1.0
         } else if qd[15] < 0.0 {
             -1.0
@@ -15901,7 +15901,7 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_5,
+                    v11_4,
                     0.0,
                     0.0,
                     0.0,
@@ -15919,7 +15919,7 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_8,
+                    v11_6,
                     0.0,
                     0.0,
                     0.0,
@@ -15955,7 +15955,7 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_10,
+                    v11_8,
                     0.0,
                     0.0,
                     0.0,
@@ -15973,8 +15973,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_24,
-                    v11_358,
+                    v11_22,
+                    v11_341,
                     0.0,
                     0.0,
                     0.0,
@@ -15991,8 +15991,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_33,
-                    v11_359,
+                    v11_31,
+                    v11_342,
                     0.0,
                     0.0,
                     0.0,
@@ -16009,8 +16009,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_44,
-                    v11_360,
+                    v11_42,
+                    v11_343,
                     0.0,
                     0.0,
                     0.0,
@@ -16027,8 +16027,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_50,
-                    v11_361,
+                    v11_48,
+                    v11_344,
                     0.0,
                     0.0,
                     0.0,
@@ -16045,8 +16045,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_51,
-                    v11_367,
+                    v11_49,
+                    v11_349,
                     0.0,
                     0.0,
                     0.0,
@@ -16081,8 +16081,8 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_53,
-                    v11_371,
+                    v11_51,
+                    v11_352,
                     0.0,
                     0.0,
                     0.0,
@@ -16118,7 +16118,7 @@ impl AllegroHandRight {
                 ],
                 [
                     0.0,
-                    v11_372,
+                    v11_353,
                     0.0,
                     0.0,
                     0.0,
@@ -16135,9 +16135,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_113,
-                    v11_376,
-                    v11_376,
+                    v11_107,
+                    v11_355,
+                    v11_355,
                     0.0,
                     0.0,
                     0.0,
@@ -16153,9 +16153,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_128,
-                    v11_377,
-                    v11_377,
+                    v11_122,
+                    v11_356,
+                    v11_356,
                     0.0,
                     0.0,
                     0.0,
@@ -16171,9 +16171,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_161,
-                    v11_378,
-                    v11_378,
+                    v11_151,
+                    v11_357,
+                    v11_357,
                     0.0,
                     0.0,
                     0.0,
@@ -16189,9 +16189,9 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_170,
-                    v11_379,
-                    v11_379,
+                    v11_160,
+                    v11_358,
+                    v11_358,
                     0.0,
                     0.0,
                     0.0,
@@ -16207,45 +16207,45 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_194,
+                    v11_181,
+                    v11_382,
+                    v11_466,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_186,
+                    v11_111,
+                    v11_111,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_200,
                     v11_403,
-                    v11_489,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_199,
-                    v11_117,
-                    v11_117,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_213,
-                    v11_424,
-                    v11_490,
+                    v11_467,
                     0.0,
                     0.0,
                     0.0,
@@ -16281,6 +16281,97 @@ impl AllegroHandRight {
                 [
                     0.0,
                     0.0,
+                    v11_468,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_252,
+                    v11_404,
+                    v11_404,
+                    v11_404,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_267,
+                    v11_405,
+                    v11_405,
+                    v11_405,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_292,
+                    v11_406,
+                    v11_406,
+                    v11_406,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_301,
+                    v11_407,
+                    v11_407,
+                    v11_407,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    v11_321,
+                    v11_441,
+                    v11_480,
                     v11_491,
                     0.0,
                     0.0,
@@ -16294,31 +16385,12 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    0.0,
                 ],
                 [
-                    v11_265,
-                    v11_427,
-                    v11_427,
-                    v11_427,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_280,
-                    v11_428,
-                    v11_428,
-                    v11_428,
+                    v11_326,
+                    v11_262,
+                    v11_262,
+                    v11_262,
                     0.0,
                     0.0,
                     0.0,
@@ -16333,82 +16405,10 @@ impl AllegroHandRight {
                     0.0,
                 ],
                 [
-                    v11_309,
-                    v11_429,
-                    v11_429,
-                    v11_429,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_318,
-                    v11_430,
-                    v11_430,
-                    v11_430,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_338,
-                    v11_464,
-                    v11_503,
-                    v11_514,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_343,
-                    v11_275,
-                    v11_275,
-                    v11_275,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    v11_356,
-                    v11_488,
-                    v11_513,
-                    v11_515,
+                    v11_339,
+                    v11_465,
+                    v11_490,
+                    v11_492,
                     0.0,
                     0.0,
                     0.0,
@@ -16444,7 +16444,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_516,
+                    v11_493,
                     0.0,
                     0.0,
                     0.0,
@@ -16481,7 +16481,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_522,
+                    v11_498,
                     0.0,
                     0.0,
                     0.0,
@@ -16499,7 +16499,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_525,
+                    v11_500,
                     0.0,
                     0.0,
                     0.0,
@@ -16535,7 +16535,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_527,
+                    v11_502,
                     0.0,
                     0.0,
                     0.0,
@@ -16553,8 +16553,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_542,
-                    v11_1058,
+                    v11_517,
+                    v11_1009,
                     0.0,
                     0.0,
                     0.0,
@@ -16571,8 +16571,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_551,
-                    v11_1059,
+                    v11_526,
+                    v11_1010,
                     0.0,
                     0.0,
                     0.0,
@@ -16589,8 +16589,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_563,
-                    v11_1060,
+                    v11_537,
+                    v11_1011,
                     0.0,
                     0.0,
                     0.0,
@@ -16607,8 +16607,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_571,
-                    v11_578,
+                    v11_545,
+                    v11_550,
                     0.0,
                     0.0,
                     0.0,
@@ -16643,8 +16643,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_586,
-                    v11_1061,
+                    v11_558,
+                    v11_1012,
                     0.0,
                     0.0,
                     0.0,
@@ -16661,8 +16661,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_599,
-                    v11_1062,
+                    v11_567,
+                    v11_1013,
                     0.0,
                     0.0,
                     0.0,
@@ -16698,7 +16698,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1063,
+                    v11_1014,
                     0.0,
                     0.0,
                     0.0,
@@ -16715,9 +16715,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_655,
-                    v11_1071,
-                    v11_1160,
+                    v11_623,
+                    v11_1022,
+                    v11_1111,
                     0.0,
                     0.0,
                     0.0,
@@ -16733,9 +16733,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_681,
-                    v11_1076,
-                    v11_1161,
+                    v11_645,
+                    v11_1027,
+                    v11_1112,
                     0.0,
                     0.0,
                     0.0,
@@ -16751,9 +16751,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_709,
-                    v11_1084,
-                    v11_1162,
+                    v11_671,
+                    v11_1035,
+                    v11_1113,
                     0.0,
                     0.0,
                     0.0,
@@ -16769,9 +16769,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_722,
-                    v11_1089,
-                    v11_1163,
+                    v11_684,
+                    v11_1040,
+                    v11_1114,
                     0.0,
                     0.0,
                     0.0,
@@ -16787,9 +16787,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_781,
-                    v11_1094,
-                    v11_1164,
+                    v11_739,
+                    v11_1045,
+                    v11_1115,
                     0.0,
                     0.0,
                     0.0,
@@ -16805,9 +16805,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_787,
-                    v11_1099,
-                    v11_1165,
+                    v11_745,
+                    v11_1050,
+                    v11_1116,
                     0.0,
                     0.0,
                     0.0,
@@ -16823,9 +16823,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_827,
-                    v11_1104,
-                    v11_1166,
+                    v11_785,
+                    v11_1055,
+                    v11_1117,
                     0.0,
                     0.0,
                     0.0,
@@ -16861,44 +16861,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1167,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_885,
                     v11_1118,
-                    v11_1168,
-                    v11_1168,
                     0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_911,
-                    v11_1123,
-                    v11_1169,
-                    v11_1169,
                     0.0,
                     0.0,
                     0.0,
@@ -16913,10 +16877,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_939,
-                    v11_1131,
-                    v11_1170,
-                    v11_1170,
+                    v11_843,
+                    v11_1069,
+                    v11_1119,
+                    v11_1119,
                     0.0,
                     0.0,
                     0.0,
@@ -16931,10 +16895,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_951,
-                    v11_1136,
-                    v11_1171,
-                    v11_1171,
+                    v11_865,
+                    v11_1074,
+                    v11_1120,
+                    v11_1120,
                     0.0,
                     0.0,
                     0.0,
@@ -16949,10 +16913,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1009,
-                    v11_1146,
-                    v11_1181,
-                    v11_1191,
+                    v11_891,
+                    v11_1082,
+                    v11_1121,
+                    v11_1121,
                     0.0,
                     0.0,
                     0.0,
@@ -16967,10 +16931,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1015,
-                    v11_1151,
-                    v11_1182,
-                    v11_1182,
+                    v11_903,
+                    v11_1087,
+                    v11_1122,
+                    v11_1122,
                     0.0,
                     0.0,
                     0.0,
@@ -16985,10 +16949,46 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1057,
-                    v11_1159,
-                    v11_1190,
-                    v11_1192,
+                    v11_960,
+                    v11_1097,
+                    v11_1132,
+                    v11_1142,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_966,
+                    v11_1102,
+                    v11_1133,
+                    v11_1133,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1008,
+                    v11_1110,
+                    v11_1141,
+                    v11_1143,
                     0.0,
                     0.0,
                     0.0,
@@ -17024,7 +17024,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1193,
+                    v11_1144,
                     0.0,
                     0.0,
                     0.0,
@@ -17079,7 +17079,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1196,
+                    v11_1147,
                     0.0,
                     0.0,
                     0.0,
@@ -17097,8 +17097,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1210,
-                    v11_1540,
+                    v11_1161,
+                    v11_1478,
                     0.0,
                     0.0,
                     0.0,
@@ -17115,8 +17115,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1219,
-                    v11_1541,
+                    v11_1170,
+                    v11_1479,
                     0.0,
                     0.0,
                     0.0,
@@ -17133,8 +17133,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1229,
-                    v11_1542,
+                    v11_1180,
+                    v11_1480,
                     0.0,
                     0.0,
                     0.0,
@@ -17151,8 +17151,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1236,
-                    v11_1268,
+                    v11_1187,
+                    v11_1218,
                     0.0,
                     0.0,
                     0.0,
@@ -17170,7 +17170,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1544,
+                    v11_1481,
                     0.0,
                     0.0,
                     0.0,
@@ -17206,7 +17206,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1545,
+                    v11_1482,
                     0.0,
                     0.0,
                     0.0,
@@ -17242,7 +17242,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1546,
+                    v11_1483,
                     0.0,
                     0.0,
                     0.0,
@@ -17259,9 +17259,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1296,
-                    v11_1550,
-                    v11_1550,
+                    v11_1245,
+                    v11_1485,
+                    v11_1485,
                     0.0,
                     0.0,
                     0.0,
@@ -17277,9 +17277,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1311,
-                    v11_1551,
-                    v11_1551,
+                    v11_1260,
+                    v11_1486,
+                    v11_1486,
                     0.0,
                     0.0,
                     0.0,
@@ -17295,9 +17295,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1344,
-                    v11_1552,
-                    v11_1552,
+                    v11_1289,
+                    v11_1487,
+                    v11_1487,
                     0.0,
                     0.0,
                     0.0,
@@ -17313,9 +17313,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1353,
-                    v11_1553,
-                    v11_1553,
+                    v11_1298,
+                    v11_1488,
+                    v11_1488,
                     0.0,
                     0.0,
                     0.0,
@@ -17331,9 +17331,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1372,
-                    v11_1574,
-                    v11_1663,
+                    v11_1317,
+                    v11_1509,
+                    v11_1596,
                     0.0,
                     0.0,
                     0.0,
@@ -17349,9 +17349,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1377,
-                    v11_1304,
-                    v11_1304,
+                    v11_1322,
+                    v11_1253,
+                    v11_1253,
                     0.0,
                     0.0,
                     0.0,
@@ -17367,9 +17367,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1391,
-                    v11_1592,
-                    v11_1664,
+                    v11_1336,
+                    v11_1527,
+                    v11_1597,
                     0.0,
                     0.0,
                     0.0,
@@ -17405,7 +17405,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1665,
+                    v11_1598,
                     0.0,
                     0.0,
                     0.0,
@@ -17421,10 +17421,64 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1443,
-                    v11_1595,
-                    v11_1595,
-                    v11_1595,
+                    v11_1388,
+                    v11_1528,
+                    v11_1528,
+                    v11_1528,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1403,
+                    v11_1529,
+                    v11_1529,
+                    v11_1529,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1428,
+                    v11_1530,
+                    v11_1530,
+                    v11_1530,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1437,
+                    v11_1531,
+                    v11_1531,
+                    v11_1531,
                     0.0,
                     0.0,
                     0.0,
@@ -17440,9 +17494,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     v11_1458,
-                    v11_1596,
-                    v11_1596,
-                    v11_1596,
+                    v11_1569,
+                    v11_1610,
+                    v11_1621,
                     0.0,
                     0.0,
                     0.0,
@@ -17457,10 +17511,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1487,
-                    v11_1597,
-                    v11_1597,
-                    v11_1597,
+                    v11_1463,
+                    v11_1390,
+                    v11_1390,
+                    v11_1390,
                     0.0,
                     0.0,
                     0.0,
@@ -17475,64 +17529,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1496,
-                    v11_1598,
-                    v11_1598,
-                    v11_1598,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_1520,
-                    v11_1636,
-                    v11_1677,
-                    v11_1688,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_1525,
-                    v11_1445,
-                    v11_1445,
-                    v11_1445,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_1538,
-                    v11_1662,
-                    v11_1687,
-                    v11_1689,
+                    v11_1476,
+                    v11_1595,
+                    v11_1620,
+                    v11_1622,
                     0.0,
                     0.0,
                     0.0,
@@ -17568,7 +17568,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1690,
+                    v11_1623,
                     0.0,
                     0.0,
                     0.0,
@@ -17605,7 +17605,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1695,
+                    v11_1627,
                     0.0,
                     0.0,
                     0.0,
@@ -17623,7 +17623,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1698,
+                    v11_1629,
                     0.0,
                     0.0,
                     0.0,
@@ -17659,7 +17659,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1700,
+                    v11_1631,
                     0.0,
                     0.0,
                     0.0,
@@ -17677,8 +17677,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1714,
-                    v11_2047,
+                    v11_1645,
+                    v11_1963,
                     0.0,
                     0.0,
                 ],
@@ -17695,8 +17695,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1723,
-                    v11_2048,
+                    v11_1654,
+                    v11_1964,
                     0.0,
                     0.0,
                 ],
@@ -17713,8 +17713,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1734,
-                    v11_2049,
+                    v11_1665,
+                    v11_1965,
                     0.0,
                     0.0,
                 ],
@@ -17731,8 +17731,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1740,
-                    v11_2050,
+                    v11_1671,
+                    v11_1966,
                     0.0,
                     0.0,
                 ],
@@ -17749,8 +17749,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1741,
-                    v11_2055,
+                    v11_1672,
+                    v11_1970,
                     0.0,
                     0.0,
                 ],
@@ -17785,8 +17785,8 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1742,
-                    v11_2059,
+                    v11_1673,
+                    v11_1973,
                     0.0,
                     0.0,
                 ],
@@ -17822,7 +17822,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_2060,
+                    v11_1974,
                     0.0,
                     0.0,
                 ],
@@ -17839,9 +17839,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1802,
-                    v11_2064,
-                    v11_2064,
+                    v11_1729,
+                    v11_1976,
+                    v11_1976,
                     0.0,
                 ],
                 [
@@ -17857,9 +17857,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1817,
-                    v11_2065,
-                    v11_2065,
+                    v11_1744,
+                    v11_1977,
+                    v11_1977,
                     0.0,
                 ],
                 [
@@ -17875,9 +17875,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1850,
-                    v11_2066,
-                    v11_2066,
+                    v11_1773,
+                    v11_1978,
+                    v11_1978,
                     0.0,
                 ],
                 [
@@ -17893,9 +17893,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1859,
-                    v11_2067,
-                    v11_2067,
+                    v11_1782,
+                    v11_1979,
+                    v11_1979,
                     0.0,
                 ],
                 [
@@ -17911,9 +17911,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1883,
-                    v11_2091,
-                    v11_2177,
+                    v11_1803,
+                    v11_2003,
+                    v11_2087,
                     0.0,
                 ],
                 [
@@ -17929,9 +17929,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1888,
-                    v11_1806,
-                    v11_1806,
+                    v11_1808,
+                    v11_1733,
+                    v11_1733,
                     0.0,
                 ],
                 [
@@ -17947,9 +17947,9 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1902,
-                    v11_2112,
-                    v11_2178,
+                    v11_1822,
+                    v11_2024,
+                    v11_2088,
                     0.0,
                 ],
                 [
@@ -17985,7 +17985,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_2179,
+                    v11_2089,
                     0.0,
                 ],
                 [
@@ -18001,10 +18001,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1954,
-                    v11_2115,
-                    v11_2115,
-                    v11_2115,
+                    v11_1874,
+                    v11_2025,
+                    v11_2025,
+                    v11_2025,
                 ],
                 [
                     0.0,
@@ -18019,10 +18019,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1969,
-                    v11_2116,
-                    v11_2116,
-                    v11_2116,
+                    v11_1889,
+                    v11_2026,
+                    v11_2026,
+                    v11_2026,
                 ],
                 [
                     0.0,
@@ -18037,46 +18037,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_1998,
-                    v11_2117,
-                    v11_2117,
-                    v11_2117,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    v11_2007,
-                    v11_2118,
-                    v11_2118,
-                    v11_2118,
-                ],
-                [
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
+                    v11_1914,
                     v11_2027,
-                    v11_2152,
-                    v11_2191,
-                    v11_2202,
+                    v11_2027,
+                    v11_2027,
                 ],
                 [
                     0.0,
@@ -18091,10 +18055,10 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_2032,
-                    v11_1960,
-                    v11_1960,
-                    v11_1960,
+                    v11_1923,
+                    v11_2028,
+                    v11_2028,
+                    v11_2028,
                 ],
                 [
                     0.0,
@@ -18109,10 +18073,46 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_2045,
-                    v11_2176,
-                    v11_2201,
-                    v11_2203,
+                    v11_1943,
+                    v11_2062,
+                    v11_2101,
+                    v11_2112,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1948,
+                    v11_1880,
+                    v11_1880,
+                    v11_1880,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    v11_1961,
+                    v11_2086,
+                    v11_2111,
+                    v11_2113,
                 ],
                 [
                     0.0,
@@ -18148,7 +18148,7 @@ impl AllegroHandRight {
                     0.0,
                     0.0,
                     0.0,
-                    v11_2204,
+                    v11_2114,
                 ],
             ]),
         )
@@ -18177,32 +18177,32 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v12_s3, v12_s14, v12_s46, v12_s83], [v12_c3, v12_c14, v12_c46, v12_c83]) = Self::__sin_cos4_in(
+        let ([v12_s3, v12_s14, v12_s46, v12_s81], [v12_c3, v12_c14, v12_c46, v12_c81]) = Self::__sin_cos4_in(
             [q[1], q[2], q[3], q[5]],
             v12_within,
         );
         let (
-            [v12_s103,
-            v12_s142,
-            v12_s184,
-            v12_s195,
+            [v12_s99,
+            v12_s137,
+            v12_s178,
+            v12_s189,
             ],
-            [v12_c103,
-            v12_c142,
-            v12_c184,
-            v12_c195,
+            [v12_c99,
+            v12_c137,
+            v12_c178,
+            v12_c189,
             ],
         ) = Self::__sin_cos4_in([q[6], q[7], q[9], q[10]], v12_within);
         let (
-            [v12_s227,
-            v12_s264,
-            v12_s275,
-            v12_s307,
+            [v12_s221,
+            v12_s256,
+            v12_s267,
+            v12_s299,
             ],
-            [v12_c227,
-            v12_c264,
-            v12_c275,
-            v12_c307,
+            [v12_c221,
+            v12_c256,
+            v12_c267,
+            v12_c299,
             ],
         ) = Self::__sin_cos4_in([q[11], q[13], q[14], q[15]], v12_within);
         let v12_1 = 0.5 * qd[0] * qd[0];
@@ -18235,138 +18235,138 @@ impl AllegroHandRight {
         let v12_58 = Self::__fma(v12_c46, v12_27, -(v12_s46) * v12_19);
         let v12_59 = -(v12_51 * v12_58);
         let v12_60 = -(v12_54 * v12_58);
-        let v12_62 = Self::__fma((-0.0384), v12_19, 0.054 * v12_7);
-        let v12_65 = Self::__fma(0.711111111111111, v12_22, v12_39);
-        let v12_68 = Self::__fma(v12_s46, v12_65, v12_c46 * v12_30);
-        let v12_70 = 0.054 * v12_54;
-        let v12_72 = Self::__fma(-(v12_62), v12_58, -(v12_70) * v12_68);
-        let v12_73 = 0.5 * v12_54 * v12_54;
-        let v12_77 = Self::__fma(-(v12_c46), v12_65, v12_s46 * v12_30);
-        let v12_80 = Self::__fma(-(v12_62), v12_51, -(v12_70) * v12_77);
-        let v12_82 = 0.5 * qd[4] * qd[4];
-        let v12_85 = 0.5 * qd[4] * qd[4] * v12_c83 * v12_c83;
-        let v12_87 = qd[4] * qd[4] * v12_c83;
-        let v12_88 = -(v12_s83 * v12_87);
-        let v12_90 = qd[4] * v12_c83;
-        let v12_91 = qd[5] * v12_90;
-        let v12_92 = -(v12_91);
-        let v12_93 = qd[4] * v12_s83;
-        let v12_94 = qd[5] * v12_93;
-        let v12_95 = 0.5 * qd[5] * qd[5];
-        let v12_98 = 0.005 * v12_s83;
-        let v12_100 = Self::__fma(0.0399, v12_91, qd[4] * qd[4] * v12_98);
-        let v12_102 = Self::__fma((-0.0399), v12_94, 0.005 * v12_87);
-        let v12_108 = Self::__fma(-(v12_c103), v12_90, -(qd[5]) * v12_s103);
-        let v12_109 = 0.5 * v12_108 * v12_108;
-        let v12_112 = qd[6] + v12_93;
-        let v12_114 = v12_112 * v12_108;
-        let v12_117 = Self::__fma(v12_s103, v12_90, -(qd[5]) * v12_c103);
-        let v12_118 = -(v12_117 * v12_108);
-        let v12_119 = -(v12_112 * v12_117);
-        let v12_122 = 11.52 * v12_s103;
-        let v12_124 = Self::__fma(-(v12_122), v12_93, qd[4] * v12_c103);
-        let v12_127 = 0.005 * v12_112;
-        let v12_129 = 0.0576 * v12_90;
-        let v12_131 = Self::__fma(v12_124, v12_127, -(v12_129) * v12_117);
-        let v12_132 = 0.5 * v12_112 * v12_112;
-        let v12_134 = v12_c103 * v12_93;
-        let v12_135 = qd[4] * v12_s103;
-        let v12_136 = Self::__fma(11.52, v12_134, v12_135);
-        let v12_138 = 0.0576 * v12_108;
-        let v12_141 = Self::__fma(v12_127, v12_136, -(v12_90) * v12_138);
-        let v12_147 = Self::__fma(v12_s142, v12_117, v12_c142 * v12_108);
-        let v12_148 = 0.5 * v12_147 * v12_147;
-        let v12_150 = qd[7] + v12_112;
-        let v12_151 = v12_150 * v12_147;
-        let v12_154 = Self::__fma(-(v12_s142), v12_108, v12_c142 * v12_117);
-        let v12_155 = -(v12_147 * v12_154);
-        let v12_156 = -(v12_150 * v12_154);
-        let v12_158 = Self::__fma((-0.0514), v12_108, 0.0576 * v12_90);
-        let v12_161 = Self::__fma(11.52, v12_134, Self::__fma(10.28, v12_112, v12_135));
-        let v12_163 = 0.08680555555555557 * v12_c142;
-        let v12_165 = 0.08680555555555557 * v12_s142;
-        let v12_167 = Self::__fma(v12_165, v12_161, -(v12_163) * v12_124);
-        let v12_169 = 0.0576 * v12_150;
-        let v12_171 = Self::__fma(-(v12_169), v12_167, -(v12_158) * v12_154);
-        let v12_172 = 0.5 * v12_150 * v12_150;
-        let v12_177 = Self::__fma(-(v12_163), v12_161, -(v12_165) * v12_124);
-        let v12_181 = Self::__fma(-(v12_169), v12_177, -(v12_158) * v12_147);
-        let v12_183 = 0.5 * qd[8] * qd[8];
-        let v12_186 = 0.5 * qd[8] * qd[8] * v12_s184 * v12_s184;
-        let v12_188 = qd[8] * v12_s184;
-        let v12_189 = -(qd[9] * v12_188);
-        let v12_191 = -(qd[8] * qd[8] * v12_c184 * v12_s184);
-        let v12_192 = qd[8] * v12_c184;
-        let v12_193 = qd[9] * v12_192;
-        let v12_194 = 0.5 * qd[9] * qd[9];
-        let v12_200 = Self::__fma(-(v12_c195), v12_188, -(v12_s195) * v12_192);
-        let v12_201 = 0.5 * v12_200 * v12_200;
-        let v12_203 = qd[9] + qd[10];
-        let v12_205 = v12_203 * v12_200;
-        let v12_208 = Self::__fma(-(v12_c195), v12_192, v12_s195 * v12_188);
-        let v12_209 = -(v12_208 * v12_200);
-        let v12_210 = -(v12_203 * v12_208);
-        let v12_212 = qd[9] * v12_s195;
-        let v12_214 = 0.054 * v12_188;
-        let v12_216 = 0.054 * v12_203;
-        let v12_218 = Self::__fma(-(v12_214), v12_208, -(v12_216) * v12_212);
-        let v12_219 = 0.5 * v12_203 * v12_203;
-        let v12_220 = qd[9] * v12_c195;
-        let v12_224 = 0.054 * v12_200;
-        let v12_226 = Self::__fma(-(v12_188), v12_224, v12_216 * v12_220);
-        let v12_232 = Self::__fma(v12_c227, v12_200, v12_s227 * v12_208);
-        let v12_233 = 0.5 * v12_232 * v12_232;
-        let v12_235 = qd[11] + v12_203;
-        let v12_236 = v12_235 * v12_232;
-        let v12_239 = Self::__fma(v12_c227, v12_208, -(v12_s227) * v12_200);
-        let v12_240 = -(v12_232 * v12_239);
-        let v12_241 = -(v12_235 * v12_239);
-        let v12_243 = Self::__fma((-0.0384), v12_200, 0.054 * v12_188);
-        let v12_247 = Self::__fma(0.711111111111111, v12_203, v12_220);
-        let v12_249 = Self::__fma(v12_s227, v12_247, v12_c227 * v12_212);
-        let v12_251 = 0.054 * v12_235;
-        let v12_253 = Self::__fma(-(v12_243), v12_239, -(v12_251) * v12_249);
-        let v12_254 = 0.5 * v12_235 * v12_235;
-        let v12_257 = Self::__fma(-(v12_c227), v12_247, v12_s227 * v12_212);
-        let v12_261 = Self::__fma(-(v12_243), v12_232, -(v12_251) * v12_257);
-        let v12_263 = 0.5 * qd[12] * qd[12];
-        let v12_266 = 0.5 * qd[12] * qd[12] * v12_s264 * v12_s264;
-        let v12_268 = qd[12] * v12_s264;
-        let v12_269 = -(qd[13] * v12_268);
-        let v12_271 = -(qd[12] * qd[12] * v12_c264 * v12_s264);
-        let v12_272 = qd[12] * v12_c264;
-        let v12_273 = qd[13] * v12_272;
-        let v12_274 = 0.5 * qd[13] * qd[13];
-        let v12_280 = Self::__fma(-(v12_s275), v12_272, -(v12_c275) * v12_268);
-        let v12_281 = 0.5 * v12_280 * v12_280;
-        let v12_283 = qd[13] + qd[14];
-        let v12_285 = v12_283 * v12_280;
-        let v12_288 = Self::__fma(-(v12_c275), v12_272, v12_s275 * v12_268);
-        let v12_289 = -(v12_288 * v12_280);
-        let v12_290 = -(v12_283 * v12_288);
-        let v12_292 = qd[13] * v12_s275;
-        let v12_294 = 0.054 * v12_268;
-        let v12_296 = 0.054 * v12_283;
-        let v12_298 = Self::__fma(-(v12_294), v12_288, -(v12_296) * v12_292);
-        let v12_299 = 0.5 * v12_283 * v12_283;
-        let v12_301 = qd[13] * v12_c275;
-        let v12_303 = 0.054 * v12_280;
-        let v12_306 = Self::__fma(-(v12_268), v12_303, v12_296 * v12_301);
-        let v12_312 = Self::__fma(v12_s307, v12_288, v12_c307 * v12_280);
-        let v12_313 = 0.5 * v12_312 * v12_312;
-        let v12_315 = qd[15] + v12_283;
-        let v12_316 = v12_315 * v12_312;
-        let v12_319 = Self::__fma(v12_c307, v12_288, -(v12_s307) * v12_280);
-        let v12_320 = -(v12_312 * v12_319);
-        let v12_321 = -(v12_315 * v12_319);
-        let v12_323 = Self::__fma((-0.0384), v12_280, 0.054 * v12_268);
-        let v12_327 = Self::__fma(0.711111111111111, v12_283, v12_301);
-        let v12_329 = Self::__fma(v12_s307, v12_327, v12_c307 * v12_292);
-        let v12_331 = 0.054 * v12_315;
-        let v12_333 = Self::__fma(-(v12_323), v12_319, -(v12_331) * v12_329);
-        let v12_334 = 0.5 * v12_315 * v12_315;
-        let v12_338 = Self::__fma(-(v12_c307), v12_327, v12_s307 * v12_292);
-        let v12_341 = Self::__fma(-(v12_323), v12_312, -(v12_331) * v12_338);
+        let v12_61 = Self::__fma((-0.0384), v12_19, 0.054 * v12_7);
+        let v12_63 = Self::__fma(0.711111111111111, v12_22, v12_39);
+        let v12_66 = Self::__fma(v12_s46, v12_63, v12_c46 * v12_30);
+        let v12_68 = 0.054 * v12_54;
+        let v12_70 = Self::__fma(-(v12_61), v12_58, -(v12_68) * v12_66);
+        let v12_71 = 0.5 * v12_54 * v12_54;
+        let v12_75 = Self::__fma(-(v12_c46), v12_63, v12_s46 * v12_30);
+        let v12_78 = Self::__fma(-(v12_61), v12_51, -(v12_68) * v12_75);
+        let v12_80 = 0.5 * qd[4] * qd[4];
+        let v12_83 = 0.5 * qd[4] * qd[4] * v12_c81 * v12_c81;
+        let v12_85 = qd[4] * qd[4] * v12_c81;
+        let v12_86 = -(v12_s81 * v12_85);
+        let v12_88 = qd[4] * v12_c81;
+        let v12_89 = qd[5] * v12_88;
+        let v12_90 = -(v12_89);
+        let v12_91 = qd[4] * v12_s81;
+        let v12_92 = qd[5] * v12_91;
+        let v12_93 = 0.5 * qd[5] * qd[5];
+        let v12_95 = 0.005 * v12_s81;
+        let v12_97 = Self::__fma(0.0399, v12_89, qd[4] * qd[4] * v12_95);
+        let v12_98 = Self::__fma((-0.0399), v12_92, 0.005 * v12_85);
+        let v12_104 = Self::__fma(-(v12_c99), v12_88, -(qd[5]) * v12_s99);
+        let v12_105 = 0.5 * v12_104 * v12_104;
+        let v12_107 = qd[6] + v12_91;
+        let v12_109 = v12_107 * v12_104;
+        let v12_112 = Self::__fma(v12_s99, v12_88, -(qd[5]) * v12_c99);
+        let v12_113 = -(v12_112 * v12_104);
+        let v12_114 = -(v12_107 * v12_112);
+        let v12_117 = 11.52 * v12_s99;
+        let v12_119 = Self::__fma(-(v12_117), v12_91, qd[4] * v12_c99);
+        let v12_122 = 0.005 * v12_107;
+        let v12_124 = 0.0576 * v12_88;
+        let v12_126 = Self::__fma(v12_119, v12_122, -(v12_124) * v12_112);
+        let v12_127 = 0.5 * v12_107 * v12_107;
+        let v12_129 = v12_c99 * v12_91;
+        let v12_130 = qd[4] * v12_s99;
+        let v12_131 = Self::__fma(11.52, v12_129, v12_130);
+        let v12_133 = 0.0576 * v12_104;
+        let v12_136 = Self::__fma(v12_122, v12_131, -(v12_88) * v12_133);
+        let v12_142 = Self::__fma(v12_s137, v12_112, v12_c137 * v12_104);
+        let v12_143 = 0.5 * v12_142 * v12_142;
+        let v12_145 = qd[7] + v12_107;
+        let v12_146 = v12_145 * v12_142;
+        let v12_149 = Self::__fma(-(v12_s137), v12_104, v12_c137 * v12_112);
+        let v12_150 = -(v12_142 * v12_149);
+        let v12_151 = -(v12_145 * v12_149);
+        let v12_152 = Self::__fma((-0.0514), v12_104, 0.0576 * v12_88);
+        let v12_155 = Self::__fma(11.52, v12_129, Self::__fma(10.28, v12_107, v12_130));
+        let v12_157 = 0.08680555555555557 * v12_c137;
+        let v12_159 = 0.08680555555555557 * v12_s137;
+        let v12_161 = Self::__fma(v12_159, v12_155, -(v12_157) * v12_119);
+        let v12_163 = 0.0576 * v12_145;
+        let v12_165 = Self::__fma(-(v12_163), v12_161, -(v12_152) * v12_149);
+        let v12_166 = 0.5 * v12_145 * v12_145;
+        let v12_171 = Self::__fma(-(v12_157), v12_155, -(v12_159) * v12_119);
+        let v12_175 = Self::__fma(-(v12_163), v12_171, -(v12_152) * v12_142);
+        let v12_177 = 0.5 * qd[8] * qd[8];
+        let v12_180 = 0.5 * qd[8] * qd[8] * v12_s178 * v12_s178;
+        let v12_182 = qd[8] * v12_s178;
+        let v12_183 = -(qd[9] * v12_182);
+        let v12_185 = -(qd[8] * qd[8] * v12_c178 * v12_s178);
+        let v12_186 = qd[8] * v12_c178;
+        let v12_187 = qd[9] * v12_186;
+        let v12_188 = 0.5 * qd[9] * qd[9];
+        let v12_194 = Self::__fma(-(v12_c189), v12_182, -(v12_s189) * v12_186);
+        let v12_195 = 0.5 * v12_194 * v12_194;
+        let v12_197 = qd[9] + qd[10];
+        let v12_199 = v12_197 * v12_194;
+        let v12_202 = Self::__fma(-(v12_c189), v12_186, v12_s189 * v12_182);
+        let v12_203 = -(v12_202 * v12_194);
+        let v12_204 = -(v12_197 * v12_202);
+        let v12_206 = qd[9] * v12_s189;
+        let v12_208 = 0.054 * v12_182;
+        let v12_210 = 0.054 * v12_197;
+        let v12_212 = Self::__fma(-(v12_208), v12_202, -(v12_210) * v12_206);
+        let v12_213 = 0.5 * v12_197 * v12_197;
+        let v12_214 = qd[9] * v12_c189;
+        let v12_218 = 0.054 * v12_194;
+        let v12_220 = Self::__fma(-(v12_182), v12_218, v12_210 * v12_214);
+        let v12_226 = Self::__fma(v12_c221, v12_194, v12_s221 * v12_202);
+        let v12_227 = 0.5 * v12_226 * v12_226;
+        let v12_229 = qd[11] + v12_197;
+        let v12_230 = v12_229 * v12_226;
+        let v12_233 = Self::__fma(v12_c221, v12_202, -(v12_s221) * v12_194);
+        let v12_234 = -(v12_226 * v12_233);
+        let v12_235 = -(v12_229 * v12_233);
+        let v12_236 = Self::__fma((-0.0384), v12_194, 0.054 * v12_182);
+        let v12_239 = Self::__fma(0.711111111111111, v12_197, v12_214);
+        let v12_241 = Self::__fma(v12_s221, v12_239, v12_c221 * v12_206);
+        let v12_243 = 0.054 * v12_229;
+        let v12_245 = Self::__fma(-(v12_236), v12_233, -(v12_243) * v12_241);
+        let v12_246 = 0.5 * v12_229 * v12_229;
+        let v12_249 = Self::__fma(-(v12_c221), v12_239, v12_s221 * v12_206);
+        let v12_253 = Self::__fma(-(v12_236), v12_226, -(v12_243) * v12_249);
+        let v12_255 = 0.5 * qd[12] * qd[12];
+        let v12_258 = 0.5 * qd[12] * qd[12] * v12_s256 * v12_s256;
+        let v12_260 = qd[12] * v12_s256;
+        let v12_261 = -(qd[13] * v12_260);
+        let v12_263 = -(qd[12] * qd[12] * v12_c256 * v12_s256);
+        let v12_264 = qd[12] * v12_c256;
+        let v12_265 = qd[13] * v12_264;
+        let v12_266 = 0.5 * qd[13] * qd[13];
+        let v12_272 = Self::__fma(-(v12_s267), v12_264, -(v12_c267) * v12_260);
+        let v12_273 = 0.5 * v12_272 * v12_272;
+        let v12_275 = qd[13] + qd[14];
+        let v12_277 = v12_275 * v12_272;
+        let v12_280 = Self::__fma(-(v12_c267), v12_264, v12_s267 * v12_260);
+        let v12_281 = -(v12_280 * v12_272);
+        let v12_282 = -(v12_275 * v12_280);
+        let v12_284 = qd[13] * v12_s267;
+        let v12_286 = 0.054 * v12_260;
+        let v12_288 = 0.054 * v12_275;
+        let v12_290 = Self::__fma(-(v12_286), v12_280, -(v12_288) * v12_284);
+        let v12_291 = 0.5 * v12_275 * v12_275;
+        let v12_293 = qd[13] * v12_c267;
+        let v12_295 = 0.054 * v12_272;
+        let v12_298 = Self::__fma(-(v12_260), v12_295, v12_288 * v12_293);
+        let v12_304 = Self::__fma(v12_s299, v12_280, v12_c299 * v12_272);
+        let v12_305 = 0.5 * v12_304 * v12_304;
+        let v12_307 = qd[15] + v12_275;
+        let v12_308 = v12_307 * v12_304;
+        let v12_311 = Self::__fma(v12_c299, v12_280, -(v12_s299) * v12_272);
+        let v12_312 = -(v12_304 * v12_311);
+        let v12_313 = -(v12_307 * v12_311);
+        let v12_314 = Self::__fma((-0.0384), v12_272, 0.054 * v12_260);
+        let v12_317 = Self::__fma(0.711111111111111, v12_275, v12_293);
+        let v12_319 = Self::__fma(v12_s299, v12_317, v12_c299 * v12_284);
+        let v12_321 = 0.054 * v12_307;
+        let v12_323 = Self::__fma(-(v12_314), v12_311, -(v12_321) * v12_319);
+        let v12_324 = 0.5 * v12_307 * v12_307;
+        let v12_328 = Self::__fma(-(v12_c299), v12_317, v12_s299 * v12_284);
+        let v12_331 = Self::__fma(-(v12_314), v12_304, -(v12_321) * v12_328);
         <::nalgebra::SVector<
             f64,
             126,
@@ -18398,103 +18398,103 @@ impl AllegroHandRight {
             v12_55,
             ::core::hint::black_box(v12_59),
             v12_60,
-            ::core::hint::black_box(v12_72),
-            v12_73,
-            ::core::hint::black_box(v12_80),
+            ::core::hint::black_box(v12_70),
+            v12_71,
+            ::core::hint::black_box(v12_78),
             0.0,
             0.0,
-            v12_82,
+            v12_80,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_85),
-            v12_88,
-            ::core::hint::black_box(v12_92),
-            v12_94,
-            ::core::hint::black_box(v12_95),
-            v12_100,
-            ::core::hint::black_box(v12_102),
+            ::core::hint::black_box(v12_83),
+            v12_86,
+            ::core::hint::black_box(v12_90),
+            v12_92,
+            ::core::hint::black_box(v12_93),
+            v12_97,
+            ::core::hint::black_box(v12_98),
             0.0,
             0.0,
-            v12_109,
+            v12_105,
+            ::core::hint::black_box(v12_109),
+            v12_113,
             ::core::hint::black_box(v12_114),
-            v12_118,
-            ::core::hint::black_box(v12_119),
-            v12_131,
-            ::core::hint::black_box(v12_132),
-            v12_141,
+            v12_126,
+            ::core::hint::black_box(v12_127),
+            v12_136,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_148),
+            ::core::hint::black_box(v12_143),
+            v12_146,
+            ::core::hint::black_box(v12_150),
             v12_151,
-            ::core::hint::black_box(v12_155),
-            v12_156,
-            ::core::hint::black_box(v12_171),
-            v12_172,
-            ::core::hint::black_box(v12_181),
+            ::core::hint::black_box(v12_165),
+            v12_166,
+            ::core::hint::black_box(v12_175),
             0.0,
             0.0,
+            v12_177,
+            0.0,
+            0.0,
+            ::core::hint::black_box(v12_180),
             v12_183,
+            ::core::hint::black_box(v12_185),
+            v12_187,
             0.0,
-            0.0,
-            ::core::hint::black_box(v12_186),
-            v12_189,
-            ::core::hint::black_box(v12_191),
-            v12_193,
-            0.0,
-            v12_194,
+            v12_188,
             0.0,
             0.0,
             0.0,
-            v12_201,
-            ::core::hint::black_box(v12_205),
-            v12_209,
-            ::core::hint::black_box(v12_210),
-            v12_218,
-            ::core::hint::black_box(v12_219),
-            v12_226,
+            v12_195,
+            ::core::hint::black_box(v12_199),
+            v12_203,
+            ::core::hint::black_box(v12_204),
+            v12_212,
+            ::core::hint::black_box(v12_213),
+            v12_220,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_233),
-            v12_236,
-            ::core::hint::black_box(v12_240),
-            v12_241,
+            ::core::hint::black_box(v12_227),
+            v12_230,
+            ::core::hint::black_box(v12_234),
+            v12_235,
+            ::core::hint::black_box(v12_245),
+            v12_246,
             ::core::hint::black_box(v12_253),
-            v12_254,
-            ::core::hint::black_box(v12_261),
             0.0,
             0.0,
-            v12_263,
+            v12_255,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_266),
-            v12_269,
-            ::core::hint::black_box(v12_271),
+            ::core::hint::black_box(v12_258),
+            v12_261,
+            ::core::hint::black_box(v12_263),
+            v12_265,
+            0.0,
+            v12_266,
+            0.0,
+            0.0,
+            0.0,
             v12_273,
-            0.0,
-            v12_274,
-            0.0,
-            0.0,
-            0.0,
+            ::core::hint::black_box(v12_277),
             v12_281,
-            ::core::hint::black_box(v12_285),
-            v12_289,
-            ::core::hint::black_box(v12_290),
+            ::core::hint::black_box(v12_282),
+            v12_290,
+            ::core::hint::black_box(v12_291),
             v12_298,
-            ::core::hint::black_box(v12_299),
-            v12_306,
             0.0,
             0.0,
-            ::core::hint::black_box(v12_313),
-            v12_316,
-            ::core::hint::black_box(v12_320),
-            v12_321,
-            ::core::hint::black_box(v12_333),
-            v12_334,
-            ::core::hint::black_box(v12_341),
+            ::core::hint::black_box(v12_305),
+            v12_308,
+            ::core::hint::black_box(v12_312),
+            v12_313,
+            ::core::hint::black_box(v12_323),
+            v12_324,
+            ::core::hint::black_box(v12_331),
             0.0,
             0.0,
         ])
@@ -18526,101 +18526,101 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v13_s1, v13_s7, v13_s22, _], [v13_c1, v13_c7, v13_c22, _]) = Self::__sin_cos4_in(
+        let ([v13_s1, v13_s7, v13_s20, _], [v13_c1, v13_c7, v13_c20, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v13_within,
         );
         let (
-            [v13_s33,
-            v13_s44,
-            v13_s50,
-            v13_s64,
+            [v13_s31,
+            v13_s42,
+            v13_s48,
+            v13_s60,
             ],
-            [v13_c33,
-            v13_c44,
-            v13_c50,
-            v13_c64,
+            [v13_c31,
+            v13_c42,
+            v13_c48,
+            v13_c60,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v13_within);
         let (
-            [v13_s75,
-            v13_s86,
-            v13_s91,
-            v13_s102,
+            [v13_s71,
+            v13_s82,
+            v13_s87,
+            v13_s98,
             ],
-            [v13_c75,
-            v13_c86,
-            v13_c91,
-            v13_c102,
+            [v13_c71,
+            v13_c82,
+            v13_c87,
+            v13_c98,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v13_within);
         let (
-            [v13_s113,
-            v13_s118,
-            v13_s132,
-            v13_s143,
+            [v13_s109,
+            v13_s114,
+            v13_s126,
+            v13_s137,
             ],
-            [v13_c113,
-            v13_c118,
-            v13_c132,
-            v13_c143,
+            [v13_c109,
+            v13_c114,
+            v13_c126,
+            v13_c137,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v13_within);
         let v13_4 = -(0.854997835868664 * v13_s1);
         let v13_6 = -(0.854997835868664 * v13_c1);
-        let v13_13 = 0.08748866347582698 * v13_s1;
-        let v13_15 = Self::__fma(v13_c7, v13_13, v13_s7);
-        let v13_16 = -(9.772669988322532 * v13_15);
-        let v13_20 = Self::__fma(-(v13_s7), v13_13, v13_c7);
-        let v13_21 = 9.772669988322532 * v13_20;
-        let v13_27 = Self::__fma(v13_s22, v13_20, v13_c22 * v13_15);
-        let v13_28 = -(9.772669988322532 * v13_27);
-        let v13_31 = Self::__fma(v13_c22, v13_20, -(v13_s22) * v13_15);
-        let v13_32 = 9.772669988322532 * v13_31;
-        let v13_38 = Self::__fma(v13_s33, v13_31, v13_c33 * v13_27);
-        let v13_39 = -(9.772669988322532 * v13_38);
-        let v13_42 = Self::__fma(v13_c33, v13_31, -(v13_s33) * v13_27);
-        let v13_43 = 9.772669988322532 * v13_42;
-        let v13_47 = 0.8549978271231358 * v13_s44;
-        let v13_49 = -(0.8549978271231358 * v13_c44);
-        let v13_56 = Self::__fma(11.430052427115957, v13_c50, v13_s44 * v13_s50);
-        let v13_57 = 0.8549978271231358 * v13_56;
-        let v13_60 = 0.0874886625740807 * v13_s44;
-        let v13_62 = Self::__fma(-(v13_c50), v13_60, v13_s50);
-        let v13_63 = -(9.772669989087667 * v13_62);
-        let v13_69 = Self::__fma(v13_c64, v13_56, v13_c44 * v13_s64);
+        let v13_12 = 0.08748866347582698 * v13_s1;
+        let v13_14 = Self::__fma(v13_c7, v13_12, v13_s7);
+        let v13_15 = -(9.772669988322532 * v13_14);
+        let v13_18 = Self::__fma(-(v13_s7), v13_12, v13_c7);
+        let v13_19 = 9.772669988322532 * v13_18;
+        let v13_25 = Self::__fma(v13_s20, v13_18, v13_c20 * v13_14);
+        let v13_26 = -(9.772669988322532 * v13_25);
+        let v13_29 = Self::__fma(v13_c20, v13_18, -(v13_s20) * v13_14);
+        let v13_30 = 9.772669988322532 * v13_29;
+        let v13_36 = Self::__fma(v13_s31, v13_29, v13_c31 * v13_25);
+        let v13_37 = -(9.772669988322532 * v13_36);
+        let v13_40 = Self::__fma(v13_c31, v13_29, -(v13_s31) * v13_25);
+        let v13_41 = 9.772669988322532 * v13_40;
+        let v13_45 = 0.8549978271231358 * v13_s42;
+        let v13_47 = -(0.8549978271231358 * v13_c42);
+        let v13_53 = Self::__fma(11.430052427115957, v13_c48, v13_s42 * v13_s48);
+        let v13_54 = 0.8549978271231358 * v13_53;
+        let v13_56 = 0.0874886625740807 * v13_s42;
+        let v13_58 = Self::__fma(-(v13_c48), v13_56, v13_s48);
+        let v13_59 = -(9.772669989087667 * v13_58);
+        let v13_65 = Self::__fma(v13_c60, v13_53, v13_c42 * v13_s60);
+        let v13_66 = 0.8549978271231358 * v13_65;
+        let v13_69 = Self::__fma(v13_s60, v13_53, -(v13_c42) * v13_c60);
         let v13_70 = 0.8549978271231358 * v13_69;
-        let v13_73 = Self::__fma(v13_s64, v13_56, -(v13_c44) * v13_c64);
-        let v13_74 = 0.8549978271231358 * v13_73;
-        let v13_80 = Self::__fma(-(v13_c75), v13_69, v13_s75 * v13_73);
-        let v13_81 = -(0.8549978271231358 * v13_80);
-        let v13_84 = Self::__fma(v13_c75, v13_73, v13_s75 * v13_69);
-        let v13_85 = 0.8549978271231358 * v13_84;
-        let v13_88 = -(9.81 * v13_s86);
-        let v13_90 = 9.81 * v13_c86;
-        let v13_96 = Self::__fma(-(v13_c86), v13_s91, -(v13_c91) * v13_s86);
-        let v13_97 = 9.81 * v13_96;
-        let v13_100 = Self::__fma(v13_s91, v13_s86, -(v13_c86) * v13_c91);
-        let v13_101 = -(9.81 * v13_100);
-        let v13_107 = Self::__fma(v13_c102, v13_96, v13_s102 * v13_100);
-        let v13_108 = 9.81 * v13_107;
-        let v13_111 = Self::__fma(v13_c102, v13_100, -(v13_s102) * v13_96);
-        let v13_112 = -(9.81 * v13_111);
-        let v13_115 = 0.854997835868664 * v13_s113;
-        let v13_117 = 0.854997835868664 * v13_c113;
-        let v13_123 = 0.08748866347582698 * v13_s113;
-        let v13_125 = Self::__fma(-(v13_c118), v13_123, v13_s118);
-        let v13_126 = -(9.772669988322532 * v13_125);
-        let v13_130 = Self::__fma(v13_s118, v13_123, v13_c118);
-        let v13_131 = 9.772669988322532 * v13_130;
-        let v13_137 = Self::__fma(v13_s132, v13_130, v13_c132 * v13_125);
-        let v13_138 = -(9.772669988322532 * v13_137);
-        let v13_141 = Self::__fma(v13_c132, v13_130, -(v13_s132) * v13_125);
-        let v13_142 = 9.772669988322532 * v13_141;
-        let v13_148 = Self::__fma(v13_s143, v13_141, v13_c143 * v13_137);
-        let v13_149 = -(9.772669988322532 * v13_148);
-        let v13_152 = Self::__fma(-(v13_s143), v13_137, v13_c143 * v13_141);
-        let v13_153 = 9.772669988322532 * v13_152;
+        let v13_76 = Self::__fma(-(v13_c71), v13_65, v13_s71 * v13_69);
+        let v13_77 = -(0.8549978271231358 * v13_76);
+        let v13_80 = Self::__fma(v13_c71, v13_69, v13_s71 * v13_65);
+        let v13_81 = 0.8549978271231358 * v13_80;
+        let v13_84 = -(9.81 * v13_s82);
+        let v13_86 = 9.81 * v13_c82;
+        let v13_92 = Self::__fma(-(v13_c82), v13_s87, -(v13_c87) * v13_s82);
+        let v13_93 = 9.81 * v13_92;
+        let v13_96 = Self::__fma(v13_s87, v13_s82, -(v13_c82) * v13_c87);
+        let v13_97 = -(9.81 * v13_96);
+        let v13_103 = Self::__fma(v13_c98, v13_92, v13_s98 * v13_96);
+        let v13_104 = 9.81 * v13_103;
+        let v13_107 = Self::__fma(v13_c98, v13_96, -(v13_s98) * v13_92);
+        let v13_108 = -(9.81 * v13_107);
+        let v13_111 = 0.854997835868664 * v13_s109;
+        let v13_113 = 0.854997835868664 * v13_c109;
+        let v13_118 = 0.08748866347582698 * v13_s109;
+        let v13_120 = Self::__fma(-(v13_c114), v13_118, v13_s114);
+        let v13_121 = -(9.772669988322532 * v13_120);
+        let v13_124 = Self::__fma(v13_s114, v13_118, v13_c114);
+        let v13_125 = 9.772669988322532 * v13_124;
+        let v13_131 = Self::__fma(v13_s126, v13_124, v13_c126 * v13_120);
+        let v13_132 = -(9.772669988322532 * v13_131);
+        let v13_135 = Self::__fma(v13_c126, v13_124, -(v13_s126) * v13_120);
+        let v13_136 = 9.772669988322532 * v13_135;
+        let v13_142 = Self::__fma(v13_s137, v13_135, v13_c137 * v13_131);
+        let v13_143 = -(9.772669988322532 * v13_142);
+        let v13_146 = Self::__fma(-(v13_s137), v13_131, v13_c137 * v13_135);
+        let v13_147 = 9.772669988322532 * v13_146;
         <::nalgebra::SVector<
             f64,
             126,
@@ -18634,59 +18634,60 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_16),
+            ::core::hint::black_box(v13_15),
             0.0,
-            ::core::hint::black_box(v13_21),
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            v13_28,
-            0.0,
-            v13_32,
+            ::core::hint::black_box(v13_19),
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_39),
+            v13_26,
             0.0,
-            ::core::hint::black_box(v13_43),
-            0.0,
-            0.0,
-            0.0,
-            ::core::hint::black_box(v13_47),
-            v13_49,
+            v13_30,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
+            ::core::hint::black_box(v13_37),
             0.0,
-            v13_57,
-            ::core::hint::black_box(v13_63),
-            0.0,
-            0.0,
+            ::core::hint::black_box(v13_41),
             0.0,
             0.0,
             0.0,
+            ::core::hint::black_box(v13_45),
+            v13_47,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            v13_54,
+            ::core::hint::black_box(v13_59),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            v13_66,
             0.0,
             v13_70,
             0.0,
-            v13_74,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
+            ::core::hint::black_box(v13_77),
             0.0,
             ::core::hint::black_box(v13_81),
             0.0,
-            ::core::hint::black_box(v13_85),
             0.0,
             0.0,
             0.0,
@@ -18695,60 +18696,59 @@ impl AllegroHandRight {
             0.0,
             0.0,
             0.0,
+            ::core::hint::black_box(v13_84),
             0.0,
-            ::core::hint::black_box(v13_88),
-            0.0,
-            ::core::hint::black_box(v13_90),
-            0.0,
+            ::core::hint::black_box(v13_86),
             0.0,
             0.0,
             0.0,
             0.0,
+            0.0,
+            0.0,
+            v13_93,
             0.0,
             v13_97,
             0.0,
-            v13_101,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
+            ::core::hint::black_box(v13_104),
             0.0,
             ::core::hint::black_box(v13_108),
             0.0,
-            ::core::hint::black_box(v13_112),
             0.0,
             0.0,
-            0.0,
-            ::core::hint::black_box(v13_115),
-            v13_117,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            ::core::hint::black_box(v13_126),
-            0.0,
-            ::core::hint::black_box(v13_131),
+            ::core::hint::black_box(v13_111),
+            v13_113,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            v13_138,
+            ::core::hint::black_box(v13_121),
             0.0,
-            v13_142,
-            0.0,
-            0.0,
+            ::core::hint::black_box(v13_125),
             0.0,
             0.0,
             0.0,
             0.0,
-            ::core::hint::black_box(v13_149),
             0.0,
-            ::core::hint::black_box(v13_153),
+            0.0,
+            v13_132,
+            0.0,
+            v13_136,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            ::core::hint::black_box(v13_143),
+            0.0,
+            ::core::hint::black_box(v13_147),
             0.0,
             0.0,
         ])
@@ -19436,130 +19436,130 @@ impl AllegroHandRight {
             q[14],
             q[15],
         ]);
-        let ([v15_s5, v15_s1, v15_s106, _], [v15_c5, v15_c1, v15_c106, _]) = Self::__sin_cos4_in(
+        let ([v15_s4, v15_s1, v15_s95, _], [v15_c4, v15_c1, v15_c95, _]) = Self::__sin_cos4_in(
             [q[0], q[1], q[2], 0.0],
             v15_within,
         );
         let (
-            [v15_s112,
-            v15_s53,
-            v15_s51,
-            v15_s49,
+            [v15_s101,
+            v15_s48,
+            v15_s46,
+            v15_s44,
             ],
-            [v15_c112,
-            v15_c53,
-            v15_c51,
-            v15_c49,
+            [v15_c101,
+            v15_c48,
+            v15_c46,
+            v15_c44,
             ],
         ) = Self::__sin_cos4_in([q[3], q[4], q[5], q[6]], v15_within);
         let (
-            [v15_s69,
-            v15_s46,
-            v15_s84,
-            v15_s91,
+            [v15_s60,
+            v15_s41,
+            v15_s74,
+            v15_s81,
             ],
-            [v15_c69,
-            v15_c46,
-            v15_c84,
-            v15_c91,
+            [v15_c60,
+            v15_c41,
+            v15_c74,
+            v15_c81,
             ],
         ) = Self::__sin_cos4_in([q[7], q[9], q[10], q[11]], v15_within);
         let (
-            [v15_s20,
-            v15_s16,
+            [v15_s17,
             v15_s14,
-            v15_s36,
+            v15_s12,
+            v15_s31,
             ],
-            [v15_c20,
-            v15_c16,
+            [v15_c17,
             v15_c14,
-            v15_c36,
+            v15_c12,
+            v15_c31,
             ],
         ) = Self::__sin_cos4_in([q[12], q[13], q[14], q[15]], v15_within);
-        let v15_10 = 0.08748866347582698 * v15_s1;
-        let v15_12 = Self::__fma(-(v15_s5), v15_10, v15_c1);
-        let v15_13 = 0.2750390705650906 + v15_12;
-        let v15_24 = 0.08748866347582698 * v15_c16;
-        let v15_26 = Self::__fma(-(v15_s20), v15_24, v15_s16);
-        let v15_30 = 0.08748866347582698 * v15_s16;
-        let v15_32 = Self::__fma(v15_s20, v15_30, v15_c16);
-        let v15_35 = Self::__fma(v15_c14, v15_32, -(v15_s14) * v15_26);
-        let v15_42 = Self::__fma(v15_s14, v15_32, v15_c14 * v15_26);
-        let v15_44 = Self::__fma(-(v15_s36), v15_42, v15_c36 * v15_35);
-        let v15_45 = Self::__fma(
+        let v15_8 = 0.08748866347582698 * v15_s1;
+        let v15_10 = Self::__fma(-(v15_s4), v15_8, v15_c1);
+        let v15_11 = 0.2750390705650906 + v15_10;
+        let v15_20 = 0.08748866347582698 * v15_c14;
+        let v15_22 = Self::__fma(-(v15_s17), v15_20, v15_s14);
+        let v15_25 = 0.08748866347582698 * v15_s14;
+        let v15_27 = Self::__fma(v15_s17, v15_25, v15_c14);
+        let v15_30 = Self::__fma(v15_c12, v15_27, -(v15_s12) * v15_22);
+        let v15_37 = Self::__fma(v15_s12, v15_27, v15_c12 * v15_22);
+        let v15_39 = Self::__fma(-(v15_s31), v15_37, v15_c31 * v15_30);
+        let v15_40 = Self::__fma(
             2.2600321027287316,
-            v15_35,
-            Self::__fma(3.178170144462279, v15_32, 0.8741209626306249),
-        ) + v15_44;
-        let v15_48 = 0.3166666666666667 + v15_c46;
-        let v15_61 = Self::__fma(11.430052427115957, v15_c51, v15_s51 * v15_s53);
-        let v15_67 = Self::__fma(v15_s49, v15_61, -(v15_c49) * v15_c53);
-        let v15_73 = Self::__fma(v15_c49, v15_61, v15_s49 * v15_c53);
-        let v15_77 = Self::__fma(v15_c69, v15_67, v15_s69 * v15_73);
-        let v15_79 = Self::__fma(
+            v15_30,
+            Self::__fma(3.178170144462279, v15_27, 0.8741209626306249),
+        ) + v15_39;
+        let v15_43 = 0.3166666666666667 + v15_c41;
+        let v15_54 = Self::__fma(11.430052427115957, v15_c46, v15_s46 * v15_s48);
+        let v15_59 = Self::__fma(v15_s44, v15_54, -(v15_c44) * v15_c48);
+        let v15_64 = Self::__fma(v15_c44, v15_54, v15_s44 * v15_c48);
+        let v15_68 = Self::__fma(v15_c60, v15_59, v15_s60 * v15_64);
+        let v15_69 = Self::__fma(
             (-0.22189748201438853),
-            v15_77,
+            v15_68,
             Self::__fma(
                 (-0.8923611111111112),
-                v15_67,
-                Self::__fma((-0.08680555555555557), v15_s53, 14.51828250447369 + v15_c53),
+                v15_59,
+                Self::__fma((-0.08680555555555557), v15_s48, 14.51828250447369 + v15_c48),
             ),
         );
-        let v15_80 = Self::__fma(
+        let v15_70 = Self::__fma(
             (-0.12531328320802007),
-            v15_s53,
-            20.958723615480817 + v15_c53,
+            v15_s48,
+            20.958723615480817 + v15_c48,
         );
-        let v15_81 = 0.2750390705650906 + v15_32;
-        let v15_82 = Self::__fma(
+        let v15_71 = 0.2750390705650906 + v15_27;
+        let v15_72 = Self::__fma(
             (-0.08680555555555557),
-            v15_s53,
-            14.51828250447369 + v15_c53,
+            v15_s48,
+            14.51828250447369 + v15_c48,
         );
-        let v15_90 = Self::__fma(-(v15_c46), v15_s84, -(v15_c84) * v15_s46);
-        let v15_96 = Self::__fma(v15_s84, v15_s46, -(v15_c46) * v15_c84);
-        let v15_99 = Self::__fma(v15_c91, v15_96, -(v15_s91) * v15_90);
-        let v15_100 = Self::__fma(
+        let v15_80 = Self::__fma(-(v15_c41), v15_s74, -(v15_c74) * v15_s41);
+        let v15_86 = Self::__fma(v15_s74, v15_s41, -(v15_c41) * v15_c74);
+        let v15_89 = Self::__fma(v15_c81, v15_86, -(v15_s81) * v15_80);
+        let v15_90 = Self::__fma(
             0.44247159090909094,
-            v15_99,
-            Self::__fma((-1.40625), v15_c46, (-0.44531250000000006)) + v15_96,
+            v15_89,
+            Self::__fma((-1.40625), v15_c41, (-0.44531250000000006)) + v15_86,
         );
-        let v15_103 = 0.08748866347582698 * v15_c1;
-        let v15_105 = Self::__fma(v15_s5, v15_103, v15_s1);
-        let v15_111 = Self::__fma(v15_s106, v15_12, v15_c106 * v15_105);
-        let v15_117 = Self::__fma(v15_c106, v15_12, -(v15_s106) * v15_105);
-        let v15_120 = Self::__fma(v15_c112, v15_117, -(v15_s112) * v15_111);
-        let v15_121 = Self::__fma(
+        let v15_92 = 0.08748866347582698 * v15_c1;
+        let v15_94 = Self::__fma(v15_s4, v15_92, v15_s1);
+        let v15_100 = Self::__fma(v15_s95, v15_10, v15_c95 * v15_94);
+        let v15_106 = Self::__fma(v15_c95, v15_10, -(v15_s95) * v15_94);
+        let v15_109 = Self::__fma(v15_c101, v15_106, -(v15_s101) * v15_100);
+        let v15_110 = Self::__fma(
             2.2600321027287316,
-            v15_117,
-            Self::__fma(3.178170144462279, v15_12, 0.8741209626306249),
-        ) + v15_120;
-        let v15_122 = Self::__fma(
+            v15_106,
+            Self::__fma(3.178170144462279, v15_10, 0.8741209626306249),
+        ) + v15_109;
+        let v15_111 = Self::__fma(
             0.004383628849961955,
-            v15_45 + v15_121,
+            v15_40 + v15_110,
             Self::__fma(
                 (-0.0027381818412314696),
-                v15_79,
+                v15_69,
                 Self::__fma(
                     (-0.0099449856),
-                    v15_100,
+                    v15_90,
                     Self::__fma(
                         0.018734208367614292,
-                        v15_13 + v15_81,
+                        v15_11 + v15_71,
                         Self::__fma(
                             (-0.0018714192440071194),
-                            v15_82,
+                            v15_72,
                             Self::__fma(
                                 (-0.000405961518296336),
-                                v15_80,
-                                Self::__fma(0.01880577, v15_48, 0.021554397567103638),
+                                v15_70,
+                                Self::__fma(0.01880577, v15_43, 0.021554397567103638),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_122])
+        <::nalgebra::SVector<f64, 1>>::from([v15_111])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0, both with the alike subtrees of the root four at a time in 4-lane vectors, in one pass.
@@ -21450,55 +21450,55 @@ impl AllegroHandRight {
         ]);
         let v18_8 = 0.9961946980960786 * v18_s6;
         let v18_11 = 0.08715574269813088 * v18_c6;
-        let v18_13 = Self::__fma(-(v18_s4), v18_8, -v18_11);
-        let v18_15 = 0.9961946980960786 * v18_c6;
-        let v18_17 = 0.08715574269813088 * v18_s6;
-        let v18_19 = Self::__fma(v18_s4, v18_15, -v18_17);
-        let v18_22 = Self::__fma(-(v18_s2), v18_19, v18_c2 * v18_13);
-        let v18_23 = Self::__fma(
+        let v18_12 = Self::__fma(-(v18_s4), v18_8, -v18_11);
+        let v18_14 = 0.9961946980960786 * v18_c6;
+        let v18_16 = 0.08715574269813088 * v18_s6;
+        let v18_17 = Self::__fma(v18_s4, v18_14, -v18_16);
+        let v18_20 = Self::__fma(-(v18_s2), v18_17, v18_c2 * v18_12);
+        let v18_21 = Self::__fma(
             0.711111111111111,
-            v18_22,
-            (-0.02646952185646938) + v18_13,
+            v18_20,
+            (-0.02646952185646938) + v18_12,
         );
-        let v18_27 = Self::__fma(v18_s4, v18_17, -v18_15);
-        let v18_30 = Self::__fma(-(v18_s4), v18_11, -v18_8);
-        let v18_33 = Self::__fma(v18_c2, v18_27, -(v18_s2) * v18_30);
-        let v18_34 = Self::__fma(
+        let v18_24 = Self::__fma(v18_s4, v18_16, -v18_14);
+        let v18_26 = Self::__fma(-(v18_s4), v18_11, -v18_8);
+        let v18_29 = Self::__fma(v18_c2, v18_24, -(v18_s2) * v18_26);
+        let v18_30 = Self::__fma(
             0.711111111111111,
-            v18_33,
-            (-0.302548019421772) + v18_27,
+            v18_29,
+            (-0.302548019421772) + v18_24,
         );
-        let v18_36 = Self::__fma(
+        let v18_32 = Self::__fma(
             -(0.004706410105699068),
-            v18_34,
-            0.05379451369718825 * v18_23,
+            v18_30,
+            0.05379451369718825 * v18_21,
         );
-        let v18_37 = Self::__fma(1.40625, v18_27, v18_33);
-        let v18_39 = 0.9961946980960786 * v18_c4;
-        let v18_41 = Self::__fma(1.40625, v18_13, v18_22);
-        let v18_42 = 0.08715574269813088 * v18_c4;
-        let v18_44 = 0.0384 * v18_39;
-        let v18_46 = 0.0384 * v18_42;
-        let v18_48 = Self::__fma(-(v18_46), v18_41, -(v18_44) * v18_37);
-        let v18_53 = Self::__fma(-(v18_44), v18_33, -(v18_46) * v18_22);
-        let v18_55 = v18_c4 * v18_s6;
-        let v18_59 = Self::__fma(-(v18_c2), v18_55, -(v18_s2 * v18_c6) * v18_c4);
-        let v18_60 = Self::__fma((-1.40625), v18_55, v18_59);
-        let v18_61 = -(0.03825387640688942 * v18_60);
-        let v18_64 = 0.0384 * v18_s4;
-        let v18_67 = Self::__fma(-(v18_64), v18_37, v18_46 * v18_60);
-        let v18_72 = Self::__fma(-(v18_64), v18_33, v18_46 * v18_59);
-        let v18_73 = 0.0033467805196082255 * v18_60;
-        let v18_78 = Self::__fma(v18_64, v18_41, v18_44 * v18_60);
-        let v18_83 = Self::__fma(v18_64, v18_22, v18_44 * v18_59);
-        let v18_84 = -(v18_s4);
-        let v18_86 = -(v18_42);
+        let v18_33 = Self::__fma(1.40625, v18_24, v18_29);
+        let v18_35 = 0.9961946980960786 * v18_c4;
+        let v18_37 = Self::__fma(1.40625, v18_12, v18_20);
+        let v18_38 = 0.08715574269813088 * v18_c4;
+        let v18_40 = 0.0384 * v18_35;
+        let v18_42 = 0.0384 * v18_38;
+        let v18_44 = Self::__fma(-(v18_42), v18_37, -(v18_40) * v18_33);
+        let v18_49 = Self::__fma(-(v18_40), v18_29, -(v18_42) * v18_20);
+        let v18_51 = v18_c4 * v18_s6;
+        let v18_54 = Self::__fma(-(v18_c2), v18_51, -(v18_s2 * v18_c6) * v18_c4);
+        let v18_55 = Self::__fma((-1.40625), v18_51, v18_54);
+        let v18_56 = -(0.03825387640688942 * v18_55);
+        let v18_59 = 0.0384 * v18_s4;
+        let v18_62 = Self::__fma(-(v18_59), v18_33, v18_42 * v18_55);
+        let v18_67 = Self::__fma(-(v18_59), v18_29, v18_42 * v18_54);
+        let v18_68 = 0.0033467805196082255 * v18_55;
+        let v18_73 = Self::__fma(v18_59, v18_37, v18_40 * v18_55);
+        let v18_78 = Self::__fma(v18_59, v18_20, v18_40 * v18_54);
+        let v18_79 = -(v18_s4);
+        let v18_80 = -(v18_38);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v18_36, v18_61, v18_73, 0.0, 0.08715574269813088, 0.9961946980960786],
-                [v18_48, v18_67, v18_78, v18_84, v18_39, v18_86],
-                [v18_53, v18_72, v18_83, v18_84, v18_39, v18_86],
-                [0.0, 0.0, 0.0, v18_84, v18_39, v18_86],
+                [v18_32, v18_56, v18_68, 0.0, 0.08715574269813088, 0.9961946980960786],
+                [v18_44, v18_62, v18_73, v18_79, v18_35, v18_80],
+                [v18_49, v18_67, v18_78, v18_79, v18_35, v18_80],
+                [0.0, 0.0, 0.0, v18_79, v18_35, v18_80],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -21596,7 +21596,7 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v20_s0, v20_s3, v20_s12, v20_s23], [v20_c0, v20_c3, v20_c12, v20_c23]) = Self::__sin_cos4([
+        let ([v20_s0, v20_s3, v20_s11, v20_s21], [v20_c0, v20_c3, v20_c11, v20_c21]) = Self::__sin_cos4([
             q[0],
             q[1],
             q[2],
@@ -21604,80 +21604,80 @@ impl AllegroHandRight {
         ]);
         let v20_5 = 0.08715574269813088 * v20_c3;
         let v20_9 = 0.9961946980960786 * v20_s3;
-        let v20_11 = Self::__fma(-(v20_s0), v20_5, -v20_9);
-        let v20_16 = 0.9961946980960786 * v20_c3;
-        let v20_18 = 0.08715574269813088 * v20_s3;
-        let v20_20 = Self::__fma(v20_s0, v20_18, -v20_16);
-        let v20_22 = Self::__fma(v20_s12, v20_20, v20_c12 * v20_11);
-        let v20_28 = Self::__fma(v20_c12, v20_20, -(v20_s12) * v20_11);
-        let v20_31 = Self::__fma(v20_c23, v20_28, -(v20_s23) * v20_22);
-        let v20_32 = Self::__fma(
+        let v20_10 = Self::__fma(-(v20_s0), v20_5, -v20_9);
+        let v20_15 = 0.9961946980960786 * v20_c3;
+        let v20_16 = 0.08715574269813088 * v20_s3;
+        let v20_18 = Self::__fma(v20_s0, v20_16, -v20_15);
+        let v20_20 = Self::__fma(v20_s11, v20_18, v20_c11 * v20_10);
+        let v20_26 = Self::__fma(v20_c11, v20_18, -(v20_s11) * v20_10);
+        let v20_29 = Self::__fma(v20_c21, v20_26, -(v20_s21) * v20_20);
+        let v20_30 = Self::__fma(
             0.49444444444444446,
-            v20_31,
-            Self::__fma(0.711111111111111, v20_28, (-0.302548019421772) + v20_20),
+            v20_29,
+            Self::__fma(0.711111111111111, v20_26, (-0.302548019421772) + v20_18),
         );
-        let v20_36 = Self::__fma(-(v20_s0), v20_9, -v20_5);
-        let v20_40 = Self::__fma(v20_s0, v20_16, -v20_18);
-        let v20_42 = Self::__fma(-(v20_s12), v20_40, v20_c12 * v20_36);
-        let v20_46 = Self::__fma(v20_s12, v20_36, v20_c12 * v20_40);
-        let v20_48 = Self::__fma(-(v20_s23), v20_46, v20_c23 * v20_42);
-        let v20_49 = Self::__fma(
+        let v20_33 = Self::__fma(-(v20_s0), v20_9, -v20_5);
+        let v20_36 = Self::__fma(v20_s0, v20_15, -v20_16);
+        let v20_38 = Self::__fma(-(v20_s11), v20_36, v20_c11 * v20_33);
+        let v20_42 = Self::__fma(v20_s11, v20_33, v20_c11 * v20_36);
+        let v20_44 = Self::__fma(-(v20_s21), v20_42, v20_c21 * v20_38);
+        let v20_45 = Self::__fma(
             0.49444444444444446,
-            v20_48,
-            Self::__fma(0.711111111111111, v20_42, (-0.02646952185646938) + v20_36),
+            v20_44,
+            Self::__fma(0.711111111111111, v20_38, (-0.02646952185646938) + v20_33),
         );
-        let v20_51 = Self::__fma(
+        let v20_47 = Self::__fma(
             0.05379451369718825,
-            v20_49,
-            -(0.004706410105699068) * v20_32,
+            v20_45,
+            -(0.004706410105699068) * v20_30,
         );
+        let v20_48 = Self::__fma(
+            1.438202247191011,
+            v20_38,
+            Self::__fma(2.0224719101123596, v20_33, v20_44),
+        );
+        let v20_50 = 0.08715574269813088 * v20_c0;
         let v20_52 = Self::__fma(
             1.438202247191011,
-            v20_42,
-            Self::__fma(2.0224719101123596, v20_36, v20_48),
+            v20_26,
+            Self::__fma(2.0224719101123596, v20_18, v20_29),
         );
-        let v20_54 = 0.08715574269813088 * v20_c0;
-        let v20_56 = Self::__fma(
+        let v20_53 = 0.9961946980960786 * v20_c0;
+        let v20_55 = 0.0267 * v20_50;
+        let v20_57 = 0.0267 * v20_53;
+        let v20_59 = Self::__fma(-(v20_57), v20_52, -(v20_55) * v20_48);
+        let v20_60 = Self::__fma(1.438202247191011, v20_38, v20_44);
+        let v20_62 = Self::__fma(1.438202247191011, v20_26, v20_29);
+        let v20_66 = Self::__fma(-(v20_57), v20_62, -(v20_55) * v20_60);
+        let v20_71 = Self::__fma(-(v20_57), v20_29, -(v20_55) * v20_44);
+        let v20_73 = v20_c0 * v20_c3;
+        let v20_75 = v20_c0 * v20_s3;
+        let v20_77 = Self::__fma(-(v20_c11), v20_75, -(v20_s11) * v20_73);
+        let v20_81 = Self::__fma(v20_c11, v20_73, -(v20_s11) * v20_75);
+        let v20_83 = Self::__fma(-(v20_s21), v20_81, v20_c21 * v20_77);
+        let v20_84 = Self::__fma(
             1.438202247191011,
-            v20_28,
-            Self::__fma(2.0224719101123596, v20_20, v20_31),
+            v20_77,
+            Self::__fma((-2.0224719101123596), v20_75, v20_83),
         );
-        let v20_57 = 0.9961946980960786 * v20_c0;
-        let v20_59 = 0.0267 * v20_54;
-        let v20_61 = 0.0267 * v20_57;
-        let v20_63 = Self::__fma(-(v20_61), v20_56, -(v20_59) * v20_52);
-        let v20_64 = Self::__fma(1.438202247191011, v20_42, v20_48);
-        let v20_66 = Self::__fma(1.438202247191011, v20_28, v20_31);
-        let v20_70 = Self::__fma(-(v20_61), v20_66, -(v20_59) * v20_64);
-        let v20_75 = Self::__fma(-(v20_61), v20_31, -(v20_59) * v20_48);
-        let v20_77 = v20_c0 * v20_c3;
-        let v20_79 = v20_c0 * v20_s3;
-        let v20_81 = Self::__fma(-(v20_c12), v20_79, -(v20_s12) * v20_77);
-        let v20_85 = Self::__fma(v20_c12, v20_77, -(v20_s12) * v20_79);
-        let v20_87 = Self::__fma(-(v20_s23), v20_85, v20_c23 * v20_81);
-        let v20_89 = Self::__fma(
-            1.438202247191011,
-            v20_81,
-            Self::__fma((-2.0224719101123596), v20_79, v20_87),
-        );
-        let v20_90 = -(0.0265983984391653 * v20_89);
-        let v20_94 = 0.0267 * v20_s0;
-        let v20_96 = Self::__fma(-(v20_94), v20_56, v20_59 * v20_89);
-        let v20_98 = Self::__fma(1.438202247191011, v20_81, v20_87);
-        let v20_102 = Self::__fma(-(v20_94), v20_66, v20_59 * v20_98);
-        let v20_107 = Self::__fma(-(v20_94), v20_31, v20_59 * v20_87);
-        let v20_108 = 0.0023270583300400946 * v20_89;
-        let v20_113 = Self::__fma(v20_94, v20_52, v20_61 * v20_89);
-        let v20_118 = Self::__fma(v20_94, v20_64, v20_61 * v20_98);
-        let v20_123 = Self::__fma(v20_94, v20_48, v20_61 * v20_87);
-        let v20_124 = -(v20_s0);
-        let v20_126 = -(v20_54);
+        let v20_85 = -(0.0265983984391653 * v20_84);
+        let v20_89 = 0.0267 * v20_s0;
+        let v20_91 = Self::__fma(-(v20_89), v20_52, v20_55 * v20_84);
+        let v20_93 = Self::__fma(1.438202247191011, v20_77, v20_83);
+        let v20_97 = Self::__fma(-(v20_89), v20_62, v20_55 * v20_93);
+        let v20_102 = Self::__fma(-(v20_89), v20_29, v20_55 * v20_83);
+        let v20_103 = 0.0023270583300400946 * v20_84;
+        let v20_108 = Self::__fma(v20_89, v20_48, v20_57 * v20_84);
+        let v20_113 = Self::__fma(v20_89, v20_60, v20_57 * v20_93);
+        let v20_118 = Self::__fma(v20_89, v20_44, v20_57 * v20_83);
+        let v20_119 = -(v20_s0);
+        let v20_120 = -(v20_50);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v20_51, v20_90, v20_108, 0.0, 0.08715574269813088, 0.9961946980960786],
-                [v20_63, v20_96, v20_113, v20_124, v20_57, v20_126],
-                [v20_70, v20_102, v20_118, v20_124, v20_57, v20_126],
-                [v20_75, v20_107, v20_123, v20_124, v20_57, v20_126],
+                [v20_47, v20_85, v20_103, 0.0, 0.08715574269813088, 0.9961946980960786],
+                [v20_59, v20_91, v20_108, v20_119, v20_53, v20_120],
+                [v20_66, v20_97, v20_113, v20_119, v20_53, v20_120],
+                [v20_71, v20_102, v20_118, v20_119, v20_53, v20_120],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -21782,49 +21782,49 @@ impl AllegroHandRight {
         let v22_13 = Self::__fma(-(v22_s4), v22_8, 0.996194698174074 * v22_c4);
         let v22_17 = -(0.08715574180663972 * v22_c6);
         let v22_19 = Self::__fma(-(v22_s2), v22_13, -(v22_c2) * v22_17);
-        let v22_22 = Self::__fma(
+        let v22_20 = Self::__fma(
             0.09727626459143969,
             v22_8,
             Self::__fma((-1.1206225680933852), v22_17, 0.5232929348385214),
         ) + v22_19;
-        let v22_24 = 0.996194698174074 * v22_c6;
-        let v22_27 = 0.996194698174074 * v22_s6;
-        let v22_29 = Self::__fma(-(v22_s4), v22_27, 0.08715574180663972 * v22_c4);
-        let v22_31 = Self::__fma(-(v22_s2), v22_29, -(v22_c2) * v22_24);
-        let v22_34 = Self::__fma(
+        let v22_22 = 0.996194698174074 * v22_c6;
+        let v22_25 = 0.996194698174074 * v22_s6;
+        let v22_27 = Self::__fma(-(v22_s4), v22_25, 0.08715574180663972 * v22_c4);
+        let v22_29 = Self::__fma(-(v22_s2), v22_27, -(v22_c2) * v22_22);
+        let v22_30 = Self::__fma(
             0.09727626459143969,
-            v22_27,
-            Self::__fma((-1.1206225680933852), v22_24, 0.04578219900348779),
-        ) + v22_31;
-        let v22_36 = Self::__fma(
+            v22_25,
+            Self::__fma((-1.1206225680933852), v22_22, 0.04578219900348779),
+        ) + v22_29;
+        let v22_32 = Self::__fma(
             0.004479805128861282,
-            v22_22,
-            -(0.05120440748614741) * v22_34,
+            v22_20,
+            -(0.05120440748614741) * v22_30,
         );
-        let v22_37 = Self::__fma((-0.0514), v22_31, 0.0177 * v22_24);
-        let v22_39 = Self::__fma((-0.0514), v22_19, 0.0177 * v22_17);
-        let v22_41 = Self::__fma(v22_24, v22_39, -(v22_17) * v22_37);
-        let v22_44 = Self::__fma(-(v22_c4), v22_8, -(0.996194698174074) * v22_s4);
-        let v22_48 = Self::__fma(-(v22_c4), v22_27, -(0.08715574180663972) * v22_s4);
-        let v22_50 = 0.0514 * v22_44;
-        let v22_52 = 0.0514 * v22_48;
-        let v22_54 = Self::__fma(-(v22_52), v22_19, v22_31 * v22_50);
-        let v22_57 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
-        let v22_58 = Self::__fma(
+        let v22_33 = Self::__fma((-0.0514), v22_29, 0.0177 * v22_22);
+        let v22_35 = Self::__fma((-0.0514), v22_19, 0.0177 * v22_17);
+        let v22_37 = Self::__fma(v22_22, v22_35, -(v22_17) * v22_33);
+        let v22_40 = Self::__fma(-(v22_c4), v22_8, -(0.996194698174074) * v22_s4);
+        let v22_44 = Self::__fma(-(v22_c4), v22_25, -(0.08715574180663972) * v22_s4);
+        let v22_46 = 0.0514 * v22_40;
+        let v22_48 = 0.0514 * v22_44;
+        let v22_50 = Self::__fma(-(v22_48), v22_19, v22_29 * v22_46);
+        let v22_53 = Self::__fma(-(v22_c6 * v22_s2), v22_s4, -(v22_s6) * v22_c2);
+        let v22_54 = Self::__fma(
             (-0.09727626459143969),
             v22_c6,
-            Self::__fma((-1.1206225680933852), v22_s6, v22_57),
+            Self::__fma((-1.1206225680933852), v22_s6, v22_53),
         );
-        let v22_59 = 0.05120440748614741 * v22_58;
-        let v22_60 = Self::__fma((-0.0514), v22_57, 0.0177 * v22_s6);
-        let v22_63 = Self::__fma(-(v22_s6), v22_39, v22_17 * v22_60);
-        let v22_64 = v22_c6 * v22_c4;
-        let v22_67 = 0.0514 * v22_19;
-        let v22_70 = Self::__fma(v22_64, v22_67, -(v22_57) * v22_50);
-        let v22_71 = -(0.004479805128861282 * v22_58);
-        let v22_74 = Self::__fma(v22_s6, v22_37, -(v22_24) * v22_60);
-        let v22_77 = 0.0514 * v22_31;
-        let v22_80 = Self::__fma(-(v22_64), v22_77, v22_57 * v22_52);
+        let v22_55 = 0.05120440748614741 * v22_54;
+        let v22_56 = Self::__fma((-0.0514), v22_53, 0.0177 * v22_s6);
+        let v22_59 = Self::__fma(-(v22_s6), v22_35, v22_17 * v22_56);
+        let v22_60 = v22_c6 * v22_c4;
+        let v22_63 = 0.0514 * v22_19;
+        let v22_66 = Self::__fma(v22_60, v22_63, -(v22_53) * v22_46);
+        let v22_67 = -(0.004479805128861282 * v22_54);
+        let v22_70 = Self::__fma(v22_s6, v22_33, -(v22_22) * v22_56);
+        let v22_73 = 0.0514 * v22_29;
+        let v22_76 = Self::__fma(-(v22_60), v22_73, v22_53 * v22_48);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -21832,16 +21832,16 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [
-                    v22_36,
-                    v22_59,
-                    v22_71,
+                    v22_32,
+                    v22_55,
+                    v22_67,
                     0.0,
                     (-0.08715574180663972),
                     (-0.996194698174074),
                 ],
-                [v22_41, v22_63, v22_74, v22_s6, v22_24, v22_17],
-                [v22_54, v22_70, v22_80, v22_64, v22_48, v22_44],
-                [0.0, 0.0, 0.0, v22_64, v22_48, v22_44],
+                [v22_37, v22_59, v22_70, v22_s6, v22_22, v22_17],
+                [v22_50, v22_66, v22_76, v22_60, v22_44, v22_40],
+                [0.0, 0.0, 0.0, v22_60, v22_44, v22_40],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -21956,7 +21956,7 @@ impl AllegroHandRight {
         let v24_21 = Self::__fma(v24_c3, v24_18, -(v24_s3) * v24_8);
         let v24_26 = Self::__fma(-(v24_s3), v24_18, -(v24_c3) * v24_8);
         let v24_28 = Self::__fma(v24_c1, v24_26, -(v24_s1) * v24_21);
-        let v24_31 = Self::__fma(
+        let v24_29 = Self::__fma(
             0.8229571984435797,
             v24_28,
             Self::__fma(
@@ -21965,75 +21965,75 @@ impl AllegroHandRight {
                 Self::__fma((-1.1206225680933852), v24_8, 0.04578219900348779),
             ) + v24_26,
         );
-        let v24_33 = -(0.08715574180663972 * v24_s5);
-        let v24_36 = Self::__fma(-(v24_s10), v24_33, 0.996194698174074 * v24_c10);
-        let v24_38 = -(0.08715574180663972 * v24_c5);
-        let v24_40 = Self::__fma(-(v24_s3), v24_36, -(v24_c3) * v24_38);
-        let v24_44 = Self::__fma(v24_c3, v24_36, -(v24_s3) * v24_38);
-        let v24_47 = Self::__fma(v24_c1, v24_40, -(v24_s1) * v24_44);
-        let v24_49 = Self::__fma(
+        let v24_31 = -(0.08715574180663972 * v24_s5);
+        let v24_34 = Self::__fma(-(v24_s10), v24_31, 0.996194698174074 * v24_c10);
+        let v24_36 = -(0.08715574180663972 * v24_c5);
+        let v24_38 = Self::__fma(-(v24_s3), v24_34, -(v24_c3) * v24_36);
+        let v24_41 = Self::__fma(v24_c3, v24_34, -(v24_s3) * v24_36);
+        let v24_44 = Self::__fma(v24_c1, v24_38, -(v24_s1) * v24_41);
+        let v24_45 = Self::__fma(
             0.8229571984435797,
-            v24_47,
+            v24_44,
             Self::__fma(
                 0.09727626459143969,
-                v24_33,
-                Self::__fma((-1.1206225680933852), v24_38, 0.5232929348385214),
-            ) + v24_40,
+                v24_31,
+                Self::__fma((-1.1206225680933852), v24_36, 0.5232929348385214),
+            ) + v24_38,
         );
-        let v24_51 = Self::__fma(
+        let v24_47 = Self::__fma(
             0.004479805128861282,
-            v24_49,
-            -(0.05120440748614741) * v24_31,
+            v24_45,
+            -(0.05120440748614741) * v24_29,
         );
-        let v24_52 = Self::__fma(
+        let v24_48 = Self::__fma(
             (-0.0423),
             v24_28,
             Self::__fma((-0.0514), v24_26, 0.0177 * v24_8),
         );
-        let v24_54 = Self::__fma(
+        let v24_50 = Self::__fma(
             (-0.0423),
-            v24_47,
-            Self::__fma((-0.0514), v24_40, 0.0177 * v24_38),
+            v24_44,
+            Self::__fma((-0.0514), v24_38, 0.0177 * v24_36),
         );
-        let v24_56 = Self::__fma(v24_8, v24_54, -(v24_38) * v24_52);
-        let v24_57 = Self::__fma((-0.0423), v24_47, (-0.0514) * v24_40);
-        let v24_60 = Self::__fma(-(v24_c10), v24_16, -(0.08715574180663972) * v24_s10);
-        let v24_62 = Self::__fma((-0.0423), v24_28, (-0.0514) * v24_26);
-        let v24_65 = Self::__fma(-(v24_c10), v24_33, -(0.996194698174074) * v24_s10);
-        let v24_67 = Self::__fma(v24_60, v24_57, -(v24_65) * v24_62);
-        let v24_70 = 0.0423 * v24_65;
-        let v24_72 = 0.0423 * v24_60;
-        let v24_74 = Self::__fma(-(v24_72), v24_47, v24_70 * v24_28);
-        let v24_76 = v24_c5 * v24_s10;
-        let v24_78 = Self::__fma(-(v24_s3), v24_76, -(v24_s5) * v24_c3);
-        let v24_81 = Self::__fma(v24_c3, v24_76, -(v24_s5) * v24_s3);
-        let v24_84 = Self::__fma(v24_c1, v24_78, -(v24_s1) * v24_81);
-        let v24_85 = Self::__fma(
+        let v24_52 = Self::__fma(v24_8, v24_50, -(v24_36) * v24_48);
+        let v24_53 = Self::__fma((-0.0423), v24_44, (-0.0514) * v24_38);
+        let v24_56 = Self::__fma(-(v24_c10), v24_16, -(0.08715574180663972) * v24_s10);
+        let v24_58 = Self::__fma((-0.0423), v24_28, (-0.0514) * v24_26);
+        let v24_61 = Self::__fma(-(v24_c10), v24_31, -(0.996194698174074) * v24_s10);
+        let v24_63 = Self::__fma(v24_56, v24_53, -(v24_61) * v24_58);
+        let v24_66 = 0.0423 * v24_61;
+        let v24_68 = 0.0423 * v24_56;
+        let v24_70 = Self::__fma(-(v24_68), v24_44, v24_66 * v24_28);
+        let v24_72 = v24_c5 * v24_s10;
+        let v24_74 = Self::__fma(-(v24_s3), v24_72, -(v24_s5) * v24_c3);
+        let v24_77 = Self::__fma(v24_c3, v24_72, -(v24_s5) * v24_s3);
+        let v24_80 = Self::__fma(v24_c1, v24_74, -(v24_s1) * v24_77);
+        let v24_81 = Self::__fma(
             0.8229571984435797,
-            v24_84,
+            v24_80,
             Self::__fma(
                 (-0.09727626459143969),
                 v24_c5,
-                Self::__fma((-1.1206225680933852), v24_s5, v24_78),
+                Self::__fma((-1.1206225680933852), v24_s5, v24_74),
             ),
         );
-        let v24_86 = 0.05120440748614741 * v24_85;
-        let v24_87 = Self::__fma(
+        let v24_82 = 0.05120440748614741 * v24_81;
+        let v24_83 = Self::__fma(
             (-0.0423),
-            v24_84,
-            Self::__fma((-0.0514), v24_78, 0.0177 * v24_s5),
+            v24_80,
+            Self::__fma((-0.0514), v24_74, 0.0177 * v24_s5),
         );
-        let v24_90 = Self::__fma(-(v24_s5), v24_54, v24_38 * v24_87);
-        let v24_91 = Self::__fma(1.2151300236406621, v24_78, v24_84);
-        let v24_93 = v24_c5 * v24_c10;
-        let v24_96 = Self::__fma(-(v24_93), v24_57, -(v24_70) * v24_91);
-        let v24_99 = 0.0423 * v24_47;
-        let v24_102 = Self::__fma(v24_93, v24_99, -(v24_70) * v24_84);
-        let v24_103 = -(0.004479805128861282 * v24_85);
-        let v24_106 = Self::__fma(v24_s5, v24_52, -(v24_8) * v24_87);
-        let v24_110 = Self::__fma(v24_93, v24_62, v24_72 * v24_91);
-        let v24_114 = 0.0423 * v24_28;
-        let v24_116 = Self::__fma(-(v24_93), v24_114, v24_72 * v24_84);
+        let v24_86 = Self::__fma(-(v24_s5), v24_50, v24_36 * v24_83);
+        let v24_87 = Self::__fma(1.2151300236406621, v24_74, v24_80);
+        let v24_89 = v24_c5 * v24_c10;
+        let v24_92 = Self::__fma(-(v24_89), v24_53, -(v24_66) * v24_87);
+        let v24_95 = 0.0423 * v24_44;
+        let v24_98 = Self::__fma(v24_89, v24_95, -(v24_66) * v24_80);
+        let v24_99 = -(0.004479805128861282 * v24_81);
+        let v24_102 = Self::__fma(v24_s5, v24_48, -(v24_8) * v24_83);
+        let v24_106 = Self::__fma(v24_89, v24_58, v24_68 * v24_87);
+        let v24_110 = 0.0423 * v24_28;
+        let v24_112 = Self::__fma(-(v24_89), v24_110, v24_68 * v24_80);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22041,16 +22041,16 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [
-                    v24_51,
-                    v24_86,
-                    v24_103,
+                    v24_47,
+                    v24_82,
+                    v24_99,
                     0.0,
                     (-0.08715574180663972),
                     (-0.996194698174074),
                 ],
-                [v24_56, v24_90, v24_106, v24_s5, v24_8, v24_38],
-                [v24_67, v24_96, v24_110, v24_93, v24_60, v24_65],
-                [v24_74, v24_102, v24_116, v24_93, v24_60, v24_65],
+                [v24_52, v24_86, v24_102, v24_s5, v24_8, v24_36],
+                [v24_63, v24_92, v24_106, v24_89, v24_56, v24_61],
+                [v24_70, v24_98, v24_112, v24_89, v24_56, v24_61],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22252,43 +22252,43 @@ impl AllegroHandRight {
             v28_25,
             Self::__fma(0.0384, v28_22, (-0.054) * v28_5),
         );
-        let v28_30 = -v28_20 - v28_18;
-        let v28_34 = v28_8 - v28_12;
-        let v28_36 = Self::__fma(-(v28_s15), v28_30, v28_c15 * v28_34);
-        let v28_37 = Self::__fma(
+        let v28_28 = -v28_20 - v28_18;
+        let v28_30 = v28_8 - v28_12;
+        let v28_32 = Self::__fma(-(v28_s15), v28_28, v28_c15 * v28_30);
+        let v28_33 = Self::__fma(
             (-0.0267),
-            v28_36,
-            Self::__fma((-0.0384), v28_34, 0.054 * v28_c3),
+            v28_32,
+            Self::__fma((-0.0384), v28_30, 0.054 * v28_c3),
         );
-        let v28_38 = v28_c1 * v28_37;
-        let v28_39 = Self::__fma((-0.0267), v28_36, (-0.0384) * v28_34);
-        let v28_40 = v28_c1 * v28_39;
-        let v28_41 = -(0.0267 * v28_c1 * v28_36);
-        let v28_44 = Self::__fma(-(v28_c1), v28_18, -(v28_c1) * v28_20);
-        let v28_48 = Self::__fma(v28_c1, v28_12, -(v28_c1) * v28_8);
-        let v28_50 = Self::__fma(-(v28_s15), v28_48, v28_c15 * v28_44);
-        let v28_52 = 0.054 * v28_c1;
-        let v28_54 = Self::__fma(
+        let v28_34 = v28_c1 * v28_33;
+        let v28_35 = Self::__fma((-0.0267), v28_32, (-0.0384) * v28_30);
+        let v28_36 = v28_c1 * v28_35;
+        let v28_37 = -(0.0267 * v28_c1 * v28_32);
+        let v28_40 = Self::__fma(-(v28_c1), v28_18, -(v28_c1) * v28_20);
+        let v28_44 = Self::__fma(v28_c1, v28_12, -(v28_c1) * v28_8);
+        let v28_46 = Self::__fma(-(v28_s15), v28_44, v28_c15 * v28_40);
+        let v28_48 = 0.054 * v28_c1;
+        let v28_50 = Self::__fma(
             (-0.0267),
-            v28_50,
-            Self::__fma((-0.0384), v28_44, v28_s3 * v28_52),
+            v28_46,
+            Self::__fma((-0.0384), v28_40, v28_s3 * v28_48),
         );
-        let v28_55 = v28_s1 * v28_37;
-        let v28_56 = v28_s1 * v28_39;
-        let v28_57 = -(0.0267 * v28_s1 * v28_36);
-        let v28_59 = Self::__fma(
+        let v28_51 = v28_s1 * v28_33;
+        let v28_52 = v28_s1 * v28_35;
+        let v28_53 = -(0.0267 * v28_s1 * v28_32);
+        let v28_55 = Self::__fma(
             1.438202247191011,
             v28_22,
             Self::__fma((-2.0224719101123596), v28_5, v28_25),
         );
-        let v28_61 = 0.0267 * v28_s1;
-        let v28_63 = Self::__fma(v28_61, v28_59, -(v28_c1) * v28_54);
-        let v28_64 = Self::__fma(1.438202247191011, v28_22, v28_25);
-        let v28_66 = Self::__fma(1.438202247191011, v28_44, v28_50);
-        let v28_69 = 0.0267 * v28_c1;
-        let v28_71 = Self::__fma(v28_69, v28_66, v28_61 * v28_64);
-        let v28_76 = Self::__fma(v28_61, v28_25, v28_69 * v28_50);
-        let v28_77 = -(v28_s1);
+        let v28_57 = 0.0267 * v28_s1;
+        let v28_59 = Self::__fma(v28_57, v28_55, -(v28_c1) * v28_50);
+        let v28_60 = Self::__fma(1.438202247191011, v28_22, v28_25);
+        let v28_62 = Self::__fma(1.438202247191011, v28_40, v28_46);
+        let v28_65 = 0.0267 * v28_c1;
+        let v28_67 = Self::__fma(v28_65, v28_62, v28_57 * v28_60);
+        let v28_72 = Self::__fma(v28_57, v28_25, v28_65 * v28_46);
+        let v28_73 = -(v28_s1);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22299,10 +22299,10 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                [v28_26, v28_54, 0.0, 0.0, 0.0, 1.0],
-                [v28_38, v28_55, v28_63, v28_77, v28_c1, 0.0],
-                [v28_40, v28_56, v28_71, v28_77, v28_c1, 0.0],
-                [v28_41, v28_57, v28_76, v28_77, v28_c1, 0.0],
+                [v28_26, v28_50, 0.0, 0.0, 0.0, 1.0],
+                [v28_34, v28_51, v28_59, v28_73, v28_c1, 0.0],
+                [v28_36, v28_52, v28_67, v28_73, v28_c1, 0.0],
+                [v28_37, v28_53, v28_72, v28_73, v28_c1, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22380,7 +22380,7 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v30_s2, v30_s4, v30_s13, _], [v30_c2, v30_c4, v30_c13, _]) = Self::__sin_cos4([
+        let ([v30_s2, v30_s4, v30_s12, _], [v30_c2, v30_c4, v30_c12, _]) = Self::__sin_cos4([
             q[12],
             q[13],
             q[14],
@@ -22388,48 +22388,48 @@ impl AllegroHandRight {
         ]);
         let v30_6 = 0.9961946980960786 * v30_c4;
         let v30_10 = 0.08715574269813088 * v30_s4;
-        let v30_12 = Self::__fma(v30_s2, v30_6, v30_10);
-        let v30_16 = 0.08715574269813088 * v30_c4;
-        let v30_18 = 0.9961946980960786 * v30_s4;
-        let v30_20 = Self::__fma(-(v30_s2), v30_18, v30_16);
-        let v30_23 = Self::__fma(v30_c13, v30_20, -(v30_s13) * v30_12);
-        let v30_24 = Self::__fma(
+        let v30_11 = Self::__fma(v30_s2, v30_6, v30_10);
+        let v30_15 = 0.08715574269813088 * v30_c4;
+        let v30_16 = 0.9961946980960786 * v30_s4;
+        let v30_18 = Self::__fma(-(v30_s2), v30_16, v30_15);
+        let v30_21 = Self::__fma(v30_c12, v30_18, -(v30_s12) * v30_11);
+        let v30_22 = Self::__fma(
             0.711111111111111,
-            v30_23,
-            0.02646952185646938 + v30_20,
+            v30_21,
+            0.02646952185646938 + v30_18,
         );
-        let v30_28 = Self::__fma(v30_s2, v30_16, -v30_18);
-        let v30_32 = Self::__fma(-(v30_s2), v30_10, -v30_6);
-        let v30_34 = Self::__fma(v30_c13, v30_32, -(v30_s13) * v30_28);
-        let v30_35 = Self::__fma(
+        let v30_25 = Self::__fma(v30_s2, v30_15, -v30_16);
+        let v30_28 = Self::__fma(-(v30_s2), v30_10, -v30_6);
+        let v30_30 = Self::__fma(v30_c12, v30_28, -(v30_s12) * v30_25);
+        let v30_31 = Self::__fma(
             0.711111111111111,
-            v30_34,
-            (-0.302548019421772) + v30_32,
+            v30_30,
+            (-0.302548019421772) + v30_28,
         );
-        let v30_37 = Self::__fma(
+        let v30_33 = Self::__fma(
             0.004706410105699068,
-            v30_35,
-            0.05379451369718825 * v30_24,
+            v30_31,
+            0.05379451369718825 * v30_22,
         );
-        let v30_38 = Self::__fma(1.40625, v30_32, v30_34);
-        let v30_40 = 0.9961946980960786 * v30_c2;
-        let v30_42 = Self::__fma(1.40625, v30_20, v30_23);
-        let v30_43 = 0.08715574269813088 * v30_c2;
-        let v30_45 = 0.0384 * v30_40;
-        let v30_47 = 0.0384 * v30_43;
-        let v30_49 = Self::__fma(-(v30_45), v30_38, v30_47 * v30_42);
-        let v30_54 = Self::__fma(-(v30_45), v30_34, v30_47 * v30_23);
-        let v30_55 = v30_c2 * v30_s4;
-        let v30_59 = Self::__fma(-(v30_c13), v30_55, -(v30_c4 * v30_c2) * v30_s13);
-        let v30_60 = Self::__fma((-1.40625), v30_55, v30_59);
-        let v30_61 = -(0.03825387640688942 * v30_60);
-        let v30_65 = 0.0384 * v30_s2;
-        let v30_67 = Self::__fma(-(v30_65), v30_38, -(v30_47) * v30_60);
-        let v30_72 = Self::__fma(-(v30_65), v30_34, -(v30_47) * v30_59);
-        let v30_73 = -(0.0033467805196082255 * v30_60);
-        let v30_78 = Self::__fma(v30_65, v30_42, v30_45 * v30_60);
-        let v30_83 = Self::__fma(v30_65, v30_23, v30_45 * v30_59);
-        let v30_84 = -(v30_s2);
+        let v30_34 = Self::__fma(1.40625, v30_28, v30_30);
+        let v30_36 = 0.9961946980960786 * v30_c2;
+        let v30_38 = Self::__fma(1.40625, v30_18, v30_21);
+        let v30_39 = 0.08715574269813088 * v30_c2;
+        let v30_41 = 0.0384 * v30_36;
+        let v30_43 = 0.0384 * v30_39;
+        let v30_45 = Self::__fma(-(v30_41), v30_34, v30_43 * v30_38);
+        let v30_50 = Self::__fma(-(v30_41), v30_30, v30_43 * v30_21);
+        let v30_51 = v30_c2 * v30_s4;
+        let v30_54 = Self::__fma(-(v30_c12), v30_51, -(v30_c4 * v30_c2) * v30_s12);
+        let v30_55 = Self::__fma((-1.40625), v30_51, v30_54);
+        let v30_56 = -(0.03825387640688942 * v30_55);
+        let v30_60 = 0.0384 * v30_s2;
+        let v30_62 = Self::__fma(-(v30_60), v30_34, -(v30_43) * v30_55);
+        let v30_67 = Self::__fma(-(v30_60), v30_30, -(v30_43) * v30_54);
+        let v30_68 = -(0.0033467805196082255 * v30_55);
+        let v30_73 = Self::__fma(v30_60, v30_38, v30_41 * v30_55);
+        let v30_78 = Self::__fma(v30_60, v30_21, v30_41 * v30_54);
+        let v30_79 = -(v30_s2);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22445,16 +22445,16 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [
-                    v30_37,
-                    v30_61,
-                    v30_73,
+                    v30_33,
+                    v30_56,
+                    v30_68,
                     0.0,
                     (-0.08715574269813088),
                     0.9961946980960786,
                 ],
-                [v30_49, v30_67, v30_78, v30_84, v30_40, v30_43],
-                [v30_54, v30_72, v30_83, v30_84, v30_40, v30_43],
-                [0.0, 0.0, 0.0, v30_84, v30_40, v30_43],
+                [v30_45, v30_62, v30_73, v30_79, v30_36, v30_39],
+                [v30_50, v30_67, v30_78, v30_79, v30_36, v30_39],
+                [0.0, 0.0, 0.0, v30_79, v30_36, v30_39],
             ]),
         )
     }
@@ -22540,7 +22540,7 @@ impl AllegroHandRight {
         &self,
         q: &::nalgebra::SVector<f64, 16>,
     ) -> ::nalgebra::SMatrix<f64, 6, 16> {
-        let ([v32_s2, v32_s4, v32_s13, v32_s24], [v32_c2, v32_c4, v32_c13, v32_c24]) = Self::__sin_cos4([
+        let ([v32_s2, v32_s4, v32_s12, v32_s22], [v32_c2, v32_c4, v32_c12, v32_c22]) = Self::__sin_cos4([
             q[12],
             q[13],
             q[14],
@@ -22548,73 +22548,73 @@ impl AllegroHandRight {
         ]);
         let v32_6 = 0.9961946980960786 * v32_c4;
         let v32_10 = 0.08715574269813088 * v32_s4;
-        let v32_12 = Self::__fma(v32_s2, v32_6, v32_10);
-        let v32_16 = 0.08715574269813088 * v32_c4;
-        let v32_18 = 0.9961946980960786 * v32_s4;
-        let v32_20 = Self::__fma(-(v32_s2), v32_18, v32_16);
-        let v32_23 = Self::__fma(v32_c13, v32_20, -(v32_s13) * v32_12);
-        let v32_30 = Self::__fma(v32_s13, v32_20, v32_c13 * v32_12);
-        let v32_32 = Self::__fma(-(v32_s24), v32_30, v32_c24 * v32_23);
-        let v32_33 = Self::__fma(
+        let v32_11 = Self::__fma(v32_s2, v32_6, v32_10);
+        let v32_15 = 0.08715574269813088 * v32_c4;
+        let v32_16 = 0.9961946980960786 * v32_s4;
+        let v32_18 = Self::__fma(-(v32_s2), v32_16, v32_15);
+        let v32_21 = Self::__fma(v32_c12, v32_18, -(v32_s12) * v32_11);
+        let v32_28 = Self::__fma(v32_s12, v32_18, v32_c12 * v32_11);
+        let v32_30 = Self::__fma(-(v32_s22), v32_28, v32_c22 * v32_21);
+        let v32_31 = Self::__fma(
             0.49444444444444446,
-            v32_32,
-            Self::__fma(0.711111111111111, v32_23, 0.02646952185646938 + v32_20),
+            v32_30,
+            Self::__fma(0.711111111111111, v32_21, 0.02646952185646938 + v32_18),
         );
-        let v32_37 = Self::__fma(v32_s2, v32_16, -v32_18);
-        let v32_41 = Self::__fma(-(v32_s2), v32_10, -v32_6);
-        let v32_43 = Self::__fma(v32_c13, v32_41, -(v32_s13) * v32_37);
-        let v32_47 = Self::__fma(v32_s13, v32_41, v32_c13 * v32_37);
-        let v32_49 = Self::__fma(-(v32_s24), v32_47, v32_c24 * v32_43);
-        let v32_50 = Self::__fma(
+        let v32_34 = Self::__fma(v32_s2, v32_15, -v32_16);
+        let v32_37 = Self::__fma(-(v32_s2), v32_10, -v32_6);
+        let v32_39 = Self::__fma(v32_c12, v32_37, -(v32_s12) * v32_34);
+        let v32_43 = Self::__fma(v32_s12, v32_37, v32_c12 * v32_34);
+        let v32_45 = Self::__fma(-(v32_s22), v32_43, v32_c22 * v32_39);
+        let v32_46 = Self::__fma(
             0.49444444444444446,
-            v32_49,
-            Self::__fma(0.711111111111111, v32_43, (-0.302548019421772) + v32_41),
+            v32_45,
+            Self::__fma(0.711111111111111, v32_39, (-0.302548019421772) + v32_37),
         );
-        let v32_52 = Self::__fma(
+        let v32_48 = Self::__fma(
             0.004706410105699068,
-            v32_50,
-            0.05379451369718825 * v32_33,
+            v32_46,
+            0.05379451369718825 * v32_31,
         );
+        let v32_49 = Self::__fma(
+            1.438202247191011,
+            v32_21,
+            Self::__fma(2.0224719101123596, v32_18, v32_30),
+        );
+        let v32_51 = 0.08715574269813088 * v32_c2;
         let v32_53 = Self::__fma(
             1.438202247191011,
-            v32_23,
-            Self::__fma(2.0224719101123596, v32_20, v32_32),
+            v32_39,
+            Self::__fma(2.0224719101123596, v32_37, v32_45),
         );
-        let v32_55 = 0.08715574269813088 * v32_c2;
-        let v32_57 = Self::__fma(
+        let v32_54 = 0.9961946980960786 * v32_c2;
+        let v32_56 = 0.0267 * v32_51;
+        let v32_58 = 0.0267 * v32_54;
+        let v32_60 = Self::__fma(-(v32_58), v32_53, v32_56 * v32_49);
+        let v32_61 = Self::__fma(1.438202247191011, v32_39, v32_45);
+        let v32_63 = Self::__fma(1.438202247191011, v32_21, v32_30);
+        let v32_67 = Self::__fma(-(v32_58), v32_61, v32_56 * v32_63);
+        let v32_72 = Self::__fma(-(v32_58), v32_45, v32_56 * v32_30);
+        let v32_73 = v32_c2 * v32_c4;
+        let v32_75 = v32_c2 * v32_s4;
+        let v32_77 = Self::__fma(-(v32_c12), v32_75, -(v32_s12) * v32_73);
+        let v32_81 = Self::__fma(-(v32_s12), v32_75, v32_c12 * v32_73);
+        let v32_83 = Self::__fma(-(v32_s22), v32_81, v32_c22 * v32_77);
+        let v32_84 = Self::__fma(
             1.438202247191011,
-            v32_43,
-            Self::__fma(2.0224719101123596, v32_41, v32_49),
+            v32_77,
+            Self::__fma((-2.0224719101123596), v32_75, v32_83),
         );
-        let v32_58 = 0.9961946980960786 * v32_c2;
-        let v32_60 = 0.0267 * v32_55;
-        let v32_62 = 0.0267 * v32_58;
-        let v32_64 = Self::__fma(-(v32_62), v32_57, v32_60 * v32_53);
-        let v32_65 = Self::__fma(1.438202247191011, v32_43, v32_49);
-        let v32_67 = Self::__fma(1.438202247191011, v32_23, v32_32);
-        let v32_71 = Self::__fma(-(v32_62), v32_65, v32_60 * v32_67);
-        let v32_76 = Self::__fma(-(v32_62), v32_49, v32_60 * v32_32);
-        let v32_77 = v32_c2 * v32_c4;
-        let v32_79 = v32_c2 * v32_s4;
-        let v32_81 = Self::__fma(-(v32_c13), v32_79, -(v32_s13) * v32_77);
-        let v32_85 = Self::__fma(-(v32_s13), v32_79, v32_c13 * v32_77);
-        let v32_87 = Self::__fma(-(v32_s24), v32_85, v32_c24 * v32_81);
-        let v32_89 = Self::__fma(
-            1.438202247191011,
-            v32_81,
-            Self::__fma((-2.0224719101123596), v32_79, v32_87),
-        );
-        let v32_90 = -(0.0265983984391653 * v32_89);
-        let v32_94 = 0.0267 * v32_s2;
-        let v32_96 = Self::__fma(-(v32_94), v32_57, -(v32_60) * v32_89);
-        let v32_97 = Self::__fma(1.438202247191011, v32_81, v32_87);
-        let v32_102 = Self::__fma(-(v32_94), v32_65, -(v32_60) * v32_97);
-        let v32_107 = Self::__fma(-(v32_94), v32_49, -(v32_60) * v32_87);
-        let v32_108 = -(0.0023270583300400946 * v32_89);
-        let v32_113 = Self::__fma(v32_94, v32_53, v32_62 * v32_89);
-        let v32_118 = Self::__fma(v32_94, v32_67, v32_62 * v32_97);
-        let v32_123 = Self::__fma(v32_94, v32_32, v32_62 * v32_87);
-        let v32_124 = -(v32_s2);
+        let v32_85 = -(0.0265983984391653 * v32_84);
+        let v32_89 = 0.0267 * v32_s2;
+        let v32_91 = Self::__fma(-(v32_89), v32_53, -(v32_56) * v32_84);
+        let v32_92 = Self::__fma(1.438202247191011, v32_77, v32_83);
+        let v32_97 = Self::__fma(-(v32_89), v32_61, -(v32_56) * v32_92);
+        let v32_102 = Self::__fma(-(v32_89), v32_45, -(v32_56) * v32_83);
+        let v32_103 = -(0.0023270583300400946 * v32_84);
+        let v32_108 = Self::__fma(v32_89, v32_49, v32_58 * v32_84);
+        let v32_113 = Self::__fma(v32_89, v32_63, v32_58 * v32_92);
+        let v32_118 = Self::__fma(v32_89, v32_30, v32_58 * v32_83);
+        let v32_119 = -(v32_s2);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -22630,16 +22630,16 @@ impl AllegroHandRight {
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
                 [
-                    v32_52,
-                    v32_90,
-                    v32_108,
+                    v32_48,
+                    v32_85,
+                    v32_103,
                     0.0,
                     (-0.08715574269813088),
                     0.9961946980960786,
                 ],
-                [v32_64, v32_96, v32_113, v32_124, v32_58, v32_55],
-                [v32_71, v32_102, v32_118, v32_124, v32_58, v32_55],
-                [v32_76, v32_107, v32_123, v32_124, v32_58, v32_55],
+                [v32_60, v32_91, v32_108, v32_119, v32_54, v32_51],
+                [v32_67, v32_97, v32_113, v32_119, v32_54, v32_51],
+                [v32_72, v32_102, v32_118, v32_119, v32_54, v32_51],
             ]),
         )
     }

@@ -1101,7 +1101,7 @@ impl Tree5 {
         qd: &::nalgebra::SVector<f64, 5>,
         qdd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v4_s0, v4_s48, v4_s30, _], [v4_c0, v4_c48, v4_c30, _]) = Self::__sin_cos4([
+        let ([v4_s0, v4_s45, v4_s28, _], [v4_c0, v4_c45, v4_c28, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1115,165 +1115,165 @@ impl Tree5 {
         let v4_13 = v4_s0 * v4_11;
         let v4_14 = qd[0] * v4_s0;
         let v4_15 = qd[1] * v4_14;
-        let v4_18 = qdd[0] * v4_c0;
-        let v4_19 = Self::__fma(2.0, v4_15, -v4_18);
-        let v4_22 = Self::__fma((-2.0), qd[1], v4_14);
-        let v4_23 = v4_14 * v4_22;
-        let v4_24 = v4_18 - v4_15;
-        let v4_25 = Self::__fma(2.0, v4_24, v4_5) + v4_23;
-        let v4_27 = 2.0 * v4_c0;
-        let v4_29 = Self::__fma(
+        let v4_17 = qdd[0] * v4_c0;
+        let v4_18 = Self::__fma(2.0, v4_15, -v4_17);
+        let v4_20 = Self::__fma((-2.0), qd[1], v4_14);
+        let v4_21 = v4_14 * v4_20;
+        let v4_22 = v4_17 - v4_15;
+        let v4_23 = Self::__fma(2.0, v4_22, v4_5) + v4_21;
+        let v4_25 = 2.0 * v4_c0;
+        let v4_27 = Self::__fma(
             -(v4_c0),
-            v4_25,
-            Self::__fma(v4_27, v4_19, Self::__fma(-(v4_c0), v4_6, v4_13)),
+            v4_23,
+            Self::__fma(v4_25, v4_18, Self::__fma(-(v4_c0), v4_6, v4_13)),
         );
-        let v4_35 = qd[0] * v4_c30;
-        let v4_36 = qd[3] * v4_35;
-        let v4_37 = Self::__fma(-(qdd[0]), v4_s30, -v4_36);
-        let v4_38 = v4_36 - v4_37;
-        let v4_40 = qd[3] * v4_s30;
-        let v4_41 = qd[0] * v4_40;
-        let v4_43 = qdd[0] * v4_c30;
-        let v4_44 = Self::__fma((-2.0), v4_41, v4_43);
-        let v4_46 = Self::__fma(v4_c30, v4_38, v4_s30 * v4_44);
-        let v4_52 = qd[0] * v4_c0;
-        let v4_54 = Self::__fma(v4_c48, v4_52, -(v4_s48) * v4_14);
-        let v4_56 = qd[1] * v4_52;
-        let v4_57 = qdd[0] * v4_s0;
-        let v4_58 = v4_57 + v4_56;
-        let v4_61 = Self::__fma(v4_s48, v4_24, v4_c48 * v4_58);
-        let v4_62 = Self::__fma(qd[2], v4_54, v4_61);
-        let v4_66 = Self::__fma(v4_s0, v4_c48, v4_c0 * v4_s48);
-        let v4_71 = Self::__fma(-(v4_c0), v4_c48, v4_s0 * v4_s48);
-        let v4_72 = -v4_71;
-        let v4_75 = Self::__fma(v4_s48, v4_52, v4_c48 * v4_14);
-        let v4_76 = qd[2] + qd[1];
-        let v4_77 = v4_76 * v4_75;
-        let v4_78 = v4_72 * v4_77;
-        let v4_79 = Self::__fma(v4_66, v4_62, v4_78);
-        let v4_80 = qd[0] * qd[0] * v4_s30 * v4_s30;
-        let v4_81 = qd[3] * qd[3];
-        let v4_82 = -v4_81 - v4_80;
-        let v4_85 = Self::__fma(2.0, qd[3], v4_35);
-        let v4_86 = v4_35 * v4_85;
-        let v4_87 = Self::__fma((-0.5), v4_80 + v4_86, v4_37);
-        let v4_89 = qd[0] * qd[0] * v4_s30;
-        let v4_90 = v4_c30 * v4_89;
-        let v4_93 = v4_90 - qdd[3];
-        let v4_97 = 2.0 * v4_s30;
-        let v4_100 = Self::__fma(
-            v4_97,
-            v4_87,
-            Self::__fma(-(v4_97), v4_38, Self::__fma(v4_c30, v4_93, -(v4_s30) * v4_82)),
+        let v4_33 = qd[0] * v4_c28;
+        let v4_34 = qd[3] * v4_33;
+        let v4_35 = Self::__fma(-(qdd[0]), v4_s28, -v4_34);
+        let v4_36 = v4_34 - v4_35;
+        let v4_38 = qd[3] * v4_s28;
+        let v4_39 = qd[0] * v4_38;
+        let v4_40 = qdd[0] * v4_c28;
+        let v4_41 = Self::__fma((-2.0), v4_39, v4_40);
+        let v4_43 = Self::__fma(v4_c28, v4_36, v4_s28 * v4_41);
+        let v4_49 = qd[0] * v4_c0;
+        let v4_51 = Self::__fma(v4_c45, v4_49, -(v4_s45) * v4_14);
+        let v4_53 = qd[1] * v4_49;
+        let v4_54 = qdd[0] * v4_s0;
+        let v4_55 = v4_54 + v4_53;
+        let v4_58 = Self::__fma(v4_s45, v4_22, v4_c45 * v4_55);
+        let v4_59 = Self::__fma(qd[2], v4_51, v4_58);
+        let v4_63 = Self::__fma(v4_s0, v4_c45, v4_c0 * v4_s45);
+        let v4_68 = Self::__fma(-(v4_c0), v4_c45, v4_s0 * v4_s45);
+        let v4_69 = -v4_68;
+        let v4_72 = Self::__fma(v4_s45, v4_49, v4_c45 * v4_14);
+        let v4_73 = qd[2] + qd[1];
+        let v4_74 = v4_73 * v4_72;
+        let v4_75 = v4_69 * v4_74;
+        let v4_76 = Self::__fma(v4_63, v4_59, v4_75);
+        let v4_77 = qd[0] * qd[0] * v4_s28 * v4_s28;
+        let v4_78 = qd[3] * qd[3];
+        let v4_79 = -v4_78 - v4_77;
+        let v4_81 = Self::__fma(2.0, qd[3], v4_33);
+        let v4_82 = v4_33 * v4_81;
+        let v4_83 = Self::__fma((-0.5), v4_77 + v4_82, v4_35);
+        let v4_85 = qd[0] * qd[0] * v4_s28;
+        let v4_86 = v4_c28 * v4_85;
+        let v4_88 = v4_86 - qdd[3];
+        let v4_92 = 2.0 * v4_s28;
+        let v4_95 = Self::__fma(
+            v4_92,
+            v4_83,
+            Self::__fma(-(v4_92), v4_36, Self::__fma(v4_c28, v4_88, -(v4_s28) * v4_79)),
         );
-        let v4_103 = Self::__fma(v4_s0, v4_58, v4_c0 * v4_15);
-        let v4_105 = Self::__fma(-(qd[0] * qd[0] * v4_s0), v4_s0, v4_3);
-        let v4_107 = Self::__fma(v4_c0, v4_105, v4_13);
-        let v4_109 = qd[4] * qd[3];
-        let v4_110 = v4_36 + v4_37;
-        let v4_117 = 0.15 * qd[3];
-        let v4_119 = Self::__fma(v4_117, v4_85, -(self.g) * v4_c30);
-        let v4_120 = Self::__fma((-0.15), v4_37, Self::__fma((-0.3), v4_80, -v4_119));
-        let v4_121 = Self::__fma(q[4], qdd[3], v4_120);
-        let v4_122 = Self::__fma(q[4], v4_90, v4_121);
-        let v4_123 = Self::__fma((-0.05), v4_110, Self::__fma((-2.0), v4_109, -v4_122));
-        let v4_126 = self.g * v4_s30;
-        let v4_127 = v4_43 - v4_41;
-        let v4_128 = v4_41 + v4_127;
-        let v4_129 = Self::__fma(0.15, v4_128, Self::__fma((-0.3), v4_93, -v4_126));
-        let v4_130 = qd[0] * qd[0] * v4_c30 * v4_c30;
-        let v4_133 = Self::__fma(
+        let v4_98 = Self::__fma(v4_s0, v4_55, v4_c0 * v4_15);
+        let v4_100 = Self::__fma(-(qd[0] * qd[0] * v4_s0), v4_s0, v4_3);
+        let v4_102 = Self::__fma(v4_c0, v4_100, v4_13);
+        let v4_104 = qd[4] * qd[3];
+        let v4_105 = v4_34 + v4_35;
+        let v4_112 = 0.15 * qd[3];
+        let v4_114 = Self::__fma(v4_112, v4_81, -(self.g) * v4_c28);
+        let v4_115 = Self::__fma((-0.15), v4_35, Self::__fma((-0.3), v4_77, -v4_114));
+        let v4_116 = Self::__fma(q[4], qdd[3], v4_115);
+        let v4_117 = Self::__fma(q[4], v4_86, v4_116);
+        let v4_118 = Self::__fma((-0.05), v4_105, Self::__fma((-2.0), v4_104, -v4_117));
+        let v4_121 = self.g * v4_s28;
+        let v4_122 = v4_40 - v4_39;
+        let v4_123 = v4_39 + v4_122;
+        let v4_124 = Self::__fma(0.15, v4_123, Self::__fma((-0.3), v4_88, -v4_121));
+        let v4_125 = qd[0] * qd[0] * v4_c28 * v4_c28;
+        let v4_128 = Self::__fma(
             0.05,
-            v4_128,
-            Self::__fma(-(q[4]), v4_130, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
-        ) - v4_129;
-        let v4_139 = 2.0 * v4_35;
-        let v4_141 = Self::__fma(
+            v4_123,
+            Self::__fma(-(q[4]), v4_125, Self::__fma(-(q[4] * qd[3]), qd[3], qdd[4])),
+        ) - v4_124;
+        let v4_133 = 2.0 * v4_33;
+        let v4_135 = Self::__fma(
             (-0.3),
-            v4_37,
+            v4_35,
             Self::__fma(
                 0.15,
-                v4_86,
+                v4_82,
                 Self::__fma(
                     -(q[4]),
-                    v4_127,
+                    v4_122,
                     Self::__fma(
                         q[4],
-                        v4_41,
+                        v4_39,
                         Self::__fma(
                             (-0.05),
-                            v4_130,
-                            Self::__fma(-(qd[4]), v4_139, 0.1 * v4_80),
+                            v4_125,
+                            Self::__fma(-(qd[4]), v4_133, 0.1 * v4_77),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_143 = Self::__fma(0.3, v4_s30, -(q[4]) * v4_c30);
-        let v4_145 = 10.0 * v4_141;
-        let v4_147 = Self::__fma(
-            v4_s30,
-            v4_123,
-            Self::__fma(-(v4_143), v4_145, v4_c30 * v4_133),
+        let v4_137 = Self::__fma(0.3, v4_s28, -(q[4]) * v4_c28);
+        let v4_139 = 10.0 * v4_135;
+        let v4_141 = Self::__fma(
+            v4_s28,
+            v4_118,
+            Self::__fma(-(v4_137), v4_139, v4_c28 * v4_128),
         );
-        let v4_148 = -v4_81 - v4_130;
-        let v4_149 = v4_c30 * v4_148;
-        let v4_150 = qdd[3] + v4_90;
-        let v4_152 = v4_s30 * v4_150;
-        let v4_153 = Self::__fma(2.0, v4_41, -v4_43);
-        let v4_155 = Self::__fma((-2.0), v4_37, v4_80 + v4_86);
-        let v4_158 = Self::__fma(
-            v4_c30,
-            v4_155,
-            Self::__fma(-(v4_97), v4_153, v4_149) - v4_152,
+        let v4_142 = -v4_78 - v4_125;
+        let v4_143 = v4_c28 * v4_142;
+        let v4_144 = qdd[3] + v4_86;
+        let v4_146 = v4_s28 * v4_144;
+        let v4_147 = Self::__fma(2.0, v4_39, -v4_40);
+        let v4_149 = Self::__fma((-2.0), v4_35, v4_77 + v4_82);
+        let v4_152 = Self::__fma(
+            v4_c28,
+            v4_149,
+            Self::__fma(-(v4_92), v4_147, v4_143) - v4_146,
         );
-        let v4_161 = Self::__fma(v4_c30, v4_127, -(v4_35) * v4_40);
-        let v4_162 = v4_41 - v4_127;
-        let v4_164 = -v4_150;
-        let v4_167 = 0.1 * v4_s30;
-        let v4_169 = Self::__fma(
-            -(v4_c30),
-            v4_141,
-            Self::__fma((-0.1), v4_149, Self::__fma(v4_143, v4_162, -(v4_167) * v4_164)),
+        let v4_155 = Self::__fma(v4_c28, v4_122, -(v4_33) * v4_38);
+        let v4_156 = v4_39 - v4_122;
+        let v4_158 = -v4_144;
+        let v4_161 = 0.1 * v4_s28;
+        let v4_163 = Self::__fma(
+            -(v4_c28),
+            v4_135,
+            Self::__fma((-0.1), v4_143, Self::__fma(v4_137, v4_156, -(v4_161) * v4_158)),
         );
-        let v4_170 = v4_81 - v4_80;
-        let v4_172 = Self::__fma(v4_c30, v4_170, v4_152);
-        let v4_173 = v4_76 * v4_54;
-        let v4_175 = Self::__fma(v4_66, v4_173, -v4_78);
-        let v4_176 = Self::__fma(
+        let v4_164 = v4_78 - v4_77;
+        let v4_166 = Self::__fma(v4_c28, v4_164, v4_146);
+        let v4_167 = v4_73 * v4_51;
+        let v4_169 = Self::__fma(v4_63, v4_167, -v4_75);
+        let v4_170 = Self::__fma(
             (-0.06999999999999999),
-            v4_147,
+            v4_141,
             Self::__fma(
                 (-0.07),
-                v4_169,
+                v4_163,
                 Self::__fma(
                     (-0.0312),
-                    v4_100,
+                    v4_95,
                     Self::__fma(
                         (-0.006),
-                        v4_79,
+                        v4_76,
                         Self::__fma(
                             (-0.0315),
-                            v4_29,
+                            v4_27,
                             Self::__fma(
                                 0.008,
-                                v4_175,
+                                v4_169,
                                 Self::__fma(
                                     (-0.0039),
-                                    v4_158,
+                                    v4_152,
                                     Self::__fma(
                                         0.00364,
-                                        v4_46,
+                                        v4_43,
                                         Self::__fma(
                                             0.0004,
-                                            v4_172,
+                                            v4_166,
                                             Self::__fma(
                                                 (-0.0016),
-                                                v4_107,
+                                                v4_102,
                                                 Self::__fma(
                                                     0.0855,
-                                                    v4_103,
-                                                    Self::__fma(0.09404, v4_161, (-0.04893) * qdd[0]),
+                                                    v4_98,
+                                                    Self::__fma(0.09404, v4_155, (-0.04893) * qdd[0]),
                                                 ),
                                             ),
                                         ),
@@ -1285,181 +1285,181 @@ impl Tree5 {
                 ),
             ),
         );
-        let v4_177 = v4_75 * v4_54;
-        let v4_179 = qdd[1] + qdd[2];
-        let v4_181 = v4_179 + v4_177;
-        let v4_182 = -v4_181;
-        let v4_184 = v4_76 * v4_76;
-        let v4_186 = Self::__fma(v4_75, v4_75, -v4_184);
-        let v4_188 = Self::__fma(v4_66, v4_182, v4_72 * v4_186);
-        let v4_189 = Self::__fma(0.8333333333333334, v4_72, v4_c0);
-        let v4_194 = Self::__fma(-(v4_c48), v4_24, v4_s48 * v4_58);
-        let v4_195 = Self::__fma(qd[2], v4_75, v4_194);
-        let v4_196 = -v4_77 - v4_195;
-        let v4_198 = v4_179 + v4_177;
-        let v4_202 = Self::__fma(-(v4_54), v4_54, -v4_184);
-        let v4_205 = -v4_195;
-        let v4_206 = Self::__fma(
+        let v4_171 = v4_72 * v4_51;
+        let v4_173 = qdd[1] + qdd[2];
+        let v4_175 = v4_173 + v4_171;
+        let v4_176 = -v4_175;
+        let v4_178 = v4_73 * v4_73;
+        let v4_180 = Self::__fma(v4_72, v4_72, -v4_178);
+        let v4_182 = Self::__fma(v4_63, v4_176, v4_69 * v4_180);
+        let v4_183 = Self::__fma(0.8333333333333334, v4_69, v4_c0);
+        let v4_187 = Self::__fma(-(v4_c45), v4_22, v4_s45 * v4_55);
+        let v4_188 = Self::__fma(qd[2], v4_72, v4_187);
+        let v4_189 = -v4_74 - v4_188;
+        let v4_191 = v4_173 + v4_171;
+        let v4_195 = Self::__fma(-(v4_51), v4_51, -v4_178);
+        let v4_198 = -v4_188;
+        let v4_199 = Self::__fma(
             1.6666666666666667,
-            v4_205,
+            v4_198,
             Self::__fma(
                 (-1.6666666666666667),
-                v4_77,
-                Self::__fma(2.0, v4_24, v4_5) + v4_23,
+                v4_74,
+                Self::__fma(2.0, v4_22, v4_5) + v4_21,
             ),
         );
-        let v4_208 = 2.0 * v4_189;
-        let v4_210 = Self::__fma(
-            -(v4_72),
-            v4_206,
-            Self::__fma(-(v4_208), v4_196, Self::__fma(v4_66, v4_198, v4_71 * v4_202)),
+        let v4_201 = 2.0 * v4_183;
+        let v4_203 = Self::__fma(
+            -(v4_69),
+            v4_199,
+            Self::__fma(-(v4_201), v4_189, Self::__fma(v4_63, v4_191, v4_68 * v4_195)),
         );
-        let v4_211 = Self::__fma(
+        let v4_204 = Self::__fma(
             (-0.0225),
-            v4_210,
+            v4_203,
             Self::__fma(
                 0.0525,
-                v4_79 - v4_175,
+                v4_76 - v4_169,
                 Self::__fma(
                     (-0.045),
-                    v4_29,
+                    v4_27,
                     Self::__fma(
                         (-0.0015),
-                        v4_188,
+                        v4_182,
                         Self::__fma(
                             0.003,
-                            v4_107,
-                            Self::__fma(0.09, v4_103, (-0.1229) * qdd[0]),
+                            v4_102,
+                            Self::__fma(0.09, v4_98, (-0.1229) * qdd[0]),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_212 = self.g * v4_c0;
-        let v4_213 = v4_56 - v4_58;
-        let v4_214 = Self::__fma(
+        let v4_205 = self.g * v4_c0;
+        let v4_206 = v4_53 - v4_55;
+        let v4_207 = Self::__fma(
             2.0,
             v4_11 + v4_11,
-            Self::__fma(6.666666666666667, v4_212, v4_213),
+            Self::__fma(6.666666666666667, v4_205, v4_206),
         );
-        let v4_215 = Self::__fma(
+        let v4_208 = Self::__fma(
             0.0315,
-            v4_214,
+            v4_207,
             Self::__fma(
                 0.006,
-                v4_177,
+                v4_171,
                 Self::__fma(
                     (-0.0855),
                     v4_9,
                     Self::__fma(
                         (-0.0016),
-                        v4_57,
-                        Self::__fma(0.008, v4_179, (-0.0825) * qdd[1]),
+                        v4_54,
+                        Self::__fma(0.008, v4_173, (-0.0825) * qdd[1]),
                     ),
                 ),
             ),
         );
-        let v4_216 = 0.8333333333333334 + v4_c48;
-        let v4_218 = Self::__fma(0.15, v4_213, Self::__fma(0.3, v4_11, v4_212));
-        let v4_222 = 6.666666666666667 * v4_s0;
-        let v4_224 = Self::__fma(
+        let v4_209 = 0.8333333333333334 + v4_c45;
+        let v4_211 = Self::__fma(0.15, v4_206, Self::__fma(0.3, v4_11, v4_205));
+        let v4_215 = 6.666666666666667 * v4_s0;
+        let v4_217 = Self::__fma(
             qd[1],
-            v4_22,
-            Self::__fma((-2.0), v4_5, Self::__fma(self.g, v4_222, v4_24)),
+            v4_20,
+            Self::__fma((-2.0), v4_5, Self::__fma(self.g, v4_215, v4_22)),
         );
-        let v4_226 = 0.15 * v4_s48;
-        let v4_228 = Self::__fma(
-            v4_226,
-            v4_224,
-            Self::__fma(-(v4_c48), v4_218, (-0.25) * v4_181),
+        let v4_219 = 0.15 * v4_s45;
+        let v4_221 = Self::__fma(
+            v4_219,
+            v4_217,
+            Self::__fma(-(v4_c45), v4_211, (-0.25) * v4_175),
         );
-        let v4_230 = Self::__fma(
+        let v4_223 = Self::__fma(
             (-3.3333333333333335),
-            v4_228,
-            Self::__fma(v4_216, v4_198, v4_s48 * v4_202),
+            v4_221,
+            Self::__fma(v4_209, v4_191, v4_s45 * v4_195),
         );
-        let v4_232 = v4_62 - v4_173;
-        let v4_233 = Self::__fma(
+        let v4_224 = v4_59 - v4_167;
+        let v4_225 = Self::__fma(
             0.045,
-            v4_230,
+            v4_223,
             Self::__fma(
                 0.0015,
-                v4_232,
+                v4_224,
                 Self::__fma(
                     0.045,
-                    v4_214,
+                    v4_207,
                     Self::__fma(
                         (-0.0525),
-                        v4_181,
-                        Self::__fma((-0.09), v4_11, 0.003 * v4_57),
+                        v4_175,
+                        Self::__fma((-0.09), v4_11, 0.003 * v4_54),
                     ),
                 ),
             ),
         );
-        let v4_234 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v4_235 = Self::__fma(
+        let v4_226 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v4_227 = Self::__fma(
             0.006,
-            v4_177,
-            Self::__fma(0.05, v4_234, Self::__fma(0.008, v4_179, 0.1 * qd[2])),
+            v4_171,
+            Self::__fma(0.05, v4_226, Self::__fma(0.008, v4_173, 0.1 * qd[2])),
         );
-        let v4_236 = Self::__fma(0.25, v4_198, -v4_228);
-        let v4_237 = Self::__fma(
+        let v4_228 = Self::__fma(0.25, v4_191, -v4_221);
+        let v4_229 = Self::__fma(
             0.15,
-            v4_236,
-            Self::__fma(0.0015, v4_232, (-0.0525) * v4_181),
+            v4_228,
+            Self::__fma(0.0015, v4_224, (-0.0525) * v4_175),
         );
-        let v4_238 = Self::__fma(
+        let v4_230 = Self::__fma(
             (-0.15),
-            v4_37,
-            Self::__fma((-0.3), v4_80 + v4_148, -v4_119),
+            v4_35,
+            Self::__fma((-0.3), v4_77 + v4_142, -v4_114),
         );
-        let v4_239 = -v4_110;
-        let v4_240 = Self::__fma(
+        let v4_231 = -v4_105;
+        let v4_232 = Self::__fma(
             0.15,
-            v4_128,
-            Self::__fma((-0.3), v4_93 + v4_93, -v4_126),
+            v4_123,
+            Self::__fma((-0.3), v4_88 + v4_88, -v4_121),
         );
-        let v4_241 = v4_80 - v4_130;
-        let v4_243 = Self::__fma(
+        let v4_233 = v4_77 - v4_125;
+        let v4_235 = Self::__fma(
             0.05,
-            v4_110,
+            v4_105,
             Self::__fma(
                 -(q[4]),
-                v4_164,
-                Self::__fma((-0.3), v4_148, Self::__fma(2.0, v4_109, v4_122)),
+                v4_158,
+                Self::__fma((-0.3), v4_142, Self::__fma(2.0, v4_104, v4_117)),
             ),
         );
-        let v4_245 = Self::__fma(-(q[4]), v4_123, (-0.3) * v4_133);
-        let v4_246 = Self::__fma(
+        let v4_237 = Self::__fma(-(q[4]), v4_118, (-0.3) * v4_128);
+        let v4_238 = Self::__fma(
             (-0.07),
-            v4_243,
+            v4_235,
             Self::__fma(
                 0.7,
-                v4_245,
+                v4_237,
                 Self::__fma(
                     0.026,
-                    v4_238,
+                    v4_230,
                     Self::__fma(
                         0.208,
-                        v4_240,
+                        v4_232,
                         Self::__fma(
                             0.0004,
-                            v4_239,
+                            v4_231,
                             Self::__fma(
                                 0.00364,
-                                v4_241,
-                                Self::__fma(0.09404, v4_90, 0.181 * qdd[3]),
+                                v4_233,
+                                Self::__fma(0.09404, v4_86, 0.181 * qdd[3]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v4_248 = Self::__fma(0.7, v4_133, (-0.07) * v4_148);
+        let v4_240 = Self::__fma(0.7, v4_128, (-0.07) * v4_142);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v4_176, v4_215, v4_235, v4_246, v4_248],
-                [v4_211, v4_233, v4_237, 0.0, 0.0],
+                [v4_170, v4_208, v4_227, v4_238, v4_240],
+                [v4_204, v4_225, v4_229, 0.0, 0.0],
             ]),
         )
     }
@@ -2886,7 +2886,7 @@ impl Tree5 {
         qd_r: &::nalgebra::SVector<f64, 5>,
         qdd_r: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 2> {
-        let ([v11_s45, v11_s47, v11_s1, _], [v11_c45, v11_c47, v11_c1, _]) = Self::__sin_cos4([
+        let ([v11_s41, v11_s43, v11_s1, _], [v11_c41, v11_c43, v11_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -2896,246 +2896,246 @@ impl Tree5 {
         let v11_11 = qd[3] * qd_r[0];
         let v11_13 = Self::__fma(v11_11, v11_c1, v11_7 * v11_c1);
         let v11_17 = qd[0] * v11_c1;
-        let v11_19 = Self::__fma(2.0, qd[3], v11_17);
-        let v11_20 = qd_r[0] * v11_c1;
-        let v11_23 = Self::__fma(2.0, qd_r[3], v11_20);
-        let v11_25 = Self::__fma(v11_17, v11_23, v11_20 * v11_19);
-        let v11_26 = qd[0] * qd_r[0];
-        let v11_27 = v11_26 * v11_s1 * v11_s1;
-        let v11_29 = v11_27 + v11_13;
-        let v11_30 = Self::__fma(0.5, v11_25, v11_29);
-        let v11_32 = qd[3] * qd_r[3];
-        let v11_34 = v11_32 + v11_27;
-        let v11_36 = v11_26 * v11_c1 * v11_c1;
-        let v11_39 = 2.0 * v11_s1;
-        let v11_41 = 4.0 * qdd_r[0];
-        let v11_43 = Self::__fma(
+        let v11_18 = Self::__fma(2.0, qd[3], v11_17);
+        let v11_19 = qd_r[0] * v11_c1;
+        let v11_21 = Self::__fma(2.0, qd_r[3], v11_19);
+        let v11_23 = Self::__fma(v11_17, v11_21, v11_19 * v11_18);
+        let v11_24 = qd[0] * qd_r[0];
+        let v11_25 = v11_24 * v11_s1 * v11_s1;
+        let v11_26 = v11_25 + v11_13;
+        let v11_27 = Self::__fma(0.5, v11_23, v11_26);
+        let v11_29 = qd[3] * qd_r[3];
+        let v11_30 = v11_29 + v11_25;
+        let v11_32 = v11_24 * v11_c1 * v11_c1;
+        let v11_35 = 2.0 * v11_s1;
+        let v11_37 = 4.0 * qdd_r[0];
+        let v11_39 = Self::__fma(
             -(v11_s1),
-            v11_30,
+            v11_27,
             Self::__fma(
                 v11_s1,
-                v11_34,
+                v11_30,
                 Self::__fma(
-                    -(v11_39),
+                    -(v11_35),
                     v11_13,
                     Self::__fma(
                         v11_s1,
-                        v11_36,
-                        Self::__fma(-(v11_41 * v11_s1), v11_s1, -(qdd_r[3]) * v11_c1),
+                        v11_32,
+                        Self::__fma(-(v11_37 * v11_s1), v11_s1, -(qdd_r[3]) * v11_c1),
                     ),
                 ),
             ),
         );
-        let v11_49 = v11_c45 * v11_c47;
-        let v11_50 = qd_r[0] * v11_49;
-        let v11_53 = qd[0] * v11_49;
-        let v11_57 = qd[0] * v11_s45;
-        let v11_58 = qd_r[1] * v11_57;
-        let v11_63 = Self::__fma(-(v11_s47), v11_57, v11_53);
-        let v11_67 = qd_r[0] * v11_s45;
-        let v11_69 = Self::__fma(-(v11_s47), v11_67, v11_50);
-        let v11_71 = qd[1] * v11_67;
-        let v11_73 = Self::__fma(qd[2], v11_69, -(v11_s47) * v11_71);
-        let v11_74 = Self::__fma(qd_r[2], v11_63, v11_73);
-        let v11_75 = Self::__fma(v11_s47, v11_58, -v11_74);
-        let v11_76 = Self::__fma(qd_r[1], v11_53, -v11_75);
-        let v11_77 = Self::__fma(qd[1], v11_50, v11_76);
-        let v11_79 = v11_c45 * v11_s47;
-        let v11_82 = Self::__fma(v11_s45, v11_c47, v11_79);
-        let v11_86 = qdd_r[0] * v11_s45;
-        let v11_88 = Self::__fma(v11_c47, v11_86, qdd_r[0] * v11_79);
-        let v11_92 = Self::__fma(v11_s45, v11_s47, -v11_49);
-        let v11_93 = -v11_92;
-        let v11_94 = qd[2] + qd[1];
-        let v11_95 = qd_r[0] * v11_79;
-        let v11_98 = Self::__fma(v11_c47, v11_67, v11_95);
-        let v11_99 = v11_94 * v11_98;
-        let v11_102 = qd[0] * v11_79;
-        let v11_104 = Self::__fma(v11_c47, v11_57, v11_102);
-        let v11_105 = qd_r[2] + qd_r[1];
-        let v11_106 = v11_105 * v11_104;
-        let v11_108 = Self::__fma(v11_93, v11_106, v11_93 * v11_99);
-        let v11_109 = 2.0 * v11_82;
-        let v11_111 = Self::__fma(v11_82, v11_77, Self::__fma(v11_88, v11_109, v11_108));
-        let v11_114 = Self::__fma(0.3, v11_s1, -(q[4]) * v11_c1);
-        let v11_115 = v11_11 * v11_s1;
-        let v11_121 = v11_7 * v11_s1;
-        let v11_124 = Self::__fma(
+        let v11_45 = v11_c41 * v11_c43;
+        let v11_46 = qd_r[0] * v11_45;
+        let v11_49 = qd[0] * v11_45;
+        let v11_53 = qd[0] * v11_s41;
+        let v11_54 = qd_r[1] * v11_53;
+        let v11_58 = Self::__fma(-(v11_s43), v11_53, v11_49);
+        let v11_61 = qd_r[0] * v11_s41;
+        let v11_63 = Self::__fma(-(v11_s43), v11_61, v11_46);
+        let v11_65 = qd[1] * v11_61;
+        let v11_67 = Self::__fma(qd[2], v11_63, -(v11_s43) * v11_65);
+        let v11_68 = Self::__fma(qd_r[2], v11_58, v11_67);
+        let v11_69 = Self::__fma(v11_s43, v11_54, -v11_68);
+        let v11_70 = Self::__fma(qd_r[1], v11_49, -v11_69);
+        let v11_71 = Self::__fma(qd[1], v11_46, v11_70);
+        let v11_73 = v11_c41 * v11_s43;
+        let v11_75 = Self::__fma(v11_s41, v11_c43, v11_73);
+        let v11_79 = qdd_r[0] * v11_s41;
+        let v11_81 = Self::__fma(v11_c43, v11_79, qdd_r[0] * v11_73);
+        let v11_84 = Self::__fma(v11_s41, v11_s43, -v11_45);
+        let v11_85 = -v11_84;
+        let v11_86 = qd[2] + qd[1];
+        let v11_87 = qd_r[0] * v11_73;
+        let v11_89 = Self::__fma(v11_c43, v11_61, v11_87);
+        let v11_90 = v11_86 * v11_89;
+        let v11_93 = qd[0] * v11_73;
+        let v11_94 = Self::__fma(v11_c43, v11_53, v11_93);
+        let v11_95 = qd_r[2] + qd_r[1];
+        let v11_96 = v11_95 * v11_94;
+        let v11_98 = Self::__fma(v11_85, v11_96, v11_85 * v11_90);
+        let v11_99 = 2.0 * v11_75;
+        let v11_101 = Self::__fma(v11_75, v11_71, Self::__fma(v11_81, v11_99, v11_98));
+        let v11_104 = Self::__fma(0.3, v11_s1, -(q[4]) * v11_c1);
+        let v11_105 = v11_11 * v11_s1;
+        let v11_111 = v11_7 * v11_s1;
+        let v11_113 = Self::__fma(
             (-0.075),
-            v11_25,
+            v11_23,
             Self::__fma(
                 (-0.15),
                 v11_13,
                 Self::__fma(
                     0.05,
-                    v11_36,
+                    v11_32,
                     Self::__fma(
                         (-0.1),
-                        v11_27,
+                        v11_25,
                         Self::__fma(
                             -(q[4]),
-                            v11_121,
+                            v11_111,
                             Self::__fma(
                                 qd[4],
-                                v11_20,
-                                Self::__fma(qd_r[4], v11_17, -(q[4]) * v11_115),
+                                v11_19,
+                                Self::__fma(qd_r[4], v11_17, -(q[4]) * v11_105),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_126 = v11_c1 * v11_s1;
-        let v11_127 = v11_26 * v11_126;
-        let v11_131 = Self::__fma(q[4], v11_36, q[4] * v11_32);
-        let v11_132 = Self::__fma((-0.3), v11_127, v11_131);
-        let v11_134 = qdd_r[0] * v11_s1;
-        let v11_135 = qdd_r[0] * v11_c1;
-        let v11_137 = Self::__fma(-(q[4]), v11_135, 0.3 * v11_134);
-        let v11_141 = self.g * v11_s1;
-        let v11_142 = Self::__fma(0.15, v11_135, Self::__fma(0.3, qdd_r[3], -v11_141));
-        let v11_144 = v11_142 - qdd_r[4];
-        let v11_145 = Self::__fma(0.05, v11_135, -v11_144);
-        let v11_147 = q[4] * qdd_r[3];
-        let v11_148 = self.g * v11_c1;
-        let v11_149 = Self::__fma(0.15, v11_134, v11_148);
-        let v11_150 = Self::__fma(0.05, v11_134, -v11_147) - v11_149;
-        let v11_152 = q[4] * v11_127;
-        let v11_155 = Self::__fma(qd[3], v11_23, qd_r[3] * v11_19);
-        let v11_158 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
-        let v11_159 = Self::__fma(
+        let v11_115 = v11_c1 * v11_s1;
+        let v11_116 = v11_24 * v11_115;
+        let v11_119 = Self::__fma(q[4], v11_32, q[4] * v11_29);
+        let v11_120 = Self::__fma((-0.3), v11_116, v11_119);
+        let v11_122 = qdd_r[0] * v11_s1;
+        let v11_123 = qdd_r[0] * v11_c1;
+        let v11_125 = Self::__fma(-(q[4]), v11_123, 0.3 * v11_122);
+        let v11_128 = self.g * v11_s1;
+        let v11_129 = Self::__fma(0.15, v11_123, Self::__fma(0.3, qdd_r[3], -v11_128));
+        let v11_131 = v11_129 - qdd_r[4];
+        let v11_132 = Self::__fma(0.05, v11_123, -v11_131);
+        let v11_134 = q[4] * qdd_r[3];
+        let v11_135 = self.g * v11_c1;
+        let v11_136 = Self::__fma(0.15, v11_122, v11_135);
+        let v11_137 = Self::__fma(0.05, v11_122, -v11_134) - v11_136;
+        let v11_139 = q[4] * v11_116;
+        let v11_142 = Self::__fma(qd[3], v11_21, qd_r[3] * v11_18);
+        let v11_145 = Self::__fma(qd_r[4], qd[3], qd[4] * qd_r[3]);
+        let v11_146 = Self::__fma(
             0.075,
-            v11_13 - v11_155,
-            Self::__fma((-0.3), v11_27, v11_158) + v11_152,
+            v11_13 - v11_142,
+            Self::__fma((-0.3), v11_25, v11_145) + v11_139,
         );
-        let v11_161 = 10.0 * v11_114;
-        let v11_164 = Self::__fma(
-            v11_161,
-            v11_124,
+        let v11_148 = 10.0 * v11_104;
+        let v11_151 = Self::__fma(
+            v11_148,
+            v11_113,
             Self::__fma(
                 -(v11_s1),
-                v11_159,
+                v11_146,
                 Self::__fma(
                     v11_c1,
-                    v11_145,
+                    v11_132,
                     Self::__fma(
                         -(v11_c1),
-                        v11_132,
-                        Self::__fma(-(v11_137), v11_161, v11_s1 * v11_150),
+                        v11_120,
+                        Self::__fma(-(v11_125), v11_148, v11_s1 * v11_137),
                     ),
                 ),
             ),
         );
-        let v11_165 = v11_105 * v11_63;
-        let v11_167 = v11_94 * v11_69;
-        let v11_169 = Self::__fma(
-            -(v11_82),
-            v11_167,
-            Self::__fma(-(v11_82), v11_165, v11_108),
+        let v11_152 = v11_95 * v11_58;
+        let v11_154 = v11_86 * v11_63;
+        let v11_156 = Self::__fma(
+            -(v11_75),
+            v11_154,
+            Self::__fma(-(v11_75), v11_152, v11_98),
         );
-        let v11_171 = v11_26 * v11_c45 * v11_c45;
-        let v11_174 = v11_58 + v11_71;
-        let v11_175 = v11_171 - v11_174;
-        let v11_177 = Self::__fma((-2.0), qd_r[1], v11_67);
-        let v11_180 = Self::__fma((-2.0), qd[1], v11_57);
-        let v11_182 = Self::__fma(v11_67, v11_180, v11_57 * v11_177);
-        let v11_183 = Self::__fma(0.5, v11_182, v11_175);
-        let v11_185 = qd[1] * qd_r[1];
-        let v11_186 = v11_185 + v11_171;
-        let v11_188 = v11_26 * v11_s45 * v11_s45;
-        let v11_192 = Self::__fma(v11_c45, v11_188, qdd_r[1] * v11_s45);
-        let v11_195 = Self::__fma(v11_c45, v11_71, v11_c45 * v11_58);
-        let v11_197 = Self::__fma(
-            -(v11_c45),
-            v11_183,
+        let v11_158 = v11_24 * v11_c41 * v11_c41;
+        let v11_159 = v11_54 + v11_65;
+        let v11_160 = v11_158 - v11_159;
+        let v11_161 = Self::__fma((-2.0), qd_r[1], v11_61);
+        let v11_163 = Self::__fma((-2.0), qd[1], v11_53);
+        let v11_165 = Self::__fma(v11_61, v11_163, v11_53 * v11_161);
+        let v11_166 = Self::__fma(0.5, v11_165, v11_160);
+        let v11_168 = qd[1] * qd_r[1];
+        let v11_169 = v11_168 + v11_158;
+        let v11_171 = v11_24 * v11_s41 * v11_s41;
+        let v11_175 = Self::__fma(v11_c41, v11_171, qdd_r[1] * v11_s41);
+        let v11_178 = Self::__fma(v11_c41, v11_65, v11_c41 * v11_54);
+        let v11_180 = Self::__fma(
+            -(v11_c41),
+            v11_166,
             Self::__fma(
                 2.0,
-                v11_195,
+                v11_178,
                 Self::__fma(
-                    v11_c45,
-                    v11_186,
-                    Self::__fma(-(v11_41 * v11_c45), v11_c45, v11_192),
+                    v11_c41,
+                    v11_169,
+                    Self::__fma(-(v11_37 * v11_c41), v11_c41, v11_175),
                 ),
             ),
         );
-        let v11_199 = v11_188 - v11_185;
-        let v11_201 = Self::__fma(-(v11_c45), v11_199, v11_192);
-        let v11_205 = Self::__fma(
+        let v11_181 = v11_171 - v11_168;
+        let v11_183 = Self::__fma(-(v11_c41), v11_181, v11_175);
+        let v11_187 = Self::__fma(
             -(v11_11),
-            v11_126,
-            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_7) * v11_126),
+            v11_115,
+            Self::__fma(qdd_r[0] * v11_c1, v11_c1, -(v11_7) * v11_115),
         );
-        let v11_210 = v11_121 + v11_115;
-        let v11_213 = v11_32 + v11_36;
-        let v11_215 = v11_c1 * v11_213;
-        let v11_218 = Self::__fma(v11_c1, v11_27, qdd_r[3] * v11_s1);
-        let v11_219 = Self::__fma(
+        let v11_190 = v11_111 + v11_105;
+        let v11_193 = v11_29 + v11_32;
+        let v11_195 = v11_c1 * v11_193;
+        let v11_198 = Self::__fma(v11_c1, v11_25, qdd_r[3] * v11_s1);
+        let v11_199 = Self::__fma(
             v11_c1,
-            v11_124,
+            v11_113,
             Self::__fma(
                 0.1,
-                v11_218 + v11_215,
+                v11_198 + v11_195,
                 Self::__fma(
                     -(v11_c1),
-                    v11_137,
-                    Self::__fma(v11_210, v11_114, -(v11_135) * v11_114),
+                    v11_125,
+                    Self::__fma(v11_190, v11_104, -(v11_123) * v11_104),
                 ),
             ),
         );
-        let v11_220 = v11_27 - v11_32;
-        let v11_222 = Self::__fma(-(v11_c1), v11_220, v11_218);
-        let v11_224 = qdd_r[0] * v11_126;
-        let v11_228 = Self::__fma(v11_11 * v11_s1, v11_s1, v11_7 * v11_s1 * v11_s1);
-        let v11_229 = Self::__fma(
+        let v11_200 = v11_25 - v11_29;
+        let v11_202 = Self::__fma(-(v11_c1), v11_200, v11_198);
+        let v11_204 = qdd_r[0] * v11_115;
+        let v11_208 = Self::__fma(v11_11 * v11_s1, v11_s1, v11_7 * v11_s1 * v11_s1);
+        let v11_209 = Self::__fma(
             2.0,
-            v11_224,
+            v11_204,
             Self::__fma(
                 v11_11 * v11_c1,
                 v11_c1,
-                Self::__fma(v11_7 * v11_c1, v11_c1, -v11_228),
+                Self::__fma(v11_7 * v11_c1, v11_c1, -v11_208),
             ),
         );
-        let v11_231 = Self::__fma(qdd_r[0] * v11_s45, v11_s45, v11_195);
-        let v11_232 = Self::__fma(0.5, v11_25, v11_29);
-        let v11_234 = Self::__fma(
+        let v11_211 = Self::__fma(qdd_r[0] * v11_s41, v11_s41, v11_178);
+        let v11_212 = Self::__fma(0.5, v11_23, v11_26);
+        let v11_214 = Self::__fma(
             v11_c1,
-            v11_232,
-            Self::__fma((-2.0), v11_228, Self::__fma(4.0, v11_224, -v11_218)) - v11_215,
+            v11_212,
+            Self::__fma((-2.0), v11_208, Self::__fma(4.0, v11_204, -v11_198)) - v11_195,
         );
-        let v11_235 = Self::__fma(
+        let v11_215 = Self::__fma(
             (-0.07),
-            v11_219,
+            v11_199,
             Self::__fma(
                 (-0.06999999999999999),
-                v11_164,
+                v11_151,
                 Self::__fma(
                     (-0.003),
-                    v11_111,
+                    v11_101,
                     Self::__fma(
                         (-0.004),
-                        v11_169,
+                        v11_156,
                         Self::__fma(
                             (-0.0315),
-                            v11_197,
+                            v11_180,
                             Self::__fma(
                                 (-0.0039),
-                                v11_234,
+                                v11_214,
                                 Self::__fma(
                                     0.00364,
-                                    v11_229,
+                                    v11_209,
                                     Self::__fma(
                                         (-0.0312),
-                                        v11_43,
+                                        v11_39,
                                         Self::__fma(
                                             0.0855,
-                                            v11_231,
+                                            v11_211,
                                             Self::__fma(
                                                 0.0004,
-                                                v11_222,
+                                                v11_202,
                                                 Self::__fma(
                                                     0.09404,
-                                                    v11_205,
-                                                    Self::__fma((-0.0016), v11_201, (-0.04893) * qdd_r[0]),
+                                                    v11_187,
+                                                    Self::__fma((-0.0016), v11_183, (-0.04893) * qdd_r[0]),
                                                 ),
                                             ),
                                         ),
@@ -3147,263 +3147,263 @@ impl Tree5 {
                 ),
             ),
         );
-        let v11_236 = Self::__fma(0.8333333333333334, v11_93, v11_c45);
-        let v11_239 = Self::__fma(-(v11_s47), v11_86, qdd_r[0] * v11_49);
-        let v11_241 = qdd_r[0] * v11_c45;
-        let v11_242 = Self::__fma(0.8333333333333334, v11_239, v11_241);
-        let v11_245 = v11_104 * v11_69;
-        let v11_248 = qdd_r[1] + qdd_r[2];
-        let v11_258 = Self::__fma(qd_r[2], v11_104, v11_c47 * v11_71);
-        let v11_259 = Self::__fma(v11_c47, v11_58, v11_258);
-        let v11_260 = v11_106 + v11_259;
-        let v11_261 = v11_99 + v11_260;
-        let v11_262 = Self::__fma(qd[1], v11_95, v11_261);
-        let v11_263 = Self::__fma(qd[2], v11_98, v11_262);
-        let v11_264 = Self::__fma(qd_r[1], v11_102, v11_263);
-        let v11_265 = Self::__fma(
+        let v11_216 = Self::__fma(0.8333333333333334, v11_85, v11_c41);
+        let v11_219 = Self::__fma(-(v11_s43), v11_79, qdd_r[0] * v11_45);
+        let v11_221 = qdd_r[0] * v11_c41;
+        let v11_222 = Self::__fma(0.8333333333333334, v11_219, v11_221);
+        let v11_225 = v11_94 * v11_63;
+        let v11_228 = qdd_r[1] + qdd_r[2];
+        let v11_236 = Self::__fma(qd_r[2], v11_94, v11_c43 * v11_65);
+        let v11_237 = Self::__fma(v11_c43, v11_54, v11_236);
+        let v11_238 = v11_96 + v11_237;
+        let v11_239 = v11_90 + v11_238;
+        let v11_240 = Self::__fma(qd[1], v11_87, v11_239);
+        let v11_241 = Self::__fma(qd[2], v11_89, v11_240);
+        let v11_242 = Self::__fma(qd_r[1], v11_93, v11_241);
+        let v11_243 = Self::__fma(
             (-0.8333333333333334),
-            v11_264,
-            Self::__fma(0.5, v11_182, v11_175),
+            v11_242,
+            Self::__fma(0.5, v11_165, v11_160),
         );
-        let v11_267 = v11_94 * v11_105;
-        let v11_269 = Self::__fma(v11_69, v11_63, v11_267);
-        let v11_272 = v11_63 * v11_98;
-        let v11_274 = Self::__fma((-0.8333333333333334), v11_92, v11_c45);
-        let v11_275 = -v11_264;
-        let v11_277 = 2.0 * v11_239;
-        let v11_279 = 2.0 * v11_93;
-        let v11_281 = 0.5 * v11_245;
-        let v11_283 = 0.5 * v11_272;
-        let v11_285 = Self::__fma(
-            -(v11_93),
-            v11_265,
+        let v11_245 = v11_86 * v11_95;
+        let v11_247 = Self::__fma(v11_63, v11_58, v11_245);
+        let v11_250 = v11_58 * v11_89;
+        let v11_252 = Self::__fma((-0.8333333333333334), v11_84, v11_c41);
+        let v11_253 = -v11_242;
+        let v11_255 = 2.0 * v11_219;
+        let v11_257 = 2.0 * v11_85;
+        let v11_259 = 0.5 * v11_225;
+        let v11_261 = 0.5 * v11_250;
+        let v11_263 = Self::__fma(
+            -(v11_85),
+            v11_243,
             Self::__fma(
-                -(v11_274),
-                v11_275,
+                -(v11_252),
+                v11_253,
                 Self::__fma(
-                    v11_82,
-                    v11_283,
+                    v11_75,
+                    v11_261,
                     Self::__fma(
-                        v11_82,
-                        v11_281,
+                        v11_75,
+                        v11_259,
                         Self::__fma(
-                            -(v11_92),
-                            v11_269,
+                            -(v11_84),
+                            v11_247,
                             Self::__fma(
-                                -(v11_279),
-                                v11_242,
-                                Self::__fma(-(v11_236), v11_277, v11_248 * v11_82),
+                                -(v11_257),
+                                v11_222,
+                                Self::__fma(-(v11_216), v11_255, v11_228 * v11_75),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_290 = Self::__fma(-(v11_104), v11_98, v11_267);
-        let v11_292 = 2.0 * v11_248;
-        let v11_295 = Self::__fma(
-            v11_279,
-            v11_290,
-            Self::__fma(v11_82, v11_245, Self::__fma(v11_82, v11_272, v11_292 * v11_82)),
+        let v11_268 = Self::__fma(-(v11_94), v11_89, v11_245);
+        let v11_270 = 2.0 * v11_228;
+        let v11_273 = Self::__fma(
+            v11_257,
+            v11_268,
+            Self::__fma(v11_75, v11_225, Self::__fma(v11_75, v11_250, v11_270 * v11_75)),
         );
-        let v11_296 = Self::__fma(
+        let v11_274 = Self::__fma(
             (-0.0225),
-            v11_285,
+            v11_263,
             Self::__fma(
                 0.02625,
-                v11_169 + v11_111,
+                v11_156 + v11_101,
                 Self::__fma(
                     (-0.045),
-                    v11_197,
+                    v11_180,
                     Self::__fma(
                         0.00075,
-                        v11_295,
+                        v11_273,
                         Self::__fma(
                             0.09,
-                            v11_231,
-                            Self::__fma(0.003, v11_201, (-0.1229) * qdd_r[0]),
+                            v11_211,
+                            Self::__fma(0.003, v11_183, (-0.1229) * qdd_r[0]),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_297 = v11_26 * v11_s45;
-        let v11_298 = v11_c45 * v11_297;
-        let v11_300 = self.g * v11_c45;
-        let v11_301 = qdd_r[1] + v11_298;
-        let v11_302 = Self::__fma(
+        let v11_275 = v11_24 * v11_s41;
+        let v11_276 = v11_c41 * v11_275;
+        let v11_277 = self.g * v11_c41;
+        let v11_278 = qdd_r[1] + v11_276;
+        let v11_279 = Self::__fma(
             (-4.0),
-            v11_301,
-            Self::__fma((-6.666666666666667), v11_300, v11_86),
+            v11_278,
+            Self::__fma((-6.666666666666667), v11_277, v11_79),
         );
-        let v11_305 = v11_245 + v11_272;
-        let v11_307 = Self::__fma(
+        let v11_280 = v11_225 + v11_250;
+        let v11_282 = Self::__fma(
             0.003,
-            v11_305,
+            v11_280,
             Self::__fma(
                 (-0.0315),
-                v11_302,
+                v11_279,
                 Self::__fma(
                     (-0.0855),
-                    v11_298,
+                    v11_276,
                     Self::__fma(
                         (-0.0016),
-                        v11_86,
-                        Self::__fma(0.008, v11_248, (-0.0825) * qdd_r[1]),
+                        v11_79,
+                        Self::__fma(0.008, v11_228, (-0.0825) * qdd_r[1]),
                     ),
                 ),
             ),
         );
-        let v11_310 = Self::__fma(
+        let v11_283 = Self::__fma(
             (-0.5),
-            v11_77,
-            Self::__fma(0.5, v11_165, Self::__fma(0.5, v11_167, -v11_88)),
+            v11_71,
+            Self::__fma(0.5, v11_152, Self::__fma(0.5, v11_154, -v11_81)),
         );
-        let v11_311 = Self::__fma((-0.15), v11_86, Self::__fma(0.3, qdd_r[1], v11_300));
-        let v11_314 = Self::__fma(0.15, v11_241, self.g * v11_s45);
-        let v11_316 = Self::__fma(
-            -(v11_c47),
-            v11_311,
-            Self::__fma(v11_s47, v11_314, (-0.25) * v11_248),
+        let v11_284 = Self::__fma((-0.15), v11_79, Self::__fma(0.3, qdd_r[1], v11_277));
+        let v11_287 = Self::__fma(0.15, v11_221, self.g * v11_s41);
+        let v11_289 = Self::__fma(
+            -(v11_c43),
+            v11_284,
+            Self::__fma(v11_s43, v11_287, (-0.25) * v11_228),
         );
-        let v11_317 = v11_49 * v11_297;
-        let v11_318 = 0.8333333333333334 + v11_c47;
-        let v11_324 = Self::__fma(
+        let v11_290 = v11_45 * v11_275;
+        let v11_291 = 0.8333333333333334 + v11_c43;
+        let v11_297 = Self::__fma(
             -(qd_r[1]),
-            v11_180,
-            Self::__fma(-(qd[1]), v11_177, Self::__fma(4.0, v11_171, v11_174)),
+            v11_163,
+            Self::__fma(-(qd[1]), v11_161, Self::__fma(4.0, v11_158, v11_159)),
         );
-        let v11_325 = v11_s47 * v11_324;
-        let v11_329 = Self::__fma(
+        let v11_298 = v11_s43 * v11_297;
+        let v11_302 = Self::__fma(
             (-0.25),
-            v11_325,
+            v11_298,
             Self::__fma(
-                -(v11_318),
-                v11_283,
+                -(v11_291),
+                v11_261,
                 Self::__fma(
-                    -(v11_318),
-                    v11_281,
+                    -(v11_291),
+                    v11_259,
                     Self::__fma(
                         (-0.4166666666666667),
-                        v11_305,
+                        v11_280,
                         Self::__fma(
                             3.3333333333333335,
-                            v11_316,
+                            v11_289,
                             Self::__fma(
-                                v11_s47,
-                                v11_269,
-                                Self::__fma(-(v11_248), v11_318, -v11_317),
+                                v11_s43,
+                                v11_247,
+                                Self::__fma(-(v11_228), v11_291, -v11_290),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_330 = Self::__fma(0.5, v11_305, v11_248);
-        let v11_331 = Self::__fma(
+        let v11_303 = Self::__fma(0.5, v11_280, v11_228);
+        let v11_304 = Self::__fma(
             (-0.045),
-            v11_302 + v11_329,
+            v11_279 + v11_302,
             Self::__fma(
                 (-0.0015),
-                v11_310,
+                v11_283,
                 Self::__fma(
                     (-0.0525),
-                    v11_330,
-                    Self::__fma((-0.09), v11_301, 0.003 * v11_86),
+                    v11_303,
+                    Self::__fma((-0.09), v11_278, 0.003 * v11_79),
                 ),
             ),
         );
-        let v11_332 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
-        let v11_333 = Self::__fma(
+        let v11_305 = if qd[2] > 0.0 { 1.0 } else if qd[2] < 0.0 { -1.0 } else { 0.0 };
+        let v11_306 = Self::__fma(
             0.003,
-            v11_305,
-            Self::__fma(0.05, v11_332, Self::__fma(0.008, v11_248, 0.1 * qd[2])),
+            v11_280,
+            Self::__fma(0.05, v11_305, Self::__fma(0.008, v11_228, 0.1 * qd[2])),
         );
-        let v11_334 = Self::__fma(
+        let v11_307 = Self::__fma(
             0.075,
-            v11_325,
-            Self::__fma(0.25, v11_248 + v11_305, Self::__fma(0.3, v11_317, -v11_316)),
+            v11_298,
+            Self::__fma(0.25, v11_228 + v11_280, Self::__fma(0.3, v11_290, -v11_289)),
         );
-        let v11_335 = Self::__fma(
+        let v11_308 = Self::__fma(
             (-0.0015),
-            v11_310,
-            Self::__fma(0.15, v11_334, (-0.0525) * v11_330),
+            v11_283,
+            Self::__fma(0.15, v11_307, (-0.0525) * v11_303),
         );
-        let v11_336 = Self::__fma(
+        let v11_309 = Self::__fma(
             0.6,
-            qdd_r[3] - v11_127,
-            Self::__fma(0.15, v11_135, -v11_141),
+            qdd_r[3] - v11_116,
+            Self::__fma(0.15, v11_123, -v11_128),
         );
-        let v11_337 = v11_27 - v11_36;
-        let v11_338 = v11_27 - v11_213;
-        let v11_339 = Self::__fma(
+        let v11_310 = v11_25 - v11_32;
+        let v11_311 = v11_25 - v11_193;
+        let v11_312 = Self::__fma(
             (-0.075),
-            v11_155,
+            v11_142,
             Self::__fma(
                 (-0.3),
-                v11_338,
-                Self::__fma(0.075, v11_13, Self::__fma(0.15, v11_134, v11_148)),
+                v11_311,
+                Self::__fma(0.075, v11_13, Self::__fma(0.15, v11_122, v11_135)),
             ),
         );
-        let v11_342 = Self::__fma(
+        let v11_315 = Self::__fma(
             q[4],
-            v11_159,
+            v11_146,
             Self::__fma(
                 (-0.3),
-                v11_145,
+                v11_132,
                 Self::__fma(
                     0.3,
-                    v11_131,
-                    Self::__fma(-(q[4]), v11_150, (-0.09) * v11_127),
+                    v11_119,
+                    Self::__fma(-(q[4]), v11_137, (-0.09) * v11_116),
                 ),
             ),
         );
-        let v11_343 = Self::__fma(
+        let v11_316 = Self::__fma(
             0.075,
-            v11_13 - v11_155,
+            v11_13 - v11_142,
             Self::__fma(
                 2.0,
-                v11_147 + v11_152,
+                v11_134 + v11_139,
                 Self::__fma(
                     (-0.3),
-                    v11_338,
-                    Self::__fma((-0.05), v11_134, v11_158) + v11_149,
+                    v11_311,
+                    Self::__fma((-0.05), v11_122, v11_145) + v11_136,
                 ),
             ),
         );
-        let v11_344 = Self::__fma(
+        let v11_317 = Self::__fma(
             0.7,
-            v11_342,
+            v11_315,
             Self::__fma(
                 (-0.07),
-                v11_343,
+                v11_316,
                 Self::__fma(
                     0.026,
-                    v11_339,
+                    v11_312,
                     Self::__fma(
                         0.208,
-                        v11_336,
+                        v11_309,
                         Self::__fma(
                             0.00364,
-                            v11_337,
+                            v11_310,
                             Self::__fma(
                                 0.09404,
-                                v11_127,
-                                Self::__fma(0.0004, v11_134, 0.181 * qdd_r[3]),
+                                v11_116,
+                                Self::__fma(0.0004, v11_122, 0.181 * qdd_r[3]),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v11_346 = Self::__fma(0.3, v11_127, Self::__fma(0.05, v11_135, -v11_131))
-            - v11_144;
-        let v11_347 = -v11_213;
-        let v11_348 = Self::__fma(0.7, v11_346, (-0.07) * v11_347);
+        let v11_319 = Self::__fma(0.3, v11_116, Self::__fma(0.05, v11_123, -v11_119))
+            - v11_131;
+        let v11_320 = -v11_193;
+        let v11_321 = Self::__fma(0.7, v11_319, (-0.07) * v11_320);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v11_235, v11_307, v11_333, v11_344, v11_348],
-                [v11_296, v11_331, v11_335, 0.0, 0.0],
+                [v11_215, v11_282, v11_306, v11_317, v11_321],
+                [v11_274, v11_304, v11_308, 0.0, 0.0],
             ]),
         )
     }
@@ -3417,7 +3417,7 @@ impl Tree5 {
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SVector<f64, 2> {
-        let ([v12_s17, v12_s49, v12_s1, _], [v12_c17, v12_c49, v12_c1, _]) = Self::__sin_cos4([
+        let ([v12_s16, v12_s46, v12_s1, _], [v12_c16, v12_c46, v12_c1, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -3427,75 +3427,75 @@ impl Tree5 {
         let v12_5 = qd[3] * v12_4;
         let v12_6 = qd[0] * qd[0] * v12_s1 * v12_s1;
         let v12_8 = qd[0] * v12_c1;
-        let v12_10 = Self::__fma(2.0, qd[3], v12_8);
-        let v12_12 = Self::__fma(qd[3], v12_10, 2.0 * v12_6);
-        let v12_15 = qd[2] + qd[1];
-        let v12_16 = v12_15 * v12_15;
-        let v12_19 = qd[0] * v12_s17;
-        let v12_20 = qd[1] * v12_19;
-        let v12_21 = qd[0] * qd[0] * v12_s1 * v12_c1;
-        let v12_22 = qd[1] * qd[1];
-        let v12_24 = Self::__fma((-2.0), qd[1], v12_19);
-        let v12_27 = qd[0] * qd[0] * v12_c17 * v12_c17;
-        let v12_28 = Self::__fma(qd[1], v12_24, (-2.0) * v12_27);
-        let v12_29 = qd[0] * qd[0] * v12_s17 * v12_s17;
-        let v12_30 = qd[0] * qd[0];
-        let v12_31 = qd[0] * qd[0] * v12_c1 * v12_c1;
-        let v12_32 = qd[3] * qd[3];
-        let v12_36 = Self::__fma((-0.1), v12_4, -(q[4]) * qd[3]);
-        let v12_39 = Self::__fma(0.3, v12_4, -(q[4]) * v12_8);
-        let v12_41 = Self::__fma(-(v12_8), v12_39, -(qd[3]) * v12_36);
-        let v12_42 = Self::__fma((-0.5), v12_5, v12_21);
-        let v12_46 = Self::__fma((-0.15), v12_10, Self::__fma(0.05, v12_8, qd[4]));
-        let v12_48 = Self::__fma(
-            v12_46,
-            v12_46,
-            Self::__fma(v12_39, v12_39, v12_36 * v12_36),
+        let v12_9 = Self::__fma(2.0, qd[3], v12_8);
+        let v12_11 = Self::__fma(qd[3], v12_9, 2.0 * v12_6);
+        let v12_14 = qd[2] + qd[1];
+        let v12_15 = v12_14 * v12_14;
+        let v12_18 = qd[0] * v12_s16;
+        let v12_19 = qd[1] * v12_18;
+        let v12_20 = qd[0] * qd[0] * v12_s1 * v12_c1;
+        let v12_21 = qd[1] * qd[1];
+        let v12_22 = Self::__fma((-2.0), qd[1], v12_18);
+        let v12_25 = qd[0] * qd[0] * v12_c16 * v12_c16;
+        let v12_26 = Self::__fma(qd[1], v12_22, (-2.0) * v12_25);
+        let v12_27 = qd[0] * qd[0] * v12_s16 * v12_s16;
+        let v12_28 = qd[0] * qd[0];
+        let v12_29 = qd[0] * qd[0] * v12_c1 * v12_c1;
+        let v12_30 = qd[3] * qd[3];
+        let v12_33 = Self::__fma((-0.1), v12_4, -(q[4]) * qd[3]);
+        let v12_36 = Self::__fma(0.3, v12_4, -(q[4]) * v12_8);
+        let v12_38 = Self::__fma(-(v12_8), v12_36, -(qd[3]) * v12_33);
+        let v12_39 = Self::__fma((-0.5), v12_5, v12_20);
+        let v12_43 = Self::__fma((-0.15), v12_9, Self::__fma(0.05, v12_8, qd[4]));
+        let v12_45 = Self::__fma(
+            v12_43,
+            v12_43,
+            Self::__fma(v12_36, v12_36, v12_33 * v12_33),
         );
-        let v12_53 = qd[0] * v12_c17;
-        let v12_54 = v12_s49 * v12_53;
-        let v12_55 = Self::__fma(v12_c49, v12_19, v12_54);
-        let v12_56 = v12_55 * v12_55;
-        let v12_57 = Self::__fma(
+        let v12_50 = qd[0] * v12_c16;
+        let v12_51 = v12_s46 * v12_50;
+        let v12_52 = Self::__fma(v12_c46, v12_18, v12_51);
+        let v12_53 = v12_52 * v12_52;
+        let v12_54 = Self::__fma(
             0.35,
-            v12_48,
+            v12_45,
             Self::__fma(
                 (-0.07),
-                v12_41,
+                v12_38,
                 Self::__fma(
                     (-0.003),
-                    v12_56,
+                    v12_53,
                     Self::__fma(
                         (-0.0315),
-                        v12_28,
+                        v12_26,
                         Self::__fma(
                             0.0312,
-                            v12_12,
+                            v12_11,
                             Self::__fma(
                                 (-0.0078),
-                                v12_42,
+                                v12_39,
                                 Self::__fma(
                                     0.04702,
-                                    v12_31,
+                                    v12_29,
                                     Self::__fma(
                                         0.04275,
-                                        v12_29,
+                                        v12_27,
                                         Self::__fma(
                                             0.00364,
-                                            v12_21,
+                                            v12_20,
                                             Self::__fma(
                                                 (-0.0016),
-                                                v12_20,
+                                                v12_19,
                                                 Self::__fma(
                                                     0.0004,
                                                     v12_5,
                                                     Self::__fma(
                                                         0.004,
-                                                        v12_16,
+                                                        v12_15,
                                                         Self::__fma(
                                                             0.0905,
-                                                            v12_32,
-                                                            Self::__fma((-0.024465), v12_30, (-0.04125) * v12_22),
+                                                            v12_30,
+                                                            Self::__fma((-0.024465), v12_28, (-0.04125) * v12_21),
                                                         ),
                                                     ),
                                                 ),
@@ -3509,30 +3509,30 @@ impl Tree5 {
                 ),
             ),
         );
-        let v12_60 = Self::__fma(
-            v12_c49,
-            v12_24,
-            Self::__fma((-1.6666666666666667), v12_15, v12_54),
+        let v12_57 = Self::__fma(
+            v12_c46,
+            v12_22,
+            Self::__fma((-1.6666666666666667), v12_14, v12_51),
         );
-        let v12_65 = Self::__fma(v12_c49, v12_53, -(v12_s49) * v12_19);
-        let v12_66 = Self::__fma(0.8333333333333334, v12_65, v12_53);
-        let v12_68 = 0.5 * v12_15;
-        let v12_70 = Self::__fma(v12_65, v12_66, -(v12_68) * v12_60);
-        let v12_71 = 0.0015 * v12_15;
-        let v12_73 = Self::__fma(
+        let v12_61 = Self::__fma(v12_c46, v12_50, -(v12_s46) * v12_18);
+        let v12_62 = Self::__fma(0.8333333333333334, v12_61, v12_50);
+        let v12_64 = 0.5 * v12_14;
+        let v12_66 = Self::__fma(v12_61, v12_62, -(v12_64) * v12_57);
+        let v12_67 = 0.0015 * v12_14;
+        let v12_69 = Self::__fma(
             0.045,
-            v12_29 - v12_22 - v12_28 + v12_70,
+            v12_27 - v12_21 - v12_26 + v12_66,
             Self::__fma(
                 0.02625,
-                v12_56 - v12_16,
+                v12_53 - v12_15,
                 Self::__fma(
-                    v12_71,
-                    v12_55,
-                    Self::__fma(0.003, v12_20, (-0.06145) * v12_30),
+                    v12_67,
+                    v12_52,
+                    Self::__fma(0.003, v12_19, (-0.06145) * v12_28),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 2>>::from([v12_57, ::core::hint::black_box(v12_73)])
+        <::nalgebra::SVector<f64, 2>>::from([v12_54, ::core::hint::black_box(v12_69)])
     }
     /// The potential energy's regressor y_U(q) (2 entries): U = y_U·Π + U₀ for the base parameters Π of
     /// `regressor`, with g(q) = ∂(y_U·Π)/∂q; the constant U₀ holds the standard parameters that the

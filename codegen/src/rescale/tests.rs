@@ -181,3 +181,21 @@ fn a_coefficient_within_rounding_of_one_is_one() {
         assert_eq!(k, want, "coefficient {c}");
     }
 }
+
+/// x·2, x·3 and x·5 summed, each product divided by its own constant: the products are x itself
+/// (no node of their own) and the sum one term, 10·x (one multiplication where there were three).
+#[test]
+fn products_made_one_by_their_divisors_are_one_term() {
+    let mut g = Graph::default();
+    let x = input(&mut g, "x1");
+    let p: Vec<NodeId> = [2.0, 3.0, 5.0]
+        .iter()
+        .map(|&c| g.push(Op::Mul(c, vec![int(x)])))
+        .collect();
+    let sum = g.push(Op::Add(0.5, p.iter().map(|&t| (t, 1.0)).collect()));
+    let a = Analysis::of(&g, &[sum]);
+    let (out, outs) = scaled(&a, vec![1.0, 2.0, 3.0, 5.0, 1.0], &[sum]);
+    assert_eq!(out.nodes.len(), 2, "{:?}", out.nodes);
+    assert_eq!(out.nodes[outs[0]], Op::Add(0.5, vec![(0, 10.0)]));
+    assert!((eval(&out, outs[0]) - eval(&g, sum)).abs() <= 1e-12);
+}
