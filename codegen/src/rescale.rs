@@ -43,6 +43,7 @@ fn scaled(a: &Analysis, scale: Vec<f64>, outputs: &[NodeId]) -> (Graph, Vec<Node
         id: vec![0; n],
         scale,
         cofactors: HashMap::new(),
+        pushed: HashMap::new(),
     };
     for (i, op) in a.ops.iter().enumerate() {
         let op = match op {
@@ -52,7 +53,7 @@ fn scaled(a: &Analysis, scale: Vec<f64>, outputs: &[NodeId]) -> (Graph, Vec<Node
         };
         s.id[i] = match op {
             Op::Mul(k, fs) if k == 1.0 && matches!(fs[..], [(_, Power::Int(1))]) => fs[0].0,
-            op => s.out.push(op),
+            op => s.push(op),
         };
     }
     let outs = outputs.iter().map(|&o| s.id[o]).collect();
@@ -159,6 +160,9 @@ struct Scaling {
     scale: Vec<f64>,
     /// Co-factors made so far: (factor's id in `out`, the multiplier's bits) → k·factor's id.
     cofactors: HashMap<(NodeId, u64), NodeId>,
+    /// The nodes pushed so far by their operation (`Debug` writes an f64 exactly): two nodes that
+    /// their divisors make the same operation are one.
+    pushed: HashMap<String, NodeId>,
 }
 
 pub(super) fn usable(x: f64) -> bool {
@@ -171,6 +175,16 @@ pub(super) fn unit(x: f64) -> bool {
 }
 
 impl Scaling {
+    fn push(&mut self, op: Op) -> NodeId {
+        let key = format!("{op:?}");
+        if let Some(&id) = self.pushed.get(&key) {
+            return id;
+        }
+        let id = self.out.push(op);
+        self.pushed.insert(key, id);
+        id
+    }
+
     /// A node other than a sum or product, its children's ids mapped (they are unscaled: pinned).
     fn mapped(&self, op: &Op) -> Op {
         let m = |a: &NodeId| self.id[*a];
@@ -242,7 +256,7 @@ impl Scaling {
             .entry((f, r.to_bits()))
             .or_insert_with(|| self.out.push(Op::Mul(r, vec![(f, Power::Int(1))])));
         fs[j].0 = scaled;
-        self.out.push(Op::Mul(c, fs))
+        self.push(Op::Mul(c, fs))
     }
 }
 

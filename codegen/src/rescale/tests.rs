@@ -168,6 +168,7 @@ fn a_coefficient_within_rounding_of_one_is_one() {
         id: vec![x],
         scale: vec![1.0 / 49.0, 1.0],
         cofactors: HashMap::new(),
+        pushed: HashMap::new(),
     };
     assert_ne!(49.0 * (1.0 / 49.0), 1.0);
     for (c, want) in [
