@@ -1541,14 +1541,14 @@ impl Tree5 {
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
     ///
-    /// Operations: 142 multiplications, 74 additions, 3 trigonometric calls.
+    /// Operations: 132 multiplications, 73 additions, 3 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 5>,
         qd: &::nalgebra::SVector<f64, 5>,
     ) -> ::nalgebra::SMatrix<f64, 5, 5> {
-        let ([v8_s1, v8_s4, v8_s56, _], [v8_c1, v8_c4, v8_c56, _]) = Self::__sin_cos4([
+        let ([v8_s1, v8_s4, v8_s68, _], [v8_c1, v8_c4, v8_c68, _]) = Self::__sin_cos4([
             q[1],
             q[2],
             q[3],
@@ -1557,138 +1557,181 @@ impl Tree5 {
         let v8_6 = self.m3 * v8_s4;
         let v8_7 = v8_s1 * v8_6;
         let v8_9 = self.m3 * v8_c4;
-        let v8_11 = Self::__fma(0.15, v8_9, (-0.21));
-        let v8_14 = Self::__fma(v8_c1, v8_11, (-0.15) * v8_7);
-        let v8_15 = v8_s1 * v8_14;
-        let v8_16 = 1.4 + self.m3;
-        let v8_17 = v8_16 * v8_c1 * v8_s1;
-        let v8_18 = v8_c4 * v8_6;
-        let v8_19 = Self::__fma(0.0001, self.m3, 0.002);
-        let v8_20 = v8_c4 * v8_s4;
-        let v8_22 = Self::__fma(0.0101, self.m3, 0.008);
-        let v8_24 = Self::__fma(-(v8_22), v8_20, v8_19 * v8_20);
-        let v8_25 = Self::__fma((-0.0125), v8_18, v8_24);
-        let v8_26 = v8_c1 * v8_25;
-        let v8_27 = self.m3 * v8_c4 * v8_c4;
-        let v8_30 = Self::__fma(v8_22 * v8_c4, v8_c4, v8_19 * v8_s4 * v8_s4);
-        let v8_31 = Self::__fma(0.0125, v8_27, 0.04364) + v8_30;
-        let v8_33 = Self::__fma(-(v8_s1), v8_31, v8_26);
-        let v8_36 = v8_c1 * v8_6;
-        let v8_37 = Self::__fma(-(v8_s1), v8_11, (-0.15) * v8_36);
-        let v8_38 = v8_c1 * v8_37;
-        let v8_39 = v8_s1 * v8_25;
-        let v8_40 = self.m3 * v8_s4 * v8_s4;
-        let v8_43 = Self::__fma(v8_22 * v8_s4, v8_s4, v8_19 * v8_c4 * v8_c4);
-        let v8_44 = Self::__fma(0.0125, v8_40, 0.00314) + v8_43;
-        let v8_46 = Self::__fma(v8_c1, v8_44, -v8_39);
-        let v8_49 = Self::__fma(v8_c1, v8_31, v8_39);
-        let v8_52 = Self::__fma(v8_s1, v8_44, v8_26);
-        let v8_54 = Self::__fma(
-            v8_s1,
-            v8_46,
+        let v8_10 = (-1.4) + v8_9;
+        let v8_13 = Self::__fma(-(v8_c1), v8_10, v8_7);
+        let v8_15 = 1.4 + self.m3;
+        let v8_17 = v8_c4 * v8_6;
+        let v8_18 = 20.0 + self.m3;
+        let v8_19 = v8_c4 * v8_s4;
+        let v8_21 = 0.7920792079207921 + self.m3;
+        let v8_23 = 0.009900990099009901 * v8_18;
+        let v8_25 = Self::__fma(v8_21, v8_19, -(v8_23) * v8_19);
+        let v8_26 = Self::__fma(0.8079999999999999, v8_25, v8_17);
+        let v8_27 = v8_c1 * v8_26;
+        let v8_28 = self.m3 * v8_c4 * v8_c4;
+        let v8_32 = Self::__fma(v8_21 * v8_c4, v8_c4, v8_23 * v8_s4 * v8_s4);
+        let v8_33 = Self::__fma(0.8079999999999999, v8_32, 3.4911999999999996 + v8_28);
+        let v8_35 = Self::__fma(v8_s1, v8_33, v8_27);
+        let v8_38 = v8_c1 * v8_6;
+        let v8_39 = Self::__fma(v8_s1, v8_10, v8_38);
+        let v8_41 = v8_s1 * v8_26;
+        let v8_42 = self.m3 * v8_s4 * v8_s4;
+        let v8_46 = Self::__fma(v8_21 * v8_s4, v8_s4, v8_23 * v8_c4 * v8_c4);
+        let v8_47 = Self::__fma(1.2376237623762378, v8_42, 0.3108910891089109) + v8_46;
+        let v8_49 = Self::__fma(1.2376237623762378, v8_41, v8_c1 * v8_47);
+        let v8_52 = Self::__fma(-(v8_c1), v8_33, v8_41);
+        let v8_55 = 0.8079999999999999 * v8_s1;
+        let v8_57 = Self::__fma(-(v8_55), v8_47, v8_27);
+        let v8_59 = 7.199999999999999 * v8_s1;
+        let v8_61 = 14.399999999999999 * v8_c1;
+        let v8_63 = 7.199999999999999 * v8_c1;
+        let v8_66 = Self::__fma(
+            v8_c1,
+            v8_57,
             Self::__fma(
-                v8_c1,
+                -(v8_s1),
                 v8_52,
                 Self::__fma(
-                    -(v8_s1),
+                    -(v8_55),
                     v8_49,
                     Self::__fma(
                         v8_c1,
-                        v8_33,
-                        Self::__fma(0.6, v8_38 - v8_15, (-0.18) * v8_17),
+                        v8_35,
+                        Self::__fma(
+                            v8_63,
+                            v8_39,
+                            Self::__fma(-(v8_59), v8_13, v8_15 * v8_s1 * v8_61),
+                        ),
                     ),
                 ),
             ),
         );
-        let v8_55 = qd[1] * v8_54;
-        let v8_59 = Self::__fma(0.00364, v8_c56, 0.03923 * v8_s56);
-        let v8_62 = Self::__fma(0.7, q[4], (-0.044));
-        let v8_64 = Self::__fma(0.182, v8_c56, -(v8_62) * v8_s56);
-        let v8_65 = v8_s56 * v8_64;
-        let v8_66 = Self::__fma(0.03923, v8_c56, (-0.00364) * v8_s56);
-        let v8_69 = Self::__fma(0.182, v8_s56, v8_62 * v8_c56);
-        let v8_70 = v8_c56 * v8_69;
-        let v8_71 = v8_s56 * v8_c56;
-        let v8_73 = Self::__fma(q[4], q[4], 0.0025);
-        let v8_74 = Self::__fma(0.7, v8_73, Self::__fma((-0.14), q[4], 0.01452));
-        let v8_76 = Self::__fma(0.00364, v8_s56, v8_74 * v8_c56);
-        let v8_79 = Self::__fma(-(v8_74), v8_s56, 0.00364 * v8_c56);
-        let v8_81 = Self::__fma(
-            (-0.6),
-            v8_65 + v8_70,
+        let v8_71 = Self::__fma(10.777472527472527, v8_s68, v8_c68);
+        let v8_74 = (-0.06285714285714286) + q[4];
+        let v8_76 = Self::__fma((-0.26), v8_c68, v8_74 * v8_s68);
+        let v8_78 = Self::__fma((-10.777472527472527), v8_c68, v8_s68);
+        let v8_81 = 3.846153846153846 * v8_c68;
+        let v8_83 = Self::__fma(v8_74, v8_81, v8_s68);
+        let v8_85 = v8_s68 * v8_c68;
+        let v8_87 = Self::__fma(q[4], q[4], 0.0025);
+        let v8_88 = Self::__fma(
+            (-4.999999999999999),
+            v8_87,
+            (-0.1037142857142857) + q[4],
+        );
+        let v8_90 = Self::__fma((-0.026), v8_s68, v8_88 * v8_c68);
+        let v8_93 = 38.46153846153847 * v8_s68;
+        let v8_95 = Self::__fma(v8_88, v8_93, v8_c68);
+        let v8_97 = 115.38461538461539 * v8_s68;
+        let v8_99 = 29.999999999999996 * v8_c68;
+        let v8_102 = Self::__fma(
+            -(v8_c68),
+            v8_95,
             Self::__fma(
-                v8_c56,
-                v8_79,
+                -(v8_93),
+                v8_90,
                 Self::__fma(
-                    -(v8_s56),
-                    v8_76,
-                    Self::__fma(v8_s56, v8_66, Self::__fma(v8_c56, v8_59, 0.36 * v8_71)),
+                    v8_99,
+                    v8_83,
+                    Self::__fma(
+                        -(v8_97),
+                        v8_76,
+                        Self::__fma(
+                            v8_s68,
+                            v8_78,
+                            Self::__fma(-(v8_c68), v8_71, (-98.90109890109889) * v8_85),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v8_83 = qd[3] * v8_81;
-        let v8_85 = Self::__fma(0.0125, v8_40 - v8_27, v8_43) - v8_30;
-        let v8_87 = Self::__fma(2.0, v8_24, (-0.025) * v8_18);
-        let v8_89 = Self::__fma(v8_s1, v8_85, v8_c1 * v8_87);
-        let v8_91 = v8_s1 * v8_9;
-        let v8_92 = (-0.15) * (v8_91 + v8_36);
-        let v8_93 = v8_c1 * v8_92;
-        let v8_95 = Self::__fma((-2.0), v8_24, 0.025 * v8_18);
-        let v8_97 = Self::__fma(v8_c1, v8_85, v8_s1 * v8_95);
-        let v8_99 = Self::__fma(v8_s1, v8_97, Self::__fma(v8_c1, v8_89, 0.6 * v8_93));
-        let v8_100 = qd[2] * v8_99;
-        let v8_101 = Self::__fma(1.4, q[4], (-0.14));
-        let v8_103 = Self::__fma(v8_101 * v8_c56, v8_c56, (-0.42) * v8_71);
-        let v8_105 = qd[4] * v8_103;
-        let v8_106 = Self::__fma(
-            0.5,
-            v8_55,
-            Self::__fma(0.5, v8_100, Self::__fma(0.5, v8_83, 0.5 * v8_105)),
+        let v8_106 = Self::__fma(0.8079999999999999, v8_32 - v8_46, v8_28 - v8_42);
+        let v8_109 = 0.5 * v8_s1;
+        let v8_111 = Self::__fma(v8_109, v8_106, v8_c1 * v8_26);
+        let v8_114 = Self::__fma(v8_s1, v8_9, v8_38);
+        let v8_117 = Self::__fma(1.2376237623762378, v8_17, v8_25);
+        let v8_119 = 1.6159999999999999 * v8_s1;
+        let v8_121 = Self::__fma(v8_c1, v8_106, -(v8_119) * v8_117);
+        let v8_123 = 3.5999999999999996 * v8_c1;
+        let v8_126 = Self::__fma(
+            v8_109,
+            v8_121,
+            Self::__fma(v8_c1, v8_111, v8_123 * v8_114),
         );
-        let v8_107 = Self::__fma((-0.01), self.m3, 0.014);
-        let v8_108 = Self::__fma(0.15, v8_9, Self::__fma(0.3, v8_16, (-0.21)));
-        let v8_109 = Self::__fma(
-            (-0.15),
-            v8_108,
-            Self::__fma(0.0015, v8_9, Self::__fma((-0.3), v8_107, 0.0026)),
+        let v8_128 = (-0.10000000000000002) + q[4];
+        let v8_130 = 3.333333333333333 * v8_128;
+        let v8_132 = Self::__fma(-(v8_130 * v8_c68), v8_c68, v8_85);
+        let v8_135 = 0.00625 * qd[1];
+        let v8_137 = 0.00182 * qd[3];
+        let v8_139 = 0.0125 * qd[2];
+        let v8_141 = 0.21 * qd[4];
+        let v8_143 = Self::__fma(
+            -(v8_135),
+            v8_66,
+            Self::__fma(
+                -(v8_137),
+                v8_102,
+                Self::__fma(-(v8_139), v8_126, -(v8_141) * v8_132),
+            ),
         );
-        let v8_111 = Self::__fma(v8_c1, v8_109, 0.021 * v8_7);
-        let v8_113 = v8_c1 * v8_9;
-        let v8_114 = 0.021 * (v8_7 - v8_113);
-        let v8_115 = qd[2] * v8_114;
-        let v8_117 = qd[0] * v8_54;
-        let v8_119 = Self::__fma(0.5, v8_117, Self::__fma(qd[1], v8_111, v8_115));
-        let v8_121 = qd[0] * v8_99;
-        let v8_123 = Self::__fma(0.5, v8_121, Self::__fma(qd[1], v8_114, v8_115));
-        let v8_124 = qd[0] * v8_81;
-        let v8_126 = Self::__fma((-0.035), q[4], 0.0039);
-        let v8_127 = Self::__fma((-0.15), v8_62, -v8_126);
-        let v8_129 = Self::__fma((-0.0522), v8_s56, -(v8_127) * v8_c56);
-        let v8_131 = qd[4] * v8_s56;
-        let v8_132 = Self::__fma(0.5, v8_124, Self::__fma(qd[3], v8_129, 0.07 * v8_131));
-        let v8_133 = qd[0] * v8_103;
-        let v8_135 = qd[3] * v8_s56;
-        let v8_136 = Self::__fma(0.5, v8_133, 0.07 * v8_135);
-        let v8_137 = -(0.5 * v8_117);
-        let v8_138 = qd[2] * v8_6;
-        let v8_139 = -(0.045 * v8_138);
-        let v8_141 = qd[1] * v8_6;
-        let v8_143 = (-0.045) * (v8_138 + v8_141);
-        let v8_145 = -(0.5 * v8_121);
-        let v8_146 = 0.045 * v8_141;
-        let v8_147 = -(0.5 * v8_124);
-        let v8_148 = 0.5 * qd[4] * v8_101;
-        let v8_149 = qd[3] * v8_101;
-        let v8_150 = 0.5 * v8_149;
-        let v8_151 = -(0.5 * v8_133);
-        let v8_152 = -(0.5 * v8_149);
+        let v8_144 = (-1.4) + self.m3;
+        let v8_145 = Self::__fma(2.0, v8_15, (-1.4)) + v8_9;
+        let v8_146 = Self::__fma(
+            (-0.06666666666666667),
+            v8_9,
+            Self::__fma((-0.13333333333333333), v8_144, (-0.11555555555555555)),
+        ) + v8_145;
+        let v8_148 = 1.0714285714285714 * v8_c1;
+        let v8_150 = Self::__fma(-(v8_148), v8_146, v8_7);
+        let v8_153 = Self::__fma(v8_c1, v8_9, -v8_7);
+        let v8_154 = -(0.021 * qd[2] * v8_153);
+        let v8_156 = qd[0] * v8_66;
+        let v8_157 = 0.021 * qd[1];
+        let v8_159 = Self::__fma(
+            (-0.00625),
+            v8_156,
+            Self::__fma(v8_157, v8_150, v8_154),
+        );
+        let v8_161 = qd[0] * v8_126;
+        let v8_163 = Self::__fma(
+            (-0.0125),
+            v8_161,
+            Self::__fma(-(v8_157), v8_153, v8_154),
+        );
+        let v8_164 = qd[0] * v8_102;
+        let v8_165 = (-0.11142857142857142) + q[4];
+        let v8_166 = Self::__fma((-0.33333333333333337), v8_165, v8_74);
+        let v8_168 = 2.011494252873563 * v8_c68;
+        let v8_170 = Self::__fma(-(v8_166), v8_168, v8_s68);
+        let v8_173 = 0.0522 * qd[3];
+        let v8_175 = 0.07 * v8_s68;
+        let v8_177 = Self::__fma(
+            (-0.00182),
+            v8_164,
+            Self::__fma(-(v8_173), v8_170, qd[4] * v8_175),
+        );
+        let v8_178 = qd[0] * v8_132;
+        let v8_181 = Self::__fma((-0.21), v8_178, qd[3] * v8_175);
+        let v8_182 = 0.00625 * v8_156;
+        let v8_183 = qd[2] * v8_6;
+        let v8_184 = -(0.045 * v8_183);
+        let v8_185 = qd[1] * v8_6;
+        let v8_186 = (-0.045) * (v8_183 + v8_185);
+        let v8_188 = 0.0125 * v8_161;
+        let v8_189 = 0.045 * v8_185;
+        let v8_190 = 0.00182 * v8_164;
+        let v8_191 = 0.7 * qd[4] * v8_128;
+        let v8_192 = qd[3] * v8_128;
+        let v8_193 = 0.7 * v8_192;
+        let v8_194 = 0.21 * v8_178;
+        let v8_195 = -(0.7 * v8_192);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v8_106, v8_137, v8_145, v8_147, v8_151],
-                [v8_119, v8_139, v8_146, 0.0, 0.0],
-                [v8_123, v8_143, 0.0, 0.0, 0.0],
-                [v8_132, 0.0, 0.0, v8_148, v8_152],
-                [v8_136, 0.0, 0.0, v8_150, 0.0],
+                [v8_143, v8_182, v8_188, v8_190, v8_194],
+                [v8_159, v8_184, v8_189, 0.0, 0.0],
+                [v8_163, v8_186, 0.0, 0.0, 0.0],
+                [v8_177, 0.0, 0.0, v8_191, v8_195],
+                [v8_181, 0.0, 0.0, v8_193, 0.0],
             ]),
         )
     }
