@@ -279,17 +279,17 @@ impl BicycleFlatPlan {
             v1_45,
             Self::__fma(t * t * t, v1_37, Self::__fma(t, v1_35, self.y_i)),
         );
-        let v1_51 = 2.0 * t;
-        let v1_53 = 3.0 * v1_37;
-        let v1_55 = Self::__fma(t * t, v1_53, Self::__fma(v1_51, v1_45, v1_35));
-        let v1_57 = s * v1_55;
-        let v1_61 = 3.0 * v1_24;
-        let v1_64 = Self::__fma(v1_51, v1_16, Self::__fma(t * t, v1_61, v1_10));
-        let v1_65 = s * v1_64;
-        let v1_66 = <f64 as ::nalgebra::RealField>::atan2(v1_57, v1_65);
-        let v1_69 = Self::__fma(v1_64, v1_64, v1_55 * v1_55);
-        let v1_70 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_69);
-        let v1_72 = Self::__fma(
+        let v1_50 = 2.0 * t;
+        let v1_52 = 3.0 * v1_37;
+        let v1_54 = Self::__fma(t * t, v1_52, Self::__fma(v1_50, v1_45, v1_35));
+        let v1_56 = s * v1_54;
+        let v1_59 = 3.0 * v1_24;
+        let v1_62 = Self::__fma(v1_50, v1_16, Self::__fma(t * t, v1_59, v1_10));
+        let v1_63 = s * v1_62;
+        let v1_64 = <f64 as ::nalgebra::RealField>::atan2(v1_56, v1_63);
+        let v1_67 = Self::__fma(v1_62, v1_62, v1_54 * v1_54);
+        let v1_68 = s * <f64 as ::nalgebra::ComplexField>::sqrt(v1_67);
+        let v1_70 = Self::__fma(
             -(t),
             v1_37,
             Self::__fma(
@@ -298,7 +298,7 @@ impl BicycleFlatPlan {
                 Self::__fma(0.3333333333333333, v1_40, v1_44),
             ),
         );
-        let v1_75 = Self::__fma(
+        let v1_73 = Self::__fma(
             -(t),
             v1_24,
             Self::__fma(
@@ -307,10 +307,10 @@ impl BicycleFlatPlan {
                 Self::__fma(0.3333333333333333, v1_6, v1_15),
             ),
         );
-        let v1_77 = Self::__fma(-(v1_75), v1_55, v1_72 * v1_64);
-        let v1_79 = -(6.0 * self.l * v1_77
-            * <f64 as ::nalgebra::ComplexField>::powf(v1_69, (-1.5)) / (s * s * s));
-        let v1_80 = <f64 as ::nalgebra::ComplexField>::atan(v1_79);
-        <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_66, v1_70, v1_80])
+        let v1_75 = Self::__fma(-(v1_73), v1_54, v1_70 * v1_62);
+        let v1_77 = -(6.0 * self.l * v1_75
+            * <f64 as ::nalgebra::ComplexField>::powf(v1_67, (-1.5)) / (s * s * s));
+        let v1_78 = <f64 as ::nalgebra::ComplexField>::atan(v1_77);
+        <::nalgebra::SVector<f64, 5>>::from([v1_26, v1_47, v1_64, v1_68, v1_78])
     }
 }
