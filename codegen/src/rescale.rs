@@ -34,8 +34,9 @@ pub(crate) fn rescale(graph: &Graph, outputs: &[NodeId]) -> Option<(Graph, Vec<N
 }
 
 /// The graph with each node divided by its `scale`, and the outputs' ids in it. A product that
-/// its divisor makes 1·x is x itself (no node), and a sum's terms on one node are one term: c·x
-/// taken three times with three divisors c is x three times, then 3·x.
+/// its divisor makes 1·x is x itself (no node), and a sum's terms on one node are one term:
+/// a·x, b·x and c·x divided by a, b and c are x, and their sum (a + b + c)·x, one multiplication
+/// where there were three.
 fn scaled(a: &Analysis, scale: Vec<f64>, outputs: &[NodeId]) -> (Graph, Vec<NodeId>) {
     let n = a.ops.len();
     let mut s = Scaling {
