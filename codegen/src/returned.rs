@@ -5,7 +5,8 @@
 //! of the A/B (BENCHMARKS.md, stop 32). The other outputs are built at the end, whole, as one
 //! array (zeros included): stored as computed, the UR5's ∂τ (blocks) and the Panda's regressor
 //! ran 2–5 % slower, τ and C q̇ (vectors) the same; zeroed and then written entry by entry, a
-//! large matrix was built in the function's own frame and copied out (`literal`).
+//! large matrix was built in the function's own frame and copied out (`literal`; the Allegro
+//! hand's regressor 0.94 × the time, BENCHMARKS.md, stop 47).
 //!
 //! A large symmetric matrix with few operations per entry (a floating base's B) is bound by its
 //! stores: Solo-12's B ran 16 % faster without its mirrored stores. Where it saves stores (`pack`),
