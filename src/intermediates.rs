@@ -19,6 +19,9 @@ struct Table {
     /// Inside a [`naming`]: the names are numbered from the table's start, so a second scope
     /// inside the first would give the outer scope's names again.
     scoped: bool,
+    /// The scope's mark in its names (`let#{scope}{k}`): the names of two scopes whose forms
+    /// meet in one file (the file's frames and the axis frames) do not clash.
+    scope: &'static str,
 }
 
 thread_local! {
@@ -43,7 +46,7 @@ pub fn bind(e: Expr) -> Expr {
         if let Some(name) = t.names.get(&e) {
             return *name;
         }
-        let s = Symbol::new(&format!("let#{}", t.definitions.len()));
+        let s = Symbol::new(&format!("let#{}{}", t.scope, t.definitions.len()));
         let name = Expr::symbol(s);
         t.names.insert(e, name);
         t.definitions.insert(s, e);
@@ -61,6 +64,12 @@ fn take_names() -> FxHashMap<Symbol, Expr> {
 /// leaks from one derivation into the next.
 /// Not reentrant: a `naming` inside another panics (its names would clash with the outer ones).
 pub fn naming<T>(f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
+    naming_in("", f)
+}
+
+/// [`naming`] with the names marked by `scope` (`let#{scope}{k}`): names of two scopes can
+/// then be used side by side.
+pub fn naming_in<T>(scope: &'static str, f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
     struct Clear;
     impl Drop for Clear {
         fn drop(&mut self) {
@@ -72,6 +81,7 @@ pub fn naming<T>(f: impl FnOnce() -> T) -> (T, FxHashMap<Symbol, Expr>) {
         assert!(!t.scoped, "intermediates::naming inside another naming");
         *t = Table {
             scoped: true,
+            scope,
             ..Table::default()
         };
     });

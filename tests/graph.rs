@@ -377,7 +377,7 @@ fn dynamics_match(
 #[test]
 fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
     let (mut in_lanes, mut vector_lanes, mut block_lanes) = (0, 0, 0);
-    for seed in 0..10u64 {
+    for seed in 0..16u64 {
         let text = legged_urdf(seed, if seed < 5 { 3 } else { 4 });
         let robot = denavit::model::Robot::from_urdf_str(&text)
             .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
@@ -391,7 +391,7 @@ fn fixed_tree_dynamics_in_lanes_match_the_engine_on_random_legged_robots() {
     }
     assert!(
         in_lanes >= 3 && vector_lanes >= 3 && block_lanes >= 3,
-        "of 10 fixed legged robots only {in_lanes} have B in lanes, {vector_lanes} of their τ, C q̇ and g, {block_lanes} forward dynamics' block: the test no longer covers them"
+        "of 16 fixed legged robots only {in_lanes} have B in lanes, {vector_lanes} of their τ, C q̇ and g, {block_lanes} forward dynamics' block: the test no longer covers them"
     );
 }
 

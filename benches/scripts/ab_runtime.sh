@@ -2,7 +2,8 @@
 # A/B of generated code at run time: two generated files of the same robot in one binary, their
 # function timed alternately (64 rotating inputs, opaque calls, 25 loops of 100 000 calls per
 # round; each result is kept whole by black_box, so no entry is optimised away).
-#   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd dtau fd Y)
+#   benches/scripts/ab_runtime.sh A.rs B.rs FUNCTION     (FUNCTION: tau M g cqd C dtau fd Y;
+#   C: coriolis_matrix, cqd: coriolis_vector)
 # Where a large straight-line function lands in memory moves its time by up to 40 % on its own
 # (the same B ran 282 or 424 ns 256 bytes apart, and one binary's second side ran slower than
 # its first in every placement), so each side gets a binary of its own, the two identical but for
@@ -15,7 +16,7 @@
 # new one. Pinned to the last CPU, built for the native CPU (as ../shared/bench does).
 set -eu
 a=$(realpath "${1:?the first generated file}"); b=$(realpath "${2:?the second generated file}")
-which=${3:?the function: tau M g cqd dtau fd Y}
+which=${3:?the function: tau M g cqd C dtau fd Y}
 dir=${AB_DIR:-$(mktemp -d)}  # AB_DIR: keep the harness there
 [ -n "${AB_DIR:-}" ] || trap 'rm -rf "$dir"' EXIT
 name() { grep -m1 -o "pub struct [A-Za-z0-9_]*" "$1" | cut -d' ' -f3; }
@@ -76,6 +77,7 @@ macro_rules! call {
             "M" => black_box(r.mass_matrix(q))[(1, 1)],
             "g" => black_box(r.gravity(q))[1],
             "cqd" => black_box(r.coriolis_vector(q, qd))[1],
+            "C" => black_box(r.coriolis_matrix(q, qd))[(1, 1)],
             "dtau" => { let (x, y) = black_box(r.inverse_dynamics_derivatives(q, qd, qdd)); x[(1, 1)] + y[(1, 1)] }
             "fd" => black_box(r.forward_dynamics(q, qd, qdd))[1],
             "Y" => black_box(r.regressor(q, qd, qdd))[(1, 1)],

@@ -18,7 +18,7 @@ use crate::dynamics::base_newton_euler::tau_from_base_parameters;
 use crate::dynamics::Options;
 use crate::expr::{free_symbols, Expr, Symbol};
 use crate::kinematics::{end_effector_jacobian, forward_kinematics};
-use crate::model::axis_frames::{generic_rotation_entries, in_axis_frames};
+use crate::model::axis_frames::{generic_rotation_entries, in_axis_frames, same_frames};
 use crate::model::instance::Instance;
 use crate::model::{Frame, Robot};
 use denavit_codegen::{Graph, Input, RobotCode};
@@ -38,54 +38,65 @@ pub(super) fn robot_code(
     let options = Options::default();
     let linear = LinearModel::derive(robot, options, parameterisation)?;
     let pi: Vec<Expr> = linear.parameters_in_file_values();
-    // The dynamics' forms in the axis frames where the robot has them (a URDF of numbers: Khalil's
-    // frames, a constant twist between joints instead of a full rotation), on their own base
-    // parameters (values folded in, internal to those functions); the kinematics, the regressor
-    // and the base parameters stay in the file's frames.
-    let (mut forms, [gravity, tau, coriolis_times_qd]) = {
-        let file = forms_with_base_parameters(robot, &chain, &q, &linear, &pi);
-        // The axis frames where their rotations have a third fewer entries other than 0 and ±1
-        // (a generic URDF's become twists; an aligned one's permutations stay), and there where
-        // τ, B, g and C q̇ come to a tenth fewer instructions (counted unscaled: the emitted code's
-        // scaling gains more in some file frames, the tilted tree's τ 360 against 403; and their
-        // inertias, diagonal in the file's frames, may not be in the twin's).
-        let twin = in_axis_frames(robot)
-            .filter(|t| 3 * generic_rotation_entries(t) < 2 * generic_rotation_entries(robot))
-            .and_then(|t| {
-                let l = LinearModel::derive(&t, options, parameterisation).ok()?;
-                let p = l.parameters_in_file_values();
-                Some(forms_with_base_parameters(&t, &t.instance(), &q, &l, &p))
-            });
-        match twin {
-            Some(t) if 10 * forms_cost(&t) < 9 * forms_cost(&file) => t,
-            _ => file,
-        }
-    };
+    // The dynamics' forms in the file's frames and, where the robot has them (numbers, no mimic
+    // joint, a fixed base), in its axis frames (Khalil's frames: a constant twist between joints
+    // instead of a URDF's full rotation, a leaf's centre of mass on its x axis), each on its own
+    // base parameters (values folded in, internal to those functions). Each function takes the
+    // cheaper of its two choices; the kinematics, the regressor and the base parameters stay in
+    // the file's frames.
+    let (mut forms, [gravity, tau, coriolis_times_qd]) =
+        forms_with_base_parameters(robot, &chain, &q, &linear, &pi, "");
+    let mut twin = in_axis_frames(robot)
+        .filter(|t| {
+            generic_rotation_entries(t) <= generic_rotation_entries(robot) && !same_frames(t, robot)
+        })
+        .and_then(|t| {
+            let l = LinearModel::derive(&t, options, parameterisation).ok()?;
+            let p = l.parameters_in_file_values();
+            let chain = t.instance();
+            let forms = forms_with_base_parameters(&t, &chain, &q, &l, &p, "axis#");
+            Some((chain, forms))
+        });
     let kinematics = kinematics(robot, &chain, &q, forms.mass_matrix());
     let (inputs, base_symbols) = inputs(robot, &linear);
     // τ from the base parameters, an argument: the customised Newton–Euler algorithm.
     let tau_base = tau_from_base_parameters(robot, &linear, &base_symbols, options);
+    let mut lets = forms.names.clone();
+    if let Some((_, (t, _))) = &twin {
+        lets.extend(t.names.iter().map(|(s, e)| (*s, *e)));
+    }
     let mut b = Builder {
         graph: Graph::default(),
         memo: FxHashMap::default(),
         inputs,
-        lets: forms.names.clone(),
+        lets,
     };
-    // ∂τ with the alike subtrees of the root (a hand's fingers) four at a time in lanes.
-    let joints = [symbols(robot.qd()), symbols(robot.qdd())].map(|x| chain.joint_rates(&x));
-    let joint_q = chain.joint_positions(&q);
-    forms.dtau_alike = super::alike::tau_derivatives_in_lanes(
-        &mut b,
-        &chain,
-        [&joint_q, &joints[0], &joints[1]],
-        n,
-    );
-    // B, g, τ and C q̇ so too, costed beside their scalar forms.
-    forms.alike =
-        super::alike::fixed_base_in_lanes(&mut b, &chain, [&joint_q, &joints[0], &joints[1]], n);
-    let chosen = choose(&mut b, &forms, [&gravity, &tau, &coriolis_times_qd], n);
+    // ∂τ, B, g, τ and C q̇ with the alike subtrees of the root (a hand's fingers) four at a
+    // time in lanes, costed beside their scalar forms, in both frames.
+    let in_lanes = |b: &mut Builder, chain: &Instance<Expr>, forms: &mut DynamicsForms| {
+        let joints = [symbols(robot.qd()), symbols(robot.qdd())].map(|x| chain.joint_rates(&x));
+        let joint_q = chain.joint_positions(&q);
+        let state: [&[Expr]; 3] = [&joint_q, &joints[0], &joints[1]];
+        forms.dtau_alike = super::alike::tau_derivatives_in_lanes(b, chain, state, n);
+        forms.alike = super::alike::fixed_base_in_lanes(b, chain, state, n);
+    };
+    in_lanes(&mut b, &chain, &mut forms);
+    let mut chosen = choose(&mut b, &forms, [&gravity, &tau, &coriolis_times_qd], n);
+    if let Some((twin_chain, (t, [g, tau, cqd]))) = &mut twin {
+        in_lanes(&mut b, twin_chain, t);
+        let in_axis_frames = choose(&mut b, t, [g, tau, cqd], n);
+        chosen = chosen.or_cheaper(in_axis_frames, &mut b);
+    }
     let table = table(robot, &linear, pi, tau_base, &kinematics, chosen);
-    let fields = fields(&forms, [&gravity, &tau, &coriolis_times_qd], &table, &b);
+    let mut fields = fields(&forms, [&gravity, &tau, &coriolis_times_qd], &table, &b);
+    if let Some((_, (t, [g, tau, cqd]))) = &twin {
+        let more = self::fields(t, [g, tau, cqd], &[], &b);
+        if more.iter().any(|f| !fields.contains(f)) {
+            fields.extend(more);
+            fields.sort();
+            fields.dedup();
+        }
+    }
     let functions = lower_all(table, &mut b);
     b.check_finite(&robot.name)?;
     let mut code = RobotCode {
@@ -121,9 +132,10 @@ fn forms_with_base_parameters(
     q: &[Expr],
     linear: &LinearModel,
     pi: &[Expr],
+    scope: &'static str,
 ) -> (DynamicsForms, [Vec<Vec<Expr>>; 3]) {
     let (on_base, drives, _) = base_parameter_bodies(robot, linear, pi);
-    let forms = dynamics_forms(robot, chain, q, (&on_base, &drives));
+    let forms = dynamics_forms(robot, chain, q, (&on_base, &drives), scope);
     // τ, g and C q̇ also from the base parameters with their values folded in (Khalil's
     // customised Newton–Euler: the regrouped parameters are zero, so their products vanish). C q̇
     // on the base bodies ran 3–8 % slower on the Panda and UR5 until its chains stopped waiting
@@ -159,35 +171,6 @@ fn forms_with_base_parameters(
     let mut gravity = gravity;
     gravity.extend(forms.gravity_moments.iter().cloned());
     (forms, [gravity, tau, coriolis_times_qd])
-}
-
-/// The instructions of the cheapest candidate of each of τ, B, g and C q̇, as they would be
-/// emitted (scalar forms): what tells the file's frames and the axis frames apart.
-fn forms_cost((forms, vectors): &(DynamicsForms, [Vec<Vec<Expr>>; 3])) -> usize {
-    let mut b = Builder::new(FxHashMap::default());
-    b.lets = forms.names.clone();
-    let mut groups: Vec<Vec<super::Candidate>> = vec![forms
-        .mass_matrices
-        .iter()
-        .map(|m| super::Candidate::scalar(&mut b, &super::upper(&m.entries)))
-        .collect()];
-    for v in vectors {
-        groups.push(
-            v.iter()
-                .map(|c| super::Candidate::scalar(&mut b, c))
-                .collect(),
-        );
-    }
-    let graph = &b.graph;
-    groups
-        .iter()
-        .map(|g| {
-            denavit_codegen::parallel::parallel_map(g, |_, c| c.cost(graph))
-                .into_iter()
-                .min()
-                .unwrap_or(0)
-        })
-        .sum()
 }
 
 /// The struct's fields: every symbol of every candidate that is not an input or a name.

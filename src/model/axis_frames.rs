@@ -10,10 +10,13 @@
 //! cosines of their angles (a joint that is not its parent's first child: Rot_x(α)·Rot_y(β)), so
 //! that the symbolic engine cancels what cos² + sin² = 1 cancels. The inertial data and the named
 //! frames are moved into the new link frames.
+//! A revolute leaf, with no child's axis to point at, is turned to put its centre of mass on its
+//! x axis: its first moment loses its y component. A table of DH rows gets Khalil's frames too
+//! (a standard table's frames are at the links' ends; a modified one's change at the leaf only).
 //! Numbers only (the frames come from the geometry's values): `None` for a geometry with symbols,
-//! mimic joints or a floating base, and for a table of DH rows, whose frames are these already.
+//! mimic joints or a floating base.
 
-use super::{Convention, Inertial, JointType, Robot};
+use super::{Inertial, JointType, Robot};
 use crate::expr::{constant_value, Expr, Rational};
 use crate::spatial::{mat_mul, Transform, M3, V3};
 use nalgebra::{Matrix3, Vector3};
@@ -180,13 +183,26 @@ pub fn generic_rotation_entries(robot: &Robot) -> usize {
         .count()
 }
 
+/// Whether two robots of the same joints have the same frames and inertial data written the same
+/// way: a twin that changes nothing (a table of modified DH rows whose last link's centre of mass
+/// is on its axis) is not worth deriving again.
+pub fn same_frames(a: &Robot, b: &Robot) -> bool {
+    a.joints.iter().zip(&b.joints).all(|(x, y)| {
+        x.before.rot == y.before.rot
+            && x.before.pos == y.before.pos
+            && x.after.rot == y.after.rot
+            && x.after.pos == y.after.pos
+            && x.offset == y.offset
+            && x.link.mass == y.link.mass
+            && x.link.com == y.link.com
+            && x.link.inertia == y.link.inertia
+    })
+}
+
 /// The robot in its axis frames (see the module's first lines), or `None` where it does not
 /// apply or a number is out of reach.
 pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
-    if robot.convention != Convention::Urdf
-        || robot.floating.is_some()
-        || robot.joints.iter().any(|j| j.mimic.is_some())
-    {
+    if robot.floating.is_some() || robot.joints.iter().any(|j| j.mimic.is_some()) {
         return None;
     }
     let n = robot.joints.len();
@@ -209,12 +225,20 @@ pub fn in_axis_frames(robot: &Robot) -> Option<Robot> {
         link.push(at.then(&after[i]));
         joint.push(at);
     }
-    // Each joint's new frame: turned and slid to its first child's axis (a leaf's stays).
+    // Each joint's new frame: turned and slid to its first child's axis; a revolute leaf's turned
+    // to put its centre of mass on the x axis (the turn joins its angle, and the link's first
+    // moment loses its y component, with the products it would have entered).
     let mut frame = joint.clone();
     for (i, f) in frame.iter_mut().enumerate() {
         if let Some(c) = (i + 1..n).find(|&c| robot.joints[c].parent == Some(i)) {
             let (phi, delta) = normal_to(&joint[i].inverse().then(&joint[c]));
             *f = joint[i].then(&Pose::about_z(phi, delta));
+        } else if robot.joints[i].kind == JointType::Revolute {
+            let to_joint = joint[i].inverse().then(&link[i]);
+            let com = to_joint.r * vector(&robot.joints[i].link.com)? + to_joint.p;
+            if com.xy().norm() > 1e-9 {
+                *f = joint[i].then(&Pose::about_z(com[1].atan2(com[0]), 0.0));
+            }
         }
     }
     let mut out = robot.clone();
@@ -316,6 +340,13 @@ mod tests {
             "examples/urdf/allegro_right_hand.urdf",
             "tests/data/urdf/tilted_tree.urdf",
             "tests/data/urdf/humanoid30.urdf",
+            "tests/data/urdf/generic_arm6.urdf",
+            // Tables of DH rows: standard and modified, generic angles, a prismatic joint.
+            "examples/puma560.toml",
+            "examples/panda.toml",
+            "tests/data/generic6.toml",
+            "benches/robots/stanford.toml",
+            "benches/robots/mdh5.toml",
         ] {
             check(&format!("{root}/{p}"));
         }
@@ -357,11 +388,30 @@ mod tests {
             generic(&twin),
             generic(&robot)
         );
-        // A DH table keeps its frames.
-        let dh = crate::model::load_file(std::path::Path::new(&format!(
-            "{root}/examples/puma560.toml"
-        )))
-        .expect("robot");
-        assert!(in_axis_frames(&dh).is_none());
+    }
+
+    #[test]
+    fn a_revolute_leaf_has_its_centre_of_mass_on_its_x_axis() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        for p in [
+            "tests/data/urdf/tilted_tree.urdf",
+            "tests/data/urdf/generic_arm6.urdf",
+            "tests/data/generic6.toml",
+        ] {
+            let robot = crate::model::load_file(std::path::Path::new(&format!("{root}/{p}")))
+                .expect("robot");
+            let twin = in_axis_frames(&robot).expect("numbers");
+            let n = twin.joints.len();
+            let mut leaves = 0;
+            for (i, j) in twin.joints.iter().enumerate() {
+                let leaf = (i + 1..n).all(|c| twin.joints[c].parent != Some(i));
+                if leaf && j.kind == JointType::Revolute {
+                    let x = constant_value(j.link.com[0]).expect("number");
+                    assert!(j.link.com[1].is_zero() && x >= 0.0, "{p} joint {i}");
+                    leaves += 1;
+                }
+            }
+            assert!(leaves > 0, "{p}");
+        }
     }
 }

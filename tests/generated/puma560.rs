@@ -452,8 +452,10 @@ impl Puma560 {
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
+    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
+    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 226 multiplications, 160 additions, 5 trigonometric calls.
+    /// Operations: 204 multiplications, 158 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -461,425 +463,407 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let v2_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
-        let (v2_s2, v2_c2) = Self::__sin_cos_in(q[1], v2_within);
-        let ([v2_s11, v2_s28, v2_s30, v2_s122], [v2_c11, v2_c28, v2_c30, v2_c122]) = Self::__sin_cos4_in(
-            [q[2], q[3], q[4], q[5]],
+        let v2_12 = 3.141592653589793 + q[2];
+        let v2_42 = (-3.141592653589793) + q[3];
+        let v2_38 = 3.141592653589793 + q[4];
+        let v2_81 = (-3.141592653589793) + q[5];
+        let v2_within = Self::__trig_within([q[1], v2_12, v2_42, v2_38, v2_81]);
+        let (v2_s0, v2_c0) = Self::__sin_cos_in(q[1], v2_within);
+        let ([v2_s12, v2_s42, v2_s38, v2_s81], [v2_c12, v2_c42, v2_c38, v2_c81]) = Self::__sin_cos4_in(
+            [v2_12, v2_42, v2_38, v2_81],
             v2_within,
         );
-        let v2_5 = qd[0] * v2_c2;
+        let v2_5 = qd[0] * v2_s0;
         let v2_6 = qd[1] * v2_5;
-        let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
-        let v2_15 = qd[0] * v2_s2;
-        let v2_17 = Self::__fma(v2_c11, v2_15, v2_s11 * v2_5);
-        let v2_20 = qd[1] * v2_15;
-        let v2_22 = Self::__fma(qdd[0], v2_c2, -v2_20);
-        let v2_25 = Self::__fma(v2_c11, v2_22, -(v2_s11) * v2_10);
-        let v2_26 = Self::__fma(qd[2], v2_17, -v2_25);
-        let v2_27 = -v2_26;
-        let v2_35 = Self::__fma(-(v2_c11), v2_5, v2_s11 * v2_15);
-        let v2_36 = qd[3] - v2_35;
-        let v2_39 = qd[2] + qd[1];
-        let v2_42 = Self::__fma(v2_c28, v2_17, -(v2_39) * v2_s28);
-        let v2_45 = Self::__fma(-(v2_s30), v2_42, v2_c30 * v2_36);
-        let v2_50 = qdd[3] - v2_26;
-        let v2_53 = qdd[1] + qdd[2];
-        let v2_57 = Self::__fma(-(v2_s28), v2_17, -(v2_39) * v2_c28);
-        let v2_61 = -v2_35;
-        let v2_63 = Self::__fma(
-            qd[2],
-            v2_61,
-            Self::__fma(v2_s11, v2_22, v2_c11 * v2_10),
+        let v2_10 = Self::__fma(qdd[0], v2_c0, -v2_6);
+        let v2_15 = qd[0] * v2_c0;
+        let v2_18 = Self::__fma(qd[1], v2_15, qdd[0] * v2_s0);
+        let v2_22 = Self::__fma(v2_c12, v2_5, v2_s12 * v2_15);
+        let v2_26 = Self::__fma(
+            v2_c12,
+            v2_10,
+            Self::__fma(-(qd[2]), v2_22, -(v2_s12) * v2_18),
         );
+        let v2_30 = Self::__fma(-(v2_s12), v2_5, v2_c12 * v2_15);
+        let v2_31 = v2_30 * v2_30;
+        let v2_32 = Self::__fma(v2_22, v2_22, v2_31);
+        let v2_33 = v2_6 - v2_10;
+        let v2_34 = Self::__fma((-2.8777074308563817), v2_33, v2_32);
+        let v2_36 = qd[3] - v2_30;
+        let v2_45 = qd[2] + qd[1];
+        let v2_48 = Self::__fma(v2_c42, v2_22, v2_45 * v2_s42);
+        let v2_51 = Self::__fma(-(v2_s38), v2_48, v2_c38 * v2_36);
+        let v2_54 = Self::__fma(v2_c38, v2_48, v2_s38 * v2_36);
+        let v2_55 = v2_51 * v2_54;
+        let v2_59 = Self::__fma(
+            v2_s12,
+            v2_10,
+            Self::__fma(qd[2], v2_30, v2_c12 * v2_18),
+        );
+        let v2_62 = qdd[1] + qdd[2];
         let v2_65 = Self::__fma(
-            v2_c28,
-            v2_63,
-            Self::__fma(qd[3], v2_57, -(v2_53) * v2_s28),
+            -(v2_s42),
+            v2_59,
+            Self::__fma(-(qd[3]), v2_48, v2_62 * v2_c42),
         );
-        let v2_67 = Self::__fma(
-            v2_c30,
-            v2_65,
-            Self::__fma(v2_s30, v2_50, qd[4] * v2_45),
+        let v2_67 = qdd[4] - v2_65;
+        let v2_68 = v2_55 - v2_67;
+        let v2_73 = Self::__fma(-(v2_s42), v2_22, v2_45 * v2_c42);
+        let v2_75 = qd[4] - v2_73;
+        let v2_77 = Self::__fma(v2_54, v2_54, v2_75 * v2_75);
+        let v2_79 = Self::__fma(v2_c38, v2_68, v2_s38 * v2_77);
+        let v2_84 = qd[5] - v2_51;
+        let v2_88 = Self::__fma(-(v2_s81), v2_54, v2_c81 * v2_75);
+        let v2_89 = v2_84 * v2_88;
+        let v2_91 = v2_45 * v2_22;
+        let v2_92 = v2_91 - v2_26;
+        let v2_93 = Self::__fma(
+            (-0.04701250578971742),
+            v2_92,
+            Self::__fma((-0.3474988420565076), v2_32, v2_33),
         );
-        let v2_68 = qd[4] - v2_57;
-        let v2_69 = v2_68 * v2_45;
-        let v2_70 = Self::__fma((-0.00288), v2_67, (-0.00288) * v2_69);
-        let v2_72 = v2_39 * v2_61;
-        let v2_75 = Self::__fma(v2_c30, v2_42, v2_s30 * v2_36);
-        let v2_76 = v2_45 * v2_75;
-        let v2_80 = Self::__fma(
-            -(v2_s28),
-            v2_63,
-            Self::__fma(-(qd[3]), v2_42, -(v2_53) * v2_c28),
+        let v2_95 = v2_36 * v2_48;
+        let v2_96 = v2_45 * v2_45;
+        let v2_99 = Self::__fma(
+            qd[0] * qd[0] * v2_c0,
+            v2_c0,
+            Self::__fma((-22.71885132005558), v2_s0, qd[1] * qd[1]),
         );
-        let v2_82 = qdd[4] - v2_80;
-        let v2_83 = Self::__fma((-0.00288), v2_82, 0.00288 * v2_76);
-        let v2_85 = v2_68 * v2_68;
-        let v2_86 = v2_75 * v2_75;
-        let v2_87 = Self::__fma((-0.00288), v2_86, (-0.00288) * v2_85);
-        let v2_89 = Self::__fma(v2_c30, v2_83, -(v2_s30) * v2_87);
-        let v2_91 = v2_39 * v2_17;
-        let v2_92 = Self::__fma(
-            v2_c28,
-            v2_70,
-            Self::__fma(
-                v2_s28,
-                v2_89,
-                Self::__fma(0.025375, v2_27 - v2_91, (-0.89133) * (v2_72 + v2_63)),
-            ),
+        let v2_102 = Self::__fma(
+            qd[0] * qd[0] * v2_c0,
+            v2_s0,
+            Self::__fma(22.71885132005558, v2_c0, qdd[1]),
         );
-        let v2_93 = v2_20 - v2_22;
-        let v2_94 = Self::__fma(
-            3.79559,
+        let v2_104 = Self::__fma(-(v2_s12), v2_102, v2_c12 * v2_99);
+        let v2_105 = v2_91 + v2_26;
+        let v2_106 = Self::__fma(
+            (-0.3474988420565076),
+            v2_105,
+            Self::__fma((-0.04701250578971742), v2_96 + v2_31, v2_104),
+        );
+        let v2_108 = Self::__fma(
+            -(v2_s42),
             v2_93,
-            Self::__fma(0.1044, v2_6 + v2_10, -v2_92),
+            Self::__fma(v2_c42, v2_106, -v2_95 - v2_65),
         );
-        let v2_97 = Self::__fma(
-            (-0.6903913435),
-            v2_15,
-            Self::__fma((-0.023751), v2_5, (-1.529757522) * qd[1]),
+        let v2_113 = Self::__fma(v2_c12, v2_102, v2_s12 * v2_99);
+        let v2_114 = v2_45 * v2_30;
+        let v2_115 = v2_114 - v2_59;
+        let v2_116 = Self::__fma(
+            (-7.391625615763553),
+            v2_115,
+            Self::__fma((-21.270935960591153), v2_113, Self::__fma(v2_22, v2_30, v2_62)),
         );
-        let v2_99 = Self::__fma(0.0047376, v2_61, (-0.3576198455) * v2_39);
-        let v2_101 = Self::__fma(0.0068208, v2_61, 0.3261500705 * v2_17);
-        let v2_103 = v2_57 * v2_42;
-        let v2_104 = Self::__fma(0.025375, v2_61, (-0.89133) * v2_17);
-        let v2_107 = v2_39 * v2_39;
-        let v2_109 = Self::__fma(
-            -(v2_s28),
-            v2_70,
+        let v2_119 = Self::__fma(
+            (-0.04701250578971742),
+            v2_116,
+            Self::__fma(v2_48, v2_48, v2_73 * v2_73),
+        );
+        let v2_121 = Self::__fma(v2_c38, v2_108, v2_s38 * v2_119);
+        let v2_124 = Self::__fma(v2_c81, v2_54, v2_s81 * v2_75);
+        let v2_125 = v2_84 * v2_124;
+        let v2_127 = 0.00004 * v2_s81;
+        let v2_129 = 0.00004 * v2_c81;
+        let v2_131 = Self::__fma(
+            (-0.001243584),
+            v2_121,
             Self::__fma(
-                v2_c28,
-                v2_89,
+                -(v2_129),
+                v2_125,
                 Self::__fma(
-                    -(v2_61),
-                    v2_104,
-                    Self::__fma((-0.025375), v2_107, (-0.89133) * v2_53),
+                    v2_127,
+                    v2_89,
+                    Self::__fma(0.00064216, v2_67, (-0.00024216) * v2_55),
                 ),
             ),
         );
-        let v2_110 = v2_61 * v2_61;
-        let v2_111 = Self::__fma((-0.15005), v2_17, 0.0203 * v2_39);
-        let v2_113 = Self::__fma(
-            (-0.0203),
-            v2_27,
-            Self::__fma(v2_17, v2_111, Self::__fma((-0.15005), v2_110, 0.4318 * v2_93)),
+        let v2_132 = Self::__fma(
+            (-0.001243584),
+            v2_79,
+            Self::__fma((-0.0013), v2_95, -v2_131),
         );
-        let v2_118 = Self::__fma(
-            -(v2_s30),
-            v2_65,
-            Self::__fma(v2_c30, v2_50, Self::__fma(-(qd[4]), v2_75, qdd[5])),
+        let v2_134 = Self::__fma((-0.42025338149357644), v2_45, v2_22);
+        let v2_136 = Self::__fma(75.7029024189463, v2_45, v2_30);
+        let v2_138 = Self::__fma((-0.02846869285225447), v2_30, v2_22);
+        let v2_142 = Self::__fma(v2_s38, v2_68, -(v2_c38) * v2_77);
+        let v2_143 = Self::__fma(
+            0.003231126518797752,
+            v2_142,
+            Self::__fma(v2_22, v2_138, Self::__fma((-0.02846869285225447), v2_62, v2_96)),
         );
-        let v2_119 = v2_68 * v2_75;
-        let v2_120 = Self::__fma(0.00004, v2_118, (-0.0004) * v2_119);
-        let v2_127 = Self::__fma(-(v2_s122), v2_75, -(v2_c122) * v2_68);
-        let v2_129 = qd[5] + v2_45;
-        let v2_130 = v2_129 * v2_127;
-        let v2_131 = v2_c122 * v2_130;
-        let v2_132 = qd[0] * qd[0] * v2_c2 * v2_s2;
-        let v2_133 = Self::__fma(
-            0.4318,
-            v2_132,
-            Self::__fma(9.81, v2_c2, 0.4318 * qdd[1]),
+        let v2_144 = v2_36 * v2_73;
+        let v2_149 = Self::__fma(
+            v2_c42,
+            v2_59,
+            Self::__fma(qd[3], v2_73, v2_62 * v2_s42),
         );
-        let v2_136 = qd[0] * qd[0] * v2_c2 * v2_c2;
-        let v2_137 = qd[1] * qd[1];
-        let v2_138 = Self::__fma(
-            (-0.4318),
-            v2_136,
-            Self::__fma(9.81, v2_s2, (-0.4318) * v2_137),
+        let v2_152 = qdd[3] - v2_26;
+        let v2_154 = Self::__fma(
+            v2_c38,
+            v2_149,
+            Self::__fma(v2_s38, v2_152, qd[4] * v2_51),
         );
-        let v2_140 = Self::__fma(
-            0.15005,
-            v2_27,
-            Self::__fma(
-                -(v2_39),
-                v2_111,
-                Self::__fma(
-                    (-0.0203),
-                    v2_110,
-                    Self::__fma(v2_c11, v2_138, v2_s11 * v2_133),
-                ),
-            ),
+        let v2_157 = Self::__fma(
+            -(v2_c42),
+            v2_93,
+            Self::__fma(-(v2_s42), v2_106, v2_149 - v2_144),
         );
-        let v2_143 = v2_36 * v2_57;
-        let v2_144 = Self::__fma(
-            -(v2_s28),
-            v2_140,
-            Self::__fma(
-                -(v2_c28),
-                v2_113,
-                Self::__fma((-0.4318), v2_65, 0.4318 * v2_143),
-            ),
-        );
-        let v2_147 = Self::__fma(v2_c122, v2_75, -(v2_s122) * v2_68);
-        let v2_148 = v2_129 * v2_147;
-        let v2_149 = v2_s122 * v2_148;
-        let v2_150 = Self::__fma(
-            (-0.00288),
-            v2_144,
+        let v2_160 = v2_75 * v2_51;
+        let v2_163 = Self::__fma(
+            (-0.001243584),
+            v2_157,
             Self::__fma(
                 0.00024216,
-                v2_67,
-                Self::__fma(0.00004, v2_131 + v2_149, 0.00064216 * v2_69),
-            ),
-        );
-        let v2_152 = Self::__fma(v2_s30, v2_150, v2_c30 * v2_120);
-        let v2_153 = Self::__fma(
-            0.0203,
-            v2_92,
-            Self::__fma(
-                0.15005,
-                v2_109,
+                v2_154,
                 Self::__fma(
-                    (-0.025375),
-                    v2_113,
-                    Self::__fma(
-                        0.0016,
-                        v2_50,
-                        Self::__fma(
-                            0.0068208,
-                            v2_63,
-                            Self::__fma(
-                                (-0.0003),
-                                v2_103,
-                                Self::__fma(
-                                    v2_39,
-                                    v2_101,
-                                    Self::__fma(v2_17, v2_99, (-0.0047376) * v2_53),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) + v2_152;
-        let v2_155 = 0.4318 * v2_93;
-        let v2_156 = Self::__fma(
-            1.676010322,
-            v2_15,
-            Self::__fma(0.03798072, v2_5, (-0.6903913435) * qd[1]),
-        );
-        let v2_158 = Self::__fma(0.0068208, v2_17, (-0.0047376) * v2_39);
-        let v2_162 = Self::__fma(
-            v2_c30,
-            v2_150,
-            Self::__fma(
-                -(v2_s30),
-                v2_120,
-                Self::__fma(
-                    (-0.4318),
-                    v2_70,
-                    Self::__fma(0.0003, v2_65, 0.0016 * v2_143),
+                    v2_129,
+                    v2_89,
+                    Self::__fma(v2_127, v2_125, 0.00064216 * v2_160),
                 ),
             ),
         );
         let v2_168 = Self::__fma(
-            v2_s30,
-            v2_83,
+            -(v2_s38),
+            v2_149,
+            Self::__fma(v2_c38, v2_152, -(qd[4]) * v2_54),
+        );
+        let v2_170 = qdd[5] - v2_168;
+        let v2_172 = 0.0004 * v2_54;
+        let v2_174 = Self::__fma((-0.00004), v2_170, -(v2_75) * v2_172);
+        let v2_176 = v2_160 + v2_154;
+        let v2_177 = Self::__fma(
+            v2_c38,
+            v2_163,
             Self::__fma(
-                v2_c30,
-                v2_87,
+                -(v2_s38),
+                v2_174,
                 Self::__fma(
-                    v2_17,
-                    v2_104,
-                    Self::__fma((-0.89133), v2_107, 0.025375 * v2_53),
+                    (-0.001243584),
+                    v2_176,
+                    Self::__fma(0.0003, v2_149, 0.0016 * v2_144),
                 ),
             ),
         );
-        let v2_169 = v2_36 * v2_42;
-        let v2_170 = v2_42 * v2_42;
-        let v2_171 = v2_57 * v2_57;
-        let v2_173 = Self::__fma(v2_17, v2_61, v2_53);
-        let v2_174 = v2_72 - v2_63;
-        let v2_177 = Self::__fma(-(v2_c11), v2_133, v2_s11 * v2_138);
-        let v2_178 = Self::__fma(
-            0.15005,
-            v2_174,
-            Self::__fma((-0.4318), v2_170 + v2_171, Self::__fma(0.0203, v2_173, -v2_177)),
-        );
-        let v2_182 = Self::__fma(
-            v2_c28,
-            v2_140,
-            Self::__fma(-(v2_s28), v2_113, Self::__fma(0.4318, v2_80, 0.4318 * v2_169)),
-        );
-        let v2_184 = Self::__fma(v2_c30, v2_182, v2_s30 * v2_178);
-        let v2_185 = v2_c122 * v2_148;
-        let v2_186 = v2_s122 * v2_130;
-        let v2_187 = Self::__fma(
-            0.00288,
-            v2_184,
+        let v2_179 = 88.70596536085284 * v2_s42;
+        let v2_181 = 0.42025338149357644 * v2_30;
+        let v2_183 = 88.70596536085284 * v2_c42;
+        let v2_185 = Self::__fma(
+            v2_179,
+            v2_132,
             Self::__fma(
-                0.00004,
-                v2_186 - v2_185,
-                Self::__fma((-0.00064216), v2_82, 0.00024216 * v2_76),
-            ),
-        );
-        let v2_188 = Self::__fma(0.0013, v2_169, -v2_187);
-        let v2_189 = Self::__fma(0.4318, v2_89, -v2_188);
-        let v2_191 = Self::__fma(
-            -(v2_s28),
-            v2_189,
-            Self::__fma(
-                v2_c28,
-                v2_162,
+                -(v2_183),
+                v2_177,
                 Self::__fma(
-                    (-0.15005),
-                    v2_168,
+                    11.863896530168597,
+                    v2_143 - v2_34,
                     Self::__fma(
-                        0.89133,
-                        v2_113,
+                        (-28.840069753048827),
+                        v2_59,
                         Self::__fma(
-                            0.0068208,
-                            v2_27,
-                            Self::__fma(
-                                0.3261500705,
-                                v2_63,
-                                Self::__fma(-(v2_61), v2_99, -(v2_39) * v2_158),
-                            ),
+                            -(v2_181),
+                            v2_136,
+                            Self::__fma(-(v2_45), v2_134, v2_26),
                         ),
                     ),
                 ),
             ),
         );
-        let v2_193 = Self::__fma(
-            v2_s11,
-            v2_191,
-            Self::__fma(
-                v2_c11,
-                v2_153,
-                Self::__fma(
-                    (-0.4318),
-                    v2_94,
-                    Self::__fma(
-                        (-3.79559),
-                        v2_155,
-                        Self::__fma(
-                            qd[1],
-                            v2_156,
-                            Self::__fma(
-                                -(v2_15),
-                                v2_97,
-                                Self::__fma(0.03798072, v2_10, (-0.023751) * qdd[1]),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_195 = Self::__fma(0.03798072, v2_15, (-0.023751) * qd[1]);
+        let v2_187 = Self::__fma(0.2989010989010989, v2_5, qd[1]);
+        let v2_191 = Self::__fma(-(v2_c42), v2_176, v2_s42 * v2_79);
+        let v2_196 = 0.003231126518797752 * v2_c42;
+        let v2_198 = 0.003231126518797752 * v2_s42;
         let v2_200 = Self::__fma(
-            v2_c11,
+            v2_198,
+            v2_176,
+            Self::__fma(
+                v2_196,
+                v2_79,
+                Self::__fma(
+                    v2_30,
+                    v2_138,
+                    Self::__fma((-0.02846869285225447), v2_96, -v2_62),
+                ),
+            ),
+        );
+        let v2_202 = Self::__fma((-28.840069753048827), v2_22, v2_30);
+        let v2_207 = 0.0003 * v2_48;
+        let v2_209 = Self::__fma(
+            v2_s38,
+            v2_163,
+            Self::__fma(v2_c38, v2_174, Self::__fma(0.0016, v2_152, -(v2_73) * v2_207)),
+        );
+        let v2_210 = 0.42025338149357644 * v2_22;
+        let v2_212 = Self::__fma(
+            88.70596536085284,
+            v2_209,
+            Self::__fma(
+                11.863896530168597,
+                v2_200,
+                Self::__fma(
+                    0.005186105558856896,
+                    v2_191,
+                    Self::__fma(
+                        0.33774962634829736,
+                        v2_34,
+                        Self::__fma(
+                            v2_45,
+                            v2_202,
+                            Self::__fma(
+                                v2_210,
+                                v2_136,
+                                Self::__fma((-0.42025338149357644), v2_62, v2_59),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_214 = Self::__fma(
+            0.034402227408577006,
+            v2_15,
+            Self::__fma((-2.5320624577037445), qd[1], v2_5),
+        );
+        let v2_216 = 0.016328708501542777 * v2_c12;
+        let v2_218 = 0.034402227408577006 * qd[1];
+        let v2_220 = 0.016328708501542777 * v2_s12;
+        let v2_222 = Self::__fma(
+            v2_216,
+            v2_185,
+            Self::__fma(
+                -(v2_220),
+                v2_212,
+                Self::__fma(
+                    v2_15,
+                    v2_214,
+                    Self::__fma(
+                        0.01028286357706917,
+                        v2_10,
+                        Self::__fma(
+                            2.3202220263643847,
+                            v2_18,
+                            Self::__fma(-(v2_218), v2_187, qdd[1]),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_225 = Self::__fma(
+            0.003231126518797752,
             v2_191,
+            Self::__fma(0.02846869285225447, v2_92, v2_114 + v2_59),
+        );
+        let v2_228 = Self::__fma(
+            2.3202220263643847,
+            v2_5,
+            Self::__fma(0.01028286357706917, v2_15, qd[1]),
+        );
+        let v2_232 = Self::__fma(
+            -(v2_220),
+            v2_185,
             Self::__fma(
-                -(v2_s11),
-                v2_153,
+                -(v2_216),
+                v2_212,
                 Self::__fma(
-                    0.1044,
-                    v2_155,
+                    0.5574755500971892,
+                    v2_225,
                     Self::__fma(
-                        v2_5,
-                        v2_97,
+                        -(qd[1]),
+                        v2_228,
                         Self::__fma(
-                            0.03798072,
-                            v2_22,
+                            v2_5,
+                            v2_214,
                             Self::__fma(
-                                1.676010322,
+                                (-0.01028286357706917),
+                                v2_18,
+                                (-0.034402227408577006) * qdd[1],
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_234 = 0.6903913435 * v2_s0;
+        let v2_236 = 0.6903913435 * v2_c0;
+        let v2_238 = Self::__fma(
+            v2_236,
+            v2_232,
+            Self::__fma(-(v2_234), v2_222, 3.153542285625 * qdd[0]),
+        );
+        let v2_241 = Self::__fma(2.8777074308563817, v2_113, v2_115);
+        let v2_244 = Self::__fma(v2_s12, v2_200, -(v2_c12) * v2_143);
+        let v2_245 = Self::__fma((-0.3474988420565076), v2_105, v2_104);
+        let v2_250 = Self::__fma(v2_c42, v2_132, v2_s42 * v2_177);
+        let v2_251 = 0.011273198999999989 * v2_22;
+        let v2_253 = Self::__fma(-(v2_251), v2_134, v2_250);
+        let v2_254 = 0.011273198999999989 * v2_30;
+        let v2_256 = Self::__fma(-(v2_254), v2_202, -v2_253);
+        let v2_257 = 0.023751 * v2_5;
+        let v2_259 = 0.6903913435 * v2_15;
+        let v2_261 = Self::__fma(
+            (-0.384876294),
+            v2_245 + v2_244,
+            Self::__fma(
+                (-0.00005846399999999995),
+                v2_142,
+                Self::__fma(
+                    (-0.003807518749999996),
+                    v2_241,
+                    Self::__fma(
+                        0.0047376,
+                        v2_26,
+                        Self::__fma(
+                            v2_259,
+                            v2_228,
+                            Self::__fma(
+                                (-0.023751),
                                 v2_10,
-                                Self::__fma(-(qd[1]), v2_195, (-0.6903913435) * qdd[1]),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_202 = Self::__fma(
-            v2_c2,
-            v2_193,
-            Self::__fma(v2_s2, v2_200, (-0.125359463375) * qdd[0]),
-        );
-        let v2_205 = Self::__fma(0.1044, v2_15, (-3.79559) * v2_5);
-        let v2_207 = Self::__fma(
-            v2_s11,
-            v2_109,
-            Self::__fma(
-                v2_c11,
-                v2_168,
-                Self::__fma(
-                    -(v2_15),
-                    v2_205,
-                    Self::__fma((-0.1044), v2_137, 3.79559 * qdd[1]),
-                ),
-            ),
-        );
-        let v2_214 = Self::__fma(0.15005, v2_174, Self::__fma(0.0203, v2_173, -v2_177));
-        let v2_215 = Self::__fma(
-            v2_c28,
-            v2_189,
-            Self::__fma(
-                v2_s28,
-                v2_162,
-                Self::__fma(
-                    0.89133,
-                    v2_140,
-                    Self::__fma(
-                        (-0.025375),
-                        v2_214,
-                        Self::__fma(
-                            0.0047376,
-                            v2_27,
-                            Self::__fma(
-                                v2_61,
-                                v2_101,
-                                Self::__fma(-(v2_17), v2_158, (-0.3576198455) * v2_53),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_216 = Self::__fma(
-            0.4318,
-            v2_207,
-            Self::__fma(
-                0.0203,
-                v2_168,
-                Self::__fma(
-                    -(v2_5),
-                    v2_156,
-                    Self::__fma(
-                        (-0.023751),
-                        v2_22,
-                        Self::__fma(
-                            (-0.6903913435),
-                            v2_10,
-                            Self::__fma(
-                                3.79559,
-                                v2_133,
                                 Self::__fma(
-                                    (-0.1044),
-                                    v2_138,
-                                    Self::__fma(v2_15, v2_195, (-1.529757522) * qdd[1]),
+                                    (-0.6903913435),
+                                    v2_18,
+                                    Self::__fma(
+                                        -(v2_257),
+                                        v2_187,
+                                        Self::__fma(
+                                            (-1.024164),
+                                            v2_s0,
+                                            Self::__fma(
+                                                37.2347379,
+                                                v2_c0,
+                                                Self::__fma(0.3586500705, v2_62, 1.748114002 * qdd[1]),
+                                            ),
+                                        ),
+                                    ),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v2_215;
-        let v2_217 = Self::__fma(0.0203, v2_168, -v2_215);
-        let v2_218 = Self::__fma(0.0016, v2_50, Self::__fma((-0.0003), v2_103, v2_152));
-        let v2_219 = -(v2_187);
-        let v2_220 = 0.00004 * v2_118;
+        ) - v2_256;
+        let v2_262 = Self::__fma(
+            (-0.00005846399999999995),
+            v2_142,
+            Self::__fma(
+                (-0.384876294),
+                v2_245,
+                Self::__fma(
+                    (-0.003807518749999996),
+                    v2_241,
+                    Self::__fma(0.0047376, v2_26, 0.3586500705 * v2_62),
+                ),
+            ),
+        ) - v2_256;
+        let v2_263 = 0.00004 * v2_170;
         <::nalgebra::SVector<
             f64,
             6,
         >>::from([
-            v2_202,
-            ::core::hint::black_box(v2_216),
-            v2_217,
-            ::core::hint::black_box(v2_218),
-            v2_219,
-            ::core::hint::black_box(v2_220),
+            v2_238,
+            ::core::hint::black_box(v2_261),
+            v2_262,
+            ::core::hint::black_box(v2_209),
+            v2_131,
+            ::core::hint::black_box(v2_263),
         ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 36 of them),
@@ -2411,735 +2395,629 @@ impl Puma560 {
     }
     /// The Coriolis and centrifugal matrix C(q, q̇), n × n, from the Christoffel symbols of B:
     /// C = ½(Ḃ + P − Pᵀ), Ḃ_ij = Σ_k ∂b_ij/∂q_k q̇_k, P_ij = Σ_k ∂b_ik/∂q_j q̇_k (B by the composite rigid body algorithm).
+    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
+    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 582 multiplications, 380 additions, 5 trigonometric calls.
+    /// Operations: 513 multiplications, 340 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_matrix(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SMatrix<f64, 6, 6> {
-        let v8_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let v8_3 = 3.141592653589793 + q[2];
+        let v8_22 = (-3.141592653589793) + q[3];
+        let v8_15 = 3.141592653589793 + q[4];
+        let v8_7 = (-3.141592653589793) + q[5];
+        let v8_within = Self::__trig_within([q[1], v8_3, v8_22, v8_15, v8_7]);
         let (v8_s0, v8_c0) = Self::__sin_cos_in(q[1], v8_within);
-        let ([v8_s3, v8_s9, v8_s7, v8_s25], [v8_c3, v8_c9, v8_c7, v8_c25]) = Self::__sin_cos4_in(
-            [q[2], q[3], q[4], q[5]],
+        let ([v8_s3, v8_s22, v8_s15, v8_s7], [v8_c3, v8_c22, v8_c15, v8_c7]) = Self::__sin_cos4_in(
+            [v8_3, v8_22, v8_15, v8_7],
             v8_within,
         );
-        let v8_5 = v8_s3 * v8_s3;
-        let v8_6 = 54.63612924361183 + v8_5;
-        let v8_11 = v8_s7 * v8_c9;
-        let v8_12 = Self::__fma((-0.00288), v8_11, (-0.09744));
-        let v8_15 = Self::__fma(0.00288, v8_c7, 0.89133);
-        let v8_17 = v8_c3 * v8_15;
-        let v8_18 = Self::__fma(v8_s3, v8_12, v8_17);
-        let v8_20 = v8_s3 * v8_18;
-        let v8_22 = v8_s7 * v8_s9;
-        let v8_23 = Self::__fma((-0.00288), v8_22, (-0.06768));
-        let v8_24 = v8_c7 * v8_c7;
-        let v8_30 = Self::__fma(v8_s25, v8_s25, v8_c25 * v8_c25);
-        let v8_31 = Self::__fma(0.00024216, v8_30, 0.0003);
-        let v8_32 = v8_s7 * v8_s7 * v8_31;
-        let v8_33 = Self::__fma(0.00034, v8_24, 0.01673232) + v8_32;
-        let v8_35 = v8_c7 * v8_s7;
-        let v8_36 = v8_35 * v8_31;
-        let v8_37 = Self::__fma((-0.00034), v8_35, v8_36);
-        let v8_38 = v8_c9 * v8_37;
-        let v8_39 = Self::__fma(0.001243584, v8_11, 0.0068208) + v8_38;
-        let v8_40 = v8_c3 * v8_39;
-        let v8_41 = Self::__fma(-(v8_s3), v8_33, v8_40);
-        let v8_43 = 5.409722222222222 + v8_c7;
-        let v8_44 = v8_s7 * v8_s7;
-        let v8_45 = v8_c7 * v8_c7 * v8_31;
-        let v8_46 = Self::__fma(0.00034, v8_44, 0.00209602) + v8_45;
-        let v8_48 = Self::__fma(0.00024216, v8_30, 0.00249602);
-        let v8_50 = Self::__fma(v8_c9 * v8_c9, v8_46, v8_s9 * v8_s9 * v8_48);
-        let v8_51 = Self::__fma(0.002487168, v8_43, 0.323538338) + v8_50;
-        let v8_53 = v8_s3 * v8_39;
-        let v8_54 = Self::__fma(v8_c3, v8_51, -v8_53);
-        let v8_56 = Self::__fma(-(v8_c3), v8_54, v8_s3 * v8_41);
-        let v8_57 = Self::__fma(
-            0.0406,
-            v8_20,
-            Self::__fma((-0.3001), v8_23, Self::__fma(0.0024931445, v8_6, 1.03118515)),
-        ) - v8_56;
-        let v8_59 = v8_s3 * v8_c3;
-        let v8_62 = Self::__fma(v8_s3, v8_54, v8_c3 * v8_41);
-        let v8_63 = v8_c3 * v8_18;
-        let v8_66 = Self::__fma(-(v8_c3), v8_12, v8_s3 * v8_15);
-        let v8_67 = -v8_66;
-        let v8_68 = v8_s3 * v8_67;
-        let v8_69 = v8_63 + v8_68;
-        let v8_70 = Self::__fma(
-            (-0.0203),
-            v8_69,
-            Self::__fma((-0.0024931445), v8_59, 0.03798072),
-        ) + v8_62;
-        let v8_71 = v8_s0 * v8_70;
-        let v8_72 = Self::__fma(v8_c0, v8_57, -v8_71);
-        let v8_75 = v8_c3 * v8_c3;
-        let v8_76 = 54.63612924361183 + v8_75;
-        let v8_78 = Self::__fma(v8_s3, v8_51, v8_40);
-        let v8_82 = Self::__fma(v8_c3, v8_33, v8_53);
-        let v8_85 = v8_c3 * v8_67;
-        let v8_86 = Self::__fma(
+        let v8_12 = Self::__fma(v8_s7, v8_s7, v8_c7 * v8_c7);
+        let v8_13 = Self::__fma(0.00024216, v8_12, 0.0003);
+        let v8_18 = v8_s15 * v8_c15;
+        let v8_19 = v8_18 * v8_13;
+        let v8_20 = Self::__fma((-0.00034), v8_18, v8_19);
+        let v8_24 = v8_c22 * v8_20;
+        let v8_25 = v8_c22 * v8_s15;
+        let v8_26 = Self::__fma((-0.00288), v8_c15, 0.01558);
+        let v8_27 = Self::__fma(
+            (-0.02029999999999998),
+            v8_26,
+            Self::__fma(0.0012435839999999998, v8_25, (-0.010956924999999989)),
+        ) - v8_24;
+        let v8_28 = v8_c3 * v8_27;
+        let v8_30 = Self::__fma(0.00024216, v8_12, 0.00249602);
+        let v8_32 = v8_s15 * v8_s15;
+        let v8_33 = v8_c15 * v8_c15 * v8_13;
+        let v8_34 = Self::__fma(0.00034, v8_32, 0.00209602) + v8_33;
+        let v8_36 = Self::__fma(v8_c22 * v8_c22, v8_34, v8_s22 * v8_s22 * v8_30);
+        let v8_37 = Self::__fma(0.8636, v8_26, 0.323538338) + v8_36;
+        let v8_39 = Self::__fma(v8_s3, v8_37, v8_28);
+        let v8_42 = v8_s3 * v8_27;
+        let v8_43 = v8_c15 * v8_c15;
+        let v8_44 = v8_s15 * v8_s15 * v8_13;
+        let v8_45 = Self::__fma(
+            0.00034,
+            v8_43,
+            Self::__fma((-0.0001169279999999999), v8_25, 0.0152694005),
+        ) + v8_44;
+        let v8_47 = Self::__fma(v8_c3, v8_45, v8_42);
+        let v8_50 = Self::__fma(0.00288, v8_25, (-0.025374999999999974));
+        let v8_52 = (-0.87575) - v8_26;
+        let v8_54 = Self::__fma(v8_c3, v8_50, -(v8_s3) * v8_52);
+        let v8_56 = v8_s22 * v8_s15;
+        let v8_57 = 23.5 + v8_56;
+        let v8_58 = Self::__fma(
             v8_c3,
-            v8_82,
+            v8_47,
             Self::__fma(
                 v8_s3,
-                v8_78,
+                v8_39,
                 Self::__fma(
-                    0.0406,
-                    v8_85,
-                    Self::__fma(
-                        (-0.3001),
-                        v8_23,
-                        Self::__fma(0.0024931445, v8_76, 3.727456406),
-                    ),
+                    0.8636,
+                    v8_54,
+                    Self::__fma(0.000864288, v8_57, 2.769262117125),
                 ),
             ),
         );
-        let v8_88 = Self::__fma(v8_c0, v8_86, v8_71);
-        let v8_90 = v8_c0 * v8_70;
-        let v8_92 = Self::__fma(-(v8_s0), v8_86, v8_90);
-        let v8_94 = Self::__fma(0.122815, v8_c3, (-6.33012)) - v8_66;
-        let v8_96 = Self::__fma(0.122815, v8_s3, 0.1044) + v8_18;
-        let v8_98 = Self::__fma(-(v8_c0), v8_96, -(v8_s0) * v8_94);
-        let v8_102 = Self::__fma(-(v8_s0), v8_96, v8_c0 * v8_94);
-        let v8_105 = Self::__fma(v8_s0, v8_57, v8_90);
-        let v8_107 = 8.744563156 * v8_s0;
-        let v8_109 = 0.8636 * v8_c0;
-        let v8_111 = 0.8636 * v8_s0;
-        let v8_113 = Self::__fma(
+        let v8_61 = v8_s3 * v8_50;
+        let v8_62 = Self::__fma(v8_c3, v8_52, v8_61);
+        let v8_65 = Self::__fma(-(v8_s3), v8_45, v8_28);
+        let v8_68 = Self::__fma(v8_c3, v8_37, -v8_42);
+        let v8_70 = Self::__fma(v8_s3, v8_68, v8_c3 * v8_65);
+        let v8_71 = Self::__fma((-0.4318), v8_62, (-0.0070992)) + v8_70;
+        let v8_73 = v8_s0 * v8_71;
+        let v8_74 = Self::__fma(v8_c0, v8_58, v8_73);
+        let v8_77 = v8_c0 * v8_71;
+        let v8_78 = Self::__fma(-(v8_s0), v8_58, v8_77);
+        let v8_82 = Self::__fma(v8_c3, v8_68, -(v8_s3) * v8_65);
+        let v8_83 = Self::__fma(0.000864288, v8_57, 1.167400915125) + v8_82;
+        let v8_85 = Self::__fma(v8_s0, v8_83, v8_77);
+        let v8_88 = Self::__fma(v8_c0, v8_83, -v8_73);
+        let v8_90 = Self::__fma(
             v8_s0,
-            v8_72,
+            v8_88,
+            Self::__fma(v8_c0, v8_85, Self::__fma(v8_c0, v8_78, -(v8_s0) * v8_74)),
+        );
+        let v8_94 = v8_s22 * v8_c15;
+        let v8_95 = Self::__fma((-2.0), v8_19, 0.00068 * v8_18);
+        let v8_97 = Self::__fma(v8_c22 * v8_c22, v8_95, 0.0024871679999999997 * v8_s15);
+        let v8_99 = v8_33 - v8_44;
+        let v8_100 = v8_32 - v8_43;
+        let v8_101 = Self::__fma(0.00034, v8_100, v8_99);
+        let v8_103 = v8_c22 * v8_c15;
+        let v8_104 = Self::__fma(
+            -(v8_c22),
+            v8_101,
             Self::__fma(
-                v8_c0,
-                v8_105,
-                Self::__fma(
-                    v8_c0,
-                    v8_92,
-                    Self::__fma(
-                        -(v8_s0),
-                        v8_88,
-                        Self::__fma(
-                            -(v8_111),
-                            v8_102,
-                            Self::__fma(v8_109, v8_98, -(v8_c0) * v8_107),
-                        ),
-                    ),
-                ),
+                0.0012435839999999998,
+                v8_103,
+                (-0.00005846399999999995) * v8_s15,
             ),
         );
-        let v8_117 = v8_c3 * v8_22;
-        let v8_119 = v8_s3 * v8_22;
-        let v8_121 = Self::__fma(v8_s0, v8_119, -(v8_c0) * v8_117);
-        let v8_123 = v8_c9 * v8_s9;
-        let v8_126 = Self::__fma(-(v8_123), v8_46, v8_123 * v8_48);
-        let v8_127 = 2.0 * v8_126;
-        let v8_129 = v8_s9 * v8_37;
-        let v8_130 = Self::__fma((-0.001243584), v8_22, -v8_129);
-        let v8_132 = Self::__fma(-(v8_s3), v8_130, v8_c3 * v8_127);
-        let v8_136 = 0.000116928 * v8_s3;
-        let v8_138 = Self::__fma(
-            v8_s3,
-            v8_132,
-            Self::__fma(v8_c3 * v8_c3, v8_130, -(v8_136) * v8_117),
+        let v8_105 = v8_c3 * v8_104;
+        let v8_106 = Self::__fma(v8_s3, v8_97, v8_105);
+        let v8_108 = Self::__fma(
+            2.0,
+            v8_19,
+            Self::__fma((-0.0001169279999999999), v8_103, (-0.00068) * v8_18),
         );
-        let v8_140 = v8_c3 * v8_c3 * v8_22;
-        let v8_141 = v8_c3 * v8_130;
-        let v8_143 = Self::__fma(v8_s3, v8_127, v8_141);
-        let v8_145 = v8_s3 * v8_141;
-        let v8_146 = Self::__fma(
-            v8_s3,
-            v8_143,
-            Self::__fma(0.000116928, v8_140, Self::__fma(0.000864288, v8_11, v8_145)),
-        );
-        let v8_148 = Self::__fma(v8_c0, v8_146, v8_s0 * v8_138);
-        let v8_150 = v8_s3 * v8_s3 * v8_22;
-        let v8_152 = Self::__fma(
+        let v8_110 = v8_s3 * v8_104;
+        let v8_111 = Self::__fma(v8_c3, v8_108, v8_110);
+        let v8_114 = v8_c3 * v8_c22;
+        let v8_116 = Self::__fma(v8_c15, v8_114, v8_s3 * v8_s15);
+        let v8_117 = Self::__fma(
             v8_c3,
-            v8_132,
-            Self::__fma(0.000116928, v8_150, Self::__fma(0.000864288, v8_11, -v8_145)),
+            v8_111,
+            Self::__fma(
+                v8_s3,
+                v8_106,
+                Self::__fma(0.002487168, v8_116, 0.000864288 * v8_94),
+            ),
         );
-        let v8_155 = Self::__fma(v8_s0, v8_152, v8_c0 * v8_138);
-        let v8_157 = 0.002487168 * v8_c0;
-        let v8_159 = Self::__fma(
-            v8_s0,
-            v8_155,
-            Self::__fma(v8_c0, v8_148, -(v8_157) * v8_121),
+        let v8_120 = Self::__fma(v8_c3, v8_97, -v8_110);
+        let v8_123 = Self::__fma(-(v8_s3), v8_108, v8_105);
+        let v8_125 = v8_c22 * v8_s3;
+        let v8_128 = Self::__fma(v8_c15, v8_125, -(v8_c3) * v8_s15);
+        let v8_129 = Self::__fma(
+            v8_s3,
+            v8_120,
+            Self::__fma(v8_c3, v8_123, (-0.001243584) * v8_128),
         );
-        let v8_162 = Self::__fma(0.122815, v8_c3, -v8_66);
-        let v8_164 = Self::__fma((-0.122815), v8_s3, -v8_18);
-        let v8_166 = Self::__fma(v8_c0, v8_164, -(v8_s0) * v8_162);
-        let v8_170 = -v8_18;
-        let v8_171 = v8_c3 * v8_170;
+        let v8_131 = Self::__fma(v8_s0, v8_129, v8_c0 * v8_117);
+        let v8_135 = Self::__fma(
+            v8_c3,
+            v8_120,
+            Self::__fma(-(v8_s3), v8_123, 0.000864288 * v8_94),
+        );
+        let v8_138 = Self::__fma(v8_c0, v8_129, v8_s0 * v8_135);
+        let v8_140 = Self::__fma(v8_s0, v8_138, v8_c0 * v8_131);
+        let v8_143 = v8_s22 * v8_20;
+        let v8_144 = Self::__fma((-0.0012435839999999998), v8_56, v8_143);
+        let v8_145 = v8_s3 * v8_144;
+        let v8_146 = v8_s22 * v8_c22;
+        let v8_149 = Self::__fma(-(v8_146), v8_34, v8_146 * v8_30);
+        let v8_150 = 2.0 * v8_149;
+        let v8_152 = Self::__fma(v8_c3, v8_150, -v8_145);
+        let v8_154 = v8_c3 * v8_144;
+        let v8_155 = v8_s3 * v8_56;
+        let v8_156 = Self::__fma((-0.0001169279999999999), v8_155, v8_154);
+        let v8_158 = Self::__fma(
+            v8_s3,
+            v8_152,
+            Self::__fma(v8_c3, v8_156, 0.001243584 * v8_155),
+        );
+        let v8_160 = v8_c3 * v8_56;
+        let v8_161 = Self::__fma(0.0001169279999999999, v8_160, v8_145);
+        let v8_164 = Self::__fma(v8_s3, v8_150, v8_154);
+        let v8_166 = Self::__fma(
+            v8_s3,
+            v8_164,
+            Self::__fma(
+                v8_c3,
+                v8_161,
+                Self::__fma((-0.002487168), v8_160, 0.000864288 * v8_25),
+            ),
+        );
+        let v8_168 = Self::__fma(v8_c0, v8_166, v8_s0 * v8_158);
         let v8_172 = Self::__fma(
             v8_c3,
-            v8_78,
-            Self::__fma(
-                -(v8_s3),
-                v8_82,
-                Self::__fma(
-                    (-0.0406),
-                    v8_68,
-                    Self::__fma(0.0406, v8_171, (-0.004986289) * v8_59),
-                ),
-            ),
-        ) + v8_62;
-        let v8_174 = -v8_82;
-        let v8_176 = -v8_78;
-        let v8_179 = 0.0203 * v8_s3;
-        let v8_181 = Self::__fma(
-            v8_s3,
-            v8_176,
-            Self::__fma(
-                v8_c3,
-                v8_174,
-                Self::__fma(
-                    (-0.0406),
-                    v8_85,
-                    Self::__fma(
-                        0.0203,
-                        v8_20,
-                        Self::__fma(-(v8_179), v8_170, 0.0024931445 * (v8_5 - v8_75)),
-                    ),
-                ),
-            ),
-        ) - v8_56;
-        let v8_183 = Self::__fma(v8_s0, v8_181, v8_c0 * v8_172);
+            v8_152,
+            Self::__fma(-(v8_s3), v8_156, 0.000864288 * v8_25),
+        );
+        let v8_175 = Self::__fma(v8_c0, v8_158, v8_s0 * v8_172);
+        let v8_177 = Self::__fma(v8_s0, v8_175, v8_c0 * v8_168);
+        let v8_180 = -v8_39;
+        let v8_182 = -v8_47;
+        let v8_184 = Self::__fma(
+            v8_c3,
+            v8_182,
+            Self::__fma(v8_s3, v8_180, Self::__fma((-0.4318), v8_54, v8_82)),
+        );
         let v8_188 = Self::__fma(
             -(v8_s3),
-            v8_174,
-            Self::__fma(
-                v8_c3,
-                v8_176,
-                Self::__fma(0.0406, v8_69, Self::__fma(0.004986289, v8_59, -v8_62)),
-            ),
+            v8_47,
+            Self::__fma(v8_c3, v8_39, Self::__fma((-0.8636), v8_62, v8_70)),
         );
-        let v8_190 = Self::__fma(v8_s0, v8_188, v8_c0 * v8_181);
-        let v8_193 = Self::__fma(
-            v8_s0,
-            v8_190,
-            Self::__fma(v8_c0, v8_183, v8_109 * v8_166),
+        let v8_190 = Self::__fma(v8_c0, v8_188, v8_s0 * v8_184);
+        let v8_194 = Self::__fma(v8_c3, v8_180, Self::__fma(-(v8_s3), v8_182, -v8_70));
+        let v8_197 = Self::__fma(v8_c0, v8_184, v8_s0 * v8_194);
+        let v8_199 = Self::__fma(v8_c0, v8_190, v8_s0 * v8_197);
+        let v8_201 = 0.5 * qd[1];
+        let v8_203 = 0.5 * qd[4];
+        let v8_205 = 0.5 * qd[3];
+        let v8_207 = 0.5 * qd[2];
+        let v8_209 = Self::__fma(
+            v8_201,
+            v8_90,
+            Self::__fma(v8_207, v8_199, Self::__fma(v8_205, v8_177, v8_203 * v8_140)),
         );
-        let v8_195 = v8_s3 * v8_c9;
-        let v8_198 = Self::__fma(v8_c7, v8_195, v8_s7 * v8_c3);
-        let v8_199 = (-0.00288) * v8_198;
-        let v8_202 = v8_c9 * v8_c3;
-        let v8_204 = Self::__fma(-(v8_c7), v8_202, v8_s7 * v8_s3);
-        let v8_205 = 0.00288 * v8_204;
-        let v8_207 = Self::__fma(v8_c0, v8_205, -(v8_s0) * v8_199);
-        let v8_209 = v8_c3 * v8_205;
-        let v8_210 = Self::__fma(2.0, v8_36, (-0.00068) * v8_35);
-        let v8_212 = v8_c7 * v8_c9;
-        let v8_213 = v8_45 - v8_32;
-        let v8_214 = v8_44 - v8_24;
-        let v8_215 = Self::__fma(0.00034, v8_214, v8_213);
-        let v8_217 = Self::__fma(v8_c9, v8_215, 0.001243584 * v8_212);
-        let v8_218 = v8_s3 * v8_217;
-        let v8_219 = Self::__fma(v8_c3, v8_210, v8_218);
-        let v8_221 = v8_c3 * v8_217;
-        let v8_222 = Self::__fma((-2.0), v8_36, 0.00068 * v8_35);
-        let v8_224 = Self::__fma(v8_c9 * v8_c9, v8_222, (-0.002487168) * v8_s7);
-        let v8_226 = Self::__fma(v8_s3, v8_224, v8_221);
-        let v8_228 = v8_c7 * v8_s9;
-        let v8_229 = Self::__fma(
-            v8_s3,
-            v8_226,
-            Self::__fma(v8_c3, v8_219, Self::__fma(0.0406, v8_209, 0.000864288 * v8_228)),
-        );
-        let v8_232 = Self::__fma(v8_c3, v8_224, -v8_218);
-        let v8_237 = Self::__fma(-(v8_s3), v8_210, v8_221);
-        let v8_240 = 0.0203 * v8_c3;
-        let v8_242 = Self::__fma(
-            v8_s3,
-            v8_232,
-            Self::__fma(
-                v8_c3,
-                v8_237,
-                Self::__fma(-(v8_240), v8_199, -(v8_179) * v8_205),
-            ),
-        );
-        let v8_244 = Self::__fma(v8_s0, v8_242, v8_c0 * v8_229);
-        let v8_247 = v8_s3 * v8_199;
-        let v8_249 = Self::__fma(
-            v8_c3,
-            v8_232,
-            Self::__fma(
-                -(v8_s3),
-                v8_237,
-                Self::__fma(0.0406, v8_247, 0.000864288 * v8_228),
-            ),
-        );
-        let v8_252 = Self::__fma(v8_c0, v8_242, v8_s0 * v8_249);
-        let v8_255 = Self::__fma(
-            v8_s0,
-            v8_252,
-            Self::__fma(v8_c0, v8_244, v8_109 * v8_207),
-        );
-        let v8_258 = 0.5 * qd[1];
-        let v8_260 = 0.5 * qd[3];
-        let v8_262 = 0.5 * qd[2];
-        let v8_264 = 0.5 * qd[4];
-        let v8_266 = Self::__fma(
-            v8_262,
-            v8_193,
-            Self::__fma(v8_258, v8_113, Self::__fma(v8_260, v8_159, v8_264 * v8_255)),
-        );
-        let v8_267 = (-0.001373904) - v8_126;
-        let v8_269 = Self::__fma(0.001243584, v8_22, 0.0047376) + v8_129;
-        let v8_271 = Self::__fma(v8_c3, v8_269, v8_s3 * v8_267);
-        let v8_273 = v8_s3 * v8_23;
-        let v8_274 = Self::__fma(
+        let v8_210 = Self::__fma(0.00005846399999999995, v8_56, -v8_149);
+        let v8_212 = Self::__fma(0.0012435839999999998, v8_56, 0.0047376) - v8_143;
+        let v8_214 = Self::__fma(v8_s3, v8_210, v8_c3 * v8_212);
+        let v8_215 = Self::__fma((-0.15005), v8_62, (-0.023751)) + v8_214;
+        let v8_219 = Self::__fma(-(v8_c3), v8_210, v8_s3 * v8_212);
+        let v8_220 = Self::__fma(
             (-0.15005),
-            v8_18,
+            v8_54,
+            Self::__fma((-0.001243584), v8_57, (-0.6611671195)),
+        ) - v8_219;
+        let v8_222 = Self::__fma(v8_c0, v8_220, -(v8_s0) * v8_215);
+        let v8_224 = Self::__fma(0.15005, v8_62, -v8_214);
+        let v8_226 = Self::__fma((-0.15005), v8_54, -v8_219);
+        let v8_228 = Self::__fma(v8_c0, v8_226, v8_s0 * v8_224);
+        let v8_230 = v8_s22 * v8_101;
+        let v8_231 = Self::__fma(0.0012435839999999998, v8_94, -v8_230);
+        let v8_233 = v8_146 * v8_95;
+        let v8_234 = Self::__fma(0.00005846399999999995, v8_94, v8_233);
+        let v8_236 = Self::__fma(
+            -(v8_s3),
+            v8_231,
             Self::__fma(
-                0.0203,
-                v8_273,
-                Self::__fma((-0.01842839075), v8_s3, (-0.023751)),
+                v8_c3,
+                v8_234,
+                Self::__fma((-0.000432144), v8_116, (-0.001243584) * v8_94),
             ),
-        ) - v8_271;
-        let v8_276 = v8_c3 * v8_23;
-        let v8_277 = 4.8663025 - v8_23;
-        let v8_280 = Self::__fma(v8_s3, v8_269, -(v8_c3) * v8_267);
-        let v8_281 = -v8_280;
+        );
+        let v8_240 = Self::__fma(
+            v8_c3,
+            v8_231,
+            Self::__fma(v8_s3, v8_234, (-0.000432144) * v8_128),
+        );
+        let v8_242 = Self::__fma(v8_c0, v8_240, v8_s0 * v8_236);
+        let v8_246 = Self::__fma(v8_s22 * v8_s22, v8_34, -v8_36);
+        let v8_247 = Self::__fma(v8_c22 * v8_c22, v8_30, v8_246);
+        let v8_248 = Self::__fma(0.00005846399999999995, v8_25, -v8_247);
+        let v8_250 = Self::__fma(0.0012435839999999998, v8_25, -v8_24);
+        let v8_251 = v8_c3 * v8_250;
+        let v8_252 = Self::__fma(
+            v8_s3,
+            v8_248,
+            Self::__fma(0.000432144, v8_155, v8_251),
+        );
+        let v8_254 = v8_s3 * v8_250;
+        let v8_256 = Self::__fma(
+            v8_c3,
+            v8_248,
+            Self::__fma(0.000432144, v8_160, Self::__fma((-0.001243584), v8_25, -v8_254)),
+        );
+        let v8_258 = Self::__fma(v8_s0, v8_256, v8_c0 * v8_252);
+        let v8_260 = Self::__fma(qd[3], v8_258, qd[4] * v8_242);
+        let v8_261 = Self::__fma(qd[2], v8_228, v8_260);
+        let v8_262 = Self::__fma(0.00034, v8_43, 0.0013) + v8_44;
+        let v8_263 = Self::__fma(
+            (-0.000432144),
+            v8_56,
+            Self::__fma(0.00005846399999999995, v8_25, -v8_262),
+        );
+        let v8_265 = Self::__fma(
+            (-0.00034),
+            v8_18,
+            Self::__fma((-0.0012435839999999998), v8_s15, v8_19),
+        );
+        let v8_266 = v8_c22 * v8_265;
+        let v8_268 = Self::__fma(v8_s3, v8_266, v8_c3 * v8_263);
+        let v8_269 = Self::__fma((-0.001243584), v8_25, v8_268);
+        let v8_273 = Self::__fma(-(v8_s3), v8_263, v8_c3 * v8_266);
+        let v8_274 = v8_c0 * v8_273;
+        let v8_275 = Self::__fma(-(v8_s0), v8_269, v8_274);
+        let v8_279 = 0.87575 + v8_26;
+        let v8_280 = Self::__fma(
+            0.15005,
+            v8_279,
+            Self::__fma(0.0012435839999999998, v8_56, 0.0047376),
+        ) - v8_143;
         let v8_282 = Self::__fma(
             (-0.15005),
-            v8_67,
-            Self::__fma(
-                0.0203,
-                v8_276,
-                Self::__fma(
-                    (-0.4318),
-                    v8_277,
-                    Self::__fma((-0.01842839075), v8_c3, 1.4401023),
-                ),
-            ),
-        ) - v8_281;
-        let v8_284 = Self::__fma(v8_c0, v8_282, -(v8_s0) * v8_274);
-        let v8_287 = v8_s9 * v8_215;
-        let v8_288 = Self::__fma(0.001243584, v8_228, v8_287);
-        let v8_290 = v8_123 * v8_222;
-        let v8_292 = 0.000058464 * v8_c3;
-        let v8_294 = Self::__fma(
-            v8_s3,
-            v8_288,
-            Self::__fma(
-                -(v8_c3),
-                v8_290,
-                Self::__fma(
-                    (-0.000432144),
-                    v8_204,
-                    Self::__fma((-0.001243584), v8_228, -(v8_292) * v8_228),
-                ),
-            ),
+            v8_50,
+            Self::__fma(0.00005846399999999995, v8_56, -v8_149),
         );
-        let v8_298 = v8_s3 * v8_228;
-        let v8_299 = Self::__fma(
-            -(v8_c3),
-            v8_288,
-            Self::__fma(
-                -(v8_s3),
-                v8_290,
-                Self::__fma(0.000432144, v8_198, (-0.000058464) * v8_298),
-            ),
-        );
-        let v8_301 = Self::__fma(v8_c0, v8_299, v8_s0 * v8_294);
-        let v8_303 = v8_s3 * v8_11;
-        let v8_306 = Self::__fma(v8_s9 * v8_s9, v8_46, -v8_50);
-        let v8_307 = Self::__fma(v8_c9 * v8_c9, v8_48, v8_306);
-        let v8_308 = -v8_307;
-        let v8_310 = Self::__fma(0.001243584, v8_11, v8_38);
-        let v8_312 = Self::__fma(
-            -(v8_s3),
-            v8_308,
-            Self::__fma(
-                -(v8_c3),
-                v8_310,
-                Self::__fma((-0.000432144), v8_119, (-0.000058464) * v8_303),
-            ),
-        );
-        let v8_314 = v8_c3 * v8_11;
-        let v8_317 = Self::__fma(
-            -(v8_c3),
-            v8_308,
-            Self::__fma(
-                v8_s3,
-                v8_310,
-                Self::__fma(
-                    (-0.000432144),
-                    v8_117,
-                    Self::__fma((-0.000058464), v8_314, (-0.001243584) * v8_11),
-                ),
-            ),
-        );
-        let v8_319 = Self::__fma(v8_s0, v8_317, v8_c0 * v8_312);
-        let v8_321 = Self::__fma(
-            0.15005,
-            v8_66,
-            Self::__fma(0.0203, v8_276, Self::__fma((-0.01842839075), v8_c3, v8_280)),
-        );
-        let v8_323 = Self::__fma(
-            0.15005,
-            v8_18,
-            Self::__fma((-0.0203), v8_273, Self::__fma(0.01842839075, v8_s3, v8_271)),
-        );
-        let v8_325 = Self::__fma(v8_s0, v8_323, v8_c0 * v8_321);
-        let v8_327 = Self::__fma(qd[2], v8_325, qd[3] * v8_319);
-        let v8_328 = Self::__fma(qd[4], v8_301, v8_327);
-        let v8_333 = Self::__fma(v8_c7, v8_s3, v8_314);
-        let v8_334 = -(0.00004 * v8_c0 * v8_333);
-        let v8_336 = Self::__fma(v8_c7, v8_c3, -v8_303);
-        let v8_339 = 0.00004 * v8_s0;
-        let v8_341 = Self::__fma(-(v8_339), v8_336, v8_334);
-        let v8_343 = Self::__fma((-0.000432144), v8_212, (-0.000058464) * v8_228);
-        let v8_345 = Self::__fma(0.00024216, v8_30, 0.0004);
-        let v8_346 = Self::__fma((-0.001243584), v8_c7, -v8_345);
-        let v8_347 = v8_s9 * v8_346;
-        let v8_348 = Self::__fma(0.000432144, v8_s7, -v8_347);
-        let v8_350 = Self::__fma(v8_s3, v8_348, v8_c3 * v8_343);
-        let v8_351 = Self::__fma((-0.001243584), v8_228, v8_350);
-        let v8_355 = Self::__fma(v8_c3, v8_348, -(v8_s3) * v8_343);
-        let v8_356 = v8_c0 * v8_355;
-        let v8_357 = Self::__fma(-(v8_s0), v8_351, v8_356);
-        let v8_359 = Self::__fma(
-            (-0.00034),
-            v8_35,
-            Self::__fma(0.001243584, v8_s7, v8_36),
-        );
-        let v8_360 = v8_c9 * v8_359;
-        let v8_362 = Self::__fma(
-            (-0.000058464),
-            v8_11,
-            Self::__fma(0.000432144, v8_22, Self::__fma(0.00034, v8_24, 0.0013)),
-        ) + v8_32;
-        let v8_364 = Self::__fma(v8_s3, v8_360, v8_c3 * v8_362);
-        let v8_365 = Self::__fma((-0.001243584), v8_11, v8_364);
-        let v8_369 = Self::__fma(v8_c3, v8_360, -(v8_s3) * v8_362);
-        let v8_370 = v8_c0 * v8_369;
-        let v8_371 = Self::__fma(-(v8_s0), v8_365, v8_370);
-        let v8_373 = Self::__fma((-0.15005), v8_15, -v8_269);
-        let v8_375 = (-8.81076388888889) + v8_11;
-        let v8_376 = Self::__fma(
-            0.0203,
-            v8_23,
-            Self::__fma(0.000432144, v8_375, -v8_267),
-        );
-        let v8_378 = Self::__fma(v8_s3, v8_376, v8_c3 * v8_373);
-        let v8_383 = Self::__fma(v8_c3, v8_376, -(v8_s3) * v8_373);
-        let v8_384 = v8_c0 * v8_383;
-        let v8_385 = Self::__fma(-(v8_s0), v8_378, v8_384);
-        let v8_387 = Self::__fma(qd[2], v8_385, qd[3] * v8_371);
-        let v8_388 = Self::__fma(qd[4], v8_357, v8_387);
-        let v8_389 = Self::__fma(qd[5], v8_341, v8_388);
-        let v8_390 = Self::__fma(qd[0], v8_113, v8_389);
-        let v8_391 = Self::__fma(0.5, v8_390, Self::__fma(0.5, v8_328, qd[1] * v8_284));
-        let v8_392 = -v8_378;
-        let v8_394 = Self::__fma(v8_s0, v8_392, v8_384);
-        let v8_399 = Self::__fma(-(v8_339), v8_336, v8_334);
-        let v8_402 = -v8_350;
-        let v8_404 = Self::__fma(v8_s0, v8_402, v8_356);
-        let v8_407 = -v8_364;
-        let v8_409 = Self::__fma(v8_s0, v8_407, v8_370);
-        let v8_411 = Self::__fma(qd[1], v8_325, qd[3] * v8_409);
-        let v8_412 = Self::__fma(qd[4], v8_404, v8_411);
-        let v8_413 = Self::__fma(qd[0], v8_193, v8_412);
-        let v8_414 = Self::__fma(qd[5], v8_399, v8_413);
-        let v8_415 = Self::__fma((-0.001243584), v8_11, -v8_38);
-        let v8_417 = Self::__fma(
-            (-0.000058464),
-            v8_11,
-            Self::__fma((-0.000432144), v8_22, v8_307),
-        );
-        let v8_419 = Self::__fma(v8_c3, v8_417, -(v8_s3) * v8_415);
-        let v8_423 = Self::__fma(v8_s3, v8_417, v8_c3 * v8_415);
-        let v8_425 = Self::__fma(v8_c0, v8_423, v8_s0 * v8_419);
-        let v8_428 = Self::__fma(
-            (-0.001243584),
-            v8_228,
-            Self::__fma(0.000432144, v8_s7, -v8_287),
-        );
-        let v8_430 = Self::__fma(
+        let v8_284 = Self::__fma(v8_c3, v8_282, -(v8_s3) * v8_280);
+        let v8_285 = v8_c0 * v8_284;
+        let v8_288 = Self::__fma(v8_s3, v8_282, v8_c3 * v8_280);
+        let v8_291 = Self::__fma(-(v8_s0), v8_288, v8_285);
+        let v8_293 = Self::__fma(0.000432144, v8_103, 0.00005846399999999995 * v8_94);
+        let v8_295 = Self::__fma(0.00024216, v8_12, 0.0004);
+        let v8_296 = Self::__fma(0.0012435839999999998, v8_c15, -v8_295);
+        let v8_297 = v8_s22 * v8_296;
+        let v8_298 = Self::__fma(0.000432144, v8_s15, -v8_297);
+        let v8_300 = Self::__fma(v8_s3, v8_298, v8_c3 * v8_293);
+        let v8_301 = Self::__fma((-0.001243584), v8_94, v8_300);
+        let v8_305 = Self::__fma(v8_c3, v8_298, -(v8_s3) * v8_293);
+        let v8_306 = v8_c0 * v8_305;
+        let v8_307 = Self::__fma(-(v8_s0), v8_301, v8_306);
+        let v8_310 = v8_s3 * v8_25;
+        let v8_311 = Self::__fma(v8_c3, v8_c15, v8_310);
+        let v8_316 = Self::__fma(-(v8_c3), v8_25, v8_s3 * v8_c15);
+        let v8_317 = -(0.00004 * v8_c0 * v8_316);
+        let v8_318 = 0.00004 * v8_s0;
+        let v8_320 = Self::__fma(-(v8_318), v8_311, v8_317);
+        let v8_323 = Self::__fma(qd[4], v8_307, qd[5] * v8_320);
+        let v8_324 = Self::__fma(qd[2], v8_291, v8_323);
+        let v8_325 = Self::__fma(qd[0], v8_90, v8_324);
+        let v8_326 = Self::__fma(qd[3], v8_275, v8_325);
+        let v8_327 = Self::__fma(0.5, v8_326, Self::__fma(0.5, v8_261, qd[1] * v8_222));
+        let v8_328 = -v8_288;
+        let v8_330 = Self::__fma(v8_s0, v8_328, v8_285);
+        let v8_332 = Self::__fma(
             0.000432144,
-            v8_212,
-            Self::__fma((-0.000058464), v8_228, -v8_290),
+            v8_56,
+            Self::__fma(0.00005846399999999995, v8_25, -v8_247),
         );
-        let v8_432 = Self::__fma(-(v8_s3), v8_428, v8_c3 * v8_430);
-        let v8_436 = Self::__fma(v8_c3, v8_428, v8_s3 * v8_430);
-        let v8_438 = Self::__fma(v8_c0, v8_436, v8_s0 * v8_432);
-        let v8_440 = Self::__fma(qd[4], v8_438, qd[1] * v8_385);
-        let v8_441 = Self::__fma(qd[3], v8_425, v8_440);
-        let v8_442 = Self::__fma(0.5, v8_414, Self::__fma(0.5, v8_441, qd[2] * v8_394));
-        let v8_443 = v8_s9 * v8_359;
-        let v8_445 = Self::__fma(0.000432144, v8_11, 0.000058464 * v8_22);
-        let v8_446 = v8_c3 * v8_445;
-        let v8_447 = Self::__fma(
+        let v8_334 = Self::__fma(v8_c3, v8_332, -v8_254);
+        let v8_337 = Self::__fma(v8_s3, v8_332, v8_251);
+        let v8_339 = Self::__fma(v8_c0, v8_337, v8_s0 * v8_334);
+        let v8_341 = Self::__fma(
+            0.0012435839999999998,
+            v8_94,
+            Self::__fma(0.000432144, v8_s15, -v8_230),
+        );
+        let v8_343 = Self::__fma(
+            (-0.000432144),
+            v8_103,
+            Self::__fma(0.00005846399999999995, v8_94, v8_233),
+        );
+        let v8_345 = Self::__fma(-(v8_s3), v8_341, v8_c3 * v8_343);
+        let v8_349 = Self::__fma(v8_c3, v8_341, v8_s3 * v8_343);
+        let v8_351 = Self::__fma(v8_c0, v8_349, v8_s0 * v8_345);
+        let v8_354 = Self::__fma(qd[4], v8_351, qd[1] * v8_291);
+        let v8_355 = Self::__fma(qd[3], v8_339, v8_354);
+        let v8_356 = -v8_300;
+        let v8_358 = Self::__fma(v8_s0, v8_356, v8_306);
+        let v8_364 = Self::__fma(-(v8_318), v8_311, v8_317);
+        let v8_366 = -v8_268;
+        let v8_368 = Self::__fma(v8_s0, v8_366, v8_274);
+        let v8_371 = Self::__fma(qd[0], v8_199, qd[3] * v8_368);
+        let v8_372 = Self::__fma(qd[5], v8_364, v8_371);
+        let v8_373 = Self::__fma(qd[1], v8_228, v8_372);
+        let v8_374 = Self::__fma(qd[4], v8_358, v8_373);
+        let v8_375 = Self::__fma(0.5, v8_374, Self::__fma(0.5, v8_355, qd[2] * v8_330));
+        let v8_376 = Self::__fma(
+            (-0.00005846399999999995),
+            v8_56,
+            (-0.000432144) * v8_25,
+        );
+        let v8_377 = v8_s3 * v8_376;
+        let v8_378 = v8_s22 * v8_265;
+        let v8_380 = Self::__fma(-(v8_c3), v8_378, -v8_377);
+        let v8_383 = v8_c3 * v8_376;
+        let v8_384 = Self::__fma(
             -(v8_s3),
-            v8_443,
-            Self::__fma(0.001243584, v8_22, v8_446),
+            v8_378,
+            Self::__fma(0.001243584, v8_56, v8_383),
         );
-        let v8_449 = v8_s3 * v8_445;
-        let v8_451 = Self::__fma(-(v8_c3), v8_443, -v8_449);
-        let v8_453 = Self::__fma(v8_s0, v8_451, v8_c0 * v8_447);
-        let v8_458 = 0.00004 * v8_c0;
-        let v8_461 = Self::__fma(v8_339, v8_117, v8_458 * v8_119);
-        let v8_465 = Self::__fma((-0.000058464), v8_212, 0.000432144 * v8_228);
-        let v8_468 = Self::__fma(-(v8_202), v8_346, -(v8_s3) * v8_465);
-        let v8_472 = Self::__fma(
-            -(v8_195),
-            v8_346,
-            Self::__fma(v8_c3, v8_465, (-0.001243584) * v8_212),
-        );
-        let v8_474 = Self::__fma(v8_c0, v8_472, v8_s0 * v8_468);
-        let v8_476 = Self::__fma(qd[0], v8_159, qd[4] * v8_474);
-        let v8_477 = Self::__fma(qd[1], v8_319, v8_476);
-        let v8_478 = Self::__fma(qd[5], v8_461, v8_477);
-        let v8_479 = Self::__fma(qd[2], v8_425, v8_478);
-        let v8_480 = Self::__fma(
+        let v8_386 = Self::__fma(v8_c0, v8_384, v8_s0 * v8_380);
+        let v8_390 = Self::__fma(
             0.00034,
-            v8_214,
-            Self::__fma(0.001243584, v8_c7, v8_213),
+            v8_100,
+            Self::__fma((-0.0012435839999999998), v8_c15, v8_99),
         );
-        let v8_482 = Self::__fma(
-            2.0,
-            v8_36,
+        let v8_392 = Self::__fma(
+            (-2.0),
+            v8_19,
             Self::__fma(
-                (-0.000058464),
-                v8_212,
-                Self::__fma((-0.00068), v8_35, 0.000432144 * v8_228),
+                0.00005846399999999995,
+                v8_103,
+                Self::__fma(0.00068, v8_18, (-0.000432144) * v8_94),
             ),
         );
-        let v8_484 = Self::__fma(
-            v8_195,
-            v8_480,
-            Self::__fma(v8_c3, v8_482, (-0.001243584) * v8_212),
+        let v8_394 = Self::__fma(
+            v8_125,
+            v8_390,
+            Self::__fma(v8_c3, v8_392, (-0.001243584) * v8_103),
         );
-        let v8_488 = Self::__fma(v8_202, v8_480, -(v8_s3) * v8_482);
-        let v8_490 = Self::__fma(v8_s0, v8_488, v8_c0 * v8_484);
-        let v8_494 = Self::__fma(qd[1], v8_371, qd[2] * v8_409);
-        let v8_495 = Self::__fma(qd[4], v8_490, v8_494);
-        let v8_496 = Self::__fma(0.5, v8_479, Self::__fma(0.5, v8_495, qd[3] * v8_453));
-        let v8_497 = Self::__fma((-0.001243584), v8_22, 0.000432144 * v8_c7);
-        let v8_499 = Self::__fma(v8_s3, v8_497, Self::__fma(0.001243584, v8_22, v8_446));
-        let v8_502 = Self::__fma(v8_c3, v8_497, -v8_449);
-        let v8_504 = Self::__fma(v8_c0, v8_499, v8_s0 * v8_502);
-        let v8_513 = Self::__fma(v8_339, v8_204, -(v8_458) * v8_198);
-        let v8_518 = Self::__fma(qd[0], v8_255, qd[3] * v8_490);
-        let v8_519 = Self::__fma(qd[2], v8_438, v8_518);
-        let v8_520 = Self::__fma(qd[5], v8_513, v8_519);
-        let v8_521 = Self::__fma(qd[1], v8_301, v8_520);
-        let v8_525 = Self::__fma(qd[2], v8_404, qd[3] * v8_474);
-        let v8_526 = Self::__fma(qd[1], v8_357, v8_525);
-        let v8_527 = Self::__fma(0.5, v8_521, Self::__fma(0.5, v8_526, qd[4] * v8_504));
-        let v8_536 = Self::__fma(
-            v8_258,
-            v8_341,
-            Self::__fma(v8_262, v8_399, Self::__fma(v8_264, v8_513, v8_260 * v8_461)),
+        let v8_398 = Self::__fma(v8_114, v8_390, -(v8_s3) * v8_392);
+        let v8_400 = Self::__fma(v8_s0, v8_398, v8_c0 * v8_394);
+        let v8_402 = Self::__fma(qd[1], v8_275, qd[4] * v8_400);
+        let v8_403 = Self::__fma(qd[2], v8_368, v8_402);
+        let v8_407 = 0.00004 * v8_c0;
+        let v8_410 = Self::__fma(-(v8_318), v8_160, -(v8_407) * v8_155);
+        let v8_414 = Self::__fma(0.00005846399999999995, v8_103, (-0.000432144) * v8_94);
+        let v8_416 = Self::__fma(-(v8_114), v8_296, -(v8_s3) * v8_414);
+        let v8_420 = Self::__fma(
+            -(v8_125),
+            v8_296,
+            Self::__fma(v8_c3, v8_414, (-0.001243584) * v8_103),
         );
-        let v8_537 = Self::__fma((-0.5), v8_390, 0.5 * v8_328);
-        let v8_538 = Self::__fma(
-            0.0406,
-            v8_63 + v8_171,
-            Self::__fma((-0.8636), v8_18, (-0.106063034) * v8_s3),
+        let v8_422 = Self::__fma(v8_c0, v8_420, v8_s0 * v8_416);
+        let v8_425 = Self::__fma(qd[2], v8_339, qd[4] * v8_422);
+        let v8_426 = Self::__fma(qd[0], v8_177, v8_425);
+        let v8_427 = Self::__fma(qd[5], v8_410, v8_426);
+        let v8_428 = Self::__fma(qd[1], v8_258, v8_427);
+        let v8_429 = Self::__fma(0.5, v8_428, Self::__fma(0.5, v8_403, qd[3] * v8_386));
+        let v8_430 = Self::__fma(0.0012435839999999998, v8_56, 0.000432144 * v8_c15);
+        let v8_432 = Self::__fma(v8_c3, v8_430, -v8_377);
+        let v8_435 = Self::__fma(v8_s3, v8_430, Self::__fma(0.001243584, v8_56, v8_383));
+        let v8_437 = Self::__fma(v8_c0, v8_435, v8_s0 * v8_432);
+        let v8_442 = Self::__fma(qd[2], v8_358, qd[3] * v8_422);
+        let v8_443 = Self::__fma(qd[1], v8_307, v8_442);
+        let v8_452 = Self::__fma(v8_318, v8_116, v8_407 * v8_128);
+        let v8_456 = Self::__fma(qd[1], v8_242, qd[3] * v8_400);
+        let v8_457 = Self::__fma(qd[5], v8_452, v8_456);
+        let v8_458 = Self::__fma(qd[0], v8_140, v8_457);
+        let v8_459 = Self::__fma(qd[2], v8_351, v8_458);
+        let v8_460 = Self::__fma(0.5, v8_459, Self::__fma(0.5, v8_443, qd[4] * v8_437));
+        let v8_469 = Self::__fma(
+            v8_201,
+            v8_320,
+            Self::__fma(v8_207, v8_364, Self::__fma(v8_203, v8_452, v8_205 * v8_410)),
         );
-        let v8_540 = Self::__fma(
+        let v8_470 = Self::__fma((-0.5), v8_326, 0.5 * v8_261);
+        let v8_471 = v8_s22 * v8_s22 * v8_95;
+        let v8_472 = Self::__fma(
+            0.002487168,
+            v8_116,
+            Self::__fma(
+                (-0.0001169279999999999),
+                v8_103,
+                Self::__fma(0.0024871679999999997, v8_s15, v8_471),
+            ),
+        );
+        let v8_474 = (-0.8636) * v8_62;
+        let v8_476 = Self::__fma(
             (-2.0),
-            v8_126,
-            Self::__fma(0.000116928, v8_140 + v8_150, 0.002487168 * v8_117),
+            v8_149,
+            Self::__fma((-0.002487168), v8_160, 0.0001169279999999999 * v8_56),
         );
-        let v8_542 = v8_s9 * v8_s9 * v8_222;
-        let v8_543 = Self::__fma(
-            0.0406,
-            v8_209 + v8_247,
-            Self::__fma(0.002487168, v8_204 - v8_s7, v8_542),
+        let v8_481 = Self::__fma(
+            v8_203,
+            v8_472,
+            Self::__fma(v8_205, v8_476, v8_207 * v8_474),
         );
-        let v8_548 = Self::__fma(
-            v8_264,
-            v8_543,
-            Self::__fma(v8_260, v8_540, v8_262 * v8_538),
-        );
-        let v8_550 = 0.001243584 * v8_s3;
-        let v8_552 = Self::__fma((-0.4318), v8_17, v8_550 * v8_375);
-        let v8_554 = qd[3] * v8_117;
-        let v8_555 = 0.001243584 * v8_204;
-        let v8_560 = Self::__fma(qd[0], v8_325, -(qd[0]) * v8_385);
-        let v8_561 = Self::__fma(qd[1], v8_538, v8_560);
-        let v8_562 = Self::__fma(qd[4], v8_555, v8_561);
-        let v8_563 = Self::__fma(
-            (-2.0),
-            v8_126,
-            Self::__fma(0.001243584, v8_117, 0.000116928 * v8_22),
-        );
-        let v8_565 = Self::__fma(
+        let v8_482 = qd[3] * v8_160;
+        let v8_484 = Self::__fma(-(v8_c3), v8_279, v8_61);
+        let v8_489 = 0.001243584 * v8_116;
+        let v8_491 = Self::__fma(qd[0], v8_228, qd[4] * v8_489);
+        let v8_492 = Self::__fma(qd[0], v8_291, -v8_491);
+        let v8_493 = Self::__fma(qd[1], v8_474, -v8_492);
+        let v8_494 = Self::__fma(
             0.001243584,
-            v8_204,
+            v8_116,
             Self::__fma(
-                (-0.000116928),
-                v8_212,
-                Self::__fma((-0.002487168), v8_s7, v8_542),
+                (-0.0001169279999999999),
+                v8_103,
+                Self::__fma(0.0024871679999999997, v8_s15, v8_471),
             ),
         );
-        let v8_567 = Self::__fma(qd[4], v8_565, qd[3] * v8_563);
-        let v8_568 = Self::__fma(
-            0.5,
-            v8_562,
-            Self::__fma(0.5, v8_567, Self::__fma(qd[2], v8_552, 0.000621792 * v8_554)),
+        let v8_496 = Self::__fma(
+            (-2.0),
+            v8_149,
+            Self::__fma((-0.001243584), v8_160, 0.0001169279999999999 * v8_56),
         );
-        let v8_569 = Self::__fma(0.001243584, v8_303, -v8_360);
-        let v8_571 = qd[5] * v8_11;
-        let v8_572 = qd[2] * v8_117;
-        let v8_573 = v8_s9 * v8_480;
-        let v8_574 = Self::__fma(0.001243584, v8_298, -v8_573);
-        let v8_575 = qd[4] * v8_574;
-        let v8_580 = Self::__fma(0.001243584, v8_298, v8_347);
-        let v8_582 = Self::__fma(qd[2], v8_563, qd[4] * v8_580);
-        let v8_583 = Self::__fma(qd[0], v8_371, -v8_582);
-        let v8_584 = Self::__fma(qd[0], v8_319, -v8_583);
-        let v8_585 = Self::__fma(qd[1], v8_540, v8_584);
-        let v8_586 = Self::__fma(
+        let v8_498 = Self::__fma(qd[4], v8_494, qd[3] * v8_496);
+        let v8_499 = 0.4318 * qd[2];
+        let v8_501 = Self::__fma(
             0.5,
-            v8_585,
+            v8_493,
             Self::__fma(
                 0.5,
-                v8_575,
+                v8_498,
+                Self::__fma(-(v8_499), v8_484, (-0.000621792) * v8_482),
+            ),
+        );
+        let v8_502 = Self::__fma((-0.001243584), v8_310, v8_266);
+        let v8_504 = v8_s3 * v8_94;
+        let v8_505 = v8_s22 * v8_390;
+        let v8_506 = Self::__fma((-0.001243584), v8_504, v8_505);
+        let v8_507 = qd[4] * v8_506;
+        let v8_508 = qd[5] * v8_25;
+        let v8_509 = qd[2] * v8_160;
+        let v8_512 = Self::__fma((-0.001243584), v8_504, -v8_297);
+        let v8_516 = Self::__fma(qd[0], v8_275, -(qd[1]) * v8_476);
+        let v8_517 = Self::__fma(qd[4], v8_512, -v8_516);
+        let v8_518 = Self::__fma(qd[2], v8_496, v8_517);
+        let v8_519 = Self::__fma(qd[0], v8_258, v8_518);
+        let v8_520 = Self::__fma(
+            0.5,
+            v8_519,
+            Self::__fma(
+                0.5,
+                v8_507,
                 Self::__fma(
                     qd[3],
-                    v8_569,
-                    Self::__fma(0.000621792, v8_572, 0.00002 * v8_571),
+                    v8_502,
+                    Self::__fma((-0.000621792), v8_509, 0.00002 * v8_508),
                 ),
             ),
         );
-        let v8_587 = Self::__fma(
-            (-0.001243584),
-            v8_336,
-            Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7),
+        let v8_521 = qd[5] * v8_94;
+        let v8_522 = Self::__fma((-0.04701250578971742), v8_c15, v8_25) + v8_311;
+        let v8_526 = Self::__fma(qd[3], v8_512, qd[2] * v8_489);
+        let v8_532 = Self::__fma(qd[2], v8_494, qd[1] * v8_472);
+        let v8_533 = Self::__fma(qd[0], v8_242, v8_532);
+        let v8_534 = Self::__fma(qd[3], v8_506, v8_533);
+        let v8_535 = Self::__fma(qd[0], v8_307, -v8_534);
+        let v8_536 = 0.001243584 * qd[4];
+        let v8_538 = Self::__fma(
+            (-0.5),
+            v8_535,
+            Self::__fma(0.5, v8_526, Self::__fma(-(v8_536), v8_522, 0.00002 * v8_521)),
         );
-        let v8_589 = qd[5] * v8_228;
-        let v8_592 = Self::__fma(qd[3], v8_580, qd[2] * v8_555);
-        let v8_598 = Self::__fma(qd[3], v8_574, qd[1] * v8_543);
-        let v8_599 = Self::__fma(qd[2], v8_565, v8_598);
-        let v8_600 = Self::__fma(qd[0], v8_357, -v8_599);
-        let v8_601 = Self::__fma(qd[0], v8_301, -v8_600);
-        let v8_602 = Self::__fma(
+        let v8_539 = qd[0] * v8_320;
+        let v8_542 = Self::__fma(qd[3], v8_25, qd[4] * v8_94);
+        let v8_543 = Self::__fma((-0.5), v8_539, 0.00002 * v8_542);
+        let v8_544 = Self::__fma((-0.5), v8_374, 0.5 * v8_355);
+        let v8_545 = Self::__fma(
+            (-0.5),
+            v8_493,
+            Self::__fma(0.5, v8_498, 0.000621792 * v8_482),
+        );
+        let v8_546 = Self::__fma((-2.0), v8_149, 0.0001169279999999999 * v8_56);
+        let v8_548 = Self::__fma(
+            (-0.0001169279999999999),
+            v8_103,
+            Self::__fma(0.0024871679999999997, v8_s15, v8_471),
+        );
+        let v8_552 = Self::__fma(v8_203, v8_548, v8_205 * v8_546);
+        let v8_553 = qd[4] * v8_505;
+        let v8_554 = qd[1] * v8_160;
+        let v8_561 = Self::__fma(qd[0], v8_368, -(qd[2]) * v8_546);
+        let v8_562 = Self::__fma(qd[0], v8_339, -v8_561);
+        let v8_563 = Self::__fma(qd[4], v8_297, -v8_562);
+        let v8_564 = Self::__fma(qd[1], v8_496, -v8_563);
+        let v8_565 = Self::__fma(
             0.5,
-            v8_601,
-            Self::__fma(0.5, v8_592, Self::__fma(qd[4], v8_587, 0.00002 * v8_589)),
-        );
-        let v8_603 = qd[0] * v8_341;
-        let v8_606 = Self::__fma(qd[3], v8_11, qd[4] * v8_228);
-        let v8_607 = Self::__fma((-0.5), v8_603, 0.00002 * v8_606);
-        let v8_608 = Self::__fma((-0.5), v8_414, 0.5 * v8_441);
-        let v8_609 = Self::__fma(
-            (-0.5),
-            v8_562,
-            Self::__fma(0.5, v8_567, (-0.000621792) * v8_554),
-        );
-        let v8_610 = Self::__fma((-2.0), v8_126, 0.000116928 * v8_22);
-        let v8_612 = Self::__fma(
-            (-0.000116928),
-            v8_212,
-            Self::__fma((-0.002487168), v8_s7, v8_542),
-        );
-        let v8_616 = Self::__fma(v8_264, v8_612, v8_260 * v8_610);
-        let v8_617 = qd[4] * v8_573;
-        let v8_619 = qd[1] * v8_117;
-        let v8_625 = Self::__fma(-(qd[0]), v8_409, qd[4] * v8_347);
-        let v8_626 = Self::__fma(qd[1], v8_563, v8_625);
-        let v8_627 = Self::__fma(qd[0], v8_425, v8_626);
-        let v8_628 = Self::__fma(qd[2], v8_610, v8_627);
-        let v8_629 = Self::__fma(
-            0.5,
-            v8_628,
-            Self::__fma(
-                (-0.5),
-                v8_617,
-                Self::__fma(
-                    -(qd[3]),
-                    v8_360,
-                    Self::__fma((-0.000621792), v8_619, 0.00002 * v8_571),
-                ),
-            ),
-        );
-        let v8_630 = qd[3] * v8_347;
-        let v8_631 = Self::__fma((-0.001243584), v8_11, (-0.000058464) * v8_c7);
-        let v8_639 = Self::__fma(qd[1], v8_565, qd[2] * v8_612);
-        let v8_640 = Self::__fma(qd[3], v8_573, -v8_639);
-        let v8_641 = Self::__fma(qd[1], v8_555, v8_640);
-        let v8_642 = Self::__fma(qd[0], v8_438, -v8_641);
-        let v8_643 = Self::__fma(qd[0], v8_404, -v8_642);
-        let v8_644 = Self::__fma(
-            (-0.5),
-            v8_643,
-            Self::__fma(0.5, v8_630, Self::__fma(qd[4], v8_631, 0.00002 * v8_589)),
-        );
-        let v8_645 = qd[0] * v8_399;
-        let v8_646 = Self::__fma((-0.5), v8_645, 0.00002 * v8_606);
-        let v8_647 = Self::__fma((-0.5), v8_479, 0.5 * v8_495);
-        let v8_648 = Self::__fma(
-            (-0.5),
-            v8_585,
+            v8_564,
             Self::__fma(
                 0.5,
-                v8_575,
-                Self::__fma(0.000621792, v8_572, (-0.00002) * v8_571),
+                v8_553,
+                Self::__fma(
+                    qd[3],
+                    v8_266,
+                    Self::__fma(0.000621792, v8_554, 0.00002 * v8_508),
+                ),
             ),
         );
-        let v8_649 = Self::__fma(
-            (-0.5),
-            v8_628,
-            Self::__fma(
-                (-0.5),
-                v8_617,
-                Self::__fma(0.000621792, v8_619, (-0.00002) * v8_571),
-            ),
+        let v8_566 = Self::__fma(
+            (-0.0012435839999999998),
+            v8_25,
+            0.00005846399999999995 * v8_c15,
         );
-        let v8_650 = 0.5 * qd[4] * v8_210;
-        let v8_651 = qd[5] * v8_s7;
-        let v8_659 = Self::__fma(qd[0], v8_490, qd[3] * v8_210);
-        let v8_660 = Self::__fma(qd[2], v8_347, -v8_659);
-        let v8_661 = Self::__fma(qd[1], v8_580, v8_660);
-        let v8_662 = Self::__fma(qd[2], v8_573, v8_661);
-        let v8_663 = Self::__fma(qd[1], v8_574, -v8_662);
-        let v8_664 = Self::__fma(qd[0], v8_474, -v8_663);
-        let v8_665 = Self::__fma((-0.5), v8_664, (-0.00002) * v8_651);
-        let v8_666 = qd[4] * v8_s7;
-        let v8_667 = qd[0] * v8_461;
-        let v8_670 = Self::__fma(qd[1], v8_11, qd[2] * v8_11);
-        let v8_671 = Self::__fma((-0.5), v8_667, (-0.00002) * (v8_666 + v8_670));
-        let v8_672 = Self::__fma((-0.5), v8_521, 0.5 * v8_526);
-        let v8_673 = Self::__fma(
-            (-0.5),
-            v8_601,
-            Self::__fma(0.5, v8_592, (-0.00002) * v8_589),
-        );
-        let v8_674 = Self::__fma(
+        let v8_568 = qd[3] * v8_297;
+        let v8_575 = Self::__fma(qd[0], v8_358, -(qd[2]) * v8_548);
+        let v8_576 = Self::__fma(qd[3], v8_505, -v8_575);
+        let v8_577 = Self::__fma(qd[1], v8_494, v8_576);
+        let v8_578 = Self::__fma(qd[1], v8_489, -v8_577);
+        let v8_579 = Self::__fma(qd[0], v8_351, -v8_578);
+        let v8_580 = Self::__fma(
             0.5,
-            v8_643,
-            Self::__fma(0.5, v8_630, (-0.00002) * v8_589),
+            v8_579,
+            Self::__fma((-0.5), v8_568, Self::__fma(qd[4], v8_566, 0.00002 * v8_521)),
         );
-        let v8_675 = Self::__fma(0.5, v8_664, 0.00002 * v8_651);
-        let v8_677 = qd[0] * v8_513;
-        let v8_681 = Self::__fma(qd[1], v8_228, qd[2] * v8_228);
-        let v8_682 = Self::__fma(qd[3], v8_s7, -v8_681);
-        let v8_683 = Self::__fma((-0.5), v8_677, 0.00002 * v8_682);
-        let v8_684 = Self::__fma(0.5, v8_603, 0.00002 * v8_606);
-        let v8_685 = Self::__fma(0.5, v8_645, 0.00002 * v8_606);
-        let v8_686 = Self::__fma(0.5, v8_667, 0.00002 * (v8_670 - v8_666));
-        let v8_687 = Self::__fma(0.5, v8_677, (-0.00002) * v8_682);
+        let v8_581 = qd[0] * v8_364;
+        let v8_582 = Self::__fma((-0.5), v8_581, 0.00002 * v8_542);
+        let v8_583 = Self::__fma((-0.5), v8_428, 0.5 * v8_403);
+        let v8_584 = Self::__fma(
+            (-0.5),
+            v8_519,
+            Self::__fma(
+                0.5,
+                v8_507,
+                Self::__fma((-0.000621792), v8_509, (-0.00002) * v8_508),
+            ),
+        );
+        let v8_585 = Self::__fma(
+            (-0.5),
+            v8_564,
+            Self::__fma(
+                0.5,
+                v8_553,
+                Self::__fma((-0.000621792), v8_554, (-0.00002) * v8_508),
+            ),
+        );
+        let v8_586 = qd[4] * v8_20;
+        let v8_587 = qd[5] * v8_s15;
+        let v8_595 = Self::__fma(qd[0], v8_400, -(qd[1]) * v8_512);
+        let v8_596 = Self::__fma(qd[1], v8_506, v8_595);
+        let v8_597 = Self::__fma(qd[0], v8_422, -v8_596);
+        let v8_598 = Self::__fma(qd[2], v8_505, -v8_597);
+        let v8_599 = 2.0 * qd[3];
+        let v8_601 = Self::__fma(v8_599, v8_20, v8_598);
+        let v8_602 = Self::__fma(qd[2], v8_297, v8_601);
+        let v8_603 = Self::__fma(0.5, v8_602, 0.00002 * v8_587);
+        let v8_604 = qd[4] * v8_s15;
+        let v8_605 = qd[0] * v8_410;
+        let v8_608 = Self::__fma(qd[2], v8_25, qd[1] * v8_25);
+        let v8_609 = Self::__fma((-0.5), v8_605, 0.00002 * (v8_604 - v8_608));
+        let v8_610 = Self::__fma((-0.5), v8_459, 0.5 * v8_443);
+        let v8_611 = Self::__fma(
+            0.5,
+            v8_535,
+            Self::__fma(0.5, v8_526, (-0.00002) * v8_521),
+        );
+        let v8_612 = Self::__fma(
+            (-0.5),
+            v8_579,
+            Self::__fma((-0.5), v8_568, (-0.00002) * v8_521),
+        );
+        let v8_613 = Self::__fma((-0.5), v8_602, (-0.00002) * v8_587);
+        let v8_615 = qd[0] * v8_452;
+        let v8_619 = Self::__fma(qd[1], v8_94, qd[2] * v8_94);
+        let v8_620 = Self::__fma(qd[3], v8_s15, v8_619);
+        let v8_621 = Self::__fma((-0.5), v8_615, (-0.00002) * v8_620);
+        let v8_622 = Self::__fma(0.5, v8_539, 0.00002 * v8_542);
+        let v8_623 = Self::__fma(0.5, v8_581, 0.00002 * v8_542);
+        let v8_624 = Self::__fma(0.5, v8_605, 0.00002 * (v8_604 + v8_608));
+        let v8_625 = Self::__fma(0.5, v8_615, 0.00002 * v8_620);
         ::nalgebra::SMatrix::from_array_storage(
             ::nalgebra::ArrayStorage([
-                [v8_266, v8_537, v8_608, v8_647, v8_672, v8_536],
-                [v8_391, v8_548, v8_609, v8_648, v8_673, v8_684],
-                [v8_442, v8_568, v8_616, v8_649, v8_674, v8_685],
-                [v8_496, v8_586, v8_629, v8_650, v8_675, v8_686],
-                [v8_527, v8_602, v8_644, v8_665, 0.0, v8_687],
-                [v8_536, v8_607, v8_646, v8_671, v8_683, 0.0],
+                [v8_209, v8_470, v8_544, v8_583, v8_610, v8_469],
+                [v8_327, v8_481, v8_545, v8_584, v8_611, v8_622],
+                [v8_375, v8_501, v8_552, v8_585, v8_612, v8_623],
+                [v8_429, v8_520, v8_565, v8_586, v8_613, v8_624],
+                [v8_460, v8_538, v8_580, v8_603, 0.0, v8_625],
+                [v8_469, v8_543, v8_582, v8_609, v8_621, 0.0],
             ]),
         )
     }
-    /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, by differentiation of τ on the base parameters (their values folded in).
+    /// (∂τ/∂q, ∂τ/∂q̇), each 6 × 6, ∂τ/∂q by differentiation of τ on the base parameters (their values folded in), ∂τ/∂q̇ = 2C(q, q̇) + F_v (C of the Christoffel symbols).
+    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
+    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 1207 multiplications, 895 additions, 5 trigonometric calls.
+    /// Operations: 1110 multiplications, 827 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __inverse_dynamics_derivatives(
         &self,
@@ -3147,2164 +3025,1678 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 6>) {
-        let v9_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
-        let (v9_s3, v9_c3) = Self::__sin_cos_in(q[1], v9_within);
-        let ([v9_s13, v9_s46, v9_s48, v9_s151], [v9_c13, v9_c46, v9_c48, v9_c151]) = Self::__sin_cos4_in(
-            [q[2], q[3], q[4], q[5]],
+        let v9_23 = 3.141592653589793 + q[2];
+        let v9_67 = (-3.141592653589793) + q[3];
+        let v9_63 = 3.141592653589793 + q[4];
+        let v9_108 = (-3.141592653589793) + q[5];
+        let v9_within = Self::__trig_within([q[1], v9_23, v9_67, v9_63, v9_108]);
+        let (v9_s1, v9_c1) = Self::__sin_cos_in(q[1], v9_within);
+        let ([v9_s23, v9_s67, v9_s63, v9_s108], [v9_c23, v9_c67, v9_c63, v9_c108]) = Self::__sin_cos4_in(
+            [v9_23, v9_67, v9_63, v9_108],
             v9_within,
         );
-        let v9_6 = qd[0] * v9_c3;
-        let v9_7 = qd[1] * v9_6;
-        let v9_10 = qdd[0] * v9_s3;
-        let v9_11 = v9_10 + v9_7;
-        let v9_17 = qd[0] * v9_s3;
-        let v9_19 = Self::__fma(v9_c13, v9_17, v9_s13 * v9_6);
-        let v9_23 = qd[1] * v9_17;
-        let v9_24 = qdd[0] * v9_c3;
-        let v9_25 = v9_23 - v9_24;
-        let v9_26 = -v9_25;
-        let v9_27 = v9_c13 * v9_26;
-        let v9_28 = v9_s13 * v9_11;
-        let v9_29 = v9_27 - v9_28;
-        let v9_30 = Self::__fma(qd[2], v9_19, -v9_29);
-        let v9_31 = -v9_30;
-        let v9_32 = qd[1] + qd[2];
-        let v9_36 = Self::__fma(-(v9_c13), v9_6, v9_s13 * v9_17);
-        let v9_37 = -v9_36;
-        let v9_38 = v9_32 * v9_37;
-        let v9_43 = Self::__fma(qd[2], v9_37, v9_s13 * v9_26);
-        let v9_44 = Self::__fma(v9_c13, v9_11, v9_43);
-        let v9_51 = qd[3] - v9_36;
-        let v9_56 = Self::__fma(v9_c46, v9_19, -(v9_32) * v9_s46);
-        let v9_60 = Self::__fma(-(v9_s48), v9_56, v9_c48 * v9_51);
-        let v9_65 = qdd[3] - v9_30;
-        let v9_69 = Self::__fma(v9_s46, v9_19, v9_32 * v9_c46);
-        let v9_70 = -v9_69;
-        let v9_73 = qdd[1] + qdd[2];
-        let v9_76 = Self::__fma(-(v9_c46), v9_44, v9_73 * v9_s46);
-        let v9_77 = Self::__fma(qd[3], v9_70, -v9_76);
-        let v9_80 = Self::__fma(v9_c48, v9_77, v9_s48 * v9_65);
-        let v9_81 = Self::__fma(qd[4], v9_60, v9_80);
-        let v9_83 = v9_70 - qd[4];
-        let v9_84 = -v9_83;
-        let v9_85 = v9_84 * v9_60;
-        let v9_86 = v9_85 + v9_81;
-        let v9_90 = Self::__fma(v9_c48, v9_56, v9_s48 * v9_51);
-        let v9_92 = v9_90 * v9_60;
-        let v9_96 = Self::__fma(v9_s46, v9_44, v9_73 * v9_c46);
-        let v9_97 = Self::__fma(-(qd[3]), v9_56, -v9_96);
-        let v9_99 = qdd[4] - v9_97;
-        let v9_100 = Self::__fma((-0.00288), v9_99, 0.00288 * v9_92);
-        let v9_102 = v9_84 * v9_84;
-        let v9_103 = v9_90 * v9_90;
-        let v9_104 = (-0.00288) * (v9_102 + v9_103);
-        let v9_106 = Self::__fma(v9_c48, v9_100, -(v9_s48) * v9_104);
-        let v9_109 = 0.00288 * v9_c46;
-        let v9_111 = Self::__fma(v9_s46, v9_106, -(v9_109) * v9_86);
-        let v9_112 = 0.025375 * v9_19;
-        let v9_114 = Self::__fma(
-            (-0.89133),
-            v9_38 + v9_44,
-            Self::__fma(0.025375, v9_31, Self::__fma(-(v9_32), v9_112, v9_111)),
-        );
-        let v9_115 = v9_23 - v9_26;
-        let v9_116 = Self::__fma(
-            (-0.26346365123735704),
-            v9_114,
-            Self::__fma(0.027505605189180077, v9_7 + v9_11, v9_115),
-        );
-        let v9_117 = Self::__fma(
+        let v9_7 = qd[0] * v9_s1;
+        let v9_8 = qd[1] * v9_7;
+        let v9_11 = Self::__fma(-(qdd[0]), v9_c1, v9_8);
+        let v9_12 = -v9_11;
+        let v9_13 = Self::__fma((-0.0070992), v9_7, (-0.023751) * qd[1]);
+        let v9_15 = qd[0] * v9_c1;
+        let v9_16 = Self::__fma(
             (-0.6903913435),
-            v9_17,
-            Self::__fma((-0.023751), v9_6, (-1.529757522) * qd[1]),
+            v9_7,
+            Self::__fma((-0.023751), v9_15, 1.748114002 * qd[1]),
         );
-        let v9_118 = v9_17 * v9_117;
-        let v9_120 = Self::__fma(
-            1.676010322,
-            v9_17,
-            Self::__fma(0.03798072, v9_6, (-0.6903913435) * qd[1]),
+        let v9_17 = v9_15 * v9_16;
+        let v9_18 = qd[1] * v9_15;
+        let v9_19 = qdd[0] * v9_s1;
+        let v9_20 = v9_19 + v9_18;
+        let v9_26 = v9_s23 * v9_20;
+        let v9_29 = Self::__fma(v9_c23, v9_7, v9_s23 * v9_15);
+        let v9_33 = v9_c23 * v9_12;
+        let v9_34 = Self::__fma(-(qd[2]), v9_29, v9_33) - v9_26;
+        let v9_38 = Self::__fma(-(v9_s23), v9_7, v9_c23 * v9_15);
+        let v9_40 = v9_38 * v9_38;
+        let v9_41 = Self::__fma(v9_29, v9_29, v9_40);
+        let v9_42 = v9_8 - v9_12;
+        let v9_43 = Self::__fma((-2.8777074308563817), v9_42, v9_41);
+        let v9_44 = qd[2] + qd[1];
+        let v9_45 = Self::__fma((-0.011273198999999989), v9_29, 0.0047376 * v9_44);
+        let v9_47 = Self::__fma(0.0047376, v9_38, 0.3586500705 * v9_44);
+        let v9_48 = v9_38 * v9_47;
+        let v9_52 = Self::__fma(v9_s23, v9_12, qd[2] * v9_38);
+        let v9_53 = Self::__fma(v9_c23, v9_20, v9_52);
+        let v9_56 = qdd[1] + qdd[2];
+        let v9_57 = Self::__fma(0.025374999999999974, v9_38, (-0.89133) * v9_29);
+        let v9_59 = v9_44 * v9_44;
+        let v9_61 = qd[3] - v9_38;
+        let v9_72 = Self::__fma(v9_c67, v9_29, v9_44 * v9_s67);
+        let v9_76 = Self::__fma(v9_c63, v9_72, v9_s63 * v9_61);
+        let v9_78 = v9_76 * v9_76;
+        let v9_81 = Self::__fma(-(v9_s67), v9_29, v9_44 * v9_c67);
+        let v9_83 = qd[4] - v9_81;
+        let v9_84 = v9_83 * v9_83;
+        let v9_85 = Self::__fma(0.00288, v9_78, 0.00288 * v9_84);
+        let v9_89 = Self::__fma(-(v9_s63), v9_72, v9_c63 * v9_61);
+        let v9_90 = v9_76 * v9_89;
+        let v9_94 = Self::__fma(v9_s67, v9_53, -(v9_56) * v9_c67);
+        let v9_95 = Self::__fma(-(qd[3]), v9_72, -v9_94);
+        let v9_97 = qdd[4] - v9_95;
+        let v9_98 = Self::__fma(0.00288, v9_97, (-0.00288) * v9_90);
+        let v9_100 = Self::__fma(v9_s63, v9_98, v9_c63 * v9_85);
+        let v9_102 = Self::__fma(
+            -(v9_29),
+            v9_57,
+            Self::__fma(
+                0.89133,
+                v9_59,
+                Self::__fma((-0.025374999999999974), v9_56, -v9_100),
+            ),
         );
-        let v9_122 = Self::__fma(0.0047376, v9_37, (-0.3576198455) * v9_32);
-        let v9_124 = Self::__fma(0.0068208, v9_37, 0.3261500705 * v9_19);
-        let v9_126 = v9_56 * v9_70;
-        let v9_127 = Self::__fma(0.025375, v9_37, (-0.89133) * v9_19);
-        let v9_128 = v9_37 * v9_127;
-        let v9_129 = v9_32 * v9_32;
-        let v9_132 = 0.00288 * v9_s46;
-        let v9_134 = Self::__fma(-(v9_c46), v9_106, -(v9_132) * v9_86);
-        let v9_135 = Self::__fma(
-            (-0.025375),
-            v9_129,
-            Self::__fma((-0.89133), v9_73, -v9_128),
-        ) - v9_134;
-        let v9_136 = v9_37 * v9_37;
-        let v9_137 = Self::__fma((-0.15005), v9_19, 0.0203 * v9_32);
-        let v9_139 = Self::__fma(
-            (-0.0203),
-            v9_31,
-            Self::__fma(v9_19, v9_137, Self::__fma((-0.15005), v9_136, 0.4318 * v9_115)),
+        let v9_105 = Self::__fma(v9_c63, v9_98, -(v9_s63) * v9_85);
+        let v9_113 = Self::__fma(-(v9_s108), v9_76, v9_c108 * v9_83);
+        let v9_115 = qd[5] - v9_89;
+        let v9_116 = v9_s108 * v9_115;
+        let v9_118 = v9_61 * v9_72;
+        let v9_119 = v9_44 * v9_29;
+        let v9_120 = v9_119 - v9_34;
+        let v9_121 = Self::__fma(
+            (-0.02029999999999998),
+            v9_120,
+            Self::__fma((-0.15005), v9_41, 0.4318 * v9_42),
         );
-        let v9_144 = Self::__fma(-(v9_s48), v9_77, v9_c48 * v9_65);
-        let v9_145 = Self::__fma(-(qd[4]), v9_90, qdd[5]) + v9_144;
-        let v9_147 = 0.0004 * v9_90;
-        let v9_149 = Self::__fma(0.00004, v9_145, -(v9_84) * v9_147);
-        let v9_156 = Self::__fma(-(v9_s151), v9_90, -(v9_c151) * v9_84);
-        let v9_158 = qd[5] + v9_60;
-        let v9_159 = v9_c151 * v9_158;
-        let v9_161 = v9_51 * v9_70;
-        let v9_163 = qd[0] * qd[0] * v9_c3 * v9_c3;
-        let v9_165 = Self::__fma(
+        let v9_123 = qd[0] * qd[0] * v9_c1 * v9_c1;
+        let v9_125 = Self::__fma(
             (-22.71885132005558),
-            v9_s3,
-            Self::__fma(qd[1], qd[1], v9_163),
+            v9_s1,
+            Self::__fma(qd[1], qd[1], v9_123),
         );
-        let v9_167 = qd[0] * qd[0] * v9_c3 * v9_s3;
-        let v9_168 = Self::__fma(22.71885132005558, v9_c3, qdd[1]) + v9_167;
-        let v9_170 = 0.4318 * v9_c13;
-        let v9_172 = 0.4318 * v9_s13;
-        let v9_174 = Self::__fma(-(v9_170), v9_165, v9_172 * v9_168);
-        let v9_175 = Self::__fma(
+        let v9_127 = qd[0] * qd[0] * v9_c1 * v9_s1;
+        let v9_128 = Self::__fma(22.71885132005558, v9_c1, qdd[1]) + v9_127;
+        let v9_130 = 0.4318 * v9_c23;
+        let v9_132 = 0.4318 * v9_s23;
+        let v9_134 = Self::__fma(-(v9_130), v9_125, v9_132 * v9_128);
+        let v9_135 = Self::__fma(
             0.15005,
-            v9_31,
-            Self::__fma(-(v9_32), v9_137, Self::__fma((-0.0203), v9_136, v9_174)),
+            v9_119 + v9_34,
+            Self::__fma(0.02029999999999998, v9_59 + v9_40, v9_134),
         );
-        let v9_178 = Self::__fma(v9_s46, v9_175, v9_c46 * v9_139);
-        let v9_179 = Self::__fma(0.4318, v9_161 - v9_77, -v9_178);
-        let v9_182 = Self::__fma(v9_c151, v9_90, -(v9_s151) * v9_84);
-        let v9_184 = v9_s151 * v9_158;
-        let v9_185 = v9_184 * v9_182;
-        let v9_186 = 0.00004 * v9_159;
-        let v9_188 = Self::__fma(
-            (-0.00288),
-            v9_179,
-            Self::__fma(
-                0.00024216,
-                v9_81,
-                Self::__fma(
-                    0.00004,
-                    v9_185,
-                    Self::__fma(v9_156, v9_186, 0.00064216 * v9_85),
-                ),
-            ),
-        );
-        let v9_190 = Self::__fma(v9_s48, v9_188, v9_c48 * v9_149);
-        let v9_191 = Self::__fma(
-            0.0203,
-            v9_114,
-            Self::__fma(
-                0.15005,
-                v9_135,
-                Self::__fma(
-                    (-0.025375),
-                    v9_139,
-                    Self::__fma(
-                        0.0016,
-                        v9_65,
-                        Self::__fma(
-                            0.0068208,
-                            v9_44,
-                            Self::__fma(
-                                (-0.0003),
-                                v9_126,
-                                Self::__fma(
-                                    v9_32,
-                                    v9_124,
-                                    Self::__fma(v9_19, v9_122, (-0.0047376) * v9_73),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ) + v9_190,
-        );
-        let v9_193 = Self::__fma(0.0068208, v9_19, (-0.0047376) * v9_32);
-        let v9_195 = v9_37 * v9_122;
-        let v9_199 = Self::__fma(v9_s48, v9_100, v9_c48 * v9_104);
-        let v9_200 = Self::__fma(
-            v9_19,
-            v9_127,
-            Self::__fma((-0.89133), v9_129, Self::__fma(0.025375, v9_73, v9_199)),
-        );
-        let v9_203 = Self::__fma(v9_c48, v9_188, -(v9_s48) * v9_149);
-        let v9_204 = Self::__fma(
-            0.001243584,
-            v9_86,
-            Self::__fma(0.0003, v9_77, Self::__fma(0.0016, v9_161, v9_203)),
-        );
-        let v9_206 = v9_51 * v9_56;
-        let v9_207 = v9_56 * v9_56;
-        let v9_208 = v9_70 * v9_70;
-        let v9_214 = Self::__fma(-(v9_172), v9_165, -(v9_170) * v9_168);
-        let v9_215 = 0.0203 * v9_19;
-        let v9_217 = Self::__fma(
+        let v9_137 = Self::__fma(v9_c67, v9_135, v9_s67 * v9_121);
+        let v9_138 = Self::__fma(0.4318, v9_118 + v9_95, v9_137);
+        let v9_140 = v9_29 * v9_38;
+        let v9_141 = v9_44 * v9_38;
+        let v9_146 = Self::__fma(-(v9_132), v9_125, -(v9_130) * v9_128);
+        let v9_147 = Self::__fma(
             0.15005,
-            v9_38 - v9_44,
-            Self::__fma(
-                (-0.4318),
-                v9_207 + v9_208,
-                Self::__fma(v9_37, v9_215, Self::__fma(0.0203, v9_73, -v9_214)),
-            ),
+            v9_141 - v9_53,
+            Self::__fma((-0.02029999999999998), v9_56 + v9_140, -v9_146),
         );
-        let v9_221 = Self::__fma(v9_c46, v9_175, -(v9_s46) * v9_139);
-        let v9_222 = Self::__fma(0.4318, v9_206 + v9_97, v9_221);
-        let v9_224 = Self::__fma(v9_c48, v9_222, v9_s48 * v9_217);
-        let v9_225 = v9_159 * v9_182;
-        let v9_227 = 0.00004 * v9_184;
-        let v9_229 = Self::__fma(
+        let v9_148 = v9_81 * v9_81;
+        let v9_149 = v9_72 * v9_72;
+        let v9_150 = Self::__fma((-0.4318), v9_148 + v9_149, -v9_147);
+        let v9_152 = Self::__fma(v9_c63, v9_138, v9_s63 * v9_150);
+        let v9_155 = Self::__fma(v9_c108, v9_76, v9_s108 * v9_83);
+        let v9_157 = v9_c108 * v9_115;
+        let v9_158 = v9_155 * v9_157;
+        let v9_159 = 0.00004 * v9_116;
+        let v9_161 = Self::__fma(
             0.00288,
-            v9_224,
+            v9_152,
             Self::__fma(
-                (-0.00064216),
-                v9_99,
+                0.00064216,
+                v9_97,
                 Self::__fma(
                     (-0.00004),
-                    v9_225,
-                    Self::__fma(v9_156, v9_227, 0.00024216 * v9_92),
+                    v9_158,
+                    Self::__fma(v9_113, v9_159, (-0.00024216) * v9_90),
                 ),
             ),
         );
-        let v9_230 = Self::__fma(0.0013, v9_206, -v9_229);
-        let v9_231 = Self::__fma(0.4318, v9_106, -v9_230);
-        let v9_233 = Self::__fma(v9_c46, v9_204, -(v9_s46) * v9_231);
-        let v9_234 = Self::__fma(
-            (-0.15005),
-            v9_200,
-            Self::__fma(
-                0.89133,
-                v9_139,
-                Self::__fma(
-                    0.3261500705,
-                    v9_44,
-                    Self::__fma(0.0068208, v9_31, -(v9_32) * v9_193 - v9_195),
-                ),
-            ),
-        ) + v9_233;
-        let v9_236 = Self::__fma(v9_s13, v9_234, v9_c13 * v9_191);
-        let v9_237 = Self::__fma(
-            (-1.638935762),
-            v9_115 + v9_116,
-            Self::__fma(
-                qd[1],
-                v9_120,
-                Self::__fma(0.03798072, v9_11, (-0.023751) * qdd[1]),
-            ) - v9_118,
-        ) + v9_236;
-        let v9_239 = Self::__fma(0.03798072, v9_17, (-0.023751) * qd[1]);
-        let v9_241 = v9_6 * v9_117;
-        let v9_244 = Self::__fma(v9_c13, v9_234, -(v9_s13) * v9_191);
-        let v9_245 = Self::__fma(
-            0.04507992,
-            v9_115,
-            Self::__fma(
-                0.03798072,
-                v9_26,
-                Self::__fma(
-                    1.676010322,
-                    v9_11,
-                    Self::__fma(
-                        -(qd[1]),
-                        v9_239,
-                        Self::__fma((-0.6903913435), qdd[1], v9_241),
-                    ),
-                ),
-            ),
-        ) + v9_244;
-        let v9_247 = -v9_19;
-        let v9_248 = v9_32 * v9_247;
-        let v9_249 = v9_247 * v9_37;
-        let v9_250 = -v9_11;
-        let v9_252 = Self::__fma(v9_c13, v9_250, -v9_43);
-        let v9_255 = Self::__fma(qd[2], v9_247, v9_27);
-        let v9_256 = Self::__fma(v9_s13, v9_250, v9_255);
-        let v9_258 = 0.15005 * v9_36;
-        let v9_260 = Self::__fma(v9_37, v9_137, v9_19 * v9_258);
-        let v9_261 = v9_c46 * v9_37;
-        let v9_263 = v9_s46 * v9_37;
-        let v9_265 = Self::__fma(v9_261, v9_70, -(v9_56) * v9_263);
-        let v9_266 = v9_c48 * v9_247;
-        let v9_268 = Self::__fma(-(v9_s48), v9_261, v9_266);
-        let v9_269 = qd[4] * v9_268;
-        let v9_272 = Self::__fma(v9_263, v9_60, v9_268 * v9_84);
-        let v9_273 = v9_269 + v9_272;
-        let v9_278 = qd[3] * v9_263;
-        let v9_279 = Self::__fma(v9_c46, v9_256, -v9_278);
-        let v9_282 = Self::__fma(v9_c48, v9_279, v9_s48 * v9_252);
-        let v9_283 = v9_273 + v9_282;
-        let v9_287 = v9_s48 * v9_247;
-        let v9_288 = Self::__fma(v9_c48, v9_261, v9_287);
-        let v9_291 = 0.00576 * v9_90;
-        let v9_293 = 0.00576 * v9_84;
-        let v9_295 = Self::__fma(-(v9_288), v9_291, -(v9_263) * v9_293);
-        let v9_296 = v9_s48 * v9_295;
-        let v9_299 = Self::__fma(v9_268, v9_90, v9_288 * v9_60);
-        let v9_301 = qd[3] * v9_261;
-        let v9_302 = Self::__fma(v9_s46, v9_256, v9_301);
-        let v9_303 = 0.00288 * (v9_299 - v9_302);
-        let v9_305 = Self::__fma(-(v9_c48), v9_303, v9_296);
-        let v9_306 = -v9_305;
-        let v9_309 = Self::__fma(v9_s46, v9_306, -(v9_109) * v9_283);
-        let v9_310 = qd[4] * v9_288;
-        let v9_313 = Self::__fma(v9_s48, v9_279, -(v9_c48) * v9_252);
-        let v9_314 = v9_310 + v9_313;
-        let v9_317 = Self::__fma(v9_263, v9_90, v9_288 * v9_84);
-        let v9_318 = Self::__fma((-0.00004), v9_314, (-0.0004) * v9_317);
-        let v9_321 = Self::__fma(-(qd[0] * qd[0] * v9_s3), v9_s3, v9_163);
-        let v9_322 = Self::__fma((-22.71885132005558), v9_s3, v9_321);
-        let v9_324 = Self::__fma(0.8636, v9_167, 9.81 * v9_c3);
-        let v9_326 = v9_32 * v9_258;
-        let v9_327 = Self::__fma(v9_c13, v9_324, -v9_326);
-        let v9_329 = Self::__fma(v9_172, v9_322, v9_327);
-        let v9_330 = Self::__fma(
-            0.15005,
-            v9_252,
-            Self::__fma((-0.0406), v9_249, v9_329),
+        let v9_162 = Self::__fma(
+            0.4318,
+            v9_105,
+            Self::__fma((-0.0013), v9_118, -v9_161),
         );
-        let v9_332 = Self::__fma(
-            (-0.0203),
-            v9_252,
-            Self::__fma(
-                (-0.3001),
-                v9_249,
-                Self::__fma(0.8636, v9_7, Self::__fma(0.4318, v9_10, v9_260)),
-            ),
-        );
-        let v9_336 = Self::__fma(-(v9_247), v9_70, v9_51 * v9_263);
-        let v9_339 = Self::__fma(v9_c151, v9_288, -(v9_s151) * v9_263);
-        let v9_343 = Self::__fma(-(v9_s151), v9_288, -(v9_c151) * v9_263);
-        let v9_345 = v9_c151 * v9_156;
-        let v9_347 = v9_s151 * v9_182;
-        let v9_349 = Self::__fma(v9_268, v9_347, v9_268 * v9_345);
-        let v9_350 = Self::__fma(v9_343, v9_159, v9_349);
-        let v9_351 = Self::__fma(v9_339, v9_184, v9_350);
-        let v9_354 = Self::__fma(
-            0.00004,
-            v9_351,
-            Self::__fma(
-                v9_109,
-                v9_332,
-                Self::__fma(
-                    v9_132,
-                    v9_330,
-                    Self::__fma(
-                        0.00024216,
-                        v9_269 + v9_282,
-                        Self::__fma(0.001243584, v9_336 + v9_279, 0.00064216 * v9_272),
-                    ),
-                ),
-            ),
-        );
-        let v9_356 = Self::__fma(v9_s48, v9_354, v9_c48 * v9_318);
-        let v9_359 = Self::__fma(0.89133, v9_36, (-0.025375) * v9_19);
-        let v9_362 = Self::__fma(v9_247, v9_127, v9_37 * v9_359);
-        let v9_363 = Self::__fma(v9_c46, v9_306, -v9_362);
-        let v9_365 = Self::__fma(-(v9_132), v9_283, -v9_363);
-        let v9_366 = (-0.0047376) * v9_19;
-        let v9_368 = Self::__fma((-0.3261500705), v9_36, (-0.0068208) * v9_19);
-        let v9_370 = Self::__fma(v9_32, v9_368, v9_19 * v9_366);
-        let v9_371 = v9_195 + v9_370;
-        let v9_372 = Self::__fma(
-            (-0.15005),
-            v9_365,
-            Self::__fma(
-                0.0203,
-                v9_309,
-                Self::__fma(
-                    (-0.0003),
-                    v9_265,
-                    Self::__fma(
-                        0.002630225,
-                        v9_252,
-                        Self::__fma(
-                            (-0.025375),
-                            v9_260,
-                            Self::__fma(
-                                (-0.011273199),
-                                v9_256,
-                                Self::__fma(
-                                    (-0.0005151125),
-                                    v9_38,
-                                    Self::__fma(
-                                        0.0076150375,
-                                        v9_249,
-                                        Self::__fma(
-                                            (-0.018093999),
-                                            v9_248,
-                                            Self::__fma(
-                                                (-0.02191385),
-                                                v9_7,
-                                                Self::__fma((-0.010956925), v9_10, v9_371),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) + v9_356;
-        let v9_374 = Self::__fma(0.023751, v9_17, (-0.6903913435) * v9_6);
-        let v9_376 = Self::__fma((-0.03798072), v9_17, 1.676010322 * v9_6);
-        let v9_380 = Self::__fma(
-            v9_c48,
-            v9_354,
-            Self::__fma(
-                -(v9_s48),
-                v9_318,
-                Self::__fma(
-                    0.001243584,
-                    v9_283,
-                    Self::__fma(0.0003, v9_279, (-0.0016) * v9_336),
-                ),
-            ),
-        );
-        let v9_383 = v9_c151 * v9_182;
-        let v9_386 = v9_s151 * v9_156;
-        let v9_388 = Self::__fma(-(v9_268), v9_386, v9_339 * v9_159);
-        let v9_389 = Self::__fma(v9_268, v9_383, v9_388);
-        let v9_390 = Self::__fma(v9_343, v9_184, -v9_389);
-        let v9_393 = Self::__fma(v9_51, v9_261, v9_247 * v9_56);
-        let v9_395 = Self::__fma(v9_19, v9_247, v9_136);
-        let v9_399 = Self::__fma(-(v9_170), v9_322, v9_s13 * v9_324);
-        let v9_400 = v9_248 - v9_256;
-        let v9_403 = Self::__fma(v9_263, v9_70, -(v9_56) * v9_261);
-        let v9_404 = Self::__fma(
-            0.15005,
-            v9_400,
-            Self::__fma(0.8636, v9_403, Self::__fma(0.0203, v9_395, -v9_399)),
-        );
-        let v9_408 = Self::__fma(
-            -(v9_s46),
-            v9_332,
-            Self::__fma(v9_c46, v9_330, 0.4318 * (v9_393 - v9_302)),
-        );
-        let v9_410 = Self::__fma(v9_c48, v9_408, v9_s48 * v9_404);
-        let v9_411 = Self::__fma(
-            0.01388888888888889,
-            v9_390,
-            Self::__fma(
-                (-149.93055555555554),
-                v9_305,
-                Self::__fma(
-                    0.08408333333333333,
-                    v9_299,
-                    Self::__fma(
-                        (-0.2229722222222222),
-                        v9_302,
-                        (-0.45138888888888884) * v9_393,
-                    ),
-                ),
-            ),
-        ) + v9_410;
-        let v9_416 = Self::__fma(v9_c48, v9_295, v9_19 * v9_359);
-        let v9_417 = v9_128 + v9_416;
-        let v9_418 = Self::__fma(v9_s48, v9_303, v9_417);
-        let v9_419 = (-0.0068208) * v9_36;
-        let v9_423 = Self::__fma(v9_247, v9_122, v9_37 * v9_366);
-        let v9_424 = Self::__fma(v9_32, v9_419, v9_423);
-        let v9_426 = Self::__fma(
-            v9_c46,
-            v9_380,
-            Self::__fma(
-                -(v9_132),
-                v9_411,
-                Self::__fma(
-                    (-0.15005),
-                    v9_418,
-                    Self::__fma(
-                        (-0.011273199),
-                        v9_252,
-                        Self::__fma(
-                            0.89133,
-                            v9_260,
-                            Self::__fma(
-                                0.3261500705,
-                                v9_256,
-                                Self::__fma(
-                                    (-0.267488133),
-                                    v9_249,
-                                    Self::__fma(
-                                        0.769752588,
-                                        v9_7,
-                                        Self::__fma(0.384876294, v9_10, -v9_424),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_428 = Self::__fma(
-            v9_c13,
-            v9_372,
-            Self::__fma(
-                v9_s13,
-                v9_426,
-                Self::__fma(
-                    0.4318,
-                    v9_309,
-                    Self::__fma(
-                        0.010956925,
-                        v9_252 - v9_38,
-                        Self::__fma(
-                            (-0.384876294),
-                            v9_248 + v9_256,
-                            Self::__fma(
-                                qd[1],
-                                v9_376,
-                                Self::__fma(
-                                    -(v9_17),
-                                    v9_374,
-                                    Self::__fma(
-                                        (-6.555743048),
-                                        v9_7,
-                                        Self::__fma(
-                                            0.05217912,
-                                            v9_23,
-                                            Self::__fma(
-                                                (-3.277871524),
-                                                v9_10,
-                                                Self::__fma((-0.0070992), v9_24, -v9_241),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_433 = Self::__fma(
-            -(v9_s13),
-            v9_372,
-            Self::__fma(
-                v9_c13,
-                v9_426,
-                Self::__fma(
-                    v9_6,
-                    v9_374,
-                    Self::__fma(
-                        (-1.676010322),
-                        v9_25,
-                        Self::__fma(
-                            0.0141984,
-                            v9_7,
-                            Self::__fma(0.0070992, v9_10, -v9_118),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_435 = Self::__fma(
-            v9_s3,
-            v9_433,
-            Self::__fma(v9_c3, v9_428, Self::__fma(v9_c3, v9_245, -(v9_s3) * v9_237)),
-        );
-        let v9_436 = v9_28 - v9_255;
-        let v9_437 = v9_326 + v9_214;
-        let v9_438 = Self::__fma(
-            (-0.15005),
-            v9_44,
-            Self::__fma((-0.0406), v9_249, -v9_437),
-        );
-        let v9_440 = Self::__fma(0.0203, v9_44, Self::__fma((-0.3001), v9_249, v9_260));
-        let v9_442 = -v9_44;
-        let v9_444 = -v9_436;
-        let v9_446 = Self::__fma(-(v9_c46), v9_444, v9_278);
-        let v9_447 = -v9_446;
-        let v9_449 = Self::__fma(v9_c48, v9_447, v9_s48 * v9_442);
-        let v9_452 = Self::__fma(
-            0.00004,
-            v9_351,
+        let v9_164 = v9_61 * v9_81;
+        let v9_168 = Self::__fma(v9_c67, v9_53, v9_56 * v9_s67);
+        let v9_169 = Self::__fma(qd[3], v9_81, v9_168);
+        let v9_174 = qdd[3] - v9_34;
+        let v9_176 = Self::__fma(v9_c63, v9_169, v9_s63 * v9_174);
+        let v9_177 = Self::__fma(qd[4], v9_89, v9_176);
+        let v9_179 = v9_83 * v9_89;
+        let v9_180 = v9_179 + v9_177;
+        let v9_183 = Self::__fma(-(v9_c67), v9_121, v9_s67 * v9_135);
+        let v9_184 = Self::__fma(0.4318, v9_164 - v9_169, -v9_183);
+        let v9_185 = v9_155 * v9_116;
+        let v9_187 = 0.00004 * v9_157;
+        let v9_189 = Self::__fma(
+            0.00288,
+            v9_184,
             Self::__fma(
                 0.00024216,
-                v9_269 + v9_449,
+                v9_177,
                 Self::__fma(
-                    v9_132,
-                    v9_438,
-                    Self::__fma(
-                        v9_109,
-                        v9_440,
-                        Self::__fma(0.001243584, v9_336 - v9_446, 0.00064216 * v9_272),
-                    ),
+                    v9_113,
+                    v9_187,
+                    Self::__fma(0.00004, v9_185, 0.00064216 * v9_179),
                 ),
             ),
         );
-        let v9_456 = Self::__fma(-(v9_s48), v9_447, v9_c48 * v9_442);
-        let v9_457 = v9_310 - v9_456;
-        let v9_458 = Self::__fma((-0.00004), v9_457, (-0.0004) * v9_317);
-        let v9_460 = Self::__fma(v9_s48, v9_452, v9_c48 * v9_458);
-        let v9_461 = v9_273 + v9_449;
-        let v9_465 = Self::__fma(v9_s46, v9_444, v9_301);
-        let v9_466 = Self::__fma(0.00288, v9_299, (-0.00288) * v9_465);
-        let v9_468 = Self::__fma(-(v9_c48), v9_466, v9_296);
-        let v9_469 = -v9_468;
-        let v9_472 = Self::__fma(v9_s46, v9_469, -(v9_109) * v9_461);
-        let v9_475 = Self::__fma(v9_c46, v9_469, -v9_362);
-        let v9_477 = Self::__fma(-(v9_132), v9_461, -v9_475);
-        let v9_478 = Self::__fma(
+        let v9_194 = Self::__fma(-(v9_s63), v9_169, v9_c63 * v9_174);
+        let v9_195 = Self::__fma(-(qd[4]), v9_76, v9_194);
+        let v9_197 = qdd[5] - v9_195;
+        let v9_199 = 0.0004 * v9_76;
+        let v9_201 = Self::__fma((-0.00004), v9_197, -(v9_83) * v9_199);
+        let v9_203 = Self::__fma(v9_c63, v9_189, -(v9_s63) * v9_201);
+        let v9_204 = Self::__fma(
+            (-0.001243584),
+            v9_180,
+            Self::__fma(0.0003, v9_169, Self::__fma(0.0016, v9_164, v9_203)),
+        );
+        let v9_206 = Self::__fma(-(v9_c67), v9_204, v9_s67 * v9_162);
+        let v9_207 = Self::__fma(
             (-0.15005),
-            v9_477,
+            v9_102,
             Self::__fma(
-                0.0203,
-                v9_472,
+                0.32511984549999995,
+                v9_53,
                 Self::__fma(
-                    (-0.0003),
-                    v9_265,
+                    0.13374406649999998,
+                    v9_43,
                     Self::__fma(
-                        (-0.025375),
-                        v9_260,
-                        Self::__fma(
-                            (-0.002630225),
-                            v9_44,
-                            Self::__fma(
-                                0.011273199,
-                                v9_436,
-                                Self::__fma(
-                                    (-0.0005151125),
-                                    v9_38,
-                                    Self::__fma(
-                                        0.0076150375,
-                                        v9_249,
-                                        Self::__fma((-0.018093999), v9_248, v9_371),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        (-0.011273198999999989),
+                        v9_34,
+                        Self::__fma(-(v9_44), v9_45, v9_48),
                     ),
                 ),
             ),
-        ) + v9_460;
-        let v9_482 = Self::__fma(
-            v9_c48,
-            v9_452,
-            Self::__fma(
-                -(v9_s48),
-                v9_458,
-                Self::__fma(
-                    0.001243584,
-                    v9_461,
-                    Self::__fma((-0.0003), v9_446, (-0.0016) * v9_336),
-                ),
-            ),
+        ) - v9_206;
+        let v9_211 = 0.00288 * v9_c67;
+        let v9_213 = Self::__fma(v9_s67, v9_105, v9_211 * v9_180);
+        let v9_215 = v9_38 * v9_57;
+        let v9_218 = 0.00288 * v9_s67;
+        let v9_220 = Self::__fma(v9_c67, v9_105, -(v9_218) * v9_180);
+        let v9_221 = Self::__fma(
+            0.025374999999999974,
+            v9_59,
+            Self::__fma(0.89133, v9_56, v9_215),
+        ) + v9_220;
+        let v9_223 = Self::__fma(
+            (-0.011273198999999989),
+            v9_38,
+            0.32511984549999995 * v9_29,
         );
-        let v9_486 = Self::__fma(
-            v9_c46,
-            v9_438,
-            Self::__fma(-(v9_s46), v9_440, 0.4318 * (v9_393 - v9_465)),
-        );
-        let v9_488 = v9_248 + v9_436;
-        let v9_489 = Self::__fma(
-            0.8636,
-            v9_403,
-            Self::__fma(0.15005, v9_488, Self::__fma(0.0203, v9_395, -v9_174)),
-        );
-        let v9_491 = Self::__fma(v9_c48, v9_486, v9_s48 * v9_489);
-        let v9_492 = Self::__fma(
-            0.01388888888888889,
-            v9_390,
-            Self::__fma(
-                (-149.93055555555554),
-                v9_468,
-                Self::__fma(
-                    0.08408333333333333,
-                    v9_299,
-                    Self::__fma(
-                        (-0.2229722222222222),
-                        v9_465,
-                        Self::__fma((-0.45138888888888884), v9_393, v9_491),
-                    ),
-                ),
-            ),
-        );
-        let v9_495 = Self::__fma(v9_s48, v9_466, v9_417);
-        let v9_497 = Self::__fma(
-            -(v9_132),
-            v9_492,
-            Self::__fma(
-                v9_c46,
-                v9_482,
-                Self::__fma(
-                    (-0.15005),
-                    v9_495,
-                    Self::__fma(
-                        0.89133,
-                        v9_260,
-                        Self::__fma(
-                            0.011273199,
-                            v9_44,
-                            Self::__fma(
-                                (-0.3261500705),
-                                v9_436,
-                                Self::__fma((-0.267488133), v9_249, -v9_424),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_499 = Self::__fma(
-            v9_s13,
-            v9_497,
-            Self::__fma(
-                v9_c13,
-                v9_478,
-                Self::__fma(
-                    0.4318,
-                    v9_472,
-                    Self::__fma(
-                        (-0.010956925),
-                        v9_38 + v9_44,
-                        0.384876294 * (v9_436 - v9_248),
-                    ),
-                ),
-            ),
-        ) + v9_244;
-        let v9_503 = Self::__fma(
-            v9_c13,
-            v9_497,
-            Self::__fma(-(v9_s13), v9_478, -v9_236),
-        );
-        let v9_505 = Self::__fma(v9_s3, v9_503, v9_c3 * v9_499);
-        let v9_507 = v9_s48 * v9_70;
-        let v9_509 = Self::__fma(v9_56, v9_60, -(v9_84) * v9_507);
-        let v9_511 = -v9_56;
-        let v9_513 = Self::__fma(qd[3], v9_511, -v9_96);
-        let v9_516 = Self::__fma(-(v9_c48), v9_513, qd[4] * v9_507);
-        let v9_517 = v9_509 - v9_516;
-        let v9_520 = v9_c48 * v9_70;
-        let v9_524 = 0.00576 * v9_56;
-        let v9_526 = Self::__fma(-(v9_520), v9_291, -(v9_524) * v9_84);
-        let v9_530 = Self::__fma(-(v9_507), v9_90, v9_520 * v9_60);
-        let v9_531 = Self::__fma((-0.00288), v9_77, 0.00288 * v9_530);
-        let v9_533 = Self::__fma(-(v9_c48), v9_531, v9_s48 * v9_526);
-        let v9_534 = -v9_533;
-        let v9_536 = Self::__fma(v9_c46, v9_534, -v9_111);
-        let v9_538 = Self::__fma(-(v9_132), v9_517, -v9_536);
-        let v9_542 = Self::__fma(-(v9_109), v9_517, -v9_134);
-        let v9_543 = Self::__fma(v9_s46, v9_534, v9_542);
-        let v9_546 = Self::__fma(v9_c151, v9_520, -(v9_s151) * v9_56);
-        let v9_548 = v9_51 * v9_511;
-        let v9_551 = Self::__fma(-(v9_s151), v9_520, -(v9_c151) * v9_56);
-        let v9_557 = 0.00004 * v9_507;
-        let v9_560 = Self::__fma(
-            0.00288,
+        let v9_225 = v9_81 * v9_72;
+        let v9_228 = Self::__fma(v9_s63, v9_189, v9_c63 * v9_201);
+        let v9_229 = Self::__fma(0.0016, v9_174, Self::__fma((-0.0003), v9_225, v9_228));
+        let v9_230 = Self::__fma(
+            0.15005,
             v9_221,
             Self::__fma(
-                (-0.00024216),
-                v9_516,
+                0.02029999999999998,
+                v9_213,
                 Self::__fma(
-                    0.001243584,
-                    v9_513 - v9_548,
+                    (-0.011273198999999989),
+                    v9_53,
                     Self::__fma(
-                        -(v9_557),
-                        v9_347,
+                        (-0.003807518749999996),
+                        v9_43,
                         Self::__fma(
-                            -(v9_557),
-                            v9_345,
-                            Self::__fma(
-                                v9_551,
-                                v9_186,
-                                Self::__fma(v9_546, v9_227, 0.00064216 * v9_509),
-                            ),
+                            v9_44,
+                            v9_223,
+                            Self::__fma(-(v9_29), v9_47, 0.0047376 * v9_56),
                         ),
                     ),
                 ),
             ),
-        );
-        let v9_566 = Self::__fma(v9_s48, v9_513, qd[4] * v9_520);
-        let v9_567 = 0.0004 * v9_84;
-        let v9_570 = Self::__fma(
-            (-0.00004),
-            v9_566,
-            Self::__fma(-(v9_56), v9_147, -(v9_520) * v9_567),
-        );
-        let v9_572 = Self::__fma(v9_s48, v9_560, v9_c48 * v9_570);
-        let v9_574 = Self::__fma(v9_56, v9_511, v9_208);
-        let v9_575 = Self::__fma(
-            (-0.15005),
-            v9_538,
-            Self::__fma(0.0203, v9_543, Self::__fma((-0.0003), v9_574, v9_572)),
-        );
-        let v9_580 = Self::__fma(
-            v9_c48,
-            v9_560,
+        ) - v9_229;
+        let v9_232 = Self::__fma(v9_c23, v9_207, -(v9_s23) * v9_230);
+        let v9_233 = Self::__fma(
+            (-0.0070992),
+            v9_12,
             Self::__fma(
-                -(v9_s48),
-                v9_570,
-                Self::__fma(
-                    0.001243584,
-                    v9_517,
-                    Self::__fma(0.0003, v9_513, 0.0016 * v9_548),
-                ),
+                (-1.601861202),
+                v9_20,
+                Self::__fma(-(qd[1]), v9_13, Self::__fma((-0.6903913435), qdd[1], v9_17)),
             ),
+        ) + v9_232;
+        let v9_235 = v9_c67 * v9_s63;
+        let v9_238 = Self::__fma(-(v9_c63), v9_29, v9_235 * v9_38);
+        let v9_239 = -v9_238;
+        let v9_240 = qd[4] * v9_239;
+        let v9_241 = -v9_29;
+        let v9_242 = v9_38 * v9_241;
+        let v9_243 = v9_140 + v9_242;
+        let v9_244 = -v9_20;
+        let v9_246 = Self::__fma(v9_c23, v9_244, -v9_52);
+        let v9_247 = v9_141 - v9_246;
+        let v9_248 = Self::__fma(
+            (-0.02029999999999998),
+            v9_247,
+            Self::__fma((-0.3001), v9_243, Self::__fma(0.8636, v9_18, 0.4318 * v9_19)),
         );
-        let v9_586 = Self::__fma(v9_507, v9_383, -(v9_546) * v9_159);
-        let v9_587 = Self::__fma(v9_507, v9_386, -v9_586);
-        let v9_588 = Self::__fma(v9_551, v9_184, -v9_587);
-        let v9_590 = Self::__fma(v9_70, v9_511, v9_126);
-        let v9_592 = Self::__fma(0.4318, v9_161 - v9_77, -v9_178);
-        let v9_594 = 0.8636 * v9_s48;
-        let v9_596 = Self::__fma(v9_c48, v9_592, -(v9_594) * v9_590);
-        let v9_597 = Self::__fma(
-            0.01388888888888889,
-            v9_588,
-            Self::__fma(
-                (-149.93055555555554),
-                v9_533,
-                Self::__fma(
-                    (-0.2229722222222222),
-                    v9_77,
-                    Self::__fma(
-                        0.08408333333333333,
-                        v9_530,
-                        Self::__fma((-0.45138888888888884), v9_161, v9_596),
-                    ),
-                ),
-            ),
+        let v9_251 = Self::__fma(
+            qd[0] * qd[0] * v9_s1,
+            v9_s1,
+            Self::__fma(22.71885132005558, v9_s1, -v9_123),
         );
-        let v9_602 = Self::__fma(v9_s48, v9_531, v9_c48 * v9_526);
-        let v9_604 = Self::__fma(
-            -(v9_132),
-            v9_597,
-            Self::__fma(
-                -(v9_s46),
-                v9_204,
-                Self::__fma(
-                    v9_c46,
-                    v9_580,
-                    Self::__fma(-(v9_c46), v9_231, (-0.15005) * v9_602),
-                ),
-            ),
-        );
-        let v9_606 = Self::__fma(v9_c13, v9_604, -(v9_s13) * v9_575);
-        let v9_610 = Self::__fma(
-            v9_c13,
-            v9_575,
-            Self::__fma(v9_s13, v9_604, 0.4318 * v9_543),
-        );
-        let v9_612 = Self::__fma(v9_c3, v9_610, v9_s3 * v9_606);
-        let v9_613 = Self::__fma((-0.00004), v9_81, (-0.0004) * v9_85);
-        let v9_615 = -v9_90;
-        let v9_616 = v9_84 * v9_615;
-        let v9_620 = Self::__fma(qd[4], v9_615, v9_144);
-        let v9_621 = 0.00004 * v9_615;
-        let v9_624 = Self::__fma(
-            0.00024216,
-            v9_620,
-            Self::__fma(v9_621, v9_347, Self::__fma(v9_621, v9_345, 0.00064216 * v9_616)),
-        );
-        let v9_626 = Self::__fma(v9_s48, v9_624, v9_203);
-        let v9_627 = Self::__fma(v9_c48, v9_613, v9_626);
-        let v9_628 = v9_616 + v9_620;
-        let v9_631 = v9_s48 * v9_92;
-        let v9_634 = Self::__fma(v9_90, v9_615, v9_60 * v9_60);
-        let v9_635 = 0.00288 * v9_634;
-        let v9_637 = Self::__fma(v9_c48, v9_635, -v9_199);
-        let v9_638 = Self::__fma(0.00576, v9_631, v9_637);
-        let v9_641 = Self::__fma(-(v9_c46), v9_638, -(v9_132) * v9_628);
-        let v9_645 = Self::__fma(v9_s46, v9_638, -(v9_109) * v9_628);
-        let v9_646 = Self::__fma(
-            0.0203,
-            v9_645,
-            Self::__fma((-0.15005), v9_641, v9_627),
-        );
-        let v9_648 = v9_c48 * v9_92;
-        let v9_650 = v9_s151 * v9_s151 * v9_158;
-        let v9_653 = v9_c151 * v9_c151 * v9_158;
-        let v9_655 = Self::__fma(v9_615, v9_383, v9_60 * v9_653);
-        let v9_656 = Self::__fma(v9_60, v9_650, v9_655);
-        let v9_657 = Self::__fma(v9_615, v9_386, -v9_656);
-        let v9_660 = Self::__fma(v9_s48, v9_222, -(v9_c48) * v9_217);
-        let v9_661 = Self::__fma(
-            (-149.93055555555554),
-            v9_637,
-            Self::__fma(
-                (-0.01388888888888889),
-                v9_657,
-                Self::__fma(
-                    (-0.08408333333333333),
-                    v9_634,
-                    Self::__fma((-0.8636), v9_631, v9_660),
-                ),
-            ),
-        );
-        let v9_665 = Self::__fma(
-            -(v9_s48),
-            v9_613,
-            Self::__fma(v9_c48, v9_624, Self::__fma(0.001243584, v9_628, -v9_190)),
-        );
-        let v9_668 = Self::__fma(v9_s48, v9_635, v9_106);
-        let v9_670 = Self::__fma(
-            v9_c46,
-            v9_665,
-            Self::__fma(
-                v9_132,
-                v9_661,
-                Self::__fma((-0.15005), v9_668, 0.000864288 * v9_648),
-            ),
-        );
-        let v9_672 = Self::__fma(
-            v9_s13,
-            v9_670,
-            Self::__fma(v9_c13, v9_646, 0.4318 * v9_645),
-        );
-        let v9_676 = Self::__fma(v9_c13, v9_670, -(v9_s13) * v9_646);
-        let v9_678 = Self::__fma(v9_c3, v9_672, v9_s3 * v9_676);
-        let v9_679 = -v9_182;
-        let v9_682 = Self::__fma(0.00004, v9_225, v9_679 * v9_186);
-        let v9_683 = v9_s48 * v9_682;
-        let v9_687 = Self::__fma(0.00004, v9_185, v9_679 * v9_227);
-        let v9_689 = v9_c48 * v9_c46;
-        let v9_691 = Self::__fma(v9_689, v9_682, -(v9_s46) * v9_687);
-        let v9_693 = Self::__fma(v9_c13, v9_691, -(v9_s13) * v9_683);
-        let v9_697 = Self::__fma(v9_s13, v9_691, v9_c13 * v9_683);
-        let v9_699 = Self::__fma(v9_c3, v9_697, v9_s3 * v9_693);
-        let v9_702 = Self::__fma(-(v9_s3), v9_s13, v9_c3 * v9_c13);
-        let v9_705 = 0.0047376 * v9_702;
-        let v9_707 = qd[1] * v9_s3;
-        let v9_710 = Self::__fma(v9_c3, v9_s13, v9_s3 * v9_c13);
-        let v9_711 = 0.0068208 * v9_710;
-        let v9_713 = v9_702 * v9_37;
-        let v9_715 = v9_c46 * v9_710;
-        let v9_718 = qd[1] * v9_c3;
-        let v9_721 = Self::__fma(-(v9_s13), v9_707, v9_c13 * v9_718);
-        let v9_722 = Self::__fma(qd[2], v9_702, v9_721);
-        let v9_725 = Self::__fma(v9_s46, v9_722, qd[3] * v9_715);
-        let v9_728 = Self::__fma(v9_c48, v9_715, v9_s48 * v9_702);
-        let v9_732 = Self::__fma(-(v9_s48), v9_715, v9_c48 * v9_702);
-        let v9_734 = Self::__fma(v9_732, v9_90, v9_728 * v9_60);
-        let v9_735 = v9_s46 * v9_710;
-        let v9_740 = Self::__fma(-(v9_728), v9_291, -(v9_735) * v9_293);
-        let v9_742 = Self::__fma(0.00288, v9_734, (-0.00288) * v9_725);
-        let v9_744 = Self::__fma(-(v9_c48), v9_742, v9_s48 * v9_740);
-        let v9_747 = Self::__fma(-(v9_s151), v9_728, -(v9_c151) * v9_735);
-        let v9_751 = Self::__fma(v9_c151, v9_728, -(v9_s151) * v9_735);
-        let v9_755 = Self::__fma(-(v9_732), v9_383, v9_732 * v9_386);
-        let v9_756 = Self::__fma(v9_751, v9_159, -v9_755);
-        let v9_757 = Self::__fma(v9_747, v9_184, -v9_756);
-        let v9_761 = Self::__fma(v9_c13, v9_707, v9_s13 * v9_718);
-        let v9_762 = Self::__fma(qd[2], v9_710, v9_761);
-        let v9_763 = (-0.15005) * v9_710;
-        let v9_766 = Self::__fma(v9_710, v9_137, v9_19 * v9_763);
-        let v9_767 = Self::__fma(
-            0.0203,
-            v9_762,
-            Self::__fma((-0.3001), v9_713, Self::__fma(0.8636, v9_707, v9_766)),
-        );
-        let v9_769 = v9_32 * v9_763;
-        let v9_770 = v9_s3 * v9_6;
-        let v9_772 = qd[0] * v9_c3 * v9_c3;
-        let v9_774 = Self::__fma(-(v9_c13), v9_772, v9_s13 * v9_770);
-        let v9_775 = Self::__fma(
-            (-0.15005),
-            v9_762,
-            Self::__fma((-0.0406), v9_713, Self::__fma(0.8636, v9_774, -v9_769)),
-        );
-        let v9_779 = Self::__fma(v9_702, v9_56, v9_715 * v9_51);
-        let v9_780 = Self::__fma(
-            -(v9_s46),
-            v9_767,
-            Self::__fma(v9_c46, v9_775, 0.4318 * (v9_779 - v9_725)),
-        );
-        let v9_786 = Self::__fma(v9_710, v9_37, v9_702 * v9_19);
-        let v9_789 = Self::__fma(v9_s13, v9_772, v9_c13 * v9_770);
-        let v9_790 = v9_32 * v9_702;
-        let v9_791 = v9_790 - v9_722;
-        let v9_792 = Self::__fma(
-            (-0.023506252894858727),
-            v9_786,
-            Self::__fma(
-                (-0.1737494210282538),
-                v9_791,
-                Self::__fma(-(v9_735), v9_70, Self::__fma(v9_715, v9_56, -v9_789)),
-            ),
-        );
-        let v9_795 = Self::__fma(v9_c48, v9_780, -(v9_594) * v9_792);
-        let v9_796 = Self::__fma(
-            0.01388888888888889,
-            v9_757,
-            Self::__fma(
-                (-149.93055555555554),
-                v9_744,
-                Self::__fma(
-                    0.08408333333333333,
-                    v9_734,
-                    Self::__fma(
-                        (-0.45138888888888884),
-                        v9_779,
-                        Self::__fma((-0.2229722222222222), v9_725, v9_795),
-                    ),
-                ),
-            ),
-        );
-        let v9_802 = Self::__fma(v9_c46, v9_722, -(qd[3]) * v9_735);
-        let v9_806 = -v9_762;
-        let v9_808 = Self::__fma(-(v9_c48), v9_806, qd[4] * v9_728);
-        let v9_809 = Self::__fma(v9_s48, v9_802, v9_808);
-        let v9_812 = Self::__fma(
-            (-0.00004),
-            v9_809,
-            Self::__fma(-(v9_735), v9_147, -(v9_728) * v9_567),
-        );
-        let v9_822 = Self::__fma(v9_735, v9_60, v9_732 * v9_84);
-        let v9_826 = Self::__fma(v9_c48, v9_802, qd[4] * v9_732);
-        let v9_827 = Self::__fma(v9_s48, v9_806, v9_826);
-        let v9_830 = Self::__fma(-(v9_702), v9_70, v9_735 * v9_51);
-        let v9_832 = 0.00004 * v9_732;
-        let v9_838 = Self::__fma(
-            v9_109,
-            v9_767,
-            Self::__fma(
-                v9_832,
-                v9_347,
-                Self::__fma(
-                    v9_832,
-                    v9_345,
-                    Self::__fma(
-                        v9_751,
-                        v9_227,
-                        Self::__fma(
-                            v9_747,
-                            v9_186,
-                            Self::__fma(
-                                0.00024216,
-                                v9_827,
-                                Self::__fma(
-                                    v9_132,
-                                    v9_775,
-                                    Self::__fma(
-                                        0.00064216,
-                                        v9_822,
-                                        0.001243584 * (v9_802 + v9_830),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_840 = v9_822 + v9_827;
-        let v9_841 = Self::__fma(
-            v9_c48,
-            v9_838,
-            Self::__fma(
-                -(v9_s48),
-                v9_812,
-                Self::__fma(
-                    0.001243584,
-                    v9_840,
-                    Self::__fma((-0.0016), v9_830, 0.0003 * v9_802),
-                ),
-            ),
-        );
-        let v9_843 = Self::__fma(0.025375, v9_702, (-0.89133) * v9_710);
-        let v9_848 = Self::__fma(v9_c48, v9_740, v9_710 * v9_127);
-        let v9_849 = Self::__fma(v9_s48, v9_742, v9_848);
-        let v9_850 = Self::__fma(v9_19, v9_843, v9_849);
-        let v9_852 = Self::__fma(
-            v9_c46,
-            v9_841,
-            Self::__fma(
-                -(v9_132),
-                v9_796,
-                Self::__fma(
-                    (-0.15005),
-                    v9_850,
-                    Self::__fma(
-                        0.89133,
-                        v9_766,
-                        Self::__fma(
-                            -(v9_702),
-                            v9_122,
-                            Self::__fma(
-                                0.3261500705,
-                                v9_722,
-                                Self::__fma(
-                                    0.011273199,
-                                    v9_762,
-                                    Self::__fma(
-                                        (-0.267488133),
-                                        v9_713,
-                                        Self::__fma(
-                                            -(v9_705),
-                                            v9_37,
-                                            Self::__fma(-(v9_32), v9_711, 0.769752588 * v9_707),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_854 = v9_32 * v9_710;
-        let v9_857 = Self::__fma(0.0068208, v9_702, 0.3261500705 * v9_710);
-        let v9_859 = -v9_744;
-        let v9_864 = Self::__fma(v9_s46, v9_859, -(v9_109) * v9_840);
-        let v9_867 = Self::__fma(-(v9_715), v9_70, v9_735 * v9_56);
-        let v9_872 = Self::__fma(v9_702, v9_127, v9_37 * v9_843);
-        let v9_873 = Self::__fma(v9_c46, v9_859, -v9_872);
-        let v9_875 = Self::__fma(-(v9_132), v9_840, -v9_873);
-        let v9_878 = Self::__fma(v9_s48, v9_838, v9_c48 * v9_812);
-        let v9_879 = Self::__fma(
-            (-0.15005),
-            v9_875,
-            Self::__fma(
-                0.0203,
-                v9_864,
-                Self::__fma(
-                    0.0003,
-                    v9_867,
-                    Self::__fma(
-                        (-0.025375),
-                        v9_766,
-                        Self::__fma(
-                            v9_710,
-                            v9_122,
-                            Self::__fma(
-                                (-0.011273199),
-                                v9_722,
-                                Self::__fma(
-                                    (-0.002630225),
-                                    v9_762,
-                                    Self::__fma(
-                                        0.0076150375,
-                                        v9_713,
-                                        Self::__fma(
-                                            v9_32,
-                                            v9_857,
-                                            Self::__fma(
-                                                v9_705,
-                                                v9_19,
-                                                Self::__fma(
-                                                    (-0.018093999),
-                                                    v9_790,
-                                                    Self::__fma((-0.0005151125), v9_854, (-0.02191385) * v9_707),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) + v9_878;
-        let v9_882 = Self::__fma((-0.6903913435), v9_s3, (-0.023751) * v9_c3);
-        let v9_884 = Self::__fma(
-            v9_c13,
-            v9_852,
-            Self::__fma(
-                -(v9_s13),
-                v9_879,
-                Self::__fma(
-                    v9_c3,
-                    v9_117,
-                    Self::__fma(
-                        v9_6,
-                        v9_882,
-                        Self::__fma(1.676010322, v9_718, 0.0141984 * v9_707),
-                    ),
-                ),
-            ),
-        );
-        let v9_890 = Self::__fma(1.676010322, v9_s3, 0.03798072 * v9_c3);
-        let v9_892 = Self::__fma(
-            v9_s13,
-            v9_852,
-            Self::__fma(
-                v9_c13,
-                v9_879,
-                Self::__fma(
-                    0.4318,
-                    v9_864,
-                    Self::__fma(
-                        (-0.384876294),
-                        v9_790 + v9_722,
-                        Self::__fma(
-                            (-0.010956925),
-                            v9_854 + v9_762,
-                            Self::__fma(
-                                -(v9_s3),
-                                v9_117,
-                                Self::__fma(
-                                    qd[1],
-                                    v9_890,
-                                    Self::__fma(
-                                        -(v9_17),
-                                        v9_882,
-                                        Self::__fma((-0.05217912), v9_718, (-6.555743048) * v9_707),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_894 = Self::__fma(v9_c3, v9_892, v9_s3 * v9_884);
-        let v9_897 = Self::__fma(v9_s46, v9_70, v9_c46 * v9_56);
-        let v9_898 = v9_c48 * v9_s46;
-        let v9_902 = 0.00576 * v9_c46;
-        let v9_904 = Self::__fma(v9_898, v9_291, -(v9_902) * v9_84);
-        let v9_907 = Self::__fma(qd[3], v9_s46, -v9_263);
-        let v9_908 = v9_s48 * v9_s46;
-        let v9_911 = Self::__fma(-(v9_898), v9_60, v9_908 * v9_90);
-        let v9_912 = Self::__fma(0.00288, v9_911, 0.00288 * v9_907);
-        let v9_914 = Self::__fma(-(v9_c48), v9_912, v9_s48 * v9_904);
-        let v9_915 = -v9_914;
-        let v9_919 = Self::__fma(v9_c46, v9_60, v9_908 * v9_84);
-        let v9_922 = Self::__fma(qd[3], v9_c46, -v9_261);
-        let v9_923 = -v9_922;
-        let v9_925 = Self::__fma(v9_c48, v9_923, qd[4] * v9_908);
-        let v9_926 = v9_287 + v9_925;
-        let v9_927 = v9_919 + v9_926;
-        let v9_931 = Self::__fma(v9_s46, v9_915, -(v9_109) * v9_927);
-        let v9_935 = Self::__fma(v9_c46, v9_915, v9_132 * v9_927);
-        let v9_936 = v9_19 + v9_19;
-        let v9_937 = Self::__fma(0.0203, v9_936, 0.8636 * v9_17);
-        let v9_939 = qd[1] * v9_c13;
-        let v9_940 = v9_19 - v9_19;
-        let v9_941 = Self::__fma(
+        let v9_253 = Self::__fma(0.8636, v9_127, 9.81 * v9_c1);
+        let v9_256 = Self::__fma(-(v9_132), v9_251, v9_c23 * v9_253);
+        let v9_257 = Self::__fma(
             0.15005,
-            v9_940,
-            Self::__fma((-0.8636), v9_939, (-0.0406) * v9_32),
+            v9_141 + v9_246,
+            Self::__fma(0.04059999999999996, v9_242, v9_256),
         );
-        let v9_946 = Self::__fma(v9_s151, v9_898, -(v9_c151) * v9_c46);
-        let v9_951 = Self::__fma(-(v9_c151), v9_898, -(v9_c46) * v9_s151);
-        let v9_953 = Self::__fma(v9_908, v9_345, v9_951 * v9_184);
-        let v9_954 = Self::__fma(v9_946, v9_159, v9_953);
-        let v9_955 = Self::__fma(v9_908, v9_347, v9_954);
-        let v9_956 = v9_c46 * v9_51;
-        let v9_957 = v9_956 - v9_922;
-        let v9_960 = Self::__fma(
+        let v9_259 = v9_s67 * v9_38;
+        let v9_262 = Self::__fma(v9_259, v9_89, v9_83 * v9_239);
+        let v9_265 = Self::__fma(-(v9_29), v9_81, v9_61 * v9_259);
+        let v9_268 = Self::__fma(qd[2], v9_241, v9_33);
+        let v9_269 = Self::__fma(v9_s23, v9_244, v9_268);
+        let v9_272 = qd[3] * v9_259;
+        let v9_273 = Self::__fma(v9_c67, v9_269, -v9_272);
+        let v9_276 = -v9_246;
+        let v9_278 = Self::__fma(v9_c63, v9_273, v9_s63 * v9_276);
+        let v9_279 = v9_c67 * v9_38;
+        let v9_282 = Self::__fma(v9_c63, v9_279, v9_s63 * v9_29);
+        let v9_285 = Self::__fma(v9_c108, v9_282, v9_s108 * v9_259);
+        let v9_288 = v9_c108 * v9_113;
+        let v9_292 = Self::__fma(-(v9_s108), v9_282, v9_c108 * v9_259);
+        let v9_294 = v9_s108 * v9_155;
+        let v9_296 = Self::__fma(v9_238, v9_294, v9_292 * v9_157);
+        let v9_297 = Self::__fma(v9_238, v9_288, v9_296);
+        let v9_298 = Self::__fma(v9_285, v9_116, v9_297);
+        let v9_301 = Self::__fma(
             0.00004,
-            v9_955,
+            v9_298,
             Self::__fma(
                 0.00024216,
-                v9_926,
+                v9_240 + v9_278,
                 Self::__fma(
-                    0.00064216,
-                    v9_919,
+                    (-0.0012435839999999998),
+                    v9_265 + v9_273,
                     Self::__fma(
-                        0.001243584,
-                        v9_957,
-                        Self::__fma(v9_132, v9_941, v9_109 * v9_937),
+                        -(v9_218),
+                        v9_257,
+                        Self::__fma(v9_211, v9_248, 0.00064216 * v9_262),
                     ),
                 ),
             ),
         );
-        let v9_966 = Self::__fma(-(v9_s48), v9_923, v9_266);
-        let v9_967 = Self::__fma(qd[4], v9_898, v9_966);
-        let v9_969 = 0.0004 * v9_c46;
-        let v9_971 = Self::__fma(
-            0.00004,
-            v9_967,
-            Self::__fma(v9_898, v9_567, -(v9_969) * v9_90),
-        );
-        let v9_972 = v9_c48 * v9_971;
-        let v9_973 = Self::__fma(v9_s48, v9_960, v9_972);
-        let v9_974 = Self::__fma(
-            0.15005,
-            v9_935,
+        let v9_305 = Self::__fma(v9_259, v9_76, v9_83 * v9_282);
+        let v9_306 = qd[4] * v9_282;
+        let v9_309 = Self::__fma(v9_s63, v9_273, -(v9_c63) * v9_276);
+        let v9_310 = v9_306 + v9_309;
+        let v9_311 = Self::__fma((-0.00004), v9_310, (-0.0004) * v9_305);
+        let v9_313 = v9_240 + v9_262;
+        let v9_314 = v9_313 + v9_278;
+        let v9_315 = Self::__fma(
+            v9_c63,
+            v9_301,
             Self::__fma(
-                0.0203,
-                v9_931,
+                -(v9_s63),
+                v9_311,
                 Self::__fma(
-                    0.0003,
-                    v9_897,
-                    Self::__fma(
-                        0.0068208,
-                        v9_37,
-                        Self::__fma(
-                            0.029367198,
-                            v9_36,
-                            Self::__fma(
-                                (-0.0031453375),
-                                v9_19,
-                                Self::__fma(
-                                    (-0.0319848875),
-                                    v9_19,
-                                    Self::__fma((-0.02191385), v9_17, (-0.0076150375) * v9_32),
-                                ),
-                            ),
-                        ),
-                    ),
+                    (-0.0012435839999999998),
+                    v9_314,
+                    Self::__fma(0.0003, v9_273, (-0.0016) * v9_265),
                 ),
             ),
-        ) + v9_973;
-        let v9_976 = v9_s48 * v9_971;
-        let v9_978 = Self::__fma(
-            v9_c48,
-            v9_960,
-            Self::__fma(
-                0.001243584,
-                v9_927,
-                Self::__fma((-0.0003), v9_922, Self::__fma((-0.0016), v9_956, -v9_976)),
-            ),
         );
-        let v9_980 = v9_s46 * v9_51;
-        let v9_985 = Self::__fma(-(v9_908), v9_386, v9_908 * v9_383);
-        let v9_986 = Self::__fma(v9_946, v9_184, -v9_985);
-        let v9_987 = Self::__fma(v9_951, v9_159, -v9_986);
-        let v9_990 = v9_980 - v9_907;
-        let v9_991 = Self::__fma(
-            (-0.4318),
-            v9_990,
-            Self::__fma(v9_c46, v9_941, -(v9_s46) * v9_937),
+        let v9_319 = Self::__fma(v9_282, v9_89, v9_239 * v9_76);
+        let v9_321 = v9_c108 * v9_155;
+        let v9_323 = v9_s108 * v9_113;
+        let v9_326 = Self::__fma(v9_238, v9_323, v9_292 * v9_116);
+        let v9_327 = Self::__fma(v9_238, v9_321, -v9_326);
+        let v9_328 = Self::__fma(v9_285, v9_157, v9_327);
+        let v9_331 = Self::__fma(v9_29, v9_72, v9_61 * v9_279);
+        let v9_333 = qd[3] * v9_279;
+        let v9_334 = Self::__fma(v9_s67, v9_269, v9_333);
+        let v9_337 = 0.00576 * v9_76;
+        let v9_339 = 0.00576 * v9_83;
+        let v9_341 = Self::__fma(v9_282, v9_337, v9_259 * v9_339);
+        let v9_342 = v9_s63 * v9_341;
+        let v9_343 = 0.00288 * (v9_334 - v9_319);
+        let v9_345 = Self::__fma(-(v9_c63), v9_343, v9_342);
+        let v9_349 = Self::__fma(v9_130, v9_251, v9_s23 * v9_253);
+        let v9_350 = v9_44 * v9_241;
+        let v9_351 = v9_350 - v9_269;
+        let v9_354 = Self::__fma(-(v9_279), v9_72, v9_259 * v9_81);
+        let v9_356 = Self::__fma(v9_29, v9_241, v9_40);
+        let v9_357 = Self::__fma(
+            (-0.15005),
+            v9_351,
+            Self::__fma(0.8636, v9_354, Self::__fma(0.02029999999999998, v9_356, v9_349)),
         );
-        let v9_993 = qd[1] * v9_s13;
-        let v9_996 = Self::__fma(v9_c46, v9_70, v9_s46 * v9_56);
-        let v9_997 = v9_993 + v9_996;
-        let v9_1000 = Self::__fma(v9_c48, v9_991, v9_594 * v9_997);
-        let v9_1001 = Self::__fma(
+        let v9_361 = Self::__fma(
+            v9_c67,
+            v9_257,
+            Self::__fma(v9_s67, v9_248, Self::__fma((-0.4318), v9_334, 0.4318 * v9_331)),
+        );
+        let v9_363 = Self::__fma(v9_c63, v9_361, v9_s63 * v9_357);
+        let v9_364 = Self::__fma(
             (-0.01388888888888889),
-            v9_987,
+            v9_328,
             Self::__fma(
-                (-149.93055555555554),
-                v9_914,
-                Self::__fma(
-                    0.08408333333333333,
-                    v9_911,
-                    Self::__fma(
-                        0.2229722222222222,
-                        v9_907,
-                        Self::__fma(0.45138888888888884, v9_980, v9_1000),
-                    ),
-                ),
-            ),
-        );
-        let v9_1005 = Self::__fma(v9_s48, v9_912, v9_c48 * v9_904);
-        let v9_1007 = Self::__fma(
-            v9_c46,
-            v9_978,
-            Self::__fma(
-                -(v9_132),
-                v9_1001,
-                Self::__fma(
-                    (-0.15005),
-                    v9_1005,
-                    Self::__fma(
-                        0.011273199,
-                        v9_936,
-                        Self::__fma(
-                            0.3576198455,
-                            v9_37,
-                            Self::__fma(
-                                (-0.3261500705),
-                                v9_36,
-                                Self::__fma(
-                                    0.769752588,
-                                    v9_17,
-                                    Self::__fma(0.267488133, v9_32, 0.0094752 * v9_32),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1009 = Self::__fma(
-            v9_s13,
-            v9_1007,
-            Self::__fma(
-                v9_c13,
-                v9_974,
-                Self::__fma(
-                    0.4318,
-                    v9_931,
-                    Self::__fma(
-                        0.769752588,
-                        v9_36,
-                        Self::__fma(
-                            (-0.02191385),
-                            v9_19,
-                            Self::__fma(
-                                (-3.349975204),
-                                v9_17,
-                                Self::__fma((-0.0141984), v9_6, (-1.380782687) * qd[1]),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1013 = Self::__fma(
-            v9_c13,
-            v9_1007,
-            Self::__fma(
-                -(v9_s13),
-                v9_974,
-                Self::__fma(
-                    0.0141984,
-                    v9_17,
-                    Self::__fma(0.1462528, v9_6, 0.047502 * qd[1]),
-                ),
-            ),
-        );
-        let v9_1015 = Self::__fma(v9_s3, v9_1013, v9_c3 * v9_1009);
-        let v9_1016 = Self::__fma(0.15005, v9_940, (-0.0406) * v9_32);
-        let v9_1018 = 0.0203 * v9_936;
-        let v9_1022 = Self::__fma(
-            0.00004,
-            v9_955,
-            Self::__fma(
-                0.00024216,
-                v9_926,
-                Self::__fma(
-                    0.00064216,
-                    v9_919,
-                    Self::__fma(
-                        0.001243584,
-                        v9_957,
-                        Self::__fma(v9_132, v9_1016, v9_109 * v9_1018),
-                    ),
-                ),
-            ),
-        );
-        let v9_1024 = Self::__fma(
-            v9_c48,
-            v9_1022,
-            Self::__fma(
-                0.001243584,
-                v9_927,
-                Self::__fma((-0.0003), v9_922, Self::__fma((-0.0016), v9_956, -v9_976)),
-            ),
-        );
-        let v9_1028 = Self::__fma(
-            (-0.4318),
-            v9_990,
-            Self::__fma(v9_c46, v9_1016, -(v9_s46) * v9_1018),
-        );
-        let v9_1033 = Self::__fma(v9_c48, v9_1028, v9_594 * v9_996);
-        let v9_1034 = Self::__fma(
-            (-0.01388888888888889),
-            v9_987,
-            Self::__fma(
-                (-149.93055555555554),
-                v9_914,
-                Self::__fma(
-                    0.08408333333333333,
-                    v9_911,
-                    Self::__fma(
-                        0.2229722222222222,
-                        v9_907,
-                        Self::__fma(0.45138888888888884, v9_980, v9_1033),
-                    ),
-                ),
-            ),
-        );
-        let v9_1037 = Self::__fma(
-            v9_c46,
-            v9_1024,
-            Self::__fma(
-                -(v9_132),
-                v9_1034,
-                Self::__fma(
-                    (-0.15005),
-                    v9_1005,
-                    Self::__fma(
-                        0.011273199,
-                        v9_936,
-                        Self::__fma(
-                            0.3576198455,
-                            v9_37,
-                            Self::__fma(
-                                (-0.3261500705),
-                                v9_36,
-                                Self::__fma(0.267488133, v9_32, 0.0094752 * v9_32),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v9_1040 = Self::__fma(v9_s48, v9_1022, v9_972);
-        let v9_1041 = Self::__fma(
-            0.15005,
-            v9_935,
-            Self::__fma(
-                0.0203,
-                v9_931,
-                Self::__fma(
-                    0.0003,
-                    v9_897,
-                    Self::__fma(
-                        0.0068208,
-                        v9_37,
-                        Self::__fma(
-                            0.029367198,
-                            v9_36,
-                            Self::__fma(
-                                (-0.0031453375),
-                                v9_19,
-                                Self::__fma((-0.0319848875), v9_19, (-0.0076150375) * v9_32),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) + v9_1040;
-        let v9_1043 = Self::__fma(
-            v9_s13,
-            v9_1037,
-            Self::__fma(
-                v9_c13,
-                v9_1041,
-                Self::__fma(
-                    0.4318,
-                    v9_931,
-                    Self::__fma(0.769752588, v9_36, (-0.02191385) * v9_19),
-                ),
-            ),
-        );
-        let v9_1047 = Self::__fma(v9_c13, v9_1037, -(v9_s13) * v9_1041);
-        let v9_1049 = Self::__fma(v9_s3, v9_1047, v9_c3 * v9_1043);
-        let v9_1050 = v9_c48 * v9_90;
-        let v9_1051 = v9_s48 * v9_1050;
-        let v9_1053 = Self::__fma(v9_s48, v9_60, v9_1050);
-        let v9_1054 = Self::__fma(0.00288, v9_1053, (-0.00288) * v9_56);
-        let v9_1055 = v9_s48 * v9_1054;
-        let v9_1058 = Self::__fma(qd[4], v9_s48, v9_507);
-        let v9_1059 = 0.0004 * v9_s48;
-        let v9_1061 = Self::__fma((-0.00004), v9_1058, -(v9_1059) * v9_84);
-        let v9_1065 = v9_c48 * v9_84;
-        let v9_1067 = Self::__fma(qd[4], v9_c48, v9_520);
-        let v9_1068 = 0.00004 * v9_c48;
-        let v9_1071 = Self::__fma(
-            v9_1068,
-            v9_347,
-            Self::__fma(
-                v9_1068,
+                149.93055555555554,
                 v9_345,
-                Self::__fma(0.00024216, v9_1067, 0.00064216 * v9_1065),
-            ),
-        );
-        let v9_1073 = v9_1065 + v9_1067;
-        let v9_1074 = Self::__fma(
-            v9_c48,
-            v9_1071,
-            Self::__fma(
-                -(v9_s48),
-                v9_1061,
-                Self::__fma(0.001243584, v9_1073, (-0.0019) * v9_69),
-            ),
-        );
-        let v9_1076 = v9_c48 * v9_1054;
-        let v9_1077 = v9_s48 * v9_s48 * v9_90;
-        let v9_1082 = Self::__fma(v9_c48, v9_383, v9_s48 * v9_650);
-        let v9_1083 = Self::__fma(v9_s48, v9_653, v9_1082);
-        let v9_1084 = Self::__fma(v9_c48, v9_386, -v9_1083);
-        let v9_1085 = Self::__fma(
-            0.00004,
-            v9_1084,
-            Self::__fma(
-                0.4318,
-                v9_1076,
                 Self::__fma(
-                    0.00024216,
-                    v9_1053,
-                    Self::__fma(0.002487168, v9_1077, (-0.00194216) * v9_56),
+                    0.2229722222222222,
+                    v9_334,
+                    Self::__fma(
+                        (-0.08408333333333333),
+                        v9_319,
+                        0.45138888888888884 * v9_331,
+                    ),
+                ),
+            ),
+        ) + v9_363;
+        let v9_367 = v9_c63 * v9_341;
+        let v9_368 = Self::__fma(v9_s63, v9_343, v9_367);
+        let v9_369 = Self::__fma((-0.89133), v9_38, (-0.025374999999999974) * v9_29);
+        let v9_371 = Self::__fma(v9_29, v9_369, v9_215);
+        let v9_372 = v9_371 + v9_368;
+        let v9_373 = (-0.0047376) * v9_29;
+        let v9_375 = (-0.011273198999999989) * v9_38;
+        let v9_378 = Self::__fma(-(v9_241), v9_47, v9_44 * v9_375);
+        let v9_379 = Self::__fma(v9_38, v9_373, -v9_378);
+        let v9_381 = Self::__fma(
+            v9_c67,
+            v9_315,
+            Self::__fma(
+                v9_218,
+                v9_364,
+                Self::__fma(
+                    0.15005,
+                    v9_372,
+                    Self::__fma(
+                        0.32511984549999995,
+                        v9_269,
+                        Self::__fma(
+                            (-0.011273198999999989),
+                            v9_246,
+                            Self::__fma(
+                                0.26748813299999996,
+                                v9_243,
+                                Self::__fma(
+                                    (-0.7697525879999999),
+                                    v9_18,
+                                    Self::__fma((-0.38487629399999995), v9_19, v9_379),
+                                ),
+                            ),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v9_1087 = Self::__fma(
-            -(v9_s46),
-            v9_1085,
-            Self::__fma(
-                v9_c46,
-                v9_1074,
-                Self::__fma((-0.15005), v9_1055, 0.000864288 * v9_1051),
-            ),
+        let v9_385 = Self::__fma(-(v9_259), v9_72, v9_279 * v9_81);
+        let v9_388 = Self::__fma(v9_s63, v9_301, v9_c63 * v9_311);
+        let v9_391 = -v9_345;
+        let v9_394 = Self::__fma(-(v9_s67), v9_391, -(v9_211) * v9_314);
+        let v9_399 = Self::__fma(v9_241, v9_57, v9_38 * v9_369);
+        let v9_400 = Self::__fma(v9_c67, v9_391, v9_399);
+        let v9_402 = Self::__fma(-(v9_218), v9_314, v9_400);
+        let v9_404 = Self::__fma(
+            0.32511984549999995,
+            v9_38,
+            0.011273198999999989 * v9_29,
         );
-        let v9_1091 = Self::__fma(0.00576, v9_1077, v9_1076);
-        let v9_1094 = Self::__fma(v9_s46, v9_1091, -(v9_109) * v9_1073);
-        let v9_1097 = Self::__fma(v9_s48, v9_1071, v9_c48 * v9_1061);
-        let v9_1101 = Self::__fma(v9_c46, v9_1091, v9_132 * v9_1073);
-        let v9_1102 = Self::__fma(
+        let v9_406 = Self::__fma(-(v9_44), v9_404, v9_29 * v9_373);
+        let v9_407 = v9_48 + v9_406;
+        let v9_408 = Self::__fma(
             0.15005,
-            v9_1101,
-            Self::__fma(0.0203, v9_1094, v9_1097),
-        );
-        let v9_1104 = Self::__fma(
-            v9_c13,
-            v9_1102,
-            Self::__fma(v9_s13, v9_1087, 0.4318 * v9_1094),
-        );
-        let v9_1108 = Self::__fma(-(v9_s13), v9_1102, v9_c13 * v9_1087);
-        let v9_1110 = Self::__fma(v9_c3, v9_1104, v9_s3 * v9_1108);
-        let v9_1111 = 0.00576 * v9_83;
-        let v9_1112 = v9_c48 * v9_1111;
-        let v9_1113 = v9_908 * v9_1111;
-        let v9_1114 = (-0.00044) * v9_90;
-        let v9_1116 = Self::__fma((-0.00004), v9_653 + v9_650, 0.00088432 * v9_60);
-        let v9_1118 = Self::__fma(
-            v9_c48,
-            v9_1116,
-            Self::__fma(-(v9_s48), v9_1114, 0.002487168 * v9_60),
-        );
-        let v9_1120 = Self::__fma(
-            v9_c46,
-            v9_1118,
-            Self::__fma(0.4318, v9_1113, (-0.15005) * v9_1112),
-        );
-        let v9_1122 = (-0.00576) * v9_60;
-        let v9_1124 = v9_s48 * v9_c46 * v9_1111;
-        let v9_1125 = Self::__fma(v9_s46, v9_1122, v9_1124);
-        let v9_1127 = Self::__fma(-(v9_c46), v9_1122, v9_1113);
-        let v9_1130 = Self::__fma(v9_s48, v9_1116, v9_c48 * v9_1114);
-        let v9_1131 = Self::__fma(
-            (-0.0203),
-            v9_1127,
-            Self::__fma((-0.15005), v9_1125, v9_1130),
-        );
-        let v9_1133 = Self::__fma(
-            v9_c13,
-            v9_1131,
-            Self::__fma(v9_s13, v9_1120, (-0.4318) * v9_1127),
-        );
-        let v9_1137 = Self::__fma(-(v9_s13), v9_1131, v9_c13 * v9_1120);
-        let v9_1139 = Self::__fma(v9_s3, v9_1137, v9_c3 * v9_1133);
-        let v9_1140 = 0.00004 * (v9_386 - v9_383);
-        let v9_1142 = 0.00004 * (v9_347 + v9_345);
-        let v9_1144 = Self::__fma(v9_689, v9_1142, -(v9_s46) * v9_1140);
-        let v9_1146 = v9_s48 * v9_1142;
-        let v9_1148 = Self::__fma(v9_s13, v9_1144, v9_c13 * v9_1146);
-        let v9_1152 = Self::__fma(v9_c13, v9_1144, -(v9_s13) * v9_1146);
-        let v9_1154 = Self::__fma(v9_s3, v9_1152, v9_c3 * v9_1148);
-        let v9_1155 = Self::__fma((-0.027505605189180077), v9_17, v9_6);
-        let v9_1158 = -v9_365;
-        let v9_1160 = Self::__fma(3.79559, v9_17, 0.1044 * v9_6);
-        let v9_1172 = Self::__fma(-(v9_247), v9_124, v9_19 * v9_419);
-        let v9_1173 = Self::__fma(v9_37, v9_368, -v9_1172);
-        let v9_1174 = Self::__fma(v9_37, v9_193, -v9_1173);
-        let v9_1175 = Self::__fma(v9_s46, v9_380, -v9_1174);
-        let v9_1177 = Self::__fma(v9_109, v9_411, v9_1175);
-        let v9_1178 = 1.638935762 * v9_6;
-        let v9_1181 = 0.4318 * v9_17;
-        let v9_1184 = Self::__fma(
-            v9_172,
-            v9_1158,
+            v9_402,
             Self::__fma(
-                0.0203,
-                v9_418,
+                (-0.02029999999999998),
+                v9_394,
                 Self::__fma(
-                    v9_170,
-                    v9_418,
+                    (-0.011273198999999989),
+                    v9_269,
                     Self::__fma(
-                        (-0.89133),
-                        v9_329,
+                        0.0016,
+                        v9_246,
                         Self::__fma(
-                            0.00380751875,
-                            v9_400,
+                            0.0003,
+                            v9_385,
                             Self::__fma(
-                                (-0.1384816665),
-                                v9_252,
+                                (-0.007615037499999993),
+                                v9_243,
                                 Self::__fma(
-                                    (-0.025375),
-                                    v9_399,
-                                    Self::__fma(
-                                        0.0005151125,
-                                        v9_395,
-                                        Self::__fma(
-                                            0.036187998,
-                                            v9_249,
-                                            Self::__fma(
-                                                v9_17,
-                                                v9_120,
-                                                Self::__fma(
-                                                    1.638935762,
-                                                    v9_321,
-                                                    Self::__fma(
-                                                        -(v9_6),
-                                                        v9_376,
-                                                        Self::__fma(
-                                                            -(v9_1181),
-                                                            v9_1160,
-                                                            Self::__fma(
-                                                                0.6903913435,
-                                                                v9_25,
-                                                                Self::__fma(
-                                                                    0.023751,
-                                                                    v9_11,
-                                                                    Self::__fma(
-                                                                        v9_6,
-                                                                        v9_239,
-                                                                        Self::__fma(
-                                                                            v9_1178,
-                                                                            v9_1155,
-                                                                            Self::__fma(
-                                                                                (-0.05217912),
-                                                                                v9_167,
-                                                                                Self::__fma((-37.2347379), v9_s3, (-1.024164) * v9_c3),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
+                                    0.021913849999999978,
+                                    v9_18,
+                                    Self::__fma(0.010956924999999989, v9_19, -v9_407),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1177;
-        let v9_1185 = -v9_477;
-        let v9_1193 = Self::__fma(v9_s46, v9_482, -v9_1174);
-        let v9_1195 = Self::__fma(v9_109, v9_492, v9_1193);
-        let v9_1200 = Self::__fma(
-            -(v9_172),
-            v9_200,
+        ) - v9_388;
+        let v9_410 = v9_7 * v9_16;
+        let v9_411 = Self::__fma(0.023751, v9_7, (-0.6903913435) * v9_15);
+        let v9_413 = Self::__fma(
+            -(v9_s23),
+            v9_408,
             Self::__fma(
-                v9_170,
-                v9_135,
+                v9_c23,
+                v9_381,
                 Self::__fma(
-                    v9_172,
-                    v9_1185,
+                    1.601861202,
+                    v9_11,
                     Self::__fma(
-                        0.0203,
-                        v9_495,
+                        v9_15,
+                        v9_411,
                         Self::__fma(
-                            v9_170,
-                            v9_495,
+                            0.0141984,
+                            v9_18,
+                            Self::__fma(0.0070992, v9_19, -v9_410),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v9_415 = Self::__fma(0.0070992, v9_7, (-1.601861202) * v9_15);
+        let v9_420 = Self::__fma(
+            v9_c23,
+            v9_408,
+            Self::__fma(
+                v9_s23,
+                v9_381,
+                Self::__fma(
+                    0.4318,
+                    v9_394,
+                    Self::__fma(
+                        0.010956924999999989,
+                        v9_247,
+                        Self::__fma(
+                            0.38487629399999995,
+                            v9_350 + v9_269,
                             Self::__fma(
-                                0.89133,
-                                v9_437,
+                                0.0070992,
+                                v9_11,
                                 Self::__fma(
-                                    0.00380751875,
-                                    v9_488,
-                                    Self::__fma(
-                                        0.1384816665,
-                                        v9_44,
-                                        Self::__fma(
-                                            (-0.025375),
-                                            v9_174,
-                                            Self::__fma(0.0005151125, v9_395, 0.036187998 * v9_249),
-                                        ),
-                                    ),
+                                    -(v9_7),
+                                    v9_411,
+                                    Self::__fma(qd[1], v9_415, -v9_17),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1195;
-        let v9_1201 = -v9_538;
-        let v9_1208 = Self::__fma(v9_109, v9_597, v9_233);
-        let v9_1209 = Self::__fma(v9_s46, v9_580, v9_1208);
-        let v9_1212 = Self::__fma(
-            v9_172,
-            v9_1201,
-            Self::__fma(0.0203, v9_602, Self::__fma(v9_170, v9_602, -v9_1209)),
         );
-        let v9_1213 = -v9_641;
-        let v9_1215 = Self::__fma((-0.00576), v9_648, v9_668);
-        let v9_1220 = Self::__fma(v9_s46, v9_665, -(v9_109) * v9_661);
-        let v9_1223 = Self::__fma(
-            v9_172,
-            v9_1213,
+        let v9_422 = Self::__fma(
+            (-0.89133),
+            v9_141 + v9_53,
+            Self::__fma((-0.025374999999999974), v9_120, v9_213),
+        );
+        let v9_423 = Self::__fma(
+            (-1.601861202),
+            v9_7,
+            Self::__fma((-0.0070992), v9_15, (-0.6903913435) * qd[1]),
+        );
+        let v9_427 = Self::__fma(v9_s23, v9_207, v9_c23 * v9_230);
+        let v9_428 = Self::__fma(
+            (-0.4318),
+            v9_422,
             Self::__fma(
-                v9_170,
-                v9_1215,
+                qd[1],
+                v9_423,
+                Self::__fma((-0.0070992), v9_20, (-0.023751) * qdd[1]),
+            ) - v9_410,
+        ) + v9_427;
+        let v9_430 = Self::__fma(
+            -(v9_s1),
+            v9_428,
+            Self::__fma(v9_c1, v9_233, Self::__fma(v9_c1, v9_420, v9_s1 * v9_413)),
+        );
+        let v9_431 = v9_26 - v9_268;
+        let v9_432 = -v9_431;
+        let v9_434 = Self::__fma(v9_s67, v9_432, v9_333);
+        let v9_435 = 0.00288 * (v9_434 - v9_319);
+        let v9_437 = Self::__fma(-(v9_c63), v9_435, v9_342);
+        let v9_438 = -v9_437;
+        let v9_442 = Self::__fma(-(v9_c67), v9_432, v9_272);
+        let v9_443 = -v9_442;
+        let v9_445 = Self::__fma(v9_c63, v9_443, v9_s63 * v9_53);
+        let v9_446 = v9_313 + v9_445;
+        let v9_450 = Self::__fma(-(v9_218), v9_446, v9_399);
+        let v9_451 = Self::__fma(v9_c67, v9_438, v9_450);
+        let v9_454 = Self::__fma(v9_s63, v9_443, -(v9_c63) * v9_53);
+        let v9_455 = v9_306 + v9_454;
+        let v9_456 = Self::__fma((-0.00004), v9_455, (-0.0004) * v9_305);
+        let v9_458 = v9_141 + v9_53;
+        let v9_459 = Self::__fma((-0.02029999999999998), v9_458, (-0.3001) * v9_243);
+        let v9_461 = Self::__fma(
+            0.15005,
+            v9_141 - v9_53,
+            Self::__fma(0.04059999999999996, v9_242, -v9_146),
+        );
+        let v9_465 = Self::__fma(
+            0.00004,
+            v9_298,
+            Self::__fma(
+                0.00024216,
+                v9_240 + v9_445,
                 Self::__fma(
-                    0.0203,
-                    v9_668,
-                    Self::__fma((-0.000116928), v9_648, -v9_1220),
+                    0.0012435839999999998,
+                    v9_442 - v9_265,
+                    Self::__fma(
+                        -(v9_218),
+                        v9_461,
+                        Self::__fma(v9_211, v9_459, 0.00064216 * v9_262),
+                    ),
                 ),
             ),
         );
-        let v9_1226 = Self::__fma(-(v9_c46), v9_687, -(v9_898) * v9_682);
-        let v9_1229 = Self::__fma(0.1044, v9_s3, (-3.79559) * v9_c3);
-        let v9_1235 = -v9_875;
-        let v9_1244 = Self::__fma(v9_702, v9_124, v9_37 * v9_857);
-        let v9_1245 = Self::__fma(v9_19, v9_711, -v9_1244);
-        let v9_1246 = Self::__fma(v9_710, v9_193, v9_1245);
-        let v9_1248 = Self::__fma(v9_109, v9_796, -v9_1246);
-        let v9_1249 = Self::__fma(v9_s46, v9_841, v9_1248);
-        let v9_1250 = 0.03798072 * qd[0];
-        let v9_1254 = 1.638935762 * v9_s3;
-        let v9_1257 = Self::__fma(
-            v9_172,
-            v9_1235,
+        let v9_467 = Self::__fma(v9_s63, v9_465, v9_c63 * v9_456);
+        let v9_471 = Self::__fma(-(v9_s67), v9_438, -(v9_211) * v9_446);
+        let v9_472 = Self::__fma(
+            (-0.02029999999999998),
+            v9_471,
             Self::__fma(
-                0.0203,
-                v9_850,
+                0.15005,
+                v9_451,
                 Self::__fma(
-                    v9_170,
-                    v9_850,
+                    0.0003,
+                    v9_385,
                     Self::__fma(
-                        0.0005151125,
-                        v9_786,
+                        (-0.0016),
+                        v9_53,
                         Self::__fma(
-                            0.00380751875,
-                            v9_791,
-                            Self::__fma(
-                                0.1384816665,
-                                v9_762,
-                                Self::__fma(
-                                    0.036187998,
-                                    v9_713,
-                                    Self::__fma(
-                                        0.02191385,
-                                        v9_789,
-                                        Self::__fma(
-                                            (-0.769752588),
-                                            v9_774,
-                                            Self::__fma(
-                                                0.89133,
-                                                v9_769,
-                                                Self::__fma(
-                                                    -(v9_c3),
-                                                    v9_120,
-                                                    Self::__fma(
-                                                        v9_1254,
-                                                        v9_1155,
-                                                        Self::__fma(
-                                                            -(v9_6),
-                                                            v9_890,
-                                                            Self::__fma(
-                                                                -(v9_1181),
-                                                                v9_1229,
-                                                                Self::__fma(
-                                                                    v9_s3,
-                                                                    v9_239,
-                                                                    Self::__fma(
-                                                                        0.09015984,
-                                                                        v9_772,
-                                                                        Self::__fma(
-                                                                            3.277871524,
-                                                                            v9_770,
-                                                                            Self::__fma(
-                                                                                (-0.6903913435),
-                                                                                v9_718,
-                                                                                Self::__fma(0.023751, v9_707, v9_1250 * v9_s3 * v9_s3),
-                                                                            ),
-                                                                        ),
-                                                                    ),
-                                                                ),
-                                                            ),
-                                                        ),
-                                                    ),
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
+                            0.011273198999999989,
+                            v9_431,
+                            Self::__fma((-0.007615037499999993), v9_243, -v9_407),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1249;
-        let v9_1258 = v9_32 - v9_32;
-        let v9_1262 = Self::__fma(v9_s46, v9_978, v9_109 * v9_1001);
-        let v9_1263 = Self::__fma((-1.78266), v9_32, v9_1005);
-        let v9_1265 = Self::__fma((-0.05075), v9_32, v9_935);
-        let v9_1267 = Self::__fma(v9_s13, v9_1265, v9_c13 * v9_1263);
-        let v9_1268 = Self::__fma(
-            0.4318,
-            v9_1267,
+        ) - v9_467;
+        let v9_476 = Self::__fma(
+            v9_c63,
+            v9_465,
             Self::__fma(
-                0.0203,
-                v9_1005,
+                -(v9_s63),
+                v9_456,
                 Self::__fma(
-                    (-0.1384816665),
-                    v9_940,
-                    Self::__fma(
-                        0.02191385,
-                        v9_993,
-                        Self::__fma(0.769752588, v9_939, 0.036187998 * v9_1258),
-                    ),
-                ),
-            ),
-        ) - v9_1262;
-        let v9_1272 = Self::__fma(v9_s46, v9_1024, v9_109 * v9_1034);
-        let v9_1273 = Self::__fma(
-            0.4318,
-            v9_1267,
-            Self::__fma(
-                0.0203,
-                v9_1005,
-                Self::__fma(
-                    (-0.1384816665),
-                    v9_940,
-                    Self::__fma(0.036187998, v9_1258, -v9_1272),
+                    (-0.0012435839999999998),
+                    v9_446,
+                    Self::__fma((-0.0003), v9_442, (-0.0016) * v9_265),
                 ),
             ),
         );
-        let v9_1274 = Self::__fma((-0.00576), v9_1051, v9_1055);
-        let v9_1280 = Self::__fma(v9_c46, v9_1085, v9_s46 * v9_1074);
-        let v9_1283 = Self::__fma(
-            v9_172,
-            v9_1101,
-            Self::__fma(
-                v9_170,
-                v9_1274,
-                Self::__fma(
-                    0.0203,
-                    v9_1055,
-                    Self::__fma((-0.000116928), v9_1051, -v9_1280),
-                ),
-            ),
+        let v9_480 = Self::__fma(
+            v9_c67,
+            v9_461,
+            Self::__fma(v9_s67, v9_459, Self::__fma((-0.4318), v9_434, 0.4318 * v9_331)),
         );
-        let v9_1284 = v9_s46 * v9_1118;
-        let v9_1285 = -v9_1125;
-        let v9_1290 = Self::__fma(
-            v9_172,
-            v9_1285,
-            Self::__fma(
-                v9_170,
-                v9_1112,
-                Self::__fma(0.4318, v9_1124, Self::__fma(0.0203, v9_1112, -v9_1284)),
-            ),
+        let v9_482 = v9_350 + v9_431;
+        let v9_483 = Self::__fma(
+            (-0.15005),
+            v9_482,
+            Self::__fma(0.8636, v9_354, Self::__fma(0.02029999999999998, v9_356, v9_134)),
         );
-        let v9_1293 = Self::__fma(-(v9_c46), v9_1140, -(v9_898) * v9_1142);
-        let v9_1294 = Self::__fma(
-            0.0203,
-            v9_418,
+        let v9_485 = Self::__fma(v9_c63, v9_480, v9_s63 * v9_483);
+        let v9_486 = Self::__fma(
+            (-0.01388888888888889),
+            v9_328,
             Self::__fma(
-                (-0.89133),
-                v9_329,
-                Self::__fma(
-                    0.00380751875,
-                    v9_400,
-                    Self::__fma(
-                        (-0.1384816665),
-                        v9_252,
-                        Self::__fma(
-                            (-0.025375),
-                            v9_399,
-                            Self::__fma(0.0005151125, v9_395, 0.036187998 * v9_249),
-                        ),
-                    ),
-                ),
-            ),
-        ) - v9_1177;
-        let v9_1295 = Self::__fma(
-            0.0203,
-            v9_495,
-            Self::__fma(
-                0.89133,
+                149.93055555555554,
                 v9_437,
                 Self::__fma(
-                    0.00380751875,
-                    v9_488,
+                    (-0.08408333333333333),
+                    v9_319,
                     Self::__fma(
-                        0.1384816665,
-                        v9_44,
+                        0.2229722222222222,
+                        v9_434,
+                        Self::__fma(0.45138888888888884, v9_331, v9_485),
+                    ),
+                ),
+            ),
+        );
+        let v9_489 = Self::__fma(v9_s63, v9_435, v9_367);
+        let v9_490 = v9_371 + v9_489;
+        let v9_492 = Self::__fma(
+            v9_218,
+            v9_486,
+            Self::__fma(
+                v9_c67,
+                v9_476,
+                Self::__fma(
+                    0.15005,
+                    v9_490,
+                    Self::__fma(
+                        0.011273198999999989,
+                        v9_53,
                         Self::__fma(
-                            (-0.025375),
-                            v9_174,
-                            Self::__fma(0.0005151125, v9_395, 0.036187998 * v9_249),
+                            (-0.32511984549999995),
+                            v9_431,
+                            Self::__fma(0.26748813299999996, v9_243, v9_379),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1195;
-        let v9_1296 = Self::__fma(0.0203, v9_602, -v9_1209);
-        let v9_1297 = Self::__fma(
-            0.0203,
-            v9_668,
-            Self::__fma((-0.000116928), v9_648, -v9_1220),
         );
-        let v9_1298 = Self::__fma(
-            0.0203,
-            v9_850,
+        let v9_494 = Self::__fma(
+            v9_c23,
+            v9_492,
+            Self::__fma(-(v9_s23), v9_472, -v9_427),
+        );
+        let v9_498 = Self::__fma(
+            v9_s23,
+            v9_492,
             Self::__fma(
-                0.0005151125,
-                v9_786,
+                v9_c23,
+                v9_472,
                 Self::__fma(
-                    0.00380751875,
-                    v9_791,
+                    0.4318,
+                    v9_471,
                     Self::__fma(
-                        0.1384816665,
-                        v9_762,
+                        0.010956924999999989,
+                        v9_458,
+                        0.38487629399999995 * (v9_350 - v9_431),
+                    ),
+                ),
+            ),
+        ) + v9_232;
+        let v9_500 = Self::__fma(v9_s1, v9_494, v9_c1 * v9_498);
+        let v9_501 = -v9_72;
+        let v9_502 = v9_61 * v9_501;
+        let v9_503 = v9_s63 * v9_81;
+        let v9_506 = v9_c63 * v9_81;
+        let v9_509 = Self::__fma(-(v9_s108), v9_506, v9_c108 * v9_72);
+        let v9_513 = Self::__fma(v9_c108, v9_506, v9_s108 * v9_72);
+        let v9_517 = Self::__fma(-(v9_72), v9_89, v9_83 * v9_503);
+        let v9_519 = Self::__fma(qd[3], v9_501, -v9_94);
+        let v9_523 = Self::__fma(-(v9_c63), v9_519, qd[4] * v9_503);
+        let v9_524 = 0.00004 * v9_503;
+        let v9_529 = Self::__fma(
+            (-0.00024216),
+            v9_523,
+            Self::__fma(
+                (-0.00288),
+                v9_137,
+                Self::__fma(
+                    0.0012435839999999998,
+                    v9_502 - v9_519,
+                    Self::__fma(
+                        v9_513,
+                        v9_159,
                         Self::__fma(
-                            0.036187998,
-                            v9_713,
+                            v9_509,
+                            v9_187,
                             Self::__fma(
-                                0.02191385,
-                                v9_789,
-                                Self::__fma((-0.769752588), v9_774, 0.89133 * v9_769),
+                                v9_524,
+                                v9_288,
+                                Self::__fma(v9_524, v9_294, (-0.00064216) * v9_517),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v9_1249;
-        let v9_1299 = Self::__fma(
-            0.0203,
-            v9_1005,
+        );
+        let v9_535 = Self::__fma(v9_s63, v9_519, qd[4] * v9_506);
+        let v9_536 = 0.0004 * v9_83;
+        let v9_539 = Self::__fma(
+            (-0.00004),
+            v9_535,
+            Self::__fma(-(v9_72), v9_199, -(v9_506) * v9_536),
+        );
+        let v9_541 = v9_517 + v9_523;
+        let v9_542 = Self::__fma(
+            v9_c63,
+            v9_529,
             Self::__fma(
-                (-0.1384816665),
-                v9_940,
+                -(v9_s63),
+                v9_539,
                 Self::__fma(
-                    0.02191385,
-                    v9_993,
-                    Self::__fma(0.769752588, v9_939, 0.036187998 * v9_1258),
+                    0.0012435839999999998,
+                    v9_541,
+                    Self::__fma(0.0003, v9_519, 0.0016 * v9_502),
                 ),
             ),
-        ) - v9_1262;
-        let v9_1300 = Self::__fma(
-            0.0203,
-            v9_1005,
+        );
+        let v9_546 = Self::__fma(-(v9_503), v9_76, v9_506 * v9_89);
+        let v9_551 = Self::__fma(v9_503, v9_321, v9_513 * v9_157);
+        let v9_552 = Self::__fma(v9_503, v9_323, -v9_551);
+        let v9_553 = Self::__fma(v9_509, v9_116, v9_552);
+        let v9_554 = Self::__fma(0.00288, v9_169, (-0.00288) * v9_546);
+        let v9_559 = 0.00576 * v9_72;
+        let v9_561 = Self::__fma(v9_506, v9_337, v9_83 * v9_559);
+        let v9_563 = Self::__fma(v9_c63, v9_554, -(v9_s63) * v9_561);
+        let v9_564 = Self::__fma(0.4318, v9_164 - v9_169, -v9_183);
+        let v9_567 = Self::__fma(v9_81, v9_501, v9_225);
+        let v9_569 = 0.8636 * v9_s63;
+        let v9_571 = Self::__fma(v9_c63, v9_564, -(v9_569) * v9_567);
+        let v9_572 = Self::__fma(
+            0.01388888888888889,
+            v9_553,
             Self::__fma(
-                (-0.1384816665),
-                v9_940,
-                Self::__fma(0.036187998, v9_1258, -v9_1272),
+                (-149.93055555555554),
+                v9_563,
+                Self::__fma(
+                    0.2229722222222222,
+                    v9_169,
+                    Self::__fma(
+                        (-0.08408333333333333),
+                        v9_546,
+                        Self::__fma(0.45138888888888884, v9_164, v9_571),
+                    ),
+                ),
             ),
         );
-        let v9_1301 = Self::__fma(
-            0.0203,
-            v9_1055,
-            Self::__fma((-0.000116928), v9_1051, -v9_1280),
-        );
-        let v9_1302 = Self::__fma(
-            0.4318,
-            v9_1124,
-            Self::__fma(0.0203, v9_1112, -v9_1284),
-        );
-        let v9_1303 = Self::__fma(
-            (-0.0003),
-            v9_265,
-            Self::__fma(0.0016, v9_252, v9_356),
-        );
-        let v9_1304 = Self::__fma(
-            (-0.0003),
-            v9_265,
-            Self::__fma((-0.0016), v9_44, v9_460),
-        );
-        let v9_1305 = Self::__fma((-0.0003), v9_574, v9_572);
-        let v9_1307 = Self::__fma(
-            0.0003,
-            v9_867,
-            Self::__fma((-0.0016), v9_762, v9_878),
-        );
-        let v9_1308 = Self::__fma(0.0003, v9_897, Self::__fma((-0.0016), v9_19, v9_973));
-        let v9_1309 = Self::__fma(
-            0.0003,
-            v9_897,
-            Self::__fma((-0.0016), v9_19, v9_1040),
-        );
-        let v9_1312 = Self::__fma(
-            0.00288,
-            v9_410,
+        let v9_578 = Self::__fma(v9_s63, v9_554, v9_c63 * v9_561);
+        let v9_580 = Self::__fma(
+            -(v9_s67),
+            v9_204,
             Self::__fma(
-                0.00004,
-                v9_390,
-                Self::__fma(0.00024216, v9_299, (-0.00064216) * v9_302),
+                v9_218,
+                v9_572,
+                Self::__fma(
+                    v9_c67,
+                    v9_542,
+                    Self::__fma(-(v9_c67), v9_162, 0.15005 * v9_578),
+                ),
             ),
         );
-        let v9_1313 = -(v9_1312);
-        let v9_1314 = Self::__fma(
-            0.00004,
-            v9_390,
-            Self::__fma(
-                0.00288,
-                v9_491,
-                Self::__fma(0.00024216, v9_299, (-0.00064216) * v9_465),
-            ),
-        );
-        let v9_1315 = -(v9_1314);
-        let v9_1316 = Self::__fma(
-            0.00288,
+        let v9_587 = Self::__fma(v9_218, v9_541, -v9_213);
+        let v9_588 = Self::__fma(v9_c67, v9_563, v9_587);
+        let v9_591 = Self::__fma(v9_s63, v9_529, v9_c63 * v9_539);
+        let v9_595 = Self::__fma(v9_211, v9_541, -v9_220);
+        let v9_596 = Self::__fma(v9_s67, v9_563, -v9_595);
+        let v9_598 = Self::__fma(v9_72, v9_501, v9_148);
+        let v9_599 = Self::__fma(
+            0.02029999999999998,
             v9_596,
+            Self::__fma(0.15005, v9_588, Self::__fma(0.0003, v9_598, -v9_591)),
+        );
+        let v9_601 = Self::__fma(
+            v9_c23,
+            v9_599,
+            Self::__fma(v9_s23, v9_580, (-0.4318) * v9_596),
+        );
+        let v9_605 = Self::__fma(-(v9_s23), v9_599, v9_c23 * v9_580);
+        let v9_607 = Self::__fma(v9_c1, v9_601, v9_s1 * v9_605);
+        let v9_608 = v9_s63 * v9_90;
+        let v9_610 = -v9_76;
+        let v9_612 = Self::__fma(v9_76, v9_610, v9_89 * v9_89);
+        let v9_613 = (-0.00288) * v9_612;
+        let v9_615 = Self::__fma(v9_c63, v9_613, -v9_100);
+        let v9_616 = Self::__fma((-0.00576), v9_608, v9_615);
+        let v9_618 = v9_83 * v9_610;
+        let v9_620 = Self::__fma(qd[4], v9_610, v9_194);
+        let v9_621 = v9_618 + v9_620;
+        let v9_625 = Self::__fma(v9_c67, v9_616, -(v9_218) * v9_621);
+        let v9_629 = Self::__fma(-(v9_s67), v9_616, -(v9_211) * v9_621);
+        let v9_632 = 0.00004 * v9_76;
+        let v9_635 = Self::__fma(
+            0.00024216,
+            v9_620,
+            Self::__fma(v9_632, v9_288, Self::__fma(v9_632, v9_294, 0.00064216 * v9_618)),
+        );
+        let v9_637 = Self::__fma((-0.00004), v9_177, (-0.0004) * v9_179);
+        let v9_639 = Self::__fma(v9_c63, v9_637, v9_203);
+        let v9_640 = Self::__fma(v9_s63, v9_635, v9_639);
+        let v9_641 = Self::__fma(
+            (-0.02029999999999998),
+            v9_629,
+            Self::__fma(0.15005, v9_625, -v9_640),
+        );
+        let v9_645 = Self::__fma(
+            -(v9_s63),
+            v9_637,
+            Self::__fma(
+                v9_c63,
+                v9_635,
+                Self::__fma((-0.0012435839999999998), v9_621, -v9_228),
+            ),
+        );
+        let v9_647 = v9_89 * v9_115;
+        let v9_652 = Self::__fma(-(v9_76), v9_323, v9_s108 * v9_s108 * v9_647);
+        let v9_653 = Self::__fma(v9_76, v9_321, v9_652);
+        let v9_654 = Self::__fma(v9_c108 * v9_c108, v9_647, v9_653);
+        let v9_657 = Self::__fma(v9_s63, v9_138, -(v9_c63) * v9_150);
+        let v9_658 = Self::__fma(
+            149.93055555555554,
+            v9_615,
+            Self::__fma(
+                0.01388888888888889,
+                v9_654,
+                Self::__fma(
+                    0.08408333333333333,
+                    v9_612,
+                    Self::__fma((-0.8635999999999998), v9_608, v9_657),
+                ),
+            ),
+        );
+        let v9_660 = v9_c63 * v9_90;
+        let v9_662 = Self::__fma(v9_s63, v9_613, v9_105);
+        let v9_664 = Self::__fma(
+            v9_c67,
+            v9_645,
+            Self::__fma(
+                -(v9_218),
+                v9_658,
+                Self::__fma(0.15005, v9_662, 0.000864288 * v9_660),
+            ),
+        );
+        let v9_666 = Self::__fma(
+            v9_s23,
+            v9_664,
+            Self::__fma(v9_c23, v9_641, 0.4318 * v9_629),
+        );
+        let v9_670 = Self::__fma(-(v9_s23), v9_641, v9_c23 * v9_664);
+        let v9_672 = Self::__fma(v9_c1, v9_666, v9_s1 * v9_670);
+        let v9_673 = -v9_155;
+        let v9_675 = Self::__fma(v9_673, v9_116, v9_185);
+        let v9_676 = (-0.00004) * v9_675;
+        let v9_680 = Self::__fma(0.00004, v9_158, v9_673 * v9_187);
+        let v9_681 = v9_c67 * v9_c63;
+        let v9_683 = Self::__fma(v9_681, v9_680, -(v9_s67) * v9_676);
+        let v9_685 = v9_s63 * v9_680;
+        let v9_687 = Self::__fma(v9_s23, v9_683, -(v9_c23) * v9_685);
+        let v9_691 = Self::__fma(v9_c23, v9_683, v9_s23 * v9_685);
+        let v9_693 = Self::__fma(v9_s1, v9_691, v9_c1 * v9_687);
+        let v9_696 = Self::__fma(v9_s108, v9_s108, v9_c108 * v9_c108);
+        let v9_697 = Self::__fma(0.00024216, v9_696, 0.0003);
+        let v9_698 = v9_s63 * v9_c63;
+        let v9_699 = v9_698 * v9_697;
+        let v9_700 = Self::__fma((-0.00034), v9_698, v9_699);
+        let v9_701 = v9_c67 * v9_700;
+        let v9_702 = Self::__fma((-0.00288), v9_c63, 0.01558);
+        let v9_703 = Self::__fma(
+            (-0.02029999999999998),
+            v9_702,
+            Self::__fma(0.0012435839999999998, v9_235, (-0.010956924999999989)),
+        ) - v9_701;
+        let v9_704 = v9_c23 * v9_703;
+        let v9_705 = Self::__fma(0.00024216, v9_696, 0.00249602);
+        let v9_707 = v9_s63 * v9_s63;
+        let v9_708 = v9_c63 * v9_c63 * v9_697;
+        let v9_709 = Self::__fma(0.00034, v9_707, 0.00209602) + v9_708;
+        let v9_711 = Self::__fma(v9_c67 * v9_c67, v9_709, v9_s67 * v9_s67 * v9_705);
+        let v9_712 = Self::__fma(0.8636, v9_702, 0.323538338) + v9_711;
+        let v9_714 = Self::__fma(v9_s23, v9_712, v9_704);
+        let v9_717 = v9_s23 * v9_703;
+        let v9_718 = v9_c63 * v9_c63;
+        let v9_719 = v9_s63 * v9_s63 * v9_697;
+        let v9_720 = Self::__fma(
+            0.00034,
+            v9_718,
+            Self::__fma((-0.0001169279999999999), v9_235, 0.0152694005),
+        ) + v9_719;
+        let v9_722 = Self::__fma(v9_c23, v9_720, v9_717);
+        let v9_725 = Self::__fma(0.00288, v9_235, (-0.025374999999999974));
+        let v9_727 = (-0.87575) - v9_702;
+        let v9_729 = Self::__fma(v9_c23, v9_725, -(v9_s23) * v9_727);
+        let v9_731 = v9_s67 * v9_s63;
+        let v9_732 = 23.5 + v9_731;
+        let v9_733 = Self::__fma(
+            v9_c23,
+            v9_722,
+            Self::__fma(
+                v9_s23,
+                v9_714,
+                Self::__fma(
+                    0.8636,
+                    v9_729,
+                    Self::__fma(0.000864288, v9_732, 2.769262117125),
+                ),
+            ),
+        );
+        let v9_736 = v9_s23 * v9_725;
+        let v9_737 = Self::__fma(v9_c23, v9_727, v9_736);
+        let v9_740 = Self::__fma(-(v9_s23), v9_720, v9_704);
+        let v9_743 = Self::__fma(v9_c23, v9_712, -v9_717);
+        let v9_745 = Self::__fma(v9_s23, v9_743, v9_c23 * v9_740);
+        let v9_746 = Self::__fma((-0.4318), v9_737, (-0.0070992)) + v9_745;
+        let v9_747 = v9_s1 * v9_746;
+        let v9_748 = Self::__fma(v9_c1, v9_733, v9_747);
+        let v9_751 = v9_c1 * v9_746;
+        let v9_752 = Self::__fma(-(v9_s1), v9_733, v9_751);
+        let v9_756 = Self::__fma(v9_c23, v9_743, -(v9_s23) * v9_740);
+        let v9_757 = Self::__fma(0.000864288, v9_732, 1.167400915125) + v9_756;
+        let v9_759 = Self::__fma(v9_s1, v9_757, v9_751);
+        let v9_762 = Self::__fma(v9_c1, v9_757, -v9_747);
+        let v9_764 = Self::__fma(
+            v9_s1,
+            v9_762,
+            Self::__fma(v9_c1, v9_759, Self::__fma(v9_c1, v9_752, -(v9_s1) * v9_748)),
+        );
+        let v9_766 = v9_s67 * v9_c63;
+        let v9_767 = Self::__fma((-2.0), v9_699, 0.00068 * v9_698);
+        let v9_769 = Self::__fma(
+            v9_c67 * v9_c67,
+            v9_767,
+            0.0024871679999999997 * v9_s63,
+        );
+        let v9_771 = v9_708 - v9_719;
+        let v9_772 = v9_707 - v9_718;
+        let v9_773 = Self::__fma(0.00034, v9_772, v9_771);
+        let v9_775 = Self::__fma(
+            -(v9_c67),
+            v9_773,
+            Self::__fma(
+                0.0012435839999999998,
+                v9_681,
+                (-0.00005846399999999995) * v9_s63,
+            ),
+        );
+        let v9_776 = v9_c23 * v9_775;
+        let v9_777 = Self::__fma(v9_s23, v9_769, v9_776);
+        let v9_779 = Self::__fma(
+            2.0,
+            v9_699,
+            Self::__fma((-0.0001169279999999999), v9_681, (-0.00068) * v9_698),
+        );
+        let v9_781 = v9_s23 * v9_775;
+        let v9_782 = Self::__fma(v9_c23, v9_779, v9_781);
+        let v9_786 = Self::__fma(v9_c23, v9_681, v9_s23 * v9_s63);
+        let v9_787 = Self::__fma(
+            v9_c23,
+            v9_782,
+            Self::__fma(
+                v9_s23,
+                v9_777,
+                Self::__fma(0.002487168, v9_786, 0.000864288 * v9_766),
+            ),
+        );
+        let v9_790 = Self::__fma(v9_c23, v9_769, -v9_781);
+        let v9_793 = Self::__fma(-(v9_s23), v9_779, v9_776);
+        let v9_797 = Self::__fma(v9_s23, v9_681, -(v9_c23) * v9_s63);
+        let v9_798 = Self::__fma(
+            v9_s23,
+            v9_790,
+            Self::__fma(v9_c23, v9_793, (-0.001243584) * v9_797),
+        );
+        let v9_800 = Self::__fma(v9_s1, v9_798, v9_c1 * v9_787);
+        let v9_804 = Self::__fma(
+            v9_c23,
+            v9_790,
+            Self::__fma(-(v9_s23), v9_793, 0.000864288 * v9_766),
+        );
+        let v9_807 = Self::__fma(v9_c1, v9_798, v9_s1 * v9_804);
+        let v9_809 = Self::__fma(v9_s1, v9_807, v9_c1 * v9_800);
+        let v9_811 = v9_s67 * v9_700;
+        let v9_812 = Self::__fma((-0.0012435839999999998), v9_731, v9_811);
+        let v9_813 = v9_s23 * v9_812;
+        let v9_814 = v9_s67 * v9_c67;
+        let v9_817 = Self::__fma(-(v9_814), v9_709, v9_814 * v9_705);
+        let v9_818 = 2.0 * v9_817;
+        let v9_820 = Self::__fma(v9_c23, v9_818, -v9_813);
+        let v9_822 = v9_c23 * v9_812;
+        let v9_823 = v9_s23 * v9_731;
+        let v9_824 = Self::__fma((-0.0001169279999999999), v9_823, v9_822);
+        let v9_826 = Self::__fma(
+            v9_s23,
+            v9_820,
+            Self::__fma(v9_c23, v9_824, 0.001243584 * v9_823),
+        );
+        let v9_828 = v9_c23 * v9_731;
+        let v9_829 = Self::__fma(0.0001169279999999999, v9_828, v9_813);
+        let v9_832 = Self::__fma(v9_s23, v9_818, v9_822);
+        let v9_834 = Self::__fma(
+            v9_s23,
+            v9_832,
+            Self::__fma(
+                v9_c23,
+                v9_829,
+                Self::__fma((-0.002487168), v9_828, 0.000864288 * v9_235),
+            ),
+        );
+        let v9_836 = Self::__fma(v9_c1, v9_834, v9_s1 * v9_826);
+        let v9_840 = Self::__fma(
+            v9_c23,
+            v9_820,
+            Self::__fma(-(v9_s23), v9_824, 0.000864288 * v9_235),
+        );
+        let v9_843 = Self::__fma(v9_c1, v9_826, v9_s1 * v9_840);
+        let v9_845 = Self::__fma(v9_s1, v9_843, v9_c1 * v9_836);
+        let v9_847 = -v9_714;
+        let v9_849 = -v9_722;
+        let v9_851 = Self::__fma(
+            v9_c23,
+            v9_849,
+            Self::__fma(v9_s23, v9_847, Self::__fma((-0.4318), v9_729, v9_756)),
+        );
+        let v9_855 = Self::__fma(
+            -(v9_s23),
+            v9_722,
+            Self::__fma(v9_c23, v9_714, Self::__fma((-0.8636), v9_737, v9_745)),
+        );
+        let v9_857 = Self::__fma(v9_c1, v9_855, v9_s1 * v9_851);
+        let v9_861 = Self::__fma(
+            v9_c23,
+            v9_847,
+            Self::__fma(-(v9_s23), v9_849, -v9_745),
+        );
+        let v9_864 = Self::__fma(v9_c1, v9_851, v9_s1 * v9_861);
+        let v9_866 = Self::__fma(v9_c1, v9_857, v9_s1 * v9_864);
+        let v9_868 = Self::__fma(
+            qd[1],
+            v9_764,
+            Self::__fma(qd[2], v9_866, Self::__fma(qd[3], v9_845, qd[4] * v9_809)),
+        );
+        let v9_869 = Self::__fma(0.00005846399999999995, v9_731, -v9_817);
+        let v9_871 = Self::__fma(0.0012435839999999998, v9_731, 0.0047376) - v9_811;
+        let v9_873 = Self::__fma(v9_s23, v9_869, v9_c23 * v9_871);
+        let v9_874 = Self::__fma((-0.15005), v9_737, (-0.023751)) + v9_873;
+        let v9_878 = Self::__fma(-(v9_c23), v9_869, v9_s23 * v9_871);
+        let v9_879 = Self::__fma(
+            (-0.15005),
+            v9_729,
+            Self::__fma((-0.001243584), v9_732, (-0.6611671195)),
+        ) - v9_878;
+        let v9_881 = Self::__fma(v9_c1, v9_879, -(v9_s1) * v9_874);
+        let v9_883 = Self::__fma(0.15005, v9_737, -v9_873);
+        let v9_885 = Self::__fma((-0.15005), v9_729, -v9_878);
+        let v9_887 = Self::__fma(v9_c1, v9_885, v9_s1 * v9_883);
+        let v9_889 = v9_s67 * v9_773;
+        let v9_890 = Self::__fma(0.0012435839999999998, v9_766, -v9_889);
+        let v9_892 = v9_814 * v9_767;
+        let v9_893 = Self::__fma(0.00005846399999999995, v9_766, v9_892);
+        let v9_895 = Self::__fma(
+            -(v9_s23),
+            v9_890,
+            Self::__fma(
+                v9_c23,
+                v9_893,
+                Self::__fma((-0.000432144), v9_786, (-0.001243584) * v9_766),
+            ),
+        );
+        let v9_899 = Self::__fma(
+            v9_c23,
+            v9_890,
+            Self::__fma(v9_s23, v9_893, (-0.000432144) * v9_797),
+        );
+        let v9_901 = Self::__fma(v9_c1, v9_899, v9_s1 * v9_895);
+        let v9_905 = Self::__fma(v9_s67 * v9_s67, v9_709, -v9_711);
+        let v9_906 = Self::__fma(v9_c67 * v9_c67, v9_705, v9_905);
+        let v9_907 = Self::__fma(0.00005846399999999995, v9_235, -v9_906);
+        let v9_909 = Self::__fma(0.0012435839999999998, v9_235, -v9_701);
+        let v9_910 = v9_c23 * v9_909;
+        let v9_911 = Self::__fma(
+            v9_s23,
+            v9_907,
+            Self::__fma(0.000432144, v9_823, v9_910),
+        );
+        let v9_913 = v9_s23 * v9_909;
+        let v9_915 = Self::__fma(
+            v9_c23,
+            v9_907,
+            Self::__fma(
+                0.000432144,
+                v9_828,
+                Self::__fma((-0.001243584), v9_235, -v9_913),
+            ),
+        );
+        let v9_917 = Self::__fma(v9_s1, v9_915, v9_c1 * v9_911);
+        let v9_919 = Self::__fma(qd[3], v9_917, qd[4] * v9_901);
+        let v9_920 = Self::__fma(qd[2], v9_887, v9_919);
+        let v9_921 = Self::__fma(0.00034, v9_718, 0.0013) + v9_719;
+        let v9_922 = Self::__fma(
+            (-0.000432144),
+            v9_731,
+            Self::__fma(0.00005846399999999995, v9_235, -v9_921),
+        );
+        let v9_924 = Self::__fma(
+            (-0.00034),
+            v9_698,
+            Self::__fma((-0.0012435839999999998), v9_s63, v9_699),
+        );
+        let v9_925 = v9_c67 * v9_924;
+        let v9_927 = Self::__fma(v9_s23, v9_925, v9_c23 * v9_922);
+        let v9_928 = Self::__fma((-0.001243584), v9_235, v9_927);
+        let v9_932 = Self::__fma(-(v9_s23), v9_922, v9_c23 * v9_925);
+        let v9_933 = v9_c1 * v9_932;
+        let v9_934 = Self::__fma(-(v9_s1), v9_928, v9_933);
+        let v9_937 = 0.87575 + v9_702;
+        let v9_938 = Self::__fma(
+            0.15005,
+            v9_937,
+            Self::__fma(0.0012435839999999998, v9_731, 0.0047376),
+        ) - v9_811;
+        let v9_940 = Self::__fma(
+            (-0.15005),
+            v9_725,
+            Self::__fma(0.00005846399999999995, v9_731, -v9_817),
+        );
+        let v9_942 = Self::__fma(v9_c23, v9_940, -(v9_s23) * v9_938);
+        let v9_943 = v9_c1 * v9_942;
+        let v9_946 = Self::__fma(v9_s23, v9_940, v9_c23 * v9_938);
+        let v9_949 = Self::__fma(-(v9_s1), v9_946, v9_943);
+        let v9_951 = Self::__fma(0.000432144, v9_681, 0.00005846399999999995 * v9_766);
+        let v9_953 = Self::__fma(0.00024216, v9_696, 0.0004);
+        let v9_954 = Self::__fma(0.0012435839999999998, v9_c63, -v9_953);
+        let v9_955 = v9_s67 * v9_954;
+        let v9_956 = Self::__fma(0.000432144, v9_s63, -v9_955);
+        let v9_958 = Self::__fma(v9_s23, v9_956, v9_c23 * v9_951);
+        let v9_959 = Self::__fma((-0.001243584), v9_766, v9_958);
+        let v9_963 = Self::__fma(v9_c23, v9_956, -(v9_s23) * v9_951);
+        let v9_964 = v9_c1 * v9_963;
+        let v9_965 = Self::__fma(-(v9_s1), v9_959, v9_964);
+        let v9_968 = v9_s23 * v9_235;
+        let v9_969 = Self::__fma(v9_c23, v9_c63, v9_968);
+        let v9_974 = Self::__fma(-(v9_c23), v9_235, v9_s23 * v9_c63);
+        let v9_975 = -(0.00004 * v9_c1 * v9_974);
+        let v9_976 = 0.00004 * v9_s1;
+        let v9_978 = Self::__fma(-(v9_976), v9_969, v9_975);
+        let v9_980 = Self::__fma(qd[4], v9_965, qd[5] * v9_978);
+        let v9_981 = Self::__fma(qd[2], v9_949, v9_980);
+        let v9_982 = Self::__fma(qd[0], v9_764, v9_981);
+        let v9_983 = Self::__fma(qd[3], v9_934, v9_982);
+        let v9_984 = 2.0 * qd[1];
+        let v9_986 = Self::__fma(v9_984, v9_881, v9_920) + v9_983;
+        let v9_987 = -v9_946;
+        let v9_989 = Self::__fma(v9_s1, v9_987, v9_943);
+        let v9_991 = Self::__fma(
+            0.000432144,
+            v9_731,
+            Self::__fma(0.00005846399999999995, v9_235, -v9_906),
+        );
+        let v9_993 = Self::__fma(v9_c23, v9_991, -v9_913);
+        let v9_996 = Self::__fma(v9_s23, v9_991, v9_910);
+        let v9_998 = Self::__fma(v9_c1, v9_996, v9_s1 * v9_993);
+        let v9_1000 = Self::__fma(
+            0.0012435839999999998,
+            v9_766,
+            Self::__fma(0.000432144, v9_s63, -v9_889),
+        );
+        let v9_1002 = Self::__fma(
+            (-0.000432144),
+            v9_681,
+            Self::__fma(0.00005846399999999995, v9_766, v9_892),
+        );
+        let v9_1004 = Self::__fma(-(v9_s23), v9_1000, v9_c23 * v9_1002);
+        let v9_1008 = Self::__fma(v9_c23, v9_1000, v9_s23 * v9_1002);
+        let v9_1010 = Self::__fma(v9_c1, v9_1008, v9_s1 * v9_1004);
+        let v9_1013 = Self::__fma(qd[4], v9_1010, qd[1] * v9_949);
+        let v9_1014 = Self::__fma(qd[3], v9_998, v9_1013);
+        let v9_1015 = -v9_958;
+        let v9_1017 = Self::__fma(v9_s1, v9_1015, v9_964);
+        let v9_1023 = Self::__fma(-(v9_976), v9_969, v9_975);
+        let v9_1025 = -v9_927;
+        let v9_1027 = Self::__fma(v9_s1, v9_1025, v9_933);
+        let v9_1030 = Self::__fma(qd[0], v9_866, qd[3] * v9_1027);
+        let v9_1031 = Self::__fma(qd[5], v9_1023, v9_1030);
+        let v9_1032 = Self::__fma(qd[1], v9_887, v9_1031);
+        let v9_1033 = Self::__fma(qd[4], v9_1017, v9_1032);
+        let v9_1034 = 2.0 * qd[2];
+        let v9_1036 = Self::__fma(v9_1034, v9_989, v9_1014) + v9_1033;
+        let v9_1037 = Self::__fma(
+            (-0.00005846399999999995),
+            v9_731,
+            (-0.000432144) * v9_235,
+        );
+        let v9_1038 = v9_s23 * v9_1037;
+        let v9_1039 = v9_s67 * v9_924;
+        let v9_1041 = Self::__fma(-(v9_c23), v9_1039, -v9_1038);
+        let v9_1044 = v9_c23 * v9_1037;
+        let v9_1045 = Self::__fma(
+            -(v9_s23),
+            v9_1039,
+            Self::__fma(0.001243584, v9_731, v9_1044),
+        );
+        let v9_1047 = Self::__fma(v9_c1, v9_1045, v9_s1 * v9_1041);
+        let v9_1051 = Self::__fma(
+            0.00034,
+            v9_772,
+            Self::__fma((-0.0012435839999999998), v9_c63, v9_771),
+        );
+        let v9_1052 = v9_c67 * v9_1051;
+        let v9_1054 = Self::__fma(
+            (-2.0),
+            v9_699,
+            Self::__fma(
+                0.00005846399999999995,
+                v9_681,
+                Self::__fma(0.00068, v9_698, (-0.000432144) * v9_766),
+            ),
+        );
+        let v9_1056 = Self::__fma(
+            v9_s23,
+            v9_1052,
+            Self::__fma(v9_c23, v9_1054, (-0.001243584) * v9_681),
+        );
+        let v9_1060 = Self::__fma(v9_c23, v9_1052, -(v9_s23) * v9_1054);
+        let v9_1062 = Self::__fma(v9_s1, v9_1060, v9_c1 * v9_1056);
+        let v9_1064 = Self::__fma(qd[1], v9_934, qd[4] * v9_1062);
+        let v9_1065 = Self::__fma(qd[2], v9_1027, v9_1064);
+        let v9_1069 = 0.00004 * v9_c1;
+        let v9_1072 = Self::__fma(-(v9_976), v9_828, -(v9_1069) * v9_823);
+        let v9_1075 = v9_c67 * v9_954;
+        let v9_1077 = Self::__fma(
+            0.00005846399999999995,
+            v9_681,
+            (-0.000432144) * v9_766,
+        );
+        let v9_1079 = Self::__fma(-(v9_c23), v9_1075, -(v9_s23) * v9_1077);
+        let v9_1083 = Self::__fma(
+            -(v9_s23),
+            v9_1075,
+            Self::__fma(v9_c23, v9_1077, (-0.001243584) * v9_681),
+        );
+        let v9_1085 = Self::__fma(v9_c1, v9_1083, v9_s1 * v9_1079);
+        let v9_1088 = Self::__fma(qd[2], v9_998, qd[4] * v9_1085);
+        let v9_1089 = Self::__fma(qd[0], v9_845, v9_1088);
+        let v9_1090 = Self::__fma(qd[5], v9_1072, v9_1089);
+        let v9_1091 = Self::__fma(qd[1], v9_917, v9_1090);
+        let v9_1092 = 2.0 * qd[3];
+        let v9_1094 = Self::__fma(v9_1092, v9_1047, v9_1065) + v9_1091;
+        let v9_1095 = Self::__fma(0.0012435839999999998, v9_731, 0.000432144 * v9_c63);
+        let v9_1097 = Self::__fma(v9_c23, v9_1095, -v9_1038);
+        let v9_1100 = Self::__fma(
+            v9_s23,
+            v9_1095,
+            Self::__fma(0.001243584, v9_731, v9_1044),
+        );
+        let v9_1102 = Self::__fma(v9_c1, v9_1100, v9_s1 * v9_1097);
+        let v9_1107 = Self::__fma(qd[2], v9_1017, qd[3] * v9_1085);
+        let v9_1108 = Self::__fma(qd[1], v9_965, v9_1107);
+        let v9_1117 = Self::__fma(v9_976, v9_786, v9_1069 * v9_797);
+        let v9_1121 = Self::__fma(qd[1], v9_901, qd[3] * v9_1062);
+        let v9_1122 = Self::__fma(qd[5], v9_1117, v9_1121);
+        let v9_1123 = Self::__fma(qd[0], v9_809, v9_1122);
+        let v9_1124 = Self::__fma(qd[2], v9_1010, v9_1123);
+        let v9_1125 = 2.0 * qd[4];
+        let v9_1127 = Self::__fma(v9_1125, v9_1102, v9_1108) + v9_1124;
+        let v9_1132 = Self::__fma(
+            qd[1],
+            v9_978,
+            Self::__fma(qd[2], v9_1023, Self::__fma(qd[4], v9_1117, qd[3] * v9_1072)),
+        );
+        let v9_1136 = -v9_372;
+        let v9_1146 = Self::__fma(-(v9_241), v9_223, v9_29 * v9_375);
+        let v9_1147 = Self::__fma(v9_38, v9_45, v9_1146);
+        let v9_1148 = Self::__fma(v9_38, v9_404, -v9_1147);
+        let v9_1149 = Self::__fma(v9_s67, v9_315, -v9_1148);
+        let v9_1151 = Self::__fma(-(v9_211), v9_364, v9_1149);
+        let v9_1154 = Self::__fma(
+            v9_132,
+            v9_402,
+            Self::__fma(
+                v9_130,
+                v9_1136,
+                Self::__fma(
+                    0.02029999999999998,
+                    v9_368,
+                    Self::__fma(
+                        (-0.0038075187499999963),
+                        v9_351,
+                        Self::__fma(
+                            0.1384816665,
+                            v9_246,
+                            Self::__fma(
+                                0.89133,
+                                v9_256,
+                                Self::__fma(
+                                    0.025374999999999974,
+                                    v9_349,
+                                    Self::__fma(
+                                        0.13374406649999998,
+                                        v9_141,
+                                        Self::__fma(
+                                            v9_7,
+                                            v9_423,
+                                            Self::__fma(
+                                                0.6903913435,
+                                                v9_11,
+                                                Self::__fma(
+                                                    -(v9_15),
+                                                    v9_415,
+                                                    Self::__fma(
+                                                        0.023751,
+                                                        v9_20,
+                                                        Self::__fma(
+                                                            v9_15,
+                                                            v9_13,
+                                                            Self::__fma(
+                                                                (-0.0070992),
+                                                                v9_127,
+                                                                Self::__fma((-37.2347379), v9_s1, (-1.024164) * v9_c1),
+                                                            ),
+                                                        ),
+                                                    ),
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) + v9_1151;
+        let v9_1155 = -v9_490;
+        let v9_1163 = Self::__fma(v9_s67, v9_476, -v9_1148);
+        let v9_1165 = Self::__fma(-(v9_211), v9_486, v9_1163);
+        let v9_1170 = Self::__fma(
+            -(v9_132),
+            v9_102,
+            Self::__fma(
+                v9_130,
+                v9_221,
+                Self::__fma(
+                    v9_132,
+                    v9_451,
+                    Self::__fma(
+                        v9_130,
+                        v9_1155,
+                        Self::__fma(
+                            0.02029999999999998,
+                            v9_489,
+                            Self::__fma(
+                                (-0.0038075187499999963),
+                                v9_482,
+                                Self::__fma(
+                                    (-0.1384816665),
+                                    v9_53,
+                                    Self::__fma(
+                                        0.025374999999999974,
+                                        v9_134,
+                                        Self::__fma(
+                                            (-0.89133),
+                                            v9_146,
+                                            0.13374406649999998 * v9_141,
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) + v9_1165;
+        let v9_1173 = -v9_578;
+        let v9_1178 = Self::__fma(-(v9_211), v9_572, -v9_206);
+        let v9_1179 = Self::__fma(v9_s67, v9_542, v9_1178);
+        let v9_1182 = Self::__fma(
+            v9_132,
+            v9_588,
+            Self::__fma(
+                v9_130,
+                v9_1173,
+                Self::__fma(0.02029999999999998, v9_578, v9_1179),
+            ),
+        );
+        let v9_1185 = Self::__fma((-0.00576), v9_660, -v9_662);
+        let v9_1190 = Self::__fma(v9_s67, v9_645, v9_211 * v9_658);
+        let v9_1193 = Self::__fma(
+            v9_132,
+            v9_625,
+            Self::__fma(
+                v9_130,
+                v9_1185,
+                Self::__fma(
+                    0.02029999999999998,
+                    v9_662,
+                    Self::__fma(0.0001169279999999999, v9_660, v9_1190),
+                ),
+            ),
+        );
+        let v9_1196 = Self::__fma(v9_c67, v9_676, v9_766 * v9_680);
+        let v9_1197 = v9_920 - v9_983;
+        let v9_1198 = v9_s67 * v9_s67 * v9_767;
+        let v9_1199 = Self::__fma(
+            0.002487168,
+            v9_786,
+            Self::__fma(
+                (-0.0001169279999999999),
+                v9_681,
+                Self::__fma(0.0024871679999999997, v9_s63, v9_1198),
+            ),
+        );
+        let v9_1201 = (-0.8636) * v9_737;
+        let v9_1203 = Self::__fma(
+            0.001243584,
+            v9_828,
+            Self::__fma((-0.00005846399999999995), v9_731, v9_817),
+        );
+        let v9_1206 = Self::__fma(
+            qd[4],
+            v9_1199,
+            Self::__fma(-(v9_1092), v9_1203, qd[2] * v9_1201),
+        );
+        let v9_1207 = qd[3] * v9_828;
+        let v9_1210 = Self::__fma((-0.4318), v9_736, v9_130 * v9_937);
+        let v9_1215 = 0.001243584 * v9_786;
+        let v9_1217 = Self::__fma(qd[0], v9_887, qd[4] * v9_1215);
+        let v9_1218 = Self::__fma(qd[0], v9_949, -v9_1217);
+        let v9_1219 = Self::__fma(qd[1], v9_1201, -v9_1218);
+        let v9_1220 = Self::__fma(
+            0.001243584,
+            v9_786,
+            Self::__fma(
+                (-0.0001169279999999999),
+                v9_681,
+                Self::__fma(0.0024871679999999997, v9_s63, v9_1198),
+            ),
+        );
+        let v9_1222 = Self::__fma(
+            0.000621792,
+            v9_828,
+            Self::__fma((-0.00005846399999999995), v9_731, v9_817),
+        );
+        let v9_1225 = Self::__fma(qd[4], v9_1220, -(v9_1092) * v9_1222);
+        let v9_1227 = Self::__fma(
+            v9_1034,
+            v9_1210,
+            Self::__fma((-0.001243584), v9_1207, v9_1225),
+        ) + v9_1219;
+        let v9_1228 = Self::__fma((-0.001243584), v9_968, v9_925);
+        let v9_1230 = v9_s23 * v9_766;
+        let v9_1231 = v9_s67 * v9_1051;
+        let v9_1232 = Self::__fma((-0.001243584), v9_1230, v9_1231);
+        let v9_1233 = qd[4] * v9_1232;
+        let v9_1234 = qd[5] * v9_235;
+        let v9_1235 = qd[2] * v9_828;
+        let v9_1238 = Self::__fma((-0.001243584), v9_1230, -v9_955);
+        let v9_1243 = Self::__fma(qd[0], v9_934, v9_984 * v9_1203);
+        let v9_1244 = Self::__fma(qd[4], v9_1238, -v9_1243);
+        let v9_1246 = Self::__fma(-(v9_1034), v9_1222, v9_1244);
+        let v9_1247 = Self::__fma(qd[0], v9_917, v9_1246);
+        let v9_1249 = Self::__fma(
+            v9_1092,
+            v9_1228,
+            Self::__fma((-0.001243584), v9_1235, Self::__fma(0.00004, v9_1234, v9_1233)),
+        ) + v9_1247;
+        let v9_1250 = qd[5] * v9_766;
+        let v9_1251 = Self::__fma((-0.04701250578971742), v9_c63, v9_235) + v9_969;
+        let v9_1255 = Self::__fma(qd[3], v9_1238, qd[2] * v9_1215);
+        let v9_1261 = Self::__fma(qd[2], v9_1220, qd[1] * v9_1199);
+        let v9_1262 = Self::__fma(qd[0], v9_901, v9_1261);
+        let v9_1263 = Self::__fma(qd[3], v9_1232, v9_1262);
+        let v9_1264 = Self::__fma(qd[0], v9_965, -v9_1263);
+        let v9_1265 = 0.002487168 * qd[4];
+        let v9_1267 = Self::__fma(
+            -(v9_1265),
+            v9_1251,
+            Self::__fma(0.00004, v9_1250, v9_1255),
+        ) - v9_1264;
+        let v9_1268 = qd[0] * v9_978;
+        let v9_1271 = Self::__fma(qd[3], v9_235, qd[4] * v9_766);
+        let v9_1272 = Self::__fma(0.00004, v9_1271, -v9_1268);
+        let v9_1273 = Self::__fma(
+            0.02029999999999998,
+            v9_368,
+            Self::__fma(
+                (-0.0038075187499999963),
+                v9_351,
+                Self::__fma(
+                    0.1384816665,
+                    v9_246,
+                    Self::__fma(
+                        0.89133,
+                        v9_256,
+                        Self::__fma(
+                            0.025374999999999974,
+                            v9_349,
+                            0.13374406649999998 * v9_141,
+                        ),
+                    ),
+                ),
+            ),
+        ) + v9_1151;
+        let v9_1274 = Self::__fma(
+            0.02029999999999998,
+            v9_489,
+            Self::__fma(
+                (-0.0038075187499999963),
+                v9_482,
+                Self::__fma(
+                    (-0.1384816665),
+                    v9_53,
+                    Self::__fma(
+                        0.025374999999999974,
+                        v9_134,
+                        Self::__fma((-0.89133), v9_146, 0.13374406649999998 * v9_141),
+                    ),
+                ),
+            ),
+        ) + v9_1165;
+        let v9_1275 = Self::__fma(0.02029999999999998, v9_578, v9_1179);
+        let v9_1276 = Self::__fma(
+            0.02029999999999998,
+            v9_662,
+            Self::__fma(0.0001169279999999999, v9_660, v9_1190),
+        );
+        let v9_1277 = v9_1014 - v9_1033;
+        let v9_1278 = Self::__fma(0.001243584, v9_1207, v9_1225) - v9_1219;
+        let v9_1279 = Self::__fma((-0.00005846399999999995), v9_731, v9_817);
+        let v9_1281 = Self::__fma(
+            (-0.0001169279999999999),
+            v9_681,
+            Self::__fma(0.0024871679999999997, v9_s63, v9_1198),
+        );
+        let v9_1284 = Self::__fma(qd[4], v9_1281, -(v9_1092) * v9_1279);
+        let v9_1285 = qd[4] * v9_1231;
+        let v9_1286 = qd[1] * v9_828;
+        let v9_1294 = Self::__fma(qd[0], v9_1027, v9_1034 * v9_1279);
+        let v9_1295 = Self::__fma(qd[0], v9_998, -v9_1294);
+        let v9_1296 = Self::__fma(qd[4], v9_955, -v9_1295);
+        let v9_1298 = Self::__fma(-(v9_984), v9_1222, -v9_1296);
+        let v9_1300 = Self::__fma(
+            v9_1092,
+            v9_925,
+            Self::__fma(0.001243584, v9_1286, Self::__fma(0.00004, v9_1234, v9_1285)),
+        ) + v9_1298;
+        let v9_1301 = Self::__fma(
+            (-0.0012435839999999998),
+            v9_235,
+            0.00005846399999999995 * v9_c63,
+        );
+        let v9_1303 = qd[3] * v9_955;
+        let v9_1310 = Self::__fma(qd[0], v9_1017, -(qd[2]) * v9_1281);
+        let v9_1311 = Self::__fma(qd[3], v9_1231, -v9_1310);
+        let v9_1312 = Self::__fma(qd[1], v9_1220, v9_1311);
+        let v9_1313 = Self::__fma(qd[1], v9_1215, -v9_1312);
+        let v9_1314 = Self::__fma(qd[0], v9_1010, -v9_1313);
+        let v9_1316 = Self::__fma(
+            v9_1125,
+            v9_1301,
+            Self::__fma(0.00004, v9_1250, v9_1314),
+        ) - v9_1303;
+        let v9_1317 = qd[0] * v9_1023;
+        let v9_1318 = Self::__fma(0.00004, v9_1271, -v9_1317);
+        let v9_1319 = Self::__fma(
+            (-0.0016),
+            v9_246,
+            Self::__fma((-0.0003), v9_385, v9_388),
+        );
+        let v9_1320 = Self::__fma((-0.0003), v9_385, Self::__fma(0.0016, v9_53, v9_467));
+        let v9_1321 = Self::__fma((-0.0003), v9_598, v9_591);
+        let v9_1323 = v9_1065 - v9_1091;
+        let v9_1324 = Self::__fma(
+            (-0.001243584),
+            v9_1235,
+            Self::__fma((-0.00004), v9_1234, v9_1233),
+        ) - v9_1247;
+        let v9_1325 = Self::__fma(
+            (-0.001243584),
+            v9_1286,
+            Self::__fma((-0.00004), v9_1234, v9_1285),
+        ) - v9_1298;
+        let v9_1326 = Self::__fma(2.0, v9_699, (-0.00068) * v9_698);
+        let v9_1327 = qd[4] * v9_1326;
+        let v9_1328 = qd[5] * v9_s63;
+        let v9_1336 = Self::__fma(qd[0], v9_1062, -(qd[1]) * v9_1238);
+        let v9_1337 = Self::__fma(qd[1], v9_1232, v9_1336);
+        let v9_1338 = Self::__fma(qd[0], v9_1085, -v9_1337);
+        let v9_1339 = Self::__fma(qd[2], v9_1231, -v9_1338);
+        let v9_1340 = Self::__fma(qd[3], v9_1326, v9_1339);
+        let v9_1341 = Self::__fma(qd[2], v9_955, v9_1340);
+        let v9_1342 = Self::__fma(0.00004, v9_1328, v9_1341);
+        let v9_1343 = qd[4] * v9_s63;
+        let v9_1344 = qd[0] * v9_1072;
+        let v9_1347 = Self::__fma(qd[2], v9_235, qd[1] * v9_235);
+        let v9_1348 = Self::__fma(0.00004, v9_1343 - v9_1347, -v9_1344);
+        let v9_1349 = Self::__fma(
+            0.00288,
+            v9_363,
+            Self::__fma(
+                (-0.00004),
+                v9_328,
+                Self::__fma(0.00064216, v9_334, (-0.00024216) * v9_319),
+            ),
+        );
+        let v9_1350 = Self::__fma(
+            0.00288,
+            v9_485,
+            Self::__fma(
+                (-0.00004),
+                v9_328,
+                Self::__fma((-0.00024216), v9_319, 0.00064216 * v9_434),
+            ),
+        );
+        let v9_1351 = Self::__fma(
+            0.00288,
+            v9_571,
             Self::__fma(
                 0.00004,
-                v9_588,
-                Self::__fma((-0.00064216), v9_77, 0.00024216 * v9_530),
+                v9_553,
+                Self::__fma(0.00064216, v9_169, (-0.00024216) * v9_546),
             ),
         );
-        let v9_1317 = -(v9_1316);
-        let v9_1318 = Self::__fma(
+        let v9_1352 = Self::__fma(
             (-0.00288),
-            v9_660,
-            Self::__fma(0.00004, v9_657, 0.00024216 * v9_634),
+            v9_657,
+            Self::__fma((-0.00004), v9_654, (-0.00024216) * v9_612),
         );
-        let v9_1319 = -(v9_1318);
-        let v9_1320 = -(v9_687);
-        let v9_1321 = Self::__fma(
-            0.00004,
-            v9_757,
-            Self::__fma(
-                0.00288,
-                v9_795,
-                Self::__fma(0.00024216, v9_734, (-0.00064216) * v9_725),
-            ),
-        );
-        let v9_1322 = -(v9_1321);
-        let v9_1323 = Self::__fma(
-            (-0.00004),
-            v9_987,
-            Self::__fma(
-                0.00288,
-                v9_1000,
-                Self::__fma(0.00024216, v9_911, 0.00064216 * v9_907),
-            ),
-        );
-        let v9_1324 = -(v9_1323);
-        let v9_1325 = Self::__fma(
-            (-0.00004),
-            v9_987,
-            Self::__fma(
-                0.00288,
-                v9_1033,
-                Self::__fma(0.00024216, v9_911, 0.00064216 * v9_907),
-            ),
-        );
-        let v9_1326 = -(v9_1325);
-        let v9_1327 = Self::__fma(
-            0.00004,
-            v9_1084,
-            Self::__fma(0.00024216, v9_1053, (-0.00064216) * v9_56),
-        );
-        let v9_1328 = -(v9_1327);
-        let v9_1329 = -(v9_1140);
-        let v9_1330 = -v9_314;
-        let v9_1331 = 0.00004 * v9_1330;
-        let v9_1332 = -v9_457;
-        let v9_1333 = 0.00004 * v9_1332;
-        let v9_1334 = -v9_566;
-        let v9_1335 = 0.00004 * v9_1334;
-        let v9_1336 = -v9_81;
-        let v9_1337 = 0.00004 * v9_1336;
-        let v9_1338 = -v9_809;
-        let v9_1339 = 0.00004 * v9_1338;
-        let v9_1341 = 0.00004 * v9_967;
-        let v9_1342 = -v9_1058;
-        let v9_1343 = 0.00004 * v9_1342;
-        let v9_1344 = 0.00004 * v9_615;
+        let v9_1353 = 0.00004 * v9_675;
+        let v9_1354 = v9_1108 - v9_1124;
+        let v9_1355 = Self::__fma((-0.00004), v9_1250, v9_1255) + v9_1264;
+        let v9_1356 = Self::__fma((-0.00004), v9_1250, -v9_1303) - v9_1314;
+        let v9_1357 = Self::__fma((-0.00004), v9_1328, -v9_1341);
+        let v9_1358 = qd[0] * v9_1117;
+        let v9_1362 = Self::__fma(qd[1], v9_766, qd[2] * v9_766);
+        let v9_1363 = Self::__fma(qd[3], v9_s63, v9_1362);
+        let v9_1364 = Self::__fma((-0.00004), v9_1363, -v9_1358);
+        let v9_1366 = 0.00004 * v9_310;
+        let v9_1368 = 0.00004 * v9_455;
+        let v9_1370 = 0.00004 * v9_535;
+        let v9_1371 = 0.00004 * v9_177;
+        let v9_1372 = Self::__fma(0.00004, v9_1271, v9_1268);
+        let v9_1373 = Self::__fma(0.00004, v9_1271, v9_1317);
+        let v9_1374 = Self::__fma(0.00004, v9_1343 + v9_1347, v9_1344);
+        let v9_1375 = Self::__fma(0.00004, v9_1363, v9_1358);
         (
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
                     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                    [v9_435, v9_1184, v9_1294, v9_1303, v9_1313, v9_1331],
-                    [v9_505, v9_1200, v9_1295, v9_1304, v9_1315, v9_1333],
-                    [v9_612, v9_1212, v9_1296, v9_1305, v9_1317, v9_1335],
-                    [v9_678, v9_1223, v9_1297, v9_627, v9_1319, v9_1337],
-                    [v9_699, v9_1226, v9_1226, v9_683, v9_1320, 0.0],
+                    [v9_430, v9_1154, v9_1273, v9_1319, v9_1349, v9_1366],
+                    [v9_500, v9_1170, v9_1274, v9_1320, v9_1350, v9_1368],
+                    [v9_607, v9_1182, v9_1275, v9_1321, v9_1351, v9_1370],
+                    [v9_672, v9_1193, v9_1276, v9_640, v9_1352, v9_1371],
+                    [v9_693, v9_1196, v9_1196, v9_685, v9_1353, 0.0],
                 ]),
             ),
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
-                    [v9_894, v9_1257, v9_1298, v9_1307, v9_1322, v9_1339],
-                    [v9_1015, v9_1268, v9_1299, v9_1308, v9_1324, v9_1341],
-                    [v9_1049, v9_1273, v9_1300, v9_1309, v9_1326, v9_1341],
-                    [v9_1110, v9_1283, v9_1301, v9_1097, v9_1328, v9_1343],
-                    [v9_1139, v9_1290, v9_1302, v9_1130, 0.0, v9_1344],
-                    [v9_1154, v9_1293, v9_1293, v9_1146, v9_1329, 0.0],
+                    [v9_868, v9_1197, v9_1277, v9_1323, v9_1354, v9_1132],
+                    [v9_986, v9_1206, v9_1278, v9_1324, v9_1355, v9_1372],
+                    [v9_1036, v9_1227, v9_1284, v9_1325, v9_1356, v9_1373],
+                    [v9_1094, v9_1249, v9_1300, v9_1327, v9_1357, v9_1374],
+                    [v9_1127, v9_1267, v9_1316, v9_1342, 0.0, v9_1375],
+                    [v9_1132, v9_1272, v9_1318, v9_1348, v9_1364, 0.0],
                 ]),
             ),
         )
@@ -5313,234 +4705,256 @@ impl Puma560 {
     /// and no gravity, friction or rotor).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
+    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
+    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 222 multiplications, 154 additions, 5 trigonometric calls.
+    /// Operations: 208 multiplications, 147 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn coriolis_vector(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let v10_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let v10_16 = 3.141592653589793 + q[2];
+        let v10_31 = (-3.141592653589793) + q[3];
+        let v10_60 = 3.141592653589793 + q[4];
+        let v10_117 = (-3.141592653589793) + q[5];
+        let v10_within = Self::__trig_within([q[1], v10_16, v10_31, v10_60, v10_117]);
         let (v10_s0, v10_c0) = Self::__sin_cos_in(q[1], v10_within);
-        let ([v10_s2, v10_s12, v10_s56, v10_s98], [v10_c2, v10_c12, v10_c56, v10_c98]) = Self::__sin_cos4_in(
-            [q[2], q[3], q[4], q[5]],
-            v10_within,
+        let (
+            [v10_s16,
+            v10_s31,
+            v10_s60,
+            v10_s117,
+            ],
+            [v10_c16,
+            v10_c31,
+            v10_c60,
+            v10_c117,
+            ],
+        ) = Self::__sin_cos4_in([v10_16, v10_31, v10_60, v10_117], v10_within);
+        let v10_4 = qd[0] * v10_s0;
+        let v10_5 = qd[1] * v10_4;
+        let v10_8 = Self::__fma((-0.0070992), v10_4, (-0.023751) * qd[1]);
+        let v10_11 = qd[0] * v10_c0;
+        let v10_13 = Self::__fma(
+            (-0.6903913435),
+            v10_4,
+            Self::__fma((-0.023751), v10_11, 1.748114002 * qd[1]),
         );
-        let v10_6 = qd[0] * v10_s0;
-        let v10_7 = qd[1] * v10_6;
-        let v10_10 = qd[1] + qd[2];
-        let v10_16 = qd[0] * v10_c0;
-        let v10_20 = Self::__fma(v10_c2, v10_6, v10_s2 * v10_16);
-        let v10_24 = Self::__fma(v10_s12, v10_20, v10_10 * v10_c12);
-        let v10_25 = -v10_24;
-        let v10_28 = Self::__fma(v10_c12, v10_20, -(v10_10) * v10_s12);
-        let v10_29 = v10_28 * v10_25;
-        let v10_32 = Self::__fma(-(v10_c2), v10_16, v10_s2 * v10_6);
-        let v10_33 = -v10_32;
-        let v10_34 = v10_10 * v10_33;
-        let v10_35 = v10_10 * v10_20;
-        let v10_36 = Self::__fma(0.3261500705, v10_20, (-0.0068208) * v10_32);
-        let v10_38 = Self::__fma((-0.0047376), v10_32, (-0.3576198455) * v10_10);
-        let v10_40 = Self::__fma((-0.15005), v10_20, 0.0203 * v10_10);
-        let v10_41 = v10_20 * v10_40;
-        let v10_43 = qd[1] * v10_16;
-        let v10_46 = Self::__fma(qd[2], v10_20, v10_s2 * v10_43);
-        let v10_47 = Self::__fma(v10_c2, v10_7, v10_46);
-        let v10_51 = Self::__fma(-(qd[2]), v10_33, v10_s2 * v10_7);
-        let v10_52 = Self::__fma(v10_c2, v10_43, -v10_51);
-        let v10_53 = v10_33 * v10_33;
-        let v10_54 = v10_10 * v10_10;
-        let v10_55 = v10_53 - v10_54;
-        let v10_59 = qd[3] - v10_32;
-        let v10_63 = Self::__fma(v10_c56, v10_28, v10_s56 * v10_59);
-        let v10_65 = qd[4] + v10_24;
-        let v10_66 = v10_65 * v10_63;
-        let v10_70 = Self::__fma(v10_c12, v10_52, qd[3] * v10_25);
-        let v10_74 = -v10_47;
-        let v10_76 = Self::__fma(-(v10_c56), v10_74, qd[4] * v10_63);
-        let v10_77 = Self::__fma(v10_s56, v10_70, v10_76);
-        let v10_78 = Self::__fma((-0.00004), v10_77, (-0.0004) * v10_66);
-        let v10_82 = Self::__fma(-(v10_s56), v10_28, v10_c56 * v10_59);
-        let v10_84 = v10_65 * v10_82;
-        let v10_85 = qd[0] * qd[0] * v10_s0;
-        let v10_86 = v10_c0 * v10_85;
-        let v10_87 = v10_s2 * v10_86;
-        let v10_89 = qd[0] * qd[0] * v10_c0 * v10_c0;
-        let v10_90 = qd[1] * qd[1];
-        let v10_91 = Self::__fma((-0.4318), v10_89, (-0.4318) * v10_90);
-        let v10_93 = Self::__fma(v10_10, v10_40, -(v10_c2) * v10_91);
-        let v10_94 = Self::__fma(
-            (-0.15005),
-            v10_47,
-            Self::__fma((-0.0203), v10_53, Self::__fma(0.4318, v10_87, -v10_93)),
+        let v10_19 = qd[1] + qd[2];
+        let v10_24 = Self::__fma(-(v10_s16), v10_4, v10_c16 * v10_11);
+        let v10_27 = Self::__fma(v10_c16, v10_4, v10_s16 * v10_11);
+        let v10_28 = Self::__fma(
+            0.32511984549999995,
+            v10_27,
+            (-0.011273198999999989) * v10_24,
         );
-        let v10_95 = v10_s12 * v10_94;
-        let v10_96 = Self::__fma(
-            0.0203,
-            v10_47,
-            Self::__fma((-0.15005), v10_53, Self::__fma(0.8636, v10_7, v10_41)),
-        );
-        let v10_97 = v10_c12 * v10_96;
-        let v10_101 = qd[5] + v10_82;
-        let v10_105 = Self::__fma(-(v10_s98), v10_63, -(v10_c98) * v10_65);
-        let v10_106 = v10_101 * v10_105;
-        let v10_107 = v10_c98 * v10_106;
-        let v10_110 = Self::__fma(v10_c98, v10_63, -(v10_s98) * v10_65);
-        let v10_111 = v10_101 * v10_110;
-        let v10_112 = v10_s98 * v10_111;
-        let v10_113 = v10_59 * v10_25;
-        let v10_117 = Self::__fma(v10_s56, v10_74, qd[4] * v10_82);
-        let v10_118 = Self::__fma(v10_c56, v10_70, v10_117);
-        let v10_119 = Self::__fma(
-            0.00288,
-            v10_97 + v10_95,
+        let v10_37 = Self::__fma(-(v10_s31), v10_27, v10_19 * v10_c31);
+        let v10_41 = Self::__fma(v10_c31, v10_27, v10_19 * v10_s31);
+        let v10_42 = v10_37 * v10_41;
+        let v10_43 = Self::__fma(0.0047376, v10_24, 0.3586500705 * v10_19);
+        let v10_46 = qd[1] * v10_11;
+        let v10_49 = Self::__fma(qd[2], v10_27, v10_s16 * v10_46);
+        let v10_50 = Self::__fma(v10_c16, v10_5, v10_49);
+        let v10_55 = Self::__fma(-(v10_s16), v10_5, v10_c16 * v10_46);
+        let v10_56 = Self::__fma(qd[2], v10_24, v10_55);
+        let v10_57 = Self::__fma((-0.89133), v10_27, 0.025374999999999974 * v10_24);
+        let v10_65 = qd[3] - v10_24;
+        let v10_67 = Self::__fma(v10_c60, v10_41, v10_s60 * v10_65);
+        let v10_70 = Self::__fma(v10_s60, v10_41, -(v10_c60) * v10_65);
+        let v10_71 = -v10_70;
+        let v10_72 = v10_67 * v10_71;
+        let v10_76 = Self::__fma(v10_s31, v10_56, qd[3] * v10_41);
+        let v10_77 = 0.00288 * (v10_76 - v10_72);
+        let v10_80 = qd[4] - v10_37;
+        let v10_81 = v10_80 * v10_80;
+        let v10_82 = v10_67 * v10_67;
+        let v10_83 = Self::__fma(0.00288, v10_82, 0.00288 * v10_81);
+        let v10_85 = Self::__fma(v10_c60, v10_77, -(v10_s60) * v10_83);
+        let v10_88 = v10_80 * v10_71;
+        let v10_91 = Self::__fma(v10_c31, v10_56, qd[3] * v10_37);
+        let v10_97 = Self::__fma(qd[4], v10_71, v10_s60 * v10_50);
+        let v10_98 = Self::__fma(v10_c60, v10_91, v10_97);
+        let v10_99 = v10_88 + v10_98;
+        let v10_100 = (-0.00288) * v10_99;
+        let v10_102 = Self::__fma(v10_s31, v10_100, v10_c31 * v10_85);
+        let v10_103 = Self::__fma(v10_24, v10_57, v10_102);
+        let v10_106 = Self::__fma(-(v10_c31), v10_100, v10_s31 * v10_85);
+        let v10_107 = v10_80 * v10_67;
+        let v10_111 = Self::__fma(qd[4], v10_67, -(v10_c60) * v10_50);
+        let v10_112 = Self::__fma(v10_s60, v10_91, v10_111);
+        let v10_113 = Self::__fma((-0.00004), v10_112, (-0.0004) * v10_107);
+        let v10_115 = v10_65 * v10_37;
+        let v10_120 = qd[5] + v10_70;
+        let v10_124 = Self::__fma(v10_c117, v10_67, v10_s117 * v10_80);
+        let v10_125 = v10_120 * v10_124;
+        let v10_126 = v10_s117 * v10_125;
+        let v10_129 = Self::__fma(-(v10_s117), v10_67, v10_c117 * v10_80);
+        let v10_130 = v10_120 * v10_129;
+        let v10_131 = v10_c117 * v10_130;
+        let v10_132 = qd[0] * qd[0] * v10_c0 * v10_c0;
+        let v10_133 = qd[1] * qd[1];
+        let v10_134 = Self::__fma((-0.4318), v10_132, (-0.4318) * v10_133);
+        let v10_135 = v10_c16 * v10_134;
+        let v10_136 = qd[0] * qd[0] * v10_s0;
+        let v10_137 = v10_c0 * v10_136;
+        let v10_138 = v10_s16 * v10_137;
+        let v10_139 = v10_19 * v10_27;
+        let v10_140 = v10_24 * v10_24;
+        let v10_141 = v10_19 * v10_19;
+        let v10_142 = Self::__fma(
+            0.15005,
+            v10_139 - v10_50,
             Self::__fma(
-                0.00004,
-                v10_107 + v10_112,
+                0.02029999999999998,
+                v10_141 + v10_140,
+                Self::__fma(0.4318, v10_138, v10_135),
+            ),
+        );
+        let v10_143 = v10_s31 * v10_142;
+        let v10_145 = Self::__fma(v10_27, v10_27, v10_140);
+        let v10_146 = v10_139 + v10_50;
+        let v10_147 = Self::__fma(
+            (-0.02029999999999998),
+            v10_146,
+            Self::__fma((-0.15005), v10_145, 0.8636 * v10_5),
+        );
+        let v10_148 = v10_c31 * v10_147;
+        let v10_149 = Self::__fma(
+            0.00004,
+            v10_126 + v10_131,
+            Self::__fma(
+                0.00288,
+                v10_148 - v10_143,
                 Self::__fma(
                     0.00024216,
-                    v10_118,
-                    Self::__fma(0.001243584, v10_70 - v10_113, 0.00064216 * v10_84),
-                ),
-            ),
-        );
-        let v10_121 = Self::__fma(v10_s56, v10_119, v10_c56 * v10_78);
-        let v10_122 = Self::__fma((-0.89133), v10_20, (-0.025375) * v10_32);
-        let v10_124 = v10_82 * v10_63;
-        let v10_127 = Self::__fma(v10_s12, v10_52, qd[3] * v10_28);
-        let v10_128 = 0.00288 * (v10_124 - v10_127);
-        let v10_130 = v10_65 * v10_65;
-        let v10_131 = v10_63 * v10_63;
-        let v10_132 = Self::__fma((-0.00288), v10_131, (-0.00288) * v10_130);
-        let v10_134 = Self::__fma(v10_c56, v10_128, -(v10_s56) * v10_132);
-        let v10_137 = v10_84 + v10_118;
-        let v10_138 = (-0.00288) * v10_137;
-        let v10_140 = Self::__fma(-(v10_s12), v10_138, v10_c12 * v10_134);
-        let v10_141 = Self::__fma(v10_33, v10_122, -v10_140);
-        let v10_144 = Self::__fma(v10_c12, v10_138, v10_s12 * v10_134);
-        let v10_145 = Self::__fma(
-            (-0.15005),
-            v10_141,
-            Self::__fma(
-                0.0203,
-                v10_144,
-                Self::__fma(
-                    (-0.011273199),
-                    v10_52,
+                    v10_98,
                     Self::__fma(
-                        (-0.002630225),
-                        v10_47,
-                        Self::__fma(
-                            (-0.0003),
-                            v10_29,
-                            Self::__fma(
-                                (-0.025375),
-                                v10_41,
-                                Self::__fma(
-                                    v10_10,
-                                    v10_36,
-                                    Self::__fma(
-                                        0.00380751875,
-                                        v10_55,
-                                        Self::__fma(
-                                            v10_20,
-                                            v10_38,
-                                            Self::__fma(
-                                                (-0.018093999),
-                                                v10_34,
-                                                Self::__fma((-0.0005151125), v10_35, (-0.02191385) * v10_7),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
+                        0.00064216,
+                        v10_88,
+                        0.0012435839999999998 * (v10_115 - v10_91),
                     ),
                 ),
             ),
-        ) + v10_121;
-        let v10_147 = Self::__fma(0.0068208, v10_20, (-0.0047376) * v10_10);
-        let v10_149 = v10_59 * v10_28;
-        let v10_152 = Self::__fma(
-            v10_c12,
-            v10_94,
-            Self::__fma(-(v10_s12), v10_96, 0.4318 * (v10_149 - v10_127)),
         );
-        let v10_154 = v10_28 * v10_28;
-        let v10_155 = v10_s2 * v10_91;
-        let v10_156 = v10_25 * v10_25;
-        let v10_157 = v10_20 * v10_33;
-        let v10_158 = v10_c2 * v10_86;
-        let v10_159 = v10_34 - v10_52;
-        let v10_160 = Self::__fma(
+        let v10_151 = Self::__fma(v10_s60, v10_149, v10_c60 * v10_113);
+        let v10_152 = v10_141 - v10_145;
+        let v10_153 = Self::__fma(
             0.15005,
-            v10_159,
+            v10_103,
             Self::__fma(
-                (-0.4318),
-                v10_154 - v10_158 + v10_156,
-                Self::__fma(0.0203, v10_157, -v10_155),
+                0.02029999999999998,
+                v10_106,
+                Self::__fma(
+                    0.0038075187499999963,
+                    v10_152,
+                    Self::__fma(
+                        (-0.0016),
+                        v10_50,
+                        Self::__fma(
+                            (-0.011273198999999989),
+                            v10_56,
+                            Self::__fma(
+                                0.0003,
+                                v10_42,
+                                Self::__fma(
+                                    v10_19,
+                                    v10_28,
+                                    Self::__fma(-(v10_27), v10_43, 0.021913849999999978 * v10_5),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v10_151;
+        let v10_156 = Self::__fma((-0.011273198999999989), v10_27, 0.0047376 * v10_19);
+        let v10_158 = v10_65 * v10_41;
+        let v10_161 = Self::__fma(
+            v10_s31,
+            v10_147,
+            Self::__fma(
+                v10_c31,
+                v10_142,
+                Self::__fma((-0.4318), v10_76, 0.4318 * v10_158),
             ),
         );
-        let v10_162 = Self::__fma(v10_c56, v10_152, v10_s56 * v10_160);
-        let v10_165 = Self::__fma(-(v10_s98), v10_106, v10_c98 * v10_111);
-        let v10_166 = Self::__fma(
-            0.00288,
-            v10_162,
+        let v10_163 = v10_s16 * v10_134;
+        let v10_164 = v10_27 * v10_24;
+        let v10_165 = v10_c16 * v10_137;
+        let v10_166 = v10_37 * v10_37;
+        let v10_167 = v10_41 * v10_41;
+        let v10_168 = v10_19 * v10_24;
+        let v10_169 = v10_168 - v10_56;
+        let v10_170 = Self::__fma(
+            (-0.4318),
+            v10_165 + v10_166 + v10_167,
             Self::__fma(
-                (-0.00004),
-                v10_165,
+                (-0.15005),
+                v10_169,
+                Self::__fma(0.02029999999999998, v10_164, v10_163),
+            ),
+        );
+        let v10_172 = Self::__fma(v10_c60, v10_161, v10_s60 * v10_170);
+        let v10_175 = Self::__fma(-(v10_c117), v10_125, v10_s117 * v10_130);
+        let v10_176 = Self::__fma(
+            (-0.00288),
+            v10_172,
+            Self::__fma(
+                0.4318,
+                v10_85,
                 Self::__fma(
-                    0.4318,
-                    v10_134,
+                    (-0.00004),
+                    v10_175,
                     Self::__fma(
-                        (-0.00064216),
-                        v10_127,
-                        Self::__fma(0.00024216, v10_124, (-0.0013) * v10_149),
+                        0.00024216,
+                        v10_72,
+                        Self::__fma((-0.00064216), v10_76, (-0.0013) * v10_158),
                     ),
                 ),
             ),
         );
-        let v10_170 = Self::__fma(
-            v10_c56,
-            v10_119,
+        let v10_180 = Self::__fma(
+            v10_c60,
+            v10_149,
             Self::__fma(
-                -(v10_s56),
-                v10_78,
+                -(v10_s60),
+                v10_113,
                 Self::__fma(
-                    0.001243584,
-                    v10_137,
-                    Self::__fma(0.0003, v10_70, 0.0016 * v10_113),
+                    (-0.0012435839999999998),
+                    v10_99,
+                    Self::__fma(0.0003, v10_91, 0.0016 * v10_115),
                 ),
             ),
         );
-        let v10_176 = Self::__fma(v10_s56, v10_128, v10_20 * v10_122);
-        let v10_177 = Self::__fma(v10_c56, v10_132, v10_176);
-        let v10_178 = Self::__fma(
-            v10_c12,
-            v10_170,
+        let v10_186 = Self::__fma(v10_s60, v10_77, v10_c60 * v10_83);
+        let v10_187 = Self::__fma(v10_27, v10_57, v10_186);
+        let v10_188 = Self::__fma(
+            v10_c31,
+            v10_180,
             Self::__fma(
-                -(v10_s12),
-                v10_166,
+                -(v10_s31),
+                v10_176,
                 Self::__fma(
-                    (-0.15005),
-                    v10_177,
+                    0.15005,
+                    v10_187,
                     Self::__fma(
-                        0.3261500705,
-                        v10_52,
+                        (-0.13374406649999998),
+                        v10_152,
                         Self::__fma(
-                            0.011273199,
-                            v10_47,
+                            0.011273198999999989,
+                            v10_50,
                             Self::__fma(
-                                0.89133,
-                                v10_41,
+                                0.32511984549999995,
+                                v10_56,
                                 Self::__fma(
-                                    (-0.1337440665),
-                                    v10_55,
+                                    v10_24,
+                                    v10_43,
                                     Self::__fma(
-                                        -(v10_33),
-                                        v10_38,
-                                        Self::__fma(-(v10_10), v10_147, 0.769752588 * v10_7),
+                                        -(v10_19),
+                                        v10_156,
+                                        (-0.7697525879999999) * v10_5,
                                     ),
                                 ),
                             ),
@@ -5549,119 +4963,95 @@ impl Puma560 {
                 ),
             ),
         );
-        let v10_181 = Self::__fma(0.03798072, v10_6, (-0.023751) * qd[1]);
-        let v10_184 = Self::__fma(
-            (-0.6903913435),
-            v10_6,
-            Self::__fma((-0.023751), v10_16, (-1.529757522) * qd[1]),
-        );
-        let v10_187 = Self::__fma(
-            -(v10_s2),
-            v10_145,
+        let v10_190 = Self::__fma(
+            v10_c16,
+            v10_188,
             Self::__fma(
-                v10_c2,
-                v10_178,
+                -(v10_s16),
+                v10_153,
                 Self::__fma(
-                    v10_16,
-                    v10_184,
+                    v10_11,
+                    v10_13,
                     Self::__fma(
                         -(qd[1]),
-                        v10_181,
-                        Self::__fma(1.676010322, v10_43, 0.05217912 * v10_7),
+                        v10_8,
+                        Self::__fma((-1.601861202), v10_46, 0.0070992 * v10_5),
                     ),
                 ),
             ),
         );
-        let v10_192 = Self::__fma(
-            1.676010322,
-            v10_6,
-            Self::__fma(0.03798072, v10_16, (-0.6903913435) * qd[1]),
+        let v10_193 = Self::__fma(
+            (-1.601861202),
+            v10_4,
+            Self::__fma((-0.0070992), v10_11, (-0.6903913435) * qd[1]),
         );
-        let v10_194 = Self::__fma(
-            v10_c2,
-            v10_145,
+        let v10_197 = Self::__fma(
+            v10_s16,
+            v10_188,
             Self::__fma(
-                v10_s2,
-                v10_178,
+                v10_c16,
+                v10_153,
                 Self::__fma(
-                    0.4318,
-                    v10_144,
+                    (-0.4318),
+                    v10_106,
                     Self::__fma(
-                        (-0.384876294),
-                        v10_34 + v10_52,
+                        0.010956924999999989,
+                        v10_146,
                         Self::__fma(
-                            (-0.010956925),
-                            v10_35 + v10_47,
+                            0.38487629399999995,
+                            v10_168 + v10_56,
                             Self::__fma(
                                 qd[1],
-                                v10_192,
-                                Self::__fma(
-                                    -(v10_6),
-                                    v10_184,
-                                    Self::__fma((-0.05217912), v10_43, (-6.555743048) * v10_7),
-                                ),
+                                v10_193,
+                                Self::__fma(-(v10_4), v10_13, (-0.0070992) * v10_46),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v10_196 = Self::__fma(v10_c0, v10_194, v10_s0 * v10_187);
-        let v10_197 = Self::__fma((-0.025375), v10_54, -v10_141);
-        let v10_198 = v10_s2 * v10_197;
-        let v10_200 = Self::__fma((-0.89133), v10_54, v10_177);
-        let v10_201 = v10_c2 * v10_200;
-        let v10_203 = Self::__fma(0.1044, v10_6, (-3.79559) * v10_16);
-        let v10_204 = v10_6 * v10_203;
-        let v10_210 = Self::__fma(v10_s12, v10_170, v10_c12 * v10_166);
-        let v10_211 = Self::__fma(v10_20, v10_147, -v10_210);
-        let v10_212 = Self::__fma(v10_33, v10_36, -v10_211);
+        let v10_199 = Self::__fma(v10_c0, v10_197, v10_s0 * v10_190);
+        let v10_202 = Self::__fma(0.89133, v10_141, -v10_187);
+        let v10_203 = v10_c16 * v10_202;
+        let v10_204 = Self::__fma(0.025374999999999974, v10_141, v10_103);
+        let v10_205 = v10_s16 * v10_204;
+        let v10_210 = Self::__fma(v10_s31, v10_180, v10_c31 * v10_176);
+        let v10_211 = Self::__fma(v10_24, v10_28, -v10_210);
+        let v10_212 = Self::__fma(v10_27, v10_156, -v10_211);
         let v10_213 = Self::__fma(
             0.4318,
-            v10_201 - v10_204 + v10_198,
+            v10_203 + v10_205,
             Self::__fma(
-                0.0203,
-                v10_177,
+                0.02029999999999998,
+                v10_186,
                 Self::__fma(
-                    0.00380751875,
-                    v10_159,
+                    (-0.0038075187499999963),
+                    v10_169,
                     Self::__fma(
-                        0.89133,
-                        v10_93,
+                        (-0.1384816665),
+                        v10_50,
                         Self::__fma(
-                            0.1384816665,
-                            v10_47,
+                            0.13374406649999998,
+                            v10_139,
                             Self::__fma(
-                                0.018093999,
-                                v10_55,
+                                0.025374999999999974,
+                                v10_163,
                                 Self::__fma(
-                                    0.0005151125,
-                                    v10_157,
+                                    0.89133,
+                                    v10_135,
                                     Self::__fma(
-                                        (-0.025375),
-                                        v10_155,
+                                        -(v10_11),
+                                        v10_193,
                                         Self::__fma(
-                                            -(v10_16),
-                                            v10_192,
+                                            (-0.010956924999999989),
+                                            v10_165,
                                             Self::__fma(
-                                                0.010956925,
-                                                v10_158,
+                                                0.38487629399999995,
+                                                v10_138,
                                                 Self::__fma(
-                                                    (-0.384876294),
-                                                    v10_87,
-                                                    Self::__fma(
-                                                        v10_6,
-                                                        v10_181,
-                                                        Self::__fma(
-                                                            (-0.6903913435),
-                                                            v10_43,
-                                                            Self::__fma(
-                                                                1.638935762,
-                                                                v10_86,
-                                                                Self::__fma(0.023751, v10_7, 0.04507992 * v10_89),
-                                                            ),
-                                                        ),
-                                                    ),
+                                                    v10_4,
+                                                    v10_8,
+                                                    Self::__fma((-0.6903913435), v10_46, 0.023751 * v10_5),
                                                 ),
                                             ),
                                         ),
@@ -5672,56 +5062,56 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) - v10_212;
+        ) + v10_212;
         let v10_214 = Self::__fma(
-            0.0203,
-            v10_177,
+            0.02029999999999998,
+            v10_186,
             Self::__fma(
-                0.00380751875,
-                v10_159,
+                (-0.0038075187499999963),
+                v10_169,
                 Self::__fma(
-                    0.89133,
-                    v10_93,
+                    (-0.1384816665),
+                    v10_50,
                     Self::__fma(
-                        0.1384816665,
-                        v10_47,
+                        0.13374406649999998,
+                        v10_139,
                         Self::__fma(
-                            0.018093999,
-                            v10_55,
+                            0.025374999999999974,
+                            v10_163,
                             Self::__fma(
-                                0.0005151125,
-                                v10_157,
+                                0.89133,
+                                v10_135,
                                 Self::__fma(
-                                    (-0.025375),
-                                    v10_155,
-                                    Self::__fma(0.010956925, v10_158, (-0.384876294) * v10_87),
+                                    (-0.010956924999999989),
+                                    v10_165,
+                                    0.38487629399999995 * v10_138,
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v10_212;
+        ) + v10_212;
         let v10_215 = Self::__fma(
-            (-0.0016),
-            v10_47,
-            Self::__fma((-0.0003), v10_29, v10_121),
+            0.0016,
+            v10_50,
+            Self::__fma((-0.0003), v10_42, v10_151),
         );
         let v10_216 = Self::__fma(
-            (-0.00288),
-            v10_162,
+            0.00288,
+            v10_172,
             Self::__fma(
                 0.00004,
-                v10_165,
-                Self::__fma(0.00064216, v10_127, (-0.00024216) * v10_124),
+                v10_175,
+                Self::__fma((-0.00024216), v10_72, 0.00064216 * v10_76),
             ),
         );
-        let v10_217 = (-0.00004) * v10_77;
+        let v10_217 = 0.00004 * v10_112;
         <::nalgebra::SVector<
             f64,
             6,
         >>::from([
-            v10_196,
+            v10_199,
             ::core::hint::black_box(v10_213),
             v10_214,
             ::core::hint::black_box(v10_215),
@@ -7960,17 +7350,17 @@ impl Puma560 {
         let v15_3328 = Self::__fma(-(v15_s0), v15_s5, v15_c0 * v15_c5);
         let v15_3333 = Self::__fma(v15_c0, v15_s5, v15_s0 * v15_c5);
         let v15_3395 = Self::__fma(v15_c2, v15_3328, -(v15_s2 * v15_c9) * v15_3333);
-        let v15_7371 = Self::__fma(
+        let v15_13673 = Self::__fma(
             0.4318,
             v15_s0 + v15_3328,
             Self::__fma(0.0203, v15_3333, 0.6718299999999999),
         );
-        let v15_8313 = Self::__fma(
+        let v15_14615 = Self::__fma(
             0.07,
             v15_3328,
             Self::__fma(0.4318, v15_s0, 0.6718299999999999),
         );
-        let v15_8314 = Self::__fma(
+        let v15_14616 = Self::__fma(
             0.032,
             v15_3395,
             Self::__fma(
@@ -7979,12 +7369,12 @@ impl Puma560 {
                 Self::__fma(0.0203, v15_3333, 0.6718299999999999),
             ),
         );
-        let v15_8315 = Self::__fma(
+        let v15_14617 = Self::__fma(
             0.068,
             v15_s0,
             Self::__fma(0.006, v15_c0, 0.6718299999999999),
         );
-        let v15_8316 = Self::__fma(
+        let v15_14618 = Self::__fma(
             0.4508,
             v15_3328,
             Self::__fma(
@@ -7993,521 +7383,532 @@ impl Puma560 {
                 Self::__fma(0.4318, v15_s0, 0.6718299999999999),
             ),
         );
-        let v15_8317 = Self::__fma(
+        let v15_14619 = Self::__fma(
             0.8829,
-            v15_8314,
+            v15_14616,
             Self::__fma(
                 8.0442,
-                v15_8316,
+                v15_14618,
                 Self::__fma(
                     3.3354,
-                    v15_7371,
-                    Self::__fma(47.088, v15_8313, 170.694 * v15_8315),
+                    v15_13673,
+                    Self::__fma(47.088, v15_14615, 170.694 * v15_14617),
                 ),
             ),
         );
-        <::nalgebra::SVector<f64, 1>>::from([v15_8317])
+        <::nalgebra::SVector<f64, 1>>::from([v15_14619])
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
+    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
+    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 345 multiplications, 235 additions, 5 trigonometric calls.
+    /// Operations: 328 multiplications, 230 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
-        let (v16_s37, v16_c37) = Self::__sin_cos_in(q[1], v16_within);
-        let ([v16_s14, v16_s3, v16_s0, v16_s217], [v16_c14, v16_c3, v16_c0, v16_c217]) = Self::__sin_cos4_in(
-            [q[2], q[3], q[4], q[5]],
+        let v16_3 = 3.141592653589793 + q[2];
+        let v16_11 = (-3.141592653589793) + q[3];
+        let v16_7 = 3.141592653589793 + q[4];
+        let v16_253 = (-3.141592653589793) + q[5];
+        let v16_within = Self::__trig_within([q[1], v16_3, v16_11, v16_7, v16_253]);
+        let (v16_s0, v16_c0) = Self::__sin_cos_in(q[1], v16_within);
+        let ([v16_s3, v16_s11, v16_s7, v16_s253], [v16_c3, v16_c11, v16_c7, v16_c253]) = Self::__sin_cos4_in(
+            [v16_3, v16_11, v16_7, v16_253],
             v16_within,
         );
-        let v16_2 = v16_s0 * v16_s0;
-        let v16_5 = v16_s0 * v16_c3;
-        let v16_7 = Self::__fma((-0.00288), v16_5, 0.025375);
-        let v16_9 = v16_c0 * v16_c0;
-        let v16_11 = v16_s0 * v16_s3;
-        let v16_13 = Self::__fma(
-            0.0406,
-            v16_7,
+        let v16_9 = v16_s7 * v16_s7;
+        let v16_13 = v16_c11 * v16_s7;
+        let v16_15 = v16_c7 * v16_c7;
+        let v16_17 = v16_s11 * v16_s7;
+        let v16_18 = Self::__fma(
+            21.607199999999995,
+            v16_17,
             Self::__fma(
-                0.000864288,
-                v16_11,
-                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
-            ),
+                (-2.923199999999997),
+                v16_13,
+                Self::__fma(6.053999999999999, v16_9, 40.0),
+            ) + v16_15,
         );
-        let v16_17 = Self::__fma(0.00288, v16_c0, 0.89133);
-        let v16_18 = v16_c0 * v16_s0;
-        let v16_19 = Self::__fma(0.00020216, v16_18, 0.001243584 * v16_s0);
-        let v16_20 = v16_c3 * v16_19;
-        let v16_22 = Self::__fma((-0.0203), v16_17, 0.0068208) + v16_20;
-        let v16_24 = v16_c14 * v16_22;
-        let v16_25 = Self::__fma(-(v16_s14), v16_13, v16_24);
-        let v16_27 = v16_s14 * v16_22;
-        let v16_28 = Self::__fma(0.002487168, v16_c0, 0.00064216);
-        let v16_30 = Self::__fma(
+        let v16_21 = 0.00020216 * v16_c7;
+        let v16_23 = Self::__fma(v16_s7, v16_21, (-0.0012435839999999998) * v16_s7);
+        let v16_24 = v16_c11 * v16_23;
+        let v16_25 = Self::__fma(0.00005846399999999995, v16_c7, (-0.011273198999999989))
+            - v16_24;
+        let v16_26 = v16_c3 * v16_25;
+        let v16_27 = 0.00004 * v16_s3;
+        let v16_29 = Self::__fma(-(v16_27), v16_18, v16_26);
+        let v16_31 = Self::__fma(0.00288, v16_13, (-0.025374999999999974));
+        let v16_33 = Self::__fma(0.00288, v16_c7, (-0.89133));
+        let v16_35 = Self::__fma(v16_s3, v16_31, v16_c3 * v16_33);
+        let v16_36 = Self::__fma((-0.0024871679999999997), v16_c7, 0.00064216);
+        let v16_38 = Self::__fma(
             0.00024216,
-            v16_9,
-            Self::__fma(0.00004, v16_2, Self::__fma(0.002487168, v16_c0, 0.0003)),
-        );
-        let v16_32 = Self::__fma(
-            v16_c3 * v16_c3,
-            v16_30,
-            Self::__fma(
-                v16_s3 * v16_s3,
-                v16_28,
-                Self::__fma(0.000864288, v16_11, 0.3261500705),
-            ),
-        );
-        let v16_34 = Self::__fma(v16_c14, v16_32, -v16_27);
-        let v16_36 = Self::__fma(
-            -(v16_s14),
-            v16_25,
-            Self::__fma(v16_c14, v16_34, 1.676010322),
-        );
-        let v16_45 = Self::__fma(v16_s14, v16_7, Self::__fma(v16_c14, v16_17, 0.1044));
-        let v16_46 = Self::__fma(
-            v16_c14,
-            v16_25,
-            Self::__fma(v16_s14, v16_34, Self::__fma((-0.4318), v16_45, 0.03798072)),
-        );
-        let v16_48 = Self::__fma(v16_c37, v16_46, v16_s37 * v16_36);
-        let v16_51 = Self::__fma(v16_c14, v16_13, v16_27);
-        let v16_55 = Self::__fma(-(v16_c14), v16_7, v16_s14 * v16_17);
-        let v16_56 = 3.79559 - v16_55;
-        let v16_58 = Self::__fma(v16_s14, v16_32, v16_24);
-        let v16_60 = Self::__fma(
-            v16_c14,
-            v16_51,
-            Self::__fma(v16_s14, v16_58, 0.8636 * v16_56),
-        );
-        let v16_63 = Self::__fma(v16_s37, v16_46, v16_c37 * v16_60);
-        let v16_65 = Self::__fma(
-            v16_c37,
-            v16_63,
-            Self::__fma(v16_s37, v16_48, (-0.125359463375)),
-        );
-        let v16_66 = v16_s3 * v16_19;
-        let v16_68 = 0.0047376 + v16_66;
-        let v16_69 = Self::__fma((-0.15005), v16_17, -v16_68);
-        let v16_71 = v16_c3 * v16_s3;
-        let v16_74 = Self::__fma(v16_71, v16_30, -(v16_71) * v16_28);
-        let v16_75 = Self::__fma(
-            (-0.15005),
-            v16_7,
-            Self::__fma((-0.000058464), v16_11, -v16_74),
-        );
-        let v16_77 = Self::__fma(-(v16_c14), v16_75, v16_s14 * v16_69);
-        let v16_78 = Self::__fma((-0.001243584), v16_11, (-0.6903913435)) - v16_77;
-        let v16_82 = Self::__fma(v16_s14, v16_75, v16_c14 * v16_69);
-        let v16_83 = (-0.023751) + v16_82;
-        let v16_85 = Self::__fma(v16_c37, v16_83, v16_s37 * v16_78);
-        let v16_86 = -v16_77;
-        let v16_90 = Self::__fma(v16_s37, v16_86, v16_c37 * v16_82);
-        let v16_91 = Self::__fma(
-            (-0.000058464),
-            v16_5,
-            Self::__fma(
-                0.000432144,
-                v16_11,
-                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
-            ),
-        );
-        let v16_94 = Self::__fma(-(v16_s14), v16_91, v16_c14 * v16_20);
-        let v16_98 = Self::__fma(
-            v16_c14,
-            v16_91,
-            Self::__fma(v16_s14, v16_20, (-0.001243584) * v16_5),
-        );
-        let v16_100 = Self::__fma(v16_c37, v16_98, v16_s37 * v16_94);
-        let v16_101 = Self::__fma((-0.001243584), v16_c0, (-0.00064216));
-        let v16_103 = Self::__fma(-(v16_s3), v16_101, 0.000432144 * v16_s0);
-        let v16_105 = v16_c0 * v16_s3;
-        let v16_106 = v16_c0 * v16_c3;
-        let v16_108 = Self::__fma((-0.000432144), v16_106, (-0.000058464) * v16_105);
-        let v16_110 = Self::__fma(
-            v16_c14,
-            v16_108,
-            Self::__fma(v16_s14, v16_103, (-0.001243584) * v16_105),
-        );
-        let v16_114 = Self::__fma(-(v16_s14), v16_108, v16_c14 * v16_103);
-        let v16_116 = Self::__fma(v16_c37, v16_110, v16_s37 * v16_114);
-        let v16_117 = v16_c14 * v16_5;
-        let v16_118 = v16_c0 * v16_s14;
-        let v16_119 = Self::__fma((-0.00004), v16_117, (-0.00004) * v16_118);
-        let v16_121 = v16_c0 * v16_c14;
-        let v16_122 = v16_s14 * v16_5;
-        let v16_123 = Self::__fma((-0.00004), v16_122, 0.00004 * v16_121);
-        let v16_125 = Self::__fma(v16_c37, v16_123, v16_s37 * v16_119);
-        let v16_128 = qd[1] + qd[2];
-        let v16_131 = qd[0] * v16_c37;
-        let v16_133 = qd[0] * v16_s37;
-        let v16_135 = Self::__fma(v16_c14, v16_133, v16_s14 * v16_131);
-        let v16_136 = Self::__fma(0.0068208, v16_135, (-0.0047376) * v16_128);
-        let v16_141 = Self::__fma(v16_c3, v16_135, -(v16_128) * v16_s3);
-        let v16_145 = Self::__fma(-(v16_c14), v16_131, v16_s14 * v16_133);
-        let v16_146 = qd[3] - v16_145;
-        let v16_147 = v16_146 * v16_141;
-        let v16_150 = Self::__fma(-(v16_s0), v16_141, v16_c0 * v16_146);
-        let v16_154 = Self::__fma(v16_c0, v16_141, v16_s0 * v16_146);
-        let v16_155 = v16_150 * v16_154;
-        let v16_156 = qd[1] * v16_131;
-        let v16_158 = qd[1] * v16_133;
-        let v16_160 = -v16_145;
-        let v16_162 = Self::__fma(-(qd[2]), v16_160, v16_s14 * v16_158);
-        let v16_163 = Self::__fma(v16_c14, v16_156, -v16_162);
-        let v16_167 = Self::__fma(v16_s3, v16_163, qd[3] * v16_141);
-        let v16_168 = 0.00288 * (v16_155 - v16_167);
-        let v16_173 = Self::__fma(v16_s3, v16_135, v16_128 * v16_c3);
-        let v16_174 = qd[4] + v16_173;
-        let v16_175 = v16_174 * v16_174;
-        let v16_176 = v16_154 * v16_154;
-        let v16_177 = Self::__fma((-0.00288), v16_176, (-0.00288) * v16_175);
-        let v16_179 = Self::__fma(v16_c0, v16_168, -(v16_s0) * v16_177);
-        let v16_180 = v16_160 * v16_160;
-        let v16_182 = Self::__fma((-0.15005), v16_135, 0.0203 * v16_128);
-        let v16_183 = v16_135 * v16_182;
-        let v16_187 = Self::__fma(qd[2], v16_135, v16_s14 * v16_156);
-        let v16_188 = Self::__fma(v16_c14, v16_158, v16_187);
-        let v16_189 = Self::__fma(
-            0.0203,
-            v16_188,
-            Self::__fma((-0.15005), v16_180, Self::__fma(0.8636, v16_158, v16_183)),
-        );
-        let v16_191 = qd[0] * qd[0] * v16_c37 * v16_s37;
-        let v16_192 = Self::__fma(0.4318, v16_191, 9.81 * v16_c37);
-        let v16_194 = qd[0] * qd[0] * v16_c37 * v16_c37;
-        let v16_195 = qd[1] * qd[1];
-        let v16_196 = Self::__fma(
-            (-0.4318),
-            v16_194,
-            Self::__fma(9.81, v16_s37, (-0.4318) * v16_195),
-        );
-        let v16_199 = Self::__fma(-(v16_128), v16_182, v16_c14 * v16_196);
-        let v16_200 = Self::__fma(v16_s14, v16_192, v16_199);
-        let v16_201 = Self::__fma(
-            (-0.15005),
-            v16_188,
-            Self::__fma((-0.0203), v16_180, v16_200),
-        );
-        let v16_203 = Self::__fma(
-            v16_c3,
-            v16_201,
-            Self::__fma(-(v16_s3), v16_189, 0.4318 * (v16_147 - v16_167)),
-        );
-        let v16_205 = v16_141 * v16_141;
-        let v16_206 = -v16_173;
-        let v16_207 = v16_206 * v16_206;
-        let v16_208 = v16_135 * v16_160;
-        let v16_209 = v16_128 * v16_160;
-        let v16_210 = v16_209 - v16_163;
-        let v16_213 = Self::__fma(-(v16_s14), v16_196, v16_c14 * v16_192);
-        let v16_214 = Self::__fma(
-            0.15005,
-            v16_210,
-            Self::__fma(
-                (-0.4318),
-                v16_205 + v16_207,
-                Self::__fma(0.0203, v16_208, v16_213),
-            ),
-        );
-        let v16_216 = Self::__fma(v16_c0, v16_203, v16_s0 * v16_214);
-        let v16_220 = qd[5] + v16_150;
-        let v16_224 = Self::__fma(v16_c217, v16_154, -(v16_s217) * v16_174);
-        let v16_225 = v16_220 * v16_224;
-        let v16_229 = Self::__fma(-(v16_s217), v16_154, -(v16_c217) * v16_174);
-        let v16_230 = v16_220 * v16_229;
-        let v16_232 = Self::__fma(-(v16_s217), v16_230, v16_c217 * v16_225);
-        let v16_233 = Self::__fma(
-            0.00288,
-            v16_216,
-            Self::__fma(
-                (-0.00004),
-                v16_232,
-                Self::__fma(
-                    0.4318,
-                    v16_179,
-                    Self::__fma(
-                        (-0.00064216),
-                        v16_167,
-                        Self::__fma(0.00024216, v16_155, (-0.0013) * v16_147),
-                    ),
-                ),
-            ),
-        );
-        let v16_235 = v16_174 * v16_154;
-        let v16_238 = Self::__fma(v16_c3, v16_163, qd[3] * v16_206);
-        let v16_242 = -v16_188;
-        let v16_244 = Self::__fma(-(v16_c0), v16_242, qd[4] * v16_154);
-        let v16_245 = Self::__fma(v16_s0, v16_238, v16_244);
-        let v16_246 = Self::__fma((-0.00004), v16_245, (-0.0004) * v16_235);
-        let v16_248 = v16_174 * v16_150;
-        let v16_249 = v16_c3 * v16_189;
-        let v16_250 = v16_c217 * v16_230;
-        let v16_251 = v16_s3 * v16_201;
-        let v16_252 = v16_s217 * v16_225;
-        let v16_253 = v16_146 * v16_206;
-        let v16_257 = Self::__fma(v16_s0, v16_242, qd[4] * v16_150);
-        let v16_258 = Self::__fma(v16_c0, v16_238, v16_257);
-        let v16_259 = Self::__fma(
-            0.00288,
-            v16_249 + v16_251,
+            v16_15,
             Self::__fma(
                 0.00004,
-                v16_250 + v16_252,
-                Self::__fma(
-                    0.00024216,
-                    v16_258,
-                    Self::__fma(0.001243584, v16_238 - v16_253, 0.00064216 * v16_248),
-                ),
+                v16_9,
+                Self::__fma((-0.0024871679999999997), v16_c7, 0.0003),
             ),
         );
-        let v16_261 = v16_248 + v16_258;
-        let v16_262 = Self::__fma(
-            v16_c0,
-            v16_259,
+        let v16_40 = Self::__fma(
+            v16_c11 * v16_c11,
+            v16_38,
             Self::__fma(
-                -(v16_s0),
-                v16_246,
+                v16_s11 * v16_s11,
+                v16_36,
+                Self::__fma(0.000864288, v16_17, 0.32511984549999995),
+            ),
+        );
+        let v16_42 = v16_s3 * v16_25;
+        let v16_43 = Self::__fma(v16_c3, v16_40, -v16_42);
+        let v16_45 = Self::__fma(
+            v16_c3,
+            v16_29,
+            Self::__fma(v16_s3, v16_43, Self::__fma((-0.4318), v16_35, (-0.0070992))),
+        );
+        let v16_49 = Self::__fma(v16_s3, v16_40, v16_26);
+        let v16_52 = 0.00004 * v16_c3;
+        let v16_54 = Self::__fma(v16_52, v16_18, v16_42);
+        let v16_56 = v16_c3 * v16_31;
+        let v16_58 = Self::__fma(-(v16_s3), v16_33, v16_56);
+        let v16_59 = Self::__fma(
+            v16_c3,
+            v16_54,
+            Self::__fma(v16_s3, v16_49, 0.8636 * v16_58),
+        );
+        let v16_61 = Self::__fma(v16_c0, v16_59, v16_s0 * v16_45);
+        let v16_65 = Self::__fma(
+            -(v16_s3),
+            v16_29,
+            Self::__fma(v16_c3, v16_43, (-1.601861202)),
+        );
+        let v16_68 = Self::__fma(v16_c0, v16_45, v16_s0 * v16_65);
+        let v16_70 = Self::__fma(
+            v16_s0,
+            v16_68,
+            Self::__fma(v16_c0, v16_61, 3.153542285625),
+        );
+        let v16_71 = v16_s11 * v16_23;
+        let v16_72 = Self::__fma((-0.15005), v16_33, 0.0047376) - v16_71;
+        let v16_74 = v16_s11 * v16_c11;
+        let v16_77 = Self::__fma(
+            v16_74,
+            v16_38,
+            Self::__fma(
+                (-0.15005),
+                v16_31,
+                Self::__fma(-(v16_74), v16_36, 0.00005846399999999995 * v16_17),
+            ),
+        );
+        let v16_78 = v16_c3 * v16_77;
+        let v16_79 = Self::__fma(
+            -(v16_s3),
+            v16_72,
+            Self::__fma((-0.001243584), v16_17, (-0.6903913435)),
+        ) + v16_78;
+        let v16_82 = v16_s3 * v16_77;
+        let v16_83 = Self::__fma(v16_c3, v16_72, (-0.023751)) + v16_82;
+        let v16_85 = Self::__fma(v16_c0, v16_83, v16_s0 * v16_79);
+        let v16_86 = Self::__fma((-0.00288), v16_c7, 0.89133);
+        let v16_87 = Self::__fma(0.15005, v16_86, 0.0047376) - v16_71;
+        let v16_89 = Self::__fma(-(v16_s3), v16_87, v16_78);
+        let v16_92 = Self::__fma(v16_c3, v16_87, v16_82);
+        let v16_94 = Self::__fma(v16_c0, v16_92, v16_s0 * v16_89);
+        let v16_95 = Self::__fma(
+            0.00004,
+            v16_15,
+            Self::__fma(0.00024216, v16_9, 0.0016),
+        );
+        let v16_96 = Self::__fma(
+            (-0.000432144),
+            v16_17,
+            Self::__fma(0.00005846399999999995, v16_13, -v16_95),
+        );
+        let v16_99 = Self::__fma(
+            v16_c3,
+            v16_96,
+            Self::__fma(v16_s3, v16_24, (-0.001243584) * v16_13),
+        );
+        let v16_103 = Self::__fma(-(v16_s3), v16_96, v16_c3 * v16_24);
+        let v16_105 = Self::__fma(v16_s0, v16_103, v16_c0 * v16_99);
+        let v16_106 = v16_s11 * v16_c7;
+        let v16_108 = 0.000432144 * v16_c7;
+        let v16_110 = Self::__fma(v16_c11, v16_108, 0.00005846399999999995 * v16_106);
+        let v16_112 = Self::__fma(0.0012435839999999998, v16_c7, (-0.00064216));
+        let v16_114 = Self::__fma(-(v16_s11), v16_112, 0.000432144 * v16_s7);
+        let v16_116 = Self::__fma(
+            v16_c3,
+            v16_110,
+            Self::__fma(v16_s3, v16_114, (-0.001243584) * v16_106),
+        );
+        let v16_120 = Self::__fma(-(v16_s3), v16_110, v16_c3 * v16_114);
+        let v16_122 = Self::__fma(v16_c0, v16_116, v16_s0 * v16_120);
+        let v16_123 = v16_c7 * v16_s3;
+        let v16_126 = Self::__fma(v16_52, v16_13, (-0.00004) * v16_123);
+        let v16_132 = Self::__fma(v16_27, v16_13, v16_c7 * v16_52);
+        let v16_134 = Self::__fma(v16_c0, v16_132, v16_s0 * v16_126);
+        let v16_137 = qd[0] * v16_s0;
+        let v16_138 = qd[1] * v16_137;
+        let v16_140 = qd[1] + qd[2];
+        let v16_142 = qd[0] * v16_c0;
+        let v16_145 = Self::__fma(-(v16_s3), v16_137, v16_c3 * v16_142);
+        let v16_148 = Self::__fma(v16_c3, v16_137, v16_s3 * v16_142);
+        let v16_149 = Self::__fma(
+            0.32511984549999995,
+            v16_148,
+            (-0.011273198999999989) * v16_145,
+        );
+        let v16_154 = Self::__fma(-(v16_s11), v16_148, v16_140 * v16_c11);
+        let v16_158 = Self::__fma(v16_c11, v16_148, v16_140 * v16_s11);
+        let v16_159 = v16_154 * v16_158;
+        let v16_160 = Self::__fma(0.0047376, v16_145, 0.3586500705 * v16_140);
+        let v16_163 = qd[1] * v16_142;
+        let v16_166 = Self::__fma(qd[2], v16_148, v16_s3 * v16_163);
+        let v16_167 = Self::__fma(v16_c3, v16_138, v16_166);
+        let v16_172 = Self::__fma(-(v16_s3), v16_138, v16_c3 * v16_163);
+        let v16_173 = Self::__fma(qd[2], v16_145, v16_172);
+        let v16_174 = Self::__fma((-0.89133), v16_148, 0.025374999999999974 * v16_145);
+        let v16_178 = qd[3] - v16_145;
+        let v16_180 = Self::__fma(v16_c7, v16_158, v16_s7 * v16_178);
+        let v16_183 = Self::__fma(v16_s7, v16_158, -(v16_c7) * v16_178);
+        let v16_184 = -v16_183;
+        let v16_185 = v16_180 * v16_184;
+        let v16_189 = Self::__fma(v16_s11, v16_173, qd[3] * v16_158);
+        let v16_190 = 0.00288 * (v16_189 - v16_185);
+        let v16_193 = qd[4] - v16_154;
+        let v16_194 = v16_193 * v16_193;
+        let v16_195 = v16_180 * v16_180;
+        let v16_196 = Self::__fma(0.00288, v16_195, 0.00288 * v16_194);
+        let v16_198 = Self::__fma(v16_c7, v16_190, -(v16_s7) * v16_196);
+        let v16_201 = v16_193 * v16_184;
+        let v16_204 = Self::__fma(v16_c11, v16_173, qd[3] * v16_154);
+        let v16_210 = Self::__fma(qd[4], v16_184, v16_s7 * v16_167);
+        let v16_211 = Self::__fma(v16_c7, v16_204, v16_210);
+        let v16_212 = v16_201 + v16_211;
+        let v16_215 = 0.00288 * v16_s11;
+        let v16_217 = Self::__fma(v16_c11, v16_198, -(v16_215) * v16_212);
+        let v16_218 = Self::__fma(v16_145, v16_174, v16_217);
+        let v16_221 = 0.00288 * v16_c11;
+        let v16_223 = Self::__fma(v16_s11, v16_198, v16_221 * v16_212);
+        let v16_228 = Self::__fma(qd[4], v16_180, -(v16_c7) * v16_167);
+        let v16_229 = Self::__fma(v16_s7, v16_204, v16_228);
+        let v16_230 = 0.0004 * v16_180;
+        let v16_232 = Self::__fma((-0.00004), v16_229, -(v16_193) * v16_230);
+        let v16_234 = v16_178 * v16_154;
+        let v16_235 = v16_140 * v16_148;
+        let v16_236 = v16_145 * v16_145;
+        let v16_237 = v16_140 * v16_140;
+        let v16_239 = Self::__fma(
+            qd[0] * qd[0] * v16_c0,
+            v16_s0,
+            22.71885132005558 * v16_c0,
+        );
+        let v16_243 = Self::__fma(
+            qd[0] * qd[0] * v16_c0,
+            v16_c0,
+            Self::__fma((-22.71885132005558), v16_s0, qd[1] * qd[1]),
+        );
+        let v16_245 = 0.4318 * v16_s3;
+        let v16_247 = 0.4318 * v16_c3;
+        let v16_249 = Self::__fma(-(v16_247), v16_243, v16_245 * v16_239);
+        let v16_250 = Self::__fma(
+            0.15005,
+            v16_235 - v16_167,
+            Self::__fma(0.02029999999999998, v16_237 + v16_236, v16_249),
+        );
+        let v16_256 = qd[5] + v16_183;
+        let v16_260 = Self::__fma(v16_c253, v16_180, v16_s253 * v16_193);
+        let v16_261 = v16_256 * v16_260;
+        let v16_265 = Self::__fma(-(v16_s253), v16_180, v16_c253 * v16_193);
+        let v16_266 = v16_256 * v16_265;
+        let v16_269 = Self::__fma(v16_148, v16_148, v16_236);
+        let v16_270 = v16_235 + v16_167;
+        let v16_271 = Self::__fma(
+            (-0.02029999999999998),
+            v16_270,
+            Self::__fma((-0.15005), v16_269, 0.8636 * v16_138),
+        );
+        let v16_274 = 0.00004 * v16_s253;
+        let v16_276 = 0.00004 * v16_c253;
+        let v16_279 = Self::__fma(
+            0.00024216,
+            v16_211,
+            Self::__fma(
+                v16_276,
+                v16_266,
                 Self::__fma(
-                    0.001243584,
+                    v16_274,
                     v16_261,
-                    Self::__fma(0.0003, v16_238, 0.0016 * v16_253),
+                    Self::__fma(
+                        v16_221,
+                        v16_271,
+                        Self::__fma(
+                            -(v16_215),
+                            v16_250,
+                            Self::__fma(
+                                0.00064216,
+                                v16_201,
+                                Self::__fma(
+                                    (-0.0012435839999999998),
+                                    v16_204,
+                                    0.0012435839999999998 * v16_234,
+                                ),
+                            ),
+                        ),
+                    ),
                 ),
             ),
         );
-        let v16_264 = Self::__fma((-0.0047376), v16_145, (-0.3576198455) * v16_128);
-        let v16_267 = Self::__fma((-0.89133), v16_135, (-0.025375) * v16_145);
-        let v16_270 = Self::__fma(v16_s0, v16_168, v16_135 * v16_267);
-        let v16_271 = Self::__fma(v16_c0, v16_177, v16_270);
-        let v16_272 = v16_128 * v16_128;
-        let v16_273 = v16_180 - v16_272;
-        let v16_274 = Self::__fma(
+        let v16_281 = Self::__fma(v16_s7, v16_279, v16_c7 * v16_232);
+        let v16_282 = v16_237 - v16_269;
+        let v16_283 = Self::__fma(
+            0.15005,
+            v16_218,
+            Self::__fma(
+                0.02029999999999998,
+                v16_223,
+                Self::__fma(
+                    0.0038075187499999963,
+                    v16_282,
+                    Self::__fma(
+                        (-0.0016),
+                        v16_167,
+                        Self::__fma(
+                            (-0.011273198999999989),
+                            v16_173,
+                            Self::__fma(
+                                0.0003,
+                                v16_159,
+                                Self::__fma(
+                                    v16_140,
+                                    v16_149,
+                                    Self::__fma(
+                                        -(v16_148),
+                                        v16_160,
+                                        0.021913849999999978 * v16_138,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v16_281;
+        let v16_285 = Self::__fma((-0.0070992), v16_137, (-0.023751) * qd[1]);
+        let v16_287 = Self::__fma(
+            (-0.6903913435),
+            v16_137,
+            Self::__fma((-0.023751), v16_142, 1.748114002 * qd[1]),
+        );
+        let v16_289 = Self::__fma((-0.011273198999999989), v16_148, 0.0047376 * v16_140);
+        let v16_291 = v16_178 * v16_158;
+        let v16_294 = Self::__fma(-(v16_c253), v16_261, v16_s253 * v16_266);
+        let v16_296 = v16_154 * v16_154;
+        let v16_297 = v16_158 * v16_158;
+        let v16_302 = Self::__fma(v16_245, v16_243, v16_247 * v16_239);
+        let v16_303 = v16_140 * v16_145;
+        let v16_304 = v16_303 - v16_173;
+        let v16_305 = 0.02029999999999998 * v16_148;
+        let v16_307 = Self::__fma(
+            (-0.15005),
+            v16_304,
+            Self::__fma(
+                (-0.4318),
+                v16_296 + v16_297,
+                Self::__fma(v16_145, v16_305, -v16_302),
+            ),
+        );
+        let v16_311 = Self::__fma(
+            v16_s11,
+            v16_271,
+            Self::__fma(
+                v16_c11,
+                v16_250,
+                Self::__fma((-0.4318), v16_189, 0.4318 * v16_291),
+            ),
+        );
+        let v16_313 = Self::__fma(v16_c7, v16_311, v16_s7 * v16_307);
+        let v16_314 = Self::__fma(
+            (-149.93055555555554),
+            v16_198,
+            Self::__fma(
+                0.01388888888888889,
+                v16_294,
+                Self::__fma(
+                    (-0.08408333333333333),
+                    v16_185,
+                    Self::__fma(
+                        0.2229722222222222,
+                        v16_189,
+                        Self::__fma(0.45138888888888884, v16_291, v16_313),
+                    ),
+                ),
+            ),
+        );
+        let v16_318 = Self::__fma(
+            v16_c7,
+            v16_279,
+            Self::__fma(
+                -(v16_s7),
+                v16_232,
+                Self::__fma(
+                    (-0.0012435839999999998),
+                    v16_212,
+                    Self::__fma(0.0003, v16_204, 0.0016 * v16_234),
+                ),
+            ),
+        );
+        let v16_324 = Self::__fma(v16_s7, v16_190, v16_c7 * v16_196);
+        let v16_325 = Self::__fma(v16_148, v16_174, v16_324);
+        let v16_327 = Self::__fma(
+            v16_215,
+            v16_314,
+            Self::__fma(
+                v16_c11,
+                v16_318,
+                Self::__fma(
+                    0.15005,
+                    v16_325,
+                    Self::__fma(
+                        (-0.13374406649999998),
+                        v16_282,
+                        Self::__fma(
+                            0.011273198999999989,
+                            v16_167,
+                            Self::__fma(
+                                0.32511984549999995,
+                                v16_173,
+                                Self::__fma(
+                                    v16_145,
+                                    v16_160,
+                                    Self::__fma(
+                                        -(v16_140),
+                                        v16_289,
+                                        (-0.7697525879999999) * v16_138,
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_329 = Self::__fma(
             v16_c3,
-            v16_262,
+            v16_327,
             Self::__fma(
                 -(v16_s3),
-                v16_233,
+                v16_283,
                 Self::__fma(
-                    (-0.15005),
-                    v16_271,
-                    Self::__fma(
-                        0.3261500705,
-                        v16_163,
-                        Self::__fma(
-                            0.011273199,
-                            v16_188,
-                            Self::__fma(
-                                0.89133,
-                                v16_183,
-                                Self::__fma(
-                                    (-0.1337440665),
-                                    v16_273,
-                                    Self::__fma(
-                                        -(v16_160),
-                                        v16_264,
-                                        Self::__fma(-(v16_128), v16_136, 0.769752588 * v16_158),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_278 = Self::__fma(
-            (-0.6903913435),
-            v16_133,
-            Self::__fma((-0.023751), v16_131, (-1.529757522) * qd[1]),
-        );
-        let v16_280 = Self::__fma(
-            1.676010322,
-            v16_133,
-            Self::__fma(0.03798072, v16_131, (-0.6903913435) * qd[1]),
-        );
-        let v16_282 = v16_128 * v16_135;
-        let v16_283 = v16_141 * v16_206;
-        let v16_284 = Self::__fma(0.3261500705, v16_135, (-0.0068208) * v16_145);
-        let v16_289 = Self::__fma(v16_s0, v16_259, v16_c0 * v16_246);
-        let v16_293 = (-0.00288) * v16_261;
-        let v16_295 = Self::__fma(-(v16_s3), v16_293, v16_c3 * v16_179);
-        let v16_296 = Self::__fma(v16_160, v16_267, -v16_295);
-        let v16_299 = Self::__fma(v16_c3, v16_293, v16_s3 * v16_179);
-        let v16_300 = Self::__fma(
-            (-0.15005),
-            v16_296,
-            Self::__fma(
-                0.0203,
-                v16_299,
-                Self::__fma(
-                    (-0.011273199),
-                    v16_163,
-                    Self::__fma(
-                        (-0.002630225),
-                        v16_188,
-                        Self::__fma(
-                            (-0.0003),
-                            v16_283,
-                            Self::__fma(
-                                (-0.025375),
-                                v16_183,
-                                Self::__fma(
-                                    v16_128,
-                                    v16_284,
-                                    Self::__fma(
-                                        0.00380751875,
-                                        v16_273,
-                                        Self::__fma(
-                                            v16_135,
-                                            v16_264,
-                                            Self::__fma(
-                                                (-0.018093999),
-                                                v16_209,
-                                                Self::__fma(
-                                                    (-0.0005151125),
-                                                    v16_282,
-                                                    (-0.02191385) * v16_158,
-                                                ),
-                                            ),
-                                        ),
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) + v16_289;
-        let v16_303 = Self::__fma(
-            v16_c14,
-            v16_300,
-            Self::__fma(
-                v16_s14,
-                v16_274,
-                Self::__fma(
-                    0.4318,
-                    v16_299,
-                    Self::__fma(
-                        (-0.384876294),
-                        v16_209 + v16_163,
-                        Self::__fma(
-                            (-0.010956925),
-                            v16_282 + v16_188,
-                            Self::__fma(
-                                qd[1],
-                                v16_280,
-                                Self::__fma(
-                                    -(v16_133),
-                                    v16_278,
-                                    Self::__fma(
-                                        (-0.05217912),
-                                        v16_156,
-                                        (-6.555743048) * v16_158,
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_305 = Self::__fma(0.03798072, v16_133, (-0.023751) * qd[1]);
-        let v16_310 = Self::__fma(
-            -(v16_s14),
-            v16_300,
-            Self::__fma(
-                v16_c14,
-                v16_274,
-                Self::__fma(
-                    v16_131,
-                    v16_278,
+                    v16_142,
+                    v16_287,
                     Self::__fma(
                         -(qd[1]),
-                        v16_305,
-                        Self::__fma(1.676010322, v16_156, 0.05217912 * v16_158),
+                        v16_285,
+                        Self::__fma((-1.601861202), v16_163, 0.0070992 * v16_138),
                     ),
                 ),
             ),
         );
-        let v16_312 = Self::__fma(v16_s37, v16_310, v16_c37 * v16_303);
-        let v16_315 = Self::__fma(v16_s3 * v16_s3, v16_30, v16_c3 * v16_c3 * v16_28);
-        let v16_316 = Self::__fma(
-            0.8636,
-            v16_56,
-            Self::__fma(0.0406, v16_7, (-1.1721376765)),
-        ) + v16_315;
-        let v16_317 = 0.3576198455 + v16_315;
-        let v16_318 = Self::__fma((-0.0203), v16_7, -v16_317);
-        let v16_319 = -v16_55;
-        let v16_320 = Self::__fma(0.4318, v16_319, Self::__fma(0.0203, v16_7, -v16_318));
-        let v16_321 = v16_s14 * v16_11;
-        let v16_322 = Self::__fma(0.001243584, v16_321, -v16_66);
-        let v16_323 = v16_c3 * v16_101;
-        let v16_324 = v16_s14 * v16_106;
-        let v16_325 = v16_s0 * v16_c14;
-        let v16_326 = Self::__fma((-0.00288), v16_324, (-0.00288) * v16_325);
-        let v16_327 = Self::__fma(
-            0.4318,
-            v16_326,
-            Self::__fma((-0.000058464), v16_s0, -v16_323),
+        let v16_334 = Self::__fma(
+            (-1.601861202),
+            v16_137,
+            Self::__fma((-0.0070992), v16_142, (-0.6903913435) * qd[1]),
         );
-        let v16_328 = 0.00004 * v16_11;
-        let v16_329 = Self::__fma((-0.025375), v16_272, -v16_296);
-        let v16_330 = v16_s14 * v16_329;
-        let v16_332 = Self::__fma((-0.89133), v16_272, v16_271);
-        let v16_333 = v16_c14 * v16_332;
-        let v16_334 = Self::__fma(0.1044, v16_133, (-3.79559) * v16_131);
-        let v16_335 = v16_133 * v16_334;
-        let v16_341 = Self::__fma(v16_c3, v16_233, -(v16_135) * v16_136);
-        let v16_342 = Self::__fma(v16_160, v16_284, v16_341);
-        let v16_343 = Self::__fma(v16_s3, v16_262, v16_342);
-        let v16_344 = Self::__fma(
-            0.4318,
-            v16_333 - v16_335 + v16_330,
+        let v16_336 = Self::__fma(
+            v16_s3,
+            v16_327,
             Self::__fma(
-                0.0203,
-                v16_271,
+                v16_c3,
+                v16_283,
                 Self::__fma(
-                    0.00380751875,
-                    v16_210,
+                    (-0.4318),
+                    v16_223,
                     Self::__fma(
-                        (-0.89133),
-                        v16_200,
+                        0.010956924999999989,
+                        v16_270,
                         Self::__fma(
-                            0.1384816665,
-                            v16_188,
+                            0.38487629399999995,
+                            v16_303 + v16_173,
                             Self::__fma(
-                                0.025375,
-                                v16_213,
+                                qd[1],
+                                v16_334,
+                                Self::__fma(-(v16_137), v16_287, (-0.0070992) * v16_163),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v16_338 = Self::__fma(v16_c0, v16_336, v16_s0 * v16_329);
+        let v16_341 = Self::__fma(v16_s11 * v16_s11, v16_38, v16_c11 * v16_c11 * v16_36);
+        let v16_342 = Self::__fma(
+            0.8636,
+            v16_58,
+            Self::__fma((-0.0001169279999999999), v16_13, 2.1067640725),
+        ) + v16_341;
+        let v16_344 = Self::__fma(v16_s3, v16_86, v16_56);
+        let v16_345 = Self::__fma(
+            0.4318,
+            v16_344,
+            Self::__fma((-0.0001169279999999999), v16_13, 0.3586500705),
+        ) + v16_341;
+        let v16_347 = 0.001243584 * v16_s3;
+        let v16_349 = Self::__fma(-(v16_347), v16_17, v16_71);
+        let v16_350 = v16_c11 * v16_112;
+        let v16_353 = Self::__fma(-(v16_c11), v16_123, v16_c3 * v16_s7);
+        let v16_354 = Self::__fma(
+            (-0.001243584),
+            v16_353,
+            Self::__fma(0.00005846399999999995, v16_s7, v16_350),
+        );
+        let v16_355 = 0.00004 * v16_17;
+        let v16_358 = Self::__fma(0.89133, v16_237, -v16_325);
+        let v16_360 = Self::__fma(0.025374999999999974, v16_237, v16_218);
+        let v16_366 = Self::__fma(-(v16_s11), v16_318, v16_145 * v16_149);
+        let v16_367 = Self::__fma(v16_148, v16_289, -v16_366);
+        let v16_369 = Self::__fma(-(v16_221), v16_314, v16_367);
+        let v16_372 = Self::__fma(
+            v16_245,
+            v16_360,
+            Self::__fma(
+                v16_247,
+                v16_358,
+                Self::__fma(
+                    0.02029999999999998,
+                    v16_324,
+                    Self::__fma(
+                        (-0.0038075187499999963),
+                        v16_304,
+                        Self::__fma(
+                            (-0.1384816665),
+                            v16_167,
+                            Self::__fma(
+                                0.89133,
+                                v16_249,
                                 Self::__fma(
-                                    0.018093999,
-                                    v16_273,
+                                    (-0.025374999999999974),
+                                    v16_302,
                                     Self::__fma(
-                                        0.0005151125,
-                                        v16_208,
+                                        0.13374406649999998,
+                                        v16_235,
                                         Self::__fma(
-                                            -(v16_131),
-                                            v16_280,
+                                            -(v16_142),
+                                            v16_334,
                                             Self::__fma(
-                                                v16_133,
-                                                v16_305,
+                                                v16_137,
+                                                v16_285,
                                                 Self::__fma(
                                                     (-0.6903913435),
-                                                    v16_156,
+                                                    v16_163,
                                                     Self::__fma(
-                                                        1.638935762,
-                                                        v16_191,
-                                                        Self::__fma(
-                                                            0.023751,
-                                                            v16_158,
-                                                            Self::__fma(
-                                                                0.04507992,
-                                                                v16_194,
-                                                                Self::__fma((-1.024164), v16_s37, 37.2347379 * v16_c37),
-                                                            ),
-                                                        ),
+                                                        0.023751,
+                                                        v16_138,
+                                                        Self::__fma((-1.024164), v16_s0, 37.2347379 * v16_c0),
                                                     ),
                                                 ),
                                             ),
@@ -8519,66 +7920,61 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) - v16_343;
-        let v16_345 = Self::__fma(0.0203, v16_7, -v16_318);
-        let v16_346 = -(v16_66);
-        let v16_347 = Self::__fma((-0.000058464), v16_s0, -v16_323);
-        let v16_348 = Self::__fma(
-            0.0203,
-            v16_271,
+        ) + v16_369;
+        let v16_373 = Self::__fma((-0.0001169279999999999), v16_13, 0.3586500705)
+            + v16_341;
+        let v16_374 = Self::__fma(0.00005846399999999995, v16_s7, v16_350);
+        let v16_375 = Self::__fma(
+            0.02029999999999998,
+            v16_324,
             Self::__fma(
-                0.00380751875,
-                v16_210,
+                (-0.0038075187499999963),
+                v16_304,
                 Self::__fma(
-                    (-0.89133),
-                    v16_200,
+                    (-0.1384816665),
+                    v16_167,
                     Self::__fma(
-                        0.1384816665,
-                        v16_188,
+                        0.89133,
+                        v16_249,
                         Self::__fma(
-                            0.025375,
-                            v16_213,
-                            Self::__fma(0.018093999, v16_273, 0.0005151125 * v16_208),
+                            (-0.025374999999999974),
+                            v16_302,
+                            0.13374406649999998 * v16_235,
                         ),
                     ),
                 ),
             ),
-        ) - v16_343;
-        let v16_349 = Self::__fma(
-            0.00004,
-            v16_9,
-            Self::__fma(0.00024216, v16_2, 0.0016),
+        ) + v16_369;
+        let v16_377 = -(0.00004 * v16_c7);
+        let v16_378 = Self::__fma(
+            0.0016,
+            v16_167,
+            Self::__fma((-0.0003), v16_159, v16_281),
         );
-        let v16_351 = 0.00004 * v16_c0;
-        let v16_352 = Self::__fma(
-            (-0.0016),
-            v16_188,
-            Self::__fma((-0.0003), v16_283, v16_289),
-        );
-        let v16_354 = Self::__fma(
-            (-0.00288),
-            v16_216,
+        let v16_380 = Self::__fma(
+            0.00288,
+            v16_313,
             Self::__fma(
                 0.00004,
-                v16_232,
-                Self::__fma(0.00064216, v16_167, (-0.00024216) * v16_155),
+                v16_294,
+                Self::__fma((-0.00024216), v16_185, 0.00064216 * v16_189),
             ),
         );
-        let v16_356 = (-0.00004) * v16_245;
+        let v16_382 = 0.00004 * v16_229;
         (
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
-                    [v16_65, v16_85, v16_90, v16_100, v16_116, v16_125],
-                    [v16_85, v16_316, v16_320, v16_322, v16_327, v16_328],
-                    [v16_90, v16_320, v16_345, v16_346, v16_347, v16_328],
-                    [v16_100, v16_322, v16_346, v16_349, 0.0, v16_351],
-                    [v16_116, v16_327, v16_347, 0.0, 0.00064216, 0.0],
-                    [v16_125, v16_328, v16_328, v16_351, 0.0, 0.00004],
+                    [v16_70, v16_85, v16_94, v16_105, v16_122, v16_134],
+                    [v16_85, v16_342, v16_345, v16_349, v16_354, v16_355],
+                    [v16_94, v16_345, v16_373, v16_71, v16_374, v16_355],
+                    [v16_105, v16_349, v16_71, v16_95, 0.0, v16_377],
+                    [v16_122, v16_354, v16_374, 0.0, 0.00064216, 0.0],
+                    [v16_134, v16_355, v16_355, v16_377, 0.0, 0.00004],
                 ]),
             ),
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
-                    [v16_312, v16_344, v16_348, v16_352, v16_354, v16_356],
+                    [v16_338, v16_372, v16_375, v16_378, v16_380, v16_382],
                 ]),
             ),
         )

@@ -88,12 +88,13 @@ impl DynamicsForms {
 /// The dynamics' candidate forms. The recursions take one position and rate per joint (a mimic
 /// joint's from the one it follows).
 /// `on_base`: Khalil's customised bodies and drives on the base parameters, for the algorithms
-/// that take bodies.
+/// that take bodies. `scope` marks the names of the named forms (`intermediates::naming_in`).
 pub(super) fn dynamics_forms(
     robot: &Robot,
     chain: &Instance<Expr>,
     q: &[Expr],
     (on_base, on_base_drives): (&[LinkInertia<Expr>], &[Drive<Expr>]),
+    scope: &'static str,
 ) -> DynamicsForms {
     let joint_q = chain.joint_positions(q);
     let trig = Expr::cos_sin(&joint_q);
@@ -135,7 +136,7 @@ pub(super) fn dynamics_forms(
         base: None,
     };
     // The recursive forms with their carried quantities named (`intermediates`).
-    let (named, names) = intermediates::naming(|| {
+    let (named, names) = intermediates::naming_in(scope, || {
         recursive_forms(robot, chain, q, (on_base, &rotors), &derivatives, &moving)
     });
     let Recursive {

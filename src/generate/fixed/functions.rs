@@ -28,6 +28,90 @@ pub(super) struct Chosen {
     mass_matrix_and_bias: Function,
 }
 
+/// What a function chosen in the axis frames says in its rustdoc.
+const IN_AXIS_FRAMES: &str = "\nComputed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal\nto the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.";
+
+impl Chosen {
+    /// Each function in the cheaper of its form here and its form in `other` (the same robot in
+    /// its axis frames), by instructions as emitted ([`beats`]); equals keep this one.
+    pub(super) fn or_cheaper(self, other: Chosen, b: &mut Builder) -> Chosen {
+        let function = |a: Function, o: Function, b: &mut Builder| {
+            let cost = |f: &Function| (function_cost(f, b), f.lanes.is_some());
+            if beats(cost(&o), cost(&a)) {
+                Function {
+                    doc: format!("{}{IN_AXIS_FRAMES}", o.doc),
+                    ..o
+                }
+            } else {
+                a
+            }
+        };
+        let planned = |a: Planned, o: Planned, b: &mut Builder| {
+            if mass_matrix_beats(&o, &a, b) {
+                match o {
+                    Planned::Spec(s) => Planned::Spec(Spec {
+                        doc: format!("{}{IN_AXIS_FRAMES}", s.doc),
+                        ..s
+                    }),
+                    Planned::Chosen(f) => Planned::Chosen(Function {
+                        doc: format!("{}{IN_AXIS_FRAMES}", f.doc),
+                        ..f
+                    }),
+                }
+            } else {
+                a
+            }
+        };
+        Chosen {
+            mass_matrix: planned(self.mass_matrix, other.mass_matrix, b),
+            coriolis: function(self.coriolis, other.coriolis, b),
+            gravity: function(self.gravity, other.gravity, b),
+            tau: function(self.tau, other.tau, b),
+            coriolis_vector: function(self.coriolis_vector, other.coriolis_vector, b),
+            dtau: function(self.dtau, other.dtau, b),
+            mass_matrix_and_bias: function(
+                self.mass_matrix_and_bias,
+                other.mass_matrix_and_bias,
+                b,
+            ),
+        }
+    }
+}
+
+/// A chosen function's instructions as emitted (its output's nodes and its vector code).
+fn function_cost(f: &Function, b: &Builder) -> usize {
+    let ids = match &f.output {
+        Output::Vector(ids) => ids,
+        Output::Matrix { entries, .. } | Output::Blocks { entries, .. } => entries,
+    };
+    Candidate {
+        ids: ids.clone(),
+        lanes: f.lanes.clone(),
+    }
+    .cost(&b.graph)
+}
+
+/// Whether B chosen as `o` is taken over B chosen as `a` ([`beats`]).
+fn mass_matrix_beats(o: &Planned, a: &Planned, b: &mut Builder) -> bool {
+    let mut cost = |p: &Planned| match p {
+        Planned::Spec(s) => (Candidate::scalar(b, &s.exprs).cost(&b.graph), false),
+        Planned::Chosen(f) => (function_cost(f, b), f.lanes.is_some()),
+    };
+    beats(cost(o), cost(a))
+}
+
+/// Whether a form of (instructions, in lanes) `o` is taken over `a`: the fewer instructions, a
+/// form in lanes against a scalar one within the lane allowance (`within_lane_allowance`: the
+/// count underrates vector code), so that a tree's alike subtrees in lanes keep their place
+/// against a scalar form only a little shorter.
+fn beats(o: (usize, bool), a: (usize, bool)) -> bool {
+    match (o, a) {
+        ((o, true), (a, false)) => within_lane_allowance(o, a),
+        ((o, false), (a, true)) => !within_lane_allowance(a, o),
+        ((o, _), (a, _)) => o < a,
+    }
+}
+
 /// The forms of B (on the links, on the base parameters' bodies, each moved whole or stepwise or
 /// with its column wrenches in lanes, with the alike subtrees in lanes),
 /// C (closed, recursive, recursive in lanes), g, τ and C q̇ (Newton–Euler on expressions, on named
