@@ -141,16 +141,23 @@ pub(super) fn sampled_dependencies(
         return Ok(Sampled { pivots, relations });
     }
     let a = DMatrix::from_fn(y.nrows(), pivots.len(), |i, k| y[(i, pivots[k])]);
-    let solver = a.svd(true, true);
+    let solver = a.clone().svd(true, true);
     let mut relations = Vec::new();
     for d in (0..ncols).filter(|d| !pivots.contains(d)) {
         let column: DVector<f64> = y.column(d).into_owned();
         let norm = column.norm();
         let mut lambda = vec![0.0; pivots.len()];
         if norm > ROUNDING * largest && !basis.is_empty() {
-            let solved = solver
-                .solve(&column, 1e-14)
-                .map_err(|reason| NumericGroupingError::Svd { reason })?;
+            let solve = |b: &DVector<f64>| {
+                solver
+                    .solve(b, 1e-14)
+                    .map_err(|reason| NumericGroupingError::Svd { reason })
+            };
+            // One step of iterative refinement: the SVD's own solution can be off by 1e-10 of
+            // the column, a residual ten thousand times rounding (tests/graph.rs, legged robot
+            // 12: Y·Π − τ was 4e-9 with a well-conditioned base, cond 250).
+            let first = solve(&column)?;
+            let solved = &first + solve(&(&column - &a * &first))?;
             for (k, &b) in pivots.iter().enumerate() {
                 // The size of λ's contribution relative to the column it rebuilds.
                 let weight = solved[k].abs() * y.column(b).norm() / norm;
