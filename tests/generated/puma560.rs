@@ -452,10 +452,8 @@ impl Puma560 {
     /// Newton–Euler algorithm (Featherstone, Rigid Body Dynamics Algorithms, ch. 5).
     /// Here on the bodies of the base parameters, their values folded in (Khalil's customised Newton–Euler
     /// algorithm: the regrouped parameters are zero, so their products are never formed).
-    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
-    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 204 multiplications, 158 additions, 5 trigonometric calls.
+    /// Operations: 226 multiplications, 160 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     pub fn inverse_dynamics(
         &self,
@@ -463,407 +461,425 @@ impl Puma560 {
         qd: &::nalgebra::SVector<f64, 6>,
         qdd: &::nalgebra::SVector<f64, 6>,
     ) -> ::nalgebra::SVector<f64, 6> {
-        let v2_12 = 3.141592653589793 + q[2];
-        let v2_42 = (-3.141592653589793) + q[3];
-        let v2_38 = 3.141592653589793 + q[4];
-        let v2_81 = (-3.141592653589793) + q[5];
-        let v2_within = Self::__trig_within([q[1], v2_12, v2_42, v2_38, v2_81]);
-        let (v2_s0, v2_c0) = Self::__sin_cos_in(q[1], v2_within);
-        let ([v2_s12, v2_s42, v2_s38, v2_s81], [v2_c12, v2_c42, v2_c38, v2_c81]) = Self::__sin_cos4_in(
-            [v2_12, v2_42, v2_38, v2_81],
+        let v2_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v2_s2, v2_c2) = Self::__sin_cos_in(q[1], v2_within);
+        let ([v2_s11, v2_s28, v2_s30, v2_s122], [v2_c11, v2_c28, v2_c30, v2_c122]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
             v2_within,
         );
-        let v2_5 = qd[0] * v2_s0;
+        let v2_5 = qd[0] * v2_c2;
         let v2_6 = qd[1] * v2_5;
-        let v2_10 = Self::__fma(qdd[0], v2_c0, -v2_6);
-        let v2_15 = qd[0] * v2_c0;
-        let v2_18 = Self::__fma(qd[1], v2_15, qdd[0] * v2_s0);
-        let v2_22 = Self::__fma(v2_c12, v2_5, v2_s12 * v2_15);
-        let v2_26 = Self::__fma(
-            v2_c12,
-            v2_10,
-            Self::__fma(-(qd[2]), v2_22, -(v2_s12) * v2_18),
+        let v2_10 = Self::__fma(qdd[0], v2_s2, v2_6);
+        let v2_15 = qd[0] * v2_s2;
+        let v2_17 = Self::__fma(v2_c11, v2_15, v2_s11 * v2_5);
+        let v2_20 = qd[1] * v2_15;
+        let v2_22 = Self::__fma(qdd[0], v2_c2, -v2_20);
+        let v2_25 = Self::__fma(v2_c11, v2_22, -(v2_s11) * v2_10);
+        let v2_26 = Self::__fma(qd[2], v2_17, -v2_25);
+        let v2_27 = -v2_26;
+        let v2_35 = Self::__fma(-(v2_c11), v2_5, v2_s11 * v2_15);
+        let v2_36 = qd[3] - v2_35;
+        let v2_39 = qd[2] + qd[1];
+        let v2_42 = Self::__fma(v2_c28, v2_17, -(v2_39) * v2_s28);
+        let v2_45 = Self::__fma(-(v2_s30), v2_42, v2_c30 * v2_36);
+        let v2_50 = qdd[3] - v2_26;
+        let v2_53 = qdd[1] + qdd[2];
+        let v2_57 = Self::__fma(-(v2_s28), v2_17, -(v2_39) * v2_c28);
+        let v2_61 = -v2_35;
+        let v2_63 = Self::__fma(
+            qd[2],
+            v2_61,
+            Self::__fma(v2_s11, v2_22, v2_c11 * v2_10),
         );
-        let v2_30 = Self::__fma(-(v2_s12), v2_5, v2_c12 * v2_15);
-        let v2_31 = v2_30 * v2_30;
-        let v2_32 = Self::__fma(v2_22, v2_22, v2_31);
-        let v2_33 = v2_6 - v2_10;
-        let v2_34 = Self::__fma((-2.8777074308563817), v2_33, v2_32);
-        let v2_36 = qd[3] - v2_30;
-        let v2_45 = qd[2] + qd[1];
-        let v2_48 = Self::__fma(v2_c42, v2_22, v2_45 * v2_s42);
-        let v2_51 = Self::__fma(-(v2_s38), v2_48, v2_c38 * v2_36);
-        let v2_54 = Self::__fma(v2_c38, v2_48, v2_s38 * v2_36);
-        let v2_55 = v2_51 * v2_54;
-        let v2_59 = Self::__fma(
-            v2_s12,
-            v2_10,
-            Self::__fma(qd[2], v2_30, v2_c12 * v2_18),
-        );
-        let v2_62 = qdd[1] + qdd[2];
         let v2_65 = Self::__fma(
-            -(v2_s42),
-            v2_59,
-            Self::__fma(-(qd[3]), v2_48, v2_62 * v2_c42),
+            v2_c28,
+            v2_63,
+            Self::__fma(qd[3], v2_57, -(v2_53) * v2_s28),
         );
-        let v2_67 = qdd[4] - v2_65;
-        let v2_68 = v2_55 - v2_67;
-        let v2_73 = Self::__fma(-(v2_s42), v2_22, v2_45 * v2_c42);
-        let v2_75 = qd[4] - v2_73;
-        let v2_77 = Self::__fma(v2_54, v2_54, v2_75 * v2_75);
-        let v2_79 = Self::__fma(v2_c38, v2_68, v2_s38 * v2_77);
-        let v2_84 = qd[5] - v2_51;
-        let v2_88 = Self::__fma(-(v2_s81), v2_54, v2_c81 * v2_75);
-        let v2_89 = v2_84 * v2_88;
-        let v2_91 = v2_45 * v2_22;
-        let v2_92 = v2_91 - v2_26;
-        let v2_93 = Self::__fma(
-            (-0.04701250578971742),
-            v2_92,
-            Self::__fma((-0.3474988420565076), v2_32, v2_33),
+        let v2_67 = Self::__fma(
+            v2_c30,
+            v2_65,
+            Self::__fma(v2_s30, v2_50, qd[4] * v2_45),
         );
-        let v2_95 = v2_36 * v2_48;
-        let v2_96 = v2_45 * v2_45;
-        let v2_99 = Self::__fma(
-            qd[0] * qd[0] * v2_c0,
-            v2_c0,
-            Self::__fma((-22.71885132005558), v2_s0, qd[1] * qd[1]),
+        let v2_68 = qd[4] - v2_57;
+        let v2_69 = v2_68 * v2_45;
+        let v2_70 = Self::__fma((-0.00288), v2_67, (-0.00288) * v2_69);
+        let v2_72 = v2_39 * v2_61;
+        let v2_75 = Self::__fma(v2_c30, v2_42, v2_s30 * v2_36);
+        let v2_76 = v2_45 * v2_75;
+        let v2_80 = Self::__fma(
+            -(v2_s28),
+            v2_63,
+            Self::__fma(-(qd[3]), v2_42, -(v2_53) * v2_c28),
         );
-        let v2_102 = Self::__fma(
-            qd[0] * qd[0] * v2_c0,
-            v2_s0,
-            Self::__fma(22.71885132005558, v2_c0, qdd[1]),
-        );
-        let v2_104 = Self::__fma(-(v2_s12), v2_102, v2_c12 * v2_99);
-        let v2_105 = v2_91 + v2_26;
-        let v2_106 = Self::__fma(
-            (-0.3474988420565076),
-            v2_105,
-            Self::__fma((-0.04701250578971742), v2_96 + v2_31, v2_104),
-        );
-        let v2_108 = Self::__fma(
-            -(v2_s42),
-            v2_93,
-            Self::__fma(v2_c42, v2_106, -v2_95 - v2_65),
-        );
-        let v2_113 = Self::__fma(v2_c12, v2_102, v2_s12 * v2_99);
-        let v2_114 = v2_45 * v2_30;
-        let v2_115 = v2_114 - v2_59;
-        let v2_116 = Self::__fma(
-            (-7.391625615763553),
-            v2_115,
-            Self::__fma((-21.270935960591153), v2_113, Self::__fma(v2_22, v2_30, v2_62)),
-        );
-        let v2_119 = Self::__fma(
-            (-0.04701250578971742),
-            v2_116,
-            Self::__fma(v2_48, v2_48, v2_73 * v2_73),
-        );
-        let v2_121 = Self::__fma(v2_c38, v2_108, v2_s38 * v2_119);
-        let v2_124 = Self::__fma(v2_c81, v2_54, v2_s81 * v2_75);
-        let v2_125 = v2_84 * v2_124;
-        let v2_127 = 0.00004 * v2_s81;
-        let v2_129 = 0.00004 * v2_c81;
-        let v2_131 = Self::__fma(
-            (-0.001243584),
-            v2_121,
+        let v2_82 = qdd[4] - v2_80;
+        let v2_83 = Self::__fma((-0.00288), v2_82, 0.00288 * v2_76);
+        let v2_85 = v2_68 * v2_68;
+        let v2_86 = v2_75 * v2_75;
+        let v2_87 = Self::__fma((-0.00288), v2_86, (-0.00288) * v2_85);
+        let v2_89 = Self::__fma(v2_c30, v2_83, -(v2_s30) * v2_87);
+        let v2_91 = v2_39 * v2_17;
+        let v2_92 = Self::__fma(
+            v2_c28,
+            v2_70,
             Self::__fma(
-                -(v2_129),
-                v2_125,
+                v2_s28,
+                v2_89,
+                Self::__fma(0.025375, v2_27 - v2_91, (-0.89133) * (v2_72 + v2_63)),
+            ),
+        );
+        let v2_93 = v2_20 - v2_22;
+        let v2_94 = Self::__fma(
+            3.79559,
+            v2_93,
+            Self::__fma(0.1044, v2_6 + v2_10, -v2_92),
+        );
+        let v2_97 = Self::__fma(
+            (-0.6903913435),
+            v2_15,
+            Self::__fma((-0.023751), v2_5, (-1.529757522) * qd[1]),
+        );
+        let v2_99 = Self::__fma(0.0047376, v2_61, (-0.3576198455) * v2_39);
+        let v2_101 = Self::__fma(0.0068208, v2_61, 0.3261500705 * v2_17);
+        let v2_103 = v2_57 * v2_42;
+        let v2_104 = Self::__fma(0.025375, v2_61, (-0.89133) * v2_17);
+        let v2_107 = v2_39 * v2_39;
+        let v2_109 = Self::__fma(
+            -(v2_s28),
+            v2_70,
+            Self::__fma(
+                v2_c28,
+                v2_89,
                 Self::__fma(
-                    v2_127,
-                    v2_89,
-                    Self::__fma(0.00064216, v2_67, (-0.00024216) * v2_55),
+                    -(v2_61),
+                    v2_104,
+                    Self::__fma((-0.025375), v2_107, (-0.89133) * v2_53),
                 ),
             ),
         );
-        let v2_132 = Self::__fma(
-            (-0.001243584),
-            v2_79,
-            Self::__fma((-0.0013), v2_95, -v2_131),
+        let v2_110 = v2_61 * v2_61;
+        let v2_111 = Self::__fma((-0.15005), v2_17, 0.0203 * v2_39);
+        let v2_113 = Self::__fma(
+            (-0.0203),
+            v2_27,
+            Self::__fma(v2_17, v2_111, Self::__fma((-0.15005), v2_110, 0.4318 * v2_93)),
         );
-        let v2_134 = Self::__fma((-0.42025338149357644), v2_45, v2_22);
-        let v2_136 = Self::__fma(75.7029024189463, v2_45, v2_30);
-        let v2_138 = Self::__fma((-0.02846869285225447), v2_30, v2_22);
-        let v2_142 = Self::__fma(v2_s38, v2_68, -(v2_c38) * v2_77);
-        let v2_143 = Self::__fma(
-            0.003231126518797752,
-            v2_142,
-            Self::__fma(v2_22, v2_138, Self::__fma((-0.02846869285225447), v2_62, v2_96)),
+        let v2_118 = Self::__fma(
+            -(v2_s30),
+            v2_65,
+            Self::__fma(v2_c30, v2_50, Self::__fma(-(qd[4]), v2_75, qdd[5])),
         );
-        let v2_144 = v2_36 * v2_73;
-        let v2_149 = Self::__fma(
-            v2_c42,
-            v2_59,
-            Self::__fma(qd[3], v2_73, v2_62 * v2_s42),
+        let v2_119 = v2_68 * v2_75;
+        let v2_120 = Self::__fma(0.00004, v2_118, (-0.0004) * v2_119);
+        let v2_127 = Self::__fma(-(v2_s122), v2_75, -(v2_c122) * v2_68);
+        let v2_129 = qd[5] + v2_45;
+        let v2_130 = v2_129 * v2_127;
+        let v2_131 = v2_c122 * v2_130;
+        let v2_132 = qd[0] * qd[0] * v2_c2 * v2_s2;
+        let v2_133 = Self::__fma(
+            0.4318,
+            v2_132,
+            Self::__fma(9.81, v2_c2, 0.4318 * qdd[1]),
         );
-        let v2_152 = qdd[3] - v2_26;
-        let v2_154 = Self::__fma(
-            v2_c38,
-            v2_149,
-            Self::__fma(v2_s38, v2_152, qd[4] * v2_51),
+        let v2_136 = qd[0] * qd[0] * v2_c2 * v2_c2;
+        let v2_137 = qd[1] * qd[1];
+        let v2_138 = Self::__fma(
+            (-0.4318),
+            v2_136,
+            Self::__fma(9.81, v2_s2, (-0.4318) * v2_137),
         );
-        let v2_157 = Self::__fma(
-            -(v2_c42),
-            v2_93,
-            Self::__fma(-(v2_s42), v2_106, v2_149 - v2_144),
+        let v2_140 = Self::__fma(
+            0.15005,
+            v2_27,
+            Self::__fma(
+                -(v2_39),
+                v2_111,
+                Self::__fma(
+                    (-0.0203),
+                    v2_110,
+                    Self::__fma(v2_c11, v2_138, v2_s11 * v2_133),
+                ),
+            ),
         );
-        let v2_160 = v2_75 * v2_51;
-        let v2_163 = Self::__fma(
-            (-0.001243584),
-            v2_157,
+        let v2_143 = v2_36 * v2_57;
+        let v2_144 = Self::__fma(
+            -(v2_s28),
+            v2_140,
+            Self::__fma(
+                -(v2_c28),
+                v2_113,
+                Self::__fma((-0.4318), v2_65, 0.4318 * v2_143),
+            ),
+        );
+        let v2_147 = Self::__fma(v2_c122, v2_75, -(v2_s122) * v2_68);
+        let v2_148 = v2_129 * v2_147;
+        let v2_149 = v2_s122 * v2_148;
+        let v2_150 = Self::__fma(
+            (-0.00288),
+            v2_144,
             Self::__fma(
                 0.00024216,
-                v2_154,
-                Self::__fma(
-                    v2_129,
-                    v2_89,
-                    Self::__fma(v2_127, v2_125, 0.00064216 * v2_160),
-                ),
+                v2_67,
+                Self::__fma(0.00004, v2_131 + v2_149, 0.00064216 * v2_69),
             ),
         );
-        let v2_168 = Self::__fma(
-            -(v2_s38),
-            v2_149,
-            Self::__fma(v2_c38, v2_152, -(qd[4]) * v2_54),
-        );
-        let v2_170 = qdd[5] - v2_168;
-        let v2_172 = 0.0004 * v2_54;
-        let v2_174 = Self::__fma((-0.00004), v2_170, -(v2_75) * v2_172);
-        let v2_176 = v2_160 + v2_154;
-        let v2_177 = Self::__fma(
-            v2_c38,
-            v2_163,
+        let v2_152 = Self::__fma(v2_s30, v2_150, v2_c30 * v2_120);
+        let v2_153 = Self::__fma(
+            0.0203,
+            v2_92,
             Self::__fma(
-                -(v2_s38),
-                v2_174,
+                0.15005,
+                v2_109,
                 Self::__fma(
-                    (-0.001243584),
-                    v2_176,
-                    Self::__fma(0.0003, v2_149, 0.0016 * v2_144),
-                ),
-            ),
-        );
-        let v2_179 = 88.70596536085284 * v2_s42;
-        let v2_181 = 0.42025338149357644 * v2_30;
-        let v2_183 = 88.70596536085284 * v2_c42;
-        let v2_185 = Self::__fma(
-            v2_179,
-            v2_132,
-            Self::__fma(
-                -(v2_183),
-                v2_177,
-                Self::__fma(
-                    11.863896530168597,
-                    v2_143 - v2_34,
+                    (-0.025375),
+                    v2_113,
                     Self::__fma(
-                        (-28.840069753048827),
-                        v2_59,
+                        0.0016,
+                        v2_50,
                         Self::__fma(
-                            -(v2_181),
-                            v2_136,
-                            Self::__fma(-(v2_45), v2_134, v2_26),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_187 = Self::__fma(0.2989010989010989, v2_5, qd[1]);
-        let v2_191 = Self::__fma(-(v2_c42), v2_176, v2_s42 * v2_79);
-        let v2_196 = 0.003231126518797752 * v2_c42;
-        let v2_198 = 0.003231126518797752 * v2_s42;
-        let v2_200 = Self::__fma(
-            v2_198,
-            v2_176,
-            Self::__fma(
-                v2_196,
-                v2_79,
-                Self::__fma(
-                    v2_30,
-                    v2_138,
-                    Self::__fma((-0.02846869285225447), v2_96, -v2_62),
-                ),
-            ),
-        );
-        let v2_202 = Self::__fma((-28.840069753048827), v2_22, v2_30);
-        let v2_207 = 0.0003 * v2_48;
-        let v2_209 = Self::__fma(
-            v2_s38,
-            v2_163,
-            Self::__fma(v2_c38, v2_174, Self::__fma(0.0016, v2_152, -(v2_73) * v2_207)),
-        );
-        let v2_210 = 0.42025338149357644 * v2_22;
-        let v2_212 = Self::__fma(
-            88.70596536085284,
-            v2_209,
-            Self::__fma(
-                11.863896530168597,
-                v2_200,
-                Self::__fma(
-                    0.005186105558856896,
-                    v2_191,
-                    Self::__fma(
-                        0.33774962634829736,
-                        v2_34,
-                        Self::__fma(
-                            v2_45,
-                            v2_202,
+                            0.0068208,
+                            v2_63,
                             Self::__fma(
-                                v2_210,
-                                v2_136,
-                                Self::__fma((-0.42025338149357644), v2_62, v2_59),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_214 = Self::__fma(
-            0.034402227408577006,
-            v2_15,
-            Self::__fma((-2.5320624577037445), qd[1], v2_5),
-        );
-        let v2_216 = 0.016328708501542777 * v2_c12;
-        let v2_218 = 0.034402227408577006 * qd[1];
-        let v2_220 = 0.016328708501542777 * v2_s12;
-        let v2_222 = Self::__fma(
-            v2_216,
-            v2_185,
-            Self::__fma(
-                -(v2_220),
-                v2_212,
-                Self::__fma(
-                    v2_15,
-                    v2_214,
-                    Self::__fma(
-                        0.01028286357706917,
-                        v2_10,
-                        Self::__fma(
-                            2.3202220263643847,
-                            v2_18,
-                            Self::__fma(-(v2_218), v2_187, qdd[1]),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_225 = Self::__fma(
-            0.003231126518797752,
-            v2_191,
-            Self::__fma(0.02846869285225447, v2_92, v2_114 + v2_59),
-        );
-        let v2_228 = Self::__fma(
-            2.3202220263643847,
-            v2_5,
-            Self::__fma(0.01028286357706917, v2_15, qd[1]),
-        );
-        let v2_232 = Self::__fma(
-            -(v2_220),
-            v2_185,
-            Self::__fma(
-                -(v2_216),
-                v2_212,
-                Self::__fma(
-                    0.5574755500971892,
-                    v2_225,
-                    Self::__fma(
-                        -(qd[1]),
-                        v2_228,
-                        Self::__fma(
-                            v2_5,
-                            v2_214,
-                            Self::__fma(
-                                (-0.01028286357706917),
-                                v2_18,
-                                (-0.034402227408577006) * qdd[1],
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v2_234 = 0.6903913435 * v2_s0;
-        let v2_236 = 0.6903913435 * v2_c0;
-        let v2_238 = Self::__fma(
-            v2_236,
-            v2_232,
-            Self::__fma(-(v2_234), v2_222, 3.153542285625 * qdd[0]),
-        );
-        let v2_241 = Self::__fma(2.8777074308563817, v2_113, v2_115);
-        let v2_244 = Self::__fma(v2_s12, v2_200, -(v2_c12) * v2_143);
-        let v2_245 = Self::__fma((-0.3474988420565076), v2_105, v2_104);
-        let v2_250 = Self::__fma(v2_c42, v2_132, v2_s42 * v2_177);
-        let v2_251 = 0.011273198999999989 * v2_22;
-        let v2_253 = Self::__fma(-(v2_251), v2_134, v2_250);
-        let v2_254 = 0.011273198999999989 * v2_30;
-        let v2_256 = Self::__fma(-(v2_254), v2_202, -v2_253);
-        let v2_257 = 0.023751 * v2_5;
-        let v2_259 = 0.6903913435 * v2_15;
-        let v2_261 = Self::__fma(
-            (-0.384876294),
-            v2_245 + v2_244,
-            Self::__fma(
-                (-0.00005846399999999995),
-                v2_142,
-                Self::__fma(
-                    (-0.003807518749999996),
-                    v2_241,
-                    Self::__fma(
-                        0.0047376,
-                        v2_26,
-                        Self::__fma(
-                            v2_259,
-                            v2_228,
-                            Self::__fma(
-                                (-0.023751),
-                                v2_10,
+                                (-0.0003),
+                                v2_103,
                                 Self::__fma(
-                                    (-0.6903913435),
-                                    v2_18,
-                                    Self::__fma(
-                                        -(v2_257),
-                                        v2_187,
-                                        Self::__fma(
-                                            (-1.024164),
-                                            v2_s0,
-                                            Self::__fma(
-                                                37.2347379,
-                                                v2_c0,
-                                                Self::__fma(0.3586500705, v2_62, 1.748114002 * qdd[1]),
-                                            ),
-                                        ),
-                                    ),
+                                    v2_39,
+                                    v2_101,
+                                    Self::__fma(v2_17, v2_99, (-0.0047376) * v2_53),
                                 ),
                             ),
                         ),
                     ),
                 ),
             ),
-        ) - v2_256;
-        let v2_262 = Self::__fma(
-            (-0.00005846399999999995),
-            v2_142,
+        ) + v2_152;
+        let v2_155 = 0.4318 * v2_93;
+        let v2_156 = Self::__fma(
+            1.676010322,
+            v2_15,
+            Self::__fma(0.03798072, v2_5, (-0.6903913435) * qd[1]),
+        );
+        let v2_158 = Self::__fma(0.0068208, v2_17, (-0.0047376) * v2_39);
+        let v2_162 = Self::__fma(
+            v2_c30,
+            v2_150,
             Self::__fma(
-                (-0.384876294),
-                v2_245,
+                -(v2_s30),
+                v2_120,
                 Self::__fma(
-                    (-0.003807518749999996),
-                    v2_241,
-                    Self::__fma(0.0047376, v2_26, 0.3586500705 * v2_62),
+                    (-0.4318),
+                    v2_70,
+                    Self::__fma(0.0003, v2_65, 0.0016 * v2_143),
                 ),
             ),
-        ) - v2_256;
-        let v2_263 = 0.00004 * v2_170;
+        );
+        let v2_168 = Self::__fma(
+            v2_s30,
+            v2_83,
+            Self::__fma(
+                v2_c30,
+                v2_87,
+                Self::__fma(
+                    v2_17,
+                    v2_104,
+                    Self::__fma((-0.89133), v2_107, 0.025375 * v2_53),
+                ),
+            ),
+        );
+        let v2_169 = v2_36 * v2_42;
+        let v2_170 = v2_42 * v2_42;
+        let v2_171 = v2_57 * v2_57;
+        let v2_173 = Self::__fma(v2_17, v2_61, v2_53);
+        let v2_174 = v2_72 - v2_63;
+        let v2_177 = Self::__fma(-(v2_c11), v2_133, v2_s11 * v2_138);
+        let v2_178 = Self::__fma(
+            0.15005,
+            v2_174,
+            Self::__fma((-0.4318), v2_170 + v2_171, Self::__fma(0.0203, v2_173, -v2_177)),
+        );
+        let v2_182 = Self::__fma(
+            v2_c28,
+            v2_140,
+            Self::__fma(-(v2_s28), v2_113, Self::__fma(0.4318, v2_80, 0.4318 * v2_169)),
+        );
+        let v2_184 = Self::__fma(v2_c30, v2_182, v2_s30 * v2_178);
+        let v2_185 = v2_c122 * v2_148;
+        let v2_186 = v2_s122 * v2_130;
+        let v2_187 = Self::__fma(
+            0.00288,
+            v2_184,
+            Self::__fma(
+                0.00004,
+                v2_186 - v2_185,
+                Self::__fma((-0.00064216), v2_82, 0.00024216 * v2_76),
+            ),
+        );
+        let v2_188 = Self::__fma(0.0013, v2_169, -v2_187);
+        let v2_189 = Self::__fma(0.4318, v2_89, -v2_188);
+        let v2_191 = Self::__fma(
+            -(v2_s28),
+            v2_189,
+            Self::__fma(
+                v2_c28,
+                v2_162,
+                Self::__fma(
+                    (-0.15005),
+                    v2_168,
+                    Self::__fma(
+                        0.89133,
+                        v2_113,
+                        Self::__fma(
+                            0.0068208,
+                            v2_27,
+                            Self::__fma(
+                                0.3261500705,
+                                v2_63,
+                                Self::__fma(-(v2_61), v2_99, -(v2_39) * v2_158),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_193 = Self::__fma(
+            v2_s11,
+            v2_191,
+            Self::__fma(
+                v2_c11,
+                v2_153,
+                Self::__fma(
+                    (-0.4318),
+                    v2_94,
+                    Self::__fma(
+                        (-3.79559),
+                        v2_155,
+                        Self::__fma(
+                            qd[1],
+                            v2_156,
+                            Self::__fma(
+                                -(v2_15),
+                                v2_97,
+                                Self::__fma(0.03798072, v2_10, (-0.023751) * qdd[1]),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_195 = Self::__fma(0.03798072, v2_15, (-0.023751) * qd[1]);
+        let v2_200 = Self::__fma(
+            v2_c11,
+            v2_191,
+            Self::__fma(
+                -(v2_s11),
+                v2_153,
+                Self::__fma(
+                    0.1044,
+                    v2_155,
+                    Self::__fma(
+                        v2_5,
+                        v2_97,
+                        Self::__fma(
+                            0.03798072,
+                            v2_22,
+                            Self::__fma(
+                                1.676010322,
+                                v2_10,
+                                Self::__fma(-(qd[1]), v2_195, (-0.6903913435) * qdd[1]),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_202 = Self::__fma(
+            v2_c2,
+            v2_193,
+            Self::__fma(v2_s2, v2_200, (-0.125359463375) * qdd[0]),
+        );
+        let v2_205 = Self::__fma(0.1044, v2_15, (-3.79559) * v2_5);
+        let v2_207 = Self::__fma(
+            v2_s11,
+            v2_109,
+            Self::__fma(
+                v2_c11,
+                v2_168,
+                Self::__fma(
+                    -(v2_15),
+                    v2_205,
+                    Self::__fma((-0.1044), v2_137, 3.79559 * qdd[1]),
+                ),
+            ),
+        );
+        let v2_214 = Self::__fma(0.15005, v2_174, Self::__fma(0.0203, v2_173, -v2_177));
+        let v2_215 = Self::__fma(
+            v2_c28,
+            v2_189,
+            Self::__fma(
+                v2_s28,
+                v2_162,
+                Self::__fma(
+                    0.89133,
+                    v2_140,
+                    Self::__fma(
+                        (-0.025375),
+                        v2_214,
+                        Self::__fma(
+                            0.0047376,
+                            v2_27,
+                            Self::__fma(
+                                v2_61,
+                                v2_101,
+                                Self::__fma(-(v2_17), v2_158, (-0.3576198455) * v2_53),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        );
+        let v2_216 = Self::__fma(
+            0.4318,
+            v2_207,
+            Self::__fma(
+                0.0203,
+                v2_168,
+                Self::__fma(
+                    -(v2_5),
+                    v2_156,
+                    Self::__fma(
+                        (-0.023751),
+                        v2_22,
+                        Self::__fma(
+                            (-0.6903913435),
+                            v2_10,
+                            Self::__fma(
+                                3.79559,
+                                v2_133,
+                                Self::__fma(
+                                    (-0.1044),
+                                    v2_138,
+                                    Self::__fma(v2_15, v2_195, (-1.529757522) * qdd[1]),
+                                ),
+                            ),
+                        ),
+                    ),
+                ),
+            ),
+        ) - v2_215;
+        let v2_217 = Self::__fma(0.0203, v2_168, -v2_215);
+        let v2_218 = Self::__fma(0.0016, v2_50, Self::__fma((-0.0003), v2_103, v2_152));
+        let v2_219 = -(v2_187);
+        let v2_220 = 0.00004 * v2_118;
         <::nalgebra::SVector<
             f64,
             6,
         >>::from([
-            v2_238,
-            ::core::hint::black_box(v2_261),
-            v2_262,
-            ::core::hint::black_box(v2_209),
-            v2_131,
-            ::core::hint::black_box(v2_263),
+            v2_202,
+            ::core::hint::black_box(v2_216),
+            v2_217,
+            ::core::hint::black_box(v2_218),
+            v2_219,
+            ::core::hint::black_box(v2_220),
         ])
     }
     /// The joint torques τ = Y(q, q̇, q̈)·Π from base parameters Π (such as identified ones, 36 of them),
@@ -7400,395 +7416,305 @@ impl Puma560 {
     }
     /// (B(q), τ(q, q̇, 0)): the inertia matrix as `mass_matrix` and the bias of forward dynamics by
     /// Newton–Euler with q̈ = 0 on the base parameters' bodies (their values folded in), in one pass.
-    /// Computed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal
-    /// to the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.
     ///
-    /// Operations: 328 multiplications, 230 additions, 5 trigonometric calls.
+    /// Operations: 345 multiplications, 235 additions, 5 trigonometric calls.
     #[allow(unused_variables)]
     fn __mass_matrix_and_bias(
         &self,
         q: &::nalgebra::SVector<f64, 6>,
         qd: &::nalgebra::SVector<f64, 6>,
     ) -> (::nalgebra::SMatrix<f64, 6, 6>, ::nalgebra::SMatrix<f64, 6, 1>) {
-        let v16_3 = 3.141592653589793 + q[2];
-        let v16_11 = (-3.141592653589793) + q[3];
-        let v16_7 = 3.141592653589793 + q[4];
-        let v16_253 = (-3.141592653589793) + q[5];
-        let v16_within = Self::__trig_within([q[1], v16_3, v16_11, v16_7, v16_253]);
-        let (v16_s0, v16_c0) = Self::__sin_cos_in(q[1], v16_within);
-        let ([v16_s3, v16_s11, v16_s7, v16_s253], [v16_c3, v16_c11, v16_c7, v16_c253]) = Self::__sin_cos4_in(
-            [v16_3, v16_11, v16_7, v16_253],
+        let v16_within = Self::__trig_within([q[1], q[2], q[3], q[4], q[5]]);
+        let (v16_s37, v16_c37) = Self::__sin_cos_in(q[1], v16_within);
+        let ([v16_s14, v16_s3, v16_s0, v16_s217], [v16_c14, v16_c3, v16_c0, v16_c217]) = Self::__sin_cos4_in(
+            [q[2], q[3], q[4], q[5]],
             v16_within,
         );
-        let v16_9 = v16_s7 * v16_s7;
-        let v16_13 = v16_c11 * v16_s7;
-        let v16_15 = v16_c7 * v16_c7;
-        let v16_17 = v16_s11 * v16_s7;
-        let v16_18 = Self::__fma(
-            21.607199999999995,
-            v16_17,
+        let v16_2 = v16_s0 * v16_s0;
+        let v16_5 = v16_s0 * v16_c3;
+        let v16_7 = Self::__fma((-0.00288), v16_5, 0.025375);
+        let v16_9 = v16_c0 * v16_c0;
+        let v16_11 = v16_s0 * v16_s3;
+        let v16_13 = Self::__fma(
+            0.0406,
+            v16_7,
             Self::__fma(
-                (-2.923199999999997),
-                v16_13,
-                Self::__fma(6.053999999999999, v16_9, 40.0),
-            ) + v16_15,
+                0.000864288,
+                v16_11,
+                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
+            ),
         );
-        let v16_21 = 0.00020216 * v16_c7;
-        let v16_23 = Self::__fma(v16_s7, v16_21, (-0.0012435839999999998) * v16_s7);
-        let v16_24 = v16_c11 * v16_23;
-        let v16_25 = Self::__fma(0.00005846399999999995, v16_c7, (-0.011273198999999989))
-            - v16_24;
-        let v16_26 = v16_c3 * v16_25;
-        let v16_27 = 0.00004 * v16_s3;
-        let v16_29 = Self::__fma(-(v16_27), v16_18, v16_26);
-        let v16_31 = Self::__fma(0.00288, v16_13, (-0.025374999999999974));
-        let v16_33 = Self::__fma(0.00288, v16_c7, (-0.89133));
-        let v16_35 = Self::__fma(v16_s3, v16_31, v16_c3 * v16_33);
-        let v16_36 = Self::__fma((-0.0024871679999999997), v16_c7, 0.00064216);
-        let v16_38 = Self::__fma(
+        let v16_17 = Self::__fma(0.00288, v16_c0, 0.89133);
+        let v16_18 = v16_c0 * v16_s0;
+        let v16_19 = Self::__fma(0.00020216, v16_18, 0.001243584 * v16_s0);
+        let v16_20 = v16_c3 * v16_19;
+        let v16_22 = Self::__fma((-0.0203), v16_17, 0.0068208) + v16_20;
+        let v16_24 = v16_c14 * v16_22;
+        let v16_25 = Self::__fma(-(v16_s14), v16_13, v16_24);
+        let v16_27 = v16_s14 * v16_22;
+        let v16_28 = Self::__fma(0.002487168, v16_c0, 0.00064216);
+        let v16_30 = Self::__fma(
             0.00024216,
-            v16_15,
+            v16_9,
+            Self::__fma(0.00004, v16_2, Self::__fma(0.002487168, v16_c0, 0.0003)),
+        );
+        let v16_32 = Self::__fma(
+            v16_c3 * v16_c3,
+            v16_30,
             Self::__fma(
-                0.00004,
-                v16_9,
-                Self::__fma((-0.0024871679999999997), v16_c7, 0.0003),
+                v16_s3 * v16_s3,
+                v16_28,
+                Self::__fma(0.000864288, v16_11, 0.3261500705),
             ),
         );
-        let v16_40 = Self::__fma(
-            v16_c11 * v16_c11,
-            v16_38,
-            Self::__fma(
-                v16_s11 * v16_s11,
-                v16_36,
-                Self::__fma(0.000864288, v16_17, 0.32511984549999995),
-            ),
+        let v16_34 = Self::__fma(v16_c14, v16_32, -v16_27);
+        let v16_36 = Self::__fma(
+            -(v16_s14),
+            v16_25,
+            Self::__fma(v16_c14, v16_34, 1.676010322),
         );
-        let v16_42 = v16_s3 * v16_25;
-        let v16_43 = Self::__fma(v16_c3, v16_40, -v16_42);
-        let v16_45 = Self::__fma(
-            v16_c3,
-            v16_29,
-            Self::__fma(v16_s3, v16_43, Self::__fma((-0.4318), v16_35, (-0.0070992))),
+        let v16_45 = Self::__fma(v16_s14, v16_7, Self::__fma(v16_c14, v16_17, 0.1044));
+        let v16_46 = Self::__fma(
+            v16_c14,
+            v16_25,
+            Self::__fma(v16_s14, v16_34, Self::__fma((-0.4318), v16_45, 0.03798072)),
         );
-        let v16_49 = Self::__fma(v16_s3, v16_40, v16_26);
-        let v16_52 = 0.00004 * v16_c3;
-        let v16_54 = Self::__fma(v16_52, v16_18, v16_42);
-        let v16_56 = v16_c3 * v16_31;
-        let v16_58 = Self::__fma(-(v16_s3), v16_33, v16_56);
-        let v16_59 = Self::__fma(
-            v16_c3,
-            v16_54,
-            Self::__fma(v16_s3, v16_49, 0.8636 * v16_58),
+        let v16_48 = Self::__fma(v16_c37, v16_46, v16_s37 * v16_36);
+        let v16_51 = Self::__fma(v16_c14, v16_13, v16_27);
+        let v16_55 = Self::__fma(-(v16_c14), v16_7, v16_s14 * v16_17);
+        let v16_56 = 3.79559 - v16_55;
+        let v16_58 = Self::__fma(v16_s14, v16_32, v16_24);
+        let v16_60 = Self::__fma(
+            v16_c14,
+            v16_51,
+            Self::__fma(v16_s14, v16_58, 0.8636 * v16_56),
         );
-        let v16_61 = Self::__fma(v16_c0, v16_59, v16_s0 * v16_45);
+        let v16_63 = Self::__fma(v16_s37, v16_46, v16_c37 * v16_60);
         let v16_65 = Self::__fma(
-            -(v16_s3),
-            v16_29,
-            Self::__fma(v16_c3, v16_43, (-1.601861202)),
+            v16_c37,
+            v16_63,
+            Self::__fma(v16_s37, v16_48, (-0.125359463375)),
         );
-        let v16_68 = Self::__fma(v16_c0, v16_45, v16_s0 * v16_65);
-        let v16_70 = Self::__fma(
-            v16_s0,
-            v16_68,
-            Self::__fma(v16_c0, v16_61, 3.153542285625),
-        );
-        let v16_71 = v16_s11 * v16_23;
-        let v16_72 = Self::__fma((-0.15005), v16_33, 0.0047376) - v16_71;
-        let v16_74 = v16_s11 * v16_c11;
-        let v16_77 = Self::__fma(
-            v16_74,
-            v16_38,
-            Self::__fma(
-                (-0.15005),
-                v16_31,
-                Self::__fma(-(v16_74), v16_36, 0.00005846399999999995 * v16_17),
-            ),
-        );
-        let v16_78 = v16_c3 * v16_77;
-        let v16_79 = Self::__fma(
-            -(v16_s3),
-            v16_72,
-            Self::__fma((-0.001243584), v16_17, (-0.6903913435)),
-        ) + v16_78;
-        let v16_82 = v16_s3 * v16_77;
-        let v16_83 = Self::__fma(v16_c3, v16_72, (-0.023751)) + v16_82;
-        let v16_85 = Self::__fma(v16_c0, v16_83, v16_s0 * v16_79);
-        let v16_86 = Self::__fma((-0.00288), v16_c7, 0.89133);
-        let v16_87 = Self::__fma(0.15005, v16_86, 0.0047376) - v16_71;
-        let v16_89 = Self::__fma(-(v16_s3), v16_87, v16_78);
-        let v16_92 = Self::__fma(v16_c3, v16_87, v16_82);
-        let v16_94 = Self::__fma(v16_c0, v16_92, v16_s0 * v16_89);
-        let v16_95 = Self::__fma(
-            0.00004,
-            v16_15,
-            Self::__fma(0.00024216, v16_9, 0.0016),
-        );
-        let v16_96 = Self::__fma(
-            (-0.000432144),
-            v16_17,
-            Self::__fma(0.00005846399999999995, v16_13, -v16_95),
-        );
-        let v16_99 = Self::__fma(
-            v16_c3,
-            v16_96,
-            Self::__fma(v16_s3, v16_24, (-0.001243584) * v16_13),
-        );
-        let v16_103 = Self::__fma(-(v16_s3), v16_96, v16_c3 * v16_24);
-        let v16_105 = Self::__fma(v16_s0, v16_103, v16_c0 * v16_99);
-        let v16_106 = v16_s11 * v16_c7;
-        let v16_108 = 0.000432144 * v16_c7;
-        let v16_110 = Self::__fma(v16_c11, v16_108, 0.00005846399999999995 * v16_106);
-        let v16_112 = Self::__fma(0.0012435839999999998, v16_c7, (-0.00064216));
-        let v16_114 = Self::__fma(-(v16_s11), v16_112, 0.000432144 * v16_s7);
-        let v16_116 = Self::__fma(
-            v16_c3,
-            v16_110,
-            Self::__fma(v16_s3, v16_114, (-0.001243584) * v16_106),
-        );
-        let v16_120 = Self::__fma(-(v16_s3), v16_110, v16_c3 * v16_114);
-        let v16_122 = Self::__fma(v16_c0, v16_116, v16_s0 * v16_120);
-        let v16_123 = v16_c7 * v16_s3;
-        let v16_126 = Self::__fma(v16_52, v16_13, (-0.00004) * v16_123);
-        let v16_132 = Self::__fma(v16_27, v16_13, v16_c7 * v16_52);
-        let v16_134 = Self::__fma(v16_c0, v16_132, v16_s0 * v16_126);
-        let v16_137 = qd[0] * v16_s0;
-        let v16_138 = qd[1] * v16_137;
-        let v16_140 = qd[1] + qd[2];
-        let v16_142 = qd[0] * v16_c0;
-        let v16_145 = Self::__fma(-(v16_s3), v16_137, v16_c3 * v16_142);
-        let v16_148 = Self::__fma(v16_c3, v16_137, v16_s3 * v16_142);
-        let v16_149 = Self::__fma(
-            0.32511984549999995,
-            v16_148,
-            (-0.011273198999999989) * v16_145,
-        );
-        let v16_154 = Self::__fma(-(v16_s11), v16_148, v16_140 * v16_c11);
-        let v16_158 = Self::__fma(v16_c11, v16_148, v16_140 * v16_s11);
-        let v16_159 = v16_154 * v16_158;
-        let v16_160 = Self::__fma(0.0047376, v16_145, 0.3586500705 * v16_140);
-        let v16_163 = qd[1] * v16_142;
-        let v16_166 = Self::__fma(qd[2], v16_148, v16_s3 * v16_163);
-        let v16_167 = Self::__fma(v16_c3, v16_138, v16_166);
-        let v16_172 = Self::__fma(-(v16_s3), v16_138, v16_c3 * v16_163);
-        let v16_173 = Self::__fma(qd[2], v16_145, v16_172);
-        let v16_174 = Self::__fma((-0.89133), v16_148, 0.025374999999999974 * v16_145);
-        let v16_178 = qd[3] - v16_145;
-        let v16_180 = Self::__fma(v16_c7, v16_158, v16_s7 * v16_178);
-        let v16_183 = Self::__fma(v16_s7, v16_158, -(v16_c7) * v16_178);
-        let v16_184 = -v16_183;
-        let v16_185 = v16_180 * v16_184;
-        let v16_189 = Self::__fma(v16_s11, v16_173, qd[3] * v16_158);
-        let v16_190 = 0.00288 * (v16_189 - v16_185);
-        let v16_193 = qd[4] - v16_154;
-        let v16_194 = v16_193 * v16_193;
-        let v16_195 = v16_180 * v16_180;
-        let v16_196 = Self::__fma(0.00288, v16_195, 0.00288 * v16_194);
-        let v16_198 = Self::__fma(v16_c7, v16_190, -(v16_s7) * v16_196);
-        let v16_201 = v16_193 * v16_184;
-        let v16_204 = Self::__fma(v16_c11, v16_173, qd[3] * v16_154);
-        let v16_210 = Self::__fma(qd[4], v16_184, v16_s7 * v16_167);
-        let v16_211 = Self::__fma(v16_c7, v16_204, v16_210);
-        let v16_212 = v16_201 + v16_211;
-        let v16_215 = 0.00288 * v16_s11;
-        let v16_217 = Self::__fma(v16_c11, v16_198, -(v16_215) * v16_212);
-        let v16_218 = Self::__fma(v16_145, v16_174, v16_217);
-        let v16_221 = 0.00288 * v16_c11;
-        let v16_223 = Self::__fma(v16_s11, v16_198, v16_221 * v16_212);
-        let v16_228 = Self::__fma(qd[4], v16_180, -(v16_c7) * v16_167);
-        let v16_229 = Self::__fma(v16_s7, v16_204, v16_228);
-        let v16_230 = 0.0004 * v16_180;
-        let v16_232 = Self::__fma((-0.00004), v16_229, -(v16_193) * v16_230);
-        let v16_234 = v16_178 * v16_154;
-        let v16_235 = v16_140 * v16_148;
-        let v16_236 = v16_145 * v16_145;
-        let v16_237 = v16_140 * v16_140;
-        let v16_239 = Self::__fma(
-            qd[0] * qd[0] * v16_c0,
-            v16_s0,
-            22.71885132005558 * v16_c0,
-        );
-        let v16_243 = Self::__fma(
-            qd[0] * qd[0] * v16_c0,
-            v16_c0,
-            Self::__fma((-22.71885132005558), v16_s0, qd[1] * qd[1]),
-        );
-        let v16_245 = 0.4318 * v16_s3;
-        let v16_247 = 0.4318 * v16_c3;
-        let v16_249 = Self::__fma(-(v16_247), v16_243, v16_245 * v16_239);
-        let v16_250 = Self::__fma(
-            0.15005,
-            v16_235 - v16_167,
-            Self::__fma(0.02029999999999998, v16_237 + v16_236, v16_249),
-        );
-        let v16_256 = qd[5] + v16_183;
-        let v16_260 = Self::__fma(v16_c253, v16_180, v16_s253 * v16_193);
-        let v16_261 = v16_256 * v16_260;
-        let v16_265 = Self::__fma(-(v16_s253), v16_180, v16_c253 * v16_193);
-        let v16_266 = v16_256 * v16_265;
-        let v16_269 = Self::__fma(v16_148, v16_148, v16_236);
-        let v16_270 = v16_235 + v16_167;
-        let v16_271 = Self::__fma(
-            (-0.02029999999999998),
-            v16_270,
-            Self::__fma((-0.15005), v16_269, 0.8636 * v16_138),
-        );
-        let v16_274 = 0.00004 * v16_s253;
-        let v16_276 = 0.00004 * v16_c253;
-        let v16_279 = Self::__fma(
-            0.00024216,
-            v16_211,
-            Self::__fma(
-                v16_276,
-                v16_266,
-                Self::__fma(
-                    v16_274,
-                    v16_261,
-                    Self::__fma(
-                        v16_221,
-                        v16_271,
-                        Self::__fma(
-                            -(v16_215),
-                            v16_250,
-                            Self::__fma(
-                                0.00064216,
-                                v16_201,
-                                Self::__fma(
-                                    (-0.0012435839999999998),
-                                    v16_204,
-                                    0.0012435839999999998 * v16_234,
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        );
-        let v16_281 = Self::__fma(v16_s7, v16_279, v16_c7 * v16_232);
-        let v16_282 = v16_237 - v16_269;
-        let v16_283 = Self::__fma(
-            0.15005,
-            v16_218,
-            Self::__fma(
-                0.02029999999999998,
-                v16_223,
-                Self::__fma(
-                    0.0038075187499999963,
-                    v16_282,
-                    Self::__fma(
-                        (-0.0016),
-                        v16_167,
-                        Self::__fma(
-                            (-0.011273198999999989),
-                            v16_173,
-                            Self::__fma(
-                                0.0003,
-                                v16_159,
-                                Self::__fma(
-                                    v16_140,
-                                    v16_149,
-                                    Self::__fma(
-                                        -(v16_148),
-                                        v16_160,
-                                        0.021913849999999978 * v16_138,
-                                    ),
-                                ),
-                            ),
-                        ),
-                    ),
-                ),
-            ),
-        ) - v16_281;
-        let v16_285 = Self::__fma((-0.0070992), v16_137, (-0.023751) * qd[1]);
-        let v16_287 = Self::__fma(
-            (-0.6903913435),
-            v16_137,
-            Self::__fma((-0.023751), v16_142, 1.748114002 * qd[1]),
-        );
-        let v16_289 = Self::__fma((-0.011273198999999989), v16_148, 0.0047376 * v16_140);
-        let v16_291 = v16_178 * v16_158;
-        let v16_294 = Self::__fma(-(v16_c253), v16_261, v16_s253 * v16_266);
-        let v16_296 = v16_154 * v16_154;
-        let v16_297 = v16_158 * v16_158;
-        let v16_302 = Self::__fma(v16_245, v16_243, v16_247 * v16_239);
-        let v16_303 = v16_140 * v16_145;
-        let v16_304 = v16_303 - v16_173;
-        let v16_305 = 0.02029999999999998 * v16_148;
-        let v16_307 = Self::__fma(
+        let v16_66 = v16_s3 * v16_19;
+        let v16_68 = 0.0047376 + v16_66;
+        let v16_69 = Self::__fma((-0.15005), v16_17, -v16_68);
+        let v16_71 = v16_c3 * v16_s3;
+        let v16_74 = Self::__fma(v16_71, v16_30, -(v16_71) * v16_28);
+        let v16_75 = Self::__fma(
             (-0.15005),
-            v16_304,
+            v16_7,
+            Self::__fma((-0.000058464), v16_11, -v16_74),
+        );
+        let v16_77 = Self::__fma(-(v16_c14), v16_75, v16_s14 * v16_69);
+        let v16_78 = Self::__fma((-0.001243584), v16_11, (-0.6903913435)) - v16_77;
+        let v16_82 = Self::__fma(v16_s14, v16_75, v16_c14 * v16_69);
+        let v16_83 = (-0.023751) + v16_82;
+        let v16_85 = Self::__fma(v16_c37, v16_83, v16_s37 * v16_78);
+        let v16_86 = -v16_77;
+        let v16_90 = Self::__fma(v16_s37, v16_86, v16_c37 * v16_82);
+        let v16_91 = Self::__fma(
+            (-0.000058464),
+            v16_5,
+            Self::__fma(
+                0.000432144,
+                v16_11,
+                Self::__fma(0.00004, v16_9, Self::__fma(0.00024216, v16_2, 0.0016)),
+            ),
+        );
+        let v16_94 = Self::__fma(-(v16_s14), v16_91, v16_c14 * v16_20);
+        let v16_98 = Self::__fma(
+            v16_c14,
+            v16_91,
+            Self::__fma(v16_s14, v16_20, (-0.001243584) * v16_5),
+        );
+        let v16_100 = Self::__fma(v16_c37, v16_98, v16_s37 * v16_94);
+        let v16_101 = Self::__fma((-0.001243584), v16_c0, (-0.00064216));
+        let v16_103 = Self::__fma(-(v16_s3), v16_101, 0.000432144 * v16_s0);
+        let v16_105 = v16_c0 * v16_s3;
+        let v16_106 = v16_c0 * v16_c3;
+        let v16_108 = Self::__fma((-0.000432144), v16_106, (-0.000058464) * v16_105);
+        let v16_110 = Self::__fma(
+            v16_c14,
+            v16_108,
+            Self::__fma(v16_s14, v16_103, (-0.001243584) * v16_105),
+        );
+        let v16_114 = Self::__fma(-(v16_s14), v16_108, v16_c14 * v16_103);
+        let v16_116 = Self::__fma(v16_c37, v16_110, v16_s37 * v16_114);
+        let v16_117 = v16_c14 * v16_5;
+        let v16_118 = v16_c0 * v16_s14;
+        let v16_119 = Self::__fma((-0.00004), v16_117, (-0.00004) * v16_118);
+        let v16_121 = v16_c0 * v16_c14;
+        let v16_122 = v16_s14 * v16_5;
+        let v16_123 = Self::__fma((-0.00004), v16_122, 0.00004 * v16_121);
+        let v16_125 = Self::__fma(v16_c37, v16_123, v16_s37 * v16_119);
+        let v16_128 = qd[1] + qd[2];
+        let v16_131 = qd[0] * v16_c37;
+        let v16_133 = qd[0] * v16_s37;
+        let v16_135 = Self::__fma(v16_c14, v16_133, v16_s14 * v16_131);
+        let v16_136 = Self::__fma(0.0068208, v16_135, (-0.0047376) * v16_128);
+        let v16_141 = Self::__fma(v16_c3, v16_135, -(v16_128) * v16_s3);
+        let v16_145 = Self::__fma(-(v16_c14), v16_131, v16_s14 * v16_133);
+        let v16_146 = qd[3] - v16_145;
+        let v16_147 = v16_146 * v16_141;
+        let v16_150 = Self::__fma(-(v16_s0), v16_141, v16_c0 * v16_146);
+        let v16_154 = Self::__fma(v16_c0, v16_141, v16_s0 * v16_146);
+        let v16_155 = v16_150 * v16_154;
+        let v16_156 = qd[1] * v16_131;
+        let v16_158 = qd[1] * v16_133;
+        let v16_160 = -v16_145;
+        let v16_162 = Self::__fma(-(qd[2]), v16_160, v16_s14 * v16_158);
+        let v16_163 = Self::__fma(v16_c14, v16_156, -v16_162);
+        let v16_167 = Self::__fma(v16_s3, v16_163, qd[3] * v16_141);
+        let v16_168 = 0.00288 * (v16_155 - v16_167);
+        let v16_173 = Self::__fma(v16_s3, v16_135, v16_128 * v16_c3);
+        let v16_174 = qd[4] + v16_173;
+        let v16_175 = v16_174 * v16_174;
+        let v16_176 = v16_154 * v16_154;
+        let v16_177 = Self::__fma((-0.00288), v16_176, (-0.00288) * v16_175);
+        let v16_179 = Self::__fma(v16_c0, v16_168, -(v16_s0) * v16_177);
+        let v16_180 = v16_160 * v16_160;
+        let v16_182 = Self::__fma((-0.15005), v16_135, 0.0203 * v16_128);
+        let v16_183 = v16_135 * v16_182;
+        let v16_187 = Self::__fma(qd[2], v16_135, v16_s14 * v16_156);
+        let v16_188 = Self::__fma(v16_c14, v16_158, v16_187);
+        let v16_189 = Self::__fma(
+            0.0203,
+            v16_188,
+            Self::__fma((-0.15005), v16_180, Self::__fma(0.8636, v16_158, v16_183)),
+        );
+        let v16_191 = qd[0] * qd[0] * v16_c37 * v16_s37;
+        let v16_192 = Self::__fma(0.4318, v16_191, 9.81 * v16_c37);
+        let v16_194 = qd[0] * qd[0] * v16_c37 * v16_c37;
+        let v16_195 = qd[1] * qd[1];
+        let v16_196 = Self::__fma(
+            (-0.4318),
+            v16_194,
+            Self::__fma(9.81, v16_s37, (-0.4318) * v16_195),
+        );
+        let v16_199 = Self::__fma(-(v16_128), v16_182, v16_c14 * v16_196);
+        let v16_200 = Self::__fma(v16_s14, v16_192, v16_199);
+        let v16_201 = Self::__fma(
+            (-0.15005),
+            v16_188,
+            Self::__fma((-0.0203), v16_180, v16_200),
+        );
+        let v16_203 = Self::__fma(
+            v16_c3,
+            v16_201,
+            Self::__fma(-(v16_s3), v16_189, 0.4318 * (v16_147 - v16_167)),
+        );
+        let v16_205 = v16_141 * v16_141;
+        let v16_206 = -v16_173;
+        let v16_207 = v16_206 * v16_206;
+        let v16_208 = v16_135 * v16_160;
+        let v16_209 = v16_128 * v16_160;
+        let v16_210 = v16_209 - v16_163;
+        let v16_213 = Self::__fma(-(v16_s14), v16_196, v16_c14 * v16_192);
+        let v16_214 = Self::__fma(
+            0.15005,
+            v16_210,
             Self::__fma(
                 (-0.4318),
-                v16_296 + v16_297,
-                Self::__fma(v16_145, v16_305, -v16_302),
+                v16_205 + v16_207,
+                Self::__fma(0.0203, v16_208, v16_213),
             ),
         );
-        let v16_311 = Self::__fma(
-            v16_s11,
-            v16_271,
+        let v16_216 = Self::__fma(v16_c0, v16_203, v16_s0 * v16_214);
+        let v16_220 = qd[5] + v16_150;
+        let v16_224 = Self::__fma(v16_c217, v16_154, -(v16_s217) * v16_174);
+        let v16_225 = v16_220 * v16_224;
+        let v16_229 = Self::__fma(-(v16_s217), v16_154, -(v16_c217) * v16_174);
+        let v16_230 = v16_220 * v16_229;
+        let v16_232 = Self::__fma(-(v16_s217), v16_230, v16_c217 * v16_225);
+        let v16_233 = Self::__fma(
+            0.00288,
+            v16_216,
             Self::__fma(
-                v16_c11,
-                v16_250,
-                Self::__fma((-0.4318), v16_189, 0.4318 * v16_291),
-            ),
-        );
-        let v16_313 = Self::__fma(v16_c7, v16_311, v16_s7 * v16_307);
-        let v16_314 = Self::__fma(
-            (-149.93055555555554),
-            v16_198,
-            Self::__fma(
-                0.01388888888888889,
-                v16_294,
+                (-0.00004),
+                v16_232,
                 Self::__fma(
-                    (-0.08408333333333333),
-                    v16_185,
+                    0.4318,
+                    v16_179,
                     Self::__fma(
-                        0.2229722222222222,
-                        v16_189,
-                        Self::__fma(0.45138888888888884, v16_291, v16_313),
+                        (-0.00064216),
+                        v16_167,
+                        Self::__fma(0.00024216, v16_155, (-0.0013) * v16_147),
                     ),
                 ),
             ),
         );
-        let v16_318 = Self::__fma(
-            v16_c7,
-            v16_279,
+        let v16_235 = v16_174 * v16_154;
+        let v16_238 = Self::__fma(v16_c3, v16_163, qd[3] * v16_206);
+        let v16_242 = -v16_188;
+        let v16_244 = Self::__fma(-(v16_c0), v16_242, qd[4] * v16_154);
+        let v16_245 = Self::__fma(v16_s0, v16_238, v16_244);
+        let v16_246 = Self::__fma((-0.00004), v16_245, (-0.0004) * v16_235);
+        let v16_248 = v16_174 * v16_150;
+        let v16_249 = v16_c3 * v16_189;
+        let v16_250 = v16_c217 * v16_230;
+        let v16_251 = v16_s3 * v16_201;
+        let v16_252 = v16_s217 * v16_225;
+        let v16_253 = v16_146 * v16_206;
+        let v16_257 = Self::__fma(v16_s0, v16_242, qd[4] * v16_150);
+        let v16_258 = Self::__fma(v16_c0, v16_238, v16_257);
+        let v16_259 = Self::__fma(
+            0.00288,
+            v16_249 + v16_251,
             Self::__fma(
-                -(v16_s7),
-                v16_232,
+                0.00004,
+                v16_250 + v16_252,
                 Self::__fma(
-                    (-0.0012435839999999998),
-                    v16_212,
-                    Self::__fma(0.0003, v16_204, 0.0016 * v16_234),
+                    0.00024216,
+                    v16_258,
+                    Self::__fma(0.001243584, v16_238 - v16_253, 0.00064216 * v16_248),
                 ),
             ),
         );
-        let v16_324 = Self::__fma(v16_s7, v16_190, v16_c7 * v16_196);
-        let v16_325 = Self::__fma(v16_148, v16_174, v16_324);
-        let v16_327 = Self::__fma(
-            v16_215,
-            v16_314,
+        let v16_261 = v16_248 + v16_258;
+        let v16_262 = Self::__fma(
+            v16_c0,
+            v16_259,
             Self::__fma(
-                v16_c11,
-                v16_318,
+                -(v16_s0),
+                v16_246,
                 Self::__fma(
-                    0.15005,
-                    v16_325,
+                    0.001243584,
+                    v16_261,
+                    Self::__fma(0.0003, v16_238, 0.0016 * v16_253),
+                ),
+            ),
+        );
+        let v16_264 = Self::__fma((-0.0047376), v16_145, (-0.3576198455) * v16_128);
+        let v16_267 = Self::__fma((-0.89133), v16_135, (-0.025375) * v16_145);
+        let v16_270 = Self::__fma(v16_s0, v16_168, v16_135 * v16_267);
+        let v16_271 = Self::__fma(v16_c0, v16_177, v16_270);
+        let v16_272 = v16_128 * v16_128;
+        let v16_273 = v16_180 - v16_272;
+        let v16_274 = Self::__fma(
+            v16_c3,
+            v16_262,
+            Self::__fma(
+                -(v16_s3),
+                v16_233,
+                Self::__fma(
+                    (-0.15005),
+                    v16_271,
                     Self::__fma(
-                        (-0.13374406649999998),
-                        v16_282,
+                        0.3261500705,
+                        v16_163,
                         Self::__fma(
-                            0.011273198999999989,
-                            v16_167,
+                            0.011273199,
+                            v16_188,
                             Self::__fma(
-                                0.32511984549999995,
-                                v16_173,
+                                0.89133,
+                                v16_183,
                                 Self::__fma(
-                                    v16_145,
-                                    v16_160,
+                                    (-0.1337440665),
+                                    v16_273,
                                     Self::__fma(
-                                        -(v16_140),
-                                        v16_289,
-                                        (-0.7697525879999999) * v16_138,
+                                        -(v16_160),
+                                        v16_264,
+                                        Self::__fma(-(v16_128), v16_136, 0.769752588 * v16_158),
                                     ),
                                 ),
                             ),
@@ -7797,118 +7723,197 @@ impl Puma560 {
                 ),
             ),
         );
-        let v16_329 = Self::__fma(
-            v16_c3,
-            v16_327,
+        let v16_278 = Self::__fma(
+            (-0.6903913435),
+            v16_133,
+            Self::__fma((-0.023751), v16_131, (-1.529757522) * qd[1]),
+        );
+        let v16_280 = Self::__fma(
+            1.676010322,
+            v16_133,
+            Self::__fma(0.03798072, v16_131, (-0.6903913435) * qd[1]),
+        );
+        let v16_282 = v16_128 * v16_135;
+        let v16_283 = v16_141 * v16_206;
+        let v16_284 = Self::__fma(0.3261500705, v16_135, (-0.0068208) * v16_145);
+        let v16_289 = Self::__fma(v16_s0, v16_259, v16_c0 * v16_246);
+        let v16_293 = (-0.00288) * v16_261;
+        let v16_295 = Self::__fma(-(v16_s3), v16_293, v16_c3 * v16_179);
+        let v16_296 = Self::__fma(v16_160, v16_267, -v16_295);
+        let v16_299 = Self::__fma(v16_c3, v16_293, v16_s3 * v16_179);
+        let v16_300 = Self::__fma(
+            (-0.15005),
+            v16_296,
             Self::__fma(
-                -(v16_s3),
-                v16_283,
+                0.0203,
+                v16_299,
                 Self::__fma(
-                    v16_142,
-                    v16_287,
+                    (-0.011273199),
+                    v16_163,
                     Self::__fma(
-                        -(qd[1]),
-                        v16_285,
-                        Self::__fma((-1.601861202), v16_163, 0.0070992 * v16_138),
+                        (-0.002630225),
+                        v16_188,
+                        Self::__fma(
+                            (-0.0003),
+                            v16_283,
+                            Self::__fma(
+                                (-0.025375),
+                                v16_183,
+                                Self::__fma(
+                                    v16_128,
+                                    v16_284,
+                                    Self::__fma(
+                                        0.00380751875,
+                                        v16_273,
+                                        Self::__fma(
+                                            v16_135,
+                                            v16_264,
+                                            Self::__fma(
+                                                (-0.018093999),
+                                                v16_209,
+                                                Self::__fma(
+                                                    (-0.0005151125),
+                                                    v16_282,
+                                                    (-0.02191385) * v16_158,
+                                                ),
+                                            ),
+                                        ),
+                                    ),
+                                ),
+                            ),
+                        ),
                     ),
                 ),
             ),
-        );
-        let v16_334 = Self::__fma(
-            (-1.601861202),
-            v16_137,
-            Self::__fma((-0.0070992), v16_142, (-0.6903913435) * qd[1]),
-        );
-        let v16_336 = Self::__fma(
-            v16_s3,
-            v16_327,
+        ) + v16_289;
+        let v16_303 = Self::__fma(
+            v16_c14,
+            v16_300,
             Self::__fma(
-                v16_c3,
-                v16_283,
+                v16_s14,
+                v16_274,
                 Self::__fma(
-                    (-0.4318),
-                    v16_223,
+                    0.4318,
+                    v16_299,
                     Self::__fma(
-                        0.010956924999999989,
-                        v16_270,
+                        (-0.384876294),
+                        v16_209 + v16_163,
                         Self::__fma(
-                            0.38487629399999995,
-                            v16_303 + v16_173,
+                            (-0.010956925),
+                            v16_282 + v16_188,
                             Self::__fma(
                                 qd[1],
-                                v16_334,
-                                Self::__fma(-(v16_137), v16_287, (-0.0070992) * v16_163),
+                                v16_280,
+                                Self::__fma(
+                                    -(v16_133),
+                                    v16_278,
+                                    Self::__fma(
+                                        (-0.05217912),
+                                        v16_156,
+                                        (-6.555743048) * v16_158,
+                                    ),
+                                ),
                             ),
                         ),
                     ),
                 ),
             ),
         );
-        let v16_338 = Self::__fma(v16_c0, v16_336, v16_s0 * v16_329);
-        let v16_341 = Self::__fma(v16_s11 * v16_s11, v16_38, v16_c11 * v16_c11 * v16_36);
-        let v16_342 = Self::__fma(
-            0.8636,
-            v16_58,
-            Self::__fma((-0.0001169279999999999), v16_13, 2.1067640725),
-        ) + v16_341;
-        let v16_344 = Self::__fma(v16_s3, v16_86, v16_56);
-        let v16_345 = Self::__fma(
-            0.4318,
-            v16_344,
-            Self::__fma((-0.0001169279999999999), v16_13, 0.3586500705),
-        ) + v16_341;
-        let v16_347 = 0.001243584 * v16_s3;
-        let v16_349 = Self::__fma(-(v16_347), v16_17, v16_71);
-        let v16_350 = v16_c11 * v16_112;
-        let v16_353 = Self::__fma(-(v16_c11), v16_123, v16_c3 * v16_s7);
-        let v16_354 = Self::__fma(
-            (-0.001243584),
-            v16_353,
-            Self::__fma(0.00005846399999999995, v16_s7, v16_350),
-        );
-        let v16_355 = 0.00004 * v16_17;
-        let v16_358 = Self::__fma(0.89133, v16_237, -v16_325);
-        let v16_360 = Self::__fma(0.025374999999999974, v16_237, v16_218);
-        let v16_366 = Self::__fma(-(v16_s11), v16_318, v16_145 * v16_149);
-        let v16_367 = Self::__fma(v16_148, v16_289, -v16_366);
-        let v16_369 = Self::__fma(-(v16_221), v16_314, v16_367);
-        let v16_372 = Self::__fma(
-            v16_245,
-            v16_360,
+        let v16_305 = Self::__fma(0.03798072, v16_133, (-0.023751) * qd[1]);
+        let v16_310 = Self::__fma(
+            -(v16_s14),
+            v16_300,
             Self::__fma(
-                v16_247,
-                v16_358,
+                v16_c14,
+                v16_274,
                 Self::__fma(
-                    0.02029999999999998,
-                    v16_324,
+                    v16_131,
+                    v16_278,
                     Self::__fma(
-                        (-0.0038075187499999963),
-                        v16_304,
+                        -(qd[1]),
+                        v16_305,
+                        Self::__fma(1.676010322, v16_156, 0.05217912 * v16_158),
+                    ),
+                ),
+            ),
+        );
+        let v16_312 = Self::__fma(v16_s37, v16_310, v16_c37 * v16_303);
+        let v16_315 = Self::__fma(v16_s3 * v16_s3, v16_30, v16_c3 * v16_c3 * v16_28);
+        let v16_316 = Self::__fma(
+            0.8636,
+            v16_56,
+            Self::__fma(0.0406, v16_7, (-1.1721376765)),
+        ) + v16_315;
+        let v16_317 = 0.3576198455 + v16_315;
+        let v16_318 = Self::__fma((-0.0203), v16_7, -v16_317);
+        let v16_319 = -v16_55;
+        let v16_320 = Self::__fma(0.4318, v16_319, Self::__fma(0.0203, v16_7, -v16_318));
+        let v16_321 = v16_s14 * v16_11;
+        let v16_322 = Self::__fma(0.001243584, v16_321, -v16_66);
+        let v16_323 = v16_c3 * v16_101;
+        let v16_324 = v16_s14 * v16_106;
+        let v16_325 = v16_s0 * v16_c14;
+        let v16_326 = Self::__fma((-0.00288), v16_324, (-0.00288) * v16_325);
+        let v16_327 = Self::__fma(
+            0.4318,
+            v16_326,
+            Self::__fma((-0.000058464), v16_s0, -v16_323),
+        );
+        let v16_328 = 0.00004 * v16_11;
+        let v16_329 = Self::__fma((-0.025375), v16_272, -v16_296);
+        let v16_330 = v16_s14 * v16_329;
+        let v16_332 = Self::__fma((-0.89133), v16_272, v16_271);
+        let v16_333 = v16_c14 * v16_332;
+        let v16_334 = Self::__fma(0.1044, v16_133, (-3.79559) * v16_131);
+        let v16_335 = v16_133 * v16_334;
+        let v16_341 = Self::__fma(v16_c3, v16_233, -(v16_135) * v16_136);
+        let v16_342 = Self::__fma(v16_160, v16_284, v16_341);
+        let v16_343 = Self::__fma(v16_s3, v16_262, v16_342);
+        let v16_344 = Self::__fma(
+            0.4318,
+            v16_333 - v16_335 + v16_330,
+            Self::__fma(
+                0.0203,
+                v16_271,
+                Self::__fma(
+                    0.00380751875,
+                    v16_210,
+                    Self::__fma(
+                        (-0.89133),
+                        v16_200,
                         Self::__fma(
-                            (-0.1384816665),
-                            v16_167,
+                            0.1384816665,
+                            v16_188,
                             Self::__fma(
-                                0.89133,
-                                v16_249,
+                                0.025375,
+                                v16_213,
                                 Self::__fma(
-                                    (-0.025374999999999974),
-                                    v16_302,
+                                    0.018093999,
+                                    v16_273,
                                     Self::__fma(
-                                        0.13374406649999998,
-                                        v16_235,
+                                        0.0005151125,
+                                        v16_208,
                                         Self::__fma(
-                                            -(v16_142),
-                                            v16_334,
+                                            -(v16_131),
+                                            v16_280,
                                             Self::__fma(
-                                                v16_137,
-                                                v16_285,
+                                                v16_133,
+                                                v16_305,
                                                 Self::__fma(
                                                     (-0.6903913435),
-                                                    v16_163,
+                                                    v16_156,
                                                     Self::__fma(
-                                                        0.023751,
-                                                        v16_138,
-                                                        Self::__fma((-1.024164), v16_s0, 37.2347379 * v16_c0),
+                                                        1.638935762,
+                                                        v16_191,
+                                                        Self::__fma(
+                                                            0.023751,
+                                                            v16_158,
+                                                            Self::__fma(
+                                                                0.04507992,
+                                                                v16_194,
+                                                                Self::__fma((-1.024164), v16_s37, 37.2347379 * v16_c37),
+                                                            ),
+                                                        ),
                                                     ),
                                                 ),
                                             ),
@@ -7920,61 +7925,66 @@ impl Puma560 {
                     ),
                 ),
             ),
-        ) + v16_369;
-        let v16_373 = Self::__fma((-0.0001169279999999999), v16_13, 0.3586500705)
-            + v16_341;
-        let v16_374 = Self::__fma(0.00005846399999999995, v16_s7, v16_350);
-        let v16_375 = Self::__fma(
-            0.02029999999999998,
-            v16_324,
+        ) - v16_343;
+        let v16_345 = Self::__fma(0.0203, v16_7, -v16_318);
+        let v16_346 = -(v16_66);
+        let v16_347 = Self::__fma((-0.000058464), v16_s0, -v16_323);
+        let v16_348 = Self::__fma(
+            0.0203,
+            v16_271,
             Self::__fma(
-                (-0.0038075187499999963),
-                v16_304,
+                0.00380751875,
+                v16_210,
                 Self::__fma(
-                    (-0.1384816665),
-                    v16_167,
+                    (-0.89133),
+                    v16_200,
                     Self::__fma(
-                        0.89133,
-                        v16_249,
+                        0.1384816665,
+                        v16_188,
                         Self::__fma(
-                            (-0.025374999999999974),
-                            v16_302,
-                            0.13374406649999998 * v16_235,
+                            0.025375,
+                            v16_213,
+                            Self::__fma(0.018093999, v16_273, 0.0005151125 * v16_208),
                         ),
                     ),
                 ),
             ),
-        ) + v16_369;
-        let v16_377 = -(0.00004 * v16_c7);
-        let v16_378 = Self::__fma(
-            0.0016,
-            v16_167,
-            Self::__fma((-0.0003), v16_159, v16_281),
+        ) - v16_343;
+        let v16_349 = Self::__fma(
+            0.00004,
+            v16_9,
+            Self::__fma(0.00024216, v16_2, 0.0016),
         );
-        let v16_380 = Self::__fma(
-            0.00288,
-            v16_313,
+        let v16_351 = 0.00004 * v16_c0;
+        let v16_352 = Self::__fma(
+            (-0.0016),
+            v16_188,
+            Self::__fma((-0.0003), v16_283, v16_289),
+        );
+        let v16_354 = Self::__fma(
+            (-0.00288),
+            v16_216,
             Self::__fma(
                 0.00004,
-                v16_294,
-                Self::__fma((-0.00024216), v16_185, 0.00064216 * v16_189),
+                v16_232,
+                Self::__fma(0.00064216, v16_167, (-0.00024216) * v16_155),
             ),
         );
-        let v16_382 = 0.00004 * v16_229;
+        let v16_356 = (-0.00004) * v16_245;
         (
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
-                    [v16_70, v16_85, v16_94, v16_105, v16_122, v16_134],
-                    [v16_85, v16_342, v16_345, v16_349, v16_354, v16_355],
-                    [v16_94, v16_345, v16_373, v16_71, v16_374, v16_355],
-                    [v16_105, v16_349, v16_71, v16_95, 0.0, v16_377],
-                    [v16_122, v16_354, v16_374, 0.0, 0.00064216, 0.0],
-                    [v16_134, v16_355, v16_355, v16_377, 0.0, 0.00004],
+                    [v16_65, v16_85, v16_90, v16_100, v16_116, v16_125],
+                    [v16_85, v16_316, v16_320, v16_322, v16_327, v16_328],
+                    [v16_90, v16_320, v16_345, v16_346, v16_347, v16_328],
+                    [v16_100, v16_322, v16_346, v16_349, 0.0, v16_351],
+                    [v16_116, v16_327, v16_347, 0.0, 0.00064216, 0.0],
+                    [v16_125, v16_328, v16_328, v16_351, 0.0, 0.00004],
                 ]),
             ),
             ::nalgebra::SMatrix::from_array_storage(
                 ::nalgebra::ArrayStorage([
-                    [v16_338, v16_372, v16_375, v16_378, v16_380, v16_382],
+                    [v16_312, v16_344, v16_348, v16_352, v16_354, v16_356],
                 ]),
             ),
         )

@@ -100,17 +100,23 @@ fn mass_matrix_beats(o: &Planned, a: &Planned, b: &mut Builder) -> bool {
     beats(cost(o), cost(a))
 }
 
-/// Whether a form of (instructions, in lanes) `o` is taken over `a`: the fewer instructions, a
-/// form in lanes against a scalar one within the lane allowance (`within_lane_allowance`: the
-/// count underrates vector code), so that a tree's alike subtrees in lanes keep their place
-/// against a scalar form only a little shorter.
+/// Whether a form of (instructions, in lanes) `o` in the axis frames is taken over `a` in the
+/// file's: at least [`AXIS_FRAMES_WORTH_PERCENT`] fewer instructions, a form in lanes against a
+/// scalar one within the lane allowance (`within_lane_allowance`: the count underrates vector
+/// code), so that a tree's alike subtrees in lanes keep their place against a scalar form only a
+/// little shorter.
 fn beats(o: (usize, bool), a: (usize, bool)) -> bool {
     match (o, a) {
         ((o, true), (a, false)) => within_lane_allowance(o, a),
         ((o, false), (a, true)) => !within_lane_allowance(a, o),
-        ((o, _), (a, _)) => o < a,
+        ((o, _), (a, _)) => o * 100 <= a * (100 - AXIS_FRAMES_WORTH_PERCENT),
     }
 }
+
+/// The share of instructions the axis frames' form must save to be taken: the count is of the
+/// unscaled code, and a smaller difference can go either way once scaled and scheduled (UR5's B,
+/// 139 → 137 instructions, a path 3 cycles longer, ran 11 % slower; its τ 217 → 219).
+const AXIS_FRAMES_WORTH_PERCENT: usize = 3;
 
 /// The forms of B (on the links, on the base parameters' bodies, each moved whole or stepwise or
 /// with its column wrenches in lanes, with the alike subtrees in lanes),
