@@ -41,9 +41,9 @@ pub(super) fn robot_code(
     // The dynamics' forms in the file's frames and, where the robot has them (numbers, no mimic
     // joint, a fixed base), in its axis frames (Khalil's frames: a constant twist between joints
     // instead of a URDF's full rotation, a leaf's centre of mass on its x axis), each on its own
-    // base parameters (values folded in, internal to those functions). Each function takes the
-    // cheaper of its two choices; the kinematics, the regressor and the base parameters stay in
-    // the file's frames.
+    // base parameters (values folded in, internal to those functions). Each function takes its
+    // axis frames' form where that is clearly cheaper (`Chosen::or_cheaper`); the kinematics, the
+    // regressor and the base parameters stay in the file's frames.
     let (mut forms, [gravity, tau, coriolis_times_qd]) =
         forms_with_base_parameters(robot, &chain, &q, &linear, &pi, "");
     let mut twin = in_axis_frames(robot)
