@@ -32,14 +32,14 @@ pub(super) struct Chosen {
 const IN_AXIS_FRAMES: &str = "\nComputed in the robot's axis frames (Khalil's: z on each joint's axis, x on the common normal\nto the next; a leaf's centre of mass on its x axis): the same dynamics, fewer products by constants.";
 
 impl Chosen {
-    /// Each function in the cheaper of its form here and its form in `other` (the same robot in
-    /// its axis frames), by instructions as emitted ([`beats`]); equals keep this one.
+    /// Each function in its form here or, where [`beats`] says, in `other` (the same robot in
+    /// its axis frames), whose rustdoc then says so.
     pub(super) fn or_cheaper(self, other: Chosen, b: &mut Builder) -> Chosen {
+        let note = |doc: String| format!("{doc}{IN_AXIS_FRAMES}");
         let function = |a: Function, o: Function, b: &mut Builder| {
-            let cost = |f: &Function| (function_cost(f, b), f.lanes.is_some());
-            if beats(cost(&o), cost(&a)) {
+            if beats(function_cost(&o, b), function_cost(&a, b)) {
                 Function {
-                    doc: format!("{}{IN_AXIS_FRAMES}", o.doc),
+                    doc: note(o.doc),
                     ..o
                 }
             } else {
@@ -47,19 +47,18 @@ impl Chosen {
             }
         };
         let planned = |a: Planned, o: Planned, b: &mut Builder| {
-            if mass_matrix_beats(&o, &a, b) {
-                match o {
-                    Planned::Spec(s) => Planned::Spec(Spec {
-                        doc: format!("{}{IN_AXIS_FRAMES}", s.doc),
-                        ..s
-                    }),
-                    Planned::Chosen(f) => Planned::Chosen(Function {
-                        doc: format!("{}{IN_AXIS_FRAMES}", f.doc),
-                        ..f
-                    }),
-                }
-            } else {
-                a
+            if !beats(planned_cost(&o, b), planned_cost(&a, b)) {
+                return a;
+            }
+            match o {
+                Planned::Spec(s) => Planned::Spec(Spec {
+                    doc: note(s.doc),
+                    ..s
+                }),
+                Planned::Chosen(f) => Planned::Chosen(Function {
+                    doc: note(f.doc),
+                    ..f
+                }),
             }
         };
         Chosen {
@@ -78,26 +77,26 @@ impl Chosen {
     }
 }
 
-/// A chosen function's instructions as emitted (its output's nodes and its vector code).
-fn function_cost(f: &Function, b: &Builder) -> usize {
+/// A chosen function's instructions as emitted (its output's nodes and its vector code), and
+/// whether it has vector code.
+fn function_cost(f: &Function, b: &Builder) -> (usize, bool) {
     let ids = match &f.output {
         Output::Vector(ids) => ids,
         Output::Matrix { entries, .. } | Output::Blocks { entries, .. } => entries,
     };
-    Candidate {
+    let candidate = Candidate {
         ids: ids.clone(),
         lanes: f.lanes.clone(),
-    }
-    .cost(&b.graph)
+    };
+    (candidate.cost(&b.graph), f.lanes.is_some())
 }
 
-/// Whether B chosen as `o` is taken over B chosen as `a` ([`beats`]).
-fn mass_matrix_beats(o: &Planned, a: &Planned, b: &mut Builder) -> bool {
-    let mut cost = |p: &Planned| match p {
+/// [`function_cost`] of B, chosen or still to lower.
+fn planned_cost(p: &Planned, b: &mut Builder) -> (usize, bool) {
+    match p {
         Planned::Spec(s) => (Candidate::scalar(b, &s.exprs).cost(&b.graph), false),
-        Planned::Chosen(f) => (function_cost(f, b), f.lanes.is_some()),
-    };
-    beats(cost(o), cost(a))
+        Planned::Chosen(f) => function_cost(f, b),
+    }
 }
 
 /// Whether a form of (instructions, in lanes) `o` in the axis frames is taken over `a` in the
